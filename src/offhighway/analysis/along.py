@@ -46,28 +46,18 @@ class RunSampler:
 
     def __init__(self, vehicle, maneuver, *, setup=None, method: str = REF_METHOD, step: float = REF_STEP):
         from .. import realtime
-        from ..maneuvers.setup import DRIVER_PERIOD, make_driver
-        from ..realtime.simulate import _sampled, _set_speed
+        from ..maneuvers.setup import make_driver
+        from ..realtime.simulate import _set_speed, run_inputs
         from ..realtime.stepper import METHODS
         self.vehicle, self.maneuver = vehicle, maneuver
         self.setup = realtime.prepare(vehicle, maneuver) if setup is None else setup
         self.method, self.step = method, float(step)
         self.method_id = METHODS[method][0]
-        self.ctrl_every = max(1, int(round(DRIVER_PERIOD / step)))
-        n_steps = int(round(maneuver.duration / step))
-        self.n_steps = n_steps
+        inp = run_inputs(maneuver, self.step, method)
+        self.inputs = inp
+        self.ctrl_every, self.n_steps = inp.ctrl_every, inp.n_steps
         self.driver = make_driver(vehicle, maneuver, kc=self.setup.kc)
-        n_ctrl = n_steps // self.ctrl_every + 2
-        t_ctrl = np.arange(n_ctrl) * (self.ctrl_every * step)
-        self.v_target = _sampled(maneuver.speed, t_ctrl)
-        self.rack_open = (_sampled(maneuver.steering, t_ctrl) if maneuver.steering is not None
-                          else np.zeros(n_ctrl))
-        if maneuver.posts is not None:
-            tp = np.arange(n_steps + 2) * step
-            self.posts = np.column_stack([np.asarray(maneuver.posts.displacement(tp, w), dtype=float)
-                                          * np.ones_like(tp) for w in ("fl", "fr", "rl", "rr")])
-        else:
-            self.posts = np.zeros((1, 4))
+        self.v_target, self.rack_open, self.posts = inp.v_target, inp.rack_open, inp.posts
         x0 = realtime.static_state(self.setup, *maneuver.start)
         _set_speed(x0, self.setup, maneuver.initial_speed)
         self.x0 = x0
@@ -81,7 +71,7 @@ class RunSampler:
         st = self.driver.state.copy()
         r = run(p, self.x0, self.step, k, self.method_id, self.ctrl_every, max(k, 1),
                 self.driver.p.copy(), st, self.driver._px, self.driver._py, self.driver._ps,
-                self.v_target, self.rack_open, self.posts, self.step)
+                self.v_target, self.rack_open, self.posts, self.inputs.posts_dt)
         x, status, kk = r[-3], r[-2], r[-1]     # (..., final x, status, step index)
         if status != STATUS_OK:
             from ..errors import SimulationError

@@ -120,12 +120,12 @@ def simulate_batch(vehicle, maneuver, variants: Sequence[Mapping[str, Any]], *, 
     # compile (or load from the cache) outside the timed run
     _run_many(P[:1].copy(), np.vstack(X0s)[:1], step, 1, METHODS[method][0], inp.ctrl_every, inp.out_every,
               np.vstack(DP)[:1], np.vstack(DS)[:1].copy(), drv0._px, drv0._py, drv0._ps, inp.v_target,
-              inp.rack_open, inp.posts, step, OUT[:1].copy(), STATUS[:1].copy(), KSTOP[:1].copy())
+              inp.rack_open, inp.posts, inp.posts_dt, OUT[:1].copy(), STATUS[:1].copy(), KSTOP[:1].copy())
     c0 = time.process_time()
     w0 = time.perf_counter()
     _run_many(P, np.vstack(X0s), step, inp.n_steps, METHODS[method][0], inp.ctrl_every, inp.out_every,
               np.vstack(DP), np.vstack(DS), drv0._px, drv0._py, drv0._ps, inp.v_target, inp.rack_open, inp.posts,
-              step, OUT, STATUS, KSTOP)
+              inp.posts_dt, OUT, STATUS, KSTOP)
     cpu = time.process_time() - c0
     wall = time.perf_counter() - w0
     times = np.arange(n_out) * (inp.out_every * step)

@@ -62,13 +62,13 @@ def run_paced(vehicle, maneuver, *, method: str = DEFAULT_METHOD, step: float = 
     compute = np.zeros(n_steps)
     # compile (and warm) outside the paced loop
     advance(0, x.copy(), p.copy(), step, mid, ctrl_every, True, row, aux, driver.p, driver.state.copy(),
-            driver._px, driver._py, driver._ps, v_target, rack_open, posts, step)
+            driver._px, driver._py, driver._ps, v_target, rack_open, posts, inp.posts_dt)
     overruns = 0
     t_start = time.perf_counter()
     for k in range(n_steps):
         c0 = time.perf_counter()
         xn, st = advance(k, x, p, step, mid, ctrl_every, True, row, aux, driver.p, driver.state, driver._px,
-                         driver._py, driver._ps, v_target, rack_open, posts, step)
+                         driver._py, driver._ps, v_target, rack_open, posts, inp.posts_dt)
         outs[k] = row
         if on_step is not None:
             on_step(k * step, row)

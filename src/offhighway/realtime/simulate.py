@@ -30,6 +30,9 @@ DEFAULT_METHOD = "heun"
 DEFAULT_STEP = 2e-3
 #: output sample period [s] (a multiple of the step)
 OUTPUT_PERIOD = 2e-3
+#: sample period [s] of the comfort-bench post displacements (linear between samples), the same for
+#: every step so that a change of step changes the integration only, not the input
+POSTS_PERIOD = 5e-4
 
 
 def static_state(setup, x_start: float, y_start: float, yaw: float) -> np.ndarray:
@@ -73,6 +76,7 @@ class RunInputs:
     v_target: np.ndarray
     rack_open: np.ndarray
     posts: np.ndarray
+    posts_dt: float
 
 
 def run_inputs(maneuver, step: float, method: str = DEFAULT_METHOD, duration: float | None = None,
@@ -94,13 +98,14 @@ def run_inputs(maneuver, step: float, method: str = DEFAULT_METHOD, duration: fl
     t_ctrl = np.arange(n_ctrl) * (ctrl_every * step)
     v_target = _sampled(maneuver.speed, t_ctrl)
     rack_open = _sampled(maneuver.steering, t_ctrl) if maneuver.steering is not None else np.zeros(n_ctrl)
+    posts_dt = min(POSTS_PERIOD, step)
     if maneuver.posts is not None:
-        tp = np.arange(n_steps + 2) * step
+        tp = np.arange(int(math.ceil(n_steps * step / posts_dt)) + 2) * posts_dt
         posts = np.column_stack([np.asarray(maneuver.posts.displacement(tp, w), dtype=float) * np.ones_like(tp)
                                  for w in ("fl", "fr", "rl", "rr")])
     else:
         posts = np.zeros((1, 4))
-    return RunInputs(n_steps, ctrl_every, out_every, t_ctrl, v_target, rack_open, posts)
+    return RunInputs(n_steps, ctrl_every, out_every, t_ctrl, v_target, rack_open, posts, posts_dt)
 
 
 def result_from(outs, times, inputs: RunInputs, meta: dict) -> Result:
@@ -141,13 +146,13 @@ def simulate_rt(vehicle, maneuver, *, method: str = DEFAULT_METHOD, step: float 
 
     # compile (or load from the cache) outside the timed run: cpu_s is the integration alone
     run(p.copy(), x0.copy(), step, 1, METHODS[method][0], inp.ctrl_every, inp.out_every, driver.p.copy(),
-        driver.state.copy(), driver._px, driver._py, driver._ps, inp.v_target, inp.rack_open, inp.posts, step)
+        driver.state.copy(), driver._px, driver._py, driver._ps, inp.v_target, inp.rack_open, inp.posts, inp.posts_dt)
     t_run0 = time.perf_counter()
     c_run0 = time.process_time()
     outs, times, states, x_end, status, k = run(p, x0, step, inp.n_steps, METHODS[method][0], inp.ctrl_every,
                                                 inp.out_every, driver.p.copy(), driver.state, driver._px,
                                                 driver._py, driver._ps, inp.v_target, inp.rack_open, inp.posts,
-                                                step)
+                                                inp.posts_dt)
     cpu_run = time.process_time() - c_run0
     wall_run = time.perf_counter() - t_run0
     if status == STATUS_OFF_ROAD:

@@ -71,18 +71,26 @@ def _bad(x):
 
 
 @njit(cache=True)
-def step_once(method, t, x, h, p, aux, row, want_out):
+def step_once(method, t, x, h, p, aux, row, want_out, ctrl_period, posts, posts_dt):
     """One step of ``method`` (id); returns (x_new, status).  When ``want_out`` the output channels
-    at (t, x) are written to ``row`` by the step's first evaluation (no extra evaluation)."""
+    at (t, x) are written to ``row`` by the step's first evaluation (no extra evaluation).
+
+    The inputs that are functions of time -- the rack's first-order hold and the post
+    displacements -- are set at each stage's own time (:func:`inputs_at`), so a stage at
+    ``t + h/2`` sees the rack at ``t + h/2``; only the driver's samples are held (ZOH) between
+    driver periods, as in the multibody model."""
     k1, s1 = evaluate(t, x, p, row, want_out, aux)
     if method == 0:
         return x + h * k1, s1
     if method == 1:
+        inputs_at(t + h, p, ctrl_period, posts, posts_dt)
         k2, s2 = _f(t + h, x + h * k1, p, aux)
         return x + 0.5 * h * (k1 + k2), max(s1, s2)
     if method == 2:
+        inputs_at(t + 0.5 * h, p, ctrl_period, posts, posts_dt)
         k2, s2 = _f(t + 0.5 * h, x + 0.5 * h * k1, p, aux)
         k3, s3 = _f(t + 0.5 * h, x + 0.5 * h * k2, p, aux)
+        inputs_at(t + h, p, ctrl_period, posts, posts_dt)
         k4, s4 = _f(t + h, x + h * k3, p, aux)
         return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4), max(max(s1, s2), max(s3, s4))
     # semi-implicit: aux holds the relaxation rates of the first evaluation
@@ -106,41 +114,16 @@ def step_once(method, t, x, h, p, aux, row, want_out):
 
 
 @njit(cache=True)
-def driver_view(x, p):
-    """(x, y) of the front-axle ground point, yaw, forward speed of the chassis reference point."""
-    R = rotation(x[X_ANG], x[X_ANG + 1], x[X_ANG + 2])
-    fa = p[P_FRONT_AXLE:P_FRONT_AXLE + 3]
-    px = x[X_POS] + R[0, 0] * fa[0] + R[0, 1] * fa[1] + R[0, 2] * fa[2]
-    py = x[X_POS + 1] + R[1, 0] * fa[0] + R[1, 1] * fa[1] + R[1, 2] * fa[2]
-    ref = p[P_REF:P_REF + 3]
-    # forward speed of the reference point: u + (w x ref)_x
-    vx = x[X_VEL] + x[X_OMG + 1] * ref[2] - x[X_OMG + 2] * ref[1]
-    return px, py, x[X_ANG + 2], vx
-
-
-@njit(cache=True)
-def set_inputs(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts,
-               posts_dt):
-    """The inputs of step ``k``: the driver (sampled every ``ctrl_every`` steps, held between) and the posts."""
-    t = k * h
-    if k % ctrl_every == 0:
-        j = k // ctrl_every
-        if j >= v_target.shape[0]:
-            j = v_target.shape[0] - 1
-        px, py, yaw, vx = driver_view(x, p)
-        r, dr, br = driver_step_jit(drv_p, drv_st, t, px, py, yaw, vx, v_target[j], path_x, path_y, path_s,
-                                    rack_open[j])
-        if k == 0:
-            p[P_U_RACK] = r
-        p[P_U_RACK_PREV] = p[P_U_RACK]
-        p[P_U_RACK_CMD] = r
-        p[P_U_RACK_T0] = t
-        p[P_U_DRIVE] = dr
-        p[P_U_BRAKE] = br
-    # first-order hold of the rack over one driver period (both models)
-    s = (t - p[P_U_RACK_T0]) / (ctrl_every * h)
+def inputs_at(t, p, ctrl_period, posts, posts_dt):
+    """Set the time-continuous inputs at time ``t`` [s]: the rack by its first-order hold from the
+    last driver sample (at ``P_U_RACK_T0``) to the new command over one driver period
+    ``ctrl_period`` [s], and the post displacements [m] and velocities [m/s] (``posts`` sampled
+    every ``posts_dt`` s, linear between samples, held after the last)."""
+    s = (t - p[P_U_RACK_T0]) / ctrl_period
     if s > 1.0:
         s = 1.0
+    elif s < 0.0:
+        s = 0.0
     p[P_U_RACK] = p[P_U_RACK_PREV] + s * (p[P_U_RACK_CMD] - p[P_U_RACK_PREV])
     n_posts = posts.shape[0]
     if n_posts > 1:
@@ -158,12 +141,50 @@ def set_inputs(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_
 
 
 @njit(cache=True)
+def driver_view(x, p):
+    """(x, y) of the front-axle ground point, yaw, forward speed of the chassis reference point."""
+    R = rotation(x[X_ANG], x[X_ANG + 1], x[X_ANG + 2])
+    fa = p[P_FRONT_AXLE:P_FRONT_AXLE + 3]
+    px = x[X_POS] + R[0, 0] * fa[0] + R[0, 1] * fa[1] + R[0, 2] * fa[2]
+    py = x[X_POS + 1] + R[1, 0] * fa[0] + R[1, 1] * fa[1] + R[1, 2] * fa[2]
+    ref = p[P_REF:P_REF + 3]
+    # forward speed of the reference point: u + (w x ref)_x
+    vx = x[X_VEL] + x[X_OMG + 1] * ref[2] - x[X_OMG + 2] * ref[1]
+    return px, py, x[X_ANG + 2], vx
+
+
+@njit(cache=True)
+def set_inputs(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts,
+               posts_dt):
+    """The inputs at the start of step ``k``: the driver (sampled every ``ctrl_every`` steps, its
+    drive and brake torques held between samples, its rack command reached by a first-order hold
+    over one driver period) and the posts."""
+    t = k * h
+    ctrl_period = ctrl_every * h
+    inputs_at(t, p, ctrl_period, posts, posts_dt)        # the rack reached at t by the previous hold
+    if k % ctrl_every == 0:
+        j = k // ctrl_every
+        if j >= v_target.shape[0]:
+            j = v_target.shape[0] - 1
+        px, py, yaw, vx = driver_view(x, p)
+        r, dr, br = driver_step_jit(drv_p, drv_st, t, px, py, yaw, vx, v_target[j], path_x, path_y, path_s,
+                                    rack_open[j])
+        if k == 0:
+            p[P_U_RACK] = r
+        p[P_U_RACK_PREV] = p[P_U_RACK]
+        p[P_U_RACK_CMD] = r
+        p[P_U_RACK_T0] = t
+        p[P_U_DRIVE] = dr
+        p[P_U_BRAKE] = br
+
+
+@njit(cache=True)
 def advance(k, x, p, h, method, ctrl_every, want_out, row, aux, drv_p, drv_st, path_x, path_y, path_s,
             v_target, rack_open, posts, posts_dt):
     """Step ``k`` -> ``k + 1``: inputs, one integrator step (outputs at step k into ``row`` when
     ``want_out``).  Returns (x_new, status)."""
     set_inputs(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts, posts_dt)
-    xn, st = step_once(method, k * h, x, h, p, aux, row, want_out)
+    xn, st = step_once(method, k * h, x, h, p, aux, row, want_out, ctrl_every * h, posts, posts_dt)
     if st != 0:
         return xn, STATUS_OFF_ROAD
     if _bad(xn):
