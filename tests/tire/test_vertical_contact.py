@@ -57,7 +57,7 @@ def test_effective_rolling_radius_limits():
 
 
 def test_point_contact_flat_and_inclined():
-    t = Tire.from_tir(FRONT)
+    t = Tire.from_tir(FRONT, contact="point")
     R0 = t.unloaded_radius
     c = t.contact(FlatRoad(0.1), [2.0, 1.0, 0.1 + R0 - 0.03], [0.0, 1.0, 0.0])
     assert c.in_contact and c.deflection == pytest.approx(0.03) and c.camber == pytest.approx(0.0)
@@ -138,8 +138,9 @@ def test_cleat_is_swallowed_by_enveloping_contact():
 def test_contact_model_switch_per_tyre():
     shared = load_tire(FRONT)
     assert load_tire(str(FRONT)) is shared                            # cached by path
-    env = shared.with_contact("enveloping")
-    assert env.contact_model == "enveloping" and shared.contact_model == "point"
+    assert shared.contact_model == "enveloping"                       # the bundled file's CONTACT_MODEL
+    pt = shared.with_contact("point")
+    assert pt.contact_model == "point" and shared.contact_model == "enveloping"
     with pytest.raises(ValueError):
         shared.with_contact("magic")
 

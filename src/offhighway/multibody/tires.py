@@ -131,7 +131,8 @@ def tyres_eval(q, qt, widx, cidx, loc, ax0, tp, vt, extra, rhead, rz, post, vpos
 
     ``widx``/``cidx``: first ODE2 index of each wheel's / carrier's node; ``loc``, ``ax0`` (4, 3);
     ``tp``, ``vt``, ``extra``: packed tyres (rows, :func:`offhighway.tyre_force.pack_tyre`);
-    ``rhead``, ``rz``: the road grid; ``post``, ``vpost`` (4,): post lift [m] and its rate [m/s];
+    ``rhead``, ``rz``: the road grid and its (front, rear) height layers; ``post``, ``vpost`` (4,):
+    post lift [m] and its rate [m/s];
     ``st0`` (4, 6): start-of-step (kappa', alpha', u_kappa, u_alpha, rate_kappa, rate_alpha);
     ``h`` step [s]; ``mode`` :data:`MODE_DYNAMIC` (relaxation over the step, MF forces) or
     :data:`MODE_VERTICAL` (vertical force only: static solve, conservative tyre);
@@ -147,10 +148,10 @@ def tyres_eval(q, qt, widx, cidx, loc, ax0, tp, vt, extra, rhead, rz, post, vpos
         o[6], o[7], o[8], o[9], o[10] = sx, sy, sz, om, om_rel
         o[26], o[27], o[28] = cx, cy, cz
         if mode == MODE_VERTICAL:
-            r = tyre_on_grid(tp[i], vt[i], extra[i], rhead, rz, post[i], cx, cy, cz, vx, vy, vzr, sx, sy, sz,
+            r = tyre_on_grid(tp[i], vt[i], extra[i], rhead, rz[i // 2], post[i], cx, cy, cz, vx, vy, vzr, sx, sy, sz,
                              om, 0.0, 0.0, mu, combined)
             fz = r[12]
-            hh, nx, ny, nz, ok = grid_height_normal_s(rhead, rz, cx, cy)
+            hh, nx, ny, nz, ok = grid_height_normal_s(rhead, rz[i // 2], cx, cy)
             rho, dx_, dy_, dz_ = radial_contact_s(cx, cy, cz, sx, sy, sz, cx, cy, hh + post[i], nx, ny, nz)
             f0, f1, f2 = fz * nx, fz * ny, fz * nz
             px, py, pz = rho * dx_, rho * dy_, rho * dz_
@@ -167,7 +168,7 @@ def tyres_eval(q, qt, widx, cidx, loc, ax0, tp, vt, extra, rhead, rz, post, vpos
             continue
         k0, a0 = st0[i, 0], st0[i, 1]
         # pass 1: the slip-state derivatives at the start-of-step states -> inputs and rates now
-        r = tyre_on_grid(tp[i], vt[i], extra[i], rhead, rz, post[i], cx, cy, cz, vx, vy, vzr, sx, sy, sz,
+        r = tyre_on_grid(tp[i], vt[i], extra[i], rhead, rz[i // 2], post[i], cx, cy, cz, vx, vy, vzr, sx, sy, sz,
                          om, k0, a0, mu, combined)
         lk, la = r[8], r[9]
         uk = r[6] + lk * k0
@@ -177,7 +178,7 @@ def tyres_eval(q, qt, widx, cidx, loc, ax0, tp, vt, extra, rhead, rz, post, vpos
         kap = ek * k0 + w0k * st0[i, 2] + w1k * uk
         alp = ea * a0 + w0a * st0[i, 3] + w1a * ua
         # pass 2: the MF forces from the end-of-step transient slips
-        r = tyre_on_grid(tp[i], vt[i], extra[i], rhead, rz, post[i], cx, cy, cz, vx, vy, vzr, sx, sy, sz,
+        r = tyre_on_grid(tp[i], vt[i], extra[i], rhead, rz[i // 2], post[i], cx, cy, cz, vx, vy, vzr, sx, sy, sz,
                          om, kap, alp, mu, combined)
         for c in range(6):
             o[c] = r[c]
@@ -309,16 +310,19 @@ class TyreSet:
     vt: np.ndarray
     extra: np.ndarray
     rhead: np.ndarray
-    rz: np.ndarray
+    rz: np.ndarray          # (2, nx, ny): the heights the front and rear tyres see
     cz: np.ndarray          # vertical stiffness per wheel [N/m] (Jacobian)
     combined: float
     tires: tuple
 
     @classmethod
-    def build(cls, tires_and_sides, grid, *, combined=True, x_shift=0.0, y_shift=0.0, vertical_damping=True):
+    def build(cls, tires_and_sides, grid, *, combined=True, x_shift=0.0, y_shift=0.0, vertical_damping=True,
+              layers=None):
         """``tires_and_sides``: four (Tire, side) pairs in the order fl, fr, rl, rr; ``grid``: a
         :class:`~offhighway.realtime.road_grid.RoadGrid` in the road's frame, seen from a model
-        frame whose origin is at (``x_shift``, ``y_shift``) of it."""
+        frame whose origin is at (``x_shift``, ``y_shift``) of it; ``layers`` (2, nx, ny): the
+        heights the front and rear tyres see
+        (:func:`~offhighway.realtime.road_grid.contact_layers`; default: ``grid.z`` for both)."""
         packs = [pack_tyre(t, s) for t, s in tires_and_sides]
         tp = np.ascontiguousarray(np.stack([p[0] for p in packs]))
         vt = np.ascontiguousarray(np.stack([p[1] for p in packs]))
@@ -329,7 +333,11 @@ class TyreSet:
         rhead[0] -= x_shift
         rhead[3] -= y_shift
         cz = np.array([float(t.vertical_stiffness) for t, _ in tires_and_sides])
-        return cls(tp, vt, extra, rhead, np.ascontiguousarray(grid.z, dtype=float), cz, 1.0 if combined else 0.0,
+        if layers is None:
+            layers = np.stack([grid.z, grid.z])
+        if layers.shape != (2,) + grid.z.shape:
+            raise ValueError(f"TyreSet.build: layers of shape {layers.shape}, need {(2,) + grid.z.shape}")
+        return cls(tp, vt, extra, rhead, np.ascontiguousarray(layers, dtype=float), cz, 1.0 if combined else 0.0,
                    tuple(t for t, _ in tires_and_sides))
 
 

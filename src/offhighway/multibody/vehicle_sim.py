@@ -29,7 +29,7 @@ import numpy as np
 from ..channels import standard_channels
 from ..errors import SimulationError
 from ..realtime.params import BRAKE_EPS
-from ..realtime.road_grid import RoadGrid, sample_road
+from ..realtime.road_grid import RoadGrid, sample_road, vehicle_contact_layers
 from ..result import Result
 from ..road.base import RoadExtentError
 from ..tire import load_tire
@@ -101,7 +101,7 @@ class VehicleSimulation:
             c = m.corners[tag]
             pairs.append((load_tire(vehicle.tire_files["front" if c.front else "rear"]), c.side))
         self.tyres = TyreSet.build(pairs, self.grid, combined=combined, x_shift=shift[0], y_shift=shift[1],
-                                   vertical_damping=tyre_damping)
+                                   vertical_damping=tyre_damping, layers=vehicle_contact_layers(vehicle, self.grid))
         d = vehicle.drive
         fs = d.front_torque_share if d.layout == "4wd" else 0.0
         self.drive_split = np.array([fs / 2, fs / 2, (1 - fs) / 2, (1 - fs) / 2])

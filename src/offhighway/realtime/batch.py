@@ -145,11 +145,5 @@ def simulate_batch(vehicle, maneuver, variants: Sequence[Mapping[str, Any]], *, 
 
 
 def _grid_of(setup):
-    """The RoadGrid a packed model was built on (reconstructed from its parameter array)."""
-    from .layout import P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF
-    from .road_grid import RoadGrid
-    p = setup.p
-    off, nx, ny = int(p[P_ROAD_OFF]), int(p[P_ROAD_NX]), int(p[P_ROAD_NY])
-    h = p[off:off + 7]
-    return RoadGrid(float(h[0]), float(h[1]), float(h[3]), float(h[4]), p[off + 7:off + 7 + nx * ny].reshape(nx, ny).copy(),
-                    float(h[6]), setup.road_name)
+    """The RoadGrid (as sampled, before the tyres' enveloping) a packed model was built on."""
+    return setup.info["grid"]

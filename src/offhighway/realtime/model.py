@@ -156,7 +156,7 @@ def evaluate(t, x, p, out, want_out, aux):
     nxr = int(p[P_ROAD_NX])
     nyr = int(p[P_ROAD_NY])
     rhead = p[road_off:road_off + 7]
-    rz = p[road_off + 7:road_off + 7 + nxr * nyr].reshape((nxr, nyr))
+    rz_axles = p[road_off + 7:road_off + 7 + 2 * nxr * nyr].reshape((2, nxr, nyr))   # front, rear layers
     road_mu = rhead[6]
     status = 0
     ty_n = int(p[P_TY_N])
@@ -240,8 +240,8 @@ def evaluate(t, x, p, out, want_out, aux):
         vt = p[vo:vo + vt_len]
         extra = p[P_TX + 8 * i:P_TX + 8 * i + 8]
         (fwx, fwy, fwz, mwx, mwy, mwz, dk, da, lk, la, fx, fy, fz, mx, my, mz, gamma, re,
-         ok) = tyre_on_grid(tp, vt, extra, rhead, rz, p[P_U_POST + i], cx, cy, cz, vx, vy, vz - p[P_U_POSTV + i],
-                            sx, sy, sz, omega, x[X_KAP + i], x[X_ALP + i], road_mu, p[P_COMBINED])
+         ok) = tyre_on_grid(tp, vt, extra, rhead, rz_axles[i // 2], p[P_U_POST + i], cx, cy, cz, vx, vy,
+                            vz - p[P_U_POSTV + i], sx, sy, sz, omega, x[X_KAP + i], x[X_ALP + i], road_mu, p[P_COMBINED])
         if ok == 0.0:
             status = 1
         dxdt[X_KAP + i] = dk

@@ -20,7 +20,7 @@ from .layout import (KC_QUANTITIES, N_SCALARS, P_BRAKE_EPS, P_BRAKE_F, P_COMBINE
                      P_DRIVE_F, P_FRONT_AXLE, P_G, P_IC, P_IW, P_KC_DR, P_KC_DT, P_KC_NR, P_KC_NT, P_KC_OFF,
                      P_KC_R0, P_KC_T0, P_MC, P_MU, P_REF, P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF, P_SEAT,
                      P_SPR_N, P_SPR_OFF, P_TX, P_TY_N, P_TY_OFF, P_VT_OFF)
-from .road_grid import RoadGrid
+from .road_grid import RoadGrid, vehicle_contact_layers
 
 #: default K&C grid: travel margin beyond the vehicle's limits [m] and point counts
 KC_MARGIN = 0.03
@@ -128,7 +128,8 @@ def build(vehicle, road: RoadGrid, kc=None, combined: bool = True) -> RTSetup:
     for i, (_tp, vt, _x) in enumerate(tyre_packs):
         add(f"vertical{i}", vt)
         vt_offsets.append(offsets[f"vertical{i}"])
-    add("road", np.concatenate([road.header, road.z.ravel()]))
+    layers = vehicle_contact_layers(vehicle, road)
+    add("road", np.concatenate([road.header, layers.ravel()]))
 
     p = np.zeros(pos)
     p[N_SCALARS:] = np.concatenate(blocks)
@@ -161,5 +162,5 @@ def build(vehicle, road: RoadGrid, kc=None, combined: bool = True) -> RTSetup:
     p[P_ROAD_NX], p[P_ROAD_NY] = road.z.shape
     setup = RTSetup(p=p, chassis_mass=mc, chassis_cog=cog, chassis_inertia=Ic, unsprung_mass=eq.unsprung_mass_f,
                    kc=kc, tires={k: v[0] for k, v in tires.items()},
-                    info={"equilibrium": eq, "offsets": offsets, "vertical_n": VERTICAL_TABLE.size})
+                    info={"equilibrium": eq, "offsets": offsets, "vertical_n": VERTICAL_TABLE.size, "grid": road})
     return setup

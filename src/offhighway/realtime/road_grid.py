@@ -8,6 +8,12 @@ bounds the representation error (third order in the spacing for smooth roads);
 sharp edges (a rectangular cleat) become S-shaped ramps about one cell long,
 with a small overshoot (up to ~7 % of the step height) next to the edge.  Points outside the
 grid raise in the caller (the kernel reports them with a flag).
+
+What a tyre sees (:func:`contact_layers`): one layer of heights per axle -- the sampled road
+itself for a point-contact tyre, or, for a tyre whose contact model is ``"enveloping"``, the
+tandem-cam effective road (:func:`offhighway.tire.contact.enveloped_profile`) computed once
+along the grid's x axis with the contact length at the axle's static load.  Both vehicle
+models read the same layers through the same kernel.
 """
 from __future__ import annotations
 
@@ -16,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InvalidValueError
+from ..tire.contact import contact_half_length, enveloped_profile
 
 
 @dataclass(frozen=True)
@@ -54,3 +61,36 @@ def sample_road(road, x_min: float, x_max: float, y_min: float, y_max: float,
                                 "the road returned NaN/inf heights inside the driven corridor")
     mu = float(np.mean(road.friction(xs[:1], ys[:1]))) if hasattr(road, "friction") else 1.0
     return RoadGrid(float(x_min), float(dx), float(y_min), float(dy), z, mu, getattr(road, "name", "road"))
+
+
+def contact_layers(grid: RoadGrid, front_tire, rear_tire, fz_front: float, fz_rear: float) -> np.ndarray:
+    """The road heights [m] the front (layer 0) and rear (layer 1) tyres see on ``grid``: shape
+    ``(2, nx, ny)``.
+
+    A tyre with ``contact_model == "point"`` sees ``grid.z``.  An ``"enveloping"`` tyre sees its
+    tandem-cam effective road (the ``.tir`` file's ``ELLIPS_*`` cams, the tandem base from the
+    contact half length at its static load ``fz_front``/``fz_rear`` [N], MF-Swift ``Q_A1``/``Q_A2``
+    or the chord of the unloaded circle), taken along the grid's x axis -- the driving direction
+    of the maneuvers with obstacles (bump, ISO 5008 tracks); a grid coarser than the cams (the
+    flat road's) is returned unchanged.  The road normal of the kernel is the gradient of this
+    surface, not the cams' own slope (a simplification of MF-Swift's effective slope).
+    """
+    layers = np.empty((2,) + grid.z.shape)
+    for k, (tire, fz) in enumerate(((front_tire, fz_front), (rear_tire, fz_rear))):
+        if getattr(tire, "contact_model", "point") != "enveloping":
+            layers[k] = grid.z
+            continue
+        c = tire.params
+        r0 = float(tire.unloaded_radius)
+        a = contact_half_length(float(tire.static_deflection(max(float(fz), 0.0))), r0, c.get("Q_A1"),
+                                c.get("Q_A2"))
+        layers[k] = enveloped_profile(grid.z, grid.dx, r0, a, shift=c["ELLIPS_SHIFT"], length=c["ELLIPS_LENGTH"],
+                                      height=c["ELLIPS_HEIGHT"], order=c["ELLIPS_ORDER"])
+    return layers
+
+
+def vehicle_contact_layers(vehicle, grid: RoadGrid) -> np.ndarray:
+    """:func:`contact_layers` for ``vehicle``'s tyres at its static tyre loads (eqs 3.3/3.4)."""
+    from ..vehicle.equilibrium import equilibrium
+    eq = equilibrium(vehicle).refined
+    return contact_layers(grid, vehicle.tire("front"), vehicle.tire("rear"), eq["Fz_tire_f"], eq["Fz_tire_r"])

@@ -141,3 +141,34 @@ def enveloping_contact(road, center, spin_axis, r0, *, shift=0.8, length=1.0, he
     grad = tan_b * heading + s_lat * lateral
     n_eff = _unit(np.array([-grad[0], -grad[1], 1.0]))
     return plane_contact(center, spin_axis, (cx, cy, w), n_eff, r0, base.friction, "enveloping", tan_b)
+
+
+def enveloped_profile(z, dx, r0, half_length, *, shift=0.8, length=1.0, height=1.0, order=1.8):
+    """The tandem-cam effective road height of profiles sampled every ``dx`` [m] along axis 0 of ``z``
+    [m] (axis 1: independent profiles, e.g. the lateral columns of a road grid driven along +x).
+
+    At every sample the two cams of :func:`enveloping_contact` (semi-axes ``length*r0`` and
+    ``height*r0``, order ``order``) rest on the profile ``ls/2 = shift*half_length`` ahead and
+    behind; the result is the mean of their heights.  The tandem base is rounded to whole samples
+    and the profile is held at its ends.  A flat or slowly varying profile is returned unchanged
+    (to the cam's curvature); a step becomes a ramp about a contact length long; a cleat shorter
+    than the contact patch comes out lower and longer.  ``half_length`` [m]: the contact half
+    length ``a`` at the load the effective road is computed for (:func:`contact_half_length`).
+    """
+    z = np.asarray(z, dtype=float)
+    if not (dx > 0 and r0 > 0 and half_length >= 0):
+        raise ValueError(f"enveloped_profile: need dx > 0, r0 > 0, half_length >= 0 (got {dx}, {r0}, {half_length})")
+    n = z.shape[0]
+    ae, be = length * r0, height * r0
+    m = int(math.floor(ae / dx))
+    offs = np.arange(-m, m + 1)
+    lift = cam_offsets(offs * dx / ae, be, order)
+    half_base = int(round(shift * half_length / dx))
+    idx = np.arange(n)
+    cams = []
+    for centre in (half_base, -half_base):
+        h = np.full(z.shape, -np.inf)
+        for o, dz in zip(offs, lift):
+            np.maximum(h, z[np.clip(idx + centre + o, 0, n - 1)] - dz, out=h)
+        cams.append(h)
+    return 0.5 * (cams[0] + cams[1])
