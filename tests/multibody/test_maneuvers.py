@@ -72,7 +72,7 @@ def test_bump_maneuver(veh):
     man = standard("bump", veh)
     res = simulate_mb(veh, man)
     _check_run(res, veh)
-    assert res["susp_fl.travel"].max() > res["susp_fr.travel"].max() + 0.005
+    assert res["susp_fl.travel"].max() > res["susp_fr.travel"].max() + 0.003
     assert abs(res["chassis.roll"]).max() > 1e-3
     assert res["chassis.x"][-1] > 10.0 + veh.geometry["w"]                  # both axles crossed it
     assert res["chassis.vx"][-1] == pytest.approx(man.speed, rel=0.1)

@@ -107,5 +107,6 @@ P_ROAD_NX = SLOTS["ROAD_NX"]
 P_ROAD_NY = SLOTS["ROAD_NY"]
 
 #: K&C quantities the model reads, in block order (per cell: 16 monomial coefficients each)
-KC_QUANTITIES = ("toe", "camber", "wc_dx", "wc_dy", "damper_length", "damper_rate")
-Q_TOE, Q_CAMBER, Q_WCDX, Q_WCDY, Q_DLEN, Q_DRATE = range(6)
+KC_QUANTITIES = ("toe", "camber", "wc_dx", "wc_dy", "damper_length", "damper_rate", "caster")
+Q_TOE, Q_CAMBER, Q_WCDX, Q_WCDY, Q_DLEN, Q_DRATE, Q_CASTER = range(7)
+N_KC_Q = len(KC_QUANTITIES)

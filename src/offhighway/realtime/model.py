@@ -22,8 +22,12 @@ symmetric 8x8 mass matrix in ``(du/dt, dv/dt, dw/dt, dp/dt, dq/dt, dr/dt,
 s1'', s2'')`` solved at every evaluation.  Neglected, and documented in
 ``docs/realtime.md``: the curvature of the wheel path (d^2 path/ds^2 s'^2),
 the rack-rate terms of the kinematics, the unsprung masses' own rotational
-inertia other than the spin, gyroscopic moments of the spinning wheels, and
-the work of the tyre moments through the toe/camber change with travel.
+inertia other than the spin, and gyroscopic moments of the spinning wheels.
+Included: the moment the wheel bearing passes to each front upright (the tyre
+moment less the spin-up part, i.e. with the reaction of the drive and brake
+torques, which act between wheel and upright as in the multibody model) works
+through the upright's rotation with travel (d camber/ds, d caster/ds, d toe/ds
+from the K&C tables): the side-view anti-dive/anti-lift of the torque reaction.
 """
 from __future__ import annotations
 
@@ -38,7 +42,7 @@ from .layout import (N_STATES, P_BRAKE_EPS, P_BRAKE_F, P_COMBINED, P_D0, P_DMP_N
                      P_IC, P_IW, P_KC_DR, P_KC_DT, P_KC_NR, P_KC_NT, P_KC_OFF, P_KC_R0, P_KC_T0, P_MC, P_MU,
                      P_REF, P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF, P_SEAT, P_SPR_N, P_SPR_OFF, P_TX, P_TY_N, P_TY_OFF,
                      P_U_BRAKE, P_U_DRIVE, P_U_POST, P_U_POSTV, P_U_RACK, P_VT_OFF, Q_CAMBER, Q_DLEN,
-                     Q_DRATE, Q_TOE, Q_WCDX, Q_WCDY, X_ALP, X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_VEL, X_W)
+                     N_KC_Q, Q_CASTER, Q_DRATE, Q_TOE, Q_WCDX, Q_WCDY, X_ALP, X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_VEL, X_W)
 
 #: number of output columns :func:`evaluate` fills (see :data:`offhighway.realtime.outputs.COLUMNS`)
 N_OUT = 100
@@ -168,15 +172,16 @@ def evaluate(t, x, p, out, want_out, aux):
     dxdt = np.zeros(N_STATES)
     # one workspace: per wheel d(3), e(3), es(3), F(3), M(3); per front side L, rate, steer, vel;
     # tyre outputs; wheel centres; spin torques; K&C values; the 8x8 system
-    ws = np.zeros(60 + 8 + 36 + 12 + 4 + 18 + 64 + 8)
+    ws = np.zeros(60 + 14 + 36 + 12 + 4 + 3 * N_KC_Q + 64 + 8)
     wk = ws[0:60].reshape((4, 15))
-    fr = ws[60:68].reshape((2, 4))
-    tyo = ws[68:104].reshape((4, 9))
-    wcp = ws[104:116].reshape((4, 3))
-    tnet = ws[116:120]
-    kcv = ws[120:138].reshape((6, 3))
-    M = ws[138:202].reshape((8, 8))
-    b = ws[202:210]
+    fr = ws[60:74].reshape((2, 7))
+    tyo = ws[74:110].reshape((4, 9))
+    wcp = ws[110:122].reshape((4, 3))
+    tnet = ws[122:126]
+    o = 126 + 3 * N_KC_Q
+    kcv = ws[126:o].reshape((N_KC_Q, 3))
+    M = ws[o:o + 64].reshape((8, 8))
+    b = ws[o + 64:o + 72]
     for i in range(4):
         wk[i, 0] = p[P_D0 + 3 * i]
         wk[i, 1] = p[P_D0 + 3 * i + 1]
@@ -186,9 +191,9 @@ def evaluate(t, x, p, out, want_out, aux):
     nr = int(p[P_KC_NR])
     for side in range(2):
         s = x[X_S + side]
-        size = (nt - 1) * (nr - 1) * 96
+        size = (nt - 1) * (nr - 1) * 16 * N_KC_Q
         off = int(p[P_KC_OFF]) + side * size
-        poly_block(p[off:off + size], 6, nt, nr, p[P_KC_T0], p[P_KC_DT], p[P_KC_R0], p[P_KC_DR], s, rack, kcv)
+        poly_block(p[off:off + size], N_KC_Q, nt, nr, p[P_KC_T0], p[P_KC_DT], p[P_KC_R0], p[P_KC_DR], s, rack, kcv)
         toe = kcv[Q_TOE, 0]
         cam = kcv[Q_CAMBER, 0]
         ddx, dxs = kcv[Q_WCDX, 0], kcv[Q_WCDX, 1]
@@ -203,9 +208,9 @@ def evaluate(t, x, p, out, want_out, aux):
         wk[side, 5] = 1.0
         # wheel yaw (steer, left +) and tilt about x from toe-in / camber-out (chassis axes)
         if side == 0:
-            delta, tilt = -toe, -cam
+            delta, tilt, sgn = -toe, -cam, -1.0
         else:
-            delta, tilt = toe, cam
+            delta, tilt, sgn = toe, cam, 1.0
         ct, st_ = math.cos(tilt), math.sin(tilt)
         cd, sd = math.cos(delta), math.sin(delta)
         wk[side, 6] = -sd * ct
@@ -215,6 +220,11 @@ def evaluate(t, x, p, out, want_out, aux):
         fr[side, 1] = rate
         fr[side, 2] = delta
         fr[side, 3] = rate * x[X_SD + side]
+        # the upright's rotation per unit travel (chassis axes): tilt about x, pitch about y (caster
+        # is top-rearward positive, a rotation about -y), steer about z
+        fr[side, 4] = sgn * kcv[Q_CAMBER, 1]
+        fr[side, 5] = -kcv[Q_CASTER, 1]
+        fr[side, 6] = sgn * kcv[Q_TOE, 1]
 
     # tyres
     for i in range(4):
@@ -345,8 +355,15 @@ def evaluate(t, x, p, out, want_out, aux):
         # strut: push-apart force (spring - damper) times d length / d travel
         fs = (_interp_extrap(p, int(p[P_SPR_OFF]), int(p[P_SPR_N]), fr[i, 0])
               - _interp_extrap(p, int(p[P_DMP_OFF]), int(p[P_DMP_N]), fr[i, 3]))
+        # the moment the wheel bearing passes to the upright -- the tyre moment less the part that
+        # spins the wheel up, i.e. with the drive/brake torque's reaction (both act between wheel
+        # and upright, as in the multibody model) -- works through the upright's rotation with travel
+        mu0 = wk[i, 12] - tnet[i] * wk[i, 6]
+        mu1 = wk[i, 13] - tnet[i] * wk[i, 7]
+        mu2 = wk[i, 14] - tnet[i] * wk[i, 8]
         b[6 + i] = (wk[i, 9] * e0 + wk[i, 10] * e1 + wk[i, 11] * e2 + mu_ * (gbx * e0 + gby * e1 + gbz * e2)
-                    + fs * fr[i, 1] - mu_ * (bi0 * e0 + bi1 * e1 + bi2 * e2))
+                    + fs * fr[i, 1] - mu_ * (bi0 * e0 + bi1 * e1 + bi2 * e2)
+                    + mu0 * fr[i, 4] + mu1 * fr[i, 5] + mu2 * fr[i, 6])
     Icw0 = p[P_IC] * wx + p[P_IC + 1] * wy + p[P_IC + 2] * wz
     Icw1 = p[P_IC + 3] * wx + p[P_IC + 4] * wy + p[P_IC + 5] * wz
     Icw2 = p[P_IC + 6] * wx + p[P_IC + 7] * wy + p[P_IC + 8] * wz
