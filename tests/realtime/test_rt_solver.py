@@ -88,11 +88,15 @@ def test_default_method_within_half_percent_of_fine_rk4(tractor, name, duration)
     from offhighway.channels import VALIDATION_CHANNELS
     man = oh.maneuvers.standard(name, tractor)
     setup = prepare(tractor, man)
-    fine = simulate_rt(tractor, man, method="rk4", step=1e-4, duration=duration, setup=setup)
     dflt = simulate_rt(tractor, man, method=DEFAULT_METHOD, step=DEFAULT_STEP, duration=duration, setup=setup)
+    # the reference sampled at the default run's output times: the comparison sees the integration
+    # error, not the linear interpolation between a coarser run's samples
+    fine = simulate_rt(tractor, man, method="rk4", step=1e-4, duration=duration, setup=setup,
+                       output_period=float(dflt.t[1] - dflt.t[0]))
+    assert np.allclose(fine.t, dflt.t)
     for ch in VALIDATION_CHANNELS:
         ref = fine[ch]
         if np.ptp(ref) < 1e-9:
             continue
-        err = 100 * np.sqrt(np.mean((np.interp(fine.t, dflt.t, dflt[ch]) - ref) ** 2)) / np.ptp(ref)
+        err = 100 * np.sqrt(np.mean((dflt[ch] - ref) ** 2)) / np.ptp(ref)
         assert err < 0.5, (name, ch, err)

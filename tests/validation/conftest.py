@@ -26,7 +26,7 @@ def stiff_tractor(tractor):
 
 @pytest.fixture(scope="session")
 def fast_validation(tractor, stiff_tractor, tmp_path_factory):
-    """RT (Heun, 2 ms) against RT of the stiffer tractor (RK4, 1 ms) on quick maneuvers, everything on."""
+    """RT (the default method and step) against RT of the stiffer tractor (RK4, 1 ms) on quick maneuvers, everything on."""
     out = tmp_path_factory.mktemp("validation")
     lines: list[str] = []
     val = validate(tractor, list(FAST_MANEUVERS), out, 5.0, quick=True, reference_model="rt",

@@ -50,6 +50,7 @@ _names = [
     "U_RACK", "U_DRIVE", "U_BRAKE", "U_POST", None, None, None,    # inputs (posts fl, fr, rl, rr)
     "U_POSTV", None, None, None,                                   # post velocities [m/s]
     "U_RACK_PREV", "U_RACK_CMD", "U_RACK_T0",                      # first-order hold of the rack
+    "U_RACK_RATE",                                                 # its rate [m/s]
     "KC_NT", "KC_NR", "KC_T0", "KC_DT", "KC_R0", "KC_DR", "KC_OFF",
     "SPR_N", "SPR_OFF", "DMP_N", "DMP_OFF",
     "TY_N", "TY_OFF",
@@ -87,6 +88,7 @@ P_U_POSTV = SLOTS["U_POSTV"]
 P_U_RACK_PREV = SLOTS["U_RACK_PREV"]
 P_U_RACK_CMD = SLOTS["U_RACK_CMD"]
 P_U_RACK_T0 = SLOTS["U_RACK_T0"]
+P_U_RACK_RATE = SLOTS["U_RACK_RATE"]
 P_KC_NT = SLOTS["KC_NT"]
 P_KC_NR = SLOTS["KC_NR"]
 P_KC_T0 = SLOTS["KC_T0"]

@@ -41,8 +41,9 @@ from ..tyre_force import tyre_on_grid
 from .layout import (N_STATES, P_BRAKE_EPS, P_BRAKE_F, P_COMBINED, P_D0, P_DMP_N, P_DMP_OFF, P_DRIVE_F, P_G,
                      P_IC, P_IW, P_KC_DR, P_KC_DT, P_KC_NR, P_KC_NT, P_KC_OFF, P_KC_R0, P_KC_T0, P_MC, P_MU,
                      P_REF, P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF, P_SEAT, P_SPR_N, P_SPR_OFF, P_TX, P_TY_N, P_TY_OFF,
-                     P_U_BRAKE, P_U_DRIVE, P_U_POST, P_U_POSTV, P_U_RACK, P_VT_OFF, Q_CAMBER, Q_DLEN,
-                     N_KC_Q, Q_CASTER, Q_DRATE, Q_TOE, Q_WCDX, Q_WCDY, X_ALP, X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_VEL, X_W)
+                     P_U_BRAKE, P_U_DRIVE, P_U_POST, P_U_POSTV, P_U_RACK, P_U_RACK_RATE, P_VT_OFF, N_KC_Q,
+                     Q_CAMBER, Q_CASTER, Q_DLEN, Q_DRATE, Q_TOE, Q_WCDX, Q_WCDY, X_ALP, X_ANG, X_KAP, X_OMG, X_POS,
+                     X_S, X_SD, X_VEL, X_W)
 
 #: number of output columns :func:`evaluate` fills (see :data:`offhighway.realtime.outputs.COLUMNS`)
 N_OUT = 100
@@ -68,24 +69,11 @@ def rotation(roll, pitch, yaw):
 
 
 @njit(cache=True)
-def _cross(a, b):
-    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
-
-
-@njit(cache=True)
 def _mv(A, v):
     """A @ v for a 3x3 matrix (no BLAS call: this is the hot loop)."""
     return np.array([A[0, 0] * v[0] + A[0, 1] * v[1] + A[0, 2] * v[2],
                      A[1, 0] * v[0] + A[1, 1] * v[1] + A[1, 2] * v[2],
                      A[2, 0] * v[0] + A[2, 1] * v[1] + A[2, 2] * v[2]])
-
-
-@njit(cache=True)
-def _mtv(A, v):
-    """A.T @ v for a 3x3 matrix."""
-    return np.array([A[0, 0] * v[0] + A[1, 0] * v[1] + A[2, 0] * v[2],
-                     A[0, 1] * v[0] + A[1, 1] * v[1] + A[2, 1] * v[2],
-                     A[0, 2] * v[0] + A[1, 2] * v[1] + A[2, 2] * v[2]])
 
 
 @njit(cache=True)
@@ -155,6 +143,7 @@ def evaluate(t, x, p, out, want_out, aux):
     u, v, w = x[X_VEL], x[X_VEL + 1], x[X_VEL + 2]
     wx, wy, wz = x[X_OMG], x[X_OMG + 1], x[X_OMG + 2]
     rack = p[P_U_RACK]
+    rack_rate = p[P_U_RACK_RATE]
     gbx, gby, gbz = -g * R[2, 0], -g * R[2, 1], -g * R[2, 2]     # R^T (0, 0, -g)
     road_off = int(p[P_ROAD_OFF])
     nxr = int(p[P_ROAD_NX])
@@ -172,14 +161,14 @@ def evaluate(t, x, p, out, want_out, aux):
     dxdt = np.zeros(N_STATES)
     # one workspace: per wheel d(3), e(3), es(3), F(3), M(3); per front side L, rate, steer, vel;
     # tyre outputs; wheel centres; spin torques; K&C values; the 8x8 system
-    ws = np.zeros(60 + 14 + 36 + 12 + 4 + 3 * N_KC_Q + 64 + 8)
+    ws = np.zeros(60 + 18 + 36 + 12 + 4 + 3 * N_KC_Q + 64 + 8)
     wk = ws[0:60].reshape((4, 15))
-    fr = ws[60:74].reshape((2, 7))
-    tyo = ws[74:110].reshape((4, 9))
-    wcp = ws[110:122].reshape((4, 3))
-    tnet = ws[122:126]
-    o = 126 + 3 * N_KC_Q
-    kcv = ws[126:o].reshape((N_KC_Q, 3))
+    fr = ws[60:78].reshape((2, 9))
+    tyo = ws[78:114].reshape((4, 9))
+    wcp = ws[114:126].reshape((4, 3))
+    tnet = ws[126:130]
+    o = 130 + 3 * N_KC_Q
+    kcv = ws[130:o].reshape((N_KC_Q, 3))
     M = ws[o:o + 64].reshape((8, 8))
     b = ws[o + 64:o + 72]
     for i in range(4):
@@ -225,15 +214,21 @@ def evaluate(t, x, p, out, want_out, aux):
         fr[side, 4] = sgn * kcv[Q_CAMBER, 1]
         fr[side, 5] = -kcv[Q_CASTER, 1]
         fr[side, 6] = sgn * kcv[Q_TOE, 1]
+        # the wheel centre's velocity from the rack's motion (chassis x, y) [m/s]
+        fr[side, 7] = kcv[Q_WCDX, 2] * rack_rate
+        fr[side, 8] = kcv[Q_WCDY, 2] * rack_rate
 
     # tyres
     for i in range(4):
         dx_, dy_, dz_ = wk[i, 0], wk[i, 1], wk[i, 2]
         sdot = x[X_SD + i] if i < 2 else 0.0
-        # wheel-centre velocity, body axes: V + W x d + e s'
+        # wheel-centre velocity, body axes: V + W x d + e s' (+ d path/d rack * rack' in front)
         vbx = u + wy * dz_ - wz * dy_ + wk[i, 3] * sdot
         vby = v + wz * dx_ - wx * dz_ + wk[i, 4] * sdot
         vbz = w + wx * dy_ - wy * dx_ + wk[i, 5] * sdot
+        if i < 2:
+            vbx += fr[i, 7]
+            vby += fr[i, 8]
         cx = x[X_POS] + R[0, 0] * dx_ + R[0, 1] * dy_ + R[0, 2] * dz_
         cy = x[X_POS + 1] + R[1, 0] * dx_ + R[1, 1] * dy_ + R[1, 2] * dz_
         cz = x[X_POS + 2] + R[2, 0] * dx_ + R[2, 1] * dy_ + R[2, 2] * dz_
@@ -398,39 +393,39 @@ def evaluate(t, x, p, out, want_out, aux):
 
 
 @njit(cache=True)
+def _point_kinematics(R, x, acc, wxv, r):
+    """Position (inertial), velocity and acceleration (body axes) of the chassis point ``r`` (body
+    axes, from the CoG): ``X + R r``, ``V + W x r``, ``a_cog + W' x r + W x (W x r)`` -- scalars, no
+    allocation (this runs at every output step)."""
+    wx, wy, wz = x[X_OMG], x[X_OMG + 1], x[X_OMG + 2]
+    dwx, dwy, dwz = acc[3], acc[4], acc[5]
+    r0, r1, r2 = r[0], r[1], r[2]
+    px = x[X_POS] + R[0, 0] * r0 + R[0, 1] * r1 + R[0, 2] * r2
+    py = x[X_POS + 1] + R[1, 0] * r0 + R[1, 1] * r1 + R[1, 2] * r2
+    pz = x[X_POS + 2] + R[2, 0] * r0 + R[2, 1] * r1 + R[2, 2] * r2
+    c0, c1, c2 = wy * r2 - wz * r1, wz * r0 - wx * r2, wx * r1 - wy * r0          # W x r
+    vx = x[X_VEL] + c0
+    vy = x[X_VEL + 1] + c1
+    vz = x[X_VEL + 2] + c2
+    ox = acc[0] + wxv[0] + (dwy * r2 - dwz * r1) + (wy * c2 - wz * c1)
+    oy = acc[1] + wxv[1] + (dwz * r0 - dwx * r2) + (wz * c0 - wx * c2)
+    oz = acc[2] + wxv[2] + (dwx * r1 - dwy * r0) + (wx * c1 - wy * c0)
+    return px, py, pz, vx, vy, vz, ox, oy, oz
+
+
+@njit(cache=True)
 def _fill_outputs(x, p, acc, wxv, R, wcp, fr, tyo, out):
     """The standard channels (order of :func:`offhighway.channels.standard_channels`, less the speed target)."""
-    W = x[X_OMG:X_OMG + 3]
-    V = x[X_VEL:X_VEL + 3]
-    a_c = np.array([acc[0] + wxv[0], acc[1] + wxv[1], acc[2] + wxv[2]])   # CoG acceleration, body axes
-    Wd = acc[3:6]
-    ref = p[P_REF:P_REF + 3]
-    seat = p[P_SEAT:P_SEAT + 3]
-    pos_ref = x[X_POS:X_POS + 3] + _mv(R, ref)
-    v_ref = V + _cross(W, ref)
-    a_ref = a_c + _cross(Wd, ref) + _cross(W, _cross(W, ref))
-    a_seat = a_c + _cross(Wd, seat) + _cross(W, _cross(W, seat))
-    k = 0
-    for c in range(3):
-        out[k] = pos_ref[c]
-        k += 1
-    for c in range(3):
-        out[k] = x[X_ANG + c]
-        k += 1
-    for c in range(3):
-        out[k] = v_ref[c]
-        k += 1
-    for c in range(3):
-        out[k] = W[c]
-        k += 1
-    for c in range(3):
-        out[k] = a_ref[c]
-        k += 1
-    out[k] = math.sqrt(v_ref[0] ** 2 + v_ref[1] ** 2)
-    k += 1
-    for c in range(3):
-        out[k] = a_seat[c]
-        k += 1
+    px, py, pz, vx, vy, vz, ax_, ay_, az_ = _point_kinematics(R, x, acc, wxv, p[P_REF:P_REF + 3])
+    _sx, _sy, _sz, _svx, _svy, _svz, sax, say, saz = _point_kinematics(R, x, acc, wxv, p[P_SEAT:P_SEAT + 3])
+    out[0], out[1], out[2] = px, py, pz
+    out[3], out[4], out[5] = x[X_ANG], x[X_ANG + 1], x[X_ANG + 2]
+    out[6], out[7], out[8] = vx, vy, vz
+    out[9], out[10], out[11] = x[X_OMG], x[X_OMG + 1], x[X_OMG + 2]
+    out[12], out[13], out[14] = ax_, ay_, az_
+    out[15] = math.sqrt(vx * vx + vy * vy)
+    out[16], out[17], out[18] = sax, say, saz
+    k = 19
     for i in range(4):
         for c in range(3):
             out[k] = wcp[i, c]

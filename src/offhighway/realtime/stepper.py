@@ -23,7 +23,8 @@ import numpy as np
 
 from .._numba import njit
 from ..maneuvers.driver import driver_step
-from .layout import (N_STATES, P_FRONT_AXLE, P_REF, P_U_BRAKE, P_U_DRIVE, P_U_POST, P_U_POSTV, P_U_RACK, P_U_RACK_CMD, P_U_RACK_PREV, P_U_RACK_T0, X_ALP, X_ANG,
+from .layout import (N_STATES, P_FRONT_AXLE, P_REF, P_U_BRAKE, P_U_DRIVE, P_U_POST, P_U_POSTV, P_U_RACK,
+                     P_U_RACK_CMD, P_U_RACK_PREV, P_U_RACK_RATE, P_U_RACK_T0, X_ALP, X_ANG,
                      X_KAP, X_OMG, X_POS, X_S, X_SD, X_VEL, X_W)
 from .model import N_OUT, evaluate, position_rates, rotation
 
@@ -115,13 +116,15 @@ def step_once(method, t, x, h, p, aux, row, want_out, ctrl_period, posts, posts_
 
 @njit(cache=True)
 def inputs_at(t, p, ctrl_period, posts, posts_dt):
-    """Set the time-continuous inputs at time ``t`` [s]: the rack by its first-order hold from the
-    last driver sample (at ``P_U_RACK_T0``) to the new command over one driver period
-    ``ctrl_period`` [s], and the post displacements [m] and velocities [m/s] (``posts`` sampled
+    """Set the time-continuous inputs at time ``t`` [s]: the rack [m] and its rate [m/s] by its
+    first-order hold from the last driver sample (at ``P_U_RACK_T0``) to the new command over one
+    driver period ``ctrl_period`` [s], and the post displacements [m] and velocities [m/s] (``posts`` sampled
     every ``posts_dt`` s, linear between samples, held after the last)."""
     s = (t - p[P_U_RACK_T0]) / ctrl_period
-    if s > 1.0:
+    p[P_U_RACK_RATE] = (p[P_U_RACK_CMD] - p[P_U_RACK_PREV]) / ctrl_period
+    if s >= 1.0:
         s = 1.0
+        p[P_U_RACK_RATE] = 0.0
     elif s < 0.0:
         s = 0.0
     p[P_U_RACK] = p[P_U_RACK_PREV] + s * (p[P_U_RACK_CMD] - p[P_U_RACK_PREV])
