@@ -59,6 +59,8 @@ N_PARAMS = 17
 # state vector layout
 S_INT, S_VPREV, S_DFILT, S_TPREV, S_IDX, S_RACK, S_INIT = range(7)
 N_STATE = 7
+#: vertices searched ahead of the last nearest one (after the first call, which searches all)
+PATH_WINDOW = 80
 
 
 def driver_step(p, st, t, x, y, yaw, v, v_target, path_x, path_y, path_s, rack_open):
@@ -68,7 +70,8 @@ def driver_step(p, st, t, x, y, yaw, v, v_target, path_x, path_y, path_s, rack_o
     t [s], x, y [m], yaw [rad], v [m/s] forward speed, v_target [m/s]; path arrays [m]
     (unused when ``p[P_OPENLOOP]`` = 1, then ``rack_open`` [m] is the commanded rack travel).
     """
-    if st[S_INIT] == 0.0:
+    first = st[S_INIT] == 0.0
+    if first:
         st[S_VPREV] = v
         st[S_TPREV] = t
         st[S_INIT] = 1.0
@@ -113,7 +116,9 @@ def driver_step(p, st, t, x, y, yaw, v, v_target, path_x, path_y, path_s, rack_o
         i0 = int(st[S_IDX])
         best = i0
         bd = 1e300
-        i_end = i0 + 400
+        # nearest vertex: the whole path at the first call, then a window ahead of the last one
+        # (PATH_WINDOW vertices: far more than a driver period's travel on the 5 cm path)
+        i_end = n if first else i0 + PATH_WINDOW
         if i_end > n:
             i_end = n
         for i in range(i0, i_end):
@@ -132,9 +137,15 @@ def driver_step(p, st, t, x, y, yaw, v, v_target, path_x, path_y, path_s, rack_o
             tx = path_x[n - 1] + over * hx / hn
             ty = path_y[n - 1] + over * hy / hn
         else:
-            j = best
-            while path_s[j + 1] < s_t:
-                j += 1
+            # the segment [j, j + 1] holding s_t: bisection on the monotone arc length
+            lo, hi = best, n - 1
+            while hi - lo > 1:
+                mid = (lo + hi) // 2
+                if path_s[mid] <= s_t:
+                    lo = mid
+                else:
+                    hi = mid
+            j = lo
             f = (s_t - path_s[j]) / (path_s[j + 1] - path_s[j])
             tx = path_x[j] + f * (path_x[j + 1] - path_x[j])
             ty = path_y[j] + f * (path_y[j + 1] - path_y[j])

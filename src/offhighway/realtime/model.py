@@ -20,14 +20,18 @@ Equations: Lagrange's equations for the chassis pose and the two travels with
 the unsprung masses as particles moving on their kinematic paths -- a
 symmetric 8x8 mass matrix in ``(du/dt, dv/dt, dw/dt, dp/dt, dq/dt, dr/dt,
 s1'', s2'')`` solved at every evaluation.  Neglected, and documented in
-``docs/realtime.md``: the curvature of the wheel path (d^2 path/ds^2 s'^2),
-the rack-rate terms of the kinematics, the unsprung masses' own rotational
-inertia other than the spin, and gyroscopic moments of the spinning wheels.
-Included: the moment the wheel bearing passes to each front upright (the tyre
-moment less the spin-up part, i.e. with the reaction of the drive and brake
-torques, which act between wheel and upright as in the multibody model) works
-through the upright's rotation with travel (d camber/ds, d caster/ds, d toe/ds
-from the K&C tables): the side-view anti-dive/anti-lift of the torque reaction.
+``docs/realtime.md``: the curvature of the wheel path (d^2 path/ds^2 s'^2), the
+inertial terms of the rack's motion (the wheel centres' velocity and the damper's
+velocity from it are kept), and the unsprung masses' own rotational inertia other than the spin.
+Included: the gyroscopic moment -(W x H + I_w omega de/dt) of each spinning
+wheel (H = I_w omega e; de/dt the front spin axes' turning with steer and
+camber rates) on its carrier (427 N m of roll moment from W x H alone in a
+0.84 m/s^2 steady turn at 15 km/h), and the work, through the upright's rotation with
+travel (d camber/ds, d caster/ds, d toe/ds from the K&C tables), of the moment
+the wheel bearing passes to each front upright -- the tyre moment less the
+spin-up part, i.e. with the reaction of the drive and brake torques, which act
+between wheel and upright as in the multibody model: the side-view
+anti-dive/anti-lift of a torque reaction.
 """
 from __future__ import annotations
 
@@ -161,7 +165,7 @@ def evaluate(t, x, p, out, want_out, aux):
     dxdt = np.zeros(N_STATES)
     # one workspace: per wheel d(3), e(3), es(3), F(3), M(3); per front side L, rate, steer, vel;
     # tyre outputs; wheel centres; spin torques; K&C values; the 8x8 system
-    ws = np.zeros(60 + 18 + 36 + 12 + 4 + 3 * N_KC_Q + 64 + 8)
+    ws = np.zeros(60 + 18 + 36 + 12 + 4 + 3 * N_KC_Q + 64 + 8 + 12 + 6)
     wk = ws[0:60].reshape((4, 15))
     fr = ws[60:78].reshape((2, 9))
     tyo = ws[78:114].reshape((4, 9))
@@ -171,6 +175,8 @@ def evaluate(t, x, p, out, want_out, aux):
     kcv = ws[130:o].reshape((N_KC_Q, 3))
     M = ws[o:o + 64].reshape((8, 8))
     b = ws[o + 64:o + 72]
+    gyro = ws[o + 72:o + 84].reshape((4, 3))
+    edot = ws[o + 84:o + 90].reshape((2, 3))          # front spin axes' rate relative to the chassis
     for i in range(4):
         wk[i, 0] = p[P_D0 + 3 * i]
         wk[i, 1] = p[P_D0 + 3 * i + 1]
@@ -205,10 +211,17 @@ def evaluate(t, x, p, out, want_out, aux):
         wk[side, 6] = -sd * ct
         wk[side, 7] = cd * ct
         wk[side, 8] = st_
+        # d/dt of the spin axis through steer and tilt rates (travel and rack) [1/s]
+        sdot_ = x[X_SD + side]
+        ddelta = sgn * (kcv[Q_TOE, 1] * sdot_ + kcv[Q_TOE, 2] * rack_rate)
+        dtilt = sgn * (kcv[Q_CAMBER, 1] * sdot_ + kcv[Q_CAMBER, 2] * rack_rate)
+        edot[side, 0] = -cd * ct * ddelta + sd * st_ * dtilt
+        edot[side, 1] = -sd * ct * ddelta - cd * st_ * dtilt
+        edot[side, 2] = ct * dtilt
         fr[side, 0] = L
         fr[side, 1] = rate
         fr[side, 2] = delta
-        fr[side, 3] = rate * x[X_SD + side]
+        fr[side, 3] = rate * x[X_SD + side] + kcv[Q_DLEN, 2] * rack_rate     # damper velocity [m/s]
         # the upright's rotation per unit travel (chassis axes): tilt about x, pitch about y (caster
         # is top-rearward positive, a rotation about -y), steer about z
         fr[side, 4] = sgn * kcv[Q_CAMBER, 1]
@@ -304,11 +317,23 @@ def evaluate(t, x, p, out, want_out, aux):
         F0 += f0
         F1 += f1
         F2 += f2
+        # gyroscopic moment of the spinning wheel: its spin momentum H = I_w omega e turns with the
+        # chassis (W x H) and, in front, with the steer and camber rates (I_w omega de/dt); the
+        # carrier supplies it and so receives its opposite
+        hs = p[P_IW + i] * x[X_W + i]
+        h0, h1, h2 = hs * wk[i, 6], hs * wk[i, 7], hs * wk[i, 8]
+        gyro[i, 0] = wy * h2 - wz * h1
+        gyro[i, 1] = wz * h0 - wx * h2
+        gyro[i, 2] = wx * h1 - wy * h0
+        if i < 2:
+            gyro[i, 0] += hs * edot[i, 0]
+            gyro[i, 1] += hs * edot[i, 1]
+            gyro[i, 2] += hs * edot[i, 2]
         # d x F + tyre moment about the centre, less the part that spins the wheel up
         # (I_w omega' about the spin axis; the driveline torque itself is internal)
-        M0 += dy_ * f2 - dz_ * f1 + wk[i, 12] - tnet[i] * wk[i, 6]
-        M1 += dz_ * f0 - dx_ * f2 + wk[i, 13] - tnet[i] * wk[i, 7]
-        M2 += dx_ * f1 - dy_ * f0 + wk[i, 14] - tnet[i] * wk[i, 8]
+        M0 += dy_ * f2 - dz_ * f1 + wk[i, 12] - tnet[i] * wk[i, 6] - gyro[i, 0]
+        M1 += dz_ * f0 - dx_ * f2 + wk[i, 13] - tnet[i] * wk[i, 7] - gyro[i, 1]
+        M2 += dx_ * f1 - dy_ * f0 + wk[i, 14] - tnet[i] * wk[i, 8] - gyro[i, 2]
     for i in range(2):
         d0, d1, d2 = wk[i, 0], wk[i, 1], wk[i, 2]
         e0, e1, e2 = wk[i, 3], wk[i, 4], wk[i, 5]
@@ -352,10 +377,11 @@ def evaluate(t, x, p, out, want_out, aux):
               - _interp_extrap(p, int(p[P_DMP_OFF]), int(p[P_DMP_N]), fr[i, 3]))
         # the moment the wheel bearing passes to the upright -- the tyre moment less the part that
         # spins the wheel up, i.e. with the drive/brake torque's reaction (both act between wheel
-        # and upright, as in the multibody model) -- works through the upright's rotation with travel
-        mu0 = wk[i, 12] - tnet[i] * wk[i, 6]
-        mu1 = wk[i, 13] - tnet[i] * wk[i, 7]
-        mu2 = wk[i, 14] - tnet[i] * wk[i, 8]
+        # and upright, as in the multibody model), and the gyroscopic reaction -- works through the
+        # upright's rotation with travel
+        mu0 = wk[i, 12] - tnet[i] * wk[i, 6] - gyro[i, 0]
+        mu1 = wk[i, 13] - tnet[i] * wk[i, 7] - gyro[i, 1]
+        mu2 = wk[i, 14] - tnet[i] * wk[i, 8] - gyro[i, 2]
         b[6 + i] = (wk[i, 9] * e0 + wk[i, 10] * e1 + wk[i, 11] * e2 + mu_ * (gbx * e0 + gby * e1 + gbz * e2)
                     + fs * fr[i, 1] - mu_ * (bi0 * e0 + bi1 * e1 + bi2 * e2)
                     + mu0 * fr[i, 4] + mu1 * fr[i, 5] + mu2 * fr[i, 6])

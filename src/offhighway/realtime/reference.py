@@ -14,10 +14,10 @@ from ..channels import standard_channels
 from ..errors import SimulationError
 from ..maneuvers.setup import DRIVER_PERIOD, make_driver
 from ..result import Result
-from .layout import P_U_BRAKE, P_U_DRIVE, P_U_POST, P_U_RACK
+from .layout import P_U_BRAKE, P_U_DRIVE, P_U_POST, P_U_RACK, P_U_RACK_CMD, P_U_RACK_PREV, P_U_RACK_T0
 from .model import N_OUT, evaluate, rhs
 from .simulate import _sampled, _set_speed, prepare, static_state
-from .stepper import driver_step_jit, driver_view
+from .stepper import driver_step_jit, driver_view, inputs_at
 
 
 def reference_rt(vehicle, maneuver, *, duration: float | None = None, output_period: float = 2e-3,
@@ -45,12 +45,11 @@ def reference_rt(vehicle, maneuver, *, duration: float | None = None, output_per
             for w, name in enumerate(("fl", "fr", "rl", "rr")):
                 p[P_U_POST + w] = float(posts.displacement(t, name))
 
-    hold = {"prev": 0.0, "cmd": 0.0, "t0": 0.0}
+    no_posts = np.zeros((1, 4))
 
     def set_rack(t):
-        # first-order hold over one driver period, as the fixed-step loop
-        s = min(max((t - hold["t0"]) / DRIVER_PERIOD, 0.0), 1.0)
-        p[P_U_RACK] = hold["prev"] + s * (hold["cmd"] - hold["prev"])
+        # the rack and its rate by the fixed-step loop's own first-order hold over one driver period
+        inputs_at(t, p, DRIVER_PERIOD, no_posts, 1.0)
 
     def f(t, y):
         set_posts(t)
@@ -63,8 +62,8 @@ def reference_rt(vehicle, maneuver, *, duration: float | None = None, output_per
         px, py, yaw, vx = driver_view(x, p)
         r, dr, br = driver_step_jit(driver.p, driver.state, t0, px, py, yaw, vx, v_target[j], driver._px,
                                     driver._py, driver._ps, rack_open[j])
-        hold["prev"] = r if j == 0 else p[P_U_RACK]
-        hold["cmd"], hold["t0"] = r, t0
+        p[P_U_RACK_PREV] = r if j == 0 else p[P_U_RACK]
+        p[P_U_RACK_CMD], p[P_U_RACK_T0] = r, t0
         p[P_U_DRIVE], p[P_U_BRAKE] = dr, br
         # outputs inside [t0, t1)
         sel = (t_out >= t0 - 1e-12) & (t_out < t1 - 1e-12) if t1 < T else (t_out >= t0 - 1e-12)

@@ -17,6 +17,7 @@ models read the same layers through the same kernel.
 """
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass
 
 import numpy as np
@@ -84,9 +85,29 @@ def contact_layers(grid: RoadGrid, front_tire, rear_tire, fz_front: float, fz_re
         r0 = float(tire.unloaded_radius)
         a = contact_half_length(float(tire.static_deflection(max(float(fz), 0.0))), r0, c.get("Q_A1"),
                                 c.get("Q_A2"))
-        layers[k] = enveloped_profile(grid.z, grid.dx, r0, a, shift=c["ELLIPS_SHIFT"], length=c["ELLIPS_LENGTH"],
-                                      height=c["ELLIPS_HEIGHT"], order=c["ELLIPS_ORDER"])
+        layers[k] = _enveloped_layer(grid, r0, a, c["ELLIPS_SHIFT"], c["ELLIPS_LENGTH"], c["ELLIPS_HEIGHT"],
+                                     c["ELLIPS_ORDER"])
     return layers
+
+
+#: recent effective-road layers, keyed by the grid's identity and the cams (the parameter variants
+#: of a batch share their grid and usually their tandem base, rounded to whole samples)
+_LAYERS: dict[tuple, tuple] = {}
+_LAYERS_KEPT = 8
+
+
+def _enveloped_layer(grid: RoadGrid, r0, a, shift, length, height, order) -> np.ndarray:
+    key = (id(grid), float(r0), int(round(shift * a / grid.dx)), float(shift), float(length), float(height),
+           float(order))
+    hit = _LAYERS.get(key)
+    if hit is not None and hit[0]() is grid:
+        return hit[1]
+    layer = enveloped_profile(grid.z, grid.dx, r0, a, shift=shift, length=length, height=height, order=order)
+    layer.setflags(write=False)
+    _LAYERS[key] = (weakref.ref(grid), layer)
+    while len(_LAYERS) > _LAYERS_KEPT:
+        _LAYERS.pop(next(iter(_LAYERS)))
+    return layer
 
 
 def vehicle_contact_layers(vehicle, grid: RoadGrid) -> np.ndarray:

@@ -121,10 +121,14 @@ def inputs_at(t, p, ctrl_period, posts, posts_dt):
     driver period ``ctrl_period`` [s], and the post displacements [m] and velocities [m/s] (``posts`` sampled
     every ``posts_dt`` s, linear between samples, held after the last)."""
     s = (t - p[P_U_RACK_T0]) / ctrl_period
+    # the rate of the hold, up to and including the period's end (a stage at the end of a step
+    # that ends on the next driver sample belongs to this period)
     p[P_U_RACK_RATE] = (p[P_U_RACK_CMD] - p[P_U_RACK_PREV]) / ctrl_period
-    if s >= 1.0:
+    if s > 1.0 + 1e-9:
         s = 1.0
         p[P_U_RACK_RATE] = 0.0
+    elif s > 1.0:
+        s = 1.0
     elif s < 0.0:
         s = 0.0
     p[P_U_RACK] = p[P_U_RACK_PREV] + s * (p[P_U_RACK_CMD] - p[P_U_RACK_PREV])

@@ -29,6 +29,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from scipy import ndimage
 
 
 @dataclass(frozen=True)
@@ -155,20 +156,18 @@ def enveloped_profile(z, dx, r0, half_length, *, shift=0.8, length=1.0, height=1
     than the contact patch comes out lower and longer.  ``half_length`` [m]: the contact half
     length ``a`` at the load the effective road is computed for (:func:`contact_half_length`).
     """
-    z = np.asarray(z, dtype=float)
+    z = np.ascontiguousarray(z, dtype=float)
     if not (dx > 0 and r0 > 0 and half_length >= 0):
         raise ValueError(f"enveloped_profile: need dx > 0, r0 > 0, half_length >= 0 (got {dx}, {r0}, {half_length})")
-    n = z.shape[0]
     ae, be = length * r0, height * r0
     m = int(math.floor(ae / dx))
     offs = np.arange(-m, m + 1)
     lift = cam_offsets(offs * dx / ae, be, order)
     half_base = int(round(shift * half_length / dx))
-    idx = np.arange(n)
-    cams = []
-    for centre in (half_base, -half_base):
-        h = np.full(z.shape, -np.inf)
-        for o, dz in zip(offs, lift):
-            np.maximum(h, z[np.clip(idx + centre + o, 0, n - 1)] - dz, out=h)
-        cams.append(h)
-    return 0.5 * (cams[0] + cams[1])
+    z2 = z.reshape(z.shape[0], -1)
+    # one cam centred on every sample: a grey-scale dilation by the cam's (symmetric) lower boundary
+    cam = ndimage.grey_dilation(z2, structure=(-lift)[:, None], mode="nearest")
+    idx = np.arange(z2.shape[0])
+    front = cam[np.clip(idx + half_base, 0, z2.shape[0] - 1)]
+    rear = cam[np.clip(idx - half_base, 0, z2.shape[0] - 1)]
+    return (0.5 * (front + rear)).reshape(z.shape)
