@@ -102,30 +102,32 @@ def _interp_extrap(p, off, n, x):
 
 @njit(cache=True)
 def _solve(A, b):
-    """Solve A y = b for a symmetric positive definite A by an in-place Cholesky factorisation
-    (A and b are overwritten; b holds the solution).  The model's mass matrix is SPD."""
+    """Solve A y = b for a symmetric positive definite A by an in-place LDL^T factorisation (no
+    square roots; A's lower triangle and b are overwritten, b holds the solution).  The model's
+    mass matrix is SPD."""
     n = b.shape[0]
     for j in range(n):
-        s = A[j, j]
+        d = A[j, j]
         for k in range(j):
-            s -= A[j, k] * A[j, k]
-        d = math.sqrt(s)
+            d -= A[j, k] * A[j, k] * A[k, k]
         A[j, j] = d
         for i in range(j + 1, n):
             s = A[i, j]
             for k in range(j):
-                s -= A[i, k] * A[j, k]
+                s -= A[i, k] * A[j, k] * A[k, k]
             A[i, j] = s / d
-    for i in range(n):
+    for i in range(n):                      # L z = b
         s = b[i]
         for k in range(i):
             s -= A[i, k] * b[k]
-        b[i] = s / A[i, i]
-    for i in range(n - 1, -1, -1):
+        b[i] = s
+    for i in range(n):                      # D w = z
+        b[i] /= A[i, i]
+    for i in range(n - 1, -1, -1):          # L^T y = w
         s = b[i]
         for k in range(i + 1, n):
             s -= A[k, i] * b[k]
-        b[i] = s / A[i, i]
+        b[i] = s
     return b
 
 
