@@ -165,8 +165,10 @@ def evaluate(t, x, p, out, want_out, aux):
     tq_brake = p[P_U_BRAKE]
 
     dxdt = np.zeros(N_STATES)
-    # one workspace: per wheel d(3), e(3), es(3), F(3), M(3); per front side L, rate, steer, vel;
-    # tyre outputs; wheel centres; spin torques; K&C values; the 8x8 system
+    # one workspace: per wheel d(3), e(3), es(3), F(3), M(3); per front side L, rate, steer, damper
+    # velocity, upright rotation per travel (3), wheel-centre velocity from the rack (2); tyre
+    # outputs; wheel centres; spin torques; K&C values; the 8x8 system; gyroscopic moments; the
+    # front spin axes' rates
     ws = np.zeros(60 + 18 + 36 + 12 + 4 + 3 * N_KC_Q + 64 + 8 + 12 + 6)
     wk = ws[0:60].reshape((4, 15))
     fr = ws[60:78].reshape((2, 9))
@@ -261,7 +263,8 @@ def evaluate(t, x, p, out, want_out, aux):
         extra = p[P_TX + 8 * i:P_TX + 8 * i + 8]
         (fwx, fwy, fwz, mwx, mwy, mwz, dk, da, lk, la, fx, fy, fz, mx, my, mz, gamma, re,
          ok) = tyre_on_grid(tp, vt, extra, rhead, rz_axles[i // 2], p[P_U_POST + i], cx, cy, cz, vx, vy,
-                            vz - p[P_U_POSTV + i], sx, sy, sz, omega, x[X_KAP + i], x[X_ALP + i], road_mu, p[P_COMBINED])
+                            vz - p[P_U_POSTV + i], sx, sy, sz, omega, x[X_KAP + i], x[X_ALP + i], road_mu,
+                            p[P_COMBINED])
         if ok == 0.0:
             status = 1
         dxdt[X_KAP + i] = dk
