@@ -47,10 +47,18 @@ OSC_MIN = 0.01
 
 
 @njit(cache=True)
-def _f(t, x, p, aux):
-    out = np.zeros(1)
-    d, st = evaluate(t, x, p, out, False, aux)
-    return d, st
+def _f(t, x, p, aux, row):
+    """A stage's right-hand side (``row`` is not written: no outputs)."""
+    return evaluate(t, x, p, row, False, aux)
+
+
+@njit(cache=True)
+def _axpy(x, a, k):
+    """x + a k, in one pass (one allocation)."""
+    out = np.empty_like(x)
+    for i in range(x.shape[0]):
+        out[i] = x[i] + a * k[i]
+    return out
 
 
 @njit(cache=True)
@@ -82,17 +90,20 @@ def step_once(method, t, x, h, p, aux, row, want_out, ctrl_period, posts, posts_
     driver periods, as in the multibody model."""
     k1, s1 = evaluate(t, x, p, row, want_out, aux)
     if method == 0:
-        return x + h * k1, s1
+        return _axpy(x, h, k1), s1
     if method == 1:
         inputs_at(t + h, p, ctrl_period, posts, posts_dt)
-        k2, s2 = _f(t + h, x + h * k1, p, aux)
-        return x + 0.5 * h * (k1 + k2), max(s1, s2)
+        k2, s2 = _f(t + h, _axpy(x, h, k1), p, aux, row)
+        xn = np.empty_like(x)
+        for i in range(x.shape[0]):
+            xn[i] = x[i] + 0.5 * h * (k1[i] + k2[i])
+        return xn, max(s1, s2)
     if method == 2:
         inputs_at(t + 0.5 * h, p, ctrl_period, posts, posts_dt)
-        k2, s2 = _f(t + 0.5 * h, x + 0.5 * h * k1, p, aux)
-        k3, s3 = _f(t + 0.5 * h, x + 0.5 * h * k2, p, aux)
+        k2, s2 = _f(t + 0.5 * h, _axpy(x, 0.5 * h, k1), p, aux, row)
+        k3, s3 = _f(t + 0.5 * h, _axpy(x, 0.5 * h, k2), p, aux, row)
         inputs_at(t + h, p, ctrl_period, posts, posts_dt)
-        k4, s4 = _f(t + h, x + h * k3, p, aux)
+        k4, s4 = _f(t + h, _axpy(x, h, k3), p, aux, row)
         return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4), max(max(s1, s2), max(s3, s4))
     # semi-implicit: aux holds the relaxation rates of the first evaluation
     xn = x.copy()
