@@ -290,7 +290,8 @@ def simulate_mb(vehicle, maneuver, *, step: float = DEFAULT_STEP, duration: floa
                      "dof": counts["dof"], "max_joint_residual": worst["r"] if check_residuals else None,
                      "worst_joint": worst["name"], "tyre_evaluations": sim.n_eval, "tyre_callback_s": sim.t_eval,
                      "tyre_kernel_s": sim.t_kernel, "jacobian_updates": sim.n_jac,
-                     "contact": "point (shared road grid)", "road_grid": [float(v) for v in grid.header[:6]],
+                     "contact": {axle: getattr(vehicle.tire(axle), "contact_model", "point") + " (shared road grid)"
+                                 for axle in ("front", "rear")}, "road_grid": [float(v) for v in grid.header[:6]],
                      "rack_per_rad": float(driver.p[12]), "driver_period": DRIVER_PERIOD,
                      "notes": list(maneuver.notes)})
     return res
