@@ -9,7 +9,7 @@ State vector ``x`` (28 entries, SI):
 9-11   chassis angular velocity p, q, r in chassis axes [rad/s]
 12-13  front-left / front-right wheel travel s (chassis z, bump +) [m]
 14-15  their rates [m/s]
-16-19  wheel spin rates fl, fr, rl, rr (forward rolling +) [rad/s]
+16-19  wheel spin rates fl, fr, rl, rr, absolute, about the spin axes (forward rolling +) [rad/s]
 20-23  tyre longitudinal transient slips kappa' fl..rr [-]
 24-27  tyre lateral transient slips alpha' fl..rr [-]
 ====== ===================================================================

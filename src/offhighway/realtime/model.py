@@ -27,11 +27,13 @@ Included: the gyroscopic moment -(W x H + I_w omega de/dt) of each spinning
 wheel (H = I_w omega e; de/dt the front spin axes' turning with steer and
 camber rates) on its carrier (427 N m of roll moment from W x H alone in a
 0.84 m/s^2 steady turn at 15 km/h), and the work, through the upright's rotation with
-travel (d camber/ds, d caster/ds, d toe/ds from the K&C tables), of the moment
-the wheel bearing passes to each front upright -- the tyre moment less the
+travel (from the K&C tables: d toe/ds about z, d camber/ds about the wheel's
+horizontal heading, and a rotation about the spin axis fixed by d caster/ds), of the
+moment the wheel bearing passes to each front upright -- the tyre moment less the
 spin-up part, i.e. with the reaction of the drive and brake torques, which act
 between wheel and upright as in the multibody model: the side-view
-anti-dive/anti-lift of a torque reaction.
+anti-dive/anti-lift of a torque reaction, the front-view jacking of the lateral
+force's moment.
 """
 from __future__ import annotations
 
@@ -169,7 +171,7 @@ def evaluate(t, x, p, out, want_out, aux):
     # velocity, upright rotation per travel (3), wheel-centre velocity from the rack (2); tyre
     # outputs; wheel centres; spin torques; K&C values; the 8x8 system; gyroscopic moments; the
     # front spin axes' rates
-    ws = np.zeros(60 + 18 + 36 + 12 + 4 + 3 * N_KC_Q + 64 + 8 + 12 + 6)
+    ws = np.zeros(60 + 18 + 36 + 12 + 4 + 3 * N_KC_Q + 64 + 8 + 12 + 6 + 4)
     wk = ws[0:60].reshape((4, 15))
     fr = ws[60:78].reshape((2, 9))
     tyo = ws[78:114].reshape((4, 9))
@@ -181,6 +183,7 @@ def evaluate(t, x, p, out, want_out, aux):
     b = ws[o + 64:o + 72]
     gyro = ws[o + 72:o + 84].reshape((4, 3))
     edot = ws[o + 84:o + 90].reshape((2, 3))          # front spin axes' rate relative to the chassis
+    carrier_rate = ws[o + 90:o + 94]                  # the carriers' rotation rate about the spin axes
     for i in range(4):
         wk[i, 0] = p[P_D0 + 3 * i]
         wk[i, 1] = p[P_D0 + 3 * i + 1]
@@ -226,11 +229,16 @@ def evaluate(t, x, p, out, want_out, aux):
         fr[side, 1] = rate
         fr[side, 2] = delta
         fr[side, 3] = rate * x[X_SD + side] + kcv[Q_DLEN, 2] * rack_rate     # damper velocity [m/s]
-        # the upright's rotation per unit travel (chassis axes): tilt about x, pitch about y (caster
-        # is top-rearward positive, a rotation about -y), steer about z
-        fr[side, 4] = sgn * kcv[Q_CAMBER, 1]
-        fr[side, 5] = -kcv[Q_CASTER, 1]
-        fr[side, 6] = sgn * kcv[Q_TOE, 1]
+        # the upright's rotation per unit travel (chassis axes): the spin axis e = Rz(delta) Rx(tilt) y
+        # turns with d delta/ds about z and d tilt/ds about the horizontal wheel heading
+        # h = (cos delta, sin delta, 0) -- not about the chassis x axis once the wheel is steered --
+        # plus a rotation lam about e itself, fixed by the caster rate (caster, top-rearward
+        # positive, is the kingpin's side-view angle: d caster/ds ~ -omega_y)
+        dtilt_s = sgn * kcv[Q_CAMBER, 1]
+        lam = (-kcv[Q_CASTER, 1] - dtilt_s * sd) / (cd * ct)
+        fr[side, 4] = dtilt_s * cd + lam * wk[side, 6]
+        fr[side, 5] = dtilt_s * sd + lam * wk[side, 7]
+        fr[side, 6] = sgn * kcv[Q_TOE, 1] + lam * wk[side, 8]
         # the wheel centre's velocity from the rack's motion (chassis x, y) [m/s]
         fr[side, 7] = kcv[Q_WCDX, 2] * rack_rate
         fr[side, 8] = kcv[Q_WCDY, 2] * rack_rate
@@ -278,10 +286,17 @@ def evaluate(t, x, p, out, want_out, aux):
         wk[i, 12] = R[0, 0] * mwx + R[1, 0] * mwy + R[2, 0] * mwz
         wk[i, 13] = R[0, 1] * mwx + R[1, 1] * mwy + R[2, 1] * mwz
         wk[i, 14] = R[0, 2] * mwx + R[1, 2] * mwy + R[2, 2] * mwz
-        # spin: tyre moment about the spin axis + drive - brake (brake: smooth sign, holds at rest)
+        # spin: tyre moment about the spin axis + drive - brake (brake: smooth sign, holds at rest).
+        # omega is the wheel's absolute spin (the slip and I_w omega' = tau use it); the brake acts
+        # between wheel and carrier, on the spin relative to the carrier: less the chassis'
+        # rotation about the spin axis and, in front, the upright's rotation with travel
+        carrier = wx * wk[i, 6] + wy * wk[i, 7] + wz * wk[i, 8]
+        if i < 2:
+            carrier += sdot * (fr[i, 4] * wk[i, 6] + fr[i, 5] * wk[i, 7] + fr[i, 6] * wk[i, 8])
+        carrier_rate[i] = carrier
         share_d = p[P_DRIVE_F] / 2.0 if i < 2 else (1.0 - p[P_DRIVE_F]) / 2.0
         share_b = p[P_BRAKE_F] / 2.0 if i < 2 else (1.0 - p[P_BRAKE_F]) / 2.0
-        t_n = tq_drive * share_d - tq_brake * share_b * math.tanh(omega / p[P_BRAKE_EPS])
+        t_n = tq_drive * share_d - tq_brake * share_b * math.tanh((omega - carrier) / p[P_BRAKE_EPS])
         tau = mwx * sx + mwy * sy + mwz * sz + t_n
         tnet[i] = tau                        # accelerates the spin: I_w omega' = tau
         dxdt[X_W + i] = tau / p[P_IW + i]
@@ -419,7 +434,7 @@ def evaluate(t, x, p, out, want_out, aux):
     dxdt[X_SD + 1] = acc[7]
 
     if want_out:
-        _fill_outputs(x, p, acc, (wxv0, wxv1, wxv2), R, wcp, fr, tyo, out)
+        _fill_outputs(x, p, acc, (wxv0, wxv1, wxv2), R, wcp, fr, tyo, carrier_rate, out)
     return dxdt, status
 
 
@@ -445,8 +460,9 @@ def _point_kinematics(R, x, acc, wxv, r):
 
 
 @njit(cache=True)
-def _fill_outputs(x, p, acc, wxv, R, wcp, fr, tyo, out):
-    """The standard channels (order of :func:`offhighway.channels.standard_channels`, less the speed target)."""
+def _fill_outputs(x, p, acc, wxv, R, wcp, fr, tyo, carrier_rate, out):
+    """The standard channels (order of :func:`offhighway.channels.standard_channels`, less the speed
+    target); ``wheel_XX.omega`` is the spin relative to the carrier (the state is the absolute spin)."""
     px, py, pz, vx, vy, vz, ax_, ay_, az_ = _point_kinematics(R, x, acc, wxv, p[P_REF:P_REF + 3])
     _sx, _sy, _sz, _svx, _svy, _svz, sax, say, saz = _point_kinematics(R, x, acc, wxv, p[P_SEAT:P_SEAT + 3])
     out[0], out[1], out[2] = px, py, pz
@@ -461,7 +477,7 @@ def _fill_outputs(x, p, acc, wxv, R, wcp, fr, tyo, out):
         for c in range(3):
             out[k] = wcp[i, c]
             k += 1
-        out[k] = x[X_W + i]
+        out[k] = x[X_W + i] - carrier_rate[i]
         k += 1
     for side in range(2):
         out[k] = x[X_S + side]
