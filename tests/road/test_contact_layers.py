@@ -103,3 +103,11 @@ def test_vehicle_layers_use_the_static_loads_and_leave_a_flat_grid_alone():
         want = enveloped_profile(step.z, DX, t.unloaded_radius, a)
         assert np.array_equal(layers[k], want)
     assert not np.array_equal(layers[0], layers[1])                  # different tyres, different roads
+
+
+def test_bad_cam_inputs_raise_a_typed_error():
+    from offhighway.errors import InvalidValueError
+    with pytest.raises(InvalidValueError, match="dx"):
+        enveloped_profile(np.zeros((5, 2)), -0.01, R0, A)
+    with pytest.raises(InvalidValueError, match="half_length"):
+        enveloped_profile(np.zeros((5, 2)), DX, R0, float("nan"))

@@ -31,6 +31,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import ndimage
 
+from ..errors import InvalidValueError
+
 
 @dataclass(frozen=True)
 class Contact:
@@ -157,8 +159,9 @@ def enveloped_profile(z, dx, r0, half_length, *, shift=0.8, length=1.0, height=1
     length ``a`` at the load the effective road is computed for (:func:`contact_half_length`).
     """
     z = np.ascontiguousarray(z, dtype=float)
-    if not (dx > 0 and r0 > 0 and half_length >= 0):
-        raise ValueError(f"enveloped_profile: need dx > 0, r0 > 0, half_length >= 0 (got {dx}, {r0}, {half_length})")
+    for name, value, ok in (("dx", dx, dx > 0), ("r0", r0, r0 > 0), ("half_length", half_length, half_length >= 0)):
+        if not (ok and math.isfinite(value)):
+            raise InvalidValueError("enveloped_profile()", name, value, "must be finite and > 0 (half_length >= 0) [m]")
     ae, be = length * r0, height * r0
     m = int(math.floor(ae / dx))
     offs = np.arange(-m, m + 1)
