@@ -130,33 +130,21 @@ def grid_height_normal_s(rhead, rz, x, y):
     fv = v - j
     a0, a1, a2, a3, da0, da1, da2, da3 = _catmull_rom(fu)
     b0, b1, b2, b3, db0, db1, db2, db3 = _catmull_rom(fv)
+    wa_, dwa_ = (a0, a1, a2, a3), (da0, da1, da2, da3)
+    wb_, dwb_ = (b0, b1, b2, b3), (db0, db1, db2, db3)
     h = 0.0
     gx = 0.0
     gy = 0.0
     for di in range(4):
         ii = i - 1 + di
         ii = 0 if ii < 0 else (nx - 1 if ii > nx - 1 else ii)
-        if di == 0:
-            wa, dwa = a0, da0
-        elif di == 1:
-            wa, dwa = a1, da1
-        elif di == 2:
-            wa, dwa = a2, da2
-        else:
-            wa, dwa = a3, da3
+        wa, dwa = wa_[di], dwa_[di]
         r0 = 0.0
         r1 = 0.0
         for dj in range(4):
             jj = j - 1 + dj
             jj = 0 if jj < 0 else (ny - 1 if jj > ny - 1 else jj)
-            if dj == 0:
-                wb, dwb = b0, db0
-            elif dj == 1:
-                wb, dwb = b1, db1
-            elif dj == 2:
-                wb, dwb = b2, db2
-            else:
-                wb, dwb = b3, db3
+            wb, dwb = wb_[dj], dwb_[dj]
             zz = rz[ii, jj]
             r0 += wb * zz
             r1 += dwb * zz

@@ -137,15 +137,8 @@ def driver_step(p, st, t, x, y, yaw, v, v_target, path_x, path_y, path_s, rack_o
             tx = path_x[n - 1] + over * hx / hn
             ty = path_y[n - 1] + over * hy / hn
         else:
-            # the segment [j, j + 1] holding s_t: bisection on the monotone arc length
-            lo, hi = best, n - 1
-            while hi - lo > 1:
-                mid = (lo + hi) // 2
-                if path_s[mid] <= s_t:
-                    lo = mid
-                else:
-                    hi = mid
-            j = lo
+            # the segment [j, j + 1] holding s_t (path_s[best] <= s_t < path_s[n - 1])
+            j = int(np.searchsorted(path_s, s_t, side="right")) - 1
             f = (s_t - path_s[j]) / (path_s[j + 1] - path_s[j])
             tx = path_x[j] + f * (path_x[j + 1] - path_x[j])
             ty = path_y[j] + f * (path_y[j + 1] - path_y[j])

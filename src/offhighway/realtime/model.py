@@ -91,13 +91,8 @@ def _interp_extrap(p, off, n, x):
         return ys[0] + (ys[1] - ys[0]) / (xs[1] - xs[0]) * (x - xs[0])
     if x >= xs[n - 1]:
         return ys[n - 1] + (ys[n - 1] - ys[n - 2]) / (xs[n - 1] - xs[n - 2]) * (x - xs[n - 1])
-    lo, hi = 0, n - 1
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        if xs[mid] <= x:
-            lo = mid
-        else:
-            hi = mid
+    lo = np.searchsorted(xs, x, side="right") - 1          # xs[lo] <= x < xs[lo + 1]
+    hi = lo + 1
     f = (x - xs[lo]) / (xs[hi] - xs[lo])
     return ys[lo] + f * (ys[hi] - ys[lo])
 
