@@ -106,6 +106,27 @@ def test_common_time_base_and_align():
         C.common_time_base([0, 1], [2, 3])
 
 
+def test_resample_removes_what_the_coarse_base_cannot_hold():
+    """2 ms samples onto a 10 ms base (Nyquist 50 Hz): a 12 Hz sine passes (the filter's gain at
+    12/40 of its cut-off is 1 - 1e-6 after the two passes); a 130 Hz sine, which plain sampling
+    aliases to |130 - 100| = 30 Hz at full amplitude, is removed; a ramp plus a level passes as
+    it is; a source already at the base's step is left unchanged at its samples.  (The filter's
+start-up transient at the ends is a few 1e-3 of the amplitude within 0.2 s.)"""
+    ts = np.arange(0.0, 4.0 + 1e-12, 0.002)
+    t = np.arange(0.0, 4.0 + 1e-12, 0.01)
+    low = np.sin(2 * np.pi * 12.0 * ts)
+    err = np.abs(C.resample(ts, low, t) - np.sin(2 * np.pi * 12.0 * t))
+    assert err[20:-20].max() < 1e-5 and err.max() < 5e-3          # inside; the ends' transients
+    high = np.sin(2 * np.pi * 130.0 * ts)
+    aliased = np.interp(t, ts, high)
+    assert np.sqrt(np.mean(aliased ** 2)) > 0.5                   # without the filter: a 30 Hz ghost
+    assert np.sqrt(np.mean(C.resample(ts, high, t) ** 2)) < 1e-3   # with it: gone
+    ramp = 7.0 + 3.0 * ts
+    assert np.allclose(C.resample(ts, ramp, t), 7.0 + 3.0 * t, rtol=0, atol=1e-9)
+    same = np.cos(2 * np.pi * 130.0 * t)
+    assert np.array_equal(C.resample(t, same, t), same)
+
+
 def test_diagnose_time_lag():
     t = np.arange(0.0, 10.0, 0.002)
     mb = np.sin(2 * np.pi * 0.7 * t)

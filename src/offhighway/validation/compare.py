@@ -1,7 +1,12 @@
 """Comparison metrics of a candidate result (real-time model) against a reference (multibody model).
 
 Both results are put on a **common time base** (their overlap, uniform step = the coarser of
-the two output steps, linear interpolation), then per channel, with ``e = rt - mb``:
+the two output steps), then per channel, with ``e = rt - mb``.  A result sampled finer than the
+common base is **low-pass filtered before it is resampled** (:func:`resample`: zero-phase
+Butterworth, order :data:`AA_ORDER`, cut-off :data:`AA_FRACTION` of the common base's Nyquist
+frequency), so that its content above that Nyquist frequency -- which the coarser result cannot
+hold -- does not alias into the comparison band; a result at the common step is interpolated
+linearly (at its own samples: unchanged).  Metrics:
 
 * ``nrmse_pct``    = 100 * RMS(e) / (max(mb) - min(mb))                     (issue 9)
 * ``peak_err_pct`` = 100 * |peak(rt) - peak(mb)| / |peak(mb)|, ``peak(x)`` = max |x|
@@ -83,12 +88,45 @@ def common_time_base(t_a, t_b, dt: float | None = None) -> np.ndarray:
     return lo + dt * np.arange(n)
 
 
+#: anti-aliasing filter of :func:`resample`: Butterworth order (applied forward and backward, so the
+#: magnitude is squared and the phase zero) and cut-off as a fraction of the target's Nyquist frequency
+AA_ORDER = 6
+AA_FRACTION = 0.8
+
+
+def resample(t_src, y_src, t) -> np.ndarray:
+    """``y_src`` (sampled at ``t_src``) at the uniform times ``t``.
+
+    Where the source is sampled finer than ``t`` (median step below 0.99 of ``t``'s), it is first
+    low-pass filtered at ``AA_FRACTION`` of ``t``'s Nyquist frequency (zero-phase Butterworth of
+    order :data:`AA_ORDER`, :func:`scipy.signal.sosfiltfilt`, applied to the signal less its chord
+    between the end points, so a level or a ramp passes unchanged): the anti-aliasing of any
+    decimation.  Then linear
+    interpolation.  A source too short for the filter is interpolated as it is."""
+    t_src = np.asarray(t_src, dtype=float)
+    y = np.asarray(y_src, dtype=float)
+    t = np.asarray(t, dtype=float)
+    if t.size >= 2 and t_src.size >= 2:
+        dt_src = float(np.median(np.diff(t_src)))
+        dt = float(np.median(np.diff(t)))
+        if dt_src > 0 and dt_src < 0.99 * dt:
+            from scipy.signal import butter, sosfiltfilt
+            sos = butter(AA_ORDER, AA_FRACTION * (0.5 / dt), fs=1.0 / dt_src, output="sos")
+            if y.size > 3 * (2 * sos.shape[0] + 1):
+                # the chord through the end points is taken out and put back: a level or a ramp
+                # passes exactly, and the ends start the filter from zero
+                chord = y[0] + (y[-1] - y[0]) * (t_src - t_src[0]) / (t_src[-1] - t_src[0])
+                y = sosfiltfilt(sos, y - chord) + chord
+    return np.interp(t, t_src, y)
+
+
 def align(candidate, reference, channels, dt: float | None = None):
-    """(t, {name: (rt, mb)}) of ``channels`` on the common time base of two :class:`Result`."""
+    """(t, {name: (rt, mb)}) of ``channels`` on the common time base of two :class:`Result`
+    (each resampled by :func:`resample`: the finer one anti-aliased)."""
     t = common_time_base(candidate.t, reference.t, dt)
     out = {}
     for name in channels:
-        out[name] = (np.interp(t, candidate.t, candidate[name]), np.interp(t, reference.t, reference[name]))
+        out[name] = (resample(candidate.t, candidate[name], t), resample(reference.t, reference[name], t))
     return t, out
 
 

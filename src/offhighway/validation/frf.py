@@ -11,6 +11,7 @@ import numpy as np
 from scipy import signal
 
 from ..errors import InvalidValueError
+from .compare import resample
 
 
 def h1(u, y, fs: float, nperseg: int | None = None):
@@ -46,7 +47,7 @@ def bench_responses(t, result, maneuver, outputs=("chassis.az", "seat.az"), band
     for name in outputs:
         if name not in result:
             continue
-        y = np.interp(t, result.t, result[name])
+        y = resample(result.t, result[name], t)
         f, H, coh = h1(u, y, fs)
         sel = (f >= lo) & (f <= hi)
         out[name] = {"f": f[sel], "H": H[sel], "coherence": coh[sel]}

@@ -28,7 +28,8 @@ import numpy as np
 from ..channels import VALIDATION_CHANNELS
 from ..errors import InvalidValueError
 from ..fileio import atomic_write_json, atomic_write_text
-from .compare import GATES, NOISE_FLOORS, align, channel_metrics, contact_events, diagnose, scalar_metrics
+from .compare import (GATES, NOISE_FLOORS, align, channel_metrics, contact_events, diagnose, resample,
+                      scalar_metrics)
 
 #: the maneuvers ``--maneuver all`` runs, in order
 MANEUVERS = ("bump", "iso5008-smooth", "iso5008-rough", "moose", "comfort-bench")
@@ -179,7 +180,7 @@ def _run_model(model, vehicle, maneuver, options):
 def _seat_values(t, res):
     from ..comfort import evaluate
     fs = 1.0 / float(np.median(np.diff(t)))
-    ax, ay, az = (np.interp(t, res.t, res[f"seat.{c}"]) for c in ("ax", "ay", "az"))
+    ax, ay, az = (resample(res.t, res[f"seat.{c}"], t) for c in ("ax", "ay", "az"))
     return evaluate(ax, ay, az, fs)
 
 
