@@ -27,6 +27,17 @@ def test_heun_real():
     assert max_stable_step([-4.0], "heun").h == pytest.approx(0.5, rel=1e-12)
 
 
+def test_rk3_real_and_imaginary():
+    # every 3-stage third-order method has R(z) = 1 + z + z^2/2 + z^3/6.  Real axis: R = -1 where
+    # z^3 + 3 z^2 + 6 z + 12 = 0 (one real root, -2.5127...); imaginary axis:
+    # |R(iy)|^2 = 1 - y^4/12 + y^6/36 = 1  ->  y = sqrt(3)
+    roots = np.roots([1.0, 3.0, 6.0, 12.0])
+    z_real = float(roots[np.argmin(np.abs(roots.imag))].real)
+    assert z_real == pytest.approx(-2.5127453266, rel=1e-9)
+    assert max_stable_step([-5.0], "rk3").h == pytest.approx(-z_real / 5.0, rel=1e-10)
+    assert max_stable_step([40j], "rk3").h == pytest.approx(math.sqrt(3.0) / 40.0, rel=1e-12)
+
+
 @pytest.mark.parametrize("method", ["euler", "heun"])
 def test_no_stable_step_on_the_imaginary_axis(method):
     lim = max_stable_step([3j, -3j, -1.0], method)
@@ -70,7 +81,7 @@ def test_damped_oscillator_closed_form():
     assert max_stable_step(lam, "euler").h == pytest.approx(2 * zeta / wn, rel=1e-12)
 
 
-@pytest.mark.parametrize("method", ["euler", "heun", "rk4"])
+@pytest.mark.parametrize("method", ["euler", "heun", "rk3", "rk4"])
 def test_map_agrees_with_ray(method):
     rng = np.random.default_rng(1)
     A = rng.normal(size=(6, 6))

@@ -100,3 +100,29 @@ def test_default_method_within_half_percent_of_fine_rk4(tractor, name, duration)
             continue
         err = 100 * np.sqrt(np.mean((dflt[ch] - ref) ** 2)) / np.ptp(ref)
         assert err < 0.5, (name, ch, err)
+
+
+def test_observed_order_of_the_fixed_step_methods(tractor):
+    """Halving the step divides the error by 2^p: Heun p = 2, RK3 (Kutta) p = 3 -- the methods'
+    theoretical orders, measured on the tractor's free response after the start (0.6 s of the bump
+    maneuver, before the bump) against RK4 at 1/16 of the finest step.  The steps divide the 10 ms
+    driver period, so the driver's held torques switch on step boundaries and keep the order."""
+    man = oh.maneuvers.standard("bump", tractor)
+    setup = prepare(tractor, man)
+    T = 0.6
+
+    def final(method, h):
+        r = simulate_rt(tractor, man, method=method, step=h, duration=T, setup=setup, output_period=0.1)
+        assert abs(r.t[-1] - T) < 1e-9
+        return r.states[-1], r.states
+
+    xr, states = final("rk4", 1.25e-3 / 16)
+    scale = np.maximum(np.ptp(states, axis=0), 1e-9)
+    errs = {}
+    for method in ("heun", "rk3"):
+        errs[method] = [np.max(np.abs(final(method, h)[0] - xr) / scale) for h in (5e-3, 2.5e-3, 1.25e-3)]
+    for method, p in (("heun", 2), ("rk3", 3)):
+        e = errs[method]
+        orders = [np.log2(e[i] / e[i + 1]) for i in range(2)]
+        assert all(abs(o - p) < 0.2 for o in orders), (method, orders)
+    assert np.max(np.abs(final("rk4", 5e-3)[0] - xr) / scale) < 0.1 * errs["rk3"][0]

@@ -11,6 +11,7 @@ import offhighway as oh
 from offhighway.channels import VALIDATION_CHANNELS, standard_channels
 from offhighway.validation import exit_status, validate
 from offhighway.validation.run import EXIT_FAIL, EXIT_PASS, EXIT_RUN_FAILED, resolve_maneuvers
+from offhighway.realtime import DEFAULT_METHOD
 
 from .conftest import FAST_MANEUVERS
 
@@ -74,7 +75,7 @@ def test_summary_schema(fast_validation):
     assert s["exit_status"] == (1 if any_fail else 0) and s["passed"] == (not any_fail)
     # K&C and stability are present; no temporary files left behind
     assert set(s["kc"]["max_abs_diff"]) == {"left", "right"}
-    assert s["stability"]["method"] == "heun" and set(s["stability"]["maneuvers"]) == set(FAST_MANEUVERS)
+    assert s["stability"]["method"] == DEFAULT_METHOD and set(s["stability"]["maneuvers"]) == set(FAST_MANEUVERS)
     assert sorted(p.name for p in fast_validation.out_dir.iterdir()) == ["report.html", "summary.json"]
 
 

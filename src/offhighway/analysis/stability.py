@@ -53,10 +53,10 @@ from ..errors import InvalidValueError
 try:   # the realtime package owns the table; keep a copy to stay importable without numba
     from ..realtime.integrators import AMPLIFICATION as _AMP
 except Exception:  # pragma: no cover
-    _AMP = {"euler": (1.0, 1.0), "heun": (1.0, 1.0, 0.5), "rk4": (1.0, 1.0, 0.5, 1.0 / 6.0, 1.0 / 24.0)}
+    _AMP = {"euler": (1.0, 1.0), "heun": (1.0, 1.0, 0.5), "rk3": (1.0, 1.0, 0.5, 1.0 / 6.0), "rk4": (1.0, 1.0, 0.5, 1.0 / 6.0, 1.0 / 24.0)}
 AMPLIFICATION: dict[str, tuple[float, ...]] = dict(_AMP)
 #: every method of the real-time stepper; those not in AMPLIFICATION need the Jacobian (map analysis)
-ALL_METHODS = ("euler", "heun", "rk4", "semi-implicit")
+ALL_METHODS = ("euler", "heun", "rk3", "rk4", "semi-implicit")
 
 #: |lambda| below ZERO_TOL * max|lambda| is neutral; |Re| below MARGINAL_TOL * |lambda| is undamped
 ZERO_TOL = 1e-7
@@ -190,7 +190,7 @@ def max_stable_step(eigenvalues: Sequence[complex], method: str, *, zero_tol: fl
                     marginal_tol: float = MARGINAL_TOL) -> StepLimit:
     """The largest ``h`` with ``h lambda`` inside ``method``'s stability region for every constrained eigenvalue.
 
-    A pure function of the eigenvalues (``method`` one of ``"euler"``, ``"heun"``,
+    A pure function of the eigenvalues (``method`` one of ``"euler"``, ``"heun"``, ``"rk3"``,
     ``"rk4"``).  Each eigenvalue's boundary is found along its own ray
     (:func:`ray_exit`, the first exit); neutral (|lambda| ~ 0) and unstable
     (Re > 0) eigenvalues are listed in ``neutral``/``unstable`` and do not

@@ -13,5 +13,6 @@ from __future__ import annotations
 AMPLIFICATION = {
     "euler": (1.0, 1.0),
     "heun": (1.0, 1.0, 0.5),
+    "rk3": (1.0, 1.0, 0.5, 1.0 / 6.0),
     "rk4": (1.0, 1.0, 0.5, 1.0 / 6.0, 1.0 / 24.0),
 }

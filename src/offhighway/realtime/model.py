@@ -128,16 +128,34 @@ def _solve(A, b):
     return b
 
 
+#: floats of :func:`evaluate_into`'s workspace ``ws``: per wheel d(3), e(3), es(3), F(3), M(3); per
+#: front side L, rate, steer, damper velocity, upright rotation per travel (3), wheel-centre velocity
+#: from the rack (2); tyre outputs; wheel centres; spin torques; K&C values; the 8x8 system; gyroscopic
+#: moments; the front spin axes' rates; the carriers' spin rates
+N_WS = 60 + 18 + 36 + 12 + 4 + 3 * N_KC_Q + 64 + 8 + 12 + 6 + 4
+
+
 @njit(cache=True)
 def evaluate(t, x, p, out, want_out, aux):
     """Right-hand side dx/dt of the model; fills ``out`` with the output channels when ``want_out``.
+    Returns ``(dxdt, status)`` (see :func:`evaluate_into`, which this allocates for)."""
+    dxdt = np.zeros(N_STATES)
+    ws = np.empty(N_WS)
+    status = evaluate_into(t, x, p, out, want_out, aux, dxdt, ws)
+    return dxdt, status
+
+
+@njit(cache=True)
+def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
+    """Right-hand side dx/dt of the model into ``dxdt`` (N_STATES); ``ws`` is scratch (N_WS floats,
+    overwritten); fills ``out`` with the output channels when ``want_out``.
 
     ``aux[0:4]``, ``aux[4:8]`` receive the relaxation rates |Vx|/sigma of the
     longitudinal and lateral slip states (minus the diagonal of their Jacobian),
     used by the semi-implicit integrator.  The comfort-bench posts move
     the road under the wheels by ``P_U_POST`` at ``P_U_POSTV``: the tyre sees the
-    wheel-centre velocity relative to the post.  Returns ``(dxdt, status)``; status 0
-    ok, 1 a wheel left the road grid.
+    wheel-centre velocity relative to the post.  Returns the status: 0 ok, 1 a wheel left the
+    road grid.  Allocates nothing (the stepper passes the same buffers to every stage).
     """
     g = p[P_G]
     mc = p[P_MC]
@@ -161,12 +179,10 @@ def evaluate(t, x, p, out, want_out, aux):
     tq_drive = p[P_U_DRIVE]
     tq_brake = p[P_U_BRAKE]
 
-    dxdt = np.zeros(N_STATES)
-    # one workspace: per wheel d(3), e(3), es(3), F(3), M(3); per front side L, rate, steer, damper
-    # velocity, upright rotation per travel (3), wheel-centre velocity from the rack (2); tyre
-    # outputs; wheel centres; spin torques; K&C values; the 8x8 system; gyroscopic moments; the
-    # front spin axes' rates
-    ws = np.zeros(60 + 18 + 36 + 12 + 4 + 3 * N_KC_Q + 64 + 8 + 12 + 6 + 4)
+    for k in range(N_STATES):
+        dxdt[k] = 0.0
+    for k in range(N_WS):                    # the layout below relies on zeros where it writes nothing
+        ws[k] = 0.0
     wk = ws[0:60].reshape((4, 15))
     fr = ws[60:78].reshape((2, 9))
     tyo = ws[78:114].reshape((4, 9))
@@ -291,7 +307,9 @@ def evaluate(t, x, p, out, want_out, aux):
         carrier_rate[i] = carrier
         share_d = p[P_DRIVE_F] / 2.0 if i < 2 else (1.0 - p[P_DRIVE_F]) / 2.0
         share_b = p[P_BRAKE_F] / 2.0 if i < 2 else (1.0 - p[P_BRAKE_F]) / 2.0
-        t_n = tq_drive * share_d - tq_brake * share_b * math.tanh((omega - carrier) / p[P_BRAKE_EPS])
+        t_n = tq_drive * share_d
+        if tq_brake != 0.0:
+            t_n -= tq_brake * share_b * math.tanh((omega - carrier) / p[P_BRAKE_EPS])
         tau = mwx * sx + mwy * sy + mwz * sz + t_n
         tnet[i] = tau                        # accelerates the spin: I_w omega' = tau
         dxdt[X_W + i] = tau / p[P_IW + i]
@@ -430,7 +448,7 @@ def evaluate(t, x, p, out, want_out, aux):
 
     if want_out:
         _fill_outputs(x, p, acc, (wxv0, wxv1, wxv2), R, wcp, fr, tyo, carrier_rate, out)
-    return dxdt, status
+    return status
 
 
 @njit(cache=True)

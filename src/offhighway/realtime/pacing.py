@@ -20,7 +20,7 @@ from ..maneuvers.setup import make_driver
 from .model import N_OUT
 from .simulate import (DEFAULT_METHOD, DEFAULT_STEP, StepDivergedError, _set_speed, prepare, result_from,
                        run_inputs, static_state)
-from .stepper import METHODS, STATUS_DIVERGED, STATUS_OK, advance
+from .stepper import METHODS, STATUS_DIVERGED, STATUS_OK, advance, new_work
 
 
 @dataclass
@@ -60,15 +60,17 @@ def run_paced(vehicle, maneuver, *, method: str = DEFAULT_METHOD, step: float = 
     aux = np.zeros(8)
     outs = np.zeros((n_steps, N_OUT))
     compute = np.zeros(n_steps)
+    kb, ws = new_work()
+    xn = np.empty_like(x)
     # compile (and warm) outside the paced loop
-    advance(0, x.copy(), p.copy(), step, mid, ctrl_every, True, row, aux, driver.p, driver.state.copy(),
-            driver._px, driver._py, driver._ps, v_target, rack_open, posts, inp.posts_dt)
+    advance(0, x.copy(), xn, p.copy(), step, mid, ctrl_every, True, row, aux, driver.p, driver.state.copy(),
+            driver._px, driver._py, driver._ps, v_target, rack_open, posts, inp.posts_dt, kb, ws)
     overruns = 0
     t_start = time.perf_counter()
     for k in range(n_steps):
         c0 = time.perf_counter()
-        xn, st = advance(k, x, p, step, mid, ctrl_every, True, row, aux, driver.p, driver.state, driver._px,
-                         driver._py, driver._ps, v_target, rack_open, posts, inp.posts_dt)
+        st = advance(k, x, xn, p, step, mid, ctrl_every, True, row, aux, driver.p, driver.state, driver._px,
+                     driver._py, driver._ps, v_target, rack_open, posts, inp.posts_dt, kb, ws)
         outs[k] = row
         if on_step is not None:
             on_step(k * step, row)
@@ -78,7 +80,7 @@ def run_paced(vehicle, maneuver, *, method: str = DEFAULT_METHOD, step: float = 
             raise StepDivergedError(k * step, step, method, xn)
         if st != STATUS_OK:
             raise InvalidValueError(maneuver.name, "road", k * step, "a wheel left the road grid")
-        x = xn
+        x, xn = xn, x
         deadline = t_start + (k + 1) * step / speedup
         now = time.perf_counter()
         if now > deadline:

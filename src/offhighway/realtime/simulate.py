@@ -27,8 +27,8 @@ from .stepper import METHODS, STATUS_DIVERGED, STATUS_OFF_ROAD, STATUS_OSCILLATI
 
 #: default integration method and step of the real-time model (docs/realtime.md, "Choosing the
 #: default": the cheapest within 0.5 % NRMSE of RK4 at 0.1 ms on every validation channel)
-DEFAULT_METHOD = "heun"
-DEFAULT_STEP = 5e-3
+DEFAULT_METHOD = "rk3"
+DEFAULT_STEP = 1e-2
 #: output sample period [s] (a multiple of the step)
 OUTPUT_PERIOD = 2e-3
 #: sample period [s] of the comfort-bench post displacements (linear between samples), the same for

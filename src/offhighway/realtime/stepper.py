@@ -1,7 +1,7 @@
 """The compiled fixed-step loop of the real-time model: integrator, driver, road posts, outputs.
 
 Methods (the table is data, :data:`METHODS`): explicit Euler, Heun (RK2),
-classical RK4, and ``semi-implicit``: symplectic Euler for the mechanics
+Kutta's third-order method (RK3: stages at t, t + h/2, t + h; weights 1/6, 4/6, 1/6), classical RK4, and ``semi-implicit``: symplectic Euler for the mechanics
 (velocities first, then positions with the new velocities) with the tyre
 relaxation states advanced by a linearly implicit Euler step on their own
 decay rate ``|Vx|/sigma`` (stable for any step, exact at steady state) -- the
@@ -26,7 +26,7 @@ from ..maneuvers.driver import driver_step
 from .layout import (N_STATES, P_FRONT_AXLE, P_REF, P_U_BRAKE, P_U_DRIVE, P_U_POST, P_U_POSTV, P_U_RACK,
                      P_U_RACK_CMD, P_U_RACK_PREV, P_U_RACK_RATE, P_U_RACK_T0, X_ALP, X_ANG,
                      X_KAP, X_OMG, X_POS, X_S, X_SD, X_VEL, X_W)
-from .model import N_OUT, evaluate, position_rates, rotation
+from .model import N_OUT, N_WS, evaluate_into, position_rates, rotation
 
 #: name -> (id, right-hand-side evaluations per step, order)
 METHODS: dict[str, tuple[int, int, int]] = {
@@ -34,6 +34,7 @@ METHODS: dict[str, tuple[int, int, int]] = {
     "heun": (1, 2, 2),
     "rk4": (2, 4, 4),
     "semi-implicit": (3, 1, 1),
+    "rk3": (4, 3, 3),
 }
 
 driver_step_jit = njit(cache=True)(driver_step)
@@ -46,19 +47,14 @@ OSC_STEPS = 20
 OSC_MIN = 0.01
 
 
-@njit(cache=True)
-def _f(t, x, p, aux, row):
-    """A stage's right-hand side (``row`` is not written: no outputs)."""
-    return evaluate(t, x, p, row, False, aux)
+#: rows of the stepper's work array (:func:`new_work`): the stage derivatives k1..k4, the stage state
+N_WORK_ROWS = 5
 
 
-@njit(cache=True)
-def _axpy(x, a, k):
-    """x + a k, in one pass (one allocation)."""
-    out = np.empty_like(x)
-    for i in range(x.shape[0]):
-        out[i] = x[i] + a * k[i]
-    return out
+def new_work():
+    """The buffers one integration needs (allocated once per run, reused by every step and stage):
+    ``(kb [N_WORK_ROWS, N_STATES], ws [N_WS])``."""
+    return np.zeros((N_WORK_ROWS, N_STATES)), np.zeros(N_WS)
 
 
 @njit(cache=True)
@@ -80,33 +76,61 @@ def _bad(x):
 
 
 @njit(cache=True)
-def step_once(method, t, x, h, p, aux, row, want_out, ctrl_period, posts, posts_dt):
-    """One step of ``method`` (id); returns (x_new, status).  When ``want_out`` the output channels
-    at (t, x) are written to ``row`` by the step's first evaluation (no extra evaluation).
+def step_once(method, t, x, xn, h, p, aux, row, want_out, ctrl_period, posts, posts_dt, kb, ws):
+    """One step of ``method`` (id) from ``x`` into ``xn``; returns the status.  When ``want_out`` the
+    output channels at (t, x) are written to ``row`` by the step's first evaluation (no extra
+    evaluation).  ``kb``, ``ws``: the work buffers of :func:`new_work` (nothing is allocated here).
 
     The inputs that are functions of time -- the rack's first-order hold and the post
     displacements -- are set at each stage's own time (:func:`inputs_at`), so a stage at
     ``t + h/2`` sees the rack at ``t + h/2``; only the driver's samples are held (ZOH) between
     driver periods, as in the multibody model."""
-    k1, s1 = evaluate(t, x, p, row, want_out, aux)
+    n = x.shape[0]
+    k1, k2, k3, k4, xs = kb[0], kb[1], kb[2], kb[3], kb[4]
+    s1 = evaluate_into(t, x, p, row, want_out, aux, k1, ws)
     if method == 0:
-        return _axpy(x, h, k1), s1
+        for i in range(n):
+            xn[i] = x[i] + h * k1[i]
+        return s1
     if method == 1:
         inputs_at(t + h, p, ctrl_period, posts, posts_dt)
-        k2, s2 = _f(t + h, _axpy(x, h, k1), p, aux, row)
-        xn = np.empty_like(x)
-        for i in range(x.shape[0]):
+        for i in range(n):
+            xs[i] = x[i] + h * k1[i]
+        s2 = evaluate_into(t + h, xs, p, row, False, aux, k2, ws)
+        for i in range(n):
             xn[i] = x[i] + 0.5 * h * (k1[i] + k2[i])
-        return xn, max(s1, s2)
+        return max(s1, s2)
     if method == 2:
         inputs_at(t + 0.5 * h, p, ctrl_period, posts, posts_dt)
-        k2, s2 = _f(t + 0.5 * h, _axpy(x, 0.5 * h, k1), p, aux, row)
-        k3, s3 = _f(t + 0.5 * h, _axpy(x, 0.5 * h, k2), p, aux, row)
+        for i in range(n):
+            xs[i] = x[i] + 0.5 * h * k1[i]
+        s2 = evaluate_into(t + 0.5 * h, xs, p, row, False, aux, k2, ws)
+        for i in range(n):
+            xs[i] = x[i] + 0.5 * h * k2[i]
+        s3 = evaluate_into(t + 0.5 * h, xs, p, row, False, aux, k3, ws)
         inputs_at(t + h, p, ctrl_period, posts, posts_dt)
-        k4, s4 = _f(t + h, _axpy(x, h, k3), p, aux, row)
-        return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4), max(max(s1, s2), max(s3, s4))
+        for i in range(n):
+            xs[i] = x[i] + h * k3[i]
+        s4 = evaluate_into(t + h, xs, p, row, False, aux, k4, ws)
+        for i in range(n):
+            xn[i] = x[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+        return max(max(s1, s2), max(s3, s4))
+    if method == 4:
+        # Kutta's third-order method: k3 at t + h from x + h (2 k2 - k1)
+        inputs_at(t + 0.5 * h, p, ctrl_period, posts, posts_dt)
+        for i in range(n):
+            xs[i] = x[i] + 0.5 * h * k1[i]
+        s2 = evaluate_into(t + 0.5 * h, xs, p, row, False, aux, k2, ws)
+        inputs_at(t + h, p, ctrl_period, posts, posts_dt)
+        for i in range(n):
+            xs[i] = x[i] + h * (2.0 * k2[i] - k1[i])
+        s3 = evaluate_into(t + h, xs, p, row, False, aux, k3, ws)
+        for i in range(n):
+            xn[i] = x[i] + (h / 6.0) * (k1[i] + 4.0 * k2[i] + k3[i])
+        return max(max(s1, s2), s3)
     # semi-implicit: aux holds the relaxation rates of the first evaluation
-    xn = x.copy()
+    for i in range(n):
+        xn[i] = x[i]
     for k in range(3):
         xn[X_VEL + k] = x[X_VEL + k] + h * k1[X_VEL + k]
         xn[X_OMG + k] = x[X_OMG + k] + h * k1[X_OMG + k]
@@ -122,7 +146,7 @@ def step_once(method, t, x, h, p, aux, row, want_out, ctrl_period, posts, posts_
         xn[X_ANG + k] = x[X_ANG + k] + h * q[3 + k]
     xn[X_S] = x[X_S] + h * q[6]
     xn[X_S + 1] = x[X_S + 1] + h * q[7]
-    return xn, s1
+    return s1
 
 
 @njit(cache=True)
@@ -197,17 +221,17 @@ def set_inputs(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_
 
 
 @njit(cache=True)
-def advance(k, x, p, h, method, ctrl_every, want_out, row, aux, drv_p, drv_st, path_x, path_y, path_s,
-            v_target, rack_open, posts, posts_dt):
-    """Step ``k`` -> ``k + 1``: inputs, one integrator step (outputs at step k into ``row`` when
-    ``want_out``).  Returns (x_new, status)."""
+def advance(k, x, xn, p, h, method, ctrl_every, want_out, row, aux, drv_p, drv_st, path_x, path_y, path_s,
+            v_target, rack_open, posts, posts_dt, kb, ws):
+    """Step ``k`` -> ``k + 1`` from ``x`` into ``xn``: inputs, one integrator step (outputs at step k
+    into ``row`` when ``want_out``; ``kb``, ``ws`` from :func:`new_work`).  Returns the status."""
     set_inputs(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts, posts_dt)
-    xn, st = step_once(method, k * h, x, h, p, aux, row, want_out, ctrl_every * h, posts, posts_dt)
+    st = step_once(method, k * h, x, xn, h, p, aux, row, want_out, ctrl_every * h, posts, posts_dt, kb, ws)
     if st != 0:
-        return xn, STATUS_OFF_ROAD
+        return STATUS_OFF_ROAD
     if _bad(xn):
-        return xn, STATUS_DIVERGED
-    return xn, STATUS_OK
+        return STATUS_DIVERGED
+    return STATUS_OK
 
 
 @njit(cache=True)
@@ -226,14 +250,17 @@ def run(p, x0, h, n_steps, method, ctrl_every, out_every, drv_p, drv_st, path_x,
     times = np.zeros(n_out)
     aux = np.zeros(8)
     x = x0.copy()
+    xn = np.empty_like(x)
+    kb = np.zeros((N_WORK_ROWS, x.shape[0]))
+    ws = np.zeros(N_WS)
     row = np.zeros(N_OUT)
     k_out = 0
     last = np.zeros(8)
     count = np.zeros(8, dtype=np.int64)
     for k in range(n_steps):
         want = k % out_every == 0
-        xn, st = advance(k, x, p, h, method, ctrl_every, want, row, aux, drv_p, drv_st, path_x, path_y, path_s,
-                         v_target, rack_open, posts, posts_dt)
+        st = advance(k, x, xn, p, h, method, ctrl_every, want, row, aux, drv_p, drv_st, path_x, path_y, path_s,
+                     v_target, rack_open, posts, posts_dt, kb, ws)
         if st == STATUS_OK:
             for i in range(8):
                 dlt = xn[X_KAP + i] - x[X_KAP + i]
@@ -251,12 +278,12 @@ def run(p, x0, h, n_steps, method, ctrl_every, out_every, drv_p, drv_st, path_x,
             k_out += 1
         if st != STATUS_OK:
             return outs[:k_out], times[:k_out], states[:k_out], xn, st, k
-        x = xn
+        x, xn = xn, x                        # the new state; the old buffer takes the next step
     # outputs at the final time
     if n_steps % out_every == 0:
         set_inputs(n_steps, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open,
                    posts, posts_dt)
-        d, st = evaluate(n_steps * h, x, p, row, True, aux)
+        st = evaluate_into(n_steps * h, x, p, row, True, aux, kb[0], ws)
         outs[k_out] = row
         states[k_out] = x
         times[k_out] = n_steps * h

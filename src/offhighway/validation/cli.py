@@ -22,7 +22,7 @@ def register(sub) -> None:
                    help="what must be within the threshold (default: NRMSE)")
     p.add_argument("--duration", metavar="S", type=float, default=None, help="shorten every maneuver to S seconds")
     p.add_argument("--quick", action="store_true", help="shortened maneuvers (a few seconds each; for tests)")
-    p.add_argument("--rt-method", default=None, help="integration method of the real-time model (default heun)")
+    p.add_argument("--rt-method", default=None, help="integration method of the real-time model (default rk3)")
     p.add_argument("--rt-step", type=float, default=None, metavar="S", help="step of the real-time model [s]")
     p.add_argument("--mb-step", type=float, default=None, metavar="S", help="step of the multibody model [s]")
     p.add_argument("--no-kc", action="store_true", help="skip the K&C tables vs multibody bench comparison")

@@ -314,15 +314,15 @@ def _stability_section(stab) -> str:
     rows = [f"<p>Chosen integration of the real-time model: <b>{_e(stab['method'])}</b>, step <b>{h * 1e3:g} ms</b>. "
             "Largest stable step from linearisations along each maneuver's run (minimum over the linearisation "
             "times; see docs/stability.md). Margin = h_max / step; below 1 the linearised step is unstable.</p>",
-            "<table><tr><th class=l>maneuver</th><th>h_max euler [ms]</th><th>heun</th><th>rk4</th><th>semi-implicit</th>"
+            "<table><tr><th class=l>maneuver</th><th>h_max euler [ms]</th><th>heun</th><th>rk3</th><th>rk4</th><th>semi-implicit</th>"
             f"<th>margin ({_e(stab['method'])})</th><th class=l>critical mode</th><th>at t [s]</th></tr>"]
     for name, d in stab["maneuvers"].items():
         if "error" in d:
-            rows.append(f"<tr class=fail><td class=l>{_e(name)}</td><td class=l colspan=7>failed: {_e(d['error'])}</td></tr>")
+            rows.append(f"<tr class=fail><td class=l>{_e(name)}</td><td class=l colspan=8>failed: {_e(d['error'])}</td></tr>")
             continue
         hm = d["h_max"]
         cells = "".join(f"<td>{_fmt(None if hm.get(m) is None else hm[m] * 1e3, '.3g', 'unlimited')}</td>"
-                        for m in ("euler", "heun", "rk4", "semi-implicit"))
+                        for m in ("euler", "heun", "rk3", "rk4", "semi-implicit"))
         mg = d["margin"]
         cm = d["critical_mode"]
         mode = "-" if cm is None else f"{cm['name']} ({cm['freq_hz']:.2f} Hz, zeta {cm['zeta']:.3f})"
@@ -383,8 +383,10 @@ def render_html(val) -> str:
     floors = ", ".join(f"{_e(u)}: {v:g}" for u, v in s["noise_floors"].items())
     parts.append(
         "<h2 id=defs>Definitions</h2><ul>"
-        "<li>Both results are linearly interpolated onto a common uniform time base (their overlap, the coarser "
-        "output step); e = RT - reference.</li>"
+        "<li>Both results are put on a common uniform time base (their overlap, the coarser output step); a "
+        "result sampled finer than that base is first low-pass filtered (zero-phase Butterworth, cut-off 0.8 of "
+        "the base's Nyquist frequency: 40 Hz for a 10 ms base) so that content the coarser result cannot hold "
+        "does not alias into the comparison; then linear interpolation. e = RT - reference.</li>"
         "<li><b>NRMSE %</b> = 100 RMS(e) / (max(ref) - min(ref)).</li>"
         "<li><b>Peak error %</b> = 100 |max|RT| - max|ref|| / max|ref|.</li>"
         "<li><b>Max |error|</b> = max |e| in the channel's unit, at the time shown.</li>"
