@@ -58,10 +58,15 @@ N_OUT = 100
 @njit(cache=True)
 def rotation(roll, pitch, yaw):
     """Chassis-to-inertial rotation matrix R = Rz(yaw) Ry(pitch) Rx(roll)."""
-    cr, sr = math.cos(roll), math.sin(roll)
-    cp, sp = math.cos(pitch), math.sin(pitch)
-    cy, sy = math.cos(yaw), math.sin(yaw)
     R = np.empty((3, 3))
+    rotation_into(R, math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch), math.cos(yaw),
+                  math.sin(yaw))
+    return R
+
+
+@njit(cache=True)
+def rotation_into(R, cr, sr, cp, sp, cy, sy):
+    """:func:`rotation` into ``R`` (3 x 3) from the cosines and sines of roll, pitch and yaw."""
     R[0, 0] = cy * cp
     R[0, 1] = cy * sp * sr - sy * cr
     R[0, 2] = cy * sp * cr + sy * sr
@@ -71,7 +76,6 @@ def rotation(roll, pitch, yaw):
     R[2, 0] = -sp
     R[2, 1] = cp * sr
     R[2, 2] = cp * cr
-    return R
 
 
 @njit(cache=True)
@@ -131,8 +135,8 @@ def _solve(A, b):
 #: floats of :func:`evaluate_into`'s workspace ``ws``: per wheel d(3), e(3), es(3), F(3), M(3); per
 #: front side L, rate, steer, damper velocity, upright rotation per travel (3), wheel-centre velocity
 #: from the rack (2); tyre outputs; wheel centres; spin torques; K&C values; the 8x8 system; gyroscopic
-#: moments; the front spin axes' rates; the carriers' spin rates
-N_WS = 60 + 18 + 36 + 12 + 4 + 3 * N_KC_Q + 64 + 8 + 12 + 6 + 4
+#: moments; the front spin axes' rates; the carriers' spin rates; the rotation matrix
+N_WS = 60 + 18 + 36 + 12 + 4 + 3 * N_KC_Q + 64 + 8 + 12 + 6 + 4 + 9
 
 
 @njit(cache=True)
@@ -160,7 +164,14 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
     g = p[P_G]
     mc = p[P_MC]
     mu_ = p[P_MU]
-    R = rotation(x[X_ANG], x[X_ANG + 1], x[X_ANG + 2])
+    for k in range(N_STATES):
+        dxdt[k] = 0.0
+    for k in range(N_WS):                    # the layout below relies on zeros where it writes nothing
+        ws[k] = 0.0
+    cr, sr = math.cos(x[X_ANG]), math.sin(x[X_ANG])
+    cp, sp = math.cos(x[X_ANG + 1]), math.sin(x[X_ANG + 1])
+    R = ws[N_WS - 9:N_WS].reshape((3, 3))
+    rotation_into(R, cr, sr, cp, sp, math.cos(x[X_ANG + 2]), math.sin(x[X_ANG + 2]))
     u, v, w = x[X_VEL], x[X_VEL + 1], x[X_VEL + 2]
     wx, wy, wz = x[X_OMG], x[X_OMG + 1], x[X_OMG + 2]
     rack = p[P_U_RACK]
@@ -179,10 +190,6 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
     tq_drive = p[P_U_DRIVE]
     tq_brake = p[P_U_BRAKE]
 
-    for k in range(N_STATES):
-        dxdt[k] = 0.0
-    for k in range(N_WS):                    # the layout below relies on zeros where it writes nothing
-        ws[k] = 0.0
     wk = ws[0:60].reshape((4, 15))
     fr = ws[60:78].reshape((2, 9))
     tyo = ws[78:114].reshape((4, 9))
@@ -430,14 +437,12 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
     acc = _solve(M, b)
 
     # kinematic equations
-    roll, pitch = x[X_ANG], x[X_ANG + 1]
-    cr, sr = math.cos(roll), math.sin(roll)
     dxdt[X_POS] = R[0, 0] * u + R[0, 1] * v + R[0, 2] * w
     dxdt[X_POS + 1] = R[1, 0] * u + R[1, 1] * v + R[1, 2] * w
     dxdt[X_POS + 2] = R[2, 0] * u + R[2, 1] * v + R[2, 2] * w
-    dxdt[X_ANG] = wx + (wy * sr + wz * cr) * math.tan(pitch)
+    dxdt[X_ANG] = wx + (wy * sr + wz * cr) * (sp / cp)
     dxdt[X_ANG + 1] = wy * cr - wz * sr
-    dxdt[X_ANG + 2] = (wy * sr + wz * cr) / math.cos(pitch)
+    dxdt[X_ANG + 2] = (wy * sr + wz * cr) / cp
     for k in range(3):
         dxdt[X_VEL + k] = acc[k]
         dxdt[X_OMG + k] = acc[3 + k]

@@ -39,6 +39,8 @@ del _name, _idx
 
 EPS = 1e-9
 G_ARG_MAX = 0.5 * math.pi * (1.0 - 1e-6)
+#: cos(G_ARG_MAX): the smallest combined-slip weighting factor
+G_MIN = math.cos(G_ARG_MAX)
 HALF_PI = 0.5 * math.pi
 #: smallest relaxation length [m] used (a file with zero PTX*/PTY*, or a lifted wheel)
 SIGMA_MIN = 0.02
@@ -55,8 +57,15 @@ def _sgn(x):
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
 def _weight(B, C, E, x):
+    """cos(C atan(Bx - E (Bx - atan Bx))), the argument clamped to +-G_ARG_MAX.  For C = 1 (the
+    usual RCX1, RCY1) it is evaluated as 1/sqrt(1 + y^2) = cos(atan y), floored at G_MIN -- the same
+    value, without an atan and a cos."""
     Bx = B * x
-    arg = C * math.atan(Bx - E * (Bx - math.atan(Bx)))
+    y = Bx - E * (Bx - math.atan(Bx))
+    if C == 1.0:
+        w = 1.0 / math.sqrt(1.0 + y * y)
+        return w if w > G_MIN else G_MIN
+    arg = C * math.atan(y)
     if arg > G_ARG_MAX:
         arg = G_ARG_MAX
     elif arg < -G_ARG_MAX:
@@ -257,8 +266,11 @@ def relaxation_lengths(p, fz, gamma):
     Fz0 = p[_FZ0]
     R0 = p[_R0]
     dfz = (Fz - Fz0) / Fz0
-    sk = Fz * (p[_PTX1] + p[_PTX2] * dfz) * math.exp(-p[_PTX3] * dfz) * (R0 / Fz0) * p[_LSGKP]
-    sa = (p[_PTY1] * math.sin(2.0 * math.atan(Fz / (p[_PTY2] * Fz0 + EPS))) * (1.0 - p[_PKY3] * abs(gamma * p[_LGAY]))
+    sk = Fz * (p[_PTX1] + p[_PTX2] * dfz) * (R0 / Fz0) * p[_LSGKP]
+    if p[_PTX3] != 0.0:
+        sk *= math.exp(-p[_PTX3] * dfz)
+    u = Fz / (p[_PTY2] * Fz0 + EPS)
+    sa = (p[_PTY1] * (2.0 * u / (1.0 + u * u)) * (1.0 - p[_PKY3] * abs(gamma * p[_LGAY]))     # sin(2 atan u)
           * R0 * p[_LFZO] * p[_LSGAL])
     if sk < SIGMA_MIN:
         sk = SIGMA_MIN
