@@ -9,7 +9,10 @@ numba compile and the model preparation excluded and reported separately).  Prin
   simulated time on the MB model, 0 to skip).
 
 Usage: ``python bench/bench_realtime.py [--mb-seconds 2] [--variants 8]``.  Run on a quiet machine:
-other processes on the two cores change the figures.
+other processes on the two cores change the figures.  The virtual machines this was measured on
+change speed by up to 1.5x from one minute to the next, so the script also prints a machine-speed
+index before and after the figures -- the time of one step of a fixed compiled scalar loop
+(an atan and a square root) -- to tell a slow phase of the machine from a slow model.
 """
 from __future__ import annotations
 
@@ -17,10 +20,34 @@ import argparse
 import os
 import time
 
+import math
+
 import numpy as np
 
 import offhighway as oh
+from offhighway._numba import njit
 from offhighway.realtime import DEFAULT_METHOD, DEFAULT_STEP, prepare, simulate_batch, simulate_rt
+
+
+@njit(cache=True)
+def _reference_loop(n):
+    s = 0.0
+    y = 0.1
+    for _ in range(n):
+        y = y * 1.0000001 + 1e-9
+        s += math.atan(y) + 0.5 * math.sqrt(y)
+    return s
+
+
+def machine_index(n=2_000_000, repeat=5) -> float:
+    """ns per step of :func:`_reference_loop` (best of ``repeat``): lower is a faster machine."""
+    _reference_loop(10)
+    best = math.inf
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        _reference_loop(n)
+        best = min(best, time.perf_counter() - t0)
+    return best / n * 1e9
 
 
 def rtf(vehicle, man, setup, method, step, repeat=3):
@@ -44,6 +71,7 @@ def main() -> None:
     simulate_rt(veh, warm, duration=0.1)
     simulate_rt(veh, warm, method="rk4", step=1e-3, duration=0.1)
     print(f"  first call (numba compile or cache load): {time.perf_counter() - t0:.1f} s")
+    print(f"  machine-speed index before: {machine_index():.2f} ns per reference step")
     figures = {}
     for name in ("moose", "iso5008-rough"):
         man = oh.maneuvers.standard(name, veh)
@@ -82,6 +110,7 @@ def main() -> None:
                   f"RT is {f_rt / f_mb:,.0f} x faster than MB")
         except Exception as exc:  # the MB model is the reference; report, don't hide
             print(f"  MB comparison failed: {type(exc).__name__}: {exc}")
+    print(f"  machine-speed index after: {machine_index():.2f} ns per reference step")
 
 
 if __name__ == "__main__":
