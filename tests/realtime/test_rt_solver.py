@@ -83,7 +83,8 @@ def test_divergence_is_raised_with_time_step_and_state(tractor):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name, duration", [("bump", 6.0), ("iso5008-rough", 8.0), ("moose", 6.0)])
+@pytest.mark.parametrize("name, duration", [("bump", 6.0), ("iso5008-smooth", 8.0), ("iso5008-rough", 8.0),
+                                            ("moose", 6.0)])
 def test_default_method_within_half_percent_of_fine_rk4(tractor, name, duration):
     from offhighway.channels import VALIDATION_CHANNELS
     man = oh.maneuvers.standard(name, tractor)
