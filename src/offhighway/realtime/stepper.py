@@ -1,8 +1,9 @@
 """The compiled fixed-step loop of the real-time model: integrator, driver, road posts, outputs.
 
 Methods (the table is data, :data:`METHODS`): explicit Euler, Heun (RK2),
-Kutta's third-order method (RK3: stages at t, t + h/2, t + h; weights 1/6, 4/6, 1/6), classical RK4, and ``semi-implicit``: symplectic Euler for the mechanics
-(velocities first, then positions with the new velocities) with the tyre
+Kutta's third-order method (RK3: stages at t, t + h/2, t + h; weights 1/6, 4/6,
+1/6; the default, at 10 ms), classical RK4, and ``semi-implicit``: symplectic
+Euler for the mechanics (velocities first, then positions with the new velocities) with the tyre
 relaxation states advanced by a linearly implicit Euler step on their own
 decay rate ``|Vx|/sigma`` (stable for any step, exact at steady state) -- the
 stiff part of the model at low speed.
