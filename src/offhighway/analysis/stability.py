@@ -53,7 +53,8 @@ from ..errors import InvalidValueError
 try:   # the realtime package owns the table; keep a copy to stay importable without numba
     from ..realtime.integrators import AMPLIFICATION as _AMP
 except Exception:  # pragma: no cover
-    _AMP = {"euler": (1.0, 1.0), "heun": (1.0, 1.0, 0.5), "rk3": (1.0, 1.0, 0.5, 1.0 / 6.0), "rk4": (1.0, 1.0, 0.5, 1.0 / 6.0, 1.0 / 24.0)}
+    _AMP = {"euler": (1.0, 1.0), "heun": (1.0, 1.0, 0.5), "rk3": (1.0, 1.0, 0.5, 1.0 / 6.0),
+            "rk4": (1.0, 1.0, 0.5, 1.0 / 6.0, 1.0 / 24.0)}
 AMPLIFICATION: dict[str, tuple[float, ...]] = dict(_AMP)
 #: every method of the real-time stepper; those not in AMPLIFICATION need the Jacobian (map analysis)
 ALL_METHODS = ("euler", "heun", "rk3", "rk4", "semi-implicit")

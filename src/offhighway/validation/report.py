@@ -314,11 +314,13 @@ def _stability_section(stab) -> str:
     rows = [f"<p>Chosen integration of the real-time model: <b>{_e(stab['method'])}</b>, step <b>{h * 1e3:g} ms</b>. "
             "Largest stable step from linearisations along each maneuver's run (minimum over the linearisation "
             "times; see docs/stability.md). Margin = h_max / step; below 1 the linearised step is unstable.</p>",
-            "<table><tr><th class=l>maneuver</th><th>h_max euler [ms]</th><th>heun</th><th>rk3</th><th>rk4</th><th>semi-implicit</th>"
+            "<table><tr><th class=l>maneuver</th><th>h_max euler [ms]</th><th>heun</th><th>rk3</th><th>rk4</th>"
+            "<th>semi-implicit</th>"
             f"<th>margin ({_e(stab['method'])})</th><th class=l>critical mode</th><th>at t [s]</th></tr>"]
     for name, d in stab["maneuvers"].items():
         if "error" in d:
-            rows.append(f"<tr class=fail><td class=l>{_e(name)}</td><td class=l colspan=8>failed: {_e(d['error'])}</td></tr>")
+            rows.append(f"<tr class=fail><td class=l>{_e(name)}</td>"
+                        f"<td class=l colspan=8>failed: {_e(d['error'])}</td></tr>")
             continue
         hm = d["h_max"]
         cells = "".join(f"<td>{_fmt(None if hm.get(m) is None else hm[m] * 1e3, '.3g', 'unlimited')}</td>"
