@@ -64,7 +64,7 @@ def _weight(B, C, E, x):
     y = Bx - E * (Bx - math.atan(Bx))
     if C == 1.0:
         w = 1.0 / math.sqrt(1.0 + y * y)
-        return w if w > G_MIN else G_MIN
+        return G_MIN if w < G_MIN else w          # (a NaN passes on, as cos(NaN) would)
     arg = C * math.atan(y)
     if arg > G_ARG_MAX:
         arg = G_ARG_MAX
