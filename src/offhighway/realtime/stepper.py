@@ -52,10 +52,18 @@ OSC_MIN = 0.01
 N_WORK_ROWS = 5
 
 
+@njit(cache=True)
 def new_work():
     """The buffers one integration needs (allocated once per run, reused by every step and stage):
     ``(kb [N_WORK_ROWS, N_STATES], ws [N_WS])``."""
     return np.zeros((N_WORK_ROWS, N_STATES)), np.zeros(N_WS)
+
+
+@njit(cache=True)
+def _axpy_into(out, x, a, k):
+    """out = x + a k (a stage state or an Euler update), in place."""
+    for i in range(x.shape[0]):
+        out[i] = x[i] + a * k[i]
 
 
 @njit(cache=True)
@@ -90,28 +98,23 @@ def step_once(method, t, x, xn, h, p, aux, row, want_out, ctrl_period, posts, po
     k1, k2, k3, k4, xs = kb[0], kb[1], kb[2], kb[3], kb[4]
     s1 = evaluate_into(t, x, p, row, want_out, aux, k1, ws)
     if method == 0:
-        for i in range(n):
-            xn[i] = x[i] + h * k1[i]
+        _axpy_into(xn, x, h, k1)
         return s1
     if method == 1:
         inputs_at(t + h, p, ctrl_period, posts, posts_dt)
-        for i in range(n):
-            xs[i] = x[i] + h * k1[i]
+        _axpy_into(xs, x, h, k1)
         s2 = evaluate_into(t + h, xs, p, row, False, aux, k2, ws)
         for i in range(n):
             xn[i] = x[i] + 0.5 * h * (k1[i] + k2[i])
         return max(s1, s2)
     if method == 2:
         inputs_at(t + 0.5 * h, p, ctrl_period, posts, posts_dt)
-        for i in range(n):
-            xs[i] = x[i] + 0.5 * h * k1[i]
+        _axpy_into(xs, x, 0.5 * h, k1)
         s2 = evaluate_into(t + 0.5 * h, xs, p, row, False, aux, k2, ws)
-        for i in range(n):
-            xs[i] = x[i] + 0.5 * h * k2[i]
+        _axpy_into(xs, x, 0.5 * h, k2)
         s3 = evaluate_into(t + 0.5 * h, xs, p, row, False, aux, k3, ws)
         inputs_at(t + h, p, ctrl_period, posts, posts_dt)
-        for i in range(n):
-            xs[i] = x[i] + h * k3[i]
+        _axpy_into(xs, x, h, k3)
         s4 = evaluate_into(t + h, xs, p, row, False, aux, k4, ws)
         for i in range(n):
             xn[i] = x[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
@@ -119,8 +122,7 @@ def step_once(method, t, x, xn, h, p, aux, row, want_out, ctrl_period, posts, po
     if method == 4:
         # Kutta's third-order method: k3 at t + h from x + h (2 k2 - k1)
         inputs_at(t + 0.5 * h, p, ctrl_period, posts, posts_dt)
-        for i in range(n):
-            xs[i] = x[i] + 0.5 * h * k1[i]
+        _axpy_into(xs, x, 0.5 * h, k1)
         s2 = evaluate_into(t + 0.5 * h, xs, p, row, False, aux, k2, ws)
         inputs_at(t + h, p, ctrl_period, posts, posts_dt)
         for i in range(n):
@@ -252,8 +254,7 @@ def run(p, x0, h, n_steps, method, ctrl_every, out_every, drv_p, drv_st, path_x,
     aux = np.zeros(8)
     x = x0.copy()
     xn = np.empty_like(x)
-    kb = np.zeros((N_WORK_ROWS, x.shape[0]))
-    ws = np.zeros(N_WS)
+    kb, ws = new_work()
     row = np.zeros(N_OUT)
     k_out = 0
     last = np.zeros(8)
