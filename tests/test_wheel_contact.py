@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from offhighway import wheel_contact as wc
+from offhighway.wheel import geometry as wc
 
 UP = np.array([0.0, 0.0, 1.0])
 

@@ -11,7 +11,9 @@ import offhighway as oh
 from offhighway.errors import GeometryError
 from offhighway.multibody import MultibodyModel, StrutLaw, kc_bench
 from offhighway.road import FlatRoad
-from offhighway.multibody.vehicle_sim import VehicleSimulation, _ep_G, _ep_rot
+from offhighway.multibody.euler_parameters import (angular_velocity, g_matrices, rotation_matrices,
+                                                  rotation_matrix)
+from offhighway.multibody.vehicle_sim import VehicleSimulation
 
 
 @pytest.fixture(scope="module")
@@ -155,7 +157,8 @@ def test_undamped_drop_conserves_energy(veh):
 
 
 def test_euler_parameter_kinematics_agree_with_exudyn():
-    """_ep_rot / _ep_G (used for the output channels) reproduce Exudyn's node outputs."""
+    """The Euler-parameter rotation and G (vectorised for the channels, compiled for the tyres and
+    joint checks) reproduce Exudyn's node outputs."""
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
     from exudyn.utilities import RigidBodyInertia
@@ -173,5 +176,7 @@ def test_euler_parameter_kinematics_agree_with_exudyn():
     qt = np.asarray(mbs.systemData.GetODE2Coordinates_t())[i + 3:i + 7]
     R = np.asarray(mbs.GetNodeOutput(n, exu.OutputVariableType.RotationMatrix)).reshape(3, 3)
     w = np.asarray(mbs.GetNodeOutput(n, exu.OutputVariableType.AngularVelocity))
-    assert np.allclose(_ep_rot(q[None])[0], R, atol=1e-12)
-    assert np.allclose(2 * _ep_G(q[None])[0] @ qt, w, atol=1e-10)
+    assert np.allclose(rotation_matrices(q[None])[0], R, atol=1e-12)
+    assert np.allclose(2 * g_matrices(q[None])[0] @ qt, w, atol=1e-10)
+    assert np.allclose(rotation_matrix(3.0 * q, 0), R, atol=1e-12)        # normalises its input
+    assert np.allclose(angular_velocity(q, qt, 0), w, atol=1e-10)

@@ -1,7 +1,7 @@
 """The road corridor a maneuver drives through, sampled once for both vehicle models.
 
 Both models evaluate the tyres on the very same sampled road
-(:class:`~offhighway.realtime.road_grid.RoadGrid`, bilinear height and normal):
+(:class:`~offhighway.road.grid.RoadGrid`, bicubic height and normal):
 :func:`corridor` is the area the maneuver can reach, :func:`road_grid` samples the
 maneuver's road over it (1 m cells on a flat road, else 10 mm x 50 mm).
 """
@@ -10,6 +10,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
+from ..road.grid import sample_road
 
 
 def corridor(vehicle, maneuver):
@@ -38,7 +40,6 @@ def road_grid(vehicle, maneuver, dx=None, dy=None, clip_to_extent: bool = False)
     ``clip_to_extent``: intersect the corridor with the ``extent`` of a road whose extension
     policy is ``"error"`` (a road that ends inside the corridor is then sampled where it exists, and a wheel driving off it is
     reported by the model as leaving the road grid, with the time and the wheel)."""
-    from ..realtime.road_grid import sample_road
     road = maneuver.road
     flat = getattr(road, "name", "") == "flat" or type(road).__name__ == "FlatRoad"
     if dx is None:

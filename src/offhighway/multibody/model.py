@@ -42,9 +42,9 @@ import numpy as np
 from exudyn.utilities import RigidBodyInertia
 
 from .._numba import njit
-
-from ..errors import GeometryError, SimulationError
+from ..errors import GeometryError
 from ..vehicle.equilibrium import combine
+from .euler_parameters import rotation_matrix
 
 MIRROR = np.array([1.0, -1.0, 1.0])
 SIDES = ("left", "right")
@@ -474,27 +474,6 @@ class MultibodyModel:
 
 
 @njit(cache=True)
-def _rot(q, i):
-    e0, e1, e2, e3 = q[i + 3], q[i + 4], q[i + 5], q[i + 6]
-    n = math.sqrt(e0 * e0 + e1 * e1 + e2 * e2 + e3 * e3)
-    e0 /= n
-    e1 /= n
-    e2 /= n
-    e3 /= n
-    R = np.empty((3, 3))
-    R[0, 0] = e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3
-    R[0, 1] = 2 * (e1 * e2 - e0 * e3)
-    R[0, 2] = 2 * (e1 * e3 + e0 * e2)
-    R[1, 0] = 2 * (e1 * e2 + e0 * e3)
-    R[1, 1] = e0 * e0 - e1 * e1 + e2 * e2 - e3 * e3
-    R[1, 2] = 2 * (e2 * e3 - e0 * e1)
-    R[2, 0] = 2 * (e1 * e3 - e0 * e2)
-    R[2, 1] = 2 * (e2 * e3 + e0 * e1)
-    R[2, 2] = e0 * e0 - e1 * e1 - e2 * e2 + e3 * e3
-    return R
-
-
-@njit(cache=True)
 def joint_residuals(q, tab, n_joints, ich, irod, d0, axis, res):
     """Compiled :meth:`MultibodyModel.constraint_residuals` at total coordinates ``q``: per joint
     the largest distance between the two bodies' copies of its points [m] into ``res``
@@ -505,8 +484,8 @@ def joint_residuals(q, tab, n_joints, ich, irod, d0, axis, res):
         j = int(tab[k, 0])
         ia = int(tab[k, 1])
         ib = int(tab[k, 2])
-        Ra = _rot(q, ia)
-        Rb = _rot(q, ib)
+        Ra = rotation_matrix(q, ia + 3)
+        Rb = rotation_matrix(q, ib + 3)
         d2 = 0.0
         for c in range(3):
             pa = q[ia + c] + Ra[c, 0] * tab[k, 3] + Ra[c, 1] * tab[k, 4] + Ra[c, 2] * tab[k, 5]
@@ -515,8 +494,8 @@ def joint_residuals(q, tab, n_joints, ich, irod, d0, axis, res):
         d = math.sqrt(d2)
         if d > res[j]:
             res[j] = d
-    Rc = _rot(q, ich)
-    Rr = _rot(q, irod)
+    Rc = rotation_matrix(q, ich + 3)
+    Rr = rotation_matrix(q, irod + 3)
     dv = np.empty(3)
     for c in range(3):
         dv[c] = (Rc[0, c] * (q[irod] - q[ich]) + Rc[1, c] * (q[irod + 1] - q[ich + 1])
@@ -530,11 +509,3 @@ def joint_residuals(q, tab, n_joints, ich, irod, d0, axis, res):
             rot += v * v
     res[n_joints] = max(lat, math.sqrt(rot))
 
-
-def solver_error(model: MultibodyModel, t: float, what: str) -> SimulationError:
-    """A :class:`SimulationError` naming the time, the worst joint and its residual."""
-    try:
-        name, r = model.max_residual()
-    except Exception:  # pragma: no cover - state unreadable
-        name, r = "?", float("nan")
-    return SimulationError(f"multibody: {what} at t = {t:.6g} s; worst joint {name}, residual {r:.3e} m")

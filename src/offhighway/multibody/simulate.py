@@ -40,6 +40,7 @@ import numpy as np
 from ..errors import InvalidValueError, SimulationError
 from ..maneuvers.corridor import road_grid
 from ..maneuvers.setup import DRIVER_PERIOD, make_driver
+from .euler_parameters import g_matrices, rotation_matrices
 from .model import CORNERS, joint_residuals
 from .tires import COL, N_OUT
 from .vehicle_sim import VehicleSimulation
@@ -138,8 +139,8 @@ def simulate_mb(vehicle, maneuver, *, step: float = DEFAULT_STEP, duration: floa
         i = ch.ode2
         e = q[i + 3:i + 7]
         e = e / np.linalg.norm(e)
-        R = _rot1(e)
-        om = 2.0 * _G1(e) @ qt[i + 3:i + 7]
+        R = rotation_matrices(e[None])[0]
+        om = 2.0 * g_matrices(e[None])[0] @ qt[i + 3:i + 7]
         po = q[i:i + 3] - R @ ch.cog                  # chassis-frame origin (front-axle centre, ground)
         r = R @ ref_local
         vref = qt[i:i + 3] + np.cross(om, r)
@@ -296,14 +297,3 @@ def simulate_mb(vehicle, maneuver, *, step: float = DEFAULT_STEP, duration: floa
                      "notes": list(maneuver.notes)})
     return res
 
-
-def _rot1(e):
-    e0, e1, e2, e3 = e
-    return np.array([[e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3, 2 * (e1 * e2 - e0 * e3), 2 * (e1 * e3 + e0 * e2)],
-                     [2 * (e1 * e2 + e0 * e3), e0 * e0 - e1 * e1 + e2 * e2 - e3 * e3, 2 * (e2 * e3 - e0 * e1)],
-                     [2 * (e1 * e3 - e0 * e2), 2 * (e2 * e3 + e0 * e1), e0 * e0 - e1 * e1 - e2 * e2 + e3 * e3]])
-
-
-def _G1(e):
-    e0, e1, e2, e3 = e
-    return np.array([[-e1, e0, -e3, e2], [-e2, e3, e0, -e1], [-e3, -e2, e1, e0]])

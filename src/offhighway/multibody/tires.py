@@ -3,7 +3,7 @@
 :func:`tyres_eval` is the one per-residual computation of the four tyres: from the Exudyn
 ODE2 coordinates and velocities (Euler-parameter nodes at the bodies' CoGs) it forms each
 wheel's centre position and velocity, spin axis and spin rate, and calls
-:func:`offhighway.tyre_force.tyre_on_grid` -- the very function the real-time model calls --
+:func:`offhighway.wheel.tyre_on_road.tyre_on_grid` -- the very function the real-time model calls --
 on the same sampled road grid.  No tyre physics lives here.
 
 Transient slips (MF 5.2 first-order relaxation, ``sigma dkappa'/dt + |Vx| kappa' = -Vsx``,
@@ -36,7 +36,7 @@ damping acts on the deflection rate.
 
 :func:`wheel_forces` / :class:`WheelTire` keep the previous pure-Python chain (the tyre
 package's ``Tire.contact``, ``vertical_force``, ``steady_state`` and
-:mod:`offhighway.wheel_contact`, steady-state slips) as an independent reference for the
+:mod:`offhighway.wheel.geometry`, steady-state slips) as an independent reference for the
 tests and the callback-cost comparison of ``bench/bench_multibody.py``; the simulation does
 not use it.
 """
@@ -47,12 +47,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import wheel_contact as wc
 from .._numba import njit
+from .euler_parameters import angular_velocity, g_matrix, rotation_entries
 from ..tire import mf52_eval
 from ..tire.kernel import relaxation_lengths
-from ..tyre_force import grid_height_normal_s, pack_tyre, tyre_on_grid
-from ..wheel_contact import radial_contact_s
+from ..road.grid import grid_height_normal_s
+from ..wheel import geometry as wc
+from ..wheel.geometry import radial_contact_s
+from ..wheel.tyre_on_road import pack_tyre, tyre_on_grid
 
 #: per-wheel output columns of :func:`tyres_eval`
 OUT_NAMES = ("f_x", "f_y", "f_z", "m_x", "m_y", "m_z",          # 0-5 tyre wrench on the centre, inertial
@@ -69,30 +71,6 @@ MODE_DYNAMIC, MODE_VERTICAL = 0, 1
 
 
 @njit(cache=True)
-def _ep(q, i):
-    """Rotation matrix entries (row-major 9-tuple) of the Euler parameters q[i:i+4] (normalised)."""
-    e0, e1, e2, e3 = q[i], q[i + 1], q[i + 2], q[i + 3]
-    n = math.sqrt(e0 * e0 + e1 * e1 + e2 * e2 + e3 * e3)
-    e0 /= n
-    e1 /= n
-    e2 /= n
-    e3 /= n
-    return (e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3, 2 * (e1 * e2 - e0 * e3), 2 * (e1 * e3 + e0 * e2),
-            2 * (e1 * e2 + e0 * e3), e0 * e0 - e1 * e1 + e2 * e2 - e3 * e3, 2 * (e2 * e3 - e0 * e1),
-            2 * (e1 * e3 - e0 * e2), 2 * (e2 * e3 + e0 * e1), e0 * e0 - e1 * e1 - e2 * e2 + e3 * e3)
-
-
-@njit(cache=True)
-def _ep_omega(q, qt, i):
-    """Global angular velocity 2 G(e) e_t of the Euler-parameter coordinates at q[i:i+4]."""
-    e0, e1, e2, e3 = q[i], q[i + 1], q[i + 2], q[i + 3]
-    d0, d1, d2, d3 = qt[i], qt[i + 1], qt[i + 2], qt[i + 3]
-    return (2 * (-e1 * d0 + e0 * d1 - e3 * d2 + e2 * d3),
-            2 * (-e2 * d0 + e3 * d1 + e0 * d2 - e1 * d3),
-            2 * (-e3 * d0 - e2 * d1 + e1 * d2 + e0 * d3))
-
-
-@njit(cache=True)
 def ramp_weights(z, h):
     """(exp(-z), w0, w1) of the ramp-invariant exponential step, z = lambda h >= 0 (series for small z)."""
     if z < 1e-4:
@@ -106,15 +84,15 @@ def wheel_state(q, qt, iw, ic, loc, ax0):
     """Centre (3), centre velocity (3), spin axis (3), absolute spin rate, spin rate relative to the
     carrier, of the wheel whose node coordinates start at ``iw`` (carrier node at ``ic``);
     ``loc``: centre - CoG, ``ax0``: spin axis, both in the body's design (= reference) axes."""
-    R = _ep(q, iw + 3)
+    R = rotation_entries(q, iw + 3)
     rx = R[0] * loc[0] + R[1] * loc[1] + R[2] * loc[2]
     ry = R[3] * loc[0] + R[4] * loc[1] + R[5] * loc[2]
     rz = R[6] * loc[0] + R[7] * loc[1] + R[8] * loc[2]
     sx = R[0] * ax0[0] + R[1] * ax0[1] + R[2] * ax0[2]
     sy = R[3] * ax0[0] + R[4] * ax0[1] + R[5] * ax0[2]
     sz = R[6] * ax0[0] + R[7] * ax0[1] + R[8] * ax0[2]
-    wx, wy, wz = _ep_omega(q, qt, iw + 3)
-    cwx, cwy, cwz = _ep_omega(q, qt, ic + 3)
+    wx, wy, wz = angular_velocity(q, qt, iw + 3)
+    cwx, cwy, cwz = angular_velocity(q, qt, ic + 3)
     cx, cy, cz = q[iw] + rx, q[iw + 1] + ry, q[iw + 2] + rz
     vx = qt[iw] + wy * rz - wz * ry
     vy = qt[iw + 1] + wz * rx - wx * rz
@@ -130,7 +108,7 @@ def tyres_eval(q, qt, widx, cidx, loc, ax0, tp, vt, extra, rhead, rz, post, vpos
     """The four tyres at the coordinates ``q`` (total, reference included) and velocities ``qt``.
 
     ``widx``/``cidx``: first ODE2 index of each wheel's / carrier's node; ``loc``, ``ax0`` (4, 3);
-    ``tp``, ``vt``, ``extra``: packed tyres (rows, :func:`offhighway.tyre_force.pack_tyre`);
+    ``tp``, ``vt``, ``extra``: packed tyres (rows, :func:`offhighway.wheel.tyre_on_road.pack_tyre`);
     ``rhead``, ``rz``: the road grid and its (front, rear) height layers; ``post``, ``vpost`` (4,):
     post lift [m] and its rate [m/s];
     ``st0`` (4, 6): start-of-step (kappa', alpha', u_kappa, u_alpha, rate_kappa, rate_alpha);
@@ -204,22 +182,11 @@ def tyres_eval(q, qt, widx, cidx, loc, ax0, tp, vt, extra, rhead, rz, post, vpos
 
 
 @njit(cache=True)
-def _G(q, i):
-    """G (3, 4) of the Euler parameters of the node whose coordinates start at ``i``."""
-    e0, e1, e2, e3 = q[i + 3], q[i + 4], q[i + 5], q[i + 6]
-    G = np.empty((3, 4))
-    G[0, 0], G[0, 1], G[0, 2], G[0, 3] = -e1, e0, -e3, e2
-    G[1, 0], G[1, 1], G[1, 2], G[1, 3] = -e2, e3, e0, -e1
-    G[2, 0], G[2, 1], G[2, 2], G[2, 3] = -e3, -e2, e1, e0
-    return G
-
-
-@njit(cache=True)
 def _add_ep_block(trip, n, ia, ib, qa, qb, Dab):
     """Triplets of B_a^T Dab B_b for the Euler-parameter velocities of nodes a, b (omega = 2 G e_t);
     ``Dab`` (3, 3) acts on (omega_a, omega_b).  Returns the new count."""
-    Ga = _G(qa, ia)
-    Gb = _G(qb, ib)
+    Ga = g_matrix(qa, ia + 3)
+    Gb = g_matrix(qb, ib + 3)
     for a in range(4):
         for b in range(4):
             s = 0.0
@@ -271,7 +238,7 @@ def jacobian_triplets(q, widx, cidx, out, cz, brake_c, fODE2, fODE2_t, damping):
         # map (v, omega) -> (p_t, e_t): v direct, omega = 2 G e_t
         B = np.zeros((6, 7))
         B[0, 0] = B[1, 1] = B[2, 2] = 1.0
-        G = _G(q, iw)
+        G = g_matrix(q, iw + 3)
         for k in range(3):
             for m in range(4):
                 B[3 + k, 3 + m] = 2.0 * G[k, m]
@@ -319,10 +286,10 @@ class TyreSet:
     def build(cls, tires_and_sides, grid, *, combined=True, x_shift=0.0, y_shift=0.0, vertical_damping=True,
               layers=None):
         """``tires_and_sides``: four (Tire, side) pairs in the order fl, fr, rl, rr; ``grid``: a
-        :class:`~offhighway.realtime.road_grid.RoadGrid` in the road's frame, seen from a model
+        :class:`~offhighway.road.grid.RoadGrid` in the road's frame, seen from a model
         frame whose origin is at (``x_shift``, ``y_shift``) of it; ``layers`` (2, nx, ny): the
         heights the front and rear tyres see
-        (:func:`~offhighway.realtime.road_grid.contact_layers`; default: ``grid.z`` for both)."""
+        (:func:`~offhighway.road.grid.contact_layers`; default: ``grid.z`` for both)."""
         packs = [pack_tyre(t, s) for t, s in tires_and_sides]
         tp = np.ascontiguousarray(np.stack([p[0] for p in packs]))
         vt = np.ascontiguousarray(np.stack([p[1] for p in packs]))

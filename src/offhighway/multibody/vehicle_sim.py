@@ -5,22 +5,17 @@ Loads: per wheel an Exudyn force (tyre force at the wheel centre) and torque (ty
 the centre + drive/brake torque about the spin axis), and per carrier (front upright / chassis)
 the reaction of the drive/brake torque.  One Python ``PreNewtonResidualUserFunction`` reads the
 ODE2 coordinates and velocities once and calls the compiled :func:`.tires.tyres_eval` (the shared
-:func:`offhighway.tyre_force.tyre_on_grid` per wheel, transient slips integrated over the step),
+:func:`offhighway.wheel.tyre_on_road.tyre_on_grid` per wheel, transient slips integrated over the step),
 then writes the twelve load vectors; a ``SystemJacobianUserFunction`` adds the tyres' vertical
 stiffness, the slip damping of the relaxation step and the brake's viscous term to Newton's
 matrix (compiled :func:`.tires.jacobian_triplets`; convergence only, the residual is exact).
 
-4WD split (``vehicle.drive``): the driver's drive torque T (all wheels together) is split
-``front_torque_share`` to the front axle and the rest to the rear, half to each wheel of an axle
-(open differentials, torque split fixed; ``layout = "rwd"`` sends all to the rear).  The brake
-torque B is split ``brake_front_share`` / rest likewise, and opposes the wheel's spin relative to
-its carrier, smoothed as ``-B_i tanh(omega_rel / eps)`` with the real-time model's ``eps``
-(:data:`offhighway.realtime.params.BRAKE_EPS`).  Drive and brake torques act between the wheel
-and its carrier (upright in front, chassis at the rear).
+Drive and brake torques: the shared law of :mod:`offhighway.wheel.torques` (4WD split, brake
+smoothed on the spin relative to the carrier), acting between the wheel and its carrier (upright
+in front, chassis at the rear).
 """
 from __future__ import annotations
 
-import math
 import time
 
 import exudyn as exu
@@ -28,39 +23,14 @@ import numpy as np
 
 from ..channels import standard_channels
 from ..errors import SimulationError
-from ..realtime.params import BRAKE_EPS
-from ..realtime.road_grid import RoadGrid, sample_road, vehicle_contact_layers
 from ..result import Result
 from ..road.base import RoadExtentError
+from ..road.grid import RoadGrid, sample_road, vehicle_contact_layers
 from ..tire import load_tire
+from ..wheel.torques import BRAKE_EPS, spin_torque, wheel_shares
+from .euler_parameters import g_matrices, rotation_matrices
 from .model import CORNERS, MultibodyModel
 from .tires import COL, MODE_DYNAMIC, MODE_VERTICAL, N_OUT, TyreSet, jacobian_triplets, tyres_eval
-
-ZERO6 = [0.0] * 6
-
-
-def _ep_rot(e):
-    """Rotation matrices (N, 3, 3) from Euler parameters (N, 4) (e0 scalar)."""
-    e0, e1, e2, e3 = e[:, 0], e[:, 1], e[:, 2], e[:, 3]
-    R = np.empty((e.shape[0], 3, 3))
-    R[:, 0, 0] = e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3
-    R[:, 0, 1] = 2 * (e1 * e2 - e0 * e3)
-    R[:, 0, 2] = 2 * (e1 * e3 + e0 * e2)
-    R[:, 1, 0] = 2 * (e1 * e2 + e0 * e3)
-    R[:, 1, 1] = e0 * e0 - e1 * e1 + e2 * e2 - e3 * e3
-    R[:, 1, 2] = 2 * (e2 * e3 - e0 * e1)
-    R[:, 2, 0] = 2 * (e1 * e3 - e0 * e2)
-    R[:, 2, 1] = 2 * (e2 * e3 + e0 * e1)
-    R[:, 2, 2] = e0 * e0 - e1 * e1 - e2 * e2 + e3 * e3
-    return R
-
-
-def _ep_G(e):
-    """G (N, 3, 4) with omega_global = 2 G e_t."""
-    e0, e1, e2, e3 = e[:, 0], e[:, 1], e[:, 2], e[:, 3]
-    return np.stack([np.stack([-e1, e0, -e3, e2], -1), np.stack([-e2, e3, e0, -e1], -1),
-                     np.stack([-e3, -e2, e1, e0], -1)], 1)
-
 
 def default_grid(road, extent=(-30.0, 60.0, -6.0, 6.0)) -> RoadGrid:
     """``road`` sampled around the vehicle at rest (for settling and bench use without a maneuver)."""
@@ -72,7 +42,7 @@ def default_grid(road, extent=(-30.0, 60.0, -6.0, 6.0)) -> RoadGrid:
 class VehicleSimulation:
     """A :class:`MultibodyModel` with tyres and torques, ready to settle and run.
 
-    ``road``: a :class:`~offhighway.realtime.road_grid.RoadGrid` (the maneuver's sampled road,
+    ``road``: a :class:`~offhighway.road.grid.RoadGrid` (the maneuver's sampled road,
     shared with the real-time model) or any Road (sampled by :func:`default_grid`); ``shift``:
     (x, y) of the model origin in the grid's frame.  ``tires``: ``"mf"`` (MF 5.2 with transient
     slips) or ``"vertical"`` (vertical force only -- a conservative tyre for energy checks when
@@ -102,11 +72,7 @@ class VehicleSimulation:
             pairs.append((load_tire(vehicle.tire_files["front" if c.front else "rear"]), c.side))
         self.tyres = TyreSet.build(pairs, self.grid, combined=combined, x_shift=shift[0], y_shift=shift[1],
                                    vertical_damping=tyre_damping, layers=vehicle_contact_layers(vehicle, self.grid))
-        d = vehicle.drive
-        fs = d.front_torque_share if d.layout == "4wd" else 0.0
-        self.drive_split = np.array([fs / 2, fs / 2, (1 - fs) / 2, (1 - fs) / 2])
-        bs = d.brake_front_share
-        self.brake_split = np.array([bs / 2, bs / 2, (1 - bs) / 2, (1 - bs) / 2])
+        self.drive_split, self.brake_split = wheel_shares(vehicle.drive)
         self.brake_eps = BRAKE_EPS
         self.drive_split_l, self.brake_split_l = self.drive_split.tolist(), self.brake_split.tolist()
         self.drive_torque = 0.0
@@ -154,11 +120,6 @@ class VehicleSimulation:
         return tyres_eval(q, qt, self.widx, self.cidx, self.loc, self.ax0, ty.tp, ty.vt, ty.extra, ty.rhead, ty.rz,
                           self.post, self.vpost, self.st0, self.h, mode, ty.combined, stiff, out)
 
-    def spin_torques(self, out):
-        """Drive/brake torque about each wheel's spin axis [N m] (4,)."""
-        return (self.drive_split * self.drive_torque
-                - self.brake_split * self.brake_torque * np.tanh(out[:, COL["omega_rel"]] / self.brake_eps))
-
     def _apply(self, out):
         mbs = self.mbs
         set_load = mbs.SetLoadParameter
@@ -172,7 +133,7 @@ class VehicleSimulation:
         ds, bs = self.drive_split_l, self.brake_split_l
         for i, (lf, lt, lr) in enumerate(self.loads):
             w = o[i]
-            tq = ds[i] * td - bs[i] * tb * math.tanh(w[10] / eps)
+            tq = spin_torque(td, tb, ds[i], bs[i], w[10], eps)
             sx, sy, sz = w[6] * tq, w[7] * tq, w[8] * tq
             set_load(lf, "loadVector", w[0:3])
             set_load(lt, "loadVector", [w[3] + sx, w[4] + sy, w[5] + sz])
@@ -300,7 +261,7 @@ class VehicleSimulation:
                 k = wheel_nodes[b.node]
                 e = q[i + 3:i + 7]
                 omega = out[k, 6:9] * v0 / out[k, COL["r_eff"]]
-                G = _ep_G(e[None])[0]
+                G = g_matrices(e[None])[0]
                 qt[i + 3:i + 7] = 0.5 * G.T @ omega / (e @ e)
         mbs.systemData.SetODE2Coordinates_t(qt.tolist(), configuration=CT.Initial)
         self.st0[:] = 0.0
@@ -345,8 +306,8 @@ class VehicleSimulation:
             p, v, a = Q[:, i:i + 3], QT[:, i:i + 3], QTT[:, i:i + 3]
             e, et, ett = Q[:, i + 3:i + 7], QT[:, i + 3:i + 7], QTT[:, i + 3:i + 7]
             en = e / np.linalg.norm(e, axis=1, keepdims=True)
-            R = _ep_rot(en)
-            G = _ep_G(en)
+            R = rotation_matrices(en)
+            G = g_matrices(en)
             om = 2 * np.einsum("nij,nj->ni", G, et)
             al = 2 * np.einsum("nij,nj->ni", G, ett)
             return p, R, v, om, a, al

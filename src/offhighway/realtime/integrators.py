@@ -1,18 +1,181 @@
-"""Stability polynomials of the real-time model's explicit fixed-step methods.
+"""The real-time model's fixed-step integration methods, as data.
 
-The methods themselves live in :mod:`offhighway.realtime.stepper` (one compiled loop, the method
-table :data:`~offhighway.realtime.stepper.METHODS` as data).  For the test equation
-``x' = lambda x`` one explicit step multiplies ``x`` by the amplification polynomial
-``R(z) = sum c_k z^k`` with ``z = h lambda``; ``|R(z)| <= 1`` is the method's stability region
-(used by :func:`offhighway.analysis.max_stable_step`).  The semi-implicit method has no single
-polynomial: the analyser builds its one-step map from the Jacobian.
+Every explicit Runge-Kutta method is one Butcher tableau in :data:`INTEGRATORS` (exact
+fractions).  From the tableau are derived, with no second copy anywhere:
+
+* the compiled stepper's stages (:meth:`Integrator.arrays`, read by
+  :func:`offhighway.realtime.stepper.step_once`): stage ``i`` is evaluated at ``t + c_i h`` on
+  ``x + (h / d_i) sum_j n_ij k_j`` and the step ends at ``x + (h / d_b) sum_j n_bj k_j``, the
+  weights written as integer numerators ``n`` over one denominator ``d`` per row -- so that
+  ``h / 6 (k1 + 2 k2 + 2 k3 + k4)`` is computed exactly as written by hand;
+* the order (:attr:`Integrator.order`, from the order conditions up to order 4);
+* the stability polynomial ``R(z) = 1 + sum_k z^k b^T A^(k-1) 1`` (:attr:`Integrator.amplification`)
+  of the test equation ``x' = lambda x``, ``z = h lambda``; ``|R(z)| <= 1`` is the method's
+  stability region, used by :func:`offhighway.analysis.max_stable_step`.
+
+``semi-implicit`` is not a tableau: symplectic Euler for the mechanics (velocities first, then
+the positions with the new velocities) with the tyre relaxation states advanced by a linearly
+implicit Euler step on their own decay rate ``|Vx|/sigma`` (stable for any step, exact at steady
+state) -- the stiff part of the model at low speed.  It has no single polynomial: the
+stability analyser builds its one-step map from the Jacobian.
+
+Adding an explicit method is adding one entry to :data:`INTEGRATORS` (and a test of its order
+and polynomial).
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+from fractions import Fraction as F
+from math import lcm
+
+import numpy as np
+
+#: kinds of method the stepper knows: an explicit Runge-Kutta tableau, or the semi-implicit scheme
+KIND_EXPLICIT, KIND_SEMI_IMPLICIT = 0, 1
+#: most stages a tableau may have (the stepper's work buffer holds this many stage derivatives)
+MAX_STAGES = 4
+#: layout of :meth:`Integrator.packed`: kind, stages, c [4], a numerators [4 x 4, row major],
+#: a denominators [4], b numerators [4], b denominator
+TAB_KIND, TAB_STAGES, TAB_C = 0, 1, 2
+TAB_A_NUM = TAB_C + MAX_STAGES
+TAB_A_DEN = TAB_A_NUM + MAX_STAGES * MAX_STAGES
+TAB_B_NUM = TAB_A_DEN + MAX_STAGES
+TAB_B_DEN = TAB_B_NUM + MAX_STAGES
+TAB_SIZE = TAB_B_DEN + 1
+
+
+def _row_arrays(row, n):
+    """(integer numerators [n], denominator) of a row of fractions."""
+    den = lcm(*[f.denominator for f in row]) if row else 1
+    num = np.zeros(n)
+    for j, f in enumerate(row):
+        num[j] = float(f * den)
+    return num, float(den)
+
+
+@dataclass(frozen=True)
+class Integrator:
+    """One fixed-step method: ``a`` (strictly lower-triangular rows), ``b``, ``c`` as fractions."""
+
+    name: str
+    a: tuple[tuple[F, ...], ...] = ()
+    b: tuple[F, ...] = ()
+    c: tuple[F, ...] = ()
+    kind: int = KIND_EXPLICIT
+    #: order and evaluations per step of a method that is not a tableau
+    fixed_order: int = 0
+    fixed_evaluations: int = 0
+    description: str = ""
+
+    def __post_init__(self):
+        if self.kind != KIND_EXPLICIT:
+            return
+        s = len(self.b)
+        if not (1 <= s <= MAX_STAGES) or len(self.c) != s or len(self.a) != s:
+            raise ValueError(f"integrator {self.name!r}: b, c and a need one entry per stage (1..{MAX_STAGES})")
+        for i, row in enumerate(self.a):
+            if len(row) != i:
+                raise ValueError(f"integrator {self.name!r}: row {i} of a must have {i} entries (explicit)")
+            if sum(row, F(0)) != self.c[i]:
+                raise ValueError(f"integrator {self.name!r}: c[{i}] must equal the sum of row {i} of a")
+
+    @property
+    def stages(self) -> int:
+        """Right-hand-side evaluations per step."""
+        return len(self.b) if self.kind == KIND_EXPLICIT else self.fixed_evaluations
+
+    def _matrix(self):
+        s = len(self.b)
+        A = [[F(0)] * s for _ in range(s)]
+        for i, row in enumerate(self.a):
+            for j, v in enumerate(row):
+                A[i][j] = F(v)
+        return A
+
+    @property
+    def order(self) -> int:
+        """Order of accuracy: the highest p <= 4 whose order conditions all hold."""
+        if self.kind != KIND_EXPLICIT:
+            return self.fixed_order
+        A, b, c = self._matrix(), [F(v) for v in self.b], [F(v) for v in self.c]
+        s = len(b)
+        Ac = [sum(A[i][j] * c[j] for j in range(s)) for i in range(s)]
+        Ac2 = [sum(A[i][j] * c[j] ** 2 for j in range(s)) for i in range(s)]
+        AAc = [sum(A[i][j] * Ac[j] for j in range(s)) for i in range(s)]
+        dot = lambda u, v: sum(x * y for x, y in zip(u, v))  # noqa: E731
+        conditions = [
+            [sum(b) == 1],
+            [dot(b, c) == F(1, 2)],
+            [dot(b, [x ** 2 for x in c]) == F(1, 3), dot(b, Ac) == F(1, 6)],
+            [dot(b, [x ** 3 for x in c]) == F(1, 4), dot(b, [x * y for x, y in zip(c, Ac)]) == F(1, 8),
+             dot(b, Ac2) == F(1, 12), dot(b, AAc) == F(1, 24)],
+        ]
+        p = 0
+        for conds in conditions:
+            if not all(conds):
+                break
+            p += 1
+        return p
+
+    @property
+    def amplification(self) -> tuple[float, ...] | None:
+        """Coefficients ``(c_0, c_1, ...)`` of ``R(z) = sum c_k z^k`` (None for a method that is not
+        a tableau): ``c_0 = 1``, ``c_k = b^T A^(k-1) 1``."""
+        if self.kind != KIND_EXPLICIT:
+            return None
+        A, b = self._matrix(), [F(v) for v in self.b]
+        s = len(b)
+        v = [F(1)] * s
+        coeffs = [F(1)]
+        for _ in range(s):
+            coeffs.append(sum(bi * vi for bi, vi in zip(b, v)))
+            v = [sum(A[i][j] * v[j] for j in range(s)) for i in range(s)]
+        while len(coeffs) > 1 and coeffs[-1] == 0:
+            coeffs.pop()
+        return tuple(float(x) for x in coeffs)
+
+    def packed(self) -> np.ndarray:
+        """The compiled stepper's view of the method, one float64 array (layout :data:`TAB_*`):
+        kind, stage count, ``c``, the rows of ``a`` as numerators over one denominator each,
+        ``b`` likewise."""
+        n = MAX_STAGES
+        t = np.zeros(TAB_SIZE)
+        t[TAB_KIND] = self.kind
+        t[TAB_STAGES] = self.stages
+        t[TAB_A_DEN:TAB_A_DEN + n] = 1.0
+        t[TAB_B_DEN] = 1.0
+        if self.kind == KIND_EXPLICIT:
+            for i, row in enumerate(self.a):
+                t[TAB_C + i] = float(self.c[i])
+                num, den = _row_arrays(list(row), n)
+                t[TAB_A_NUM + n * i:TAB_A_NUM + n * (i + 1)] = num
+                t[TAB_A_DEN + i] = den
+            t[TAB_B_NUM:TAB_B_NUM + n], t[TAB_B_DEN] = _row_arrays(list(self.b), n)
+        return t
+
+
+_h = F(1, 2)
+#: every method of the real-time stepper, by name
+INTEGRATORS: dict[str, Integrator] = {m.name: m for m in (
+    Integrator("euler", a=((),), b=(F(1),), c=(F(0),), description="explicit Euler"),
+    Integrator("heun", a=((), (F(1),)), b=(_h, _h), c=(F(0), F(1)),
+               description="Heun's method (explicit trapezoidal rule, RK2)"),
+    Integrator("rk3", a=((), (_h,), (F(-1), F(2))), b=(F(1, 6), F(4, 6), F(1, 6)), c=(F(0), _h, F(1)),
+               description="Kutta's third-order method"),
+    Integrator("rk4", a=((), (_h,), (F(0), _h), (F(0), F(0), F(1))), b=(F(1, 6), F(2, 6), F(2, 6), F(1, 6)),
+               c=(F(0), _h, _h, F(1)), description="the classical fourth-order Runge-Kutta method"),
+    Integrator("semi-implicit", kind=KIND_SEMI_IMPLICIT, fixed_order=1, fixed_evaluations=1,
+               description="symplectic Euler, tyre relaxation linearly implicit"),
+)}
+
 #: amplification polynomial coefficients (c_0, c_1, ...) of each explicit method
-AMPLIFICATION = {
-    "euler": (1.0, 1.0),
-    "heun": (1.0, 1.0, 0.5),
-    "rk3": (1.0, 1.0, 0.5, 1.0 / 6.0),
-    "rk4": (1.0, 1.0, 0.5, 1.0 / 6.0, 1.0 / 24.0),
-}
+AMPLIFICATION: dict[str, tuple[float, ...]] = {name: m.amplification for name, m in INTEGRATORS.items()
+                                               if m.amplification is not None}
+
+
+def integrator(name: str) -> Integrator:
+    """The method ``name``; a typed error naming the known ones otherwise."""
+    from ..errors import InvalidValueError
+    if name not in INTEGRATORS:
+        raise InvalidValueError("<argument>", "method", name, f"one of {list(INTEGRATORS)}")
+    return INTEGRATORS[name]

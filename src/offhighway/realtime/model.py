@@ -14,7 +14,7 @@ Bodies (masses lumped by the study's relations, :func:`offhighway.equilibrium`):
   ``vehicle.drive.front_torque_share``, brake torque by ``brake_front_share``;
 * four tyres: MF 5.2 with first-order relaxation (the tyre package's compiled
   kernel), radial deflection from the shared wheel-on-road geometry
-  (:mod:`offhighway.wheel_contact`), the tyre package's load-deflection curve.
+  (:mod:`offhighway.wheel.geometry`), the tyre package's load-deflection curve.
 
 Equations: Lagrange's equations for the chassis pose and the two travels with
 the unsprung masses as particles moving on their kinematic paths -- a
@@ -43,7 +43,8 @@ import numpy as np
 
 from .._numba import njit
 from ..kinematics.interp import poly_block
-from ..tyre_force import tyre_on_grid
+from ..wheel.torques import spin_torque
+from ..wheel.tyre_on_road import tyre_on_grid
 from .layout import (N_STATES, P_BRAKE_EPS, P_BRAKE_F, P_COMBINED, P_D0, P_DMP_N, P_DMP_OFF, P_DRIVE_F, P_G,
                      P_IC, P_IW, P_KC_DR, P_KC_DT, P_KC_NR, P_KC_NT, P_KC_OFF, P_KC_R0, P_KC_T0, P_MC, P_MU,
                      P_REF, P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF, P_SEAT, P_SPR_N, P_SPR_OFF, P_TX, P_TY_N, P_TY_OFF,
@@ -314,9 +315,7 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
         carrier_rate[i] = carrier
         share_d = p[P_DRIVE_F] / 2.0 if i < 2 else (1.0 - p[P_DRIVE_F]) / 2.0
         share_b = p[P_BRAKE_F] / 2.0 if i < 2 else (1.0 - p[P_BRAKE_F]) / 2.0
-        t_n = tq_drive * share_d
-        if tq_brake != 0.0:
-            t_n -= tq_brake * share_b * math.tanh((omega - carrier) / p[P_BRAKE_EPS])
+        t_n = spin_torque(tq_drive, tq_brake, share_d, share_b, omega - carrier, p[P_BRAKE_EPS])
         tau = mwx * sx + mwy * sy + mwz * sz + t_n
         tnet[i] = tau                        # accelerates the spin: I_w omega' = tau
         dxdt[X_W + i] = tau / p[P_IW + i]

@@ -223,7 +223,7 @@ def _set_speed(x, setup, v0):
     """Chassis moving forward at ``v0`` [m/s], wheels rolling at their effective radius."""
     if v0 == 0:
         return
-    from ..tyre_force import effective_radius
+    from ..wheel.tyre_on_road import effective_radius
     x[X_VEL] = v0
     out = np.zeros(N_OUT)
     evaluate(0.0, x, setup.p, out, True, np.zeros(8))

@@ -2,7 +2,7 @@
 
 Any :class:`~offhighway.road.base.Road` is sampled once over the corridor the
 maneuver drives through; the compiled kernel
-:func:`offhighway.tyre_force.grid_height_normal_s` interpolates by bicubic convolution (Catmull-Rom: through the samples, exact on
+:func:`grid_height_normal_s` interpolates by bicubic convolution (Catmull-Rom: through the samples, exact on
 quadratic roads, continuous gradient -> continuous normal).  The grid spacing
 bounds the representation error (third order in the spacing for smooth roads);
 sharp edges (a rectangular cleat) become S-shaped ramps about one cell long,
@@ -17,11 +17,13 @@ models read the same layers through the same kernel.
 """
 from __future__ import annotations
 
+import math
 import weakref
 from dataclasses import dataclass
 
 import numpy as np
 
+from .._numba import njit
 from ..errors import InvalidValueError
 from ..tire.contact import contact_half_length, enveloped_profile
 
@@ -62,6 +64,71 @@ def sample_road(road, x_min: float, x_max: float, y_min: float, y_max: float,
                                 "the road returned NaN/inf heights inside the driven corridor")
     mu = float(np.mean(road.friction(xs[:1], ys[:1]))) if hasattr(road, "friction") else 1.0
     return RoadGrid(float(x_min), float(dx), float(y_min), float(dy), z, mu, getattr(road, "name", "road"))
+
+
+@njit(cache=True)
+def _catmull_rom(t):
+    """Catmull-Rom (cubic convolution, a = -0.5) weights of the 4 nodes -1, 0, 1, 2 at ``t`` in [0, 1],
+    and their derivatives."""
+    t2 = t * t
+    t3 = t2 * t
+    w0 = -0.5 * t3 + t2 - 0.5 * t
+    w1 = 1.5 * t3 - 2.5 * t2 + 1.0
+    w2 = -1.5 * t3 + 2.0 * t2 + 0.5 * t
+    w3 = 0.5 * t3 - 0.5 * t2
+    d0 = -1.5 * t2 + 2.0 * t - 0.5
+    d1 = 4.5 * t2 - 5.0 * t
+    d2 = -4.5 * t2 + 4.0 * t + 0.5
+    d3 = 1.5 * t2 - t
+    return w0, w1, w2, w3, d0, d1, d2, d3
+
+
+@njit(cache=True)
+def grid_height_normal_s(rhead, rz, x, y):
+    """Height [m], unit normal (nx, ny, nz) and an in-grid flag at (x, y) on a road grid.
+
+    Bicubic convolution (Catmull-Rom) through the grid heights: it interpolates the samples,
+    reproduces linear and quadratic roads exactly, and has a continuous gradient -- so the
+    road normal and the tyre deflection rate do not jump at cell edges (a bilinear surface's
+    do, which a fixed-step integrator sees as a forcing at the cell-crossing frequency).
+    Nodes beyond the grid edge are clamped to it."""
+    x0, dx, nx, y0, dy, ny = rhead[0], rhead[1], int(rhead[2]), rhead[3], rhead[4], int(rhead[5])
+    u = (x - x0) / dx
+    v = (y - y0) / dy
+    ok = (u >= 0.0) and (v >= 0.0) and (u <= nx - 1) and (v <= ny - 1)
+    i = int(math.floor(u))
+    j = int(math.floor(v))
+    i = 0 if i < 0 else (nx - 2 if i > nx - 2 else i)
+    j = 0 if j < 0 else (ny - 2 if j > ny - 2 else j)
+    fu = u - i
+    fv = v - j
+    a0, a1, a2, a3, da0, da1, da2, da3 = _catmull_rom(fu)
+    b0, b1, b2, b3, db0, db1, db2, db3 = _catmull_rom(fv)
+    wa_, dwa_ = (a0, a1, a2, a3), (da0, da1, da2, da3)
+    wb_, dwb_ = (b0, b1, b2, b3), (db0, db1, db2, db3)
+    h = 0.0
+    gx = 0.0
+    gy = 0.0
+    for di in range(4):
+        ii = i - 1 + di
+        ii = 0 if ii < 0 else (nx - 1 if ii > nx - 1 else ii)
+        wa, dwa = wa_[di], dwa_[di]
+        r0 = 0.0
+        r1 = 0.0
+        for dj in range(4):
+            jj = j - 1 + dj
+            jj = 0 if jj < 0 else (ny - 1 if jj > ny - 1 else jj)
+            wb, dwb = wb_[dj], dwb_[dj]
+            zz = rz[ii, jj]
+            r0 += wb * zz
+            r1 += dwb * zz
+        h += wa * r0
+        gx += dwa * r0
+        gy += wa * r1
+    gx /= dx
+    gy /= dy
+    nn = math.sqrt(gx * gx + gy * gy + 1.0)
+    return h, -gx / nn, -gy / nn, 1.0 / nn, ok
 
 
 def contact_layers(grid: RoadGrid, front_tire, rear_tire, fz_front: float, fz_rear: float) -> np.ndarray:

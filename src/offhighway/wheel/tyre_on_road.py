@@ -2,16 +2,16 @@
 
 :func:`tyre_on_grid` takes the wheel centre's position and velocity, its
 spin axis and spin rate (inertial frame), the tyre's transient slip states,
-and a road sampled on a :class:`~offhighway.realtime.road_grid.RoadGrid`
+and a road sampled on a :class:`~offhighway.road.grid.RoadGrid`
 (the same sampled road for both models), and returns the tyre's force and
 moment on the wheel centre, the slip-state derivatives and the W-axis
 channel values -- as a flat tuple of floats (no allocation: it sits in the
 real-time model's inner loop).
 
-Chain (each step is the tyre package's or :mod:`offhighway.wheel_contact`'s
-physics): road height and normal under the wheel centre (single-point
-contact; bilinear on the grid; plus a post displacement for the comfort
-bench) -> W-axis frame and inclination -> radial deflection of the disc ->
+Chain (each step is the tyre package's, :mod:`offhighway.road.grid`'s or
+:mod:`offhighway.wheel.geometry`'s physics): road height and normal under the wheel centre
+(single-point contact on the tyre's contact layer of the grid, bicubic; plus a post
+displacement for the comfort bench) -> W-axis frame and inclination -> radial deflection of the disc ->
 vertical force from the tyre's load-deflection curve plus damping (lift-off:
 zero) -> effective rolling radius (MF 5.2 BREFF/DREFF/FREFF) -> slip velocities
 -> relaxation-state derivatives (MF 5.2 relaxation lengths; an unloaded tyre's
@@ -38,16 +38,15 @@ import math
 
 import numpy as np
 
-from ._numba import njit
-from .tire.kernel import mf52_eval, relaxation_rhs_rates
-from .wheel_contact import radial_contact_s, w_axis_frame_s, wrench_on_center_s
+from .._numba import njit
+from ..road.grid import grid_height_normal_s
+from ..tire.kernel import mf52_eval, relaxation_rhs_rates
+from .geometry import radial_contact_s, w_axis_frame_s, wrench_on_center_s
 
 #: deflection grid of the tabulated load-deflection curve [m]
 VERTICAL_TABLE = np.linspace(0.0, 0.30, 121)
 #: decay rate [1/s] of an unloaded tyre's transient slips (time constant 5 ms)
 AIRBORNE_RATE = 200.0
-#: number of floats :func:`tyre_on_grid` returns
-N_RESULT = 19
 #: names of the returned values, in order
 RESULT_NAMES = ("f_x", "f_y", "f_z", "m_x", "m_y", "m_z",          # wrench on the wheel centre, inertial
                 "dkappa", "dalpha", "rate_kappa", "rate_alpha",   # slip-state derivatives and decay rates
@@ -90,71 +89,6 @@ def effective_radius(extra, defl):
     ``Re = R0 - rho_Fz0 (DREFF atan(BREFF rho/rho_Fz0) + FREFF rho/rho_Fz0)``."""
     rd = defl / extra[2]
     return extra[1] - extra[2] * (extra[4] * math.atan(extra[3] * rd) + extra[5] * rd)
-
-
-@njit(cache=True)
-def _catmull_rom(t):
-    """Catmull-Rom (cubic convolution, a = -0.5) weights of the 4 nodes -1, 0, 1, 2 at ``t`` in [0, 1],
-    and their derivatives."""
-    t2 = t * t
-    t3 = t2 * t
-    w0 = -0.5 * t3 + t2 - 0.5 * t
-    w1 = 1.5 * t3 - 2.5 * t2 + 1.0
-    w2 = -1.5 * t3 + 2.0 * t2 + 0.5 * t
-    w3 = 0.5 * t3 - 0.5 * t2
-    d0 = -1.5 * t2 + 2.0 * t - 0.5
-    d1 = 4.5 * t2 - 5.0 * t
-    d2 = -4.5 * t2 + 4.0 * t + 0.5
-    d3 = 1.5 * t2 - t
-    return w0, w1, w2, w3, d0, d1, d2, d3
-
-
-@njit(cache=True)
-def grid_height_normal_s(rhead, rz, x, y):
-    """Height [m], unit normal (nx, ny, nz) and an in-grid flag at (x, y) on a road grid.
-
-    Bicubic convolution (Catmull-Rom) through the grid heights: it interpolates the samples,
-    reproduces linear and quadratic roads exactly, and has a continuous gradient -- so the
-    road normal and the tyre deflection rate do not jump at cell edges (a bilinear surface's
-    do, which a fixed-step integrator sees as a forcing at the cell-crossing frequency).
-    Nodes beyond the grid edge are clamped to it."""
-    x0, dx, nx, y0, dy, ny = rhead[0], rhead[1], int(rhead[2]), rhead[3], rhead[4], int(rhead[5])
-    u = (x - x0) / dx
-    v = (y - y0) / dy
-    ok = (u >= 0.0) and (v >= 0.0) and (u <= nx - 1) and (v <= ny - 1)
-    i = int(math.floor(u))
-    j = int(math.floor(v))
-    i = 0 if i < 0 else (nx - 2 if i > nx - 2 else i)
-    j = 0 if j < 0 else (ny - 2 if j > ny - 2 else j)
-    fu = u - i
-    fv = v - j
-    a0, a1, a2, a3, da0, da1, da2, da3 = _catmull_rom(fu)
-    b0, b1, b2, b3, db0, db1, db2, db3 = _catmull_rom(fv)
-    wa_, dwa_ = (a0, a1, a2, a3), (da0, da1, da2, da3)
-    wb_, dwb_ = (b0, b1, b2, b3), (db0, db1, db2, db3)
-    h = 0.0
-    gx = 0.0
-    gy = 0.0
-    for di in range(4):
-        ii = i - 1 + di
-        ii = 0 if ii < 0 else (nx - 1 if ii > nx - 1 else ii)
-        wa, dwa = wa_[di], dwa_[di]
-        r0 = 0.0
-        r1 = 0.0
-        for dj in range(4):
-            jj = j - 1 + dj
-            jj = 0 if jj < 0 else (ny - 1 if jj > ny - 1 else jj)
-            wb, dwb = wb_[dj], dwb_[dj]
-            zz = rz[ii, jj]
-            r0 += wb * zz
-            r1 += dwb * zz
-        h += wa * r0
-        gx += dwa * r0
-        gy += wa * r1
-    gx /= dx
-    gy /= dy
-    nn = math.sqrt(gx * gx + gy * gy + 1.0)
-    return h, -gx / nn, -gy / nn, 1.0 / nn, ok
 
 
 @njit(cache=True)

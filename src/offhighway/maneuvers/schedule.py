@@ -1,0 +1,146 @@
+"""The input schedule both vehicle models follow: when the driver is sampled, how its commands
+are held, how the comfort-bench posts are sampled.
+
+* The driver is a digital controller sampled every
+  :data:`~offhighway.maneuvers.setup.DRIVER_PERIOD` (10 ms) in both models, at the start of a
+  step: every ``ctrl_every`` steps, exactly the period when the step divides it, else the nearest
+  multiple of the step.  Its drive and brake torques are held (zero-order hold) until the next
+  sample.
+* The rack follows a **first-order hold** (:func:`rack_hold`): from where it is at the sample to
+  the new command over one driver period, then holds -- a rack step would jerk the linkage.
+* Post displacements (comfort bench) are sampled every :data:`POSTS_PERIOD` (or the step, if
+  finer) for a fixed-step run, linear between samples (:func:`posts_into`), the same for every
+  step so that a change of step changes the integration only; :func:`post_histories` samples them
+  at given instants with a central-difference rate, for a model that needs them only there.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._numba import njit
+from ..errors import InvalidValueError
+from .setup import DRIVER_PERIOD
+
+#: sample period [s] of the comfort-bench post displacements of a fixed-step run
+POSTS_PERIOD = 5e-4
+#: the wheels, in the order of every per-wheel array
+WHEELS = ("fl", "fr", "rl", "rr")
+
+
+@dataclass
+class InputSchedule:
+    """A maneuver's inputs for a fixed-step run, sampled once.
+
+    ``step`` [s]; ``n_steps``; the driver sampled every ``ctrl_every`` steps at ``t_ctrl`` [s]
+    with its speed targets ``v_target`` [m/s] and open-loop rack ``rack_open`` [m] there; outputs
+    every ``out_every`` steps; ``posts`` [n, 4] the post displacements [m] under fl, fr, rl, rr
+    every ``posts_dt`` s (one row of zeros without posts)."""
+
+    step: float
+    n_steps: int
+    ctrl_every: int
+    out_every: int
+    t_ctrl: np.ndarray
+    v_target: np.ndarray
+    rack_open: np.ndarray
+    posts: np.ndarray
+    posts_dt: float
+
+    @property
+    def ctrl_period(self) -> float:
+        """The driver's sample period in this run [s]."""
+        return self.ctrl_every * self.step
+
+
+def sampled(fn_or_value, times) -> np.ndarray:
+    """A number, or a callable of time, at ``times``."""
+    if callable(fn_or_value):
+        return np.array([float(fn_or_value(t)) for t in times])
+    return np.full(np.shape(times), float(fn_or_value))
+
+
+def input_schedule(maneuver, step: float, duration: float | None = None, output_period: float | None = None,
+                   default_output_period: float = 2e-3) -> InputSchedule:
+    """Sample ``maneuver``'s inputs for a run with fixed ``step`` [s] over ``duration`` [s] (default
+    the maneuver's), outputs every ``output_period`` s (default ``max(default_output_period,
+    step)``)."""
+    if not (isinstance(step, (int, float)) and step > 0 and math.isfinite(step)):
+        raise InvalidValueError("<argument>", "step", step, "must be a positive number of seconds")
+    T = maneuver.duration if duration is None else float(duration)
+    if not (T > 0 and math.isfinite(T)):
+        raise InvalidValueError("<argument>", "duration", duration, "must be a positive number of seconds")
+    ctrl_every = max(1, int(round(DRIVER_PERIOD / step)))
+    out_period = max(default_output_period, step) if output_period is None else output_period
+    if not (out_period > 0 and math.isfinite(out_period)):
+        raise InvalidValueError("<argument>", "output_period", output_period, "must be a positive number of seconds")
+    out_every = max(1, int(round(out_period / step)))
+    n_steps = int(round(T / step))
+    n_ctrl = n_steps // ctrl_every + 2
+    t_ctrl = np.arange(n_ctrl) * (ctrl_every * step)
+    v_target = sampled(maneuver.speed, t_ctrl)
+    rack_open = sampled(maneuver.steering, t_ctrl) if maneuver.steering is not None else np.zeros(n_ctrl)
+    posts_dt = min(POSTS_PERIOD, step)
+    if maneuver.posts is not None:
+        tp = np.arange(int(math.ceil(n_steps * step / posts_dt)) + 2) * posts_dt
+        posts = np.column_stack([np.asarray(maneuver.posts.displacement(tp, w), dtype=float) * np.ones_like(tp)
+                                 for w in WHEELS])
+    else:
+        posts = np.zeros((1, 4))
+    return InputSchedule(float(step), n_steps, ctrl_every, out_every, t_ctrl, v_target, rack_open, posts, posts_dt)
+
+
+@njit(cache=True)
+def rack_hold(t, t0, previous, command, period):
+    """Rack travel [m] and its rate [m/s] at time ``t`` [s] of the first-order hold that left
+    ``previous`` at the sample time ``t0`` for ``command``, reached one ``period`` later.  The
+    rate is the hold's up to and including the period's end (a stage at the end of a step that
+    ends on the next sample belongs to this period), zero after."""
+    s = (t - t0) / period
+    rate = (command - previous) / period
+    if s > 1.0 + 1e-9:
+        s = 1.0
+        rate = 0.0
+    elif s > 1.0:
+        s = 1.0
+    elif s < 0.0:
+        s = 0.0
+    return previous + s * (command - previous), rate
+
+
+@njit(cache=True)
+def posts_into(t, posts, posts_dt, out, i_disp, i_vel):
+    """Post displacements [m] and velocities [m/s] of fl, fr, rl, rr at ``t`` [s] into
+    ``out[i_disp:i_disp+4]`` and ``out[i_vel:i_vel+4]``: ``posts`` sampled every ``posts_dt`` s,
+    linear between samples, held after the last (a single row: no posts, nothing written)."""
+    n_posts = posts.shape[0]
+    if n_posts > 1:
+        u = t / posts_dt
+        i0 = int(u)
+        if i0 >= n_posts - 1:
+            for w in range(4):
+                out[i_disp + w] = posts[n_posts - 1, w]
+                out[i_vel + w] = 0.0
+        else:
+            f = u - i0
+            for w in range(4):
+                out[i_disp + w] = posts[i0, w] + f * (posts[i0 + 1, w] - posts[i0, w])
+                out[i_vel + w] = (posts[i0 + 1, w] - posts[i0, w]) / posts_dt
+
+
+def post_histories(posts, times) -> tuple[np.ndarray, np.ndarray]:
+    """Post lift [m] and its rate [m/s] (central difference over +-10 us) under fl, fr, rl, rr at
+    ``times`` [s], each (len(times), 4); zeros without posts."""
+    times = np.asarray(times, dtype=float)
+    z = np.zeros((len(times), 4))
+    v = np.zeros((len(times), 4))
+    if posts is None:
+        return z, v
+    d = 1e-5
+    for i, w in enumerate(WHEELS):
+        z[:, i] = np.asarray(posts.displacement(times, w), dtype=float) * np.ones_like(times)
+        v[:, i] = (np.asarray(posts.displacement(times + d, w), dtype=float)
+                   - np.asarray(posts.displacement(times - d, w), dtype=float)) / (2 * d) * np.ones_like(times)
+    return z, v
