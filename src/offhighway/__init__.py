@@ -20,5 +20,23 @@ from .vehicle import Vehicle, equilibrium, load_vehicle
 
 from .simulate import simulate
 
+#: subpackages imported on first attribute access (``oh.analysis.analyse(...)`` works without an
+#: explicit import; the multibody model's Exudyn is loaded only by a user who touches it)
+_LAZY_SUBMODULES = ("analysis", "realtime", "multibody", "validation", "wheel", "vehicle", "units", "channels",
+                    "result", "fileio")
+
+
+def __getattr__(name):
+    if name in _LAZY_SUBMODULES:
+        import importlib
+        return importlib.import_module(f".{name}", __name__)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_LAZY_SUBMODULES))
+
+
 __all__ = ["__version__", "load_vehicle", "equilibrium", "simulate", "Vehicle", "errors", "OffhighwayError",
-           "tire", "road", "kinematics", "maneuvers", "comfort"]
+           "tire", "road", "kinematics", "maneuvers", "comfort", "analysis", "realtime", "multibody", "validation",
+           "wheel"]

@@ -105,11 +105,6 @@ def parse_unit(expr: str, symbols: dict[str, tuple[float, Dim]] | None = None) -
     return Unit(factor, tuple(dim))  # type: ignore[arg-type]
 
 
-def known_symbols() -> list[str]:
-    """The unit symbols :func:`parse_unit` understands (for error messages)."""
-    return sorted(_SYMBOLS)
-
-
 def dim_name(dim: Dim) -> str:
     """Human-readable SI form of a dimension vector, e.g. ``'kg*m^2'``."""
     names = ("kg", "m", "s", "rad")

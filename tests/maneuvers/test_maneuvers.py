@@ -6,7 +6,7 @@ import pytest
 
 import offhighway as oh
 from offhighway.errors import InvalidValueError
-from offhighway.maneuvers import (Driver, UnknownManeuverError, compiled_step, driver_step, iso3888_2_lanes,
+from offhighway.maneuvers import (Driver, UnknownManeuverError, driver_step, driver_step_compiled, iso3888_2_lanes,
                                   lane_change_path, names, standard)
 
 
@@ -115,7 +115,7 @@ def test_compiled_step_matches_python(veh):
     d = _driver(veh, speed=4.0, path=lane_change_path(iso3888_2_lanes(2.55)))
     p = d.params()
     s1, s2 = np.zeros(7), np.zeros(7)
-    f = compiled_step()
+    f = driver_step_compiled                 # what the real-time loop runs
     for k in range(50):
         args = (k * 0.01, -30 + 0.04 * k, 0.01 * k, 0.002 * k, 3.0 + 0.01 * k, 4.0, d._px, d._py, d._ps, 0.0)
         a = driver_step(p, s1, *args)

@@ -10,7 +10,8 @@ from scipy.integrate import solve_ivp
 
 import offhighway as oh
 from offhighway.multibody.tires import COL, MODE_DYNAMIC, MODE_VERTICAL, N_OUT, WheelTire, ramp_weights, wheel_forces
-from offhighway.multibody.vehicle_sim import VehicleSimulation, _ep_G
+from offhighway.multibody.euler_parameters import g_matrices as _ep_G
+from offhighway.multibody.vehicle_sim import VehicleSimulation
 from offhighway.road import FlatRoad
 
 

@@ -8,7 +8,8 @@ import pytest
 import offhighway as oh
 from offhighway.realtime import prepare, simulate_rt, static_state
 from offhighway.realtime.layout import N_STATES, X_ANG, X_S
-from offhighway.realtime.model import N_OUT, evaluate
+from offhighway.realtime.model import evaluate
+from offhighway.realtime.outputs import N_OUT
 from offhighway.realtime.reference import reference_rt
 
 

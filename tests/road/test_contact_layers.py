@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 import offhighway as oh
-from offhighway.road.grid import RoadGrid, contact_layers, sample_road, vehicle_contact_layers
+from offhighway.road.grid import RoadGrid, contact_layers, sample_road
+from offhighway.wheel.tyre_on_road import vehicle_contact_layers
 from offhighway.road import bump
 from offhighway.road.base import Road
 from offhighway.tire import load_tire

@@ -1,9 +1,9 @@
 """Linearisation of the real-time model along a maneuver run, step limits per method, sensitivities.
 
 The reference run is the real-time model itself (RK4 at a small step): the
-state at each chosen time comes from the compiled loop
-(:func:`offhighway.realtime.stepper.run`) run from the start to that time --
-the loop leaves the inputs it applied last (rack, drive and brake torque,
+state at each chosen time comes from the real-time run object
+(:class:`offhighway.realtime.RealtimeRun`) advanced from the start to that time --
+the run leaves the inputs it applied last (rack, drive and brake torque,
 post displacements) in its parameter array, so the linearisation sees
 exactly the inputs of that instant, held (the driver is not part of ``x``).
 """
@@ -42,47 +42,36 @@ class Linearization:
 
 
 class RunSampler:
-    """States of a maneuver run on the real-time model at chosen times (reference: RK4, 1 ms)."""
+    """States of a maneuver run on the real-time model at chosen times (reference: RK4, 1 ms),
+    from the real-time run object (:class:`~offhighway.realtime.RealtimeRun`)."""
 
     def __init__(self, vehicle, maneuver, *, setup=None, method: str = REF_METHOD, step: float = REF_STEP):
-        from .. import realtime
-        from ..maneuvers.setup import make_driver
-        from ..realtime.simulate import _set_speed, run_inputs
-        from ..realtime.stepper import METHODS
+        from ..realtime import RealtimeRun
         self.vehicle, self.maneuver = vehicle, maneuver
-        self.setup = realtime.prepare(vehicle, maneuver) if setup is None else setup
-        self.method, self.step = method, float(step)
-        self.method_id = METHODS[method][0]
-        inp = run_inputs(maneuver, self.step, method)
-        self.inputs = inp
-        self.ctrl_every, self.n_steps = inp.ctrl_every, inp.n_steps
-        self.driver = make_driver(vehicle, maneuver, kc=self.setup.kc)
-        self.v_target, self.rack_open, self.posts = inp.v_target, inp.rack_open, inp.posts
-        x0 = realtime.static_state(self.setup, *maneuver.start)
-        _set_speed(x0, self.setup, maneuver.initial_speed)
-        self.x0 = x0
+        self.run = RealtimeRun(vehicle, maneuver, method=method, step=step, setup=setup)
+        self.setup = self.run.setup
+        self.method, self.step = method, self.run.step_size
+        self.n_steps = self.run.n_steps
 
     def state_at(self, t: float):
-        """(t_k, x, p) at the step nearest ``t``: the state and the parameter array with that step's inputs."""
-        from ..realtime.stepper import STATUS_OK, run
+        """(t_k, x, p) at the step nearest ``t``: the state and the parameter array with that step's
+        inputs (the run leaves the inputs it applied last in its parameter array)."""
+        from ..errors import SimulationError
         k = int(min(max(round(t / self.step), 0), self.n_steps))
-        p = self.setup.p.copy()
-        self.driver.reset()
-        st = self.driver.state.copy()
-        r = run(p, self.x0, self.step, k, self.method_id, self.ctrl_every, max(k, 1),
-                self.driver.p.copy(), st, self.driver._px, self.driver._py, self.driver._ps,
-                self.v_target, self.rack_open, self.posts, self.inputs.posts_dt)
-        x, status, kk = r[-3], r[-2], r[-1]     # (..., final x, status, step index)
-        if status != STATUS_OK:
-            from ..errors import SimulationError
+        run = self.run
+        run.reset()
+        try:
+            run.advance(k, every=max(k, 1))
+        except SimulationError as exc:
             raise SimulationError(f"stability analysis: the reference run ({self.method}, h = {self.step:g} s) "
-                                  f"stopped at t = {kk * self.step:.3f} s with status {status}")
-        return k * self.step, x, p
+                                  f"stopped: {exc}") from exc
+        return k * self.step, run.get_state(), run.p.copy()
 
 
 def lag_rates(t, x, p) -> np.ndarray:
     """The tyre lag decay rates |Vx|/sigma (fl..rr longitudinal, then lateral) the semi-implicit step uses."""
-    from ..realtime.model import N_OUT, evaluate
+    from ..realtime.model import evaluate
+    from ..realtime.outputs import N_OUT
     aux = np.zeros(8)
     evaluate(float(t), np.asarray(x, dtype=float), np.array(p, dtype=float), np.zeros(N_OUT), False, aux)
     return aux

@@ -9,7 +9,8 @@ def register(sub) -> None:
     p = sub.add_parser("stability", help="fixed-step stability: linearise along a run, modes, largest stable step")
     p.add_argument("--maneuver", required=True, metavar="NAME", help="standard maneuver (bump, moose, ...)")
     p.add_argument("--vehicle", metavar="F", default=None, help="vehicle TOML file (default: bundled tractor)")
-    p.add_argument("--method", default="rk4", help="integration method: euler, heun, rk3, rk4, semi-implicit")
+    from ..realtime.integrators import INTEGRATORS
+    p.add_argument("--method", default="rk4", help=f"integration method: {', '.join(INTEGRATORS)}")
     p.add_argument("--step", type=float, default=None, help="step [s] shown in the plot (default: the real-time default)")
     p.add_argument("--linearizations", type=int, default=5, metavar="N", help="linearisation times along the run")
     p.add_argument("--no-sensitivities", action="store_true", help="skip the parameter sensitivities (faster)")

@@ -49,15 +49,12 @@ import numpy as np
 
 from ..errors import InvalidValueError
 
-#: methods whose stability region is a polynomial of z = h lambda (coefficients c_k of z^k)
-try:   # the realtime package owns the table; keep a copy to stay importable without numba
-    from ..realtime.integrators import AMPLIFICATION as _AMP
-except Exception:  # pragma: no cover
-    _AMP = {"euler": (1.0, 1.0), "heun": (1.0, 1.0, 0.5), "rk3": (1.0, 1.0, 0.5, 1.0 / 6.0),
-            "rk4": (1.0, 1.0, 0.5, 1.0 / 6.0, 1.0 / 24.0)}
-AMPLIFICATION: dict[str, tuple[float, ...]] = dict(_AMP)
-#: every method of the real-time stepper; those not in AMPLIFICATION need the Jacobian (map analysis)
-ALL_METHODS = ("euler", "heun", "rk3", "rk4", "semi-implicit")
+from ..realtime.integrators import AMPLIFICATION, INTEGRATORS
+
+#: every method of the real-time stepper (the integrator table's order); those not in
+#: AMPLIFICATION (the methods whose stability region is a polynomial of z = h lambda) need the
+#: Jacobian (map analysis)
+ALL_METHODS = tuple(INTEGRATORS)
 
 #: |lambda| below ZERO_TOL * max|lambda| is neutral; |Re| below MARGINAL_TOL * |lambda| is undamped
 ZERO_TOL = 1e-7
@@ -233,15 +230,6 @@ def max_stable_step(eigenvalues: Sequence[complex], method: str, *, zero_tol: fl
         note = "no damped or undamped mode: no stability limit from the linearisation"
     return StepLimit(method, h, idx, lam, per, kinds, [int(i) for i in np.flatnonzero(kinds == KIND_NEUTRAL)],
                      [int(i) for i in np.flatnonzero(kinds == KIND_UNSTABLE)], note)
-
-
-def region_boundary(method: str, n: int = 720) -> np.ndarray:
-    """Points z on the boundary |R(z)| = 1 of ``method``'s stability region (for plots), by rays from 0.
-
-    Rays in the left half-plane only give the first exit; plots use :func:`region_grid` for the full region."""
-    ang = np.linspace(0.5 * np.pi, 1.5 * np.pi, n)
-    return np.array([ray_exit(complex(math.cos(a), math.sin(a)), method) * complex(math.cos(a), math.sin(a))
-                     for a in ang])
 
 
 def region_grid(method: str, re=(-3.5, 1.0), im=(-3.5, 3.5), n: int = 400):

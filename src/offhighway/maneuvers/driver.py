@@ -1,8 +1,8 @@
 """The driver shared by both vehicle models: speed controller + path follower.
 
 One implementation: :func:`driver_step` is a plain function of floats and
-numpy arrays (numba-compilable with ``numba.njit``; :func:`compiled_step`
-returns the compiled version), and :class:`Driver` is the small stateful
+numpy arrays (:data:`driver_step_compiled` is its compiled form, the one the
+real-time loop runs), and :class:`Driver` is the small stateful
 object around it with ``reset()`` and ``command(t, state)``.
 
 Longitudinal: PID on the speed error e = v_target - v [m/s] giving a wheel
@@ -47,6 +47,7 @@ import math
 
 import numpy as np
 
+from .._numba import njit
 from ..errors import InvalidValueError
 
 #: the follower's path is resampled to this vertex spacing [m] (its nearest-point search is by vertex)
@@ -165,16 +166,8 @@ def driver_step(p, st, t, x, y, yaw, v, v_target, path_x, path_y, path_s, rack_o
     return rack_cmd, drive, brake
 
 
-_COMPILED = None
-
-
-def compiled_step():
-    """:func:`driver_step` compiled with ``numba.njit`` (cached; compiled on first call)."""
-    global _COMPILED
-    if _COMPILED is None:
-        import numba
-        _COMPILED = numba.njit(cache=False)(driver_step)
-    return _COMPILED
+#: :func:`driver_step` compiled (numba): what both vehicle models' compiled loops call
+driver_step_compiled = njit(cache=True)(driver_step)
 
 
 class Driver:

@@ -44,8 +44,3 @@ def make_driver(vehicle, maneuver, kc=None) -> Driver:
     """The driver both models use for ``maneuver`` (steering gain from the kinematics)."""
     return Driver.for_vehicle(vehicle, maneuver, rack_per_rad=rack_per_rad(vehicle, kc))
 
-
-def driver_samples(duration: float) -> np.ndarray:
-    """Times [s] at which the driver is sampled during a run of ``duration`` s."""
-    n = int(np.floor(duration / DRIVER_PERIOD + 1e-9)) + 1
-    return DRIVER_PERIOD * np.arange(n)

@@ -15,8 +15,9 @@ def register(sub) -> None:
     p.add_argument("--maneuver", required=True, metavar="NAME", help="standard maneuver (bump, moose, ...)")
     p.add_argument("--vehicle", metavar="F", default=None, help="vehicle TOML file (default: bundled tractor)")
     p.add_argument("--out", metavar="CSV", required=True, help="output CSV (written atomically)")
+    from ..realtime.integrators import DEFAULT_METHOD, INTEGRATORS
     p.add_argument("--method", default=None,
-                   help="rt integration method: euler, heun, rk3 (default), rk4, semi-implicit")
+                   help=f"rt integration method: {', '.join(INTEGRATORS)} (default {DEFAULT_METHOD})")
     p.add_argument("--step", type=float, default=None, help="time step [s]")
     p.add_argument("--duration", type=float, default=None, help="simulated time [s] (default: the maneuver's)")
     p.add_argument("--json", action="store_true", help="print the run's metadata as JSON")

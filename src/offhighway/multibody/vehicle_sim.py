@@ -25,9 +25,10 @@ from ..channels import standard_channels
 from ..errors import SimulationError
 from ..result import Result
 from ..road.base import RoadExtentError
-from ..road.grid import RoadGrid, sample_road, vehicle_contact_layers
+from ..road.grid import RoadGrid, sample_road
 from ..tire import load_tire
 from ..wheel.torques import BRAKE_EPS, spin_torque, wheel_shares
+from ..wheel.tyre_on_road import vehicle_contact_layers
 from .euler_parameters import g_matrices, rotation_matrices
 from .model import CORNERS, MultibodyModel
 from .tires import COL, MODE_DYNAMIC, MODE_VERTICAL, N_OUT, TyreSet, jacobian_triplets, tyres_eval

@@ -1,13 +1,38 @@
 """The real-time functional model: K&C tables, lumped masses, MF 5.2 tyres, compiled fixed-step loop.
 
-``simulate_rt`` (one run), ``simulate_batch`` (N variants in parallel, each bit-equal to its single
-run), ``run_paced`` (paced to the wall clock), ``reference_rt`` (variable-step SciPy reference).
-"""
-from .batch import simulate_batch, vary_vehicle
-from .pacing import PacingStats, run_paced
-from .reference import reference_rt
-from .simulate import DEFAULT_METHOD, DEFAULT_STEP, StepDivergedError, prepare, simulate_rt, static_state
-from .stepper import METHODS
+:class:`RealtimeRun` (one prepared run: step, advance, outputs, state), ``simulate_rt`` (one
+run to the end), ``simulate_batch`` (N variants in parallel, each bit-equal to its single run),
+``run_paced`` (paced to the wall clock), ``reference_rt`` (variable-step SciPy reference); the
+integration methods are the table :data:`INTEGRATORS`.
 
-__all__ = ["simulate_rt", "simulate_batch", "vary_vehicle", "run_paced", "PacingStats", "reference_rt",
-           "prepare", "static_state", "METHODS", "DEFAULT_METHOD", "DEFAULT_STEP", "StepDivergedError"]
+The names load on first use (the integrator table alone imports no compiled code).
+"""
+from __future__ import annotations
+
+import importlib
+
+from .integrators import DEFAULT_METHOD, DEFAULT_STEP, INTEGRATORS, Integrator
+
+#: the method names, for messages and command-line help
+METHODS = tuple(INTEGRATORS)
+
+_LAZY = {
+    "simulate_batch": "batch", "vary_vehicle": "batch", "PacingStats": "pacing", "run_paced": "pacing",
+    "reference_rt": "reference", "RealtimeRun": "run",
+    "StepDivergedError": "run", "prepare": "run", "static_state": "run", "simulate_rt": "simulate",
+}
+
+
+def __getattr__(name):
+    if name in _LAZY:
+        return getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(list(globals()) + list(_LAZY))
+
+
+__all__ = ["RealtimeRun", "simulate_rt", "simulate_batch", "vary_vehicle", "run_paced", "PacingStats",
+           "reference_rt", "prepare", "static_state", "INTEGRATORS", "Integrator", "METHODS", "DEFAULT_METHOD",
+           "DEFAULT_STEP", "StepDivergedError"]

@@ -19,11 +19,11 @@ from .._numba import njit, prange
 from ..errors import InvalidValueError, SimulationError
 from ..tire.coefficients import INDEX as TYRE_INDEX
 from ..vehicle.loader import vehicle_from_dict
-from .layout import P_TY_N, P_TY_OFF
-from .model import N_OUT
-from .simulate import DEFAULT_METHOD, DEFAULT_STEP, _set_speed, prepare, result_from, run_inputs, static_state
-from .stepper import METHODS, STATUS_DIVERGED, STATUS_OFF_ROAD, STATUS_OSCILLATING, run
-from ..maneuvers.setup import make_driver
+from .layout import N_STATES, P_TY_N, P_TY_OFF
+from .outputs import N_OUT
+from .params import build
+from .run import DEFAULT_METHOD, DEFAULT_STEP, RealtimeRun, prepare, result_from
+from .stepper import STATUS_DIVERGED, STATUS_OFF_ROAD, STATUS_OK, STATUS_OSCILLATING, integrate, new_guard, new_work, outputs_at
 
 _WHEELS = {"front": (0, 1), "rear": (2, 3)}
 
@@ -64,17 +64,30 @@ def apply_tyre_changes(p: np.ndarray, changes: Mapping[str, Any]) -> None:
 
 
 @njit(parallel=True, cache=True)
-def _run_many(P, X0, h, n_steps, method, ctrl_every, out_every, DRV_P, DRV_ST, path_x, path_y, path_s,
-              V_T, R_O, posts, posts_dt, OUT, STATUS, KSTOP):
+def _run_many(P, X0, h, n_steps, tab, ctrl_every, out_every, DRV_P, DRV_ST, path_x, path_y, path_s, V_T, R_O,
+              posts, posts_dt, OUT, STATUS, KSTOP):
+    """Every variant's whole run (the compiled loop of a single run, with the outputs at the final
+    time), in parallel over the variants."""
     n = P.shape[0]
+    n_rows = OUT.shape[1]
     for v in prange(n):
         p = P[v].copy()
         st = DRV_ST[v].copy()
-        outs, times, states, x_end, status, k = run(p, X0[v], h, n_steps, method, ctrl_every, out_every,
-                                                    DRV_P[v], st, path_x, path_y, path_s, V_T, R_O, posts,
-                                                    posts_dt)
-        m = outs.shape[0]
-        OUT[v, :m, :] = outs
+        x = X0[v].copy()
+        kb, ws = new_work()
+        row = np.zeros(N_OUT)
+        aux = np.zeros(8)
+        osc_last, osc_count = new_guard()
+        times = np.zeros(n_rows)
+        states = np.zeros((n_rows, N_STATES))
+        outs = OUT[v]
+        j, status, k = integrate(0, n_steps, x, p, h, tab, ctrl_every, out_every, DRV_P[v], st, path_x, path_y,
+                                 path_s, V_T, R_O, posts, posts_dt, kb, ws, row, aux, osc_last, osc_count, outs,
+                                 times, states)
+        if status == STATUS_OK and n_steps % out_every == 0:
+            outputs_at(n_steps, x, p, h, ctrl_every, DRV_P[v], st, path_x, path_y, path_s, V_T, R_O, posts,
+                       posts_dt, kb, ws, row, aux)
+            outs[j] = row
         STATUS[v] = status
         KSTOP[v] = k
 
@@ -88,47 +101,42 @@ def simulate_batch(vehicle, maneuver, variants: Sequence[Mapping[str, Any]], *, 
     shared by all (``meta["batch_size"]`` variants)."""
     if not variants:
         raise InvalidValueError("<argument>", "variants", variants, "need at least one variant")
-    inp = run_inputs(maneuver, step, method, duration, output_period)
     base = prepare(vehicle, maneuver)
-    Ps, X0s, DP, DS = [], [], [], []
-    drv0 = None
+    runs = []
     for changes in variants:
         veh_v = vary_vehicle(vehicle, changes)
         hp_changed = any(k.startswith("front_suspension.hardpoints") or k.startswith("steering.")
                          for k in changes)
-        from .params import build
-        setup = build(veh_v, _grid_of(base), kc=None if hp_changed else base.kc)
+        setup = build(veh_v, base.info["grid"], kc=None if hp_changed else base.kc)
         setup.road_name = base.road_name
         apply_tyre_changes(setup.p, changes)
-        drv = make_driver(veh_v, maneuver, kc=setup.kc)
-        drv.reset()
-        x0 = static_state(setup, *maneuver.start)
-        _set_speed(x0, setup, maneuver.initial_speed)
-        Ps.append(setup.p)
-        X0s.append(x0)
-        DP.append(drv.p)
-        DS.append(drv.state.copy())
-        drv0 = drv if drv0 is None else drv0
-    sizes = {p.size for p in Ps}
+        runs.append(RealtimeRun(veh_v, maneuver, method=method, step=step, duration=duration,
+                                output_period=output_period, setup=setup))
+    sizes = {r.p.size for r in runs}
     if len(sizes) != 1:
         raise InvalidValueError("<variant>", "variants", None, "variants must pack to the same model size")
-    P = np.vstack(Ps)
-    n_out = inp.n_steps // inp.out_every + 1
+    first, sch = runs[0], runs[0].schedule
+    P = np.vstack([r.p for r in runs])
+    X0 = np.vstack([r.x for r in runs])
+    DP = np.vstack([r.driver.p for r in runs])
+    DS = np.vstack([r.driver.state for r in runs])
+    n_out = sch.n_steps // sch.out_every + 1
     OUT = np.zeros((len(variants), n_out, N_OUT))
     STATUS = np.zeros(len(variants), dtype=np.int64)
     KSTOP = np.zeros(len(variants), dtype=np.int64)
+    d = first.driver
+    args = (first.step_size, sch.n_steps, first._tab, sch.ctrl_every, sch.out_every, DP, DS, d._px, d._py, d._ps,
+            sch.v_target, sch.rack_open, sch.posts, sch.posts_dt)
     # compile (or load from the cache) outside the timed run
-    _run_many(P[:1].copy(), np.vstack(X0s)[:1], step, 1, METHODS[method][0], inp.ctrl_every, inp.out_every,
-              np.vstack(DP)[:1], np.vstack(DS)[:1].copy(), drv0._px, drv0._py, drv0._ps, inp.v_target,
-              inp.rack_open, inp.posts, inp.posts_dt, OUT[:1].copy(), STATUS[:1].copy(), KSTOP[:1].copy())
+    _run_many(P[:1].copy(), X0[:1], args[0], 1, *args[2:5], DP[:1], DS[:1].copy(), *args[7:], OUT[:1].copy(),
+              STATUS[:1].copy(), KSTOP[:1].copy())
     c0 = time.process_time()
     w0 = time.perf_counter()
-    _run_many(P, np.vstack(X0s), step, inp.n_steps, METHODS[method][0], inp.ctrl_every, inp.out_every,
-              np.vstack(DP), np.vstack(DS), drv0._px, drv0._py, drv0._ps, inp.v_target, inp.rack_open, inp.posts,
-              inp.posts_dt, OUT, STATUS, KSTOP)
+    _run_many(P, X0, *args, OUT, STATUS, KSTOP)
     cpu = time.process_time() - c0
     wall = time.perf_counter() - w0
-    times = np.arange(n_out) * (inp.out_every * step)
+    step = first.step_size
+    times = np.arange(n_out) * (sch.out_every * step)
     results = []
     for v, changes in enumerate(variants):
         if STATUS[v] == STATUS_OFF_ROAD:
@@ -137,13 +145,8 @@ def simulate_batch(vehicle, maneuver, variants: Sequence[Mapping[str, Any]], *, 
         if STATUS[v] in (STATUS_DIVERGED, STATUS_OSCILLATING):
             raise SimulationError(f"variant {v} ({dict(changes)}): diverged at t = {KSTOP[v] * step:.4f} s "
                                   f"with method {method!r}, step {step:g} s")
-        res = result_from(OUT[v], times, inp, {
+        res = result_from(OUT[v], times, sch, {
             "model": "rt", "maneuver": maneuver.name, "method": method, "step": step, "variant": dict(changes),
             "batch_size": len(variants), "cpu_s": cpu, "wall_s": wall, "sim_time_s": float(times[-1])})
         results.append(res)
     return results
-
-
-def _grid_of(setup):
-    """The RoadGrid (as sampled, before the tyres' enveloping) a packed model was built on."""
-    return setup.info["grid"]

@@ -35,7 +35,7 @@ KIND_EXPLICIT, KIND_SEMI_IMPLICIT = 0, 1
 #: most stages a tableau may have (the stepper's work buffer holds this many stage derivatives)
 MAX_STAGES = 4
 #: layout of :meth:`Integrator.packed`: kind, stages, c [4], a numerators [4 x 4, row major],
-#: a denominators [4], b numerators [4], b denominator
+#: reciprocal a denominators [4], b numerators [4], reciprocal b denominator
 TAB_KIND, TAB_STAGES, TAB_C = 0, 1, 2
 TAB_A_NUM = TAB_C + MAX_STAGES
 TAB_A_DEN = TAB_A_NUM + MAX_STAGES * MAX_STAGES
@@ -136,8 +136,9 @@ class Integrator:
 
     def packed(self) -> np.ndarray:
         """The compiled stepper's view of the method, one float64 array (layout :data:`TAB_*`):
-        kind, stage count, ``c``, the rows of ``a`` as numerators over one denominator each,
-        ``b`` likewise."""
+        kind, stage count, ``c``, the rows of ``a`` as numerators and the reciprocal of their
+        common denominator, ``b`` likewise (the step computes ``h * (1/d)``, as a compiled
+        ``h / d`` with a constant ``d`` does)."""
         n = MAX_STAGES
         t = np.zeros(TAB_SIZE)
         t[TAB_KIND] = self.kind
@@ -149,8 +150,9 @@ class Integrator:
                 t[TAB_C + i] = float(self.c[i])
                 num, den = _row_arrays(list(row), n)
                 t[TAB_A_NUM + n * i:TAB_A_NUM + n * (i + 1)] = num
-                t[TAB_A_DEN + i] = den
-            t[TAB_B_NUM:TAB_B_NUM + n], t[TAB_B_DEN] = _row_arrays(list(self.b), n)
+                t[TAB_A_DEN + i] = 1.0 / den
+            num, den = _row_arrays(list(self.b), n)
+            t[TAB_B_NUM:TAB_B_NUM + n], t[TAB_B_DEN] = num, 1.0 / den
         return t
 
 
@@ -167,6 +169,11 @@ INTEGRATORS: dict[str, Integrator] = {m.name: m for m in (
     Integrator("semi-implicit", kind=KIND_SEMI_IMPLICIT, fixed_order=1, fixed_evaluations=1,
                description="symplectic Euler, tyre relaxation linearly implicit"),
 )}
+
+#: default integration method and step [s] of the real-time model (docs/realtime.md, "Choosing
+#: the default": the cheapest within 0.5 % NRMSE of RK4 at 0.1 ms on every validation channel)
+DEFAULT_METHOD = "rk3"
+DEFAULT_STEP = 1e-2
 
 #: amplification polynomial coefficients (c_0, c_1, ...) of each explicit method
 AMPLIFICATION: dict[str, tuple[float, ...]] = {name: m.amplification for name, m in INTEGRATORS.items()

@@ -59,7 +59,6 @@ _names = [
     None, None, None, None, None, None, None, None, None, None, None, None,
     None, None, None, None, None, None, None, None,                            # tyre extras, 8 per wheel
     "ROAD_OFF", "ROAD_NX", "ROAD_NY",
-    "FLAG_ENVELOPE",
 ]
 SLOTS: dict[str, int] = {}
 for _i, _n in enumerate(_names):

@@ -51,9 +51,8 @@ from .layout import (N_STATES, P_BRAKE_EPS, P_BRAKE_F, P_COMBINED, P_D0, P_DMP_N
                      P_U_BRAKE, P_U_DRIVE, P_U_POST, P_U_POSTV, P_U_RACK, P_U_RACK_RATE, P_VT_OFF, N_KC_Q,
                      Q_CAMBER, Q_CASTER, Q_DLEN, Q_DRATE, Q_TOE, Q_WCDX, Q_WCDY, X_ALP, X_ANG, X_KAP, X_OMG, X_POS,
                      X_S, X_SD, X_VEL, X_W)
+from .outputs import O_DRIVER, O_SUSPENSIONS, O_TYRES, O_WHEELS
 
-#: number of output columns :func:`evaluate` fills (see :data:`offhighway.realtime.outputs.COLUMNS`)
-N_OUT = 100
 
 
 @njit(cache=True)
@@ -489,26 +488,28 @@ def _fill_outputs(x, p, acc, wxv, R, wcp, fr, tyo, carrier_rate, out):
     out[12], out[13], out[14] = ax_, ay_, az_
     out[15] = math.sqrt(vx * vx + vy * vy)
     out[16], out[17], out[18] = sax, say, saz
-    k = 19
+    k = O_WHEELS
     for i in range(4):
         for c in range(3):
             out[k] = wcp[i, c]
             k += 1
         out[k] = x[X_W + i] - carrier_rate[i]
         k += 1
+    k = O_SUSPENSIONS
     for side in range(2):
         out[k] = x[X_S + side]
         out[k + 1] = fr[side, 0]
         out[k + 2] = fr[side, 3]
         out[k + 3] = fr[side, 2]
         k += 4
+    k = O_TYRES
     for i in range(4):
         for c in range(9):
             out[k] = tyo[i, c]
             k += 1
-    out[k] = p[P_U_RACK]
-    out[k + 1] = p[P_U_DRIVE]
-    out[k + 2] = p[P_U_BRAKE]
+    out[O_DRIVER] = p[P_U_RACK]
+    out[O_DRIVER + 1] = p[P_U_DRIVE]
+    out[O_DRIVER + 2] = p[P_U_BRAKE]
 
 
 @njit(cache=True)

@@ -8,16 +8,17 @@ files, the spring and damper laws from the vehicle file.
 """
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from ..kinematics.interp import cell_coefficients
-from ..road.grid import RoadGrid, vehicle_contact_layers
+from ..road.grid import RoadGrid
 from ..vehicle.equilibrium import combine, equilibrium
 from ..wheel.torques import BRAKE_EPS, front_drive_share
-from ..wheel.tyre_on_road import VERTICAL_TABLE, pack_tyre
+from ..wheel.tyre_on_road import VERTICAL_TABLE, pack_tyre, vehicle_contact_layers
 from .layout import (KC_QUANTITIES, N_SCALARS, P_BRAKE_EPS, P_BRAKE_F, P_COMBINED, P_D0, P_DMP_N, P_DMP_OFF,
                      P_DRIVE_F, P_FRONT_AXLE, P_G, P_IC, P_IW, P_KC_DR, P_KC_DT, P_KC_NR, P_KC_NT, P_KC_OFF,
                      P_KC_R0, P_KC_T0, P_MC, P_MU, P_REF, P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF, P_SEAT,
@@ -42,13 +43,28 @@ class RTSetup:
     info: dict = field(default_factory=dict)
 
 
+#: the default K&C tables of recent vehicles, by identity (a vehicle is immutable once loaded;
+#: the tables are its most expensive derivation, shared by every run prepared for it)
+_KC_CACHE: dict[tuple, tuple] = {}
+_KC_KEPT = 8
+
+
 def default_kc(vehicle, travel_points: int = KC_POINTS[0], rack_points: int = KC_POINTS[1]):
-    """K&C tables over the vehicle's travel (plus a margin) and full rack stroke."""
+    """K&C tables over the vehicle's travel (plus a margin) and full rack stroke (computed once
+    per vehicle object)."""
+    key = (id(vehicle), travel_points, rack_points)
+    hit = _KC_CACHE.get(key)
+    if hit is not None and hit[0]() is vehicle:
+        return hit[1]
     from ..kinematics import kc_tables
     fs = vehicle.front_suspension
     stroke = vehicle.steering.stroke
-    return kc_tables(vehicle, travel=(fs.travel_min - KC_MARGIN, fs.travel_max + KC_MARGIN, travel_points),
-                     rack=(-stroke, stroke, rack_points))
+    kc = kc_tables(vehicle, travel=(fs.travel_min - KC_MARGIN, fs.travel_max + KC_MARGIN, travel_points),
+                   rack=(-stroke, stroke, rack_points))
+    _KC_CACHE[key] = (weakref.ref(vehicle), kc)
+    while len(_KC_CACHE) > _KC_KEPT:
+        _KC_CACHE.pop(next(iter(_KC_CACHE)))
+    return kc
 
 
 def chassis_body(vehicle, eq=None):
@@ -127,7 +143,7 @@ def build(vehicle, road: RoadGrid, kc=None, combined: bool = True) -> RTSetup:
     for i, (_tp, vt, _x) in enumerate(tyre_packs):
         add(f"vertical{i}", vt)
         vt_offsets.append(offsets[f"vertical{i}"])
-    layers = vehicle_contact_layers(vehicle, road)
+    layers = vehicle_contact_layers(vehicle, road, eq)
     add("road", np.concatenate([road.header, layers.ravel()]))
 
     p = np.zeros(pos)

@@ -10,30 +10,26 @@ from __future__ import annotations
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ..channels import standard_channels
 from ..errors import SimulationError
-from ..maneuvers.setup import DRIVER_PERIOD, make_driver
+from ..maneuvers.setup import DRIVER_PERIOD
 from ..result import Result
-from .layout import P_U_BRAKE, P_U_DRIVE, P_U_POST, P_U_RACK, P_U_RACK_CMD, P_U_RACK_PREV, P_U_RACK_T0
-from .model import N_OUT, evaluate, rhs
-from .simulate import _sampled, _set_speed, prepare, static_state
-from .stepper import driver_step_jit, driver_view, inputs_at
+from .layout import P_U_POST
+from .model import evaluate
+from .outputs import N_OUT
+from .run import RealtimeRun, result_from
+from .stepper import inputs_at
 
 
 def reference_rt(vehicle, maneuver, *, duration: float | None = None, output_period: float = 2e-3,
                  rtol: float = 1e-9, atol: float = 1e-10, solver: str = "DOP853", setup=None) -> Result:
     """Variable-step reference run of ``maneuver`` on the RT model; returns the standard channels."""
-    setup = prepare(vehicle, maneuver) if setup is None else setup
-    p = setup.p.copy()
     T = maneuver.duration if duration is None else float(duration)
-    driver = make_driver(vehicle, maneuver, kc=setup.kc)
-    driver.reset()
+    # the run object prepares the model, the driver and the initial state and samples the driver
+    # exactly as a fixed-step run at the driver's period would
+    run = RealtimeRun(vehicle, maneuver, method="euler", step=DRIVER_PERIOD, duration=T, setup=setup)
+    p = run.p
+    x = run.get_state()
     n_ctrl = int(np.floor(T / DRIVER_PERIOD + 1e-9))
-    t_ctrl = np.arange(n_ctrl + 2) * DRIVER_PERIOD
-    v_target = _sampled(maneuver.speed, t_ctrl)
-    rack_open = _sampled(maneuver.steering, t_ctrl) if maneuver.steering is not None else np.zeros(t_ctrl.size)
-    x = static_state(setup, *maneuver.start)
-    _set_speed(x, setup, maneuver.initial_speed)
     n_out = int(round(T / output_period))
     t_out = np.arange(n_out + 1) * output_period
     outs = np.zeros((t_out.size, N_OUT))
@@ -54,17 +50,14 @@ def reference_rt(vehicle, maneuver, *, duration: float | None = None, output_per
     def f(t, y):
         set_posts(t)
         set_rack(t)
-        return rhs(t, y, p)
+        return run.rhs(t, y)
 
     for j in range(n_ctrl + 1):
         t0 = j * DRIVER_PERIOD
         t1 = min((j + 1) * DRIVER_PERIOD, T)
-        px, py, yaw, vx = driver_view(x, p)
-        r, dr, br = driver_step_jit(driver.p, driver.state, t0, px, py, yaw, vx, v_target[j], driver._px,
-                                    driver._py, driver._ps, rack_open[j])
-        p[P_U_RACK_PREV] = r if j == 0 else p[P_U_RACK]
-        p[P_U_RACK_CMD], p[P_U_RACK_T0] = r, t0
-        p[P_U_DRIVE], p[P_U_BRAKE] = dr, br
+        run.k = j
+        run.set_state(x)
+        run.sample_driver()
         # outputs inside [t0, t1)
         sel = (t_out >= t0 - 1e-12) & (t_out < t1 - 1e-12) if t1 < T else (t_out >= t0 - 1e-12)
         ts = t_out[sel]
@@ -84,10 +77,5 @@ def reference_rt(vehicle, maneuver, *, duration: float | None = None, output_per
             set_rack(t1)
         if t1 >= T:
             break
-    names = list(standard_channels())
-    units = standard_channels()
-    ch = {name: outs[:, i].copy() for i, name in enumerate(names[:-1])}
-    ch["driver.speed_target"] = np.interp(t_out, t_ctrl, v_target)
-    return Result(t_out, ch, {n: units[n] for n in names},
-                  {"model": "rt", "maneuver": maneuver.name, "method": f"reference {solver}",
-                   "rtol": rtol, "atol": atol})
+    return result_from(outs, t_out, run.schedule, {"model": "rt", "maneuver": maneuver.name,
+                                                   "method": f"reference {solver}", "rtol": rtol, "atol": atol})

@@ -176,9 +176,3 @@ def _enveloped_layer(grid: RoadGrid, r0, a, shift, length, height, order) -> np.
         _LAYERS.pop(next(iter(_LAYERS)))
     return layer
 
-
-def vehicle_contact_layers(vehicle, grid: RoadGrid) -> np.ndarray:
-    """:func:`contact_layers` for ``vehicle``'s tyres at its static tyre loads (eqs 3.3/3.4)."""
-    from ..vehicle.equilibrium import equilibrium
-    eq = equilibrium(vehicle).refined
-    return contact_layers(grid, vehicle.tire("front"), vehicle.tire("rear"), eq["Fz_tire_f"], eq["Fz_tire_r"])

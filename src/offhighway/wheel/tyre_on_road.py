@@ -39,7 +39,7 @@ import math
 import numpy as np
 
 from .._numba import njit
-from ..road.grid import grid_height_normal_s
+from ..road.grid import RoadGrid, contact_layers, grid_height_normal_s
 from ..tire.kernel import mf52_eval, relaxation_rhs_rates
 from .geometry import radial_contact_s, w_axis_frame_s, wrench_on_center_s
 
@@ -68,6 +68,17 @@ def pack_tyre(tire, side: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     extra = np.array([tire.vertical_damping, tire.unloaded_radius, rho0, c["BREFF"], c["DREFF"], c["FREFF"],
                       tau_x, tau_y])
     return tp, vt, extra
+
+
+def vehicle_contact_layers(vehicle, grid: RoadGrid, eq=None) -> np.ndarray:
+    """The road layers ``vehicle``'s front and rear tyres see on ``grid``
+    (:func:`~offhighway.road.grid.contact_layers`) at its static tyre loads (eqs 3.3/3.4);
+    ``eq``: the vehicle's :func:`~offhighway.vehicle.equilibrium`, if already computed."""
+    if eq is None:
+        from ..vehicle.equilibrium import equilibrium
+        eq = equilibrium(vehicle)
+    loads = eq.refined
+    return contact_layers(grid, vehicle.tire("front"), vehicle.tire("rear"), loads["Fz_tire_f"], loads["Fz_tire_r"])
 
 
 @njit(cache=True)

@@ -1,0 +1,300 @@
+"""One real-time run object: prepare once, then step, advance, read outputs, get and set the state.
+
+:class:`RealtimeRun` is the only caller of the compiled loop (:mod:`.stepper`): single runs
+(:func:`~offhighway.realtime.simulate_rt`), batch runs, paced runs, the SciPy reference and the
+stability analyser all go through it.  Preparation, once per run object:
+
+1. the maneuver's input schedule (:func:`offhighway.maneuvers.schedule.input_schedule`);
+2. the packed model (:func:`prepare`: the road sampled over the driven corridor, the K&C tables,
+   lumped masses, tyres) unless a prepared ``setup`` is passed in;
+3. the shared driver with the K&C steering gain;
+4. the static state at rest (Newton on the heave, roll, pitch and travel accelerations), then
+   the initial speed (chassis moving, wheels rolling at their effective radius).
+
+The divergence and oscillation guards are inside the compiled step, so every way of running
+has them; a run that trips one raises :class:`StepDivergedError` (or a
+:class:`~offhighway.errors.SimulationError` for a wheel leaving the road grid) naming the time.
+"""
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+from scipy import optimize
+
+from ..channels import standard_channels
+from ..errors import InvalidValueError, SimulationError
+from ..maneuvers.corridor import road_grid
+from ..maneuvers.schedule import InputSchedule, input_schedule
+from ..maneuvers.setup import make_driver
+from ..result import Result
+from ..wheel.tyre_on_road import effective_radius
+from .integrators import DEFAULT_METHOD, DEFAULT_STEP, integrator
+from .layout import N_STATES, P_TX, STATE_NAMES, X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_VEL, X_W
+from .model import evaluate, rhs
+from .outputs import N_OUT, TYRE_FZ
+from .params import build
+from .stepper import (STATUS_DIVERGED, STATUS_OFF_ROAD, STATUS_OK, STATUS_OSCILLATING, advance, integrate,
+                      new_guard, new_work, outputs_at, set_inputs, violations)
+
+#: default output sample period [s] (a multiple of the step; the step itself when coarser)
+OUTPUT_PERIOD = 2e-3
+
+
+def prepare(vehicle, maneuver, kc=None, combined: bool = True, road_dx: float | None = None):
+    """Sample the road and pack the model for ``maneuver`` (reusable across runs of it)."""
+    grid = road_grid(vehicle, maneuver, dx=road_dx)
+    setup = build(vehicle, grid, kc=kc, combined=combined)
+    setup.road_name = grid.name
+    return setup
+
+
+def static_state(setup, x_start: float, y_start: float, yaw: float) -> np.ndarray:
+    """The state at rest on the road: heave, roll, pitch and the two travels in equilibrium."""
+    p = setup.p
+    x = np.zeros(N_STATES)
+    c, s = math.cos(yaw), math.sin(yaw)
+    cog = setup.chassis_cog
+    x[X_POS] = x_start + c * cog[0] - s * cog[1]
+    x[X_POS + 1] = y_start + s * cog[0] + c * cog[1]
+    x[X_POS + 2] = cog[2]
+    x[X_ANG + 2] = yaw
+    out = np.zeros(N_OUT)
+    aux = np.zeros(8)
+    idx = [X_POS + 2, X_ANG, X_ANG + 1, X_S, X_S + 1]
+    acc = [X_VEL + 2, X_OMG, X_OMG + 1, X_SD, X_SD + 1]
+
+    def residual(q):
+        xx = x.copy()
+        xx[idx] = q
+        d, _st = evaluate(0.0, xx, p, out, False, aux)
+        return d[acc]
+
+    sol = optimize.root(residual, x[idx], method="hybr", options={"xtol": 1e-12})
+    if not sol.success or np.max(np.abs(residual(sol.x))) > 1e-6:
+        raise SimulationError(f"real-time model: no static equilibrium found ({sol.message}); "
+                              f"residual accelerations {residual(sol.x)}")
+    x[idx] = sol.x
+    return x
+
+
+def set_rolling_speed(x, setup, v0: float) -> None:
+    """Chassis moving forward at ``v0`` [m/s], wheels rolling at their effective radius (in place)."""
+    if v0 == 0:
+        return
+    x[X_VEL] = v0
+    out = np.zeros(N_OUT)
+    evaluate(0.0, x, setup.p, out, True, np.zeros(8))
+    for i, tire in enumerate(setup.tires.values()):
+        fz = out[TYRE_FZ[i]]
+        defl = float(tire.static_deflection(max(fz, 0.0)))
+        x[X_W + i] = v0 / effective_radius(setup.p[P_TX + 8 * i:P_TX + 8 * i + 8], defl)
+
+
+class StepDivergedError(SimulationError):
+    """The fixed-step integration diverged: names the time, the step and the state out of bounds."""
+
+    def __init__(self, t, step, method, x, state_index=None, oscillating=False):
+        if state_index is None:
+            ratios = violations(np.asarray(x, dtype=float))
+            state_index = max(ratios, key=ratios.get) if ratios else int(np.argmax(np.abs(x)))
+        worst = int(state_index)
+        self.time, self.step, self.method, self.state = t, step, method, STATE_NAMES[worst]
+        self.state_index = worst
+        what = ("oscillates at the step rate (an unstable mode held bounded by the tyre's saturation)"
+                if oscillating else "is out of bounds")
+        super().__init__(f"real-time model diverged at t = {t:.4f} s with method {method!r} and step {step:g} s; "
+                         f"the state '{STATE_NAMES[worst]}' {what} (value {float(x[worst])!r}). "
+                         "Use a smaller step, or see `offhighway stability` for the largest stable step "
+                         "and the mode that limits it.")
+
+
+def _oscillating_state(states, x_end):
+    """Index of the transient-slip state whose last recorded increments alternate most."""
+    hist = np.vstack([states[-40:], x_end[None, :]])[:, X_KAP:X_KAP + 8]
+    d = np.diff(hist, axis=0)
+    alternations = np.sum((d[1:] * d[:-1] < 0) & (np.abs(d[1:]) > 1e-3), axis=0)
+    return X_KAP + int(np.argmax(alternations))
+
+
+def result_from(outs, times, schedule: InputSchedule, meta: dict) -> Result:
+    """A Result of the standard channels from the compiled loop's output rows."""
+    units = standard_channels()
+    names = list(units)
+    ch = {name: outs[:, i].copy() for i, name in enumerate(names[:-1])}
+    ch["driver.speed_target"] = np.interp(times, schedule.t_ctrl, schedule.v_target)
+    return Result(np.asarray(times, dtype=float).copy(), ch, {n: units[n] for n in names}, meta)
+
+
+class RealtimeRun:
+    """A maneuver on the real-time model of a vehicle, prepared once.
+
+    ``method``: a name of :data:`~offhighway.realtime.integrators.INTEGRATORS`; ``step`` [s] (the
+    driver is sampled every round(10 ms / step) steps); ``duration`` [s] (default the
+    maneuver's); ``output_period`` [s] of the recorded outputs; ``setup``: a packed model from
+    :func:`prepare` to reuse (else prepared here with ``kc``, ``combined``, ``road_dx``).
+
+    State: :attr:`k` (steps taken), :attr:`t` [s], :attr:`x` (the 28 states, order
+    :data:`~offhighway.realtime.layout.STATE_NAMES`), :attr:`p` (the parameter array with the
+    inputs of the last step); :meth:`reset` goes back to the prepared initial state.
+    """
+
+    def __init__(self, vehicle, maneuver, *, method: str = DEFAULT_METHOD, step: float = DEFAULT_STEP,
+                 duration: float | None = None, output_period: float | None = None, kc=None,
+                 combined: bool = True, road_dx: float | None = None, setup=None):
+        t0 = time.perf_counter()
+        self.vehicle, self.maneuver = vehicle, maneuver
+        self.integrator = integrator(method)
+        self.method = method
+        self.schedule = input_schedule(maneuver, step, duration, output_period, OUTPUT_PERIOD)
+        self.step_size = self.schedule.step
+        self.setup = prepare(vehicle, maneuver, kc=kc, combined=combined, road_dx=road_dx) if setup is None else setup
+        self.driver = make_driver(vehicle, maneuver, kc=self.setup.kc)
+        self.x0 = static_state(self.setup, *maneuver.start)
+        set_rolling_speed(self.x0, self.setup, maneuver.initial_speed)
+        self._tab = self.integrator.packed()
+        self._kb, self._ws = new_work()
+        self._row = np.zeros(N_OUT)
+        self._aux = np.zeros(8)
+        self.prep_s = time.perf_counter() - t0
+        self.reset()
+
+    # ------------------------------------------------------------------ state
+    def reset(self) -> None:
+        """Back to the prepared initial state at t = 0 (driver and guards reset)."""
+        self.k = 0
+        self.x = self.x0.copy()
+        self._xn = np.empty_like(self.x)
+        self.p = self.setup.p.copy()
+        self.driver.reset()
+        self._drv_state = self.driver.state.copy()
+        self._osc_last, self._osc_count = new_guard()
+
+    @property
+    def t(self) -> float:
+        """Time [s] of the current state."""
+        return self.k * self.step_size
+
+    @property
+    def n_steps(self) -> int:
+        """Steps of the whole run."""
+        return self.schedule.n_steps
+
+    def get_state(self) -> np.ndarray:
+        """A copy of the current state (28 floats, SI)."""
+        return self.x.copy()
+
+    def set_state(self, x) -> None:
+        """Replace the current state (the time, the driver and the inputs carry on)."""
+        x = np.asarray(x, dtype=float)
+        if x.shape != (N_STATES,) or not np.all(np.isfinite(x)):
+            raise InvalidValueError("<argument>", "state", x.shape if x.shape != (N_STATES,) else "non-finite",
+                                    f"need {N_STATES} finite values in the order of STATE_NAMES")
+        self.x[:] = x
+
+    # ------------------------------------------------------------------ stepping
+    def _compiled_args(self):
+        s, d = self.schedule, self.driver
+        return (self.p, self.step_size, self._tab, s.ctrl_every, s.out_every, d.p, self._drv_state, d._px, d._py,
+                d._ps, s.v_target, s.rack_open, s.posts, s.posts_dt, self._kb, self._ws, self._row, self._aux,
+                self._osc_last, self._osc_count)
+
+    def advance(self, n: int, *, every: int | None = None):
+        """Take ``n`` steps; returns ``(outputs [m, N_OUT], times [m], states [m, 28])`` at the steps
+        ``k`` (from the current one) with ``k % every == 0`` (default the schedule's output
+        period).  Raises on divergence, oscillation or a wheel off the road grid."""
+        n = int(n)
+        if n < 0:
+            raise InvalidValueError("<argument>", "n", n, "a number of steps >= 0")
+        out_every = self.schedule.out_every if every is None else max(1, int(every))
+        k0 = self.k
+        m = (k0 + n - 1) // out_every - (k0 - 1) // out_every if n > 0 else 0
+        outs = np.zeros((m, N_OUT))
+        times = np.zeros(m)
+        states = np.zeros((m, N_STATES))
+        args = list(self._compiled_args())
+        args[4] = out_every
+        p, h, tab, ce, oe, dp, ds, px, py, ps, vt, ro, posts, pdt, kb, ws, row, aux, ol, oc = args
+        j, status, k = integrate(k0, n, self.x, p, h, tab, ce, oe, dp, ds, px, py, ps, vt, ro, posts, pdt, kb, ws,
+                                 row, aux, ol, oc, outs, times, states)
+        if status != STATUS_OK:
+            self.k = k + 1
+            self._raise(status, k, states[:j])
+        self.k = k
+        return outs[:j], times[:j], states[:j]
+
+    def step(self) -> np.ndarray:
+        """One step; returns the output channels at the step's start (a copy of the row).  The
+        lean path of a paced run: one compiled call, nothing allocated but the returned row."""
+        s, d = self.schedule, self.driver
+        status = advance(self.k, self.x, self._xn, self.p, self.step_size, self._tab, s.ctrl_every, True,
+                         self._row, self._aux, d.p, self._drv_state, d._px, d._py, d._ps, s.v_target, s.rack_open,
+                         s.posts, s.posts_dt, self._kb, self._ws, self._osc_last, self._osc_count)
+        self.x, self._xn = self._xn, self.x
+        self.k += 1
+        if status != STATUS_OK:
+            self._raise(status, self.k - 1, np.empty((0, N_STATES)))
+        return self._row.copy()
+
+    def outputs(self) -> np.ndarray:
+        """The output channels at the current state (the driver sampled here, as the next step
+        would; it does not move the run on)."""
+        s, d = self.schedule, self.driver
+        p = self.p.copy()
+        outputs_at(self.k, self.x, p, self.step_size, s.ctrl_every, d.p, self._drv_state.copy(), d._px, d._py,
+                   d._ps, s.v_target, s.rack_open, s.posts, s.posts_dt, self._kb, self._ws, self._row, self._aux)
+        return self._row.copy()
+
+    def rhs(self, t: float, x) -> np.ndarray:
+        """The state derivative at ``(t, x)`` with the inputs now in :attr:`p`."""
+        return rhs(t, np.asarray(x, dtype=float), self.p)
+
+    def sample_driver(self) -> None:
+        """Sample the driver at the current state and step (as a fixed-step run does at a
+        driver sample) and set its commands in :attr:`p`."""
+        s, d = self.schedule, self.driver
+        set_inputs(self.k, self.x, self.p, self.step_size, s.ctrl_every, d.p, self._drv_state, d._px, d._py,
+                   d._ps, s.v_target, s.rack_open, s.posts, s.posts_dt)
+
+    def _raise(self, status, k, states):
+        h, method = self.step_size, self.method
+        if status == STATUS_OFF_ROAD:
+            raise SimulationError(f"real-time model: a wheel left the road grid at t = {k * h:.4f} s "
+                                  f"(maneuver {self.maneuver.name!r}, road {getattr(self.setup, 'road_name', '?')!r})")
+        if status == STATUS_DIVERGED:
+            raise StepDivergedError(k * h, h, method, self.x)
+        if status == STATUS_OSCILLATING:
+            hist = states if len(states) else self.x[None, :]
+            raise StepDivergedError(k * h, h, method, self.x, state_index=_oscillating_state(hist, self.x),
+                                    oscillating=True)
+        raise SimulationError(f"real-time model: step {k} ended with status {status}")  # pragma: no cover
+
+    # ------------------------------------------------------------------ whole runs
+    def warm_up(self) -> None:
+        """Compile (or load from numba's cache) outside any timed part: one step, then reset."""
+        self.advance(1)
+        self.reset()
+
+    def run(self) -> Result:
+        """The remaining steps to the end of the schedule, with the outputs at the final time;
+        returns the standard channels (``res.states``: the states at ``res.t``)."""
+        if self.k == 0:
+            self.warm_up()
+        k_start = self.k
+        c0, w0 = time.process_time(), time.perf_counter()
+        outs, times, states = self.advance(self.n_steps - self.k)
+        if self.n_steps % self.schedule.out_every == 0:
+            outs = np.vstack([outs, self.outputs()[None, :]])
+            times = np.append(times, self.n_steps * self.step_size)
+            states = np.vstack([states, self.x[None, :]])
+        cpu, wall = time.process_time() - c0, time.perf_counter() - w0
+        sim = (self.n_steps - k_start) * self.step_size
+        res = result_from(outs, times, self.schedule, {
+            "model": "rt", "maneuver": self.maneuver.name, "method": self.method, "step": self.step_size,
+            "cpu_s": cpu, "wall_s": wall, "prep_s": self.prep_s, "sim_time_s": float(times[-1]),
+            "rtf": sim / cpu if cpu > 0 else math.inf, "notes": list(self.maneuver.notes)})
+        res.check_finite()
+        res.states = states
+        res.setup = self.setup
+        return res
