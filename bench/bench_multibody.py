@@ -6,15 +6,17 @@ RTF = simulated time / CPU time of the time integration (process time, settle an
 excluded; > 1 is faster than real time).  Default: the full maneuvers.
 
 Tyre callback: cost of one evaluation of the four tyres from the wheel bodies' state, (a) the
-shared compiled chain (:func:`offhighway.multibody.tires.tyres_eval`, as called at every
+shared compiled chain (:func:`offhighway.multibody.tires.tires_eval`, as called at every
 Newton residual, incl. reading the coordinates and writing the 12 Exudyn loads) and (b) the
-previous pure-Python chain (``Tire.contact`` + ``vertical_force`` + ``wheel_contact`` + MF kernel
-per wheel, :func:`offhighway.multibody.tires.wheel_forces`) on the same states.
+previous pure-Python chain (``Tire.contact`` + ``vertical_force`` + ``wheel.geometry`` + MF kernel
+per wheel, ``tests/multibody/reference_chain.wheel_forces``) on the same states.
 """
 from __future__ import annotations
 
 import argparse
+import sys
 import time
+from pathlib import Path
 
 import exudyn as exu
 import numpy as np
@@ -23,9 +25,13 @@ import offhighway as oh
 from offhighway.maneuvers import standard
 from offhighway.multibody import MultibodyModel, simulate_mb
 from offhighway.multibody.simulate import DEFAULT_STEP
-from offhighway.multibody.tires import COL, N_OUT, WheelTire, wheel_forces
-from offhighway.multibody.vehicle_sim import VehicleSimulation, _ep_G
+from offhighway.multibody.euler_parameters import g_matrices
+from offhighway.multibody.tires import COL, N_OUT
+from offhighway.multibody.vehicle_sim import VehicleSimulation
 from offhighway.road import FlatRoad
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))      # the tests' reference chain
+from tests.multibody.reference_chain import WheelTire, wheel_forces  # noqa: E402
 
 MANEUVERS = ("bump", "iso5008-smooth", "iso5008-rough", "moose", "dlc", "comfort-bench")
 
@@ -56,7 +62,7 @@ def callback_timing(veh, n=2000):
     for k, tag in enumerate(sim.tags):
         i = sim.model.corners[tag].wheel.ode2
         e = q[i + 3:i + 7]
-        om = 2 * _ep_G(e[None])[0] @ qt[i + 3:i + 7]
+        om = 2 * g_matrices(e[None])[0] @ qt[i + 3:i + 7]
         c = out[k, 26:29]
         states.append((c, out[k, 6:9], qt[i:i + 3] + np.cross(om, c - q[i:i + 3]), float(om @ out[k, 6:9])))
     m = max(n // 10, 50)
@@ -108,10 +114,10 @@ def main():
             continue
         m = r.meta
         n_steps = m["sim_time_s"] / a.step
-        cb = m["tyre_callback_s"] / max(m["tyre_evaluations"], 1) * 1e6
+        cb = m["tire_callback_s"] / max(m["tire_evaluations"], 1) * 1e6
         print(f"{name:15s} RTF {m['rtf']:5.2f}  {m['sim_time_s']:6.1f} s in {m['cpu_s']:5.1f} s CPU, "
-              f"{m['tyre_evaluations'] / n_steps:.1f} residuals/step, {m['jacobian_updates']} Jacobians, "
-              f"callback {cb:.0f} us = {m['tyre_callback_s'] / m['cpu_s'] * 100:.0f} % of CPU, "
+              f"{m['tire_evaluations'] / n_steps:.1f} residuals/step, {m['jacobian_updates']} Jacobians, "
+              f"callback {cb:.0f} us = {m['tire_callback_s'] / m['cpu_s'] * 100:.0f} % of CPU, "
               f"max joint residual {m['max_joint_residual']:.1e} m ({m['worst_joint']})")
 
 

@@ -69,7 +69,7 @@ def standard_channels() -> dict[str, str]:
     return ch
 
 
-#: the channels the validation compares on every maneuver (issue 9's list)
+#: the channels the validation compares on every maneuver
 VALIDATION_CHANNELS = (
     "wheel_fl.center.x", "wheel_fl.center.y", "wheel_fl.center.z",
     "chassis.roll", "chassis.pitch", "chassis.yaw",

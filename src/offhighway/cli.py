@@ -19,7 +19,7 @@ COMMAND_MODULES = (
     "offhighway.tire.cli",
     "offhighway.road.cli",
     "offhighway.kinematics.cli",
-    "offhighway.multibody.cli",
+    "offhighway.simulate_cli",
     "offhighway.analysis.cli",
     "offhighway.validation.cli",
 )

@@ -9,7 +9,8 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import offhighway as oh
-from offhighway.multibody.tires import COL, MODE_DYNAMIC, MODE_VERTICAL, N_OUT, WheelTire, ramp_weights, wheel_forces
+from offhighway.multibody.tires import COL, MODE_DYNAMIC, MODE_VERTICAL, N_OUT, ramp_weights
+from tests.multibody.reference_chain import WheelTire, wheel_forces
 from offhighway.multibody.euler_parameters import g_matrices as _ep_G
 from offhighway.multibody.vehicle_sim import VehicleSimulation
 from offhighway.road import FlatRoad
@@ -49,8 +50,8 @@ def _state_with_slip(sim, v=5.0, spin_factor=(1.03, 0.98, 1.02, 0.97), yaw_rate=
 
 def test_compiled_chain_matches_the_python_reference(settled):
     """At steady state (transient slips = steady-state slips) the compiled per-step chain
-    (shared tyre_on_grid on the road grid) gives the wrench of the independent Python chain
-    (Tire.contact point model, Tire.vertical_force, wheel_contact slips, MF kernel) on the same
+    (shared tire_on_grid on the road grid) gives the wrench of the independent Python chain
+    (Tire.contact point model, Tire.vertical_force, wheel.geometry slips, MF kernel) on the same
     wheel states: forces within 0.5 % of the vertical load, slips within 1e-6 (the lateral
     state is tan(alpha), 7e-5 above alpha = 0.06 rad: inside the force tolerance)."""
     sim = settled

@@ -13,7 +13,7 @@ import offhighway as oh
 from offhighway.errors import InvalidValueError
 from offhighway.realtime import (DEFAULT_METHOD, DEFAULT_STEP, StepDivergedError, prepare, run_paced,
                                  simulate_batch, simulate_rt, vary_vehicle)
-from offhighway.realtime.batch import apply_tyre_changes
+from offhighway.realtime.batch import apply_tire_changes
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -51,7 +51,7 @@ def test_batch_variants_are_bit_equal_to_single_runs(tractor):
     for changes, res in zip(variants, batch):
         veh = vary_vehicle(tractor, changes)
         setup = prepare(veh, man)
-        apply_tyre_changes(setup.p, changes)
+        apply_tire_changes(setup.p, changes)
         single = simulate_rt(veh, man, duration=1.0, setup=setup)
         for name in single.names():
             assert np.array_equal(single[name], res[name]), (changes, name)

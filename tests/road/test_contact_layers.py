@@ -9,7 +9,7 @@ import pytest
 
 import offhighway as oh
 from offhighway.road.grid import RoadGrid, contact_layers, sample_road
-from offhighway.wheel.tyre_on_road import vehicle_contact_layers
+from offhighway.wheel.tire_on_road import vehicle_contact_layers
 from offhighway.road import bump
 from offhighway.road.base import Road
 from offhighway.tire import load_tire

@@ -111,7 +111,8 @@ class Poses:
 
 
 class BenchSolver(Protocol):
-    """A solver the bench can drive: the hardpoint solver here, later the multibody model."""
+    """A solver the bench can drive: the hardpoint solver here, the multibody model's bench
+    (``offhighway.multibody.bench.MultibodyBenchSolver``)."""
 
     name: str
 
@@ -145,8 +146,22 @@ class HardpointSolver:
                      damper_rate=(lp - lm) / (2 * h), closure=sol.closure)
 
 
-#: solver name -> class (the multibody model adds itself here)
-SOLVERS: dict[str, type] = {HardpointSolver.name: HardpointSolver}
+#: solver name -> class, or ``"module:class"`` of a solver in a package above this one (loaded when
+#: asked for: the kinematics package does not import the vehicle models)
+SOLVERS: dict[str, type | str] = {HardpointSolver.name: HardpointSolver,
+                                  "multibody": "offhighway.multibody.bench:MultibodyBenchSolver"}
+
+
+def bench_solver(name: str) -> BenchSolver:
+    """A new solver of :data:`SOLVERS` by name; a typed error naming the known ones otherwise."""
+    if name not in SOLVERS:
+        raise InvalidValueError("<argument>", "solver", name, f"one of {sorted(SOLVERS)}")
+    cls = SOLVERS[name]
+    if isinstance(cls, str):
+        import importlib
+        module, attr = cls.split(":")
+        cls = getattr(importlib.import_module(module), attr)
+    return cls()
 
 
 # ---------------------------------------------------------------------------------------
@@ -332,12 +347,12 @@ def kc_tables(vehicle, travel=None, rack=None, *, solver: BenchSolver | str | No
     if solver is None:
         solver = HardpointSolver()
     elif isinstance(solver, str):
-        solver = SOLVERS[solver]()
+        solver = bench_solver(solver)
     T, Rk = np.meshgrid(tg, rg, indexing="ij")
     m, n = T.shape
     tables: dict[str, dict[str, np.ndarray]] = {}
     closure = 0.0
-    zt, zr = np.zeros(m), np.zeros(n)
+    zr = np.zeros(n)
     bounce, roll, steer = {}, {}, {}
     for side in sides:
         p = solver.poses(vehicle, side, T.ravel(), Rk.ravel())

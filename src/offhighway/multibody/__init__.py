@@ -14,8 +14,8 @@ See ``docs/multibody.md``.
 """
 from .bench import BenchResult, kc_bench
 from .model import MultibodyModel, StrutLaw
-from .simulate import DEFAULT_STEP, simulate_mb
+from .simulate import DEFAULT_STEP, MultibodyRun, simulate_mb
 from .vehicle_sim import VehicleSimulation
 
-__all__ = ["MultibodyModel", "StrutLaw", "kc_bench", "BenchResult", "VehicleSimulation", "simulate_mb",
+__all__ = ["MultibodyModel", "StrutLaw", "kc_bench", "BenchResult", "VehicleSimulation", "MultibodyRun", "simulate_mb",
            "DEFAULT_STEP"]

@@ -7,16 +7,9 @@ Structure (see ``docs/multibody.md``)::
     steer_rod = steering-cylinder through-rod, generic joint to the chassis with all
                 six axes locked and the translation along ``steering.axis`` prescribed
                 (rheonomic offset = rack travel from the driver)
-    per front side:
-      wishbone_up   revolute to the chassis about C2->C1
-      wishbone_low  revolute to the chassis about E2->E1
-      upright       spherical to wishbone_up at K, spherical to wishbone_low at D
-      wheel         revolute to the upright about W->A (spin axis)
-      tie_rod       spherical to the upright at M, universal (spin about M-N locked)
-                    to the steer rod at N -- one constraint less than 2 spherical
-                    joints would give, so no free spin of the rod
-      strut         force element R1 (lower wishbone) - R2 (chassis) from the vehicle's
-                    spring and damper laws (replaceable by any ``strut`` object)
+    per front side: the corner of the vehicle's ``front_suspension.type``, built by its
+                template in :mod:`.corners` (double wishbone or McPherson strut: arms/strut,
+                upright, wheel on its revolute, tie rod, the strut force element)
     rear wheels: revolute to the chassis about the y axis at the rear wheel centres.
 
 Frames: the Exudyn inertial frame is ISO 8855 (x forward, y left, z up) and coincides
@@ -26,14 +19,18 @@ reference rotation = identity, so the vehicle file's inertia tensors (about the 
 chassis axes) go in unchanged.  Bodies use Euler-parameter nodes (one algebraic
 normalisation equation each).
 
+Every joint between two bodies is created through :meth:`MultibodyModel.revolute`,
+:meth:`~MultibodyModel.spherical`, :meth:`~MultibodyModel.universal` or
+:meth:`~MultibodyModel.prismatic`, which register its independent residual check
+(:class:`~.parts.JointCheck`): :meth:`MultibodyModel.constraint_residuals` and the compiled
+per-step check (:meth:`MultibodyModel.residual_table`, :func:`joint_residuals`) read that one list.
+
 External forces on the wheels (tyres, drive and brake torques) are written into Exudyn
 loads by one Python ``PreNewtonResidualUserFunction`` per residual evaluation
 (:mod:`offhighway.multibody.tires`); their vertical stiffness enters the Newton
 Jacobian through a ``SystemJacobianUserFunction``.
 """
 from __future__ import annotations
-
-from dataclasses import dataclass, field
 
 import math
 
@@ -44,64 +41,15 @@ from exudyn.utilities import RigidBodyInertia
 from .._numba import njit
 from ..errors import GeometryError
 from ..vehicle.equilibrium import combine
+from .corners import corner_template
 from .euler_parameters import rotation_matrix
+from .parts import CORNERS, FRONT_CORNERS, REAR_CORNERS, SIDES, BodyInfo, Corner, JointCheck, mirror_body, unit
 
-MIRROR = np.array([1.0, -1.0, 1.0])
-SIDES = ("left", "right")
-FRONT_CORNERS = {"left": "fl", "right": "fr"}
-REAR_CORNERS = {"left": "rl", "right": "rr"}
-CORNERS = ("fl", "fr", "rl", "rr")
+__all__ = ["MultibodyModel", "StrutLaw", "joint_residuals", "BodyInfo", "Corner", "JointCheck",
+           "CORNERS", "FRONT_CORNERS", "REAR_CORNERS", "SIDES"]
 
-
-def unit(v) -> np.ndarray:
-    v = np.asarray(v, dtype=float)
-    return v / np.linalg.norm(v)
-
-
-def frame_with_axis(axis, index: int = 2) -> np.ndarray:
-    """A rotation matrix whose column ``index`` is the unit vector ``axis``."""
-    a = unit(axis)
-    helper = np.array([1.0, 0.0, 0.0]) if abs(a[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-    b = unit(np.cross(a, helper))
-    c = np.cross(a, b)
-    cols = [None, None, None]
-    cols[index] = a
-    cols[(index + 1) % 3] = b
-    cols[(index + 2) % 3] = c
-    return np.column_stack(cols)
-
-
-def _mirror_body(mass, cog, inertia):
-    M = np.diag(MIRROR)
-    return mass, np.asarray(cog) * MIRROR, M @ np.asarray(inertia) @ M
-
-
-@dataclass
-class BodyInfo:
-    """An Exudyn body of the model: its indices and the design CoG (chassis frame)."""
-
-    name: str
-    obj: int
-    node: int
-    mass: float
-    cog: np.ndarray
-    inertia: np.ndarray
-    ode2: int = -1          # first ODE2 coordinate index of the node (set after Assemble)
-
-
-@dataclass
-class Corner:
-    """Per-wheel bookkeeping."""
-
-    name: str               # fl, fr, rl, rr
-    side: str
-    front: bool
-    wheel: BodyInfo
-    carrier: BodyInfo       # upright (front) or chassis (rear)
-    A0: np.ndarray          # design wheel centre (chassis frame)
-    axis0: np.ndarray       # design spin axis, unit, pointing left (+y): forward rolling = + rotation
-    hp: dict = field(default_factory=dict)
-    loads: dict = field(default_factory=dict)
+#: equations of the Exudyn joint types without a ``constrainedAxes`` list
+JOINT_EQUATIONS = {"JointRevoluteZ": 5, "JointPrismaticX": 5}
 
 
 class StrutLaw:
@@ -136,6 +84,7 @@ class MultibodyModel:
     def __init__(self, vehicle, *, strut=None, strut_impl: str = "auto", bench: bool = False,
                  gravity: bool = True, fix_chassis: bool = False):
         self.vehicle = vehicle
+        self.corner_template = corner_template(vehicle)   # the front-corner builder of its suspension type
         self.bench = bench
         self.fix_chassis = fix_chassis or bench
         self.strut = strut if strut is not None else StrutLaw(vehicle.front_suspension.spring,
@@ -156,6 +105,7 @@ class MultibodyModel:
         self.corners: dict[str, Corner] = {}
         self.joints: dict[str, int] = {}
         self.struts: dict[str, int] = {}
+        self.checks: list[JointCheck] = []   # every two-body joint's residual check, in build order
         self.rack = 0.0                       # prescribed rack travel [m] (steer rod along steering.axis)
         self.rack_fn = None                   # optional callable t -> rack (overrides self.rack)
         self.travel = {"left": 0.0, "right": 0.0}  # bench only
@@ -166,7 +116,8 @@ class MultibodyModel:
         self._check_assembly()
 
     # ------------------------------------------------------------------ build
-    def _body(self, name, mass, cog, inertia):
+    def add_body(self, name, mass, cog, inertia) -> BodyInfo:
+        """A rigid body with its node at ``cog`` (chassis frame) and the inertia about the CoG."""
         inert = RigidBodyInertia(mass=float(mass), inertiaTensor=np.asarray(inertia, dtype=float),
                                  com=[0.0, 0.0, 0.0])
         res = self.mbs.CreateRigidBody(name=name, referencePosition=np.asarray(cog, dtype=float).tolist(),
@@ -177,6 +128,42 @@ class MultibodyModel:
         self.bodies[name] = info
         return info
 
+    def side_body(self, key, side):
+        """(mass, CoG, inertia) of the vehicle body ``key`` (given for the left) on ``side``."""
+        body = self.vehicle.bodies[key]
+        if side == "left":
+            return body.mass, body.cog, body.inertia
+        return mirror_body(body.mass, body.cog, body.inertia)
+
+    # joints between two bodies, each with its residual check (design points, chassis frame)
+    def revolute(self, name, a: BodyInfo, b: BodyInfo, position, axis, check_points):
+        """Revolute joint about ``axis`` through ``position``; checked at ``check_points`` (two points
+        of the axis: their distance is the axis misalignment times the lever)."""
+        self.joints[name] = self.mbs.CreateRevoluteJoint(itemNumbers=[a.obj, b.obj], position=position.tolist(),
+                                                         axis=axis.tolist(), show=False)
+        self.checks.append(JointCheck(name, a, b, tuple(check_points)))
+
+    def spherical(self, name, a: BodyInfo, b: BodyInfo, position):
+        self.joints[name] = self.mbs.CreateSphericalJoint(itemNumbers=[a.obj, b.obj], position=position.tolist(),
+                                                          show=False)
+        self.checks.append(JointCheck(name, a, b, (position,)))
+
+    def universal(self, name, a: BodyInfo, b: BodyInfo, position, frame):
+        """Universal joint at ``position``: rotation about ``frame``'s z locked, about x (on ``a``)
+        and y (on ``b``) free; checked at the joint point."""
+        self.joints[name] = self.mbs.CreateGenericJoint(itemNumbers=[a.obj, b.obj], position=position.tolist(),
+                                                        rotationMatrixAxes=frame,
+                                                        constrainedAxes=[1, 1, 1, 0, 0, 1], show=False)
+        self.checks.append(JointCheck(name, a, b, (position,)))
+
+    def prismatic(self, name, a: BodyInfo, b: BodyInfo, position, axis, check_points):
+        """Prismatic joint: ``b`` slides on ``a`` along ``axis`` (unit, fixed to ``a``) through
+        ``position``, rotation locked; checked by the lateral gap at ``check_points`` (two on the
+        axis for its alignment, one off it for the locked rotation)."""
+        self.joints[name] = self.mbs.CreatePrismaticJoint(itemNumbers=[a.obj, b.obj], position=position.tolist(),
+                                                          axis=axis.tolist(), show=False)
+        self.checks.append(JointCheck(name, a, b, tuple(check_points), axis=np.asarray(axis, dtype=float)))
+
     def _build(self):
         veh, mbs = self.vehicle, self.mbs
         b = veh.bodies
@@ -185,16 +172,16 @@ class MultibodyModel:
         parts = [(b["sprung"].mass, b["sprung"].cog, b["sprung"].inertia),
                  (b["axle"].mass, b["axle"].cog, b["axle"].inertia),
                  (b["strut_r"].mass, b["strut_r"].cog, b["strut_r"].inertia),
-                 _mirror_body(b["strut_r"].mass, b["strut_r"].cog, b["strut_r"].inertia)]
+                 mirror_body(b["strut_r"].mass, b["strut_r"].cog, b["strut_r"].inertia)]
         m, cog, inertia = combine(parts)
-        ch = self._body("chassis", m, cog, inertia)
+        ch = self.add_body("chassis", m, cog, inertia)
         self.chassis = ch
         if self.fix_chassis:
             self.joints["chassis_fix"] = mbs.CreateGenericJoint(
                 itemNumbers=[self.ground, ch.obj], position=cog.tolist(), constrainedAxes=[1] * 6, show=False)
         # steering-cylinder rod, prescribed along steering.axis
         sc = b["steer_cyl"]
-        rod = self._body("steer_rod", sc.mass, sc.cog, sc.inertia)
+        rod = self.add_body("steer_rod", sc.mass, sc.cog, sc.inertia)
         self.steer_axis = unit(veh.steering.axis)
         ax = self.steer_axis
 
@@ -219,102 +206,21 @@ class MultibodyModel:
             itemNumbers=[ch.obj, rod.obj], position=sc.cog.tolist(),
             constrainedAxes=[1] * 6, offsetUserFunction=rack_offset, show=False)
         for side in SIDES:
-            self._build_front(side, rod)
+            corner = self.corner_template(self, side, rod).build()
+            self.corners[corner.name] = corner
         if not self.bench:
             for side in SIDES:
                 self._build_rear(side)
 
-    def _side_body(self, key, side):
-        body = self.vehicle.bodies[key]
-        if side == "left":
-            return body.mass, body.cog, body.inertia
-        return _mirror_body(body.mass, body.cog, body.inertia)
-
-    def _build_front(self, side, rod):
-        veh, mbs = self.vehicle, self.mbs
-        hp = {k: np.asarray(v, dtype=float) for k, v in veh.hardpoints_side(side).items()}
-        tag = FRONT_CORNERS[side]
-        ch = self.chassis
-        up = self._body(f"wishbone_up_{tag}", *self._side_body("wishbone_up", side))
-        low = self._body(f"wishbone_low_{tag}", *self._side_body("wishbone_low", side))
-        upr = self._body(f"upright_{tag}", *self._side_body("strut_f", side))
-        tie = self._body(f"tie_rod_{tag}", *self._side_body("steer_link", side))
-        J = self.joints
-        J[f"rev_up_{tag}"] = mbs.CreateRevoluteJoint(itemNumbers=[ch.obj, up.obj], position=hp["C1"].tolist(),
-                                                     axis=unit(hp["C1"] - hp["C2"]).tolist(), show=False)
-        J[f"rev_low_{tag}"] = mbs.CreateRevoluteJoint(itemNumbers=[ch.obj, low.obj], position=hp["E1"].tolist(),
-                                                      axis=unit(hp["E1"] - hp["E2"]).tolist(), show=False)
-        J[f"sph_K_{tag}"] = mbs.CreateSphericalJoint(itemNumbers=[up.obj, upr.obj], position=hp["K"].tolist(),
-                                                     show=False)
-        J[f"sph_D_{tag}"] = mbs.CreateSphericalJoint(itemNumbers=[low.obj, upr.obj], position=hp["D"].tolist(),
-                                                     show=False)
-        J[f"sph_M_{tag}"] = mbs.CreateSphericalJoint(itemNumbers=[upr.obj, tie.obj], position=hp["M"].tolist(),
-                                                     show=False)
-        # universal joint at N: frame z along the rod; x (on the steer rod) and y (on the tie rod) free
-        J[f"univ_N_{tag}"] = mbs.CreateGenericJoint(itemNumbers=[rod.obj, tie.obj], position=hp["N"].tolist(),
-                                                    rotationMatrixAxes=frame_with_axis(hp["M"] - hp["N"], 2),
-                                                    constrainedAxes=[1, 1, 1, 0, 0, 1], show=False)
-        axis_left = unit(hp["A"] - hp["W"]) * (1.0 if side == "left" else -1.0)
-        if self.bench:
-            # travel: wheel-centre z of the upright point A relative to the (fixed) chassis, prescribed
-            def travel_offset(mbs_, t, itemNumber, par, side=side):
-                return [0.0, 0.0, self.travel[side], 0.0, 0.0, 0.0]
-            setattr(self, f"_travel_offset_{side}", travel_offset)
-            J[f"travel_{tag}"] = mbs.CreateGenericJoint(itemNumbers=[self.ground, upr.obj], position=hp["A"].tolist(),
-                                                        constrainedAxes=[0, 0, 1, 0, 0, 0],
-                                                        offsetUserFunction=travel_offset, show=False)
-            wheel = None
-        else:
-            wheel = self._body(f"wheel_{tag}", *self._side_body("wheel_f", side))
-            J[f"rev_wheel_{tag}"] = mbs.CreateRevoluteJoint(itemNumbers=[upr.obj, wheel.obj],
-                                                            position=hp["A"].tolist(),
-                                                            axis=axis_left.tolist(), show=False)
-        # strut R1 (lower wishbone) - R2 (chassis / axle housing)
-        self.struts[tag] = self._strut(low, ch, hp["R1"], hp["R2"], tag)
-        self.corners[tag] = Corner(tag, side, True, wheel, upr, hp["A"].copy(), axis_left, hp)
-
-    def _strut(self, low, ch, R1, R2, tag):
-        mbs = self.mbs
-        L0 = float(np.linalg.norm(R2 - R1))
-        fs = self.vehicle.front_suspension
-        kw = dict(itemNumbers=[low.obj, ch.obj], localPosition0=(R1 - low.cog).tolist(),
-                  localPosition1=(R2 - ch.cog).tolist(), referenceLength=L0, show=False)
-        if self.strut_impl == "native":
-            # Exudyn: tension force = k (L - L0) + d L_t + force; the vehicle's law:
-            # compression = F0 + k (L0 - L) - c L_t  ->  force = -F0
-            return mbs.CreateSpringDamper(stiffness=fs.spring.rate, damping=fs.damper.coefficient,
-                                          force=-fs.spring.force_at_design, **kw)
-        if self.strut_impl == "python":
-            law = self.strut
-
-            def strut_force(mbs_, t, itemNumber, deltaL, deltaL_t, stiffness, damping, force, L0=L0):
-                return -float(law.force(L0 + deltaL, deltaL_t))
-
-            setattr(self, f"_strut_fn_{tag}", strut_force)
-            return mbs.CreateSpringDamper(springForceUserFunction=strut_force, **kw)
-        if self.strut_impl == "symbolic":
-            from exudyn.advancedUtilities import CreateSymbolicUserFunction
-            k, c, F0 = fs.spring.rate, fs.damper.coefficient, fs.spring.force_at_design
-
-            def sym_force(mbs_, t, itemNumber, deltaL, deltaL_t, stiffness, damping, force):
-                return k * deltaL + c * deltaL_t - F0
-
-            uf = CreateSymbolicUserFunction(mbs, sym_force, "springForceUserFunction",
-                                            itemTypeName="ObjectConnectorSpringDamper")
-            self.__dict__.setdefault("_sym_ufs", []).append(uf)   # keep the expression tree alive
-            return mbs.CreateSpringDamper(springForceUserFunction=uf, **kw)
-        raise ValueError(f"strut_impl must be 'auto', 'native', 'python' or 'symbolic', not {self.strut_impl!r}")
-
     def _build_rear(self, side):
-        veh, mbs = self.vehicle, self.mbs
+        veh = self.vehicle
         tag = REAR_CORNERS[side]
         s = 1.0 if side == "left" else -1.0
         A = np.array([-veh.geometry["w"], s * veh.geometry["track_r"] / 2, veh.rear_wheel_center_z])
-        wheel = self._body(f"wheel_{tag}", *self._side_body("wheel_r", side))
-        self.joints[f"rev_wheel_{tag}"] = mbs.CreateRevoluteJoint(itemNumbers=[self.chassis.obj, wheel.obj],
-                                                                  position=A.tolist(), axis=[0.0, 1.0, 0.0],
-                                                                  show=False)
-        self.corners[tag] = Corner(tag, side, False, wheel, self.chassis, A, np.array([0.0, 1.0, 0.0]), {})
+        wheel = self.add_body(f"wheel_{tag}", *self.side_body("wheel_r", side))
+        y = np.array([0.0, 1.0, 0.0])
+        self.revolute(f"rev_wheel_{tag}", self.chassis, wheel, A, y, (A, A - 0.5 * y))
+        self.corners[tag] = Corner(tag, side, False, wheel, self.chassis, A, y.copy(), {})
 
     # ------------------------------------------------------------------ checks and counts
     def _check_assembly(self):
@@ -332,8 +238,8 @@ class MultibodyModel:
         for name, j in self.joints.items():
             d = self.mbs.GetObject(j)
             typ = d["objectType"]
-            if typ == "JointRevoluteZ":
-                out[name] = 5
+            if typ in JOINT_EQUATIONS:
+                out[name] = JOINT_EQUATIONS[typ]
             elif "constrainedAxes" in d:
                 out[name] = int(sum(d["constrainedAxes"]))
             else:  # pragma: no cover
@@ -367,38 +273,24 @@ class MultibodyModel:
         return p + R @ (np.asarray(design_point, dtype=float) - body.cog)
 
     def constraint_residuals(self, config=exu.ConfigurationType.Current) -> dict[str, float]:
-        """Independent check of every joint [m]: distance between the two bodies' copies of each
-        joint point, plus the axis misalignment of revolute joints times 1 m and the universal
-        joint's cross-axis error times the tie-rod length (rad*m -> m)."""
+        """Independent check of every joint [m] (:attr:`checks`): the largest distance between the
+        two bodies' copies of the joint's points -- for a revolute joint two points of its axis
+        (axis misalignment x lever), for the universal joint its centre, for a prismatic joint the
+        gap lateral to the sliding axis -- and the steering rod's offset from its axis."""
         out = {}
-        B = self.bodies
-        pt = lambda b, P: self.point(b, P, config)  # noqa: E731
-        rot = lambda b: self.node_pose(b, config)[1]  # noqa: E731
-        ch = self.chassis
-        for side in SIDES:
-            tag = FRONT_CORNERS[side]
-            c = self.corners[tag]
-            hp = c.hp
-            up, low, upr, tie = (B[f"wishbone_up_{tag}"], B[f"wishbone_low_{tag}"], B[f"upright_{tag}"],
-                                 B[f"tie_rod_{tag}"])
-            for name, b0, b1, P, Q in ((f"rev_up_{tag}", ch, up, hp["C1"], hp["C2"]),
-                                       (f"rev_low_{tag}", ch, low, hp["E1"], hp["E2"])):
-                out[name] = max(np.linalg.norm(pt(b0, P) - pt(b1, P)), np.linalg.norm(pt(b0, Q) - pt(b1, Q)))
-            out[f"sph_K_{tag}"] = float(np.linalg.norm(pt(up, hp["K"]) - pt(upr, hp["K"])))
-            out[f"sph_D_{tag}"] = float(np.linalg.norm(pt(low, hp["D"]) - pt(upr, hp["D"])))
-            out[f"sph_M_{tag}"] = float(np.linalg.norm(pt(upr, hp["M"]) - pt(tie, hp["M"])))
-            out[f"univ_N_{tag}"] = float(np.linalg.norm(pt(B["steer_rod"], hp["N"]) - pt(tie, hp["N"])))
-            if c.wheel is not None:
-                out[f"rev_wheel_{tag}"] = max(np.linalg.norm(pt(upr, hp["A"]) - pt(c.wheel, hp["A"])),
-                                              np.linalg.norm(pt(upr, hp["W"]) - pt(c.wheel, hp["W"])))
-        for tag in ("rl", "rr"):
-            c = self.corners.get(tag)
-            if c is None:
-                continue
-            A, W = c.A0, c.A0 - np.array([0.0, 0.5, 0.0])
-            out[f"rev_wheel_{tag}"] = max(np.linalg.norm(pt(ch, A) - pt(c.wheel, A)),
-                                          np.linalg.norm(pt(ch, W) - pt(c.wheel, W)))
+        for c in self.checks:
+            Ra = self.node_pose(c.a, config)[1] if c.axis is not None else None
+            worst = 0.0
+            for P in c.points:
+                d = self.point(c.a, P, config) - self.point(c.b, P, config)
+                if Ra is not None:
+                    u = Ra @ c.axis
+                    d = d - u * float(d @ u)
+                worst = max(worst, float(np.linalg.norm(d)))
+            out[c.name] = worst
         # the steer rod: on its axis through the design point, not rotated
+        B = self.bodies
+        ch = self.chassis
         rod = B["steer_rod"]
         pr, Rr = self.node_pose(rod, config)
         pc, Rc = self.node_pose(ch, config)
@@ -409,41 +301,19 @@ class MultibodyModel:
 
     def residual_table(self):
         """The joint checks of :meth:`constraint_residuals` as arrays for the compiled
-        :func:`joint_residuals`: per joint point, (joint id, ODE2 index of body a, of body b,
-        point - CoG of a, of b, design axes); the steer rod separately.  Returns (names, table)."""
+        :func:`joint_residuals`: per joint point a row (joint id, ODE2 index of body a, of body b,
+        point - CoG of a (3), of b (3), sliding axis fixed to a (3; zero = no sliding)); the steer
+        rod separately.  Returns (names, table, steer-rod info)."""
         names, rows = [], []
-        B = self.bodies
-        ch = self.chassis
-
-        def add(name, b0, b1, *points):
-            if name not in names:
-                names.append(name)
-            j = names.index(name)
-            for P in points:
+        for j, c in enumerate(self.checks):
+            names.append(c.name)
+            axis = np.zeros(3) if c.axis is None else c.axis
+            for P in c.points:
                 P = np.asarray(P, dtype=float)
-                rows.append((j, b0.ode2, b1.ode2, *(P - b0.cog), *(P - b1.cog)))
-
-        for side in SIDES:
-            tag = FRONT_CORNERS[side]
-            c = self.corners[tag]
-            hp = c.hp
-            up, low, upr, tie = (B[f"wishbone_up_{tag}"], B[f"wishbone_low_{tag}"], B[f"upright_{tag}"],
-                                 B[f"tie_rod_{tag}"])
-            add(f"rev_up_{tag}", ch, up, hp["C1"], hp["C2"])
-            add(f"rev_low_{tag}", ch, low, hp["E1"], hp["E2"])
-            add(f"sph_K_{tag}", up, upr, hp["K"])
-            add(f"sph_D_{tag}", low, upr, hp["D"])
-            add(f"sph_M_{tag}", upr, tie, hp["M"])
-            add(f"univ_N_{tag}", B["steer_rod"], tie, hp["N"])
-            if c.wheel is not None:
-                add(f"rev_wheel_{tag}", upr, c.wheel, hp["A"], hp["W"])
-        for tag in ("rl", "rr"):
-            c = self.corners.get(tag)
-            if c is not None:
-                add(f"rev_wheel_{tag}", ch, c.wheel, c.A0, c.A0 - np.array([0.0, 0.5, 0.0]))
+                rows.append((j, c.a.ode2, c.b.ode2, *(P - c.a.cog), *(P - c.b.cog), *axis))
         names.append("steer_rod")
         tab = np.array(rows, dtype=float)
-        rod = B["steer_rod"]
+        ch, rod = self.chassis, self.bodies["steer_rod"]
         rod_info = (ch.ode2, rod.ode2, rod.cog - ch.cog, self.steer_axis.copy())
         return names, tab, rod_info
 
@@ -468,30 +338,40 @@ class MultibodyModel:
         return float(self.local_in_chassis(A, config)[2] - c.A0[2])
 
     def strut_length(self, tag, config=exu.ConfigurationType.Current) -> float:
-        c = self.corners[tag]
-        low = self.bodies[f"wishbone_low_{tag}"]
-        return float(np.linalg.norm(self.point(low, c.hp["R1"], config) - self.chassis_point(c.hp["R2"], config)))
+        """Length [m] of the front strut ``tag`` between its force-element ends (|R2 - R1|)."""
+        (b1, P1), (b2, P2) = self.corners[tag].damper
+        return float(np.linalg.norm(self.point(b1, P1, config) - self.point(b2, P2, config)))
 
 
 @njit(cache=True)
 def joint_residuals(q, tab, n_joints, ich, irod, d0, axis, res):
     """Compiled :meth:`MultibodyModel.constraint_residuals` at total coordinates ``q``: per joint
-    the largest distance between the two bodies' copies of its points [m] into ``res``
+    the largest distance between the two bodies' copies of its points [m] (lateral to the sliding
+    axis for a prismatic joint) into ``res``
     (``n_joints`` + 1 entries, the last the steer rod's lateral offset / rotation error)."""
     for j in range(n_joints + 1):
         res[j] = 0.0
+    gap = np.empty(3)
+    u = np.empty(3)
     for k in range(tab.shape[0]):
         j = int(tab[k, 0])
         ia = int(tab[k, 1])
         ib = int(tab[k, 2])
         Ra = rotation_matrix(q, ia + 3)
         Rb = rotation_matrix(q, ib + 3)
-        d2 = 0.0
         for c in range(3):
             pa = q[ia + c] + Ra[c, 0] * tab[k, 3] + Ra[c, 1] * tab[k, 4] + Ra[c, 2] * tab[k, 5]
             pb = q[ib + c] + Rb[c, 0] * tab[k, 6] + Rb[c, 1] * tab[k, 7] + Rb[c, 2] * tab[k, 8]
-            d2 += (pa - pb) ** 2
-        d = math.sqrt(d2)
+            gap[c] = pa - pb
+        if tab[k, 9] != 0.0 or tab[k, 10] != 0.0 or tab[k, 11] != 0.0:
+            # sliding joint: drop the gap's component along the axis (fixed to body a)
+            along = 0.0
+            for c in range(3):
+                u[c] = Ra[c, 0] * tab[k, 9] + Ra[c, 1] * tab[k, 10] + Ra[c, 2] * tab[k, 11]
+                along += gap[c] * u[c]
+            for c in range(3):
+                gap[c] -= along * u[c]
+        d = math.sqrt(gap[0] ** 2 + gap[1] ** 2 + gap[2] ** 2)
         if d > res[j]:
             res[j] = d
     Rc = rotation_matrix(q, ich + 3)

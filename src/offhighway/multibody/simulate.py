@@ -39,7 +39,10 @@ import numpy as np
 
 from ..errors import InvalidValueError, SimulationError
 from ..maneuvers.corridor import road_grid
+from ..maneuvers.driver import P_RACKGAIN
+from ..maneuvers.schedule import post_histories, rack_hold
 from ..maneuvers.setup import DRIVER_PERIOD, make_driver
+from ..result import Result
 from .euler_parameters import g_matrices, rotation_matrices
 from .model import CORNERS, joint_residuals
 from .tires import COL, N_OUT
@@ -52,248 +55,248 @@ DEFAULT_STEP = 2e-3
 OUTPUT_PERIOD = 2e-3
 
 
-def _post_arrays(posts, times):
-    """Post lift [m] and its rate [m/s] (central difference, 10 us) under fl, fr, rl, rr at ``times``."""
-    z = np.zeros((len(times), 4))
-    v = np.zeros((len(times), 4))
-    if posts is None:
-        return z, v
-    d = 1e-5
-    for i, w in enumerate(CORNERS):
-        z[:, i] = np.asarray(posts.displacement(times, w), dtype=float) * np.ones_like(times)
-        v[:, i] = (np.asarray(posts.displacement(times + d, w), dtype=float)
-                   - np.asarray(posts.displacement(times - d, w), dtype=float)) / (2 * d) * np.ones_like(times)
-    return z, v
+class MultibodyRun:
+    """One maneuver on the multibody model, prepared by the constructor and run by :meth:`run`
+    (see the module docstring for the sequence and the options)."""
 
+    def __init__(self, vehicle, maneuver, *, step: float = DEFAULT_STEP, duration: float | None = None,
+                 spectral_radius: float = 0.8, tire_mode=None, strut_impl: str = "auto",
+                 output_period: float | None = None, check_residuals: bool = True, residual_tol: float = 1e-8,
+                 driver=None, verbose: bool = False, newton_tol: float = 1e-7, modified_newton: bool = True,
+                 road_dx: float | None = None, kc=None, grid=None, newton_options: dict | None = None):
+        if not (step > 0 and math.isfinite(step)):
+            raise InvalidValueError("<argument>", "step", step, "the time step must be > 0 s")
+        T_end = float(maneuver.duration if duration is None else duration)
+        if not T_end > 0:
+            raise InvalidValueError("<argument>", "duration", T_end, "must be > 0 s")
+        x0, y0, yaw0 = (tuple(maneuver.start) + (0.0, 0.0, 0.0))[:3]
+        if abs(yaw0) > 1e-12:
+            raise InvalidValueError(f"maneuver {maneuver.name!r}", "start.yaw", yaw0,
+                                    "the multibody model starts heading along +x (yaw 0)")
+        self.cpu0, self.wall0 = time.process_time(), time.perf_counter()
+        self.vehicle, self.maneuver, self.step = vehicle, maneuver, float(step)
+        self.offset = (x0, y0)
+        self.spectral_radius, self.verbose = spectral_radius, verbose
+        self.check_residuals, self.residual_tol = check_residuals, residual_tol
+        self.newton = dict(tol=newton_tol, modified=modified_newton, options=newton_options or {})
+        self.grid = road_grid(vehicle, maneuver, dx=road_dx, clip_to_extent=True) if grid is None else grid
+        combined = True if tire_mode is None else (tire_mode == "combined")
+        self.sim = sim = VehicleSimulation(vehicle, self.grid, step=step, shift=(x0, y0), strut_impl=strut_impl,
+                                           combined=combined)
+        self.model, self.mbs = sim.model, sim.mbs
+        sim.settle()
+        sim.set_initial_speed(float(maneuver.initial_speed))
+        self.driver = make_driver(vehicle, maneuver, kc=kc) if driver is None else driver
+        self.driver.reset()
+        self.n_steps = int(round(T_end / step))
+        self.ctrl_every = max(1, int(round(DRIVER_PERIOD / step)))
+        self.out_every = max(1, int(round((OUTPUT_PERIOD if output_period is None else output_period) / step)))
+        self.post_z, self.post_v = post_histories(maneuver.posts, np.arange(self.n_steps + 2) * step)
+        sim.post[:], sim.vpost[:] = self.post_z[0], self.post_v[0]
+        ch = self.model.chassis
+        self.ref_local = np.asarray(vehicle.bodies["sprung"].cog, dtype=float) - ch.cog
+        self.joint_names, self.joint_table, self.rod = self.model.residual_table()
+        self.res_buf = np.zeros(len(self.joint_names))
+        n_out = self.n_steps // self.out_every + 1
+        n_coord = sim.n_ode2
+        self.rec = {"t": np.zeros(n_out), "q": np.zeros((n_out, n_coord)), "qt": np.zeros((n_out, n_coord)),
+                    "qtt": np.zeros((n_out, n_coord)), "tyres": np.zeros((n_out, 4, N_OUT)),
+                    "driver": np.zeros((n_out, 4))}
+        self.worst = {"r": 0.0, "name": None}
+        # the driver's last sample: the rack's first-order hold from rack_prev at t_s to rack
+        self.cmd = {"rack": 0.0, "rack_prev": 0.0, "t_s": -1.0, "target": self.driver.target_speed(0.0)}
+        self.k = 0
+        self.j = 0
+        self.first = (0.0, 0.0, 0.0)
+        self.model.rack_fn = self.rack
 
-def simulate_mb(vehicle, maneuver, *, step: float = DEFAULT_STEP, duration: float | None = None,
-                spectral_radius: float = 0.8, tire_mode=None, strut_impl: str = "auto",
-                output_period: float | None = None, check_residuals: bool = True, residual_tol: float = 1e-8,
-                driver=None, verbose: bool = False, newton_tol: float = 1e-7, modified_newton: bool = True,
-                road_dx: float | None = None, kc=None, grid=None, newton_options: dict | None = None):
-    """Run ``maneuver`` on the multibody model of ``vehicle``; returns a :class:`~offhighway.result.Result`
-    with every standard channel (see the module docstring for the options)."""
-    if not (step > 0 and math.isfinite(step)):
-        raise InvalidValueError("<argument>", "step", step, "the time step must be > 0 s")
-    T_end = float(maneuver.duration if duration is None else duration)
-    if not T_end > 0:
-        raise InvalidValueError("<argument>", "duration", T_end, "must be > 0 s")
-    x0, y0, yaw0 = (tuple(maneuver.start) + (0.0, 0.0, 0.0))[:3]
-    if abs(yaw0) > 1e-12:
-        raise InvalidValueError(f"maneuver {maneuver.name!r}", "start.yaw", yaw0,
-                                "the multibody model starts heading along +x (yaw 0)")
-    cpu0 = time.process_time()
-    wall0 = time.perf_counter()
-    if grid is None:
-        grid = road_grid(vehicle, maneuver, dx=road_dx, clip_to_extent=True)
-    combined = None if tire_mode is None else (tire_mode == "combined")
-    sim = VehicleSimulation(vehicle, grid, step=step, shift=(x0, y0), strut_impl=strut_impl,
-                            combined=True if combined is None else combined)
-    model, mbs = sim.model, sim.mbs
-    sim.settle()
-    v0 = float(maneuver.initial_speed)
-    sim.set_initial_speed(v0)
-    if driver is None:
-        driver = make_driver(vehicle, maneuver, kc=kc)
-    driver.reset()
-    n_steps = int(round(T_end / step))
-    ctrl_every = max(1, int(round(DRIVER_PERIOD / step)))
-    out_every = max(1, int(round((OUTPUT_PERIOD if output_period is None else output_period) / step)))
-    t_steps = np.arange(n_steps + 2) * step
-    post_z, post_v = _post_arrays(maneuver.posts, t_steps)
-    sim.post[:], sim.vpost[:] = post_z[0], post_v[0]
+    # ------------------------------------------------------------------ inputs
+    def rack(self, t: float) -> float:
+        """Rack travel [m] at ``t`` [s]: the shared first-order hold over one driver period (a
+        step within one integration step would jerk the rack's mass)."""
+        c = self.cmd
+        return rack_hold(t, c["t_s"], c["rack_prev"], c["rack"], DRIVER_PERIOD)[0]
 
-    ch = model.chassis
-    ref_local = np.asarray(vehicle.bodies["sprung"].cog, dtype=float) - ch.cog
-    names, tab, (ich, irod, d0, axis) = model.residual_table()
-    n_joints = len(names) - 1
-    res_buf = np.zeros(n_joints + 1)
-    qref = sim.qref
-    n_out = n_steps // out_every + 1
-    n_coord = sim.n_ode2
-    rec_t = np.zeros(n_out)
-    rec_q = np.zeros((n_out, n_coord))
-    rec_qt = np.zeros((n_out, n_coord))
-    rec_qtt = np.zeros((n_out, n_coord))
-    rec_ty = np.zeros((n_out, 4, N_OUT))
-    rec_drv = np.zeros((n_out, 4))
-    worst = {"r": 0.0, "name": None}
-    cmd = {"rack": 0.0, "rack_prev": 0.0, "t_s": -1.0, "target": driver.target_speed(0.0)}
-    state = {"k": 0, "j": 0}
-    first = [0.0, 0.0, 0.0]
-
-    def rack_fn(t):
-        # first-order hold (both models): the rod travels from where it is to the new command
-        # over one driver period -- a step within one integration step would jerk the rack's mass
-        if t <= cmd["t_s"]:
-            return cmd["rack_prev"]
-        s = min((t - cmd["t_s"]) / DRIVER_PERIOD, 1.0)
-        return cmd["rack_prev"] + s * (cmd["rack"] - cmd["rack_prev"])
-
-    model.rack_fn = rack_fn
-
-    def driver_view():
-        sd = mbs.systemData
-        q = sd.GetODE2Coordinates() + qref
+    def driver_view(self):
+        """What the driver sees: (x, y) of the front-axle ground point, yaw, forward speed of the
+        chassis reference point (road frame)."""
+        sd = self.mbs.systemData
+        q = sd.GetODE2Coordinates() + self.sim.qref
         qt = sd.GetODE2Coordinates_t()
+        ch = self.model.chassis
         i = ch.ode2
         e = q[i + 3:i + 7]
         e = e / np.linalg.norm(e)
         R = rotation_matrices(e[None])[0]
         om = 2.0 * g_matrices(e[None])[0] @ qt[i + 3:i + 7]
         po = q[i:i + 3] - R @ ch.cog                  # chassis-frame origin (front-axle centre, ground)
-        r = R @ ref_local
-        vref = qt[i:i + 3] + np.cross(om, r)
+        vref = qt[i:i + 3] + np.cross(om, R @ self.ref_local)
         yaw = math.atan2(R[1, 0], R[0, 0])
-        return po[0] + x0, po[1] + y0, yaw, float(vref @ R[:, 0])
+        return po[0] + self.offset[0], po[1] + self.offset[1], yaw, float(vref @ R[:, 0])
 
-    def record(k, t, tyres):
-        j = state["j"]
-        sd = mbs.systemData
-        rec_t[j] = t
-        rec_q[j] = sd.GetODE2Coordinates()
-        rec_qt[j] = sd.GetODE2Coordinates_t()
-        rec_qtt[j] = sd.GetODE2Coordinates_tt()
-        rec_ty[j] = tyres
-        rec_drv[j] = (rack_fn(t), sim.drive_torque, sim.brake_torque, cmd["target"])
-        state["j"] = j + 1
+    # ------------------------------------------------------------------ per step
+    def _record(self, t, tyres):
+        j, sd, rec = self.j, self.mbs.systemData, self.rec
+        rec["t"][j] = t
+        rec["q"][j] = sd.GetODE2Coordinates()
+        rec["qt"][j] = sd.GetODE2Coordinates_t()
+        rec["qtt"][j] = sd.GetODE2Coordinates_tt()
+        rec["tyres"][j] = tyres
+        rec["driver"][j] = (self.rack(t), self.sim.drive_torque, self.sim.brake_torque, self.cmd["target"])
+        self.j = j + 1
 
-    def check(t):
-        joint_residuals(mbs.systemData.GetODE2Coordinates() + qref, tab, n_joints, ich, irod,
-                        d0 + axis * rack_fn(t), axis, res_buf)
-        jw = int(np.argmax(res_buf))
-        r = float(res_buf[jw])
-        if r > worst["r"]:
-            worst["r"], worst["name"] = r, names[jw]
-        if not r < residual_tol:
-            raise SimulationError(f"multibody: joint {names[jw]} residual {r:.3e} m exceeds {residual_tol:g} m "
-                                  f"at t = {t:.6g} s")
+    def _check_joints(self, t):
+        ich, irod, d0, axis = self.rod
+        n_joints = len(self.joint_names) - 1
+        joint_residuals(self.mbs.systemData.GetODE2Coordinates() + self.sim.qref, self.joint_table, n_joints, ich,
+                        irod, d0 + axis * self.rack(t), axis, self.res_buf)
+        jw = int(np.argmax(self.res_buf))
+        r = float(self.res_buf[jw])
+        if r > self.worst["r"]:
+            self.worst["r"], self.worst["name"] = r, self.joint_names[jw]
+        if not r < self.residual_tol:
+            raise SimulationError(f"multibody: joint {self.joint_names[jw]} residual {r:.3e} m exceeds "
+                                  f"{self.residual_tol:g} m at t = {t:.6g} s")
 
-    def pre_step(mbs_, t):
-        k = state["k"]
-        tk = k * step
-        if k % ctrl_every == 0:
-            rack, drive, brake = driver.command(tk, driver_view())
+    def _pre_step(self, mbs_, t):
+        k, sim = self.k, self.sim
+        tk = k * self.step
+        if k % self.ctrl_every == 0:
+            rack, drive, brake = self.driver.command(tk, self.driver_view())
             if k == 0:
-                first[:] = (rack, drive, brake)
-            cmd["rack_prev"] = rack_fn(tk)
-            cmd["rack"], cmd["t_s"] = rack, tk
-            cmd["target"] = driver.target_speed(tk)
+                self.first = (rack, drive, brake)
+            self.cmd["rack_prev"] = self.rack(tk)
+            self.cmd["rack"], self.cmd["t_s"] = rack, tk
+            self.cmd["target"] = self.driver.target_speed(tk)
             sim.drive_torque, sim.brake_torque = drive, brake
-        sim.post[:], sim.vpost[:] = post_z[k + 1], post_v[k + 1]
+        sim.post[:], sim.vpost[:] = self.post_z[k + 1], self.post_v[k + 1]
         return True
 
-    def post_step(mbs_, t):
+    def _post_step(self, mbs_, t):
         # Exudyn calls it once at the initial state (t = 0) too; t is the end time of the step
-        if t < 0.5 * step:
+        if t < 0.5 * self.step:
             return True
-        k = state["k"] + 1
-        state["k"] = k
-        tk = k * step
+        self.k += 1
+        tk = self.k * self.step
         try:
-            tyres = sim.commit()
-            if check_residuals:
-                check(tk)
-            if k % out_every == 0:
-                record(k, tk, tyres)
+            tyres = self.sim.commit()
+            if self.check_residuals:
+                self._check_joints(tk)
+            if self.k % self.out_every == 0:
+                self._record(tk, tyres)
         except SimulationError as exc:
-            sim.error = (tk, "joints", exc)
+            self.sim.error = (tk, "joints", exc)
             return False
         return True
 
-    # initial sample: the settled state at speed
-    init_ty = np.zeros((4, N_OUT))
-    q_init = np.asarray(mbs.systemData.GetODE2Coordinates(configuration=exu.ConfigurationType.Initial))
-    qt_init = np.asarray(mbs.systemData.GetODE2Coordinates_t(configuration=exu.ConfigurationType.Initial))
-    sim.evaluate(q_init + qref, qt_init, init_ty)
+    # ------------------------------------------------------------------ the run
+    def _settings(self):
+        ss = exu.SimulationSettings()
+        ti = ss.timeIntegration
+        ti.numberOfSteps = self.n_steps
+        ti.endTime = self.n_steps * self.step
+        ti.verboseMode = 1 if self.verbose else 0
+        ti.stepInformation = 0
+        ti.adaptiveStep = False
+        ti.automaticStepSize = False
+        ti.generalizedAlpha.spectralRadius = self.spectral_radius
+        ti.generalizedAlpha.computeInitialAccelerations = True
+        ti.newton.useModifiedNewton = self.newton["modified"]
+        ti.newton.relativeTolerance = self.newton["tol"]
+        ti.newton.absoluteTolerance = 1e-10
+        ti.newton.maxIterations = 25
+        ti.reuseConstantMassMatrix = False
+        ti.newton.modifiedNewtonContractivity = 0.05     # refresh the Jacobian early: fewer residual calls
+        for key, val in self.newton["options"].items():
+            setattr(ti.newton, key, val)
+        ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+        ss.solution.file.write = False
+        ss.solution.file.writeInitialValues = False
+        ss.show.statistics = False
+        ss.show.computationTime = False
+        return ss
 
-    mbs.SetPreStepUserFunction(pre_step)
-    mbs.SetPostStepUserFunction(post_step)
-    ss = exu.SimulationSettings()
-    ti = ss.timeIntegration
-    ti.numberOfSteps = n_steps
-    ti.endTime = n_steps * step
-    ti.verboseMode = 1 if verbose else 0
-    ti.stepInformation = 0
-    ti.adaptiveStep = False
-    ti.automaticStepSize = False
-    ti.generalizedAlpha.spectralRadius = spectral_radius
-    ti.generalizedAlpha.computeInitialAccelerations = True
-    ti.newton.useModifiedNewton = modified_newton
-    ti.newton.relativeTolerance = newton_tol
-    ti.newton.absoluteTolerance = 1e-10
-    ti.newton.maxIterations = 25
-    ti.reuseConstantMassMatrix = False
-    ti.newton.modifiedNewtonContractivity = 0.05     # refresh the Jacobian early: fewer residual calls
-    for key, val in (newton_options or {}).items():
-        setattr(ti.newton, key, val)
-    ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
-    ss.solution.file.write = False
-    ss.solution.file.writeInitialValues = False
-    ss.show.statistics = False
-    ss.show.computationTime = False
-    solver = exu.MainSolverImplicitSecondOrder()
-    # the initial record: state at t = 0 (accelerations from the solver's first evaluation are
-    # not available yet: the t = 0 row takes those of the first step's start, see below)
-    rec_t[0] = 0.0
-    rec_q[0] = q_init
-    rec_qt[0] = qt_init
-    rec_ty[0] = init_ty
-    state["j"] = 1
-    sim.n_eval = 0
-    sim.t_eval = sim.t_kernel = 0.0
-    sim.n_jac = 0
-    t_run0 = time.perf_counter()
-    c_run0 = time.process_time()
-    try:
-        ok = solver.SolveSystem(mbs, ss)
-    except Exception as exc:
-        raise sim._wrap(exc, float(mbs.systemData.GetTime()), "time integration") from exc
-    wall = time.perf_counter() - t_run0
-    cpu_run = time.process_time() - c_run0
-    t_now = float(mbs.systemData.GetTime())
-    if sim.error is not None and isinstance(sim.error[2], SimulationError):
-        raise sim.error[2]
-    if not ok or t_now < ti.endTime - 0.5 * step:
-        raise sim._err(t_now, "Newton failure (no convergence of the implicit step)")
-    J = state["j"]
-    rec_drv[0] = (0.0, first[1], first[2], driver.target_speed(0.0))
-    T = rec_t[:J]
-    if J > 2:
-        # accelerations for the outputs: central differences of the recorded velocities.  The
-        # generalized-alpha solver's own acceleration variables carry a period-two oscillation
-        # (index-3 constraints; +-4 m/s^2 on chassis.ay in the moose test) that the velocities
-        # do not have; the central difference over two steps removes it (second order in h).
-        rec_qtt[:J] = np.gradient(rec_qt[:J], T, axis=0)
-    elif J > 1:
-        rec_qtt[0] = rec_qtt[1]
-    tyre_log = {tag: {k: rec_ty[:J, i, COL[k]] for k in TYRE_KEYS} for i, tag in enumerate(CORNERS)}
-    drv = {k: rec_drv[:J, c] for c, k in enumerate(("rack", "drive_torque", "brake_torque", "speed_target"))}
-    res = sim.channels_from(T, rec_q[:J], rec_qt[:J], rec_qtt[:J], tyre_log, drv)
-    if x0 or y0:
-        for name in list(res.channels):
-            if name.endswith(".x") and (name.startswith("chassis") or name.startswith("wheel_")):
-                res.channels[name] = res.channels[name] + x0
-            if name.endswith(".y") and (name.startswith("chassis") or name.startswith("wheel_")):
-                res.channels[name] = res.channels[name] + y0
-    try:
-        res.check_finite()
-    except Exception as exc:
-        raise SimulationError(f"multibody: non-finite output: {exc}") from None
-    cpu = time.process_time() - cpu0
-    counts = model.counts()
-    sim_time = n_steps * step
-    res.meta.update({"model": "mb", "maneuver": maneuver.name, "method": "generalized-alpha",
-                     "spectral_radius": spectral_radius, "step": step, "cpu_total_s": cpu,
-                     "wall_total_s": time.perf_counter() - wall0, "cpu_s": cpu_run, "wall_s": wall,
-                     "sim_time_s": sim_time, "rtf": sim_time / cpu_run if cpu_run > 0 else math.inf,
-                     "bodies": counts["bodies"], "joint_constraint_equations": counts["joint_constraint_equations"],
-                     "dof": counts["dof"], "max_joint_residual": worst["r"] if check_residuals else None,
-                     "worst_joint": worst["name"], "tyre_evaluations": sim.n_eval, "tyre_callback_s": sim.t_eval,
-                     "tyre_kernel_s": sim.t_kernel, "jacobian_updates": sim.n_jac,
-                     "contact": {axle: getattr(vehicle.tire(axle), "contact_model", "point") + " (shared road grid)"
-                                 for axle in ("front", "rear")}, "road_grid": [float(v) for v in grid.header[:6]],
-                     "rack_per_rad": float(driver.p[12]), "driver_period": DRIVER_PERIOD,
-                     "notes": list(maneuver.notes)})
-    return res
+    def run(self) -> Result:
+        """Integrate to the end; returns every standard channel."""
+        sim, mbs, rec = self.sim, self.mbs, self.rec
+        # the initial record: the settled state at speed (its accelerations come from the
+        # central differences below)
+        init_ty = np.zeros((4, N_OUT))
+        CT = exu.ConfigurationType
+        q_init = np.asarray(mbs.systemData.GetODE2Coordinates(configuration=CT.Initial))
+        qt_init = np.asarray(mbs.systemData.GetODE2Coordinates_t(configuration=CT.Initial))
+        sim.evaluate(q_init + sim.qref, qt_init, init_ty)
+        mbs.SetPreStepUserFunction(self._pre_step)
+        mbs.SetPostStepUserFunction(self._post_step)
+        ss = self._settings()
+        solver = exu.MainSolverImplicitSecondOrder()
+        rec["t"][0], rec["q"][0], rec["qt"][0], rec["tyres"][0] = 0.0, q_init, qt_init, init_ty
+        self.j = 1
+        sim.n_eval = 0
+        sim.t_eval = sim.t_kernel = 0.0
+        sim.n_jac = 0
+        t_run0, c_run0 = time.perf_counter(), time.process_time()
+        try:
+            ok = solver.SolveSystem(mbs, ss)
+        except Exception as exc:
+            raise sim._wrap(exc, float(mbs.systemData.GetTime()), "time integration") from exc
+        wall, cpu_run = time.perf_counter() - t_run0, time.process_time() - c_run0
+        t_now = float(mbs.systemData.GetTime())
+        if sim.error is not None and isinstance(sim.error[2], SimulationError):
+            raise sim.error[2]
+        if not ok or t_now < ss.timeIntegration.endTime - 0.5 * self.step:
+            raise sim._err(t_now, "Newton failure (no convergence of the implicit step)")
+        return self._result(cpu_run, wall)
 
+    def _result(self, cpu_run, wall) -> Result:
+        J, rec, sim = self.j, self.rec, self.sim
+        rec["driver"][0] = (0.0, self.first[1], self.first[2], self.driver.target_speed(0.0))
+        T = rec["t"][:J]
+        if J > 2:
+            # accelerations for the outputs: central differences of the recorded velocities.  The
+            # generalized-alpha solver's own acceleration variables carry a period-two oscillation
+            # (index-3 constraints; +-4 m/s^2 on chassis.ay in the moose test) that the velocities
+            # do not have; the central difference over two steps removes it (second order in h).
+            rec["qtt"][:J] = np.gradient(rec["qt"][:J], T, axis=0)
+        elif J > 1:
+            rec["qtt"][0] = rec["qtt"][1]
+        tyre_log = {tag: {k: rec["tyres"][:J, i, COL[k]] for k in TYRE_KEYS} for i, tag in enumerate(CORNERS)}
+        drv = {k: rec["driver"][:J, c] for c, k in enumerate(("rack", "drive_torque", "brake_torque", "speed_target"))}
+        res = sim.channels_from(T, rec["q"][:J], rec["qt"][:J], rec["qtt"][:J], tyre_log, drv)
+        x0, y0 = self.offset
+        if x0 or y0:
+            for name in list(res.channels):
+                if name.endswith(".x") and (name.startswith("chassis") or name.startswith("wheel_")):
+                    res.channels[name] = res.channels[name] + x0
+                if name.endswith(".y") and (name.startswith("chassis") or name.startswith("wheel_")):
+                    res.channels[name] = res.channels[name] + y0
+        try:
+            res.check_finite()
+        except Exception as exc:
+            raise SimulationError(f"multibody: non-finite output: {exc}") from None
+        counts = self.model.counts()
+        sim_time = self.n_steps * self.step
+        veh = self.vehicle
+        res.meta.update({
+            "model": "mb", "maneuver": self.maneuver.name, "method": "generalized-alpha",
+            "spectral_radius": self.spectral_radius, "step": self.step,
+            "cpu_total_s": time.process_time() - self.cpu0, "wall_total_s": time.perf_counter() - self.wall0,
+            "cpu_s": cpu_run, "wall_s": wall, "sim_time_s": sim_time,
+            "rtf": sim_time / cpu_run if cpu_run > 0 else math.inf, "bodies": counts["bodies"],
+            "joint_constraint_equations": counts["joint_constraint_equations"], "dof": counts["dof"],
+            "max_joint_residual": self.worst["r"] if self.check_residuals else None,
+            "worst_joint": self.worst["name"], "tire_evaluations": sim.n_eval, "tire_callback_s": sim.t_eval,
+            "tire_kernel_s": sim.t_kernel, "jacobian_updates": sim.n_jac,
+            "contact": {axle: getattr(veh.tire(axle), "contact_model", "point") + " (shared road grid)"
+                        for axle in ("front", "rear")},
+            "road_grid": [float(v) for v in self.grid.header[:6]],
+            "rack_per_rad": float(self.driver.p[P_RACKGAIN]), "driver_period": DRIVER_PERIOD,
+            "notes": list(self.maneuver.notes)})
+        return res
+
+
+def simulate_mb(vehicle, maneuver, **options) -> Result:
+    """Run ``maneuver`` on the multibody model of ``vehicle``; returns a :class:`~offhighway.result.Result`
+    with every standard channel (see the module docstring for the options; :class:`MultibodyRun`
+    takes the same)."""
+    return MultibodyRun(vehicle, maneuver, **options).run()

@@ -1,9 +1,9 @@
 """Tyre forces on the multibody model's wheels, through the shared compiled tyre chain.
 
-:func:`tyres_eval` is the one per-residual computation of the four tyres: from the Exudyn
+:func:`tires_eval` is the one per-residual computation of the four tyres: from the Exudyn
 ODE2 coordinates and velocities (Euler-parameter nodes at the bodies' CoGs) it forms each
 wheel's centre position and velocity, spin axis and spin rate, and calls
-:func:`offhighway.wheel.tyre_on_road.tyre_on_grid` -- the very function the real-time model calls --
+:func:`offhighway.wheel.tire_on_road.tire_on_grid` -- the very function the real-time model calls --
 on the same sampled road grid.  No tyre physics lives here.
 
 Transient slips (MF 5.2 first-order relaxation, ``sigma dkappa'/dt + |Vx| kappa' = -Vsx``,
@@ -22,7 +22,7 @@ otherwise, L-stable (no step limit at any speed, including standstill where the 
 integrate the slip velocity: the tyre is a spring), and it is implicit in the mechanics
 (the MF forces use the end-of-step slips of the current iterate).  The states are committed
 once per step (:meth:`VehicleSimulation.commit`) at the converged state.  A wheel without
-load (airborne) has its transient slips decay to zero inside ``tyre_on_grid`` (the rule the
+load (airborne) has its transient slips decay to zero inside ``tire_on_grid`` (the rule the
 real-time model shares): the unloaded carcass carries no deflection -- the relaxation ODE
 alone, with the relaxation length at its floor, would carry the flying wheel's ``V_cy/|V_x|``
 into the landing (on the rough ISO 5008 track at 5 km/h, where the unsuspended rear axle hops,
@@ -34,11 +34,8 @@ spin rate = absolute angular velocity . spin axis (forward rolling +).  A moving
 the wheel-centre velocity relative to the post surface (``vz - vpost``), so its vertical
 damping acts on the deflection rate.
 
-:func:`wheel_forces` / :class:`WheelTire` keep the previous pure-Python chain (the tyre
-package's ``Tire.contact``, ``vertical_force``, ``steady_state`` and
-:mod:`offhighway.wheel.geometry`, steady-state slips) as an independent reference for the
-tests and the callback-cost comparison of ``bench/bench_multibody.py``; the simulation does
-not use it.
+An independent pure-Python reference chain for the tests and ``bench/bench_multibody.py`` is in
+``tests/multibody/reference_chain.py``.
 """
 from __future__ import annotations
 
@@ -48,15 +45,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._numba import njit
-from .euler_parameters import angular_velocity, g_matrix, rotation_entries
+from ..road.grid import grid_height_normal_s
 from ..tire import mf52_eval
 from ..tire.kernel import relaxation_lengths
-from ..road.grid import grid_height_normal_s
-from ..wheel import geometry as wc
 from ..wheel.geometry import radial_contact_s
-from ..wheel.tyre_on_road import pack_tyre, tyre_on_grid
+from ..wheel.tire_on_road import (R_DALPHA, R_DKAPPA, R_F_X, R_GAMMA, R_OK, R_R_EFF, R_RATE_ALPHA, R_RATE_KAPPA,
+                                  R_WFX, R_WFZ, pack_tire, tire_on_grid)
+from .euler_parameters import angular_velocity, g_matrix, rotation_entries
 
-#: per-wheel output columns of :func:`tyres_eval`
+#: per-wheel output columns of :func:`tires_eval`
 OUT_NAMES = ("f_x", "f_y", "f_z", "m_x", "m_y", "m_z",          # 0-5 tyre wrench on the centre, inertial
              "s_x", "s_y", "s_z", "omega", "omega_rel",           # 6-10 spin axis, abs / relative spin rate
              "fx", "fy", "fz", "mx", "my", "mz",                   # 11-16 W-axis forces and moments
@@ -66,6 +63,43 @@ OUT_NAMES = ("f_x", "f_y", "f_z", "m_x", "m_y", "m_z",          # 0-5 tyre wrenc
              "k_kappa", "k_alpha")                                 # 33-34 tangent slip stiffnesses
 N_OUT = len(OUT_NAMES)
 COL = {n: i for i, n in enumerate(OUT_NAMES)}
+
+#: the columns the compiled kernels write, by name (integer constants: numba folds them)
+C_ALPHA = COL['alpha']
+C_C_X = COL['c_x']
+C_C_Y = COL['c_y']
+C_C_Z = COL['c_z']
+C_F_X = COL['f_x']
+C_F_Y = COL['f_y']
+C_F_Z = COL['f_z']
+C_GAMMA = COL['gamma']
+C_KAPPA = COL['kappa']
+C_K_ALPHA = COL['k_alpha']
+C_K_KAPPA = COL['k_kappa']
+C_M_X = COL['m_x']
+C_M_Y = COL['m_y']
+C_M_Z = COL['m_z']
+C_OK = COL['ok']
+C_OMEGA = COL['omega']
+C_OMEGA_REL = COL['omega_rel']
+C_RATE_ALPHA = COL['rate_alpha']
+C_RATE_KAPPA = COL['rate_kappa']
+C_R_EFF = COL['r_eff']
+C_SIGMA_ALPHA = COL['sigma_alpha']
+C_SIGMA_KAPPA = COL['sigma_kappa']
+C_S_X = COL['s_x']
+C_S_Y = COL['s_y']
+C_S_Z = COL['s_z']
+C_U_ALPHA = COL['u_alpha']
+C_U_KAPPA = COL['u_kappa']
+C_W1_ALPHA = COL['w1_alpha']
+C_W1_KAPPA = COL['w1_kappa']
+C_WFX = COL['fx']
+C_WFY = COL['fy']
+C_WFZ = COL['fz']
+C_WMX = COL['mx']
+C_WMY = COL['my']
+C_WMZ = COL['mz']
 
 MODE_DYNAMIC, MODE_VERTICAL = 0, 1
 
@@ -103,12 +137,12 @@ def wheel_state(q, qt, iw, ic, loc, ax0):
 
 
 @njit(cache=True)
-def tyres_eval(q, qt, widx, cidx, loc, ax0, tp, vt, extra, rhead, rz, post, vpost, st0, h, mode, combined,
+def tires_eval(q, qt, widx, cidx, loc, ax0, tp, vt, extra, rhead, rz, post, vpost, st0, h, mode, combined,
                stiff, out):
     """The four tyres at the coordinates ``q`` (total, reference included) and velocities ``qt``.
 
     ``widx``/``cidx``: first ODE2 index of each wheel's / carrier's node; ``loc``, ``ax0`` (4, 3);
-    ``tp``, ``vt``, ``extra``: packed tyres (rows, :func:`offhighway.wheel.tyre_on_road.pack_tyre`);
+    ``tp``, ``vt``, ``extra``: packed tyres (rows, :func:`offhighway.wheel.tire_on_road.pack_tire`);
     ``rhead``, ``rz``: the road grid and its (front, rear) height layers; ``post``, ``vpost`` (4,):
     post lift [m] and its rate [m/s];
     ``st0`` (4, 6): start-of-step (kappa', alpha', u_kappa, u_alpha, rate_kappa, rate_alpha);
@@ -123,60 +157,62 @@ def tyres_eval(q, qt, widx, cidx, loc, ax0, tp, vt, extra, rhead, rz, post, vpos
         cx, cy, cz, vx, vy, vz, sx, sy, sz, om, om_rel = wheel_state(q, qt, widx[i], cidx[i], loc[i], ax0[i])
         vzr = vz - vpost[i]
         o = out[i]
-        o[6], o[7], o[8], o[9], o[10] = sx, sy, sz, om, om_rel
-        o[26], o[27], o[28] = cx, cy, cz
+        o[C_S_X], o[C_S_Y], o[C_S_Z], o[C_OMEGA], o[C_OMEGA_REL] = sx, sy, sz, om, om_rel
+        o[C_C_X], o[C_C_Y], o[C_C_Z] = cx, cy, cz
         if mode == MODE_VERTICAL:
-            r = tyre_on_grid(tp[i], vt[i], extra[i], rhead, rz[i // 2], post[i], cx, cy, cz, vx, vy, vzr, sx, sy, sz,
+            r = tire_on_grid(tp[i], vt[i], extra[i], rhead, rz[i // 2], post[i], cx, cy, cz, vx, vy, vzr, sx, sy, sz,
                              om, 0.0, 0.0, mu, combined)
-            fz = r[12]
+            fz = r[R_WFZ]
             hh, nx, ny, nz, ok = grid_height_normal_s(rhead, rz[i // 2], cx, cy)
             rho, dx_, dy_, dz_ = radial_contact_s(cx, cy, cz, sx, sy, sz, cx, cy, hh + post[i], nx, ny, nz)
             f0, f1, f2 = fz * nx, fz * ny, fz * nz
             px, py, pz = rho * dx_, rho * dy_, rho * dz_
-            o[0], o[1], o[2] = f0, f1, f2
-            o[3], o[4], o[5] = py * f2 - pz * f1, pz * f0 - px * f2, px * f1 - py * f0
-            o[11], o[12], o[13], o[14], o[15], o[16] = 0.0, 0.0, fz, 0.0, 0.0, 0.0
-            o[17], o[18] = 0.0, 0.0
-            o[19], o[20], o[21], o[22] = r[6], r[7], r[8], r[9]
-            o[23], o[24], o[25] = r[16], r[17], r[18]
-            sk, sa = relaxation_lengths(tp[i], fz, r[16])
-            o[29], o[30], o[31], o[32], o[33], o[34] = sk, sa, 0.0, 0.0, 0.0, 0.0
-            if r[18] == 0.0:
+            o[C_F_X], o[C_F_Y], o[C_F_Z] = f0, f1, f2
+            o[C_M_X], o[C_M_Y], o[C_M_Z] = py * f2 - pz * f1, pz * f0 - px * f2, px * f1 - py * f0
+            o[C_WFX], o[C_WFY], o[C_WFZ], o[C_WMX], o[C_WMY], o[C_WMZ] = 0.0, 0.0, fz, 0.0, 0.0, 0.0
+            o[C_KAPPA], o[C_ALPHA] = 0.0, 0.0
+            o[C_U_KAPPA], o[C_U_ALPHA] = r[R_DKAPPA], r[R_DALPHA]
+            o[C_RATE_KAPPA], o[C_RATE_ALPHA] = r[R_RATE_KAPPA], r[R_RATE_ALPHA]
+            o[C_GAMMA], o[C_R_EFF], o[C_OK] = r[R_GAMMA], r[R_R_EFF], r[R_OK]
+            sk, sa = relaxation_lengths(tp[i], fz, r[R_GAMMA])
+            o[C_SIGMA_KAPPA], o[C_SIGMA_ALPHA] = sk, sa
+            o[C_W1_KAPPA], o[C_W1_ALPHA], o[C_K_KAPPA], o[C_K_ALPHA] = 0.0, 0.0, 0.0, 0.0
+            if r[R_OK] == 0.0:
                 off += 1
             continue
         k0, a0 = st0[i, 0], st0[i, 1]
         # pass 1: the slip-state derivatives at the start-of-step states -> inputs and rates now
-        r = tyre_on_grid(tp[i], vt[i], extra[i], rhead, rz[i // 2], post[i], cx, cy, cz, vx, vy, vzr, sx, sy, sz,
+        r = tire_on_grid(tp[i], vt[i], extra[i], rhead, rz[i // 2], post[i], cx, cy, cz, vx, vy, vzr, sx, sy, sz,
                          om, k0, a0, mu, combined)
-        lk, la = r[8], r[9]
-        uk = r[6] + lk * k0
-        ua = r[7] + la * a0
+        lk, la = r[R_RATE_KAPPA], r[R_RATE_ALPHA]
+        uk = r[R_DKAPPA] + lk * k0
+        ua = r[R_DALPHA] + la * a0
         ek, w0k, w1k = ramp_weights(0.5 * (lk + st0[i, 4]) * h, h)
         ea, w0a, w1a = ramp_weights(0.5 * (la + st0[i, 5]) * h, h)
         kap = ek * k0 + w0k * st0[i, 2] + w1k * uk
         alp = ea * a0 + w0a * st0[i, 3] + w1a * ua
         # pass 2: the MF forces from the end-of-step transient slips
-        r = tyre_on_grid(tp[i], vt[i], extra[i], rhead, rz[i // 2], post[i], cx, cy, cz, vx, vy, vzr, sx, sy, sz,
+        r = tire_on_grid(tp[i], vt[i], extra[i], rhead, rz[i // 2], post[i], cx, cy, cz, vx, vy, vzr, sx, sy, sz,
                          om, kap, alp, mu, combined)
         for c in range(6):
-            o[c] = r[c]
+            o[C_F_X + c] = r[R_F_X + c]
         for c in range(6):
-            o[11 + c] = r[10 + c]
-        fz = r[12]
-        o[17], o[18], o[19], o[20], o[21], o[22] = kap, alp, uk, ua, lk, la
-        o[23], o[24], o[25] = r[16], r[17], r[18]
-        sk, sa = relaxation_lengths(tp[i], fz, r[16])
-        o[29], o[30], o[31], o[32] = sk, sa, w1k, w1a
+            o[C_WFX + c] = r[R_WFX + c]
+        fz = r[R_WFZ]
+        o[C_KAPPA], o[C_ALPHA], o[C_U_KAPPA], o[C_U_ALPHA], o[C_RATE_KAPPA], o[C_RATE_ALPHA] = kap, alp, uk, ua, lk, la
+        o[C_GAMMA], o[C_R_EFF], o[C_OK] = r[R_GAMMA], r[R_R_EFF], r[R_OK]
+        sk, sa = relaxation_lengths(tp[i], fz, r[R_GAMMA])
+        o[C_SIGMA_KAPPA], o[C_SIGMA_ALPHA], o[C_W1_KAPPA], o[C_W1_ALPHA] = sk, sa, w1k, w1a
         if stiff:
             dk, da = 1e-4, 1e-4
             vref = max(abs(vx), 1.0)
-            fxp, _a, _b, _c, _d = mf52_eval(tp[i], fz, kap + dk, alp, r[16], vref, mu, combined)
-            fxm, _a, _b, _c, _d = mf52_eval(tp[i], fz, kap - dk, alp, r[16], vref, mu, combined)
-            _a, fyp, _b, _c, _d = mf52_eval(tp[i], fz, kap, alp + da, r[16], vref, mu, combined)
-            _a, fym, _b, _c, _d = mf52_eval(tp[i], fz, kap, alp - da, r[16], vref, mu, combined)
-            o[33] = (fxp - fxm) / (2 * dk)
-            o[34] = (fyp - fym) / (2 * da)
-        if r[18] == 0.0:
+            fxp, _a, _b, _c, _d = mf52_eval(tp[i], fz, kap + dk, alp, r[R_GAMMA], vref, mu, combined)
+            fxm, _a, _b, _c, _d = mf52_eval(tp[i], fz, kap - dk, alp, r[R_GAMMA], vref, mu, combined)
+            _a, fyp, _b, _c, _d = mf52_eval(tp[i], fz, kap, alp + da, r[R_GAMMA], vref, mu, combined)
+            _a, fym, _b, _c, _d = mf52_eval(tp[i], fz, kap, alp - da, r[R_GAMMA], vref, mu, combined)
+            o[C_K_KAPPA] = (fxp - fxm) / (2 * dk)
+            o[C_K_ALPHA] = (fyp - fym) / (2 * da)
+        if r[R_OK] == 0.0:
             off += 1
     return off
 
@@ -219,16 +255,16 @@ def jacobian_triplets(q, widx, cidx, out, cz, brake_c, fODE2, fODE2_t, damping):
         if not damping:
             continue
         o = out[i]
-        sx, sy, sz = o[6], o[7], o[8]
+        sx, sy, sz = o[C_S_X], o[C_S_Y], o[C_S_Z]
         # W axes on a level road (convergence aid): x_w = s x z, y_w = z x x_w
         xwx, xwy = sy, -sx
         xn = math.sqrt(xwx * xwx + xwy * xwy)
         xwx /= xn
         xwy /= xn
         ywx, ywy = -xwy, xwx
-        re = o[24]
-        ck = max(o[33], 0.0) * o[31] / o[29] if o[13] > 0.0 else 0.0
-        ca = abs(o[34]) * o[32] / o[30] if o[13] > 0.0 else 0.0
+        re = o[C_R_EFF]
+        ck = max(o[C_K_KAPPA], 0.0) * o[C_W1_KAPPA] / o[C_SIGMA_KAPPA] if o[C_WFZ] > 0.0 else 0.0
+        ca = abs(o[C_K_ALPHA]) * o[C_W1_ALPHA] / o[C_SIGMA_ALPHA] if o[C_WFZ] > 0.0 else 0.0
         wv = np.array([xwx, xwy, 0.0, -re * sx, -re * sy, -re * sz])
         yv = np.array([ywx, ywy, 0.0, 0.0, 0.0, 0.0])
         D = np.zeros((6, 6))
@@ -269,8 +305,8 @@ def jacobian_triplets(q, widx, cidx, out, cz, brake_c, fODE2, fODE2_t, damping):
 
 
 @dataclass
-class TyreSet:
-    """The four tyres of a vehicle on one road grid, packed for :func:`tyres_eval`, with the
+class TireSet:
+    """The four tyres of a vehicle on one road grid, packed for :func:`tires_eval`, with the
     transient-slip states of the step start (``st0``)."""
 
     tp: np.ndarray
@@ -290,7 +326,7 @@ class TyreSet:
         frame whose origin is at (``x_shift``, ``y_shift``) of it; ``layers`` (2, nx, ny): the
         heights the front and rear tyres see
         (:func:`~offhighway.road.grid.contact_layers`; default: ``grid.z`` for both)."""
-        packs = [pack_tyre(t, s) for t, s in tires_and_sides]
+        packs = [pack_tire(t, s) for t, s in tires_and_sides]
         tp = np.ascontiguousarray(np.stack([p[0] for p in packs]))
         vt = np.ascontiguousarray(np.stack([p[1] for p in packs]))
         extra = np.ascontiguousarray(np.stack([p[2] for p in packs]))
@@ -303,74 +339,6 @@ class TyreSet:
         if layers is None:
             layers = np.stack([grid.z, grid.z])
         if layers.shape != (2,) + grid.z.shape:
-            raise ValueError(f"TyreSet.build: layers of shape {layers.shape}, need {(2,) + grid.z.shape}")
+            raise ValueError(f"TireSet.build: layers of shape {layers.shape}, need {(2,) + grid.z.shape}")
         return cls(tp, vt, extra, rhead, np.ascontiguousarray(layers, dtype=float), cz, 1.0 if combined else 0.0,
                    tuple(t for t, _ in tires_and_sides))
-
-
-# ---------------------------------------------------------------------- reference Python chain
-@dataclass
-class WheelForces:
-    force: np.ndarray        # (3,) inertial, on the wheel at its centre [N]
-    moment: np.ndarray       # (3,) inertial, about the wheel centre [N m]
-    fx: float
-    fy: float
-    fz: float
-    mx: float
-    my: float
-    mz: float
-    kappa: float
-    alpha: float
-    gamma: float
-    deflection: float        # [m]
-    in_contact: bool
-
-
-ZERO3 = np.zeros(3)
-
-
-class WheelTire:
-    """Reference chain (not used by the simulation): a tyre mounted on one wheel, the contact
-    model (``"point"``/``"enveloping"``), the MF kernel (``"compiled"`` or ``"numpy"``)."""
-
-    def __init__(self, tire, side: str, contact_model: str | None = None, kernel: str = "compiled",
-                 mode: str | None = None):
-        if kernel not in ("compiled", "numpy"):
-            raise ValueError("kernel must be 'compiled' or 'numpy'")
-        self.tire, self.side, self.kernel = tire, side, kernel
-        self.contact_model = contact_model or tire.contact_model
-        self.combined = tire.combined if mode is None else (mode == "combined")
-        self.packed = tire.pack(side)
-        self.vxlow = float(tire.params.get("VXLOW", 1.0)) or 1.0
-
-    def magic_formula(self, fz, kappa, alpha, gamma, vx, mu):
-        if self.kernel == "compiled":
-            return mf52_eval(self.packed, fz, kappa, alpha, gamma, vx, mu, 1 if self.combined else 0)
-        out = self.tire.steady_state(fz, kappa, alpha, gamma, vx=vx, mu=mu, side=self.side,
-                                     mode="combined" if self.combined else "pure")
-        return tuple(float(np.asarray(o)) for o in out)
-
-
-def wheel_forces(wt: WheelTire, road, center, spin_axis, v_center, omega_spin, *, road_velocity: float = 0.0
-                 ) -> WheelForces:
-    """Reference: steady-state-slip tyre wrench on one wheel from the tyre package's Python pieces
-    (``omega_spin`` [rad/s] the spin rate about ``spin_axis``)."""
-    c = np.asarray(center, dtype=float)
-    a = np.asarray(spin_axis, dtype=float)
-    con = wt.tire.contact(road, c, a, model=wt.contact_model)
-    x_w, y_w, z_w, gamma = wc.w_axis_frame(a, np.asarray(con.normal, dtype=float))
-    rho = con.deflection
-    if not con.in_contact:
-        return WheelForces(ZERO3, ZERO3, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, gamma, rho, False)
-    v = np.asarray(v_center, dtype=float)
-    rho_dot = -float(v @ z_w) + float(road_velocity) * float(z_w[2])
-    fz = float(wt.tire.vertical_force(rho, rho_dot))
-    re = float(wt.tire.effective_rolling_radius(deflection=rho))
-    kappa, alpha, vcx, vcy = wc.slips(v, float(omega_spin), x_w, y_w, re, wt.vxlow)
-    if fz <= 0.0:
-        Fx = Fy = Mx = My = Mz = 0.0
-    else:
-        Fx, Fy, Mx, My, Mz = wt.magic_formula(fz, kappa, alpha, gamma, vcx, con.friction)
-    F, M = wc.wrench_on_center(Fx, Fy, fz, Mx, My, Mz, x_w, y_w, z_w, np.asarray(con.point, dtype=float), c)
-    return WheelForces(F, M, float(Fx), float(Fy), fz, float(Mx), float(My), float(Mz), float(kappa),
-                       float(alpha), float(gamma), float(rho), True)

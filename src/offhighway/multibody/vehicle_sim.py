@@ -4,8 +4,8 @@ equilibrium, the standard output channels.
 Loads: per wheel an Exudyn force (tyre force at the wheel centre) and torque (tyre moment about
 the centre + drive/brake torque about the spin axis), and per carrier (front upright / chassis)
 the reaction of the drive/brake torque.  One Python ``PreNewtonResidualUserFunction`` reads the
-ODE2 coordinates and velocities once and calls the compiled :func:`.tires.tyres_eval` (the shared
-:func:`offhighway.wheel.tyre_on_road.tyre_on_grid` per wheel, transient slips integrated over the step),
+ODE2 coordinates and velocities once and calls the compiled :func:`.tires.tires_eval` (the shared
+:func:`offhighway.wheel.tire_on_road.tire_on_grid` per wheel, transient slips integrated over the step),
 then writes the twelve load vectors; a ``SystemJacobianUserFunction`` adds the tyres' vertical
 stiffness, the slip damping of the relaxation step and the brake's viscous term to Newton's
 matrix (compiled :func:`.tires.jacobian_triplets`; convergence only, the residual is exact).
@@ -28,10 +28,10 @@ from ..road.base import RoadExtentError
 from ..road.grid import RoadGrid, sample_road
 from ..tire import load_tire
 from ..wheel.torques import BRAKE_EPS, spin_torque, wheel_shares
-from ..wheel.tyre_on_road import vehicle_contact_layers
+from ..wheel.tire_on_road import vehicle_contact_layers
 from .euler_parameters import g_matrices, rotation_matrices
 from .model import CORNERS, MultibodyModel
-from .tires import COL, MODE_DYNAMIC, MODE_VERTICAL, N_OUT, TyreSet, jacobian_triplets, tyres_eval
+from .tires import COL, MODE_DYNAMIC, MODE_VERTICAL, N_OUT, TireSet, jacobian_triplets, tires_eval
 
 def default_grid(road, extent=(-30.0, 60.0, -6.0, 6.0)) -> RoadGrid:
     """``road`` sampled around the vehicle at rest (for settling and bench use without a maneuver)."""
@@ -47,12 +47,12 @@ class VehicleSimulation:
     shared with the real-time model) or any Road (sampled by :func:`default_grid`); ``shift``:
     (x, y) of the model origin in the grid's frame.  ``tires``: ``"mf"`` (MF 5.2 with transient
     slips) or ``"vertical"`` (vertical force only -- a conservative tyre for energy checks when
-    ``tyre_damping=False``).  ``step`` [s]: the integration step (the slip states are advanced
+    ``tire_damping=False``).  ``step`` [s]: the integration step (the slip states are advanced
     over it).
     """
 
     def __init__(self, vehicle, road, *, step: float = 1e-3, shift=(0.0, 0.0), combined: bool = True,
-                 strut_impl="auto", tires="mf", tyre_damping: bool = True, model: MultibodyModel | None = None,
+                 strut_impl="auto", tires="mf", tire_damping: bool = True, model: MultibodyModel | None = None,
                  strut=None):
         if tires not in ("mf", "vertical"):
             raise ValueError("tires must be 'mf' or 'vertical'")
@@ -71,8 +71,8 @@ class VehicleSimulation:
         for tag in tags:
             c = m.corners[tag]
             pairs.append((load_tire(vehicle.tire_files["front" if c.front else "rear"]), c.side))
-        self.tyres = TyreSet.build(pairs, self.grid, combined=combined, x_shift=shift[0], y_shift=shift[1],
-                                   vertical_damping=tyre_damping, layers=vehicle_contact_layers(vehicle, self.grid))
+        self.tyres = TireSet.build(pairs, self.grid, combined=combined, x_shift=shift[0], y_shift=shift[1],
+                                   vertical_damping=tire_damping, layers=vehicle_contact_layers(vehicle, self.grid))
         self.drive_split, self.brake_split = wheel_shares(vehicle.drive)
         self.brake_eps = BRAKE_EPS
         self.drive_split_l, self.brake_split_l = self.drive_split.tolist(), self.brake_split.tolist()
@@ -118,7 +118,7 @@ class VehicleSimulation:
         if mode is None:
             mode = MODE_VERTICAL if (self.static_mode or self.tire_kind == "vertical") else MODE_DYNAMIC
         ty = self.tyres
-        return tyres_eval(q, qt, self.widx, self.cidx, self.loc, self.ax0, ty.tp, ty.vt, ty.extra, ty.rhead, ty.rz,
+        return tires_eval(q, qt, self.widx, self.cidx, self.loc, self.ax0, ty.tp, ty.vt, ty.extra, ty.rhead, ty.rz,
                           self.post, self.vpost, self.st0, self.h, mode, ty.combined, stiff, out)
 
     def _apply(self, out):
@@ -197,7 +197,7 @@ class VehicleSimulation:
         if out is None:
             out = np.zeros((4, N_OUT))
         self.evaluate(sd.GetODE2Coordinates() + self.qref, sd.GetODE2Coordinates_t(), out)
-        # an unloaded (airborne) tyre's transient slips decay to zero inside tyre_on_grid (shared
+        # an unloaded (airborne) tyre's transient slips decay to zero inside tire_on_grid (shared
         # with the real-time model), so a wheel lands undeflected
         self.st0[:, 0] = out[:, COL["kappa"]]
         self.st0[:, 1] = out[:, COL["alpha"]]
@@ -300,7 +300,6 @@ class VehicleSimulation:
         CT = exu.ConfigurationType
         qref = np.asarray(self.mbs.systemData.GetODE2Coordinates(configuration=CT.Reference))
         Q = Q + qref[None, :]
-        N = len(T)
 
         def kin(b):
             i = b.ode2
@@ -356,9 +355,10 @@ class VehicleSimulation:
                 pA, _, _ = point(kcar, c.carrier, c.A0)
                 pc0 = kc[0] + np.einsum("nij,j->ni", Rc, -ch.cog)      # chassis-frame origin
                 out[f"susp_{tag}.travel"] = to_ch(pA - pc0)[:, 2] - c.A0[2]
-                low = m.bodies[f"wishbone_low_{tag}"]
-                r1, v1, _ = point(kin(low), low, c.hp["R1"])
-                r2, v2, _ = point(kc, ch, c.hp["R2"])
+                # the strut's force-element ends (the corner template's R1 and R2 bodies)
+                (b1, P1), (b2, P2) = c.damper
+                r1, v1, _ = point(kc if b1 is ch else kin(b1), b1, P1)
+                r2, v2, _ = point(kc if b2 is ch else kin(b2), b2, P2)
                 d = r2 - r1
                 L = np.linalg.norm(d, axis=1)
                 out[f"susp_{tag}.damper_length"] = L

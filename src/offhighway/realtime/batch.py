@@ -23,14 +23,15 @@ from .layout import N_STATES, P_TY_N, P_TY_OFF
 from .outputs import N_OUT
 from .params import build
 from .run import DEFAULT_METHOD, DEFAULT_STEP, RealtimeRun, prepare, result_from
-from .stepper import STATUS_DIVERGED, STATUS_OFF_ROAD, STATUS_OK, STATUS_OSCILLATING, integrate, new_guard, new_work, outputs_at
+from .stepper import (STATUS_DIVERGED, STATUS_OFF_ROAD, STATUS_OK, STATUS_OSCILLATING, integrate, new_guard, new_work,
+                      outputs_at)
 
 _WHEELS = {"front": (0, 1), "rear": (2, 3)}
 
 
 def vary_vehicle(vehicle, changes: Mapping[str, Any]):
     """A new, validated vehicle with the vehicle-file keys in ``changes`` replaced
-    (``"tire.*"`` keys are ignored here; see :func:`apply_tyre_changes`)."""
+    (``"tire.*"`` keys are ignored here; see :func:`apply_tire_changes`)."""
     data = copy.deepcopy(dict(vehicle.raw))
     for key, value in changes.items():
         if key.startswith("tire."):
@@ -49,7 +50,7 @@ def vary_vehicle(vehicle, changes: Mapping[str, Any]):
     return vehicle_from_dict(data, source=f"{vehicle.source} (variant)", base_dir=Path(vehicle.source).parent)
 
 
-def apply_tyre_changes(p: np.ndarray, changes: Mapping[str, Any]) -> None:
+def apply_tire_changes(p: np.ndarray, changes: Mapping[str, Any]) -> None:
     """Set Magic Formula coefficients ``tire.front.NAME`` / ``tire.rear.NAME`` in a packed model."""
     ty_n, ty_off = int(p[P_TY_N]), int(p[P_TY_OFF])
     for key, value in changes.items():
@@ -109,7 +110,7 @@ def simulate_batch(vehicle, maneuver, variants: Sequence[Mapping[str, Any]], *, 
                          for k in changes)
         setup = build(veh_v, base.info["grid"], kc=None if hp_changed else base.kc)
         setup.road_name = base.road_name
-        apply_tyre_changes(setup.p, changes)
+        apply_tire_changes(setup.p, changes)
         runs.append(RealtimeRun(veh_v, maneuver, method=method, step=step, duration=duration,
                                 output_period=output_period, setup=setup))
     sizes = {r.p.size for r in runs}

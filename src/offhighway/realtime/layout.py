@@ -39,7 +39,7 @@ STATE_NAMES = (
 
 # ---- scalar slots ------------------------------------------------------------
 _names = [
-    "G", "MC", "MU",
+    "G", "MC", "M_US",                                             # chassis mass, one front unsprung mass
     "IC", None, None, None, None, None, None, None, None,          # 3x3 chassis inertia (row major)
     "D0", None, None, None, None, None, None, None, None, None, None, None,   # 4 wheel centres rel. CoG (body)
     "IW", None, None, None,                                        # spin inertias
@@ -68,7 +68,7 @@ N_SCALARS = len(_names)
 
 P_G = SLOTS["G"]
 P_MC = SLOTS["MC"]
-P_MU = SLOTS["MU"]
+P_M_US = SLOTS["M_US"]
 P_IC = SLOTS["IC"]
 P_D0 = SLOTS["D0"]
 P_IW = SLOTS["IW"]

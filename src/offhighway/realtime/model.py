@@ -44,9 +44,9 @@ import numpy as np
 from .._numba import njit
 from ..kinematics.interp import poly_block
 from ..wheel.torques import spin_torque
-from ..wheel.tyre_on_road import tyre_on_grid
+from ..wheel.tire_on_road import tire_on_grid
 from .layout import (N_STATES, P_BRAKE_EPS, P_BRAKE_F, P_COMBINED, P_D0, P_DMP_N, P_DMP_OFF, P_DRIVE_F, P_G,
-                     P_IC, P_IW, P_KC_DR, P_KC_DT, P_KC_NR, P_KC_NT, P_KC_OFF, P_KC_R0, P_KC_T0, P_MC, P_MU,
+                     P_IC, P_IW, P_KC_DR, P_KC_DT, P_KC_NR, P_KC_NT, P_KC_OFF, P_KC_R0, P_KC_T0, P_MC, P_M_US,
                      P_REF, P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF, P_SEAT, P_SPR_N, P_SPR_OFF, P_TX, P_TY_N, P_TY_OFF,
                      P_U_BRAKE, P_U_DRIVE, P_U_POST, P_U_POSTV, P_U_RACK, P_U_RACK_RATE, P_VT_OFF, N_KC_Q,
                      Q_CAMBER, Q_CASTER, Q_DLEN, Q_DRATE, Q_TOE, Q_WCDX, Q_WCDY, X_ALP, X_ANG, X_KAP, X_OMG, X_POS,
@@ -154,6 +154,12 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
     """Right-hand side dx/dt of the model into ``dxdt`` (N_STATES); ``ws`` is scratch (N_WS floats,
     overwritten); fills ``out`` with the output channels when ``want_out``.
 
+    Sections, in order: the front corners from the K&C tables (wheel-centre paths, spin axes,
+    damper, the upright's rotation per unit travel); the four tyres on the road grid and the
+    spin equations; Lagrange's equations of the chassis and the two unsprung particles (mass
+    matrix, right-hand side, LDL^T solve); the kinematic equations; the outputs.  They stay in
+    one compiled function: split into three (even inlined by numba) the step cost ~7 % more.
+
     ``aux[0:4]``, ``aux[4:8]`` receive the relaxation rates |Vx|/sigma of the
     longitudinal and lateral slip states (minus the diagonal of their Jacobian),
     used by the semi-implicit integrator.  The comfort-bench posts move
@@ -163,7 +169,7 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
     """
     g = p[P_G]
     mc = p[P_MC]
-    mu_ = p[P_MU]
+    m_us = p[P_M_US]
     for k in range(N_STATES):
         dxdt[k] = 0.0
     for k in range(N_WS):                    # the layout below relies on zeros where it writes nothing
@@ -207,6 +213,7 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
         wk[i, 1] = p[P_D0 + 3 * i + 1]
         wk[i, 2] = p[P_D0 + 3 * i + 2]
         wk[i, 7] = 1.0                       # spin axis (0, 1, 0) for the rear wheels
+    # ---- front corners from the K&C tables
     nt = int(p[P_KC_NT])
     nr = int(p[P_KC_NR])
     for side in range(2):
@@ -261,7 +268,7 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
         fr[side, 7] = kcv[Q_WCDX, 2] * rack_rate
         fr[side, 8] = kcv[Q_WCDY, 2] * rack_rate
 
-    # tyres
+    # ---- tyres on the road grid, spin equations
     for i in range(4):
         dx_, dy_, dz_ = wk[i, 0], wk[i, 1], wk[i, 2]
         sdot = x[X_SD + i] if i < 2 else 0.0
@@ -288,7 +295,7 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
         vt = p[vo:vo + vt_len]
         extra = p[P_TX + 8 * i:P_TX + 8 * i + 8]
         (fwx, fwy, fwz, mwx, mwy, mwz, dk, da, lk, la, fx, fy, fz, mx, my, mz, gamma, re,
-         ok) = tyre_on_grid(tp, vt, extra, rhead, rz_axles[i // 2], p[P_U_POST + i], cx, cy, cz, vx, vy,
+         ok) = tire_on_grid(tp, vt, extra, rhead, rz_axles[i // 2], p[P_U_POST + i], cx, cy, cz, vx, vy,
                             vz - p[P_U_POSTV + i], sx, sy, sz, omega, x[X_KAP + i], x[X_ALP + i], road_mu,
                             p[P_COMBINED])
         if ok == 0.0:
@@ -332,8 +339,8 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
             wcp[i, 1] = cy
             wcp[i, 2] = cz
 
-    # Lagrange's equations: M acc = b, acc = (du, dv, dw, dp, dq, dr, s1'', s2'')
-    mtot = mc + 2.0 * mu_
+    # ---- Lagrange's equations: M acc = b, acc = (du, dv, dw, dp, dq, dr, s1'', s2'')
+    mtot = mc + 2.0 * m_us
     M[0, 0] = mtot
     M[1, 1] = mtot
     M[2, 2] = mtot
@@ -379,23 +386,23 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
         D = ((0.0, -d2, d1), (d2, 0.0, -d0), (-d1, d0, 0.0))
         for r in range(3):
             for c in range(3):
-                M[r, 3 + c] -= mu_ * D[r][c]
-                M[3 + r, c] += mu_ * D[r][c]
-                M[3 + r, 3 + c] -= mu_ * (D[r][0] * D[0][c] + D[r][1] * D[1][c] + D[r][2] * D[2][c])
+                M[r, 3 + c] -= m_us * D[r][c]
+                M[3 + r, c] += m_us * D[r][c]
+                M[3 + r, 3 + c] -= m_us * (D[r][0] * D[0][c] + D[r][1] * D[1][c] + D[r][2] * D[2][c])
         dxe0 = d1 * e2 - d2 * e1
         dxe1 = d2 * e0 - d0 * e2
         dxe2 = d0 * e1 - d1 * e0
-        M[0, 6 + i] = M[6 + i, 0] = mu_ * e0
-        M[1, 6 + i] = M[6 + i, 1] = mu_ * e1
-        M[2, 6 + i] = M[6 + i, 2] = mu_ * e2
-        M[3, 6 + i] = M[6 + i, 3] = mu_ * dxe0
-        M[4, 6 + i] = M[6 + i, 4] = mu_ * dxe1
-        M[5, 6 + i] = M[6 + i, 5] = mu_ * dxe2
-        M[6 + i, 6 + i] = mu_ * (e0 * e0 + e1 * e1 + e2 * e2)
+        M[0, 6 + i] = M[6 + i, 0] = m_us * e0
+        M[1, 6 + i] = M[6 + i, 1] = m_us * e1
+        M[2, 6 + i] = M[6 + i, 2] = m_us * e2
+        M[3, 6 + i] = M[6 + i, 3] = m_us * dxe0
+        M[4, 6 + i] = M[6 + i, 4] = m_us * dxe1
+        M[5, 6 + i] = M[6 + i, 5] = m_us * dxe2
+        M[6 + i, 6 + i] = m_us * (e0 * e0 + e1 * e1 + e2 * e2)
         # gravity moment of the particle
-        M0 += mu_ * (d1 * gbz - d2 * gby)
-        M1 += mu_ * (d2 * gbx - d0 * gbz)
-        M2 += mu_ * (d0 * gby - d1 * gbx)
+        M0 += m_us * (d1 * gbz - d2 * gby)
+        M1 += m_us * (d2 * gbx - d0 * gbz)
+        M2 += m_us * (d0 * gby - d1 * gbx)
         # velocity terms of its acceleration: W x (W x d) + 2 W x (e s') + W x V
         sdot = x[X_SD + i]
         a0 = wy * d2 - wz * d1
@@ -404,12 +411,12 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
         bi0 = wy * a2 - wz * a1 + 2.0 * (wy * e2 - wz * e1) * sdot + wxv0
         bi1 = wz * a0 - wx * a2 + 2.0 * (wz * e0 - wx * e2) * sdot + wxv1
         bi2 = wx * a1 - wy * a0 + 2.0 * (wx * e1 - wy * e0) * sdot + wxv2
-        b[0] -= mu_ * bi0
-        b[1] -= mu_ * bi1
-        b[2] -= mu_ * bi2
-        b[3] -= mu_ * (d1 * bi2 - d2 * bi1)
-        b[4] -= mu_ * (d2 * bi0 - d0 * bi2)
-        b[5] -= mu_ * (d0 * bi1 - d1 * bi0)
+        b[0] -= m_us * bi0
+        b[1] -= m_us * bi1
+        b[2] -= m_us * bi2
+        b[3] -= m_us * (d1 * bi2 - d2 * bi1)
+        b[4] -= m_us * (d2 * bi0 - d0 * bi2)
+        b[5] -= m_us * (d0 * bi1 - d1 * bi0)
         # strut: push-apart force (spring - damper) times d length / d travel
         fs = (_interp_extrap(p, int(p[P_SPR_OFF]), int(p[P_SPR_N]), fr[i, 0])
               - _interp_extrap(p, int(p[P_DMP_OFF]), int(p[P_DMP_N]), fr[i, 3]))
@@ -420,8 +427,8 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
         mu0 = wk[i, 12] - tnet[i] * wk[i, 6] - gyro[i, 0]
         mu1 = wk[i, 13] - tnet[i] * wk[i, 7] - gyro[i, 1]
         mu2 = wk[i, 14] - tnet[i] * wk[i, 8] - gyro[i, 2]
-        b[6 + i] = (wk[i, 9] * e0 + wk[i, 10] * e1 + wk[i, 11] * e2 + mu_ * (gbx * e0 + gby * e1 + gbz * e2)
-                    + fs * fr[i, 1] - mu_ * (bi0 * e0 + bi1 * e1 + bi2 * e2)
+        b[6 + i] = (wk[i, 9] * e0 + wk[i, 10] * e1 + wk[i, 11] * e2 + m_us * (gbx * e0 + gby * e1 + gbz * e2)
+                    + fs * fr[i, 1] - m_us * (bi0 * e0 + bi1 * e1 + bi2 * e2)
                     + mu0 * fr[i, 4] + mu1 * fr[i, 5] + mu2 * fr[i, 6])
     Icw0 = p[P_IC] * wx + p[P_IC + 1] * wy + p[P_IC + 2] * wz
     Icw1 = p[P_IC + 3] * wx + p[P_IC + 4] * wy + p[P_IC + 5] * wz
@@ -434,7 +441,7 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
     b[5] += M2 - (wx * Icw1 - wy * Icw0)
     acc = _solve(M, b)
 
-    # kinematic equations
+    # ---- kinematic equations
     dxdt[X_POS] = R[0, 0] * u + R[0, 1] * v + R[0, 2] * w
     dxdt[X_POS + 1] = R[1, 0] * u + R[1, 1] * v + R[1, 2] * w
     dxdt[X_POS + 2] = R[2, 0] * u + R[2, 1] * v + R[2, 2] * w

@@ -18,10 +18,10 @@ from ..kinematics.interp import cell_coefficients
 from ..road.grid import RoadGrid
 from ..vehicle.equilibrium import combine, equilibrium
 from ..wheel.torques import BRAKE_EPS, front_drive_share
-from ..wheel.tyre_on_road import VERTICAL_TABLE, pack_tyre, vehicle_contact_layers
+from ..wheel.tire_on_road import VERTICAL_TABLE, pack_tire, vehicle_contact_layers
 from .layout import (KC_QUANTITIES, N_SCALARS, P_BRAKE_EPS, P_BRAKE_F, P_COMBINED, P_D0, P_DMP_N, P_DMP_OFF,
                      P_DRIVE_F, P_FRONT_AXLE, P_G, P_IC, P_IW, P_KC_DR, P_KC_DT, P_KC_NR, P_KC_NT, P_KC_OFF,
-                     P_KC_R0, P_KC_T0, P_MC, P_MU, P_REF, P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF, P_SEAT,
+                     P_KC_R0, P_KC_T0, P_MC, P_M_US, P_REF, P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF, P_SEAT,
                      P_SPR_N, P_SPR_OFF, P_TX, P_TY_N, P_TY_OFF, P_VT_OFF)
 
 #: default K&C grid: travel margin beyond the vehicle's limits [m] and point counts
@@ -97,7 +97,7 @@ def build(vehicle, road: RoadGrid, kc=None, combined: bool = True) -> RTSetup:
 
     tire_f, tire_r = vehicle.tire("front"), vehicle.tire("rear")
     tires = {"fl": (tire_f, "left"), "fr": (tire_f, "right"), "rl": (tire_r, "left"), "rr": (tire_r, "right")}
-    tyre_packs = [pack_tyre(t, side) for t, side in tires.values()]
+    tyre_packs = [pack_tire(t, side) for t, side in tires.values()]
     packs = [tp for tp, _vt, _x in tyre_packs]
     ty_n = packs[0].size
 
@@ -119,7 +119,7 @@ def build(vehicle, road: RoadGrid, kc=None, combined: bool = True) -> RTSetup:
     kc_blocks = []
     for side in ("left", "right"):
         # per cell, the bicubic Hermite patch of each quantity as 16 monomial coefficients
-        # (cell-major: one cell's 6 quantities are contiguous)
+        # (cell-major: one cell's N_KC_Q quantities are contiguous)
         coef = np.stack([cell_coefficients(*kc.flat(side, q), nt, nr, dt_kc, dr_kc) for q in KC_QUANTITIES],
                         axis=2)
         kc_blocks.append(coef.ravel())
@@ -150,7 +150,7 @@ def build(vehicle, road: RoadGrid, kc=None, combined: bool = True) -> RTSetup:
     p[N_SCALARS:] = np.concatenate(blocks)
     p[P_G] = g["g"]
     p[P_MC] = mc
-    p[P_MU] = eq.unsprung_mass_f
+    p[P_M_US] = eq.unsprung_mass_f
     p[P_IC:P_IC + 9] = Ic.ravel()
     for i, c in enumerate(centres):
         p[P_D0 + 3 * i:P_D0 + 3 * i + 3] = np.asarray(c) - cog

@@ -29,9 +29,9 @@ from ..maneuvers.corridor import road_grid
 from ..maneuvers.schedule import InputSchedule, input_schedule
 from ..maneuvers.setup import make_driver
 from ..result import Result
-from ..wheel.tyre_on_road import effective_radius
+from ..wheel.tire_on_road import effective_radius
 from .integrators import DEFAULT_METHOD, DEFAULT_STEP, integrator
-from .layout import N_STATES, P_TX, STATE_NAMES, X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_VEL, X_W
+from .layout import N_SCALARS, N_STATES, P_TX, STATE_NAMES, X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_VEL, X_W
 from .model import evaluate, rhs
 from .outputs import N_OUT, TYRE_FZ
 from .params import build
@@ -158,6 +158,7 @@ class RealtimeRun:
         self._row = np.zeros(N_OUT)
         self._aux = np.zeros(8)
         self.prep_s = time.perf_counter() - t0
+        self.p = None
         self.reset()
 
     # ------------------------------------------------------------------ state
@@ -166,7 +167,12 @@ class RealtimeRun:
         self.k = 0
         self.x = self.x0.copy()
         self._xn = np.empty_like(self.x)
-        self.p = self.setup.p.copy()
+        # the run writes only the inputs' scalar slots of its parameter array: after the first copy
+        # a reset restores those (the tables and the road grid behind them can be tens of MB)
+        if getattr(self, "p", None) is None:
+            self.p = self.setup.p.copy()
+        else:
+            self.p[:N_SCALARS] = self.setup.p[:N_SCALARS]
         self.driver.reset()
         self._drv_state = self.driver.state.copy()
         self._osc_last, self._osc_count = new_guard()
@@ -194,34 +200,34 @@ class RealtimeRun:
         self.x[:] = x
 
     # ------------------------------------------------------------------ stepping
-    def _compiled_args(self):
-        s, d = self.schedule, self.driver
-        return (self.p, self.step_size, self._tab, s.ctrl_every, s.out_every, d.p, self._drv_state, d._px, d._py,
-                d._ps, s.v_target, s.rack_open, s.posts, s.posts_dt, self._kb, self._ws, self._row, self._aux,
-                self._osc_last, self._osc_count)
-
     def advance(self, n: int, *, every: int | None = None):
         """Take ``n`` steps; returns ``(outputs [m, N_OUT], times [m], states [m, 28])`` at the steps
         ``k`` (from the current one) with ``k % every == 0`` (default the schedule's output
         period).  Raises on divergence, oscillation or a wheel off the road grid."""
+        return self._advance(n, every, 0)
+
+    def _advance(self, n, every, spare_rows):
+        """:meth:`advance` into arrays with ``spare_rows`` more rows (the caller fills them)."""
         n = int(n)
         if n < 0:
             raise InvalidValueError("<argument>", "n", n, "a number of steps >= 0")
         out_every = self.schedule.out_every if every is None else max(1, int(every))
         k0 = self.k
         m = (k0 + n - 1) // out_every - (k0 - 1) // out_every if n > 0 else 0
-        outs = np.zeros((m, N_OUT))
-        times = np.zeros(m)
-        states = np.zeros((m, N_STATES))
-        args = list(self._compiled_args())
-        args[4] = out_every
-        p, h, tab, ce, oe, dp, ds, px, py, ps, vt, ro, posts, pdt, kb, ws, row, aux, ol, oc = args
-        j, status, k = integrate(k0, n, self.x, p, h, tab, ce, oe, dp, ds, px, py, ps, vt, ro, posts, pdt, kb, ws,
-                                 row, aux, ol, oc, outs, times, states)
+        outs = np.zeros((m + spare_rows, N_OUT))
+        times = np.zeros(m + spare_rows)
+        states = np.zeros((m + spare_rows, N_STATES))
+        s, d = self.schedule, self.driver
+        j, status, k = integrate(k0, n, self.x, self.p, self.step_size, self._tab, s.ctrl_every, out_every, d.p,
+                                 self._drv_state, d._px, d._py, d._ps, s.v_target, s.rack_open, s.posts, s.posts_dt,
+                                 self._kb, self._ws, self._row, self._aux, self._osc_last, self._osc_count, outs,
+                                 times, states)
         if status != STATUS_OK:
             self.k = k + 1
             self._raise(status, k, states[:j])
         self.k = k
+        if spare_rows:
+            return outs, times, states
         return outs[:j], times[:j], states[:j]
 
     def step(self) -> np.ndarray:
@@ -241,9 +247,10 @@ class RealtimeRun:
         """The output channels at the current state (the driver sampled here, as the next step
         would; it does not move the run on)."""
         s, d = self.schedule, self.driver
-        p = self.p.copy()
-        outputs_at(self.k, self.x, p, self.step_size, s.ctrl_every, d.p, self._drv_state.copy(), d._px, d._py,
+        inputs = self.p[:N_SCALARS].copy()      # the inputs live in the scalar slots: restore them after
+        outputs_at(self.k, self.x, self.p, self.step_size, s.ctrl_every, d.p, self._drv_state.copy(), d._px, d._py,
                    d._ps, s.v_target, s.rack_open, s.posts, s.posts_dt, self._kb, self._ws, self._row, self._aux)
+        self.p[:N_SCALARS] = inputs
         return self._row.copy()
 
     def rhs(self, t: float, x) -> np.ndarray:
@@ -272,8 +279,10 @@ class RealtimeRun:
 
     # ------------------------------------------------------------------ whole runs
     def warm_up(self) -> None:
-        """Compile (or load from numba's cache) outside any timed part: one step, then reset."""
+        """Compile (or load from numba's cache) outside any timed part: one step and the outputs,
+        then reset."""
         self.advance(1)
+        self.outputs()
         self.reset()
 
     def run(self) -> Result:
@@ -283,11 +292,12 @@ class RealtimeRun:
             self.warm_up()
         k_start = self.k
         c0, w0 = time.process_time(), time.perf_counter()
-        outs, times, states = self.advance(self.n_steps - self.k)
-        if self.n_steps % self.schedule.out_every == 0:
-            outs = np.vstack([outs, self.outputs()[None, :]])
-            times = np.append(times, self.n_steps * self.step_size)
-            states = np.vstack([states, self.x[None, :]])
+        final = 1 if self.n_steps % self.schedule.out_every == 0 else 0
+        outs, times, states = self._advance(self.n_steps - self.k, None, final)
+        if final:
+            outs[-1] = self.outputs()
+            times[-1] = self.n_steps * self.step_size
+            states[-1] = self.x
         cpu, wall = time.process_time() - c0, time.perf_counter() - w0
         sim = (self.n_steps - k_start) * self.step_size
         res = result_from(outs, times, self.schedule, {

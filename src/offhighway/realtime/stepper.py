@@ -21,7 +21,8 @@ import numpy as np
 from .._numba import njit
 from ..maneuvers.driver import driver_step_compiled
 from ..maneuvers.schedule import posts_into, rack_hold
-from .integrators import KIND_EXPLICIT, MAX_STAGES, TAB_A_DEN, TAB_A_NUM, TAB_B_DEN, TAB_B_NUM, TAB_C, TAB_KIND, TAB_STAGES
+from .integrators import (KIND_EXPLICIT, MAX_STAGES, TAB_A_DEN, TAB_A_NUM, TAB_B_DEN, TAB_B_NUM, TAB_C, TAB_KIND,
+                          TAB_STAGES)
 from .layout import (N_STATES, P_FRONT_AXLE, P_REF, P_U_BRAKE, P_U_DRIVE, P_U_POST, P_U_POSTV, P_U_RACK,
                      P_U_RACK_CMD, P_U_RACK_PREV, P_U_RACK_RATE, P_U_RACK_T0, X_ALP, X_ANG,
                      X_KAP, X_OMG, X_POS, X_S, X_SD, X_VEL, X_W)
@@ -38,8 +39,9 @@ OSC_MIN = 0.01
 BOUNDS = ((X_S, 2, 0.5), (X_ANG, 2, 1.2), (X_W, 4, 1000.0), (X_KAP, 4, 5.0), (X_ALP, 4, 2.0))
 _BOUNDS_ARRAY = np.array(BOUNDS, dtype=np.float64)
 
-#: rows of the stepper's work array (:func:`new_work`): the stage derivatives, then the stage state
-N_WORK_ROWS = MAX_STAGES + 1
+#: rows of the stepper's work array (:func:`new_work`): the stage derivatives, the stage state and
+#: the accumulator of the stage weights
+N_WORK_ROWS = MAX_STAGES + 2
 
 
 @njit(cache=True)
@@ -110,14 +112,25 @@ def step_once(tab, t, x, xn, h, p, aux, row, want_out, ctrl_period, posts, posts
 @njit(cache=True)
 def _combine_into(out, x, hs, tab, i_num, n_terms, kb):
     """out = x + hs sum_j num_j k_j over the first ``n_terms`` stage derivatives with a nonzero
-    numerator ``tab[i_num + j]`` (integers: the sum is the one a hand-written step computes)."""
-    for i in range(x.shape[0]):
-        acc = 0.0
-        for j in range(n_terms):
-            w = tab[i_num + j]
-            if w != 0.0:
-                acc += w * kb[j, i]
-        out[i] = x[i] + hs * acc
+    numerator ``tab[i_num + j]`` (integers: the sum is the one a hand-written step computes),
+    accumulated term by term in the work row ``kb[MAX_STAGES + 1]``."""
+    n = x.shape[0]
+    acc = kb[MAX_STAGES + 1]
+    first = True
+    for j in range(n_terms):
+        w = tab[i_num + j]
+        if w == 0.0:
+            continue
+        kj = kb[j]
+        if first:
+            for i in range(n):
+                acc[i] = w * kj[i]
+            first = False
+        else:
+            for i in range(n):
+                acc[i] += w * kj[i]
+    for i in range(n):
+        out[i] = x[i] + hs * acc[i]
 
 
 @njit(cache=True)

@@ -1,4 +1,4 @@
-"""offhighway.validation: the real-time model against the multibody model (issue 9).
+"""offhighway.validation: the real-time model against the multibody model.
 
 >>> from offhighway.validation import validate
 >>> val = validate(None, "all", "out/validation")        # doctest: +SKIP

@@ -8,7 +8,7 @@ frequency), so that its content above that Nyquist frequency -- which the coarse
 hold -- does not alias into the comparison band; a result at the common step is interpolated
 linearly (at its own samples: unchanged).  Metrics:
 
-* ``nrmse_pct``    = 100 * RMS(e) / (max(mb) - min(mb))                     (issue 9)
+* ``nrmse_pct``    = 100 * RMS(e) / (max(mb) - min(mb))
 * ``peak_err_pct`` = 100 * |peak(rt) - peak(mb)| / |peak(mb)|, ``peak(x)`` = max |x|
   (the difference of the two peaks, relative to the reference's peak);
 * ``max_abs_err``  = max |e|, in the channel's unit (``unit``), at ``t_max_err``;

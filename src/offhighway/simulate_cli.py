@@ -15,7 +15,7 @@ def register(sub) -> None:
     p.add_argument("--maneuver", required=True, metavar="NAME", help="standard maneuver (bump, moose, ...)")
     p.add_argument("--vehicle", metavar="F", default=None, help="vehicle TOML file (default: bundled tractor)")
     p.add_argument("--out", metavar="CSV", required=True, help="output CSV (written atomically)")
-    from ..realtime.integrators import DEFAULT_METHOD, INTEGRATORS
+    from .realtime.integrators import DEFAULT_METHOD, INTEGRATORS
     p.add_argument("--method", default=None,
                    help=f"rt integration method: {', '.join(INTEGRATORS)} (default {DEFAULT_METHOD})")
     p.add_argument("--step", type=float, default=None, help="time step [s]")
@@ -25,9 +25,9 @@ def register(sub) -> None:
 
 
 def _simulate(args) -> int:
-    from ..maneuvers import standard
-    from ..simulate import simulate
-    from ..vehicle import load_vehicle
+    from .maneuvers import standard
+    from .simulate import simulate
+    from .vehicle import load_vehicle
     veh = load_vehicle(args.vehicle)
     man = standard(args.maneuver, veh)
     opts = {}
@@ -35,7 +35,7 @@ def _simulate(args) -> int:
         opts["step"] = args.step
     if args.method is not None:
         if args.model != "rt":
-            from ..errors import InvalidValueError
+            from .errors import InvalidValueError
             raise InvalidValueError("<argument>", "--method", args.method,
                                     "the integration method applies to --model rt (the multibody model uses "
                                     "implicit generalized-alpha; set --step)")

@@ -1,6 +1,6 @@
 """One tyre on the road, from the wheel's state: the single implementation both vehicle models call.
 
-:func:`tyre_on_grid` takes the wheel centre's position and velocity, its
+:func:`tire_on_grid` takes the wheel centre's position and velocity, its
 spin axis and spin rate (inertial frame), the tyre's transient slip states,
 and a road sampled on a :class:`~offhighway.road.grid.RoadGrid`
 (the same sampled road for both models), and returns the tyre's force and
@@ -18,7 +18,7 @@ zero) -> effective rolling radius (MF 5.2 BREFF/DREFF/FREFF) -> slip velocities
 states decay to zero at :data:`AIRBORNE_RATE`) -> MF 5.2 forces
 from the transient slips -> wrench about the wheel centre.
 
-Packing (:func:`pack_tyre`): ``tp`` the tyre's MF parameter array
+Packing (:func:`pack_tire`): ``tp`` the tyre's MF parameter array
 (:meth:`offhighway.tire.Tire.pack`), ``vt`` the load-deflection table
 (deflection grid then force), ``extra`` = (vertical damping, R0, rho_Fz0,
 BREFF, DREFF, FREFF, tau_x, tau_y).
@@ -52,10 +52,15 @@ RESULT_NAMES = ("f_x", "f_y", "f_z", "m_x", "m_y", "m_z",          # wrench on t
                 "dkappa", "dalpha", "rate_kappa", "rate_alpha",   # slip-state derivatives and decay rates
                 "fx", "fy", "fz", "mx", "my", "mz",              # W-axis tyre forces and moments
                 "gamma", "r_eff", "ok")
+#: positions in the returned tuple, by name (the wrench starts at R_F_X, the W-axis forces and
+#: moments at R_WFX, six values each)
+R_F_X, R_DKAPPA, R_DALPHA, R_RATE_KAPPA, R_RATE_ALPHA = 0, 6, 7, 8, 9
+R_WFX, R_WFZ, R_GAMMA, R_R_EFF, R_OK = 10, 12, 16, 17, 18
+assert RESULT_NAMES[R_WFX] == "fx" and RESULT_NAMES[R_WFZ] == "fz" and RESULT_NAMES[R_OK] == "ok"
 
 
-def pack_tyre(tire, side: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(tp, vt, extra) float64 arrays for :func:`tyre_on_grid` of ``tire`` mounted on ``side``."""
+def pack_tire(tire, side: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(tp, vt, extra) float64 arrays for :func:`tire_on_grid` of ``tire`` mounted on ``side``."""
     tp = tire.pack(side)
     fz = np.asarray(tire.vertical_force(VERTICAL_TABLE, 0.0), dtype=float)
     vt = np.concatenate([VERTICAL_TABLE, fz])
@@ -103,7 +108,7 @@ def effective_radius(extra, defl):
 
 
 @njit(cache=True)
-def tyre_on_grid(tp, vt, extra, rhead, rz, post_dz, cx, cy, cz, vx, vy, vz, sx, sy, sz, omega,
+def tire_on_grid(tp, vt, extra, rhead, rz, post_dz, cx, cy, cz, vx, vy, vz, sx, sy, sz, omega,
                  kap_p, alp_p, mu_road, combined):
     """Tyre wrench and slip dynamics of one wheel; see the module docstring.
 

@@ -1,1 +1,0 @@
-"""offhighway.report (see DESIGN.md)."""
