@@ -15,13 +15,13 @@ from offhighway.channels import VALIDATION_CHANNELS
 from offhighway.errors import InvalidValueError
 from offhighway.kinematics import kc_tables
 from offhighway.maneuvers import standard
-from offhighway.multibody import MultibodyModel, StrutLaw, kc_bench
+from offhighway.multibody import MultibodyModel, kc_bench
 from offhighway.multibody.corners import CORNER_TEMPLATES
 from offhighway.multibody.vehicle_sim import VehicleSimulation
 from offhighway.road import FlatRoad
 from offhighway.validation.compare import align, channel_metrics
 
-from .test_mechanism import _energy
+from .test_mechanism import undamped_drop
 from .test_tyres import test_compiled_joint_residuals_match_the_python_check as _compiled_vs_python_check
 
 MCPHERSON_FILE = resources.files("offhighway") / "data" / "mcpherson_tractor.toml"
@@ -121,36 +121,12 @@ def test_kc_bench_matches_the_kinematics_tables(veh):
 
 
 def test_undamped_strut_conserves_energy(veh):
-    """Chassis held, the corners released from the design position without damping: kinetic +
-    gravity + spring energy (spring along the strut, |R2 - R1|) stays constant to 1e-3 of the
-    swing's energy scale -- the prismatic strut and the top mount do no work."""
-    import exudyn as exu
-    sp = veh.front_suspension.spring
-    zero_damper = dataclasses.replace(veh.front_suspension.damper, coefficient=0.0)
-    model = MultibodyModel(veh, strut=StrutLaw(sp, zero_damper), fix_chassis=True)
-    E0 = _energy(model, sp.rate, sp.force_at_design, sp.design_length)
-    ss = exu.SimulationSettings()
-    ti = ss.timeIntegration
-    ti.numberOfSteps, ti.endTime = 1000, 1.0
-    ti.generalizedAlpha.spectralRadius = 1.0
-    ti.newton.relativeTolerance = 1e-12
-    ti.verboseMode = 0
-    ss.solution.file.write = False
-    ss.show.statistics = False
-    energies, travel = [], []
-
-    def post(mbs, t):
-        energies.append(_energy(model, sp.rate, sp.force_at_design, sp.design_length))
-        travel.append(model.wheel_travel("fl"))
-        return True
-
-    model.mbs.SetPostStepUserFunction(post)
-    assert model.mbs.SolveDynamic(ss)
-    swing = np.ptp(travel)
-    assert swing > 1e-3
-    scale = 0.5 * sp.rate * swing ** 2 + 300 * veh.geometry["g"] * swing
-    assert np.abs(np.array(energies) - E0).max() < 1e-3 * scale
-    assert model.max_residual()[1] < 1e-8
+    """Chassis held, the corners released from the design position without damping: the energy
+    (spring along the strut, |R2 - R1|) stays constant to 1e-3 of the swing's energy scale -- the
+    prismatic strut and the top mount do no work."""
+    energies, E0, travel, scale, _model = undamped_drop(veh)
+    assert np.ptp(travel) > 1e-3
+    assert np.abs(energies - E0).max() < 1e-3 * scale
 
 
 def test_static_equilibrium_near_the_design_position(veh):

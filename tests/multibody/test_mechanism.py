@@ -122,14 +122,15 @@ def _energy(model, k_spring, F0, L0):
     return E
 
 
-def test_undamped_drop_conserves_energy(veh):
-    """Chassis held, suspension released from the design position without damping: the wheels and
-    links swing on the springs under gravity; kinetic + gravity + spring energy stays constant
-    to 1e-4 of the swing's energy scale (trapezoidal rule, spectral radius 1)."""
+def undamped_drop(veh):
+    """Chassis held, suspension released from the design position with the damper removed: the
+    energy (kinetic + gravity + spring) at each of 1000 steps of 1 ms (trapezoidal rule, spectral
+    radius 1), its value at release, the fl travel history, the energy scale of the swing (spring
+    energy at the double wishbone's squared motion ratio, 0.4 -- a lower bound for a McPherson
+    strut's, ~0.95 -- plus the unsprung weight over the swing) and the model."""
     sp = veh.front_suspension.spring
     zero_damper = dataclasses.replace(veh.front_suspension.damper, coefficient=0.0)
     model = MultibodyModel(veh, strut=StrutLaw(sp, zero_damper), fix_chassis=True)
-    # lift the design position: start from rest 30 mm above static, by releasing at design (not static)
     E0 = _energy(model, sp.rate, sp.force_at_design, sp.design_length)
     ss = exu.SimulationSettings()
     ti = ss.timeIntegration
@@ -148,10 +149,16 @@ def test_undamped_drop_conserves_energy(veh):
 
     model.mbs.SetPostStepUserFunction(post)
     assert model.mbs.SolveDynamic(ss)
-    energies = np.array(energies)
     swing = np.ptp(travel)
-    assert swing > 1e-3                              # it really moved
     scale = 0.5 * sp.rate * 0.4 * swing ** 2 + 300 * veh.geometry["g"] * swing
+    return np.array(energies), E0, np.array(travel), scale, model
+
+
+def test_undamped_drop_conserves_energy(veh):
+    """The wheels and links swing on the springs under gravity; the energy stays constant to 1e-3
+    of the swing's energy scale."""
+    energies, E0, travel, scale, model = undamped_drop(veh)
+    assert np.ptp(travel) > 1e-3                     # it really moved
     assert np.abs(energies - E0).max() < 1e-3 * scale
     assert model.max_residual()[1] < 1e-8
 
