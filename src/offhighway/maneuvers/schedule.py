@@ -16,6 +16,7 @@ are held, how the comfort-bench posts are sampled.
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass
 
 import numpy as np
@@ -67,9 +68,12 @@ def input_schedule(maneuver, step: float, duration: float | None = None, output_
     """Sample ``maneuver``'s inputs for a run with fixed ``step`` [s] over ``duration`` [s] (default
     the maneuver's), outputs every ``output_period`` s (default ``max(default_output_period,
     step)``)."""
-    if not (isinstance(step, (int, float)) and step > 0 and math.isfinite(step)):
+    if isinstance(step, bool) or not (isinstance(step, numbers.Real) and step > 0 and math.isfinite(step)):
         raise InvalidValueError("<argument>", "step", step, "must be a positive number of seconds")
-    T = maneuver.duration if duration is None else float(duration)
+    try:
+        T = float(maneuver.duration if duration is None else duration)
+    except (TypeError, ValueError):
+        T = math.nan
     if not (T > 0 and math.isfinite(T)):
         raise InvalidValueError("<argument>", "duration", duration, "must be a positive number of seconds")
     ctrl_every = max(1, int(round(DRIVER_PERIOD / step)))
