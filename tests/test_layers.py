@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 PKG = Path(__file__).resolve().parents[1] / "src" / "offhighway"
-SHARED = ("tire", "road", "vehicle", "kinematics", "wheel", "maneuvers", "comfort")
+SHARED = ("tire", "road", "suspension", "vehicle", "kinematics", "wheel", "maneuvers", "comfort")
 ABOVE = ("realtime", "multibody", "analysis", "validation")
 
 

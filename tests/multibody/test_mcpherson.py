@@ -96,7 +96,7 @@ def test_a_type_without_a_corner_template_raises(veh):
 def test_corner_templates_match_the_kinematics_templates_and_the_schema():
     """Every multibody corner template is keyed like a kinematics template and a schema hardpoint
     list, and the upright points its bench reports are hardpoints of that type."""
-    from offhighway.kinematics.suspensions import TEMPLATES
+    from offhighway.suspension import TEMPLATES
     from offhighway.vehicle.schema import SUSPENSION_HARDPOINTS
     assert set(CORNER_TEMPLATES) <= set(TEMPLATES) & set(SUSPENSION_HARDPOINTS)
     for name, cls in CORNER_TEMPLATES.items():

@@ -63,9 +63,9 @@ def test_static_equilibrium_tyre_loads(veh):
 
 def test_kc_bench_matches_the_kinematics_solver(veh):
     """Upright points and rotation from the Exudyn bench vs the analytic solver: << 0.1 mm, 0.01 deg."""
-    from offhighway.kinematics.geometry import rodrigues
+    from offhighway.suspension.geometry import rodrigues
     from offhighway.kinematics.solver import solve
-    from offhighway.kinematics.suspensions import template_for
+    from offhighway.suspension import template_for
     tr = np.linspace(-0.05, 0.05, 5)
     rk = np.linspace(-0.1, 0.1, 3)
     b = kc_bench(veh, tr, rk)

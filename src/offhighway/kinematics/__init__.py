@@ -17,7 +17,7 @@ from .bench import (CURVES, EXTRA_QUANTITIES, QUANTITIES, SIDES, SOLVERS, TABLE_
                     HardpointSolver, KCTables, Poses, compare, kc_tables, quantities)
 from .io import read_kc, write_kc
 from .solver import KinematicsError, Solution, solve
-from .suspensions import TEMPLATES, DoubleWishbone, McPherson, SuspensionTemplate, template_for
+from ..suspension import TEMPLATES, DoubleWishbone, McPherson, SuspensionTemplate, template_for
 
 __all__ = ["kc_tables", "KCTables", "read_kc", "write_kc", "compare", "KinematicsError", "solve", "Solution",
            "Poses", "BenchSolver", "HardpointSolver", "SOLVERS", "TEMPLATES", "SuspensionTemplate",

@@ -40,9 +40,9 @@ from typing import Protocol
 import numpy as np
 
 from ..errors import InvalidValueError
-from .geometry import unit
+from ..suspension.geometry import unit
 from .solver import solve
-from .suspensions import template_for
+from ..suspension import template_for
 
 SIDES = ("left", "right")
 

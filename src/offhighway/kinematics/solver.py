@@ -1,4 +1,4 @@
-"""Newton solver with continuation for the suspension loops of :mod:`.suspensions`.
+"""Newton solver with continuation for the suspension loops of :mod:`offhighway.suspension`.
 
 Every configuration (travel, rack) is reached from the design position along a
 path in two legs: first the rack is moved at zero travel, then the travel at
@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import GeometryError
-from .suspensions import SuspensionTemplate
+from ..suspension import SuspensionTemplate
 
 #: Newton: converged when max |F| [m] is below this
 TOL = 1e-12

@@ -3,7 +3,7 @@
 As in Chrono::Vehicle (``ChDoubleWishbone``, ``ChMacPhersonStrut`` and their data-driven
 classes), a template holds the topology and physics of one suspension type and takes all its
 numbers from the vehicle: the hardpoints of ``vehicle.hardpoints_side(side)`` (names as the
-vehicle schema's ``SUSPENSION_HARDPOINTS`` and the kinematics templates use them), the bodies'
+suspension templates' ``HARDPOINTS``, :mod:`offhighway.suspension`), the bodies'
 masses, CoGs and inertias from ``vehicle.bodies``.
 
 A template builds one front corner on a :class:`~offhighway.multibody.model.MultibodyModel`:
@@ -22,14 +22,14 @@ Each type defines its bodies, the joints between chassis, arms and upright, its 
 (whose distance is the kinematics package's ``damper_length`` |R2 - R1|) and its steering axis.
 Adding a suspension type: a class here, registered in :data:`CORNER_TEMPLATES` under its
 ``front_suspension.type`` (beside its kinematics template in
-``kinematics/suspensions.py`` and its hardpoint list in ``vehicle/schema.py``).
+``suspension/templates.py``, which owns its hardpoints, checks, body CoGs and kinematic loop).
 """
 from __future__ import annotations
 
 import numpy as np
 
 from ..errors import InvalidValueError
-from ..kinematics.suspensions import DoubleWishbone, McPherson
+from ..suspension import DoubleWishbone, McPherson
 from .parts import BodyInfo, Corner, FRONT_CORNERS, frame_with_axis, unit
 
 

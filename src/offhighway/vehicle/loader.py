@@ -25,6 +25,7 @@ from ..errors import (GeometryError, InvalidValueError, MissingFieldError, UnitE
                       UnknownFieldError, FileFormatError)
 from ..units import ANGLE, DIMENSIONLESS, FORCE, LENGTH, MASS, POWER, TIME, Dim, dim_name, parse_unit
 from .model import Body, Damper, Drive, FrontSuspension, Spring, Steering, Vehicle
+from ..suspension import template_class
 from .schema import BODY_MASS_NAMES, REQUIRED, SCHEMA, SUSPENSION_HARDPOINTS, Field
 
 #: base quantities a file's [units] section may set, with their dimension and SI unit
@@ -260,41 +261,11 @@ def _read_hardpoints(rd: _Reader, dotted: str, raw: Any, susp_type: str) -> dict
     return pts
 
 
-def _check_wheel(rd: _Reader, dotted: str, hp: dict[str, np.ndarray], side: str) -> None:
-    """Checks every suspension type shares: the wheel centre on its side, W inboard of A, B below A."""
-    sign = 1.0 if side == "left" else -1.0
-    A, W, B = hp["A"], hp["W"], hp["B"]
-    if sign * A[1] <= 0:
-        raise GeometryError(rd.source, f"{dotted}.A", A.tolist(),
-                            f"the {side} wheel centre must have y {'>' if sign > 0 else '<'} 0 (ISO 8855: y left)")
-    if sign * W[1] >= sign * A[1]:
-        raise GeometryError(rd.source, f"{dotted}.W", W.tolist(), "the spin-axis point W must lie inboard of A")
-    if B[2] >= A[2]:
-        raise GeometryError(rd.source, f"{dotted}.B", B.tolist(), "the contact-patch centre must lie below A")
-
-
-def _check_double_wishbone(rd: _Reader, dotted: str, hp: dict[str, np.ndarray], side: str) -> None:
-    _check_wheel(rd, dotted, hp, side)
-    for a, b, what in (("C1", "C2", "upper"), ("E1", "E2", "lower")):
-        if hp[a][0] <= hp[b][0]:
-            raise GeometryError(rd.source, f"{dotted}.{a}", hp[a].tolist(),
-                                f"{a} is the front pivot of the {what} wishbone: its x must exceed {b}'s")
-    if hp["K"][2] <= hp["D"][2]:
-        raise GeometryError(rd.source, f"{dotted}.K", hp["K"].tolist(),
-                            "the upper ball joint K must lie above the lower ball joint D")
-
-
-def _check_mcpherson(rd: _Reader, dotted: str, hp: dict[str, np.ndarray], side: str) -> None:
-    _check_wheel(rd, dotted, hp, side)
-    if hp["E1"][0] <= hp["E2"][0]:
-        raise GeometryError(rd.source, f"{dotted}.E1", hp["E1"].tolist(),
-                            "E1 is the front pivot of the lower control arm: its x must exceed E2's")
-    if hp["R2"][2] <= hp["R1"][2]:
-        raise GeometryError(rd.source, f"{dotted}.R2", hp["R2"].tolist(),
-                            "the strut top mount R2 must lie above the strut lower point R1")
-    if hp["R1"][2] <= hp["D"][2]:
-        raise GeometryError(rd.source, f"{dotted}.R1", hp["R1"].tolist(),
-                            "the strut lower point R1 must lie above the lower ball joint D")
+def _check_hardpoints(rd: _Reader, dotted: str, hp: dict[str, np.ndarray], side: str, stype: str) -> None:
+    """The suspension type's geometry rules (its template's :meth:`check`); the first violation
+    raises, naming the hardpoint."""
+    for name, value, what in template_class(stype, rd.source).check(hp, side):
+        raise GeometryError(rd.source, f"{dotted}.{name}", value, what)
 
 
 def _mirror(hp: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
@@ -330,12 +301,8 @@ def vehicle_from_dict(data: dict[str, Any], source: str = "<memory>", base_dir: 
         hp_r = _mirror(hp)
     else:
         hp_r = _read_hardpoints(rd, "front_suspension.hardpoints_right", fs["hardpoints_right"], stype)
-    if stype == "double_wishbone":
-        _check_double_wishbone(rd, "front_suspension.hardpoints", hp, "left")
-        _check_double_wishbone(rd, "front_suspension.hardpoints_right", hp_r, "right")
-    elif stype == "mcpherson":
-        _check_mcpherson(rd, "front_suspension.hardpoints", hp, "left")
-        _check_mcpherson(rd, "front_suspension.hardpoints_right", hp_r, "right")
+    _check_hardpoints(rd, "front_suspension.hardpoints", hp, "left", stype)
+    _check_hardpoints(rd, "front_suspension.hardpoints_right", hp_r, "right", stype)
     track_hp = float(hp["A"][1] - hp_r["A"][1])
     if abs(track_hp - g["track_f"]) > 1e-3:
         raise GeometryError(source, "geometry.track_f", data["geometry"]["track_f"],
@@ -411,23 +378,17 @@ def _damper(rd: _Reader, d: dict[str, Any], data: dict) -> Damper:
 def _bodies(v: dict[str, Any], hp: dict[str, np.ndarray], g: dict[str, float], data: dict) -> dict[str, Body]:
     """Bodies of the left side (and the centre ones) with their CoGs in the chassis frame."""
     cogs = v["cogs"]
-    hp_cog = {  # CoGs that depend on the suspension type
-        "double_wishbone": lambda: {"strut_f": (hp["K"] + hp["D"] + hp["A"]) / 3.0,
-                                    "wishbone_up": (hp["C1"] + hp["C2"] + hp["K"]) / 3.0},
-        # McPherson: the upright carries the strut tube; "wishbone_up" stands for the strut rod
-        "mcpherson": lambda: {"strut_f": (hp["R1"] + hp["D"] + hp["A"]) / 3.0,
-                              "wishbone_up": (hp["R1"] + hp["R2"]) / 2.0},
-    }[v["front_suspension"]["type"]]()
+    hp_cog = template_class(v["front_suspension"]["type"]).body_cogs(hp)   # CoGs set by the linkage
     default_cog = {
         "sprung": np.array([-g["w_f"], 0.0, g["h_cog"]]),
         "axle": np.array([g["x_axle_cog"], 0.0, g["z_axle_cog"]]),
-        "wheel_f": hp["A"],
+        "wheel_f": hp_cog["wheel_f"],
         "wheel_r": np.array([-g["w"], g["track_r"] / 2, v["rear_axle"]["wheel_center_z"]]),
         "strut_f": hp_cog["strut_f"],
         "strut_r": np.array([-g["w"], g["track_r"] / 2, v["rear_axle"]["wheel_center_z"]]),
         "wishbone_up": hp_cog["wishbone_up"],
-        "wishbone_low": (hp["E1"] + hp["E2"] + hp["D"]) / 3.0,
-        "steer_link": (hp["M"] + hp["N"]) / 2.0,
+        "wishbone_low": hp_cog["wishbone_low"],
+        "steer_link": hp_cog["steer_link"],
         "steer_cyl": np.array([hp["N"][0], 0.0, hp["N"][2]]),
     }
     out = {}

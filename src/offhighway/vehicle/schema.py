@@ -15,6 +15,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+from ..suspension import TEMPLATES
+
 REQUIRED = object()
 
 
@@ -57,37 +59,9 @@ BODY_MASS_NAMES: dict[str, str] = {
     "steer_link": "m_steer_link", "steer_cyl": "m_steer_cyl",
 }
 
-#: hardpoints each suspension type needs (left side, chassis frame)
-SUSPENSION_HARDPOINTS: dict[str, dict[str, str]] = {
-    "double_wishbone": {
-        "A": "wheel centre",
-        "B": "contact-patch centre",
-        "C1": "upper wishbone to chassis, front pivot",
-        "C2": "upper wishbone to chassis, rear pivot",
-        "D": "spindle to lower wishbone (lower ball joint)",
-        "E1": "lower wishbone to chassis, front pivot",
-        "E2": "lower wishbone to chassis, rear pivot",
-        "K": "spindle to upper wishbone (upper ball joint)",
-        "M": "spindle to tie rod (steering arm ball joint)",
-        "N": "tie rod to steering cylinder rod",
-        "R1": "damper lower mount (on the lower wishbone)",
-        "R2": "damper upper mount (on the chassis / axle housing)",
-        "W": "a point on the wheel spin axis, inboard of A",
-    },
-    # McPherson strut; Adams/Car template names in brackets
-    "mcpherson": {
-        "A": "wheel centre [wheel_center]",
-        "B": "contact-patch centre",
-        "D": "lower control arm ball joint on the upright [lca_outer]",
-        "E1": "lower control arm to chassis, front pivot [lca_front]",
-        "E2": "lower control arm to chassis, rear pivot [lca_rear]",
-        "M": "spindle to tie rod (steering arm ball joint) [tierod_outer]",
-        "N": "tie rod to steering cylinder rod / rack [tierod_inner]",
-        "R1": "strut lower point, fixed to the upright; the strut axis is R1->R2 [lwr_strut_mount]",
-        "R2": "strut top mount on the chassis (spherical) [top_mount]",
-        "W": "a point on the wheel spin axis, inboard of A",
-    },
-}
+#: hardpoints each suspension type needs (left side, chassis frame): its template's
+SUSPENSION_HARDPOINTS: dict[str, dict[str, str]] = {name: dict(cls.HARDPOINTS)
+                                                   for name, cls in TEMPLATES.items()}
 
 SCHEMA: dict[str, Any] = {
     "meta": {

@@ -1,4 +1,15 @@
-"""Suspension templates: the closed kinematic loop of each suspension type.
+"""Suspension templates: one class per suspension type, shared by the vehicle file, the
+kinematics bench and the multibody model.
+
+A template owns everything that depends on the type: its **hardpoint names** and their meanings
+(:attr:`SuspensionTemplate.HARDPOINTS`, which the vehicle file requires), the **geometry checks**
+a hardpoint set must pass before anything is solved (:meth:`~SuspensionTemplate.check`), the
+default **CoGs of the bodies** whose position depends on the linkage
+(:meth:`~SuspensionTemplate.body_cogs`), and the **closed kinematic loop** below, from which the
+kinematics bench derives every K&C quantity.  The multibody model builds the same type's bodies
+and joints in ``multibody/corners.py``, keyed by :attr:`~SuspensionTemplate.type_name`.
+
+The closed kinematic loop of each suspension type:
 
 A template turns one side's hardpoints into a small nonlinear system
 ``F(q; travel, rack) = 0`` for the generalised coordinates ``q`` of the loop,
@@ -17,8 +28,8 @@ Common to every template (the bench relies on it):
   ``N(rack) = N0 + rack * steering.axis``.
 
 Templates are looked up by the vehicle's ``front_suspension.type`` in
-:data:`TEMPLATES` (a table, not an if-chain): adding a suspension type is
-adding a class here and its hardpoint list in ``vehicle/schema.py``.
+:data:`TEMPLATES` (a table, not an if-chain): adding a suspension type is adding a class here
+(and its multibody corner in ``multibody/corners.py``).
 """
 from __future__ import annotations
 
@@ -31,6 +42,8 @@ class SuspensionTemplate:
     """Base of the templates: the lower arm, the upright pose, the tie rod, the travel equation."""
 
     type_name = ""
+    #: hardpoint name -> meaning (left side, chassis frame); every one is required in the file
+    HARDPOINTS: dict[str, str] = {}
     #: number of generalised coordinates (= number of residuals)
     n_unknowns = 0
     #: names of the residual equations (for messages)
@@ -46,6 +59,32 @@ class SuspensionTemplate:
         self.E1 = hp["E1"]
         self.e_low = unit(hp["E1"] - hp["E2"])
         self.L_tie = float(np.linalg.norm(hp["M"] - hp["N"]))
+
+    # -- the hardpoint set, before anything is solved -------------------------------------
+    @classmethod
+    def check(cls, hp: dict, side: str) -> list[tuple[str, list, str]]:
+        """Violations of the type's hardpoint rules as ``(hardpoint, value, what is wrong)``
+        (empty when the set is plausible).  Shared: the wheel centre on its side, W inboard of A,
+        B below A."""
+        sign = 1.0 if side == "left" else -1.0
+        A, W, B = hp["A"], hp["W"], hp["B"]
+        out = []
+        if sign * A[1] <= 0:
+            out.append(("A", A.tolist(),
+                        f"the {side} wheel centre must have y {'>' if sign > 0 else '<'} 0 (ISO 8855: y left)"))
+        if sign * W[1] >= sign * A[1]:
+            out.append(("W", W.tolist(), "the spin-axis point W must lie inboard of A"))
+        if B[2] >= A[2]:
+            out.append(("B", B.tolist(), "the contact-patch centre must lie below A"))
+        return out
+
+    @classmethod
+    def body_cogs(cls, hp: dict) -> dict:
+        """Default CoGs [m] of the bodies whose position depends on the linkage (the vehicle file
+        may give its own): ``strut_f`` (the upright), ``wishbone_up``, ``wishbone_low``,
+        ``steer_link`` (tie rod), ``wheel_f``."""
+        return {"wheel_f": hp["A"], "wishbone_low": (hp["E1"] + hp["E2"] + hp["D"]) / 3.0,
+                "steer_link": (hp["M"] + hp["N"]) / 2.0}
 
     # -- pieces shared by the templates ---------------------------------------------------
     def lower_ball_joint(self, q: np.ndarray) -> np.ndarray:
@@ -100,6 +139,21 @@ class DoubleWishbone(SuspensionTemplate):
     """
 
     type_name = "double_wishbone"
+    HARDPOINTS = {
+        "A": "wheel centre",
+        "B": "contact-patch centre",
+        "C1": "upper wishbone to chassis, front pivot",
+        "C2": "upper wishbone to chassis, rear pivot",
+        "D": "spindle to lower wishbone (lower ball joint)",
+        "E1": "lower wishbone to chassis, front pivot",
+        "E2": "lower wishbone to chassis, rear pivot",
+        "K": "spindle to upper wishbone (upper ball joint)",
+        "M": "spindle to tie rod (steering arm ball joint)",
+        "N": "tie rod to steering cylinder rod",
+        "R1": "damper lower mount (on the lower wishbone)",
+        "R2": "damper upper mount (on the chassis / axle housing)",
+        "W": "a point on the wheel spin axis, inboard of A",
+    }
     n_unknowns = 5
     equations = ("upper ball joint x", "upper ball joint y", "upper ball joint z", "tie rod length", "travel")
 
@@ -107,6 +161,22 @@ class DoubleWishbone(SuspensionTemplate):
         super().__init__(hardpoints, rack_axis, side)
         self.C1 = self.hp["C1"]
         self.e_up = unit(self.hp["C1"] - self.hp["C2"])
+
+    @classmethod
+    def check(cls, hp, side):
+        out = super().check(hp, side)
+        for a, b, what in (("C1", "C2", "upper"), ("E1", "E2", "lower")):
+            if hp[a][0] <= hp[b][0]:
+                out.append((a, hp[a].tolist(),
+                            f"{a} is the front pivot of the {what} wishbone: its x must exceed {b}'s"))
+        if hp["K"][2] <= hp["D"][2]:
+            out.append(("K", hp["K"].tolist(), "the upper ball joint K must lie above the lower ball joint D"))
+        return out
+
+    @classmethod
+    def body_cogs(cls, hp):
+        return {**super().body_cogs(hp), "strut_f": (hp["K"] + hp["D"] + hp["A"]) / 3.0,
+                "wishbone_up": (hp["C1"] + hp["C2"] + hp["K"]) / 3.0}
 
     def upper_arm_joint(self, q):
         return rotate_about_axis(self.hp["K"], self.C1, self.e_up, q[:, 1])
@@ -147,6 +217,19 @@ class McPherson(SuspensionTemplate):
     """
 
     type_name = "mcpherson"
+    # Adams/Car template names in brackets
+    HARDPOINTS = {
+        "A": "wheel centre [wheel_center]",
+        "B": "contact-patch centre",
+        "D": "lower control arm ball joint on the upright [lca_outer]",
+        "E1": "lower control arm to chassis, front pivot [lca_front]",
+        "E2": "lower control arm to chassis, rear pivot [lca_rear]",
+        "M": "spindle to tie rod (steering arm ball joint) [tierod_outer]",
+        "N": "tie rod to steering cylinder rod / rack [tierod_inner]",
+        "R1": "strut lower point, fixed to the upright; the strut axis is R1->R2 [lwr_strut_mount]",
+        "R2": "strut top mount on the chassis (spherical) [top_mount]",
+        "W": "a point on the wheel spin axis, inboard of A",
+    }
     n_unknowns = 4
     equations = ("strut axis through top mount (1)", "strut axis through top mount (2)",
                  "tie rod length", "travel")
@@ -158,6 +241,24 @@ class McPherson(SuspensionTemplate):
         self.p1 = unit(np.cross(u0, helper))
         self.p2 = np.cross(u0, self.p1)
         self.u0 = u0
+
+    @classmethod
+    def check(cls, hp, side):
+        out = super().check(hp, side)
+        if hp["E1"][0] <= hp["E2"][0]:
+            out.append(("E1", hp["E1"].tolist(),
+                        "E1 is the front pivot of the lower control arm: its x must exceed E2's"))
+        if hp["R2"][2] <= hp["R1"][2]:
+            out.append(("R2", hp["R2"].tolist(), "the strut top mount R2 must lie above the strut lower point R1"))
+        if hp["R1"][2] <= hp["D"][2]:
+            out.append(("R1", hp["R1"].tolist(), "the strut lower point R1 must lie above the lower ball joint D"))
+        return out
+
+    @classmethod
+    def body_cogs(cls, hp):
+        # the upright carries the strut tube; the file's "wishbone_up" body stands for the strut rod
+        return {**super().body_cogs(hp), "strut_f": (hp["R1"] + hp["D"] + hp["A"]) / 3.0,
+                "wishbone_up": (hp["R1"] + hp["R2"]) / 2.0}
 
     def residual(self, q, travel, rack):
         R, xD = self.upright(q)
@@ -195,9 +296,13 @@ TEMPLATES: dict[str, type[SuspensionTemplate]] = {
 def template_for(vehicle, side: str) -> SuspensionTemplate:
     """The template of ``vehicle``'s front suspension for ``side``."""
     fs = vehicle.front_suspension
-    try:
-        cls = TEMPLATES[fs.type]
-    except KeyError:
-        raise NotImplementedError(f"no kinematic template for suspension type {fs.type!r}; "
-                                  f"known: {sorted(TEMPLATES)}") from None
-    return cls(vehicle.hardpoints_side(side), vehicle.steering.axis, side)
+    return template_class(fs.type, getattr(vehicle, "source", "<vehicle>"))(vehicle.hardpoints_side(side),
+                                                                            vehicle.steering.axis, side)
+
+
+def template_class(type_name: str, source: str = "<vehicle>") -> type[SuspensionTemplate]:
+    """The template class of suspension type ``type_name``; a typed error naming the known ones."""
+    if type_name not in TEMPLATES:
+        from ..errors import InvalidValueError
+        raise InvalidValueError(source, "front_suspension.type", type_name, f"one of {sorted(TEMPLATES)}")
+    return TEMPLATES[type_name]
