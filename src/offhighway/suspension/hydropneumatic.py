@@ -1,0 +1,474 @@
+"""The hydro-pneumatic strut: one lumped force element, compiled, for any model that moves it.
+
+Per strut (one side), SI units, compression ``x`` [m] positive in bump from the design position
+(``x = L_design - L`` of the strut length), compression rate ``v`` [m/s]:
+
+* **cylinder**: piston diameter ``d_p`` (area ``A_p``) and, for a double-acting strut, rod
+  diameter ``d_r`` (annulus area ``A_a = pi (d_p^2 - d_r^2) / 4``).  The push-apart force is
+  ``F = p_cyl A_p - p_ann A_a + F_friction(v)``;
+* **gas accumulators** (piston side; annulus side when double-acting): nitrogen precharged to
+  ``p_0`` at ``T_0`` in the accumulator volume ``V_0``, ideal gas (``p V = m R T`` with
+  ``m R = p_0 V_0 / T_0``; no real-gas correction: below ~200 bar nitrogen's compressibility
+  factor is within ~5 % of 1).  The gas temperature is a **state** relaxing to the wall
+  temperature with the thermal time constant ``tau`` (Pourmovahed and Otis' model):
+  ``dT/dt = (T_w - T) / tau - (gamma - 1) T (dV/dt) / V`` -- isothermal well below
+  ``1 / (2 pi tau)``, adiabatic (``p V^gamma``) well above;
+* **oil incompressible**: the gas volumes follow the strut kinematically,
+  ``V_gp = V_gp,design - A_p x - V_oil`` and ``V_ga = V_ga,design + A_a x`` (``V_oil`` [m^3]
+  the oil the levelling has added since the design state, a **state**).  The oil column's own
+  stiffness ``beta A_p^2 / V_oil,cyl`` (effective bulk modulus with the hoses) is an order of
+  magnitude above the gas spring's: its mode lies above ~40 Hz, beyond a 10 ms real-time step,
+  so it enters only :func:`static_report` (the series stiffness), not the dynamics;
+* **damping**: between each cylinder chamber and its accumulator an orifice block: a fixed
+  orifice with different bump and rebound areas (blended smoothly through zero flow) and a
+  check valve per direction opening (C1 ramp) above its cracking pressure.  Each orifice obeys
+  the smooth laminar-turbulent law ``Q = C_d A sqrt(2/rho) dp / (dp^2 + dp_t^2)^(1/4)``:
+  ``Q = C_d A sqrt(2 |dp| / rho)`` when turbulent, linear in ``dp`` below the transition
+  pressure ``dp_t``.  The flow is fixed by the kinematics (``Q_p = A_p v + Q_level``,
+  ``Q_a = -A_a v``); the pressure drop is the law's inverse (Newton, monotonic);
+* **seal friction**, Stribeck-type and smooth:
+  ``F_f = (F_c + (F_s - F_c) exp(-(v/v_s)^2)) tanh(v / v_eps) + c_v v``;
+* **levelling**: a digital ride-height controller (sampled with the driver, see
+  :func:`levelling_step`) fills oil at ``Q_pump`` or drains at ``Q_drain`` when the
+  compression error leaves the dead band for longer than a delay, and stops inside the
+  (smaller) hysteresis band.
+
+States per strut: ``(T_gp, T_ga, V_oil)`` (:data:`STATE_NAMES`).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, fields
+
+import numpy as np
+
+from .._numba import njit
+from ..errors import GeometryError, InvalidValueError
+
+#: states of one strut, in order, with their units
+STATE_NAMES = ("gas temperature (piston side)", "gas temperature (annulus side)", "oil volume added")
+STATE_UNITS = ("K", "K", "m^3")
+N_STATES = 3
+
+# ---- packed parameter slots (the compiled kernel's view) ---------------------------------
+_SLOTS = ("A_P", "A_A", "DOUBLE", "GAMMA", "TAU", "T_WALL",
+          "MR_P", "VG_P", "MR_A", "VG_A",                         # m R and design gas volume, each side
+          "RHO", "CD", "DPT",
+          "P_AB", "P_AR", "P_CVB_P", "P_CVB_A", "P_CVR_P", "P_CVR_A",   # piston orifice block
+          "A_AB", "A_AR", "A_CVB_P", "A_CVB_A", "A_CVR_P", "A_CVR_A",   # annulus orifice block
+          "CV_W", "DIR_DP",
+          "F_C", "F_S", "V_ST", "C_V", "V_EPS")
+S = {name: i for i, name in enumerate(_SLOTS)}
+N_PARAMS = len(_SLOTS)
+#: the slots as integer constants for the compiled kernels
+(I_A_P, I_A_A, I_DOUBLE, I_GAMMA, I_TAU, I_T_WALL, I_MR_P, I_VG_P, I_MR_A, I_VG_A, I_RHO, I_CD,
+ I_DPT, I_P_AB, I_P_AR, I_P_CVB_P, I_P_CVB_A, I_P_CVR_P, I_P_CVR_A, I_A_AB, I_A_AR, I_A_CVB_P,
+ I_A_CVB_A, I_A_CVR_P, I_A_CVR_A, I_CV_W, I_DIR_DP, I_F_C, I_F_S, I_V_ST, I_C_V, I_V_EPS) = range(N_PARAMS)
+#: the kernel's extra outputs (:func:`strut_eval`), in order
+OUTPUTS = ("p_cyl", "p_gas_p", "V_gas_p", "p_ann", "p_gas_a", "V_gas_a", "friction", "Q_p", "Q_a")
+N_OUT = len(OUTPUTS)
+
+
+@dataclass(frozen=True)
+class OrificeBlock:
+    """The valves between one cylinder chamber and its accumulator (areas [m^2], pressures [Pa])."""
+
+    bump_area: float
+    rebound_area: float
+    bump_valve_area: float = 0.0
+    bump_cracking_pressure: float = 1e7
+    rebound_valve_area: float = 0.0
+    rebound_cracking_pressure: float = 1e7
+
+
+@dataclass(frozen=True)
+class HydroStrut:
+    """Parameters of one hydro-pneumatic strut (SI); see the module docstring and
+    ``docs/hydropneumatic.md``.  ``static_force`` [N] is the strut force the design position
+    must hold (from the vehicle's equilibrium); ``annulus_design_pressure`` [Pa] the annulus
+    pressure set at the design position (the preload of a double-acting strut)."""
+
+    piston_diameter: float
+    rod_diameter: float
+    double_acting: bool
+    precharge_pressure: float
+    precharge_temperature: float
+    accumulator_volume: float
+    static_force: float
+    piston_orifice: OrificeBlock
+    annulus_precharge_pressure: float = 0.0
+    annulus_accumulator_volume: float = 0.0
+    annulus_design_pressure: float = 0.0
+    annulus_orifice: OrificeBlock | None = None
+    gamma: float = 1.4
+    thermal_time_constant: float = 1.5
+    wall_temperature: float = 293.15
+    oil_density: float = 870.0
+    discharge_coefficient: float = 0.7
+    transition_pressure: float = 2e4
+    valve_opening_width: float = 5e5
+    direction_blend_pressure: float = 1e4
+    bulk_modulus: float = 1.2e9
+    cylinder_oil_volume: float = 1.0e-3
+    coulomb_friction: float = 150.0
+    breakaway_friction: float = 250.0
+    stribeck_velocity: float = 0.01
+    viscous_friction: float = 500.0
+    friction_smoothing_velocity: float = 1e-3
+    bump_stroke: float = 0.08
+    rebound_stroke: float = 0.08
+    levelling: bool = True
+    levelling_dead_band: float = 0.010
+    levelling_hysteresis_band: float = 0.004
+    levelling_delay: float = 1.0
+    pump_flow: float = 1.5e-5
+    drain_flow: float = 1.5e-5
+    source: str = field(default="<strut>", compare=False)
+    field_prefix: str = field(default="front_suspension.strut", compare=False)
+
+    def __post_init__(self):
+        self.validate()
+
+    # ------------------------------------------------------------------ checks
+    def _bad(self, name, value, what):
+        raise InvalidValueError(self.source, f"{self.field_prefix}.{name}", value, what)
+
+    def validate(self) -> None:
+        """Typed errors naming the field and the value for every parameter out of range, and for
+        designs that cannot hold the static load within the stroke."""
+        positive = ("piston_diameter", "precharge_pressure", "precharge_temperature", "accumulator_volume",
+                    "thermal_time_constant", "wall_temperature", "oil_density", "discharge_coefficient",
+                    "transition_pressure", "valve_opening_width", "direction_blend_pressure", "bulk_modulus",
+                    "cylinder_oil_volume", "stribeck_velocity", "friction_smoothing_velocity", "bump_stroke",
+                    "rebound_stroke", "static_force")
+        for name in positive:
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+                self._bad(name, v, "must be a finite number > 0 (SI)")
+        for name in ("coulomb_friction", "breakaway_friction", "viscous_friction", "levelling_dead_band",
+                     "levelling_hysteresis_band", "levelling_delay", "pump_flow", "drain_flow", "rod_diameter"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
+                self._bad(name, v, "must be a finite number >= 0 (SI)")
+        if not 1.0 <= self.gamma <= 1.7:
+            self._bad("gamma", self.gamma, "the gas's adiabatic exponent: 1 (isothermal) .. 1.67 (monatomic)")
+        if self.discharge_coefficient > 1.0:
+            self._bad("discharge_coefficient", self.discharge_coefficient, "a discharge coefficient is <= 1")
+        if self.breakaway_friction < self.coulomb_friction:
+            self._bad("breakaway_friction", self.breakaway_friction,
+                      f"the breakaway (static) friction must be >= the Coulomb friction {self.coulomb_friction} N")
+        if self.levelling_hysteresis_band > self.levelling_dead_band:
+            self._bad("levelling_hysteresis_band", self.levelling_hysteresis_band,
+                      f"must be <= the dead band {self.levelling_dead_band} m (the valve stops inside it)")
+        self._check_orifice(self.piston_orifice, "piston_orifice")
+        if self.double_acting:
+            if not 0.0 < self.rod_diameter < self.piston_diameter:
+                self._bad("rod_diameter", self.rod_diameter,
+                          f"a double-acting strut needs 0 < rod diameter < piston diameter {self.piston_diameter} m")
+            for name in ("annulus_precharge_pressure", "annulus_accumulator_volume", "annulus_design_pressure"):
+                v = getattr(self, name)
+                if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+                    self._bad(name, v, "a double-acting strut needs a finite value > 0 (SI)")
+            if self.annulus_orifice is None:
+                self._bad("annulus_orifice", None, "a double-acting strut needs its annulus orifice block")
+            self._check_orifice(self.annulus_orifice, "annulus_orifice")
+        elif self.rod_diameter >= self.piston_diameter:
+            self._bad("rod_diameter", self.rod_diameter,
+                      f"must be smaller than the piston diameter {self.piston_diameter} m")
+        d = self.design()
+        if d["p_gas_p"] <= self.precharge_pressure:
+            self._bad("precharge_pressure", self.precharge_pressure,
+                      f"above the static piston-side pressure {d['p_gas_p'] / 1e5:.2f} bar needed to hold "
+                      f"{self.static_force:.0f} N: the accumulator's membrane would bottom (lower the precharge)")
+        if d["V_gas_p"] - self.piston_area * self.bump_stroke <= 0.05 * d["V_gas_p"]:
+            self._bad("accumulator_volume", self.accumulator_volume,
+                      f"the bump stroke {self.bump_stroke} m displaces "
+                      f"{self.piston_area * self.bump_stroke * 1e3:.3f} l of the {d['V_gas_p'] * 1e3:.3f} l of gas "
+                      "at the design position: the gas would be exhausted")
+        if self.double_acting:
+            if d["p_gas_a"] <= self.annulus_precharge_pressure:
+                self._bad("annulus_precharge_pressure", self.annulus_precharge_pressure,
+                          f"at or above the annulus design pressure {self.annulus_design_pressure / 1e5:.2f} bar: "
+                          "the annulus accumulator would bottom")
+            if d["V_gas_a"] - self.annulus_area * self.rebound_stroke <= 0.05 * d["V_gas_a"]:
+                self._bad("annulus_accumulator_volume", self.annulus_accumulator_volume,
+                          "the rebound stroke would exhaust the annulus accumulator's gas")
+
+    def _check_orifice(self, ob, name):
+        for f in fields(OrificeBlock):
+            v = getattr(ob, f.name)
+            strict = f.name in ("bump_area", "rebound_area")
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and (v > 0 if strict else v >= 0)):
+                self._bad(f"{name}.{f.name}", v, f"must be a finite number {'>' if strict else '>='} 0 (SI)")
+
+    # ------------------------------------------------------------------ geometry and design state
+    @property
+    def piston_area(self) -> float:
+        return math.pi * self.piston_diameter ** 2 / 4.0
+
+    @property
+    def annulus_area(self) -> float:
+        return math.pi * (self.piston_diameter ** 2 - self.rod_diameter ** 2) / 4.0 if self.double_acting else 0.0
+
+    def design(self) -> dict:
+        """The levelled design state at the wall temperature (isothermal): annulus and piston-side
+        gas pressures [Pa] and volumes [m^3] that hold :attr:`static_force` with no flow."""
+        A_p, A_a = self.piston_area, self.annulus_area
+        p_a = self.annulus_design_pressure if self.double_acting else 0.0
+        p_p = (self.static_force + p_a * A_a) / A_p
+        mr_p = self.precharge_pressure * self.accumulator_volume / self.precharge_temperature
+        V_p = mr_p * self.wall_temperature / p_p
+        if self.double_acting:
+            mr_a = self.annulus_precharge_pressure * self.annulus_accumulator_volume / self.precharge_temperature
+            V_a = mr_a * self.wall_temperature / p_a
+        else:
+            mr_a, V_a = 0.0, 1.0
+        return {"p_gas_p": p_p, "V_gas_p": V_p, "mR_p": mr_p, "p_gas_a": p_a, "V_gas_a": V_a, "mR_a": mr_a}
+
+    def stiffness(self, exponent: float) -> float:
+        """Gas-spring stiffness at the design position [N/m] for the polytropic exponent (1:
+        isothermal, gamma: adiabatic): ``n p_p A_p^2 / V_p + n p_a A_a^2 / V_a``."""
+        d = self.design()
+        k = exponent * d["p_gas_p"] * self.piston_area ** 2 / d["V_gas_p"]
+        if self.double_acting:
+            k += exponent * d["p_gas_a"] * self.annulus_area ** 2 / d["V_gas_a"]
+        return k
+
+    def packed(self) -> np.ndarray:
+        """The compiled kernel's parameter array (slots :data:`S`)."""
+        d = self.design()
+        p = np.zeros(N_PARAMS)
+        p[S["A_P"]], p[S["A_A"]], p[S["DOUBLE"]] = self.piston_area, self.annulus_area, float(self.double_acting)
+        p[S["GAMMA"]], p[S["TAU"]], p[S["T_WALL"]] = self.gamma, self.thermal_time_constant, self.wall_temperature
+        p[S["MR_P"]], p[S["VG_P"]], p[S["MR_A"]], p[S["VG_A"]] = d["mR_p"], d["V_gas_p"], d["mR_a"], d["V_gas_a"]
+        p[S["RHO"]], p[S["CD"]], p[S["DPT"]] = self.oil_density, self.discharge_coefficient, self.transition_pressure
+        for prefix, ob in (("P_", self.piston_orifice), ("A_", self.annulus_orifice or self.piston_orifice)):
+            p[S[prefix + "AB"]], p[S[prefix + "AR"]] = ob.bump_area, ob.rebound_area
+            p[S[prefix + "CVB_P"]], p[S[prefix + "CVB_A"]] = ob.bump_cracking_pressure, ob.bump_valve_area
+            p[S[prefix + "CVR_P"]], p[S[prefix + "CVR_A"]] = ob.rebound_cracking_pressure, ob.rebound_valve_area
+        p[S["CV_W"]], p[S["DIR_DP"]] = self.valve_opening_width, self.direction_blend_pressure
+        p[S["F_C"]], p[S["F_S"]], p[S["V_ST"]] = self.coulomb_friction, self.breakaway_friction, self.stribeck_velocity
+        p[S["C_V"]], p[S["V_EPS"]] = self.viscous_friction, self.friction_smoothing_velocity
+        return p
+
+    def initial_state(self) -> np.ndarray:
+        """The design state: both gases at the wall temperature, no oil added."""
+        return np.array([self.wall_temperature, self.wall_temperature, 0.0])
+
+
+# ---------------------------------------------------------------------- compiled kernels
+@njit(cache=True)
+def _ramp(u):
+    """C1 ramp: 0 below 0, 3u^2 - 2u^3 on [0, 1], 1 above."""
+    if u <= 0.0:
+        return 0.0
+    if u >= 1.0:
+        return 1.0
+    return u * u * (3.0 - 2.0 * u)
+
+
+@njit(cache=True)
+def orifice_flow(sp, i_block, dp):
+    """Flow [m^3/s] through an orifice block (``i_block`` = slot of its bump area) at the pressure
+    drop ``dp`` [Pa] (chamber minus accumulator; positive flow: chamber -> accumulator, bump)."""
+    a_b, a_r = sp[i_block], sp[i_block + 1]
+    s = 0.5 * (1.0 + math.tanh(dp / sp[I_DIR_DP]))
+    area = a_r + (a_b - a_r) * s
+    w = sp[I_CV_W]
+    area += sp[i_block + 3] * _ramp((dp - sp[i_block + 2]) / w)          # bump check valve
+    area += sp[i_block + 5] * _ramp((-dp - sp[i_block + 4]) / w)         # rebound check valve
+    dpt = sp[I_DPT]
+    return sp[I_CD] * area * math.sqrt(2.0 / sp[I_RHO]) * dp / (dp * dp + dpt * dpt) ** 0.25
+
+
+@njit(cache=True)
+def _single_area_drop(k, dpt, q):
+    """Pressure drop [Pa] of one fixed orifice of conductance ``k = C_d A sqrt(2/rho)`` passing
+    ``q`` [m^3/s] (closed form: ``(q/k)^4 (dp^2 + dp_t^2) = dp^4``)."""
+    r4 = (q / k) ** 4
+    dp = math.sqrt(0.5 * (r4 + math.sqrt(r4 * r4 + 4.0 * r4 * dpt * dpt)))
+    return dp if q > 0.0 else -dp
+
+
+@njit(cache=True)
+def orifice_pressure_drop(sp, i_block, q):
+    """The inverse of :func:`orifice_flow`: the pressure drop [Pa] that passes the flow ``q``
+    [m^3/s].  The flow law is monotonic in ``dp``: Newton inside a bracket (0 and the drop of the
+    smallest of the block's areas), bisecting whenever a step would leave it."""
+    if q == 0.0:
+        return 0.0
+    root = math.sqrt(2.0 / sp[I_RHO])
+    dpt = sp[I_DPT]
+    a_min = min(sp[i_block], sp[i_block + 1])
+    lo, hi = 0.0, _single_area_drop(sp[I_CD] * a_min * root, dpt, q)
+    if q < 0.0:
+        lo, hi = hi, 0.0
+    dp = 0.5 * (lo + hi)
+    for _ in range(100):
+        f = orifice_flow(sp, i_block, dp) - q
+        if f > 0.0:
+            hi = dp
+        else:
+            lo = dp
+        h = 1e-7 * (abs(dp) + dpt)
+        df = (orifice_flow(sp, i_block, dp + h) - orifice_flow(sp, i_block, dp - h)) / (2.0 * h)
+        nxt = dp - f / df if df > 0.0 else 0.5 * (lo + hi)
+        if not (lo < nxt < hi):
+            nxt = 0.5 * (lo + hi)
+        if abs(nxt - dp) <= 1e-13 * (abs(dp) + dpt):
+            return nxt
+        dp = nxt
+    return dp
+
+
+@njit(cache=True)
+def friction_force(sp, v):
+    """Seal friction [N] opposing the compression rate ``v`` [m/s] (Stribeck, smooth)."""
+    fc, fs = sp[I_F_C], sp[I_F_S]
+    vs = sp[I_V_ST]
+    return (fc + (fs - fc) * math.exp(-(v / vs) ** 2)) * math.tanh(v / sp[I_V_EPS]) + sp[I_C_V] * v
+
+
+@njit(cache=True)
+def strut_eval(sp, x, v, state, q_level, dstate, out):
+    """The strut at compression ``x`` [m] (from design, bump +) and rate ``v`` [m/s] with states
+    ``state`` = (T_gp, T_ga, V_oil) and the levelling flow ``q_level`` [m^3/s] (into the cylinder):
+    writes the state derivatives into ``dstate`` and :data:`OUTPUTS` into ``out``; returns the
+    push-apart force [N] (compression +)."""
+    A_p, A_a = sp[I_A_P], sp[I_A_A]
+    gm1 = sp[I_GAMMA] - 1.0
+    tau, tw = sp[I_TAU], sp[I_T_WALL]
+    # piston side: gas volume follows the strut and the added oil
+    Vp = sp[I_VG_P] - A_p * x - state[2]
+    dVp = -A_p * v - q_level
+    Tp = state[0]
+    pgp = sp[I_MR_P] * Tp / Vp
+    dstate[0] = (tw - Tp) / tau - gm1 * Tp * dVp / Vp
+    qp = A_p * v + q_level
+    pcyl = pgp + orifice_pressure_drop(sp, I_P_AB, qp)
+    force = pcyl * A_p
+    pann = 0.0
+    pga = 0.0
+    Va = 0.0
+    qa = 0.0
+    if sp[I_DOUBLE] != 0.0:
+        Va = sp[I_VG_A] + A_a * x
+        dVa = A_a * v
+        Ta = state[1]
+        pga = sp[I_MR_A] * Ta / Va
+        dstate[1] = (tw - Ta) / tau - gm1 * Ta * dVa / Va
+        qa = -A_a * v
+        pann = pga + orifice_pressure_drop(sp, I_A_AB, qa)
+        force -= pann * A_a
+    else:
+        dstate[1] = (tw - state[1]) / tau
+    dstate[2] = q_level
+    ff = friction_force(sp, v)
+    force += ff
+    out[0], out[1], out[2] = pcyl, pgp, Vp
+    out[3], out[4], out[5] = pann, pga, Va
+    out[6], out[7], out[8] = ff, qp, qa
+    return force
+
+
+# ---------------------------------------------------------------------- levelling controller
+#: levelling valve modes
+LEVEL_OFF, LEVEL_FILL, LEVEL_DRAIN = 0.0, 1.0, -1.0
+
+
+def levelling_params(strut: HydroStrut) -> np.ndarray:
+    """The controller's parameters: (enabled, dead band [m], hysteresis band [m], delay [s], pump
+    flow, drain flow [m^3/s])."""
+    return np.array([float(strut.levelling), strut.levelling_dead_band, strut.levelling_hysteresis_band,
+                     strut.levelling_delay, strut.pump_flow, strut.drain_flow])
+
+
+@njit(cache=True)
+def levelling_step(lv, mem, error, dt):
+    """One sample of the ride-height controller (digital, sampled with the driver): ``error`` [m]
+    the compression above the design (positive: sitting too low), ``dt`` [s] since the last
+    sample, ``mem`` = (valve mode, time the error has been outside the dead band [s]), updated.
+    The valve opens to fill (drain) once the error has stayed above (below) the dead band for the
+    delay and closes inside the hysteresis band (or if the error changes sign).  Returns the
+    levelling flow [m^3/s] into the cylinder, held until the next sample."""
+    if lv[0] == 0.0:
+        return 0.0
+    band, stop, delay = lv[1], lv[2], lv[3]
+    if mem[0] == LEVEL_OFF:
+        if abs(error) > band:
+            mem[1] += dt
+        else:
+            mem[1] = 0.0
+        if mem[1] >= delay:
+            mem[0] = LEVEL_FILL if error > 0.0 else LEVEL_DRAIN
+            mem[1] = 0.0
+    elif abs(error) < stop or (mem[0] == LEVEL_FILL and error < 0.0) or (mem[0] == LEVEL_DRAIN and error > 0.0):
+        mem[0] = LEVEL_OFF
+    if mem[0] == LEVEL_FILL:
+        return lv[4]
+    if mem[0] == LEVEL_DRAIN:
+        return -lv[5]
+    return 0.0
+
+
+def static_report(strut: HydroStrut, motion_ratio: float | None = None) -> dict:
+    """The strut at its design position (levelled, isothermal): pressures [Pa], gas volumes [m^3],
+    gas temperature [K], static force [N], gas-spring stiffness isothermal and adiabatic [N/m], the
+    oil column's series stiffness [N/m] and, given the motion ratio (strut travel per wheel
+    travel), the wheel rates [N/m].  Keys documented in ``docs/hydropneumatic.md``."""
+    d = strut.design()
+    k_iso, k_ad = strut.stiffness(1.0), strut.stiffness(strut.gamma)
+    k_oil = strut.bulk_modulus * strut.piston_area ** 2 / strut.cylinder_oil_volume
+    series = lambda k: k * k_oil / (k + k_oil)  # noqa: E731
+    out = {"piston_pressure_pa": d["p_gas_p"], "piston_gas_volume_m3": d["V_gas_p"],
+           "annulus_pressure_pa": d["p_gas_a"] if strut.double_acting else None,
+           "annulus_gas_volume_m3": d["V_gas_a"] if strut.double_acting else None,
+           "gas_temperature_k": strut.wall_temperature, "static_force_n": strut.static_force,
+           "stiffness_isothermal_n_per_m": series(k_iso), "stiffness_adiabatic_n_per_m": series(k_ad),
+           "oil_column_stiffness_n_per_m": k_oil}
+    if motion_ratio is not None:
+        out["wheel_rate_isothermal_n_per_m"] = out["stiffness_isothermal_n_per_m"] * motion_ratio ** 2
+        out["wheel_rate_adiabatic_n_per_m"] = out["stiffness_adiabatic_n_per_m"] * motion_ratio ** 2
+    return out
+
+
+def strut_from_dict(data: dict, static_force: float, source: str = "<strut>",
+                    prefix: str = "front_suspension.strut") -> HydroStrut:
+    """A :class:`HydroStrut` from a vehicle file's ``[front_suspension.strut]`` table (SI values;
+    ``piston_orifice`` and ``annulus_orifice`` sub-tables), holding ``static_force`` [N]."""
+    known = {f.name for f in fields(HydroStrut)} - {"source", "field_prefix", "static_force"}
+    kw = {}
+    for key, value in data.items():
+        if key == "type":
+            continue
+        if key not in known:
+            raise InvalidValueError(source, f"{prefix}.{key}", value, f"not a strut parameter; known: {sorted(known)}")
+        if key in ("piston_orifice", "annulus_orifice"):
+            if not isinstance(value, dict):
+                raise InvalidValueError(source, f"{prefix}.{key}", value, "expected a table of orifice parameters")
+            okeys = {f.name for f in fields(OrificeBlock)}
+            for k in value:
+                if k not in okeys:
+                    raise InvalidValueError(source, f"{prefix}.{key}.{k}", value[k],
+                                            f"not an orifice parameter; known: {sorted(okeys)}")
+            missing = [k for k in ("bump_area", "rebound_area") if k not in value]
+            if missing:
+                raise InvalidValueError(source, f"{prefix}.{key}.{missing[0]}", None, "required (m^2)")
+            value = OrificeBlock(**{k: float(v) for k, v in value.items()})
+        elif isinstance(value, bool) or key == "double_acting" or key == "levelling":
+            if not isinstance(value, bool):
+                raise InvalidValueError(source, f"{prefix}.{key}", value, "true or false")
+        else:
+            try:
+                value = float(value)
+            except (TypeError, ValueError):
+                raise InvalidValueError(source, f"{prefix}.{key}", value, "a number (SI)") from None
+        kw[key] = value
+    for req in ("piston_diameter", "double_acting", "precharge_pressure", "precharge_temperature",
+                "accumulator_volume", "piston_orifice"):
+        if req not in kw:
+            raise InvalidValueError(source, f"{prefix}.{req}", None, "required for a hydro-pneumatic strut")
+    kw.setdefault("rod_diameter", 0.0)
+    if static_force <= 0:
+        raise GeometryError(source, prefix, static_force, "the strut must carry a compressive static load")
+    return HydroStrut(static_force=float(static_force), source=source, field_prefix=prefix, **kw)
