@@ -20,6 +20,7 @@ COMMAND_MODULES = (
     "offhighway.road.cli",
     "offhighway.kinematics.cli",
     "offhighway.simulate_cli",
+    "offhighway.strut_cli",
     "offhighway.analysis.cli",
     "offhighway.validation.cli",
 )

@@ -1,13 +1,11 @@
 """Real-time model physics against independent references: equilibrium relations, a straight run,
 the linear single-track (bicycle) model, and a variable-step reference solution."""
-import math
-
 import numpy as np
 import pytest
 
 import offhighway as oh
-from offhighway.realtime import prepare, simulate_rt, static_state
-from offhighway.realtime.layout import N_STATES, X_ANG, X_S
+from offhighway.realtime import simulate_rt, static_state
+from offhighway.realtime.layout import X_ANG, X_S
 from offhighway.realtime.model import evaluate
 from offhighway.realtime.outputs import N_OUT
 from offhighway.realtime.reference import reference_rt

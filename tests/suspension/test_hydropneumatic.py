@@ -163,3 +163,9 @@ def test_sine_test_rejects_a_stroke_beyond_the_strut():
     with pytest.raises(InvalidValueError, match="frequencies"):
         sine_test(_strut(), 0.01, [0.0])
     assert dataclasses.replace  # the parameters are a frozen dataclass (varied by replace)
+
+
+def test_every_strut_parameter_is_documented():
+    from offhighway.suspension.hydropneumatic import PARAMETER_DOCS
+    names = {f.name for f in dataclasses.fields(HydroStrut)} - {"source", "field_prefix", "static_force"}
+    assert names == set(PARAMETER_DOCS)

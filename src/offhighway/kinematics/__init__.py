@@ -14,12 +14,12 @@ Definitions, sign conventions and the file format: ``docs/kinematics.md`` and
 """
 from . import interp
 from .bench import (CURVES, EXTRA_QUANTITIES, QUANTITIES, SIDES, SOLVERS, TABLE_QUANTITIES, BenchSolver,
-                    HardpointSolver, KCTables, Poses, compare, kc_tables, quantities)
+                    HardpointSolver, KCTables, Poses, compare, kc_tables, motion_ratio, quantities)
 from .io import read_kc, write_kc
 from .solver import KinematicsError, Solution, solve
 from ..suspension import TEMPLATES, DoubleWishbone, McPherson, SuspensionTemplate, template_for
 
 __all__ = ["kc_tables", "KCTables", "read_kc", "write_kc", "compare", "KinematicsError", "solve", "Solution",
            "Poses", "BenchSolver", "HardpointSolver", "SOLVERS", "TEMPLATES", "SuspensionTemplate",
-           "DoubleWishbone", "McPherson", "template_for", "quantities", "interp",
+           "DoubleWishbone", "McPherson", "template_for", "quantities", "interp", "motion_ratio",
            "TABLE_QUANTITIES", "EXTRA_QUANTITIES", "QUANTITIES", "CURVES", "SIDES"]

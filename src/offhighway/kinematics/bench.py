@@ -461,6 +461,12 @@ def _summary(vehicle, bounce, steer, curves, tg, rg) -> dict:
     return doc
 
 
+def motion_ratio(vehicle, side: str = "left") -> float:
+    """Strut travel per wheel travel at the design position and zero rack [-] (``-damper_rate``)."""
+    p = HardpointSolver().poses(vehicle, side, np.zeros(1), np.zeros(1))
+    return float(-p.damper_rate[0])
+
+
 def compare(a: KCTables, b: KCTables, quantities_: tuple[str, ...] | None = None) -> dict[str, dict[str, float]]:
     """Largest absolute difference of each table between two benches on the same grid
     (e.g. the hardpoint solver and the multibody model): ``{side: {quantity: max|a-b|}}``."""

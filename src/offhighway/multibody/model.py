@@ -40,6 +40,7 @@ from exudyn.utilities import RigidBodyInertia
 
 from .._numba import njit
 from ..errors import GeometryError
+from ..suspension.hydropneumatic import require_no_strut
 from ..vehicle.equilibrium import combine
 from .corners import corner_template
 from .euler_parameters import rotation_matrix
@@ -83,6 +84,8 @@ class MultibodyModel:
 
     def __init__(self, vehicle, *, strut=None, strut_impl: str = "auto", bench: bool = False,
                  gravity: bool = True, fix_chassis: bool = False):
+        if strut is None:
+            require_no_strut(vehicle, "multibody model")
         self.vehicle = vehicle
         self.corner_template = corner_template(vehicle)   # the front-corner builder of its suspension type
         self.bench = bench

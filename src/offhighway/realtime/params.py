@@ -16,6 +16,7 @@ import numpy as np
 
 from ..kinematics.interp import cell_coefficients
 from ..road.grid import RoadGrid
+from ..suspension.hydropneumatic import require_no_strut
 from ..vehicle.equilibrium import combine, equilibrium
 from ..wheel.torques import BRAKE_EPS, front_drive_share
 from ..wheel.tire_on_road import VERTICAL_TABLE, pack_tire, vehicle_contact_layers
@@ -86,6 +87,7 @@ def chassis_body(vehicle, eq=None):
 
 def build(vehicle, road: RoadGrid, kc=None, combined: bool = True) -> RTSetup:
     """Pack ``vehicle`` (and the sampled ``road``) into the model's parameter array."""
+    require_no_strut(vehicle, "real-time model")
     eq = equilibrium(vehicle)
     kc = default_kc(vehicle) if kc is None else kc
     mc, cog, Ic = chassis_body(vehicle, eq)

@@ -50,6 +50,46 @@ STATE_NAMES = ("gas temperature (piston side)", "gas temperature (annulus side)"
 STATE_UNITS = ("K", "K", "m^3")
 N_STATES = 3
 
+#: every strut parameter of the vehicle file: (unit, meaning, typical range and source)
+PARAMETER_DOCS: dict[str, tuple[str, str, str]] = {
+    "piston_diameter": ("m", "cylinder bore", "0.06-0.10 m on 5-8 t tractors' front struts"),
+    "rod_diameter": ("m", "piston rod (double-acting: sets the annulus area)", "0.04-0.06 m"),
+    "double_acting": ("-", "annulus side with its own accumulator (preload / stiffness trick)", "true on most axles"),
+    "precharge_pressure": ("Pa", "piston-side accumulator's nitrogen precharge", "20-60 % of the static pressure"),
+    "precharge_temperature": ("K", "temperature of the precharge", "293 K (workshop)"),
+    "accumulator_volume": ("m^3", "piston-side accumulator's volume (gas at precharge)", "0.7-2 l"),
+    "annulus_precharge_pressure": ("Pa", "annulus accumulator's precharge", "10-30 bar"),
+    "annulus_accumulator_volume": ("m^3", "annulus accumulator's volume", "0.5-1.4 l"),
+    "annulus_design_pressure": ("Pa", "annulus pressure set at the design position (preload)", "15-40 bar"),
+    "gamma": ("-", "nitrogen's adiabatic exponent", "1.4 (ideal diatomic gas)"),
+    "thermal_time_constant": ("s", "gas-to-wall heat transfer time constant", "1-10 s without foam "
+                              "(Pourmovahed and Otis 1990), longer with elastomeric foam"),
+    "wall_temperature": ("K", "accumulator wall (and oil) temperature", "293-353 K"),
+    "oil_density": ("kg/m^3", "hydraulic oil density", "850-880 (mineral HLP)"),
+    "discharge_coefficient": ("-", "orifice discharge coefficient", "0.6-0.8 (sharp-edged)"),
+    "transition_pressure": ("Pa", "laminar-turbulent transition of the orifice law", "1e4-1e5 Pa"),
+    "valve_opening_width": ("Pa", "pressure over which a check valve opens fully", "2e5-1e6 Pa"),
+    "direction_blend_pressure": ("Pa", "pressure over which the bump/rebound areas blend", "~1e4 Pa (numerical)"),
+    "bulk_modulus": ("Pa", "effective bulk modulus of oil with hoses (series stiffness)", "0.7-1.5e9 Pa"),
+    "cylinder_oil_volume": ("m^3", "oil between piston and accumulator", "0.5-2 l"),
+    "coulomb_friction": ("N", "seal friction when sliding", "100-300 N"),
+    "breakaway_friction": ("N", "seal friction at breakaway (Stribeck peak)", "1.2-2x Coulomb"),
+    "stribeck_velocity": ("m/s", "Stribeck velocity", "0.005-0.02 m/s"),
+    "viscous_friction": ("N*s/m", "viscous seal friction", "200-1000 N s/m"),
+    "friction_smoothing_velocity": ("m/s", "velocity of the friction's smooth sign", "~1e-3 m/s (numerical)"),
+    "bump_stroke": ("m", "strut compression from design to the bump stop", "0.04-0.08 m"),
+    "rebound_stroke": ("m", "strut extension from design to the rebound stop", "0.04-0.08 m"),
+    "levelling": ("-", "ride-height control on", "true"),
+    "levelling_dead_band": ("m", "strut compression error that starts the levelling", "5-15 mm"),
+    "levelling_hysteresis_band": ("m", "error below which the levelling stops", "2-5 mm"),
+    "levelling_delay": ("s", "how long the error must persist before the valve opens", "0.5-3 s"),
+    "pump_flow": ("m^3/s", "levelling fill flow into the cylinder", "0.5-2 l/min"),
+    "drain_flow": ("m^3/s", "levelling drain flow out of the cylinder", "0.5-2 l/min"),
+    "piston_orifice": ("table", "orifice block piston side: bump_area, rebound_area [m^2], bump_/rebound_valve_area "
+                       "[m^2], bump_/rebound_cracking_pressure [Pa]", "areas 2-8e-5 m^2, cracking 15-40 bar"),
+    "annulus_orifice": ("table", "orifice block annulus side (same keys)", "areas 3-10e-5 m^2"),
+}
+
 # ---- packed parameter slots (the compiled kernel's view) ---------------------------------
 _SLOTS = ("A_P", "A_A", "DOUBLE", "GAMMA", "TAU", "T_WALL",
           "MR_P", "VG_P", "MR_A", "VG_A",                         # m R and design gas volume, each side
@@ -430,6 +470,16 @@ def static_report(strut: HydroStrut, motion_ratio: float | None = None) -> dict:
         out["wheel_rate_isothermal_n_per_m"] = out["stiffness_isothermal_n_per_m"] * motion_ratio ** 2
         out["wheel_rate_adiabatic_n_per_m"] = out["stiffness_adiabatic_n_per_m"] * motion_ratio ** 2
     return out
+
+
+def require_no_strut(vehicle, model: str) -> None:
+    """The vehicle models do not carry the hydro-pneumatic strut yet: refuse a vehicle that has
+    one rather than run it silently on its linear stand-in spring and damper."""
+    if getattr(vehicle.front_suspension, "strut", None) is not None:
+        raise InvalidValueError(vehicle.source, "front_suspension.strut", "hydropneumatic",
+                                f"the {model} does not carry the hydro-pneumatic strut yet: test the strut on "
+                                "the strut rig (offhighway strut test), or remove [front_suspension.strut] to run "
+                                "the model on the file's linear spring and damper")
 
 
 def strut_from_dict(data: dict, static_force: float, source: str = "<strut>",

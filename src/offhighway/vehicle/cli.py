@@ -32,6 +32,9 @@ def _show(args) -> int:
     eq = equilibrium(veh)
     doc = {"vehicle": {"name": veh.name, "source": veh.source, "total_mass": veh.total_mass}}
     doc.update(eq.to_dict())
+    if veh.front_suspension.strut is not None:
+        from ..strut_cli import design_report
+        doc["strut"] = design_report(veh)
     if args.json is not None:
         emit_json(doc, args.json)
         return 0
@@ -47,4 +50,9 @@ def _show(args) -> int:
     print(f"  front static load share {d['front_load_share']:.3f}")
     for note in eq.notes:
         print(f"  note: {note}")
+    if "strut" in doc:
+        s = doc["strut"]
+        print(f"  hydro-pneumatic strut at design: {s['piston_pressure_pa'] / 1e5:.2f} bar piston side, "
+              f"wheel rate {s['wheel_rate_adiabatic_n_per_m'] / 1e3:.1f} kN/m adiabatic "
+              f"({s['wheel_rate_isothermal_n_per_m'] / 1e3:.1f} isothermal); `offhighway strut show` for more")
     return 0

@@ -42,16 +42,32 @@ _VALUE_WITH_UNIT = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\
 
 def default_vehicle_path() -> Path:
     """Path of the bundled default tractor file."""
-    return Path(str(resources.files("offhighway") / "data" / "default_tractor.toml"))
+    return bundled_vehicle_path("default")
+
+
+#: the bundled vehicle files by name (``load_vehicle("hydro")``)
+BUNDLED = {"default": "default_tractor.toml", "hydro": "hydro_tractor.toml", "mcpherson": "mcpherson_tractor.toml"}
+
+
+def bundled_vehicle_path(name: str) -> Path:
+    """Path of the bundled vehicle ``name`` (one of :data:`BUNDLED`)."""
+    return Path(str(resources.files("offhighway") / "data" / BUNDLED[name]))
 
 
 def load_vehicle(path: str | Path | None = None) -> Vehicle:
-    """Read and validate a vehicle file; ``None`` loads the bundled default tractor.
+    """Read and validate a vehicle file; ``None`` loads the bundled default tractor, a name of
+    :data:`BUNDLED` (``"hydro"``: the tractor with its hydro-pneumatic front struts,
+    ``"mcpherson"``) a bundled one.
 
     Raises a subclass of :class:`~offhighway.errors.InputError` naming the file,
     the field and the value for anything invalid.
     """
-    p = default_vehicle_path() if path is None else Path(path)
+    if path is None:
+        p = default_vehicle_path()
+    elif isinstance(path, str) and path in BUNDLED and not Path(path).exists():
+        p = bundled_vehicle_path(path)
+    else:
+        p = Path(path)
     try:
         text = p.read_text(encoding="utf-8")
     except OSError as exc:
@@ -311,6 +327,7 @@ def vehicle_from_dict(data: dict[str, Any], source: str = "<memory>", base_dir: 
     design_length = float(np.linalg.norm(hp["R2"] - hp["R1"]))
     spring = _spring(rd, fs["spring"], design_length, data)
     damper = _damper(rd, fs["damper"], data)
+    strut = _strut(rd, fs["strut"], float(spring.force(design_length)))
 
     st = v["steering"]
     axis = np.asarray(st["axis"], dtype=float)
@@ -322,7 +339,8 @@ def vehicle_from_dict(data: dict[str, Any], source: str = "<memory>", base_dir: 
     veh = Vehicle(
         name=v["meta"]["name"], description=v["meta"]["description"], source=source,
         masses=dict(m), geometry=dict(g), bodies=bodies,
-        front_suspension=FrontSuspension(stype, hp, hp_r, fs["travel_min"], fs["travel_max"], spring, damper),
+        front_suspension=FrontSuspension(stype, hp, hp_r, fs["travel_min"], fs["travel_max"], spring, damper,
+                                         strut),
         steering=Steering(st["stroke"], axis / n),
         drive=Drive(**v["drive"]),
         tire_files=dict(v["tires"]),
@@ -331,6 +349,20 @@ def vehicle_from_dict(data: dict[str, Any], source: str = "<memory>", base_dir: 
     )
     _check_tires(veh)
     return veh
+
+
+def _strut(rd: _Reader, raw: Any, static_force: float):
+    """The ``[front_suspension.strut]`` table (None if absent), holding the static strut force the
+    spring carries at the design length [N]."""
+    if raw is None:
+        return None
+    dotted = "front_suspension.strut"
+    if not isinstance(raw, dict):
+        raise InvalidValueError(rd.source, dotted, raw, "expected a table [front_suspension.strut]")
+    if raw.get("type") != "hydropneumatic":
+        raise InvalidValueError(rd.source, f"{dotted}.type", raw.get("type"), "'hydropneumatic'")
+    from ..suspension.hydropneumatic import strut_from_dict
+    return strut_from_dict(raw, static_force, source=rd.source, prefix=dotted)
 
 
 def _spring(rd: _Reader, s: dict[str, Any], design_length: float, data: dict) -> Spring:

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Mapping
+from typing import Any, Mapping
 
 import numpy as np
 
@@ -77,6 +77,9 @@ class FrontSuspension:
     travel_max: float
     spring: Spring
     damper: Damper
+    #: the hydro-pneumatic strut (:class:`offhighway.suspension.hydropneumatic.HydroStrut`), if the
+    #: file has ``[front_suspension.strut]``; None: the spring and damper are the strut
+    strut: Any = None
 
 
 @dataclass(frozen=True)

@@ -12,7 +12,7 @@ See ``docs/vehicle-file.md`` for the meaning of each key.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import MISSING, dataclass, fields
 from typing import Any
 
 from ..suspension import TEMPLATES
@@ -113,6 +113,9 @@ SCHEMA: dict[str, Any] = {
         "travel_max": Field("number", "length", doc="bump travel limit of the wheel centre (positive, m)"),
         "hardpoints": "HARDPOINTS",
         "hardpoints_right": "HARDPOINTS_OPTIONAL",
+        # the hydro-pneumatic strut (SI values), read by offhighway.suspension.hydropneumatic;
+        # see docs/hydropneumatic.md
+        "strut": "STRUT_OPTIONAL",
         "spring": {
             "type": Field("string", default="linear", check=None, choices=("linear", "table"),
                           doc="linear: rate + force_at_design; table: length -> force"),
@@ -224,6 +227,10 @@ def describe_markdown() -> str:
         for key, spec in table.items():
             if isinstance(spec, dict):
                 subs.append((f"{prefix}.{key}" if prefix else key, spec))
+            elif spec == "STRUT_OPTIONAL":
+                rows.append(f"| `{key}` | SI | optional | the hydro-pneumatic strut, table "
+                            f"`[{prefix}.{key}]` with `type = \"hydropneumatic\"` (see below and "
+                            "docs/hydropneumatic.md) |")
             elif isinstance(spec, str):
                 rows.append(f"| `{key}` | length (m) | {'required' if spec == 'HARDPOINTS' else 'mirrored from the left'} "
                             f"| table of hardpoints `NAME = [x, y, z]` (see below) |")
@@ -244,4 +251,14 @@ def describe_markdown() -> str:
         lines.extend([f"### Hardpoints of `type = \"{stype}\"`", "", "| name | meaning |", "| --- | --- |"])
         lines.extend(f"| `{n}` | {m} |" for n, m in names.items())
         lines.append("")
+    from ..suspension.hydropneumatic import PARAMETER_DOCS, HydroStrut
+    defaults = {f.name: f.default for f in fields(HydroStrut)}
+    defaults["rod_diameter"] = 0.0                         # the reader's default: single-acting
+    lines.extend(["### `[front_suspension.strut]` (`type = \"hydropneumatic\"`, SI values)", "",
+                  "| key | unit | default | meaning | typical |", "| --- | --- | --- | --- | --- |"])
+    for name, (unit, meaning, typical) in PARAMETER_DOCS.items():
+        d = defaults.get(name, MISSING)
+        d = "required" if d is MISSING else (f"`{d}`" if d is not None else "-")
+        lines.append(f"| `{name}` | {unit} | {d} | {meaning} | {typical} |")
+    lines.append("")
     return "\n".join(lines)

@@ -1,0 +1,68 @@
+"""The bundled hydro tractor: its strut holds the design position, gives a 1.5-2 Hz front ride
+frequency, is reported by the CLI; the vehicle models refuse it (they do not carry the strut
+yet) with a typed error rather than run its linear stand-in silently."""
+import copy
+import json
+import math
+import subprocess
+import sys
+
+import pytest
+
+import offhighway as oh
+from offhighway.errors import InvalidValueError
+from offhighway.vehicle.loader import vehicle_from_dict
+
+
+@pytest.fixture(scope="module")
+def hydro():
+    return oh.load_vehicle("hydro")
+
+
+def test_hydro_tractor_strut_holds_the_design_load_at_a_ride_frequency_of_1_5_to_2_hz(hydro):
+    strut = hydro.front_suspension.strut
+    assert strut is not None and strut.double_acting
+    # the static strut force is what the file's spring carries at the design length
+    fs = hydro.front_suspension
+    assert strut.static_force == pytest.approx(float(fs.spring.force(fs.spring.design_length)))
+    from offhighway.strut_cli import design_report
+    rep = design_report(hydro)
+    # sprung corner mass over the front wheel rate (adiabatic, ride frequencies): hand calculation
+    corner = oh.equilibrium(hydro).refined["Fz_susp_f"] / hydro.geometry["g"]
+    f_ride = math.sqrt(rep["wheel_rate_adiabatic_n_per_m"] / corner) / (2 * math.pi)
+    assert 1.5 <= f_ride <= 2.0
+    assert rep["wheel_rate_adiabatic_n_per_m"] == pytest.approx(rep["stiffness_adiabatic_n_per_m"]
+                                                                * rep["motion_ratio"] ** 2)
+
+
+@pytest.mark.parametrize("model", ["rt", "mb"])
+def test_models_refuse_the_strut_with_a_typed_error(hydro, model):
+    with pytest.raises(InvalidValueError, match="front_suspension.strut.*strut rig"):
+        oh.simulate(hydro, "bump", model=model, duration=0.1)
+
+
+def test_a_bad_strut_value_in_the_file_names_the_field(hydro):
+    data = copy.deepcopy(dict(hydro.raw))
+    data["front_suspension"]["strut"]["precharge_pressure"] = 6.0e6
+    with pytest.raises(InvalidValueError, match=r"front_suspension\.strut\.precharge_pressure.*bottom"):
+        vehicle_from_dict(data, source="hydro-variant.toml", base_dir=oh.vehicle.loader.default_vehicle_path().parent)
+    data = copy.deepcopy(dict(hydro.raw))
+    data["front_suspension"]["strut"]["piston_orifice"]["bump_aera"] = 1e-5
+    with pytest.raises(InvalidValueError, match="bump_aera"):
+        vehicle_from_dict(data, source="hydro-variant.toml", base_dir=oh.vehicle.loader.default_vehicle_path().parent)
+
+
+def test_cli_strut_show_test_and_vehicle_show(tmp_path):
+    def run(*args):
+        out = subprocess.run([sys.executable, "-m", "offhighway", *args], capture_output=True, text=True, timeout=300)
+        assert out.returncode == 0, out.stderr[-2000:]
+        return out.stdout
+    show = json.loads(run("strut", "show", "--json"))["strut"]
+    assert show["piston_pressure_pa"] > show["annulus_pressure_pa"] > 0
+    test = json.loads(run("strut", "test", "--stroke-amplitude", "0.01", "--frequencies", "0.5,2",
+                          "--plot", str(tmp_path / "loops.png"), "--json"))["results"]
+    assert [r["frequency_hz"] for r in test] == [0.5, 2.0]
+    assert test[1]["dynamic_stiffness_n_per_m"] > test[0]["dynamic_stiffness_n_per_m"] > 0
+    assert (tmp_path / "loops.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    vshow = json.loads(run("vehicle", "show", "--vehicle", "hydro", "--json"))
+    assert vshow["strut"]["static_force_n"] == pytest.approx(16000.0)
