@@ -111,3 +111,17 @@ def test_negative_step_count_is_a_typed_error(tractor, bump):
     run = RealtimeRun(tractor, man, duration=0.1, setup=setup)
     with pytest.raises(InvalidValueError, match="n"):
         run.advance(-1)
+
+
+def test_kc_tables_are_not_served_stale_after_an_in_place_change(monkeypatch):
+    import offhighway.kinematics as kin
+    import offhighway.realtime.params as params
+    calls = []
+    real = kin.kc_tables
+    monkeypatch.setattr(kin, "kc_tables", lambda *a, **k: calls.append(1) or real(*a, **k))
+    veh = oh.load_vehicle()
+    a = params.default_kc(veh, 5, 3)
+    assert params.default_kc(veh, 5, 3) is a and len(calls) == 1
+    veh.front_suspension.hardpoints["N"][2] += 0.01          # tie-rod inner point moved in place
+    b = params.default_kc(veh, 5, 3)
+    assert len(calls) == 2 and not np.array_equal(a.get("left", "toe"), b.get("left", "toe"))

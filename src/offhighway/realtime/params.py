@@ -50,10 +50,23 @@ _KC_CACHE: dict[tuple, tuple] = {}
 _KC_KEPT = 8
 
 
+def _kinematic_fingerprint(vehicle) -> bytes:
+    """What the K&C tables depend on, as bytes: the hardpoints (both sides), the steering and the
+    travel limits -- so that a vehicle whose arrays were changed in place is not served stale
+    tables."""
+    fs, st = vehicle.front_suspension, vehicle.steering
+    parts = [fs.type.encode(), np.array([fs.travel_min, fs.travel_max, st.stroke], dtype=float).tobytes(),
+             np.asarray(st.axis, dtype=float).tobytes()]
+    for hp in (fs.hardpoints, fs.hardpoints_right):
+        for name in sorted(hp):
+            parts.append(name.encode() + np.asarray(hp[name], dtype=float).tobytes())
+    return b"|".join(parts)
+
+
 def default_kc(vehicle, travel_points: int = KC_POINTS[0], rack_points: int = KC_POINTS[1]):
     """K&C tables over the vehicle's travel (plus a margin) and full rack stroke (computed once
-    per vehicle object)."""
-    key = (id(vehicle), travel_points, rack_points)
+    per vehicle object and kinematic state)."""
+    key = (id(vehicle), travel_points, rack_points, _kinematic_fingerprint(vehicle))
     hit = _KC_CACHE.get(key)
     if hit is not None and hit[0]() is vehicle:
         return hit[1]
