@@ -11,16 +11,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..suspension.geometry import unit
+
 MIRROR = np.array([1.0, -1.0, 1.0])
 SIDES = ("left", "right")
 FRONT_CORNERS = {"left": "fl", "right": "fr"}
 REAR_CORNERS = {"left": "rl", "right": "rr"}
 CORNERS = ("fl", "fr", "rl", "rr")
-
-
-def unit(v) -> np.ndarray:
-    v = np.asarray(v, dtype=float)
-    return v / np.linalg.norm(v)
 
 
 def frame_with_axis(axis, index: int = 2) -> np.ndarray:
