@@ -38,10 +38,10 @@ MAX_STAGES = 4
 #: reciprocal a denominators [4], b numerators [4], reciprocal b denominator
 TAB_KIND, TAB_STAGES, TAB_C = 0, 1, 2
 TAB_A_NUM = TAB_C + MAX_STAGES
-TAB_A_DEN = TAB_A_NUM + MAX_STAGES * MAX_STAGES
-TAB_B_NUM = TAB_A_DEN + MAX_STAGES
-TAB_B_DEN = TAB_B_NUM + MAX_STAGES
-TAB_SIZE = TAB_B_DEN + 1
+TAB_A_INV_DEN = TAB_A_NUM + MAX_STAGES * MAX_STAGES
+TAB_B_NUM = TAB_A_INV_DEN + MAX_STAGES
+TAB_B_INV_DEN = TAB_B_NUM + MAX_STAGES
+TAB_SIZE = TAB_B_INV_DEN + 1
 
 
 def _row_arrays(row, n):
@@ -143,16 +143,16 @@ class Integrator:
         t = np.zeros(TAB_SIZE)
         t[TAB_KIND] = self.kind
         t[TAB_STAGES] = self.stages
-        t[TAB_A_DEN:TAB_A_DEN + n] = 1.0
-        t[TAB_B_DEN] = 1.0
+        t[TAB_A_INV_DEN:TAB_A_INV_DEN + n] = 1.0
+        t[TAB_B_INV_DEN] = 1.0
         if self.kind == KIND_EXPLICIT:
             for i, row in enumerate(self.a):
                 t[TAB_C + i] = float(self.c[i])
                 num, den = _row_arrays(list(row), n)
                 t[TAB_A_NUM + n * i:TAB_A_NUM + n * (i + 1)] = num
-                t[TAB_A_DEN + i] = 1.0 / den
+                t[TAB_A_INV_DEN + i] = 1.0 / den
             num, den = _row_arrays(list(self.b), n)
-            t[TAB_B_NUM:TAB_B_NUM + n], t[TAB_B_DEN] = num, 1.0 / den
+            t[TAB_B_NUM:TAB_B_NUM + n], t[TAB_B_INV_DEN] = num, 1.0 / den
         return t
 
 

@@ -46,7 +46,9 @@ _names = [
     "REF", None, None,                                             # chassis reference point rel. CoG
     "SEAT", None, None,                                            # seat point rel. CoG
     "FRONT_AXLE", None, None,                                      # front-axle ground point rel. CoG
-    "DRIVE_F", "BRAKE_F", "COMBINED", "BRAKE_EPS",
+    "DRIVE_SHARE", None, None, None,                               # drive torque share fl..rr
+    "BRAKE_SHARE", None, None, None,                               # brake torque share fl..rr
+    "COMBINED", "BRAKE_EPS",
     "U_RACK", "U_DRIVE", "U_BRAKE", "U_POST", None, None, None,    # inputs (posts fl, fr, rl, rr)
     "U_POSTV", None, None, None,                                   # post velocities [m/s]
     "U_RACK_PREV", "U_RACK_CMD", "U_RACK_T0",                      # first-order hold of the rack
@@ -75,8 +77,8 @@ P_IW = SLOTS["IW"]
 P_REF = SLOTS["REF"]
 P_SEAT = SLOTS["SEAT"]
 P_FRONT_AXLE = SLOTS["FRONT_AXLE"]
-P_DRIVE_F = SLOTS["DRIVE_F"]
-P_BRAKE_F = SLOTS["BRAKE_F"]
+P_DRIVE_SHARE = SLOTS["DRIVE_SHARE"]
+P_BRAKE_SHARE = SLOTS["BRAKE_SHARE"]
 P_COMBINED = SLOTS["COMBINED"]
 P_BRAKE_EPS = SLOTS["BRAKE_EPS"]
 P_U_RACK = SLOTS["U_RACK"]

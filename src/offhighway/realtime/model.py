@@ -45,7 +45,7 @@ from .._numba import njit
 from ..kinematics.interp import poly_block
 from ..wheel.torques import spin_torque
 from ..wheel.tire_on_road import tire_on_grid
-from .layout import (N_STATES, P_BRAKE_EPS, P_BRAKE_F, P_COMBINED, P_D0, P_DMP_N, P_DMP_OFF, P_DRIVE_F, P_G,
+from .layout import (N_STATES, P_BRAKE_EPS, P_BRAKE_SHARE, P_COMBINED, P_D0, P_DMP_N, P_DMP_OFF, P_DRIVE_SHARE, P_G,
                      P_IC, P_IW, P_KC_DR, P_KC_DT, P_KC_NR, P_KC_NT, P_KC_OFF, P_KC_R0, P_KC_T0, P_MC, P_M_US,
                      P_REF, P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF, P_SEAT, P_SPR_N, P_SPR_OFF, P_TX, P_TY_N, P_TY_OFF,
                      P_U_BRAKE, P_U_DRIVE, P_U_POST, P_U_POSTV, P_U_RACK, P_U_RACK_RATE, P_VT_OFF, N_KC_Q,
@@ -319,9 +319,8 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
         if i < 2:
             carrier += sdot * (fr[i, 4] * wk[i, 6] + fr[i, 5] * wk[i, 7] + fr[i, 6] * wk[i, 8])
         carrier_rate[i] = carrier
-        share_d = p[P_DRIVE_F] / 2.0 if i < 2 else (1.0 - p[P_DRIVE_F]) / 2.0
-        share_b = p[P_BRAKE_F] / 2.0 if i < 2 else (1.0 - p[P_BRAKE_F]) / 2.0
-        t_n = spin_torque(tq_drive, tq_brake, share_d, share_b, omega - carrier, p[P_BRAKE_EPS])
+        t_n = spin_torque(tq_drive, tq_brake, p[P_DRIVE_SHARE + i], p[P_BRAKE_SHARE + i], omega - carrier,
+                          p[P_BRAKE_EPS])
         tau = mwx * sx + mwy * sy + mwz * sz + t_n
         tnet[i] = tau                        # accelerates the spin: I_w omega' = tau
         dxdt[X_W + i] = tau / p[P_IW + i]

@@ -18,10 +18,10 @@ from ..kinematics.interp import cell_coefficients
 from ..road.grid import RoadGrid
 from ..suspension.hydropneumatic import require_no_strut
 from ..vehicle.equilibrium import combine, equilibrium
-from ..wheel.torques import BRAKE_EPS, front_drive_share
+from ..wheel.torques import BRAKE_EPS, wheel_shares
 from ..wheel.tire_on_road import VERTICAL_TABLE, pack_tire, vehicle_contact_layers
-from .layout import (KC_QUANTITIES, N_SCALARS, P_BRAKE_EPS, P_BRAKE_F, P_COMBINED, P_D0, P_DMP_N, P_DMP_OFF,
-                     P_DRIVE_F, P_FRONT_AXLE, P_G, P_IC, P_IW, P_KC_DR, P_KC_DT, P_KC_NR, P_KC_NT, P_KC_OFF,
+from .layout import (KC_QUANTITIES, N_SCALARS, P_BRAKE_EPS, P_BRAKE_SHARE, P_COMBINED, P_D0, P_DMP_N, P_DMP_OFF,
+                     P_DRIVE_SHARE, P_FRONT_AXLE, P_G, P_IC, P_IW, P_KC_DR, P_KC_DT, P_KC_NR, P_KC_NT, P_KC_OFF,
                      P_KC_R0, P_KC_T0, P_MC, P_M_US, P_REF, P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF, P_SEAT,
                      P_SPR_N, P_SPR_OFF, P_TX, P_TY_N, P_TY_OFF, P_VT_OFF)
 
@@ -174,8 +174,7 @@ def build(vehicle, road: RoadGrid, kc=None, combined: bool = True) -> RTSetup:
     p[P_SEAT:P_SEAT + 3] = np.asarray(g["seat_point"]) - cog
     p[P_FRONT_AXLE:P_FRONT_AXLE + 3] = -cog
     d = vehicle.drive
-    p[P_DRIVE_F] = front_drive_share(d)
-    p[P_BRAKE_F] = d.brake_front_share
+    p[P_DRIVE_SHARE:P_DRIVE_SHARE + 4], p[P_BRAKE_SHARE:P_BRAKE_SHARE + 4] = wheel_shares(d)
     p[P_COMBINED] = 1.0 if combined else 0.0
     p[P_BRAKE_EPS] = BRAKE_EPS
     p[P_KC_NT], p[P_KC_NR] = nt, nr

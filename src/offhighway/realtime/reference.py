@@ -11,6 +11,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..errors import SimulationError
+from ..maneuvers.schedule import WHEELS
 from ..maneuvers.setup import DRIVER_PERIOD
 from ..result import Result
 from .layout import P_U_POST
@@ -38,7 +39,7 @@ def reference_rt(vehicle, maneuver, *, duration: float | None = None, output_per
 
     def set_posts(t):
         if posts is not None:
-            for w, name in enumerate(("fl", "fr", "rl", "rr")):
+            for w, name in enumerate(WHEELS):
                 p[P_U_POST + w] = float(posts.displacement(t, name))
 
     no_posts = np.zeros((1, 4))

@@ -158,7 +158,9 @@ class RealtimeRun:
         self._row = np.zeros(N_OUT)
         self._aux = np.zeros(8)
         self.prep_s = time.perf_counter() - t0
-        self.p = None
+        # the run's own parameter array; the run writes only the inputs' scalar slots of it, so a
+        # reset restores those (the tables and the road grid behind them can be tens of MB)
+        self.p = self.setup.p.copy()
         self.reset()
 
     # ------------------------------------------------------------------ state
@@ -167,12 +169,7 @@ class RealtimeRun:
         self.k = 0
         self.x = self.x0.copy()
         self._xn = np.empty_like(self.x)
-        # the run writes only the inputs' scalar slots of its parameter array: after the first copy
-        # a reset restores those (the tables and the road grid behind them can be tens of MB)
-        if getattr(self, "p", None) is None:
-            self.p = self.setup.p.copy()
-        else:
-            self.p[:N_SCALARS] = self.setup.p[:N_SCALARS]
+        self.p[:N_SCALARS] = self.setup.p[:N_SCALARS]
         self.driver.reset()
         self._drv_state = self.driver.state.copy()
         self._osc_last, self._osc_count = new_guard()

@@ -21,8 +21,8 @@ import numpy as np
 from .._numba import njit
 from ..maneuvers.driver import driver_step_compiled
 from ..maneuvers.schedule import posts_into, rack_hold
-from .integrators import (KIND_EXPLICIT, MAX_STAGES, TAB_A_DEN, TAB_A_NUM, TAB_B_DEN, TAB_B_NUM, TAB_C, TAB_KIND,
-                          TAB_STAGES)
+from .integrators import (KIND_EXPLICIT, MAX_STAGES, TAB_A_INV_DEN, TAB_A_NUM, TAB_B_INV_DEN, TAB_B_NUM, TAB_C,
+                          TAB_KIND, TAB_STAGES)
 from .layout import (N_STATES, P_FRONT_AXLE, P_REF, P_U_BRAKE, P_U_DRIVE, P_U_POST, P_U_POSTV, P_U_RACK,
                      P_U_RACK_CMD, P_U_RACK_PREV, P_U_RACK_RATE, P_U_RACK_T0, X_ALP, X_ANG,
                      X_KAP, X_OMG, X_POS, X_S, X_SD, X_VEL, X_W)
@@ -101,11 +101,11 @@ def step_once(tab, t, x, xn, h, p, aux, row, want_out, ctrl_period, posts, posts
         if c != c_prev:
             inputs_at(t + c * h, p, ctrl_period, posts, posts_dt)
             c_prev = c
-        _combine_into(xs, x, h * tab[TAB_A_DEN + st], tab, TAB_A_NUM + MAX_STAGES * st, st, kb)
+        _combine_into(xs, x, h * tab[TAB_A_INV_DEN + st], tab, TAB_A_NUM + MAX_STAGES * st, st, kb)
         s = evaluate_into(t + c * h, xs, p, row, False, aux, kb[st], ws)
         if s > status:
             status = s
-    _combine_into(xn, x, h * tab[TAB_B_DEN], tab, TAB_B_NUM, n_st, kb)
+    _combine_into(xn, x, h * tab[TAB_B_INV_DEN], tab, TAB_B_NUM, n_st, kb)
     return status
 
 
