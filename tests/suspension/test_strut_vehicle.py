@@ -66,3 +66,16 @@ def test_cli_strut_show_test_and_vehicle_show(tmp_path):
     assert (tmp_path / "loops.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     vshow = json.loads(run("vehicle", "show", "--vehicle", "hydro", "--json"))
     assert vshow["strut"]["static_force_n"] == pytest.approx(16000.0)
+
+
+@pytest.mark.parametrize("path, value", [(("piston_diameter",), True), (("piston_diameter",), "80 mm"),
+                                         (("double_acting",), 1), (("piston_orifice", "bump_area"), "large"),
+                                         (("piston_orifice", "rebound_area"), True)])
+def test_a_value_of_the_wrong_kind_names_the_field(hydro, path, value):
+    data = copy.deepcopy(dict(hydro.raw))
+    node = data["front_suspension"]["strut"]
+    for key in path[:-1]:
+        node = node[key]
+    node[path[-1]] = value
+    with pytest.raises(InvalidValueError, match=r"front_suspension\.strut\." + r"\.".join(path)):
+        vehicle_from_dict(data, source="hydro-variant.toml", base_dir=oh.vehicle.loader.default_vehicle_path().parent)

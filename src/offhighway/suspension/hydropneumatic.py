@@ -173,6 +173,13 @@ class HydroStrut:
     def _bad(self, name, value, what):
         raise InvalidValueError(self.source, f"{self.field_prefix}.{name}", value, what)
 
+    def _number(self, name, value, strict, what=None):
+        """``value`` (of field ``name``) must be a finite real number, > 0 when ``strict`` else >= 0."""
+        ok = (isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+              and (value > 0 if strict else value >= 0))
+        if not ok:
+            self._bad(name, value, what or f"must be a finite number {'>' if strict else '>='} 0 (SI)")
+
     def validate(self) -> None:
         """Typed errors naming the field and the value for every parameter out of range, and for
         designs that cannot hold the static load within the stroke."""
@@ -181,15 +188,11 @@ class HydroStrut:
                     "transition_pressure", "valve_opening_width", "direction_blend_pressure", "bulk_modulus",
                     "cylinder_oil_volume", "stribeck_velocity", "friction_smoothing_velocity", "bump_stroke",
                     "rebound_stroke", "static_force")
-        for name in positive:
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-                self._bad(name, v, "must be a finite number > 0 (SI)")
+        for name in positive + ("gamma",):
+            self._number(name, getattr(self, name), strict=True)
         for name in ("coulomb_friction", "breakaway_friction", "viscous_friction", "levelling_dead_band",
                      "levelling_hysteresis_band", "levelling_delay", "pump_flow", "drain_flow", "rod_diameter"):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
-                self._bad(name, v, "must be a finite number >= 0 (SI)")
+            self._number(name, getattr(self, name), strict=False)
         if not 1.0 <= self.gamma <= 1.7:
             self._bad("gamma", self.gamma, "the gas's adiabatic exponent: 1 (isothermal) .. 1.67 (monatomic)")
         if self.discharge_coefficient > 1.0:
@@ -206,9 +209,8 @@ class HydroStrut:
                 self._bad("rod_diameter", self.rod_diameter,
                           f"a double-acting strut needs 0 < rod diameter < piston diameter {self.piston_diameter} m")
             for name in ("annulus_precharge_pressure", "annulus_accumulator_volume", "annulus_design_pressure"):
-                v = getattr(self, name)
-                if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-                    self._bad(name, v, "a double-acting strut needs a finite value > 0 (SI)")
+                self._number(name, getattr(self, name), strict=True,
+                             what="a double-acting strut needs a finite value > 0 (SI)")
             if self.annulus_orifice is None:
                 self._bad("annulus_orifice", None, "a double-acting strut needs its annulus orifice block")
             self._check_orifice(self.annulus_orifice, "annulus_orifice")
@@ -236,10 +238,7 @@ class HydroStrut:
 
     def _check_orifice(self, ob, name):
         for f in fields(OrificeBlock):
-            v = getattr(ob, f.name)
-            strict = f.name in ("bump_area", "rebound_area")
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and (v > 0 if strict else v >= 0)):
-                self._bad(f"{name}.{f.name}", v, f"must be a finite number {'>' if strict else '>='} 0 (SI)")
+            self._number(f"{name}.{f.name}", getattr(ob, f.name), strict=f.name in ("bump_area", "rebound_area"))
 
     # ------------------------------------------------------------------ geometry and design state
     @property
@@ -504,15 +503,17 @@ def strut_from_dict(data: dict, static_force: float, source: str = "<strut>",
             missing = [k for k in ("bump_area", "rebound_area") if k not in value]
             if missing:
                 raise InvalidValueError(source, f"{prefix}.{key}.{missing[0]}", None, "required (m^2)")
+            for k, v in value.items():
+                if isinstance(v, bool) or not isinstance(v, (int, float)):
+                    raise InvalidValueError(source, f"{prefix}.{key}.{k}", v, "a number (SI)")
             value = OrificeBlock(**{k: float(v) for k, v in value.items()})
-        elif isinstance(value, bool) or key == "double_acting" or key == "levelling":
+        elif key in ("double_acting", "levelling"):
             if not isinstance(value, bool):
                 raise InvalidValueError(source, f"{prefix}.{key}", value, "true or false")
+        elif isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise InvalidValueError(source, f"{prefix}.{key}", value, "a number (SI)")
         else:
-            try:
-                value = float(value)
-            except (TypeError, ValueError):
-                raise InvalidValueError(source, f"{prefix}.{key}", value, "a number (SI)") from None
+            value = float(value)
         kw[key] = value
     for req in ("piston_diameter", "double_acting", "precharge_pressure", "precharge_temperature",
                 "accumulator_volume", "piston_orifice"):
