@@ -27,6 +27,8 @@ from .setup import DRIVER_PERIOD
 
 #: sample period [s] of the comfort-bench post displacements of a fixed-step run
 POSTS_PERIOD = 5e-4
+#: the most steps one fixed-step run may take (1e8 steps of the real-time model: ~15 min of CPU)
+MAX_STEPS = 10 ** 8
 #: the wheels, in the order of every per-wheel array
 WHEELS = ("fl", "fr", "rl", "rr")
 
@@ -81,7 +83,11 @@ def input_schedule(maneuver, step: float, duration: float | None = None, output_
     if not (out_period > 0 and math.isfinite(out_period)):
         raise InvalidValueError("<argument>", "output_period", output_period, "must be a positive number of seconds")
     out_every = max(1, int(round(out_period / step)))
-    n_steps = int(round(T / step))
+    n_steps = round(T / step)
+    if not 1 <= n_steps <= MAX_STEPS:
+        raise InvalidValueError("<argument>", "step", step,
+                                f"a run of {T:g} s needs between 1 and {MAX_STEPS:.0e} steps of this size "
+                                f"(it would take {T / step:.3g})")
     n_ctrl = n_steps // ctrl_every + 2
     t_ctrl = np.arange(n_ctrl) * (ctrl_every * step)
     v_target = sampled(maneuver.speed, t_ctrl)

@@ -121,6 +121,16 @@ class OrificeBlock:
     rebound_cracking_pressure: float = 1e7
 
 
+#: upper bounds of the dimensions and states, far above any vehicle strut: they keep the design
+#: arithmetic finite for absurd input (a 1e154 m piston squares to an overflow)
+_PLAUSIBLE_MAX = (("piston_diameter", 1.0, "m"), ("rod_diameter", 1.0, "m"), ("precharge_pressure", 1e9, "Pa"),
+                  ("annulus_precharge_pressure", 1e9, "Pa"), ("annulus_design_pressure", 1e9, "Pa"),
+                  ("accumulator_volume", 1.0, "m^3"), ("annulus_accumulator_volume", 1.0, "m^3"),
+                  ("cylinder_oil_volume", 1.0, "m^3"), ("precharge_temperature", 2000.0, "K"),
+                  ("wall_temperature", 2000.0, "K"), ("static_force", 1e8, "N"), ("bump_stroke", 10.0, "m"),
+                  ("rebound_stroke", 10.0, "m"))
+
+
 @dataclass(frozen=True)
 class HydroStrut:
     """Parameters of one hydro-pneumatic strut (SI); see the module docstring and
@@ -191,8 +201,13 @@ class HydroStrut:
         for name in positive + ("gamma",):
             self._number(name, getattr(self, name), strict=True)
         for name in ("coulomb_friction", "breakaway_friction", "viscous_friction", "levelling_dead_band",
-                     "levelling_hysteresis_band", "levelling_delay", "pump_flow", "drain_flow", "rod_diameter"):
+                     "levelling_hysteresis_band", "levelling_delay", "pump_flow", "drain_flow", "rod_diameter",
+                     "annulus_precharge_pressure", "annulus_accumulator_volume", "annulus_design_pressure"):
             self._number(name, getattr(self, name), strict=False)
+        for name, limit, unit in _PLAUSIBLE_MAX:
+            v = getattr(self, name)
+            if v > limit:
+                self._bad(name, v, f"implausibly large for a vehicle strut (at most {limit:g} {unit})")
         if not 1.0 <= self.gamma <= 1.7:
             self._bad("gamma", self.gamma, "the gas's adiabatic exponent: 1 (isothermal) .. 1.67 (monatomic)")
         if self.discharge_coefficient > 1.0:
