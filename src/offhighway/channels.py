@@ -19,6 +19,10 @@ two results is a join on channel names.  Conventions:
   ``susp_fX.damper_length`` / ``damper_velocity``: R1-R2 length and its rate;
 * ``steer_fX.angle``: road-wheel steer angle about chassis z, left turn +;
 * ``tire_XX.*``: tyre forces and moments in the TYDEX/ISO W-axis system, slips;
+* ``strut_fX.*`` (a vehicle with hydro-pneumatic front struts only): ``force`` the strut's
+  push-apart force (compression +), ``pressure`` the piston-side cylinder pressure,
+  ``gas_temperature`` the piston-side accumulator's gas temperature, ``oil_volume`` the oil the
+  levelling has added since the design state (drained: negative);
 * ``driver.*``: the driver's commands.
 
 ``XX`` is ``fl``, ``fr``, ``rl``, ``rr``.
@@ -29,8 +33,13 @@ CORNERS = ("fl", "fr", "rl", "rr")
 FRONT = ("fl", "fr")
 
 
-def standard_channels() -> dict[str, str]:
-    """Ordered mapping channel name -> unit of the standard channel set."""
+#: the hydro-pneumatic strut's channels per front side, with their units
+STRUT_CHANNELS = (("force", "N"), ("pressure", "Pa"), ("gas_temperature", "K"), ("oil_volume", "m^3"))
+
+
+def standard_channels(strut: bool = False) -> dict[str, str]:
+    """Ordered mapping channel name -> unit of the standard channel set (with ``strut``: of a
+    vehicle with hydro-pneumatic front struts, which adds the ``strut_fX.*`` channels)."""
     ch: dict[str, str] = {}
     for c in ("x", "y", "z"):
         ch[f"chassis.{c}"] = "m"
@@ -62,6 +71,10 @@ def standard_channels() -> dict[str, str]:
         ch[f"tire_{w}.kappa"] = "-"
         ch[f"tire_{w}.alpha"] = "rad"
         ch[f"tire_{w}.gamma"] = "rad"
+    if strut:
+        for w in FRONT:
+            for name, unit in STRUT_CHANNELS:
+                ch[f"strut_{w}.{name}"] = unit
     ch["driver.rack"] = "m"
     ch["driver.drive_torque"] = "N*m"
     ch["driver.brake_torque"] = "N*m"
@@ -77,3 +90,11 @@ VALIDATION_CHANNELS = (
     "susp_fl.travel", "susp_fr.travel",
     "tire_fl.fz", "tire_fr.fz", "tire_rl.fz", "tire_rr.fz",
 )
+#: the channels the validation compares as well on a vehicle with hydro-pneumatic struts
+STRUT_VALIDATION_CHANNELS = ("strut_fl.force", "strut_fr.force", "strut_fl.pressure", "strut_fr.pressure",
+                             "strut_fl.gas_temperature", "strut_fl.oil_volume")
+
+
+def has_strut(vehicle) -> bool:
+    """Whether ``vehicle`` has hydro-pneumatic front struts (and so the ``strut_fX.*`` channels)."""
+    return getattr(vehicle.front_suspension, "strut", None) is not None

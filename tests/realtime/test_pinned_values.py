@@ -3,11 +3,15 @@ physics layer, the run object, integrators as Butcher tables): the restructuring
 single result.  The refactoring was checked bit for bit over every channel of every method on
 every standard maneuver; these few values keep that promise in the suite.
 
-The tolerance is 1e-12 relative, not zero: numba's on-disk cache and a fresh compile of the same
-source can differ in the last bits (fused multiply-adds chosen differently when a cached kernel
-is linked), which grows to ~1e-13 relative over a run.  Any change of the physics, the inputs or
-the integrators shows up many orders of magnitude above that.
+The tolerance is 1e-11 of the channel's range over the run, not zero: numba's on-disk cache and
+a fresh compile of the same source can differ in the last bits (fused multiply-adds chosen
+differently when a cached kernel is linked), and so can the same arithmetic compiled beside new
+code in the same kernel (the hydro-pneumatic strut's branch of the compiled step moved every
+channel of the default tractor by at most 1.4e-12 of its range); that grows over a run, most
+visibly in a value near a zero crossing.  Any change of the physics, the inputs or the
+integrators shows up many orders of magnitude above that.
 """
+import numpy as np
 import pytest
 
 import offhighway as oh
@@ -47,4 +51,4 @@ def test_value_unchanged_by_the_restructuring(runs, name, method, step, channel,
     res = runs[(name, method, step)]
     i = int(abs(res.t - t).argmin())
     assert res.t[i] == pytest.approx(t, abs=1e-12)
-    assert res[channel][i] == pytest.approx(value, rel=1e-12, abs=1e-15)
+    assert res[channel][i] == pytest.approx(value, abs=1e-11 * float(np.ptp(res[channel])))

@@ -8,6 +8,7 @@ import offhighway as oh
 from offhighway.errors import InvalidValueError
 from offhighway.realtime import RealtimeRun, StepDivergedError, run_paced, simulate_rt
 from offhighway.realtime.layout import N_STATES, X_POS
+from offhighway.realtime.outputs import COLUMN
 
 
 @pytest.fixture(scope="module")
@@ -25,8 +26,8 @@ def test_advance_in_pieces_equals_one_run(tractor, bump):
     outs = np.vstack([p[0] for p in pieces])
     times = np.concatenate([p[1] for p in pieces])
     assert np.array_equal(times, whole.t[:-1])
-    for i, name in enumerate(whole.names()[:-1]):
-        assert np.array_equal(outs[:, i], whole[name][:-1]), name
+    for name in whole.names()[:-1]:
+        assert np.array_equal(outs[:, COLUMN[name]], whole[name][:-1]), name
     # the final row: the outputs at the end state, as the whole run reports them
     assert np.array_equal(run.outputs()[:5], [whole[n][-1] for n in whole.names()[:5]])
     assert np.array_equal(run.get_state(), whole.states[-1])

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from offhighway.errors import InvalidValueError
-from offhighway.suspension.hydropneumatic import (S, HydroStrut, OrificeBlock, orifice_flow, orifice_pressure_drop,
+from offhighway.suspension.hydropneumatic import (N_OUT, S, HydroStrut, OrificeBlock, orifice_flow, orifice_pressure_drop,
                                                   static_report, strut_eval)
 from offhighway.suspension.strut_rig import load_step_test, sine_test
 
@@ -36,7 +36,7 @@ def test_design_state_holds_the_static_load():
     # force balance and the gas law at the wall temperature (hand calculation)
     assert d["p_gas_p"] * s.piston_area - d["p_gas_a"] * s.annulus_area == pytest.approx(16000.0)
     assert d["p_gas_p"] * d["V_gas_p"] == pytest.approx(2.5e6 * 1.4e-3)
-    x_out = np.zeros(9)
+    x_out = np.zeros(N_OUT)
     F = strut_eval(s.packed(), 0.0, 0.0, s.initial_state(), 0.0, np.zeros(3), x_out)
     assert F == pytest.approx(16000.0, rel=1e-12)
 

@@ -1,6 +1,5 @@
 """The bundled hydro tractor: its strut holds the design position, gives a 1.5-2 Hz front ride
-frequency, is reported by the CLI; the vehicle models refuse it (they do not carry the strut
-yet) with a typed error rather than run its linear stand-in silently."""
+frequency, is reported by the CLI; bad strut values in the file are typed errors."""
 import copy
 import json
 import math
@@ -33,12 +32,6 @@ def test_hydro_tractor_strut_holds_the_design_load_at_a_ride_frequency_of_1_5_to
     assert 1.5 <= f_ride <= 2.0
     assert rep["wheel_rate_adiabatic_n_per_m"] == pytest.approx(rep["stiffness_adiabatic_n_per_m"]
                                                                 * rep["motion_ratio"] ** 2)
-
-
-@pytest.mark.parametrize("model", ["rt", "mb"])
-def test_models_refuse_the_strut_with_a_typed_error(hydro, model):
-    with pytest.raises(InvalidValueError, match="front_suspension.strut.*strut rig"):
-        oh.simulate(hydro, "bump", model=model, duration=0.1)
 
 
 def test_a_bad_strut_value_in_the_file_names_the_field(hydro):

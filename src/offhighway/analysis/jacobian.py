@@ -78,8 +78,9 @@ def jacobian(f, x, method: str = "central", **kw) -> np.ndarray:
 
 
 def _state_scales() -> np.ndarray:
-    from ..realtime.layout import N_STATES, X_ALP, X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_VEL, X_W
-    s = np.ones(N_STATES)
+    from ..realtime.layout import (N_STATES_STRUT, X_ALP, X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_STRUT, X_VEL,
+                                   X_W)
+    s = np.ones(N_STATES_STRUT)
     s[X_POS:X_POS + 3] = 1.0          # m
     s[X_ANG:X_ANG + 3] = 0.1          # rad
     s[X_VEL:X_VEL + 3] = 1.0          # m/s
@@ -89,18 +90,22 @@ def _state_scales() -> np.ndarray:
     s[X_W:X_W + 4] = 1.0              # rad/s
     s[X_KAP:X_KAP + 4] = 0.01         # -
     s[X_ALP:X_ALP + 4] = 0.01         # rad
+    for side in range(2):             # struts: gas temperatures [K], oil added [m^3]
+        s[X_STRUT + 3 * side:X_STRUT + 3 * side + 3] = (1.0, 1.0, 1e-5)
     return s
 
 
-#: typical magnitude of each real-time state (the floor of the finite-difference step's scale)
+#: typical magnitude of each real-time state (the floor of the finite-difference step's scale; the
+#: first 28 without struts)
 STATE_SCALES = _state_scales()
 
 
 def rt_jacobian(t: float, x, p, method: str = "central", rel: float | None = None) -> np.ndarray:
-    """Jacobian of the real-time model's ``rhs(t, x, p)`` with respect to the 28 states (inputs in ``p`` held)."""
+    """Jacobian of the real-time model's ``rhs(t, x, p)`` with respect to its states (28, or 34 with
+    struts; inputs in ``p`` held)."""
     from ..realtime.model import rhs
     pp = np.array(p, dtype=float)        # rhs must not see a parameter array shared with a running loop
-    kw = {"scale": STATE_SCALES}
+    kw = {"scale": STATE_SCALES[:np.asarray(x).size]}
     if rel is not None:
         kw["rel"] = rel
     return jacobian(lambda xx: rhs(float(t), xx, pp), np.asarray(x, dtype=float), method, **kw)

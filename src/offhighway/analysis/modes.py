@@ -27,8 +27,9 @@ WHEELS = ("front-left", "front-right", "rear-left", "rear-right")
 
 
 def _groups():
-    from ..realtime.layout import N_STATES, X_ALP, X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_VEL, X_W
-    g = [""] * N_STATES
+    from ..realtime.layout import (N_STATES_STRUT, X_ALP, X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_STRUT, X_VEL,
+                                   X_W)
+    g = [""] * N_STATES_STRUT
     for k, name in enumerate(("chassis longitudinal", "chassis lateral", "chassis heave")):
         g[X_POS + k] = name
         g[X_VEL + k] = name
@@ -42,16 +43,23 @@ def _groups():
         g[X_W + k] = f"{w} wheel spin"
         g[X_KAP + k] = f"{w} tyre longitudinal relaxation"
         g[X_ALP + k] = f"{w} tyre lateral relaxation"
+    for k, w in enumerate(WHEELS[:2]):
+        g[X_STRUT + 3 * k] = f"{w} strut gas temperature"
+        g[X_STRUT + 3 * k + 1] = f"{w} strut gas temperature"
+        g[X_STRUT + 3 * k + 2] = f"{w} strut oil volume (levelling)"
     return tuple(g)
 
 
-def rt_state_names() -> tuple[str, ...]:
+def rt_state_names(n: int = 28) -> tuple[str, ...]:
+    """The real-time model's first ``n`` state names (28; 34 with hydro-pneumatic struts)."""
     from ..realtime.layout import STATE_NAMES
-    return tuple(STATE_NAMES)
+    return tuple(STATE_NAMES[:n])
 
 
-#: the physical motion each real-time state belongs to
+#: the physical motion each real-time state belongs to (the first 28 without struts)
 STATE_GROUPS = _groups()
+#: the state counts of the real-time model: without and with hydro-pneumatic struts
+RT_SIZES = (28, 34)
 
 
 @dataclass
@@ -86,7 +94,11 @@ def eigen(J: np.ndarray):
     lam, V = np.linalg.eig(np.asarray(J, dtype=float))
     try:
         W = np.linalg.inv(V)
-    except np.linalg.LinAlgError:   # defective: pseudo-inverse (participation of a Jordan block is ill-defined)
+    except np.linalg.LinAlgError:
+        W = None
+    if W is None or not np.all(np.isfinite(W)):
+        # defective (e.g. repeated zero eigenvalues of states nothing restores: position, levelled
+        # oil): pseudo-inverse (the participation of a Jordan block is ill-defined)
         W = np.linalg.pinv(V)
     return lam, V, W
 
@@ -104,9 +116,9 @@ def modes(J: np.ndarray, state_names=None, groups=None, *, conjugate_pairs: bool
     from .stability import classify
     lam, V, W = eigen(J)
     n = lam.size
-    names = list(state_names) if state_names is not None else (list(rt_state_names()) if n == 28
+    names = list(state_names) if state_names is not None else (list(rt_state_names(n)) if n in RT_SIZES
                                                                   else [f"x{k}" for k in range(n)])
-    grp = list(groups) if groups is not None else (list(STATE_GROUPS) if n == 28 else names)
+    grp = list(groups) if groups is not None else (list(STATE_GROUPS[:n]) if n in RT_SIZES else names)
     P = participation_factors(V, W)
     kinds = classify(lam)
     out = []
@@ -143,7 +155,7 @@ def suspect_mode(modes_list: list[Mode], state_name: str) -> Mode | None:
     """The constrained mode in which the state ``state_name`` (a STATE_NAMES entry) participates most --
     the mode a divergence reported on that state most likely is."""
     best, val = None, -1.0
-    names = list(rt_state_names())
+    names = list(rt_state_names(len(modes_list[0].participation) if modes_list else 28))
     if state_name not in names:
         return None
     k = names.index(state_name)

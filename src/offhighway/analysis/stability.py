@@ -240,10 +240,11 @@ def region_grid(method: str, re=(-3.5, 1.0), im=(-3.5, 3.5), n: int = 400):
 
 # ---------------------------------------------------------------- the one-step map
 
-def _partition():
-    from ..realtime.layout import X_ALP, X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_VEL, X_W
+def _partition(n: int = 28):
+    from ..realtime.layout import X_ALP, X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_STRUT, X_VEL, X_W
     pos = [X_POS, X_POS + 1, X_POS + 2, X_ANG, X_ANG + 1, X_ANG + 2, X_S, X_S + 1]
     vel = [X_VEL + k for k in range(3)] + [X_OMG + k for k in range(3)] + [X_SD, X_SD + 1] + [X_W + k for k in range(4)]
+    vel += list(range(X_STRUT, n))           # the struts' states: explicit, as velocities are
     lag = [X_KAP + k for k in range(4)] + [X_ALP + k for k in range(4)]
     return np.array(pos), np.array(vel), np.array(lag)
 
@@ -265,7 +266,7 @@ def amplification_matrix(J: np.ndarray, h: float, method: str, lag_rates=None) -
         return M
     if method != "semi-implicit":
         _check_method(method)
-    pos, vel, lag = _partition()
+    pos, vel, lag = _partition(n)
     a = np.zeros(8) if lag_rates is None else np.asarray(lag_rates, dtype=float)
     M = np.eye(n)
     M[vel] += h * J[vel]

@@ -8,6 +8,8 @@ are held, how the comfort-bench posts are sampled.
   sample.
 * The rack follows a **first-order hold** (:func:`rack_hold`): from where it is at the sample to
   the new command over one driver period, then holds -- a rack step would jerk the linkage.
+* An external chassis load (a ballast set on and taken off, :mod:`.loads`) is sampled with the
+  posts, as their fifth column.
 * Post displacements (comfort bench) are sampled every :data:`POSTS_PERIOD` (or the step, if
   finer) for a fixed-step run, linear between samples (:func:`posts_into`), the same for every
   step so that a change of step changes the integration only; :func:`post_histories` samples them
@@ -39,8 +41,9 @@ class InputSchedule:
 
     ``step`` [s]; ``n_steps``; the driver sampled every ``ctrl_every`` steps at ``t_ctrl`` [s]
     with its speed targets ``v_target`` [m/s] and open-loop rack ``rack_open`` [m] there; outputs
-    every ``out_every`` steps; ``posts`` [n, 4] the post displacements [m] under fl, fr, rl, rr
-    every ``posts_dt`` s (one row of zeros without posts)."""
+    every ``out_every`` steps; ``posts`` [n, 5] the post displacements [m] under fl, fr, rl, rr and
+    the external chassis load's vertical force [N] every ``posts_dt`` s (one row of zeros without
+    posts or load)."""
 
     step: float
     n_steps: int
@@ -78,27 +81,29 @@ def input_schedule(maneuver, step: float, duration: float | None = None, output_
         T = math.nan
     if not (T > 0 and math.isfinite(T)):
         raise InvalidValueError("<argument>", "duration", duration, "must be a positive number of seconds")
+    ratio = T / step
+    n_steps = round(ratio) if math.isfinite(ratio) else MAX_STEPS + 1
+    if not 1 <= n_steps <= MAX_STEPS:
+        raise InvalidValueError("<argument>", "step", step,
+                                f"a run of {T:g} s needs between 1 and {MAX_STEPS:.0e} steps of this size "
+                                f"(it would take {T / step:.3g})")
     ctrl_every = max(1, int(round(DRIVER_PERIOD / step)))
     out_period = max(default_output_period, step) if output_period is None else output_period
     if not (out_period > 0 and math.isfinite(out_period)):
         raise InvalidValueError("<argument>", "output_period", output_period, "must be a positive number of seconds")
     out_every = max(1, int(round(out_period / step)))
-    n_steps = round(T / step)
-    if not 1 <= n_steps <= MAX_STEPS:
-        raise InvalidValueError("<argument>", "step", step,
-                                f"a run of {T:g} s needs between 1 and {MAX_STEPS:.0e} steps of this size "
-                                f"(it would take {T / step:.3g})")
     n_ctrl = n_steps // ctrl_every + 2
     t_ctrl = np.arange(n_ctrl) * (ctrl_every * step)
     v_target = sampled(maneuver.speed, t_ctrl)
     rack_open = sampled(maneuver.steering, t_ctrl) if maneuver.steering is not None else np.zeros(n_ctrl)
     posts_dt = min(POSTS_PERIOD, step)
-    if maneuver.posts is not None:
+    load = getattr(maneuver, "load", None)
+    if maneuver.posts is not None or load is not None:
         tp = np.arange(int(math.ceil(n_steps * step / posts_dt)) + 2) * posts_dt
-        posts = np.column_stack([np.asarray(maneuver.posts.displacement(tp, w), dtype=float) * np.ones_like(tp)
-                                 for w in WHEELS])
+        posts, _v = post_histories(maneuver.posts, tp, velocities=False)
+        posts = np.column_stack([posts, load_history(load, tp)])
     else:
-        posts = np.zeros((1, 4))
+        posts = np.zeros((1, 5))
     return InputSchedule(float(step), n_steps, ctrl_every, out_every, t_ctrl, v_target, rack_open, posts, posts_dt)
 
 
@@ -121,10 +126,11 @@ def rack_hold(t, t0, previous, command, period):
 
 
 @njit(cache=True)
-def posts_into(t, posts, posts_dt, out, i_disp, i_vel):
+def posts_into(t, posts, posts_dt, out, i_disp, i_vel, i_load):
     """Post displacements [m] and velocities [m/s] of fl, fr, rl, rr at ``t`` [s] into
-    ``out[i_disp:i_disp+4]`` and ``out[i_vel:i_vel+4]``: ``posts`` sampled every ``posts_dt`` s,
-    linear between samples, held after the last (a single row: no posts, nothing written)."""
+    ``out[i_disp:i_disp+4]`` and ``out[i_vel:i_vel+4]``, the external chassis load [N] into
+    ``out[i_load]``: ``posts`` sampled every ``posts_dt`` s, linear between samples, held after
+    the last (a single row: no posts, nothing written)."""
     n_posts = posts.shape[0]
     if n_posts > 1:
         u = t / posts_dt
@@ -133,16 +139,19 @@ def posts_into(t, posts, posts_dt, out, i_disp, i_vel):
             for w in range(4):
                 out[i_disp + w] = posts[n_posts - 1, w]
                 out[i_vel + w] = 0.0
+            out[i_load] = posts[n_posts - 1, 4]
         else:
             f = u - i0
             for w in range(4):
                 out[i_disp + w] = posts[i0, w] + f * (posts[i0 + 1, w] - posts[i0, w])
                 out[i_vel + w] = (posts[i0 + 1, w] - posts[i0, w]) / posts_dt
+            out[i_load] = posts[i0, 4] + f * (posts[i0 + 1, 4] - posts[i0, 4])
 
 
-def post_histories(posts, times) -> tuple[np.ndarray, np.ndarray]:
-    """Post lift [m] and its rate [m/s] (central difference over +-10 us) under fl, fr, rl, rr at
-    ``times`` [s], each (len(times), 4); zeros without posts."""
+def post_histories(posts, times, velocities: bool = True) -> tuple[np.ndarray, np.ndarray]:
+    """Post lift [m] and its rate [m/s] (central difference over +-10 us; zeros unless
+    ``velocities``) under fl, fr, rl, rr at ``times`` [s], each (len(times), 4); zeros without
+    posts."""
     times = np.asarray(times, dtype=float)
     z = np.zeros((len(times), 4))
     v = np.zeros((len(times), 4))
@@ -151,6 +160,16 @@ def post_histories(posts, times) -> tuple[np.ndarray, np.ndarray]:
     d = 1e-5
     for i, w in enumerate(WHEELS):
         z[:, i] = np.asarray(posts.displacement(times, w), dtype=float) * np.ones_like(times)
-        v[:, i] = (np.asarray(posts.displacement(times + d, w), dtype=float)
-                   - np.asarray(posts.displacement(times - d, w), dtype=float)) / (2 * d) * np.ones_like(times)
+        if velocities:
+            v[:, i] = (np.asarray(posts.displacement(times + d, w), dtype=float)
+                       - np.asarray(posts.displacement(times - d, w), dtype=float)) / (2 * d) * np.ones_like(times)
     return z, v
+
+
+def load_history(load, times) -> np.ndarray:
+    """The external chassis load's vertical force [N] (inertial z, up +) at ``times`` [s]; zeros
+    without one."""
+    times = np.asarray(times, dtype=float)
+    if load is None:
+        return np.zeros(len(times))
+    return np.asarray(load.force(times), dtype=float) * np.ones_like(times)

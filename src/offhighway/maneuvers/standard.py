@@ -17,6 +17,8 @@ comfort-bench      posts under the front wheels, log sine sweep 0.5-15 Hz,      
 step-steer         open-loop rack step to 25 % stroke at t = 1 s                15 km/h
 ramp-steer         open-loop rack ramp 0 -> stroke over 10 s                    10 km/h
 sine-steer         open-loop rack sine, 0.5 Hz, 25 % stroke                     15 km/h
+load-step          a 600 kg front ballast set on the standing tractor at 2 s,   0 (standing)
+                   taken off at 40 s; 80 s (the levelling restores the height)
 =================  ==========================================================  ===============
 
 ISO 5008 speeds: 12 km/h on the smooth and 5 km/h on the rough track, our
@@ -74,6 +76,7 @@ class Maneuver:
     path: Any = None
     steering: Callable[[float], float] | None = None
     posts: Any = None
+    load: Any = None
     start: tuple[float, float, float] = (0.0, 0.0, 0.0)
     lanes: list = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
@@ -89,6 +92,7 @@ class Maneuver:
                 "path": None if self.path is None else {"name": self.path.name, "length": float(self.path.s[-1])},
                 "steering": None if self.steering is None else getattr(self.steering, "describe", lambda: "callable")(),
                 "posts": None if self.posts is None else self.posts.describe(),
+                "load": None if self.load is None else self.load.describe(),
                 "lanes": [{"name": l.name, "x_start": l.x_start, "x_end": l.x_end, "width": l.width,
                            "center": l.center} for l in self.lanes],
                 "notes": list(self.notes)}
@@ -189,6 +193,22 @@ def _bench(vehicle, amplitude=0.01, f_start=0.5, f_end=15.0, duration=60.0, whee
                            "under those wheels; brakes hold it (target speed 0)"], **kw)
 
 
+LOAD_CHANNELS = ("chassis.z", "chassis.pitch", "susp_fl.travel", "susp_fr.travel", "tire_fl.fz", "tire_fr.fz",
+                 "tire_rl.fz", "tire_rr.fz")
+
+
+def _load_step(vehicle, mass=600.0, x=1.2, z=0.7, t_on=2.0, t_off=40.0, ramp=1.0, duration=80.0, **kw):
+    """A front ballast (``mass`` [kg] at ``x`` [m] ahead of the front axle, height ``z``) set on the
+    standing tractor at ``t_on`` and taken off at ``t_off``."""
+    from .loads import LoadStep
+    load = LoadStep(float(mass), (float(x), 0.0, float(z)), float(t_on), float(t_off), float(ramp),
+                    float(vehicle.geometry["g"]))
+    return Maneuver("load-step", f"{mass:.0f} kg front ballast at x = {x} m set on at {t_on} s, off at {t_off} s",
+                    FlatRoad(), 0.0, float(duration), LOAD_CHANNELS, initial_speed=0.0, load=load,
+                    notes=["only the ballast's weight is applied (a force at its point), not its inertia; "
+                           "brakes hold the tractor (target speed 0)"], **kw)
+
+
 def _open_loop(kind):
     defaults = {"step": (15 * KMH, 6.0), "ramp": (10 * KMH, 14.0), "sine": (15 * KMH, 8.0)}
 
@@ -211,6 +231,7 @@ _BUILDERS = {
     "bump": _bump, "iso5008-smooth": _iso5008("smooth"), "iso5008-rough": _iso5008("rough"),
     "moose": _lane_change("moose"), "dlc": _lane_change("dlc"), "comfort-bench": _bench,
     "step-steer": _open_loop("step"), "ramp-steer": _open_loop("ramp"), "sine-steer": _open_loop("sine"),
+    "load-step": _load_step,
 }
 
 

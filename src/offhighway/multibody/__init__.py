@@ -8,6 +8,8 @@
 * :func:`kc_bench` -- the virtual K&C bench (static solves at prescribed travel and rack);
 * :class:`VehicleSimulation` -- tyres (the shared compiled tyre chain with transient slips),
   torques, static equilibrium (``settle()``);
+* :class:`~.hydro.HydroStruts` -- the hydro-pneumatic front struts' states and force user
+  function (a vehicle with ``[front_suspension.strut]``);
 * :func:`simulate_mb` -- a maneuver -> :class:`~offhighway.result.Result` (all standard channels).
 
 See ``docs/multibody.md``.

@@ -200,7 +200,10 @@ def corner_template(vehicle) -> type[CornerTemplate]:
 
 def strut_element(model, ends, tag: str) -> int:
     """The front strut's Exudyn spring-damper between ``ends`` = ((body, R1), (body, R2)), reference
-    length = the design |R2 - R1|, force from ``model.strut`` as ``model.strut_impl`` selects."""
+    length = the design |R2 - R1|, force from ``model.strut`` as ``model.strut_impl`` selects --
+    or, for a vehicle with a hydro-pneumatic strut (``strut_impl == "hydro"``), the Python
+    ``springForceUserFunction`` of :class:`~offhighway.multibody.hydro.HydroStruts` (compression
+    ``x = -deltaL``, rate ``v = -deltaL_t``, states advanced over the step; returns ``-F``)."""
     (b1, R1), (b2, R2) = ends
     mbs = model.mbs
     L0 = float(np.linalg.norm(R2 - R1))
@@ -208,6 +211,9 @@ def strut_element(model, ends, tag: str) -> int:
     kw = dict(itemNumbers=[b1.obj, b2.obj], localPosition0=(R1 - b1.cog).tolist(),
               localPosition1=(R2 - b2.cog).tolist(), referenceLength=L0, show=False)
     impl = model.strut_impl
+    if impl == "hydro":
+        # the hydro-pneumatic strut: compiled kernel with its states (see .hydro)
+        return mbs.CreateSpringDamper(springForceUserFunction=model.hydro.user_function(tag), **kw)
     if impl == "native":
         # Exudyn: tension force = k (L - L0) + d L_t + force; the vehicle's law:
         # compression = F0 + k (L0 - L) - c L_t  ->  force = -F0

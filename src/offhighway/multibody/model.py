@@ -25,6 +25,14 @@ Every joint between two bodies is created through :meth:`MultibodyModel.revolute
 (:class:`~.parts.JointCheck`): :meth:`MultibodyModel.constraint_residuals` and the compiled
 per-step check (:meth:`MultibodyModel.residual_table`, :func:`joint_residuals`) read that one list.
 
+Front struts: the vehicle's spring and damper (native Exudyn spring-damper for linear laws), a
+custom ``strut=`` law, or -- for a vehicle with ``[front_suspension.strut]`` (not on the K&C
+bench) -- the hydro-pneumatic strut (:mod:`.hydro`): a Python ``springForceUserFunction`` on the
+shared compiled kernel ``strut_step``, its states (gas temperatures, oil volume) integrated by the
+trapezoidal rule over the implicit step and committed after convergence
+(:meth:`VehicleSimulation.commit <offhighway.multibody.vehicle_sim.VehicleSimulation.commit>`),
+like the tyres' transient slips.
+
 External forces on the wheels (tyres, drive and brake torques) are written into Exudyn
 loads by one Python ``PreNewtonResidualUserFunction`` per residual evaluation
 (:mod:`offhighway.multibody.tires`); their vertical stiffness enters the Newton
@@ -40,9 +48,9 @@ from exudyn.utilities import RigidBodyInertia
 
 from .._numba import njit
 from ..errors import GeometryError
-from ..suspension.hydropneumatic import require_no_strut
 from ..vehicle.equilibrium import combine
 from .corners import corner_template
+from .hydro import HydroStruts
 from .euler_parameters import rotation_matrix
 from .parts import CORNERS, FRONT_CORNERS, REAR_CORNERS, SIDES, BodyInfo, Corner, JointCheck, mirror_body, unit
 
@@ -73,7 +81,8 @@ class MultibodyModel:
     ----------
     vehicle: the :class:`~offhighway.vehicle.Vehicle`.
     strut: force law of the front struts (``force(length, velocity)``, compression +);
-        default the vehicle's spring and damper.  ``strut_impl``: ``"native"`` (Exudyn's
+        default the vehicle's hydro-pneumatic strut if it has one (:attr:`hydro`, off the
+        bench; ``strut_impl`` ``"hydro"``), else its spring and damper.  ``strut_impl``: ``"native"`` (Exudyn's
         compiled linear spring-damper, only for linear laws), ``"python"`` (a Python
         ``springForceUserFunction`` calling ``strut.force``), ``"symbolic"`` (Exudyn symbolic
         user function, linear laws only); ``"auto"`` = native when both laws are linear.
@@ -84,9 +93,18 @@ class MultibodyModel:
 
     def __init__(self, vehicle, *, strut=None, strut_impl: str = "auto", bench: bool = False,
                  gravity: bool = True, fix_chassis: bool = False):
-        if strut is None:
-            require_no_strut(vehicle, "multibody model")
         self.vehicle = vehicle
+        hydro = getattr(vehicle.front_suspension, "strut", None)
+        # the hydro-pneumatic strut (a vehicle with [front_suspension.strut]) unless a custom law
+        # replaces it or on the K&C bench (kinematic: the file's linear stand-in spring and damper)
+        self.hydro = None
+        if hydro is not None and strut is None and not bench:
+            self.hydro = HydroStruts(hydro, tuple(FRONT_CORNERS[s] for s in SIDES))
+        if self.hydro is not None:
+            if strut_impl not in ("auto", "hydro"):
+                raise ValueError(f"strut_impl={strut_impl!r}: the hydro-pneumatic strut has its own user "
+                                 "function; use 'auto'")
+            strut_impl = "hydro"
         self.corner_template = corner_template(vehicle)   # the front-corner builder of its suspension type
         self.bench = bench
         self.fix_chassis = fix_chassis or bench
@@ -94,6 +112,8 @@ class MultibodyModel:
                                                                 vehicle.front_suspension.damper)
         fs = vehicle.front_suspension
         linear = fs.spring.type == "linear" and fs.damper.type == "linear" and strut is None
+        if strut_impl == "hydro" and self.hydro is None:
+            raise ValueError("strut_impl='hydro' needs a vehicle with [front_suspension.strut] (not on the bench)")
         if strut_impl == "auto":
             strut_impl = "native" if linear else "python"
         if strut_impl in ("native", "symbolic") and not linear:
@@ -339,6 +359,20 @@ class MultibodyModel:
         c = self.corners[tag]
         A = self.point(c.carrier, c.A0, config)
         return float(self.local_in_chassis(A, config)[2] - c.A0[2])
+
+    def strut_motion(self, tag, config=exu.ConfigurationType.Current) -> tuple[float, float]:
+        """Compression ``x = L_design - L`` [m] (bump +) and its rate ``v = -dL/dt`` [m/s] of the
+        front strut ``tag`` (the force element's own ``-deltaL``, ``-deltaL_t``)."""
+        (b1, P1), (b2, P2) = self.corners[tag].damper
+        OV = exu.OutputVariableType
+        mbs = self.mbs
+        r1, r2 = self.point(b1, P1, config), self.point(b2, P2, config)
+        v1, v2 = (np.asarray(mbs.GetObjectOutputBody(b.obj, OV.Velocity, localPosition=(P - b.cog).tolist(),
+                                                    configuration=config)) for b, P in ((b1, P1), (b2, P2)))
+        d = r2 - r1
+        L = float(np.linalg.norm(d))
+        L0 = float(np.linalg.norm(np.asarray(P2, dtype=float) - np.asarray(P1, dtype=float)))
+        return L0 - L, -float(d @ (v2 - v1)) / L
 
     def strut_length(self, tag, config=exu.ConfigurationType.Current) -> float:
         """Length [m] of the front strut ``tag`` between its force-element ends (|R2 - R1|)."""

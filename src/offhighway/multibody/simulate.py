@@ -13,7 +13,14 @@ step.  Inputs shared with the real-time model (:mod:`offhighway.maneuvers.setup`
   the steering-cylinder rod (prescribed joint offset) within the first step after the sample,
   then holds; drive and brake torques are held;
 * comfort-bench posts: ``maneuver.posts.displacement(t, wheel)`` added to the road height under
-  the wheel (at the step's end time, where the implicit step balances the forces).
+  the wheel (at the step's end time, where the implicit step balances the forces);
+* an external chassis load (``maneuver.load``, a :class:`~offhighway.maneuvers.loads.LoadStep`):
+  a vertical force at its chassis point, set at the step's end time like the posts;
+* hydro-pneumatic front struts: the levelling controller is sampled with the driver (same
+  instants, error = the committed strut compression), its flow held until the next sample; the
+  strut states (gas temperatures, oil volume) are integrated by the trapezoidal rule over the
+  implicit step and committed after convergence, like the tyres' transient slips; the
+  ``strut_fX.*`` channels are recorded at the committed state.
 
 Every output sample records the coordinates and the tyre evaluation at the converged state; the
 channels are derived after the run.  Joint residuals are checked after every step (compiled).
@@ -40,10 +47,11 @@ import numpy as np
 from ..errors import InvalidValueError, SimulationError
 from ..maneuvers.corridor import road_grid
 from ..maneuvers.driver import P_RACKGAIN
-from ..maneuvers.schedule import post_histories, rack_hold
+from ..maneuvers.schedule import load_history, post_histories, rack_hold
 from ..maneuvers.setup import DRIVER_PERIOD, make_driver
 from ..result import Result
 from .euler_parameters import g_matrices, rotation_matrices
+from .hydro import RECORD as HYDRO_RECORD
 from .model import CORNERS, joint_residuals
 from .tires import COL, N_OUT
 from .vehicle_sim import VehicleSimulation
@@ -81,14 +89,22 @@ class MultibodyRun:
         self.newton = dict(tol=newton_tol, modified=modified_newton, options=newton_options or {})
         self.grid = road_grid(vehicle, maneuver, dx=road_dx, clip_to_extent=True) if grid is None else grid
         combined = True if tire_mode is None else (tire_mode == "combined")
+        self.load = getattr(maneuver, "load", None)
         self.sim = sim = VehicleSimulation(vehicle, self.grid, step=step, shift=(x0, y0), strut_impl=strut_impl,
-                                           combined=combined)
+                                           combined=combined,
+                                           load_point=None if self.load is None else self.load.point)
         self.model, self.mbs = sim.model, sim.mbs
+        self.hydro = sim.hydro
+        self.n_steps = int(round(T_end / step))
+        # the external chassis load at every step's end time (index k + 1 for step k)
+        self.load_f = (load_history(self.load, np.arange(self.n_steps + 2) * step)
+                       if self.load is not None else None)
+        if self.load is not None:
+            sim.set_chassis_load(self.load_f[0])
         sim.settle()
         sim.set_initial_speed(float(maneuver.initial_speed))
         self.driver = make_driver(vehicle, maneuver, kc=kc) if driver is None else driver
         self.driver.reset()
-        self.n_steps = int(round(T_end / step))
         self.ctrl_every = max(1, int(round(DRIVER_PERIOD / step)))
         self.out_every = max(1, int(round((OUTPUT_PERIOD if output_period is None else output_period) / step)))
         self.post_z, self.post_v = post_histories(maneuver.posts, np.arange(self.n_steps + 2) * step)
@@ -102,6 +118,8 @@ class MultibodyRun:
         self.rec = {"t": np.zeros(n_out), "q": np.zeros((n_out, n_coord)), "qt": np.zeros((n_out, n_coord)),
                     "qtt": np.zeros((n_out, n_coord)), "tyres": np.zeros((n_out, 4, N_OUT)),
                     "driver": np.zeros((n_out, 4))}
+        if self.hydro is not None:
+            self.rec["strut"] = np.zeros((n_out, len(self.hydro.tags), 4))
         self.worst = {"r": 0.0, "name": None}
         # the driver's last sample: the rack's first-order hold from rack_prev at t_s to rack
         self.cmd = {"rack": 0.0, "rack_prev": 0.0, "t_s": -1.0, "target": self.driver.target_speed(0.0)}
@@ -143,6 +161,8 @@ class MultibodyRun:
         rec["qtt"][j] = sd.GetODE2Coordinates_tt()
         rec["tyres"][j] = tyres
         rec["driver"][j] = (self.rack(t), self.sim.drive_torque, self.sim.brake_torque, self.cmd["target"])
+        if self.hydro is not None:
+            rec["strut"][j] = self.hydro.record()
         self.j = j + 1
 
     def _check_joints(self, t):
@@ -169,7 +189,12 @@ class MultibodyRun:
             self.cmd["rack"], self.cmd["t_s"] = rack, tk
             self.cmd["target"] = self.driver.target_speed(tk)
             sim.drive_torque, sim.brake_torque = drive, brake
+            if self.hydro is not None:
+                # the levelling, sampled with the driver on the committed strut compression
+                self.hydro.level(self.ctrl_every * self.step)
         sim.post[:], sim.vpost[:] = self.post_z[k + 1], self.post_v[k + 1]
+        if self.load_f is not None:
+            sim.set_chassis_load(self.load_f[k + 1])
         return True
 
     def _post_step(self, mbs_, t):
@@ -231,6 +256,8 @@ class MultibodyRun:
         ss = self._settings()
         solver = exu.MainSolverImplicitSecondOrder()
         rec["t"][0], rec["q"][0], rec["qt"][0], rec["tyres"][0] = 0.0, q_init, qt_init, init_ty
+        if self.hydro is not None:
+            rec["strut"][0] = self.hydro.record()
         self.j = 1
         sim.n_eval = 0
         sim.t_eval = sim.t_kernel = 0.0
@@ -262,7 +289,11 @@ class MultibodyRun:
             rec["qtt"][0] = rec["qtt"][1]
         tyre_log = {tag: {k: rec["tyres"][:J, i, COL[k]] for k in TYRE_KEYS} for i, tag in enumerate(CORNERS)}
         drv = {k: rec["driver"][:J, c] for c, k in enumerate(("rack", "drive_torque", "brake_torque", "speed_target"))}
-        res = sim.channels_from(T, rec["q"][:J], rec["qt"][:J], rec["qtt"][:J], tyre_log, drv)
+        strut_log = None
+        if self.hydro is not None:
+            strut_log = {tag: {k: rec["strut"][:J, i, c] for c, k in enumerate(HYDRO_RECORD)}
+                         for i, tag in enumerate(self.hydro.tags)}
+        res = sim.channels_from(T, rec["q"][:J], rec["qt"][:J], rec["qtt"][:J], tyre_log, drv, strut_log)
         x0, y0 = self.offset
         if x0 or y0:
             for name in list(res.channels):
@@ -292,6 +323,13 @@ class MultibodyRun:
             "road_grid": [float(v) for v in self.grid.header[:6]],
             "rack_per_rad": float(self.driver.p[P_RACKGAIN]), "driver_period": DRIVER_PERIOD,
             "notes": list(self.maneuver.notes)})
+        if self.hydro is not None:
+            st = sim.strut_settle
+            res.meta["strut"] = {"settle_passes": st["passes"], "settle_x": st["x"], "settle_force": st["force"],
+                                 "settle_oil_volume": st["oil_volume"],
+                                 "integration": "trapezoidal over the implicit step, committed after convergence"}
+        if self.load is not None:
+            res.meta["load"] = self.load.describe()
         return res
 
 

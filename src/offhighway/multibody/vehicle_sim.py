@@ -10,6 +10,13 @@ then writes the twelve load vectors; a ``SystemJacobianUserFunction`` adds the t
 stiffness, the slip damping of the relaxation step and the brake's viscous term to Newton's
 matrix (compiled :func:`.tires.jacobian_triplets`; convergence only, the residual is exact).
 
+Hydro-pneumatic front struts (:mod:`.hydro`): their states (gas temperatures, oil volume) are
+advanced by the strut's force user function over the step by the trapezoidal rule at every Newton
+iterate and committed in :meth:`VehicleSimulation.commit` at the converged state, like the
+transient slips; :meth:`VehicleSimulation.settle` levels them (oil) to hold the design position.
+An external chassis load (``load_point``): one Exudyn force on the chassis, vertical (inertial),
+set by :meth:`VehicleSimulation.set_chassis_load`.
+
 Drive and brake torques: the shared law of :mod:`offhighway.wheel.torques` (4WD split, brake
 smoothed on the spin relative to the carrier), acting between the wheel and its carrier (upright
 in front, chassis at the rear).
@@ -21,7 +28,7 @@ import time
 import exudyn as exu
 import numpy as np
 
-from ..channels import standard_channels
+from ..channels import has_strut, standard_channels
 from ..errors import SimulationError
 from ..result import Result
 from ..road.base import RoadExtentError
@@ -53,7 +60,7 @@ class VehicleSimulation:
 
     def __init__(self, vehicle, road, *, step: float = 1e-3, shift=(0.0, 0.0), combined: bool = True,
                  strut_impl="auto", tires="mf", tire_damping: bool = True, model: MultibodyModel | None = None,
-                 strut=None):
+                 strut=None, load_point=None):
         if tires not in ("mf", "vertical"):
             raise ValueError("tires must be 'mf' or 'vertical'")
         self.vehicle = vehicle
@@ -65,6 +72,10 @@ class VehicleSimulation:
         self.regularize = 0.0
         self.h = float(step)
         m = self.model
+        self.hydro = m.hydro               # the hydro-pneumatic struts' states (None: spring + damper)
+        if self.hydro is not None:
+            self.hydro.h = self.h
+        self.strut_settle = None
         tags = [t for t in CORNERS]
         self.tags = tags
         pairs = []
@@ -92,6 +103,12 @@ class VehicleSimulation:
             lt = mbs.CreateTorque(itemNumber=w.obj, loadVector=[0, 0, 0], show=False)
             lr = mbs.CreateTorque(itemNumber=c.carrier.obj, loadVector=[0, 0, 0], show=False)
             self.loads.append((lf, lt, lr))
+        # an external chassis load (a ballast): vertical force at a chassis point, global frame
+        self.chassis_load = None
+        if load_point is not None:
+            ch = m.chassis
+            self.chassis_load = mbs.CreateForce(itemNumber=ch.obj, loadVector=[0.0, 0.0, 0.0], show=False,
+                                                localPosition=(np.asarray(load_point, dtype=float) - ch.cog).tolist())
         mbs.SetPreNewtonResidualUserFunction(self._pre_newton)
         mbs.SetSystemJacobianUserFunction(self._jacobian)
         mbs.Assemble()
@@ -189,10 +206,19 @@ class VehicleSimulation:
         mc.SetWithSparseMatrix(trip, n, n, useDenseMatrix=False)
         return mc
 
+    def set_chassis_load(self, force: float):
+        """The external chassis load's vertical force [N] (inertial z, up +)."""
+        self.mbs.SetLoadParameter(self.chassis_load, "loadVector", [0.0, 0.0, float(force)])
+
     def commit(self, out=None):
         """End of a converged step: evaluate the tyres at the converged state and make its
-        transient slips (and their inputs and rates) the next step's start values.  Returns the
-        evaluation (4, N_OUT)."""
+        transient slips (and their inputs and rates) the next step's start values; the same for the
+        hydro-pneumatic struts' states (gas temperatures, oil volume: advanced over the step at the
+        converged compression and rate).  Returns the tyre evaluation (4, N_OUT)."""
+        hy = self.hydro
+        if hy is not None:
+            for tag in hy.tags:
+                hy.commit(tag, *self.model.strut_motion(tag))
         sd = self.mbs.systemData
         if out is None:
             out = np.zeros((4, N_OUT))
@@ -208,11 +234,50 @@ class VehicleSimulation:
         return out
 
     # ------------------------------------------------------------------ static equilibrium
-    def settle(self, tol: float = 1e-9) -> dict:
+    def settle(self, tol: float = 1e-9, strut_tol: float = 1e-6, max_passes: int = 6) -> dict:
         """Static equilibrium at rest (gravity, struts, vertical tyre forces; no horizontal tyre forces
         and no torques).  The free directions (chassis x, y, yaw, wheel spins) carry zero load
         there; a tiny Jacobian regularisation keeps Newton's matrix regular (the residual is exact).
-        Returns the tyre loads [N] per corner."""
+        Returns the tyre loads [N] per corner.
+
+        With hydro-pneumatic struts the levelled state at rest holds the design position: settle
+        with the strut's design state (no oil added, states held), set each strut's oil to hold the
+        force it carries there at the design position (:meth:`HydroStrut.levelled_oil`), settle
+        again, until both compressions are below ``strut_tol`` [m] (at most ``max_passes``
+        solves; the passes and compressions in :attr:`strut_settle`).  The controller starts
+        idle, the start derivatives are evaluated at the settled state."""
+        hy = self.hydro
+        if hy is None:
+            return self._settle_once(tol)
+        strut = hy.strut
+        h = hy.h
+        hy.h = 0.0                        # states held in the static solve
+        hy.q[:] = 0.0
+        hy.mem[:] = 0.0
+        try:
+            for tag in hy.tags:
+                hy.set_state(tag, strut.initial_state(), 0.0)
+            history = []
+            for n in range(1, max_passes + 1):
+                fz = self._settle_once(tol)
+                x = {tag: self.model.strut_motion(tag)[0] for tag in hy.tags}
+                history.append(x)
+                if all(abs(v) < strut_tol for v in x.values()) or n == max_passes:
+                    break
+                for tag in hy.tags:
+                    F = hy.static_force(tag, x[tag])
+                    hy.set_state(tag, strut.initial_state(force=F), x[tag])
+        finally:
+            hy.h = h
+        for tag in hy.tags:
+            hy.set_state(tag, hy.state0[hy.index[tag]].copy(), x[tag], 0.0)
+        self.strut_settle = {"passes": len(history), "x": history[-1], "history": history,
+                             "force": {tag: float(hy.force[hy.index[tag]]) for tag in hy.tags},
+                             "oil_volume": {tag: float(hy.state0[hy.index[tag], 2]) for tag in hy.tags}}
+        return fz
+
+    def _settle_once(self, tol):
+        """One static solve (see :meth:`settle`)."""
         mbs = self.mbs
         ss = exu.SimulationSettings()
         st = ss.staticSolver
@@ -294,8 +359,10 @@ class VehicleSimulation:
         return self._err(t, f"{what} failed ({type(exc).__name__}: {exc})")
 
     # ------------------------------------------------------------------ outputs
-    def channels_from(self, T, Q, QT, QTT, tyre_log, driver_log) -> Result:
-        """Standard channels (see :mod:`offhighway.channels`) from recorded coordinates."""
+    def channels_from(self, T, Q, QT, QTT, tyre_log, driver_log, strut_log=None) -> Result:
+        """Standard channels (see :mod:`offhighway.channels`) from recorded coordinates; with
+        hydro-pneumatic struts ``strut_log`` = {tag: {name: array}} of the ``strut_fX.*`` channels
+        (:data:`offhighway.channels.STRUT_CHANNELS`)."""
         m, veh = self.model, self.vehicle
         CT = exu.ConfigurationType
         qref = np.asarray(self.mbs.systemData.GetODE2Coordinates(configuration=CT.Reference))
@@ -369,7 +436,11 @@ class VehicleSimulation:
                 out[f"tire_{tag}.{k}"] = tyre_log[tag][k]
         for k in ("rack", "drive_torque", "brake_torque", "speed_target"):
             out[f"driver.{k}"] = driver_log[k]
-        units = standard_channels()
+        if strut_log is not None:
+            for tag, log in strut_log.items():
+                for k, arr in log.items():
+                    out[f"strut_{tag}.{k}"] = arr
+        units = standard_channels(strut=has_strut(veh) and self.hydro is not None)
         missing = [k for k in units if k not in out]
         if missing:  # pragma: no cover - a programming error
             raise AssertionError(f"channels not filled: {missing}")

@@ -19,7 +19,8 @@ from .._numba import njit, prange
 from ..errors import InvalidValueError, SimulationError
 from ..tire.coefficients import INDEX as TYRE_INDEX
 from ..vehicle.loader import vehicle_from_dict
-from .layout import N_STATES, P_TY_N, P_TY_OFF
+from ..channels import has_strut
+from .layout import P_TY_N, P_TY_OFF
 from .outputs import N_OUT
 from .params import build
 from .run import DEFAULT_METHOD, DEFAULT_STEP, RealtimeRun, prepare, result_from
@@ -75,12 +76,12 @@ def _run_many(P, X0, h, n_steps, tab, ctrl_every, out_every, DRV_P, DRV_ST, path
         p = P[v].copy()
         st = DRV_ST[v].copy()
         x = X0[v].copy()
-        kb, ws = new_work()
+        kb, ws = new_work(x.shape[0])
         row = np.zeros(N_OUT)
         aux = np.zeros(8)
         osc_last, osc_count = new_guard()
         times = np.zeros(n_rows)
-        states = np.zeros((n_rows, N_STATES))
+        states = np.zeros((n_rows, x.shape[0]))
         outs = OUT[v]
         j, status, k = integrate(0, n_steps, x, p, h, tab, ctrl_every, out_every, DRV_P[v], st, path_x, path_y,
                                  path_s, V_T, R_O, posts, posts_dt, kb, ws, row, aux, osc_last, osc_count, outs,
@@ -148,6 +149,7 @@ def simulate_batch(vehicle, maneuver, variants: Sequence[Mapping[str, Any]], *, 
                                   f"with method {method!r}, step {step:g} s")
         res = result_from(OUT[v], times, sch, {
             "model": "rt", "maneuver": maneuver.name, "method": method, "step": step, "variant": dict(changes),
-            "batch_size": len(variants), "cpu_s": cpu, "wall_s": wall, "sim_time_s": float(times[-1])})
+            "batch_size": len(variants), "cpu_s": cpu, "wall_s": wall, "sim_time_s": float(times[-1])},
+            strut=has_strut(runs[v].vehicle))
         results.append(res)
     return results

@@ -12,7 +12,12 @@ State vector ``x`` (28 entries, SI):
 16-19  wheel spin rates fl, fr, rl, rr, absolute, about the spin axes (forward rolling +) [rad/s]
 20-23  tyre longitudinal transient slips kappa' fl..rr [-]
 24-27  tyre lateral transient slips alpha' fl..rr [-]
+28-33  only with hydro-pneumatic front struts: per strut fl, fr the piston-side and
+       annulus-side gas temperatures [K] and the oil volume the levelling has added [m^3]
 ====== ===================================================================
+
+A vehicle without struts has the first 28 states (:data:`N_STATES`), one with struts all 34
+(:data:`N_STATES_STRUT`); :func:`n_states` reads which from a packed parameter array.
 
 The parameter array ``p`` starts with fixed scalar slots (below), then holds
 variable-length blocks (K&C tables, spring/damper tables, tyre packs,
@@ -24,6 +29,10 @@ from __future__ import annotations
 
 N_STATES = 28
 X_POS, X_ANG, X_VEL, X_OMG, X_S, X_SD, X_W, X_KAP, X_ALP = 0, 3, 6, 9, 12, 14, 16, 20, 24
+#: the struts' states: 3 per front side (hydropneumatic.STATE_NAMES order)
+X_STRUT = 28
+N_STRUT_STATES = 6
+N_STATES_STRUT = N_STATES + N_STRUT_STATES
 
 #: human-readable names of the states, for the stability analyser
 STATE_NAMES = (
@@ -35,6 +44,8 @@ STATE_NAMES = (
     + [f"{w} wheel spin" for w in ("front-left", "front-right", "rear-left", "rear-right")]
     + [f"{w} tyre longitudinal relaxation" for w in ("front-left", "front-right", "rear-left", "rear-right")]
     + [f"{w} tyre lateral relaxation" for w in ("front-left", "front-right", "rear-left", "rear-right")]
+    + [f"{w} strut {what}" for w in ("front-left", "front-right")
+       for what in ("gas temperature (piston side)", "gas temperature (annulus side)", "oil volume")]
 )
 
 # ---- scalar slots ------------------------------------------------------------
@@ -61,6 +72,9 @@ _names = [
     None, None, None, None, None, None, None, None, None, None, None, None,
     None, None, None, None, None, None, None, None,                            # tyre extras, 8 per wheel
     "ROAD_OFF", "ROAD_NX", "ROAD_NY",
+    "STRUT_ON", "STRUT_OFF", "STRUT_N", "STRUT_L0", None,         # struts: flag, packed block, design lengths
+    "LV_OFF", "LV_MEM", None, None, None, "Q_LEVEL", None,         # levelling: params, (mode, timer) fl, fr, flows
+    "U_LOAD", "LOAD_PT", None, None,                               # external chassis load [N] and its point
 ]
 SLOTS: dict[str, int] = {}
 for _i, _n in enumerate(_names):
@@ -108,6 +122,20 @@ P_TX = SLOTS["TX"]
 P_ROAD_OFF = SLOTS["ROAD_OFF"]
 P_ROAD_NX = SLOTS["ROAD_NX"]
 P_ROAD_NY = SLOTS["ROAD_NY"]
+P_STRUT_ON = SLOTS["STRUT_ON"]
+P_STRUT_OFF = SLOTS["STRUT_OFF"]
+P_STRUT_N = SLOTS["STRUT_N"]
+P_STRUT_L0 = SLOTS["STRUT_L0"]
+P_LV_OFF = SLOTS["LV_OFF"]
+P_LV_MEM = SLOTS["LV_MEM"]
+P_Q_LEVEL = SLOTS["Q_LEVEL"]
+P_U_LOAD = SLOTS["U_LOAD"]
+P_LOAD_PT = SLOTS["LOAD_PT"]
+
+
+def n_states(p) -> int:
+    """How many states the model packed in ``p`` has (34 with struts, else 28)."""
+    return N_STATES_STRUT if p[P_STRUT_ON] != 0.0 else N_STATES
 
 #: K&C quantities the model reads, in block order (per cell: 16 monomial coefficients each)
 KC_QUANTITIES = ("toe", "camber", "wc_dx", "wc_dy", "damper_length", "damper_rate", "caster")

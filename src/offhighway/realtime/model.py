@@ -12,6 +12,12 @@ Bodies (masses lumped by the study's relations, :func:`offhighway.equilibrium`):
   ratio come from the K&C tables as functions of ``(s, rack)``;
 * four **wheel spins** with the wheels' spin inertias; drive torque split by
   ``vehicle.drive.front_torque_share``, brake torque by ``brake_front_share``;
+* the **front struts**: the vehicle file's spring and damper laws along R1-R2 (from the K&C
+  damper length and its rate) or, with ``[front_suspension.strut]``, the shared compiled
+  hydro-pneumatic element (:func:`offhighway.suspension.hydropneumatic.strut_eval`) whose three
+  states per side join the state vector (``layout.X_STRUT``) and whose levelling flow the
+  stepper samples with the driver;
+* an optional external vertical load on the chassis (a ballast set on and taken off);
 * four tyres: MF 5.2 with first-order relaxation (the tyre package's compiled
   kernel), radial deflection from the shared wheel-on-road geometry
   (:mod:`offhighway.wheel.geometry`), the tyre package's load-deflection curve.
@@ -43,15 +49,17 @@ import numpy as np
 
 from .._numba import njit
 from ..kinematics.interp import poly_block
+from ..suspension.hydropneumatic import N_OUT as N_STRUT_OUT, strut_eval
 from ..wheel.torques import spin_torque
 from ..wheel.tire_on_road import tire_on_grid
 from .layout import (N_STATES, P_BRAKE_EPS, P_BRAKE_SHARE, P_COMBINED, P_D0, P_DMP_N, P_DMP_OFF, P_DRIVE_SHARE, P_G,
                      P_IC, P_IW, P_KC_DR, P_KC_DT, P_KC_NR, P_KC_NT, P_KC_OFF, P_KC_R0, P_KC_T0, P_MC, P_M_US,
-                     P_REF, P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF, P_SEAT, P_SPR_N, P_SPR_OFF, P_TX, P_TY_N, P_TY_OFF,
-                     P_U_BRAKE, P_U_DRIVE, P_U_POST, P_U_POSTV, P_U_RACK, P_U_RACK_RATE, P_VT_OFF, N_KC_Q,
-                     Q_CAMBER, Q_CASTER, Q_DLEN, Q_DRATE, Q_TOE, Q_WCDX, Q_WCDY, X_ALP, X_ANG, X_KAP, X_OMG, X_POS,
-                     X_S, X_SD, X_VEL, X_W)
-from .outputs import O_DRIVER, O_SUSPENSIONS, O_TYRES, O_WHEELS
+                     P_LOAD_PT, P_Q_LEVEL, P_REF, P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF, P_SEAT, P_SPR_N, P_SPR_OFF,
+                     P_STRUT_L0, P_STRUT_N, P_STRUT_OFF, P_STRUT_ON, P_TX, P_TY_N, P_TY_OFF, P_U_BRAKE, P_U_DRIVE,
+                     P_U_LOAD, P_U_POST, P_U_POSTV, P_U_RACK, P_U_RACK_RATE, P_VT_OFF, N_KC_Q, Q_CAMBER, Q_CASTER,
+                     Q_DLEN, Q_DRATE, Q_TOE, Q_WCDX, Q_WCDY, X_ALP, X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_STRUT,
+                     X_VEL, X_W, n_states)
+from .outputs import O_DRIVER, O_STRUTS, O_SUSPENSIONS, O_TYRES, O_WHEELS
 
 
 
@@ -135,15 +143,17 @@ def _solve(A, b):
 #: floats of :func:`evaluate_into`'s workspace ``ws``: per wheel d(3), e(3), es(3), F(3), M(3); per
 #: front side L, rate, steer, damper velocity, upright rotation per travel (3), wheel-centre velocity
 #: from the rack (2); tyre outputs; wheel centres; spin torques; K&C values; the 8x8 system; gyroscopic
-#: moments; the front spin axes' rates; the carriers' spin rates; the rotation matrix
-N_WS = 60 + 18 + 36 + 12 + 4 + 3 * N_KC_Q + 64 + 8 + 12 + 6 + 4 + 9
+#: moments; the front spin axes' rates; the carriers' spin rates; per strut its force and the
+#: element's outputs; the rotation matrix
+N_STRUT_WS = 1 + N_STRUT_OUT
+N_WS = 60 + 18 + 36 + 12 + 4 + 3 * N_KC_Q + 64 + 8 + 12 + 6 + 4 + 2 * N_STRUT_WS + 9
 
 
 @njit(cache=True)
 def evaluate(t, x, p, out, want_out, aux):
     """Right-hand side dx/dt of the model; fills ``out`` with the output channels when ``want_out``.
     Returns ``(dxdt, status)`` (see :func:`evaluate_into`, which this allocates for)."""
-    dxdt = np.zeros(N_STATES)
+    dxdt = np.zeros(x.shape[0])
     ws = np.empty(N_WS)
     status = evaluate_into(t, x, p, out, want_out, aux, dxdt, ws)
     return dxdt, status
@@ -151,7 +161,7 @@ def evaluate(t, x, p, out, want_out, aux):
 
 @njit(cache=True)
 def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
-    """Right-hand side dx/dt of the model into ``dxdt`` (N_STATES); ``ws`` is scratch (N_WS floats,
+    """Right-hand side dx/dt of the model into ``dxdt`` (the length of ``x``); ``ws`` is scratch (N_WS floats,
     overwritten); fills ``out`` with the output channels when ``want_out``.
 
     Sections, in order: the front corners from the K&C tables (wheel-centre paths, spin axes,
@@ -170,7 +180,7 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
     g = p[P_G]
     mc = p[P_MC]
     m_us = p[P_M_US]
-    for k in range(N_STATES):
+    for k in range(dxdt.shape[0]):
         dxdt[k] = 0.0
     for k in range(N_WS):                    # the layout below relies on zeros where it writes nothing
         ws[k] = 0.0
@@ -208,6 +218,8 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
     gyro = ws[o + 72:o + 84].reshape((4, 3))
     edot = ws[o + 84:o + 90].reshape((2, 3))          # front spin axes' rate relative to the chassis
     carrier_rate = ws[o + 90:o + 94]                  # the carriers' rotation rate about the spin axes
+    sws = ws[o + 94:o + 94 + 2 * N_STRUT_WS].reshape((2, N_STRUT_WS))   # strut force, element outputs
+    strut_on = p[P_STRUT_ON] != 0.0
     for i in range(4):
         wk[i, 0] = p[P_D0 + 3 * i]
         wk[i, 1] = p[P_D0 + 3 * i + 1]
@@ -355,6 +367,17 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
     M0 = 0.0
     M1 = 0.0
     M2 = 0.0
+    f_load = p[P_U_LOAD]
+    if f_load != 0.0:
+        # the external load: vertical (inertial z) at a chassis point, into body axes
+        lx, ly, lz = f_load * R[2, 0], f_load * R[2, 1], f_load * R[2, 2]
+        r0, r1, r2 = p[P_LOAD_PT], p[P_LOAD_PT + 1], p[P_LOAD_PT + 2]
+        F0 += lx
+        F1 += ly
+        F2 += lz
+        M0 += r1 * lz - r2 * ly
+        M1 += r2 * lx - r0 * lz
+        M2 += r0 * ly - r1 * lx
     for i in range(4):
         dx_, dy_, dz_ = wk[i, 0], wk[i, 1], wk[i, 2]
         f0, f1, f2 = wk[i, 9], wk[i, 10], wk[i, 11]
@@ -416,9 +439,17 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
         b[3] -= m_us * (d1 * bi2 - d2 * bi1)
         b[4] -= m_us * (d2 * bi0 - d0 * bi2)
         b[5] -= m_us * (d0 * bi1 - d1 * bi0)
-        # strut: push-apart force (spring - damper) times d length / d travel
-        fs = (_interp_extrap(p, int(p[P_SPR_OFF]), int(p[P_SPR_N]), fr[i, 0])
-              - _interp_extrap(p, int(p[P_DMP_OFF]), int(p[P_DMP_N]), fr[i, 3]))
+        # strut: push-apart force (spring - damper, or the hydro-pneumatic element at its compression
+        # from the design length and the compression rate) times d length / d travel
+        if strut_on:
+            so = int(p[P_STRUT_OFF])
+            j0 = X_STRUT + 3 * i
+            fs = strut_eval(p[so:so + int(p[P_STRUT_N])], p[P_STRUT_L0 + i] - fr[i, 0], -fr[i, 3], x[j0:j0 + 3],
+                            p[P_Q_LEVEL + i], dxdt[j0:j0 + 3], sws[i, 1:])
+        else:
+            fs = (_interp_extrap(p, int(p[P_SPR_OFF]), int(p[P_SPR_N]), fr[i, 0])
+                  - _interp_extrap(p, int(p[P_DMP_OFF]), int(p[P_DMP_N]), fr[i, 3]))
+        sws[i, 0] = fs
         # the moment the wheel bearing passes to the upright -- the tyre moment less the part that
         # spins the wheel up, i.e. with the drive/brake torque's reaction (both act between wheel
         # and upright, as in the multibody model), and the gyroscopic reaction -- works through the
@@ -456,7 +487,7 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
     dxdt[X_SD + 1] = acc[7]
 
     if want_out:
-        _fill_outputs(x, p, acc, (wxv0, wxv1, wxv2), R, wcp, fr, tyo, carrier_rate, out)
+        _fill_outputs(x, p, acc, (wxv0, wxv1, wxv2), R, wcp, fr, tyo, carrier_rate, sws, out)
     return status
 
 
@@ -482,9 +513,10 @@ def _point_kinematics(R, x, acc, wxv, r):
 
 
 @njit(cache=True)
-def _fill_outputs(x, p, acc, wxv, R, wcp, fr, tyo, carrier_rate, out):
-    """The standard channels (order of :func:`offhighway.channels.standard_channels`, less the speed
-    target); ``wheel_XX.omega`` is the spin relative to the carrier (the state is the absolute spin)."""
+def _fill_outputs(x, p, acc, wxv, R, wcp, fr, tyo, carrier_rate, sws, out):
+    """The standard channels (order of :data:`.outputs.COLUMNS`); ``wheel_XX.omega`` is the spin
+    relative to the carrier (the state is the absolute spin); without struts their columns hold
+    the spring-damper force and zeros."""
     px, py, pz, vx, vy, vz, ax_, ay_, az_ = _point_kinematics(R, x, acc, wxv, p[P_REF:P_REF + 3])
     _sx, _sy, _sz, _svx, _svy, _svz, sax, say, saz = _point_kinematics(R, x, acc, wxv, p[P_SEAT:P_SEAT + 3])
     out[0], out[1], out[2] = px, py, pz
@@ -513,6 +545,18 @@ def _fill_outputs(x, p, acc, wxv, R, wcp, fr, tyo, carrier_rate, out):
         for c in range(9):
             out[k] = tyo[i, c]
             k += 1
+    k = O_STRUTS
+    for side in range(2):
+        out[k] = sws[side, 0]
+        if p[P_STRUT_ON] != 0.0:
+            out[k + 1] = sws[side, 1]                    # cylinder pressure, piston side
+            out[k + 2] = x[X_STRUT + 3 * side]           # gas temperature, piston side
+            out[k + 3] = x[X_STRUT + 3 * side + 2]       # oil added
+        else:
+            out[k + 1] = 0.0
+            out[k + 2] = 0.0
+            out[k + 3] = 0.0
+        k += 4
     out[O_DRIVER] = p[P_U_RACK]
     out[O_DRIVER + 1] = p[P_U_DRIVE]
     out[O_DRIVER + 2] = p[P_U_BRAKE]
@@ -525,6 +569,27 @@ def rhs(t, x, p):
     aux = np.zeros(8)
     dxdt, status = evaluate(t, x, p, out, False, aux)
     return dxdt
+
+
+@njit(cache=True)
+def strut_compressions(x, p, out):
+    """The front struts' compressions [m] from their design length (bump +) at the state ``x``
+    (rack from ``p``) into ``out[0:2]``: what the levelling's height sensor measures."""
+    nt = int(p[P_KC_NT])
+    nr = int(p[P_KC_NR])
+    size = (nt - 1) * (nr - 1) * 16 * N_KC_Q
+    kcv = np.empty((N_KC_Q, 3))
+    for side in range(2):
+        off = int(p[P_KC_OFF]) + side * size
+        poly_block(p[off:off + size], N_KC_Q, nt, nr, p[P_KC_T0], p[P_KC_DT], p[P_KC_R0], p[P_KC_DR], x[X_S + side],
+                   p[P_U_RACK], kcv)
+        out[side] = p[P_STRUT_L0 + side] - kcv[Q_DLEN, 0]
+
+
+def state_names(p) -> tuple[str, ...]:
+    """The names of the states of the model packed in ``p`` (:data:`.layout.STATE_NAMES`)."""
+    from .layout import STATE_NAMES
+    return tuple(STATE_NAMES[:n_states(p)])
 
 
 @njit(cache=True)

@@ -1,13 +1,14 @@
-"""The real-time model's output row: one column per standard channel, in the order of
-:func:`offhighway.channels.standard_channels`, less ``driver.speed_target`` (added from the
-schedule when a Result is made).  :func:`offhighway.realtime.model.evaluate` fills a row; the
+"""The real-time model's output row: one column per standard channel of a vehicle with struts, in
+the order of :func:`offhighway.channels.standard_channels` (``strut=True``), less
+``driver.speed_target`` (added from the schedule when a Result is made); a vehicle without
+struts leaves their columns out of its Result.  :func:`offhighway.realtime.model.evaluate` fills a row; the
 block starts below are the columns where each group of channels begins."""
 from __future__ import annotations
 
 from ..channels import CORNERS, standard_channels
 
 #: the row's channel names, in column order
-COLUMNS: tuple[str, ...] = tuple(name for name in standard_channels() if name != "driver.speed_target")
+COLUMNS: tuple[str, ...] = tuple(name for name in standard_channels(strut=True) if name != "driver.speed_target")
 #: channel name -> column
 COLUMN: dict[str, int] = {name: i for i, name in enumerate(COLUMNS)}
 #: length of an output row
@@ -20,9 +21,12 @@ O_WHEELS = COLUMN["wheel_fl.center.x"]
 O_SUSPENSIONS = COLUMN["susp_fl.travel"]
 O_TYRES = COLUMN["tire_fl.fx"]
 O_DRIVER = COLUMN["driver.rack"]
+#: the struts' block (4 per side: force, pressure, gas temperature, oil volume)
+O_STRUTS = COLUMN["strut_fl.force"]
 #: the vertical tyre force's column of each wheel fl, fr, rl, rr
 TYRE_FZ = tuple(COLUMN[f"tire_{w}.fz"] for w in CORNERS)
 
 # the loops in the model rely on these strides
 assert COLUMN["wheel_fr.center.x"] - O_WHEELS == 4 and COLUMN["susp_fr.travel"] - O_SUSPENSIONS == 4
+assert COLUMN["strut_fr.force"] - O_STRUTS == 4
 assert COLUMN["tire_fr.fx"] - O_TYRES == 9 and COLUMN["driver.brake_torque"] == O_DRIVER + 2 == N_OUT - 1

@@ -4,7 +4,8 @@ Everything comes from the same :class:`~offhighway.vehicle.Vehicle` the
 multibody model uses: the lumped masses and inertias from
 :func:`offhighway.equilibrium` (eqs 3.7-3.12, Huygens-Steiner), the K&C tables
 from :func:`offhighway.kinematics.kc_tables`, the tyres from their ``.tir``
-files, the spring and damper laws from the vehicle file.
+files, the spring and damper laws -- or the hydro-pneumatic strut and its levelling -- from the
+vehicle file.
 """
 from __future__ import annotations
 
@@ -16,14 +17,15 @@ import numpy as np
 
 from ..kinematics.interp import cell_coefficients
 from ..road.grid import RoadGrid
-from ..suspension.hydropneumatic import require_no_strut
+from ..suspension.hydropneumatic import levelling_params
 from ..vehicle.equilibrium import combine, equilibrium
 from ..wheel.torques import BRAKE_EPS, wheel_shares
 from ..wheel.tire_on_road import VERTICAL_TABLE, pack_tire, vehicle_contact_layers
 from .layout import (KC_QUANTITIES, N_SCALARS, P_BRAKE_EPS, P_BRAKE_SHARE, P_COMBINED, P_D0, P_DMP_N, P_DMP_OFF,
                      P_DRIVE_SHARE, P_FRONT_AXLE, P_G, P_IC, P_IW, P_KC_DR, P_KC_DT, P_KC_NR, P_KC_NT, P_KC_OFF,
-                     P_KC_R0, P_KC_T0, P_MC, P_M_US, P_REF, P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF, P_SEAT,
-                     P_SPR_N, P_SPR_OFF, P_TX, P_TY_N, P_TY_OFF, P_VT_OFF)
+                     P_KC_R0, P_KC_T0, P_LV_OFF, P_MC, P_M_US, P_REF, P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF, P_SEAT,
+                     P_SPR_N, P_SPR_OFF, P_STRUT_L0, P_STRUT_N, P_STRUT_OFF, P_STRUT_ON, P_TX, P_TY_N, P_TY_OFF,
+                     P_VT_OFF)
 
 #: default K&C grid: travel margin beyond the vehicle's limits [m] and point counts
 KC_MARGIN = 0.03
@@ -100,7 +102,6 @@ def chassis_body(vehicle, eq=None):
 
 def build(vehicle, road: RoadGrid, kc=None, combined: bool = True) -> RTSetup:
     """Pack ``vehicle`` (and the sampled ``road``) into the model's parameter array."""
-    require_no_strut(vehicle, "real-time model")
     eq = equilibrium(vehicle)
     kc = default_kc(vehicle) if kc is None else kc
     mc, cog, Ic = chassis_body(vehicle, eq)
@@ -160,6 +161,10 @@ def build(vehicle, road: RoadGrid, kc=None, combined: bool = True) -> RTSetup:
         vt_offsets.append(offsets[f"vertical{i}"])
     layers = vehicle_contact_layers(vehicle, road, eq)
     add("road", np.concatenate([road.header, layers.ravel()]))
+    strut = getattr(vehicle.front_suspension, "strut", None)
+    if strut is not None:
+        add("strut", strut.packed())
+        add("levelling", levelling_params(strut))
 
     p = np.zeros(pos)
     p[N_SCALARS:] = np.concatenate(blocks)
@@ -189,7 +194,14 @@ def build(vehicle, road: RoadGrid, kc=None, combined: bool = True) -> RTSetup:
         p[P_TX + 8 * i:P_TX + 8 * i + 8] = extra
     p[P_ROAD_OFF] = offsets["road"]
     p[P_ROAD_NX], p[P_ROAD_NY] = road.z.shape
+    # the struts' design length |R2 - R1| per side: the compression is measured from it
+    p[P_STRUT_L0], p[P_STRUT_L0 + 1] = (float(np.linalg.norm(hp["R2"] - hp["R1"])) for hp in (hp_l, hp_r))
+    if strut is not None:
+        p[P_STRUT_ON] = 1.0
+        p[P_STRUT_OFF], p[P_STRUT_N] = offsets["strut"], strut.packed().size
+        p[P_LV_OFF] = offsets["levelling"]
     setup = RTSetup(p=p, chassis_mass=mc, chassis_cog=cog, chassis_inertia=Ic, unsprung_mass=eq.unsprung_mass_f,
                    kc=kc, tires={k: v[0] for k, v in tires.items()},
-                    info={"equilibrium": eq, "offsets": offsets, "vertical_n": VERTICAL_TABLE.size, "grid": road})
+                    info={"equilibrium": eq, "offsets": offsets, "vertical_n": VERTICAL_TABLE.size, "grid": road,
+                          "strut": strut})
     return setup

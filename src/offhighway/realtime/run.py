@@ -23,7 +23,7 @@ import time
 import numpy as np
 from scipy import optimize
 
-from ..channels import standard_channels
+from ..channels import has_strut, standard_channels
 from ..errors import InvalidValueError, SimulationError
 from ..maneuvers.corridor import road_grid
 from ..maneuvers.schedule import InputSchedule, input_schedule
@@ -31,9 +31,10 @@ from ..maneuvers.setup import make_driver
 from ..result import Result
 from ..wheel.tire_on_road import effective_radius
 from .integrators import DEFAULT_METHOD, DEFAULT_STEP, integrator
-from .layout import N_SCALARS, N_STATES, P_TX, STATE_NAMES, X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_VEL, X_W
+from .layout import (N_SCALARS, P_LOAD_PT, P_STRUT_L0, P_TX, STATE_NAMES, X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_STRUT, X_VEL,
+                     X_W, n_states)
 from .model import evaluate, rhs
-from .outputs import N_OUT, TYRE_FZ
+from .outputs import COLUMN, N_OUT, O_SUSPENSIONS, TYRE_FZ
 from .params import build
 from .stepper import (STATUS_DIVERGED, STATUS_OFF_ROAD, STATUS_OK, STATUS_OSCILLATING, advance, integrate,
                       new_guard, new_work, outputs_at, set_inputs, violations)
@@ -51,31 +52,55 @@ def prepare(vehicle, maneuver, kc=None, combined: bool = True, road_dx: float | 
 
 
 def static_state(setup, x_start: float, y_start: float, yaw: float) -> np.ndarray:
-    """The state at rest on the road: heave, roll, pitch and the two travels in equilibrium."""
+    """The state at rest on the road: heave, roll, pitch and the two travels in equilibrium.
+
+    With hydro-pneumatic struts, the levelled state: both struts at their design length, gases
+    at the wall temperature, and the oil volumes that hold the static loads there are the
+    unknowns in place of the travels (scaled by the piston area, so all unknowns are lengths)."""
     p = setup.p
-    x = np.zeros(N_STATES)
+    x = np.zeros(n_states(p))
     c, s = math.cos(yaw), math.sin(yaw)
     cog = setup.chassis_cog
     x[X_POS] = x_start + c * cog[0] - s * cog[1]
-    x[X_POS + 1] = y_start + s * cog[0] + c * cog[1]
     x[X_POS + 2] = cog[2]
+    x[X_POS + 1] = y_start + s * cog[0] + c * cog[1]
     x[X_ANG + 2] = yaw
     out = np.zeros(N_OUT)
     aux = np.zeros(8)
     idx = [X_POS + 2, X_ANG, X_ANG + 1, X_S, X_S + 1]
     acc = [X_VEL + 2, X_OMG, X_OMG + 1, X_SD, X_SD + 1]
+    strut = setup.info.get("strut")
+    if strut is None:
+        def residual(q):
+            xx = x.copy()
+            xx[idx] = q
+            d, _st = evaluate(0.0, xx, p, out, False, aux)
+            return d[acc]
+    else:
+        for side in range(2):
+            x[X_STRUT + 3 * side:X_STRUT + 3 * side + 3] = strut.initial_state()
+        oil = [X_STRUT + 2, X_STRUT + 5]
+        area = strut.piston_area
+        lengths = [O_SUSPENSIONS + 1, O_SUSPENSIONS + 5]
+        l0 = p[[P_STRUT_L0, P_STRUT_L0 + 1]]
+        idx_s = idx + oil
 
-    def residual(q):
-        xx = x.copy()
-        xx[idx] = q
-        d, _st = evaluate(0.0, xx, p, out, False, aux)
-        return d[acc]
+        def residual(q):
+            xx = x.copy()
+            xx[idx_s] = np.concatenate([q[:5], q[5:] * area])
+            d, _st = evaluate(0.0, xx, p, out, True, aux)
+            return np.concatenate([d[acc], out[lengths] - l0])
 
-    sol = optimize.root(residual, x[idx], method="hybr", options={"xtol": 1e-12})
+
+    q0 = x[idx] if strut is None else np.concatenate([x[idx], np.zeros(2)])
+    sol = optimize.root(residual, q0, method="hybr", options={"xtol": 1e-12})
     if not sol.success or np.max(np.abs(residual(sol.x))) > 1e-6:
         raise SimulationError(f"real-time model: no static equilibrium found ({sol.message}); "
                               f"residual accelerations {residual(sol.x)}")
-    x[idx] = sol.x
+    if strut is None:
+        x[idx] = sol.x
+    else:
+        x[idx + oil] = np.concatenate([sol.x[:5], sol.x[5:] * area])
     return x
 
 
@@ -118,11 +143,12 @@ def _oscillating_state(states, x_end):
     return X_KAP + int(np.argmax(alternations))
 
 
-def result_from(outs, times, schedule: InputSchedule, meta: dict) -> Result:
-    """A Result of the standard channels from the compiled loop's output rows."""
-    units = standard_channels()
+def result_from(outs, times, schedule: InputSchedule, meta: dict, strut: bool = False) -> Result:
+    """A Result of the standard channels (with ``strut``: those of a vehicle with struts) from the
+    compiled loop's output rows."""
+    units = standard_channels(strut=strut)
     names = list(units)
-    ch = {name: outs[:, i].copy() for i, name in enumerate(names[:-1])}
+    ch = {name: outs[:, COLUMN[name]].copy() for name in names[:-1]}
     ch["driver.speed_target"] = np.interp(times, schedule.t_ctrl, schedule.v_target)
     return Result(np.asarray(times, dtype=float).copy(), ch, {n: units[n] for n in names}, meta)
 
@@ -135,8 +161,8 @@ class RealtimeRun:
     maneuver's); ``output_period`` [s] of the recorded outputs; ``setup``: a packed model from
     :func:`prepare` to reuse (else prepared here with ``kc``, ``combined``, ``road_dx``).
 
-    State: :attr:`k` (steps taken), :attr:`t` [s], :attr:`x` (the 28 states, order
-    :data:`~offhighway.realtime.layout.STATE_NAMES`), :attr:`p` (the parameter array with the
+    State: :attr:`k` (steps taken), :attr:`t` [s], :attr:`x` (the 28 states, 34 with
+    hydro-pneumatic struts: :attr:`state_names`), :attr:`p` (the parameter array with the
     inputs of the last step); :meth:`reset` goes back to the prepared initial state.
     """
 
@@ -151,16 +177,22 @@ class RealtimeRun:
         self.step_size = self.schedule.step
         self.setup = prepare(vehicle, maneuver, kc=kc, combined=combined, road_dx=road_dx) if setup is None else setup
         self.driver = make_driver(vehicle, maneuver, kc=self.setup.kc)
+        self.n_states = n_states(self.setup.p)
+        self.state_names = tuple(STATE_NAMES[:self.n_states])
         self.x0 = static_state(self.setup, *maneuver.start)
         set_rolling_speed(self.x0, self.setup, maneuver.initial_speed)
         self._tab = self.integrator.packed()
-        self._kb, self._ws = new_work()
+        self._kb, self._ws = new_work(self.n_states)
         self._row = np.zeros(N_OUT)
         self._aux = np.zeros(8)
         self.prep_s = time.perf_counter() - t0
         # the run's own parameter array; the run writes only the inputs' scalar slots of it, so a
         # reset restores those (the tables and the road grid behind them can be tens of MB)
         self.p = self.setup.p.copy()
+        self._scalars0 = self.setup.p[:N_SCALARS].copy()
+        load = getattr(maneuver, "load", None)
+        if load is not None:          # the load's point from the chassis CoG (body axes)
+            self._scalars0[P_LOAD_PT:P_LOAD_PT + 3] = np.asarray(load.point, dtype=float) - self.setup.chassis_cog
         self.reset()
 
     # ------------------------------------------------------------------ state
@@ -169,7 +201,7 @@ class RealtimeRun:
         self.k = 0
         self.x = self.x0.copy()
         self._xn = np.empty_like(self.x)
-        self.p[:N_SCALARS] = self.setup.p[:N_SCALARS]
+        self.p[:N_SCALARS] = self._scalars0
         self.driver.reset()
         self._drv_state = self.driver.state.copy()
         self._osc_last, self._osc_count = new_guard()
@@ -185,20 +217,21 @@ class RealtimeRun:
         return self.schedule.n_steps
 
     def get_state(self) -> np.ndarray:
-        """A copy of the current state (28 floats, SI)."""
+        """A copy of the current state (:attr:`n_states` floats, SI)."""
         return self.x.copy()
 
     def set_state(self, x) -> None:
         """Replace the current state (the time, the driver and the inputs carry on)."""
         x = np.asarray(x, dtype=float)
-        if x.shape != (N_STATES,) or not np.all(np.isfinite(x)):
-            raise InvalidValueError("<argument>", "state", x.shape if x.shape != (N_STATES,) else "non-finite",
-                                    f"need {N_STATES} finite values in the order of STATE_NAMES")
+        n = self.n_states
+        if x.shape != (n,) or not np.all(np.isfinite(x)):
+            raise InvalidValueError("<argument>", "state", x.shape if x.shape != (n,) else "non-finite",
+                                    f"need {n} finite values in the order of state_names")
         self.x[:] = x
 
     # ------------------------------------------------------------------ stepping
     def advance(self, n: int, *, every: int | None = None):
-        """Take ``n`` steps; returns ``(outputs [m, N_OUT], times [m], states [m, 28])`` at the steps
+        """Take ``n`` steps; returns ``(outputs [m, N_OUT], times [m], states [m, n_states])`` at the steps
         ``k`` (from the current one) with ``k % every == 0`` (default the schedule's output
         period).  Raises on divergence, oscillation or a wheel off the road grid."""
         return self._advance(n, every, 0)
@@ -213,7 +246,7 @@ class RealtimeRun:
         m = (k0 + n - 1) // out_every - (k0 - 1) // out_every if n > 0 else 0
         outs = np.zeros((m + spare_rows, N_OUT))
         times = np.zeros(m + spare_rows)
-        states = np.zeros((m + spare_rows, N_STATES))
+        states = np.zeros((m + spare_rows, self.n_states))
         s, d = self.schedule, self.driver
         j, status, k = integrate(k0, n, self.x, self.p, self.step_size, self._tab, s.ctrl_every, out_every, d.p,
                                  self._drv_state, d._px, d._py, d._ps, s.v_target, s.rack_open, s.posts, s.posts_dt,
@@ -237,7 +270,7 @@ class RealtimeRun:
         self.x, self._xn = self._xn, self.x
         self.k += 1
         if status != STATUS_OK:
-            self._raise(status, self.k - 1, np.empty((0, N_STATES)))
+            self._raise(status, self.k - 1, np.empty((0, self.n_states)))
         return self._row.copy()
 
     def outputs(self) -> np.ndarray:
@@ -300,7 +333,8 @@ class RealtimeRun:
         res = result_from(outs, times, self.schedule, {
             "model": "rt", "maneuver": self.maneuver.name, "method": self.method, "step": self.step_size,
             "cpu_s": cpu, "wall_s": wall, "prep_s": self.prep_s, "sim_time_s": float(times[-1]),
-            "rtf": sim / cpu if cpu > 0 else math.inf, "notes": list(self.maneuver.notes)})
+            "rtf": sim / cpu if cpu > 0 else math.inf, "notes": list(self.maneuver.notes)},
+            strut=has_strut(self.vehicle))
         res.check_finite()
         res.states = states
         res.setup = self.setup

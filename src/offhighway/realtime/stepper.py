@@ -21,12 +21,13 @@ import numpy as np
 from .._numba import njit
 from ..maneuvers.driver import driver_step_compiled
 from ..maneuvers.schedule import posts_into, rack_hold
+from ..suspension.hydropneumatic import levelling_step
 from .integrators import (KIND_EXPLICIT, MAX_STAGES, TAB_A_INV_DEN, TAB_A_NUM, TAB_B_INV_DEN, TAB_B_NUM, TAB_C,
                           TAB_KIND, TAB_STAGES)
-from .layout import (N_STATES, P_FRONT_AXLE, P_REF, P_U_BRAKE, P_U_DRIVE, P_U_POST, P_U_POSTV, P_U_RACK,
-                     P_U_RACK_CMD, P_U_RACK_PREV, P_U_RACK_RATE, P_U_RACK_T0, X_ALP, X_ANG,
-                     X_KAP, X_OMG, X_POS, X_S, X_SD, X_VEL, X_W)
-from .model import N_WS, evaluate_into, position_rates, rotation
+from .layout import (N_STATES, P_FRONT_AXLE, P_LV_MEM, P_LV_OFF, P_Q_LEVEL, P_REF, P_STRUT_ON, P_U_BRAKE, P_U_DRIVE,
+                     P_U_LOAD, P_U_POST, P_U_POSTV, P_U_RACK, P_U_RACK_CMD, P_U_RACK_PREV, P_U_RACK_RATE, P_U_RACK_T0,
+                     X_ALP, X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_STRUT, X_VEL, X_W)
+from .model import N_WS, evaluate_into, position_rates, rotation, strut_compressions
 
 STATUS_OK, STATUS_OFF_ROAD, STATUS_DIVERGED, STATUS_OSCILLATING = 0, 1, 2, 3
 #: a transient slip whose step-to-step change alternates in sign this many steps in a row, by more
@@ -38,6 +39,8 @@ OSC_MIN = 0.01
 #: [m], roll and pitch [rad], four spins [rad/s], the transient slips kappa' and alpha' [-]
 BOUNDS = ((X_S, 2, 0.5), (X_ANG, 2, 1.2), (X_W, 4, 1000.0), (X_KAP, 4, 5.0), (X_ALP, 4, 2.0))
 _BOUNDS_ARRAY = np.array(BOUNDS, dtype=np.float64)
+#: the struts' gas temperatures [K] a run may reach (beyond: diverged)
+STRUT_T_BOUNDS = (100.0, 1000.0)
 
 #: rows of the stepper's work array (:func:`new_work`): the stage derivatives, the stage state and
 #: the accumulator of the stage weights
@@ -45,10 +48,10 @@ N_WORK_ROWS = MAX_STAGES + 2
 
 
 @njit(cache=True)
-def new_work():
-    """The buffers one integration needs (allocated once per run, reused by every step and stage):
-    ``(kb [N_WORK_ROWS, N_STATES], ws [N_WS])``."""
-    return np.zeros((N_WORK_ROWS, N_STATES)), np.zeros(N_WS)
+def new_work(n=N_STATES):
+    """The buffers one integration of ``n`` states needs (allocated once per run, reused by every
+    step and stage): ``(kb [N_WORK_ROWS, n], ws [N_WS])``."""
+    return np.zeros((N_WORK_ROWS, n)), np.zeros(N_WS)
 
 
 @njit(cache=True)
@@ -62,6 +65,12 @@ def _bad(x):
         for i in range(i0, i0 + int(_BOUNDS_ARRAY[r, 1])):
             if abs(x[i]) > _BOUNDS_ARRAY[r, 2]:
                 return True
+    if x.shape[0] > X_STRUT:
+        for side in range(2):
+            for j in range(2):
+                T = x[X_STRUT + 3 * side + j]
+                if T < STRUT_T_BOUNDS[0] or T > STRUT_T_BOUNDS[1]:
+                    return True
     return False
 
 
@@ -75,6 +84,10 @@ def violations(x) -> dict[int, float]:
         for k in range(i0, i0 + n):
             if np.isfinite(x[k]) and abs(x[k]) > bound:
                 ratios[k] = abs(x[k]) / bound
+    lo, hi = STRUT_T_BOUNDS
+    for k in (X_STRUT, X_STRUT + 1, X_STRUT + 3, X_STRUT + 4):
+        if k < x.size and np.isfinite(x[k]) and not lo <= x[k] <= hi:
+            ratios[k] = max(x[k] / hi, lo / max(x[k], 1e-300))
     return ratios
 
 
@@ -148,6 +161,8 @@ def _semi_implicit(x, xn, h, k1, aux):
         xn[X_W + k] = x[X_W + k] + h * k1[X_W + k]
         xn[X_KAP + k] = x[X_KAP + k] + h * k1[X_KAP + k] / (1.0 + h * aux[k])
         xn[X_ALP + k] = x[X_ALP + k] + h * k1[X_ALP + k] / (1.0 + h * aux[4 + k])
+    for k in range(X_STRUT, x.shape[0]):          # the struts' states: explicit
+        xn[k] = x[k] + h * k1[k]
     q = position_rates(xn)
     for k in range(3):
         xn[X_POS + k] = x[X_POS + k] + h * q[k]
@@ -160,11 +175,12 @@ def _semi_implicit(x, xn, h, k1, aux):
 def inputs_at(t, p, ctrl_period, posts, posts_dt):
     """Set the time-continuous inputs at time ``t`` [s] in ``p``: the rack [m] and its rate [m/s]
     by the schedule's first-order hold from the last driver sample (at ``P_U_RACK_T0``) over one
-    driver period ``ctrl_period`` [s], and the post displacements [m] and velocities [m/s]."""
+    driver period ``ctrl_period`` [s], the post displacements [m] and velocities [m/s] and the
+    external chassis load [N]."""
     r, rate = rack_hold(t, p[P_U_RACK_T0], p[P_U_RACK_PREV], p[P_U_RACK_CMD], ctrl_period)
     p[P_U_RACK_RATE] = rate
     p[P_U_RACK] = r
-    posts_into(t, posts, posts_dt, p, P_U_POST, P_U_POSTV)
+    posts_into(t, posts, posts_dt, p, P_U_POST, P_U_POSTV, P_U_LOAD)
 
 
 @njit(cache=True)
@@ -185,7 +201,8 @@ def set_inputs(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_
                posts_dt):
     """The inputs at the start of step ``k``: the driver (sampled every ``ctrl_every`` steps, its
     drive and brake torques held between samples, its rack command reached by a first-order hold
-    over one driver period) and the posts."""
+    over one driver period), the struts' levelling (sampled with the driver: its flow held until
+    the next sample; its memory in ``p``) and the posts."""
     t = k * h
     ctrl_period = ctrl_every * h
     inputs_at(t, p, ctrl_period, posts, posts_dt)        # the rack reached at t by the previous hold
@@ -203,6 +220,13 @@ def set_inputs(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_
         p[P_U_RACK_T0] = t
         p[P_U_DRIVE] = dr
         p[P_U_BRAKE] = br
+        if p[P_STRUT_ON] != 0.0:
+            comp = np.empty(2)
+            strut_compressions(x, p, comp)
+            lo = int(p[P_LV_OFF])
+            for side in range(2):
+                m0 = P_LV_MEM + 2 * side
+                p[P_Q_LEVEL + side] = levelling_step(p[lo:lo + 6], p[m0:m0 + 2], comp[side], ctrl_period)
 
 
 #: guard buffers of a run (:func:`new_guard`): the last change of each transient slip, and how

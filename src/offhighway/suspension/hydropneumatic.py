@@ -28,6 +28,8 @@ Per strut (one side), SI units, compression ``x`` [m] positive in bump from the 
   ``Q_a = -A_a v``); the pressure drop is the law's inverse (Newton, monotonic);
 * **seal friction**, Stribeck-type and smooth:
   ``F_f = (F_c + (F_s - F_c) exp(-(v/v_s)^2)) tanh(v / v_eps) + c_v v``;
+* **end stops**: beyond the bump (rebound) stroke an elastic stop of ``end_stop_rate`` [N/m]
+  pushes back (a rubber buffer; linear, so the real-time step still resolves it);
 * **levelling**: a digital ride-height controller (sampled with the driver, see
   :func:`levelling_step`) fills oil at ``Q_pump`` or drains at ``Q_drain`` when the
   compression error leaves the dead band for longer than a delay, and stops inside the
@@ -79,6 +81,8 @@ PARAMETER_DOCS: dict[str, tuple[str, str, str]] = {
     "friction_smoothing_velocity": ("m/s", "velocity of the friction's smooth sign", "~1e-3 m/s (numerical)"),
     "bump_stroke": ("m", "strut compression from design to the bump stop", "0.04-0.08 m"),
     "rebound_stroke": ("m", "strut extension from design to the rebound stop", "0.04-0.08 m"),
+    "end_stop_rate": ("N/m", "stiffness of the bump and rebound stops beyond the strokes (elastic buffer)",
+                      "1-5e6 N/m (polyurethane buffer)"),
     "levelling": ("-", "ride-height control on", "true"),
     "levelling_dead_band": ("m", "strut compression error that starts the levelling", "5-15 mm"),
     "levelling_hysteresis_band": ("m", "error below which the levelling stops", "2-5 mm"),
@@ -97,15 +101,17 @@ _SLOTS = ("A_P", "A_A", "DOUBLE", "GAMMA", "TAU", "T_WALL",
           "P_AB", "P_AR", "P_CVB_P", "P_CVB_A", "P_CVR_P", "P_CVR_A",   # piston orifice block
           "A_AB", "A_AR", "A_CVB_P", "A_CVB_A", "A_CVR_P", "A_CVR_A",   # annulus orifice block
           "CV_W", "DIR_DP",
-          "F_C", "F_S", "V_ST", "C_V", "V_EPS")
+          "F_C", "F_S", "V_ST", "C_V", "V_EPS",
+          "X_BUMP", "X_REB", "K_STOP")
 S = {name: i for i, name in enumerate(_SLOTS)}
 N_PARAMS = len(_SLOTS)
 #: the slots as integer constants for the compiled kernels
 (I_A_P, I_A_A, I_DOUBLE, I_GAMMA, I_TAU, I_T_WALL, I_MR_P, I_VG_P, I_MR_A, I_VG_A, I_RHO, I_CD,
  I_DPT, I_P_AB, I_P_AR, I_P_CVB_P, I_P_CVB_A, I_P_CVR_P, I_P_CVR_A, I_A_AB, I_A_AR, I_A_CVB_P,
- I_A_CVB_A, I_A_CVR_P, I_A_CVR_A, I_CV_W, I_DIR_DP, I_F_C, I_F_S, I_V_ST, I_C_V, I_V_EPS) = range(N_PARAMS)
+ I_A_CVB_A, I_A_CVR_P, I_A_CVR_A, I_CV_W, I_DIR_DP, I_F_C, I_F_S, I_V_ST, I_C_V, I_V_EPS, I_X_BUMP, I_X_REB,
+ I_K_STOP) = range(N_PARAMS)
 #: the kernel's extra outputs (:func:`strut_eval`), in order
-OUTPUTS = ("p_cyl", "p_gas_p", "V_gas_p", "p_ann", "p_gas_a", "V_gas_a", "friction", "Q_p", "Q_a")
+OUTPUTS = ("p_cyl", "p_gas_p", "V_gas_p", "p_ann", "p_gas_a", "V_gas_a", "friction", "Q_p", "Q_a", "end_stop")
 N_OUT = len(OUTPUTS)
 
 
@@ -128,7 +134,7 @@ _PLAUSIBLE_MAX = (("piston_diameter", 1.0, "m"), ("rod_diameter", 1.0, "m"), ("p
                   ("accumulator_volume", 1.0, "m^3"), ("annulus_accumulator_volume", 1.0, "m^3"),
                   ("cylinder_oil_volume", 1.0, "m^3"), ("precharge_temperature", 2000.0, "K"),
                   ("wall_temperature", 2000.0, "K"), ("static_force", 1e8, "N"), ("bump_stroke", 10.0, "m"),
-                  ("rebound_stroke", 10.0, "m"))
+                  ("rebound_stroke", 10.0, "m"), ("end_stop_rate", 1e10, "N/m"))
 
 
 @dataclass(frozen=True)
@@ -167,6 +173,7 @@ class HydroStrut:
     friction_smoothing_velocity: float = 1e-3
     bump_stroke: float = 0.08
     rebound_stroke: float = 0.08
+    end_stop_rate: float = 2e6
     levelling: bool = True
     levelling_dead_band: float = 0.010
     levelling_hysteresis_band: float = 0.004
@@ -197,7 +204,7 @@ class HydroStrut:
                     "thermal_time_constant", "wall_temperature", "oil_density", "discharge_coefficient",
                     "transition_pressure", "valve_opening_width", "direction_blend_pressure", "bulk_modulus",
                     "cylinder_oil_volume", "stribeck_velocity", "friction_smoothing_velocity", "bump_stroke",
-                    "rebound_stroke", "static_force")
+                    "rebound_stroke", "end_stop_rate", "static_force")
         for name in positive + ("gamma",):
             self._number(name, getattr(self, name), strict=True)
         for name in ("coulomb_friction", "breakaway_friction", "viscous_friction", "levelling_dead_band",
@@ -303,11 +310,35 @@ class HydroStrut:
         p[S["CV_W"]], p[S["DIR_DP"]] = self.valve_opening_width, self.direction_blend_pressure
         p[S["F_C"]], p[S["F_S"]], p[S["V_ST"]] = self.coulomb_friction, self.breakaway_friction, self.stribeck_velocity
         p[S["C_V"]], p[S["V_EPS"]] = self.viscous_friction, self.friction_smoothing_velocity
+        p[S["X_BUMP"]], p[S["X_REB"]], p[S["K_STOP"]] = self.bump_stroke, self.rebound_stroke, self.end_stop_rate
         return p
 
-    def initial_state(self) -> np.ndarray:
-        """The design state: both gases at the wall temperature, no oil added."""
-        return np.array([self.wall_temperature, self.wall_temperature, 0.0])
+    def initial_state(self, force: float | None = None) -> np.ndarray:
+        """The levelled state at rest at the design position: both gases at the wall temperature
+        and the oil the levelling has added (:meth:`levelled_oil`) to hold ``force`` [N] there
+        (default :attr:`static_force`: no oil added)."""
+        oil = 0.0 if force is None else self.levelled_oil(force)
+        return np.array([self.wall_temperature, self.wall_temperature, oil])
+
+    def levelled_oil(self, force: float) -> float:
+        """The oil volume [m^3] (added since the design state; negative: drained) with which the
+        strut holds ``force`` [N] at rest at the design position, gases at the wall temperature:
+        the piston-side gas must reach ``p = (F + p_a A_a) / A_p``.  A typed error when the
+        load would need more oil than the accumulator has gas, or pull the strut apart."""
+        d = self.design()
+        A_p, A_a = self.piston_area, self.annulus_area
+        p_p = (force + d["p_gas_a"] * A_a) / A_p if self.double_acting else force / A_p
+        if not (math.isfinite(p_p) and p_p > self.precharge_pressure):
+            raise GeometryError(self.source, self.field_prefix, force,
+                                f"a static strut force of {force:.0f} N needs a piston-side pressure of "
+                                f"{p_p / 1e5:.2f} bar, not above the precharge {self.precharge_pressure / 1e5:.2f} "
+                                "bar: the accumulator would bottom (the levelling cannot hold this load)")
+        oil = d["V_gas_p"] - d["mR_p"] * self.wall_temperature / p_p
+        if d["V_gas_p"] - oil - A_p * self.bump_stroke <= 0.05 * d["V_gas_p"]:
+            raise GeometryError(self.source, self.field_prefix, force,
+                                f"levelled to hold {force:.0f} N the piston-side gas would be exhausted by the "
+                                "bump stroke (a larger accumulator or a lower precharge is needed)")
+        return float(oil)
 
 
 # ---------------------------------------------------------------------- compiled kernels
@@ -332,42 +363,79 @@ def orifice_flow(sp, i_block, dp):
     area += sp[i_block + 3] * _ramp((dp - sp[i_block + 2]) / w)          # bump check valve
     area += sp[i_block + 5] * _ramp((-dp - sp[i_block + 4]) / w)         # rebound check valve
     dpt = sp[I_DPT]
-    return sp[I_CD] * area * math.sqrt(2.0 / sp[I_RHO]) * dp / (dp * dp + dpt * dpt) ** 0.25
+    return sp[I_CD] * area * math.sqrt(2.0 / sp[I_RHO]) * dp / math.sqrt(math.sqrt(dp * dp + dpt * dpt))
 
 
 @njit(cache=True)
 def _single_area_drop(k, dpt, q):
     """Pressure drop [Pa] of one fixed orifice of conductance ``k = C_d A sqrt(2/rho)`` passing
     ``q`` [m^3/s] (closed form: ``(q/k)^4 (dp^2 + dp_t^2) = dp^4``)."""
-    r4 = (q / k) ** 4
+    r2 = (q / k) * (q / k)
+    r4 = r2 * r2
     dp = math.sqrt(0.5 * (r4 + math.sqrt(r4 * r4 + 4.0 * r4 * dpt * dpt)))
     return dp if q > 0.0 else -dp
 
 
 @njit(cache=True)
+def _ramp_slope(u):
+    """d/du of :func:`_ramp`."""
+    if u <= 0.0 or u >= 1.0:
+        return 0.0
+    return 6.0 * u * (1.0 - u)
+
+
+@njit(cache=True)
+def orifice_flow_slope(sp, i_block, dp):
+    """:func:`orifice_flow` and its derivative d Q / d dp [m^3/(s Pa)], analytic."""
+    a_b, a_r = sp[i_block], sp[i_block + 1]
+    th = math.tanh(dp / sp[I_DIR_DP])
+    area = a_r + (a_b - a_r) * 0.5 * (1.0 + th)
+    darea = (a_b - a_r) * 0.5 * (1.0 - th * th) / sp[I_DIR_DP]
+    w = sp[I_CV_W]
+    ub = (dp - sp[i_block + 2]) / w
+    ur = (-dp - sp[i_block + 4]) / w
+    area += sp[i_block + 3] * _ramp(ub) + sp[i_block + 5] * _ramp(ur)
+    darea += (sp[i_block + 3] * _ramp_slope(ub) - sp[i_block + 5] * _ramp_slope(ur)) / w
+    dpt = sp[I_DPT]
+    r2 = dp * dp + dpt * dpt
+    q4 = math.sqrt(math.sqrt(r2))
+    g = dp / q4
+    dg = (0.5 * dp * dp + dpt * dpt) / (r2 * q4)
+    k = sp[I_CD] * math.sqrt(2.0 / sp[I_RHO])
+    return k * area * g, k * (darea * g + area * dg)
+
+
+@njit(cache=True)
 def orifice_pressure_drop(sp, i_block, q):
     """The inverse of :func:`orifice_flow`: the pressure drop [Pa] that passes the flow ``q``
-    [m^3/s].  The flow law is monotonic in ``dp``: Newton inside a bracket (0 and the drop of the
-    smallest of the block's areas), bisecting whenever a step would leave it."""
+    [m^3/s].  The flow law is monotonic in ``dp``: Newton (analytic slope) inside a bracket (0 and
+    the drop of the smallest of the block's areas), from the closed-form drop of the fixed area
+    of the flow's direction, bisecting whenever a step would leave the bracket."""
     if q == 0.0:
         return 0.0
     root = math.sqrt(2.0 / sp[I_RHO])
     dpt = sp[I_DPT]
     a_min = min(sp[i_block], sp[i_block + 1])
+    a_dir = sp[i_block] if q > 0.0 else sp[i_block + 1]
     lo, hi = 0.0, _single_area_drop(sp[I_CD] * a_min * root, dpt, q)
     if q < 0.0:
         lo, hi = hi, 0.0
-    dp = 0.5 * (lo + hi)
+    dp = hi if q > 0.0 else lo
+    if a_dir != a_min:
+        dp = _single_area_drop(sp[I_CD] * a_dir * root, dpt, q)
+    if not (lo <= dp <= hi):
+        dp = 0.5 * (lo + hi)
     for _ in range(100):
-        f = orifice_flow(sp, i_block, dp) - q
+        f, df = orifice_flow_slope(sp, i_block, dp)
+        f -= q
+        if f == 0.0:
+            return dp
         if f > 0.0:
             hi = dp
         else:
             lo = dp
-        h = 1e-7 * (abs(dp) + dpt)
-        df = (orifice_flow(sp, i_block, dp + h) - orifice_flow(sp, i_block, dp - h)) / (2.0 * h)
         nxt = dp - f / df if df > 0.0 else 0.5 * (lo + hi)
-        if not (lo < nxt < hi):
+        if not (lo <= nxt <= hi):
             nxt = 0.5 * (lo + hi)
         if abs(nxt - dp) <= 1e-13 * (abs(dp) + dpt):
             return nxt
@@ -418,11 +486,50 @@ def strut_eval(sp, x, v, state, q_level, dstate, out):
         dstate[1] = (tw - state[1]) / tau
     dstate[2] = q_level
     ff = friction_force(sp, v)
-    force += ff
+    stop = end_stop_force(sp, x)
+    force += ff + stop
     out[0], out[1], out[2] = pcyl, pgp, Vp
     out[3], out[4], out[5] = pann, pga, Va
     out[6], out[7], out[8] = ff, qp, qa
+    out[9] = stop
     return force
+
+
+@njit(cache=True)
+def end_stop_force(sp, x):
+    """Force [N] of the elastic bump (rebound) stop at compression ``x`` [m] beyond the bump
+    stroke (below minus the rebound stroke), compression +."""
+    if x > sp[I_X_BUMP]:
+        return sp[I_K_STOP] * (x - sp[I_X_BUMP])
+    if x < -sp[I_X_REB]:
+        return sp[I_K_STOP] * (x + sp[I_X_REB])
+    return 0.0
+
+
+@njit(cache=True)
+def strut_step(sp, x, v, state0, dstate0, q_level, h, state1, dstate1, out):
+    """The strut at the end of a step of ``h`` [s] that ends at compression ``x`` [m] and rate
+    ``v`` [m/s]: its states advanced from ``state0`` (derivative ``dstate0`` at the step's start)
+    by the trapezoidal rule, ``state1 = state0 + h/2 (dstate0 + f(state1))``, solved by fixed-point
+    iteration (it contracts by ``h/2 (1/tau + (gamma-1)|dV/dt|/V)``, far below 1 at an implicit
+    solver's millisecond step), into ``state1`` with their derivative in ``dstate1``.  Returns
+    the push-apart force [N] at the step's end; ``out`` as :func:`strut_eval`.  For models whose
+    own implicit integrator advances the strut's ends (the multibody model)."""
+    n = state0.shape[0]
+    for j in range(n):
+        state1[j] = state0[j] + h * dstate0[j]
+    force = 0.0
+    for _ in range(50):
+        force = strut_eval(sp, x, v, state1, q_level, dstate1, out)
+        change = 0.0
+        for j in range(n):
+            nxt = state0[j] + 0.5 * h * (dstate0[j] + dstate1[j])
+            scale = abs(nxt) + (1.0 if j < 2 else 1e-6)
+            change = max(change, abs(nxt - state1[j]) / scale)
+            state1[j] = nxt
+        if change < 1e-14:
+            break
+    return strut_eval(sp, x, v, state1, q_level, dstate1, out)
 
 
 # ---------------------------------------------------------------------- levelling controller
@@ -484,16 +591,6 @@ def static_report(strut: HydroStrut, motion_ratio: float | None = None) -> dict:
         out["wheel_rate_isothermal_n_per_m"] = out["stiffness_isothermal_n_per_m"] * motion_ratio ** 2
         out["wheel_rate_adiabatic_n_per_m"] = out["stiffness_adiabatic_n_per_m"] * motion_ratio ** 2
     return out
-
-
-def require_no_strut(vehicle, model: str) -> None:
-    """The vehicle models do not carry the hydro-pneumatic strut yet: refuse a vehicle that has
-    one rather than run it silently on its linear stand-in spring and damper."""
-    if getattr(vehicle.front_suspension, "strut", None) is not None:
-        raise InvalidValueError(vehicle.source, "front_suspension.strut", "hydropneumatic",
-                                f"the {model} does not carry the hydro-pneumatic strut yet: test the strut on "
-                                "the strut rig (offhighway strut test), or remove [front_suspension.strut] to run "
-                                "the model on the file's linear spring and damper")
 
 
 def strut_from_dict(data: dict, static_force: float, source: str = "<strut>",

@@ -171,6 +171,26 @@ def _load_step_run(sp, lv, mass_of_t, g, h, n, ctrl_every, z, state, mem, X, QL,
         state[j] = y[2 + j]
 
 
+def recovery_times(t, x, step_times, band: float) -> list:
+    """Per load change at ``step_times`` [s]: how long [s] after it the compression ``x`` [m] (at
+    times ``t``) is back inside the dead band ``band`` [m] and stays there until the next change
+    (0.0: never left it; None: still outside when the next change comes or the record ends)."""
+    t, x = np.asarray(t, dtype=float), np.asarray(x, dtype=float)
+    step = float(t[1] - t[0]) if t.size > 1 else 0.0
+    out = []
+    for k, ts in enumerate(step_times):
+        end = step_times[k + 1] if k + 1 < len(step_times) else t[-1] + step
+        window = np.flatnonzero((t >= ts) & (t < end))
+        outside = window[np.abs(x[window]) > band]
+        if outside.size == 0:
+            out.append(0.0)
+        elif outside[-1] == window[-1]:
+            out.append(None)                      # still outside the band when the window ends
+        else:
+            out.append(float(t[outside[-1] + 1] - ts))
+    return out
+
+
 @dataclass
 class LoadStepResult:
     """:func:`load_step_test`: time [s], compression [m], levelling flow [m^3/s], valve mode, and
@@ -201,17 +221,5 @@ def load_step_test(strut: HydroStrut, *, g: float = 9.81, steps=((2.0, 0.3), (40
     ctrl_every = max(1, int(round(CONTROL_PERIOD / step)))
     _load_step_run(strut.packed(), levelling_params(strut), mass, g, step, n, ctrl_every, np.zeros(2),
                    strut.initial_state(), np.zeros(2), X, QL, MODE)
-    band = strut.levelling_dead_band
-    rec = []
-    starts = [ts for ts, _frac in steps]
-    for k, ts in enumerate(starts):
-        end = starts[k + 1] if k + 1 < len(starts) else t[-1] + step
-        window = np.flatnonzero((t >= ts) & (t < end))
-        outside = window[np.abs(X[window]) > band]
-        if outside.size == 0:
-            rec.append(0.0)
-        elif outside[-1] == window[-1]:
-            rec.append(None)                      # still outside the band when the window ends
-        else:
-            rec.append(float(t[outside[-1] + 1] - ts))
+    rec = recovery_times(t, X, [ts for ts, _frac in steps], strut.levelling_dead_band)
     return LoadStepResult(t, X, QL, MODE, rec)

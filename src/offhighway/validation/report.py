@@ -288,6 +288,80 @@ def _frf_table(mv) -> str:
     return "\n".join(rows)
 
 
+def levelling_figure(mv, ref_label="MB") -> str:
+    """Strut compression (front left) and oil added over the load step, both models."""
+    from .strut import strut_compression
+    lv = mv.levelling["rt"]
+    band = lv["dead_band_m"]
+    fig = _figure(12, 4.2)
+    ax1 = fig.add_subplot(1, 2, 1)
+    ax2 = fig.add_subplot(1, 2, 2)
+    for key, style in (("mb", {**MB_STYLE, "label": ref_label}), ("rt", RT_STYLE)):
+        r = mv.results[key]
+        x = 1e3 * strut_compression(r, mv.vehicle, "fl")
+        t, x, oil = _thin(np.asarray(r.t), x, 1e6 * np.asarray(r["strut_fl.oil_volume"]))
+        ax1.plot(t, x, **style)
+        ax2.plot(t, oil, **style)
+    for y in (band, -band):
+        ax1.axhline(1e3 * y, color="#888", lw=0.8, ls="--")
+    for tt in (lv["t_on_s"], lv["t_off_s"]):
+        ax1.axvline(tt, color="#4a7", lw=0.8)
+        ax2.axvline(tt, color="#4a7", lw=0.8)
+    ax1.set_title("front-left strut compression from the design length (dead band dashed)", fontsize=9)
+    ax1.set_ylabel("mm", fontsize=8)
+    ax2.set_title("oil the levelling has added", fontsize=9)
+    ax2.set_ylabel("cm^3", fontsize=8)
+    for ax in (ax1, ax2):
+        ax.set_xlabel("t [s] (ballast on / off: green)", fontsize=8)
+        ax.grid(True, lw=0.3)
+        ax.tick_params(labelsize=7)
+    ax1.legend(fontsize=7)
+    fig.tight_layout()
+    return png_data_uri(fig)
+
+
+def _levelling_table(mv) -> str:
+    if not mv.levelling:
+        return ""
+    rows = ["<table><tr><th class=l>levelling, front left</th><th>RT</th><th>ref.</th></tr>"]
+    labels = (("peak compression after the ballast is set on [mm]", "peak_compression_on_m", 1e3),
+              ("back inside the dead band after [s]", "recovery_on_s", 1.0),
+              ("oil added while loaded [cm^3]", "oil_added_m3", 1e6),
+              ("peak extension after it is taken off [mm]", "peak_extension_off_m", 1e3),
+              ("back inside the dead band after [s]", "recovery_off_s", 1.0),
+              ("compression at the end [mm]", "final_compression_m", 1e3))
+    for lab, key, scale in labels:
+        a, b = mv.levelling["rt"]["fl"][key], mv.levelling["mb"]["fl"][key]
+        rows.append(f"<tr><td class=l>{_e(lab)}</td><td>{_fmt(None if a is None else a * scale, '.4g', 'never')}</td>"
+                    f"<td>{_fmt(None if b is None else b * scale, '.4g', 'never')}</td></tr>")
+    rows.append(f"</table><p class=note>Dead band {mv.levelling['rt']['dead_band_m'] * 1e3:g} mm of strut "
+                "compression; 'back inside' = inside the band and staying there until the next change.</p>")
+    return "\n".join(rows)
+
+
+def _strut_comfort_section(sc) -> str:
+    if not sc:
+        return ""
+    if "error" in sc:
+        return f"<div class=err>comfort comparison failed: {_e(sc['error'])}</div>"
+    rows = ["<p>The real-time model of this tractor with its hydro-pneumatic struts against the same tractor on "
+            "the file's linear stand-in spring and damper, same tracks. Seat: ISO 2631-1 weighted r.m.s. "
+            "accelerations; dynamic tyre-load coefficient = std(Fz) / mean(Fz) (ground contact).</p>",
+            "<table><tr><th class=l>track</th><th class=l>quantity</th><th>hydro-pneumatic</th><th>linear</th>"
+            "<th>change %</th></tr>"]
+    labels = (("a_w x [m/s^2]", "aw_x"), ("a_w y [m/s^2]", "aw_y"), ("a_w z [m/s^2]", "aw_z"),
+              ("a_v [m/s^2]", "a_v"), ("tyre-load coefficient front left", "dlc_fl"),
+              ("tyre-load coefficient front right", "dlc_fr"), ("tyre-load coefficient rear left", "dlc_rl"))
+    for track, d in sc.items():
+        for lab, key in labels:
+            a, b = d["hydro"][key], d["linear"][key]
+            ch = 100 * (a - b) / b if b else None
+            rows.append(f"<tr><td class=l>{_e(track)}</td><td class=l>{_e(lab)}</td><td>{a:.4g}</td><td>{b:.4g}</td>"
+                        f"<td>{_fmt(ch, '+.1f')}</td></tr>")
+    rows.append("</table>")
+    return "\n".join(rows)
+
+
 def _kc_section(kc) -> str:
     if kc is None:
         return "<p class=note>K&amp;C comparison not run.</p>"
@@ -355,6 +429,7 @@ def render_html(val) -> str:
              f"{'; durations overridden to ' + _fmt(s['duration_override_s']) + ' s' if s.get('duration_override_s') else ''}.</p>",
              f"<p>{verdict}</p>",
              "<nav>" + "".join(f"<a href='#m-{_e(mv.name)}'>{_e(mv.name)}</a>" for mv in val.maneuvers)
+             + ("<a href='#strut'>strut vs linear</a>" if s.get("strut_comfort") else "")
              + "<a href='#kc'>K&amp;C</a><a href='#stability'>stability</a><a href='#defs'>definitions</a></nav>",
              "<h2 id=cpu>CPU time and overview</h2>",
              "<p class=note>CPU time of the integration proper (each model's <code>meta['cpu_s']</code>), both measured "
@@ -373,12 +448,18 @@ def render_html(val) -> str:
             parts.append(_img(error_bar_figure(mv, thr), f"{mv.name}: percentage errors per channel"))
             parts.append(_metric_table(mv, thr))
         parts.append(_seat_table(mv))
+        if mv.levelling:
+            parts.append("<h3>Levelling</h3>" + _levelling_table(mv))
+            parts.append(_img(levelling_figure(mv, ref_label=ref_label), f"{mv.name}: strut compression and oil"))
         if mv.frf:
             parts.append("<h3>Frequency responses</h3>" + _frf_table(mv))
             parts.append(_img(frf_figure(mv, ref_label), f"{mv.name}: frequency responses of both models"))
         if mv.aligned:
             parts.append("<h3>Time histories</h3>")
             parts.append(_img(overlay_figure(mv, ref_label), f"{mv.name}: RT over the reference, every channel"))
+    if s.get("strut_comfort"):
+        parts.append("<h2 id=strut>Ride: hydro-pneumatic strut against the linear stand-in</h2>"
+                     + _strut_comfort_section(s["strut_comfort"]))
     parts.append("<h2 id=kc>Kinematics: K&amp;C tables vs the multibody bench</h2>" + _kc_section(val.kc))
     parts.append("<h2 id=stability>Stability of the real-time model at the chosen step</h2>"
                  + _stability_section(val.stability))

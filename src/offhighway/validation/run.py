@@ -25,7 +25,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from ..channels import VALIDATION_CHANNELS
+from ..channels import STRUT_VALIDATION_CHANNELS, VALIDATION_CHANNELS, has_strut
 from ..errors import InvalidValueError
 from ..fileio import atomic_write_json, atomic_write_text
 from .compare import (GATES, NOISE_FLOORS, align, channel_metrics, contact_events, diagnose, resample,
@@ -33,9 +33,12 @@ from .compare import (GATES, NOISE_FLOORS, align, channel_metrics, contact_event
 
 #: the maneuvers ``--maneuver all`` runs, in order
 MANEUVERS = ("bump", "iso5008-smooth", "iso5008-rough", "moose", "comfort-bench")
-#: shortened durations [s] of ``quick=True`` (the comfort-bench sweep keeps its band, over this time)
+#: and, for a vehicle with hydro-pneumatic struts, after them
+STRUT_MANEUVERS = ("load-step",)
+#: shortened durations [s] of ``quick=True`` (the comfort-bench sweep keeps its band, over this time;
+#: the load step takes its ballast off at half the duration)
 QUICK_DURATIONS = {"bump": 5.0, "iso5008-smooth": 4.0, "iso5008-rough": 4.0, "moose": 5.0, "comfort-bench": 8.0,
-                   "dlc": 5.0}
+                   "dlc": 5.0, "load-step": 40.0}
 #: seat point ISO 2631-1 scalars compared on these maneuvers
 SEAT_MANEUVERS = ("iso5008-smooth", "iso5008-rough")
 SCHEMA = "offhighway.validation.summary/1"
@@ -57,6 +60,8 @@ class ManeuverValidation:
     seat: dict = field(default_factory=dict)     # "rt"/"mb" -> comfort.evaluate dict
     frf: dict = field(default_factory=dict)      # "rt"/"mb" -> bench_responses
     frf_summary: dict = field(default_factory=dict)
+    levelling: dict = field(default_factory=dict)  # "rt"/"mb" -> strut.levelling_summary (load step)
+    vehicle: Any = None
     sim_time_s: float | None = None
 
     @property
@@ -80,6 +85,8 @@ class ManeuverValidation:
             d["errors"] = dict(self.errors)
         if self.frf_summary:
             d["frequency_response"] = self.frf_summary
+        if self.levelling:
+            d["levelling"] = self.levelling
         if self.maneuver is not None:
             d["description"] = self.maneuver.description
             d["notes"] = list(self.maneuver.notes)
@@ -130,8 +137,9 @@ def _progress_printer(stream=sys.stderr) -> Callable[[str], None]:
     return emit
 
 
-def resolve_maneuvers(maneuvers) -> list[str]:
-    """``"all"``, a name, a comma-separated string or a sequence of names -> list of names."""
+def resolve_maneuvers(maneuvers, strut: bool = False) -> list[str]:
+    """``"all"``, a name, a comma-separated string or a sequence of names -> list of names
+    (``"all"``: :data:`MANEUVERS`, and with ``strut`` :data:`STRUT_MANEUVERS`)."""
     from ..maneuvers import names as known
     if maneuvers is None:
         maneuvers = "all"
@@ -143,7 +151,7 @@ def resolve_maneuvers(maneuvers) -> list[str]:
             out.append(m)
             continue
         if m.lower() == "all":
-            out.extend(x for x in MANEUVERS if x not in out)
+            out.extend(x for x in MANEUVERS + (STRUT_MANEUVERS if strut else ()) if x not in out)
         elif m.lower() in known():
             if m.lower() not in out:
                 out.append(m.lower())
@@ -163,6 +171,8 @@ def _build_maneuver(name, vehicle, duration, quick):
         over["duration"] = float(duration)
     elif quick:
         over["duration"] = QUICK_DURATIONS.get(name, 5.0)
+    if name == "load-step" and "duration" in over:
+        over["t_off"] = 0.5 * over["duration"]
     return standard(name, vehicle, **over)
 
 
@@ -194,9 +204,13 @@ def _get(d, path):
     return d
 
 
-def compare_results(mv: ManeuverValidation, threshold, gate, floors, channels=VALIDATION_CHANNELS):
-    """Fill ``mv`` (metrics, aligned histories, seat values, FRFs) from its two results."""
+def compare_results(mv: ManeuverValidation, threshold, gate, floors, channels=VALIDATION_CHANNELS, vehicle=None):
+    """Fill ``mv`` (metrics, aligned histories, seat values, FRFs; with a strut ``vehicle`` the
+    strut channels and, on the load step, the levelling) from its two results."""
     rt, mb = mv.results["rt"], mv.results["mb"]
+    strut = vehicle is not None and has_strut(vehicle)
+    if strut:
+        channels = tuple(channels) + STRUT_VALIDATION_CHANNELS
     names = [c for c in channels if c in rt and c in mb]
     missing = [c for c in channels if c not in names]
     if missing:
@@ -217,6 +231,15 @@ def compare_results(mv: ManeuverValidation, threshold, gate, floors, channels=VA
         for name, path in SEAT_SCALARS:
             mv.metrics.append(scalar_metrics(_get(mv.seat["rt"], path), _get(mv.seat["mb"], path), name,
                                              "m/s^2", threshold, floors))
+    if strut and mv.maneuver is not None and getattr(mv.maneuver, "load", None) is not None:
+        from .strut import levelling_summary
+        mv.levelling = {k: levelling_summary(r, vehicle, mv.maneuver) for k, r in (("rt", rt), ("mb", mb))}
+        mv.vehicle = vehicle
+        for phase in ("on", "off"):
+            a, b = mv.levelling["rt"]["fl"][f"recovery_{phase}_s"], mv.levelling["mb"]["fl"][f"recovery_{phase}_s"]
+            # a height that never comes back inside the dead band is a failing (non-finite) value
+            mv.metrics.append(scalar_metrics(math.nan if a is None else a, math.nan if b is None else b,
+                                             f"levelling.recovery_{phase}_fl", "s", threshold, floors))
     if mv.maneuver is not None and mv.maneuver.posts is not None:
         from .frf import bench_responses, frf_summary
         mv.frf = {k: bench_responses(t, r, mv.maneuver) for k, r in (("rt", rt), ("mb", mb))}
@@ -306,7 +329,7 @@ def validate(vehicle=None, maneuvers="all", out_dir="out/validation", threshold:
     ref_opts = dict(mb_options or {})
     from ..realtime import DEFAULT_METHOD, DEFAULT_STEP
     rt_method, rt_step = rt_opts.get("method", DEFAULT_METHOD), float(rt_opts.get("step", DEFAULT_STEP))
-    names = resolve_maneuvers(maneuvers)
+    names = resolve_maneuvers(maneuvers, strut=has_strut(veh))
     floors_used = dict(NOISE_FLOORS if floors is None else floors)
     out = []
     t_start = time.perf_counter()
@@ -334,7 +357,7 @@ def validate(vehicle=None, maneuvers="all", out_dir="out/validation", threshold:
             emit(f"[{i}/{n}] {label}: {key} done, cpu {cpu:.3g} s (wall {wall:.3g} s)")
         if mv.status == "ok":
             try:
-                compare_results(mv, threshold, gate, floors_used)
+                compare_results(mv, threshold, gate, floors_used, vehicle=veh)
             except Exception as exc:        # noqa: BLE001
                 mv.status, mv.errors["compare"] = "failed", f"{type(exc).__name__}: {exc}"
                 emit(f"[{i}/{n}] {label}: comparison FAILED: {mv.errors['compare']}\n{traceback.format_exc()}")
@@ -368,6 +391,17 @@ def validate(vehicle=None, maneuvers="all", out_dir="out/validation", threshold:
                 stab["maneuvers"][mv.name] = {"error": f"{type(exc).__name__}: {exc}"}
                 emit(f"stability {mv.name} FAILED: {stab['maneuvers'][mv.name]['error']}")
 
+    strut_comfort = None
+    seat_runs = [mv.maneuver for mv in out if mv.name in SEAT_MANEUVERS and mv.maneuver is not None]
+    if has_strut(veh) and seat_runs:
+        from .strut import comfort_comparison
+        emit("comfort: the strut tractor against its linear stand-in (real-time model) ...")
+        try:
+            strut_comfort = comfort_comparison(veh, seat_runs, rt_options=rt_opts)
+        except Exception as exc:            # noqa: BLE001
+            strut_comfort = {"error": f"{type(exc).__name__}: {exc}"}
+            emit(f"comfort comparison FAILED: {strut_comfort['error']}")
+
     man_docs = {mv.name: mv.to_dict() for mv in out}
     status = exit_status(man_docs)
     rt_desc = {"model": "rt", "method": rt_method, "step": rt_step}
@@ -395,6 +429,7 @@ def validate(vehicle=None, maneuvers="all", out_dir="out/validation", threshold:
         "maneuvers": man_docs,
         "kc": None if kc_doc is None else _kc_json(kc_doc),
         "stability": stab,
+        "strut_comfort": strut_comfort,
         "wall_s": time.perf_counter() - t_start,
     }
     val = Validation(summary, out, kc_doc, stab)
