@@ -37,7 +37,7 @@ from ..errors import InvalidValueError
 #: range of the reference below which a channel counts as not excited by the maneuver, per unit
 NOISE_FLOORS: dict[str, float] = {
     "m": 1e-3, "rad": 1e-3, "m/s": 1e-3, "rad/s": 1e-3, "m/s^2": 2e-2, "N": 50.0, "N*m": 5.0, "-": 1e-3,
-    "Pa": 1e4, "K": 0.1, "m^3": 1e-6,
+    "Pa": 1e4, "K": 0.1, "m^3": 1e-5,
 }
 
 GATES = ("nrmse", "nrmse+peak")
