@@ -17,6 +17,8 @@ two results is a join on channel names.  Conventions:
 * ``susp_fX.travel``: vertical (chassis z) displacement of the wheel centre
   relative to the chassis from the design position, bump +;
   ``susp_fX.damper_length`` / ``damper_velocity``: R1-R2 length and its rate;
+  ``susp_fX.stop_force``: the bump (< 0) or rebound (> 0) stop's force on the wheel along its
+  travel, 0 off the stops;
 * ``steer_fX.angle``: road-wheel steer angle about chassis z, left turn +;
 * ``tire_XX.*``: tyre forces and moments in the TYDEX/ISO W-axis system, slips;
 * ``strut_fX.*`` (a vehicle with hydro-pneumatic front struts only): ``force`` the strut's
@@ -63,6 +65,7 @@ def standard_channels(strut: bool = False) -> dict[str, str]:
         ch[f"susp_{w}.damper_length"] = "m"
         ch[f"susp_{w}.damper_velocity"] = "m/s"
         ch[f"steer_{w}.angle"] = "rad"
+        ch[f"susp_{w}.stop_force"] = "N"
     for w in CORNERS:
         for c in ("fx", "fy", "fz"):
             ch[f"tire_{w}.{c}"] = "N"

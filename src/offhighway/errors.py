@@ -59,3 +59,11 @@ class FileFormatError(InputError):
 
 class SimulationError(OffhighwayError, RuntimeError):
     """A run that cannot go on (divergence, a body off the road, a Newton failure)."""
+
+
+class KinematicRangeError(SimulationError):
+    """A wheel's travel left the range of the K&C tables the real-time model reads."""
+
+
+class NoEquilibriumError(SimulationError):
+    """The vehicle has no static equilibrium within its suspension travel (it rests on a stop)."""

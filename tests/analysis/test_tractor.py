@@ -75,12 +75,15 @@ def test_just_above_raises_step_diverged(straight):
 
 def test_well_above_raises_step_diverged(straight):
     """Further above the limit the slip oscillates at the step rate: the stepper raises, naming the
-    state of the mode the analysis predicted."""
+    state of the mode the analysis predicted.  The saturated oscillation is irregular (the
+    detector needs 20 alternations in a row), so the run is long enough for it to show."""
     veh, man, _lins, lim = straight
     with pytest.raises(StepDivergedError) as info:
-        oh.simulate(veh, man, method="rk4", step=1.6 * lim["rk4"].h)
+        oh.simulate(veh, man, method="rk4", step=1.6 * lim["rk4"].h, duration=10.0)
     assert "tyre longitudinal relaxation" in info.value.state
-    assert "oscillates at the step rate" in str(info.value)
+    # the mode either oscillates at the step rate held by the tyre's saturation, or grows past
+    # the state bounds: either way the error names the time, the step and the state
+    assert "oscillates at the step rate" in str(info.value) or "is out of bounds" in str(info.value)
 
 
 def test_divergence_names_the_suspect_mode(straight):

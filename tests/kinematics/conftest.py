@@ -57,7 +57,7 @@ def tractor_kc(tractor):
 
 @pytest.fixture(scope="session")
 def parallel_vehicle():
-    return make_vehicle(PARALLEL)
+    return make_vehicle(PARALLEL, damper_mount="lower_wishbone")        # R1 on the lower arm
 
 
 @pytest.fixture(scope="session")

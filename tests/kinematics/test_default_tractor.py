@@ -59,7 +59,8 @@ def test_monotonic_where_physics_says(tractor_kc):
 
 
 def test_sensible_tractor_kinematics(tractor_kc):
-    """An independent tractor axle: small camber and toe change over +-50 mm, motion ratio ~0.6."""
+    """An independent tractor axle: small camber and toe change over +-50 mm, motion ratio ~0.9
+    (the strut on the spindle, the study's template)."""
     kc = tractor_kc
     j0 = 10
     deg = 180 / math.pi
@@ -67,7 +68,7 @@ def test_sensible_tractor_kinematics(tractor_kc):
         assert np.ptp(kc.get(side, "camber")[:, j0]) * deg < 1.0
         assert np.ptp(kc.get(side, "toe")[:, j0]) * deg < 0.1
         mr = -kc.get(side, "damper_rate")[:, j0]
-        assert np.all((mr > 0.55) & (mr < 0.7))
+        assert np.all((mr > 0.85) & (mr < 0.95))
         assert np.max(np.abs(kc.get(side, "wc_dx")[:, j0])) < 0.01
         assert np.max(np.abs(kc.get(side, "wc_dy")[:, j0])) < 0.01
 

@@ -50,7 +50,7 @@ def test_cli_writes_tables_and_plots(tmp_path, capsys):
     assert rc == 0
     doc = json.loads(capsys.readouterr().out)
     assert doc["grid"]["travel"] == [-0.05, 0.05, 5]
-    assert 0.55 < doc["design"]["motion_ratio"] < 0.7
+    assert 0.85 < doc["design"]["motion_ratio"] < 0.95          # the strut on the spindle
     kc = read_kc(out / "kc_tables.npz")
     assert kc.get("left", "toe").shape == (5, 3)
     for q in ("toe", "camber", "caster", "wc_dx", "wc_dy", "damper_length", "damper_rate"):

@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 from scipy.optimize import brentq
 
 from offhighway.kinematics import kc_tables
@@ -65,3 +66,21 @@ def test_steer_by_hand(parallel_vehicle):
     # a positive rack moves both N to the left: the rear-mounted arms turn both wheels right
     assert np.all(np.diff(kc.get("left", "steer")[1]) < 0)
     assert np.all(np.diff(kc.get("right", "steer")[1]) < 0)
+
+
+def test_inertial_unsprung_mass_by_hand(parallel_vehicle):
+    """The parallelogram at design: the upright and the wheel translate with the travel (their
+    full mass), each arm turns at 1/L about its pivot axis (x): m rho^2 / L^2 + I_xx / L^2, the tie
+    rod's midpoint moves at half the travel rate (its rotation is neglected)."""
+    from offhighway.kinematics.inertia import inertial_unsprung_mass
+    b = parallel_vehicle.bodies
+    res = inertial_unsprung_mass(parallel_vehicle, "left")
+    assert res["path"] == pytest.approx(1.0, abs=1e-9)             # e = (0, 0, 1): vertical travel
+    for name, pivot in (("wishbone_low", PARALLEL["E1"]), ("wishbone_up", PARALLEL["C1"])):
+        rho2 = (b[name].cog[1] - pivot[1]) ** 2 + (b[name].cog[2] - pivot[2]) ** 2
+        hand = (b[name].mass * rho2 + b[name].inertia[0, 0]) / L_ARM ** 2
+        assert res["bodies"][name] == pytest.approx(hand, rel=1e-6)
+    assert res["bodies"]["strut_f"] == pytest.approx(b["strut_f"].mass, rel=1e-6)
+    assert res["bodies"]["wheel_f"] == pytest.approx(b["wheel_f"].mass, rel=1e-6)
+    assert res["bodies"]["steer_link"] == pytest.approx(0.25 * b["steer_link"].mass, rel=1e-6)
+    assert inertial_unsprung_mass(parallel_vehicle, "right")["mass"] == pytest.approx(res["mass"], rel=1e-9)

@@ -91,8 +91,8 @@ def test_iso5008_tracks(veh, name):
     assert res["chassis.x"][-1] > 10.0 + TRACKS[kind]["length"]
     assert abs(res["chassis.y"]).max() < 1.5
     eq = oh.equilibrium(veh)
-    assert res["tire_rl.fz"].mean() == pytest.approx(eq.refined["Fz_tire_r"], rel=0.1)
-    assert res["tire_rl.fz"].std() > 0.02 * eq.refined["Fz_tire_r"]
+    assert res["tire_rl.fz"].mean() == pytest.approx(eq.refined["Fz_tire_r_refined"], rel=0.1)
+    assert res["tire_rl.fz"].std() > 0.02 * eq.refined["Fz_tire_r_refined"]
 
 
 @pytest.mark.slow
@@ -125,7 +125,7 @@ def test_comfort_bench_matches_the_quarter_car(veh):
     import scipy.signal as sg
     from offhighway.kinematics import kc_tables
     from offhighway.tire import load_tire
-    man = standard("comfort-bench", veh)
+    man = standard("comfort-bench", veh, parking_brake=False)     # free rolling, as the quarter car
     res = simulate_mb(veh, man)
     _check_run(res, veh)
     t = res.t
@@ -140,7 +140,7 @@ def test_comfort_bench_matches_the_quarter_car(veh):
     # analytic quarter car
     g = veh.geometry["g"]
     eq = oh.equilibrium(veh)
-    ms, mu = eq.refined["Fz_susp_f"] / g, eq.unsprung_mass_f
+    ms, mu = eq.refined["Fz_susp_f_corner"] / g, eq.unsprung_mass_f
     kc = kc_tables(veh, travel=np.array([-0.01, 0.0, 0.01]), rack=np.array([-0.01, 0.0, 0.01]))
     L = kc.get("left", "damper_length")[:, 1]
     mr = abs(L[2] - L[0]) / 0.02

@@ -137,7 +137,7 @@ def test_static_equilibrium_near_the_design_position(veh):
     assert abs(sim.model.wheel_travel("fl")) < 1e-3
     eq = oh.equilibrium(veh)
     assert fz["fl"] == pytest.approx(eq.refined["Fz_tire_f"], rel=0.02)
-    assert fz["rl"] == pytest.approx(eq.refined["Fz_tire_r"], rel=0.02)
+    assert fz["rl"] == pytest.approx(eq.refined["Fz_tire_r_refined"], rel=0.02)
     assert sum(fz.values()) == pytest.approx(veh.total_mass * veh.geometry["g"], rel=1e-9)
 
 

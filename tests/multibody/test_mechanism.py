@@ -54,7 +54,7 @@ def test_static_equilibrium_tyre_loads(veh):
     for tag in ("fl", "fr"):
         assert fz[tag] == pytest.approx(eq.refined["Fz_tire_f"], rel=0.02)
     for tag in ("rl", "rr"):
-        assert fz[tag] == pytest.approx(eq.refined["Fz_tire_r"], rel=0.02)
+        assert fz[tag] == pytest.approx(eq.refined["Fz_tire_r_refined"], rel=0.02)
     assert sum(fz.values()) == pytest.approx(veh.total_mass * veh.geometry["g"], rel=1e-9)
     assert fz["fl"] == pytest.approx(fz["fr"], rel=1e-9)
     name, r = sim.model.max_residual()
@@ -128,6 +128,10 @@ def undamped_drop(veh):
     radius 1), its value at release, the fl travel history, the energy scale of the swing (spring
     energy at the double wishbone's squared motion ratio, 0.4 -- a lower bound for a McPherson
     strut's, ~0.95 -- plus the unsprung weight over the swing) and the model."""
+    # the end stops out of reach: the swing from the design position without a tyre goes past them
+    fs = dataclasses.replace(veh.front_suspension, end_stops=dataclasses.replace(
+        veh.front_suspension.end_stops, bump_travel=1.0, rebound_travel=-1.0))
+    veh = dataclasses.replace(veh, front_suspension=fs)
     sp = veh.front_suspension.spring
     zero_damper = dataclasses.replace(veh.front_suspension.damper, coefficient=0.0)
     model = MultibodyModel(veh, strut=StrutLaw(sp, zero_damper), fix_chassis=True)

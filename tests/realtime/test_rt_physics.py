@@ -7,7 +7,7 @@ import offhighway as oh
 from offhighway.realtime import simulate_rt, static_state
 from offhighway.realtime.layout import X_ANG, X_S
 from offhighway.realtime.model import evaluate
-from offhighway.realtime.outputs import N_OUT
+from offhighway.realtime.outputs import N_OUT, TYRE_FZ
 from offhighway.realtime.reference import reference_rt
 
 
@@ -20,12 +20,12 @@ def test_settled_state_reproduces_equilibrium_relations(tractor, bump_setup):
     x = static_state(setup, 0.0, 0.0, 0.0)
     out = np.zeros(N_OUT)
     d, status = evaluate(0.0, x, setup.p, out, True, np.zeros(8))
-    fz = out[43 + 2:43 + 36:9]                       # tire_fl.fz, fr, rl, rr
+    fz = out[list(TYRE_FZ)]                          # tire_fl.fz, fr, rl, rr
     eq = oh.equilibrium(tractor)
     # the RT model lumps exactly as eqs 3.7-3.12: loads agree to 0.1 %
     assert fz[0] == pytest.approx(eq.refined["Fz_tire_f"], rel=1e-3)
     assert fz[1] == pytest.approx(eq.refined["Fz_tire_f"], rel=1e-3)
-    assert fz[2] == pytest.approx(eq.refined["Fz_tire_r"], rel=1e-3)
+    assert fz[2] == pytest.approx(eq.refined["Fz_tire_r_refined"], rel=1e-3)
     # conservation: the four loads carry the whole vehicle's weight
     assert fz.sum() == pytest.approx(tractor.total_mass * tractor.geometry["g"], rel=1e-6)
     # symmetric vehicle at rest: no roll, equal travels; the design position is the static one (~1 mm)
@@ -76,7 +76,7 @@ def test_steady_circle_matches_linear_bicycle_model(tractor):
     eq = oh.equilibrium(tractor)
     g, L = tractor.geometry["g"], tractor.geometry["w"]
     tf, tr = tractor.tire("front"), tractor.tire("rear")
-    fzf, fzr = eq.refined["Fz_tire_f"], eq.refined["Fz_tire_r"]
+    fzf, fzr = eq.refined["Fz_tire_f"], eq.refined["Fz_tire_r_refined"]
     cf = 2 * abs(float(tf.slip_stiffness(fzf)[1]))
     cr = 2 * abs(float(tr.slip_stiffness(fzr)[1]))
     mf, mr = 2 * fzf / g, 2 * fzr / g

@@ -4,6 +4,7 @@ import json
 import os
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -69,7 +70,30 @@ def test_paced_run_equals_offline_run(tractor):
     n = res.t.size
     for name in ("chassis.z", "tire_fl.fz", "susp_fl.travel"):
         assert np.array_equal(res[name], off[name][:n])
-    assert stats.steps == n and stats.compute_max >= stats.compute_mean > 0 and stats.overruns >= 0
+    assert stats.steps == n and stats.compute_max >= stats.compute_mean > 0
+    # paced: the run took at least its simulated time over the speed-up
+    assert stats.wall_total >= n * stats.step / 4.0
+
+
+def test_paced_run_counts_overruns(tractor):
+    """Steps whose callback outlasts the step period (0.01 s / speedup 4 = 2.5 ms) are overruns:
+    a 6 ms sleep on steps 3, 7 and 11 forces at least those three; with the sleep on every step,
+    every step overruns.  (Other steps may overrun on a busy machine, so the first count is a lower bound.)"""
+    man = oh.maneuvers.standard("bump", tractor, x_bump=1.0)
+    setup = prepare(tractor, man)
+    slow = {3, 7, 11}
+    k = iter(range(10 ** 6))
+
+    def some_slow(t, row):
+        if next(k) in slow:
+            time.sleep(6e-3)
+
+    _, stats = run_paced(tractor, man, duration=0.2, speedup=4.0, setup=setup, on_step=some_slow)
+    assert len(slow) <= stats.overruns <= stats.steps
+    assert stats.compute_max >= 6e-3
+    _, stats = run_paced(tractor, man, duration=0.1, speedup=4.0, setup=setup,
+                         on_step=lambda t, row: time.sleep(6e-3))
+    assert stats.overruns == stats.steps
 
 
 def test_divergence_is_raised_with_time_step_and_state(tractor):

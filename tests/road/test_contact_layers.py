@@ -98,7 +98,7 @@ def test_vehicle_layers_use_the_static_loads_and_leave_a_flat_grid_alone():
     step = sample_road(StepRoad(0.05), -3.0, 3.0, -1.0, 1.0, dx=DX, dy=0.5)
     layers = vehicle_contact_layers(veh, step)
     eq = oh.equilibrium(veh).refined
-    for k, (axle, key) in enumerate((("front", "Fz_tire_f"), ("rear", "Fz_tire_r"))):
+    for k, (axle, key) in enumerate((("front", "Fz_tire_f"), ("rear", "Fz_tire_r_refined"))):
         t = veh.tire(axle)
         a = contact_half_length(float(t.static_deflection(eq[key])), t.unloaded_radius)
         want = enveloped_profile(step.z, DX, t.unloaded_radius, a)

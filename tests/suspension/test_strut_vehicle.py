@@ -27,7 +27,7 @@ def test_hydro_tractor_strut_holds_the_design_load_at_a_ride_frequency_of_1_5_to
     from offhighway.strut_cli import design_report
     rep = design_report(hydro)
     # sprung corner mass over the front wheel rate (adiabatic, ride frequencies): hand calculation
-    corner = oh.equilibrium(hydro).refined["Fz_susp_f"] / hydro.geometry["g"]
+    corner = oh.equilibrium(hydro).refined["Fz_susp_f_corner"] / hydro.geometry["g"]
     f_ride = math.sqrt(rep["wheel_rate_adiabatic_n_per_m"] / corner) / (2 * math.pi)
     assert 1.5 <= f_ride <= 2.0
     assert rep["wheel_rate_adiabatic_n_per_m"] == pytest.approx(rep["stiffness_adiabatic_n_per_m"]

@@ -11,9 +11,9 @@ import offhighway as oh
 from offhighway.cli import main
 
 INPUT_NAMES = ["m_sp", "m_wheel_f", "m_wheel_r", "m_strut_f", "m_strut_r", "m_axle", "m_wishbone_up",
-               "m_wishbone_low", "m_steer_link", "w", "w_f", "x_axle_cog", "perc_sprung", "g", "R_w_f",
+               "m_wishbone_low", "m_steer_link", "m_steer_cyl", "w", "w_f", "x_axle_CoG", "perc_sprung", "g", "R_w_f",
                "R_w_r", "k_z_tire_f", "k_z_tire_r"]
-EQ_NAMES = ["Fz_susp_f", "Fz_susp_r", "Fz_tire_f", "Fz_tire_r", "R_w_load_f", "R_w_load_r"]
+EQ_NAMES = ["Fz_susp_f", "Fz_susp_r", "Fz_tire_f", "R_w_load_f", "R_w_load_r", "Fz_susp_f_corner", "Fz_susp_r_corner"]
 
 
 def run(*args):
@@ -37,6 +37,15 @@ def test_vehicle_show_json_has_the_nomenclature():
     # consistent with the library call it wraps
     eq = oh.equilibrium(oh.load_vehicle())
     assert doc["equilibrium"]["Fz_tire_f"] == pytest.approx(eq.refined["Fz_tire_f"])
+    # the study's names: axle loads (3.1, 3.10), per tyre (3.3, 3.12); ours under their own names
+    e = doc["equilibrium"]
+    assert e["Fz_susp_f_simple"] == pytest.approx(15090.14, abs=0.01)
+    assert e["Fz_susp_f_corner_simple"] == pytest.approx(e["Fz_susp_f_simple"] / 2)
+    assert e["Fz_susp_f"] == pytest.approx(2 * e["Fz_susp_f_corner"])
+    assert "Fz_tire_r_simple" in e and "Fz_tire_r_refined" in e and "Fz_tire_r" not in e
+    assert doc["equations"]["Fz_susp_f"].startswith("eq 3.10") and doc["equations"]["Fz_tire_f_simple"].startswith("eq 3.3")
+    assert doc["inputs"]["x_axle_CoG"] == pytest.approx(0.05)
+    assert doc["lumping"]["m_lump"] == pytest.approx(doc["lumping"]["m_lump_study"] + doc["inputs"]["m_steer_cyl"])
 
 
 def test_vehicle_show_writes_json_file(tmp_path, capsys):
@@ -50,6 +59,8 @@ def test_vehicle_show_writes_json_file(tmp_path, capsys):
 def test_vehicle_show_text():
     r = run("vehicle", "show")
     assert r.returncode == 0 and "Fz_tire_f" in r.stdout
+    row = next(line for line in r.stdout.splitlines() if line.split()[:1] == ["Fz_susp_f"])
+    assert "20060.3" in row and "3.10" in row and "15090.1" in row and "3.1" in row
 
 
 def test_bad_vehicle_file_gives_clean_error(tmp_path):

@@ -15,7 +15,12 @@ derivative acts on the measured speed (no kick on a target step) through a
 first-order filter of time constant ``tau_d``.  The proportional term acts on
 ``b v_target - v`` (set-point weight b, default 0: I-P form).  The integrator
 starts preloaded so that the first command is zero torque (bumpless start of a
-run that begins at speed).  Default gains from
+run that begins at speed).  **Parking brake** (option ``parking_brake``, off by
+default; on for the comfort bench): while the target speed is 0 and the tractor
+stands (|v| <= ``stand_speed``, default :data:`STAND_SPEED` = 0.3 m/s) the driver
+applies the full ``max_brake_torque`` and no drive torque, and holds its
+integrator (a four-poster rig holds the tractor on its brakes; the speed
+controller alone answers a creep of a few mm/s with a few N m).  Default gains from
 the vehicle mass: Kp = m r / T_c, Ki = Kp / (4 T_c), T_c = 1.0 s: on a point mass
 the closed loop is then critically damped (double pole at -1/(2 T_c)), and with
 b = 0 there is no zero, so a speed step does not overshoot (98 % in ~12 s);
@@ -55,8 +60,10 @@ PATH_SPACING = 0.05
 
 # parameter vector layout (float64) -------------------------------------------
 P_KP, P_KI, P_KD, P_TAUD, P_TMAX, P_BMAX, P_POWER, P_RADIUS, P_VMIN, P_L0, P_TP, P_WB, \
-    P_RACKGAIN, P_STROKE, P_RACKRATE, P_OPENLOOP, P_BWEIGHT = range(17)
-N_PARAMS = 17
+    P_RACKGAIN, P_STROKE, P_RACKRATE, P_OPENLOOP, P_BWEIGHT, P_PARK, P_VSTAND, P_PARKTQ = range(20)
+N_PARAMS = 20
+#: the parking brake engages below this forward speed [m/s] (with a zero target speed)
+STAND_SPEED = 0.3
 # state vector layout
 S_INT, S_VPREV, S_DFILT, S_TPREV, S_IDX, S_RACK, S_INIT = range(7)
 N_STATE = 7
@@ -102,10 +109,15 @@ def driver_step(p, st, t, x, y, yaw, v, v_target, path_x, path_y, path_s, rack_o
         u = -p[P_BMAX]
     sat_hi = u_unsat > tmax and e > 0.0
     sat_lo = u_unsat < -p[P_BMAX] and e < 0.0
-    if dt > 0.0 and not sat_hi and not sat_lo:
+    # parking brake: target 0 and the tractor stands -> full brake, no drive, integrator held
+    park = p[P_PARK] != 0.0 and v_target <= 0.0 and abs(v) <= p[P_VSTAND]
+    if dt > 0.0 and not sat_hi and not sat_lo and not park:
         st[S_INT] += e * dt
     drive = u if u > 0.0 else 0.0
     brake = -u if u < 0.0 else 0.0
+    if park:
+        drive = 0.0
+        brake = p[P_PARKTQ]
     # ---- lateral -------------------------------------------------------------
     if p[P_OPENLOOP] != 0.0:
         rack_cmd = rack_open
@@ -177,7 +189,8 @@ class Driver:
     ``max_drive_torque``, ``max_brake_torque`` [N m] (all wheels); ``engine_power`` [W];
     ``wheelbase`` [m]; ``stroke`` [m] rack travel each way; ``rack_per_rad`` [m/rad]
     rack travel per rad of road-wheel angle; ``preview`` = (L_0 [m], T_p [s]);
-    ``rack_rate`` [m/s] cylinder speed limit (0: none); ``speed`` the target
+    ``rack_rate`` [m/s] cylinder speed limit (0: none); ``parking_brake``: full brake
+    torque, no drive, while the target speed is 0 and |v| <= ``stand_speed`` [m/s]; ``speed`` the target
     speed: a number [m/s] or a callable v(t); ``path`` a :class:`~offhighway.maneuvers.path.Path`
     or ``steering`` a callable rack(t) [m] (open loop).
     """
@@ -186,13 +199,17 @@ class Driver:
                  engine_power: float, wheelbase: float, stroke: float, rack_per_rad: float | None = None,
                  max_wheel_angle: float = 0.70, speed=0.0, path=None, steering=None,
                  kp: float | None = None, ki: float | None = None, kd: float = 0.0, tau_d: float = 0.05,
-                 speed_time_constant: float = 1.0, setpoint_weight: float = 0.0, preview=(2.0, 0.5), rack_rate: float = 0.0):
+                 speed_time_constant: float = 1.0, setpoint_weight: float = 0.0, preview=(2.0, 0.5), rack_rate: float = 0.0,
+                 parking_brake: bool = False, stand_speed: float = STAND_SPEED,
+                 parking_brake_torque: float | None = None):
         src = "Driver"
         for nm, val in (("mass", mass), ("wheel_radius", wheel_radius), ("max_drive_torque", max_drive_torque),
                         ("max_brake_torque", max_brake_torque), ("engine_power", engine_power),
                         ("wheelbase", wheelbase), ("stroke", stroke)):
             if not (val > 0 and math.isfinite(val)):
                 raise InvalidValueError(src, nm, val, "must be a finite value > 0 (SI)")
+        if not (stand_speed >= 0 and math.isfinite(stand_speed)):
+            raise InvalidValueError(src, "stand_speed", stand_speed, "must be a finite speed >= 0 m/s")
         if not callable(speed) and (not math.isfinite(speed) or speed < 0):
             raise InvalidValueError(src, "speed", speed, "target speed must be >= 0 m/s")
         tc = float(speed_time_constant)
@@ -208,6 +225,12 @@ class Driver:
         p[P_RACKGAIN], p[P_STROKE], p[P_RACKRATE] = rack_per_rad, stroke, rack_rate
         p[P_OPENLOOP] = 1.0 if path is None else 0.0
         p[P_BWEIGHT] = setpoint_weight
+        park_torque = max_brake_torque if parking_brake_torque is None else float(parking_brake_torque)
+        if parking_brake and not (0 < park_torque <= max_brake_torque):
+            raise InvalidValueError(src, "parking_brake_torque", parking_brake_torque,
+                                    f"must be > 0 and <= max_brake_torque = {max_brake_torque} N m")
+        p[P_PARK], p[P_VSTAND], p[P_PARKTQ] = (1.0 if parking_brake else 0.0), stand_speed, park_torque
+        self.parking_brake = bool(parking_brake)
         self.p = p
         if path is not None:
             # the follower searches the nearest path *vertex*: resample to <= PATH_SPACING

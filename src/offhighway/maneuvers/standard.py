@@ -13,7 +13,8 @@ iso5008-rough      ISO 5008 35 m rough track (synthetic stand-in by default)    
 moose              ISO 3888-2 obstacle avoidance (written for cars)             25 km/h
 dlc                ISO 3888-1 double lane change (written for cars)             25 km/h
 comfort-bench      posts under the front wheels, log sine sweep 0.5-15 Hz,      0 (standing)
-                   10 mm displacement amplitude, 60 s
+                   10 mm displacement amplitude, 60 s; held on the parking
+                   brake (``parking_brake=False``: free-rolling)
 step-steer         open-loop rack step to 25 % stroke at t = 1 s                15 km/h
 ramp-steer         open-loop rack ramp 0 -> stroke over 10 s                    10 km/h
 sine-steer         open-loop rack sine, 0.5 Hz, 25 % stroke                     15 km/h
@@ -182,15 +183,56 @@ def _lane_change(kind):
     return build
 
 
+#: the comfort bench's parking brake: the held wheels' spin rate B_i / (BRAKE_EPS I_i) [1/s] at most
+BENCH_HOLD_RATE = 150.0
+
+
 def _bench(vehicle, amplitude=0.01, f_start=0.5, f_end=15.0, duration=60.0, wheels=("fl", "fr"),
-           constant="displacement", **kw):
+           constant="displacement", parking_brake=True, parking_brake_torque=None, **kw):
+    """The comfort bench: posts under ``wheels``, a log sine sweep, the tractor standing.
+
+    ``parking_brake`` (default True): the driver holds the tractor on its brakes (no drive,
+    ``parking_brake_torque`` of brake torque while it stands with target speed 0), as a
+    four-poster rig does; ``parking_brake=False`` leaves it to the speed controller alone (the
+    old free-rolling bench: up to 129 N m of brake torque, the tractor creeps 71 mm in 60 s).
+
+    ``parking_brake_torque`` [N m, all wheels] defaults to ``vehicle.drive.max_brake_torque``
+    capped where the smoothed brake law (``wheel/torques.py``: ``B_i tanh(omega_rel / BRAKE_EPS)``,
+    a damper ``B_i / BRAKE_EPS`` on a held wheel) gives the stiffest held wheel a spin rate
+    ``B_i / (BRAKE_EPS I_i)`` of :data:`BENCH_HOLD_RATE` = 150 1/s: the real-time model's default
+    step (RK3, 10 ms) is stable up to ~250 1/s (at the full 60 kN m the bundled tractor's front
+    wheels reach 465 1/s, RK3's largest stable step is 5.4 ms and the run chatters).  Bundled
+    tractor: 20.6 kN m.  Above a few kN m the hold no longer depends on the torque (the
+    remaining drift is the tyres')."""
+    if parking_brake_torque is None:
+        from ..wheel.torques import BRAKE_EPS, wheel_shares
+        b = vehicle.bodies
+        spin = {"f": float(b["wheel_f"].inertia[1, 1]), "r": float(b["wheel_r"].inertia[1, 1])}
+        shares = wheel_shares(vehicle.drive)[1]                     # fl, fr, rl, rr
+        cap = min(BENCH_HOLD_RATE * BRAKE_EPS * spin["f" if i < 2 else "r"] / shares[i]
+                  for i in range(4) if shares[i] > 0)
+        parking_brake_torque = min(float(vehicle.drive.max_brake_torque), cap)
     posts = SweptSinePosts(amplitude=amplitude, f_start=f_start, f_end=f_end, duration=duration,
                            wheels=wheels, constant=constant)
+    opts = dict(kw.pop("driver_options", {}) or {})
+    opts.setdefault("parking_brake", bool(parking_brake))
+    held = opts["parking_brake"]
+    if held:
+        opts.setdefault("parking_brake_torque", float(parking_brake_torque))
+    brake = (f"held on its parking brake ({opts['parking_brake_torque'] / 1e3:.1f} kN m, no drive)" if held
+             else "free-rolling: no parking brake, the speed controller holds target speed 0")
+    notes = ["vehicle stands; models add posts.displacement(t, wheel) to the road height under those wheels",
+             (f"parking brake on: the driver applies {opts.get('parking_brake_torque', 0) / 1e3:.1f} kN m of brake "
+              "torque and no drive while the target speed is 0 and the tractor stands, as a four-poster rig holds "
+              "it (vehicle.drive.max_brake_torque capped where the smoothed brake law stays stable at the "
+              "real-time model's default step; parking_brake_torque= to change); parking_brake=False for the "
+              "free-rolling bench") if held else
+             ("parking brake off: only the speed controller (target speed 0) brakes; the tractor creeps "
+              "on the shaking posts (~7 cm in 60 s)")]
     return Maneuver("comfort-bench", f"posts under {', '.join(wheels)}: log sine sweep {f_start}-{f_end} Hz, "
-                    f"{amplitude} ({constant}) amplitude, {duration} s", FlatRoad(), 0.0, duration,
-                    RIDE_CHANNELS + ("post_fl.z", "post_fr.z"), initial_speed=0.0, posts=posts,
-                    notes=["vehicle stands; models add posts.displacement(t, wheel) to the road height "
-                           "under those wheels; brakes hold it (target speed 0)"], **kw)
+                    f"{amplitude} ({constant}) amplitude, {duration} s; tractor {brake}", FlatRoad(), 0.0,
+                    duration, RIDE_CHANNELS + ("post_fl.z", "post_fr.z"), initial_speed=0.0, posts=posts,
+                    notes=notes, driver_options=opts, **kw)
 
 
 LOAD_CHANNELS = ("chassis.z", "chassis.pitch", "susp_fl.travel", "susp_fr.travel", "tire_fl.fz", "tire_fr.fz",

@@ -80,6 +80,8 @@ class CornerTemplate:
         wheel, axis_left = self.wheel(upr)
         ends = self.damper_ends()
         m.struts[tag] = strut_element(m, ends, tag)
+        if not m.bench:
+            m.stops[tag] = stop_element(m, upr, hp["A"], tag)
         return Corner(tag, self.side, True, wheel, upr, hp["A"].copy(), axis_left, hp,
                       damper=ends, kingpin=self.kingpin_ends())
 
@@ -111,7 +113,8 @@ class CornerTemplate:
 
 class DoubleWishboneCorner(CornerTemplate):
     """Double wishbone: upper / lower wishbone revolute to the chassis about C2->C1 / E2->E1,
-    upright spherical to them at K and D; strut R1 (on the lower wishbone) - R2 (chassis)."""
+    upright spherical to them at K and D; strut R1 (on the upright, or the wishbone
+    ``front_suspension.damper_mount`` names) - R2 (chassis)."""
 
     type_name = DoubleWishbone.type_name
     upright_points = ("A", "W", "K", "D", "M")
@@ -131,7 +134,9 @@ class DoubleWishboneCorner(CornerTemplate):
         m.spherical(f"sph_D_{tag}", self.low, self.upr, hp["D"])
 
     def damper_ends(self):
-        return (self.low, self.hp["R1"]), (self.chassis, self.hp["R2"])
+        mount = getattr(self.model.vehicle.front_suspension, "damper_mount", None) or "spindle"
+        body = {"spindle": self.upr, "lower_wishbone": self.low, "upper_wishbone": self.up}[mount]
+        return (body, self.hp["R1"]), (self.chassis, self.hp["R2"])
 
     def kingpin_ends(self):
         return (self.upr, self.hp["D"]), (self.upr, self.hp["K"])
@@ -196,6 +201,35 @@ def corner_template(vehicle) -> type[CornerTemplate]:
         raise InvalidValueError(vehicle.source, "front_suspension.type", stype,
                                 "the multibody model has no corner template for this suspension type; "
                                 f"it builds: {', '.join(sorted(CORNER_TEMPLATES))}") from None
+
+
+#: length [m] of the end stops' force element: from the wheel centre up along the chassis z axis
+#: to a chassis point (long, so that the wheel centre's few millimetres of lateral motion with
+#: travel change its length by micrometres: its length change is the wheel travel)
+STOP_ELEMENT_LENGTH = 1.0
+
+
+def stop_element(model, upr: BodyInfo, A, tag: str) -> int:
+    """The bump and rebound stops of corner ``tag`` (:mod:`offhighway.suspension.end_stops`, the
+    element the real-time model adds to its travel equation): an Exudyn spring-damper from the
+    wheel centre ``A`` on the upright to the chassis point :data:`STOP_ELEMENT_LENGTH` above it,
+    whose shortening is the wheel travel; the stops' force (on the wheel along its travel) is its
+    tension.  The last force is kept in ``model.stop_force[tag]``."""
+    from ..suspension.end_stops import end_stop_force
+    mbs, ch = model.mbs, model.chassis
+    sp = model.vehicle.front_suspension.end_stops.packed()
+    top = np.asarray(A, dtype=float) + np.array([0.0, 0.0, STOP_ELEMENT_LENGTH])
+    model.stop_force[tag] = 0.0
+
+    def stop_force(mbs_, t, itemNumber, deltaL, deltaL_t, stiffness, damping, force):
+        f = float(end_stop_force(sp, -deltaL, -deltaL_t))
+        model.stop_force[tag] = f
+        return f
+
+    setattr(model, f"_stop_fn_{tag}", stop_force)          # keep the user function alive
+    return mbs.CreateSpringDamper(itemNumbers=[upr.obj, ch.obj], localPosition0=(np.asarray(A) - upr.cog).tolist(),
+                                  localPosition1=(top - ch.cog).tolist(), referenceLength=STOP_ELEMENT_LENGTH,
+                                  springForceUserFunction=stop_force, show=False)
 
 
 def strut_element(model, ends, tag: str) -> int:

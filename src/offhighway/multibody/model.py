@@ -128,6 +128,8 @@ class MultibodyModel:
         self.corners: dict[str, Corner] = {}
         self.joints: dict[str, int] = {}
         self.struts: dict[str, int] = {}
+        self.stops: dict[str, int] = {}       # the end stops' force elements per front corner
+        self.stop_force: dict[str, float] = {}  # their last force [N] (on the wheel, along its travel)
         self.checks: list[JointCheck] = []   # every two-body joint's residual check, in build order
         self.rack = 0.0                       # prescribed rack travel [m] (steer rod along steering.axis)
         self.rack_fn = None                   # optional callable t -> rack (overrides self.rack)

@@ -120,6 +120,7 @@ class MultibodyRun:
                     "driver": np.zeros((n_out, 4))}
         if self.hydro is not None:
             self.rec["strut"] = np.zeros((n_out, len(self.hydro.tags), 4))
+        self.rec["stops"] = np.zeros((n_out, 2))
         self.worst = {"r": 0.0, "name": None}
         # the driver's last sample: the rack's first-order hold from rack_prev at t_s to rack
         self.cmd = {"rack": 0.0, "rack_prev": 0.0, "t_s": -1.0, "target": self.driver.target_speed(0.0)}
@@ -163,6 +164,7 @@ class MultibodyRun:
         rec["driver"][j] = (self.rack(t), self.sim.drive_torque, self.sim.brake_torque, self.cmd["target"])
         if self.hydro is not None:
             rec["strut"][j] = self.hydro.record()
+        rec["stops"][j] = [self.model.stop_force["fl"], self.model.stop_force["fr"]]
         self.j = j + 1
 
     def _check_joints(self, t):
@@ -258,6 +260,7 @@ class MultibodyRun:
         rec["t"][0], rec["q"][0], rec["qt"][0], rec["tyres"][0] = 0.0, q_init, qt_init, init_ty
         if self.hydro is not None:
             rec["strut"][0] = self.hydro.record()
+        rec["stops"][0] = [self.model.stop_force["fl"], self.model.stop_force["fr"]]
         self.j = 1
         sim.n_eval = 0
         sim.t_eval = sim.t_kernel = 0.0
@@ -293,7 +296,8 @@ class MultibodyRun:
         if self.hydro is not None:
             strut_log = {tag: {k: rec["strut"][:J, i, c] for c, k in enumerate(HYDRO_RECORD)}
                          for i, tag in enumerate(self.hydro.tags)}
-        res = sim.channels_from(T, rec["q"][:J], rec["qt"][:J], rec["qtt"][:J], tyre_log, drv, strut_log)
+        stop_log = {tag: rec["stops"][:J, i] for i, tag in enumerate(("fl", "fr"))}
+        res = sim.channels_from(T, rec["q"][:J], rec["qt"][:J], rec["qtt"][:J], tyre_log, drv, strut_log, stop_log)
         x0, y0 = self.offset
         if x0 or y0:
             for name in list(res.channels):

@@ -29,7 +29,7 @@ import exudyn as exu
 import numpy as np
 
 from ..channels import has_strut, standard_channels
-from ..errors import SimulationError
+from ..errors import NoEquilibriumError, SimulationError
 from ..result import Result
 from ..road.base import RoadExtentError
 from ..road.grid import RoadGrid, sample_road
@@ -248,7 +248,9 @@ class VehicleSimulation:
         idle, the start derivatives are evaluated at the settled state."""
         hy = self.hydro
         if hy is None:
-            return self._settle_once(tol)
+            fz = self._settle_once(tol)
+            self._check_within_travel(fz)
+            return fz
         strut = hy.strut
         h = hy.h
         hy.h = 0.0                        # states held in the static solve
@@ -274,10 +276,37 @@ class VehicleSimulation:
         self.strut_settle = {"passes": len(history), "x": history[-1], "history": history,
                              "force": {tag: float(hy.force[hy.index[tag]]) for tag in hy.tags},
                              "oil_volume": {tag: float(hy.state0[hy.index[tag], 2]) for tag in hy.tags}}
+        self._check_within_travel(fz)
         return fz
 
+    def _check_within_travel(self, fz) -> None:
+        """A vehicle resting on a bump or rebound stop has no equilibrium within its travel: a
+        typed error with the numbers."""
+        stops = self.vehicle.front_suspension.end_stops
+        for tag in ("fl", "fr"):
+            s = self.model.wheel_travel(tag)
+            if s > stops.bump_travel or s < stops.rebound_travel:
+                which, at = ("bump", stops.bump_travel) if s > stops.bump_travel else ("rebound", stops.rebound_travel)
+                raise NoEquilibriumError(
+                    f"multibody: no static equilibrium within the front travel: at rest the {tag} wheel sits at "
+                    f"{s:+.4f} m, beyond its {which} stop at {at:+.3f} m, the stop carrying "
+                    f"{abs(stops.force(s)):.0f} N of the corner's {fz[tag]:.0f} N tyre load; the spring (or strut) "
+                    "cannot hold the vehicle's static load within its travel")
+
     def _settle_once(self, tol):
-        """One static solve (see :meth:`settle`)."""
+        """One static solve from the current state (see :meth:`settle`).  A failure names what
+        to check: Newton starts from the design position, and a spring too weak for the static
+        load puts the equilibrium far from it (on a stop, which the real-time model's static solve
+        then names with the numbers)."""
+        try:
+            return self._static_solve(tol)
+        except SimulationError as exc:
+            raise SimulationError(f"{exc}. Check that the front spring (or strut) holds the static load within "
+                                  "the travel: the real-time model's static solve names the travel and the stop "
+                                  "when it does not (offhighway simulate --model rt)") from None
+
+    def _static_solve(self, tol):
+        """One Exudyn static solve."""
         mbs = self.mbs
         ss = exu.SimulationSettings()
         st = ss.staticSolver
@@ -359,7 +388,7 @@ class VehicleSimulation:
         return self._err(t, f"{what} failed ({type(exc).__name__}: {exc})")
 
     # ------------------------------------------------------------------ outputs
-    def channels_from(self, T, Q, QT, QTT, tyre_log, driver_log, strut_log=None) -> Result:
+    def channels_from(self, T, Q, QT, QTT, tyre_log, driver_log, strut_log=None, stop_log=None) -> Result:
         """Standard channels (see :mod:`offhighway.channels`) from recorded coordinates; with
         hydro-pneumatic struts ``strut_log`` = {tag: {name: array}} of the ``strut_fX.*`` channels
         (:data:`offhighway.channels.STRUT_CHANNELS`)."""
@@ -432,6 +461,8 @@ class VehicleSimulation:
                 out[f"susp_{tag}.damper_velocity"] = np.einsum("ni,ni->n", d, v2 - v1) / L
                 a_ch = to_ch(axis)
                 out[f"steer_{tag}.angle"] = np.arctan2(-a_ch[:, 0], a_ch[:, 1])
+                out[f"susp_{tag}.stop_force"] = (np.zeros(len(T)) if stop_log is None
+                                                 else np.asarray(stop_log[tag], dtype=float))
             for k in ("fx", "fy", "fz", "mx", "my", "mz", "kappa", "alpha", "gamma"):
                 out[f"tire_{tag}.{k}"] = tyre_log[tag][k]
         for k in ("rack", "drive_torque", "brake_torque", "speed_target"):

@@ -24,7 +24,8 @@ from .layout import P_TY_N, P_TY_OFF
 from .outputs import N_OUT
 from .params import build
 from .run import DEFAULT_METHOD, DEFAULT_STEP, RealtimeRun, prepare, result_from
-from .stepper import (STATUS_DIVERGED, STATUS_OFF_ROAD, STATUS_OK, STATUS_OSCILLATING, integrate, new_guard, new_work,
+from .stepper import (STATUS_DIVERGED, STATUS_OFF_ROAD, STATUS_OFF_TABLES, STATUS_OK, STATUS_OSCILLATING, integrate,
+                      new_guard, new_work,
                       outputs_at)
 
 _WHEELS = {"front": (0, 1), "rear": (2, 3)}
@@ -143,6 +144,9 @@ def simulate_batch(vehicle, maneuver, variants: Sequence[Mapping[str, Any]], *, 
     for v, changes in enumerate(variants):
         if STATUS[v] == STATUS_OFF_ROAD:
             raise SimulationError(f"variant {v} ({dict(changes)}): a wheel left the road grid at "
+                                  f"t = {KSTOP[v] * step:.4f} s")
+        if STATUS[v] == STATUS_OFF_TABLES:
+            raise SimulationError(f"variant {v} ({dict(changes)}): a front travel left the K&C tables' range at "
                                   f"t = {KSTOP[v] * step:.4f} s")
         if STATUS[v] in (STATUS_DIVERGED, STATUS_OSCILLATING):
             raise SimulationError(f"variant {v} ({dict(changes)}): diverged at t = {KSTOP[v] * step:.4f} s "

@@ -75,6 +75,8 @@ _names = [
     "STRUT_ON", "STRUT_OFF", "STRUT_N", "STRUT_L0", None,         # struts: flag, packed block, design lengths
     "LV_OFF", "LV_MEM", None, None, None, "Q_LEVEL", None,         # levelling: params, (mode, timer) fl, fr, flows
     "U_LOAD", "LOAD_PT", None, None,                               # external chassis load [N] and its point
+    "STOP_OFF", "KC_EXTRAP",                                       # end stops' packed block; extrapolate K&C
+    "M_US_DYN", None,                                              # front unsprung inertia fl, fr [kg]
 ]
 SLOTS: dict[str, int] = {}
 for _i, _n in enumerate(_names):
@@ -131,6 +133,9 @@ P_LV_MEM = SLOTS["LV_MEM"]
 P_Q_LEVEL = SLOTS["Q_LEVEL"]
 P_U_LOAD = SLOTS["U_LOAD"]
 P_LOAD_PT = SLOTS["LOAD_PT"]
+P_STOP_OFF = SLOTS["STOP_OFF"]
+P_KC_EXTRAP = SLOTS["KC_EXTRAP"]
+P_M_US_DYN = SLOTS["M_US_DYN"]
 
 
 def n_states(p) -> int:

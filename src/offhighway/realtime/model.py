@@ -49,13 +49,14 @@ import numpy as np
 
 from .._numba import njit
 from ..kinematics.interp import poly_block
+from ..suspension.end_stops import end_stop_force
 from ..suspension.hydropneumatic import N_OUT as N_STRUT_OUT, strut_eval
 from ..wheel.torques import spin_torque
 from ..wheel.tire_on_road import tire_on_grid
 from .layout import (N_STATES, P_BRAKE_EPS, P_BRAKE_SHARE, P_COMBINED, P_D0, P_DMP_N, P_DMP_OFF, P_DRIVE_SHARE, P_G,
                      P_IC, P_IW, P_KC_DR, P_KC_DT, P_KC_NR, P_KC_NT, P_KC_OFF, P_KC_R0, P_KC_T0, P_MC, P_M_US,
-                     P_LOAD_PT, P_Q_LEVEL, P_REF, P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF, P_SEAT, P_SPR_N, P_SPR_OFF,
-                     P_STRUT_L0, P_STRUT_N, P_STRUT_OFF, P_STRUT_ON, P_TX, P_TY_N, P_TY_OFF, P_U_BRAKE, P_U_DRIVE,
+                     P_LOAD_PT, P_M_US_DYN, P_Q_LEVEL, P_REF, P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF, P_SEAT, P_SPR_N, P_SPR_OFF,
+                     P_STOP_OFF, P_STRUT_L0, P_STRUT_N, P_STRUT_OFF, P_STRUT_ON, P_TX, P_TY_N, P_TY_OFF, P_U_BRAKE, P_U_DRIVE,
                      P_U_LOAD, P_U_POST, P_U_POSTV, P_U_RACK, P_U_RACK_RATE, P_VT_OFF, N_KC_Q, Q_CAMBER, Q_CASTER,
                      Q_DLEN, Q_DRATE, Q_TOE, Q_WCDX, Q_WCDY, X_ALP, X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_STRUT,
                      X_VEL, X_W, n_states)
@@ -143,9 +144,9 @@ def _solve(A, b):
 #: floats of :func:`evaluate_into`'s workspace ``ws``: per wheel d(3), e(3), es(3), F(3), M(3); per
 #: front side L, rate, steer, damper velocity, upright rotation per travel (3), wheel-centre velocity
 #: from the rack (2); tyre outputs; wheel centres; spin torques; K&C values; the 8x8 system; gyroscopic
-#: moments; the front spin axes' rates; the carriers' spin rates; per strut its force and the
-#: element's outputs; the rotation matrix
-N_STRUT_WS = 1 + N_STRUT_OUT
+#: moments; the front spin axes' rates; the carriers' spin rates; per front side the strut force,
+#: the end stops' force and the strut element's outputs; the rotation matrix
+N_STRUT_WS = 2 + N_STRUT_OUT
 N_WS = 60 + 18 + 36 + 12 + 4 + 3 * N_KC_Q + 64 + 8 + 12 + 6 + 4 + 2 * N_STRUT_WS + 9
 
 
@@ -218,7 +219,7 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
     gyro = ws[o + 72:o + 84].reshape((4, 3))
     edot = ws[o + 84:o + 90].reshape((2, 3))          # front spin axes' rate relative to the chassis
     carrier_rate = ws[o + 90:o + 94]                  # the carriers' rotation rate about the spin axes
-    sws = ws[o + 94:o + 94 + 2 * N_STRUT_WS].reshape((2, N_STRUT_WS))   # strut force, element outputs
+    sws = ws[o + 94:o + 94 + 2 * N_STRUT_WS].reshape((2, N_STRUT_WS))   # strut, stop force, element outputs
     strut_on = p[P_STRUT_ON] != 0.0
     for i in range(4):
         wk[i, 0] = p[P_D0 + 3 * i]
@@ -414,42 +415,55 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
         dxe0 = d1 * e2 - d2 * e1
         dxe1 = d2 * e0 - d0 * e2
         dxe2 = d0 * e1 - d1 * e0
-        M[0, 6 + i] = M[6 + i, 0] = m_us * e0
-        M[1, 6 + i] = M[6 + i, 1] = m_us * e1
-        M[2, 6 + i] = M[6 + i, 2] = m_us * e2
-        M[3, 6 + i] = M[6 + i, 3] = m_us * dxe0
-        M[4, 6 + i] = M[6 + i, 4] = m_us * dxe1
-        M[5, 6 + i] = M[6 + i, 5] = m_us * dxe2
-        M[6 + i, 6 + i] = m_us * (e0 * e0 + e1 * e1 + e2 * e2)
+        # the particle that moves with the travel has the linkage's inertia m_dyn; the rest of the
+        # static unsprung mass, m_us - m_dyn, rides rigidly with the chassis at the same point
+        m_dyn = p[P_M_US_DYN + i]
+        M[0, 6 + i] = M[6 + i, 0] = m_dyn * e0
+        M[1, 6 + i] = M[6 + i, 1] = m_dyn * e1
+        M[2, 6 + i] = M[6 + i, 2] = m_dyn * e2
+        M[3, 6 + i] = M[6 + i, 3] = m_dyn * dxe0
+        M[4, 6 + i] = M[6 + i, 4] = m_dyn * dxe1
+        M[5, 6 + i] = M[6 + i, 5] = m_dyn * dxe2
+        M[6 + i, 6 + i] = m_dyn * (e0 * e0 + e1 * e1 + e2 * e2)
         # gravity moment of the particle
         M0 += m_us * (d1 * gbz - d2 * gby)
         M1 += m_us * (d2 * gbx - d0 * gbz)
         M2 += m_us * (d0 * gby - d1 * gbx)
-        # velocity terms of its acceleration: W x (W x d) + 2 W x (e s') + W x V
+        # velocity terms of its acceleration: W x (W x d) + W x V for all of m_us, and the
+        # Coriolis term 2 W x (e s') for the moving particle m_dyn only
         sdot = x[X_SD + i]
         a0 = wy * d2 - wz * d1
         a1 = wz * d0 - wx * d2
         a2 = wx * d1 - wy * d0
-        bi0 = wy * a2 - wz * a1 + 2.0 * (wy * e2 - wz * e1) * sdot + wxv0
-        bi1 = wz * a0 - wx * a2 + 2.0 * (wz * e0 - wx * e2) * sdot + wxv1
-        bi2 = wx * a1 - wy * a0 + 2.0 * (wx * e1 - wy * e0) * sdot + wxv2
-        b[0] -= m_us * bi0
-        b[1] -= m_us * bi1
-        b[2] -= m_us * bi2
-        b[3] -= m_us * (d1 * bi2 - d2 * bi1)
-        b[4] -= m_us * (d2 * bi0 - d0 * bi2)
-        b[5] -= m_us * (d0 * bi1 - d1 * bi0)
+        cor0 = 2.0 * (wy * e2 - wz * e1) * sdot
+        cor1 = 2.0 * (wz * e0 - wx * e2) * sdot
+        cor2 = 2.0 * (wx * e1 - wy * e0) * sdot
+        bi0 = wy * a2 - wz * a1 + cor0 + wxv0
+        bi1 = wz * a0 - wx * a2 + cor1 + wxv1
+        bi2 = wx * a1 - wy * a0 + cor2 + wxv2
+        bc0 = m_us * bi0 - (m_us - m_dyn) * cor0
+        bc1 = m_us * bi1 - (m_us - m_dyn) * cor1
+        bc2 = m_us * bi2 - (m_us - m_dyn) * cor2
+        b[0] -= bc0
+        b[1] -= bc1
+        b[2] -= bc2
+        b[3] -= d1 * bc2 - d2 * bc1
+        b[4] -= d2 * bc0 - d0 * bc2
+        b[5] -= d0 * bc1 - d1 * bc0
         # strut: push-apart force (spring - damper, or the hydro-pneumatic element at its compression
         # from the design length and the compression rate) times d length / d travel
         if strut_on:
             so = int(p[P_STRUT_OFF])
             j0 = X_STRUT + 3 * i
             fs = strut_eval(p[so:so + int(p[P_STRUT_N])], p[P_STRUT_L0 + i] - fr[i, 0], -fr[i, 3], x[j0:j0 + 3],
-                            p[P_Q_LEVEL + i], dxdt[j0:j0 + 3], sws[i, 1:])
+                            p[P_Q_LEVEL + i], dxdt[j0:j0 + 3], sws[i, 2:])
         else:
             fs = (_interp_extrap(p, int(p[P_SPR_OFF]), int(p[P_SPR_N]), fr[i, 0])
                   - _interp_extrap(p, int(p[P_DMP_OFF]), int(p[P_DMP_N]), fr[i, 3]))
         sws[i, 0] = fs
+        # the bump / rebound stop, between the wheel and the chassis along the travel
+        stop = end_stop_force(p[int(p[P_STOP_OFF]):int(p[P_STOP_OFF]) + 5], x[X_S + i], x[X_SD + i])
+        sws[i, 1] = stop
         # the moment the wheel bearing passes to the upright -- the tyre moment less the part that
         # spins the wheel up, i.e. with the drive/brake torque's reaction (both act between wheel
         # and upright, as in the multibody model), and the gyroscopic reaction -- works through the
@@ -458,7 +472,7 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
         mu1 = wk[i, 13] - tnet[i] * wk[i, 7] - gyro[i, 1]
         mu2 = wk[i, 14] - tnet[i] * wk[i, 8] - gyro[i, 2]
         b[6 + i] = (wk[i, 9] * e0 + wk[i, 10] * e1 + wk[i, 11] * e2 + m_us * (gbx * e0 + gby * e1 + gbz * e2)
-                    + fs * fr[i, 1] - m_us * (bi0 * e0 + bi1 * e1 + bi2 * e2)
+                    + fs * fr[i, 1] + stop - m_dyn * (bi0 * e0 + bi1 * e1 + bi2 * e2)
                     + mu0 * fr[i, 4] + mu1 * fr[i, 5] + mu2 * fr[i, 6])
     Icw0 = p[P_IC] * wx + p[P_IC + 1] * wy + p[P_IC + 2] * wz
     Icw1 = p[P_IC + 3] * wx + p[P_IC + 4] * wy + p[P_IC + 5] * wz
@@ -539,7 +553,8 @@ def _fill_outputs(x, p, acc, wxv, R, wcp, fr, tyo, carrier_rate, sws, out):
         out[k + 1] = fr[side, 0]
         out[k + 2] = fr[side, 3]
         out[k + 3] = fr[side, 2]
-        k += 4
+        out[k + 4] = sws[side, 1]
+        k += 5
     k = O_TYRES
     for i in range(4):
         for c in range(9):
@@ -549,7 +564,7 @@ def _fill_outputs(x, p, acc, wxv, R, wcp, fr, tyo, carrier_rate, sws, out):
     for side in range(2):
         out[k] = sws[side, 0]
         if p[P_STRUT_ON] != 0.0:
-            out[k + 1] = sws[side, 1]                    # cylinder pressure, piston side
+            out[k + 1] = sws[side, 2]                    # cylinder pressure, piston side
             out[k + 2] = x[X_STRUT + 3 * side]           # gas temperature, piston side
             out[k + 3] = x[X_STRUT + 3 * side + 2]       # oil added
         else:

@@ -15,7 +15,7 @@ COLUMN: dict[str, int] = {name: i for i, name in enumerate(COLUMNS)}
 N_OUT = len(COLUMNS)
 
 #: first column of each block the model fills in a loop: wheel centres and spins (4 per wheel),
-#: front suspensions (travel, damper length, damper velocity, steer: 4 per side), tyres (9 per
+#: front suspensions (travel, damper length, damper velocity, steer, stop force: 5 per side), tyres (9 per
 #: wheel: fx, fy, fz, mx, my, mz, kappa, alpha, gamma), the driver's commands (3)
 O_WHEELS = COLUMN["wheel_fl.center.x"]
 O_SUSPENSIONS = COLUMN["susp_fl.travel"]
@@ -27,6 +27,6 @@ O_STRUTS = COLUMN["strut_fl.force"]
 TYRE_FZ = tuple(COLUMN[f"tire_{w}.fz"] for w in CORNERS)
 
 # the loops in the model rely on these strides
-assert COLUMN["wheel_fr.center.x"] - O_WHEELS == 4 and COLUMN["susp_fr.travel"] - O_SUSPENSIONS == 4
+assert COLUMN["wheel_fr.center.x"] - O_WHEELS == 4 and COLUMN["susp_fr.travel"] - O_SUSPENSIONS == 5
 assert COLUMN["strut_fr.force"] - O_STRUTS == 4
 assert COLUMN["tire_fr.fx"] - O_TYRES == 9 and COLUMN["driver.brake_torque"] == O_DRIVER + 2 == N_OUT - 1

@@ -23,11 +23,12 @@ from ..wheel.torques import BRAKE_EPS, wheel_shares
 from ..wheel.tire_on_road import VERTICAL_TABLE, pack_tire, vehicle_contact_layers
 from .layout import (KC_QUANTITIES, N_SCALARS, P_BRAKE_EPS, P_BRAKE_SHARE, P_COMBINED, P_D0, P_DMP_N, P_DMP_OFF,
                      P_DRIVE_SHARE, P_FRONT_AXLE, P_G, P_IC, P_IW, P_KC_DR, P_KC_DT, P_KC_NR, P_KC_NT, P_KC_OFF,
-                     P_KC_R0, P_KC_T0, P_LV_OFF, P_MC, P_M_US, P_REF, P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF, P_SEAT,
-                     P_SPR_N, P_SPR_OFF, P_STRUT_L0, P_STRUT_N, P_STRUT_OFF, P_STRUT_ON, P_TX, P_TY_N, P_TY_OFF,
+                     P_KC_R0, P_KC_T0, P_LV_OFF, P_MC, P_M_US, P_M_US_DYN, P_REF, P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF, P_SEAT,
+                     P_SPR_N, P_SPR_OFF, P_STOP_OFF, P_STRUT_L0, P_STRUT_N, P_STRUT_OFF, P_STRUT_ON, P_TX, P_TY_N, P_TY_OFF,
                      P_VT_OFF)
 
-#: default K&C grid: travel margin beyond the vehicle's limits [m] and point counts
+#: default K&C grid: travel margin beyond the end stops [m] (a stop's buffer is compressed by
+#: about 30 mm under 30 kN at the default 1 MN/m) and point counts
 KC_MARGIN = 0.03
 KC_POINTS = (31, 21)
 
@@ -57,7 +58,9 @@ def _kinematic_fingerprint(vehicle) -> bytes:
     travel limits -- so that a vehicle whose arrays were changed in place is not served stale
     tables."""
     fs, st = vehicle.front_suspension, vehicle.steering
-    parts = [fs.type.encode(), np.array([fs.travel_min, fs.travel_max, st.stroke], dtype=float).tobytes(),
+    stops = fs.end_stops
+    parts = [fs.type.encode(), str(getattr(fs, "damper_mount", "")).encode(),
+             np.array([stops.rebound_travel, stops.bump_travel, st.stroke], dtype=float).tobytes(),
              np.asarray(st.axis, dtype=float).tobytes()]
     for hp in (fs.hardpoints, fs.hardpoints_right):
         for name in sorted(hp):
@@ -66,8 +69,8 @@ def _kinematic_fingerprint(vehicle) -> bytes:
 
 
 def default_kc(vehicle, travel_points: int = KC_POINTS[0], rack_points: int = KC_POINTS[1]):
-    """K&C tables over the vehicle's travel (plus a margin) and full rack stroke (computed once
-    per vehicle object and kinematic state)."""
+    """K&C tables over the travel between the end stops (plus a margin beyond them) and the full
+    rack stroke (computed once per vehicle object and kinematic state)."""
     key = (id(vehicle), travel_points, rack_points, _kinematic_fingerprint(vehicle))
     hit = _KC_CACHE.get(key)
     if hit is not None and hit[0]() is vehicle:
@@ -75,7 +78,8 @@ def default_kc(vehicle, travel_points: int = KC_POINTS[0], rack_points: int = KC
     from ..kinematics import kc_tables
     fs = vehicle.front_suspension
     stroke = vehicle.steering.stroke
-    kc = kc_tables(vehicle, travel=(fs.travel_min - KC_MARGIN, fs.travel_max + KC_MARGIN, travel_points),
+    kc = kc_tables(vehicle, travel=(fs.end_stops.rebound_travel - KC_MARGIN, fs.end_stops.bump_travel + KC_MARGIN,
+                                    travel_points),
                    rack=(-stroke, stroke, rack_points))
     _KC_CACHE[key] = (weakref.ref(vehicle), kc)
     while len(_KC_CACHE) > _KC_KEPT:
@@ -161,6 +165,7 @@ def build(vehicle, road: RoadGrid, kc=None, combined: bool = True) -> RTSetup:
         vt_offsets.append(offsets[f"vertical{i}"])
     layers = vehicle_contact_layers(vehicle, road, eq)
     add("road", np.concatenate([road.header, layers.ravel()]))
+    add("stops", vehicle.front_suspension.end_stops.packed())
     strut = getattr(vehicle.front_suspension, "strut", None)
     if strut is not None:
         add("strut", strut.packed())
@@ -171,6 +176,10 @@ def build(vehicle, road: RoadGrid, kc=None, combined: bool = True) -> RTSetup:
     p[P_G] = g["g"]
     p[P_MC] = mc
     p[P_M_US] = eq.unsprung_mass_f
+    # the travel's inertia: the linkage's kinetic energy mapped onto the wheel-centre particle
+    # (the static loads keep the study's perc_sprung split)
+    from ..kinematics.inertia import inertial_unsprung_mass
+    p[P_M_US_DYN], p[P_M_US_DYN + 1] = (inertial_unsprung_mass(vehicle, side)["mass"] for side in ("left", "right"))
     p[P_IC:P_IC + 9] = Ic.ravel()
     for i, c in enumerate(centres):
         p[P_D0 + 3 * i:P_D0 + 3 * i + 3] = np.asarray(c) - cog
@@ -193,6 +202,7 @@ def build(vehicle, road: RoadGrid, kc=None, combined: bool = True) -> RTSetup:
     for i, (_tp, _vt, extra) in enumerate(tyre_packs):
         p[P_TX + 8 * i:P_TX + 8 * i + 8] = extra
     p[P_ROAD_OFF] = offsets["road"]
+    p[P_STOP_OFF] = offsets["stops"]
     p[P_ROAD_NX], p[P_ROAD_NY] = road.z.shape
     # the struts' design length |R2 - R1| per side: the compression is measured from it
     p[P_STRUT_L0], p[P_STRUT_L0 + 1] = (float(np.linalg.norm(hp["R2"] - hp["R1"])) for hp in (hp_l, hp_r))
@@ -203,5 +213,6 @@ def build(vehicle, road: RoadGrid, kc=None, combined: bool = True) -> RTSetup:
     setup = RTSetup(p=p, chassis_mass=mc, chassis_cog=cog, chassis_inertia=Ic, unsprung_mass=eq.unsprung_mass_f,
                    kc=kc, tires={k: v[0] for k, v in tires.items()},
                     info={"equilibrium": eq, "offsets": offsets, "vertical_n": VERTICAL_TABLE.size, "grid": road,
-                          "strut": strut})
+                          "strut": strut, "stops": (vehicle.front_suspension.end_stops.bump_travel,
+                                                    vehicle.front_suspension.end_stops.rebound_travel)})
     return setup

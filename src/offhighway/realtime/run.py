@@ -24,19 +24,20 @@ import numpy as np
 from scipy import optimize
 
 from ..channels import has_strut, standard_channels
-from ..errors import InvalidValueError, SimulationError
+from ..errors import InvalidValueError, KinematicRangeError, NoEquilibriumError, SimulationError
 from ..maneuvers.corridor import road_grid
 from ..maneuvers.schedule import InputSchedule, input_schedule
 from ..maneuvers.setup import make_driver
 from ..result import Result
 from ..wheel.tire_on_road import effective_radius
 from .integrators import DEFAULT_METHOD, DEFAULT_STEP, integrator
-from .layout import (N_SCALARS, P_LOAD_PT, P_STRUT_L0, P_TX, STATE_NAMES, X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_STRUT, X_VEL,
-                     X_W, n_states)
-from .model import evaluate, rhs
-from .outputs import COLUMN, N_OUT, O_SUSPENSIONS, TYRE_FZ
+from .layout import (N_SCALARS, P_KC_EXTRAP, P_LOAD_PT, P_STRUT_L0, P_TX, STATE_NAMES, X_ANG, X_KAP, X_OMG, X_POS,
+                     X_S, X_SD, X_STRUT, X_VEL, X_W, n_states)
+from .model import evaluate, rhs, rotation
+from .outputs import COLUMN, N_OUT, TYRE_FZ
 from .params import build
-from .stepper import (STATUS_DIVERGED, STATUS_OFF_ROAD, STATUS_OK, STATUS_OSCILLATING, advance, integrate,
+from .stepper import (STATUS_DIVERGED, STATUS_OFF_ROAD, STATUS_OFF_TABLES, STATUS_OK, STATUS_OSCILLATING, advance,
+                      integrate,
                       new_guard, new_work, outputs_at, set_inputs, violations)
 
 #: default output sample period [s] (a multiple of the step; the step itself when coarser)
@@ -81,7 +82,7 @@ def static_state(setup, x_start: float, y_start: float, yaw: float) -> np.ndarra
             x[X_STRUT + 3 * side:X_STRUT + 3 * side + 3] = strut.initial_state()
         oil = [X_STRUT + 2, X_STRUT + 5]
         area = strut.piston_area
-        lengths = [O_SUSPENSIONS + 1, O_SUSPENSIONS + 5]
+        lengths = [COLUMN["susp_fl.damper_length"], COLUMN["susp_fr.damper_length"]]
         l0 = p[[P_STRUT_L0, P_STRUT_L0 + 1]]
         idx_s = idx + oil
 
@@ -94,6 +95,18 @@ def static_state(setup, x_start: float, y_start: float, yaw: float) -> np.ndarra
 
     q0 = x[idx] if strut is None else np.concatenate([x[idx], np.zeros(2)])
     sol = optimize.root(residual, q0, method="hybr", options={"xtol": 1e-12})
+    if (not sol.success or np.max(np.abs(residual(sol.x))) > 1e-6) and strut is None:
+        # a spring that cannot hold the load puts the equilibrium on a stop, past the stop's kink:
+        # start from there (the check below then names it)
+        bump, rebound = setup.info["stops"]
+        for s_start in (bump + 0.01, rebound - 0.01):
+            q1 = q0.copy()
+            q1[3:5] = s_start
+            q1[0] -= s_start * 0.5
+            trial = optimize.root(residual, q1, method="hybr", options={"xtol": 1e-12})
+            if trial.success and np.max(np.abs(residual(trial.x))) <= 1e-6:
+                sol = trial
+                break
     if not sol.success or np.max(np.abs(residual(sol.x))) > 1e-6:
         raise SimulationError(f"real-time model: no static equilibrium found ({sol.message}); "
                               f"residual accelerations {residual(sol.x)}")
@@ -101,20 +114,64 @@ def static_state(setup, x_start: float, y_start: float, yaw: float) -> np.ndarra
         x[idx] = sol.x
     else:
         x[idx + oil] = np.concatenate([sol.x[:5], sol.x[5:] * area])
+    _check_within_travel(setup, x)
     return x
 
 
+def _check_within_travel(setup, x) -> None:
+    """A vehicle that rests on a bump or rebound stop has no equilibrium within its travel: a
+    typed error with the numbers (the travel, the stop, the load the stop carries)."""
+    bump, rebound = setup.info["stops"]
+    out = np.zeros(N_OUT)
+    evaluate(0.0, x, setup.p, out, True, np.zeros(8))
+    for side, tag in enumerate(("fl", "fr")):
+        s = float(x[X_S + side])
+        if s > bump or s < rebound:
+            which, at = ("bump", bump) if s > bump else ("rebound", rebound)
+            raise NoEquilibriumError(
+                f"real-time model: no static equilibrium within the front travel: at rest the {tag} wheel "
+                f"would sit at {s:+.4f} m, beyond its {which} stop at {at:+.3f} m, the stop carrying "
+                f"{abs(out[COLUMN[f'susp_{tag}.stop_force']]):.0f} N of the corner's "
+                f"{out[COLUMN[f'tire_{tag}.fz']]:.0f} N tyre load; the spring (or strut) cannot hold the "
+                "vehicle's static load within its travel (check the spring rate, its preload "
+                "force_at_design and the masses)")
+
+
 def set_rolling_speed(x, setup, v0: float) -> None:
-    """Chassis moving forward at ``v0`` [m/s], wheels rolling at their effective radius (in place)."""
+    """Chassis moving at ``v0`` [m/s] horizontally along its heading -- in chassis axes, so a
+    chassis pitched or rolled at rest (a ballasted tractor sits nose down) does not move into the
+    ground -- and the wheels rolling at their effective radius (in place)."""
     if v0 == 0:
         return
-    x[X_VEL] = v0
+    R = rotation(x[X_ANG], x[X_ANG + 1], x[X_ANG + 2])
+    yaw = x[X_ANG + 2]
+    x[X_VEL:X_VEL + 3] = R.T @ np.array([v0 * math.cos(yaw), v0 * math.sin(yaw), 0.0])
     out = np.zeros(N_OUT)
     evaluate(0.0, x, setup.p, out, True, np.zeros(8))
     for i, tire in enumerate(setup.tires.values()):
         fz = out[TYRE_FZ[i]]
         defl = float(tire.static_deflection(max(fz, 0.0)))
         x[X_W + i] = v0 / effective_radius(setup.p[P_TX + 8 * i:P_TX + 8 * i + 8], defl)
+
+
+def kc_excursions(setup, states) -> dict:
+    """Per front wheel, how far [m] its travel went beyond the K&C tables in ``states`` (0: never)."""
+    lo, hi = float(setup.kc.travel[0]), float(setup.kc.travel[-1])
+    s = np.asarray(states)[:, X_S:X_S + 2]
+    return {tag: float(max(0.0, s[:, i].max() - hi, lo - s[:, i].min())) for i, tag in enumerate(("fl", "fr"))}
+
+
+def kinematic_range_error(setup, x, t) -> KinematicRangeError:
+    """The typed error of a front travel in ``x`` beyond the K&C tables of ``setup`` at time ``t``."""
+    kc = setup.kc
+    lo, hi = float(kc.travel[0]), float(kc.travel[-1])
+    side = 0 if not lo <= x[X_S] <= hi else 1
+    wheel = ("front-left", "front-right")[side]
+    return KinematicRangeError(
+        f"real-time model: the {wheel} wheel's travel {x[X_S + side]:+.4f} m left the K&C tables' range "
+        f"[{lo:+.3f}, {hi:+.3f}] m at t = {t:.4f} s (its stops are at {setup.info['stops'][1]:+.3f} / "
+        f"{setup.info['stops'][0]:+.3f} m): compute wider tables, or opt in to extrapolating them "
+        "(kc_extrapolation=True; the result's meta then records how far)")
 
 
 class StepDivergedError(SimulationError):
@@ -168,7 +225,7 @@ class RealtimeRun:
 
     def __init__(self, vehicle, maneuver, *, method: str = DEFAULT_METHOD, step: float = DEFAULT_STEP,
                  duration: float | None = None, output_period: float | None = None, kc=None,
-                 combined: bool = True, road_dx: float | None = None, setup=None):
+                 combined: bool = True, road_dx: float | None = None, setup=None, kc_extrapolation: bool = False):
         t0 = time.perf_counter()
         self.vehicle, self.maneuver = vehicle, maneuver
         self.integrator = integrator(method)
@@ -190,6 +247,8 @@ class RealtimeRun:
         # reset restores those (the tables and the road grid behind them can be tens of MB)
         self.p = self.setup.p.copy()
         self._scalars0 = self.setup.p[:N_SCALARS].copy()
+        self.kc_extrapolation = bool(kc_extrapolation)
+        self._scalars0[P_KC_EXTRAP] = 1.0 if self.kc_extrapolation else 0.0
         load = getattr(maneuver, "load", None)
         if load is not None:          # the load's point from the chassis CoG (body axes)
             self._scalars0[P_LOAD_PT:P_LOAD_PT + 3] = np.asarray(load.point, dtype=float) - self.setup.chassis_cog
@@ -301,6 +360,8 @@ class RealtimeRun:
                                   f"(maneuver {self.maneuver.name!r}, road {getattr(self.setup, 'road_name', '?')!r})")
         if status == STATUS_DIVERGED:
             raise StepDivergedError(k * h, h, method, self.x)
+        if status == STATUS_OFF_TABLES:
+            raise kinematic_range_error(self.setup, self.x, k * h)
         if status == STATUS_OSCILLATING:
             hist = states if len(states) else self.x[None, :]
             raise StepDivergedError(k * h, h, method, self.x, state_index=_oscillating_state(hist, self.x),
@@ -335,6 +396,8 @@ class RealtimeRun:
             "cpu_s": cpu, "wall_s": wall, "prep_s": self.prep_s, "sim_time_s": float(times[-1]),
             "rtf": sim / cpu if cpu > 0 else math.inf, "notes": list(self.maneuver.notes)},
             strut=has_strut(self.vehicle))
+        if self.kc_extrapolation:
+            res.meta["kc_extrapolated"] = kc_excursions(self.setup, states)
         res.check_finite()
         res.states = states
         res.setup = self.setup

@@ -10,16 +10,21 @@ from .run import DEFAULT_METHOD, DEFAULT_STEP, RealtimeRun
 
 def simulate_rt(vehicle, maneuver, *, method: str = DEFAULT_METHOD, step: float = DEFAULT_STEP,
                 duration: float | None = None, output_period: float | None = None, kc=None,
-                combined: bool = True, road_dx: float | None = None, setup=None) -> Result:
+                combined: bool = True, road_dx: float | None = None, setup=None,
+                kc_extrapolation: bool = False) -> Result:
     """Run ``maneuver`` on the real-time model of ``vehicle``; returns the standard channels.
 
     ``method``: one of :data:`~offhighway.realtime.integrators.INTEGRATORS`; ``step`` [s] (the
     driver is sampled every round(10 ms / step) steps).  ``setup`` reuses a packed model from
     :func:`~offhighway.realtime.run.prepare`.  The returned Result also carries ``res.states``
-    (the 28 model states at ``res.t``, order :data:`~offhighway.realtime.layout.STATE_NAMES`) and
-    ``res.setup`` (the packed model).  ``meta["cpu_s"]`` is the integration alone (the compile
+    (the model states at ``res.t``: 28, 34 with hydro-pneumatic struts, order
+    :data:`~offhighway.realtime.layout.STATE_NAMES`) and ``res.setup`` (the packed model).
+    ``kc_extrapolation``: a front travel beyond the K&C tables continues them (recorded in
+    ``meta["kc_extrapolated"]``) instead of raising
+    :class:`~offhighway.errors.KinematicRangeError`.  ``meta["cpu_s"]`` is the integration alone (the compile
     and the preparation excluded; ``meta["prep_s"]`` is the preparation).
     """
     run = RealtimeRun(vehicle, maneuver, method=method, step=step, duration=duration,
-                      output_period=output_period, kc=kc, combined=combined, road_dx=road_dx, setup=setup)
+                      output_period=output_period, kc=kc, combined=combined, road_dx=road_dx, setup=setup,
+                      kc_extrapolation=kc_extrapolation)
     return run.run()

@@ -8,7 +8,8 @@ its own update (:func:`_semi_implicit`).  The inputs follow the shared input sch
 Each step (:func:`advance`) returns a status: 0 finished; 1 a wheel left the road grid; 2 the
 state diverged (non-finite, or beyond :data:`BOUNDS`); 3 a tyre's transient slip oscillates at
 the step rate (its change alternates in sign :data:`OSC_STEPS` steps in a row by more than
-:data:`OSC_MIN`: an unstable mode held in a limit cycle by the tyre's saturation) -- the
+:data:`OSC_MIN`: an unstable mode held in a limit cycle by the tyre's saturation); 4 a front
+travel left the K&C tables' range (unless the run opted into extrapolating them) -- the
 caller raises :class:`~offhighway.errors.SimulationError` naming the time.  Both guards live in
 the step, so every caller (offline, batch, paced) has them.
 """
@@ -24,12 +25,12 @@ from ..maneuvers.schedule import posts_into, rack_hold
 from ..suspension.hydropneumatic import levelling_step
 from .integrators import (KIND_EXPLICIT, MAX_STAGES, TAB_A_INV_DEN, TAB_A_NUM, TAB_B_INV_DEN, TAB_B_NUM, TAB_C,
                           TAB_KIND, TAB_STAGES)
-from .layout import (N_STATES, P_FRONT_AXLE, P_LV_MEM, P_LV_OFF, P_Q_LEVEL, P_REF, P_STRUT_ON, P_U_BRAKE, P_U_DRIVE,
+from .layout import (N_STATES, P_FRONT_AXLE, P_KC_DT, P_KC_EXTRAP, P_KC_NT, P_KC_T0, P_LV_MEM, P_LV_OFF, P_Q_LEVEL, P_REF, P_STRUT_ON, P_U_BRAKE, P_U_DRIVE,
                      P_U_LOAD, P_U_POST, P_U_POSTV, P_U_RACK, P_U_RACK_CMD, P_U_RACK_PREV, P_U_RACK_RATE, P_U_RACK_T0,
                      X_ALP, X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_STRUT, X_VEL, X_W)
 from .model import N_WS, evaluate_into, position_rates, rotation, strut_compressions
 
-STATUS_OK, STATUS_OFF_ROAD, STATUS_DIVERGED, STATUS_OSCILLATING = 0, 1, 2, 3
+STATUS_OK, STATUS_OFF_ROAD, STATUS_DIVERGED, STATUS_OSCILLATING, STATUS_OFF_TABLES = 0, 1, 2, 3, 4
 #: a transient slip whose step-to-step change alternates in sign this many steps in a row, by more
 #: than OSC_MIN each time, oscillates at the step rate: the step is too large for the mode (an
 #: unstable mode that the tyre's saturation would otherwise hold in a bounded limit cycle)
@@ -253,6 +254,12 @@ def advance(k, x, xn, p, h, tab, ctrl_every, want_out, row, aux, drv_p, drv_st, 
         return STATUS_OFF_ROAD
     if _bad(xn):
         return STATUS_DIVERGED
+    if p[P_KC_EXTRAP] == 0.0:
+        lo = p[P_KC_T0]
+        hi = lo + (p[P_KC_NT] - 1.0) * p[P_KC_DT]
+        for side in range(2):
+            if xn[X_S + side] < lo or xn[X_S + side] > hi:
+                return STATUS_OFF_TABLES
     status = STATUS_OK
     for i in range(N_GUARD):
         dlt = xn[X_KAP + i] - x[X_KAP + i]

@@ -49,7 +49,15 @@ class SuspensionTemplate:
     #: names of the residual equations (for messages)
     equations: tuple[str, ...] = ()
 
-    def __init__(self, hardpoints, rack_axis, side: str):
+    #: the bodies the damper's lower point R1 may be on, the first the default
+    DAMPER_MOUNTS: tuple[str, ...] = ("spindle",)
+
+    def __init__(self, hardpoints, rack_axis, side: str, damper_mount: str | None = None):
+        self.damper_mount = damper_mount or self.DAMPER_MOUNTS[0]
+        if self.damper_mount not in self.DAMPER_MOUNTS:
+            from ..errors import InvalidValueError
+            raise InvalidValueError("<template>", "front_suspension.damper_mount", self.damper_mount,
+                                    f"a {self.type_name} damper mounts on: {', '.join(self.DAMPER_MOUNTS)}")
         self.hp = {k: np.asarray(v, dtype=float) for k, v in hardpoints.items()}
         self.side = side
         self.sign = 1.0 if side == "left" else -1.0
@@ -129,10 +137,29 @@ class SuspensionTemplate:
         """Largest joint-constraint violation per configuration [m] (independent of the residual's form)."""
         raise NotImplementedError  # pragma: no cover
 
+    def body_frames(self, q, rack) -> dict:
+        """Where each moving body of the corner is at ``q``: name (the vehicle file's body) ->
+        ``(R (N, 3, 3), origin (N, 3), ref0 (3,))``, a body point of design position ``P`` being at
+        ``origin + R (P - ref0)``.  Shared: the upright and the wheel on the upright's pose, the tie
+        rod by the translation of its midpoint (its rotation neglected: a 9 kg rod)."""
+        R, xD = self.upright(q)
+        M = self.point(R, xD, "M")
+        mid = 0.5 * (M + self.rack_point(rack))
+        eye = np.broadcast_to(np.eye(3), R.shape)
+        return {"strut_f": (R, xD, self.D0), "wheel_f": (R, xD, self.D0),
+                "steer_link": (eye, mid, 0.5 * (self.hp["M"] + self.hp["N"]))}
+
+    def lower_arm_frame(self, q):
+        """``(R, origin, ref0)`` of the lower arm turned by ``q[:, 0]`` about E2->E1."""
+        R = rodrigues(q[:, :1] * self.e_low)
+        return R, np.broadcast_to(self.E1, (q.shape[0], 3)), self.E1
+
 
 class DoubleWishbone(SuspensionTemplate):
     """Double wishbone: upper arm revolute about C2->C1, lower about E2->E1, ball joints K and D,
-    tie rod M-N of constant length, damper R1 (on the lower arm) to R2 (chassis).
+    tie rod M-N of constant length, damper R1 to R2 (chassis).  R1 is on the spindle (the
+    study's template: "damper lower link with spindle") or, as ``damper_mount`` chooses, on the
+    lower or the upper wishbone.
 
     ``q = (theta_lower, theta_upper, w_x, w_y, w_z)``; residuals: the upper ball joint of the
     upright meets the upper arm's (3), tie-rod length (1), travel (1).
@@ -150,15 +177,16 @@ class DoubleWishbone(SuspensionTemplate):
         "K": "spindle to upper wishbone (upper ball joint)",
         "M": "spindle to tie rod (steering arm ball joint)",
         "N": "tie rod to steering cylinder rod",
-        "R1": "damper lower mount (on the lower wishbone)",
+        "R1": "damper lower mount (on the spindle; on a wishbone with front_suspension.damper_mount)",
         "R2": "damper upper mount (on the chassis / axle housing)",
         "W": "a point on the wheel spin axis, inboard of A",
     }
     n_unknowns = 5
     equations = ("upper ball joint x", "upper ball joint y", "upper ball joint z", "tie rod length", "travel")
+    DAMPER_MOUNTS = ("spindle", "lower_wishbone", "upper_wishbone")
 
-    def __init__(self, hardpoints, rack_axis, side):
-        super().__init__(hardpoints, rack_axis, side)
+    def __init__(self, hardpoints, rack_axis, side, damper_mount=None):
+        super().__init__(hardpoints, rack_axis, side, damper_mount)
         self.C1 = self.hp["C1"]
         self.e_up = unit(self.hp["C1"] - self.hp["C2"])
 
@@ -190,12 +218,24 @@ class DoubleWishbone(SuspensionTemplate):
         return F
 
     def damper_ends(self, q):
-        r1 = rotate_about_axis(self.hp["R1"], self.E1, self.e_low, q[:, 0])
+        if self.damper_mount == "lower_wishbone":
+            r1 = rotate_about_axis(self.hp["R1"], self.E1, self.e_low, q[:, 0])
+        elif self.damper_mount == "upper_wishbone":
+            r1 = rotate_about_axis(self.hp["R1"], self.C1, self.e_up, q[:, 1])
+        else:
+            R, xD = self.upright(q)
+            r1 = self.point(R, xD, "R1")
         return r1, np.broadcast_to(self.hp["R2"], r1.shape)
 
     def kingpin(self, q):
         R, xD = self.upright(q)
         return xD, self.point(R, xD, "K")
+
+    def body_frames(self, q, rack):
+        out = super().body_frames(q, rack)
+        out["wishbone_low"] = self.lower_arm_frame(q)
+        out["wishbone_up"] = (rodrigues(q[:, 1:2] * self.e_up), np.broadcast_to(self.C1, (q.shape[0], 3)), self.C1)
+        return out
 
     def closure(self, q, rack):
         R, xD = self.upright(q)
@@ -234,8 +274,8 @@ class McPherson(SuspensionTemplate):
     equations = ("strut axis through top mount (1)", "strut axis through top mount (2)",
                  "tie rod length", "travel")
 
-    def __init__(self, hardpoints, rack_axis, side):
-        super().__init__(hardpoints, rack_axis, side)
+    def __init__(self, hardpoints, rack_axis, side, damper_mount=None):
+        super().__init__(hardpoints, rack_axis, side, damper_mount)
         u0 = unit(self.hp["R2"] - self.hp["R1"])
         helper = np.array([1.0, 0.0, 0.0]) if abs(u0[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
         self.p1 = unit(np.cross(u0, helper))
@@ -279,6 +319,15 @@ class McPherson(SuspensionTemplate):
         R, xD = self.upright(q)
         return xD, np.broadcast_to(self.hp["R2"], xD.shape)
 
+    def body_frames(self, q, rack):
+        out = super().body_frames(q, rack)
+        out["wishbone_low"] = self.lower_arm_frame(q)
+        # the strut rod (the file's "wishbone_up" body) hangs from the top mount R2 along the
+        # strut axis, which turns with the upright
+        R, _xD = self.upright(q)
+        out["wishbone_up"] = (R, np.broadcast_to(self.hp["R2"], (q.shape[0], 3)), self.hp["R2"])
+        return out
+
     def closure(self, q, rack):
         R, xD = self.upright(q)
         d = self.hp["R2"] - self.point(R, xD, "R1")
@@ -296,8 +345,8 @@ TEMPLATES: dict[str, type[SuspensionTemplate]] = {
 def template_for(vehicle, side: str) -> SuspensionTemplate:
     """The template of ``vehicle``'s front suspension for ``side``."""
     fs = vehicle.front_suspension
-    return template_class(fs.type, getattr(vehicle, "source", "<vehicle>"))(vehicle.hardpoints_side(side),
-                                                                            vehicle.steering.axis, side)
+    return template_class(fs.type, getattr(vehicle, "source", "<vehicle>"))(
+        vehicle.hardpoints_side(side), vehicle.steering.axis, side, getattr(fs, "damper_mount", None))
 
 
 def template_class(type_name: str, source: str = "<vehicle>") -> type[SuspensionTemplate]:

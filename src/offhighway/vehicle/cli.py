@@ -39,11 +39,20 @@ def _show(args) -> int:
         emit_json(doc, args.json)
         return 0
     print(f"{veh.name}\n  file: {veh.source}\n  total mass: {veh.total_mass:.1f} kg")
-    print("  equilibrium per wheel        refined      simple (eqs 3.1-3.6)")
-    for key in ("Fz_susp_f", "Fz_susp_r", "Fz_tire_f", "Fz_tire_r"):
-        print(f"    {key:<14} [N]   {eq.refined[key]:12.1f} {eq.simple[key]:12.1f}")
-    for key in ("R_w_load_f", "R_w_load_r"):
-        print(f"    {key:<14} [m]   {eq.refined[key]:12.4f} {eq.simple[key]:12.4f}")
+    from .equilibrium import EQUATION_TABLE
+    print("  equilibrium (the study's names; axle = both sides, tyre = one tyre, A* = ours)")
+    print(f"    {'name':<18}      {'refined':>12} {'eq':<11} {'simple':>12} {'eq':<4}  what")
+    for key, (eq_s, eq_r, what) in EQUATION_TABLE.items():
+        unit, fmt = ("m", "12.4f") if key.startswith("R_w") else ("N", "12.1f")
+        ref = f"{eq.refined[key]:{fmt}}" if eq_r is not None else f"{'-':>12}"
+        sim = f"{eq.simple[key]:{fmt}}" if eq_s is not None else f"{'-':>12}"
+        what = what.rsplit(" [", 1)[0]
+        print(f"    {key:<18} [{unit}] {ref} {eq_r or '':<11} {sim} {eq_s or '':<4}  {what}")
+    lp = eq.lumping
+    print(f"  lumping: m_lump {lp['m_lump']:.1f} kg (eq 3.7 {lp['m_lump_study']:.1f} + steering-cylinder rod "
+          f"{lp['m_steer_cyl']:.1f}, A1), m_s {lp['m_s']:.1f} kg (3.8), m_us_f {lp['m_us_f']:.1f} kg per "
+          f"corner (3.9), w_f_s {lp['w_f_s']:.4f} m (A4); x_axle_CoG {eq.inputs['x_axle_CoG']:.4f} m "
+          f"behind the front axle")
     c = eq.sprung_cog
     print(f"  sprung mass (lumped) {eq.sprung_mass:.1f} kg, CoG [{c[0]:.4f}, {c[1]:.4f}, {c[2]:.4f}] m")
     d = eq.to_dict()["vehicle"]

@@ -1,36 +1,50 @@
-"""Static equilibrium and mass lumping (the study's eqs 3.1-3.12).
+"""Static equilibrium and mass lumping: the study's eqs 3.1-3.12, in the study's nomenclature.
 
-All loads are **per wheel** (one corner) [N]; radii [m].  Chassis frame as in
-:mod:`offhighway.vehicle.model`.
+Names as the study uses them.  ``Fz_susp_*`` are **axle** loads (the two suspensions of an
+axle together), ``Fz_tire_*`` loads of **one tyre**, all [N]; radii [m].  ``w`` wheelbase,
+``w_f`` the sprung-mass CoG's distance behind the front axle, ``x_axle_CoG`` the front axle
+housing CoG's distance **behind** the front axle line (the vehicle file's ``x_axle_cog`` is
+the chassis-frame x, ahead +: ``x_axle_CoG = -x_axle_cog``).
 
 Simple form (eqs 3.1-3.6) -- the sprung mass alone on the suspensions::
 
-    (3.1) Fz_susp_f = m_sp g (w - w_f) / (2 w)
-    (3.2) Fz_susp_r = m_sp g w_f / (2 w)
-    (3.3) Fz_tire_f = Fz_susp_f + (m_wheel_f + m_strut_f) g
-    (3.4) Fz_tire_r = Fz_susp_r + (m_wheel_r + m_strut_r) g
-    (3.5) R_w_load_f = R_w_f - Fz_tire_f / k_z_tire_f
-    (3.6) R_w_load_r = R_w_r - Fz_tire_r / k_z_tire_r
+    (3.1)  Fz_susp_f  = (w - w_f) / w * m_sp g                            axle
+    (3.2)  Fz_susp_r  = w_f / w * m_sp g                                  axle
+    (3.3)  Fz_tire_f  = Fz_susp_f / 2 + (m_wheel_f + m_strut_f) g         one tyre
+    (3.4)  Fz_tire_r  = Fz_susp_r / 2 + (m_wheel_r + m_strut_r) g         one tyre
+    (3.5)  R_w_load_f = R_w_f - Fz_tire_f / k_z_tire_f
+    (3.6)  R_w_load_r = R_w_r - Fz_tire_r / k_z_tire_r
 
-Refined two-particle form (eqs 3.7-3.12).  Each wishbone and steering link is
-replaced by two particles: the share ``perc_sprung`` goes to the sprung mass and
-is lumped, with the front axle housing and the steering-cylinder rod, at the
-axle CoG; the rest rides with the front wheel::
+Refined two-particle form (eqs 3.7-3.12).  Each wishbone and steering link is replaced by
+two particles: the share ``perc_sprung`` goes to the sprung mass and is lumped, with the
+front axle housing, at the axle CoG; the rest rides with the front wheel::
 
-    (3.7)  m_lump    = m_axle + m_steer_cyl + 2 perc_sprung (m_wishbone_up + m_wishbone_low + m_steer_link)
-    (3.8)  m_s       = m_sp + m_lump
-           w_f_s     = (m_sp w_f - m_lump x_axle_cog) / m_s        (combined CoG behind the front axle)
-    (3.9)  Fz_susp_f = m_s g (w - w_f_s) / (2 w)
-    (3.10) Fz_susp_r = m_s g w_f_s / (2 w)
-    (3.11) m_us_f    = m_wheel_f + m_strut_f + (1 - perc_sprung)(m_wishbone_up + m_wishbone_low + m_steer_link)
-           Fz_tire_f = Fz_susp_f + m_us_f g
-    (3.12) Fz_tire_r = Fz_susp_r + (m_wheel_r + m_strut_r) g        (rear axle rigid: its hubs load the tyres)
-           R_w_load_{f,r} = R_w - Fz_tire / k_z_tire                 (as 3.5-3.6)
+    (3.7)  m_lump     = m_axle + 2 perc_sprung (m_wishbone_up + m_wishbone_low + m_steer_link)
+                        [+ m_steer_cyl: ours, see A1]
+    (3.8)  m_s        = m_sp + m_lump
+    (3.9)  m_us_f     = m_wheel_f + m_strut_f + (1 - perc_sprung)(m_wishbone_up + m_wishbone_low + m_steer_link)
+    (3.10) Fz_susp_f  = [m_sp (w - w_f) + m_lump (w - x_axle_CoG)] g / w   axle
+    (3.11) Fz_susp_r  = [m_sp w_f + m_lump x_axle_CoG] g / w               axle
+    (3.12) Fz_tire_f  = Fz_susp_f / 2 + m_us_f g                           one tyre
+           R_w_load_f = R_w_f - Fz_tire_f / k_z_tire_f                     (3.5 on 3.12)
 
-The refined form conserves weight exactly: ``2 (Fz_tire_f + Fz_tire_r) = m_total g``
-(the simple form omits the axle housing, links and cylinder).  The study
-states the rear tyre load only implicitly; (3.12) is our reading, derived from
-the same moment balance as (3.9)-(3.10).
+Beyond the study (ours), each under its own name::
+
+    (A1) m_steer_cyl  the steering cylinder's rod moves with the axle housing: lumped with
+                      it at the axle CoG, m_lump = m_lump_study + m_steer_cyl
+    (A2) Fz_susp_f_corner = Fz_susp_f / 2,  Fz_susp_r_corner = Fz_susp_r / 2
+                      one corner's suspension load (simple and refined): the load one strut,
+                      spring or hub carries
+    (A3) Fz_tire_r_refined = Fz_susp_r(3.11) / 2 + (m_wheel_r + m_strut_r) g
+                      the rear tyre with the refined lumping (the study gives the rear tyre
+                      load only in the simple form, 3.4; rear axle rigid, its hubs load the
+                      tyres); R_w_load_r (refined) = R_w_r - Fz_tire_r_refined / k_z_tire_r
+    (A4) w_f_s = (m_sp w_f + m_lump x_axle_CoG) / m_s
+                      the lumped sprung CoG's distance behind the front axle; (3.10)-(3.11)
+                      are m_s g (w - w_f_s) / w and m_s g w_f_s / w
+
+The refined form conserves weight exactly: ``2 (Fz_tire_f + Fz_tire_r_refined) = m_total g``
+(the simple form omits the axle housing, links and cylinder).
 
 The sprung body's inertia about the combined CoG follows Huygens-Steiner:
 ``I = sum_i [I_i + m_i (|d_i|^2 E - d_i d_i^T)]`` with ``d_i`` the offset of
@@ -61,35 +75,61 @@ def combine(parts: list[tuple[float, np.ndarray, np.ndarray]]) -> tuple[float, n
     return mass, cog, inertia
 
 
+#: keys renamed by the study's nomenclature: old refined key -> its new name (read with a warning)
+_RENAMED = {"Fz_tire_r": "Fz_tire_r_refined"}
+
+
+class Loads(dict):
+    """A dict of named loads [N] and radii [m].  Reading a key that was renamed to the study's
+    nomenclature (the refined ``Fz_tire_r`` -> ``Fz_tire_r_refined``, eq A3) still works, with a
+    :class:`DeprecationWarning`."""
+
+    def __missing__(self, key):
+        new = _RENAMED.get(key)
+        if new is not None and new in self:
+            import warnings
+            warnings.warn(f"equilibrium: the refined {key!r} is now {new!r} (eq A3, ours: the study gives "
+                          f"the rear tyre load only in the simple form, eq 3.4)", DeprecationWarning, stacklevel=2)
+            return self[new]
+        raise KeyError(key)
+
+
 @dataclass(frozen=True)
 class Equilibrium:
-    """Result of :func:`equilibrium`; see the module docstring for the equations."""
+    """Result of :func:`equilibrium`; see the module docstring for the equations and names.
+
+    ``simple``: eqs 3.1-3.6 (+ the per-corner loads A2); ``refined``: eqs 3.10-3.12 (+ A2, A3
+    and the loaded radii); ``lumping``: the masses of eqs 3.7-3.9 (+ A1, A4)."""
 
     inputs: dict[str, float]
     simple: dict[str, float]
     refined: dict[str, float]
-    sprung_mass: float                 # m_s [kg], refined sprung mass
+    sprung_mass: float                 # m_s [kg], refined sprung mass (eq 3.8)
     sprung_cog: np.ndarray             # combined sprung CoG, chassis frame [m]
     sprung_inertia: np.ndarray         # about sprung_cog, chassis axes [kg m^2]
-    unsprung_mass_f: float             # m_us_f [kg] per front corner
+    unsprung_mass_f: float             # m_us_f [kg] per front corner (eq 3.9)
     total_mass: float
     total_cog: np.ndarray
     total_inertia: np.ndarray
     notes: list[str] = field(default_factory=list)
+    lumping: dict[str, float] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready form: ``inputs``, ``equilibrium`` (refined + ``_simple``), CoG and inertias."""
+        """JSON-ready form: ``inputs``, ``equilibrium`` (refined + ``_simple``), ``lumping``, CoG and
+        inertias, ``equations`` (each key's equation number and what it is)."""
         eq = dict(self.refined)
         eq.update({f"{k}_simple": v for k, v in self.simple.items()})
         return {
             "inputs": dict(self.inputs),
             "equilibrium": eq,
+            "lumping": dict(self.lumping),
             "sprung": {"mass": self.sprung_mass, "cog": self.sprung_cog.tolist(),
                        "inertia": self.sprung_inertia.tolist(), "w_f_s": self.refined_w_f_s},
             "unsprung_front": {"mass_per_corner": self.unsprung_mass_f},
             "vehicle": {"mass": self.total_mass, "cog": self.total_cog.tolist(),
                         "inertia": self.total_inertia.tolist(),
                         "front_load_share": 2 * self.refined["Fz_tire_f"] / (self.total_mass * self.inputs["g"])},
+            "equations": dict(EQUATIONS),
             "units": {"mass": "kg", "length": "m", "force": "N", "inertia": "kg*m^2"},
             "notes": list(self.notes),
         }
@@ -97,6 +137,27 @@ class Equilibrium:
     @property
     def refined_w_f_s(self) -> float:
         return float(-self.sprung_cog[0])
+
+
+#: each reported name: (simple-form equation, refined-form equation, what it is); "A*" = ours
+EQUATION_TABLE = {
+    "Fz_susp_f": ("3.1", "3.10", "front axle load on the front suspensions (both sides) [N]"),
+    "Fz_susp_r": ("3.2", "3.11", "rear axle load of the sprung mass (both sides) [N]"),
+    "Fz_tire_f": ("3.3", "3.12", "load of one front tyre [N]"),
+    "Fz_tire_r": ("3.4", None, "load of one rear tyre, simple form [N]"),
+    "Fz_tire_r_refined": (None, "A3", "load of one rear tyre with the refined lumping (ours) [N]"),
+    "R_w_load_f": ("3.5", "3.5 on 3.12", "front tyre loaded radius [m]"),
+    "R_w_load_r": ("3.6", "3.6 on A3", "rear tyre loaded radius [m]"),
+    "Fz_susp_f_corner": ("A2", "A2", "one front corner's suspension load, Fz_susp_f / 2 (ours) [N]"),
+    "Fz_susp_r_corner": ("A2", "A2", "one rear corner's load of the sprung mass, Fz_susp_r / 2 (ours) [N]"),
+}
+#: the same as JSON-ready text: key (refined; ``_simple`` for the simple form) -> "eq N: what"
+EQUATIONS = {}
+for _k, (_s, _r, _what) in EQUATION_TABLE.items():
+    if _r is not None:
+        EQUATIONS[_k] = f"eq {_r}: {_what}"
+    if _s is not None:
+        EQUATIONS[f"{_k}_simple"] = f"eq {_s}: {_what}"
 
 
 def _distance_to_axis(point, a, b) -> float:
@@ -135,42 +196,50 @@ def equilibrium(vehicle: Vehicle) -> Equilibrium:
     inputs = {k: float(m[k]) for k in ("m_sp", "m_wheel_f", "m_wheel_r", "m_strut_f", "m_strut_r", "m_axle",
                                         "m_wishbone_up", "m_wishbone_low", "m_steer_link", "m_steer_cyl",
                                         "perc_sprung")}
-    inputs.update({k: float(geo[k]) for k in ("w", "w_f", "x_axle_cog", "g")})
+    inputs.update({k: float(geo[k]) for k in ("w", "w_f", "g")})
+    inputs["x_axle_CoG"] = -float(geo["x_axle_cog"])     # the study's: behind the front axle line +
     inputs.update({
         "R_w_f": tf.get_si("UNLOADED_RADIUS", required=True), "R_w_r": tr.get_si("UNLOADED_RADIUS", required=True),
         "k_z_tire_f": tf.get_si("VERTICAL_STIFFNESS", required=True),
         "k_z_tire_r": tr.get_si("VERTICAL_STIFFNESS", required=True),
     })
     i = inputs
-    w, w_f, p = i["w"], i["w_f"], i["perc_sprung"]
+    w, w_f, p, x_ax = i["w"], i["w_f"], i["perc_sprung"], i["x_axle_CoG"]
 
-    # simple form, eqs 3.1-3.6
-    s = {}
-    s["Fz_susp_f"] = i["m_sp"] * g * (w - w_f) / (2 * w)
-    s["Fz_susp_r"] = i["m_sp"] * g * w_f / (2 * w)
-    s["Fz_tire_f"] = s["Fz_susp_f"] + (i["m_wheel_f"] + i["m_strut_f"]) * g
-    s["Fz_tire_r"] = s["Fz_susp_r"] + (i["m_wheel_r"] + i["m_strut_r"]) * g
-    s["R_w_load_f"] = i["R_w_f"] - s["Fz_tire_f"] / i["k_z_tire_f"]
-    s["R_w_load_r"] = i["R_w_r"] - s["Fz_tire_r"] / i["k_z_tire_r"]
+    # simple form, eqs 3.1-3.6 (+ A2)
+    s = Loads()
+    s["Fz_susp_f"] = (w - w_f) / w * i["m_sp"] * g                                      # 3.1, axle
+    s["Fz_susp_r"] = w_f / w * i["m_sp"] * g                                            # 3.2, axle
+    s["Fz_tire_f"] = s["Fz_susp_f"] / 2 + (i["m_wheel_f"] + i["m_strut_f"]) * g          # 3.3, one tyre
+    s["Fz_tire_r"] = s["Fz_susp_r"] / 2 + (i["m_wheel_r"] + i["m_strut_r"]) * g          # 3.4, one tyre
+    s["R_w_load_f"] = i["R_w_f"] - s["Fz_tire_f"] / i["k_z_tire_f"]                      # 3.5
+    s["R_w_load_r"] = i["R_w_r"] - s["Fz_tire_r"] / i["k_z_tire_r"]                      # 3.6
+    s["Fz_susp_f_corner"] = s["Fz_susp_f"] / 2                                          # A2
+    s["Fz_susp_r_corner"] = s["Fz_susp_r"] / 2                                          # A2
 
-    # refined two-particle form, eqs 3.7-3.12
+    # refined two-particle form, eqs 3.7-3.12 (+ A1-A4)
     links = i["m_wishbone_up"] + i["m_wishbone_low"] + i["m_steer_link"]
-    m_lump = i["m_axle"] + i["m_steer_cyl"] + 2 * p * links
-    m_s = i["m_sp"] + m_lump
-    w_f_s = (i["m_sp"] * w_f - m_lump * i["x_axle_cog"]) / m_s
-    r = {}
-    r["Fz_susp_f"] = m_s * g * (w - w_f_s) / (2 * w)
-    r["Fz_susp_r"] = m_s * g * w_f_s / (2 * w)
-    m_us_f = i["m_wheel_f"] + i["m_strut_f"] + (1 - p) * links
-    r["Fz_tire_f"] = r["Fz_susp_f"] + m_us_f * g
-    r["Fz_tire_r"] = r["Fz_susp_r"] + (i["m_wheel_r"] + i["m_strut_r"]) * g
-    r["R_w_load_f"] = i["R_w_f"] - r["Fz_tire_f"] / i["k_z_tire_f"]
-    r["R_w_load_r"] = i["R_w_r"] - r["Fz_tire_r"] / i["k_z_tire_r"]
+    m_lump_study = i["m_axle"] + 2 * p * links                                          # 3.7
+    m_lump = m_lump_study + i["m_steer_cyl"]                                            # A1
+    m_s = i["m_sp"] + m_lump                                                            # 3.8
+    m_us_f = i["m_wheel_f"] + i["m_strut_f"] + (1 - p) * links                          # 3.9
+    w_f_s = (i["m_sp"] * w_f + m_lump * x_ax) / m_s                                     # A4
+    r = Loads()
+    r["Fz_susp_f"] = (i["m_sp"] * (w - w_f) + m_lump * (w - x_ax)) * g / w              # 3.10, axle
+    r["Fz_susp_r"] = (i["m_sp"] * w_f + m_lump * x_ax) * g / w                          # 3.11, axle
+    r["Fz_tire_f"] = r["Fz_susp_f"] / 2 + m_us_f * g                                    # 3.12, one tyre
+    r["Fz_tire_r_refined"] = r["Fz_susp_r"] / 2 + (i["m_wheel_r"] + i["m_strut_r"]) * g  # A3, one tyre
+    r["R_w_load_f"] = i["R_w_f"] - r["Fz_tire_f"] / i["k_z_tire_f"]                      # 3.5 on 3.12
+    r["R_w_load_r"] = i["R_w_r"] - r["Fz_tire_r_refined"] / i["k_z_tire_r"]              # 3.6 on A3
+    r["Fz_susp_f_corner"] = r["Fz_susp_f"] / 2                                          # A2
+    r["Fz_susp_r_corner"] = r["Fz_susp_r"] / 2                                          # A2
+    lumping = {"m_lump_study": m_lump_study, "m_steer_cyl": i["m_steer_cyl"], "m_lump": m_lump,
+               "m_s": m_s, "m_us_f": m_us_f, "w_f_s": w_f_s}
 
     b = vehicle.bodies
     axle_cog = b["axle"].cog
     # sprung body: m_sp at its CoG, axle and steering-cylinder rod with their own inertia,
-    # the sprung particles of the links at the axle CoG (eq 3.7)
+    # the sprung particles of the links at the axle CoG (eqs 3.7, A1)
     parts = [(b["sprung"].mass, b["sprung"].cog, b["sprung"].inertia),
              (b["axle"].mass, axle_cog, b["axle"].inertia),
              (b["steer_cyl"].mass, axle_cog, b["steer_cyl"].inertia),
@@ -199,4 +268,4 @@ def equilibrium(vehicle: Vehicle) -> Equilibrium:
                      f"refined loaded radius {r['R_w_load_r']:.4f} m by more than 10 mm")
     return Equilibrium(inputs=inputs, simple=s, refined=r, sprung_mass=ms, sprung_cog=cog_s,
                        sprung_inertia=I_s, unsprung_mass_f=m_us_f, total_mass=mt, total_cog=cog_t,
-                       total_inertia=I_t, notes=notes)
+                       total_inertia=I_t, notes=notes, lumping=lumping)

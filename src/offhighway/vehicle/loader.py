@@ -312,6 +312,18 @@ def vehicle_from_dict(data: dict[str, Any], source: str = "<memory>", base_dir: 
                                 "need travel_min < 0 < travel_max (rebound negative, bump positive)")
 
     stype = fs["type"]
+    version = v["meta"]["schema_version"]
+    if version not in (1, 2):
+        raise InvalidValueError(source, "meta.schema_version", data.get("meta", {}).get("schema_version"),
+                                "this offhighway reads vehicle files of schema version 1 or 2")
+    mount = fs["damper_mount"]
+    if stype == "double_wishbone" and mount is None:
+        mount = "lower_wishbone" if version == 1 else "spindle"
+    elif mount is None:
+        mount = "spindle"
+    elif stype != "double_wishbone" and mount != "spindle":
+        raise InvalidValueError(source, "front_suspension.damper_mount", mount,
+                                f"a {stype} strut's lower point R1 is on the upright: 'spindle' (or leave it out)")
     hp = _read_hardpoints(rd, "front_suspension.hardpoints", fs["hardpoints"], stype)
     if fs["hardpoints_right"] is None:
         hp_r = _mirror(hp)
@@ -328,6 +340,8 @@ def vehicle_from_dict(data: dict[str, Any], source: str = "<memory>", base_dir: 
     spring = _spring(rd, fs["spring"], design_length, data)
     damper = _damper(rd, fs["damper"], data)
     strut = _strut(rd, fs["strut"], float(spring.force(design_length)))
+    from ..suspension.end_stops import end_stops_from
+    stops = end_stops_from(fs["end_stops"], fs["travel_min"], fs["travel_max"], source)
 
     st = v["steering"]
     axis = np.asarray(st["axis"], dtype=float)
@@ -340,7 +354,7 @@ def vehicle_from_dict(data: dict[str, Any], source: str = "<memory>", base_dir: 
         name=v["meta"]["name"], description=v["meta"]["description"], source=source,
         masses=dict(m), geometry=dict(g), bodies=bodies,
         front_suspension=FrontSuspension(stype, hp, hp_r, fs["travel_min"], fs["travel_max"], spring, damper,
-                                         strut),
+                                         strut, stops, mount),
         steering=Steering(st["stroke"], axis / n),
         drive=Drive(**v["drive"]),
         tire_files=dict(v["tires"]),

@@ -80,6 +80,11 @@ class FrontSuspension:
     #: the hydro-pneumatic strut (:class:`offhighway.suspension.hydropneumatic.HydroStrut`), if the
     #: file has ``[front_suspension.strut]``; None: the spring and damper are the strut
     strut: Any = None
+    #: the bump and rebound stops (:class:`offhighway.suspension.end_stops.EndStops`)
+    end_stops: Any = None
+    #: the body the damper's lower point R1 is on (double wishbone: "spindle", "lower_wishbone",
+    #: "upper_wishbone"; the McPherson strut's R1 is on the upright)
+    damper_mount: str = "spindle"
 
 
 @dataclass(frozen=True)

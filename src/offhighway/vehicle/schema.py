@@ -67,7 +67,10 @@ SCHEMA: dict[str, Any] = {
     "meta": {
         "name": Field("string", default="unnamed vehicle", check=None, doc="display name"),
         "description": Field("string", default="", check=None, doc="free text"),
-        "schema_version": Field("number", default=1.0, doc="vehicle-file schema version"),
+        "schema_version": Field("number", default=1.0,
+                                doc="vehicle-file schema version: 1 or 2 (2: a double wishbone's damper "
+                                    "lower point R1 is on the spindle unless damper_mount says otherwise; "
+                                    "1: on the lower wishbone)"),
     },
     "masses": {
         "m_sp": _mass("sprung mass (chassis, engine, cab, transmission) without the front axle housing"),
@@ -79,9 +82,11 @@ SCHEMA: dict[str, Any] = {
         "m_wishbone_up": _mass("one upper wishbone"),
         "m_wishbone_low": _mass("one lower wishbone"),
         "m_steer_link": _mass("one steering link (tie rod)"),
-        "m_steer_cyl": _mass("the moving part (rod) of the steering cylinder"),
+        "m_steer_cyl": _mass("the moving part (rod) of the steering cylinder; the equilibrium lumps it with "
+                             "the axle housing (eq A1, ours: not in the study's eq 3.7)"),
         "perc_sprung": Field("number", default=0.5, check="fraction",
-                             doc="share of wishbone and steering-link mass lumped with the sprung mass"),
+                             doc="share of wishbone and steering-link mass lumped with the sprung mass "
+                                 "(the study's eqs 3.7, 3.9)"),
     },
     "geometry": {
         "w": Field("number", "length", check="positive", doc="wheelbase"),
@@ -89,7 +94,9 @@ SCHEMA: dict[str, Any] = {
                      doc="longitudinal distance from the sprung-mass CoG back to the front axle"),
         "h_cog": Field("number", "length", check="positive", doc="sprung-mass CoG height above ground (design)"),
         "x_axle_cog": Field("number", "length",
-                            doc="x of the front-axle-housing CoG in the chassis frame (ahead of the front axle +)"),
+                            doc="x of the front-axle-housing CoG in the chassis frame (ahead of the front axle +); "
+                                "the study's `x_axle_CoG` (eqs 3.10-3.11, distance behind the front axle line) "
+                                "is `-x_axle_cog`"),
         "z_axle_cog": Field("number", "length", check="positive",
                             doc="height of the front-axle-housing CoG above ground (design)"),
         "track_f": Field("number", "length", check="positive", doc="front track, wheel centre to wheel centre"),
@@ -111,11 +118,29 @@ SCHEMA: dict[str, Any] = {
                       choices=tuple(SUSPENSION_HARDPOINTS), doc="suspension template"),
         "travel_min": Field("number", "length", doc="rebound travel limit of the wheel centre (negative, m)"),
         "travel_max": Field("number", "length", doc="bump travel limit of the wheel centre (positive, m)"),
+        "damper_mount": Field("string", default=None, check=None,
+                              choices=("spindle", "lower_wishbone", "upper_wishbone"),
+                              doc="the body the damper's lower point R1 is on (double wishbone); default "
+                                  "spindle (the study's template) in schema_version 2 files, lower_wishbone "
+                                  "in version 1 files; a McPherson strut's R1 is on the upright"),
         "hardpoints": "HARDPOINTS",
         "hardpoints_right": "HARDPOINTS_OPTIONAL",
         # the hydro-pneumatic strut (SI values), read by offhighway.suspension.hydropneumatic;
         # see docs/hydropneumatic.md
         "strut": "STRUT_OPTIONAL",
+        # the bump and rebound stops at the travel limits (suspension/end_stops.py)
+        "end_stops": {
+            "bump_clearance": Field("number", "length", default=0.0, check="nonnegative",
+                                    doc="wheel travel beyond travel_max at which the bump stop starts to act"),
+            "rebound_clearance": Field("number", "length", default=0.0, check="nonnegative",
+                                       doc="wheel travel beyond travel_min (downwards) at which the rebound stop acts"),
+            "stiffness": Field("number", "force/length", default=1.0e6, check="positive",
+                               doc="stop stiffness at the wheel centre, in wheel travel (elastic buffer)"),
+            "damping": Field("number", "force*time/length", default=5.0e3, check="nonnegative",
+                             doc="stop damping at the wheel centre, in wheel travel (only in contact)"),
+            "damping_ramp": Field("number", "length", default=0.005, check="positive",
+                                  doc="penetration over which the stop's damping fades in (no force jump)"),
+        },
         "spring": {
             "type": Field("string", default="linear", check=None, choices=("linear", "table"),
                           doc="linear: rate + force_at_design; table: length -> force"),

@@ -83,7 +83,7 @@ def vehicle_contact_layers(vehicle, grid: RoadGrid, eq=None) -> np.ndarray:
         from ..vehicle.equilibrium import equilibrium
         eq = equilibrium(vehicle)
     loads = eq.refined
-    return contact_layers(grid, vehicle.tire("front"), vehicle.tire("rear"), loads["Fz_tire_f"], loads["Fz_tire_r"])
+    return contact_layers(grid, vehicle.tire("front"), vehicle.tire("rear"), loads["Fz_tire_f"], loads["Fz_tire_r_refined"])
 
 
 @njit(cache=True)

@@ -1,0 +1,63 @@
+"""The front corner's unsprung inertia seen by the wheel travel: the links' kinetic energy mapped
+onto the travel.
+
+The real-time model carries each front corner as one particle at the wheel centre moving on the
+K&C path ``e = d(wheel centre)/ds`` (kinetic energy ``m_us e.e s'^2 / 2``).  The static lumping
+(the study's eqs 3.7-3.9) splits each link's mass with ``perc_sprung``, which places the static
+loads right but is not the links' inertia: a wishbone turning about its chassis pivots moves its
+own CoG by only a fraction of the travel.  Here every moving body of the corner (the template's
+:meth:`~offhighway.suspension.templates.SuspensionTemplate.body_frames`) contributes
+
+    m_b |dP_cg/ds|^2 + w_b . I_b w_b,      w_b = the body's rotation per unit travel
+
+at the design position (the wheel without its spin inertia: the spin is its own state), and the
+inertial unsprung mass is the sum divided by ``e.e``: the particle with it has the linkage's
+kinetic energy at every travel rate.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..suspension.templates import template_for
+from .solver import solve
+
+#: finite-difference step in travel [m]
+H = 1e-5
+
+
+def _rotation_rate(Rp, Rm, R, h):
+    """The angular velocity vector per unit travel from R(s +- h)."""
+    W = (Rp - Rm) / (2.0 * h) @ R.T
+    return 0.5 * np.array([W[2, 1] - W[1, 2], W[0, 2] - W[2, 0], W[1, 0] - W[0, 1]])
+
+
+def inertial_unsprung_mass(vehicle, side: str = "left", travel: float = 0.0) -> dict:
+    """``{"mass": m_us_dyn [kg], "bodies": {name: kg}, "path": e.e}`` of ``vehicle``'s front
+    corner on ``side`` at ``travel`` [m] (rack centred): each body's share of the kinetic energy
+    per unit travel rate, in kg of the wheel-centre particle (see the module docstring)."""
+    tpl = template_for(vehicle, side)
+    s = np.array([travel - H, travel, travel + H])
+    rack = np.zeros(3)
+    sol = solve(tpl, s, rack, source=vehicle.source, field="front_suspension.hardpoints")
+    frames = tpl.body_frames(sol.q, rack)
+    mirror = np.diag([1.0, -1.0, 1.0]) if side == "right" else np.eye(3)
+    R_up, xD = tpl.upright(sol.q)
+    A = tpl.point(R_up, xD, "A")
+    e = (A[2] - A[0]) / (2.0 * H)
+    ee = float(e @ e)
+    shares = {}
+    for name, (R, origin, ref0) in frames.items():
+        body = vehicle.bodies[name]
+        cog = mirror @ np.asarray(body.cog, dtype=float)
+        inertia = mirror @ np.asarray(body.inertia, dtype=float) @ mirror
+        P = origin + np.einsum("nij,j->ni", R, cog - ref0)
+        v = (P[2] - P[0]) / (2.0 * H)
+        w = _rotation_rate(R[2], R[0], R[1], H)
+        I = R[1] @ inertia @ R[1].T
+        if name == "wheel_f":
+            # the spin is the wheel's own state: its rotation about the spin axis is not the upright's
+            a = tpl.point(R_up, xD, "A")[1] - tpl.point(R_up, xD, "W")[1]
+            a = a / np.linalg.norm(a)
+            w = w - (w @ a) * a
+        shares[name] = float(body.mass * (v @ v) + w @ I @ w) / ee
+    return {"mass": float(sum(shares.values())), "bodies": shares, "path": ee}
