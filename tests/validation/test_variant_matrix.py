@@ -1,7 +1,7 @@
 """The validation matrix: the real-time model against the multibody model on variants of the
 bundled tractor -- lighter, front ballast, rear implement, softer and stiffer spring and damper,
-the McPherson and the hydro-pneumatic builds -- on the bump and the moose (their quick, 5 s
-versions here; the full-length figures are in docs/validation.md).  Each variant must
+the McPherson and the hydro-pneumatic builds -- on the bump (5 s, the bump is inside them) and
+the moose (figures of the full-length runs in docs/validation.md).  Each variant must
 pass the 5 % gate on every compared channel and start at rest (the first tenth of a second's
 chassis vertical acceleration below 0.05 m/s^2: the real-time model starts in its own static
 equilibrium whatever the design position).  Figures: docs/validation.md."""
@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import offhighway as oh
+from offhighway.maneuvers.standard import standard
 from offhighway.realtime.batch import vary_vehicle
 from offhighway.validation.run import validate
 
@@ -54,7 +55,10 @@ def variant(name):
 @pytest.mark.parametrize("name", VARIANTS)
 def test_each_variant_passes_bump_and_moose_and_starts_at_rest(name):
     veh = variant(name)
-    val = validate(veh, "bump,moose", None, quick=True, kc=False, stability=False, progress=False, write=False)
+    # the bump in its quick form (the bump itself is inside the first 5 s), the moose at full
+    # length (its quick 5 s are the straight approach, too little motion to judge)
+    mans = [standard("bump", veh, duration=5.0), standard("moose", veh)]
+    val = validate(veh, mans, None, kc=False, stability=False, progress=False, write=False)
     for man, m in val.summary["maneuvers"].items():
         assert m["status"] == "ok", (name, man, m.get("errors"))
         assert not m["failed_channels"], (name, man, {c: m["channels"][c]["nrmse_pct"] for c in m["failed_channels"]})

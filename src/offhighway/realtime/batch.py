@@ -18,15 +18,14 @@ import numpy as np
 from .._numba import njit, prange
 from ..errors import InvalidValueError, SimulationError
 from ..tire.coefficients import INDEX as TYRE_INDEX
-from ..vehicle.loader import vehicle_from_dict
 from ..channels import has_strut
+from ..vehicle.loader import vehicle_from_dict
 from .layout import P_TY_N, P_TY_OFF
 from .outputs import N_OUT
 from .params import build
 from .run import DEFAULT_METHOD, DEFAULT_STEP, RealtimeRun, prepare, result_from
 from .stepper import (STATUS_DIVERGED, STATUS_OFF_ROAD, STATUS_OFF_TABLES, STATUS_OK, STATUS_OSCILLATING, integrate,
-                      new_guard, new_work,
-                      outputs_at)
+                      new_guard, new_work, outputs_at)
 
 _WHEELS = {"front": (0, 1), "rear": (2, 3)}
 

@@ -55,11 +55,11 @@ from ..wheel.torques import spin_torque
 from ..wheel.tire_on_road import tire_on_grid
 from .layout import (N_STATES, P_BRAKE_EPS, P_BRAKE_SHARE, P_COMBINED, P_D0, P_DMP_N, P_DMP_OFF, P_DRIVE_SHARE, P_G,
                      P_IC, P_IW, P_KC_DR, P_KC_DT, P_KC_NR, P_KC_NT, P_KC_OFF, P_KC_R0, P_KC_T0, P_MC, P_M_US,
-                     P_LOAD_PT, P_M_US_DYN, P_Q_LEVEL, P_REF, P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF, P_SEAT, P_SPR_N, P_SPR_OFF,
-                     P_STOP_OFF, P_STRUT_L0, P_STRUT_N, P_STRUT_OFF, P_STRUT_ON, P_TX, P_TY_N, P_TY_OFF, P_U_BRAKE, P_U_DRIVE,
-                     P_U_LOAD, P_U_POST, P_U_POSTV, P_U_RACK, P_U_RACK_RATE, P_VT_OFF, N_KC_Q, Q_CAMBER, Q_CASTER,
-                     Q_DLEN, Q_DRATE, Q_TOE, Q_WCDX, Q_WCDY, X_ALP, X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_STRUT,
-                     X_VEL, X_W, n_states)
+                     P_LOAD_PT, P_M_US_DYN, P_Q_LEVEL, P_REF, P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF, P_SEAT, P_SPR_N,
+                     P_SPR_OFF, P_STOP_OFF, P_STRUT_L0, P_STRUT_N, P_STRUT_OFF, P_STRUT_ON, P_TX, P_TY_N, P_TY_OFF,
+                     P_U_BRAKE, P_U_DRIVE, P_U_LOAD, P_U_POST, P_U_POSTV, P_U_RACK, P_U_RACK_RATE, P_VT_OFF, N_KC_Q,
+                     Q_CAMBER, Q_CASTER, Q_DLEN, Q_DRATE, Q_TOE, Q_WCDX, Q_WCDY, X_ALP, X_ANG, X_KAP, X_OMG, X_POS,
+                     X_S, X_SD, X_STRUT, X_VEL, X_W, n_states)
 from .outputs import O_DRIVER, O_STRUTS, O_SUSPENSIONS, O_TYRES, O_WHEELS
 
 

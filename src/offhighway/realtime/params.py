@@ -23,9 +23,9 @@ from ..wheel.torques import BRAKE_EPS, wheel_shares
 from ..wheel.tire_on_road import VERTICAL_TABLE, pack_tire, vehicle_contact_layers
 from .layout import (KC_QUANTITIES, N_SCALARS, P_BRAKE_EPS, P_BRAKE_SHARE, P_COMBINED, P_D0, P_DMP_N, P_DMP_OFF,
                      P_DRIVE_SHARE, P_FRONT_AXLE, P_G, P_IC, P_IW, P_KC_DR, P_KC_DT, P_KC_NR, P_KC_NT, P_KC_OFF,
-                     P_KC_R0, P_KC_T0, P_LV_OFF, P_MC, P_M_US, P_M_US_DYN, P_REF, P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF, P_SEAT,
-                     P_SPR_N, P_SPR_OFF, P_STOP_OFF, P_STRUT_L0, P_STRUT_N, P_STRUT_OFF, P_STRUT_ON, P_TX, P_TY_N, P_TY_OFF,
-                     P_VT_OFF)
+                     P_KC_R0, P_KC_T0, P_LV_OFF, P_MC, P_M_US, P_M_US_DYN, P_REF, P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF,
+                     P_SEAT, P_SPR_N, P_SPR_OFF, P_STOP_OFF, P_STRUT_L0, P_STRUT_N, P_STRUT_OFF, P_STRUT_ON, P_TX,
+                     P_TY_N, P_TY_OFF, P_VT_OFF)
 
 #: default K&C grid: travel margin beyond the end stops [m] (a stop's buffer is compressed by
 #: about 30 mm under 30 kN at the default 1 MN/m) and point counts

@@ -37,8 +37,7 @@ from .model import evaluate, rhs, rotation
 from .outputs import COLUMN, N_OUT, TYRE_FZ
 from .params import build
 from .stepper import (STATUS_DIVERGED, STATUS_OFF_ROAD, STATUS_OFF_TABLES, STATUS_OK, STATUS_OSCILLATING, advance,
-                      integrate,
-                      new_guard, new_work, outputs_at, set_inputs, violations)
+                      integrate, new_guard, new_work, outputs_at, set_inputs, violations)
 
 #: default output sample period [s] (a multiple of the step; the step itself when coarser)
 OUTPUT_PERIOD = 2e-3
@@ -63,8 +62,8 @@ def static_state(setup, x_start: float, y_start: float, yaw: float) -> np.ndarra
     c, s = math.cos(yaw), math.sin(yaw)
     cog = setup.chassis_cog
     x[X_POS] = x_start + c * cog[0] - s * cog[1]
-    x[X_POS + 2] = cog[2]
     x[X_POS + 1] = y_start + s * cog[0] + c * cog[1]
+    x[X_POS + 2] = cog[2]
     x[X_ANG + 2] = yaw
     out = np.zeros(N_OUT)
     aux = np.zeros(8)
@@ -91,7 +90,6 @@ def static_state(setup, x_start: float, y_start: float, yaw: float) -> np.ndarra
             xx[idx_s] = np.concatenate([q[:5], q[5:] * area])
             d, _st = evaluate(0.0, xx, p, out, True, aux)
             return np.concatenate([d[acc], out[lengths] - l0])
-
 
     q0 = x[idx] if strut is None else np.concatenate([x[idx], np.zeros(2)])
     sol = optimize.root(residual, q0, method="hybr", options={"xtol": 1e-12})

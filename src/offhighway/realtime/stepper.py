@@ -25,9 +25,10 @@ from ..maneuvers.schedule import posts_into, rack_hold
 from ..suspension.hydropneumatic import levelling_step
 from .integrators import (KIND_EXPLICIT, MAX_STAGES, TAB_A_INV_DEN, TAB_A_NUM, TAB_B_INV_DEN, TAB_B_NUM, TAB_C,
                           TAB_KIND, TAB_STAGES)
-from .layout import (N_STATES, P_FRONT_AXLE, P_KC_DT, P_KC_EXTRAP, P_KC_NT, P_KC_T0, P_LV_MEM, P_LV_OFF, P_Q_LEVEL, P_REF, P_STRUT_ON, P_U_BRAKE, P_U_DRIVE,
-                     P_U_LOAD, P_U_POST, P_U_POSTV, P_U_RACK, P_U_RACK_CMD, P_U_RACK_PREV, P_U_RACK_RATE, P_U_RACK_T0,
-                     X_ALP, X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_STRUT, X_VEL, X_W)
+from .layout import (N_STATES, P_FRONT_AXLE, P_KC_DT, P_KC_EXTRAP, P_KC_NT, P_KC_T0, P_LV_MEM, P_LV_OFF, P_Q_LEVEL,
+                     P_REF, P_STRUT_ON, P_U_BRAKE, P_U_DRIVE, P_U_LOAD, P_U_POST, P_U_POSTV, P_U_RACK, P_U_RACK_CMD,
+                     P_U_RACK_PREV, P_U_RACK_RATE, P_U_RACK_T0, X_ALP, X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_STRUT,
+                     X_VEL, X_W)
 from .model import N_WS, evaluate_into, position_rates, rotation, strut_compressions
 
 STATUS_OK, STATUS_OFF_ROAD, STATUS_DIVERGED, STATUS_OSCILLATING, STATUS_OFF_TABLES = 0, 1, 2, 3, 4
