@@ -53,7 +53,7 @@ from ..suspension.end_stops import end_stop_force
 from ..suspension.hydropneumatic import N_OUT as N_STRUT_OUT, strut_eval
 from ..wheel.torques import spin_torque
 from ..wheel.tire_on_road import tire_on_grid
-from .layout import (N_STATES, P_BRAKE_EPS, P_BRAKE_SHARE, P_COMBINED, P_D0, P_DMP_N, P_DMP_OFF, P_DRIVE_SHARE, P_G,
+from .layout import (P_BRAKE_EPS, P_BRAKE_SHARE, P_COMBINED, P_D0, P_DMP_N, P_DMP_OFF, P_DRIVE_SHARE, P_G,
                      P_IC, P_IW, P_KC_DR, P_KC_DT, P_KC_NR, P_KC_NT, P_KC_OFF, P_KC_R0, P_KC_T0, P_MC, P_M_US,
                      P_LOAD_PT, P_M_US_DYN, P_Q_LEVEL, P_REF, P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF, P_SEAT, P_SPR_N,
                      P_SPR_OFF, P_STOP_OFF, P_STRUT_L0, P_STRUT_N, P_STRUT_OFF, P_STRUT_ON, P_TX, P_TY_N, P_TY_OFF,

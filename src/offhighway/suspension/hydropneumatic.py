@@ -518,9 +518,8 @@ def strut_step(sp, x, v, state0, dstate0, q_level, h, state1, dstate1, out):
     n = state0.shape[0]
     for j in range(n):
         state1[j] = state0[j] + h * dstate0[j]
-    force = 0.0
     for _ in range(50):
-        force = strut_eval(sp, x, v, state1, q_level, dstate1, out)
+        strut_eval(sp, x, v, state1, q_level, dstate1, out)
         change = 0.0
         for j in range(n):
             nxt = state0[j] + 0.5 * h * (dstate0[j] + dstate1[j])
