@@ -74,12 +74,12 @@ def test_just_above_raises_step_diverged(straight):
 
 
 def test_well_above_raises_step_diverged(straight):
-    """Further above the limit the slip oscillates at the step rate: the stepper raises, naming the
-    state of the mode the analysis predicted.  The saturated oscillation is irregular (the
-    detector needs 20 alternations in a row), so the run is long enough for it to show."""
+    """Well above the limit (1.9x) the tyre's slip/spin mode grows: the stepper raises, naming the
+    state of the mode the analysis predicted.  (Between 1.1x and ~1.7x the tyre's saturation
+    holds the mode in an irregular bounded oscillation, which the tractor survives for seconds.)"""
     veh, man, _lins, lim = straight
     with pytest.raises(StepDivergedError) as info:
-        oh.simulate(veh, man, method="rk4", step=1.6 * lim["rk4"].h, duration=10.0)
+        oh.simulate(veh, man, method="rk4", step=1.9 * lim["rk4"].h)
     assert "tyre longitudinal relaxation" in info.value.state
     # the mode either oscillates at the step rate held by the tyre's saturation, or grows past
     # the state bounds: either way the error names the time, the step and the state

@@ -107,7 +107,7 @@ def test_path_follower_lane_change_on_kinematic_bicycle(veh):
             for lane in man.lanes:
                 if lane.width is not None and lane.x_start <= xa <= lane.x_end:
                     err.append(abs(ya - lane.center) - (lane.width - veh.geometry["overall_width"]) / 2)
-    # the vehicle body (width w) stays inside the cone lanes (allow 0.2 m cone strike margin)
+    # the vehicle body (width w) stays inside the cone lanes (allow a 0.1 m cone strike margin)
     assert max(err) < 0.1   # both axles (body width w) inside the cone lanes within 0.1 m
 
 

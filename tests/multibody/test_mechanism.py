@@ -62,7 +62,8 @@ def test_static_equilibrium_tyre_loads(veh):
 
 
 def test_kc_bench_matches_the_kinematics_solver(veh):
-    """Upright points and rotation from the Exudyn bench vs the analytic solver: << 0.1 mm, 0.01 deg."""
+    """Upright points and rotation from the Exudyn bench vs the analytic solver: < 0.1 um and
+    1e-5 deg (a thousandth of the 0.1 mm, 0.01 deg of the K&C cross-check), damper length < 1e-7 m."""
     from offhighway.suspension.geometry import rodrigues
     from offhighway.kinematics.solver import solve
     from offhighway.suspension import template_for

@@ -30,7 +30,7 @@ def test_settled_state_reproduces_equilibrium_relations(tractor, bump_setup):
     assert fz.sum() == pytest.approx(tractor.total_mass * tractor.geometry["g"], rel=1e-6)
     # symmetric vehicle at rest: no roll, equal travels; the design position is the static one (~1 mm)
     assert abs(x[X_ANG]) < 1e-9 and x[X_S] == pytest.approx(x[X_S + 1], abs=1e-9)
-    assert abs(x[X_S]) < 2e-3
+    assert abs(x[X_S]) < 1e-3
     # the accelerations vanish
     assert np.max(np.abs(d[6:16])) < 1e-6
 

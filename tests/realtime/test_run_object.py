@@ -64,15 +64,15 @@ def test_set_state_moves_the_run_and_rejects_bad_states(tractor):
         run.set_state(bad)
 
 
-def test_paced_run_has_the_oscillation_guard(tractor):
-    """The guard lives in the step: a paced run too large a step for the tyre's slip/spin mode
-    stops as the offline run does, naming the same state."""
+def test_paced_run_has_the_divergence_guard(tractor):
+    """The guards live in the step: a paced run with too large a step for the tyre's slip/spin
+    mode stops as the offline run does, naming the same state at the same time."""
     man = oh.maneuvers.standard("step-steer", tractor, amplitude=0.0, duration=3.0)
     with pytest.raises(StepDivergedError) as offline:
-        simulate_rt(tractor, man, method="rk4", step=0.07)
+        simulate_rt(tractor, man, method="rk4", step=0.09)
     with pytest.raises(StepDivergedError) as paced:
-        run_paced(tractor, man, method="rk4", step=0.07, speedup=1e4)
-    assert "oscillates at the step rate" in str(paced.value)
+        run_paced(tractor, man, method="rk4", step=0.09, speedup=1e4)
+    assert "tyre longitudinal relaxation" in paced.value.state
     assert paced.value.state == offline.value.state
     assert paced.value.time == pytest.approx(offline.value.time)
 

@@ -94,8 +94,8 @@ def _loop_work(r):
 def test_lossless_adiabatic_cycle_returns_the_work():
     """No friction, adiabatic gas (tau >> period), orifices so large that the flow stays laminar:
     the work done on the strut over a cycle is only the laminar orifices' dissipation,
-    pi c omega A^2 with c = sum A_i^2 sqrt(dp_t) / (C_d A_orifice sqrt(2/rho)) -- a thousandth of a
-    percent of the loop's energy scale -- and with the real orifices it is orders larger."""
+    pi c omega A^2 with c = sum A_i^2 sqrt(dp_t) / (C_d A_orifice sqrt(2/rho)) -- under a thousandth of a
+    percent (8e-6) of the loop's energy scale -- and with the real orifices it is orders larger."""
     s = _lossless(thermal_time_constant=1e6)
     amp, f = 0.03, 1.5
     r = sine_test(s, amp, [f], cycles=3, steps_per_cycle=2000)[0]
@@ -104,7 +104,7 @@ def test_lossless_adiabatic_cycle_returns_the_work():
     c_lam = (s.piston_area ** 2 + s.annulus_area ** 2) * math.sqrt(s.transition_pressure) / k
     expected = math.pi * c_lam * 2 * math.pi * f * amp ** 2
     assert work == pytest.approx(expected, rel=0.05)
-    assert work < 1e-4 * np.ptp(r.loop_force) * np.ptp(r.loop_x)
+    assert work < 1e-5 * np.ptp(r.loop_force) * np.ptp(r.loop_x)
     r_d = sine_test(_strut(thermal_time_constant=1e6), amp, [f], cycles=3, steps_per_cycle=2000)[0]
     assert _loop_work(r_d) > 1e3 * work
 

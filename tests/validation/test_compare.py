@@ -116,7 +116,7 @@ start-up transient at the ends is a few 1e-3 of the amplitude within 0.2 s.)"""
     t = np.arange(0.0, 4.0 + 1e-12, 0.01)
     low = np.sin(2 * np.pi * 12.0 * ts)
     err = np.abs(C.resample(ts, low, t) - np.sin(2 * np.pi * 12.0 * t))
-    assert err[20:-20].max() < 1e-5 and err.max() < 5e-3          # inside; the ends' transients
+    assert err[20:-20].max() < 1e-6 and err.max() < 5e-3          # inside; the ends' transients
     high = np.sin(2 * np.pi * 130.0 * ts)
     aliased = np.interp(t, ts, high)
     assert np.sqrt(np.mean(aliased ** 2)) > 0.5                   # without the filter: a 30 Hz ghost

@@ -41,8 +41,9 @@ def test_both_models_agree_with_the_strut_on_the_post_test_and_the_load_step(str
         assert fl["peak_compression_on_m"] > lv[model]["dead_band_m"]
         assert fl["recovery_on_s"] is not None and fl["recovery_off_s"] is not None
         assert abs(fl["final_compression_m"]) < lv[model]["dead_band_m"]
-    # the two models level out within a few controller samples of each other
-    assert lv["rt"]["fl"]["recovery_on_s"] == pytest.approx(lv["mb"]["fl"]["recovery_on_s"], abs=0.2)
+    # the two models level out within a few controller samples of each other (5 samples of the
+    # 10 ms driver period; 28 ms apart here)
+    assert lv["rt"]["fl"]["recovery_on_s"] == pytest.approx(lv["mb"]["fl"]["recovery_on_s"], abs=0.05)
     assert s["maneuvers"]["comfort-bench"]["passed"] and s["maneuvers"]["load-step"]["passed"]
 
 

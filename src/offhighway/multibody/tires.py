@@ -49,8 +49,8 @@ from ..road.grid import grid_height_normal_s
 from ..tire import mf52_eval
 from ..tire.kernel import relaxation_lengths
 from ..wheel.geometry import radial_contact_s
-from ..wheel.tire_on_road import (R_DALPHA, R_DKAPPA, R_F_X, R_GAMMA, R_OK, R_R_EFF, R_RATE_ALPHA, R_RATE_KAPPA,
-                                  R_WFX, R_WFZ, pack_tire, tire_on_grid)
+from ..wheel.tire_on_road import (R_ALPHA, R_DALPHA, R_DKAPPA, R_F_X, R_GAMMA, R_KAPPA, R_OK, R_R_EFF, R_RATE_ALPHA,
+                                  R_RATE_KAPPA, R_WFX, R_WFZ, pack_tire, tire_on_grid)
 from .euler_parameters import angular_velocity, g_matrix, rotation_entries
 
 #: per-wheel output columns of :func:`tires_eval`
@@ -60,13 +60,16 @@ OUT_NAMES = ("f_x", "f_y", "f_z", "m_x", "m_y", "m_z",          # 0-5 tyre wrenc
              "kappa", "alpha", "u_kappa", "u_alpha", "rate_kappa", "rate_alpha",   # 17-22 slip states
              "gamma", "r_eff", "ok", "c_x", "c_y", "c_z",          # 23-28
              "sigma_kappa", "sigma_alpha", "w1_kappa", "w1_alpha",  # 29-32 Jacobian helpers
-             "k_kappa", "k_alpha")                                 # 33-34 tangent slip stiffnesses
+             "k_kappa", "k_alpha",                                 # 33-34 tangent slip stiffnesses
+             "defl_x", "defl_y")                                   # 35-36 carcass deflections (the states) [m]
 N_OUT = len(OUT_NAMES)
 COL = {n: i for i, n in enumerate(OUT_NAMES)}
 
 #: the columns the compiled kernels write, by name (integer constants: numba folds them)
 C_ALPHA = COL['alpha']
 C_C_X = COL['c_x']
+C_DEFL_X = COL['defl_x']
+C_DEFL_Y = COL['defl_y']
 C_C_Y = COL['c_y']
 C_C_Z = COL['c_z']
 C_F_X = COL['f_x']
@@ -145,7 +148,8 @@ def tires_eval(q, qt, widx, cidx, loc, ax0, tp, vt, extra, rhead, rz, post, vpos
     ``tp``, ``vt``, ``extra``: packed tyres (rows, :func:`offhighway.wheel.tire_on_road.pack_tire`);
     ``rhead``, ``rz``: the road grid and its (front, rear) height layers; ``post``, ``vpost`` (4,):
     post lift [m] and its rate [m/s];
-    ``st0`` (4, 6): start-of-step (kappa', alpha', u_kappa, u_alpha, rate_kappa, rate_alpha);
+    ``st0`` (4, 6): start-of-step (carcass deflections u, v [m], their inputs -Vsx, Vcy [m/s] and
+    decay rates |Vx|/sigma [1/s]);
     ``h`` step [s]; ``mode`` :data:`MODE_DYNAMIC` (relaxation over the step, MF forces) or
     :data:`MODE_VERTICAL` (vertical force only: static solve, conservative tyre);
     ``stiff``: also fill the tangent slip stiffnesses (columns k_kappa, k_alpha).
@@ -170,7 +174,7 @@ def tires_eval(q, qt, widx, cidx, loc, ax0, tp, vt, extra, rhead, rz, post, vpos
             o[C_F_X], o[C_F_Y], o[C_F_Z] = f0, f1, f2
             o[C_M_X], o[C_M_Y], o[C_M_Z] = py * f2 - pz * f1, pz * f0 - px * f2, px * f1 - py * f0
             o[C_WFX], o[C_WFY], o[C_WFZ], o[C_WMX], o[C_WMY], o[C_WMZ] = 0.0, 0.0, fz, 0.0, 0.0, 0.0
-            o[C_KAPPA], o[C_ALPHA] = 0.0, 0.0
+            o[C_KAPPA], o[C_ALPHA], o[C_DEFL_X], o[C_DEFL_Y] = 0.0, 0.0, 0.0, 0.0
             o[C_U_KAPPA], o[C_U_ALPHA] = r[R_DKAPPA], r[R_DALPHA]
             o[C_RATE_KAPPA], o[C_RATE_ALPHA] = r[R_RATE_KAPPA], r[R_RATE_ALPHA]
             o[C_GAMMA], o[C_R_EFF], o[C_OK] = r[R_GAMMA], r[R_R_EFF], r[R_OK]
@@ -199,17 +203,19 @@ def tires_eval(q, qt, widx, cidx, loc, ax0, tp, vt, extra, rhead, rz, post, vpos
         for c in range(6):
             o[C_WFX + c] = r[R_WFX + c]
         fz = r[R_WFZ]
-        o[C_KAPPA], o[C_ALPHA], o[C_U_KAPPA], o[C_U_ALPHA], o[C_RATE_KAPPA], o[C_RATE_ALPHA] = kap, alp, uk, ua, lk, la
+        o[C_DEFL_X], o[C_DEFL_Y], o[C_U_KAPPA], o[C_U_ALPHA], o[C_RATE_KAPPA], o[C_RATE_ALPHA] = kap, alp, uk, ua, lk, la
+        o[C_KAPPA], o[C_ALPHA] = r[R_KAPPA], r[R_ALPHA]          # the transient slips, from the deflections
         o[C_GAMMA], o[C_R_EFF], o[C_OK] = r[R_GAMMA], r[R_R_EFF], r[R_OK]
         sk, sa = relaxation_lengths(tp[i], fz, r[R_GAMMA])
         o[C_SIGMA_KAPPA], o[C_SIGMA_ALPHA], o[C_W1_KAPPA], o[C_W1_ALPHA] = sk, sa, w1k, w1a
         if stiff:
             dk, da = 1e-4, 1e-4
             vref = max(abs(vx), 1.0)
-            fxp, _a, _b, _c, _d = mf52_eval(tp[i], fz, kap + dk, alp, r[R_GAMMA], vref, mu, combined)
-            fxm, _a, _b, _c, _d = mf52_eval(tp[i], fz, kap - dk, alp, r[R_GAMMA], vref, mu, combined)
-            _a, fyp, _b, _c, _d = mf52_eval(tp[i], fz, kap, alp + da, r[R_GAMMA], vref, mu, combined)
-            _a, fym, _b, _c, _d = mf52_eval(tp[i], fz, kap, alp - da, r[R_GAMMA], vref, mu, combined)
+            kt, at = r[R_KAPPA], r[R_ALPHA]
+            fxp, _a, _b, _c, _d = mf52_eval(tp[i], fz, kt + dk, at, r[R_GAMMA], vref, mu, combined)
+            fxm, _a, _b, _c, _d = mf52_eval(tp[i], fz, kt - dk, at, r[R_GAMMA], vref, mu, combined)
+            _a, fyp, _b, _c, _d = mf52_eval(tp[i], fz, kt, at + da, r[R_GAMMA], vref, mu, combined)
+            _a, fym, _b, _c, _d = mf52_eval(tp[i], fz, kt, at - da, r[R_GAMMA], vref, mu, combined)
             o[C_K_KAPPA] = (fxp - fxm) / (2 * dk)
             o[C_K_ALPHA] = (fyp - fym) / (2 * da)
         if r[R_OK] == 0.0:

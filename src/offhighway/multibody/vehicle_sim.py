@@ -225,8 +225,8 @@ class VehicleSimulation:
         self.evaluate(sd.GetODE2Coordinates() + self.qref, sd.GetODE2Coordinates_t(), out)
         # an unloaded (airborne) tyre's transient slips decay to zero inside tire_on_grid (shared
         # with the real-time model), so a wheel lands undeflected
-        self.st0[:, 0] = out[:, COL["kappa"]]
-        self.st0[:, 1] = out[:, COL["alpha"]]
+        self.st0[:, 0] = out[:, COL["defl_x"]]
+        self.st0[:, 1] = out[:, COL["defl_y"]]
         self.st0[:, 2] = out[:, COL["u_kappa"]]
         self.st0[:, 3] = out[:, COL["u_alpha"]]
         self.st0[:, 4] = out[:, COL["rate_kappa"]]

@@ -10,8 +10,8 @@ State vector ``x`` (28 entries, SI):
 12-13  front-left / front-right wheel travel s (chassis z, bump +) [m]
 14-15  their rates [m/s]
 16-19  wheel spin rates fl, fr, rl, rr, absolute, about the spin axes (forward rolling +) [rad/s]
-20-23  tyre longitudinal transient slips kappa' fl..rr [-]
-24-27  tyre lateral transient slips alpha' fl..rr [-]
+20-23  tyre longitudinal carcass deflections u fl..rr [m] (transient slip kappa' = u / sigma_kappa)
+24-27  tyre lateral carcass deflections v fl..rr [m] (transient slip alpha' = v / sigma_alpha)
 28-33  only with hydro-pneumatic front struts: per strut fl, fr the piston-side and
        annulus-side gas temperatures [K] and the oil volume the levelling has added [m^3]
 ====== ===================================================================

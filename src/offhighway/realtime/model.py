@@ -308,7 +308,7 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
         vt = p[vo:vo + vt_len]
         extra = p[P_TX + 8 * i:P_TX + 8 * i + 8]
         (fwx, fwy, fwz, mwx, mwy, mwz, dk, da, lk, la, fx, fy, fz, mx, my, mz, gamma, re,
-         ok) = tire_on_grid(tp, vt, extra, rhead, rz_axles[i // 2], p[P_U_POST + i], cx, cy, cz, vx, vy,
+         ok, kap_t, alp_t) = tire_on_grid(tp, vt, extra, rhead, rz_axles[i // 2], p[P_U_POST + i], cx, cy, cz, vx, vy,
                             vz - p[P_U_POSTV + i], sx, sy, sz, omega, x[X_KAP + i], x[X_ALP + i], road_mu,
                             p[P_COMBINED])
         if ok == 0.0:
@@ -344,8 +344,8 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
             tyo[i, 3] = mx
             tyo[i, 4] = my
             tyo[i, 5] = mz
-            tyo[i, 6] = x[X_KAP + i]
-            tyo[i, 7] = x[X_ALP + i]
+            tyo[i, 6] = kap_t                # the transient slips, from the carcass deflections
+            tyo[i, 7] = alp_t
             tyo[i, 8] = gamma
             wcp[i, 0] = cx
             wcp[i, 1] = cy

@@ -303,3 +303,19 @@ def relaxation_rhs_rates(p, kappa_p, alpha_p, vx, vsx, vcy, fz, gamma):
     sk, sa = relaxation_lengths(p, fz, gamma)
     avx = abs(vx)
     return (-vsx - avx * kappa_p) / sk, (vcy - avx * alpha_p) / sa, avx / sk, avx / sa
+
+
+@njit(cache=True)
+def deflection_rhs_rates(p, u, v, vx, vsx, vcy, fz, gamma):
+    """The contact patch's carcass deflections as the transient states: ``u`` [m] longitudinal,
+    ``v`` [m] lateral, ``du/dt = -Vsx - |Vx| u / sigma_kappa``, ``dv/dt = Vcy - |Vx| v /
+    sigma_alpha``; the transient slips are ``kappa' = u / sigma_kappa``, ``alpha' = v /
+    sigma_alpha``.  Unlike slips as states (:func:`relaxation_rhs_rates`), a relaxation length
+    that changes with the load changes the slip, not the deflection: a load swing cannot pump the
+    state through d(sigma)/dt.  Returns ``(du/dt, dv/dt, |Vx|/sigma_kappa, |Vx|/sigma_alpha,
+    kappa', alpha', sigma_kappa, sigma_alpha)``."""
+    sk, sa = relaxation_lengths(p, fz, gamma)
+    avx = abs(vx)
+    kap = u / sk
+    alp = v / sa
+    return -vsx - avx * kap, vcy - avx * alp, avx / sk, avx / sa, kap, alp, sk, sa

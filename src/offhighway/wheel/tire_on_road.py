@@ -14,9 +14,11 @@ Chain (each step is the tyre package's, :mod:`offhighway.road.grid`'s or
 displacement for the comfort bench) -> W-axis frame and inclination -> radial deflection of the disc ->
 vertical force from the tyre's load-deflection curve plus damping (lift-off:
 zero) -> effective rolling radius (MF 5.2 BREFF/DREFF/FREFF) -> slip velocities
--> relaxation-state derivatives (MF 5.2 relaxation lengths; an unloaded tyre's
-states decay to zero at :data:`AIRBORNE_RATE`) -> MF 5.2 forces
-from the transient slips -> wrench about the wheel centre.
+-> transient-state derivatives (the states are the contact patch's carcass deflections
+``u``, ``v`` [m]; the transient slips are ``u / sigma_kappa``, ``v / sigma_alpha`` with the MF 5.2
+relaxation lengths, so a load swing that changes sigma changes the slip but cannot pump the state;
+an unloaded tyre's deflections decay to zero at :data:`AIRBORNE_RATE`) -> MF 5.2 forces from the
+transient slips -> wrench about the wheel centre.
 
 Packing (:func:`pack_tire`): ``tp`` the tyre's MF parameter array
 (:meth:`offhighway.tire.Tire.pack`), ``vt`` the load-deflection table
@@ -40,7 +42,7 @@ import numpy as np
 
 from .._numba import njit
 from ..road.grid import RoadGrid, contact_layers, grid_height_normal_s
-from ..tire.kernel import mf52_eval, relaxation_rhs_rates
+from ..tire.kernel import deflection_rhs_rates, mf52_eval
 from .geometry import radial_contact_s, w_axis_frame_s, wrench_on_center_s
 
 #: deflection grid of the tabulated load-deflection curve [m]
@@ -49,13 +51,13 @@ VERTICAL_TABLE = np.linspace(0.0, 0.30, 121)
 AIRBORNE_RATE = 200.0
 #: names of the returned values, in order
 RESULT_NAMES = ("f_x", "f_y", "f_z", "m_x", "m_y", "m_z",          # wrench on the wheel centre, inertial
-                "dkappa", "dalpha", "rate_kappa", "rate_alpha",   # slip-state derivatives and decay rates
+                "dkappa", "dalpha", "rate_kappa", "rate_alpha",   # deflection-state derivatives [m/s], decay rates
                 "fx", "fy", "fz", "mx", "my", "mz",              # W-axis tyre forces and moments
-                "gamma", "r_eff", "ok")
+                "gamma", "r_eff", "ok", "kappa", "alpha")         # ..., the transient slips from the deflections
 #: positions in the returned tuple, by name (the wrench starts at R_F_X, the W-axis forces and
 #: moments at R_WFX, six values each)
 R_F_X, R_DKAPPA, R_DALPHA, R_RATE_KAPPA, R_RATE_ALPHA = 0, 6, 7, 8, 9
-R_WFX, R_WFZ, R_GAMMA, R_R_EFF, R_OK = 10, 12, 16, 17, 18
+R_WFX, R_WFZ, R_GAMMA, R_R_EFF, R_OK, R_KAPPA, R_ALPHA = 10, 12, 16, 17, 18, 19, 20
 assert RESULT_NAMES[R_WFX] == "fx" and RESULT_NAMES[R_WFZ] == "fz" and RESULT_NAMES[R_OK] == "ok"
 
 
@@ -109,12 +111,13 @@ def effective_radius(extra, defl):
 
 @njit(cache=True)
 def tire_on_grid(tp, vt, extra, rhead, rz, post_dz, cx, cy, cz, vx, vy, vz, sx, sy, sz, omega,
-                 kap_p, alp_p, mu_road, combined):
+                 u_x, u_y, mu_road, combined):
     """Tyre wrench and slip dynamics of one wheel; see the module docstring.
 
     Inputs (inertial frame, SI): wheel centre (cx, cy, cz) [m] and its velocity (vx, vy, vz) [m/s];
     unit spin axis (sx, sy, sz) pointing to the vehicle's left; spin rate ``omega`` [rad/s]
-    (forward rolling +); transient slips ``kap_p``, ``alp_p``; ``post_dz`` [m] added to the road
+    (forward rolling +); the contact patch's carcass deflections ``u_x``, ``u_y`` [m] (the transient
+    states, :func:`offhighway.tire.kernel.deflection_rhs_rates`); ``post_dz`` [m] added to the road
     height; ``mu_road`` friction scaling; ``combined`` 1/0.  Returns :data:`RESULT_NAMES`.
     """
     h, nx, ny, nz, ok = grid_height_normal_s(rhead, rz, cx, cy)
@@ -135,14 +138,15 @@ def tire_on_grid(tp, vt, extra, rhead, rz, post_dz, cx, cy, cz, vx, vy, vz, sx, 
     vcx = vx * xwx + vy * xwy + vz * xwz
     vcy = vx * ywx + vy * ywy + vz * ywz
     vsx = vcx - omega * re
-    dk, da, rk, ra = relaxation_rhs_rates(tp, kap_p, alp_p, vcx, vsx, vcy, fz, gamma)
+    dk, da, rk, ra, kap_p, alp_p, sk, sa = deflection_rhs_rates(tp, u_x, u_y, vcx, vsx, vcy, fz, gamma)
     if fz <= 0.0:
-        # airborne: no contact, no slip -- the carcass deflection (the transient slips) relaxes
-        # to zero at AIRBORNE_RATE, so a wheel lands undeflected whatever it did in the air
-        dk, da, rk, ra = -AIRBORNE_RATE * kap_p, -AIRBORNE_RATE * alp_p, AIRBORNE_RATE, AIRBORNE_RATE
-    fx, fy, mx, my, mz = mf52_eval(tp, fz, kap_p + extra[6] * dk, alp_p + extra[7] * da, gamma, vcx, mu_road,
-                                   combined)
+        # airborne: no contact, no slip -- the carcass deflection relaxes to zero at
+        # AIRBORNE_RATE, so a wheel lands undeflected whatever it did in the air
+        dk, da, rk, ra = -AIRBORNE_RATE * u_x, -AIRBORNE_RATE * u_y, AIRBORNE_RATE, AIRBORNE_RATE
+    # the low-speed damping acts on the slips' rates, d kappa'/dt = (du/dt) / sigma_kappa
+    fx, fy, mx, my, mz = mf52_eval(tp, fz, kap_p + extra[6] * dk / sk, alp_p + extra[7] * da / sa, gamma, vcx,
+                                   mu_road, combined)
     fwx, fwy, fwz, mwx, mwy, mwz = wrench_on_center_s(fx, fy, fz, mx, my, mz, xwx, xwy, xwz, ywx, ywy, ywz,
                                                       nx, ny, nz, rho * dx_, rho * dy_, rho * dz_)
     return (fwx, fwy, fwz, mwx, mwy, mwz, dk, da, rk, ra,
-            fx, fy, fz, mx, my, mz, gamma, re, 1.0 if ok else 0.0)
+            fx, fy, fz, mx, my, mz, gamma, re, 1.0 if ok else 0.0, kap_p, alp_p)
