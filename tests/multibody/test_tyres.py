@@ -100,8 +100,9 @@ def test_relaxation_step_is_exact_for_a_linear_input(lam):
 
 
 def test_relaxation_follows_the_first_order_lag(settled):
-    """Slip states of the compiled step over many steps at a frozen wheel state approach the
-    steady-state slip as exp(-t |Vx| / sigma) (the relaxation length of the tyre package)."""
+    """The carcass-deflection states of the compiled step, over many steps at a frozen wheel
+    state, approach the steady-state deflection as exp(-t |Vx| / sigma) (the relaxation length of
+    the tyre package), and the transient slip is the deflection over sigma."""
     from offhighway.tire.kernel import relaxation_lengths
     sim = settled
     q, qt = _state_with_slip(sim, v=3.0)
@@ -110,18 +111,19 @@ def test_relaxation_follows_the_first_order_lag(settled):
     sim.evaluate(q, qt, out, mode=MODE_VERTICAL)
     sim.st0[:, 2:4] = out[:, [COL["u_kappa"], COL["u_alpha"]]]
     sim.st0[:, 4:6] = out[:, [COL["rate_kappa"], COL["rate_alpha"]]]
-    k_ss = out[:, COL["u_kappa"]] / out[:, COL["rate_kappa"]]
+    u_ss = out[:, COL["u_kappa"]] / out[:, COL["rate_kappa"]]           # steady deflection [m]
     n = 10
     for _ in range(n):
         sim.evaluate(q, qt, out, mode=MODE_DYNAMIC)
-        sim.st0[:, 0], sim.st0[:, 1] = out[:, COL["kappa"]], out[:, COL["alpha"]]
+        sim.st0[:, 0], sim.st0[:, 1] = out[:, COL["defl_x"]], out[:, COL["defl_y"]]
         sim.st0[:, 2:4] = out[:, [COL["u_kappa"], COL["u_alpha"]]]
         sim.st0[:, 4:6] = out[:, [COL["rate_kappa"], COL["rate_alpha"]]]
     for k in range(4):
         sk, _sa = relaxation_lengths(sim.tyres.tp[k], out[k, COL["fz"]], out[k, COL["gamma"]])
         vx = abs(qt[sim.model.corners[sim.tags[k]].wheel.ode2])
-        expect = k_ss[k] * (1 - math.exp(-n * sim.h * vx / sk))
-        assert out[k, COL["kappa"]] == pytest.approx(expect, rel=1e-3)
+        expect = u_ss[k] * (1 - math.exp(-n * sim.h * vx / sk))
+        assert out[k, COL["defl_x"]] == pytest.approx(expect, rel=1e-3)
+        assert out[k, COL["kappa"]] == pytest.approx(out[k, COL["defl_x"]] / sk, rel=1e-9)
     sim.st0[:] = 0.0
 
 

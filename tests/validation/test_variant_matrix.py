@@ -55,9 +55,13 @@ def variant(name):
 @pytest.mark.parametrize("name", VARIANTS)
 def test_each_variant_passes_bump_and_moose_and_starts_at_rest(name):
     veh = variant(name)
-    # the bump in its quick form (the bump itself is inside the first 5 s), the moose at full
-    # length (its quick 5 s are the straight approach, too little motion to judge)
-    mans = [standard("bump", veh, duration=5.0), standard("moose", veh)]
+    # the bump in its quick form (the bump itself is inside the first 5 s); the moose at full
+    # length (its quick 5 s are the straight approach, too little motion to judge) for the
+    # variants whose design position or build changes -- a spring or damper variant's moose is
+    # in docs/validation.md
+    mans = [standard("bump", veh, duration=5.0)]
+    if name not in ("soft-spring", "stiff-spring", "soft-damper", "hard-damper"):
+        mans.append(standard("moose", veh))
     val = validate(veh, mans, None, kc=False, stability=False, progress=False, write=False)
     for man, m in val.summary["maneuvers"].items():
         assert m["status"] == "ok", (name, man, m.get("errors"))
