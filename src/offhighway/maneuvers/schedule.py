@@ -31,6 +31,12 @@ from .setup import DRIVER_PERIOD
 POSTS_PERIOD = 5e-4
 #: the most steps one fixed-step run may take (1e8 steps of the real-time model: ~15 min of CPU)
 MAX_STEPS = 10 ** 8
+#: the smallest step [s] a run may take (a nanosecond: far below any vehicle dynamics, far above
+#: the subnormal numbers whose reciprocals overflow)
+MIN_STEP = 1e-9
+#: the longest run [s] (about four months of simulated time; a longer one means nothing for a
+#: vehicle maneuver, and absurd values overflow the schedule's time arithmetic)
+MAX_DURATION = 1e7
 #: the wheels, in the order of every per-wheel array
 WHEELS = ("fl", "fr", "rl", "rr")
 
@@ -75,12 +81,16 @@ def input_schedule(maneuver, step: float, duration: float | None = None, output_
     step)``)."""
     if isinstance(step, bool) or not (isinstance(step, numbers.Real) and step > 0 and math.isfinite(step)):
         raise InvalidValueError("<argument>", "step", step, "must be a positive number of seconds")
+    if step < MIN_STEP:
+        raise InvalidValueError("<argument>", "step", step, f"must be at least {MIN_STEP:g} s")
     try:
         T = float(maneuver.duration if duration is None else duration)
     except (TypeError, ValueError):
         T = math.nan
     if not (T > 0 and math.isfinite(T)):
         raise InvalidValueError("<argument>", "duration", duration, "must be a positive number of seconds")
+    if T > MAX_DURATION:
+        raise InvalidValueError("<argument>", "duration", duration, f"must be at most {MAX_DURATION:g} s")
     ratio = T / step
     n_steps = round(ratio) if math.isfinite(ratio) else MAX_STEPS + 1
     if not 1 <= n_steps <= MAX_STEPS:
