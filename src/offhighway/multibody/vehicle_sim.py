@@ -29,7 +29,7 @@ import exudyn as exu
 import numpy as np
 
 from ..channels import has_strut, standard_channels
-from ..errors import NoEquilibriumError, SimulationError
+from ..errors import SimulationError
 from ..result import Result
 from ..road.base import RoadExtentError
 from ..road.grid import RoadGrid, sample_road
@@ -280,18 +280,10 @@ class VehicleSimulation:
         return fz
 
     def _check_within_travel(self, fz) -> None:
-        """A vehicle resting on a bump or rebound stop has no equilibrium within its travel: a
-        typed error with the numbers."""
+        """A wheel resting beyond a bump or rebound stop: a typed error with the numbers."""
         stops = self.vehicle.front_suspension.end_stops
         for tag in ("fl", "fr"):
-            s = self.model.wheel_travel(tag)
-            if s > stops.bump_travel or s < stops.rebound_travel:
-                which, at = ("bump", stops.bump_travel) if s > stops.bump_travel else ("rebound", stops.rebound_travel)
-                raise NoEquilibriumError(
-                    f"multibody: no static equilibrium within the front travel: at rest the {tag} wheel sits at "
-                    f"{s:+.4f} m, beyond its {which} stop at {at:+.3f} m, the stop carrying "
-                    f"{abs(stops.force(s)):.0f} N of the corner's {fz[tag]:.0f} N tyre load; the spring (or strut) "
-                    "cannot hold the vehicle's static load within its travel")
+            stops.check_at_rest("multibody", tag, self.model.wheel_travel(tag), fz[tag])
 
     def _settle_once(self, tol):
         """One static solve from the current state (see :meth:`settle`).  A failure names what

@@ -213,6 +213,5 @@ def build(vehicle, road: RoadGrid, kc=None, combined: bool = True) -> RTSetup:
     setup = RTSetup(p=p, chassis_mass=mc, chassis_cog=cog, chassis_inertia=Ic, unsprung_mass=eq.unsprung_mass_f,
                    kc=kc, tires={k: v[0] for k, v in tires.items()},
                     info={"equilibrium": eq, "offsets": offsets, "vertical_n": VERTICAL_TABLE.size, "grid": road,
-                          "strut": strut, "stops": (vehicle.front_suspension.end_stops.bump_travel,
-                                                    vehicle.front_suspension.end_stops.rebound_travel)})
+                          "strut": strut, "stops": vehicle.front_suspension.end_stops})
     return setup

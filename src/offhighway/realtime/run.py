@@ -24,7 +24,7 @@ import numpy as np
 from scipy import optimize
 
 from ..channels import has_strut, standard_channels
-from ..errors import InvalidValueError, KinematicRangeError, NoEquilibriumError, SimulationError
+from ..errors import InvalidValueError, KinematicRangeError, SimulationError
 from ..maneuvers.corridor import road_grid
 from ..maneuvers.schedule import InputSchedule, input_schedule
 from ..maneuvers.setup import make_driver
@@ -96,8 +96,8 @@ def static_state(setup, x_start: float, y_start: float, yaw: float) -> np.ndarra
     if (not sol.success or np.max(np.abs(residual(sol.x))) > 1e-6) and strut is None:
         # a spring that cannot hold the load puts the equilibrium on a stop, past the stop's kink:
         # start from there (the check below then names it)
-        bump, rebound = setup.info["stops"]
-        for s_start in (bump + 0.01, rebound - 0.01):
+        stops = setup.info["stops"]
+        for s_start in (stops.bump_travel + 0.01, stops.rebound_travel - 0.01):
             q1 = q0.copy()
             q1[3:5] = s_start
             q1[0] -= s_start * 0.5
@@ -117,22 +117,12 @@ def static_state(setup, x_start: float, y_start: float, yaw: float) -> np.ndarra
 
 
 def _check_within_travel(setup, x) -> None:
-    """A vehicle that rests on a bump or rebound stop has no equilibrium within its travel: a
-    typed error with the numbers (the travel, the stop, the load the stop carries)."""
-    bump, rebound = setup.info["stops"]
+    """A wheel resting beyond a bump or rebound stop: a typed error with the numbers."""
     out = np.zeros(N_OUT)
     evaluate(0.0, x, setup.p, out, True, np.zeros(8))
+    stops = setup.info["stops"]
     for side, tag in enumerate(("fl", "fr")):
-        s = float(x[X_S + side])
-        if s > bump or s < rebound:
-            which, at = ("bump", bump) if s > bump else ("rebound", rebound)
-            raise NoEquilibriumError(
-                f"real-time model: no static equilibrium within the front travel: at rest the {tag} wheel "
-                f"would sit at {s:+.4f} m, beyond its {which} stop at {at:+.3f} m, the stop carrying "
-                f"{abs(out[COLUMN[f'susp_{tag}.stop_force']]):.0f} N of the corner's "
-                f"{out[COLUMN[f'tire_{tag}.fz']]:.0f} N tyre load; the spring (or strut) cannot hold the "
-                "vehicle's static load within its travel (check the spring rate, its preload "
-                "force_at_design and the masses)")
+        stops.check_at_rest("real-time model", tag, float(x[X_S + side]), out[COLUMN[f"tire_{tag}.fz"]])
 
 
 def set_rolling_speed(x, setup, v0: float) -> None:
@@ -167,8 +157,8 @@ def kinematic_range_error(setup, x, t) -> KinematicRangeError:
     wheel = ("front-left", "front-right")[side]
     return KinematicRangeError(
         f"real-time model: the {wheel} wheel's travel {x[X_S + side]:+.4f} m left the K&C tables' range "
-        f"[{lo:+.3f}, {hi:+.3f}] m at t = {t:.4f} s (its stops are at {setup.info['stops'][1]:+.3f} / "
-        f"{setup.info['stops'][0]:+.3f} m): compute wider tables, or opt in to extrapolating them "
+        f"[{lo:+.3f}, {hi:+.3f}] m at t = {t:.4f} s (its stops are at {setup.info['stops'].rebound_travel:+.3f} / "
+        f"{setup.info['stops'].bump_travel:+.3f} m): compute wider tables, or opt in to extrapolating them "
         "(kc_extrapolation=True; the result's meta then records how far)")
 
 
