@@ -23,6 +23,7 @@ COMMAND_MODULES = (
     "offhighway.strut_cli",
     "offhighway.analysis.cli",
     "offhighway.validation.cli",
+    "offhighway.study.cli",
 )
 
 

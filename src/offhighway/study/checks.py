@@ -1,0 +1,45 @@
+"""Checks of a study against its base vehicle, before any trial runs: every variable names a
+key the vehicle file has (and accepts the bounds' values), every scenario builds, every metric
+reads channels the model returns.  Each failure is a typed error naming the study file's field."""
+from __future__ import annotations
+
+from ..channels import has_strut, standard_channels
+from ..errors import InputError, InvalidValueError
+from ..tire.coefficients import INDEX as TYRE_INDEX
+from .design import base_value, design_changes
+from .spec import StudySpec
+
+
+def check_spec(spec: StudySpec, ctx) -> None:
+    """Raise :class:`~offhighway.errors.InputError` for the first problem found."""
+    base = ctx.base
+    for i, var in enumerate(spec.variables):
+        if var.path.startswith("tire."):
+            parts = var.path.split(".")
+            if len(parts) != 3 or parts[1] not in ("front", "rear") or parts[2] not in TYRE_INDEX:
+                raise InvalidValueError(spec.source, f"variables[{i}].path", var.path,
+                                        "expected tire.front.NAME or tire.rear.NAME with a Magic Formula coefficient")
+            continue
+        value = base_value(base, var, source=spec.source)
+        if var.component is None and (isinstance(value, (dict, list)) or isinstance(value, bool)):
+            raise InvalidValueError(spec.source, f"variables[{i}].path", var.path,
+                                    "names a table or a vector; give a scalar key (a vector component as .x/.y/.z)")
+    for label, pick in (("low", lambda v: v.low if v.choices is None else v.choices[0]),
+                        ("high", lambda v: v.high if v.choices is None else v.choices[-1])):
+        for i, var in enumerate(spec.variables):
+            params = {var.name: pick(var)}
+            try:
+                ctx.vehicle(design_changes(base, spec.variables, params, source=spec.source), spec.load_cases[0])
+            except InputError as exc:
+                raise InvalidValueError(spec.source, f"variables[{i}].{label}", params[var.name],
+                                        f"the vehicle does not accept it: {exc}") from None
+    channels = set(standard_channels(strut=has_strut(base)))
+    for kind, crits in (("objectives", spec.objectives), ("constraints", spec.constraints)):
+        for i, crit in enumerate(crits):
+            crit.metric.check_channels(channels, spec.source, f"{kind}[{i}].metric")
+    for lc in spec.load_cases:
+        for j, sc in enumerate(spec.scenarios):
+            try:
+                ctx.maneuver(lc, sc)
+            except InputError as exc:
+                raise InvalidValueError(spec.source, f"scenarios[{j}]", sc.maneuver, str(exc)) from None

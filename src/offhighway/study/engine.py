@@ -1,0 +1,528 @@
+"""The study engine: Optuna (ask-and-tell, RDB storage) drives, Dask distributed evaluates.
+
+* **Storage**: an SQLite file by default (``sqlite:///<study>.db`` beside the study file), any
+  SQLAlchemy URL (``postgresql://user:pw@host/db``) for many drivers on many hosts.  The study
+  file's data is stored with the study, so ``report`` and ``best`` need only the storage.
+* **Samplers**: ``nsga2``, ``tpe`` (multivariate), ``gp``, ``random``, and ``doe`` (scrambled
+  Sobol points for every trial); ``startup_trials`` space-filling designs (Sobol or Latin
+  hypercube, enqueued once per study) before any sampler.  Constraints go to the samplers with
+  ``Trial.set_constraint`` (feasible when <= 0).
+* **Workers**: a Dask ``LocalCluster`` (processes, one thread each) by default or any scheduler
+  address; each task scores a batch of designs (:func:`~offhighway.study.evaluate.evaluate_designs`)
+  so scheduling costs little; every worker loads the compiled model before the first task.
+  ``workers=0`` evaluates in the driver process (no Dask; for debugging).
+* **Robustness**: a design whose run fails is told FAIL with the reason; the driver records a
+  heartbeat for the trials it has in flight, so a killed driver's trials become stale and are
+  retried (at once when the dead driver ran on this host, else after the grace period), by
+  whichever driver starts next; ``trials`` is the number of finished trials the study should
+  reach, so the same command resumes a study.
+"""
+from __future__ import annotations
+
+import contextlib
+import math
+import os
+import socket
+import time
+import warnings
+from dataclasses import asdict
+from typing import Any, Sequence
+
+import numpy as np
+
+from ..errors import InvalidValueError, OffhighwayError
+from .evaluate import Outcome, evaluate_designs
+from .spec import StudySpec
+
+#: seconds between a driver's heartbeats for its trials in flight, and the age after which
+#: another driver treats them as stale
+HEARTBEAT_S = 10
+GRACE_S = 60
+#: age after which a running trial that no driver has marked (killed between Optuna's ask and
+#: the driver's mark, two writes apart) is stale
+ORPHAN_GRACE_S = 20
+MAX_RETRY = 3
+_HOST = socket.gethostname()
+
+
+@contextlib.contextmanager
+def quiet_optuna():
+    """Optuna's notices about the features this engine uses on purpose (the heartbeat outside
+    ``Study.optimize``, experimental flags) silenced; its logging at WARNING."""
+    import optuna
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", category=optuna.exceptions.ExperimentalWarning)
+        warnings.filterwarnings("ignore", message="Heartbeat of storage is supposed to be used")
+        yield
+
+
+class StudyMismatchError(InvalidValueError):
+    """The stored study was created from a different study definition."""
+
+
+def make_storage(url: str):
+    """An Optuna RDB storage with heartbeats and the retry of stale trials."""
+    from optuna.storages import RDBStorage, RetryHeartbeatStaleTrialCallback
+    kwargs = {}
+    if url.startswith("sqlite"):
+        kwargs["engine_kwargs"] = {"connect_args": {"timeout": 60}}
+    else:
+        kwargs["engine_kwargs"] = {"pool_pre_ping": True}
+    try:
+        with quiet_optuna():
+            return RDBStorage(url, heartbeat_interval=HEARTBEAT_S, grace_period=GRACE_S,
+                              heartbeat_stale_trial_callback=RetryHeartbeatStaleTrialCallback(max_retry=MAX_RETRY),
+                              **kwargs)
+    except Exception as exc:       # SQLAlchemy's errors: a wrong URL, a server not reachable
+        raise InvalidValueError("<argument>", "storage", mask_url(url), f"cannot open the storage: {exc}") from None
+
+
+def mask_url(url: str) -> str:
+    """The storage URL with its password replaced by ``***``."""
+    import re
+    return re.sub(r"(://[^:/@]+:)[^@]*@", r"\1***@", url)
+
+
+def make_sampler(spec: StudySpec, offset: int = 0):
+    """The study's sampler; ``offset`` (trials already stored) shifts the seed so a resumed
+    study does not draw the designs it drew before."""
+    import optuna
+    seed = spec.seed + offset
+    if spec.sampler == "nsga2":
+        return optuna.samplers.NSGAIISampler(population_size=spec.population, seed=seed)
+    if spec.sampler == "tpe":
+        return optuna.samplers.TPESampler(seed=seed, multivariate=True)
+    if spec.sampler == "gp":
+        return optuna.samplers.GPSampler(seed=seed)
+    if spec.sampler == "doe":
+        return optuna.samplers.QMCSampler(qmc_type="sobol", scramble=True, seed=spec.seed,
+                                          warn_asynchronous_seeding=False)
+    return optuna.samplers.RandomSampler(seed=seed)
+
+
+def suggest(trial, spec: StudySpec) -> dict:
+    """The trial's design: one value per variable."""
+    params = {}
+    for var in spec.variables:
+        if var.choices is not None:
+            params[var.name] = trial.suggest_categorical(var.name, list(var.choices))
+        else:
+            params[var.name] = trial.suggest_float(var.name, var.low, var.high, log=var.log)
+    return params
+
+
+def startup_designs(spec: StudySpec) -> list[dict]:
+    """``spec.startup_trials`` space-filling designs (scrambled Sobol or Latin hypercube, seeded)."""
+    from scipy.stats import qmc
+    n, d = spec.startup_trials, len(spec.variables)
+    if n == 0:
+        return []
+    if spec.startup == "lhs":
+        u = qmc.LatinHypercube(d=d, seed=spec.seed).random(n)
+    else:
+        u = qmc.Sobol(d=d, scramble=True, seed=spec.seed).random(n)
+    designs = []
+    for row in u:
+        design = {}
+        for ui, var in zip(row, spec.variables):
+            if var.choices is not None:
+                design[var.name] = var.choices[min(int(ui * len(var.choices)), len(var.choices) - 1)]
+            elif var.log:
+                design[var.name] = float(math.exp(math.log(var.low) + ui * (math.log(var.high) - math.log(var.low))))
+            else:
+                design[var.name] = float(var.low + ui * (var.high - var.low))
+        designs.append(design)
+    return designs
+
+
+def open_study(spec: StudySpec, storage_url: str | None = None, create: bool = True):
+    """The Optuna study of ``spec`` in its storage (created with the spec stored in it, or
+    checked against the stored one)."""
+    import optuna
+    url = storage_url or spec.default_storage()
+    storage = make_storage(url)
+    try:
+        study = optuna.load_study(study_name=spec.name, storage=storage)
+    except KeyError:
+        if not create:
+            raise InvalidValueError("<argument>", "study", spec.name, f"no such study in {mask_url(url)}") from None
+        study = optuna.create_study(study_name=spec.name, storage=storage, directions=spec.directions(),
+                                    load_if_exists=True)
+        if "fingerprint" not in study.user_attrs:
+            study.set_user_attr("fingerprint", spec.fingerprint())
+            study.set_user_attr("spec", {"raw": spec.raw, "source": spec.source})
+    stored = study.user_attrs.get("fingerprint")
+    if stored is not None and stored != spec.fingerprint():
+        raise StudyMismatchError(spec.source, "study", spec.name,
+                                 f"the storage {mask_url(url)} holds a study of this name defined differently "
+                                 "(variables, load cases, scenarios or criteria changed): give it another name")
+    return study
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def recover_stale(study) -> int:
+    """Fail and re-enqueue the trials whose driver is gone: on this host, a dead process; on
+    any host, a heartbeat older than the grace period.  Returns how many were recovered."""
+    from optuna.storages import fail_stale_trials
+    from optuna.trial import TrialState
+    storage = study._storage
+    n = 0
+    import datetime
+    from optuna.exceptions import UpdateFinishedTrialError
+    now = datetime.datetime.now()
+    for t in study.get_trials(deepcopy=False, states=(TrialState.RUNNING,)):
+        drv = t.user_attrs.get("driver")
+        if drv is None:      # killed between ask and the driver's mark
+            dead = t.datetime_start is not None and (now - t.datetime_start).total_seconds() > ORPHAN_GRACE_S
+            why = "its driver stopped before marking it"
+        else:
+            dead = drv.get("host") == _HOST and drv.get("pid") != os.getpid() and not _alive(int(drv.get("pid", 0)))
+            why = "its driver process ended"
+        if not dead:
+            continue
+        try:
+            storage.set_trial_user_attr(t._trial_id, "interrupted", why)
+            if storage.set_trial_state_values(t._trial_id, state=TrialState.FAIL):
+                storage.get_heartbeat_stale_trial_callback()(study, storage.get_trial(t._trial_id))
+                n += 1
+        except UpdateFinishedTrialError:      # another driver got there first
+            pass
+    before = len(study.get_trials(deepcopy=False, states=(TrialState.FAIL,)))
+    with quiet_optuna():
+        fail_stale_trials(study)
+    return n + len(study.get_trials(deepcopy=False, states=(TrialState.FAIL,))) - before
+
+
+def _count_complete(study) -> int:
+    """COMPLETE trials, counted by the database (the study may hold many thousands)."""
+    from optuna.trial import TrialState
+    try:
+        import sqlalchemy as sa
+        from optuna.storages._rdb import models
+        storage = study._storage
+        with storage.engine.connect() as conn:
+            q = sa.select(sa.func.count(models.TrialModel.trial_id)).where(
+                models.TrialModel.study_id == study._study_id, models.TrialModel.state == TrialState.COMPLETE)
+            return int(conn.execute(q).scalar_one())
+    except (ImportError, AttributeError):        # another storage: count by loading
+        return len(study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,)))
+
+
+def finished_count(study) -> int:
+    """Trials that count towards the target: complete, or failed for a reason of their own
+    (not interrupted and retried)."""
+    from optuna.trial import TrialState
+    failed = study.get_trials(deepcopy=False, states=(TrialState.FAIL,))
+    return _count_complete(study) + sum(1 for t in failed if "failure" in t.user_attrs)
+
+
+class _Local:
+    """Evaluate in the driver process (``workers=0``)."""
+
+    class _Done:
+        def __init__(self, fn, args):
+            try:
+                self._value, self._exc = fn(*args), None
+            except Exception as exc:       # surfaced like a worker's exception
+                self._value, self._exc = None, exc
+
+        def result(self):
+            if self._exc is not None:
+                raise self._exc
+            return self._value
+
+    n_workers = 1
+
+    def submit(self, fn, *args):
+        return self._Done(fn, args)
+
+    def wait(self, futures, timeout):
+        return set(futures)
+
+    def close(self):
+        pass
+
+
+class _Dask:
+    """A Dask distributed client: a LocalCluster of ``workers`` processes, or ``scheduler``."""
+
+    def __init__(self, workers: int | None, scheduler: str | None):
+        from distributed import Client, LocalCluster
+        self.cluster = None
+        if scheduler:
+            try:
+                self.client = Client(scheduler, timeout=30)
+            except OSError as exc:
+                raise InvalidValueError("<argument>", "scheduler", scheduler, f"cannot connect: {exc}") from None
+        else:
+            n = workers or os.cpu_count() or 1
+            self.cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+                                        silence_logs=50)
+            self.client = Client(self.cluster)
+        from .evaluate import warm_up
+        self.client.run(warm_up)
+        self.n_workers = max(1, len(self.client.scheduler_info().get("workers", {})))
+
+    def submit(self, fn, *args):
+        return self.client.submit(fn, *args, pure=False)
+
+    def wait(self, futures, timeout):
+        from distributed import wait
+        try:
+            done, _ = wait(list(futures), timeout=timeout, return_when="FIRST_COMPLETED")
+        except TimeoutError:
+            return set()
+        return set(done)
+
+    def close(self):
+        self.client.close()
+        if self.cluster is not None:
+            self.cluster.close()
+
+
+def tell(study, trial, outcome: Outcome) -> None:
+    """Store one design's outcome: COMPLETE with its values and constraints, or FAIL with its
+    reason."""
+    from optuna.trial import TrialState
+    trial.set_user_attr("outcome", {"metrics": outcome.metrics, "cpu_s": outcome.cpu_s, "runs": outcome.runs})
+    if outcome.ok:
+        for name, value in outcome.constraints.items():
+            trial.set_constraint(name, value)
+        study.tell(trial, outcome.values)
+    else:
+        trial.set_user_attr("failure", outcome.reason or "failed")
+        study.tell(trial, state=TrialState.FAIL)
+
+
+def evaluate_baseline(study, spec: StudySpec, executor) -> dict:
+    """The base vehicle's design scored like a trial (stored with the study, once)."""
+    if "baseline" not in study.user_attrs:
+        outcome = executor.submit(evaluate_designs, spec.raw, spec.source, [{}])
+        done = executor.wait([outcome], None)
+        [out] = next(iter(done)).result()
+        study.set_user_attr("baseline", asdict(out))
+    return study.user_attrs["baseline"]
+
+
+def _batch_size(spec: StudySpec, remaining: int, n_workers: int) -> int:
+    if spec.batch:
+        return spec.batch
+    return max(1, min(8, math.ceil(remaining / (2 * n_workers))))
+
+
+def run_study(spec: StudySpec, *, storage: str | None = None, trials: int | None = None,
+              workers: int | None = None, scheduler: str | None = None, progress: bool = True,
+              check: bool = True) -> dict:
+    """Run (or resume) the study until ``trials`` (default the study file's) trials are
+    finished.  Returns a summary: trials finished, failed, recovered, runs, wall and CPU time."""
+    from .checks import check_spec
+    from .evaluate import context
+    if trials is not None and trials < 1:
+        raise InvalidValueError("<argument>", "trials", trials, "must be >= 1")
+    if workers is not None and workers < 0:
+        raise InvalidValueError("<argument>", "workers", workers, "must be >= 0")
+    target = trials or spec.trials
+    if check:
+        check_spec(spec, context(spec))
+    with quiet_optuna():
+        study = open_study(spec, storage)
+        recovered = recover_stale(study)
+        study.sampler = make_sampler(spec, offset=len(study.get_trials(deepcopy=False)))
+        if spec.startup_trials and "startup_enqueued" not in study.user_attrs:
+            for design in startup_designs(spec):
+                study.enqueue_trial(design, user_attrs={"startup": spec.startup}, skip_if_exists=True)
+            study.set_user_attr("startup_enqueued", spec.startup_trials)
+        return _drive(spec, study, target, recovered, storage, workers, scheduler, progress)
+
+
+class _Progress:
+    """What the driver knows of the study: the finished and running counts of every driver
+    (counted by the storage) and the feasible complete trials' objective values (read once,
+    then added as told)."""
+
+    def __init__(self, study, spec: StudySpec):
+        from optuna.trial import TrialState
+        self.study, self.spec = study, spec
+        self.feasible: list[tuple[int, list[float]]] = []
+        for t in study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,)):
+            if all(v <= 0 for v in t.constraints.values()):
+                self.feasible.append((t.number, list(t.values)))
+        self.sync()
+
+    def sync(self) -> None:
+        """Re-read the finished and running counts (every driver's) from the storage."""
+        from optuna.trial import TrialState
+        self.done = finished_count(self.study)
+        self.running = len(self.study.get_trials(deepcopy=False, states=(TrialState.RUNNING,)))
+
+    def add(self, number: int, outcome: Outcome) -> None:
+        if outcome.ok and all(v <= 0 for v in outcome.constraints.values()):
+            self.feasible.append((number, list(outcome.values)))
+
+    def best(self) -> str:
+        """The best-so-far text of the progress bar."""
+        spec = self.spec
+        if not self.feasible:
+            return "no feasible design yet"
+        if len(spec.objectives) == 1:
+            sign = 1 if spec.objectives[0].direction == "minimize" else -1
+            number, values = min(self.feasible, key=lambda nv: sign * nv[1][0])
+            return f"best {spec.objectives[0].name} = {values[0]:.4g} (trial {number})"
+        from .pareto import pareto_mask
+        mask = pareto_mask(np.array([v for _n, v in self.feasible]), spec.directions())
+        return f"{int(mask.sum())} Pareto designs of {len(self.feasible)} feasible"
+
+
+def _drive(spec, study, target, recovered, storage, workers, scheduler, progress) -> dict:
+    """The ask / evaluate / tell loop of :func:`run_study`."""
+    executor = _Local() if workers == 0 and not scheduler else _Dask(workers, scheduler)
+    storage_obj = study._storage
+    t_wall = time.perf_counter()
+    summary = {"finished": 0, "failed": 0, "recovered": recovered, "runs": 0, "cpu_s": 0.0}
+    bar = None
+    try:
+        evaluate_baseline(study, spec, executor)
+        state = _Progress(study, spec)
+        if progress:
+            from tqdm.auto import tqdm
+            bar = tqdm(total=target, initial=min(state.done, target), desc=f"study {spec.name}", unit="trial",
+                       dynamic_ncols=True)
+        in_flight: dict[Any, list] = {}
+        last_beat = time.monotonic()
+        while True:
+            state.sync()
+            remaining = target - state.done - state.running
+            while remaining > 0 and len(in_flight) < 2 * executor.n_workers:
+                k = min(remaining, _batch_size(spec, remaining, executor.n_workers))
+                batch = []
+                for _ in range(k):
+                    trial = study.ask()
+                    storage_obj.record_heartbeat(trial._trial_id)
+                    trial.set_user_attr("driver", {"host": _HOST, "pid": os.getpid()})
+                    batch.append((trial, suggest(trial, spec)))
+                fut = executor.submit(evaluate_designs, spec.raw, spec.source, [p for _t, p in batch])
+                in_flight[fut] = batch
+                remaining -= k
+            if not in_flight:
+                if state.done >= target:
+                    break
+                # the rest is running elsewhere: wait for it, or for it to become stale and be retried
+                time.sleep(HEARTBEAT_S / 5)
+                summary["recovered"] += recover_stale(study)
+                continue
+            finished = executor.wait(list(in_flight), timeout=HEARTBEAT_S / 2)
+            if time.monotonic() - last_beat > HEARTBEAT_S / 2:
+                for batch in in_flight.values():
+                    for trial, _p in batch:
+                        storage_obj.record_heartbeat(trial._trial_id)
+                last_beat = time.monotonic()
+            for fut in finished:
+                batch = in_flight.pop(fut)
+                try:
+                    outcomes = fut.result()
+                except Exception as exc:   # a worker lost or an unexpected error: the trials fail, the study goes on
+                    outcomes = [Outcome(ok=False, reason=f"worker error: {type(exc).__name__}: {exc}")] * len(batch)
+                for (trial, _p), outcome in zip(batch, outcomes):
+                    tell(study, trial, outcome)
+                    state.add(trial.number, outcome)
+                    summary["finished"] += 1
+                    summary["failed"] += 0 if outcome.ok else 1
+                    summary["runs"] += outcome.runs
+                    summary["cpu_s"] += outcome.cpu_s
+                if bar is not None:
+                    bar.update(len(batch))
+                    bar.set_postfix_str(state.best(), refresh=False)
+    finally:
+        if bar is not None:
+            bar.close()
+        executor.close()
+    summary["wall_s"] = time.perf_counter() - t_wall
+    summary["total_finished"] = finished_count(study)
+    summary["storage"] = mask_url(storage or spec.default_storage())
+    return summary
+
+
+def spec_from_storage(storage_url: str, study_name: str | None = None) -> StudySpec:
+    """The study definition stored with a study (for ``report``/``best`` without the file)."""
+    import optuna
+    from .spec import spec_from_dict
+    storage = make_storage(storage_url)
+    names = [s.study_name for s in optuna.get_all_study_summaries(storage, include_best_trial=False)]
+    if study_name is None:
+        if len(names) != 1:
+            raise InvalidValueError("<argument>", "study", None,
+                                    f"the storage holds {len(names)} studies ({', '.join(names)}); name one")
+        study_name = names[0]
+    if study_name not in names:
+        raise InvalidValueError("<argument>", "study", study_name, f"not in the storage; it holds {', '.join(names)}")
+    study = optuna.load_study(study_name=study_name, storage=storage)
+    stored = study.user_attrs.get("spec")
+    if not stored:
+        raise InvalidValueError("<argument>", "study", study_name, "was not created by offhighway (no stored spec)")
+    return spec_from_dict(stored["raw"], source=stored["source"])
+
+
+def trial_rows(study, spec: StudySpec) -> list:
+    """Every trial as a :class:`~offhighway.study.report.TrialRow`."""
+    from optuna.trial import TrialState
+    from .report import TrialRow
+    rows = []
+    names = [o.name for o in spec.objectives]
+    for t in study.get_trials(deepcopy=False):
+        if t.state == TrialState.WAITING:
+            continue
+        failure = t.user_attrs.get("failure", "")
+        if t.state == TrialState.FAIL and not failure:
+            failure = f"interrupted ({t.user_attrs.get('interrupted', 'heartbeat stale')}); retried"
+        dur = (t.datetime_complete - t.datetime_start).total_seconds() if t.datetime_complete and t.datetime_start \
+            else float("nan")
+        rows.append(TrialRow(number=t.number, state=t.state.name, params=dict(t.params),
+                             values=dict(zip(names, t.values)) if t.values else {},
+                             constraints=dict(t.constraints), metrics=dict(t.user_attrs.get("outcome", {}).get("metrics", {})),
+                             failure=failure, duration_s=dur))
+    return rows
+
+
+def baseline_row(study, spec: StudySpec, base_vehicle):
+    """The stored baseline as a TrialRow (number -1), its params the base vehicle's values."""
+    from .design import base_value
+    from .report import TrialRow
+    b = study.user_attrs.get("baseline")
+    if not b:
+        return None
+    params = {}
+    for v in spec.variables:
+        bv = base_value(base_vehicle, v, source=spec.source)
+        if bv is not None:
+            params[v.name] = bv
+    return TrialRow(number=-1, state="COMPLETE" if b["ok"] else "FAIL", params=params,
+                    values=dict(zip([o.name for o in spec.objectives], b["values"])), constraints=b["constraints"],
+                    metrics=b["metrics"], failure=b["reason"])
+
+
+def feasible_pareto(rows: Sequence, spec: StudySpec) -> list:
+    """The feasible complete trials on the Pareto front (rows), the knee point first."""
+    from .pareto import knee_point, pareto_mask
+    names = [o.name for o in spec.objectives]
+    ok = [r for r in rows if r.state == "COMPLETE" and all(v <= 0 for v in r.constraints.values())]
+    if not ok:
+        return []
+    vals = np.array([[r.values[n] for n in names] for r in ok])
+    mask = pareto_mask(vals, spec.directions())
+    front = [r for r, m in zip(ok, mask) if m]
+    knee = knee_point(np.array([[r.values[n] for n in names] for r in front]), spec.directions())
+    return [front[knee]] + [r for i, r in enumerate(front) if i != knee]
+
+
+__all__ = ["run_study", "open_study", "make_storage", "mask_url", "trial_rows", "baseline_row", "feasible_pareto",
+           "spec_from_storage", "StudyMismatchError", "OffhighwayError"]

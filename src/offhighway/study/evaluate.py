@@ -1,0 +1,226 @@
+"""Evaluate designs: every (load case, scenario) run of a design on the real-time model, its
+metrics, and the objectives and constraints aggregated from them.
+
+This is what a worker runs.  A worker keeps, per study, the base vehicle, the load cases'
+vehicles and the scenarios' maneuvers (built once per process); the real-time model's own
+caches (K&C tables keyed on the geometry, the sampled road grid per maneuver, the tyre contact
+layers per load) make a design that changes no hardpoint pay only for its own vehicle,
+static state and integration.
+
+A run that cannot go on (divergence, a travel off the K&C tables, no static equilibrium, an
+invalid design value) fails the whole design, with the reason; it never raises out of
+:func:`evaluate_designs`.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field, replace
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
+from ..errors import OffhighwayError
+from .design import design_changes
+from .loadcases import load_case_changes
+from .spec import Criterion, StudySpec, metric_label, spec_from_dict
+
+
+@dataclass
+class Outcome:
+    """What one design scored.  ``metrics``: ``"load case/scenario/metric"`` -> value;
+    ``values``: the objectives in the study's order; ``constraints``: name -> value, feasible
+    when <= 0 (``lower - x`` or ``x - upper``, the larger); ``reason``: why it failed."""
+    ok: bool
+    metrics: dict[str, float] = field(default_factory=dict)
+    values: list[float] = field(default_factory=list)
+    constraints: dict[str, float] = field(default_factory=dict)
+    reason: str = ""
+    cpu_s: float = 0.0
+    runs: int = 0
+
+
+class _Overlay:
+    """A vehicle's file data with changes applied, enough for :func:`load_case_changes`."""
+
+    def __init__(self, vehicle, changes):
+        import copy
+        self.source = vehicle.source
+        self.raw = copy.deepcopy(dict(vehicle.raw))
+        for key, value in changes.items():
+            if key.startswith("tire."):
+                continue
+            node = self.raw
+            parts = key.split(".")
+            for part in parts[:-1]:
+                node = node[part]
+            node[parts[-1]] = value
+
+
+class StudyContext:
+    """Per process: the spec, the base vehicle and the scenarios' maneuvers of one study."""
+
+    def __init__(self, spec: StudySpec):
+        from ..vehicle import load_vehicle
+        self.spec = spec
+        self.base = load_vehicle(spec.resolved_vehicle())
+        self._maneuvers: dict[tuple[str, str], Any] = {}
+        self._lc_vehicles: dict[str, Any] = {}
+
+    def load_case_vehicle(self, lc):
+        """The base vehicle with the load case's masses (what its maneuvers are built for)."""
+        if lc.name not in self._lc_vehicles:
+            from ..realtime.batch import vary_vehicle
+            ch = load_case_changes(self.base, lc)
+            self._lc_vehicles[lc.name] = vary_vehicle(self.base, ch) if ch else self.base
+        return self._lc_vehicles[lc.name]
+
+    def maneuver(self, lc, sc):
+        """The scenario's standard maneuver for the load case's vehicle (built once)."""
+        key = (lc.name, sc.name)
+        if key not in self._maneuvers:
+            from ..maneuvers import standard
+            self._maneuvers[key] = standard(sc.maneuver, self.load_case_vehicle(lc), **sc.options)
+        return self._maneuvers[key]
+
+    def vehicle(self, changes: Mapping[str, Any], lc):
+        """The design's vehicle with the load case applied on top (one build)."""
+        from ..realtime.batch import vary_vehicle
+        if not changes:
+            return self.load_case_vehicle(lc)
+        merged = dict(changes)
+        merged.update(load_case_changes(_Overlay(self.base, changes), lc))
+        return vary_vehicle(self.base, merged)
+
+    def run(self, changes: Mapping[str, Any], lc, sc):
+        """The real-time result of one (design, load case, scenario)."""
+        from ..realtime.batch import apply_tire_changes
+        from ..realtime.run import DEFAULT_METHOD, DEFAULT_STEP, RealtimeRun, prepare
+        veh = self.vehicle(changes, lc)
+        man = self.maneuver(lc, sc)
+        setup = prepare(veh, man)
+        if any(k.startswith("tire.") for k in changes):
+            setup = replace(setup, p=setup.p.copy())      # the packed model may be shared by a cache
+            apply_tire_changes(setup.p, changes)
+        run = RealtimeRun(veh, man, method=self.spec.method or DEFAULT_METHOD, step=self.spec.step or DEFAULT_STEP,
+                          setup=setup)
+        return run.run()
+
+
+_CONTEXTS: dict[str, StudyContext] = {}
+
+
+def context(spec: StudySpec) -> StudyContext:
+    """This process's context of ``spec`` (built on first use)."""
+    key = spec.fingerprint() + spec.source
+    if key not in _CONTEXTS:
+        while len(_CONTEXTS) >= 4:
+            _CONTEXTS.pop(next(iter(_CONTEXTS)))
+        _CONTEXTS[key] = StudyContext(spec)
+    return _CONTEXTS[key]
+
+
+def aggregate(criterion: Criterion, values: Sequence[float], weights: Sequence[float]) -> float:
+    """Combine a criterion's per-run values (``max``, ``min``, ``mean`` or ``weighted``: the
+    load-case weight x scenario weight weighted mean)."""
+    v = np.asarray(values, dtype=float)
+    if criterion.aggregate == "max":
+        return float(v.max())
+    if criterion.aggregate == "min":
+        return float(v.min())
+    if criterion.aggregate == "mean":
+        return float(v.mean())
+    w = np.asarray(weights, dtype=float)
+    return float((w * v).sum() / w.sum())
+
+
+def constraint_value(criterion: Criterion, x: float) -> float:
+    """Optuna's constraint convention (feasible when <= 0): the larger of ``lower - x`` and
+    ``x - upper`` over the bounds given."""
+    parts = []
+    if criterion.lower is not None:
+        parts.append(criterion.lower - x)
+    if criterion.upper is not None:
+        parts.append(x - criterion.upper)
+    return float(max(parts))
+
+
+def score(spec: StudySpec, metrics: Mapping[str, float]) -> tuple[list[float], dict[str, float]]:
+    """Objectives (in order) and constraint values from a design's per-run metrics."""
+    def agg(crit):
+        pairs = spec.pairs(crit)
+        vals = [metrics[f"{lc.name}/{sc.name}/{metric_label(crit.metric)}"] for lc, sc in pairs]
+        return aggregate(crit, vals, [lc.weight * sc.weight for lc, sc in pairs])
+    values = [agg(o) for o in spec.objectives]
+    cons = {c.name: constraint_value(c, agg(c)) for c in spec.constraints}
+    return values, cons
+
+
+def evaluate_design(ctx: StudyContext, params: Mapping[str, Any]) -> Outcome:
+    """Run one design on every (load case, scenario) its criteria need and score it."""
+    spec = ctx.spec
+    c0 = time.process_time()
+    metrics: dict[str, float] = {}
+    runs = 0
+    try:
+        changes = design_changes(ctx.base, spec.variables, params, source=spec.source)
+        for (lc_name, sc_name), needed in spec.runs().items():
+            lc = next(lc for lc in spec.load_cases if lc.name == lc_name)
+            sc = next(sc for sc in spec.scenarios if sc.name == sc_name)
+            try:
+                res = ctx.run(changes, lc, sc)
+            except OffhighwayError as exc:
+                raise _RunFailed(f"{lc_name}/{sc_name}: {type(exc).__name__}: {exc}") from None
+            runs += 1
+            for m in needed:
+                try:
+                    v = float(m.value(res))
+                except OffhighwayError as exc:
+                    raise _RunFailed(f"{lc_name}/{sc_name}: metric {m.name}: {exc}") from None
+                metrics[f"{lc_name}/{sc_name}/{metric_label(m)}"] = v
+        values, cons = score(spec, metrics)
+        bad = [v for v in list(values) + list(cons.values()) if not math.isfinite(v)]
+        if bad:
+            raise _RunFailed(f"a non-finite objective or constraint value {bad[0]}")
+        return Outcome(ok=True, metrics=metrics, values=values, constraints=cons,
+                       cpu_s=time.process_time() - c0, runs=runs)
+    except _RunFailed as exc:
+        return Outcome(ok=False, metrics=metrics, reason=str(exc), cpu_s=time.process_time() - c0, runs=runs)
+    except OffhighwayError as exc:
+        return Outcome(ok=False, metrics=metrics, reason=f"design: {type(exc).__name__}: {exc}",
+                       cpu_s=time.process_time() - c0, runs=runs)
+
+
+class _RunFailed(Exception):
+    pass
+
+
+def evaluate_designs(spec_raw: dict, source: str, designs: Sequence[Mapping[str, Any]]) -> list[Outcome]:
+    """Worker entry point: score each design of ``designs`` (variable name -> value) of the
+    study given by its file data ``spec_raw`` (re-validated here once per process)."""
+    spec = _spec_cache(spec_raw, source)
+    ctx = context(spec)
+    return [evaluate_design(ctx, d) for d in designs]
+
+
+_SPECS: dict[str, StudySpec] = {}
+
+
+def _spec_cache(raw: dict, source: str) -> StudySpec:
+    import json
+    key = source + json.dumps(raw, sort_keys=True, default=str)
+    if key not in _SPECS:
+        _SPECS.clear()
+        _SPECS[key] = spec_from_dict(raw, source=source)
+    return _SPECS[key]
+
+
+def warm_up() -> float:
+    """Load the compiled real-time model into this process (numba's on-disk cache) with one
+    short run; returns the seconds it took."""
+    import offhighway as oh
+    t0 = time.perf_counter()
+    from ..maneuvers import standard
+    veh = oh.load_vehicle()
+    oh.simulate(veh, standard("bump", veh, duration=0.05))
+    return time.perf_counter() - t0

@@ -1,0 +1,421 @@
+"""The study file: what a suspension design study varies, on which load cases and maneuvers,
+and what it optimises.  Read with :func:`load_spec`; every error names the file, the field
+and the value (:class:`~offhighway.errors.InputError`).
+
+A study file is TOML (reference: ``docs/studies.md``)::
+
+    [study]                 name, vehicle (bundled name or path), sampler, trials, seed ...
+    [[variables]]           path (dotted vehicle-file key, ``.x/.y/.z`` for a vector component,
+                            ``tire.front.NAME`` for a Magic Formula coefficient), low/high/log or choices
+    [[load_cases]]          name, weight, [[load_cases.masses]] (mass, position, inertia)
+    [[scenarios]]           name, maneuver (a standard maneuver), options, weight
+    [[objectives]]          name, metric, direction, aggregate, load_cases, scenarios, t_start
+    [[constraints]]         name, metric, aggregate, upper and/or lower, load_cases, scenarios
+
+Values are in the base vehicle file's units (SI for the bundled files).
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+from ..errors import FileFormatError, InvalidValueError, MissingFieldError, UnknownFieldError
+from .metrics import Metric, parse_metric
+
+#: samplers a study may name (``doe``: space-filling Sobol points for every trial)
+SAMPLERS = ("nsga2", "tpe", "gp", "doe", "random")
+#: space-filling designs for the start-up trials
+STARTUP_DESIGNS = ("sobol", "lhs")
+#: how a metric is combined over the selected load cases x scenarios
+AGGREGATES = ("max", "min", "mean", "weighted")
+DIRECTIONS = ("minimize", "maximize")
+_COMPONENTS = {"x": 0, "y": 1, "z": 2}
+
+
+@dataclass(frozen=True)
+class Variable:
+    """One design variable: a vehicle-file value the study varies.
+
+    ``path``: dotted key of the vehicle file (``front_suspension.damper.coefficient``); a vector
+    component as ``front_suspension.hardpoints.R1.z``; a tyre coefficient as ``tire.front.LKY``.
+    ``name``: the parameter's name in the study (default: the path)."""
+    name: str
+    path: str
+    low: float | None = None
+    high: float | None = None
+    log: bool = False
+    choices: tuple | None = None
+
+    @property
+    def component(self) -> int | None:
+        """Index of the vector component the path ends in (``.x/.y/.z``), else None."""
+        last = self.path.rsplit(".", 1)[-1]
+        return _COMPONENTS.get(last) if "hardpoints" in self.path or last in _COMPONENTS else None
+
+    @property
+    def key(self) -> str:
+        """The vehicle-file key the value goes to (the path without a component suffix)."""
+        return self.path.rsplit(".", 1)[0] if self.component is not None else self.path
+
+    @property
+    def changes_geometry(self) -> bool:
+        """Whether a change of this variable needs new K&C tables."""
+        return self.key.startswith("front_suspension.hardpoints") or self.key.startswith("steering.")
+
+
+@dataclass(frozen=True)
+class PointMass:
+    """A mass added to the sprung body (ballast, implement): ``mass`` [kg] at ``position``
+    [m, chassis frame] with ``inertia`` [Ixx, Iyy, Izz] about its own CoG [kg m^2]."""
+    name: str
+    mass: float
+    position: tuple[float, float, float]
+    inertia: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+
+@dataclass(frozen=True)
+class LoadCase:
+    """A way the tractor is loaded: the base vehicle plus point masses on the sprung body."""
+    name: str
+    weight: float = 1.0
+    masses: tuple[PointMass, ...] = ()
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A maneuver every design runs, per load case: a standard maneuver with its options."""
+    name: str
+    maneuver: str
+    options: dict = field(default_factory=dict)
+    weight: float = 1.0
+
+
+@dataclass(frozen=True)
+class Criterion:
+    """An objective or a constraint: ``metric`` aggregated over the selected load cases and
+    scenarios.  A constraint has ``upper`` and/or ``lower`` (feasible within them)."""
+    name: str
+    metric: Metric
+    aggregate: str = "max"
+    load_cases: tuple[str, ...] = ()
+    scenarios: tuple[str, ...] = ()
+    direction: str = "minimize"
+    upper: float | None = None
+    lower: float | None = None
+
+
+@dataclass(frozen=True)
+class StudySpec:
+    """A whole study, validated (see the module docstring)."""
+    name: str
+    source: str
+    vehicle: str
+    variables: tuple[Variable, ...]
+    load_cases: tuple[LoadCase, ...]
+    scenarios: tuple[Scenario, ...]
+    objectives: tuple[Criterion, ...]
+    constraints: tuple[Criterion, ...] = ()
+    sampler: str = "nsga2"
+    startup_trials: int = 0
+    startup: str = "sobol"
+    population: int = 24
+    trials: int = 100
+    seed: int = 0
+    storage: str | None = None
+    batch: int = 0
+    method: str | None = None
+    step: float | None = None
+    raw: dict = field(default_factory=dict, compare=False, repr=False)
+
+    def pairs(self, criterion: Criterion) -> list[tuple[LoadCase, Scenario]]:
+        """The (load case, scenario) pairs a criterion is evaluated on."""
+        lcs = [lc for lc in self.load_cases if not criterion.load_cases or lc.name in criterion.load_cases]
+        scs = [sc for sc in self.scenarios if not criterion.scenarios or sc.name in criterion.scenarios]
+        return [(lc, sc) for lc in lcs for sc in scs]
+
+    @property
+    def criteria(self) -> tuple[Criterion, ...]:
+        return tuple(self.objectives) + tuple(self.constraints)
+
+    def runs(self) -> dict[tuple[str, str], list[Metric]]:
+        """(load case, scenario) -> the metrics needed there (each run only once per design)."""
+        need: dict[tuple[str, str], dict[str, Metric]] = {}
+        for crit in self.criteria:
+            for lc, sc in self.pairs(crit):
+                need.setdefault((lc.name, sc.name), {})[metric_label(crit.metric)] = crit.metric
+        return {k: list(v.values()) for k, v in need.items()}
+
+    def fingerprint(self) -> str:
+        """Hash of what defines the study's trials (variables, load cases, scenarios, objectives,
+        constraints): a resumed study must have the same."""
+        keep = {k: self.raw.get(k) for k in ("variables", "load_cases", "scenarios", "objectives", "constraints")}
+        keep["vehicle"] = self.vehicle
+        return hashlib.sha256(json.dumps(keep, sort_keys=True, default=str).encode()).hexdigest()[:16]
+
+    def directions(self) -> list[str]:
+        return [o.direction for o in self.objectives]
+
+    def resolved_vehicle(self) -> str:
+        """The base vehicle as ``load_vehicle`` accepts it (a bundled name or an absolute path)."""
+        from ..vehicle.loader import BUNDLED
+        if self.vehicle in BUNDLED and not (Path(self.source).parent / self.vehicle).exists():
+            return self.vehicle
+        p = Path(self.vehicle)
+        return str(p if p.is_absolute() else (Path(self.source).parent / p).resolve())
+
+    def default_storage(self) -> str:
+        """``sqlite:///<study file stem>.db`` beside the study file."""
+        if self.storage:
+            return self.storage
+        src = Path(self.source)
+        return f"sqlite:///{(src.parent / (src.stem + '.db')).resolve()}"
+
+
+def metric_label(metric: Metric) -> str:
+    """A metric's name with its time window (two objectives on one metric with different windows
+    are different numbers)."""
+    t0 = getattr(metric, "t_start", 0.0) or 0.0
+    return metric.name if t0 == 0.0 else f"{metric.name}@{t0:g}s"
+
+
+# ---------------------------------------------------------------------------------------------
+# reading
+
+class _Fields:
+    """Typed access to one TOML table, naming ``source`` and the dotted field in every error."""
+
+    def __init__(self, source: str, prefix: str, table: Any, allowed: tuple[str, ...]):
+        if not isinstance(table, dict):
+            raise InvalidValueError(source, prefix, table, "expected a table")
+        self.source, self.prefix, self.table = source, prefix, table
+        for key in table:
+            if key not in allowed:
+                raise UnknownFieldError(source, self.f(key), table[key], f"known fields: {', '.join(allowed)}")
+
+    def f(self, key: str) -> str:
+        return f"{self.prefix}.{key}" if self.prefix else key
+
+    def get(self, key, default=..., kind=None):
+        if key not in self.table:
+            if default is ...:
+                raise MissingFieldError(self.source, self.f(key), None, "required")
+            return default
+        value = self.table[key]
+        if kind is float:
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+                raise InvalidValueError(self.source, self.f(key), value, "expected a finite number")
+            return float(value)
+        if kind is int:
+            if isinstance(value, bool) or not isinstance(value, int):
+                raise InvalidValueError(self.source, self.f(key), value, "expected an integer")
+            return value
+        if kind is str:
+            if not isinstance(value, str) or not value.strip():
+                raise InvalidValueError(self.source, self.f(key), value, "expected a non-empty string")
+            return value.strip()
+        if kind is bool and not isinstance(value, bool):
+            raise InvalidValueError(self.source, self.f(key), value, "expected true or false")
+        return value
+
+    def names(self, key) -> tuple[str, ...]:
+        value = self.get(key, [])
+        if isinstance(value, str):
+            value = [value]
+        if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+            raise InvalidValueError(self.source, self.f(key), value, "expected a list of names")
+        return tuple(value)
+
+    def vector(self, key, default=...):
+        value = self.get(key, default)
+        if value is default and default is not ...:
+            return tuple(default)
+        if (not isinstance(value, list) or len(value) != 3
+                or not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+                           for v in value)):
+            raise InvalidValueError(self.source, self.f(key), value, "expected three finite numbers")
+        return tuple(float(v) for v in value)
+
+
+def _table_list(source, raw, key) -> list:
+    value = raw.get(key, [])
+    if not isinstance(value, list) or not all(isinstance(v, dict) for v in value):
+        raise InvalidValueError(source, key, value, f"expected an array of tables ([[{key}]])")
+    return value
+
+
+def _unique(source, field_name, names):
+    seen = set()
+    for i, n in enumerate(names):
+        if n in seen:
+            raise InvalidValueError(source, f"{field_name}[{i}].name", n, "names must be unique")
+        seen.add(n)
+
+
+def _variable(source, i, table) -> Variable:
+    t = _Fields(source, f"variables[{i}]", table, ("name", "path", "low", "high", "log", "choices"))
+    path = t.get("path", kind=str)
+    name = t.get("name", path, kind=str)
+    if "choices" in table:
+        choices = t.get("choices")
+        if not isinstance(choices, list) or len(choices) < 2 or not all(
+                isinstance(c, (int, float, str)) and not isinstance(c, bool) for c in choices):
+            raise InvalidValueError(source, t.f("choices"), choices, "expected a list of two or more numbers or strings")
+        if "low" in table or "high" in table:
+            raise InvalidValueError(source, t.f("choices"), choices, "give either choices or low/high, not both")
+        return Variable(name=name, path=path, choices=tuple(choices))
+    low, high = t.get("low", kind=float), t.get("high", kind=float)
+    log = t.get("log", False, kind=bool)
+    if not low < high:
+        raise InvalidValueError(source, t.f("high"), high, f"must be greater than low = {low:g}")
+    if log and low <= 0.0:
+        raise InvalidValueError(source, t.f("low"), low, "a log-scale variable needs low > 0")
+    return Variable(name=name, path=path, low=low, high=high, log=log)
+
+
+def _load_case(source, i, table) -> LoadCase:
+    t = _Fields(source, f"load_cases[{i}]", table, ("name", "weight", "masses"))
+    weight = t.get("weight", 1.0, kind=float)
+    if weight <= 0.0:
+        raise InvalidValueError(source, t.f("weight"), weight, "must be > 0")
+    masses = []
+    for j, m in enumerate(_table_list(source, table, "masses")):
+        mt = _Fields(source, f"{t.prefix}.masses[{j}]", m, ("name", "mass", "position", "inertia"))
+        mass = mt.get("mass", kind=float)
+        if mass <= 0.0:
+            raise InvalidValueError(source, mt.f("mass"), mass, "must be > 0 kg")
+        pos = mt.vector("position")
+        if abs(pos[1]) > 1e-9:
+            raise InvalidValueError(source, mt.f("position"), list(pos),
+                                    "y must be 0: the vehicle file's sprung CoG lies on the centre plane")
+        inertia = mt.vector("inertia", (0.0, 0.0, 0.0))
+        if min(inertia) < 0.0:
+            raise InvalidValueError(source, mt.f("inertia"), list(inertia), "moments of inertia must be >= 0")
+        masses.append(PointMass(name=mt.get("name", f"mass {j + 1}", kind=str), mass=mass, position=pos,
+                                inertia=inertia))
+    return LoadCase(name=t.get("name", kind=str), weight=weight, masses=tuple(masses))
+
+
+def _scenario(source, i, table) -> Scenario:
+    t = _Fields(source, f"scenarios[{i}]", table, ("name", "maneuver", "options", "weight"))
+    maneuver = t.get("maneuver", kind=str)
+    options = t.get("options", {})
+    if not isinstance(options, dict):
+        raise InvalidValueError(source, t.f("options"), options, "expected a table of maneuver options")
+    weight = t.get("weight", 1.0, kind=float)
+    if weight <= 0.0:
+        raise InvalidValueError(source, t.f("weight"), weight, "must be > 0")
+    return Scenario(name=t.get("name", maneuver, kind=str), maneuver=maneuver, options=dict(options), weight=weight)
+
+
+def _criterion(source, kind, i, table, lc_names, sc_names) -> Criterion:
+    allowed = ("name", "metric", "aggregate", "load_cases", "scenarios", "t_start")
+    allowed += ("direction",) if kind == "objectives" else ("upper", "lower")
+    t = _Fields(source, f"{kind}[{i}]", table, allowed)
+    metric_text = t.get("metric", kind=str)
+    t_start = t.get("t_start", 0.0, kind=float)
+    if t_start < 0.0:
+        raise InvalidValueError(source, t.f("t_start"), t_start, "must be >= 0 s")
+    metric = parse_metric(metric_text, source=source, field=t.f("metric"), t_start=t_start)
+    aggregate = t.get("aggregate", "max", kind=str)
+    if aggregate not in AGGREGATES:
+        raise InvalidValueError(source, t.f("aggregate"), aggregate, f"one of {', '.join(AGGREGATES)}")
+    lcs, scs = t.names("load_cases"), t.names("scenarios")
+    for n in lcs:
+        if n not in lc_names:
+            raise InvalidValueError(source, t.f("load_cases"), n, f"no such load case; known: {', '.join(lc_names)}")
+    for n in scs:
+        if n not in sc_names:
+            raise InvalidValueError(source, t.f("scenarios"), n, f"no such scenario; known: {', '.join(sc_names)}")
+    common = dict(name=t.get("name", metric_text, kind=str), metric=metric, aggregate=aggregate, load_cases=lcs,
+                  scenarios=scs)
+    if kind == "objectives":
+        direction = t.get("direction", "minimize", kind=str)
+        if direction not in DIRECTIONS:
+            raise InvalidValueError(source, t.f("direction"), direction, "minimize or maximize")
+        return Criterion(direction=direction, **common)
+    upper, lower = t.get("upper", None, kind=float), t.get("lower", None, kind=float)
+    if upper is None and lower is None:
+        raise MissingFieldError(source, t.f("upper"), None, "a constraint needs upper and/or lower")
+    if upper is not None and lower is not None and not lower < upper:
+        raise InvalidValueError(source, t.f("upper"), upper, f"must be greater than lower = {lower:g}")
+    return Criterion(upper=upper, lower=lower, **common)
+
+
+_STUDY_FIELDS = ("name", "vehicle", "sampler", "startup_trials", "startup", "population", "trials", "seed",
+                 "storage", "batch", "method", "step", "description")
+
+
+def spec_from_dict(raw: dict, source: str = "<memory>") -> StudySpec:
+    """Validate a parsed study file (see :func:`load_spec`)."""
+    top = _Fields(source, "", raw, ("study", "variables", "load_cases", "scenarios", "objectives", "constraints"))
+    st = _Fields(source, "study", raw.get("study", {}), _STUDY_FIELDS)
+    sampler = st.get("sampler", "nsga2", kind=str)
+    if sampler not in SAMPLERS:
+        raise InvalidValueError(source, "study.sampler", sampler, f"one of {', '.join(SAMPLERS)}")
+    startup = st.get("startup", "sobol", kind=str)
+    if startup not in STARTUP_DESIGNS:
+        raise InvalidValueError(source, "study.startup", startup, f"one of {', '.join(STARTUP_DESIGNS)}")
+    ints = {}
+    for key, default, lo in (("startup_trials", 0, 0), ("population", 24, 2), ("trials", 100, 1), ("seed", 0, 0),
+                             ("batch", 0, 0)):
+        v = st.get(key, default, kind=int)
+        if v < lo:
+            raise InvalidValueError(source, f"study.{key}", v, f"must be >= {lo}")
+        ints[key] = v
+    step = st.get("step", None, kind=float)
+    if step is not None and step <= 0.0:
+        raise InvalidValueError(source, "study.step", step, "must be > 0 s")
+
+    variables = [_variable(source, i, v) for i, v in enumerate(_table_list(source, raw, "variables"))]
+    if not variables:
+        raise MissingFieldError(source, "variables", None, "a study needs at least one [[variables]] entry")
+    _unique(source, "variables", [v.name for v in variables])
+    load_cases = [_load_case(source, i, v) for i, v in enumerate(_table_list(source, raw, "load_cases"))]
+    if not load_cases:
+        load_cases = [LoadCase(name="as built")]
+    _unique(source, "load_cases", [lc.name for lc in load_cases])
+    scenarios = [_scenario(source, i, v) for i, v in enumerate(_table_list(source, raw, "scenarios"))]
+    if not scenarios:
+        raise MissingFieldError(source, "scenarios", None, "a study needs at least one [[scenarios]] entry")
+    _unique(source, "scenarios", [s.name for s in scenarios])
+    lc_names, sc_names = [lc.name for lc in load_cases], [s.name for s in scenarios]
+    objectives = [_criterion(source, "objectives", i, v, lc_names, sc_names)
+                  for i, v in enumerate(_table_list(source, raw, "objectives"))]
+    if not objectives:
+        raise MissingFieldError(source, "objectives", None, "a study needs at least one [[objectives]] entry")
+    constraints = [_criterion(source, "constraints", i, v, lc_names, sc_names)
+                   for i, v in enumerate(_table_list(source, raw, "constraints"))]
+    _unique(source, "objectives", [o.name for o in objectives] + [c.name for c in constraints])
+    del top
+    return StudySpec(name=st.get("name", Path(source).stem if source != "<memory>" else "study", kind=str),
+                     source=source, vehicle=st.get("vehicle", "default", kind=str), variables=tuple(variables),
+                     load_cases=tuple(load_cases), scenarios=tuple(scenarios), objectives=tuple(objectives),
+                     constraints=tuple(constraints), sampler=sampler, startup=startup,
+                     storage=st.get("storage", None, kind=str), method=st.get("method", None, kind=str), step=step,
+                     raw=json.loads(json.dumps(raw, default=str)), **ints)
+
+
+def load_spec(path: str | Path) -> StudySpec:
+    """Read and validate a study file (TOML); the base vehicle and the maneuvers are checked
+    by :func:`offhighway.study.checks.check_spec` when the study is opened."""
+    import tomllib
+    p = Path(path)
+    if not p.is_file():
+        raise MissingFieldError(str(p), "<file>", None, "no such study file")
+    try:
+        raw = tomllib.loads(p.read_text())
+    except tomllib.TOMLDecodeError as exc:
+        raise FileFormatError(str(p), "<toml>", None, str(exc)) from None
+    return spec_from_dict(raw, source=str(p.resolve()))
+
+
+def spec_summary(spec: StudySpec) -> dict:
+    """JSON-ready description of a spec (for the report and the storage)."""
+    return {"name": spec.name, "vehicle": spec.vehicle, "sampler": spec.sampler,
+            "variables": [asdict(v) for v in spec.variables],
+            "load_cases": [asdict(lc) for lc in spec.load_cases],
+            "scenarios": [asdict(s) for s in spec.scenarios]}

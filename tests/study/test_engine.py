@@ -1,0 +1,94 @@
+"""A small study end to end: SQLite storage, a Dask LocalCluster of two workers; the stored
+trials, their Pareto set, a stored objective reproduced by a direct simulation of that design;
+the best design written as a vehicle file; a design that cannot run recorded as failed."""
+import numpy as np
+import pytest
+
+import offhighway as oh
+from offhighway.comfort.metrics import evaluate as seat_eval
+from offhighway.maneuvers import standard
+from offhighway.realtime.batch import vary_vehicle
+from offhighway.study.loadcases import load_case_changes
+from offhighway.study.pareto import pareto_mask
+
+
+@pytest.fixture(scope="module")
+def finished(tmp_path_factory):
+    from .conftest import small_study_text
+    d = tmp_path_factory.mktemp("study")
+    path = d / "small.toml"
+    path.write_text(small_study_text(trials=8, startup=4, batch=2))
+    st = oh.study.load(path)
+    summary = st.run(workers=2, progress=False)
+    return st, summary
+
+
+def test_trials_stored_and_counted(finished):
+    st, summary = finished
+    rows = st.trials()
+    assert summary["total_finished"] == 8 and len(rows) == 8
+    assert {r.state for r in rows} <= {"COMPLETE", "FAIL"}
+    complete = [r for r in rows if r.state == "COMPLETE"]
+    assert len(complete) >= 6
+    for r in complete:
+        assert set(r.values) == {"comfort", "front tyre load"}
+        assert set(r.constraints) == {"wheel lift"}
+        assert {"as built/rough/seat.a_w_z", "rear implement/rough/seat.a_w_z"} <= set(r.metrics)
+    # the four start-up designs are the enqueued space-filling ones
+    startup = st.optuna_study().trials[:4]
+    assert all(t.user_attrs.get("startup") == "sobol" for t in startup)
+
+
+def test_pareto_set_is_non_dominated(finished):
+    st, _ = finished
+    front = st.pareto()
+    feasible = [r for r in st.trials() if r.state == "COMPLETE" and all(v <= 0 for v in r.constraints.values())]
+    vals = np.array([[r.values["comfort"], r.values["front tyre load"]] for r in feasible])
+    for r in front:
+        p = np.array([r.values["comfort"], r.values["front tyre load"]])
+        dominated = np.all(vals <= p, axis=1) & np.any(vals < p, axis=1)
+        assert not dominated.any()
+    assert sum(pareto_mask(vals, ["minimize", "minimize"])) == len(front)
+
+
+def test_stored_objective_reproduced_by_a_direct_simulation(finished):
+    st, _ = finished
+    r = st.pareto()[0]
+    base = oh.load_vehicle()
+    lc = st.spec.load_cases[1]                     # the rear implement
+    design = vary_vehicle(base, {"front_suspension.damper.coefficient": r.params["front_suspension.damper.coefficient"],
+                                 "front_suspension.spring.rate": r.params["front_suspension.spring.rate"]})
+    veh = vary_vehicle(design, load_case_changes(design, lc))
+    man = standard("iso5008-rough", vary_vehicle(base, load_case_changes(base, lc)), duration=3.0)
+    res = oh.simulate(veh, man)
+    fs = 1.0 / (res.t[1] - res.t[0])
+    a_wz = seat_eval(res["seat.ax"], res["seat.ay"], res["seat.az"], fs)["z"]["rms"]
+    assert r.metrics["rear implement/rough/seat.a_w_z"] == pytest.approx(a_wz, rel=1e-9)
+    both = [r.metrics[f"{lc}/rough/seat.a_w_z"] for lc in ("as built", "rear implement")]
+    assert r.values["comfort"] == pytest.approx(max(both), rel=1e-12)
+
+
+def test_best_design_written_as_a_vehicle_file(finished, tmp_path):
+    st, _ = finished
+    path = st.best(tmp_path / "best.toml")
+    veh = oh.load_vehicle(path)
+    r = st.pareto()[0]
+    assert veh.raw["front_suspension"]["damper"]["coefficient"] == pytest.approx(
+        r.params["front_suspension.damper.coefficient"])
+    assert "trial" in path.read_text().splitlines()[0]
+
+
+def test_resume_with_more_trials_and_failed_designs_recorded(finished, tmp_path):
+    """A design whose spring cannot hold the load fails with the reason; the study goes on."""
+    from .conftest import small_study_text
+    text = small_study_text(name="soft", trials=4, startup=4, batch=4).replace("low = 100000.0", "low = 20000.0")
+    path = tmp_path / "soft.toml"
+    path.write_text(text)
+    st = oh.study.load(path)
+    st.run(workers=0, progress=False)
+    rows = st.trials()
+    assert len(rows) == 4
+    failed = [r for r in rows if r.state == "FAIL"]
+    assert failed and all("NoEquilibriumError" in r.failure or "stop" in r.failure for r in failed)
+    st.run(trials=6, workers=0, progress=False)
+    assert len(st.trials()) == 6

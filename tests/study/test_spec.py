@@ -1,0 +1,91 @@
+"""Study files: a valid one reads as written; each kind of bad input is a typed error naming
+the field (before any run)."""
+import pytest
+
+import offhighway as oh
+from offhighway.errors import InputError, InvalidValueError, MissingFieldError, UnknownFieldError
+from offhighway.study.checks import check_spec
+from offhighway.study.evaluate import StudyContext
+from offhighway.study.spec import load_spec
+
+from .conftest import small_study_text
+
+
+def test_reads_the_small_study(small_study):
+    spec = load_spec(small_study())
+    assert [v.name for v in spec.variables] == ["front_suspension.damper.coefficient", "front_suspension.spring.rate"]
+    assert spec.variables[0].log and spec.variables[0].low == 3000.0
+    assert [lc.name for lc in spec.load_cases] == ["as built", "rear implement"]
+    assert spec.load_cases[1].masses[0].mass == 600.0
+    assert spec.objectives[1].aggregate == "weighted"
+    assert spec.constraints[0].lower == 0.3
+    # one run per (load case, scenario), each with every metric needed there
+    runs = spec.runs()
+    assert set(runs) == {("as built", "rough"), ("rear implement", "rough")}
+    assert {m.name for m in runs[("as built", "rough")]} == {"seat.a_w_z", "tyre_load.dlc_front",
+                                                            "tyre_load.min_ratio_front"}
+    assert spec.default_storage().startswith("sqlite:///") and spec.default_storage().endswith("small.db")
+
+
+def _bad(tmp_path, old, new):
+    text = small_study_text()
+    assert old in text
+    path = tmp_path / "bad.toml"
+    path.write_text(text.replace(old, new, 1))
+    return path
+
+
+@pytest.mark.parametrize("old, new, error, field", [
+    ("low = 3000.0", "low = 20000.0", InvalidValueError, "variables[0].high"),             # bounds reversed
+    ("log = true", "log = 1", InvalidValueError, "variables[0].log"),
+    ("low = 100000.0", "lo = 100000.0", UnknownFieldError, "variables[1].lo"),
+    ('metric = "seat.a_w_z"', 'metric = "seat.a_w_q"', InvalidValueError, "objectives[0].metric"),
+    ('aggregate = "weighted"', 'aggregate = "median"', InvalidValueError, "objectives[1].aggregate"),
+    ("lower = 0.3", "", MissingFieldError, "constraints[0].upper"),
+    ('sampler = "nsga2"', 'sampler = "cmaes"', InvalidValueError, "study.sampler"),
+    ("mass = 600.0", "mass = -600.0", InvalidValueError, "load_cases[1].masses[0].mass"),
+    ("position = [-3.6, 0.0, 0.9]", "position = [-3.6, 0.4, 0.9]", InvalidValueError,
+     "load_cases[1].masses[0].position"),
+    ('aggregate = "max"', 'aggregate = "max"\nscenarios = ["moose"]', InvalidValueError, "objectives[0].scenarios"),
+])
+def test_bad_study_file_is_a_typed_error_naming_the_field(tmp_path, old, new, error, field):
+    with pytest.raises(error) as exc:
+        load_spec(_bad(tmp_path, old, new))
+    assert exc.value.field == field
+    assert "bad.toml" in exc.value.source
+
+
+def test_unknown_vehicle_path_is_caught_before_any_run(tmp_path):
+    spec = load_spec(_bad(tmp_path, 'path = "front_suspension.spring.rate"', 'path = "front_suspension.spring.rat"'))
+    with pytest.raises(InvalidValueError) as exc:
+        check_spec(spec, StudyContext(spec))
+    assert "front_suspension.spring.rat" in str(exc.value)
+
+
+def test_bound_the_vehicle_rejects_is_caught_before_any_run(tmp_path):
+    spec = load_spec(_bad(tmp_path, "low = 100000.0", "low = -100000.0"))
+    with pytest.raises(InvalidValueError) as exc:
+        check_spec(spec, StudyContext(spec))
+    assert exc.value.field == "variables[1].low"
+
+
+def test_metric_on_a_channel_the_model_lacks(tmp_path):
+    spec = load_spec(_bad(tmp_path, 'metric = "seat.a_w_z"', 'metric = "strut.peak_pressure"'))
+    with pytest.raises(InputError) as exc:
+        check_spec(spec, StudyContext(spec))                   # the default tractor has no strut
+    assert exc.value.field == "objectives[0].metric"
+
+
+def test_unknown_maneuver(tmp_path):
+    spec = load_spec(_bad(tmp_path, 'maneuver = "iso5008-rough"', 'maneuver = "iso5008-bumpy"'))
+    with pytest.raises(InputError) as exc:
+        check_spec(spec, StudyContext(spec))
+    assert exc.value.field == "scenarios[0]"
+
+
+def test_not_toml(tmp_path):
+    path = tmp_path / "broken.toml"
+    path.write_text("[study\nname = 1\n")
+    with pytest.raises(InputError) as exc:
+        oh.study.load(path)
+    assert "broken.toml" in exc.value.source
