@@ -4,7 +4,7 @@ VENV   ?= .venv
 PY      = $(VENV)/bin/python
 STAMP   = $(VENV)/.installed
 
-.PHONY: demo test test-fast bench clean
+.PHONY: demo study-demo test test-fast bench clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -16,6 +16,17 @@ demo: $(STAMP)
 	$(VENV)/bin/offhighway vehicle show
 	-$(VENV)/bin/offhighway validate --maneuver all --out out/validation
 	@echo "report: out/validation/report.html  (summary: out/validation/summary.json)"
+
+# a small version of the bundled example study (40 trials, two local workers) and its report
+study-demo: $(STAMP)
+	mkdir -p out/study-demo
+	$(VENV)/bin/offhighway study run examples/front_axle_comfort.toml --trials 40 --workers 2 \
+		--storage sqlite:///out/study-demo/study.db
+	$(VENV)/bin/offhighway study report examples/front_axle_comfort.toml --storage sqlite:///out/study-demo/study.db \
+		--out out/study-demo
+	$(VENV)/bin/offhighway study best examples/front_axle_comfort.toml --storage sqlite:///out/study-demo/study.db \
+		--out out/study-demo/best.toml
+	@echo "report: out/study-demo/report.html  (best design: out/study-demo/best.toml)"
 
 test: $(STAMP)
 	$(PY) -m pytest -q

@@ -73,3 +73,11 @@ def test_submodules_load_lazily_without_exudyn():
             "assert oh.multibody.MultibodyModel and 'exudyn' in sys.modules\n")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr[-2000:]
+
+
+def test_design_studies_use_the_real_time_model_only():
+    """A study runs the real-time model; the multibody model (Exudyn) is the user's separate
+    validation step (``offhighway validate --vehicle best.toml``), never loaded by a worker."""
+    for path in _modules("study"):
+        assert not _imports(path) & {"multibody", "validation"} - ({"validation"} if path.name == "report.py" else set()), \
+            f"{path.relative_to(PKG)} imports a model other than the real-time one"

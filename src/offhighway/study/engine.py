@@ -324,7 +324,9 @@ def run_study(spec: StudySpec, *, storage: str | None = None, trials: int | None
               workers: int | None = None, scheduler: str | None = None, progress: bool = True,
               check: bool = True) -> dict:
     """Run (or resume) the study until ``trials`` (default the study file's) trials are
-    finished.  Returns a summary: trials finished, failed, recovered, runs, wall and CPU time."""
+    finished.  Returns a summary: trials finished (by this call), failed, recovered, runs, the
+    workers' CPU time, the wall time of the call and of its trial loop (``loop_s``: from the
+    first ask to the last tell, the cluster's start and the baseline excluded)."""
     from .checks import check_spec
     from .evaluate import context
     if trials is not None and trials < 1:
@@ -389,7 +391,7 @@ def _drive(spec, study, target, recovered, storage, workers, scheduler, progress
     storage_obj = study._storage
     t_wall = time.perf_counter()
     summary = {"finished": 0, "failed": 0, "recovered": recovered, "runs": 0, "cpu_s": 0.0}
-    bar = None
+    bar = t_loop = None
     try:
         evaluate_baseline(study, spec, executor)
         state = _Progress(study, spec)
@@ -398,7 +400,7 @@ def _drive(spec, study, target, recovered, storage, workers, scheduler, progress
             bar = tqdm(total=target, initial=min(state.done, target), desc=f"study {spec.name}", unit="trial",
                        dynamic_ncols=True)
         in_flight: dict[Any, list] = {}
-        last_beat = time.monotonic()
+        last_beat = t_loop = time.monotonic()
         while True:
             state.sync()
             remaining = target - state.done - state.running
@@ -447,6 +449,7 @@ def _drive(spec, study, target, recovered, storage, workers, scheduler, progress
             bar.close()
         executor.close()
     summary["wall_s"] = time.perf_counter() - t_wall
+    summary["loop_s"] = time.monotonic() - t_loop if t_loop is not None else float("nan")
     summary["total_finished"] = finished_count(study)
     summary["storage"] = mask_url(storage or spec.default_storage())
     return summary

@@ -62,12 +62,17 @@ def report_data(spec: StudySpec, storage: str | None = None, n_best: int = 3):
     baseline = baseline_row(study, spec, ctx.base)
     importances = {}
     complete = [r for r in rows if r.state == "COMPLETE"]
-    if len(complete) >= 4 and len(spec.variables) >= 1:
+    if len(complete) >= 4:
+        import warnings
         for i, o in enumerate(spec.objectives):
+            sign = 1.0 if o.direction == "minimize" else -1.0     # PED-ANOVA ranks towards low targets
             try:
-                importances[o.name] = dict(optuna.importance.get_param_importances(
-                    study, target=lambda t, i=i: t.values[i], evaluator=optuna.importance.FanovaImportanceEvaluator(seed=0)))
-            except (ValueError, RuntimeError):
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore")
+                    importances[o.name] = dict(optuna.importance.get_param_importances(
+                        study, target=lambda t, i=i, sign=sign: sign * t.values[i],
+                        evaluator=optuna.importance.PedAnovaImportanceEvaluator()))
+            except (ValueError, RuntimeError, ImportError):
                 pass
     chosen = {"baseline": {}}
     for r in _best_rows(rows, spec, n_best):

@@ -182,6 +182,97 @@ def metric_label(metric: Metric) -> str:
     return metric.name if t0 == 0.0 else f"{metric.name}@{t0:g}s"
 
 
+#: every field of a study file: table -> [(key, type, default, meaning)]; the reader accepts
+#: exactly these keys and docs/studies.md's reference is generated from them
+FIELDS: dict[str, list[tuple[str, str, str, str]]] = {
+    "study": [
+        ("name", "string", "the file's stem", "the study's name in its storage (one storage may hold many studies)"),
+        ("description", "string", "", "free text"),
+        ("vehicle", "string", '"default"', "the base vehicle: a bundled name (`default`, `hydro`, `mcpherson`) or "
+                                           "a vehicle file, relative to the study file"),
+        ("sampler", "string", '"nsga2"', "`nsga2`, `tpe` (multivariate), `gp`, `random`, or `doe` (scrambled Sobol "
+                                         "points for every trial)"),
+        ("startup_trials", "integer", "0", "space-filling designs enqueued once before the sampler's own"),
+        ("startup", "string", '"sobol"', "the start-up design: `sobol` (scrambled) or `lhs` (Latin hypercube)"),
+        ("population", "integer", "24", "NSGA-II population size"),
+        ("trials", "integer", "100", "finished trials to reach (`--trials` overrides); the same command resumes"),
+        ("seed", "integer", "0", "seed of the start-up design and the sampler"),
+        ("storage", "string", "`sqlite:///<stem>.db` beside the file", "Optuna storage URL "
+                                                                       "(`postgresql://user:pw@host/db` for many drivers)"),
+        ("batch", "integer", "0 (automatic, 1-8)", "designs per worker task"),
+        ("method", "string", "the RT default (`rk3`)", "integration method of the real-time model"),
+        ("step", "number [s]", "the RT default (0.01)", "fixed step of the real-time model"),
+    ],
+    "variables": [
+        ("path", "string", "required", "dotted vehicle-file key (`front_suspension.damper.coefficient`); a vector "
+                                       "component as `front_suspension.hardpoints.R1.z`; a Magic Formula coefficient "
+                                       "as `tire.front.LKY`"),
+        ("name", "string", "the path", "the parameter's name in the study, the report and trials.csv"),
+        ("low", "number", "required unless choices", "lower bound, in the vehicle file's units"),
+        ("high", "number", "required unless choices", "upper bound (> low)"),
+        ("log", "boolean", "false", "sample on a log scale (low > 0)"),
+        ("choices", "array", "", "a categorical variable: the values it may take (instead of low/high)"),
+    ],
+    "load_cases": [
+        ("name", "string", "required", "the load case's name"),
+        ("weight", "number", "1", "weight in `weighted` aggregates"),
+        ("masses", "array of tables", "none", "point masses added to the sprung body: `name`, `mass` [kg], `position` "
+                                              "[x, 0, z] m in the chassis frame, `inertia` [Ixx, Iyy, Izz] kg m^2 about "
+                                              "their own CoG"),
+    ],
+    "load_cases.masses": [
+        ("name", "string", '"mass N"', "what it is (front weights, a mounted plough ...)"),
+        ("mass", "number [kg]", "required", "> 0"),
+        ("position", "[x, y, z] m", "required", "CoG in the chassis frame (x forward from the front axle, z up from "
+                                                "the ground); y must be 0"),
+        ("inertia", "[Ixx, Iyy, Izz] kg m^2", "[0, 0, 0]", "about its own CoG, chassis axes"),
+    ],
+    "scenarios": [
+        ("name", "string", "the maneuver", "the scenario's name"),
+        ("maneuver", "string", "required", "a standard maneuver (`offhighway maneuver list`)"),
+        ("options", "table", "{}", "the maneuver's options (`speed` m/s, `duration` s, `height` ...)"),
+        ("weight", "number", "1", "weight in `weighted` aggregates"),
+    ],
+    "objectives": [
+        ("name", "string", "the metric", "the objective's name"),
+        ("metric", "string", "required", "a metric of the library below, or `channel:<channel>:<reducer>`"),
+        ("direction", "string", '"minimize"', "`minimize` or `maximize`"),
+        ("aggregate", "string", '"max"', "over the selected load cases x scenarios: `max`, `min`, `mean`, "
+                                         "`weighted` (load-case weight x scenario weight)"),
+        ("load_cases", "array of names", "all", "the load cases it is evaluated on"),
+        ("scenarios", "array of names", "all", "the scenarios it is evaluated on"),
+        ("t_start", "number [s]", "0", "ignore the samples before it (a run-in)"),
+    ],
+    "constraints": [
+        ("name", "string", "the metric", "the constraint's name"),
+        ("metric", "string", "required", "as for objectives"),
+        ("upper", "number", "", "feasible when the aggregate is <= upper"),
+        ("lower", "number", "", "feasible when the aggregate is >= lower (give upper, lower or both)"),
+        ("aggregate", "string", '"max"', "as for objectives"),
+        ("load_cases", "array of names", "all", "as for objectives"),
+        ("scenarios", "array of names", "all", "as for objectives"),
+        ("t_start", "number [s]", "0", "as for objectives"),
+    ],
+}
+
+
+def _keys(table: str) -> tuple[str, ...]:
+    return tuple(k for k, *_ in FIELDS[table])
+
+
+def reference_markdown() -> str:
+    """The study-file reference: every table's fields, then the metric library."""
+    from .metrics import library_markdown
+    out = []
+    for table, rows in FIELDS.items():
+        head = f"[[{table}]]" if table != "study" else "[study]"
+        out += [f"### `{head}`", "", "| key | type | default | meaning |", "|---|---|---|---|"]
+        out += [f"| `{k}` | {t} | {d} | {m} |" for k, t, d, m in rows]
+        out.append("")
+    out += ["### Metrics", "", library_markdown().rstrip(), ""]
+    return "\n".join(out)
+
+
 # ---------------------------------------------------------------------------------------------
 # reading
 
@@ -256,7 +347,7 @@ def _unique(source, field_name, names):
 
 
 def _variable(source, i, table) -> Variable:
-    t = _Fields(source, f"variables[{i}]", table, ("name", "path", "low", "high", "log", "choices"))
+    t = _Fields(source, f"variables[{i}]", table, _keys("variables"))
     path = t.get("path", kind=str)
     name = t.get("name", path, kind=str)
     if "choices" in table:
@@ -277,13 +368,13 @@ def _variable(source, i, table) -> Variable:
 
 
 def _load_case(source, i, table) -> LoadCase:
-    t = _Fields(source, f"load_cases[{i}]", table, ("name", "weight", "masses"))
+    t = _Fields(source, f"load_cases[{i}]", table, _keys("load_cases"))
     weight = t.get("weight", 1.0, kind=float)
     if weight <= 0.0:
         raise InvalidValueError(source, t.f("weight"), weight, "must be > 0")
     masses = []
     for j, m in enumerate(_table_list(source, table, "masses")):
-        mt = _Fields(source, f"{t.prefix}.masses[{j}]", m, ("name", "mass", "position", "inertia"))
+        mt = _Fields(source, f"{t.prefix}.masses[{j}]", m, _keys("load_cases.masses"))
         mass = mt.get("mass", kind=float)
         if mass <= 0.0:
             raise InvalidValueError(source, mt.f("mass"), mass, "must be > 0 kg")
@@ -300,7 +391,7 @@ def _load_case(source, i, table) -> LoadCase:
 
 
 def _scenario(source, i, table) -> Scenario:
-    t = _Fields(source, f"scenarios[{i}]", table, ("name", "maneuver", "options", "weight"))
+    t = _Fields(source, f"scenarios[{i}]", table, _keys("scenarios"))
     maneuver = t.get("maneuver", kind=str)
     options = t.get("options", {})
     if not isinstance(options, dict):
@@ -312,9 +403,7 @@ def _scenario(source, i, table) -> Scenario:
 
 
 def _criterion(source, kind, i, table, lc_names, sc_names) -> Criterion:
-    allowed = ("name", "metric", "aggregate", "load_cases", "scenarios", "t_start")
-    allowed += ("direction",) if kind == "objectives" else ("upper", "lower")
-    t = _Fields(source, f"{kind}[{i}]", table, allowed)
+    t = _Fields(source, f"{kind}[{i}]", table, _keys(kind))
     metric_text = t.get("metric", kind=str)
     t_start = t.get("t_start", 0.0, kind=float)
     if t_start < 0.0:
@@ -345,14 +434,11 @@ def _criterion(source, kind, i, table, lc_names, sc_names) -> Criterion:
     return Criterion(upper=upper, lower=lower, **common)
 
 
-_STUDY_FIELDS = ("name", "vehicle", "sampler", "startup_trials", "startup", "population", "trials", "seed",
-                 "storage", "batch", "method", "step", "description")
-
-
 def spec_from_dict(raw: dict, source: str = "<memory>") -> StudySpec:
     """Validate a parsed study file (see :func:`load_spec`)."""
     top = _Fields(source, "", raw, ("study", "variables", "load_cases", "scenarios", "objectives", "constraints"))
-    st = _Fields(source, "study", raw.get("study", {}), _STUDY_FIELDS)
+    del top
+    st = _Fields(source, "study", raw.get("study", {}), _keys("study"))
     sampler = st.get("sampler", "nsga2", kind=str)
     if sampler not in SAMPLERS:
         raise InvalidValueError(source, "study.sampler", sampler, f"one of {', '.join(SAMPLERS)}")
@@ -390,7 +476,6 @@ def spec_from_dict(raw: dict, source: str = "<memory>") -> StudySpec:
     constraints = [_criterion(source, "constraints", i, v, lc_names, sc_names)
                    for i, v in enumerate(_table_list(source, raw, "constraints"))]
     _unique(source, "objectives", [o.name for o in objectives] + [c.name for c in constraints])
-    del top
     return StudySpec(name=st.get("name", Path(source).stem if source != "<memory>" else "study", kind=str),
                      source=source, vehicle=st.get("vehicle", "default", kind=str), variables=tuple(variables),
                      load_cases=tuple(load_cases), scenarios=tuple(scenarios), objectives=tuple(objectives),
