@@ -92,3 +92,25 @@ def test_resume_with_more_trials_and_failed_designs_recorded(finished, tmp_path)
     assert failed and all("NoEquilibriumError" in r.failure or "stop" in r.failure for r in failed)
     st.run(trials=6, workers=0, progress=False)
     assert len(st.trials()) == 6
+
+
+def test_report_of_the_stored_study(finished, tmp_path):
+    import csv
+    st, _ = finished
+    html_path = st.report(tmp_path / "report")
+    html = html_path.read_text()
+    for r in st.pareto():
+        assert f">{r.number}" in html
+    assert "baseline" in html and "ISO 2631" in html
+    with open(tmp_path / "report" / "trials.csv", newline="") as fh:
+        rows = [row for row in csv.reader(fh) if row and not row[0].startswith("#")]
+    assert len(rows) == 1 + 8                       # header + one row per trial
+    header = rows[0]
+    assert header[0] == "number" and any(h.startswith("comfort") for h in header)
+
+
+def test_study_reopened_from_its_storage_alone(finished):
+    st, _ = finished
+    again = oh.study.from_storage(st.storage)
+    assert again.spec.fingerprint() == st.spec.fingerprint()
+    assert [r.number for r in again.trials()] == [r.number for r in st.trials()]

@@ -4,6 +4,13 @@ Both models evaluate the tyres on the very same sampled road
 (:class:`~offhighway.road.grid.RoadGrid`, bicubic height and normal):
 :func:`corridor` is the area the maneuver can reach, :func:`road_grid` samples the
 maneuver's road over it (1 m cells on a flat road, else 10 mm x 50 mm).
+
+Sampling is done once per maneuver: :func:`road_grid` keeps the grids of recent maneuvers
+(maneuver objects and their roads are treated as immutable once built) and hands the same
+:class:`~offhighway.road.grid.RoadGrid` object back for the same maneuver, road and box, so what is
+derived from the grid (the tyres' contact layers, the packed road of the real-time model) is
+reused too.  A maneuver built anew (``oh.simulate(veh, "iso5008-rough")`` builds one per call)
+whose sampled heights equal a kept grid's, bit for bit, gets that grid as well.
 """
 from __future__ import annotations
 
@@ -11,7 +18,11 @@ import math
 
 import numpy as np
 
-from ..road.grid import sample_road
+from ..road.grid import BoundedCache, RoadGrid, sample_road
+
+#: recent sampled grids by (maneuver, road) identity and (box, dx, dy); one ISO 5008 rough corridor
+#: is 23 MB
+_GRIDS = BoundedCache(4, "road grids")
 
 
 def corridor(vehicle, maneuver):
@@ -53,4 +64,22 @@ def road_grid(vehicle, maneuver, dx=None, dy=None, clip_to_extent: bool = False)
         # keep every grid node inside the extent (sample_road covers the box with whole cells)
         box[1] = box[0] + dx * (math.floor((box[1] - box[0]) / dx - 1e-6) - 0.5)
         box[3] = box[2] + dy * (math.floor((box[3] - box[2]) / dy - 1e-6) - 0.5)
-    return sample_road(road, *box, dx=dx, dy=dy)
+    key = (tuple(float(b) for b in box), float(dx), float(dy))
+    grid = _GRIDS.get(key, maneuver, road)
+    if grid is None:
+        grid = _same_as_kept(sample_road(road, *box, dx=dx, dy=dy))
+        _GRIDS.put(key, grid, maneuver, road)
+    return grid
+
+
+def _same_as_kept(grid: RoadGrid) -> RoadGrid:
+    """A kept grid equal to ``grid`` bit for bit (origin, spacing, friction, name and every height),
+    else ``grid``: a maneuver built anew on the same road then shares what was derived from it."""
+    for kept in _GRIDS.values():
+        if (kept is grid or kept.z.shape != grid.z.shape
+                or (kept.x0, kept.dx, kept.y0, kept.dy, kept.mu, kept.name)
+                != (grid.x0, grid.dx, grid.y0, grid.dy, grid.mu, grid.name)):
+            continue
+        if np.array_equal(kept.z.view(np.int64), grid.z.view(np.int64)):     # bitwise (-0.0 != 0.0)
+            return kept
+    return grid

@@ -4,7 +4,7 @@ A variant is a mapping of changes to the vehicle file (dotted keys, SI values, v
 the file itself), e.g. ``{"front_suspension.spring.rate": 2.6e5, "masses.m_sp": 4700}``, plus
 tyre-coefficient changes ``{"tire.front.LMUY": 0.8, "tire.rear.LKY": 1.1}`` (scaling factors or
 any Magic Formula coefficient of the packed tyre).  Each variant is re-derived from its vehicle
-exactly as a single run is (lumping, K&C tables when hardpoints change, tyres), then all are
+exactly as a single run is (lumping, K&C tables when the kinematics change, tyres), then all are
 integrated by one numba-parallel loop; every variant's result is bit-equal to its single run.
 """
 from __future__ import annotations
@@ -107,9 +107,9 @@ def simulate_batch(vehicle, maneuver, variants: Sequence[Mapping[str, Any]], *, 
     runs = []
     for changes in variants:
         veh_v = vary_vehicle(vehicle, changes)
-        hp_changed = any(k.startswith("front_suspension.hardpoints") or k.startswith("steering.")
-                         for k in changes)
-        setup = build(veh_v, base.info["grid"], kc=None if hp_changed else base.kc)
+        # the default K&C tables are kept by what they depend on: a variant with the base's
+        # kinematics gets the base's tables, one that moves a hardpoint or a stop its own
+        setup = build(veh_v, base.info["grid"])
         setup.road_name = base.road_name
         apply_tire_changes(setup.p, changes)
         runs.append(RealtimeRun(veh_v, maneuver, method=method, step=step, duration=duration,

@@ -6,21 +6,31 @@ multibody model uses: the lumped masses and inertias from
 from :func:`offhighway.kinematics.kc_tables`, the tyres from their ``.tir``
 files, the spring and damper laws -- or the hydro-pneumatic strut and its levelling -- from the
 vehicle file.
+
+What a design study's runs share is derived once and kept (bounded, least recently used first;
+:func:`offhighway.realtime.prep_cache.clear_caches` empties every preparation cache):
+
+* the default K&C tables, by what they depend on (:func:`kc_key`: hardpoints, steering, travel
+  range, the geometry and brake share of their derived curves, the table resolution and the bench
+  function), so a variant that changes only springs, dampers, strut, masses or tyres shares them;
+* the tables' packed bicubic coefficients, by the tables object;
+* the inertial unsprung mass of each front corner, by the kinematics and the bodies;
+* the road with the tyres' contact layers (:func:`offhighway.wheel.tire_on_road.contact_road_block`).
 """
 from __future__ import annotations
 
-import weakref
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from ..kinematics.interp import cell_coefficients
-from ..road.grid import RoadGrid
+from ..road.grid import BoundedCache, RoadGrid
 from ..suspension.hydropneumatic import levelling_params
 from ..vehicle.equilibrium import combine, equilibrium
 from ..wheel.torques import BRAKE_EPS, wheel_shares
-from ..wheel.tire_on_road import VERTICAL_TABLE, pack_tire, vehicle_contact_layers
+from ..wheel.tire_on_road import VERTICAL_TABLE, contact_road_block, pack_tire
+from .prep_cache import PARAMETER_ARRAYS
 from .layout import (KC_QUANTITIES, N_SCALARS, P_BRAKE_EPS, P_BRAKE_SHARE, P_COMBINED, P_D0, P_DMP_N, P_DMP_OFF,
                      P_DRIVE_SHARE, P_FRONT_AXLE, P_G, P_IC, P_IW, P_KC_DR, P_KC_DT, P_KC_NR, P_KC_NT, P_KC_OFF,
                      P_KC_R0, P_KC_T0, P_LV_OFF, P_MC, P_M_US, P_M_US_DYN, P_REF, P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF,
@@ -47,10 +57,13 @@ class RTSetup:
     info: dict = field(default_factory=dict)
 
 
-#: the default K&C tables of recent vehicles, by identity (a vehicle is immutable once loaded;
-#: the tables are its most expensive derivation, shared by every run prepared for it)
-_KC_CACHE: dict[tuple, tuple] = {}
-_KC_KEPT = 8
+#: the default K&C tables by :func:`kc_key` (content, not identity: a vehicle variant with the same
+#: kinematics shares them; each is well under 1 MB)
+_KC_CACHE = BoundedCache(16, "K&C tables")
+#: the packed bicubic coefficients of recent K&C tables objects (1 MB each)
+_KC_BLOCKS = BoundedCache(16, "K&C coefficient blocks")
+#: the inertial unsprung mass per front corner [kg] by kinematics and bodies
+_UNSPRUNG = BoundedCache(32, "inertial unsprung masses")
 
 
 def _kinematic_fingerprint(vehicle) -> bytes:
@@ -68,23 +81,70 @@ def _kinematic_fingerprint(vehicle) -> bytes:
     return b"|".join(parts)
 
 
+def kc_key(vehicle, travel_points: int, rack_points: int, bench=None) -> tuple:
+    """The key of :func:`default_kc`'s tables: the kinematic fingerprint (hardpoints, steering,
+    travel range), the wheelbase, CoG height and front brake share of the tables' derived curves
+    (anti-dive), the resolution (points in travel and rack) and the bench function ``bench`` (a
+    replaced :func:`~offhighway.kinematics.kc_tables` is not served another's tables)."""
+    g = vehicle.geometry
+    curves = np.array([g["w"], g["h_cog"], vehicle.drive.brake_front_share], dtype=float).tobytes()
+    return (_kinematic_fingerprint(vehicle), curves, int(travel_points), int(rack_points), bench)
+
+
 def default_kc(vehicle, travel_points: int = KC_POINTS[0], rack_points: int = KC_POINTS[1]):
     """K&C tables over the travel between the end stops (plus a margin beyond them) and the full
-    rack stroke (computed once per vehicle object and kinematic state)."""
-    key = (id(vehicle), travel_points, rack_points, _kinematic_fingerprint(vehicle))
-    hit = _KC_CACHE.get(key)
-    if hit is not None and hit[0]() is vehicle:
-        return hit[1]
+    rack stroke, computed once per :func:`kc_key` and shared by every vehicle with that key (the
+    tables' ``meta`` names the vehicle they were first computed for)."""
     from ..kinematics import kc_tables
+    key = kc_key(vehicle, travel_points, rack_points, kc_tables)
+    kc = _KC_CACHE.get(key)
+    if kc is not None:
+        return kc
     fs = vehicle.front_suspension
     stroke = vehicle.steering.stroke
     kc = kc_tables(vehicle, travel=(fs.end_stops.rebound_travel - KC_MARGIN, fs.end_stops.bump_travel + KC_MARGIN,
                                     travel_points),
                    rack=(-stroke, stroke, rack_points))
-    _KC_CACHE[key] = (weakref.ref(vehicle), kc)
-    while len(_KC_CACHE) > _KC_KEPT:
-        _KC_CACHE.pop(next(iter(_KC_CACHE)))
-    return kc
+    return _KC_CACHE.put(key, kc)
+
+
+def kc_block(kc) -> np.ndarray:
+    """The K&C tables ``kc`` packed for the model (read-only): per side, per cell, the bicubic
+    Hermite patch of each of :data:`KC_QUANTITIES` as 16 monomial coefficients (cell-major: one
+    cell's quantities are contiguous), left side then right.  Kept per tables object."""
+    block = _KC_BLOCKS.get((), kc)
+    if block is not None:
+        return block
+    nt, nr = len(kc.travel), len(kc.rack)
+    dt_kc, dr_kc = kc.travel[1] - kc.travel[0], kc.rack[1] - kc.rack[0]
+    sides = [np.stack([cell_coefficients(*kc.flat(side, q), nt, nr, dt_kc, dr_kc) for q in KC_QUANTITIES],
+                      axis=2).ravel() for side in ("left", "right")]
+    block = np.concatenate(sides)
+    block.setflags(write=False)
+    return _KC_BLOCKS.put((), block, kc)
+
+
+def _bodies_fingerprint(vehicle) -> bytes:
+    """Every body's name, mass [kg], CoG [m] and inertia [kg m^2], as bytes."""
+    parts = []
+    for name in sorted(vehicle.bodies):
+        b = vehicle.bodies[name]
+        parts.append(name.encode() + np.concatenate([[float(b.mass)], np.asarray(b.cog, dtype=float).ravel(),
+                                                     np.asarray(b.inertia, dtype=float).ravel()]).tobytes())
+    return b"|".join(parts)
+
+
+def inertial_unsprung_masses(vehicle) -> tuple[float, float]:
+    """The travel's inertia [kg] of the left and right front corners
+    (:func:`offhighway.kinematics.inertia.inertial_unsprung_mass`), kept by the kinematics and the
+    bodies (a spring or damper variant shares it; a mass variant recomputes)."""
+    key = (_kinematic_fingerprint(vehicle), _bodies_fingerprint(vehicle))
+    masses = _UNSPRUNG.get(key)
+    if masses is None:
+        from ..kinematics.inertia import inertial_unsprung_mass
+        masses = _UNSPRUNG.put(key, tuple(inertial_unsprung_mass(vehicle, side)["mass"]
+                                          for side in ("left", "right")))
+    return masses
 
 
 def chassis_body(vehicle, eq=None):
@@ -104,8 +164,45 @@ def chassis_body(vehicle, eq=None):
     return combine(parts)
 
 
+def _force_laws(vehicle):
+    """The spring's (length [m], force [N]) and the damper's (velocity [m/s], force [N]) tables (a
+    linear law as its two-point table)."""
+    spring = vehicle.front_suspension.spring
+    if spring.type == "linear":
+        ls = spring.design_length + np.array([-0.5, 0.5])
+        spr = (ls, np.asarray(spring.force(ls), dtype=float))
+    else:
+        spr = (spring.table_length, spring.table_force)
+    damper = vehicle.front_suspension.damper
+    if damper.type == "linear":
+        vs = np.array([-1.0, 1.0])
+        dmp = (vs, np.asarray(damper.force(vs), dtype=float))
+    else:
+        dmp = (damper.table_velocity, damper.table_force)
+    return spr, dmp
+
+
+def _assemble(blocks) -> tuple[np.ndarray, dict]:
+    """One parameter array: :data:`N_SCALARS` zero scalar slots, then each ``(name, array)`` of
+    ``blocks`` flattened as float64, in order; returns it and each block's offset by name.  Allocated
+    once (from the pool of parameter arrays) and each block written once (the road block of a rough
+    track is ~50 MB)."""
+    flat = [(name, np.ascontiguousarray(arr, dtype=float).ravel()) for name, arr in blocks]
+    offsets: dict[str, Any] = {}
+    pos = N_SCALARS
+    for name, arr in flat:
+        offsets[name] = pos
+        pos += arr.size
+    p = PARAMETER_ARRAYS.empty(pos)
+    p[:N_SCALARS] = 0.0
+    for name, arr in flat:
+        p[offsets[name]:offsets[name] + arr.size] = arr
+    return p, offsets
+
+
 def build(vehicle, road: RoadGrid, kc=None, combined: bool = True) -> RTSetup:
-    """Pack ``vehicle`` (and the sampled ``road``) into the model's parameter array."""
+    """Pack ``vehicle`` (and the sampled ``road``) into the model's parameter array (a new array,
+    the caller's own; the large blocks in it are copies of the kept K&C coefficients and road)."""
     eq = equilibrium(vehicle)
     kc = default_kc(vehicle) if kc is None else kc
     mc, cog, Ic = chassis_body(vehicle, eq)
@@ -120,66 +217,28 @@ def build(vehicle, road: RoadGrid, kc=None, combined: bool = True) -> RTSetup:
     tyre_packs = [pack_tire(t, side) for t, side in tires.values()]
     packs = [tp for tp, _vt, _x in tyre_packs]
     ty_n = packs[0].size
-
-    spring = vehicle.front_suspension.spring
-    if spring.type == "linear":
-        ls = spring.design_length + np.array([-0.5, 0.5])
-        spr = (ls, np.asarray(spring.force(ls), dtype=float))
-    else:
-        spr = (spring.table_length, spring.table_force)
-    damper = vehicle.front_suspension.damper
-    if damper.type == "linear":
-        vs = np.array([-1.0, 1.0])
-        dmp = (vs, np.asarray(damper.force(vs), dtype=float))
-    else:
-        dmp = (damper.table_velocity, damper.table_force)
-
+    spr, dmp = _force_laws(vehicle)
     nt, nr = len(kc.travel), len(kc.rack)
-    dt_kc, dr_kc = kc.travel[1] - kc.travel[0], kc.rack[1] - kc.rack[0]
-    kc_blocks = []
-    for side in ("left", "right"):
-        # per cell, the bicubic Hermite patch of each quantity as 16 monomial coefficients
-        # (cell-major: one cell's N_KC_Q quantities are contiguous)
-        coef = np.stack([cell_coefficients(*kc.flat(side, q), nt, nr, dt_kc, dr_kc) for q in KC_QUANTITIES],
-                        axis=2)
-        kc_blocks.append(coef.ravel())
 
-    blocks: list[np.ndarray] = []
-    offsets: dict[str, Any] = {}
-    pos = N_SCALARS
-
-    def add(name, arr):
-        nonlocal pos
-        arr = np.ascontiguousarray(arr, dtype=float).ravel()
-        offsets[name] = pos
-        blocks.append(arr)
-        pos += arr.size
-
-    add("kc", np.concatenate(kc_blocks))
-    add("spring", np.concatenate(spr))
-    add("damper", np.concatenate(dmp))
-    add("tyres", np.concatenate(packs))
-    vt_offsets = []
-    for i, (_tp, vt, _x) in enumerate(tyre_packs):
-        add(f"vertical{i}", vt)
-        vt_offsets.append(offsets[f"vertical{i}"])
-    layers = vehicle_contact_layers(vehicle, road, eq)
-    add("road", np.concatenate([road.header, layers.ravel()]))
-    add("stops", vehicle.front_suspension.end_stops.packed())
+    # the blocks behind the scalar slots, in this order
+    blocks: list[tuple[str, np.ndarray]] = [
+        ("kc", kc_block(kc)), ("spring", np.concatenate(spr)), ("damper", np.concatenate(dmp)),
+        ("tyres", np.concatenate(packs))]
+    blocks += [(f"vertical{i}", vt) for i, (_tp, vt, _x) in enumerate(tyre_packs)]
+    blocks += [("road", contact_road_block(vehicle, road, eq)),
+               ("stops", vehicle.front_suspension.end_stops.packed())]
     strut = getattr(vehicle.front_suspension, "strut", None)
     if strut is not None:
-        add("strut", strut.packed())
-        add("levelling", levelling_params(strut))
+        blocks += [("strut", strut.packed()), ("levelling", levelling_params(strut))]
+    p, offsets = _assemble(blocks)
+    vt_offsets = [offsets[f"vertical{i}"] for i in range(len(tyre_packs))]
 
-    p = np.zeros(pos)
-    p[N_SCALARS:] = np.concatenate(blocks)
     p[P_G] = g["g"]
     p[P_MC] = mc
     p[P_M_US] = eq.unsprung_mass_f
     # the travel's inertia: the linkage's kinetic energy mapped onto the wheel-centre particle
     # (the static loads keep the study's perc_sprung split)
-    from ..kinematics.inertia import inertial_unsprung_mass
-    p[P_M_US_DYN], p[P_M_US_DYN + 1] = (inertial_unsprung_mass(vehicle, side)["mass"] for side in ("left", "right"))
+    p[P_M_US_DYN], p[P_M_US_DYN + 1] = inertial_unsprung_masses(vehicle)
     p[P_IC:P_IC + 9] = Ic.ravel()
     for i, c in enumerate(centres):
         p[P_D0 + 3 * i:P_D0 + 3 * i + 3] = np.asarray(c) - cog
@@ -211,7 +270,7 @@ def build(vehicle, road: RoadGrid, kc=None, combined: bool = True) -> RTSetup:
         p[P_STRUT_OFF], p[P_STRUT_N] = offsets["strut"], strut.packed().size
         p[P_LV_OFF] = offsets["levelling"]
     setup = RTSetup(p=p, chassis_mass=mc, chassis_cog=cog, chassis_inertia=Ic, unsprung_mass=eq.unsprung_mass_f,
-                   kc=kc, tires={k: v[0] for k, v in tires.items()},
+                    kc=kc, tires={k: v[0] for k, v in tires.items()},
                     info={"equilibrium": eq, "offsets": offsets, "vertical_n": VERTICAL_TABLE.size, "grid": road,
                           "strut": strut, "stops": vehicle.front_suspension.end_stops})
     return setup

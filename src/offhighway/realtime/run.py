@@ -36,6 +36,7 @@ from .layout import (N_SCALARS, P_KC_EXTRAP, P_LOAD_PT, P_STRUT_L0, P_TX, STATE_
 from .model import evaluate, rhs, rotation
 from .outputs import COLUMN, N_OUT, TYRE_FZ
 from .params import build
+from .prep_cache import PARAMETER_ARRAYS
 from .stepper import (STATUS_DIVERGED, STATUS_OFF_ROAD, STATUS_OFF_TABLES, STATUS_OK, STATUS_OSCILLATING, advance,
                       integrate, new_guard, new_work, outputs_at, set_inputs, violations)
 
@@ -112,6 +113,10 @@ def static_state(setup, x_start: float, y_start: float, yaw: float) -> np.ndarra
         x[idx] = sol.x
     else:
         x[idx + oil] = np.concatenate([sol.x[:5], sol.x[5:] * area])
+    # SciPy's root finder leaves the residual in a reference cycle, freed only by the next garbage
+    # collection: empty the closure's cell so that it does not hold on to the (large) parameter
+    # array, which can then go back to the pool as soon as its run is dropped
+    del p
     _check_within_travel(setup, x)
     return x
 
@@ -232,8 +237,9 @@ class RealtimeRun:
         self._aux = np.zeros(8)
         self.prep_s = time.perf_counter() - t0
         # the run's own parameter array; the run writes only the inputs' scalar slots of it, so a
-        # reset restores those (the tables and the road grid behind them can be tens of MB)
-        self.p = self.setup.p.copy()
+        # reset restores those (the tables and the road grid behind them can be tens of MB: the copy
+        # goes into a pooled array the process has touched before)
+        self.p = PARAMETER_ARRAYS.copy(self.setup.p)
         self._scalars0 = self.setup.p[:N_SCALARS].copy()
         self.kc_extrapolation = bool(kc_extrapolation)
         self._scalars0[P_KC_EXTRAP] = 1.0 if self.kc_extrapolation else 0.0

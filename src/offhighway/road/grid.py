@@ -18,7 +18,9 @@ models read the same layers through the same kernel.
 from __future__ import annotations
 
 import math
+import threading
 import weakref
+from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
@@ -145,34 +147,104 @@ def contact_layers(grid: RoadGrid, front_tire, rear_tire, fz_front: float, fz_re
     """
     layers = np.empty((2,) + grid.z.shape)
     for k, (tire, fz) in enumerate(((front_tire, fz_front), (rear_tire, fz_rear))):
-        if getattr(tire, "contact_model", "point") != "enveloping":
-            layers[k] = grid.z
-            continue
-        c = tire.params
-        r0 = float(tire.unloaded_radius)
-        a = contact_half_length(float(tire.static_deflection(max(float(fz), 0.0))), r0, c.get("Q_A1"),
-                                c.get("Q_A2"))
-        layers[k] = _enveloped_layer(grid, r0, a, c["ELLIPS_SHIFT"], c["ELLIPS_LENGTH"], c["ELLIPS_HEIGHT"],
-                                     c["ELLIPS_ORDER"])
+        spec = layer_spec(tire, fz)
+        layers[k] = grid.z if spec[0] == "point" else _enveloped_layer(grid, *spec[1:])
     return layers
 
 
+def layer_spec(tire, fz: float) -> tuple:
+    """Everything but the grid that the contact layer of ``tire`` at static load ``fz`` [N] is
+    computed from: ``("point",)``, or ``("enveloping", r0, a, shift, length, height, order)`` (unloaded
+    radius [m], contact half length at ``fz`` [m], the ``.tir`` file's ``ELLIPS_*`` cams)."""
+    if getattr(tire, "contact_model", "point") != "enveloping":
+        return ("point",)
+    c = tire.params
+    r0 = float(tire.unloaded_radius)
+    a = contact_half_length(float(tire.static_deflection(max(float(fz), 0.0))), r0, c.get("Q_A1"), c.get("Q_A2"))
+    return ("enveloping", r0, a, c["ELLIPS_SHIFT"], c["ELLIPS_LENGTH"], c["ELLIPS_HEIGHT"], c["ELLIPS_ORDER"])
+
+
+class BoundedCache:
+    """A small least-recently-used map for derived data that is expensive to recompute.
+
+    ``get(key, *guards)`` / ``put(key, value, *guards)``: ``guards`` are objects whose identity is
+    part of the key (their ``id()`` is prepended to ``key``).  An entry holds only weak references to
+    them and is served only while each still is the same object, so an ``id()`` reused after its
+    object died never returns another object's data.  At most ``maxsize`` entries are kept (the
+    least recently used goes first); ``hits``/``misses`` count the lookups.  Values are shared by
+    every caller: store read-only arrays or objects treated as immutable."""
+
+    def __init__(self, maxsize: int, name: str = ""):
+        self.maxsize = int(maxsize)
+        self.name = name
+        self._entries: OrderedDict = OrderedDict()
+        self._lock = threading.RLock()
+        self.hits = 0
+        self.misses = 0
+
+    @staticmethod
+    def _full_key(key, guards):
+        return (tuple(id(g) for g in guards), key)
+
+    def get(self, key, *guards):
+        """The value stored under ``key`` for these ``guards``, or None."""
+        full = self._full_key(key, guards)
+        with self._lock:
+            entry = self._entries.get(full)
+            if entry is None or any(ref() is not g for ref, g in zip(entry[0], guards)):
+                if entry is not None:             # a guard died and its id was reused
+                    del self._entries[full]
+                self.misses += 1
+                return None
+            self._entries.move_to_end(full)
+            self.hits += 1
+            return entry[1]
+
+    def put(self, key, value, *guards):
+        """Store ``value`` under ``key`` for these ``guards`` (evicting the least recently used);
+        returns ``value``."""
+        try:
+            refs = tuple(weakref.ref(g) for g in guards)
+        except TypeError:                         # a guard without weak references: not kept
+            return value
+        full = self._full_key(key, guards)
+        with self._lock:
+            self._entries[full] = (refs, value)
+            self._entries.move_to_end(full)
+            while len(self._entries) > self.maxsize:
+                self._entries.popitem(last=False)
+        return value
+
+    def values(self) -> list:
+        """The stored values, most recently used first."""
+        with self._lock:
+            return [entry[1] for entry in reversed(self._entries.values())]
+
+    def clear(self) -> None:
+        """Drop every entry and reset the counters."""
+        with self._lock:
+            self._entries.clear()
+            self.hits = self.misses = 0
+
+    def __len__(self) -> int:
+        return len(self._entries)
+
+    def info(self) -> dict:
+        """``{"size", "maxsize", "hits", "misses"}``."""
+        return {"size": len(self._entries), "maxsize": self.maxsize, "hits": self.hits, "misses": self.misses}
+
+
 #: recent effective-road layers, keyed by the grid's identity and the cams (the parameter variants
-#: of a batch share their grid and usually their tandem base, rounded to whole samples)
-_LAYERS: dict[tuple, tuple] = {}
-_LAYERS_KEPT = 8
+#: of a batch share their grid and usually their tandem base, rounded to whole samples); one
+#: layer of the ISO 5008 rough corridor is 23 MB
+_LAYERS = BoundedCache(8, "enveloped layers")
 
 
 def _enveloped_layer(grid: RoadGrid, r0, a, shift, length, height, order) -> np.ndarray:
-    key = (id(grid), float(r0), int(round(shift * a / grid.dx)), float(shift), float(length), float(height),
-           float(order))
-    hit = _LAYERS.get(key)
-    if hit is not None and hit[0]() is grid:
-        return hit[1]
+    key = (float(r0), int(round(shift * a / grid.dx)), float(shift), float(length), float(height), float(order))
+    hit = _LAYERS.get(key, grid)
+    if hit is not None:
+        return hit
     layer = enveloped_profile(grid.z, grid.dx, r0, a, shift=shift, length=length, height=height, order=order)
     layer.setflags(write=False)
-    _LAYERS[key] = (weakref.ref(grid), layer)
-    while len(_LAYERS) > _LAYERS_KEPT:
-        _LAYERS.pop(next(iter(_LAYERS)))
-    return layer
-
+    return _LAYERS.put(key, layer, grid)

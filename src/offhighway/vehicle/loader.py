@@ -8,7 +8,9 @@ own unit as a string (``w = "2700 mm"``).  Inside, everything is SI.
 from __future__ import annotations
 
 import difflib
+import hashlib
 import math
+import os
 import re
 from importlib import resources
 from pathlib import Path
@@ -86,6 +88,7 @@ class _Reader:
         self.source = source
         self.base_dir = base_dir
         self.symbols: dict[str, tuple[float, Dim]] = {}
+        self._units: dict[str, tuple[float, Dim]] = {}     # parsed field units (the symbols are fixed)
         for q, (dim, si) in BASE_QUANTITIES.items():
             self.symbols[q] = (1.0, dim)
         unknown = set(units) - set(BASE_QUANTITIES)
@@ -113,8 +116,11 @@ class _Reader:
     def _field_unit(self, spec: Field):
         if not spec.unit:
             return 1.0, DIMENSIONLESS
-        u = parse_unit(spec.unit, self.symbols)
-        return u.factor, u.dim
+        hit = self._units.get(spec.unit)
+        if hit is None:
+            u = parse_unit(spec.unit, self.symbols)
+            hit = self._units[spec.unit] = (u.factor, u.dim)
+        return hit
 
     def scalar(self, dotted: str, raw: Any, spec: Field) -> float:
         factor, dim = self._field_unit(spec)
@@ -445,11 +451,35 @@ def _bodies(v: dict[str, Any], hp: dict[str, np.ndarray], g: dict[str, float], d
     return out
 
 
+#: tyre files that passed :func:`_check_tires`, by (absolute path, BLAKE2 digest of the bytes): a
+#: vehicle variant re-validated from the same files does not parse them again
+_TIRES_CHECKED: set[tuple[str, bytes]] = set()
+_TIRES_CHECKED_KEPT = 64
+
+
+def _tire_file_stamp(path) -> tuple[str, bytes] | None:
+    """(absolute path, digest of its content) of a tyre file, None if it cannot be read (the
+    parser then reports why)."""
+    try:
+        with open(path, "rb") as fh:
+            digest = hashlib.blake2b(fh.read(), digest_size=20).digest()
+    except (OSError, TypeError, ValueError):
+        return None
+    return (os.path.abspath(os.fspath(path)), digest)
+
+
 def _check_tires(veh: Vehicle) -> None:
     from ..tire.tir import read_tir
     for axle, path in veh.tire_files.items():
+        stamp = _tire_file_stamp(path)
+        if stamp is not None and stamp in _TIRES_CHECKED:
+            continue
         tir = read_tir(path)
         for name in ("UNLOADED_RADIUS", "VERTICAL_STIFFNESS", "FNOMIN"):
             val = tir.get_si(name, required=True)
             if not (math.isfinite(val) and val > 0):
                 raise InvalidValueError(path, f"line {tir.line_of(name)}: {name}", val, "must be > 0")
+        if stamp is not None:
+            if len(_TIRES_CHECKED) >= _TIRES_CHECKED_KEPT:
+                _TIRES_CHECKED.clear()
+            _TIRES_CHECKED.add(stamp)

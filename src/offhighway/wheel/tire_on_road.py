@@ -41,7 +41,7 @@ import math
 import numpy as np
 
 from .._numba import njit
-from ..road.grid import RoadGrid, contact_layers, grid_height_normal_s
+from ..road.grid import BoundedCache, RoadGrid, contact_layers, grid_height_normal_s, layer_spec
 from ..tire.kernel import deflection_rhs_rates, mf52_eval
 from .geometry import radial_contact_s, w_axis_frame_s, wrench_on_center_s
 
@@ -77,15 +77,45 @@ def pack_tire(tire, side: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return tp, vt, extra
 
 
-def vehicle_contact_layers(vehicle, grid: RoadGrid, eq=None) -> np.ndarray:
-    """The road layers ``vehicle``'s front and rear tyres see on ``grid``
-    (:func:`~offhighway.road.grid.contact_layers`) at its static tyre loads (eqs 3.3/3.4);
-    ``eq``: the vehicle's :func:`~offhighway.vehicle.equilibrium`, if already computed."""
+#: recent packed roads (grid header then both contact layers, read-only) by the grid's identity and
+#: what each axle's layer is computed from; the ISO 5008 rough corridor's is 47 MB
+_ROAD_BLOCKS = BoundedCache(4, "contact road blocks")
+
+
+def contact_road_block(vehicle, grid: RoadGrid, eq=None) -> np.ndarray:
+    """The grid's header (:attr:`~offhighway.road.grid.RoadGrid.header`, 7 values) followed by the
+    contact layers of :func:`vehicle_contact_layers` (``2 * nx * ny`` heights [m], C order), as one
+    read-only float64 array shared by every caller -- the road part of the real-time model's
+    parameter array.
+
+    Kept for recent grids (by identity: a grid is immutable once sampled) and, per axle, what its
+    layer is computed from (:func:`~offhighway.road.grid.layer_spec`: the contact model, and for an
+    enveloping tyre its radius, cams and the contact length at the static load).  A change of the
+    masses changes the static loads and so the enveloping layers' contact length: recomputed; a
+    spring or damper change does not."""
     if eq is None:
         from ..vehicle.equilibrium import equilibrium
         eq = equilibrium(vehicle)
     loads = eq.refined
-    return contact_layers(grid, vehicle.tire("front"), vehicle.tire("rear"), loads["Fz_tire_f"], loads["Fz_tire_r_refined"])
+    front, rear = vehicle.tire("front"), vehicle.tire("rear")
+    fz_f, fz_r = loads["Fz_tire_f"], loads["Fz_tire_r_refined"]
+    key = (layer_spec(front, fz_f), layer_spec(rear, fz_r))
+    block = _ROAD_BLOCKS.get(key, grid)
+    if block is None:
+        layers = contact_layers(grid, front, rear, fz_f, fz_r)
+        block = np.concatenate([grid.header, layers.ravel()])
+        block.setflags(write=False)
+        _ROAD_BLOCKS.put(key, block, grid)
+    return block
+
+
+def vehicle_contact_layers(vehicle, grid: RoadGrid, eq=None) -> np.ndarray:
+    """The road layers ``vehicle``'s front and rear tyres see on ``grid``
+    (:func:`~offhighway.road.grid.contact_layers`) at its static tyre loads (eqs 3.3/3.4), shape
+    ``(2, nx, ny)`` [m], the caller's own (writable) copy of :func:`contact_road_block`'s;
+    ``eq``: the vehicle's :func:`~offhighway.vehicle.equilibrium`, if already computed."""
+    block = contact_road_block(vehicle, grid, eq)
+    return block[block.size - 2 * grid.z.size:].reshape((2,) + grid.z.shape).copy()
 
 
 @njit(cache=True)
