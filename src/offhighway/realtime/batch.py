@@ -73,7 +73,7 @@ def _run_many(P, X0, h, n_steps, tab, ctrl_every, out_every, DRV_P, DRV_ST, path
     n = P.shape[0]
     n_rows = OUT.shape[1]
     for v in prange(n):
-        p = P[v].copy()
+        p = P[v]                  # the variant's own row (P is this call's copy): the loop writes only its scalars
         st = DRV_ST[v].copy()
         x = X0[v].copy()
         kb, ws = new_work(x.shape[0])

@@ -187,16 +187,14 @@ def _assemble(blocks) -> tuple[np.ndarray, dict]:
     ``blocks`` flattened as float64, in order; returns it and each block's offset by name.  Allocated
     once (from the pool of parameter arrays) and each block written once (the road block of a rough
     track is ~50 MB)."""
-    flat = [(name, np.ascontiguousarray(arr, dtype=float).ravel()) for name, arr in blocks]
+    flat = [(name, np.ascontiguousarray(arr, dtype=float)) for name, arr in blocks]
     offsets: dict[str, Any] = {}
     pos = N_SCALARS
     for name, arr in flat:
         offsets[name] = pos
         pos += arr.size
-    p = PARAMETER_ARRAYS.empty(pos)
+    p = PARAMETER_ARRAYS.assemble(pos, [(offsets[name], arr) for name, arr in flat])
     p[:N_SCALARS] = 0.0
-    for name, arr in flat:
-        p[offsets[name]:offsets[name] + arr.size] = arr
     return p, offsets
 
 

@@ -236,11 +236,15 @@ class RealtimeRun:
         self._row = np.zeros(N_OUT)
         self._aux = np.zeros(8)
         self.prep_s = time.perf_counter() - t0
-        # the run's own parameter array; the run writes only the inputs' scalar slots of it, so a
-        # reset restores those (the tables and the road grid behind them can be tens of MB: the copy
-        # goes into a pooled array the process has touched before)
-        self.p = PARAMETER_ARRAYS.copy(self.setup.p)
-        self._scalars0 = self.setup.p[:N_SCALARS].copy()
+        # the run's parameter array; the run writes only the inputs' scalar slots of it, so a
+        # reset restores those.  A model prepared here belongs to this run alone and is stepped in
+        # place (its scalars are put back at the end of run()); a model passed in may be shared,
+        # so the run steps a copy (the tables and the road grid behind them can be tens of MB: the
+        # copy goes into a pooled array the process has touched before)
+        self._owns_setup = setup is None
+        self._setup_scalars = self.setup.p[:N_SCALARS].copy()
+        self.p = self.setup.p if self._owns_setup else PARAMETER_ARRAYS.copy(self.setup.p)
+        self._scalars0 = self._setup_scalars.copy()
         self.kc_extrapolation = bool(kc_extrapolation)
         self._scalars0[P_KC_EXTRAP] = 1.0 if self.kc_extrapolation else 0.0
         load = getattr(maneuver, "load", None)
@@ -394,5 +398,7 @@ class RealtimeRun:
             res.meta["kc_extrapolated"] = kc_excursions(self.setup, states)
         res.check_finite()
         res.states = states
+        if self._owns_setup:
+            self.setup.p[:N_SCALARS] = self._setup_scalars
         res.setup = self.setup
         return res

@@ -71,11 +71,30 @@ def make_storage(url: str):
         kwargs["engine_kwargs"] = {"pool_pre_ping": True}
     try:
         with quiet_optuna():
-            return RDBStorage(url, heartbeat_interval=HEARTBEAT_S, grace_period=GRACE_S,
-                              heartbeat_stale_trial_callback=RetryHeartbeatStaleTrialCallback(max_retry=MAX_RETRY),
-                              **kwargs)
+            storage = RDBStorage(url, heartbeat_interval=HEARTBEAT_S, grace_period=GRACE_S,
+                                 heartbeat_stale_trial_callback=RetryHeartbeatStaleTrialCallback(max_retry=MAX_RETRY),
+                                 **kwargs)
     except Exception as exc:       # SQLAlchemy's errors: a wrong URL, a server not reachable
         raise InvalidValueError("<argument>", "storage", mask_url(url), f"cannot open the storage: {exc}") from None
+    if url.startswith("sqlite"):
+        _write_ahead_log(storage.engine)
+    return storage
+
+
+def _write_ahead_log(engine) -> None:
+    """SQLite in write-ahead-log mode with ``synchronous = NORMAL``: a commit no longer waits for
+    the disk (a driver writes a dozen per trial).  The database stays consistent when a process is
+    killed; a power cut may lose the last commits, never corrupt the file."""
+    import sqlalchemy as sa
+
+    def pragmas(dbapi_connection, _record):
+        cur = dbapi_connection.cursor()
+        cur.execute("PRAGMA journal_mode=WAL")
+        cur.execute("PRAGMA synchronous=NORMAL")
+        cur.close()
+
+    sa.event.listen(engine, "connect", pragmas)
+    engine.dispose()              # connections opened before the listener reopen with it
 
 
 def mask_url(url: str) -> str:
@@ -203,19 +222,18 @@ def recover_stale(study) -> int:
     return n + len(study.get_trials(deepcopy=False, states=(TrialState.FAIL,))) - before
 
 
-def _count_complete(study) -> int:
-    """COMPLETE trials, counted by the database (the study may hold many thousands)."""
-    from optuna.trial import TrialState
+def _count(study, state) -> int:
+    """Trials in ``state``, counted by the database (a study may hold many thousands)."""
     try:
         import sqlalchemy as sa
         from optuna.storages._rdb import models
         storage = study._storage
         with storage.engine.connect() as conn:
             q = sa.select(sa.func.count(models.TrialModel.trial_id)).where(
-                models.TrialModel.study_id == study._study_id, models.TrialModel.state == TrialState.COMPLETE)
+                models.TrialModel.study_id == study._study_id, models.TrialModel.state == state)
             return int(conn.execute(q).scalar_one())
     except (ImportError, AttributeError):        # another storage: count by loading
-        return len(study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,)))
+        return len(study.get_trials(deepcopy=False, states=(state,)))
 
 
 def finished_count(study) -> int:
@@ -223,7 +241,7 @@ def finished_count(study) -> int:
     (not interrupted and retried)."""
     from optuna.trial import TrialState
     failed = study.get_trials(deepcopy=False, states=(TrialState.FAIL,))
-    return _count_complete(study) + sum(1 for t in failed if "failure" in t.user_attrs)
+    return _count(study, TrialState.COMPLETE) + sum(1 for t in failed if "failure" in t.user_attrs)
 
 
 class _Local:
@@ -265,6 +283,9 @@ class _Dask:
             except OSError as exc:
                 raise InvalidValueError("<argument>", "scheduler", scheduler, f"cannot connect: {exc}") from None
         else:
+            import dask
+            # the workers' statistical profiler samples every 10 ms: CPU the model runs would use
+            dask.config.set({"distributed.worker.profile.enabled": False})
             n = workers or os.cpu_count() or 1
             self.cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
                                         silence_logs=50)
@@ -326,7 +347,8 @@ def run_study(spec: StudySpec, *, storage: str | None = None, trials: int | None
     """Run (or resume) the study until ``trials`` (default the study file's) trials are
     finished.  Returns a summary: trials finished (by this call), failed, recovered, runs, the
     workers' CPU time, the wall time of the call and of its trial loop (``loop_s``: from the
-    first ask to the last tell, the cluster's start and the baseline excluded)."""
+    first ask to the last tell, the cluster's start and the baseline excluded) and the driver's
+    CPU time in it (``driver_cpu_s``)."""
     from .checks import check_spec
     from .evaluate import context
     if trials is not None and trials < 1:
@@ -365,7 +387,7 @@ class _Progress:
         """Re-read the finished and running counts (every driver's) from the storage."""
         from optuna.trial import TrialState
         self.done = finished_count(self.study)
-        self.running = len(self.study.get_trials(deepcopy=False, states=(TrialState.RUNNING,)))
+        self.running = _count(self.study, TrialState.RUNNING)
 
     def add(self, number: int, outcome: Outcome) -> None:
         if outcome.ok and all(v <= 0 for v in outcome.constraints.values()):
@@ -391,7 +413,7 @@ def _drive(spec, study, target, recovered, storage, workers, scheduler, progress
     storage_obj = study._storage
     t_wall = time.perf_counter()
     summary = {"finished": 0, "failed": 0, "recovered": recovered, "runs": 0, "cpu_s": 0.0}
-    bar = t_loop = None
+    bar = t_loop = c_loop = None
     try:
         evaluate_baseline(study, spec, executor)
         state = _Progress(study, spec)
@@ -401,6 +423,7 @@ def _drive(spec, study, target, recovered, storage, workers, scheduler, progress
                        dynamic_ncols=True)
         in_flight: dict[Any, list] = {}
         last_beat = t_loop = time.monotonic()
+        c_loop = time.process_time()
         while True:
             state.sync()
             remaining = target - state.done - state.running
@@ -450,6 +473,7 @@ def _drive(spec, study, target, recovered, storage, workers, scheduler, progress
         executor.close()
     summary["wall_s"] = time.perf_counter() - t_wall
     summary["loop_s"] = time.monotonic() - t_loop if t_loop is not None else float("nan")
+    summary["driver_cpu_s"] = time.process_time() - c_loop if t_loop is not None else float("nan")
     summary["total_finished"] = finished_count(study)
     summary["storage"] = mask_url(storage or spec.default_storage())
     return summary

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import Any, Mapping, Sequence
 
 import numpy as np
@@ -98,13 +98,12 @@ class StudyContext:
         from ..realtime.run import DEFAULT_METHOD, DEFAULT_STEP, RealtimeRun, prepare
         veh = self.vehicle(changes, lc)
         man = self.maneuver(lc, sc)
+        options = dict(method=self.spec.method or DEFAULT_METHOD, step=self.spec.step or DEFAULT_STEP)
+        if not any(k.startswith("tire.") for k in changes):
+            return RealtimeRun(veh, man, **options).run()
         setup = prepare(veh, man)
-        if any(k.startswith("tire.") for k in changes):
-            setup = replace(setup, p=setup.p.copy())      # the packed model may be shared by a cache
-            apply_tire_changes(setup.p, changes)
-        run = RealtimeRun(veh, man, method=self.spec.method or DEFAULT_METHOD, step=self.spec.step or DEFAULT_STEP,
-                          setup=setup)
-        return run.run()
+        apply_tire_changes(setup.p, changes)          # a freshly packed model: this run's own
+        return RealtimeRun(veh, man, setup=setup, **options).run()
 
 
 _CONTEXTS: dict[str, StudyContext] = {}
@@ -178,6 +177,7 @@ def evaluate_design(ctx: StudyContext, params: Mapping[str, Any]) -> Outcome:
                 except OffhighwayError as exc:
                     raise _RunFailed(f"{lc_name}/{sc_name}: metric {m.name}: {exc}") from None
                 metrics[f"{lc_name}/{sc_name}/{metric_label(m)}"] = v
+            del res          # its packed model (tens of MB) goes back to the pool before the next run
         values, cons = score(spec, metrics)
         bad = [v for v in list(values) + list(cons.values()) if not math.isfinite(v)]
         if bad:

@@ -260,6 +260,28 @@ def read_tir(path: str | os.PathLike) -> TirFile:
     return tir
 
 
+_READ_CACHE: dict[tuple, TirFile] = {}
+_READ_KEPT = 16
+
+
+def read_tir_cached(path: str | os.PathLike) -> TirFile:
+    """:func:`read_tir`, kept per file while its size and modification time are unchanged (the
+    same object is returned: treat it as read-only)."""
+    p = Path(path).resolve()
+    try:
+        st = p.stat()
+    except OSError:
+        return read_tir(path)              # let the reader name the missing file
+    key = (str(p), st.st_mtime_ns, st.st_size)
+    hit = _READ_CACHE.get(key)
+    if hit is None:
+        hit = read_tir(p)
+        _READ_CACHE[key] = hit
+        while len(_READ_CACHE) > _READ_KEPT:
+            _READ_CACHE.pop(next(iter(_READ_CACHE)))
+    return hit
+
+
 def _read_units(tir: TirFile) -> None:
     units = tir.sections.get("UNITS", {})
     for base, table in UNIT_NAMES.items():

@@ -57,7 +57,7 @@ from typing import Any
 
 import numpy as np
 
-from ..tire.tir import read_tir
+from ..tire.tir import read_tir_cached
 from .model import Vehicle
 
 
@@ -192,7 +192,7 @@ def equilibrium(vehicle: Vehicle) -> Equilibrium:
     """Static loads, loaded radii, lumped sprung mass and its inertia for ``vehicle``."""
     m, geo = vehicle.masses, vehicle.geometry
     g = geo["g"]
-    tf, tr = read_tir(vehicle.tire_files["front"]), read_tir(vehicle.tire_files["rear"])
+    tf, tr = read_tir_cached(vehicle.tire_files["front"]), read_tir_cached(vehicle.tire_files["rear"])
     inputs = {k: float(m[k]) for k in ("m_sp", "m_wheel_f", "m_wheel_r", "m_strut_f", "m_strut_r", "m_axle",
                                         "m_wishbone_up", "m_wishbone_low", "m_steer_link", "m_steer_cyl",
                                         "perc_sprung")}
