@@ -114,3 +114,24 @@ def test_study_reopened_from_its_storage_alone(finished):
     again = oh.study.from_storage(st.storage)
     assert again.spec.fingerprint() == st.spec.fingerprint()
     assert [r.number for r in again.trials()] == [r.number for r in st.trials()]
+
+
+def test_a_design_drawn_again_is_not_run_again(tmp_path):
+    """A categorical-only design space of four designs and eight trials: every design is run once,
+    the trials that draw it again carry its outcome (and say whose)."""
+    from .conftest import small_study_text
+    text = small_study_text(name="few", sampler="random", trials=8, startup=0, batch=2)
+    text = text.replace("low = 3000.0\nhigh = 14000.0\nlog = true", "choices = [4000.0, 9000.0]")
+    text = text.replace("low = 100000.0\nhigh = 160000.0", "choices = [110000.0, 150000.0]")
+    path = tmp_path / "few.toml"
+    path.write_text(text)
+    st = oh.study.load(path)
+    summary = st.run(workers=0, progress=False)
+    trials = st.optuna_study().trials
+    repeats = [t for t in trials if "same_design_as" in t.user_attrs]
+    assert summary["finished"] == 8 and repeats
+    assert summary["runs"] == 2 * (8 - len(repeats))        # two load cases per design run
+    by_number = {t.number: t for t in trials}
+    for t in repeats:
+        first = by_number[t.user_attrs["same_design_as"]]
+        assert t.params == first.params and t.values == first.values and "same_design_as" not in first.user_attrs

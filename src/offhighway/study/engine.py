@@ -25,7 +25,7 @@ import os
 import socket
 import time
 import warnings
-from dataclasses import asdict
+from dataclasses import asdict, replace
 from typing import Any, Sequence
 
 import numpy as np
@@ -378,10 +378,16 @@ class _Progress:
         from optuna.trial import TrialState
         self.study, self.spec = study, spec
         self.feasible: list[tuple[int, list[float]]] = []
+        #: outcome of every design evaluated, by its parameters (a sampler may draw one again)
+        self.known: dict[tuple, tuple[int, Outcome]] = {}
         for t in study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,)):
             if all(v <= 0 for v in t.constraints.values()):
                 self.feasible.append((t.number, list(t.values)))
+            rec = t.user_attrs.get("outcome", {})
+            self.known[design_key(t.params)] = (t.number, Outcome(
+                ok=True, metrics=rec.get("metrics", {}), values=list(t.values), constraints=dict(t.constraints)))
         self.sync()
+        self.done_at_start = self.done
 
     def sync(self) -> None:
         """Re-read the finished and running counts (every driver's) from the storage."""
@@ -389,9 +395,11 @@ class _Progress:
         self.done = finished_count(self.study)
         self.running = _count(self.study, TrialState.RUNNING)
 
-    def add(self, number: int, outcome: Outcome) -> None:
+    def add(self, number: int, params: dict, outcome: Outcome) -> None:
         if outcome.ok and all(v <= 0 for v in outcome.constraints.values()):
             self.feasible.append((number, list(outcome.values)))
+        if outcome.ok:
+            self.known.setdefault(design_key(params), (number, outcome))
 
     def best(self) -> str:
         """The best-so-far text of the progress bar."""
@@ -405,6 +413,21 @@ class _Progress:
         from .pareto import pareto_mask
         mask = pareto_mask(np.array([v for _n, v in self.feasible]), spec.directions())
         return f"{int(mask.sum())} Pareto designs of {len(self.feasible)} feasible"
+
+
+def design_key(params: dict) -> tuple:
+    """A design's identity: its parameters, sorted by name."""
+    return tuple(sorted(params.items()))
+
+
+def _record(study, state, summary, trial, params, outcome: Outcome) -> None:
+    """Tell one outcome and count it."""
+    tell(study, trial, outcome)
+    state.add(trial.number, params, outcome)
+    summary["finished"] += 1
+    summary["failed"] += 0 if outcome.ok else 1
+    summary["runs"] += outcome.runs
+    summary["cpu_s"] += outcome.cpu_s
 
 
 def _drive(spec, study, target, recovered, storage, workers, scheduler, progress) -> dict:
@@ -434,10 +457,17 @@ def _drive(spec, study, target, recovered, storage, workers, scheduler, progress
                     trial = study.ask()
                     storage_obj.record_heartbeat(trial._trial_id)
                     trial.set_user_attr("driver", {"host": _HOST, "pid": os.getpid()})
-                    batch.append((trial, suggest(trial, spec)))
-                fut = executor.submit(evaluate_designs, spec.raw, spec.source, [p for _t, p in batch])
-                in_flight[fut] = batch
+                    params = suggest(trial, spec)
+                    seen = state.known.get(design_key(params))
+                    if seen is not None:        # drawn before: its outcome, not a second run
+                        trial.set_user_attr("same_design_as", seen[0])
+                        _record(study, state, summary, trial, params, replace(seen[1], cpu_s=0.0, runs=0))
+                        continue
+                    batch.append((trial, params))
                 remaining -= k
+                if batch:
+                    fut = executor.submit(evaluate_designs, spec.raw, spec.source, [p for _t, p in batch])
+                    in_flight[fut] = batch
             if not in_flight:
                 if state.done >= target:
                     break
@@ -457,16 +487,12 @@ def _drive(spec, study, target, recovered, storage, workers, scheduler, progress
                     outcomes = fut.result()
                 except Exception as exc:   # a worker lost or an unexpected error: the trials fail, the study goes on
                     outcomes = [Outcome(ok=False, reason=f"worker error: {type(exc).__name__}: {exc}")] * len(batch)
-                for (trial, _p), outcome in zip(batch, outcomes):
-                    tell(study, trial, outcome)
-                    state.add(trial.number, outcome)
-                    summary["finished"] += 1
-                    summary["failed"] += 0 if outcome.ok else 1
-                    summary["runs"] += outcome.runs
-                    summary["cpu_s"] += outcome.cpu_s
-                if bar is not None:
-                    bar.update(len(batch))
-                    bar.set_postfix_str(state.best(), refresh=False)
+                for (trial, params), outcome in zip(batch, outcomes):
+                    _record(study, state, summary, trial, params, outcome)
+            if bar is not None:
+                bar.n = min(summary["finished"] + state.done_at_start, target)
+                bar.set_postfix_str(state.best(), refresh=False)
+                bar.refresh()
     finally:
         if bar is not None:
             bar.close()
@@ -538,10 +564,12 @@ def baseline_row(study, spec: StudySpec, base_vehicle):
 
 
 def feasible_pareto(rows: Sequence, spec: StudySpec) -> list:
-    """The feasible complete trials on the Pareto front (rows), the knee point first."""
+    """The feasible complete trials on the Pareto front (rows; a design drawn more than once by
+    its first trial), the knee point first."""
     from .pareto import knee_point, pareto_mask
+    from .report import distinct_designs
     names = [o.name for o in spec.objectives]
-    ok = [r for r in rows if r.state == "COMPLETE" and all(v <= 0 for v in r.constraints.values())]
+    ok = distinct_designs([r for r in rows if r.state == "COMPLETE" and all(v <= 0 for v in r.constraints.values())])
     if not ok:
         return []
     vals = np.array([[r.values[n] for n in names] for r in ok])

@@ -131,7 +131,7 @@ def _objective_matrix(rows: list[TrialRow], names: list[str]) -> np.ndarray:
 
 def pareto_trials(data: ReportData) -> list[TrialRow]:
     """The Pareto set: non-dominated among the complete, feasible trials with finite objective values,
-    sorted by the first objective (then by number)."""
+    each design once, sorted by the first objective (then by number)."""
     names = _objective_names(data)
     if not names:
         return []
@@ -142,7 +142,19 @@ def pareto_trials(data: ReportData) -> list[TrialRow]:
     v = _objective_matrix(pool, names)
     mask = pareto_mask(v, _directions(data))
     front = [t for t, keep in zip(pool, mask) if keep]
-    return sorted(front, key=lambda t: (_num(t.values.get(names[0])), t.number))
+    return sorted(distinct_designs(front), key=lambda t: (_num(t.values.get(names[0])), t.number))
+
+
+def distinct_designs(rows: list[TrialRow]) -> list[TrialRow]:
+    """``rows`` without the trials that repeat an earlier trial's design (a sampler may draw a
+    design again; the engine copies its outcome instead of running it twice): the first kept."""
+    seen, out = set(), []
+    for t in sorted(rows, key=lambda t: t.number):
+        key = tuple(sorted(t.params.items(), key=lambda kv: kv[0]))
+        if key not in seen:
+            seen.add(key)
+            out.append(t)
+    return out
 
 
 def knee_trial(data: ReportData, front: list[TrialRow] | None = None) -> TrialRow | None:

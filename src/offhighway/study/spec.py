@@ -53,8 +53,7 @@ class Variable:
     @property
     def component(self) -> int | None:
         """Index of the vector component the path ends in (``.x/.y/.z``), else None."""
-        last = self.path.rsplit(".", 1)[-1]
-        return _COMPONENTS.get(last) if "hardpoints" in self.path or last in _COMPONENTS else None
+        return _COMPONENTS.get(self.path.rsplit(".", 1)[-1])
 
     @property
     def key(self) -> str:
@@ -151,9 +150,10 @@ class StudySpec:
 
     def fingerprint(self) -> str:
         """Hash of what defines the study's trials (variables, load cases, scenarios, objectives,
-        constraints): a resumed study must have the same."""
+        constraints, the base vehicle file's content): a resumed study must have the same."""
         keep = {k: self.raw.get(k) for k in ("variables", "load_cases", "scenarios", "objectives", "constraints")}
         keep["vehicle"] = self.vehicle
+        keep["vehicle_file"] = _file_digest(self.resolved_vehicle())
         return hashlib.sha256(json.dumps(keep, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
     def directions(self) -> list[str]:
@@ -173,6 +173,16 @@ class StudySpec:
             return self.storage
         src = Path(self.source)
         return f"sqlite:///{(src.parent / (src.stem + '.db')).resolve()}"
+
+
+def _file_digest(vehicle: str) -> str:
+    """Digest of the base vehicle file's bytes (a bundled name resolved to its file)."""
+    from ..vehicle.loader import BUNDLED, bundled_vehicle_path
+    path = bundled_vehicle_path(vehicle) if vehicle in BUNDLED and not Path(vehicle).exists() else Path(vehicle)
+    try:
+        return hashlib.sha256(path.read_bytes()).hexdigest()[:16]
+    except OSError:
+        return "unreadable"
 
 
 def metric_label(metric: Metric) -> str:
