@@ -135,3 +135,25 @@ def test_a_design_drawn_again_is_not_run_again(tmp_path):
     for t in repeats:
         first = by_number[t.user_attrs["same_design_as"]]
         assert t.params == first.params and t.values == first.values and "same_design_as" not in first.user_attrs
+
+
+def test_runs_on_a_scheduler_given_by_its_address(tmp_path):
+    """The path for a real cluster: a separately started Dask scheduler with its own worker,
+    reached by address only."""
+    from distributed import LocalCluster
+    from .conftest import small_study_text
+    path = tmp_path / "remote.toml"
+    path.write_text(small_study_text(name="remote", sampler="random", trials=3, startup=0, batch=1))
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        summary = oh.study.load(path).run(scheduler=cluster.scheduler_address, progress=False)
+        assert summary["total_finished"] == 3 and summary["runs"] == 6
+        # the designs were evaluated on that cluster's worker: it holds the study's context
+        from distributed import Client
+        with Client(cluster.scheduler_address) as client:
+            held = client.run(_study_contexts)
+        assert [any(str(path.resolve()) in k for k in keys) for keys in held.values()] == [True]
+
+
+def _study_contexts():
+    from offhighway.study import evaluate
+    return list(evaluate._CONTEXTS)
