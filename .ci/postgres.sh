@@ -19,9 +19,11 @@ if [ "$(id -u)" = "0" ]; then
 fi
 run() { if [ ${#RUNAS[@]} -gt 0 ]; then "${RUNAS[@]}" "$*"; else sh -c "$*"; fi; }
 if ! run "$BIN/pg_ctl -D $DATA status" >/dev/null 2>&1; then
-  rm -rf "$DATA"; mkdir -p "$DATA"
-  [ ${#RUNAS[@]} -gt 0 ] && chown postgres "$DATA"
-  run "$BIN/initdb -D $DATA -U postgres --auth=trust" >/dev/null
+  if [ ! -f "$DATA/PG_VERSION" ]; then          # a new cluster only where there is none
+    mkdir -p "$DATA"
+    [ ${#RUNAS[@]} -gt 0 ] && chown postgres "$DATA"
+    run "$BIN/initdb -D $DATA -U postgres --auth=trust" >/dev/null
+  fi
   run "$BIN/pg_ctl -D $DATA -o '-p $PORT -k /tmp -c listen_addresses=127.0.0.1' -l $DATA/server.log -w start" >/dev/null
 fi
 run "$BIN/psql -h 127.0.0.1 -p $PORT -U postgres -tAc \"SELECT 1 FROM pg_database WHERE datname='offhighway_test'\"" \

@@ -172,37 +172,3 @@ def test_a_changed_tyre_file_is_validated_again(tmp_path):
     with pytest.raises(InvalidValueError, match="FNOMIN"):
         vary_vehicle(veh, {"tires.front": str(tir)})
 
-
-def test_pool_assembly_skips_only_blocks_it_still_holds():
-    """A kept array that holds the very same read-only block at the same offset skips its copy;
-    any other placement (another block, another offset, an overlapping write) is written, so the
-    assembled content always equals a plain concatenation."""
-    from offhighway.realtime.prep_cache import ArrayPool
-    pool = ArrayPool(min_bytes=8 * 1000, max_bytes=8 * 10_000_000)
-    rng = np.random.default_rng(3)
-    big = [rng.normal(size=5000) for _ in range(3)]
-    for b in big:
-        b.flags.writeable = False
-    small = rng.normal(size=10)
-
-    def expect(layout):
-        out = np.empty(sum(b.size for b in layout) + 4)
-        pos = 4
-        for b in layout:
-            out[pos:pos + b.size] = b
-            pos += b.size
-        return out[4:]
-
-    layouts = [[big[0], small, big[1]], [big[2], small, big[1]], [big[0], small, big[1]], [small, big[0], big[1]],
-               [big[1], small, big[0]], [big[0], small, big[1]]]
-    for layout in layouts * 2:
-        offsets, pos = [], 4
-        for b in layout:
-            offsets.append(pos)
-            pos += b.size
-        a = pool.assemble(pos, list(zip(offsets, layout)))
-        np.testing.assert_array_equal(a[4:], expect(layout))
-        if layout[0] is small:
-            a[4:4 + small.size] = -1.0          # a caller writes into a block it placed (a tyre change)
-        del a
-    assert pool.info()["reused"] > 0

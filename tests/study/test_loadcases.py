@@ -40,3 +40,21 @@ def test_axle_loads_follow_the_moment_balance(mass, x, z):
 
 def test_no_masses_no_changes():
     assert load_case_changes(oh.load_vehicle(), LoadCase("empty")) == {}
+
+
+def test_a_vehicle_file_in_other_units_is_refused_with_the_field(tmp_path):
+    import shutil
+    from offhighway.errors import InvalidValueError
+    from offhighway.vehicle.loader import bundled_vehicle_path
+    src = bundled_vehicle_path("default")
+    text = src.read_text().replace("w_f = 1.775 ", 'w_f = "1775 mm" ', 1)
+    assert 'w_f = "1775 mm"' in text
+    path = tmp_path / "mm.toml"
+    path.write_text(text)
+    for f in (src.parent / "tires").iterdir():
+        (tmp_path / "tires").mkdir(exist_ok=True)
+        shutil.copy(f, tmp_path / "tires" / f.name)
+    veh = oh.load_vehicle(path)
+    with pytest.raises(InvalidValueError) as exc:
+        load_case_changes(veh, LoadCase("lc", masses=(PointMass("m", 500.0, (0.5, 0.0, 0.8)),)))
+    assert exc.value.field == "geometry.w_f"

@@ -38,7 +38,6 @@ from __future__ import annotations
 
 import sys
 import threading
-import weakref
 
 import numpy as np
 
@@ -65,7 +64,6 @@ class ArrayPool:
     def __init__(self, min_bytes: int = POOL_MIN_BYTES, max_bytes: int = POOL_MAX_BYTES):
         self.min_bytes, self.max_bytes = int(min_bytes), int(max_bytes)
         self._arrays: list[np.ndarray] = []      # least recently handed out first
-        self._held: dict[int, dict] = {}         # id of a kept array -> {offset: (block ref, size)}
         self._lock = threading.RLock()
         self.enabled = _refcounts_work()
         self.reused = 0
@@ -75,42 +73,24 @@ class ArrayPool:
         # the references: the pool's list and getrefcount's argument
         return sys.getrefcount(self._arrays[i]) <= 2
 
-    def _take(self, n: int, placements=()) -> tuple[np.ndarray, dict | None]:
-        """An array of ``n`` floats and the record of the read-only blocks it still holds (None for
-        an array the pool does not keep); of the free ones, the one that holds the most floats of
-        ``placements`` already."""
+    def empty(self, n: int) -> np.ndarray:
+        """An uninitialised float64 array of ``n`` values, the caller's own until it drops it."""
         n = int(n)
         if not self.enabled or 8 * n < self.min_bytes:
-            return np.empty(n), None
+            return np.empty(n)
         with self._lock:
-            free = [i for i in range(len(self._arrays)) if self._arrays[i].size == n and self._free(i)]
-            if free:
-                def held_floats(i):
-                    held = self._held.get(id(self._arrays[i]), {})
-                    return sum(b.size for off, b in placements
-                               if off in held and held[off][0]() is b and held[off][1] == b.size)
-                best = max(free, key=held_floats)                  # max keeps the first of equals
-                # a free array that holds none of the large blocks is overwritten only when the pool
-                # is full: else a new one keeps each recent set of blocks (a study's load cases)
-                if held_floats(best) or not placements or self._bytes() + 8 * n > self.max_bytes:
-                    a = self._arrays.pop(best)
+            for i in range(len(self._arrays)):
+                if self._arrays[i].size == n and self._free(i):
+                    a = self._arrays.pop(i)
                     self._arrays.append(a)
                     self.reused += 1
-                    return a, self._held.setdefault(id(a), {})
+                    return a
             a = np.empty(n)
             self.allocated += 1
             self._make_room(a.nbytes)
             if self._bytes() + a.nbytes <= self.max_bytes:
                 self._arrays.append(a)
-                return a, self._held.setdefault(id(a), {})
-            return a, None
-
-    def empty(self, n: int) -> np.ndarray:
-        """An uninitialised float64 array of ``n`` values, the caller's own until it drops it."""
-        a, held = self._take(n)
-        if held is not None:
-            held.clear()                 # the caller may write anything into it
-        return a
+            return a
 
     def copy(self, src: np.ndarray) -> np.ndarray:
         """A copy of the 1-D float64 array ``src`` in a pooled array."""
@@ -120,24 +100,10 @@ class ArrayPool:
 
     def assemble(self, n: int, placements) -> np.ndarray:
         """An array of ``n`` floats with each ``(offset, block)`` of ``placements`` written at its
-        offset (the rest uninitialised).  A kept array that already holds the very same read-only
-        block at the same offset -- written there by an earlier call, and nothing written over it
-        since -- skips that copy: a design study's runs share the road and K&C blocks (tens of MB)
-        and differ only in the small ones.  The caller may write only into the regions it placed
-        blocks at (or those no block covers)."""
-        placements = list(placements)
-        a, held = self._take(n, placements)
+        offset (the rest uninitialised)."""
+        a = self.empty(n)
         for offset, block in placements:
-            end = offset + block.size
-            if held is not None:
-                mark = held.get(offset)
-                if mark is not None and mark[0]() is block and mark[1] == block.size and not block.flags.writeable:
-                    continue
-                for o in [o for o, (_r, size) in held.items() if o < end and offset < o + size]:
-                    del held[o]
-            a[offset:end] = block.ravel()
-            if held is not None and not block.flags.writeable and block.nbytes >= self.min_bytes:
-                held[offset] = (weakref.ref(block), block.size)
+            a[offset:offset + block.size] = block.ravel()
         return a
 
     def _bytes(self) -> int:
@@ -148,7 +114,7 @@ class ArrayPool:
         i = 0
         while self._bytes() + nbytes > self.max_bytes and i < len(self._arrays):
             if self._free(i):
-                self._held.pop(id(self._arrays.pop(i)), None)
+                self._arrays.pop(i)
             else:
                 i += 1
 
@@ -156,7 +122,6 @@ class ArrayPool:
         """Forget every kept array (those in use stay their users')."""
         with self._lock:
             self._arrays.clear()
-            self._held.clear()
             self.reused = self.allocated = 0
 
     def info(self) -> dict:

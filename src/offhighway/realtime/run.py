@@ -382,11 +382,15 @@ class RealtimeRun:
         k_start = self.k
         c0, w0 = time.process_time(), time.perf_counter()
         final = 1 if self.n_steps % self.schedule.out_every == 0 else 0
-        outs, times, states = self._advance(self.n_steps - self.k, None, final)
-        if final:
-            outs[-1] = self.outputs()
-            times[-1] = self.n_steps * self.step_size
-            states[-1] = self.x
+        try:
+            outs, times, states = self._advance(self.n_steps - self.k, None, final)
+            if final:
+                outs[-1] = self.outputs()
+                times[-1] = self.n_steps * self.step_size
+                states[-1] = self.x
+        finally:
+            if self._owns_setup:       # the packed model's own inputs back, whether the run ended or failed
+                self.setup.p[:N_SCALARS] = self._setup_scalars
         cpu, wall = time.process_time() - c0, time.perf_counter() - w0
         sim = (self.n_steps - k_start) * self.step_size
         res = result_from(outs, times, self.schedule, {
@@ -398,7 +402,5 @@ class RealtimeRun:
             res.meta["kc_extrapolated"] = kc_excursions(self.setup, states)
         res.check_finite()
         res.states = states
-        if self._owns_setup:
-            self.setup.p[:N_SCALARS] = self._setup_scalars
         res.setup = self.setup
         return res

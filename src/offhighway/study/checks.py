@@ -24,14 +24,15 @@ def check_spec(spec: StudySpec, ctx) -> None:
         if var.component is None and (isinstance(value, (dict, list)) or isinstance(value, bool)):
             raise InvalidValueError(spec.source, f"variables[{i}].path", var.path,
                                     "names a table or a vector; give a scalar key (a vector component as .x/.y/.z)")
-    for label, pick in (("low", lambda v: v.low if v.choices is None else v.choices[0]),
-                        ("high", lambda v: v.high if v.choices is None else v.choices[-1])):
-        for i, var in enumerate(spec.variables):
-            params = {var.name: pick(var)}
+    for i, var in enumerate(spec.variables):
+        picks = ((("low", var.low), ("high", var.high)) if var.choices is None else
+                 tuple((f"choices[{j}]", c) for j, c in enumerate(var.choices)))
+        for label, value in picks:
             try:
-                ctx.vehicle(design_changes(base, spec.variables, params, source=spec.source), spec.load_cases[0])
-            except InputError as exc:
-                raise InvalidValueError(spec.source, f"variables[{i}].{label}", params[var.name],
+                ctx.vehicle(design_changes(base, spec.variables, {var.name: value}, source=spec.source),
+                            spec.load_cases[0])
+            except (InputError, ValueError, TypeError) as exc:
+                raise InvalidValueError(spec.source, f"variables[{i}].{label}", value,
                                         f"the vehicle does not accept it: {exc}") from None
     channels = set(standard_channels(strut=has_strut(base)))
     for kind, crits in (("objectives", spec.objectives), ("constraints", spec.constraints)):
@@ -41,5 +42,10 @@ def check_spec(spec: StudySpec, ctx) -> None:
         for j, sc in enumerate(spec.scenarios):
             try:
                 ctx.maneuver(lc, sc)
-            except InputError as exc:
+            except (InputError, ValueError, TypeError) as exc:
                 raise InvalidValueError(spec.source, f"scenarios[{j}]", sc.maneuver, str(exc)) from None
+    for i, lc in enumerate(spec.load_cases):
+        try:
+            ctx.load_case_vehicle(lc)
+        except InputError as exc:
+            raise InvalidValueError(spec.source, f"load_cases[{i}]", lc.name, str(exc)) from None

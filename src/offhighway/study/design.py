@@ -12,7 +12,6 @@ from pathlib import Path
 from typing import Any, Mapping
 
 from ..errors import InvalidValueError
-from ..realtime.batch import vary_vehicle
 
 
 def _lookup(raw: dict, key: str, source: str, name: str):
@@ -60,11 +59,6 @@ def design_changes(vehicle, variables, params: Mapping[str, Any], source: str = 
             _lookup(vehicle.raw, var.key, source, var.name)
             changes[var.key] = value
     return changes
-
-
-def design_vehicle(vehicle, changes: Mapping[str, Any]):
-    """The validated vehicle with ``changes`` (non-tyre keys) applied."""
-    return vary_vehicle(vehicle, changes)
 
 
 def design_file_data(vehicle, changes: Mapping[str, Any]) -> dict:

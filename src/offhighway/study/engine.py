@@ -30,7 +30,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from ..errors import InvalidValueError, OffhighwayError
+from ..errors import InvalidValueError, OffhighwayError, SimulationError
 from .evaluate import Outcome, evaluate_designs
 from .spec import StudySpec
 
@@ -63,7 +63,7 @@ class StudyMismatchError(InvalidValueError):
 
 def make_storage(url: str):
     """An Optuna RDB storage with heartbeats and the retry of stale trials."""
-    from optuna.storages import RDBStorage, RetryHeartbeatStaleTrialCallback
+    from optuna.storages import RDBStorage
     kwargs = {}
     if url.startswith("sqlite"):
         kwargs["engine_kwargs"] = {"connect_args": {"timeout": 60}}
@@ -72,13 +72,28 @@ def make_storage(url: str):
     try:
         with quiet_optuna():
             storage = RDBStorage(url, heartbeat_interval=HEARTBEAT_S, grace_period=GRACE_S,
-                                 heartbeat_stale_trial_callback=RetryHeartbeatStaleTrialCallback(max_retry=MAX_RETRY),
+                                 heartbeat_stale_trial_callback=retry_interrupted,
                                  **kwargs)
     except Exception as exc:       # SQLAlchemy's errors: a wrong URL, a server not reachable
         raise InvalidValueError("<argument>", "storage", mask_url(url), f"cannot open the storage: {exc}") from None
     if url.startswith("sqlite"):
         _write_ahead_log(storage.engine)
     return storage
+
+
+def retry_interrupted(study, trial) -> None:
+    """Enqueue an interrupted trial's design again (at most :data:`MAX_RETRY` times): its
+    parameters and the retry history only, none of the dead driver's marks."""
+    import optuna
+    from optuna.trial import TrialState
+    history = list(trial.system_attrs.get("retry_history", [])) + [trial.number]
+    if len(history) > MAX_RETRY:
+        return
+    user = {k: v for k, v in trial.user_attrs.items() if k == "startup"}
+    user["retry_of"] = trial.number
+    study.add_trial(optuna.create_trial(state=TrialState.WAITING, params=trial.params,
+                                        distributions=trial.distributions, user_attrs=user,
+                                        system_attrs={"failed_trial": trial.number, "retry_history": history}))
 
 
 def _write_ahead_log(engine) -> None:
@@ -105,7 +120,8 @@ def mask_url(url: str) -> str:
 
 def make_sampler(spec: StudySpec, offset: int = 0):
     """The study's sampler; ``offset`` (trials already stored) shifts the seed so a resumed
-    study does not draw the designs it drew before."""
+    study does not draw the designs it drew before (the QMC sampler instead continues its
+    sequence from the trials stored)."""
     import optuna
     seed = spec.seed + offset
     if spec.sampler == "nsga2":
@@ -115,7 +131,8 @@ def make_sampler(spec: StudySpec, offset: int = 0):
     if spec.sampler == "gp":
         return optuna.samplers.GPSampler(seed=seed)
     if spec.sampler == "doe":
-        return optuna.samplers.QMCSampler(qmc_type="sobol", scramble=True, seed=spec.seed,
+        # seeded apart from the start-up design, which draws its own Sobol points with spec.seed
+        return optuna.samplers.QMCSampler(qmc_type="sobol", scramble=True, seed=spec.seed + 1,
                                           warn_asynchronous_seeding=False)
     return optuna.samplers.RandomSampler(seed=seed)
 
@@ -168,10 +185,12 @@ def open_study(spec: StudySpec, storage_url: str | None = None, create: bool = T
             raise InvalidValueError("<argument>", "study", spec.name, f"no such study in {mask_url(url)}") from None
         study = optuna.create_study(study_name=spec.name, storage=storage, directions=spec.directions(),
                                     load_if_exists=True)
-        if "fingerprint" not in study.user_attrs:
-            study.set_user_attr("fingerprint", spec.fingerprint())
-            study.set_user_attr("spec", {"raw": spec.raw, "source": spec.source})
-    stored = study.user_attrs.get("fingerprint")
+    if create and "fingerprint" not in study.user_attrs:
+        # the first driver stores the definition (two drivers creating at once both write it, then
+        # both compare what the storage holds)
+        study.set_user_attr("spec", {"raw": spec.raw, "source": spec.source})
+        study.set_user_attr("fingerprint", spec.fingerprint())
+    stored = optuna.load_study(study_name=spec.name, storage=storage).user_attrs.get("fingerprint")
     if stored is not None and stored != spec.fingerprint():
         raise StudyMismatchError(spec.source, "study", spec.name,
                                  f"the storage {mask_url(url)} holds a study of this name defined differently "
@@ -241,7 +260,8 @@ def finished_count(study) -> int:
     (not interrupted and retried)."""
     from optuna.trial import TrialState
     failed = study.get_trials(deepcopy=False, states=(TrialState.FAIL,))
-    return _count(study, TrialState.COMPLETE) + sum(1 for t in failed if "failure" in t.user_attrs)
+    return _count(study, TrialState.COMPLETE) + sum(
+        1 for t in failed if "failure" in t.user_attrs and "interrupted" not in t.user_attrs)
 
 
 class _Local:
@@ -277,21 +297,30 @@ class _Dask:
     def __init__(self, workers: int | None, scheduler: str | None):
         from distributed import Client, LocalCluster
         self.cluster = None
+        self.cluster = self.client = None
         if scheduler:
             try:
                 self.client = Client(scheduler, timeout=30)
-            except OSError as exc:
+            except (OSError, ValueError, TypeError) as exc:
                 raise InvalidValueError("<argument>", "scheduler", scheduler, f"cannot connect: {exc}") from None
         else:
             import dask
-            # the workers' statistical profiler samples every 10 ms: CPU the model runs would use
-            dask.config.set({"distributed.worker.profile.enabled": False})
             n = workers or os.cpu_count() or 1
-            self.cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
-                                        silence_logs=50)
-            self.client = Client(self.cluster)
+            # the workers' statistical profiler samples every 10 ms: CPU the model runs would use
+            with dask.config.set({"distributed.worker.profile.enabled": False}):
+                self.cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                                            dashboard_address=None, silence_logs=50)
+            try:
+                self.client = Client(self.cluster)
+            except Exception:
+                self.cluster.close()
+                raise
         from .evaluate import warm_up
-        self.client.run(warm_up)
+        try:
+            self.client.run(warm_up)
+        except Exception:
+            self.close()             # no cluster left behind when a worker cannot load the model
+            raise
         self.n_workers = max(1, len(self.client.scheduler_info().get("workers", {})))
 
     def submit(self, fn, *args):
@@ -306,31 +335,46 @@ class _Dask:
         return set(done)
 
     def close(self):
-        self.client.close()
-        if self.cluster is not None:
-            self.cluster.close()
+        try:
+            if self.client is not None:
+                self.client.close()
+        finally:
+            if self.cluster is not None:
+                self.cluster.close()
 
 
-def tell(study, trial, outcome: Outcome) -> None:
+def tell(study, trial, outcome: Outcome) -> bool:
     """Store one design's outcome: COMPLETE with its values and constraints, or FAIL with its
-    reason."""
+    reason; False when the trial was already finished (by another driver's recovery)."""
+    from optuna.exceptions import UpdateFinishedTrialError
     from optuna.trial import TrialState
-    trial.set_user_attr("outcome", {"metrics": outcome.metrics, "cpu_s": outcome.cpu_s, "runs": outcome.runs})
-    if outcome.ok:
-        for name, value in outcome.constraints.items():
-            trial.set_constraint(name, value)
-        study.tell(trial, outcome.values)
-    else:
-        trial.set_user_attr("failure", outcome.reason or "failed")
-        study.tell(trial, state=TrialState.FAIL)
+    try:
+        trial.set_user_attr("outcome", {"metrics": outcome.metrics, "cpu_s": outcome.cpu_s, "runs": outcome.runs})
+        if outcome.ok:
+            for name, value in outcome.constraints.items():
+                trial.set_constraint(name, value)
+            study.tell(trial, outcome.values, skip_if_finished=True)
+        else:
+            trial.set_user_attr("failure", outcome.reason or "failed")
+            study.tell(trial, state=TrialState.FAIL, skip_if_finished=True)
+    except UpdateFinishedTrialError:
+        return False          # another driver took it for stale and retried it: its retry counts
+    return True
 
 
 def evaluate_baseline(study, spec: StudySpec, executor) -> dict:
     """The base vehicle's design scored like a trial (stored with the study, once)."""
     if "baseline" not in study.user_attrs:
-        outcome = executor.submit(evaluate_designs, spec.raw, spec.source, [{}])
-        done = executor.wait([outcome], None)
-        [out] = next(iter(done)).result()
+        fut = executor.submit(evaluate_designs, spec.raw, spec.source, [{}])
+        executor.wait([fut], None)
+        try:
+            [out] = fut.result()
+        except Exception as exc:
+            raise SimulationError(f"study {spec.name!r}: the baseline could not be evaluated on the workers: "
+                                  f"{type(exc).__name__}: {exc}") from None
+        if not out.ok:      # the base vehicle itself cannot run the scenarios: every trial would fail alike
+            raise SimulationError(f"study {spec.name!r}: the base vehicle fails its own scenarios, so would every "
+                                  f"design: {out.reason}")
         study.set_user_attr("baseline", asdict(out))
     return study.user_attrs["baseline"]
 
@@ -415,6 +459,13 @@ class _Progress:
         return f"{int(mask.sum())} Pareto designs of {len(self.feasible)} feasible"
 
 
+def _beat(storage, in_flight) -> None:
+    """A heartbeat for every trial in flight."""
+    for batch in in_flight.values():
+        for trial, _p in batch:
+            storage.record_heartbeat(trial._trial_id)
+
+
 def design_key(params: dict) -> tuple:
     """A design's identity: its parameters, sorted by name."""
     return tuple(sorted(params.items()))
@@ -422,7 +473,8 @@ def design_key(params: dict) -> tuple:
 
 def _record(study, state, summary, trial, params, outcome: Outcome) -> None:
     """Tell one outcome and count it."""
-    tell(study, trial, outcome)
+    if not tell(study, trial, outcome):
+        return
     state.add(trial.number, params, outcome)
     summary["finished"] += 1
     summary["failed"] += 0 if outcome.ok else 1
@@ -468,6 +520,9 @@ def _drive(spec, study, target, recovered, storage, workers, scheduler, progress
                 if batch:
                     fut = executor.submit(evaluate_designs, spec.raw, spec.source, [p for _t, p in batch])
                     in_flight[fut] = batch
+                if time.monotonic() - last_beat > HEARTBEAT_S / 2:     # asking may take long (GP, TPE)
+                    _beat(storage_obj, in_flight)
+                    last_beat = time.monotonic()
             if not in_flight:
                 if state.done >= target:
                     break
@@ -477,9 +532,7 @@ def _drive(spec, study, target, recovered, storage, workers, scheduler, progress
                 continue
             finished = executor.wait(list(in_flight), timeout=HEARTBEAT_S / 2)
             if time.monotonic() - last_beat > HEARTBEAT_S / 2:
-                for batch in in_flight.values():
-                    for trial, _p in batch:
-                        storage_obj.record_heartbeat(trial._trial_id)
+                _beat(storage_obj, in_flight)
                 last_beat = time.monotonic()
             for fut in finished:
                 batch = in_flight.pop(fut)
@@ -490,7 +543,7 @@ def _drive(spec, study, target, recovered, storage, workers, scheduler, progress
                 for (trial, params), outcome in zip(batch, outcomes):
                     _record(study, state, summary, trial, params, outcome)
             if bar is not None:
-                bar.n = min(summary["finished"] + state.done_at_start, target)
+                bar.n = min(max(state.done, state.done_at_start + summary["finished"]), target)
                 bar.set_postfix_str(state.best(), refresh=False)
                 bar.refresh()
     finally:
@@ -574,7 +627,8 @@ def feasible_pareto(rows: Sequence, spec: StudySpec) -> list:
         return []
     vals = np.array([[r.values[n] for n in names] for r in ok])
     mask = pareto_mask(vals, spec.directions())
-    front = [r for r, m in zip(ok, mask) if m]
+    # the report's order (first objective, then number), so that both name the same knee on a tie
+    front = sorted((r for r, m in zip(ok, mask) if m), key=lambda r: (r.values[names[0]], r.number))
     knee = knee_point(np.array([[r.values[n] for n in names] for r in front]), spec.directions())
     return [front[knee]] + [r for i, r in enumerate(front) if i != knee]
 

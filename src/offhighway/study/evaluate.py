@@ -189,6 +189,9 @@ def evaluate_design(ctx: StudyContext, params: Mapping[str, Any]) -> Outcome:
     except OffhighwayError as exc:
         return Outcome(ok=False, metrics=metrics, reason=f"design: {type(exc).__name__}: {exc}",
                        cpu_s=time.process_time() - c0, runs=runs)
+    except Exception as exc:        # a defect, not the design's fault: this design fails, the batch goes on
+        return Outcome(ok=False, metrics=metrics, reason=f"internal error: {type(exc).__name__}: {exc}",
+                       cpu_s=time.process_time() - c0, runs=runs)
 
 
 class _RunFailed(Exception):

@@ -43,16 +43,30 @@ def combined_sprung_body(m_sp: float, cog: np.ndarray, inertia: np.ndarray, mass
 
 def load_case_changes(vehicle, load_case) -> dict:
     """The vehicle-file changes (``masses.m_sp``, ``geometry.w_f``, ``geometry.h_cog``,
-    ``inertias.I_sp``) that put ``load_case``'s masses on ``vehicle``; empty for none."""
+    ``inertias.I_sp``) that put ``load_case``'s masses on ``vehicle`` (a loaded vehicle, or
+    anything with its file data as ``raw`` and a ``source``); empty for none.  The file must give
+    these fields as plain SI numbers (checked against a loaded vehicle's SI values): the changes
+    are written back as such."""
     if not load_case.masses:
         return {}
     raw = vehicle.raw
-    try:
-        m_sp = float(raw["masses"]["m_sp"])
-        w_f, h_cog = float(raw["geometry"]["w_f"]), float(raw["geometry"]["h_cog"])
-        inertia = _inertia_matrix(raw["inertias"]["I_sp"])
-    except KeyError as exc:
-        raise InvalidValueError(vehicle.source, str(exc), None, "a load case needs this field in the vehicle file") from None
+    fields = {"masses.m_sp": ("masses", "m_sp"), "geometry.w_f": ("geometry", "w_f"),
+              "geometry.h_cog": ("geometry", "h_cog"), "inertias.I_sp": ("inertias", "I_sp")}
+    values = {}
+    for name, (table, key) in fields.items():
+        value = raw.get(table, {}).get(key)
+        try:
+            values[name] = np.asarray(value, dtype=float)
+        except (TypeError, ValueError):
+            values[name] = None
+        si = getattr(vehicle, table, None) if table != "inertias" else None     # a loaded vehicle's SI values
+        if values[name] is None or not np.all(np.isfinite(values[name])) or (
+                si is not None and not np.isclose(float(values[name]), float(si[key]))):
+            # the changes are written back as plain numbers: the file must state these in SI numbers
+            raise InvalidValueError(vehicle.source, name, value, "a load case needs this field as a plain number in "
+                                    "SI units (kg, m, kg m^2) in the base vehicle file")
+    m_sp, w_f, h_cog = (float(values[k]) for k in ("masses.m_sp", "geometry.w_f", "geometry.h_cog"))
+    inertia = _inertia_matrix(values["inertias.I_sp"])
     m, c, inertia_c = combined_sprung_body(m_sp, np.array([-w_f, 0.0, h_cog]), inertia, load_case.masses)
     return {"masses.m_sp": m, "geometry.w_f": float(-c[0]), "geometry.h_cog": float(c[2]),
             "inertias.I_sp": [[float(v) for v in row] for row in inertia_c]}

@@ -60,11 +60,6 @@ class Variable:
         """The vehicle-file key the value goes to (the path without a component suffix)."""
         return self.path.rsplit(".", 1)[0] if self.component is not None else self.path
 
-    @property
-    def changes_geometry(self) -> bool:
-        """Whether a change of this variable needs new K&C tables."""
-        return self.key.startswith("front_suspension.hardpoints") or self.key.startswith("steering.")
-
 
 @dataclass(frozen=True)
 class PointMass:
@@ -150,10 +145,12 @@ class StudySpec:
 
     def fingerprint(self) -> str:
         """Hash of what defines the study's trials (variables, load cases, scenarios, objectives,
-        constraints, the base vehicle file's content): a resumed study must have the same."""
+        constraints, the base vehicle file's and its tyre files' content, the solver): a resumed
+        study must have the same."""
         keep = {k: self.raw.get(k) for k in ("variables", "load_cases", "scenarios", "objectives", "constraints")}
         keep["vehicle"] = self.vehicle
-        keep["vehicle_file"] = _file_digest(self.resolved_vehicle())
+        keep["files"] = _vehicle_digests(self.resolved_vehicle())
+        keep["solver"] = [self.method, self.step]
         return hashlib.sha256(json.dumps(keep, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
     def directions(self) -> list[str]:
@@ -175,14 +172,25 @@ class StudySpec:
         return f"sqlite:///{(src.parent / (src.stem + '.db')).resolve()}"
 
 
-def _file_digest(vehicle: str) -> str:
-    """Digest of the base vehicle file's bytes (a bundled name resolved to its file)."""
+def _vehicle_digests(vehicle: str) -> list[str]:
+    """Digests of the base vehicle file's bytes and of its tyre files' (a bundled name resolved
+    to its file); ``"unreadable"`` for a file that cannot be read (loading it then says why)."""
     from ..vehicle.loader import BUNDLED, bundled_vehicle_path
     path = bundled_vehicle_path(vehicle) if vehicle in BUNDLED and not Path(vehicle).exists() else Path(vehicle)
+    paths = [path]
     try:
-        return hashlib.sha256(path.read_bytes()).hexdigest()[:16]
-    except OSError:
-        return "unreadable"
+        import tomllib
+        tires = tomllib.loads(path.read_text(encoding="utf-8")).get("tires", {})
+        paths += [path.parent / t for t in tires.values() if isinstance(t, str)]
+    except (OSError, ValueError):
+        pass
+    out = []
+    for p in paths:
+        try:
+            out.append(hashlib.sha256(Path(p).read_bytes()).hexdigest()[:16])
+        except OSError:
+            out.append("unreadable")
+    return out
 
 
 def metric_label(metric: Metric) -> str:
@@ -465,6 +473,11 @@ def spec_from_dict(raw: dict, source: str = "<memory>") -> StudySpec:
     step = st.get("step", None, kind=float)
     if step is not None and step <= 0.0:
         raise InvalidValueError(source, "study.step", step, "must be > 0 s")
+    method = st.get("method", None, kind=str)
+    if method is not None:
+        from ..realtime.integrators import INTEGRATORS
+        if method not in INTEGRATORS:
+            raise InvalidValueError(source, "study.method", method, f"one of {', '.join(INTEGRATORS)}")
 
     variables = [_variable(source, i, v) for i, v in enumerate(_table_list(source, raw, "variables"))]
     if not variables:
@@ -485,25 +498,34 @@ def spec_from_dict(raw: dict, source: str = "<memory>") -> StudySpec:
         raise MissingFieldError(source, "objectives", None, "a study needs at least one [[objectives]] entry")
     constraints = [_criterion(source, "constraints", i, v, lc_names, sc_names)
                    for i, v in enumerate(_table_list(source, raw, "constraints"))]
-    _unique(source, "objectives", [o.name for o in objectives] + [c.name for c in constraints])
+    _unique(source, "objectives", [o.name for o in objectives])
+    _unique(source, "constraints", [c.name for c in constraints])
+    clash = {o.name for o in objectives} & {c.name for c in constraints}
+    if clash:
+        i = [c.name for c in constraints].index(sorted(clash)[0])
+        raise InvalidValueError(source, f"constraints[{i}].name", constraints[i].name,
+                                "an objective has this name; names must be unique")
     return StudySpec(name=st.get("name", Path(source).stem if source != "<memory>" else "study", kind=str),
                      source=source, vehicle=st.get("vehicle", "default", kind=str), variables=tuple(variables),
                      load_cases=tuple(load_cases), scenarios=tuple(scenarios), objectives=tuple(objectives),
                      constraints=tuple(constraints), sampler=sampler, startup=startup,
-                     storage=st.get("storage", None, kind=str), method=st.get("method", None, kind=str), step=step,
+                     storage=st.get("storage", None, kind=str), method=method, step=step,
                      raw=json.loads(json.dumps(raw, default=str)), **ints)
 
 
 def load_spec(path: str | Path) -> StudySpec:
     """Read and validate a study file (TOML); the base vehicle and the maneuvers are checked
     by :func:`offhighway.study.checks.check_spec` when the study is opened."""
-    import tomllib
+    try:
+        import tomllib
+    except ModuleNotFoundError:          # Python 3.10
+        import tomli as tomllib
     p = Path(path)
     if not p.is_file():
         raise MissingFieldError(str(p), "<file>", None, "no such study file")
     try:
-        raw = tomllib.loads(p.read_text())
-    except tomllib.TOMLDecodeError as exc:
+        raw = tomllib.loads(p.read_text(encoding="utf-8"))
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
         raise FileFormatError(str(p), "<toml>", None, str(exc)) from None
     return spec_from_dict(raw, source=str(p.resolve()))
 

@@ -265,20 +265,20 @@ _READ_KEPT = 16
 
 
 def read_tir_cached(path: str | os.PathLike) -> TirFile:
-    """:func:`read_tir`, kept per file while its size and modification time are unchanged (the
-    same object is returned: treat it as read-only)."""
+    """:func:`read_tir`, kept per file path and content (a digest of its bytes: an edited file is
+    read again); the same object is returned for the same content, treat it as read-only."""
+    import hashlib
     p = Path(path).resolve()
     try:
-        st = p.stat()
+        key = (str(p), hashlib.blake2b(p.read_bytes(), digest_size=20).digest())
     except OSError:
         return read_tir(path)              # let the reader name the missing file
-    key = (str(p), st.st_mtime_ns, st.st_size)
-    hit = _READ_CACHE.get(key)
+    hit = _READ_CACHE.pop(key, None)
     if hit is None:
         hit = read_tir(p)
-        _READ_CACHE[key] = hit
-        while len(_READ_CACHE) > _READ_KEPT:
-            _READ_CACHE.pop(next(iter(_READ_CACHE)))
+    _READ_CACHE[key] = hit                 # most recently used last
+    while len(_READ_CACHE) > _READ_KEPT:
+        _READ_CACHE.pop(next(iter(_READ_CACHE)))
     return hit
 
 
