@@ -9,7 +9,6 @@ integrated by one numba-parallel loop; every variant's result is bit-equal to it
 """
 from __future__ import annotations
 
-import copy
 import time
 from typing import Any, Mapping, Sequence
 
@@ -19,6 +18,7 @@ from .._numba import njit, prange
 from ..errors import InvalidValueError, SimulationError
 from ..tire.coefficients import INDEX as TYRE_INDEX
 from ..channels import has_strut
+from ..vehicle.changes import with_changes
 from ..vehicle.loader import vehicle_from_dict
 from .layout import P_TY_N, P_TY_OFF
 from .outputs import N_OUT
@@ -33,21 +33,8 @@ _WHEELS = {"front": (0, 1), "rear": (2, 3)}
 def vary_vehicle(vehicle, changes: Mapping[str, Any]):
     """A new, validated vehicle with the vehicle-file keys in ``changes`` replaced
     (``"tire.*"`` keys are ignored here; see :func:`apply_tire_changes`)."""
-    data = copy.deepcopy(dict(vehicle.raw))
-    for key, value in changes.items():
-        if key.startswith("tire."):
-            continue
-        parts = key.split(".")
-        node = data
-        for part in parts[:-1]:
-            if not isinstance(node.get(part), dict):
-                raise InvalidValueError("<variant>", key, value, f"no table {part!r} in the vehicle file")
-            node = node[part]
-        if parts[-1] not in node:
-            raise InvalidValueError("<variant>", key, value,
-                                    "not a key of the vehicle file (give it in the file to vary it)")
-        node[parts[-1]] = value
     from pathlib import Path
+    data = with_changes(vehicle.raw, changes)
     return vehicle_from_dict(data, source=f"{vehicle.source} (variant)", base_dir=Path(vehicle.source).parent)
 
 

@@ -7,11 +7,11 @@ vehicle is built and validated exactly as a vehicle file is.
 """
 from __future__ import annotations
 
-import copy
 from pathlib import Path
 from typing import Any, Mapping
 
 from ..errors import InvalidValueError
+from ..vehicle.changes import is_tyre_change, with_changes
 
 
 def _lookup(raw: dict, key: str, source: str, name: str):
@@ -27,7 +27,7 @@ def _lookup(raw: dict, key: str, source: str, name: str):
 def base_value(vehicle, variable, source: str = "<study>"):
     """The variable's value on the base vehicle (the baseline design), or None for a tyre
     coefficient the file does not state."""
-    if variable.path.startswith("tire."):
+    if is_tyre_change(variable.path):
         return None
     value = _lookup(vehicle.raw, variable.key, source, variable.name)
     if variable.component is not None:
@@ -46,7 +46,7 @@ def design_changes(vehicle, variables, params: Mapping[str, Any], source: str = 
         if var.name not in params:
             continue
         value = params[var.name]
-        if var.path.startswith("tire."):
+        if is_tyre_change(var.path):
             changes[var.path] = value
             continue
         if var.component is not None:
@@ -65,18 +65,12 @@ def design_file_data(vehicle, changes: Mapping[str, Any]) -> dict:
     """The base vehicle file's data with ``changes`` applied, tyre paths made absolute (the file
     may be written anywhere); tyre-coefficient changes cannot be written into a vehicle file
     and raise."""
-    tyre = [k for k in changes if k.startswith("tire.")]
+    tyre = [k for k in changes if is_tyre_change(k)]
     if tyre:
         raise InvalidValueError("<design>", tyre[0], changes[tyre[0]],
                                 "a Magic Formula coefficient change cannot be written into a vehicle file; "
                                 "write a .tir file with it and point [tires] at it")
-    data = copy.deepcopy(dict(vehicle.raw))
-    for key, value in changes.items():
-        parts = key.split(".")
-        node = data
-        for part in parts[:-1]:
-            node = node[part]
-        node[parts[-1]] = value
+    data = with_changes(vehicle.raw, changes, source="<design>")
     base_dir = Path(vehicle.source).parent
     for axle, path in list(data.get("tires", {}).items()):
         if isinstance(path, str) and not Path(path).is_absolute():

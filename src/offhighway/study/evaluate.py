@@ -44,17 +44,9 @@ class _Overlay:
     """A vehicle's file data with changes applied, enough for :func:`load_case_changes`."""
 
     def __init__(self, vehicle, changes):
-        import copy
+        from ..vehicle.changes import with_changes
         self.source = vehicle.source
-        self.raw = copy.deepcopy(dict(vehicle.raw))
-        for key, value in changes.items():
-            if key.startswith("tire."):
-                continue
-            node = self.raw
-            parts = key.split(".")
-            for part in parts[:-1]:
-                node = node[part]
-            node[parts[-1]] = value
+        self.raw = with_changes(vehicle.raw, changes)
 
 
 class StudyContext:
