@@ -26,12 +26,11 @@ measure a before/after pair on the same machine.
 from __future__ import annotations
 
 import argparse
-import math
 import statistics
 import time
 
 import offhighway as oh
-from offhighway._numba import njit
+from bench_realtime import machine_index            # the machine-speed index both benches print
 from offhighway.realtime import DEFAULT_METHOD, DEFAULT_STEP, simulate_rt
 from offhighway.realtime.batch import vary_vehicle
 from offhighway.realtime.run import RealtimeRun
@@ -40,31 +39,6 @@ try:
     from offhighway.realtime.prep_cache import cache_info, clear_caches
 except ImportError:                      # code without the preparation caches (a "before" figure)
     cache_info = clear_caches = None
-
-#: the bundled tractor's spring rate [N/m] and damper coefficient [N s/m] (the variants scale them)
-SPRING_RATE = 118600.0
-DAMPER_COEFFICIENT = 7100.0
-
-
-@njit(cache=True)
-def _reference_loop(n):
-    s = 0.0
-    y = 0.1
-    for _ in range(n):
-        y = y * 1.0000001 + 1e-9
-        s += math.atan(y) + 0.5 * math.sqrt(y)
-    return s
-
-
-def machine_index(n=2_000_000, repeat=5) -> float:
-    """ns per step of :func:`_reference_loop` (best of ``repeat``): lower is a faster machine."""
-    _reference_loop(10)
-    best = math.inf
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        _reference_loop(n)
-        best = min(best, time.perf_counter() - t0)
-    return best / n * 1e9
 
 
 def cold_vehicle():
@@ -111,11 +85,13 @@ def simulate_figures(name: str, n_calls: int) -> None:
     print(line(f"median of next {n_calls}", median_call(calls[2:])))
 
 
-def variant_changes(i: int, n: int) -> dict:
-    """The ``i``-th of ``n`` spring/damper variants: rate -20 .. +20 %, damping +20 .. -20 %."""
+def variant_changes(vehicle, i: int, n: int) -> dict:
+    """The ``i``-th of ``n`` spring/damper variants of ``vehicle``: rate -20 .. +20 %, damping
+    +20 .. -20 % of its own."""
+    fs = vehicle.raw["front_suspension"]
     u = i / max(n - 1, 1)
-    return {"front_suspension.spring.rate": SPRING_RATE * (0.8 + 0.4 * u),
-            "front_suspension.damper.coefficient": DAMPER_COEFFICIENT * (1.2 - 0.4 * u)}
+    return {"front_suspension.spring.rate": fs["spring"]["rate"] * (0.8 + 0.4 * u),
+            "front_suspension.damper.coefficient": fs["damper"]["coefficient"] * (1.2 - 0.4 * u)}
 
 
 def variant_figures(name: str, n_variants: int) -> None:
@@ -126,7 +102,7 @@ def variant_figures(name: str, n_variants: int) -> None:
     rows = []
     for i in range(n_variants):
         t0 = time.perf_counter()
-        veh = vary_vehicle(base, variant_changes(i, n_variants))
+        veh = vary_vehicle(base, variant_changes(base, i, n_variants))
         t1 = time.perf_counter()
         run = RealtimeRun(veh, man)
         t2 = time.perf_counter()

@@ -6,19 +6,16 @@ import csv
 import io
 import math
 import re
-import shutil
-import subprocess
 
 import numpy as np
 import pytest
+
+from ..browser import NO_CHROMIUM, check_renders, chromium
 
 from offhighway.result import Result
 from offhighway.study.pareto import pareto_mask
 from offhighway.study.report import (ReportData, TrialRow, is_feasible, knee_trial, pareto_trials, render_html,
                                      trials_csv, write_report)
-
-CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-                  "--disable-background-networking", "--disable-component-update", "--disable-sync"]
 
 VARIABLES = [{"name": "k_front", "low": 0.0, "high": 1.0, "log": False, "choices": None},
              {"name": "c_cab", "low": 0.1, "high": 10.0, "log": True, "choices": None},
@@ -309,40 +306,8 @@ def test_degenerate_constraint_geometry():
     _check_self_contained(html)
 
 
-def _chromium():
-    for name in ("chromium", "chromium-browser"):
-        path = shutil.which(name)
-        if path:
-            return path
-    return None
-
-
-@pytest.mark.skipif(_chromium() is None, reason="Debian's chromium is not installed "
-                    "(apt-get install -y chromium); the headless render check needs it")
+@pytest.mark.skipif(chromium() is None, reason=NO_CHROMIUM)
 def test_renders_in_headless_chromium(written, tmp_path):
+    # the top of this page is mostly tables and text: fewer dark pixels than the validation report's
     _, _, path, html = written
-    n_images = len(_images(html))
-    exe = _chromium()
-    url = path.resolve().as_uri()
-    flags = CHROMIUM_FLAGS + [f"--user-data-dir={tmp_path / 'profile'}"]
-    dom = subprocess.run([exe, *flags, "--virtual-time-budget=10000", "--dump-dom", url],
-                         capture_output=True, text=True, timeout=120)
-    assert dom.returncode == 0, dom.stderr[-2000:]
-    body = re.search(r"<body[^>]*>", dom.stdout)
-    assert body, dom.stdout[:500]
-    total = re.search(r'data-images-total="(\d+)"', body.group(0))
-    decoded = re.search(r'data-images-decoded="(\d+)"', body.group(0))
-    assert total and decoded, f"the page's load script did not run: {body.group(0)}"
-    assert int(total.group(1)) == n_images and int(decoded.group(1)) == n_images
-    assert len(re.findall(r"<img\b", dom.stdout)) == n_images
-
-    shot = tmp_path / "shot.png"
-    r = subprocess.run([exe, *flags, "--window-size=1280,2000", f"--screenshot={shot}", url],
-                       capture_output=True, text=True, timeout=120)
-    assert r.returncode == 0 and shot.is_file(), r.stderr[-2000:]
-    import matplotlib.image as mpimg
-    img = mpimg.imread(str(shot))[..., :3]
-    assert img.shape[0] >= 1000 and img.shape[1] >= 1000
-    non_white = np.mean(np.any(img < 0.9, axis=-1))
-    assert non_white > 0.02                       # text, tables and figures, not a blank page
-    assert float(np.std(img)) > 0.05
+    check_renders(path, tmp_path, len(_images(html)), min_non_white=0.02)

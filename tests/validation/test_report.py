@@ -4,18 +4,15 @@ from __future__ import annotations
 import base64
 import io
 import re
-import shutil
-import subprocess
 
 import numpy as np
 import pytest
 
+from ..browser import NO_CHROMIUM, check_renders, chromium
+
 #: images the fast run must embed: per maneuver an error bar chart and the overlays, plus the
 #: frequency responses on the comfort bench, plus one K&C figure
 EXPECTED_IMAGES = 2 + 2 + 3 + 1
-
-CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-                  "--disable-background-networking", "--disable-component-update", "--disable-sync"]
 
 
 def _html(val):
@@ -52,38 +49,6 @@ def test_report_content(fast_validation):
             assert re.search(rf"<tr class='fail'><td class=l>{re.escape(ch)}</td>", html)
 
 
-def _chromium():
-    for name in ("chromium", "chromium-browser"):
-        path = shutil.which(name)
-        if path:
-            return path
-    return None
-
-
-@pytest.mark.skipif(_chromium() is None, reason="Debian's chromium is not installed "
-                    "(apt-get install -y chromium); the headless render check needs it")
+@pytest.mark.skipif(chromium() is None, reason=NO_CHROMIUM)
 def test_renders_in_headless_chromium(fast_validation, tmp_path):
-    exe = _chromium()
-    url = fast_validation.report_path.resolve().as_uri()
-    flags = CHROMIUM_FLAGS + [f"--user-data-dir={tmp_path / 'profile'}"]
-    dom = subprocess.run([exe, *flags, "--virtual-time-budget=10000", "--dump-dom", url],
-                         capture_output=True, text=True, timeout=120)
-    assert dom.returncode == 0, dom.stderr[-2000:]
-    body = re.search(r"<body[^>]*>", dom.stdout)
-    assert body, dom.stdout[:500]
-    total = re.search(r'data-images-total="(\d+)"', body.group(0))
-    decoded = re.search(r'data-images-decoded="(\d+)"', body.group(0))
-    assert total and decoded, f"the page's load script did not run: {body.group(0)}"
-    assert int(total.group(1)) == EXPECTED_IMAGES and int(decoded.group(1)) == EXPECTED_IMAGES
-    assert len(re.findall(r"<img\b", dom.stdout)) == EXPECTED_IMAGES
-
-    shot = tmp_path / "shot.png"
-    r = subprocess.run([exe, *flags, "--window-size=1280,2000", f"--screenshot={shot}", url],
-                       capture_output=True, text=True, timeout=120)
-    assert r.returncode == 0 and shot.is_file(), r.stderr[-2000:]
-    import matplotlib.image as mpimg
-    img = mpimg.imread(str(shot))[..., :3]
-    assert img.shape[0] >= 1000 and img.shape[1] >= 1000
-    non_white = np.mean(np.any(img < 0.9, axis=-1))
-    assert non_white > 0.05                       # text, tables and figures, not a blank page
-    assert float(np.std(img)) > 0.05
+    check_renders(fast_validation.report_path, tmp_path, EXPECTED_IMAGES, min_non_white=0.05)
