@@ -1,12 +1,14 @@
 """Study files: a valid one reads as written; each kind of bad input is a typed error naming
 the field (before any run)."""
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 import offhighway as oh
 from offhighway.errors import InputError, InvalidValueError, MissingFieldError, UnknownFieldError
 from offhighway.study.checks import check_spec
 from offhighway.study.evaluate import StudyContext
-from offhighway.study.spec import load_spec
+from offhighway.study.spec import load_spec, spec_from_dict
 
 from .conftest import small_study_text
 
@@ -62,25 +64,16 @@ def test_unknown_vehicle_path_is_caught_before_any_run(tmp_path):
     assert "front_suspension.spring.rat" in str(exc.value)
 
 
-def test_bound_the_vehicle_rejects_is_caught_before_any_run(tmp_path):
-    spec = load_spec(_bad(tmp_path, "low = 100000.0", "low = -100000.0"))
-    with pytest.raises(InvalidValueError) as exc:
-        check_spec(spec, StudyContext(spec))
-    assert exc.value.field == "variables[1].low"
-
-
-def test_metric_on_a_channel_the_model_lacks(tmp_path):
-    spec = load_spec(_bad(tmp_path, 'metric = "seat.a_w_z"', 'metric = "strut.peak_pressure"'))
-    with pytest.raises(InputError) as exc:
-        check_spec(spec, StudyContext(spec))                   # the default tractor has no strut
-    assert exc.value.field == "objectives[0].metric"
-
-
-def test_unknown_maneuver(tmp_path):
-    spec = load_spec(_bad(tmp_path, 'maneuver = "iso5008-rough"', 'maneuver = "iso5008-bumpy"'))
+@pytest.mark.parametrize("old, new, field", [
+    ("low = 100000.0", "low = -100000.0", "variables[1].low"),                 # a bound the vehicle rejects
+    ('metric = "seat.a_w_z"', 'metric = "strut.peak_pressure"', "objectives[0].metric"),   # no strut here
+    ('maneuver = "iso5008-rough"', 'maneuver = "iso5008-bumpy"', "scenarios[0]"),
+])
+def test_bad_input_against_the_vehicle_is_caught_before_any_run(tmp_path, old, new, field):
+    spec = load_spec(_bad(tmp_path, old, new))
     with pytest.raises(InputError) as exc:
         check_spec(spec, StudyContext(spec))
-    assert exc.value.field == "scenarios[0]"
+    assert exc.value.field == field
 
 
 def test_not_toml(tmp_path):
@@ -89,3 +82,32 @@ def test_not_toml(tmp_path):
     with pytest.raises(InputError) as exc:
         oh.study.load(path)
     assert "broken.toml" in exc.value.source
+
+
+_VALUES = st.one_of(st.none(), st.booleans(), st.integers(-10**9, 10**9), st.floats(allow_nan=True),
+                    st.text(max_size=12), st.lists(st.floats(-10, 10), max_size=4))
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(data=st.data())
+def test_any_value_in_any_field_reads_or_is_a_typed_error(data):
+    """Replace one field of a valid study file (any table, any key, or a new key) by an arbitrary
+    value: the reader accepts it or raises an InputError naming the file -- never another error."""
+    import copy
+    import tomllib
+    raw = tomllib.loads(small_study_text())
+    tables = [("study", raw["study"])] + [(k, t) for k in ("variables", "load_cases", "scenarios", "objectives",
+                                                           "constraints") for t in raw[k]]
+    _name, table = data.draw(st.sampled_from(tables))
+    key = data.draw(st.sampled_from(sorted(table) + ["unexpected"]))
+    raw = copy.deepcopy(raw)
+    target = raw["study"] if _name == "study" else next(t for t in raw[_name] if t == table)
+    value = data.draw(_VALUES)
+    if value is None:
+        target.pop(key, None)
+    else:
+        target[key] = value
+    try:
+        spec_from_dict(raw, source="fuzz.toml")
+    except InputError as exc:
+        assert exc.source == "fuzz.toml"
