@@ -149,18 +149,15 @@ def test_unknown_unit_names_line(tmp_path):
     assert f"line {i + 1}" in str(exc.value) and "furlong" in str(exc.value)
 
 
-@pytest.mark.parametrize("edit", [("FITTYP = 61", "[MODEL]\nFITTYP = 61"),
-                                  ("PROPERTY_FILE_FORMAT ='MF_62'", None)])
-def test_mf6_files_are_rejected_clearly(tmp_path, edit):
+def test_mf6_labels_on_an_mf52_file(tmp_path):
+    """MF 6.x files are read (tests/tire/test_mf6.py): an MF 5.2 file relabelled 'MF_62' loads as
+    MF 6.2; a FITTYP of 61 contradicting its 'PAC2002' label is refused, naming the line."""
     text = _man_text()
-    new, section = edit
-    if section:
-        text = text.replace("[MODEL]", section, 1)
-    else:
-        text = text.replace("PROPERTY_FILE_FORMAT     ='PAC2002'", new)
+    relabelled = text.replace("PROPERTY_FILE_FORMAT     ='PAC2002'", "PROPERTY_FILE_FORMAT ='MF_62'")
+    assert Tire.from_tir(_write(tmp_path, relabelled)).mf_version == 62
     with pytest.raises(FileFormatError) as exc:
-        Tire.from_tir(_write(tmp_path, text))
-    assert "6.x" in str(exc.value) and "line" in str(exc.value)
+        Tire.from_tir(_write(tmp_path, text.replace("[MODEL]", "[MODEL]\nFITTYP = 61", 1)))
+    assert "FITTYP" in str(exc.value) and "line" in str(exc.value) and "PAC2002" in str(exc.value)
 
 
 def test_value_outside_section_and_bad_table_row(tmp_path):

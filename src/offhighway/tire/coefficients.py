@@ -1,4 +1,9 @@
-"""Magic Formula 5.2 (PAC2002) coefficient table: names, groups, defaults, meaning.
+"""Magic Formula 5.2 (PAC2002) and 6.1/6.2 coefficient table: names, groups, defaults, meaning.
+
+:data:`COEFFICIENTS` holds every coefficient either version reads; :data:`MF6_ONLY` names those
+only MF 6.x evaluates (a 5.2 file's value for them is read, checked, and not used), and
+:data:`MF6_DEFAULTS` the few whose MF 6.x default is not 0 or 1 (``PKY4`` 2 and ``QSY7`` 1: with
+them a 6.x file without those terms has the MF 5.2 load dependence of Kya and My).
 
 Defaults for coefficients a file does not give follow MF-Tyre's convention:
 
@@ -171,6 +176,86 @@ SSZ4 variation of distance s/R0 with load and camber
 QTZ1 gyration torque constant
 """)
 
+# ---------------------------------------------------------------- MF 6.1 / 6.2 only
+_N_BEFORE_MF6 = len(COEFFICIENTS)
+_add("SCALING_COEFFICIENTS", 1.0, """
+LKYC camber force stiffness
+LKZC camber torque stiffness
+""")
+_add("LONGITUDINAL_COEFFICIENTS", 0.0, """
+PPX1 linear influence of inflation pressure on longitudinal slip stiffness
+PPX2 quadratic influence of inflation pressure on longitudinal slip stiffness
+PPX3 linear influence of inflation pressure on peak longitudinal friction
+PPX4 quadratic influence of inflation pressure on peak longitudinal friction
+RBX3 influence of camber on stiffness for Fx combined
+""")
+_add("OVERTURNING_COEFFICIENTS", 0.0, """
+QSX4 mixed load lateral force and camber on Mx
+QSX5 load effect on Mx with lateral force and camber
+QSX6 B-factor of load with Mx
+QSX7 camber with load on Mx
+QSX8 lateral force with load on Mx
+QSX9 B-factor of lateral force with load on Mx
+QSX10 vertical force with camber on Mx
+QSX11 B-factor of vertical force with camber on Mx
+QSX12 camber squared induced overturning moment
+QSX13 lateral force induced overturning moment
+QSX14 lateral force induced overturning moment with camber
+PPMX1 influence of inflation pressure on overturning moment
+""")
+_add("LATERAL_COEFFICIENTS", 0.0, """
+PEY5 variation of curvature Efy with camber squared
+PKY4 curvature of stiffness Kfy
+PKY5 peak stiffness variation with camber squared
+PKY6 Fy camber stiffness factor
+PKY7 vertical load dependency of camber stiffness
+PPY1 influence of inflation pressure on cornering stiffness
+PPY2 influence of inflation pressure on the load at which Kfy peaks
+PPY3 linear influence of inflation pressure on lateral peak friction
+PPY4 quadratic influence of inflation pressure on lateral peak friction
+PPY5 influence of inflation pressure on camber stiffness
+RBY4 influence of camber on stiffness of Fy combined
+""")
+_add("ROLLING_COEFFICIENTS", 0.0, """
+QSY5 rolling resistance torque depending on camber squared
+QSY6 rolling resistance torque depending on load and camber squared
+QSY7 rolling resistance torque coefficient load dependency (exponent)
+QSY8 rolling resistance torque coefficient pressure dependency (exponent)
+""")
+_add("ALIGNING_COEFFICIENTS", 0.0, """
+QDZ10 variation of peak factor Dmr with camber squared
+QDZ11 variation of Dmr with camber squared and load
+PPZ1 effect of inflation pressure on length of pneumatic trail
+PPZ2 influence of inflation pressure on residual aligning torque
+""")
+_add("VERTICAL", 0.0, """
+PFZ1 pressure effect on vertical stiffness
+""")
+_add("STRUCTURAL", 0.0, """
+PCFX1 overall longitudinal stiffness: vertical deflection dependency, linear term
+PCFX2 overall longitudinal stiffness: vertical deflection dependency, quadratic term
+PCFX3 overall longitudinal stiffness: pressure dependency
+PCFY1 overall lateral stiffness: vertical deflection dependency, linear term
+PCFY2 overall lateral stiffness: vertical deflection dependency, quadratic term
+PCFY3 overall lateral stiffness: pressure dependency
+""")
+#: the coefficients only MF 6.x evaluates
+MF6_ONLY: frozenset[str] = frozenset(c[1] for c in COEFFICIENTS[_N_BEFORE_MF6:])
+#: the MF 5.2 coefficients MF 6.x does not use (its camber terms are LKYC/LKZC and PKY6/PKY7)
+MF52_ONLY: frozenset[str] = frozenset(("LGAX", "LGAY", "LGAZ", "PHY3"))
+#: MF 6.x defaults that are neither 0 (MF coefficients) nor 1 (scaling factors): a 6.x file
+#: without them keeps MF 5.2's sin(2 atan(.)) cornering stiffness and My proportional to Fz
+MF6_DEFAULTS: dict[str, float] = {"PKY4": 2.0, "QSY7": 1.0}
+#: MF 6.x coefficients that carry the inflation pressure (one of them non-zero needs NOMPRES)
+PRESSURE_COEFFICIENTS: tuple[str, ...] = ("PPX1", "PPX2", "PPX3", "PPX4", "PPY1", "PPY2", "PPY3", "PPY4",
+                                          "PPY5", "PPZ1", "PPZ2", "PPMX1", "PFZ1", "QSY8", "PCFX3", "PCFY3")
+#: MF 6.x operating conditions and structural stiffnesses (SI: Pa, N/m): name -> section
+MF6_SETTINGS: dict[str, str] = {
+    "INFLPRES": "OPERATING_CONDITIONS", "NOMPRES": "OPERATING_CONDITIONS",
+    "PRESMIN": "INFLATION_PRESSURE_RANGE", "PRESMAX": "INFLATION_PRESSURE_RANGE",
+    "LONGITUDINAL_STIFFNESS": "STRUCTURAL", "LATERAL_STIFFNESS": "STRUCTURAL",
+}
+
 #: non-MF settings with their defaults (SI) -- see the module docstring
 SETTINGS: dict[str, float] = {
     "LONGVL": 16.7, "VXLOW": 1.0,
@@ -188,8 +273,13 @@ RANGES: dict[str, tuple[str, str]] = {
 }
 
 #: header of the packed parameter array (derived quantities; ``LIMIT`` 1/0: the validity ranges
-#: are applied; then the eight ranges, -inf/+inf where the file gives none), then the MF coefficients
-PACK_HEADER = ("FZ0", "R0", "V0", "VXLOW", "USE_FX", "USE_FY", "MIRROR", "LIMIT") + tuple(RANGES)
+#: are applied; then the eight ranges, -inf/+inf where the file gives none; then the MF version
+#: ``MFVER`` (0: 5.2, 61, 62), the operating pressure ``PRES`` [Pa] (before limiting), ``NOMPRES``
+#: (0: no pressure dependence), the pressure range (+-inf where not given) and the structural
+#: stiffnesses of the MF 6.x relaxation lengths (0: not given))
+PACK_HEADER = (("FZ0", "R0", "V0", "VXLOW", "USE_FX", "USE_FY", "MIRROR", "LIMIT") + tuple(RANGES)
+               + ("MFVER", "PRES", "NOMPRES", "PRESMIN", "PRESMAX", "LONGITUDINAL_STIFFNESS", "LATERAL_STIFFNESS"))
+#: the packed array's names: the header, then the MF coefficients
 PACK_NAMES: tuple[str, ...] = PACK_HEADER + tuple(c[1] for c in COEFFICIENTS)
 #: name -> index in the packed array
 INDEX: dict[str, int] = {n: i for i, n in enumerate(PACK_NAMES)}
@@ -208,6 +298,7 @@ N_PARAMS = len(PACK_NAMES)
 _SCALING = tuple(c[1] for c in COEFFICIENTS if c[0] == "SCALING_COEFFICIENTS")
 _MF = tuple(c[1] for c in COEFFICIENTS if c[0] != "SCALING_COEFFICIENTS")
 _LOAD_EXPONENTS = ("PKX3", "PTX3")
+_MY_EXPONENTS = ("QSY7", "QSY8")
 VALIDITY_ROWS: list[tuple[str, tuple[str, ...], float, float, str, str]] = [
     ("LONGVL", ("LONGVL",), 0.01, 300.0, "m/s",
      "reference speed of the fit; divides the speed terms of My"),
@@ -248,7 +339,16 @@ VALIDITY_ROWS: list[tuple[str, tuple[str, ...], float, float, str, str]] = [
      "multipliers around 1 (0 switches an effect off; a negative one reverses physics)"),
     ("PKX3, PTX3", _LOAD_EXPONENTS, -10.0, 10.0, "-",
      "exponents of the load, exp(P dfz): larger ones overflow within the load range"),
-    ("other MF coefficients P*, Q*, R*, S*", tuple(n for n in _MF if n not in _LOAD_EXPONENTS), -1e4, 1e4, "-",
+    ("QSY7, QSY8", _MY_EXPONENTS, -10.0, 10.0, "-",
+     "MF 6.x exponents of Fz/FNOMIN and of the pressure ratio in My"),
+    ("INFLPRES, NOMPRES", ("INFLPRES", "NOMPRES"), 1e3, 1e8, "Pa",
+     "MF 6.x operating and nominal inflation pressure (a bicycle tyre's 10 kPa is 1e4, a mining tyre's "
+     "1 MPa 1e6); NOMPRES divides the pressure terms"),
+    ("PRESMIN, PRESMAX", ("PRESMIN", "PRESMAX"), 0.0, 1e8, "Pa", "inflation pressure range of the fit (PRESMIN <= PRESMAX)"),
+    ("LONGITUDINAL_STIFFNESS, LATERAL_STIFFNESS", ("LONGITUDINAL_STIFFNESS", "LATERAL_STIFFNESS"), 0.0, 1e10, "N/m",
+     "MF 6.x overall carcass stiffnesses; they divide the slip stiffnesses into relaxation lengths"),
+    ("other MF coefficients P*, Q*, R*, S*", tuple(n for n in _MF if n not in _LOAD_EXPONENTS + _MY_EXPONENTS),
+     -1e4, 1e4, "-",
      "ten times the largest value of the fits at hand (PEY4 = -760 in a PAC2002 car file)"),
 ]
 #: name -> (low, high, unit): the plausibility limits of :data:`VALIDITY_ROWS` by parameter name
@@ -258,9 +358,12 @@ VALIDITY: dict[str, tuple[float, float, str]] = {
 VALIDITY_RULES: tuple[str, ...] = (
     "every number finite (a value like 1e400 that overflows a double is an error), also after the "
     "[UNITS] conversion",
-    "USE_MODE an integer, |USE_MODE| % 10 <= 4, |USE_MODE| < 20; FITTYP an integer of 5, 6, 51, 52",
+    "USE_MODE an integer, |USE_MODE| % 10 <= 4, |USE_MODE| < 20; FITTYP an integer of 5, 6, 51, 52 "
+    "(MF 5.2) or 61, 62 (MF 6.1, 6.2)",
     "RIM_RADIUS < UNLOADED_RADIUS",
-    "FZMIN <= FZMAX, KPUMIN <= KPUMAX, ALPMIN <= ALPMAX, CAMMIN <= CAMMAX",
+    "FZMIN <= FZMAX, KPUMIN <= KPUMAX, ALPMIN <= ALPMAX, CAMMIN <= CAMMAX, PRESMIN <= PRESMAX",
+    "MF 6.x: NOMPRES given where a pressure coefficient (PPX*, PPY*, PPZ*, PPMX1, PFZ1, QSY8, PCFX3, "
+    "PCFY3) is not zero; pressure coefficients in an MF 5.2 file are an error (set FITTYP 61 or 62)",
     "PKY2 > 0 where PKY1 != 0 and PTY2 > 0 where PTY1 != 0 (the load at which the cornering "
     "stiffness / the relaxation length peaks)",
     "static deflection at FNOMIN below UNLOADED_RADIUS / 2 and below the section height "

@@ -1,7 +1,9 @@
-"""Compiled Magic Formula 5.2 kernel for the real-time model's inner loop.
+"""Compiled Magic Formula 5.2 and 6.1/6.2 kernel for the real-time model's inner loop.
 
-The same equations as :func:`offhighway.tire.mf52.forces` (see there for axes
-and signs), written as scalar plain Python with :mod:`math` and compiled with
+The same equations as :func:`offhighway.tire.mf52.forces` and, for a pack whose ``MFVER`` slot is
+61 or 62, :func:`offhighway.tire.mf6.forces` (see there for axes and signs; the 6.x part is
+:func:`_mf6_core`, at the inflation pressure in the pack's ``PRES`` slot), written as scalar plain
+Python with :mod:`math` and compiled with
 numba (``NUMBA_DISABLE_JIT=1`` runs it uncompiled; ``mf52_eval.py_func`` is the
 uncompiled top level).
 
@@ -141,6 +143,9 @@ def mf52_eval_flags(p, fz, kappa, alpha, gamma, vx, mu, combined):
     else:
         fade = 0.5 * (1.0 - math.cos(math.pi * abs(r)))
         vsign = math.sin(HALF_PI * r)
+    if p[_MFVER] != 0.0:
+        Fx, Fy, Mx, My, Mz = _mf6_core(p, Fz, Fz_mz, kappa, alpha, gamma, vx, mu, combined, fade, vsign, limit)
+        return _finish(p, Fx, Fy, Mx, My, Mz, mask)
     LMUX = p[_LMUX] * mu
     LMUY = p[_LMUY] * mu
     LMUYs = LMUY if LMUY > EPS else EPS
@@ -271,6 +276,206 @@ def mf52_eval_flags(p, fz, kappa, alpha, gamma, vx, mu, combined):
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
+def _finish(p, Fx, Fy, Mx, My, Mz, mask):
+    """The USE_MODE groups and the mirroring applied to raw outputs; returns them with ``mask``."""
+    if p[_USE_FX] == 0.0:
+        Fx = 0.0
+        My = 0.0
+    if p[_USE_FY] == 0.0:
+        Fy = 0.0
+        Mx = 0.0
+        Mz = 0.0
+    if p[_MIRROR] != 0.0:
+        Fy = -Fy
+        Mx = -Mx
+        Mz = -Mz
+    return Fx, Fy, Mx, My, Mz, mask
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
+def pressure_dpi(p, limit):
+    """(dpi, pressure [Pa]) of the pack: the ``PRES`` slot, clipped to [PRESMIN, PRESMAX] when
+    ``limit``; ``dpi = (p - NOMPRES)/NOMPRES``, 0 where the file gives no NOMPRES."""
+    pres = p[_PRES]
+    if limit:
+        if pres < p[_PRESMIN]:
+            pres = p[_PRESMIN]
+        elif pres > p[_PRESMAX]:
+            pres = p[_PRESMAX]
+    pi0 = p[_NOMPRES]
+    if pi0 > 0.0:
+        return (pres - pi0) / pi0, pres
+    return 0.0, pres
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
+def _kya6(p, Fz, dpi, g):
+    """MF 6.x cornering stiffness Kya [N/rad] at load ``Fz`` [N], camber ``g`` [rad] (4.E25)."""
+    Fz0 = p[_FZ0]
+    u = Fz / ((p[_PKY2] + p[_PKY5] * g * g) * (1.0 + p[_PPY2] * dpi) * Fz0 + EPS)
+    return (p[_PKY1] * Fz0 * (1.0 + p[_PPY1] * dpi) * (1.0 - p[_PKY3] * abs(g))
+            * math.sin(p[_PKY4] * math.atan(u)) * p[_LKY])
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
+def _fy0_6(p, Fz, dfz, dpi, alpha, g, LMUY, fade):
+    """MF 6.x pure lateral force at camber ``g``: (Fy0, Kya, By, Cy, muy, SHy, SVy) (4.E19-4.E30)."""
+    Kya = _kya6(p, Fz, dpi, g)
+    Kyg0 = Fz * (p[_PKY6] + p[_PKY7] * dfz) * (1.0 + p[_PPY5] * dpi) * p[_LKYC]
+    SVyg = Fz * (p[_PVY3] + p[_PVY4] * dfz) * g * p[_LKYC] * LMUY
+    Kya_s = Kya + (EPS if Kya >= 0.0 else -EPS)
+    SHy = ((p[_PHY1] + p[_PHY2] * dfz) * p[_LHY] + (Kyg0 * g - SVyg) / Kya_s) * fade
+    SVy = (Fz * (p[_PVY1] + p[_PVY2] * dfz) * p[_LVY] * LMUY + SVyg) * fade
+    ay = alpha + SHy
+    Cy = p[_PCY1] * p[_LCY]
+    muy = (p[_PDY1] + p[_PDY2] * dfz) * (1.0 + p[_PPY3] * dpi + p[_PPY4] * dpi * dpi) * (1.0 - p[_PDY3] * g * g) * LMUY
+    Dy = muy * Fz
+    Ey = (p[_PEY1] + p[_PEY2] * dfz) * (1.0 + p[_PEY5] * g * g - (p[_PEY3] + p[_PEY4] * g) * _sgn(ay)) * p[_LEY]
+    if Ey > 1.0:
+        Ey = 1.0
+    CD = Cy * Dy
+    By = Kya / (CD + (EPS if CD >= 0.0 else -EPS))
+    t1 = By * ay
+    Fy0 = Dy * math.sin(Cy * math.atan(t1 - Ey * (t1 - math.atan(t1)))) + SVy
+    return Fy0, Kya, By, Cy, muy, SHy, SVy
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
+def _mf6_core(p, Fz, Fz_mz, kappa, alpha, gamma, vx, mu, combined, fade, vsign, limit):
+    """MF 6.1/6.2 (Fx, Fy, Mx, My, Mz) of inputs already limited and mirrored (see
+    :func:`offhighway.tire.mf6.forces` for the equations); the pressure is limited here."""
+    dpi, pres = pressure_dpi(p, limit)
+    Fz0 = p[_FZ0]
+    Fz0n = Fz0 / p[_LFZO]                    # FNOMIN, of Mx and My
+    R0 = p[_R0]
+    dfz = (Fz - Fz0) / Fz0
+    g = gamma
+    g2 = g * g
+    LMUX = p[_LMUX] * mu
+    LMUY = p[_LMUY] * mu
+    LMUYs = LMUY if LMUY > EPS else EPS
+
+    # pure longitudinal
+    SHx = (p[_PHX1] + p[_PHX2] * dfz) * p[_LHX] * fade
+    kx = kappa + SHx
+    Cx = p[_PCX1] * p[_LCX]
+    mux = (p[_PDX1] + p[_PDX2] * dfz) * (1.0 + p[_PPX3] * dpi + p[_PPX4] * dpi * dpi) * (1.0 - p[_PDX3] * g2) * LMUX
+    Dx = mux * Fz
+    Ex = (p[_PEX1] + p[_PEX2] * dfz + p[_PEX3] * dfz * dfz) * (1.0 - p[_PEX4] * _sgn(kx)) * p[_LEX]
+    if Ex > 1.0:
+        Ex = 1.0
+    Kx = Fz * (p[_PKX1] + p[_PKX2] * dfz) * (1.0 + p[_PPX1] * dpi + p[_PPX2] * dpi * dpi) * p[_LKX]
+    if p[_PKX3] != 0.0:
+        Kx *= math.exp(p[_PKX3] * dfz)
+    CD = Cx * Dx
+    Bx = Kx / (CD + (EPS if CD >= 0.0 else -EPS))
+    SVx = Fz * (p[_PVX1] + p[_PVX2] * dfz) * p[_LVX] * LMUX * fade
+    t1 = Bx * kx
+    Fx0 = Dx * math.sin(Cx * math.atan(t1 - Ex * (t1 - math.atan(t1)))) + SVx
+
+    # pure lateral, with the camber and without it (the trail part of Mz acts on the latter)
+    Fy0, Kya, By, Cy, muy, SHy, SVy = _fy0_6(p, Fz, dfz, dpi, alpha, g, LMUY, fade)
+    if g == 0.0:
+        Fy0_g0 = Fy0
+    else:
+        Fy0_g0 = _fy0_6(p, Fz, dfz, dpi, alpha, 0.0, LMUY, fade)[0]
+
+    # aligning, pure parts
+    SHt = p[_QHZ1] + p[_QHZ2] * dfz + (p[_QHZ3] + p[_QHZ4] * dfz) * g
+    Kya_s = Kya + (EPS if Kya >= 0.0 else -EPS)
+    SHf = SHy + SVy / Kya_s
+    at = alpha + SHt
+    ar = alpha + SHf
+    Bt = ((p[_QBZ1] + p[_QBZ2] * dfz + p[_QBZ3] * dfz * dfz) * (1.0 + p[_QBZ4] * g + p[_QBZ5] * abs(g))
+          * p[_LKY] / LMUYs)
+    Ct = p[_QCZ1]
+    Dt = (Fz_mz * (p[_QDZ1] + p[_QDZ2] * dfz) * (1.0 - p[_PPZ1] * dpi) * (1.0 + p[_QDZ3] * g + p[_QDZ4] * g2)
+          * (R0 / Fz0) * p[_LTR])
+    Et = p[_QEZ1] + p[_QEZ2] * dfz + p[_QEZ3] * dfz * dfz
+    t1 = p[_QEZ4] + p[_QEZ5] * g
+    if t1 != 0.0:
+        Et *= 1.0 + t1 * (2.0 / math.pi) * math.atan(Bt * Ct * at)
+    if Et > 1.0:
+        Et = 1.0
+    Br = p[_QBZ9] * p[_LKY] / LMUYs + p[_QBZ10] * By * Cy
+    Dr = (Fz_mz * R0 * ((p[_QDZ6] + p[_QDZ7] * dfz) * p[_LRES]
+                        + ((p[_QDZ8] + p[_QDZ9] * dfz) * (1.0 + p[_PPZ2] * dpi)
+                           + (p[_QDZ10] + p[_QDZ11] * dfz) * abs(g)) * g * p[_LKZC])
+          * LMUY * fade)
+    cos_a = math.cos(alpha)
+
+    if combined != 0:
+        t1 = p[_RBX2] * kappa
+        Bxa = (p[_RBX1] + p[_RBX3] * g2) / math.sqrt(1.0 + t1 * t1) * p[_LXAL]     # cos(atan(x)) = 1/sqrt(1+x^2)
+        Cxa = p[_RCX1]
+        Exa = p[_REX1] + p[_REX2] * dfz
+        if Exa > 1.0:
+            Exa = 1.0
+        SHxa = p[_RHX1]
+        Gxa = _weight(Bxa, Cxa, Exa, alpha + SHxa)
+        if SHxa != 0.0:
+            Gxa = Gxa / _weight(Bxa, Cxa, Exa, SHxa)
+        Fx = Gxa * Fx0
+
+        t1 = p[_RVY4] * alpha
+        DVyk = muy * Fz * (p[_RVY1] + p[_RVY2] * dfz + p[_RVY3] * g) / math.sqrt(1.0 + t1 * t1)
+        SVyk = 0.0
+        if DVyk != 0.0:
+            SVyk = DVyk * math.sin(p[_RVY5] * math.atan(p[_RVY6] * kappa)) * p[_LVYKA] * fade
+        SHyk = p[_RHY1] + p[_RHY2] * dfz
+        Eyk = p[_REY1] + p[_REY2] * dfz
+        if Eyk > 1.0:
+            Eyk = 1.0
+        Cyk = p[_RCY1]
+        t1 = p[_RBY2] * (alpha - p[_RBY3])
+        Byk = (p[_RBY1] + p[_RBY4] * g2) / math.sqrt(1.0 + t1 * t1) * p[_LYKA]
+        Gyk = _weight(Byk, Cyk, Eyk, kappa + SHyk)
+        if SHyk != 0.0:
+            Gyk = Gyk / _weight(Byk, Cyk, Eyk, SHyk)
+        Fy = Gyk * Fy0 + SVyk
+
+        q = Kx / Kya_s
+        r2 = q * q * kappa * kappa
+        at_eq = math.sqrt(at * at + r2) * _sgn(at)
+        ar_eq = math.sqrt(ar * ar + r2) * _sgn(ar)
+        s = (p[_SSZ1] + p[_SSZ2] * (Fy / Fz0) + (p[_SSZ3] + p[_SSZ4] * dfz) * g) * R0 * p[_LS]
+        t1 = Bt * at_eq
+        t = Dt * math.cos(Ct * math.atan(t1 - Et * (t1 - math.atan(t1)))) * cos_a
+        t1 = Br * ar_eq
+        Mzr = Dr / math.sqrt(1.0 + t1 * t1) * cos_a
+        Mz = -t * (Gyk * Fy0_g0) + Mzr + s * Fx
+    else:
+        Fx = Fx0
+        Fy = Fy0
+        t1 = Bt * at
+        t = Dt * math.cos(Ct * math.atan(t1 - Et * (t1 - math.atan(t1)))) * cos_a
+        t1 = Br * ar
+        Mzr = Dr / math.sqrt(1.0 + t1 * t1) * cos_a
+        Mz = -t * Fy0_g0 + Mzr
+
+    # overturning moment (QSX1-QSX14, PPMX1) and rolling resistance (QSY1-QSY8)
+    fzr = Fz / Fz0n
+    fyr = Fy / Fz0n
+    ag = abs(g)
+    Mx = R0 * Fz * p[_LMX] * (p[_QSX1] * p[_LVMX] - p[_QSX2] * g * (1.0 + p[_PPMX1] * dpi) + p[_QSX3] * fyr)
+    if p[_QSX4] != 0.0:
+        t1 = p[_QSX6] * fzr
+        Mx += (R0 * Fz * p[_LMX] * p[_QSX4] * math.cos(p[_QSX5] * math.atan(t1 * t1))
+               * math.sin(p[_QSX7] * g + p[_QSX8] * math.atan(p[_QSX9] * fyr)))
+    if p[_QSX10] != 0.0:
+        Mx += R0 * Fz * p[_LMX] * p[_QSX10] * math.atan(p[_QSX11] * fzr) * g
+    Mx += R0 * p[_LMX] * (Fy * (p[_QSX13] + p[_QSX14] * ag) - Fz * p[_QSX12] * g * ag)
+    vr = vx / p[_V0]
+    vr2 = vr * vr
+    scale = fzr if p[_QSY7] == 1.0 else fzr ** p[_QSY7]       # (Fz/FNOMIN)^QSY7 (p/NOMPRES)^QSY8
+    if p[_QSY8] != 0.0 and p[_NOMPRES] > 0.0:
+        scale *= (pres / p[_NOMPRES]) ** p[_QSY8]
+    My = -vsign * R0 * Fz0n * p[_LMY] * (p[_QSY1] + p[_QSY2] * Fx / Fz0n + p[_QSY3] * abs(vr) + p[_QSY4] * vr2 * vr2
+                                         + (p[_QSY5] + p[_QSY6] * fzr) * g2) * scale
+    return Fx, Fy, Mx, My, Mz
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
 def mf52_batch(p, fz, kappa, alpha, gamma, vx, mu, combined, out):
     """Evaluate one tyre ``p`` over 1-D input arrays (same length n) into ``out`` (n, 5)."""
     for i in range(fz.shape[0]):
@@ -297,9 +502,60 @@ def mf52_eval4(P, fz, kappa, alpha, gamma, vx, mu, combined, out):
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
+def _sigma6_x(p, Fz, dfz):
+    """MF 6.x longitudinal relaxation length [m]: |Kxk / Cx| (LSGKP scaled), Cx the carcass's
+    LONGITUDINAL_STIFFNESS with its load (PCFX1, PCFX2) and pressure (PCFX3) terms."""
+    dpi, _pres = pressure_dpi(p, p[_LIMIT] != 0.0)
+    Kx = Fz * (p[_PKX1] + p[_PKX2] * dfz) * math.exp(p[_PKX3] * dfz) * (1.0 + p[_PPX1] * dpi + p[_PPX2] * dpi * dpi) \
+        * p[_LKX]
+    Cx = p[_LONGITUDINAL_STIFFNESS] * (1.0 + p[_PCFX1] * dfz + p[_PCFX2] * dfz * dfz) * (1.0 + p[_PCFX3] * dpi)
+    return abs(Kx / (Cx if Cx != 0.0 else EPS)) * p[_LSGKP]
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
+def _sigma6_y(p, Fz, dfz, gamma):
+    """MF 6.x lateral relaxation length [m]: |Kya / Cy| (LSGAL scaled), Cy the carcass's
+    LATERAL_STIFFNESS with its load (PCFY1, PCFY2) and pressure (PCFY3) terms."""
+    dpi, _pres = pressure_dpi(p, p[_LIMIT] != 0.0)
+    Kya = _kya6(p, Fz, dpi, gamma)
+    Cy = p[_LATERAL_STIFFNESS] * (1.0 + p[_PCFY1] * dfz + p[_PCFY2] * dfz * dfz) * (1.0 + p[_PCFY3] * dpi)
+    return abs(Kya / (Cy if Cy != 0.0 else EPS)) * p[_LSGAL]
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
+def _relaxation_lengths6(p, fz, gamma):
+    """MF 6.x (sigma_kappa, sigma_alpha) [m]: :func:`_sigma6_x` / :func:`_sigma6_y` where the file
+    gives the carcass stiffness of that direction, else the MF 5.2 length; floored at SIGMA_MIN."""
+    Fz = fz if fz > 0.0 else 0.0
+    Fz0 = p[_FZ0]
+    R0 = p[_R0]
+    dfz = (Fz - Fz0) / Fz0
+    if p[_LONGITUDINAL_STIFFNESS] > 0.0:
+        sk = _sigma6_x(p, Fz, dfz)
+    else:
+        sk = Fz * (p[_PTX1] + p[_PTX2] * dfz) * (R0 / Fz0) * p[_LSGKP]
+        if p[_PTX3] != 0.0:
+            sk *= math.exp(-p[_PTX3] * dfz)
+    if p[_LATERAL_STIFFNESS] > 0.0:
+        sa = _sigma6_y(p, Fz, dfz, gamma)
+    else:
+        u = Fz / (p[_PTY2] * Fz0 + EPS)
+        sa = (p[_PTY1] * (2.0 * u / (1.0 + u * u)) * (1.0 - p[_PKY3] * abs(gamma))     # sin(2 atan u)
+              * R0 * p[_LFZO] * p[_LSGAL])
+    if sk < SIGMA_MIN:
+        sk = SIGMA_MIN
+    if sa < SIGMA_MIN:
+        sa = SIGMA_MIN
+    return sk, sa
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
 def relaxation_lengths(p, fz, gamma):
     """(sigma_kappa, sigma_alpha) [m] at load ``fz`` [N], camber ``gamma`` [rad]
-    (MF 5.2: PTX1..3, PTY1..2, LSGKP, LSGAL), floored at :data:`SIGMA_MIN`."""
+    (MF 5.2: PTX1..3, PTY1..2, LSGKP, LSGAL; MF 6.x with the carcass stiffnesses given:
+    :func:`_sigma6_x`, :func:`_sigma6_y`), floored at :data:`SIGMA_MIN`."""
+    if p[_MFVER] != 0.0:
+        return _relaxation_lengths6(p, fz, gamma)
     Fz = fz if fz > 0.0 else 0.0
     Fz0 = p[_FZ0]
     R0 = p[_R0]

@@ -84,8 +84,11 @@ def limit_flags(c, fz, kappa, alpha, gamma, mirror=False):
 
 
 def forces(c, fz, kappa, alpha, gamma, vx=None, mu=1.0, combined=True, mirror=False,
-           use_fx=True, use_fy=True, limit=True):
+           use_fx=True, use_fy=True, limit=True, pressure=None):
     """Steady-state (Fx, Fy, Mx, My, Mz) of coefficient mapping ``c`` (name -> SI float).
+
+    An MF 6.x mapping (``c["MFVER"]`` 61 or 62) is evaluated by :func:`offhighway.tire.mf6.forces`
+    at inflation ``pressure`` [Pa] (None: the file's INFLPRES); MF 5.2 has no pressure.
 
     All inputs broadcast.  ``fz`` <= 0 (lift-off) gives zeros.  ``mirror`` evaluates
     the mirror-image tyre (alpha, gamma -> -alpha, -gamma; Fy, Mx, Mz negated).
@@ -93,6 +96,10 @@ def forces(c, fz, kappa, alpha, gamma, vx=None, mu=1.0, combined=True, mirror=Fa
     limits the inputs to the validity ranges in ``c`` (FZMIN ... CAMMAX, where given; the rules:
     :mod:`offhighway.tire.limits`).
     """
+    if c.get("MFVER", 0.0):
+        from . import mf6
+        return mf6.forces(c, fz, kappa, alpha, gamma, vx=vx, mu=mu, combined=combined, mirror=mirror,
+                          use_fx=use_fx, use_fy=use_fy, limit=limit, pressure=pressure)
     g = lambda n: c[n]  # noqa: E731  (short accessor)
     V0 = g("LONGVL")
     fz_in, kappa, alpha, gamma, mu, vx_arr = np.broadcast_arrays(

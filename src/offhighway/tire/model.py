@@ -1,4 +1,4 @@
-"""The :class:`Tire`: one .tir file's Magic Formula 5.2, vertical, relaxation and contact models."""
+"""The :class:`Tire`: one .tir file's Magic Formula 5.2 or 6.1/6.2, vertical, relaxation and contact models."""
 from __future__ import annotations
 
 import copy
@@ -11,12 +11,13 @@ from typing import Any
 import numpy as np
 
 from ..errors import InvalidValueError, MissingFieldError
-from . import mf52
-from .coefficients import COEFFICIENTS, INDEX, N_PARAMS, RANGES, SETTINGS
+from . import mf6, mf52
+from .coefficients import (COEFFICIENTS, INDEX, MF6_DEFAULTS, MF6_ONLY, MF52_ONLY, MF6_SETTINGS, N_PARAMS, PRESSURE_COEFFICIENTS,
+                           RANGES, SETTINGS)
 from .contact import Contact, enveloping_contact, point_contact
 from .kernel import SIGMA_MIN, mf52_eval
 from .limits import BITS
-from .tir import TirFile, check_mf52_format, read_tir
+from .tir import TirFile, check_mf_format, read_tir
 from .validity import check_file_values, check_model
 from .vertical import VerticalModel
 
@@ -91,7 +92,13 @@ def _scalar(x):
 
 
 class Tire:
-    """A Magic Formula 5.2 (PAC2002) tyre read from a TNO/Adams ``.tir`` file.
+    """A Magic Formula 5.2 (PAC2002) or 6.1/6.2 tyre read from a TNO/Adams ``.tir`` file.
+
+    :attr:`mf_version` (52, 61, 62) follows the file's FITTYP / PROPERTY_FILE_FORMAT.  An MF 6.x
+    tyre has an inflation :attr:`pressure` [Pa] (default the file's INFLPRES, else NOMPRES; set it
+    with ``pressure=`` or :meth:`with_pressure`), which the packed kernel arrays carry, so both
+    vehicle models use it; the Magic Formula's pressure terms and the vertical stiffness
+    (``1 + PFZ1 dpi``) follow it.
 
     All values SI.  Forces and moments are in the TYDEX/ISO W-axis system (see
     :mod:`offhighway.tire.mf52`).  ``params`` maps every MF coefficient and
@@ -121,10 +128,10 @@ class Tire:
     def params(self, value) -> None:
         self._params = value if isinstance(value, _Params) else _Params(value)
 
-    def __init__(self, tir: TirFile, contact: str | None = None):
+    def __init__(self, tir: TirFile, contact: str | None = None, pressure: float | None = None):
         self.tir = tir
         self.path = tir.path
-        self.format = check_mf52_format(tir)
+        self.format, self.mf_version = check_mf_format(tir)
         # every value the file gives within its plausibility limits (coefficients.VALIDITY)
         check_file_values(tir)
         self.params: dict[str, float] = {}
@@ -133,6 +140,7 @@ class Tire:
             self._take(name, default)
         for name, default in SETTINGS.items():
             self._take(name, default)
+        self._read_mf6()
         for name in RANGES:
             v = tir.get_si(name)
             if v is not None:
@@ -165,11 +173,13 @@ class Tire:
             raise InvalidValueError(tir.path, f"line {tir.line_of('LFZO')}: LFZO", self.params["LFZO"], "must be > 0")
         # USE_MODE
         um = tir.get("USE_MODE", 4.0)
+        um_max = 20 if self.mf_version == 52 else 1000
         if (not isinstance(um, float) or not math.isfinite(um) or um != int(um)
-                or abs(int(um)) % 10 > 4 or abs(int(um)) >= 20):
+                or abs(int(um)) % 10 > 4 or abs(int(um)) >= um_max):
             raise InvalidValueError(tir.path, f"line {tir.line_of('USE_MODE')}: USE_MODE", um,
                                     "MF 5.2 USE_MODE is 0..4 (Fz only, Fx/My, Fy/Mx/Mz, uncombined, combined), "
-                                    "+10 with relaxation, negative for mirrored characteristics")
+                                    "+10 with relaxation, negative for mirrored characteristics (MF 6.x: up to "
+                                    "three digits, the last one 0..4)")
         self.use_mode = int(um)
         side = str(tir.get("TYRESIDE", "LEFT")).strip().upper()
         self.tyreside = side if side in ("LEFT", "RIGHT") else "UNKNOWN"
@@ -178,7 +188,10 @@ class Tire:
         self.contact_model = contact or default_contact
         if self.contact_model not in CONTACT_MODELS:
             raise InvalidValueError("<argument>", "contact", contact, f"one of {CONTACT_MODELS}")
-        self.vertical = VerticalModel(tir, self.params["UNLOADED_RADIUS"], self.params["FNOMIN"])
+        self._vertical_base = VerticalModel(tir, self.params["UNLOADED_RADIUS"], self.params["FNOMIN"])
+        self._pressure = self._default_pressure()
+        if pressure is not None:
+            self._pressure = self._checked_pressure(pressure)
         # coefficient combinations that make the model non-finite where the file says it is valid
         check_model(self)
 
@@ -190,11 +203,93 @@ class Tire:
             self.params[name] = float(v)
             self.given.add(name)
 
+    def _read_mf6(self) -> None:
+        """MF 6.x: the version slot, the defaults that are not 0/1, the operating conditions, the
+        pressure range and the carcass stiffnesses; NOMPRES required where a pressure term is set."""
+        tir = self.tir
+        self.params["MFVER"] = 0.0 if self.mf_version == 52 else float(self.mf_version)
+        if self.mf_version == 52:
+            return
+        for name, default in MF6_DEFAULTS.items():
+            if name not in self.given:
+                self.params[name] = default
+        for name in MF6_SETTINGS:
+            v = tir.get_si(name)
+            if v is not None:
+                self.params[name] = float(v)
+                self.given.add(name)
+        if "NOMPRES" not in self.given:
+            used = [n for n in PRESSURE_COEFFICIENTS if self.params.get(n, 0.0) != 0.0]
+            if used:
+                raise MissingFieldError(tir.path, "[OPERATING_CONDITIONS] NOMPRES", None,
+                                        f"the nominal inflation pressure is required: the file gives pressure "
+                                        f"coefficients ({tir.where(used[0])} = {tir.get(used[0])!r})")
+
+    def _default_pressure(self) -> float | None:
+        """INFLPRES, else NOMPRES [Pa]; None for MF 5.2 (no pressure) or a 6.x file giving neither."""
+        if self.mf_version == 52:
+            return None
+        return self.params.get("INFLPRES", self.params.get("NOMPRES"))
+
+    def _checked_pressure(self, pressure) -> float:
+        """``pressure`` [Pa] as a float: finite, > 0, and a tyre whose file has pressure terms."""
+        if self.mf_version == 52:
+            raise InvalidValueError(self.path, "pressure", pressure,
+                                    "an MF 5.2 (PAC2002) tyre has no inflation-pressure dependence; MF 6.1/6.2 "
+                                    "files (FITTYP 61/62) have")
+        v = _scalar(pressure)
+        if v is None or not v > 0.0:
+            raise InvalidValueError(self.path, "pressure", pressure, "the inflation pressure must be a finite number > 0 Pa")
+        if "NOMPRES" not in self.params:
+            raise InvalidValueError(self.path, "pressure", pressure,
+                                    "the file gives no NOMPRES ([OPERATING_CONDITIONS]): its fit has no pressure "
+                                    "dependence to evaluate")
+        return v
+
     # ------------------------------------------------------------ construction
     @classmethod
-    def from_tir(cls, path: str | os.PathLike, contact: str | None = None) -> "Tire":
-        """Read ``path``; ``contact`` overrides the contact model (``"point"``/``"enveloping"``)."""
-        return cls(read_tir(path), contact=contact)
+    def from_tir(cls, path: str | os.PathLike, contact: str | None = None, pressure: float | None = None) -> "Tire":
+        """Read ``path``; ``contact`` overrides the contact model (``"point"``/``"enveloping"``);
+        ``pressure`` [Pa] the MF 6.x inflation pressure (None: the file's INFLPRES)."""
+        return cls(read_tir(path), contact=contact, pressure=pressure)
+
+    def with_pressure(self, pressure: float) -> "Tire":
+        """A shallow copy at inflation ``pressure`` [Pa] (MF 6.x only; with :attr:`limit_inputs` the
+        Magic Formula sees it clipped to [PRESMIN, PRESMAX], as MF-Tyre does)."""
+        t = copy.copy(self)
+        t._pressure = self._checked_pressure(pressure)
+        return t
+
+    @property
+    def pressure(self) -> float | None:
+        """Inflation pressure [Pa] of an MF 6.x tyre as set (before any limiting); None for MF 5.2."""
+        return self._pressure
+
+    def effective_pressure(self, limit_inputs: bool | None = None) -> float | None:
+        """The pressure [Pa] the equations use: :attr:`pressure`, clipped to [PRESMIN, PRESMAX] when
+        limiting (``limit_inputs`` None: :attr:`limit_inputs`); None for MF 5.2."""
+        if self._pressure is None:
+            return None
+        limit = self.limit_inputs if limit_inputs is None else bool(limit_inputs)
+        lo, hi = mf6.pressure_range(self.params)
+        return float(min(max(self._pressure, lo), hi)) if limit else self._pressure
+
+    def _dpi(self) -> float:
+        p = self.effective_pressure()
+        pi0 = self.params.get("NOMPRES", 0.0)
+        return 0.0 if p is None or not pi0 > 0.0 else (p - pi0) / pi0
+
+    @property
+    def vertical(self) -> VerticalModel:
+        """The vertical model; MF 6.x: its elastic part scaled by ``1 + PFZ1 dpi`` at the pressure."""
+        factor = 1.0 + self.params.get("PFZ1", 0.0) * self._dpi() if self.mf_version != 52 else 1.0
+        if factor == 1.0:
+            return self._vertical_base
+        cache = self.__dict__.setdefault("_vertical_scaled", {})
+        v = cache.get(factor)
+        if v is None:
+            v = cache[factor] = self._vertical_base.scaled(factor)
+        return v
 
     def with_contact(self, model: str) -> "Tire":
         """A shallow copy using contact ``model`` (for one wheel of a shared tyre)."""
@@ -211,7 +306,8 @@ class Tire:
         return t
 
     def __repr__(self) -> str:
-        return f"Tire({self.path!r}, {self.format}, FNOMIN={self.fnomin:g} N, R0={self.unloaded_radius:g} m)"
+        pres = "" if self._pressure is None else f", p={self._pressure:g} Pa"
+        return f"Tire({self.path!r}, {self.format}, FNOMIN={self.fnomin:g} N, R0={self.unloaded_radius:g} m{pres})"
 
     # ------------------------------------------------------------ basic data
     @property
@@ -301,7 +397,7 @@ class Tire:
         v = c["LONGVL"] if vx is None else _scalar(vx)
         if None not in (f, k, a, g, m, v):
             cache = c.packed_cache()
-            key = (mirror, self.use_mode, limit)
+            key = (mirror, self.use_mode, limit, self._pressure)
             p = cache.get(key)
             if p is None:
                 p = cache[key] = self._pack(mirror, limit)
@@ -309,15 +405,21 @@ class Tire:
             return np.array(r[0]), np.array(r[1]), np.array(r[2]), np.array(r[3]), np.array(r[4])
         um = abs(self.use_mode) % 10
         return mf52.forces(c, fz, kappa, alpha, gamma, vx=vx, mu=mu, combined=combined, mirror=mirror,
-                           use_fx=um in (1, 3, 4), use_fy=um in (2, 3, 4), limit=limit)
+                           use_fx=um in (1, 3, 4), use_fy=um in (2, 3, 4), limit=limit, pressure=self._pressure)
 
     def slip_stiffness(self, fz, gamma=0.0):
         """(Kx [N], Kya [N/rad]) at load ``fz`` [N]: dFx0/dkappa and dFy0/dalpha at zero slip
-        (without shifts); Kya has the file's sign (negative for usual W-axis fits)."""
+        (without shifts); Kya has the file's sign (negative for usual W-axis fits); MF 6.x at
+        :attr:`pressure`."""
+        if self.mf_version != 52:
+            return mf6.slip_stiffnesses(self.params, fz, gamma, self._pressure, self.limit_inputs)
         return mf52.slip_stiffnesses(self.params, fz, gamma)
 
     def peak_factors(self, fz, gamma=0.0, mu=1.0):
-        """(Dx, Dy) [N]: peak factors mu_x Fz and mu_y Fz of the pure-slip curves."""
+        """(Dx, Dy) [N]: peak factors mu_x Fz and mu_y Fz of the pure-slip curves (MF 6.x at
+        :attr:`pressure`)."""
+        if self.mf_version != 52:
+            return mf6.peak_factors(self.params, fz, gamma, mu, self._pressure, self.limit_inputs)
         return mf52.peak_factors(self.params, fz, gamma, mu)
 
     @staticmethod
@@ -329,9 +431,14 @@ class Tire:
 
     # ------------------------------------------------------------ relaxation
     def relaxation_lengths(self, fz, gamma=0.0):
-        """(sigma_kappa, sigma_alpha) [m] at load ``fz`` [N] (MF 5.2 PTX*, PTY*), floored at
+        """(sigma_kappa, sigma_alpha) [m] at load ``fz`` [N] (MF 5.2 PTX*, PTY*; MF 6.x: the slip
+        stiffness over the carcass stiffness where the file gives LONGITUDINAL_STIFFNESS /
+        LATERAL_STIFFNESS, :func:`offhighway.tire.mf6.relaxation_lengths`), floored at
         :data:`offhighway.tire.kernel.SIGMA_MIN` (a file without them, or no load)."""
         c = self.params
+        if self.mf_version != 52:
+            sk, sa = mf6.relaxation_lengths(c, fz, gamma, self._pressure, self.limit_inputs)
+            return np.maximum(sk, SIGMA_MIN), np.maximum(sa, SIGMA_MIN)
         Fz = np.maximum(np.asarray(fz, dtype=float), 0.0)
         Fz0 = c["FNOMIN"] * c["LFZO"]
         dfz = (Fz - Fz0) / Fz0
@@ -423,6 +530,12 @@ class Tire:
         for lo, hi in _RANGE_PAIRS:               # a range the file does not give is no limit
             p[INDEX[lo]] = c.get(lo, -math.inf)
             p[INDEX[hi]] = c.get(hi, math.inf)
+        # MF 6.x: version, pressure (limited in the kernel), its range; 0 / +-inf for MF 5.2
+        p[INDEX["MFVER"]] = c.get("MFVER", 0.0)
+        p[INDEX["PRES"]] = self._pressure if self._pressure is not None else 0.0
+        p[INDEX["NOMPRES"]] = c.get("NOMPRES", 0.0)
+        p[INDEX["PRESMIN"]] = c.get("PRESMIN", -math.inf)
+        p[INDEX["PRESMAX"]] = c.get("PRESMAX", math.inf)
         return p
 
     # ------------------------------------------------------------ summary
@@ -432,7 +545,8 @@ class Tire:
         for group, name, _d, _doc in COEFFICIENTS:
             groups.setdefault(group, {})[name] = self.params[name]
         return {
-            "file": self.path, "format": self.format, "use_mode": self.use_mode, "tyreside": self.tyreside,
+            "file": self.path, "format": self.format, "mf_version": self.mf_version, "use_mode": self.use_mode,
+            "tyreside": self.tyreside, "pressure": self._pressure,
             "contact_model": self.contact_model,
             "dimension": {k: self.params.get(k) for k in ("UNLOADED_RADIUS", "WIDTH", "ASPECT_RATIO",
                                                            "RIM_RADIUS", "RIM_WIDTH")},
@@ -444,7 +558,8 @@ class Tire:
             "model": {k: self.params[k] for k in ("LONGVL", "VXLOW")},
             "ranges": self.ranges(),
             "coefficients": groups,
-            "defaulted": sorted(n for _g, n, _d, _doc in COEFFICIENTS if n not in self.given),
+            "defaulted": sorted(n for _g, n, _d, _doc in COEFFICIENTS
+                                if n not in self.given and n not in (MF6_ONLY if self.mf_version == 52 else MF52_ONLY)),
             "vendor_sections": sorted(s for s in self.tir.sections if s not in _KNOWN_SECTIONS),
         }
 
@@ -453,7 +568,8 @@ _KNOWN_SECTIONS = {"MDI_HEADER", "UNITS", "MODEL", "DIMENSION", "SHAPE", "VERTIC
                    "SLIP_ANGLE_RANGE", "INCLINATION_ANGLE_RANGE", "VERTICAL_FORCE_RANGE", "SCALING_COEFFICIENTS",
                    "LONGITUDINAL_COEFFICIENTS", "OVERTURNING_COEFFICIENTS", "LATERAL_COEFFICIENTS",
                    "ROLLING_COEFFICIENTS", "ALIGNING_COEFFICIENTS", "DEFLECTION_LOAD_CURVE", "BOTTOMING_CURVE",
-                   "CONTACT_COEFFICIENTS", "INERTIA", "STRUCTURAL", "TURNSLIP_COEFFICIENTS"}
+                   "CONTACT_COEFFICIENTS", "INERTIA", "STRUCTURAL", "TURNSLIP_COEFFICIENTS",
+                   "OPERATING_CONDITIONS", "INFLATION_PRESSURE_RANGE", "CONTACT_PATCH"}
 
 
 @lru_cache(maxsize=64)

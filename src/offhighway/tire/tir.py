@@ -53,7 +53,12 @@ UNIT_NAMES: dict[str, dict[str, float]] = {
              "slug": 14.593902937, "tonne": 1e3, "ton": 1e3},
     "TIME": {"second": 1.0, "s": 1.0, "sec": 1.0, "millisecond": 1e-3, "ms": 1e-3, "minute": 60.0, "min": 60.0,
              "hour": 3600.0, "h": 3600.0},
+    # MF 6.x inflation pressure; a file without it states pressures in FORCE/LENGTH^2 (pascal in SI)
+    "PRESSURE": {"pascal": 1.0, "pa": 1.0, "kilopascal": 1e3, "kpa": 1e3, "megapascal": 1e6, "mpa": 1e6,
+                 "bar": 1e5, "psi": 6894.757293168, "n/m2": 1.0, "n/m^2": 1.0},
 }
+#: [UNITS] keys with no default of 1 when absent: derived from the others (PRESSURE: FORCE/LENGTH^2)
+_DERIVED_UNITS = {"PRESSURE": {"FORCE": 1, "LENGTH": -2}}
 
 #: dimension of parameters that are not dimensionless, as exponents of the
 #: [UNITS] base quantities (LENGTH, FORCE, ANGLE, MASS, TIME).
@@ -75,6 +80,9 @@ PARAMETER_UNITS: dict[str, dict[str, int]] = {
     "IXX": {"MASS": 1, "LENGTH": 2}, "IYY": {"MASS": 1, "LENGTH": 2},
     # MF-Swift style contact (lengths); ELLIPS_* and Q_A* are relative to R0 (dimensionless)
     "ELLIPS_MAX_STEP": {"LENGTH": 1},
+    # MF 6.x [OPERATING_CONDITIONS], [INFLATION_PRESSURE_RANGE], [STRUCTURAL]
+    "INFLPRES": {"PRESSURE": 1}, "NOMPRES": {"PRESSURE": 1}, "PRESMIN": {"PRESSURE": 1}, "PRESMAX": {"PRESSURE": 1},
+    "LONGITUDINAL_STIFFNESS": {"FORCE": 1, "LENGTH": -1}, "LATERAL_STIFFNESS": {"FORCE": 1, "LENGTH": -1},
 }
 
 #: column dimensions of the known tables
@@ -391,6 +399,9 @@ def _read_units(tir: TirFile) -> None:
         value = units.get(base)
         if value is None:
             tir.units[base] = 1.0
+            if base in _DERIVED_UNITS:
+                for other, power in _DERIVED_UNITS[base].items():
+                    tir.units[base] *= tir.units.get(other, 1.0) ** power
             continue
         key = str(value).strip().lower()
         if key not in table:
@@ -402,48 +413,88 @@ def _read_units(tir: TirFile) -> None:
 
 #: PROPERTY_FILE_FORMAT values evaluated by the Magic Formula 5.2 model (upper-case, '-'/' ' -> '_')
 MF52_FORMATS = ("PAC2002", "MF_52", "MF_5.2", "MF52", "MF_05", "MF_5", "MF_50", "MF_5.0", "MF_TYRE_5.2", "MF_TYRE_5")
+#: PROPERTY_FILE_FORMAT values of MF 6.1 and 6.2 files -> the version they name
+MF6_FORMATS: dict[str, int] = {"MF_61": 61, "MF_6.1": 61, "MF61": 61, "MF_TYRE_6.1": 61,
+                               "MF_62": 62, "MF_6.2": 62, "MF62": 62, "MF_TYRE_6.2": 62}
+#: PROPERTY_FILE_FORMAT values that name no version (MF-Tyre and ADAMS user-subroutine files): FITTYP decides
+GENERIC_FORMATS = ("MF_TYRE", "MFTYRE", "USER", "MF_SWIFT", "MF_SWIFT_6")
 #: FITTYP values of MF-Tyre 5.x fits (5: MF-Tyre 5.0, 6: MF-Tyre 5.1/5.2 = PAC2002, 51/52: 5.1/5.2 spelt out)
 MF52_FITTYPS = (5, 6, 51, 52)
+#: FITTYP values of MF 6.x fits
+MF6_FITTYPS = (61, 62)
+#: every FITTYP this model evaluates
+FITTYPS = MF52_FITTYPS + MF6_FITTYPS
+#: names whose presence makes a file an MF 6.x one (an MF 5.2 file giving them is refused)
+_MF6_MARKERS = ("PPX1", "PPY1", "PPZ1", "PPX3", "PPY3")
+
+
+def _field(tir: TirFile, name: str) -> str:
+    line = tir.line_of(name)
+    return f"line {line}: {name}" if line else name
+
+
+def check_mf_format(tir: TirFile) -> tuple[str, int]:
+    """Check that ``tir`` is a Magic Formula file this model evaluates: ``(label, version)``, the
+    version 52 (MF 5.x / PAC2002), 61 or 62 (MF 6.1, 6.2).
+
+    ``PROPERTY_FILE_FORMAT`` (absent: PAC2002) is one of :data:`MF52_FORMATS`, of
+    :data:`MF6_FORMATS` or a generic MF-Tyre label (:data:`GENERIC_FORMATS`, ``'USER'``: then
+    ``FITTYP`` must say the version); ``FITTYP``, when given, is an integer of :data:`FITTYPS` and
+    decides the version where the format names none; where both name one they must agree.  An
+    MF 5.x file giving inflation-pressure coefficients (PPX1, PPY1, ...) is refused (set FITTYP 61
+    or 62).  Every refusal is a :class:`~offhighway.errors.FileFormatError` naming the file, the
+    line, the field and the value.
+    """
+    fmt_raw = tir.get("PROPERTY_FILE_FORMAT", "PAC2002")
+    fmt = str(fmt_raw).strip().upper().replace("-", "_").replace(" ", "_")
+    where = _field(tir, "PROPERTY_FILE_FORMAT")
+    if not tir.has("PROPERTY_FILE_FORMAT"):
+        fmt_version: int | None = None if tir.has("FITTYP") else 52    # FITTYP decides, else PAC2002
+    elif fmt in MF52_FORMATS:
+        fmt_version = 52
+    elif fmt in MF6_FORMATS:
+        fmt_version = MF6_FORMATS[fmt]
+    elif fmt in GENERIC_FORMATS:
+        fmt_version = None
+    else:
+        known = ", ".join(MF52_FORMATS + tuple(MF6_FORMATS) + GENERIC_FORMATS)
+        raise FileFormatError(tir.path, where, fmt_raw,
+                              f"unsupported tyre model; this reader evaluates Magic Formula 5.x (PAC2002) and "
+                              f"6.1/6.2 ({known})")
+    fittyp = tir.get("FITTYP")
+    fit_version: int | None = None
+    if fittyp is not None:
+        fwhere = _field(tir, "FITTYP")
+        if not isinstance(fittyp, float) or not math.isfinite(fittyp) or fittyp != int(fittyp):
+            raise FileFormatError(tir.path, fwhere, fittyp, "FITTYP must be an integer")
+        ft = int(fittyp)
+        if ft not in FITTYPS:
+            raise FileFormatError(tir.path, fwhere, fittyp,
+                                  f"unknown FITTYP {ft}: MF 5.x / PAC2002 fits have FITTYP {MF52_FITTYPS}, "
+                                  f"MF 6.1 and 6.2 fits {MF6_FITTYPS}")
+        fit_version = 52 if ft in MF52_FITTYPS else ft
+    if fmt_version is None and fit_version is None:
+        raise FileFormatError(tir.path, where, fmt_raw,
+                              "this PROPERTY_FILE_FORMAT names no Magic Formula version: give FITTYP "
+                              f"(MF 5.x: {MF52_FITTYPS}, MF 6.1/6.2: {MF6_FITTYPS})")
+    if fmt_version is not None and fit_version is not None and fmt_version != fit_version:
+        raise FileFormatError(tir.path, _field(tir, "FITTYP"), fittyp,
+                              f"FITTYP says MF {fit_version / 10:.1f} but PROPERTY_FILE_FORMAT {fmt_raw!r} "
+                              f"({where}) says MF {fmt_version / 10:.1f}")
+    version = fit_version if fit_version is not None else fmt_version
+    if version == 52:
+        for name in _MF6_MARKERS:
+            if tir.has(name):
+                raise FileFormatError(tir.path, _field(tir, name), tir.get(name),
+                                      "inflation-pressure coefficients belong to Magic Formula 6.x: this file is "
+                                      "MF 5.x (PAC2002); set FITTYP = 61 or 62 if it is an MF 6.x fit")
+        label = "PAC2002" if fmt == "PAC2002" else fmt
+    else:
+        label = fmt if fmt in MF6_FORMATS else f"MF_{version}"
+    return label, int(version)
 
 
 def check_mf52_format(tir: TirFile) -> str:
-    """Check that ``tir`` is a Magic Formula 5.x (PAC2002) file; return its format label.
-
-    ``PROPERTY_FILE_FORMAT`` must be one of :data:`MF52_FORMATS` (absent: PAC2002
-    assumed); ``FITTYP``, when given, must be one of :data:`MF52_FITTYPS`.  MF 6.x
-    files (``FITTYP`` 61/62, ``PROPERTY_FILE_FORMAT`` ``'MF_61'``/``'MF_62'``, or
-    an ``[OPERATING_CONDITIONS]`` section with inflation pressure coefficients)
-    are rejected with :class:`~offhighway.errors.FileFormatError` saying so.
-    """
-    from ..errors import FileFormatError as _FFE  # local: keep the module header unchanged
-
-    fmt_raw = tir.get("PROPERTY_FILE_FORMAT", "PAC2002")
-    fmt = str(fmt_raw).strip().upper().replace("-", "_").replace(" ", "_")
-    line = tir.line_of("PROPERTY_FILE_FORMAT")
-    where = f"line {line}: PROPERTY_FILE_FORMAT" if line else "PROPERTY_FILE_FORMAT"
-    if fmt.startswith("MF_6") or fmt.startswith("MF6") or fmt.startswith("MF_TYRE_6"):
-        raise _FFE(tir.path, where, fmt_raw,
-                   "Magic Formula 6.x files are not supported yet; this model evaluates MF 5.x / PAC2002 "
-                   f"({', '.join(MF52_FORMATS)})")
-    if fmt not in MF52_FORMATS:
-        raise _FFE(tir.path, where, fmt_raw,
-                   f"unsupported tyre model; this reader evaluates MF 5.x / PAC2002 ({', '.join(MF52_FORMATS)})")
-    fittyp = tir.get("FITTYP")
-    if fittyp is not None:
-        fl = tir.line_of("FITTYP")
-        fwhere = f"line {fl}: FITTYP" if fl else "FITTYP"
-        if not isinstance(fittyp, float) or not math.isfinite(fittyp) or fittyp != int(fittyp):
-            raise _FFE(tir.path, fwhere, fittyp, "FITTYP must be an integer")
-        ft = int(fittyp)
-        if 60 <= ft <= 69:
-            raise _FFE(tir.path, fwhere, fittyp,
-                       f"FITTYP {ft} is a Magic Formula 6.x fit, not supported yet; "
-                       f"MF 5.x / PAC2002 fits have FITTYP in {MF52_FITTYPS}")
-        if ft not in MF52_FITTYPS:
-            raise _FFE(tir.path, fwhere, fittyp,
-                       f"unknown FITTYP; MF 5.x / PAC2002 fits have FITTYP in {MF52_FITTYPS}")
-    if tir.has("INFLPRES") or tir.has("PPX1") or tir.has("PPY1"):
-        name = "INFLPRES" if tir.has("INFLPRES") else ("PPX1" if tir.has("PPX1") else "PPY1")
-        raise _FFE(tir.path, f"line {tir.line_of(name)}: {name}", tir.get(name),
-                   "inflation-pressure coefficients belong to Magic Formula 6.x, which is not supported yet")
-    return "PAC2002" if fmt == "PAC2002" else fmt
+    """The format label of :func:`check_mf_format` (kept for callers that only need the label; MF
+    6.1/6.2 files pass too since this model evaluates them)."""
+    return check_mf_format(tir)[0]

@@ -26,7 +26,8 @@ if TYPE_CHECKING:  # pragma: no cover
 #: name -> why its limits are what they are (the last column of the table)
 _WHY = {n: why for _label, names, _lo, _hi, _unit, why in VALIDITY_ROWS for n in names}
 #: (min, max) pairs that must be ordered
-_ORDERED = (("FZMIN", "FZMAX"), ("KPUMIN", "KPUMAX"), ("ALPMIN", "ALPMAX"), ("CAMMIN", "CAMMAX"))
+_ORDERED = (("FZMIN", "FZMAX"), ("KPUMIN", "KPUMAX"), ("ALPMIN", "ALPMAX"), ("CAMMIN", "CAMMAX"),
+            ("PRESMIN", "PRESMAX"))
 #: (divisor, its factor): the divisor must be > 0 where the factor is not zero
 _DIVISORS = (("PKY2", "PKY1", "the load (in FNOMIN) at which the cornering stiffness peaks"),
              ("PTY2", "PTY1", "the load (in FNOMIN) at which the lateral relaxation length peaks"))

@@ -7,6 +7,7 @@ never pulls the wheel down (Fz is clipped at 0).
 """
 from __future__ import annotations
 
+import copy
 import math
 
 import numpy as np
@@ -93,6 +94,10 @@ class VerticalModel:
     * plus ``VERTICAL_DAMPING * rho_dot``; clipped at 0; zero when ``rho <= 0``.
     """
 
+    #: factor on the elastic load-deflection part (stiffness or [DEFLECTION_LOAD_CURVE]); bottoming
+    #: and damping are not scaled.  MF 6.x: ``1 + PFZ1 dpi`` at the inflation pressure (:meth:`scaled`)
+    spring_scale: float = 1.0
+
     def __init__(self, tir: TirFile, r0: float, fnomin: float):
         self.path = tir.path
         self.r0 = r0
@@ -118,12 +123,23 @@ class VerticalModel:
         #: with a curve only, the secant stiffness at FNOMIN
         self.stiffness = float(cz) if cz is not None else fnomin / float(self._invert_spring(fnomin))
 
+    def scaled(self, factor: float) -> "VerticalModel":
+        """A copy whose elastic load-deflection part (and :attr:`stiffness`) is ``factor`` [-] times
+        this one's (MF 6.x pressure dependence ``1 + PFZ1 dpi``); bottoming and damping unchanged."""
+        if not (math.isfinite(factor) and factor > 0.0):
+            raise InvalidValueError(self.path, "PFZ1 (pressure effect on vertical stiffness)", factor,
+                                    "the vertical stiffness factor 1 + PFZ1 dpi must be > 0 at this pressure")
+        v = copy.copy(self)
+        v.spring_scale = self.spring_scale * factor
+        v.stiffness = self.stiffness * factor
+        return v
+
     # ------------------------------------------------------------------ forces
     def spring_force(self, rho):
         """Elastic vertical force [N] at deflection ``rho`` [m] (no damping, no clipping of rho)."""
         rho = np.asarray(rho, dtype=float)
         if self.curve is not None:
-            f = _interp_extrap(np.maximum(rho, 0.0), *self.curve)
+            f = _interp_extrap(np.maximum(rho, 0.0), *self.curve) * self.spring_scale
         else:
             f = self.stiffness * np.maximum(rho, 0.0)
         if self.bottoming is not None:

@@ -1,0 +1,69 @@
+"""Both vehicle models on MF 6.1 tyres: the bundled tractor with its tyres replaced (through the
+vehicle file's ``tires.front`` / ``tires.rear``) by the MF 6.1 test files of its size
+(``tests/data/tir/README.md``)."""
+from __future__ import annotations
+
+import importlib.util
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import offhighway as oh
+from offhighway.tire.coefficients import INDEX as TYRE_INDEX
+from offhighway.vehicle.changes import with_changes
+from offhighway.vehicle.loader import default_vehicle_path, vehicle_from_dict
+
+DATA = Path(__file__).resolve().parents[1] / "data" / "tir"
+FRONT61 = DATA / "mf61_front_540_65R28.tir"
+REAR61 = DATA / "mf61_rear_650_65R38.tir"
+
+
+def _tractor(front=FRONT61, rear=REAR61):
+    base = oh.vehicle.load_vehicle()
+    data = with_changes(base.raw, {"tires.front": str(front), "tires.rear": str(rear)})
+    return vehicle_from_dict(data, source="tractor on MF 6.1 tyres", base_dir=default_vehicle_path().parent)
+
+
+def _at_pressure(tmp_path, src, pres):
+    """A copy of the MF 6.1 file ``src`` inflated to ``pres`` [Pa] (INFLPRES)."""
+    text = src.read_text()
+    old = next(l for l in text.splitlines() if l.startswith("INFLPRES"))
+    out = tmp_path / src.name
+    out.write_text(text.replace(old, f"INFLPRES = {pres:g}"))
+    return out
+
+
+def test_rt_model_runs_on_mf61_tyres(tmp_path):
+    veh = _tractor()
+    assert veh.tire("front").mf_version == 61 and veh.tire("rear").pressure == 140000.0
+    man = oh.maneuvers.standard("step-steer", veh, duration=1.5)
+    res = oh.simulate(veh, man, model="rt", duration=1.5)
+    res.check_finite()
+    assert len(res.t) > 100 and np.ptp(res["chassis.yaw_rate"]) > 0.05
+    # the packed parameters carry the tyre's pressure: a softer rear tyre changes the run
+    soft = _tractor(rear=_at_pressure(tmp_path, REAR61, 8.0e4))
+    assert soft.tire("rear").pressure == 8.0e4
+    res2 = oh.simulate(soft, oh.maneuvers.standard("step-steer", soft, duration=1.5), model="rt", duration=1.5)
+    res2.check_finite()
+    assert not np.allclose(res2["chassis.yaw_rate"], res["chassis.yaw_rate"], rtol=1e-6, atol=1e-9)
+
+
+def test_both_models_pack_the_mf6_tyre():
+    """The per-wheel pack both models build (wheel.tire_on_road.pack_tire) carries the MF 6.x slots."""
+    from offhighway.wheel.tire_on_road import pack_tire
+    veh = _tractor()
+    for axle, pres in (("front", 160000.0), ("rear", 140000.0)):
+        for side in ("left", "right"):
+            tp, vt, extra = pack_tire(veh.tire(axle), side)
+            assert tp[TYRE_INDEX["MFVER"]] == 61 and tp[TYRE_INDEX["PRES"]] == pres
+            assert np.all(np.isfinite(vt)) and np.all(np.isfinite(extra))
+
+
+@pytest.mark.skipif(importlib.util.find_spec("exudyn") is None, reason="Exudyn (multibody model) not installed")
+def test_mb_model_runs_on_mf61_tyres():
+    veh = _tractor()
+    man = oh.maneuvers.standard("step-steer", veh, duration=0.5)
+    res = oh.simulate(veh, man, model="mb", duration=0.5)
+    res.check_finite()
+    assert len(res.t) > 10
