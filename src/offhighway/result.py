@@ -5,8 +5,11 @@
 step, cpu time ...; from both vehicle models also ``"tire_limits"``: per wheel how many output
 samples had each Magic Formula input outside its tyre file's validity range,
 ``{"samples": n, "applied": {wheel: bool}, "counts": {wheel: {"fz_max", "fz_min", "kappa",
-"alpha", "gamma"}}}``, see ``docs/tire.md``).  Results round-trip through CSV: a header row
-``name [unit]`` per column, metadata as leading ``# key: value`` lines.
+"alpha", "gamma"}}}``, see ``docs/tire.md``).  Results round-trip exactly through CSV (a header
+row ``name [unit]`` per column, metadata as leading ``# key: value`` lines) and through ASAM MDF4
+(``.mf4``: the time base as the master channel, float64 channels with their units, the metadata
+as a JSON attachment; :mod:`offhighway.mdf`).  :meth:`Result.write` / :meth:`Result.read` pick
+the format by the file's suffix (:data:`FORMATS`).
 """
 from __future__ import annotations
 
@@ -20,6 +23,9 @@ import numpy as np
 
 from .errors import FileFormatError, InvalidValueError
 from .fileio import atomic_write_text
+
+#: file suffixes :meth:`Result.write` and :meth:`Result.read` know, lower-case without the dot
+FORMATS = ("csv", "mf4")
 
 
 @dataclass
@@ -68,6 +74,32 @@ class Result:
         t_new = np.asarray(t_new, dtype=float)
         return Result(t_new, {k: np.interp(t_new, self.t, v) for k, v in self.channels.items()},
                       dict(self.units), dict(self.meta))
+
+    # ---------------------------------------------------------------- by suffix
+    def write(self, path: str | Path) -> Path:
+        """Write atomically as CSV (``.csv``) or MDF4 (``.mf4``), by the suffix of ``path``."""
+        fmt = _format_of(path)
+        return self.to_csv(path) if fmt == "csv" else self.to_mdf(path)
+
+    @classmethod
+    def read(cls, path: str | Path) -> "Result":
+        """Read a result written by :meth:`write` (``.csv`` or ``.mf4``, by the suffix)."""
+        fmt = _format_of(path)
+        return cls.from_csv(path) if fmt == "csv" else cls.from_mdf(path)
+
+    # ---------------------------------------------------------------- MDF4
+    def to_mdf(self, path: str | Path) -> Path:
+        """Write atomically as ASAM MDF4 (:func:`offhighway.mdf.write_mdf`: master channel ``t``
+        [s], every channel float64 with its unit, ``meta`` as a JSON attachment)."""
+        from .mdf import write_mdf
+        return write_mdf(self, path)
+
+    @classmethod
+    def from_mdf(cls, path: str | Path) -> "Result":
+        """Read an MDF4 file written by :meth:`to_mdf` (values, units, time base and meta as written;
+        a measurement from a logger: :func:`offhighway.validation.read_measurement`)."""
+        from .mdf import read_mdf
+        return read_mdf(path)
 
     # ---------------------------------------------------------------- CSV
     def to_csv(self, path: str | Path) -> Path:
@@ -124,3 +156,11 @@ class Result:
         data = np.array(rows, dtype=float).reshape(-1, len(names))
         return cls(data[:, 0], {n: data[:, j] for j, n in enumerate(names) if j > 0},
                    {n: u for n, u in zip(names[1:], units[1:])}, meta)
+
+
+def _format_of(path) -> str:
+    fmt = Path(path).suffix[1:].lower()
+    if fmt not in FORMATS:
+        raise FileFormatError(path, "suffix", Path(path).suffix or "(none)",
+                              f"unknown result format; one of {', '.join('.' + f for f in FORMATS)}")
+    return fmt

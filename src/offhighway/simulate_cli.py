@@ -1,4 +1,4 @@
-"""``offhighway simulate --model mb|rt --maneuver NAME [--vehicle F] --out results.csv``.
+"""``offhighway simulate --model mb|rt --maneuver NAME [--vehicle F] --out results.csv|results.mf4``.
 
 A thin layer over :func:`offhighway.simulate.simulate` (the model is dispatched there, so
 ``--model rt`` works as soon as ``offhighway.realtime:simulate_rt`` exists).
@@ -8,17 +8,20 @@ from __future__ import annotations
 import json
 import sys
 
+from .result import FORMATS as RESULT_FORMATS
+
 
 def register(sub) -> None:
     from . import cli_args as ca
     from .maneuvers import names as maneuver_names
-    p = sub.add_parser("simulate", help="run a standard maneuver on a vehicle model, write the channels as CSV")
+    p = sub.add_parser("simulate", help="run a standard maneuver on a vehicle model, write the channels as CSV or MDF4")
     p.add_argument("--model", default="mb", choices=("mb", "rt"), help="model: mb (Exudyn multibody) or rt (real-time)")
     p.add_argument("--maneuver", required=True, metavar="NAME", choices=maneuver_names(),
                    help=f"standard maneuver: {', '.join(maneuver_names())}")
     p.add_argument("--vehicle", metavar="F", type=ca.vehicle, default=None, help="vehicle TOML file (default: bundled tractor)")
-    p.add_argument("--out", metavar="CSV", required=True, type=ca.output_file(("csv",)),
-                   help="output CSV (written atomically)")
+    p.add_argument("--out", metavar="FILE", required=True, type=ca.output_file(RESULT_FORMATS),
+                   help="output file, by its suffix: .csv (name [unit] header) or .mf4 (ASAM MDF4); "
+                        "written atomically")
     from .realtime.integrators import DEFAULT_METHOD, INTEGRATORS
     p.add_argument("--method", default=None, choices=tuple(INTEGRATORS),
                    help=f"rt integration method: {', '.join(INTEGRATORS)} (default {DEFAULT_METHOD})")
@@ -47,7 +50,7 @@ def _simulate(args) -> int:
     if args.duration is not None:
         opts["duration"] = args.duration
     res = simulate(veh, man, model=args.model, **opts)
-    res.to_csv(args.out)
+    res.write(args.out)
     if args.json:
         json.dump(res.meta, sys.stdout, indent=2, default=str)
         sys.stdout.write("\n")

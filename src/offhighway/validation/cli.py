@@ -2,7 +2,9 @@
 
 Runs :func:`offhighway.validation.validate`, prints the short table on stdout (progress on
 stderr) and returns its exit status: 0 every channel within the threshold, 1 a channel above it,
-3 a model run failed.
+3 a model run failed.  With ``--reference MEASURED.mf4|csv [--channel-map MAP.toml] [--model
+rt|mb|both] --maneuver NAME`` it validates the model(s) against that measured run instead
+(:func:`offhighway.validation.validate_measured`).
 """
 from __future__ import annotations
 
@@ -36,16 +38,67 @@ def register(sub) -> None:
     p.add_argument("--json", action="store_true", help="print summary.json to stdout instead of the table")
     p.add_argument("--out", metavar="DIR", required=True, type=ca.output_dir,
                    help="output folder (summary.json, report.html)")
+    m = p.add_argument_group("against a measurement (docs/validation.md)")
+    m.add_argument("--reference", metavar="F", type=ca.input_file("measurement", ("mf4", "mdf", "csv")),
+                   help="a measured run of --maneuver (ASAM MDF4 .mf4 or CSV with 'name [unit]' headers): "
+                        "validate against it instead of the multibody model")
+    m.add_argument("--channel-map", metavar="MAP", type=ca.input_file("channel map", ("toml",)),
+                   help="TOML file: standard channel = measured channel (unit, scale, offset, sign)")
+    m.add_argument("--model", choices=("rt", "mb", "both"), default=None,
+                   help="the model(s) compared with the measurement (default rt)")
+    m.add_argument("--max-offset", metavar="S", default=None, type=ca.real(0.0, 60.0, unit="s", low_open=True),
+                   help="bound of the time-offset search [s] (default 2)")
     p.set_defaults(func=_run)
+    _refuse_mixed_modes(p)
+
+
+#: options that only apply with --reference
+_MEASURED_ONLY = ("channel_map", "model", "max_offset")
+
+
+def _refuse_mixed_modes(p) -> None:
+    """Check the options that depend on each other while the line is parsed (so ``--dry-run``
+    refuses them too): ``--reference`` takes exactly one maneuver and no ``--quick``; the
+    measurement options need ``--reference``.  argparse has no hook for that, so the parser's
+    own parse step is wrapped."""
+    parse = p.parse_known_args
+
+    def checked(args=None, namespace=None):
+        ns, rest = parse(args, namespace)
+        if getattr(ns, "reference", None) is not None:
+            man = ns.maneuver or []
+            if len(man) != 1 or man[0] == "all":
+                p.error(f"argument --reference: {str(ns.reference)!r}: a measurement is one run; give exactly "
+                        "one --maneuver NAME (not all)")
+            if ns.quick:
+                p.error("argument --quick: not with --reference (the measurement sets the length; use --duration)")
+            for flag, on in (("--no-kc", ns.no_kc), ("--no-stability", ns.no_stability)):
+                if on:
+                    p.error(f"argument {flag}: not with --reference (a measured run has no K&C bench or "
+                            "stability summary)")
+        else:
+            for key in _MEASURED_ONLY:
+                if getattr(ns, key, None) is not None:
+                    p.error(f"argument --{key.replace('_', '-')}: only with --reference")
+        return ns, rest
+    p.parse_known_args = checked
 
 
 def _run(args) -> int:
     from .run import format_table, validate
     rt_opts = {k: v for k, v in (("method", args.rt_method), ("step", args.rt_step)) if v is not None}
     mb_opts = {"step": args.mb_step} if args.mb_step is not None else {}
-    val = validate(args.vehicle, args.maneuver or "all", args.out, args.threshold, duration=args.duration,
-                   quick=args.quick, gate=args.gate, rt_options=rt_opts, mb_options=mb_opts,
-                   kc=not args.no_kc, stability=not args.no_stability, progress=True)
+    if args.reference is not None:
+        from .measured import MAX_OFFSET_S, validate_measured
+        # one maneuver (checked while parsing; the library refuses "all" or several as well)
+        val = validate_measured(args.vehicle, ",".join(args.maneuver or ["all"]), args.reference, args.out,
+                                channel_map=args.channel_map, models=args.model or "rt", threshold=args.threshold,
+                                gate=args.gate, duration=args.duration, rt_options=rt_opts, mb_options=mb_opts,
+                                max_offset=args.max_offset or MAX_OFFSET_S, progress=True)
+    else:
+        val = validate(args.vehicle, args.maneuver or "all", args.out, args.threshold, duration=args.duration,
+                       quick=args.quick, gate=args.gate, rt_options=rt_opts, mb_options=mb_opts,
+                       kc=not args.no_kc, stability=not args.no_stability, progress=True)
     if args.json:
         json.dump(json.loads(val.summary_path.read_text(encoding="utf-8")), sys.stdout, indent=2)
         sys.stdout.write("\n")

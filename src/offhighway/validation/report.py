@@ -59,7 +59,7 @@ def _e(s) -> str:
 
 # ------------------------------------------------------------------------------------ figures
 
-def overlay_figure(mv, ref_label="MB") -> str:
+def overlay_figure(mv, ref_label="MB", cand_label="RT") -> str:
     names = list(mv.aligned)
     ncol = 3
     nrow = max(1, math.ceil(len(names) / ncol))
@@ -70,7 +70,7 @@ def overlay_figure(mv, ref_label="MB") -> str:
         rt, mb = mv.aligned[name]
         t, rt, mb = _thin(mv.t, rt, mb)
         ax.plot(t, mb, **{**MB_STYLE, "label": ref_label})
-        ax.plot(t, rt, **RT_STYLE)
+        ax.plot(t, rt, **{**RT_STYLE, "label": cand_label})
         m = metrics.get(name)
         title = name
         if m is not None:
@@ -83,7 +83,8 @@ def overlay_figure(mv, ref_label="MB") -> str:
             ax.legend(fontsize=7, loc="best")
         if k >= len(names) - ncol:
             ax.set_xlabel("t [s]", fontsize=8)
-    fig.suptitle(f"{mv.name}: real-time model (red) over the reference (black)", fontsize=11)
+    fig.suptitle(f"{mv.name}: {'real-time model' if cand_label == 'RT' else cand_label} (red) over the reference "
+                 "(black)", fontsize=11)
     fig.tight_layout(rect=(0, 0, 1, 0.97))
     return png_data_uri(fig)
 
@@ -237,7 +238,9 @@ def _metric_table(mv, threshold) -> str:
 
 
 def _cpu_table(val) -> str:
-    rows = ["<table><tr><th class=l>maneuver</th><th class=l>status</th><th>simulated [s]</th><th>CPU RT [s]</th>"
+    # against a measurement the first CPU column is the compared model's (rt or mb, by the row's name)
+    cand = "model" if val.summary.get("kind") == "measurement" else "RT"
+    rows = [f"<table><tr><th class=l>maneuver</th><th class=l>status</th><th>simulated [s]</th><th>CPU {cand} [s]</th>"
             "<th>CPU ref. [s]</th><th>speedup</th><th>RT real-time factor</th><th>channels passing</th>"
             "<th>worst NRMSE % (excited channels)</th></tr>"]
     for mv in val.maneuvers:
@@ -410,28 +413,85 @@ def _stability_section(stab) -> str:
     return "\n".join(rows)
 
 
+def correlation_figure(al) -> str:
+    """The measurement-to-model alignment: mean normalised correlation against the lag."""
+    fig = _figure(8, 3.0)
+    ax = fig.add_subplot(1, 1, 1)
+    ax.plot(al.lags_s, al.correlation, color="#1f1f1f", lw=1.2)
+    ax.axvline(al.offset_s, color="#d62728", lw=1, ls="--", label=f"offset {al.offset_s * 1e3:+.2f} ms")
+    ax.set_xlabel("lag = offset of the measurement [s]", fontsize=8)
+    ax.set_ylabel("mean correlation", fontsize=8)
+    ax.tick_params(labelsize=7)
+    ax.grid(True, lw=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    return png_data_uri(fig)
+
+
+def _measurement_section(val) -> str:
+    """What the measurement is, how its channels were mapped, and the time alignment."""
+    s = val.summary
+    ref, al = s["reference"], s.get("alignment")
+    parts = []
+    if ref.get("synthetic"):
+        parts.append("<p class=err><b>SYNTHETIC measurement</b>: made from a model run (renamed channels, logger "
+                     "units, seeded noise, a known time offset), not a test on a real vehicle.</p>")
+    parts.append(f"<p>File <code>{_e(ref.get('file'))}</code> ({_e(ref.get('format'))}"
+                 + (f", sha256 {_e(ref['sha256'][:16])}..." if ref.get("sha256") else "")
+                 + f"), channel map <code>{_e(ref.get('channel_map') or 'none (standard names)')}</code>; "
+                 f"{ref.get('samples')} samples over [{_fmt(ref.get('t_start_s'), '.3f')}, "
+                 f"{_fmt(ref.get('t_end_s'), '.3f')}] s of the logger's time.</p>")
+    rows = ["<table><tr><th class=l>standard channel</th><th class=l>measured channel</th><th>group</th>"
+            "<th class=l>unit read</th><th>scale</th><th>offset</th><th>sign</th><th>rate [Hz]</th></tr>"]
+    for name, c in (ref.get("channels") or {}).items():
+        rows.append(f"<tr><td class=l>{_e(name)}</td><td class=l>{_e(c.get('name'))}</td><td>{_e(c.get('group'))}</td>"
+                    f"<td class=l>{_e(c.get('unit'))}</td><td>{_fmt(c.get('scale'), 'g')}</td>"
+                    f"<td>{_fmt(c.get('offset'), 'g')}</td><td>{_fmt(c.get('sign'), '+d')}</td>"
+                    f"<td>{_fmt(c.get('rate_hz'), '.4g')}</td></tr>")
+    rows.append("</table>")
+    parts.append("\n".join(rows))
+    if al is not None:
+        parts.append(f"<h3>Time alignment</h3><p>Offset <b>{al['offset_s'] * 1e3:+.2f} ms</b> "
+                     f"[{_e(al['convention'])}]; {_e(al['method'])}"
+                     + (f", against the {_e(al['against_model'])} model over {len(al['channels'])} channels "
+                        f"({_e(', '.join(al['channels']))}), grid step {_fmt(al['grid_step_s'] * 1e3, 'g')} ms, "
+                        f"search window &plusmn;{_fmt(al['max_offset_s'], 'g')} s; mean correlation at the peak "
+                        f"{_fmt(al['peak_correlation'], '.3f')}." if al["estimated"] else ".") + "</p>")
+        obj = getattr(val, "alignment", None)
+        if obj is not None and obj.estimated and obj.lags_s.size:
+            parts.append(_img(correlation_figure(obj), "mean normalised cross-correlation against the lag"))
+    return "\n".join(parts)
+
+
 def render_html(val) -> str:
     s = val.summary
     thr = s["threshold_pct"]
-    ref = s["models"]["mb"]
-    ref_label = "MB" if ref["model"] == "mb" else f"ref. ({ref['model']})"
-    rt = s["models"]["rt"]
+    measured = s.get("kind") == "measurement"
+    ref = s["reference"] if measured else s["models"]["mb"]
+    ref_label = "measured" if measured else ("MB" if ref["model"] == "mb" else f"ref. ({ref['model']})")
+    rt = s["models"].get("rt", {})
     verdict = ("<span class='verdict pass'>PASS: every channel within the threshold</span>" if s["passed"] else
                f"<span class='verdict fail'>FAIL (exit status {s['exit_status']}): "
                + ("a model run failed" if s["exit_status"] == 3 else "channels above the threshold") + "</span>")
     parts = [f"<!DOCTYPE html><html lang=en><head><meta charset='utf-8'>"
              f"<meta name='offhighway-run-id' content='{_e(s.get('run_id', ''))}'>"
              f"<title>offhighway validation: {_e(s['vehicle']['name'])}</title><style>{CSS}</style></head><body>",
-             f"<h1>Validation of the real-time model against the {'multibody' if ref['model'] == 'mb' else _e(ref['model'])} model</h1>",
+             (f"<h1>Validation of the {_e(' and '.join(s['models']))} model{'s' if len(s['models']) > 1 else ''} "
+              f"against a {'SYNTHETIC ' if ref.get('synthetic') else ''}measurement</h1>" if measured else
+              f"<h1>Validation of the real-time model against the {'multibody' if ref['model'] == 'mb' else _e(ref['model'])} model</h1>"),
              f"<p>Vehicle <b>{_e(s['vehicle']['name'])}</b> (<code>{_e(s['vehicle']['source'])}</code>). "
-             f"RT: {_e(rt.get('method'))} at {_fmt(rt.get('step', 0) * 1e3, 'g')} ms. Reference: "
-             f"{_e(', '.join(f'{k} {v}' for k, v in ref.items()))}. Threshold {thr:g} % ({_e(s['gate'])})"
+             + (f"Models: {_e('; '.join(', '.join(f'{k} {v}' for k, v in d.items()) for d in s['models'].values()))}. "
+                f"Reference: the measurement <code>{_e(ref.get('file'))}</code>. " if measured else
+                f"RT: {_e(rt.get('method'))} at {_fmt(rt.get('step', 0) * 1e3, 'g')} ms. Reference: "
+                f"{_e(', '.join(f'{k} {v}' for k, v in ref.items()))}. ")
+             + f"Threshold {thr:g} % ({_e(s['gate'])})"
              f"{'; QUICK run (shortened maneuvers)' if s.get('quick') else ''}"
              f"{'; durations overridden to ' + _fmt(s['duration_override_s']) + ' s' if s.get('duration_override_s') else ''}.</p>",
              f"<p>{verdict}</p>",
              "<nav>" + "".join(f"<a href='#m-{_e(mv.name)}'>{_e(mv.name)}</a>" for mv in val.maneuvers)
              + ("<a href='#strut'>strut vs linear</a>" if s.get("strut_comfort") else "")
              + "<a href='#kc'>K&amp;C</a><a href='#stability'>stability</a><a href='#defs'>definitions</a></nav>",
+             ("<h2 id=measurement>The measurement</h2>" + _measurement_section(val) if measured else ""),
              "<h2 id=cpu>CPU time and overview</h2>",
              "<p class=note>CPU time of the integration proper (each model's <code>meta['cpu_s']</code>), both measured "
              "in this run; speedup = CPU ref. / CPU RT; real-time factor = simulated time / CPU RT.</p>",
@@ -457,7 +517,8 @@ def render_html(val) -> str:
             parts.append(_img(frf_figure(mv, ref_label), f"{mv.name}: frequency responses of both models"))
         if mv.aligned:
             parts.append("<h3>Time histories</h3>")
-            parts.append(_img(overlay_figure(mv, ref_label), f"{mv.name}: RT over the reference, every channel"))
+            cand = getattr(mv, "model", "rt").upper()
+            parts.append(_img(overlay_figure(mv, ref_label, cand), f"{mv.name}: {cand} over the reference, every channel"))
     if s.get("strut_comfort"):
         parts.append("<h2 id=strut>Ride: hydro-pneumatic strut against the linear stand-in</h2>"
                      + _strut_comfort_section(s["strut_comfort"]))

@@ -532,8 +532,15 @@ def _json_clean(obj):
 def format_table(summary: dict) -> str:
     """The short stdout table: per maneuver and channel NRMSE, peak error, max error, pass."""
     thr = summary["threshold_pct"]
-    lines = [f"validation of the real-time model against {summary['models']['mb']['model']} "
-             f"(threshold {thr:g} %, gate {summary['gate']})"]
+    if summary.get("kind") == "measurement":       # validate_measured: the models against a measured run
+        ref, al = summary["reference"], summary.get("alignment") or {}
+        lines = [f"validation of {', '.join(summary['models'])} against the "
+                 f"{'SYNTHETIC ' if ref.get('synthetic') else ''}measurement {ref.get('file')}"
+                 + (f" (time offset {al['offset_s'] * 1e3:+.2f} ms)" if al.get("offset_s") is not None else "")
+                 + f" (threshold {thr:g} %, gate {summary['gate']})"]
+    else:
+        lines = [f"validation of the real-time model against {summary['models']['mb']['model']} "
+                 f"(threshold {thr:g} %, gate {summary['gate']})"]
     for name, m in summary["maneuvers"].items():
         cpu = m.get("cpu_s", {})
         sp = m.get("speedup")
@@ -541,7 +548,7 @@ def format_table(summary: dict) -> str:
         if cpu.get("rt") is not None:
             head += f", cpu rt {cpu['rt']:.3g} s"
         if cpu.get("mb") is not None:
-            head += f", mb {cpu['mb']:.3g} s"
+            head += f", {'cpu ' if cpu.get('rt') is None else ''}mb {cpu['mb']:.3g} s"
         if sp:
             head += f", speedup {sp:.0f}x"
         lines.append(head)
