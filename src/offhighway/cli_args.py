@@ -202,12 +202,16 @@ def figure_file(text: str) -> Path:
     return output_file(FIGURE_FORMATS)(text)
 
 
-def input_file(what: str):
-    """An input file that exists and is a regular file (its content is the reader's to check)."""
+def input_file(what: str, formats: tuple[str, ...] | None = None):
+    """An input file that exists and is a regular file (its content is the reader's to check),
+    with a suffix out of ``formats`` (lower-case, without the dot; None: any)."""
     def parse(text: str) -> Path:
         path = Path(text)
         if not str(text).strip():
             raise _fail(text, "empty path")
+        if formats is not None and path.suffix[1:].lower() not in formats:
+            raise _fail(text, f"unknown format {path.suffix or '(no suffix)'!r} for a {what}; "
+                              f"one of {', '.join('.' + f for f in formats)}")
         if not path.exists():
             raise _fail(text, f"no such {what}")
         if not path.is_file():
@@ -223,3 +227,16 @@ def vehicle(text: str) -> str:
     if text in BUNDLED:
         return text
     return str(input_file(f"vehicle file (or a bundled name: {', '.join(BUNDLED)})")(text))
+
+
+def road_spec(text: str) -> str:
+    """``--road``: a road spec of valid syntax (:func:`offhighway.road.spec.parse_spec`); a file spec
+    names an existing regular file (its content is the reader's to check)."""
+    from .road.spec import parse_spec
+    try:
+        kind, args = parse_spec(text)
+    except InvalidValueError as exc:
+        raise _fail(text, exc.reason) from None
+    if kind == "file":
+        input_file("road file")(str(args["path"]))
+    return text

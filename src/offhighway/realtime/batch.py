@@ -28,6 +28,8 @@ from .stepper import (STATUS_DIVERGED, STATUS_OFF_ROAD, STATUS_OFF_TABLES, STATU
                       new_guard, new_work, outputs_at)
 
 _WHEELS = {"front": (0, 1), "rear": (2, 3)}
+#: Magic Formula coefficients that other packed values are computed from (not settable in a packed model)
+DERIVED_AT_PACK = ("LFZO",)
 
 
 def vary_vehicle(vehicle, changes: Mapping[str, Any]):
@@ -39,7 +41,11 @@ def vary_vehicle(vehicle, changes: Mapping[str, Any]):
 
 
 def apply_tire_changes(p: np.ndarray, changes: Mapping[str, Any]) -> None:
-    """Set Magic Formula coefficients ``tire.front.NAME`` / ``tire.rear.NAME`` in a packed model."""
+    """Set Magic Formula coefficients ``tire.front.NAME`` / ``tire.rear.NAME`` in a packed model.
+
+    Not the coefficients the packing derives others from (:data:`DERIVED_AT_PACK`: LFZO, whose
+    nominal load FNOMIN * LFZO and rolling-radius deflection are computed when the tyre is packed):
+    those are an :class:`~offhighway.errors.InvalidValueError` (change the tyre file instead)."""
     ty_n, ty_off = int(p[P_TY_N]), int(p[P_TY_OFF])
     for key, value in changes.items():
         if not key.startswith("tire."):
@@ -48,6 +54,10 @@ def apply_tire_changes(p: np.ndarray, changes: Mapping[str, Any]) -> None:
         if len(parts) != 3 or parts[1] not in _WHEELS or parts[2] not in TYRE_INDEX:
             raise InvalidValueError("<variant>", key, value,
                                     "expected tire.front.NAME or tire.rear.NAME with a Magic Formula coefficient")
+        if parts[2] in DERIVED_AT_PACK:
+            raise InvalidValueError("<variant>", key, value,
+                                    f"{parts[2]} enters values derived when the tyre is packed; "
+                                    "change it in the tyre file")
         for w in _WHEELS[parts[1]]:
             p[ty_off + w * ty_n + TYRE_INDEX[parts[2]]] = float(value)
 

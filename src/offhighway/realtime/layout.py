@@ -23,7 +23,8 @@ The parameter array ``p`` starts with fixed scalar slots (below), then holds
 variable-length blocks (K&C tables, spring/damper tables, tyre packs,
 vertical tyre curves, the road grid) whose offsets are stored in ``p`` itself.
 Inputs that change during a run (rack, drive and brake torque, post
-displacements) live in slots the stepping loop writes.
+displacements) live in slots the stepping loop writes.  The host-input mode's slots
+(``U_HOST`` ... ``U_NEXT_HOLD``) come last, so that the slots before them keep their places.
 """
 from __future__ import annotations
 
@@ -79,6 +80,11 @@ _names = [
     "M_US_DYN", None,                                              # front unsprung inertia fl, fr [kg]
     "M_US_CPL", None,                                              # its coupling with the chassis fl, fr [kg]
     "US_H", None, None, None, None, None,                          # linkage angular momentum per travel fl, fr [kg m]
+    # host-input mode (inputs from a host, e.g. an FMU's, instead of the driver and the schedule):
+    # the flag, the hold period [s] of the rack's and the road's first-order hold, the road heights
+    # under fl..rr held from (PREV) and towards (CMD), and the inputs waiting for the next step
+    "U_HOST", "U_HOLD", "U_ROAD_PREV", None, None, None, "U_ROAD_CMD", None, None, None,
+    "U_PENDING", "U_NEXT_RACK", "U_NEXT_DRIVE", "U_NEXT_BRAKE", "U_NEXT_ROAD", None, None, None, "U_NEXT_HOLD",
 ]
 SLOTS: dict[str, int] = {}
 for _i, _n in enumerate(_names):
@@ -140,6 +146,19 @@ P_KC_EXTRAP = SLOTS["KC_EXTRAP"]
 P_M_US_DYN = SLOTS["M_US_DYN"]
 P_M_US_CPL = SLOTS["M_US_CPL"]
 P_US_H = SLOTS["US_H"]
+P_U_HOST = SLOTS["U_HOST"]
+P_U_HOLD = SLOTS["U_HOLD"]
+P_U_ROAD_PREV = SLOTS["U_ROAD_PREV"]
+P_U_ROAD_CMD = SLOTS["U_ROAD_CMD"]
+P_U_PENDING = SLOTS["U_PENDING"]
+P_U_NEXT_RACK = SLOTS["U_NEXT_RACK"]
+P_U_NEXT_DRIVE = SLOTS["U_NEXT_DRIVE"]
+P_U_NEXT_BRAKE = SLOTS["U_NEXT_BRAKE"]
+P_U_NEXT_ROAD = SLOTS["U_NEXT_ROAD"]
+P_U_NEXT_HOLD = SLOTS["U_NEXT_HOLD"]
+#: the host's inputs in the order a host writes them (:func:`offhighway.realtime.stepper.put_host_inputs`):
+#: rack [m], drive torque [N m], brake torque [N m], road heights fl, fr, rl, rr [m], hold period [s]
+N_HOST_INPUTS = 8
 
 
 def n_states(p) -> int:

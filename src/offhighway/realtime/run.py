@@ -1,8 +1,9 @@
 """One real-time run object: prepare once, then step, advance, read outputs, get and set the state.
 
 :class:`RealtimeRun` is the only caller of the compiled loop (:mod:`.stepper`): single runs
-(:func:`~offhighway.realtime.simulate_rt`), batch runs, paced runs, the SciPy reference and the
-stability analyser all go through it.  Preparation, once per run object:
+(:func:`~offhighway.realtime.simulate_rt`), batch runs, paced runs, the SciPy reference, the
+stability analyser and the FMU (:mod:`offhighway.fmu`, through the host-input mode:
+``inputs="host"``, :meth:`RealtimeRun.set_host_inputs`) all go through it.  Preparation, once per run object:
 
 1. the maneuver's input schedule (:func:`offhighway.maneuvers.schedule.input_schedule`);
 2. the packed model (:func:`prepare`: the road sampled over the driven corridor, the K&C tables,
@@ -33,17 +34,23 @@ from ..tire.coefficients import INDEX as TYRE_INDEX
 from ..tire.limits import summary as limits_summary
 from ..wheel.tire_on_road import effective_radius
 from .integrators import DEFAULT_METHOD, DEFAULT_STEP, integrator
-from .layout import (N_SCALARS, P_KC_EXTRAP, P_LOAD_PT, P_STRUT_L0, P_TX, P_TY_N, P_TY_OFF, STATE_NAMES, X_ANG,
-                     X_KAP, X_OMG, X_POS, X_S, X_SD, X_STRUT, X_VEL, X_W, n_states)
+from .layout import (N_HOST_INPUTS, N_SCALARS, P_KC_EXTRAP, P_LOAD_PT, P_STRUT_L0, P_TX, P_TY_N, P_TY_OFF,
+                     P_U_BRAKE, P_U_DRIVE, P_U_HOLD, P_U_HOST, P_U_NEXT_HOLD, P_U_PENDING, P_U_RACK_CMD, STATE_NAMES,
+                     X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_STRUT, X_VEL, X_W, n_states)
 from .model import evaluate, rhs, rotation
 from .outputs import COLUMN, N_OUT, O_LIMITS, TYRE_FZ
 from .params import build
 from .prep_cache import PARAMETER_ARRAYS
 from .stepper import (STATUS_DIVERGED, STATUS_OFF_ROAD, STATUS_OFF_TABLES, STATUS_OK, STATUS_OSCILLATING, advance,
-                      integrate, new_guard, new_work, outputs_at, set_inputs, violations)
+                      advance_host, advance_n, integrate, new_guard, new_work, outputs_at, put_host_inputs,
+                      set_inputs, step_into, violations)
 
 #: default output sample period [s] (a multiple of the step; the step itself when coarser)
 OUTPUT_PERIOD = 2e-3
+#: where a run's inputs come from: the maneuver's driver and input schedule, or a host
+INPUT_MODES = ("driver", "host")
+#: largest |road height| [m] a host may put under a wheel (beyond: an error, not a road)
+MAX_HOST_ROAD = 1.0
 
 
 def prepare(vehicle, maneuver, kc=None, combined: bool = True, road_dx: float | None = None):
@@ -187,6 +194,22 @@ class StepDivergedError(SimulationError):
                          "and the mode that limits it.")
 
 
+def _host_value(name: str, value, bound: float | None = None, unit: str = "N m", low: float | None = None) -> float:
+    """A host input as a float: finite, within +-``bound`` (if given) and >= ``low`` (if given), else
+    an :class:`~offhighway.errors.InvalidValueError` naming it."""
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise InvalidValueError("<host input>", name, value, "must be a number") from None
+    if not math.isfinite(v):
+        raise InvalidValueError("<host input>", name, value, "must be finite")
+    if bound is not None and abs(v) > bound:
+        raise InvalidValueError("<host input>", name, value, f"must be within +-{bound:g} {unit}")
+    if low is not None and v < low:
+        raise InvalidValueError("<host input>", name, value, f"must be >= {low:g} {unit}")
+    return v
+
+
 def _oscillating_state(states, x_end):
     """Index of the transient-slip state whose last recorded increments alternate most."""
     hist = np.vstack([states[-40:], x_end[None, :]])[:, X_KAP:X_KAP + 8]
@@ -247,13 +270,26 @@ class RealtimeRun:
     State: :attr:`k` (steps taken), :attr:`t` [s], :attr:`x` (the 28 states, 34 with
     hydro-pneumatic struts: :attr:`state_names`), :attr:`p` (the parameter array with the
     inputs of the last step); :meth:`reset` goes back to the prepared initial state.
+
+    ``inputs="host"``: the **host-input mode** (an FMU, a test bench): the maneuver still gives
+    the road grid, the start and the initial speed, but its driver and input schedule (speed
+    targets, open-loop steering, posts, external load) are not used.  Instead the host calls
+    :meth:`set_host_inputs` (rack, drive and brake torque, road heights under the wheels) and then
+    steps (:meth:`advance`, :meth:`step`, :meth:`step_n`) through the same compiled step with the
+    same guards.  The host's values are taken at the next step as the driver's samples are: the
+    torques held, the rack and the road heights reached by a first-order hold over ``hold``
+    seconds.  Fed the driver's own commands (:meth:`driver_inputs`) at its samples, a host run
+    reproduces the driven run bit for bit.
     """
 
     def __init__(self, vehicle, maneuver, *, method: str = DEFAULT_METHOD, step: float = DEFAULT_STEP,
                  duration: float | None = None, output_period: float | None = None, kc=None,
                  combined: bool = True, road_dx: float | None = None, setup=None, kc_extrapolation: bool = False,
-                 limit_inputs: bool | None = None):
+                 limit_inputs: bool | None = None, inputs: str = "driver"):
         t0 = time.perf_counter()
+        if inputs not in INPUT_MODES:
+            raise InvalidValueError("<argument>", "inputs", inputs, f"one of {', '.join(INPUT_MODES)}")
+        self.inputs = inputs
         self.vehicle, self.maneuver = vehicle, maneuver
         self.integrator = integrator(method)
         self.method = method
@@ -286,6 +322,12 @@ class RealtimeRun:
         load = getattr(maneuver, "load", None)
         if load is not None:          # the load's point from the chassis CoG (body axes)
             self._scalars0[P_LOAD_PT:P_LOAD_PT + 3] = np.asarray(load.point, dtype=float) - self.setup.chassis_cog
+        self._u = np.zeros(N_HOST_INPUTS)
+        if inputs == "host":
+            # the host mode's flag, and zero inputs waiting for step 0 (held over a driver period)
+            self._scalars0[P_U_HOST] = 1.0
+            self._scalars0[P_U_HOLD] = self._scalars0[P_U_NEXT_HOLD] = self.schedule.ctrl_period
+            self._scalars0[P_U_PENDING] = 1.0
         self.reset()
 
     # ------------------------------------------------------------------ state
@@ -309,6 +351,18 @@ class RealtimeRun:
         """Steps of the whole run."""
         return self.schedule.n_steps
 
+    @property
+    def rack_per_rad(self) -> float:
+        """The K&C steering gain [m/rad]: rack travel per radian of mean road-wheel steer angle (left
+        +) at zero travel, the driver's (:func:`offhighway.maneuvers.setup.rack_per_rad`)."""
+        from ..maneuvers.driver import P_RACKGAIN
+        return float(self.driver.p[P_RACKGAIN])
+
+    @property
+    def rack_stroke(self) -> float:
+        """The rack's travel each way [m] (``vehicle.steering.stroke``)."""
+        return float(self.vehicle.steering.stroke)
+
     def get_state(self) -> np.ndarray:
         """A copy of the current state (:attr:`n_states` floats, SI)."""
         return self.x.copy()
@@ -321,6 +375,78 @@ class RealtimeRun:
             raise InvalidValueError("<argument>", "state", x.shape if x.shape != (n,) else "non-finite",
                                     f"need {n} finite values in the order of state_names")
         self.x[:] = x
+
+    # ------------------------------------------------------------------ host inputs
+    def set_host_inputs(self, rack: float = 0.0, drive: float = 0.0, brake: float = 0.0, road=None, *,
+                        hold: float | None = None) -> None:
+        """The host's inputs for the next steps (host-input mode only), taken at the next step.
+
+        ``rack`` [m]: rack travel, left + (steers left; ``vehicle.steering.axis``), within
+        +-:attr:`rack_stroke`: where the rack is ``hold`` seconds after the next step starts,
+        reached linearly (a first-order hold, as the driver's rack; at step 0 the rack starts
+        there).  A road-wheel angle [rad] converts through :attr:`rack_per_rad`.
+        ``drive`` [N m]: drive torque of all wheels together, split by the vehicle's
+        ``drive`` section (positive drives forward, negative brakes through the driveline),
+        ``brake`` [N m] >= 0: brake torque of all wheels together (it opposes each wheel's spin,
+        :mod:`offhighway.wheel.torques`); both held until the next call.  ``road``: the road
+        heights [m] (up +) under fl, fr, rl, rr added to the prepared road grid's (the comfort
+        bench's post mechanism; None: zeros), within +-:data:`MAX_HOST_ROAD`, reached by the same
+        first-order hold (at step 0 they start there).  ``hold`` [s]: the hold period, at least
+        one step (default: the driver period,
+        :attr:`InputSchedule.ctrl_period <offhighway.maneuvers.schedule.InputSchedule>`).
+
+        Raises :class:`~offhighway.errors.InvalidValueError` naming the input for a non-finite
+        value, a rack beyond the stroke, a negative brake torque or a road beyond the bound."""
+        u = self.host_vector(rack, drive, brake, road, hold=hold)
+        put_host_inputs(self.p, u)
+
+    def host_vector(self, rack: float = 0.0, drive: float = 0.0, brake: float = 0.0, road=None, *,
+                    hold: float | None = None) -> np.ndarray:
+        """The checked inputs of :meth:`set_host_inputs` as the vector the compiled step takes
+        (:data:`~.layout.N_HOST_INPUTS` floats: rack, drive, brake, road fl..rr, hold; the run's
+        own buffer, overwritten by the next call)."""
+        if self.inputs != "host":
+            raise InvalidValueError("<argument>", "inputs", self.inputs,
+                                    "host inputs need a run made with inputs='host'")
+        u = self._u
+        u[0] = _host_value("rack", rack, self.rack_stroke, "m")
+        u[1] = _host_value("drive", drive)
+        u[2] = _host_value("brake", brake, low=0.0)
+        if road is None:
+            u[3:7] = 0.0
+        else:
+            z = np.asarray(road, dtype=float)
+            if z.shape != (4,):
+                raise InvalidValueError("<host input>", "road", road, "four heights [m] under fl, fr, rl, rr")
+            for i, w in enumerate(_WHEEL_TAGS):
+                u[3 + i] = _host_value(f"road.{w}", z[i], MAX_HOST_ROAD, "m")
+        u[7] = self.schedule.ctrl_period if hold is None else \
+            _host_value("hold", hold, low=self.step_size * (1 - 1e-9), unit="s")
+        return u
+
+    def host_step(self, u, n: int) -> np.ndarray:
+        """The host vector ``u`` (from :meth:`host_vector`, or built and checked by the caller the
+        same way), ``n`` steps recording nothing, and the outputs at the state reached with the
+        inputs held, in one compiled call: the lean path of a host's communication step.  Returns
+        those outputs (the run's own row: the next call or step overwrites it; equal to
+        :meth:`outputs` while the host sets no new inputs, but for the struts' levelling, which is
+        sampled at the next step).  Raises as :meth:`advance`."""
+        s, d = self.schedule, self.driver
+        status, k = advance_host(u, self.k, n, self.x, self._xn, self.p, self.step_size, self._tab, s.ctrl_every,
+                                 d.p, self._drv_state, d._px, d._py, d._ps, s.v_target, s.rack_open, s.posts,
+                                 s.posts_dt, self._kb, self._ws, self._row, self._aux, self._osc_last,
+                                 self._osc_count)
+        if status != STATUS_OK:
+            self.k = k + 1
+            self._raise(status, k, np.empty((0, self.n_states)))
+        self.k = k
+        return self._row
+
+    def driver_inputs(self) -> tuple[float, float, float]:
+        """The inputs the driver has set at its last sample: ``(rack command [m], drive torque
+        [N m], brake torque [N m])`` -- what a host gives :meth:`set_host_inputs` (with
+        ``hold`` the driver period) at that step to reproduce this run."""
+        return float(self.p[P_U_RACK_CMD]), float(self.p[P_U_DRIVE]), float(self.p[P_U_BRAKE])
 
     # ------------------------------------------------------------------ stepping
     def advance(self, n: int, *, every: int | None = None):
@@ -366,15 +492,44 @@ class RealtimeRun:
             self._raise(status, self.k - 1, np.empty((0, self.n_states)))
         return self._row.copy()
 
+    def step_n(self, n: int) -> None:
+        """Take ``n`` steps recording nothing: the lean path of a host's communication step (one
+        compiled call).  Raises as :meth:`advance`; :meth:`outputs` gives the outputs after."""
+        s, d = self.schedule, self.driver
+        status, k = advance_n(self.k, n, self.x, self._xn, self.p, self.step_size, self._tab, s.ctrl_every, d.p,
+                              self._drv_state, d._px, d._py, d._ps, s.v_target, s.rack_open, s.posts, s.posts_dt,
+                              self._kb, self._ws, self._row, self._aux, self._osc_last, self._osc_count)
+        if status != STATUS_OK:
+            self.k = k + 1
+            self._raise(status, k, np.empty((0, self.n_states)))
+        self.k = k
+
+    def step_into(self, outs, i: int) -> None:
+        """One step, its outputs at the step's start written to ``outs[i]`` (``outs``: a C-ordered
+        float array of rows of :data:`~.outputs.N_OUT`): the lean path of a paced run, one compiled
+        call and nothing allocated."""
+        s, d = self.schedule, self.driver
+        status = step_into(self.k, self.x, self._xn, self.p, self.step_size, self._tab, s.ctrl_every, d.p,
+                           self._drv_state, d._px, d._py, d._ps, s.v_target, s.rack_open, s.posts, s.posts_dt,
+                           self._kb, self._ws, self._aux, self._osc_last, self._osc_count, outs, i)
+        self.k += 1
+        if status != STATUS_OK:
+            self._raise(status, self.k - 1, np.empty((0, self.n_states)))
+
     def outputs(self) -> np.ndarray:
         """The output channels at the current state (the driver sampled here, as the next step
-        would; it does not move the run on)."""
+        would; in the host-input mode the host's waiting inputs taken here; it does not move the
+        run on)."""
+        return self.outputs_row().copy()
+
+    def outputs_row(self) -> np.ndarray:
+        """:meth:`outputs` into the run's own row (no copy: the next call or step overwrites it)."""
         s, d = self.schedule, self.driver
         inputs = self.p[:N_SCALARS].copy()      # the inputs live in the scalar slots: restore them after
         outputs_at(self.k, self.x, self.p, self.step_size, s.ctrl_every, d.p, self._drv_state.copy(), d._px, d._py,
                    d._ps, s.v_target, s.rack_open, s.posts, s.posts_dt, self._kb, self._ws, self._row, self._aux)
         self.p[:N_SCALARS] = inputs
-        return self._row.copy()
+        return self._row
 
     def rhs(self, t: float, x) -> np.ndarray:
         """The state derivative at ``(t, x)`` with the inputs now in :attr:`p`."""
@@ -404,9 +559,15 @@ class RealtimeRun:
 
     # ------------------------------------------------------------------ whole runs
     def warm_up(self) -> None:
-        """Compile (or load from numba's cache) outside any timed part: one step and the outputs,
-        then reset."""
-        self.advance(1)
+        """Compile (or load from numba's cache) outside any timed part: every way of stepping
+        (advance, step, the lean paths) and the outputs, then reset."""
+        ways = [lambda: self.advance(1), self.step, lambda: self.step_n(1),
+                lambda: self.step_into(np.zeros((1, len(self._row))), 0)]
+        if self.inputs == "host":
+            ways.append(lambda: self.host_step(self.host_vector(), 1))
+        for way in ways:
+            way()                      # each from the initial state: step 0 only, as before
+            self.reset()
         self.outputs()
         self.reset()
 

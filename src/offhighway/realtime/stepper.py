@@ -3,7 +3,11 @@
 The methods are data (:mod:`.integrators`): an explicit Runge-Kutta method arrives as its packed
 Butcher tableau and :func:`step_once` evaluates its stages from it; the semi-implicit method has
 its own update (:func:`_semi_implicit`).  The inputs follow the shared input schedule
-(:mod:`offhighway.maneuvers.schedule`).
+(:mod:`offhighway.maneuvers.schedule`), or in the host-input mode (``p[P_U_HOST]`` set) a host's
+values taken as the driver's samples are (:func:`latch_host_inputs`, :func:`host_inputs_at`).
+The lean paths -- :func:`advance_n` and :func:`advance_host` (many steps, nothing recorded) and
+:func:`step_into` (one step, its outputs into a row of the caller's array) -- keep a paced loop or
+an FMU's communication step to one compiled call.
 
 Each step (:func:`advance`) returns a status: 0 finished; 1 a wheel left the road grid; 2 the
 state diverged (non-finite, or beyond :data:`BOUNDS`); 3 a tyre's transient slip oscillates at
@@ -26,9 +30,10 @@ from ..suspension.hydropneumatic import levelling_step
 from .integrators import (KIND_EXPLICIT, MAX_STAGES, TAB_A_INV_DEN, TAB_A_NUM, TAB_B_INV_DEN, TAB_B_NUM, TAB_C,
                           TAB_KIND, TAB_STAGES)
 from .layout import (N_STATES, P_FRONT_AXLE, P_KC_DT, P_KC_EXTRAP, P_KC_NT, P_KC_T0, P_LV_MEM, P_LV_OFF, P_Q_LEVEL,
-                     P_REF, P_STRUT_ON, P_U_BRAKE, P_U_DRIVE, P_U_LOAD, P_U_POST, P_U_POSTV, P_U_RACK, P_U_RACK_CMD,
-                     P_U_RACK_PREV, P_U_RACK_RATE, P_U_RACK_T0, X_ALP, X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_STRUT,
-                     X_VEL, X_W)
+                     P_REF, P_STRUT_ON, P_U_BRAKE, P_U_DRIVE, P_U_HOLD, P_U_HOST, P_U_LOAD, P_U_NEXT_BRAKE,
+                     P_U_NEXT_DRIVE, P_U_NEXT_HOLD, P_U_NEXT_RACK, P_U_NEXT_ROAD, P_U_PENDING, P_U_POST, P_U_POSTV,
+                     P_U_RACK, P_U_RACK_CMD, P_U_RACK_PREV, P_U_RACK_RATE, P_U_RACK_T0, P_U_ROAD_CMD, P_U_ROAD_PREV,
+                     X_ALP, X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_STRUT, X_VEL, X_W)
 from .model import N_WS, evaluate_into, position_rates, rotation, strut_compressions
 
 STATUS_OK, STATUS_OFF_ROAD, STATUS_DIVERGED, STATUS_OSCILLATING, STATUS_OFF_TABLES = 0, 1, 2, 3, 4
@@ -178,11 +183,66 @@ def inputs_at(t, p, ctrl_period, posts, posts_dt):
     """Set the time-continuous inputs at time ``t`` [s] in ``p``: the rack [m] and its rate [m/s]
     by the schedule's first-order hold from the last driver sample (at ``P_U_RACK_T0``) over one
     driver period ``ctrl_period`` [s], the post displacements [m] and velocities [m/s] and the
-    external chassis load [N]."""
+    external chassis load [N].  In the host-input mode (``p[P_U_HOST]`` set) the host's holds
+    instead (:func:`host_inputs_at`)."""
+    if p[P_U_HOST] != 0.0:
+        host_inputs_at(t, p)
+        return
     r, rate = rack_hold(t, p[P_U_RACK_T0], p[P_U_RACK_PREV], p[P_U_RACK_CMD], ctrl_period)
     p[P_U_RACK_RATE] = rate
     p[P_U_RACK] = r
     posts_into(t, posts, posts_dt, p, P_U_POST, P_U_POSTV, P_U_LOAD)
+
+
+@njit(cache=True)
+def host_inputs_at(t, p):
+    """The host-input mode's time-continuous inputs at time ``t`` [s] into ``p``: the rack [m] and
+    the road heights under fl, fr, rl, rr [m] (as post displacements, up +) with their rates, each
+    by a first-order hold from its value at the host's last sample (``P_U_RACK_T0``) to the host's
+    value over the hold period ``P_U_HOLD`` [s] -- the hold the driver's rack follows."""
+    hold = p[P_U_HOLD]
+    if hold <= 0.0:              # no host sample yet: the inputs stay where they are
+        return
+    t0 = p[P_U_RACK_T0]
+    r, rate = rack_hold(t, t0, p[P_U_RACK_PREV], p[P_U_RACK_CMD], hold)
+    p[P_U_RACK_RATE] = rate
+    p[P_U_RACK] = r
+    for w in range(4):
+        z, v = rack_hold(t, t0, p[P_U_ROAD_PREV + w], p[P_U_ROAD_CMD + w], hold)
+        p[P_U_POST + w] = z
+        p[P_U_POSTV + w] = v
+
+
+@njit(cache=True)
+def latch_host_inputs(k, t, p):
+    """Take the host's waiting inputs (``P_U_NEXT_*``, written by :func:`put_host_inputs`) at step
+    ``k``, time ``t`` [s], as the driver's sample takes its commands: the rack and the road heights
+    start a first-order hold from where they are now to the host's values over the host's hold
+    period (at ``k = 0`` they start at the host's values); the drive and brake torques [N m] are
+    held from here (zero-order hold)."""
+    if k == 0:
+        p[P_U_RACK] = p[P_U_NEXT_RACK]
+        for w in range(4):
+            p[P_U_POST + w] = p[P_U_NEXT_ROAD + w]
+    p[P_U_RACK_PREV] = p[P_U_RACK]
+    p[P_U_RACK_CMD] = p[P_U_NEXT_RACK]
+    p[P_U_RACK_T0] = t
+    p[P_U_HOLD] = p[P_U_NEXT_HOLD]
+    p[P_U_DRIVE] = p[P_U_NEXT_DRIVE]
+    p[P_U_BRAKE] = p[P_U_NEXT_BRAKE]
+    for w in range(4):
+        p[P_U_ROAD_PREV + w] = p[P_U_POST + w]
+        p[P_U_ROAD_CMD + w] = p[P_U_NEXT_ROAD + w]
+    p[P_U_PENDING] = 0.0
+
+
+@njit(cache=True)
+def put_host_inputs(p, u):
+    """Write the host's inputs ``u`` (:data:`~.layout.N_HOST_INPUTS` values in that order) into
+    ``p``'s waiting slots; the next step takes them (:func:`latch_host_inputs`)."""
+    for i in range(u.shape[0]):
+        p[P_U_NEXT_RACK + i] = u[i]
+    p[P_U_PENDING] = 1.0
 
 
 @njit(cache=True)
@@ -204,11 +264,15 @@ def set_inputs(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_
     """The inputs at the start of step ``k``: the driver (sampled every ``ctrl_every`` steps, its
     drive and brake torques held between samples, its rack command reached by a first-order hold
     over one driver period), the struts' levelling (sampled with the driver: its flow held until
-    the next sample; its memory in ``p``) and the posts."""
+    the next sample; its memory in ``p``) and the posts.  In the host-input mode the host's waiting
+    inputs, if any, take the driver's place (:func:`latch_host_inputs`) and the schedule is unused."""
     t = k * h
     ctrl_period = ctrl_every * h
     inputs_at(t, p, ctrl_period, posts, posts_dt)        # the rack reached at t by the previous hold
-    if k % ctrl_every == 0:
+    if p[P_U_HOST] != 0.0:                               # host-input mode: the host's sample, no driver
+        if p[P_U_PENDING] != 0.0:
+            latch_host_inputs(k, t, p)
+    elif k % ctrl_every == 0:
         j = k // ctrl_every
         if j >= v_target.shape[0]:
             j = v_target.shape[0] - 1
@@ -222,13 +286,13 @@ def set_inputs(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_
         p[P_U_RACK_T0] = t
         p[P_U_DRIVE] = dr
         p[P_U_BRAKE] = br
-        if p[P_STRUT_ON] != 0.0:
-            comp = np.empty(2)
-            strut_compressions(x, p, comp)
-            lo = int(p[P_LV_OFF])
-            for side in range(2):
-                m0 = P_LV_MEM + 2 * side
-                p[P_Q_LEVEL + side] = levelling_step(p[lo:lo + 6], p[m0:m0 + 2], comp[side], ctrl_period)
+    if k % ctrl_every == 0 and p[P_STRUT_ON] != 0.0:   # the levelling: sampled with the driver, in both modes
+        comp = np.empty(2)
+        strut_compressions(x, p, comp)
+        lo = int(p[P_LV_OFF])
+        for side in range(2):
+            m0 = P_LV_MEM + 2 * side
+            p[P_Q_LEVEL + side] = levelling_step(p[lo:lo + 6], p[m0:m0 + 2], comp[side], ctrl_period)
 
 
 #: guard buffers of a run (:func:`new_guard`): the last change of each transient slip, and how
@@ -310,3 +374,56 @@ def outputs_at(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_
     the step would); returns the evaluation's status."""
     set_inputs(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts, posts_dt)
     return evaluate_into(k * h, x, p, row, True, aux, kb[0], ws)
+
+
+@njit(cache=True)
+def advance_n(k0, n, x, xn, p, h, tab, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open,
+              posts, posts_dt, kb, ws, row, aux, osc_last, osc_count):
+    """Steps ``k0`` .. ``k0 + n - 1`` from ``x`` (the state reached is written back to ``x``; ``xn``
+    is the second state buffer), recording nothing: the lean path of a host's communication step.
+    Returns ``(status, k)`` as :func:`integrate` (with a nonzero status ``x`` is the offending
+    state after step ``k``)."""
+    xa = x
+    xb = xn
+    for k in range(k0, k0 + n):
+        st = advance(k, xa, xb, p, h, tab, ctrl_every, False, row, aux, drv_p, drv_st, path_x, path_y, path_s,
+                     v_target, rack_open, posts, posts_dt, kb, ws, osc_last, osc_count)
+        if st != STATUS_OK:
+            if (k - k0) % 2 == 1:          # the offending state is in x's buffer: nothing to copy
+                return st, k
+            x[:] = xb
+            return st, k
+        xa, xb = xb, xa
+    if n % 2 == 1:
+        x[:] = xa
+    return STATUS_OK, k0 + n
+
+
+@njit(cache=True)
+def step_into(k, x, xn, p, h, tab, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts,
+              posts_dt, kb, ws, aux, osc_last, osc_count, outs, i):
+    """Step ``k`` -> ``k + 1`` with its outputs at step ``k`` written to ``outs[i]`` and the new state
+    back in ``x`` (``xn``: scratch): the lean path of a paced run, one compiled call per step.
+    Returns the status (with a nonzero status ``x`` is the offending state)."""
+    st = advance(k, x, xn, p, h, tab, ctrl_every, True, outs[i], aux, drv_p, drv_st, path_x, path_y, path_s,
+                 v_target, rack_open, posts, posts_dt, kb, ws, osc_last, osc_count)
+    x[:] = xn
+    return st
+
+
+@njit(cache=True)
+def advance_host(u, k0, n, x, xn, p, h, tab, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target,
+                 rack_open, posts, posts_dt, kb, ws, row, aux, osc_last, osc_count):
+    """The host's inputs ``u`` (:func:`put_host_inputs`, checked by the caller), :func:`advance_n`,
+    then the outputs at the state reached into ``row`` (the inputs held there: what the next
+    step's first evaluation sees unless the host sets new ones) -- a host's whole communication
+    step in one compiled call.  The last evaluation changes nothing the next step uses (it
+    recomputes the time-continuous inputs at that instant first).  Returns ``(status, k)``."""
+    put_host_inputs(p, u)
+    st, k = advance_n(k0, n, x, xn, p, h, tab, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target,
+                      rack_open, posts, posts_dt, kb, ws, row, aux, osc_last, osc_count)
+    if st == STATUS_OK:
+        t = k * h
+        inputs_at(t, p, ctrl_every * h, posts, posts_dt)
+        evaluate_into(t, x, p, row, True, aux, kb[0], ws)
+    return st, k

@@ -1,0 +1,145 @@
+"""The FMU's parameters: which values of the vehicle file a host may set at instantiation, and
+how a set of values becomes dotted-key changes on the vehicle data.
+
+A parameter is one numeric key of the vehicle file's mass, spring, damper and strut tables
+(``masses.m_sp``, ``front_suspension.spring.rate`` ...: :mod:`offhighway.vehicle.changes`), one
+Magic Formula scaling factor of a tyre (``tire.front.LMUY``: applied to the packed model,
+:func:`offhighway.realtime.batch.apply_tire_changes`), or a run setting (``initial_speed``,
+``steering_ratio``).  Values are SI, whatever units the vehicle file is written in: a change is
+passed to the vehicle data with its SI unit (``"118600.0 N/m"``), so the file's ``[units]`` cannot
+reinterpret it.  The bounds are the vehicle schema's (the FMI ``min``/``max``).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+from ..errors import InvalidValueError
+
+#: the vehicle-file tables whose numeric keys are parameters
+TABLES = ("masses", "front_suspension.spring", "front_suspension.damper", "front_suspension.strut")
+#: the tyre scaling factors that are parameters, per axle (dimensionless, 1 = the file's tyre).
+#: Not LFZO: the packed tyre holds the nominal load FNOMIN * LFZO and the rolling radius's
+#: deflection from it, both derived when the tyre is packed, so a changed LFZO slot alone would
+#: leave the load dependence as it was and scale only the terms that read LFZO itself
+TYRE_SCALINGS = ("LMUX", "LMUY", "LKX", "LKY")
+#: bounds of a tyre scaling factor [-]
+SCALING_BOUNDS = (0.0, 100.0)
+#: largest initial speed [m/s] (the command line's tractors do 40 km/h; headroom)
+MAX_INITIAL_SPEED = 40.0
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """One FMU parameter: ``name`` (the FMI variable name), ``default`` (SI), bounds ``low``/``high``
+    (SI; None: none), ``unit``, ``doc``, ``kind``: ``"vehicle"`` (a vehicle-file key), ``"tyre"``
+    (a Magic Formula coefficient of the packed model) or ``"run"``."""
+
+    name: str
+    default: float
+    low: float | None
+    high: float | None
+    unit: str
+    doc: str
+    kind: str
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+    def check(self, value: float) -> float:
+        """``value`` as a float if finite and within the bounds, else an
+        :class:`~offhighway.errors.InvalidValueError` naming the parameter."""
+        v = float(value)
+        if not math.isfinite(v):
+            raise InvalidValueError("<FMU parameter>", self.name, value, "must be finite")
+        if (self.low is not None and v < self.low) or (self.high is not None and v > self.high):
+            lo = "-inf" if self.low is None else f"{self.low:g}"
+            hi = "inf" if self.high is None else f"{self.high:g}"
+            raise InvalidValueError("<FMU parameter>", self.name, value, f"must be within [{lo}, {hi}] {self.unit}")
+        return v
+
+
+def _schema_field(dotted: str):
+    """The schema's :class:`~offhighway.vehicle.schema.Field` of a dotted vehicle-file key (None
+    when the key is not a field of the schema)."""
+    from ..vehicle.schema import SCHEMA, Field
+    node = SCHEMA
+    for part in dotted.split("."):
+        if not isinstance(node, dict) or part not in node:
+            return None
+        node = node[part]
+    return node if isinstance(node, Field) else None
+
+
+def _table(data: dict, dotted: str):
+    node = data
+    for part in dotted.split("."):
+        node = node.get(part) if isinstance(node, dict) else None
+    return node if isinstance(node, dict) else None
+
+
+def catalogue(vehicle) -> list[Parameter]:
+    """Every parameter of an FMU of ``vehicle``, defaults from its data (SI)."""
+    from ..vehicle.loader import _Reader          # the loader's own unit conversion of a key
+    from ..vehicle.schema import si_unit
+    raw = vehicle.raw
+    from pathlib import Path
+    reader = _Reader(vehicle.source, Path(vehicle.source).parent, raw.get("units", {}))
+    out: list[Parameter] = []
+    for table in TABLES:
+        node = _table(raw, table)
+        if node is None:
+            continue
+        for key, value in node.items():
+            dotted = f"{table}.{key}"
+            if isinstance(value, bool):
+                continue
+            field = _schema_field(dotted)
+            if field is None:
+                # the strut's table is not in the vehicle schema: it is SI by definition and its
+                # reader checks it (docs/hydropneumatic.md) -- numbers only, no bounds here
+                if table.endswith("strut") and isinstance(value, (int, float)):
+                    out.append(Parameter(dotted, float(value), None, None, "SI",
+                                         f"hydro-pneumatic strut: {key} (docs/hydropneumatic.md)", "vehicle"))
+                continue
+            if field.kind != "number" or not isinstance(value, (int, float, str)):
+                continue
+            si = reader.scalar(dotted, value, field)
+            out.append(Parameter(dotted, float(si), field.low, field.high, si_unit(field.unit) if field.unit else "-",
+                                 field.doc or dotted, "vehicle"))
+    from ..tire.coefficients import INDEX
+    from ..wheel.tire_on_road import pack_tire
+    for axle in ("front", "rear"):
+        pack = pack_tire(vehicle.tire(axle), "left")[0]
+        for name in TYRE_SCALINGS:
+            out.append(Parameter(f"tire.{axle}.{name}", float(pack[INDEX[name]]), *SCALING_BOUNDS, "-",
+                                 f"Magic Formula scaling factor {name} of the {axle} tyres", "tyre"))
+    return out
+
+
+def run_parameters(initial_speed: float) -> list[Parameter]:
+    """The run settings: the initial speed and the steering ratio of the angle input."""
+    return [Parameter("initial_speed", float(initial_speed), 0.0, MAX_INITIAL_SPEED, "m/s",
+                      "forward speed at t = 0 (chassis moving, wheels rolling)", "run"),
+            Parameter("steering_ratio", 1.0, 0.01, 100.0, "-",
+                      "steering_angle input per mean road-wheel steer angle (1: the input is the road-wheel angle)",
+                      "run")]
+
+
+def changes(parameters, values) -> tuple[dict, dict]:
+    """``(vehicle-file changes, tyre changes)`` for the ``values`` (name -> SI value) that differ
+    from their parameters' defaults, each checked (a bad value: an
+    :class:`~offhighway.errors.InvalidValueError` naming it).  Vehicle-file changes carry their SI
+    unit."""
+    from ..vehicle.schema import si_unit
+    vehicle_changes, tyre_changes = {}, {}
+    for par in parameters:
+        v = par.check(values.get(par.name, par.default))
+        if v == par.default or par.kind == "run":
+            continue
+        if par.kind == "tyre":
+            tyre_changes[par.name] = v
+        else:
+            field = _schema_field(par.name)
+            vehicle_changes[par.name] = f"{v!r} {si_unit(field.unit)}" if field is not None and field.unit else v
+    return vehicle_changes, tyre_changes

@@ -1,0 +1,295 @@
+"""The FMU's run-time side: a pythonfmu ``Fmi2Slave`` around a host-input
+:class:`~offhighway.realtime.run.RealtimeRun`.
+
+Variables, in value-reference order: the inputs (:func:`~.contents.input_specs`), the parameters
+(:mod:`.parameters`: fixed, set before initialization) and the outputs (the chosen standard
+channels).  The run is prepared at ``exit_initialization_mode`` from the embedded vehicle with the
+parameters' changes.  ``do_step(t, dt)`` takes the inputs as set (each checked against its
+bounds when set; the rack from ``rack`` and ``steering_angle`` within the stroke) and advances the
+run ``dt / h`` model steps and evaluates the outputs at the new time, in one compiled call
+(:meth:`~offhighway.realtime.run.RealtimeRun.host_step`); a ``dt`` that is not a whole number of
+model steps, an input out of bounds or a run that fails (divergence, a wheel off the road grid)
+logs an error and returns False (pythonfmu: ``fmi2Discard``) without stepping.  Inputs set after
+a step make the next read evaluate the outputs again with them (their direct feedthrough).
+``get_real`` answers from one preallocated value vector through a cached index array (no
+per-variable attribute lookup).
+"""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Real
+from pythonfmu.default_experiment import DefaultExperiment
+from pythonfmu.enums import Fmi2Initial, Fmi2Status
+
+from ..realtime.layout import N_HOST_INPUTS, N_SCALARS
+from ..realtime.stepper import put_host_inputs
+from .contents import CONFIG_FORMAT, CONFIG_NAME, DATA_DIR, InputSpec, MODEL_NAME, VEHICLE_NAME
+from .parameters import Parameter
+
+
+class _Real(Real):
+    """A pythonfmu Real with ``min``/``max`` in the model description."""
+
+    def __init__(self, name: str, start: float, low: float | None = None, high: float | None = None, **kw):
+        super().__init__(name, start=start, **kw)
+        self._bounds = (low, high)
+
+    def to_xml(self):
+        node = super().to_xml()
+        real = node.find("Real")
+        for attr, value in zip(("min", "max"), self._bounds):
+            if value is not None:
+                real.set(attr, f"{value:.16g}")
+        return node
+
+
+def read_config(resources) -> dict:
+    """The embedded config of the FMU whose resources folder is ``resources``; a file that is not
+    JSON, not an object or of another config format: a
+    :class:`~offhighway.errors.FileFormatError` naming it."""
+    from ..errors import FileFormatError
+    path = Path(resources) / DATA_DIR / CONFIG_NAME
+    try:
+        config = json.loads(path.read_text(encoding="utf-8"))
+    except json.JSONDecodeError as exc:
+        raise FileFormatError(path, f"line {exc.lineno}", exc.doc[max(0, exc.pos - 20):exc.pos + 20],
+                              f"not JSON ({exc.msg})") from None
+    if not isinstance(config, dict):
+        raise FileFormatError(path, "<config>", type(config).__name__, "expected a JSON object")
+    if config.get("format") != CONFIG_FORMAT:
+        raise FileFormatError(path, "format", config.get("format"),
+                              f"this offhighway reads FMU config format {CONFIG_FORMAT} (re-export the FMU)")
+    return config
+
+
+def hold_namespace(namespace: dict) -> None:
+    """Take one reference to the entry script's module namespace for pythonfmu 0.7's wrapper.
+
+    At each instantiation the wrapper re-executes the entry script in its module's namespace and
+    then releases a reference to that namespace that it never took (``PyModule_GetDict`` returns a
+    borrowed reference, which the wrapper decrements as if it owned it).  Unheld, the namespace is
+    freed: a second instance in the same process finds no slave class, and the interpreter
+    crashes at exit.  The script calls this in its body, i.e. at its import and at each of those
+    executions: one reference taken per release, plus the import's, which keeps the namespace for
+    the process's life."""
+    import ctypes
+    ctypes.pythonapi.Py_IncRef(ctypes.py_object(namespace))
+
+
+class OffhighwaySlave(Fmi2Slave):
+    """The offhighway real-time model as an FMI 2.0 co-simulation slave (see the module doc)."""
+
+    author = "offhighway"
+    description = "offhighway real-time vehicle model (host-driven: rack or steering angle, torques, road heights)"
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.modelName = MODEL_NAME
+        cfg = read_config(self.resources)
+        self.config = cfg
+        self.inputs = [InputSpec(**d) for d in cfg["inputs"]]
+        self.parameters = [Parameter(**d) for d in cfg["parameters"]]
+        self.output_names = list(cfg["outputs"])
+        self.step_size = float(cfg["step"])
+        self.default_experiment = DefaultExperiment(0.0, float(cfg["duration"]), self.step_size)
+        n_in, n_par = len(self.inputs), len(self.parameters)
+        self._n_in, self._n_par = n_in, n_par
+        self._out0 = n_in + n_par
+        self._v = np.zeros(n_in + n_par + len(self.output_names))
+        for i, spec in enumerate(self.inputs):
+            self._v[i] = spec.start
+            self.register_variable(_Real(spec.name, spec.start, spec.low, spec.high, causality=Fmi2Causality.input,
+                                         variability=Fmi2Variability.continuous,
+                                         description=f"[{spec.unit}] {spec.doc}"), nested=False)
+        for j, par in enumerate(self.parameters):
+            self._v[n_in + j] = par.default
+            self.register_variable(_Real(par.name, par.default, par.low, par.high,
+                                         causality=Fmi2Causality.parameter, variability=Fmi2Variability.fixed,
+                                         initial=Fmi2Initial.exact, description=f"[{par.unit}] {par.doc}"),
+                                   nested=False)
+        units = cfg["units"]
+        for name in self.output_names:
+            # initial="exact": pythonfmu lists every output in ModelStructure/Outputs only, and an
+            # output with initial "exact" needs no InitialUnknowns entry (fmpy validates this)
+            self.register_variable(_Real(name, 0.0, causality=Fmi2Causality.output,
+                                         variability=Fmi2Variability.continuous, initial=Fmi2Initial.exact,
+                                         description=f"[{units[name]}] standard channel {name}"), nested=False)
+        self._lo = [-math.inf if s.low is None else float(s.low) for s in self.inputs]
+        self._hi = [math.inf if s.high is None else float(s.high) for s in self.inputs]
+        self._u = [float(s.start) for s in self.inputs]      # the inputs as set (Python floats: cheap)
+        self._bad: set[int] = set()                            # inputs now outside their bounds
+        self._par_index = {p.name: n_in + j for j, p in enumerate(self.parameters)}
+        self._run = None
+        self._initialized = False
+        self._dirty = True
+        self._t0 = 0.0
+        self._steps = {}                 # communication step [s] -> model steps
+        self._w = None                   # the run's host vector
+        self._last_vrs, self._last_idx = None, None
+        self.last_error: str | None = None
+
+    # ------------------------------------------------------------------ errors
+    def _error(self, msg: str) -> None:
+        self.last_error = msg
+        self.log(msg, Fmi2Status.error)
+
+    # ------------------------------------------------------------------ life cycle
+    def setup_experiment(self, start_time: float, stop_time=None, tolerance=None):
+        self._t0 = float(start_time)
+
+    def exit_initialization_mode(self):
+        """Prepare the run: the embedded vehicle with the parameters' changes, the road, the static
+        state at the initial speed; compiles (or loads numba's cache) here, not in a step."""
+        try:
+            self._run = self._prepare()
+        except Exception as exc:              # noqa: BLE001 -- any failure is the host's error status
+            self._error(f"{MODEL_NAME}: cannot initialize: {exc}")
+            raise
+        self._w = np.zeros(N_HOST_INPUTS)
+        self._initialized = True
+        self._dirty = True
+
+    def _prepare(self):
+        from ..realtime.batch import apply_tire_changes, vary_vehicle
+        from ..realtime.run import RealtimeRun, prepare
+        from ..vehicle import load_vehicle
+        from .parameters import changes
+        from .road import host_maneuver
+        cfg = self.config
+        values = {p.name: float(self._v[self._par_index[p.name]]) for p in self.parameters}
+        vehicle_changes, tyre_changes = changes(self.parameters, values)
+        data = Path(self.resources) / DATA_DIR
+        vehicle = load_vehicle(data / VEHICLE_NAME)
+        if vehicle_changes:
+            vehicle = vary_vehicle(vehicle, vehicle_changes)
+        road = dict(cfg["road"])
+        if road.get("file"):
+            road["spec"] = str(data / road["spec"])
+        man = host_maneuver(vehicle, road, values.get("initial_speed"))
+        setup = prepare(vehicle, man)
+        if tyre_changes:
+            apply_tire_changes(setup.p, tyre_changes)
+        run = RealtimeRun(vehicle, man, method=cfg["method"], step=self.step_size, setup=setup, inputs="host")
+        run.warm_up()
+        self._angle_gain = run.rack_per_rad / values["steering_ratio"]
+        self._stroke = run.rack_stroke
+        from ..realtime.outputs import COLUMN
+        self._out_cols = np.array([COLUMN[n] for n in self.output_names])
+        return run
+
+    # ------------------------------------------------------------------ stepping
+    def do_step(self, current_time: float, step_size: float) -> bool:
+        run = self._run
+        if run is None:
+            self._error(f"{MODEL_NAME}: no run to step (before initialization, or after the run stopped)")
+            return False
+        n = self._steps.get(step_size)
+        if n is None:
+            n = self._model_steps(step_size)
+            if n is None:
+                return False
+        h = self.step_size
+        if abs(current_time - self._t0 - run.k * h) > 0.01 * h:     # a host's summed times drift by far less
+            self._error(f"{MODEL_NAME}: do_step at t = {current_time!r} s, but the model is at "
+                        f"t = {self._t0 + run.k * h!r} s (communication points must follow each other)")
+            return False
+        w = self._host_vector(n * h)
+        if w is None:
+            return False
+        try:
+            row = run.host_step(w, n)
+        except Exception as exc:              # noqa: BLE001 -- a failed run is the host's error status
+            self._error(f"{MODEL_NAME}: {exc}")
+            self._run = None
+            return False
+        self._take_outputs(row)               # the outputs at the new time, the inputs held
+        return True
+
+    def _model_steps(self, dt: float):
+        """The number of model steps in a communication step ``dt`` [s] (kept), or None with an
+        error logged when ``dt`` is not a whole positive number of them."""
+        h = self.step_size
+        n = round(dt / h) if dt > 0 and math.isfinite(dt) else 0
+        if n < 1 or abs(n * h - dt) > 1e-9 * dt:
+            self._error(f"{MODEL_NAME}: communication step {dt!r} s is not a whole number of model steps of "
+                        f"{h:g} s (export the FMU with --step dividing the host's step)")
+            return None
+        self._steps[dt] = n
+        return n
+
+    def _host_vector(self, hold: float):
+        """The run's host vector from the inputs as set (rack from ``rack`` and ``steering_angle``),
+        held over ``hold`` [s]; None with an error logged for an input out of its bounds (checked
+        as it was set) or a rack beyond the stroke."""
+        u = self._u
+        if self._bad:
+            i = min(self._bad)
+            s = self.inputs[i]
+            self._error(f"{MODEL_NAME}: input {s.name} = {u[i]!r} {s.unit} outside "
+                        f"[{self._lo[i]:g}, {self._hi[i]:g}] (not stepped)")
+            return None
+        rack = u[0] + u[1] * self._angle_gain
+        if not abs(rack) <= self._stroke:
+            self._error(f"{MODEL_NAME}: rack + steering_angle / steering_ratio * rack_per_rad = {rack!r} m "
+                        f"beyond the stroke +-{self._stroke:g} m (rack {u[0]!r} m, steering_angle "
+                        f"{u[1]!r} rad; not stepped)")
+            return None
+        w = self._w
+        w[0] = rack
+        w[1:7] = u[2:8]
+        w[7] = hold
+        return w
+
+    # ------------------------------------------------------------------ values
+    def _refresh_outputs(self) -> None:
+        """The outputs at the current state with the inputs as set now, into the value vector (the
+        run's input slots are restored after: the next ``do_step`` takes the inputs again)."""
+        w = self._host_vector(self.step_size)        # the hold does not enter the outputs at this instant
+        if w is None:
+            return
+        p = self._run.p
+        scalars = p[:N_SCALARS].copy()                 # the waiting slots too: this read takes nothing
+        put_host_inputs(p, w)
+        self._take_outputs(self._run.outputs_row())
+        p[:N_SCALARS] = scalars
+
+    def _take_outputs(self, row) -> None:
+        self._v[self._out0:] = row[self._out_cols]
+        self._dirty = False
+
+    def get_real(self, vrs):
+        if self._dirty and self._run is not None:
+            self._refresh_outputs()
+        if vrs != self._last_vrs:
+            self._last_vrs, self._last_idx = list(vrs), np.asarray(vrs, dtype=np.intp)
+        return self._v[self._last_idx].tolist()
+
+    def set_real(self, vrs, values):
+        n_in = self._n_in
+        for vr, value in zip(vrs, values):
+            if vr < n_in:                              # an input: checked here, refused at the next step
+                v = float(value)
+                self._u[vr] = v
+                self._v[vr] = v
+                if self._lo[vr] <= v <= self._hi[vr]:  # a NaN fails
+                    self._bad.discard(vr)
+                else:
+                    self._bad.add(vr)
+                self._dirty = True
+            elif vr < self._out0:
+                par = self.parameters[vr - n_in]
+                if self._initialized:
+                    self._error(f"{MODEL_NAME}: parameter {par.name} is fixed after initialization")
+                    raise ValueError(self.last_error)
+                try:
+                    self._v[vr] = par.check(value)
+                except Exception as exc:       # noqa: BLE001 -- logged, then pythonfmu's error status
+                    self._error(f"{MODEL_NAME}: {exc}")
+                    raise
+            else:
+                self._error(f"{MODEL_NAME}: {self.output_names[vr - self._out0]} is an output (not settable)")
+                raise ValueError(self.last_error)

@@ -1,0 +1,75 @@
+"""Fixtures of the FMU tests: one exported FMU of the bundled tractor on the moose road, and the
+moose run it is checked against (its driver's commands recorded per step)."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import offhighway as oh
+
+#: simulated time of the checks [s] (the whole lane change is 6.5 s; 2 s keep the tests fast)
+DURATION = 2.0
+
+
+@pytest.fixture(scope="session")
+def tractor():
+    return oh.load_vehicle()
+
+
+@pytest.fixture(scope="session")
+def moose_fmu(tractor, tmp_path_factory):
+    from offhighway.fmu import export
+    return export(tractor, maneuver_road="moose", out=tmp_path_factory.mktemp("fmu") / "tractor.fmu")
+
+
+@pytest.fixture(scope="session")
+def moose_record(tractor):
+    """``(result, commands)``: ``oh.simulate``'s moose run with outputs every step, and per step
+    ``k`` the driver's (rack command, drive torque, brake torque) taken at that step."""
+    from offhighway.realtime import RealtimeRun
+    man = oh.maneuvers.standard("moose", tractor, duration=DURATION)
+    res = oh.simulate(tractor, man, model="rt", output_period=oh.realtime.DEFAULT_STEP)
+    run = RealtimeRun(tractor, man, output_period=oh.realtime.DEFAULT_STEP)
+    commands = np.zeros((run.n_steps, 3))
+    for k in range(run.n_steps):
+        run.step()
+        commands[k] = run.driver_inputs()
+    return res, commands
+
+
+class FmuInstance:
+    """One FMU instantiated through FMPy's FMI 2.0 API, with its log messages collected."""
+
+    def __init__(self, path, start_values=None, messages=None):
+        from fmpy import extract, read_model_description
+        from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, \
+            fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, calloc, free
+        self.md = read_model_description(str(path))
+        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+        self.messages: list[str] = [] if messages is None else messages
+
+        def logger(env, name, status, category, message):
+            self.messages.append(message.decode(errors="replace"))
+        cb = fmi2CallbackFunctions()
+        cb.logger = fmi2CallbackLoggerTYPE(logger)
+        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        self._cb = cb
+        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=extract(str(path)),
+                             modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName="test")
+        self.fmu.instantiate(callbacks=cb, loggingOn=True)
+        self.fmu.setupExperiment(startTime=0.0)
+        self.fmu.enterInitializationMode()
+        for name, value in (start_values or {}).items():
+            self.fmu.setReal([self.vr[name]], [value])
+        self.fmu.exitInitializationMode()
+
+    def set(self, **values):
+        self.fmu.setReal([self.vr[n.replace("__", ".")] for n in values], list(values.values()))
+
+    def get(self, names):
+        return self.fmu.getReal([self.vr[n] for n in names])
+
+    def close(self):
+        self.fmu.terminate()
+        self.fmu.freeInstance()
