@@ -20,6 +20,7 @@ from .helpers import FRONT
 DATA = Path(__file__).resolve().parents[1] / "data" / "tir"
 MF61_FRONT = DATA / "mf61_front_540_65R28.tir"
 MF61_REAR = DATA / "mf61_rear_650_65R38.tir"
+MF61_ALL = DATA / "mf61_allterms_540_65R28.tir"     # every steady-state coefficient non-zero
 NAMES = ("Fx", "Fy", "Mx", "My", "Mz")
 
 
@@ -113,6 +114,7 @@ def test_pressure_terms_need_nompres(tmp_path):
     (("NOMPRES                  = 160000", "NOMPRES                  = 1.6"), "NOMPRES"),          # bar, no unit
     (("PRESMIN                  = 60000", "PRESMIN                  = 300000"), "PRESMIN"),     # above PRESMAX
     (("QSY7                     = 0.9", "QSY7                     = 40"), "QSY7"),
+    (("QSY7                     = 0.9", "QSY7                     = -0.5"), "QSY7"),  # My -> inf as Fz -> 0
     (("LATERAL_STIFFNESS        = 123738", "LATERAL_STIFFNESS        = -5"), "LATERAL_STIFFNESS"),
 ])
 def test_implausible_mf6_values_name_the_field(tmp_path, edit, field):
@@ -189,10 +191,11 @@ def _tol(tire):
     return 1e-9 * tire.fnomin * np.array([1.0, 1.0, r0, r0, r0])
 
 
-@pytest.mark.parametrize("path", [MF61_FRONT, MF61_REAR])
+@pytest.mark.parametrize("path", [MF61_FRONT, MF61_REAR, MF61_ALL])
 @pytest.mark.parametrize("combined", [True, False])
 def test_numpy_and_kernel_match_the_independent_reference(path, combined):
-    """Every MF 6.x term non-zero, over loads 0.3-1.8 FNOMIN, slips, slip angles, cambers of both
+    """Every MF 6.x term non-zero (MF61_ALL: every steady-state coefficient, QDZ3/QDZ4/QBZ4/QBZ5
+    too), over loads 0.3-1.8 FNOMIN, slips, slip angles, cambers of both
     signs and pressures 0.7-1.4 NOMPRES (raw fit: limiting off; vx above VXLOW and below it)."""
     tire = Tire.from_tir(path).with_limits(False)
     fz, k, a, g, p = _grid(tire)
@@ -293,3 +296,13 @@ def test_fuzzed_mf6_file_loads_finite_or_raises_typed(tmp_path):
             continue
         out = t.steady_state(np.array([0.5, 1.0]) * t.fnomin, 0.05, 0.05, 0.02)
         assert all(np.all(np.isfinite(o)) for o in out), edited[i]
+
+
+def test_qsy7_bound_keeps_my_finite_at_vanishing_load(tmp_path):
+    """QSY7 >= 0 (VALIDITY): at its bound My stays within |R0 FNOMIN (QSY1 + ...)| as Fz -> 0, where
+    QSY7 = -0.5 gave My = -1e4 N m at Fz = 10 N on this tyre."""
+    t = Tire.from_tir(_write(tmp_path, _replace(_text(), "QSY7                     = 0.9",
+                                                "QSY7                     = 0"))).with_limits(False)
+    fz = np.array([10.0, 100.0, 1000.0])
+    my = t.steady_state(fz, 0.0, 0.0, 0.0, vx=10.0)[3]
+    assert np.all(np.isfinite(my)) and np.abs(my).max() < 0.1 * t.unloaded_radius * t.fnomin

@@ -339,8 +339,12 @@ VALIDITY_ROWS: list[tuple[str, tuple[str, ...], float, float, str, str]] = [
      "multipliers around 1 (0 switches an effect off; a negative one reverses physics)"),
     ("PKX3, PTX3", _LOAD_EXPONENTS, -10.0, 10.0, "-",
      "exponents of the load, exp(P dfz): larger ones overflow within the load range"),
-    ("QSY7, QSY8", _MY_EXPONENTS, -10.0, 10.0, "-",
-     "MF 6.x exponents of Fz/FNOMIN and of the pressure ratio in My"),
+    ("QSY7", ("QSY7",), 0.0, 10.0, "-",
+     "MF 6.x exponent of Fz/FNOMIN in My (fits: about 0.5-1); a negative one makes My grow without "
+     "bound as the load vanishes"),
+    ("QSY8", ("QSY8",), -10.0, 10.0, "-",
+     "MF 6.x exponent of p/NOMPRES in My (fits: about -0.5, rolling resistance rising as the pressure "
+     "falls); the pressure is an operating setting >= 1 kPa, not a state that runs to 0"),
     ("INFLPRES, NOMPRES", ("INFLPRES", "NOMPRES"), 1e3, 1e8, "Pa",
      "MF 6.x operating and nominal inflation pressure (a bicycle tyre's 10 kPa is 1e4, a mining tyre's "
      "1 MPa 1e6); NOMPRES divides the pressure terms"),

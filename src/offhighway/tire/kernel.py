@@ -261,18 +261,7 @@ def mf52_eval_flags(p, fz, kappa, alpha, gamma, vx, mu, combined):
     vr = vx / p[_V0]
     vr2 = vr * vr
     My = -vsign * R0 * Fz * (p[_QSY1] + p[_QSY2] * Fx / Fz0 + p[_QSY3] * abs(vr) + p[_QSY4] * vr2 * vr2) * p[_LMY]
-    if p[_USE_FX] == 0.0:
-        Fx = 0.0
-        My = 0.0
-    if p[_USE_FY] == 0.0:
-        Fy = 0.0
-        Mx = 0.0
-        Mz = 0.0
-    if p[_MIRROR] != 0.0:
-        Fy = -Fy
-        Mx = -Mx
-        Mz = -Mz
-    return Fx, Fy, Mx, My, Mz, mask
+    return _finish(p, Fx, Fy, Mx, My, Mz, mask)
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
