@@ -52,6 +52,7 @@ from ..maneuvers.driver import P_RACKGAIN
 from ..maneuvers.schedule import load_history, output_every, post_histories, rack_hold
 from ..maneuvers.setup import DRIVER_PERIOD, make_driver
 from ..result import Result
+from ..suspension.surrogate_strut import annotate as annotate_surrogate
 from ..tire.coefficients import INDEX as TYRE_INDEX
 from ..tire.limits import summary as limits_summary
 from .euler_parameters import g_matrices, rotation_matrices
@@ -361,4 +362,6 @@ def simulate_mb(vehicle, maneuver, **options) -> Result:
     """Run ``maneuver`` on the multibody model of ``vehicle``; returns a :class:`~offhighway.result.Result`
     with every standard channel (see the module docstring for the options; :class:`MultibodyRun`
     takes the same)."""
-    return MultibodyRun(vehicle, maneuver, **options).run()
+    res = MultibodyRun(vehicle, maneuver, **options).run()
+    annotate_surrogate(res, vehicle)      # a strut surrogate's input-range guard: meta["surrogate_range"]
+    return res

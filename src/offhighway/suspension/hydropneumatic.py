@@ -46,6 +46,7 @@ import numpy as np
 
 from .._numba import njit
 from ..errors import GeometryError, InvalidValueError
+from .surrogate_kernel import state_mlp_eval
 
 #: states of one strut, in order, with their units
 STATE_NAMES = ("gas temperature (piston side)", "gas temperature (annulus side)", "oil volume added")
@@ -479,7 +480,20 @@ def strut_eval(sp, x, v, state, q_level, dstate, out):
     """The strut at compression ``x`` [m] (from design, bump +) and rate ``v`` [m/s] with states
     ``state`` = (T_gp, T_ga, V_oil) and the levelling flow ``q_level`` [m^3/s] (into the cylinder):
     writes the state derivatives into ``dstate`` and :data:`OUTPUTS` into ``out``; returns the
-    push-apart force [N] (compression +)."""
+    push-apart force [N] (compression +).
+
+    A packed vector longer than :data:`N_PARAMS` carries a neural surrogate of the hydraulics
+    after the physics slots (:mod:`.surrogate_kernel`): the network gives the gas springs' and
+    orifices' force, the cylinder pressure and the gas temperatures' rates; the seal friction (a
+    near-discontinuity at zero rate that a small network smears) and the end stops stay this
+    module's closed-form laws."""
+    if sp.shape[0] > N_PARAMS:
+        force = state_mlp_eval(sp, N_PARAMS, x, v, state, q_level, sp[I_TAU], sp[I_T_WALL], dstate, out)
+        ff = friction_force(sp, v)
+        stop = end_stop_force(sp, x)
+        out[6] = ff
+        out[9] = stop
+        return force + ff + stop
     A_p, A_a = sp[I_A_P], sp[I_A_A]
     gm1 = sp[I_GAMMA] - 1.0
     tau, tw = sp[I_TAU], sp[I_T_WALL]

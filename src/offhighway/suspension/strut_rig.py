@@ -28,6 +28,25 @@ CONTROL_PERIOD = 0.01
 
 
 @njit(cache=True)
+def rk4_states(sp, xm, vm, x1, v1, q_level, h, state, k1, k2, k3, k4, xs, out):
+    """Advance the strut's states ``state`` (in place) by one classical Runge-Kutta step of ``h``
+    [s] with the levelling flow ``q_level`` [m^3/s] held: ``k1`` is their derivative at the step's
+    start (from the :func:`strut_eval` there), ``(xm, vm)`` the compression [m] and its rate [m/s]
+    at the step's middle, ``(x1, v1)`` at its end; ``k2..k4``, ``xs``, ``out``: work arrays."""
+    for j in range(N_STATES):
+        xs[j] = state[j] + 0.5 * h * k1[j]
+    strut_eval(sp, xm, vm, xs, q_level, k2, out)
+    for j in range(N_STATES):
+        xs[j] = state[j] + 0.5 * h * k2[j]
+    strut_eval(sp, xm, vm, xs, q_level, k3, out)
+    for j in range(N_STATES):
+        xs[j] = state[j] + h * k3[j]
+    strut_eval(sp, x1, v1, xs, q_level, k4, out)
+    for j in range(N_STATES):
+        state[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+
+
+@njit(cache=True)
 def _sine_run(sp, amp, omega, h, n, state, F, X, V, PC, PA, TP, TA):
     """RK4 over ``n`` steps of ``h`` of the strut driven by x = amp sin(omega t); records force,
     displacement, velocity, cylinder and annulus pressure, both gas temperatures per step."""
@@ -42,20 +61,9 @@ def _sine_run(sp, amp, omega, h, n, state, F, X, V, PC, PA, TP, TA):
         x, v = amp * math.sin(omega * t), amp * omega * math.cos(omega * t)
         F[i] = strut_eval(sp, x, v, state, 0.0, k1, out)
         X[i], V[i], PC[i], PA[i], TP[i], TA[i] = x, v, out[0], out[3], state[0], state[1]
-        th = t + 0.5 * h
-        xh, vh = amp * math.sin(omega * th), amp * omega * math.cos(omega * th)
-        for j in range(N_STATES):
-            xs[j] = state[j] + 0.5 * h * k1[j]
-        strut_eval(sp, xh, vh, xs, 0.0, k2, out)
-        for j in range(N_STATES):
-            xs[j] = state[j] + 0.5 * h * k2[j]
-        strut_eval(sp, xh, vh, xs, 0.0, k3, out)
-        t1 = t + h
-        for j in range(N_STATES):
-            xs[j] = state[j] + h * k3[j]
-        strut_eval(sp, amp * math.sin(omega * t1), amp * omega * math.cos(omega * t1), xs, 0.0, k4, out)
-        for j in range(N_STATES):
-            state[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+        th, t1 = t + 0.5 * h, t + h
+        rk4_states(sp, amp * math.sin(omega * th), amp * omega * math.cos(omega * th), amp * math.sin(omega * t1),
+                   amp * omega * math.cos(omega * t1), 0.0, h, state, k1, k2, k3, k4, xs, out)
 
 
 @dataclass

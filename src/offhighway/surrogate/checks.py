@@ -1,0 +1,105 @@
+"""Checks of a strut surrogate against the physics strut it was trained on.
+
+* :func:`with_surrogate` -- a vehicle with its physics strut's force law replaced by a weights
+  file (the vehicle file's ``type = "surrogate"``, made in memory);
+* :func:`held_out_accuracy` -- per output, the NRMSE [%] on the held-out rows of a data set,
+  separately for the rig and the maneuvers (:func:`offhighway.validation.compare.nrmse_pct`);
+* :func:`compare_models` -- a maneuver on a candidate model / vehicle against a reference
+  (e.g. RT with the surrogate against RT or MB with the physics strut): NRMSE per channel of
+  the validation's channel set (:func:`offhighway.validation.compare.channel_metrics`);
+* :func:`rig_loops` / :func:`loops_png` -- the rig's sine-test force-displacement loops of
+  both, overlaid.
+"""
+from __future__ import annotations
+
+import copy
+import io
+from pathlib import Path
+
+import numpy as np
+
+from ..channels import STRUT_VALIDATION_CHANNELS, VALIDATION_CHANNELS
+from .data import Dataset
+
+#: the channels compared per maneuver
+CHANNELS = VALIDATION_CHANNELS + STRUT_VALIDATION_CHANNELS + ("strut_fr.gas_temperature", "strut_fr.oil_volume")
+
+
+def with_surrogate(vehicle, weights, on_range: str = "count"):
+    """``vehicle`` (with a ``[front_suspension.strut]``) with ``type = "surrogate"`` and the
+    weights file ``weights`` (its path made absolute); the physics table kept."""
+    from ..vehicle.loader import vehicle_from_dict
+    data = copy.deepcopy(dict(vehicle.raw))
+    strut = data["front_suspension"]["strut"]
+    strut.update({"type": "surrogate", "weights": str(Path(weights).resolve()), "on_range": on_range})
+    return vehicle_from_dict(data, source=f"{vehicle.source} (strut surrogate {Path(weights).name})",
+                             base_dir=Path(vehicle.source).parent)
+
+
+def held_out_accuracy(ds: Dataset, weights) -> dict:
+    """{group: {output: NRMSE [%]}} of the state-mlp ``weights`` on the held-out rows of ``ds``,
+    per group (``rig``, ``maneuver``, ``measured``) that has held-out rows."""
+    from ..validation.compare import nrmse_pct
+    out = {}
+    for group in ("rig", "maneuver", "measured"):
+        m = ds.of_source(group + ":") & (ds.split == 1)
+        if not m.any():
+            continue
+        pred = weights.predict(ds.U[m])
+        out[group] = {name: float(nrmse_pct(pred[:, k], ds.Y[m, k])) for k, name in enumerate(weights.outputs)}
+    return out
+
+
+def compare_models(candidate, reference, channels=CHANNELS, threshold: float = 2.0) -> dict:
+    """{channel: metrics dict} of the ``candidate`` result against the ``reference`` result
+    (:func:`offhighway.validation.compare.channel_metrics`, NRMSE gate ``threshold`` [%])."""
+    from ..validation.compare import align, channel_metrics
+    names = [c for c in channels if c in candidate.channels and c in reference.channels]
+    t, pairs = align(candidate, reference, names)
+    return {n: channel_metrics(t, a, b, n, reference.units[n], threshold).to_dict() for n, (a, b) in pairs.items()}
+
+
+def worst(metrics: dict) -> tuple[str, float]:
+    """The excited channel with the largest NRMSE of :func:`compare_models`' ``metrics``."""
+    exc = {k: v["nrmse_pct"] for k, v in metrics.items() if v["excited"] and v["nrmse_pct"] is not None}
+    if not exc:
+        return "", 0.0
+    k = max(exc, key=exc.get)
+    return k, float(exc[k])
+
+
+def rig_loops(physics, surrogate, amplitude: float = 0.02, frequencies=(0.5, 2.0, 3.5)):
+    """The rig's sine test (:func:`~offhighway.suspension.strut_rig.sine_test`) of both struts:
+    (physics results, surrogate results).  The default loops peak at 0.44 m/s, inside the bundled
+    surrogate's rate envelope (0.52 m/s); beyond it the network extrapolates (at 5 Hz, 0.63 m/s,
+    its loop misses the physics' by 15 kN)."""
+    from ..suspension.strut_rig import sine_test
+    return sine_test(physics, amplitude, frequencies), sine_test(surrogate, amplitude, frequencies)
+
+
+def loops_png(phys_res, sur_res, title: str) -> bytes:
+    """Force-displacement and force-velocity loops, physics (solid) and surrogate (dashed)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    from matplotlib.figure import Figure
+    fig = Figure(figsize=(11, 4.2), constrained_layout=True)
+    ax1, ax2 = fig.subplots(1, 2)
+    close = lambda a: np.append(a, a[0])  # noqa: E731  (one whole cycle: draw it closed)
+    for k, (rp, rs) in enumerate(zip(phys_res, sur_res)):
+        c = f"C{k}"
+        ax1.plot(close(rp.loop_x) * 1e3, close(rp.loop_force) / 1e3, c, label=f"{rp.frequency:g} Hz physics")
+        ax1.plot(close(rs.loop_x) * 1e3, close(rs.loop_force) / 1e3, c + "--", label=f"{rs.frequency:g} Hz surrogate")
+        ax2.plot(close(rp.loop_v), close(rp.loop_force) / 1e3, c)
+        ax2.plot(close(rs.loop_v), close(rs.loop_force) / 1e3, c + "--")
+    ax1.set_xlabel("compression [mm] (bump +)")
+    ax2.set_xlabel("compression rate [m/s]")
+    for ax in (ax1, ax2):
+        ax.set_ylabel("strut force [kN] (push-apart +)")
+        ax.grid(True, alpha=0.3)
+    ax1.set_title("force - displacement")
+    ax2.set_title("force - velocity")
+    ax1.legend(fontsize=7)
+    fig.suptitle(f"{title}: physics strut (solid) and its neural surrogate (dashed), sine test", fontsize=9)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110)
+    return buf.getvalue()

@@ -1,0 +1,155 @@
+"""``offhighway surrogate data|train|check``: a neural surrogate of a vehicle's hydro-pneumatic strut.
+
+* ``data [--vehicle F] [--measured CSV ...] [--seed N] [--quick] --out data.npz`` -- training data
+  from the strut rig and the real-time maneuvers (:func:`offhighway.surrogate.data.build_dataset`);
+* ``train DATA [--formulation state-mlp|narx] [--hidden 32,32] [--seed N] [--epochs N]
+  --out strut.npz [--curve curve.png]`` -- seeded training with a progress bar, the weights file
+  and the learning curve (:func:`offhighway.surrogate.train.train`);
+* ``check [--vehicle F] --weights W [--maneuvers a,b] [--plot loops.png] [--json OUT]`` -- the
+  real-time model with the surrogate against it with the physics strut, per maneuver and channel,
+  and the rig's loops of both (:mod:`offhighway.surrogate.checks`).
+"""
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+
+def _hidden(text: str) -> tuple[int, ...]:
+    """``--hidden``: comma-separated hidden layer widths, 1 to 6 layers of 1 to 256."""
+    try:
+        sizes = tuple(int(s) for s in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: comma-separated integers (e.g. 32,32)") from None
+    if not 1 <= len(sizes) <= 6 or not all(1 <= n <= 256 for n in sizes):
+        raise argparse.ArgumentTypeError(f"{text!r}: 1 to 6 hidden layers, each 1 to 256 wide")
+    return sizes
+
+
+_hidden.__name__ = "hidden layers"
+
+
+def _path(text: str) -> Path:
+    """An input path read when the command runs (the reader names it in a typed error)."""
+    if not str(text).strip() or "\0" in str(text):
+        raise argparse.ArgumentTypeError(f"{text!r}: a file path")
+    return Path(text)
+
+
+_path.__name__ = "file path"
+
+
+def register(sub) -> None:
+    from .. import cli_args as ca
+    from ..maneuvers import names as maneuver_names
+    from .train import FORMULATIONS
+    p = sub.add_parser("surrogate", help="a neural surrogate of the hydro-pneumatic strut: data, training, checks")
+    ssub = p.add_subparsers(dest="surrogate_command", metavar="ACTION")
+    d = ssub.add_parser("data", help="training data from the strut rig and the real-time maneuvers")
+    d.add_argument("--vehicle", metavar="F", type=ca.vehicle, default="hydro",
+                   help="vehicle file or bundled name (default hydro)")
+    d.add_argument("--measured", metavar="CSV", action="append", default=[], type=ca.input_file("CSV file", ("csv",)),
+                   help="a measured strut record (t [s], compression [m], rate [m/s], force [N], "
+                        "optional pressure [Pa]); repeatable")
+    d.add_argument("--seed", type=ca.integer(0, 2 ** 31 - 1), default=0, help="seed of the random rig signals")
+    d.add_argument("--quick", action="store_true", help="a small data set (examples, tests)")
+    d.add_argument("--out", metavar="NPZ", required=True, type=ca.output_file(("npz",)), help="data file (.npz)")
+    d.set_defaults(func=_data)
+    t = ssub.add_parser("train", help="train a surrogate (seeded); write its weights file and learning curve")
+    t.add_argument("data", metavar="DATA", type=_path, help="data file of `offhighway surrogate data`")
+    t.add_argument("--formulation", choices=FORMULATIONS, default="state-mlp",
+                   help="state-mlp (the strut's interface, for the vehicle models) or narx (lagged; offline)")
+    t.add_argument("--hidden", type=_hidden, default=(32, 32), metavar="N1,N2", help="hidden layer widths")
+    t.add_argument("--seed", type=ca.integer(0, 2 ** 31 - 1), default=0, help="training seed")
+    t.add_argument("--epochs", type=ca.integer(1, 10000), default=60, help="epochs (default 60)")
+    t.add_argument("--max-rows", type=ca.integer(10, 10 ** 7), default=25000, help="training rows at most")
+    t.add_argument("--out", metavar="NPZ", required=True, type=ca.output_file(("npz",)), help="weights file (.npz)")
+    t.add_argument("--curve", metavar="PNG", type=ca.output_file(("png",)), default=None,
+                   help="learning curve (PNG)")
+    t.set_defaults(func=_train)
+    c = ssub.add_parser("check", help="the real-time model with the surrogate against the physics strut")
+    c.add_argument("--vehicle", metavar="F", type=ca.vehicle, default="hydro",
+                   help="vehicle file or bundled name with the physics strut (default hydro)")
+    c.add_argument("--weights", metavar="NPZ", type=_path, default=None,
+                   help="weights file (default the bundled hydro tractor surrogate)")
+    c.add_argument("--maneuvers", metavar="M1,M2", type=ca.names(maneuver_names()), default=None,
+                   help="maneuvers (default all)")
+    c.add_argument("--plot", metavar="PNG", type=ca.output_file(("png",)), default=None,
+                   help="the rig's force-displacement loops, physics and surrogate (PNG)")
+    c.add_argument("--json", metavar="OUT", nargs="?", const="-", default=None, type=ca.json_target,
+                   help="print JSON (or write OUT)")
+    c.set_defaults(func=_check)
+    p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
+
+
+def _data(args) -> int:
+    from ..vehicle import load_vehicle
+    from .data import build_dataset, save_dataset
+    veh = load_vehicle(args.vehicle)
+    ds = build_dataset(veh, measured=[str(m) for m in args.measured], seed=args.seed, quick=args.quick,
+                       progress=True)
+    digest = save_dataset(ds, args.out)
+    held = int((ds.split == 1).sum())
+    print(f"{veh.name}: {ds.U.shape[0]} rows in {len(ds.sources)} segments ({held} held out), "
+          f"sha256 {digest[:12]}; wrote {args.out}")
+    return 0
+
+
+def _train(args) -> int:
+    from ..fileio import atomic_write_bytes
+    from .data import load_dataset
+    from .train import learning_curve_png, train
+    ds, digest = load_dataset(args.data)
+    w, curve = train(ds, args.formulation, hidden=args.hidden, seed=args.seed, epochs=args.epochs,
+                     data_sha256=digest, progress=True, max_rows=args.max_rows)
+    w.save(args.out)
+    if args.curve:
+        atomic_write_bytes(args.curve, learning_curve_png(curve, f"{args.formulation} {list(w.layers)}, "
+                                                                 f"seed {args.seed}"))
+    print(f"{args.formulation} {w.layers}: training MSE {curve['train_mse'][-1]:.3e}, held-out "
+          f"{curve['val_mse'][-1]:.3e} (normalised); wrote {args.out}" + (f", {args.curve}" if args.curve else ""))
+    return 0
+
+
+def default_weights() -> Path:
+    """The bundled surrogate of the hydro tractor's strut."""
+    return Path(__file__).resolve().parents[1] / "data" / "hydro_strut_surrogate.npz"
+
+
+def _check(args) -> int:
+    from ..fileio import atomic_write_bytes, emit_json
+    from ..maneuvers import names as maneuver_names
+    from ..simulate import simulate
+    from ..vehicle import load_vehicle
+    from .checks import compare_models, loops_png, rig_loops, with_surrogate, worst
+    veh = load_vehicle(args.vehicle)
+    if veh.front_suspension.strut is None:
+        from ..errors import InvalidValueError
+        raise InvalidValueError(veh.source, "front_suspension.strut", None,
+                                "this vehicle has no [front_suspension.strut] table (try --vehicle hydro)")
+    sur = with_surrogate(veh, args.weights or default_weights())
+    names = args.maneuvers or maneuver_names()
+    doc = {"vehicle": veh.source, "weights": str(args.weights or default_weights()), "maneuvers": {}}
+    for name in names:
+        ref = simulate(veh, name, model="rt")
+        cand = simulate(sur, name, model="rt")
+        met = compare_models(cand, ref)
+        ch, worst_pct = worst(met)
+        doc["maneuvers"][name] = {"worst_channel": ch, "worst_nrmse_pct": worst_pct,
+                                  "rtf_physics": ref.meta["rtf"], "rtf_surrogate": cand.meta["rtf"],
+                                  "surrogate_range": cand.meta.get("surrogate_range"), "channels": met}
+    if args.plot:
+        phys_res, sur_res = rig_loops(veh.front_suspension.strut, sur.front_suspension.strut)
+        atomic_write_bytes(args.plot, loops_png(phys_res, sur_res, veh.name))
+    if args.json is not None:
+        emit_json(doc, args.json)
+        return 0
+    print(f"{veh.name}: real-time model, strut surrogate against the physics strut (NRMSE, worst channel)")
+    for name, m in doc["maneuvers"].items():
+        rng = m["surrogate_range"] or {}
+        out = sum(r["samples_outside"] for r in rng.values())
+        print(f"  {name:16s} {m['worst_nrmse_pct']:6.2f} %  {m['worst_channel']:26s} "
+              f"outside the envelope: {out} samples")
+    if args.plot:
+        print(f"wrote {args.plot}")
+    return 0

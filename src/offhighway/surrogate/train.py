@@ -1,0 +1,169 @@
+"""Training a strut surrogate (scikit-learn ``MLPRegressor``, CPU, seeded) and its learning curve.
+
+Two formulations (:data:`FORMULATIONS`):
+
+* ``state-mlp`` -- a continuous-time law with the physics strut's interface: (compression, rate,
+  both gas temperatures, oil added, levelling flow) -> (hydraulic force, cylinder pressure, both
+  gas temperatures' rates).  The vehicle models integrate its states as the physics strut's;
+* ``narx`` -- a discrete-time law on the current and ``lags`` past samples (at the data's sample
+  step) of compression and rate, and the current oil volume (the load the levelling has set) ->
+  the hydraulic force.  It has no states the models could carry (its memory is the lag window
+  at one fixed step; the gas temperatures' seconds-long memory is beyond it): offline
+  comparison only.
+
+Inputs and outputs are normalised to zero mean and unit standard deviation over the training
+rows; the normalisation, the training envelope per input (min / max over the training rows: a
+held-out maneuver may leave it, and the guard says so) and the data file's hash are written with
+the weights (:mod:`offhighway.suspension.surrogate_weights`).  Training is reproducible: the same
+data, formulation, layers, seed and epochs give the same weights (one process, one BLAS thread
+count).  The learning rate decays geometrically from ``lr`` to ``lr / 30`` over the epochs.
+"""
+from __future__ import annotations
+
+import io
+import math
+import platform
+
+import numpy as np
+
+from ..errors import InvalidValueError
+from ..suspension.surrogate_kernel import STATE_MLP_INPUTS, STATE_MLP_OUTPUTS
+from ..suspension.surrogate_weights import SurrogateWeights
+from .data import SAMPLE_STEP, Dataset
+
+FORMULATIONS = ("state-mlp", "narx")
+#: the NARX formulation's default lag count (samples of SAMPLE_STEP)
+NARX_LAGS = 8
+
+
+def formulation_arrays(ds: Dataset, formulation: str, lags: int = NARX_LAGS):
+    """(X, Y, split, input names, output names) of ``ds`` for ``formulation`` (the module
+    docstring); for ``narx`` only rows with ``lags`` earlier samples in their segment."""
+    if formulation == "state-mlp":
+        # the temperature rates less the wall heat transfer, which the kernel adds (surrogate_kernel)
+        th = ds.header.get("strut", {})
+        tau, tw = th.get("thermal_time_constant"), th.get("wall_temperature")
+        if tau is None or tw is None:
+            raise InvalidValueError(ds.header.get("source", "<data>"), "header.strut", th,
+                                    "the data's strut thermal_time_constant and wall_temperature are needed")
+        Y = ds.Y.copy()
+        Y[:, 2:4] -= (tw - ds.U[:, 2:4]) / tau
+        return ds.U, Y, ds.split, STATE_MLP_INPUTS, STATE_MLP_OUTPUTS
+    if formulation != "narx":
+        raise InvalidValueError("<argument>", "formulation", formulation, f"one of {', '.join(FORMULATIONS)}")
+    names = tuple(f"{q}[k-{j}]" for j in range(lags + 1) for q in ("compression", "rate")) + ("V_oil",)
+    rows = []
+    for k in np.unique(ds.segment):
+        idx = np.flatnonzero(ds.segment == k)
+        if idx.size > lags:
+            rows.append(idx[lags:])
+    rows = np.concatenate(rows) if rows else np.zeros(0, int)
+    X = np.column_stack([ds.U[rows - j, c] for j in range(lags + 1) for c in (0, 1)] + [ds.U[rows, 4]])
+    return X, ds.Y[rows, :1], ds.split[rows], names, ("force_hydraulic",)
+
+
+def _versions() -> dict:
+    import numba
+    import sklearn
+    return {"python": platform.python_version(), "numpy": np.__version__, "scikit-learn": sklearn.__version__,
+            "numba": numba.__version__}
+
+
+def fit(X, Y, *, inputs, outputs, formulation: str, hidden=(32, 32), seed: int = 0, epochs: int = 150,
+        lr: float = 3e-3, batch: int = 256, activation: str = "tanh", X_val=None, Y_val=None, envelope=None,
+        progress: bool = False, header: dict | None = None, return_model: bool = False):
+    """Train an MLP on rows ``X`` -> ``Y`` (raw, SI).  Returns (:class:`SurrogateWeights`,
+    learning curve ``{"epoch", "train_mse", "val_mse"}`` in normalised units), and with
+    ``return_model`` the fitted ``MLPRegressor`` (on normalised rows) third.  ``envelope``:
+    (min, max) per input (default the training rows' range)."""
+    import warnings
+
+    from sklearn.exceptions import ConvergenceWarning
+    from sklearn.neural_network import MLPRegressor
+    X, Y = np.asarray(X, float), np.asarray(Y, float)
+    if X.shape[0] < 2:
+        raise InvalidValueError("<data>", "rows", X.shape[0], "at least 2 training rows")
+    in_mean, in_scale = X.mean(0), X.std(0)
+    in_scale = np.where(in_scale > 0, in_scale, 1.0)
+    out_mean, out_scale = Y.mean(0), Y.std(0)
+    out_scale = np.where(out_scale > 0, out_scale, 1.0)
+    Xn, Yn = (X - in_mean) / in_scale, (Y - out_mean) / out_scale
+    has_val = X_val is not None and len(X_val) > 0
+    if has_val:
+        Xv, Yv = (np.asarray(X_val, float) - in_mean) / in_scale, (np.asarray(Y_val, float) - out_mean) / out_scale
+    model = MLPRegressor(hidden_layer_sizes=tuple(hidden), activation=activation, solver="adam",
+                         learning_rate_init=lr, batch_size=min(batch, X.shape[0]), alpha=1e-7, random_state=seed,
+                         shuffle=True, tol=0.0, n_iter_no_change=10 ** 9)
+    curve = {"epoch": [], "train_mse": [], "val_mse": []}
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(total=epochs, unit="epoch", desc=f"training {formulation}", dynamic_ncols=True)
+    try:
+        for e in range(epochs):
+            if hasattr(model, "_optimizer") and model._optimizer is not None:
+                model._optimizer.learning_rate_init = lr * 30.0 ** (-e / max(epochs - 1, 1))
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", ConvergenceWarning)
+                model.partial_fit(Xn, Yn if Yn.shape[1] > 1 else Yn[:, 0])
+            tr = float(np.mean((model.predict(Xn).reshape(Yn.shape) - Yn) ** 2))
+            va = float(np.mean((model.predict(Xv).reshape(Yv.shape) - Yv) ** 2)) if has_val else math.nan
+            curve["epoch"].append(e + 1)
+            curve["train_mse"].append(tr)
+            curve["val_mse"].append(va)
+            if bar is not None:
+                bar.set_postfix(train=f"{tr:.2e}", val=f"{va:.2e}")
+                bar.update(1)
+    finally:
+        if bar is not None:
+            bar.close()
+    lo, hi = (X.min(0), X.max(0)) if envelope is None else (np.asarray(envelope[0], float),
+                                                           np.asarray(envelope[1], float))
+    head = {"seed": int(seed), "epochs": int(epochs), "learning_rate": lr, "batch": int(batch),
+            "libraries": _versions(), "final_train_mse": curve["train_mse"][-1],
+            "final_val_mse": curve["val_mse"][-1], **(header or {})}
+    w = SurrogateWeights(formulation, tuple(inputs), tuple(outputs), activation,
+                         [np.array(c, float) for c in model.coefs_],
+                         [np.array(b, float) for b in model.intercepts_], in_mean, in_scale, out_mean, out_scale,
+                         lo, hi, head)
+    return (w, curve, model) if return_model else (w, curve)
+
+
+def train(ds: Dataset, formulation: str = "state-mlp", *, hidden=(32, 32), seed: int = 0, epochs: int = 150,
+          lags: int = NARX_LAGS, data_sha256: str = "", progress: bool = False, lr: float = 3e-3,
+          max_rows: int = 40000):
+    """Train ``formulation`` on the training rows of ``ds`` (every k-th, at most ``max_rows``;
+    the held-out rows, as many at most, give the learning curve's validation error); see
+    :func:`fit`."""
+    X, Y, split, inputs, outputs = formulation_arrays(ds, formulation, lags)
+    tr, va = np.flatnonzero(split == 0), np.flatnonzero(split == 1)
+    envelope = (X[tr].min(0), X[tr].max(0))         # every training row, before the thinning
+    tr = tr[::max(1, int(math.ceil(tr.size / max_rows)))]
+    va = va[::max(1, int(math.ceil(va.size / max_rows)))]
+    header = {"data_sha256": data_sha256, "data_rows": int(tr.size), "held_out_rows": int(va.size),
+              "data_sources": sorted({s.split(":")[0] for s in ds.sources})}
+    if formulation == "narx":
+        header.update({"lags": int(lags), "lag_step_s": SAMPLE_STEP})
+    return fit(X[tr], Y[tr], inputs=inputs, outputs=outputs, formulation=formulation, hidden=hidden, seed=seed,
+               epochs=epochs, lr=lr, X_val=X[va], Y_val=Y[va], envelope=envelope, progress=progress,
+               header=header)
+
+
+def learning_curve_png(curve: dict, title: str) -> bytes:
+    """The training and held-out mean squared errors (normalised) per epoch, log scale (PNG)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    from matplotlib.figure import Figure
+    fig = Figure(figsize=(6.4, 4.0), constrained_layout=True)
+    ax = fig.subplots()
+    ax.semilogy(curve["epoch"], curve["train_mse"], label="training rows")
+    if np.any(np.isfinite(curve["val_mse"])):
+        ax.semilogy(curve["epoch"], curve["val_mse"], label="held-out rows")
+    ax.set_xlabel("epoch")
+    ax.set_ylabel("mean squared error (normalised outputs)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    ax.set_title(title, fontsize=9)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=100)
+    return buf.getvalue()

@@ -1,0 +1,174 @@
+"""A hydro-pneumatic strut whose hydraulics are a trained neural surrogate.
+
+In the vehicle file::
+
+    [front_suspension.strut]
+    type = "surrogate"
+    weights = "strut.npz"      # relative to the vehicle file
+    on_range = "count"         # or "raise"
+    piston_diameter = 0.080    # ... the physics strut's table, unchanged
+
+The physics strut's table stays: its geometry (piston area, strokes), its levelling controller,
+its end stops and its design state (the static equilibrium's unknowns, the initial gas
+temperatures), its seal friction (closed form) are still used.  The surrogate replaces the
+hydraulic **force law** only: the push-apart force of the gas springs and orifices, the
+piston-side cylinder pressure and the compression heating of the two gases (:mod:`.surrogate_kernel`, formulation ``state-mlp``).
+The states stay the physics strut's three (gas temperatures [K], oil added [m^3]; the oil's rate
+is the levelling flow), so the real-time model (its state vector) and the multibody model
+(:func:`~.hydropneumatic.strut_step`) integrate it unchanged: :meth:`SurrogateStrut.packed`
+appends the network to the physics slots and :func:`~.hydropneumatic.strut_eval` dispatches on
+the longer vector.
+
+**Input-range guard.**  The weights carry their training envelope (min / max per input).
+:func:`range_report` counts the samples of a run whose inputs leave it and the worst excursion
+(in units of the envelope's width); the models' results carry it as
+``meta["surrogate_range"]`` (:func:`annotate`, called by ``simulate_rt`` and ``simulate_mb``;
+batch, paced and FMU runs carry no guard).  With ``on_range = "raise"`` a run that left the
+envelope raises :class:`SurrogateRangeError` when it ends.
+
+The static equilibrium and the levelled oil volume are solved with the physics force law, so a
+run starts off the surrogate's own equilibrium by its static force error (a few hundred N on the
+bundled network): a small initial transient.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import InvalidValueError, SimulationError
+from .hydropneumatic import HydroStrut, strut_from_dict
+from .surrogate_kernel import STATE_MLP_INPUTS, STATE_MLP_OUTPUTS
+from .surrogate_weights import SurrogateWeights, load_weights
+
+ON_RANGE = ("count", "raise")
+#: the keys ``type = "surrogate"`` adds to the physics strut's table
+SURROGATE_KEYS = ("weights", "on_range")
+
+
+class SurrogateRangeError(SimulationError):
+    """A run took a surrogate strut outside its training envelope (``on_range = "raise"``)."""
+
+    def __init__(self, source, report: dict):
+        self.source, self.report = str(source), report
+        worst = max(report.values(), key=lambda r: r["worst_excursion"])
+        super().__init__(f"{source}: the strut surrogate left its training envelope: "
+                         f"{worst['samples_outside']} samples outside, worst {worst['worst_input']} = "
+                         f"{worst['worst_value']:.6g} (envelope {worst['worst_envelope']}); "
+                         "on_range = \"raise\"")
+
+
+@dataclass(frozen=True)
+class SurrogateStrut(HydroStrut):
+    """A :class:`~.hydropneumatic.HydroStrut` whose force law is the trained network
+    ``surrogate`` (read from ``weights_file``); ``on_range``: ``"count"`` or ``"raise"``."""
+
+    weights_file: str = ""
+    on_range: str = "count"
+    surrogate: SurrogateWeights | None = field(default=None, compare=False, repr=False)
+
+    def __post_init__(self):
+        super().__post_init__()
+        if self.on_range not in ON_RANGE:
+            self._bad("on_range", self.on_range, f"one of {', '.join(ON_RANGE)}")
+        w = self.surrogate
+        if w is None:
+            self._bad("weights", self.weights_file, "a surrogate strut needs its weights file")
+        if w.formulation != "state-mlp" or tuple(w.inputs) != STATE_MLP_INPUTS \
+                or tuple(w.outputs) != STATE_MLP_OUTPUTS:
+            raise InvalidValueError(w.source, "header.formulation", w.formulation,
+                                    "a vehicle's strut needs the 'state-mlp' formulation with inputs "
+                                    f"{list(STATE_MLP_INPUTS)} and outputs {list(STATE_MLP_OUTPUTS)} "
+                                    "(a 'narx' network has no strut states: offline comparison only)")
+
+    def packed(self) -> np.ndarray:
+        """The physics slots, then the network (:mod:`.surrogate_kernel`)."""
+        return np.concatenate([super().packed(), self.surrogate.packed_block()])
+
+    def physics(self) -> HydroStrut:
+        """The same strut with its physics force law."""
+        return HydroStrut(**{f.name: getattr(self, f.name) for f in fields(HydroStrut)})
+
+
+def surrogate_from_dict(data: dict, static_force: float, base_dir, source: str = "<strut>",
+                        prefix: str = "front_suspension.strut") -> SurrogateStrut:
+    """A :class:`SurrogateStrut` from a ``type = "surrogate"`` table: ``weights`` (a path relative
+    to ``base_dir``, the vehicle file's folder), optional ``on_range``, and the physics strut's
+    keys (:func:`~.hydropneumatic.strut_from_dict`)."""
+    weights = data.get("weights")
+    if not isinstance(weights, str) or not weights:
+        raise InvalidValueError(source, f"{prefix}.weights", weights, "the surrogate's weights file (.npz), a path")
+    on_range = data.get("on_range", "count")
+    if on_range not in ON_RANGE:
+        raise InvalidValueError(source, f"{prefix}.on_range", on_range, f"one of {', '.join(ON_RANGE)}")
+    path = Path(weights)
+    path = path if path.is_absolute() else Path(base_dir) / path
+    w = load_weights(path)
+    phys = strut_from_dict({k: v for k, v in data.items() if k not in SURROGATE_KEYS}, static_force, source, prefix)
+    return SurrogateStrut(**{f.name: getattr(phys, f.name) for f in fields(HydroStrut)}, weights_file=str(path),
+                          on_range=on_range, surrogate=w)
+
+
+# ---------------------------------------------------------------------- input-range guard
+def range_report(inputs: dict, weights: SurrogateWeights) -> dict:
+    """Against the envelope of ``weights``: ``inputs`` = {input name: samples (SI)} (any subset
+    of the network's inputs).  Returns ``samples``, ``samples_outside`` (any input outside),
+    ``worst_excursion`` (the largest distance outside, in envelope widths; 0 inside), its
+    ``worst_input``, ``worst_value``, ``worst_envelope`` and per input the count outside."""
+    n = 0
+    outside = None
+    worst, worst_name, worst_value, worst_env = 0.0, None, None, None
+    per = {}
+    for k, name in enumerate(weights.inputs):
+        if name not in inputs:
+            continue
+        u = np.asarray(inputs[name], dtype=float)
+        lo, hi = float(weights.envelope_min[k]), float(weights.envelope_max[k])
+        width = max(hi - lo, 1e-300)
+        exc = np.maximum(lo - u, u - hi) / width
+        exc = np.where(np.isfinite(u), exc, np.inf)
+        mask = exc > 1e-9                   # a rounding's width inside
+        per[name] = int(mask.sum())
+        outside = mask if outside is None else outside | mask
+        n = u.size
+        if u.size and float(exc.max()) > worst:
+            i = int(np.argmax(exc))
+            worst, worst_name, worst_value, worst_env = float(exc[i]), name, float(u[i]), [lo, hi]
+    return {"samples": int(n), "samples_outside": int(outside.sum()) if outside is not None else 0,
+            "worst_excursion": worst, "worst_input": worst_name, "worst_value": worst_value,
+            "worst_envelope": worst_env, "outside_per_input": per}
+
+
+def strut_inputs_of(result, vehicle, tag: str, strut_states=None) -> dict:
+    """The surrogate's inputs of front strut ``tag`` (fl, fr) along a model's ``result``: from
+    its channels the compression from the design length [m], the rate [m/s], the piston-side gas
+    temperature [K], the oil added [m^3] and the levelling flow (the oil volume's rate, m^3/s);
+    with ``strut_states`` (samples x 6: the struts' states fl then fr, as the real-time model
+    keeps them) the annulus-side gas temperature too."""
+    hp = vehicle.hardpoints_side("left" if tag == "fl" else "right")
+    l0 = float(np.linalg.norm(hp["R2"] - hp["R1"]))
+    t = np.asarray(result.t, dtype=float)
+    out = {"compression": l0 - np.asarray(result[f"susp_{tag}.damper_length"]),
+           "rate": -np.asarray(result[f"susp_{tag}.damper_velocity"]),
+           "T_gp": np.asarray(result[f"strut_{tag}.gas_temperature"]),
+           "V_oil": np.asarray(result[f"strut_{tag}.oil_volume"])}
+    if strut_states is not None:
+        out["T_ga"] = np.asarray(strut_states)[:, (0 if tag == "fl" else 3) + 1]
+    if t.size > 1:
+        out["q_level"] = np.gradient(out["V_oil"], t)
+    return out
+
+
+def annotate(result, vehicle, strut_states=None) -> None:
+    """``result.meta["surrogate_range"]`` for a vehicle with a surrogate strut (per front side,
+    :func:`range_report` of :func:`strut_inputs_of`); raises :class:`SurrogateRangeError` if the
+    strut says ``on_range = "raise"`` and a side left the envelope.  Nothing for other vehicles."""
+    strut = getattr(vehicle.front_suspension, "strut", None)
+    if not isinstance(strut, SurrogateStrut):
+        return
+    rep = {tag: range_report(strut_inputs_of(result, vehicle, tag, strut_states), strut.surrogate)
+           for tag in ("fl", "fr")}
+    result.meta["surrogate_range"] = rep
+    if strut.on_range == "raise" and any(r["samples_outside"] for r in rep.values()):
+        raise SurrogateRangeError(strut.weights_file, rep)
