@@ -28,11 +28,14 @@ study-demo: $(STAMP)
 		--out out/study-demo/best.toml
 	@echo "report: out/study-demo/report.html  (best design: out/study-demo/best.toml)"
 
+# the suite runs on every core (pytest-xdist; PYTEST_WORKERS=0 runs it in this process) and names its
+# slowest tests at the end
+PYTEST_WORKERS ?= auto
 test: $(STAMP)
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q -n $(PYTEST_WORKERS) --durations=15
 
 test-fast: $(STAMP)
-	$(PY) -m pytest -q -m "not slow"
+	$(PY) -m pytest -q -n $(PYTEST_WORKERS) -m "not slow"
 
 bench: $(STAMP)
 	for f in bench/bench_*.py; do $(PY) $$f || exit 1; done

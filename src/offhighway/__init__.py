@@ -23,7 +23,7 @@ from .simulate import simulate
 #: subpackages imported on first attribute access (``oh.analysis.analyse(...)`` works without an
 #: explicit import; the multibody model's Exudyn is loaded only by a user who touches it)
 _LAZY_SUBMODULES = ("analysis", "realtime", "multibody", "validation", "wheel", "vehicle", "units", "channels",
-                    "result", "fileio", "study")
+                    "result", "fileio", "study", "fmu", "mdf", "surrogate")
 
 
 def __getattr__(name):

@@ -21,9 +21,11 @@ COMMAND_MODULES = (
     "offhighway.kinematics.cli",
     "offhighway.simulate_cli",
     "offhighway.strut_cli",
+    "offhighway.surrogate.cli",
     "offhighway.analysis.cli",
     "offhighway.validation.cli",
     "offhighway.study.cli",
+    "offhighway.fmu.cli",
 )
 
 
