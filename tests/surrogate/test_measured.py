@@ -1,4 +1,4 @@
-"""A measured strut record (CSV) becomes training rows; a bad one is a typed error."""
+"""A measured strut record (CSV or MDF4) becomes training rows; a bad one is a typed error."""
 import numpy as np
 import pytest
 
@@ -18,14 +18,15 @@ def _record(strut, path, drop=None, unit_of_force="N"):
     units = {"compression": "m", "rate": "m/s", "force": unit_of_force, "pressure": "Pa"}
     if drop:
         ch.pop(drop), units.pop(drop)
-    Result(t, ch, units, {}).to_csv(path)
+    Result(t, ch, units, {}).write(path)
     return U, Y
 
 
-def test_a_record_of_the_physics_gives_the_physics_rows(hydro, tmp_path):
+@pytest.mark.parametrize("suffix", ["csv", "mf4"])
+def test_a_record_of_the_physics_gives_the_physics_rows(hydro, tmp_path, suffix):
     strut = hydro.front_suspension.strut
-    U, Y = _record(strut, tmp_path / "rec.csv")
-    Um, Ym = measured_rows(strut, tmp_path / "rec.csv")
+    U, Y = _record(strut, tmp_path / f"rec.{suffix}")
+    Um, Ym = measured_rows(strut, tmp_path / f"rec.{suffix}")
     assert Um.shape == U.shape
     assert np.allclose(Ym[:, 0], Y[:, 0], atol=1e-6 * np.ptp(Y[:, 0]))
     assert np.allclose(Um[:, 2], U[:, 2], atol=1.0)     # the states, reconstructed from a 100 Hz record

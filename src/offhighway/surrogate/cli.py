@@ -1,6 +1,6 @@
 """``offhighway surrogate data|train|check``: a neural surrogate of a vehicle's hydro-pneumatic strut.
 
-* ``data [--vehicle F] [--measured CSV ...] [--seed N] [--quick] --out data.npz`` -- training data
+* ``data [--vehicle F] [--measured CSV|MF4 ...] [--seed N] [--quick] --out data.npz`` -- training data
   from the strut rig and the real-time maneuvers (:func:`offhighway.surrogate.data.build_dataset`);
 * ``train DATA [--formulation state-mlp|narx] [--hidden 32,32] [--seed N] [--epochs N]
   --out strut.npz [--curve curve.png]`` -- seeded training with a progress bar, the weights file
@@ -48,7 +48,8 @@ def register(sub) -> None:
     d = ssub.add_parser("data", help="training data from the strut rig and the real-time maneuvers")
     d.add_argument("--vehicle", metavar="F", type=ca.vehicle, default="hydro",
                    help="vehicle file or bundled name (default hydro)")
-    d.add_argument("--measured", metavar="CSV", action="append", default=[], type=ca.input_file("CSV file", ("csv",)),
+    d.add_argument("--measured", metavar="F", action="append", default=[],
+                   type=ca.input_file("measured strut record", ("csv", "mf4")),
                    help="a measured strut record (t [s], compression [m], rate [m/s], force [N], "
                         "optional pressure [Pa]); repeatable")
     d.add_argument("--seed", type=ca.integer(0, 2 ** 31 - 1), default=0, help="seed of the random rig signals")

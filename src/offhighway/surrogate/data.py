@@ -272,10 +272,11 @@ def physics_vehicle(vehicle):
 
 # ---------------------------------------------------------------------- measured records
 def measured_rows(strut, path):
-    """Rows (U, Y) from a measured strut record (CSV, see the module docstring); typed errors
-    name the file, the column and the value."""
+    """Rows (U, Y) from a measured strut record (CSV with ``name [unit]`` headers, or ASAM MDF4
+    with the columns as channels of one group; see the module docstring); typed errors name the
+    file, the column and the value."""
     from ..result import Result
-    res = Result.from_csv(path)
+    res = Result.read(path)
     src = str(path)
     for name, unit in {**MEASURED_COLUMNS, **MEASURED_OPTIONAL}.items():
         if name not in res.channels:
