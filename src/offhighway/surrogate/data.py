@@ -17,8 +17,8 @@ formulations) and the segment's **source**:
 * ``maneuver:NAME`` -- the strut's histories on the real-time model of the vehicle (both
   sides): compression, rate, states and levelling flow from the result, the outputs re-evaluated
   by the physics kernel at those inputs;
-* ``measured:FILE`` -- a measured strut record (CSV, ``name [unit]`` header: ``t [s]``,
-  ``compression [m]``, ``rate [m/s]``, ``force [N]``, optionally ``pressure [Pa]``).  A
+* ``measured:FILE`` -- a measured strut record (CSV with a ``name [unit]`` header, or MDF4
+  channels: ``t [s]``, ``compression [m]``, ``rate [m/s]``, ``force [N]``, optionally ``pressure [Pa]``).  A
   measurement has no gas temperatures: the states are reconstructed by the physics strut's
   state equations along the measured motion and the measured force (less the end stop and the
   table's seal friction) and
@@ -54,7 +54,7 @@ RIG_STEP = 1e-3
 #: maneuvers of the real-time model in the training set, and those held out for the checks
 TRAIN_MANEUVERS = ("iso5008-smooth", "comfort-bench", "load-step", "moose", "step-steer")
 HELD_OUT_MANEUVERS = ("bump", "iso5008-rough", "dlc", "sine-steer", "ramp-steer")
-#: measured CSV columns: name -> unit
+#: measured record columns: name -> unit
 MEASURED_COLUMNS = {"compression": "m", "rate": "m/s", "force": "N"}
 MEASURED_OPTIONAL = {"pressure": "Pa"}
 FORMAT = "offhighway-strut-data"
@@ -317,7 +317,7 @@ QUICK_TRAIN, QUICK_HELD_OUT, QUICK_S = ("bump",), ("iso5008-smooth",), 3.0
 
 def build_dataset(vehicle, *, measured=(), seed: int = 0, quick: bool = False, progress: bool = False) -> Dataset:
     """The training data of ``vehicle``'s strut (module docstring): the rig, the real-time
-    maneuvers (:data:`TRAIN_MANEUVERS`, :data:`HELD_OUT_MANEUVERS` held out) and the measured CSV
+    maneuvers (:data:`TRAIN_MANEUVERS`, :data:`HELD_OUT_MANEUVERS` held out) and the measured
     files ``measured``; ``quick``: a small set for examples and tests."""
     strut = physics_vehicle(vehicle).front_suspension.strut
     if strut is None:
