@@ -157,7 +157,7 @@ def run_paced(vehicle, maneuver, *, method: str = DEFAULT_METHOD, step: float = 
         raise InvalidValueError("<argument>", "speedup", speedup, "must be > 0")
     run = RealtimeRun(vehicle, maneuver, method=method, step=step, duration=duration, output_period=step,
                       setup=setup)
-    run.warm_up()
+    run.warm_up(("step_into",) if on_step is not None or _paced_loop is None else ())
     n_steps, h = run.n_steps, run.step_size
     outs = np.zeros((n_steps, len(run.outputs())))
     compute = np.zeros(n_steps)

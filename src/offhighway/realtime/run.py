@@ -558,15 +558,23 @@ class RealtimeRun:
         raise SimulationError(f"real-time model: step {k} ended with status {status}")  # pragma: no cover
 
     # ------------------------------------------------------------------ whole runs
-    def warm_up(self) -> None:
-        """Compile (or load from numba's cache) outside any timed part: every way of stepping
-        (advance, step, the lean paths) and the outputs, then reset."""
-        ways = [lambda: self.advance(1), self.step, lambda: self.step_n(1),
-                lambda: self.step_into(np.zeros((1, len(self._row))), 0)]
-        if self.inputs == "host":
-            ways.append(lambda: self.host_step(self.host_vector(), 1))
-        for way in ways:
-            way()                      # each from the initial state: step 0 only, as before
+    #: the stepping paths :meth:`warm_up` can compile, by name
+    WARM_UP_PATHS = ("advance", "step", "step_n", "step_into", "host_step")
+
+    def warm_up(self, paths: tuple[str, ...] | None = None) -> None:
+        """Compile (or load from numba's cache) outside any timed part the stepping ``paths``
+        (names of :data:`WARM_UP_PATHS`; default: the run's own -- ``advance`` for a driven run,
+        ``host_step`` and ``step_n`` for a host run) and the outputs, then reset.  Each compiled
+        path is a kernel of its own: a fresh process compiles only those it is asked for."""
+        if paths is None:
+            paths = ("advance",) if self.inputs == "driver" else ("host_step", "step_n")
+        ways = {"advance": lambda: self.advance(1), "step": self.step, "step_n": lambda: self.step_n(1),
+                "step_into": lambda: self.step_into(np.zeros((1, len(self._row))), 0),
+                "host_step": lambda: self.host_step(self.host_vector(), 1)}
+        for name in paths:
+            if name not in ways:
+                raise InvalidValueError("<argument>", "paths", name, f"one of {', '.join(self.WARM_UP_PATHS)}")
+            ways[name]()               # each from the initial state: step 0 only
             self.reset()
         self.outputs()
         self.reset()
