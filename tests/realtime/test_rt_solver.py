@@ -62,10 +62,12 @@ def test_batch_variants_are_bit_equal_to_single_runs(tractor):
         simulate_batch(tractor, man, [{"masses.m_spp": 1.0}], duration=0.1)
 
 
-def test_paced_run_equals_offline_run(tractor):
+@pytest.mark.parametrize("spin", [False, True])
+def test_paced_run_equals_offline_run(tractor, spin):
+    """Sleeping or spinning through the waits, the paced run steps exactly as the offline run."""
     man = oh.maneuvers.standard("bump", tractor, x_bump=1.0)
     setup = prepare(tractor, man)
-    res, stats = run_paced(tractor, man, duration=0.2, speedup=4.0, setup=setup)
+    res, stats = run_paced(tractor, man, duration=0.2, speedup=4.0, setup=setup, spin=spin)
     off = simulate_rt(tractor, man, duration=0.2, setup=setup)
     n = res.t.size
     for name in ("chassis.z", "tire_fl.fz", "susp_fl.travel"):

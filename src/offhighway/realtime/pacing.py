@@ -4,10 +4,11 @@ Each step is :func:`~offhighway.realtime.stepper.step_into` -- the same compiled
 included, as an offline run (so the results are bit-equal to
 :func:`~offhighway.realtime.simulate_rt`), its outputs written straight into their row -- then a
 wait until the step's deadline ``t_start + (k + 1) h / speedup`` (a sleep on the monotonic clock,
-then a spin over the last :data:`SPIN_S`, during which the compiled loop evaluates the model once
-into scratch buffers, :data:`WARM_S` before the deadline, to have it in the caches).  Without a
-callback the whole loop -- steps, clock reads, waits -- is one compiled call (Linux: the C library's ``clock_gettime`` and
-``clock_nanosleep``), so no Python runs between the steps; with an ``on_step(t, outputs_row)``
+then a spin over the last :data:`SPIN_S` -- or a spin through the whole wait with ``spin=True``
+--, during which the compiled loop evaluates the model once into scratch buffers,
+:data:`WARM_S` before the deadline, to have it in the caches).  Without a callback the whole
+loop -- steps, clock reads, waits -- is one compiled call (Linux: the C library's
+``clock_gettime`` and ``clock_nanosleep``), so no Python runs between the steps; with an ``on_step(t, outputs_row)``
 callback, which sees each output sample (e.g. to exchange signals with hardware or another
 process), the loop runs in Python around one compiled call per step.  Reported: per-step compute
 time (from the end of the previous wait to the end of the step and its callback: mean, p99,
@@ -110,11 +111,12 @@ if _GETTIME is not None:
         _C_NANOSLEEP(_CLOCK_MONOTONIC, _TIMER_ABSTIME, ts.ctypes, 0)
 
     @njit(cache=True)
-    def _paced_loop(n_steps, period, x, xn, p, h, tab, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target,
-                    rack_open, posts, posts_dt, kb, ws, aux, osc_last, osc_count, outs, compute, ts, scratch):
+    def _paced_loop(n_steps, period, spin_s, x, xn, p, h, tab, ctrl_every, drv_p, drv_st, path_x, path_y, path_s,
+                    v_target, rack_open, posts, posts_dt, kb, ws, aux, osc_last, osc_count, outs, compute, ts, scratch):
         """The paced loop compiled whole (no Python per step): step ``k`` (:func:`.stepper.step_into`,
         its outputs into ``outs[k]``), its compute time into ``compute[k]`` (from the end of the
-        previous wait), then a wait until ``t_start + (k + 1) period``.  Returns ``(steps taken,
+        previous wait), then a wait until ``t_start + (k + 1) period`` (slept but for its last
+        ``spin_s`` [s], which are spun).  Returns ``(steps taken,
         status, overruns, wall time [s])``."""
         t_start = _clock(ts)
         c0 = t_start
@@ -131,8 +133,8 @@ if _GETTIME is not None:
                 overruns += 1
                 c0 = now
                 continue
-            if deadline - now > SPIN_S + 1e-4:
-                _sleep_until(ts, deadline - SPIN_S)
+            if deadline - now > spin_s + 1e-4:
+                _sleep_until(ts, deadline - spin_s)
                 now = _clock(ts)
             warm = False
             while now < deadline:
@@ -148,9 +150,13 @@ else:                                # pragma: no cover -- no C clock: the Pytho
 
 
 def run_paced(vehicle, maneuver, *, method: str = DEFAULT_METHOD, step: float = DEFAULT_STEP,
-              duration: float | None = None, speedup: float = 1.0, on_step=None, setup=None):
+              duration: float | None = None, speedup: float = 1.0, on_step=None, setup=None,
+              spin: bool = False):
     """Run ``maneuver`` paced to the wall clock (``speedup`` > 1 runs faster than real time).
 
+    ``spin``: spin on the clock through every whole wait instead of sleeping it (one core kept
+    busy, as a hardware-in-the-loop cycle does: the step then starts with the model in the
+    caches; the default sleeps the wait but for its last :data:`SPIN_S`).
     Returns ``(Result, PacingStats)``; outputs every step.  The run stops with the offline run's
     errors (divergence, oscillation, a wheel off the road grid) at the step that trips them."""
     if not (speedup > 0 and math.isfinite(speedup)):
@@ -162,10 +168,11 @@ def run_paced(vehicle, maneuver, *, method: str = DEFAULT_METHOD, step: float = 
     outs = np.zeros((n_steps, len(run.outputs())))
     compute = np.zeros(n_steps)
     period = h / speedup
+    spin_s = period if spin else SPIN_S
     if on_step is None and _paced_loop is not None:
-        overruns, wall = _compiled(run, outs, compute, period)
+        overruns, wall = _compiled(run, outs, compute, period, spin_s)
     else:
-        overruns, wall = _python_loop(run, outs, compute, period, on_step)
+        overruns, wall = _python_loop(run, outs, compute, period, on_step, spin_s)
     times = np.arange(n_steps) * h
     stats = PacingStats(n_steps, h, float(compute.mean()), float(np.percentile(compute, 99)),
                         float(compute.max()), overruns, wall)
@@ -175,21 +182,21 @@ def run_paced(vehicle, maneuver, *, method: str = DEFAULT_METHOD, step: float = 
     return res, stats
 
 
-def _compiled(run, outs, compute, period):
+def _compiled(run, outs, compute, period, spin_s):
     """The whole paced run in the compiled loop; returns ``(overruns, wall time [s])``."""
     s, d = run.schedule, run.driver
     args = (run.x, run._xn, run.p, run.step_size, run._tab, s.ctrl_every, d.p, run._drv_state, d._px, d._py, d._ps,
             s.v_target, s.rack_open, s.posts, s.posts_dt, run._kb, run._ws, run._aux, run._osc_last, run._osc_count,
             outs, compute, np.zeros(2, dtype=np.int64), np.zeros((4, max(N_OUT, N_WS))))
-    _paced_loop(0, period, *args)          # compile (or load) the loop outside the timed run
-    k, status, overruns, wall = _paced_loop(len(outs), period, *args)
+    _paced_loop(0, period, spin_s, *args)          # compile (or load) the loop outside the timed run
+    k, status, overruns, wall = _paced_loop(len(outs), period, spin_s, *args)
     run.k = k + (status != STATUS_OK)
     if status != STATUS_OK:
         run._raise(status, k, np.empty((0, run.n_states)))
     return overruns, wall
 
 
-def _python_loop(run, outs, compute, period, on_step):
+def _python_loop(run, outs, compute, period, on_step, spin_s):
     """The paced run stepped from Python (an ``on_step`` callback, or no C clock); returns
     ``(overruns, wall time [s])``.  Per step: one compiled call (outputs written straight into
     their row), the callback, two clock reads and the wait."""
@@ -210,9 +217,9 @@ def _python_loop(run, outs, compute, period, on_step):
             c0 = now
             continue
         left = deadline - now
-        while left > 0.0:             # sleep most of the wait, spin the last ~0.2 ms
-            if left > SPIN_S + 1e-4:
-                sleep(left - SPIN_S)
+        while left > 0.0:             # sleep most of the wait, spin the last spin_s
+            if left > spin_s + 1e-4:
+                sleep(left - spin_s)
             now = clock()
             left = deadline - now
         c0 = now
