@@ -9,10 +9,12 @@ Prints, on the moose maneuver of the bundled tractor (default method):
   (``spin=True``); the same loop with no waits (its own Python cost with hot
   caches); and the paced loop written the way it was before (``RealtimeRun.step`` returning a
   copied row, the row stored by Python) for comparison;
-* the FMU through FMPy's FMI 2.0 API (an FMU exported with a 1 ms model step): per communication
-  step ``setReal`` (rack, torques), ``doStep`` and ``getReal`` of every output, for a 1 ms and a
-  10 ms communication step; the overhead per model step over the compiled step, for ``doStep``
-  alone and for the whole exchange; the real-time factor of the exchange loop.
+* the FMU through FMPy's FMI 2.0 API (FMUs exported with a 1 ms model step, with the native shim
+  and without it): per communication step ``setReal`` (rack, torques), ``doStep`` and ``getReal``
+  of every output, for a 1 ms and a 10 ms communication step; the overhead per model step over
+  the compiled step, for ``doStep`` alone and for the whole exchange; the real-time factor of the
+  exchange loop; and the floor of any FMI call through FMPy (a ``getReal`` of one input, which
+  the native shim answers from memory).
 
 Usage: ``python bench/bench_fmu.py [--seconds 5] [--paced-seconds 3]``.  Wall-clock figures:
 run on a quiet machine (other processes on the cores change them); the script prints the
@@ -104,9 +106,15 @@ def fmu_exchange(path, comm_step: float, seconds: float, outputs):
         whole[k] = c3 - c0
         t = (k + 1) * comm_step
     rtf = n * comm_step / (time.perf_counter() - t_loop)
+    floor = np.zeros(2000)
+    one = [vr["rack"]]
+    for k in range(len(floor)):
+        c0 = time.perf_counter()
+        fmu.getReal(one)
+        floor[k] = time.perf_counter() - c0
     fmu.terminate()
     fmu.freeInstance()
-    return step_only, whole, rtf
+    return step_only, whole, rtf, float(np.median(floor))
 
 
 def main() -> None:
@@ -143,16 +151,22 @@ def main() -> None:
     from offhighway.channels import standard_channels
     from offhighway.fmu import export
     names = [c for c in standard_channels() if c != "driver.speed_target"]
+    from offhighway.fmu.native import compiler, platform_folder
+    kinds = ((True, "native shim"), (False, "pythonfmu")) if platform_folder() and compiler() else \
+        ((False, "pythonfmu"),)
     with tempfile.TemporaryDirectory() as tmp:
-        path = export(veh, maneuver_road="moose", step=1e-3, out=Path(tmp) / "tractor_1ms.fmu")
-        for comm in (1e-3, 1e-2):
-            m = int(round(comm / 1e-3))
-            do, whole, rtf = fmu_exchange(path, comm, args.seconds, names)
-            print(f"  FMU (1 ms model step), communication step {comm * 1e3:g} ms ({m} model steps): "
-                  f"doStep {np.mean(do) * 1e6:.1f} us mean, {np.percentile(do, 99) * 1e6:.1f} us p99; "
-                  f"set + doStep + get {len(names)} outputs {np.mean(whole) * 1e6:.1f} us; overhead per model "
-                  f"step: doStep {(np.mean(do) * 1e6 - m * step1) / m:.1f} us, whole exchange "
-                  f"{(np.mean(whole) * 1e6 - m * step1) / m:.1f} us; RTF {rtf:.0f}")
+        for native, kind in kinds:
+            path = export(veh, maneuver_road="moose", step=1e-3, native=native,
+                          out=Path(tmp) / f"tractor_1ms_{native}.fmu")
+            for comm in (1e-3, 1e-2):
+                m = int(round(comm / 1e-3))
+                do, whole, rtf, floor = fmu_exchange(path, comm, args.seconds, names)
+                print(f"  FMU ({kind}, 1 ms model step), communication step {comm * 1e3:g} ms ({m} model "
+                      f"steps): doStep {np.mean(do) * 1e6:.1f} us mean, {np.percentile(do, 99) * 1e6:.1f} us p99; "
+                      f"set + doStep + get {len(names)} outputs {np.mean(whole) * 1e6:.1f} us; overhead per "
+                      f"model step: doStep {(np.mean(do) * 1e6 - m * step1) / m:.1f} us, whole exchange "
+                      f"{(np.mean(whole) * 1e6 - m * step1) / m:.1f} us; RTF {rtf:.0f}; one getReal "
+                      f"{floor * 1e6:.1f} us")
     print(f"  machine-speed index after: {machine_index():.2f} ns per reference step")
 
 

@@ -16,10 +16,21 @@ def tractor():
     return oh.load_vehicle()
 
 
-@pytest.fixture(scope="session")
-def moose_fmu(tractor, tmp_path_factory):
+def _native_available() -> bool:
+    from offhighway.fmu.native import compiler, platform_folder
+    return platform_folder() is not None and compiler() is not None
+
+
+@pytest.fixture(scope="session", params=["native", "plain"])
+def moose_fmu(request, tractor, tmp_path_factory):
+    """The moose-road FMU of the bundled tractor, with the native shim and without (pythonfmu's
+    binary alone): every check on it runs for both."""
     from offhighway.fmu import export
-    return export(tractor, maneuver_road="moose", out=tmp_path_factory.mktemp("fmu") / "tractor.fmu")
+    native = request.param == "native"
+    if native and not _native_available():
+        pytest.skip("the native shim needs a C compiler on 64-bit Linux")
+    return export(tractor, maneuver_road="moose", native=native,
+                  out=tmp_path_factory.mktemp("fmu") / f"tractor_{request.param}.fmu")
 
 
 @pytest.fixture(scope="session")
@@ -69,6 +80,18 @@ class FmuInstance:
 
     def get(self, names):
         return self.fmu.getReal([self.vr[n] for n in names])
+
+    def step_counts(self) -> tuple[int, int]:
+        """``(native, forwarded)``: the communication steps the native shim took itself and those
+        it forwarded to Python; ``(0, n)`` is impossible to tell from a plain FMU, which has no
+        shim: None then."""
+        import ctypes
+        try:
+            count = self.fmu.dll.offhighway_native_count
+        except AttributeError:
+            return None
+        count.argtypes, count.restype = [ctypes.c_void_p, ctypes.c_int], ctypes.c_int64
+        return int(count(self.fmu.component, 0)), int(count(self.fmu.component, 1))
 
     def close(self):
         self.fmu.terminate()

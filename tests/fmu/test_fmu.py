@@ -15,6 +15,15 @@ FEEDTHROUGH = ("driver.drive_torque", "driver.brake_torque", "chassis.ax", "chas
                "seat.ax", "seat.ay", "seat.az")
 
 
+def _expect_steps(fmu, path, native: int, forwarded: int) -> None:
+    """The native FMU took ``native`` communication steps itself and forwarded ``forwarded`` to
+    Python; a plain FMU has no shim to ask."""
+    if "native" in path.name:
+        assert fmu.step_counts() == (native, forwarded)
+    else:
+        assert fmu.step_counts() is None
+
+
 def _rel_error(a, b):
     return float(np.max(np.abs(np.asarray(a) - np.asarray(b))) / max(float(np.max(np.abs(b))), 1e-12))
 
@@ -75,6 +84,7 @@ def test_fmi_steps_reproduce_every_channel(moose_fmu, moose_record):
             fmu.set(rack=rack, drive_torque=drive, brake_torque=brake)
             got[k] = fmu.get(names)
             fmu.fmu.doStep(k * h, h)
+        _expect_steps(fmu, moose_fmu, len(cmds), 0)
     finally:
         fmu.close()
     for j, c in enumerate(names):
@@ -106,6 +116,7 @@ def test_bad_communication_step_and_input_are_refused_with_a_message(moose_fmu):
         _refused(fmu, 0.05, 0.01, "communication points must follow each other")
         fmu.fmu.doStep(0.0, 0.02)            # two model steps: accepted
         assert fmu.get(["chassis.x"]) != before
+        _expect_steps(fmu, moose_fmu, 1, 5)  # each refusal is Python's
     finally:
         fmu.close()
 
@@ -150,3 +161,22 @@ def test_cli_export_on_a_road_spec(tmp_path, capsys):
     with pytest.raises(InvalidValueError, match="maneuver"):
         export(None, road="flat", maneuver_road="moose", out=tmp_path / "no.fmu")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["flat.fmu"]
+
+
+def test_a_failed_run_is_reported_once_and_stops_the_fmu(moose_fmu):
+    """Road heights of +-1 m swapped every step throw a wheel past its K&C tables within two
+    steps: that step is refused with the run's own message (the time and the wheel), and every
+    later one as a stopped run; a native FMU hands the failed step to Python to report."""
+    from fmpy.fmi1 import FMICallException
+    fmu = FmuInstance(moose_fmu)
+    try:
+        fmu.set(**{"road__fl": -1.0, "road__fr": 1.0})
+        fmu.fmu.doStep(0.0, 0.01)
+        fmu.set(**{"road__fl": 1.0, "road__fr": -1.0})
+        with pytest.raises(FMICallException, match="discard"):
+            fmu.fmu.doStep(0.01, 0.01)
+        assert "left the K&C tables' range" in fmu.messages[-1] and "t = 0.0100 s" in fmu.messages[-1]
+        _refused(fmu, 0.02, 0.01, "no run to step")
+        _expect_steps(fmu, moose_fmu, 1, 2)
+    finally:
+        fmu.close()

@@ -1,4 +1,5 @@
-"""``offhighway fmu export [--vehicle F] [--maneuver-road NAME | --road SPEC] [--step S] [--outputs a,b] --out X.fmu``:
+"""``offhighway fmu export [--vehicle F] [--maneuver-road NAME | --road SPEC] [--step S] [--outputs a,b]
+[--native auto|yes|no] --out X.fmu``:
 one call of :func:`offhighway.fmu.export`."""
 from __future__ import annotations
 
@@ -27,6 +28,9 @@ def register(sub) -> None:
                     help=f"integration method: {', '.join(INTEGRATORS)} (default {DEFAULT_METHOD})")
     ex.add_argument("--outputs", metavar="a,b,...", type=ca.names(_channel_names, allow_all=False), default=None,
                     help="output channels (default: every standard channel of the vehicle)")
+    ex.add_argument("--native", choices=("auto", "yes", "no"), default="auto",
+                    help="the native shim that steps without Python (needs a C compiler, 64-bit Linux); "
+                         "auto: where one is found (default)")
     ex.add_argument("--out", metavar="FMU", required=True, type=ca.output_file(("fmu",)),
                     help="the FMU file (written atomically)")
     ex.set_defaults(func=_export)
@@ -45,9 +49,13 @@ def _export(args) -> int:
     from . import export
     from .contents import CONFIG_NAME, DATA_DIR
     path = export(args.vehicle, maneuver_road=args.maneuver_road, road=args.road, road_length=args.road_length,
-                  step=args.step, method=args.method, outputs=args.outputs, out=args.out)
+                  step=args.step, method=args.method, outputs=args.outputs,
+                  native={"auto": None, "yes": True, "no": False}[args.native], out=args.out)
+    from .native import IMPL_SUFFIX
     with zipfile.ZipFile(path) as z:
         cfg = json.loads(z.read(f"resources/{DATA_DIR}/{CONFIG_NAME}"))
-    print(f"{path}: FMI 2.0 co-simulation, {cfg['vehicle_name']}, step {cfg['step']:g} s ({cfg['method']}), "
+        native = any(n.endswith(f"{IMPL_SUFFIX}.so") for n in z.namelist())
+    kind = "native shim" if native else "pythonfmu"
+    print(f"{path}: FMI 2.0 co-simulation ({kind}), {cfg['vehicle_name']}, step {cfg['step']:g} s ({cfg['method']}), "
           f"{len(cfg['inputs'])} inputs, {len(cfg['parameters'])} parameters, {len(cfg['outputs'])} outputs")
     return 0

@@ -6,6 +6,9 @@ weights file beside it under fixed names, so the FMU depends on no path of the e
 machine), the road (a road file is copied;
 a standard maneuver's road and a generated road are named and rebuilt at instantiation) and the
 config (:mod:`.contents`).  It is built in a temporary folder and written to ``out`` atomically.
+
+A *native* FMU (:mod:`.native`) has, as its 64-bit Linux binary, a C shim compiled here in front
+of pythonfmu's binary, which answers the communication steps without Python.
 """
 from __future__ import annotations
 
@@ -23,7 +26,7 @@ DEFAULT_MANEUVER_ROAD = "moose"
 
 def export(vehicle=None, *, maneuver_road: str | None = None, road: str | None = None,
            road_length: float | None = None, step: float | None = None, method: str | None = None,
-           outputs=None, out) -> Path:
+           outputs=None, native: bool | None = None, out) -> Path:
     """Write the FMU of ``vehicle`` (a Vehicle, a vehicle file, a bundled name or None: the bundled
     tractor) to ``out`` (a ``.fmu`` path); returns it.
 
@@ -32,17 +35,22 @@ def export(vehicle=None, *, maneuver_road: str | None = None, road: str | None =
     driven from the origin along +x over ``road_length`` m, from rest).  ``step`` [s] and
     ``method``: the model's fixed step and integrator (defaults: the real-time defaults); a host's
     communication step must be a whole number of model steps.  ``outputs``: channel names (default:
-    the whole standard set of the vehicle, less ``driver.speed_target``).
+    the whole standard set of the vehicle, less ``driver.speed_target``).  ``native``: build the
+    native shim (:mod:`.native`; True: or raise :class:`~.native.NativeBuildError`; False: a
+    plain pythonfmu FMU; None, the default: native where a C compiler is found on 64-bit Linux).
 
     Raises :class:`~offhighway.errors.InvalidValueError` for an unknown channel, method or road,
     and the vehicle's and the road's own errors; nothing is written then."""
     from ..realtime.integrators import DEFAULT_METHOD, DEFAULT_STEP, INTEGRATORS
+    from .native import compiler, platform_folder
     from ..vehicle import load_vehicle
     veh = vehicle if hasattr(vehicle, "raw") else load_vehicle(vehicle)
     step = DEFAULT_STEP if step is None else float(step)
     method = DEFAULT_METHOD if method is None else method
     if method not in INTEGRATORS:
         raise InvalidValueError("<argument>", "method", method, f"one of {', '.join(INTEGRATORS)}")
+    if native is None:
+        native = platform_folder() is not None and compiler() is not None
     out = Path(out)
     if out.suffix.lower() != ".fmu":
         raise InvalidValueError("<argument>", "out", str(out), "an FMU file name ending in .fmu")
@@ -54,6 +62,8 @@ def export(vehicle=None, *, maneuver_road: str | None = None, road: str | None =
         script = Path(tmp) / SCRIPT_NAME
         script.write_text(SCRIPT_TEXT, encoding="utf-8")
         built = _build(script, data, Path(tmp) / "build" / f"{MODEL_NAME}.fmu")
+        if native:
+            built = _add_native_shim(built, Path(tmp) / "native")
         from ..fileio import atomic_write_bytes
         return atomic_write_bytes(out, built.read_bytes())
 
@@ -135,6 +145,31 @@ def _check_embedded(veh, data: Path) -> None:
     if embedded.total_mass != veh.total_mass:         # pragma: no cover -- the embedding lost data
         raise InvalidValueError(str(data / VEHICLE_NAME), "masses", embedded.total_mass,
                                 f"the embedded vehicle differs from {veh.source}")
+
+
+def _add_native_shim(fmu: Path, work: Path) -> Path:
+    """``fmu`` rewritten with the native shim as its 64-bit Linux binary and pythonfmu's beside it
+    (:mod:`.native`); returns the new file (in ``work``)."""
+    import zipfile
+
+    from .native import IMPL_SUFFIX, build_shim, platform_folder
+    folder = platform_folder()
+    work.mkdir()
+    shim = build_shim(MODEL_NAME, work / "shim.so")
+    binary = f"binaries/{folder}/{MODEL_NAME}.so"
+    dest = work / fmu.name
+    with zipfile.ZipFile(fmu) as src, zipfile.ZipFile(dest, "w", zipfile.ZIP_DEFLATED) as zout:
+        names = src.namelist()
+        if binary not in names:                         # pragma: no cover -- pythonfmu ships linux64
+            raise InvalidValueError(str(fmu), "binaries", binary, "pythonfmu's Linux binary in the FMU")
+        for name in names:
+            data = src.read(name)
+            if name == binary:
+                zout.writestr(f"binaries/{folder}/{MODEL_NAME}{IMPL_SUFFIX}.so", data)
+                zout.writestr(binary, shim.read_bytes())
+            else:
+                zout.writestr(src.getinfo(name), data)
+    return dest
 
 
 def _build(script: Path, data: Path, dest: Path) -> Path:

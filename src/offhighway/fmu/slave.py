@@ -13,6 +13,12 @@ logs an error and returns False (pythonfmu: ``fmi2Discard``) without stepping.  
 a step make the next read evaluate the outputs again with them (their direct feedthrough).
 ``get_real`` answers from one preallocated value vector through a cached index array (no
 per-variable attribute lookup).
+
+In a native FMU (:mod:`.native`) the shim in front of pythonfmu answers ``doStep`` and the
+inputs' and outputs' ``setReal``/``getReal`` itself once the run is attached; the slave and the
+compiled step then share the input values (the first slots of the value vector), the outputs'
+staleness and the current model step (the context's ``ints``), so either side can take the next
+call.  Python is called only for the other calls and for every error, which it reports.
 """
 from __future__ import annotations
 
@@ -28,6 +34,7 @@ from pythonfmu.enums import Fmi2Initial, Fmi2Status
 from ..realtime.layout import N_HOST_INPUTS, N_SCALARS
 from ..realtime.stepper import put_host_inputs
 from .contents import CONFIG_FORMAT, CONFIG_NAME, DATA_DIR, InputSpec, MODEL_NAME, VEHICLE_NAME
+from .native import I_DIRTY, I_FAIL_K, I_K, I_STATUS, N_INTS, NativeLink, context
 from .parameters import Parameter
 
 
@@ -118,19 +125,36 @@ class OffhighwaySlave(Fmi2Slave):
             self.register_variable(_Real(name, 0.0, causality=Fmi2Causality.output,
                                          variability=Fmi2Variability.continuous, initial=Fmi2Initial.exact,
                                          description=f"[{units[name]}] standard channel {name}"), nested=False)
-        self._lo = [-math.inf if s.low is None else float(s.low) for s in self.inputs]
-        self._hi = [math.inf if s.high is None else float(s.high) for s in self.inputs]
-        self._u = [float(s.start) for s in self.inputs]      # the inputs as set (Python floats: cheap)
-        self._bad: set[int] = set()                            # inputs now outside their bounds
+        self._lo = np.array([-math.inf if s.low is None else float(s.low) for s in self.inputs])
+        self._hi = np.array([math.inf if s.high is None else float(s.high) for s in self.inputs])
+        self._u = self._v[:n_in]                              # the inputs as set (a view the shim writes into)
         self._par_index = {p.name: n_in + j for j, p in enumerate(self.parameters)}
         self._run = None
         self._initialized = False
+        # the flags shared with a native shim (the outputs' staleness, the current model step, a
+        # failed native step's status); a plain FMU uses the same slots
+        self._ints = np.zeros(N_INTS, dtype=np.int64)
         self._dirty = True
+        self._native = NativeLink.find(self.resources)
         self._t0 = 0.0
         self._steps = {}                 # communication step [s] -> model steps
         self._w = None                   # the run's host vector
         self._last_vrs, self._last_idx = None, None
         self.last_error: str | None = None
+
+    @property
+    def _dirty(self) -> bool:
+        """The outputs are stale: an input was set since they were evaluated."""
+        return bool(self._ints[I_DIRTY])
+
+    @_dirty.setter
+    def _dirty(self, value: bool) -> None:
+        self._ints[I_DIRTY] = 1 if value else 0
+
+    @property
+    def native(self) -> bool:
+        """The shim answers the communication steps (a native FMU with its run attached)."""
+        return self._native is not None and self._native.attached
 
     # ------------------------------------------------------------------ errors
     def _error(self, msg: str) -> None:
@@ -151,6 +175,13 @@ class OffhighwaySlave(Fmi2Slave):
             raise
         self._w = np.zeros(N_HOST_INPUTS)
         self._initialized = True
+        self._ints[I_K] = self._run.k
+        self._ints[I_STATUS] = 0
+        if self._native is not None:
+            ints, reals = context(self._run, self._u, self._lo, self._hi, self._w, self._angle_gain, self._t0,
+                                  ints=self._ints)
+            self._native.attach(ints, reals, self._out_cols, len(self.output_names), self._out0,
+                                keep=(self._v, self._lo, self._hi, self._w, self._run))
         self._dirty = True
 
     def _prepare(self):
@@ -182,10 +213,38 @@ class OffhighwaySlave(Fmi2Slave):
         return run
 
     # ------------------------------------------------------------------ stepping
-    def do_step(self, current_time: float, step_size: float) -> bool:
+    def _stop(self, msg: str) -> bool:
+        """The run has failed: log ``msg``, drop the run (and the shim's link to it); False."""
+        self._error(msg)
+        self._run = None
+        if self._native is not None:
+            self._native.detach()
+        return False
+
+    def _sync(self):
+        """The run at the model step the shared flags hold (a native step moves it); None with the
+        run dropped when a native step failed (the failure logged as the Python step logs it)."""
         run = self._run
         if run is None:
+            return None
+        status = int(self._ints[I_STATUS])
+        if status:
+            self._ints[I_STATUS] = 0
+            k = int(self._ints[I_FAIL_K])
+            try:
+                run.fail(status, k)
+            except Exception as exc:              # noqa: BLE001 -- a failed run is the host's error status
+                self._stop(f"{MODEL_NAME}: {exc}")
+            return None
+        run.k = int(self._ints[I_K])
+        return run
+
+    def do_step(self, current_time: float, step_size: float) -> bool:
+        if self._run is None:
             self._error(f"{MODEL_NAME}: no run to step (before initialization, or after the run stopped)")
+            return False
+        run = self._sync()
+        if run is None:                        # a native step failed (reported)
             return False
         n = self._steps.get(step_size)
         if n is None:
@@ -203,9 +262,8 @@ class OffhighwaySlave(Fmi2Slave):
         try:
             row = run.host_step(w, n)
         except Exception as exc:              # noqa: BLE001 -- a failed run is the host's error status
-            self._error(f"{MODEL_NAME}: {exc}")
-            self._run = None
-            return False
+            return self._stop(f"{MODEL_NAME}: {exc}")
+        self._ints[I_K] = run.k
         self._take_outputs(row)               # the outputs at the new time, the inputs held
         return True
 
@@ -226,17 +284,18 @@ class OffhighwaySlave(Fmi2Slave):
         held over ``hold`` [s]; None with an error logged for an input out of its bounds (checked
         as it was set) or a rack beyond the stroke."""
         u = self._u
-        if self._bad:
-            i = min(self._bad)
+        bad = np.flatnonzero(~((self._lo <= u) & (u <= self._hi)))    # a NaN is out of bounds
+        if bad.size:
+            i = int(bad[0])
             s = self.inputs[i]
-            self._error(f"{MODEL_NAME}: input {s.name} = {u[i]!r} {s.unit} outside "
+            self._error(f"{MODEL_NAME}: input {s.name} = {float(u[i])!r} {s.unit} outside "
                         f"[{self._lo[i]:g}, {self._hi[i]:g}] (not stepped)")
             return None
-        rack = u[0] + u[1] * self._angle_gain
+        rack = float(u[0] + u[1] * self._angle_gain)
         if not abs(rack) <= self._stroke:
             self._error(f"{MODEL_NAME}: rack + steering_angle / steering_ratio * rack_per_rad = {rack!r} m "
-                        f"beyond the stroke +-{self._stroke:g} m (rack {u[0]!r} m, steering_angle "
-                        f"{u[1]!r} rad; not stepped)")
+                        f"beyond the stroke +-{self._stroke:g} m (rack {float(u[0])!r} m, steering_angle "
+                        f"{float(u[1])!r} rad; not stepped)")
             return None
         w = self._w
         w[0] = rack
@@ -262,8 +321,12 @@ class OffhighwaySlave(Fmi2Slave):
         self._dirty = False
 
     def get_real(self, vrs):
-        if self._dirty and self._run is not None:
-            self._refresh_outputs()
+        run = self._sync()
+        if run is not None:
+            if self._dirty:
+                self._refresh_outputs()
+            elif self.native:                        # a native step left its outputs in the run's row
+                self._take_outputs(run._row)
         if vrs != self._last_vrs:
             self._last_vrs, self._last_idx = list(vrs), np.asarray(vrs, dtype=np.intp)
         return self._v[self._last_idx].tolist()
@@ -271,14 +334,8 @@ class OffhighwaySlave(Fmi2Slave):
     def set_real(self, vrs, values):
         n_in = self._n_in
         for vr, value in zip(vrs, values):
-            if vr < n_in:                              # an input: checked here, refused at the next step
-                v = float(value)
-                self._u[vr] = v
-                self._v[vr] = v
-                if self._lo[vr] <= v <= self._hi[vr]:  # a NaN fails
-                    self._bad.discard(vr)
-                else:
-                    self._bad.add(vr)
+            if vr < n_in:                              # an input: checked at the next step or read
+                self._u[vr] = float(value)
                 self._dirty = True
             elif vr < self._out0:
                 par = self.parameters[vr - n_in]

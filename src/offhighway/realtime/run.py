@@ -542,6 +542,13 @@ class RealtimeRun:
         set_inputs(self.k, self.x, self.p, self.step_size, s.ctrl_every, d.p, self._drv_state, d._px, d._py,
                    d._ps, s.v_target, s.rack_open, s.posts, s.posts_dt)
 
+    def fail(self, status: int, k: int) -> None:
+        """Raise the error of a compiled step that returned ``status`` (nonzero) at step ``k``,
+        called from outside the run object (an FMU's native step): the run is left after ``k``, as
+        the run's own stepping calls leave it."""
+        self.k = int(k) + 1
+        self._raise(int(status), int(k), np.empty((0, self.n_states)))
+
     def _raise(self, status, k, states):
         h, method = self.step_size, self.method
         if status == STATUS_OFF_ROAD:

@@ -1,0 +1,340 @@
+"""The FMU's native communication step: ``doStep``, the inputs' ``setReal`` and the outputs'
+``getReal`` answered in C and compiled code, with no Python call per step.
+
+A pythonfmu FMU calls Python at every FMI call; at a 1 ms communication step that glue costs
+more than the model step itself.  A *native* FMU (``export(..., native=True)``) puts a small C
+shim (``native_shim.c``, compiled at export) in front of pythonfmu's binary: the shim forwards
+every FMI call to it, except, once the slave has attached its run, ``fmi2DoStep``,
+``fmi2SetReal`` of inputs and ``fmi2GetReal`` of inputs and outputs.  Those it answers itself:
+the inputs go straight into the slave's value vector, the outputs come from the run's output row,
+and a step calls :func:`native_step` -- a numba ``cfunc`` over the run's own arrays (the same
+:func:`~offhighway.realtime.stepper.advance_host` that :meth:`RealtimeRun.host_step
+<offhighway.realtime.run.RealtimeRun.host_step>` runs, so the results are the same to the bit).
+
+The slave and the compiled step share two arrays (the *context*): ``ints`` (:data:`I_MODE`,
+:data:`I_K`, ... then the address and shape of each run array, see :func:`context`) and
+``reals`` (:data:`R_T` ...).  The compiled step checks what the Python ``do_step`` checks (the
+communication step a whole number of model steps, the time, each input within its bounds, the
+rack within the stroke) and returns :data:`NATIVE_SLOW` without touching the run when one fails:
+the shim then forwards the call to Python, which logs the error as a pythonfmu FMU does.  A run
+that fails inside the step (divergence, a wheel off the road grid) returns
+:data:`NATIVE_FAILED` with the status kept in ``ints``; the forwarded Python ``do_step`` reports
+it.  So every error message, and every status returned to the host, is the Python slave's.
+"""
+from __future__ import annotations
+
+import ctypes
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+from numba import carray, cfunc, types
+from numba.extending import intrinsic
+
+from ..errors import InvalidValueError
+from ..realtime.layout import N_SCALARS
+from ..realtime.stepper import STATUS_OK, advance_host, outputs_at, put_host_inputs
+
+#: ``ints`` slots: the call's mode (:data:`MODE_STEP`, :data:`MODE_OUTPUTS`), the current model
+#: step, the outputs' staleness (1: an input was set since the outputs were evaluated), the failed
+#: run's status and step, the model steps of the last communication step, the driver's period in
+#: model steps, the number of inputs
+I_MODE, I_K, I_DIRTY, I_STATUS, I_FAIL_K, I_N, I_CTRL_EVERY, I_N_IN = range(8)
+#: first slot of the array table in ``ints``: per array its address and two extents
+I_ARRAYS = 8
+#: ``reals`` slots: the communication point and step [s] of the call, the start time [s], the
+#: model step [s], the road posts' sample period [s], the steering angle's gain [m/rad], the rack
+#: stroke [m], the last communication step [s]
+R_T, R_DT, R_T0, R_H, R_POSTS_DT, R_GAIN, R_STROKE, R_LAST_DT = range(8)
+N_REALS = 8
+
+MODE_STEP, MODE_OUTPUTS = 0, 1
+#: return values of :func:`native_step`: done; not done, nothing changed (take the Python path);
+#: the run failed in the step (the status in ``ints[I_STATUS]``)
+NATIVE_OK, NATIVE_SLOW, NATIVE_FAILED = 0, 1, 2
+
+#: the arrays of the context, in table order: the slave's inputs as set, their bounds, the
+#: host vector, then the run's arrays of :func:`~offhighway.realtime.stepper.advance_host`
+ARRAYS = ("inputs", "low", "high", "host", "x", "xn", "p", "tab", "drv_p", "drv_st", "path_x", "path_y",
+          "path_s", "v_target", "rack_open", "posts", "kb", "ws", "row", "aux", "osc_last", "osc_count")
+_A = {name: I_ARRAYS + 3 * i for i, name in enumerate(ARRAYS)}
+N_INTS = I_ARRAYS + 3 * len(ARRAYS)
+# the table slots as module constants (numba freezes integer globals, not a dict's items)
+(_A_INPUTS, _A_LOW, _A_HIGH, _A_HOST, _A_X, _A_XN, _A_P, _A_TAB, _A_DRV_P, _A_DRV_ST, _A_PATH_X, _A_PATH_Y,
+ _A_PATH_S, _A_V_TARGET, _A_RACK_OPEN, _A_POSTS, _A_KB, _A_WS, _A_ROW, _A_AUX, _A_OSC_LAST,
+ _A_OSC_COUNT) = (_A[name] for name in ARRAYS)
+
+
+@intrinsic
+def _f8ptr(typingctx, address):
+    """An int64 address as a ``double *``."""
+    sig = types.CPointer(types.float64)(types.int64)
+
+    def codegen(context, builder, signature, args):
+        return builder.inttoptr(args[0], context.get_value_type(types.CPointer(types.float64)))
+    return sig, codegen
+
+
+@intrinsic
+def _i8ptr(typingctx, address):
+    """An int64 address as an ``int64_t *``."""
+    sig = types.CPointer(types.int64)(types.int64)
+
+    def codegen(context, builder, signature, args):
+        return builder.inttoptr(args[0], context.get_value_type(types.CPointer(types.int64)))
+    return sig, codegen
+
+
+_SIG = types.int64(types.CPointer(types.int64), types.CPointer(types.float64))
+
+
+def _native_step(ints, reals):
+    """One native call on the context ``(ints, reals)``: a communication step
+    (``ints[I_MODE] == MODE_STEP``, from ``reals[R_T]`` over ``reals[R_DT]``) or the outputs at
+    the current state with the inputs as set (``MODE_OUTPUTS``); returns :data:`NATIVE_OK`,
+    :data:`NATIVE_SLOW` or :data:`NATIVE_FAILED` (see the module doc)."""
+    n_in = ints[I_N_IN]
+    u = carray(_f8ptr(ints[_A_INPUTS]), (n_in,))
+    lo = carray(_f8ptr(ints[_A_LOW]), (n_in,))
+    hi = carray(_f8ptr(ints[_A_HIGH]), (n_in,))
+    for i in range(n_in):
+        if not (lo[i] <= u[i] <= hi[i]):          # a NaN fails too
+            return NATIVE_SLOW
+    rack = u[0] + u[1] * reals[R_GAIN]
+    if not abs(rack) <= reals[R_STROKE]:
+        return NATIVE_SLOW
+    h = reals[R_H]
+    k = ints[I_K]
+    mode = ints[I_MODE]
+    n = 1
+    if mode == MODE_STEP:
+        if abs(reals[R_T] - reals[R_T0] - k * h) > 0.01 * h:
+            return NATIVE_SLOW
+        dt = reals[R_DT]
+        if dt == reals[R_LAST_DT]:
+            n = ints[I_N]
+        else:
+            if not (dt > 0.0 and dt < 1e300):
+                return NATIVE_SLOW
+            n = int(round(dt / h))
+            if n < 1 or abs(n * h - dt) > 1e-9 * dt:
+                return NATIVE_SLOW
+            ints[I_N] = n
+            reals[R_LAST_DT] = dt
+    w = carray(_f8ptr(ints[_A_HOST]), (8,))
+    w[0] = rack
+    for i in range(6):
+        w[1 + i] = u[2 + i]
+    w[7] = n * h
+    x = carray(_f8ptr(ints[_A_X]), (ints[_A_X + 1],))
+    xn = carray(_f8ptr(ints[_A_XN]), (ints[_A_XN + 1],))
+    p = carray(_f8ptr(ints[_A_P]), (ints[_A_P + 1],))
+    tab = carray(_f8ptr(ints[_A_TAB]), (ints[_A_TAB + 1],))
+    drv_p = carray(_f8ptr(ints[_A_DRV_P]), (ints[_A_DRV_P + 1],))
+    drv_st = carray(_f8ptr(ints[_A_DRV_ST]), (ints[_A_DRV_ST + 1],))
+    path_x = carray(_f8ptr(ints[_A_PATH_X]), (ints[_A_PATH_X + 1],))
+    path_y = carray(_f8ptr(ints[_A_PATH_Y]), (ints[_A_PATH_Y + 1],))
+    path_s = carray(_f8ptr(ints[_A_PATH_S]), (ints[_A_PATH_S + 1],))
+    v_target = carray(_f8ptr(ints[_A_V_TARGET]), (ints[_A_V_TARGET + 1],))
+    rack_open = carray(_f8ptr(ints[_A_RACK_OPEN]), (ints[_A_RACK_OPEN + 1],))
+    posts = carray(_f8ptr(ints[_A_POSTS]), (ints[_A_POSTS + 1], ints[_A_POSTS + 2]))
+    kb = carray(_f8ptr(ints[_A_KB]), (ints[_A_KB + 1], ints[_A_KB + 2]))
+    ws = carray(_f8ptr(ints[_A_WS]), (ints[_A_WS + 1],))
+    row = carray(_f8ptr(ints[_A_ROW]), (ints[_A_ROW + 1],))
+    aux = carray(_f8ptr(ints[_A_AUX]), (ints[_A_AUX + 1],))
+    osc_last = carray(_f8ptr(ints[_A_OSC_LAST]), (ints[_A_OSC_LAST + 1],))
+    osc_count = carray(_i8ptr(ints[_A_OSC_COUNT]), (ints[_A_OSC_COUNT + 1],))
+    ctrl_every = ints[I_CTRL_EVERY]
+    if mode == MODE_STEP:
+        st, k_end = advance_host(w, k, n, x, xn, p, h, tab, ctrl_every, drv_p, drv_st, path_x, path_y, path_s,
+                                 v_target, rack_open, posts, reals[R_POSTS_DT], kb, ws, row, aux, osc_last,
+                                 osc_count)
+        if st != STATUS_OK:
+            ints[I_STATUS] = st
+            ints[I_FAIL_K] = k_end
+            return NATIVE_FAILED
+        ints[I_K] = k_end
+    else:
+        # the outputs at this instant with the inputs as set: the waiting slots and the driver's
+        # state restored after, so the next step takes the inputs afresh
+        scalars = p[:N_SCALARS].copy()
+        drv = drv_st.copy()
+        put_host_inputs(p, w)
+        outputs_at(k, x, p, h, ctrl_every, drv_p, drv, path_x, path_y, path_s, v_target, rack_open, posts,
+                   reals[R_POSTS_DT], kb, ws, row, aux)
+        p[:N_SCALARS] = scalars
+    ints[I_DIRTY] = 0
+    return NATIVE_OK
+
+
+_COMPILED = []
+
+
+def native_step():
+    """The compiled :func:`_native_step` (a numba ``cfunc``; its ``address`` is what the shim
+    calls), compiled or loaded from numba's cache at the first call, not at import."""
+    if not _COMPILED:
+        _COMPILED.append(cfunc(_SIG, cache=True)(_native_step))
+    return _COMPILED[0]
+
+
+def context(run, inputs, low, high, host, gain: float, t0: float, ints=None):
+    """``(ints, reals)``: the context of :func:`native_step` over the host-input run ``run``
+    (:class:`~offhighway.realtime.run.RealtimeRun`) and the slave's ``inputs`` (the values as set),
+    their bounds ``low``/``high`` and its host vector ``host`` (float arrays, kept alive by the
+    caller as long as the context is used); ``gain`` [m/rad]: the steering angle's rack per
+    radian; ``t0`` [s]: the start time; ``ints``: an int64 array of :data:`N_INTS` to fill (the
+    caller's shared flags; default a new one).  Every array must be C-contiguous float64
+    (``osc_count`` int64), as the run makes them."""
+    s, d = run.schedule, run.driver
+    arrays = {"inputs": inputs, "low": low, "high": high, "host": host, "x": run.x, "xn": run._xn, "p": run.p,
+              "tab": run._tab, "drv_p": d.p, "drv_st": run._drv_state, "path_x": d._px, "path_y": d._py,
+              "path_s": d._ps, "v_target": s.v_target, "rack_open": s.rack_open, "posts": s.posts, "kb": run._kb,
+              "ws": run._ws, "row": run._row, "aux": run._aux, "osc_last": run._osc_last,
+              "osc_count": run._osc_count}
+    if ints is None:
+        ints = np.zeros(N_INTS, dtype=np.int64)
+    for name in ARRAYS:
+        a = arrays[name]
+        dtype = np.int64 if name == "osc_count" else np.float64
+        if not (isinstance(a, np.ndarray) and a.dtype == dtype and a.flags.c_contiguous and 1 <= a.ndim <= 2):
+            raise InvalidValueError("<native FMU>", name, getattr(a, "dtype", type(a).__name__),
+                                    f"a C-contiguous {np.dtype(dtype).name} array of 1 or 2 dimensions")
+        j = _A[name]
+        ints[j] = a.ctypes.data
+        ints[j + 1] = a.shape[0]
+        ints[j + 2] = a.shape[1] if a.ndim == 2 else 1
+    if host.shape != (8,) or inputs.shape[0] < 8:
+        raise InvalidValueError("<native FMU>", "inputs", inputs.shape, "8 inputs and a host vector of 8")
+    ints[I_K] = run.k
+    ints[I_DIRTY] = 1
+    ints[I_CTRL_EVERY] = int(s.ctrl_every)
+    ints[I_N_IN] = inputs.shape[0]
+    reals = np.zeros(N_REALS)
+    reals[R_T0] = float(t0)
+    reals[R_H] = run.step_size
+    reals[R_POSTS_DT] = float(s.posts_dt)
+    reals[R_GAIN] = float(gain)
+    reals[R_STROKE] = float(run.rack_stroke)
+    reals[R_LAST_DT] = np.nan
+    return ints, reals
+
+
+def call(ints, reals) -> int:
+    """:func:`native_step` on a context, called from Python through its C address (what the shim
+    does; for tests)."""
+    fn = ctypes.CFUNCTYPE(ctypes.c_int64, ctypes.c_void_p, ctypes.c_void_p)(native_step().address)
+    return int(fn(ints.ctypes.data, reals.ctypes.data))
+
+
+# ---------------------------------------------------------------------- the shim
+#: the shim's C source, shipped with the package
+SHIM_SOURCE = Path(__file__).with_name("native_shim.c")
+#: the name pythonfmu's binary takes inside a native FMU, beside the shim
+IMPL_SUFFIX = "_python"
+
+
+class NativeBuildError(InvalidValueError):
+    """The native shim cannot be built here (no C compiler, an unsupported platform, a failed
+    compile); the message names what is missing."""
+
+
+def platform_folder() -> str | None:
+    """The FMI 2.0 binaries folder of this platform (``linux64``), or None where the shim is not
+    supported (it uses ``dlopen``/``dladdr``: Linux only)."""
+    if sys.platform.startswith("linux") and sys.maxsize > 2 ** 32:
+        return "linux64"
+    return None
+
+
+def compiler() -> str | None:
+    """The C compiler the shim is built with: ``$CC``, else ``cc``/``gcc``/``clang`` on the PATH."""
+    for name in (os.environ.get("CC"), "cc", "gcc", "clang"):
+        if name and shutil.which(name):
+            return shutil.which(name)
+    return None
+
+
+def build_shim(model_identifier: str, dest: Path) -> Path:
+    """Compile the shim for an FMU whose model identifier is ``model_identifier`` into ``dest``
+    (a ``.so`` path); it forwards to ``<model_identifier>_python.so`` beside it.  Raises
+    :class:`NativeBuildError` naming the compiler's error."""
+    if platform_folder() is None:
+        raise NativeBuildError("<native FMU>", "platform", sys.platform, "the native shim is built on 64-bit Linux")
+    cc = compiler()
+    if cc is None:
+        raise NativeBuildError("<native FMU>", "compiler", None,
+                               "a C compiler (cc, gcc or clang on the PATH, or $CC) to build the native shim")
+    if not model_identifier.isidentifier():
+        raise NativeBuildError("<native FMU>", "model_identifier", model_identifier, "a C identifier")
+    with tempfile.TemporaryDirectory(prefix="offhighway-shim-") as tmp:
+        out = Path(tmp) / "shim.so"
+        cmd = [cc, "-O2", "-shared", "-fPIC", "-fvisibility=hidden", f'-DIMPL_NAME="{model_identifier}{IMPL_SUFFIX}.so"',
+               "-o", str(out), str(SHIM_SOURCE), "-ldl"]
+        proc = subprocess.run(cmd, capture_output=True, text=True)
+        if proc.returncode != 0:
+            raise NativeBuildError(str(SHIM_SOURCE), "compile", proc.returncode,
+                                   f"{' '.join(cmd)} failed: {proc.stderr.strip()[-2000:]}")
+        dest.write_bytes(out.read_bytes())
+    return dest
+
+
+# ---------------------------------------------------------------------- the slave's side
+class NativeLink:
+    """The slave's handle on the shim that loaded it: found at instantiation (the shim exports
+    ``offhighway_native_current``, the instance it is creating), attached once the run exists."""
+
+    def __init__(self, lib, instance: int):
+        self._lib, self._instance = lib, instance
+        self.attached = False
+        self._keep = ()
+
+    @classmethod
+    def find(cls, resources) -> "NativeLink | None":
+        """The link of the FMU whose resources folder is ``resources``, or None for a plain
+        pythonfmu FMU (no shim in its binaries folder, or a host that loaded the binary from
+        elsewhere)."""
+        folder = platform_folder()
+        if folder is None or resources is None:
+            return None
+        from .contents import MODEL_NAME
+        path = Path(resources).parent / "binaries" / folder / f"{MODEL_NAME}.so"
+        if not path.is_file():
+            return None
+        try:
+            lib = ctypes.CDLL(str(path))
+            current = lib.offhighway_native_current
+        except (OSError, AttributeError):
+            return None
+        current.restype = ctypes.c_void_p
+        instance = current()
+        if not instance:
+            return None
+        lib.offhighway_native_attach.argtypes = [ctypes.c_void_p, ctypes.c_void_p]
+        lib.offhighway_native_attach.restype = ctypes.c_int
+        lib.offhighway_native_detach.argtypes = [ctypes.c_void_p]
+        lib.offhighway_native_detach.restype = None
+        return cls(lib, instance)
+
+    def attach(self, ints, reals, out_cols, n_out: int, out0: int, keep=()) -> None:
+        """Hand the shim the context, the output columns (int64, the row's column of each output
+        in value-reference order) and the first output's value reference; ``keep``: arrays the
+        context points into, held here as long as the link is attached."""
+        handle = np.array([ints.ctypes.data, reals.ctypes.data, out_cols.ctypes.data, n_out, out0,
+                           native_step().address], dtype=np.int64)
+        self._keep = (ints, reals, out_cols, handle) + tuple(keep)
+        if self._lib.offhighway_native_attach(self._instance, handle.ctypes.data) != 0:  # pragma: no cover
+            self._keep = ()
+            return
+        self.attached = True
+
+    def detach(self) -> None:
+        """The shim forwards every call to Python again."""
+        if self.attached:
+            self._lib.offhighway_native_detach(self._instance)
+            self.attached = False
+            self._keep = ()

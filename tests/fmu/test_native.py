@@ -1,0 +1,163 @@
+"""The native FMU step (:mod:`offhighway.fmu.native`): the compiled step over a run's arrays is
+the run's own host step bit for bit, declines (changing nothing) whatever the Python slave would
+refuse, and reports a failed run; the C shim's slots are the context's."""
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import pytest
+
+import offhighway as oh
+from offhighway.errors import SimulationError
+from offhighway.fmu import native as nt
+from offhighway.fmu.contents import input_specs
+from offhighway.fmu.road import host_maneuver
+from offhighway.realtime.layout import N_SCALARS
+from offhighway.realtime.run import MAX_HOST_ROAD, RealtimeRun
+from offhighway.realtime.stepper import put_host_inputs
+
+
+def test_the_shims_slots_are_the_contexts():
+    """The C enums name the same slots as the Python layout (an independent reading of the C
+    source: a slot moved on one side only breaks this)."""
+    src = nt.SHIM_SOURCE.read_text()
+    enums = {m.group(1): m.group(2) for m in re.finditer(r"\b([A-Z_]+) = ([^,}]+)", src)}
+    slots = {"I_MODE": nt.I_MODE, "I_K": nt.I_K, "I_DIRTY": nt.I_DIRTY, "I_N_IN": nt.I_N_IN,
+             "I_ARRAYS": nt.I_ARRAYS, "R_T": nt.R_T, "R_DT": nt.R_DT, "MODE_STEP": nt.MODE_STEP,
+             "MODE_OUTPUTS": nt.MODE_OUTPUTS, "NATIVE_OK": nt.NATIVE_OK}
+    for name, value in slots.items():
+        assert int(enums[name]) == value, name
+    for name, array in (("A_INPUTS", "inputs"), ("A_ROW", "row")):
+        index = int(re.fullmatch(r"I_ARRAYS \+ 3 \* (\d+)", enums[name].strip()).group(1))
+        assert index == nt.ARRAYS.index(array), name
+
+
+class Pair:
+    """Two host runs of the moose road: one stepped by ``host_step``, one by the native step on its
+    context (the slave's input vector, bounds and host vector)."""
+
+    def __init__(self, tractor, step=0.01):
+        man = host_maneuver(tractor, {"kind": "maneuver", "name": "moose"})
+        self.ref = RealtimeRun(tractor, man, step=step, inputs="host")
+        self.run = RealtimeRun(tractor, man, step=step, inputs="host")
+        specs = input_specs(tractor, MAX_HOST_ROAD)
+        self.u = np.zeros(len(specs))
+        # the context points into these arrays: they live as long as the pair
+        self.low = np.array([-np.inf if s.low is None else s.low for s in specs])
+        self.high = np.array([np.inf if s.high is None else s.high for s in specs])
+        self.w = np.zeros(8)
+        self.gain = self.run.rack_per_rad / 2.0            # a steering ratio of 2
+        self.ints, self.reals = nt.context(self.run, self.u, self.low, self.high, self.w, self.gain, 0.0)
+
+    def native(self, mode, t=0.0, dt=0.0):
+        self.ints[nt.I_MODE] = mode
+        self.reals[nt.R_T], self.reals[nt.R_DT] = t, dt
+        return nt.call(self.ints, self.reals)
+
+    def snapshot(self):
+        r = self.run
+        return [a.copy() for a in (r.x, r.p, r._drv_state, r._row, r._osc_last, r._osc_count, self.ints)]
+
+
+@pytest.fixture(scope="module")
+def tractor():
+    return oh.load_vehicle()
+
+
+def test_native_steps_are_the_host_steps_bit_for_bit(tractor):
+    """Communication steps of 1 to 3 model steps with changing inputs (rack and steering angle
+    together, torques, road heights): state, outputs and guards equal to ``host_step``'s."""
+    pair = Pair(tractor)
+    h = pair.run.step_size
+    t = 0.0
+    rng = np.random.default_rng(3)
+    for j in range(120):
+        n = 1 + j % 3
+        rack, angle = 0.02 * np.sin(0.07 * j), 0.05 * np.cos(0.05 * j)
+        drive, brake = 3000.0 * rng.random(), 200.0 * (j % 7 == 0)
+        road = 0.01 * rng.standard_normal(4)
+        pair.u[:] = [rack, angle, drive, brake, *road]
+        assert pair.native(nt.MODE_STEP, t, n * h) == nt.NATIVE_OK
+        w = pair.ref.host_vector(rack + angle * pair.gain, drive, brake, road, hold=n * h)
+        row = pair.ref.host_step(w, n)
+        t += n * h
+        assert pair.ints[nt.I_K] == pair.ref.k
+        assert np.array_equal(pair.run.x, pair.ref.x) and np.array_equal(pair.run._row, row), j
+    assert np.array_equal(pair.run.p, pair.ref.p)
+    assert np.array_equal(pair.run._osc_count, pair.ref._osc_count)
+
+
+def test_native_outputs_with_new_inputs_leave_the_run_as_it_was(tractor):
+    """The outputs' mode: the run's outputs at the current state with the inputs as set (the
+    slave's feedthrough read), every waiting slot and the driver's state restored after."""
+    pair = Pair(tractor)
+    h = pair.run.step_size
+    pair.u[:] = [0.01, 0.0, 2000.0, 0.0, 0, 0, 0, 0]
+    assert pair.native(nt.MODE_STEP, 0.0, 2 * h) == nt.NATIVE_OK
+    pair.u[2] = 2500.0
+    before = pair.snapshot()
+    assert pair.native(nt.MODE_OUTPUTS) == nt.NATIVE_OK
+    after = pair.snapshot()
+    for i in (0, 1, 2, 4, 5):
+        assert np.array_equal(before[i], after[i]), i
+    # the same read made the Python way: the inputs put, the outputs evaluated, the slots restored
+    run = pair.run
+    run.k = int(pair.ints[nt.I_K])
+    scalars = run.p[:N_SCALARS].copy()
+    put_host_inputs(run.p, np.array([0.01, 2500.0, 0.0, 0, 0, 0, 0, h]))
+    expected = run.outputs_row().copy()
+    run.p[:N_SCALARS] = scalars
+    assert np.array_equal(after[3], expected)
+    assert pair.ints[nt.I_DIRTY] == 0
+
+
+@pytest.mark.parametrize("bad", ["rack", "nan", "steer", "dt", "time"])
+def test_native_step_declines_what_python_refuses_and_changes_nothing(tractor, bad):
+    pair = Pair(tractor)
+    h = pair.run.step_size
+    t, dt = 0.0, h
+    if bad == "rack":
+        pair.u[0] = 0.5                          # beyond the stroke bound
+    elif bad == "nan":
+        pair.u[3] = np.nan
+    elif bad == "steer":
+        pair.u[1] = 2.0 / pair.gain * pair.run.rack_stroke     # within no bound, beyond the stroke as rack
+    elif bad == "dt":
+        dt = 1.5 * h
+    else:
+        t = 0.05
+    pair.ints[nt.I_DIRTY] = 1
+    before = pair.snapshot()
+    assert pair.native(nt.MODE_STEP, t, dt) == nt.NATIVE_SLOW
+    assert all(np.array_equal(a, b) for a, b in zip(before, pair.snapshot()))
+    if bad in ("rack", "nan", "steer"):
+        assert pair.native(nt.MODE_OUTPUTS) == nt.NATIVE_SLOW
+
+
+def test_a_failed_native_step_is_reported_as_the_run_reports_it(tractor):
+    """A state no step survives: the native step returns FAILED with the status and step kept, and
+    ``RealtimeRun.fail`` raises the run's own error there."""
+    pair = Pair(tractor)
+    pair.run.x[:] = np.nan
+    assert pair.native(nt.MODE_STEP, 0.0, pair.run.step_size) == nt.NATIVE_FAILED
+    status, k = int(pair.ints[nt.I_STATUS]), int(pair.ints[nt.I_FAIL_K])
+    assert status != 0 and k == 0
+    with pytest.raises(SimulationError, match="t = 0"):
+        pair.run.fail(status, k)
+    assert pair.run.k == 1
+
+
+def test_context_refuses_an_array_it_cannot_point_into(tractor):
+    pair = Pair(tractor)
+    with pytest.raises(nt.InvalidValueError, match="host"):
+        nt.context(pair.run, pair.u, pair.u, pair.u, np.zeros(8, dtype=np.float32), 1.0, 0.0)
+
+
+def test_build_without_a_compiler_is_a_typed_error(monkeypatch, tmp_path):
+    monkeypatch.setattr(nt, "compiler", lambda: None)
+    with pytest.raises(nt.NativeBuildError, match="compiler"):
+        nt.build_shim("OffhighwayRT", tmp_path / "x.so")
+    monkeypatch.setattr(nt, "platform_folder", lambda: None)
+    with pytest.raises(nt.NativeBuildError, match="platform"):
+        nt.build_shim("OffhighwayRT", tmp_path / "x.so")
