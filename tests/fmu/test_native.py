@@ -4,6 +4,7 @@ refuse, and reports a failed run; the C shim's slots are the context's."""
 from __future__ import annotations
 
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -161,3 +162,48 @@ def test_build_without_a_compiler_is_a_typed_error(monkeypatch, tmp_path):
     monkeypatch.setattr(nt, "platform_folder", lambda: None)
     with pytest.raises(nt.NativeBuildError, match="platform"):
         nt.build_shim("OffhighwayRT", tmp_path / "x.so")
+
+
+def test_a_host_without_python_runs_the_native_fmu(tmp_path):
+    """A C host (``fmi_host.c``, compiled here) with a bare environment loads the native FMU: the
+    shim starts the exporting environment's Python, the steps are the shim's own, and every output
+    equals FMPy's (in this Python process) with the same inputs, to the bit."""
+    import os
+    import subprocess
+    import zipfile
+
+    from offhighway.fmu import export
+    from .conftest import FmuInstance
+    if nt.platform_folder() is None or nt.compiler() is None or nt.python_library() is None:
+        pytest.skip("needs a C compiler, 64-bit Linux and a shared libpython")
+    host = tmp_path / "host"
+    subprocess.run([nt.compiler(), "-O2", "-o", str(host), str(Path(__file__).with_name("fmi_host.c")), "-ldl",
+                    "-lm"], check=True)
+    path = export(oh.load_vehicle(), maneuver_road="moose", native=True, out=tmp_path / "t.fmu")
+    folder = tmp_path / "unzipped"
+    with zipfile.ZipFile(path) as z:
+        z.extractall(folder)
+    fmu = FmuInstance(path)
+    names = ["chassis.x", "chassis.roll", "tire_fl.fz", "driver.rack"]
+    steps, h = 40, 0.01
+    try:
+        expected = []
+        for k in range(steps):
+            fmu.set(rack=0.02 * np.sin(0.05 * k), drive_torque=2000.0)
+            fmu.fmu.doStep(k * h, h)
+            expected.append(fmu.get(names))
+        guid = fmu.md.guid
+        vr = fmu.vr
+    finally:
+        fmu.close()
+    env = {"PATH": "/usr/bin:/bin", "HOME": os.environ.get("HOME", "/tmp")}
+    if "NUMBA_CACHE_DIR" in os.environ:
+        env["NUMBA_CACHE_DIR"] = os.environ["NUMBA_CACHE_DIR"]
+    proc = subprocess.run([str(host), str(folder / "binaries" / "linux64" / "OffhighwayRT.so"),
+                           (folder / "resources").as_uri(), guid, str(steps), str(h), str(vr["rack"]),
+                           str(vr["drive_torque"]), *(str(vr[n]) for n in names)],
+                          capture_output=True, text=True, env=env, timeout=600)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    got = np.array([[float(v) for v in line.split(",")] for line in proc.stdout.split()])
+    assert np.array_equal(got, np.array(expected))
+    assert f"steps: native {steps} forwarded 0" in proc.stderr

@@ -259,9 +259,24 @@ def compiler() -> str | None:
     return None
 
 
+def python_library() -> str | None:
+    """This interpreter's shared libpython (the shim loads it in a host without Python), or None
+    for a statically linked interpreter."""
+    import sysconfig
+    if not sysconfig.get_config_var("Py_ENABLE_SHARED"):
+        return None
+    name = sysconfig.get_config_var("INSTSONAME") or sysconfig.get_config_var("LDLIBRARY")
+    folder = sysconfig.get_config_var("LIBDIR")
+    if not name or not folder or not (Path(folder) / name).is_file():
+        return None
+    return str(Path(folder) / name)
+
+
 def build_shim(model_identifier: str, dest: Path) -> Path:
     """Compile the shim for an FMU whose model identifier is ``model_identifier`` into ``dest``
-    (a ``.so`` path); it forwards to ``<model_identifier>_python.so`` beside it.  Raises
+    (a ``.so`` path); it forwards to ``<model_identifier>_python.so`` beside it, and in a host
+    without Python loads this interpreter's libpython and names this interpreter
+    (``sys.executable``, so a virtual environment's packages are found).  Raises
     :class:`NativeBuildError` naming the compiler's error."""
     if platform_folder() is None:
         raise NativeBuildError("<native FMU>", "platform", sys.platform, "the native shim is built on 64-bit Linux")
@@ -273,8 +288,13 @@ def build_shim(model_identifier: str, dest: Path) -> Path:
         raise NativeBuildError("<native FMU>", "model_identifier", model_identifier, "a C identifier")
     with tempfile.TemporaryDirectory(prefix="offhighway-shim-") as tmp:
         out = Path(tmp) / "shim.so"
-        cmd = [cc, "-O2", "-shared", "-fPIC", "-fvisibility=hidden", f'-DIMPL_NAME="{model_identifier}{IMPL_SUFFIX}.so"',
-               "-o", str(out), str(SHIM_SOURCE), "-ldl"]
+        defines = {"IMPL_NAME": f"{model_identifier}{IMPL_SUFFIX}.so", "PYTHON_LIB": python_library() or "",
+                   "PYTHON_EXE": sys.executable or ""}
+        for name, value in defines.items():
+            if '"' in value or "\\" in value:
+                raise NativeBuildError("<native FMU>", name, value, "a path without quotes or backslashes")
+        cmd = [cc, "-O2", "-shared", "-fPIC", "-fvisibility=hidden",
+               *(f'-D{name}="{value}"' for name, value in defines.items()), "-o", str(out), str(SHIM_SOURCE), "-ldl"]
         proc = subprocess.run(cmd, capture_output=True, text=True)
         if proc.returncode != 0:
             raise NativeBuildError(str(SHIM_SOURCE), "compile", proc.returncode,

@@ -12,6 +12,12 @@
  * model steps, a run that failed), the call is forwarded to Python, which logs and answers it.
  * The slave finds its instance through offhighway_native_current() while fmi2Instantiate is
  * forwarded.  See offhighway/fmu/native.py for the context's layout; the slots below match it.
+ *
+ * pythonfmu's binary expects Python's symbols in the process (a Python host).  In any other host
+ * the shim first loads the exporting machine's libpython (PYTHON_LIB, or $OFFHIGHWAY_LIBPYTHON)
+ * globally and names the exporting environment's interpreter (PYTHON_EXE, or
+ * $OFFHIGHWAY_PYTHON) as the program, so the embedded interpreter finds that environment's
+ * packages (a virtual environment included) when pythonfmu's binary starts it.
  */
 #define _GNU_SOURCE
 #include <dlfcn.h>
@@ -20,8 +26,16 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <wchar.h>
+
 #ifndef IMPL_NAME
 #error "IMPL_NAME (the forwarded binary's file name) must be defined"
+#endif
+#ifndef PYTHON_LIB
+#define PYTHON_LIB ""
+#endif
+#ifndef PYTHON_EXE
+#define PYTHON_EXE ""
 #endif
 
 #define EXPORT __attribute__((visibility("default")))
@@ -153,6 +167,42 @@ EXPORT void offhighway_native_detach(void *instance)
     if (I != NULL) I->step = NULL;
 }
 
+/* in a host without Python: the exporting machine's libpython loaded globally and its
+ * environment's interpreter named as the program (before pythonfmu's binary starts Python);
+ * 0 on success or when the host has Python already */
+static int ensure_python(char *why, size_t why_size)
+{
+    const char *lib, *exe;
+    void *h;
+    int (*is_initialized)(void);
+    void (*set_program_name)(const wchar_t *);
+    wchar_t *(*decode_locale)(const char *, size_t *);
+    if (dlsym(RTLD_DEFAULT, "Py_IsInitialized") != NULL) return 0;
+    lib = getenv("OFFHIGHWAY_LIBPYTHON");
+    if (lib == NULL || *lib == 0) lib = PYTHON_LIB;
+    if (*lib == 0) {
+        strncpy(why, "the host has no Python and the FMU names no libpython (exported with a static Python; "
+                "set OFFHIGHWAY_LIBPYTHON)", why_size - 1);
+        return 1;
+    }
+    h = dlopen(lib, RTLD_NOW | RTLD_GLOBAL);
+    if (h == NULL) {
+        const char *e = dlerror();
+        strncpy(why, e ? e : "dlopen of libpython failed", why_size - 1);
+        return 1;
+    }
+    is_initialized = (int (*)(void))dlsym(h, "Py_IsInitialized");
+    set_program_name = (void (*)(const wchar_t *))dlsym(h, "Py_SetProgramName");
+    decode_locale = (wchar_t *(*)(const char *, size_t *))dlsym(h, "Py_DecodeLocale");
+    exe = getenv("OFFHIGHWAY_PYTHON");
+    if (exe == NULL || *exe == 0) exe = PYTHON_EXE;
+    if (is_initialized && !is_initialized() && set_program_name && decode_locale && *exe) {
+        wchar_t *name = decode_locale(exe, NULL);     /* kept for the process: Python holds it */
+        if (name != NULL) set_program_name(name);
+    }
+    return 0;
+}
+
 /* load the forwarded binary (beside this one) and its functions; 0 on success */
 static int load_impl(char *why, size_t why_size)
 {
@@ -173,6 +223,7 @@ static int load_impl(char *why, size_t why_size)
     }
     memcpy(path, info.dli_fname, dir);
     memcpy(path + dir, IMPL_NAME, sizeof(IMPL_NAME));
+    if (ensure_python(why, why_size) != 0) return 1;
     impl_lib = dlopen(path, RTLD_LAZY | RTLD_LOCAL);
     if (impl_lib == NULL) {
         const char *e = dlerror();
