@@ -105,9 +105,12 @@ class MdfFile:
     ``meta`` (the offhighway metadata, or None for a file written by another tool).  Use as a
     context manager, or call :meth:`close`."""
 
-    def __init__(self, path: str | Path):
+    def __init__(self, path: str | Path, data: bytes | None = None):
+        """``data``: the file's bytes when the caller has read them already (``path`` then only
+        names the file in errors)."""
         self.path = Path(path)
-        data = read_input_bytes(path, "MDF4 file", MAX_MDF_BYTES)
+        if data is None:
+            data = read_input_bytes(path, "MDF4 file", MAX_MDF_BYTES)
         MDF, _ = _mdf_class()
         try:
             with warnings.catch_warnings():

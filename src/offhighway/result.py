@@ -114,13 +114,17 @@ class Result:
         return atomic_write_text(path, buf.getvalue())
 
     @classmethod
-    def from_csv(cls, path: str | Path) -> "Result":
-        """Read a CSV written by :meth:`to_csv` (or any CSV with a ``name [unit]`` header and a ``t`` column)."""
+    def from_csv(cls, path: str | Path, text: str | None = None) -> "Result":
+        """Read a CSV written by :meth:`to_csv` (or any CSV with a ``name [unit]`` header and a ``t`` column);
+        ``text``: the file's text when the caller has read it already (``path`` then only names the
+        file in errors)."""
         p = Path(path)
-        try:
-            lines = p.read_text(encoding="utf-8").splitlines()
-        except OSError as exc:
-            raise FileFormatError(p, "file", str(p), f"cannot read ({exc.strerror})") from None
+        if text is None:
+            try:
+                text = p.read_text(encoding="utf-8")
+            except OSError as exc:
+                raise FileFormatError(p, "file", str(p), f"cannot read ({exc.strerror})") from None
+        lines = text.splitlines()
         meta: dict[str, Any] = {}
         i = 0
         while i < len(lines) and lines[i].startswith("#"):

@@ -165,6 +165,8 @@ def test_the_shipped_synthetic_measurement(tractor, shipped_run):
     # every channel within the 5 % threshold (docs/validation.md: the RT model against this
     # multibody-made measurement), so the command's status is 0
     assert rc == 0 and s["kind"] == "measurement" and s["reference"]["synthetic"] is True
+    import hashlib
+    assert s["reference"]["sha256"] == meas.meta["sha256"] == hashlib.sha256(SHIPPED.read_bytes()).hexdigest()
     # the RT model against a multibody 'vehicle': the offset within a fifth of a sample
     offset = s["alignment"]["offset_s"]
     assert abs(offset - MK.OFFSET_S) < 0.2 * DT_LOG

@@ -36,8 +36,7 @@ from typing import Callable, Sequence
 import numpy as np
 
 from ..errors import InvalidValueError
-from ..fileio import read_input_bytes, sha256_hex, why_not_writable
-from ..mdf import MAX_MDF_BYTES as MAX_MEASUREMENT_BYTES
+from ..fileio import why_not_writable
 from .compare import GATES, NOISE_FLOORS, resample
 
 #: channels the offset is estimated from by default (those in both results whose model range is
@@ -233,8 +232,7 @@ def validate_measured(vehicle=None, maneuver: str = "bump", reference=None, out_
         measured, ref_doc = reference, {"file": None}
     else:
         measured = read_measurement(reference, channel_map, rate=rate)
-        ref_doc = {"file": str(reference), "sha256": sha256_hex(read_input_bytes(reference, "measurement",
-                                                                                  MAX_MEASUREMENT_BYTES))}
+        ref_doc = {"file": str(reference), "sha256": measured.meta["sha256"]}
     meta = measured.meta
     ref_doc.update({"model": "measurement", "format": meta.get("format"), "channel_map": meta.get("channel_map"),
                     "synthetic": bool(meta.get("synthetic", False)), "channels": meta.get("channels"),

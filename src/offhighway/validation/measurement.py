@@ -227,10 +227,10 @@ def as_channel_map(channel_map) -> ChannelMap | None:
 class _CsvSource:
     """A CSV result (:meth:`Result.from_csv`) seen as a one-group MDF file."""
 
-    def __init__(self, path: Path):
+    def __init__(self, path: Path, text: str):
         from ..result import Result
         self.path = path
-        self._res = Result.from_csv(path)
+        self._res = Result.from_csv(path, text)
         self.meta = self._res.meta or None
 
     def names(self):
@@ -252,11 +252,20 @@ class _CsvSource:
 
 
 def _open(path: Path):
-    from ..mdf import MdfFile, is_mdf
+    """``(source, format, sha256)``: the measurement file read once (capped, a regular file only)."""
+    from ..fileio import read_input_bytes, sha256_hex
+    from ..mdf import MAX_MDF_BYTES, MdfFile, is_mdf
     if is_mdf(path):
-        return MdfFile(path), "mdf4"
+        data = read_input_bytes(path, "measurement", MAX_MDF_BYTES)
+        return MdfFile(path, data=data), "mdf4", sha256_hex(data)
     if path.suffix.lower() == ".csv":
-        return _CsvSource(path), "csv"
+        data = read_input_bytes(path, "measurement", MAX_MDF_BYTES)
+        try:
+            text = data.decode("utf-8")
+        except UnicodeDecodeError as exc:
+            raise FileFormatError(path, f"byte {exc.start}", repr(data[exc.start:exc.start + 8]),
+                                  "not UTF-8 text") from None
+        return _CsvSource(path, text), "csv", sha256_hex(data)
     raise FileFormatError(path, "suffix", path.suffix or "(none)",
                           "unknown measurement format; one of .mf4, .mdf (ASAM MDF4), .csv")
 
@@ -291,7 +300,7 @@ def read_measurement(path: str | Path, channel_map=None, *, rate: float | None =
     ``channel_map``: None (the file's channels that carry standard names are taken as they are),
     a map file, a dict or a :class:`ChannelMap`; ``rate`` [Hz]: resample onto a uniform base at
     that rate instead of the first mapped channel's samples.  ``meta`` of the result:
-    ``kind = "measurement"``, ``source``, ``format``, ``channel_map``, per channel where it came
+    ``kind = "measurement"``, ``source``, ``format``, ``sha256`` (of the file's bytes), ``channel_map``, per channel where it came
     from (``channels``), and the file's own metadata (``file_meta``; ``synthetic`` copied from it).
     """
     from ..result import Result
@@ -301,7 +310,7 @@ def read_measurement(path: str | Path, channel_map=None, *, rate: float | None =
     if rate is not None and (isinstance(rate, bool) or not isinstance(rate, (int, float))
                              or not math.isfinite(rate) or not 0 < rate <= 1e6):
         raise InvalidValueError("<argument>", "rate", rate, "must be a sampling rate in (0, 1e6] Hz")
-    src, fmt = _open(p)
+    src, fmt, digest = _open(p)
     try:
         units = _standard_units()
         if cmap is None:
@@ -332,7 +341,7 @@ def read_measurement(path: str | Path, channel_map=None, *, rate: float | None =
         raise InvalidValueError(p, "time base", int(base.size), "fewer than 2 samples where every channel has data")
     channels = {r.spec.channel: (r.values[(r.t >= lo) & (r.t <= hi)] if r.t is reads[0].t and rate is None
                                  else resample(r.t, r.values, base)) for r in reads}
-    meta = {"kind": "measurement", "source": str(p), "format": fmt, "channel_map": map_source,
+    meta = {"kind": "measurement", "source": str(p), "format": fmt, "sha256": digest, "channel_map": map_source,
             "channels": {r.spec.channel: {"name": r.spec.name, "group": r.group, "unit": r.unit_read,
                                           "scale": r.spec.scale, "offset": r.spec.offset, "sign": r.spec.sign,
                                           "rate_hz": r.rate_hz} for r in reads}}
