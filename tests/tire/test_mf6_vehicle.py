@@ -67,3 +67,34 @@ def test_mb_model_runs_on_mf61_tyres():
     res = oh.simulate(veh, man, model="mb", duration=0.5)
     res.check_finite()
     assert len(res.t) > 10
+
+
+def test_the_vehicle_file_sets_the_tyre_pressure():
+    """``tires.front_pressure`` inflates the front MF 6.1 tyres: the tyre both models pack carries
+    it, and the static equilibrium's vertical stiffness is the file's at that pressure, by hand:
+    380 kN/m x (1 + PFZ1 dpi) with PFZ1 = 0.7, dpi = (120 - 160) / 160 -> 313.5 kN/m."""
+    from offhighway.vehicle.equilibrium import equilibrium
+    from offhighway.wheel.tire_on_road import pack_tire
+    import copy
+    base = _tractor()
+    data = copy.deepcopy(base.raw)
+    data["tires"]["front_pressure"] = 1.2e5
+    veh = vehicle_from_dict(data, source="tractor at 1.2 bar front", base_dir=default_vehicle_path().parent)
+    assert veh.tire("front").pressure == 1.2e5 and veh.tire("rear").pressure == 140000.0
+    assert pack_tire(veh.tire("front"), "left")[0][TYRE_INDEX["PRES"]] == 1.2e5
+    k = equilibrium(veh).inputs["k_z_tire_f"]
+    assert k == pytest.approx(380000.0 * (1 + 0.7 * (1.2e5 - 1.6e5) / 1.6e5), rel=1e-12)
+    assert equilibrium(base).inputs["k_z_tire_f"] == 380000.0
+    # softer front tyres sit lower: the loaded radius follows (eq. 3.5 at the lower stiffness)
+    assert equilibrium(veh).refined["R_w_load_f"] < equilibrium(base).refined["R_w_load_f"]
+
+
+def test_a_pressure_for_an_mf52_tyre_is_refused():
+    import copy
+
+    from offhighway.errors import InvalidValueError
+    data = copy.deepcopy(oh.vehicle.load_vehicle().raw)
+    data["tires"]["rear_pressure"] = 1.2e5
+    with pytest.raises(InvalidValueError, match="tires.rear_pressure") as info:
+        vehicle_from_dict(data, source="bundled at 1.2 bar", base_dir=default_vehicle_path().parent)
+    assert "MF 5.2" in str(info.value)

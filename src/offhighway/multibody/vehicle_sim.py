@@ -33,7 +33,6 @@ from ..errors import SimulationError
 from ..result import Result
 from ..road.base import RoadExtentError
 from ..road.grid import RoadGrid, sample_road
-from ..tire import load_tire
 from ..wheel.torques import BRAKE_EPS, spin_torque, wheel_shares
 from ..wheel.tire_on_road import vehicle_contact_layers
 from .euler_parameters import g_matrices, rotation_matrices
@@ -81,7 +80,7 @@ class VehicleSimulation:
         pairs = []
         for tag in tags:
             c = m.corners[tag]
-            pairs.append((load_tire(vehicle.tire_files["front" if c.front else "rear"]), c.side))
+            pairs.append((vehicle.tire("front" if c.front else "rear"), c.side))
         self.tyres = TireSet.build(pairs, self.grid, combined=combined, x_shift=shift[0], y_shift=shift[1],
                                    vertical_damping=tire_damping, layers=vehicle_contact_layers(vehicle, self.grid))
         self.drive_split, self.brake_split = wheel_shares(vehicle.drive)

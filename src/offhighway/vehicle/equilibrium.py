@@ -64,7 +64,7 @@ import math
 
 import numpy as np
 
-from ..errors import InvalidValueError, NoEquilibriumError
+from ..errors import InputError, InvalidValueError, NoEquilibriumError
 from ..tire.tir import read_tir_cached
 from .model import Vehicle
 
@@ -196,11 +196,23 @@ def static_equivalent_perc_sprung(vehicle: Vehicle) -> dict[str, float]:
     return {"wishbone_up": up, "wishbone_low": low, "steer_link": rod, "mass_weighted": mean}
 
 
+def _vertical(vehicle: Vehicle, axle: str):
+    """The vertical model of ``axle``'s tyre the models use (its file's stiffness at the tyre's
+    inflation pressure, MF 6.x); a tyre the vehicle cannot stand on (a static deflection beyond
+    its section, ...) is a :class:`~offhighway.errors.NoEquilibriumError` naming ``tires.<axle>``."""
+    try:
+        return vehicle.tire(axle).vertical
+    except InputError as exc:
+        src = getattr(vehicle, "source", "<vehicle>")
+        raise NoEquilibriumError(f"{src}: no static equilibrium on the wheels: tires.{axle}: {exc}") from exc
+
+
 def equilibrium(vehicle: Vehicle) -> Equilibrium:
     """Static loads, loaded radii, lumped sprung mass and its inertia for ``vehicle``."""
     m, geo = vehicle.masses, vehicle.geometry
     g = geo["g"]
     tf, tr = read_tir_cached(vehicle.tire_files["front"]), read_tir_cached(vehicle.tire_files["rear"])
+    vf, vr = _vertical(vehicle, "front"), _vertical(vehicle, "rear")
     inputs = {k: float(m[k]) for k in ("m_sp", "m_wheel_f", "m_wheel_r", "m_strut_f", "m_strut_r", "m_axle",
                                         "m_wishbone_up", "m_wishbone_low", "m_steer_link", "m_steer_cyl",
                                         "perc_sprung")}
@@ -208,8 +220,7 @@ def equilibrium(vehicle: Vehicle) -> Equilibrium:
     inputs["x_axle_CoG"] = -float(geo["x_axle_cog"])     # the study's: behind the front axle line +
     inputs.update({
         "R_w_f": tf.get_si("UNLOADED_RADIUS", required=True), "R_w_r": tr.get_si("UNLOADED_RADIUS", required=True),
-        "k_z_tire_f": tf.get_si("VERTICAL_STIFFNESS", required=True),
-        "k_z_tire_r": tr.get_si("VERTICAL_STIFFNESS", required=True),
+        "k_z_tire_f": vf.stiffness, "k_z_tire_r": vr.stiffness,
     })
     i = inputs
     w, w_f, p, x_ax = i["w"], i["w_f"], i["perc_sprung"], i["x_axle_CoG"]

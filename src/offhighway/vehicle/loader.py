@@ -571,9 +571,10 @@ def _vehicle_from_dict(data: dict[str, Any], source: str, base_dir: Path | str) 
                                          strut, stops, mount),
         steering=Steering(st["stroke"], axis / n),
         drive=Drive(**v["drive"]),
-        tire_files=dict(v["tires"]),
+        tire_files={axle: v["tires"][axle] for axle in ("front", "rear")},
         rear_wheel_center_z=v["rear_axle"]["wheel_center_z"],
         raw=data,
+        tire_pressures={axle: v["tires"][f"{axle}_pressure"] for axle in ("front", "rear")},
     )
     _check_tires(veh)
     return veh
@@ -706,6 +707,19 @@ def _check_tires(veh: Vehicle) -> None:
             if len(_TIRES_CHECKED) >= _TIRES_CHECKED_KEPT:
                 _TIRES_CHECKED.clear()
             _TIRES_CHECKED.add(stamp)
+    from ..tire import load_tire
+    for axle, pressure in veh.tire_pressures.items():
+        if pressure is None:
+            continue
+        field = f"tires.{axle}_pressure"
+        if load_tire(veh.tire_files[axle]).mf_version == 52:
+            raise InvalidValueError(veh.source, field, pressure,
+                                    f"needs an MF 6.x tyre file (FITTYP 61/62); tires.{axle} is MF 5.2, "
+                                    "whose equations have no inflation pressure")
+        try:
+            veh.tire(axle)
+        except InputError as exc:
+            raise InvalidValueError(veh.source, field, pressure, _cut(str(exc))) from exc
 
 
 def _check_tire_file(path) -> None:

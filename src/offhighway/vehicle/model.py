@@ -123,6 +123,8 @@ class Vehicle:
     rear_wheel_center_z: float
     description: str = ""
     raw: Mapping = field(default_factory=dict, repr=False)
+    #: inflation pressure [Pa] per axle set by the vehicle file (None: the tyre file's INFLPRES)
+    tire_pressures: Mapping[str, float | None] = field(default_factory=dict)
 
     def __getattr__(self, name: str):
         # nomenclature shortcuts: vehicle.m_sp, vehicle.w_f, vehicle.track_f ...
@@ -154,6 +156,9 @@ class Vehicle:
                        + m["m_wishbone_up"] + m["m_wishbone_low"] + m["m_steer_link"]))
 
     def tire(self, axle: str):
-        """The :class:`~offhighway.tire.Tire` of ``axle`` = ``"front"`` or ``"rear"`` (read on demand)."""
+        """The :class:`~offhighway.tire.Tire` of ``axle`` = ``"front"`` or ``"rear"`` (read on demand),
+        at the vehicle file's inflation pressure for it when one is set (:attr:`tire_pressures`)."""
         from ..tire import load_tire
-        return load_tire(self.tire_files[axle])
+        tire = load_tire(self.tire_files[axle])
+        pressure = self.tire_pressures.get(axle)
+        return tire if pressure is None else tire.with_pressure(pressure)

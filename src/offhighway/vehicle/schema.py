@@ -237,6 +237,11 @@ SCHEMA: dict[str, Any] = {
     "tires": {
         "front": Field("path", check=None, doc=".tir file of the front tyres (relative to the vehicle file)"),
         "rear": Field("path", check=None, doc=".tir file of the rear tyres (relative to the vehicle file)"),
+        "front_pressure": Field("number", "force/length^2", default=None, check="positive", low=1.0e4, high=1.0e7,
+                                doc="inflation pressure of the front tyres (MF 6.x files only; default the "
+                                    "file's INFLPRES); the Magic Formula clips it to PRESMIN..PRESMAX"),
+        "rear_pressure": Field("number", "force/length^2", default=None, check="positive", low=1.0e4, high=1.0e7,
+                               doc="inflation pressure of the rear tyres (as front_pressure)"),
     },
     "rear_axle": {
         "type": Field("string", default="rigid", check=None, choices=("rigid",),
