@@ -251,3 +251,18 @@ def test_a_map_given_as_a_dict_is_checked_alike():
     with pytest.raises(UnknownFieldError) as info:
         channel_map_from_dict({"channels": {"chassis.roll": {"name": "R", "sgn": -1}}})
     assert "<memory>" in str(info.value) and "sgn" in str(info.value)
+
+
+def test_a_file_of_several_groups_is_read_one_group_at_a_time(tmp_path):
+    """``Result.from_mdf`` of a logger's file: no group named is a typed error naming the groups
+    (nothing dropped silently); a named group gives its channels on its own time base."""
+    f = foreign_mdf(tmp_path / "log.mf4")
+    with pytest.raises(FileFormatError, match="several groups") as info:
+        Result.from_mdf(f)
+    assert "IMU_Roll" in str(info.value) and "Susp_FL" in str(info.value)
+    slow = Result.from_mdf(f, group=1)
+    assert slow.names() == ["Susp_FL", "Speed"] and slow.units["Susp_FL"] == "mm"
+    np.testing.assert_array_equal(slow.t, np.arange(0, 2.0001, 0.02))
+    np.testing.assert_allclose(slow["Susp_FL"], 30 * np.sin(np.pi * slow.t), rtol=0, atol=1e-12)
+    with pytest.raises(FileFormatError, match="no such channel group"):
+        Result.from_mdf(f, group=5)

@@ -209,10 +209,12 @@ class MdfFile:
         return u.factor
 
 
-def read_mdf(path: str | Path) -> "Result":
-    """A :class:`~offhighway.result.Result` from an MDF4 file written by :func:`write_mdf` (any
-    MDF4 file whose channels of interest share one channel group: the group of its first
-    channel is read, channel names and units as they are, no conversion)."""
+def read_mdf(path: str | Path, group: int | None = None) -> "Result":
+    """A :class:`~offhighway.result.Result` from an MDF4 file written by :func:`write_mdf`, or any
+    MDF4 file whose channels share one channel group (channel names and units as they are, no
+    conversion).  ``group``: the channel group to read from a file with several (its channels
+    only); without it such a file is a :class:`FileFormatError` naming the groups, since one time
+    base cannot hold them (:func:`offhighway.validation.read_measurement` resamples them)."""
     from .result import Result
     with MdfFile(path) as f:
         names = [n for n in f.names() if n != "__empty__"]
@@ -220,13 +222,25 @@ def read_mdf(path: str | Path) -> "Result":
         if not names:
             t = f.channel("__empty__").t if f.groups_of("__empty__") else np.zeros(0)
             return Result(t, {}, {}, meta or {})
-        first = f.channel(names[0])
-        channels, units = {first.name: first.values}, {first.name: first.unit}
-        for n in names[1:]:
-            if first.group in f.groups_of(n):
-                c = f.channel(n, first.group)
-                channels[n], units[n] = c.values, c.unit
-        return Result(first.t, channels, units, meta or {})
+        by_group: dict[int, list[str]] = {}
+        for n in names:
+            for gi in f.groups_of(n):
+                by_group.setdefault(gi, []).append(n)
+        if group is None:
+            if len(by_group) > 1:
+                shown = "; ".join(f"{gi}: {', '.join(ns[:3])}{', ...' if len(ns) > 3 else ''}"
+                                  for gi, ns in sorted(by_group.items()))
+                raise FileFormatError(f.path, "channel groups", len(by_group),
+                                      f"channels in several groups ({shown}): give group=, or read it as a "
+                                      "measurement (offhighway.validation.read_measurement resamples them)")
+            group = next(iter(by_group))
+        if group not in by_group:
+            raise FileFormatError(f.path, "group", group, f"no such channel group; the file's: {sorted(by_group)}")
+        channels, units, t = {}, {}, None
+        for n in by_group[group]:
+            c = f.channel(n, group)
+            channels[n], units[n], t = c.values, c.unit, c.t if t is None else t
+        return Result(t, channels, units, meta or {})
 
 
 def is_mdf(path: str | Path) -> bool:

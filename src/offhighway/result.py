@@ -95,11 +95,12 @@ class Result:
         return write_mdf(self, path)
 
     @classmethod
-    def from_mdf(cls, path: str | Path) -> "Result":
-        """Read an MDF4 file written by :meth:`to_mdf` (values, units, time base and meta as written;
-        a measurement from a logger: :func:`offhighway.validation.read_measurement`)."""
+    def from_mdf(cls, path: str | Path, group: int | None = None) -> "Result":
+        """Read an MDF4 file written by :meth:`to_mdf` (values, units, time base and meta as written),
+        or one channel ``group`` of a file with several (:func:`offhighway.mdf.read_mdf`; a
+        measurement from a logger: :func:`offhighway.validation.read_measurement`)."""
         from .mdf import read_mdf
-        return read_mdf(path)
+        return read_mdf(path, group)
 
     # ---------------------------------------------------------------- CSV
     def to_csv(self, path: str | Path) -> Path:
