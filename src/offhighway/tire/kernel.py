@@ -81,6 +81,68 @@ def _weight(B, C, E, x):
     return math.cos(arg)
 
 
+# The helpers below, shared by the MF 5.2 and 6.x paths, are inlined by numba (inline="always") so
+# that each caller is optimised as one function: under the "reassoc"/"contract" fastmath flags a
+# separately compiled call lets LLVM regroup the caller's arithmetic differently, which changes the
+# last bits of Fy and Mz.
+@njit(cache=True, inline="always", error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
+def _combined_fxy(p, Fz, dfz, kappa, alpha, Fx0, Fy0, muy, fade, rbx1, rby1, gvy):
+    """Combined-slip forces from the pure-slip ones: ``(Fx, Fy, Gyk, SVyk)`` [N, N, -, N].
+
+    ``Fx0``, ``Fy0`` [N] the pure-slip forces at load ``Fz`` [N] (``dfz`` its increment), ``muy``
+    the lateral friction [-], ``fade`` the low-speed factor of SVyk.  The versions differ only in
+    the camber terms, which come in as arguments: ``rbx1``, ``rby1`` the stiffness factors of the
+    weights Gxa, Gyk (MF 5.2: RBX1, RBY1; MF 6.x: RBX1 + RBX3 gamma^2, RBY1 + RBY4 gamma^2) and
+    ``gvy`` [rad] the camber of DVyk's RVY3 term (MF 5.2: gamma LGAY; MF 6.x: gamma)."""
+    t1 = p[_RBX2] * kappa
+    Bxa = rbx1 / math.sqrt(1.0 + t1 * t1) * p[_LXAL]      # cos(atan(x)) = 1/sqrt(1+x^2)
+    Cxa = p[_RCX1]
+    Exa = p[_REX1] + p[_REX2] * dfz
+    if Exa > 1.0:
+        Exa = 1.0
+    SHxa = p[_RHX1]
+    Gxa = _weight(Bxa, Cxa, Exa, alpha + SHxa)
+    if SHxa != 0.0:
+        Gxa = Gxa / _weight(Bxa, Cxa, Exa, SHxa)
+    Fx = Gxa * Fx0
+
+    t1 = p[_RVY4] * alpha
+    DVyk = muy * Fz * (p[_RVY1] + p[_RVY2] * dfz + p[_RVY3] * gvy) / math.sqrt(1.0 + t1 * t1)
+    SVyk = 0.0
+    if DVyk != 0.0:
+        SVyk = DVyk * math.sin(p[_RVY5] * math.atan(p[_RVY6] * kappa)) * p[_LVYKA] * fade
+    SHyk = p[_RHY1] + p[_RHY2] * dfz
+    Eyk = p[_REY1] + p[_REY2] * dfz
+    if Eyk > 1.0:
+        Eyk = 1.0
+    Cyk = p[_RCY1]
+    t1 = p[_RBY2] * (alpha - p[_RBY3])
+    Byk = rby1 / math.sqrt(1.0 + t1 * t1) * p[_LYKA]
+    Gyk = _weight(Byk, Cyk, Eyk, kappa + SHyk)
+    if SHyk != 0.0:
+        Gyk = Gyk / _weight(Byk, Cyk, Eyk, SHyk)
+    Fy = Gyk * Fy0 + SVyk
+    return Fx, Fy, Gyk, SVyk
+
+
+@njit(cache=True, inline="always", error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
+def _alpha_eq(q, kappa, at, ar):
+    """The equivalent slip angles [rad] of combined-slip Mz, ``sqrt(a^2 + (q kappa)^2) sgn(a)`` of
+    ``at`` (trail) and ``ar`` (residual torque); ``q = Kx / Kya``."""
+    r2 = q * q * kappa * kappa
+    return math.sqrt(at * at + r2) * _sgn(at), math.sqrt(ar * ar + r2) * _sgn(ar)
+
+
+@njit(cache=True, inline="always", error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
+def _trail_residual(Bt, Ct, Dt, Et, Br, Dr, at, ar, cos_a):
+    """``(t, Mzr)``: the pneumatic trail [m] at slip angle ``at`` and the residual torque [N m] at
+    ``ar`` [rad], each with one factor ``cos_a = cos(alpha)``."""
+    t1 = Bt * at
+    t = Dt * math.cos(Ct * math.atan(t1 - Et * (t1 - math.atan(t1)))) * cos_a
+    t1 = Br * ar
+    return t, Dr / math.sqrt(1.0 + t1 * t1) * cos_a
+
+
 @njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
 def mf52_eval(p, fz, kappa, alpha, gamma, vx, mu, combined):
     """Fx, Fy, Mx, My, Mz [N, N m] of one tyre (W-axis system); see the module docstring."""
@@ -209,52 +271,15 @@ def mf52_eval_flags(p, fz, kappa, alpha, gamma, vx, mu, combined):
     cos_a = math.cos(alpha)
 
     if combined != 0:
-        t1 = p[_RBX2] * kappa
-        Bxa = p[_RBX1] / math.sqrt(1.0 + t1 * t1) * p[_LXAL]      # cos(atan(x)) = 1/sqrt(1+x^2)
-        Cxa = p[_RCX1]
-        Exa = p[_REX1] + p[_REX2] * dfz
-        if Exa > 1.0:
-            Exa = 1.0
-        SHxa = p[_RHX1]
-        Gxa = _weight(Bxa, Cxa, Exa, alpha + SHxa)
-        if SHxa != 0.0:
-            Gxa = Gxa / _weight(Bxa, Cxa, Exa, SHxa)
-        Fx = Gxa * Fx0
-
-        t1 = p[_RVY4] * alpha
-        DVyk = muy * Fz * (p[_RVY1] + p[_RVY2] * dfz + p[_RVY3] * gy) / math.sqrt(1.0 + t1 * t1)
-        SVyk = 0.0
-        if DVyk != 0.0:
-            SVyk = DVyk * math.sin(p[_RVY5] * math.atan(p[_RVY6] * kappa)) * p[_LVYKA] * fade
-        SHyk = p[_RHY1] + p[_RHY2] * dfz
-        Eyk = p[_REY1] + p[_REY2] * dfz
-        if Eyk > 1.0:
-            Eyk = 1.0
-        Cyk = p[_RCY1]
-        t1 = p[_RBY2] * (alpha - p[_RBY3])
-        Byk = p[_RBY1] / math.sqrt(1.0 + t1 * t1) * p[_LYKA]
-        Gyk = _weight(Byk, Cyk, Eyk, kappa + SHyk)
-        if SHyk != 0.0:
-            Gyk = Gyk / _weight(Byk, Cyk, Eyk, SHyk)
-        Fy = Gyk * Fy0 + SVyk
-
-        q = Kx / Kya_s
-        r2 = q * q * kappa * kappa
-        at_eq = math.sqrt(at * at + r2) * _sgn(at)
-        ar_eq = math.sqrt(ar * ar + r2) * _sgn(ar)
+        Fx, Fy, _Gyk, SVyk = _combined_fxy(p, Fz, dfz, kappa, alpha, Fx0, Fy0, muy, fade, p[_RBX1], p[_RBY1], gy)
+        at_eq, ar_eq = _alpha_eq(Kx / Kya_s, kappa, at, ar)
         s = (p[_SSZ1] + p[_SSZ2] * (Fy / Fz0) + (p[_SSZ3] + p[_SSZ4] * dfz) * gz) * R0 * p[_LS]
-        t1 = Bt * at_eq
-        t = Dt * math.cos(Ct * math.atan(t1 - Et * (t1 - math.atan(t1)))) * cos_a
-        t1 = Br * ar_eq
-        Mzr = Dr / math.sqrt(1.0 + t1 * t1) * cos_a
+        t, Mzr = _trail_residual(Bt, Ct, Dt, Et, Br, Dr, at_eq, ar_eq, cos_a)
         Mz = -t * (Fy - SVyk) + Mzr + s * Fx
     else:
         Fx = Fx0
         Fy = Fy0
-        t1 = Bt * at
-        t = Dt * math.cos(Ct * math.atan(t1 - Et * (t1 - math.atan(t1)))) * cos_a
-        t1 = Br * ar
-        Mzr = Dr / math.sqrt(1.0 + t1 * t1) * cos_a
+        t, Mzr = _trail_residual(Bt, Ct, Dt, Et, Br, Dr, at, ar, cos_a)
         Mz = -t * Fy0 + Mzr
 
     Mx = R0 * Fz * (p[_QSX1] * p[_LVMX] - p[_QSX2] * gamma + p[_QSX3] * Fy / Fz0) * p[_LMX]
@@ -394,52 +419,16 @@ def _mf6_core(p, Fz, Fz_mz, kappa, alpha, gamma, vx, mu, combined, fade, vsign, 
     cos_a = math.cos(alpha)
 
     if combined != 0:
-        t1 = p[_RBX2] * kappa
-        Bxa = (p[_RBX1] + p[_RBX3] * g2) / math.sqrt(1.0 + t1 * t1) * p[_LXAL]     # cos(atan(x)) = 1/sqrt(1+x^2)
-        Cxa = p[_RCX1]
-        Exa = p[_REX1] + p[_REX2] * dfz
-        if Exa > 1.0:
-            Exa = 1.0
-        SHxa = p[_RHX1]
-        Gxa = _weight(Bxa, Cxa, Exa, alpha + SHxa)
-        if SHxa != 0.0:
-            Gxa = Gxa / _weight(Bxa, Cxa, Exa, SHxa)
-        Fx = Gxa * Fx0
-
-        t1 = p[_RVY4] * alpha
-        DVyk = muy * Fz * (p[_RVY1] + p[_RVY2] * dfz + p[_RVY3] * g) / math.sqrt(1.0 + t1 * t1)
-        SVyk = 0.0
-        if DVyk != 0.0:
-            SVyk = DVyk * math.sin(p[_RVY5] * math.atan(p[_RVY6] * kappa)) * p[_LVYKA] * fade
-        SHyk = p[_RHY1] + p[_RHY2] * dfz
-        Eyk = p[_REY1] + p[_REY2] * dfz
-        if Eyk > 1.0:
-            Eyk = 1.0
-        Cyk = p[_RCY1]
-        t1 = p[_RBY2] * (alpha - p[_RBY3])
-        Byk = (p[_RBY1] + p[_RBY4] * g2) / math.sqrt(1.0 + t1 * t1) * p[_LYKA]
-        Gyk = _weight(Byk, Cyk, Eyk, kappa + SHyk)
-        if SHyk != 0.0:
-            Gyk = Gyk / _weight(Byk, Cyk, Eyk, SHyk)
-        Fy = Gyk * Fy0 + SVyk
-
-        q = Kx / Kya_s
-        r2 = q * q * kappa * kappa
-        at_eq = math.sqrt(at * at + r2) * _sgn(at)
-        ar_eq = math.sqrt(ar * ar + r2) * _sgn(ar)
+        Fx, Fy, Gyk, _SVyk = _combined_fxy(p, Fz, dfz, kappa, alpha, Fx0, Fy0, muy, fade,
+                                           p[_RBX1] + p[_RBX3] * g2, p[_RBY1] + p[_RBY4] * g2, g)
+        at_eq, ar_eq = _alpha_eq(Kx / Kya_s, kappa, at, ar)
         s = (p[_SSZ1] + p[_SSZ2] * (Fy / Fz0) + (p[_SSZ3] + p[_SSZ4] * dfz) * g) * R0 * p[_LS]
-        t1 = Bt * at_eq
-        t = Dt * math.cos(Ct * math.atan(t1 - Et * (t1 - math.atan(t1)))) * cos_a
-        t1 = Br * ar_eq
-        Mzr = Dr / math.sqrt(1.0 + t1 * t1) * cos_a
+        t, Mzr = _trail_residual(Bt, Ct, Dt, Et, Br, Dr, at_eq, ar_eq, cos_a)
         Mz = -t * (Gyk * Fy0_g0) + Mzr + s * Fx
     else:
         Fx = Fx0
         Fy = Fy0
-        t1 = Bt * at
-        t = Dt * math.cos(Ct * math.atan(t1 - Et * (t1 - math.atan(t1)))) * cos_a
-        t1 = Br * ar
-        Mzr = Dr / math.sqrt(1.0 + t1 * t1) * cos_a
+        t, Mzr = _trail_residual(Bt, Ct, Dt, Et, Br, Dr, at, ar, cos_a)
         Mz = -t * Fy0_g0 + Mzr
 
     # overturning moment (QSX1-QSX14, PPMX1) and rolling resistance (QSY1-QSY8)

@@ -57,6 +57,38 @@ def _weight(B, C, E, x):
     return np.cos(np.clip(arg, -G_ARG_MAX, G_ARG_MAX))
 
 
+def _combined_fxy(c, Fz, dfz, kappa, alpha, Fx0, Fy0, muy, fade, rbx1, rby1, gvy):
+    """Combined-slip forces from the pure-slip ones: ``(Fx, Fy, Gyk, SVyk)`` [N, N, -, N].
+
+    ``c`` the coefficient mapping, ``Fx0``, ``Fy0`` [N] the pure-slip forces at load ``Fz`` [N]
+    (``dfz`` its increment), ``muy`` the lateral friction [-], ``fade`` the low-speed factor of
+    SVyk.  MF 5.2 and 6.x differ only in the camber terms, which come in as arguments: ``rbx1``,
+    ``rby1`` the stiffness factors of the weights Gxa, Gyk (MF 5.2: RBX1, RBY1; MF 6.x: RBX1 + RBX3
+    gamma^2, RBY1 + RBY4 gamma^2) and ``gvy`` [rad] the camber of DVyk's RVY3 term (MF 5.2: gamma
+    LGAY; MF 6.x: gamma)."""
+    Bxa = rbx1 * np.cos(np.arctan(c["RBX2"] * kappa)) * c["LXAL"]
+    Cxa = c["RCX1"]
+    Exa = np.minimum(c["REX1"] + c["REX2"] * dfz, 1.0)
+    SHxa = c["RHX1"]
+    Gxa = _weight(Bxa, Cxa, Exa, alpha + SHxa) / _weight(Bxa, Cxa, Exa, SHxa)
+    Fx = Gxa * Fx0
+    DVyk = muy * Fz * (c["RVY1"] + c["RVY2"] * dfz + c["RVY3"] * gvy) * np.cos(np.arctan(c["RVY4"] * alpha))
+    SVyk = DVyk * np.sin(c["RVY5"] * np.arctan(c["RVY6"] * kappa)) * c["LVYKA"] * fade
+    SHyk = c["RHY1"] + c["RHY2"] * dfz
+    Eyk = np.minimum(c["REY1"] + c["REY2"] * dfz, 1.0)
+    Cyk = c["RCY1"]
+    Byk = rby1 * np.cos(np.arctan(c["RBY2"] * (alpha - c["RBY3"]))) * c["LYKA"]
+    Gyk = _weight(Byk, Cyk, Eyk, kappa + SHyk) / _weight(Byk, Cyk, Eyk, SHyk)
+    return Fx, Gyk * Fy0 + SVyk, Gyk, SVyk
+
+
+def _trail_residual(Bt, Ct, Dt, Et, Br, Dr, at, ar, cos_a):
+    """``(t, Mzr)``: the pneumatic trail [m] at slip angle ``at`` and the residual torque [N m] at
+    ``ar`` [rad], each with one factor ``cos_a = cos(alpha)``."""
+    t = Dt * np.cos(Ct * np.arctan(Bt * at - Et * (Bt * at - np.arctan(Bt * at)))) * cos_a
+    return t, Dr * np.cos(np.arctan(Br * ar)) * cos_a
+
+
 def ranges(c):
     """The validity ranges of coefficient mapping ``c`` as floats, -inf/+inf where not given:
     ``(FZMIN, FZMAX, KPUMIN, KPUMAX, ALPMIN, ALPMAX, CAMMIN, CAMMAX)`` (SI)."""
@@ -83,6 +115,43 @@ def limit_flags(c, fz, kappa, alpha, gamma, mirror=False):
     return np.where(loaded, m, 0)
 
 
+def _limited_inputs(c, fz, kappa, alpha, gamma, mirror, limit):
+    """The broadcast inputs as the equations see them: ``(loaded, Fz, Fz_mz, kappa, alpha, gamma)``.
+
+    ``loaded`` where ``fz > 0``; ``Fz`` [N] the load (0 when lifted); ``Fz_mz`` [N] the load of the
+    trail and the residual torque; ``alpha``, ``gamma`` [rad] negated for the ``mirror`` tyre; with
+    ``limit`` the inputs limited to the validity ranges of ``c`` (:mod:`offhighway.tire.limits`: FZMAX
+    caps Fz, FZMIN floors only Fz_mz)."""
+    if mirror:
+        alpha, gamma = -alpha, -gamma
+    loaded = fz > 0.0
+    Fz = np.where(loaded, fz, 0.0)
+    Fz_mz = Fz
+    if limit:
+        fzmin, fzmax, kmin, kmax, amin, amax, gmin, gmax = ranges(c)
+        Fz = np.minimum(Fz, fzmax)
+        Fz_mz = np.where(loaded & (Fz < fzmin), fzmin, Fz)
+        kappa = np.clip(kappa, kmin, kmax)
+        alpha = np.clip(alpha, amin, amax)
+        gamma = np.clip(gamma, gmin, gmax)
+    return loaded, Fz, Fz_mz, kappa, alpha, gamma
+
+
+def _finish(Fx, Fy, Mx, My, Mz, loaded, use_fx, use_fy, mirror):
+    """The raw outputs zeroed where not ``loaded`` and for the groups switched off (``use_fx``: Fx,
+    My; ``use_fy``: Fy, Mx, Mz), then Fy, Mx, Mz negated for the ``mirror`` tyre."""
+    zx = loaded & bool(use_fx)
+    zy = loaded & bool(use_fy)
+    Fx = np.where(zx, Fx, 0.0)
+    My = np.where(zx, My, 0.0)
+    Fy = np.where(zy, Fy, 0.0)
+    Mx = np.where(zy, Mx, 0.0)
+    Mz = np.where(zy, Mz, 0.0)
+    if mirror:
+        Fy, Mx, Mz = -Fy, -Mx, -Mz
+    return Fx, Fy, Mx, My, Mz
+
+
 def forces(c, fz, kappa, alpha, gamma, vx=None, mu=1.0, combined=True, mirror=False,
            use_fx=True, use_fy=True, limit=True, pressure=None):
     """Steady-state (Fx, Fy, Mx, My, Mz) of coefficient mapping ``c`` (name -> SI float).
@@ -104,20 +173,9 @@ def forces(c, fz, kappa, alpha, gamma, vx=None, mu=1.0, combined=True, mirror=Fa
     V0 = g("LONGVL")
     fz_in, kappa, alpha, gamma, mu, vx_arr = np.broadcast_arrays(
         *(np.asarray(v, dtype=float) for v in (fz, kappa, alpha, gamma, mu, V0 if vx is None else vx)))
-    if mirror:
-        alpha, gamma = -alpha, -gamma
+    loaded, Fz, Fz_mz, kappa, alpha, gamma = _limited_inputs(c, fz_in, kappa, alpha, gamma, mirror, limit)
     R0 = g("UNLOADED_RADIUS")
     fade, vsign = low_speed_factors(vx_arr, g("VXLOW"))
-    loaded = fz_in > 0.0
-    Fz = np.where(loaded, fz_in, 0.0)
-    Fz_mz = Fz                       # the load of the trail and the residual torque
-    if limit:
-        fzmin, fzmax, kmin, kmax, amin, amax, gmin, gmax = ranges(c)
-        Fz = np.minimum(Fz, fzmax)
-        Fz_mz = np.where(loaded & (Fz < fzmin), fzmin, Fz)
-        kappa = np.clip(kappa, kmin, kmax)
-        alpha = np.clip(alpha, amin, amax)
-        gamma = np.clip(gamma, gmin, gmax)
     Fz0 = g("FNOMIN") * g("LFZO")
     dfz = (Fz - Fz0) / Fz0
     LMUX = g("LMUX") * mu
@@ -170,50 +228,23 @@ def forces(c, fz, kappa, alpha, gamma, vx=None, mu=1.0, combined=True, mirror=Fa
     cos_a = np.cos(alpha)
 
     if combined:
-        # -------------------------------------------------- combined Fx
-        Bxa = g("RBX1") * np.cos(np.arctan(g("RBX2") * kappa)) * g("LXAL")
-        Cxa = g("RCX1")
-        Exa = np.minimum(g("REX1") + g("REX2") * dfz, 1.0)
-        SHxa = g("RHX1")
-        Gxa = _weight(Bxa, Cxa, Exa, alpha + SHxa) / _weight(Bxa, Cxa, Exa, SHxa)
-        Fx = Gxa * Fx0
-        # -------------------------------------------------- combined Fy
-        DVyk = muy * Fz * (g("RVY1") + g("RVY2") * dfz + g("RVY3") * gy) * np.cos(np.arctan(g("RVY4") * alpha))
-        SVyk = DVyk * np.sin(g("RVY5") * np.arctan(g("RVY6") * kappa)) * g("LVYKA") * fade
-        SHyk = g("RHY1") + g("RHY2") * dfz
-        Eyk = np.minimum(g("REY1") + g("REY2") * dfz, 1.0)
-        Cyk = g("RCY1")
-        Byk = g("RBY1") * np.cos(np.arctan(g("RBY2") * (alpha - g("RBY3")))) * g("LYKA")
-        Gyk = _weight(Byk, Cyk, Eyk, kappa + SHyk) / _weight(Byk, Cyk, Eyk, SHyk)
-        Fy = Gyk * Fy0 + SVyk
-        # -------------------------------------------------- combined Mz
+        Fx, Fy, _Gyk, SVyk = _combined_fxy(c, Fz, dfz, kappa, alpha, Fx0, Fy0, muy, fade, g("RBX1"), g("RBY1"), gy)
         r2 = (Kx / Kya_s) ** 2 * kappa ** 2
         at_eq = np.sqrt(at ** 2 + r2) * np.sign(at)
         ar_eq = np.sqrt(ar ** 2 + r2) * np.sign(ar)
         s = (g("SSZ1") + g("SSZ2") * (Fy / Fz0) + (g("SSZ3") + g("SSZ4") * dfz) * gz) * R0 * g("LS")
-        t = Dt * np.cos(Ct * np.arctan(Bt * at_eq - Et * (Bt * at_eq - np.arctan(Bt * at_eq)))) * cos_a
-        Mzr = Dr * np.cos(np.arctan(Br * ar_eq)) * cos_a
+        t, Mzr = _trail_residual(Bt, Ct, Dt, Et, Br, Dr, at_eq, ar_eq, cos_a)
         Mz = -t * (Fy - SVyk) + Mzr + s * Fx
     else:
         Fx, Fy = Fx0, Fy0
-        t = Dt * np.cos(Ct * np.arctan(Bt * at - Et * (Bt * at - np.arctan(Bt * at)))) * cos_a
-        Mzr = Dr * np.cos(np.arctan(Br * ar)) * cos_a
+        t, Mzr = _trail_residual(Bt, Ct, Dt, Et, Br, Dr, at, ar, cos_a)
         Mz = -t * Fy0 + Mzr
 
     Mx = R0 * Fz * (g("QSX1") * g("LVMX") - g("QSX2") * gamma + g("QSX3") * Fy / Fz0) * g("LMX")
     vr = vx_arr / V0
     My = -vsign * R0 * Fz * (g("QSY1") + g("QSY2") * Fx / Fz0 + g("QSY3") * np.abs(vr) + g("QSY4") * vr ** 4) * g("LMY")
 
-    zx = loaded & bool(use_fx)
-    zy = loaded & bool(use_fy)
-    Fx = np.where(zx, Fx, 0.0)
-    My = np.where(zx, My, 0.0)
-    Fy = np.where(zy, Fy, 0.0)
-    Mx = np.where(zy, Mx, 0.0)
-    Mz = np.where(zy, Mz, 0.0)
-    if mirror:
-        Fy, Mx, Mz = -Fy, -Mx, -Mz
-    return Fx, Fy, Mx, My, Mz
+    return _finish(Fx, Fy, Mx, My, Mz, loaded, use_fx, use_fy, mirror)
 
 
 def slip_stiffnesses(c, fz, gamma=0.0):

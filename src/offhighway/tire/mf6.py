@@ -39,7 +39,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .mf52 import EPS, _mf, _weight, low_speed_factors, ranges
+from .mf52 import EPS, _combined_fxy, _finish, _limited_inputs, _mf, _trail_residual, low_speed_factors
 
 
 def pressure_range(c) -> tuple[float, float]:
@@ -60,6 +60,27 @@ def dpi_of(c, pressure, limit=True):
 
 def _signed_eps(x):
     return np.where(x >= 0, EPS, -EPS)
+
+
+def _pressure_or_inflation(c, pressure):
+    """``pressure`` [Pa]; where None the file's INFLPRES (else NOMPRES, else 0)."""
+    return c.get("INFLPRES", c.get("NOMPRES", 0.0)) if pressure is None else pressure
+
+
+def _load_terms(c, fz, pressure, limit):
+    """``(dpi, Fz, Fz0, dfz)`` of the coefficient functions below: the pressure increment [-] at
+    ``pressure`` [Pa] (None: INFLPRES; clipped with ``limit``), the load ``fz`` floored at 0 [N],
+    the nominal load FNOMIN LFZO [N] and the load increment (Fz - Fz0)/Fz0 [-]."""
+    dpi, _p = dpi_of(c, _pressure_or_inflation(c, pressure), limit)
+    Fz = np.maximum(np.asarray(fz, dtype=float), 0.0)
+    Fz0 = c["FNOMIN"] * c["LFZO"]
+    return dpi, Fz, Fz0, (Fz - Fz0) / Fz0
+
+
+def _kxk(c, Fz, dfz, dpi):
+    """Longitudinal slip stiffness Kxk [N/-] at load ``Fz`` [N] (4.E15, pressure terms PPX1, PPX2)."""
+    return (Fz * (c["PKX1"] + c["PKX2"] * dfz) * np.exp(c["PKX3"] * dfz) * (1.0 + c["PPX1"] * dpi + c["PPX2"] * dpi ** 2)
+            * c["LKX"])
 
 
 def _fy0(c, Fz, dfz, dpi, alpha, g, LMUY, fade):
@@ -89,24 +110,12 @@ def forces(c, fz, kappa, alpha, gamma, vx=None, mu=1.0, combined=True, mirror=Fa
     else NOMPRES).  All inputs broadcast; ``fz <= 0`` gives zeros."""
     g_ = lambda n: c[n]  # noqa: E731  (short accessor)
     V0 = g_("LONGVL")
-    if pressure is None:
-        pressure = c.get("INFLPRES", c.get("NOMPRES", 0.0))
+    pressure = _pressure_or_inflation(c, pressure)
     fz_in, kappa, alpha, gamma, mu, vx_arr, pres = np.broadcast_arrays(
         *(np.asarray(v, dtype=float) for v in (fz, kappa, alpha, gamma, mu, V0 if vx is None else vx, pressure)))
-    if mirror:
-        alpha, gamma = -alpha, -gamma
+    loaded, Fz, Fz_mz, kappa, alpha, gamma = _limited_inputs(c, fz_in, kappa, alpha, gamma, mirror, limit)
     R0 = g_("UNLOADED_RADIUS")
     fade, vsign = low_speed_factors(vx_arr, g_("VXLOW"))
-    loaded = fz_in > 0.0
-    Fz = np.where(loaded, fz_in, 0.0)
-    Fz_mz = Fz
-    if limit:
-        fzmin, fzmax, kmin, kmax, amin, amax, gmin, gmax = ranges(c)
-        Fz = np.minimum(Fz, fzmax)
-        Fz_mz = np.where(loaded & (Fz < fzmin), fzmin, Fz)
-        kappa = np.clip(kappa, kmin, kmax)
-        alpha = np.clip(alpha, amin, amax)
-        gamma = np.clip(gamma, gmin, gmax)
     dpi, pres = dpi_of(c, pres, limit)
     Fz0 = g_("FNOMIN") * g_("LFZO")
     Fz0n = g_("FNOMIN")
@@ -124,8 +133,7 @@ def forces(c, fz, kappa, alpha, gamma, vx=None, mu=1.0, combined=True, mirror=Fa
     Dx = mux * Fz
     Ex = np.minimum((g_("PEX1") + g_("PEX2") * dfz + g_("PEX3") * dfz ** 2) * (1.0 - g_("PEX4") * np.sign(kx)) * g_("LEX"),
                     1.0)
-    Kx = (Fz * (g_("PKX1") + g_("PKX2") * dfz) * np.exp(g_("PKX3") * dfz) * (1.0 + g_("PPX1") * dpi + g_("PPX2") * dpi ** 2)
-          * g_("LKX"))
+    Kx = _kxk(c, Fz, dfz, dpi)
     Bx = Kx / (Cx * Dx + _signed_eps(Cx * Dx))
     SVx = Fz * (g_("PVX1") + g_("PVX2") * dfz) * g_("LVX") * LMUX * fade
     Fx0 = _mf(Bx, Cx, Dx, Ex, kx) + SVx
@@ -155,33 +163,18 @@ def forces(c, fz, kappa, alpha, gamma, vx=None, mu=1.0, combined=True, mirror=Fa
     cos_a = np.cos(alpha)
 
     if combined:
-        # -------------------------------------------------- combined Fx (4.E50-4.E57)
-        Bxa = (g_("RBX1") + g_("RBX3") * g ** 2) * np.cos(np.arctan(g_("RBX2") * kappa)) * g_("LXAL")
-        Cxa = g_("RCX1")
-        Exa = np.minimum(g_("REX1") + g_("REX2") * dfz, 1.0)
-        SHxa = g_("RHX1")
-        Fx = _weight(Bxa, Cxa, Exa, alpha + SHxa) / _weight(Bxa, Cxa, Exa, SHxa) * Fx0
-        # -------------------------------------------------- combined Fy (4.E58-4.E67)
-        DVyk = muy * Fz * (g_("RVY1") + g_("RVY2") * dfz + g_("RVY3") * g) * np.cos(np.arctan(g_("RVY4") * alpha))
-        SVyk = DVyk * np.sin(g_("RVY5") * np.arctan(g_("RVY6") * kappa)) * g_("LVYKA") * fade
-        SHyk = g_("RHY1") + g_("RHY2") * dfz
-        Eyk = np.minimum(g_("REY1") + g_("REY2") * dfz, 1.0)
-        Cyk = g_("RCY1")
-        Byk = (g_("RBY1") + g_("RBY4") * g ** 2) * np.cos(np.arctan(g_("RBY2") * (alpha - g_("RBY3")))) * g_("LYKA")
-        Gyk = _weight(Byk, Cyk, Eyk, kappa + SHyk) / _weight(Byk, Cyk, Eyk, SHyk)
-        Fy = Gyk * Fy0 + SVyk
-        # -------------------------------------------------- combined Mz (4.E71-4.E78)
+        # -------------------------------------------------- combined Fx, Fy (4.E50-4.E67), Mz (4.E71-4.E78)
+        Fx, Fy, Gyk, _SVyk = _combined_fxy(c, Fz, dfz, kappa, alpha, Fx0, Fy0, muy, fade,
+                                           g_("RBX1") + g_("RBX3") * g ** 2, g_("RBY1") + g_("RBY4") * g ** 2, g)
         r2 = (Kx / Kya_s) ** 2 * kappa ** 2
         at_eq = np.sqrt(at ** 2 + r2) * np.sign(at)
         ar_eq = np.sqrt(ar ** 2 + r2) * np.sign(ar)
         s = (g_("SSZ1") + g_("SSZ2") * (Fy / Fz0) + (g_("SSZ3") + g_("SSZ4") * dfz) * g) * R0 * g_("LS")
-        t = Dt * np.cos(Ct * np.arctan(Bt * at_eq - Et * (Bt * at_eq - np.arctan(Bt * at_eq)))) * cos_a
-        Mzr = Dr * np.cos(np.arctan(Br * ar_eq)) * cos_a
+        t, Mzr = _trail_residual(Bt, Ct, Dt, Et, Br, Dr, at_eq, ar_eq, cos_a)
         Mz = -t * (Gyk * Fy0_g0) + Mzr + s * Fx
     else:
         Fx, Fy = Fx0, Fy0
-        t = Dt * np.cos(Ct * np.arctan(Bt * at - Et * (Bt * at - np.arctan(Bt * at)))) * cos_a
-        Mzr = Dr * np.cos(np.arctan(Br * ar)) * cos_a
+        t, Mzr = _trail_residual(Bt, Ct, Dt, Et, Br, Dr, at, ar, cos_a)
         Mz = -t * Fy0_g0 + Mzr
 
     # ---------------------------------------------------------- overturning (A47 / MF-Tyre manual)
@@ -201,28 +194,14 @@ def forces(c, fz, kappa, alpha, gamma, vx=None, mu=1.0, combined=True, mirror=Fa
     My = -vsign * R0 * Fz0n * g_("LMY") * (g_("QSY1") + g_("QSY2") * Fx / Fz0n + g_("QSY3") * np.abs(vr)
                                            + g_("QSY4") * vr ** 4 + (g_("QSY5") + g_("QSY6") * fzr) * g ** 2) * load_p
 
-    zx = loaded & bool(use_fx)
-    zy = loaded & bool(use_fy)
-    Fx = np.where(zx, Fx, 0.0)
-    My = np.where(zx, My, 0.0)
-    Fy = np.where(zy, Fy, 0.0)
-    Mx = np.where(zy, Mx, 0.0)
-    Mz = np.where(zy, Mz, 0.0)
-    if mirror:
-        Fy, Mx, Mz = -Fy, -Mx, -Mz
-    return Fx, Fy, Mx, My, Mz
+    return _finish(Fx, Fy, Mx, My, Mz, loaded, use_fx, use_fy, mirror)
 
 
 def slip_stiffnesses(c, fz, gamma=0.0, pressure=None, limit=True):
     """(Kxk [N/-], Kya [N/rad]) of the MF 6.x pure-slip curves at load ``fz`` [N], camber ``gamma``
     [rad] and ``pressure`` [Pa] (None: INFLPRES)."""
-    if pressure is None:
-        pressure = c.get("INFLPRES", c.get("NOMPRES", 0.0))
-    dpi, _p = dpi_of(c, pressure, limit)
-    Fz = np.maximum(np.asarray(fz, dtype=float), 0.0)
-    Fz0 = c["FNOMIN"] * c["LFZO"]
-    dfz = (Fz - Fz0) / Fz0
-    Kx = Fz * (c["PKX1"] + c["PKX2"] * dfz) * np.exp(c["PKX3"] * dfz) * (1.0 + c["PPX1"] * dpi + c["PPX2"] * dpi ** 2) * c["LKX"]
+    dpi, Fz, _Fz0, dfz = _load_terms(c, fz, pressure, limit)
+    Kx = _kxk(c, Fz, dfz, dpi)
     g = np.asarray(gamma, dtype=float)
     Kya = _fy0(c, Fz, dfz, dpi, 0.0, g, c["LMUY"], 1.0)[1]
     return Kx, Kya
@@ -230,12 +209,7 @@ def slip_stiffnesses(c, fz, gamma=0.0, pressure=None, limit=True):
 
 def peak_factors(c, fz, gamma=0.0, mu=1.0, pressure=None, limit=True):
     """(Dx, Dy) [N]: the MF 6.x peak factors (without vertical shifts) at ``pressure`` [Pa]."""
-    if pressure is None:
-        pressure = c.get("INFLPRES", c.get("NOMPRES", 0.0))
-    dpi, _p = dpi_of(c, pressure, limit)
-    Fz = np.maximum(np.asarray(fz, dtype=float), 0.0)
-    Fz0 = c["FNOMIN"] * c["LFZO"]
-    dfz = (Fz - Fz0) / Fz0
+    dpi, Fz, _Fz0, dfz = _load_terms(c, fz, pressure, limit)
     g = np.asarray(gamma, dtype=float)
     Dx = (c["PDX1"] + c["PDX2"] * dfz) * (1.0 + c["PPX3"] * dpi + c["PPX4"] * dpi ** 2) * (1.0 - c["PDX3"] * g ** 2) \
         * c["LMUX"] * mu * Fz
@@ -250,12 +224,7 @@ def relaxation_lengths(c, fz, gamma=0.0, pressure=None, limit=True):
     PCFX3 dpi)``, ``Cy = LATERAL_STIFFNESS (1 + PCFY1 dfz + PCFY2 dfz^2)(1 + PCFY3 dpi)``; where the
     file gives no such stiffness, the MF 5.2 length of that direction (PTX*, PTY*).  Not floored
     (the caller floors them)."""
-    if pressure is None:
-        pressure = c.get("INFLPRES", c.get("NOMPRES", 0.0))
-    dpi, _p = dpi_of(c, pressure, limit)
-    Fz = np.maximum(np.asarray(fz, dtype=float), 0.0)
-    Fz0 = c["FNOMIN"] * c["LFZO"]
-    dfz = (Fz - Fz0) / Fz0
+    dpi, Fz, Fz0, dfz = _load_terms(c, fz, pressure, limit)
     R0 = c["UNLOADED_RADIUS"]
     g = np.asarray(gamma, dtype=float)
     Kx, Kya = slip_stiffnesses(c, fz, gamma, pressure, limit)
