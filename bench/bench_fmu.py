@@ -5,8 +5,8 @@ Prints, on the moose maneuver of the bundled tractor (default method):
 * the compiled step alone [us per model step] at 10 ms and 1 ms (``RealtimeRun.step_n``: one
   compiled call over many steps, so the Python around it is negligible);
 * the paced mode (``run_paced`` at real time, 10 ms steps): compute per step (mean, p99) and its
-  overhead over the compiled step, sleeping the waits (default) and spinning through them
-  (``spin=True``); the same loop with no waits (its own Python cost with hot
+  overhead over the compiled step, sleeping the waits (the default at 10 ms) and spinning through
+  them (``spin=True``); the paced mode at 1 ms (whose default spins); the same loop with no waits (its own Python cost with hot
   caches); and the paced loop written the way it was before (``RealtimeRun.step`` returning a
   copied row, the row stored by Python) for comparison;
 * the FMU through FMPy's FMI 2.0 API (FMUs exported with a 1 ms model step, with the native shim
@@ -136,12 +136,16 @@ def main() -> None:
     # the same loop with no waits (every deadline already past): the loop's own Python cost, hot caches
     _res, hot = run_paced(veh, paced_man, speedup=1e6)
     _res, spun = run_paced(veh, paced_man, speedup=1.0, spin=True)
+    _res, fast = run_paced(veh, paced_man, step=1e-3, speedup=1.0)      # the default spins a 1 ms cycle
     print(f"  paced, 10 ms steps: compute {st.compute_mean * 1e6:.1f} us mean, {st.compute_p99 * 1e6:.1f} us p99 "
           f"per step -> overhead {st.compute_mean * 1e6 - step10:.1f} us mean, {st.compute_p99 * 1e6 - step10:.1f} "
           f"us p99; {st.overruns} overruns")
     print(f"  paced, 10 ms steps, spinning through the waits (spin=True): compute {spun.compute_mean * 1e6:.1f} us "
           f"mean, {spun.compute_p99 * 1e6:.1f} us p99 -> overhead {spun.compute_mean * 1e6 - step10:.1f} us mean, "
           f"{spun.compute_p99 * 1e6 - step10:.1f} us p99; {spun.overruns} overruns")
+    print(f"  paced, 1 ms steps (default: spins a cycle of 2 ms or less): compute {fast.compute_mean * 1e6:.1f} us "
+          f"mean, {fast.compute_p99 * 1e6:.1f} us p99 -> overhead {fast.compute_mean * 1e6 - step1:.1f} us mean, "
+          f"{fast.compute_p99 * 1e6 - step1:.1f} us p99; {fast.overruns} overruns")
     print(f"  paced loop without waits (hot caches): {hot.compute_mean * 1e6:.1f} us mean per step -> "
           f"overhead {hot.compute_mean * 1e6 - step10:.1f} us; the rest of the paced overhead is the machine "
           "waking from the wait (cold caches, a descheduled core)")

@@ -62,6 +62,13 @@ def test_batch_variants_are_bit_equal_to_single_runs(tractor):
         simulate_batch(tractor, man, [{"masses.m_spp": 1.0}], duration=0.1)
 
 
+def test_the_default_spins_a_short_cycle_and_sleeps_a_long_one():
+    from offhighway.realtime.pacing import SPIN_PERIOD_S, SPIN_S, spin_window
+    assert spin_window(1e-3, None) == 1e-3 and spin_window(SPIN_PERIOD_S, None) == SPIN_PERIOD_S
+    assert spin_window(1e-2, None) == SPIN_S and spin_window(1e-3, False) == SPIN_S
+    assert spin_window(1e-2, True) == 1e-2
+
+
 @pytest.mark.parametrize("spin", [False, True])
 def test_paced_run_equals_offline_run(tractor, spin):
     """Sleeping or spinning through the waits, the paced run steps exactly as the offline run."""

@@ -32,6 +32,10 @@ from .stepper import STATUS_OK, step_into
 
 #: the last part of each wait is spun on the clock, not slept (a sleeping thread wakes ~50 us late)
 SPIN_S = 2e-4
+#: ``spin=None`` spins through the whole wait when the period is at most this [s]: a cycle of a
+#: millisecond or two (a hardware-in-the-loop rate) is too short to sleep through -- the machine
+#: coming back from the sleep costs the next step tens of microseconds
+SPIN_PERIOD_S = 2e-3
 #: this long before a deadline the compiled loop evaluates the model once into scratch buffers
 #: (changing nothing): the step then starts with the model's code and data in the caches, which
 #: the wait has let go cold (a wait of 10 ms otherwise costs the next step tens of us)
@@ -151,12 +155,14 @@ else:                                # pragma: no cover -- no C clock: the Pytho
 
 def run_paced(vehicle, maneuver, *, method: str = DEFAULT_METHOD, step: float = DEFAULT_STEP,
               duration: float | None = None, speedup: float = 1.0, on_step=None, setup=None,
-              spin: bool = False):
+              spin: bool | None = None):
     """Run ``maneuver`` paced to the wall clock (``speedup`` > 1 runs faster than real time).
 
-    ``spin``: spin on the clock through every whole wait instead of sleeping it (one core kept
-    busy, as a hardware-in-the-loop cycle does: the step then starts with the model in the
-    caches; the default sleeps the wait but for its last :data:`SPIN_S`).
+    ``spin``: True: spin on the clock through every whole wait instead of sleeping it (one core
+    kept busy, as a hardware-in-the-loop cycle does: the step then starts with the model in the
+    caches); False: sleep the wait but for its last :data:`SPIN_S`; None (default): spin when the
+    wall-clock period ``step / speedup`` is at most :data:`SPIN_PERIOD_S`, else sleep
+    (:func:`spin_window`).
     Returns ``(Result, PacingStats)``; outputs every step.  The run stops with the offline run's
     errors (divergence, oscillation, a wheel off the road grid) at the step that trips them."""
     if not (speedup > 0 and math.isfinite(speedup)):
@@ -168,7 +174,7 @@ def run_paced(vehicle, maneuver, *, method: str = DEFAULT_METHOD, step: float = 
     outs = np.zeros((n_steps, len(run.outputs())))
     compute = np.zeros(n_steps)
     period = h / speedup
-    spin_s = period if spin else SPIN_S
+    spin_s = spin_window(period, spin)
     if on_step is None and _paced_loop is not None:
         overruns, wall = _compiled(run, outs, compute, period, spin_s)
     else:
@@ -180,6 +186,13 @@ def run_paced(vehicle, maneuver, *, method: str = DEFAULT_METHOD, step: float = 
                                                   "step": h, "paced": True, "speedup": speedup,
                                                   "pacing": stats.to_dict()}, p=run.p)
     return res, stats
+
+
+def spin_window(period: float, spin: bool | None) -> float:
+    """The part [s] of each wait of ``period`` [s] that is spun, not slept (see :func:`run_paced`)."""
+    if spin is None:
+        spin = period <= SPIN_PERIOD_S
+    return period if spin else SPIN_S
 
 
 def _compiled(run, outs, compute, period, spin_s):
