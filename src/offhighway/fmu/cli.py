@@ -1,5 +1,5 @@
 """``offhighway fmu export [--vehicle F] [--maneuver-road NAME | --road SPEC] [--step S] [--outputs a,b]
-[--native auto|yes|no] --out X.fmu``:
+[--native auto|yes|no] [--fmi-version 2|3] --out X.fmu``:
 one call of :func:`offhighway.fmu.export`."""
 from __future__ import annotations
 
@@ -31,6 +31,8 @@ def register(sub) -> None:
     ex.add_argument("--native", choices=("auto", "yes", "no"), default="auto",
                     help="the native shim that steps without Python (needs a C compiler, 64-bit Linux); "
                          "auto: where one is found (default)")
+    ex.add_argument("--fmi-version", type=int, choices=(2, 3), default=2,
+                    help="FMI 2.0 (default) or 3.0 co-simulation (3.0: the native shim, 64-bit Linux only)")
     ex.add_argument("--out", metavar="FMU", required=True, type=ca.output_file(("fmu",)),
                     help="the FMU file (written atomically)")
     ex.set_defaults(func=_export)
@@ -50,12 +52,13 @@ def _export(args) -> int:
     from .contents import CONFIG_NAME, DATA_DIR
     path = export(args.vehicle, maneuver_road=args.maneuver_road, road=args.road, road_length=args.road_length,
                   step=args.step, method=args.method, outputs=args.outputs,
-                  native={"auto": None, "yes": True, "no": False}[args.native], out=args.out)
+                  native={"auto": None, "yes": True, "no": False}[args.native], fmi_version=args.fmi_version,
+                  out=args.out)
     from .native import IMPL_SUFFIX
     with zipfile.ZipFile(path) as z:
         cfg = json.loads(z.read(f"resources/{DATA_DIR}/{CONFIG_NAME}"))
         native = any(n.endswith(f"{IMPL_SUFFIX}.so") for n in z.namelist())
     kind = "native shim" if native else "pythonfmu"
-    print(f"{path}: FMI 2.0 co-simulation ({kind}), {cfg['vehicle_name']}, step {cfg['step']:g} s ({cfg['method']}), "
+    print(f"{path}: FMI {args.fmi_version}.0 co-simulation ({kind}), {cfg['vehicle_name']}, step {cfg['step']:g} s ({cfg['method']}), "
           f"{len(cfg['inputs'])} inputs, {len(cfg['parameters'])} parameters, {len(cfg['outputs'])} outputs")
     return 0

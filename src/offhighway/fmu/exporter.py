@@ -26,7 +26,7 @@ DEFAULT_MANEUVER_ROAD = "moose"
 
 def export(vehicle=None, *, maneuver_road: str | None = None, road: str | None = None,
            road_length: float | None = None, step: float | None = None, method: str | None = None,
-           outputs=None, native: bool | None = None, out) -> Path:
+           outputs=None, native: bool | None = None, fmi_version: int = 2, out) -> Path:
     """Write the FMU of ``vehicle`` (a Vehicle, a vehicle file, a bundled name or None: the bundled
     tractor) to ``out`` (a ``.fmu`` path); returns it.
 
@@ -38,6 +38,8 @@ def export(vehicle=None, *, maneuver_road: str | None = None, road: str | None =
     the whole standard set of the vehicle, less ``driver.speed_target``).  ``native``: build the
     native shim (:mod:`.native`; True: or raise :class:`~.native.NativeBuildError`; False: a
     plain pythonfmu FMU; None, the default: native where a C compiler is found on 64-bit Linux).
+    ``fmi_version``: 2 (default) or 3 (an FMI 3.0 co-simulation FMU, :mod:`.fmi3`: native only,
+    64-bit Linux only).
 
     Raises :class:`~offhighway.errors.InvalidValueError` for an unknown channel, method or road,
     and the vehicle's and the road's own errors; nothing is written then."""
@@ -49,6 +51,13 @@ def export(vehicle=None, *, maneuver_road: str | None = None, road: str | None =
     method = DEFAULT_METHOD if method is None else method
     if method not in INTEGRATORS:
         raise InvalidValueError("<argument>", "method", method, f"one of {', '.join(INTEGRATORS)}")
+    if fmi_version not in (2, 3) or isinstance(fmi_version, bool):
+        raise InvalidValueError("<argument>", "fmi_version", fmi_version, "2 or 3")
+    if fmi_version == 3:
+        if native is False:
+            raise InvalidValueError("<argument>", "native", native, "an FMI 3.0 FMU is native (its shim is the "
+                                                                     "FMI 3.0 layer)")
+        native = True
     if native is None:
         native = platform_folder() is not None and compiler() is not None
     out = Path(out)
@@ -63,7 +72,7 @@ def export(vehicle=None, *, maneuver_road: str | None = None, road: str | None =
         script.write_text(SCRIPT_TEXT, encoding="utf-8")
         built = _build(script, data, Path(tmp) / "build" / f"{MODEL_NAME}.fmu")
         if native:
-            built = _add_native_shim(built, Path(tmp) / "native")
+            built = _add_native_shim(built, Path(tmp) / "native", fmi_version, step)
         from ..fileio import atomic_write_bytes
         return atomic_write_bytes(out, built.read_bytes())
 
@@ -147,26 +156,35 @@ def _check_embedded(veh, data: Path) -> None:
                                 f"the embedded vehicle differs from {veh.source}")
 
 
-def _add_native_shim(fmu: Path, work: Path) -> Path:
+def _add_native_shim(fmu: Path, work: Path, fmi_version: int, step: float) -> Path:
     """``fmu`` rewritten with the native shim as its 64-bit Linux binary and pythonfmu's beside it
-    (:mod:`.native`); returns the new file (in ``work``)."""
+    (:mod:`.native`); FMI 3.0: with the FMI 3.0 model description (:mod:`.fmi3`), in the FMI 3.0
+    platform folder, without the Windows binary.  Returns the new file (in ``work``)."""
     import zipfile
 
+    from . import fmi3
     from .native import IMPL_SUFFIX, build_shim, platform_folder
     folder = platform_folder()
     work.mkdir()
-    shim = build_shim(MODEL_NAME, work / "shim.so")
     binary = f"binaries/{folder}/{MODEL_NAME}.so"
     dest = work / fmu.name
     with zipfile.ZipFile(fmu) as src, zipfile.ZipFile(dest, "w", zipfile.ZIP_DEFLATED) as zout:
         names = src.namelist()
         if binary not in names:                         # pragma: no cover -- pythonfmu ships linux64
             raise InvalidValueError(str(fmu), "binaries", binary, "pythonfmu's Linux binary in the FMU")
+        xml2 = src.read("modelDescription.xml")
+        time_vr = fmi3.time_value_reference(xml2) if fmi_version == 3 else None
+        shim = build_shim(MODEL_NAME, work / "shim.so", time_vr)
+        target = folder if fmi_version == 2 else fmi3.PLATFORM
         for name in names:
             data = src.read(name)
             if name == binary:
-                zout.writestr(f"binaries/{folder}/{MODEL_NAME}{IMPL_SUFFIX}.so", data)
-                zout.writestr(binary, shim.read_bytes())
+                zout.writestr(f"binaries/{target}/{MODEL_NAME}{IMPL_SUFFIX}.so", data)
+                zout.writestr(f"binaries/{target}/{MODEL_NAME}.so", shim.read_bytes())
+            elif fmi_version == 3 and name.startswith("binaries/"):
+                continue                                # the FMI 2.0 binaries of other platforms
+            elif fmi_version == 3 and name == "modelDescription.xml":
+                zout.writestr(name, fmi3.model_description(xml2, step))
             else:
                 zout.writestr(src.getinfo(name), data)
     return dest

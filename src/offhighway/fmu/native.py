@@ -272,12 +272,13 @@ def python_library() -> str | None:
     return str(Path(folder) / name)
 
 
-def build_shim(model_identifier: str, dest: Path) -> Path:
+def build_shim(model_identifier: str, dest: Path, time_value_reference: int | None = None) -> Path:
     """Compile the shim for an FMU whose model identifier is ``model_identifier`` into ``dest``
     (a ``.so`` path); it forwards to ``<model_identifier>_python.so`` beside it, and in a host
     without Python loads this interpreter's libpython and names this interpreter
     (``sys.executable``, so a virtual environment's packages are found).  Raises
-    :class:`NativeBuildError` naming the compiler's error."""
+    :class:`NativeBuildError` naming the compiler's error.  ``time_value_reference``: the FMI 3.0
+    ``time`` variable's (:mod:`.fmi3`), answered by the shim."""
     if platform_folder() is None:
         raise NativeBuildError("<native FMU>", "platform", sys.platform, "the native shim is built on 64-bit Linux")
     cc = compiler()
@@ -293,8 +294,10 @@ def build_shim(model_identifier: str, dest: Path) -> Path:
         for name, value in defines.items():
             if '"' in value or "\\" in value:
                 raise NativeBuildError("<native FMU>", name, value, "a path without quotes or backslashes")
+        numbers = [] if time_value_reference is None else [f"-DTIME_VR={int(time_value_reference)}u"]
         cmd = [cc, "-O2", "-shared", "-fPIC", "-fvisibility=hidden",
-               *(f'-D{name}="{value}"' for name, value in defines.items()), "-o", str(out), str(SHIM_SOURCE), "-ldl"]
+               *(f'-D{name}="{value}"' for name, value in defines.items()), *numbers, "-o", str(out),
+               str(SHIM_SOURCE), "-ldl"]
         proc = subprocess.run(cmd, capture_output=True, text=True)
         if proc.returncode != 0:
             raise NativeBuildError(str(SHIM_SOURCE), "compile", proc.returncode,
@@ -322,8 +325,10 @@ class NativeLink:
         if folder is None or resources is None:
             return None
         from .contents import MODEL_NAME
-        path = Path(resources).parent / "binaries" / folder / f"{MODEL_NAME}.so"
-        if not path.is_file():
+        from .fmi3 import PLATFORM
+        paths = [Path(resources).parent / "binaries" / f / f"{MODEL_NAME}.so" for f in (folder, PLATFORM)]
+        path = next((p for p in paths if p.is_file()), None)
+        if path is None:
             return None
         try:
             lib = ctypes.CDLL(str(path))

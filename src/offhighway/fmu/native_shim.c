@@ -18,10 +18,17 @@
  * globally and names the exporting environment's interpreter (PYTHON_EXE, or
  * $OFFHIGHWAY_PYTHON) as the program, so the embedded interpreter finds that environment's
  * packages (a virtual environment included) when pythonfmu's binary starts it.
+ *
+ * The same binary is an FMI 3.0 co-simulation FMU (the fmi3 functions at the end): each FMI 3.0
+ * call is answered as its FMI 2.0 counterpart above (pythonfmu's binary speaks FMI 2.0 only), with
+ * the FMI 3.0 independent variable, time, answered here (value reference TIME_VR).
  */
 #define _GNU_SOURCE
 #include <dlfcn.h>
+#include <stdarg.h>
+#include <stdbool.h>
 #include <stddef.h>
+#include <stdio.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -36,6 +43,9 @@
 #endif
 #ifndef PYTHON_EXE
 #define PYTHON_EXE ""
+#endif
+#ifndef TIME_VR
+#define TIME_VR 0xFFFFFFFFu
 #endif
 
 #define EXPORT __attribute__((visibility("default")))
@@ -82,6 +92,12 @@ typedef struct {
     double *inputs;
     const double *row;
     int64_t native_steps, forwarded_steps;   /* communication steps taken by each side */
+    /* FMI 3.0: the host's logger and environment, the FMI 2.0 callbacks handed to pythonfmu's
+     * binary (they point back here), the current time [s] */
+    void (*log3)(void *, int, const char *, const char *);
+    void *env3;
+    fmi2CallbackFunctions cb2;
+    double time;
 } Instance;
 
 /* the forwarded binary's functions */
@@ -255,29 +271,39 @@ static int load_impl(char *why, size_t why_size)
 EXPORT const char *fmi2GetTypesPlatform(void) { return "default"; }
 EXPORT const char *fmi2GetVersion(void) { return "2.0"; }
 
-EXPORT fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
-                                     fmi2String fmuResourceLocation, const fmi2CallbackFunctions *functions,
-                                     fmi2Boolean visible, fmi2Boolean loggingOn)
+/* pythonfmu's instance behind ``I`` (allocated by the caller, freed here on failure); I or NULL */
+static Instance *instantiate(Instance *I, fmi2String instanceName, fmi2String fmuGUID,
+                             fmi2String fmuResourceLocation, const fmi2CallbackFunctions *functions,
+                             fmi2Boolean visible, fmi2Boolean loggingOn)
 {
     char why[512] = {0};
-    Instance *I;
     if (load_impl(why, sizeof(why)) != 0) {
         if (functions != NULL && functions->logger != NULL)
             functions->logger(functions->componentEnvironment, instanceName, fmi2Fatal, "logStatusFatal",
                               "offhighway native FMU: cannot load " IMPL_NAME ": %s", why);
+        free(I);
         return NULL;
     }
-    I = calloc(1, sizeof(Instance));
-    if (I == NULL) return NULL;
     creating = I;
-    I->impl = impl_fmi2Instantiate(instanceName, fmuType, fmuGUID, fmuResourceLocation, functions, visible,
-                                   loggingOn);
+    I->impl = impl_fmi2Instantiate(instanceName, fmi2CoSimulation, fmuGUID, fmuResourceLocation, functions,
+                                   visible, loggingOn);
     creating = NULL;
     if (I->impl == NULL) {
         free(I);
         return NULL;
     }
     return I;
+}
+
+EXPORT fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
+                                     fmi2String fmuResourceLocation, const fmi2CallbackFunctions *functions,
+                                     fmi2Boolean visible, fmi2Boolean loggingOn)
+{
+    Instance *I;
+    if (fmuType != fmi2CoSimulation) return NULL;
+    I = calloc(1, sizeof(Instance));
+    if (I == NULL) return NULL;
+    return instantiate(I, instanceName, fmuGUID, fmuResourceLocation, functions, visible, loggingOn);
 }
 
 EXPORT void fmi2FreeInstance(fmi2Component c)
@@ -422,3 +448,296 @@ EXPORT fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, 
 { FORWARD(fmi2GetBooleanStatus, IMPL_OF(c), s, v); }
 EXPORT fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *v)
 { FORWARD(fmi2GetStringStatus, IMPL_OF(c), s, v); }
+
+/* ====================================================================== FMI 3.0 co-simulation */
+typedef void *fmi3Instance;
+typedef void *fmi3FMUState;
+typedef unsigned int fmi3ValueReference;
+typedef double fmi3Float64;
+typedef float fmi3Float32;
+typedef int8_t fmi3Int8;
+typedef uint8_t fmi3UInt8;
+typedef int16_t fmi3Int16;
+typedef uint16_t fmi3UInt16;
+typedef int32_t fmi3Int32;
+typedef uint32_t fmi3UInt32;
+typedef int64_t fmi3Int64;
+typedef uint64_t fmi3UInt64;
+typedef bool fmi3Boolean;
+typedef const char *fmi3String;
+typedef uint8_t fmi3Byte;
+typedef const fmi3Byte *fmi3Binary;
+typedef bool fmi3Clock;
+typedef int fmi3DependencyKind;
+typedef int fmi3IntervalQualifier;
+typedef enum { fmi3OK, fmi3Warning, fmi3Discard, fmi3Error, fmi3Fatal } fmi3Status;
+typedef void (*fmi3LogMessageCallback)(void *, fmi3Status, fmi3String, fmi3String);
+typedef void (*fmi3IntermediateUpdateCallback)(void *, fmi3Float64, fmi3Boolean, fmi3Boolean, fmi3Boolean,
+                                               fmi3Boolean, fmi3Boolean *, fmi3Float64 *);
+
+/* pythonfmu's FMI 2.0 log messages, formatted, to the FMI 3.0 host's logger */
+static void log2to3(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status, fmi2String category,
+                    fmi2String message, ...)
+{
+    Instance *I = env;
+    char text[4096];
+    va_list ap;
+    (void)name;
+    if (I == NULL || I->log3 == NULL) return;
+    va_start(ap, message);
+    vsnprintf(text, sizeof(text), message ? message : "", ap);
+    va_end(ap);
+    I->log3(I->env3, status > fmi2Fatal ? (int)fmi3Warning : (int)status, category ? category : "", text);
+}
+
+static fmi3Status log3(Instance *I, fmi3Status status, const char *message)
+{
+    if (I != NULL && I->log3 != NULL) I->log3(I->env3, status, status == fmi3OK ? "logAll" : "logStatusError", message);
+    return status;
+}
+
+EXPORT const char *fmi3GetVersion(void) { return "3.0"; }
+
+EXPORT fmi3Status fmi3SetDebugLogging(fmi3Instance c, fmi3Boolean on, size_t n, const fmi3String categories[])
+{ return (fmi3Status)fmi2SetDebugLogging(c, on, n, categories); }
+
+EXPORT fmi3Instance fmi3InstantiateCoSimulation(fmi3String instanceName, fmi3String instantiationToken,
+                                                fmi3String resourcePath, fmi3Boolean visible, fmi3Boolean loggingOn,
+                                                fmi3Boolean eventModeUsed, fmi3Boolean earlyReturnAllowed,
+                                                const fmi3ValueReference requiredIntermediateVariables[],
+                                                size_t nRequiredIntermediateVariables, void *instanceEnvironment,
+                                                fmi3LogMessageCallback logMessage,
+                                                fmi3IntermediateUpdateCallback intermediateUpdate)
+{
+    Instance *I;
+    char uri[4200];
+    (void)requiredIntermediateVariables; (void)intermediateUpdate; (void)earlyReturnAllowed;
+    I = calloc(1, sizeof(Instance));
+    if (I == NULL) return NULL;
+    I->log3 = (void (*)(void *, int, const char *, const char *))logMessage;
+    I->env3 = instanceEnvironment;
+    if (eventModeUsed || nRequiredIntermediateVariables > 0) {
+        log3(I, fmi3Error, "offhighway native FMU: no event mode and no intermediate variables");
+        free(I);
+        return NULL;
+    }
+    if (resourcePath == NULL || snprintf(uri, sizeof(uri), "file://%s", resourcePath) >= (int)sizeof(uri)) {
+        log3(I, fmi3Error, "offhighway native FMU: no resource path, or one too long");
+        free(I);
+        return NULL;
+    }
+    I->cb2.logger = (fmi2CallbackLogger)log2to3;
+    I->cb2.allocateMemory = calloc;
+    I->cb2.freeMemory = free;
+    I->cb2.componentEnvironment = I;
+    return instantiate(I, instanceName, instantiationToken, uri, &I->cb2, visible, loggingOn);
+}
+
+EXPORT fmi3Instance fmi3InstantiateModelExchange(fmi3String instanceName, fmi3String instantiationToken,
+                                                 fmi3String resourcePath, fmi3Boolean visible, fmi3Boolean loggingOn,
+                                                 void *instanceEnvironment, fmi3LogMessageCallback logMessage)
+{
+    (void)instanceName; (void)instantiationToken; (void)resourcePath; (void)visible; (void)loggingOn;
+    if (logMessage) logMessage(instanceEnvironment, fmi3Error, "logStatusError", "co-simulation only");
+    return NULL;
+}
+
+EXPORT fmi3Instance fmi3InstantiateScheduledExecution(fmi3String instanceName, fmi3String instantiationToken,
+                                                      fmi3String resourcePath, fmi3Boolean visible,
+                                                      fmi3Boolean loggingOn, void *instanceEnvironment,
+                                                      fmi3LogMessageCallback logMessage, void *clockUpdate,
+                                                      void *lockPreemption, void *unlockPreemption)
+{
+    (void)instanceName; (void)instantiationToken; (void)resourcePath; (void)visible; (void)loggingOn;
+    (void)clockUpdate; (void)lockPreemption; (void)unlockPreemption;
+    if (logMessage) logMessage(instanceEnvironment, fmi3Error, "logStatusError", "co-simulation only");
+    return NULL;
+}
+
+EXPORT void fmi3FreeInstance(fmi3Instance c) { fmi2FreeInstance(c); }
+
+EXPORT fmi3Status fmi3EnterInitializationMode(fmi3Instance c, fmi3Boolean toleranceDefined, fmi3Float64 tolerance,
+                                              fmi3Float64 startTime, fmi3Boolean stopTimeDefined,
+                                              fmi3Float64 stopTime)
+{
+    fmi2Status st = fmi2SetupExperiment(c, toleranceDefined, tolerance, startTime, stopTimeDefined, stopTime);
+    ((Instance *)c)->time = startTime;
+    if (st > fmi2Warning) return (fmi3Status)st;
+    return (fmi3Status)fmi2EnterInitializationMode(c);
+}
+
+EXPORT fmi3Status fmi3ExitInitializationMode(fmi3Instance c) { return (fmi3Status)fmi2ExitInitializationMode(c); }
+EXPORT fmi3Status fmi3EnterEventMode(fmi3Instance c) { return log3(c, fmi3Error, "no event mode"); }
+EXPORT fmi3Status fmi3Terminate(fmi3Instance c) { return (fmi3Status)fmi2Terminate(c); }
+EXPORT fmi3Status fmi3Reset(fmi3Instance c) { return (fmi3Status)fmi2Reset(c); }
+EXPORT fmi3Status fmi3EnterStepMode(fmi3Instance c) { (void)c; return fmi3OK; }
+
+EXPORT fmi3Status fmi3GetFloat64(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr, fmi3Float64 values[],
+                                 size_t nValues)
+{
+    Instance *I = c;
+    size_t i;
+    if (nValues != nvr) return log3(I, fmi3Error, "fmi3GetFloat64: every variable is a scalar (nValues = nvr)");
+    for (i = 0; i < nvr; i++)
+        if (vr[i] == TIME_VR) break;
+    if (i == nvr) return (fmi3Status)fmi2GetReal(c, vr, nvr, values);
+    for (i = 0; i < nvr; i++) {          /* the time among them: one at a time */
+        if (vr[i] == TIME_VR) {
+            values[i] = I->time;
+        } else {
+            fmi2Status st = fmi2GetReal(c, &vr[i], 1, &values[i]);
+            if (st > fmi2Warning) return (fmi3Status)st;
+        }
+    }
+    return fmi3OK;
+}
+
+EXPORT fmi3Status fmi3SetFloat64(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,
+                                 const fmi3Float64 values[], size_t nValues)
+{
+    size_t i;
+    if (nValues != nvr) return log3(c, fmi3Error, "fmi3SetFloat64: every variable is a scalar (nValues = nvr)");
+    for (i = 0; i < nvr; i++)
+        if (vr[i] == TIME_VR) return log3(c, fmi3Error, "fmi3SetFloat64: time is not settable");
+    return (fmi3Status)fmi2SetReal(c, vr, nvr, values);
+}
+
+EXPORT fmi3Status fmi3DoStep(fmi3Instance c, fmi3Float64 currentCommunicationPoint, fmi3Float64 communicationStepSize,
+                             fmi3Boolean noSetFMUStatePriorToCurrentPoint, fmi3Boolean *eventHandlingNeeded,
+                             fmi3Boolean *terminateSimulation, fmi3Boolean *earlyReturn,
+                             fmi3Float64 *lastSuccessfulTime)
+{
+    Instance *I = c;
+    fmi2Status st = fmi2DoStep(c, currentCommunicationPoint, communicationStepSize, noSetFMUStatePriorToCurrentPoint);
+    if (eventHandlingNeeded) *eventHandlingNeeded = false;
+    if (terminateSimulation) *terminateSimulation = false;
+    if (earlyReturn) *earlyReturn = false;
+    if (st <= fmi2Warning) I->time = currentCommunicationPoint + communicationStepSize;
+    if (lastSuccessfulTime) *lastSuccessfulTime = I->time;
+    return (fmi3Status)st;
+}
+
+/* the model has Float64 variables only: any other type is an error for a non-empty request */
+static fmi3Status no_variables(fmi3Instance c, size_t nvr, const char *function)
+{
+    char text[160];
+    if (nvr == 0) return fmi3OK;
+    snprintf(text, sizeof(text), "%s: the model has Float64 variables only", function);
+    return log3(c, fmi3Error, text);
+}
+
+#define NO_GET(Name, T)                                                                                   \
+    EXPORT fmi3Status fmi3Get##Name(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr, T values[],  \
+                                    size_t nValues)                                                       \
+    { (void)vr; (void)values; (void)nValues; return no_variables(c, nvr, "fmi3Get" #Name); }
+#define NO_SET(Name, T)                                                                                   \
+    EXPORT fmi3Status fmi3Set##Name(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,            \
+                                    const T values[], size_t nValues)                                     \
+    { (void)vr; (void)values; (void)nValues; return no_variables(c, nvr, "fmi3Set" #Name); }
+NO_GET(Float32, fmi3Float32) NO_GET(Int8, fmi3Int8) NO_GET(UInt8, fmi3UInt8) NO_GET(Int16, fmi3Int16)
+NO_GET(UInt16, fmi3UInt16) NO_GET(Int32, fmi3Int32) NO_GET(UInt32, fmi3UInt32) NO_GET(Int64, fmi3Int64)
+NO_GET(UInt64, fmi3UInt64) NO_GET(Boolean, fmi3Boolean) NO_GET(String, fmi3String)
+NO_SET(Float32, fmi3Float32) NO_SET(Int8, fmi3Int8) NO_SET(UInt8, fmi3UInt8) NO_SET(Int16, fmi3Int16)
+NO_SET(UInt16, fmi3UInt16) NO_SET(Int32, fmi3Int32) NO_SET(UInt32, fmi3UInt32) NO_SET(Int64, fmi3Int64)
+NO_SET(UInt64, fmi3UInt64) NO_SET(Boolean, fmi3Boolean) NO_SET(String, fmi3String)
+
+EXPORT fmi3Status fmi3GetBinary(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr, size_t valueSizes[],
+                                fmi3Binary values[], size_t nValues)
+{ (void)vr; (void)valueSizes; (void)values; (void)nValues; return no_variables(c, nvr, "fmi3GetBinary"); }
+EXPORT fmi3Status fmi3SetBinary(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr, const size_t valueSizes[],
+                                const fmi3Binary values[], size_t nValues)
+{ (void)vr; (void)valueSizes; (void)values; (void)nValues; return no_variables(c, nvr, "fmi3SetBinary"); }
+EXPORT fmi3Status fmi3GetClock(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr, fmi3Clock values[])
+{ (void)vr; (void)values; return no_variables(c, nvr, "fmi3GetClock"); }
+EXPORT fmi3Status fmi3SetClock(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr, const fmi3Clock values[])
+{ (void)vr; (void)values; return no_variables(c, nvr, "fmi3SetClock"); }
+
+#define UNSUPPORTED(what) return log3(c, fmi3Error, what " is not supported by this FMU")
+EXPORT fmi3Status fmi3GetNumberOfVariableDependencies(fmi3Instance c, fmi3ValueReference vr, size_t *n)
+{ (void)vr; (void)n; UNSUPPORTED("fmi3GetNumberOfVariableDependencies"); }
+EXPORT fmi3Status fmi3GetVariableDependencies(fmi3Instance c, fmi3ValueReference dependent, size_t elementsDep[],
+                                              fmi3ValueReference independents[], size_t elementsInd[],
+                                              fmi3DependencyKind kinds[], size_t n)
+{ (void)dependent; (void)elementsDep; (void)independents; (void)elementsInd; (void)kinds; (void)n;
+  UNSUPPORTED("fmi3GetVariableDependencies"); }
+EXPORT fmi3Status fmi3GetFMUState(fmi3Instance c, fmi3FMUState *s) { (void)s; UNSUPPORTED("fmi3GetFMUState"); }
+EXPORT fmi3Status fmi3SetFMUState(fmi3Instance c, fmi3FMUState s) { (void)s; UNSUPPORTED("fmi3SetFMUState"); }
+EXPORT fmi3Status fmi3FreeFMUState(fmi3Instance c, fmi3FMUState *s) { (void)s; UNSUPPORTED("fmi3FreeFMUState"); }
+EXPORT fmi3Status fmi3SerializedFMUStateSize(fmi3Instance c, fmi3FMUState s, size_t *size)
+{ (void)s; (void)size; UNSUPPORTED("fmi3SerializedFMUStateSize"); }
+EXPORT fmi3Status fmi3SerializeFMUState(fmi3Instance c, fmi3FMUState s, fmi3Byte out[], size_t size)
+{ (void)s; (void)out; (void)size; UNSUPPORTED("fmi3SerializeFMUState"); }
+EXPORT fmi3Status fmi3DeserializeFMUState(fmi3Instance c, const fmi3Byte in[], size_t size, fmi3FMUState *s)
+{ (void)in; (void)size; (void)s; UNSUPPORTED("fmi3DeserializeFMUState"); }
+EXPORT fmi3Status fmi3GetDirectionalDerivative(fmi3Instance c, const fmi3ValueReference u[], size_t nu,
+                                               const fmi3ValueReference k[], size_t nk, const fmi3Float64 seed[],
+                                               size_t nseed, fmi3Float64 sens[], size_t nsens)
+{ (void)u; (void)nu; (void)k; (void)nk; (void)seed; (void)nseed; (void)sens; (void)nsens;
+  UNSUPPORTED("fmi3GetDirectionalDerivative"); }
+EXPORT fmi3Status fmi3GetAdjointDerivative(fmi3Instance c, const fmi3ValueReference u[], size_t nu,
+                                           const fmi3ValueReference k[], size_t nk, const fmi3Float64 seed[],
+                                           size_t nseed, fmi3Float64 sens[], size_t nsens)
+{ (void)u; (void)nu; (void)k; (void)nk; (void)seed; (void)nseed; (void)sens; (void)nsens;
+  UNSUPPORTED("fmi3GetAdjointDerivative"); }
+EXPORT fmi3Status fmi3EnterConfigurationMode(fmi3Instance c) { UNSUPPORTED("fmi3EnterConfigurationMode"); }
+EXPORT fmi3Status fmi3ExitConfigurationMode(fmi3Instance c) { UNSUPPORTED("fmi3ExitConfigurationMode"); }
+EXPORT fmi3Status fmi3GetIntervalDecimal(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,
+                                         fmi3Float64 intervals[], fmi3IntervalQualifier qualifiers[])
+{ (void)vr; (void)intervals; (void)qualifiers; return no_variables(c, nvr, "fmi3GetIntervalDecimal"); }
+EXPORT fmi3Status fmi3GetIntervalFraction(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,
+                                          fmi3UInt64 counters[], fmi3UInt64 resolutions[],
+                                          fmi3IntervalQualifier qualifiers[])
+{ (void)vr; (void)counters; (void)resolutions; (void)qualifiers;
+  return no_variables(c, nvr, "fmi3GetIntervalFraction"); }
+EXPORT fmi3Status fmi3GetShiftDecimal(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,
+                                      fmi3Float64 shifts[])
+{ (void)vr; (void)shifts; return no_variables(c, nvr, "fmi3GetShiftDecimal"); }
+EXPORT fmi3Status fmi3GetShiftFraction(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,
+                                       fmi3UInt64 counters[], fmi3UInt64 resolutions[])
+{ (void)vr; (void)counters; (void)resolutions; return no_variables(c, nvr, "fmi3GetShiftFraction"); }
+EXPORT fmi3Status fmi3SetIntervalDecimal(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,
+                                         const fmi3Float64 intervals[])
+{ (void)vr; (void)intervals; return no_variables(c, nvr, "fmi3SetIntervalDecimal"); }
+EXPORT fmi3Status fmi3SetIntervalFraction(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,
+                                          const fmi3UInt64 counters[], const fmi3UInt64 resolutions[])
+{ (void)vr; (void)counters; (void)resolutions; return no_variables(c, nvr, "fmi3SetIntervalFraction"); }
+EXPORT fmi3Status fmi3SetShiftDecimal(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,
+                                      const fmi3Float64 shifts[])
+{ (void)vr; (void)shifts; return no_variables(c, nvr, "fmi3SetShiftDecimal"); }
+EXPORT fmi3Status fmi3SetShiftFraction(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,
+                                       const fmi3UInt64 counters[], const fmi3UInt64 resolutions[])
+{ (void)vr; (void)counters; (void)resolutions; return no_variables(c, nvr, "fmi3SetShiftFraction"); }
+EXPORT fmi3Status fmi3EvaluateDiscreteStates(fmi3Instance c) { UNSUPPORTED("fmi3EvaluateDiscreteStates"); }
+EXPORT fmi3Status fmi3UpdateDiscreteStates(fmi3Instance c, fmi3Boolean *needUpdate, fmi3Boolean *terminate,
+                                           fmi3Boolean *nominalsChanged, fmi3Boolean *valuesChanged,
+                                           fmi3Boolean *nextEventTimeDefined, fmi3Float64 *nextEventTime)
+{ (void)needUpdate; (void)terminate; (void)nominalsChanged; (void)valuesChanged; (void)nextEventTimeDefined;
+  (void)nextEventTime; UNSUPPORTED("fmi3UpdateDiscreteStates"); }
+EXPORT fmi3Status fmi3GetOutputDerivatives(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,
+                                           const fmi3Int32 orders[], fmi3Float64 values[], size_t nValues)
+{ (void)vr; (void)nvr; (void)orders; (void)values; (void)nValues; UNSUPPORTED("fmi3GetOutputDerivatives"); }
+
+/* model-exchange and scheduled-execution functions: exported (hosts bind every FMI 3.0 function),
+ * never valid on a co-simulation instance */
+EXPORT fmi3Status fmi3EnterContinuousTimeMode(fmi3Instance c) { UNSUPPORTED("fmi3EnterContinuousTimeMode"); }
+EXPORT fmi3Status fmi3CompletedIntegratorStep(fmi3Instance c, fmi3Boolean noSetPrior, fmi3Boolean *enterEventMode,
+                                              fmi3Boolean *terminateSimulation)
+{ (void)noSetPrior; (void)enterEventMode; (void)terminateSimulation; UNSUPPORTED("fmi3CompletedIntegratorStep"); }
+EXPORT fmi3Status fmi3SetTime(fmi3Instance c, fmi3Float64 time) { (void)time; UNSUPPORTED("fmi3SetTime"); }
+EXPORT fmi3Status fmi3SetContinuousStates(fmi3Instance c, const fmi3Float64 x[], size_t n)
+{ (void)x; (void)n; UNSUPPORTED("fmi3SetContinuousStates"); }
+EXPORT fmi3Status fmi3GetContinuousStateDerivatives(fmi3Instance c, fmi3Float64 dx[], size_t n)
+{ (void)dx; (void)n; UNSUPPORTED("fmi3GetContinuousStateDerivatives"); }
+EXPORT fmi3Status fmi3GetEventIndicators(fmi3Instance c, fmi3Float64 z[], size_t n)
+{ (void)z; (void)n; UNSUPPORTED("fmi3GetEventIndicators"); }
+EXPORT fmi3Status fmi3GetContinuousStates(fmi3Instance c, fmi3Float64 x[], size_t n)
+{ (void)x; (void)n; UNSUPPORTED("fmi3GetContinuousStates"); }
+EXPORT fmi3Status fmi3GetNominalsOfContinuousStates(fmi3Instance c, fmi3Float64 nominals[], size_t n)
+{ (void)nominals; (void)n; UNSUPPORTED("fmi3GetNominalsOfContinuousStates"); }
+EXPORT fmi3Status fmi3GetNumberOfEventIndicators(fmi3Instance c, size_t *n)
+{ (void)n; UNSUPPORTED("fmi3GetNumberOfEventIndicators"); }
+EXPORT fmi3Status fmi3GetNumberOfContinuousStates(fmi3Instance c, size_t *n)
+{ (void)n; UNSUPPORTED("fmi3GetNumberOfContinuousStates"); }
+EXPORT fmi3Status fmi3ActivateModelPartition(fmi3Instance c, fmi3ValueReference clockReference,
+                                             fmi3Float64 activationTime)
+{ (void)clockReference; (void)activationTime; UNSUPPORTED("fmi3ActivateModelPartition"); }
