@@ -93,6 +93,13 @@ class FmuInstance:
         count.argtypes, count.restype = [ctypes.c_void_p, ctypes.c_int], ctypes.c_int64
         return int(count(self.fmu.component, 0)), int(count(self.fmu.component, 1))
 
+    def call_counts(self) -> tuple[int, int]:
+        """``(getReal, setReal)`` calls the native shim answered itself (a native FMU only)."""
+        import ctypes
+        count = self.fmu.dll.offhighway_native_count
+        count.argtypes, count.restype = [ctypes.c_void_p, ctypes.c_int], ctypes.c_int64
+        return int(count(self.fmu.component, 2)), int(count(self.fmu.component, 3))
+
     def close(self):
         self.fmu.terminate()
         self.fmu.freeInstance()

@@ -85,6 +85,8 @@ def test_fmi_steps_reproduce_every_channel(moose_fmu, moose_record):
             got[k] = fmu.get(names)
             fmu.fmu.doStep(k * h, h)
         _expect_steps(fmu, moose_fmu, len(cmds), 0)
+        if "native" in moose_fmu.name:          # every set and get answered by the shim too
+            assert fmu.call_counts() == (len(cmds), len(cmds))
     finally:
         fmu.close()
     for j, c in enumerate(names):

@@ -23,9 +23,10 @@ def test_the_shims_slots_are_the_contexts():
     """The C enums name the same slots as the Python layout (an independent reading of the C
     source: a slot moved on one side only breaks this)."""
     src = nt.SHIM_SOURCE.read_text()
-    enums = {m.group(1): m.group(2) for m in re.finditer(r"\b([A-Z_]+) = ([^,}]+)", src)}
+    enums = {m.group(1): m.group(2) for m in re.finditer(r"\b([A-Z][A-Z0-9_]*) = ([^,}]+)", src)}
     slots = {"I_MODE": nt.I_MODE, "I_K": nt.I_K, "I_DIRTY": nt.I_DIRTY, "I_N_IN": nt.I_N_IN,
-             "I_ARRAYS": nt.I_ARRAYS, "R_T": nt.R_T, "R_DT": nt.R_DT, "MODE_STEP": nt.MODE_STEP,
+             "I_ARRAYS": nt.I_ARRAYS, "R_T": nt.R_T, "R_DT": nt.R_DT, "R_T0": nt.R_T0, "R_H": nt.R_H,
+             "MODE_STEP": nt.MODE_STEP,
              "MODE_OUTPUTS": nt.MODE_OUTPUTS, "NATIVE_OK": nt.NATIVE_OK}
     for name, value in slots.items():
         assert int(enums[name]) == value, name
@@ -207,3 +208,74 @@ def test_a_host_without_python_runs_the_native_fmu(tmp_path):
     got = np.array([[float(v) for v in line.split(",")] for line in proc.stdout.split()])
     assert np.array_equal(got, np.array(expected))
     assert f"steps: native {steps} forwarded 0" in proc.stderr
+
+
+@pytest.fixture(scope="module")
+def fmu_pair(tmp_path_factory):
+    """The moose-road FMU with the native shim and without."""
+    from offhighway.fmu import export
+    if nt.platform_folder() is None or nt.compiler() is None:
+        pytest.skip("the native shim needs a C compiler on 64-bit Linux")
+    folder = tmp_path_factory.mktemp("pair")
+    veh = oh.load_vehicle()
+    return (export(veh, maneuver_road="moose", native=True, out=folder / "native.fmu"),
+            export(veh, maneuver_road="moose", native=False, out=folder / "plain.fmu"))
+
+
+def test_native_and_plain_fmus_answer_alike_through_refusals_and_a_failure(fmu_pair):
+    """The same calls on both kinds, bad ones included: every output read, every status, bit for
+    bit -- after a refused input the outputs are the last good ones, after a failed run too."""
+    from fmpy.fmi1 import FMICallException
+
+    from .conftest import FmuInstance
+    native, plain = (FmuInstance(p) for p in fmu_pair)
+    names = [v.name for v in native.md.modelVariables if v.causality == "output"]
+    script = [dict(drive_torque=3000.0)] * 3 + [dict(brake_torque=float("nan"))] + [dict(brake_torque=0.0)] * 2 \
+        + [dict(rack=0.5), dict(rack=0.01)] + [{"road__fl": -1.0, "road__fr": 1.0}, {"road__fl": 1.0, "road__fr": -1.0}] \
+        + [dict(rack=0.0)]
+    try:
+        t = {id(native): 0.0, id(plain): 0.0}
+        for k, inputs in enumerate(script):
+            answers = []
+            for f in (native, plain):
+                f.set(**inputs)
+                read = f.get(names)                   # the feedthrough read (refused inputs: last good)
+                try:
+                    f.fmu.doStep(t[id(f)], 0.01)
+                    t[id(f)] += 0.01
+                    status = "ok"
+                except FMICallException as exc:
+                    status = str(exc)
+                answers.append((read, status, f.get(names)))
+            assert answers[0] == answers[1], k
+        assert "discard" in answers[0][1]             # the run failed at the end
+        assert native.step_counts()[0] >= 5 and native.call_counts()[0] >= 10
+    finally:
+        native.close()
+        plain.close()
+
+
+def test_a_reset_native_fmu_steps_natively_again(fmu_pair):
+    """fmi2Reset: pythonfmu builds a new slave, which attaches to the shim again: after the second
+    initialization the steps are native and the outputs those of a fresh instance."""
+    from .conftest import FmuInstance
+    f, fresh = FmuInstance(fmu_pair[0]), FmuInstance(fmu_pair[0])
+    names = ["chassis.x", "chassis.vx", "tire_fl.fz"]
+    try:
+        for k in range(3):
+            f.set(drive_torque=2000.0)
+            f.fmu.doStep(k * 0.01, 0.01)
+        assert f.step_counts() == (3, 0)
+        f.fmu.reset()
+        f.fmu.setupExperiment(startTime=0.0)
+        f.fmu.enterInitializationMode()
+        f.fmu.exitInitializationMode()
+        for k in range(3):
+            for g in (f, fresh):
+                g.set(drive_torque=1000.0)
+                g.fmu.doStep(k * 0.01, 0.01)
+            assert f.get(names) == fresh.get(names), k
+        assert f.step_counts() == (6, 0)
+    finally:
+        f.close()
+        fresh.close()

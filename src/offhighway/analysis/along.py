@@ -187,7 +187,8 @@ def modified_vehicle(vehicle, spec, factor: float, workdir: Path):
     from ..vehicle.loader import vehicle_from_dict
     data = deepcopy(dict(vehicle.raw))
     base = Path(vehicle.source).parent
-    data["tires"] = {k: str((base / v).resolve()) for k, v in data["tires"].items()}
+    for axle in ("front", "rear"):                  # the tyre files; the table's pressures stay
+        data["tires"][axle] = str((base / data["tires"][axle]).resolve())
     if spec[0] == "tir":
         axle, key = spec[1], spec[2]
         src = Path(data["tires"][axle])

@@ -37,7 +37,8 @@ def export(vehicle=None, *, maneuver_road: str | None = None, road: str | None =
     communication step must be a whole number of model steps.  ``outputs``: channel names (default:
     the whole standard set of the vehicle, less ``driver.speed_target``).  ``native``: build the
     native shim (:mod:`.native`; True: or raise :class:`~.native.NativeBuildError`; False: a
-    plain pythonfmu FMU; None, the default: native where a C compiler is found on 64-bit Linux).
+    plain pythonfmu FMU; None, the default: native where a C compiler is found on 64-bit Linux and
+    the shim builds, else plain with a ``RuntimeWarning``).
     ``fmi_version``: 2 (default) or 3 (an FMI 3.0 co-simulation FMU, :mod:`.fmi3`: native only,
     64-bit Linux only).
 
@@ -58,7 +59,8 @@ def export(vehicle=None, *, maneuver_road: str | None = None, road: str | None =
             raise InvalidValueError("<argument>", "native", native, "an FMI 3.0 FMU is native (its shim is the "
                                                                      "FMI 3.0 layer)")
         native = True
-    if native is None:
+    auto = native is None
+    if auto:
         native = platform_folder() is not None and compiler() is not None
     out = Path(out)
     if out.suffix.lower() != ".fmu":
@@ -72,7 +74,15 @@ def export(vehicle=None, *, maneuver_road: str | None = None, road: str | None =
         script.write_text(SCRIPT_TEXT, encoding="utf-8")
         built = _build(script, data, Path(tmp) / "build" / f"{MODEL_NAME}.fmu")
         if native:
-            built = _add_native_shim(built, Path(tmp) / "native", fmi_version, step)
+            from .native import NativeBuildError
+            try:
+                built = _add_native_shim(built, Path(tmp) / "native", fmi_version, step)
+            except NativeBuildError as exc:
+                if not auto:
+                    raise
+                import warnings
+                warnings.warn(f"offhighway fmu export: writing a plain pythonfmu FMU, the native shim did not "
+                              f"build: {exc}", RuntimeWarning, stacklevel=2)
         from ..fileio import atomic_write_bytes
         return atomic_write_bytes(out, built.read_bytes())
 

@@ -53,9 +53,10 @@ R_T, R_DT, R_T0, R_H, R_POSTS_DT, R_GAIN, R_STROKE, R_LAST_DT = range(8)
 N_REALS = 8
 
 MODE_STEP, MODE_OUTPUTS = 0, 1
-#: return values of :func:`native_step`: done; not done, nothing changed (take the Python path);
-#: the run failed in the step (the status in ``ints[I_STATUS]``)
-NATIVE_OK, NATIVE_SLOW, NATIVE_FAILED = 0, 1, 2
+#: return values of :func:`native_step`: not done, nothing changed (take the Python path; also
+#: what a compiled callback returns if it raised, so a bug declines instead of passing for done);
+#: done; the run failed in the step (the status in ``ints[I_STATUS]``)
+NATIVE_SLOW, NATIVE_OK, NATIVE_FAILED = 0, 1, 2
 
 #: the arrays of the context, in table order: the slave's inputs as set, their bounds, the
 #: host vector, then the run's arrays of :func:`~offhighway.realtime.stepper.advance_host`
@@ -178,7 +179,7 @@ def native_step():
     """The compiled :func:`_native_step` (a numba ``cfunc``; its ``address`` is what the shim
     calls), compiled or loaded from numba's cache at the first call, not at import."""
     if not _COMPILED:
-        _COMPILED.append(cfunc(_SIG, cache=True)(_native_step))
+        _COMPILED.append(cfunc(_SIG, cache=True, error_model="numpy")(_native_step))
     return _COMPILED[0]
 
 
@@ -190,12 +191,8 @@ def context(run, inputs, low, high, host, gain: float, t0: float, ints=None):
     radian; ``t0`` [s]: the start time; ``ints``: an int64 array of :data:`N_INTS` to fill (the
     caller's shared flags; default a new one).  Every array must be C-contiguous float64
     (``osc_count`` int64), as the run makes them."""
-    s, d = run.schedule, run.driver
-    arrays = {"inputs": inputs, "low": low, "high": high, "host": host, "x": run.x, "xn": run._xn, "p": run.p,
-              "tab": run._tab, "drv_p": d.p, "drv_st": run._drv_state, "path_x": d._px, "path_y": d._py,
-              "path_s": d._ps, "v_target": s.v_target, "rack_open": s.rack_open, "posts": s.posts, "kb": run._kb,
-              "ws": run._ws, "row": run._row, "aux": run._aux, "osc_last": run._osc_last,
-              "osc_count": run._osc_count}
+    s = run.schedule
+    arrays = {"inputs": inputs, "low": low, "high": high, "host": host, **run_arrays(run)}
     if ints is None:
         ints = np.zeros(N_INTS, dtype=np.int64)
     for name in ARRAYS:
@@ -222,6 +219,16 @@ def context(run, inputs, low, high, host, gain: float, t0: float, ints=None):
     reals[R_STROKE] = float(run.rack_stroke)
     reals[R_LAST_DT] = np.nan
     return ints, reals
+
+
+def run_arrays(run) -> dict:
+    """The arrays of ``run`` (a host-input :class:`~offhighway.realtime.run.RealtimeRun`) the
+    context points into, by context name: the run, its driver's and its schedule's."""
+    s, d = run.schedule, run.driver
+    return {"x": run.x, "xn": run._xn, "p": run.p, "tab": run._tab, "drv_p": d.p, "drv_st": run._drv_state,
+            "path_x": d._px, "path_y": d._py, "path_s": d._ps, "v_target": s.v_target, "rack_open": s.rack_open,
+            "posts": s.posts, "kb": run._kb, "ws": run._ws, "row": run._row, "aux": run._aux,
+            "osc_last": run._osc_last, "osc_count": run._osc_count}
 
 
 def call(ints, reals) -> int:
@@ -297,7 +304,7 @@ def build_shim(model_identifier: str, dest: Path, time_value_reference: int | No
         numbers = [] if time_value_reference is None else [f"-DTIME_VR={int(time_value_reference)}u"]
         cmd = [cc, "-O2", "-shared", "-fPIC", "-fvisibility=hidden",
                *(f'-D{name}="{value}"' for name, value in defines.items()), *numbers, "-o", str(out),
-               str(SHIM_SOURCE), "-ldl"]
+               str(SHIM_SOURCE), "-ldl", "-lpthread"]
         proc = subprocess.run(cmd, capture_output=True, text=True)
         if proc.returncode != 0:
             raise NativeBuildError(str(SHIM_SOURCE), "compile", proc.returncode,
@@ -326,8 +333,10 @@ class NativeLink:
             return None
         from .contents import MODEL_NAME
         from .fmi3 import PLATFORM
+        # a native FMU's shim has pythonfmu's binary beside it (a plain FMU's binary is pythonfmu's)
         paths = [Path(resources).parent / "binaries" / f / f"{MODEL_NAME}.so" for f in (folder, PLATFORM)]
-        path = next((p for p in paths if p.is_file()), None)
+        path = next((p for p in paths if p.is_file() and p.with_name(f"{MODEL_NAME}{IMPL_SUFFIX}.so").is_file()),
+                    None)
         if path is None:
             return None
         try:
@@ -345,17 +354,27 @@ class NativeLink:
         lib.offhighway_native_detach.restype = None
         return cls(lib, instance)
 
-    def attach(self, ints, reals, out_cols, n_out: int, out0: int, keep=()) -> None:
-        """Hand the shim the context, the output columns (int64, the row's column of each output
-        in value-reference order) and the first output's value reference; ``keep``: arrays the
-        context points into, held here as long as the link is attached."""
+    def attach(self, run, ints, reals, out_cols, n_out: int, out0: int, keep=()) -> None:
+        """Hand the shim the context of ``run``, the output columns (int64, the row's column of
+        each output in value-reference order) and the first output's value reference; ``keep``:
+        the slave's arrays the context points into.  The run's arrays (:func:`run_arrays`) and
+        ``keep`` are held here as long as the link is attached."""
         handle = np.array([ints.ctypes.data, reals.ctypes.data, out_cols.ctypes.data, n_out, out0,
                            native_step().address], dtype=np.int64)
-        self._keep = (ints, reals, out_cols, handle) + tuple(keep)
+        self._bound = run_arrays(run)
+        self._keep = (ints, reals, out_cols, handle, self._bound) + tuple(keep)
         if self._lib.offhighway_native_attach(self._instance, handle.ctypes.data) != 0:  # pragma: no cover
             self._keep = ()
             return
         self.attached = True
+
+    def bound_to(self, run) -> bool:
+        """Whether the context still points into ``run``'s arrays (a run that rebinds one, e.g. by
+        ``reset``, must be attached again)."""
+        if not self.attached:
+            return False
+        now = run_arrays(run)
+        return all(now[name] is a for name, a in self._bound.items())
 
     def detach(self) -> None:
         """The shim forwards every call to Python again."""

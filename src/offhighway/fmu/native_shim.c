@@ -25,6 +25,7 @@
  */
 #define _GNU_SOURCE
 #include <dlfcn.h>
+#include <pthread.h>
 #include <stdarg.h>
 #include <stdbool.h>
 #include <stddef.h>
@@ -76,9 +77,9 @@ typedef struct {
 /* the context's slots (offhighway/fmu/native.py) */
 enum { I_MODE = 0, I_K = 1, I_DIRTY = 2, I_N_IN = 7, I_ARRAYS = 8 };
 enum { A_INPUTS = I_ARRAYS + 3 * 0, A_ROW = I_ARRAYS + 3 * 18 };
-enum { R_T = 0, R_DT = 1 };
+enum { R_T = 0, R_DT = 1, R_T0 = 2, R_H = 3 };
 enum { MODE_STEP = 0, MODE_OUTPUTS = 1 };
-enum { NATIVE_OK = 0 };
+enum { NATIVE_OK = 1 };   /* 0: declined (and what a compiled callback that raised returns) */
 
 typedef int64_t (*native_fn)(int64_t *, double *);
 
@@ -92,6 +93,7 @@ typedef struct {
     double *inputs;
     const double *row;
     int64_t native_steps, forwarded_steps;   /* communication steps taken by each side */
+    int64_t native_gets, native_sets;         /* getReal / setReal calls answered here */
     /* FMI 3.0: the host's logger and environment, the FMI 2.0 callbacks handed to pythonfmu's
      * binary (they point back here), the current time [s] */
     void (*log3)(void *, int, const char *, const char *);
@@ -169,12 +171,19 @@ EXPORT int offhighway_native_attach(void *instance, const int64_t *handle)
     return 0;
 }
 
-/* which 0: the communication steps the compiled step took; 1: those forwarded to Python */
+/* which 0: the communication steps the compiled step took; 1: those forwarded to Python;
+ * 2: the getReal calls answered here; 3: the setReal calls answered here */
 EXPORT int64_t offhighway_native_count(void *instance, int which)
 {
     const Instance *I = instance;
     if (I == NULL) return -1;
-    return which == 0 ? I->native_steps : I->forwarded_steps;
+    switch (which) {
+    case 0: return I->native_steps;
+    case 1: return I->forwarded_steps;
+    case 2: return I->native_gets;
+    case 3: return I->native_sets;
+    default: return -1;
+    }
 }
 
 EXPORT void offhighway_native_detach(void *instance)
@@ -272,12 +281,18 @@ EXPORT const char *fmi2GetTypesPlatform(void) { return "default"; }
 EXPORT const char *fmi2GetVersion(void) { return "2.0"; }
 
 /* pythonfmu's instance behind ``I`` (allocated by the caller, freed here on failure); I or NULL */
+static pthread_mutex_t load_lock = PTHREAD_MUTEX_INITIALIZER;
+
 static Instance *instantiate(Instance *I, fmi2String instanceName, fmi2String fmuGUID,
                              fmi2String fmuResourceLocation, const fmi2CallbackFunctions *functions,
                              fmi2Boolean visible, fmi2Boolean loggingOn)
 {
     char why[512] = {0};
-    if (load_impl(why, sizeof(why)) != 0) {
+    int failed;
+    pthread_mutex_lock(&load_lock);          /* the first instantiations may come from several threads */
+    failed = load_impl(why, sizeof(why));
+    pthread_mutex_unlock(&load_lock);
+    if (failed != 0) {
         if (functions != NULL && functions->logger != NULL)
             functions->logger(functions->componentEnvironment, instanceName, fmi2Fatal, "logStatusFatal",
                               "offhighway native FMU: cannot load " IMPL_NAME ": %s", why);
@@ -327,14 +342,22 @@ EXPORT fmi2Status fmi2ExitInitializationMode(fmi2Component c) { FORWARD(fmi2Exit
 
 EXPORT fmi2Status fmi2Terminate(fmi2Component c)
 {
+    if (c == NULL) return fmi2Error;
     ((Instance *)c)->step = NULL;
     FORWARD(fmi2Terminate, IMPL_OF(c));
 }
 
 EXPORT fmi2Status fmi2Reset(fmi2Component c)
 {
-    ((Instance *)c)->step = NULL;
-    FORWARD(fmi2Reset, IMPL_OF(c));
+    Instance *I = c;
+    fmi2Status st;
+    if (I == NULL) return fmi2Error;
+    I->step = NULL;
+    if (impl_fmi2Reset == NULL) return fmi2Error;
+    creating = I;                /* pythonfmu builds a new slave, which finds this instance again */
+    st = impl_fmi2Reset(I->impl);
+    creating = NULL;
+    return st;
 }
 
 /* 1 when every value reference is an input (outputs_too: or an output) */
@@ -365,6 +388,7 @@ EXPORT fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], si
                 int64_t v = (int64_t)vr[i];
                 value[i] = v < I->n_in ? I->inputs[v] : I->row[I->out_cols[v - I->out0]];
             }
+            I->native_gets++;
             return fmi2OK;
         }
     }
@@ -378,6 +402,7 @@ EXPORT fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], si
         size_t i;
         for (i = 0; i < nvr; i++) I->inputs[vr[i]] = value[i];
         if (nvr > 0) I->ints[I_DIRTY] = 1;
+        I->native_sets++;
         return fmi2OK;
     }
     FORWARD(fmi2SetReal, I->impl, vr, nvr, value);
@@ -441,7 +466,14 @@ EXPORT fmi2Status fmi2CancelStep(fmi2Component c) { FORWARD(fmi2CancelStep, IMPL
 EXPORT fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *v)
 { FORWARD(fmi2GetStatus, IMPL_OF(c), s, v); }
 EXPORT fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *v)
-{ FORWARD(fmi2GetRealStatus, IMPL_OF(c), s, v); }
+{
+    Instance *I = c;
+    if (I != NULL && I->step != NULL && s == fmi2LastSuccessfulTime && v != NULL) {
+        *v = I->reals[R_T0] + (double)I->ints[I_K] * I->reals[R_H];     /* native steps move it */
+        return fmi2OK;
+    }
+    FORWARD(fmi2GetRealStatus, IMPL_OF(c), s, v);
+}
 EXPORT fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer *v)
 { FORWARD(fmi2GetIntegerStatus, IMPL_OF(c), s, v); }
 EXPORT fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean *v)

@@ -5,7 +5,7 @@ Variables, in value-reference order: the inputs (:func:`~.contents.input_specs`)
 (:mod:`.parameters`: fixed, set before initialization) and the outputs (the chosen standard
 channels).  The run is prepared at ``exit_initialization_mode`` from the embedded vehicle with the
 parameters' changes.  ``do_step(t, dt)`` takes the inputs as set (each checked against its
-bounds when set; the rack from ``rack`` and ``steering_angle`` within the stroke) and advances the
+bounds at the step; the rack from ``rack`` and ``steering_angle`` within the stroke) and advances the
 run ``dt / h`` model steps and evaluates the outputs at the new time, in one compiled call
 (:meth:`~offhighway.realtime.run.RealtimeRun.host_step`); a ``dt`` that is not a whole number of
 model steps, an input out of bounds or a run that fails (divergence, a wheel off the road grid)
@@ -178,10 +178,14 @@ class OffhighwaySlave(Fmi2Slave):
         self._ints[I_K] = self._run.k
         self._ints[I_STATUS] = 0
         if self._native is not None:
-            ints, reals = context(self._run, self._u, self._lo, self._hi, self._w, self._angle_gain, self._t0,
-                                  ints=self._ints)
-            self._native.attach(ints, reals, self._out_cols, len(self.output_names), self._out0,
-                                keep=(self._v, self._lo, self._hi, self._w, self._run))
+            try:
+                ints, reals = context(self._run, self._u, self._lo, self._hi, self._w, self._angle_gain,
+                                      self._t0, ints=self._ints)
+                self._native.attach(self._run, ints, reals, self._out_cols, len(self.output_names), self._out0,
+                                    keep=(self._v, self._lo, self._hi, self._w))
+            except Exception as exc:          # noqa: BLE001 -- the Python path still steps the run
+                self.log(f"{MODEL_NAME}: native steps unavailable, stepping through Python: {exc}",
+                         Fmi2Status.warning)
         self._dirty = True
 
     def _prepare(self):
@@ -222,11 +226,19 @@ class OffhighwaySlave(Fmi2Slave):
         return False
 
     def _sync(self):
-        """The run at the model step the shared flags hold (a native step moves it); None with the
-        run dropped when a native step failed (the failure logged as the Python step logs it)."""
+        """The run at the model step the shared flags hold (a native step moves it), the outputs
+        the native side last evaluated in the value vector; None with the run dropped when a
+        native step failed (the failure logged as the Python step logs it)."""
         run = self._run
         if run is None:
             return None
+        if self.native:
+            if not self._native.bound_to(run):      # the run rebound an array: Python only from here
+                self._native.detach()
+            else:
+                # the run's row holds the latest evaluation of either side (a failed step leaves
+                # the last good one): a host reading after a refusal gets those, as from a plain FMU
+                self._v[self._out0:] = run._row[self._out_cols]
         status = int(self._ints[I_STATUS])
         if status:
             self._ints[I_STATUS] = 0
@@ -281,8 +293,8 @@ class OffhighwaySlave(Fmi2Slave):
 
     def _host_vector(self, hold: float):
         """The run's host vector from the inputs as set (rack from ``rack`` and ``steering_angle``),
-        held over ``hold`` [s]; None with an error logged for an input out of its bounds (checked
-        as it was set) or a rack beyond the stroke."""
+        held over ``hold`` [s]; None with an error logged for an input out of its bounds or a rack
+        beyond the stroke."""
         u = self._u
         bad = np.flatnonzero(~((self._lo <= u) & (u <= self._hi)))    # a NaN is out of bounds
         if bad.size:
@@ -322,11 +334,8 @@ class OffhighwaySlave(Fmi2Slave):
 
     def get_real(self, vrs):
         run = self._sync()
-        if run is not None:
-            if self._dirty:
-                self._refresh_outputs()
-            elif self.native:                        # a native step left its outputs in the run's row
-                self._take_outputs(run._row)
+        if run is not None and self._dirty:
+            self._refresh_outputs()
         if vrs != self._last_vrs:
             self._last_vrs, self._last_idx = list(vrs), np.asarray(vrs, dtype=np.intp)
         return self._v[self._last_idx].tolist()

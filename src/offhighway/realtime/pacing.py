@@ -4,8 +4,8 @@ Each step is :func:`~offhighway.realtime.stepper.step_into` -- the same compiled
 included, as an offline run (so the results are bit-equal to
 :func:`~offhighway.realtime.simulate_rt`), its outputs written straight into their row -- then a
 wait until the step's deadline ``t_start + (k + 1) h / speedup`` (a sleep on the monotonic clock,
-then a spin over the last :data:`SPIN_S` -- or a spin through the whole wait with ``spin=True``
---, during which the compiled loop evaluates the model once into scratch buffers,
+then a spin over the last :data:`SPIN_S` -- or a spin through the whole wait with ``spin=True``,
+the default for a wall-clock period of :data:`SPIN_PERIOD_S` or less --, during which the compiled loop evaluates the model once into scratch buffers,
 :data:`WARM_S` before the deadline, to have it in the caches).  Without a callback the whole
 loop -- steps, clock reads, waits -- is one compiled call (Linux: the C library's
 ``clock_gettime`` and ``clock_nanosleep``), so no Python runs between the steps; with an ``on_step(t, outputs_row)``
@@ -167,6 +167,8 @@ def run_paced(vehicle, maneuver, *, method: str = DEFAULT_METHOD, step: float = 
     errors (divergence, oscillation, a wheel off the road grid) at the step that trips them."""
     if not (speedup > 0 and math.isfinite(speedup)):
         raise InvalidValueError("<argument>", "speedup", speedup, "must be > 0")
+    if spin is not None and not isinstance(spin, (bool, np.bool_)):
+        raise InvalidValueError("<argument>", "spin", spin, "True, False or None")
     run = RealtimeRun(vehicle, maneuver, method=method, step=step, duration=duration, output_period=step,
                       setup=setup)
     run.warm_up(("step_into",) if on_step is not None or _paced_loop is None else ())

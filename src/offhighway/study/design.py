@@ -72,7 +72,8 @@ def design_file_data(vehicle, changes: Mapping[str, Any]) -> dict:
                                 "write a .tir file with it and point [tires] at it")
     data = with_changes(vehicle.raw, changes, source="<design>")
     base_dir = Path(vehicle.source).parent
-    for axle, path in list(data.get("tires", {}).items()):
+    for axle in ("front", "rear"):                  # the tyre files (not the table's pressures)
+        path = data.get("tires", {}).get(axle)
         if isinstance(path, str) and not Path(path).is_absolute():
             data["tires"][axle] = str((base_dir / path).resolve())
     return data

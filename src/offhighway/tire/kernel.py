@@ -89,8 +89,9 @@ def _weight(B, C, E, x):
 def _combined_fxy(p, Fz, dfz, kappa, alpha, Fx0, Fy0, muy, fade, rbx1, rby1, gvy):
     """Combined-slip forces from the pure-slip ones: ``(Fx, Fy, Gyk, SVyk)`` [N, N, -, N].
 
-    ``Fx0``, ``Fy0`` [N] the pure-slip forces at load ``Fz`` [N] (``dfz`` its increment), ``muy``
-    the lateral friction [-], ``fade`` the low-speed factor of SVyk.  The versions differ only in
+    ``Fx0``, ``Fy0`` [N] the pure-slip forces at load ``Fz`` [N] (``dfz`` [-] its normalised
+    increment) and slips ``kappa`` [-], ``alpha`` [rad]; ``muy`` the lateral friction [-], ``fade``
+    [-] the low-speed factor of SVyk.  The versions differ only in
     the camber terms, which come in as arguments: ``rbx1``, ``rby1`` the stiffness factors of the
     weights Gxa, Gyk (MF 5.2: RBX1, RBY1; MF 6.x: RBX1 + RBX3 gamma^2, RBY1 + RBY4 gamma^2) and
     ``gvy`` [rad] the camber of DVyk's RVY3 term (MF 5.2: gamma LGAY; MF 6.x: gamma)."""
@@ -128,7 +129,8 @@ def _combined_fxy(p, Fz, dfz, kappa, alpha, Fx0, Fy0, muy, fade, rbx1, rby1, gvy
 @njit(cache=True, inline="always", error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
 def _alpha_eq(q, kappa, at, ar):
     """The equivalent slip angles [rad] of combined-slip Mz, ``sqrt(a^2 + (q kappa)^2) sgn(a)`` of
-    ``at`` (trail) and ``ar`` (residual torque); ``q = Kx / Kya``."""
+    ``at`` (trail) and ``ar`` (residual torque) [rad], at slip ratio ``kappa`` [-];
+    ``q = Kx / Kya`` [rad]."""
     r2 = q * q * kappa * kappa
     return math.sqrt(at * at + r2) * _sgn(at), math.sqrt(ar * ar + r2) * _sgn(ar)
 
@@ -136,7 +138,8 @@ def _alpha_eq(q, kappa, at, ar):
 @njit(cache=True, inline="always", error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
 def _trail_residual(Bt, Ct, Dt, Et, Br, Dr, at, ar, cos_a):
     """``(t, Mzr)``: the pneumatic trail [m] at slip angle ``at`` and the residual torque [N m] at
-    ``ar`` [rad], each with one factor ``cos_a = cos(alpha)``."""
+    ``ar`` [rad], each with one factor ``cos_a = cos(alpha)`` [-]; ``Dt`` [m] and ``Dr`` [N m] the
+    peaks, ``Bt``, ``Ct``, ``Et``, ``Br`` the shape factors [-]."""
     t1 = Bt * at
     t = Dt * math.cos(Ct * math.atan(t1 - Et * (t1 - math.atan(t1)))) * cos_a
     t1 = Br * ar

@@ -241,7 +241,7 @@ def _cpu_table(val) -> str:
     # against a measurement the first CPU column is the compared model's (rt or mb, by the row's name)
     cand = "model" if val.summary.get("kind") == "measurement" else "RT"
     rows = [f"<table><tr><th class=l>maneuver</th><th class=l>status</th><th>simulated [s]</th><th>CPU {cand} [s]</th>"
-            f"<th>CPU ref. [s]</th><th>speedup</th><th>{'model' if cand == 'model' else 'RT'} real-time factor</th>"
+            f"<th>CPU ref. [s]</th><th>speedup</th><th>{cand} real-time factor</th>"
             "<th>channels passing</th>"
             "<th>worst NRMSE % (excited channels)</th></tr>"]
     for mv in val.maneuvers:
