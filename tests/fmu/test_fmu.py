@@ -182,3 +182,29 @@ def test_a_failed_run_is_reported_once_and_stops_the_fmu(moose_fmu):
         _expect_steps(fmu, moose_fmu, 1, 2)
     finally:
         fmu.close()
+
+
+def test_an_mf6_tyre_pressure_is_an_fmu_parameter(tmp_path):
+    """An FMU of the tractor on MF 6.1 tyres has ``tires.front_pressure`` (its file's INFLPRES by
+    default); 120 kPa at initialization makes the front tyres softer (PFZ1 = 0.7): the chassis
+    starts lower."""
+    from pathlib import Path
+
+    from fmpy import read_model_description
+
+    from offhighway.fmu import export
+    from offhighway.vehicle.changes import with_changes
+    from offhighway.vehicle.loader import default_vehicle_path, vehicle_from_dict
+    data_dir = Path(__file__).resolve().parents[1] / "data" / "tir"
+    data = with_changes(oh.load_vehicle().raw, {"tires.front": str(data_dir / "mf61_front_540_65R28.tir"),
+                                                "tires.rear": str(data_dir / "mf61_rear_650_65R38.tir")})
+    veh = vehicle_from_dict(data, source="tractor on MF 6.1 tyres", base_dir=default_vehicle_path().parent)
+    path = export(veh, maneuver_road="moose", out=tmp_path / "mf61.fmu")
+    by_name = {v.name: v for v in read_model_description(str(path)).modelVariables}
+    assert float(by_name["tires.front_pressure"].start) == 160000.0 and by_name["tires.rear_pressure"]
+    base, soft = FmuInstance(path), FmuInstance(path, start_values={"tires.front_pressure": 1.2e5})
+    try:
+        assert soft.get(["chassis.z"])[0] < base.get(["chassis.z"])[0] - 1e-3
+    finally:
+        base.close()
+        soft.close()

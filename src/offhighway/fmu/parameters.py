@@ -2,7 +2,8 @@
 how a set of values becomes dotted-key changes on the vehicle data.
 
 A parameter is one numeric key of the vehicle file's mass, spring, damper and strut tables
-(``masses.m_sp``, ``front_suspension.spring.rate`` ...: :mod:`offhighway.vehicle.changes`), one
+(``masses.m_sp``, ``front_suspension.spring.rate`` ...: :mod:`offhighway.vehicle.changes`), the
+inflation pressure of an axle's MF 6.x tyres (``tires.front_pressure``), one
 Magic Formula scaling factor of a tyre (``tire.front.LMUY``: applied to the packed model,
 :func:`offhighway.realtime.batch.apply_tire_changes`), or a run setting (``initial_speed``,
 ``steering_ratio``).  Values are SI, whatever units the vehicle file is written in: a change is
@@ -110,7 +111,13 @@ def catalogue(vehicle) -> list[Parameter]:
     from ..tire.coefficients import INDEX
     from ..wheel.tire_on_road import pack_tire
     for axle in ("front", "rear"):
-        pack = pack_tire(vehicle.tire(axle), "left")[0]
+        tire = vehicle.tire(axle)
+        if tire.pressure is not None:              # MF 6.x: the pressure, a vehicle-file key
+            dotted = f"tires.{axle}_pressure"
+            field = _schema_field(dotted)
+            out.append(Parameter(dotted, float(tire.pressure), field.low, field.high, si_unit(field.unit),
+                                 field.doc, "vehicle"))
+        pack = pack_tire(tire, "left")[0]
         for name in TYRE_SCALINGS:
             out.append(Parameter(f"tire.{axle}.{name}", float(pack[INDEX[name]]), *SCALING_BOUNDS, "-",
                                  f"Magic Formula scaling factor {name} of the {axle} tyres", "tyre"))

@@ -1,7 +1,8 @@
 """Vehicle-file data with changes applied: dotted keys replaced in a copy of the data.
 
-A change names a key the file already has (``front_suspension.spring.rate``), so a typo is an
-error, not a silently added key.  ``tire.front.NAME`` / ``tire.rear.NAME`` keys are Magic Formula
+A change names a key the file already has (``front_suspension.spring.rate``), or an optional key
+of the vehicle schema the file leaves out (``tires.front_pressure``), so a typo is an error, not a
+silently added key.  ``tire.front.NAME`` / ``tire.rear.NAME`` keys are Magic Formula
 coefficients of a packed model, not vehicle-file keys: they are left out here (see
 :func:`offhighway.realtime.batch.apply_tire_changes`).
 """
@@ -16,6 +17,18 @@ from ..errors import InvalidValueError
 def is_tyre_change(key: str) -> bool:
     """Whether ``key`` names a Magic Formula coefficient rather than a vehicle-file key."""
     return key.startswith("tire.")
+
+
+def _optional_schema_key(parts) -> bool:
+    """Whether the dotted key ``parts`` is a field of the vehicle schema with a default (one a
+    file may leave out)."""
+    from .schema import REQUIRED, SCHEMA, Field
+    node = SCHEMA
+    for part in parts:
+        if not isinstance(node, dict) or part not in node:
+            return False
+        node = node[part]
+    return isinstance(node, Field) and node.default is not REQUIRED
 
 
 def with_changes(data: Mapping[str, Any], changes: Mapping[str, Any], source: str = "<variant>") -> dict:
@@ -33,7 +46,7 @@ def with_changes(data: Mapping[str, Any], changes: Mapping[str, Any], source: st
             if not isinstance(node.get(part), dict):
                 raise InvalidValueError(source, key, value, f"no table {part!r} in the vehicle file")
             node = node[part]
-        if parts[-1] not in node:
+        if parts[-1] not in node and not _optional_schema_key(parts):
             raise InvalidValueError(source, key, value, "not a key of the vehicle file (give it in the file to vary it)")
         node[parts[-1]] = value
     return out
