@@ -57,3 +57,42 @@ def test_a_bad_on_range_is_a_typed_error(hydro):
     with pytest.raises(InvalidValueError) as ei:
         with_surrogate(hydro, default_weights(), on_range="ignore")
     assert ei.value.field.endswith("on_range") and ei.value.value == "ignore"
+
+
+def test_the_levelled_oil_holds_the_load_with_the_network(hydro, sur):
+    """At rest at the design position, gases at the wall temperature, the network's force with
+    the surrogate's levelled oil is the load (the physics strut's oil holds it with physics)."""
+    from offhighway.suspension.hydropneumatic import N_OUT, N_STATES, strut_eval
+    s, phys = sur.front_suspension.strut, hydro.front_suspension.strut
+    ds, out = np.zeros(N_STATES), np.zeros(N_OUT)
+    tw = s.wall_temperature
+    for frac in (0.7, 1.0, 1.4):
+        load = frac * s.static_force
+        for strut in (s, phys):
+            st = np.array([tw, tw, strut.levelled_oil(load)])
+            assert strut_eval(strut.packed(), 0.0, 0.0, st, 0.0, ds, out) == pytest.approx(load, rel=1e-8)
+    assert np.allclose(s.initial_state(), [tw, tw, s.levelled_oil(s.static_force)])
+    assert phys.initial_state()[2] == 0.0
+
+
+def test_the_multibody_model_settles_the_surrogate_at_the_design_position(sur):
+    res = oh.simulate(sur, "bump", model="mb", duration=0.02)
+    settle = res.meta["strut"]
+    assert all(abs(x) < 1e-6 for x in settle["settle_x"].values()), settle
+
+
+def test_the_rig_loops_up_to_5_hz_stay_in_the_envelope_and_on_the_physics(hydro, sur):
+    """20 mm at 0.5-5 Hz (peak rate 2 pi f A, 0.63 m/s at 5 Hz): inside the rate envelope, and
+    the surrogate's force loop within the models' 2 % NRMSE gate of the physics loop."""
+    import math
+
+    from offhighway.surrogate.checks import LOOP_AMPLITUDE, LOOP_FREQUENCIES, rig_loops
+    from offhighway.validation.compare import nrmse_pct
+    w = sur.front_suspension.strut.surrogate
+    k = w.inputs.index("rate")
+    assert max(LOOP_FREQUENCIES) >= 5.0
+    peak = 2 * math.pi * max(LOOP_FREQUENCIES) * LOOP_AMPLITUDE
+    assert w.envelope_min[k] < -peak and peak < w.envelope_max[k]
+    for p, s in zip(*rig_loops(hydro.front_suspension.strut, sur.front_suspension.strut)):
+        assert np.abs(p.loop_v).max() == pytest.approx(2 * math.pi * p.frequency * LOOP_AMPLITUDE, rel=1e-3)
+        assert nrmse_pct(s.loop_force, p.loop_force) < 2.0, p.frequency

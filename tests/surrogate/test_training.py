@@ -44,3 +44,20 @@ def test_a_tiny_network_recovers_an_analytic_spring_damper():
     k0 = (w.predict([[h, 0.0]]) - w.predict([[-h, 0.0]]))[0, 0] / (2 * h)
     c0 = (w.predict([[0.0, 10 * h]]) - w.predict([[0.0, -10 * h]]))[0, 0] / (20 * h)
     assert abs(k0 / k - 1) < 0.05 and abs(c0 / c - 1) < 0.05, (k0, c0)
+
+
+def test_rate_weights_halve_at_the_weighting_rate_and_are_recorded(rig_data):
+    import pytest
+
+    from offhighway.errors import InvalidValueError
+    from offhighway.surrogate.train import rate_weights
+    assert np.allclose(rate_weights([0.0, 0.2, -0.2, 0.6], 0.2), [1.0, 0.5, 0.5, 0.1])
+    assert rate_weights([0.1], None) is None
+    with pytest.raises(InvalidValueError):
+        rate_weights([0.1], 0.0)
+    w, _ = train(rig_data, "state-mlp", hidden=(4,), seed=1, epochs=1, rate_weight=0.2)
+    u, _ = train(rig_data, "state-mlp", hidden=(4,), seed=1, epochs=1)
+    assert w.header["rate_weight"] == 0.2 and "rate_weight" not in u.header
+    assert not np.array_equal(w.weights[0], u.weights[0])
+    with pytest.raises(InvalidValueError):
+        train(rig_data, "narx", hidden=(4,), epochs=1, rate_weight=0.2)

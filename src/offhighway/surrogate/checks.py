@@ -7,8 +7,8 @@
 * :func:`compare_models` -- a maneuver on a candidate model / vehicle against a reference
   (e.g. RT with the surrogate against RT or MB with the physics strut): NRMSE per channel of
   the validation's channel set (:func:`offhighway.validation.compare.channel_metrics`);
-* :func:`rig_loops` / :func:`loops_png` -- the rig's sine-test force-displacement loops of
-  both, overlaid.
+* :func:`rig_loops` / :func:`loop_errors` / :func:`loops_png` -- the rig's sine-test
+  force-displacement and force-velocity loops of both, their differences, overlaid.
 """
 from __future__ import annotations
 
@@ -23,6 +23,9 @@ from .data import Dataset
 
 #: the channels compared per maneuver
 CHANNELS = VALIDATION_CHANNELS + STRUT_VALIDATION_CHANNELS + ("strut_fr.gas_temperature", "strut_fr.oil_volume")
+#: the rig loops of :func:`rig_loops` (``surrogate check --plot``): amplitude [m], frequencies [Hz]
+LOOP_AMPLITUDE = 0.02
+LOOP_FREQUENCIES = (0.5, 2.0, 3.5, 5.0)
 
 
 def with_surrogate(vehicle, weights, on_range: str = "count"):
@@ -68,13 +71,23 @@ def worst(metrics: dict) -> tuple[str, float]:
     return k, float(exc[k])
 
 
-def rig_loops(physics, surrogate, amplitude: float = 0.02, frequencies=(0.5, 2.0, 3.5)):
+def rig_loops(physics, surrogate, amplitude: float = LOOP_AMPLITUDE, frequencies=LOOP_FREQUENCIES):
     """The rig's sine test (:func:`~offhighway.suspension.strut_rig.sine_test`) of both struts:
-    (physics results, surrogate results).  The default loops peak at 0.44 m/s, inside the bundled
-    surrogate's rate envelope (0.52 m/s); beyond it the network extrapolates (at 5 Hz, 0.63 m/s,
-    its loop misses the physics' by 15 kN)."""
+    (physics results, surrogate results), ``amplitude`` [m] at each of ``frequencies`` [Hz].
+    The default loops peak at 2 pi f A = 0.63 m/s (5 Hz), inside the bundled surrogate's rate
+    envelope (about +-1.0 m/s); beyond its envelope a network extrapolates."""
     from ..suspension.strut_rig import sine_test
     return sine_test(physics, amplitude, frequencies), sine_test(surrogate, amplitude, frequencies)
+
+
+def loop_errors(phys_res, sur_res) -> list:
+    """Per frequency of :func:`rig_loops`: ``frequency_hz``, the loop's peak rate
+    ``peak_rate_m_s`` [m/s], the largest force difference ``max_force_error_n`` [N] of the
+    surrogate's loop from the physics' (the same sample instants) and the physics loop's force
+    range ``force_range_n`` [N]."""
+    return [{"frequency_hz": rp.frequency, "peak_rate_m_s": float(np.abs(rp.loop_v).max()),
+             "max_force_error_n": float(np.abs(rs.loop_force - rp.loop_force).max()),
+             "force_range_n": float(np.ptp(rp.loop_force))} for rp, rs in zip(phys_res, sur_res)]
 
 
 def loops_png(phys_res, sur_res, title: str) -> bytes:

@@ -3,11 +3,12 @@
 * ``data [--vehicle F] [--measured CSV|MF4 ...] [--seed N] [--quick] --out data.npz`` -- training data
   from the strut rig and the real-time maneuvers (:func:`offhighway.surrogate.data.build_dataset`);
 * ``train DATA [--formulation state-mlp|narx] [--hidden 32,32] [--seed N] [--epochs N]
-  --out strut.npz [--curve curve.png]`` -- seeded training with a progress bar, the weights file
-  and the learning curve (:func:`offhighway.surrogate.train.train`);
+  [--max-rows N] [--rate-weight V] --out strut.npz [--curve curve.png]`` -- seeded training with
+  a progress bar, the weights file and the learning curve (:func:`offhighway.surrogate.train.train`);
 * ``check [--vehicle F] --weights W [--maneuvers a,b] [--plot loops.png] [--json OUT]`` -- the
   real-time model with the surrogate against it with the physics strut, per maneuver and channel,
-  and the rig's loops of both (:mod:`offhighway.surrogate.checks`).
+  and the rig's loops of both: their largest force difference, with ``--plot`` overlaid
+  (:mod:`offhighway.surrogate.checks`).
 """
 from __future__ import annotations
 
@@ -39,6 +40,21 @@ def _path(text: str) -> Path:
 _path.__name__ = "file path"
 
 
+def _rate(text: str) -> float:
+    """``--rate-weight``: a compression rate [m/s], finite and > 0."""
+    import math
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: a rate in m/s (e.g. 0.25)") from None
+    if not (math.isfinite(v) and v > 0):
+        raise argparse.ArgumentTypeError(f"{text!r}: a rate > 0 m/s")
+    return v
+
+
+_rate.__name__ = "rate [m/s]"
+
+
 def register(sub) -> None:
     from .. import cli_args as ca
     from ..maneuvers import names as maneuver_names
@@ -64,6 +80,8 @@ def register(sub) -> None:
     t.add_argument("--seed", type=ca.integer(0, 2 ** 31 - 1), default=0, help="training seed")
     t.add_argument("--epochs", type=ca.integer(1, 10000), default=60, help="epochs (default 60)")
     t.add_argument("--max-rows", type=ca.integer(10, 10 ** 7), default=25000, help="training rows at most")
+    t.add_argument("--rate-weight", metavar="V", type=_rate, default=None,
+                   help="weight each row's error by 1 / (1 + (rate / V)^2), V in m/s (state-mlp; default unweighted)")
     t.add_argument("--out", metavar="NPZ", required=True, type=ca.output_file(("npz",)), help="weights file (.npz)")
     t.add_argument("--curve", metavar="PNG", type=ca.output_file(("png",)), default=None,
                    help="learning curve (PNG)")
@@ -102,7 +120,7 @@ def _train(args) -> int:
     from .train import learning_curve_png, train
     ds, digest = load_dataset(args.data)
     w, curve = train(ds, args.formulation, hidden=args.hidden, seed=args.seed, epochs=args.epochs,
-                     data_sha256=digest, progress=True, max_rows=args.max_rows)
+                     data_sha256=digest, progress=True, max_rows=args.max_rows, rate_weight=args.rate_weight)
     w.save(args.out)
     if args.curve:
         atomic_write_bytes(args.curve, learning_curve_png(curve, f"{args.formulation} {list(w.layers)}, "
@@ -122,7 +140,8 @@ def _check(args) -> int:
     from ..maneuvers import names as maneuver_names
     from ..simulate import simulate
     from ..vehicle import load_vehicle
-    from .checks import compare_models, loops_png, rig_loops, with_surrogate, worst
+    from .checks import LOOP_AMPLITUDE, compare_models, loop_errors, loops_png, rig_loops, with_surrogate, worst
+    from .data import HELD_OUT_MANEUVERS
     veh = load_vehicle(args.vehicle)
     if veh.front_suspension.strut is None:
         from ..errors import InvalidValueError
@@ -136,11 +155,13 @@ def _check(args) -> int:
         cand = simulate(sur, name, model="rt")
         met = compare_models(cand, ref)
         ch, worst_pct = worst(met)
-        doc["maneuvers"][name] = {"worst_channel": ch, "worst_nrmse_pct": worst_pct,
+        doc["maneuvers"][name] = {"held_out": name in HELD_OUT_MANEUVERS, "worst_channel": ch,
+                                  "worst_nrmse_pct": worst_pct,
                                   "rtf_physics": ref.meta["rtf"], "rtf_surrogate": cand.meta["rtf"],
                                   "surrogate_range": cand.meta.get("surrogate_range"), "channels": met}
+    phys_res, sur_res = rig_loops(veh.front_suspension.strut, sur.front_suspension.strut)
+    doc["rig_loops"] = loop_errors(phys_res, sur_res)
     if args.plot:
-        phys_res, sur_res = rig_loops(veh.front_suspension.strut, sur.front_suspension.strut)
         atomic_write_bytes(args.plot, loops_png(phys_res, sur_res, veh.name))
     if args.json is not None:
         emit_json(doc, args.json)
@@ -149,8 +170,13 @@ def _check(args) -> int:
     for name, m in doc["maneuvers"].items():
         rng = m["surrogate_range"] or {}
         out = sum(r["samples_outside"] for r in rng.values())
-        print(f"  {name:16s} {m['worst_nrmse_pct']:6.2f} %  {m['worst_channel']:26s} "
-              f"outside the envelope: {out} samples")
+        print(f"  {name:16s} {'held out' if m['held_out'] else 'trained':8s} {m['worst_nrmse_pct']:6.2f} %  "
+              f"{m['worst_channel']:26s} outside the envelope: {out} samples")
+    amp = LOOP_AMPLITUDE * 1e3
+    for lp in doc["rig_loops"]:
+        print(f"  rig loop {amp:g} mm {lp['frequency_hz']:4g} Hz (peak rate {lp['peak_rate_m_s']:.2f} m/s): "
+              f"surrogate within {lp['max_force_error_n'] / 1e3:.2f} kN of the physics "
+              f"(force range {lp['force_range_n'] / 1e3:.1f} kN)")
     if args.plot:
         print(f"wrote {args.plot}")
     return 0

@@ -9,10 +9,12 @@ cylinder pressure [Pa], both gas temperatures' rates [K/s]), each row tagged wit
 formulations) and the segment's **source**:
 
 * ``rig:*`` -- the strut test rig (:mod:`offhighway.suspension.strut_rig`'s physics, RK4 at
-  1 ms, recorded every :data:`SAMPLE_STEP`): linear and logarithmic sine sweeps at several
-  amplitudes, random road-like displacement (band-limited noise), load steps with the levelling
-  flow (a compression step and its recovery), each about a levelled state for a static load of
-  0.6-1.6 times the design load, the levelling flow switching at random between drain, off and
+  1 ms, recorded every :data:`SAMPLE_STEP`): logarithmic sine sweeps 0.2-15 Hz at several
+  amplitudes, the rate capped at 0.25 m/s (the maneuvers' rates, densely) or at 1.0 m/s (what a
+  bump or a rough track can give; :data:`SWEEPS`), random road-like displacement (band-limited
+  noise, :data:`RANDOM`; rates to ~1 m/s), each about a levelled state for a static load of
+  0.6-1.6 times the design load, load steps with the levelling flow (a compression step and its
+  recovery), the levelling flow switching at random between drain, off and
   fill (the oil kept within the levelled range of those loads);
 * ``maneuver:NAME`` -- the strut's histories on the real-time model of the vehicle (both
   sides): compression, rate, states and levelling flow from the result, the outputs re-evaluated
@@ -57,6 +59,13 @@ HELD_OUT_MANEUVERS = ("bump", "iso5008-rough", "dlc", "sine-steer", "ramp-steer"
 #: measured record columns: name -> unit
 MEASURED_COLUMNS = {"compression": "m", "rate": "m/s", "force": "N"}
 MEASURED_OPTIONAL = {"pressure": "Pa"}
+#: the rig's sine sweeps per static load: (amplitude [m], rate cap [m/s]).  With the random
+#: segments below, seven segments per load: not a multiple of the held-out period (every fourth
+#: segment), so each kind is trained on at some loads and held out at others
+SWEEPS = ((0.005, 0.25), (0.015, 0.25), (0.035, 0.25), (0.035, 1.0))
+#: the rig's random displacement per static load: (r.m.s. [m], band [Hz] low, high); the last
+#: reaches ~1.0 m/s (rate r.m.s. ~0.27 m/s)
+RANDOM = ((0.004, 0.3, 12.0), (0.012, 0.3, 12.0), (0.012, 0.5, 20.0))
 FORMAT = "offhighway-strut-data"
 
 
@@ -179,28 +188,31 @@ def rig_segments(strut, seed: int = 0, scale: float = 1.0):
 
     loads = (0.6, 0.8, 1.0, 1.25, 1.6)
     for frac in loads:
-        # sine sweeps, logarithmic 0.2 -> 15 Hz, at three amplitudes (smaller at high frequency)
-        for amp in (0.005, 0.015, 0.035):
+        # sine sweeps, logarithmic 0.2 -> 15 Hz, the amplitude cut back at high frequency to keep
+        # the rate below a cap: three amplitudes below 0.25 m/s (the maneuvers' rates, densely)
+        # and one reaching the rate a bump or a rough track can give (1.0 m/s)
+        for amp, v_cap in SWEEPS:
             T = 30.0 * scale
             t = np.arange(int(T / h)) * h
             f0, f1 = 0.2, 15.0
             k = math.log(f1 / f0) / T
             phase = 2 * math.pi * f0 * (np.exp(k * t) - 1) / k
             fi = f0 * np.exp(k * t)
-            a = np.minimum(amp, 0.25 / (2 * math.pi * fi))       # rate below ~0.25 m/s
+            a = np.minimum(amp, v_cap / (2 * math.pi * fi))
             a = np.minimum(a, stroke)
             x = a * np.sin(phase)
             st0 = levelled(frac)
-            segs.append((f"rig:sweep {amp * 1e3:g} mm, load {frac:g}", x, np.gradient(x, h), telegraph(x.size, st0),
-                         st0))
+            segs.append((f"rig:sweep {amp * 1e3:g} mm, {v_cap:g} m/s, load {frac:g}", x, np.gradient(x, h),
+                         telegraph(x.size, st0), st0))
         # random road-like displacement, with a slow offset
-        for rms in (0.004, 0.012):
+        for rms, f_lo, f_hi in RANDOM:
             n = int(40.0 * scale / h)
-            x, v = _band_noise(rng, n, h, 0.3, 12.0, rms)
+            x, v = _band_noise(rng, n, h, f_lo, f_hi, rms)
             off, dv = _band_noise(rng, n, h, 0.02, 0.3, 0.3 * rms)
             x, v = np.clip(x + off, -stroke, stroke), v + dv
             st0 = levelled(frac)
-            segs.append((f"rig:random {rms * 1e3:g} mm rms, load {frac:g}", x, v, telegraph(x.size, st0), st0))
+            segs.append((f"rig:random {rms * 1e3:g} mm rms, {f_lo:g}-{f_hi:g} Hz, load {frac:g}", x, v,
+                         telegraph(x.size, st0), st0))
     # load steps: the compression jumps (ballast on / off), the levelling flow brings it back
     for sign in (1.0, -1.0):
         T = 20.0 * scale

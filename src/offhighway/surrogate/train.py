@@ -17,6 +17,13 @@ held-out maneuver may leave it, and the guard says so) and the data file's hash 
 the weights (:mod:`offhighway.suspension.surrogate_weights`).  Training is reproducible: the same
 data, formulation, layers, seed and epochs give the same weights (one process, one BLAS thread
 count).  The learning rate decays geometrically from ``lr`` to ``lr / 30`` over the epochs.
+
+**Rate weighting** (``rate_weight`` [m/s], optional): each row's squared error counts
+``1 / (1 + (v / rate_weight)^2)`` (``v``: its compression rate), so that the network's accuracy is
+spent where the vehicle maneuvers keep the strut (rates of a few 0.1 m/s: the quasi-static gas
+spring sets the ride height, which the levelling controller's dead band reads), while the
+high-rate rows (the orifices' blow-off, tens of kN) still set the envelope and are fitted to a
+looser, relative accuracy.  The normalisation stays that of the unweighted rows.
 """
 from __future__ import annotations
 
@@ -71,11 +78,12 @@ def _versions() -> dict:
 
 def fit(X, Y, *, inputs, outputs, formulation: str, hidden=(32, 32), seed: int = 0, epochs: int = 150,
         lr: float = 3e-3, batch: int = 256, activation: str = "tanh", X_val=None, Y_val=None, envelope=None,
-        progress: bool = False, header: dict | None = None, return_model: bool = False):
+        sample_weight=None, progress: bool = False, header: dict | None = None, return_model: bool = False):
     """Train an MLP on rows ``X`` -> ``Y`` (raw, SI).  Returns (:class:`SurrogateWeights`,
-    learning curve ``{"epoch", "train_mse", "val_mse"}`` in normalised units), and with
-    ``return_model`` the fitted ``MLPRegressor`` (on normalised rows) third.  ``envelope``:
-    (min, max) per input (default the training rows' range)."""
+    learning curve ``{"epoch", "train_mse", "val_mse"}`` in normalised units, unweighted), and
+    with ``return_model`` the fitted ``MLPRegressor`` (on normalised rows) third.  ``envelope``:
+    (min, max) per input (default the training rows' range); ``sample_weight``: per row, the
+    weight of its squared error in the loss (default all 1)."""
     import warnings
 
     from sklearn.exceptions import ConvergenceWarning
@@ -88,6 +96,11 @@ def fit(X, Y, *, inputs, outputs, formulation: str, hidden=(32, 32), seed: int =
     out_mean, out_scale = Y.mean(0), Y.std(0)
     out_scale = np.where(out_scale > 0, out_scale, 1.0)
     Xn, Yn = (X - in_mean) / in_scale, (Y - out_mean) / out_scale
+    sw = None
+    if sample_weight is not None:
+        sw = np.asarray(sample_weight, float)
+        if sw.shape != (X.shape[0],) or not np.all(np.isfinite(sw) & (sw > 0)):
+            raise InvalidValueError("<argument>", "sample_weight", sw.shape, f"{X.shape[0]} positive weights")
     has_val = X_val is not None and len(X_val) > 0
     if has_val:
         Xv, Yv = (np.asarray(X_val, float) - in_mean) / in_scale, (np.asarray(Y_val, float) - out_mean) / out_scale
@@ -105,7 +118,7 @@ def fit(X, Y, *, inputs, outputs, formulation: str, hidden=(32, 32), seed: int =
                 model._optimizer.learning_rate_init = lr * 30.0 ** (-e / max(epochs - 1, 1))
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", ConvergenceWarning)
-                model.partial_fit(Xn, Yn if Yn.shape[1] > 1 else Yn[:, 0])
+                model.partial_fit(Xn, Yn if Yn.shape[1] > 1 else Yn[:, 0], sample_weight=sw)
             tr = float(np.mean((model.predict(Xn).reshape(Yn.shape) - Yn) ** 2))
             va = float(np.mean((model.predict(Xv).reshape(Yv.shape) - Yv) ** 2)) if has_val else math.nan
             curve["epoch"].append(e + 1)
@@ -129,24 +142,41 @@ def fit(X, Y, *, inputs, outputs, formulation: str, hidden=(32, 32), seed: int =
     return (w, curve, model) if return_model else (w, curve)
 
 
+def rate_weights(rate, rate_weight: float | None) -> np.ndarray | None:
+    """Per row ``1 / (1 + (rate / rate_weight)^2)`` (``rate`` [m/s], ``rate_weight`` [m/s] > 0;
+    the module docstring), or None without ``rate_weight``."""
+    if rate_weight is None:
+        return None
+    if not (isinstance(rate_weight, (int, float)) and math.isfinite(rate_weight) and rate_weight > 0):
+        raise InvalidValueError("<argument>", "rate_weight", rate_weight, "a rate > 0 [m/s]")
+    return 1.0 / (1.0 + (np.asarray(rate, float) / rate_weight) ** 2)
+
+
 def train(ds: Dataset, formulation: str = "state-mlp", *, hidden=(32, 32), seed: int = 0, epochs: int = 150,
           lags: int = NARX_LAGS, data_sha256: str = "", progress: bool = False, lr: float = 3e-3,
-          max_rows: int = 40000):
+          max_rows: int = 40000, rate_weight: float | None = None):
     """Train ``formulation`` on the training rows of ``ds`` (every k-th, at most ``max_rows``;
-    the held-out rows, as many at most, give the learning curve's validation error); see
-    :func:`fit`."""
+    the held-out rows, as many at most, give the learning curve's validation error); with
+    ``rate_weight`` [m/s] the rows weighted by their compression rate (:func:`rate_weights`,
+    ``state-mlp`` only); see :func:`fit`."""
     X, Y, split, inputs, outputs = formulation_arrays(ds, formulation, lags)
     tr, va = np.flatnonzero(split == 0), np.flatnonzero(split == 1)
     envelope = (X[tr].min(0), X[tr].max(0))         # every training row, before the thinning
     tr = tr[::max(1, int(math.ceil(tr.size / max_rows)))]
     va = va[::max(1, int(math.ceil(va.size / max_rows)))]
     header = {"data_sha256": data_sha256, "data_rows": int(tr.size), "held_out_rows": int(va.size),
-              "data_sources": sorted({s.split(":")[0] for s in ds.sources})}
+              "data_sources": sorted({s.split(":")[0] for s in ds.sources}), "max_rows": int(max_rows)}
+    sw = None
+    if rate_weight is not None:
+        if formulation != "state-mlp":
+            raise InvalidValueError("<argument>", "rate_weight", rate_weight, "for the state-mlp formulation only")
+        sw = rate_weights(X[tr, 1], rate_weight)
+        header["rate_weight"] = float(rate_weight)
     if formulation == "narx":
         header.update({"lags": int(lags), "lag_step_s": SAMPLE_STEP})
     return fit(X[tr], Y[tr], inputs=inputs, outputs=outputs, formulation=formulation, hidden=hidden, seed=seed,
-               epochs=epochs, lr=lr, X_val=X[va], Y_val=Y[va], envelope=envelope, progress=progress,
-               header=header)
+               epochs=epochs, lr=lr, X_val=X[va], Y_val=Y[va], envelope=envelope, sample_weight=sw,
+               progress=progress, header=header)
 
 
 def learning_curve_png(curve: dict, title: str) -> bytes:

@@ -26,9 +26,9 @@ the longer vector.
 batch, paced and FMU runs carry no guard).  With ``on_range = "raise"`` a run that left the
 envelope raises :class:`SurrogateRangeError` when it ends.
 
-The static equilibrium and the levelled oil volume are solved with the physics force law, so a
-run starts off the surrogate's own equilibrium by its static force error (a few hundred N on the
-bundled network): a small initial transient.
+**Start.**  The levelled oil (:meth:`SurrogateStrut.levelled_oil`) is solved with the network's
+force law, so both models' static solves start the strut on the network's own equilibrium at
+the design position (the physics strut's checks of a load the strut cannot hold still apply).
 """
 from __future__ import annotations
 
@@ -38,7 +38,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InvalidValueError, SimulationError
-from .hydropneumatic import HydroStrut, strut_from_dict
+from .hydropneumatic import N_OUT, N_STATES, HydroStrut, strut_eval, strut_from_dict
 from .surrogate_kernel import STATE_MLP_INPUTS, STATE_MLP_OUTPUTS
 from .surrogate_weights import SurrogateWeights, load_weights
 
@@ -85,6 +85,46 @@ class SurrogateStrut(HydroStrut):
     def packed(self) -> np.ndarray:
         """The physics slots, then the network (:mod:`.surrogate_kernel`)."""
         return np.concatenate([super().packed(), self.surrogate.packed_block()])
+
+    def levelled_oil(self, force: float) -> float:
+        """The oil volume [m^3] (added since the design state; negative: drained) with which the
+        network holds ``force`` [N] (push-apart +) at rest at the design position, both gases at
+        the wall temperature: the root of the network's hydraulic force there (the seal friction
+        is zero at rest, the end stops are not touched), by Newton's method from the physics
+        strut's levelled oil, whose checks give the typed errors of a load the strut cannot hold.
+        The models' static solves then put the strut on the network's own equilibrium, not off it
+        by the network's static force error.  Where the network's force does not rise with the
+        oil there (no root Newton can follow), the physics strut's value is returned."""
+        oil0 = super().levelled_oil(force)
+        sp = self.packed()
+        ds, out = np.zeros(N_STATES), np.zeros(N_OUT)
+        st = np.array([self.wall_temperature, self.wall_temperature, oil0])
+
+        def residual(oil):
+            st[2] = oil
+            return strut_eval(sp, 0.0, 0.0, st, 0.0, ds, out) - force
+
+        # a finite-difference step of 0.01 mm of the piston's travel
+        d = 1e-5 * self.piston_area
+        oil, r = oil0, residual(oil0)
+        for _ in range(30):
+            slope = (residual(oil + d) - r) / d
+            if not (np.isfinite(slope) and slope > 0.0):
+                return oil0
+            oil -= r / slope
+            r = residual(oil)
+            if not np.isfinite(r):
+                return oil0
+            if abs(r) <= 1e-9 * abs(force) + 1e-6:
+                return float(oil)
+        return oil0
+
+    def initial_state(self, force: float | None = None) -> np.ndarray:
+        """The levelled state at rest at the design position: both gases at the wall temperature
+        and the oil with which the network holds ``force`` [N] there (:meth:`levelled_oil`;
+        default :attr:`static_force`)."""
+        oil = self.levelled_oil(self.static_force if force is None else force)
+        return np.array([self.wall_temperature, self.wall_temperature, oil])
 
     def physics(self) -> HydroStrut:
         """The same strut with its physics force law."""
