@@ -13,8 +13,9 @@ Prints, on the moose maneuver of the bundled tractor (default method):
   and without it): per communication step ``setReal`` (rack, torques), ``doStep`` and ``getReal``
   of every output, for a 1 ms and a 10 ms communication step; the overhead per model step over
   the compiled step, for ``doStep`` alone and for the whole exchange; the real-time factor of the
-  exchange loop; and the floor of any FMI call through FMPy (a ``getReal`` of one input, which
-  the native shim answers from memory).
+  exchange loop; the floor of any FMI call through FMPy (a ``getReal`` of one input, which
+  the native shim answers from memory); and two instances stepped one after the other against
+  in two threads (a native FMU's steps do not take Python's lock).
 
 Usage: ``python bench/bench_fmu.py [--seconds 5] [--paced-seconds 3]``.  Wall-clock figures:
 run on a quiet machine (other processes on the cores change them); the script prints the
@@ -117,6 +118,47 @@ def fmu_exchange(path, comm_step: float, seconds: float, outputs):
     return step_only, whole, rtf, float(np.median(floor))
 
 
+def threaded_speedup(path, comm_step: float, steps: int) -> tuple[float, float]:
+    """Two instances of ``path``, each stepped ``steps`` communication steps: ``(wall time of the
+    two one after the other, wall time of the two in two threads)`` [s].  A native FMU's steps
+    do not take Python's lock, so on two free cores the threads can halve the time."""
+    import threading
+
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+    md = read_model_description(str(path))
+    folder = extract(str(path))
+    fmus = []
+    for i in range(2):
+        fmu = FMU2Slave(guid=md.guid, unzipDirectory=folder, modelIdentifier=md.coSimulation.modelIdentifier,
+                        instanceName=f"thread{i}")
+        fmu.instantiate()
+        fmu.setupExperiment(startTime=0.0)
+        fmu.enterInitializationMode()
+        fmu.exitInitializationMode()
+        fmus.append(fmu)
+
+    def run(fmu, k0):
+        for k in range(k0, k0 + steps):
+            fmu.doStep(k * comm_step, comm_step)
+
+    t0 = time.perf_counter()
+    for fmu in fmus:
+        run(fmu, 0)
+    serial = time.perf_counter() - t0
+    threads = [threading.Thread(target=run, args=(fmu, steps)) for fmu in fmus]
+    t0 = time.perf_counter()
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    parallel = time.perf_counter() - t0
+    for fmu in fmus:
+        fmu.terminate()
+        fmu.freeInstance()
+    return serial, parallel
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seconds", type=float, default=5.0, help="simulated seconds of the compiled and FMU loops")
@@ -171,6 +213,9 @@ def main() -> None:
                       f"model step: doStep {(np.mean(do) * 1e6 - m * step1) / m:.1f} us, whole exchange "
                       f"{(np.mean(whole) * 1e6 - m * step1) / m:.1f} us; RTF {rtf:.0f}; one getReal "
                       f"{floor * 1e6:.1f} us")
+            serial, parallel = threaded_speedup(path, 1e-2, int(round(args.seconds / 1e-2)))
+            print(f"  FMU ({kind}): two instances, 10 ms communication steps, one after the other {serial:.3f} s, "
+                  f"in two threads {parallel:.3f} s (ratio {serial / parallel:.2f})")
     print(f"  machine-speed index after: {machine_index():.2f} ns per reference step")
 
 
