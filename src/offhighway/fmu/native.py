@@ -32,7 +32,7 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
-from numba import carray, cfunc, types
+from numba import carray, cfunc, njit, types
 from numba.extending import intrinsic
 
 from ..errors import InvalidValueError
@@ -90,6 +90,18 @@ def _i8ptr(typingctx, address):
     return sig, codegen
 
 
+@njit(inline="always")
+def _vector(ints, slot):
+    """The float64 vector at the context table's entry ``slot`` (its address and length)."""
+    return carray(_f8ptr(ints[slot]), (ints[slot + 1],))
+
+
+@njit(inline="always")
+def _matrix(ints, slot):
+    """The C-ordered float64 matrix at the context table's entry ``slot`` (address, rows, columns)."""
+    return carray(_f8ptr(ints[slot]), (ints[slot + 1], ints[slot + 2]))
+
+
 _SIG = types.int64(types.CPointer(types.int64), types.CPointer(types.float64))
 
 
@@ -98,11 +110,8 @@ def _native_step(ints, reals):
     (``ints[I_MODE] == MODE_STEP``, from ``reals[R_T]`` over ``reals[R_DT]``) or the outputs at
     the current state with the inputs as set (``MODE_OUTPUTS``); returns :data:`NATIVE_OK`,
     :data:`NATIVE_SLOW` or :data:`NATIVE_FAILED` (see the module doc)."""
-    n_in = ints[I_N_IN]
-    u = carray(_f8ptr(ints[_A_INPUTS]), (n_in,))
-    lo = carray(_f8ptr(ints[_A_LOW]), (n_in,))
-    hi = carray(_f8ptr(ints[_A_HIGH]), (n_in,))
-    for i in range(n_in):
+    u, lo, hi = _vector(ints, _A_INPUTS), _vector(ints, _A_LOW), _vector(ints, _A_HIGH)
+    for i in range(u.shape[0]):
         if not (lo[i] <= u[i] <= hi[i]):          # a NaN fails too
             return NATIVE_SLOW
     rack = u[0] + u[1] * reals[R_GAIN]
@@ -126,28 +135,28 @@ def _native_step(ints, reals):
                 return NATIVE_SLOW
             ints[I_N] = n
             reals[R_LAST_DT] = dt
-    w = carray(_f8ptr(ints[_A_HOST]), (8,))
+    w = _vector(ints, _A_HOST)
     w[0] = rack
     for i in range(6):
         w[1 + i] = u[2 + i]
     w[7] = n * h
-    x = carray(_f8ptr(ints[_A_X]), (ints[_A_X + 1],))
-    xn = carray(_f8ptr(ints[_A_XN]), (ints[_A_XN + 1],))
-    p = carray(_f8ptr(ints[_A_P]), (ints[_A_P + 1],))
-    tab = carray(_f8ptr(ints[_A_TAB]), (ints[_A_TAB + 1],))
-    drv_p = carray(_f8ptr(ints[_A_DRV_P]), (ints[_A_DRV_P + 1],))
-    drv_st = carray(_f8ptr(ints[_A_DRV_ST]), (ints[_A_DRV_ST + 1],))
-    path_x = carray(_f8ptr(ints[_A_PATH_X]), (ints[_A_PATH_X + 1],))
-    path_y = carray(_f8ptr(ints[_A_PATH_Y]), (ints[_A_PATH_Y + 1],))
-    path_s = carray(_f8ptr(ints[_A_PATH_S]), (ints[_A_PATH_S + 1],))
-    v_target = carray(_f8ptr(ints[_A_V_TARGET]), (ints[_A_V_TARGET + 1],))
-    rack_open = carray(_f8ptr(ints[_A_RACK_OPEN]), (ints[_A_RACK_OPEN + 1],))
-    posts = carray(_f8ptr(ints[_A_POSTS]), (ints[_A_POSTS + 1], ints[_A_POSTS + 2]))
-    kb = carray(_f8ptr(ints[_A_KB]), (ints[_A_KB + 1], ints[_A_KB + 2]))
-    ws = carray(_f8ptr(ints[_A_WS]), (ints[_A_WS + 1],))
-    row = carray(_f8ptr(ints[_A_ROW]), (ints[_A_ROW + 1],))
-    aux = carray(_f8ptr(ints[_A_AUX]), (ints[_A_AUX + 1],))
-    osc_last = carray(_f8ptr(ints[_A_OSC_LAST]), (ints[_A_OSC_LAST + 1],))
+    x = _vector(ints, _A_X)
+    xn = _vector(ints, _A_XN)
+    p = _vector(ints, _A_P)
+    tab = _vector(ints, _A_TAB)
+    drv_p = _vector(ints, _A_DRV_P)
+    drv_st = _vector(ints, _A_DRV_ST)
+    path_x = _vector(ints, _A_PATH_X)
+    path_y = _vector(ints, _A_PATH_Y)
+    path_s = _vector(ints, _A_PATH_S)
+    v_target = _vector(ints, _A_V_TARGET)
+    rack_open = _vector(ints, _A_RACK_OPEN)
+    posts = _matrix(ints, _A_POSTS)
+    kb = _matrix(ints, _A_KB)
+    ws = _vector(ints, _A_WS)
+    row = _vector(ints, _A_ROW)
+    aux = _vector(ints, _A_AUX)
+    osc_last = _vector(ints, _A_OSC_LAST)
     osc_count = carray(_i8ptr(ints[_A_OSC_COUNT]), (ints[_A_OSC_COUNT + 1],))
     ctrl_every = ints[I_CTRL_EVERY]
     if mode == MODE_STEP:

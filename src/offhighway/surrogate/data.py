@@ -42,7 +42,7 @@ import numpy as np
 from .._numba import njit
 from ..errors import FileFormatError, InvalidValueError
 from ..suspension.hydropneumatic import N_OUT, N_STATES, end_stop_force, friction_force, strut_eval
-from ..suspension.strut_rig import rk4_states
+from ..suspension.strut_rig import rk4_states, rk4_work
 from ..suspension.surrogate_kernel import STATE_MLP_INPUTS
 
 #: the outputs of a data set (the physics' own: the temperature rates whole)
@@ -95,12 +95,7 @@ def _drive(sp, X, V, Q, h, every, state, U, Y):
     """The physics strut driven along compression ``X`` [m], rate ``V`` [m/s] and levelling flow
     ``Q`` [m^3/s] (per step of ``h``; RK4 for the states, the motion linear over a step); every
     ``every`` steps a row of inputs ``U`` and outputs ``Y`` (see the module docstring)."""
-    k1 = np.zeros(N_STATES)
-    k2 = np.zeros(N_STATES)
-    k3 = np.zeros(N_STATES)
-    k4 = np.zeros(N_STATES)
-    xs = np.zeros(N_STATES)
-    out = np.zeros(N_OUT)
+    k1, k2, k3, k4, xs, out = rk4_work()
     r = 0
     for i in range(X.shape[0] - 1):
         F = strut_eval(sp, X[i], V[i], state, Q[i], k1, out)

@@ -47,15 +47,17 @@ def rk4_states(sp, xm, vm, x1, v1, q_level, h, state, k1, k2, k3, k4, xs, out):
 
 
 @njit(cache=True)
+def rk4_work():
+    """Zeroed work arrays of :func:`rk4_states`: ``(k1, k2, k3, k4, xs, out)``."""
+    return (np.zeros(N_STATES), np.zeros(N_STATES), np.zeros(N_STATES), np.zeros(N_STATES), np.zeros(N_STATES),
+            np.zeros(N_OUT))
+
+
+@njit(cache=True)
 def _sine_run(sp, amp, omega, h, n, state, F, X, V, PC, PA, TP, TA):
     """RK4 over ``n`` steps of ``h`` of the strut driven by x = amp sin(omega t); records force,
     displacement, velocity, cylinder and annulus pressure, both gas temperatures per step."""
-    k1 = np.zeros(N_STATES)
-    k2 = np.zeros(N_STATES)
-    k3 = np.zeros(N_STATES)
-    k4 = np.zeros(N_STATES)
-    xs = np.zeros(N_STATES)
-    out = np.zeros(N_OUT)
+    k1, k2, k3, k4, xs, out = rk4_work()
     for i in range(n):
         t = i * h
         x, v = amp * math.sin(omega * t), amp * omega * math.cos(omega * t)
