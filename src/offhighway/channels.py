@@ -21,6 +21,9 @@ two results is a join on channel names.  Conventions:
   travel, 0 off the stops;
 * ``steer_fX.angle``: road-wheel steer angle about chassis z, left turn +;
 * ``tire_XX.*``: tyre forces and moments in the TYDEX/ISO W-axis system, slips;
+  ``tire_XX.airborne`` 1 while the tyre carries no load, else 0;
+* ``axle_f.ltr``, ``axle_r.ltr``: each axle's load transfer ratio ``(Fz_left - Fz_right) /
+  (Fz_left + Fz_right)``, +1 with the right wheel lifted (:mod:`offhighway.wheel.loads`);
 * ``strut_fX.*`` (a vehicle with hydro-pneumatic front struts only): ``force`` the strut's
   push-apart force (compression +), ``pressure`` the piston-side cylinder pressure,
   ``gas_temperature`` the piston-side accumulator's gas temperature, ``oil_volume`` the oil the
@@ -33,6 +36,8 @@ from __future__ import annotations
 
 CORNERS = ("fl", "fr", "rl", "rr")
 FRONT = ("fl", "fr")
+#: the axles, front and rear, as the ``axle_X.*`` channels name them
+AXLES = ("f", "r")
 
 
 #: the hydro-pneumatic strut's channels per front side, with their units
@@ -74,6 +79,10 @@ def standard_channels(strut: bool = False) -> dict[str, str]:
         ch[f"tire_{w}.kappa"] = "-"
         ch[f"tire_{w}.alpha"] = "rad"
         ch[f"tire_{w}.gamma"] = "rad"
+    for w in CORNERS:
+        ch[f"tire_{w}.airborne"] = "-"
+    for axle in AXLES:
+        ch[f"axle_{axle}.ltr"] = "-"
     if strut:
         for w in FRONT:
             for name, unit in STRUT_CHANNELS:

@@ -74,13 +74,26 @@ def test_just_above_raises_step_diverged(straight):
 
 
 def test_well_above_raises_step_diverged(straight):
-    """Well above the limit (1.9x) the tyre's slip/spin mode grows: the stepper raises, naming the
-    state of the mode the analysis predicted.  (Between 1.1x and ~1.7x the tyre's saturation
-    holds the mode in an irregular bounded oscillation, which the tractor survives for seconds.)"""
-    veh, man, _lins, lim = straight
+    """Well above the limit (1.9x) the stepper raises, naming a state of a mode the analysis finds
+    unstable at that step (its largest stable step, eigenvalue by eigenvalue, below 1.9x).  Which
+    unstable mode grows first is a race: at 90 ms the stepper holds the front tyres' lag (decay per
+    step ~1, see realtime/integrators.py), and the wheel-hop or the slip/spin mode wins.  (Between
+    1.1x and ~1.7x the tyre's saturation holds the mode in an irregular bounded oscillation, which
+    the tractor survives for seconds.)"""
+    from offhighway.analysis.modes import mode_of
+    from offhighway.analysis.stability import max_stable_step
+    veh, man, lins, lim = straight
+    h = 1.9 * lim["rk4"].h
     with pytest.raises(StepDivergedError) as info:
-        oh.simulate(veh, man, method="rk4", step=1.9 * lim["rk4"].h)
-    assert "tyre longitudinal relaxation" in info.value.state
+        oh.simulate(veh, man, method="rk4", step=h)
+    unstable_states = set()
+    for lin in lins:
+        per = max_stable_step(lin.eigenvalues, "rk4").per_mode
+        for i in np.flatnonzero(per < h):
+            m = mode_of(lin.modes, int(i))
+            if m is not None:
+                unstable_states |= {name for name, share in m.contributions if share > 0.1}
+    assert info.value.state in unstable_states
     # the mode either oscillates at the step rate held by the tyre's saturation, or grows past
     # the state bounds: either way the error names the time, the step and the state
     assert "oscillates at the step rate" in str(info.value) or "is out of bounds" in str(info.value)
@@ -99,11 +112,14 @@ def test_divergence_names_the_suspect_mode(straight):
 
 def test_sensitivity_relaxation_and_spin_inertia(straight):
     # the limiting mode is the tyre's longitudinal spring C/sigma against the wheels' spin inertia I:
-    # omega^2 ~ C R^2 / (sigma I), sigma proportional to LSGKP -> RK4's h_max ~ 1/omega ~ (LSGKP * I)^(1/2)
+    # omega^2 ~ C R^2 / (sigma I), sigma proportional to LSGKP -> RK4's h_max ~ 1/omega ~ (LSGKP * I)^(1/2).
+    # The front and rear axles' modes limit RK4 within 0.1 % of each other: the parameters are the
+    # limiting axle's
     veh, man, _lins, lim = straight
     crit = lim["rk4"]
-    sens = {s.parameter: s for s in sensitivities(veh, man, crit.t, crit.mode, "rk4",
-                                                  parameters=["front tyre LSGKP (longitudinal relaxation scaling)",
-                                                              "inertias.I_wheel_f (incl. spin)"])}
+    axle = "front" if "front-" in crit.mode.name else "rear"
+    parameters = [f"{axle} tyre LSGKP (longitudinal relaxation scaling)", f"inertias.I_wheel_{axle[0]} (incl. spin)"]
+    sens = {s.parameter: s for s in sensitivities(veh, man, crit.t, crit.mode, "rk4", parameters=parameters)}
+    assert set(sens) == set(parameters)
     for s in sens.values():
         assert s.d_h_rel == pytest.approx(0.5, abs=0.15)

@@ -65,14 +65,14 @@ def test_set_state_moves_the_run_and_rejects_bad_states(tractor):
 
 
 def test_paced_run_has_the_divergence_guard(tractor):
-    """The guards live in the step: a paced run with too large a step for the tyre's slip/spin
-    mode stops as the offline run does, naming the same state at the same time."""
+    """The guards live in the step: a paced run with too large a step (RK4 at 90 ms: the travel's
+    hop mode) stops as the offline run does, naming the same state at the same time."""
     man = oh.maneuvers.standard("step-steer", tractor, amplitude=0.0, duration=3.0)
     with pytest.raises(StepDivergedError) as offline:
         simulate_rt(tractor, man, method="rk4", step=0.09)
     with pytest.raises(StepDivergedError) as paced:
         run_paced(tractor, man, method="rk4", step=0.09, speedup=1e4)
-    assert "tyre longitudinal relaxation" in paced.value.state
+    assert "wheel travel" in paced.value.state
     assert paced.value.state == offline.value.state
     assert paced.value.time == pytest.approx(offline.value.time)
 

@@ -21,6 +21,7 @@ import numpy as np
 from ..errors import InvalidValueError
 from .jacobian import rt_jacobian
 from .modes import Mode, mode_of, modes as compute_modes, suspect_mode
+from ..realtime.integrators import RELAXATION_Z_MAX
 from .stability import AMPLIFICATION, ALL_METHODS, map_stable_step, max_stable_step
 
 REF_METHOD = "rk4"
@@ -119,7 +120,12 @@ def step_limit(lin: Linearization, method: str):
     """(h_max, eigenvalue index) of ``method`` at one linearisation (ray test or one-step-map test)."""
     if method in AMPLIFICATION:
         sl = max_stable_step(lin.eigenvalues, method)
-        return sl.h, sl.index
+        rates = None if lin.lag_rates is None else np.asarray(lin.lag_rates, dtype=float)
+        if rates is None or not math.isfinite(sl.h) or float(rates.max()) * sl.h <= 0.1 * RELAXATION_Z_MAX:
+            return sl.h, sl.index
+        # at that step the stepper scales a stiff tyre lag (relaxation_rate_factor): the map decides
+        ml = map_stable_step(lin.J, method, lin.lag_rates)
+        return ml.h, ml.index
     ml = map_stable_step(lin.J, method, lin.lag_rates)
     return ml.h, ml.index
 

@@ -49,7 +49,7 @@ import numpy as np
 
 from ..errors import InvalidValueError
 
-from ..realtime.integrators import AMPLIFICATION, INTEGRATORS
+from ..realtime.integrators import AMPLIFICATION, INTEGRATORS, relaxation_rate_factor
 
 #: every method of the real-time stepper (the integrator table's order); those not in
 #: AMPLIFICATION (the methods whose stability region is a polynomial of z = h lambda) need the
@@ -252,7 +252,9 @@ def _partition(n: int = 28):
 def amplification_matrix(J: np.ndarray, h: float, method: str, lag_rates=None) -> np.ndarray:
     """The one-step map ``x_{n+1} = M(h) x_n`` of ``method`` applied to ``x' = J x`` (perturbations).
 
-    Explicit methods: ``M = R(hJ)``.  ``semi-implicit`` (the real-time stepper's): velocities
+    Explicit methods: ``M = R(hJ)``; with ``lag_rates``, ``M = R(h G J)``, ``G`` scaling the tyre
+    lags' rows by the stepper's :func:`~offhighway.realtime.integrators.relaxation_rate_factor`
+    ``g(h a)`` (1 where ``h a`` is small).  ``semi-implicit`` (the real-time stepper's): velocities
     (chassis, travel rates, wheel spins) explicit, ``v+ = v + h J_v x``; tyre lags with the
     linearly implicit factor, ``l+ = l + h W J_l x``, ``W = diag(1/(1 + h a))`` with ``a`` the lag
     decay rates ``|Vx|/sigma`` (``lag_rates``, 8 values, :func:`offhighway.realtime.model.evaluate`'s
@@ -260,9 +262,15 @@ def amplification_matrix(J: np.ndarray, h: float, method: str, lag_rates=None) -
     J = np.asarray(J, dtype=float)
     n = J.shape[0]
     if method in AMPLIFICATION:
+        hJ = h * J
+        if lag_rates is not None:
+            # the stepper scales the tyre lags' derivatives by g(h a) (relaxation_rate_factor)
+            _pos, _vel, lag = _partition(n)
+            g = np.array([relaxation_rate_factor(h * a) for a in np.asarray(lag_rates, dtype=float)])
+            hJ[lag] *= g[:, None]
         M = np.zeros((n, n))
         for c in reversed(AMPLIFICATION[method]):
-            M = M @ (h * J) + c * np.eye(n)
+            M = M @ hJ + c * np.eye(n)
         return M
     if method != "semi-implicit":
         _check_method(method)

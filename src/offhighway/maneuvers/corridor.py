@@ -25,19 +25,29 @@ from ..road.grid import BoundedCache, RoadGrid, sample_road
 _GRIDS = BoundedCache(4, "road grids")
 
 
+def _is_flat(road) -> bool:
+    """Whether ``road`` is the level plane (it exists everywhere, and is sampled on 1 m cells)."""
+    return getattr(road, "name", "") == "flat" or type(road).__name__ == "FlatRoad"
+
+
 def corridor(vehicle, maneuver):
     """(x_min, x_max, y_min, y_max) [m] of road the maneuver can reach (road frame)."""
     g = vehicle.geometry
     x0, y0, yaw0 = maneuver.start
     half = max(g["track_f"], g["track_r"]) / 2 + 1.0
-    if maneuver.path is not None:
+    unbounded = _is_flat(maneuver.road)
+    if maneuver.path is not None and not unbounded:
         xs, ys = maneuver.path.x, maneuver.path.y
         return (min(xs.min(), x0) - g["w"] - 5.0, max(xs.max(), x0) + 30.0,
                 min(ys.min(), y0) - half - 2.0, max(ys.max(), y0) + half + 2.0)
     ts = np.linspace(0.0, maneuver.duration, 201)
     sp = np.array([maneuver.speed(t) if callable(maneuver.speed) else maneuver.speed for t in ts])
     reach = max(float(sp.max()), maneuver.initial_speed) * maneuver.duration * 1.3 + 10.0
-    if maneuver.steering is not None:        # open-loop steering: it may turn anywhere within reach
+    if maneuver.path is not None:
+        # a flat road: 1 m cells cost little, so the grid covers wherever the vehicle can reach -- a
+        # tractor that spins out of a lane change goes on where the road goes on
+        reach = max(reach, float(np.max(np.hypot(maneuver.path.x - x0, maneuver.path.y - y0))) * 1.3 + 10.0)
+    if maneuver.steering is not None or maneuver.path is not None:   # it may turn anywhere within reach
         return (x0 - reach - half, x0 + reach + half, y0 - reach - half, y0 + reach + half)
     c, s = math.cos(yaw0), math.sin(yaw0)
     pts = np.array([[x0 - (g["w"] + 5.0) * c, y0 - (g["w"] + 5.0) * s], [x0 + reach * c, y0 + reach * s]])
@@ -52,7 +62,7 @@ def road_grid(vehicle, maneuver, dx=None, dy=None, clip_to_extent: bool = False)
     policy is ``"error"`` (a road that ends inside the corridor is then sampled where it exists, and a wheel driving off it is
     reported by the model as leaving the road grid, with the time and the wheel)."""
     road = maneuver.road
-    flat = getattr(road, "name", "") == "flat" or type(road).__name__ == "FlatRoad"
+    flat = _is_flat(road)
     if dx is None:
         dx = 1.0 if flat else 0.01
     if dy is None:

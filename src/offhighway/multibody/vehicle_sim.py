@@ -28,12 +28,13 @@ import time
 import exudyn as exu
 import numpy as np
 
-from ..channels import has_strut, standard_channels
+from ..channels import AXLES, has_strut, standard_channels
 from ..errors import SimulationError
 from ..result import Result
 from ..road.base import RoadExtentError
 from ..road.grid import RoadGrid, sample_road
 from ..wheel.torques import BRAKE_EPS, spin_torque, wheel_shares
+from ..wheel.loads import airborne, load_transfer_ratio
 from ..wheel.tire_on_road import vehicle_contact_layers
 from .euler_parameters import g_matrices, rotation_matrices
 from .model import CORNERS, MultibodyModel
@@ -456,6 +457,11 @@ class VehicleSimulation:
                                                  else np.asarray(stop_log[tag], dtype=float))
             for k in ("fx", "fy", "fz", "mx", "my", "mz", "kappa", "alpha", "gamma"):
                 out[f"tire_{tag}.{k}"] = tyre_log[tag][k]
+        for tag in self.tags:
+            out[f"tire_{tag}.airborne"] = np.array([airborne(f) for f in out[f"tire_{tag}.fz"]])
+        for axle in AXLES:
+            left, right = out[f"tire_{axle}l.fz"], out[f"tire_{axle}r.fz"]
+            out[f"axle_{axle}.ltr"] = np.array([load_transfer_ratio(a, b) for a, b in zip(left, right)])
         for k in ("rack", "drive_torque", "brake_torque", "speed_target"):
             out[f"driver.{k}"] = driver_log[k]
         if strut_log is not None:

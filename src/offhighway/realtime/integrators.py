@@ -13,6 +13,19 @@ fractions).  From the tableau are derived, with no second copy anywhere:
   of the test equation ``x' = lambda x``, ``z = h lambda``; ``|R(z)| <= 1`` is the method's
   stability region, used by :func:`offhighway.analysis.max_stable_step`.
 
+Stiff tyre relaxation in the explicit methods.  A tyre's carcass-deflection state decays at
+``a = |Vx| / sigma`` (:func:`offhighway.tire.kernel.deflection_rhs_rates`); the relaxation length
+``sigma`` falls with the load, so an unloading wheel at speed (the inner wheels of an evasive
+turn, a wheel about to lift) has ``a h`` well beyond every explicit method's stability limit at
+the default step (8 m/s on a 2 cm relaxation length: ``a h = 4`` at 10 ms, RK3's limit is 2.51).
+The stepper therefore integrates these eight states with their derivative scaled by
+:func:`relaxation_rate_factor` ``g(a h)``: the same equilibrium (the steady-state slip), the
+same slow dynamics, and a decay per step no faster than ``z_max = ``:data:`RELAXATION_Z_MAX`
+-- a relaxation that is over within one step is resolved as over within about one step.  For
+``a h < 1`` the factor is ``1 - (a h)^8 / 8`` (1e-5 at ``a h = 0.32``, the rear tyre at its
+static load and 8 m/s; exactly 1 below ``a h = 0.1``): the normal operating range is untouched.  The multibody model needs no
+such rule: it integrates the same states exactly (exponentially) inside its implicit step.
+
 ``semi-implicit`` is not a tableau: symplectic Euler for the mechanics (velocities first, then
 the positions with the new velocities) with the tyre relaxation states advanced by a linearly
 implicit Euler step on their own decay rate ``|Vx|/sigma`` (stable for any step, exact at steady
@@ -28,7 +41,11 @@ from dataclasses import dataclass
 from fractions import Fraction as F
 from math import lcm
 
+import math
+
 import numpy as np
+
+from .._numba import njit
 
 #: kinds of method the stepper knows: an explicit Runge-Kutta tableau, or the semi-implicit scheme
 KIND_EXPLICIT, KIND_SEMI_IMPLICIT = 0, 1
@@ -169,6 +186,27 @@ INTEGRATORS: dict[str, Integrator] = {m.name: m for m in (
     Integrator("semi-implicit", kind=KIND_SEMI_IMPLICIT, fixed_order=1, fixed_evaluations=1,
                description="symplectic Euler, tyre relaxation linearly implicit"),
 )}
+
+#: the largest decay per step ``h |Vx| / sigma`` the explicit methods integrate a tyre relaxation
+#: state with (soft limit, :func:`relaxation_rate_factor`): inside every explicit method's real
+#: stability interval (Euler and Heun 2, RK3 2.51, RK4 2.79), and monotone for all of them
+#: (amplification per step 0 / 0.5 / 0.33 / 0.38 at the limit)
+RELAXATION_Z_MAX = 1.0
+
+
+@njit(cache=True)
+def relaxation_rate_factor(z):
+    """Factor ``g(z) = 1 / (1 + (z / z_max)^8)^(1/8)`` [-] on a tyre relaxation state's derivative
+    in an explicit step, ``z = h |Vx| / sigma`` >= 0 its decay per step: ``z g(z)`` is a smooth
+    minimum of ``z`` and :data:`RELAXATION_Z_MAX`, so the integrated decay rate never exceeds
+    ``z_max / h``; 1 for ``z <= 0.1 z_max`` (closer than 2e-9), 0.9988 at ``z = 0.56 z_max``."""
+    r = z / RELAXATION_Z_MAX
+    if r <= 0.1:
+        return 1.0
+    r2 = r * r
+    r4 = r2 * r2
+    return (1.0 + r4 * r4) ** -0.125
+
 
 #: default integration method and step [s] of the real-time model (docs/realtime.md, "Choosing
 #: the default": the cheapest within 0.5 % NRMSE of RK4 at 0.1 ms on every validation channel)

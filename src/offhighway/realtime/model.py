@@ -52,6 +52,7 @@ from ..kinematics.interp import poly_block
 from ..suspension.end_stops import end_stop_force
 from ..suspension.hydropneumatic import N_OUT as N_STRUT_OUT, strut_eval
 from ..wheel.torques import spin_torque
+from ..wheel.loads import airborne, load_transfer_ratio
 from ..wheel.tire_on_road import tire_on_grid
 from .layout import (P_BRAKE_EPS, P_BRAKE_SHARE, P_COMBINED, P_D0, P_DMP_N, P_DMP_OFF, P_DRIVE_SHARE, P_G,
                      P_IC, P_IW, P_KC_DR, P_KC_DT, P_KC_NR, P_KC_NT, P_KC_OFF, P_KC_R0, P_KC_T0, P_MC, P_M_US,
@@ -61,7 +62,7 @@ from .layout import (P_BRAKE_EPS, P_BRAKE_SHARE, P_COMBINED, P_D0, P_DMP_N, P_DM
                      P_VT_OFF, N_KC_Q,
                      Q_CAMBER, Q_CASTER, Q_DLEN, Q_DRATE, Q_TOE, Q_WCDX, Q_WCDY, X_ALP, X_ANG, X_KAP, X_OMG, X_POS,
                      X_S, X_SD, X_STRUT, X_VEL, X_W, n_states)
-from .outputs import O_DRIVER, O_LIMITS, O_STRUTS, O_SUSPENSIONS, O_TYRES, O_WHEELS
+from .outputs import O_DRIVER, O_LIMITS, O_LOADS, O_STRUTS, O_SUSPENSIONS, O_TYRES, O_WHEELS
 
 
 
@@ -569,6 +570,10 @@ def _fill_outputs(x, p, acc, wxv, R, wcp, fr, tyo, carrier_rate, sws, out):
         for c in range(9):
             out[k] = tyo[i, c]
             k += 1
+    for i in range(4):
+        out[O_LOADS + i] = airborne(tyo[i, 2])
+    out[O_LOADS + 4] = load_transfer_ratio(tyo[0, 2], tyo[1, 2])
+    out[O_LOADS + 5] = load_transfer_ratio(tyo[2, 2], tyo[3, 2])
     k = O_STRUTS
     for side in range(2):
         out[k] = sws[side, 0]

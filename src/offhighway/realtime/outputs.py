@@ -28,6 +28,8 @@ N_OUT = len(COLUMNS)
 O_WHEELS = COLUMN["wheel_fl.center.x"]
 O_SUSPENSIONS = COLUMN["susp_fl.travel"]
 O_TYRES = COLUMN["tire_fl.fx"]
+#: the wheel-load indicators' block: airborne fl..rr, then the front and rear axles' LTR
+O_LOADS = COLUMN["tire_fl.airborne"]
 O_DRIVER = COLUMN["driver.rack"]
 #: the struts' block (4 per side: force, pressure, gas temperature, oil volume)
 O_STRUTS = COLUMN["strut_fl.force"]
@@ -39,5 +41,6 @@ O_LIMITS = COLUMN[LIMIT_COLUMNS[0]]
 # the loops in the model rely on these strides
 assert COLUMN["wheel_fr.center.x"] - O_WHEELS == 4 and COLUMN["susp_fr.travel"] - O_SUSPENSIONS == 5
 assert COLUMN["strut_fr.force"] - O_STRUTS == 4
+assert COLUMN["tire_rr.airborne"] - O_LOADS == 3 and COLUMN["axle_r.ltr"] - O_LOADS == 5
 assert COLUMN["tire_fr.fx"] - O_TYRES == 9 and COLUMN["driver.brake_torque"] == O_DRIVER + 2 == O_LIMITS - 1
 assert O_LIMITS + 4 == N_OUT

@@ -27,7 +27,7 @@ from .._numba import njit
 from ..maneuvers.driver import driver_step_compiled
 from ..maneuvers.schedule import posts_into, rack_hold
 from ..suspension.hydropneumatic import levelling_step
-from .integrators import (KIND_EXPLICIT, MAX_STAGES, TAB_A_INV_DEN, TAB_A_NUM, TAB_B_INV_DEN, TAB_B_NUM, TAB_C,
+from .integrators import (KIND_EXPLICIT, MAX_STAGES, relaxation_rate_factor, TAB_A_INV_DEN, TAB_A_NUM, TAB_B_INV_DEN, TAB_B_NUM, TAB_C,
                           TAB_KIND, TAB_STAGES)
 from .layout import (N_STATES, P_FRONT_AXLE, P_KC_DT, P_KC_EXTRAP, P_KC_NT, P_KC_T0, P_LV_MEM, P_LV_OFF, P_Q_LEVEL,
                      P_REF, P_STRUT_ON, P_U_BRAKE, P_U_DRIVE, P_U_HOLD, P_U_HOST, P_U_LOAD, P_U_NEXT_BRAKE,
@@ -114,6 +114,7 @@ def step_once(tab, t, x, xn, h, p, aux, row, want_out, ctrl_period, posts, posts
     if int(tab[TAB_KIND]) != KIND_EXPLICIT:
         _semi_implicit(x, xn, h, kb[0], aux)
         return status
+    _fit_relaxation(kb[0], aux, h)
     n_st = int(tab[TAB_STAGES])
     c_prev = 0.0
     for st in range(1, n_st):
@@ -123,10 +124,21 @@ def step_once(tab, t, x, xn, h, p, aux, row, want_out, ctrl_period, posts, posts
             c_prev = c
         _combine_into(xs, x, h * tab[TAB_A_INV_DEN + st], tab, TAB_A_NUM + MAX_STAGES * st, st, kb)
         s = evaluate_into(t + c * h, xs, p, row, False, aux, kb[st], ws)
+        _fit_relaxation(kb[st], aux, h)
         if s > status:
             status = s
     _combine_into(xn, x, h * tab[TAB_B_INV_DEN], tab, TAB_B_NUM, n_st, kb)
     return status
+
+
+@njit(cache=True)
+def _fit_relaxation(k, aux, h):
+    """Scale the tyre relaxation states' derivatives in ``k`` by
+    :func:`~.integrators.relaxation_rate_factor` of their decay per step (``aux``: the decay rates
+    |Vx|/sigma of the evaluation that gave ``k``, longitudinal fl..rr then lateral)."""
+    for i in range(4):
+        k[X_KAP + i] *= relaxation_rate_factor(h * aux[i])
+        k[X_ALP + i] *= relaxation_rate_factor(h * aux[4 + i])
 
 
 @njit(cache=True)
