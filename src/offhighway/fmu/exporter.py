@@ -106,7 +106,7 @@ def _config(veh, data: Path, maneuver_road, road, road_length, step, method, out
     data.mkdir(parents=True)
     _embed_vehicle(veh, data)
     if road is not None:
-        from ..road.spec import parse_spec
+        from ..road.spec import parse_spec, with_path
         kind, args = parse_spec(road)
         length = DEFAULT_LENGTH if road_length is None else float(road_length)
         road_cfg = {"kind": "spec", "spec": road, "length": length}
@@ -114,7 +114,7 @@ def _config(veh, data: Path, maneuver_road, road, road_length, step, method, out
             src = Path(args["path"])
             name = "road" + src.suffix.lower()
             (data / name).write_bytes(src.read_bytes())
-            road_cfg.update(spec=name, file=True)
+            road_cfg.update(spec=with_path(road, name), file=True)      # its slope options kept
         duration = SPEC_DURATION
     else:
         from ..maneuvers import names as maneuver_names
