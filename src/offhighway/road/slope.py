@@ -86,7 +86,8 @@ class SlopedRoad(Road):
         """Road height z [m] at (x, y) [m]: the base road's plus the plane's."""
         x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
         check_finite_point(self.name, x, y)
-        z = self.base.height(x, y) + self._plane(x, y)
+        with np.errstate(over="ignore", invalid="ignore"):     # an overflow is reported below
+            z = self.base.height(x, y) + self._plane(x, y)
         if not np.all(np.isfinite(z)):
             # finite query points so far out that the plane's height overflows
             i = int(np.flatnonzero(~np.isfinite(z).ravel())[0])
@@ -119,10 +120,8 @@ class SlopedRoad(Road):
         return self.base.friction(x, y)
 
     def statistics(self) -> dict:
-        """The base road's statistics (when it has them) and the plane's slopes."""
-        out = dict(self.base.statistics()) if hasattr(self.base, "statistics") else {}
-        out.update({"grade_deg": math.degrees(self.grade), "cross_deg": math.degrees(self.cross)})
-        return out
+        """The base road's statistics (``{}`` when it has none); the slopes are in :attr:`metadata`."""
+        return dict(self.base.statistics()) if hasattr(self.base, "statistics") else {}
 
 
 def sloped(road: Road, grade_deg: float = 0.0, cross_deg: float = 0.0) -> SlopedRoad:
