@@ -67,3 +67,12 @@ class KinematicRangeError(SimulationError):
 
 class NoEquilibriumError(SimulationError):
     """The vehicle has no static equilibrium within its suspension travel (it rests on a stop)."""
+
+
+class TippingError(NoEquilibriumError):
+    """No static equilibrium on a slope: a wheel unloads (the vehicle tips over its downhill wheels)."""
+
+
+class SlidingError(NoEquilibriumError):
+    """No static equilibrium on a slope: the tyres' friction (or the brakes) cannot hold the
+    downhill weight component (the vehicle slides)."""

@@ -190,7 +190,10 @@ class Driver:
     ``wheelbase`` [m]; ``stroke`` [m] rack travel each way; ``rack_per_rad`` [m/rad]
     rack travel per rad of road-wheel angle; ``preview`` = (L_0 [m], T_p [s]);
     ``rack_rate`` [m/s] cylinder speed limit (0: none); ``parking_brake``: full brake
-    torque, no drive, while the target speed is 0 and |v| <= ``stand_speed`` [m/s]; ``speed`` the target
+    torque, no drive, while the target speed is 0 and |v| <= ``stand_speed`` [m/s]; ``brake_hold``: the
+    vehicle models' brakes hold a standing wheel statically up to their torque (the stick law
+    :func:`offhighway.wheel.torques.hold_torque`, for a start at rest on a slope) instead of the
+    smoothed sign, which lets a braked wheel creep under a torque; ``speed`` the target
     speed: a number [m/s] or a callable v(t); ``path`` a :class:`~offhighway.maneuvers.path.Path`
     or ``steering`` a callable rack(t) [m] (open loop).
     """
@@ -201,7 +204,7 @@ class Driver:
                  kp: float | None = None, ki: float | None = None, kd: float = 0.0, tau_d: float = 0.05,
                  speed_time_constant: float = 1.0, setpoint_weight: float = 0.0, preview=(2.0, 0.5), rack_rate: float = 0.0,
                  parking_brake: bool = False, stand_speed: float = STAND_SPEED,
-                 parking_brake_torque: float | None = None):
+                 parking_brake_torque: float | None = None, brake_hold: bool = False):
         src = "Driver"
         for nm, val in (("mass", mass), ("wheel_radius", wheel_radius), ("max_drive_torque", max_drive_torque),
                         ("max_brake_torque", max_brake_torque), ("engine_power", engine_power),
@@ -231,6 +234,9 @@ class Driver:
                                     f"must be > 0 and <= max_brake_torque = {max_brake_torque} N m")
         p[P_PARK], p[P_VSTAND], p[P_PARKTQ] = (1.0 if parking_brake else 0.0), stand_speed, park_torque
         self.parking_brake = bool(parking_brake)
+        # read by the vehicle models, not by the driver's step: their brakes then follow the static
+        # hold law (wheel/torques.py: hold_torque) instead of the smoothed sign
+        self.brake_hold = bool(brake_hold)
         self.p = p
         if path is not None:
             # the follower searches the nearest path *vertex*: resample to <= PATH_SPACING

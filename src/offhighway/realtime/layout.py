@@ -85,6 +85,8 @@ _names = [
     # under fl..rr held from (PREV) and towards (CMD), and the inputs waiting for the next step
     "U_HOST", "U_HOLD", "U_ROAD_PREV", None, None, None, "U_ROAD_CMD", None, None, None,
     "U_PENDING", "U_NEXT_RACK", "U_NEXT_DRIVE", "U_NEXT_BRAKE", "U_NEXT_ROAD", None, None, None, "U_NEXT_HOLD",
+    # the brakes' static hold law: its damping rate [1/s] per unit spin inertia (0: the smoothed law)
+    "BRAKE_HOLD",
 ]
 SLOTS: dict[str, int] = {}
 for _i, _n in enumerate(_names):
@@ -156,6 +158,7 @@ P_U_NEXT_DRIVE = SLOTS["U_NEXT_DRIVE"]
 P_U_NEXT_BRAKE = SLOTS["U_NEXT_BRAKE"]
 P_U_NEXT_ROAD = SLOTS["U_NEXT_ROAD"]
 P_U_NEXT_HOLD = SLOTS["U_NEXT_HOLD"]
+P_BRAKE_HOLD = SLOTS["BRAKE_HOLD"]
 #: the host's inputs in the order a host writes them (:func:`offhighway.realtime.stepper.put_host_inputs`):
 #: rack [m], drive torque [N m], brake torque [N m], road heights fl, fr, rl, rr [m], hold period [s]
 N_HOST_INPUTS = 8

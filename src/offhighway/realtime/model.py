@@ -51,9 +51,9 @@ from .._numba import njit
 from ..kinematics.interp import poly_block
 from ..suspension.end_stops import end_stop_force
 from ..suspension.hydropneumatic import N_OUT as N_STRUT_OUT, strut_eval
-from ..wheel.torques import spin_torque
+from ..wheel.torques import hold_torque, spin_torque
 from ..wheel.tire_on_road import tire_on_grid
-from .layout import (P_BRAKE_EPS, P_BRAKE_SHARE, P_COMBINED, P_D0, P_DMP_N, P_DMP_OFF, P_DRIVE_SHARE, P_G,
+from .layout import (P_BRAKE_EPS, P_BRAKE_HOLD, P_BRAKE_SHARE, P_COMBINED, P_D0, P_DMP_N, P_DMP_OFF, P_DRIVE_SHARE, P_G,
                      P_IC, P_IW, P_KC_DR, P_KC_DT, P_KC_NR, P_KC_NT, P_KC_OFF, P_KC_R0, P_KC_T0, P_MC, P_M_US,
                      P_LOAD_PT, P_M_US_CPL, P_M_US_DYN, P_Q_LEVEL, P_REF, P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF, P_SEAT,
                      P_SPR_N, P_SPR_OFF, P_STOP_OFF, P_STRUT_L0, P_STRUT_N, P_STRUT_OFF, P_STRUT_ON, P_TX, P_TY_N,
@@ -333,9 +333,14 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
         if i < 2:
             carrier += sdot * (fr[i, 4] * wk[i, 6] + fr[i, 5] * wk[i, 7] + fr[i, 6] * wk[i, 8])
         carrier_rate[i] = carrier
-        t_n = spin_torque(tq_drive, tq_brake, p[P_DRIVE_SHARE + i], p[P_BRAKE_SHARE + i], omega - carrier,
-                          p[P_BRAKE_EPS])
-        tau = mwx * sx + mwy * sy + mwz * sz + t_n
+        t_tyre = mwx * sx + mwy * sy + mwz * sz
+        if p[P_BRAKE_HOLD] > 0.0:        # the static hold law (a stick brake up to its capacity)
+            t_n = hold_torque(tq_drive, tq_brake, p[P_DRIVE_SHARE + i], p[P_BRAKE_SHARE + i], omega - carrier,
+                              t_tyre, p[P_BRAKE_HOLD] * p[P_IW + i])
+        else:
+            t_n = spin_torque(tq_drive, tq_brake, p[P_DRIVE_SHARE + i], p[P_BRAKE_SHARE + i], omega - carrier,
+                              p[P_BRAKE_EPS])
+        tau = t_tyre + t_n
         tnet[i] = tau                        # accelerates the spin: I_w omega' = tau
         dxdt[X_W + i] = tau / p[P_IW + i]
         if want_out:

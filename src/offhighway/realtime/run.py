@@ -32,9 +32,11 @@ from ..maneuvers.setup import make_driver
 from ..result import Result
 from ..tire.coefficients import INDEX as TYRE_INDEX
 from ..tire.limits import summary as limits_summary
+from ..maneuvers.driver import P_PARKTQ
 from ..wheel.tire_on_road import effective_radius
+from ..wheel.torques import HOLD_RATE
 from .integrators import DEFAULT_METHOD, DEFAULT_STEP, integrator
-from .layout import (N_HOST_INPUTS, N_SCALARS, P_KC_EXTRAP, P_LOAD_PT, P_STRUT_L0, P_TX, P_TY_N, P_TY_OFF,
+from .layout import (P_BRAKE_HOLD, N_HOST_INPUTS, N_SCALARS, P_KC_EXTRAP, P_LOAD_PT, P_STRUT_L0, P_TX, P_TY_N, P_TY_OFF,
                      P_U_BRAKE, P_U_DRIVE, P_U_HOLD, P_U_HOST, P_U_NEXT_HOLD, P_U_PENDING, P_U_RACK_CMD, STATE_NAMES,
                      X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_STRUT, X_VEL, X_W, n_states)
 from .model import evaluate, rhs, rotation
@@ -61,12 +63,16 @@ def prepare(vehicle, maneuver, kc=None, combined: bool = True, road_dx: float | 
     return setup
 
 
-def static_state(setup, x_start: float, y_start: float, yaw: float) -> np.ndarray:
+def static_state(setup, x_start: float, y_start: float, yaw: float, *, guess=None) -> np.ndarray:
     """The state at rest on the road: heave, roll, pitch and the two travels in equilibrium.
 
     With hydro-pneumatic struts, the levelled state: both struts at their design length, gases
     at the wall temperature, and the oil volumes that hold the static loads there are the
-    unknowns in place of the travels (scaled by the piston area, so all unknowns are lengths)."""
+    unknowns in place of the travels (scaled by the piston area, so all unknowns are lengths).
+    ``guess``: a state whose chassis pose starts the solve (default: level at the design height;
+    :mod:`.statics` passes the pose laid on a sloped road).  The horizontal tyre forces stay zero
+    (no carcass deflection): on a slope this is the pose where the tyres touch down, not an
+    equilibrium (:func:`.statics.held_static_state` is)."""
     p = setup.p
     x = np.zeros(n_states(p))
     c, s = math.cos(yaw), math.sin(yaw)
@@ -75,6 +81,9 @@ def static_state(setup, x_start: float, y_start: float, yaw: float) -> np.ndarra
     x[X_POS + 1] = y_start + s * cog[0] + c * cog[1]
     x[X_POS + 2] = cog[2]
     x[X_ANG + 2] = yaw
+    if guess is not None:
+        x[X_POS:X_POS + 3] = guess[X_POS:X_POS + 3]
+        x[X_ANG:X_ANG + 3] = guess[X_ANG:X_ANG + 3]
     out = np.zeros(N_OUT)
     aux = np.zeros(8)
     idx = [X_POS + 2, X_ANG, X_ANG + 1, X_S, X_S + 1]
@@ -103,6 +112,8 @@ def static_state(setup, x_start: float, y_start: float, yaw: float) -> np.ndarra
 
     q0 = x[idx] if strut is None else np.concatenate([x[idx], np.zeros(2)])
     sol = optimize.root(residual, q0, method="hybr", options={"xtol": 1e-12})
+    if guess is not None and np.max(np.abs(residual(sol.x))) <= 1e-6:
+        sol.success = True           # a guess at the root: hybr may report no progress from there
     if (not sol.success or np.max(np.abs(residual(sol.x))) > 1e-6) and strut is None:
         # a spring that cannot hold the load puts the equilibrium on a stop, past the stop's kink:
         # start from there (the check below then names it)
@@ -299,7 +310,16 @@ class RealtimeRun:
         self.driver = make_driver(vehicle, maneuver, kc=self.setup.kc)
         self.n_states = n_states(self.setup.p)
         self.state_names = tuple(STATE_NAMES[:self.n_states])
-        self.x0 = static_state(self.setup, *maneuver.start)
+        # a run that starts standing on brakes that hold starts from the held equilibrium (the
+        # horizontal tyre forces that hold it on a slope, :mod:`.statics`)
+        self.held = bool(getattr(self.driver, "brake_hold", False)) and maneuver.initial_speed == 0.0
+        self.static = None
+        if self.held:
+            from .statics import held_static_state
+            self.static = held_static_state(self.setup, *maneuver.start, float(self.driver.p[P_PARKTQ]))
+            self.x0 = self.static.x.copy()
+        else:
+            self.x0 = static_state(self.setup, *maneuver.start)
         set_rolling_speed(self.x0, self.setup, maneuver.initial_speed)
         self._tab = self.integrator.packed()
         self._kb, self._ws = new_work(self.n_states)
@@ -319,6 +339,7 @@ class RealtimeRun:
         self._scalars0 = self._setup_scalars.copy()
         self.kc_extrapolation = bool(kc_extrapolation)
         self._scalars0[P_KC_EXTRAP] = 1.0 if self.kc_extrapolation else 0.0
+        self._scalars0[P_BRAKE_HOLD] = HOLD_RATE if getattr(self.driver, "brake_hold", False) else 0.0
         load = getattr(maneuver, "load", None)
         if load is not None:          # the load's point from the chassis CoG (body axes)
             self._scalars0[P_LOAD_PT:P_LOAD_PT + 3] = np.asarray(load.point, dtype=float) - self.setup.chassis_cog

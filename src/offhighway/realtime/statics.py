@@ -1,0 +1,269 @@
+"""The real-time model at rest on a slope: the held static equilibrium.
+
+On a road with grade or cross slope the weight has a component along the road, which only the
+tyres' horizontal forces can hold.  At standstill the tyre's transient states are carcass
+deflections (``du/dt = -Vsx``, ``dv/dt = Vcy``): the tyre is a spring to the ground, so a state at
+rest is any pose plus deflections ``u_i, v_i`` whose forces balance the weight, with every
+velocity zero.  That horizontal problem is statically indeterminate (8 deflections, 3
+horizontal equations); this module takes the **compatible** solution:
+
+* the *touch-down pose* ``q_ref``: the pose the vertical-only solve gives (heave, roll, pitch and
+  the front travels in equilibrium, no horizontal tyre force, :func:`.run.static_state`), i.e.
+  the tractor lowered onto the slope and held there horizontally -- its contact patches glue to
+  the ground where they touched;
+* released, the chassis moves to ``q`` (all six chassis coordinates and the two travels) and each
+  tyre's deflection is the slip displacement of its patch, the model's own slip velocities for the
+  pose change ``q - q_ref`` taken over unit time (``u = -Vsx``, ``v = Vcy`` at zero deflection), with
+  each wheel locked to its carrier (the parking brake holds it: the wheel turns only with the
+  chassis or upright).  This is the deflection the relaxation ODE integrates along the way to first
+  order in ``q - q_ref`` (a few mm and mrad here);
+* the brakes hold statically (:func:`offhighway.wheel.torques.hold_torque`): each brake supplies
+  the torque that holds its wheel, up to its capacity.
+
+The multibody model's held settle (:meth:`offhighway.multibody.VehicleSimulation.settle` with
+``held=True``) takes the same solution.  With hydro-pneumatic struts each strut is levelled to its
+design length at its own load (unequal on a cross slope): the oil volumes are unknowns in place of
+the travels, as on a level road.
+
+No equilibrium: a wheel whose load falls below :data:`LIFT_FRACTION` of the mean wheel load raises
+:class:`~offhighway.errors.TippingError` (a three-wheel stance is not returned: a wheel at zero
+load is the tipping point itself, and the tyre carries nothing there to hold it); tyres beyond
+their friction, or a brake beyond its capacity, raise :class:`~offhighway.errors.SlidingError`.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy import optimize
+
+from ..errors import NoEquilibriumError, SimulationError, SlidingError, TippingError
+from ..road.grid import grid_height_normal_s
+from .layout import (P_BRAKE_HOLD, n_states, P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF, P_STRUT_L0, P_U_BRAKE, P_U_DRIVE, X_ALP,
+                     X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_STRUT, X_VEL, X_W)
+from ..wheel.torques import HOLD_RATE
+from .model import evaluate, rotation
+from .outputs import COLUMN, N_OUT
+
+WHEELS = ("fl", "fr", "rl", "rr")
+#: a wheel below this share of the mean wheel load counts as lifting off (tipping)
+LIFT_FRACTION = 0.005
+#: largest residual acceleration [m/s^2, rad/s^2] of an accepted static state
+TOL = 1e-7
+_POSE = [X_POS, X_POS + 1, X_POS + 2, X_ANG, X_ANG + 1, X_ANG + 2, X_S, X_S + 1]
+_ACC = [X_VEL, X_VEL + 1, X_VEL + 2, X_OMG, X_OMG + 1, X_OMG + 2, X_SD, X_SD + 1]
+_OMEGA = [COLUMN[f"wheel_{w}.omega"] for w in WHEELS]
+_FZ = [COLUMN[f"tire_{w}.fz"] for w in WHEELS]
+_FX = [COLUMN[f"tire_{w}.fx"] for w in WHEELS]
+_FY = [COLUMN[f"tire_{w}.fy"] for w in WHEELS]
+_CENTRE = [(COLUMN[f"wheel_{w}.center.x"], COLUMN[f"wheel_{w}.center.y"]) for w in WHEELS]
+
+
+@dataclass
+class StaticState:
+    """A state at rest (held static equilibrium) of the real-time model and what it carries.
+
+    ``x``: the full state (velocities and spins zero); ``fz``, ``fx``, ``fy`` [N]: the tyres' W-axis
+    forces per wheel (``fz`` the wheel loads); ``deflection`` [m]: the carcass deflections (u, v)
+    per wheel; ``reference``: the touch-down state (no horizontal tyre force);
+    ``slope`` [rad]: the road's largest slope at the start (from the road under the wheels);
+    ``solve_s`` [s]: wall time; ``residual``: the largest residual acceleration; ``strut``: per side
+    the oil volume added [m^3] and the damper length [m] (struts only)."""
+
+    x: np.ndarray
+    fz: dict
+    fx: dict
+    fy: dict
+    deflection: dict
+    reference: np.ndarray
+    slope: float
+    solve_s: float
+    residual: float
+    strut: dict | None = field(default=None)
+
+
+def _road(p):
+    off, nx, ny = int(p[P_ROAD_OFF]), int(p[P_ROAD_NX]), int(p[P_ROAD_NY])
+    return p[off:off + 7], p[off + 7:off + 7 + 2 * nx * ny].reshape((2, nx, ny))
+
+
+def laid_pose(setup, x_start: float, y_start: float, yaw: float) -> tuple[np.ndarray, float]:
+    """A start guess laid on the road: the chassis pose (in a zero state) whose body plane follows the
+    plane through the road heights under the four wheel centres, and that plane's largest slope [rad]."""
+    p = setup.p
+    rhead, layers = _road(p)
+    x = np.zeros(n_states(p))
+    c, s = math.cos(yaw), math.sin(yaw)
+    cog = setup.chassis_cog
+    x[X_POS] = x_start + c * cog[0] - s * cog[1]
+    x[X_POS + 1] = y_start + s * cog[0] + c * cog[1]
+    x[X_POS + 2] = cog[2]
+    x[X_ANG + 2] = yaw
+    out = np.zeros(N_OUT)
+    evaluate(0.0, x, p, out, True, np.zeros(8))
+    pts = []
+    for i, (cx, cy) in enumerate(_CENTRE):
+        wx, wy = out[cx], out[cy]
+        h, _nx, _ny, _nz, ok = grid_height_normal_s(rhead, layers[i // 2], wx, wy)
+        if not ok:
+            raise SimulationError(f"real-time model: wheel {WHEELS[i]} stands off the road grid at x, y = "
+                                  f"{wx:.3f}, {wy:.3f} m")
+        dx, dy = wx - x_start, wy - y_start
+        pts.append((c * dx + s * dy, -s * dx + c * dy, h))          # body-heading axes
+    pts = np.array(pts)
+    A = np.column_stack([np.ones(4), pts[:, 0], pts[:, 1]])
+    a, b, cc = np.linalg.lstsq(A, pts[:, 2], rcond=None)[0]
+    # angles of a few 1e-17 rad (rounding) would give the solver's finite differences a relative step
+    # of that size: clear them
+    b, cc = (0.0 if abs(b) < 1e-12 else b), (0.0 if abs(cc) < 1e-12 else cc)
+    pitch = -math.atan(b)
+    roll = math.atan(cc * math.cos(pitch))
+    R = rotation(roll, pitch, yaw)
+    x[X_POS:X_POS + 3] = np.array([x_start, y_start, a]) + R @ cog
+    x[X_ANG], x[X_ANG + 1] = roll, pitch
+    return x, math.atan(math.hypot(b, cc))
+
+
+def _body_rates(q, dang):
+    """Body angular velocity for Cardan (z-y-x) angle rates ``dang`` at the angles of ``q``."""
+    r, pt = q[3], q[4]
+    sr, cr, sp, cp = math.sin(r), math.cos(r), math.sin(pt), math.cos(pt)
+    return np.array([dang[0] - sp * dang[2], cr * dang[1] + sr * cp * dang[2], -sr * dang[1] + cr * cp * dang[2]])
+
+
+def held_static_state(setup, x_start: float, y_start: float, yaw: float, brake_torque: float) -> StaticState:
+    """The held static equilibrium on the road of ``setup`` (see the module doc): the vehicle's
+    front-axle ground point at (``x_start``, ``y_start``) [m], heading ``yaw`` [rad], the brakes holding
+    with ``brake_torque`` [N m, all wheels, split by the vehicle's ``brake_front_share``] of capacity.
+
+    Raises :class:`~offhighway.errors.TippingError` (a wheel unloads),
+    :class:`~offhighway.errors.SlidingError` (friction or brakes exceeded) or
+    :class:`~offhighway.errors.NoEquilibriumError` (otherwise), each naming the slope and loads."""
+    from .run import static_state
+    t0 = time.perf_counter()
+    p = setup.p
+    guess, slope = laid_pose(setup, x_start, y_start, yaw)
+    deg = math.degrees(slope)
+    weight = float(setup.info.get("weight", 0.0)) or None
+    try:
+        x_ref = static_state(setup, x_start, y_start, yaw, guess=guess)
+    except NoEquilibriumError:
+        raise
+    except SimulationError as exc:
+        raise TippingError(f"real-time model: no static state on the {deg:.2f} deg slope: even without "
+                           f"horizontal tyre forces the wheels find no stance ({exc})") from None
+    out = np.zeros(N_OUT)
+    aux = np.zeros(8)
+    evaluate(0.0, x_ref, p, out, True, aux)
+    fz_ref = out[_FZ].copy()
+    weight = float(np.sum(fz_ref)) if weight is None else weight
+    lift = LIFT_FRACTION * weight / 4.0
+    if np.min(fz_ref) < lift:
+        k = int(np.argmin(fz_ref))
+        raise TippingError(f"real-time model: no static state on the {deg:.2f} deg slope: wheel {WHEELS[k]} "
+                           f"unloads ({fz_ref[k]:.0f} N at touch-down; loads {_fmt(fz_ref)})")
+    strut = setup.info.get("strut")
+    q_ref = x_ref[_POSE].copy()
+    base = x_ref.copy()
+    base[X_VEL:X_VEL + 6] = 0.0
+    base[X_SD:X_SD + 2] = 0.0
+    base[X_W:X_W + 4] = 0.0
+    base[X_KAP:X_KAP + 8] = 0.0
+    oil = [X_STRUT + 2, X_STRUT + 5]
+    area = strut.piston_area if strut is not None else 1.0
+    lengths = [COLUMN["susp_fl.damper_length"], COLUMN["susp_fr.damper_length"]]
+    l0 = p[[P_STRUT_L0, P_STRUT_L0 + 1]].copy()
+    saved = p[[P_U_BRAKE, P_U_DRIVE, P_BRAKE_HOLD]].copy()
+    xx = base.copy()
+
+    def deflections(q):
+        """(u, v) of the four tyres for the pose ``q``: the slip displacement from the touch-down pose."""
+        xx[:] = base
+        xx[_POSE] = q
+        R = rotation(q[3], q[4], q[5])
+        xx[X_VEL:X_VEL + 3] = R.T @ (q[0:3] - q_ref[0:3])
+        xx[X_OMG:X_OMG + 3] = _body_rates(q, q[3:6] - q_ref[3:6])
+        xx[X_SD:X_SD + 2] = q[6:8] - q_ref[6:8]
+        evaluate(0.0, xx, p, out, True, aux)
+        xx[X_W:X_W + 4] = -out[_OMEGA]                    # locked: each wheel turns with its carrier
+        d, _st = evaluate(0.0, xx, p, out, False, aux)
+        return d[X_KAP:X_KAP + 4].copy(), d[X_ALP:X_ALP + 4].copy()
+
+    def state(z):
+        q = q_ref + z[:8]             # offsets from the touch-down pose: the solver's steps are absolute
+        u, v = deflections(q)
+        xx[:] = base
+        xx[_POSE] = q
+        xx[X_KAP:X_KAP + 4] = u
+        xx[X_ALP:X_ALP + 4] = v
+        if strut is not None:
+            xx[oil] = x_ref[oil] + z[8:] * area
+        return xx.copy()
+
+    def residual(z):
+        x = state(z)
+        d, _st = evaluate(0.0, x, p, out, True, aux)
+        r = d[_ACC]
+        if strut is not None:
+            r = np.concatenate([r, out[lengths] - l0])
+        return r
+
+    z0 = np.zeros(8 if strut is None else 10)
+    try:
+        p[P_U_BRAKE], p[P_U_DRIVE], p[P_BRAKE_HOLD] = brake_torque, 0.0, HOLD_RATE
+        sol = optimize.root(residual, z0, method="hybr", options={"xtol": 1e-13})
+        res = residual(sol.x)
+        x = state(sol.x)
+        d, _st = evaluate(0.0, x, p, out, True, aux)
+        fz, fx, fy = out[_FZ].copy(), out[_FX].copy(), out[_FY].copy()
+        spin = d[X_W:X_W + 4].copy()
+    finally:
+        p[[P_U_BRAKE, P_U_DRIVE, P_BRAKE_HOLD]] = saved
+    worst = float(np.max(np.abs(res)))
+    if np.min(fz) < lift:
+        k = int(np.argmin(fz))
+        raise TippingError(f"real-time model: no static state on the {deg:.2f} deg slope: wheel {WHEELS[k]} "
+                           f"unloads ({fz[k]:.0f} N; loads {_fmt(fz)})")
+    if not sol.success or worst > TOL:
+        use = _friction_use(setup, fz, fx, fy)
+        if np.max(use) > 0.9:
+            k = int(np.argmax(use))
+            raise SlidingError(f"real-time model: no static state on the {deg:.2f} deg slope: the tyres slide "
+                               f"(wheel {WHEELS[k]} at {use[k]:.0%} of its friction; loads {_fmt(fz)})")
+        raise NoEquilibriumError(f"real-time model: no static state on the {deg:.2f} deg slope found "
+                                 f"({sol.message}; residual {worst:.2e}; loads {_fmt(fz)})")
+    if np.max(np.abs(spin)) > 1e-6:
+        k = int(np.argmax(np.abs(spin)))
+        raise SlidingError(f"real-time model: no static state on the {deg:.2f} deg slope: the brake of wheel "
+                           f"{WHEELS[k]} slips (capacity {brake_torque:.0f} N m in all; loads {_fmt(fz)})")
+    evaluate(0.0, x, p, out, True, aux)
+    st = None
+    if strut is not None:
+        st = {tag: {"oil_volume": float(x[oil[k]]), "damper_length": float(out[lengths[k]])}
+              for k, tag in enumerate(("fl", "fr"))}
+    return StaticState(x=x, fz=dict(zip(WHEELS, map(float, fz))), fx=dict(zip(WHEELS, map(float, fx))),
+                       fy=dict(zip(WHEELS, map(float, fy))),
+                       deflection={w: (float(x[X_KAP + i]), float(x[X_ALP + i])) for i, w in enumerate(WHEELS)},
+                       reference=x_ref, slope=slope, solve_s=time.perf_counter() - t0,
+                       residual=worst, strut=st)
+
+
+def _fmt(fz) -> str:
+    return ", ".join(f"{w} {f:.0f} N" for w, f in zip(WHEELS, fz))
+
+
+def _friction_use(setup, fz, fx, fy) -> np.ndarray:
+    """Per wheel, the horizontal tyre force over the tyre's peak lateral force at its load [-]."""
+    use = np.zeros(4)
+    alphas = np.linspace(0.0, 0.6, 61)
+    for i, tire in enumerate(setup.tires.values()):
+        if fz[i] <= 0.0:
+            use[i] = math.inf
+            continue
+        f = tire.steady_state(np.full_like(alphas, fz[i]), np.zeros_like(alphas), alphas, np.zeros_like(alphas),
+                              vx=1.0, mode="combined")
+        peak = float(np.max(np.abs(f[1])))
+        use[i] = math.hypot(fx[i], fy[i]) / peak if peak > 0 else math.inf
+    return use
