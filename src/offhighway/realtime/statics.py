@@ -226,7 +226,7 @@ def held_static_state(setup, x_start: float, y_start: float, yaw: float, brake_t
         k = int(np.argmin(fz))
         raise TippingError(f"real-time model: no static state on the {deg:.2f} deg slope: wheel {WHEELS[k]} "
                            f"unloads ({fz[k]:.0f} N; loads {_fmt(fz)})")
-    if not sol.success or worst > TOL:
+    if worst > TOL:                   # (hybr may report no progress from a start at the root)
         use = _friction_use(setup, fz, fx, fy)
         if np.max(use) > 0.9:
             k = int(np.argmax(use))
