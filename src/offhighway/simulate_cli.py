@@ -13,7 +13,7 @@ from .result import FORMATS as RESULT_FORMATS
 
 def register(sub) -> None:
     from . import cli_args as ca
-    from .maneuvers import names as maneuver_names
+    from .maneuvers.standard import time_history_names as maneuver_names
     p = sub.add_parser("simulate", help="run a standard maneuver on a vehicle model, write the channels as CSV or MDF4")
     p.add_argument("--model", default="mb", choices=("mb", "rt"), help="model: mb (Exudyn multibody) or rt (real-time)")
     p.add_argument("--maneuver", required=True, metavar="NAME", choices=maneuver_names(),

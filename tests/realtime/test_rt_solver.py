@@ -107,14 +107,14 @@ def test_paced_run_counts_overruns(tractor):
 
 def test_divergence_is_raised_with_time_step_and_state(tractor):
     man = oh.maneuvers.standard("bump", tractor)
-    # RK3 at 70 ms: the tyres' spin/slip mode (at the static load, not a wheel unloading on the
+    # RK3 at 60 ms: the tyres' spin/slip mode (at the static load, not a wheel unloading on the
     # bump: the stepper holds those relaxation rates within the step, see realtime/integrators.py)
     with pytest.raises(StepDivergedError) as info:
-        simulate_rt(tractor, man, method="rk3", step=7e-2)
+        simulate_rt(tractor, man, method="rk3", step=6e-2)
     err = info.value
-    assert err.step == 7e-2 and 0 < err.time < man.duration
+    assert err.step == 6e-2 and 0 < err.time < man.duration
     assert "tyre longitudinal relaxation" in err.state       # the spin/slip mode (docs/stability.md)
-    assert "diverged" in str(err) and "step 0.07" in str(err) and err.state in str(err)
+    assert "diverged" in str(err) and "step 0.06" in str(err) and err.state in str(err)
 
 
 @pytest.mark.slow

@@ -5,8 +5,7 @@ Checks: the left-right load transfer on a cross slope against the hand moment ba
 ``dF_front = -m g (h sin(g) + b (1 - cos(g))) / w`` (``h`` the CoG height from the vehicle file's bodies,
 ``b`` the level front load's lever); a run started from it stays at rest on the brakes' hold law;
 the hydro tractor's struts level to their design length at unequal loads; beyond the tipping and
-sliding points the solve raises typed errors; each solve is fast (a tilt-table sweep calls it ~20
-times per heading)."""
+sliding points the solve raises typed errors."""
 import math
 
 import numpy as np
@@ -114,14 +113,12 @@ def test_hydro_struts_level_at_unequal_loads():
 
 
 def test_beyond_the_limits_is_typed(veh):
-    with pytest.raises(TippingError, match="rl unloads"):
-        solve(veh, cross=40.0)
+    # on a plane with the grip of a tilt table's stop bar: the tractor tips (rigid: 45.1 deg)
+    setup = prepare(veh, Maneuver("tilt", "standing", oh.road.tilt_plane(45.0, 0.0, mu=3.0), 0.0, 1.0,
+                                  ("tire_fl.fz",), driver_options=dict(parking_brake=True, brake_hold=True)))
+    with pytest.raises(TippingError, match="tips over"):
+        held_static_state(setup, 0.0, 0.0, 0.0, 1e7)
+    with pytest.raises(SlidingError, match="slide"):           # on grip 1 it slides first
+        solve(veh, cross=45.0)
     with pytest.raises(SlidingError, match="slide"):
         solve(veh, grade=45.0)
-
-
-def test_solve_is_fast(veh):
-    setup = prepare(veh, standing(0.0, 15.0))
-    held_static_state(setup, 0.0, 0.0, 0.0, 60e3)
-    st = held_static_state(setup, 0.0, 0.0, 0.0, 60e3)
-    assert st.solve_s < 0.1

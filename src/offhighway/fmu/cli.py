@@ -6,7 +6,7 @@ from __future__ import annotations
 
 def register(sub) -> None:
     from .. import cli_args as ca
-    from ..maneuvers import names as maneuver_names
+    from ..maneuvers.standard import time_history_names as maneuver_names
     from ..realtime.integrators import DEFAULT_METHOD, DEFAULT_STEP, INTEGRATORS
     from .road import DEFAULT_LENGTH, LENGTH_BOUNDS
     p = sub.add_parser("fmu", help="export the real-time model as an FMI 2.0 co-simulation FMU")

@@ -117,7 +117,7 @@ def _config(veh, data: Path, maneuver_road, road, road_length, step, method, out
             road_cfg.update(spec=with_path(road, name), file=True)      # its slope options kept
         duration = SPEC_DURATION
     else:
-        from ..maneuvers import names as maneuver_names
+        from ..maneuvers.standard import time_history_names as maneuver_names
         name = DEFAULT_MANEUVER_ROAD if maneuver_road is None else str(maneuver_road).strip().lower()
         if name not in maneuver_names():
             raise InvalidValueError("<argument>", "maneuver_road", maneuver_road,

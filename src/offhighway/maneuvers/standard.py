@@ -40,6 +40,7 @@ import numpy as np
 from ..errors import InvalidValueError
 from ..road import FlatRoad, SweptSinePosts, bump as make_bump, iso5008
 from .path import iso3888_1_lanes, iso3888_2_lanes, lane_change_path, straight
+from .tilt_table import tilt_table
 
 
 class UnknownManeuverError(InvalidValueError):
@@ -273,13 +274,20 @@ _BUILDERS = {
     "bump": _bump, "iso5008-smooth": _iso5008("smooth"), "iso5008-rough": _iso5008("rough"),
     "moose": _lane_change("moose"), "dlc": _lane_change("dlc"), "comfort-bench": _bench,
     "step-steer": _open_loop("step"), "ramp-steer": _open_loop("ramp"), "sine-steer": _open_loop("sine"),
-    "load-step": _load_step,
+    "load-step": _load_step, "tilt-table": tilt_table,
 }
+#: the standard tests that are no time history (a sequence of static equilibria)
+STATIC_TESTS = ("tilt-table",)
 
 
 def names() -> list[str]:
     """Names :func:`standard` knows."""
     return list(_BUILDERS)
+
+
+def time_history_names() -> list[str]:
+    """Names of the standard maneuvers that are time histories (``offhighway simulate``, an FMU's road)."""
+    return [n for n in _BUILDERS if n not in STATIC_TESTS]
 
 
 def standard(name: str, vehicle=None, **overrides) -> Maneuver:

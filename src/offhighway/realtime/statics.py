@@ -25,10 +25,12 @@ The multibody model's held settle (:meth:`offhighway.multibody.VehicleSimulation
 design length at its own load (unequal on a cross slope): the oil volumes are unknowns in place of
 the travels, as on a level road.
 
-No equilibrium: a wheel whose load falls below :data:`LIFT_FRACTION` of the mean wheel load raises
-:class:`~offhighway.errors.TippingError` (a three-wheel stance is not returned: a wheel at zero
-load is the tipping point itself, and the tyre carries nothing there to hold it); tyres beyond
-their friction, or a brake beyond its capacity, raise :class:`~offhighway.errors.SlidingError`.
+A three-wheel stance is an equilibrium: on a steep cross slope the uphill wheel of the stiff
+(unsuspended) rear axle lifts well before the tractor overturns, which it does only when the
+uphill front wheel unloads too.  No equilibrium: two or more wheels below :data:`LIFT_FRACTION`
+of the mean wheel load raise :class:`~offhighway.errors.TippingError` (on two wheels the vehicle
+balances at best on the line between them: the overturning point); tyres beyond their friction,
+or a brake beyond its capacity, raise :class:`~offhighway.errors.SlidingError`.
 """
 from __future__ import annotations
 
@@ -43,13 +45,14 @@ from ..errors import NoEquilibriumError, SimulationError, SlidingError, TippingE
 from ..road.grid import grid_height_normal_s
 from .layout import (P_BRAKE_HOLD, n_states, P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF, P_STRUT_L0, P_U_BRAKE, P_U_DRIVE, X_ALP,
                      X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_STRUT, X_VEL, X_W)
+from ..wheel.loads import LIFT_FRACTION
 from ..wheel.torques import HOLD_RATE
 from .model import evaluate, rotation
 from .outputs import COLUMN, N_OUT
 
 WHEELS = ("fl", "fr", "rl", "rr")
-#: a wheel below this share of the mean wheel load counts as lifting off (tipping)
-LIFT_FRACTION = 0.005
+#: a failed search that ended with two wheels below this share of the mean wheel load: tipping
+TIP_FRACTION = 0.02
 #: largest residual acceleration [m/s^2, rad/s^2] of an accepted static state
 TOL = 1e-7
 _POSE = [X_POS, X_POS + 1, X_POS + 2, X_ANG, X_ANG + 1, X_ANG + 2, X_S, X_S + 1]
@@ -138,7 +141,7 @@ def held_static_state(setup, x_start: float, y_start: float, yaw: float, brake_t
     front-axle ground point at (``x_start``, ``y_start``) [m], heading ``yaw`` [rad], the brakes holding
     with ``brake_torque`` [N m, all wheels, split by the vehicle's ``brake_front_share``] of capacity.
 
-    Raises :class:`~offhighway.errors.TippingError` (a wheel unloads),
+    Raises :class:`~offhighway.errors.TippingError` (two wheels unload: the vehicle overturns),
     :class:`~offhighway.errors.SlidingError` (friction or brakes exceeded) or
     :class:`~offhighway.errors.NoEquilibriumError` (otherwise), each naming the slope and loads."""
     from .run import static_state
@@ -160,10 +163,7 @@ def held_static_state(setup, x_start: float, y_start: float, yaw: float, brake_t
     fz_ref = out[_FZ].copy()
     weight = float(np.sum(fz_ref)) if weight is None else weight
     lift = LIFT_FRACTION * weight / 4.0
-    if np.min(fz_ref) < lift:
-        k = int(np.argmin(fz_ref))
-        raise TippingError(f"real-time model: no static state on the {deg:.2f} deg slope: wheel {WHEELS[k]} "
-                           f"unloads ({fz_ref[k]:.0f} N at touch-down; loads {_fmt(fz_ref)})")
+    _check_stance(fz_ref, lift, deg, "at touch-down")
     strut = setup.info.get("strut")
     q_ref = x_ref[_POSE].copy()
     base = x_ref.copy()
@@ -222,12 +222,12 @@ def held_static_state(setup, x_start: float, y_start: float, yaw: float, brake_t
     finally:
         p[[P_U_BRAKE, P_U_DRIVE, P_BRAKE_HOLD]] = saved
     worst = float(np.max(np.abs(res)))
-    if np.min(fz) < lift:
-        k = int(np.argmin(fz))
-        raise TippingError(f"real-time model: no static state on the {deg:.2f} deg slope: wheel {WHEELS[k]} "
-                           f"unloads ({fz[k]:.0f} N; loads {_fmt(fz)})")
+    _check_stance(fz, lift, deg, "held")
     if worst > TOL:                   # (hybr may report no progress from a start at the root)
-        use = _friction_use(setup, fz, fx, fy)
+        # no root found: where the search ended with two wheels all but unloaded, the vehicle is
+        # going over (near the overturning point the equilibrium folds and Newton loses it)
+        _check_stance(fz, TIP_FRACTION * weight / 4.0, deg, "where the search ended")
+        use = _friction_use(setup, fz, fx, fy, TIP_FRACTION * weight / 4.0)
         if np.max(use) > 0.9:
             k = int(np.argmax(use))
             raise SlidingError(f"real-time model: no static state on the {deg:.2f} deg slope: the tyres slide "
@@ -250,20 +250,37 @@ def held_static_state(setup, x_start: float, y_start: float, yaw: float, brake_t
                        residual=worst, strut=st)
 
 
+def _check_stance(fz, lift: float, deg: float, when: str) -> None:
+    """:class:`~offhighway.errors.TippingError` unless at least three wheels carry more than ``lift`` [N]:
+    on two wheels (a side, or a diagonal) the vehicle balances at best on the line between them --
+    the overturning point itself, an unstable balance the solver may still find."""
+    lifted = [WHEELS[i] for i in range(4) if fz[i] < lift]
+    if len(lifted) >= 2:
+        raise TippingError(f"real-time model: no static state on the {deg:.2f} deg slope: the vehicle tips over "
+                           f"(wheels {' and '.join(lifted)} off the ground {when}; loads {_fmt(fz)})")
+
+
+def lifted_wheels(state: "StaticState", fraction: float = LIFT_FRACTION) -> list[str]:
+    """The wheels of a static state that carry less than ``fraction`` of the mean wheel load."""
+    mean = sum(state.fz.values()) / 4.0
+    return [w for w in WHEELS if state.fz[w] < fraction * mean]
+
+
 def _fmt(fz) -> str:
     return ", ".join(f"{w} {f:.0f} N" for w, f in zip(WHEELS, fz))
 
 
-def _friction_use(setup, fz, fx, fy) -> np.ndarray:
-    """Per wheel, the horizontal tyre force over the tyre's peak lateral force at its load [-]."""
+def _friction_use(setup, fz, fx, fy, lift: float = 0.0) -> np.ndarray:
+    """Per wheel, the horizontal tyre force over the tyre's peak lateral force at its load on the
+    road's friction [-]."""
     use = np.zeros(4)
+    mu = float(_road(setup.p)[0][6])
     alphas = np.linspace(0.0, 0.6, 61)
     for i, tire in enumerate(setup.tires.values()):
-        if fz[i] <= 0.0:
-            use[i] = math.inf
+        if fz[i] <= lift:         # (all but) off the ground: it holds nothing, and is asked for nothing
             continue
         f = tire.steady_state(np.full_like(alphas, fz[i]), np.zeros_like(alphas), alphas, np.zeros_like(alphas),
                               vx=1.0, mode="combined")
-        peak = float(np.max(np.abs(f[1])))
+        peak = float(np.max(np.abs(f[1]))) * mu
         use[i] = math.hypot(fx[i], fy[i]) / peak if peak > 0 else math.inf
     return use

@@ -143,7 +143,7 @@ def _progress_printer(stream=sys.stderr) -> Callable[[str], None]:
 def resolve_maneuvers(maneuvers, strut: bool = False) -> list[str]:
     """``"all"``, a name, a comma-separated string or a sequence of names -> list of names
     (``"all"``: :data:`MANEUVERS`, and with ``strut`` :data:`STRUT_MANEUVERS`)."""
-    from ..maneuvers import names as known
+    from ..maneuvers.standard import time_history_names as known
     if maneuvers is None:
         maneuvers = "all"
     if isinstance(maneuvers, str):

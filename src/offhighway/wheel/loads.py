@@ -16,6 +16,10 @@ from __future__ import annotations
 
 from .._numba import njit
 
+#: a wheel carrying less than this share of the mean wheel load counts as lifted in a static state
+#: (both models' static solves and the tilt table: a static solve resolves zero load only so far)
+LIFT_FRACTION = 0.005
+
 
 @njit(cache=True)
 def airborne(fz):

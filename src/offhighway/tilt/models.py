@@ -1,0 +1,65 @@
+"""Each model's static state on the tilted platform, as the sweep asks for it: ``solve(beta_deg)``
+-> wheel loads [N].
+
+* ``"rt"``: the real-time model's held static equilibrium
+  (:func:`offhighway.realtime.statics.held_static_state`) on the platform sampled on 0.25 m cells
+  (a plane: the bicubic grid reproduces it exactly), the K&C tables and the packed tyres reused
+  across the angles;
+* ``"mb"``: the multibody model's held static solve (:func:`offhighway.multibody.held_static_loads`).
+
+Both start from the vehicle's front-axle ground point at the platform's origin, heading along +x,
+the brakes holding with the table's torque.
+"""
+from __future__ import annotations
+
+import importlib
+
+from ..errors import InvalidValueError
+from ..maneuvers.standard import Maneuver
+from ..road import tilt_plane
+
+#: model name -> "module:function" making its solver: ``factory(vehicle, table, heading_deg)``
+SOLVERS = {"rt": "offhighway.tilt.models:rt_solver", "mb": "offhighway.tilt.models:mb_solver"}
+#: the platform's grid cells [m] (a plane: any cell size is exact)
+PLATFORM_CELL = 0.25
+
+
+def platform(table, beta_deg: float, heading_deg: float) -> Maneuver:
+    """The vehicle standing on the platform tilted by ``beta_deg`` at ``heading_deg``, as a maneuver
+    both models prepare like any other (at rest, the parking brake holding with the static law)."""
+    road = tilt_plane(beta_deg, heading_deg, mu=table.mu)
+    return Maneuver("tilt-table", f"standing on the tilt table at {beta_deg:.3f} deg, heading {heading_deg:g} deg",
+                    road, 0.0, 1.0, ("tire_fl.fz",), initial_speed=0.0,
+                    driver_options=dict(parking_brake=True, brake_hold=True))
+
+
+def rt_solver(vehicle, table, heading_deg: float):
+    """``solve(beta_deg)`` -> wheel loads [N] of the real-time model at ``heading_deg``."""
+    from ..maneuvers.corridor import road_grid
+    from ..realtime.params import build
+    from ..realtime.statics import held_static_state
+    torque = table.holding_torque(vehicle)
+
+    def solve(beta_deg: float) -> dict:
+        man = platform(table, beta_deg, heading_deg)
+        setup = build(vehicle, road_grid(vehicle, man, dx=PLATFORM_CELL, dy=PLATFORM_CELL))
+        return held_static_state(setup, 0.0, 0.0, 0.0, torque).fz
+    return solve
+
+
+def mb_solver(vehicle, table, heading_deg: float):
+    """``solve(beta_deg)`` -> wheel loads [N] of the multibody model at ``heading_deg``."""
+    from ..multibody import held_static_loads
+    torque = table.holding_torque(vehicle)
+
+    def solve(beta_deg: float) -> dict:
+        return held_static_loads(vehicle, platform(table, beta_deg, heading_deg), brake_torque=torque)
+    return solve
+
+
+def solver(model: str, vehicle, table, heading_deg: float):
+    """The ``solve`` function of ``model`` (a key of :data:`SOLVERS`)."""
+    if model not in SOLVERS:
+        raise InvalidValueError("<argument>", "model", model, f"one of {sorted(SOLVERS)}")
+    module, name = SOLVERS[model].split(":")
+    return getattr(importlib.import_module(module), name)(vehicle, table, heading_deg)
