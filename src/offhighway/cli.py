@@ -23,6 +23,7 @@ COMMAND_MODULES = (
     "offhighway.strut_cli",
     "offhighway.surrogate.cli",
     "offhighway.analysis.cli",
+    "offhighway.tilt.cli",
     "offhighway.validation.cli",
     "offhighway.study.cli",
     "offhighway.fmu.cli",

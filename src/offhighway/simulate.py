@@ -18,17 +18,23 @@ MODELS: dict[str, str] = {
 }
 
 
-def simulate(vehicle, maneuver, model: str = "rt", **options: Any) -> Result:
+def simulate(vehicle, maneuver, model: str = "rt", **options: Any):
     """Run ``maneuver`` (a :class:`~offhighway.maneuvers.Maneuver` or a standard name) on ``vehicle``.
 
     ``model``: ``"rt"`` (real-time functional model) or ``"mb"`` (Exudyn multibody
     reference).  Options are passed to the model (e.g. ``method="rk4"``, ``step=1e-3``).
+    The tilt table (``"tilt-table"``) is no time history: it returns a
+    :class:`~offhighway.tilt.TiltTableResult` (:func:`offhighway.tilt.tilt_table`).
     """
     if model not in MODELS:
         raise InvalidValueError("<argument>", "model", model, f"must be one of {sorted(MODELS)}")
     if isinstance(maneuver, str):
         from .maneuvers import standard
         maneuver = standard(maneuver, vehicle)
+    from .maneuvers.tilt_table import TiltTable
+    if isinstance(maneuver, TiltTable):      # a sequence of static states, not a time history
+        from .tilt import tilt_table
+        return tilt_table(vehicle, maneuver, models=(model,), **options)
     module_name, func_name = MODELS[model].split(":")
     run = getattr(importlib.import_module(module_name), func_name)
     return run(vehicle, maneuver, **options)

@@ -7,7 +7,7 @@ import math
 
 def register(sub) -> None:
     from .. import cli_args as ca
-    from ..maneuvers import names as maneuver_names
+    from ..maneuvers.standard import time_history_names as maneuver_names
     from .stability import ALL_METHODS
     p = sub.add_parser("stability", help="fixed-step stability: linearise along a run, modes, largest stable step")
     p.add_argument("--maneuver", required=True, metavar="NAME", choices=maneuver_names(),

@@ -214,6 +214,13 @@ def held_static_state(setup, x_start: float, y_start: float, yaw: float, brake_t
     try:
         p[P_U_BRAKE], p[P_U_DRIVE], p[P_BRAKE_HOLD] = brake_torque, 0.0, HOLD_RATE
         sol = optimize.root(residual, z0, method="hybr", options={"xtol": 1e-13})
+        if np.max(np.abs(residual(sol.x))) > TOL:
+            # Powell's hybrid method stalls where a stop or a wheel's lift puts a kink close to the
+            # root; Levenberg-Marquardt steps over it, hybr then polishes
+            lm = optimize.root(residual, z0, method="lm", options={"xtol": 1e-13, "ftol": 1e-14})
+            polished = optimize.root(residual, lm.x, method="hybr", options={"xtol": 1e-13})
+            if np.max(np.abs(residual(polished.x))) < np.max(np.abs(residual(sol.x))):
+                sol = polished
         res = residual(sol.x)
         x = state(sol.x)
         d, _st = evaluate(0.0, x, p, out, True, aux)

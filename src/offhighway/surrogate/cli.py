@@ -57,7 +57,7 @@ _rate.__name__ = "rate [m/s]"
 
 def register(sub) -> None:
     from .. import cli_args as ca
-    from ..maneuvers import names as maneuver_names
+    from ..maneuvers.standard import time_history_names as maneuver_names
     from .train import FORMULATIONS
     p = sub.add_parser("surrogate", help="a neural surrogate of the hydro-pneumatic strut: data, training, checks")
     ssub = p.add_subparsers(dest="surrogate_command", metavar="ACTION")
@@ -137,7 +137,7 @@ def default_weights() -> Path:
 
 def _check(args) -> int:
     from ..fileio import atomic_write_bytes, emit_json
-    from ..maneuvers import names as maneuver_names
+    from ..maneuvers.standard import time_history_names as maneuver_names
     from ..simulate import simulate
     from ..vehicle import load_vehicle
     from .checks import LOOP_AMPLITUDE, compare_models, loop_errors, loops_png, rig_loops, with_surrogate, worst

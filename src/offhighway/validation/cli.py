@@ -16,7 +16,7 @@ from .run import MANEUVERS
 
 def register(sub) -> None:
     from .. import cli_args as ca
-    from ..maneuvers import names as maneuver_names
+    from ..maneuvers.standard import time_history_names as maneuver_names
     from ..realtime.integrators import INTEGRATORS
     p = sub.add_parser("validate", help="validate the real-time model against the multibody model (report.html, summary.json)")
     p.add_argument("--vehicle", metavar="F", type=ca.vehicle, default=None, help="vehicle TOML file (default: bundled tractor)")
