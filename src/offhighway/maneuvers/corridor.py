@@ -3,7 +3,8 @@
 Both models evaluate the tyres on the very same sampled road
 (:class:`~offhighway.road.grid.RoadGrid`, bicubic height and normal):
 :func:`corridor` is the area the maneuver can reach, :func:`road_grid` samples the
-maneuver's road over it (1 m cells on a flat road, else 10 mm x 50 mm).
+maneuver's road over it (the maneuver's ``road_spacing`` when it gives one, else 1 m cells on a
+flat road and 10 mm x 50 mm on any other).
 
 Sampling is done once per maneuver: :func:`road_grid` keeps the grids of recent maneuvers
 (maneuver objects and their roads are treated as immutable once built) and hands the same
@@ -63,6 +64,10 @@ def road_grid(vehicle, maneuver, dx=None, dy=None, clip_to_extent: bool = False)
     reported by the model as leaving the road grid, with the time and the wheel)."""
     road = maneuver.road
     flat = _is_flat(road)
+    spacing = getattr(maneuver, "road_spacing", None)
+    if spacing is not None:
+        dx = spacing[0] if dx is None else dx
+        dy = spacing[1] if dy is None else dy
     if dx is None:
         dx = 1.0 if flat else 0.01
     if dy is None:

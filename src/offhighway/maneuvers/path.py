@@ -7,6 +7,7 @@ stay inside each lane section.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -123,3 +124,37 @@ def lane_change_path(lanes: list[Lane], run_in: float = 30.0, run_out: float = 3
         blend = a.center + (b.center - a.center) * (0.5 - 0.5 * np.cos(np.pi * f))
         y = np.where(x >= xa, blend, y)
     return Path(x, y, name=name)
+
+
+def circle_path(radius: float, laps: float = 3.0, lead_in: float = 40.0, x0: float = 0.0, y0: float = 0.0,
+                ds: float = 0.1, run_out: float = 30.0, name: str = "circle") -> Path:
+    """A straight lead-in along +x then a counter-clockwise (left-turning) circle, then straight on.
+
+    The lead-in runs along y = ``y0`` from ``x0`` [m] for ``lead_in`` [m] to the entry point
+    ``(x0 + lead_in, y0)``, where the path meets the circle of ``radius`` [m] about the centre
+    ``(x0 + lead_in, y0 + radius)`` tangentially (heading +x: the entry point is the circle's
+    lowest point in y); ``laps`` [-] > 0 turns of the circle follow, then a straight ``run_out``
+    [m] along the exit tangent.  Points every ``ds`` [m] (at most; the arc is split evenly).
+    """
+    src = "circle_path()"
+    for nm, v, low in (("radius", radius, 0.0), ("laps", laps, 0.0), ("ds", ds, 0.0)):
+        if not (math.isfinite(float(v)) and float(v) > low):
+            raise InvalidValueError(src, nm, v, "must be a finite number > 0")
+    for nm, v in (("lead_in", lead_in), ("run_out", run_out)):
+        if not (math.isfinite(float(v)) and float(v) >= 0):
+            raise InvalidValueError(src, nm, v, "must be a finite distance >= 0 m")
+    R = float(radius)
+    xe, ye = float(x0) + float(lead_in), float(y0)
+    n_lead = max(2, int(math.ceil(lead_in / ds)) + 1) if lead_in > 0 else 1   # no repeated point
+    xl = np.linspace(float(x0), xe, n_lead)
+    n_arc = max(8, int(math.ceil(2 * math.pi * R * laps / ds)))
+    phi = np.linspace(0.0, 2 * math.pi * laps, n_arc + 1)[1:]       # angle turned from the entry point
+    xa, ya = xe + R * np.sin(phi), ye + R * (1.0 - np.cos(phi))
+    parts_x, parts_y = [xl, xa], [np.full(n_lead, ye), ya]
+    if run_out > 0:
+        n_out = max(2, int(math.ceil(run_out / ds)) + 1)
+        u = np.linspace(0.0, float(run_out), n_out)[1:]
+        h = phi[-1]
+        parts_x.append(xa[-1] + u * math.cos(h))
+        parts_y.append(ya[-1] + u * math.sin(h))
+    return Path(np.concatenate(parts_x), np.concatenate(parts_y), name=name)

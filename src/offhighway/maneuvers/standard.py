@@ -20,7 +20,18 @@ ramp-steer         open-loop rack ramp 0 -> stroke over 10 s                    
 sine-steer         open-loop rack sine, 0.5 Hz, 25 % stroke                     15 km/h
 load-step          a 600 kg front ballast set on the standing tractor at 2 s,   0 (standing)
                    taken off at 40 s; 80 s (the levelling restores the height)
+slope-turn         20 m left-hand turn round the contour of a conical hill,     2.5 -> 9 m/s
+                   15 deg cross slope (ramped in from level), centre uphill;    (ramp)
+                   speed ramp 0.45 m/s^2, up to the end of the full slope
+slope-bump         straight along the contour of a 10 deg cross slope (ramped   10 km/h
+                   in from level) over the half-sine bump 80 mm x 0.5 m under
+                   the uphill (left) wheels
 =================  ==========================================================  ===============
+
+Slope maneuvers start on level ground at speed and the slope ramps in along the path
+(:class:`~offhighway.road.slope.SlopedRoad` with a ramp, :class:`~offhighway.road.slope.HillRoad`),
+so both models start from their level
+static state; ``axle_f.ltr`` / ``axle_r.ltr`` (+1: right wheel lifted) tell the load transfer.
 
 ISO 5008 speeds: 12 km/h on the smooth and 5 km/h on the rough track, our
 reading of ISO 5008:2002 (check your copy; pass ``speed=`` to change).
@@ -39,7 +50,8 @@ import numpy as np
 
 from ..errors import InvalidValueError
 from ..road import FlatRoad, SweptSinePosts, bump as make_bump, iso5008
-from .path import iso3888_1_lanes, iso3888_2_lanes, lane_change_path, straight
+from ..road.slope import SlopedRoad, check_slope_deg
+from .path import circle_path, iso3888_1_lanes, iso3888_2_lanes, lane_change_path, straight
 
 
 class UnknownManeuverError(InvalidValueError):
@@ -60,7 +72,9 @@ class Maneuver:
 
     ``speed``: target forward speed [m/s], a number or a callable v(t);
     ``initial_speed`` [m/s]; ``duration`` [s]; ``path`` (closed-loop steering) or
-    ``steering`` (open loop, rack travel [m] as a callable of t [s]); ``posts``
+    ``steering`` (open loop, rack travel [m] as a callable of t [s]); ``road_spacing``: (dx, dy)
+    [m] the road grid is sampled at (None: 1 m on the level plane, else 10 mm x 50 mm; a smooth
+    road over a large area, such as a circle on a slope, is sampled coarser); ``posts``
     (comfort bench, see :class:`~offhighway.road.SweptSinePosts`); ``start``: initial
     (x [m], y [m], yaw [rad]) of the vehicle reference point (front axle centre on the
     ground); ``channels``: the output channels the test is judged on; ``lanes``:
@@ -82,10 +96,12 @@ class Maneuver:
     lanes: list = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
     driver_options: dict = field(default_factory=dict)
+    road_spacing: tuple[float, float] | None = None
 
     def to_dict(self) -> dict:
         """JSON-ready summary (no arrays except lane data)."""
-        sp = self.speed if not callable(self.speed) else "function of time"
+        sp = self.speed if not callable(self.speed) else getattr(self.speed, "describe",
+                                                                   lambda: "function of time")()
         return {"name": self.name, "description": self.description, "road": self.road.describe(),
                 "speed": sp, "speed_kmh": sp / KMH if isinstance(sp, (int, float)) else sp,
                 "initial_speed": self.initial_speed, "duration": self.duration,
@@ -94,6 +110,7 @@ class Maneuver:
                 "steering": None if self.steering is None else getattr(self.steering, "describe", lambda: "callable")(),
                 "posts": None if self.posts is None else self.posts.describe(),
                 "load": None if self.load is None else self.load.describe(),
+                "road_spacing": None if self.road_spacing is None else list(self.road_spacing),
                 "lanes": [{"name": l.name, "x_start": l.x_start, "x_end": l.x_end, "width": l.width,
                            "center": l.center} for l in self.lanes],
                 "notes": list(self.notes)}
@@ -130,6 +147,50 @@ class Steer:
     def describe(self):
         return {"kind": self.kind, "amplitude": self.amplitude, "t0": self.t0, "rise": self.rise,
                 "rate": self.rate, "frequency": self.frequency, "cycles": self.cycles}
+
+
+class SpeedRamp:
+    """Target speed v(t) [m/s]: ``v0`` until ``t0`` [s], then rising (or falling) at ``accel``
+    [m/s^2] > 0 until it reaches ``v1``, then held."""
+
+    def __init__(self, v0: float, v1: float, accel: float, t0: float = 0.0):
+        self.v0, self.v1, self.accel, self.t0 = float(v0), float(v1), float(accel), float(t0)
+        #: time [s] at which ``v1`` is reached
+        self.t1 = self.t0 + abs(self.v1 - self.v0) / self.accel
+
+    def __call__(self, t):
+        t = np.asarray(t, dtype=float)
+        tau = np.clip(t - self.t0, 0.0, self.t1 - self.t0)
+        v = self.v0 + np.sign(self.v1 - self.v0) * self.accel * tau
+        return float(v) if v.ndim == 0 else v
+
+    def distance(self, t):
+        """Distance [m] driven at the target speed from t = 0 to ``t`` [s]."""
+        t = np.asarray(t, dtype=float)
+        tau = np.clip(t - self.t0, 0.0, self.t1 - self.t0)
+        d = (self.v0 * np.minimum(t, self.t0) + self.v0 * tau + 0.5 * np.sign(self.v1 - self.v0) * self.accel * tau ** 2
+             + self.v1 * np.maximum(t - self.t1, 0.0))
+        return float(d) if d.ndim == 0 else d
+
+    def time_at(self, s: float) -> float:
+        """Time [s] at which the target-speed distance reaches ``s`` [m] (bisection on :meth:`distance`)."""
+        lo, hi = 0.0, 1.0
+        while self.distance(hi) < s:
+            hi *= 2.0
+        for _ in range(80):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if self.distance(mid) < s else (lo, mid)
+        return 0.5 * (lo + hi)
+
+    def describe(self):
+        return {"kind": "ramp", "v0": self.v0, "v1": self.v1, "accel": self.accel, "t0": self.t0, "t1": self.t1}
+
+
+def _positive(name, field_, value, unit):
+    v = float(value)
+    if not (math.isfinite(v) and v > 0):
+        raise InvalidValueError(f"maneuver {name!r}", field_, value, f"must be a finite number > 0 {unit}")
+    return v
 
 
 def _speed(name, value):
@@ -235,6 +296,10 @@ def _bench(vehicle, amplitude=0.01, f_start=0.5, f_end=15.0, duration=60.0, whee
                     notes=notes, driver_options=opts, **kw)
 
 
+SLOPE_CHANNELS = ("axle_f.ltr", "axle_r.ltr", "chassis.roll", "chassis.ay", "chassis.yaw_rate", "chassis.vx",
+                  "driver.rack", "tire_fl.fz", "tire_fr.fz", "tire_rl.fz", "tire_rr.fz", "tire_fl.airborne",
+                  "tire_fr.airborne", "tire_rl.airborne", "tire_rr.airborne")
+
 LOAD_CHANNELS = ("chassis.z", "chassis.pitch", "susp_fl.travel", "susp_fr.travel", "tire_fl.fz", "tire_fr.fz",
                  "tire_rl.fz", "tire_rr.fz")
 
@@ -269,11 +334,92 @@ def _open_loop(kind):
     return build
 
 
+#: the slope maneuvers' smooth road (a plane with its ramp) is sampled at this spacing [m] (bicubic
+#: is exact on the plane; the ramp's quintic is represented to ~1e-6 m)
+SLOPE_GRID_SPACING = 0.25
+
+
+def _slope_road(base, cross_deg, ramp_start, ramp_length, name):
+    c = check_slope_deg(f"maneuver {name!r}", "cross", cross_deg)
+    _positive(name, "ramp_length", ramp_length, "m")
+    return SlopedRoad(base, 0.0, math.radians(c), ramp_start=float(ramp_start), ramp_length=float(ramp_length))
+
+
+def _slope_turn(vehicle, speed=2.5, speed_end=9.0, accel=0.45, radius=20.0, cross=15.0, ramp_start=5.0,
+                ramp_length=15.0, level_behind=10.0, **kw):
+    """A left-hand turn of ``radius`` [m] round the contour line of a conical hill (cross slope
+    ``cross`` [deg], rising to the left, towards the centre) at a rising speed.
+
+    Why a hill and not a plane: on a plane a circle climbs and descends ``2 radius tan(cross)``
+    every lap (10.7 m at 20 m and 15 deg), the speed controller falls behind on the climbs, and the
+    slope's direction turns against the vehicle (centre uphill, the critical case, only at the
+    circle's lowest point) -- the load transfer swings once a lap.  Round the contour of a hill
+    the centre of the turn is uphill all the way, the road stays at z = 0 on the path, and the
+    centrifugal force and the downhill component of the weight both unload the inner, uphill
+    (left) wheels: the LTR rises steadily towards -1 with the speed.
+
+    The tractor starts on the contour at the origin heading +x at ``speed`` [m/s] on level ground
+    (``level_behind`` [m] behind it, ``ramp_start`` [m] ahead); the slope ramps in over
+    ``ramp_length`` [m] of arc (:class:`~offhighway.road.slope.HillRoad`).  The target speed rises
+    at ``accel`` [m/s^2] from t = 0 to ``speed_end`` and holds; the run ends when the target
+    speed's distance reaches the end of the full slope (2 m before its ramp-out)."""
+    name = "slope-turn"
+    v0, v1 = _speed(name, speed), _speed(name, speed_end)
+    R = _positive(name, "radius", radius, "m")
+    a = _positive(name, "accel", accel, "m/s^2")
+    if v0 <= 0 or v1 <= 0:
+        raise InvalidValueError(f"maneuver {name!r}", "speed", (v0, v1), "the turn needs speeds > 0 m/s")
+    c = check_slope_deg(f"maneuver {name!r}", "cross", cross)
+    from ..road.slope import hill
+    road = hill(R, c, ramp_start=ramp_start, ramp_length=ramp_length, level_behind=level_behind)
+    sp = SpeedRamp(v0, v1, a)
+    s_end = road.metadata["full_slope_arc"][1] - 2.0
+    if not s_end > road.metadata["full_slope_arc"][0]:
+        raise InvalidValueError(f"maneuver {name!r}", "radius", R, "the contour is too short for the level "
+                                "start, the two ramps and a full-slope arc")
+    dur = kw.pop("duration", sp.time_at(s_end))
+    # a straight lead-in behind the start (over the level ground) keeps the driver's nearest point
+    # there at the start -- the rear axle is nearer the lead-in than the lap's end; the arc stops
+    # short of a full lap for the same reason
+    lead = min(float(level_behind), 10.0)
+    laps = min((s_end + 10.0) / (2 * math.pi * R), 1.0 - (lead + 2.0) / (2 * math.pi * R))
+    path = circle_path(R, laps=laps, lead_in=lead, x0=-lead, run_out=30.0, name=f"contour circle R {R:g} m")
+    return Maneuver(name, f"{R:g} m left-hand turn round a hill's contour, {c:g} deg cross slope, "
+                    f"{v0:g} -> {v1:g} m/s at {a:g} m/s^2", road, sp, dur, SLOPE_CHANNELS, initial_speed=v0,
+                    path=path, road_spacing=(SLOPE_GRID_SPACING, SLOPE_GRID_SPACING),
+                    notes=[f"level start; the cross slope ramps in over the contour's arc "
+                           f"{float(ramp_start):g} ... {float(ramp_start) + float(ramp_length):g} m; centre of the "
+                           f"turn uphill all the way (the critical case: LTR -> -1, the uphill wheels unload); "
+                           f"target speed {v1:g} m/s from {sp.t1:.1f} s, the run ends at the full slope's end "
+                           f"(arc {s_end:.1f} m)"], **kw)
+
+
+def _slope_bump(vehicle, speed=10 * KMH, cross=10.0, ramp_start=5.0, ramp_length=15.0, side="left",
+                shape="half-sine", height=0.08, length=0.5, width=0.6, x_bump=30.0, **kw):
+    """Straight along the contour line of a ``cross`` [deg] cross slope (rising to the left, +y,
+    ramped in over ``ramp_length`` [m] from ``ramp_start`` [m]) over a one-sided bump at ``x_bump``
+    [m] under the ``side`` wheels (``"left"``: uphill, default; ``"right"``: downhill)."""
+    name = "slope-bump"
+    sp = _speed(name, speed)
+    if float(x_bump) < float(ramp_start) + float(ramp_length):
+        raise InvalidValueError(f"maneuver {name!r}", "x_bump", x_bump,
+                                f"the bump must lie beyond the ramp's end ({float(ramp_start) + float(ramp_length):g} m)")
+    base = make_bump(side=side, shape=shape, height=height, length=length, width=width, x0=x_bump, vehicle=vehicle)
+    road = _slope_road(base, cross, ramp_start, ramp_length, name)
+    dur = kw.pop("duration", (float(x_bump) + float(vehicle.geometry["w"]) + 10.0) / max(sp, 0.5))
+    where = "uphill" if (side == "left") == (float(cross) > 0) else "downhill"
+    return Maneuver(name, f"{shape} bump {height * 1000:.0f} mm x {length} m under the {side} ({where}) wheels on a "
+                    f"{cross:g} deg cross slope at {sp / KMH:.1f} km/h", road, sp, dur, SLOPE_CHANNELS,
+                    initial_speed=sp, path=straight(x0=-20.0, length=float(x_bump) + 60.0),
+                    notes=[f"level start, cross slope ramped in over x = {ramp_start:g} ... "
+                           f"{float(ramp_start) + float(ramp_length):g} m, along its contour line y = 0"], **kw)
+
+
 _BUILDERS = {
     "bump": _bump, "iso5008-smooth": _iso5008("smooth"), "iso5008-rough": _iso5008("rough"),
     "moose": _lane_change("moose"), "dlc": _lane_change("dlc"), "comfort-bench": _bench,
     "step-steer": _open_loop("step"), "ramp-steer": _open_loop("ramp"), "sine-steer": _open_loop("sine"),
-    "load-step": _load_step,
+    "load-step": _load_step, "slope-turn": _slope_turn, "slope-bump": _slope_bump,
 }
 
 

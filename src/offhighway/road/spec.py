@@ -2,7 +2,8 @@
 
 Grammar (generator names and keys are case-insensitive)::
 
-    SPEC  := ROAD[:grade=DEG][:cross=DEG]     any road, with a constant slope laid under it
+    SPEC  := ROAD[:grade=DEG][:cross=DEG][:ramp=M[:ramp_x=M]]
+                                                   any road, with a constant slope laid under it
     ROAD  := flat                                  the level plane z = 0
            | bump                                  the default half-sine bump (see offhighway.road.bump)
            | iso5008[:smooth|rough]                ISO 5008 track, synthetic stand-in (default smooth)
@@ -14,7 +15,10 @@ Grammar (generator names and keys are case-insensitive)::
 own options) add the plane ``x tan(grade) + y tan(cross)`` (:func:`offhighway.road.sloped`):
 a positive grade rises towards +x, a positive cross slope towards +y (the left of a vehicle
 driving along +x).  ``flat:grade=5:cross=10`` is a plane; ``track.crg:cross=5`` a measured road
-on a cross slope.  ``tilt:beta=30:heading=90`` is :func:`offhighway.road.tilt_plane` (heading
+on a cross slope.  ``ramp=M`` (with a grade or a cross slope) makes the slope ramp in from level
+along x over M metres from ``ramp_x=M`` (default 0): ``flat:cross=10:ramp=15:ramp_x=5`` is level
+up to x = 5 m and on the full 10 deg cross slope from x = 20 m (:class:`~offhighway.road.slope.SlopedRoad`).
+``tilt:beta=30:heading=90`` is :func:`offhighway.road.tilt_plane` (heading
 0 left side up, 90 nose up, 180 right side up, 270 nose down; default 0).
 
 ISO 8608 values and their bounds (chosen so that a typo cannot ask for gigabytes; the
@@ -28,7 +32,7 @@ library call :func:`~offhighway.road.iso8608.iso8608` has only the looser bound 
 * ``length / dx``: 16 ... :data:`~offhighway.road.iso8608.MAX_PROFILE_POINTS` stations.
 
 Slope bounds: ``grade``, ``cross`` with |angle| < :data:`~offhighway.road.slope.MAX_SLOPE_DEG`
-= 60 deg; ``beta`` in [0, 60) deg, ``heading`` in [0, 360) deg.
+= 60 deg; ``ramp`` in (0, :data:`MAX_SPEC_LENGTH_M`] m, |``ramp_x``| <= :data:`MAX_SPEC_LENGTH_M` m; ``beta`` in [0, 60) deg, ``heading`` in [0, 360) deg.
 
 A malformed spec raises :class:`~offhighway.errors.InvalidValueError` with source
 ``"<argument>"``, naming the spec, the part that is wrong and what would be valid.  A file
@@ -57,13 +61,14 @@ SPEC_SYNTAX = ("a .crg/.rdf file, flat, bump, iso5008[:smooth|rough] or "
                "iso8608[:CLASS[:SEED]][:length=M][:dx=M] (CLASS A-H, SEED 0 ... 2**63-1, "
                f"length {MIN_SPEC_LENGTH_M:g} ... {MAX_SPEC_LENGTH_M:g} m, "
                f"dx {MIN_SPEC_DX_M:g} ... {MAX_SPEC_DX_M:g} m), each optionally followed by "
-               f":grade=DEG and/or :cross=DEG (|angle| < {MAX_SLOPE_DEG:g} deg); or "
+               f":grade=DEG and/or :cross=DEG (|angle| < {MAX_SLOPE_DEG:g} deg) and then "
+               f":ramp=M[:ramp_x=M] (ramp-in length and start); or "
                f"tilt:beta=DEG[:heading=DEG] (beta 0 ... <{MAX_SLOPE_DEG:g}, heading 0 ... <360 deg)")
 
 _SRC = "<argument>"
 _GENERATORS = ("flat", "bump", "iso5008", "iso8608", "tilt")
 #: the keys that lay a slope under any road spec
-_SLOPE_KEYS = ("grade", "cross")
+_SLOPE_KEYS = ("grade", "cross", "ramp", "ramp_x")
 
 
 def _fail(spec, part, value, reason):
@@ -118,11 +123,32 @@ def _split_slope(spec, parts):
             break
         if kv[0] in found:
             raise _fail(spec, "option", parts[-1], f"{kv[0]} given twice")
-        found[kv[0]] = _angle(spec, kv[0], kv[1])
+        if kv[0] == "ramp":
+            found[kv[0]] = _ramp_number(spec, kv[0], kv[1], 0.0, True)
+        elif kv[0] == "ramp_x":
+            found[kv[0]] = _ramp_number(spec, kv[0], kv[1], -MAX_SPEC_LENGTH_M, False)
+        else:
+            found[kv[0]] = _angle(spec, kv[0], kv[1])
         parts = parts[:-1]
     if not found:
         return parts, {}
-    return parts, {"grade": found.get("grade", 0.0), "cross": found.get("cross", 0.0)}
+    if "grade" not in found and "cross" not in found:
+        raise _fail(spec, "option", ":".join(f"{k}={v}" for k, v in found.items()),
+                    "ramp and ramp_x need a grade=DEG or cross=DEG to ramp in")
+    if "ramp_x" in found and "ramp" not in found:
+        raise _fail(spec, "option", f"ramp_x={found['ramp_x']}", "ramp_x needs the ramp length ramp=M")
+    out = {"grade": found.get("grade", 0.0), "cross": found.get("cross", 0.0)}
+    if "ramp" in found:
+        out.update(ramp=found["ramp"], ramp_x=found.get("ramp_x", 0.0))
+    return parts, out
+
+
+def _ramp_number(spec, part, text, low, low_open):
+    """A ramp length or start [m] within the spec bounds."""
+    try:
+        return finite_number(_SRC, part, text, low, MAX_SPEC_LENGTH_M, unit="m", low_open=low_open)
+    except InvalidValueError as exc:
+        raise _fail(spec, part, text, exc.reason) from None
 
 
 def _misplaced_slope(spec, part):
@@ -156,7 +182,7 @@ def parse_spec(spec) -> tuple[str, dict]:
     ``{"path"}``), ``"flat"``, ``"bump"``, ``"iso5008"`` (``{"track"}``), ``"iso8608"``
     (``{"road_class", "seed", "length", "dx"}``, lengths in m) or ``"tilt"`` (``{"beta",
     "heading"}`` [rad]).  A spec with a slope also has ``{"grade", "cross"}`` [rad] among its
-    arguments (the one not given 0).  Reads no file."""
+    arguments (the one not given 0), and with a ramp ``{"ramp", "ramp_x"}`` [m].  Reads no file."""
     if not isinstance(spec, str):
         raise _fail(spec, "spec", spec, "must be a string")
     text = spec.strip()
@@ -260,5 +286,8 @@ def from_spec(spec, **kw):
     else:
         road = iso8608(args["road_class"], length=args["length"], dx=args["dx"], seed=args["seed"])
     if "grade" in args:
+        if "ramp" in args:
+            return SlopedRoad(road, args["grade"], args["cross"], ramp_start=args["ramp_x"],
+                              ramp_length=args["ramp"])
         return SlopedRoad(road, args["grade"], args["cross"])
     return road
