@@ -100,10 +100,12 @@ class Maneuver:
 
     def to_dict(self) -> dict:
         """JSON-ready summary (no arrays except lane data)."""
-        sp = self.speed if not callable(self.speed) else getattr(self.speed, "describe",
-                                                                   lambda: "function of time")()
+        # a speed profile with a description reads "v0 -> v1" (m/s), its details in speed_profile
+        sp = self.speed if not callable(self.speed) else (str(self.speed) if hasattr(self.speed, "describe")
+                                                          else "function of time")
         return {"name": self.name, "description": self.description, "road": self.road.describe(),
                 "speed": sp, "speed_kmh": sp / KMH if isinstance(sp, (int, float)) else sp,
+                "speed_profile": getattr(self.speed, "describe", lambda: None)() if callable(self.speed) else None,
                 "initial_speed": self.initial_speed, "duration": self.duration,
                 "channels": list(self.channels), "start": list(self.start),
                 "path": None if self.path is None else {"name": self.path.name, "length": float(self.path.s[-1])},
@@ -181,6 +183,9 @@ class SpeedRamp:
             mid = 0.5 * (lo + hi)
             lo, hi = (mid, hi) if self.distance(mid) < s else (lo, mid)
         return 0.5 * (lo + hi)
+
+    def __str__(self):
+        return f"{self.v0:g} -> {self.v1:g}"
 
     def describe(self):
         return {"kind": "ramp", "v0": self.v0, "v1": self.v1, "accel": self.accel, "t0": self.t0, "t1": self.t1}

@@ -39,7 +39,9 @@ STRUT_MANEUVERS = ("load-step",)
 #: shortened durations [s] of ``quick=True`` (the comfort-bench sweep keeps its band, over this time;
 #: the load step takes its ballast off at half the duration)
 QUICK_DURATIONS = {"bump": 5.0, "iso5008-smooth": 4.0, "iso5008-rough": 4.0, "moose": 5.0, "comfort-bench": 8.0,
-                   "dlc": 5.0, "load-step": 40.0}
+                   "dlc": 5.0, "load-step": 40.0, "slope-turn": 10.0, "slope-bump": 13.0}
+#: compared as well on a maneuver that lists them among its channels (the slope maneuvers)
+LTR_CHANNELS = ("axle_f.ltr", "axle_r.ltr")
 #: seat point ISO 2631-1 scalars compared on these maneuvers
 SEAT_MANEUVERS = ("iso5008-smooth", "iso5008-rough")
 SCHEMA = "offhighway.validation.summary/1"
@@ -214,6 +216,8 @@ def compare_results(mv: ManeuverValidation, threshold, gate, floors, channels=VA
     strut = vehicle is not None and has_strut(vehicle)
     if strut:
         channels = tuple(channels) + STRUT_VALIDATION_CHANNELS
+    if mv.maneuver is not None:
+        channels = tuple(channels) + tuple(c for c in LTR_CHANNELS if c in mv.maneuver.channels and c not in channels)
     names = [c for c in channels if c in rt and c in mb]
     missing = [c for c in channels if c not in names]
     if missing:
