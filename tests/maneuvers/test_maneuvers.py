@@ -16,7 +16,10 @@ def veh():
 
 
 def test_all_standard_maneuvers_build(veh):
-    for n in names():
+    from offhighway.maneuvers.standard import time_history_names
+    assert set(names()) - set(time_history_names()) == {"tilt-table"}
+    assert standard("tilt-table", veh).to_dict()["name"] == "tilt-table"
+    for n in time_history_names():
         m = standard(n, veh)
         assert m.duration > 0 and m.channels and hasattr(m.road, "height")
         assert m.to_dict()["name"] == n
