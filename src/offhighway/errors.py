@@ -61,6 +61,10 @@ class SimulationError(OffhighwayError, RuntimeError):
     """A run that cannot go on (divergence, a body off the road, a Newton failure)."""
 
 
+class OffRoadError(SimulationError):
+    """A wheel left the sampled road (the vehicle ran off the course the maneuver's road covers)."""
+
+
 class KinematicRangeError(SimulationError):
     """A wheel's travel left the range of the K&C tables the real-time model reads."""
 

@@ -32,7 +32,8 @@ def test_trials_stored_and_counted(finished):
     assert len(complete) >= 6
     for r in complete:
         assert set(r.values) == {"comfort", "front tyre load"}
-        assert set(r.constraints) == {"wheel lift"}
+        assert set(r.constraints) == {"wheel lift", "runs to the end"}
+        assert r.constraints["runs to the end"] == 0.0      # no design of this study overturns
         assert {"as built/rough/seat.a_w_z", "rear implement/rough/seat.a_w_z"} <= set(r.metrics)
     # the four start-up designs are the enqueued space-filling ones
     startup = st.optuna_study().trials[:4]

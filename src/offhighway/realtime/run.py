@@ -25,7 +25,7 @@ import numpy as np
 from scipy import optimize
 
 from ..channels import has_strut, standard_channels
-from ..errors import InvalidValueError, KinematicRangeError, SimulationError
+from ..errors import InvalidValueError, KinematicRangeError, OffRoadError, SimulationError
 from ..maneuvers.corridor import road_grid
 from ..maneuvers.schedule import InputSchedule, input_schedule
 from ..maneuvers.setup import make_driver
@@ -494,7 +494,11 @@ class RealtimeRun:
                                  times, states)
         if status != STATUS_OK:
             self.k = k + 1
-            self._raise(status, k, states[:j])
+            try:
+                self._raise(status, k, states[:j])
+            except SimulationError as exc:
+                exc.partial = (outs[:j], times[:j], states[:j])      # what the run recorded before
+                raise
         self.k = k
         if spare_rows:
             return outs, times, states
@@ -573,7 +577,7 @@ class RealtimeRun:
     def _raise(self, status, k, states):
         h, method = self.step_size, self.method
         if status == STATUS_OFF_ROAD:
-            raise SimulationError(f"real-time model: a wheel left the road grid at t = {k * h:.4f} s "
+            raise OffRoadError(f"real-time model: a wheel left the road grid at t = {k * h:.4f} s "
                                   f"(maneuver {self.maneuver.name!r}, road {getattr(self.setup, 'road_name', '?')!r})")
         if status == STATUS_DIVERGED:
             raise StepDivergedError(k * h, h, method, self.x)
@@ -607,25 +611,36 @@ class RealtimeRun:
         self.outputs()
         self.reset()
 
-    def run(self) -> Result:
+    def run(self, until_failure: bool = False) -> Result:
         """The remaining steps to the end of the schedule, with the outputs at the final time;
-        returns the standard channels (``res.states``: the states at ``res.t``)."""
+        returns the standard channels (``res.states``: the states at ``res.t``).
+
+        ``until_failure``: a run that cannot go on (a :class:`~offhighway.errors.SimulationError`:
+        divergence, a wheel off the road grid ...) returns what it recorded up to there, with
+        ``meta["ended_early"]`` (time, error type and message) and the error as ``res.error``,
+        instead of raising -- for a study that ranks a design by how far it got."""
         if self.k == 0:
             self.warm_up()
         k_start = self.k
         c0, w0 = time.process_time(), time.perf_counter()
         final = 1 if self.n_steps % self.schedule.out_every == 0 else 0
+        error = None
         try:
             outs, times, states = self._advance(self.n_steps - self.k, None, final)
             if final:
                 outs[-1] = self.outputs()
                 times[-1] = self.n_steps * self.step_size
                 states[-1] = self.x
+        except SimulationError as exc:
+            if not until_failure or len(getattr(exc, "partial", ((),))[0]) < 2:
+                raise
+            error = exc
+            outs, times, states = exc.partial
         finally:
             if self._owns_setup:       # the packed model's own inputs back, whether the run ended or failed
                 self.setup.p[:N_SCALARS] = self._setup_scalars
         cpu, wall = time.process_time() - c0, time.perf_counter() - w0
-        sim = (self.n_steps - k_start) * self.step_size
+        sim = (self.n_steps - k_start) * self.step_size if error is None else float(times[-1]) - k_start * self.step_size
         res = result_from(outs, times, self.schedule, {
             "model": "rt", "maneuver": self.maneuver.name, "method": self.method, "step": self.step_size,
             "cpu_s": cpu, "wall_s": wall, "prep_s": self.prep_s, "sim_time_s": float(times[-1]),
@@ -636,4 +651,8 @@ class RealtimeRun:
         res.check_finite()
         res.states = states
         res.setup = self.setup
+        res.error = error
+        if error is not None:
+            res.meta["ended_early"] = {"time": float(times[-1]), "error": type(error).__name__, "message": str(error),
+                                       "duration": self.n_steps * self.step_size}
         return res

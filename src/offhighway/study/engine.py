@@ -349,7 +349,8 @@ def tell(study, trial, outcome: Outcome) -> bool:
     from optuna.exceptions import UpdateFinishedTrialError
     from optuna.trial import TrialState
     try:
-        trial.set_user_attr("outcome", {"metrics": outcome.metrics, "cpu_s": outcome.cpu_s, "runs": outcome.runs})
+        trial.set_user_attr("outcome", {"metrics": outcome.metrics, "cpu_s": outcome.cpu_s, "runs": outcome.runs,
+                                        "limits": list(outcome.limits)})
         if outcome.ok:
             for name, value in outcome.constraints.items():
                 trial.set_constraint(name, value)

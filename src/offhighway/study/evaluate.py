@@ -7,9 +7,14 @@ caches (K&C tables keyed on the geometry, the sampled road grid per maneuver, th
 layers per load) make a design that changes no hardpoint pay only for its own vehicle,
 static state and integration.
 
-A run that cannot go on (divergence, a travel off the K&C tables, no static equilibrium, an
-invalid design value) fails the whole design, with the reason; it never raises out of
-:func:`evaluate_designs`.
+A run that reaches a physical limit of the tractor (:func:`physical_limit`: it overturns, it
+runs off the road's course, it cannot stand on a slope) ranks its design as **infeasible, with
+its values**: the metrics are those of the run up to the limit, and the constraint
+:data:`COMPLETES` (always set, feasible at 0) is the share of the run's duration it did not get
+through.  A run that cannot go on for a reason of the model (a divergence of a tyre state, a travel
+off the K&C tables, an invalid design value) fails the whole design, with the reason; nothing
+raises out of :func:`evaluate_designs`.  A tilt-table scenario (maneuver ``"tilt-table"``) is the
+static stability test of :mod:`offhighway.tilt`, scored by the ``stability.*`` metrics.
 """
 from __future__ import annotations
 
@@ -26,11 +31,34 @@ from .loadcases import load_case_changes
 from .spec import Criterion, StudySpec, metric_label, spec_from_dict
 
 
+#: the constraint every design carries: the largest share [-] of a run's duration it did not get
+#: through because the tractor reached a physical limit (0: every run to its end; feasible <= 0)
+COMPLETES = "runs to the end"
+
+
+def physical_limit(exc) -> str | None:
+    """What physical limit of the tractor ``exc`` (an error that ended a run) reports, or None
+    when it is a limit of the model or of the input: the body overturned (roll or pitch beyond the
+    stepper's bound of 1.2 rad, about 69 deg), a wheel left the road's course, or the tractor has
+    no static stance on the slope it starts on."""
+    from ..errors import OffRoadError, SlidingError, TippingError
+    from ..realtime.run import StepDivergedError
+    if isinstance(exc, (TippingError, SlidingError)):
+        return f"no stance: {exc}"
+    if isinstance(exc, StepDivergedError) and exc.state in ("chassis roll", "chassis pitch") \
+            and "out of bounds" in str(exc):
+        return f"overturned: {exc.state} beyond 69 deg at t = {exc.time:.2f} s"
+    if isinstance(exc, OffRoadError):
+        return f"ran off the course: {exc}"
+    return None
+
+
 @dataclass
 class Outcome:
     """What one design scored.  ``metrics``: ``"load case/scenario/metric"`` -> value;
     ``values``: the objectives in the study's order; ``constraints``: name -> value, feasible
-    when <= 0 (``lower - x`` or ``x - upper``, the larger); ``reason``: why it failed."""
+    when <= 0 (``lower - x`` or ``x - upper``, the larger; and :data:`COMPLETES`); ``reason``: why it
+    failed; ``limits``: the physical limits its runs reached (``"load case/scenario: what"``)."""
     ok: bool
     metrics: dict[str, float] = field(default_factory=dict)
     values: list[float] = field(default_factory=list)
@@ -38,6 +66,7 @@ class Outcome:
     reason: str = ""
     cpu_s: float = 0.0
     runs: int = 0
+    limits: list[str] = field(default_factory=list)
 
 
 class _Overlay:
@@ -85,17 +114,24 @@ class StudyContext:
         return vary_vehicle(self.base, merged)
 
     def run(self, changes: Mapping[str, Any], lc, sc):
-        """The real-time result of one (design, load case, scenario)."""
+        """The real-time result of one (design, load case, scenario): a time history (a run that
+        ends early has ``error`` and ``meta["ended_early"]``: :meth:`RealtimeRun.run` with
+        ``until_failure``), or for a tilt-table scenario the tilt table's result."""
+        from ..maneuvers.tilt_table import TiltTable
         from ..realtime.batch import apply_tire_changes
         from ..realtime.run import DEFAULT_METHOD, DEFAULT_STEP, RealtimeRun, prepare
         veh = self.vehicle(changes, lc)
         man = self.maneuver(lc, sc)
+        tires = {k: v for k, v in changes.items() if k.startswith("tire.")}
+        if isinstance(man, TiltTable):
+            from ..tilt import tilt_table
+            return tilt_table(veh, man, models=("rt",), tire_changes=tires or None)
         options = dict(method=self.spec.method or DEFAULT_METHOD, step=self.spec.step or DEFAULT_STEP)
-        if not any(k.startswith("tire.") for k in changes):
-            return RealtimeRun(veh, man, **options).run()
+        if not tires:
+            return RealtimeRun(veh, man, **options).run(until_failure=True)
         setup = prepare(veh, man)
         apply_tire_changes(setup.p, changes)          # a freshly packed model: this run's own
-        return RealtimeRun(veh, man, setup=setup, **options).run()
+        return RealtimeRun(veh, man, setup=setup, **options).run(until_failure=True)
 
 
 _CONTEXTS: dict[str, StudyContext] = {}
@@ -153,6 +189,8 @@ def evaluate_design(ctx: StudyContext, params: Mapping[str, Any]) -> Outcome:
     c0 = time.process_time()
     metrics: dict[str, float] = {}
     runs = 0
+    limits: list[str] = []
+    not_driven = 0.0
     try:
         changes = design_changes(ctx.base, spec.variables, params, source=spec.source)
         for (lc_name, sc_name), needed in spec.runs().items():
@@ -162,6 +200,14 @@ def evaluate_design(ctx: StudyContext, params: Mapping[str, Any]) -> Outcome:
                 res = ctx.run(changes, lc, sc)
             except OffhighwayError as exc:
                 raise _RunFailed(f"{lc_name}/{sc_name}: {type(exc).__name__}: {exc}") from None
+            error = getattr(res, "error", None)
+            if error is not None:
+                limit = physical_limit(error)
+                if limit is None:
+                    raise _RunFailed(f"{lc_name}/{sc_name}: {type(error).__name__}: {error}")
+                ended = res.meta["ended_early"]
+                limits.append(f"{lc_name}/{sc_name}: {limit}")
+                not_driven = max(not_driven, 1.0 - ended["time"] / ended["duration"])
             runs += 1
             for m in needed:
                 try:
@@ -171,13 +217,15 @@ def evaluate_design(ctx: StudyContext, params: Mapping[str, Any]) -> Outcome:
                 metrics[f"{lc_name}/{sc_name}/{metric_label(m)}"] = v
             del res          # its packed model (tens of MB) goes back to the pool before the next run
         values, cons = score(spec, metrics)
+        cons[COMPLETES] = float(not_driven)
         bad = [v for v in list(values) + list(cons.values()) if not math.isfinite(v)]
         if bad:
             raise _RunFailed(f"a non-finite objective or constraint value {bad[0]}")
         return Outcome(ok=True, metrics=metrics, values=values, constraints=cons,
-                       cpu_s=time.process_time() - c0, runs=runs)
+                       cpu_s=time.process_time() - c0, runs=runs, limits=limits)
     except _RunFailed as exc:
-        return Outcome(ok=False, metrics=metrics, reason=str(exc), cpu_s=time.process_time() - c0, runs=runs)
+        return Outcome(ok=False, metrics=metrics, reason=str(exc), cpu_s=time.process_time() - c0, runs=runs,
+                       limits=limits)
     except OffhighwayError as exc:
         return Outcome(ok=False, metrics=metrics, reason=f"design: {type(exc).__name__}: {exc}",
                        cpu_s=time.process_time() - c0, runs=runs)

@@ -46,6 +46,8 @@ _TRAVEL = tuple(f"susp_{w}.travel" for w in FRONT)
 _STOP = tuple(f"susp_{w}.stop_force" for w in FRONT)
 _STEER = tuple(f"steer_{w}.angle" for w in FRONT)
 _PRESSURE = tuple(f"strut_{w}.pressure" for w in FRONT)
+_LTR = {"front": ("axle_f.ltr",), "rear": ("axle_r.ltr",), "both": ("axle_f.ltr", "axle_r.ltr")}
+_AIRBORNE = tuple(f"tire_{w}.airborne" for w in ("fl", "fr", "rl", "rr"))
 
 
 def _k(k: float, term: str) -> str:
@@ -139,6 +141,11 @@ def _contact_time(s: _Samples) -> float:
     return float(np.count_nonzero(on)) * h
 
 
+def _airborne_time(s: _Samples) -> float:
+    h = s.step()
+    return max(float(np.count_nonzero(s(c) > 0.5)) * h for c in _AIRBORNE)
+
+
 def _peak_abs(channel: str) -> Callable[[_Samples], float]:
     return lambda s: float(np.max(np.abs(s(channel))))
 
@@ -175,6 +182,16 @@ _LIBRARY: dict[str, tuple[str, str, tuple[str, ...], Callable[[_Samples], float]
                             _FZ["front"], _min_fz("front")),
     "tyre_load.min_rear": ("N", "minimum tyre vertical load Fz of the two rear wheels (compression +)",
                            _FZ["rear"], _min_fz("rear")),
+    "ltr.peak_front": ("-", "peak load transfer ratio of the front axle max |axle_f.ltr| "
+                       "(|Fz_left - Fz_right| / (Fz_left + Fz_right); 1: a wheel lifted)", _LTR["front"],
+                       _both(lambda x: np.max(np.abs(x)), _LTR["front"])),
+    "ltr.peak_rear": ("-", "peak load transfer ratio of the rear axle max |axle_r.ltr|", _LTR["rear"],
+                      _both(lambda x: np.max(np.abs(x)), _LTR["rear"])),
+    "ltr.peak": ("-", "peak load transfer ratio of either axle, max |axle_X.ltr|", _LTR["both"],
+                 _both(lambda x: np.max(np.abs(x)), _LTR["both"])),
+    "airborne.time": ("s", "the longest time any one wheel is off the ground (tire_XX.airborne, Fz <= 0): "
+                      "its samples off the ground x the sample period, the largest of the four wheels",
+                      _AIRBORNE, _airborne_time),
     "roll.peak": ("rad", "peak roll angle max |chassis.roll|", ("chassis.roll",), _peak_abs("chassis.roll")),
     "roll.peak_rate": ("rad/s", "peak roll rate max |chassis.roll_rate|", ("chassis.roll_rate",),
                        _peak_abs("chassis.roll_rate")),
@@ -193,6 +210,16 @@ _LIBRARY: dict[str, tuple[str, str, tuple[str, ...], Callable[[_Samples], float]
                             "vehicle with hydro-pneumatic struts)", _PRESSURE, _both(np.max, _PRESSURE)),
 }
 
+#: the tilt table's metrics, evaluated on a :class:`~offhighway.tilt.TiltTableResult` (a scenario whose
+#: maneuver is ``"tilt-table"``): name -> (unit, definition, evaluation)
+STATIC_METRICS: dict[str, tuple[str, str, Callable]] = {
+    "stability.angle": ("deg", "static stability angle on the tilt table: the smallest overturning angle over "
+                        "the scenario's headings (the real-time model, offhighway.tilt)",
+                        lambda r: r.stability_angle("rt")),
+    "stability.first_lift": ("deg", "the smallest tilt at which a wheel lifts, over the tilt table's headings",
+                             lambda r: r.first_lift_angle("rt")),
+}
+
 #: reducer -> (definition, function of the windowed samples)
 REDUCERS: dict[str, tuple[str, Callable[[np.ndarray], float]]] = {
     "max_abs": ("max |x|", lambda x: np.max(np.abs(x))),
@@ -209,6 +236,7 @@ _GENERIC = "channel:<channel>:<reducer>"
 
 #: the metric library, name -> (unit, definition), in documentation order
 METRICS: dict[str, tuple[str, str]] = {name: (u, d) for name, (u, d, _, _) in _LIBRARY.items()}
+METRICS.update({name: (u, d) for name, (u, d, _) in STATIC_METRICS.items()})
 METRICS[_GENERIC] = ("unit of the channel", "any channel x of the result reduced over the record by one of: "
                      + "; ".join(f"{k} = {d}" for k, (d, _) in REDUCERS.items()))
 
@@ -232,8 +260,24 @@ class Metric:
     field: str = "metric"
     reducer: str | None = None
 
+    @property
+    def static(self) -> bool:
+        """Whether this is a tilt-table metric (:data:`STATIC_METRICS`), evaluated on a tilt table's result."""
+        return self.reducer is None and self._key in STATIC_METRICS
+
     def value(self, result) -> float:
-        """The metric of ``result`` (a finite float in :attr:`unit`)."""
+        """The metric of ``result`` (a finite float in :attr:`unit`): a time history's
+        :class:`~offhighway.result.Result`, or for a :attr:`static` metric a tilt table's result."""
+        is_tilt = hasattr(result, "sweeps")
+        if self.static != is_tilt:
+            raise InvalidValueError(self.source, self.field, self.name,
+                                    "a tilt-table metric needs a scenario whose maneuver is 'tilt-table'"
+                                    if self.static else "a time-history metric cannot score a tilt-table scenario")
+        if self.static:
+            out = float(STATIC_METRICS[self._key][2](result))
+            if not np.isfinite(out):
+                raise SimulationError(f"metric {self.name!r} is non-finite ({out!r})")
+            return out
         s = _Samples(self, result)
         if self.reducer is not None:
             out = float(REDUCERS[self.reducer][1](s(self.channels[0])))
@@ -295,11 +339,14 @@ def parse_metric(text: str, source="<study>", field: str = "metric", t_start: fl
                                     f"unknown reducer {reducer!r}; valid reducers: {', '.join(REDUCERS)}")
         return Metric(text, _CHANNEL_UNITS.get(channel, ""), f"{channel}: {REDUCERS[reducer][0]}",
                       (channel,), reducer=reducer, **common)
+    if key in STATIC_METRICS:
+        unit, doc, _ = STATIC_METRICS[key]
+        return Metric(text, unit, doc, (), **common)
     if key not in _LIBRARY:
-        close = difflib.get_close_matches(key, list(_LIBRARY), n=1)
+        close = difflib.get_close_matches(key, list(_LIBRARY) + list(STATIC_METRICS), n=1)
         hint = f"did you mean {close[0]!r}? " if close else ""
         raise InvalidValueError(source, field, text, f"unknown metric; {hint}valid metrics: "
-                                f"{', '.join(_LIBRARY)}, or {_GENERIC} with reducer one of {', '.join(REDUCERS)}")
+                                f"{', '.join(list(_LIBRARY) + list(STATIC_METRICS))}, or {_GENERIC} with reducer one of {', '.join(REDUCERS)}")
     unit, doc, channels, _ = _LIBRARY[key]
     return Metric(text, unit, doc, channels, **common)
 

@@ -452,6 +452,20 @@ def _criterion(source, kind, i, table, lc_names, sc_names) -> Criterion:
     return Criterion(upper=upper, lower=lower, **common)
 
 
+def _check_metric_kinds(source, objectives, constraints, scenarios) -> None:
+    """A tilt-table metric only on tilt-table scenarios, a time-history metric only on the others
+    (a criterion names its scenarios, or takes them all)."""
+    for kind, crits in (("objectives", objectives), ("constraints", constraints)):
+        for i, c in enumerate(crits):
+            scs = [sc for sc in scenarios if not c.scenarios or sc.name in c.scenarios]
+            wrong = [sc.name for sc in scs if (sc.maneuver.strip().lower() == "tilt-table") != c.metric.static]
+            if wrong:
+                what = ("a tilt-table metric needs scenarios whose maneuver is 'tilt-table'" if c.metric.static
+                        else "a time-history metric cannot score a tilt-table scenario")
+                raise InvalidValueError(source, f"{kind}[{i}].scenarios", c.scenarios or "all",
+                                        f"{what}; name the scenarios (not {', '.join(wrong)})")
+
+
 def spec_from_dict(raw: dict, source: str = "<memory>") -> StudySpec:
     """Validate a parsed study file (see :func:`load_spec`)."""
     top = _Fields(source, "", raw, ("study", "variables", "load_cases", "scenarios", "objectives", "constraints"))
@@ -500,6 +514,7 @@ def spec_from_dict(raw: dict, source: str = "<memory>") -> StudySpec:
                    for i, v in enumerate(_table_list(source, raw, "constraints"))]
     _unique(source, "objectives", [o.name for o in objectives])
     _unique(source, "constraints", [c.name for c in constraints])
+    _check_metric_kinds(source, objectives, constraints, scenarios)
     clash = {o.name for o in objectives} & {c.name for c in constraints}
     if clash:
         i = [c.name for c in constraints].index(sorted(clash)[0])

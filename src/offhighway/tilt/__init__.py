@@ -79,9 +79,15 @@ class TiltTableResult:
         return d
 
 
-def tilt_table(vehicle, table: TiltTable | None = None, models=("rt",), progress: bool = False) -> TiltTableResult:
+def tilt_table(vehicle, table: TiltTable | None = None, models=("rt",), progress: bool = False,
+               tire_changes=None) -> TiltTableResult:
     """Run the tilt-table test ``table`` (default ``standard("tilt-table", vehicle)``) on each of
-    ``models`` (``"rt"``, ``"mb"``); ``progress``: a bar with the ETA on stderr."""
+    ``models`` (``"rt"``, ``"mb"``); ``progress``: a bar with the ETA on stderr; ``tire_changes``:
+    Magic Formula coefficients ``{"tire.front.NAME": value, ...}`` set in the real-time model's
+    packed tyres (a design study's tyre variables; the multibody model refuses them)."""
+    if tire_changes and "mb" in (models if not isinstance(models, str) else (models,)):
+        raise InvalidValueError("<argument>", "tire_changes", sorted(tire_changes),
+                                "the multibody model takes its tyres from the files: change the .tir file")
     from ..vehicle.stability_angle import rigid_stability_angles
     if table is None:
         table = TiltTable()
@@ -111,8 +117,9 @@ def tilt_table(vehicle, table: TiltTable | None = None, models=("rt",), progress
                     start = max(0.0, math.floor((min(lows) - 3.0) / table.step) * table.step) if lows else 0.0
                 if bar is not None:
                     bar.set_postfix_str(f"{m} heading {heading:g} deg")
-                sweeps[m].append(sweep(solver(m, vehicle, table, heading), heading, table.step, table.resolution,
-                                       start=start))
+                solve = solver(m, vehicle, table, heading, tire_changes=tire_changes) if m == "rt" else \
+                    solver(m, vehicle, table, heading)
+                sweeps[m].append(sweep(solve, heading, table.step, table.resolution, start=start))
                 if bar is not None:
                     bar.update(1)
             cpu[m] = time.process_time() - c0

@@ -33,9 +33,11 @@ def platform(table, beta_deg: float, heading_deg: float) -> Maneuver:
                     driver_options=dict(parking_brake=True, brake_hold=True))
 
 
-def rt_solver(vehicle, table, heading_deg: float):
-    """``solve(beta_deg)`` -> wheel loads [N] of the real-time model at ``heading_deg``."""
+def rt_solver(vehicle, table, heading_deg: float, tire_changes=None):
+    """``solve(beta_deg)`` -> wheel loads [N] of the real-time model at ``heading_deg``
+    (``tire_changes``: Magic Formula coefficients set in each packed model, as a study's run does)."""
     from ..maneuvers.corridor import road_grid
+    from ..realtime.batch import apply_tire_changes
     from ..realtime.params import build
     from ..realtime.statics import held_static_state
     torque = table.holding_torque(vehicle)
@@ -43,6 +45,8 @@ def rt_solver(vehicle, table, heading_deg: float):
     def solve(beta_deg: float) -> dict:
         man = platform(table, beta_deg, heading_deg)
         setup = build(vehicle, road_grid(vehicle, man, dx=PLATFORM_CELL, dy=PLATFORM_CELL))
+        if tire_changes:
+            apply_tire_changes(setup.p, tire_changes)
         return held_static_state(setup, 0.0, 0.0, 0.0, torque).fz
     return solve
 
@@ -57,9 +61,9 @@ def mb_solver(vehicle, table, heading_deg: float):
     return solve
 
 
-def solver(model: str, vehicle, table, heading_deg: float):
+def solver(model: str, vehicle, table, heading_deg: float, **options):
     """The ``solve`` function of ``model`` (a key of :data:`SOLVERS`)."""
     if model not in SOLVERS:
         raise InvalidValueError("<argument>", "model", model, f"one of {sorted(SOLVERS)}")
     module, name = SOLVERS[model].split(":")
-    return getattr(importlib.import_module(module), name)(vehicle, table, heading_deg)
+    return getattr(importlib.import_module(module), name)(vehicle, table, heading_deg, **options)
