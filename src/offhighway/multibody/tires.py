@@ -106,7 +106,7 @@ C_WMX = COL['mx']
 C_WMY = COL['my']
 C_WMZ = COL['mz']
 
-MODE_DYNAMIC, MODE_VERTICAL = 0, 1
+MODE_DYNAMIC, MODE_VERTICAL, MODE_HELD = 0, 1, 2
 
 
 @njit(cache=True)
@@ -152,8 +152,14 @@ def tires_eval(q, qt, widx, cidx, loc, ax0, tp, vt, extra, rhead, rz, post, vpos
     post lift [m] and its rate [m/s];
     ``st0`` (4, 6): start-of-step (carcass deflections u, v [m], their inputs -Vsx, Vcy [m/s] and
     decay rates |Vx|/sigma [1/s]);
-    ``h`` step [s]; ``mode`` :data:`MODE_DYNAMIC` (relaxation over the step, MF forces) or
-    :data:`MODE_VERTICAL` (vertical force only: static solve, conservative tyre);
+    ``h`` step [s]; ``mode`` :data:`MODE_DYNAMIC` (relaxation over the step, MF forces),
+    :data:`MODE_VERTICAL` (vertical force only: static solve, conservative tyre) or
+    :data:`MODE_HELD` (the held static solve: ``qt`` is the pose change ``q - q_anchor`` from the
+    touch-down pose, taken as velocities over unit time; each tyre's carcass deflections are its
+    slip displacements ``u = -Vsx``, ``v = Vcy`` for that change with the wheel locked to its carrier
+    (its spin replaced by the carrier's about the spin axis), and the MF forces come from them at
+    zero velocity; column ``omega_rel`` is then the wheel's rotation angle relative to its carrier
+    [rad], ``st0`` is not read);
     ``stiff``: also fill the tangent slip stiffnesses (columns k_kappa, k_alpha).
     Fills ``out`` (4, :data:`N_OUT`); returns the number of wheels outside the road grid.
     """
@@ -187,20 +193,31 @@ def tires_eval(q, qt, widx, cidx, loc, ax0, tp, vt, extra, rhead, rz, post, vpos
             if r[R_OK] == 0.0:
                 off += 1
             continue
-        k0, a0 = st0[i, 0], st0[i, 1]
-        # pass 1: the slip-state derivatives at the start-of-step states -> inputs and rates now
-        r = tire_on_grid(tp[i], vt[i], extra[i], rhead, rz[i // 2], post[i], cx, cy, cz, vx, vy, vzr, sx, sy, sz,
-                         om, k0, a0, mu, combined)
-        lk, la = r[R_RATE_KAPPA], r[R_RATE_ALPHA]
-        uk = r[R_DKAPPA] + lk * k0
-        ua = r[R_DALPHA] + la * a0
-        ek, w0k, w1k = ramp_weights(0.5 * (lk + st0[i, 4]) * h, h)
-        ea, w0a, w1a = ramp_weights(0.5 * (la + st0[i, 5]) * h, h)
-        kap = ek * k0 + w0k * st0[i, 2] + w1k * uk
-        alp = ea * a0 + w0a * st0[i, 3] + w1a * ua
-        # pass 2: the MF forces from the end-of-step transient slips
-        r = tire_on_grid(tp[i], vt[i], extra[i], rhead, rz[i // 2], post[i], cx, cy, cz, vx, vy, vzr, sx, sy, sz,
-                         om, kap, alp, mu, combined)
+        if mode == MODE_HELD:
+            # pass 1: slip displacements of the pose change, the wheel turning with its carrier
+            r = tire_on_grid(tp[i], vt[i], extra[i], rhead, rz[i // 2], post[i], cx, cy, cz, vx, vy, vzr, sx, sy,
+                             sz, om - om_rel, 0.0, 0.0, mu, combined)
+            kap, alp = r[R_DKAPPA], r[R_DALPHA]
+            # pass 2: the MF forces of those deflections at rest
+            r = tire_on_grid(tp[i], vt[i], extra[i], rhead, rz[i // 2], post[i], cx, cy, cz, 0.0, 0.0, 0.0, sx, sy,
+                             sz, 0.0, kap, alp, mu, combined)
+            uk = ua = lk = la = 0.0
+            w1k = w1a = 1.0                     # the deflection is the displacement itself (Jacobian)
+        else:
+            k0, a0 = st0[i, 0], st0[i, 1]
+            # pass 1: the slip-state derivatives at the start-of-step states -> inputs and rates now
+            r = tire_on_grid(tp[i], vt[i], extra[i], rhead, rz[i // 2], post[i], cx, cy, cz, vx, vy, vzr, sx, sy,
+                             sz, om, k0, a0, mu, combined)
+            lk, la = r[R_RATE_KAPPA], r[R_RATE_ALPHA]
+            uk = r[R_DKAPPA] + lk * k0
+            ua = r[R_DALPHA] + la * a0
+            ek, w0k, w1k = ramp_weights(0.5 * (lk + st0[i, 4]) * h, h)
+            ea, w0a, w1a = ramp_weights(0.5 * (la + st0[i, 5]) * h, h)
+            kap = ek * k0 + w0k * st0[i, 2] + w1k * uk
+            alp = ea * a0 + w0a * st0[i, 3] + w1a * ua
+            # pass 2: the MF forces from the end-of-step transient slips
+            r = tire_on_grid(tp[i], vt[i], extra[i], rhead, rz[i // 2], post[i], cx, cy, cz, vx, vy, vzr, sx, sy,
+                             sz, om, kap, alp, mu, combined)
         for c in range(6):
             o[C_F_X + c] = r[R_F_X + c]
         for c in range(6):
@@ -303,6 +320,72 @@ def jacobian_triplets(q, widx, cidx, out, cz, brake_c, fODE2, fODE2_t, damping):
         c = brake_c[i] * fODE2_t
         if c > 0.0:
             ic = cidx[i]
+            S = np.empty((3, 3))
+            for k in range(3):
+                for m in range(3):
+                    S[k, m] = -c * o[6 + k] * o[6 + m]
+            n = _add_ep_block(trip, n, iw, iw, q, q, S)
+            n = _add_ep_block(trip, n, ic, ic, q, q, S)
+            n = _add_ep_block(trip, n, iw, ic, q, q, -S)
+            n = _add_ep_block(trip, n, ic, iw, q, q, -S)
+    return trip[:n]
+
+
+@njit(cache=True)
+def held_jacobian_triplets(q, widx, cidx, out, cz, brake_k, fODE2):
+    """Tyre and brake terms of Newton's matrix in the held static solve (:data:`MODE_HELD`), as
+    (row, col, value) triplets (RHS convention).  Per wheel: vertical stiffness ``-cz`` on the
+    centre z (a loaded tyre only: a lifted wheel hangs on its suspension); the deflection stiffness
+    ``-(K_kappa/sigma_kappa) w_x w_x^T - (|K_alpha|/sigma_alpha) y_w y_w^T`` on (wheel-centre
+    displacement, *carrier* rotation), w_x = (x_w, -R_e s) -- the wheel is locked to its carrier and
+    the brake passes the tyre's moment about the spin axis on to it; and the brake's hold spring
+    ``-k (theta_w - theta_c) s s^T`` between wheel and carrier (``brake_k`` [N m/rad] per wheel).
+    Convergence aid only: the residual is exact."""
+    trip = np.zeros((4 * (1 + 7 * 7 + 4 * 16), 3))
+    n = 0
+    for i in range(4):
+        iw, ic = widx[i], cidx[i]
+        o = out[i]
+        loaded = o[C_WFZ] > 0.0
+        if loaded:
+            trip[n, 0] = iw + 2
+            trip[n, 1] = iw + 2
+            trip[n, 2] = -cz[i] * fODE2
+            n += 1
+        sx, sy, sz = o[C_S_X], o[C_S_Y], o[C_S_Z]
+        xwx, xwy = sy, -sx
+        xn = math.sqrt(xwx * xwx + xwy * xwy)
+        xwx /= xn
+        xwy /= xn
+        ywx, ywy = -xwy, xwx
+        re = o[C_R_EFF]
+        ck = max(o[C_K_KAPPA], 0.0) / o[C_SIGMA_KAPPA] if loaded else 0.0
+        ca = abs(o[C_K_ALPHA]) / o[C_SIGMA_ALPHA] if loaded else 0.0
+        if ck > 0.0 or ca > 0.0:
+            wv = np.array([xwx, xwy, 0.0, -re * sx, -re * sy, -re * sz])
+            yv = np.array([ywx, ywy, 0.0, 0.0, 0.0, 0.0])
+            # (wheel-centre displacement, carrier rotation) -> (wheel p, carrier e): theta = 2 G de
+            idx = np.array([iw, iw + 1, iw + 2, ic + 3, ic + 4, ic + 5, ic + 6])
+            B = np.zeros((6, 7))
+            B[0, 0] = B[1, 1] = B[2, 2] = 1.0
+            G = g_matrix(q, ic + 3)
+            for k in range(3):
+                for m in range(4):
+                    B[3 + k, 3 + m] = 2.0 * G[k, m]
+            for a in range(7):
+                for b in range(7):
+                    s = 0.0
+                    for k in range(6):
+                        if B[k, a] == 0.0:
+                            continue
+                        for m in range(6):
+                            s -= B[k, a] * (ck * wv[k] * wv[m] + ca * yv[k] * yv[m]) * B[m, b]
+                    trip[n, 0] = idx[a]
+                    trip[n, 1] = idx[b]
+                    trip[n, 2] = s * fODE2
+                    n += 1
+        c = brake_k[i] * fODE2
+        if c > 0.0:
             S = np.empty((3, 3))
             for k in range(3):
                 for m in range(3):

@@ -24,21 +24,87 @@ in front, chassis at the rear).
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass, field
 
 import exudyn as exu
 import numpy as np
 
 from ..channels import AXLES, has_strut, standard_channels
-from ..errors import SimulationError
+from ..errors import NoEquilibriumError, SimulationError, SlidingError, TippingError
 from ..result import Result
 from ..road.base import RoadExtentError
-from ..road.grid import RoadGrid, sample_road
-from ..wheel.torques import BRAKE_EPS, spin_torque, wheel_shares
+from ..road.grid import RoadGrid, grid_height_normal_s, sample_road
+from ..wheel.torques import BRAKE_EPS, HOLD_RATE, hold_torque, spin_torque, wheel_shares
 from ..wheel.loads import airborne, load_transfer_ratio
 from ..wheel.tire_on_road import vehicle_contact_layers
 from .euler_parameters import g_matrices, rotation_matrices
 from .model import CORNERS, MultibodyModel
-from .tires import COL, MODE_DYNAMIC, MODE_VERTICAL, N_OUT, TireSet, jacobian_triplets, tires_eval
+from .tires import (COL, MODE_DYNAMIC, MODE_HELD, MODE_VERTICAL, N_OUT, TireSet, held_jacobian_triplets,
+                    jacobian_triplets, tires_eval)
+
+#: stiffness [N/m, N m/rad] of the touch-down "crane" that holds the chassis in the road plane (its
+#: two in-plane directions and the rotation about the road normal) while the tyres carry no
+#: horizontal force: ~1e3 x the tyres' vertical stiffness, so the chassis yields micrometres
+CRANE_STIFFNESS = 1e9
+#: a wheel below this share of the mean wheel load counts as lifted (the real-time model's value)
+LIFT_FRACTION = 0.005
+
+
+@dataclass
+class MbStaticState:
+    """The multibody model's held static equilibrium (:meth:`VehicleSimulation.settle` with
+    ``held=True``) and what it carries.
+
+    ``fz``, ``fx``, ``fy`` [N]: the tyres' W-axis forces per wheel (``fz`` the wheel loads, 0.0 for a
+    lifted wheel); ``deflection`` [m]: the carcass deflections (u, v) per wheel; ``brake`` [N m]: the
+    torque each brake holds (the tyre's moment about the spin axis, + forward); ``touchdown``: the
+    wheel loads of the touch-down pose [N]; ``q``, ``anchor``: total ODE2 coordinates of the held
+    state and of the touch-down pose; ``slope`` [rad]: the road's largest slope under the wheels;
+    ``lifted``: the wheels below :data:`LIFT_FRACTION` of the mean load; ``solve_s`` [s]: wall time
+    of the whole settle; ``strut``: per side the oil volume added [m^3] and the strut length [m]
+    (hydro-pneumatic struts only)."""
+
+    fz: dict
+    fx: dict
+    fy: dict
+    deflection: dict
+    brake: dict
+    touchdown: dict
+    q: np.ndarray
+    anchor: np.ndarray
+    slope: float
+    lifted: tuple
+    solve_s: float
+    strut: dict | None = field(default=None)
+
+
+def _fmt(fz: dict) -> str:
+    return "loads " + ", ".join(f"{t} {f:.0f} N" for t, f in fz.items())
+
+
+def _quat_mul(a, b):
+    """Product a * b of two quaternions (scalar first)."""
+    return np.array([a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+                     a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+                     a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
+                     a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]])
+
+
+def friction_use(tires, out) -> np.ndarray:
+    """Per wheel, the horizontal tyre force over the tyre's peak lateral force at its load [-]
+    (``out``: a tyre evaluation (4, N_OUT); inf for a wheel without load)."""
+    use = np.zeros(4)
+    alphas = np.linspace(0.0, 0.6, 61)
+    for i, tire in enumerate(tires):
+        fz = out[i, COL["fz"]]
+        if not fz > 0.0:
+            use[i] = np.inf
+            continue
+        f = tire.steady_state(np.full_like(alphas, fz), np.zeros_like(alphas), alphas, np.zeros_like(alphas),
+                              vx=1.0, mode="combined")
+        peak = float(np.max(np.abs(f[1])))
+        use[i] = np.hypot(out[i, COL["fx"]], out[i, COL["fy"]]) / peak if peak > 0 else np.inf
+    return use
 
 def default_grid(road, extent=(-30.0, 60.0, -6.0, 6.0)) -> RoadGrid:
     """``road`` sampled around the vehicle at rest (for settling and bench use without a maneuver)."""
@@ -93,6 +159,16 @@ class VehicleSimulation:
         self.vpost = np.zeros(4)         # and its rate [m/s]
         self.st0 = np.zeros((4, 6))      # transient slips and their inputs/rates at the step start
         self._unloaded = np.zeros(4, dtype=bool)
+        # the static brake hold law (the driver's brake_hold): in a run, hold_torque with the damping
+        # HOLD_RATE * I_spin; in the held static solve the same law on the rotation angle relative
+        # to the carrier (a spring HOLD_RATE * I_spin [N m/rad] that makes the spin determinate)
+        self.brake_hold = False
+        self.held = False                # the held static solve is running (MODE_HELD)
+        self.q_anchor = None             # total coordinates of the touch-down pose (MODE_HELD's origin)
+        self.hold_brake_torque = 0.0     # brake capacity [N m, all wheels] of the held static solve
+        self.crane = None                # (p0 [3], R0 [3x3], n0 [3]) while the touch-down crane holds
+        self.static = None               # the last held static state (:class:`.statics.MbStaticState`)
+        self.slope = 0.0                 # the road's largest slope under the wheels at the last settle [rad]
         mbs = self.mbs
         self.loads = []
         for tag in tags:
@@ -103,6 +179,9 @@ class VehicleSimulation:
             lt = mbs.CreateTorque(itemNumber=w.obj, loadVector=[0, 0, 0], show=False)
             lr = mbs.CreateTorque(itemNumber=c.carrier.obj, loadVector=[0, 0, 0], show=False)
             self.loads.append((lf, lt, lr))
+        # the touch-down crane's force and torque on the chassis (zero unless it holds)
+        self.crane_loads = (mbs.CreateForce(itemNumber=m.chassis.obj, loadVector=[0.0, 0.0, 0.0], show=False),
+                            mbs.CreateTorque(itemNumber=m.chassis.obj, loadVector=[0.0, 0.0, 0.0], show=False))
         # an external chassis load (a ballast): vertical force at a chassis point, global frame
         self.chassis_load = None
         if load_point is not None:
@@ -121,6 +200,11 @@ class VehicleSimulation:
         self.cidx = np.array([m.corners[t].carrier.ode2 for t in tags], dtype=np.int64)
         self.loc = np.array([m.corners[t].A0 - m.corners[t].wheel.cog for t in tags], dtype=float)
         self.ax0 = np.array([m.corners[t].axis0 for t in tags], dtype=float)
+        # spin inertia of each wheel about its axis [kg m^2] (the hold law's damping scale)
+        self.i_spin = np.array([float(a @ m.corners[t].wheel.inertia @ a) for t, a in zip(tags, self.ax0)])
+        self.hold_k = HOLD_RATE * self.i_spin
+        self.q_design = np.asarray(mbs.systemData.GetODE2Coordinates(configuration=exu.ConfigurationType.Initial),
+                                   dtype=float).copy()
         self.out = np.zeros((4, N_OUT))
         self.error = None
         self.n_eval = 0
@@ -133,7 +217,12 @@ class VehicleSimulation:
         """The four tyres at total coordinates ``q`` and velocities ``qt`` into ``out``; returns the
         number of wheels off the road grid."""
         if mode is None:
-            mode = MODE_VERTICAL if (self.static_mode or self.tire_kind == "vertical") else MODE_DYNAMIC
+            if self.held:
+                mode = MODE_HELD
+            else:
+                mode = MODE_VERTICAL if (self.static_mode or self.tire_kind == "vertical") else MODE_DYNAMIC
+        if mode == MODE_HELD:
+            qt = q - self.q_anchor           # the pose change from touch-down, as velocities over unit time
         ty = self.tyres
         return tires_eval(q, qt, self.widx, self.cidx, self.loc, self.ax0, ty.tp, ty.vt, ty.extra, ty.rhead, ty.rz,
                           self.post, self.vpost, self.st0, self.h, mode, ty.combined, stiff, out)
@@ -142,16 +231,25 @@ class VehicleSimulation:
         mbs = self.mbs
         set_load = mbs.SetLoadParameter
         o = out[:, :11].tolist()
-        if self.static_mode:
+        if self.crane is not None:
+            self._apply_crane()
+        if self.static_mode and not self.held:
             for i, (lf, lt, lr) in enumerate(self.loads):
                 set_load(lf, "loadVector", o[i][0:3])
                 set_load(lt, "loadVector", o[i][3:6])
             return
         td, tb, eps = self.drive_torque, self.brake_torque, self.brake_eps
-        ds, bs = self.drive_split_l, self.brake_split_l
+        if self.held:
+            td, tb = 0.0, self.hold_brake_torque
+        hold = self.held or self.brake_hold
+        ds, bs, hk = self.drive_split_l, self.brake_split_l, self.hold_k.tolist()
         for i, (lf, lt, lr) in enumerate(self.loads):
             w = o[i]
-            tq = spin_torque(td, tb, ds[i], bs[i], w[10], eps)
+            if hold:
+                # the brake holds statically; held solve: w[10] is the angle relative to the carrier
+                tq = hold_torque(td, tb, ds[i], bs[i], w[10], w[3] * w[6] + w[4] * w[7] + w[5] * w[8], hk[i])
+            else:
+                tq = spin_torque(td, tb, ds[i], bs[i], w[10], eps)
             sx, sy, sz = w[6] * tq, w[7] * tq, w[8] * tq
             set_load(lf, "loadVector", w[0:3])
             set_load(lt, "loadVector", [w[3] + sx, w[4] + sy, w[5] + sz])
@@ -187,16 +285,27 @@ class VehicleSimulation:
         n = self.n_ode2
         q = mbs.systemData.GetODE2Coordinates() + self.qref
         dyn = not (self.static_mode or self.tire_kind == "vertical")
-        if dyn:
-            qt = mbs.systemData.GetODE2Coordinates_t()
+        if self.held:
             out = np.zeros((4, N_OUT))
-            self.evaluate(q, qt, out, stiff=True)
-            th = np.tanh(out[:, COL["omega_rel"]] / self.brake_eps)
-            brake_c = self.brake_split * self.brake_torque / self.brake_eps * (1.0 - th * th)
+            self.evaluate(q, None, out, stiff=True)
+            trip = held_jacobian_triplets(q, self.widx, self.cidx, out, self.tyres.cz,
+                                          self.hold_k * self._holding(out, 0.0, self.hold_brake_torque), fODE2)
         else:
-            out = self.out
-            brake_c = np.zeros(4)
-        trip = jacobian_triplets(q, self.widx, self.cidx, out, self.tyres.cz, brake_c, fODE2, fODE2_t, dyn)
+            if dyn:
+                qt = mbs.systemData.GetODE2Coordinates_t()
+                out = np.zeros((4, N_OUT))
+                self.evaluate(q, qt, out, stiff=True)
+                if self.brake_hold:
+                    brake_c = self.hold_k * self._holding(out, self.drive_torque, self.brake_torque)
+                else:
+                    th = np.tanh(out[:, COL["omega_rel"]] / self.brake_eps)
+                    brake_c = self.brake_split * self.brake_torque / self.brake_eps * (1.0 - th * th)
+            else:
+                out = self.out
+                brake_c = np.zeros(4)
+            trip = jacobian_triplets(q, self.widx, self.cidx, out, self.tyres.cz, brake_c, fODE2, fODE2_t, dyn)
+        if self.crane is not None:
+            trip = np.vstack([trip, self._crane_triplets(q, fODE2)])
         if self.regularize > 0.0:
             reg = np.zeros((n, 3))
             reg[:, 0] = reg[:, 1] = np.arange(n)
@@ -205,6 +314,63 @@ class VehicleSimulation:
         mc = exu.MatrixContainer()
         mc.SetWithSparseMatrix(trip, n, n, useDenseMatrix=False)
         return mc
+
+    def _holding(self, out, drive_torque, brake_torque) -> np.ndarray:
+        """Per wheel 1.0 where the hold law holds (the torque it needs is below the brake's
+        capacity), 0.0 where the brake slips or is off."""
+        want = np.empty(4)
+        for i in range(4):
+            o = out[i]
+            other = o[3:6] @ o[6:9]        # the tyre moment about the spin axis
+            want[i] = other + drive_torque * self.drive_split[i] + self.hold_k[i] * o[COL["omega_rel"]]
+        return (np.abs(want) < brake_torque * self.brake_split).astype(float)
+
+    # ------------------------------------------------------------------ touch-down crane
+    def _crane_state(self, q):
+        """The chassis CoG [3] and rotation matrix of total coordinates ``q``."""
+        i = self.model.chassis.ode2
+        e = q[i + 3:i + 7] / np.linalg.norm(q[i + 3:i + 7])
+        return q[i:i + 3], rotation_matrices(e[None])[0]
+
+    def _apply_crane(self):
+        """The crane's force and torque on the chassis: springs on the in-plane CoG displacement and on
+        the rotation about the road normal from the laid pose (the normal direction and the two
+        tilts stay free)."""
+        p0, R0, n0 = self.crane
+        q = self.mbs.systemData.GetODE2Coordinates() + self.qref
+        p, R = self._crane_state(q)
+        d = p - p0
+        d -= (d @ n0) * n0
+        Rr = R @ R0.T
+        th = 0.5 * np.array([Rr[2, 1] - Rr[1, 2], Rr[0, 2] - Rr[2, 0], Rr[1, 0] - Rr[0, 1]])
+        lf, lt = self.crane_loads
+        self.mbs.SetLoadParameter(lf, "loadVector", (-CRANE_STIFFNESS * d).tolist())
+        self.mbs.SetLoadParameter(lt, "loadVector", (-CRANE_STIFFNESS * (th @ n0) * n0).tolist())
+
+    def _crane_triplets(self, q, fODE2):
+        """The crane's stiffness in Newton's matrix (RHS convention)."""
+        _p0, _R0, n0 = self.crane
+        i = self.model.chassis.ode2
+        P = np.eye(3) - np.outer(n0, n0)
+        G = g_matrices((q[i + 3:i + 7])[None])[0]
+        Kr = -CRANE_STIFFNESS * 4.0 * G.T @ np.outer(n0, n0) @ G
+        rows = []
+        for blk, off in ((-CRANE_STIFFNESS * P, i), (Kr, i + 3)):
+            r, c = np.meshgrid(np.arange(blk.shape[0]) + off, np.arange(blk.shape[1]) + off, indexing="ij")
+            rows.append(np.column_stack([r.ravel(), c.ravel(), blk.ravel() * fODE2]))
+        return np.vstack(rows)
+
+    def _set_crane(self, on: bool):
+        """Hold the chassis in the road plane at its current (laid) pose, or let it go."""
+        if not on:
+            self.crane = None
+            for ld in self.crane_loads:
+                self.mbs.SetLoadParameter(ld, "loadVector", [0.0, 0.0, 0.0])
+            return
+        CT = exu.ConfigurationType
+        q = np.asarray(self.mbs.systemData.GetODE2Coordinates(configuration=CT.Initial)) + self.qref
+        p, R = self._crane_state(q)
+        self.crane = (p.copy(), R.copy(), R[:, 2].copy())
 
     def set_chassis_load(self, force: float):
         """The external chassis load's vertical force [N] (inertial z, up +)."""
@@ -234,23 +400,66 @@ class VehicleSimulation:
         return out
 
     # ------------------------------------------------------------------ static equilibrium
-    def settle(self, tol: float = 1e-9, strut_tol: float = 1e-6, max_passes: int = 6) -> dict:
-        """Static equilibrium at rest (gravity, struts, vertical tyre forces; no horizontal tyre forces
-        and no torques).  The free directions (chassis x, y, yaw, wheel spins) carry zero load
-        there; a tiny Jacobian regularisation keeps Newton's matrix regular (the residual is exact).
-        Returns the tyre loads [N] per corner.
+    def settle(self, tol: float = 1e-9, strut_tol: float = 1e-6, max_passes: int = 6, *, held: bool = False,
+               brake_torque: float | None = None) -> dict:
+        """Static equilibrium at rest; returns the tyre loads [N] per corner (W-axis ``fz``).
+
+        Default (``held=False``): gravity, struts and vertical tyre forces (no horizontal tyre forces
+        and no torques).  On a level road the free directions (chassis x, y, yaw, wheel spins) carry
+        zero load; a tiny Jacobian regularisation keeps Newton's matrix regular (the residual is
+        exact).  On a sloped road this is the *touch-down pose* (the real-time model's
+        ``static_state``): the bodies are first laid on the plane through the road under the wheels
+        (:meth:`lay_on_road`), and a stiff "crane" (:data:`CRANE_STIFFNESS`) holds the chassis CoG in
+        the road plane and its rotation about the road normal while heave, roll, pitch and the front
+        travels settle -- the downhill weight component, which no vertical tyre force can hold,
+        goes into the crane.
+
+        ``held=True``: the **held static equilibrium** (the real-time model's
+        :func:`offhighway.realtime.statics.held_static_state`, the same compatible solution): from the
+        touch-down pose, the crane released, every wheel locked to its carrier by the brakes (the
+        static hold law :func:`offhighway.wheel.torques.hold_torque` with ``brake_torque`` [N m, all
+        wheels, split by ``brake_front_share``] of capacity) and each tyre's carcass deflections
+        the slip displacements of the pose change from touch-down (:data:`.tires.MODE_HELD`).  The
+        result is kept in :attr:`static` (:class:`MbStaticState`) and as the tyres' starting slip
+        states, so a run started from it at zero speed stays at rest.  A wheel may lift (zero load:
+        a three-wheel stance).  No equilibrium raises :class:`~offhighway.errors.TippingError`
+        (two wheels lift, or Newton finds none with a wheel unloading),
+        :class:`~offhighway.errors.SlidingError` (tyres beyond their friction, a brake beyond its
+        capacity) or :class:`~offhighway.errors.NoEquilibriumError`, each with one line of numbers.
 
         With hydro-pneumatic struts the levelled state at rest holds the design position: settle
         with the strut's design state (no oil added, states held), set each strut's oil to hold the
         force it carries there at the design position (:meth:`HydroStrut.levelled_oil`), settle
         again, until both compressions are below ``strut_tol`` [m] (at most ``max_passes``
-        solves; the passes and compressions in :attr:`strut_settle`).  The controller starts
-        idle, the start derivatives are evaluated at the settled state."""
-        hy = self.hydro
-        if hy is None:
-            fz = self._settle_once(tol)
+        solves; the passes and compressions in :attr:`strut_settle`).  The held solve levels again
+        from the touch-down's oil, so each strut holds its design length at its own load.  The
+        controller starts idle, the start derivatives are evaluated at the settled state."""
+        t0 = time.perf_counter()
+        self.static = None
+        self.held = False
+        self.slope = self.lay_on_road()
+        self._set_crane(self.slope > 0.0)
+        try:
+            fz = self._levelled(tol, strut_tol, max_passes, fresh=True, settle_once=self._settle_once)
+        finally:
+            self._set_crane(False)
+        if not held:
             self._check_within_travel(fz)
             return fz
+        if brake_torque is None:
+            brake_torque = float(self.vehicle.drive.max_brake_torque)
+        if not (brake_torque > 0.0 and np.isfinite(brake_torque)):
+            from ..errors import InvalidValueError
+            raise InvalidValueError("<argument>", "brake_torque", brake_torque,
+                                    "the held static solve needs a brake capacity > 0 N m")
+        return self._held_settle(tol, strut_tol, max_passes, float(brake_torque), fz, t0)
+
+    def _levelled(self, tol, strut_tol, max_passes, *, fresh, settle_once):
+        """One static solve, or the hydro struts' levelling loop of solves (see :meth:`settle`);
+        ``fresh``: start the struts from their design state (else from their present oil)."""
+        hy = self.hydro
+        if hy is None:
+            return settle_once(tol)
         strut = hy.strut
         h = hy.h
         hy.h = 0.0                        # states held in the static solve
@@ -258,10 +467,11 @@ class VehicleSimulation:
         hy.mem[:] = 0.0
         try:
             for tag in hy.tags:
-                hy.set_state(tag, strut.initial_state(), 0.0)
+                state = strut.initial_state() if fresh else hy.state0[hy.index[tag]].copy()
+                hy.set_state(tag, state, self.model.strut_motion(tag)[0])
             history = []
             for n in range(1, max_passes + 1):
-                fz = self._settle_once(tol)
+                fz = settle_once(tol)
                 x = {tag: self.model.strut_motion(tag)[0] for tag in hy.tags}
                 history.append(x)
                 if all(abs(v) < strut_tol for v in x.values()) or n == max_passes:
@@ -276,8 +486,131 @@ class VehicleSimulation:
         self.strut_settle = {"passes": len(history), "x": history[-1], "history": history,
                              "force": {tag: float(hy.force[hy.index[tag]]) for tag in hy.tags},
                              "oil_volume": {tag: float(hy.state0[hy.index[tag], 2]) for tag in hy.tags}}
-        self._check_within_travel(fz)
         return fz
+
+    def _held_settle(self, tol, strut_tol, max_passes, brake_torque, fz_ref, t0):
+        """The held solve from the touch-down pose just settled (see :meth:`settle`)."""
+        CT = exu.ConfigurationType
+        sd = self.mbs.systemData
+        q_ref = np.asarray(sd.GetODE2Coordinates(configuration=CT.Initial), dtype=float) + self.qref
+        self.q_anchor = q_ref.copy()
+        self.hold_brake_torque = brake_torque
+        deg = np.degrees(self.slope)
+        lift = LIFT_FRACTION * sum(fz_ref.values()) / 4.0
+        self.held = True
+        try:
+            fz = self._levelled(tol, strut_tol, max_passes, fresh=False, settle_once=self._static_solve)
+            out = self.out.copy()
+            self.evaluate(np.asarray(sd.GetODE2Coordinates(configuration=CT.Initial)) + self.qref, None, out,
+                          stiff=False)
+        except SimulationError as exc:
+            raise self._no_hold(exc, deg, lift) from None
+        finally:
+            self.held = False
+        if not np.all(np.isfinite(out)):
+            raise NoEquilibriumError(f"multibody: no static state on the {deg:.2f} deg slope: non-finite tyre "
+                                     f"forces in the held solve")
+        lifted = [t for t, f in fz.items() if f < lift]
+        if len(lifted) >= 2:
+            raise TippingError(f"multibody: no static state on the {deg:.2f} deg slope: wheels {', '.join(lifted)} "
+                               f"lift ({_fmt(fz)})")
+        # the tyres' starting slip states: the held deflections, at rest
+        self.st0[:] = 0.0
+        self.st0[:, 0] = out[:, COL["defl_x"]]
+        self.st0[:, 1] = out[:, COL["defl_y"]]
+        self._check_within_travel(fz)
+        st = None
+        if self.hydro is not None:
+            st = {tag: {"oil_volume": float(self.hydro.state0[self.hydro.index[tag], 2]),
+                        "damper_length": float(self.model.strut_length(tag))} for tag in self.hydro.tags}
+        tags = self.tags
+        self.static = MbStaticState(
+            fz=dict(fz), fx={t: float(out[i, COL["fx"]]) for i, t in enumerate(tags)},
+            fy={t: float(out[i, COL["fy"]]) for i, t in enumerate(tags)},
+            deflection={t: (float(out[i, COL["defl_x"]]), float(out[i, COL["defl_y"]])) for i, t in enumerate(tags)},
+            brake={t: float(out[i, 3:6] @ out[i, 6:9]) for i, t in enumerate(tags)},
+            touchdown=dict(fz_ref), q=np.asarray(sd.GetODE2Coordinates(configuration=CT.Initial)) + self.qref,
+            anchor=q_ref, slope=self.slope, lifted=tuple(lifted), solve_s=time.perf_counter() - t0, strut=st)
+        return fz
+
+    def _no_hold(self, exc, deg, lift):
+        """The typed error of a held solve that found no equilibrium, from the last iterate."""
+        q = np.asarray(self.mbs.systemData.GetODE2Coordinates()) + self.qref
+        out = np.zeros((4, N_OUT))
+        try:
+            self.evaluate(q, None, out)
+        except Exception:  # pragma: no cover - the iterate left the road grid
+            out[:] = np.nan
+        fz = {t: float(out[i, COL["fz"]]) for i, t in enumerate(self.tags)}
+        need = np.array([abs(out[i, 3:6] @ out[i, 6:9]) for i in range(4)])
+        cap = self.hold_brake_torque * self.brake_split
+        use = friction_use(self.tyres.tires, out)
+        if np.all(np.isfinite(out)):
+            if np.any(need > cap):
+                k = int(np.argmax(need / cap))
+                return SlidingError(f"multibody: no static state on the {deg:.2f} deg slope: the brake of wheel "
+                                    f"{self.tags[k]} slips ({need[k]:.0f} N m needed, {cap[k]:.0f} N m capacity; "
+                                    f"{_fmt(fz)})")
+            if np.max(use) > 0.9:
+                k = int(np.argmax(use))
+                return SlidingError(f"multibody: no static state on the {deg:.2f} deg slope: the tyres slide "
+                                    f"(wheel {self.tags[k]} at {use[k]:.0%} of its friction; {_fmt(fz)})")
+            low = [t for t, f in fz.items() if f < lift]
+            if low:
+                return TippingError(f"multibody: no static state on the {deg:.2f} deg slope: wheel "
+                                    f"{', '.join(low)} unloads and the rest find no stance ({_fmt(fz)})")
+        return NoEquilibriumError(f"multibody: no static state on the {deg:.2f} deg slope found ({exc}; "
+                                  f"{_fmt(fz)})")
+
+    def lay_on_road(self) -> float:
+        """Lay the vehicle, in its design pose, on the plane through the road heights under the four
+        wheel centres (a rigid rotation of every body about the front-axle ground point, heading
+        kept, then lifted to the road there), so that Newton starts close to the stance on a sloped
+        road.  Returns that plane's largest slope [rad]; on a level road (slope below 1e-12 rad)
+        nothing moves and 0.0 is returned."""
+        CT = exu.ConfigurationType
+        q = self.q_design + self.qref
+        out = np.zeros((4, N_OUT))
+        self.evaluate(q, np.zeros_like(q), out, mode=MODE_VERTICAL)
+        ty = self.tyres
+        pts = np.zeros((4, 3))
+        for i in range(4):
+            cx, cy = out[i, COL["c_x"]], out[i, COL["c_y"]]
+            h, _nx, _ny, _nz, ok = grid_height_normal_s(ty.rhead, ty.rz[i // 2], cx, cy)
+            if not ok:
+                raise SimulationError(f"multibody: wheel {self.tags[i]} stands off the road grid at x, y = "
+                                      f"{cx:.3f}, {cy:.3f} m (model frame)")
+            pts[i] = cx, cy, h
+        A = np.column_stack([np.ones(4), pts[:, 0], pts[:, 1]])
+        a, b, c = np.linalg.lstsq(A, pts[:, 2], rcond=None)[0]
+        slope = float(np.arctan(np.hypot(b, c)))
+        if slope < 1e-12:
+            return 0.0
+        pitch = -np.arctan(b)
+        roll = np.arctan(c * np.cos(pitch))
+        cp, sp, cr, sr = np.cos(pitch / 2), np.sin(pitch / 2), np.cos(roll / 2), np.sin(roll / 2)
+        rq = np.array([cp * cr, cp * sr, cr * sp, -sp * sr])          # Ry(pitch) Rx(roll)
+        R = rotation_matrices(rq[None])[0]
+        lift = np.array([0.0, 0.0, a])
+        qn = q.copy()
+        for body in self.model.bodies.values():
+            i = body.ode2
+            qn[i:i + 3] = lift + R @ q[i:i + 3]
+            qn[i + 3:i + 7] = _quat_mul(rq, q[i + 3:i + 7])
+        sd = self.mbs.systemData
+        sd.SetODE2Coordinates((qn - self.qref).tolist(), configuration=CT.Initial)
+        sd.SetODE2Coordinates_t(np.zeros_like(qn).tolist(), configuration=CT.Initial)
+        return slope
+
+    def reset_pose(self):
+        """Back to the design pose at rest (the coordinates the model was built with), tyres
+        undeflected -- before a new static solve on another road."""
+        CT = exu.ConfigurationType
+        sd = self.mbs.systemData
+        sd.SetODE2Coordinates(self.q_design.tolist(), configuration=CT.Initial)
+        sd.SetODE2Coordinates_t(np.zeros_like(self.q_design).tolist(), configuration=CT.Initial)
+        self.st0[:] = 0.0
+        self.static = None
 
     def _check_within_travel(self, fz) -> None:
         """A wheel resting beyond a bump or rebound stop: a typed error with the numbers."""
@@ -333,7 +666,8 @@ class VehicleSimulation:
     def set_initial_speed(self, v0: float):
         """Give every body the forward velocity ``v0`` [m/s] (inertial x) and the wheels their
         rolling spin ``v0 / Re`` (Re at the static deflection); the transient slips start at 0
-        with their inputs evaluated at this state."""
+        with their inputs evaluated at this state -- except at ``v0 = 0`` after a held settle, where
+        they keep the held carcass deflections."""
         mbs = self.mbs
         CT = exu.ConfigurationType
         q = np.asarray(mbs.systemData.GetODE2Coordinates(configuration=CT.Initial)) + self.qref
@@ -351,6 +685,10 @@ class VehicleSimulation:
                 G = g_matrices(e[None])[0]
                 qt[i + 3:i + 7] = 0.5 * G.T @ omega / (e @ e)
         mbs.systemData.SetODE2Coordinates_t(qt.tolist(), configuration=CT.Initial)
+        if self.static is not None and v0 == 0.0:
+            # a start at rest from the held equilibrium keeps its carcass deflections (at rest their
+            # inputs and decay rates are zero): the tyres go on holding the downhill weight
+            return
         self.st0[:] = 0.0
         self.evaluate(q, qt, out, mode=MODE_VERTICAL)
         self.st0[:, 2] = out[:, COL["u_kappa"]]
