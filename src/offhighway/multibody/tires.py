@@ -62,7 +62,8 @@ OUT_NAMES = ("f_x", "f_y", "f_z", "m_x", "m_y", "m_z",          # 0-5 tyre wrenc
              "sigma_kappa", "sigma_alpha", "w1_kappa", "w1_alpha",  # 29-32 Jacobian helpers
              "k_kappa", "k_alpha",                                 # 33-34 tangent slip stiffnesses
              "defl_x", "defl_y",                                   # 35-36 carcass deflections (the states) [m]
-             "limited")                                            # 37 bitmask of the MF inputs out of range
+             "limited",                                            # 37 bitmask of the MF inputs out of range
+             "n_x", "n_y", "n_z")                                  # 38-40 road normal under the centre
 N_OUT = len(OUT_NAMES)
 COL = {n: i for i, n in enumerate(OUT_NAMES)}
 
@@ -105,6 +106,7 @@ C_WFZ = COL['fz']
 C_WMX = COL['mx']
 C_WMY = COL['my']
 C_WMZ = COL['mz']
+C_N_X = COL['n_x']
 
 MODE_DYNAMIC, MODE_VERTICAL, MODE_HELD = 0, 1, 2
 
@@ -171,11 +173,12 @@ def tires_eval(q, qt, widx, cidx, loc, ax0, tp, vt, extra, rhead, rz, post, vpos
         o = out[i]
         o[C_S_X], o[C_S_Y], o[C_S_Z], o[C_OMEGA], o[C_OMEGA_REL] = sx, sy, sz, om, om_rel
         o[C_C_X], o[C_C_Y], o[C_C_Z] = cx, cy, cz
+        hh, nx, ny, nz, ok = grid_height_normal_s(rhead, rz[i // 2], cx, cy)
+        o[C_N_X], o[C_N_X + 1], o[C_N_X + 2] = nx, ny, nz
         if mode == MODE_VERTICAL:
             r = tire_on_grid(tp[i], vt[i], extra[i], rhead, rz[i // 2], post[i], cx, cy, cz, vx, vy, vzr, sx, sy, sz,
                              om, 0.0, 0.0, mu, combined)
             fz = r[R_WFZ]
-            hh, nx, ny, nz, ok = grid_height_normal_s(rhead, rz[i // 2], cx, cy)
             rho, dx_, dy_, dz_ = radial_contact_s(cx, cy, cz, sx, sy, sz, cx, cy, hh + post[i], nx, ny, nz)
             f0, f1, f2 = fz * nx, fz * ny, fz * nz
             px, py, pz = rho * dx_, rho * dy_, rho * dz_
@@ -264,24 +267,42 @@ def _add_ep_block(trip, n, ia, ib, qa, qb, Dab):
 
 
 @njit(cache=True)
+def _add_normal_stiffness(trip, n, iw, o, c):
+    """Triplets of ``c n n^T`` on the wheel centre (node at ``iw``), n the road normal under it
+    (one entry on z on a level road).  Returns the new count."""
+    nx, ny, nz = o[C_N_X], o[C_N_X + 1], o[C_N_X + 2]
+    if nx == 0.0 and ny == 0.0:
+        trip[n, 0] = iw + 2
+        trip[n, 1] = iw + 2
+        trip[n, 2] = c
+        return n + 1
+    nv = (nx, ny, nz)
+    for a in range(3):
+        for b in range(3):
+            trip[n, 0] = iw + a
+            trip[n, 1] = iw + b
+            trip[n, 2] = c * nv[a] * nv[b]
+            n += 1
+    return n
+
+
+@njit(cache=True)
 def jacobian_triplets(q, widx, cidx, out, cz, brake_c, fODE2, fODE2_t, damping):
     """Tyre and brake terms of Newton's matrix as (row, col, value) triplets (RHS convention:
-    derivative of the applied forces).  Per wheel: vertical stiffness ``-cz`` on the centre z;
+    derivative of the applied forces).  Per wheel: vertical stiffness ``-cz n n^T`` on the centre
+    (n the road normal; ``-cz`` on z on a level road);
     with ``damping``: the slip damping of the relaxation step, ``-(K_kappa w1/sigma_kappa) w_x w_x^T
     - (|K_alpha| w1/sigma_alpha) y_w y_w^T`` on (v, omega), w_x = (x_w, -R_e s), and the brake's
     ``-c (omega_w - omega_c) s s^T`` between wheel and carrier (``brake_c`` [N m s/rad] per wheel).
     Convergence aid only: the residual is exact."""
-    trip = np.zeros((4 * (1 + 7 * 7 + 4 * 16), 3))
+    trip = np.zeros((4 * (9 + 7 * 7 + 4 * 16), 3))
     n = 0
     for i in range(4):
         iw = widx[i]
-        trip[n, 0] = iw + 2
-        trip[n, 1] = iw + 2
-        trip[n, 2] = -cz[i] * fODE2
-        n += 1
+        o = out[i]
+        n = _add_normal_stiffness(trip, n, iw, o, -cz[i] * fODE2)
         if not damping:
             continue
-        o = out[i]
         sx, sy, sz = o[C_S_X], o[C_S_Y], o[C_S_Z]
         # W axes on a level road (convergence aid): x_w = s x z, y_w = z x x_w
         xwx, xwy = sy, -sx
@@ -320,72 +341,6 @@ def jacobian_triplets(q, widx, cidx, out, cz, brake_c, fODE2, fODE2_t, damping):
         c = brake_c[i] * fODE2_t
         if c > 0.0:
             ic = cidx[i]
-            S = np.empty((3, 3))
-            for k in range(3):
-                for m in range(3):
-                    S[k, m] = -c * o[6 + k] * o[6 + m]
-            n = _add_ep_block(trip, n, iw, iw, q, q, S)
-            n = _add_ep_block(trip, n, ic, ic, q, q, S)
-            n = _add_ep_block(trip, n, iw, ic, q, q, -S)
-            n = _add_ep_block(trip, n, ic, iw, q, q, -S)
-    return trip[:n]
-
-
-@njit(cache=True)
-def held_jacobian_triplets(q, widx, cidx, out, cz, brake_k, fODE2):
-    """Tyre and brake terms of Newton's matrix in the held static solve (:data:`MODE_HELD`), as
-    (row, col, value) triplets (RHS convention).  Per wheel: vertical stiffness ``-cz`` on the
-    centre z (a loaded tyre only: a lifted wheel hangs on its suspension); the deflection stiffness
-    ``-(K_kappa/sigma_kappa) w_x w_x^T - (|K_alpha|/sigma_alpha) y_w y_w^T`` on (wheel-centre
-    displacement, *carrier* rotation), w_x = (x_w, -R_e s) -- the wheel is locked to its carrier and
-    the brake passes the tyre's moment about the spin axis on to it; and the brake's hold spring
-    ``-k (theta_w - theta_c) s s^T`` between wheel and carrier (``brake_k`` [N m/rad] per wheel).
-    Convergence aid only: the residual is exact."""
-    trip = np.zeros((4 * (1 + 7 * 7 + 4 * 16), 3))
-    n = 0
-    for i in range(4):
-        iw, ic = widx[i], cidx[i]
-        o = out[i]
-        loaded = o[C_WFZ] > 0.0
-        if loaded:
-            trip[n, 0] = iw + 2
-            trip[n, 1] = iw + 2
-            trip[n, 2] = -cz[i] * fODE2
-            n += 1
-        sx, sy, sz = o[C_S_X], o[C_S_Y], o[C_S_Z]
-        xwx, xwy = sy, -sx
-        xn = math.sqrt(xwx * xwx + xwy * xwy)
-        xwx /= xn
-        xwy /= xn
-        ywx, ywy = -xwy, xwx
-        re = o[C_R_EFF]
-        ck = max(o[C_K_KAPPA], 0.0) / o[C_SIGMA_KAPPA] if loaded else 0.0
-        ca = abs(o[C_K_ALPHA]) / o[C_SIGMA_ALPHA] if loaded else 0.0
-        if ck > 0.0 or ca > 0.0:
-            wv = np.array([xwx, xwy, 0.0, -re * sx, -re * sy, -re * sz])
-            yv = np.array([ywx, ywy, 0.0, 0.0, 0.0, 0.0])
-            # (wheel-centre displacement, carrier rotation) -> (wheel p, carrier e): theta = 2 G de
-            idx = np.array([iw, iw + 1, iw + 2, ic + 3, ic + 4, ic + 5, ic + 6])
-            B = np.zeros((6, 7))
-            B[0, 0] = B[1, 1] = B[2, 2] = 1.0
-            G = g_matrix(q, ic + 3)
-            for k in range(3):
-                for m in range(4):
-                    B[3 + k, 3 + m] = 2.0 * G[k, m]
-            for a in range(7):
-                for b in range(7):
-                    s = 0.0
-                    for k in range(6):
-                        if B[k, a] == 0.0:
-                            continue
-                        for m in range(6):
-                            s -= B[k, a] * (ck * wv[k] * wv[m] + ca * yv[k] * yv[m]) * B[m, b]
-                    trip[n, 0] = idx[a]
-                    trip[n, 1] = idx[b]
-                    trip[n, 2] = s * fODE2
-                    n += 1
-        c = brake_k[i] * fODE2
-        if c > 0.0:
             S = np.empty((3, 3))
             for k in range(3):
                 for m in range(3):

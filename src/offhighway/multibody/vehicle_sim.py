@@ -39,13 +39,16 @@ from ..wheel.loads import airborne, load_transfer_ratio
 from ..wheel.tire_on_road import vehicle_contact_layers
 from .euler_parameters import g_matrices, rotation_matrices
 from .model import CORNERS, MultibodyModel
-from .tires import (COL, MODE_DYNAMIC, MODE_HELD, MODE_VERTICAL, N_OUT, TireSet, held_jacobian_triplets,
-                    jacobian_triplets, tires_eval)
+from .tires import COL, MODE_DYNAMIC, MODE_HELD, MODE_VERTICAL, N_OUT, TireSet, jacobian_triplets, tires_eval
 
 #: stiffness [N/m, N m/rad] of the touch-down "crane" that holds the chassis in the road plane (its
 #: two in-plane directions and the rotation about the road normal) while the tyres carry no
 #: horizontal force: ~1e3 x the tyres' vertical stiffness, so the chassis yields micrometres
 CRANE_STIFFNESS = 1e9
+#: the crane's stiffness steps [N/m, N m/rad] of the held solve's continuation (used where Newton
+#: finds no equilibrium straight from the touch-down pose: steep slopes, a wheel lifting): the crane
+#: hands the downhill weight over to the tyres in steps, each solve starting from the last
+CRANE_RAMP = (1e7, 3e6, 1e6, 3e5, 1e5, 3e4, 1e4, 3e3, 0.0)
 #: a wheel below this share of the mean wheel load counts as lifted (the real-time model's value)
 LIFT_FRACTION = 0.005
 
@@ -167,6 +170,7 @@ class VehicleSimulation:
         self.q_anchor = None             # total coordinates of the touch-down pose (MODE_HELD's origin)
         self.hold_brake_torque = 0.0     # brake capacity [N m, all wheels] of the held static solve
         self.crane = None                # (p0 [3], R0 [3x3], n0 [3]) while the touch-down crane holds
+        self.crane_k = CRANE_STIFFNESS   # its stiffness [N/m, N m/rad]
         self.static = None               # the last held static state (:class:`.statics.MbStaticState`)
         self.slope = 0.0                 # the road's largest slope under the wheels at the last settle [rad]
         mbs = self.mbs
@@ -203,6 +207,9 @@ class VehicleSimulation:
         # spin inertia of each wheel about its axis [kg m^2] (the hold law's damping scale)
         self.i_spin = np.array([float(a @ m.corners[t].wheel.inertia @ a) for t, a in zip(tags, self.ax0)])
         self.hold_k = HOLD_RATE * self.i_spin
+        # the coordinates the held tyre chain reads: the wheel nodes and their carriers' rotations
+        self.held_index = np.unique(np.concatenate([np.concatenate([np.arange(iw, iw + 7), np.arange(ic + 3, ic + 7)])
+                                                    for iw, ic in zip(self.widx, self.cidx)]))
         self.q_design = np.asarray(mbs.systemData.GetODE2Coordinates(configuration=exu.ConfigurationType.Initial),
                                    dtype=float).copy()
         self.out = np.zeros((4, N_OUT))
@@ -286,10 +293,7 @@ class VehicleSimulation:
         q = mbs.systemData.GetODE2Coordinates() + self.qref
         dyn = not (self.static_mode or self.tire_kind == "vertical")
         if self.held:
-            out = np.zeros((4, N_OUT))
-            self.evaluate(q, None, out, stiff=True)
-            trip = held_jacobian_triplets(q, self.widx, self.cidx, out, self.tyres.cz,
-                                          self.hold_k * self._holding(out, 0.0, self.hold_brake_torque), fODE2)
+            trip = self._held_triplets(q, fODE2)
         else:
             if dyn:
                 qt = mbs.systemData.GetODE2Coordinates_t()
@@ -314,6 +318,42 @@ class VehicleSimulation:
         mc = exu.MatrixContainer()
         mc.SetWithSparseMatrix(trip, n, n, useDenseMatrix=False)
         return mc
+
+    def _held_loads(self, q) -> np.ndarray:
+        """The generalized forces of the tyres and the holding brakes in the held static solve at
+        total coordinates ``q``, on the coordinates :attr:`held_index` (wheel nodes, carrier
+        rotations): force on the wheel, ``2 G^T M`` of the moments on wheel and carrier."""
+        out = np.zeros((4, N_OUT))
+        self.evaluate(q, None, out)
+        tb, bs, hk = self.hold_brake_torque, self.brake_split, self.hold_k
+        Q = np.zeros(q.shape[0])
+        for i in range(4):
+            o = out[i]
+            s = o[6:9]
+            tq = hold_torque(0.0, tb, 0.0, bs[i], o[10], o[3:6] @ s, hk[i])
+            iw, ic = self.widx[i], self.cidx[i]
+            Q[iw:iw + 3] += o[0:3]
+            Q[iw + 3:iw + 7] += 2.0 * g_matrices(q[None, iw + 3:iw + 7])[0].T @ (o[3:6] + tq * s)
+            Q[ic + 3:ic + 7] -= 2.0 * g_matrices(q[None, ic + 3:ic + 7])[0].T @ (tq * s)
+        return Q[self.held_index]
+
+    def _held_triplets(self, q, fODE2):
+        """Newton's matrix terms of the tyres and brakes in the held static solve: the forward
+        differences of :meth:`_held_loads` over the coordinates they depend on (the held tyre chain
+        couples the wheel, its carrier, the load and the road's slope: a few hundred microseconds
+        per Jacobian, and Newton converges quadratically)."""
+        idx = self.held_index
+        q = np.asarray(q, dtype=float)
+        Q0 = self._held_loads(q)
+        J = np.empty((idx.size, idx.size))
+        d = 1e-7
+        qp = q.copy()
+        for k, j in enumerate(idx):
+            qp[j] = q[j] + d
+            J[:, k] = (self._held_loads(qp) - Q0) / d
+            qp[j] = q[j]
+        r, c = np.meshgrid(idx, idx, indexing="ij")
+        return np.column_stack([r.ravel(), c.ravel(), J.ravel() * fODE2])
 
     def _holding(self, out, drive_torque, brake_torque) -> np.ndarray:
         """Per wheel 1.0 where the hold law holds (the torque it needs is below the brake's
@@ -344,8 +384,8 @@ class VehicleSimulation:
         Rr = R @ R0.T
         th = 0.5 * np.array([Rr[2, 1] - Rr[1, 2], Rr[0, 2] - Rr[2, 0], Rr[1, 0] - Rr[0, 1]])
         lf, lt = self.crane_loads
-        self.mbs.SetLoadParameter(lf, "loadVector", (-CRANE_STIFFNESS * d).tolist())
-        self.mbs.SetLoadParameter(lt, "loadVector", (-CRANE_STIFFNESS * (th @ n0) * n0).tolist())
+        self.mbs.SetLoadParameter(lf, "loadVector", (-self.crane_k * d).tolist())
+        self.mbs.SetLoadParameter(lt, "loadVector", (-self.crane_k * (th @ n0) * n0).tolist())
 
     def _crane_triplets(self, q, fODE2):
         """The crane's stiffness in Newton's matrix (RHS convention)."""
@@ -353,15 +393,16 @@ class VehicleSimulation:
         i = self.model.chassis.ode2
         P = np.eye(3) - np.outer(n0, n0)
         G = g_matrices((q[i + 3:i + 7])[None])[0]
-        Kr = -CRANE_STIFFNESS * 4.0 * G.T @ np.outer(n0, n0) @ G
+        Kr = -self.crane_k * 4.0 * G.T @ np.outer(n0, n0) @ G
         rows = []
-        for blk, off in ((-CRANE_STIFFNESS * P, i), (Kr, i + 3)):
+        for blk, off in ((-self.crane_k * P, i), (Kr, i + 3)):
             r, c = np.meshgrid(np.arange(blk.shape[0]) + off, np.arange(blk.shape[1]) + off, indexing="ij")
             rows.append(np.column_stack([r.ravel(), c.ravel(), blk.ravel() * fODE2]))
         return np.vstack(rows)
 
     def _set_crane(self, on: bool):
         """Hold the chassis in the road plane at its current (laid) pose, or let it go."""
+        self.crane_k = CRANE_STIFFNESS
         if not on:
             self.crane = None
             for ld in self.crane_loads:
@@ -499,7 +540,14 @@ class VehicleSimulation:
         lift = LIFT_FRACTION * sum(fz_ref.values()) / 4.0
         self.held = True
         try:
-            fz = self._levelled(tol, strut_tol, max_passes, fresh=False, settle_once=self._static_solve)
+            try:
+                fz = self._levelled(tol, strut_tol, max_passes, fresh=False, settle_once=self._static_solve)
+            except SimulationError:
+                # Newton found no equilibrium straight from touch-down: hand the downhill weight over
+                # from the crane in steps
+                self.error = None
+                self._last_good = None
+                fz = self._levelled(tol, strut_tol, max_passes, fresh=False, settle_once=self._ramped_solve)
             out = self.out.copy()
             self.evaluate(np.asarray(sd.GetODE2Coordinates(configuration=CT.Initial)) + self.qref, None, out,
                           stiff=False)
@@ -518,7 +566,7 @@ class VehicleSimulation:
         self.st0[:] = 0.0
         self.st0[:, 0] = out[:, COL["defl_x"]]
         self.st0[:, 1] = out[:, COL["defl_y"]]
-        self._check_within_travel(fz)
+        # (a front wheel may rest on a stop here: on a steep slope the stop carries part of the load)
         st = None
         if self.hydro is not None:
             st = {tag: {"oil_volume": float(self.hydro.state0[self.hydro.index[tag], 2]),
@@ -533,18 +581,44 @@ class VehicleSimulation:
             anchor=q_ref, slope=self.slope, lifted=tuple(lifted), solve_s=time.perf_counter() - t0, strut=st)
         return fz
 
+    def _ramped_solve(self, tol):
+        """The held solve by continuation from the touch-down pose: static solves with the crane's
+        stiffness stepped down :data:`CRANE_RAMP` to zero, each from the last."""
+        CT = exu.ConfigurationType
+        sd = self.mbs.systemData
+        sd.SetODE2Coordinates((self.q_anchor - self.qref).tolist(), configuration=CT.Initial)
+        self._set_crane(True)
+        try:
+            for k in CRANE_RAMP:
+                if k == 0.0:
+                    self._set_crane(False)
+                else:
+                    self.crane_k = k
+                fz = self._static_solve(tol)
+                q = np.asarray(sd.GetODE2Coordinates(configuration=CT.Initial)) + self.qref
+                # the last equilibrium reached (the crane still carrying a little): what tells
+                # sliding from tipping when the next step finds none
+                self._last_good = np.zeros((4, N_OUT))
+                self.evaluate(q, None, self._last_good)
+        finally:
+            self._set_crane(False)
+        return fz
+
     def _no_hold(self, exc, deg, lift):
         """The typed error of a held solve that found no equilibrium, from the last iterate."""
-        q = np.asarray(self.mbs.systemData.GetODE2Coordinates()) + self.qref
-        out = np.zeros((4, N_OUT))
-        try:
-            self.evaluate(q, None, out)
-        except Exception:  # pragma: no cover - the iterate left the road grid
-            out[:] = np.nan
+        out = getattr(self, "_last_good", None)
+        if out is None:
+            q = np.asarray(self.mbs.systemData.GetODE2Coordinates()) + self.qref
+            out = np.zeros((4, N_OUT))
+            try:
+                self.evaluate(q, None, out)
+            except Exception:  # pragma: no cover - the iterate left the road grid
+                out[:] = np.nan
         fz = {t: float(out[i, COL["fz"]]) for i, t in enumerate(self.tags)}
         need = np.array([abs(out[i, 3:6] @ out[i, 6:9]) for i in range(4)])
         cap = self.hold_brake_torque * self.brake_split
         use = friction_use(self.tyres.tires, out)
+        use[~(out[:, COL["fz"]] > 0.0)] = 0.0           # a lifted wheel does not slide
         if np.all(np.isfinite(out)):
             if np.any(need > cap):
                 k = int(np.argmax(need / cap))
@@ -652,6 +726,8 @@ class VehicleSimulation:
         self.regularize = 1e2
         self.model.rack = 0.0
         self.model.rack_fn = None
+        if self.held:
+            exu.SetWriteToConsole(False)     # a failed try is answered by the caller, not the console
         try:
             ok = mbs.SolveStatic(ss, updateInitialValues=True)
         except Exception as exc:
@@ -659,6 +735,7 @@ class VehicleSimulation:
         finally:
             self.static_mode = False
             self.regularize = 0.0
+            exu.SetWriteToConsole(True)
         if not ok:
             raise self._err(0.0, "static equilibrium: Newton did not converge")
         return {tag: float(self.out[i, COL["fz"]]) for i, tag in enumerate(self.tags)}
