@@ -16,6 +16,10 @@ step.  Inputs shared with the real-time model (:mod:`offhighway.maneuvers.setup`
   the wheel (at the step's end time, where the implicit step balances the forces);
 * an external chassis load (``maneuver.load``, a :class:`~offhighway.maneuvers.loads.LoadStep`):
   a vertical force at its chassis point, set at the step's end time like the posts;
+* a start at rest with brakes that hold (driver ``parking_brake=True, brake_hold=True``, initial
+  speed 0): the run starts from the held static equilibrium (:meth:`VehicleSimulation.settle` with
+  ``held=True``: on a slope the tyres' carcass deflections hold the downhill weight) and the brakes
+  follow the static hold law :func:`offhighway.wheel.torques.hold_torque` (``meta["static"]``);
 * hydro-pneumatic front struts: the levelling controller is sampled with the driver (same
   instants, error = the committed strut compression), its flow held until the next sample; the
   strut states (gas temperatures, oil volume) are integrated by the trapezoidal rule over the
@@ -48,7 +52,7 @@ import numpy as np
 
 from ..errors import InvalidValueError, SimulationError
 from ..maneuvers.corridor import road_grid
-from ..maneuvers.driver import P_RACKGAIN
+from ..maneuvers.driver import P_PARKTQ, P_RACKGAIN
 from ..maneuvers.schedule import load_history, output_every, post_histories, rack_hold
 from ..maneuvers.setup import DRIVER_PERIOD, make_driver
 from ..result import Result
@@ -119,9 +123,16 @@ class MultibodyRun:
                        if self.load is not None else None)
         if self.load is not None:
             sim.set_chassis_load(self.load_f[0])
-        sim.settle()
-        sim.set_initial_speed(float(maneuver.initial_speed))
         self.driver = make_driver(vehicle, maneuver, kc=kc) if driver is None else driver
+        # brakes that hold statically (the driver's brake_hold): the hold law in the run, and a start
+        # at rest from the held equilibrium (the tyres' horizontal forces hold it on a slope)
+        sim.brake_hold = bool(getattr(self.driver, "brake_hold", False))
+        self.held = sim.brake_hold and float(maneuver.initial_speed) == 0.0
+        if self.held:
+            sim.settle(held=True, brake_torque=float(self.driver.p[P_PARKTQ]))
+        else:
+            sim.settle()
+        sim.set_initial_speed(float(maneuver.initial_speed))
         self.driver.reset()
         self.ctrl_every = max(1, int(round(DRIVER_PERIOD / step)))
         self.out_every = output_every(output_period, step, OUTPUT_PERIOD)
@@ -355,6 +366,11 @@ class MultibodyRun:
                                  "integration": "trapezoidal over the implicit step, committed after convergence"}
         if self.load is not None:
             res.meta["load"] = self.load.describe()
+        if sim.static is not None:
+            st = sim.static
+            res.meta["static"] = {"held": True, "fz": st.fz, "fx": st.fx, "fy": st.fy, "touchdown_fz": st.touchdown,
+                                  "lifted": list(st.lifted), "slope_deg": math.degrees(st.slope),
+                                  "solve_s": st.solve_s}
         return res
 
 

@@ -151,6 +151,7 @@ class VehicleSimulation:
         for tag in tags:
             c = m.corners[tag]
             pairs.append((vehicle.tire("front" if c.front else "rear"), c.side))
+        self._tyre_args = (pairs, combined, tire_damping)
         self.tyres = TireSet.build(pairs, self.grid, combined=combined, x_shift=shift[0], y_shift=shift[1],
                                    vertical_damping=tire_damping, layers=vehicle_contact_layers(vehicle, self.grid))
         self.drive_split, self.brake_split = wheel_shares(vehicle.drive)
@@ -529,6 +530,59 @@ class VehicleSimulation:
                              "oil_volume": {tag: float(hy.state0[hy.index[tag], 2]) for tag in hy.tags}}
         return fz
 
+    def _held_levelled(self, tol, strut_tol, settle_once, max_solves: int = 16):
+        """The held solve; with hydro-pneumatic struts, the oil volumes that bring both struts to
+        their design length at their held loads, by Broyden's method on (oil) -> (compression): the
+        first step is the level road's (each strut's oil for its present force at the design
+        position), the next ones use the secant information (on a cross slope the struts interact
+        through the held tyres, and the plain fixed-point step converges slowly, ~0.8 per solve).
+        Each solve starts from the last one; the states are held in the static solve."""
+        hy = self.hydro
+        if hy is None:
+            return settle_once(tol)
+        strut = hy.strut
+        h = hy.h
+        hy.h = 0.0
+        hy.q[:] = 0.0
+        hy.mem[:] = 0.0
+        tags = hy.tags
+        state = {tag: hy.state0[hy.index[tag]].copy() for tag in tags}
+        history = []
+
+        def solve(oil):
+            for k, tag in enumerate(tags):
+                st = state[tag].copy()
+                st[2] = oil[k]
+                hy.set_state(tag, st, self.model.strut_motion(tag)[0])
+            fz = settle_once(tol)
+            x = np.array([self.model.strut_motion(tag)[0] for tag in tags])
+            history.append(dict(zip(tags, x.tolist())))
+            return fz, x
+
+        try:
+            oil = np.array([state[tag][2] for tag in tags])
+            fz, x = solve(oil)
+            J = None
+            while np.max(np.abs(x)) >= strut_tol and len(history) < max_solves:
+                if J is None:
+                    new = np.array([strut.initial_state(force=hy.static_force(tag, x[k]))[2]
+                                    for k, tag in enumerate(tags)])
+                    d = new - oil
+                    J = np.diag(np.where(d != 0.0, -x / np.where(d != 0.0, d, 1.0), 1.0))
+                else:
+                    d = -np.linalg.solve(J, x)
+                fz, x_new = solve(oil + d)
+                J = J + np.outer((x_new - x) - J @ d, d) / (d @ d)
+                oil, x = oil + d, x_new
+        finally:
+            hy.h = h
+        for tag in tags:
+            hy.set_state(tag, hy.state0[hy.index[tag]].copy(), self.model.strut_motion(tag)[0], 0.0)
+        self.strut_settle = {"passes": len(history), "x": history[-1], "history": history,
+                             "force": {tag: float(hy.force[hy.index[tag]]) for tag in tags},
+                             "oil_volume": {tag: float(hy.state0[hy.index[tag], 2]) for tag in tags}}
+        return fz
+
     def _held_settle(self, tol, strut_tol, max_passes, brake_torque, fz_ref, t0):
         """The held solve from the touch-down pose just settled (see :meth:`settle`)."""
         CT = exu.ConfigurationType
@@ -539,15 +593,15 @@ class VehicleSimulation:
         deg = np.degrees(self.slope)
         lift = LIFT_FRACTION * sum(fz_ref.values()) / 4.0
         self.held = True
+        self._last_good = None
         try:
             try:
-                fz = self._levelled(tol, strut_tol, max_passes, fresh=False, settle_once=self._static_solve)
+                fz = self._held_levelled(tol, strut_tol, self._static_solve)
             except SimulationError:
                 # Newton found no equilibrium straight from touch-down: hand the downhill weight over
                 # from the crane in steps
                 self.error = None
-                self._last_good = None
-                fz = self._levelled(tol, strut_tol, max_passes, fresh=False, settle_once=self._ramped_solve)
+                fz = self._held_levelled(tol, strut_tol, self._ramped_solve)
             out = self.out.copy()
             self.evaluate(np.asarray(sd.GetODE2Coordinates(configuration=CT.Initial)) + self.qref, None, out,
                           stiff=False)
@@ -675,6 +729,17 @@ class VehicleSimulation:
         sd.SetODE2Coordinates((qn - self.qref).tolist(), configuration=CT.Initial)
         sd.SetODE2Coordinates_t(np.zeros_like(qn).tolist(), configuration=CT.Initial)
         return slope
+
+    def set_road(self, road, shift=(0.0, 0.0)):
+        """Put the built model on another road: ``road`` a :class:`~offhighway.road.grid.RoadGrid`
+        (or any Road, sampled by :func:`default_grid`), ``shift`` (x, y) [m] of the model origin in
+        its frame.  The tyres' packed parameters (and their validity-range limiting) are kept."""
+        pairs, combined, damping = self._tyre_args
+        limit = self.tyres.tp[:, :].copy()
+        self.grid = road if isinstance(road, RoadGrid) else default_grid(road)
+        self.tyres = TireSet.build(pairs, self.grid, combined=combined, x_shift=shift[0], y_shift=shift[1],
+                                   vertical_damping=damping, layers=vehicle_contact_layers(self.vehicle, self.grid))
+        self.tyres.tp[:, :] = limit
 
     def reset_pose(self):
         """Back to the design pose at rest (the coordinates the model was built with), tyres
