@@ -48,9 +48,12 @@ CRANE_STIFFNESS = 1e9
 #: the crane's stiffness steps [N/m, N m/rad] of the held solve's continuation (used where Newton
 #: finds no equilibrium straight from the touch-down pose: steep slopes, a wheel lifting): the crane
 #: hands the downhill weight over to the tyres in steps, each solve starting from the last
-CRANE_RAMP = (1e7, 3e6, 1e6, 3e5, 1e5, 3e4, 1e4, 3e3, 0.0)
+CRANE_RAMP = (CRANE_STIFFNESS, 1e7, 3e6, 1e6, 3e5, 1e5, 3e4, 1e4, 3e3, 0.0)
 #: a wheel below this share of the mean wheel load counts as lifted (the real-time model's value)
 LIFT_FRACTION = 0.005
+#: with one wheel lifted, a second one below this share of the mean wheel load where Newton finds no
+#: equilibrium means the vehicle tips (not slides)
+SLIGHT_FRACTION = 0.05
 
 
 @dataclass
@@ -245,6 +248,7 @@ class VehicleSimulation:
             for i, (lf, lt, lr) in enumerate(self.loads):
                 set_load(lf, "loadVector", o[i][0:3])
                 set_load(lt, "loadVector", o[i][3:6])
+                set_load(lr, "loadVector", [0.0, 0.0, 0.0])     # no torques (a held solve may have left some)
             return
         td, tb, eps = self.drive_torque, self.brake_torque, self.brake_eps
         if self.held:
@@ -592,6 +596,7 @@ class VehicleSimulation:
         self.hold_brake_torque = brake_torque
         deg = np.degrees(self.slope)
         lift = LIFT_FRACTION * sum(fz_ref.values()) / 4.0
+        self._touch_out = self.out.copy()
         self.held = True
         self._last_good = None
         try:
@@ -652,41 +657,67 @@ class VehicleSimulation:
                 q = np.asarray(sd.GetODE2Coordinates(configuration=CT.Initial)) + self.qref
                 # the last equilibrium reached (the crane still carrying a little): what tells
                 # sliding from tipping when the next step finds none
-                self._last_good = np.zeros((4, N_OUT))
-                self.evaluate(q, None, self._last_good)
+                good = np.zeros((4, N_OUT))
+                self.evaluate(q, None, good)
+                crane = 0.0
+                if self.crane is not None:
+                    p, _R = self._crane_state(q)
+                    d = p - self.crane[0]
+                    crane = self.crane_k * float(np.linalg.norm(d - (d @ self.crane[2]) * self.crane[2]))
+                self._last_good = (good, crane)
         finally:
             self._set_crane(False)
         return fz
 
     def _no_hold(self, exc, deg, lift):
         """The typed error of a held solve that found no equilibrium, from the last iterate."""
-        out = getattr(self, "_last_good", None)
-        if out is None:
-            q = np.asarray(self.mbs.systemData.GetODE2Coordinates()) + self.qref
-            out = np.zeros((4, N_OUT))
-            try:
-                self.evaluate(q, None, out)
-            except Exception:  # pragma: no cover - the iterate left the road grid
-                out[:] = np.nan
-        fz = {t: float(out[i, COL["fz"]]) for i, t in enumerate(self.tags)}
-        need = np.array([abs(out[i, 3:6] @ out[i, 6:9]) for i in range(4)])
         cap = self.hold_brake_torque * self.brake_split
-        use = friction_use(self.tyres.tires, out)
-        use[~(out[:, COL["fz"]] > 0.0)] = 0.0           # a lifted wheel does not slide
-        if np.all(np.isfinite(out)):
+        if self._last_good is None:
+            # not even the first step held: the brakes' estimate from touch-down (the grade's weight
+            # component shared by the wheel loads, times the rolling radius)
+            t = self._touch_out
+            _p, R = self._crane_state(self.q_anchor)
+            w_x = abs(R[2, 0]) * self.model.g * sum(b.mass for b in self.model.bodies.values())
+            need = w_x * t[:, COL["fz"]] / max(t[:, COL["fz"]].sum(), 1e-9) * t[:, COL["r_eff"]]
             if np.any(need > cap):
                 k = int(np.argmax(need / cap))
                 return SlidingError(f"multibody: no static state on the {deg:.2f} deg slope: the brake of wheel "
-                                    f"{self.tags[k]} slips ({need[k]:.0f} N m needed, {cap[k]:.0f} N m capacity; "
-                                    f"{_fmt(fz)})")
-            if np.max(use) > 0.9:
-                k = int(np.argmax(use))
-                return SlidingError(f"multibody: no static state on the {deg:.2f} deg slope: the tyres slide "
-                                    f"(wheel {self.tags[k]} at {use[k]:.0%} of its friction; {_fmt(fz)})")
-            low = [t for t, f in fz.items() if f < lift]
-            if low:
-                return TippingError(f"multibody: no static state on the {deg:.2f} deg slope: wheel "
-                                    f"{', '.join(low)} unloads and the rest find no stance ({_fmt(fz)})")
+                                    f"{self.tags[k]} slips (about {need[k]:.0f} N m needed, {cap[k]:.0f} N m "
+                                    f"capacity)")
+            return NoEquilibriumError(f"multibody: no static state on the {deg:.2f} deg slope found ({exc})")
+        # the last equilibrium of the continuation: the tyres carry the share ``f`` of the downhill
+        # weight there (the crane the rest); the brake torques and friction it needs scale with f
+        out, crane = self._last_good
+        fz = {t: float(out[i, COL["fz"]]) for i, t in enumerate(self.tags)}
+        horiz = float(np.hypot(out[:, COL["fx"]].sum(), out[:, COL["fy"]].sum()))
+        share = horiz / (horiz + crane) if horiz + crane > 0.0 else 1.0
+        need = np.array([abs(out[i, 3:6] @ out[i, 6:9]) for i in range(4)]) / max(share, 1e-3)
+        mean = sum(fz.values()) / 4.0
+        loaded = out[:, COL["fz"]] > SLIGHT_FRACTION * mean
+        mu = float(self.tyres.rhead[6])
+        use = friction_use(self.tyres.tires, out) / mu / max(share, 1e-3)
+        use[~loaded] = 0.0                                # a (nearly) lifted wheel does not slide
+        peak = np.where(loaded, np.hypot(out[:, COL["fx"]], out[:, COL["fy"]]) / np.maximum(use * share, 1e-12), 0.0)
+        total = horiz / share / max(float(peak.sum()), 1e-12)
+        lifted = [t for t, f in fz.items() if f < lift]
+        slight = [t for t, f in fz.items() if f < SLIGHT_FRACTION * mean]
+        if np.any(need > cap):
+            k = int(np.argmax(need / cap))
+            return SlidingError(f"multibody: no static state on the {deg:.2f} deg slope: the brake of wheel "
+                                f"{self.tags[k]} slips (about {need[k]:.0f} N m needed, {cap[k]:.0f} N m capacity; "
+                                f"{_fmt(fz)})")
+        if lifted and len(slight) >= 2:
+            return TippingError(f"multibody: no static state on the {deg:.2f} deg slope: it tips (wheel "
+                                f"{', '.join(lifted)} lifted, {', '.join(t for t in slight if t not in lifted)} "
+                                f"unloading; {_fmt(fz)})")
+        if total > 0.95 or np.max(use) > 1.05:
+            k = int(np.argmax(use))
+            return SlidingError(f"multibody: no static state on the {deg:.2f} deg slope: the tyres slide "
+                                f"({total:.0%} of their friction in all, wheel {self.tags[k]} {use[k]:.0%}; "
+                                f"{_fmt(fz)})")
+        if lifted:
+            return TippingError(f"multibody: no static state on the {deg:.2f} deg slope: wheel "
+                                f"{', '.join(lifted)} lifted and the rest find no stance ({_fmt(fz)})")
         return NoEquilibriumError(f"multibody: no static state on the {deg:.2f} deg slope found ({exc}; "
                                   f"{_fmt(fz)})")
 
@@ -791,8 +822,9 @@ class VehicleSimulation:
         self.regularize = 1e2
         self.model.rack = 0.0
         self.model.rack_fn = None
+        console = exu.config.printToConsole
         if self.held:
-            exu.SetWriteToConsole(False)     # a failed try is answered by the caller, not the console
+            exu.config.printToConsole = False    # a failed try is answered by the caller, not the console
         try:
             ok = mbs.SolveStatic(ss, updateInitialValues=True)
         except Exception as exc:
@@ -800,7 +832,7 @@ class VehicleSimulation:
         finally:
             self.static_mode = False
             self.regularize = 0.0
-            exu.SetWriteToConsole(True)
+            exu.config.printToConsole = console
         if not ok:
             raise self._err(0.0, "static equilibrium: Newton did not converge")
         return {tag: float(self.out[i, COL["fz"]]) for i, tag in enumerate(self.tags)}
