@@ -106,9 +106,6 @@ def test_limits_are_typed(veh, held):
 
 def test_level_road_is_the_plain_settle(veh, held):
     st = held.solve(oh.road.flat())
-    assert not any(abs(v) > 1e-6 for v in st.fy.values())
-    eq = {w: f for w, f in zip(WHEELS, oh.equilibrium(veh).tire_loads)} if hasattr(oh.equilibrium(veh), "tire_loads") \
-        else None
+    assert all(abs(v) < 1e-6 for v in st.fy.values())
     assert st.fz["fl"] == pytest.approx(st.fz["fr"], rel=1e-6)
     assert sum(st.fz.values()) == pytest.approx(veh.total_mass * float(veh.geometry["g"]), rel=1e-3)
-    del eq

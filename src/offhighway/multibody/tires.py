@@ -205,7 +205,7 @@ def tires_eval(q, qt, widx, cidx, loc, ax0, tp, vt, extra, rhead, rz, post, vpos
             r = tire_on_grid(tp[i], vt[i], extra[i], rhead, rz[i // 2], post[i], cx, cy, cz, 0.0, 0.0, 0.0, sx, sy,
                              sz, 0.0, kap, alp, mu, combined)
             uk = ua = lk = la = 0.0
-            w1k = w1a = 1.0                     # the deflection is the displacement itself (Jacobian)
+            w1k = w1a = 1.0                     # the deflection is the displacement itself
         else:
             k0, a0 = st0[i, 0], st0[i, 1]
             # pass 1: the slip-state derivatives at the start-of-step states -> inputs and rates now
