@@ -62,7 +62,8 @@ OUT_NAMES = ("f_x", "f_y", "f_z", "m_x", "m_y", "m_z",          # 0-5 tyre wrenc
              "sigma_kappa", "sigma_alpha", "w1_kappa", "w1_alpha",  # 29-32 Jacobian helpers
              "k_kappa", "k_alpha",                                 # 33-34 tangent slip stiffnesses
              "defl_x", "defl_y",                                   # 35-36 carcass deflections (the states) [m]
-             "limited")                                            # 37 bitmask of the MF inputs out of range
+             "limited",                                            # 37 bitmask of the MF inputs out of range
+             "n_x", "n_y", "n_z")                                  # 38-40 road normal under the centre
 N_OUT = len(OUT_NAMES)
 COL = {n: i for i, n in enumerate(OUT_NAMES)}
 
@@ -105,8 +106,9 @@ C_WFZ = COL['fz']
 C_WMX = COL['mx']
 C_WMY = COL['my']
 C_WMZ = COL['mz']
+C_N_X = COL['n_x']
 
-MODE_DYNAMIC, MODE_VERTICAL = 0, 1
+MODE_DYNAMIC, MODE_VERTICAL, MODE_HELD = 0, 1, 2
 
 
 @njit(cache=True)
@@ -152,8 +154,14 @@ def tires_eval(q, qt, widx, cidx, loc, ax0, tp, vt, extra, rhead, rz, post, vpos
     post lift [m] and its rate [m/s];
     ``st0`` (4, 6): start-of-step (carcass deflections u, v [m], their inputs -Vsx, Vcy [m/s] and
     decay rates |Vx|/sigma [1/s]);
-    ``h`` step [s]; ``mode`` :data:`MODE_DYNAMIC` (relaxation over the step, MF forces) or
-    :data:`MODE_VERTICAL` (vertical force only: static solve, conservative tyre);
+    ``h`` step [s]; ``mode`` :data:`MODE_DYNAMIC` (relaxation over the step, MF forces),
+    :data:`MODE_VERTICAL` (vertical force only: static solve, conservative tyre) or
+    :data:`MODE_HELD` (the held static solve: ``qt`` is the pose change ``q - q_anchor`` from the
+    touch-down pose, taken as velocities over unit time; each tyre's carcass deflections are its
+    slip displacements ``u = -Vsx``, ``v = Vcy`` for that change with the wheel locked to its carrier
+    (its spin replaced by the carrier's about the spin axis), and the MF forces come from them at
+    zero velocity; column ``omega_rel`` is then the wheel's rotation angle relative to its carrier
+    [rad], ``st0`` is not read);
     ``stiff``: also fill the tangent slip stiffnesses (columns k_kappa, k_alpha).
     Fills ``out`` (4, :data:`N_OUT`); returns the number of wheels outside the road grid.
     """
@@ -165,11 +173,12 @@ def tires_eval(q, qt, widx, cidx, loc, ax0, tp, vt, extra, rhead, rz, post, vpos
         o = out[i]
         o[C_S_X], o[C_S_Y], o[C_S_Z], o[C_OMEGA], o[C_OMEGA_REL] = sx, sy, sz, om, om_rel
         o[C_C_X], o[C_C_Y], o[C_C_Z] = cx, cy, cz
+        hh, nx, ny, nz, ok = grid_height_normal_s(rhead, rz[i // 2], cx, cy)
+        o[C_N_X], o[C_N_X + 1], o[C_N_X + 2] = nx, ny, nz
         if mode == MODE_VERTICAL:
             r = tire_on_grid(tp[i], vt[i], extra[i], rhead, rz[i // 2], post[i], cx, cy, cz, vx, vy, vzr, sx, sy, sz,
                              om, 0.0, 0.0, mu, combined)
             fz = r[R_WFZ]
-            hh, nx, ny, nz, ok = grid_height_normal_s(rhead, rz[i // 2], cx, cy)
             rho, dx_, dy_, dz_ = radial_contact_s(cx, cy, cz, sx, sy, sz, cx, cy, hh + post[i], nx, ny, nz)
             f0, f1, f2 = fz * nx, fz * ny, fz * nz
             px, py, pz = rho * dx_, rho * dy_, rho * dz_
@@ -187,20 +196,31 @@ def tires_eval(q, qt, widx, cidx, loc, ax0, tp, vt, extra, rhead, rz, post, vpos
             if r[R_OK] == 0.0:
                 off += 1
             continue
-        k0, a0 = st0[i, 0], st0[i, 1]
-        # pass 1: the slip-state derivatives at the start-of-step states -> inputs and rates now
-        r = tire_on_grid(tp[i], vt[i], extra[i], rhead, rz[i // 2], post[i], cx, cy, cz, vx, vy, vzr, sx, sy, sz,
-                         om, k0, a0, mu, combined)
-        lk, la = r[R_RATE_KAPPA], r[R_RATE_ALPHA]
-        uk = r[R_DKAPPA] + lk * k0
-        ua = r[R_DALPHA] + la * a0
-        ek, w0k, w1k = ramp_weights(0.5 * (lk + st0[i, 4]) * h, h)
-        ea, w0a, w1a = ramp_weights(0.5 * (la + st0[i, 5]) * h, h)
-        kap = ek * k0 + w0k * st0[i, 2] + w1k * uk
-        alp = ea * a0 + w0a * st0[i, 3] + w1a * ua
-        # pass 2: the MF forces from the end-of-step transient slips
-        r = tire_on_grid(tp[i], vt[i], extra[i], rhead, rz[i // 2], post[i], cx, cy, cz, vx, vy, vzr, sx, sy, sz,
-                         om, kap, alp, mu, combined)
+        if mode == MODE_HELD:
+            # pass 1: slip displacements of the pose change, the wheel turning with its carrier
+            r = tire_on_grid(tp[i], vt[i], extra[i], rhead, rz[i // 2], post[i], cx, cy, cz, vx, vy, vzr, sx, sy,
+                             sz, om - om_rel, 0.0, 0.0, mu, combined)
+            kap, alp = r[R_DKAPPA], r[R_DALPHA]
+            # pass 2: the MF forces of those deflections at rest
+            r = tire_on_grid(tp[i], vt[i], extra[i], rhead, rz[i // 2], post[i], cx, cy, cz, 0.0, 0.0, 0.0, sx, sy,
+                             sz, 0.0, kap, alp, mu, combined)
+            uk = ua = lk = la = 0.0
+            w1k = w1a = 1.0                     # the deflection is the displacement itself
+        else:
+            k0, a0 = st0[i, 0], st0[i, 1]
+            # pass 1: the slip-state derivatives at the start-of-step states -> inputs and rates now
+            r = tire_on_grid(tp[i], vt[i], extra[i], rhead, rz[i // 2], post[i], cx, cy, cz, vx, vy, vzr, sx, sy,
+                             sz, om, k0, a0, mu, combined)
+            lk, la = r[R_RATE_KAPPA], r[R_RATE_ALPHA]
+            uk = r[R_DKAPPA] + lk * k0
+            ua = r[R_DALPHA] + la * a0
+            ek, w0k, w1k = ramp_weights(0.5 * (lk + st0[i, 4]) * h, h)
+            ea, w0a, w1a = ramp_weights(0.5 * (la + st0[i, 5]) * h, h)
+            kap = ek * k0 + w0k * st0[i, 2] + w1k * uk
+            alp = ea * a0 + w0a * st0[i, 3] + w1a * ua
+            # pass 2: the MF forces from the end-of-step transient slips
+            r = tire_on_grid(tp[i], vt[i], extra[i], rhead, rz[i // 2], post[i], cx, cy, cz, vx, vy, vzr, sx, sy,
+                             sz, om, kap, alp, mu, combined)
         for c in range(6):
             o[C_F_X + c] = r[R_F_X + c]
         for c in range(6):
@@ -247,24 +267,42 @@ def _add_ep_block(trip, n, ia, ib, qa, qb, Dab):
 
 
 @njit(cache=True)
+def _add_normal_stiffness(trip, n, iw, o, c):
+    """Triplets of ``c n n^T`` on the wheel centre (node at ``iw``), n the road normal under it
+    (one entry on z on a level road).  Returns the new count."""
+    nx, ny, nz = o[C_N_X], o[C_N_X + 1], o[C_N_X + 2]
+    if nx == 0.0 and ny == 0.0:
+        trip[n, 0] = iw + 2
+        trip[n, 1] = iw + 2
+        trip[n, 2] = c
+        return n + 1
+    nv = (nx, ny, nz)
+    for a in range(3):
+        for b in range(3):
+            trip[n, 0] = iw + a
+            trip[n, 1] = iw + b
+            trip[n, 2] = c * nv[a] * nv[b]
+            n += 1
+    return n
+
+
+@njit(cache=True)
 def jacobian_triplets(q, widx, cidx, out, cz, brake_c, fODE2, fODE2_t, damping):
     """Tyre and brake terms of Newton's matrix as (row, col, value) triplets (RHS convention:
-    derivative of the applied forces).  Per wheel: vertical stiffness ``-cz`` on the centre z;
+    derivative of the applied forces).  Per wheel: vertical stiffness ``-cz n n^T`` on the centre
+    (n the road normal; ``-cz`` on z on a level road);
     with ``damping``: the slip damping of the relaxation step, ``-(K_kappa w1/sigma_kappa) w_x w_x^T
     - (|K_alpha| w1/sigma_alpha) y_w y_w^T`` on (v, omega), w_x = (x_w, -R_e s), and the brake's
     ``-c (omega_w - omega_c) s s^T`` between wheel and carrier (``brake_c`` [N m s/rad] per wheel).
     Convergence aid only: the residual is exact."""
-    trip = np.zeros((4 * (1 + 7 * 7 + 4 * 16), 3))
+    trip = np.zeros((4 * (9 + 7 * 7 + 4 * 16), 3))
     n = 0
     for i in range(4):
         iw = widx[i]
-        trip[n, 0] = iw + 2
-        trip[n, 1] = iw + 2
-        trip[n, 2] = -cz[i] * fODE2
-        n += 1
+        o = out[i]
+        n = _add_normal_stiffness(trip, n, iw, o, -cz[i] * fODE2)
         if not damping:
             continue
-        o = out[i]
         sx, sy, sz = o[C_S_X], o[C_S_Y], o[C_S_Z]
         # W axes on a level road (convergence aid): x_w = s x z, y_w = z x x_w
         xwx, xwy = sy, -sx
