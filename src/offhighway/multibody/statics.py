@@ -40,11 +40,13 @@ class HeldStatics:
 
     ``brake_torque`` [N m, all wheels; split by the vehicle's ``brake_front_share``]: the brakes'
     holding capacity (default the vehicle's ``drive.max_brake_torque``, the parking brake's torque
-    of the standard driver).  :attr:`sim` is the :class:`.VehicleSimulation`."""
+    of the standard driver); ``cell``: the footprint grid's (dx, dy) [m] (a plane is exact on any
+    cells: the tilt table samples its platform coarser).  :attr:`sim` is the :class:`.VehicleSimulation`."""
 
-    def __init__(self, vehicle, *, brake_torque: float | None = None, step: float = 2e-3):
+    def __init__(self, vehicle, *, brake_torque: float | None = None, step: float = 2e-3, cell=CELL):
         from ..road.base import FlatRoad
         self.vehicle = vehicle
+        self.cell = (float(cell[0]), float(cell[1]))
         self.brake_torque = float(vehicle.drive.max_brake_torque if brake_torque is None else brake_torque)
         w = float(vehicle.geometry["w"])
         half = max([1.0] + [abs(float(b.cog[1])) for b in vehicle.bodies.values()])   # widest body CoG
@@ -55,7 +57,7 @@ class HeldStatics:
     def _grid(self, road, start):
         x0, y0 = start
         e = self.extent
-        return sample_road(road, x0 + e[0], x0 + e[1], y0 + e[2], y0 + e[3], dx=CELL[0], dy=CELL[1])
+        return sample_road(road, x0 + e[0], x0 + e[1], y0 + e[2], y0 + e[3], dx=self.cell[0], dy=self.cell[1])
 
     def solve(self, road, *, start=(0.0, 0.0), brake_torque: float | None = None) -> MbStaticState:
         """The held static equilibrium on ``road`` (any :class:`~offhighway.road.base.Road`) with the

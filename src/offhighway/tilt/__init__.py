@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 
 from ..errors import InvalidValueError
 from ..maneuvers.tilt_table import TiltTable
-from .models import SOLVERS, solver
+from .models import SOLVERS, mb_statics, solver
 from .sweep import HeadingSweep, sweep
 
 __all__ = ["tilt_table", "TiltTableResult", "HeadingSweep", "TiltTable"]
@@ -105,6 +105,7 @@ def tilt_table(vehicle, table: TiltTable | None = None, models=("rt",), progress
         from tqdm.auto import tqdm
         bar = tqdm(total=len(order) * len(table.headings), desc="tilt table", unit="heading", dynamic_ncols=True)
     sweeps, cpu = {}, {}
+    statics = None                      # the multibody model, built once for every heading
     try:
         for m in order:
             c0 = time.process_time()
@@ -117,8 +118,12 @@ def tilt_table(vehicle, table: TiltTable | None = None, models=("rt",), progress
                     start = max(0.0, math.floor((min(lows) - 3.0) / table.step) * table.step) if lows else 0.0
                 if bar is not None:
                     bar.set_postfix_str(f"{m} heading {heading:g} deg")
-                solve = solver(m, vehicle, table, heading, tire_changes=tire_changes) if m == "rt" else \
-                    solver(m, vehicle, table, heading)
+                if m == "rt":
+                    solve = solver(m, vehicle, table, heading, tire_changes=tire_changes)
+                else:
+                    if statics is None:
+                        statics = mb_statics(vehicle, table)
+                    solve = solver(m, vehicle, table, heading, statics=statics)
                 sweeps[m].append(sweep(solve, heading, table.step, table.resolution, start=start))
                 if bar is not None:
                     bar.update(1)

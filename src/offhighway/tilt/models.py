@@ -51,14 +51,22 @@ def rt_solver(vehicle, table, heading_deg: float, tire_changes=None):
     return solve
 
 
-def mb_solver(vehicle, table, heading_deg: float):
-    """``solve(beta_deg)`` -> wheel loads [N] of the multibody model at ``heading_deg``."""
-    from ..multibody import held_static_loads
-    torque = table.holding_torque(vehicle)
+def mb_solver(vehicle, table, heading_deg: float, statics=None):
+    """``solve(beta_deg)`` -> wheel loads [N] of the multibody model at ``heading_deg``;
+    ``statics``: a :class:`offhighway.multibody.HeldStatics` of ``vehicle`` to reuse (the model is
+    built once for every heading)."""
+    if statics is None:
+        statics = mb_statics(vehicle, table)
 
     def solve(beta_deg: float) -> dict:
-        return held_static_loads(vehicle, platform(table, beta_deg, heading_deg), brake_torque=torque)
+        return statics.solve(platform(table, beta_deg, heading_deg).road).fz
     return solve
+
+
+def mb_statics(vehicle, table):
+    """The multibody model of ``vehicle`` built for the table's held static solves."""
+    from ..multibody import HeldStatics
+    return HeldStatics(vehicle, brake_torque=table.holding_torque(vehicle), cell=(PLATFORM_CELL, PLATFORM_CELL))
 
 
 def solver(model: str, vehicle, table, heading_deg: float, **options):
