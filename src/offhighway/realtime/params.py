@@ -209,9 +209,10 @@ def _assemble(blocks) -> tuple[np.ndarray, dict]:
     return p, offsets
 
 
-def build(vehicle, road: RoadGrid, kc=None, combined: bool = True) -> RTSetup:
+def build(vehicle, road: RoadGrid, kc=None, combined: bool = True, keep_road: bool = True) -> RTSetup:
     """Pack ``vehicle`` (and the sampled ``road``) into the model's parameter array (a new array,
-    the caller's own; the large blocks in it are copies of the kept K&C coefficients and road)."""
+    the caller's own; the large blocks in it are copies of the kept K&C coefficients and road).
+    ``keep_road=False``: a one-off road, not kept for later setups (:func:`contact_road_block`)."""
     eq = equilibrium(vehicle)
     kc = default_kc(vehicle) if kc is None else kc
     mc, cog, Ic = chassis_body(vehicle, eq)
@@ -234,7 +235,7 @@ def build(vehicle, road: RoadGrid, kc=None, combined: bool = True) -> RTSetup:
         ("kc", kc_block(kc)), ("spring", np.concatenate(spr)), ("damper", np.concatenate(dmp)),
         ("tyres", np.concatenate(packs))]
     blocks += [(f"vertical{i}", vt) for i, (_tp, vt, _x) in enumerate(tyre_packs)]
-    blocks += [("road", contact_road_block(vehicle, road, eq)),
+    blocks += [("road", contact_road_block(vehicle, road, eq, keep=keep_road)),
                ("stops", vehicle.front_suspension.end_stops.packed())]
     strut = getattr(vehicle.front_suspension, "strut", None)
     if strut is not None:

@@ -73,7 +73,8 @@ class StaticState:
     per wheel; ``reference``: the touch-down state (no horizontal tyre force);
     ``slope`` [rad]: the road's largest slope at the start (from the road under the wheels);
     ``solve_s`` [s]: wall time; ``residual``: the largest residual acceleration; ``strut``: per side
-    the oil volume added [m^3] and the damper length [m] (struts only)."""
+    the oil volume added [m^3] and the damper length [m] (struts only); ``offset``: the solution's
+    unknowns, offsets from the touch-down pose (a neighbour's ``guess``)."""
 
     x: np.ndarray
     fz: dict
@@ -85,6 +86,7 @@ class StaticState:
     solve_s: float
     residual: float
     strut: dict | None = field(default=None)
+    offset: np.ndarray | None = field(default=None)
 
 
 def _road(p):
@@ -136,10 +138,13 @@ def _body_rates(q, dang):
     return np.array([dang[0] - sp * dang[2], cr * dang[1] + sr * cp * dang[2], -sr * dang[1] + cr * cp * dang[2]])
 
 
-def held_static_state(setup, x_start: float, y_start: float, yaw: float, brake_torque: float) -> StaticState:
+def held_static_state(setup, x_start: float, y_start: float, yaw: float, brake_torque: float,
+                      guess: np.ndarray | None = None) -> StaticState:
     """The held static equilibrium on the road of ``setup`` (see the module doc): the vehicle's
     front-axle ground point at (``x_start``, ``y_start``) [m], heading ``yaw`` [rad], the brakes holding
-    with ``brake_torque`` [N m, all wheels, split by the vehicle's ``brake_front_share``] of capacity.
+    with ``brake_torque`` [N m, all wheels, split by the vehicle's ``brake_front_share``] of capacity;
+    ``guess``: a start for the release from the touch-down pose (a neighbouring state's
+    :attr:`StaticState.offset`: a sweep over rising slopes converges in fewer iterations).
 
     Raises :class:`~offhighway.errors.TippingError` (two wheels unload: the vehicle overturns),
     :class:`~offhighway.errors.SlidingError` (friction or brakes exceeded) or
@@ -211,13 +216,20 @@ def held_static_state(setup, x_start: float, y_start: float, yaw: float, brake_t
         return r
 
     z0 = np.zeros(8 if strut is None else 10)
+    if guess is not None and np.shape(guess) == z0.shape and np.all(np.isfinite(guess)):
+        z0 = np.array(guess, dtype=float)
     try:
         p[P_U_BRAKE], p[P_U_DRIVE], p[P_BRAKE_HOLD] = brake_torque, 0.0, HOLD_RATE
         sol = optimize.root(residual, z0, method="hybr", options={"xtol": 1e-13})
         if np.max(np.abs(residual(sol.x))) > TOL:
             # Powell's hybrid method stalls where a stop or a wheel's lift puts a kink close to the
             # root; Levenberg-Marquardt steps over it, hybr then polishes
-            lm = optimize.root(residual, z0, method="lm", options={"xtol": 1e-13, "ftol": 1e-14})
+            if np.any(z0 != 0.0):            # a guess that misled: from the touch-down pose itself
+                retry = optimize.root(residual, np.zeros_like(z0), method="hybr", options={"xtol": 1e-13})
+                if np.max(np.abs(residual(retry.x))) < np.max(np.abs(residual(sol.x))):
+                    sol = retry
+        if np.max(np.abs(residual(sol.x))) > TOL:
+            lm = optimize.root(residual, np.zeros_like(z0), method="lm", options={"xtol": 1e-13, "ftol": 1e-14})
             polished = optimize.root(residual, lm.x, method="hybr", options={"xtol": 1e-13})
             if np.max(np.abs(residual(polished.x))) < np.max(np.abs(residual(sol.x))):
                 sol = polished
@@ -254,7 +266,7 @@ def held_static_state(setup, x_start: float, y_start: float, yaw: float, brake_t
                        fy=dict(zip(WHEELS, map(float, fy))),
                        deflection={w: (float(x[X_KAP + i]), float(x[X_ALP + i])) for i, w in enumerate(WHEELS)},
                        reference=x_ref, slope=slope, solve_s=time.perf_counter() - t0,
-                       residual=worst, strut=st)
+                       residual=worst, strut=st, offset=np.array(sol.x, dtype=float))
 
 
 def _check_stance(fz, lift: float, deg: float, when: str) -> None:

@@ -164,7 +164,8 @@ def grid_height_normal_s(rhead, rz, x, y):
     return h, -gx / nn, -gy / nn, 1.0 / nn, ok
 
 
-def contact_layers(grid: RoadGrid, front_tire, rear_tire, fz_front: float, fz_rear: float) -> np.ndarray:
+def contact_layers(grid: RoadGrid, front_tire, rear_tire, fz_front: float, fz_rear: float,
+                   keep: bool = True) -> np.ndarray:
     """The road heights [m] the front (layer 0) and rear (layer 1) tyres see on ``grid``: shape
     ``(2, nx, ny)``.
 
@@ -179,7 +180,7 @@ def contact_layers(grid: RoadGrid, front_tire, rear_tire, fz_front: float, fz_re
     layers = np.empty((2,) + grid.z.shape)
     for k, (tire, fz) in enumerate(((front_tire, fz_front), (rear_tire, fz_rear))):
         spec = layer_spec(tire, fz)
-        layers[k] = grid.z if spec[0] == "point" else _enveloped_layer(grid, *spec[1:])
+        layers[k] = grid.z if spec[0] == "point" else _enveloped_layer(grid, *spec[1:], keep=keep)
     return layers
 
 
@@ -271,11 +272,13 @@ class BoundedCache:
 _LAYERS = BoundedCache(8, "enveloped layers")
 
 
-def _enveloped_layer(grid: RoadGrid, r0, a, shift, length, height, order) -> np.ndarray:
+def _enveloped_layer(grid: RoadGrid, r0, a, shift, length, height, order, keep: bool = True) -> np.ndarray:
+    """The enveloped layer, kept for the grid (``keep=False``: a one-off grid, neither looked up nor
+    kept, so that it pushes no maneuver's layer out)."""
     key = (float(r0), int(round(shift * a / grid.dx)), float(shift), float(length), float(height), float(order))
-    hit = _LAYERS.get(key, grid)
+    hit = _LAYERS.get(key, grid) if keep else None
     if hit is not None:
         return hit
     layer = enveloped_profile(grid.z, grid.dx, r0, a, shift=shift, length=length, height=height, order=order)
     layer.setflags(write=False)
-    return _LAYERS.put(key, layer, grid)
+    return _LAYERS.put(key, layer, grid) if keep else layer

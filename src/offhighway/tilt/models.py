@@ -36,18 +36,24 @@ def platform(table, beta_deg: float, heading_deg: float) -> Maneuver:
 def rt_solver(vehicle, table, heading_deg: float, tire_changes=None):
     """``solve(beta_deg)`` -> wheel loads [N] of the real-time model at ``heading_deg``
     (``tire_changes``: Magic Formula coefficients set in each packed model, as a study's run does)."""
-    from ..maneuvers.corridor import road_grid
+    from ..maneuvers.corridor import corridor
     from ..realtime.batch import apply_tire_changes
     from ..realtime.params import build
     from ..realtime.statics import held_static_state
+    from ..road.grid import sample_road
     torque = table.holding_torque(vehicle)
+    box = corridor(vehicle, platform(table, 0.0, heading_deg))
 
     def solve(beta_deg: float) -> dict:
-        man = platform(table, beta_deg, heading_deg)
-        setup = build(vehicle, road_grid(vehicle, man, dx=PLATFORM_CELL, dy=PLATFORM_CELL))
+        # one-off platforms: sampled and packed without entering the maneuvers' road caches
+        grid = sample_road(platform(table, beta_deg, heading_deg).road, *box, dx=PLATFORM_CELL, dy=PLATFORM_CELL)
+        setup = build(vehicle, grid, keep_road=False)
         if tire_changes:
             apply_tire_changes(setup.p, tire_changes)
-        return held_static_state(setup, 0.0, 0.0, 0.0, torque).fz
+        st = held_static_state(setup, 0.0, 0.0, 0.0, torque, guess=last[0])
+        last[0] = st.offset                  # the next angle starts from this one's release
+        return st.fz
+    last = [None]
     return solve
 
 

@@ -4,8 +4,9 @@ refined by bisection.
 The sweep knows nothing of the model: it calls ``solve(beta_deg)`` -> the four wheel loads [N]
 (``{"fl": .., "fr": .., "rl": .., "rr": ..}``) of the model's static state on the platform tilted
 by ``beta_deg`` (:mod:`.models`), which raises :class:`~offhighway.errors.TippingError` where the
-vehicle has no stance (two wheels or more off the ground) and
-:class:`~offhighway.errors.SlidingError` where the tyres or the brakes cannot hold it.
+vehicle has no stance (two wheels or more off the ground),
+:class:`~offhighway.errors.SlidingError` where the tyres or the brakes cannot hold it, and any
+other :class:`~offhighway.errors.SimulationError` where its solver finds no static state.
 
 From the loads over the tilt:
 
@@ -26,7 +27,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Callable
 
-from ..errors import NoEquilibriumError, SlidingError, TippingError
+from ..errors import NoEquilibriumError, SimulationError, SlidingError, TippingError
 from ..maneuvers.tilt_table import MAX_TILT_DEG
 from ..wheel.loads import LIFT_FRACTION
 
@@ -112,7 +113,7 @@ def sweep(solve: Callable[[float], dict], heading: float, step: float, resolutio
             fz = solve(beta)
         except (TippingError, SlidingError) as exc:
             return exc
-        except NoEquilibriumError as exc:      # no stance found, whatever the cause: past the limit
+        except SimulationError as exc:         # no stance found, whatever the cause: past the limit
             return exc
         res.add(beta, fz)
         ok.append((beta, fz))

@@ -86,7 +86,7 @@ def pack_tire(tire, side: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 _ROAD_BLOCKS = BoundedCache(4, "contact road blocks")
 
 
-def contact_road_block(vehicle, grid: RoadGrid, eq=None) -> np.ndarray:
+def contact_road_block(vehicle, grid: RoadGrid, eq=None, keep: bool = True) -> np.ndarray:
     """The grid's header (:attr:`~offhighway.road.grid.RoadGrid.header`, 7 values) followed by the
     contact layers of :func:`vehicle_contact_layers` (``2 * nx * ny`` heights [m], C order), as one
     read-only float64 array shared by every caller -- the road part of the real-time model's
@@ -96,7 +96,8 @@ def contact_road_block(vehicle, grid: RoadGrid, eq=None) -> np.ndarray:
     layer is computed from (:func:`~offhighway.road.grid.layer_spec`: the contact model, and for an
     enveloping tyre its radius, cams and the contact length at the static load).  A change of the
     masses changes the static loads and so the enveloping layers' contact length: recomputed; a
-    spring or damper change does not."""
+    spring or damper change does not.  ``keep=False``: a one-off road (a tilt table's platform at
+    one angle) is neither looked up nor kept, so it does not push the maneuvers' roads out."""
     if eq is None:
         from ..vehicle.equilibrium import equilibrium
         eq = equilibrium(vehicle)
@@ -104,12 +105,13 @@ def contact_road_block(vehicle, grid: RoadGrid, eq=None) -> np.ndarray:
     front, rear = vehicle.tire("front"), vehicle.tire("rear")
     fz_f, fz_r = loads["Fz_tire_f"], loads["Fz_tire_r_refined"]
     key = (layer_spec(front, fz_f), layer_spec(rear, fz_r))
-    block = _ROAD_BLOCKS.get(key, grid)
+    block = _ROAD_BLOCKS.get(key, grid) if keep else None
     if block is None:
-        layers = contact_layers(grid, front, rear, fz_f, fz_r)
+        layers = contact_layers(grid, front, rear, fz_f, fz_r, keep=keep)
         block = np.concatenate([grid.header, layers.ravel()])
         block.setflags(write=False)
-        _ROAD_BLOCKS.put(key, block, grid)
+        if keep:
+            _ROAD_BLOCKS.put(key, block, grid)
     return block
 
 
