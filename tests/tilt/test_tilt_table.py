@@ -113,3 +113,23 @@ def test_simulate_dispatches_and_summary_is_finite(veh, tmp_path):
     assert all(np.isfinite(v) for v in back["sweeps"]["rt"][0]["fz_n"]["fl"])
     html = (tmp_path / "report.html").read_text()
     assert html.count("<img") == 2 and "data:image/png;base64," in html
+
+
+@pytest.mark.slow
+def test_real_time_and_multibody_tilt_within_one_degree(veh):
+    """Both models on the tilt table, left side up and nose up: the first lift-off and the
+    overturning angle within 1 deg of each other (they are within 0.1 deg on this tractor), the
+    wheel loads at every angle both solved within 1 % of the mean wheel load."""
+    res = tilt_table(veh, TiltTable(headings=(0.0, 90.0)), models=("rt", "mb"))
+    for rt, mb in zip(res.sweeps["rt"], res.sweeps["mb"]):
+        assert rt.limit == mb.limit == "tipping"
+        assert abs(rt.beta_tip - mb.beta_tip) < 1.0
+        assert abs(rt.beta_lift - mb.beta_lift) < 1.0
+        mean = veh.total_mass * float(veh.geometry["g"]) / 4.0
+        common = sorted(set(rt.beta) & set(mb.beta))
+        assert len(common) >= 3
+        for b in common:
+            i, j = rt.beta.index(b), mb.beta.index(b)
+            for w in ("fl", "fr", "rl", "rr"):
+                assert abs(rt.fz[w][i] - mb.fz[w][j]) < 0.01 * mean, (rt.heading, b, w)
+    assert abs(res.stability_angle("rt") - res.stability_angle("mb")) < 1.0

@@ -34,6 +34,9 @@ from ..wheel.loads import LIFT_FRACTION
 WHEELS = ("fl", "fr", "rl", "rr")
 #: how many bisection steps at most (2 deg to 0.02 deg takes 7)
 MAX_BISECTIONS = 30
+#: a static solver that fails with no verdict (neither tipping nor sliding) is tried once more this
+#: much [deg] lower (at most a quarter of the resolution) before the failure counts
+NUDGE_DEG = 0.01
 #: a model that finds no static state, with the least loaded standing wheel's load extrapolating to
 #: zero within this many degrees beyond, is going over: tipping at that zero (near the overturning
 #: point the equilibrium folds, and a Newton search loses it a little before)
@@ -88,7 +91,7 @@ def _lifted(fz: dict) -> list[str]:
 def _zero_crossing(samples: list[tuple[float, dict]], wheel: str, lo: float, hi: float) -> float:
     """The tilt [deg] in [lo, hi] where ``wheel``'s load, extrapolated linearly from the last two
     samples (tilt, loads) at or below ``lo``, reaches zero; ``lo`` with fewer than two samples."""
-    pts = sorted((b, f[wheel]) for b, f in samples if b <= lo + 1e-12)
+    pts = sorted((b, f[wheel]) for b, f in samples if b <= lo + NUDGE_DEG)
     if len(pts) < 2:
         return lo
     (b0, f0), (b1, f1) = pts[-2], pts[-1]
@@ -107,14 +110,23 @@ def sweep(solve: Callable[[float], dict], heading: float, step: float, resolutio
     res = HeadingSweep(heading=float(heading))
     ok: list[tuple[float, dict]] = []
 
+    nudge = min(NUDGE_DEG, resolution / 4.0)
+
     def attempt(beta):
         res.solves += 1
         try:
             fz = solve(beta)
         except (TippingError, SlidingError) as exc:
             return exc
-        except SimulationError as exc:         # no stance found, whatever the cause: past the limit
-            return exc
+        except SimulationError as exc:
+            # a solver that fails at one angle may be caught on a singular start there: a nudge
+            # tells that from a real end of the stance
+            res.solves += 1
+            try:
+                fz = solve(beta - nudge)
+            except SimulationError:
+                return exc                     # no stance found, whatever the cause: past the limit
+            beta -= nudge
         res.add(beta, fz)
         ok.append((beta, fz))
         return fz
@@ -179,7 +191,7 @@ def sweep(solve: Callable[[float], dict], heading: float, step: float, resolutio
         res.limit, res.beta_tip = "unresolved", lo
     else:
         res.limit = "tipping"
-        last = dict(next(f for b, f in ok if b == lo))
+        last = dict(_at(ok, lo))
         on = [w for w in WHEELS if w not in _lifted(last)]
         # the wheel about to lift is the least loaded one still on the ground
         w = min(on, key=last.__getitem__)
@@ -192,10 +204,15 @@ def sweep(solve: Callable[[float], dict], heading: float, step: float, resolutio
     return res.ordered()
 
 
+def _at(ok, beta: float) -> dict:
+    """The loads of the sample nearest ``beta`` (a nudged solve sits a little below its angle)."""
+    return min(ok, key=lambda bf: abs(bf[0] - beta))[1]
+
+
 def _heading_over(ok, lo: float, limit: float) -> bool:
     """Whether the least loaded wheel still on the ground at ``lo`` extrapolates to zero load by
     ``limit`` [deg] (see :data:`NEAR_TIP_DEG`)."""
-    last = dict(next(f for b, f in ok if b == lo))
+    last = dict(_at(ok, lo))
     on = [w for w in WHEELS if w not in _lifted(last)]
     w = min(on, key=last.__getitem__)
     return _zero_crossing(ok, w, lo, math.inf) <= limit
@@ -207,7 +224,5 @@ def _lifted_first(ok, lo: float, hi: float) -> str | None:
     above = sorted((b, f) for b, f in ok if b > lo)
     if above and _lifted(above[0][1]):
         return _lifted(above[0][1])[0]
-    at = [f for b, f in ok if b == lo]
-    if not at:
-        return None
-    return min(WHEELS, key=at[0].__getitem__)
+    at = _at(ok, lo)
+    return min(WHEELS, key=at.__getitem__)
