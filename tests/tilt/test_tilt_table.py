@@ -133,3 +133,13 @@ def test_real_time_and_multibody_tilt_within_one_degree(veh):
             for w in ("fl", "fr", "rl", "rr"):
                 assert abs(rt.fz[w][i] - mb.fz[w][j]) < 0.01 * mean, (rt.heading, b, w)
     assert abs(res.stability_angle("rt") - res.stability_angle("mb")) < 1.0
+
+
+def test_report_renders_in_headless_chromium(veh, tmp_path):
+    from ..browser import NO_CHROMIUM, check_renders, chromium
+    if chromium() is None:
+        pytest.skip(NO_CHROMIUM)
+    from offhighway.tilt.report import write_report
+    res = tilt_table(veh, TiltTable(headings=(0.0, 90.0)))
+    write_report(res, tmp_path / "tilt")
+    check_renders(tmp_path / "tilt" / "report.html", tmp_path, n_images=3, min_non_white=0.02)

@@ -41,6 +41,8 @@ def _histories(spec: StudySpec, ctx, rows_by_label: dict):
         histories[label], seats[label] = {}, {}
         for lc in spec.load_cases:
             for sc in spec.scenarios:
+                if sc.maneuver.strip().lower() == "tilt-table":     # a static test: no time history
+                    continue
                 key = f"{lc.name}/{sc.name}"
                 try:
                     res = ctx.run(changes, lc, sc)
