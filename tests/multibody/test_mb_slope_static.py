@@ -50,7 +50,10 @@ def test_cross_slope_matches_rt(veh, held):
     assert sum(fz.values()) == pytest.approx(W * math.cos(beta), rel=2e-3)
     assert sum(st.fy.values()) == pytest.approx(W * math.sin(beta), rel=1e-2)
     assert not st.lifted
-    assert held.solve(oh.road.plane(0.0, 12.0)).solve_s < 5.0     # the built model reused (compiled)
+    sim, calls = held.sim, held.calls
+    st12 = held.solve(oh.road.plane(0.0, 12.0))                  # the built model reused
+    assert held.sim is sim and held.calls == calls + 1
+    assert sum(st12.fz.values()) == pytest.approx(W * math.cos(math.radians(12.0)), rel=2e-3)
 
 
 @pytest.mark.slow

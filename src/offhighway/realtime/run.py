@@ -63,6 +63,19 @@ def prepare(vehicle, maneuver, kc=None, combined: bool = True, road_dx: float | 
     return setup
 
 
+def level_pose(setup, x_start: float, y_start: float, yaw: float) -> np.ndarray:
+    """A zero state with the chassis at its design height and level, its front-axle ground point at
+    (``x_start``, ``y_start``) [m], heading ``yaw`` [rad]."""
+    x = np.zeros(n_states(setup.p))
+    c, s = math.cos(yaw), math.sin(yaw)
+    cog = setup.chassis_cog
+    x[X_POS] = x_start + c * cog[0] - s * cog[1]
+    x[X_POS + 1] = y_start + s * cog[0] + c * cog[1]
+    x[X_POS + 2] = cog[2]
+    x[X_ANG + 2] = yaw
+    return x
+
+
 def static_state(setup, x_start: float, y_start: float, yaw: float, *, guess=None) -> np.ndarray:
     """The state at rest on the road: heave, roll, pitch and the two travels in equilibrium.
 
@@ -74,13 +87,7 @@ def static_state(setup, x_start: float, y_start: float, yaw: float, *, guess=Non
     (no carcass deflection): on a slope this is the pose where the tyres touch down, not an
     equilibrium (:func:`.statics.held_static_state` is)."""
     p = setup.p
-    x = np.zeros(n_states(p))
-    c, s = math.cos(yaw), math.sin(yaw)
-    cog = setup.chassis_cog
-    x[X_POS] = x_start + c * cog[0] - s * cog[1]
-    x[X_POS + 1] = y_start + s * cog[0] + c * cog[1]
-    x[X_POS + 2] = cog[2]
-    x[X_ANG + 2] = yaw
+    x = level_pose(setup, x_start, y_start, yaw)
     if guess is not None:
         x[X_POS:X_POS + 3] = guess[X_POS:X_POS + 3]
         x[X_ANG:X_ANG + 3] = guess[X_ANG:X_ANG + 3]

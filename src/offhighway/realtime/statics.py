@@ -43,7 +43,7 @@ from scipy import optimize
 
 from ..errors import NoEquilibriumError, SimulationError, SlidingError, TippingError
 from ..road.grid import grid_height_normal_s
-from .layout import (P_BRAKE_HOLD, n_states, P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF, P_STRUT_L0, P_U_BRAKE, P_U_DRIVE, X_ALP,
+from .layout import (P_BRAKE_HOLD, P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF, P_STRUT_L0, P_U_BRAKE, P_U_DRIVE, X_ALP,
                      X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_STRUT, X_VEL, X_W)
 from ..wheel.loads import LIFT_FRACTION
 from ..wheel.torques import HOLD_RATE
@@ -97,15 +97,12 @@ def _road(p):
 def laid_pose(setup, x_start: float, y_start: float, yaw: float) -> tuple[np.ndarray, float]:
     """A start guess laid on the road: the chassis pose (in a zero state) whose body plane follows the
     plane through the road heights under the four wheel centres, and that plane's largest slope [rad]."""
+    from .run import level_pose
     p = setup.p
     rhead, layers = _road(p)
-    x = np.zeros(n_states(p))
+    x = level_pose(setup, x_start, y_start, yaw)
     c, s = math.cos(yaw), math.sin(yaw)
     cog = setup.chassis_cog
-    x[X_POS] = x_start + c * cog[0] - s * cog[1]
-    x[X_POS + 1] = y_start + s * cog[0] + c * cog[1]
-    x[X_POS + 2] = cog[2]
-    x[X_ANG + 2] = yaw
     out = np.zeros(N_OUT)
     evaluate(0.0, x, p, out, True, np.zeros(8))
     pts = []
