@@ -205,7 +205,7 @@ def relaxation_rate_factor(z):
         return 1.0
     r2 = r * r
     r4 = r2 * r2
-    return (1.0 + r4 * r4) ** -0.125
+    return 1.0 / math.sqrt(math.sqrt(math.sqrt(1.0 + r4 * r4)))      # three roots: cheaper than a pow
 
 
 #: default integration method and step [s] of the real-time model (docs/realtime.md, "Choosing
