@@ -240,3 +240,45 @@ def road_spec(text: str) -> str:
     if kind == "file":
         input_file("road file")(str(args["path"]))
     return text
+
+
+def key_value(text: str) -> tuple[str, object]:
+    """``--set KEY=VALUE``: a dotted vehicle-file key (``front_suspension.spring.rate``) and its
+    value: a finite number (``2.6e5``), or else the text as given (a value with its unit,
+    ``'250 N/mm'``, or a name); the vehicle's own validation checks it."""
+    import math
+    import re
+    key, sep, value = str(text).partition("=")
+    key, value = key.strip(), value.strip()
+    if not sep or not key or not value:
+        raise _fail(text, "expected KEY=VALUE, e.g. front_suspension.spring.rate=2.6e5")
+    if not re.fullmatch(r"[A-Za-z0-9_-]+(\.[A-Za-z0-9_-]+)*", key):
+        raise _fail(text, "the key is a dotted vehicle-file key such as front_suspension.spring.rate")
+    try:
+        number = float(value)
+    except ValueError:
+        return key, value
+    if not math.isfinite(number):
+        raise _fail(text, "the value must be a finite number")
+    return key, (int(number) if re.fullmatch(r"[-+]?\d+", value) else number)
+
+
+#: largest |coordinate| of an added mass [m] (the vehicle file's bound on every coordinate)
+MAX_MASS_COORDINATE_M = 50.0
+
+
+def added_mass(text: str) -> dict:
+    """``--add-mass NAME,m,x,y,z[,Ixx,Iyy,Izz]``: a mass [kg] > 0 at ``(x, y, z)`` [m, chassis
+    frame, within +-:data:`MAX_MASS_COORDINATE_M`; y must be 0], its principal moments about its
+    own CoG [kg m^2, >= 0] optional."""
+    parts = [s.strip() for s in str(text).split(",")]
+    if len(parts) not in (5, 8) or not parts[0]:
+        raise _fail(text, "expected NAME,m,x,y,z or NAME,m,x,y,z,Ixx,Iyy,Izz (kg, m, kg m^2)")
+    mass = real(0.0, 1.0e6, unit="kg", low_open=True)(parts[1])
+    pos = [real(-MAX_MASS_COORDINATE_M, MAX_MASS_COORDINATE_M, unit="m")(p) for p in parts[2:5]]
+    if pos[1] != 0.0:
+        raise _fail(text, "y must be 0: the models take the sprung CoG on the centre plane")
+    entry = {"name": parts[0], "mass": mass, "position": pos}
+    if len(parts) == 8:
+        entry["inertia"] = [real(0.0, 1.0e8, unit="kg m^2")(p) for p in parts[5:8]]
+    return entry

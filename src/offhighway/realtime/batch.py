@@ -37,7 +37,8 @@ def vary_vehicle(vehicle, changes: Mapping[str, Any]):
     (``"tire.*"`` keys are ignored here; see :func:`apply_tire_changes`)."""
     from pathlib import Path
     data = with_changes(vehicle.raw, changes)
-    return vehicle_from_dict(data, source=f"{vehicle.source} (variant)", base_dir=Path(vehicle.source).parent)
+    base_dir = getattr(vehicle, "base_dir", None) or Path(vehicle.source).parent
+    return vehicle_from_dict(data, source=f"{vehicle.source} (variant)", base_dir=base_dir)
 
 
 def apply_tire_changes(p: np.ndarray, changes: Mapping[str, Any]) -> None:

@@ -9,6 +9,7 @@ coefficients of a packed model, not vehicle-file keys: they are left out here (s
 from __future__ import annotations
 
 import copy
+import difflib
 from typing import Any, Mapping
 
 from ..errors import InvalidValueError
@@ -31,6 +32,23 @@ def _optional_schema_key(parts) -> bool:
     return isinstance(node, Field) and node.default is not REQUIRED
 
 
+def _schema_node(parts):
+    """The schema's table at the dotted path ``parts`` (None where the schema has none)."""
+    from .schema import SCHEMA
+    node = SCHEMA
+    for part in parts:
+        node = node.get(part) if isinstance(node, dict) else None
+    return node if isinstance(node, dict) else None
+
+
+def _nearest(parts, present) -> str:
+    """``"; did you mean 'a.b.c'?"`` for the key nearest to the last of ``parts`` among the keys
+    ``present`` in the data's table there and the schema's keys at that place; '' if none is near."""
+    candidates = set(present) | set(_schema_node(parts[:-1]) or ())
+    close = difflib.get_close_matches(parts[-1], sorted(candidates), n=1)
+    return f"; did you mean {'.'.join([*parts[:-1], close[0]])!r}?" if close else ""
+
+
 def with_changes(data: Mapping[str, Any], changes: Mapping[str, Any], source: str = "<variant>") -> dict:
     """A deep copy of the vehicle-file ``data`` with each dotted key of ``changes`` replaced.
 
@@ -42,11 +60,13 @@ def with_changes(data: Mapping[str, Any], changes: Mapping[str, Any], source: st
             continue
         parts = key.split(".")
         node = out
-        for part in parts[:-1]:
+        for i, part in enumerate(parts[:-1]):
             if not isinstance(node.get(part), dict):
-                raise InvalidValueError(source, key, value, f"no table {part!r} in the vehicle file")
+                hint = _nearest(parts[:i + 1], [k for k, v in node.items() if isinstance(v, dict)])
+                raise InvalidValueError(source, key, value, f"no table {part!r} in the vehicle file{hint}")
             node = node[part]
         if parts[-1] not in node and not _optional_schema_key(parts):
-            raise InvalidValueError(source, key, value, "not a key of the vehicle file (give it in the file to vary it)")
+            raise InvalidValueError(source, key, value, "not a key of the vehicle file (give it in the file to vary "
+                                    f"it){_nearest(parts, node)}")
         node[parts[-1]] = value
     return out

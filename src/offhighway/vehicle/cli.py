@@ -1,7 +1,11 @@
-"""``offhighway vehicle show [--vehicle F] [--json [OUT]]``."""
+"""``offhighway vehicle show [--vehicle F] [--json [OUT]]``, ``offhighway vehicle schema``,
+``offhighway vehicle derive BASE [--set KEY=VALUE ...] [--add-mass NAME,m,x,y,z[,Ixx,Iyy,Izz] ...]
+--out F``."""
 from __future__ import annotations
 
 import sys
+
+import numpy as np
 
 from .. import cli_args as ca
 from ..fileio import emit_json
@@ -17,6 +21,22 @@ def register(sub) -> None:
     show.add_argument("--json", metavar="OUT", nargs="?", const="-", default=None, type=ca.json_target,
                       help="print JSON (or write it to OUT)")
     show.set_defaults(func=_show)
+    derive = vsub.add_parser("derive", help="write a variant of a vehicle: changed keys, added masses",
+                             description="Write BASE with dotted vehicle-file keys changed (--set) and masses "
+                                         "added to its [[added_masses]] (--add-mass) as a new vehicle file: "
+                                         "Vehicle.with_changes(...).with_masses(...).save(OUT).")
+    derive.add_argument("base", metavar="BASE", type=ca.vehicle,
+                        help="vehicle file or bundled name (default, hydro, mcpherson)")
+    derive.add_argument("--set", metavar="KEY=VALUE", dest="changes", action="append", default=[],
+                        type=ca.key_value, help="a dotted vehicle-file key and its value (a number, or a string "
+                                                "such as '250 N/mm'); repeatable")
+    derive.add_argument("--add-mass", metavar="NAME,m,x,y,z[,Ixx,Iyy,Izz]", dest="masses", action="append",
+                        default=[], type=ca.added_mass,
+                        help="a mass [kg] at (x, y = 0, z) [m, chassis frame], its principal inertia about its "
+                             "own CoG [kg m^2] optional; repeatable")
+    derive.add_argument("--out", metavar="F", required=True, type=ca.output_file(("toml",)),
+                        help="the vehicle file to write (.toml)")
+    derive.set_defaults(func=_derive)
     schema = vsub.add_parser("schema", help="print the vehicle-file reference (Markdown)")
     schema.set_defaults(func=_schema)
     p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
@@ -28,11 +48,32 @@ def _schema(args) -> int:
     return 0
 
 
+def _derive(args) -> int:
+    base = load_vehicle(args.base)
+    veh = base.with_changes(dict(args.changes)) if args.changes else base
+    if args.masses:
+        veh = veh.with_masses(args.masses)
+    path = veh.save(args.out)
+    print(f"{path}: {veh.name}, derived from {base.source}: {len(args.changes)} change(s), "
+          f"{len(args.masses)} added mass(es); total mass {veh.total_mass:.1f} kg")
+    return 0
+
+
+def _masses_doc(veh) -> dict:
+    """The file's added masses and the bare and combined sprung bodies (SI)."""
+    def body(b):
+        return {"mass": float(b.mass), "cog": [float(x) for x in b.cog], "inertia": np.asarray(b.inertia).tolist()}
+    return {"added": [m.to_dict() for m in veh.added_masses],
+            "bare_sprung": body(veh.bare_sprung if veh.bare_sprung is not None else veh.bodies["sprung"]),
+            "combined_sprung": body(veh.bodies["sprung"])}
+
+
 def _show(args) -> int:
     veh = load_vehicle(args.vehicle)
     eq = equilibrium(veh)
     doc = {"vehicle": {"name": veh.name, "source": veh.source, "total_mass": veh.total_mass}}
     doc.update(eq.to_dict())
+    doc["added_masses"] = _masses_doc(veh)
     if veh.front_suspension.strut is not None:
         from ..strut_cli import design_report
         doc["strut"] = design_report(veh)
@@ -40,6 +81,19 @@ def _show(args) -> int:
         emit_json(doc, args.json)
         return 0
     print(f"{veh.name}\n  file: {veh.source}\n  total mass: {veh.total_mass:.1f} kg")
+    if veh.added_masses:
+        md = _masses_doc(veh)
+        print("  added masses (on the sprung body; chassis frame, inertia about their own CoG)")
+        for m in veh.added_masses:
+            x, y, z = m.position
+            print(f"    {m.name:<24} {m.mass:10.1f} kg at [{x:.4f}, {y:.4f}, {z:.4f}] m, "
+                  f"inertia [{m.inertia[0]:g}, {m.inertia[1]:g}, {m.inertia[2]:g}] kg m^2")
+        for label, key in (("bare sprung body (file)", "bare_sprung"), ("combined sprung body", "combined_sprung")):
+            b = md[key]
+            c, inertia = b["cog"], b["inertia"]
+            print(f"    {label:<24} {b['mass']:10.1f} kg at [{c[0]:.4f}, {c[1]:.4f}, {c[2]:.4f}] m, "
+                  f"inertia diag [{inertia[0][0]:.1f}, {inertia[1][1]:.1f}, {inertia[2][2]:.1f}] "
+                  f"Ixz {inertia[0][2]:.1f} kg m^2")
     from .equilibrium import EQUATION_TABLE
     print("  equilibrium (the study's names; axle = both sides, tyre = one tyre, A* = ours)")
     print(f"    {'name':<18}      {'refined':>12} {'eq':<11} {'simple':>12} {'eq':<4}  what")

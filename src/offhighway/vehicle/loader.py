@@ -40,8 +40,9 @@ from ..fileio import read_input_bytes
 from ..units import ANGLE, DIMENSIONLESS, FORCE, LENGTH, MASS, POWER, TIME, Dim, dim_name, parse_unit
 from .model import Body, Damper, Drive, FrontSuspension, Spring, Steering, Vehicle
 from ..suspension import template_class
-from .schema import (BODY_MASS_NAMES, GYRATION_RADIUS, MAX_COORDINATE, MAX_FILE_BYTES, MAX_TABLE_POINTS, REQUIRED,
-                     SCHEMA, SUSPENSION_HARDPOINTS, TIRE_PARAMETER_RANGES, Field, range_text, si_unit)
+from .masses import AddedMass, combined_body
+from .schema import (ADDED_MASS_FIELDS, BODY_MASS_NAMES, GYRATION_RADIUS, MAX_ADDED_MASSES, MAX_COORDINATE,
+                     MAX_FILE_BYTES, MAX_TABLE_POINTS, REQUIRED, SCHEMA, SUSPENSION_HARDPOINTS, TIRE_PARAMETER_RANGES, Field, range_text, si_unit)
 
 #: base quantities a file's [units] section may set, with their dimension and SI unit
 BASE_QUANTITIES: dict[str, tuple[Dim, str]] = {
@@ -503,6 +504,7 @@ def vehicle_from_dict(data: dict[str, Any], source: str = "<memory>", base_dir: 
 def _vehicle_from_dict(data: dict[str, Any], source: str, base_dir: Path | str) -> Vehicle:
     if not isinstance(data, dict):
         raise InvalidValueError(source, "", data, "a vehicle file is a TOML document of tables")
+    file_data = dict(data)              # what the vehicle keeps as its file data: [units] included
     data = dict(data)
     units = data.pop("units", {})
     if not isinstance(units, dict):
@@ -513,11 +515,15 @@ def _vehicle_from_dict(data: dict[str, Any], source: str, base_dir: Path | str) 
     fs = v["front_suspension"]
     _check_gyration(source, data, v)
 
-    if g["seat_point"] is None:
+    if g["seat_point"] is None:          # on the chassis: from the bare sprung body, not the loaded one
         g["seat_point"] = np.array([-g["w"] + 0.65, 0.0, g["h_cog"] + 0.9])
     if not g["w_f"] < g["w"]:
         raise InvalidValueError(source, "geometry.w_f", data["geometry"]["w_f"],
                                 f"the sprung-mass CoG must lie between the axles: 0 < w_f < w = {g['w']}")
+    bare_sprung = Body("sprung", m["m_sp"], v["inertias"]["I_sp"], np.array([-g["w_f"], 0.0, g["h_cog"]]))
+    added = _added_masses(rd, v["added_masses"])
+    if added:
+        _combine_added_masses(rd, data["added_masses"], added, bare_sprung, v)
     if not fs["travel_min"] < 0.0 < fs["travel_max"]:
         raise InvalidValueError(source, "front_suspension.travel_min",
                                 data["front_suspension"].get("travel_min"),
@@ -573,11 +579,69 @@ def _vehicle_from_dict(data: dict[str, Any], source: str, base_dir: Path | str) 
         drive=Drive(**v["drive"]),
         tire_files={axle: v["tires"][axle] for axle in ("front", "rear")},
         rear_wheel_center_z=v["rear_axle"]["wheel_center_z"],
-        raw=data,
+        raw=file_data,
         tire_pressures={axle: v["tires"][f"{axle}_pressure"] for axle in ("front", "rear")},
+        added_masses=added, bare_sprung=bare_sprung, base_dir=Path(base_dir),
     )
     _check_tires(veh)
     return veh
+
+
+def _added_masses(rd: _Reader, raw: Any) -> tuple[AddedMass, ...]:
+    """The file's ``[[added_masses]]`` (None or absent: none), each entry read against
+    :data:`~offhighway.vehicle.schema.ADDED_MASS_FIELDS` (units as any key's), on the centre plane
+    (y = 0), with principal moments that a real body can have, under unique names."""
+    if raw is None:
+        return ()
+    if not isinstance(raw, list) or not all(isinstance(e, dict) for e in raw):
+        raise InvalidValueError(rd.source, "added_masses", _brief(raw),
+                                "expected an array of tables [[added_masses]] (name, mass, position, inertia)")
+    if len(raw) > MAX_ADDED_MASSES:
+        raise InvalidValueError(rd.source, "added_masses", _brief(raw),
+                                f"{len(raw)} entries: at most {MAX_ADDED_MASSES}")
+    out, names = [], {}
+    for i, entry in enumerate(raw):
+        dotted = f"added_masses[{i}]"
+        e = rd.table(dotted, entry, ADDED_MASS_FIELDS)
+        name = f"mass {i + 1}" if e["name"] is None else e["name"].strip()
+        if not name:
+            raise InvalidValueError(rd.source, f"{dotted}.name", entry.get("name"), "expected a non-empty name")
+        if name in names:
+            raise InvalidValueError(rd.source, f"{dotted}.name", name,
+                                    f"names must be unique (added_masses[{names[name]}] has it)")
+        names[name] = i
+        pos = e["position"]
+        if pos[1] != 0.0:
+            raise InvalidValueError(rd.source, f"{dotted}.position", _brief(entry["position"]),
+                                    "y must be 0: both models and the static equilibrium take the sprung CoG on "
+                                    "the centre plane, so a mass off it cannot be placed")
+        moments = np.sort(np.asarray(e["inertia"], dtype=float))
+        if moments[0] + moments[1] < moments[2] * (1 - 1e-9):
+            raise InvalidValueError(rd.source, f"{dotted}.inertia", _brief(entry.get("inertia")),
+                                    "principal moments violate the triangle inequality I1 + I2 >= I3 "
+                                    "(no real body has them)")
+        out.append(AddedMass(name, float(e["mass"]), tuple(float(x) for x in pos),
+                             tuple(float(x) for x in e["inertia"])))
+    return tuple(out)
+
+
+def _combine_added_masses(rd: _Reader, raw: Any, added: tuple[AddedMass, ...], bare: Body, v: dict) -> None:
+    """Put the combined sprung body (:func:`~offhighway.vehicle.masses.combined_body`) into the read
+    values ``v`` (``masses.m_sp``, ``geometry.w_f``, ``geometry.h_cog``, ``inertias.I_sp``): what
+    every model and the equilibrium read.  Its CoG must lie between the axles and above ground."""
+    m, c, inertia = combined_body(bare.mass, bare.cog, bare.inertia, added)
+    g = v["geometry"]
+    w_f, h_cog = float(-c[0]), float(c[2])
+    if not 0.0 < w_f < g["w"]:
+        raise InvalidValueError(rd.source, "added_masses", _brief(raw),
+                                f"the loaded sprung CoG lies {w_f:.4g} m behind the front axle: it must lie "
+                                f"between the axles (0 < w_f < w = {g['w']:g} m)")
+    h_lo = SCHEMA["geometry"]["h_cog"].low
+    if not h_cog >= h_lo:
+        raise InvalidValueError(rd.source, "added_masses", _brief(raw),
+                                f"the loaded sprung CoG is {h_cog:.4g} m above the ground: at least {h_lo:g} m")
+    v["masses"]["m_sp"], g["w_f"], g["h_cog"] = float(m), w_f, h_cog
+    v["inertias"]["I_sp"] = inertia
 
 
 def _strut(rd: _Reader, raw: Any, static_force: float):

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any, Iterable, Mapping
 
 import numpy as np
 
@@ -109,6 +109,13 @@ class Vehicle:
 
     ``masses`` and ``geometry`` keep the study's nomenclature (``m_sp``,
     ``w_f``, ...), also reachable as attributes (``vehicle.m_sp``).
+
+    With ``[[added_masses]]`` in the file, ``masses["m_sp"]``, ``geometry["w_f"]``,
+    ``geometry["h_cog"]`` and ``bodies["sprung"]`` are the sprung body *with* them (what every
+    model and the equilibrium use); :attr:`bare_sprung` is the file's body without them.
+
+    A vehicle is a value: :meth:`with_changes` and :meth:`with_masses` return a new validated
+    vehicle, :meth:`save` writes one as a vehicle file.
     """
 
     name: str
@@ -125,6 +132,12 @@ class Vehicle:
     raw: Mapping = field(default_factory=dict, repr=False)
     #: inflation pressure [Pa] per axle set by the vehicle file (None: the tyre file's INFLPRES)
     tire_pressures: Mapping[str, float | None] = field(default_factory=dict)
+    #: the file's ``[[added_masses]]`` (:class:`~offhighway.vehicle.masses.AddedMass`, SI)
+    added_masses: tuple = ()
+    #: the file's sprung body without its added masses (mass, CoG ``(-w_f, 0, h_cog)``, inertia)
+    bare_sprung: Body | None = None
+    #: the folder the file's relative paths (tyres, a surrogate's weights) are resolved against
+    base_dir: Path | None = None
 
     def __getattr__(self, name: str):
         # nomenclature shortcuts: vehicle.m_sp, vehicle.w_f, vehicle.track_f ...
@@ -154,6 +167,37 @@ class Vehicle:
         return (m["m_sp"] + m["m_axle"] + m["m_steer_cyl"]
                 + 2 * (m["m_wheel_f"] + m["m_wheel_r"] + m["m_strut_f"] + m["m_strut_r"]
                        + m["m_wishbone_up"] + m["m_wishbone_low"] + m["m_steer_link"]))
+
+    @property
+    def bare_sprung_fields(self) -> dict[str, float]:
+        """The bare sprung body as its vehicle-file fields [SI]: ``masses.m_sp`` [kg],
+        ``geometry.w_f``, ``geometry.h_cog`` [m]."""
+        b = self.bare_sprung if self.bare_sprung is not None else self.bodies["sprung"]
+        return {"masses.m_sp": float(b.mass), "geometry.w_f": float(-b.cog[0]), "geometry.h_cog": float(b.cog[2])}
+
+    def with_changes(self, changes: Mapping[str, Any]) -> "Vehicle":
+        """A new validated vehicle with the dotted vehicle-file keys of ``changes`` replaced, e.g.
+        ``{"front_suspension.strut.precharge_pressure": 3.0e6}``: values as the file would give
+        them (plain numbers in the file's ``[units]``, SI unless it has one, or strings with a
+        unit where the key takes one).  Raises :class:`~offhighway.errors.InvalidValueError` for a
+        key the file does not have (with the nearest one it has) and whatever the file's own
+        validation raises for the new values (:func:`offhighway.vehicle.variants.derive`)."""
+        from .variants import derive
+        return derive(self, changes=changes)
+
+    def with_masses(self, masses: Iterable) -> "Vehicle":
+        """A new validated vehicle with ``masses`` appended to its ``[[added_masses]]``: mappings
+        ``{"name", "mass" [kg], "position" [x, 0, z] m chassis frame, "inertia" [Ixx, Iyy, Izz]
+        kg m^2 about its own CoG (optional)}`` or objects with those attributes (a study's
+        ``PointMass``).  Checked as the file's entries are."""
+        from .variants import derive
+        return derive(self, masses=masses)
+
+    def save(self, path) -> Path:
+        """Write this vehicle as a vehicle file at ``path`` (atomically) that loads to the same
+        vehicle; returns the path (:func:`offhighway.vehicle.variants.save_vehicle`)."""
+        from .variants import save_vehicle
+        return save_vehicle(self, path)
 
     def tire(self, axle: str):
         """The :class:`~offhighway.tire.Tire` of ``axle`` = ``"front"`` or ``"rear"`` (read on demand),

@@ -117,6 +117,23 @@ BODY_MASS_NAMES: dict[str, str] = {
 SUSPENSION_HARDPOINTS: dict[str, dict[str, str]] = {name: dict(cls.HARDPOINTS)
                                                    for name, cls in TEMPLATES.items()}
 
+#: most entries of a vehicle file's ``[[added_masses]]``
+MAX_ADDED_MASSES = 1000
+
+#: the keys of one ``[[added_masses]]`` entry: a rigid mass fixed to the sprung body
+ADDED_MASS_FIELDS: dict[str, Field] = {
+    "name": Field("string", default=None, check=None,
+                  doc="what it is (front weights, a mounted implement, fuel, the operator); unique; "
+                      "default `mass N` (N its place in the list, from 1)"),
+    "mass": Field("number", "mass", check="positive", low=1.0e-3, high=1.0e6, doc="its mass"),
+    "position": Field("vector3", "length", check="finite", low=-MAX_COORDINATE, high=MAX_COORDINATE,
+                      doc="its CoG `[x, y, z]` in the chassis frame; y must be 0 (both models and the "
+                          "equilibrium take the sprung CoG on the centre plane)"),
+    "inertia": Field("vector3", "mass*length^2", default=(0.0, 0.0, 0.0), check="finite", low=0.0, high=1.0e8,
+                     doc="principal moments `[Ixx, Iyy, Izz]` about its own CoG, chassis axes (zeros: a point "
+                         "mass); I1 + I2 >= I3"),
+}
+
 SCHEMA: dict[str, Any] = {
     "meta": {
         "name": Field("string", default="unnamed vehicle", check=None, doc="display name"),
@@ -142,6 +159,8 @@ SCHEMA: dict[str, Any] = {
                              doc="share of wishbone and steering-link mass lumped with the sprung mass "
                                  "(the study's eqs 3.7, 3.9)"),
     },
+    # [[added_masses]]: ballast, implements ... combined with the sprung body (vehicle/masses.py)
+    "added_masses": "ADDED_MASSES",
     "geometry": {
         "w": _length("wheelbase", 0.5, 20.0, "positive"),
         "w_f": _length("longitudinal distance from the sprung-mass CoG back to the front axle (0 < w_f < w)",
@@ -331,6 +350,8 @@ def describe_markdown() -> str:
         for key, spec in table.items():
             if isinstance(spec, dict):
                 subs.append((f"{prefix}.{key}" if prefix else key, spec))
+            elif spec == "ADDED_MASSES":             # an array of tables: its own section below
+                continue
             elif spec == "STRUT_OPTIONAL":
                 rows.append(f"| `{key}` | SI | optional | see below | the hydro-pneumatic strut, table "
                             f"`[{prefix}.{key}]` with `type = \"hydropneumatic\"` (see below and "
@@ -352,6 +373,26 @@ def describe_markdown() -> str:
             walk(name, sub)
 
     walk("", {k: v for k, v in SCHEMA.items()})
+    lines.extend(["### `[[added_masses]]` (optional, any number)", "",
+                  "`added_masses` is an array of tables: rigid masses fixed to the sprung body (ballast, an "
+                  "implement, fuel, an operator), at most "
+                  f"{MAX_ADDED_MASSES}. The loaded vehicle combines them with the bare sprung body of "
+                  "`[masses]`, `[geometry]` and `[inertias]` by the parallel-axis theorem "
+                  "(`offhighway.vehicle.masses`): `Vehicle.masses[\"m_sp\"]`, `geometry[\"w_f\"]`, "
+                  "`geometry[\"h_cog\"]`, `bodies[\"sprung\"]` and the equilibrium, both models and "
+                  "everything downstream see the combined body; the file keeps the bare body "
+                  "(`Vehicle.bare_sprung`) and the list (`Vehicle.added_masses`). The seat point's "
+                  "default follows the bare body's `h_cog` (the seat is on the chassis). The combined "
+                  "CoG must lie between the axles and at least 0.05 m above the ground. "
+                  "`Vehicle.with_masses([...])` adds entries; `offhighway vehicle derive --add-mass`.", "",
+                  "```toml", "[[added_masses]]", 'name = "front weights"', "mass = 800.0",
+                  "position = [0.9, 0.0, 0.75]", "inertia = [150.0, 40.0, 150.0]", "```", "",
+                  "| key | unit | default | range (SI) | meaning |", "| --- | --- | --- | --- | --- |"])
+    for key, spec in ADDED_MASS_FIELDS.items():
+        default = "required" if spec.default is REQUIRED else ("derived" if spec.default is None
+                                                               else f"`{list(spec.default)}`")
+        lines.append(f"| `{key}` | {spec.unit or '-'} | {default} | {range_text(spec)} | {spec.doc}. |")
+    lines.append("")
     for stype, names in SUSPENSION_HARDPOINTS.items():
         lines.extend([f"### Hardpoints of `type = \"{stype}\"`", "", "| name | meaning |", "| --- | --- |"])
         lines.extend(f"| `{n}` | {m} |" for n, m in names.items())

@@ -1,0 +1,144 @@
+"""A vehicle as a value: variants by dotted-key changes and added masses, and saving one as a file.
+
+:func:`derive` is what :meth:`Vehicle.with_changes <offhighway.vehicle.model.Vehicle.with_changes>`
+and :meth:`Vehicle.with_masses <offhighway.vehicle.model.Vehicle.with_masses>` call: the vehicle's
+file data (:attr:`Vehicle.raw`, its ``[units]`` included) with the changes replaced
+(:func:`offhighway.vehicle.changes.with_changes`, the same checks and messages as a batch run's or
+a study's variants) and the masses appended to its ``[[added_masses]]``, validated again as a file
+is.  :func:`save_vehicle` writes that data as a vehicle file that loads to the same vehicle.
+"""
+from __future__ import annotations
+
+import copy
+from collections.abc import Mapping
+from importlib import resources
+from pathlib import Path
+from typing import Any, Iterable
+
+import numpy as np
+
+from ..errors import InvalidValueError
+from .changes import is_tyre_change, with_changes
+
+#: appended to a derived vehicle's source (once)
+VARIANT_TAG = " (variant)"
+
+
+def _plain(value: Any) -> Any:
+    """``value`` with NumPy arrays and scalars, tuples and paths as the plain lists, numbers and
+    strings a TOML writer takes."""
+    if isinstance(value, Mapping):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return _plain(value.tolist())
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, Path):
+        return str(value)
+    return value
+
+
+def _mass_entry(mass: Any) -> dict:
+    """One ``[[added_masses]]`` table from a mapping (copied as given: the loader checks it) or an
+    object with ``mass``, ``position`` and optionally ``name`` and ``inertia``."""
+    if isinstance(mass, Mapping):
+        return _plain(mass)
+    if hasattr(mass, "mass") and hasattr(mass, "position"):
+        entry = {"mass": mass.mass, "position": mass.position}
+        for key in ("name", "inertia"):
+            if getattr(mass, key, None) is not None:
+                entry[key] = getattr(mass, key)
+        return _plain(entry)
+    raise InvalidValueError("<masses>", "added_masses", mass,
+                            "expected a table {name, mass, position, inertia} or an object with mass and position")
+
+
+def derive(vehicle, changes: Mapping[str, Any] | None = None, masses: Iterable | None = None):
+    """A new validated vehicle: ``vehicle``'s file data with the dotted keys of ``changes``
+    replaced, then ``masses`` appended to its ``[[added_masses]]``.
+
+    Magic Formula coefficients (``tire.front.NAME``) are not vehicle-file keys: they are an
+    :class:`~offhighway.errors.InvalidValueError` here (a batch run's variants set them in the
+    packed tyre; a vehicle carries them in its ``.tir`` files)."""
+    changes = dict(changes or {})
+    source = vehicle.source if vehicle.source.endswith(VARIANT_TAG) else vehicle.source + VARIANT_TAG
+    for key, value in changes.items():
+        if not isinstance(key, str) or not key:
+            raise InvalidValueError(source, str(key), value, "expected a dotted vehicle-file key such as "
+                                                             "'front_suspension.spring.rate'")
+        if is_tyre_change(key):
+            raise InvalidValueError(source, key, value,
+                                    "a Magic Formula coefficient is not a vehicle-file key: give it to a batch "
+                                    "run's variants (oh.realtime.simulate_batch) or write a .tir file with it "
+                                    "and point tires.front / tires.rear at it")
+    data = with_changes(vehicle.raw, _plain(changes), source=source)
+    if masses is not None:
+        if isinstance(masses, (Mapping, str, bytes)) or not isinstance(masses, Iterable):
+            raise InvalidValueError(source, "added_masses", masses, "expected a list of masses")
+        present = data.get("added_masses")
+        present = list(present) if isinstance(present, list) else ([] if present is None else [present])
+        data["added_masses"] = present + [_mass_entry(m) for m in masses]
+    from .loader import vehicle_from_dict
+    base_dir = vehicle.base_dir if vehicle.base_dir is not None else Path(vehicle.source).parent
+    return vehicle_from_dict(data, source=source, base_dir=base_dir)
+
+
+def bundled_data_dir() -> Path:
+    """The folder of the bundled vehicle and tyre files (offhighway's own: never written)."""
+    return Path(str(resources.files("offhighway") / "data")).resolve()
+
+
+def _path_for(path: Path, folder: Path) -> str:
+    """``path`` as the new file at ``folder`` names it: relative when it lies in that folder or
+    below (the two move together), else absolute."""
+    path = Path(path).resolve()
+    try:
+        return path.relative_to(folder).as_posix()
+    except ValueError:
+        return str(path)
+
+
+def file_text(vehicle, path: str | Path) -> str:
+    """The text of ``vehicle`` as a vehicle file at ``path``: a comment line naming its origin,
+    then its file data (TOML), with the tyre files' and a surrogate strut's weights file's paths
+    relative to ``path``'s folder when they lie in it or below, else absolute."""
+    import tomli_w
+    folder = Path(path).resolve().parent
+    data = _plain(copy.deepcopy(dict(vehicle.raw)))
+    tires = data.setdefault("tires", {})
+    for axle, tire_path in vehicle.tire_files.items():
+        tires[axle] = _path_for(tire_path, folder)
+    weights = getattr(vehicle.front_suspension.strut, "weights_file", "")
+    if weights:
+        data["front_suspension"]["strut"]["weights"] = _path_for(Path(weights), folder)
+    origin = " ".join(f"offhighway vehicle file derived from {vehicle.source} ({vehicle.name})".split())
+    return f"# {origin}\n" + tomli_w.dumps(data)
+
+
+def save_vehicle(vehicle, path: str | Path) -> Path:
+    """Write ``vehicle`` as the vehicle file ``path`` (atomically: a temporary beside it, then a
+    rename) and return the path.  The text is validated before it is written: it loads to the
+    same vehicle.  A path inside the bundled data folder (:func:`bundled_data_dir`) is an
+    :class:`~offhighway.errors.InvalidValueError`: those files are offhighway's own."""
+    try:
+        import tomllib
+    except ModuleNotFoundError:  # pragma: no cover - Python 3.10
+        import tomli as tomllib  # type: ignore[no-redef]
+    from ..fileio import atomic_write_text
+    from .loader import vehicle_from_dict
+    path = Path(path)
+    if not str(path).strip():
+        raise InvalidValueError("<save>", "path", str(path), "expected a file name")
+    target = path.resolve()
+    data_dir = bundled_data_dir()
+    if target == data_dir or data_dir in target.parents:
+        raise InvalidValueError("<save>", "path", str(path),
+                                f"inside offhighway's bundled data folder {data_dir}: its files are the package's "
+                                "own, save the vehicle elsewhere")
+    if target.is_dir():
+        raise InvalidValueError("<save>", "path", str(path), "is an existing folder; give a file name")
+    text = file_text(vehicle, target)
+    vehicle_from_dict(tomllib.loads(text), source=str(path), base_dir=target.parent)
+    return atomic_write_text(path, text)
