@@ -55,9 +55,48 @@ def _mass_entry(mass: Any) -> dict:
                             "expected a table {name, mass, position, inertia} or an object with mass and position")
 
 
+#: the SI unit of each number of an ``[[added_masses]]`` entry
+_ENTRY_SI_UNITS = {"mass": "kg", "position": "m", "inertia": "kg*m^2"}
+
+
+def _file_units_are_si(units: Any) -> bool:
+    """Whether a file's ``[units]`` leaves mass and length in kg and m (the entry's plain numbers
+    then read as SI)."""
+    from ..units import parse_unit
+    if not isinstance(units, Mapping):
+        return True
+    for quantity in ("mass", "length"):
+        expr = units.get(quantity)
+        if expr is None:
+            continue
+        try:
+            if parse_unit(str(expr)).factor != 1.0:
+                return False
+        except (KeyError, ValueError):
+            return True                          # the loader reports the bad [units] itself
+    return True
+
+
+def _with_si_units(entry: dict) -> dict:
+    """``entry`` with its plain numbers written with their SI units (``800 -> "800 kg"``): a file
+    whose ``[units]`` are not kg and m reads them as SI all the same."""
+    def tag(v, unit):
+        if isinstance(v, (int, float)) and not isinstance(v, bool):
+            return f"{float(v)!r} {unit}"
+        return v
+    out = dict(entry)
+    for key, unit in _ENTRY_SI_UNITS.items():
+        if key in out:
+            value = out[key]
+            out[key] = [tag(v, unit) for v in value] if isinstance(value, list) else tag(value, unit)
+    return out
+
+
 def derive(vehicle, changes: Mapping[str, Any] | None = None, masses: Iterable | None = None):
     """A new validated vehicle: ``vehicle``'s file data with the dotted keys of ``changes``
-    replaced, then ``masses`` appended to its ``[[added_masses]]``.
+    replaced (values as the file gives them: plain numbers in its ``[units]``), then ``masses``
+    appended to its ``[[added_masses]]`` (plain numbers SI: kg, m, kg m^2, whatever the file's
+    ``[units]``; strings with a unit as given).
 
     Magic Formula coefficients (``tire.front.NAME``) are not vehicle-file keys: they are an
     :class:`~offhighway.errors.InvalidValueError` here (a batch run's variants set them in the
@@ -79,7 +118,10 @@ def derive(vehicle, changes: Mapping[str, Any] | None = None, masses: Iterable |
             raise InvalidValueError(source, "added_masses", masses, "expected a list of masses")
         present = data.get("added_masses")
         present = list(present) if isinstance(present, list) else ([] if present is None else [present])
-        data["added_masses"] = present + [_mass_entry(m) for m in masses]
+        new = [_mass_entry(m) for m in masses]
+        if not _file_units_are_si(data.get("units")):     # the API's numbers are SI whatever the file's units
+            new = [_with_si_units(e) for e in new]
+        data["added_masses"] = present + new
     from .loader import vehicle_from_dict
     base_dir = vehicle.base_dir if vehicle.base_dir is not None else Path(vehicle.source).parent
     return vehicle_from_dict(data, source=source, base_dir=base_dir)
