@@ -35,7 +35,7 @@ from ..result import Result
 from ..road.base import RoadExtentError
 from ..road.grid import RoadGrid, grid_height_normal_s, sample_road
 from ..wheel.torques import BRAKE_EPS, HOLD_RATE, hold_torque, spin_torque, wheel_shares
-from ..wheel.loads import airborne, load_transfer_ratio
+from ..wheel.loads import LIFT_FRACTION, airborne, load_transfer_ratio
 from ..wheel.tire_on_road import vehicle_contact_layers
 from .euler_parameters import g_matrices, rotation_matrices
 from .model import CORNERS, MultibodyModel
@@ -49,8 +49,6 @@ CRANE_STIFFNESS = 1e9
 #: finds no equilibrium straight from the touch-down pose: steep slopes, a wheel lifting): the crane
 #: hands the downhill weight over to the tyres in steps, each solve starting from the last
 CRANE_RAMP = (CRANE_STIFFNESS, 1e7, 3e6, 1e6, 3e5, 1e5, 3e4, 1e4, 3e3, 0.0)
-#: a wheel below this share of the mean wheel load counts as lifted (the real-time model's value)
-LIFT_FRACTION = 0.005
 #: with one wheel lifted, a second one below this share of the mean wheel load where Newton finds no
 #: equilibrium means the vehicle tips (not slides)
 SLIGHT_FRACTION = 0.05
