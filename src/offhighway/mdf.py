@@ -7,7 +7,8 @@ every channel as float64 with its unit, in the result's order.  The result's met
 (``Result.meta``) is kept as JSON in an embedded attachment named :data:`META_ATTACHMENT`
 (MIME ``application/json``): JSON of any size and nesting round-trips exactly, and other MDF
 tools show it as a file attachment.  The file header's comment says in one line what wrote the
-file (model, maneuver).  :func:`read_mdf` of such a file gives the same values bit for bit.
+file (model, maneuver, the vehicle and its data digest, the package version).  :func:`read_mdf`
+of such a file gives the same values bit for bit.
 
 The file is built in memory and written atomically (:func:`offhighway.fileio.atomic_write_bytes`).
 Reading goes through :func:`offhighway.fileio.read_input_bytes` (regular files only, size-capped):
@@ -63,6 +64,12 @@ def mdf_bytes(result: "Result") -> bytes:
             signals = [Signal(np.zeros_like(t), t, name="__empty__", unit="")]
         mdf.append(signals, comment=GROUP_COMMENT)
         what = ", ".join(f"{k} {result.meta[k]}" for k in ("model", "maneuver") if k in result.meta)
+        vehicle = result.meta.get("vehicle")
+        if isinstance(vehicle, dict):      # what produced it, readable without the attachment too
+            what += (f"; vehicle {vehicle.get('name', '')!r} from {vehicle.get('source', '')} "
+                     f"(data sha256 {str(vehicle.get('data_sha256', ''))[:16]}...)")
+        if "version" in result.meta:
+            what += f"; offhighway {result.meta['version']}"
         mdf.header.comment = f"offhighway result{': ' + what if what else ''}"
         attach_meta(mdf, result.meta, "offhighway Result.meta (JSON)")
         return saved_bytes(mdf)

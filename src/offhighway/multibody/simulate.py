@@ -59,6 +59,7 @@ from ..result import Result
 from ..suspension.surrogate_strut import annotate as annotate_surrogate
 from ..tire.coefficients import INDEX as TYRE_INDEX
 from ..tire.limits import summary as limits_summary
+from ..vehicle.provenance import run_provenance
 from .euler_parameters import g_matrices, rotation_matrices
 from .hydro import RECORD as HYDRO_RECORD
 from .model import CORNERS, joint_residuals
@@ -355,7 +356,7 @@ class MultibodyRun:
                         for axle in ("front", "rear")},
             "road_grid": [float(v) for v in self.grid.header[:6]],
             "rack_per_rad": float(self.driver.p[P_RACKGAIN]), "driver_period": DRIVER_PERIOD,
-            "notes": list(self.maneuver.notes)})
+            "notes": list(self.maneuver.notes), **run_provenance(veh, self.maneuver)})
         res.meta["tire_limits"] = limits_summary(
             {tag: rec["tyres"][:J, i, COL["limited"]] for i, tag in enumerate(CORNERS)},
             {tag: sim.tyres.tp[i, TYRE_INDEX["LIMIT"]] != 0.0 for i, tag in enumerate(CORNERS)})

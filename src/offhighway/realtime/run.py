@@ -32,6 +32,7 @@ from ..maneuvers.setup import make_driver
 from ..result import Result
 from ..tire.coefficients import INDEX as TYRE_INDEX
 from ..tire.limits import summary as limits_summary
+from ..vehicle.provenance import run_provenance
 from ..maneuvers.driver import P_PARKTQ
 from ..wheel.tire_on_road import effective_radius
 from ..wheel.torques import HOLD_RATE
@@ -651,7 +652,8 @@ class RealtimeRun:
         res = result_from(outs, times, self.schedule, {
             "model": "rt", "maneuver": self.maneuver.name, "method": self.method, "step": self.step_size,
             "cpu_s": cpu, "wall_s": wall, "prep_s": self.prep_s, "sim_time_s": float(times[-1]),
-            "rtf": sim / cpu if cpu > 0 else math.inf, "notes": list(self.maneuver.notes)},
+            "rtf": sim / cpu if cpu > 0 else math.inf, "notes": list(self.maneuver.notes),
+            **run_provenance(self.vehicle, self.maneuver)},
             strut=has_strut(self.vehicle), p=self.p)
         if self.kc_extrapolation:
             res.meta["kc_extrapolated"] = kc_excursions(self.setup, states)
