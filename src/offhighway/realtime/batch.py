@@ -23,6 +23,7 @@ from ..vehicle.loader import vehicle_from_dict
 from .layout import P_TY_N, P_TY_OFF
 from .outputs import N_OUT
 from .params import build
+from ..vehicle.provenance import run_provenance
 from .run import DEFAULT_METHOD, DEFAULT_STEP, RealtimeRun, prepare, result_from
 from .stepper import (STATUS_DIVERGED, STATUS_OFF_ROAD, STATUS_OFF_TABLES, STATUS_OK, STATUS_OSCILLATING, integrate,
                       new_guard, new_work, outputs_at)
@@ -150,7 +151,8 @@ def simulate_batch(vehicle, maneuver, variants: Sequence[Mapping[str, Any]], *, 
                                   f"with method {method!r}, step {step:g} s")
         res = result_from(OUT[v], times, sch, {
             "model": "rt", "maneuver": maneuver.name, "method": method, "step": step, "variant": dict(changes),
-            "batch_size": len(variants), "cpu_s": cpu, "wall_s": wall, "sim_time_s": float(times[-1])},
+            "batch_size": len(variants), "cpu_s": cpu, "wall_s": wall, "sim_time_s": float(times[-1]),
+            **run_provenance(runs[v].vehicle, maneuver)},
             strut=has_strut(runs[v].vehicle), p=P[v])
         results.append(res)
     return results

@@ -25,6 +25,7 @@ import numpy as np
 
 from .._numba import njit
 from ..errors import InvalidValueError
+from ..vehicle.provenance import run_provenance
 from .run import DEFAULT_METHOD, DEFAULT_STEP, RealtimeRun, result_from
 from .model import N_WS, evaluate_into
 from .outputs import N_OUT
@@ -186,7 +187,8 @@ def run_paced(vehicle, maneuver, *, method: str = DEFAULT_METHOD, step: float = 
                         float(compute.max()), overruns, wall)
     res = result_from(outs, times, run.schedule, {"model": "rt", "maneuver": maneuver.name, "method": method,
                                                   "step": h, "paced": True, "speedup": speedup,
-                                                  "pacing": stats.to_dict()}, p=run.p)
+                                                  "pacing": stats.to_dict(), **run_provenance(run.vehicle, maneuver)},
+                       p=run.p)
     return res, stats
 
 

@@ -17,6 +17,7 @@ from ..result import Result
 from .layout import P_U_POST
 from .model import evaluate
 from .outputs import N_OUT
+from ..vehicle.provenance import run_provenance
 from .run import RealtimeRun, result_from
 from .stepper import inputs_at
 
@@ -79,5 +80,6 @@ def reference_rt(vehicle, maneuver, *, duration: float | None = None, output_per
         if t1 >= T:
             break
     return result_from(outs, t_out, run.schedule, {"model": "rt", "maneuver": maneuver.name,
-                                                   "method": f"reference {solver}", "rtol": rtol, "atol": atol},
+                                                   "method": f"reference {solver}", "rtol": rtol, "atol": atol,
+                                                   **run_provenance(run.vehicle, maneuver)},
                        p=p)
