@@ -103,10 +103,10 @@ def _zero_crossing(samples: list[tuple[float, dict]], wheel: str, lo: float, hi:
 
 def sweep(solve: Callable[[float], dict], heading: float, step: float, resolution: float,
           start: float = 0.0, stop: float = MAX_TILT_DEG) -> HeadingSweep:
-    """The tilt-table sweep at ``heading`` [deg]: ``solve`` at ``start``, ``start + step`` ... up to
+    """The tilt-table sweep at ``heading`` [deg]: ``solve`` at 0, ``step``, ``2 step`` ... up to
     ``stop`` [deg] until it fails, then the limits refined to ``resolution`` [deg] (see the module
-    doc).  ``start`` > 0 skips the angles a cheaper model has already shown to be far from both limits
-    (the loads are still sampled from 0 in ``step``-sized strides below it, for the plots)."""
+    doc).  Below ``start`` [deg] (angles a cheaper model has shown to be far from both limits) only
+    every other step is solved: the loads there are for the plots."""
     res = HeadingSweep(heading=float(heading))
     ok: list[tuple[float, dict]] = []
 
