@@ -61,6 +61,7 @@ def test_three_wheel_stance_before_overturning(lateral):
     assert s.beta_tip - s.beta_lift > 4.0                              # the rear lifts first, long before
     k = [i for i, b in enumerate(s.beta) if s.beta_lift + 0.5 < b < s.beta_tip - 0.5]
     assert k and all(s.fz["rl"][i] == 0.0 and s.fz["fl"][i] > 0.0 for i in k)
+    assert all("\n" not in x.message and x.message for x in lateral.sweeps["rt"])    # one-line reasons
     # the stability angle is the smallest overturning angle over the headings, and below the rigid one
     assert lateral.stability_angle("rt") == pytest.approx(min(x.beta_tip for x in lateral.sweeps["rt"]))
     assert lateral.stability_angle("rt") < lateral.rigid_angle()

@@ -158,7 +158,7 @@ def held_static_state(setup, x_start: float, y_start: float, yaw: float, brake_t
         raise
     except SimulationError as exc:
         raise TippingError(f"real-time model: no static state on the {deg:.2f} deg slope: even without "
-                           f"horizontal tyre forces the wheels find no stance ({exc})") from None
+                           f"horizontal tyre forces the wheels find no stance ({_one_line(exc)})") from None
     out = np.zeros(N_OUT)
     aux = np.zeros(8)
     evaluate(0.0, x_ref, p, out, True, aux)
@@ -249,7 +249,7 @@ def held_static_state(setup, x_start: float, y_start: float, yaw: float, brake_t
             raise SlidingError(f"real-time model: no static state on the {deg:.2f} deg slope: the tyres slide "
                                f"(wheel {WHEELS[k]} at {use[k]:.0%} of its friction; loads {_fmt(fz)})")
         raise NoEquilibriumError(f"real-time model: no static state on the {deg:.2f} deg slope found "
-                                 f"({sol.message}; residual {worst:.2e}; loads {_fmt(fz)})")
+                                 f"({_one_line(sol.message)}; residual {worst:.2e}; loads {_fmt(fz)})")
     if np.max(np.abs(spin)) > 1e-6:
         k = int(np.argmax(np.abs(spin)))
         raise SlidingError(f"real-time model: no static state on the {deg:.2f} deg slope: the brake of wheel "
@@ -280,6 +280,11 @@ def lifted_wheels(state: "StaticState", fraction: float = LIFT_FRACTION) -> list
     """The wheels of a static state that carry less than ``fraction`` of the mean wheel load."""
     mean = sum(state.fz.values()) / 4.0
     return [w for w in WHEELS if state.fz[w] < fraction * mean]
+
+
+def _one_line(text) -> str:
+    """``text`` with its line breaks folded (SciPy's solver messages carry one): errors are one line."""
+    return " ".join(str(text).split())
 
 
 def _fmt(fz) -> str:
