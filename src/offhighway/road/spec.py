@@ -75,9 +75,11 @@ def _fail(spec, part, value, reason):
     return InvalidValueError(_SRC, f"road spec {spec!r}: {part}", value, f"{reason}; valid: {SPEC_SYNTAX}")
 
 
-def _number(spec, part, text, low, high, unit):
+def _number(spec, part, text, low, high, unit, **bounds):
+    """A number option within ``low`` ... ``high`` [``unit``] (``bounds``: ``low_open``,
+    ``high_open`` of :func:`~offhighway.checks.finite_number`), else the spec's typed error."""
     try:
-        return finite_number(_SRC, part, text, low, high, unit=unit)
+        return finite_number(_SRC, part, text, low, high, unit=unit, **bounds)
     except InvalidValueError as exc:
         raise _fail(spec, part, text, exc.reason) from None
 
@@ -98,11 +100,7 @@ def _road_class(spec, text):
 
 def _angle(spec, part, text, low=-MAX_SLOPE_DEG, high=MAX_SLOPE_DEG, low_open=True):
     """An angle option [deg] as radians, bounded (upper bound open)."""
-    try:
-        deg = finite_number(_SRC, part, text, low, high, unit="deg", low_open=low_open, high_open=True)
-    except InvalidValueError as exc:
-        raise _fail(spec, part, text, exc.reason) from None
-    return math.radians(deg)
+    return math.radians(_number(spec, part, text, low, high, "deg", low_open=low_open, high_open=True))
 
 
 def _key_value(part):
@@ -145,10 +143,7 @@ def _split_slope(spec, parts):
 
 def _ramp_number(spec, part, text, low, low_open):
     """A ramp length or start [m] within the spec bounds."""
-    try:
-        return finite_number(_SRC, part, text, low, MAX_SPEC_LENGTH_M, unit="m", low_open=low_open)
-    except InvalidValueError as exc:
-        raise _fail(spec, part, text, exc.reason) from None
+    return _number(spec, part, text, low, MAX_SPEC_LENGTH_M, "m", low_open=low_open)
 
 
 def _misplaced_slope(spec, part):
