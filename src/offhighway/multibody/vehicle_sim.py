@@ -35,7 +35,7 @@ from ..result import Result
 from ..road.base import RoadExtentError
 from ..road.grid import RoadGrid, grid_height_normal_s, sample_road
 from ..wheel.torques import BRAKE_EPS, HOLD_RATE, hold_torque, spin_torque, wheel_shares
-from ..wheel.loads import LIFT_FRACTION, airborne, load_transfer_ratio
+from ..wheel.loads import LIFT_FRACTION, airborne, load_transfer_ratio, peak_lateral_force
 from ..wheel.tire_on_road import vehicle_contact_layers
 from .euler_parameters import g_matrices, rotation_matrices
 from .model import CORNERS, MultibodyModel
@@ -93,22 +93,6 @@ def _quat_mul(a, b):
                      a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
                      a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]])
 
-
-def friction_use(tires, out) -> np.ndarray:
-    """Per wheel, the horizontal tyre force over the tyre's peak lateral force at its load [-]
-    (``out``: a tyre evaluation (4, N_OUT); inf for a wheel without load)."""
-    use = np.zeros(4)
-    alphas = np.linspace(0.0, 0.6, 61)
-    for i, tire in enumerate(tires):
-        fz = out[i, COL["fz"]]
-        if not fz > 0.0:
-            use[i] = np.inf
-            continue
-        f = tire.steady_state(np.full_like(alphas, fz), np.zeros_like(alphas), alphas, np.zeros_like(alphas),
-                              vx=1.0, mode="combined")
-        peak = float(np.max(np.abs(f[1])))
-        use[i] = np.hypot(out[i, COL["fx"]], out[i, COL["fy"]]) / peak if peak > 0 else np.inf
-    return use
 
 def default_grid(road, extent=(-30.0, 60.0, -6.0, 6.0)) -> RoadGrid:
     """``road`` sampled around the vehicle at rest (for settling and bench use without a maneuver)."""
@@ -459,7 +443,7 @@ class VehicleSimulation:
         goes into the crane.
 
         ``held=True``: the **held static equilibrium** (the real-time model's
-        :func:`offhighway.realtime.statics.held_static_state`, the same compatible solution): from the
+        the real-time model's held static state, the same compatible solution): from the
         touch-down pose, the crane released, every wheel locked to its carrier by the brakes (the
         static hold law :func:`offhighway.wheel.torques.hold_torque` with ``brake_torque`` [N m, all
         wheels, split by ``brake_front_share``] of capacity) and each tyre's carcass deflections
@@ -693,9 +677,16 @@ class VehicleSimulation:
         mean = sum(fz.values()) / 4.0
         loaded = out[:, COL["fz"]] > SLIGHT_FRACTION * mean
         mu = float(self.tyres.rhead[6])
-        use = friction_use(self.tyres.tires, out) / mu / max(share, 1e-3)
+        force = np.hypot(out[:, COL["fx"]], out[:, COL["fy"]])
+        # each tyre's horizontal force over its grip at its load (inf without load), scaled to the
+        # whole downhill weight and the road's friction
+        grip = np.array([peak_lateral_force(t, out[i, COL["fz"]]) if out[i, COL["fz"]] > 0.0 else 0.0
+                         for i, t in enumerate(self.tyres.tires)])
+        use = np.full(4, np.inf)
+        np.divide(force, grip, out=use, where=grip > 0.0)
+        use = use / mu / max(share, 1e-3)
         use[~loaded] = 0.0                                # a (nearly) lifted wheel does not slide
-        peak = np.where(loaded, np.hypot(out[:, COL["fx"]], out[:, COL["fy"]]) / np.maximum(use * share, 1e-12), 0.0)
+        peak = np.where(loaded, force / np.maximum(use * share, 1e-12), 0.0)
         total = horiz / share / max(float(peak.sum()), 1e-12)
         lifted = [t for t, f in fz.items() if f < lift]
         slight = [t for t, f in fz.items() if f < SLIGHT_FRACTION * mean]

@@ -20,8 +20,7 @@ horizontal equations); this module takes the **compatible** solution:
 * the brakes hold statically (:func:`offhighway.wheel.torques.hold_torque`): each brake supplies
   the torque that holds its wheel, up to its capacity.
 
-The multibody model's held settle (:meth:`offhighway.multibody.VehicleSimulation.settle` with
-``held=True``) takes the same solution.  With hydro-pneumatic struts each strut is levelled to its
+The multibody model's held static solve takes the same solution.  With hydro-pneumatic struts each strut is levelled to its
 design length at its own load (unequal on a cross slope): the oil volumes are unknowns in place of
 the travels, as on a level road.
 
@@ -45,7 +44,7 @@ from ..errors import NoEquilibriumError, SimulationError, SlidingError, TippingE
 from ..road.grid import grid_height_normal_s
 from .layout import (P_BRAKE_HOLD, P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF, P_STRUT_L0, P_U_BRAKE, P_U_DRIVE, X_ALP,
                      X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_STRUT, X_VEL, X_W)
-from ..wheel.loads import LIFT_FRACTION
+from ..wheel.loads import LIFT_FRACTION, peak_lateral_force
 from ..wheel.torques import HOLD_RATE
 from .model import evaluate, rotation
 from .outputs import COLUMN, N_OUT
@@ -296,12 +295,9 @@ def _friction_use(setup, fz, fx, fy, lift: float = 0.0) -> np.ndarray:
     road's friction [-]."""
     use = np.zeros(4)
     mu = float(_road(setup.p)[0][6])
-    alphas = np.linspace(0.0, 0.6, 61)
     for i, tire in enumerate(setup.tires.values()):
         if fz[i] <= lift:         # (all but) off the ground: it holds nothing, and is asked for nothing
             continue
-        f = tire.steady_state(np.full_like(alphas, fz[i]), np.zeros_like(alphas), alphas, np.zeros_like(alphas),
-                              vx=1.0, mode="combined")
-        peak = float(np.max(np.abs(f[1]))) * mu
+        peak = peak_lateral_force(tire, fz[i]) * mu
         use[i] = math.hypot(fx[i], fy[i]) / peak if peak > 0 else math.inf
     return use

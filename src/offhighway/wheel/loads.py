@@ -10,9 +10,12 @@
   all (both wheels off the road) reads 0.
 
 The real-time model evaluates these in its compiled output row, the multibody model from its
-logged tyre forces: the same functions.
+logged tyre forces: the same functions.  :func:`peak_lateral_force` is the grip both models'
+static solves measure a tyre's horizontal force against, to tell sliding from tipping.
 """
 from __future__ import annotations
+
+import numpy as np
 
 from .._numba import njit
 
@@ -37,3 +40,15 @@ def load_transfer_ratio(fz_left, fz_right):
     if total <= 0.0:
         return 0.0
     return (left - right) / total
+
+
+#: slip angles [rad] over which :func:`peak_lateral_force` looks for the peak
+PEAK_SLIP_ANGLES = np.linspace(0.0, 0.6, 61)
+
+
+def peak_lateral_force(tire, fz: float) -> float:
+    """The largest |Fy| [N] of ``tire`` at load ``fz`` [N] over slip angles 0 ... 0.6 rad (pure
+    lateral slip, no camber, road friction 1): its grip at that load."""
+    a = PEAK_SLIP_ANGLES
+    f = tire.steady_state(np.full_like(a, fz), np.zeros_like(a), a, np.zeros_like(a), vx=1.0, mode="combined")
+    return float(np.max(np.abs(f[1])))
