@@ -19,6 +19,7 @@ import math
 
 import numpy as np
 
+from ..road.base import is_level_plane
 from ..road.grid import BoundedCache, RoadGrid, sample_road
 
 #: recent sampled grids by (maneuver, road) identity and (box, dx, dy); one ISO 5008 rough corridor
@@ -26,17 +27,12 @@ from ..road.grid import BoundedCache, RoadGrid, sample_road
 _GRIDS = BoundedCache(4, "road grids")
 
 
-def _is_flat(road) -> bool:
-    """Whether ``road`` is the level plane (it exists everywhere, and is sampled on 1 m cells)."""
-    return getattr(road, "name", "") == "flat" or type(road).__name__ == "FlatRoad"
-
-
 def corridor(vehicle, maneuver):
     """(x_min, x_max, y_min, y_max) [m] of road the maneuver can reach (road frame)."""
     g = vehicle.geometry
     x0, y0, yaw0 = maneuver.start
     half = max(g["track_f"], g["track_r"]) / 2 + 1.0
-    unbounded = _is_flat(maneuver.road)
+    unbounded = is_level_plane(maneuver.road)
     if maneuver.path is not None and not unbounded:
         xs, ys = maneuver.path.x, maneuver.path.y
         return (min(xs.min(), x0) - g["w"] - 5.0, max(xs.max(), x0) + 30.0,
@@ -63,7 +59,7 @@ def road_grid(vehicle, maneuver, dx=None, dy=None, clip_to_extent: bool = False)
     policy is ``"error"`` (a road that ends inside the corridor is then sampled where it exists, and a wheel driving off it is
     reported by the model as leaving the road grid, with the time and the wheel)."""
     road = maneuver.road
-    flat = _is_flat(road)
+    flat = is_level_plane(road)
     spacing = getattr(maneuver, "road_spacing", None)
     if spacing is not None:
         dx = spacing[0] if dx is None else dx

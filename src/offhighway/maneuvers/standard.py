@@ -436,9 +436,14 @@ def names() -> list[str]:
     return list(_BUILDERS)
 
 
+def is_static_test(name: str) -> bool:
+    """Whether the standard maneuver ``name`` is a static test (:data:`STATIC_TESTS`), not a time history."""
+    return str(name).strip().lower() in STATIC_TESTS
+
+
 def time_history_names() -> list[str]:
     """Names of the standard maneuvers that are time histories (``offhighway simulate``, an FMU's road)."""
-    return [n for n in _BUILDERS if n not in STATIC_TESTS]
+    return [n for n in _BUILDERS if not is_static_test(n)]
 
 
 def standard(name: str, vehicle=None, **overrides) -> Maneuver:

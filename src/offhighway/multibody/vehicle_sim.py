@@ -32,7 +32,7 @@ import numpy as np
 from ..channels import AXLES, has_strut, standard_channels
 from ..errors import NoEquilibriumError, SimulationError, SlidingError, TippingError
 from ..result import Result
-from ..road.base import RoadExtentError
+from ..road.base import RoadExtentError, is_level_plane
 from ..road.grid import RoadGrid, grid_height_normal_s, sample_road
 from ..wheel.torques import BRAKE_EPS, HOLD_RATE, hold_torque, spin_torque, wheel_shares
 from ..wheel.loads import LIFT_FRACTION, airborne, load_transfer_ratio, peak_lateral_force
@@ -96,8 +96,7 @@ def _quat_mul(a, b):
 
 def default_grid(road, extent=(-30.0, 60.0, -6.0, 6.0)) -> RoadGrid:
     """``road`` sampled around the vehicle at rest (for settling and bench use without a maneuver)."""
-    flat = getattr(road, "name", "") == "flat" or type(road).__name__ == "FlatRoad"
-    d = (1.0, 1.0) if flat else (0.01, 0.05)
+    d = (1.0, 1.0) if is_level_plane(road) else (0.01, 0.05)
     return sample_road(road, *extent, dx=d[0], dy=d[1])
 
 

@@ -222,3 +222,10 @@ class FlatRoad(Road):
         n = np.zeros(shape + (3,))
         n[..., 2] = 1.0
         return n
+
+
+def is_level_plane(road) -> bool:
+    """Whether ``road`` is the level plane :class:`FlatRoad` (by type or by the name ``"flat"``): it
+    exists everywhere and any grid cell samples it exactly, so the road grids sample it on 1 m
+    cells and over wherever a vehicle may go."""
+    return getattr(road, "name", "") == "flat" or type(road).__name__ == "FlatRoad"

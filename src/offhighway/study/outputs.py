@@ -11,6 +11,7 @@ from pathlib import Path
 
 from ..errors import InvalidValueError
 from ..fileio import atomic_write_text
+from ..maneuvers.standard import is_static_test
 from .design import design_changes, design_file_data
 from .engine import baseline_row, feasible_pareto, mask_url, open_study, trial_rows
 from .evaluate import context
@@ -41,7 +42,7 @@ def _histories(spec: StudySpec, ctx, rows_by_label: dict):
         histories[label], seats[label] = {}, {}
         for lc in spec.load_cases:
             for sc in spec.scenarios:
-                if sc.maneuver.strip().lower() == "tilt-table":     # a static test: no time history
+                if is_static_test(sc.maneuver):                     # no time history to show
                     continue
                 key = f"{lc.name}/{sc.name}"
                 try:

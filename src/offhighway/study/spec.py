@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import FileFormatError, InvalidValueError, MissingFieldError, UnknownFieldError
+from ..maneuvers.standard import is_static_test
 from .metrics import Metric, parse_metric
 
 #: samplers a study may name (``doe``: space-filling Sobol points for every trial)
@@ -458,7 +459,7 @@ def _check_metric_kinds(source, objectives, constraints, scenarios) -> None:
     for kind, crits in (("objectives", objectives), ("constraints", constraints)):
         for i, c in enumerate(crits):
             scs = [sc for sc in scenarios if not c.scenarios or sc.name in c.scenarios]
-            wrong = [sc.name for sc in scs if (sc.maneuver.strip().lower() == "tilt-table") != c.metric.static]
+            wrong = [sc.name for sc in scs if is_static_test(sc.maneuver) != c.metric.static]
             if wrong:
                 what = ("a tilt-table metric needs scenarios whose maneuver is 'tilt-table'" if c.metric.static
                         else "a time-history metric cannot score a tilt-table scenario")
