@@ -205,6 +205,8 @@ class StepDivergedError(SimulationError):
         worst = int(state_index)
         self.time, self.step, self.method, self.state = t, step, method, STATE_NAMES[worst]
         self.state_index = worst
+        #: True: the state oscillates at the step rate; False: it left its bounds
+        self.oscillating = bool(oscillating)
         what = ("oscillates at the step rate (an unstable mode held bounded by the tyre's saturation)"
                 if oscillating else "is out of bounds")
         super().__init__(f"real-time model diverged at t = {t:.4f} s with method {method!r} and step {step:g} s; "

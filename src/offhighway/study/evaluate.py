@@ -46,7 +46,7 @@ def physical_limit(exc) -> str | None:
     if isinstance(exc, (TippingError, SlidingError)):
         return f"no stance: {exc}"
     if isinstance(exc, StepDivergedError) and exc.state in ("chassis roll", "chassis pitch") \
-            and "out of bounds" in str(exc):
+            and not exc.oscillating:
         return f"overturned: {exc.state} beyond 69 deg at t = {exc.time:.2f} s"
     if isinstance(exc, OffRoadError):
         return f"ran off the course: {exc}"
