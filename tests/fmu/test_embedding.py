@@ -68,35 +68,38 @@ def test_surrogate_strut_weights_are_embedded(surrogate_vehicle_file, tmp_path):
 
 
 # ---------------------------------------------------------------------- tyre scalings
-def test_lfzo_is_no_parameter_and_no_packed_change(tractor):
-    """LFZO enters values derived when the tyre is packed (FZ0 = FNOMIN LFZO, the rolling
-    radius's deflection): no FMU parameter, and a packed-model change of it is refused."""
+def test_lfzo_parameter_moves_the_nominal_load_the_packed_tyre_derives(tractor):
+    """LFZO is an FMU parameter, applied to the vehicle's tyre before it is packed: the packed
+    nominal load FZ0 of the front wheels is FNOMIN x LFZO (the rear's unchanged)."""
     from offhighway.fmu.parameters import catalogue
     from offhighway.realtime import prepare
-    from offhighway.realtime.batch import apply_tire_changes
+    from offhighway.realtime.layout import P_TY_N, P_TY_OFF
+    from offhighway.tire.coefficients import INDEX
     names = {p.name for p in catalogue(tractor)}
-    assert "tire.front.LMUY" in names and not any(n.endswith(".LFZO") for n in names)
+    assert {"tire.front.LFZO", "tire.rear.LFZO", "tire.front.LMUY"} <= names
     man = oh.maneuvers.standard("bump", tractor, x_bump=1.0, duration=0.1)
-    p = prepare(tractor, man).p.copy()
-    with pytest.raises(InvalidValueError, match="LFZO"):
-        apply_tire_changes(p, {"tire.front.LFZO": 1.1})
+    base = prepare(tractor, man).p
+    p = prepare(tractor.with_changes({"tire.front.LFZO": 1.1}), man).p
+    ty_n, ty_off = int(p[P_TY_N]), int(p[P_TY_OFF])
+    fz0 = lambda arr, w: arr[ty_off + w * ty_n + INDEX["FZ0"]]
+    fnomin = tractor.tire("front").fnomin
+    assert fz0(p, 0) == fz0(p, 1) == pytest.approx(1.1 * fnomin, rel=1e-12)
+    assert fz0(p, 2) == fz0(base, 2) and fz0(base, 0) == pytest.approx(fnomin * tractor.tire("front").params["LFZO"])
 
 
 @pytest.mark.parametrize("name", ["LMUX", "LMUY", "LKX", "LKY"])
 @pytest.mark.parametrize("axle", ["front", "rear"])
 def test_tyre_scaling_parameter_is_the_tyre_with_that_scaling(tractor, axle, name):
-    """Each tyre parameter, applied to the packed model as the FMU does, gives that axle's wheels
+    """Each tyre parameter, applied to the vehicle as the FMU does, gives that axle's wheels
     the packed tyre of a Tire with the scaling set (bit for bit), and its forces change as the
     scaling says: LMUX/LMUY scale the peak Fx/Fy, LKX/LKY the slip stiffness."""
     from offhighway.realtime import prepare
-    from offhighway.realtime.batch import apply_tire_changes
     from offhighway.realtime.layout import P_TY_N, P_TY_OFF
     from offhighway.tire.coefficients import N_PARAMS
     from offhighway.tire.kernel import mf52_eval
     man = oh.maneuvers.standard("bump", tractor, x_bump=1.0, duration=0.1)
     base = prepare(tractor, man).p
-    p = base.copy()
-    apply_tire_changes(p, {f"tire.{axle}.{name}": 0.8})
+    p = prepare(tractor.with_changes({f"tire.{axle}.{name}": 0.8}), man).p
     ty_n, ty_off = int(p[P_TY_N]), int(p[P_TY_OFF])
     changed = copy.deepcopy(tractor.tire(axle))
     changed.params[name] = 0.8

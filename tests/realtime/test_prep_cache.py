@@ -10,7 +10,6 @@ import offhighway as oh
 from offhighway.errors import InvalidValueError
 from offhighway.maneuvers.corridor import road_grid
 from offhighway.realtime import simulate_rt
-from offhighway.realtime.batch import vary_vehicle
 from offhighway.realtime.params import default_kc
 from offhighway.realtime.prep_cache import ArrayPool, cache_info, clear_caches
 from offhighway.road.grid import BoundedCache
@@ -34,7 +33,7 @@ def _cold_run(vehicle_or_changes, name):
     clear_caches()
     veh = oh.load_vehicle()
     if isinstance(vehicle_or_changes, dict):
-        veh = vary_vehicle(veh, vehicle_or_changes)
+        veh = veh.with_changes(vehicle_or_changes)
     return simulate_rt(veh, oh.maneuvers.standard(name, veh, duration=DURATION[name]))
 
 
@@ -63,17 +62,17 @@ def test_cached_runs_are_bit_equal_to_a_cold_run(cold, name):
 def test_a_spring_variant_reuses_the_kc_tables_and_a_hardpoint_variant_does_not():
     veh = oh.load_vehicle()
     kc = default_kc(veh)
-    spring = vary_vehicle(veh, {"front_suspension.spring.rate": 2.6e5,
+    spring = veh.with_changes({"front_suspension.spring.rate": 2.6e5,
                                 "front_suspension.damper.coefficient": 8000.0})
     assert spring is not veh and default_kc(spring) is kc
-    mass = vary_vehicle(veh, {"masses.m_sp": veh.masses["m_sp"] + 300.0})
+    mass = veh.with_changes({"masses.m_sp": veh.masses["m_sp"] + 300.0})
     assert default_kc(mass) is kc
     n = list(veh.raw["front_suspension"]["hardpoints"]["N"])
-    moved = vary_vehicle(veh, {"front_suspension.hardpoints.N": [n[0], n[1], n[2] + 0.01]})
+    moved = veh.with_changes({"front_suspension.hardpoints.N": [n[0], n[1], n[2] + 0.01]})
     kc_moved = default_kc(moved)
     assert kc_moved is not kc
     assert not np.array_equal(kc_moved.get("left", "toe"), kc.get("left", "toe"))
-    assert default_kc(vary_vehicle(moved, {"front_suspension.spring.rate": 2.6e5})) is kc_moved
+    assert default_kc(moved.with_changes({"front_suspension.spring.rate": 2.6e5})) is kc_moved
 
 
 def test_a_spring_variant_run_reuses_everything_and_equals_its_cold_run(cold):
@@ -81,10 +80,10 @@ def test_a_spring_variant_run_reuses_everything_and_equals_its_cold_run(cold):
     veh = oh.load_vehicle()
     man = oh.maneuvers.standard("iso5008-rough", veh, duration=DURATION["iso5008-rough"])
     base = simulate_rt(veh, man)
-    variant = simulate_rt(vary_vehicle(veh, changes), man)
+    variant = simulate_rt(veh.with_changes(changes), man)
     assert variant.setup.kc is base.setup.kc and variant.setup.info["grid"] is base.setup.info["grid"]
     grid = base.setup.info["grid"]
-    assert contact_road_block(vary_vehicle(veh, changes), grid) is contact_road_block(veh, grid)
+    assert contact_road_block(veh.with_changes(changes), grid) is contact_road_block(veh, grid)
     assert not np.array_equal(variant["susp_fl.travel"], base["susp_fl.travel"])
     _assert_bit_equal(variant, _cold_run(changes, "iso5008-rough"))
 
@@ -96,7 +95,7 @@ def test_a_mass_variant_recomputes_the_contact_layers_and_equals_its_cold_run(co
     grid = road_grid(veh, man)
     base_block = contact_road_block(veh, grid)
     changes = {"masses.m_sp": veh.masses["m_sp"] + 600.0}
-    heavy = vary_vehicle(veh, changes)
+    heavy = veh.with_changes(changes)
     misses = cache_info()["road_blocks"]["misses"]
     heavy_block = contact_road_block(heavy, grid)
     assert heavy_block is not base_block and cache_info()["road_blocks"]["misses"] == misses + 1
@@ -166,9 +165,9 @@ def test_a_changed_tyre_file_is_validated_again(tmp_path):
     tir = tmp_path / "front.tir"
     text = open(src, encoding="utf-8").read()
     tir.write_text(text, encoding="utf-8")
-    vary_vehicle(veh, {"tires.front": str(tir)})
+    veh.with_changes({"tires.front": str(tir)})
     bad = [("FNOMIN = -1" if line.split("=")[0].strip() == "FNOMIN" else line) for line in text.splitlines()]
     tir.write_text("\n".join(bad) + "\n", encoding="utf-8")
     with pytest.raises(InvalidValueError, match="FNOMIN"):
-        vary_vehicle(veh, {"tires.front": str(tir)})
+        veh.with_changes({"tires.front": str(tir)})
 

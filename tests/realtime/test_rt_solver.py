@@ -13,8 +13,7 @@ import pytest
 import offhighway as oh
 from offhighway.errors import InvalidValueError
 from offhighway.realtime import (DEFAULT_METHOD, DEFAULT_STEP, StepDivergedError, prepare, run_paced,
-                                 simulate_batch, simulate_rt, vary_vehicle)
-from offhighway.realtime.batch import apply_tire_changes
+                                 simulate_batch, simulate_rt)
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -50,10 +49,7 @@ def test_batch_variants_are_bit_equal_to_single_runs(tractor):
     variants = [{}, {"front_suspension.spring.rate": 2.0e5, "masses.m_sp": 4700.0}, {"tire.front.LMUY": 0.7}]
     batch = simulate_batch(tractor, man, variants, duration=1.0)
     for changes, res in zip(variants, batch):
-        veh = vary_vehicle(tractor, changes)
-        setup = prepare(veh, man)
-        apply_tire_changes(setup.p, changes)
-        single = simulate_rt(veh, man, duration=1.0, setup=setup)
+        single = simulate_rt(tractor.with_changes(changes), man, duration=1.0)
         for name in single.names():
             assert np.array_equal(single[name], res[name]), (changes, name)
     # the variants differ where they should

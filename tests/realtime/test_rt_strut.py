@@ -103,7 +103,7 @@ def test_batch_varies_strut_parameters_and_each_variant_equals_its_single_run(hy
     variants = [{}, {"front_suspension.strut.precharge_pressure": 2.0e6}]
     batch = simulate_batch(hydro, man, variants)
     assert set(STRUT_CHANNELS) <= set(batch[0].channels)
-    single = RealtimeRun(oh.realtime.batch.vary_vehicle(hydro, variants[1]), man).run()
+    single = RealtimeRun(hydro.with_changes(variants[1]), man).run()
     for name in STRUT_CHANNELS:
         np.testing.assert_array_equal(batch[1].channels[name], single.channels[name])
     # a lower precharge in the same accumulator is less gas: at the design pressure a smaller gas

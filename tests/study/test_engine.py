@@ -7,8 +7,6 @@ import pytest
 import offhighway as oh
 from offhighway.comfort.metrics import evaluate as seat_eval
 from offhighway.maneuvers import standard
-from offhighway.realtime.batch import vary_vehicle
-from offhighway.study.loadcases import load_case_changes
 from offhighway.study.pareto import pareto_mask
 
 
@@ -57,10 +55,10 @@ def test_stored_objective_reproduced_by_a_direct_simulation(finished):
     r = st.pareto()[0]
     base = oh.load_vehicle()
     lc = st.spec.load_cases[1]                     # the rear implement
-    design = vary_vehicle(base, {"front_suspension.damper.coefficient": r.params["front_suspension.damper.coefficient"],
+    design = base.with_changes({"front_suspension.damper.coefficient": r.params["front_suspension.damper.coefficient"],
                                  "front_suspension.spring.rate": r.params["front_suspension.spring.rate"]})
-    veh = vary_vehicle(design, load_case_changes(design, lc))
-    man = standard("iso5008-rough", vary_vehicle(base, load_case_changes(base, lc)), duration=3.0)
+    veh = design.with_masses(lc.masses)
+    man = standard("iso5008-rough", base.with_masses(lc.masses), duration=3.0)
     res = oh.simulate(veh, man)
     fs = 1.0 / (res.t[1] - res.t[0])
     a_wz = seat_eval(res["seat.ax"], res["seat.ay"], res["seat.az"], fs)["z"]["rms"]

@@ -1,11 +1,11 @@
 """Load cases against hand calculations: the combined sprung body (parallel-axis theorem) for
-round numbers, and the static axle loads of the loaded tractor against a moment balance."""
+round numbers, and the static axle loads of the loaded tractor (a load case's masses put on the
+vehicle by ``Vehicle.with_masses``, as a study's context does) against a moment balance."""
 import numpy as np
 import pytest
 
 import offhighway as oh
-from offhighway.realtime.batch import vary_vehicle
-from offhighway.study.loadcases import combined_sprung_body, load_case_changes
+from offhighway.vehicle.masses import combined_body as combined_sprung_body
 from offhighway.study.spec import LoadCase, PointMass
 
 
@@ -28,7 +28,7 @@ def test_round_numbers_by_hand():
 @pytest.mark.parametrize("mass, x, z", [(800.0, 0.9, 0.75), (1200.0, -3.9, 0.9)])
 def test_axle_loads_follow_the_moment_balance(mass, x, z):
     veh = oh.load_vehicle()
-    loaded = vary_vehicle(veh, load_case_changes(veh, LoadCase("lc", masses=(PointMass("m", mass, (x, 0.0, z)),))))
+    loaded = veh.with_masses(LoadCase("lc", masses=(PointMass("m", mass, (x, 0.0, z)),)).masses)
     eq0, eq1 = oh.equilibrium(veh).refined, oh.equilibrium(loaded).refined
     w, g = veh.geometry["w"], veh.geometry["g"]
     # the mass m at x (ahead of the front axle +) shares m g (w + x)/w onto the front axle
@@ -38,13 +38,9 @@ def test_axle_loads_follow_the_moment_balance(mass, x, z):
     assert d_front + d_rear == pytest.approx(mass * g, rel=1e-9)
 
 
-def test_no_masses_no_changes():
-    assert load_case_changes(oh.load_vehicle(), LoadCase("empty")) == {}
-
-
-def test_a_vehicle_file_in_other_units_is_refused_with_the_field(tmp_path):
+def test_a_vehicle_file_in_other_units_takes_a_load_case_all_the_same(tmp_path):
+    """A file giving w_f in mm loads a load case's masses (SI) to the same tractor as the SI file."""
     import shutil
-    from offhighway.errors import InvalidValueError
     from offhighway.vehicle.loader import bundled_vehicle_path
     src = bundled_vehicle_path("default")
     text = src.read_text().replace("w_f = 1.775 ", 'w_f = "1775 mm" ', 1)
@@ -54,7 +50,9 @@ def test_a_vehicle_file_in_other_units_is_refused_with_the_field(tmp_path):
     for f in (src.parent / "tires").iterdir():
         (tmp_path / "tires").mkdir(exist_ok=True)
         shutil.copy(f, tmp_path / "tires" / f.name)
-    veh = oh.load_vehicle(path)
-    with pytest.raises(InvalidValueError) as exc:
-        load_case_changes(veh, LoadCase("lc", masses=(PointMass("m", 500.0, (0.5, 0.0, 0.8)),)))
-    assert exc.value.field == "geometry.w_f"
+    masses = LoadCase("lc", masses=(PointMass("m", 500.0, (0.5, 0.0, 0.8)),)).masses
+    in_mm = oh.load_vehicle(path).with_masses(masses)
+    in_si = oh.load_vehicle().with_masses(masses)
+    assert in_mm.masses["m_sp"] == in_si.masses["m_sp"]
+    assert in_mm.geometry["w_f"] == pytest.approx(in_si.geometry["w_f"], rel=1e-14)
+    assert in_mm.geometry["h_cog"] == pytest.approx(in_si.geometry["h_cog"], rel=1e-14)

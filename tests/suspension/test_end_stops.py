@@ -9,7 +9,6 @@ import pytest
 import offhighway as oh
 from offhighway.errors import InvalidValueError, KinematicRangeError, NoEquilibriumError
 from offhighway.maneuvers.standard import standard
-from offhighway.realtime.batch import vary_vehicle
 from offhighway.suspension.end_stops import EndStops
 from offhighway.vehicle.loader import vehicle_from_dict
 
@@ -23,13 +22,13 @@ def tractor():
 def short_travel(tractor):
     """The tractor with travel limits of +-20 mm (so stops at +-20 mm): the standard bump drives
     the left wheel into both stops."""
-    return vary_vehicle(tractor, {"front_suspension.travel_min": -0.02, "front_suspension.travel_max": 0.02})
+    return tractor.with_changes({"front_suspension.travel_min": -0.02, "front_suspension.travel_max": 0.02})
 
 
 @pytest.fixture(scope="module")
 def soft(tractor):
     """The tractor with its spring rate a hundredth (same preload)."""
-    return vary_vehicle(tractor, {"front_suspension.spring.rate": 0.01 * tractor.front_suspension.spring.rate})
+    return tractor.with_changes({"front_suspension.spring.rate": 0.01 * tractor.front_suspension.spring.rate})
 
 
 def test_the_element_against_its_closed_form():
@@ -80,7 +79,7 @@ def test_both_models_stop_the_wheel_on_the_bump_alike(short_travel):
 
 def test_a_vehicle_resting_on_its_bump_stop_is_named_with_the_numbers(tractor):
     fs = tractor.front_suspension
-    weak = vary_vehicle(tractor, {"front_suspension.spring.rate": 0.01 * fs.spring.rate,
+    weak = tractor.with_changes({"front_suspension.spring.rate": 0.01 * fs.spring.rate,
                                   "front_suspension.spring.force_at_design": 0.01 * fs.spring.force_at_design})
     with pytest.raises(NoEquilibriumError, match=r"fl wheel would sit at \+0\.0\d+ m, beyond its bump stop at "
                                                   r"\+0\.050 m, the stop carrying \d+ N"):

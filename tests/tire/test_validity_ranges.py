@@ -193,9 +193,8 @@ def test_rt_run_counts_a_narrow_slip_angle_range(tractor, tmp_path):
     wheels (not on the rear ones); limited, the front side forces stay at their 0.01 rad value."""
     from offhighway.maneuvers.standard import standard
     from offhighway.realtime import simulate_rt
-    from offhighway.realtime.batch import vary_vehicle
     narrow = _copy_with(tmp_path, {"ALPMIN": "-0.01", "ALPMAX": "0.01"}, name="narrow.tir")
-    veh = vary_vehicle(tractor, {"tires.front": str(narrow.path)})
+    veh = tractor.with_changes({"tires.front": str(narrow.path)})
     man = standard("moose", veh)
     res = simulate_rt(veh, man)
     lim = res.meta["tire_limits"]
@@ -223,9 +222,8 @@ def test_multibody_counts_like_the_rt_model(tractor, tmp_path):
     from offhighway.maneuvers.standard import standard
     from offhighway.multibody import simulate_mb
     from offhighway.realtime import simulate_rt
-    from offhighway.realtime.batch import vary_vehicle
     narrow = _copy_with(tmp_path, {"ALPMIN": "-0.01", "ALPMAX": "0.01"}, name="narrow.tir")
-    veh = vary_vehicle(tractor, {"tires.front": str(narrow.path)})
+    veh = tractor.with_changes({"tires.front": str(narrow.path)})
     man = standard("step-steer", veh)
     mb = simulate_mb(veh, man, duration=2.0).meta["tire_limits"]
     rt = simulate_rt(veh, man, duration=2.0).meta["tire_limits"]

@@ -4,7 +4,7 @@ from __future__ import annotations
 import pytest
 
 import offhighway as oh
-from offhighway.realtime import vary_vehicle
+
 from offhighway.validation import validate
 
 #: the maneuvers the fast end-to-end run covers (a drive over the bump, a track with the seat values,
@@ -21,7 +21,7 @@ def tractor():
 def stiff_tractor(tractor):
     """The tractor with a 40 % stiffer front strut: a reference that differs in a known place."""
     rate = float(tractor.raw["front_suspension"]["spring"]["rate"])
-    return vary_vehicle(tractor, {"front_suspension.spring.rate": 1.4 * rate})
+    return tractor.with_changes({"front_suspension.spring.rate": 1.4 * rate})
 
 
 @pytest.fixture(scope="session")

@@ -31,13 +31,11 @@ def airborne_time(res, wheel: str) -> float:
 
 
 def _ballasted_hydro():
-    from offhighway.realtime.batch import vary_vehicle
-    from offhighway.study.loadcases import load_case_changes
     from offhighway.study.spec import LoadCase, PointMass
     hyd = oh.load_vehicle("hydro")
     weights = LoadCase(name="front ballast", weight=1.0, masses=(PointMass(
         name="front weights", mass=800.0, position=(0.9, 0.0, 0.75), inertia=(150.0, 40.0, 150.0)),))
-    return vary_vehicle(hyd, load_case_changes(hyd, weights))
+    return hyd.with_masses(weights.masses)
 
 
 def _compare(veh, man, lifted: dict):

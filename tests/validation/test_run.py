@@ -139,9 +139,9 @@ def test_bad_arguments(tractor, tmp_path):
 
 def stiff_rt(vehicle, maneuver, **options):
     """A stand-in reference model: the real-time model of the tractor with a doubled strut rate."""
-    from offhighway.realtime import simulate_rt, vary_vehicle
+    from offhighway.realtime import simulate_rt
     rate = float(vehicle.raw["front_suspension"]["spring"]["rate"])
-    return simulate_rt(vary_vehicle(vehicle, {"front_suspension.spring.rate": 2 * rate}), maneuver, **options)
+    return simulate_rt(vehicle.with_changes({"front_suspension.spring.rate": 2 * rate}), maneuver, **options)
 
 
 @pytest.mark.parametrize("reference, threshold, status", [("offhighway.realtime:simulate_rt", "5", 0),

@@ -10,7 +10,6 @@ import pytest
 
 import offhighway as oh
 from offhighway.maneuvers.standard import standard
-from offhighway.realtime.batch import vary_vehicle
 from offhighway.validation.run import validate
 
 
@@ -48,7 +47,7 @@ def variant(name):
     if name in ("mcpherson", "hydro"):
         return oh.load_vehicle(name)
     base = _base()
-    return vary_vehicle(base, _changes(base, name))
+    return base.with_changes(_changes(base, name))
 
 
 @pytest.mark.slow

@@ -13,8 +13,6 @@ import pytest
 import offhighway as oh
 from offhighway.cli import main
 from offhighway.errors import InputError, InvalidValueError, UnitError, UnknownFieldError
-from offhighway.realtime.batch import vary_vehicle
-from offhighway.study.loadcases import load_case_changes
 from offhighway.study.spec import LoadCase, PointMass
 from offhighway.vehicle.loader import bundled_vehicle_path
 from offhighway.vehicle.masses import AddedMass, combined_body
@@ -86,18 +84,20 @@ def test_vehicle_file_masses_give_the_hand_combined_body(hydro, ballasted):
     assert 2 * (e1["Fz_tire_f"] - e0["Fz_tire_f"]) == pytest.approx(800.0 * g * (w + 0.9) / w, rel=1e-9)
 
 
-def test_with_masses_equals_the_study_load_case(hydro):
-    lc = LoadCase("ballast", masses=(PointMass("front weights", 800.0, (0.9, 0.0, 0.75), (150.0, 40.0, 150.0)),))
-    ch = load_case_changes(hydro, lc)
-    for v in (hydro.with_masses([FRONT_WEIGHTS]), hydro.with_masses(lc.masses)):
-        assert v.masses["m_sp"] == ch["masses.m_sp"]
-        assert v.geometry["w_f"] == ch["geometry.w_f"] and v.geometry["h_cog"] == ch["geometry.h_cog"]
-        np.testing.assert_array_equal(v.bodies["sprung"].inertia, np.array(ch["inertias.I_sp"]))
-    loaded = vary_vehicle(hydro, ch)
-    a, b = oh.equilibrium(v).to_dict(), oh.equilibrium(loaded).to_dict()
-    assert a["equilibrium"] == b["equilibrium"] and a["sprung"] == b["sprung"]
+def test_with_masses_takes_a_study_load_case_as_it_takes_a_table(hydro):
+    """A study's load-case masses (PointMass objects) and the same mass as a table give the same
+    vehicle; its sprung body is the hand parallel-axis sum: m' = m + 800, x' = (m x + 800 x_i)/m'."""
+    lc = LoadCase("ballast", masses=(PointMass("weights", 800.0, (0.9, 0.0, 0.75), (150.0, 40.0, 150.0)),))
+    a, b = hydro.with_masses([FRONT_WEIGHTS]), hydro.with_masses(lc.masses)
+    assert a.masses["m_sp"] == b.masses["m_sp"] and a.geometry["w_f"] == b.geometry["w_f"]
+    np.testing.assert_array_equal(a.bodies["sprung"].inertia, b.bodies["sprung"].inertia)
+    m0, w_f0, h0 = hydro.masses["m_sp"], hydro.geometry["w_f"], hydro.geometry["h_cog"]
+    m1 = m0 + 800.0
+    assert a.masses["m_sp"] == pytest.approx(m1, rel=1e-15)
+    assert a.geometry["w_f"] == pytest.approx(-(m0 * -w_f0 + 800.0 * 0.9) / m1, rel=1e-13)
+    assert a.geometry["h_cog"] == pytest.approx((m0 * h0 + 800.0 * 0.75) / m1, rel=1e-13)
     # a load case on a vehicle that already carries masses adds to them (its bare body is the file's)
-    both = vary_vehicle(v, load_case_changes(v, lc))
+    both = a.with_masses(lc.masses)
     twice = hydro.with_masses([FRONT_WEIGHTS, dict(FRONT_WEIGHTS, name="again")])
     assert both.masses["m_sp"] == pytest.approx(twice.masses["m_sp"], rel=1e-15)
     assert both.geometry["w_f"] == pytest.approx(twice.geometry["w_f"], rel=1e-13)
@@ -204,8 +204,10 @@ def test_bad_changes_name_the_nearest_key(hydro):
         hydro.with_changes({"front_suspension.strut.precharge_presure": 3e6})
     with pytest.raises(InvalidValueError, match=r"no table 'front_suspensio'.*did you mean 'front_suspension'"):
         hydro.with_changes({"front_suspensio.spring.rate": 3e5})
-    with pytest.raises(InvalidValueError, match="Magic Formula"):
-        hydro.with_changes({"tire.front.LMUY": 0.8})
+    with pytest.raises(InvalidValueError, match=r"not a Magic Formula coefficient; did you mean 'tire\.front\.LMUY'\?"):
+        hydro.with_changes({"tire.front.LMUYY": 0.8})
+    with pytest.raises(InvalidValueError, match="no axle 'middle'"):
+        hydro.with_changes({"tire.middle.LMUY": 0.8})
     with pytest.raises(InputError, match="precharge_pressure"):          # the strut's own range check
         hydro.with_changes({"front_suspension.strut.precharge_pressure": -1.0})
     assert hydro.with_changes({}).masses == hydro.masses
@@ -254,19 +256,48 @@ def test_cli_derive_dry_run_and_bundled_target(tmp_path):
 
 
 # ----------------------------------------------------------------------------- the README's example
-README_EXAMPLE = '''
-import offhighway as oh
-hyd = oh.load_vehicle("hydro")
-v = hyd.with_masses([{"name": "front weights", "mass": 800, "position": [0.9, 0, 0.75]}]) \\
-       .with_changes({"front_suspension.strut.precharge_pressure": 3.0e6})
-for veh in (hyd, v):
-    print(f"{abs(oh.simulate(veh, 'moose', model='rt')['chassis.roll']).max():.5f}")
-'''
+def _readme_variant_block() -> str:
+    """The README's Python block that derives the ballasted variant (the one calling with_changes)."""
+    import re
+    from pathlib import Path
+    text = (Path(__file__).resolve().parents[2] / "README.md").read_text()
+    blocks = [b for b in re.findall(r"```python\n(.*?)```", text, re.S) if "with_changes" in b and "masses=" in b]
+    assert len(blocks) == 1, "the README has one variant example"
+    return blocks[0]
 
 
-def test_readme_example_runs():
+class _ShortRuns:
+    """``offhighway`` as the README's block sees it, with every maneuver shortened to 2 s (the
+    code runs as written; only the simulated time is cut)."""
+
+    def __init__(self):
+        self.calls = []
+
+    def __getattr__(self, name):
+        return getattr(oh, name)
+
+    def simulate(self, veh, maneuver, model="rt"):
+        self.calls.append((veh.source, maneuver, model))
+        return oh.simulate(veh, oh.maneuvers.standard(maneuver, veh, duration=2.0), model=model)
+
+
+@pytest.mark.slow
+def test_readme_variant_example_runs_as_written(tmp_path, monkeypatch):
+    """The README's five-line task: the variant, both maneuvers in both models for both vehicles,
+    the variant saved; the variant rolls differently from the baseline and both models agree on
+    the roll to 10 % (over 2 s: the approach of the lane change)."""
+    monkeypatch.chdir(tmp_path)
+    short = _ShortRuns()
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
-        exec(compile(README_EXAMPLE, "<README example>", "exec"), {})
-    peaks = [float(x) for x in out.getvalue().split()]
-    assert len(peaks) == 2 and all(0.0 < p < 0.5 for p in peaks) and peaks[0] != peaks[1]
+        exec(compile(_readme_variant_block(), "README.md", "exec"), {"oh": short})
+    rows = [line.split() for line in out.getvalue().splitlines()]
+    assert len(rows) == 4 and len(short.calls) == 8
+    peaks = {(" ".join(r[:-3]), r[-3]): (float(r[-2]), float(r[-1])) for r in rows}     # the source has spaces
+    (base_rt, var_rt), (base_mb, var_mb) = [[v for (src, m), v in peaks.items() if m == model]
+                                            for model in ("rt", "mb")]
+    assert all(np.isfinite(x) and x > 0 for v in peaks.values() for x in v)
+    assert base_rt != var_rt
+    assert var_rt[0] == pytest.approx(var_mb[0], rel=0.1) and base_rt[0] == pytest.approx(base_mb[0], rel=0.1)
+    saved = oh.load_vehicle(tmp_path / "ballasted.toml")
+    assert saved.masses["m_sp"] == pytest.approx(oh.load_vehicle("hydro").masses["m_sp"] + 800.0)

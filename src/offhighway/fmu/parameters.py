@@ -4,8 +4,8 @@ how a set of values becomes dotted-key changes on the vehicle data.
 A parameter is one numeric key of the vehicle file's mass, spring, damper and strut tables
 (``masses.m_sp``, ``front_suspension.spring.rate`` ...: :mod:`offhighway.vehicle.changes`), the
 inflation pressure of an axle's MF 6.x tyres (``tires.front_pressure``), one
-Magic Formula scaling factor of a tyre (``tire.front.LMUY``: applied to the packed model,
-:func:`offhighway.realtime.batch.apply_tire_changes`), or a run setting (``initial_speed``,
+Magic Formula scaling factor of a tyre (``tire.front.LMUY``: the vehicle's ``[tire.front]``
+coefficient, :mod:`offhighway.vehicle.changes`), or a run setting (``initial_speed``,
 ``steering_ratio``).  Values are SI, whatever units the vehicle file is written in: a change is
 passed to the vehicle data with its SI unit (``"118600.0 N/m"``), so the file's ``[units]`` cannot
 reinterpret it.  The bounds are the vehicle schema's (the FMI ``min``/``max``).
@@ -19,11 +19,9 @@ from ..errors import InvalidValueError
 
 #: the vehicle-file tables whose numeric keys are parameters
 TABLES = ("masses", "front_suspension.spring", "front_suspension.damper", "front_suspension.strut")
-#: the tyre scaling factors that are parameters, per axle (dimensionless, 1 = the file's tyre).
-#: Not LFZO: the packed tyre holds the nominal load FNOMIN * LFZO and the rolling radius's
-#: deflection from it, both derived when the tyre is packed, so a changed LFZO slot alone would
-#: leave the load dependence as it was and scale only the terms that read LFZO itself
-TYRE_SCALINGS = ("LMUX", "LMUY", "LKX", "LKY")
+#: the tyre scaling factors that are parameters, per axle (dimensionless, 1 = the file's tyre):
+#: the nominal load's (LFZO), the friction's and the slip stiffnesses'
+TYRE_SCALINGS = ("LFZO", "LMUX", "LMUY", "LKX", "LKY")
 #: bounds of a tyre scaling factor [-]
 SCALING_BOUNDS = (0.0, 100.0)
 #: largest initial speed [m/s] (the command line's tractors do 40 km/h; headroom)
@@ -34,7 +32,7 @@ MAX_INITIAL_SPEED = 40.0
 class Parameter:
     """One FMU parameter: ``name`` (the FMI variable name), ``default`` (SI), bounds ``low``/``high``
     (SI; None: none), ``unit``, ``doc``, ``kind``: ``"vehicle"`` (a vehicle-file key), ``"tyre"``
-    (a Magic Formula coefficient of the packed model) or ``"run"``."""
+    (a Magic Formula coefficient, the vehicle's ``[tire.<axle>]`` key) or ``"run"``."""
 
     name: str
     default: float
@@ -108,8 +106,6 @@ def catalogue(vehicle) -> list[Parameter]:
             si = reader.scalar(dotted, value, field)
             out.append(Parameter(dotted, float(si), field.low, field.high, si_unit(field.unit) if field.unit else "-",
                                  field.doc or dotted, "vehicle"))
-    from ..tire.coefficients import INDEX
-    from ..wheel.tire_on_road import pack_tire
     for axle in ("front", "rear"):
         tire = vehicle.tire(axle)
         if tire.pressure is not None:              # MF 6.x: the pressure, a vehicle-file key
@@ -117,9 +113,8 @@ def catalogue(vehicle) -> list[Parameter]:
             field = _schema_field(dotted)
             out.append(Parameter(dotted, float(tire.pressure), field.low, field.high, si_unit(field.unit),
                                  field.doc, "vehicle"))
-        pack = pack_tire(tire, "left")[0]
         for name in TYRE_SCALINGS:
-            out.append(Parameter(f"tire.{axle}.{name}", float(pack[INDEX[name]]), *SCALING_BOUNDS, "-",
+            out.append(Parameter(f"tire.{axle}.{name}", float(tire.params[name]), *SCALING_BOUNDS, "-",
                                  f"Magic Formula scaling factor {name} of the {axle} tyres", "tyre"))
     return out
 
@@ -133,20 +128,18 @@ def run_parameters(initial_speed: float) -> list[Parameter]:
                       "run")]
 
 
-def changes(parameters, values) -> tuple[dict, dict]:
-    """``(vehicle-file changes, tyre changes)`` for the ``values`` (name -> SI value) that differ
-    from their parameters' defaults, each checked (a bad value: an
-    :class:`~offhighway.errors.InvalidValueError` naming it).  Vehicle-file changes carry their SI
-    unit."""
+def changes(parameters, values) -> dict:
+    """The vehicle changes (dotted keys, :meth:`Vehicle.with_changes
+    <offhighway.vehicle.model.Vehicle.with_changes>`) for the ``values`` (name -> SI value) that
+    differ from their parameters' defaults, each checked (a bad value: an
+    :class:`~offhighway.errors.InvalidValueError` naming it).  Vehicle-file values carry their SI
+    unit; Magic Formula coefficients are SI numbers."""
     from ..vehicle.schema import si_unit
-    vehicle_changes, tyre_changes = {}, {}
+    out = {}
     for par in parameters:
         v = par.check(values.get(par.name, par.default))
         if v == par.default or par.kind == "run":
             continue
-        if par.kind == "tyre":
-            tyre_changes[par.name] = v
-        else:
-            field = _schema_field(par.name)
-            vehicle_changes[par.name] = f"{v!r} {si_unit(field.unit)}" if field is not None and field.unit else v
-    return vehicle_changes, tyre_changes
+        field = _schema_field(par.name) if par.kind == "vehicle" else None
+        out[par.name] = f"{v!r} {si_unit(field.unit)}" if field is not None and field.unit else v
+    return out

@@ -189,25 +189,22 @@ class OffhighwaySlave(Fmi2Slave):
         self._dirty = True
 
     def _prepare(self):
-        from ..realtime.batch import apply_tire_changes, vary_vehicle
         from ..realtime.run import RealtimeRun, prepare
         from ..vehicle import load_vehicle
         from .parameters import changes
         from .road import host_maneuver
         cfg = self.config
         values = {p.name: float(self._v[self._par_index[p.name]]) for p in self.parameters}
-        vehicle_changes, tyre_changes = changes(self.parameters, values)
+        vehicle_changes = changes(self.parameters, values)
         data = Path(self.resources) / DATA_DIR
         vehicle = load_vehicle(data / VEHICLE_NAME)
         if vehicle_changes:
-            vehicle = vary_vehicle(vehicle, vehicle_changes)
+            vehicle = vehicle.with_changes(vehicle_changes)
         road = dict(cfg["road"])
         if road.get("file"):
             road["spec"] = str(data / road["spec"])
         man = host_maneuver(vehicle, road, values.get("initial_speed"))
         setup = prepare(vehicle, man)
-        if tyre_changes:
-            apply_tire_changes(setup.p, tyre_changes)
         run = RealtimeRun(vehicle, man, method=cfg["method"], step=self.step_size, setup=setup, inputs="host")
         run.warm_up()
         self._angle_gain = run.rack_per_rad / values["steering_ratio"]

@@ -17,7 +17,7 @@ from .integrators import DEFAULT_METHOD, DEFAULT_STEP, INTEGRATORS, Integrator
 METHODS = tuple(INTEGRATORS)
 
 _LAZY = {
-    "simulate_batch": "batch", "vary_vehicle": "batch", "PacingStats": "pacing", "run_paced": "pacing",
+    "simulate_batch": "batch", "PacingStats": "pacing", "run_paced": "pacing",
     "reference_rt": "reference", "RealtimeRun": "run",
     "StepDivergedError": "run", "prepare": "run", "static_state": "run", "simulate_rt": "simulate",
 }
@@ -33,6 +33,6 @@ def __dir__():
     return sorted(list(globals()) + list(_LAZY))
 
 
-__all__ = ["RealtimeRun", "simulate_rt", "simulate_batch", "vary_vehicle", "run_paced", "PacingStats",
+__all__ = ["RealtimeRun", "simulate_rt", "simulate_batch", "run_paced", "PacingStats",
            "reference_rt", "prepare", "static_state", "INTEGRATORS", "Integrator", "METHODS", "DEFAULT_METHOD",
            "DEFAULT_STEP", "StepDivergedError"]

@@ -1,11 +1,12 @@
 """Batch runs: N parameter variants of one maneuver in one call, in parallel over the cores.
 
-A variant is a mapping of changes to the vehicle file (dotted keys, SI values, validated like
-the file itself), e.g. ``{"front_suspension.spring.rate": 2.6e5, "masses.m_sp": 4700}``, plus
-tyre-coefficient changes ``{"tire.front.LMUY": 0.8, "tire.rear.LKY": 1.1}`` (scaling factors or
-any Magic Formula coefficient of the packed tyre).  Each variant is re-derived from its vehicle
-exactly as a single run is (lumping, K&C tables when the kinematics change, tyres), then all are
-integrated by one numba-parallel loop; every variant's result is bit-equal to its single run.
+A variant is a mapping of changes to the vehicle (dotted keys as
+:meth:`Vehicle.with_changes <offhighway.vehicle.model.Vehicle.with_changes>` takes them, validated
+like the file itself), e.g. ``{"front_suspension.spring.rate": 2.6e5, "masses.m_sp": 4700}`` or
+Magic Formula coefficients ``{"tire.front.LMUY": 0.8, "tire.rear.PDY1": 0.95}``.  Each variant's
+vehicle is prepared exactly as a single run's is (lumping, K&C tables when the kinematics change,
+tyres), then all are integrated by one numba-parallel loop; every variant's result is bit-equal to
+the single run of ``vehicle.with_changes(variant)``.
 """
 from __future__ import annotations
 
@@ -16,53 +17,13 @@ import numpy as np
 
 from .._numba import njit, prange
 from ..errors import InvalidValueError, SimulationError
-from ..tire.coefficients import INDEX as TYRE_INDEX
 from ..channels import has_strut
-from ..vehicle.changes import with_changes
-from ..vehicle.loader import vehicle_from_dict
-from .layout import P_TY_N, P_TY_OFF
 from .outputs import N_OUT
 from .params import build
 from ..vehicle.provenance import run_provenance
 from .run import DEFAULT_METHOD, DEFAULT_STEP, RealtimeRun, prepare, result_from
 from .stepper import (STATUS_DIVERGED, STATUS_OFF_ROAD, STATUS_OFF_TABLES, STATUS_OK, STATUS_OSCILLATING, integrate,
                       new_guard, new_work, outputs_at)
-
-_WHEELS = {"front": (0, 1), "rear": (2, 3)}
-#: Magic Formula coefficients that other packed values are computed from (not settable in a packed model)
-DERIVED_AT_PACK = ("LFZO",)
-
-
-def vary_vehicle(vehicle, changes: Mapping[str, Any]):
-    """A new, validated vehicle with the vehicle-file keys in ``changes`` replaced
-    (``"tire.*"`` keys are ignored here; see :func:`apply_tire_changes`)."""
-    from pathlib import Path
-    data = with_changes(vehicle.raw, changes)
-    base_dir = getattr(vehicle, "base_dir", None) or Path(vehicle.source).parent
-    return vehicle_from_dict(data, source=f"{vehicle.source} (variant)", base_dir=base_dir)
-
-
-def apply_tire_changes(p: np.ndarray, changes: Mapping[str, Any]) -> None:
-    """Set Magic Formula coefficients ``tire.front.NAME`` / ``tire.rear.NAME`` in a packed model.
-
-    Not the coefficients the packing derives others from (:data:`DERIVED_AT_PACK`: LFZO, whose
-    nominal load FNOMIN * LFZO and rolling-radius deflection are computed when the tyre is packed):
-    those are an :class:`~offhighway.errors.InvalidValueError` (change the tyre file instead)."""
-    ty_n, ty_off = int(p[P_TY_N]), int(p[P_TY_OFF])
-    for key, value in changes.items():
-        if not key.startswith("tire."):
-            continue
-        parts = key.split(".")
-        if len(parts) != 3 or parts[1] not in _WHEELS or parts[2] not in TYRE_INDEX:
-            raise InvalidValueError("<variant>", key, value,
-                                    "expected tire.front.NAME or tire.rear.NAME with a Magic Formula coefficient")
-        if parts[2] in DERIVED_AT_PACK:
-            raise InvalidValueError("<variant>", key, value,
-                                    f"{parts[2]} enters values derived when the tyre is packed; "
-                                    "change it in the tyre file")
-        for w in _WHEELS[parts[1]]:
-            p[ty_off + w * ty_n + TYRE_INDEX[parts[2]]] = float(value)
-
 
 @njit(parallel=True, cache=True)
 def _run_many(P, X0, h, n_steps, tab, ctrl_every, out_every, DRV_P, DRV_ST, path_x, path_y, path_s, V_T, R_O,
@@ -105,12 +66,11 @@ def simulate_batch(vehicle, maneuver, variants: Sequence[Mapping[str, Any]], *, 
     base = prepare(vehicle, maneuver)
     runs = []
     for changes in variants:
-        veh_v = vary_vehicle(vehicle, changes)
+        veh_v = vehicle.with_changes(changes) if changes else vehicle
         # the default K&C tables are kept by what they depend on: a variant with the base's
         # kinematics gets the base's tables, one that moves a hardpoint or a stop its own
         setup = build(veh_v, base.info["grid"])
         setup.road_name = base.road_name
-        apply_tire_changes(setup.p, changes)
         runs.append(RealtimeRun(veh_v, maneuver, method=method, step=step, duration=duration,
                                 output_period=output_period, setup=setup))
     sizes = {r.p.size for r in runs}

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 from ..channels import has_strut, standard_channels
 from ..errors import InputError, InvalidValueError
-from ..tire.coefficients import INDEX as TYRE_INDEX
 from .design import base_value, design_changes
 from .spec import StudySpec
 
@@ -14,13 +13,10 @@ def check_spec(spec: StudySpec, ctx) -> None:
     """Raise :class:`~offhighway.errors.InputError` for the first problem found."""
     base = ctx.base
     for i, var in enumerate(spec.variables):
-        if var.path.startswith("tire."):
-            parts = var.path.split(".")
-            if len(parts) != 3 or parts[1] not in ("front", "rear") or parts[2] not in TYRE_INDEX:
-                raise InvalidValueError(spec.source, f"variables[{i}].path", var.path,
-                                        "expected tire.front.NAME or tire.rear.NAME with a Magic Formula coefficient")
-            continue
-        value = base_value(base, var, source=spec.source)
+        try:
+            value = base_value(base, var, source=spec.source)
+        except InvalidValueError as exc:
+            raise InvalidValueError(spec.source, f"variables[{i}].path", var.path, exc.reason) from None
         if var.component is None and (isinstance(value, (dict, list)) or isinstance(value, bool)):
             raise InvalidValueError(spec.source, f"variables[{i}].path", var.path,
                                     "names a table or a vector; give a scalar key (a vector component as .x/.y/.z)")

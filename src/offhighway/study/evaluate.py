@@ -27,7 +27,6 @@ import numpy as np
 
 from ..errors import OffhighwayError
 from .design import design_changes
-from .loadcases import load_case_changes
 from .spec import Criterion, StudySpec, metric_label, spec_from_dict
 
 
@@ -69,13 +68,11 @@ class Outcome:
     limits: list[str] = field(default_factory=list)
 
 
-class _Overlay:
-    """A vehicle's file data with changes applied, enough for :func:`load_case_changes`."""
-
-    def __init__(self, vehicle, changes):
-        from ..vehicle.changes import with_changes
-        self.source = vehicle.source
-        self.raw = with_changes(vehicle.raw, changes)
+def load_case_masses(lc) -> list:
+    """The load case's masses as the vehicle's ``[[added_masses]]`` entries take them, each named
+    ``"<load case>: <mass>"`` (apart from the masses the vehicle file carries itself)."""
+    return [{"name": f"{lc.name}: {m.name}", "mass": m.mass, "position": list(m.position),
+             "inertia": list(m.inertia)} for m in lc.masses]
 
 
 class StudyContext:
@@ -91,9 +88,8 @@ class StudyContext:
     def load_case_vehicle(self, lc):
         """The base vehicle with the load case's masses (what its maneuvers are built for)."""
         if lc.name not in self._lc_vehicles:
-            from ..realtime.batch import vary_vehicle
-            ch = load_case_changes(self.base, lc)
-            self._lc_vehicles[lc.name] = vary_vehicle(self.base, ch) if ch else self.base
+            masses = load_case_masses(lc)
+            self._lc_vehicles[lc.name] = self.base.with_masses(masses) if masses else self.base
         return self._lc_vehicles[lc.name]
 
     def maneuver(self, lc, sc):
@@ -105,40 +101,33 @@ class StudyContext:
         return self._maneuvers[key]
 
     def vehicle(self, changes: Mapping[str, Any], lc):
-        """The design's vehicle with the load case applied on top (one build)."""
-        from ..realtime.batch import vary_vehicle
+        """The design's vehicle with the load case's masses on it (one derivation:
+        :meth:`Vehicle.with_changes <offhighway.vehicle.model.Vehicle.with_changes>`)."""
         if not changes:
             return self.load_case_vehicle(lc)
-        merged = dict(changes)
-        merged.update(load_case_changes(_Overlay(self.base, changes), lc))
-        return vary_vehicle(self.base, merged)
+        return self.base.with_changes(changes, masses=load_case_masses(lc) or None)
 
     def run(self, changes: Mapping[str, Any], lc, sc):
         """The real-time result of one (design, load case, scenario): a time history (a run that
         ends early has ``error`` and ``meta["ended_early"]``: :meth:`RealtimeRun.run` with
         ``until_failure``), or for a tilt-table scenario the tilt table's result."""
         from ..maneuvers.tilt_table import TiltTable
-        from ..realtime.batch import apply_tire_changes
-        from ..realtime.run import DEFAULT_METHOD, DEFAULT_STEP, RealtimeRun, prepare
+        from ..realtime.run import DEFAULT_METHOD, DEFAULT_STEP, RealtimeRun
         veh = self.vehicle(changes, lc)
         man = self.maneuver(lc, sc)
-        tires = {k: v for k, v in changes.items() if k.startswith("tire.")}
         if isinstance(man, TiltTable):
             from ..tilt import tilt_table
-            return tilt_table(veh, man, models=("rt",), tire_changes=tires or None)
+            return tilt_table(veh, man, models=("rt",))
         options = dict(method=self.spec.method or DEFAULT_METHOD, step=self.spec.step or DEFAULT_STEP)
-        if not tires:
-            return RealtimeRun(veh, man, **options).run(until_failure=True)
-        setup = prepare(veh, man)
-        apply_tire_changes(setup.p, changes)          # a freshly packed model: this run's own
-        return RealtimeRun(veh, man, setup=setup, **options).run(until_failure=True)
+        return RealtimeRun(veh, man, **options).run(until_failure=True)
 
 
 _CONTEXTS: dict[str, StudyContext] = {}
 
 
 def context(spec: StudySpec) -> StudyContext:
-    """This process's context of ``spec`` (built on first use)."""
+    """This process's context of ``spec`` (built on first use; its inputs hashed once per study
+    and process: :meth:`StudySpec.fingerprint` is kept by the spec)."""
     key = spec.fingerprint() + spec.source
     if key not in _CONTEXTS:
         while len(_CONTEXTS) >= 4:

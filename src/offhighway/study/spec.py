@@ -147,12 +147,17 @@ class StudySpec:
     def fingerprint(self) -> str:
         """Hash of what defines the study's trials (variables, load cases, scenarios, objectives,
         constraints, the base vehicle file's and its tyre files' content, the solver): a resumed
-        study must have the same."""
+        study must have the same.  Computed once per spec object (the files are read once)."""
+        kept = self.__dict__.get("_fingerprint")
+        if kept is not None:
+            return kept
         keep = {k: self.raw.get(k) for k in ("variables", "load_cases", "scenarios", "objectives", "constraints")}
         keep["vehicle"] = self.vehicle
         keep["files"] = _vehicle_digests(self.resolved_vehicle())
         keep["solver"] = [self.method, self.step]
-        return hashlib.sha256(json.dumps(keep, sort_keys=True, default=str).encode()).hexdigest()[:16]
+        digest = hashlib.sha256(json.dumps(keep, sort_keys=True, default=str).encode()).hexdigest()[:16]
+        object.__setattr__(self, "_fingerprint", digest)     # kept beside the frozen fields
+        return digest
 
     def directions(self) -> list[str]:
         return [o.direction for o in self.objectives]

@@ -79,15 +79,9 @@ class TiltTableResult:
         return d
 
 
-def tilt_table(vehicle, table: TiltTable | None = None, models=("rt",), progress: bool = False,
-               tire_changes=None) -> TiltTableResult:
+def tilt_table(vehicle, table: TiltTable | None = None, models=("rt",), progress: bool = False) -> TiltTableResult:
     """Run the tilt-table test ``table`` (default ``standard("tilt-table", vehicle)``) on each of
-    ``models`` (``"rt"``, ``"mb"``); ``progress``: a bar with the ETA on stderr; ``tire_changes``:
-    Magic Formula coefficients ``{"tire.front.NAME": value, ...}`` set in the real-time model's
-    packed tyres (a design study's tyre variables; the multibody model refuses them)."""
-    if tire_changes and "mb" in (models if not isinstance(models, str) else (models,)):
-        raise InvalidValueError("<argument>", "tire_changes", sorted(tire_changes),
-                                "the multibody model takes its tyres from the files: change the .tir file")
+    ``models`` (``"rt"``, ``"mb"``); ``progress``: a bar with the ETA on stderr."""
     from ..vehicle.stability_angle import rigid_stability_angles
     if table is None:
         table = TiltTable()
@@ -119,7 +113,7 @@ def tilt_table(vehicle, table: TiltTable | None = None, models=("rt",), progress
                 if bar is not None:
                     bar.set_postfix_str(f"{m} heading {heading:g} deg")
                 if m == "rt":
-                    solve = solver(m, vehicle, table, heading, tire_changes=tire_changes)
+                    solve = solver(m, vehicle, table, heading)
                 else:
                     if statics is None:
                         statics = mb_statics(vehicle, table)

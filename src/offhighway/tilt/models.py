@@ -33,11 +33,9 @@ def platform(table, beta_deg: float, heading_deg: float) -> Maneuver:
                     driver_options=dict(parking_brake=True, brake_hold=True))
 
 
-def rt_solver(vehicle, table, heading_deg: float, tire_changes=None):
-    """``solve(beta_deg)`` -> wheel loads [N] of the real-time model at ``heading_deg``
-    (``tire_changes``: Magic Formula coefficients set in each packed model, as a study's run does)."""
+def rt_solver(vehicle, table, heading_deg: float):
+    """``solve(beta_deg)`` -> wheel loads [N] of the real-time model at ``heading_deg``."""
     from ..maneuvers.corridor import corridor
-    from ..realtime.batch import apply_tire_changes
     from ..realtime.params import build
     from ..realtime.statics import held_static_state
     from ..road.grid import sample_road
@@ -48,8 +46,6 @@ def rt_solver(vehicle, table, heading_deg: float, tire_changes=None):
         # one-off platforms: sampled and packed without entering the maneuvers' road caches
         grid = sample_road(platform(table, beta_deg, heading_deg).road, *box, dx=PLATFORM_CELL, dy=PLATFORM_CELL)
         setup = build(vehicle, grid, keep_road=False)
-        if tire_changes:
-            apply_tire_changes(setup.p, tire_changes)
         st = held_static_state(setup, 0.0, 0.0, 0.0, torque, guess=last[0])
         last[0] = st.offset                  # the next angle starts from this one's release
         return st.fz

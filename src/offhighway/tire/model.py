@@ -25,6 +25,14 @@ CONTACT_MODELS = ("point", "enveloping")
 SIDES = ("left", "right")
 #: the (min, max) pairs of the validity ranges
 _RANGE_PAIRS = (("FZMIN", "FZMAX"), ("KPUMIN", "KPUMAX"), ("ALPMIN", "ALPMAX"), ("CAMMIN", "CAMMAX"))
+#: the names :meth:`Tire.with_coefficients` may change
+_COEFFICIENT_NAMES = frozenset(c[1] for c in COEFFICIENTS)
+
+
+def _brief_values(values) -> str:
+    """``"LMUY=0.9, LKY=1.1"``: the changed coefficients as one short line."""
+    text = ", ".join(f"{k}={v!r}" for k, v in values.items())
+    return text if len(text) <= 120 else text[:117] + "..."
 
 
 class _Params(dict):
@@ -258,6 +266,39 @@ class Tire:
         Magic Formula sees it clipped to [PRESMIN, PRESMAX], as MF-Tyre does)."""
         t = copy.copy(self)
         t._pressure = self._checked_pressure(pressure)
+        return t
+
+    def with_coefficients(self, values, source: str = "<tyre>") -> "Tire":
+        """A copy with the Magic Formula coefficients ``values`` (name -> SI value, names of
+        :data:`~offhighway.tire.coefficients.COEFFICIENTS`: scaling factors and MF coefficients,
+        LFZO included) replacing the file's, each checked against the plausibility limits a file's
+        value is checked against, and the changed tyre evaluated where it is valid
+        (:func:`~offhighway.tire.validity.check_model`).  Errors are
+        :class:`~offhighway.errors.InvalidValueError` naming ``source`` and the coefficient."""
+        from .coefficients import VALIDITY
+        from .validity import why_limited
+        if not values:
+            return self
+        params = dict(self.params)
+        for name, value in values.items():
+            if name not in _COEFFICIENT_NAMES:
+                raise InvalidValueError(source, name, value, "not a Magic Formula coefficient of the tyre")
+            v = _scalar(value)
+            if v is None:
+                raise InvalidValueError(source, name, value, "expected a finite number")
+            lo, hi, unit = VALIDITY.get(name, (-math.inf, math.inf, ""))
+            if not lo <= v <= hi:
+                raise InvalidValueError(source, name, value,
+                                        f"outside the plausible range {lo:g} .. {hi:g} {unit}: {why_limited(name)}")
+            params[name] = v
+        t = copy.copy(self)
+        t.params = params
+        t.given = set(self.given) | set(values)
+        try:
+            check_model(t)
+        except InvalidValueError as exc:
+            raise InvalidValueError(source, ", ".join(values), _brief_values(values),
+                                    f"with it the tyre is not valid: {exc.field}: {exc.reason}") from None
         return t
 
     @property

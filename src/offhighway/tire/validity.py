@@ -25,6 +25,11 @@ if TYPE_CHECKING:  # pragma: no cover
 
 #: name -> why its limits are what they are (the last column of the table)
 _WHY = {n: why for _label, names, _lo, _hi, _unit, why in VALIDITY_ROWS for n in names}
+
+
+def why_limited(name: str) -> str:
+    """Why ``name``'s plausibility limits are what they are (:data:`VALIDITY_ROWS`)."""
+    return _WHY.get(name, "")
 #: (min, max) pairs that must be ordered
 _ORDERED = (("FZMIN", "FZMAX"), ("KPUMIN", "KPUMAX"), ("ALPMIN", "ALPMAX"), ("CAMMIN", "CAMMAX"),
             ("PRESMIN", "PRESMAX"))

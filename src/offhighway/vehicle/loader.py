@@ -522,6 +522,8 @@ def _vehicle_from_dict(data: dict[str, Any], source: str, base_dir: Path | str) 
                                 f"the sprung-mass CoG must lie between the axles: 0 < w_f < w = {g['w']}")
     bare_sprung = Body("sprung", m["m_sp"], v["inertias"]["I_sp"], np.array([-g["w_f"], 0.0, g["h_cog"]]))
     added = _added_masses(rd, v["added_masses"])
+    from .changes import tire_coefficients
+    coefficients = tire_coefficients(v["tire"], source)
     if added:
         _combine_added_masses(rd, data["added_masses"], added, bare_sprung, v)
     if not fs["travel_min"] < 0.0 < fs["travel_max"]:
@@ -582,6 +584,7 @@ def _vehicle_from_dict(data: dict[str, Any], source: str, base_dir: Path | str) 
         raw=file_data,
         tire_pressures={axle: v["tires"][f"{axle}_pressure"] for axle in ("front", "rear")},
         added_masses=added, bare_sprung=bare_sprung, base_dir=Path(base_dir),
+        tire_coefficients=coefficients,
     )
     _check_tires(veh)
     return veh
@@ -772,6 +775,8 @@ def _check_tires(veh: Vehicle) -> None:
                 _TIRES_CHECKED.clear()
             _TIRES_CHECKED.add(stamp)
     from ..tire import load_tire
+    for axle in veh.tire_coefficients:            # the changed tyre must be a valid one (its error names the key)
+        veh.tire(axle)
     for axle, pressure in veh.tire_pressures.items():
         if pressure is None:
             continue

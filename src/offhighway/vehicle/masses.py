@@ -13,7 +13,7 @@ combined body is
 (the parallel-axis theorem about the new CoG; ``S(d)`` is the inertia tensor of a unit point mass
 at offset ``d``, so its off-diagonal entries are ``-dx dy`` etc.).  This module is the one
 implementation: the vehicle loader applies it to the file's ``[[added_masses]]`` and the study's
-load cases (:mod:`offhighway.study.loadcases`) to theirs.
+load cases (put on the vehicle as added masses, :mod:`offhighway.study.evaluate`) to theirs.
 
 Every added mass lies on the centre plane (y = 0): both models and the static equilibrium take
 the sprung CoG at y = 0, so a mass off the centre plane would be silently misplaced.

@@ -8,6 +8,7 @@ mirror image (y -> -y) unless the file gives ``hardpoints_right``.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import lru_cache
 from pathlib import Path
 from typing import Any, Iterable, Mapping
 
@@ -138,6 +139,9 @@ class Vehicle:
     bare_sprung: Body | None = None
     #: the folder the file's relative paths (tyres, a surrogate's weights) are resolved against
     base_dir: Path | None = None
+    #: Magic Formula coefficients replacing the tyre files' per axle (the file's ``[tire.front]``,
+    #: ``[tire.rear]``; SI): ``{"front": {"LMUY": 0.9}}``
+    tire_coefficients: Mapping[str, Mapping[str, float]] = field(default_factory=dict)
 
     def __getattr__(self, name: str):
         # nomenclature shortcuts: vehicle.m_sp, vehicle.w_f, vehicle.track_f ...
@@ -175,15 +179,17 @@ class Vehicle:
         b = self.bare_sprung if self.bare_sprung is not None else self.bodies["sprung"]
         return {"masses.m_sp": float(b.mass), "geometry.w_f": float(-b.cog[0]), "geometry.h_cog": float(b.cog[2])}
 
-    def with_changes(self, changes: Mapping[str, Any]) -> "Vehicle":
+    def with_changes(self, changes: Mapping[str, Any], masses: Iterable | None = None) -> "Vehicle":
         """A new validated vehicle with the dotted vehicle-file keys of ``changes`` replaced, e.g.
-        ``{"front_suspension.strut.precharge_pressure": 3.0e6}``: values as the file would give
-        them (plain numbers in the file's ``[units]``, SI unless it has one, or strings with a
-        unit where the key takes one).  Raises :class:`~offhighway.errors.InvalidValueError` for a
-        key the file does not have (with the nearest one it has) and whatever the file's own
-        validation raises for the new values (:func:`offhighway.vehicle.variants.derive`)."""
+        ``{"front_suspension.strut.precharge_pressure": 3.0e6, "tire.front.LMUY": 0.9}``: values
+        as the file would give them (plain numbers in the file's ``[units]``, SI unless it has one,
+        or strings with a unit where the key takes one; a Magic Formula coefficient SI), and
+        ``masses`` (as :meth:`with_masses` takes them) added in the same step.  Raises
+        :class:`~offhighway.errors.InvalidValueError` for a key the file does not have (with the
+        nearest one it has) and whatever the file's own validation raises for the new values
+        (:func:`offhighway.vehicle.variants.derive`; the keys: :mod:`offhighway.vehicle.changes`)."""
         from .variants import derive
-        return derive(self, changes=changes)
+        return derive(self, changes=changes, masses=masses)
 
     def with_masses(self, masses: Iterable) -> "Vehicle":
         """A new validated vehicle with ``masses`` appended to its ``[[added_masses]]``: mappings
@@ -200,9 +206,22 @@ class Vehicle:
         return save_vehicle(self, path)
 
     def tire(self, axle: str):
-        """The :class:`~offhighway.tire.Tire` of ``axle`` = ``"front"`` or ``"rear"`` (read on demand),
-        at the vehicle file's inflation pressure for it when one is set (:attr:`tire_pressures`)."""
-        from ..tire import load_tire
-        tire = load_tire(self.tire_files[axle])
-        pressure = self.tire_pressures.get(axle)
-        return tire if pressure is None else tire.with_pressure(pressure)
+        """The :class:`~offhighway.tire.Tire` of ``axle`` = ``"front"`` or ``"rear"`` (read on demand):
+        the tyre file's, with the file's ``[tire.<axle>]`` coefficients replacing its own
+        (:attr:`tire_coefficients`) and at the file's inflation pressure for it when one is set
+        (:attr:`tire_pressures`)."""
+        coefficients = self.tire_coefficients.get(axle) or {}
+        return _changed_tire(str(self.tire_files[axle]), tuple(sorted(coefficients.items())),
+                             self.tire_pressures.get(axle), f"{self.source}: tire.{axle}")
+
+
+@lru_cache(maxsize=128)
+def _changed_tire(path: str, coefficients: tuple, pressure: float | None, source: str):
+    """The tyre of the file ``path`` with ``coefficients`` ((name, SI value) pairs) replaced and
+    at ``pressure`` [Pa] (None: the file's), one object per distinct set (tyres are treated as
+    immutable values)."""
+    from ..tire import load_tire
+    tire = load_tire(path)
+    if coefficients:
+        tire = tire.with_coefficients(dict(coefficients), source=source)
+    return tire if pressure is None else tire.with_pressure(pressure)

@@ -161,6 +161,8 @@ SCHEMA: dict[str, Any] = {
     },
     # [[added_masses]]: ballast, implements ... combined with the sprung body (vehicle/masses.py)
     "added_masses": "ADDED_MASSES",
+    # [tire.front] / [tire.rear]: Magic Formula coefficients replacing the tyre file's (vehicle/changes.py)
+    "tire": "TIRE_COEFFICIENTS",
     "geometry": {
         "w": _length("wheelbase", 0.5, 20.0, "positive"),
         "w_f": _length("longitudinal distance from the sprung-mass CoG back to the front axle (0 < w_f < w)",
@@ -393,6 +395,18 @@ def describe_markdown() -> str:
                                                                else f"`{list(spec.default)}`")
         lines.append(f"| `{key}` | {spec.unit or '-'} | {default} | {range_text(spec)} | {spec.doc}. |")
     lines.append("")
+    lines.extend(["### `[tire.front]`, `[tire.rear]` (optional)", "",
+                  "`tire` holds, per axle, Magic Formula coefficients that replace the tyre file's for "
+                  "that axle's tyres: any "
+                  "scaling factor (`LMUY`, `LKY`, `LFZO` ...) or coefficient (`PDY1`, `PKY1` ...) of "
+                  "the tyre model, as an SI number (the value the tyre's `params` hold after its "
+                  "`[UNITS]` conversion; the file's `[units]` do not apply). Each is checked against "
+                  "the plausibility limits of a tyre file's value, and the changed tyre is evaluated "
+                  "where it is valid. `Vehicle.tire(axle)` returns the changed tyre, so both models, "
+                  "the static equilibrium and a saved file see the same one. The dotted key "
+                  "`tire.front.LMUY` of a study variable, a batch variant, an FMU parameter, "
+                  "`Vehicle.with_changes` and `vehicle derive --set` is this table's key.", "",
+                  "```toml", "[tire.front]", "LMUY = 0.9      # 10 % less lateral grip", "```", ""])
     for stype, names in SUSPENSION_HARDPOINTS.items():
         lines.extend([f"### Hardpoints of `type = \"{stype}\"`", "", "| name | meaning |", "| --- | --- |"])
         lines.extend(f"| `{n}` | {m} |" for n, m in names.items())

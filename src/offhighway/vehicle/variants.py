@@ -18,7 +18,7 @@ from typing import Any, Iterable
 import numpy as np
 
 from ..errors import InvalidValueError
-from .changes import is_tyre_change, with_changes
+from .changes import with_changes
 
 #: appended to a derived vehicle's source (once)
 VARIANT_TAG = " (variant)"
@@ -98,20 +98,10 @@ def derive(vehicle, changes: Mapping[str, Any] | None = None, masses: Iterable |
     appended to its ``[[added_masses]]`` (plain numbers SI: kg, m, kg m^2, whatever the file's
     ``[units]``; strings with a unit as given).
 
-    Magic Formula coefficients (``tire.front.NAME``) are not vehicle-file keys: they are an
-    :class:`~offhighway.errors.InvalidValueError` here (a batch run's variants set them in the
-    packed tyre; a vehicle carries them in its ``.tir`` files)."""
+    A Magic Formula coefficient ``tire.front.NAME`` goes into the file's ``[tire.front]`` table
+    (:mod:`offhighway.vehicle.changes`), so the new vehicle's tyre has it and a saved file keeps it."""
     changes = dict(changes or {})
     source = vehicle.source if vehicle.source.endswith(VARIANT_TAG) else vehicle.source + VARIANT_TAG
-    for key, value in changes.items():
-        if not isinstance(key, str) or not key:
-            raise InvalidValueError(source, str(key), value, "expected a dotted vehicle-file key such as "
-                                                             "'front_suspension.spring.rate'")
-        if is_tyre_change(key):
-            raise InvalidValueError(source, key, value,
-                                    "a Magic Formula coefficient is not a vehicle-file key: give it to a batch "
-                                    "run's variants (oh.realtime.simulate_batch) or write a .tir file with it "
-                                    "and point tires.front / tires.rear at it")
     data = with_changes(vehicle.raw, _plain(changes), source=source)
     if masses is not None:
         if isinstance(masses, (Mapping, str, bytes)) or not isinstance(masses, Iterable):
@@ -132,22 +122,23 @@ def bundled_data_dir() -> Path:
     return Path(str(resources.files("offhighway") / "data")).resolve()
 
 
-def _path_for(path: Path, folder: Path) -> str:
-    """``path`` as the new file at ``folder`` names it: relative when it lies in that folder or
-    below (the two move together), else absolute."""
+def _path_for(path: Path, folder: Path | None) -> str:
+    """``path`` as a file at ``folder`` names it: relative when it lies in that folder or below
+    (the two move together), else (or with no folder) absolute."""
     path = Path(path).resolve()
+    if folder is None:
+        return str(path)
     try:
         return path.relative_to(folder).as_posix()
     except ValueError:
         return str(path)
 
 
-def file_text(vehicle, path: str | Path) -> str:
-    """The text of ``vehicle`` as a vehicle file at ``path``: a comment line naming its origin,
-    then its file data (TOML), with the tyre files' and a surrogate strut's weights file's paths
-    relative to ``path``'s folder when they lie in it or below, else absolute."""
-    import tomli_w
-    folder = Path(path).resolve().parent
+def file_data(vehicle, folder: str | Path | None = None) -> dict:
+    """``vehicle``'s file data (plain TOML values) with the tyre files' and a surrogate strut's
+    weights file's paths relative to ``folder`` when they lie in it or below, else absolute
+    (``folder`` None: always absolute, for data written anywhere)."""
+    folder = None if folder is None else Path(folder).resolve()
     data = _plain(copy.deepcopy(dict(vehicle.raw)))
     tires = data.setdefault("tires", {})
     for axle, tire_path in vehicle.tire_files.items():
@@ -155,6 +146,14 @@ def file_text(vehicle, path: str | Path) -> str:
     weights = getattr(vehicle.front_suspension.strut, "weights_file", "")
     if weights:
         data["front_suspension"]["strut"]["weights"] = _path_for(Path(weights), folder)
+    return data
+
+
+def file_text(vehicle, path: str | Path) -> str:
+    """The text of ``vehicle`` as a vehicle file at ``path``: a comment line naming its origin,
+    then its file data (TOML, :func:`file_data` with paths relative to ``path``'s folder)."""
+    import tomli_w
+    data = file_data(vehicle, Path(path).resolve().parent)
     origin = " ".join(f"offhighway vehicle file derived from {vehicle.source} ({vehicle.name})".split())
     return f"# {origin}\n" + tomli_w.dumps(data)
 
