@@ -1,7 +1,8 @@
 """Unit expressions and their conversion to SI.
 
 A unit expression is a product/quotient of known symbols with optional integer
-powers, e.g. ``"N/mm"``, ``"kg*m^2"``, ``"N*s/m"``, ``"deg"``, ``"km/h"``.  An expression
+powers, e.g. ``"N/mm"``, ``"kg*m^2"``, ``"N*s/m"``, ``"deg"``, ``"km/h"``, ``"bar"``, ``"l/min"``
+(``l``/``L`` the litre, ``ml``/``mL`` the millilitre, ``cm^3`` the cubic centimetre).  An expression
 has at most :data:`MAX_UNIT_CHARS` characters and each power is at most :data:`MAX_POWER` in
 magnitude (no physical unit needs more; the limits keep the factor a finite, non-zero float).
 :func:`parse_unit` returns the factor that converts a value in that unit to SI
@@ -31,6 +32,10 @@ VELOCITY: Dim = (0, 1, -1, 0)
 POWER: Dim = (1, 2, -3, 0)
 TORQUE: Dim = (1, 2, -2, 0)
 ACCELERATION: Dim = (0, 1, -2, 0)
+PRESSURE: Dim = (1, -1, -2, 0)          # Pa = N/m^2
+AREA: Dim = (0, 2, 0, 0)                # m^2
+VOLUME: Dim = (0, 3, 0, 0)              # m^3
+FLOW: Dim = (0, 3, -1, 0)               # m^3/s
 
 _SYMBOLS: dict[str, tuple[float, Dim]] = {
     # mass
@@ -53,8 +58,11 @@ _SYMBOLS: dict[str, tuple[float, Dim]] = {
     "lbf": (4.4482216152605, FORCE), "pound_force": (4.4482216152605, FORCE),
     "kgf": (9.80665, FORCE), "kilogram_force": (9.80665, FORCE),
     "W": (1.0, POWER), "kW": (1e3, POWER), "hp": (745.69987158227, POWER),
-    "Pa": (1.0, (1, -1, -2, 0)), "kPa": (1e3, (1, -1, -2, 0)), "MPa": (1e6, (1, -1, -2, 0)),
-    "bar": (1e5, (1, -1, -2, 0)), "psi": (6894.757293168, (1, -1, -2, 0)),
+    "Pa": (1.0, PRESSURE), "kPa": (1e3, PRESSURE), "MPa": (1e6, PRESSURE),
+    "bar": (1e5, PRESSURE), "mbar": (1e2, PRESSURE), "psi": (6894.757293168, PRESSURE),
+    # volume (a cubic centimetre is "cm^3")
+    "l": (1e-3, VOLUME), "L": (1e-3, VOLUME), "litre": (1e-3, VOLUME), "liter": (1e-3, VOLUME),
+    "ml": (1e-6, VOLUME), "mL": (1e-6, VOLUME), "millilitre": (1e-6, VOLUME), "milliliter": (1e-6, VOLUME),
     "Hz": (1.0, (0, 0, -1, 0)), "1": (1.0, DIMENSIONLESS), "-": (1.0, DIMENSIONLESS),
 }
 
@@ -123,6 +131,44 @@ def parse_unit(expr: str, symbols: dict[str, tuple[float, Dim]] | None = None) -
         for i in range(4):
             dim[i] += d[i] * p
     return Unit(factor, tuple(dim))  # type: ignore[arg-type]
+
+
+#: a number with an optional unit after it, e.g. ``"30 bar"``, ``"1.4 l"``, ``"4.5e-5 m^2"``
+_QUANTITY = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$")
+
+
+def split_quantity(text: str) -> tuple[float, str]:
+    """``(number, unit)`` of ``text``, a number with an optional unit after it (``"30 bar"`` ->
+    ``(30.0, "bar")``, ``"0.5"`` -> ``(0.5, "")``).  ``ValueError`` if it is not one."""
+    if len(text) > MAX_UNIT_CHARS + 30:
+        raise ValueError(f"expected a number with an optional unit, at most {MAX_UNIT_CHARS + 30} characters")
+    m = _QUANTITY.match(text)
+    if not m:
+        raise ValueError("expected a number with an optional unit, e.g. '30 bar'")
+    return float(m.group(1)), m.group(2)
+
+
+def quantity_si(text: str, dim: Dim, si_name: str | None = None) -> float:
+    """The value of ``text`` (a number with an optional unit after it: ``"30 bar"``, ``"1.4 l"``,
+    ``"45 mm^2"``; :func:`split_quantity`) in SI, for a field of dimension ``dim`` (named
+    ``si_name`` in messages, e.g. ``"Pa"``; default :func:`dim_name`); a bare number is taken as SI.
+
+    Raises ``ValueError`` with a one-line reason for text that is not a number with a unit, an
+    unknown unit symbol, or a unit of another dimension than ``dim``; callers wrap it into
+    :class:`offhighway.errors.UnitError` naming their field and the value."""
+    number, unit = split_quantity(text)
+    if not unit:
+        return number
+    try:
+        u = parse_unit(unit)
+    except KeyError as exc:
+        raise ValueError(f"unknown unit symbol {exc.args[0]!r}") from None
+    if u.dim != dim:
+        raise ValueError(f"unit {unit!r} has dimension {dim_name(u.dim)}; this field needs {si_name or dim_name(dim)}")
+    value = number * u.factor
+    if not math.isfinite(value):
+        raise ValueError("the value in SI is beyond the float range")
+    return value
 
 
 def dim_name(dim: Dim) -> str:

@@ -127,12 +127,16 @@ def test_levelling_restores_the_height_after_a_load_step():
 
 def test_static_report_keys_and_wheel_rate():
     s = _strut()
-    rep = static_report(s, motion_ratio=0.627)
+    rep = static_report(s, motion_ratio=0.627, motion_ratio_slope=0.15)
     k_oil = s.bulk_modulus * s.piston_area ** 2 / s.cylinder_oil_volume
     k_ad = s.stiffness(s.gamma)
-    assert rep["stiffness_adiabatic_n_per_m"] == pytest.approx(k_ad * k_oil / (k_ad + k_oil))
-    assert rep["wheel_rate_adiabatic_n_per_m"] == pytest.approx(rep["stiffness_adiabatic_n_per_m"] * 0.627 ** 2)
+    # the gas spring as the models run it; the oil column only in the series value
+    assert rep["stiffness_adiabatic_n_per_m"] == pytest.approx(k_ad)
+    assert rep["stiffness_adiabatic_with_oil_n_per_m"] == pytest.approx(k_ad * k_oil / (k_ad + k_oil))
+    # at the wheel: motion ratio squared plus the force times the motion ratio's travel slope
+    assert rep["wheel_rate_adiabatic_n_per_m"] == pytest.approx(k_ad * 0.627 ** 2 + 16000.0 * 0.15)
     assert rep["static_force_n"] == 16000.0 and rep["gas_temperature_k"] == pytest.approx(293.15)
+    assert rep["oil_added_m3"] == 0.0 and rep["design_force_n"] == 16000.0
 
 
 @pytest.mark.parametrize("change, field", [
@@ -167,5 +171,6 @@ def test_sine_test_rejects_a_stroke_beyond_the_strut():
 
 def test_every_strut_parameter_is_documented():
     from offhighway.suspension.hydropneumatic import PARAMETER_DOCS
-    names = {f.name for f in dataclasses.fields(HydroStrut)} - {"source", "field_prefix", "static_force"}
+    names = {f.name for f in dataclasses.fields(HydroStrut)} - {"source", "field_prefix", "static_force",
+                                                                  "check_design_load"}
     assert names == set(PARAMETER_DOCS)

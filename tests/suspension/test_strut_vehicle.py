@@ -18,20 +18,13 @@ def hydro():
     return oh.load_vehicle("hydro")
 
 
-def test_hydro_tractor_strut_holds_the_design_load_at_a_ride_frequency_of_1_5_to_2_hz(hydro):
+def test_hydro_tractor_strut_design_state_is_the_stand_in_spring_force(hydro):
     strut = hydro.front_suspension.strut
     assert strut is not None and strut.double_acting
-    # the static strut force is what the file's spring carries at the design length
+    # the design state (the reference) is what the file's spring carries at the design length;
+    # the ride frequency with the tyre in series is in tests/vehicle/test_strut_load.py
     fs = hydro.front_suspension
     assert strut.static_force == pytest.approx(float(fs.spring.force(fs.spring.design_length)))
-    from offhighway.strut_cli import design_report
-    rep = design_report(hydro)
-    # sprung corner mass over the front wheel rate (adiabatic, ride frequencies): hand calculation
-    corner = oh.equilibrium(hydro).refined["Fz_susp_f_corner"] / hydro.geometry["g"]
-    f_ride = math.sqrt(rep["wheel_rate_adiabatic_n_per_m"] / corner) / (2 * math.pi)
-    assert 1.5 <= f_ride <= 2.0
-    assert rep["wheel_rate_adiabatic_n_per_m"] == pytest.approx(rep["stiffness_adiabatic_n_per_m"]
-                                                                * rep["motion_ratio"] ** 2)
 
 
 def test_a_bad_strut_value_in_the_file_names_the_field(hydro):
@@ -58,10 +51,13 @@ def test_cli_strut_show_test_and_vehicle_show(tmp_path):
     assert test[1]["dynamic_stiffness_n_per_m"] > test[0]["dynamic_stiffness_n_per_m"] > 0
     assert (tmp_path / "loops.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     vshow = json.loads(run("vehicle", "show", "--vehicle", "hydro", "--json"))
-    assert vshow["strut"]["static_force_n"] == pytest.approx(16000.0)
+    # levelled under the vehicle's own load: the equilibrium's front-corner load over the motion ratio
+    from offhighway.kinematics import motion_ratio
+    corner = oh.equilibrium(oh.load_vehicle("hydro")).refined["Fz_susp_f_corner"]
+    assert vshow["strut"]["static_force_n"] == pytest.approx(corner / motion_ratio(oh.load_vehicle("hydro")))
 
 
-@pytest.mark.parametrize("path, value", [(("piston_diameter",), True), (("piston_diameter",), "80 mm"),
+@pytest.mark.parametrize("path, value", [(("piston_diameter",), True), (("piston_diameter",), "eighty mm"),
                                          (("double_acting",), 1), (("piston_orifice", "bump_area"), "large"),
                                          (("piston_orifice", "rebound_area"), True)])
 def test_a_value_of_the_wrong_kind_names_the_field(hydro, path, value):

@@ -45,7 +45,8 @@ from dataclasses import dataclass, field, fields
 import numpy as np
 
 from .._numba import njit
-from ..errors import GeometryError, InvalidValueError
+from ..errors import GeometryError, InvalidValueError, UnitError
+from ..units import parse_unit, quantity_si, split_quantity
 from .surrogate_kernel import state_mlp_eval
 
 #: states of one strut, in order, with their units
@@ -157,9 +158,12 @@ ORIFICE_RANGES: dict[str, tuple[float, float]] = {
 @dataclass(frozen=True)
 class HydroStrut:
     """Parameters of one hydro-pneumatic strut (SI); see the module docstring and
-    ``docs/hydropneumatic.md``.  ``static_force`` [N] is the strut force the design position
-    must hold (from the vehicle's equilibrium); ``annulus_design_pressure`` [Pa] the annulus
-    pressure set at the design position (the preload of a double-acting strut)."""
+    ``docs/hydropneumatic.md``.  ``static_force`` [N] is the force of the **design state**, the
+    reference the kernel's gas volumes and the oil state are measured from: in a vehicle, the
+    linear stand-in spring's force at the design length (``front_suspension.spring``), not the
+    vehicle's static load, which the models level to by adding oil (:meth:`levelled`);
+    ``annulus_design_pressure`` [Pa] the annulus pressure set at the design position (the preload
+    of a double-acting strut)."""
 
     piston_diameter: float
     rod_diameter: float
@@ -199,6 +203,10 @@ class HydroStrut:
     drain_flow: float = 1.5e-5
     source: str = field(default="<strut>", compare=False)
     field_prefix: str = field(default="front_suspension.strut", compare=False)
+    #: whether :meth:`validate` checks that the strut can hold :attr:`static_force` (precharge and
+    #: bump-stroke gas, :meth:`check_load`); a vehicle's loader turns it off and checks the
+    #: vehicle's own static strut load instead (the stand-in spring's force is not the load)
+    check_design_load: bool = field(default=True, compare=False, repr=False)
 
     def __post_init__(self):
         self.validate()
@@ -259,16 +267,9 @@ class HydroStrut:
         elif self.rod_diameter >= self.piston_diameter:
             self._bad("rod_diameter", self.rod_diameter,
                       f"must be smaller than the piston diameter {self.piston_diameter} m")
+        if self.check_design_load:
+            self.check_load(self.static_force)
         d = self.design()
-        if d["p_gas_p"] <= self.precharge_pressure:
-            self._bad("precharge_pressure", self.precharge_pressure,
-                      f"above the static piston-side pressure {d['p_gas_p'] / 1e5:.2f} bar needed to hold "
-                      f"{self.static_force:.0f} N: the accumulator's membrane would bottom (lower the precharge)")
-        if d["V_gas_p"] - self.piston_area * self.bump_stroke <= 0.05 * d["V_gas_p"]:
-            self._bad("accumulator_volume", self.accumulator_volume,
-                      f"the bump stroke {self.bump_stroke} m displaces "
-                      f"{self.piston_area * self.bump_stroke * 1e3:.3f} l of the {d['V_gas_p'] * 1e3:.3f} l of gas "
-                      "at the design position: the gas would be exhausted")
         if self.double_acting:
             if d["p_gas_a"] <= self.annulus_precharge_pressure:
                 self._bad("annulus_precharge_pressure", self.annulus_precharge_pressure,
@@ -310,10 +311,52 @@ class HydroStrut:
             mr_a, V_a = 0.0, 1.0
         return {"p_gas_p": p_p, "V_gas_p": V_p, "mR_p": mr_p, "p_gas_a": p_a, "V_gas_a": V_a, "mR_a": mr_a}
 
-    def stiffness(self, exponent: float) -> float:
-        """Gas-spring stiffness at the design position [N/m] for the polytropic exponent (1:
-        isothermal, gamma: adiabatic): ``n p_p A_p^2 / V_p + n p_a A_a^2 / V_a``."""
+    def levelled(self, force: float | None = None) -> dict:
+        """The strut at rest at its design position holding ``force`` [N] (push-apart +; default
+        :attr:`static_force`), levelled, both gases at the wall temperature ``T_w``: the annulus
+        side as in the design state (its gas follows the strut only), the piston side at
+        ``p_s = (F + p_a A_a) / A_p`` with the gas volume ``V_s = m R T_w / p_s``
+        (``m R = p_0 V_0 / T_0``; the levelling is slow, so the gas reaches ``p_s`` isothermally)
+        and the oil added since the design state ``V_design - V_s`` [m^3] (negative: drained).
+        Keys as :meth:`design` plus ``oil`` and ``force``; no check (:meth:`check_load`)."""
         d = self.design()
+        force = self.static_force if force is None else float(force)
+        p_s = (force + d["p_gas_a"] * self.annulus_area) / self.piston_area
+        V_s = d["mR_p"] * self.wall_temperature / p_s if p_s > 0.0 else math.inf
+        return {**d, "p_gas_p": p_s, "V_gas_p": V_s, "oil": d["V_gas_p"] - V_s, "force": force}
+
+    def check_load(self, force: float, what: str = "") -> None:
+        """Typed errors (naming ``precharge_pressure`` or ``accumulator_volume``) unless the strut,
+        levelled to hold ``force`` [N] at its design position (:meth:`levelled`), has its
+        piston-side pressure above the precharge (else the accumulator's membrane bottoms: the gas
+        cannot be compressed to carry the load) and keeps at least 5 % of its gas at the bump
+        stroke.  ``what`` says where the load comes from, for the message."""
+        lv = self.levelled(force)
+        held = f"{force:.0f} N{f' ({what})' if what else ''}"
+        if not lv["p_gas_p"] > self.precharge_pressure:
+            self._bad("precharge_pressure", self.precharge_pressure,
+                      f"above the static piston-side pressure {lv['p_gas_p'] / 1e5:.2f} bar needed to hold "
+                      f"{held}: the accumulator's membrane would bottom (lower the precharge)")
+        if not self._gas_left_at_bump(lv):
+            self._bad("accumulator_volume", self.accumulator_volume,
+                      f"the bump stroke {self.bump_stroke} m displaces "
+                      f"{self.piston_area * self.bump_stroke * 1e3:.3f} l of the {lv['V_gas_p'] * 1e3:.3f} l of gas "
+                      f"levelled to hold {held}: the gas would be exhausted")
+
+    def _gas_left_at_bump(self, lv: dict) -> bool:
+        """Whether the levelled state ``lv`` keeps more than 5 % of its piston-side gas when the
+        strut is compressed by the bump stroke (the one rule of :meth:`check_load` and
+        :meth:`levelled_oil`)."""
+        return lv["V_gas_p"] - self.piston_area * self.bump_stroke > 0.05 * lv["V_gas_p"]
+
+    def stiffness(self, exponent: float, force: float | None = None) -> float:
+        """Gas-spring stiffness [N/m] at the design position, levelled to hold ``force`` [N]
+        (default :attr:`static_force`; :meth:`levelled`), for the polytropic exponent ``n`` (1:
+        isothermal, slow; :attr:`gamma`: adiabatic, ride frequencies):
+        ``n p_p A_p^2 / V_p + n p_a A_a^2 / V_a``.  With ``V_p = p_0 V_0 T_w / (T_0 p_p)`` the piston
+        side is ``n A_p^2 p_p^2 T_0 / (p_0 V_0 T_w)``: at a given load a higher precharge (more gas)
+        is a softer strut.  The gas spring alone, as the models run it (no oil compliance)."""
+        d = self.levelled(force)
         k = exponent * d["p_gas_p"] * self.piston_area ** 2 / d["V_gas_p"]
         if self.double_acting:
             k += exponent * d["p_gas_a"] * self.annulus_area ** 2 / d["V_gas_a"]
@@ -349,20 +392,18 @@ class HydroStrut:
         strut holds ``force`` [N] at rest at the design position, gases at the wall temperature:
         the piston-side gas must reach ``p = (F + p_a A_a) / A_p``.  A typed error when the
         load would need more oil than the accumulator has gas, or pull the strut apart."""
-        d = self.design()
-        A_p, A_a = self.piston_area, self.annulus_area
-        p_p = (force + d["p_gas_a"] * A_a) / A_p if self.double_acting else force / A_p
+        lv = self.levelled(force)
+        p_p = lv["p_gas_p"]
         if not (math.isfinite(p_p) and p_p > self.precharge_pressure):
             raise GeometryError(self.source, self.field_prefix, force,
                                 f"a static strut force of {force:.0f} N needs a piston-side pressure of "
                                 f"{p_p / 1e5:.2f} bar, not above the precharge {self.precharge_pressure / 1e5:.2f} "
                                 "bar: the accumulator would bottom (the levelling cannot hold this load)")
-        oil = d["V_gas_p"] - d["mR_p"] * self.wall_temperature / p_p
-        if d["V_gas_p"] - oil - A_p * self.bump_stroke <= 0.05 * d["V_gas_p"]:
+        if not self._gas_left_at_bump(lv):
             raise GeometryError(self.source, self.field_prefix, force,
                                 f"levelled to hold {force:.0f} N the piston-side gas would be exhausted by the "
                                 "bump stroke (a larger accumulator or a lower precharge is needed)")
-        return float(oil)
+        return float(lv["oil"])
 
 
 # ---------------------------------------------------------------------- compiled kernels
@@ -608,24 +649,53 @@ def levelling_step(lv, mem, error, dt):
     return 0.0
 
 
-def static_report(strut: HydroStrut, motion_ratio: float | None = None) -> dict:
-    """The strut at its design position (levelled, isothermal): pressures [Pa], gas volumes [m^3],
-    gas temperature [K], static force [N], gas-spring stiffness isothermal and adiabatic [N/m], the
-    oil column's series stiffness [N/m] and, given the motion ratio (strut travel per wheel
-    travel), the wheel rates [N/m].  Keys documented in ``docs/hydropneumatic.md``."""
-    d = strut.design()
-    k_iso, k_ad = strut.stiffness(1.0), strut.stiffness(strut.gamma)
+def corner_rate(strut_rate: float, force: float, motion_ratio: float, motion_ratio_slope: float) -> float:
+    """The strut's rate at the wheel [N/m] as the vehicle models run it.  The strut force ``F``
+    [N] (push-apart +) acts on the wheel travel ``s`` [m] (bump +) through the strut length's
+    travel derivative ``dL/ds = -MR`` (``motion_ratio``, strut compression per wheel travel), so
+    the travel's generalised force is ``-F MR`` and its stiffness
+    ``d(F MR)/ds = k MR^2 + F dMR/ds``: the strut rate ``k`` [N/m] through the motion ratio
+    squared plus the geometric term of the force turning with the linkage
+    (``motion_ratio_slope`` = ``dMR/ds`` [1/m])."""
+    return strut_rate * motion_ratio ** 2 + force * motion_ratio_slope
+
+
+def ride_frequency(wheel_rate: float, tire_rate: float, mass: float) -> tuple[float, float]:
+    """(series rate [N/m], frequency [Hz]) of a mass ``mass`` [kg] on the wheel rate ``wheel_rate``
+    and the tyre's vertical rate ``tire_rate`` [N/m] in series, ``k = k_w k_t / (k_w + k_t)``,
+    ``f = sqrt(k / m) / (2 pi)``: one corner, uncoupled (no pitch or heave coupling with the
+    other axle, the unsprung mass neglected: its own mode is an order of magnitude higher)."""
+    k = wheel_rate * tire_rate / (wheel_rate + tire_rate)
+    return k, math.sqrt(k / mass) / (2.0 * math.pi)
+
+
+def static_report(strut: HydroStrut, motion_ratio: float | None = None, *, force: float | None = None,
+                  motion_ratio_slope: float = 0.0) -> dict:
+    """The strut at rest at its design position, levelled to hold ``force`` [N] (default its
+    design-state force :attr:`~HydroStrut.static_force`; in a vehicle, its own static strut load),
+    isothermal: pressures [Pa], gas volumes [m^3], gas temperature [K], the force held and the
+    design-state force [N], the oil added since the design state [m^3], the gas-spring stiffness
+    isothermal and adiabatic [N/m] (what the models run), the oil column's stiffness and the
+    adiabatic stiffness with it in series [N/m] (the real strut's; the models leave the oil out)
+    and, given the motion ratio (strut compression per wheel travel) and its travel derivative
+    ``motion_ratio_slope`` [1/m], the wheel rates (:func:`corner_rate`) [N/m].  Keys documented in
+    ``docs/hydropneumatic.md``."""
+    lv = strut.levelled(force)
+    F = lv["force"]
+    k_iso, k_ad = strut.stiffness(1.0, F), strut.stiffness(strut.gamma, F)
     k_oil = strut.bulk_modulus * strut.piston_area ** 2 / strut.cylinder_oil_volume
-    series = lambda k: k * k_oil / (k + k_oil)  # noqa: E731
-    out = {"piston_pressure_pa": d["p_gas_p"], "piston_gas_volume_m3": d["V_gas_p"],
-           "annulus_pressure_pa": d["p_gas_a"] if strut.double_acting else None,
-           "annulus_gas_volume_m3": d["V_gas_a"] if strut.double_acting else None,
-           "gas_temperature_k": strut.wall_temperature, "static_force_n": strut.static_force,
-           "stiffness_isothermal_n_per_m": series(k_iso), "stiffness_adiabatic_n_per_m": series(k_ad),
-           "oil_column_stiffness_n_per_m": k_oil}
+    out = {"piston_pressure_pa": lv["p_gas_p"], "piston_gas_volume_m3": lv["V_gas_p"],
+           "annulus_pressure_pa": lv["p_gas_a"] if strut.double_acting else None,
+           "annulus_gas_volume_m3": lv["V_gas_a"] if strut.double_acting else None,
+           "gas_temperature_k": strut.wall_temperature, "static_force_n": F,
+           "design_force_n": strut.static_force, "oil_added_m3": lv["oil"],
+           "stiffness_isothermal_n_per_m": k_iso, "stiffness_adiabatic_n_per_m": k_ad,
+           "oil_column_stiffness_n_per_m": k_oil,
+           "stiffness_adiabatic_with_oil_n_per_m": k_ad * k_oil / (k_ad + k_oil)}
     if motion_ratio is not None:
-        out["wheel_rate_isothermal_n_per_m"] = out["stiffness_isothermal_n_per_m"] * motion_ratio ** 2
-        out["wheel_rate_adiabatic_n_per_m"] = out["stiffness_adiabatic_n_per_m"] * motion_ratio ** 2
+        out["geometric_wheel_rate_n_per_m"] = F * motion_ratio_slope
+        out["wheel_rate_isothermal_n_per_m"] = corner_rate(k_iso, F, motion_ratio, motion_ratio_slope)
+        out["wheel_rate_adiabatic_n_per_m"] = corner_rate(k_ad, F, motion_ratio, motion_ratio_slope)
     return out
 
 
@@ -638,11 +708,44 @@ def _as_float(value, source: str, dotted: str) -> float:
                                 "too large a number (SI)") from None
 
 
+#: the SI unit of each orifice-block parameter
+ORIFICE_UNITS = {"bump_area": "m^2", "rebound_area": "m^2", "bump_valve_area": "m^2", "rebound_valve_area": "m^2",
+                 "bump_cracking_pressure": "Pa", "rebound_cracking_pressure": "Pa"}
+
+
+def _value(value, si_unit: str, source: str, dotted: str) -> float:
+    """A strut-table value in SI: a number (SI) or a string with its unit (``"30 bar"``,
+    ``"1.4 l"``, ``"45 mm^2"``; a temperature in ``K``).  A unit of another dimension than the
+    field's SI unit, an unknown one or text that is not a number is a typed one-line error."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, str)):
+        raise InvalidValueError(source, dotted, value, f"a number (SI: {si_unit}) or a string with a unit")
+    if not isinstance(value, str):
+        return _as_float(value, source, dotted)
+    shown = value if len(value) <= 60 else value[:57] + "..."
+    try:
+        number, unit = split_quantity(value)
+    except ValueError:
+        raise InvalidValueError(source, dotted, shown, f"expected a number, optionally with a unit: '1.5 {si_unit}'") \
+            from None
+    if si_unit == "K":                  # the unit parser has no temperature dimension: kelvin only
+        if unit not in ("", "K"):
+            raise UnitError(source, dotted, shown, "a temperature: a number in K, e.g. '293.15 K'")
+        return number
+    try:
+        return quantity_si(value, parse_unit(si_unit).dim, si_unit)
+    except ValueError as exc:
+        raise UnitError(source, dotted, shown, str(exc)) from None
+
+
 def strut_from_dict(data: dict, static_force: float, source: str = "<strut>",
-                    prefix: str = "front_suspension.strut") -> HydroStrut:
-    """A :class:`HydroStrut` from a vehicle file's ``[front_suspension.strut]`` table (SI values;
-    ``piston_orifice`` and ``annulus_orifice`` sub-tables), holding ``static_force`` [N]."""
-    known = {f.name for f in fields(HydroStrut)} - {"source", "field_prefix", "static_force"}
+                    prefix: str = "front_suspension.strut", check_load: bool = True) -> HydroStrut:
+    """A :class:`HydroStrut` from a vehicle file's ``[front_suspension.strut]`` table
+    (``piston_orifice`` and ``annulus_orifice`` sub-tables) with its design state at
+    ``static_force`` [N].  Each value is a number in SI or a string with its unit (``"30 bar"``,
+    ``"1.4 l"``, ``"45 mm^2"``, ``"0.9 l/min"``).  ``check_load=False`` leaves out the check that
+    the strut holds ``static_force`` (:meth:`HydroStrut.check_load`): the vehicle loader checks
+    the vehicle's own static strut load instead."""
+    known = {f.name for f in fields(HydroStrut)} - {"source", "field_prefix", "static_force", "check_design_load"}
     kw = {}
     for key, value in data.items():
         if key == "type":
@@ -660,17 +763,13 @@ def strut_from_dict(data: dict, static_force: float, source: str = "<strut>",
             missing = [k for k in ("bump_area", "rebound_area") if k not in value]
             if missing:
                 raise InvalidValueError(source, f"{prefix}.{key}.{missing[0]}", None, "required (m^2)")
-            for k, v in value.items():
-                if isinstance(v, bool) or not isinstance(v, (int, float)):
-                    raise InvalidValueError(source, f"{prefix}.{key}.{k}", v, "a number (SI)")
-            value = OrificeBlock(**{k: _as_float(v, source, f"{prefix}.{key}.{k}") for k, v in value.items()})
+            value = OrificeBlock(**{k: _value(v, ORIFICE_UNITS[k], source, f"{prefix}.{key}.{k}")
+                                    for k, v in value.items()})
         elif key in ("double_acting", "levelling"):
             if not isinstance(value, bool):
                 raise InvalidValueError(source, f"{prefix}.{key}", value, "true or false")
-        elif isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise InvalidValueError(source, f"{prefix}.{key}", value, "a number (SI)")
         else:
-            value = _as_float(value, source, f"{prefix}.{key}")
+            value = _value(value, PARAMETER_DOCS[key][0], source, f"{prefix}.{key}")
         kw[key] = value
     for req in ("piston_diameter", "double_acting", "precharge_pressure", "precharge_temperature",
                 "accumulator_volume", "piston_orifice"):
@@ -679,4 +778,5 @@ def strut_from_dict(data: dict, static_force: float, source: str = "<strut>",
     kw.setdefault("rod_diameter", 0.0)
     if static_force <= 0:
         raise GeometryError(source, prefix, static_force, "the strut must carry a compressive static load")
-    return HydroStrut(static_force=float(static_force), source=source, field_prefix=prefix, **kw)
+    return HydroStrut(static_force=float(static_force), source=source, field_prefix=prefix,
+                      check_design_load=check_load, **kw)

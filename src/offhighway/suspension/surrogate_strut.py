@@ -132,10 +132,10 @@ class SurrogateStrut(HydroStrut):
 
 
 def surrogate_from_dict(data: dict, static_force: float, base_dir, source: str = "<strut>",
-                        prefix: str = "front_suspension.strut") -> SurrogateStrut:
+                        prefix: str = "front_suspension.strut", check_load: bool = True) -> SurrogateStrut:
     """A :class:`SurrogateStrut` from a ``type = "surrogate"`` table: ``weights`` (a path relative
     to ``base_dir``, the vehicle file's folder), optional ``on_range``, and the physics strut's
-    keys (:func:`~.hydropneumatic.strut_from_dict`)."""
+    keys (:func:`~.hydropneumatic.strut_from_dict`, which ``check_load`` is passed to)."""
     weights = data.get("weights")
     if not isinstance(weights, str) or not weights:
         raise InvalidValueError(source, f"{prefix}.weights", weights, "the surrogate's weights file (.npz), a path")
@@ -145,7 +145,8 @@ def surrogate_from_dict(data: dict, static_force: float, base_dir, source: str =
     path = Path(weights)
     path = path if path.is_absolute() else Path(base_dir) / path
     w = load_weights(path)
-    phys = strut_from_dict({k: v for k, v in data.items() if k not in SURROGATE_KEYS}, static_force, source, prefix)
+    phys = strut_from_dict({k: v for k, v in data.items() if k not in SURROGATE_KEYS}, static_force, source, prefix,
+                           check_load=check_load)
     return SurrogateStrut(**{f.name: getattr(phys, f.name) for f in fields(HydroStrut)}, weights_file=str(path),
                           on_range=on_range, surrogate=w)
 

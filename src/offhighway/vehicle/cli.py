@@ -116,7 +116,11 @@ def _show(args) -> int:
         print(f"  note: {note}")
     if "strut" in doc:
         s = doc["strut"]
-        print(f"  hydro-pneumatic strut at design: {s['piston_pressure_pa'] / 1e5:.2f} bar piston side, "
-              f"wheel rate {s['wheel_rate_adiabatic_n_per_m'] / 1e3:.1f} kN/m adiabatic "
-              f"({s['wheel_rate_isothermal_n_per_m'] / 1e3:.1f} isothermal); `offhighway strut show` for more")
+        print(f"  hydro-pneumatic strut levelled under the static load {s['static_force_n']:.0f} N: "
+              f"{s['piston_pressure_pa'] / 1e5:.2f} bar piston side, wheel rate (as the models run it) "
+              f"{s['wheel_rate_adiabatic_n_per_m'] / 1e3:.1f} kN/m adiabatic "
+              f"({s['wheel_rate_isothermal_n_per_m'] / 1e3:.1f} isothermal); front corner ride frequency, tyre in "
+              f"series, uncoupled: {s['ride_frequency_hz']:.2f} Hz; the linear stand-in spring's "
+              f"{s['design_force_n']:.0f} N at the design length is the strut's design-state reference, not its "
+              "load; `offhighway strut show` for more")
     return 0

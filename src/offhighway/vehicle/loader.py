@@ -557,6 +557,8 @@ def _vehicle_from_dict(data: dict[str, Any], source: str, base_dir: Path | str) 
     design_length = float(np.linalg.norm(hp["R2"] - hp["R1"]))
     spring = _spring(rd, fs["spring"], design_length, data)
     damper = _damper(rd, fs["damper"], data)
+    # the strut's design state at the stand-in spring's force; the vehicle's own static load is
+    # checked once the vehicle is built (check_strut_load)
     strut = _strut(rd, fs["strut"], float(spring.force(design_length)))
     from ..suspension.end_stops import end_stops_from
     stops = end_stops_from(fs["end_stops"], fs["travel_min"], fs["travel_max"], source)
@@ -584,6 +586,9 @@ def _vehicle_from_dict(data: dict[str, Any], source: str, base_dir: Path | str) 
         added_masses=added, bare_sprung=bare_sprung, base_dir=Path(base_dir),
     )
     _check_tires(veh)
+    if strut is not None:
+        from .strut_load import check_strut_load
+        check_strut_load(veh)
     return veh
 
 
@@ -645,8 +650,8 @@ def _combine_added_masses(rd: _Reader, raw: Any, added: tuple[AddedMass, ...], b
 
 
 def _strut(rd: _Reader, raw: Any, static_force: float):
-    """The ``[front_suspension.strut]`` table (None if absent), holding the static strut force the
-    spring carries at the design length [N]."""
+    """The ``[front_suspension.strut]`` table (None if absent), its design state at the force the
+    stand-in spring carries at the design length [N] (values in SI or strings with units)."""
     if raw is None:
         return None
     dotted = "front_suspension.strut"
@@ -654,11 +659,11 @@ def _strut(rd: _Reader, raw: Any, static_force: float):
         raise InvalidValueError(rd.source, dotted, raw, "expected a table [front_suspension.strut]")
     if raw.get("type") == "surrogate":         # the physics table with a trained force law
         from ..suspension.surrogate_strut import surrogate_from_dict
-        return surrogate_from_dict(raw, static_force, rd.base_dir, source=rd.source, prefix=dotted)
+        return surrogate_from_dict(raw, static_force, rd.base_dir, source=rd.source, prefix=dotted, check_load=False)
     if raw.get("type") != "hydropneumatic":
         raise InvalidValueError(rd.source, f"{dotted}.type", raw.get("type"), "'hydropneumatic' or 'surrogate'")
     from ..suspension.hydropneumatic import strut_from_dict
-    return strut_from_dict(raw, static_force, source=rd.source, prefix=dotted)
+    return strut_from_dict(raw, static_force, source=rd.source, prefix=dotted, check_load=False)
 
 
 def _spring(rd: _Reader, s: dict[str, Any], design_length: float, data: dict) -> Spring:

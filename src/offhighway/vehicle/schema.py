@@ -195,7 +195,7 @@ SCHEMA: dict[str, Any] = {
                                   "in version 1 files; a McPherson strut's R1 is on the upright"),
         "hardpoints": "HARDPOINTS",
         "hardpoints_right": "HARDPOINTS_OPTIONAL",
-        # the hydro-pneumatic strut (SI values), read by offhighway.suspension.hydropneumatic;
+        # the hydro-pneumatic strut (SI numbers or strings with units), read by offhighway.suspension.hydropneumatic;
         # see docs/hydropneumatic.md
         "strut": "STRUT_OPTIONAL",
         # the bump and rebound stops at the travel limits (suspension/end_stops.py)
@@ -353,7 +353,7 @@ def describe_markdown() -> str:
             elif spec == "ADDED_MASSES":             # an array of tables: its own section below
                 continue
             elif spec == "STRUT_OPTIONAL":
-                rows.append(f"| `{key}` | SI | optional | see below | the hydro-pneumatic strut, table "
+                rows.append(f"| `{key}` | SI or unit strings | optional | see below | the hydro-pneumatic strut, table "
                             f"`[{prefix}.{key}]` with `type = \"hydropneumatic\"` (see below and "
                             "docs/hydropneumatic.md) |")
             elif isinstance(spec, str):
@@ -400,7 +400,13 @@ def describe_markdown() -> str:
     from ..suspension.hydropneumatic import ORIFICE_RANGES, PARAMETER_DOCS, PARAMETER_RANGES, HydroStrut
     defaults = {f.name: f.default for f in fields(HydroStrut)}
     defaults["rod_diameter"] = 0.0                         # the reader's default: single-acting
-    lines.extend(["### `[front_suspension.strut]` (`type = \"hydropneumatic\"`, SI values)", "",
+    lines.extend(["### `[front_suspension.strut]` (`type = \"hydropneumatic\"`, SI or unit strings)", "",
+                  "Each value is a number in the SI unit of the table (whatever `[units]` says) or a string "
+                  "with its unit: `precharge_pressure = \"25 bar\"`, `accumulator_volume = \"1.4 l\"`, "
+                  "`bump_area = \"45 mm^2\"`, `pump_flow = \"0.9 l/min\"`, temperatures in `K`. The strut's "
+                  "design state is at the stand-in spring's force at the design length; the load it is "
+                  "checked at (precharge below the levelled static pressure) is the vehicle's own static "
+                  "front-corner load over the motion ratio (docs/hydropneumatic.md).", "",
                   "| key | unit | default | range (SI) | meaning | typical |",
                   "| --- | --- | --- | --- | --- | --- |"])
     for name, (unit, meaning, typical) in PARAMETER_DOCS.items():
