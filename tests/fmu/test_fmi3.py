@@ -97,11 +97,11 @@ def test_fmi3_steps_reproduce_every_channel(fmu3, moose_record):
     assert len(cmds) * h == pytest.approx(DURATION, abs=h)
 
 
-def test_fmi3_refusals_are_logged_and_discarded(fmu3):
+def test_fmi3_refusals_are_logged_and_answered(fmu3):
     from fmpy.fmi1 import FMICallException
     f = Fmu3(fmu3)
     try:
-        with pytest.raises(FMICallException, match="discard"):
+        with pytest.raises(FMICallException, match="error"):       # a bad argument
             f.fmu.doStep(0.0, 0.015)
         assert "whole number of model steps" in f.messages[-1]
         f.fmu.setFloat64([f.vr["rack"]], [0.5])

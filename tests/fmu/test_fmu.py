@@ -93,11 +93,14 @@ def test_fmi_steps_reproduce_every_channel(moose_fmu, moose_record):
         assert _rel_error(got[:, j], res[c][:len(cmds)]) <= 1e-9, c
 
 
-def _refused(fmu, t, dt, *words):
-    """``doStep(t, dt)`` is refused (pythonfmu answers do_step's False with fmi2Discard) with a
-    logged message holding ``words``."""
+def _refused(fmu, t, dt, *words, status="discard"):
+    """``doStep(t, dt)`` is refused with a logged message holding ``words``: with ``status``
+    (``"error"`` for a bad argument or a call out of state, ``"discard"`` for a step the model
+    cannot take) from a native FMU, with fmi2Discard from pythonfmu's binary alone (a plain FMU:
+    it answers a refused step with nothing else)."""
     from fmpy.fmi1 import FMICallException
-    with pytest.raises(FMICallException, match="discard"):
+    native = fmu.step_counts() is not None
+    with pytest.raises(FMICallException, match=status if native else "discard"):
         fmu.fmu.doStep(t, dt)
     assert any(all(w in m for w in words) for m in fmu.messages), fmu.messages
 
@@ -106,7 +109,7 @@ def test_bad_communication_step_and_input_are_refused_with_a_message(moose_fmu):
     fmu = FmuInstance(moose_fmu)
     try:
         before = fmu.get(["chassis.x"])
-        _refused(fmu, 0.0, 0.015, "0.015", "whole number of model steps")
+        _refused(fmu, 0.0, 0.015, "0.015", "whole number of model steps", status="error")
         assert fmu.get(["chassis.x"]) == before
         fmu.set(rack=0.5)                    # beyond the +-0.12 m stroke
         _refused(fmu, 0.0, 0.01, "input rack = 0.5", "outside")
@@ -115,7 +118,7 @@ def test_bad_communication_step_and_input_are_refused_with_a_message(moose_fmu):
         fmu.set(brake_torque=0.0, steering_angle=2.0)    # 2 rad of road-wheel angle: beyond the stroke
         _refused(fmu, 0.0, 0.01, "beyond the stroke")
         fmu.set(steering_angle=0.0)
-        _refused(fmu, 0.05, 0.01, "communication points must follow each other")
+        _refused(fmu, 0.05, 0.01, "communication points must follow each other", status="error")
         fmu.fmu.doStep(0.0, 0.02)            # two model steps: accepted
         assert fmu.get(["chassis.x"]) != before
         _expect_steps(fmu, moose_fmu, 1, 5)  # each refusal is Python's
@@ -124,12 +127,20 @@ def test_bad_communication_step_and_input_are_refused_with_a_message(moose_fmu):
 
 
 def test_bad_parameter_is_refused_with_a_message(moose_fmu):
-    """A parameter outside its range: setReal fails (pythonfmu reports every Python exception as
-    fmi2Fatal) after logging the parameter, the value and the valid range."""
+    """A parameter outside its range: setReal is refused after logging the parameter, the value
+    and the valid range (a native FMU answers fmi2Error; pythonfmu's binary alone can answer only
+    fmi2OK) and the value is not taken: the instance initializes with the default."""
     from fmpy.fmi1 import FMICallException
     messages = []
-    with pytest.raises(FMICallException, match="fmi2SetReal"):
-        FmuInstance(moose_fmu, start_values={"masses.m_sp": -5.0}, messages=messages)
+    if "native" in moose_fmu.name:
+        with pytest.raises(FMICallException, match=r"fmi2SetReal failed with status 3 \(error\)"):
+            FmuInstance(moose_fmu, start_values={"masses.m_sp": -5.0}, messages=messages)
+    else:
+        fmu = FmuInstance(moose_fmu, start_values={"masses.m_sp": -5.0}, messages=messages)
+        try:
+            assert fmu.get(["masses.m_sp"]) == [4490.0]
+        finally:
+            fmu.close()
     assert any("masses.m_sp = -5.0" in m and "[100, 1e+06] kg" in m for m in messages), messages
 
 
@@ -178,7 +189,7 @@ def test_a_failed_run_is_reported_once_and_stops_the_fmu(moose_fmu):
         with pytest.raises(FMICallException, match="discard"):
             fmu.fmu.doStep(0.01, 0.01)
         assert "left the K&C tables' range" in fmu.messages[-1] and "t = 0.0100 s" in fmu.messages[-1]
-        _refused(fmu, 0.02, 0.01, "no run to step")
+        _refused(fmu, 0.02, 0.01, "doStep after the run stopped", status="error")
         _expect_steps(fmu, moose_fmu, 1, 2)
     finally:
         fmu.close()

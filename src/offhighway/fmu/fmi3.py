@@ -9,6 +9,7 @@ for 64-bit Linux only (``binaries/x86_64-linux``).
 """
 from __future__ import annotations
 
+import copy
 import xml.etree.ElementTree as ET
 
 from ..errors import FileFormatError
@@ -16,7 +17,7 @@ from ..errors import FileFormatError
 #: the FMI 3.0 platform folder of the binary
 PLATFORM = "x86_64-linux"
 #: attributes of an FMI 2.0 ``Real`` carried over to the FMI 3.0 ``Float64``
-_REAL_ATTRIBUTES = ("start", "min", "max", "nominal", "unit", "declaredType")
+_REAL_ATTRIBUTES = ("start", "min", "max", "nominal", "unit", "displayUnit", "declaredType")
 
 
 def _variables(md2: ET.Element) -> list[ET.Element]:
@@ -51,6 +52,12 @@ def model_description(xml2: bytes, step: float) -> bytes:
         "canSerializeFMUState": "false", "canHandleVariableCommunicationStepSize": "true",
         "fixedInternalStepSize": f"{step:.16g}", "hasEventMode": "false", "providesIntermediateUpdate": "false",
         "mightReturnEarlyFromDoStep": "false", "canReturnEarlyAfterIntermediateUpdate": "false"})
+    units = md2.find("UnitDefinitions")
+    if units is not None:                           # the same element in FMI 3.0 (time's unit added)
+        units = copy.deepcopy(units)
+        if not any(u.get("name") == "s" for u in units.findall("Unit")):
+            ET.SubElement(ET.SubElement(units, "Unit", {"name": "s"}), "BaseUnit", {"s": "1"})
+        root.append(units)
     cats = md2.find("LogCategories")
     if cats is not None:
         out = ET.SubElement(root, "LogCategories")
@@ -63,8 +70,9 @@ def model_description(xml2: bytes, step: float) -> bytes:
     variables = _variables(md2)
     ET.SubElement(mv, "Float64", {"name": "time", "valueReference": str(time_value_reference(xml2)),
                                   "causality": "independent", "variability": "continuous",
-                                  "description": "[s] simulation time"})
-    outputs = []
+                                  "description": "[s] simulation time",
+                                  **({"unit": "s"} if units is not None else {})})
+    outputs, unknowns = [], []
     for v in variables:
         real = v.find("Real")
         if real is None:
@@ -75,8 +83,12 @@ def model_description(xml2: bytes, step: float) -> bytes:
         ET.SubElement(mv, "Float64", attrs)
         if v.get("causality") == "output":
             outputs.append(v.get("valueReference"))
+            if v.get("initial") in ("calculated", "approx"):
+                unknowns.append(v.get("valueReference"))
     ms = ET.SubElement(root, "ModelStructure")
     for vr in outputs:
         ET.SubElement(ms, "Output", {"valueReference": vr})
+    for vr in unknowns:                             # FMI 3.0: each output of initial calculated
+        ET.SubElement(ms, "InitialUnknown", {"valueReference": vr})
     ET.indent(root, space="\t")
     return b'<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="utf-8")

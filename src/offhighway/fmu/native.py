@@ -42,10 +42,16 @@ from ..realtime.stepper import STATUS_OK, advance_host, outputs_at, put_host_inp
 #: ``ints`` slots: the call's mode (:data:`MODE_STEP`, :data:`MODE_OUTPUTS`), the current model
 #: step, the outputs' staleness (1: an input was set since the outputs were evaluated), the failed
 #: run's status and step, the model steps of the last communication step, the driver's period in
-#: model steps, the number of inputs
-I_MODE, I_K, I_DIRTY, I_STATUS, I_FAIL_K, I_N, I_CTRL_EVERY, I_N_IN = range(8)
+#: model steps, the number of inputs, and the slave's verdict on the FMI call the shim forwarded
+#: to it (0, or the FMI status it refused the call with: pythonfmu can answer a Python refusal
+#: only with fmi2OK or fmi2Discard, so the shim reads the refusal's status here)
+I_MODE, I_K, I_DIRTY, I_STATUS, I_FAIL_K, I_N, I_CTRL_EVERY, I_N_IN, I_VERDICT = range(9)
 #: first slot of the array table in ``ints``: per array its address and two extents
-I_ARRAYS = 8
+I_ARRAYS = 9
+#: the most model steps one communication step may take (a ``doStep`` over more is refused):
+#: 1000 s of simulated time at the default 10 ms step, 100 s at 1 ms, about 1.5 s of compute on
+#: this project's machine -- a host's call returns within seconds, whatever step size it asks for
+MAX_MODEL_STEPS = 100_000
 #: ``reals`` slots: the communication point and step [s] of the call, the start time [s], the
 #: model step [s], the road posts' sample period [s], the steering angle's gain [m/rad], the rack
 #: stroke [m], the last communication step [s]
@@ -122,13 +128,13 @@ def _native_step(ints, reals):
     mode = ints[I_MODE]
     n = 1
     if mode == MODE_STEP:
-        if abs(reals[R_T] - reals[R_T0] - k * h) > 0.01 * h:
+        if not abs(reals[R_T] - reals[R_T0] - k * h) <= 0.01 * h:     # a NaN time fails too
             return NATIVE_SLOW
         dt = reals[R_DT]
         if dt == reals[R_LAST_DT]:
             n = ints[I_N]
         else:
-            if not (dt > 0.0 and dt < 1e300):
+            if not (dt > 0.0 and dt <= (MAX_MODEL_STEPS + 0.5) * h):
                 return NATIVE_SLOW
             n = int(round(dt / h))
             if n < 1 or abs(n * h - dt) > 1e-9 * dt:
@@ -361,7 +367,16 @@ class NativeLink:
         lib.offhighway_native_attach.restype = ctypes.c_int
         lib.offhighway_native_detach.argtypes = [ctypes.c_void_p]
         lib.offhighway_native_detach.restype = None
+        lib.offhighway_native_bind.argtypes = [ctypes.c_void_p, ctypes.c_void_p]
+        lib.offhighway_native_bind.restype = None
         return cls(lib, instance)
+
+    def bind(self, ints) -> None:
+        """Hand the shim the slave's shared flags ``ints`` (int64, :data:`N_INTS`; the caller keeps
+        them alive as long as the slave lives): from here the shim reads the slave's verdict
+        (:data:`I_VERDICT`) after each call it forwards."""
+        self._flags = ints
+        self._lib.offhighway_native_bind(self._instance, ints.ctypes.data)
 
     def attach(self, run, ints, reals, out_cols, n_out: int, out0: int, keep=()) -> None:
         """Hand the shim the context of ``run``, the output columns (int64, the row's column of

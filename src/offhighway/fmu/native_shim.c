@@ -75,7 +75,7 @@ typedef struct {
 } fmi2CallbackFunctions;
 
 /* the context's slots (offhighway/fmu/native.py) */
-enum { I_MODE = 0, I_K = 1, I_DIRTY = 2, I_N_IN = 7, I_ARRAYS = 8 };
+enum { I_MODE = 0, I_K = 1, I_DIRTY = 2, I_N_IN = 7, I_VERDICT = 8, I_ARRAYS = 9 };
 enum { A_INPUTS = I_ARRAYS + 3 * 0, A_ROW = I_ARRAYS + 3 * 18 };
 enum { R_T = 0, R_DT = 1, R_T0 = 2, R_H = 3 };
 enum { MODE_STEP = 0, MODE_OUTPUTS = 1 };
@@ -86,6 +86,7 @@ typedef int64_t (*native_fn)(int64_t *, double *);
 typedef struct {
     fmi2Component impl;      /* pythonfmu's instance */
     native_fn step;          /* NULL: forward everything */
+    int64_t *flags;          /* the slave's shared flags (offhighway_native_bind), NULL before */
     int64_t *ints;
     double *reals;
     const int64_t *out_cols;
@@ -100,6 +101,9 @@ typedef struct {
     void *env3;
     fmi2CallbackFunctions cb2;
     double time;
+    /* FMI 2.0: the host's callbacks and the instance's name (for the messages logged here) */
+    fmi2CallbackFunctions host_cb;
+    char name[128];
 } Instance;
 
 /* the forwarded binary's functions */
@@ -184,6 +188,13 @@ EXPORT int64_t offhighway_native_count(void *instance, int which)
     case 3: return I->native_sets;
     default: return -1;
     }
+}
+
+/* the slave's shared flags: its verdict on each forwarded call is read from them */
+EXPORT void offhighway_native_bind(void *instance, int64_t *flags)
+{
+    Instance *I = instance;
+    if (I != NULL) I->flags = flags;
 }
 
 EXPORT void offhighway_native_detach(void *instance)
@@ -277,6 +288,61 @@ static int load_impl(char *why, size_t why_size)
 #define IMPL_OF(c) (((Instance *)(c))->impl)
 #define FORWARD(name, ...) return impl_##name ? impl_##name(__VA_ARGS__) : fmi2Error
 
+/* A call forwarded to the Python slave: the slave never raises (a Python exception is
+ * pythonfmu's fmi2Fatal, and pythonfmu 0.7 frees the slave on it), it logs a refusal and leaves
+ * the status it refuses with in its flags' verdict slot; the call's status is the worse of the
+ * two. */
+static void verdict_clear(Instance *I)
+{
+    if (I->flags != NULL) I->flags[I_VERDICT] = 0;
+}
+
+static fmi2Status verdict(Instance *I, fmi2Status st)
+{
+    if (I->flags != NULL) {
+        int64_t v = I->flags[I_VERDICT];
+        I->flags[I_VERDICT] = 0;
+        if (st < fmi2Fatal && v > (int64_t)st && v <= (int64_t)fmi2Fatal) st = (fmi2Status)v;
+    }
+    return st;
+}
+
+#define FORWARD_PY(name, ...)                                           \
+    do {                                                                \
+        Instance *I_ = c;                                               \
+        fmi2Status st_;                                                 \
+        if (I_ == NULL) return fmi2Error;                               \
+        if (impl_##name == NULL) return fmi2Error;                      \
+        verdict_clear(I_);                                              \
+        st_ = impl_##name(I_->impl, __VA_ARGS__);                       \
+        return verdict(I_, st_);                                        \
+    } while (0)
+#define FORWARD_PY0(name)                                               \
+    do {                                                                \
+        Instance *I_ = c;                                               \
+        fmi2Status st_;                                                 \
+        if (I_ == NULL) return fmi2Error;                               \
+        if (impl_##name == NULL) return fmi2Error;                      \
+        verdict_clear(I_);                                              \
+        st_ = impl_##name(I_->impl);                                    \
+        return verdict(I_, st_);                                        \
+    } while (0)
+
+/* a call this FMU does not support, answered here (pythonfmu's Python side would raise) */
+static fmi2Status refuse2(fmi2Component c, const char *function)
+{
+    Instance *I = c;
+    char text[200];
+    if (I == NULL) return fmi2Error;
+    snprintf(text, sizeof(text), "OffhighwayRT: %s is not supported by this FMU", function);
+    if (I->log3 != NULL) {
+        I->log3(I->env3, fmi2Error, "logStatusError", text);
+    } else if (I->host_cb.logger != NULL) {
+        I->host_cb.logger(I->host_cb.componentEnvironment, I->name, fmi2Error, "logStatusError", "%s", text);
+    }
+    return fmi2Error;
+}
+
 EXPORT const char *fmi2GetTypesPlatform(void) { return "default"; }
 EXPORT const char *fmi2GetVersion(void) { return "2.0"; }
 
@@ -299,6 +365,7 @@ static Instance *instantiate(Instance *I, fmi2String instanceName, fmi2String fm
         free(I);
         return NULL;
     }
+    if (instanceName != NULL) snprintf(I->name, sizeof(I->name), "%s", instanceName);
     creating = I;
     I->impl = impl_fmi2Instantiate(instanceName, fmi2CoSimulation, fmuGUID, fmuResourceLocation, functions,
                                    visible, loggingOn);
@@ -318,6 +385,7 @@ EXPORT fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, 
     if (fmuType != fmi2CoSimulation) return NULL;
     I = calloc(1, sizeof(Instance));
     if (I == NULL) return NULL;
+    if (functions != NULL) I->host_cb = *functions;
     return instantiate(I, instanceName, fmuGUID, fmuResourceLocation, functions, visible, loggingOn);
 }
 
@@ -331,20 +399,23 @@ EXPORT void fmi2FreeInstance(fmi2Component c)
 }
 
 EXPORT fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean on, size_t n, const fmi2String categories[])
-{ FORWARD(fmi2SetDebugLogging, IMPL_OF(c), on, n, categories); }
+{
+    if (c == NULL) return fmi2Error;
+    FORWARD(fmi2SetDebugLogging, IMPL_OF(c), on, n, categories);
+}
 
 EXPORT fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean tolDefined, fmi2Real tol, fmi2Real start,
                                       fmi2Boolean stopDefined, fmi2Real stop)
-{ FORWARD(fmi2SetupExperiment, IMPL_OF(c), tolDefined, tol, start, stopDefined, stop); }
+{ FORWARD_PY(fmi2SetupExperiment, tolDefined, tol, start, stopDefined, stop); }
 
-EXPORT fmi2Status fmi2EnterInitializationMode(fmi2Component c) { FORWARD(fmi2EnterInitializationMode, IMPL_OF(c)); }
-EXPORT fmi2Status fmi2ExitInitializationMode(fmi2Component c) { FORWARD(fmi2ExitInitializationMode, IMPL_OF(c)); }
+EXPORT fmi2Status fmi2EnterInitializationMode(fmi2Component c) { FORWARD_PY0(fmi2EnterInitializationMode); }
+EXPORT fmi2Status fmi2ExitInitializationMode(fmi2Component c) { FORWARD_PY0(fmi2ExitInitializationMode); }
 
 EXPORT fmi2Status fmi2Terminate(fmi2Component c)
 {
     if (c == NULL) return fmi2Error;
     ((Instance *)c)->step = NULL;
-    FORWARD(fmi2Terminate, IMPL_OF(c));
+    FORWARD_PY0(fmi2Terminate);
 }
 
 EXPORT fmi2Status fmi2Reset(fmi2Component c)
@@ -353,6 +424,7 @@ EXPORT fmi2Status fmi2Reset(fmi2Component c)
     fmi2Status st;
     if (I == NULL) return fmi2Error;
     I->step = NULL;
+    I->flags = NULL;             /* the old slave's: the new one binds its own */
     if (impl_fmi2Reset == NULL) return fmi2Error;
     creating = I;                /* pythonfmu builds a new slave, which finds this instance again */
     st = impl_fmi2Reset(I->impl);
@@ -364,6 +436,7 @@ EXPORT fmi2Status fmi2Reset(fmi2Component c)
 static int native_refs(const Instance *I, const fmi2ValueReference vr[], size_t nvr, int outputs_too)
 {
     size_t i;
+    if (nvr > 0 && vr == NULL) return 0;
     for (i = 0; i < nvr; i++) {
         int64_t v = (int64_t)vr[i];
         if (v < I->n_in) continue;
@@ -376,7 +449,8 @@ static int native_refs(const Instance *I, const fmi2ValueReference vr[], size_t 
 EXPORT fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Real value[])
 {
     Instance *I = c;
-    if (I->step != NULL && native_refs(I, vr, nvr, 1)) {
+    if (I == NULL) return fmi2Error;
+    if (I->step != NULL && native_refs(I, vr, nvr, 1) && (nvr == 0 || value != NULL)) {
         size_t i;
         int ok = 1;
         if (I->ints[I_DIRTY]) {
@@ -392,25 +466,27 @@ EXPORT fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], si
             return fmi2OK;
         }
     }
-    FORWARD(fmi2GetReal, I->impl, vr, nvr, value);
+    FORWARD_PY(fmi2GetReal, vr, nvr, value);
 }
 
 EXPORT fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Real value[])
 {
     Instance *I = c;
-    if (I->step != NULL && native_refs(I, vr, nvr, 0)) {
+    if (I == NULL) return fmi2Error;
+    if (I->step != NULL && native_refs(I, vr, nvr, 0) && (nvr == 0 || value != NULL)) {
         size_t i;
         for (i = 0; i < nvr; i++) I->inputs[vr[i]] = value[i];
         if (nvr > 0) I->ints[I_DIRTY] = 1;
         I->native_sets++;
         return fmi2OK;
     }
-    FORWARD(fmi2SetReal, I->impl, vr, nvr, value);
+    FORWARD_PY(fmi2SetReal, vr, nvr, value);
 }
 
 EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real dt, fmi2Boolean noSetPrior)
 {
     Instance *I = c;
+    if (I == NULL) return fmi2Error;
     if (I->step != NULL) {
         I->reals[R_T] = t;
         I->reals[R_DT] = dt;
@@ -421,65 +497,66 @@ EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real dt, fmi2Boole
         }
     }
     I->forwarded_steps++;
-    FORWARD(fmi2DoStep, I->impl, t, dt, noSetPrior);
+    FORWARD_PY(fmi2DoStep, t, dt, noSetPrior);
 }
 
+/* the model has Real variables only: the slave refuses any other type's non-empty request */
 EXPORT fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Integer value[])
-{ FORWARD(fmi2GetInteger, IMPL_OF(c), vr, nvr, value); }
+{ FORWARD_PY(fmi2GetInteger, vr, nvr, value); }
 EXPORT fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Boolean value[])
-{ FORWARD(fmi2GetBoolean, IMPL_OF(c), vr, nvr, value); }
+{ FORWARD_PY(fmi2GetBoolean, vr, nvr, value); }
 EXPORT fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2String value[])
-{ FORWARD(fmi2GetString, IMPL_OF(c), vr, nvr, value); }
+{ FORWARD_PY(fmi2GetString, vr, nvr, value); }
 EXPORT fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                                  const fmi2Integer value[])
-{ FORWARD(fmi2SetInteger, IMPL_OF(c), vr, nvr, value); }
+{ FORWARD_PY(fmi2SetInteger, vr, nvr, value); }
 EXPORT fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                                  const fmi2Boolean value[])
-{ FORWARD(fmi2SetBoolean, IMPL_OF(c), vr, nvr, value); }
+{ FORWARD_PY(fmi2SetBoolean, vr, nvr, value); }
 EXPORT fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2String value[])
-{ FORWARD(fmi2SetString, IMPL_OF(c), vr, nvr, value); }
+{ FORWARD_PY(fmi2SetString, vr, nvr, value); }
 
-EXPORT fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *s) { FORWARD(fmi2GetFMUstate, IMPL_OF(c), s); }
-EXPORT fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate s)
-{
-    ((Instance *)c)->step = NULL;       /* the slave's state changes under the run: Python from here */
-    FORWARD(fmi2SetFMUstate, IMPL_OF(c), s);
-}
-EXPORT fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *s) { FORWARD(fmi2FreeFMUstate, IMPL_OF(c), s); }
+/* canGetAndSetFMUstate="false": refused here (pythonfmu's state functions would raise in the
+ * slave, whose variables have no Python attributes) */
+EXPORT fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *s) { (void)s; return refuse2(c, "fmi2GetFMUstate"); }
+EXPORT fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate s) { (void)s; return refuse2(c, "fmi2SetFMUstate"); }
+EXPORT fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *s)
+{ (void)s; return refuse2(c, "fmi2FreeFMUstate"); }
 EXPORT fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate s, size_t *size)
-{ FORWARD(fmi2SerializedFMUstateSize, IMPL_OF(c), s, size); }
+{ (void)s; (void)size; return refuse2(c, "fmi2SerializedFMUstateSize"); }
 EXPORT fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate s, fmi2Byte out[], size_t size)
-{ FORWARD(fmi2SerializeFMUstate, IMPL_OF(c), s, out, size); }
+{ (void)s; (void)out; (void)size; return refuse2(c, "fmi2SerializeFMUstate"); }
 EXPORT fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte in[], size_t size, fmi2FMUstate *s)
-{ FORWARD(fmi2DeSerializeFMUstate, IMPL_OF(c), in, size, s); }
+{ (void)in; (void)size; (void)s; return refuse2(c, "fmi2DeSerializeFMUstate"); }
 EXPORT fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference u[], size_t nu,
                                                const fmi2ValueReference k[], size_t nk, const fmi2Real dk[],
                                                fmi2Real du[])
-{ FORWARD(fmi2GetDirectionalDerivative, IMPL_OF(c), u, nu, k, nk, dk, du); }
+{ (void)u; (void)nu; (void)k; (void)nk; (void)dk; (void)du; return refuse2(c, "fmi2GetDirectionalDerivative"); }
 EXPORT fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                                               const fmi2Integer order[], const fmi2Real value[])
-{ FORWARD(fmi2SetRealInputDerivatives, IMPL_OF(c), vr, nvr, order, value); }
+{ (void)vr; (void)nvr; (void)order; (void)value; return refuse2(c, "fmi2SetRealInputDerivatives"); }
 EXPORT fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                                                const fmi2Integer order[], fmi2Real value[])
-{ FORWARD(fmi2GetRealOutputDerivatives, IMPL_OF(c), vr, nvr, order, value); }
-EXPORT fmi2Status fmi2CancelStep(fmi2Component c) { FORWARD(fmi2CancelStep, IMPL_OF(c)); }
+{ (void)vr; (void)nvr; (void)order; (void)value; return refuse2(c, "fmi2GetRealOutputDerivatives"); }
+EXPORT fmi2Status fmi2CancelStep(fmi2Component c) { return refuse2(c, "fmi2CancelStep"); }
 EXPORT fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *v)
-{ FORWARD(fmi2GetStatus, IMPL_OF(c), s, v); }
+{ if (c == NULL) return fmi2Error; FORWARD(fmi2GetStatus, IMPL_OF(c), s, v); }
 EXPORT fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *v)
 {
     Instance *I = c;
-    if (I != NULL && I->step != NULL && s == fmi2LastSuccessfulTime && v != NULL) {
+    if (I == NULL) return fmi2Error;
+    if (I->step != NULL && s == fmi2LastSuccessfulTime && v != NULL) {
         *v = I->reals[R_T0] + (double)I->ints[I_K] * I->reals[R_H];     /* native steps move it */
         return fmi2OK;
     }
     FORWARD(fmi2GetRealStatus, IMPL_OF(c), s, v);
 }
 EXPORT fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer *v)
-{ FORWARD(fmi2GetIntegerStatus, IMPL_OF(c), s, v); }
+{ if (c == NULL) return fmi2Error; FORWARD(fmi2GetIntegerStatus, IMPL_OF(c), s, v); }
 EXPORT fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean *v)
-{ FORWARD(fmi2GetBooleanStatus, IMPL_OF(c), s, v); }
+{ if (c == NULL) return fmi2Error; FORWARD(fmi2GetBooleanStatus, IMPL_OF(c), s, v); }
 EXPORT fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *v)
-{ FORWARD(fmi2GetStringStatus, IMPL_OF(c), s, v); }
+{ if (c == NULL) return fmi2Error; FORWARD(fmi2GetStringStatus, IMPL_OF(c), s, v); }
 
 /* ====================================================================== FMI 3.0 co-simulation */
 typedef void *fmi3Instance;
@@ -592,23 +669,29 @@ EXPORT fmi3Status fmi3EnterInitializationMode(fmi3Instance c, fmi3Boolean tolera
                                               fmi3Float64 startTime, fmi3Boolean stopTimeDefined,
                                               fmi3Float64 stopTime)
 {
-    fmi2Status st = fmi2SetupExperiment(c, toleranceDefined, tolerance, startTime, stopTimeDefined, stopTime);
-    ((Instance *)c)->time = startTime;
+    fmi2Status st;
+    if (c == NULL) return fmi3Error;
+    st = fmi2SetupExperiment(c, toleranceDefined, tolerance, startTime, stopTimeDefined, stopTime);
     if (st > fmi2Warning) return (fmi3Status)st;
-    return (fmi3Status)fmi2EnterInitializationMode(c);
+    st = fmi2EnterInitializationMode(c);
+    if (st <= fmi2Warning) ((Instance *)c)->time = startTime;
+    return (fmi3Status)st;
 }
 
 EXPORT fmi3Status fmi3ExitInitializationMode(fmi3Instance c) { return (fmi3Status)fmi2ExitInitializationMode(c); }
 EXPORT fmi3Status fmi3EnterEventMode(fmi3Instance c) { return log3(c, fmi3Error, "no event mode"); }
 EXPORT fmi3Status fmi3Terminate(fmi3Instance c) { return (fmi3Status)fmi2Terminate(c); }
 EXPORT fmi3Status fmi3Reset(fmi3Instance c) { return (fmi3Status)fmi2Reset(c); }
-EXPORT fmi3Status fmi3EnterStepMode(fmi3Instance c) { (void)c; return fmi3OK; }
+/* without event mode a co-simulation instance is in step mode from exitInitializationMode on:
+ * entering it (from event mode only) is not allowed */
+EXPORT fmi3Status fmi3EnterStepMode(fmi3Instance c) { return log3(c, fmi3Error, "fmi3EnterStepMode: no event mode"); }
 
 EXPORT fmi3Status fmi3GetFloat64(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr, fmi3Float64 values[],
                                  size_t nValues)
 {
     Instance *I = c;
     size_t i;
+    if (I == NULL) return fmi3Error;
     if (nValues != nvr) return log3(I, fmi3Error, "fmi3GetFloat64: every variable is a scalar (nValues = nvr)");
     for (i = 0; i < nvr; i++)
         if (vr[i] == TIME_VR) break;
@@ -640,7 +723,9 @@ EXPORT fmi3Status fmi3DoStep(fmi3Instance c, fmi3Float64 currentCommunicationPoi
                              fmi3Float64 *lastSuccessfulTime)
 {
     Instance *I = c;
-    fmi2Status st = fmi2DoStep(c, currentCommunicationPoint, communicationStepSize, noSetFMUStatePriorToCurrentPoint);
+    fmi2Status st;
+    if (I == NULL) return fmi3Error;
+    st = fmi2DoStep(c, currentCommunicationPoint, communicationStepSize, noSetFMUStatePriorToCurrentPoint);
     if (eventHandlingNeeded) *eventHandlingNeeded = false;
     if (terminateSimulation) *terminateSimulation = false;
     if (earlyReturn) *earlyReturn = false;

@@ -97,11 +97,14 @@ def catalogue(vehicle) -> list[Parameter]:
                 continue
             field = _schema_field(dotted)
             if field is None:
-                # the strut's table is not in the vehicle schema: it is SI by definition and its
-                # reader checks it (docs/hydropneumatic.md) -- numbers only, no bounds here
-                if table.endswith("strut") and isinstance(value, (int, float)):
-                    out.append(Parameter(dotted, float(value), None, None, "SI",
-                                         f"hydro-pneumatic strut: {key} (docs/hydropneumatic.md)", "vehicle"))
+                # the strut's table is not in the vehicle schema: it is SI by definition, its
+                # units, meanings and physical ranges are the strut module's (docs/hydropneumatic.md)
+                if table.endswith("strut") and isinstance(value, (int, float)) and not isinstance(value, bool):
+                    from ..suspension.hydropneumatic import PARAMETER_DOCS, PARAMETER_RANGES
+                    unit, meaning, _typical = PARAMETER_DOCS.get(key, ("-", key, ""))
+                    low, high = PARAMETER_RANGES.get(key, (None, None))
+                    out.append(Parameter(dotted, float(value), low, high, unit,
+                                         f"hydro-pneumatic strut: {meaning} (docs/hydropneumatic.md)", "vehicle"))
                 continue
             if field.kind != "number" or not isinstance(value, (int, float, str)):
                 continue
