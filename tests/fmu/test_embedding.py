@@ -164,6 +164,7 @@ def test_a_read_leaves_the_runs_waiting_inputs(moose_fmu, tmp_path):
         z.extractall(tmp_path)
     slave = OffhighwaySlave(instance_name="t", resources=str(tmp_path / "resources"))
     slave.setup_experiment(0.0)
+    slave.enter_initialization_mode()
     slave.exit_initialization_mode()
     slave.do_step(0.0, 0.02)
     slave.set_real([0, 2], [0.01, 2000.0])

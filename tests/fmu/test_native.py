@@ -25,7 +25,8 @@ def test_the_shims_slots_are_the_contexts():
     src = nt.SHIM_SOURCE.read_text()
     enums = {m.group(1): m.group(2) for m in re.finditer(r"\b([A-Z][A-Z0-9_]*) = ([^,}]+)", src)}
     slots = {"I_MODE": nt.I_MODE, "I_K": nt.I_K, "I_DIRTY": nt.I_DIRTY, "I_N_IN": nt.I_N_IN,
-             "I_VERDICT": nt.I_VERDICT, "I_ARRAYS": nt.I_ARRAYS, "R_T": nt.R_T, "R_DT": nt.R_DT, "R_T0": nt.R_T0, "R_H": nt.R_H,
+             "I_VERDICT": nt.I_VERDICT, "I_ARRAYS": nt.I_ARRAYS,
+             "R_T": nt.R_T, "R_DT": nt.R_DT, "R_T0": nt.R_T0, "R_H": nt.R_H,
              "MODE_STEP": nt.MODE_STEP,
              "MODE_OUTPUTS": nt.MODE_OUTPUTS, "NATIVE_OK": nt.NATIVE_OK}
     for name, value in slots.items():
@@ -239,7 +240,10 @@ def test_native_and_plain_fmus_answer_alike_through_refusals_and_a_failure(fmu_p
         for k, inputs in enumerate(script):
             answers = []
             for f in (native, plain):
-                f.set(**inputs)
+                try:
+                    f.set(**inputs)
+                except FMICallException:        # after the run stopped: only a native FMU can say so
+                    assert f is native and "stopped" in f.messages[-1]
                 read = f.get(names)                   # the feedthrough read (refused inputs: last good)
                 try:
                     f.fmu.doStep(t[id(f)], 0.01)

@@ -14,7 +14,8 @@ and a step calls :func:`native_step` -- a numba ``cfunc`` over the run's own arr
 The slave and the compiled step share two arrays (the *context*): ``ints`` (:data:`I_MODE`,
 :data:`I_K`, ... then the address and shape of each run array, see :func:`context`) and
 ``reals`` (:data:`R_T` ...).  The compiled step checks what the Python ``do_step`` checks (the
-communication step a whole number of model steps, the time, each input within its bounds, the
+communication step a whole number of model steps, at most :data:`MAX_MODEL_STEPS`, the time
+finite and where the run is, each input within its bounds, the
 rack within the stroke) and returns :data:`NATIVE_SLOW` without touching the run when one fails:
 the shim then forwards the call to Python, which logs the error as a pythonfmu FMU does.  A run
 that fails inside the step (divergence, a wheel off the road grid) returns

@@ -10,6 +10,9 @@
  *   - fmi2DoStep: the compiled step (a numba cfunc over the run's arrays).
  * When the compiled step declines (an input out of bounds, a step that is not a whole number of
  * model steps, a run that failed), the call is forwarded to Python, which logs and answers it.
+ * The Python slave never raises (pythonfmu answers a Python exception with fmi2Fatal and frees the
+ * slave's object): it leaves the status it refuses a call with in its flags' verdict slot
+ * (offhighway_native_bind), and the shim answers the forwarded call with it (FORWARD_PY).
  * The slave finds its instance through offhighway_native_current() while fmi2Instantiate is
  * forwarded.  See offhighway/fmu/native.py for the context's layout; the slots below match it.
  *

@@ -79,5 +79,6 @@ def unit_definitions(units) -> ET.Element:
         node = ET.SubElement(root, "Unit", {"name": name})
         ET.SubElement(node, "BaseUnit", {b: str(e) for b, e in exponents(name).items()})
         for shown, factor, offset in DISPLAY.get(name, ()):
-            ET.SubElement(node, "DisplayUnit", {"name": shown, "factor": repr(float(factor)), "offset": repr(float(offset))})
+            ET.SubElement(node, "DisplayUnit",
+                          {"name": shown, "factor": repr(float(factor)), "offset": repr(float(offset))})
     return root
