@@ -1,7 +1,16 @@
-"""Atomic output: write to a temporary file beside the target, then rename.
+"""Atomic output and bounded input.
 
-A crash or an error half-way leaves either the old file or the new one, never a
-truncated mix.
+Output: write to a temporary file beside the target, then rename.  A crash or an error
+half-way leaves either the old file or the new one, never a truncated mix.
+
+Input: every reader of a user's file goes through the bounded readers here, which refuse
+before they allocate: :func:`read_input_bytes` (a regular file only -- a FIFO or a device
+is never opened --, its size capped before reading), :func:`parse_toml` /
+:func:`parse_json` (nesting depth capped: :data:`MAX_NESTING`), :func:`read_npz` (every
+member's declared shape and dtype checked against the caller's limits before its data is
+decompressed; never unpickled).  Each refusal is a one-line
+:class:`~offhighway.errors.FileFormatError` / :class:`~offhighway.errors.InvalidValueError`
+naming the file, the field and the value.
 """
 from __future__ import annotations
 
@@ -183,6 +192,170 @@ def read_input_bytes(path: str | os.PathLike, what: str, max_bytes: int) -> byte
     if len(data) > max_bytes:                  # grew while being read
         raise FileFormatError(shown, "file", f"more than {max_bytes} bytes", f"too large for a {what}")
     return data
+
+
+#: deepest nesting of arrays, tables and objects read from a TOML or JSON input (the package's
+#: files need at most a handful of levels; deeper text is refused before a parser recurses
+#: to Python's recursion limit)
+MAX_NESTING = 32
+
+
+def nesting_depth(obj: Any) -> int:
+    """Levels of dicts and lists in ``obj`` (a scalar: 0), counted without recursion."""
+    depth, stack = 0, [(obj, 1)]
+    while stack:
+        node, level = stack.pop()
+        if isinstance(node, dict):
+            children = node.values()
+        elif isinstance(node, (list, tuple)):
+            children = node
+        else:
+            continue
+        depth = max(depth, level)
+        stack.extend((c, level + 1) for c in children)
+    return depth
+
+
+def _too_deep(source: Any, fld: str, max_depth: int, depth: Any = None):
+    from .errors import FileFormatError
+    return FileFormatError(source, fld, depth if depth is not None else f"more than {max_depth} levels",
+                           f"arrays or tables nested too deeply (at most {max_depth} levels)")
+
+
+def _bracket_depth(text: str) -> int:
+    """Deepest nesting of ``[`` / ``{`` in ``text``, brackets inside quoted strings skipped
+    (JSON and TOML quoting: ``"..."`` with backslash escapes, TOML ``'...'`` literal strings);
+    an upper bound of the parsed depth, found in one pass without recursion."""
+    depth = deepest = 0
+    i, n = 0, len(text)
+    while i < n:
+        c = text[i]
+        if c in "\"'":
+            j = i + 1
+            while j < n and text[j] != c and text[j] != "\n":
+                j += 2 if c == '"' and text[j] == "\\" else 1
+            i = j + 1
+            continue
+        if c == "#":                       # a TOML comment (JSON has none; '#' is only in strings there)
+            j = text.find("\n", i)
+            i = n if j < 0 else j + 1
+            continue
+        if c in "[{":
+            depth += 1
+            deepest = max(deepest, depth)
+        elif c in "]}":
+            depth = max(0, depth - 1)
+        i += 1
+    return deepest
+
+
+def parse_toml(text: str, source: Any, fld: str = "TOML", max_depth: int = MAX_NESTING) -> dict:
+    """``tomllib.loads(text)`` with its nesting bounded (``max_depth`` levels of arrays and
+    tables; deeper is a :class:`~offhighway.errors.FileFormatError` naming ``source`` and
+    ``fld``); a syntax error is TOML's own ``TOMLDecodeError``, left to the caller."""
+    try:
+        import tomllib
+    except ModuleNotFoundError:            # Python 3.10
+        import tomli as tomllib  # type: ignore[no-redef]
+    # dotted keys and [a.b.c] headers nest too, without brackets: the parsed depth is checked below
+    if _bracket_depth(text) > max_depth + 2:
+        raise _too_deep(source, fld, max_depth)
+    try:
+        data = tomllib.loads(text)
+    except RecursionError:
+        raise _too_deep(source, fld, max_depth) from None
+    depth = nesting_depth(data)
+    if depth > max_depth:
+        raise _too_deep(source, fld, max_depth, depth)
+    return data
+
+
+def parse_json(text: str | bytes, source: Any, fld: str = "JSON", max_depth: int = MAX_NESTING) -> Any:
+    """``json.loads(text)`` with its nesting bounded like :func:`parse_toml`; a syntax error is
+    json's own ``JSONDecodeError`` (a ``ValueError``), left to the caller."""
+    if isinstance(text, (bytes, bytearray)):
+        text = bytes(text).decode("utf-8")
+    if _bracket_depth(text) > max_depth:
+        raise _too_deep(source, fld, max_depth)
+    try:
+        data = json.loads(text)
+    except RecursionError:
+        raise _too_deep(source, fld, max_depth) from None
+    depth = nesting_depth(data)
+    if depth > max_depth:
+        raise _too_deep(source, fld, max_depth, depth)
+    return data
+
+
+def read_npz(data: bytes, source: Any, what: str, *, max_array_bytes: int, max_total_bytes: int,
+             max_members: int = 64, kinds: str = "biufU") -> dict:
+    """The arrays ``{name: ndarray}`` of the ``.npz`` archive ``data`` (a ``what``: "weights
+    file", ...), read without ``numpy.load``: each member's ``.npy`` header is read first
+    (``numpy.lib.format.read_array_header_*``) and its declared dtype (kind in ``kinds``; never
+    an object array, so nothing is unpickled) and size (at most ``max_array_bytes``, all of them
+    together at most ``max_total_bytes``) checked before its data is decompressed -- a small
+    file that declares a huge array is refused without allocating it.  Errors are one-line
+    :class:`~offhighway.errors.FileFormatError` / :class:`~offhighway.errors.InvalidValueError`
+    naming ``source``, the member and the value."""
+    import io
+    import zipfile
+
+    import numpy as np
+    from numpy.lib import format as npy_format
+
+    from .errors import FileFormatError, InvalidValueError
+    try:
+        archive = zipfile.ZipFile(io.BytesIO(data))
+    except (zipfile.BadZipFile, OSError, ValueError, EOFError):
+        raise FileFormatError(source, "file", f"{len(data)} bytes",
+                              f"not a {what}: not an .npz archive (a zip file of .npy arrays)") from None
+    with archive:
+        infos = archive.infolist()
+        if len(infos) > max_members:
+            raise FileFormatError(source, "file", f"{len(infos)} members", f"a {what} has at most {max_members} arrays")
+        out: dict = {}
+        total = 0
+        for info in infos:
+            member = info.filename
+            if not member.endswith(".npy") or member[:-4] in out:
+                raise FileFormatError(source, "member", member, f"not a {what}: expected distinct NAME.npy arrays")
+            name = member[:-4]
+            try:
+                with archive.open(info) as fh:
+                    version = npy_format.read_magic(fh)
+                    if version == (1, 0):
+                        shape, fortran, dtype = npy_format.read_array_header_1_0(fh)
+                    elif version in ((2, 0), (3, 0)):
+                        shape, fortran, dtype = npy_format.read_array_header_2_0(fh)
+                    else:
+                        raise ValueError(f"unknown .npy format version {version}")
+                    if dtype.hasobject or dtype.kind not in kinds or dtype.fields is not None:
+                        raise InvalidValueError(source, name, str(dtype),
+                                                f"a {what} holds plain arrays of kinds {kinds!r} only "
+                                                "(object arrays are never unpickled)")
+                    count = 1
+                    for n in shape:
+                        count *= int(n)
+                    nbytes = count * dtype.itemsize
+                    if nbytes > max_array_bytes:
+                        raise InvalidValueError(source, name, f"shape {tuple(shape)} of {dtype}",
+                                                f"declares {nbytes} bytes; a {what}'s array has at most "
+                                                f"{max_array_bytes}")
+                    total += nbytes
+                    if total > max_total_bytes:
+                        raise InvalidValueError(source, name, f"{total} bytes so far",
+                                                f"the arrays of a {what} hold at most {max_total_bytes} bytes")
+                    raw = fh.read(nbytes)
+            except (zipfile.BadZipFile, OSError, EOFError, ValueError, NotImplementedError,
+                    zipfile.LargeZipFile) as exc:
+                if isinstance(exc, InvalidValueError):
+                    raise
+                text = str(exc).strip().splitlines()[0][:160] if str(exc).strip() else type(exc).__name__
+                raise FileFormatError(source, name, None, f"not a readable .npy array ({text})") from None
+            if len(raw) != nbytes:
+                raise FileFormatError(source, name, f"{len(raw)} of {nbytes} bytes", "truncated array data")
+            out[name] = np.frombuffer(raw, dtype=dtype).reshape(shape, order="F" if fortran else "C").copy()
+    return out
 
 
 def sha256_hex(data: bytes) -> str:

@@ -27,7 +27,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .errors import FileFormatError
-from .fileio import atomic_write_bytes, read_input_bytes
+from .fileio import atomic_write_bytes, parse_json, read_input_bytes
 
 if TYPE_CHECKING:                       # pragma: no cover
     from .result import Result
@@ -159,7 +159,9 @@ class MdfFile:
             if getattr(att, "file_name", "") and Path(str(att.file_name)).name == META_ATTACHMENT:
                 try:
                     data, _name, _md5 = self._mdf.extract_attachment(i)
-                    return json.loads(bytes(data).decode("utf-8"))
+                    return parse_json(bytes(data).decode("utf-8"), self.path, f"attachment {META_ATTACHMENT}")
+                except FileFormatError:          # nested too deeply
+                    raise
                 except (ValueError, UnicodeDecodeError, TypeError) as exc:
                     raise FileFormatError(self.path, f"attachment {META_ATTACHMENT}", None,
                                           f"not valid JSON ({exc})") from None

@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from .errors import FileFormatError, InvalidValueError
-from .fileio import atomic_write_text
+from .fileio import atomic_write_text, parse_json
 
 #: file suffixes :meth:`Result.write` and :meth:`Result.read` know, lower-case without the dot
 FORMATS = ("csv", "mf4")
@@ -131,7 +131,7 @@ class Result:
         while i < len(lines) and lines[i].startswith("#"):
             key, _, value = lines[i][1:].partition(":")
             try:
-                meta[key.strip()] = json.loads(value.strip())
+                meta[key.strip()] = parse_json(value.strip(), p, f"line {i + 1}: # {key.strip()}")
             except json.JSONDecodeError:
                 meta[key.strip()] = value.strip()
             i += 1
@@ -147,6 +147,7 @@ class Result:
             units.append(u)
         if names[0] != "t":
             raise FileFormatError(p, "header column 1", header[0], "the first column must be 't [s]'")
+        t_factor = _time_factor(p, header[0], units[0])
         rows = []
         for k, line in enumerate(lines[i + 1:], start=i + 2):
             if not line.strip():
@@ -159,8 +160,23 @@ class Result:
                 raise FileFormatError(p, f"line {k}", len(row), f"expected {len(names)} columns")
             rows.append(row)
         data = np.array(rows, dtype=float).reshape(-1, len(names))
-        return cls(data[:, 0], {n: data[:, j] for j, n in enumerate(names) if j > 0},
+        return cls(data[:, 0] * t_factor if t_factor != 1.0 else data[:, 0], {n: data[:, j] for j, n in enumerate(names) if j > 0},
                    {n: u for n, u in zip(names[1:], units[1:])}, meta)
+
+
+def _time_factor(path, column: str, unit: str) -> float:
+    """Seconds per unit of a CSV's time column (``t [s]``, ``t [ms]``, ``t [min]`` ...): the time
+    base is in seconds whatever the file's unit; a unit that is not a time is refused."""
+    from .units import TIME, parse_unit
+    if unit.strip() == "s":
+        return 1.0
+    try:
+        u = parse_unit(unit.strip())
+    except (KeyError, ValueError):
+        u = None
+    if u is None or u.dim != TIME:
+        raise FileFormatError(path, "header column 1", column, "the time column's unit must be a time (s, ms, min, h)")
+    return float(u.factor)
 
 
 def _format_of(path) -> str:

@@ -45,6 +45,8 @@ from ..suspension.hydropneumatic import N_OUT, N_STATES, end_stop_force, frictio
 from ..suspension.strut_rig import rk4_states, rk4_work
 from ..suspension.surrogate_kernel import STATE_MLP_INPUTS
 
+#: largest data file read, and largest array it may declare [bytes]
+MAX_DATA_BYTES = 1024 ** 3
 #: the outputs of a data set (the physics' own: the temperature rates whole)
 DATA_OUTPUTS = ("force_hydraulic", "p_cyl", "dT_gp", "dT_ga")
 INPUT_UNITS = ("m", "m/s", "K", "K", "m^3", "m^3/s")
@@ -402,19 +404,20 @@ def save_dataset(ds: Dataset, path) -> str:
 def load_dataset(path) -> tuple[Dataset, str]:
     """(data set, the file's SHA-256) of a file written by :func:`save_dataset`; typed errors name
     the file, the array and the value."""
-    import zipfile
-    from ..fileio import read_input_bytes, sha256_hex
+    from ..fileio import parse_json, read_input_bytes, read_npz, sha256_hex
     src = str(path)
-    data = read_input_bytes(path, "strut surrogate data file", 1024 ** 3)
-    try:
-        npz = np.load(io.BytesIO(data), allow_pickle=False)
-        files = npz.files
-    except (ValueError, OSError, EOFError, AttributeError, zipfile.BadZipFile) as exc:
-        raise FileFormatError(src, "file", f"{len(data)} bytes", f"not an .npz data file ({exc})") from None
+    data = read_input_bytes(path, "strut surrogate data file", MAX_DATA_BYTES)
+    npz = read_npz(data, src, "strut surrogate data file", max_array_bytes=MAX_DATA_BYTES,
+                   max_total_bytes=MAX_DATA_BYTES, max_members=8)
     for name in ("U", "Y", "segment", "split", "header"):
-        if name not in files:
-            raise FileFormatError(src, name, None, f"array missing from the data file (has {sorted(files)})")
-    head = json.loads(str(npz["header"][()]))
+        if name not in npz:
+            raise FileFormatError(src, name, None, f"array missing from the data file (has {sorted(npz)})")
+    try:
+        head = parse_json(str(npz["header"][()]), src, "header")
+    except json.JSONDecodeError as exc:
+        raise FileFormatError(src, "header", None, f"not JSON ({exc})") from None
+    if not isinstance(head, dict):
+        raise FileFormatError(src, "header", type(head).__name__, "must be a JSON object")
     if head.get("format") != FORMAT:
         raise FileFormatError(src, "header.format", head.get("format"), f"must be {FORMAT!r}")
     U, Y = npz["U"].astype(float), npz["Y"].astype(float)

@@ -15,13 +15,15 @@ of JSON with
 :func:`load_weights` checks every one of these and raises
 :class:`~offhighway.errors.FileFormatError` / :class:`~offhighway.errors.InvalidValueError`
 naming the file, the field and the value.  The file is read through
-:func:`offhighway.fileio.read_input_bytes` (regular files only, size-capped) and never unpickled.
+:func:`offhighway.fileio.read_input_bytes` (regular files only, size-capped) and
+:func:`offhighway.fileio.read_npz` (every array's declared shape and dtype checked before its
+data is decompressed, :data:`MAX_ARRAY_BYTES`), the header through
+:func:`offhighway.fileio.parse_json` (nesting bounded); it is never unpickled.
 """
 from __future__ import annotations
 
 import io
 import json
-import zipfile
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -38,6 +40,10 @@ ACTIVATIONS = {"tanh": ACT_TANH, "relu": ACT_RELU}
 MAX_BYTES = 32 * 1024 ** 2
 #: most weight layers
 MAX_LAYERS = 8
+#: largest array a weights file may declare [bytes]: a MAX_WIDTH x MAX_WIDTH float64 matrix
+MAX_ARRAY_BYTES = MAX_WIDTH * MAX_WIDTH * 8
+#: most bytes all of a weights file's arrays may declare together
+MAX_ARRAYS_BYTES = (MAX_LAYERS + 1) * MAX_ARRAY_BYTES
 
 
 @dataclass
@@ -106,13 +112,10 @@ class SurrogateWeights:
         atomic_write_bytes(path, self.to_bytes())
 
 
-def _array(src, npz, name, shape=None):
-    if name not in npz.files:
-        raise FileFormatError(src, name, None, f"array missing from the weights file (has {sorted(npz.files)})")
-    try:
-        a = npz[name]
-    except (ValueError, OSError, zipfile.BadZipFile) as exc:
-        raise FileFormatError(src, name, None, f"unreadable array ({exc})") from None
+def _array(src, arrays, name, shape=None):
+    if name not in arrays:
+        raise FileFormatError(src, name, None, f"array missing from the weights file (has {sorted(arrays)})")
+    a = arrays[name]
     if a.dtype.kind not in "fiu":
         raise InvalidValueError(src, name, str(a.dtype), "must be a numeric array")
     a = a.astype(float)
@@ -128,55 +131,53 @@ def _array(src, npz, name, shape=None):
 def load_weights(path) -> SurrogateWeights:
     """Read and check a weights file (see the module docstring); typed errors name the file,
     the field (array or header key) and the value."""
-    from ..fileio import read_input_bytes
+    from ..fileio import parse_json, read_input_bytes, read_npz
     src = str(path)
     data = read_input_bytes(path, "strut surrogate weights file", MAX_BYTES)
+    npz = read_npz(data, src, "strut surrogate weights file", max_array_bytes=MAX_ARRAY_BYTES,
+                   max_total_bytes=MAX_ARRAYS_BYTES, max_members=2 * MAX_LAYERS + 8)
+    if "header" not in npz:
+        raise FileFormatError(src, "header", None, "array missing from the weights file")
+    if npz["header"].dtype.kind != "U" or npz["header"].shape != ():
+        raise FileFormatError(src, "header", f"{npz['header'].dtype} {npz['header'].shape}",
+                              "must be one string of JSON")
     try:
-        npz = np.load(io.BytesIO(data), allow_pickle=False)
-    except (ValueError, OSError, EOFError, zipfile.BadZipFile) as exc:
-        raise FileFormatError(src, "file", f"{len(data)} bytes", f"not an .npz weights file ({exc})") from None
-    if not hasattr(npz, "files"):
-        raise FileFormatError(src, "file", "a single .npy array", "not an .npz weights file")
-    with npz:
-        if "header" not in npz.files:
-            raise FileFormatError(src, "header", None, "array missing from the weights file")
-        try:
-            header = json.loads(str(npz["header"][()]))
-        except (ValueError, TypeError) as exc:
-            raise FileFormatError(src, "header", None, f"not JSON ({exc})") from None
-        if not isinstance(header, dict):
-            raise FileFormatError(src, "header", type(header).__name__, "must be a JSON object")
-        if header.get("format") != FORMAT:
-            raise FileFormatError(src, "header.format", header.get("format"), f"must be {FORMAT!r}")
-        if header.get("version") != VERSION:
-            raise InvalidValueError(src, "header.version", header.get("version"), f"this reader knows {VERSION}")
-        form = header.get("formulation")
-        if form not in FORMULATIONS:
-            raise InvalidValueError(src, "header.formulation", form, f"one of {sorted(FORMULATIONS)}")
-        act = header.get("activation")
-        if act not in ACTIVATIONS:
-            raise InvalidValueError(src, "header.activation", act, f"one of {sorted(ACTIVATIONS)}")
-        lay = header.get("layers")
-        if (not isinstance(lay, list) or not 2 <= len(lay) <= MAX_LAYERS + 1
-                or not all(isinstance(n, int) and not isinstance(n, bool) and 1 <= n <= MAX_WIDTH for n in lay)):
-            raise InvalidValueError(src, "header.layers", lay,
-                                    f"a list of 2 .. {MAX_LAYERS + 1} layer widths, each 1 .. {MAX_WIDTH}")
-        inputs, outputs = header.get("inputs"), header.get("outputs")
-        for key, names, n in (("inputs", inputs, lay[0]), ("outputs", outputs, lay[-1])):
-            if not isinstance(names, list) or len(names) != n or not all(isinstance(s, str) for s in names):
-                raise InvalidValueError(src, f"header.{key}", names, f"a list of {n} names (layers {lay})")
-        n_in, n_out = lay[0], lay[-1]
-        ws = [_array(src, npz, f"W{k}", (lay[k], lay[k + 1])) for k in range(len(lay) - 1)]
-        bs = [_array(src, npz, f"b{k}", (lay[k + 1],)) for k in range(len(lay) - 1)]
-        in_mean, in_scale = _array(src, npz, "in_mean", (n_in,)), _array(src, npz, "in_scale", (n_in,))
-        out_mean, out_scale = _array(src, npz, "out_mean", (n_out,)), _array(src, npz, "out_scale", (n_out,))
-        for name, a in (("in_scale", in_scale), ("out_scale", out_scale)):
-            if np.any(a <= 0):
-                i = int(np.flatnonzero(a <= 0)[0])
-                raise InvalidValueError(src, f"{name}[{i}]", float(a[i]), "a normalisation scale must be > 0")
-        lo, hi = _array(src, npz, "envelope_min", (n_in,)), _array(src, npz, "envelope_max", (n_in,))
-        if np.any(lo > hi):
-            i = int(np.flatnonzero(lo > hi)[0])
-            raise InvalidValueError(src, f"envelope_min[{i}]", float(lo[i]), f"above envelope_max {hi[i]}")
+        header = parse_json(str(npz["header"][()]), src, "header")
+    except json.JSONDecodeError as exc:
+        raise FileFormatError(src, "header", None, f"not JSON ({exc})") from None
+    if not isinstance(header, dict):
+        raise FileFormatError(src, "header", type(header).__name__, "must be a JSON object")
+    if header.get("format") != FORMAT:
+        raise FileFormatError(src, "header.format", header.get("format"), f"must be {FORMAT!r}")
+    if header.get("version") != VERSION:
+        raise InvalidValueError(src, "header.version", header.get("version"), f"this reader knows {VERSION}")
+    form = header.get("formulation")
+    if form not in FORMULATIONS:
+        raise InvalidValueError(src, "header.formulation", form, f"one of {sorted(FORMULATIONS)}")
+    act = header.get("activation")
+    if act not in ACTIVATIONS:
+        raise InvalidValueError(src, "header.activation", act, f"one of {sorted(ACTIVATIONS)}")
+    lay = header.get("layers")
+    if (not isinstance(lay, list) or not 2 <= len(lay) <= MAX_LAYERS + 1
+            or not all(isinstance(n, int) and not isinstance(n, bool) and 1 <= n <= MAX_WIDTH for n in lay)):
+        raise InvalidValueError(src, "header.layers", lay,
+                                f"a list of 2 .. {MAX_LAYERS + 1} layer widths, each 1 .. {MAX_WIDTH}")
+    inputs, outputs = header.get("inputs"), header.get("outputs")
+    for key, names, n in (("inputs", inputs, lay[0]), ("outputs", outputs, lay[-1])):
+        if not isinstance(names, list) or len(names) != n or not all(isinstance(s, str) for s in names):
+            raise InvalidValueError(src, f"header.{key}", names, f"a list of {n} names (layers {lay})")
+    n_in, n_out = lay[0], lay[-1]
+    ws = [_array(src, npz, f"W{k}", (lay[k], lay[k + 1])) for k in range(len(lay) - 1)]
+    bs = [_array(src, npz, f"b{k}", (lay[k + 1],)) for k in range(len(lay) - 1)]
+    in_mean, in_scale = _array(src, npz, "in_mean", (n_in,)), _array(src, npz, "in_scale", (n_in,))
+    out_mean, out_scale = _array(src, npz, "out_mean", (n_out,)), _array(src, npz, "out_scale", (n_out,))
+    for name, a in (("in_scale", in_scale), ("out_scale", out_scale)):
+        if np.any(a <= 0):
+            i = int(np.flatnonzero(a <= 0)[0])
+            raise InvalidValueError(src, f"{name}[{i}]", float(a[i]), "a normalisation scale must be > 0")
+    lo, hi = _array(src, npz, "envelope_min", (n_in,)), _array(src, npz, "envelope_max", (n_in,))
+    if np.any(lo > hi):
+        i = int(np.flatnonzero(lo > hi)[0])
+        raise InvalidValueError(src, f"envelope_min[{i}]", float(lo[i]), f"above envelope_max {hi[i]}")
     return SurrogateWeights(form, tuple(inputs), tuple(outputs), act, ws, bs, in_mean, in_scale, out_mean, out_scale,
                             lo, hi, header, src)

@@ -18,6 +18,7 @@ def register(sub) -> None:
     from .. import cli_args as ca
     from ..maneuvers.standard import time_history_names as maneuver_names
     from ..realtime.integrators import INTEGRATORS
+    from .measured import MAX_OFFSET_LIMIT_S
     p = sub.add_parser("validate", help="validate the real-time model against the multibody model (report.html, summary.json)")
     p.add_argument("--vehicle", metavar="F", type=ca.vehicle, default=None, help="vehicle TOML file (default: bundled tractor)")
     p.add_argument("--maneuver", metavar="NAME", action="extend", default=None, type=ca.names(maneuver_names),
@@ -46,7 +47,8 @@ def register(sub) -> None:
                    help="TOML file: standard channel = measured channel (unit, scale, offset, sign)")
     m.add_argument("--model", choices=("rt", "mb", "both"), default=None,
                    help="the model(s) compared with the measurement (default rt)")
-    m.add_argument("--max-offset", metavar="S", default=None, type=ca.real(0.0, 60.0, unit="s", low_open=True),
+    m.add_argument("--max-offset", metavar="S", default=None,
+                   type=ca.real(0.0, MAX_OFFSET_LIMIT_S, unit="s", low_open=True),
                    help="bound of the time-offset search [s] (default 2)")
     p.set_defaults(func=_run)
     _refuse_mixed_modes(p)

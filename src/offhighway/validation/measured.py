@@ -47,6 +47,13 @@ ALIGN_CHANNELS = ("chassis.roll", "chassis.pitch", "chassis.ay", "chassis.az", "
                   "steer_fl.angle", "steer_fr.angle", "driver.rack")
 #: default bound of the offset search [s]
 MAX_OFFSET_S = 2.0
+#: largest bound of the offset search [s] (the CLI's and the library's): the correlation is
+#: computed at every sample lag within it, a wider window only costs time and memory
+MAX_OFFSET_LIMIT_S = 60.0
+#: largest pass threshold [%] (an NRMSE above 100 % is no agreement at all)
+MAX_THRESHOLD_PCT = 100.0
+#: largest simulated time or given offset [s] (the CLI's duration bound)
+MAX_DURATION_S = 3600.0
 #: candidate models
 MODELS = ("rt", "mb")
 #: least share of the shorter record two signals must overlap at a lag to be correlated there
@@ -113,6 +120,16 @@ def _lagged_pearson(a, b, shifts, need):
     return out
 
 
+def _check_max_offset(max_offset) -> None:
+    if (isinstance(max_offset, bool) or not isinstance(max_offset, (int, float)) or not math.isfinite(max_offset)
+            or not 0 < max_offset <= MAX_OFFSET_LIMIT_S):
+        raise InvalidValueError("<argument>", "max_offset", max_offset, f"must be in (0, {MAX_OFFSET_LIMIT_S:g}] s")
+
+
+def _real(x) -> bool:
+    return not isinstance(x, bool) and isinstance(x, (int, float)) and math.isfinite(x)
+
+
 def estimate_offset(model, measured, channels: Sequence[str] | None = None, max_offset: float = MAX_OFFSET_S,
                     dt: float | None = None, floors: dict | None = None) -> Alignment:
     """The offset [s] of ``measured`` against ``model`` (two :class:`~offhighway.result.Result`,
@@ -120,8 +137,7 @@ def estimate_offset(model, measured, channels: Sequence[str] | None = None, max_
     correlate (default: :data:`ALIGN_CHANNELS` present in both and excited in the model);
     ``max_offset`` [s] bounds the search; ``dt`` [s] the grid step (default: the finer of the two
     steps)."""
-    if not (isinstance(max_offset, (int, float)) and math.isfinite(max_offset) and max_offset > 0):
-        raise InvalidValueError("<argument>", "max_offset", max_offset, "must be > 0 s")
+    _check_max_offset(max_offset)
     floors = NOISE_FLOORS if floors is None else floors
     if channels is None:
         names = [c for c in ALIGN_CHANNELS if c in model and c in measured
@@ -204,8 +220,9 @@ def validate_measured(vehicle=None, maneuver: str = "bump", reference=None, out_
     from .measurement import read_measurement
     from .run import (EXIT_PASS, SCHEMA, ManeuverValidation, Validation, _build_maneuver, _progress_printer,
                       _run_model, compare_results, exit_status, write_outputs)
-    if not (isinstance(threshold, (int, float)) and math.isfinite(threshold) and threshold > 0):
-        raise InvalidValueError("<argument>", "threshold", threshold, "must be a percentage > 0")
+    if not (_real(threshold) and 0 < threshold <= MAX_THRESHOLD_PCT):
+        raise InvalidValueError("<argument>", "threshold", threshold, f"must be a percentage in (0, {MAX_THRESHOLD_PCT:g}]")
+    _check_max_offset(max_offset)
     if gate not in GATES:
         raise InvalidValueError("<argument>", "gate", gate, f"one of {GATES}")
     models = tuple([models] if isinstance(models, str) else models)
@@ -213,10 +230,10 @@ def validate_measured(vehicle=None, maneuver: str = "bump", reference=None, out_
         models = MODELS
     if not models or any(m not in MODELS for m in models) or len(set(models)) != len(models):
         raise InvalidValueError("<argument>", "models", models, "one or both of rt, mb")
-    if duration is not None and not (isinstance(duration, (int, float)) and math.isfinite(duration) and duration > 0):
-        raise InvalidValueError("<argument>", "duration", duration, "must be > 0 s")
-    if offset is not None and not (isinstance(offset, (int, float)) and math.isfinite(offset)):
-        raise InvalidValueError("<argument>", "offset", offset, "must be a finite number of seconds")
+    if duration is not None and not (_real(duration) and 0 < duration <= MAX_DURATION_S):
+        raise InvalidValueError("<argument>", "duration", duration, f"must be in (0, {MAX_DURATION_S:g}] s")
+    if offset is not None and not (_real(offset) and abs(offset) <= MAX_DURATION_S):
+        raise InvalidValueError("<argument>", "offset", offset, f"must be a number of seconds within +-{MAX_DURATION_S:g}")
     if isinstance(maneuver, str) and ("," in maneuver or maneuver.strip().lower() == "all"):
         raise InvalidValueError("<argument>", "maneuver", maneuver, "a measurement is one run: give one maneuver")
     if reference is None:

@@ -34,6 +34,9 @@ from ..units import ACCELERATION, DIMENSIONLESS, Unit, dim_name, parse_unit
 
 #: largest channel map file read [bytes]
 MAX_MAP_BYTES = 1 << 20
+#: largest |scale| and |offset| of a channel map entry: a logger's gain or zero is never near
+#: it, and a measured value times it stays far from float overflow
+MAX_ABS_SCALE = 1e9
 #: standard gravity [m/s^2]: what ``g`` means on an acceleration channel
 STANDARD_GRAVITY = 9.80665
 #: unit spellings of loggers that :func:`offhighway.units.parse_unit` does not read, as (factor, unit)
@@ -136,10 +139,10 @@ def load_channel_map(path: str | Path) -> ChannelMap:
         import tomllib
     except ModuleNotFoundError:          # Python 3.10
         import tomli as tomllib  # type: ignore[no-redef]
-    from ..fileio import read_input_bytes
+    from ..fileio import parse_toml, read_input_bytes
     data = read_input_bytes(path, "channel map", MAX_MAP_BYTES)
     try:
-        doc = tomllib.loads(data.decode("utf-8"))
+        doc = parse_toml(data.decode("utf-8"), path)
     except UnicodeDecodeError as exc:
         raise FileFormatError(path, "file", f"byte {exc.start}", "not UTF-8 text") from None
     except tomllib.TOMLDecodeError as exc:
@@ -201,6 +204,9 @@ def _entry(source, fld: str, channel: str, entry: Any) -> ChannelSpec:
         v = entry.get(k, default)
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
             raise InvalidValueError(source, f"{fld}.{k}", v, "expected a finite number")
+        if abs(v) > MAX_ABS_SCALE:
+            raise InvalidValueError(source, f"{fld}.{k}", v, f"must be within +-{MAX_ABS_SCALE:g} "
+                                                             "(the converted samples must stay finite)")
         nums[k] = float(v)
     if nums["scale"] == 0:
         raise InvalidValueError(source, f"{fld}.scale", entry["scale"], "must not be 0")
@@ -379,6 +385,13 @@ def _read_one(path: Path, src, cmap: ChannelMap | None, spec: ChannelSpec) -> _R
                         + (f" ({where('unit')})" if cmap is not None else ""))
     factor, zero = _converter(path if spec.unit is None else (cmap.source if cmap else path),
                               f"{fld}: unit" if spec.unit is None else where("unit"), unit, spec.channel)
-    values = spec.sign * (factor * (spec.scale * ch.values + spec.offset) + zero)
+    with np.errstate(over="ignore", invalid="ignore"):
+        values = spec.sign * (factor * (spec.scale * ch.values + spec.offset) + zero)
+    bad = ~np.isfinite(values)
+    if bad.any():              # a huge sample times the map's scale and the unit's factor
+        i = int(np.argmax(bad))
+        raise InvalidValueError(path if cmap is None else cmap.source, where("scale") if cmap is not None else fld,
+                                spec.scale, f"converts sample {i} ({float(ch.values[i]):.6g} {unit}) of "
+                                f"{spec.name!r} to {float(values[i])}: the converted samples must be finite")
     rate = 1.0 / float(np.median(np.diff(ch.t)))
     return _Read(spec, ch.t, values, unit, ch.group, rate)

@@ -29,14 +29,9 @@ from typing import Any
 
 import numpy as np
 
-try:  # Python >= 3.11
-    import tomllib
-except ModuleNotFoundError:  # pragma: no cover - Python 3.10
-    import tomli as tomllib  # type: ignore[no-redef]
-
 from ..errors import (FileFormatError, GeometryError, InputError, InvalidValueError, MissingFieldError,
                       OffhighwayError, UnitError, UnknownFieldError)
-from ..fileio import read_input_bytes
+from ..fileio import parse_toml, read_input_bytes
 from ..units import ANGLE, DIMENSIONLESS, FORCE, LENGTH, MASS, POWER, TIME, Dim, dim_name, parse_unit
 from .model import Body, Damper, Drive, FrontSuspension, Spring, Steering, Vehicle
 from ..suspension import template_class
@@ -113,6 +108,11 @@ def bundled_vehicle_path(name: str) -> Path:
     return Path(str(resources.files("offhighway") / "data" / BUNDLED[name]))
 
 
+#: deepest TOML nesting read from a vehicle file: above the shared bound, so that an array nested
+#: deep but parseable gets the schema's error naming its key (a vehicle file needs 3 levels)
+MAX_TOML_NESTING = 256
+
+
 def load_vehicle(path: str | Path | None = None) -> Vehicle:
     """Read and validate a vehicle file; ``None`` loads the bundled default tractor, a name of
     :data:`BUNDLED` (``"hydro"``: the tractor with its hydro-pneumatic front struts,
@@ -129,10 +129,9 @@ def load_vehicle(path: str | Path | None = None) -> Vehicle:
         p = Path(path)
     text = _read_text(p)
     try:
-        data = tomllib.loads(text)
-    except RecursionError:
-        raise FileFormatError(p, "TOML syntax", None,
-                              "arrays or inline tables nested too deeply (a vehicle file needs 2 levels)") from None
+        data = parse_toml(text, p, "TOML syntax", max_depth=MAX_TOML_NESTING)
+    except FileFormatError:     # nested too deeply (a vehicle file needs 3 levels)
+        raise
     except ValueError as exc:   # TOMLDecodeError, or an integer beyond Python's digit limit
         raise FileFormatError(p, "TOML syntax", None, _cut(str(exc))) from None
     return vehicle_from_dict(data, source=str(p), base_dir=p.parent)
