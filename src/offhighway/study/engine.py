@@ -69,15 +69,18 @@ def make_storage(url: str):
         kwargs["engine_kwargs"] = {"connect_args": {"timeout": 60}}
     else:
         kwargs["engine_kwargs"] = {"pool_pre_ping": True}
+        if url.startswith("postgresql") and "connect_timeout=" not in url:   # libpq's bound on connecting
+            kwargs["engine_kwargs"]["connect_args"] = {"connect_timeout": CONNECT_TIMEOUT_S}
     try:
         with quiet_optuna():
             storage = RDBStorage(url, heartbeat_interval=HEARTBEAT_S, grace_period=GRACE_S,
                                  heartbeat_stale_trial_callback=retry_interrupted,
                                  **kwargs)
+        if url.startswith("sqlite"):
+            _write_ahead_log(storage.engine)
     except Exception as exc:       # SQLAlchemy's errors: a wrong URL, a server not reachable
-        raise InvalidValueError("<argument>", "storage", mask_url(url), f"cannot open the storage: {exc}") from None
-    if url.startswith("sqlite"):
-        _write_ahead_log(storage.engine)
+        raise InvalidValueError("<argument>", "storage", mask_url(url),
+                                f"cannot open the storage: {one_line(exc)}") from None
     return storage
 
 
@@ -112,10 +115,115 @@ def _write_ahead_log(engine) -> None:
     engine.dispose()              # connections opened before the listener reopen with it
 
 
-def mask_url(url: str) -> str:
-    """The storage URL with its password replaced by ``***``."""
+#: libpq keys (and query parameters) whose value is a secret
+_SECRET_KEYS = ("password", "sslpassword")
+#: a URL in free text: a scheme, ``://``, then everything up to white space or a quote
+_URL_IN_TEXT = r"[A-Za-z][A-Za-z0-9+.\-]*://\S*"
+#: a ``key = value`` conninfo pair whose key names a secret: a single-quoted value (backslash
+#: escapes) or a bare one up to white space
+_CONNINFO_SECRET = r"(?i)\b((?:ssl)?password)(\s*=\s*)('(?:[^'\\]|\\.)*'?|[^\s'&]*)"
+
+
+def _mask_one_url(url: str) -> str:
+    """A single URL with the password of its userinfo and its secret query parameters masked.
+
+    The userinfo is what precedes the last ``@`` before the query: SQLAlchemy reads a password
+    up to the first ``@`` after the user, libpq up to the first ``@`` or ``/``, so a password
+    holding ``/``, ``?`` or an unencoded ``@`` is masked whole by either reading (over-masking
+    a database name with an ``@`` is harmless).  Query keys are compared percent-decoded
+    (libpq decodes them), and a query value that is itself a conninfo string is masked inside."""
     import re
-    return re.sub(r"(://[^:/@]+:)[^@]*@", r"\1***@", url)
+    from urllib.parse import unquote_plus
+    scheme, sep, rest = url.partition("://")
+    if not sep:
+        return url
+    first_at = rest.find("@")
+    if first_at >= 0:
+        q = rest.find("?", first_at)
+        last_at = (rest[:q] if q >= 0 else rest).rfind("@")
+        userinfo, rest = rest[:last_at], rest[last_at:]
+        if ":" in userinfo:
+            userinfo = userinfo[:userinfo.index(":")] + ":***"
+        rest = userinfo + rest
+    head, qmark, query = rest.partition("?")
+    if qmark:
+        params = []
+        for part in query.split("&"):
+            key, eq, value = part.partition("=")
+            name = unquote_plus(key).strip().lower()
+            if eq and any(k in name for k in _SECRET_KEYS):
+                value = "***"
+            elif eq and re.search(_CONNINFO_SECRET, unquote_plus(value)):
+                value = "***"
+            params.append(key + eq + value)
+        rest = head + "?" + "&".join(params)
+    return scheme + "://" + rest
+
+
+def mask_url(text: str) -> str:
+    """``text`` (a storage URL, or a message that names one) with every password masked as
+    ``***``: in a URL's userinfo with or without a user (``postgresql://u:PW@h``,
+    ``postgresql://:PW@h``), in its query string (``?password=PW``, ``?sslpassword=PW``, keys
+    percent-encoded or not), and in libpq ``key=value`` conninfo text (``host=h password=PW``,
+    ``password='P W'``).  What a storage URL is printed or stored as, everywhere."""
+    import re
+    text = str(text)
+    if re.match(_URL_IN_TEXT, text) and "\n" not in text:     # a URL alone: the whole of it
+        text = _mask_one_url(text)
+    else:
+        text = re.sub(_URL_IN_TEXT, lambda m: _mask_one_url(m.group(0)), text)
+    return re.sub(_CONNINFO_SECRET, lambda m: m.group(1) + m.group(2) + "***", text)
+
+
+def one_line(exc: BaseException, limit: int = 240) -> str:
+    """An exception's message as one line (its first line: SQLAlchemy adds the statement and a
+    link on lines of their own), secrets masked, cut to ``limit`` characters; a wrapped
+    exception (``raise ... from``) speaks for itself when its wrapper's text says less."""
+    cause = exc.__cause__ or exc.__context__
+    text = str(getattr(exc, "orig", None) or exc).strip()
+    if cause is not None and type(exc).__name__ == "StorageInternalError":
+        text = str(getattr(cause, "orig", None) or cause).strip() or text
+    first = next((line.strip() for line in text.splitlines() if line.strip()), type(exc).__name__)
+    first = mask_url(first)
+    return first if len(first) <= limit else first[:limit - 3] + "..."
+
+
+#: SQLAlchemy's connect_args that bound the time to connect [s] (a server that accepts and
+#: never answers would hold the driver for ever)
+CONNECT_TIMEOUT_S = 30
+
+
+def _storage_failures() -> tuple:
+    """The exception types a storage raises when it cannot be read or written."""
+    import optuna
+    import sqlalchemy.exc
+    return (sqlalchemy.exc.SQLAlchemyError, optuna.exceptions.StorageInternalError)
+
+
+@contextlib.contextmanager
+def storage_errors(url: str, what: str = "use"):
+    """A storage's failures (SQLAlchemy's, Optuna's: a read-only SQLite file, a server gone)
+    as one-line :class:`~offhighway.errors.InvalidValueError` naming the masked URL."""
+    failures = _storage_failures()
+    try:
+        yield
+    except failures as exc:
+        raise InvalidValueError("<argument>", "storage", mask_url(url), f"cannot {what} the storage: "
+                                f"{one_line(exc)}") from None
+
+
+def stored_raw(raw: dict) -> dict:
+    """The study file's data as the study stores it: without ``study.storage`` (a storage URL
+    may carry a password; the storage is where it lives, so it need not name itself)."""
+    out = dict(raw)
+    if isinstance(out.get("study"), dict):
+        out["study"] = {k: v for k, v in out["study"].items() if k != "storage"}
+    return out
+
+
+#: the samplers' seeds are taken modulo this (NumPy's legacy seeding takes [0, 2^32 - 1]): a
+#: resumed study's seed (the file's plus the trials stored) stays a valid seed
+SEED_MODULUS = 2 ** 32
 
 
 def make_sampler(spec: StudySpec, offset: int = 0):
@@ -123,7 +231,7 @@ def make_sampler(spec: StudySpec, offset: int = 0):
     study does not draw the designs it drew before (the QMC sampler instead continues its
     sequence from the trials stored)."""
     import optuna
-    seed = spec.seed + offset
+    seed = (spec.seed + offset) % SEED_MODULUS
     if spec.sampler == "nsga2":
         return optuna.samplers.NSGAIISampler(population_size=spec.population, seed=seed)
     if spec.sampler == "tpe":
@@ -132,7 +240,7 @@ def make_sampler(spec: StudySpec, offset: int = 0):
         return optuna.samplers.GPSampler(seed=seed)
     if spec.sampler == "doe":
         # seeded apart from the start-up design, which draws its own Sobol points with spec.seed
-        return optuna.samplers.QMCSampler(qmc_type="sobol", scramble=True, seed=spec.seed + 1,
+        return optuna.samplers.QMCSampler(qmc_type="sobol", scramble=True, seed=(spec.seed + 1) % SEED_MODULUS,
                                           warn_asynchronous_seeding=False)
     return optuna.samplers.RandomSampler(seed=seed)
 
@@ -175,9 +283,14 @@ def startup_designs(spec: StudySpec) -> list[dict]:
 def open_study(spec: StudySpec, storage_url: str | None = None, create: bool = True):
     """The Optuna study of ``spec`` in its storage (created with the spec stored in it, or
     checked against the stored one)."""
-    import optuna
     url = storage_url or spec.default_storage()
     storage = make_storage(url)
+    with storage_errors(url):
+        return _open_study(spec, storage, url, create)
+
+
+def _open_study(spec: StudySpec, storage, url: str, create: bool):
+    import optuna
     try:
         study = optuna.load_study(study_name=spec.name, storage=storage)
     except KeyError:
@@ -188,7 +301,7 @@ def open_study(spec: StudySpec, storage_url: str | None = None, create: bool = T
     if create and "fingerprint" not in study.user_attrs:
         # the first driver stores the definition (two drivers creating at once both write it, then
         # both compare what the storage holds)
-        study.set_user_attr("spec", {"raw": spec.raw, "source": spec.source})
+        study.set_user_attr("spec", {"raw": stored_raw(spec.raw), "source": spec.source})
         study.set_user_attr("fingerprint", spec.fingerprint())
     stored = optuna.load_study(study_name=spec.name, storage=storage).user_attrs.get("fingerprint")
     if stored is not None and stored != spec.fingerprint():
@@ -291,6 +404,10 @@ class _Local:
         pass
 
 
+#: how long a driver waits for the first worker of a scheduler it is given [s]
+WORKER_WAIT_S = 120.0
+
+
 class _Dask:
     """A Dask distributed client: a LocalCluster of ``workers`` processes, or ``scheduler``."""
 
@@ -302,7 +419,15 @@ class _Dask:
             try:
                 self.client = Client(scheduler, timeout=30)
             except (OSError, ValueError, TypeError) as exc:
-                raise InvalidValueError("<argument>", "scheduler", scheduler, f"cannot connect: {exc}") from None
+                raise InvalidValueError("<argument>", "scheduler", scheduler, f"cannot connect: {one_line(exc)}") from None
+            try:
+                self.client.wait_for_workers(1, timeout=WORKER_WAIT_S)
+            except (TimeoutError, OSError) as exc:
+                self.close()
+                raise InvalidValueError("<argument>", "scheduler", scheduler,
+                                        f"no worker joined the scheduler within {WORKER_WAIT_S:g} s "
+                                        f"({type(exc).__name__}): start dask workers on it "
+                                        "(dask worker ADDRESS) or run with --workers") from None
         else:
             import dask
             n = workers or os.cpu_count() or 1
@@ -386,6 +511,10 @@ def _batch_size(spec: StudySpec, remaining: int, n_workers: int) -> int:
     return max(1, min(8, math.ceil(remaining / (2 * n_workers))))
 
 
+#: most local worker processes (the CLI's bound)
+MAX_WORKERS = 1024
+
+
 def run_study(spec: StudySpec, *, storage: str | None = None, trials: int | None = None,
               workers: int | None = None, scheduler: str | None = None, progress: bool = True,
               check: bool = True) -> dict:
@@ -396,14 +525,18 @@ def run_study(spec: StudySpec, *, storage: str | None = None, trials: int | None
     CPU time in it (``driver_cpu_s``)."""
     from .checks import check_spec
     from .evaluate import context
-    if trials is not None and trials < 1:
-        raise InvalidValueError("<argument>", "trials", trials, "must be >= 1")
-    if workers is not None and workers < 0:
-        raise InvalidValueError("<argument>", "workers", workers, "must be >= 0")
+    from .spec import MAX_TRIALS
+    if trials is not None and (isinstance(trials, bool) or not isinstance(trials, int)
+                               or not 1 <= trials <= MAX_TRIALS):
+        raise InvalidValueError("<argument>", "trials", trials, f"must be an integer in 1 .. {MAX_TRIALS}")
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
+                                or not 0 <= workers <= MAX_WORKERS):
+        raise InvalidValueError("<argument>", "workers", workers, f"must be an integer in 0 .. {MAX_WORKERS}")
     target = trials or spec.trials
     if check:
         check_spec(spec, context(spec))
-    with quiet_optuna():
+    url = storage or spec.default_storage()
+    with quiet_optuna(), storage_errors(url):
         study = open_study(spec, storage)
         recovered = recover_stale(study)
         study.sampler = make_sampler(spec, offset=len(study.get_trials(deepcopy=False)))
@@ -561,9 +694,14 @@ def _drive(spec, study, target, recovered, storage, workers, scheduler, progress
 
 def spec_from_storage(storage_url: str, study_name: str | None = None) -> StudySpec:
     """The study definition stored with a study (for ``report``/``best`` without the file)."""
+    storage = make_storage(storage_url)
+    with storage_errors(storage_url, "read"):
+        return _spec_from_storage(storage, study_name)
+
+
+def _spec_from_storage(storage, study_name: str | None) -> StudySpec:
     import optuna
     from .spec import spec_from_dict
-    storage = make_storage(storage_url)
     names = [s.study_name for s in optuna.get_all_study_summaries(storage, include_best_trial=False)]
     if study_name is None:
         if len(names) != 1:
@@ -634,5 +772,5 @@ def feasible_pareto(rows: Sequence, spec: StudySpec) -> list:
     return [front[knee]] + [r for i, r in enumerate(front) if i != knee]
 
 
-__all__ = ["run_study", "open_study", "make_storage", "mask_url", "trial_rows", "baseline_row", "feasible_pareto",
+__all__ = ["run_study", "open_study", "make_storage", "mask_url", "one_line", "storage_errors", "stored_raw", "trial_rows", "baseline_row", "feasible_pareto",
            "spec_from_storage", "StudyMismatchError", "OffhighwayError"]

@@ -137,9 +137,22 @@ def choose(spec: StudySpec, storage: str | None = None, trial: int | None = None
     return front[0]
 
 
+def _comment(text: str) -> str:
+    """``text`` fit for one TOML comment line: control characters (a line break would end the
+    comment and start a key) written as escapes."""
+    return "".join(c if c.isprintable() else ascii(c)[1:-1] for c in str(text))
+
+
 def write_best(spec: StudySpec, out: str | Path, storage: str | None = None, trial: int | None = None) -> Path:
-    """Write the chosen design (:func:`choose`) as a vehicle file ``validate`` accepts."""
+    """Write the chosen design (:func:`choose`) as a vehicle file ``validate`` accepts.  The text
+    is checked before anything is written: it must parse back to exactly the design's data and
+    load as a vehicle (relative to ``out``'s folder), so a failure leaves an older file as it was;
+    the file is then written atomically."""
+    import tomllib
+
     import tomli_w
+    from ..errors import FileFormatError
+    from ..vehicle.loader import vehicle_from_dict
     row = choose(spec, storage, trial)
     ctx = context(spec)
     changes = design_changes(ctx.base, spec.variables, row.params, source=spec.source)
@@ -150,8 +163,13 @@ def write_best(spec: StudySpec, out: str | Path, storage: str | None = None, tri
                                                 for k, v in row.params.items()),
               "# Objectives: " + ", ".join(f"{k} = {v:.6g}" for k, v in row.values.items()),
               "# The load cases' masses are not in this file (it is the vehicle as built)."]
-    text = "\n".join(header) + "\n\n" + tomli_w.dumps(data)
-    path = atomic_write_text(out, text)
-    from ..vehicle import load_vehicle
-    load_vehicle(path)            # what is written must load
-    return path
+    text = "\n".join("# " + _comment(line[2:]) for line in header) + "\n\n" + tomli_w.dumps(data)
+    target = Path(out)
+    try:
+        back = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise FileFormatError(str(target), "TOML", None, f"the design's text does not parse back ({exc})") from None
+    if back != tomllib.loads(tomli_w.dumps(data)):
+        raise FileFormatError(str(target), "TOML", None, "the design's text reads back as other data")
+    vehicle_from_dict(back, source=str(target), base_dir=target.parent)     # what is written must load
+    return atomic_write_text(target, text)

@@ -854,7 +854,14 @@ def _definitions(data: ReportData) -> str:
 # ------------------------------------------------------------------------------------ page
 
 def render_html(data: ReportData) -> str:
-    """The whole page as a string."""
+    """The whole page as a string.  Figures are drawn with matplotlib's mathtext off: every
+    label is the user's text as written (a ``$`` in a name is a dollar sign, not TeX)."""
+    import matplotlib
+    with matplotlib.rc_context({"text.parse_math": False}):
+        return _render_html(data)
+
+
+def _render_html(data: ReportData) -> str:
     front = pareto_trials(data)
     knee = knee_trial(data, front)
     comp = _complete(data)

@@ -23,7 +23,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..errors import FileFormatError, InvalidValueError, MissingFieldError, UnknownFieldError
+from ..errors import FileFormatError, InputError, InvalidValueError, MissingFieldError, UnknownFieldError
 from ..maneuvers.standard import is_static_test
 from .metrics import Metric, parse_metric
 
@@ -35,6 +35,21 @@ STARTUP_DESIGNS = ("sobol", "lhs")
 AGGREGATES = ("max", "min", "mean", "weighted")
 DIRECTIONS = ("minimize", "maximize")
 _COMPONENTS = {"x": 0, "y": 1, "z": 2}
+#: most finished trials a study may ask for (the CLI's ``--trials`` bound): each trial is a few
+#: rows in the storage and a design the driver keeps in memory
+MAX_TRIALS = 10 ** 6
+#: most start-up designs: each is enqueued in the storage (several writes) before the first trial
+MAX_STARTUP_TRIALS = 10 ** 4
+#: most NSGA-II population and designs per worker task
+MAX_POPULATION = 10 ** 4
+MAX_BATCH = 1000
+#: largest seed: NumPy's legacy seeding takes [0, 2^32 - 1] and the ``doe`` sampler seeds with seed + 1
+MAX_SEED = 2 ** 32 - 2
+#: largest |low|, |high| of a variable: high - low and the samplers' arithmetic on them (scaling,
+#: logarithms, Gaussian kernels) stay finite, and no vehicle-file value in any unit comes near it
+MAX_ABS_BOUND = 1e12
+#: largest study file read [bytes]
+MAX_FILE_BYTES = 1 << 20
 
 
 @dataclass(frozen=True)
@@ -178,18 +193,26 @@ def _vehicle_digests(vehicle: str) -> list[str]:
     to its file); ``"unreadable"`` for a file that cannot be read (loading it then says why)."""
     from ..vehicle.loader import BUNDLED, bundled_vehicle_path
     path = bundled_vehicle_path(vehicle) if vehicle in BUNDLED and not Path(vehicle).exists() else Path(vehicle)
-    paths = [path]
-    try:
-        import tomllib
-        tires = tomllib.loads(path.read_text(encoding="utf-8")).get("tires", {})
-        paths += [path.parent / t for t in tires.values() if isinstance(t, str)]
-    except (OSError, ValueError):
-        pass
+    from ..fileio import parse_toml, read_input_bytes
+    from ..tire.tir import MAX_FILE_BYTES as MAX_TIR_BYTES
+    from ..vehicle.schema import MAX_FILE_BYTES as MAX_VEHICLE_BYTES
     out = []
-    for p in paths:
+    try:          # bounded like the loader: a FIFO or a device is never opened, a huge file never read
+        data = read_input_bytes(path, "vehicle file", MAX_VEHICLE_BYTES)
+    except InputError:
+        return ["unreadable"]
+    out.append(hashlib.sha256(data).hexdigest()[:16])
+    try:
+        tires = parse_toml(data.decode("utf-8-sig"), str(path)).get("tires", {})
+    except ValueError:          # not UTF-8, not TOML, nested too deeply: loading it then says why
+        tires = {}
+    for t in (tires.values() if isinstance(tires, dict) else ()):
+        if not isinstance(t, str):
+            continue
         try:
-            out.append(hashlib.sha256(Path(p).read_bytes()).hexdigest()[:16])
-        except OSError:
+            out.append(hashlib.sha256(read_input_bytes(path.parent / t, "tyre property file",
+                                                       MAX_TIR_BYTES)).hexdigest()[:16])
+        except (InputError, ValueError):
             out.append("unreadable")
     return out
 
@@ -205,20 +228,25 @@ def metric_label(metric: Metric) -> str:
 #: exactly these keys and docs/studies.md's reference is generated from them
 FIELDS: dict[str, list[tuple[str, str, str, str]]] = {
     "study": [
-        ("name", "string", "the file's stem", "the study's name in its storage (one storage may hold many studies)"),
+        ("name", "string", "the file's stem", "the study's name in its storage (one storage may hold many studies); "
+                                              "every name of a study file: at most 200 characters, no control "
+                                              "characters"),
         ("description", "string", "", "free text"),
         ("vehicle", "string", '"default"', "the base vehicle: a bundled name (`default`, `hydro`, `mcpherson`) or "
                                            "a vehicle file, relative to the study file"),
         ("sampler", "string", '"nsga2"', "`nsga2`, `tpe` (multivariate), `gp`, `random`, or `doe` (scrambled Sobol "
                                          "points for every trial)"),
-        ("startup_trials", "integer", "0", "space-filling designs enqueued once before the sampler's own"),
+        ("startup_trials", "integer", "0", "space-filling designs enqueued once before the sampler's own (0 .. 10^4)"),
         ("startup", "string", '"sobol"', "the start-up design: `sobol` (scrambled) or `lhs` (Latin hypercube)"),
-        ("population", "integer", "24", "NSGA-II population size"),
-        ("trials", "integer", "100", "finished trials to reach (`--trials` overrides); the same command resumes"),
-        ("seed", "integer", "0", "seed of the start-up design and the sampler"),
+        ("population", "integer", "24", "NSGA-II population size (2 .. 10^4)"),
+        ("trials", "integer", "100", "finished trials to reach, 1 .. 10^6 (`--trials` overrides); the same command "
+                                     "resumes"),
+        ("seed", "integer", "0", "seed of the start-up design and the sampler, 0 .. 2^32 - 2"),
         ("storage", "string", "`sqlite:///<stem>.db` beside the file", "Optuna storage URL "
-                                                                       "(`postgresql://user:pw@host/db` for many drivers)"),
-        ("batch", "integer", "0 (automatic, 1-8)", "designs per worker task"),
+                                                                       "(`postgresql://user:pw@host/db` for many drivers); "
+                                                                       "shown with its password masked, not stored "
+                                                                       "with the study"),
+        ("batch", "integer", "0 (automatic, 1-8)", "designs per worker task (at most 1000)"),
         ("method", "string", "the RT default (`rk3`)", "integration method of the real-time model"),
         ("step", "number [s]", "the RT default (0.01)", "fixed step of the real-time model"),
     ],
@@ -227,8 +255,9 @@ FIELDS: dict[str, list[tuple[str, str, str, str]]] = {
                                        "component as `front_suspension.hardpoints.R1.z`; a Magic Formula coefficient "
                                        "as `tire.front.LKY`"),
         ("name", "string", "the path", "the parameter's name in the study, the report and trials.csv"),
-        ("low", "number", "required unless choices", "lower bound, in the vehicle file's units"),
-        ("high", "number", "required unless choices", "upper bound (> low)"),
+        ("low", "number", "required unless choices", "lower bound, in the vehicle file's units "
+                                                     "(magnitude at most 1e12)"),
+        ("high", "number", "required unless choices", "upper bound (> low; magnitude at most 1e12)"),
         ("log", "boolean", "false", "sample on a log scale (low > 0)"),
         ("choices", "array", "", "a categorical variable: the values it may take (instead of low/high)"),
     ],
@@ -327,6 +356,8 @@ class _Fields:
             if not isinstance(value, str) or not value.strip():
                 raise InvalidValueError(self.source, self.f(key), value, "expected a non-empty string")
             return value.strip()
+        if kind == "name":
+            return check_name(self.source, self.f(key), value)
         if kind is bool and not isinstance(value, bool):
             raise InvalidValueError(self.source, self.f(key), value, "expected true or false")
         return value
@@ -350,6 +381,25 @@ class _Fields:
         return tuple(float(v) for v in value)
 
 
+#: longest name (study, variable, load case, mass, scenario, objective, constraint)
+MAX_NAME_CHARS = 200
+
+
+def check_name(source, fld: str, value) -> str:
+    """A name as the study keeps it (stripped), or an :class:`InvalidValueError`: a non-empty
+    string of at most :data:`MAX_NAME_CHARS` characters without control characters (a line
+    break would start a new line in ``best.toml``'s comments, the CSV, the progress bar)."""
+    import unicodedata
+    if not isinstance(value, str) or not value.strip():
+        raise InvalidValueError(source, fld, value, "expected a non-empty string")
+    bad = next((c for c in value if unicodedata.category(c) in ("Cc", "Cf", "Zl", "Zp")), None)
+    if bad is not None:
+        raise InvalidValueError(source, fld, value, f"a name may not hold control characters (U+{ord(bad):04X})")
+    if len(value) > MAX_NAME_CHARS:
+        raise InvalidValueError(source, fld, f"{value[:40]}...", f"at most {MAX_NAME_CHARS} characters")
+    return value.strip()
+
+
 def _table_list(source, raw, key) -> list:
     value = raw.get(key, [])
     if not isinstance(value, list) or not all(isinstance(v, dict) for v in value):
@@ -367,8 +417,8 @@ def _unique(source, field_name, names):
 
 def _variable(source, i, table) -> Variable:
     t = _Fields(source, f"variables[{i}]", table, _keys("variables"))
-    path = t.get("path", kind=str)
-    name = t.get("name", path, kind=str)
+    path = t.get("path", kind="name")
+    name = t.get("name", path, kind="name")
     if "choices" in table:
         choices = t.get("choices")
         if not isinstance(choices, list) or len(choices) < 2 or not all(
@@ -378,6 +428,10 @@ def _variable(source, i, table) -> Variable:
             raise InvalidValueError(source, t.f("choices"), choices, "give either choices or low/high, not both")
         return Variable(name=name, path=path, choices=tuple(choices))
     low, high = t.get("low", kind=float), t.get("high", kind=float)
+    for key, v in (("low", low), ("high", high)):
+        if abs(v) > MAX_ABS_BOUND:
+            raise InvalidValueError(source, t.f(key), v, f"must be within +-{MAX_ABS_BOUND:g} (high - low and the "
+                                                         "samplers' arithmetic must stay finite)")
     log = t.get("log", False, kind=bool)
     if not low < high:
         raise InvalidValueError(source, t.f("high"), high, f"must be greater than low = {low:g}")
@@ -404,9 +458,9 @@ def _load_case(source, i, table) -> LoadCase:
         inertia = mt.vector("inertia", (0.0, 0.0, 0.0))
         if min(inertia) < 0.0:
             raise InvalidValueError(source, mt.f("inertia"), list(inertia), "moments of inertia must be >= 0")
-        masses.append(PointMass(name=mt.get("name", f"mass {j + 1}", kind=str), mass=mass, position=pos,
+        masses.append(PointMass(name=mt.get("name", f"mass {j + 1}", kind="name"), mass=mass, position=pos,
                                 inertia=inertia))
-    return LoadCase(name=t.get("name", kind=str), weight=weight, masses=tuple(masses))
+    return LoadCase(name=t.get("name", kind="name"), weight=weight, masses=tuple(masses))
 
 
 def _scenario(source, i, table) -> Scenario:
@@ -418,7 +472,8 @@ def _scenario(source, i, table) -> Scenario:
     weight = t.get("weight", 1.0, kind=float)
     if weight <= 0.0:
         raise InvalidValueError(source, t.f("weight"), weight, "must be > 0")
-    return Scenario(name=t.get("name", maneuver, kind=str), maneuver=maneuver, options=dict(options), weight=weight)
+    return Scenario(name=t.get("name", maneuver, kind="name"), maneuver=maneuver, options=dict(options),
+                    weight=weight)
 
 
 def _criterion(source, kind, i, table, lc_names, sc_names) -> Criterion:
@@ -438,7 +493,7 @@ def _criterion(source, kind, i, table, lc_names, sc_names) -> Criterion:
     for n in scs:
         if n not in sc_names:
             raise InvalidValueError(source, t.f("scenarios"), n, f"no such scenario; known: {', '.join(sc_names)}")
-    common = dict(name=t.get("name", metric_text, kind=str), metric=metric, aggregate=aggregate, load_cases=lcs,
+    common = dict(name=t.get("name", metric_text, kind="name"), metric=metric, aggregate=aggregate, load_cases=lcs,
                   scenarios=scs)
     if kind == "objectives":
         direction = t.get("direction", "minimize", kind=str)
@@ -479,11 +534,15 @@ def spec_from_dict(raw: dict, source: str = "<memory>") -> StudySpec:
     if startup not in STARTUP_DESIGNS:
         raise InvalidValueError(source, "study.startup", startup, f"one of {', '.join(STARTUP_DESIGNS)}")
     ints = {}
-    for key, default, lo in (("startup_trials", 0, 0), ("population", 24, 2), ("trials", 100, 1), ("seed", 0, 0),
-                             ("batch", 0, 0)):
+    for key, default, lo, hi, why in (
+            ("startup_trials", 0, 0, MAX_STARTUP_TRIALS, "each is enqueued in the storage before the first trial"),
+            ("population", 24, 2, MAX_POPULATION, "a generation is evaluated before the next is drawn"),
+            ("trials", 100, 1, MAX_TRIALS, "the driver keeps every trial's design"),
+            ("seed", 0, 0, MAX_SEED, "NumPy seeds are 32-bit, and the doe sampler takes seed + 1"),
+            ("batch", 0, 0, MAX_BATCH, "designs per worker task")):
         v = st.get(key, default, kind=int)
-        if v < lo:
-            raise InvalidValueError(source, f"study.{key}", v, f"must be >= {lo}")
+        if not lo <= v <= hi:
+            raise InvalidValueError(source, f"study.{key}", v, f"must be an integer in {lo} .. {hi} ({why})")
         ints[key] = v
     step = st.get("step", None, kind=float)
     if step is not None and step <= 0.0:
@@ -521,7 +580,7 @@ def spec_from_dict(raw: dict, source: str = "<memory>") -> StudySpec:
         i = [c.name for c in constraints].index(sorted(clash)[0])
         raise InvalidValueError(source, f"constraints[{i}].name", constraints[i].name,
                                 "an objective has this name; names must be unique")
-    return StudySpec(name=st.get("name", Path(source).stem if source != "<memory>" else "study", kind=str),
+    return StudySpec(name=st.get("name", Path(source).stem if source != "<memory>" else "study", kind="name"),
                      source=source, vehicle=st.get("vehicle", "default", kind=str), variables=tuple(variables),
                      load_cases=tuple(load_cases), scenarios=tuple(scenarios), objectives=tuple(objectives),
                      constraints=tuple(constraints), sampler=sampler, startup=startup,
@@ -536,13 +595,15 @@ def load_spec(path: str | Path) -> StudySpec:
         import tomllib
     except ModuleNotFoundError:          # Python 3.10
         import tomli as tomllib
+    from ..fileio import parse_toml, read_input_bytes
     p = Path(path)
-    if not p.is_file():
+    if not p.exists():
         raise MissingFieldError(str(p), "<file>", None, "no such study file")
+    data = read_input_bytes(p, "study file", MAX_FILE_BYTES)      # a regular file, size-capped
     try:
-        raw = tomllib.loads(p.read_text(encoding="utf-8"))
+        raw = parse_toml(data.decode("utf-8-sig"), str(p), "<toml>")
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise FileFormatError(str(p), "<toml>", None, str(exc)) from None
+        raise FileFormatError(str(p), "<toml>", None, str(exc).splitlines()[0] if str(exc) else "not TOML") from None
     return spec_from_dict(raw, source=str(p.resolve()))
 
 
