@@ -22,7 +22,7 @@ from offhighway.cli import main
 from offhighway.errors import InvalidValueError
 from offhighway.study import engine
 from offhighway.study.engine import mask_url, open_study, stored_raw
-from offhighway.study.spec import MAX_SEED, MAX_STARTUP_TRIALS, MAX_TRIALS, load_spec, spec_from_dict
+from offhighway.study.spec import MAX_SEED, MAX_TRIALS, load_spec, spec_from_dict
 
 from .conftest import small_study_text
 
