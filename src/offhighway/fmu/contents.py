@@ -21,6 +21,13 @@ VEHICLE_NAME = "vehicle.toml"
 TIRES_DIR = "tires"
 #: a surrogate front strut's weights file (``[front_suspension.strut] weights`` rewritten to it)
 STRUT_WEIGHTS_NAME = "strut_weights.npz"
+
+
+def strut_file_name(key: str, path) -> str:
+    """The embedded name of a file the strut's table names under ``key`` (its ``files()``):
+    ``strut_<key><suffix>`` (the weights: :data:`STRUT_WEIGHTS_NAME`)."""
+    from pathlib import Path
+    return f"strut_{key}{Path(str(path)).suffix}"
 #: the config's format (bumped when its keys change)
 CONFIG_FORMAT = 1
 

@@ -18,7 +18,7 @@ from pathlib import Path
 
 from ..errors import InvalidValueError
 from .contents import (CONFIG_FORMAT, CONFIG_NAME, DATA_DIR, MODEL_NAME, SCRIPT_NAME, SCRIPT_TEXT,
-                       STRUT_WEIGHTS_NAME, TIRES_DIR, VEHICLE_NAME, input_specs)
+                       TIRES_DIR, VEHICLE_NAME, input_specs, strut_file_name)
 
 #: the road of an FMU exported without one: the moose test's flat lane-change corridor
 DEFAULT_MANEUVER_ROAD = "moose"
@@ -149,10 +149,11 @@ def _embed_vehicle(veh, data: Path) -> None:
         (data / rel).write_bytes(Path(path).read_bytes())
         tires[axle] = rel
     raw["tires"] = tires
-    weights = getattr(veh.front_suspension.strut, "weights_file", "")    # a surrogate strut's (resolved) file
-    if weights:
-        (data / STRUT_WEIGHTS_NAME).write_bytes(Path(weights).read_bytes())
-        raw["front_suspension"]["strut"]["weights"] = STRUT_WEIGHTS_NAME
+    strut = veh.front_suspension.strut
+    for key, path in (strut.files() if strut is not None else {}).items():    # e.g. a surrogate's weights
+        name = strut_file_name(key, path)
+        (data / name).write_bytes(Path(path).read_bytes())
+        raw["front_suspension"]["strut"][key] = name
     (data / VEHICLE_NAME).write_text(f"# {veh.name}: embedded by offhighway fmu export from {veh.source}\n"
                                      + tomli_w.dumps(raw), encoding="utf-8")
 

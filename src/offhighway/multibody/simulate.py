@@ -56,7 +56,6 @@ from ..maneuvers.driver import P_PARKTQ, P_RACKGAIN
 from ..maneuvers.schedule import load_history, output_every, post_histories, rack_hold
 from ..maneuvers.setup import DRIVER_PERIOD, make_driver
 from ..result import Result
-from ..suspension.surrogate_strut import annotate as annotate_surrogate
 from ..tire.coefficients import INDEX as TYRE_INDEX
 from ..tire.limits import summary as limits_summary
 from ..vehicle.provenance import run_provenance
@@ -380,5 +379,7 @@ def simulate_mb(vehicle, maneuver, **options) -> Result:
     with every standard channel (see the module docstring for the options; :class:`MultibodyRun`
     takes the same)."""
     res = MultibodyRun(vehicle, maneuver, **options).run()
-    annotate_surrogate(res, vehicle)      # a strut surrogate's input-range guard: meta["surrogate_range"]
+    strut = getattr(vehicle.front_suspension, "strut", None)
+    if strut is not None:                 # what the strut's law adds to the run (a surrogate's range guard)
+        strut.annotate_result(res, vehicle)
     return res

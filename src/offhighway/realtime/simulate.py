@@ -5,7 +5,6 @@ A thin layer over :class:`~offhighway.realtime.run.RealtimeRun` (prepare, then r
 from __future__ import annotations
 
 from ..result import Result
-from ..suspension.surrogate_strut import annotate as annotate_surrogate
 from .layout import X_STRUT
 from .run import DEFAULT_METHOD, DEFAULT_STEP, RealtimeRun
 
@@ -32,6 +31,7 @@ def simulate_rt(vehicle, maneuver, *, method: str = DEFAULT_METHOD, step: float 
                       output_period=output_period, kc=kc, combined=combined, road_dx=road_dx, setup=setup,
                       kc_extrapolation=kc_extrapolation, limit_inputs=limit_inputs)
     res = run.run()
-    # a strut surrogate's input-range guard: meta["surrogate_range"] (raises if configured)
-    annotate_surrogate(res, vehicle, res.states[:, X_STRUT:X_STRUT + 6] if res.states.shape[1] > X_STRUT else None)
+    strut = getattr(vehicle.front_suspension, "strut", None)
+    if strut is not None:           # what the strut's law adds to the run (a surrogate's range guard)
+        strut.annotate_result(res, vehicle, res.states[:, X_STRUT:X_STRUT + 6] if res.states.shape[1] > X_STRUT else None)
     return res

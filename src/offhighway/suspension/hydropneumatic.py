@@ -362,6 +362,13 @@ class HydroStrut:
             k += exponent * d["p_gas_a"] * self.annulus_area ** 2 / d["V_gas_a"]
         return k
 
+    def annotate_result(self, result, vehicle, strut_states=None) -> None:
+        """What this law adds to a finished run's meta (:mod:`.strut_types`): nothing."""
+
+    def files(self) -> dict:
+        """The files this strut's table names, key -> resolved path (:mod:`.strut_types`): none."""
+        return {}
+
     def packed(self) -> np.ndarray:
         """The compiled kernel's parameter array (slots :data:`S`)."""
         d = self.design()
@@ -780,3 +787,13 @@ def strut_from_dict(data: dict, static_force: float, source: str = "<strut>",
         raise GeometryError(source, prefix, static_force, "the strut must carry a compressive static load")
     return HydroStrut(static_force=float(static_force), source=source, field_prefix=prefix,
                       check_design_load=check_load, **kw)
+
+
+def _from_table(data: dict, static_force: float, base_dir, source: str, prefix: str, check_load: bool = True):
+    return strut_from_dict(data, static_force, source=source, prefix=prefix, check_load=check_load)
+
+
+from .strut_types import register as _register  # noqa: E402  (the registry sits beside this module)
+
+_register("hydropneumatic", _from_table, "the physics strut: gas springs, orifices, levelling, seal friction, "
+                                         "end stops (this module)")

@@ -126,6 +126,14 @@ class SurrogateStrut(HydroStrut):
         oil = self.levelled_oil(self.static_force if force is None else force)
         return np.array([self.wall_temperature, self.wall_temperature, oil])
 
+    def annotate_result(self, result, vehicle, strut_states=None) -> None:
+        """The input-range guard's report in ``result.meta["surrogate_range"]`` (:func:`annotate`)."""
+        annotate(result, vehicle, strut_states)
+
+    def files(self) -> dict:
+        """The weights file, as the table's ``weights`` key names it (resolved)."""
+        return {"weights": self.weights_file}
+
     def physics(self) -> HydroStrut:
         """The same strut with its physics force law."""
         return HydroStrut(**{f.name: getattr(self, f.name) for f in fields(HydroStrut)})
@@ -213,3 +221,19 @@ def annotate(result, vehicle, strut_states=None) -> None:
     result.meta["surrogate_range"] = rep
     if strut.on_range == "raise" and any(r["samples_outside"] for r in rep.values()):
         raise SurrogateRangeError(strut.weights_file, rep)
+
+
+from .strut_types import register as _register  # noqa: E402  (the registry sits beside this module)
+
+_REFERENCE = "\n".join([
+    "### `[front_suspension.strut]` with `type = \"surrogate\"`", "",
+    "The table above (geometry, design state, levelling, seal friction and end stops stay "
+    "physical) and a trained network in place of the hydraulic force law (docs/surrogate.md):", "",
+    "| key | unit | default | meaning |", "| --- | --- | --- | --- |",
+    "| `weights` | - | required | the surrogate's weights file (`.npz` of `offhighway surrogate train`), "
+    "a path relative to the vehicle file |",
+    "| `on_range` | - | `count` | leaving the training envelope: `count` (reported in the result's "
+    "`meta[\"surrogate_range\"]`) or `raise` (`SurrogateRangeError` after the run) |", ""])
+
+_register("surrogate", surrogate_from_dict, "the physics strut's table with a trained network in place of the "
+                                            "hydraulic force law (docs/surrogate.md)", _REFERENCE)

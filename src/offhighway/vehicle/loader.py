@@ -659,13 +659,8 @@ def _strut(rd: _Reader, raw: Any, static_force: float):
     dotted = "front_suspension.strut"
     if not isinstance(raw, dict):
         raise InvalidValueError(rd.source, dotted, raw, "expected a table [front_suspension.strut]")
-    if raw.get("type") == "surrogate":         # the physics table with a trained force law
-        from ..suspension.surrogate_strut import surrogate_from_dict
-        return surrogate_from_dict(raw, static_force, rd.base_dir, source=rd.source, prefix=dotted, check_load=False)
-    if raw.get("type") != "hydropneumatic":
-        raise InvalidValueError(rd.source, f"{dotted}.type", raw.get("type"), "'hydropneumatic' or 'surrogate'")
-    from ..suspension.hydropneumatic import strut_from_dict
-    return strut_from_dict(raw, static_force, source=rd.source, prefix=dotted, check_load=False)
+    from ..suspension.strut_types import strut_from_table     # the law by its type (a registry)
+    return strut_from_table(raw, static_force, rd.base_dir, source=rd.source, prefix=dotted, check_load=False)
 
 
 def _spring(rd: _Reader, s: dict[str, Any], design_length: float, data: dict) -> Spring:

@@ -434,12 +434,9 @@ def describe_markdown() -> str:
         else:
             rng = "-"
         lines.append(f"| `{name}` | {unit} | {d} | {rng} | {meaning} | {typical} |")
-    lines.extend(["", "### `[front_suspension.strut]` with `type = \"surrogate\"`", "",
-                  "The table above (geometry, design state, levelling, seal friction and end stops stay "
-                  "physical) and a trained network in place of the hydraulic force law (docs/surrogate.md):", "",
-                  "| key | unit | default | meaning |", "| --- | --- | --- | --- |",
-                  "| `weights` | - | required | the surrogate's weights file (`.npz` of `offhighway surrogate train`), "
-                  "a path relative to the vehicle file |",
-                  "| `on_range` | - | `count` | leaving the training envelope: `count` (reported in the result's "
-                  "`meta[\"surrogate_range\"]`) or `raise` (`SurrogateRangeError` after the run) |", ""])
+    from ..suspension.strut_types import strut_types
+    lines.append("")
+    for kind in strut_types().values():      # the other strut laws' own tables
+        if kind.reference:
+            lines.append(kind.reference)
     return "\n".join(lines)

@@ -135,17 +135,17 @@ def _path_for(path: Path, folder: Path | None) -> str:
 
 
 def file_data(vehicle, folder: str | Path | None = None) -> dict:
-    """``vehicle``'s file data (plain TOML values) with the tyre files' and a surrogate strut's
-    weights file's paths relative to ``folder`` when they lie in it or below, else absolute
+    """``vehicle``'s file data (plain TOML values) with the tyre files' and the strut's files'
+    (a surrogate's weights) paths relative to ``folder`` when they lie in it or below, else absolute
     (``folder`` None: always absolute, for data written anywhere)."""
     folder = None if folder is None else Path(folder).resolve()
     data = _plain(copy.deepcopy(dict(vehicle.raw)))
     tires = data.setdefault("tires", {})
     for axle, tire_path in vehicle.tire_files.items():
         tires[axle] = _path_for(tire_path, folder)
-    weights = getattr(vehicle.front_suspension.strut, "weights_file", "")
-    if weights:
-        data["front_suspension"]["strut"]["weights"] = _path_for(Path(weights), folder)
+    strut = vehicle.front_suspension.strut
+    for key, strut_path in (strut.files() if strut is not None else {}).items():     # e.g. a surrogate's weights
+        data["front_suspension"]["strut"][key] = _path_for(Path(strut_path), folder)
     return data
 
 
