@@ -5,6 +5,10 @@ uncompiled (set ``NUMBA_DISABLE_JIT=1``); tests compare the two.
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any, Callable, TypeVar, overload
+
+F = TypeVar("F", bound=Callable[..., Any])
+
 try:
     import numba
     from numba import prange  # noqa: F401
@@ -12,9 +16,9 @@ try:
 
     #: compile options of the package's kernels: numpy's floating-point error model (no Python
     #: ZeroDivisionError checks in the hot loops) and fused multiply-add contraction
-    FAST = {"error_model": "numpy", "fastmath": {"contract", "arcp", "nsz"}}
+    FAST: dict[str, Any] = {"error_model": "numpy", "fastmath": {"contract", "arcp", "nsz"}}
 
-    def njit(*args, **kwargs):
+    def _njit(*args: Any, **kwargs: Any) -> Any:
         """``numba.njit`` with :data:`FAST` options unless given."""
         opts = dict(FAST)
         opts.update(kwargs)
@@ -24,9 +28,19 @@ try:
 except ImportError:  # pragma: no cover
     HAVE_NUMBA = False
 
-    def njit(*args, **kwargs):
+    def _njit(*args: Any, **kwargs: Any) -> Any:
         if args and callable(args[0]):
             return args[0]
         return lambda f: f
 
-    prange = range
+    prange = range  # type: ignore[misc]
+
+if TYPE_CHECKING:
+    # for a type checker a compiled function keeps its own signature
+    @overload
+    def njit(f: F) -> F: ...
+    @overload
+    def njit(**options: Any) -> Callable[[F], F]: ...
+    def njit(*args: Any, **kwargs: Any) -> Any: ...
+else:
+    njit = _njit

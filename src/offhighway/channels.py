@@ -34,6 +34,8 @@ two results is a join on channel names.  Conventions:
 """
 from __future__ import annotations
 
+from typing import Any
+
 CORNERS = ("fl", "fr", "rl", "rr")
 FRONT = ("fl", "fr")
 #: the axles, front and rear, as the ``axle_X.*`` channels name them
@@ -107,6 +109,6 @@ STRUT_VALIDATION_CHANNELS = ("strut_fl.force", "strut_fr.force", "strut_fl.press
                              "strut_fl.gas_temperature", "strut_fl.oil_volume")
 
 
-def has_strut(vehicle) -> bool:
+def has_strut(vehicle: Any) -> bool:
     """Whether ``vehicle`` has hydro-pneumatic front struts (and so the ``strut_fX.*`` channels)."""
     return getattr(vehicle.front_suspension, "strut", None) is not None

@@ -44,14 +44,14 @@ def _pid_alive(pid: int) -> bool:
     return True
 
 
-def sweep_stale_temporaries(folder: str | os.PathLike) -> list[Path]:
+def sweep_stale_temporaries(folder: str | os.PathLike[str]) -> list[Path]:
     """Remove the temporary files that writers on this host left in ``folder`` when they were
     killed: their process is gone and the file has not been written for :data:`STALE_AFTER_S`.
     Returns the paths removed."""
     import time
-    removed = []
+    removed: list[Path] = []
     try:
-        entries = list(os.scandir(folder))
+        entries = list(os.scandir(os.fspath(folder)))
     except OSError:
         return removed
     now = time.time()
@@ -105,7 +105,7 @@ def _unlink_quietly(path: str) -> None:
         pass
 
 
-def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> Path:
+def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
     """Write ``data`` to ``path`` atomically (parent folders are created)."""
     target = Path(path)
     tmp = _write_temporary(target, data)
@@ -118,7 +118,7 @@ def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> Path:
     return target
 
 
-def atomic_write_group(folder: str | os.PathLike, files: dict[str, bytes]) -> list[Path]:
+def atomic_write_group(folder: str | os.PathLike[str], files: dict[str, bytes]) -> list[Path]:
     """Write the files ``{name: data}`` of one ``folder`` as a group.
 
     Every file is written and synced under a temporary name before the first one is renamed into
@@ -141,7 +141,7 @@ def atomic_write_group(folder: str | os.PathLike, files: dict[str, bytes]) -> li
     return [t for _tmp, t in temps]
 
 
-def why_not_writable(folder: str | os.PathLike) -> str | None:
+def why_not_writable(folder: str | os.PathLike[str]) -> str | None:
     """None when files can be created in ``folder`` (or in the folders it would be created in),
     else why not.  Probes with a real temporary file: permission bits do not tell for root or a
     read-only mount."""
@@ -161,7 +161,7 @@ def why_not_writable(folder: str | os.PathLike) -> str | None:
     return None
 
 
-def read_input_bytes(path: str | os.PathLike, what: str, max_bytes: int) -> bytes:
+def read_input_bytes(path: str | os.PathLike[str], what: str, max_bytes: int) -> bytes:
     """The bytes of the input file ``path`` (a ``what``: "tyre property file", ...), or a
     :class:`~offhighway.errors.FileFormatError` naming the path as given: missing, unreadable, a
     name too long or with a NUL, a folder, not a regular file (a FIFO or a device would block or
@@ -205,6 +205,7 @@ def nesting_depth(obj: Any) -> int:
     depth, stack = 0, [(obj, 1)]
     while stack:
         node, level = stack.pop()
+        children: Any
         if isinstance(node, dict):
             children = node.values()
         elif isinstance(node, (list, tuple)):
@@ -216,7 +217,7 @@ def nesting_depth(obj: Any) -> int:
     return depth
 
 
-def _too_deep(source: Any, fld: str, max_depth: int, depth: Any = None):
+def _too_deep(source: Any, fld: str, max_depth: int, depth: Any = None) -> Exception:
     from .errors import FileFormatError
     return FileFormatError(source, fld, depth if depth is not None else f"more than {max_depth} levels",
                            f"arrays or tables nested too deeply (at most {max_depth} levels)")
@@ -249,7 +250,7 @@ def _bracket_depth(text: str) -> int:
     return deepest
 
 
-def parse_toml(text: str, source: Any, fld: str = "TOML", max_depth: int = MAX_NESTING) -> dict:
+def parse_toml(text: str, source: Any, fld: str = "TOML", max_depth: int = MAX_NESTING) -> dict[str, Any]:
     """``tomllib.loads(text)`` with its nesting bounded (``max_depth`` levels of arrays and
     tables; deeper is a :class:`~offhighway.errors.FileFormatError` naming ``source`` and
     ``fld``); a syntax error is TOML's own ``TOMLDecodeError``, left to the caller."""
@@ -288,7 +289,7 @@ def parse_json(text: str | bytes, source: Any, fld: str = "JSON", max_depth: int
 
 
 def read_npz(data: bytes, source: Any, what: str, *, max_array_bytes: int, max_total_bytes: int,
-             max_members: int = 64, kinds: str = "biufU") -> dict:
+             max_members: int = 64, kinds: str = "biufU") -> dict[str, Any]:
     """The arrays ``{name: ndarray}`` of the ``.npz`` archive ``data`` (a ``what``: "weights
     file", ...), read without ``numpy.load``: each member's ``.npy`` header is read first
     (``numpy.lib.format.read_array_header_*``) and its declared dtype (kind in ``kinds``; never
@@ -313,7 +314,7 @@ def read_npz(data: bytes, source: Any, what: str, *, max_array_bytes: int, max_t
         infos = archive.infolist()
         if len(infos) > max_members:
             raise FileFormatError(source, "file", f"{len(infos)} members", f"a {what} has at most {max_members} arrays")
-        out: dict = {}
+        out: dict[str, Any] = {}
         total = 0
         for info in infos:
             member = info.filename
@@ -363,12 +364,12 @@ def sha256_hex(data: bytes) -> str:
     return hashlib.sha256(data).hexdigest()
 
 
-def atomic_write_text(path: str | os.PathLike, text: str) -> Path:
+def atomic_write_text(path: str | os.PathLike[str], text: str) -> Path:
     """Write ``text`` (UTF-8) to ``path`` atomically."""
     return atomic_write_bytes(path, text.encode("utf-8"))
 
 
-def atomic_write_json(path: str | os.PathLike, obj: Any) -> Path:
+def atomic_write_json(path: str | os.PathLike[str], obj: Any) -> Path:
     """Write ``obj`` as indented JSON to ``path`` atomically."""
     return atomic_write_text(path, json.dumps(obj, indent=2, sort_keys=False) + "\n")
 

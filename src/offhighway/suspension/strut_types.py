@@ -54,8 +54,8 @@ def strut_types() -> dict[str, StrutType]:
     return dict(_TYPES)
 
 
-def strut_from_table(raw: dict, static_force: float, base_dir, source: str, prefix: str,
-                     check_load: bool = True):
+def strut_from_table(raw: dict[str, Any], static_force: float, base_dir: Any, source: str, prefix: str,
+                     check_load: bool = True) -> Any:
     """The strut of a vehicle file's strut table ``raw`` by its ``type``; an unknown type is an
     :class:`~offhighway.errors.InvalidValueError` naming ``prefix.type`` and the known ones."""
     types = strut_types()

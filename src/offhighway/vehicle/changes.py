@@ -92,11 +92,11 @@ def tire_coefficients(table: Any, source: str = "<vehicle>") -> dict[str, dict[s
     return out
 
 
-def _optional_schema_key(parts) -> bool:
+def _optional_schema_key(parts: list[str]) -> bool:
     """Whether the dotted key ``parts`` is a field of the vehicle schema with a default (one a
     file may leave out)."""
     from .schema import REQUIRED, SCHEMA, Field
-    node = SCHEMA
+    node: Any = SCHEMA
     for part in parts:
         if not isinstance(node, dict) or part not in node:
             return False
@@ -104,16 +104,16 @@ def _optional_schema_key(parts) -> bool:
     return isinstance(node, Field) and node.default is not REQUIRED
 
 
-def _schema_node(parts):
+def _schema_node(parts: list[str]) -> dict[str, Any] | None:
     """The schema's table at the dotted path ``parts`` (None where the schema has none)."""
     from .schema import SCHEMA
-    node = SCHEMA
+    node: Any = SCHEMA
     for part in parts:
         node = node.get(part) if isinstance(node, dict) else None
     return node if isinstance(node, dict) else None
 
 
-def _nearest(parts, present) -> str:
+def _nearest(parts: list[str], present: Any) -> str:
     """``"; did you mean 'a.b.c'?"`` for the key nearest to the last of ``parts`` among the keys
     ``present`` in the data's table there and the schema's keys at that place; '' if none is near."""
     candidates = set(present) | set(_schema_node(parts[:-1]) or ())
@@ -142,7 +142,7 @@ def check_key(data: Mapping[str, Any], key: Any, value: Any = None, source: str 
                                 f"it){_nearest(parts, node)}")
 
 
-def with_changes(data: Mapping[str, Any], changes: Mapping[str, Any], source: str = "<variant>") -> dict:
+def with_changes(data: Mapping[str, Any], changes: Mapping[str, Any], source: str = "<variant>") -> dict[str, Any]:
     """A deep copy of the vehicle-file ``data`` with each dotted key of ``changes`` replaced (a
     ``tire.<axle>.<NAME>`` key into the file's ``[tire.<axle>]`` table).
 
@@ -166,7 +166,7 @@ def with_changes(data: Mapping[str, Any], changes: Mapping[str, Any], source: st
     return out
 
 
-def current_value(vehicle, key: str, source: str = "<variant>"):
+def current_value(vehicle: Any, key: str, source: str = "<variant>") -> Any:
     """The value ``key`` has on ``vehicle``: the file's value as it gives it (a vector as a list),
     or for a Magic Formula coefficient the tyre's (SI).  An
     :class:`~offhighway.errors.InvalidValueError` for a key a change could not name."""

@@ -15,6 +15,8 @@ static solves measure a tyre's horizontal force against, to tell sliding from ti
 """
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from .._numba import njit
@@ -25,13 +27,13 @@ LIFT_FRACTION = 0.005
 
 
 @njit(cache=True)
-def airborne(fz):
+def airborne(fz: float) -> float:
     """1.0 when the vertical tyre force ``fz`` [N] is zero or less (no contact), else 0.0."""
     return 1.0 if fz <= 0.0 else 0.0
 
 
 @njit(cache=True)
-def load_transfer_ratio(fz_left, fz_right):
+def load_transfer_ratio(fz_left: float, fz_right: float) -> float:
     """``(Fz_left - Fz_right) / (Fz_left + Fz_right)`` [-] of one axle's vertical tyre forces [N],
     each taken as at least 0; 0 when the axle carries nothing."""
     left = fz_left if fz_left > 0.0 else 0.0
@@ -46,7 +48,7 @@ def load_transfer_ratio(fz_left, fz_right):
 PEAK_SLIP_ANGLES = np.linspace(0.0, 0.6, 61)
 
 
-def peak_lateral_force(tire, fz: float) -> float:
+def peak_lateral_force(tire: Any, fz: float) -> float:
     """The largest |Fy| [N] of ``tire`` at load ``fz`` [N] over slip angles 0 ... 0.6 rad (pure
     lateral slip, no camber, road friction 1): its grip at that load."""
     a = PEAK_SLIP_ANGLES

@@ -18,6 +18,8 @@ hold law only changes how a wheel stops and stands.
 """
 from __future__ import annotations
 
+from typing import Any
+
 import math
 
 import numpy as np
@@ -28,12 +30,12 @@ from .._numba import njit
 BRAKE_EPS = 0.5
 
 
-def front_drive_share(drive) -> float:
+def front_drive_share(drive: Any) -> float:
     """Share of the drive torque on the front axle [-] of a vehicle's ``drive`` section."""
     return float(drive.front_torque_share) if drive.layout == "4wd" else 0.0
 
 
-def wheel_shares(drive) -> tuple[np.ndarray, np.ndarray]:
+def wheel_shares(drive: Any) -> tuple[np.ndarray, np.ndarray]:
     """(drive shares, brake shares) of the wheels fl, fr, rl, rr [-], each summing to 1."""
     fs, bs = front_drive_share(drive), float(drive.brake_front_share)
     return (np.array([fs / 2, fs / 2, (1 - fs) / 2, (1 - fs) / 2]),
@@ -41,7 +43,8 @@ def wheel_shares(drive) -> tuple[np.ndarray, np.ndarray]:
 
 
 @njit(cache=True)
-def spin_torque(drive_torque, brake_torque, drive_share, brake_share, omega_rel, eps):
+def spin_torque(drive_torque: float, brake_torque: float, drive_share: float, brake_share: float, omega_rel: float,
+                eps: float) -> float:
     """Torque [N m] about one wheel's spin axis: its share of the drive torque less its share of
     the brake torque, smoothed by the spin ``omega_rel`` [rad/s] relative to the carrier."""
     t = drive_torque * drive_share
@@ -56,7 +59,8 @@ HOLD_RATE = 50.0
 
 
 @njit(cache=True)
-def hold_torque(drive_torque, brake_torque, drive_share, brake_share, omega_rel, other, damping):
+def hold_torque(drive_torque: float, brake_torque: float, drive_share: float, brake_share: float, omega_rel: float,
+                other: float, damping: float) -> float:
     """Torque [N m] about one wheel's spin axis with a brake that holds statically (a stick law).
 
     The brake cancels ``other``, the wheel's other torques about its spin axis (the tyre's moment
