@@ -6,7 +6,6 @@ own compression."""
 import dataclasses
 import math
 
-import numpy as np
 import pytest
 
 import offhighway as oh
@@ -96,7 +95,7 @@ def test_levelling_samples_each_side_on_its_own_compression():
     struts = HydroStruts(s)
     struts.set_state("fl", s.initial_state(), 0.015)
     struts.set_state("fr", s.initial_state(), -0.015)
-    for _ in range(int(round(s.levelling_delay / 0.01)) + 1):
+    for _ in range(round(s.levelling_delay / 0.01) + 1):
         struts.level(0.01)
     assert struts.q.tolist() == [s.pump_flow, -s.drain_flow]
     # each side's start derivative carries its own flow: d(oil)/dt

@@ -4,8 +4,6 @@ tractor, against the parallelogram linkage's hand value; the levelling of an off
 each strut's oil following its own corner's load (the isothermal gas law at rest); the right
 side's channels on a right-side bump as the mirror image of the left side's on a left-side one."""
 import dataclasses
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -14,14 +12,13 @@ import offhighway as oh
 from offhighway.kinematics.inertia import inertial_unsprung_mass
 from offhighway.maneuvers.loads import LoadStep
 from offhighway.maneuvers.standard import standard
-from offhighway.realtime.layout import (P_BRAKE_HOLD, P_G, P_M_US, P_U_BRAKE, P_U_DRIVE, X_ANG, X_OMG, X_POS, X_S,
-                                        X_SD, X_VEL, X_W)
+from offhighway.realtime.layout import (P_BRAKE_HOLD, P_G, P_M_US, P_U_BRAKE, P_U_DRIVE, X_ANG, X_OMG, X_POS, X_S, X_SD,
+                                        X_VEL, X_W)
 from offhighway.realtime.model import evaluate
 from offhighway.realtime.outputs import COLUMNS, N_OUT
 from offhighway.realtime.run import RealtimeRun, level_pose, prepare
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from kinematics.conftest import L_ARM, PARALLEL, make_vehicle  # noqa: E402
+from ..kinematics.conftest import L_ARM, PARALLEL, make_vehicle
 
 
 # ------------------------------------------------------------------ the linkage's coupling

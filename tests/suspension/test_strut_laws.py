@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import offhighway as oh
-from offhighway.suspension.hydropneumatic import (LEVEL_DRAIN, LEVEL_FILL, LEVEL_OFF, N_OUT, S, OrificeBlock,
+from offhighway.suspension.hydropneumatic import (LEVEL_DRAIN, LEVEL_FILL, LEVEL_OFF, N_OUT, OrificeBlock, S,
                                                   friction_force, levelling_params, levelling_step, orifice_flow,
                                                   orifice_flow_slope, orifice_pressure_drop, strut_eval,
                                                   strut_from_dict)
@@ -187,24 +187,25 @@ def _loop_work(r):
     return float(np.sum(0.5 * (f[1:] + f[:-1]) * np.diff(x)))
 
 
-@pytest.mark.parametrize("fc, cv", [(300.0, 0.0), (150.0, 800.0)])
-def test_seal_friction_cycle_work_is_4_fc_x_plus_pi_c_omega_x2(fc, cv):
+def test_seal_friction_cycle_work_is_4_fc_x_plus_pi_c_omega_x2():
     """On the rig, a sine stroke of amplitude X at omega through a strut whose only losses are
     the seal friction (adiabatic gas: tau >> period; orifices so large that their laminar
     dissipation pi c_lam omega X^2 is a rounding error, kept in the sum): Coulomb friction does
     4 F_c X per cycle, viscous friction pi c_v omega X^2 (closed forms; the tanh smoothing at
     1 mm/s against a 0.28 m/s peak rate changes it by under 1e-5)."""
+    fc, cv = 200.0, 600.0
     big = OrificeBlock(0.5, 0.5)
     s = dataclasses.replace(STRUT, piston_orifice=big, annulus_orifice=big, thermal_time_constant=1e6,
                             coulomb_friction=fc, breakaway_friction=fc, viscous_friction=cv,
                             friction_smoothing_velocity=1e-3)
     amp, f = 0.03, 1.5
     w = 2 * math.pi * f
-    r = sine_test(s, amp, [f], cycles=3, steps_per_cycle=4000)[0]
+    r = sine_test(s, amp, [f], cycles=3, steps_per_cycle=1500)[0]
     k = s.discharge_coefficient * 0.5 * math.sqrt(2 / s.oil_density)
     c_lam = (s.piston_area ** 2 + s.annulus_area ** 2) * math.sqrt(s.transition_pressure) / k
-    expected = 4 * fc * amp + math.pi * (cv + c_lam) * w * amp ** 2
-    assert _loop_work(r) == pytest.approx(expected, rel=2e-3)
+    coulomb, viscous = 4 * fc * amp, math.pi * (cv + c_lam) * w * amp ** 2
+    assert coulomb > 0.2 * viscous and viscous > 0.2 * coulomb        # both laws weigh in
+    assert _loop_work(r) == pytest.approx(coulomb + viscous, rel=2e-3)
 
 
 def test_seal_friction_work_of_the_smooth_law_over_a_sine_stroke():

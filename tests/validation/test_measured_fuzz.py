@@ -5,18 +5,19 @@ SI -- increasing time, finite values -- or a typed InputError naming the file, n
 exception."""
 import copy
 import gc
+import sys
 import tomllib
 from pathlib import Path
 
 import numpy as np
-import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from offhighway.channels import standard_channels
 from offhighway.errors import InputError
 from offhighway.result import Result
-from offhighway.validation.measurement import ENTRY_KEYS, ChannelMap, channel_map_from_dict, load_channel_map, read_measurement
+from offhighway.validation.measurement import (ENTRY_KEYS, ChannelMap, channel_map_from_dict, load_channel_map,
+                                               read_measurement)
 
 DATA = Path(__file__).resolve().parents[2] / "src" / "offhighway" / "data" / "measurements"
 MAP_TEXT = (DATA / "synthetic_bump.map.toml").read_text(encoding="utf-8")
@@ -119,11 +120,21 @@ def test_text_edits_of_a_csv_measurement_read_or_are_a_typed_error(tmp_path, edi
         _valid(res)
 
 
-@pytest.mark.filterwarnings("ignore::pytest.PytestUnraisableExceptionWarning")   # asammdf's __del__ on a broken file
+def test_byte_edits_of_the_shipped_mdf_read_or_are_a_typed_error(tmp_path, monkeypatch):
+    # asammdf's reader object of a file it could not parse fails in its own __del__ (an
+    # AttributeError, ignored by Python): gather those here instead of as warnings in later tests
+    ignored = []
+    monkeypatch.setattr(sys, "unraisablehook", ignored.append)
+    _byte_edits(tmp_path)
+    gc.collect()
+    for u in ignored:
+        assert isinstance(u.exc_value, AttributeError) and "MDF4" in repr(u.object), u
+
+
 @SETTINGS
 @given(flips=st.lists(st.tuples(st.integers(0, len(MDF) - 1), st.integers(0, 255)), min_size=1, max_size=6),
        cut=st.one_of(st.none(), st.integers(0, len(MDF))))
-def test_byte_edits_of_the_shipped_mdf_read_or_are_a_typed_error(tmp_path, flips, cut):
+def _byte_edits(tmp_path, flips, cut):
     data = bytearray(MDF)
     for pos, byte in flips:
         data[pos] = byte
@@ -137,4 +148,3 @@ def test_byte_edits_of_the_shipped_mdf_read_or_are_a_typed_error(tmp_path, flips
         assert path.name in str(exc)
     else:
         _valid(res)
-    gc.collect()              # a broken file's reader object goes here, inside the warning filter
