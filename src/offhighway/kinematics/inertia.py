@@ -42,10 +42,11 @@ def _rotation_rate(Rp, Rm, R, h):
 
 def inertial_unsprung_mass(vehicle, side: str = "left", travel: float = 0.0) -> dict:
     """``{"mass": m_us_dyn [kg], "bodies": {name: kg}, "path": e.e, "coupling": kg,
-    "coupling_bodies": {name: kg}, "moment": (3,) kg m}`` of ``vehicle``'s front corner on
-    ``side`` at ``travel`` [m] (rack centred): each body's share of the kinetic energy per unit
-    travel rate, in kg of the wheel-centre particle; the linkage's momentum along the path and its
-    angular momentum about the wheel centre per unit travel rate (see the module docstring)."""
+    "coupling_bodies": {name: kg}, "momentum": (3,) kg, "moment": (3,) kg m}`` of ``vehicle``'s
+    front corner on ``side`` at ``travel`` [m] (rack centred): each body's share of the kinetic
+    energy per unit travel rate, in kg of the wheel-centre particle; the linkage's momentum per unit
+    travel rate (its component along the path, and the vector in chassis axes) and its angular
+    momentum about the wheel centre per unit travel rate (see the module docstring)."""
     tpl = template_for(vehicle, side)
     s = np.array([travel - H, travel, travel + H])
     rack = np.zeros(3)
@@ -58,6 +59,7 @@ def inertial_unsprung_mass(vehicle, side: str = "left", travel: float = 0.0) -> 
     ee = float(e @ e)
     shares, coupling = {}, {}
     moment = np.zeros(3)
+    momentum = np.zeros(3)
     for name, (R, origin, ref0) in frames.items():
         body = vehicle.bodies[name]
         cog = mirror @ np.asarray(body.cog, dtype=float)
@@ -73,6 +75,8 @@ def inertial_unsprung_mass(vehicle, side: str = "left", travel: float = 0.0) -> 
             w = w - (w @ a) * a
         shares[name] = float(body.mass * (v @ v) + w @ I @ w) / ee
         coupling[name] = float(body.mass * (v @ e)) / ee
+        momentum += body.mass * v
         moment += body.mass * np.cross(P[1] - A[1], v) + I @ w
     return {"mass": float(sum(shares.values())), "bodies": shares, "path": ee,
-            "coupling": float(sum(coupling.values())), "coupling_bodies": coupling, "moment": moment}
+            "coupling": float(sum(coupling.values())), "coupling_bodies": coupling, "momentum": momentum,
+            "moment": moment}

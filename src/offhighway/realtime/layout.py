@@ -87,6 +87,8 @@ _names = [
     "U_PENDING", "U_NEXT_RACK", "U_NEXT_DRIVE", "U_NEXT_BRAKE", "U_NEXT_ROAD", None, None, None, "U_NEXT_HOLD",
     # the brakes' static hold law: its damping rate [1/s] per unit spin inertia (0: the smoothed law)
     "BRAKE_HOLD",
+    # the linkage's momentum per unit travel rate fl, fr [kg] (chassis axes): the travel's weight
+    "US_P", None, None, None, None, None,
 ]
 SLOTS: dict[str, int] = {}
 for _i, _n in enumerate(_names):
@@ -148,6 +150,7 @@ P_KC_EXTRAP = SLOTS["KC_EXTRAP"]
 P_M_US_DYN = SLOTS["M_US_DYN"]
 P_M_US_CPL = SLOTS["M_US_CPL"]
 P_US_H = SLOTS["US_H"]
+P_US_P = SLOTS["US_P"]
 P_U_HOST = SLOTS["U_HOST"]
 P_U_HOLD = SLOTS["U_HOLD"]
 P_U_ROAD_PREV = SLOTS["U_ROAD_PREV"]

@@ -59,7 +59,7 @@ from .layout import (P_BRAKE_EPS, P_BRAKE_HOLD, P_BRAKE_SHARE, P_COMBINED, P_D0,
                      P_LOAD_PT, P_M_US_CPL, P_M_US_DYN, P_Q_LEVEL, P_REF, P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF, P_SEAT,
                      P_SPR_N, P_SPR_OFF, P_STOP_OFF, P_STRUT_L0, P_STRUT_N, P_STRUT_OFF, P_STRUT_ON, P_TX, P_TY_N,
                      P_TY_OFF, P_U_BRAKE, P_U_DRIVE, P_U_LOAD, P_U_POST, P_U_POSTV, P_U_RACK, P_U_RACK_RATE, P_US_H,
-                     P_VT_OFF, N_KC_Q,
+                     P_US_P, P_VT_OFF, N_KC_Q,
                      Q_CAMBER, Q_CASTER, Q_DLEN, Q_DRATE, Q_TOE, Q_WCDX, Q_WCDY, X_ALP, X_ANG, X_KAP, X_OMG, X_POS,
                      X_S, X_SD, X_STRUT, X_VEL, X_W, n_states)
 from .outputs import O_DRIVER, O_LIMITS, O_LOADS, O_STRUTS, O_SUSPENSIONS, O_TYRES, O_WHEELS
@@ -486,7 +486,10 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
         mu0 = wk[i, 12] - tnet[i] * wk[i, 6] - gyro[i, 0]
         mu1 = wk[i, 13] - tnet[i] * wk[i, 7] - gyro[i, 1]
         mu2 = wk[i, 14] - tnet[i] * wk[i, 8] - gyro[i, 2]
-        b[6 + i] = (wk[i, 9] * e0 + wk[i, 10] * e1 + wk[i, 11] * e2 + m_us * (gbx * e0 + gby * e1 + gbz * e2)
+        # gravity's work per unit travel is g . sum(m_b dP_b/ds), the linkage's momentum per unit
+        # travel rate: each link carries its own weight on the travel (not the static lumping's)
+        pu = P_US_P + 3 * i
+        b[6 + i] = (wk[i, 9] * e0 + wk[i, 10] * e1 + wk[i, 11] * e2 + gbx * p[pu] + gby * p[pu + 1] + gbz * p[pu + 2]
                     + fs * fr[i, 1] + stop - m_cpl * (bi0 * e0 + bi1 * e1 + bi2 * e2)
                     + mu0 * fr[i, 4] + mu1 * fr[i, 5] + mu2 * fr[i, 6])
     Icw0 = p[P_IC] * wx + p[P_IC + 1] * wy + p[P_IC + 2] * wz

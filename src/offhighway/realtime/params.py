@@ -35,7 +35,7 @@ from .layout import (KC_QUANTITIES, N_SCALARS, P_BRAKE_EPS, P_BRAKE_SHARE, P_COM
                      P_DRIVE_SHARE, P_FRONT_AXLE, P_G, P_IC, P_IW, P_KC_DR, P_KC_DT, P_KC_NR, P_KC_NT, P_KC_OFF,
                      P_KC_R0, P_KC_T0, P_LV_OFF, P_MC, P_M_US, P_M_US_CPL, P_M_US_DYN, P_REF, P_ROAD_NX, P_ROAD_NY,
                      P_ROAD_OFF, P_SEAT, P_SPR_N, P_SPR_OFF, P_STOP_OFF, P_STRUT_L0, P_STRUT_N, P_STRUT_OFF, P_STRUT_ON,
-                     P_TX, P_TY_N, P_TY_OFF, P_US_H, P_VT_OFF)
+                     P_TX, P_TY_N, P_TY_OFF, P_US_H, P_US_P, P_VT_OFF)
 
 #: default K&C grid: travel margin beyond the end stops [m] (a stop's buffer is compressed by
 #: about 30 mm under 30 kN at the default 1 MN/m) and point counts
@@ -137,7 +137,7 @@ def _bodies_fingerprint(vehicle) -> bytes:
 def unsprung_inertia(vehicle) -> tuple[dict, dict]:
     """The left and right front corners' linkage inertia seen by the travel
     (:func:`offhighway.kinematics.inertia.inertial_unsprung_mass`: ``mass``, ``coupling``,
-    ``moment``), kept by the kinematics and the bodies (a spring or damper variant shares it; a
+    ``moment``, ``momentum``), kept by the kinematics and the bodies (a spring or damper variant shares it; a
     mass variant recomputes)."""
     key = (_kinematic_fingerprint(vehicle), _bodies_fingerprint(vehicle))
     sides = _UNSPRUNG.get(key)
@@ -148,7 +148,9 @@ def unsprung_inertia(vehicle) -> tuple[dict, dict]:
             r = inertial_unsprung_mass(vehicle, side)
             moment = np.array(r["moment"], dtype=float)
             moment.setflags(write=False)
-            sides.append({"mass": r["mass"], "coupling": r["coupling"], "moment": moment})
+            momentum = np.array(r["momentum"], dtype=float)
+            momentum.setflags(write=False)
+            sides.append({"mass": r["mass"], "coupling": r["coupling"], "moment": moment, "momentum": momentum})
         sides = _UNSPRUNG.put(key, tuple(sides))
     return sides
 
@@ -161,7 +163,15 @@ def inertial_unsprung_masses(vehicle) -> tuple[float, float]:
 def chassis_body(vehicle, eq=None):
     """The RT chassis: refined sprung body + rear hubs + rear wheels (spin inertia excluded).
 
-    Returns (mass [kg], CoG [m, chassis frame], inertia about the CoG [kg m^2])."""
+    Returns (mass [kg], CoG [m, chassis frame], inertia about the CoG [kg m^2]).  The mass and the
+    inertia are the study's lumping (eqs 3.7-3.12: the links' ``perc_sprung`` shares at the axle
+    CoG); the CoG is placed so that the chassis and the two front unsprung particles at the wheel
+    centres have the vehicle's own first moment of mass (every body at its CoG, as the multibody
+    model carries them): ``m_c c + m_us (A_l + A_r) = m_total cog_total``.  The lumping alone puts
+    the links' and uprights' weight up to 0.2 m from where it is (the tie rods' CoGs sit 0.17 m
+    behind the axle CoG): on the bundled tractor 2.2 N of front tyre load and 3.5 N of strut force.
+    The inertia stays the lumping's about its own CoG (the shift, 0.24 mm on the bundled tractor,
+    changes it by ``m_c |shift|^2``, 3e-4 kg m^2)."""
     eq = equilibrium(vehicle) if eq is None else eq
     b = vehicle.bodies
     mirror = np.array([1.0, -1.0, 1.0])
@@ -172,7 +182,10 @@ def chassis_body(vehicle, eq=None):
     for body, inertia in ((b["wheel_r"], wheel_r), (b["strut_r"], b["strut_r"].inertia)):
         parts.append((body.mass, body.cog, inertia))
         parts.append((body.mass, body.cog * mirror, mir @ inertia @ mir))
-    return combine(parts)
+    mc, _cog_lumped, Ic = combine(parts)
+    centres = np.asarray(vehicle.hardpoints_side("left")["A"], dtype=float) + vehicle.hardpoints_side("right")["A"]
+    cog = (eq.total_mass * np.asarray(eq.total_cog, dtype=float) - eq.unsprung_mass_f * centres) / mc
+    return mc, cog, Ic
 
 
 def _force_laws(vehicle):
@@ -248,12 +261,14 @@ def build(vehicle, road: RoadGrid, kc=None, combined: bool = True, keep_road: bo
     p[P_M_US] = eq.unsprung_mass_f
     # the travel's inertia: the linkage's kinetic energy mapped onto the wheel-centre particle, its
     # coupling with the chassis (the linkage's momentum along the path) and the linkage's angular
-    # momentum about the wheel centre, per unit travel rate (the static loads keep the study's
-    # perc_sprung split)
+    # momentum about the wheel centre, per unit travel rate; and the travel's weight, gravity on the
+    # linkage's momentum per unit travel rate (virtual work: the links carry their own weight, not
+    # the study's perc_sprung split, on the travel)
     for i, us in enumerate(unsprung_inertia(vehicle)):
         p[P_M_US_DYN + i] = us["mass"]
         p[P_M_US_CPL + i] = us["coupling"]
         p[P_US_H + 3 * i:P_US_H + 3 * i + 3] = us["moment"]
+        p[P_US_P + 3 * i:P_US_P + 3 * i + 3] = us["momentum"]
     p[P_IC:P_IC + 9] = Ic.ravel()
     for i, c in enumerate(centres):
         p[P_D0 + 3 * i:P_D0 + 3 * i + 3] = np.asarray(c) - cog
