@@ -79,7 +79,11 @@ class Maneuver:
     (comfort bench, see :class:`~offhighway.road.SweptSinePosts`); ``start``: initial
     (x [m], y [m], yaw [rad]) of the vehicle reference point (front axle centre on the
     ground); ``channels``: the output channels the test is judged on; ``lanes``:
-    cone lanes (ISO 3888); ``notes``: caveats (synthetic road, car standard ...).
+    cone lanes (ISO 3888); ``notes``: caveats (synthetic road, car standard ...); ``event``:
+    ``(t_start, t_end)`` [s] of what the test is about, from its geometry and target speed (the
+    front axle reaching the bump to the rear axle leaving it; the front axle entering the ISO 5008
+    track to the rear axle leaving it; the first lane-change transition to the rear axle leaving
+    the last one; the ballast set on to taken off; the posts' sweep), None where it is not defined.
     """
 
     name: str
@@ -98,6 +102,7 @@ class Maneuver:
     notes: list[str] = field(default_factory=list)
     driver_options: dict = field(default_factory=dict)
     road_spacing: tuple[float, float] | None = None
+    event: tuple[float, float] | None = None
 
     def to_dict(self) -> dict:
         """JSON-ready summary (no arrays except lane data)."""
@@ -114,6 +119,7 @@ class Maneuver:
                 "posts": None if self.posts is None else self.posts.describe(),
                 "load": None if self.load is None else self.load.describe(),
                 "road_spacing": None if self.road_spacing is None else list(self.road_spacing),
+                "event": None if self.event is None else [float(t) for t in self.event],
                 "lanes": [{"name": l.name, "x_start": l.x_start, "x_end": l.x_end, "width": l.width,
                            "center": l.center} for l in self.lanes],
                 "notes": list(self.notes)}
@@ -208,11 +214,22 @@ def _speed(name, value):
     return v
 
 
+def _passing(x_on: float, x_off: float, wheelbase: float, speed: float):
+    """``(t_start, t_end)`` [s] of a stretch from ``x_on`` to ``x_off`` [m] ahead of the front axle's
+    start, driven at ``speed`` [m/s]: the front axle reaching it to the rear axle leaving it (None at
+    standstill)."""
+    if not speed > 0:
+        return None
+    return (float(x_on) / speed, (float(x_off) + float(wheelbase)) / speed)
+
+
 def _bump(vehicle, speed=10 * KMH, side="left", shape="half-sine", height=0.08, length=0.5, width=0.6,
           x_bump=10.0, **kw):
     road = make_bump(side=side, shape=shape, height=height, length=length, width=width, x0=x_bump, vehicle=vehicle)
     sp = _speed("bump", speed)
-    dur = kw.pop("duration", (x_bump + float(vehicle.geometry["w"]) + 10.0) / max(sp, 0.5))
+    w = float(vehicle.geometry["w"])
+    dur = kw.pop("duration", (x_bump + w + 10.0) / max(sp, 0.5))
+    kw.setdefault("event", _passing(x_bump, x_bump + float(length), w, sp))
     return Maneuver("bump", f"{shape} bump {height * 1000:.0f} mm x {length} m under the {side} wheels at "
                     f"{sp / KMH:.1f} km/h", road, sp, dur, RIDE_CHANNELS, initial_speed=sp,
                     path=straight(x0=-20.0, length=x_bump + 200.0), **kw)
@@ -224,7 +241,9 @@ def _iso5008(kind):
         sp = _speed(f"iso5008-{kind}", TRACKS[kind]["speed_kmh"] * KMH if speed is None else speed)
         road = iso5008(kind, vehicle=vehicle, ordinates=ordinates, x0=x_track)
         L = TRACKS[kind]["length"]
-        dur = kw.pop("duration", (x_track + L + float(vehicle.geometry["w"]) + 5.0) / max(sp, 0.5))
+        w = float(vehicle.geometry["w"])
+        dur = kw.pop("duration", (x_track + L + w + 5.0) / max(sp, 0.5))
+        kw.setdefault("event", _passing(x_track, x_track + L, w, sp))
         notes = []
         if road.metadata.get("synthetic"):
             notes.append("SYNTHETIC stand-in for the ISO 5008 ordinates (licensed, not bundled): "
@@ -242,6 +261,11 @@ def _lane_change(kind):
         path = lane_change_path(lanes, name=f"ISO 3888-{'2' if kind == 'moose' else '1'} centre line")
         sp = _speed(kind, speed)
         dur = kw.pop("duration", (path.s[-1] - 10.0) / max(sp, 0.5))
+        # from the first free (transition) section to the rear axle leaving the last one; the
+        # vehicle's front axle starts at the path's start
+        free = [ln for ln in lanes if ln.width is None]
+        x0 = float(path.x[0])
+        kw.setdefault("event", _passing(free[0].x_start - x0, free[-1].x_end - x0, float(vehicle.geometry["w"]), sp))
         std = "ISO 3888-2 obstacle avoidance" if kind == "moose" else "ISO 3888-1 double lane change"
         return Maneuver(kind, f"{std} for width {w} m at {sp / KMH:.1f} km/h", FlatRoad(), sp, dur,
                         HANDLING_CHANNELS, initial_speed=sp, path=path, start=(float(path.x[0]), 0.0, 0.0),
@@ -288,6 +312,8 @@ def _bench(vehicle, amplitude=0.01, f_start=0.5, f_end=15.0, duration=60.0, whee
         opts.setdefault("parking_brake_torque", float(parking_brake_torque))
     brake = (f"held on its parking brake ({opts['parking_brake_torque'] / 1e3:.1f} kN m, no drive)" if held
              else "free-rolling: no parking brake, the speed controller holds target speed 0")
+    # the posts are the test's input, not a model output: posts.displacement(t, wheel) is known
+    # without a run (the validation's frequency responses read it from the maneuver)
     notes = ["vehicle stands; models add posts.displacement(t, wheel) to the road height under those wheels",
              (f"parking brake on: the driver applies {opts.get('parking_brake_torque', 0) / 1e3:.1f} kN m of brake "
               "torque and no drive while the target speed is 0 and the tractor stands, as a four-poster rig holds "
@@ -296,9 +322,10 @@ def _bench(vehicle, amplitude=0.01, f_start=0.5, f_end=15.0, duration=60.0, whee
               "free-rolling bench") if held else
              ("parking brake off: only the speed controller (target speed 0) brakes; the tractor creeps "
               "on the shaking posts (~7 cm in 60 s)")]
+    kw.setdefault("event", (0.0, float(duration)))
     return Maneuver("comfort-bench", f"posts under {', '.join(wheels)}: log sine sweep {f_start}-{f_end} Hz, "
                     f"{amplitude} ({constant}) amplitude, {duration} s; tractor {brake}", FlatRoad(), 0.0,
-                    duration, RIDE_CHANNELS + ("post_fl.z", "post_fr.z"), initial_speed=0.0, posts=posts,
+                    duration, RIDE_CHANNELS, initial_speed=0.0, posts=posts,
                     notes=notes, driver_options=opts, **kw)
 
 
@@ -316,6 +343,7 @@ def _load_step(vehicle, mass=600.0, x=1.2, z=0.7, t_on=2.0, t_off=40.0, ramp=1.0
     from .loads import LoadStep
     load = LoadStep(float(mass), (float(x), 0.0, float(z)), float(t_on), float(t_off), float(ramp),
                     float(vehicle.geometry["g"]))
+    kw.setdefault("event", (float(t_on), float(t_off) + float(ramp)))
     return Maneuver("load-step", f"{mass:.0f} kg front ballast at x = {x} m set on at {t_on} s, off at {t_off} s",
                     FlatRoad(), 0.0, float(duration), LOAD_CHANNELS, initial_speed=0.0, load=load,
                     notes=["only the ballast's weight is applied (a force at its point), not its inertia; "
@@ -384,6 +412,9 @@ def _slope_turn(vehicle, speed=2.5, speed_end=9.0, accel=0.45, radius=20.0, cros
         raise InvalidValueError(f"maneuver {name!r}", "radius", R, "the contour is too short for the level "
                                 "start, the two ramps and a full-slope arc")
     dur = kw.pop("duration", sp.time_at(s_end))
+    # the cross slope ramping in under the front axle until it is full under the rear one
+    kw.setdefault("event", (sp.time_at(float(ramp_start)),
+                            sp.time_at(float(ramp_start) + float(ramp_length) + float(vehicle.geometry["w"]))))
     # a straight lead-in behind the start (over the level ground) keeps the driver's nearest point
     # there at the start -- the rear axle is nearer the lead-in than the lap's end; the arc stops
     # short of a full lap for the same reason
@@ -412,7 +443,9 @@ def _slope_bump(vehicle, speed=10 * KMH, cross=10.0, ramp_start=5.0, ramp_length
                                 f"the bump must lie beyond the ramp's end ({float(ramp_start) + float(ramp_length):g} m)")
     base = make_bump(side=side, shape=shape, height=height, length=length, width=width, x0=x_bump, vehicle=vehicle)
     road = _slope_road(base, cross, ramp_start, ramp_length, name)
-    dur = kw.pop("duration", (float(x_bump) + float(vehicle.geometry["w"]) + 10.0) / max(sp, 0.5))
+    w = float(vehicle.geometry["w"])
+    dur = kw.pop("duration", (float(x_bump) + w + 10.0) / max(sp, 0.5))
+    kw.setdefault("event", _passing(float(x_bump), float(x_bump) + float(length), w, sp))
     where = "uphill" if (side == "left") == (float(cross) > 0) else "downhill"
     return Maneuver(name, f"{shape} bump {height * 1000:.0f} mm x {length} m under the {side} ({where}) wheels on a "
                     f"{cross:g} deg cross slope at {sp / KMH:.1f} km/h", road, sp, dur, SLOPE_CHANNELS,

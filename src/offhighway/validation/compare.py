@@ -15,12 +15,24 @@ linearly (at its own samples: unchanged).  Metrics:
 * ``pass``         = ``nrmse_pct <= threshold`` (``gate="nrmse"``, default) or, with
   ``gate="nrmse+peak"``, also ``peak_err_pct <= threshold``.
 
-**Channels the maneuver does not excite.**  A channel whose reference range is below the
-noise floor of its unit (:data:`NOISE_FLOORS`, e.g. yaw on a straight bump run: a few
-micro-radians) has an NRMSE that divides numerical noise by numerical noise.  Such a channel is
-reported with ``excited: false``; its NRMSE is still computed and shown, but ``pass`` is
-decided by ``max_abs_err <= floor`` (both models agree to within the floor).  The floors are
-listed in the report and can be changed (``floors=``).
+**Channels the maneuver does not excite.**  Every time history is classed by its reference's
+range (``excitation``):
+
+* ``"noise"`` -- the range is below the noise floor of its unit (:data:`NOISE_FLOORS`, e.g. yaw on
+  a straight bump run: a few micro-radians): an NRMSE would divide numerical noise by numerical
+  noise.  ``pass`` is decided by ``max_abs_err <= floor`` (both models agree to within the floor);
+* ``"level"`` -- a force or pressure (:data:`LEVEL_UNITS`) whose range is below
+  :data:`LEVEL_FRACTION` of its mean level (a strut pressure wandering by 80 kPa about its
+  4.4 MPa while the tractor rolls on flat ground): a static difference of 0.1 % of the level would
+  be 5 % of such a range, so the NRMSE would measure the static state, not the response.  The error
+  is split into its mean, the **offset** (``offset`` in the channel's unit, ``offset_pct`` of the
+  level), judged against the level (``|offset| <= threshold % of |level|``), and the rest, judged
+  against the range (``nrmse_dyn_pct`` = 100 * RMS(e - offset) / range ``<= threshold``);
+* ``"dynamic"`` -- otherwise: ``pass`` as above.
+
+``excited`` is ``excitation == "dynamic"``.  Every channel reports its ``offset`` (the mean error)
+and ``level`` (the reference's mean).  The floors are listed in the report and can be changed
+(``floors=``).
 
 Scalar quantities (ISO 2631 weighted r.m.s. values) are compared by :func:`scalar_metrics`:
 their ``nrmse_pct`` and ``peak_err_pct`` are both the relative error 100 * |rt - mb| / |mb|.
@@ -41,6 +53,13 @@ NOISE_FLOORS: dict[str, float] = {
 }
 
 GATES = ("nrmse", "nrmse+peak")
+#: units whose mean is a physical static level (the load a tyre or strut carries, a gas pressure):
+#: their excitation is also their range against that level
+LEVEL_UNITS = ("N", "Pa")
+#: a channel of :data:`LEVEL_UNITS` whose reference range is below this share of |its mean| is not
+#: excited (a static difference of 0.5 % of the level would otherwise be 5 % of the range); the
+#: standard maneuvers that move the struts reach 16-75 % of the level, a run on flat ground 2-3 %
+LEVEL_FRACTION = 0.1
 
 
 def rms(x) -> float:
@@ -146,6 +165,17 @@ class ChannelMetrics:
     kind: str = "time-history"
     values: dict = field(default_factory=dict)     # scalars: {"rt": .., "mb": ..}
     cause: str | None = None
+    excitation: str = "dynamic"                    # "dynamic" | "level" | "noise" (module doc)
+    offset: float | None = None                    # mean(rt - mb), the channel's unit
+    level: float | None = None                     # mean(mb), the channel's unit
+    nrmse_dyn_pct: float | None = None             # 100 RMS(e - offset) / range
+
+    @property
+    def offset_pct(self) -> float | None:
+        """100 |offset| / |level| (None without a level)."""
+        if self.offset is None or not self.level:
+            return None
+        return 100.0 * abs(self.offset) / abs(self.level)
 
     def to_dict(self) -> dict:
         def num(v):
@@ -155,7 +185,9 @@ class ChannelMetrics:
              "kind": self.kind}
         if self.kind == "time-history":
             d.update({"t_max_err": num(self.t_max_err), "excited": bool(self.excited),
-                      "ref_range": num(self.ref_range)})
+                      "excitation": self.excitation, "ref_range": num(self.ref_range),
+                      "offset": num(self.offset), "level": num(self.level),
+                      "offset_pct": num(self.offset_pct), "nrmse_dyn_pct": num(self.nrmse_dyn_pct)})
         else:
             d.update({k: num(v) for k, v in self.values.items()})
             d["excited"] = bool(self.excited)
@@ -176,15 +208,26 @@ def channel_metrics(t, rt, mb, name: str = "", unit: str = "", threshold: float 
     k = int(np.argmax(np.abs(e)))
     mae = float(abs(e[k]))
     span = float(mb.max() - mb.min())
+    offset, level = float(np.mean(e)), float(np.mean(mb))
+    dyn = nrmse_pct(rt - offset, mb)
     floor = (floors if floors is not None else NOISE_FLOORS).get(unit)
-    excited = floor is None or span >= floor
+    if floor is not None and span < floor:
+        excitation = "noise"
+    elif unit in LEVEL_UNITS and span < LEVEL_FRACTION * abs(level):
+        excitation = "level"
+    else:
+        excitation = "dynamic"
+    peak_ok = gate == "nrmse" or p <= threshold
     if not (np.all(np.isfinite(rt)) and np.all(np.isfinite(mb))):
         ok = False
-    elif excited:
-        ok = n <= threshold and (gate == "nrmse" or p <= threshold)
+    elif excitation == "dynamic":
+        ok = n <= threshold and peak_ok
+    elif excitation == "level":
+        ok = abs(offset) <= 0.01 * threshold * abs(level) and dyn <= threshold and peak_ok
     else:
         ok = mae <= floor
-    return ChannelMetrics(name, unit, n, p, mae, float(np.asarray(t)[k]), bool(ok), excited, span, floor)
+    return ChannelMetrics(name, unit, n, p, mae, float(np.asarray(t)[k]), bool(ok), excitation == "dynamic", span,
+                          floor, excitation=excitation, offset=offset, level=level, nrmse_dyn_pct=dyn)
 
 
 def scalar_metrics(rt: float, mb: float, name: str = "", unit: str = "", threshold: float = 5.0,

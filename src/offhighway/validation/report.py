@@ -19,6 +19,8 @@ import math
 
 import numpy as np
 
+from .compare import LEVEL_FRACTION
+
 MAX_POINTS = 3000
 RT_STYLE = dict(color="#d62728", lw=1.0, label="RT")
 MB_STYLE = dict(color="#1f1f1f", lw=1.6, label="MB")
@@ -218,18 +220,23 @@ window.addEventListener('load', function () {
 
 def _metric_table(mv, threshold) -> str:
     rows = ["<table><tr><th class=l>channel</th><th>NRMSE %</th><th>peak error %</th><th>max |error|</th>"
-            "<th class=l>unit</th><th>at t [s]</th><th>ref. range</th><th class=l>result</th>"
-            "<th class=l>likely cause (only where the error's shape shows one)</th></tr>"]
+            "<th>offset (mean error)</th><th class=l>unit</th><th>at t [s]</th><th>ref. range</th>"
+            "<th class=l>result</th><th class=l>likely cause (only where the error's shape shows one)</th></tr>"]
     for m in mv.metrics:
         res = '<span class=pass>pass</span>' if m.passed else '<span class=fail>FAIL</span>'
-        if not m.excited:
+        if m.excitation == "level":
+            res += (f' <span class=note>(not excited: range &lt; {100 * LEVEL_FRACTION:g} % of the level '
+                    f'{_fmt(m.level, ".4g")} {_e(m.unit)}; offset {_fmt(m.offset_pct, ".3g")} % of the level, '
+                    f'NRMSE without it {_fmt(m.nrmse_dyn_pct, ".2f")} %)</span>')
+        elif not m.excited:
             res += f' <span class=note>(not excited: range &lt; {_fmt(m.floor)} {_e(m.unit)}; judged on max |error|)</span>'
         if m.kind == "scalar":
             res += (f' <span class=note>(scalar: RT {_fmt(m.values.get("rt"), ".4g")}, '
                     f'ref. {_fmt(m.values.get("mb"), ".4g")})</span>')
         rows.append(f"<tr class='{'' if m.passed else 'fail'}'><td class=l>{_e(m.name)}</td>"
                     f"<td>{_fmt(m.nrmse_pct, '.2f')}</td><td>{_fmt(m.peak_err_pct, '.2f')}</td>"
-                    f"<td>{_fmt(m.max_abs_err, '.4g')}</td><td class=l>{_e(m.unit)}</td>"
+                    f"<td>{_fmt(m.max_abs_err, '.4g')}</td><td>{_fmt(m.offset, '.4g', '')}</td>"
+                    f"<td class=l>{_e(m.unit)}</td>"
                     f"<td>{_fmt(m.t_max_err, '.3f', '')}</td><td>{_fmt(m.ref_range, '.4g', '')}</td>"
                     f"<td class=l>{res}</td>"
                     f"<td class=l>{_e(m.cause) if m.cause else ('' if m.passed else 'not identified')}</td></tr>")
@@ -503,6 +510,15 @@ def render_html(val) -> str:
             parts.append(f"<p>{_e(mv.maneuver.description)}; {mv.maneuver.duration:.2f} s.</p>")
             for note in mv.maneuver.notes:
                 parts.append(f"<p class=note>Note: {_e(note)}</p>")
+        cov = getattr(mv, "coverage", None)
+        if cov is not None:
+            t0, t1 = cov["event"]
+            if cov["reached"]:
+                parts.append(f"<p class=note>Event {t0:.3g}-{t1:.3g} s; the run reaches the "
+                             f"{cov['needed_s']:.3g} s it needs.</p>")
+            else:
+                from .run import advisory_line
+                parts.append(f"<div class=err><b>{_e(advisory_line(cov))}</b></div>")
         for k, err in mv.errors.items():
             who = {"rt": "real-time model run", "mb": "reference model run"}.get(k, k)
             parts.append(f"<div class=err><b>{_e(who)} failed:</b> {_e(err)}</div>")
@@ -538,7 +554,10 @@ def render_html(val) -> str:
         "<li><b>Max |error|</b> = max |e| in the channel's unit, at the time shown.</li>"
         f"<li><b>Pass</b>: NRMSE &le; {thr:g} %" + (" and peak error &le; threshold" if s["gate"] != "nrmse" else "")
         + f". A channel whose reference range is below its unit's noise floor ({floors}) is <i>not excited</i> by "
-        "the maneuver; it passes when max |e| &le; the floor.</li>"
+        "the maneuver; it passes when max |e| &le; the floor. A force or pressure whose range is below "
+        f"{100 * LEVEL_FRACTION:g} % of its mean level is not excited either: its <b>offset</b> (the mean error) "
+        "is judged against the level (&le; threshold % of it) and the NRMSE of the rest against the range.</li>"
+        "<li><b>Offset</b> = mean(e), in the channel's unit.</li>"
         "<li>ISO 2631 values (ISO 5008 tracks): seat-point accelerations weighted Wd (x, y) and Wk (z), r.m.s.; "
         "a_v with k = 1.4, 1.4, 1; compared as relative errors.</li>"
         "<li>Likely causes are shown only where the error's shape shows them: a constant offset (the mean error "

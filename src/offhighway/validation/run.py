@@ -29,17 +29,29 @@ import numpy as np
 from ..channels import STRUT_VALIDATION_CHANNELS, VALIDATION_CHANNELS, has_strut
 from ..errors import FileFormatError, InvalidValueError
 from ..fileio import atomic_write_group, sha256_hex, why_not_writable
-from .compare import (GATES, NOISE_FLOORS, align, channel_metrics, contact_events, diagnose, resample,
+from .compare import (GATES, LEVEL_FRACTION, NOISE_FLOORS, align, channel_metrics, contact_events, diagnose, resample,
                       scalar_metrics)
 
 #: the maneuvers ``--maneuver all`` runs, in order
 MANEUVERS = ("bump", "iso5008-smooth", "iso5008-rough", "moose", "comfort-bench")
 #: and, for a vehicle with hydro-pneumatic struts, after them
 STRUT_MANEUVERS = ("load-step",)
-#: shortened durations [s] of ``quick=True`` (the comfort-bench sweep keeps its band, over this time;
-#: the load step takes its ballast off at half the duration)
-QUICK_DURATIONS = {"bump": 5.0, "iso5008-smooth": 4.0, "iso5008-rough": 4.0, "moose": 5.0, "comfort-bench": 8.0,
-                   "dlc": 5.0, "load-step": 40.0, "slope-turn": 10.0, "slope-bump": 13.0}
+#: ``quick=True``: each maneuver runs until its event is over (:attr:`Maneuver.event`, from its
+#: geometry and target speed: the rear axle off the bump, out of the last lane-change transition)
+#: and :data:`QUICK_SETTLE_S` more; on a stationary track (:data:`STATIONARY`) until both axles have
+#: been on it for :data:`QUICK_ON_TRACK_S`; never longer than the full maneuver.  These keep their
+#: own quick durations [s]: the comfort bench's sweep keeps its band over this time, the load step
+#: takes its ballast off at half the duration (both its changes and recoveries inside it).
+QUICK_DURATIONS = {"comfort-bench": 8.0, "load-step": 40.0}
+#: after the event [s]: the body modes (1-2 Hz bounce, pitch and roll) ring down over 2-3 periods
+QUICK_SETTLE_S = 1.5
+#: both axles on a stationary random track [s] in the quick mode (20 body-mode periods at least)
+QUICK_ON_TRACK_S = 4.0
+#: maneuvers whose event is a stationary random excitation: any stretch of it with both axles on
+#: it is a sample of the whole (the others' events must be run to their end)
+STATIONARY = ("iso5008-smooth", "iso5008-rough")
+#: a quick duration [s] for a maneuver without an event (open-loop steering)
+QUICK_DEFAULT = 5.0
 #: compared as well on a maneuver that lists them among its channels (the slope maneuvers)
 LTR_CHANNELS = ("axle_f.ltr", "axle_r.ltr")
 #: seat point ISO 2631-1 scalars compared on these maneuvers
@@ -68,6 +80,12 @@ class ManeuverValidation:
     levelling: dict = field(default_factory=dict)  # "rt"/"mb" -> strut.levelling_summary (load step)
     vehicle: Any = None
     sim_time_s: float | None = None
+    coverage: dict | None = None                 # event_coverage(): whether the run reaches its event
+
+    @property
+    def advisory(self) -> bool:
+        """The run ends before its event does (a smoke test): its verdict is advisory."""
+        return self.coverage is not None and not self.coverage["reached"]
 
     @property
     def passed(self) -> bool:
@@ -92,6 +110,9 @@ class ManeuverValidation:
             d["frequency_response"] = self.frf_summary
         if self.levelling:
             d["levelling"] = self.levelling
+        if self.coverage is not None:
+            d["event"] = dict(self.coverage)
+        d["advisory"] = self.advisory
         if self.maneuver is not None:
             d["description"] = self.maneuver.description
             d["notes"] = list(self.maneuver.notes)
@@ -167,6 +188,57 @@ def resolve_maneuvers(maneuvers, strut: bool = False) -> list[str]:
     return out
 
 
+def _wheelbase_time(maneuver, vehicle) -> float:
+    """The time [s] the rear axle runs behind the front one at the maneuver's target speed."""
+    sp = maneuver.speed(0.0) if callable(maneuver.speed) else maneuver.speed
+    return float(vehicle.geometry["w"]) / float(sp) if sp and sp > 0 else 0.0
+
+
+def event_needed(maneuver, vehicle) -> float | None:
+    """The time [s] a run of ``maneuver`` must reach for its comparison to be about the maneuver:
+    the end of its event (:attr:`Maneuver.event`) or, on a stationary track (:data:`STATIONARY`),
+    both axles on the track.  None for a maneuver without an event."""
+    ev = getattr(maneuver, "event", None)
+    if ev is None:
+        return None
+    if maneuver.name in STATIONARY:
+        return float(ev[0]) + _wheelbase_time(maneuver, vehicle)
+    return float(ev[1])
+
+
+def quick_duration(name: str, vehicle) -> float:
+    """The simulated time [s] of ``quick=True`` for the standard maneuver ``name`` (see
+    :data:`QUICK_DURATIONS`): its event's end plus :data:`QUICK_SETTLE_S`, or on a stationary track
+    both axles on it for :data:`QUICK_ON_TRACK_S`, at most the full maneuver's duration."""
+    from ..maneuvers import standard
+    if name in QUICK_DURATIONS:
+        return QUICK_DURATIONS[name]
+    full = standard(name, vehicle)
+    need = event_needed(full, vehicle)
+    if need is None:
+        return min(QUICK_DEFAULT, float(full.duration))
+    extra = QUICK_ON_TRACK_S if name in STATIONARY else QUICK_SETTLE_S
+    return min(float(full.duration), need + extra)
+
+
+def event_coverage(maneuver, vehicle) -> dict | None:
+    """``{"event": [t0, t1], "needed_s", "duration_s", "reached"}`` of a built maneuver: whether its
+    run reaches the time :func:`event_needed` gives.  A run that does not is a smoke test, its
+    verdict advisory.  None without an event."""
+    need = event_needed(maneuver, vehicle)
+    if need is None:
+        return None
+    return {"event": [float(t) for t in maneuver.event], "needed_s": need,
+            "duration_s": float(maneuver.duration), "reached": bool(maneuver.duration >= need - 1e-9)}
+
+
+def advisory_line(coverage: dict) -> str:
+    """One line: the run ends before its event, so its verdict is advisory."""
+    t0, t1 = coverage["event"]
+    return (f"ADVISORY: the run ends at {coverage['duration_s']:.3g} s, before its event "
+            f"({t0:.3g}-{t1:.3g} s; needed to {coverage['needed_s']:.3g} s): a smoke test, its verdict is advisory")
+
+
 def _build_maneuver(name, vehicle, duration, quick):
     from ..maneuvers import standard
     if not isinstance(name, str):
@@ -175,7 +247,7 @@ def _build_maneuver(name, vehicle, duration, quick):
     if duration is not None:
         over["duration"] = float(duration)
     elif quick:
-        over["duration"] = QUICK_DURATIONS.get(name, 5.0)
+        over["duration"] = quick_duration(name, vehicle)
     if name == "load-step" and "duration" in over:
         over["t_off"] = 0.5 * over["duration"]
     return standard(name, vehicle, **over)
@@ -314,7 +386,9 @@ def validate(vehicle=None, maneuvers="all", out_dir="out/validation", threshold:
     ``maneuvers``: "all" (:data:`MANEUVERS`), a name, comma-separated names, or a list (names or
     :class:`~offhighway.maneuvers.Maneuver` objects); ``threshold`` [%] per channel (see
     :mod:`.compare` for ``gate`` and ``floors``); ``duration`` [s] shortens every maneuver,
-    ``quick`` uses :data:`QUICK_DURATIONS`; ``rt_options`` / ``mb_options`` go to ``simulate``
+    ``quick`` runs each to the end of its event (:func:`quick_duration`); a maneuver whose run ends
+    before its event does (a short ``duration``) is reported as a smoke test whose verdict is
+    advisory (``summary["advisory"]``); ``rt_options`` / ``mb_options`` go to ``simulate``
     (``method``, ``step`` ...).  ``reference_model`` / ``reference_vehicle`` replace the reference
     (default the multibody model of the same vehicle) -- e.g. ``"rt"`` with a varied vehicle for a
     fast self-check; the summary's ``"mb"`` keys then hold that reference.  ``kc``: compare the
@@ -364,6 +438,9 @@ def validate(vehicle=None, maneuvers="all", out_dir="out/validation", threshold:
             mv.status, mv.errors["maneuver"] = "failed", f"{type(exc).__name__}: {exc}"
             emit(f"[{i}/{n}] {label}: cannot build the maneuver: {mv.errors['maneuver']}")
             continue
+        mv.coverage = event_coverage(mv.maneuver, veh)
+        if mv.advisory:
+            emit(f"[{i}/{n}] {label}: {advisory_line(mv.coverage)}")
         for key, model, v, opts in (("rt", "rt", veh, rt_opts), ("mb", reference_model, ref_veh, ref_opts)):
             emit(f"[{i}/{n}] {label}: {key} model ({model}) running, {mv.maneuver.duration:.1f} s simulated ...")
             try:
@@ -446,6 +523,7 @@ def validate(vehicle=None, maneuvers="all", out_dir="out/validation", threshold:
         "models": {"rt": rt_desc, "mb": ref_desc},
         "quick": bool(quick), "duration_override_s": duration,
         "passed": status == EXIT_PASS, "exit_status": status,
+        "advisory": [mv.name for mv in out if mv.advisory],
         "maneuvers": man_docs,
         "kc": None if kc_doc is None else _kc_json(kc_doc),
         "stability": stab,
@@ -558,18 +636,29 @@ def format_table(summary: dict) -> str:
         lines.append(head)
         for k, err in m.get("errors", {}).items():
             lines.append(f"    {k} failed: {err.splitlines()[0][:200]}")
+        if m.get("advisory") and m.get("event"):
+            lines.append(f"    {advisory_line(m['event'])}")
         if m.get("channels"):
-            lines.append(f"    {'channel':<22} {'NRMSE %':>9} {'peak %':>9} {'max |err|':>12} {'unit':<6} result")
+            lines.append(f"    {'channel':<26} {'NRMSE %':>9} {'peak %':>9} {'max |err|':>12} {'offset':>11} "
+                         f"{'unit':<6} result")
         for ch, c in m.get("channels", {}).items():
             def f(v, fmt):
                 return format(v, fmt) if v is not None else "n/a"
             res = "pass" if c["pass"] else "FAIL"
-            if c.get("excited") is False:
+            if c.get("excitation") == "level":
+                res += (f" (not excited: range {f(c.get('ref_range'), '.3g')} < {100 * LEVEL_FRACTION:g} % of the "
+                        f"level {f(c.get('level'), '.4g')}; offset {f(c.get('offset_pct'), '.3g')} % of the level, "
+                        f"NRMSE without it {f(c.get('nrmse_dyn_pct'), '.2f')} %)")
+            elif c.get("excited") is False:
                 res += " (not excited)"
-            lines.append(f"    {ch:<22} {f(c['nrmse_pct'], '9.2f'):>9} {f(c['peak_err_pct'], '9.2f'):>9} "
-                         f"{f(c['max_abs_err'], '12.4g'):>12} {c['unit']:<6} {res}")
+            off = c.get("offset") if c.get("kind", "time-history") == "time-history" else None
+            lines.append(f"    {ch:<26} {f(c['nrmse_pct'], '9.2f'):>9} {f(c['peak_err_pct'], '9.2f'):>9} "
+                         f"{f(c['max_abs_err'], '12.4g'):>12} {f(off, '11.4g'):>11} {c['unit']:<6} {res}")
     n_fail = sum(1 for m in summary["maneuvers"].values() for c in m.get("channels", {}).values() if not c["pass"])
     n_run = sum(1 for m in summary["maneuvers"].values() if m["status"] != "ok")
+    adv = summary.get("advisory") or []
     lines.append(f"result: {'PASS' if summary['passed'] else 'FAIL'} ({n_fail} channel(s) above threshold, "
-                 f"{n_run} maneuver(s) failed to run; exit status {summary['exit_status']})")
+                 f"{n_run} maneuver(s) failed to run; exit status {summary['exit_status']})"
+                 + (f"; ADVISORY: {', '.join(adv)} ended before {'its' if len(adv) == 1 else 'their'} event "
+                    "(smoke test)" if adv else ""))
     return "\n".join(lines)
