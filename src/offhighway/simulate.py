@@ -2,13 +2,18 @@
 
 Models register themselves in :data:`MODELS` (name -> "module:function"); each
 function has the signature ``run(vehicle, maneuver, **options) -> Result``.
+
+A real-time run that fails -- it diverged, oscillated at the step rate, or a travel left the K&C
+tables -- with a fixed step beyond the largest stable step of its method at the start state
+(:mod:`offhighway.analysis`: the model linearised there, only on failure) names that as the likely
+cause at the front of the error's message.
 """
 from __future__ import annotations
 
 import importlib
 from typing import Any
 
-from .errors import InvalidValueError
+from .errors import InvalidValueError, KinematicRangeError, SimulationError
 from .result import Result
 
 #: model name -> "module:function" implementing it
@@ -37,4 +42,37 @@ def simulate(vehicle, maneuver, model: str = "rt", **options: Any):
         return tilt_table(vehicle, maneuver, models=(model,), **options)
     module_name, func_name = MODELS[model].split(":")
     run = getattr(importlib.import_module(module_name), func_name)
-    return run(vehicle, maneuver, **options)
+    try:
+        return run(vehicle, maneuver, **options)
+    except SimulationError as exc:
+        if model == "rt":
+            _name_unstable_step(exc, vehicle, maneuver, options)
+        raise
+
+
+def unstable_start_step(vehicle, maneuver, method: str, step: float) -> float | None:
+    """The largest stable step [s] of ``method`` for the real-time model at the start state of
+    ``maneuver`` (:func:`offhighway.analysis.along.step_limit` at the linearisation there) when
+    ``step`` [s] exceeds it, else None."""
+    from .analysis.along import RunSampler, linearize, step_limit
+    lin = linearize(*RunSampler(vehicle, maneuver).state_at(0.0))
+    h_max, _index = step_limit(lin, method)
+    return float(h_max) if step > h_max else None
+
+
+def _name_unstable_step(exc, vehicle, maneuver, options) -> None:
+    """Put "step X exceeds the largest stable step Y for METHOD at the start state" in front of the
+    message of a failed real-time run (divergence, oscillation, off the K&C tables) whose step does."""
+    from .realtime import DEFAULT_METHOD, DEFAULT_STEP
+    from .realtime.run import StepDivergedError
+    if not isinstance(exc, (StepDivergedError, KinematicRangeError)):
+        return
+    method = options.get("method", DEFAULT_METHOD)
+    step = float(options.get("step", DEFAULT_STEP))
+    try:
+        h_max = unstable_start_step(vehicle, maneuver, method, step)
+    except Exception:                  # noqa: BLE001 (the run's own error is the one to report)
+        return
+    if h_max is not None:
+        exc.args = (f"step {step * 1e3:.3g} ms exceeds the largest stable step {h_max * 1e3:.3g} ms for "
+                    f"{method} at the start state: {exc}",) + exc.args[1:]

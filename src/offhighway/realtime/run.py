@@ -191,8 +191,8 @@ def kinematic_range_error(setup, x, t) -> KinematicRangeError:
     return KinematicRangeError(
         f"real-time model: the {wheel} wheel's travel {x[X_S + side]:+.4f} m left the K&C tables' range "
         f"[{lo:+.3f}, {hi:+.3f}] m at t = {t:.4f} s (its stops are at {setup.info['stops'].rebound_travel:+.3f} / "
-        f"{setup.info['stops'].bump_travel:+.3f} m): compute wider tables, or opt in to extrapolating them "
-        "(kc_extrapolation=True; the result's meta then records how far)")
+        f"{setup.info['stops'].bump_travel:+.3f} m): the wheel went through a stop and past the tables' margin "
+        "(docs/realtime.md, End stops)")
 
 
 class StepDivergedError(SimulationError):
