@@ -25,7 +25,7 @@ from offhighway._numba import njit
 from offhighway.suspension.hydropneumatic import N_OUT, N_STATES, strut_eval
 from offhighway.suspension.surrogate_kernel import mlp_forward
 from offhighway.surrogate.checks import with_surrogate
-from offhighway.surrogate.cli import default_weights
+from offhighway.cli.surrogate import default_weights
 
 
 @njit(cache=True)

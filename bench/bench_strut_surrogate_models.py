@@ -29,7 +29,7 @@ import time
 import offhighway as oh
 from offhighway.maneuvers import standard
 from offhighway.surrogate.checks import compare_models, with_surrogate, worst
-from offhighway.surrogate.cli import default_weights
+from offhighway.cli.surrogate import default_weights
 from offhighway.surrogate.data import HELD_OUT_MANEUVERS
 from offhighway.validation.run import MANEUVERS, STRUT_MANEUVERS
 

@@ -1,6 +1,7 @@
 """The layering of docs/architecture.md holds: the shared layer imports neither vehicle model, the
-two models do not import each other, and the models and tools load lazily (Exudyn only for a user
-who touches the multibody model)."""
+two models do not import each other, the models and tools load lazily (Exudyn only for a user
+who touches the multibody model), the command line is its own layer on top (no other package
+imports it) and the import graph of the subpackages has no cycle."""
 import ast
 import subprocess
 import sys
@@ -40,6 +41,81 @@ def _imports(path: Path) -> set[str]:
         if isinstance(node, ast.Constant) and isinstance(node.value, str) and node.value.startswith("offhighway."):
             out.add(node.value.split(".")[1].split(":")[0])
     return out
+
+
+def _import_statements(path: Path) -> set[str]:
+    """offhighway subpackages and top-level modules a module names in its import statements (not
+    in strings: a lazy registry's module name is no import edge)."""
+    tree = ast.parse(path.read_text())
+    rel_base = path.relative_to(PKG).parts[:-1]
+    out = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = list(rel_base)[:len(rel_base) - (node.level - 1)]
+                parts = base + (node.module.split(".") if node.module else [])
+                if not parts:                     # ``from . import x`` in the top-level package
+                    out.update(a.name for a in node.names)
+                    continue
+            elif node.module and (node.module == "offhighway" or node.module.startswith("offhighway.")):
+                parts = node.module.split(".")[1:] or [a.name for a in node.names]
+            else:
+                continue
+            out.add(parts[0])
+        elif isinstance(node, ast.Import):
+            out.update(a.name.split(".")[1] for a in node.names if a.name.startswith("offhighway."))
+    return out
+
+
+SUBPACKAGES = sorted(p.name for p in PKG.iterdir() if (p / "__init__.py").is_file())
+
+
+def package_graph() -> dict[str, set[str]]:
+    """Import edges between the top-level subpackages (``road -> tire``: a module of road/ imports
+    tire/), the command line (``cli/``) left out as a source."""
+    graph = {name: set() for name in SUBPACKAGES if name != "cli"}
+    for name in graph:
+        for path in _modules(name):
+            graph[name] |= {d for d in _import_statements(path) if d in graph and d != name}
+    return graph
+
+
+def test_the_package_graph_has_no_cycle():
+    import graphlib
+    graph = package_graph()
+    try:
+        order = list(graphlib.TopologicalSorter(graph).static_order())
+    except graphlib.CycleError as exc:
+        pytest.fail(f"import cycle between subpackages: {' -> '.join(exc.args[1])}")
+    assert set(order) == set(graph)
+
+
+def test_the_cycle_check_finds_a_cycle():
+    """The check above can fail: a made-up edge from tire/ up to road/ closes a cycle."""
+    import graphlib
+    graph = package_graph()
+    assert "tire" in graph["road"]
+    graph["tire"].add("road")
+    with pytest.raises(graphlib.CycleError):
+        list(graphlib.TopologicalSorter(graph).static_order())
+
+
+def test_no_package_imports_the_command_line():
+    """The command line is the top layer: only ``python -m offhighway`` (``__main__.py``) names it."""
+    for path in sorted(PKG.rglob("*.py")):
+        rel = path.relative_to(PKG)
+        if rel.parts[0] == "cli" or rel == Path("__main__.py"):
+            continue
+        assert "cli" not in _imports(path) | _import_statements(path), f"{rel} imports offhighway.cli"
+
+
+def test_every_verb_module_lives_in_cli():
+    """No argument parser outside cli/: a verb group is a module there."""
+    for path in sorted(PKG.rglob("*.py")):
+        rel = path.relative_to(PKG)
+        if rel.parts[0] != "cli":
+            text = path.read_text()
+            assert "add_parser(" not in text and "import argparse" not in text, f"{rel} defines CLI verbs"
 
 
 def _modules(package):

@@ -188,8 +188,8 @@ def test_malformed_slope_specs(spec, part):
 
 
 def test_cli_road_show_takes_a_sloped_spec(capsys):
-    from offhighway.cli_args import road_spec
-    from offhighway.road.cli import road_summary
+    from offhighway.cli.args import road_spec
+    from offhighway.cli.road import road_summary
     assert road_spec("iso8608:C:cross=8") == "iso8608:C:cross=8"
     doc = road_summary("iso8608:C:1:length=30:grade=3:cross=8")
     assert doc["type"] == "SlopedRoad" and doc["metadata"]["cross_deg"] == pytest.approx(8.0)

@@ -6,7 +6,7 @@ import offhighway as oh
 from offhighway.suspension.hydropneumatic import N_PARAMS
 from offhighway.suspension.surrogate_strut import SurrogateRangeError, SurrogateStrut, range_report
 from offhighway.surrogate.checks import compare_models, with_surrogate, worst
-from offhighway.surrogate.cli import default_weights
+from offhighway.cli.surrogate import default_weights
 
 
 @pytest.fixture(scope="module")

@@ -12,7 +12,7 @@ import pytest
 import offhighway as oh
 from offhighway.errors import InvalidValueError, UnitError
 from offhighway.kinematics.bench import HardpointSolver
-from offhighway.strut_cli import design_report
+from offhighway.cli.strut import design_report
 from offhighway.vehicle.loader import default_vehicle_path, vehicle_from_dict
 
 from .helpers import DATA

@@ -6,7 +6,7 @@
 * :mod:`.checks` -- accuracy on held-out data, the rig's loops, the vehicle models with the
   surrogate against the physics strut;
 * :mod:`.loop` -- the formulations in a fixed-step loop (a mass on the strut over a moving base);
-* :mod:`.cli` -- ``offhighway surrogate data|train|check``.
+* ``offhighway surrogate data|train|check`` is :mod:`offhighway.cli.surrogate`.
 
 The inference kernel and the strut type the vehicle file names (``type = "surrogate"``) live
 below the models, in :mod:`offhighway.suspension.surrogate_kernel` and

@@ -11,7 +11,7 @@
 * :mod:`.measurement` -- a measured run (MDF4 or CSV) read through a channel map, in SI units;
 * :mod:`.measured` -- :func:`validate_measured`: the model(s) against a measurement, with the
   time offset estimated by cross-correlation;
-* :mod:`.cli` -- ``offhighway validate`` (``--reference`` for a measurement).
+* ``offhighway validate`` (``--reference`` for a measurement) is :mod:`offhighway.cli.validate`.
 
 See ``docs/validation.md``.
 """

@@ -8,12 +8,12 @@ from __future__ import annotations
 import json
 import sys
 
-from .result import FORMATS as RESULT_FORMATS
+from ..result import FORMATS as RESULT_FORMATS
 
 
 def register(sub) -> None:
-    from . import cli_args as ca
-    from .maneuvers.standard import time_history_names as maneuver_names
+    from . import args as ca
+    from ..maneuvers.standard import time_history_names as maneuver_names
     p = sub.add_parser("simulate", help="run a standard maneuver on a vehicle model, write the channels as CSV or MDF4")
     p.add_argument("--model", default="mb", choices=("mb", "rt"), help="model: mb (Exudyn multibody) or rt (real-time)")
     p.add_argument("--maneuver", required=True, metavar="NAME", choices=maneuver_names(),
@@ -22,7 +22,7 @@ def register(sub) -> None:
     p.add_argument("--out", metavar="FILE", required=True, type=ca.output_file(RESULT_FORMATS),
                    help="output file, by its suffix: .csv (name [unit] header) or .mf4 (ASAM MDF4); "
                         "written atomically")
-    from .realtime.integrators import DEFAULT_METHOD, INTEGRATORS
+    from ..realtime.integrators import DEFAULT_METHOD, INTEGRATORS
     p.add_argument("--method", default=None, choices=tuple(INTEGRATORS),
                    help=f"rt integration method: {', '.join(INTEGRATORS)} (default {DEFAULT_METHOD})")
     p.add_argument("--step", type=ca.step, default=None, help="time step [s]")
@@ -32,11 +32,11 @@ def register(sub) -> None:
 
 
 def _simulate(args) -> int:
-    from .maneuvers import standard
-    from .simulate import simulate
-    from .vehicle import load_vehicle
+    from ..maneuvers import standard
+    from ..simulate import simulate
+    from ..vehicle import load_vehicle
     if args.method is not None and args.model != "rt":
-        from .errors import InvalidValueError
+        from ..errors import InvalidValueError
         raise InvalidValueError("<argument>", "--method", args.method,
                                 "the integration method applies to --model rt (the multibody model uses "
                                 "implicit generalized-alpha; set --step)")

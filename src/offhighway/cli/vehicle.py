@@ -7,10 +7,10 @@ import sys
 
 import numpy as np
 
-from .. import cli_args as ca
-from ..fileio import emit_json
-from .equilibrium import equilibrium
-from .loader import load_vehicle
+from . import args as ca
+from .output import emit_json
+from ..vehicle.equilibrium import equilibrium
+from ..vehicle.loader import load_vehicle
 
 
 def register(sub) -> None:
@@ -43,7 +43,7 @@ def register(sub) -> None:
 
 
 def _schema(args) -> int:
-    from .schema import describe_markdown
+    from ..vehicle.schema import describe_markdown
     sys.stdout.write(describe_markdown())
     return 0
 
@@ -75,7 +75,7 @@ def _show(args) -> int:
     doc.update(eq.to_dict())
     doc["added_masses"] = _masses_doc(veh)
     if veh.front_suspension.strut is not None:
-        from ..strut_cli import design_report
+        from .strut import design_report
         doc["strut"] = design_report(veh)
     if args.json is not None:
         emit_json(doc, args.json)
@@ -94,7 +94,7 @@ def _show(args) -> int:
             print(f"    {label:<24} {b['mass']:10.1f} kg at [{c[0]:.4f}, {c[1]:.4f}, {c[2]:.4f}] m, "
                   f"inertia diag [{inertia[0][0]:.1f}, {inertia[1][1]:.1f}, {inertia[2][2]:.1f}] "
                   f"Ixz {inertia[0][2]:.1f} kg m^2")
-    from .equilibrium import EQUATION_TABLE
+    from ..vehicle.equilibrium import EQUATION_TABLE
     print("  equilibrium (the study's names; axle = both sides, tyre = one tyre, A* = ours)")
     print(f"    {'name':<18}      {'refined':>12} {'eq':<11} {'simple':>12} {'eq':<4}  what")
     for key, (eq_s, eq_r, what) in EQUATION_TABLE.items():

@@ -1,8 +1,10 @@
-"""The ``offhighway`` command.  Each subcommand is a thin layer over one library call.
+"""The ``offhighway`` command: its own layer, above every physics package (none imports it).
 
-Subcommands are contributed by the subpackages: each listed module defines
-``register(subparsers)`` which adds its parsers and sets ``func`` on them
-(``func(args) -> int`` exit status).
+One module per verb group, listed in :data:`VERB_MODULES`; each defines
+``register(subparsers)``, which adds its parsers and sets ``func`` on them (``func(args) -> int``
+exit status).  Every verb is a thin layer over one library call.  The conventions every verb
+keeps (the library's defaults, ``--json [OUT]``, ``wrote PATH`` on stderr, the exit statuses) are
+``docs/cli.md``'s and ``tests/test_cli_conventions.py`` checks them over every verb.
 """
 from __future__ import annotations
 
@@ -10,24 +12,28 @@ import argparse
 import importlib
 import sys
 
-from . import __version__
-from .errors import OffhighwayError
+from .. import __version__
+from ..errors import OffhighwayError, SimulationError
 
-#: modules contributing subcommands, in help order
-COMMAND_MODULES = (
-    "offhighway.vehicle.cli",
-    "offhighway.tire.cli",
-    "offhighway.road.cli",
-    "offhighway.kinematics.cli",
-    "offhighway.simulate_cli",
-    "offhighway.strut_cli",
-    "offhighway.surrogate.cli",
-    "offhighway.analysis.cli",
-    "offhighway.tilt.cli",
-    "offhighway.validation.cli",
-    "offhighway.study.cli",
-    "offhighway.fmu.cli",
+#: the verb modules, in help order; a verb group is one line here
+VERB_MODULES = (
+    "offhighway.cli.vehicle",
+    "offhighway.cli.tire",
+    "offhighway.cli.road",
+    "offhighway.cli.maneuver",
+    "offhighway.cli.kc",
+    "offhighway.cli.simulate",
+    "offhighway.cli.strut",
+    "offhighway.cli.surrogate",
+    "offhighway.cli.stability",
+    "offhighway.cli.stability_angle",
+    "offhighway.cli.validate",
+    "offhighway.cli.study",
+    "offhighway.cli.fmu",
 )
+
+#: exit statuses (docs/cli.md): done, a check that did not pass, bad input, a model that failed at run time
+EXIT_OK, EXIT_FAIL, EXIT_BAD_INPUT, EXIT_RUN_FAILED = 0, 1, 2, 3
 
 
 class _Parser(argparse.ArgumentParser):
@@ -46,14 +52,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--dry-run", action="store_true",
                         help="check the command's arguments and output paths, then stop without running it")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for name in COMMAND_MODULES:
-        try:
-            module = importlib.import_module(name)
-        except ModuleNotFoundError as exc:
-            if exc.name == name:   # that subpackage has no commands yet
-                continue
-            raise
-        module.register(sub)
+    for name in VERB_MODULES:
+        importlib.import_module(name).register(sub)
     _add_dry_run(sub)
     return parser
 
@@ -75,6 +75,11 @@ def _exit_on_sigterm(signum, frame):
     raise SystemExit(128 + signum)
 
 
+def _one_line(exc: BaseException) -> str:
+    """An error's message on one line (a solver's line breaks folded)."""
+    return " ".join(part.strip() for part in str(exc).splitlines() if part.strip())
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     try:
@@ -94,9 +99,12 @@ def main(argv: list[str] | None = None) -> int:
         previous = None
     try:
         return int(args.func(args) or 0)
-    except OffhighwayError as exc:
-        print(f"offhighway: error: {exc}", file=sys.stderr)
-        return 2
+    except SimulationError as exc:       # the model failed at run time (a divergence, off the road ...)
+        print(f"offhighway: error: {_one_line(exc)}", file=sys.stderr)
+        return EXIT_RUN_FAILED
+    except OffhighwayError as exc:       # bad input: an argument, a file
+        print(f"offhighway: error: {_one_line(exc)}", file=sys.stderr)
+        return EXIT_BAD_INPUT
     except BrokenPipeError:              # output piped into `head` & co.: stop quietly
         import os
         devnull = os.open(os.devnull, os.O_WRONLY)

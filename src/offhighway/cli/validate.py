@@ -11,14 +11,14 @@ from __future__ import annotations
 import json
 import sys
 
-from .run import MANEUVERS
+from ..validation.run import MANEUVERS
 
 
 def register(sub) -> None:
-    from .. import cli_args as ca
+    from . import args as ca
     from ..maneuvers.standard import time_history_names as maneuver_names
     from ..realtime.integrators import INTEGRATORS
-    from .measured import MAX_OFFSET_LIMIT_S
+    from ..validation.measured import MAX_OFFSET_LIMIT_S
     p = sub.add_parser("validate", help="validate the real-time model against the multibody model (report.html, summary.json)")
     p.add_argument("--vehicle", metavar="F", type=ca.vehicle, default=None, help="vehicle TOML file (default: bundled tractor)")
     p.add_argument("--maneuver", metavar="NAME", action="extend", default=None, type=ca.names(maneuver_names),
@@ -87,11 +87,11 @@ def _refuse_mixed_modes(p) -> None:
 
 
 def _run(args) -> int:
-    from .run import format_table, validate
+    from ..validation.run import format_table, validate
     rt_opts = {k: v for k, v in (("method", args.rt_method), ("step", args.rt_step)) if v is not None}
     mb_opts = {"step": args.mb_step} if args.mb_step is not None else {}
     if args.reference is not None:
-        from .measured import MAX_OFFSET_S, validate_measured
+        from ..validation.measured import MAX_OFFSET_S, validate_measured
         # one maneuver (checked while parsing; the library refuses "all" or several as well)
         val = validate_measured(args.vehicle, ",".join(args.maneuver or ["all"]), args.reference, args.out,
                                 channel_map=args.channel_map, models=args.model or "rt", threshold=args.threshold,

@@ -13,7 +13,7 @@ from pathlib import Path
 
 
 def register(sub) -> None:
-    from .. import cli_args as ca
+    from . import args as ca
     p = sub.add_parser("kc", help="virtual K&C bench: kinematic tables and plots from the hardpoints")
     p.add_argument("--vehicle", metavar="F", type=ca.vehicle, default=None, help="vehicle TOML file (default: bundled tractor)")
     p.add_argument("--out", metavar="DIR", required=True, type=ca.output_dir, help="output folder for tables and plots")
@@ -30,8 +30,8 @@ def register(sub) -> None:
 def _kc(args) -> int:
     from ..fileio import atomic_write_json
     from ..vehicle import load_vehicle
-    from .bench import kc_tables
-    from .io import write_kc
+    from ..kinematics.bench import kc_tables
+    from ..kinematics.io import write_kc
 
     travel, rack = args.travel, args.rack
     veh = load_vehicle(args.vehicle)
@@ -46,7 +46,7 @@ def _kc(args) -> int:
     atomic_write_json(out / "kc_summary.json", summary)
     pngs = []
     if not args.no_plots:
-        from .plots import plot_all
+        from ..kinematics.plots import plot_all
         pngs = plot_all(kc, out)
     if args.json:
         json.dump(summary, sys.stdout, indent=2)

@@ -10,7 +10,7 @@ import json
 
 
 def register(sub) -> None:
-    from .. import cli_args as ca
+    from . import args as ca
     p = sub.add_parser("study", help="suspension design studies (Optuna + Dask): run, report, best")
     ssub = p.add_subparsers(dest="study_command", metavar="ACTION")
 
@@ -44,7 +44,7 @@ def register(sub) -> None:
 
 def _study(args):
     from ..errors import MissingFieldError
-    from . import from_storage, load
+    from ..study import from_storage, load
     if args.file:
         return load(args.file, args.storage)
     if args.storage:

@@ -17,7 +17,7 @@ import numpy as np
 
 
 def register(sub) -> None:
-    from . import cli_args as ca
+    from . import args as ca
     p = sub.add_parser("strut", help="the hydro-pneumatic strut alone: design state, sine test rig")
     ssub = p.add_subparsers(dest="strut_command", metavar="ACTION")
     show = ssub.add_parser("show", help="the strut levelled under the vehicle's static load: pressures, rates, "
@@ -43,8 +43,8 @@ def register(sub) -> None:
 
 def strut_of(vehicle_file):
     """(vehicle, its strut); a typed error if the file has no hydro-pneumatic strut."""
-    from .errors import InvalidValueError
-    from .vehicle import load_vehicle
+    from ..errors import InvalidValueError
+    from ..vehicle import load_vehicle
     veh = load_vehicle(vehicle_file)
     if veh.front_suspension.strut is None:
         raise InvalidValueError(veh.source, "front_suspension.strut", None,
@@ -63,10 +63,10 @@ def design_report(vehicle) -> dict:
     the tyre in series, uncoupled (:func:`~offhighway.suspension.hydropneumatic.ride_frequency`,
     the sprung corner mass ``Fz_susp_f_corner / g``, the adiabatic wheel rate).  Keys documented
     in ``docs/hydropneumatic.md``."""
-    from .realtime.params import default_kc
-    from .suspension.hydropneumatic import ride_frequency, static_report
-    from .vehicle.equilibrium import equilibrium
-    from .vehicle.strut_load import static_strut_load
+    from ..realtime.params import default_kc
+    from ..suspension.hydropneumatic import ride_frequency, static_report
+    from ..vehicle.equilibrium import equilibrium
+    from ..vehicle.strut_load import static_strut_load
     eq = equilibrium(vehicle)
     load = static_strut_load(vehicle, eq)
     rate, slope, _ = default_kc(vehicle).evaluate("left", "damper_rate", 0.0, 0.0)
@@ -91,7 +91,7 @@ def _tire_rate(vehicle, load: float) -> float:
 
 
 def _show(args) -> int:
-    from .fileio import emit_json
+    from .output import emit_json
     veh, _strut = strut_of(args.vehicle)
     rep = design_report(veh)
     if args.json is not None:
@@ -121,8 +121,9 @@ def _show(args) -> int:
 
 
 def _test(args) -> int:
-    from .fileio import atomic_write_bytes, emit_json
-    from .suspension.strut_rig import sine_test
+    from ..fileio import atomic_write_bytes
+    from .output import emit_json
+    from ..suspension.strut_rig import sine_test
     veh, strut = strut_of(args.vehicle)
     freqs = args.frequencies
     res = sine_test(strut, args.stroke_amplitude, freqs)

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 
 def register(sub) -> None:
-    from .. import cli_args as ca
+    from . import args as ca
     from ..maneuvers.tilt_table import DEFAULT_HEADINGS, DEFAULT_RESOLUTION_DEG, DEFAULT_STEP_DEG, PLATFORM_MU
     p = sub.add_parser("stability-angle",
                        help="tilt-table test: the static stability angle per heading, the models against the "
@@ -33,17 +33,17 @@ def register(sub) -> None:
 
 def _run(args) -> int:
     import sys
-    from ..fileio import emit_json
+    from .output import emit_json
     from ..maneuvers import standard
     from ..vehicle import load_vehicle
-    from . import tilt_table
+    from ..tilt import tilt_table
     veh = load_vehicle(args.vehicle)
     table = standard("tilt-table", veh, headings=args.headings, step=args.step, resolution=args.resolution,
                      mu=args.mu)
     models = ("rt", "mb") if args.model == "both" else (args.model,)
     res = tilt_table(veh, table, models=models, progress=sys.stderr.isatty() or args.model != "rt")
     if args.out is not None:
-        from .report import write_report
+        from ..tilt.report import write_report
         write_report(res, args.out)
         print(f"wrote {args.out}/report.html and {args.out}/summary.json", file=sys.stderr)
     if args.json is not None:

@@ -5,10 +5,10 @@ from __future__ import annotations
 
 
 def register(sub) -> None:
-    from .. import cli_args as ca
+    from . import args as ca
     from ..maneuvers.standard import time_history_names as maneuver_names
     from ..realtime.integrators import DEFAULT_METHOD, DEFAULT_STEP, INTEGRATORS
-    from .road import DEFAULT_LENGTH, LENGTH_BOUNDS
+    from ..fmu.road import DEFAULT_LENGTH, LENGTH_BOUNDS
     p = sub.add_parser("fmu", help="export the real-time model as an FMI 2.0 co-simulation FMU")
     fs = p.add_subparsers(dest="fmu_command", metavar="ACTION")
     ex = fs.add_parser("export", help="write an FMU of a vehicle on a road (docs/fmu.md)")
@@ -48,13 +48,13 @@ def _export(args) -> int:
     import json
     import zipfile
 
-    from . import export
-    from .contents import CONFIG_NAME, DATA_DIR
+    from ..fmu import export
+    from ..fmu.contents import CONFIG_NAME, DATA_DIR
     path = export(args.vehicle, maneuver_road=args.maneuver_road, road=args.road, road_length=args.road_length,
                   step=args.step, method=args.method, outputs=args.outputs,
                   native={"auto": None, "yes": True, "no": False}[args.native], fmi_version=args.fmi_version,
                   out=args.out)
-    from .native import IMPL_SUFFIX
+    from ..fmu.native import IMPL_SUFFIX
     with zipfile.ZipFile(path) as z:
         cfg = json.loads(z.read(f"resources/{DATA_DIR}/{CONFIG_NAME}"))
         native = any(n.endswith(f"{IMPL_SUFFIX}.so") for n in z.namelist())

@@ -5,9 +5,10 @@ import io
 
 import numpy as np
 
-from .. import cli_args as ca
-from ..fileio import atomic_write_bytes, emit_json
-from .model import Tire
+from . import args as ca
+from ..fileio import atomic_write_bytes
+from .output import emit_json
+from ..tire.model import Tire
 
 
 def register(sub) -> None:

@@ -6,9 +6,9 @@ import math
 
 
 def register(sub) -> None:
-    from .. import cli_args as ca
+    from . import args as ca
     from ..maneuvers.standard import time_history_names as maneuver_names
-    from .stability import ALL_METHODS
+    from ..analysis.stability import ALL_METHODS
     p = sub.add_parser("stability", help="fixed-step stability: linearise along a run, modes, largest stable step")
     p.add_argument("--maneuver", required=True, metavar="NAME", choices=maneuver_names(),
                    help=f"standard maneuver: {', '.join(maneuver_names())}")
@@ -26,10 +26,11 @@ def register(sub) -> None:
 
 
 def _run(args) -> int:
-    from ..fileio import atomic_write_bytes, emit_json
+    from ..fileio import atomic_write_bytes
+    from .output import emit_json
     from ..maneuvers import standard
     from ..vehicle import load_vehicle
-    from .along import analyse
+    from ..analysis.along import analyse
     veh = load_vehicle(args.vehicle)
     man = standard(args.maneuver, veh)
     rep = analyse(veh, man, method=args.method, n=args.linearizations,
@@ -84,7 +85,7 @@ def plot_png(rep, method: str, step: float) -> bytes:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     import numpy as np
-    from .stability import AMPLIFICATION, amplification_matrix, region_grid
+    from ..analysis.stability import AMPLIFICATION, amplification_matrix, region_grid
     fig, ax = plt.subplots(figsize=(7, 6))
     if method in AMPLIFICATION:
         X, Y, A = region_grid(method, re=(-4, 1), im=(-4, 4))

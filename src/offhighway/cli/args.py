@@ -17,9 +17,9 @@ import argparse
 import os
 from pathlib import Path
 
-from .checks import finite_number
-from .errors import InvalidValueError
-from .fileio import why_not_writable
+from ..checks import finite_number
+from ..errors import InvalidValueError
+from ..fileio import why_not_writable
 
 #: longest simulated time a command accepts [s] (an hour of driving)
 MAX_DURATION_S = 3600.0
@@ -223,7 +223,7 @@ def input_file(what: str, formats: tuple[str, ...] | None = None):
 
 def vehicle(text: str) -> str:
     """``--vehicle``: a bundled vehicle's name or a vehicle file that exists."""
-    from .vehicle.loader import BUNDLED
+    from ..vehicle.loader import BUNDLED
     if text in BUNDLED:
         return text
     return str(input_file(f"vehicle file (or a bundled name: {', '.join(BUNDLED)})")(text))
@@ -232,7 +232,7 @@ def vehicle(text: str) -> str:
 def road_spec(text: str) -> str:
     """``--road``: a road spec of valid syntax (:func:`offhighway.road.spec.parse_spec`); a file spec
     names an existing regular file (its content is the reader's to check)."""
-    from .road.spec import parse_spec
+    from ..road.spec import parse_spec
     try:
         kind, args = parse_spec(text)
     except InvalidValueError as exc:

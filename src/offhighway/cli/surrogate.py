@@ -56,9 +56,9 @@ _rate.__name__ = "rate [m/s]"
 
 
 def register(sub) -> None:
-    from .. import cli_args as ca
+    from . import args as ca
     from ..maneuvers.standard import time_history_names as maneuver_names
-    from .train import FORMULATIONS
+    from ..surrogate.train import FORMULATIONS
     p = sub.add_parser("surrogate", help="a neural surrogate of the hydro-pneumatic strut: data, training, checks")
     ssub = p.add_subparsers(dest="surrogate_command", metavar="ACTION")
     d = ssub.add_parser("data", help="training data from the strut rig and the real-time maneuvers")
@@ -103,7 +103,7 @@ def register(sub) -> None:
 
 def _data(args) -> int:
     from ..vehicle import load_vehicle
-    from .data import build_dataset, save_dataset
+    from ..surrogate.data import build_dataset, save_dataset
     veh = load_vehicle(args.vehicle)
     ds = build_dataset(veh, measured=[str(m) for m in args.measured], seed=args.seed, quick=args.quick,
                        progress=True)
@@ -116,8 +116,8 @@ def _data(args) -> int:
 
 def _train(args) -> int:
     from ..fileio import atomic_write_bytes
-    from .data import load_dataset
-    from .train import learning_curve_png, train
+    from ..surrogate.data import load_dataset
+    from ..surrogate.train import learning_curve_png, train
     ds, digest = load_dataset(args.data)
     w, curve = train(ds, args.formulation, hidden=args.hidden, seed=args.seed, epochs=args.epochs,
                      data_sha256=digest, progress=True, max_rows=args.max_rows, rate_weight=args.rate_weight)
@@ -136,12 +136,13 @@ def default_weights() -> Path:
 
 
 def _check(args) -> int:
-    from ..fileio import atomic_write_bytes, emit_json
+    from ..fileio import atomic_write_bytes
+    from .output import emit_json
     from ..maneuvers.standard import time_history_names as maneuver_names
     from ..simulate import simulate
     from ..vehicle import load_vehicle
-    from .checks import LOOP_AMPLITUDE, compare_models, loop_errors, loops_png, rig_loops, with_surrogate, worst
-    from .data import HELD_OUT_MANEUVERS
+    from ..surrogate.checks import LOOP_AMPLITUDE, compare_models, loop_errors, loops_png, rig_loops, with_surrogate, worst
+    from ..surrogate.data import HELD_OUT_MANEUVERS
     veh = load_vehicle(args.vehicle)
     if veh.front_suspension.strut is None:
         from ..errors import InvalidValueError
