@@ -11,6 +11,9 @@ from typing import Any
 from .errors import InvalidValueError
 from .result import Result
 
+#: the model a run uses unless told otherwise (the command line's default too)
+DEFAULT_MODEL = "rt"
+
 #: model name -> "module:function" implementing it
 MODELS: dict[str, str] = {
     "mb": "offhighway.multibody:simulate_mb",
@@ -18,7 +21,7 @@ MODELS: dict[str, str] = {
 }
 
 
-def simulate(vehicle, maneuver, model: str = "rt", **options: Any):
+def simulate(vehicle, maneuver, model: str = DEFAULT_MODEL, **options: Any):
     """Run ``maneuver`` (a :class:`~offhighway.maneuvers.Maneuver` or a standard name) on ``vehicle``.
 
     ``model``: ``"rt"`` (real-time functional model) or ``"mb"`` (Exudyn multibody

@@ -49,7 +49,7 @@ def test_cli_writes_tables_and_plots(tmp_path, capsys):
     rc = main(["kc", "--out", str(out), "--travel=-0.05:0.05:5", "--rack=-0.1:0.1:3", "--json"])
     assert rc == 0
     doc = json.loads(capsys.readouterr().out)
-    assert doc["grid"]["travel"] == [-0.05, 0.05, 5]
+    assert doc["grid"]["travel_m"] == [-0.05, 0.05] and doc["grid"]["travel_points"] == 5
     assert 0.85 < doc["design"]["motion_ratio"] < 0.95          # the strut on the spindle
     kc = read_kc(out / "kc_tables.npz")
     assert kc.get("left", "toe").shape == (5, 3)

@@ -221,6 +221,19 @@ def input_file(what: str, formats: tuple[str, ...] | None = None):
     return _guarded(parse, "read")
 
 
+#: the vehicle every verb runs when --vehicle is not given: load_vehicle(None), the bundled "default"
+DEFAULT_VEHICLE = None
+
+
+def vehicle_option(parser, what: str = "vehicle") -> None:
+    """The ``--vehicle F`` option, the same on every verb: a vehicle file or a bundled name, by
+    default the bundled default tractor (:data:`DEFAULT_VEHICLE`)."""
+    from ..vehicle.loader import BUNDLED
+    parser.add_argument("--vehicle", metavar="F", type=vehicle, default=DEFAULT_VEHICLE,
+                        help=f"{what}: a vehicle TOML file or a bundled name ({', '.join(BUNDLED)}; default: the "
+                             "bundled default tractor)")
+
+
 def vehicle(text: str) -> str:
     """``--vehicle``: a bundled vehicle's name or a vehicle file that exists."""
     from ..vehicle.loader import BUNDLED
@@ -254,6 +267,29 @@ def key_value(text: str) -> tuple[str, object]:
         raise _fail(text, "expected KEY=VALUE, e.g. front_suspension.spring.rate=2.6e5")
     if not re.fullmatch(r"[A-Za-z0-9_-]+(\.[A-Za-z0-9_-]+)*", key):
         raise _fail(text, "the key is a dotted vehicle-file key such as front_suspension.spring.rate")
+    try:
+        number = float(value)
+    except ValueError:
+        return key, value
+    if not math.isfinite(number):
+        raise _fail(text, "the value must be a finite number")
+    return key, (int(number) if re.fullmatch(r"[-+]?\d+", value) else number)
+
+
+def option_value(text: str) -> tuple[str, object]:
+    """``--set KEY=VALUE`` of a maneuver option (``speed=5``, ``side=right``): a name and its value,
+    a number where it reads as one (an integer stays one), ``true``/``false``, else the text; the
+    maneuver checks the value."""
+    import re
+    key, sep, value = str(text).partition("=")
+    key, value = key.strip(), value.strip()
+    if not sep or not key or not value:
+        raise _fail(text, "expected KEY=VALUE, e.g. speed=5")
+    if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", key):
+        raise _fail(text, "the key is an option name such as speed or duration")
+    if value.lower() in ("true", "false"):
+        return key, value.lower() == "true"
+    import math
     try:
         number = float(value)
     except ValueError:

@@ -9,11 +9,11 @@ def register(sub) -> None:
     from ..maneuvers.standard import time_history_names as maneuver_names
     from ..realtime.integrators import DEFAULT_METHOD, DEFAULT_STEP, INTEGRATORS
     from ..fmu.road import DEFAULT_LENGTH, LENGTH_BOUNDS
-    p = sub.add_parser("fmu", help="export the real-time model as an FMI 2.0 co-simulation FMU")
+    from .output import json_option
+    p = sub.add_parser("fmu", help="export the real-time model as an FMI 2.0 or 3.0 co-simulation FMU")
     fs = p.add_subparsers(dest="fmu_command", metavar="ACTION")
     ex = fs.add_parser("export", help="write an FMU of a vehicle on a road (docs/fmu.md)")
-    ex.add_argument("--vehicle", metavar="F", type=ca.vehicle, default=None,
-                    help="vehicle TOML file or bundled name (default: bundled tractor)")
+    ca.vehicle_option(ex)
     where = ex.add_mutually_exclusive_group()
     where.add_argument("--maneuver-road", metavar="NAME", choices=maneuver_names(), default=None,
                        help=f"a standard maneuver's road, corridor, start and initial speed (default moose): "
@@ -35,6 +35,7 @@ def register(sub) -> None:
                     help="FMI 2.0 (default) or 3.0 co-simulation (3.0: the native shim, 64-bit Linux only)")
     ex.add_argument("--out", metavar="FMU", required=True, type=ca.output_file(("fmu",)),
                     help="the FMU file (written atomically)")
+    json_option(ex, "the FMU's summary")
     ex.set_defaults(func=_export)
     p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
 
@@ -55,10 +56,18 @@ def _export(args) -> int:
                   native={"auto": None, "yes": True, "no": False}[args.native], fmi_version=args.fmi_version,
                   out=args.out)
     from ..fmu.native import IMPL_SUFFIX
+    from .output import emit_json, wrote
     with zipfile.ZipFile(path) as z:
         cfg = json.loads(z.read(f"resources/{DATA_DIR}/{CONFIG_NAME}"))
         native = any(n.endswith(f"{IMPL_SUFFIX}.so") for n in z.namelist())
     kind = "native shim" if native else "pythonfmu"
+    wrote(path)
+    doc = {"fmu": str(path), "fmi_version": f"{args.fmi_version}.0", "native": native, "vehicle": cfg["vehicle_name"],
+           "step_s": cfg["step"], "method": cfg["method"], "inputs": len(cfg["inputs"]),
+           "parameters": len(cfg["parameters"]), "outputs": len(cfg["outputs"])}
+    if args.json is not None:
+        emit_json(doc, args.json)
+        return 0
     print(f"{path}: FMI {args.fmi_version}.0 co-simulation ({kind}), {cfg['vehicle_name']}, step {cfg['step']:g} s ({cfg['method']}), "
           f"{len(cfg['inputs'])} inputs, {len(cfg['parameters'])} parameters, {len(cfg['outputs'])} outputs")
     return 0

@@ -1,4 +1,4 @@
-"""``offhighway kc [--vehicle F] --out DIR [--travel MIN:MAX:N] [--rack MIN:MAX:N] [--json]``.
+"""``offhighway kc [--vehicle F] --out DIR [--travel MIN:MAX:N] [--rack MIN:MAX:N] [--json [OUT]]``.
 
 Runs the virtual K&C bench (:func:`offhighway.kinematics.kc_tables`), writes
 ``DIR/kc_tables.npz``, ``DIR/kc_tables.csv``, ``DIR/kc_summary.json`` and one PNG per
@@ -7,15 +7,14 @@ quantity (``kc_<quantity>.png``: pure bounce, pure roll, pure steer) plus
 """
 from __future__ import annotations
 
-import json
-import sys
 from pathlib import Path
 
 
 def register(sub) -> None:
     from . import args as ca
+    from .output import json_option
     p = sub.add_parser("kc", help="virtual K&C bench: kinematic tables and plots from the hardpoints")
-    p.add_argument("--vehicle", metavar="F", type=ca.vehicle, default=None, help="vehicle TOML file (default: bundled tractor)")
+    ca.vehicle_option(p)
     p.add_argument("--out", metavar="DIR", required=True, type=ca.output_dir, help="output folder for tables and plots")
     p.add_argument("--travel", metavar="MIN:MAX:N", default=None, type=ca.grid,
                    help=f"wheel-travel grid [m] (default travel_min:travel_max:41; N <= {ca.MAX_GRID_POINTS}); "
@@ -23,7 +22,7 @@ def register(sub) -> None:
     p.add_argument("--rack", metavar="MIN:MAX:N", default=None, type=ca.grid,
                    help="rack grid [m] (default -stroke:stroke:21)")
     p.add_argument("--no-plots", action="store_true", help="write the tables only")
-    p.add_argument("--json", action="store_true", help="print the summary as JSON")
+    json_option(p, "the summary (kc_summary.json)")
     p.set_defaults(func=_kc)
 
 
@@ -32,25 +31,29 @@ def _kc(args) -> int:
     from ..vehicle import load_vehicle
     from ..kinematics.bench import kc_tables
     from ..kinematics.io import write_kc
+    from .output import emit_json, heartbeat, wrote
 
     travel, rack = args.travel, args.rack
     veh = load_vehicle(args.vehicle)
-    kc = kc_tables(veh, travel=travel, rack=rack)
+    with heartbeat("kc: solving the loop over the grid"):
+        kc = kc_tables(veh, travel=travel, rack=rack)
     out = Path(args.out)
     write_kc(kc, out / "kc_tables.npz")
     write_kc(kc, out / "kc_tables.csv")
+    wrote(out / "kc_tables.npz", out / "kc_tables.csv")
     summary = {"vehicle": veh.name, "source": veh.source, "suspension_type": veh.front_suspension.type,
-               "grid": {"travel": [float(kc.travel[0]), float(kc.travel[-1]), int(kc.travel.size)],
-                        "rack": [float(kc.rack[0]), float(kc.rack[-1]), int(kc.rack.size)]},
+               "grid": {"travel_m": [float(kc.travel[0]), float(kc.travel[-1])], "travel_points": int(kc.travel.size),
+                        "rack_m": [float(kc.rack[0]), float(kc.rack[-1])], "rack_points": int(kc.rack.size)},
                "max_closure_m": kc.meta["max_closure"], **kc.summary()}
     atomic_write_json(out / "kc_summary.json", summary)
-    pngs = []
+    wrote(out / "kc_summary.json")
     if not args.no_plots:
         from ..kinematics.plots import plot_all
-        pngs = plot_all(kc, out)
-    if args.json:
-        json.dump(summary, sys.stdout, indent=2)
-        sys.stdout.write("\n")
+        with heartbeat("kc: drawing the plots"):
+            pngs = plot_all(kc, out)
+        wrote(*pngs)
+    if args.json is not None:
+        emit_json(summary, args.json)
         return 0
     d = summary["design"]
     print(f"{veh.name} ({veh.front_suspension.type})")
@@ -63,5 +66,4 @@ def _kc(args) -> int:
     print(f"  bounce: camber change {summary['camber_change_deg'][0]:+.3f} / {summary['camber_change_deg'][1]:+.3f} deg, "
           f"toe change {summary['toe_change_deg'][0]:+.4f} / {summary['toe_change_deg'][1]:+.4f} deg "
           f"(rebound / bump)")
-    print(f"  wrote {out / 'kc_tables.npz'}, kc_tables.csv, kc_summary.json and {len(pngs)} plots")
     return 0

@@ -1,4 +1,7 @@
-"""``offhighway stability --maneuver NAME [--vehicle F] [--method rk4] [--linearizations N] [--json OUT] [--plot PNG]``."""
+"""``offhighway stability --maneuver NAME [--vehicle F] [--method M] [--linearizations N] [--json [OUT]] [--plot PNG]``.
+
+The method defaults to the real-time model's (:data:`offhighway.realtime.integrators.DEFAULT_METHOD`).
+"""
 from __future__ import annotations
 
 import io
@@ -9,17 +12,20 @@ def register(sub) -> None:
     from . import args as ca
     from ..maneuvers.standard import time_history_names as maneuver_names
     from ..analysis.stability import ALL_METHODS
+    from ..realtime.integrators import DEFAULT_METHOD
+    from .output import json_option
     p = sub.add_parser("stability", help="fixed-step stability: linearise along a run, modes, largest stable step")
     p.add_argument("--maneuver", required=True, metavar="NAME", choices=maneuver_names(),
                    help=f"standard maneuver: {', '.join(maneuver_names())}")
-    p.add_argument("--vehicle", metavar="F", type=ca.vehicle, default=None, help="vehicle TOML file (default: bundled tractor)")
-    p.add_argument("--method", default="rk4", choices=ALL_METHODS, help=f"integration method: {', '.join(ALL_METHODS)}")
+    ca.vehicle_option(p)
+    p.add_argument("--method", default=DEFAULT_METHOD, choices=ALL_METHODS,
+                   help=f"integration method: {', '.join(ALL_METHODS)} (default {DEFAULT_METHOD}, the real-time "
+                        "model's)")
     p.add_argument("--step", type=ca.step, default=None, help="step [s] shown in the plot (default: the real-time default)")
     p.add_argument("--linearizations", type=ca.integer(1, 50), default=5, metavar="N",
                    help="linearisation times along the run (1 to 50)")
     p.add_argument("--no-sensitivities", action="store_true", help="skip the parameter sensitivities (faster)")
-    p.add_argument("--json", metavar="OUT", nargs="?", const="-", default=None, type=ca.json_target,
-                   help="print JSON (or write it to OUT)")
+    json_option(p, "the analysis")
     p.add_argument("--plot", metavar="PNG", default=None, type=ca.output_file(("png",)),
                    help="figure (PNG): h*lambda over the method's stability region")
     p.set_defaults(func=_run)
@@ -27,20 +33,22 @@ def register(sub) -> None:
 
 def _run(args) -> int:
     from ..fileio import atomic_write_bytes
-    from .output import emit_json
+    from .output import emit_json, heartbeat, wrote
     from ..maneuvers import standard
     from ..vehicle import load_vehicle
     from ..analysis.along import analyse
     veh = load_vehicle(args.vehicle)
     man = standard(args.maneuver, veh)
-    rep = analyse(veh, man, method=args.method, n=args.linearizations,
-                  with_sensitivities=not args.no_sensitivities)
+    with heartbeat(f"stability {man.name}: linearising along the run"):
+        rep = analyse(veh, man, method=args.method, n=args.linearizations,
+                      with_sensitivities=not args.no_sensitivities)
     doc = rep.to_dict()
     doc["vehicle"] = {"name": veh.name, "source": veh.source}
     if args.plot:
         from ..realtime import DEFAULT_STEP
         step = args.step if args.step else DEFAULT_STEP
         atomic_write_bytes(args.plot, plot_png(rep, args.method, step))
+        wrote(args.plot)
     if args.json is not None:
         emit_json(doc, args.json)
         return 0

@@ -4,14 +4,15 @@ from __future__ import annotations
 
 def register(sub) -> None:
     from . import args as ca
+    from ..simulate import DEFAULT_MODEL, MODELS
+    from .output import json_option
     from ..maneuvers.tilt_table import DEFAULT_HEADINGS, DEFAULT_RESOLUTION_DEG, DEFAULT_STEP_DEG, PLATFORM_MU
     p = sub.add_parser("stability-angle",
                        help="tilt-table test: the static stability angle per heading, the models against the "
                             "rigid ISO 16231-2 style calculation")
-    p.add_argument("--vehicle", metavar="F", type=ca.vehicle, default=None,
-                   help="vehicle TOML file or bundled name (default: the bundled tractor)")
-    p.add_argument("--model", choices=("rt", "mb", "both"), default="rt",
-                   help="the model(s) to tilt (default rt; both: the multibody sweep starts from the "
+    ca.vehicle_option(p)
+    p.add_argument("--model", choices=(*MODELS, "both"), default=DEFAULT_MODEL,
+                   help=f"the model(s) to tilt (default {DEFAULT_MODEL}; both: the multibody sweep starts from the "
                         "real-time model's limits)")
     p.add_argument("--headings", type=ca.real_list(0.0, 360.0, unit="deg"), metavar="DEG,...",
                    default=list(DEFAULT_HEADINGS),
@@ -26,14 +27,13 @@ def register(sub) -> None:
                         "wheels; 1: the tyres' own grip, where the tractor may slide first)")
     p.add_argument("--out", metavar="DIR", type=ca.output_dir, default=None,
                    help="write report.html and summary.json there")
-    p.add_argument("--json", metavar="OUT", nargs="?", const="-", default=None, type=ca.json_target,
-                   help="print the summary as JSON (or write it to OUT)")
+    json_option(p, "the summary")
     p.set_defaults(func=_run)
 
 
 def _run(args) -> int:
     import sys
-    from .output import emit_json
+    from .output import announce_files, emit_json, heartbeat
     from ..maneuvers import standard
     from ..vehicle import load_vehicle
     from ..tilt import tilt_table
@@ -44,8 +44,9 @@ def _run(args) -> int:
     res = tilt_table(veh, table, models=models, progress=sys.stderr.isatty() or args.model != "rt")
     if args.out is not None:
         from ..tilt.report import write_report
-        write_report(res, args.out)
-        print(f"wrote {args.out}/report.html and {args.out}/summary.json", file=sys.stderr)
+        with heartbeat("stability-angle: writing report.html"):
+            write_report(res, args.out)
+        announce_files(args.out, ("report.html", "summary.json"))
     if args.json is not None:
         emit_json(res.to_dict(), args.json)
         return 0

@@ -7,7 +7,8 @@
 * ``test [--vehicle F] --stroke-amplitude A --frequencies f1,f2,... [--json OUT] [--plot fig.png]``
   -- the strut rig's sine test (:func:`offhighway.suspension.strut_rig.sine_test`).
 
-The vehicle defaults to the bundled ``hydro`` tractor.
+The vehicle defaults to the bundled default tractor, as on every verb; it has no strut, so a
+run without ``--vehicle`` says so in one line (``--vehicle hydro``: the bundled strut tractor).
 """
 from __future__ import annotations
 
@@ -18,23 +19,22 @@ import numpy as np
 
 def register(sub) -> None:
     from . import args as ca
+    from .output import json_option
     p = sub.add_parser("strut", help="the hydro-pneumatic strut alone: design state, sine test rig")
     ssub = p.add_subparsers(dest="strut_command", metavar="ACTION")
     show = ssub.add_parser("show", help="the strut levelled under the vehicle's static load: pressures, rates, "
                                                "ride frequency")
-    show.add_argument("--vehicle", metavar="F", type=ca.vehicle, default="hydro", help="vehicle file or bundled name (default hydro)")
-    show.add_argument("--json", metavar="OUT", nargs="?", const="-", default=None, type=ca.json_target,
-                      help="print JSON (or write OUT)")
+    ca.vehicle_option(show)
+    json_option(show, "the strut's design state")
     show.set_defaults(func=_show)
     test = ssub.add_parser("test", help="displacement-driven sine test: dynamic stiffness, loss angle, loops")
-    test.add_argument("--vehicle", metavar="F", type=ca.vehicle, default="hydro", help="vehicle file or bundled name (default hydro)")
+    ca.vehicle_option(test)
     test.add_argument("--stroke-amplitude", type=ca.real(0.0, 1.0, unit="m", low_open=True), required=True,
                       metavar="A", help="sine amplitude [m], in (0, 1]")
     test.add_argument("--frequencies", required=True, metavar="F1,F2,...",
                       type=ca.real_list(0.0, 100.0, unit="Hz", low_open=True, max_items=50),
                       help="frequencies [Hz], comma-separated, each in (0, 100], at most 50")
-    test.add_argument("--json", metavar="OUT", nargs="?", const="-", default=None, type=ca.json_target,
-                      help="print JSON (or write OUT)")
+    json_option(test, "the test's results")
     test.add_argument("--plot", metavar="PNG", default=None, type=ca.output_file(("png",)),
                       help="force-displacement and force-velocity loops (PNG)")
     test.set_defaults(func=_test)
@@ -48,7 +48,8 @@ def strut_of(vehicle_file):
     veh = load_vehicle(vehicle_file)
     if veh.front_suspension.strut is None:
         raise InvalidValueError(veh.source, "front_suspension.strut", None,
-                                "this vehicle has no [front_suspension.strut] table (try --vehicle hydro)")
+                                f"{veh.name} has no hydro-pneumatic front strut (no [front_suspension.strut] "
+                                "table); give --vehicle hydro or a vehicle file with one")
     return veh, veh.front_suspension.strut
 
 
@@ -122,13 +123,14 @@ def _show(args) -> int:
 
 def _test(args) -> int:
     from ..fileio import atomic_write_bytes
-    from .output import emit_json
     from ..suspension.strut_rig import sine_test
+    from .output import emit_json, wrote
     veh, strut = strut_of(args.vehicle)
     freqs = args.frequencies
     res = sine_test(strut, args.stroke_amplitude, freqs)
     if args.plot:
         atomic_write_bytes(args.plot, _loops_png(res, veh.name))
+        wrote(args.plot)
     if args.json is not None:
         emit_json({"vehicle": veh.source, "results": [r.to_dict() for r in res]}, args.json)
         return 0
@@ -138,8 +140,6 @@ def _test(args) -> int:
         lo, hi = r.gas_temperature_range
         print(f"  {r.frequency:6.2f}   {r.dynamic_stiffness / 1e3:11.1f}   {r.loss_angle * 57.29578:16.2f}"
               f"   {r.equivalent_damping / 1e3:13.2f}   {r.peak_cylinder_pressure / 1e5:16.1f}   {lo:.1f}-{hi:.1f}")
-    if args.plot:
-        print(f"wrote {args.plot}")
     return 0
 
 

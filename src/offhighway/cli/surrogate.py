@@ -56,14 +56,14 @@ _rate.__name__ = "rate [m/s]"
 
 
 def register(sub) -> None:
-    from . import args as ca
     from ..maneuvers.standard import time_history_names as maneuver_names
     from ..surrogate.train import FORMULATIONS
+    from . import args as ca
+    from .output import json_option
     p = sub.add_parser("surrogate", help="a neural surrogate of the hydro-pneumatic strut: data, training, checks")
     ssub = p.add_subparsers(dest="surrogate_command", metavar="ACTION")
     d = ssub.add_parser("data", help="training data from the strut rig and the real-time maneuvers")
-    d.add_argument("--vehicle", metavar="F", type=ca.vehicle, default="hydro",
-                   help="vehicle file or bundled name (default hydro)")
+    ca.vehicle_option(d)
     d.add_argument("--measured", metavar="F", action="append", default=[],
                    type=ca.input_file("measured strut record", ("csv", "mf4")),
                    help="a measured strut record (t [s], compression [m], rate [m/s], force [N], "
@@ -71,6 +71,7 @@ def register(sub) -> None:
     d.add_argument("--seed", type=ca.integer(0, 2 ** 31 - 1), default=0, help="seed of the random rig signals")
     d.add_argument("--quick", action="store_true", help="a small data set (examples, tests)")
     d.add_argument("--out", metavar="NPZ", required=True, type=ca.output_file(("npz",)), help="data file (.npz)")
+    json_option(d, "the data set's summary")
     d.set_defaults(func=_data)
     t = ssub.add_parser("train", help="train a surrogate (seeded); write its weights file and learning curve")
     t.add_argument("data", metavar="DATA", type=_path, help="data file of `offhighway surrogate data`")
@@ -85,48 +86,61 @@ def register(sub) -> None:
     t.add_argument("--out", metavar="NPZ", required=True, type=ca.output_file(("npz",)), help="weights file (.npz)")
     t.add_argument("--curve", metavar="PNG", type=ca.output_file(("png",)), default=None,
                    help="learning curve (PNG)")
+    json_option(t, "the training's summary")
     t.set_defaults(func=_train)
     c = ssub.add_parser("check", help="the real-time model with the surrogate against the physics strut")
-    c.add_argument("--vehicle", metavar="F", type=ca.vehicle, default="hydro",
-                   help="vehicle file or bundled name with the physics strut (default hydro)")
+    ca.vehicle_option(c)
     c.add_argument("--weights", metavar="NPZ", type=_path, default=None,
                    help="weights file (default the bundled hydro tractor surrogate)")
     c.add_argument("--maneuvers", metavar="M1,M2", type=ca.names(maneuver_names()), default=None,
                    help="maneuvers (default all)")
     c.add_argument("--plot", metavar="PNG", type=ca.output_file(("png",)), default=None,
                    help="the rig's force-displacement loops, physics and surrogate (PNG)")
-    c.add_argument("--json", metavar="OUT", nargs="?", const="-", default=None, type=ca.json_target,
-                   help="print JSON (or write OUT)")
+    json_option(c, "the checks")
     c.set_defaults(func=_check)
     p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
 
 
 def _data(args) -> int:
-    from ..vehicle import load_vehicle
     from ..surrogate.data import build_dataset, save_dataset
-    veh = load_vehicle(args.vehicle)
+    from .output import emit_json, wrote
+    from .strut import strut_of
+    veh, _strut = strut_of(args.vehicle)
     ds = build_dataset(veh, measured=[str(m) for m in args.measured], seed=args.seed, quick=args.quick,
                        progress=True)
     digest = save_dataset(ds, args.out)
+    wrote(args.out)
     held = int((ds.split == 1).sum())
-    print(f"{veh.name}: {ds.U.shape[0]} rows in {len(ds.sources)} segments ({held} held out), "
-          f"sha256 {digest[:12]}; wrote {args.out}")
+    doc = {"vehicle": veh.source, "out": str(args.out), "rows": int(ds.U.shape[0]), "segments": len(ds.sources),
+           "held_out_rows": held, "sha256": digest}
+    if args.json is not None:
+        emit_json(doc, args.json)
+        return 0
+    print(f"{veh.name}: {doc['rows']} rows in {doc['segments']} segments ({held} held out), sha256 {digest[:12]}")
     return 0
 
 
 def _train(args) -> int:
     from ..fileio import atomic_write_bytes
     from ..surrogate.data import load_dataset
+    from .output import emit_json, wrote
     from ..surrogate.train import learning_curve_png, train
     ds, digest = load_dataset(args.data)
     w, curve = train(ds, args.formulation, hidden=args.hidden, seed=args.seed, epochs=args.epochs,
                      data_sha256=digest, progress=True, max_rows=args.max_rows, rate_weight=args.rate_weight)
     w.save(args.out)
+    wrote(args.out)
     if args.curve:
         atomic_write_bytes(args.curve, learning_curve_png(curve, f"{args.formulation} {list(w.layers)}, "
                                                                  f"seed {args.seed}"))
-    print(f"{args.formulation} {w.layers}: training MSE {curve['train_mse'][-1]:.3e}, held-out "
-          f"{curve['val_mse'][-1]:.3e} (normalised); wrote {args.out}" + (f", {args.curve}" if args.curve else ""))
+        wrote(args.curve)
+    doc = {"formulation": args.formulation, "layers": list(w.layers), "seed": args.seed, "out": str(args.out),
+           "train_mse_normalised": float(curve["train_mse"][-1]), "val_mse_normalised": float(curve["val_mse"][-1])}
+    if args.json is not None:
+        emit_json(doc, args.json)
+        return 0
+    print(f"{args.formulation} {w.layers}: training MSE {doc['train_mse_normalised']:.3e}, held-out "
+          f"{doc['val_mse_normalised']:.3e} (normalised)")
     return 0
 
 
@@ -137,17 +151,13 @@ def default_weights() -> Path:
 
 def _check(args) -> int:
     from ..fileio import atomic_write_bytes
-    from .output import emit_json
     from ..maneuvers.standard import time_history_names as maneuver_names
+    from .output import emit_json, wrote
     from ..simulate import simulate
-    from ..vehicle import load_vehicle
+    from .strut import strut_of
     from ..surrogate.checks import LOOP_AMPLITUDE, compare_models, loop_errors, loops_png, rig_loops, with_surrogate, worst
     from ..surrogate.data import HELD_OUT_MANEUVERS
-    veh = load_vehicle(args.vehicle)
-    if veh.front_suspension.strut is None:
-        from ..errors import InvalidValueError
-        raise InvalidValueError(veh.source, "front_suspension.strut", None,
-                                "this vehicle has no [front_suspension.strut] table (try --vehicle hydro)")
+    veh, _strut = strut_of(args.vehicle)
     sur = with_surrogate(veh, args.weights or default_weights())
     names = args.maneuvers or maneuver_names()
     doc = {"vehicle": veh.source, "weights": str(args.weights or default_weights()), "maneuvers": {}}
@@ -164,6 +174,7 @@ def _check(args) -> int:
     doc["rig_loops"] = loop_errors(phys_res, sur_res)
     if args.plot:
         atomic_write_bytes(args.plot, loops_png(phys_res, sur_res, veh.name))
+        wrote(args.plot)
     if args.json is not None:
         emit_json(doc, args.json)
         return 0
@@ -178,6 +189,4 @@ def _check(args) -> int:
         print(f"  rig loop {amp:g} mm {lp['frequency_hz']:4g} Hz (peak rate {lp['peak_rate_m_s']:.2f} m/s): "
               f"surrogate within {lp['max_force_error_n'] / 1e3:.2f} kN of the physics "
               f"(force range {lp['force_range_n'] / 1e3:.1f} kN)")
-    if args.plot:
-        print(f"wrote {args.plot}")
     return 0

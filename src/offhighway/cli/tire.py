@@ -1,4 +1,5 @@
-"""``offhighway tire show F.tir [--json [OUT]]`` and ``offhighway tire curves F.tir --out fig.png``."""
+"""``offhighway tire show F.tir [--json [OUT]]`` and ``offhighway tire curves F.tir --out fig.png``
+(Magic Formula 5.2, 6.1 and 6.2 property files)."""
 from __future__ import annotations
 
 import io
@@ -7,17 +8,16 @@ import numpy as np
 
 from . import args as ca
 from ..fileio import atomic_write_bytes
-from .output import emit_json
+from .output import emit_json, json_option, wrote
 from ..tire.model import Tire
 
 
 def register(sub) -> None:
-    p = sub.add_parser("tire", help="inspect a Magic Formula 5.2 (.tir) tyre")
+    p = sub.add_parser("tire", help="inspect a Magic Formula tyre (.tir: MF 5.2, 6.1, 6.2)")
     tsub = p.add_subparsers(dest="tire_command", metavar="ACTION")
     show = tsub.add_parser("show", help="parameters (SI), defaults used and validity ranges")
     show.add_argument("file", metavar="F.tir", type=ca.input_file("tyre property file"))
-    show.add_argument("--json", metavar="OUT", nargs="?", const="-", default=None, type=ca.json_target,
-                      help="print JSON (or write it to OUT)")
+    json_option(show, "the tyre's summary")
     show.set_defaults(func=_show)
     curves = tsub.add_parser("curves", help="plot Fx-kappa, Fy-alpha, Mz-alpha at several loads and cambers")
     curves.add_argument("file", metavar="F.tir", type=ca.input_file("tyre property file"))
@@ -106,7 +106,9 @@ def curves_figure(tire: Tire, loads=None, cambers_deg=(0.0, 4.0), vx=None):
     axs[1].set_title("lateral force (pure slip)")
     axs[2].set_title("aligning moment (pure slip)")
     axs[1].legend(fontsize=7)
-    fig.suptitle(f"{tire.path} — MF 5.2, W-axis", fontsize=9)
+    doc = tire.summary()
+    version = int(doc["mf_version"])
+    fig.suptitle(f"{tire.path} — {doc['format']} (MF {version // 10}.{version % 10}), W-axis", fontsize=9)
     return fig
 
 
@@ -117,5 +119,5 @@ def _curves(args) -> int:
     buf = io.BytesIO()
     fig.savefig(buf, format=fmt, dpi=120)
     atomic_write_bytes(args.out, buf.getvalue())
-    print(f"wrote {args.out}")
+    wrote(args.out)
     return 0

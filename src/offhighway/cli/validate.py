@@ -9,7 +9,6 @@ rt|mb|both] --maneuver NAME`` it validates the model(s) against that measured ru
 from __future__ import annotations
 
 import json
-import sys
 
 from ..validation.run import MANEUVERS
 
@@ -17,10 +16,12 @@ from ..validation.run import MANEUVERS
 def register(sub) -> None:
     from . import args as ca
     from ..maneuvers.standard import time_history_names as maneuver_names
-    from ..realtime.integrators import INTEGRATORS
+    from ..realtime.integrators import DEFAULT_METHOD, INTEGRATORS
+    from ..simulate import DEFAULT_MODEL, MODELS
+    from .output import json_option
     from ..validation.measured import MAX_OFFSET_LIMIT_S
     p = sub.add_parser("validate", help="validate the real-time model against the multibody model (report.html, summary.json)")
-    p.add_argument("--vehicle", metavar="F", type=ca.vehicle, default=None, help="vehicle TOML file (default: bundled tractor)")
+    ca.vehicle_option(p)
     p.add_argument("--maneuver", metavar="NAME", action="extend", default=None, type=ca.names(maneuver_names),
                    help=f"all (default: {', '.join(MANEUVERS)}, and load-step for a strut vehicle) or any names of "
                         "`offhighway maneuver list` (repeat or comma-separate for several)")
@@ -31,12 +32,12 @@ def register(sub) -> None:
     p.add_argument("--duration", metavar="S", type=ca.duration, default=None, help="shorten every maneuver to S seconds")
     p.add_argument("--quick", action="store_true", help="shortened maneuvers (a few seconds each; for tests)")
     p.add_argument("--rt-method", default=None, choices=tuple(INTEGRATORS),
-                   help="integration method of the real-time model (default rk3)")
+                   help=f"integration method of the real-time model (default {DEFAULT_METHOD})")
     p.add_argument("--rt-step", type=ca.step, default=None, metavar="S", help="step of the real-time model [s]")
     p.add_argument("--mb-step", type=ca.step, default=None, metavar="S", help="step of the multibody model [s]")
     p.add_argument("--no-kc", action="store_true", help="skip the K&C tables vs multibody bench comparison")
     p.add_argument("--no-stability", action="store_true", help="skip the stability summary")
-    p.add_argument("--json", action="store_true", help="print summary.json to stdout instead of the table")
+    json_option(p, "summary.json")
     p.add_argument("--out", metavar="DIR", required=True, type=ca.output_dir,
                    help="output folder (summary.json, report.html)")
     m = p.add_argument_group("against a measurement (docs/validation.md)")
@@ -45,8 +46,8 @@ def register(sub) -> None:
                         "validate against it instead of the multibody model")
     m.add_argument("--channel-map", metavar="MAP", type=ca.input_file("channel map", ("toml",)),
                    help="TOML file: standard channel = measured channel (unit, scale, offset, sign)")
-    m.add_argument("--model", choices=("rt", "mb", "both"), default=None,
-                   help="the model(s) compared with the measurement (default rt)")
+    m.add_argument("--model", choices=(*MODELS, "both"), default=None,
+                   help=f"the model(s) compared with the measurement (default {DEFAULT_MODEL})")
     m.add_argument("--max-offset", metavar="S", default=None,
                    type=ca.real(0.0, MAX_OFFSET_LIMIT_S, unit="s", low_open=True),
                    help="bound of the time-offset search [s] (default 2)")
@@ -87,25 +88,29 @@ def _refuse_mixed_modes(p) -> None:
 
 
 def _run(args) -> int:
+    from ..simulate import DEFAULT_MODEL
     from ..validation.run import format_table, validate
-    rt_opts = {k: v for k, v in (("method", args.rt_method), ("step", args.rt_step)) if v is not None}
-    mb_opts = {"step": args.mb_step} if args.mb_step is not None else {}
-    if args.reference is not None:
-        from ..validation.measured import MAX_OFFSET_S, validate_measured
-        # one maneuver (checked while parsing; the library refuses "all" or several as well)
-        val = validate_measured(args.vehicle, ",".join(args.maneuver or ["all"]), args.reference, args.out,
-                                channel_map=args.channel_map, models=args.model or "rt", threshold=args.threshold,
-                                gate=args.gate, duration=args.duration, rt_options=rt_opts, mb_options=mb_opts,
-                                max_offset=args.max_offset or MAX_OFFSET_S, progress=True)
-    else:
-        val = validate(args.vehicle, args.maneuver or "all", args.out, args.threshold, duration=args.duration,
-                       quick=args.quick, gate=args.gate, rt_options=rt_opts, mb_options=mb_opts,
-                       kc=not args.no_kc, stability=not args.no_stability, progress=True)
-    if args.json:
-        json.dump(json.loads(val.summary_path.read_text(encoding="utf-8")), sys.stdout, indent=2)
-        sys.stdout.write("\n")
+    from .output import StepProgress, emit_json, wrote
+    progress = StepProgress()
+    try:
+        rt_opts = {k: v for k, v in (("method", args.rt_method), ("step", args.rt_step)) if v is not None}
+        mb_opts = {"step": args.mb_step} if args.mb_step is not None else {}
+        if args.reference is not None:
+            from ..validation.measured import MAX_OFFSET_S, validate_measured
+            # one maneuver (checked while parsing; the library refuses "all" or several as well)
+            val = validate_measured(args.vehicle, ",".join(args.maneuver or ["all"]), args.reference, args.out,
+                                    channel_map=args.channel_map, models=args.model or DEFAULT_MODEL, threshold=args.threshold,
+                                    gate=args.gate, duration=args.duration, rt_options=rt_opts, mb_options=mb_opts,
+                                    max_offset=args.max_offset or MAX_OFFSET_S, progress=progress)
+        else:
+            val = validate(args.vehicle, args.maneuver or "all", args.out, args.threshold, duration=args.duration,
+                           quick=args.quick, gate=args.gate, rt_options=rt_opts, mb_options=mb_opts,
+                           kc=not args.no_kc, stability=not args.no_stability, progress=progress)
+    finally:
+        progress.close()
+    wrote(val.summary_path, val.report_path)
+    if args.json is not None:
+        emit_json(json.loads(val.summary_path.read_text(encoding="utf-8")), args.json)
     else:
         print(format_table(val.summary))
-        print(f"report: {val.report_path.resolve()}")
-        print(f"summary: {val.summary_path.resolve()}")
     return val.exit_status

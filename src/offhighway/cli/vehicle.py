@@ -8,7 +8,7 @@ import sys
 import numpy as np
 
 from . import args as ca
-from .output import emit_json
+from .output import emit_json, json_option, wrote
 from ..vehicle.equilibrium import equilibrium
 from ..vehicle.loader import load_vehicle
 
@@ -16,10 +16,10 @@ from ..vehicle.loader import load_vehicle
 def register(sub) -> None:
     p = sub.add_parser("vehicle", help="inspect a vehicle file")
     vsub = p.add_subparsers(dest="vehicle_command", metavar="ACTION")
-    show = vsub.add_parser("show", help="validated parameters and static equilibrium (eqs 3.1-3.12)")
-    show.add_argument("--vehicle", metavar="F", type=ca.vehicle, default=None, help="vehicle TOML file (default: bundled tractor)")
-    show.add_argument("--json", metavar="OUT", nargs="?", const="-", default=None, type=ca.json_target,
-                      help="print JSON (or write it to OUT)")
+    show = vsub.add_parser("show", help="validated parameters and static equilibrium (the reference study's "
+                                        "eqs 3.1-3.12, docs/equilibrium.md)")
+    ca.vehicle_option(show)
+    json_option(show, "the parameters and the equilibrium")
     show.set_defaults(func=_show)
     derive = vsub.add_parser("derive", help="write a variant of a vehicle: changed keys, added masses",
                              description="Write BASE with dotted vehicle-file keys changed (--set) and masses "
@@ -36,6 +36,7 @@ def register(sub) -> None:
                              "own CoG [kg m^2] optional; repeatable")
     derive.add_argument("--out", metavar="F", required=True, type=ca.output_file(("toml",)),
                         help="the vehicle file to write (.toml)")
+    json_option(derive, "the variant's summary")
     derive.set_defaults(func=_derive)
     schema = vsub.add_parser("schema", help="print the vehicle-file reference (Markdown)")
     schema.set_defaults(func=_schema)
@@ -54,15 +55,31 @@ def _derive(args) -> int:
     if args.masses:
         veh = veh.with_masses(args.masses)
     path = veh.save(args.out)
+    wrote(path)
+    doc = {"vehicle": {"name": veh.name, "source": str(path), "total_mass_kg": float(veh.total_mass)},
+           "base": base.source, "changes": dict(args.changes), "added_masses": [m["name"] for m in args.masses]}
+    if args.json is not None:
+        emit_json(doc, args.json)
+        return 0
     print(f"{path}: {veh.name}, derived from {base.source}: {len(args.changes)} change(s), "
           f"{len(args.masses)} added mass(es); total mass {veh.total_mass:.1f} kg")
     return 0
 
 
+#: the equilibrium's whole-vehicle block, key -> unit suffix of its JSON key
+_VEHICLE_UNITS = {"mass": "kg", "cog": "m", "front_load_share": None}
+
+
+def _with_units(block: dict, units: dict) -> dict:
+    """``block`` with each key of ``units`` renamed ``key_unit`` (None: a ratio, kept as named)."""
+    return {(f"{k}_{units[k]}" if units.get(k) else k): v for k, v in block.items()}
+
+
 def _masses_doc(veh) -> dict:
     """The file's added masses and the bare and combined sprung bodies (SI)."""
     def body(b):
-        return {"mass": float(b.mass), "cog": [float(x) for x in b.cog], "inertia": np.asarray(b.inertia).tolist()}
+        return {"mass_kg": float(b.mass), "cog_m": [float(x) for x in b.cog],
+                "inertia_kg_m2": np.asarray(b.inertia).tolist()}
     return {"added": [m.to_dict() for m in veh.added_masses],
             "bare_sprung": body(veh.bare_sprung if veh.bare_sprung is not None else veh.bodies["sprung"]),
             "combined_sprung": body(veh.bodies["sprung"])}
@@ -71,8 +88,9 @@ def _masses_doc(veh) -> dict:
 def _show(args) -> int:
     veh = load_vehicle(args.vehicle)
     eq = equilibrium(veh)
-    doc = {"vehicle": {"name": veh.name, "source": veh.source, "total_mass": veh.total_mass}}
-    doc.update(eq.to_dict())
+    doc = eq.to_dict()
+    doc["vehicle"] = {"name": veh.name, "source": veh.source, "total_mass_kg": float(veh.total_mass),
+                      **_with_units(doc["vehicle"], _VEHICLE_UNITS)}
     doc["added_masses"] = _masses_doc(veh)
     if veh.front_suspension.strut is not None:
         from .strut import design_report
@@ -90,12 +108,12 @@ def _show(args) -> int:
                   f"inertia [{m.inertia[0]:g}, {m.inertia[1]:g}, {m.inertia[2]:g}] kg m^2")
         for label, key in (("bare sprung body (file)", "bare_sprung"), ("combined sprung body", "combined_sprung")):
             b = md[key]
-            c, inertia = b["cog"], b["inertia"]
-            print(f"    {label:<24} {b['mass']:10.1f} kg at [{c[0]:.4f}, {c[1]:.4f}, {c[2]:.4f}] m, "
+            c, inertia = b["cog_m"], b["inertia_kg_m2"]
+            print(f"    {label:<24} {b['mass_kg']:10.1f} kg at [{c[0]:.4f}, {c[1]:.4f}, {c[2]:.4f}] m, "
                   f"inertia diag [{inertia[0][0]:.1f}, {inertia[1][1]:.1f}, {inertia[2][2]:.1f}] "
                   f"Ixz {inertia[0][2]:.1f} kg m^2")
     from ..vehicle.equilibrium import EQUATION_TABLE
-    print("  equilibrium (the study's names; axle = both sides, tyre = one tyre, A* = ours)")
+    print("  equilibrium (the reference study's names; axle = both sides, tyre = one tyre, A* = ours)")
     print(f"    {'name':<18}      {'refined':>12} {'eq':<11} {'simple':>12} {'eq':<4}  what")
     for key, (eq_s, eq_r, what) in EQUATION_TABLE.items():
         unit, fmt = ("m", "12.4f") if key.startswith("R_w") else ("N", "12.1f")

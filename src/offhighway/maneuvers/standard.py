@@ -436,6 +436,30 @@ def names() -> list[str]:
     return list(_BUILDERS)
 
 
+#: options a builder passes on through ``**kw`` (not in its signature), by maneuver
+_PASSED_ON = {f"{k}-steer": ("t0", "rise", "rate", "frequency", "cycles") for k in ("step", "ramp", "sine")}
+
+
+def options(name: str) -> dict[str, object]:
+    """The options ``standard(name, vehicle, **options)`` takes, name -> default (``None``: the
+    maneuver's own, from the vehicle or its other options); ``duration`` [s] for every time history.
+    Raises :class:`UnknownManeuverError` for an unknown name."""
+    import inspect
+    key = str(name).strip().lower()
+    if key not in _BUILDERS:
+        raise UnknownManeuverError("<argument>", "maneuver", name, f"known maneuvers: {', '.join(_BUILDERS)}")
+    out: dict[str, object] = {}
+    for p in list(inspect.signature(_BUILDERS[key]).parameters.values())[1:]:
+        if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY):
+            out[p.name] = None if p.default is p.empty else p.default
+    steer = inspect.signature(Steer).parameters
+    for k in _PASSED_ON.get(key, ()):
+        out[k] = steer[k].default
+    if not is_static_test(key):
+        out.setdefault("duration", None)
+    return out
+
+
 def is_static_test(name: str) -> bool:
     """Whether the standard maneuver ``name`` is a static test (:data:`STATIC_TESTS`), not a time history."""
     return str(name).strip().lower() in STATIC_TESTS

@@ -40,7 +40,9 @@ the driver's sampling identical to the RT model's), ``duration`` [s] (default th
 ``check_residuals`` (default True: raise if a joint residual exceeds ``residual_tol`` = 1e-8 m
 after any step), ``newton_tol``, ``road_dx``, ``limit_inputs`` (the tyres' validity-range limiting:
 True/False, None each tyre's own setting, default on; ``meta["tire_limits"]`` counts per wheel
-the output samples with an MF input outside its range, as the real-time model's does).
+the output samples with an MF input outside its range, as the real-time model's does), ``progress``
+(a callable taking the simulated time reached [s], called at every output sample; the command
+line's progress bar).
 """
 from __future__ import annotations
 
@@ -87,7 +89,7 @@ class MultibodyRun:
                  output_period: float | None = None, check_residuals: bool = True, residual_tol: float = 1e-8,
                  driver=None, verbose: bool = False, newton_tol: float = 1e-7, modified_newton: bool = True,
                  road_dx: float | None = None, kc=None, grid=None, newton_options: dict | None = None,
-                 limit_inputs: bool | None = None):
+                 limit_inputs: bool | None = None, progress=None):
         if not (step > 0 and math.isfinite(step)):
             raise InvalidValueError("<argument>", "step", step, "the time step must be > 0 s")
         T_end = float(maneuver.duration if duration is None else duration)
@@ -106,6 +108,7 @@ class MultibodyRun:
         self.vehicle, self.maneuver, self.step = vehicle, maneuver, float(step)
         self.offset = (x0, y0)
         self.spectral_radius, self.verbose = spectral_radius, verbose
+        self.progress = progress
         self.check_residuals, self.residual_tol = check_residuals, residual_tol
         self.newton = dict(tol=newton_tol, modified=modified_newton, options=newton_options or {})
         self.grid = road_grid(vehicle, maneuver, dx=road_dx, clip_to_extent=True) if grid is None else grid
@@ -241,6 +244,8 @@ class MultibodyRun:
                 self._check_joints(tk)
             if self.k % self.out_every == 0:
                 self._record(tk, tyres)
+                if self.progress is not None:
+                    self.progress(tk)
         except SimulationError as exc:
             self.sim.error = (tk, "joints", exc)
             return False

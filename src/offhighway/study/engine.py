@@ -265,7 +265,11 @@ def startup_designs(spec: StudySpec) -> list[dict]:
     if spec.startup == "lhs":
         u = qmc.LatinHypercube(d=d, seed=spec.seed).random(n)
     else:
-        u = qmc.Sobol(d=d, scramble=True, seed=spec.seed).random(n)
+        with warnings.catch_warnings():
+            # any number of start-up designs: scipy's "n should be a power of 2" is about the
+            # balance of a whole Sobol' sequence, which a start-up design does not need
+            warnings.filterwarnings("ignore", message=r".*balance properties of Sobol", category=UserWarning)
+            u = qmc.Sobol(d=d, scramble=True, seed=spec.seed).random(n)
     designs = []
     for row in u:
         design = {}

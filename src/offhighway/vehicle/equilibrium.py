@@ -1,6 +1,6 @@
-"""Static equilibrium and mass lumping: the study's eqs 3.1-3.12, in the study's nomenclature.
+"""Static equilibrium and mass lumping: the reference study's eqs 3.1-3.12, in the reference study's nomenclature.
 
-Names as the study uses them.  ``Fz_susp_*`` are **axle** loads (the two suspensions of an
+Names as the reference study uses them.  ``Fz_susp_*`` are **axle** loads (the two suspensions of an
 axle together), ``Fz_tire_*`` loads of **one tyre**, all [N]; radii [m].  ``w`` wheelbase,
 ``w_f`` the sprung-mass CoG's distance behind the front axle, ``x_axle_CoG`` the front axle
 housing CoG's distance **behind** the front axle line (the vehicle file's ``x_axle_cog`` is
@@ -28,7 +28,7 @@ front axle housing, at the axle CoG; the rest rides with the front wheel::
     (3.12) Fz_tire_f  = Fz_susp_f / 2 + m_us_f g                           one tyre
            R_w_load_f = R_w_f - Fz_tire_f / k_z_tire_f                     (3.5 on 3.12)
 
-Beyond the study (ours), each under its own name::
+Beyond the reference study (ours), each under its own name::
 
     (A1) m_steer_cyl  the steering cylinder's rod moves with the axle housing: lumped with
                       it at the axle CoG, m_lump = m_lump_study + m_steer_cyl
@@ -36,7 +36,7 @@ Beyond the study (ours), each under its own name::
                       one corner's suspension load (simple and refined): the load one strut,
                       spring or hub carries
     (A3) Fz_tire_r_refined = Fz_susp_r(3.11) / 2 + (m_wheel_r + m_strut_r) g
-                      the rear tyre with the refined lumping (the study gives the rear tyre
+                      the rear tyre with the refined lumping (the reference study gives the rear tyre
                       load only in the simple form, 3.4; rear axle rigid, its hubs load the
                       tyres); R_w_load_r (refined) = R_w_r - Fz_tire_r_refined / k_z_tire_r
     (A4) w_f_s = (m_sp w_f + m_lump x_axle_CoG) / m_s
@@ -83,12 +83,12 @@ def combine(parts: list[tuple[float, np.ndarray, np.ndarray]]) -> tuple[float, n
     return mass, cog, inertia
 
 
-#: keys renamed by the study's nomenclature: old refined key -> its new name (read with a warning)
+#: keys renamed by the reference study's nomenclature: old refined key -> its new name (read with a warning)
 _RENAMED = {"Fz_tire_r": "Fz_tire_r_refined"}
 
 
 class Loads(dict):
-    """A dict of named loads [N] and radii [m].  Reading a key that was renamed to the study's
+    """A dict of named loads [N] and radii [m].  Reading a key that was renamed to the reference study's
     nomenclature (the refined ``Fz_tire_r`` -> ``Fz_tire_r_refined``, eq A3) still works, with a
     :class:`DeprecationWarning`."""
 
@@ -96,7 +96,7 @@ class Loads(dict):
         new = _RENAMED.get(key)
         if new is not None and new in self:
             import warnings
-            warnings.warn(f"equilibrium: the refined {key!r} is now {new!r} (eq A3, ours: the study gives "
+            warnings.warn(f"equilibrium: the refined {key!r} is now {new!r} (eq A3, ours: the reference study gives "
                           f"the rear tyre load only in the simple form, eq 3.4)", DeprecationWarning, stacklevel=2)
             return self[new]
         raise KeyError(key)
@@ -181,7 +181,7 @@ def static_equivalent_perc_sprung(vehicle: Vehicle) -> dict[str, float]:
     the hinge axis and its ball joint at ``d_o`` puts the share ``d_c/d_o`` of its weight on the
     ball joint (the wheel side) and the rest on the hinge (the chassis); the tie rod M-N shares
     its weight between its ends by the CoG position along it.  Returns each link's sprung share
-    and their mass-weighted mean -- the ``perc_sprung`` at which the study's lumping reproduces
+    and their mass-weighted mean -- the ``perc_sprung`` at which the reference study's lumping reproduces
     the multibody model's static strut load (double-wishbone only)."""
     if vehicle.front_suspension.type != "double_wishbone":
         raise NotImplementedError("static-equivalent split is derived for the double wishbone")
@@ -217,7 +217,7 @@ def equilibrium(vehicle: Vehicle) -> Equilibrium:
                                         "m_wishbone_up", "m_wishbone_low", "m_steer_link", "m_steer_cyl",
                                         "perc_sprung")}
     inputs.update({k: float(geo[k]) for k in ("w", "w_f", "g")})
-    inputs["x_axle_CoG"] = -float(geo["x_axle_cog"])     # the study's: behind the front axle line +
+    inputs["x_axle_CoG"] = -float(geo["x_axle_cog"])     # the reference study's: behind the front axle line +
     inputs.update({
         "R_w_f": tf.get_si("UNLOADED_RADIUS", required=True), "R_w_r": tr.get_si("UNLOADED_RADIUS", required=True),
         "k_z_tire_f": vf.stiffness, "k_z_tire_r": vr.stiffness,

@@ -108,7 +108,7 @@ class Drive:
 class Vehicle:
     """A validated vehicle.  All values SI; positions in the chassis frame.
 
-    ``masses`` and ``geometry`` keep the study's nomenclature (``m_sp``,
+    ``masses`` and ``geometry`` keep the reference study's nomenclature (``m_sp``,
     ``w_f``, ...), also reachable as attributes (``vehicle.m_sp``).
 
     With ``[[added_masses]]`` in the file, ``masses["m_sp"]``, ``geometry["w_f"]``,

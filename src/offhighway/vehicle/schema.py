@@ -11,7 +11,7 @@ Every number has a physical range (``low`` .. ``high``, SI, inclusive), generous
 for any agricultural tractor, loader, telehandler, forestry machine or truck, so that a typo
 (``m_sp = 4490e30``) is an error naming the key instead of an overflow deep inside a model.
 
-Masses and geometry use the study's nomenclature (``m_sp``, ``w_f`` ...).
+Masses and geometry use the reference study's nomenclature (``m_sp``, ``w_f`` ...).
 See ``docs/vehicle-file.md`` for the meaning of each key.
 """
 from __future__ import annotations
@@ -154,10 +154,10 @@ SCHEMA: dict[str, Any] = {
         "m_wishbone_low": _mass("one lower wishbone", 0.1, 5.0e3),
         "m_steer_link": _mass("one steering link (tie rod)", 0.1, 5.0e3),
         "m_steer_cyl": _mass("the moving part (rod) of the steering cylinder; the equilibrium lumps it with "
-                             "the axle housing (eq A1, ours: not in the study's eq 3.7)", 0.1, 5.0e3),
+                             "the axle housing (eq A1, ours: not in the reference study's eq 3.7)", 0.1, 5.0e3),
         "perc_sprung": Field("number", default=0.5, check="fraction", low=0.0, high=1.0,
                              doc="share of wishbone and steering-link mass lumped with the sprung mass "
-                                 "(the study's eqs 3.7, 3.9)"),
+                                 "(the reference study's eqs 3.7, 3.9)"),
     },
     # [[added_masses]]: ballast, implements ... combined with the sprung body (vehicle/masses.py)
     "added_masses": "ADDED_MASSES",
@@ -169,7 +169,7 @@ SCHEMA: dict[str, Any] = {
                        0.01, 20.0, "positive"),
         "h_cog": _length("sprung-mass CoG height above ground (design)", 0.05, 10.0, "positive"),
         "x_axle_cog": _length("x of the front-axle-housing CoG in the chassis frame (ahead of the front axle +); "
-                              "the study's `x_axle_CoG` (eqs 3.10-3.11, distance behind the front axle line) "
+                              "the reference study's `x_axle_CoG` (eqs 3.10-3.11, distance behind the front axle line) "
                               "is `-x_axle_cog`", -MAX_COORDINATE, MAX_COORDINATE),
         "z_axle_cog": _length("height of the front-axle-housing CoG above ground (design)", 0.01, 10.0, "positive"),
         "track_f": _length("front track, wheel centre to wheel centre", 0.2, 10.0, "positive"),
@@ -193,7 +193,7 @@ SCHEMA: dict[str, Any] = {
         "damper_mount": Field("string", default=None, check=None,
                               choices=("spindle", "lower_wishbone", "upper_wishbone"),
                               doc="the body the damper's lower point R1 is on (double wishbone); default "
-                                  "spindle (the study's template) in schema_version 2 files, lower_wishbone "
+                                  "spindle (the reference study's template) in schema_version 2 files, lower_wishbone "
                                   "in version 1 files; a McPherson strut's R1 is on the upright"),
         "hardpoints": "HARDPOINTS",
         "hardpoints_right": "HARDPOINTS_OPTIONAL",
