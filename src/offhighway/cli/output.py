@@ -68,9 +68,9 @@ def heartbeat(desc: str) -> Iterator[None]:
         if stop.wait(HEARTBEAT_AFTER_S):
             return
         from tqdm import tqdm
-        bar = tqdm(desc=desc, file=sys.stderr, bar_format="{desc} ... {elapsed}", mininterval=PROGRESS_INTERVAL_S,
-                   initial=0)
-        bar.start_t -= HEARTBEAT_AFTER_S
+        bar = tqdm(desc=desc, file=sys.stderr, bar_format="{desc} ... {elapsed}", mininterval=PROGRESS_INTERVAL_S)
+        bar.start_t -= HEARTBEAT_AFTER_S                # the step began before the line appeared
+        bar.refresh()
         while not stop.wait(PROGRESS_INTERVAL_S):
             bar.refresh()
         bar.close()

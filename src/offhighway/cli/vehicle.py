@@ -67,7 +67,7 @@ def _derive(args) -> int:
 
 
 #: the equilibrium's whole-vehicle block, key -> unit suffix of its JSON key
-_VEHICLE_UNITS = {"mass": "kg", "cog": "m", "front_load_share": None}
+_VEHICLE_UNITS = {"mass": "kg", "cog": "m", "inertia": "kg_m2", "front_load_share": None}
 
 
 def _with_units(block: dict, units: dict) -> dict:

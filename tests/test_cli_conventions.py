@@ -1,0 +1,281 @@
+"""The command line's conventions (docs/cli.md, "Conventions"), checked over every verb.
+
+Each verb's ``--help`` and a ``--dry-run`` run; the quick verbs run for real with ``--json OUT``
+in a scratch folder, where every file that appears must have been announced by ``wrote PATH`` on
+standard error, the JSON's numbers must carry their units in their keys and nothing may warn.
+The defaults are compared with the library's constants, not with literals.
+"""
+from __future__ import annotations
+
+import argparse
+import ast
+import json
+import re
+import warnings
+from pathlib import Path
+
+import pytest
+
+from offhighway.cli import VERB_MODULES, build_parser, main
+
+ROOT = Path(__file__).resolve().parents[1]
+CLI = ROOT / "src" / "offhighway" / "cli"
+TIR = ROOT / "src" / "offhighway" / "data" / "tires" / "front_540_65R28.tir"
+STUDY = ROOT / "examples" / "front_axle_comfort.toml"
+
+
+def _verbs(parser, prefix=()):
+    """(command path, its parser) of every runnable verb, e.g. (("tire", "curves"), parser)."""
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for name, sub in action.choices.items():
+                nested = list(_verbs(sub, prefix + (name,)))
+                yield from nested or [(prefix + (name,), sub)]
+
+
+VERBS = dict(_verbs(build_parser()))
+
+#: the smallest valid command line of each verb ({tmp}: a scratch folder); --dry-run is added
+MINIMAL = {
+    ("vehicle", "show"): [], ("vehicle", "schema"): [],
+    ("vehicle", "derive"): ["hydro", "--out", "{tmp}/v.toml"],
+    ("tire", "show"): [str(TIR)], ("tire", "curves"): [str(TIR), "--out", "{tmp}/c.png"],
+    ("road", "show"): ["flat"], ("maneuver", "list"): [], ("maneuver", "show"): ["bump"],
+    ("kc",): ["--out", "{tmp}/kc"],
+    ("simulate",): ["--maneuver", "bump", "--out", "{tmp}/r.csv"],
+    ("strut", "show"): ["--vehicle", "hydro"],
+    ("strut", "test"): ["--vehicle", "hydro", "--stroke-amplitude", "0.02", "--frequencies", "1"],
+    ("surrogate", "data"): ["--vehicle", "hydro", "--out", "{tmp}/d.npz"],
+    ("surrogate", "train"): ["{tmp}/d.npz", "--out", "{tmp}/w.npz"],
+    ("surrogate", "check"): ["--vehicle", "hydro"],
+    ("stability",): ["--maneuver", "bump"], ("stability-angle",): [],
+    ("validate",): ["--out", "{tmp}/val"],
+    ("study", "run"): [str(STUDY)], ("study", "report"): [str(STUDY), "--out", "{tmp}/st"],
+    ("study", "best"): [str(STUDY), "--out", "{tmp}/best.toml"],
+    ("fmu", "export"): ["--out", "{tmp}/t.fmu"],
+}
+#: verbs that print no results, only a reference text or a figure (no --json)
+NO_JSON = {("vehicle", "schema"), ("tire", "curves")}
+
+#: unit suffixes of JSON keys (SI, and deg where a number is an angle in degrees)
+UNIT_SUFFIX = re.compile(r"_(kg|m|mm|m2|m3|s|ms|n|n_m|pa|hz|k|deg|rad|rad_s|m_s|m_s2|kg_m2|pct|per_m|per_s|"
+                         r"n_per_m|n_s_per_m|j|w|bar|l|kmh)$")
+#: keys of numbers without a unit: counts, ratios, identifiers (docs/cli.md)
+UNITLESS = re.compile(r"(^|_)(samples|channels|rows|segments|points|layers|seed|trial|trials|inputs|parameters|"
+                      r"outputs|ratio|share|factor|normalised|count|counts|index|version|number|held_out_rows|"
+                      r"value|real_time_factor|rtf)$|^(n|n_[a-z_]+)$")
+#: sub-documents that keep a file format's or a publication's names, their units beside them
+#: (docs/cli.md): verb -> top-level keys
+EXEMPT = {("tire", "show"): {"coefficients", "dimension", "vertical", "ranges", "model", "mf_version", "use_mode"},
+          ("vehicle", "show"): {"inputs", "equilibrium", "lumping", "sprung", "unsprung_front"},
+          ("road", "show"): {"metadata", "statistics", "mu"},
+          ("maneuver", "show"): {"road", "path", "lanes", "start", "speed_kmh", "options", "steering", "posts",
+                                 "load", "speed_profile", "road_spacing"}}
+
+
+def _argv(verb, tmp):
+    return list(verb) + [a.replace("{tmp}", str(tmp)) for a in MINIMAL[verb]]
+
+
+def test_every_verb_has_a_minimal_line():
+    assert set(VERBS) == set(MINIMAL), "a verb without a line in MINIMAL (or one gone)"
+
+
+def test_verb_modules_are_the_cli_package():
+    on_disk = {f"offhighway.cli.{p.stem}" for p in CLI.glob("*.py")} - {
+        "offhighway.cli.__init__", "offhighway.cli.args", "offhighway.cli.output"}
+    assert set(VERB_MODULES) == on_disk
+
+
+@pytest.mark.parametrize("verb", sorted(VERBS), ids=" ".join)
+def test_help_and_dry_run(verb, tmp_path, capsys):
+    assert main(list(verb) + ["--help"]) == 0
+    text = capsys.readouterr().out
+    for stale in ("MF 5.2 only", "FMI 2.0 only", "Magic Formula 5.2 (", "FMI 2.0 co-simulation FMU",
+                  "default hydro"):
+        assert stale not in text, f"{' '.join(verb)} --help says {stale!r}"
+    if "eqs 3.1" in text:                          # the equations are the reference study's, named so
+        assert "reference study's eqs 3.1" in " ".join(text.split())
+    assert main(_argv(verb, tmp_path) + ["--dry-run"]) == 0, capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == [], "a dry run wrote something"
+
+
+def _option(parser, flag):
+    return next((a for a in parser._actions if flag in a.option_strings), None)
+
+
+@pytest.mark.parametrize("verb", sorted(VERBS), ids=" ".join)
+def test_defaults_are_the_librarys(verb):
+    from offhighway.cli.args import DEFAULT_VEHICLE
+    from offhighway.realtime.integrators import DEFAULT_METHOD
+    from offhighway.simulate import DEFAULT_MODEL
+    from offhighway.vehicle import load_vehicle
+    p = VERBS[verb]
+    veh = _option(p, "--vehicle")
+    if veh is not None:
+        assert veh.default == DEFAULT_VEHICLE
+        assert load_vehicle(veh.default).source == load_vehicle("default").source
+    model = _option(p, "--model")
+    if model is not None and verb != ("validate",):          # validate: --model only with --reference
+        assert model.default == DEFAULT_MODEL
+    method = _option(p, "--method") or _option(p, "--rt-method")
+    if method is not None:
+        assert method.default in (None, DEFAULT_METHOD)
+        assert f"default {DEFAULT_METHOD}" in method.help
+    js = _option(p, "--json")
+    if verb in NO_JSON:
+        assert js is None
+    else:
+        assert js is not None and js.nargs == "?" and js.const == "-", f"{' '.join(verb)}: --json [OUT]"
+
+
+def test_help_lists_come_from_the_librarys_tables(capsys):
+    from offhighway.cli.maneuver import options_markdown
+    from offhighway.maneuvers.standard import time_history_names
+    from offhighway.study.metrics import METRICS
+    main(["simulate", "--help"])
+    text = "".join(capsys.readouterr().out.split())        # argparse wraps lines at hyphens
+    for name in list(METRICS) + time_history_names():
+        assert name.replace(" ", "") in text, name
+    assert options_markdown() in (ROOT / "docs" / "cli.md").read_text(encoding="utf-8")
+
+
+def _unitless_numbers(doc, path=""):
+    """Keys of numbers (or lists of numbers) whose key carries no unit."""
+    if isinstance(doc, dict):
+        if "unit" in doc and "value" in doc:          # {"value": ..., "unit": ...}
+            return []
+        out = []
+        for k, v in doc.items():
+            numeric = (isinstance(v, (int, float)) and not isinstance(v, bool)) or (
+                isinstance(v, list) and v and all(isinstance(x, (int, float)) and not isinstance(x, bool)
+                                                  for x in (y for row in v for y in (row if isinstance(row, list)
+                                                                                       else [row]))))
+            if numeric:
+                if not (UNIT_SUFFIX.search(k) or UNITLESS.search(k)):
+                    out.append(f"{path}.{k}")
+            else:
+                out += _unitless_numbers(v, f"{path}.{k}")
+        return out
+    if isinstance(doc, list):
+        return [x for item in doc for x in _unitless_numbers(item, path + "[]")]
+    return []
+
+
+def test_the_unit_check_can_fail():
+    assert _unitless_numbers({"mass": 1.0, "a": {"roll": [1.0]}}) == [".mass", ".a.roll"]
+    assert _unitless_numbers({"mass_kg": 1.0, "samples": 3, "m": {"value": 1.0, "unit": "rad"}}) == []
+
+
+#: verbs quick enough to run for real (seconds), with their extra arguments
+RUN = {
+    ("vehicle", "show"): ["--vehicle", "hydro"],
+    ("vehicle", "derive"): ["--add-mass", "w,100,0.5,0,0.8"],
+    ("tire", "show"): [], ("tire", "curves"): ["--loads", "1", "--cambers", "0"],
+    ("road", "show"): [], ("maneuver", "list"): [], ("maneuver", "show"): [],
+    ("strut", "show"): [], ("strut", "test"): ["--plot", "{tmp}/loops.png"],
+    ("simulate",): ["--duration", "1", "--metrics", "roll.peak,seat.a_w_z"],
+}
+
+
+@pytest.mark.parametrize("verb", sorted(RUN), ids=" ".join)
+def test_a_run_announces_every_file_and_keys_carry_units(verb, tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    argv = _argv(verb, tmp_path) + [a.replace("{tmp}", str(tmp_path)) for a in RUN[verb]]
+    if verb not in NO_JSON:
+        argv += ["--json", str(tmp_path / "out.json")]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")             # a warning reaching the console fails the verb
+        assert main(argv) == 0, capsys.readouterr().err
+    err = capsys.readouterr().err
+    written = {str(p) for p in tmp_path.rglob("*") if p.is_file()}
+    announced = set(re.findall(r"^wrote (.+)$", err, re.M))
+    assert written and written == announced, f"written {sorted(written)}, announced {sorted(announced)}"
+    assert "Warning" not in err
+    if verb not in NO_JSON:
+        doc = json.loads((tmp_path / "out.json").read_text())
+        if isinstance(doc, dict):
+            doc = {k: v for k, v in doc.items() if k not in EXEMPT.get(verb, set())}
+        assert _unitless_numbers(doc) == [], f"{' '.join(verb)}: numbers without a unit in their key"
+
+
+def test_simulate_set_and_metrics(tmp_path, capsys):
+    """--set reaches the maneuver (a faster bump arrives sooner: the run's speed channel says so)
+    and the KPIs print with their units."""
+    from offhighway.result import Result
+    out = tmp_path / "r.csv"
+    assert main(["simulate", "--maneuver", "bump", "--set", "speed=5", "--duration", "0.5", "--out", str(out),
+                 "--metrics", "channel:chassis.vx:mean,roll.peak", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["options"] == {"speed": 5}
+    kpi = {m["name"]: m for m in doc["metrics"]}
+    assert kpi["channel:chassis.vx:mean"]["value"] == pytest.approx(5.0, abs=0.1)      # default 2.78 m/s
+    assert kpi["roll.peak"]["unit"] == "rad"
+    res = Result.read(out)
+    assert float(res["chassis.vx"].mean()) == pytest.approx(kpi["channel:chassis.vx:mean"]["value"], rel=1e-6)
+
+
+def test_simulate_refuses_a_bad_option_with_the_valid_ones(tmp_path, capsys):
+    from offhighway.maneuvers.standard import options
+    assert main(["simulate", "--maneuver", "bump", "--set", "sped=5", "--out", str(tmp_path / "r.csv")]) == 2
+    err = capsys.readouterr().err
+    assert "'sped'" in err and all(k in err for k in options("bump")) and len(err.strip().splitlines()) == 1
+    assert main(["simulate", "--maneuver", "bump", "--metrics", "roll.peek", "--out", str(tmp_path / "r.csv")]) == 2
+    assert "did you mean 'roll.peak'" in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_model_failing_at_run_time_exits_3(tmp_path, capsys):
+    """A run beyond the model's stable step leaves the K&C tables' range: exit 3, one line (2 is bad input)."""
+    rc = main(["simulate", "--maneuver", "bump", "--method", "rk4", "--step", "0.1", "--out", str(tmp_path / "r.csv")])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc == 3 and err[-1].startswith("offhighway: error:"), err
+    assert not (tmp_path / "r.csv").exists()
+
+
+def test_strut_without_a_strut_says_so_in_one_line(capsys):
+    assert main(["strut", "show"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "no hydro-pneumatic front strut" in err[0] and "--vehicle hydro" in err[0]
+
+
+def test_the_default_study_storage_is_the_working_directory(tmp_path, monkeypatch):
+    from offhighway.cli.study import _study
+    monkeypatch.chdir(tmp_path)
+    st = _study(argparse.Namespace(file=STUDY, storage=None, study=None))
+    assert st.storage == f"sqlite:///{tmp_path.resolve() / (st.spec.name + '.db')}"
+    assert list(tmp_path.iterdir()) == []          # named, not yet made
+
+
+def test_sobol_start_up_designs_of_any_size_do_not_warn():
+    from dataclasses import replace
+
+    from offhighway.study.engine import startup_designs
+    from offhighway.study.spec import load_spec
+    spec = replace(load_spec(STUDY), startup="sobol", startup_trials=5)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert len(startup_designs(spec)) == 5
+
+
+#: calls that write a file; a verb function making one says so with wrote / announce_files / emit_json
+_WRITERS = {"atomic_write_bytes", "atomic_write_json", "atomic_write_text", "write", "save", "write_report",
+            "export", "write_kc", "plot_all", "save_dataset", "report", "best"}
+_ANNOUNCERS = {"wrote", "announce_files"}
+
+
+def test_every_writing_function_announces_its_files():
+    """Mechanical, over the source of every verb module: a function that writes also says ``wrote``."""
+    missing = []
+    for path in sorted(CLI.glob("*.py")):
+        if path.name in ("output.py", "args.py"):
+            continue
+        for fn in ast.walk(ast.parse(path.read_text())):
+            if not isinstance(fn, ast.FunctionDef) or not fn.name.startswith("_"):
+                continue
+            called = {c.func.attr if isinstance(c.func, ast.Attribute) else getattr(c.func, "id", None)
+                      for c in ast.walk(fn) if isinstance(c, ast.Call)
+                      and ast.unparse(c.func) not in ("sys.stdout.write", "sys.stderr.write")}
+            if called & _WRITERS and not called & _ANNOUNCERS:
+                missing.append(f"{path.name}:{fn.name}")
+    assert not missing, f"functions that write without 'wrote PATH': {missing}"
