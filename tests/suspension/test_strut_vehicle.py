@@ -43,9 +43,9 @@ def test_cli_strut_show_test_and_vehicle_show(tmp_path):
         out = subprocess.run([sys.executable, "-m", "offhighway", *args], capture_output=True, text=True, timeout=300)
         assert out.returncode == 0, out.stderr[-2000:]
         return out.stdout
-    show = json.loads(run("strut", "show", "--json"))["strut"]
+    show = json.loads(run("strut", "show", "--vehicle", "hydro", "--json"))["strut"]
     assert show["piston_pressure_pa"] > show["annulus_pressure_pa"] > 0
-    test = json.loads(run("strut", "test", "--stroke-amplitude", "0.01", "--frequencies", "0.5,2",
+    test = json.loads(run("strut", "test", "--vehicle", "hydro", "--stroke-amplitude", "0.01", "--frequencies", "0.5,2",
                           "--plot", str(tmp_path / "loops.png"), "--json"))["results"]
     assert [r["frequency_hz"] for r in test] == [0.5, 2.0]
     assert test[1]["dynamic_stiffness_n_per_m"] > test[0]["dynamic_stiffness_n_per_m"] > 0

@@ -152,10 +152,11 @@ def test_cli_exit_status_and_table(monkeypatch, tmp_path, capsys, reference, thr
     monkeypatch.setitem(sim.MODELS, "mb", reference)
     rc = main(["validate", "--maneuver", "bump", "--duration", "6", "--no-kc", "--no-stability",
                "--threshold", threshold, "--out", str(tmp_path)])
-    out = capsys.readouterr().out
+    cap = capsys.readouterr()
+    out = cap.out
     assert rc == status
     assert "susp_fl.travel" in out and "NRMSE %" in out and f"exit status {status}" in out
-    assert str((tmp_path / "report.html").resolve()) in out
+    assert f"wrote {tmp_path / 'report.html'}" in cap.err.splitlines()
     s = _strict_json(tmp_path / "summary.json")
     assert s["exit_status"] == status
 
