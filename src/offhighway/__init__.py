@@ -23,7 +23,7 @@ from .simulate import simulate
 #: subpackages imported on first attribute access (``oh.analysis.analyse(...)`` works without an
 #: explicit import; the multibody model's Exudyn is loaded only by a user who touches it)
 _LAZY_SUBMODULES = ("analysis", "realtime", "multibody", "validation", "wheel", "vehicle", "units", "channels",
-                    "result", "fileio", "study", "fmu", "mdf", "surrogate", "tilt")
+                    "result", "fileio", "study", "fmu", "mdf", "surrogate", "tilt", "compare")
 
 
 def __getattr__(name):
@@ -39,4 +39,4 @@ def __dir__():
 
 __all__ = ["__version__", "load_vehicle", "equilibrium", "simulate", "Vehicle", "errors", "OffhighwayError",
            "tire", "road", "kinematics", "maneuvers", "comfort", "analysis", "realtime", "multibody", "validation",
-           "wheel", "study", "tilt"]
+           "wheel", "study", "tilt", "compare"]

@@ -25,6 +25,7 @@ COMMAND_MODULES = (
     "offhighway.analysis.cli",
     "offhighway.tilt.cli",
     "offhighway.validation.cli",
+    "offhighway.compare.cli",
     "offhighway.study.cli",
     "offhighway.fmu.cli",
 )

@@ -12,49 +12,20 @@ which the browser test reads.
 """
 from __future__ import annotations
 
-import base64
-import html
-import io
 import math
 
 import numpy as np
 
-MAX_POINTS = 3000
+# the page's building blocks are shared by every report (offhighway.htmlpage)
+from ..htmlpage import CSS, SCRIPT, png_data_uri  # noqa: F401  (the tilt and study reports import them from here)
+from ..htmlpage import esc as _e
+from ..htmlpage import figure as _figure
+from ..htmlpage import fmt as _fmt
+from ..htmlpage import img as _img
+from ..htmlpage import thin as _thin
+
 RT_STYLE = dict(color="#d62728", lw=1.0, label="RT")
 MB_STYLE = dict(color="#1f1f1f", lw=1.6, label="MB")
-
-
-def _figure(w, h):
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-    fig = Figure(figsize=(w, h))
-    FigureCanvasAgg(fig)
-    return fig
-
-
-def png_data_uri(fig, dpi: int = 80) -> str:
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi)
-    return "data:image/png;base64," + base64.b64encode(buf.getvalue()).decode("ascii")
-
-
-def _img(uri: str, alt: str) -> str:
-    return f'<figure><img src="{uri}" alt="{html.escape(alt)}"><figcaption>{html.escape(alt)}</figcaption></figure>'
-
-
-def _thin(t, *ys):
-    step = max(1, int(math.ceil(len(t) / MAX_POINTS)))
-    return (t[::step],) + tuple(y[::step] for y in ys)
-
-
-def _fmt(v, spec=".3g", none="n/a"):
-    if v is None or (isinstance(v, float) and not math.isfinite(v)):
-        return none
-    return format(v, spec)
-
-
-def _e(s) -> str:
-    return html.escape(str(s))
 
 
 # ------------------------------------------------------------------------------------ figures
@@ -189,32 +160,6 @@ def kc_figure(kc) -> str:
 
 
 # ------------------------------------------------------------------------------------ HTML
-
-CSS = """
-body{font-family:system-ui,-apple-system,'Segoe UI',Helvetica,Arial,sans-serif;margin:1.5em auto;max-width:1250px;
-color:#222;background:#fff;line-height:1.4;padding:0 1em}
-h1{font-size:1.6em;margin-bottom:.2em} h2{border-bottom:2px solid #ddd;padding-bottom:.2em;margin-top:1.6em}
-h3{margin-top:1.2em}
-table{border-collapse:collapse;margin:.6em 0;font-size:.88em} th,td{border:1px solid #ccc;padding:3px 7px;text-align:right}
-th{background:#f3f3f3} td.l,th.l{text-align:left}
-tr.fail td{background:#fde8e8} .pass{color:#17731b;font-weight:600} .fail{color:#b00000;font-weight:600}
-.verdict{font-size:1.25em;padding:.5em .8em;border-radius:4px;display:inline-block}
-.verdict.pass{background:#e3f5e4} .verdict.fail{background:#fde8e8}
-.note{color:#555;font-size:.9em} .err{background:#fff4e5;border-left:4px solid #f0a030;padding:.4em .8em;white-space:pre-wrap;
-font-family:monospace;font-size:.85em}
-figure{margin:.8em 0} figure img{max-width:100%;height:auto;border:1px solid #eee} figcaption{font-size:.85em;color:#555}
-nav a{margin-right:1em}
-"""
-
-SCRIPT = """
-window.addEventListener('load', function () {
-  var imgs = document.images, ok = 0;
-  for (var i = 0; i < imgs.length; i++) { if (imgs[i].complete && imgs[i].naturalWidth > 0) ok++; }
-  document.body.setAttribute('data-images-total', String(imgs.length));
-  document.body.setAttribute('data-images-decoded', String(ok));
-});
-"""
-
 
 def _metric_table(mv, threshold) -> str:
     rows = ["<table><tr><th class=l>channel</th><th>NRMSE %</th><th>peak error %</th><th>max |error|</th>"
