@@ -8,7 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from offhighway.compare import KPI_SETS, KPIS, kpi, kpis_for, parse_maneuver, parse_variant
+from offhighway.compare import KPI_SETS, KPIS, kpi, kpis_for, parse_maneuver
+from offhighway.compare.cli import parse_variant
 from offhighway.compare.kpis import ROLL_GRADIENT_MIN_AY, evaluate, unit_key, window_start
 from offhighway.errors import InvalidValueError
 from offhighway.study.metrics import parse_metric

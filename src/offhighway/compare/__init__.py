@@ -1,19 +1,21 @@
 """offhighway.compare: vehicles x maneuvers x models, a KPI table, overlays, one MDF4, a report.
 
 >>> import offhighway as oh
->>> comp = oh.compare(["hydro", "hydro+front_suspension.strut.precharge_pressure=3e6"],
-...                   ["iso5008-rough", "moose"], models="both", out="out/compare")   # doctest: +SKIP
->>> comp.value("hydro", "moose", "mb", "roll.peak")                                  # doctest: +SKIP
+>>> hyd = oh.load_vehicle("hydro")
+>>> v = hyd.with_changes({"front_suspension.strut.precharge_pressure": 3e6})
+>>> comp = oh.compare({"hydro": hyd, "softer": v}, ["iso5008-rough", "moose"], models="both",
+...                   out="out/compare")                                              # doctest: +SKIP
+>>> comp.value("softer", "moose", "mb", "roll.peak")                                  # doctest: +SKIP
 
 The module is callable: ``oh.compare(...)`` is :func:`compare` (``oh.compare.compare(...)`` too).
 
-* :mod:`.runs` -- the inputs (vehicles, inline variants, maneuvers with options, models) and the
+* :mod:`.runs` -- the inputs (vehicles, variants as data, maneuvers with options, models) and the
   runs, with a progress bar;
 * :mod:`.kpis` -- the KPIs per maneuver, from the study metric library;
 * :mod:`.comparison` -- :func:`compare` and :class:`Comparison` (lookup, table, files);
 * :mod:`.export` -- the KPI table as CSV and JSON, every run in one MDF4 file;
 * :mod:`.report` -- the HTML report and its figures;
-* :mod:`.cli` -- ``offhighway compare``.
+* :mod:`.cli` -- ``offhighway compare`` and its inline variants (``--variant``).
 
 See ``docs/compare.md``.
 """
@@ -24,10 +26,10 @@ import types
 
 from .comparison import Comparison, compare
 from .kpis import GENERIC, KPI_SETS, KPIS, Kpi, kpi, kpis_for
-from .runs import ManeuverSpec, Run, VariantSpec, parse_maneuver, parse_variant
+from .runs import ManeuverSpec, Run, VariantSpec, parse_maneuver
 
 __all__ = ["compare", "Comparison", "Run", "Kpi", "KPIS", "KPI_SETS", "GENERIC", "kpi", "kpis_for",
-           "parse_variant", "parse_maneuver", "VariantSpec", "ManeuverSpec"]
+           "parse_maneuver", "VariantSpec", "ManeuverSpec"]
 
 
 class _CallableModule(types.ModuleType):

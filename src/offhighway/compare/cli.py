@@ -10,7 +10,50 @@ model failed at run time (the other runs and the files are still done).
 from __future__ import annotations
 
 import argparse
+import re
 import sys
+
+from ..errors import InvalidValueError
+
+#: a variant's parts are split at each ``+`` that starts ``KEY=``
+_SPLIT = re.compile(r"\+(?=\s*[A-Za-z_][A-Za-z0-9_.-]*\s*=)")
+
+
+def parse_variant(text: str):
+    """An inline variant ``"[LABEL=]BASE+KEY=VALUE+...+mass=NAME,m,x,y,z[,Ixx,Iyy,Izz]"``.
+
+    The parts are split at each ``+`` that starts ``KEY=`` (so ``3e+6`` stays a number); values
+    as ``offhighway vehicle derive --set`` and ``--add-mass`` read them.  Raises
+    :class:`~offhighway.errors.InvalidValueError` (``<variant>``) for a part that is neither.
+    Returns a :class:`~offhighway.compare.runs.VariantSpec`."""
+    from .. import cli_args as ca
+    from .runs import VariantSpec
+    raw = str(text)
+    parts = [p.strip() for p in _SPLIT.split(raw)]
+    head = parts[0]
+    label, sep, base = head.partition("=")
+    if not sep:
+        label, base = None, head
+    label = label.strip() if label else None
+    base = base.strip()
+    if not base:
+        raise InvalidValueError("<variant>", "base", raw, "expected [LABEL=]BASE+KEY=VALUE+..., BASE a bundled "
+                                "vehicle name or a vehicle file")
+    changes, masses = [], []
+    for part in parts[1:]:
+        key, _, value = part.partition("=")
+        try:
+            if key.strip() == "mass":
+                masses.append(ca.added_mass(value))
+            else:
+                changes.append(ca.key_value(part))
+        except argparse.ArgumentTypeError as exc:
+            raise InvalidValueError("<variant>", key.strip() or "part", part, str(exc)) from None
+    if not changes and not masses:
+        raise InvalidValueError("<variant>", "changes", raw, "a variant needs +KEY=VALUE or +mass=NAME,m,x,y,z")
+    return VariantSpec(base, tuple(changes), tuple(masses), label, raw)
+
+
 
 
 def _checked(parse, what: str):
@@ -32,7 +75,6 @@ def _vehicle_arg(text: str):
 
 
 def _variant_arg(text: str):
-    from .runs import parse_variant
     spec = parse_variant(text)
     from .. import cli_args as ca
     try:
@@ -47,6 +89,9 @@ def _maneuver_arg(text: str):
     from ..maneuvers import standard
     from .runs import parse_maneuver
     spec = parse_maneuver(text)
+    from .. import cli_args as ca
+    if "duration" in dict(spec.options):    # the command line's bound on a simulated time
+        ca.duration(str(dict(spec.options)["duration"]))
     if spec.options:
         standard(spec.name, None, **dict(spec.options))   # an unknown option or a bad value, now
     return spec

@@ -84,24 +84,24 @@ class Comparison:
         return pd.read_csv(io.StringIO(self.to_csv()), keep_default_na=True)
 
     def format_table(self) -> str:
-        """The KPI table as text, one block per maneuver (values in the report's display units)."""
+        """The KPI table as text: per maneuver a row per KPI, a column per vehicle and model
+        (values in the report's display units: bar, mm, deg)."""
         from .report import display
         lines = []
         for label, ks in self.kpis.items():
             runs = [r for r in self.runs if r.maneuver == label]
-            heads = [f"{k.name} [{display(k)[0]}]" for k in ks]
-            who = [f"{r.vehicle} {r.model}" for r in runs]
+            width = [max(10, len(r.vehicle) + 1 + len(r.model)) for r in runs]
             lines.append(f"{label}:")
-            for j, (k, h) in enumerate(zip(ks, heads)):
-                if j == 0:
-                    lines.append("  " + "KPI".ljust(34) + "  ".join(w.rjust(max(10, len(w))) for w in who))
+            lines.append("  " + "KPI".ljust(34) + "  ".join(f"{r.vehicle} {r.model}".rjust(w)
+                                                          for r, w in zip(runs, width)))
+            for k in ks:
+                unit, scale = display(k)
                 cells = []
-                for r, w in zip(runs, who):
+                for r, w in zip(runs, width):
                     v = r.kpis.get(k.name) if r.ok else None
-                    unit, scale = display(k)
                     text = "failed" if not r.ok else ("n/a" if v is None else f"{v * scale:.4g}")
-                    cells.append(text.rjust(max(10, len(w))))
-                lines.append("  " + h[:33].ljust(34) + "  ".join(cells))
+                    cells.append(text.rjust(w))
+                lines.append("  " + f"{k.name} [{unit}]"[:33].ljust(34) + "  ".join(cells))
         for r in self.failed:
             lines.append(f"FAILED {r.label}: {r.error}")
         return "\n".join(lines)
@@ -157,9 +157,8 @@ def compare(vehicles, maneuvers, models=("rt",), *, kpis=None, t_start: float | 
             out=None, progress: bool | Callable[[str], None] = True) -> Comparison:
     """Run every vehicle on every maneuver in every model and compute the KPIs.
 
-    ``vehicles``: Vehicles, bundled names, vehicle files or inline variants
-    (``"hydro+front_suspension.strut.precharge_pressure=3e6+mass=front weights,800,0.9,0,0.75"``),
-    or a mapping ``{label: vehicle}``; ``maneuvers``: standard names with options
+    ``vehicles``: Vehicles (a variant: ``Vehicle.with_changes``), bundled names, vehicle files,
+    :class:`~offhighway.compare.runs.VariantSpec` objects, or a mapping ``{label: vehicle}``; ``maneuvers``: standard names with options
     (``"moose:speed=8.5"``), ``(name, {options})`` pairs or Maneuvers; ``models``: ``"rt"``
     (default), ``"mb"``, ``"both"`` or a sequence (:mod:`offhighway.compare.runs`).
     ``kpis``: KPI or metric names for every maneuver instead of each maneuver's own set

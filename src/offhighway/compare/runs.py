@@ -2,12 +2,10 @@
 
 Inputs (:func:`compare`):
 
-* a **vehicle** is a :class:`~offhighway.vehicle.Vehicle`, a bundled name (``"hydro"``), a vehicle
-  file, or an inline variant ``"[LABEL=]BASE+KEY=VALUE+...+mass=NAME,m,x,y,z[,Ixx,Iyy,Izz]"``
-  (:func:`parse_variant`: BASE a bundled name or a file, KEY a dotted vehicle-file key as
-  :meth:`Vehicle.with_changes <offhighway.vehicle.Vehicle.with_changes>` takes it, a mass in kg at
-  x, y, z in m as ``offhighway vehicle derive --add-mass`` takes it); a mapping ``{label: vehicle}``
-  names them;
+* a **vehicle** is a :class:`~offhighway.vehicle.Vehicle` (a variant:
+  :meth:`Vehicle.with_changes <offhighway.vehicle.Vehicle.with_changes>`), a bundled name
+  (``"hydro"``), a vehicle file, or a :class:`VariantSpec` (the command line's inline variant,
+  built through ``with_changes``); a mapping ``{label: vehicle}`` names them;
 * a **maneuver** is a standard name with options ``"NAME[:KEY=VALUE:...]"`` (``"moose:speed=8.5"``,
   the options of :func:`offhighway.maneuvers.standard`: SI, speed in m/s), a pair ``(name,
   {options})`` or a :class:`~offhighway.maneuvers.Maneuver`; a standard maneuver is built for each
@@ -44,15 +42,14 @@ def _cost(model: str, duration: float) -> float:
     fixed, per_s = COST[model]
     return fixed + per_s * float(duration)
 
-_SPLIT = re.compile(r"\+(?=\s*[A-Za-z_][A-Za-z0-9_.-]*\s*=)")
-
-
 # ----------------------------------------------------------------------------------- vehicles
 
 @dataclass(frozen=True)
 class VariantSpec:
-    """An inline variant: ``base`` (bundled name or file), ``changes`` (dotted key -> value),
-    ``masses`` (``[[added_masses]]`` entries), ``label`` (or None), ``text`` as written."""
+    """A variant as data: ``base`` (bundled name or file), ``changes`` (dotted key -> value, as
+    :meth:`Vehicle.with_changes <offhighway.vehicle.Vehicle.with_changes>` takes them), ``masses``
+    (``[[added_masses]]`` entries, SI), ``label`` (or None), ``text`` as written (the command
+    line's ``--variant``: :func:`offhighway.compare.cli.parse_variant`)."""
 
     base: str
     changes: tuple[tuple[str, Any], ...]
@@ -66,41 +63,6 @@ class VariantSpec:
 
     def default_label(self) -> str:
         return self.label or f"{_base_label(self.base)} variant"
-
-
-def parse_variant(text: str) -> VariantSpec:
-    """An inline variant ``"[LABEL=]BASE+KEY=VALUE+...+mass=NAME,m,x,y,z[,Ixx,Iyy,Izz]"``.
-
-    The parts are split at each ``+`` that starts ``KEY=`` (so ``3e+6`` stays a number); values
-    as ``offhighway vehicle derive --set`` and ``--add-mass`` read them.  Raises
-    :class:`InvalidValueError` (``<variant>``) for a part that is neither."""
-    import argparse
-
-    from .. import cli_args as ca
-    raw = str(text)
-    parts = [p.strip() for p in _SPLIT.split(raw)]
-    head = parts[0]
-    label, sep, base = head.partition("=")
-    if not sep:
-        label, base = None, head
-    label = label.strip() if label else None
-    base = base.strip()
-    if not base:
-        raise InvalidValueError("<variant>", "base", raw, "expected [LABEL=]BASE+KEY=VALUE+..., BASE a bundled "
-                                "vehicle name or a vehicle file")
-    changes, masses = [], []
-    for part in parts[1:]:
-        key, _, value = part.partition("=")
-        try:
-            if key.strip() == "mass":
-                masses.append(ca.added_mass(value))
-            else:
-                changes.append(ca.key_value(part))
-        except argparse.ArgumentTypeError as exc:
-            raise InvalidValueError("<variant>", key.strip() or "part", part, str(exc)) from None
-    if not changes and not masses:
-        raise InvalidValueError("<variant>", "changes", raw, "a variant needs +KEY=VALUE or +mass=NAME,m,x,y,z")
-    return VariantSpec(base, tuple(changes), tuple(masses), label, raw)
 
 
 def _base_label(source: str) -> str:
@@ -120,10 +82,6 @@ def _vehicle_label(vehicle) -> str:
     return stem + (" variant" if variant else "")
 
 
-def _is_variant_text(s: str) -> bool:
-    return bool(_SPLIT.search(s)) and not Path(s).exists()
-
-
 def resolve_vehicles(vehicles) -> list[tuple[str, Any]]:
     """``vehicles`` (module docstring) -> ``[(label, Vehicle)]``, labels made unique (``#2``)."""
     from ..vehicle import Vehicle, load_vehicle
@@ -134,8 +92,6 @@ def resolve_vehicles(vehicles) -> list[tuple[str, Any]]:
         raise InvalidValueError("<argument>", "vehicles", vehicles, "give at least one vehicle")
     out = []
     for label, v in items:
-        if isinstance(v, str) and _is_variant_text(v):
-            v = parse_variant(v)
         if isinstance(v, VariantSpec):
             veh, default = v.build(), v.default_label()
         elif isinstance(v, Vehicle):
@@ -145,7 +101,7 @@ def resolve_vehicles(vehicles) -> list[tuple[str, Any]]:
             default = _base_label(str(v)) if v is not None else "default"
         else:
             raise InvalidValueError("<argument>", "vehicles", type(v).__name__,
-                                    "a Vehicle, a bundled name, a vehicle file or an inline variant")
+                                    "a Vehicle, a bundled name, a vehicle file or a VariantSpec")
         out.append((str(label) if label is not None else default, veh))
     return _unique(out)
 
@@ -226,7 +182,11 @@ def parse_maneuver(text: str) -> ManeuverSpec:
         key, sep, value = part.partition("=")
         if not sep or not key.strip() or not value.strip():
             raise InvalidValueError("<maneuver>", "option", part, f"expected KEY=VALUE in {text!r}, e.g. moose:speed=8.5")
-        opts.append((key.strip(), _value(value.strip())))
+        key, value = key.strip(), _value(value.strip())
+        if key == "duration":               # the command line's bound on a simulated time
+            from ..checks import finite_number
+            value = finite_number("<maneuver>", "duration", value, 0.0, None, unit="s", low_open=True)
+        opts.append((key, value))
     return ManeuverSpec(name, tuple(opts))
 
 
