@@ -53,6 +53,7 @@ MINIMAL = {
     ("study", "run"): [str(STUDY)], ("study", "report"): [str(STUDY), "--out", "{tmp}/st"],
     ("study", "best"): [str(STUDY), "--out", "{tmp}/best.toml"],
     ("fmu", "export"): ["--out", "{tmp}/t.fmu"],
+    ("compare",): ["--vehicle", "hydro", "--maneuver", "bump", "--out", "{tmp}/cmp"],
 }
 #: verbs that print no results, only a reference text or a figure (no --json)
 NO_JSON = {("vehicle", "schema"), ("tire", "curves")}

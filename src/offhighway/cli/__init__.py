@@ -28,6 +28,7 @@ VERB_MODULES = (
     "offhighway.cli.stability",
     "offhighway.cli.stability_angle",
     "offhighway.cli.validate",
+    "offhighway.cli.compare",
     "offhighway.cli.study",
     "offhighway.cli.fmu",
 )

@@ -36,7 +36,7 @@ def _man_show(args) -> int:
     from ..vehicle import load_vehicle
     doc = describe(args.name, load_vehicle(args.vehicle))
     doc["options"] = {k: (list(v) if isinstance(v, tuple) else v) for k, v in options(args.name).items()}
-    for key, unit in (("speed", "m_s"), ("initial_speed", "m_s"), ("duration", "s")):
+    for key, unit in (("speed", "m_s"), ("initial_speed", "m_s"), ("duration", "s"), ("event", "s")):
         if key in doc:                 # the number's unit in its key, as every verb's JSON
             doc[f"{key}_{unit}"] = doc.pop(key)
     if args.json is not None:
