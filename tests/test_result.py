@@ -21,7 +21,7 @@ def test_csv_round_trip_is_exact(tmp_path):
     for n in r.names():
         assert np.array_equal(back[n], r[n]) and back.units[n] == r.units[n]
     assert back.meta == r.meta
-    assert p.read_text().splitlines()[2].startswith("t [s],chassis.roll [rad],tire_fl.fz [N]")
+    assert p.read_text().splitlines()[0].startswith("t [s],chassis.roll [rad],tire_fl.fz [N]")   # the header first: no comment lines
 
 
 def test_bad_results_and_files(tmp_path):
