@@ -136,7 +136,8 @@ def test_write_report_files_and_no_temp_left(written):
     assert sorted(p.name for p in out.iterdir()) == ["report.html", "trials.csv"]
     _check_self_contained(html)
     # pareto pairs (1) + parallel (1) + importances (1) + one constraint (1) + one per history key (2)
-    assert len(_images(html)) == 6
+    # + the spectra of each history key (2)
+    assert len(_images(html)) == 8
 
 
 def test_summary(written):
@@ -189,7 +190,8 @@ def test_trials_csv_round_trip(written):
     rows = list(csv.DictReader(io.StringIO((out / "trials.csv").read_text(encoding="utf-8"))))
     assert len(rows) == len(data.trials)
     assert list(rows[0]) == ["number", "state", "k_front", "c_cab", "tyre", "seat_aw [m/s^2]", "dlc [-]",
-                             "travel_margin [m]", "feasible", "failure", "duration [s]"]
+                             "travel_margin [m]", "travel_margin margin to <= 0.1 [m]", "feasible", "failure",
+                             "duration [s]"]
     by_num = {int(r["number"]): r for r in rows}
     for t in data.trials:
         r = by_num[t.number]
@@ -203,7 +205,9 @@ def test_trials_csv_round_trip(written):
                 assert math.isnan(float(r["dlc [-]"]))
             else:
                 assert float(r["dlc [-]"]) == t.values["dlc"]
-            assert float(r["travel_margin [m]"]) == t.constraints["travel_margin"]
+            # the quantity itself (g = x - upper, so x = g + 0.1) and its margin -g
+            assert float(r["travel_margin [m]"]) == pytest.approx(t.constraints["travel_margin"] + 0.1, abs=1e-15)
+            assert float(r["travel_margin margin to <= 0.1 [m]"]) == -t.constraints["travel_margin"]
             assert r["feasible"] == ("true" if t.constraints["travel_margin"] <= 0 else "false")
         else:
             assert r["seat_aw [m/s^2]"] == "" and r["feasible"] == ""
@@ -279,7 +283,7 @@ def test_no_constraints_no_baseline_nan_and_maximize():
     assert "id=constraints>" not in html and "id=importance>" not in html and "id=notes>" not in html
     expected = _expected_front(data)
     assert {t.number for t in pareto_trials(data)} == expected and 3 not in expected
-    assert len(_images(html)) == 3                               # pairs, parallel, one history
+    assert len(_images(html)) == 4                       # pairs, parallel, one history, its spectra
 
 
 def test_three_objectives_categorical_only_and_missing_channels():
@@ -293,8 +297,8 @@ def test_three_objectives_categorical_only_and_missing_channels():
     html = render_html(data)
     _check_self_contained(html)
     assert "Not recorded: not.there" in html
-    # 3 pairs in one figure, parallel, constraint, 2 histories
-    assert len(_images(html)) == 5
+    # 3 pairs in one figure, parallel, constraint, 2 histories, their 2 spectra
+    assert len(_images(html)) == 7
 
 
 def test_degenerate_constraint_geometry():

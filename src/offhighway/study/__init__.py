@@ -7,6 +7,7 @@ Dask distributed evaluates the real-time model.
     st.run(trials=200, workers=2)                 # resumes the stored study if there is one
     st.report("out/study")                        # report.html + trials.csv
     st.best("best.toml")                          # the knee design as a vehicle file
+    df = st.trials_frame()                        # pandas: every trial, constraints as quantities
 
 The study file's reference: ``docs/studies.md``.
 """
@@ -48,10 +49,26 @@ class Study:
         from .engine import feasible_pareto
         return feasible_pareto(self.trials(), self.spec)
 
-    def report(self, out: str | Path) -> Path:
-        """Write ``report.html`` and ``trials.csv`` into ``out``."""
+    def trials_frame(self):
+        """Every trial as a :class:`pandas.DataFrame` indexed by its number, the columns of
+        ``trials.csv``: state, the variables ``name [unit]``, the objectives ``name [unit]``, each
+        constraint's physical quantity ``name [unit]`` and its margin (positive: met), feasible,
+        failure, duration [s] (stored units: SI, or the vehicle file's for its keys)."""
+        from .outputs import trials_frame
+        return trials_frame(self.spec, self.storage)
+
+    def pareto_frame(self):
+        """:meth:`pareto` as a :class:`pandas.DataFrame` (the columns of :meth:`trials_frame`
+        and ``knee``), the knee point first."""
+        from .outputs import pareto_frame
+        return pareto_frame(self.spec, self.storage)
+
+    def report(self, out: str | Path, display_units=None) -> Path:
+        """Write ``report.html`` and ``trials.csv`` into ``out``.  ``display_units``: the page's
+        units by dimension (default :data:`~offhighway.study.report.DISPLAY_UNITS`: bar, l, mm^2,
+        mm, deg; ``{}``: as stored); ``trials.csv`` keeps the stored units."""
         from .outputs import write_report
-        return write_report(self.spec, out, self.storage)
+        return write_report(self.spec, out, self.storage, display_units=display_units)
 
     def best(self, out: str | Path, trial: int | None = None) -> Path:
         """Write the chosen design (``trial``, else the knee point) as a vehicle file."""
