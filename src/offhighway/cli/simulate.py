@@ -137,7 +137,8 @@ def _simulate(args) -> int:
         with heartbeat(f"simulate {args.model} {man.name}"):
             res = simulate(veh, man, model=args.model, **opts)
     res.write(args.out)
-    wrote(args.out)
+    from ..result import meta_path
+    wrote(args.out, *([meta_path(args.out)] if meta_path(args.out).exists() and str(args.out).endswith(".csv") else []))
     names = args.metrics or [parse_metric(n, source="<argument>", field="--metrics") for n in SUMMARY_METRICS]
     kpis = []
     for m in names:
