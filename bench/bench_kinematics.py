@@ -1,7 +1,9 @@
-"""Virtual K&C bench speed: a 41 x 21 (travel x rack) grid for both sides (target < 2 s).
+"""Virtual K&C bench speed: a 41 x 21 (travel x rack) grid for both sides (target < 0.05 s).
 
-Prints the wall time of ``kc_tables`` (both sides' tables plus the 1-D bounce/roll/steer
-sweeps), of the loop solve alone, and of one O(1) table lookup in the compiled kernels.
+Prints the wall and CPU time of ``kc_tables`` (both sides' tables plus the 1-D bounce/roll/steer
+sweeps) with the compiled, warm-started solver and with the reference batch solver, measured
+alternately in one run (best and worst of ``--repeat``), of the loop solve alone, and of one O(1)
+table lookup in the compiled kernels.
 A second solver (e.g. the multibody model, once it registers in
 ``offhighway.kinematics.SOLVERS``) is timed and compared on the same grid with
 ``--solver NAME``.
@@ -15,8 +17,9 @@ import numpy as np
 
 import offhighway as oh
 from offhighway.kinematics import SOLVERS, compare, interp, kc_tables, solve, template_for
+from offhighway.kinematics.bench import HardpointSolver
 
-TARGET_S = 2.0
+TARGET_S = 0.05
 
 
 def main() -> int:
@@ -26,11 +29,14 @@ def main() -> int:
     args = ap.parse_args()
     veh = oh.load_vehicle()
     grid = dict(travel=(-0.05, 0.05, 41), rack=(-0.12, 0.12, 21))
-    times = []
+    times, cpu, ref_times, ref_cpu = [], [], [], []
+    kc = kc_tables(veh, **grid)                               # compile (or load the cache)
     for _ in range(args.repeat):
-        t0 = time.perf_counter()
-        kc = kc_tables(veh, **grid)
-        times.append(time.perf_counter() - t0)
+        for solver, wall, proc in ((HardpointSolver(), times, cpu), (HardpointSolver(compiled=False), ref_times, ref_cpu)):
+            t0, c0 = time.perf_counter(), time.process_time()
+            kc_tables(veh, solver=solver, **grid)
+            wall.append(time.perf_counter() - t0)
+            proc.append(time.process_time() - c0)
     t, r = np.meshgrid(kc.travel, kc.rack, indexing="ij")
     ts = []
     for side in ("left", "right"):
@@ -53,9 +59,13 @@ def main() -> int:
     interp.bilinear_many(f, *g, tt, rr)
     t_lin = (time.perf_counter() - t0) / n
     best = min(times)
-    print(f"kc_tables 41 x 21, both sides (+ 1-D sweeps): {best:.3f} s (best of {args.repeat}; "
-          f"target < {TARGET_S:.1f} s: {'OK' if best < TARGET_S else 'SLOW'}; ratio {best / TARGET_S:.2f})")
-    print(f"  loop solve only: left {ts[0]:.3f} s, right {ts[1]:.3f} s; max closure {kc.meta['max_closure']:.1e} m")
+    print(f"kc_tables 41 x 21, both sides (+ 1-D sweeps), compiled: {best:.3f} s wall (best of {args.repeat}, "
+          f"worst {max(times):.3f}), CPU {min(cpu):.3f}-{max(cpu):.3f} s; target < {TARGET_S:.2f} s: "
+          f"{'OK' if best < TARGET_S else 'SLOW'}")
+    print(f"  reference batch solver: {min(ref_times):.3f} s wall (worst {max(ref_times):.3f}), CPU "
+          f"{min(ref_cpu):.3f}-{max(ref_cpu):.3f} s; compiled faster by {min(ref_cpu) / max(cpu):.1f}-"
+          f"{max(ref_cpu) / min(cpu):.1f}x (CPU)")
+    print(f"  reference loop solve only: left {ts[0]:.3f} s, right {ts[1]:.3f} s; max closure {kc.meta['max_closure']:.1e} m")
     print(f"  table lookup (compiled): bicubic {t_cub * 1e9:.0f} ns, bilinear {t_lin * 1e9:.0f} ns per call")
     if args.solver:
         t0 = time.perf_counter()

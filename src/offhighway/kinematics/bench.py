@@ -41,7 +41,8 @@ import numpy as np
 
 from ..errors import InvalidValueError
 from ..suspension.geometry import unit
-from .solver import solve
+from .compiled import solve as compiled_solve
+from .solver import FINE_STEP, derivative5, solve
 from ..suspension import template_for
 
 SIDES = ("left", "right")
@@ -122,28 +123,39 @@ class BenchSolver(Protocol):
 
 
 class HardpointSolver:
-    """The kinematic loop solver of :mod:`.solver` on the vehicle's hardpoints."""
+    """The kinematic loop solver on the vehicle's hardpoints: compiled and warm-started along the
+    sweep (:mod:`.compiled`), or with ``compiled=False`` the reference batch solver of
+    :mod:`.solver` (the same tables to the Newton tolerance)."""
 
     name = "hardpoints"
+
+    def __init__(self, compiled: bool = True):
+        self.compiled = bool(compiled)
 
     def poses(self, vehicle, side, travel, rack) -> Poses:
         tpl = template_for(vehicle, side)
         fieldname = "front_suspension.hardpoints" + ("" if side == "left" else "_right")
-        sol = solve(tpl, travel, rack, source=vehicle.source, field=fieldname)
+        solve_ = compiled_solve if self.compiled else solve
+        sol = solve_(tpl, travel, rack, source=vehicle.source, field=fieldname)
         q = sol.q
 
         def pose(qq):
             R, xD = tpl.upright(qq)
             return R, tpl.point(R, xD, "A"), tpl.damper_length(qq)
 
-        R, origin, length = pose(q)
-        h = 1e-6
-        Rp, op, lp = pose(q + h * sol.dq_dtravel)
-        Rm, om, lm = pose(q - h * sol.dq_dtravel)
+        # the pose and, by the solver's five-point difference along the travel (its rounding error
+        # ~1e-13 does not depend on the root's last bits), its derivatives: one batch of 5 N
+        n = q.shape[0]
+        h = FINE_STEP
+        qs = np.concatenate([q] + [q + s * sol.dq_dtravel for s in (-2.0 * h, -h, h, 2.0 * h)])
+        Rs, os_, ls = pose(qs)
+        R, origin, length = Rs[:n], os_[:n], ls[:n]
+        dR, do, dl = (derivative5(lambda s, a=a: a[n * (1 + {-2: 0, -1: 1, 1: 2, 2: 3}[round(s / h)]):][:n])
+                      for a in (Rs, os_, ls))
         low, up = tpl.kingpin(q)
-        return Poses(R=R, origin=origin, dR_dtravel=(Rp - Rm) / (2 * h), dorigin_dtravel=(op - om) / (2 * h),
+        return Poses(R=R, origin=origin, dR_dtravel=dR, dorigin_dtravel=do,
                      kingpin_low=np.array(low), kingpin_up=np.array(up), damper_length=length,
-                     damper_rate=(lp - lm) / (2 * h), closure=sol.closure)
+                     damper_rate=dl, closure=sol.closure)
 
 
 #: solver name -> class, or ``"module:class"`` of a solver in a package above this one (loaded when
@@ -329,6 +341,45 @@ class KCTables:
         """Design values and gains (numbers for ``--json`` and reports)."""
         return self.meta.get("summary", {})
 
+    @property
+    def geometry_tables(self) -> "KCTables":
+        """The tables object this one shares its grid tables with (itself unless made by
+        :meth:`with_anti_dive`): what depends on the linkage alone is kept by it."""
+        return self.__dict__.get("_geometry", self)
+
+    def with_anti_dive(self, h_cog: float, wheelbase: float, brake_front_share: float) -> "KCTables":
+        """These tables with the anti-dive curves for another CoG height [m], wheelbase [m] or front
+        brake share [-] (a load case moves the CoG; the loop is not solved again): the grid tables,
+        the other curves and their derivative cache are shared, the anti-dive fractions are the
+        side-view angles' tangent x wheelbase / CoG height x brake share, as :func:`kc_tables`
+        computes them.  Itself when they are already for these values."""
+        basis = [float(h_cog), float(wheelbase), float(brake_front_share)]
+        if self.meta.get("anti_dive_basis") == basis:
+            return self
+        if not all(f"anti_dive_angle_{side}" in self.curves for side in SIDES):
+            raise KeyError("these tables have no anti-dive angle curves (both sides' tables are needed)")
+        curves = dict(self.curves)
+        for side in SIDES:
+            curves[f"anti_dive_{side}"] = _anti_dive(curves[f"anti_dive_angle_{side}"], *basis)
+        meta = dict(self.meta)
+        meta["anti_dive_basis"] = basis
+        if "summary" in meta:
+            summary = dict(meta["summary"])
+            design = dict(summary["design"])
+            i0 = int(np.argmin(np.abs(self.travel)))
+            design["anti_dive"] = float(curves["anti_dive_left"][i0])
+            summary["design"] = design
+            meta["summary"] = summary
+        out = KCTables(self.travel, self.rack, self.tables, curves, meta)
+        out.__dict__["_flat"] = self.__dict__.setdefault("_flat", {})
+        out.__dict__["_geometry"] = self.geometry_tables
+        return out
+
+
+def _anti_dive(angle, h_cog: float, wheelbase: float, brake_front_share: float):
+    """Anti-dive fraction [-] from the side-view angle of the contact point's path [rad]."""
+    return np.tan(angle) * wheelbase / h_cog * brake_front_share
+
 
 def kc_tables(vehicle, travel=None, rack=None, *, solver: BenchSolver | str | None = None,
               sides: tuple[str, ...] = SIDES) -> KCTables:
@@ -354,19 +405,20 @@ def kc_tables(vehicle, travel=None, rack=None, *, solver: BenchSolver | str | No
     closure = 0.0
     zr = np.zeros(n)
     bounce, roll, steer = {}, {}, {}
+    mn = m * n
+    # the grid, then the 1-D sweeps (bounce and roll at rack 0, steer at travel 0: solved directly,
+    # not interpolated), in one batch per side
+    trav = np.concatenate([T.ravel(), tg, -tg, zr])
+    racks = np.concatenate([Rk.ravel(), np.zeros(2 * m), rg])
     for side in sides:
-        p = solver.poses(vehicle, side, T.ravel(), Rk.ravel())
+        p = solver.poses(vehicle, side, trav, racks)
         qs = quantities(vehicle, side, p)
-        tables[side] = {k: v.reshape(m, n) for k, v in qs.items() if not k.startswith("_")}
+        tables[side] = {k: v[:mn].reshape(m, n) for k, v in qs.items() if not k.startswith("_")}
         if p.closure is not None:
-            closure = max(closure, float(np.max(p.closure)))
-        # 1-D sweeps: bounce and roll at rack 0, steer at travel 0 (solved directly, not interpolated)
-        trav = np.concatenate([tg, -tg])
-        p1 = solver.poses(vehicle, side, np.concatenate([trav, zr]), np.concatenate([np.zeros(2 * m), rg]))
-        q1 = quantities(vehicle, side, p1)
-        bounce[side] = {k: v[:m] for k, v in q1.items()}
-        roll[side] = {k: v[m:2 * m] for k, v in q1.items()}
-        steer[side] = {k: v[2 * m:] for k, v in q1.items()}
+            closure = max(closure, float(np.max(p.closure[:mn])))
+        bounce[side] = {k: v[mn:mn + m] for k, v in qs.items()}
+        roll[side] = {k: v[mn + m:mn + 2 * m] for k, v in qs.items()}
+        steer[side] = {k: v[mn + 2 * m:] for k, v in qs.items()}
     curves: dict[str, np.ndarray] = {}
     if set(sides) == set(SIDES):
         curves = _curves(vehicle, bounce, roll, steer)
@@ -375,6 +427,8 @@ def kc_tables(vehicle, travel=None, rack=None, *, solver: BenchSolver | str | No
     kc = KCTables(tg, rg, tables, curves, meta)
     if set(sides) == set(SIDES):
         meta["summary"] = _summary(vehicle, bounce, steer, curves, tg, rg)
+        meta["anti_dive_basis"] = [float(vehicle.geometry["h_cog"]), float(vehicle.geometry["w"]),
+                                   float(vehicle.drive.brake_front_share)]
     return kc
 
 
@@ -395,7 +449,7 @@ def _curves(vehicle, bounce, roll, steer) -> dict[str, np.ndarray]:
         v = bounce[side]["_contact_velocity"]
         ang = np.arctan2(v[:, 0], v[:, 2])
         out[f"anti_dive_angle_{side}"] = ang
-        out[f"anti_dive_{side}"] = np.tan(ang) * g["w"] / g["h_cog"] * share
+        out[f"anti_dive_{side}"] = _anti_dive(ang, g["h_cog"], g["w"], share)
     dl, dr = steer["left"]["steer"], steer["right"]["steer"]
     out["steer_left"], out["steer_right"] = dl, dr
     # Ackermann: cot(outer) - cot(inner) = kingpin track / wheelbase

@@ -161,12 +161,7 @@ def solve(tpl: SuspensionTemplate, travel, rack, *, source: str = "<memory>",
     N, n = travel.size, tpl.n_unknowns
     q = np.zeros((N, n))
     zero = np.zeros(N)
-    F0 = tpl.residual(q[:1], zero[:1], zero[:1])
-    if np.max(np.abs(F0)) > 1e-9:   # pragma: no cover - templates are exact at design
-        raise AssertionError(f"design residual {F0}")
-    det_sign = np.sign(_hadamard(jacobian(tpl, q[:1], zero[:1], zero[:1])))[0]
-    if not abs(_hadamard(jacobian(tpl, q[:1], zero[:1], zero[:1]))[0]) > SINGULAR:
-        raise KinematicsError(source, field, tpl.side, 0.0, 0.0, _WHY[2] + " at the design position")
+    det_sign = design_sign(tpl, source, field)
     iters = 0
     legs = (((zero, zero), (zero, rack)), ((zero, rack), (travel, rack)))
     for (t_a, r_a), (t_b, r_b) in legs:
@@ -203,9 +198,55 @@ def solve(tpl: SuspensionTemplate, travel, rack, *, source: str = "<memory>",
                 raise KinematicsError(source, field, tpl.side, travel[k], rack[k],
                                       _WHY[int(why[k]) or 1] + where)
             ds *= 0.5
-    J = jacobian(tpl, q, travel, rack)
-    dFt, dFr = _dF_dparams(tpl, q, travel, rack)
+    return finish(tpl, q, travel, rack, iters)
+
+
+def design_sign(tpl: SuspensionTemplate, source: str = "<memory>",
+                field: str = "front_suspension.hardpoints") -> float:
+    """The sign of the loop Jacobian's determinant at the design position (a path that changes
+    it went through a dead centre); :class:`KinematicsError` when it is singular there."""
+    q = np.zeros((1, tpl.n_unknowns))
+    zero = np.zeros(1)
+    F0 = tpl.residual(q, zero, zero)
+    if np.max(np.abs(F0)) > 1e-9:   # pragma: no cover - templates are exact at design
+        raise AssertionError(f"design residual {F0}")
+    h = _hadamard(jacobian(tpl, q, zero, zero))[0]
+    if not abs(h) > SINGULAR:
+        raise KinematicsError(source, field, tpl.side, 0.0, 0.0, _WHY[2] + " at the design position")
+    return float(np.sign(h))
+
+
+#: step of the five-point derivatives of a solution (:func:`derivative5`): truncation ~h^4/30,
+#: rounding ~1e-16/h, both ~1e-13 -- so that two solvers whose roots agree to the Newton tolerance
+#: give the same derivatives (a two-point difference at 1e-6 carries ~1e-10 of rounding noise,
+#: which moves with the last bits of the root)
+FINE_STEP = 1e-3
+
+
+def derivative5(f, h: float = FINE_STEP):
+    """``df/ds`` at ``s = 0`` by the five-point central difference of ``f(s)`` with step ``h``."""
+    return (f(-2.0 * h) - 8.0 * f(-h) + 8.0 * f(h) - f(2.0 * h)) / (12.0 * h)
+
+
+def fine_jacobian(tpl: SuspensionTemplate, q, travel, rack):
+    """dF/dq, shape (N, n, n), by :func:`derivative5` (error ~1e-13)."""
+    n = q.shape[1]
+    J = np.empty((q.shape[0], n, n))
+    for k in range(n):
+        e = np.zeros(n)
+        e[k] = 1.0
+        J[:, :, k] = derivative5(lambda s: tpl.residual(q + s * e, travel, rack))
+    return J
+
+
+def finish(tpl: SuspensionTemplate, q, travel, rack, iterations: int = 0) -> Solution:
+    """The :class:`Solution` at the solved coordinates ``q``: the derivatives from the five-point
+    Jacobian, the residual and the closure (every solver's result is made here)."""
+    J = fine_jacobian(tpl, q, travel, rack)
+    dFt = np.zeros_like(q)
+    dFt[:, -1] = -1.0                                   # F_last = A_z - A0_z - travel
+    dFr = derivative5(lambda s: tpl.residual(q, travel, rack + s))
     dq_dt = _safe_solve(J, -dFt)
     dq_dr = _safe_solve(J, -dFr)
     res = np.max(np.abs(tpl.residual(q, travel, rack)), axis=1)
-    return Solution(travel, rack, q, dq_dt, dq_dr, res, tpl.closure(q, rack), iters)
+    return Solution(travel, rack, q, dq_dt, dq_dr, res, tpl.closure(q, rack), int(iterations))

@@ -10,10 +10,11 @@ vehicle file.
 What a design study's runs share is derived once and kept (bounded, least recently used first;
 :func:`offhighway.realtime.prep_cache.clear_caches` empties every preparation cache):
 
-* the default K&C tables, by what they depend on (:func:`kc_key`: hardpoints, steering, travel
-  range, the geometry and brake share of their derived curves, the table resolution and the bench
-  function), so a variant that changes only springs, dampers, strut, masses or tyres shares them;
-* the tables' packed bicubic coefficients, by the tables object;
+* the default K&C tables, by what the loop depends on (:func:`kc_key`: hardpoints, steering,
+  travel range, wheelbase, the table resolution and the bench function), so a variant that changes
+  only springs, dampers, strut, masses or tyres shares them; a load case's anti-dive curves (CoG
+  height, brake share) are derived from them in microseconds, one tables object per load;
+* the tables' packed bicubic coefficients, by the solved tables object;
 * the inertial unsprung mass of each front corner, by the kinematics and the bodies;
 * the road with the tyres' contact layers (:func:`offhighway.wheel.tire_on_road.contact_road_block`).
 """
@@ -60,7 +61,11 @@ class RTSetup:
 #: the default K&C tables by :func:`kc_key` (content, not identity: a vehicle variant with the same
 #: kinematics shares them; each is well under 1 MB)
 _KC_CACHE = BoundedCache(16, "K&C tables")
-#: the packed bicubic coefficients of recent K&C tables objects (1 MB each)
+#: the kept tables with a load case's anti-dive curves, by (CoG height, wheelbase, brake share) and
+#: the solved tables (identity); they share the solved tables' arrays
+_KC_LOADED = BoundedCache(64, "K&C tables per load")
+#: the packed bicubic coefficients of recent solved K&C tables (1 MB each), by the tables object
+#: that owns the grid tables (identity)
 _KC_BLOCKS = BoundedCache(16, "K&C coefficient blocks")
 #: the inertial unsprung mass per front corner [kg] by kinematics and bodies
 _UNSPRUNG = BoundedCache(32, "inertial unsprung masses")
@@ -82,37 +87,46 @@ def _kinematic_fingerprint(vehicle) -> bytes:
 
 
 def kc_key(vehicle, travel_points: int, rack_points: int, bench=None) -> tuple:
-    """The key of :func:`default_kc`'s tables: the kinematic fingerprint (hardpoints, steering,
-    travel range), the wheelbase, CoG height and front brake share of the tables' derived curves
-    (anti-dive), the resolution (points in travel and rack) and the bench function ``bench`` (a
-    replaced :func:`~offhighway.kinematics.kc_tables` is not served another's tables)."""
-    g = vehicle.geometry
-    curves = np.array([g["w"], g["h_cog"], vehicle.drive.brake_front_share], dtype=float).tobytes()
-    return (_kinematic_fingerprint(vehicle), curves, int(travel_points), int(rack_points), bench)
+    """The key of :func:`default_kc`'s solved tables: the kinematic fingerprint (hardpoints,
+    steering, travel range), the wheelbase (the Ackermann curves), the resolution (points in travel
+    and rack) and the bench function ``bench`` (a replaced :func:`~offhighway.kinematics.kc_tables`
+    is not served another's tables).  Not the CoG height or the brake share: the anti-dive curves
+    that depend on them are derived from the kept tables (:meth:`KCTables.with_anti_dive
+    <offhighway.kinematics.KCTables.with_anti_dive>`), so the load cases of a design share one
+    solve."""
+    w = np.array([vehicle.geometry["w"]], dtype=float).tobytes()
+    return (_kinematic_fingerprint(vehicle), w, int(travel_points), int(rack_points), bench)
 
 
 def default_kc(vehicle, travel_points: int = KC_POINTS[0], rack_points: int = KC_POINTS[1]):
     """K&C tables over the travel between the end stops (plus a margin beyond them) and the full
-    rack stroke, computed once per :func:`kc_key` and shared by every vehicle with that key (the
-    tables' ``meta`` names the vehicle they were first computed for)."""
+    rack stroke: solved once per :func:`kc_key` and shared by every vehicle with that key, with
+    the anti-dive curves for this vehicle's CoG height and front brake share (one tables object per
+    kept solve and those values, so that its packed coefficients are kept with it; ``meta`` names
+    the vehicle the tables were first solved for)."""
     from ..kinematics import kc_tables
     key = kc_key(vehicle, travel_points, rack_points, kc_tables)
-    kc = _KC_CACHE.get(key)
-    if kc is not None:
-        return kc
-    fs = vehicle.front_suspension
-    stroke = vehicle.steering.stroke
-    kc = kc_tables(vehicle, travel=(fs.end_stops.rebound_travel - KC_MARGIN, fs.end_stops.bump_travel + KC_MARGIN,
-                                    travel_points),
-                   rack=(-stroke, stroke, rack_points))
-    return _KC_CACHE.put(key, kc)
+    solved = _KC_CACHE.get(key)
+    if solved is None:
+        fs = vehicle.front_suspension
+        stroke = vehicle.steering.stroke
+        solved = _KC_CACHE.put(key, kc_tables(
+            vehicle, travel=(fs.end_stops.rebound_travel - KC_MARGIN, fs.end_stops.bump_travel + KC_MARGIN,
+                             travel_points),
+            rack=(-stroke, stroke, rack_points)))
+    basis = (float(vehicle.geometry["h_cog"]), float(vehicle.geometry["w"]), float(vehicle.drive.brake_front_share))
+    kc = _KC_LOADED.get(basis, solved)
+    if kc is None:
+        kc = _KC_LOADED.put(basis, solved.with_anti_dive(*basis), solved)
+    return kc
 
 
 def kc_block(kc) -> np.ndarray:
     """The K&C tables ``kc`` packed for the model (read-only): per side, per cell, the bicubic
     Hermite patch of each of :data:`KC_QUANTITIES` as 16 monomial coefficients (cell-major: one
     cell's quantities are contiguous), left side then right.  Kept per tables object."""
-    block = _KC_BLOCKS.get((), kc)
+    owner = getattr(kc, "geometry_tables", kc)       # tables for another load share the solve's block
+    block = _KC_BLOCKS.get((), owner)
     if block is not None:
         return block
     nt, nr = len(kc.travel), len(kc.rack)
@@ -121,7 +135,7 @@ def kc_block(kc) -> np.ndarray:
                       axis=2).ravel() for side in ("left", "right")]
     block = np.concatenate(sides)
     block.setflags(write=False)
-    return _KC_BLOCKS.put((), block, kc)
+    return _KC_BLOCKS.put((), block, owner)
 
 
 def _bodies_fingerprint(vehicle) -> bytes:

@@ -13,11 +13,12 @@ bounded caches (least recently used first out), each keyed on what the result de
   (:func:`offhighway.wheel.tire_on_road.contact_road_block`): by the grid (identity) and each axle's
   :func:`~offhighway.road.grid.layer_spec` (contact model, radius, cams, contact length at the
   static load);
-* the default K&C tables (:func:`offhighway.realtime.params.default_kc`): by
-  :func:`~offhighway.realtime.params.kc_key` (hardpoints, steering, travel range, wheelbase, CoG
-  height, front brake share, resolution, bench function);
-* their packed bicubic coefficients (:func:`offhighway.realtime.params.kc_block`): by the tables
-  object (identity);
+* the default K&C tables (:func:`offhighway.realtime.params.default_kc`): solved by
+  :func:`~offhighway.realtime.params.kc_key` (hardpoints, steering, travel range, wheelbase,
+  resolution, bench function), and per load their anti-dive curves (CoG height, front brake share)
+  derived from the solved tables (identity);
+* their packed bicubic coefficients (:func:`offhighway.realtime.params.kc_block`): by the solved
+  tables object (identity);
 * the linkage's inertia per front corner (travel inertia, coupling mass, angular momentum;
   :func:`offhighway.realtime.params.unsprung_inertia`): by the kinematics and every body's
   mass, CoG and inertia.
@@ -143,7 +144,7 @@ def _caches() -> dict:
     from . import params
     return {"road_grids": corridor._GRIDS, "enveloped_layers": grid._LAYERS,
             "road_blocks": tire_on_road._ROAD_BLOCKS, "kc_tables": params._KC_CACHE,
-            "kc_blocks": params._KC_BLOCKS, "unsprung_masses": params._UNSPRUNG}
+            "kc_loaded": params._KC_LOADED, "kc_blocks": params._KC_BLOCKS, "unsprung_masses": params._UNSPRUNG}
 
 
 def clear_caches() -> None:
