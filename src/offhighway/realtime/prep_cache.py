@@ -147,6 +147,29 @@ def _caches() -> dict:
             "kc_loaded": params._KC_LOADED, "kc_blocks": params._KC_BLOCKS, "unsprung_masses": params._UNSPRUNG}
 
 
+#: entries each preparation cache needs per (load case x scenario) key of a study: a road grid and
+#: a packed road per key, an enveloped layer per axle; the K&C caches hold a design's tables and
+#: one object per load
+PER_KEY = {"road_grids": 1, "road_blocks": 1, "enveloped_layers": 2, "kc_loaded": 1, "unsprung_masses": 1}
+#: the most keys a study sizes the caches for (a packed rough road is ~50 MB: the caches' memory is
+#: this many roads at most)
+MAX_KEYS = 32
+
+
+def reserve_for(keys: int) -> dict:
+    """Size the preparation caches for a study that cycles through ``keys`` (load case x
+    scenario) runs per design (at most :data:`MAX_KEYS`; never below their default sizes), so that
+    every design after the first finds its roads and layers kept.  Returns ``{cache: maxsize}``."""
+    n = max(0, min(int(keys), MAX_KEYS))
+    caches = _caches()
+    return {name: caches[name].reserve(per * n) for name, per in PER_KEY.items()}
+
+
+def counters() -> dict:
+    """``{cache: (hits, misses)}`` now (a caller takes the difference over what it did)."""
+    return {name: (cache.hits, cache.misses) for name, cache in _caches().items()}
+
+
 def clear_caches() -> None:
     """Empty every preparation cache and the parameter-array pool: the next run derives everything
     anew (a cold preparation)."""

@@ -208,6 +208,8 @@ class BoundedCache:
 
     def __init__(self, maxsize: int, name: str = ""):
         self.maxsize = int(maxsize)
+        #: the size it was made with (:meth:`reserve` grows it from there, never below)
+        self.default_maxsize = self.maxsize
         self.name = name
         self._entries: OrderedDict = OrderedDict()
         self._lock = threading.RLock()
@@ -246,6 +248,14 @@ class BoundedCache:
             while len(self._entries) > self.maxsize:
                 self._entries.popitem(last=False)
         return value
+
+    def reserve(self, n: int) -> int:
+        """Hold at least ``n`` entries from now on (a user that knows how many keys it cycles
+        through -- a design study's load cases x scenarios -- sizes the cache so that none is
+        pushed out before it comes round again); the default size at least.  Returns the size."""
+        with self._lock:
+            self.maxsize = max(self.default_maxsize, int(n))
+            return self.maxsize
 
     def values(self) -> list:
         """The stored values, most recently used first."""

@@ -521,8 +521,9 @@ def run_study(spec: StudySpec, *, storage: str | None = None, trials: int | None
     """Run (or resume) the study until ``trials`` (default the study file's) trials are
     finished.  Returns a summary: trials finished (by this call), failed, recovered, runs, the
     workers' CPU time, the wall time of the call and of its trial loop (``loop_s``: from the
-    first ask to the last tell, the cluster's start and the baseline excluded) and the driver's
-    CPU time in it (``driver_cpu_s``)."""
+    first ask to the last tell, the cluster's start and the baseline excluded), the driver's
+    CPU time in it (``driver_cpu_s``) and the workers' preparation caches' lookups over the
+    trials evaluated (``caches``: cache -> ``{"hits", "misses"}``)."""
     from .checks import check_spec
     from .evaluate import context
     from .spec import MAX_TRIALS
@@ -614,6 +615,10 @@ def _record(study, state, summary, trial, params, outcome: Outcome) -> None:
     summary["failed"] += 0 if outcome.ok else 1
     summary["runs"] += outcome.runs
     summary["cpu_s"] += outcome.cpu_s
+    for name, (hits, misses) in outcome.caches.items():
+        c = summary["caches"].setdefault(name, {"hits": 0, "misses": 0})
+        c["hits"] += hits
+        c["misses"] += misses
 
 
 def _drive(spec, study, target, recovered, storage, workers, scheduler, progress) -> dict:
@@ -621,7 +626,7 @@ def _drive(spec, study, target, recovered, storage, workers, scheduler, progress
     executor = _Local() if workers == 0 and not scheduler else _Dask(workers, scheduler)
     storage_obj = study._storage
     t_wall = time.perf_counter()
-    summary = {"finished": 0, "failed": 0, "recovered": recovered, "runs": 0, "cpu_s": 0.0}
+    summary = {"finished": 0, "failed": 0, "recovered": recovered, "runs": 0, "cpu_s": 0.0, "caches": {}}
     bar = t_loop = c_loop = None
     try:
         evaluate_baseline(study, spec, executor)
@@ -647,7 +652,7 @@ def _drive(spec, study, target, recovered, storage, workers, scheduler, progress
                     seen = state.known.get(design_key(params))
                     if seen is not None:        # drawn before: its outcome, not a second run
                         trial.set_user_attr("same_design_as", seen[0])
-                        _record(study, state, summary, trial, params, replace(seen[1], cpu_s=0.0, runs=0))
+                        _record(study, state, summary, trial, params, replace(seen[1], cpu_s=0.0, runs=0, caches={}))
                         continue
                     batch.append((trial, params))
                 remaining -= k

@@ -57,7 +57,8 @@ class Outcome:
     """What one design scored.  ``metrics``: ``"load case/scenario/metric"`` -> value;
     ``values``: the objectives in the study's order; ``constraints``: name -> value, feasible
     when <= 0 (``lower - x`` or ``x - upper``, the larger; and :data:`COMPLETES`); ``reason``: why it
-    failed; ``limits``: the physical limits its runs reached (``"load case/scenario: what"``)."""
+    failed; ``limits``: the physical limits its runs reached (``"load case/scenario: what"``);
+    ``caches``: the preparation caches' hits and misses while it ran."""
     ok: bool
     metrics: dict[str, float] = field(default_factory=dict)
     values: list[float] = field(default_factory=list)
@@ -66,6 +67,8 @@ class Outcome:
     cpu_s: float = 0.0
     runs: int = 0
     limits: list[str] = field(default_factory=list)
+    #: the preparation caches' lookups while this design ran: cache -> [hits, misses]
+    caches: dict[str, list[int]] = field(default_factory=dict)
 
 
 def load_case_masses(lc) -> list:
@@ -79,11 +82,15 @@ class StudyContext:
     """Per process: the spec, the base vehicle and the scenarios' maneuvers of one study."""
 
     def __init__(self, spec: StudySpec):
+        from ..realtime.prep_cache import reserve_for
         from ..vehicle import load_vehicle
         self.spec = spec
         self.base = load_vehicle(spec.resolved_vehicle())
         self._maneuvers: dict[tuple[str, str], Any] = {}
         self._lc_vehicles: dict[str, Any] = {}
+        # the runs every design makes: the road and layer caches hold them all (a design then
+        # pays only for what its own changes touch)
+        self.cache_sizes = reserve_for(len(spec.runs()))
 
     def load_case_vehicle(self, lc):
         """The base vehicle with the load case's masses (what its maneuvers are built for)."""
@@ -173,7 +180,17 @@ def score(spec: StudySpec, metrics: Mapping[str, float]) -> tuple[list[float], d
 
 
 def evaluate_design(ctx: StudyContext, params: Mapping[str, Any]) -> Outcome:
-    """Run one design on every (load case, scenario) its criteria need and score it."""
+    """Run one design on every (load case, scenario) its criteria need and score it (with the
+    preparation caches' hits and misses meanwhile)."""
+    from ..realtime.prep_cache import counters
+    before = counters()
+    out = _evaluate_design(ctx, params)
+    out.caches = {name: [hits - before[name][0], misses - before[name][1]]
+                  for name, (hits, misses) in counters().items() if name in before}
+    return out
+
+
+def _evaluate_design(ctx: StudyContext, params: Mapping[str, Any]) -> Outcome:
     spec = ctx.spec
     c0 = time.process_time()
     metrics: dict[str, float] = {}
