@@ -33,6 +33,61 @@ from .spec import Criterion, StudySpec, metric_label, spec_from_dict
 #: the constraint every design carries: the largest share [-] of a run's duration it did not get
 #: through because the tractor reached a physical limit (0: every run to its end; feasible <= 0)
 COMPLETES = "runs to the end"
+#: the constraint every design of a study that moves the linkage carries: 1 when its linkage cannot
+#: assemble over the travel and steering range, binds (a dead centre, or a damper that does not
+#: shorten in bump) or a run leaves its K&C tables' travel range; 0 otherwise
+LINKAGE = "linkage assembles"
+#: vehicle-file keys the K&C tables depend on (a study varying one checks each design's linkage)
+KINEMATIC_KEYS = ("front_suspension.hardpoints", "front_suspension.end_stops", "front_suspension.damper_mount",
+                  "front_suspension.type", "steering.")
+
+
+def moves_linkage(spec: StudySpec) -> bool:
+    """Whether the study's variables change what the K&C tables depend on."""
+    return any(v.key.startswith(KINEMATIC_KEYS) for v in spec.variables)
+
+
+def linkage_kinematics(vehicle) -> tuple[str | None, dict]:
+    """``(fault, numbers)``: :func:`linkage_fault`'s reason (None when usable) and, for a usable
+    linkage, its kinematics numbers (:func:`offhighway.study.kinematics_panel.kinematics_metrics`)."""
+    fault = linkage_fault(vehicle)
+    if fault is not None:
+        return fault, {}
+    from ..realtime.params import default_kc
+    from .kinematics_panel import kinematics_metrics
+    return None, kinematics_metrics(default_kc(vehicle))
+
+
+def linkage_fault(vehicle) -> str | None:
+    """Why ``vehicle``'s front linkage is unusable over its travel (between the end stops, plus the
+    K&C margin) and steering stroke, or None: it cannot assemble or locks at a dead centre (the
+    bench's :class:`~offhighway.kinematics.KinematicsError`), or the damper does not shorten in bump
+    somewhere (motion ratio <= 0 at zero rack).  The tables solved here are the ones the runs use
+    (kept by :func:`~offhighway.realtime.params.default_kc`)."""
+    from ..kinematics import KinematicsError
+    from ..realtime.params import default_kc
+    try:
+        kc = default_kc(vehicle)
+    except KinematicsError as exc:
+        return str(exc)
+    for side in ("left", "right"):
+        rate = kc.get(side, "damper_rate")[:, int(np.argmin(np.abs(kc.rack)))]
+        bad = np.flatnonzero(~(rate < 0.0))
+        if bad.size:
+            return (f"{side} damper does not shorten in bump: motion ratio {-rate[bad[0]]:.3g} <= 0 at travel = "
+                    f"{kc.travel[bad[0]]:+.4f} m (it binds)")
+    return None
+
+
+def infeasible_linkage(spec: StudySpec, reason: str, **kw) -> "Outcome":
+    """A design whose linkage is unusable: complete and infeasible (:data:`LINKAGE` = 1), its
+    objectives the worst values (+inf when minimised, -inf when maximised) and the other constraints
+    unknown (+inf); ``reason`` in ``limits``."""
+    values = [math.inf if o.direction == "minimize" else -math.inf for o in spec.objectives]
+    cons = {c.name: math.inf for c in spec.constraints}
+    cons[COMPLETES] = 1.0
+    cons[LINKAGE] = 1.0
+    return Outcome(ok=True, values=values, constraints=cons, reason=reason, limits=[f"linkage: {reason}"], **kw)
 
 
 def physical_limit(exc) -> str | None:
@@ -191,22 +246,39 @@ def evaluate_design(ctx: StudyContext, params: Mapping[str, Any]) -> Outcome:
 
 
 def _evaluate_design(ctx: StudyContext, params: Mapping[str, Any]) -> Outcome:
+    from ..errors import GeometryError, KinematicRangeError
+    from ..kinematics import KinematicsError
     spec = ctx.spec
     c0 = time.process_time()
     metrics: dict[str, float] = {}
     runs = 0
     limits: list[str] = []
     not_driven = 0.0
+    linkage = moves_linkage(spec)
     try:
         changes = design_changes(ctx.base, spec.variables, params, source=spec.source)
+        if linkage:
+            try:
+                fault, numbers = linkage_kinematics(ctx.vehicle(changes, spec.load_cases[0]))
+            except GeometryError as exc:          # the hardpoints break the type's rules or lock at design
+                fault = str(exc)
+            if fault is not None:
+                return infeasible_linkage(spec, fault, cpu_s=time.process_time() - c0)
+            metrics.update(numbers)
         for (lc_name, sc_name), needed in spec.runs().items():
             lc = next(lc for lc in spec.load_cases if lc.name == lc_name)
             sc = next(sc for sc in spec.scenarios if sc.name == sc_name)
             try:
                 res = ctx.run(changes, lc, sc)
             except OffhighwayError as exc:
+                if linkage and isinstance(exc, (KinematicRangeError, KinematicsError)):
+                    return infeasible_linkage(spec, f"{lc_name}/{sc_name}: {exc}", cpu_s=time.process_time() - c0,
+                                              runs=runs, metrics=metrics)
                 raise _RunFailed(f"{lc_name}/{sc_name}: {type(exc).__name__}: {exc}") from None
             error = getattr(res, "error", None)
+            if linkage and isinstance(error, KinematicRangeError):
+                return infeasible_linkage(spec, f"{lc_name}/{sc_name}: the travel leaves the K&C tables: {error}",
+                                          cpu_s=time.process_time() - c0, runs=runs + 1, metrics=metrics)
             if error is not None:
                 limit = physical_limit(error)
                 if limit is None:
@@ -224,6 +296,8 @@ def _evaluate_design(ctx: StudyContext, params: Mapping[str, Any]) -> Outcome:
             del res          # its packed model (tens of MB) goes back to the pool before the next run
         values, cons = score(spec, metrics)
         cons[COMPLETES] = float(not_driven)
+        if linkage:
+            cons[LINKAGE] = 0.0
         bad = [v for v in list(values) + list(cons.values()) if not math.isfinite(v)]
         if bad:
             raise _RunFailed(f"a non-finite objective or constraint value {bad[0]}")

@@ -29,6 +29,7 @@ import numpy as np
 from ..fileio import atomic_write_group
 from ..validation.report import CSS as _BASE_CSS
 from ..validation.report import SCRIPT, _e, _figure, _fmt, _img, _thin, png_data_uri
+from . import kinematics_panel
 from .pareto import knee_point, pareto_mask
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -902,6 +903,7 @@ def _render_html(data: ReportData) -> str:
     if nobj:
         parts.append("<h3>Pareto designs</h3>" if nobj > 1 else "<h3>Best design</h3>")
         parts.append(_pareto_table(data, front, knee))
+    parts.append(kinematics_panel.panel_html(data, front))     # hardpoint studies only (else empty)
 
     # ---- parallel coordinates
     parts.append("<h2 id=parallel>Parallel coordinates</h2>")

@@ -58,13 +58,19 @@ class Variable:
 
     ``path``: dotted key of the vehicle file (``front_suspension.damper.coefficient``); a vector
     component as ``front_suspension.hardpoints.R1.z``; a tyre coefficient as ``tire.front.LKY``.
-    ``name``: the parameter's name in the study (default: the path)."""
+    ``name``: the parameter's name in the study (default: the path).  Bounds are absolute
+    (``low``, ``high``) or relative (``delta``: the base vehicle's value +- delta)."""
     name: str
     path: str
     low: float | None = None
     high: float | None = None
     log: bool = False
     choices: tuple | None = None
+    #: bounds relative to the base vehicle's value: ``low``/``high`` are ``base -+ delta`` (set
+    #: when the spec is read, from the base vehicle)
+    delta: float | None = None
+    #: the base vehicle's value the relative bounds are about (with ``delta``)
+    base: float | None = None
 
     @property
     def component(self) -> int | None:
@@ -260,9 +266,12 @@ FIELDS: dict[str, list[tuple[str, str, str, str]]] = {
                                        "component as `front_suspension.hardpoints.R1.z`; a Magic Formula coefficient "
                                        "as `tire.front.LKY`"),
         ("name", "string", "the path", "the parameter's name in the study, the report and trials.csv"),
-        ("low", "number", "required unless choices", "lower bound, in the vehicle file's units "
-                                                     "(magnitude at most 1e12)"),
-        ("high", "number", "required unless choices", "upper bound (> low; magnitude at most 1e12)"),
+        ("low", "number", "required unless choices or delta", "lower bound, in the vehicle file's units "
+                                                              "(magnitude at most 1e12)"),
+        ("high", "number", "required unless choices or delta", "upper bound (> low; magnitude at most 1e12)"),
+        ("delta", "number", "", "bounds relative to the base vehicle's value instead of low/high: "
+                                "`delta = 0.02` on `front_suspension.hardpoints.R1.z` samples R1.z within "
+                                "+-0.02 m of the base vehicle's (> 0)"),
         ("log", "boolean", "false", "sample on a log scale (low > 0)"),
         ("choices", "array", "", "a categorical variable: the values it may take (instead of low/high)"),
     ],
@@ -432,6 +441,13 @@ def _variable(source, i, table) -> Variable:
         if "low" in table or "high" in table:
             raise InvalidValueError(source, t.f("choices"), choices, "give either choices or low/high, not both")
         return Variable(name=name, path=path, choices=tuple(choices))
+    if "delta" in table:
+        delta = t.get("delta", kind=float)
+        if "low" in table or "high" in table:
+            raise InvalidValueError(source, t.f("delta"), delta, "give either delta or low/high, not both")
+        if not 0.0 < delta <= MAX_ABS_BOUND:
+            raise InvalidValueError(source, t.f("delta"), delta, f"must be > 0 and at most {MAX_ABS_BOUND:g}")
+        return Variable(name=name, path=path, delta=delta, log=t.get("log", False, kind=bool))
     low, high = t.get("low", kind=float), t.get("high", kind=float)
     for key, v in (("low", low), ("high", high)):
         if abs(v) > MAX_ABS_BOUND:
@@ -443,6 +459,34 @@ def _variable(source, i, table) -> Variable:
     if log and low <= 0.0:
         raise InvalidValueError(source, t.f("low"), low, "a log-scale variable needs low > 0")
     return Variable(name=name, path=path, low=low, high=high, log=log)
+
+
+def _relative_bounds(source, vehicle: str, variables: list) -> list:
+    """The variables with ``delta`` given their bounds about the base vehicle's value (the base
+    vehicle is loaded for it: its errors are the vehicle file's)."""
+    from dataclasses import replace
+    from ..vehicle import load_vehicle
+    from .design import base_value
+    probe = StudySpec(name="", source=source, vehicle=vehicle, variables=(), load_cases=(), scenarios=(),
+                      objectives=())
+    veh = load_vehicle(probe.resolved_vehicle())
+    out = []
+    for i, v in enumerate(variables):
+        if v.delta is None:
+            out.append(v)
+            continue
+        base = base_value(veh, v, source)
+        if isinstance(base, bool) or not isinstance(base, (int, float)) or not math.isfinite(base):
+            raise InvalidValueError(source, f"variables[{i}].delta", v.delta,
+                                    f"relative bounds need a number on the base vehicle; {v.path} is {base!r}")
+        low, high = float(base) - v.delta, float(base) + v.delta
+        if v.log and low <= 0.0:
+            raise InvalidValueError(source, f"variables[{i}].delta", v.delta,
+                                    f"a log-scale variable needs low > 0: {v.path} = {base:g} - {v.delta:g}")
+        if max(abs(low), abs(high)) > MAX_ABS_BOUND:
+            raise InvalidValueError(source, f"variables[{i}].delta", v.delta, f"the bounds exceed +-{MAX_ABS_BOUND:g}")
+        out.append(replace(v, low=low, high=high, base=float(base)))
+    return out
 
 
 def _load_case(source, i, table) -> LoadCase:
@@ -561,6 +605,8 @@ def spec_from_dict(raw: dict, source: str = "<memory>") -> StudySpec:
     variables = [_variable(source, i, v) for i, v in enumerate(_table_list(source, raw, "variables"))]
     if not variables:
         raise MissingFieldError(source, "variables", None, "a study needs at least one [[variables]] entry")
+    if any(v.delta is not None for v in variables):
+        variables = _relative_bounds(source, st.get("vehicle", "default", kind=str), variables)
     _unique(source, "variables", [v.name for v in variables])
     load_cases = [_load_case(source, i, v) for i, v in enumerate(_table_list(source, raw, "load_cases"))]
     if not load_cases:
