@@ -28,7 +28,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..suspension.templates import template_for
-from .solver import solve
+from .compiled import solve
 
 #: finite-difference step in travel [m]
 H = 1e-5

@@ -138,10 +138,11 @@ def kc_block(kc) -> np.ndarray:
     return _KC_BLOCKS.put((), block, owner)
 
 
-def _bodies_fingerprint(vehicle) -> bytes:
-    """Every body's name, mass [kg], CoG [m] and inertia [kg m^2], as bytes."""
+def _bodies_fingerprint(vehicle, names=None) -> bytes:
+    """Each body's (of ``names``, default every body) name, mass [kg], CoG [m] and inertia
+    [kg m^2], as bytes."""
     parts = []
-    for name in sorted(vehicle.bodies):
+    for name in sorted(vehicle.bodies if names is None else names):
         b = vehicle.bodies[name]
         parts.append(name.encode() + np.concatenate([[float(b.mass)], np.asarray(b.cog, dtype=float).ravel(),
                                                      np.asarray(b.inertia, dtype=float).ravel()]).tobytes())
@@ -152,8 +153,12 @@ def unsprung_inertia(vehicle) -> tuple[dict, dict]:
     """The left and right front corners' linkage inertia seen by the travel
     (:func:`offhighway.kinematics.inertia.inertial_unsprung_mass`: ``mass``, ``coupling``,
     ``moment``), kept by the kinematics and the bodies (a spring or damper variant shares it; a
-    mass variant recomputes)."""
-    key = (_kinematic_fingerprint(vehicle), _bodies_fingerprint(vehicle))
+    mass variant of the corner's bodies recomputes; a load case's masses on the sprung body do
+    not: only the corner's moving bodies enter)."""
+    from ..suspension.templates import template_for
+    tpl = template_for(vehicle, "left")
+    corner = tpl.body_frames(np.zeros((1, tpl.n_unknowns)), np.zeros(1))
+    key = (_kinematic_fingerprint(vehicle), _bodies_fingerprint(vehicle, [n for n in corner if n in vehicle.bodies]))
     sides = _UNSPRUNG.get(key)
     if sides is None:
         from ..kinematics.inertia import inertial_unsprung_mass

@@ -20,15 +20,16 @@ bounded caches (least recently used first out), each keyed on what the result de
 * their packed bicubic coefficients (:func:`offhighway.realtime.params.kc_block`): by the solved
   tables object (identity);
 * the linkage's inertia per front corner (travel inertia, coupling mass, angular momentum;
-  :func:`offhighway.realtime.params.unsprung_inertia`): by the kinematics and every body's
-  mass, CoG and inertia.
+  :func:`offhighway.realtime.params.unsprung_inertia`): by the kinematics and the corner's
+  moving bodies' mass, CoG and inertia (a load case's masses on the sprung body share it).
 
 Identity keys hold their objects weakly and are served only while the object is alive (an
 ``id()`` reused by a new object never hits); the kept values are read-only arrays or objects
 treated as immutable.  A spring, damper or strut variant of a vehicle reuses all of them; a mass
 variant packs its road anew (its static loads set the enveloping tyres' contact length; an
-enveloped layer is recomputed only if the tandem base moves by a whole sample) and recomputes the
-unsprung inertia; a hardpoint or end-stop variant recomputes the K&C tables.
+enveloped layer is recomputed only if the tandem base moves by a whole sample); a hardpoint or
+end-stop variant recomputes the K&C tables (once: its load cases share them) and the unsprung
+inertia.
 
 The parameter arrays themselves (tens of MB on a rough track: most of it the road) are taken from
 :data:`PARAMETER_ARRAYS`, a pool of arrays that no one references any more: writing into memory

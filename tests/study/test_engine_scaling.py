@@ -1,0 +1,52 @@
+"""The engine with several Dask worker processes and the model stubbed to a fixed sleep: every
+trial is told once, the batches are spread over the workers (mechanics only; the throughput per
+worker count is bench/bench_study_scaling.py's)."""
+from __future__ import annotations
+
+import os
+import sys
+import time
+
+import cloudpickle
+import pytest
+
+from offhighway.study import Study, engine, evaluate
+from offhighway.study.evaluate import COMPLETES, Outcome
+from offhighway.study.spec import spec_from_dict
+
+RAW = {"study": {"name": "sim", "vehicle": "default", "sampler": "random", "trials": 24, "batch": 2},
+       "variables": [{"path": "front_suspension.damper.coefficient", "low": 3000.0, "high": 14000.0}],
+       "scenarios": [{"name": "bump", "maneuver": "bump"}],
+       "objectives": [{"metric": "seat.a_w_z"}]}
+
+
+def _stub(spec_raw, source, designs):
+    """Each design sleeps 50 ms and scores its damper coefficient; the worker's pid as a metric."""
+    out = []
+    for d in designs:
+        time.sleep(0.05)
+        x = float(d.get("front_suspension.damper.coefficient", 0.0))
+        out.append(Outcome(ok=True, values=[x], constraints={COMPLETES: 0.0}, runs=1,
+                           metrics={"pid": float(os.getpid())}))
+    return out
+
+
+def _no_warm_up():
+    return 0.0
+
+
+@pytest.mark.slow
+def test_four_workers_share_the_trials(tmp_path, monkeypatch):
+    cloudpickle.register_pickle_by_value(sys.modules[__name__])
+    monkeypatch.setattr(engine, "evaluate_designs", _stub)
+    monkeypatch.setattr(evaluate, "warm_up", _no_warm_up)
+    spec = spec_from_dict(RAW, source=str(tmp_path / "sim.toml"))
+    st = Study(spec, f"sqlite:///{tmp_path / 'sim.db'}")
+    summary = st.run(workers=4, progress=False)
+    assert summary["finished"] == 24 and summary["failed"] == 0 and summary["runs"] == 24
+    rows = [r for r in st.trials() if r.state == "COMPLETE"]
+    assert len(rows) == 24
+    for r in rows:                      # each trial scored with its own design
+        assert r.values["seat.a_w_z"] == pytest.approx(r.params["front_suspension.damper.coefficient"])
+    pids = {r.metrics["pid"] for r in rows}
+    assert len(pids) >= 2 and os.getpid() not in pids
