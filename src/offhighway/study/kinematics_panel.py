@@ -18,6 +18,9 @@ does not move the linkage has none of these metrics and gets no panel.
 """
 from __future__ import annotations
 
+import base64
+import html
+import io
 import math
 
 #: metric-name prefix of the stored kinematics numbers
@@ -45,6 +48,16 @@ def kinematics_metrics(kc) -> dict[str, float]:
     return out
 
 
+def _e(text) -> str:
+    return html.escape(str(text))
+
+
+def _png(fig) -> str:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=80)
+    return "data:image/png;base64," + base64.b64encode(buf.getvalue()).decode("ascii")
+
+
 def _value(row, name: str) -> float:
     v = (row.metrics or {}).get(PREFIX + name) if row is not None else None
     try:
@@ -62,8 +75,10 @@ def has_kinematics(data) -> bool:
 def panel_figure(data, front) -> str:
     """One panel per quantity: each Pareto design's value (dots, numbered) against the baseline's
     (the black line); a PNG data URI."""
-    from ..validation.report import _figure, png_data_uri
-    fig = _figure(3.0 * len(QUANTITIES), 2.8)
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    fig = Figure(figsize=(3.0 * len(QUANTITIES), 2.8))
+    FigureCanvasAgg(fig)
     axes = fig.subplots(1, len(QUANTITIES))
     for ax, (name, (label, unit, factor, _path)) in zip(axes, QUANTITIES.items()):
         base = _value(data.baseline, name) * factor
@@ -80,13 +95,12 @@ def panel_figure(data, front) -> str:
         ax.tick_params(labelsize=8)
     axes[0].legend(fontsize=7, loc="lower left")
     fig.tight_layout()
-    return png_data_uri(fig)
+    return _png(fig)
 
 
 def panel_html(data, front) -> str:
     """The report's section (an HTML fragment, empty when the study does not move the linkage): the
     baseline's and each Pareto design's kinematics, the change from the baseline, and the figure."""
-    from ..validation.report import _e, _img
     if not has_kinematics(data):
         return ""
     head = "".join(f"<th>{_e(label)} [{_e(unit)}]</th>" for label, unit, _f, _p in QUANTITIES.values())
@@ -107,5 +121,7 @@ def panel_html(data, front) -> str:
              "load case's CoG), the change from the baseline in brackets.</p>",
              f"<table class=kinematics><tr><th>design</th>{head}</tr>{''.join(rows)}</table>"]
     if front:
-        parts.append(_img(panel_figure(data, front), "kinematics of the Pareto designs against the baseline"))
+        alt = "kinematics of the Pareto designs against the baseline"
+        parts.append(f'<figure><img src="{panel_figure(data, front)}" alt="{alt}"><figcaption>{alt}</figcaption>'
+                     "</figure>")
     return "\n".join(parts)
