@@ -45,6 +45,7 @@ from ..errors import UnitError
 from ..fileio import atomic_write_group
 from ..validation.report import CSS as _BASE_CSS
 from ..validation.report import SCRIPT, _e, _figure, _fmt, _thin
+from . import kinematics_panel
 from .pareto import knee_point, pareto_mask
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -1358,6 +1359,8 @@ def _render_html(data: ReportData) -> str:
         parts.append("<h3>Pareto designs</h3>" if nobj > 1 else "<h3>Best design</h3>")
         parts.append(_pareto_table(data, front, knee))
         parts.extend(f"<p class=warn>{_e(n)}</p>" for n in significance_notes(data, front))
+
+    parts.append(kinematics_panel.panel_html(data, front))     # hardpoint studies only (else empty)
 
     # ---- extra sections (e.g. the Pareto designs' kinematics)
     for sec in data.sections:
