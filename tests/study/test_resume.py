@@ -5,6 +5,7 @@ import os
 import signal
 import subprocess
 import sys
+from pathlib import Path
 import time
 
 import pytest
@@ -13,7 +14,11 @@ from offhighway.study.engine import finished_count, make_storage
 
 
 def _command(path, *extra):
-    return [sys.executable, "-m", "offhighway", "study", "run", str(path), "--workers", "0", "--no-progress", *extra]
+    """The driver's command line; the storage beside the study file (the CLI's default is the
+    working directory) unless ``extra`` names one."""
+    storage = [] if "--storage" in extra else ["--storage", f"sqlite:///{Path(path).with_suffix('.db')}"]
+    return [sys.executable, "-m", "offhighway", "study", "run", str(path), "--workers", "0", "--no-progress",
+            *storage, *extra]
 
 
 def _study(url, name):
