@@ -185,7 +185,9 @@ def test_right_side_channels_mirror_the_left_sides_on_the_mirrored_bump(hydro):
             other = name.replace("_" + a + ".", "_" + b + ".", 1)
             lateral = name.endswith((".fy", ".mx", ".mz", ".alpha", ".gamma", ".center.y", ".angle"))
             left, right = L.channels[name], (-1.0 if lateral else 1.0) * R.channels[other]
-            tol = 1e-7 * max(np.ptp(left), np.abs(left).max() * 1e-3, 1e-12)
+            # 1e-7 of the channel's range, and for a channel that stays put (an oil volume) 1e-8
+            # of its value: the static solve's own tolerance
+            tol = max(1e-7 * np.ptp(left), 1e-8 * np.abs(left).max(), 1e-19)
             np.testing.assert_allclose(right, left, rtol=0, atol=tol, err_msg=f"{other} vs {name}")
             checked += 1
     assert checked >= 4 * 10

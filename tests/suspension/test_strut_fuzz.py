@@ -1,5 +1,6 @@
 """Property-based: whatever a [front_suspension.strut] table holds, the reader returns a valid
-strut or raises a typed InvalidValueError naming a strut field -- never another exception; the
+strut or raises a typed input error (a bad value, a unit that does not fit) naming a strut field --
+never another exception; the
 input schedule likewise for any step and duration."""
 import copy
 
@@ -8,7 +9,7 @@ from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 import offhighway as oh
-from offhighway.errors import InvalidValueError
+from offhighway.errors import InputError, InvalidValueError
 from offhighway.maneuvers.schedule import input_schedule
 from offhighway.suspension.hydropneumatic import PARAMETER_DOCS, strut_from_dict
 
@@ -26,8 +27,8 @@ def test_any_strut_table_gives_a_strut_or_a_typed_error(changes):
     table = {**copy.deepcopy(BASE), **changes}
     try:
         strut_from_dict(table, 16000.0, source="fuzz.toml")
-    except InvalidValueError as exc:
-        assert "front_suspension.strut" in str(exc)
+    except InputError as exc:                      # InvalidValueError, UnitError ...
+        assert "front_suspension.strut" in str(exc) and "\n" not in str(exc)
 
 
 @settings(max_examples=200, deadline=None)
