@@ -82,6 +82,10 @@ def _one_line(exc: BaseException) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
+    line = sys.argv[1:] if argv is None else list(argv)
+    if line == ["--version"]:            # answered before the verbs' modules are imported
+        print(f"offhighway {__version__}")
+        return 0
     parser = build_parser()
     try:
         args = parser.parse_args(argv)

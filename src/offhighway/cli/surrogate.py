@@ -57,7 +57,7 @@ _rate.__name__ = "rate [m/s]"
 
 def register(sub) -> None:
     from ..maneuvers.standard import time_history_names as maneuver_names
-    from ..surrogate.train import FORMULATIONS
+    from ..surrogate.formulations import FORMULATIONS
     from . import args as ca
     from .output import json_option
     p = sub.add_parser("surrogate", help="a neural surrogate of the hydro-pneumatic strut: data, training, checks")

@@ -2,14 +2,18 @@
 (Magic Formula 5.2, 6.1 and 6.2 property files)."""
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import io
 
 import numpy as np
 
 from . import args as ca
 from ..fileio import atomic_write_bytes
+
+if TYPE_CHECKING:
+    from ..tire.model import Tire
 from .output import emit_json, json_option, wrote
-from ..tire.model import Tire
 
 
 def register(sub) -> None:
@@ -34,6 +38,7 @@ def register(sub) -> None:
 
 
 def _show(args) -> int:
+    from ..tire.model import Tire
     tire = Tire.from_tir(args.file)
     doc = tire.summary()
     if args.json is not None:
@@ -73,7 +78,7 @@ def _show(args) -> int:
     return 0
 
 
-def curves_figure(tire: Tire, loads=None, cambers_deg=(0.0, 4.0), vx=None):
+def curves_figure(tire: "Tire", loads=None, cambers_deg=(0.0, 4.0), vx=None):
     """A matplotlib Figure (Agg) with Fx-kappa, Fy-alpha and Mz-alpha (pure slip) at ``loads``
     (fractions of FNOMIN) and ``cambers_deg``."""
     import matplotlib
@@ -113,6 +118,7 @@ def curves_figure(tire: Tire, loads=None, cambers_deg=(0.0, 4.0), vx=None):
 
 
 def _curves(args) -> int:
+    from ..tire.model import Tire
     tire = Tire.from_tir(args.file)
     fig = curves_figure(tire, args.loads, args.cambers, args.vx)
     fmt = args.out.suffix[1:].lower()

@@ -9,8 +9,6 @@ import numpy as np
 
 from . import args as ca
 from .output import emit_json, json_option, wrote
-from ..vehicle.equilibrium import equilibrium
-from ..vehicle.loader import load_vehicle
 
 
 def register(sub) -> None:
@@ -50,6 +48,7 @@ def _schema(args) -> int:
 
 
 def _derive(args) -> int:
+    from ..vehicle.loader import load_vehicle
     base = load_vehicle(args.base)
     veh = base.with_changes(dict(args.changes)) if args.changes else base
     if args.masses:
@@ -86,6 +85,8 @@ def _masses_doc(veh) -> dict:
 
 
 def _show(args) -> int:
+    from ..vehicle.equilibrium import equilibrium
+    from ..vehicle.loader import load_vehicle
     veh = load_vehicle(args.vehicle)
     eq = equilibrium(veh)
     doc = eq.to_dict()

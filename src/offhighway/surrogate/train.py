@@ -38,7 +38,7 @@ from ..suspension.surrogate_kernel import STATE_MLP_INPUTS, STATE_MLP_OUTPUTS
 from ..suspension.surrogate_weights import SurrogateWeights
 from .data import SAMPLE_STEP, Dataset
 
-FORMULATIONS = ("state-mlp", "narx")
+from .formulations import FORMULATIONS  # noqa: F401  (the names, with the training code)
 #: the NARX formulation's default lag count (samples of SAMPLE_STEP)
 NARX_LAGS = 8
 
