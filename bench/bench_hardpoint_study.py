@@ -20,7 +20,7 @@ import warnings
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_study import FIXED, STUDY, per_hour, run_study  # noqa: E402
+from bench_study import FIXED, per_hour, run_study  # noqa: E402
 
 HARDPOINTS = """
 [[variables]]

@@ -45,7 +45,7 @@ def test_every_public_name_resolves(package):
         assert getattr(mod, name) is not None, (package, name)
     assert set(mod.__all__) <= set(dir(mod))
     with pytest.raises(AttributeError):
-        getattr(mod, "no_such_name")
+        getattr(mod, "no_such_name")  # noqa: B009  (the lazy loader's __getattr__, as a name lookup)
 
 
 def test_a_name_stays_a_name_when_its_module_of_the_same_name_loads_first():

@@ -151,7 +151,7 @@ def test_deep_meta_attachment_of_an_mdf_file_is_refused(tmp_path):
     p.write_bytes(saved_bytes(mdf))
     mdf.close()
     with MdfFile(p) as f, pytest.raises(FileFormatError) as err:
-        f.meta
+        f.meta  # noqa: B018  (reading the property parses the attachment)
     _one_line_error(err.value, str(p), "offhighway-meta.json", "nested too deeply")
 
 

@@ -14,7 +14,6 @@ import importlib
 from typing import Any
 
 from .errors import InvalidValueError, KinematicRangeError, SimulationError
-from .result import Result
 
 #: the model a run uses unless told otherwise (the command line's default too)
 DEFAULT_MODEL = "rt"

@@ -35,7 +35,7 @@ def test_evaluate_per_axis_and_totals_against_iso_table_values():
     s = _signals()
     out = evaluate(s["x"], s["y"], s["z"], FS, k=K)
     aw, vd = {}, {}
-    for ax, (f, A, name, W) in CASES.items():
+    for ax, (_f, A, name, W) in CASES.items():
         aw[ax] = A * W / np.sqrt(2.0)
         vd[ax] = A * W * (3.0 * T / 8.0) ** 0.25
         assert out[ax]["rms"] == pytest.approx(aw[ax], rel=0.02), ax

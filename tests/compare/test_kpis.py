@@ -73,7 +73,7 @@ def test_the_left_bump_lifts_the_left_wheel_more(rt_comp):
 
 def test_kpi_sets_name_library_metrics_only():
     from offhighway.study.metrics import METRICS
-    for name, ks in KPI_SETS.items():
+    for name, _ks in KPI_SETS.items():
         for k in kpis_for(name):
             assert all(m in METRICS or m.startswith("channel:") for m in k.metrics), (name, k.name)
     assert "roll.gradient" in KPI_SETS["moose"] and "roll.gradient" not in KPI_SETS["iso5008-rough"]

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import offhighway as oh
-from offhighway.errors import FileFormatError, InvalidValueError
+from offhighway.errors import FileFormatError
 
 from .conftest import FmuInstance
 
@@ -81,7 +81,8 @@ def test_lfzo_parameter_moves_the_nominal_load_the_packed_tyre_derives(tractor):
     base = prepare(tractor, man).p
     p = prepare(tractor.with_changes({"tire.front.LFZO": 1.1}), man).p
     ty_n, ty_off = int(p[P_TY_N]), int(p[P_TY_OFF])
-    fz0 = lambda arr, w: arr[ty_off + w * ty_n + INDEX["FZ0"]]
+    def fz0(arr, w):
+        return arr[ty_off + w * ty_n + INDEX["FZ0"]]
     fnomin = tractor.tire("front").fnomin
     assert fz0(p, 0) == fz0(p, 1) == pytest.approx(1.1 * fnomin, rel=1e-12)
     assert fz0(p, 2) == fz0(base, 2) and fz0(base, 0) == pytest.approx(fnomin * tractor.tire("front").params["LFZO"])

@@ -4,7 +4,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from offhighway.errors import FileFormatError, InputError, UnitError
+from offhighway.errors import FileFormatError, UnitError
 from offhighway.road import RoadExtentError, load_crg, load_rdf
 from offhighway.road.iso5008 import load_ordinates
 

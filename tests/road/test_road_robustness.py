@@ -207,7 +207,7 @@ def test_crg_end_u_gives_the_increment(tmp_path):
 @pytest.mark.parametrize("loader,suffix", [(load_crg, ".crg"), (load_rdf, ".rdf")])
 def test_unreadable_paths(tmp_path, loader, suffix):
     for path in (tmp_path, tmp_path / f"missing{suffix}", tmp_path / ("x" * 300 + suffix)):
-        _raises_at(FileFormatError, path, None, "cannot read", lambda: loader(path))
+        _raises_at(FileFormatError, path, None, "cannot read", lambda: loader(path))  # noqa: B023  (called here)
     nul = str(tmp_path / f"a\0b{suffix}")        # an embedded NUL: ValueError inside open()
     with pytest.raises(FileFormatError, match="cannot read"):
         loader(nul)
@@ -217,7 +217,7 @@ def test_unreadable_paths(tmp_path, loader, suffix):
 def test_empty_and_random_files(tmp_path, loader, suffix):
     for content in (b"", b"\x00" * 64, bytes(range(256)) * 8, b"\xff\xfe garbage \x80\x81\n" * 20):
         f = _write(tmp_path, f"junk{suffix}", content)
-        _raises_at(FileFormatError, f, None, "", lambda: loader(f))
+        _raises_at(FileFormatError, f, None, "", lambda: loader(f))  # noqa: B023  (called here)
 
 
 def test_truncated_and_non_utf8_files(tmp_path):

@@ -158,7 +158,7 @@ def test_a_fifo_or_a_device_as_the_vehicle_does_not_block_the_fingerprint(tmp_pa
     for vehicle in (str(fifo), "/dev/zero"):
         spec = spec_from_dict(_raw(vehicle=vehicle), source=str(tmp_path / "s.toml"))
         box = {}
-        th = threading.Thread(target=lambda: box.setdefault("fp", spec.fingerprint()), daemon=True)
+        th = threading.Thread(target=lambda: box.setdefault("fp", spec.fingerprint()), daemon=True)  # noqa: B023
         th.start()
         th.join(60)                          # a hang guard
         assert not th.is_alive(), f"the fingerprint blocks on {vehicle}"

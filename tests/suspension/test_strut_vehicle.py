@@ -2,7 +2,6 @@
 frequency, is reported by the CLI; bad strut values in the file are typed errors."""
 import copy
 import json
-import math
 import subprocess
 import sys
 

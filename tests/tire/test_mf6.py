@@ -285,7 +285,7 @@ def test_fuzzed_mf6_file_loads_finite_or_raises_typed(tmp_path):
     lines = _text().splitlines()
     mf6_lines = [i for i, l in enumerate(lines) if l.split("=")[0].strip() in MF6_ONLY | {"INFLPRES", "NOMPRES",
                                                                                          "PRESMIN", "PRESMAX"}]
-    for trial in range(25):
+    for _trial in range(25):
         edited = list(lines)
         i = int(rng.choice(mf6_lines))
         name = edited[i].split("=")[0].strip()

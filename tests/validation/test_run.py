@@ -53,7 +53,7 @@ def test_summary_schema(fast_validation):
     assert s["threshold_pct"] == 5.0 and isinstance(s["passed"], bool) and s["exit_status"] in (0, 1, 3)
     assert list(s["maneuvers"]) == list(FAST_MANEUVERS)
     units = standard_channels()
-    for name, m in s["maneuvers"].items():
+    for _name, m in s["maneuvers"].items():
         assert m["status"] == "ok", m.get("errors")
         assert set(m["cpu_s"]) == {"rt", "mb"} and m["cpu_s"]["rt"] > 0 and m["cpu_s"]["mb"] > 0
         assert m["speedup"] == pytest.approx(m["cpu_s"]["mb"] / m["cpu_s"]["rt"])
@@ -233,7 +233,7 @@ def test_real_multibody_quick(tractor, tmp_path):
                    progress=False)
     s = _strict_json(tmp_path / "summary.json")
     assert s["models"]["mb"]["model"] == "mb"
-    for name, m in s["maneuvers"].items():
+    for _name, m in s["maneuvers"].items():
         if m["status"] == "ok":
             assert m["speedup"] > 1.0                       # the RT model is the faster one
             assert set(VALIDATION_CHANNELS) <= set(m["channels"])

@@ -74,7 +74,7 @@ def test_trapezoid_against_rotation_and_bisection(psi):
 def _default_hand_calc():
     """The default tractor's lateral and longitudinal angles from its file's numbers."""
     veh = oh.load_vehicle()
-    m, b = veh.masses, veh.bodies
+    _m, b = veh.masses, veh.bodies
     # the whole vehicle's CoG: the sprung body, axle housing, steering rod once; wheels, hubs and
     # links twice (left and right, y mirrored: the sum's y is then that of the single bodies)
     once = ("sprung", "axle", "steer_cyl")

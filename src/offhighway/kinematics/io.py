@@ -112,7 +112,7 @@ def read_kc(path) -> KCTables:
                 raise FileFormatError(path, key, list(a.shape), f"expected shape {list(shape)} (travel x rack)")
             tables[side][q] = a
     curves = {}
-    for c, (axis, _unit) in head.get("curves", {}).items():
+    for c, (_axis, _unit) in head.get("curves", {}).items():
         key = f"curve/{c}"
         if key not in data:
             raise FileFormatError(path, key, None, "curve listed in the header is missing")

@@ -235,7 +235,7 @@ def fine_jacobian(tpl: SuspensionTemplate, q, travel, rack):
     for k in range(n):
         e = np.zeros(n)
         e[k] = 1.0
-        J[:, :, k] = derivative5(lambda s: tpl.residual(q + s * e, travel, rack))
+        J[:, :, k] = derivative5(lambda s: tpl.residual(q + s * e, travel, rack))  # noqa: B023  (called here)
     return J
 
 

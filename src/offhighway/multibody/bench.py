@@ -85,7 +85,12 @@ def _solve_to(mdl, ss, vehicle, t_target, r_target):
                                 f"failed; worst joint {mdl.max_residual()})")
 
 
-def kc_bench(vehicle, travel=np.linspace(-0.05, 0.05, 11), rack=np.linspace(-0.1, 0.1, 5),
+#: the bench's default travels [m] and rack positions [m]
+DEFAULT_TRAVEL = np.linspace(-0.05, 0.05, 11)
+DEFAULT_RACK = np.linspace(-0.1, 0.1, 5)
+
+
+def kc_bench(vehicle, travel=DEFAULT_TRAVEL, rack=DEFAULT_RACK,
              model: MultibodyModel | None = None) -> BenchResult:
     """Static solves of the bench model at every (travel[i], rack[j]) [m]; see the module docstring."""
     travel = np.asarray(travel, dtype=float)

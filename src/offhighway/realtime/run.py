@@ -101,7 +101,7 @@ def static_state(setup, x_start: float, y_start: float, yaw: float, *, guess=Non
         def residual(q):
             xx = x.copy()
             xx[idx] = q
-            d, _st = evaluate(0.0, xx, p, out, False, aux)
+            d, _st = evaluate(0.0, xx, p, out, False, aux)  # noqa: F821  (p: the closure's cell, emptied below)
             return d[acc]
     else:
         for side in range(2):
@@ -115,7 +115,7 @@ def static_state(setup, x_start: float, y_start: float, yaw: float, *, guess=Non
         def residual(q):
             xx = x.copy()
             xx[idx_s] = np.concatenate([q[:5], q[5:] * area])
-            d, _st = evaluate(0.0, xx, p, out, True, aux)
+            d, _st = evaluate(0.0, xx, p, out, True, aux)  # noqa: F821  (p: the closure's cell, emptied below)
             return np.concatenate([d[acc], out[lengths] - l0])
 
     q0 = x[idx] if strut is None else np.concatenate([x[idx], np.zeros(2)])

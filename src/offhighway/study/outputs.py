@@ -37,7 +37,7 @@ HISTORY_CHANNELS = ["seat.az", "chassis.roll", "tire_fl.fz", "susp_fl.travel"]
 def _best_rows(rows, spec: StudySpec, n_best: int):
     front = feasible_pareto(rows, spec)
     chosen = front[:1]
-    for i, o in enumerate(spec.objectives):
+    for _i, o in enumerate(spec.objectives):
         if not front:
             break
         sign = 1 if o.direction == "minimize" else -1

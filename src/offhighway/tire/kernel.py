@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 
 from .coefficients import INDEX
 from .limits import LIM_ALPHA, LIM_FZ_MAX, LIM_FZ_MIN, LIM_GAMMA, LIM_KAPPA

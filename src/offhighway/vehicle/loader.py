@@ -466,7 +466,7 @@ def _check_gyration(source: str, data: dict, v: dict[str, Any]) -> None:
     ``sqrt(I/m)`` of each must lie within ``GYRATION_RADIUS`` (a tensor that does not fit its
     mass is a unit or a typing slip: 2100 kg*m^2 written for a 30 kg wishbone)."""
     lo, hi = GYRATION_RADIUS
-    for body, mname in BODY_MASS_NAMES.items():
+    for _body, mname in BODY_MASS_NAMES.items():
         iname = f"I_{mname[2:]}"
         mass = v["masses"][mname]
         eig = np.linalg.eigvalsh(v["inertias"][iname])
