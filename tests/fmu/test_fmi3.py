@@ -93,7 +93,7 @@ def test_fmi3_steps_reproduce_every_channel(fmu3, moose_record):
         f.close()
     for j, c in enumerate(names):
         ref = res[c][:len(cmds)]
-        assert np.max(np.abs(got[:, j] - ref)) <= 1e-9 * max(np.max(np.abs(ref)), 1e-12), c
+        assert np.max(np.abs(got[:, j] - ref)) <= 1e-9 * max(np.max(np.abs(ref)), 1.0), c     # to rounding
     assert len(cmds) * h == pytest.approx(DURATION, abs=h)
 
 

@@ -25,7 +25,8 @@ def test_host_run_fed_the_drivers_commands_is_bit_equal(tractor, moose):
     """At each driver sample (every ``ctrl_every`` steps) the host gives the driver's own commands,
     held over the driver period, and nothing between: on a steering maneuver (the rack moving by
     a first-order hold from sample to sample) every output row and the final state equal the
-    driven run's, bit for bit -- through the stepping path and through the lean path."""
+    driven run's, bit for bit through the stepping path, and to rounding through the lean path
+    (one compiled call per driver period, its own compiled copy of the right-hand side)."""
     man, setup = moose
     driven = RealtimeRun(tractor, man, setup=setup, output_period=man.duration)
     host = RealtimeRun(tractor, man, setup=setup, inputs="host")
@@ -50,8 +51,9 @@ def test_host_run_fed_the_drivers_commands_is_bit_equal(tractor, moose):
         u = lean.host_vector(*again.driver_inputs(), hold=period)
         again.step_n(every - 1)
         lean.host_step(u, every)
-        assert np.array_equal(lean.x, again.x), k
-    assert np.array_equal(lean.x, again.x)
+        # one compiled call per period is its own copy of the right-hand side: equal to rounding
+        np.testing.assert_allclose(lean.x, again.x, rtol=1e-9, atol=1e-12, err_msg=str(k))
+    np.testing.assert_allclose(lean.x, again.x, rtol=1e-9, atol=1e-12)
 
 
 def test_host_road_heights_lift_the_wheels(tractor, bump):

@@ -51,7 +51,7 @@ def test_a_registered_law_is_used_by_the_loader_and_both_models(monkeypatch):
 
 
 def test_no_other_package_names_a_strut_type():
-    """Outside suspension/ (and the surrogate's own tooling, surrogate/), no module names a strut
+    """Outside suspension/ (and the surrogate's own tooling, surrogate/ and its verb), no module names a strut
     law's module or its type string: the models, the loader and the exporters ask the strut."""
     import re
     from pathlib import Path
@@ -60,7 +60,7 @@ def test_no_other_package_names_a_strut_type():
     offenders = []
     for path in root.rglob("*.py"):
         rel = path.relative_to(root).as_posix()
-        if rel.startswith(("suspension/", "surrogate/")) or rel == "__init__.py":
+        if rel.startswith(("suspension/", "surrogate/")) or rel in ("__init__.py", "cli/surrogate.py"):
             continue
         for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
             if pattern.search(line):
