@@ -254,20 +254,9 @@ def parse_toml(text: str, source: Any, fld: str = "TOML", max_depth: int = MAX_N
     """``tomllib.loads(text)`` with its nesting bounded (``max_depth`` levels of arrays and
     tables; deeper is a :class:`~offhighway.errors.FileFormatError` naming ``source`` and
     ``fld``); a syntax error is TOML's own ``TOMLDecodeError``, left to the caller."""
-    try:
-        import tomllib
-    except ModuleNotFoundError:            # Python 3.10
-        import tomli as tomllib  # type: ignore[no-redef]
-    # dotted keys and [a.b.c] headers nest too, without brackets: the parsed depth is checked below
-    if _bracket_depth(text) > max_depth + 2:
-        raise _too_deep(source, fld, max_depth)
-    try:
-        data = tomllib.loads(text)
-    except RecursionError:
-        raise _too_deep(source, fld, max_depth) from None
-    depth = nesting_depth(data)
-    if depth > max_depth:
-        raise _too_deep(source, fld, max_depth, depth)
+    import tomllib
+    # dotted keys and [a.b.c] headers nest too, without brackets: the parsed depth is checked after
+    data: dict[str, Any] = _bounded_loads(tomllib.loads, text, source, fld, max_depth, max_depth + 2)
     return data
 
 
@@ -276,10 +265,16 @@ def parse_json(text: str | bytes, source: Any, fld: str = "JSON", max_depth: int
     json's own ``JSONDecodeError`` (a ``ValueError``), left to the caller."""
     if isinstance(text, (bytes, bytearray)):
         text = bytes(text).decode("utf-8")
-    if _bracket_depth(text) > max_depth:
+    return _bounded_loads(json.loads, text, source, fld, max_depth, max_depth)
+
+
+def _bounded_loads(loads: Any, text: str, source: Any, fld: str, max_depth: int, max_brackets: int) -> Any:
+    """``loads(text)`` refused before parsing when its brackets nest beyond ``max_brackets``, and
+    after when the parsed data nests beyond ``max_depth`` (or the parser recursed too deeply)."""
+    if _bracket_depth(text) > max_brackets:
         raise _too_deep(source, fld, max_depth)
     try:
-        data = json.loads(text)
+        data = loads(text)
     except RecursionError:
         raise _too_deep(source, fld, max_depth) from None
     depth = nesting_depth(data)

@@ -259,7 +259,6 @@ def key_value(text: str) -> tuple[str, object]:
     """``--set KEY=VALUE``: a dotted vehicle-file key (``front_suspension.spring.rate``) and its
     value: a finite number (``2.6e5``), or else the text as given (a value with its unit,
     ``'250 N/mm'``, or a name); the vehicle's own validation checks it."""
-    import math
     import re
     key, sep, value = str(text).partition("=")
     key, value = key.strip(), value.strip()
@@ -267,13 +266,21 @@ def key_value(text: str) -> tuple[str, object]:
         raise _fail(text, "expected KEY=VALUE, e.g. front_suspension.spring.rate=2.6e5")
     if not re.fullmatch(r"[A-Za-z0-9_-]+(\.[A-Za-z0-9_-]+)*", key):
         raise _fail(text, "the key is a dotted vehicle-file key such as front_suspension.spring.rate")
+    return key, _number_or_text(text, value)
+
+
+def _number_or_text(text: str, value: str) -> object:
+    """``value`` of the ``KEY=VALUE`` argument ``text`` as a number where it reads as one (an
+    integer stays one; a non-finite one is refused), else the text itself."""
+    import math
+    import re
     try:
         number = float(value)
     except ValueError:
-        return key, value
+        return value
     if not math.isfinite(number):
         raise _fail(text, "the value must be a finite number")
-    return key, (int(number) if re.fullmatch(r"[-+]?\d+", value) else number)
+    return int(number) if re.fullmatch(r"[-+]?\d+", value) else number
 
 
 def option_value(text: str) -> tuple[str, object]:
@@ -289,14 +296,7 @@ def option_value(text: str) -> tuple[str, object]:
         raise _fail(text, "the key is an option name such as speed or duration")
     if value.lower() in ("true", "false"):
         return key, value.lower() == "true"
-    import math
-    try:
-        number = float(value)
-    except ValueError:
-        return key, value
-    if not math.isfinite(number):
-        raise _fail(text, "the value must be a finite number")
-    return key, (int(number) if re.fullmatch(r"[-+]?\d+", value) else number)
+    return key, _number_or_text(text, value)
 
 
 #: largest |coordinate| of an added mass [m] (the vehicle file's bound on every coordinate)
