@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import ast
+import functools
 import json
 import re
 import warnings
@@ -59,12 +60,33 @@ MINIMAL = {
 NO_JSON = {("vehicle", "schema"), ("tire", "curves")}
 
 #: unit suffixes of JSON keys (SI, and deg where a number is an angle in degrees)
-UNIT_SUFFIX = re.compile(r"_(kg|m|mm|m2|m3|s|ms|n|n_m|pa|hz|k|deg|rad|rad_s|m_s|m_s2|kg_m2|pct|per_m|per_s|"
-                         r"n_per_m|n_s_per_m|j|w|bar|l|kmh)$")
+UNIT_SUFFIX = re.compile(r"_(kg|m|mm|m2|m3|s|ms|n|n_m|pa|hz|k|deg|deg_s|rad|rad_s|m_s|m_s2|m_per_s1_75|kg_m2|"
+                         r"pct|per_m|per_s|n_per_m|n_s_per_m|j|w|bar|l|kmh)$")
 #: keys of numbers without a unit: counts, ratios, identifiers (docs/cli.md)
 UNITLESS = re.compile(r"(^|_)(samples|channels|rows|segments|points|layers|seed|trial|trials|inputs|parameters|"
-                      r"outputs|ratio|share|factor|normalised|count|counts|index|version|number|held_out_rows|"
-                      r"value|real_time_factor|rtf)$|^(n|n_[a-z_]+)$")
+                      r"outputs|ratio|ratio_range|share|factor|normalised|count|counts|index|version|number|"
+                      r"value|mu|zeta|solves|runs|finished|failed|recovered|hits|misses|speedup|margin|"
+                      r"correlation|exit_status)$|"
+                      r"^(n|n_[a-z_]+|held_out_rows|samples_outside|worst_excursion|tan_beta|dlnh_dlnp|"
+                      r"(rtf|real_time_factor)(_[a-z]+)?)$")
+#: tables keyed by names whose numbers are counts or ratios (``"outside_per_input": {"rate": 0}``)
+COUNT_TABLES = frozenset({"counts", "outside_per_input", "channel_correlation"})
+#: tables keyed by units, each number in its key's unit (``"noise_floors": {"N": 50.0}``)
+UNIT_KEYED_TABLES = frozenset({"noise_floors"})
+#: keys whose number is in the unit its document names (``"unit": "N"`` beside them): a value in a
+#: channel's own unit (a validated channel's errors, offset and level; a metric's value)
+IN_DOCUMENT_UNIT = frozenset({"value", "max_abs_err", "offset", "level", "ref_range", "floor", "rt", "mb",
+                              "measured"})
+
+
+@functools.lru_cache(maxsize=1)
+def _dimensionless_metrics() -> frozenset:
+    """The study metric library's dimensionless metrics: a KPI table's key is the metric's name
+    and its unit's suffix (``roll.peak_deg``), the name alone for these (``ltr.peak``)."""
+    from offhighway.study.metrics import METRICS
+    return frozenset(n for n, (unit, _doc) in METRICS.items() if unit in ("-", "", "1"))
+
+
 #: sub-documents that keep a file format's or a publication's names, their units beside them
 #: (docs/cli.md): verb -> top-level keys
 EXEMPT = {("tire", "show"): {"coefficients", "dimension", "vertical", "ranges", "model", "mf_version", "use_mode"},
@@ -141,31 +163,93 @@ def test_help_lists_come_from_the_librarys_tables(capsys):
     assert options_markdown() in (ROOT / "docs" / "cli.md").read_text(encoding="utf-8")
 
 
-def _unitless_numbers(doc, path=""):
-    """Keys of numbers (or lists of numbers) whose key carries no unit."""
+def _is_number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _numeric(v) -> bool:
+    """A number, or a (nested) list of numbers (``[re, im]``, a range, a point)."""
+    if isinstance(v, list):
+        return bool(v) and all(_numeric(x) for x in v)
+    return _is_number(v)
+
+
+def _is_unit(key: str) -> bool:
+    from offhighway.units import parse_unit
+    try:
+        return key in ("-", "K") or parse_unit(key) is not None     # K: temperatures, outside the unit table
+    except (KeyError, ValueError):
+        return False
+
+
+def test_display_units_come_from_the_reports_table(capsys):
+    from offhighway.cli.study import QUANTITY_NAMES, display_units_markdown
+    from offhighway.study.report import DISPLAY_UNITS
+    assert set(DISPLAY_UNITS) <= set(QUANTITY_NAMES), "a display unit without a quantity name"
+    assert display_units_markdown() in (ROOT / "docs" / "cli.md").read_text(encoding="utf-8")
+    main(["study", "report", "--help"])
+    text = "".join(capsys.readouterr().out.split())        # argparse wraps lines at hyphens
+    for stored, shown in DISPLAY_UNITS.items():
+        assert f"{QUANTITY_NAMES[stored]}{stored}->{shown}" in text
+
+
+def test_display_units_spec():
+    """``--display-units`` as docs/cli.md defines it: si is nothing converted, an item replaces the
+    default's entry of its dimension, a quantity by name or by any of its units."""
+    from offhighway.cli.study import display_units
+    from offhighway.study.report import DISPLAY_UNITS
+    assert display_units("si") == {}
+    assert display_units("default") == DISPLAY_UNITS
+    assert display_units("si,pressure=MPa,angle=deg") == {"Pa": "MPa", "rad": "deg"}
+    got = display_units("kPa=MPa")
+    assert got["kPa"] == "MPa" and "Pa" not in got and got["m"] == DISPLAY_UNITS["m"]
+
+
+@pytest.mark.parametrize("spec", ["pressure=mm", "pressure", "speed=km/h", "length=furlongs", "si,,"])
+def test_a_bad_display_units_spec_is_refused_while_parsing(spec, tmp_path, capsys):
+    rc = main(["study", "report", str(STUDY), "--display-units", spec, "--out", str(tmp_path / "st"), "--dry-run"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc == 2 and len(err) == 1 and "--display-units" in err[0], err
+    assert list(tmp_path.iterdir()) == []
+
+
+def _unitless_numbers(doc, path="", inherited=False):
+    """Keys of numbers (or lists of numbers) whose key carries no unit, recursively into every
+    sub-document.  A number is fine when its key ends in a unit (:data:`UNIT_SUFFIX`), names a
+    count or ratio (:data:`UNITLESS`), is in the unit its document names (:data:`IN_DOCUMENT_UNIT`
+    beside a ``unit``), or sits in a table keyed by names under a key that carries the unit
+    (``"cpu_s": {"rt": 0.4}``, ``"fz_n": {"fl": [...]}``) or a count's (``"counts": {"fl": 3}``)."""
     if isinstance(doc, dict):
-        if "unit" in doc and "value" in doc:          # {"value": ..., "unit": ...}
-            return []
+        in_unit = isinstance(doc.get("unit"), str)
         out = []
         for k, v in doc.items():
-            numeric = (isinstance(v, (int, float)) and not isinstance(v, bool)) or (
-                isinstance(v, list) and v and all(isinstance(x, (int, float)) and not isinstance(x, bool)
-                                                  for x in (y for row in v for y in (row if isinstance(row, list)
-                                                                                       else [row]))))
-            if numeric:
-                if not (UNIT_SUFFIX.search(k) or UNITLESS.search(k)):
+            suffixed = inherited or bool(UNIT_SUFFIX.search(k)) or k in COUNT_TABLES
+            if isinstance(v, dict) and k in UNIT_KEYED_TABLES:
+                out += [f"{path}.{k}.{u}" for u in v if not _is_unit(u)]
+            elif _numeric(v):
+                if not (suffixed or UNITLESS.search(k) or k in _dimensionless_metrics()
+                        or (in_unit and k in IN_DOCUMENT_UNIT)):
                     out.append(f"{path}.{k}")
             else:
-                out += _unitless_numbers(v, f"{path}.{k}")
+                out += _unitless_numbers(v, f"{path}.{k}", inherited=suffixed and isinstance(v, dict))
         return out
     if isinstance(doc, list):
-        return [x for item in doc for x in _unitless_numbers(item, path + "[]")]
+        return [x for item in doc for x in _unitless_numbers(item, path + "[]", inherited)]
     return []
 
 
 def test_the_unit_check_can_fail():
     assert _unitless_numbers({"mass": 1.0, "a": {"roll": [1.0]}}) == [".mass", ".a.roll"]
     assert _unitless_numbers({"mass_kg": 1.0, "samples": 3, "m": {"value": 1.0, "unit": "rad"}}) == []
+    # a table under a unit-suffixed key inherits its unit; one under a bare key does not
+    assert _unitless_numbers({"cpu_s": {"rt": 0.4, "mb": [1.0, 2.0]}, "cpu": {"rt": 0.4}}) == [".cpu.rt"]
+    # a document's unit covers only the keys that are in it, not a time beside it
+    assert _unitless_numbers({"unit": "N", "max_abs_err": 3.0, "t_max_err": 1.0}) == [".t_max_err"]
+    assert _unitless_numbers({"rows": [{"eigenvalue": [[-1.0, 2.0]]}], "counts": {"a": 1}}) == [".rows[].eigenvalue"]
+    # a count's name does not make a table under it unitless
+    assert _unitless_numbers({"channels": {"x": {"unit": "m", "t_max_err": 1.0}}}) == [".channels.x.t_max_err"]
+    assert _unitless_numbers({"ltr.peak": 0.2, "roll.peak": 0.1, "roll.peak_deg": 5.0}) == [".roll.peak"]
+    assert _unitless_numbers({"noise_floors": {"N*m": 5.0, "-": 1e-3, "left": 50.0}}) == [".noise_floors.left"]
 
 
 #: verbs quick enough to run for real (seconds), with their extra arguments
@@ -176,28 +260,88 @@ RUN = {
     ("road", "show"): [], ("maneuver", "list"): [], ("maneuver", "show"): [],
     ("strut", "show"): [], ("strut", "test"): ["--plot", "{tmp}/loops.png"],
     ("simulate",): ["--duration", "1", "--metrics", "roll.peak,seat.a_w_z"],
+    ("stability-angle",): ["--headings", "0", "--out", "{tmp}/tilt"],
+    ("fmu", "export"): ["--native", "no"],
+    ("compare",): [],
 }
+#: verbs that take half a minute or more, run for real in the slow suite
+SLOW_RUN = {
+    ("kc",): ["--travel=-0.05:0.05:5", "--rack=-0.1:0.1:3", "--no-plots"],
+    ("stability",): ["--linearizations", "1", "--no-sensitivities"],
+    ("validate",): ["--maneuver", "bump", "--quick"],
+}
+#: verbs that need another verb's output first: run in order in one folder (the slow suite)
+SEQUENCES = {
+    "study": [("study", "run"), ("study", "report"), ("study", "best")],
+    "surrogate": [("surrogate", "data"), ("surrogate", "train"), ("surrogate", "check")],
+}
+SEQUENCE_ARGS = {
+    ("study", "run"): ["--trials", "2", "--workers", "0", "--no-progress"],
+    ("study", "report"): ["--display-units", "pressure=MPa"],
+    ("study", "best"): [],
+    ("surrogate", "data"): ["--quick"],
+    ("surrogate", "train"): ["--epochs", "2", "--max-rows", "2000"],
+    ("surrogate", "check"): ["--weights", "{tmp}/w.npz", "--maneuvers", "bump"],
+}
+#: files a verb keeps that are not its outputs: the study's storage (named in the summary's ``storage``)
+NOT_OUTPUTS = re.compile(r"\.db(-shm|-wal|-journal)?$")
+
+
+def test_every_verb_with_json_is_run():
+    ran = set(RUN) | set(SLOW_RUN) | {v for seq in SEQUENCES.values() for v in seq}
+    assert ran | NO_JSON == set(VERBS), "a verb whose --json no test runs (or one gone)"
+    assert set(SEQUENCE_ARGS) == {v for seq in SEQUENCES.values() for v in seq}
+
+
+def _files(folder) -> dict:
+    return {str(p): p.stat().st_mtime_ns for p in Path(folder).rglob("*") if p.is_file()}
+
+
+def _run_checked(verb, extra, tmp_path, capsys):
+    """Run ``verb`` with its minimal line, ``extra`` and ``--json OUT`` in ``tmp_path``: every
+    file it writes is announced, nothing warns, the JSON's numbers carry their units."""
+    before = _files(tmp_path)
+    out = tmp_path / f"{'_'.join(verb)}.json"
+    argv = _argv(verb, tmp_path) + [a.replace("{tmp}", str(tmp_path)) for a in extra]
+    if verb not in NO_JSON:
+        argv += ["--json", str(out)]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")             # a warning reaching the console fails the verb
+        assert main(argv) == 0, capsys.readouterr().err
+    err = capsys.readouterr().err
+    written = {p for p, t in _files(tmp_path).items() if before.get(p) != t and not NOT_OUTPUTS.search(p)}
+    announced = set(re.findall(r"^wrote (.+)$", err, re.M))
+    assert written and written == announced, f"written {sorted(written)}, announced {sorted(announced)}"
+    assert "Warning" not in err
+    if verb in NO_JSON:
+        return None
+    doc = json.loads(out.read_text())
+    checked = {k: v for k, v in doc.items() if k not in EXEMPT.get(verb, set())} if isinstance(doc, dict) else doc
+    assert _unitless_numbers(checked) == [], f"{' '.join(verb)}: numbers without a unit in their key"
+    return doc
 
 
 @pytest.mark.parametrize("verb", sorted(RUN), ids=" ".join)
 def test_a_run_announces_every_file_and_keys_carry_units(verb, tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)
-    argv = _argv(verb, tmp_path) + [a.replace("{tmp}", str(tmp_path)) for a in RUN[verb]]
-    if verb not in NO_JSON:
-        argv += ["--json", str(tmp_path / "out.json")]
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")             # a warning reaching the console fails the verb
-        assert main(argv) == 0, capsys.readouterr().err
-    err = capsys.readouterr().err
-    written = {str(p) for p in tmp_path.rglob("*") if p.is_file()}
-    announced = set(re.findall(r"^wrote (.+)$", err, re.M))
-    assert written and written == announced, f"written {sorted(written)}, announced {sorted(announced)}"
-    assert "Warning" not in err
-    if verb not in NO_JSON:
-        doc = json.loads((tmp_path / "out.json").read_text())
-        if isinstance(doc, dict):
-            doc = {k: v for k, v in doc.items() if k not in EXEMPT.get(verb, set())}
-        assert _unitless_numbers(doc) == [], f"{' '.join(verb)}: numbers without a unit in their key"
+    _run_checked(verb, RUN[verb], tmp_path, capsys)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("verb", sorted(SLOW_RUN), ids=" ".join)
+def test_a_long_run_announces_every_file_and_keys_carry_units(verb, tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    _run_checked(verb, SLOW_RUN[verb], tmp_path, capsys)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("group", sorted(SEQUENCES))
+def test_a_sequence_announces_every_file_and_keys_carry_units(group, tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)                    # the study's default storage: the working directory
+    docs = {verb: _run_checked(verb, SEQUENCE_ARGS[verb], tmp_path, capsys) for verb in SEQUENCES[group]}
+    if group == "study":                           # --display-units reached the page: pressures in MPa
+        html = Path(docs[("study", "report")]["report"]).read_text(encoding="utf-8")
+        assert "[MPa]" in html and "[bar]" not in html
 
 
 def test_simulate_set_and_metrics(tmp_path, capsys):

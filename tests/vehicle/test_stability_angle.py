@@ -113,7 +113,8 @@ def test_default_tractor_against_a_hand_calc():
     one = rigid_stability_angle(veh, 0.0)
     assert one.angle_deg == res[0.0].angle_deg
     d = one.to_dict()
-    assert d["edge"] == ["rr", "fr"] and d["units"]["angle_deg"] == "deg"
+    assert d["edge"] == ["rr", "fr"] and d["angle_deg"] == pytest.approx(math.degrees(d["angle_rad"]), rel=1e-12)
+    assert d["tan_beta"] == pytest.approx(d["distance_m"] / d["cog_height_m"], rel=1e-12)      # tan(beta) = s / h
 
 
 @pytest.mark.parametrize("heading", [math.nan, math.inf, -1.0, 360.0, 400.0, "north", True, None])

@@ -110,9 +110,9 @@ class MethodLimit:
     per_time: list = field(default_factory=list)     # [(t, h, mode name)]
 
     def to_dict(self) -> dict:
-        return {"method": self.method, "h_max": self.h if math.isfinite(self.h) else None, "time": self.t,
+        return {"method": self.method, "h_max_s": self.h if math.isfinite(self.h) else None, "time_s": self.t,
                 "mode": None if self.mode is None else self.mode.to_dict(),
-                "per_time": [{"t": t, "h_max": h if math.isfinite(h) else None, "mode": m}
+                "per_time": [{"t_s": t, "h_max_s": h if math.isfinite(h) else None, "mode": m}
                              for t, h, m in self.per_time]}
 
 
@@ -218,7 +218,7 @@ class Sensitivity:
     lam_plus: complex
 
     def to_dict(self):
-        return {"parameter": self.parameter, "dlambda_dlnp": [self.d_lambda.real, self.d_lambda.imag],
+        return {"parameter": self.parameter, "dlambda_dlnp_per_s": [self.d_lambda.real, self.d_lambda.imag],
                 "dlnh_dlnp": self.d_h_rel}
 
 
@@ -282,15 +282,15 @@ class StabilityReport:
         lim = self.limits[self.method]
         return {
             "maneuver": self.maneuver, "method": self.method,
-            "linearization_times": [l.t for l in self.lins],
-            "h_max": {m: (v.h if math.isfinite(v.h) else None) for m, v in self.limits.items()},
+            "linearization_times_s": [l.t for l in self.lins],
+            "h_max_s": {m: (v.h if math.isfinite(v.h) else None) for m, v in self.limits.items()},
             "limits": {m: v.to_dict() for m, v in self.limits.items()},
-            "critical": {"time": lim.t, "mode": None if lim.mode is None else lim.mode.to_dict(top=8)},
+            "critical": {"time_s": lim.t, "mode": None if lim.mode is None else lim.mode.to_dict(top=8)},
             "sensitivities": [s.to_dict() for s in self.sensitivities],
             "neutral_or_unstable": [
-                {"t": l.t, "modes": [m.to_dict(top=3) for m in l.modes if m.kind in ("neutral", "unstable")]}
+                {"t_s": l.t, "modes": [m.to_dict(top=3) for m in l.modes if m.kind in ("neutral", "unstable")]}
                 for l in self.lins],
-            "modes": [{"t": l.t, "speed": l.speed, "modes": [m.to_dict(top=3) for m in l.modes]} for l in self.lins],
+            "modes": [{"t_s": l.t, "speed_m_s": l.speed, "modes": [m.to_dict(top=3) for m in l.modes]} for l in self.lins],
         }
 
 

@@ -82,8 +82,8 @@ class Mode:
 
     def to_dict(self, top: int = 5) -> dict:
         return {"index": self.index, "name": self.name, "kind": self.kind,
-                "eigenvalue": [self.eigenvalue.real, self.eigenvalue.imag], "pair": self.pair,
-                "omega_n": self.omega_n, "freq_hz": self.freq_hz, "damped_freq_hz": self.damped_freq_hz,
+                "eigenvalue_per_s": [self.eigenvalue.real, self.eigenvalue.imag], "pair": self.pair,
+                "omega_n_rad_s": self.omega_n, "freq_hz": self.freq_hz, "damped_freq_hz": self.damped_freq_hz,
                 "zeta": self.zeta if math.isfinite(self.zeta) else None,
                 "states": [[n, float(v)] for n, v in self.contributions[:top]],
                 "groups": [[n, float(v)] for n, v in self.groups[:3]]}

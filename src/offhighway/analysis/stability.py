@@ -177,9 +177,9 @@ class StepLimit:
 
     def to_dict(self) -> dict:
         lam = self.eigenvalue
-        return {"method": self.method, "h_max": None if not math.isfinite(self.h) else self.h,
+        return {"method": self.method, "h_max_s": None if not math.isfinite(self.h) else self.h,
                 "limiting_index": self.index,
-                "limiting_eigenvalue": None if lam is None else [lam.real, lam.imag],
+                "limiting_eigenvalue_per_s": None if lam is None else [lam.real, lam.imag],
                 "neutral": [int(i) for i in self.neutral], "unstable": [int(i) for i in self.unstable],
                 "note": self.note}
 
@@ -303,8 +303,8 @@ class MapLimit:
 
     def to_dict(self) -> dict:
         lam = self.eigenvalue
-        return {"method": self.method, "h_max": None if not math.isfinite(self.h) else self.h,
-                "limiting_index": self.index, "limiting_eigenvalue": None if lam is None else [lam.real, lam.imag],
+        return {"method": self.method, "h_max_s": None if not math.isfinite(self.h) else self.h,
+                "limiting_index": self.index, "limiting_eigenvalue_per_s": None if lam is None else [lam.real, lam.imag],
                 "note": self.note}
 
 

@@ -26,6 +26,16 @@ def register(sub) -> None:
     p.set_defaults(func=_kc)
 
 
+#: the K&C summary's keys whose unit the command line's JSON names (docs/cli.md): the library's
+#: summary keeps its names, which the tables' files store
+_RENAMED = {"anti_dive": "anti_dive_ratio", "ackermann_percent_at_full_rack": "ackermann_at_full_rack_pct"}
+
+
+def _unit_keys(summary: dict) -> dict:
+    """``summary`` (:meth:`KCTables.summary`) with every number's unit in its key."""
+    return {_RENAMED.get(k, k): _unit_keys(v) if isinstance(v, dict) else v for k, v in summary.items()}
+
+
 def _kc(args) -> int:
     from ..fileio import atomic_write_json
     from ..vehicle import load_vehicle
@@ -44,7 +54,7 @@ def _kc(args) -> int:
     summary = {"vehicle": veh.name, "source": veh.source, "suspension_type": veh.front_suspension.type,
                "grid": {"travel_m": [float(kc.travel[0]), float(kc.travel[-1])], "travel_points": int(kc.travel.size),
                         "rack_m": [float(kc.rack[0]), float(kc.rack[-1])], "rack_points": int(kc.rack.size)},
-               "max_closure_m": kc.meta["max_closure"], **kc.summary()}
+               "max_closure_m": kc.meta["max_closure"], **_unit_keys(kc.summary())}
     atomic_write_json(out / "kc_summary.json", summary)
     wrote(out / "kc_summary.json")
     if not args.no_plots:
@@ -62,7 +72,7 @@ def _kc(args) -> int:
     print(f"  design: damper length {d['damper_length_m']:.4f} m, motion ratio {d['motion_ratio']:.4f}, "
           f"caster {d['caster_deg']:.2f} deg, KPI {d['kpi_deg']:.2f} deg, scrub {d['scrub_radius_m'] * 1e3:.1f} mm, "
           f"trail {d['trail_m'] * 1e3:.1f} mm, roll centre {d['roll_centre_height_m'] * 1e3:.1f} mm, "
-          f"anti-dive {d['anti_dive'] * 100:.1f} %")
+          f"anti-dive {d['anti_dive_ratio'] * 100:.1f} %")
     print(f"  bounce: camber change {summary['camber_change_deg'][0]:+.3f} / {summary['camber_change_deg'][1]:+.3f} deg, "
           f"toe change {summary['toe_change_deg'][0]:+.4f} / {summary['toe_change_deg'][1]:+.4f} deg "
           f"(rebound / bump)")

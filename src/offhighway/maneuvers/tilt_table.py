@@ -88,7 +88,7 @@ class TiltTable:
     def to_dict(self) -> dict:
         return {"name": self.name, "description": self.description, "headings_deg": list(self.headings),
                 "step_deg": self.step, "resolution_deg": self.resolution, "platform_mu": self.mu,
-                "brake_torque": self.brake_torque, "max_tilt_deg": MAX_TILT_DEG}
+                "brake_torque_n_m": self.brake_torque, "max_tilt_deg": MAX_TILT_DEG}
 
 
 def tilt_table(vehicle=None, headings=DEFAULT_HEADINGS, step: float = DEFAULT_STEP_DEG,

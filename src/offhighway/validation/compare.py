@@ -184,7 +184,7 @@ class ChannelMetrics:
              "max_abs_err": num(self.max_abs_err), "unit": self.unit, "pass": bool(self.passed),
              "kind": self.kind}
         if self.kind == "time-history":
-            d.update({"t_max_err": num(self.t_max_err), "excited": bool(self.excited),
+            d.update({"t_max_err_s": num(self.t_max_err), "excited": bool(self.excited),
                       "excitation": self.excitation, "ref_range": num(self.ref_range),
                       "offset": num(self.offset), "level": num(self.level),
                       "offset_pct": num(self.offset_pct), "nrmse_dyn_pct": num(self.nrmse_dyn_pct)})

@@ -219,7 +219,7 @@ def validate_measured(vehicle=None, maneuver: str = "bump", reference=None, out_
     from ..vehicle import Vehicle, load_vehicle
     from .measurement import read_measurement
     from .run import (EXIT_PASS, SCHEMA, ManeuverValidation, Validation, _build_maneuver, _progress_printer,
-                      _run_model, compare_results, exit_status, write_outputs)
+                      _run_model, compare_results, exit_status, model_json, write_outputs)
     if not (_real(threshold) and 0 < threshold <= MAX_THRESHOLD_PCT):
         raise InvalidValueError("<argument>", "threshold", threshold, f"must be a percentage in (0, {MAX_THRESHOLD_PCT:g}]")
     _check_max_offset(max_offset)
@@ -331,7 +331,7 @@ def validate_measured(vehicle=None, maneuver: str = "bump", reference=None, out_
         "metrics": {"nrmse_pct": "100 * RMS(model - measured) / (max(measured) - min(measured))",
                     "peak_err_pct": "100 * |max|model| - max|measured|| / max|measured|",
                     "max_abs_err": "max |model - measured| in the channel's unit"},
-        "models": model_desc, "reference": ref_doc,
+        "models": {m: model_json(d) for m, d in model_desc.items()}, "reference": ref_doc,
         "alignment": None if alignment is None else alignment.to_dict(),
         "quick": False, "duration_override_s": duration, "sim_duration_s": sim_duration,
         "passed": status == EXIT_PASS, "exit_status": status,

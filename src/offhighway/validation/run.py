@@ -111,7 +111,7 @@ class ManeuverValidation:
         if self.levelling:
             d["levelling"] = self.levelling
         if self.coverage is not None:
-            d["event"] = dict(self.coverage)
+            d["event"] = renamed(self.coverage, {"event": "event_s"})
         d["advisory"] = self.advisory
         if self.maneuver is not None:
             d["description"] = self.maneuver.description
@@ -364,8 +364,8 @@ def stability_summary(vehicle, maneuver, method: str, step: float, n: int = 3) -
     lim = rep.limits[method]
     h = lim.h
     mode = lim.mode
-    return {"maneuver": maneuver.name, "method": method, "step": step, "linearization_times": d["linearization_times"],
-            "h_max": d["h_max"], "h_max_method": h if math.isfinite(h) else None,
+    return {"maneuver": maneuver.name, "method": method, "step": step, "linearization_times": d["linearization_times_s"],
+            "h_max": d["h_max_s"], "h_max_method": h if math.isfinite(h) else None,
             "margin": (h / step) if math.isfinite(h) else None, "stable": bool(h >= step),
             "critical_time": lim.t,
             "critical_mode": None if mode is None else {
@@ -520,13 +520,13 @@ def validate(vehicle=None, maneuvers="all", out_dir="out/validation", threshold:
                     "peak_err_pct": "100 * |max|rt| - max|mb|| / max|mb|",
                     "max_abs_err": "max |rt - mb| in the channel's unit",
                     "scalar": "for ISO 2631 values: nrmse_pct = peak_err_pct = 100 * |rt - mb| / |mb|"},
-        "models": {"rt": rt_desc, "mb": ref_desc},
+        "models": {"rt": model_json(rt_desc), "mb": model_json(ref_desc)},
         "quick": bool(quick), "duration_override_s": duration,
         "passed": status == EXIT_PASS, "exit_status": status,
         "advisory": [mv.name for mv in out if mv.advisory],
         "maneuvers": man_docs,
         "kc": None if kc_doc is None else _kc_json(kc_doc),
-        "stability": stab,
+        "stability": _stability_json(stab),
         "strut_comfort": strut_comfort,
         "wall_s": time.perf_counter() - t_start,
     }
@@ -586,12 +586,45 @@ def read_summary(out_dir) -> dict:
     return summary
 
 
+def renamed(doc, names: dict):
+    """``doc`` with its keys renamed by ``names``, recursively into dicts and lists (the summary's
+    keys carry their units, docs/cli.md; the report reads the in-memory documents' own names)."""
+    if isinstance(doc, dict):
+        return {names.get(k, k): renamed(v, names) for k, v in doc.items()}
+    if isinstance(doc, list):
+        return [renamed(v, names) for v in doc]
+    return doc
+
+
+def model_json(desc: dict) -> dict:
+    """A model's description in the summary: ``step_s`` [s]."""
+    return renamed(desc, {"step": "step_s"})
+
+
+#: the unit suffix of a K&C quantity's unit
+_SUFFIX = {"rad": "rad", "m": "m"}
+
+
 def _kc_json(kc_doc):
     if "error" in kc_doc:
         return kc_doc
-    return {"max_abs_diff": kc_doc["max_abs_diff"], "units": kc_doc["units"],
-            "travel": kc_doc["travel"].tolist(), "rack": kc_doc["rack"].tolist(),
-            "bench_residual": kc_doc["bench_residual"], "table_grid": kc_doc["table_grid"]}
+    units, grid = kc_doc["units"], kc_doc["table_grid"]
+    return {"max_abs_diff": {side: {f"{q}_{_SUFFIX[units[q]]}": v for q, v in diff.items()}
+                             for side, diff in kc_doc["max_abs_diff"].items()},
+            "travel_m": kc_doc["travel"].tolist(), "rack_m": kc_doc["rack"].tolist(),
+            "bench_residual_m": kc_doc["bench_residual"],
+            "table_grid": {"travel_m": grid["travel"][:2], "travel_points": grid["travel"][2],
+                           "rack_m": grid["rack"][:2], "rack_points": grid["rack"][2]}}
+
+
+#: the stability section's keys in the summary (the report reads the section as computed)
+_STABILITY_KEYS = {"step": "step_s", "linearization_times": "linearization_times_s", "h_max": "h_max_s",
+                   "h_max_method": "h_max_method_s", "critical_time": "critical_time_s",
+                   "eigenvalue": "eigenvalue_per_s"}
+
+
+def _stability_json(stab):
+    return None if stab is None else renamed(stab, _STABILITY_KEYS)
 
 
 def _json_clean(obj):

@@ -103,14 +103,13 @@ class StabilityAngle:
     mass: float = 0.0
 
     def to_dict(self) -> dict:
-        """JSON-ready form (units in ``units``)."""
-        return {"heading_deg": self.heading_deg, "angle_deg": self.angle_deg, "angle": self.angle,
+        """JSON-ready form, each number's unit the suffix of its key (docs/cli.md)."""
+        return {"heading_deg": self.heading_deg, "angle_deg": self.angle_deg, "angle_rad": self.angle,
                 "tan_beta": self.tan_beta, "edge": list(self.edge), "edge_name": self.edge_name,
-                "corner": self.corner, "distance": self.distance, "cog_height": self.cog_height,
-                "cog": self.cog.tolist(), "cog_ground": self.cog_ground.tolist(), "mass": self.mass,
-                "contacts": {k: v.tolist() for k, v in self.contacts.items()},
-                "method": "rigid (ISO 16231-2 style): tan(beta) = s / h",
-                "units": {"angle_deg": "deg", "angle": "rad", "length": "m", "mass": "kg"}}
+                "corner": self.corner, "distance_m": self.distance, "cog_height_m": self.cog_height,
+                "cog_m": self.cog.tolist(), "cog_ground_m": self.cog_ground.tolist(), "mass_kg": self.mass,
+                "contacts_m": {k: v.tolist() for k, v in self.contacts.items()},
+                "method": "rigid (ISO 16231-2 style): tan(beta) = s / h"}
 
 
 def _cannot_stand(src, what) -> NoEquilibriumError:
