@@ -233,8 +233,9 @@ def event_coverage(maneuver, vehicle) -> dict | None:
 
 
 def advisory_line(coverage: dict) -> str:
-    """One line: the run ends before its event, so its verdict is advisory."""
-    t0, t1 = coverage["event"]
+    """One line: the run ends before its event, so its verdict is advisory.  ``coverage``: a
+    maneuver's :func:`event_coverage`, or its summary's ``event`` (the window as ``event_s``)."""
+    t0, t1 = coverage["event_s"] if "event_s" in coverage else coverage["event"]
     return (f"ADVISORY: the run ends at {coverage['duration_s']:.3g} s, before its event "
             f"({t0:.3g}-{t1:.3g} s; needed to {coverage['needed_s']:.3g} s): a smoke test, its verdict is advisory")
 
