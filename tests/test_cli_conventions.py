@@ -66,7 +66,7 @@ UNIT_SUFFIX = re.compile(r"_(kg|m|mm|m2|m3|s|ms|n|n_m|pa|hz|k|deg|deg_s|rad|rad_
 UNITLESS = re.compile(r"(^|_)(samples|channels|rows|segments|points|layers|seed|trial|trials|inputs|parameters|"
                       r"outputs|ratio|ratio_range|share|factor|normalised|count|counts|index|version|number|"
                       r"value|mu|zeta|solves|runs|finished|failed|recovered|hits|misses|speedup|margin|"
-                      r"correlation|exit_status)$|"
+                      r"correlation|exit_status|group|scale|sign)$|"
                       r"^(n|n_[a-z_]+|held_out_rows|samples_outside|worst_excursion|tan_beta|dlnh_dlnp|"
                       r"(rtf|real_time_factor)(_[a-z]+)?)$")
 #: tables keyed by names whose numbers are counts or ratios (``"outside_per_input": {"rate": 0}``)
@@ -76,7 +76,7 @@ UNIT_KEYED_TABLES = frozenset({"noise_floors"})
 #: keys whose number is in the unit its document names (``"unit": "N"`` beside them): a value in a
 #: channel's own unit (a validated channel's errors, offset and level; a metric's value)
 IN_DOCUMENT_UNIT = frozenset({"value", "max_abs_err", "offset", "level", "ref_range", "floor", "rt", "mb",
-                              "measured"})
+                              "measured", "noise_std"})
 
 
 @functools.lru_cache(maxsize=1)
@@ -264,12 +264,14 @@ RUN = {
     ("fmu", "export"): ["--native", "no"],
     ("compare",): [],
 }
-#: verbs that take half a minute or more, run for real in the slow suite
-SLOW_RUN = {
-    ("kc",): ["--travel=-0.05:0.05:5", "--rack=-0.1:0.1:3", "--no-plots"],
-    ("stability",): ["--linearizations", "1", "--no-sensitivities"],
-    ("validate",): ["--maneuver", "bump", "--quick"],
-}
+MEASURED = ROOT / "src" / "offhighway" / "data" / "measurements" / "synthetic_bump"
+#: verbs that take half a minute or more, run for real in the slow suite: (verb, extra arguments)
+SLOW_RUN = [
+    (("kc",), ["--travel=-0.05:0.05:5", "--rack=-0.1:0.1:3", "--no-plots"]),
+    (("stability",), ["--linearizations", "1", "--no-sensitivities"]),
+    (("validate",), ["--maneuver", "bump", "--quick"]),
+    (("validate",), ["--maneuver", "bump", "--reference", f"{MEASURED}.mf4", "--channel-map", f"{MEASURED}.map.toml"]),
+]
 #: verbs that need another verb's output first: run in order in one folder (the slow suite)
 SEQUENCES = {
     "study": [("study", "run"), ("study", "report"), ("study", "best")],
@@ -288,7 +290,7 @@ NOT_OUTPUTS = re.compile(r"\.db(-shm|-wal|-journal)?$")
 
 
 def test_every_verb_with_json_is_run():
-    ran = set(RUN) | set(SLOW_RUN) | {v for seq in SEQUENCES.values() for v in seq}
+    ran = set(RUN) | {v for v, _ in SLOW_RUN} | {v for seq in SEQUENCES.values() for v in seq}
     assert ran | NO_JSON == set(VERBS), "a verb whose --json no test runs (or one gone)"
     assert set(SEQUENCE_ARGS) == {v for seq in SEQUENCES.values() for v in seq}
 
@@ -328,10 +330,10 @@ def test_a_run_announces_every_file_and_keys_carry_units(verb, tmp_path, capsys,
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("verb", sorted(SLOW_RUN), ids=" ".join)
-def test_a_long_run_announces_every_file_and_keys_carry_units(verb, tmp_path, capsys, monkeypatch):
+@pytest.mark.parametrize(("verb", "extra"), SLOW_RUN, ids=[" ".join(v) + (" --reference" if "--reference" in e else "") for v, e in SLOW_RUN])
+def test_a_long_run_announces_every_file_and_keys_carry_units(verb, extra, tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)
-    _run_checked(verb, SLOW_RUN[verb], tmp_path, capsys)
+    _run_checked(verb, extra, tmp_path, capsys)
 
 
 @pytest.mark.slow
