@@ -205,6 +205,19 @@ def test_display_units_spec():
     assert got["kPa"] == "MPa" and "Pa" not in got and got["m"] == DISPLAY_UNITS["m"]
 
 
+def test_display_units_reach_the_reports_call(tmp_path, monkeypatch, capsys):
+    """``study report --display-units`` is ``Study.report(out, display_units=...)``; without it, the
+    report's default (None)."""
+    from offhighway.study import Study
+    calls = []
+    monkeypatch.setattr(Study, "report", lambda self, out, display_units=None: calls.append(display_units)
+                        or Path(out) / "report.html")
+    monkeypatch.chdir(tmp_path)
+    for extra in (["--display-units", "si,pressure=kPa"], []):
+        assert main(["study", "report", str(STUDY), "--out", str(tmp_path / "st"), *extra]) == 0
+    assert calls == [{"Pa": "kPa"}, None]
+
+
 @pytest.mark.parametrize("spec", ["pressure=mm", "pressure", "speed=km/h", "length=furlongs", "si,,"])
 def test_a_bad_display_units_spec_is_refused_while_parsing(spec, tmp_path, capsys):
     rc = main(["study", "report", str(STUDY), "--display-units", spec, "--out", str(tmp_path / "st"), "--dry-run"])
