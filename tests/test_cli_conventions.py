@@ -280,8 +280,8 @@ RUN = {
 MEASURED = ROOT / "src" / "offhighway" / "data" / "measurements" / "synthetic_bump"
 #: verbs that take half a minute or more, run for real in the slow suite: (verb, extra arguments)
 SLOW_RUN = [
-    (("kc",), ["--travel=-0.05:0.05:5", "--rack=-0.1:0.1:3", "--no-plots"]),
-    (("stability",), ["--linearizations", "1", "--no-sensitivities"]),
+    (("kc",), ["--travel=-0.05:0.05:5", "--rack=-0.1:0.1:3"]),
+    (("stability",), ["--linearizations", "1", "--no-sensitivities", "--plot", "{tmp}/h.png"]),
     (("validate",), ["--maneuver", "bump", "--quick"]),
     (("validate",), ["--maneuver", "bump", "--reference", f"{MEASURED}.mf4", "--channel-map", f"{MEASURED}.map.toml"]),
 ]
@@ -295,8 +295,8 @@ SEQUENCE_ARGS = {
     ("study", "report"): ["--display-units", "pressure=MPa"],
     ("study", "best"): [],
     ("surrogate", "data"): ["--quick"],
-    ("surrogate", "train"): ["--epochs", "2", "--max-rows", "2000"],
-    ("surrogate", "check"): ["--weights", "{tmp}/w.npz", "--maneuvers", "bump"],
+    ("surrogate", "train"): ["--epochs", "2", "--max-rows", "2000", "--curve", "{tmp}/curve.png"],
+    ("surrogate", "check"): ["--weights", "{tmp}/w.npz", "--maneuvers", "bump", "--plot", "{tmp}/loops.png"],
 }
 #: files a verb keeps that are not its outputs: the study's storage (named in the summary's ``storage``)
 NOT_OUTPUTS = re.compile(r"\.db(-shm|-wal|-journal)?$")

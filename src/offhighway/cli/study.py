@@ -79,7 +79,7 @@ def display_units_help() -> str:
     """``--display-units``'s help, from the report's own table (:data:`offhighway.study.report.DISPLAY_UNITS`)."""
     table = ", ".join(f"{QUANTITY_NAMES.get(k, k)} {k} -> {v}" for k, v in _display_table().items())
     return ("the units report.html shows (trials.csv stays SI): si (as stored), or QUANTITY=UNIT,... over the "
-            f"default ({table}); a quantity by its name or its SI unit, e.g. pressure=MPa, si,length=mm")
+            f"default ({table}); a quantity by its name or a unit of it, e.g. pressure=MPa, si,length=mm")
 
 
 def display_units_markdown() -> str:
@@ -88,9 +88,9 @@ def display_units_markdown() -> str:
     return "\n".join(["| quantity | stored (SI) | shown by default |", "| --- | --- | --- |", *rows])
 
 
-def display_units(text: str) -> dict[str, str] | None:
-    """``--display-units SPEC`` as the report's ``display_units`` (stored unit -> shown unit;
-    ``None`` for the default table, ``{}`` for the stored units).  SPEC is comma-separated:
+def display_units(text: str) -> dict[str, str]:
+    """``--display-units SPEC`` as the report's ``display_units`` (stored unit -> shown unit,
+    ``{}``: the stored units; without the option the report's default applies).  SPEC is comma-separated:
     ``si`` (start from the stored units instead of the default table), ``default``, and
     ``QUANTITY=UNIT`` (a quantity by its name in :data:`QUANTITY_NAMES` or by any unit of it;
     it replaces the table's entry of that dimension).  Checked while the line is parsed."""
@@ -98,7 +98,7 @@ def display_units(text: str) -> dict[str, str] | None:
 
     from ..units import dim_name, parse_unit
     names = {v: k for k, v in QUANTITY_NAMES.items()}
-    table: dict[str, str] | None = None
+    table: dict[str, str] | None = None            # None: not started (from the default table)
     for item in (i.strip() for i in str(text).split(",")):
         if item.lower() in ("si", "default"):
             table = {} if item.lower() == "si" else _display_table()
@@ -125,7 +125,7 @@ def display_units(text: str) -> dict[str, str] | None:
             table = _display_table()
         table = {k: v for k, v in table.items() if parse_unit(k).dim != a.dim}
         table[stored] = shown
-    return table
+    return _display_table() if table is None else table
 
 
 def default_storage(spec) -> str:
