@@ -12,10 +12,6 @@ run without ``--vehicle`` says so in one line (``--vehicle hydro``: the bundled 
 """
 from __future__ import annotations
 
-import io
-
-import numpy as np
-
 
 def register(sub) -> None:
     from . import args as ca
@@ -123,13 +119,14 @@ def _show(args) -> int:
 
 def _test(args) -> int:
     from ..fileio import atomic_write_bytes
+    from ..htmlpage import loops_png
     from ..suspension.strut_rig import sine_test
     from .output import emit_json, wrote
     veh, strut = strut_of(args.vehicle)
     freqs = args.frequencies
     res = sine_test(strut, args.stroke_amplitude, freqs)
     if args.plot:
-        atomic_write_bytes(args.plot, _loops_png(res, veh.name))
+        atomic_write_bytes(args.plot, loops_png([("", res, "-")], f"{veh.name}: hydro-pneumatic strut, sine test"))
         wrote(args.plot)
     if args.json is not None:
         emit_json({"vehicle": veh.source, "results": [r.to_dict() for r in res]}, args.json)
@@ -141,27 +138,3 @@ def _test(args) -> int:
         print(f"  {r.frequency:6.2f}   {r.dynamic_stiffness / 1e3:11.1f}   {r.loss_angle * 57.29578:16.2f}"
               f"   {r.equivalent_damping / 1e3:13.2f}   {r.peak_cylinder_pressure / 1e5:16.1f}   {lo:.1f}-{hi:.1f}")
     return 0
-
-
-def _loops_png(results, title) -> bytes:
-    import matplotlib
-    matplotlib.use("Agg")
-    from matplotlib.figure import Figure
-    fig = Figure(figsize=(11, 4.2), constrained_layout=True)
-    ax1, ax2 = fig.subplots(1, 2)
-    close = lambda a: np.append(a, a[0])  # noqa: E731  (one whole cycle: draw it closed)
-    for r in results:
-        ax1.plot(close(r.loop_x) * 1e3, close(r.loop_force) / 1e3, label=f"{r.frequency:g} Hz")
-        ax2.plot(close(r.loop_v), close(r.loop_force) / 1e3, label=f"{r.frequency:g} Hz")
-    ax1.set_xlabel("compression [mm]")
-    ax2.set_xlabel("compression rate [m/s]")
-    for ax in (ax1, ax2):
-        ax.set_ylabel("strut force [kN]")
-        ax.grid(True, alpha=0.3)
-    ax1.set_title("force - displacement")
-    ax2.set_title("force - velocity")
-    ax2.legend(fontsize=8)
-    fig.suptitle(f"{title}: hydro-pneumatic strut, sine test", fontsize=9)
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110)
-    return buf.getvalue()

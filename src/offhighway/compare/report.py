@@ -7,7 +7,8 @@ KPI, a column per vehicle and model; values in display units: pressure in bar, l
 angles in deg; beside each value of a later vehicle its change against the first vehicle in the
 same model), the KPIs relative to the first vehicle as bars, and the time histories of every run
 overlaid (colour: vehicle; solid: RT, dashed: MB, drawn first and wider so that RT on top leaves it
-visible); the failed runs; the KPI definitions.  Files keep SI (angles in deg).
+visible; a long oscillating history as its envelope: :func:`offhighway.htmlpage.overlay`); the failed
+runs; the KPI definitions.  Files keep SI (angles in deg).
 """
 from __future__ import annotations
 
@@ -15,29 +16,18 @@ import math
 
 import numpy as np
 
-from ..htmlpage import CSS, SCRIPT, esc, figure, fmt, img, png_data_uri, thin
+from ..htmlpage import CSS, DISPLAY, SCRIPT, display_unit, esc, figure, fmt, img, overlay, png_data_uri
 
-#: unit of a KPI or channel -> (display unit, factor from the unit)
-DISPLAY = {"Pa": ("bar", 1e-5), "m": ("mm", 1e3), "rad": ("deg", 180.0 / math.pi), "rad/s": ("deg/s", 180.0 / math.pi)}
-#: channels whose metres stay metres (positions, not travels)
-_POSITIONS = ("chassis.x", "chassis.y", "chassis.z")
 COLORS = ("#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22",
           "#17becf")
-MODEL_STYLE = {"rt": dict(ls="-", lw=1.1, zorder=3), "mb": dict(ls="--", lw=2.0, zorder=2, alpha=0.8)}
 #: the tick and axis-label sizes [pt]: at the figures' 90 dpi >= 10 px
 TICK_PT, LABEL_PT = 9, 10
 DPI = 90
 
 
 def display(kpi) -> tuple[str, float]:
-    """(display unit, factor) of a KPI (its own unit when :data:`DISPLAY` has none)."""
+    """(display unit, factor) of a KPI (its own unit when :data:`~offhighway.htmlpage.DISPLAY` has none)."""
     return DISPLAY.get(kpi.unit, (kpi.unit, 1.0))
-
-
-def _channel_display(name: str, unit: str) -> tuple[str, float]:
-    if name in _POSITIONS or name.startswith("wheel_"):
-        return unit, 1.0
-    return DISPLAY.get(unit, (unit, 1.0))
 
 
 def _runs_of(comp, maneuver):
@@ -69,14 +59,13 @@ def overlay_figure(comp, maneuver: str, channels=None):
     colors = _vehicle_colors(comp)
     for k, name in enumerate(chans):
         ax = fig.add_subplot(nrow, ncol, k + 1)
-        unit = ""
-        for r in sorted(runs, key=lambda r: r.model != "mb"):       # MB first: under RT
+        unit, curves = "", []
+        for r in runs:
             if name not in r.result:
                 continue
-            unit, scale = _channel_display(name, r.result.units.get(name, ""))
-            t, y = thin(np.asarray(r.result.t), np.asarray(r.result[name]) * scale)
-            ax.plot(t, y, color=colors.get(r.vehicle, "k"), label=f"{r.vehicle} {r.model.upper()}",
-                    **MODEL_STYLE.get(r.model, {}))
+            unit, scale = display_unit(name, r.result.units.get(name, ""))
+            curves.append((r.result.t, np.asarray(r.result[name]) * scale, r.model, colors.get(r.vehicle, "k"), f"{r.vehicle} {r.model.upper()}"))
+        overlay(ax, curves)
         ax.set_title(name, fontsize=LABEL_PT)
         ax.set_ylabel(unit, fontsize=LABEL_PT)
         ax.tick_params(labelsize=TICK_PT)

@@ -13,7 +13,6 @@
 from __future__ import annotations
 
 import copy
-import io
 from pathlib import Path
 
 import numpy as np
@@ -91,28 +90,8 @@ def loop_errors(phys_res, sur_res) -> list:
 
 
 def loops_png(phys_res, sur_res, title: str) -> bytes:
-    """Force-displacement and force-velocity loops, physics (solid) and surrogate (dashed)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    from matplotlib.figure import Figure
-    fig = Figure(figsize=(11, 4.2), constrained_layout=True)
-    ax1, ax2 = fig.subplots(1, 2)
-    close = lambda a: np.append(a, a[0])  # noqa: E731  (one whole cycle: draw it closed)
-    for k, (rp, rs) in enumerate(zip(phys_res, sur_res)):
-        c = f"C{k}"
-        ax1.plot(close(rp.loop_x) * 1e3, close(rp.loop_force) / 1e3, c, label=f"{rp.frequency:g} Hz physics")
-        ax1.plot(close(rs.loop_x) * 1e3, close(rs.loop_force) / 1e3, c + "--", label=f"{rs.frequency:g} Hz surrogate")
-        ax2.plot(close(rp.loop_v), close(rp.loop_force) / 1e3, c)
-        ax2.plot(close(rs.loop_v), close(rs.loop_force) / 1e3, c + "--")
-    ax1.set_xlabel("compression [mm] (bump +)")
-    ax2.set_xlabel("compression rate [m/s]")
-    for ax in (ax1, ax2):
-        ax.set_ylabel("strut force [kN] (push-apart +)")
-        ax.grid(True, alpha=0.3)
-    ax1.set_title("force - displacement")
-    ax2.set_title("force - velocity")
-    ax1.legend(fontsize=7)
-    fig.suptitle(f"{title}: physics strut (solid) and its neural surrogate (dashed), sine test", fontsize=9)
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110)
-    return buf.getvalue()
+    """Force-displacement and force-velocity loops, physics (solid) and surrogate (dashed), as PNG
+    (:func:`offhighway.htmlpage.loops_png`)."""
+    from ..htmlpage import loops_png as draw
+    return draw([("physics", phys_res, "-"), ("surrogate", sur_res, "--")],
+                f"{title}: physics strut (solid) and its neural surrogate (dashed), sine test")

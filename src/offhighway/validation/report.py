@@ -2,13 +2,17 @@
 
 Sections: verdict and CPU-time table; per maneuver the percentage-error bar chart, the metric
 table (with a likely cause where the error's shape shows one, see
-:func:`~offhighway.validation.compare.diagnose`), the RT-over-MB overlays of every channel, the
-ISO 2631 seat values (ISO 5008) and the frequency responses (comfort bench); the K&C tables of the
-real-time model against the multibody bench; the fixed-step stability summary; the definitions.
+:func:`~offhighway.validation.compare.diagnose`), the time histories of every excited channel (the
+reference wide and dashed behind the real-time model, the error beneath, a long oscillating
+history as its envelope; the channels the validation classes as not excited a line each, with no
+panel and no percentage of a range near zero), the ISO 2631 seat values (ISO 5008) and the
+frequency responses (comfort bench); the K&C tables of the real-time model against the multibody
+bench; the fixed-step stability summary; the definitions.  Values in display units (deg, mm, bar:
+:func:`~offhighway.htmlpage.display_unit`), as the K&C plots.
 
 No external resource is referenced (no scripts, fonts or style sheets from the network); a small
 inline script marks ``<body data-images-total=N data-images-decoded=M>`` once the page has loaded,
-which the browser test reads.
+which the browser test reads.  The page's parts are :mod:`offhighway.htmlpage`'s, as every report's.
 """
 from __future__ import annotations
 
@@ -16,74 +20,105 @@ import math
 
 import numpy as np
 
-# the page's building blocks are shared by every report (offhighway.htmlpage)
-from ..htmlpage import CSS, SCRIPT, png_data_uri  # noqa: F401  (the tilt and study reports import them from here)
+from ..htmlpage import CSS, FS_SMALL, FS_TICK, FS_TITLE, SCRIPT, display_unit, error_trace, overlay, plain_axes
 from ..htmlpage import esc as _e
 from ..htmlpage import figure as _figure
 from ..htmlpage import fmt as _fmt
 from ..htmlpage import img as _img
+from ..htmlpage import png_data_uri
 from ..htmlpage import thin as _thin
 
 from .compare import LEVEL_FRACTION
 
-MAX_POINTS = 3000
-RT_STYLE = dict(color="#d62728", lw=1.0, label="RT")
-MB_STYLE = dict(color="#1f1f1f", lw=1.6, label="MB")
+#: colours of the candidate (the real-time model) and the reference
+RT_COLOR, REF_COLOR = "#d62728", "#1f1f1f"
+RT_STYLE = dict(color=RT_COLOR, lw=1.1, label="RT", zorder=3)
+MB_STYLE = dict(color=REF_COLOR, lw=2.0, ls="--", alpha=0.8, label="MB", zorder=2)
+#: columns of the time histories' figure
+OVERLAY_COLUMNS = 3
 
 
 # ------------------------------------------------------------------------------------ figures
 
-def overlay_figure(mv, ref_label="MB", cand_label="RT") -> str:
-    names = list(mv.aligned)
-    ncol = 3
-    nrow = max(1, math.ceil(len(names) / ncol))
-    fig = _figure(14, 2.3 * nrow)
+def _shown(m) -> bool:
+    """Whether a channel gets a panel of its own: the validation's classification says the maneuver
+    excites it (``excitation == "dynamic"``; a channel without metrics too)."""
+    return m is None or m.kind == "scalar" or m.excitation == "dynamic"
+
+
+def overlay_figure(mv, ref_label="MB", cand_label="RT"):
+    """Every excited channel of ``mv``: the reference (wide, dashed, behind) and the candidate (thin,
+    on top) in the channel's display unit (:func:`~offhighway.htmlpage.display_unit`: deg, mm,
+    bar), the error candidate - reference beneath; a long oscillating history (the comfort bench's
+    chirp) as its envelope.  None when the maneuver excites no channel."""
     metrics = {m.name: m for m in mv.metrics}
+    names = [n for n in mv.aligned if _shown(metrics.get(n))]
+    if not names:
+        return None
+    ncol = OVERLAY_COLUMNS
+    nrow = max(1, math.ceil(len(names) / ncol))
+    fig = _figure(14, 3.4 * nrow + 0.6)
+    gs = fig.add_gridspec(nrow, ncol)
     for k, name in enumerate(names):
-        ax = fig.add_subplot(nrow, ncol, k + 1)
+        cell = gs[k // ncol, k % ncol].subgridspec(2, 1, height_ratios=[2.4, 1.0], hspace=0.06)
+        ax = fig.add_subplot(cell[0])
+        ex = fig.add_subplot(cell[1], sharex=ax)
         rt, mb = mv.aligned[name]
-        t, rt, mb = _thin(mv.t, rt, mb)
-        ax.plot(t, mb, **{**MB_STYLE, "label": ref_label})
-        ax.plot(t, rt, **{**RT_STYLE, "label": cand_label})
         m = metrics.get(name)
+        unit, f = display_unit(name, m.unit if m is not None else "")
+        rt, mb = np.asarray(rt, dtype=float) * f, np.asarray(mb, dtype=float) * f
+        dense = overlay(ax, [(mv.t, mb, "mb", REF_COLOR, ref_label), (mv.t, rt, "rt", RT_COLOR, cand_label)])
+        ax.set_label(f"overlay:{name}")
+        ex.set_label(f"error:{name}")
+        error_trace(ex, mv.t, rt - mb, unit, "error", dense)
         title = name
         if m is not None:
             title += f"  NRMSE {_fmt(m.nrmse_pct, '.2f')} %" + ("" if m.passed else "  FAIL")
-        ax.set_title(title, fontsize=9, color="black" if m is None or m.passed else "#b00000")
-        ax.set_ylabel(m.unit if m is not None else "", fontsize=8)
-        ax.tick_params(labelsize=7)
-        ax.grid(True, lw=0.3)
+        if dense:
+            title += "  (envelope)"
+        ax.set_title(title, fontsize=FS_TITLE, color="black" if m is None or m.passed else "#b00000")
+        ax.set_ylabel(unit, fontsize=FS_TICK)
+        plain_axes(ax)
+        ax.tick_params(labelbottom=False)
         if k == 0:
-            ax.legend(fontsize=7, loc="best")
+            ax.legend(fontsize=FS_SMALL, loc="best")
         if k >= len(names) - ncol:
-            ax.set_xlabel("t [s]", fontsize=8)
-    fig.suptitle(f"{mv.name}: {'real-time model' if cand_label == 'RT' else cand_label} (red) over the reference "
-                 "(black)", fontsize=11)
-    fig.tight_layout(rect=(0, 0, 1, 0.97))
+            ex.set_xlabel("t [s]", fontsize=FS_TICK)
+    cand = "real-time model" if cand_label == "RT" else cand_label
+    fig.suptitle(f"{mv.name}: {cand} (red, on top) and the reference (black, dashed, behind); beneath each, "
+                 f"the error {cand_label} - {ref_label}", fontsize=FS_TITLE + 1)
+    fig.tight_layout(rect=(0, 0, 1, 1 - 0.5 / fig.get_figheight()))
     return png_data_uri(fig)
 
 
-def error_bar_figure(mv, threshold: float) -> str:
+def error_bar_figure(mv, threshold: float):
+    """The channels' NRMSE and peak error [%] as bars (clipped at 4 x the threshold); a channel the
+    maneuver does not excite has no bar (its percentages divide by a range near zero)."""
     ms = mv.metrics
     fig = _figure(11, 0.32 * len(ms) + 1.4)
     ax = fig.add_subplot(1, 1, 1)
     y = np.arange(len(ms))
     cap = max(4 * threshold, 1.0)
-    nr = np.array([min(m.nrmse_pct, cap) if m.nrmse_pct is not None and math.isfinite(m.nrmse_pct) else cap
-                   for m in ms])
-    pk = np.array([min(m.peak_err_pct, cap) if m.peak_err_pct is not None and math.isfinite(m.peak_err_pct) else cap
-                   for m in ms])
+
+    def bar(v, m):
+        if not m.excited:
+            return np.nan
+        return min(v, cap) if v is not None and math.isfinite(v) else cap
+
+    nr = np.array([bar(m.nrmse_pct, m) for m in ms])
+    pk = np.array([bar(m.peak_err_pct, m) for m in ms])
     colors = ["#2ca02c" if m.passed else "#d62728" for m in ms]
     ax.barh(y - 0.2, nr, height=0.4, color=colors, label="NRMSE %")
     ax.barh(y + 0.2, pk, height=0.4, color="#7f7f7f", alpha=0.6, label="peak error %")
     ax.axvline(threshold, color="k", ls="--", lw=1, label=f"threshold {threshold:g} %")
     ax.set_yticks(y)
-    ax.set_yticklabels([m.name + ("" if m.excited else " (not excited)") for m in ms], fontsize=8)
+    ax.set_yticklabels([m.name + ("" if m.excited else " (not excited)") for m in ms], fontsize=FS_TICK)
     ax.invert_yaxis()
     ax.set_xlim(0, cap * 1.02)
-    ax.set_xlabel(f"error [%] (bars clipped at {cap:g} %)")
-    ax.set_title(f"{mv.name}: percentage errors per channel (green: pass, red: fail)", fontsize=10)
-    ax.legend(fontsize=8, loc="lower right")
+    ax.set_xlabel(f"error [%] (bars clipped at {cap:g} %)", fontsize=FS_TICK)
+    ax.set_title(f"{mv.name}: percentage errors per channel (green: pass, red: fail)", fontsize=FS_TITLE)
+    ax.legend(fontsize=FS_SMALL, loc="lower right")
+    ax.tick_params(labelsize=FS_TICK)
     ax.grid(True, axis="x", lw=0.3)
     fig.tight_layout()
     return png_data_uri(fig)
@@ -99,15 +134,15 @@ def frf_figure(mv, ref_label="MB") -> str:
             d = mv.frf[key][o]
             ax.loglog(d["f"], np.abs(d["H"]), **style)
             axc.semilogx(d["f"], d["coherence"], **style)
-        ax.set_title(f"{o} / post z (H1)", fontsize=10)
-        ax.set_ylabel("|H| [(m/s^2)/m]", fontsize=8)
-        ax.grid(True, which="both", lw=0.3)
-        ax.legend(fontsize=8)
+        ax.set_title(f"{o} / post z (H1)", fontsize=FS_TITLE)
+        ax.set_ylabel("|H| [(m/s^2)/m]", fontsize=FS_TICK)
+        plain_axes(ax)
+        ax.legend(fontsize=FS_SMALL)
         axc.set_ylim(0, 1.05)
-        axc.set_xlabel("f [Hz]", fontsize=8)
-        axc.set_ylabel("coherence", fontsize=8)
-        axc.grid(True, which="both", lw=0.3)
-    fig.suptitle("comfort bench: frequency responses, post displacement -> vertical acceleration", fontsize=11)
+        axc.set_xlabel("f [Hz]", fontsize=FS_TICK)
+        axc.set_ylabel("coherence", fontsize=FS_TICK)
+        plain_axes(axc)
+    fig.suptitle("comfort bench: frequency responses, post displacement -> vertical acceleration", fontsize=FS_TITLE + 1)
     fig.tight_layout(rect=(0, 0, 1, 0.95))
     return png_data_uri(fig)
 
@@ -127,65 +162,105 @@ def kc_figure(kc) -> str:
                     label=f"RT tables {side}")
             ax.plot(travel * 1e3, kc["bench"][side][q][:, j0] * f, "o" if side == "left" else "s", mfc="none",
                     color="#1f1f1f", ms=5, label=f"MB bench {side}")
-        ax.set_title(f"{q} vs travel (rack {rack[j0] * 1e3:.0f} mm)", fontsize=9)
-        ax.set_xlabel("travel [mm]", fontsize=8)
-        ax.set_ylabel(u, fontsize=8)
-        ax.tick_params(labelsize=7)
-        ax.grid(True, lw=0.3)
+        ax.set_title(f"{q} vs travel (rack {rack[j0] * 1e3:.0f} mm)", fontsize=FS_TITLE)
+        ax.set_xlabel("travel [mm]", fontsize=FS_TICK)
+        ax.set_ylabel(u, fontsize=FS_TICK)
+        plain_axes(ax)
         if k == 0:
-            ax.legend(fontsize=6)
+            ax.legend(fontsize=FS_SMALL)
     ax = fig.add_subplot(2, 4, 7)
     for side, ls in (("left", "-"), ("right", "--")):
         ax.plot(rack * 1e3, kc["tables"][side]["steer"][i0, :] * 180 / math.pi, ls, color="#d62728", lw=1.2,
                 label=f"RT tables {side}")
         ax.plot(rack * 1e3, kc["bench"][side]["steer"][i0, :] * 180 / math.pi, "o" if side == "left" else "s",
                 mfc="none", color="#1f1f1f", ms=5, label=f"MB bench {side}")
-    ax.set_title(f"steer angle vs rack (travel {travel[i0] * 1e3:.0f} mm)", fontsize=9)
-    ax.set_xlabel("rack [mm]", fontsize=8)
-    ax.set_ylabel("deg", fontsize=8)
-    ax.tick_params(labelsize=7)
-    ax.grid(True, lw=0.3)
-    ax.legend(fontsize=6)
+    ax.set_title(f"steer angle vs rack (travel {travel[i0] * 1e3:.0f} mm)", fontsize=FS_TITLE)
+    ax.set_xlabel("rack [mm]", fontsize=FS_TICK)
+    ax.set_ylabel("deg", fontsize=FS_TICK)
+    plain_axes(ax)
+    ax.legend(fontsize=FS_SMALL)
     ax = fig.add_subplot(2, 4, 8)
     T = travel * 1e3
     for j in range(rack.size):
         d = (kc["tables"]["left"]["camber"][:, j] - kc["bench"]["left"]["camber"][:, j]) * 180 / math.pi
         ax.plot(T, d, lw=1, label=f"rack {rack[j] * 1e3:.0f} mm")
-    ax.set_title("camber: tables - bench (left)", fontsize=9)
-    ax.set_xlabel("travel [mm]", fontsize=8)
-    ax.set_ylabel("deg", fontsize=8)
-    ax.tick_params(labelsize=7)
-    ax.grid(True, lw=0.3)
-    ax.legend(fontsize=6)
-    fig.suptitle("K&C: the real-time model's tables (bicubic lookup) against the multibody K&C bench", fontsize=11)
+    ax.set_title("camber: tables - bench (left)", fontsize=FS_TITLE)
+    ax.set_xlabel("travel [mm]", fontsize=FS_TICK)
+    ax.set_ylabel("deg", fontsize=FS_TICK)
+    plain_axes(ax)
+    ax.legend(fontsize=FS_SMALL)
+    fig.suptitle("K&C: the real-time model's tables (bicubic lookup) against the multibody K&C bench", fontsize=FS_TITLE + 1)
     fig.tight_layout(rect=(0, 0, 1, 0.96))
     return png_data_uri(fig)
 
 
 # ------------------------------------------------------------------------------------ HTML
 
+def _pct_cells(m) -> str:
+    """The NRMSE and peak-error cells of ``m``: percentages of an excited channel; of a channel the
+    maneuver does not excite (the validation's classification) "not excited" -- or, for a static
+    level, its offset as a share of the level -- instead of a range near zero dividing its error."""
+    if m.excited:
+        return f"<td class=pct>{_fmt(m.nrmse_pct, '.2f')}</td><td class=pct>{_fmt(m.peak_err_pct, '.2f')}</td>"
+    if m.excitation == "level":
+        return (f"<td class=pct>offset {_fmt(m.offset_pct, '.3g')} % of the level</td>"
+                f"<td class=pct>{_fmt(m.peak_err_pct, '.2f')}</td>")
+    return "<td class='pct note'>not excited</td><td class='pct note'>not excited</td>"
+
+
 def _metric_table(mv, threshold) -> str:
-    rows = ["<table><tr><th class=l>channel</th><th>NRMSE %</th><th>peak error %</th><th>max |error|</th>"
-            "<th>offset (mean error)</th><th class=l>unit</th><th>at t [s]</th><th>ref. range</th>"
-            "<th class=l>result</th><th class=l>likely cause (only where the error's shape shows one)</th></tr>"]
+    """A row per channel (``data-excitation``: the validation's classification); errors, offsets and
+    ranges in the channel's display unit."""
+    rows = ["<table class=metrics><tr><th class=l>channel</th><th>NRMSE %</th><th>peak error %</th>"
+            "<th>max |error|</th><th>offset (mean error)</th><th class=l>unit</th><th>at t [s]</th>"
+            "<th>ref. range</th><th class=l>result</th>"
+            "<th class=l>likely cause (only where the error's shape shows one)</th></tr>"]
     for m in mv.metrics:
+        unit, f = display_unit(m.name, m.unit)
+
+        def val(v, spec=".4g", none="", f=f):
+            return _fmt(None if v is None else v * f, spec, none)
+
         res = '<span class=pass>pass</span>' if m.passed else '<span class=fail>FAIL</span>'
         if m.excitation == "level":
             res += (f' <span class=note>(not excited: range &lt; {100 * LEVEL_FRACTION:g} % of the level '
-                    f'{_fmt(m.level, ".4g")} {_e(m.unit)}; offset {_fmt(m.offset_pct, ".3g")} % of the level, '
+                    f'{val(m.level)} {_e(unit)}; offset {_fmt(m.offset_pct, ".3g")} % of the level, '
                     f'NRMSE without it {_fmt(m.nrmse_dyn_pct, ".2f")} %)</span>')
         elif not m.excited:
-            res += f' <span class=note>(not excited: range &lt; {_fmt(m.floor)} {_e(m.unit)}; judged on max |error|)</span>'
+            res += (f' <span class=note>(not excited: range &lt; {val(m.floor, "g", "n/a")} {_e(unit)}; '
+                    'judged on max |error|)</span>')
         if m.kind == "scalar":
-            res += (f' <span class=note>(scalar: RT {_fmt(m.values.get("rt"), ".4g")}, '
-                    f'ref. {_fmt(m.values.get("mb"), ".4g")})</span>')
-        rows.append(f"<tr class='{'' if m.passed else 'fail'}'><td class=l>{_e(m.name)}</td>"
-                    f"<td>{_fmt(m.nrmse_pct, '.2f')}</td><td>{_fmt(m.peak_err_pct, '.2f')}</td>"
-                    f"<td>{_fmt(m.max_abs_err, '.4g')}</td><td>{_fmt(m.offset, '.4g', '')}</td>"
-                    f"<td class=l>{_e(m.unit)}</td>"
-                    f"<td>{_fmt(m.t_max_err, '.3f', '')}</td><td>{_fmt(m.ref_range, '.4g', '')}</td>"
+            res += (f' <span class=note>(scalar: RT {val(m.values.get("rt"), ".4g", "n/a")}, '
+                    f'ref. {val(m.values.get("mb"), ".4g", "n/a")})</span>')
+        rows.append(f"<tr class='{'' if m.passed else 'fail'}' data-excitation='{_e(m.excitation)}'>"
+                    f"<td class=l>{_e(m.name)}</td>{_pct_cells(m)}"
+                    f"<td>{val(m.max_abs_err, '.4g', 'n/a')}</td><td>{val(m.offset)}</td>"
+                    f"<td class=l>{_e(unit)}</td>"
+                    f"<td>{_fmt(m.t_max_err, '.3f', '')}</td><td>{val(m.ref_range)}</td>"
                     f"<td class=l>{res}</td>"
                     f"<td class=l>{_e(m.cause) if m.cause else ('' if m.passed else 'not identified')}</td></tr>")
+    rows.append("</table>")
+    return "\n".join(rows)
+
+
+def _unexcited_rows(mv) -> str:
+    """The channels the maneuver does not excite (the validation's classification): a line each
+    instead of a panel of noise."""
+    ms = [m for m in mv.metrics if not _shown(m) and m.name in mv.aligned]
+    if not ms:
+        return ""
+    rows = ["<table class=unexcited><tr><th class=l>not excited, no panel</th><th class=l>why</th>"
+            "<th>ref. range</th><th>max |error|</th><th>offset</th><th class=l>unit</th><th class=l>result</th></tr>"]
+    for m in ms:
+        unit, f = display_unit(m.name, m.unit)
+        why = (f"range below {100 * LEVEL_FRACTION:g} % of its level {_fmt(m.level * f, '.4g')} {unit}"
+               if m.excitation == "level" else f"range below the noise floor {_fmt(m.floor * f, 'g')} {unit}")
+        rows.append(f"<tr class='unexcited{'' if m.passed else ' fail'}' data-channel='{_e(m.name)}'>"
+                    f"<td class=l>{_e(m.name)}</td><td class=l>{_e(why)}</td>"
+                    f"<td>{_fmt(m.ref_range * f, '.3g')}</td><td>{_fmt(m.max_abs_err * f, '.3g')}</td>"
+                    f"<td>{_fmt(None if m.offset is None else m.offset * f, '.3g')}</td><td class=l>{_e(unit)}</td>"
+                    f"<td class=l>{'<span class=pass>pass</span>' if m.passed else '<span class=fail>FAIL</span>'}"
+                    "</td></tr>")
     rows.append("</table>")
     return "\n".join(rows)
 
@@ -264,15 +339,14 @@ def levelling_figure(mv, ref_label="MB") -> str:
     for tt in (lv["t_on_s"], lv["t_off_s"]):
         ax1.axvline(tt, color="#4a7", lw=0.8)
         ax2.axvline(tt, color="#4a7", lw=0.8)
-    ax1.set_title("front-left strut compression from the design length (dead band dashed)", fontsize=9)
-    ax1.set_ylabel("mm", fontsize=8)
-    ax2.set_title("oil the levelling has added", fontsize=9)
-    ax2.set_ylabel("cm^3", fontsize=8)
+    ax1.set_title("front-left strut compression from the design length (dead band dashed)", fontsize=FS_TITLE)
+    ax1.set_ylabel("mm", fontsize=FS_TICK)
+    ax2.set_title("oil the levelling has added", fontsize=FS_TITLE)
+    ax2.set_ylabel("cm^3", fontsize=FS_TICK)
     for ax in (ax1, ax2):
-        ax.set_xlabel("t [s] (ballast on / off: green)", fontsize=8)
-        ax.grid(True, lw=0.3)
-        ax.tick_params(labelsize=7)
-    ax1.legend(fontsize=7)
+        ax.set_xlabel("t [s] (ballast on / off: green)", fontsize=FS_TICK)
+        plain_axes(ax)
+    ax1.legend(fontsize=FS_SMALL)
     fig.tight_layout()
     return png_data_uri(fig)
 
@@ -373,11 +447,10 @@ def correlation_figure(al) -> str:
     ax = fig.add_subplot(1, 1, 1)
     ax.plot(al.lags_s, al.correlation, color="#1f1f1f", lw=1.2)
     ax.axvline(al.offset_s, color="#d62728", lw=1, ls="--", label=f"offset {al.offset_s * 1e3:+.2f} ms")
-    ax.set_xlabel("lag = offset of the measurement [s]", fontsize=8)
-    ax.set_ylabel("mean correlation", fontsize=8)
-    ax.tick_params(labelsize=7)
-    ax.grid(True, lw=0.3)
-    ax.legend(fontsize=8)
+    ax.set_xlabel("lag = offset of the measurement [s]", fontsize=FS_TICK)
+    ax.set_ylabel("mean correlation", fontsize=FS_TICK)
+    plain_axes(ax)
+    ax.legend(fontsize=FS_TICK)
     fig.tight_layout()
     return png_data_uri(fig)
 
@@ -481,7 +554,11 @@ def render_html(val) -> str:
         if mv.aligned:
             parts.append("<h3>Time histories</h3>")
             cand = getattr(mv, "model", "rt").upper()
-            parts.append(_img(overlay_figure(mv, ref_label, cand), f"{mv.name}: {cand} over the reference, every channel"))
+            uri = overlay_figure(mv, ref_label, cand)
+            if uri is not None:
+                parts.append(_img(uri, f"{mv.name}: {cand} on the reference, every excited channel, the error "
+                                       "beneath"))
+            parts.append(_unexcited_rows(mv))
     if s.get("strut_comfort"):
         parts.append("<h2 id=strut>Ride: hydro-pneumatic strut against the linear stand-in</h2>"
                      + _strut_comfort_section(s["strut_comfort"]))
