@@ -155,5 +155,5 @@ def test_design_studies_use_the_real_time_model_only():
     """A study runs the real-time model; the multibody model (Exudyn) is the user's separate
     validation step (``offhighway validate --vehicle best.toml``), never loaded by a worker."""
     for path in _modules("study"):
-        assert not _imports(path) & {"multibody", "validation"} - ({"validation"} if path.name == "report.py" else set()), \
+        assert not _imports(path) & {"multibody", "validation"}, \
             f"{path.relative_to(PKG)} imports a model other than the real-time one"

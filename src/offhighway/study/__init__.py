@@ -40,7 +40,7 @@ class Study:
         return open_study(self.spec, self.storage, create=False)
 
     def trials(self) -> list:
-        """Every trial as a :class:`~offhighway.study.report.TrialRow`."""
+        """Every trial as a :class:`~offhighway.study.rows.TrialRow`."""
         from .engine import trial_rows
         return trial_rows(self.optuna_study(), self.spec)
 

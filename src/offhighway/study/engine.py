@@ -727,9 +727,9 @@ def _spec_from_storage(storage, study_name: str | None) -> StudySpec:
 
 
 def trial_rows(study, spec: StudySpec) -> list:
-    """Every trial as a :class:`~offhighway.study.report.TrialRow`."""
+    """Every trial as a :class:`~offhighway.study.rows.TrialRow`."""
     from optuna.trial import TrialState
-    from .report import TrialRow
+    from .rows import TrialRow
     rows = []
     names = [o.name for o in spec.objectives]
     for t in study.get_trials(deepcopy=False):
@@ -750,7 +750,7 @@ def trial_rows(study, spec: StudySpec) -> list:
 def baseline_row(study, spec: StudySpec, base_vehicle):
     """The stored baseline as a TrialRow (number -1), its params the base vehicle's values."""
     from .design import base_value
-    from .report import TrialRow
+    from .rows import TrialRow
     b = study.user_attrs.get("baseline")
     if not b:
         return None
@@ -768,7 +768,7 @@ def feasible_pareto(rows: Sequence, spec: StudySpec) -> list:
     """The feasible complete trials on the Pareto front (rows; a design drawn more than once by
     its first trial), the knee point first."""
     from .pareto import knee_point, pareto_mask
-    from .report import distinct_designs
+    from .rows import distinct_designs
     names = [o.name for o in spec.objectives]
     ok = distinct_designs([r for r in rows if r.state == "COMPLETE" and all(v <= 0 for v in r.constraints.values())])
     if not ok:

@@ -18,10 +18,10 @@ does not move the linkage has none of these metrics and gets no panel.
 """
 from __future__ import annotations
 
-import base64
-import html
-import io
 import math
+
+from ..htmlpage import FS_SMALL, FS_TICK, FS_TITLE, figure, img, plain_axes, png_data_uri
+from ..htmlpage import esc as _e
 
 #: metric-name prefix of the stored kinematics numbers
 PREFIX = "kinematics/"
@@ -48,16 +48,6 @@ def kinematics_metrics(kc) -> dict[str, float]:
     return out
 
 
-def _e(text) -> str:
-    return html.escape(str(text))
-
-
-def _png(fig) -> str:
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=80)
-    return "data:image/png;base64," + base64.b64encode(buf.getvalue()).decode("ascii")
-
-
 def _value(row, name: str) -> float:
     v = (row.metrics or {}).get(PREFIX + name) if row is not None else None
     try:
@@ -75,10 +65,7 @@ def has_kinematics(data) -> bool:
 def panel_figure(data, front) -> str:
     """One panel per quantity: each Pareto design's value (dots, numbered) against the baseline's
     (the black line); a PNG data URI."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-    fig = Figure(figsize=(3.0 * len(QUANTITIES), 2.8))
-    FigureCanvasAgg(fig)
+    fig = figure(3.0 * len(QUANTITIES), 3.0)
     axes = fig.subplots(1, len(QUANTITIES))
     for ax, (name, (label, unit, factor, _path)) in zip(axes, QUANTITIES.items()):
         base = _value(data.baseline, name) * factor
@@ -88,14 +75,15 @@ def panel_figure(data, front) -> str:
         ax.scatter(vals, ys, s=22, color="#d62728", zorder=3, label="Pareto designs")
         for v, y, r in zip(vals, ys, front):
             if math.isfinite(v):
-                ax.annotate(str(r.number), (v, y), textcoords="offset points", xytext=(4, 2), fontsize=7)
+                ax.annotate(str(r.number), (v, y), textcoords="offset points", xytext=(4, 2), fontsize=FS_SMALL)
         ax.set_yticks([])
         ax.set_ylim(0, len(front) + 1)
-        ax.set_title(f"{label} [{unit}]", fontsize=9)
-        ax.tick_params(labelsize=8)
-    axes[0].legend(fontsize=7, loc="lower left")
+        ax.set_title(f"{label} [{unit}]", fontsize=FS_TITLE)
+        plain_axes(ax)
+        ax.tick_params(labelsize=FS_TICK)
+    axes[0].legend(fontsize=FS_SMALL, loc="lower left")
     fig.tight_layout()
-    return _png(fig)
+    return png_data_uri(fig)
 
 
 def panel_html(data, front) -> str:
@@ -121,7 +109,5 @@ def panel_html(data, front) -> str:
              "load case's CoG), the change from the baseline in brackets.</p>",
              f"<table class=kinematics><tr><th>design</th>{head}</tr>{''.join(rows)}</table>"]
     if front:
-        alt = "kinematics of the Pareto designs against the baseline"
-        parts.append(f'<figure><img src="{panel_figure(data, front)}" alt="{alt}"><figcaption>{alt}</figcaption>'
-                     "</figure>")
+        parts.append(img(panel_figure(data, front), "kinematics of the Pareto designs against the baseline"))
     return "\n".join(parts)

@@ -12,7 +12,7 @@ aggregated as the constraint aggregates it: :func:`constraint_quantities`) besid
 its margin to the bound (positive inside) -- never the solver's constraint function alone.
 
 :data:`REPORT_SECTIONS` is where another module adds a section to the study report (a callable
-``(spec, ctx, chosen) -> dict | None``, see :class:`~offhighway.study.report.ReportData`'s
+``(spec, ctx, chosen) -> dict | None``, see :class:`~offhighway.study.rows.ReportData`'s
 ``sections``).
 """
 from __future__ import annotations
@@ -69,9 +69,9 @@ def _histories(spec: StudySpec, ctx, rows_by_label: dict):
 
 
 def report_data(spec: StudySpec, storage: str | None = None, n_best: int = 3):
-    """The :class:`~offhighway.study.report.ReportData` of a stored study."""
+    """The :class:`~offhighway.study.rows.ReportData` of a stored study."""
     import optuna
-    from .report import ReportData
+    from .rows import ReportData
     study = open_study(spec, storage, create=False)
     ctx = context(spec)
     rows = trial_rows(study, spec)
@@ -116,7 +116,7 @@ def report_data(spec: StudySpec, storage: str | None = None, n_best: int = 3):
 #: extra sections of the study report: callables ``(spec, ctx, chosen) -> dict | None`` called by
 #: :func:`report_data` in order (``chosen``: label -> design parameters of the baseline and the
 #: re-run designs); a dict ``{"anchor", "title", "html"}`` becomes a section after the Pareto
-#: designs' table (see :attr:`ReportData.sections <offhighway.study.report.ReportData>`)
+#: designs' table (see :attr:`ReportData.sections <offhighway.study.rows.ReportData>`)
 REPORT_SECTIONS: list[Callable] = []
 
 
@@ -170,7 +170,7 @@ def _strut_unit(parts: list[str]) -> str:
 
 def design_space(spec: StudySpec, base_vehicle, rows=None) -> tuple[list[dict], list[dict], list[dict]]:
     """The report's description of the study: ``(variables, objectives, constraints)`` as
-    :class:`~offhighway.study.report.ReportData` takes them, each with its unit; the constraints
+    :class:`~offhighway.study.rows.ReportData` takes them, each with its unit; the constraints
     end with :data:`~offhighway.study.evaluate.COMPLETES`, which every design carries (left out
     where none of ``rows`` has it: a study stored before it existed)."""
     variables = [{"name": v.name, "low": v.low, "high": v.high, "log": v.log, "unit": variable_unit(base_vehicle, v),
@@ -281,7 +281,7 @@ def write_best(spec: StudySpec, out: str | Path, storage: str | None = None, tri
 
 
 def _frame_data(spec: StudySpec, storage: str | None):
-    from .report import ReportData
+    from .rows import ReportData
     study = open_study(spec, storage, create=False)
     ctx = context(spec)
     rows = trial_rows(study, spec)
