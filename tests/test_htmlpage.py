@@ -45,10 +45,29 @@ def test_a_dense_history_is_drawn_as_its_envelope():
     assert hp.is_dense(y) and not hp.is_dense(2.0 * np.sin(2 * np.pi * 0.5 * t))
     assert hp.overlay(ax, [(t, y, "mb", "k", "MB"), (t, 1.1 * y, "rt", "r", "RT")])
     assert len(ax.collections) == 1                   # the reference's band
-    hi, lo = ax.lines                                 # the candidate's bounds: +-2.2 in every 0.3 s window
-    assert len(hi.get_xdata()) == hp.ENVELOPE_WINDOWS
+    hi, lo = ax.lines                                 # the candidate's bounds: +-2.2 in every window
+    assert hp.ENVELOPE_WINDOWS / 2 <= len(hi.get_xdata()) <= hp.ENVELOPE_WINDOWS
     np.testing.assert_allclose(hi.get_ydata(), 2.2, rtol=1e-3)
     np.testing.assert_allclose(lo.get_ydata(), -2.2, rtol=1e-3)
+
+
+def test_envelope_windows_hold_whole_cycles_and_a_drift_keeps_its_shape():
+    """A chirp's windows each span at least one whole cycle (two crossings of the mean) and the
+    shortest length; a ramp without a cycle is cut every 10 x the shortest window."""
+    t = np.arange(0.0, 60.0, 0.01)
+    y = np.sin(2 * np.pi * (0.5 * t + 0.5 * (19.5 / 60.0) * t ** 2))
+    edges = hp.envelope_edges(y)
+    assert edges[0] == 0 and edges[-1] == len(y) and np.all(np.diff(edges) > 0)
+    shortest = len(y) // hp.ENVELOPE_WINDOWS
+    s = np.signbit(y - y.mean())
+    crossings = np.flatnonzero(s[1:] != s[:-1]) + 1      # between samples c - 1 and c
+    for a, b in zip(edges[:-1], edges[1:]):
+        assert b - a >= shortest
+        assert np.count_nonzero((crossings > a) & (crossings <= b)) >= 2 or b == len(y)
+    ramp = hp.envelope_edges(np.linspace(0.0, 1.0, 6000))
+    assert np.all(np.diff(ramp) <= 10 * (6000 // hp.ENVELOPE_WINDOWS))
+    _tm, lo, hi = hp.envelope(np.arange(6000.0), np.linspace(0.0, 1.0, 6000))
+    assert np.all(np.diff(lo) > 0) and np.all(hi > lo)          # the ramp still rises window by window
 
 
 def test_png_knows_its_smallest_fonts_and_its_drawn_axes():
@@ -90,3 +109,11 @@ def test_loops_figure_draws_each_loop_closed_in_mm_and_kn():
         np.testing.assert_allclose(y[np.abs(x) > 1], 0.12 * x[np.abs(x) > 1], rtol=1e-12)
     assert [ln.get_label() for ln in fd.lines] == ["1 Hz physics", "3 Hz physics", "1 Hz surrogate", "3 Hz surrogate"]
     assert hp.loops_png([("", runs, "-")], "rig")[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_surrogate_check_draws_the_shared_loops_figure():
+    from offhighway.surrogate.checks import loops_png
+    phase = np.linspace(0, 2 * np.pi, 32, endpoint=False)
+    r = types.SimpleNamespace(frequency=2.0, loop_x=0.02 * np.sin(phase), loop_v=0.25 * np.cos(phase),
+                              loop_force=1e3 * np.sin(phase))
+    assert loops_png([r], [r], "tractor")[:8] == b"\x89PNG\r\n\x1a\n"

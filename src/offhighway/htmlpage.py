@@ -37,9 +37,9 @@ POSITIONS = ("chassis.x", "chassis.y", "chassis.z")
 #: the candidate (``"rt"``) thin and solid on top, so that the reference shows where both agree
 MODEL_STYLE = {"rt": dict(ls="-", lw=1.1, zorder=3), "mb": dict(ls="--", lw=2.0, zorder=2, alpha=0.8)}
 #: a history that crosses its mean more often than this is drawn as its envelope (:func:`overlay`):
-#: a panel ~450 px wide shows at most a few px per half cycle
-MAX_CROSSINGS = 240
-#: number of windows of an envelope (:func:`envelope`)
+#: 60 cycles in a panel ~330 px wide are ~5 px a cycle, a solid band as a line
+MAX_CROSSINGS = 120
+#: most windows of an envelope (:func:`envelope`)
 ENVELOPE_WINDOWS = 200
 
 CSS = """
@@ -185,12 +185,42 @@ def is_dense(y) -> bool:
     return int(np.count_nonzero(s[1:] != s[:-1])) > MAX_CROSSINGS
 
 
+def envelope_edges(y, windows: int = ENVELOPE_WINDOWS) -> np.ndarray:
+    """Sample indices that cut ``y`` into windows for :func:`envelope`: each window holds at least
+    ``len(y) / windows`` samples and, where ``y`` oscillates, whole cycles (it ends at a crossing of
+    the mean after at least two), so that the envelope follows the peaks, not the wave; where it
+    does not oscillate a window ends after 10 x the shortest (a drift keeps its shape)."""
+    y = np.asarray(y, dtype=float)
+    n = len(y)
+    shortest = max(1, n // max(1, windows))
+    finite = np.isfinite(y)
+    mean = float(np.mean(y[finite])) if finite.any() else 0.0
+    s = np.signbit(np.where(finite, y, mean) - mean)
+    crossings = np.flatnonzero(s[1:] != s[:-1]) + 1
+    edges, since = [0], 0
+    for c in crossings:
+        while c - edges[-1] > 10 * shortest:          # a long stretch without a whole cycle
+            edges.append(edges[-1] + 10 * shortest)
+            since = 0
+        since += 1
+        if since >= 2 and c - edges[-1] >= shortest:
+            edges.append(int(c))
+            since = 0
+    while n - edges[-1] > 10 * shortest:
+        edges.append(edges[-1] + 10 * shortest)
+    if n - edges[-1] < shortest and len(edges) > 1:
+        edges[-1] = n
+    else:
+        edges.append(n)
+    return np.asarray(edges, dtype=int)
+
+
 def envelope(t, y, windows: int = ENVELOPE_WINDOWS):
-    """``(t_mid, low, high)``: the running minimum and maximum of ``y`` over ``windows`` windows of
-    equal sample count along ``t`` (the window's middle time); NaN samples ignored."""
+    """``(t_mid, low, high)``: the running minimum and maximum of ``y`` over the windows of
+    :func:`envelope_edges` (at the window's middle time); NaN samples ignored."""
     t = np.asarray(t, dtype=float)
     y = np.asarray(y, dtype=float)
-    edges = np.linspace(0, len(y), min(windows, len(y)) + 1).astype(int)
+    edges = envelope_edges(y, windows)
     mid, lo, hi = [], [], []
     for a, b in zip(edges[:-1], edges[1:]):
         seg = y[a:b]
