@@ -157,3 +157,148 @@ def test_design_studies_use_the_real_time_model_only():
     for path in _modules("study"):
         assert not _imports(path) & {"multibody", "validation"} - ({"validation"} if path.name == "report.py" else set()), \
             f"{path.relative_to(PKG)} imports a model other than the real-time one"
+
+
+# ------------------------------------------------------------------------------------- file circles
+def _module_name(path: Path) -> str:
+    """``offhighway.road.spec`` for road/spec.py, ``offhighway.road`` for road/__init__.py."""
+    parts = ("offhighway",) + path.relative_to(PKG).with_suffix("").parts
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def _type_checking_only(tree: ast.AST) -> set[int]:
+    """ids of the import nodes under ``if TYPE_CHECKING:`` (never run, so no load-order edge)."""
+    out = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.If) and isinstance(node.test, (ast.Name, ast.Attribute)) and \
+                (getattr(node.test, "id", None) or getattr(node.test, "attr", None)) == "TYPE_CHECKING":
+            out.update(id(n) for stmt in node.body for n in ast.walk(stmt))
+    return out
+
+
+def module_graph() -> dict[str, set[str]]:
+    """Import edges between offhighway's modules (files): every import statement, at module level
+    or inside a function, absolute or relative; ``from X import name`` is an edge to the submodule
+    ``X.name`` when that is a module, else to ``X`` itself (a package's ``__init__.py``)."""
+    paths = {_module_name(p): p for p in PKG.rglob("*.py")}
+
+    def resolve(name: str) -> str | None:
+        parts = name.split(".")
+        while parts and ".".join(parts) not in paths:
+            parts.pop()
+        return ".".join(parts) if parts else None
+
+    graph: dict[str, set[str]] = {}
+    for mod, path in paths.items():
+        tree = ast.parse(path.read_text())
+        skip = _type_checking_only(tree)
+        package = mod if path.name == "__init__.py" else mod.rpartition(".")[0]
+        edges = set()
+        for node in ast.walk(tree):
+            if id(node) in skip:
+                continue
+            if isinstance(node, ast.ImportFrom):
+                if node.level:
+                    base = package.split(".")[:len(package.split(".")) - (node.level - 1)]
+                    full = ".".join(base + ([node.module] if node.module else []))
+                elif node.module and node.module.split(".")[0] == "offhighway":
+                    full = node.module
+                else:
+                    continue
+                for alias in node.names:
+                    target = f"{full}.{alias.name}" if f"{full}.{alias.name}" in paths else resolve(full)
+                    if target:
+                        edges.add(target)
+            elif isinstance(node, ast.Import):
+                edges.update(t for a in node.names if a.name.split(".")[0] == "offhighway" and (t := resolve(a.name)))
+        edges.discard(mod)
+        graph[mod] = edges
+    return graph
+
+
+def file_circles(graph: dict[str, set[str]]) -> list[list[str]]:
+    """The strongly connected components of more than one module (Tarjan), each sorted."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    on_stack: set[str] = set()
+    out: list[list[str]] = []
+
+    def visit(v: str) -> None:
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on_stack.add(v)
+        for w in sorted(graph.get(v, ())):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on_stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            component = []
+            while True:
+                w = stack.pop()
+                on_stack.discard(w)
+                component.append(w)
+                if w == v:
+                    break
+            if len(component) > 1:
+                out.append(sorted(component))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return out
+
+
+#: file circles inside modules that other work owns right now, each to be broken there; a circle
+#: not named here fails the test below (an entry that no longer closes a circle is dropped)
+KNOWN_CIRCLES = {
+    frozenset({"offhighway.tire.mf52", "offhighway.tire.mf6"}): "owned by the RHS work; to be broken next",
+    frozenset({"offhighway.realtime.params", "offhighway.realtime.prep_cache"}):
+        "owned by the RHS work; to be broken next",
+    frozenset({"offhighway.realtime.run", "offhighway.realtime.statics"}): "owned by the RHS work; to be broken next",
+    frozenset({"offhighway.road", "offhighway.road.spec"}): "owned by the RHS work; to be broken next",
+    frozenset({"offhighway.validation.report", "offhighway.validation.run"}):
+        "owned by the report work (report.py imports run.advisory_line); to be broken next",
+    frozenset({"offhighway.vehicle.equilibrium", "offhighway.vehicle.loader", "offhighway.vehicle.model",
+               "offhighway.vehicle.strut_load", "offhighway.vehicle.variants"}):
+        "Vehicle.with_changes/with_masses/save call variants, which rebuild through the loader; to be broken next",
+}
+
+
+def _unexplained(circles: list[list[str]]) -> list[list[str]]:
+    return [c for c in circles if frozenset(c) not in KNOWN_CIRCLES]
+
+
+def test_no_file_circle():
+    """No module imports, directly or through others, a module that imports it back (inside a
+    function too): the shared piece of two such modules lives in one of them or below both."""
+    bad = _unexplained(file_circles(module_graph()))
+    assert not bad, "file circles: " + "; ".join(" <-> ".join(c) for c in bad)
+
+
+def test_every_known_circle_is_still_one():
+    """The allow-list holds only circles that exist (one broken is taken off it)."""
+    found = {frozenset(c) for c in file_circles(module_graph())}
+    assert set(KNOWN_CIRCLES) <= found, sorted(sorted(c) for c in set(KNOWN_CIRCLES) - found)
+
+
+def test_the_circle_check_finds_a_made_up_circle():
+    """The check can fail: a made-up edge from the shared layer's errors module to the tables'
+    module that imports it closes a circle, and a three-module ring is found whole."""
+    graph = module_graph()
+    assert "offhighway.errors" in graph["offhighway.kinematics.tables"]
+    graph["offhighway.errors"] = graph["offhighway.errors"] | {"offhighway.kinematics.tables"}
+    bad = _unexplained(file_circles(graph))
+    assert any({"offhighway.errors", "offhighway.kinematics.tables"} <= set(c) for c in bad), bad
+    ring = {"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}
+    assert file_circles(ring) == [["a", "b", "c"]]
+
+
+def test_the_module_graph_sees_function_level_and_relative_imports():
+    """The edges the circle check relies on: a relative import inside a function (the result's
+    MDF reader) and ``from package import submodule`` (the kinematics package's ``interp``)."""
+    graph = module_graph()
+    assert "offhighway.mdf_codec" in graph["offhighway.result"]
+    assert "offhighway.kinematics.interp" in graph["offhighway.kinematics"]

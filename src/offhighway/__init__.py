@@ -12,7 +12,7 @@ Units are SI everywhere; axes ISO 8855 (x forward, y left, z up).
 """
 from __future__ import annotations
 
-__version__ = "0.1.0"
+from ._version import __version__
 
 from . import comfort, errors, kinematics, maneuvers, road, tire
 from .errors import OffhighwayError

@@ -114,18 +114,18 @@ class Result:
 
     # ---------------------------------------------------------------- MDF4
     def to_mdf(self, path: str | Path) -> Path:
-        """Write atomically as ASAM MDF4 (:func:`offhighway.mdf.write_mdf`: master channel ``t``
+        """Write atomically as ASAM MDF4 (:func:`offhighway.mdf_codec.write_mdf`: master channel ``t``
         [s], every channel float64 with its unit, ``meta`` as a JSON attachment)."""
-        from .mdf import write_mdf
+        from .mdf_codec import write_mdf
         return write_mdf(self, path)
 
     @classmethod
     def from_mdf(cls, path: str | Path, group: int | None = None) -> "Result":
         """Read an MDF4 file written by :meth:`to_mdf` (values, units, time base and meta as written),
-        or one channel ``group`` of a file with several (:func:`offhighway.mdf.read_mdf`; a
+        or one channel ``group`` of a file with several (:func:`offhighway.mdf_codec.read_result_parts`; a
         measurement from a logger: :func:`offhighway.validation.read_measurement`)."""
-        from .mdf import read_mdf
-        return read_mdf(path, group)
+        from .mdf_codec import read_result_parts
+        return Result(*read_result_parts(path, group))
 
     # ---------------------------------------------------------------- CSV
     def to_csv(self, path: str | Path) -> Path:

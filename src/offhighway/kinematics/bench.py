@@ -34,7 +34,7 @@ virtual bench) is compared on the same grid with :func:`compare`.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
@@ -42,50 +42,12 @@ import numpy as np
 from ..errors import InvalidValueError
 from ..suspension.geometry import unit
 from .compiled import solve as compiled_solve
-from .solver import FINE_STEP, derivative5, solve
+from ..suspension.loop_solver import FINE_STEP, derivative5, solve
 from ..suspension import template_for
-
-SIDES = ("left", "right")
-
-#: the 7 tables per side the real-time model uses: name -> (unit, meaning)
-TABLE_QUANTITIES: dict[str, tuple[str, str]] = {
-    "toe": ("rad", "toe angle, toe-in +"),
-    "camber": ("rad", "camber angle, top outward +"),
-    "caster": ("rad", "caster angle of the steering axis, top rearward +"),
-    "wc_dx": ("m", "wheel-centre x displacement from design (chassis x)"),
-    "wc_dy": ("m", "wheel-centre y displacement from design (chassis y)"),
-    "damper_length": ("m", "damper length |R2 - R1|"),
-    "damper_rate": ("m/m", "d damper_length / d travel (motion ratio = -damper_rate)"),
-}
-#: further grid quantities of the bench
-EXTRA_QUANTITIES: dict[str, tuple[str, str]] = {
-    "steer": ("rad", "road-wheel steer angle (yaw of the wheel heading, left +)"),
-    "kpi": ("rad", "kingpin (steering-axis) inclination, top inboard +"),
-    "scrub_radius": ("m", "scrub radius, steering-axis ground point inboard of the contact point +"),
-    "trail": ("m", "mechanical trail, steering-axis ground point ahead of the contact point +"),
-}
-QUANTITIES = {**TABLE_QUANTITIES, **EXTRA_QUANTITIES}
-
-#: 1-D curves: name -> (axis, unit, meaning); axis "travel" (pure bounce/roll at rack 0)
-#: or "rack" (pure steer at travel 0), on the table's travel or rack grid
-CURVES: dict[str, tuple[str, str, str]] = {
-    "roll_centre_height": ("travel", "m", "kinematic roll-centre height above the ground, pure bounce"),
-    "roll_centre_y": ("travel", "m", "roll-centre lateral position (chassis y), pure bounce"),
-    "roll_centre_height_roll": ("travel", "m",
-                                "roll-centre height above the mean contact height, pure roll "
-                                "(left travel = +travel, right = -travel)"),
-    "roll_centre_y_roll": ("travel", "m", "roll-centre lateral position, pure roll"),
-    "anti_dive_angle_left": ("travel", "rad", "side-view angle of the contact point's path normal "
-                             "(tan = dx/dz of the upright at the contact point), left"),
-    "anti_dive_angle_right": ("travel", "rad", "the same, right"),
-    "anti_dive_left": ("travel", "1", "anti-dive fraction: tan(angle) * w / h_cog * brake_front_share, left"),
-    "anti_dive_right": ("travel", "1", "the same, right"),
-    "steer_left": ("rack", "rad", "left road-wheel steer angle, travel 0"),
-    "steer_right": ("rack", "rad", "right road-wheel steer angle, travel 0"),
-    "ackermann_error": ("rack", "rad", "outer-wheel steer angle minus its Ackermann value for the "
-                        "inner wheel's angle (+ = towards parallel steer); NaN near straight ahead"),
-    "ackermann_percent": ("rack", "%", "(inner - outer) / (inner - ideal outer) x 100"),
-}
+# the table names, units and curves and the tables themselves live with their file format (tables.py);
+# the bench's module path keeps naming them
+from .tables import (CURVES, EXTRA_QUANTITIES, QUANTITIES, SIDES, TABLE_QUANTITIES,  # noqa: F401
+                     KCTables, _anti_dive)
 
 
 # ---------------------------------------------------------------------------------------
@@ -254,131 +216,6 @@ def _grid(spec, lo: float, hi: float, n_default: int, name: str) -> np.ndarray:
     if np.max(np.abs(d - d.mean())) > 1e-9 * max(1.0, abs(arr).max()):
         raise InvalidValueError(src, name, spec, "the grid must be regular (equally spaced) for O(1) lookup")
     return np.linspace(arr[0], arr[-1], arr.size)
-
-
-@dataclass
-class KCTables:
-    """Kinematic tables over ``travel`` (m points) x ``rack`` (n points), per side.
-
-    ``get(side, quantity)`` gives the (m, n) array, SI.  ``curve(name)`` gives a 1-D
-    curve of :data:`CURVES` over the travel or rack grid.  ``evaluate`` and the kernels
-    of :mod:`.interp` interpolate in O(1).
-    """
-
-    travel: np.ndarray
-    rack: np.ndarray
-    tables: dict[str, dict[str, np.ndarray]]
-    curves: dict[str, np.ndarray] = field(default_factory=dict)
-    meta: dict = field(default_factory=dict)
-
-    def get(self, side: str, quantity: str) -> np.ndarray:
-        if side not in self.tables:
-            raise KeyError(f"side must be one of {list(self.tables)}, not {side!r}")
-        try:
-            return self.tables[side][quantity]
-        except KeyError:
-            raise KeyError(f"unknown quantity {quantity!r}; valid: {list(self.tables[side])}") from None
-
-    def curve(self, name: str) -> np.ndarray:
-        try:
-            return self.curves[name]
-        except KeyError:
-            raise KeyError(f"unknown curve {name!r}; valid: {list(self.curves)}") from None
-
-    def curve_axis(self, name: str) -> np.ndarray:
-        return self.travel if CURVES[name][0] == "travel" else self.rack
-
-    @property
-    def quantities(self) -> list[str]:
-        return list(next(iter(self.tables.values())))
-
-    @property
-    def grid(self) -> tuple[int, int, float, float, float, float]:
-        """``(n_travel, n_rack, travel0, dtravel, rack0, drack)`` for the kernels."""
-        t, r = self.travel, self.rack
-        return (t.size, r.size, float(t[0]), float(t[1] - t[0]), float(r[0]), float(r[1] - r[0]))
-
-    def flat(self, side: str, quantity: str):
-        """``(f, df/dtravel, df/drack, d2f/dtravel drack)`` as flat C-order arrays for
-        :func:`.interp.bicubic` (the derivatives are second-order finite differences)."""
-        key = (side, quantity)
-        cache = self.__dict__.setdefault("_flat", {})
-        if key not in cache:
-            f = np.ascontiguousarray(self.get(side, quantity), dtype=float)
-            et = 2 if f.shape[0] > 2 else 1
-            er = 2 if f.shape[1] > 2 else 1
-            ft = np.gradient(f, self.travel, axis=0, edge_order=et)
-            fr = np.gradient(f, self.rack, axis=1, edge_order=er)
-            ftr = np.gradient(ft, self.rack, axis=1, edge_order=er)
-            cache[key] = tuple(np.ascontiguousarray(a).ravel() for a in (f, ft, fr, ftr))
-        return cache[key]
-
-    def evaluate(self, side: str, quantity: str, travel, rack, method: str = "bicubic"):
-        """Interpolated value, d/dtravel and d/drack at ``travel``, ``rack`` (arrays broadcast)."""
-        from . import interp
-        t, r = np.broadcast_arrays(np.asarray(travel, float), np.asarray(rack, float))
-        nt, nr, t0, dt, r0, dr = self.grid
-        f, ft, fr, ftr = self.flat(side, quantity)
-        if method == "bicubic":
-            v, vt, vr = interp.bicubic_many(f, ft, fr, ftr, nt, nr, t0, dt, r0, dr, t.ravel(), r.ravel())
-        elif method == "bilinear":
-            v, vt, vr = interp.bilinear_many(f, nt, nr, t0, dt, r0, dr, t.ravel(), r.ravel())
-        else:
-            raise ValueError(f"method must be 'bicubic' or 'bilinear', not {method!r}")
-        return v.reshape(t.shape), vt.reshape(t.shape), vr.reshape(t.shape)
-
-    def write(self, path):
-        """Write to ``path`` (``.npz``, or ``.csv`` for the long-format text export), atomically."""
-        from .io import write_kc
-        return write_kc(self, path)
-
-    @classmethod
-    def read(cls, path) -> "KCTables":
-        from .io import read_kc
-        return read_kc(path)
-
-    def summary(self) -> dict:
-        """Design values and gains (numbers for ``--json`` and reports)."""
-        return self.meta.get("summary", {})
-
-    @property
-    def geometry_tables(self) -> "KCTables":
-        """The tables object this one shares its grid tables with (itself unless made by
-        :meth:`with_anti_dive`): what depends on the linkage alone is kept by it."""
-        return self.__dict__.get("_geometry", self)
-
-    def with_anti_dive(self, h_cog: float, wheelbase: float, brake_front_share: float) -> "KCTables":
-        """These tables with the anti-dive curves for another CoG height [m], wheelbase [m] or front
-        brake share [-] (a load case moves the CoG; the loop is not solved again): the grid tables,
-        the other curves and their derivative cache are shared, the anti-dive fractions are the
-        side-view angles' tangent x wheelbase / CoG height x brake share, as :func:`kc_tables`
-        computes them.  Itself when they are already for these values."""
-        basis = [float(h_cog), float(wheelbase), float(brake_front_share)]
-        if self.meta.get("anti_dive_basis") == basis:
-            return self
-        if not all(f"anti_dive_angle_{side}" in self.curves for side in SIDES):
-            raise KeyError("these tables have no anti-dive angle curves (both sides' tables are needed)")
-        curves = dict(self.curves)
-        for side in SIDES:
-            curves[f"anti_dive_{side}"] = _anti_dive(curves[f"anti_dive_angle_{side}"], *basis)
-        meta = dict(self.meta)
-        meta["anti_dive_basis"] = basis
-        if "summary" in meta:
-            summary = dict(meta["summary"])
-            design = dict(summary["design"])
-            i0 = int(np.argmin(np.abs(self.travel)))
-            design["anti_dive"] = float(curves["anti_dive_left"][i0])
-            summary["design"] = design
-            meta["summary"] = summary
-        out = KCTables(self.travel, self.rack, self.tables, curves, meta)
-        out.__dict__["_flat"] = self.__dict__.setdefault("_flat", {})
-        out.__dict__["_geometry"] = self.geometry_tables
-        return out
-
-
-def _anti_dive(angle, h_cog: float, wheelbase: float, brake_front_share: float):
-    """Anti-dive fraction [-] from the side-view angle of the contact point's path [rad]."""
-    return np.tan(angle) * wheelbase / h_cog * brake_front_share
 
 
 def kc_tables(vehicle, travel=None, rack=None, *, solver: BenchSolver | str | None = None,

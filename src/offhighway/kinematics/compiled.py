@@ -27,7 +27,7 @@ import math
 import numpy as np
 
 from .._numba import HAVE_NUMBA, njit
-from . import solver as ref
+from ..suspension import loop_solver as ref
 
 #: template type name -> kernel number
 KINDS = {"double_wishbone": 0, "mcpherson": 1}

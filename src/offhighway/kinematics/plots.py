@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from ..fileio import atomic_write_bytes
-from .bench import QUANTITIES, KCTables
+from .tables import QUANTITIES, KCTables
 
 #: display scale and unit per SI unit
 _DISPLAY = {"rad": (180.0 / math.pi, "deg"), "m": (1000.0, "mm"), "m/m": (1.0, "m/m"), "1": (100.0, "%"),

@@ -13,7 +13,7 @@ import json
 import math
 
 from ..fileio import atomic_write_group
-from ..validation.report import CSS, SCRIPT, png_data_uri
+from ..htmlpage import CSS, SCRIPT, png_data_uri
 
 WHEELS = ("fl", "fr", "rl", "rr")
 STYLE = {"rt": dict(color="#d62728", lw=1.2, label="RT"), "mb": dict(color="#1f1f1f", lw=1.8, label="MB")}

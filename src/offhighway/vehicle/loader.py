@@ -447,7 +447,7 @@ def _check_assembles(rd: _Reader, dotted: str, hp: dict[str, np.ndarray], side: 
            tuple((name, np.asarray(hp[name], dtype=float).tobytes()) for name in sorted(hp)))
     if key in _ASSEMBLES_CHECKED:
         return
-    from ..kinematics.solver import solve
+    from ..suspension.loop_solver import solve
     tpl = template_class(stype, rd.source)(hp, axis, side, mount)
     solve(tpl, [0.0], [0.0], source=rd.source, field=dotted)
     if len(_ASSEMBLES_CHECKED) >= _ASSEMBLES_CHECKED_KEPT:

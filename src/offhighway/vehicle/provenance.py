@@ -73,7 +73,7 @@ def run_provenance(vehicle, maneuver) -> dict:
     """``meta`` entries both models add to a result: ``vehicle`` (:func:`vehicle_provenance`),
     ``maneuver_spec`` (the maneuver's own JSON-ready description, every option it was built with)
     and ``version`` (the package's)."""
-    from .. import __version__
+    from .._version import __version__
     spec = maneuver.to_dict() if hasattr(maneuver, "to_dict") else {"name": str(getattr(maneuver, "name", ""))}
     return {"vehicle": vehicle_provenance(vehicle), "maneuver_spec": json.loads(json.dumps(spec, default=_plain)),
             "version": __version__}
