@@ -27,8 +27,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import FileFormatError
-from ..fileio import atomic_write_bytes, atomic_write_text
+from ..errors import FileFormatError, InputError
+from ..fileio import atomic_write_bytes, atomic_write_text, parse_json
 
 SIDES = ("left", "right")
 
@@ -243,37 +243,66 @@ def write_kc(kc: KCTables, path) -> Path:
     return atomic_write_bytes(path, buf.getvalue())
 
 
+#: largest K&C table file read [bytes] (the whole file is held in memory)
+MAX_FILE_BYTES = 256 * 1024 ** 2
+#: largest array a table file may declare [bytes]: a 1000 x 2000 float64 grid
+MAX_ARRAY_BYTES = 16 * 1024 ** 2
+#: most arrays in a table file: the axes and header, every side's tables, the curves
+MAX_MEMBERS = 256
+
+
 def read_kc(path) -> KCTables:
-    """Read a table file written by :func:`write_kc` (``.npz`` or ``.csv``)."""
+    """Read a table file written by :func:`write_kc` (``.npz`` or ``.csv``).
+
+    The file is read bounded (:func:`offhighway.fileio.read_input_bytes`: a regular file only,
+    at most :data:`MAX_FILE_BYTES`), an ``.npz`` without ``numpy.load``
+    (:func:`offhighway.fileio.read_npz`: each array's declared dtype and size checked before its
+    data is decompressed, never unpickled).  A file that is missing, not a regular file, too
+    large or malformed is a one-line :class:`~offhighway.errors.FileFormatError` (or
+    :class:`~offhighway.errors.InvalidValueError`) naming the file, the field and the value."""
+    from ..fileio import read_input_bytes, read_npz
     path = Path(path)
-    if not path.is_file():
-        raise FileFormatError(path, "file", str(path), "no such K&C table file")
+    raw = read_input_bytes(path, "K&C table file", MAX_FILE_BYTES)
     if path.suffix.lower() == ".csv":
-        return _read_csv(path)
-    try:
-        with np.load(path, allow_pickle=False) as z:
-            data = {k: z[k] for k in z.files}
-    except Exception as exc:  # noqa: BLE001 - any unreadable archive
-        raise FileFormatError(path, "npz", None, f"not a readable .npz archive ({exc})") from None
+        try:
+            text = raw.decode("utf-8")
+        except UnicodeDecodeError as exc:
+            raise FileFormatError(path, "file", f"byte {exc.start}", "not UTF-8 text: not a K&C table CSV") from None
+        return _read_csv(path, text)
+    data = read_npz(raw, path, "K&C table file (.npz)", max_array_bytes=MAX_ARRAY_BYTES,
+                    max_total_bytes=MAX_FILE_BYTES, max_members=MAX_MEMBERS, kinds="biuf")
     if "header" not in data:
         raise FileFormatError(path, "header", None, f"missing: not an {FORMAT} file")
     try:
-        head = json.loads(bytes(data["header"].astype(np.uint8)).decode("utf-8"))
+        head = parse_json(bytes(data["header"].astype(np.uint8)), path, "header")
+    except InputError:                              # nested too deeply: already names the file
+        raise
     except (ValueError, UnicodeDecodeError) as exc:
-        raise FileFormatError(path, "header", None, f"not valid JSON ({exc})") from None
+        raise FileFormatError(path, "header", None, f"not valid JSON ({_first_line(exc)})") from None
+    if not isinstance(head, dict):
+        raise FileFormatError(path, "header", type(head).__name__, "expected a JSON object")
     if head.get("format") != FORMAT:
         raise FileFormatError(path, "header.format", head.get("format"), f"expected {FORMAT!r}")
     if head.get("version") != VERSION:
         raise FileFormatError(path, "header.version", head.get("version"), f"this reader knows version {VERSION}")
+    sides, quantities, curve_names = head.get("sides"), head.get("quantities"), head.get("curves", {})
+    if not (isinstance(sides, list) and sides and all(isinstance(x, str) for x in sides)):
+        raise FileFormatError(path, "header.sides", sides, "expected a non-empty list of side names")
+    if not (isinstance(quantities, dict) and quantities):
+        raise FileFormatError(path, "header.quantities", quantities, "expected an object {quantity: unit}")
+    if not isinstance(curve_names, dict):
+        raise FileFormatError(path, "header.curves", curve_names, "expected an object {curve: [axis, unit]}")
     for key in ("travel", "rack"):
         if key not in data:
             raise FileFormatError(path, key, None, "missing grid axis")
+        if data[key].ndim != 1:
+            raise FileFormatError(path, key, list(data[key].shape), "a grid axis is one-dimensional")
     travel, rack = data["travel"].astype(float), data["rack"].astype(float)
     shape = (travel.size, rack.size)
     tables: dict[str, dict[str, np.ndarray]] = {}
-    for side in head["sides"]:
+    for side in sides:
         tables[side] = {}
-        for q in head["quantities"]:
+        for q in quantities:
             key = f"table/{side}/{q}"
             if key not in data:
                 raise FileFormatError(path, key, None, "table listed in the header is missing")
@@ -282,13 +311,18 @@ def read_kc(path) -> KCTables:
                 raise FileFormatError(path, key, list(a.shape), f"expected shape {list(shape)} (travel x rack)")
             tables[side][q] = a
     curves = {}
-    for c, (_axis, _unit) in head.get("curves", {}).items():
+    for c in curve_names:
         key = f"curve/{c}"
         if key not in data:
             raise FileFormatError(path, key, None, "curve listed in the header is missing")
         curves[c] = data[key].astype(float)
     _check_grid(path, travel, rack)
     return KCTables(travel, rack, tables, curves, head.get("meta", {}))
+
+
+def _first_line(exc: Exception) -> str:
+    text = str(exc).strip()
+    return text.splitlines()[0][:160] if text else type(exc).__name__
 
 
 def _check_grid(path, travel, rack):
@@ -316,18 +350,24 @@ def _csv_text(kc: KCTables) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _read_csv(path: Path) -> KCTables:
-    text = path.read_text(encoding="utf-8").splitlines()
+def _read_csv(path: Path, body: str) -> KCTables:
+    text = body.splitlines()
     if not text or text[0].strip() != CSV_MAGIC:
         raise FileFormatError(path, "line 1", text[0] if text else None, f"expected {CSV_MAGIC!r}")
     meta, curves, k = {}, {}, 1
     while k < len(text) and text[k].startswith("#"):
         line = text[k]
-        if line.startswith("# meta: "):
-            meta = json.loads(line[len("# meta: "):])
-        elif line.startswith("# curve "):
-            head, _, vals = line[len("# curve "):].partition(": ")
-            curves[head.split()[0]] = np.array([float(v) for v in vals.split(",")])
+        try:
+            if line.startswith("# meta: "):
+                meta = parse_json(line[len("# meta: "):], path, f"line {k + 1}")
+            elif line.startswith("# curve "):
+                head, _, vals = line[len("# curve "):].partition(": ")
+                curves[head.split()[0]] = np.array([float(v) for v in vals.split(",")])
+        except InputError:
+            raise
+        except (ValueError, IndexError) as exc:
+            raise FileFormatError(path, f"line {k + 1}", line[:80], f"not a meta or curve line ({_first_line(exc)})") \
+                from None
         k += 1
     if k >= len(text):
         raise FileFormatError(path, "header row", None, "missing the column header row")
