@@ -112,7 +112,7 @@ def derive(vehicle, changes: Mapping[str, Any] | None = None, masses: Iterable |
         if not _file_units_are_si(data.get("units")):     # the API's numbers are SI whatever the file's units
             new = [_with_si_units(e) for e in new]
         data["added_masses"] = present + new
-    from .loader import vehicle_from_dict
+    from .assembly import vehicle_from_dict
     base_dir = vehicle.base_dir if vehicle.base_dir is not None else Path(vehicle.source).parent
     return vehicle_from_dict(data, source=source, base_dir=base_dir)
 
@@ -168,7 +168,7 @@ def save_vehicle(vehicle, path: str | Path) -> Path:
     except ModuleNotFoundError:  # pragma: no cover - Python 3.10
         import tomli as tomllib  # type: ignore[no-redef]
     from ..fileio import atomic_write_text
-    from .loader import vehicle_from_dict
+    from .assembly import vehicle_from_dict
     path = Path(path)
     if not str(path).strip():
         raise InvalidValueError("<save>", "path", str(path), "expected a file name")
