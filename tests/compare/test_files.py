@@ -71,14 +71,14 @@ def test_mdf4_has_one_group_per_run(rt_comp, written):
 
 
 def test_report_renders_in_chromium_with_a_row_per_run(rt_comp, written, tmp_path):
-    from ..browser import NO_CHROMIUM, check_renders, chromium
+    from ..helpers.browser import NO_CHROMIUM, check_renders, chromium
     if chromium() is None:
         pytest.skip(NO_CHROMIUM)
     page = written / "report.html"
     check_renders(page, tmp_path, n_images(rt_comp), min_non_white=0.02)
     import subprocess
 
-    from ..browser import CHROMIUM_FLAGS
+    from ..helpers.browser import CHROMIUM_FLAGS
     dom = subprocess.run([chromium(), *CHROMIUM_FLAGS, f"--user-data-dir={tmp_path / 'p2'}", "--dump-dom",
                           page.resolve().as_uri()], capture_output=True, text=True, timeout=120).stdout
     runs_table = re.search(r"<table class=\"runs\">(.*?)</table>", dom, re.S).group(1)

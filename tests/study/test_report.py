@@ -10,7 +10,7 @@ import re
 import numpy as np
 import pytest
 
-from ..browser import NO_CHROMIUM, check_renders, chromium
+from ..helpers.browser import NO_CHROMIUM, check_renders, chromium
 
 from offhighway.result import Result
 from offhighway.study.pareto import pareto_mask

@@ -15,7 +15,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from ..browser import CHROMIUM_FLAGS, NO_CHROMIUM, check_renders, chromium
+from ..helpers.browser import CHROMIUM_FLAGS, NO_CHROMIUM, check_renders, chromium
 
 from offhighway.errors import UnitError
 from offhighway.result import Result

@@ -137,7 +137,7 @@ def test_real_time_and_multibody_tilt_within_one_degree(veh):
 
 
 def test_report_renders_in_headless_chromium(veh, tmp_path):
-    from ..browser import NO_CHROMIUM, check_renders, chromium
+    from ..helpers.browser import NO_CHROMIUM, check_renders, chromium
     if chromium() is None:
         pytest.skip(NO_CHROMIUM)
     from offhighway.tilt.report import write_report

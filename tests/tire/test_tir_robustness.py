@@ -21,7 +21,7 @@ from offhighway.tire.contact import enveloped_profile, enveloping_contact
 from offhighway.tire.tir import MAX_FILE_BYTES, read_tir_cached
 
 from .helpers import FRONT, ROOT, PlaneRoad
-from ..scratch import write_input
+from ..helpers.scratch import write_input
 
 #: a small complete PAC2002 file (SI); {extra} lands at the end, in [LATERAL_COEFFICIENTS] unless
 #: it opens its own section

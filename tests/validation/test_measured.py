@@ -22,7 +22,7 @@ from offhighway.errors import FileFormatError, InvalidValueError
 from offhighway.result import Result
 from offhighway.validation import align, channel_metrics, estimate_offset, read_measurement, read_summary, validate_measured
 
-from ..browser import NO_CHROMIUM, check_renders, chromium
+from ..helpers.browser import NO_CHROMIUM, check_renders, chromium
 
 ROOT = Path(__file__).resolve().parents[2]
 DATA = ROOT / "src" / "offhighway" / "data" / "measurements"

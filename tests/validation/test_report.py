@@ -8,7 +8,7 @@ import re
 import numpy as np
 import pytest
 
-from ..browser import NO_CHROMIUM, check_renders, chromium
+from ..helpers.browser import NO_CHROMIUM, check_renders, chromium
 
 #: images the fast run must embed: per maneuver an error bar chart and the overlays, plus the
 #: frequency responses on the comfort bench, plus one K&C figure

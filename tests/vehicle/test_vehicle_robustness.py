@@ -18,7 +18,7 @@ from offhighway.vehicle import vehicle_from_dict
 from offhighway.vehicle.schema import MAX_TABLE_POINTS, SCHEMA, Field
 
 from .helpers import DATA, DEFAULT_FILE, default_dict
-from ..scratch import write_input
+from ..helpers.scratch import write_input
 
 TIRES = DATA / "tires"
 FRONT_TIR = TIRES / "front_540_65R28.tir"
