@@ -56,7 +56,7 @@ def callback_timing(veh, n=2000):
         sim.evaluate(q, qt, out)
     kern = (time.process_time() - t0) / n
     road = FlatRoad()
-    wts = [WheelTire(sim.tyres.tires[k], sim.model.corners[t].side, contact_model="point")
+    wts = [WheelTire(sim.tires.tires[k], sim.model.corners[t].side, contact_model="point")
            for k, t in enumerate(sim.tags)]
     states = []
     for k, tag in enumerate(sim.tags):

@@ -68,7 +68,7 @@ def test_compiled_chain_matches_the_python_reference(settled):
     road = FlatRoad()
     for k, tag in enumerate(sim.tags):
         c = sim.model.corners[tag]
-        wt = WheelTire(sim.tyres.tires[k], c.side, contact_model="point")
+        wt = WheelTire(sim.tires.tires[k], c.side, contact_model="point")
         center = out[k, 26:29]
         axis = out[k, 6:9]
         i = c.wheel.ode2
@@ -119,7 +119,7 @@ def test_relaxation_follows_the_first_order_lag(settled):
         sim.st0[:, 2:4] = out[:, [COL["u_kappa"], COL["u_alpha"]]]
         sim.st0[:, 4:6] = out[:, [COL["rate_kappa"], COL["rate_alpha"]]]
     for k in range(4):
-        sk, _sa = relaxation_lengths(sim.tyres.tp[k], out[k, COL["fz"]], out[k, COL["gamma"]])
+        sk, _sa = relaxation_lengths(sim.tires.tp[k], out[k, COL["fz"]], out[k, COL["gamma"]])
         vx = abs(qt[sim.model.corners[sim.tags[k]].wheel.ode2])
         expect = u_ss[k] * (1 - math.exp(-n * sim.h * vx / sk))
         assert out[k, COL["defl_x"]] == pytest.approx(expect, rel=1e-3)
@@ -150,3 +150,10 @@ def test_compiled_joint_residuals_match_the_python_check(veh):
     assert set(names) == set(ref)
     for j, name in enumerate(names):
         assert res[j] == pytest.approx(ref[name], rel=1e-9, abs=1e-15), name
+
+
+def test_the_former_attribute_name_still_answers_with_a_warning(settled):
+    """``sim.tyres`` (the name before identifiers took one spelling) is the same set as
+    ``sim.tires``, with a DeprecationWarning."""
+    with pytest.warns(DeprecationWarning, match="use VehicleSimulation.tires"):
+        assert settled.tyres is settled.tires

@@ -58,7 +58,7 @@ from ..maneuvers.driver import P_PARKTQ, P_RACKGAIN
 from ..maneuvers.schedule import load_history, output_every, post_histories, rack_hold
 from ..maneuvers.setup import DRIVER_PERIOD, make_driver
 from ..result import Result
-from ..tire.coefficients import INDEX as TYRE_INDEX
+from ..tire.coefficients import INDEX as TIRE_INDEX
 from ..tire.limits import summary as limits_summary
 from ..vehicle.provenance import run_provenance
 from .euler_parameters import g_matrices, rotation_matrices
@@ -67,7 +67,7 @@ from .model import CORNERS, joint_residuals
 from .tires import COL, N_OUT
 from .vehicle_sim import VehicleSimulation
 
-TYRE_KEYS = ("fx", "fy", "fz", "mx", "my", "mz", "kappa", "alpha", "gamma")
+TIRE_KEYS = ("fx", "fy", "fz", "mx", "my", "mz", "kappa", "alpha", "gamma")
 #: default integration step [s] of the multibody model
 DEFAULT_STEP = 2e-3
 #: default output sample period [s]
@@ -117,7 +117,7 @@ class MultibodyRun:
                                            combined=combined,
                                            load_point=None if self.load is None else self.load.point)
         if limit_inputs is not None:          # before the static settle, which evaluates the tyres
-            sim.tyres.tp[:, TYRE_INDEX["LIMIT"]] = 1.0 if limit_inputs else 0.0
+            sim.tires.tp[:, TIRE_INDEX["LIMIT"]] = 1.0 if limit_inputs else 0.0
         self.model, self.mbs = sim.model, sim.mbs
         self.hydro = sim.hydro
         self.n_steps = int(round(T_end / step))
@@ -186,13 +186,13 @@ class MultibodyRun:
         return po[0] + self.offset[0], po[1] + self.offset[1], yaw, float(vref @ R[:, 0])
 
     # ------------------------------------------------------------------ per step
-    def _record(self, t, tyres):
+    def _record(self, t, tires):
         j, sd, rec = self.j, self.mbs.systemData, self.rec
         rec["t"][j] = t
         rec["q"][j] = sd.GetODE2Coordinates()
         rec["qt"][j] = sd.GetODE2Coordinates_t()
         rec["qtt"][j] = sd.GetODE2Coordinates_tt()
-        rec["tyres"][j] = tyres
+        rec["tyres"][j] = tires
         rec["driver"][j] = (self.rack(t), self.sim.drive_torque, self.sim.brake_torque, self.cmd["target"])
         if self.hydro is not None:
             rec["strut"][j] = self.hydro.record()
@@ -238,11 +238,11 @@ class MultibodyRun:
         self.k += 1
         tk = self.k * self.step
         try:
-            tyres = self.sim.commit()
+            tires = self.sim.commit()
             if self.check_residuals:
                 self._check_joints(tk)
             if self.k % self.out_every == 0:
-                self._record(tk, tyres)
+                self._record(tk, tires)
                 if self.progress is not None:
                     self.progress(tk)
         except SimulationError as exc:
@@ -324,14 +324,14 @@ class MultibodyRun:
             rec["qtt"][:J] = np.gradient(rec["qt"][:J], T, axis=0)
         elif J > 1:
             rec["qtt"][0] = rec["qtt"][1]
-        tyre_log = {tag: {k: rec["tyres"][:J, i, COL[k]] for k in TYRE_KEYS} for i, tag in enumerate(CORNERS)}
+        tire_log = {tag: {k: rec["tyres"][:J, i, COL[k]] for k in TIRE_KEYS} for i, tag in enumerate(CORNERS)}
         drv = {k: rec["driver"][:J, c] for c, k in enumerate(("rack", "drive_torque", "brake_torque", "speed_target"))}
         strut_log = None
         if self.hydro is not None:
             strut_log = {tag: {k: rec["strut"][:J, i, c] for c, k in enumerate(HYDRO_RECORD)}
                          for i, tag in enumerate(self.hydro.tags)}
         stop_log = {tag: rec["stops"][:J, i] for i, tag in enumerate(("fl", "fr"))}
-        res = sim.channels_from(T, rec["q"][:J], rec["qt"][:J], rec["qtt"][:J], tyre_log, drv, strut_log, stop_log)
+        res = sim.channels_from(T, rec["q"][:J], rec["qt"][:J], rec["qtt"][:J], tire_log, drv, strut_log, stop_log)
         x0, y0 = self.offset
         if x0 or y0:
             for name in list(res.channels):
@@ -363,7 +363,7 @@ class MultibodyRun:
             "notes": list(self.maneuver.notes), **run_provenance(veh, self.maneuver)})
         res.meta["tire_limits"] = limits_summary(
             {tag: rec["tyres"][:J, i, COL["limited"]] for i, tag in enumerate(CORNERS)},
-            {tag: sim.tyres.tp[i, TYRE_INDEX["LIMIT"]] != 0.0 for i, tag in enumerate(CORNERS)})
+            {tag: sim.tires.tp[i, TIRE_INDEX["LIMIT"]] != 0.0 for i, tag in enumerate(CORNERS)})
         if self.hydro is not None:
             st = sim.strut_settle
             res.meta["strut"] = {"settle_passes": st["passes"], "settle_x": st["x"], "settle_force": st["force"],

@@ -24,6 +24,7 @@ in front, chassis at the rear).
 from __future__ import annotations
 
 import time
+import warnings
 from dataclasses import dataclass, field
 
 import exudyn as exu
@@ -135,8 +136,8 @@ class VehicleSimulation:
         for tag in tags:
             c = m.corners[tag]
             pairs.append((vehicle.tire("front" if c.front else "rear"), c.side))
-        self._tyre_args = (pairs, combined, tire_damping)
-        self.tyres = TireSet.build(pairs, self.grid, combined=combined, x_shift=shift[0], y_shift=shift[1],
+        self._tire_args = (pairs, combined, tire_damping)
+        self.tires = TireSet.build(pairs, self.grid, combined=combined, x_shift=shift[0], y_shift=shift[1],
                                    vertical_damping=tire_damping, layers=vehicle_contact_layers(vehicle, self.grid))
         self.drive_split, self.brake_split = wheel_shares(vehicle.drive)
         self.brake_eps = BRAKE_EPS
@@ -205,6 +206,14 @@ class VehicleSimulation:
         self.n_jac = 0
 
     # ------------------------------------------------------------------ user functions
+    @property
+    def tyres(self) -> TireSet:
+        """The four tyres' set, by its former name: deprecated, :attr:`tires` is the one spelling
+        of identifiers (a :class:`DeprecationWarning`)."""
+        warnings.warn("VehicleSimulation.tyres is deprecated: use VehicleSimulation.tires", DeprecationWarning,
+                      stacklevel=2)
+        return self.tires
+
     def evaluate(self, q, qt, out, *, mode=None, stiff=False) -> int:
         """The four tyres at total coordinates ``q`` and velocities ``qt`` into ``out``; returns the
         number of wheels off the road grid."""
@@ -215,7 +224,7 @@ class VehicleSimulation:
                 mode = MODE_VERTICAL if (self.static_mode or self.tire_kind == "vertical") else MODE_DYNAMIC
         if mode == MODE_HELD:
             qt = q - self.q_anchor           # the pose change from touch-down, as velocities over unit time
-        ty = self.tyres
+        ty = self.tires
         return tires_eval(q, qt, self.widx, self.cidx, self.loc, self.ax0, ty.tp, ty.vt, ty.extra, ty.rhead, ty.rz,
                           self.post, self.vpost, self.st0, self.h, mode, ty.combined, stiff, out)
 
@@ -293,7 +302,7 @@ class VehicleSimulation:
             else:
                 out = self.out
                 brake_c = np.zeros(4)
-            trip = jacobian_triplets(q, self.widx, self.cidx, out, self.tyres.cz, brake_c, fODE2, fODE2_t, dyn)
+            trip = jacobian_triplets(q, self.widx, self.cidx, out, self.tires.cz, brake_c, fODE2, fODE2_t, dyn)
         if self.crane is not None:
             trip = np.vstack([trip, self._crane_triplets(q, fODE2)])
         if self.regularize > 0.0:
@@ -675,12 +684,12 @@ class VehicleSimulation:
         need = np.array([abs(out[i, 3:6] @ out[i, 6:9]) for i in range(4)]) / max(share, 1e-3)
         mean = sum(fz.values()) / 4.0
         loaded = out[:, COL["fz"]] > SLIGHT_FRACTION * mean
-        mu = float(self.tyres.rhead[6])
+        mu = float(self.tires.rhead[6])
         force = np.hypot(out[:, COL["fx"]], out[:, COL["fy"]])
         # each tyre's horizontal force over its grip at its load (inf without load), scaled to the
         # whole downhill weight and the road's friction
         grip = np.array([peak_lateral_force(t, out[i, COL["fz"]]) if out[i, COL["fz"]] > 0.0 else 0.0
-                         for i, t in enumerate(self.tyres.tires)])
+                         for i, t in enumerate(self.tires.tires)])
         use = np.full(4, np.inf)
         np.divide(force, grip, out=use, where=grip > 0.0)
         use = use / mu / max(share, 1e-3)
@@ -719,7 +728,7 @@ class VehicleSimulation:
         q = self.q_design + self.qref
         out = np.zeros((4, N_OUT))
         self.evaluate(q, np.zeros_like(q), out, mode=MODE_VERTICAL)
-        ty = self.tyres
+        ty = self.tires
         pts = np.zeros((4, 3))
         for i in range(4):
             cx, cy = out[i, COL["c_x"]], out[i, COL["c_y"]]
@@ -753,12 +762,12 @@ class VehicleSimulation:
         """Put the built model on another road: ``road`` a :class:`~offhighway.road.grid.RoadGrid`
         (or any Road, sampled by :func:`default_grid`), ``shift`` (x, y) [m] of the model origin in
         its frame.  The tyres' packed parameters (and their validity-range limiting) are kept."""
-        pairs, combined, damping = self._tyre_args
-        limit = self.tyres.tp[:, :].copy()
+        pairs, combined, damping = self._tire_args
+        limit = self.tires.tp[:, :].copy()
         self.grid = road if isinstance(road, RoadGrid) else default_grid(road)
-        self.tyres = TireSet.build(pairs, self.grid, combined=combined, x_shift=shift[0], y_shift=shift[1],
+        self.tires = TireSet.build(pairs, self.grid, combined=combined, x_shift=shift[0], y_shift=shift[1],
                                    vertical_damping=damping, layers=vehicle_contact_layers(self.vehicle, self.grid))
-        self.tyres.tp[:, :] = limit
+        self.tires.tp[:, :] = limit
 
     def reset_pose(self):
         """Back to the design pose at rest (the coordinates the model was built with), tyres
@@ -880,7 +889,7 @@ class VehicleSimulation:
         return self._err(t, f"{what} failed ({type(exc).__name__}: {exc})")
 
     # ------------------------------------------------------------------ outputs
-    def channels_from(self, T, Q, QT, QTT, tyre_log, driver_log, strut_log=None, stop_log=None) -> Result:
+    def channels_from(self, T, Q, QT, QTT, tire_log, driver_log, strut_log=None, stop_log=None) -> Result:
         """Standard channels (see :mod:`offhighway.channels`) from recorded coordinates; with
         hydro-pneumatic struts ``strut_log`` = {tag: {name: array}} of the ``strut_fX.*`` channels
         (:data:`offhighway.channels.STRUT_CHANNELS`)."""
@@ -956,7 +965,7 @@ class VehicleSimulation:
                 out[f"susp_{tag}.stop_force"] = (np.zeros(len(T)) if stop_log is None
                                                  else np.asarray(stop_log[tag], dtype=float))
             for k in ("fx", "fy", "fz", "mx", "my", "mz", "kappa", "alpha", "gamma"):
-                out[f"tire_{tag}.{k}"] = tyre_log[tag][k]
+                out[f"tire_{tag}.{k}"] = tire_log[tag][k]
         for tag in self.tags:
             out[f"tire_{tag}.airborne"] = np.array([airborne(f) for f in out[f"tire_{tag}.fz"]])
         for axle in AXLES:

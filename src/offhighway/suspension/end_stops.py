@@ -72,7 +72,7 @@ class EndStops:
         """:func:`end_stop_force` for scalars (N on the wheel along +s)."""
         return float(end_stop_force(self.packed(), float(s), float(sdot)))
 
-    def check_at_rest(self, model: str, tag: str, s: float, tyre_load: float) -> None:
+    def check_at_rest(self, model: str, tag: str, s: float, tire_load: float) -> None:
         """A wheel ``tag`` at rest at travel ``s`` [m] beyond a stop means the vehicle has no
         equilibrium within its travel: :class:`~offhighway.errors.NoEquilibriumError` naming the
         travel, the stop and the load it carries (``model`` names who found it)."""
@@ -82,7 +82,7 @@ class EndStops:
         raise NoEquilibriumError(
             f"{model}: no static equilibrium within the front travel: at rest the {tag} wheel would sit at "
             f"{s:+.4f} m, beyond its {which} stop at {at:+.3f} m, the stop carrying {abs(self.force(s)):.0f} N "
-            f"of the corner's {tyre_load:.0f} N tyre load; the spring (or strut) cannot hold the vehicle's "
+            f"of the corner's {tire_load:.0f} N tyre load; the spring (or strut) cannot hold the vehicle's "
             "static load within its travel (check the spring rate, its preload force_at_design and the masses)")
 
 
