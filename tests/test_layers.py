@@ -1,7 +1,8 @@
 """The layering of docs/architecture.md holds: the shared layer imports neither vehicle model, the
 two models do not import each other, the models and tools load lazily (Exudyn only for a user
 who touches the multibody model), the command line is its own layer on top (no other package
-imports it) and the import graph of the subpackages has no cycle."""
+imports it), the import graph of the subpackages has no cycle and no module imports, even inside a
+function, a module that imports it back (the file circles left are named, each with its reason)."""
 import ast
 import subprocess
 import sys
