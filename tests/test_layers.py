@@ -260,8 +260,6 @@ KNOWN_CIRCLES = {
         "owned by the RHS work; to be broken next",
     frozenset({"offhighway.realtime.run", "offhighway.realtime.statics"}): "owned by the RHS work; to be broken next",
     frozenset({"offhighway.road", "offhighway.road.spec"}): "owned by the RHS work; to be broken next",
-    frozenset({"offhighway.validation.report", "offhighway.validation.run"}):
-        "owned by the report work (report.py imports run.advisory_line); to be broken next",
     frozenset({"offhighway.vehicle.assembly", "offhighway.vehicle.equilibrium", "offhighway.vehicle.model",
                "offhighway.vehicle.strut_load", "offhighway.vehicle.variants"}):
         "Vehicle.with_changes/with_masses/save call variants, which rebuild through the assembly; to be broken next",

@@ -8,7 +8,8 @@ import pytest
 import offhighway as oh
 from offhighway.maneuvers import standard
 from offhighway.validation import validate
-from offhighway.validation.run import (QUICK_ON_TRACK_S, QUICK_SETTLE_S, format_table, quick_duration)
+from offhighway.validation.coverage import QUICK_ON_TRACK_S, QUICK_SETTLE_S, quick_duration
+from offhighway.validation.run import format_table
 
 KMH = 1 / 3.6
 

@@ -536,7 +536,7 @@ def render_html(val) -> str:
                 parts.append(f"<p class=note>Event {t0:.3g}-{t1:.3g} s; the run reaches the "
                              f"{cov['needed_s']:.3g} s it needs.</p>")
             else:
-                from .run import advisory_line
+                from .coverage import advisory_line
                 parts.append(f"<div class=err><b>{_e(advisory_line(cov))}</b></div>")
         for k, err in mv.errors.items():
             who = {"rt": "real-time model run", "mb": "reference model run"}.get(k, k)
