@@ -10,6 +10,8 @@ $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet -e ".[test]"
+	# compile the real-time kernels into numba's cache now, not inside the first run (once per install)
+	$(PY) -m offhighway.realtime.warm
 	touch $(STAMP)
 
 demo: $(STAMP)

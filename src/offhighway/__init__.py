@@ -14,28 +14,20 @@ from __future__ import annotations
 
 __version__ = "0.1.0"
 
-from . import comfort, errors, kinematics, maneuvers, road, tire
+from . import errors
+from ._lazy import lazy_names
 from .errors import OffhighwayError
-from .vehicle import Vehicle, equilibrium, load_vehicle
-
 from .simulate import simulate
 
-#: subpackages imported on first attribute access (``oh.analysis.analyse(...)`` works without an
-#: explicit import; the multibody model's Exudyn is loaded only by a user who touches it)
+#: every other public name and subpackage is imported on first attribute access (``oh.load_vehicle``,
+#: ``oh.analysis.analyse(...)`` work without an explicit import): ``import offhighway`` -- and so
+#: every command line, ``--help`` included -- loads neither numba nor SciPy, and the multibody
+#: model's Exudyn is loaded only by a user who touches it
 _LAZY_SUBMODULES = ("analysis", "realtime", "multibody", "validation", "wheel", "vehicle", "units", "channels",
-                    "result", "fileio", "study", "fmu", "mdf", "surrogate", "tilt", "compare")
-
-
-def __getattr__(name):
-    if name in _LAZY_SUBMODULES:
-        import importlib
-        return importlib.import_module(f".{name}", __name__)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__():
-    return sorted(set(globals()) | set(_LAZY_SUBMODULES))
-
+                    "result", "fileio", "study", "fmu", "mdf", "surrogate", "tilt", "compare", "comfort", "kinematics",
+                    "maneuvers", "road", "tire")
+__getattr__, __dir__ = lazy_names(__name__, {"Vehicle": ".vehicle", "equilibrium": ".vehicle",
+                                             "load_vehicle": ".vehicle"}, globals(), _LAZY_SUBMODULES)
 
 __all__ = ["__version__", "load_vehicle", "equilibrium", "simulate", "Vehicle", "errors", "OffhighwayError",
            "tire", "road", "kinematics", "maneuvers", "comfort", "analysis", "realtime", "multibody", "validation",

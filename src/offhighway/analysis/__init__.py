@@ -6,18 +6,21 @@
 * :func:`modes`: eigenvalues, natural frequency, damping ratio, shapes, participation factors;
 * :func:`analyse`: linearise a maneuver run at N times, limits per method, critical mode, sensitivities.
 """
-from .jacobian import jacobian, rt_jacobian
-from .modes import Mode, modes
-from .stability import (AMPLIFICATION, MapLimit, StepLimit, amplification, amplification_matrix, classify,
-                        map_stable_step, max_stable_step, ray_exit)
+from .._lazy import lazy_names
 
-
-def __getattr__(name):   # the run-level API imports the real-time model: load it on demand
-    if name in ("analyse", "linearize_run", "linearize", "limits_along", "sensitivities", "RunSampler",
-                "explain_divergence", "Linearization", "StabilityReport"):
-        from . import along
-        return getattr(along, name)
-    raise AttributeError(name)
+#: where each public name lives: imported on first use (:mod:`offhighway._lazy`)
+_NAMES = {
+    "jacobian": ".jacobian", "rt_jacobian": ".jacobian",
+    "Mode": ".modes", "modes": ".modes",
+    "AMPLIFICATION": ".stability", "MapLimit": ".stability", "StepLimit": ".stability",
+    "amplification": ".stability", "amplification_matrix": ".stability", "classify": ".stability",
+    "map_stable_step": ".stability", "max_stable_step": ".stability", "ray_exit": ".stability",
+}
+# the run-level API imports the real-time model
+_NAMES.update({name: ".along" for name in ("analyse", "linearize_run", "linearize", "limits_along",
+                                          "sensitivities", "RunSampler", "explain_divergence",
+                                          "Linearization", "StabilityReport")})
+__getattr__, __dir__ = lazy_names(__name__, _NAMES, globals())
 
 
 __all__ = ["max_stable_step", "map_stable_step", "StepLimit", "MapLimit", "amplification", "amplification_matrix",

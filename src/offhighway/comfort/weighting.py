@@ -19,7 +19,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy import signal
 
 from ..errors import InvalidValueError
 
@@ -160,4 +159,5 @@ def weight(signal_, fs: float, name: str, method: str = "iir"):
         return np.fft.irfft(X * H, n=x.size)
     if method != "iir":
         raise InvalidValueError("<argument>", "method", method, "'iir' or 'fft'")
+    from scipy import signal       # here, not at import: SciPy's signal package takes ~1 s to load
     return signal.sosfilt(digital_sos(name, fs), x)

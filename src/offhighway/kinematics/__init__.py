@@ -12,12 +12,20 @@
 Definitions, sign conventions and the file format: ``docs/kinematics.md`` and
 :mod:`offhighway.kinematics.bench`.
 """
-from . import interp
-from .bench import (CURVES, EXTRA_QUANTITIES, QUANTITIES, SIDES, SOLVERS, TABLE_QUANTITIES, BenchSolver,
-                    HardpointSolver, KCTables, Poses, compare, kc_tables, motion_ratio, quantities)
-from .io import read_kc, write_kc
-from .solver import KinematicsError, Solution, solve
-from ..suspension import TEMPLATES, DoubleWishbone, McPherson, SuspensionTemplate, template_for
+from .._lazy import lazy_names
+
+#: where each public name lives: imported on first use (:mod:`offhighway._lazy`)
+_NAMES = {
+    "CURVES": ".bench", "EXTRA_QUANTITIES": ".bench", "QUANTITIES": ".bench", "SIDES": ".bench",
+    "SOLVERS": ".bench", "TABLE_QUANTITIES": ".bench", "BenchSolver": ".bench", "HardpointSolver": ".bench",
+    "KCTables": ".bench", "Poses": ".bench", "compare": ".bench", "kc_tables": ".bench", "motion_ratio": ".bench",
+    "quantities": ".bench",
+    "read_kc": ".io", "write_kc": ".io",
+    "KinematicsError": ".solver", "Solution": ".solver", "solve": ".solver",
+    "TEMPLATES": "..suspension", "DoubleWishbone": "..suspension", "McPherson": "..suspension",
+    "SuspensionTemplate": "..suspension", "template_for": "..suspension",
+}
+__getattr__, __dir__ = lazy_names(__name__, _NAMES, globals(), ("interp",))
 
 __all__ = ["kc_tables", "KCTables", "read_kc", "write_kc", "compare", "KinematicsError", "solve", "Solution",
            "Poses", "BenchSolver", "HardpointSolver", "SOLVERS", "TEMPLATES", "SuspensionTemplate",

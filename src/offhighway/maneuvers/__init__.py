@@ -3,9 +3,17 @@
 ``standard(name, vehicle)`` -> :class:`Maneuver`; ``Driver.for_vehicle(vehicle, maneuver)``
 -> the driver both vehicle models call at each step.
 """
-from .driver import Driver, driver_step, driver_step_compiled
-from .path import Lane, Path, iso3888_1_lanes, iso3888_2_lanes, lane_change_path, straight
-from .standard import Maneuver, Steer, UnknownManeuverError, describe, names, standard
+from .._lazy import lazy_names
+
+#: where each public name lives: imported on first use (:mod:`offhighway._lazy`)
+_NAMES = {
+    "Driver": ".driver", "driver_step": ".driver", "driver_step_compiled": ".driver",
+    "Lane": ".path", "Path": ".path", "iso3888_1_lanes": ".path", "iso3888_2_lanes": ".path",
+    "lane_change_path": ".path", "straight": ".path",
+    "Maneuver": ".standard", "Steer": ".standard", "UnknownManeuverError": ".standard", "describe": ".standard",
+    "names": ".standard", "standard": ".standard",
+}
+__getattr__, __dir__ = lazy_names(__name__, _NAMES, globals())
 
 __all__ = ["Maneuver", "Steer", "standard", "names", "describe", "UnknownManeuverError", "Driver",
            "driver_step", "driver_step_compiled", "Path", "Lane", "straight", "lane_change_path",

@@ -45,8 +45,6 @@ import math
 
 import numpy as np
 
-from .._numba import njit
-
 #: kinds of method the stepper knows: an explicit Runge-Kutta tableau, or the semi-implicit scheme
 KIND_EXPLICIT, KIND_SEMI_IMPLICIT = 0, 1
 #: most stages a tableau may have (the stepper's work buffer holds this many stage derivatives)
@@ -194,12 +192,14 @@ INTEGRATORS: dict[str, Integrator] = {m.name: m for m in (
 RELAXATION_Z_MAX = 1.0
 
 
-@njit(cache=True)
 def relaxation_rate_factor(z):
     """Factor ``g(z) = 1 / (1 + (z / z_max)^8)^(1/8)`` [-] on a tyre relaxation state's derivative
     in an explicit step, ``z = h |Vx| / sigma`` >= 0 its decay per step: ``z g(z)`` is a smooth
     minimum of ``z`` and :data:`RELAXATION_Z_MAX`, so the integrated decay rate never exceeds
-    ``z_max / h``; 1 for ``z <= 0.1 z_max`` (closer than 2e-9), 0.9988 at ``z = 0.56 z_max``."""
+    ``z_max / h``; 1 for ``z <= 0.1 z_max`` (closer than 2e-9), 0.9988 at ``z = 0.56 z_max``.
+
+    Plain Python here (this module is the method table, which the command line reads without
+    loading numba); the stepper compiles this same function into its step."""
     r = z / RELAXATION_Z_MAX
     if r <= 0.1:
         return 1.0

@@ -27,14 +27,18 @@ from .._numba import njit
 from ..maneuvers.driver import driver_step_compiled
 from ..maneuvers.schedule import posts_into, rack_hold
 from ..suspension.hydropneumatic import levelling_step
-from .integrators import (KIND_EXPLICIT, MAX_STAGES, relaxation_rate_factor, TAB_A_INV_DEN, TAB_A_NUM, TAB_B_INV_DEN, TAB_B_NUM, TAB_C,
+from . import integrators
+from .integrators import (KIND_EXPLICIT, MAX_STAGES, TAB_A_INV_DEN, TAB_A_NUM, TAB_B_INV_DEN, TAB_B_NUM, TAB_C,
                           TAB_KIND, TAB_STAGES)
 from .layout import (N_STATES, P_FRONT_AXLE, P_KC_DT, P_KC_EXTRAP, P_KC_NT, P_KC_T0, P_LV_MEM, P_LV_OFF, P_Q_LEVEL,
                      P_REF, P_STRUT_ON, P_U_BRAKE, P_U_DRIVE, P_U_HOLD, P_U_HOST, P_U_LOAD, P_U_NEXT_BRAKE,
                      P_U_NEXT_DRIVE, P_U_NEXT_HOLD, P_U_NEXT_RACK, P_U_NEXT_ROAD, P_U_PENDING, P_U_POST, P_U_POSTV,
                      P_U_RACK, P_U_RACK_CMD, P_U_RACK_PREV, P_U_RACK_RATE, P_U_RACK_T0, P_U_ROAD_CMD, P_U_ROAD_PREV,
                      X_ALP, X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_STRUT, X_VEL, X_W)
-from .model import N_WS, evaluate_into, position_rates, rotation, strut_compressions
+from .model import N_WS, evaluate_into, position_rates_s, rotation, strut_compressions
+
+#: the tyre relaxation rule of the explicit methods, compiled from its one definition
+relaxation_rate_factor = njit(cache=True)(integrators.relaxation_rate_factor)
 
 STATUS_OK, STATUS_OFF_ROAD, STATUS_DIVERGED, STATUS_OSCILLATING, STATUS_OFF_TABLES = 0, 1, 2, 3, 4
 #: a transient slip whose step-to-step change alternates in sign this many steps in a row, by more
@@ -182,12 +186,15 @@ def _semi_implicit(x, xn, h, k1, aux):
         xn[X_ALP + k] = x[X_ALP + k] + h * k1[X_ALP + k] / (1.0 + h * aux[4 + k])
     for k in range(X_STRUT, x.shape[0]):          # the struts' states: explicit
         xn[k] = x[k] + h * k1[k]
-    q = position_rates(xn)
-    for k in range(3):
-        xn[X_POS + k] = x[X_POS + k] + h * q[k]
-        xn[X_ANG + k] = x[X_ANG + k] + h * q[3 + k]
-    xn[X_S] = x[X_S] + h * q[6]
-    xn[X_S + 1] = x[X_S + 1] + h * q[7]
+    q0, q1, q2, q3, q4, q5, q6, q7 = position_rates_s(xn)       # scalars: nothing allocated per step
+    xn[X_POS] = x[X_POS] + h * q0
+    xn[X_POS + 1] = x[X_POS + 1] + h * q1
+    xn[X_POS + 2] = x[X_POS + 2] + h * q2
+    xn[X_ANG] = x[X_ANG] + h * q3
+    xn[X_ANG + 1] = x[X_ANG + 1] + h * q4
+    xn[X_ANG + 2] = x[X_ANG + 2] + h * q5
+    xn[X_S] = x[X_S] + h * q6
+    xn[X_S + 1] = x[X_S + 1] + h * q7
 
 
 @njit(cache=True)

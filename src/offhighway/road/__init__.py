@@ -9,26 +9,37 @@ inertial (x, y) [m], ISO 8855 axes (x forward, y left, z up).  ``from_spec(text)
 builds one from a road spec such as ``iso8608:C:3`` (grammar and bounds:
 :mod:`offhighway.road.spec`).
 """
-from .base import FlatRoad, Road, RoadExtentError
-from .crg import CrgRoad, load_crg, read_crg
-from .iso5008 import iso5008, load_ordinates
-from .iso8608 import CLASS_GD, class_limits, classify, estimate_psd, fit_gd_n0, iso8608
-from .posts import SweptSinePosts
-from .rdf import RdfRoad, load_rdf
-from .slope import MAX_SLOPE_DEG, HillRoad, SlopedRoad, hill, plane, sloped, tilt_plane, tilt_slopes
-from .spec import SPEC_SYNTAX, from_spec, parse_spec
-from .tracks import BumpRoad, TrackRoad, bump
+from .._lazy import lazy_names
+
+#: where each public name lives: imported on first use (:mod:`offhighway._lazy`)
+_NAMES = {
+    "FlatRoad": ".base", "Road": ".base", "RoadExtentError": ".base",
+    "CrgRoad": ".crg", "load_crg": ".crg", "read_crg": ".crg",
+    "iso5008": ".iso5008", "load_ordinates": ".iso5008",
+    "CLASS_GD": ".iso8608", "class_limits": ".iso8608", "classify": ".iso8608", "estimate_psd": ".iso8608",
+    "fit_gd_n0": ".iso8608", "iso8608": ".iso8608",
+    "SweptSinePosts": ".posts",
+    "RdfRoad": ".rdf", "load_rdf": ".rdf",
+    "MAX_SLOPE_DEG": ".slope", "HillRoad": ".slope", "SlopedRoad": ".slope", "hill": ".slope", "plane": ".slope",
+    "sloped": ".slope", "tilt_plane": ".slope", "tilt_slopes": ".slope",
+    "SPEC_SYNTAX": ".spec", "from_spec": ".spec", "parse_spec": ".spec",
+    "BumpRoad": ".tracks", "TrackRoad": ".tracks", "bump": ".tracks",
+}
+__getattr__, __dir__ = lazy_names(__name__, _NAMES, globals())
 
 
-def flat(z0: float = 0.0, mu: float = 1.0) -> FlatRoad:
-    """A horizontal, unbounded road at height ``z0`` [m]."""
+def flat(z0: float = 0.0, mu: float = 1.0):
+    """A horizontal, unbounded road at height ``z0`` [m] (a :class:`~.base.FlatRoad`)."""
+    from .base import FlatRoad
     return FlatRoad(z0=z0, mu=mu)
 
 
-def load(path, **kw) -> Road:
-    """Load a road file by its suffix: ``.crg`` (OpenCRG) or ``.rdf`` (Adams 2D poly_line)."""
+def load(path, **kw):
+    """Load a road file by its suffix: ``.crg`` (OpenCRG) or ``.rdf`` (Adams 2D poly_line); a :class:`Road`."""
     from pathlib import Path
     from ..errors import FileFormatError
+    from .crg import load_crg
+    from .rdf import load_rdf
     suffix = Path(path).suffix.lower()
     if suffix == ".crg":
         return load_crg(path, **kw)

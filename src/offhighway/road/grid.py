@@ -124,8 +124,18 @@ def grid_height_normal_s(rhead, rz, x, y):
     reproduces linear and quadratic roads exactly, and has a continuous gradient -- so the
     road normal and the tyre deflection rate do not jump at cell edges (a bilinear surface's
     do, which a fixed-step integrator sees as a forcing at the cell-crossing frequency).
-    Nodes beyond the grid edge are clamped to it."""
-    x0, dx, nx, y0, dy, ny = rhead[0], rhead[1], int(rhead[2]), rhead[3], rhead[4], int(rhead[5])
+    Nodes beyond the grid edge are clamped to it.  ``rhead``: :attr:`RoadGrid.header`; ``rz``:
+    the heights ``(nx, ny)``, C order (:func:`grid_height_normal_at` on its flat storage)."""
+    return grid_height_normal_at(rhead, 0, rz.ravel(), 0, x, y)
+
+
+@njit(cache=True, inline="always")
+def grid_height_normal_at(hd, o_head, z, o_z, x, y):
+    """:func:`grid_height_normal_s` on flat storage, the form the real-time model's right-hand side
+    inlines (no array views): the header's 7 values at ``hd[o_head:]``, the ``nx * ny`` heights
+    (C order) at ``z[o_z:]``.  Returns ``(h, nx, ny, nz, ok)``."""
+    x0, dx, nx, y0, dy, ny = hd[o_head], hd[o_head + 1], int(hd[o_head + 2]), hd[o_head + 3], hd[o_head + 4], \
+        int(hd[o_head + 5])
     u = (x - x0) / dx
     v = (y - y0) / dy
     ok = (u >= 0.0) and (v >= 0.0) and (u <= nx - 1) and (v <= ny - 1)
@@ -146,13 +156,14 @@ def grid_height_normal_s(rhead, rz, x, y):
         ii = i - 1 + di
         ii = 0 if ii < 0 else (nx - 1 if ii > nx - 1 else ii)
         wa, dwa = wa_[di], dwa_[di]
+        row = o_z + ii * ny
         r0 = 0.0
         r1 = 0.0
         for dj in range(4):
             jj = j - 1 + dj
             jj = 0 if jj < 0 else (ny - 1 if jj > ny - 1 else jj)
             wb, dwb = wb_[dj], dwb_[dj]
-            zz = rz[ii, jj]
+            zz = z[row + jj]
             r0 += wb * zz
             r1 += dwb * zz
         h += wa * r0

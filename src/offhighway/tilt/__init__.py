@@ -19,7 +19,13 @@ from dataclasses import dataclass, field
 from ..errors import InvalidValueError
 from ..maneuvers.tilt_table import TiltTable
 from .models import SOLVERS, mb_statics, solver
-from .sweep import HeadingSweep, sweep
+
+
+from .._lazy import lazy_names
+
+# the sweep imports the compiled wheel-load indicators (numba): loaded on first use
+__getattr__, __dir__ = lazy_names(__name__, {"HeadingSweep": ".sweep", "sweep": ".sweep"}, globals())
+
 
 __all__ = ["tilt_table", "TiltTableResult", "HeadingSweep", "TiltTable"]
 
@@ -83,6 +89,7 @@ def tilt_table(vehicle, table: TiltTable | None = None, models=("rt",), progress
     """Run the tilt-table test ``table`` (default ``standard("tilt-table", vehicle)``) on each of
     ``models`` (``"rt"``, ``"mb"``); ``progress``: a bar with the ETA on stderr."""
     from ..vehicle.stability_angle import rigid_stability_angles
+    from .sweep import sweep as _sweep
     if table is None:
         table = TiltTable()
     if not isinstance(table, TiltTable):
@@ -118,7 +125,7 @@ def tilt_table(vehicle, table: TiltTable | None = None, models=("rt",), progress
                     if statics is None:
                         statics = mb_statics(vehicle, table)
                     solve = solver(m, vehicle, table, heading, statics=statics)
-                sweeps[m].append(sweep(solve, heading, table.step, table.resolution, start=start))
+                sweeps[m].append(_sweep(solve, heading, table.step, table.resolution, start=start))
                 if bar is not None:
                     bar.update(1)
             cpu[m] = time.process_time() - c0

@@ -10,10 +10,18 @@ Compiled kernel for the real-time model: ``p = pack_params(tire, side)`` then
 Axes and signs: TYDEX/ISO W-axis (see :mod:`.mf52`).  The inputs are limited to the file's
 validity ranges unless switched off (:mod:`.limits`).
 """
-from .contact import Contact, enveloping_contact, point_contact
-from .kernel import mf52_batch, mf52_eval, mf52_eval4, mf52_eval_flags, relaxation_rhs
-from .model import Tire, load_tire, pack_params
-from .tir import TirFile, TirTable, check_mf52_format, check_mf_format, read_tir
+from .._lazy import lazy_names
+
+#: where each public name lives: imported on first use (:mod:`offhighway._lazy`)
+_NAMES = {
+    "Contact": ".contact", "enveloping_contact": ".contact", "point_contact": ".contact",
+    "mf52_batch": ".kernel", "mf52_eval": ".kernel", "mf52_eval4": ".kernel", "mf52_eval_flags": ".kernel",
+    "relaxation_rhs": ".kernel",
+    "Tire": ".model", "load_tire": ".model", "pack_params": ".model",
+    "TirFile": ".tir", "TirTable": ".tir", "check_mf52_format": ".tir", "check_mf_format": ".tir",
+    "read_tir": ".tir",
+}
+__getattr__, __dir__ = lazy_names(__name__, _NAMES, globals())
 
 __all__ = ["Tire", "load_tire", "pack_params", "mf52_eval", "mf52_eval_flags", "mf52_eval4", "mf52_batch",
            "relaxation_rhs",

@@ -29,7 +29,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import ndimage
 
 from ..errors import InvalidValueError
 
@@ -191,6 +190,7 @@ def enveloped_profile(z, dx, r0, half_length, *, shift=0.8, length=1.0, height=1
     half_base = int(round(shift * half_length / dx))
     z2 = z.reshape(z.shape[0], -1)
     # one cam centred on every sample: a grey-scale dilation by the cam's (symmetric) lower boundary
+    from scipy import ndimage      # here, not at import: SciPy takes ~1 s to load
     cam = ndimage.grey_dilation(z2, structure=(-lift)[:, None], mode="nearest")
     idx = np.arange(z2.shape[0])
     front = cam[np.clip(idx + half_base, 0, z2.shape[0] - 1)]

@@ -15,7 +15,6 @@ from . import mf6, mf52
 from .coefficients import (COEFFICIENTS, INDEX, MF6_DEFAULTS, MF6_ONLY, MF52_ONLY, MF6_SETTINGS, N_PARAMS, PRESSURE_COEFFICIENTS,
                            RANGES, SETTINGS)
 from .contact import Contact, enveloping_contact, point_contact
-from .kernel import SIGMA_MIN, mf52_eval
 from .limits import BITS
 from .tir import TirFile, check_mf_format, read_tir
 from .validity import check_file_values, check_model
@@ -442,6 +441,7 @@ class Tire:
             p = cache.get(key)
             if p is None:
                 p = cache[key] = self._pack(mirror, limit)
+            from .kernel import mf52_eval      # the compiled kernel (numba) loads on first use
             r = mf52_eval(p, f, k, a, g, v, m, 1 if combined else 0)
             return np.array(r[0]), np.array(r[1]), np.array(r[2]), np.array(r[3]), np.array(r[4])
         um = abs(self.use_mode) % 10
@@ -476,6 +476,7 @@ class Tire:
         stiffness over the carcass stiffness where the file gives LONGITUDINAL_STIFFNESS /
         LATERAL_STIFFNESS, :func:`offhighway.tire.mf6.relaxation_lengths`), floored at
         :data:`offhighway.tire.kernel.SIGMA_MIN` (a file without them, or no load)."""
+        from .kernel import SIGMA_MIN
         c = self.params
         if self.mf_version != 52:
             sk, sa = mf6.relaxation_lengths(c, fz, gamma, self._pressure, self.limit_inputs)

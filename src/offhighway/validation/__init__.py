@@ -15,11 +15,20 @@
 
 See ``docs/validation.md``.
 """
-from .compare import (NOISE_FLOORS, ChannelMetrics, align, channel_metrics, common_time_base, diagnose, nrmse_pct,
-                      peak_err_pct, resample, scalar_metrics)
-from .measured import Alignment, estimate_offset, validate_measured
-from .measurement import ChannelMap, ChannelSpec, channel_map_from_dict, load_channel_map, read_measurement
-from .run import MANEUVERS, QUICK_DURATIONS, Validation, exit_status, format_table, read_summary, validate
+from .._lazy import lazy_names
+
+#: where each public name lives: imported on first use (:mod:`offhighway._lazy`)
+_NAMES = {
+    "NOISE_FLOORS": ".compare", "ChannelMetrics": ".compare", "align": ".compare", "channel_metrics": ".compare",
+    "common_time_base": ".compare", "diagnose": ".compare", "nrmse_pct": ".compare", "peak_err_pct": ".compare",
+    "resample": ".compare", "scalar_metrics": ".compare",
+    "Alignment": ".measured", "estimate_offset": ".measured", "validate_measured": ".measured",
+    "ChannelMap": ".measurement", "ChannelSpec": ".measurement", "channel_map_from_dict": ".measurement",
+    "load_channel_map": ".measurement", "read_measurement": ".measurement",
+    "MANEUVERS": ".run", "QUICK_DURATIONS": ".run", "Validation": ".run", "exit_status": ".run",
+    "format_table": ".run", "read_summary": ".run", "validate": ".run",
+}
+__getattr__, __dir__ = lazy_names(__name__, _NAMES, globals())
 
 __all__ = ["validate", "read_summary", "Validation", "exit_status", "format_table", "MANEUVERS", "QUICK_DURATIONS",
            "nrmse_pct", "peak_err_pct", "channel_metrics", "scalar_metrics", "common_time_base", "align", "resample",

@@ -1,11 +1,19 @@
 """Vehicle description: file schema, loading and validation, static equilibrium, the rigid
 static stability angle (:mod:`offhighway.vehicle.stability_angle`), masses added to the sprung body
 (:mod:`offhighway.vehicle.masses`), variants and saving (:mod:`offhighway.vehicle.variants`)."""
-from .equilibrium import Equilibrium, equilibrium
-from .loader import default_vehicle_path, load_vehicle, vehicle_from_dict
-from .stability_angle import StabilityAngle, rigid_stability_angle, rigid_stability_angles
-from .masses import AddedMass, combined_body
-from .model import Body, Damper, Drive, FrontSuspension, Spring, Steering, Vehicle
+from .._lazy import lazy_names
+
+#: where each public name lives: imported on first use (:mod:`offhighway._lazy`)
+_NAMES = {
+    "Equilibrium": ".equilibrium", "equilibrium": ".equilibrium",
+    "default_vehicle_path": ".loader", "load_vehicle": ".loader", "vehicle_from_dict": ".loader",
+    "StabilityAngle": ".stability_angle", "rigid_stability_angle": ".stability_angle",
+    "rigid_stability_angles": ".stability_angle",
+    "AddedMass": ".masses", "combined_body": ".masses",
+    "Body": ".model", "Damper": ".model", "Drive": ".model", "FrontSuspension": ".model", "Spring": ".model",
+    "Steering": ".model", "Vehicle": ".model",
+}
+__getattr__, __dir__ = lazy_names(__name__, _NAMES, globals())
 
 __all__ = ["Vehicle", "Body", "Spring", "Damper", "FrontSuspension", "Steering", "Drive",
            "load_vehicle", "vehicle_from_dict", "default_vehicle_path", "equilibrium", "Equilibrium",

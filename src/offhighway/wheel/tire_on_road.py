@@ -43,7 +43,7 @@ import math
 import numpy as np
 
 from .._numba import njit
-from ..road.grid import BoundedCache, RoadGrid, contact_layers, grid_height_normal_s, layer_spec
+from ..road.grid import BoundedCache, RoadGrid, contact_layers, grid_height_normal_at, layer_spec
 from ..tire.kernel import deflection_rhs_rates, mf52_eval_flags
 from .geometry import radial_contact_s, w_axis_frame_s, wrench_on_center_s
 
@@ -128,21 +128,32 @@ def vehicle_contact_layers(vehicle, grid: RoadGrid, eq=None) -> np.ndarray:
 def table_value(vt, x):
     """Piecewise-linear table ``vt`` = (x grid [n], y [n]) at ``x``, continued linearly beyond both ends.
     The grid must be uniform (as :data:`VERTICAL_TABLE`): the cell is found in O(1)."""
-    n = vt.shape[0] // 2
-    dx = (vt[n - 1] - vt[0]) / (n - 1)
-    u = (x - vt[0]) / dx
+    return table_value_at(vt, 0, vt.shape[0] // 2, x)
+
+
+@njit(cache=True, inline="always")
+def table_value_at(a, o, n, x):
+    """:func:`table_value` of the table stored at ``a[o:o + 2 n]``."""
+    dx = (a[o + n - 1] - a[o]) / (n - 1)
+    u = (x - a[o]) / dx
     i = int(math.floor(u))
     i = 0 if i < 0 else (n - 2 if i > n - 2 else i)
     f = u - i
-    return vt[n + i] + f * (vt[n + i + 1] - vt[n + i])
+    return a[o + n + i] + f * (a[o + n + i + 1] - a[o + n + i])
 
 
 @njit(cache=True)
 def effective_radius(extra, defl):
     """MF 5.2 effective rolling radius [m] at radial deflection ``defl`` [m]:
     ``Re = R0 - rho_Fz0 (DREFF atan(BREFF rho/rho_Fz0) + FREFF rho/rho_Fz0)``."""
-    rd = defl / extra[2]
-    return extra[1] - extra[2] * (extra[4] * math.atan(extra[3] * rd) + extra[5] * rd)
+    return effective_radius_at(extra, 0, defl)
+
+
+@njit(cache=True, inline="always")
+def effective_radius_at(a, o, defl):
+    """:func:`effective_radius` with the tyre's ``extra`` values stored at ``a[o:o + 8]``."""
+    rd = defl / a[o + 2]
+    return a[o + 1] - a[o + 2] * (a[o + 4] * math.atan(a[o + 3] * rd) + a[o + 5] * rd)
 
 
 @njit(cache=True)
@@ -154,22 +165,35 @@ def tire_on_grid(tp, vt, extra, rhead, rz, post_dz, cx, cy, cz, vx, vy, vz, sx, 
     unit spin axis (sx, sy, sz) pointing to the vehicle's left; spin rate ``omega`` [rad/s]
     (forward rolling +); the contact patch's carcass deflections ``u_x``, ``u_y`` [m] (the transient
     states, :func:`offhighway.tire.kernel.deflection_rhs_rates`); ``post_dz`` [m] added to the road
-    height; ``mu_road`` friction scaling; ``combined`` 1/0.  Returns :data:`RESULT_NAMES`.
+    height; ``mu_road`` friction scaling; ``combined`` 1/0.  ``rz``: the contact layer's heights
+    ``(nx, ny)``, C order.  Returns :data:`RESULT_NAMES`.
     """
-    h, nx, ny, nz, ok = grid_height_normal_s(rhead, rz, cx, cy)
+    return tire_on_grid_at(tp, vt, 0, vt.shape[0] // 2, extra, 0, rhead, 0, rz.ravel(), 0, post_dz, cx, cy, cz,
+                           vx, vy, vz, sx, sy, sz, omega, u_x, u_y, mu_road, combined)
+
+
+@njit(cache=True, inline="always")
+def tire_on_grid_at(tp, vt, o_vt, n_vt, extra, o_extra, hd, o_head, z, o_z, post_dz, cx, cy, cz, vx, vy, vz,
+                    sx, sy, sz, omega, u_x, u_y, mu_road, combined):
+    """:func:`tire_on_grid` -- the one implementation -- with its tables read in place from flat
+    storage, the form the real-time model's right-hand side inlines (no array views, no call):
+    the load-deflection table (``n_vt`` deflections, then the forces) at ``vt[o_vt:]``, the
+    ``extra`` values at ``extra[o_extra:]``, the grid's header at ``hd[o_head:]`` and its contact
+    layer (C order) at ``z[o_z:]``; ``tp`` is the tyre's MF pack."""
+    h, nx, ny, nz, ok = grid_height_normal_at(hd, o_head, z, o_z, cx, cy)
     h += post_dz
     xwx, xwy, xwz, ywx, ywy, ywz, gamma = w_axis_frame_s(sx, sy, sz, nx, ny, nz)
     rho, dx_, dy_, dz_ = radial_contact_s(cx, cy, cz, sx, sy, sz, cx, cy, h, nx, ny, nz)
     d_n = dx_ * nx + dy_ * ny + dz_ * nz
-    r0 = extra[1]
+    r0 = extra[o_extra + 1]
     defl = r0 - rho
     defl_rate = (vx * nx + vy * ny + vz * nz) / d_n
     fz = 0.0
     if defl > 0.0:
-        fz = table_value(vt, defl) + extra[0] * defl_rate
+        fz = table_value_at(vt, o_vt, n_vt, defl) + extra[o_extra] * defl_rate
         if fz < 0.0:
             fz = 0.0
-    re = effective_radius(extra, defl if defl > 0.0 else 0.0)
+    re = effective_radius_at(extra, o_extra, defl if defl > 0.0 else 0.0)
     # slip velocities (W axes); the MF kernel takes the transient slips as its slips
     vcx = vx * xwx + vy * xwy + vz * xwz
     vcy = vx * ywx + vy * ywy + vz * ywz
@@ -180,8 +204,8 @@ def tire_on_grid(tp, vt, extra, rhead, rz, post_dz, cx, cy, cz, vx, vy, vz, sx, 
         # AIRBORNE_RATE, so a wheel lands undeflected whatever it did in the air
         dk, da, rk, ra = -AIRBORNE_RATE * u_x, -AIRBORNE_RATE * u_y, AIRBORNE_RATE, AIRBORNE_RATE
     # the low-speed damping acts on the slips' rates, d kappa'/dt = (du/dt) / sigma_kappa
-    fx, fy, mx, my, mz, lim = mf52_eval_flags(tp, fz, kap_p + extra[6] * dk / sk, alp_p + extra[7] * da / sa,
-                                              gamma, vcx, mu_road, combined)
+    fx, fy, mx, my, mz, lim = mf52_eval_flags(tp, fz, kap_p + extra[o_extra + 6] * dk / sk,
+                                              alp_p + extra[o_extra + 7] * da / sa, gamma, vcx, mu_road, combined)
     fwx, fwy, fwz, mwx, mwy, mwz = wrench_on_center_s(fx, fy, fz, mx, my, mz, xwx, xwy, xwz, ywx, ywy, ywz,
                                                       nx, ny, nz, rho * dx_, rho * dy_, rho * dz_)
     return (fwx, fwy, fwz, mwx, mwy, mwz, dk, da, rk, ra,
