@@ -212,6 +212,65 @@ def test_a_host_without_python_runs_the_native_fmu(tmp_path):
     assert f"steps: native {steps} forwarded 0" in proc.stderr
 
 
+@pytest.mark.slow
+def test_a_bare_host_unloads_python_cleanly_whatever_the_heap_layout(tmp_path):
+    """The C host's run ends in a clean exit for every heap layout tried: the embedded interpreter's
+    finalization (pythonfmu calls ``Py_FinalizeEx`` when the host unloads the FMU) once wrote into
+    freed heap memory through SciPy's uarray module (:func:`offhighway.fmu.slave.hold_uarray_error`)
+    and crashed the host after its steps for some layouts only.  The layout follows the hash seed
+    (``PYTHONHASHSEED``) and, with address randomisation off (``setarch -R``), nothing else: on the
+    machine this was found on, 8 of these 12 seeds crashed every time without the fix."""
+    import os
+    import shutil
+    import subprocess
+    import zipfile
+
+    from fmpy import read_model_description
+
+    from offhighway.fmu import export
+    if nt.platform_folder() is None or nt.compiler() is None or nt.python_library() is None:
+        pytest.skip("needs a C compiler, 64-bit Linux and a shared libpython")
+    host = tmp_path / "host"
+    subprocess.run([nt.compiler(), "-O2", "-o", str(host), str(Path(__file__).with_name("fmi_host.c")), "-ldl",
+                    "-lm"], check=True)
+    path = export(oh.load_vehicle(), maneuver_road="moose", native=True, out=tmp_path / "t.fmu")
+    folder = tmp_path / "unzipped"
+    with zipfile.ZipFile(path) as z:
+        z.extractall(folder)
+    md = read_model_description(str(path))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    cmd = [str(host), str(folder / "binaries" / "linux64" / "OffhighwayRT.so"), (folder / "resources").as_uri(),
+           md.guid, "5", "0.01", str(vr["rack"]), str(vr["drive_torque"]), str(vr["chassis.x"])]
+    setarch = shutil.which("setarch")
+    if setarch is not None and subprocess.run([setarch, "-R", "true"], capture_output=True).returncode == 0:
+        cmd = [setarch, "-R", *cmd]
+    crashed = []
+    for seed in range(12):
+        env = {"PATH": "/usr/bin:/bin", "HOME": os.environ.get("HOME", "/tmp"), "PYTHONHASHSEED": str(seed)}
+        for name in ("NUMBA_CACHE_DIR", "PYTHONPATH"):
+            if name in os.environ:
+                env[name] = os.environ[name]
+        proc = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=600)
+        if proc.returncode != 0 or "steps: native 5 forwarded 0" not in proc.stderr:
+            crashed.append((seed, proc.returncode, proc.stderr[-300:]))
+    assert not crashed
+
+
+def test_the_uarray_error_is_held_once_per_call():
+    """:func:`~offhighway.fmu.slave.hold_uarray_error` takes exactly one reference to the type
+    when SciPy's uarray module is loaded (what the embedded interpreter's finalization releases
+    once too often)."""
+    import sys
+
+    import scipy.fft  # noqa: F401 -- loads the uarray extension module
+
+    from offhighway.fmu import slave
+    error = getattr(sys.modules[slave.UARRAY_MODULE], slave.UARRAY_ERROR)
+    before = sys.getrefcount(error)
+    assert slave.hold_uarray_error() is True
+    assert sys.getrefcount(error) == before + 1
+
+
 @pytest.fixture(scope="module")
 def fmu_pair(tmp_path_factory):
     """The moose-road FMU with the native shim and without."""

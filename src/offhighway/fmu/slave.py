@@ -31,8 +31,10 @@ call.  Python is called only for the other calls and for every error, which it r
 """
 from __future__ import annotations
 
+import atexit
 import json
 import math
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -111,6 +113,36 @@ def hold_namespace(namespace: dict) -> None:
     the process's life."""
     import ctypes
     ctypes.pythonapi.Py_IncRef(ctypes.py_object(namespace))
+
+
+#: the extension module of SciPy's vendored uarray (loaded with ``scipy.fft``, which the road and
+#: tyre preparation import) and its exception type that the module releases once too often
+UARRAY_MODULE, UARRAY_ERROR = "scipy._lib._uarray._uarray", "BackendNotImplementedError"
+
+
+def hold_uarray_error() -> bool:
+    """Take one reference to SciPy's ``uarray.BackendNotImplementedError`` if its module is loaded;
+    True when taken.
+
+    When an embedded interpreter is finalized -- pythonfmu's binary calls ``Py_FinalizeEx`` when a
+    host without Python of its own unloads the FMU -- the module's free function releases the
+    reference its globals hold on that type, and the module's dict then releases its own: the type
+    is freed on the first, and the second writes into freed heap memory (glibc's free chunk lists),
+    which crashes the host in a later ``free`` of the same finalization, or not, by heap layout
+    (Quansight-Labs/uarray pull request 271 describes the same double release).  One reference
+    taken here, never returned, keeps the type alive through both; it runs at exit, before the
+    interpreter clears its modules (:func:`atexit.register` below), so any import order is
+    covered.  A process that never loaded the module takes nothing."""
+    module = sys.modules.get(UARRAY_MODULE)
+    error = getattr(module, UARRAY_ERROR, None)
+    if error is None:
+        return False
+    import ctypes
+    ctypes.pythonapi.Py_IncRef(ctypes.py_object(error))
+    return True
+
+
+atexit.register(hold_uarray_error)
 
 
 class OffhighwaySlave(Fmi2Slave):
