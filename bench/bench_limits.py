@@ -20,8 +20,6 @@ import time
 
 import offhighway as oh
 from offhighway.maneuvers.tilt_table import TiltTable
-from offhighway.realtime.batch import vary_vehicle
-from offhighway.study.loadcases import load_case_changes
 from offhighway.study.spec import LoadCase, PointMass
 from offhighway.tilt import tilt_table
 
@@ -31,7 +29,7 @@ def ballasted_hydro():
     weights = LoadCase(name="front ballast", masses=(PointMass(name="front weights", mass=800.0,
                                                                 position=(0.9, 0.0, 0.75),
                                                                 inertia=(150.0, 40.0, 150.0)),))
-    return vary_vehicle(hyd, load_case_changes(hyd, weights))
+    return hyd.with_masses(weights.masses)
 
 
 def rt_rtf(veh, man, repeat: int) -> tuple[float, float]:
