@@ -21,16 +21,45 @@ def _native_available() -> bool:
     return platform_folder() is not None and compiler() is not None
 
 
-@pytest.fixture(scope="session", params=["native", "plain"])
+def fmu_kind(path) -> str:
+    """What an FMU of these fixtures is, by its file name's last word: ``native`` (the shim takes
+    the steps), ``python`` (the shim in front, every call through the Python slave: native=False
+    with a compiler) or ``plain`` (pythonfmu's binary alone: no compiler at export)."""
+    return path.stem.rsplit("_", 1)[-1]
+
+
+@pytest.fixture(scope="session", params=["native", "python"])
 def moose_fmu(request, tractor, tmp_path_factory):
-    """The moose-road FMU of the bundled tractor, with the native shim and without (pythonfmu's
+    """The moose-road FMU of the bundled tractor, with native steps and without (the shim in
+    front of pythonfmu's binary, every call through Python; without a C compiler: pythonfmu's
     binary alone): every check on it runs for both."""
+    import warnings
+
     from offhighway.fmu import export
-    native = request.param == "native"
-    if native and not _native_available():
-        pytest.skip("the native shim needs a C compiler on 64-bit Linux")
-    return export(tractor, maneuver_road="moose", native=native,
-                  out=tmp_path_factory.mktemp("fmu") / f"tractor_{request.param}.fmu")
+    kind = request.param
+    if not _native_available():
+        if kind == "native":
+            pytest.skip("the native shim needs a C compiler on 64-bit Linux")
+        kind = "plain"                          # native=False without a compiler: pythonfmu's binary alone
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return export(tractor, maneuver_road="moose", native=kind == "native",
+                      out=tmp_path_factory.mktemp("fmu") / f"tractor_{kind}.fmu")
+
+
+@pytest.fixture(scope="session")
+def plain_fmu(tractor, tmp_path_factory):
+    """The moose-road FMU exported as on a machine without a C compiler: pythonfmu's binary alone."""
+    from offhighway.fmu import export
+    from offhighway.fmu import native as nt
+    mp = pytest.MonkeyPatch()
+    mp.setattr(nt, "compiler", lambda: None)
+    try:
+        with pytest.warns(RuntimeWarning, match="plain pythonfmu FMU .*answered fmi2OK"):
+            return export(tractor, maneuver_road="moose", native=None,
+                          out=tmp_path_factory.mktemp("plain") / "tractor_plain.fmu")
+    finally:
+        mp.undo()
 
 
 @pytest.fixture(scope="session")
@@ -83,8 +112,8 @@ class FmuInstance:
 
     def step_counts(self) -> tuple[int, int]:
         """``(native, forwarded)``: the communication steps the native shim took itself and those
-        it forwarded to Python; ``(0, n)`` is impossible to tell from a plain FMU, which has no
-        shim: None then."""
+        it forwarded to Python (a ``python`` FMU: ``(0, n)``); None from a plain FMU, which has
+        no shim."""
         import ctypes
         try:
             count = self.fmu.dll.offhighway_native_count

@@ -7,7 +7,7 @@ import pytest
 
 import offhighway as oh
 
-from .conftest import DURATION, FmuInstance
+from .conftest import DURATION, FmuInstance, fmu_kind
 
 #: the channels that depend on the inputs at the same instant (direct feedthrough): the driver's
 #: torques and, through them, the accelerations
@@ -17,9 +17,12 @@ FEEDTHROUGH = ("driver.drive_torque", "driver.brake_torque", "chassis.ax", "chas
 
 def _expect_steps(fmu, path, native: int, forwarded: int) -> None:
     """The native FMU took ``native`` communication steps itself and forwarded ``forwarded`` to
-    Python; a plain FMU has no shim to ask."""
-    if "native" in path.name:
+    Python; a ``python`` FMU's shim forwarded them all; a plain FMU has no shim to ask."""
+    kind = fmu_kind(path)
+    if kind == "native":
         assert fmu.step_counts() == (native, forwarded)
+    elif kind == "python":
+        assert fmu.step_counts() == (0, native + forwarded)
     else:
         assert fmu.step_counts() is None
 
@@ -135,7 +138,7 @@ def test_bad_parameter_is_refused_with_a_message(moose_fmu):
     fmi2OK) and the value is not taken: the instance initializes with the default."""
     from fmpy.fmi1 import FMICallException
     messages = []
-    if "native" in moose_fmu.name:
+    if fmu_kind(moose_fmu) != "plain":         # the shim answers the refusal's status
         with pytest.raises(FMICallException, match=r"fmi2SetReal failed with status 3 \(error\)"):
             FmuInstance(moose_fmu, start_values={"masses.m_sp": -5.0}, messages=messages)
     else:

@@ -214,14 +214,14 @@ def test_a_host_without_python_runs_the_native_fmu(tmp_path):
 
 @pytest.fixture(scope="module")
 def fmu_pair(tmp_path_factory):
-    """The moose-road FMU with the native shim and without."""
+    """The moose-road FMU with native steps and without (the shim in front, every call through Python)."""
     from offhighway.fmu import export
     if nt.platform_folder() is None or nt.compiler() is None:
         pytest.skip("the native shim needs a C compiler on 64-bit Linux")
     folder = tmp_path_factory.mktemp("pair")
     veh = oh.load_vehicle()
     return (export(veh, maneuver_road="moose", native=True, out=folder / "native.fmu"),
-            export(veh, maneuver_road="moose", native=False, out=folder / "plain.fmu"))
+            export(veh, maneuver_road="moose", native=False, out=folder / "python.fmu"))
 
 
 def test_native_and_plain_fmus_answer_alike_through_refusals_and_a_failure(fmu_pair):
@@ -237,13 +237,14 @@ def test_native_and_plain_fmus_answer_alike_through_refusals_and_a_failure(fmu_p
         + [dict(rack=0.0)]
     try:
         t = {id(native): 0.0, id(plain): 0.0}
+        statuses = []
         for k, inputs in enumerate(script):
             answers = []
             for f in (native, plain):
                 try:
                     f.set(**inputs)
-                except FMICallException:        # after the run stopped: only a native FMU can say so
-                    assert f is native and "stopped" in f.messages[-1]
+                except FMICallException:        # after the run stopped: fmi2Error from either
+                    assert "stopped" in f.messages[-1]
                 read = f.get(names)                   # the feedthrough read (refused inputs: last good)
                 try:
                     f.fmu.doStep(t[id(f)], 0.01)
@@ -252,11 +253,10 @@ def test_native_and_plain_fmus_answer_alike_through_refusals_and_a_failure(fmu_p
                 except FMICallException as exc:
                     status = str(exc)
                 answers.append((read, status, f.get(names)))
-            # a step after the run stopped: fmi2Error from the native FMU, fmi2Discard from
-            # pythonfmu's binary alone (it answers a refused step with nothing else)
-            answers[0] = (answers[0][0], answers[0][1].replace("3 (error)", "2 (discard)"), answers[0][2])
             assert answers[0] == answers[1], k
-        assert "discard" in answers[0][1]             # the run failed at the end
+            statuses.append(answers[0][1])
+        # the run failed (fmi2Discard) and the step after it was refused (fmi2Error: the run stopped)
+        assert "discard" in statuses[-2] and statuses[-1].endswith("status 3 (error)."), statuses
         assert native.step_counts()[0] >= 5 and native.call_counts()[0] >= 10
     finally:
         native.close()

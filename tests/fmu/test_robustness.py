@@ -21,7 +21,7 @@ import pytest
 import offhighway as oh
 from offhighway.fmu import native as nt
 
-from .conftest import FmuInstance, _native_available
+from .conftest import FmuInstance, _native_available, fmu_kind
 
 HERE = Path(__file__).parent
 OK, DISCARD, ERROR = 0, 2, 3
@@ -72,14 +72,14 @@ NATIVE_STATUSES = (
 )
 
 
-def _check_ctypes_host(result, native: bool, first: int) -> None:
+def _check_ctypes_host(result, shim: bool, first: int) -> None:
     """The ctypes host's calls after the first ``first`` (the setup, all OK): each refusal has its
     status and one logged error message; the good sequence after them gives, to the bit, the
     outputs of an instance that made only the good calls."""
     assert [c[1] for c in result["calls"][:first]] == [OK] * first
     names = [c[0] for c in result["calls"][first:]]
     statuses = [c[1] for c in result["calls"][first:]]
-    if native:
+    if shim:                         # native steps or not, the shim answers each refusal's status
         assert statuses == NATIVE_STATUSES, list(zip(names, statuses))
     else:
         # pythonfmu's binary alone answers a refused step with fmi2Discard and any other refused
@@ -100,9 +100,16 @@ def _check_ctypes_host(result, native: bool, first: int) -> None:
 
 @pytest.mark.slow
 def test_refused_calls_leave_the_fmi2_instance_usable(moose_fmu, tmp_path):
-    """The ctypes host's sequence on the FMI 2.0 FMU, native and plain (before, the third
-    refused setReal crashed the host in pythonfmu's error path)."""
-    _check_ctypes_host(_ctypes_host(moose_fmu, tmp_path, 2), "native" in moose_fmu.name, 2)
+    """The ctypes host's sequence on the FMI 2.0 FMU, native steps and Python steps (before, the
+    third refused setReal crashed the host in pythonfmu's error path)."""
+    _check_ctypes_host(_ctypes_host(moose_fmu, tmp_path, 2), True, 2)
+
+
+@pytest.mark.slow
+def test_refused_calls_leave_the_plain_fmi2_instance_usable(plain_fmu, tmp_path):
+    """The same on pythonfmu's binary alone (no compiler at export): the refusals are logged and
+    answered fmi2OK (a step fmi2Discard), never fmi2Fatal, and the good sequence is unchanged."""
+    _check_ctypes_host(_ctypes_host(plain_fmu, tmp_path, 2), False, 2)
 
 
 @pytest.mark.slow
@@ -116,7 +123,7 @@ def test_a_c_host_without_python_survives_the_refusals(moose_fmu, tmp_path):
     setReal of masses.m_sp, an unknown value reference, doStep at NaN and over huge steps, each
     fmi2Error (the process lives: before, the third refusal crashed it in pythonfmu's error path);
     then the good steps equal a clean instance's, and calls after terminate are fmi2Error."""
-    if "native" not in moose_fmu.name:
+    if fmu_kind(moose_fmu) == "plain":
         pytest.skip("pythonfmu's binary alone needs a host with Python")
     if nt.compiler() is None or nt.python_library() is None:
         pytest.skip("needs a C compiler and a shared libpython")

@@ -59,7 +59,8 @@ def _export(args) -> int:
     from .output import emit_json, wrote
     with zipfile.ZipFile(path) as z:
         cfg = json.loads(z.read(f"resources/{DATA_DIR}/{CONFIG_NAME}"))
-        native = any(n.endswith(f"{IMPL_SUFFIX}.so") for n in z.namelist())
+        # the shim's steps, not the shim alone (it also fronts native=False FMUs, for their statuses)
+        native = any(n.endswith(f"{IMPL_SUFFIX}.so") for n in z.namelist()) and bool(cfg.get("native_steps", True))
     kind = "native shim" if native else "pythonfmu"
     wrote(path)
     doc = {"fmu": str(path), "fmi_version": f"{args.fmi_version}.0", "native": native, "vehicle": cfg["vehicle_name"],

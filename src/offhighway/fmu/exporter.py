@@ -7,8 +7,14 @@ machine), the road (a road file is copied;
 a standard maneuver's road and a generated road are named and rebuilt at instantiation) and the
 config (:mod:`.contents`).  It is built in a temporary folder and written to ``out`` atomically.
 
-A *native* FMU (:mod:`.native`) has, as its 64-bit Linux binary, a C shim compiled here in front
-of pythonfmu's binary, which answers the communication steps without Python.
+Where a C compiler is found on 64-bit Linux, the FMU's Linux binary is a C shim compiled here in
+front of pythonfmu's binary (:mod:`.native`).  The shim answers each call the slave refuses with
+the refusal's FMI status (fmi2Error, or fmi2Discard for a step the model cannot take), which
+pythonfmu's binary alone cannot: it answers a Python call with fmi2OK whatever the slave decided
+(a refused ``doStep`` with fmi2Discard) and a Python exception with fmi2Fatal.  A *native* FMU's
+shim also takes the communication steps without Python; with ``native=False`` the shim forwards
+every call to the Python slave.  Only where no shim can be built is the FMU plain (pythonfmu's
+binary alone: refusals logged, answered fmi2OK), with a ``RuntimeWarning`` saying so.
 """
 from __future__ import annotations
 
@@ -35,10 +41,14 @@ def export(vehicle=None, *, maneuver_road: str | None = None, road: str | None =
     driven from the origin along +x over ``road_length`` m, from rest).  ``step`` [s] and
     ``method``: the model's fixed step and integrator (defaults: the real-time defaults); a host's
     communication step must be a whole number of model steps.  ``outputs``: channel names (default:
-    the whole standard set of the vehicle, less ``driver.speed_target``).  ``native``: build the
-    native shim (:mod:`.native`; True: or raise :class:`~.native.NativeBuildError`; False: a
-    plain pythonfmu FMU; None, the default: native where a C compiler is found on 64-bit Linux and
-    the shim builds, else plain with a ``RuntimeWarning``).
+    the whole standard set of the vehicle, less ``driver.speed_target``).  ``native``: the
+    communication steps taken by the native shim without Python (:mod:`.native`; True: or raise
+    :class:`~.native.NativeBuildError`; False: every call through the Python slave; None, the
+    default: native where a C compiler is found on 64-bit Linux and the shim builds).  Whatever
+    ``native``, the shim is the FMU's Linux binary where it builds, so that a refused call is
+    answered fmi2Error / fmi2Discard; where it does not (no compiler, not 64-bit Linux, a failed
+    compile) the FMU is plain pythonfmu, whose refusals are logged and answered fmi2OK, and a
+    ``RuntimeWarning`` says so.
     ``fmi_version``: 2 (default) or 3 (an FMI 3.0 co-simulation FMU, :mod:`.fmi3`: native only,
     64-bit Linux only).
 
@@ -60,31 +70,41 @@ def export(vehicle=None, *, maneuver_road: str | None = None, road: str | None =
                                                                      "FMI 3.0 layer)")
         native = True
     auto = native is None
+    # the shim in front of pythonfmu's binary: native steps, or (native False) the statuses only
+    shim = platform_folder() is not None and compiler() is not None
     if auto:
-        native = platform_folder() is not None and compiler() is not None
+        native = shim
     out = Path(out)
     if out.suffix.lower() != ".fmu":
         raise InvalidValueError("<argument>", "out", str(out), "an FMU file name ending in .fmu")
     with tempfile.TemporaryDirectory(prefix="offhighway-fmu-") as tmp:
         data = Path(tmp) / DATA_DIR
         config = _config(veh, data, maneuver_road, road, road_length, step, method, outputs)
+        config["native_steps"] = bool(native)        # the slave attaches its run to the shim only then
         _check_embedded(veh, data)
         (data / CONFIG_NAME).write_text(json.dumps(config, indent=1), encoding="utf-8")
         script = Path(tmp) / SCRIPT_NAME
         script.write_text(SCRIPT_TEXT, encoding="utf-8")
         built = _build(script, data, Path(tmp) / "build" / f"{MODEL_NAME}.fmu")
-        if native:
+        if native or shim:
             from .native import NativeBuildError
             try:
                 built = _add_native_shim(built, Path(tmp) / "native", fmi_version, step)
             except NativeBuildError as exc:
-                if not auto:
+                if native and not auto:
                     raise
-                import warnings
-                warnings.warn(f"offhighway fmu export: writing a plain pythonfmu FMU, the native shim did not "
-                              f"build: {exc}", RuntimeWarning, stacklevel=2)
+                _warn_plain(f"the shim did not build: {exc}")
+        else:
+            _warn_plain("no C compiler on 64-bit Linux to build the shim")
         from ..fileio import atomic_write_bytes
         return atomic_write_bytes(out, built.read_bytes())
+
+
+def _warn_plain(why: str) -> None:
+    """The ``RuntimeWarning`` of a plain pythonfmu FMU (no shim in front of its binary)."""
+    import warnings
+    warnings.warn(f"offhighway fmu export: writing a plain pythonfmu FMU ({why}): its refused calls are logged "
+                  f"but answered fmi2OK (a refused doStep fmi2Discard)", RuntimeWarning, stacklevel=3)
 
 
 def _config(veh, data: Path, maneuver_road, road, road_length, step, method, outputs) -> dict:

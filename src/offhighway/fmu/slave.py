@@ -16,10 +16,11 @@ pythonfmu (whose wrapper answers a Python exception with fmi2Fatal and frees the
 object, so that a later call crashes the host): it leaves the status of its refusal in the flags
 it shares with the native shim (:data:`~.native.I_VERDICT`), and the shim answers the call with
 it: fmi2Error for a call or an argument that is not allowed, fmi2Discard for a step the model
-cannot take (an input out of bounds, the run failing in the step).  pythonfmu's binary alone (a
-plain FMU) can answer only fmi2OK or, for a refused step, fmi2Discard; the message is logged the
-same.  Inputs set after a step make the next read evaluate the outputs again with them (their
-direct feedthrough).
+cannot take (an input out of bounds, the run failing in the step).  The shim is in front of every
+FMU exported where a C compiler was found, native steps or not (the config's ``native_steps``);
+pythonfmu's binary alone (a plain FMU) can answer only fmi2OK or, for a refused step,
+fmi2Discard; the message is logged the same.  Inputs set after a step make the next read
+evaluate the outputs again with them (their direct feedthrough).
 ``get_real`` answers from one preallocated value vector through a cached index array (no
 per-variable attribute lookup).
 
@@ -80,14 +81,25 @@ class _Real(Real):
         return node
 
 
+#: the largest embedded config read [bytes] (an export writes tens of kB: the parameters' table)
+MAX_CONFIG_BYTES = 4 * 1024 * 1024
+
+
 def read_config(resources) -> dict:
-    """The embedded config of the FMU whose resources folder is ``resources``; a file that is not
-    JSON, not an object or of another config format: a
+    """The embedded config of the FMU whose resources folder is ``resources``, read bounded
+    (:func:`offhighway.fileio.read_input_bytes`: a regular file of at most
+    :data:`MAX_CONFIG_BYTES`; :func:`offhighway.fileio.parse_json`: nested at most
+    :data:`offhighway.fileio.MAX_NESTING` levels); a file that is missing, not regular, too large,
+    too deep, not UTF-8 JSON, not an object or of another config format: a
     :class:`~offhighway.errors.FileFormatError` naming it."""
     from ..errors import FileFormatError
+    from ..fileio import parse_json, read_input_bytes
     path = Path(resources) / DATA_DIR / CONFIG_NAME
+    data = read_input_bytes(path, "config file", MAX_CONFIG_BYTES)
     try:
-        config = json.loads(path.read_text(encoding="utf-8"))
+        config = parse_json(data, path, "<config>")
+    except UnicodeDecodeError as exc:
+        raise FileFormatError(path, f"byte {exc.start}", data[exc.start:exc.start + 4], "not UTF-8 text") from None
     except json.JSONDecodeError as exc:
         raise FileFormatError(path, f"line {exc.lineno}", exc.doc[max(0, exc.pos - 20):exc.pos + 20],
                               f"not JSON ({exc.msg})") from None
@@ -251,7 +263,7 @@ class OffhighwaySlave(Fmi2Slave):
         self._state = STEP
         self._ints[I_K] = self._run.k
         self._ints[I_STATUS] = 0
-        if self._native is not None:
+        if self._native is not None and self.config.get("native_steps", True):
             try:
                 ints, reals = context(self._run, self._u, self._lo, self._hi, self._w, self._angle_gain,
                                       self._t0, ints=self._ints)
