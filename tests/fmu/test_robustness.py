@@ -102,7 +102,7 @@ def _check_ctypes_host(result, shim: bool, first: int) -> None:
 def test_refused_calls_leave_the_fmi2_instance_usable(moose_fmu, tmp_path):
     """The ctypes host's sequence on the FMI 2.0 FMU, native steps and Python steps (before, the
     third refused setReal crashed the host in pythonfmu's error path)."""
-    _check_ctypes_host(_ctypes_host(moose_fmu, tmp_path, 2), True, 2)
+    _check_ctypes_host(_ctypes_host(moose_fmu, tmp_path, 2), fmu_kind(moose_fmu) != "plain", 2)
 
 
 @pytest.mark.slow
