@@ -259,7 +259,6 @@ KNOWN_CIRCLES = {
     frozenset({"offhighway.realtime.params", "offhighway.realtime.prep_cache"}):
         "owned by the RHS work; to be broken next",
     frozenset({"offhighway.realtime.run", "offhighway.realtime.statics"}): "owned by the RHS work; to be broken next",
-    frozenset({"offhighway.road", "offhighway.road.spec"}): "owned by the RHS work; to be broken next",
     frozenset({"offhighway.vehicle.assembly", "offhighway.vehicle.equilibrium", "offhighway.vehicle.model",
                "offhighway.vehicle.strut_load", "offhighway.vehicle.variants"}):
         "Vehicle.with_changes/with_masses/save call variants, which rebuild through the assembly; to be broken next",
@@ -297,7 +296,7 @@ def test_the_circle_check_finds_a_made_up_circle():
 
 def test_the_module_graph_sees_function_level_and_relative_imports():
     """The edges the circle check relies on: a relative import inside a function (the result's
-    MDF reader) and ``from package import submodule`` (the kinematics package's ``interp``)."""
+    MDF reader) and ``from package import submodule`` (the top-level package's ``errors``)."""
     graph = module_graph()
     assert "offhighway.mdf_codec" in graph["offhighway.result"]
-    assert "offhighway.kinematics.interp" in graph["offhighway.kinematics"]
+    assert "offhighway.errors" in graph["offhighway"]
