@@ -20,11 +20,14 @@ import math
 import numpy as np
 
 from ..road.base import is_level_plane
-from ..road.grid import BoundedCache, RoadGrid, sample_road
+from ..caches import BoundedCache
+from ..road.grid import RoadGrid, sample_road
 
 #: recent sampled grids by (maneuver, road) identity and (box, dx, dy); one ISO 5008 rough corridor
 #: is 23 MB
 _GRIDS = BoundedCache(4, "road grids")
+#: this module's preparation caches by the name :mod:`offhighway.realtime.prep_cache` reports them under
+CACHES = {"road_grids": _GRIDS}
 
 
 def corridor(vehicle, maneuver):

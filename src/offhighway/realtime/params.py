@@ -26,12 +26,13 @@ from typing import Any
 import numpy as np
 
 from ..kinematics.interp import cell_coefficients
-from ..road.grid import BoundedCache, RoadGrid
+from ..caches import BoundedCache
+from ..road.grid import RoadGrid
 from ..suspension.hydropneumatic import levelling_params
 from ..vehicle.equilibrium import combine, equilibrium
 from ..wheel.torques import BRAKE_EPS, wheel_shares
 from ..wheel.tire_on_road import VERTICAL_TABLE, contact_road_block, pack_tire
-from .prep_cache import PARAMETER_ARRAYS
+from .array_pool import PARAMETER_ARRAYS
 from .layout import (KC_QUANTITIES, N_SCALARS, P_BRAKE_EPS, P_BRAKE_SHARE, P_COMBINED, P_D0, P_DMP_N, P_DMP_OFF,
                      P_DRIVE_SHARE, P_FRONT_AXLE, P_G, P_IC, P_IW, P_KC_DR, P_KC_DT, P_KC_NR, P_KC_NT, P_KC_OFF,
                      P_KC_R0, P_KC_T0, P_LV_OFF, P_MC, P_M_US, P_M_US_CPL, P_M_US_DYN, P_REF, P_ROAD_NX, P_ROAD_NY,
@@ -69,6 +70,8 @@ _KC_LOADED = BoundedCache(64, "K&C tables per load")
 _KC_BLOCKS = BoundedCache(16, "K&C coefficient blocks")
 #: the inertial unsprung mass per front corner [kg] by kinematics and bodies
 _UNSPRUNG = BoundedCache(32, "inertial unsprung masses")
+#: this module's preparation caches by the name :mod:`offhighway.realtime.prep_cache` reports them under
+CACHES = {"kc_tables": _KC_CACHE, "kc_loaded": _KC_LOADED, "kc_blocks": _KC_BLOCKS, "unsprung_masses": _UNSPRUNG}
 
 
 def _kinematic_fingerprint(vehicle) -> bytes:

@@ -43,7 +43,8 @@ import math
 import numpy as np
 
 from .._numba import njit
-from ..road.grid import BoundedCache, RoadGrid, contact_layers, grid_height_normal_at, layer_spec
+from ..caches import BoundedCache
+from ..road.grid import RoadGrid, contact_layers, grid_height_normal_at, layer_spec
 from ..tire.kernel import deflection_rhs_rates, mf52_eval_flags
 from .geometry import radial_contact_s, w_axis_frame_s, wrench_on_center_s
 
@@ -84,6 +85,8 @@ def pack_tire(tire, side: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 #: recent packed roads (grid header then both contact layers, read-only) by the grid's identity and
 #: what each axle's layer is computed from; the ISO 5008 rough corridor's is 47 MB
 _ROAD_BLOCKS = BoundedCache(4, "contact road blocks")
+#: this module's preparation caches by the name :mod:`offhighway.realtime.prep_cache` reports them under
+CACHES = {"road_blocks": _ROAD_BLOCKS}
 
 
 def contact_road_block(vehicle, grid: RoadGrid, eq=None, keep: bool = True) -> np.ndarray:
