@@ -1,12 +1,16 @@
 """The study engine: Optuna (ask-and-tell, RDB storage) drives, Dask distributed evaluates.
 
-* **Storage**: an SQLite file by default (``sqlite:///<study>.db`` beside the study file), any
-  SQLAlchemy URL (``postgresql://user:pw@host/db``) for many drivers on many hosts.  The study
+* **Storage**: an SQLite file by default (``sqlite:///<name>.db`` in the working directory,
+  :meth:`~offhighway.study.spec.StudySpec.default_storage`), any SQLAlchemy URL
+  (``postgresql://user:pw@host/db``) for many drivers on many hosts.  The driver reads and writes
+  it through :class:`~offhighway.study.driver_storage.DriverStorage`, which holds the trials it
+  has in flight in memory; a trial's constraints are one write.  The study
   file's data is stored with the study, so ``report`` and ``best`` need only the storage.
 * **Samplers**: ``nsga2``, ``tpe`` (multivariate), ``gp``, ``random``, and ``doe`` (scrambled
   Sobol points for every trial); ``startup_trials`` space-filling designs (Sobol or Latin
-  hypercube, enqueued once per study) before any sampler.  Constraints go to the samplers with
-  ``Trial.set_constraint`` (feasible when <= 0).
+  hypercube, enqueued once per study) before any sampler.  Constraints go to the samplers as
+  Optuna's ``constraints`` list of the trial (feasible when <= 0; one write per trial), their
+  names in the trial's ``outcome`` (:func:`trial_constraints` reads both forms).
 * **Workers**: a Dask ``LocalCluster`` (processes, one thread each) by default or any scheduler
   address; each task scores a batch of designs (:func:`~offhighway.study.evaluate.evaluate_designs`)
   so scheduling costs little; every worker loads the compiled model before the first task.
@@ -284,11 +288,15 @@ def startup_designs(spec: StudySpec) -> list[dict]:
     return designs
 
 
-def open_study(spec: StudySpec, storage_url: str | None = None, create: bool = True):
+def open_study(spec: StudySpec, storage_url: str | None = None, create: bool = True, *, driver: bool = False):
     """The Optuna study of ``spec`` in its storage (created with the spec stored in it, or
-    checked against the stored one)."""
+    checked against the stored one).  ``driver``: through the driver's storage, which holds the
+    trials it has in flight in memory (:mod:`.driver_storage`; for :func:`run_study`)."""
     url = storage_url or spec.default_storage()
     storage = make_storage(url)
+    if driver:
+        from .driver_storage import DriverStorage
+        storage = DriverStorage(storage)
     with storage_errors(url):
         return _open_study(spec, storage, url, create)
 
@@ -363,7 +371,7 @@ def _count(study, state) -> int:
     try:
         import sqlalchemy as sa
         from optuna.storages._rdb import models
-        storage = study._storage
+        storage = getattr(study._storage, "_backend", study._storage)    # behind Optuna's cache
         with storage.engine.connect() as conn:
             q = sa.select(sa.func.count(models.TrialModel.trial_id)).where(
                 models.TrialModel.study_id == study._study_id, models.TrialModel.state == state)
@@ -478,11 +486,16 @@ def tell(study, trial, outcome: Outcome) -> bool:
     from optuna.exceptions import UpdateFinishedTrialError
     from optuna.trial import TrialState
     try:
-        trial.set_user_attr("outcome", {"metrics": outcome.metrics, "cpu_s": outcome.cpu_s, "runs": outcome.runs,
-                                        "limits": list(outcome.limits)})
+        record = {"metrics": outcome.metrics, "cpu_s": outcome.cpu_s, "runs": outcome.runs,
+                  "limits": list(outcome.limits)}
         if outcome.ok:
-            for name, value in outcome.constraints.items():
-                trial.set_constraint(name, value)
+            record[CONSTRAINT_NAMES] = list(outcome.constraints)
+        trial.set_user_attr("outcome", record)
+        if outcome.ok:
+            # every constraint in one write, in Optuna's list form (what its samplers read), the
+            # names in the outcome: one write per trial, not a read and a write per constraint
+            study._storage.set_trial_system_attr(trial._trial_id, CONSTRAINTS_KEY,
+                                                 [float(v) for v in outcome.constraints.values()])
             study.tell(trial, outcome.values, skip_if_finished=True)
         else:
             trial.set_user_attr("failure", outcome.reason or "failed")
@@ -490,6 +503,22 @@ def tell(study, trial, outcome: Outcome) -> bool:
     except UpdateFinishedTrialError:
         return False          # another driver took it for stale and retried it: its retry counts
     return True
+
+
+#: Optuna's system attribute holding a trial's constraint values as a list (feasible when all
+#: <= 0); the outcome's :data:`CONSTRAINT_NAMES` names them in the same order
+CONSTRAINTS_KEY = "constraints"
+CONSTRAINT_NAMES = "constraint_names"
+
+
+def trial_constraints(t) -> dict[str, float]:
+    """A stored trial's constraints, name -> value (feasible when <= 0): the list written in one
+    write with its names in the outcome, or (studies stored before) one attribute per constraint."""
+    names = t.user_attrs.get("outcome", {}).get(CONSTRAINT_NAMES)
+    values = t.system_attrs.get(CONSTRAINTS_KEY)
+    if isinstance(names, list) and isinstance(values, list) and len(names) == len(values):
+        return {str(n): float(v) for n, v in zip(names, values)}
+    return dict(t.constraints)
 
 
 def evaluate_baseline(study, spec: StudySpec, executor) -> dict:
@@ -542,7 +571,7 @@ def run_study(spec: StudySpec, *, storage: str | None = None, trials: int | None
         check_spec(spec, context(spec))
     url = storage or spec.default_storage()
     with quiet_optuna(), storage_errors(url):
-        study = open_study(spec, storage)
+        study = open_study(spec, storage, driver=True)
         recovered = recover_stale(study)
         study.sampler = make_sampler(spec, offset=len(study.get_trials(deepcopy=False)))
         if spec.startup_trials and "startup_enqueued" not in study.user_attrs:
@@ -564,11 +593,12 @@ class _Progress:
         #: outcome of every design evaluated, by its parameters (a sampler may draw one again)
         self.known: dict[tuple, tuple[int, Outcome]] = {}
         for t in study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,)):
-            if all(v <= 0 for v in t.constraints.values()):
+            constraints = trial_constraints(t)
+            if all(v <= 0 for v in constraints.values()):
                 self.feasible.append((t.number, list(t.values)))
             rec = t.user_attrs.get("outcome", {})
             self.known[design_key(t.params)] = (t.number, Outcome(
-                ok=True, metrics=rec.get("metrics", {}), values=list(t.values), constraints=dict(t.constraints)))
+                ok=True, metrics=rec.get("metrics", {}), values=list(t.values), constraints=constraints))
         self.sync()
         self.done_at_start = self.done
 
@@ -742,7 +772,7 @@ def trial_rows(study, spec: StudySpec) -> list:
             else float("nan")
         rows.append(TrialRow(number=t.number, state=t.state.name, params=dict(t.params),
                              values=dict(zip(names, t.values)) if t.values else {},
-                             constraints=dict(t.constraints), metrics=dict(t.user_attrs.get("outcome", {}).get("metrics", {})),
+                             constraints=trial_constraints(t), metrics=dict(t.user_attrs.get("outcome", {}).get("metrics", {})),
                              failure=failure, duration_s=dur))
     return rows
 
