@@ -134,7 +134,7 @@ def run_study(folder: Path, name: str, variables: str, trials: int, workers: int
     path = folder / f"{name}.toml"
     path.write_text(STUDY.format(name=name, trials=trials, batch=batch, variables=variables))
     t0 = time.perf_counter()
-    summary = oh.study.load(path).run(workers=workers, progress=False)
+    summary = oh.study.load(path, f"sqlite:///{folder / (name + '.db')}").run(workers=workers, progress=False)
     summary["call_s"] = time.perf_counter() - t0
     return summary
 

@@ -16,7 +16,7 @@ def finished(tmp_path_factory):
     d = tmp_path_factory.mktemp("study")
     path = d / "small.toml"
     path.write_text(small_study_text(trials=8, startup=4, batch=2))
-    st = oh.study.load(path)
+    st = oh.study.load(path, f"sqlite:///{d / 'small.db'}")
     summary = st.run(workers=2, progress=False)
     return st, summary
 
@@ -83,7 +83,7 @@ def test_resume_with_more_trials_and_failed_designs_recorded(finished, tmp_path)
     text = small_study_text(name="soft", trials=4, startup=4, batch=4).replace("low = 100000.0", "low = 20000.0")
     path = tmp_path / "soft.toml"
     path.write_text(text)
-    st = oh.study.load(path)
+    st = oh.study.load(path, f"sqlite:///{tmp_path / 'soft.db'}")
     st.run(workers=0, progress=False)
     rows = st.trials()
     assert len(rows) == 4
@@ -124,7 +124,7 @@ def test_a_design_drawn_again_is_not_run_again(tmp_path):
     text = text.replace("low = 100000.0\nhigh = 160000.0", "choices = [110000.0, 150000.0]")
     path = tmp_path / "few.toml"
     path.write_text(text)
-    st = oh.study.load(path)
+    st = oh.study.load(path, f"sqlite:///{tmp_path / 'few.db'}")
     summary = st.run(workers=0, progress=False)
     trials = st.optuna_study().trials
     repeats = [t for t in trials if "same_design_as" in t.user_attrs]
@@ -144,7 +144,8 @@ def test_runs_on_a_scheduler_given_by_its_address(tmp_path):
     path = tmp_path / "remote.toml"
     path.write_text(small_study_text(name="remote", sampler="random", trials=3, startup=0, batch=1))
     with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
-        summary = oh.study.load(path).run(scheduler=cluster.scheduler_address, progress=False)
+        summary = oh.study.load(path, f"sqlite:///{tmp_path / 'remote.db'}").run(
+            scheduler=cluster.scheduler_address, progress=False)
         assert summary["total_finished"] == 3 and summary["runs"] == 6
         # the designs were evaluated on that cluster's worker: it holds the study's context
         from distributed import Client

@@ -26,7 +26,6 @@ def test_reads_the_small_study(small_study):
     assert set(runs) == {("as built", "rough"), ("rear implement", "rough")}
     assert {m.name for m in runs[("as built", "rough")]} == {"seat.a_w_z", "tyre_load.dlc_front",
                                                             "tyre_load.min_ratio_front"}
-    assert spec.default_storage().startswith("sqlite:///") and spec.default_storage().endswith("small.db")
 
 
 def _bad(tmp_path, old, new):

@@ -192,11 +192,24 @@ class StudySpec:
         return str(p if p.is_absolute() else (Path(self.source).parent / p).resolve())
 
     def default_storage(self) -> str:
-        """``sqlite:///<study file stem>.db`` beside the study file."""
+        """The file's ``storage``, else ``sqlite:///<name>.db`` in the working directory (the
+        command line's rule: a study writes only where its caller says or where it runs, never
+        beside a study file inside the package or a repository).  Refused inside the installed
+        package's own folder, and for a name that would leave the working directory."""
         if self.storage:
             return self.storage
-        src = Path(self.source)
-        return f"sqlite:///{(src.parent / (src.stem + '.db')).resolve()}"
+        from ..errors import InvalidValueError
+        cwd = Path.cwd().resolve()
+        path = (cwd / (self.name + ".db")).resolve()
+        if path.parent != cwd:
+            raise InvalidValueError(self.source, "study.name", self.name,
+                                    "names a file outside the working directory: give the study a storage")
+        package = Path(__file__).resolve().parents[1]
+        if path.is_relative_to(package):
+            raise InvalidValueError("<argument>", "storage", None,
+                                    f"the default storage would be inside the package ({package}): run from "
+                                    "another folder or give a storage")
+        return f"sqlite:///{path}"
 
 
 def _vehicle_digests(vehicle: str) -> list[str]:
@@ -253,7 +266,7 @@ FIELDS: dict[str, list[tuple[str, str, str, str]]] = {
         ("trials", "integer", "100", "finished trials to reach, 1 .. 10^6 (`--trials` overrides); the same command "
                                      "resumes"),
         ("seed", "integer", "0", "seed of the start-up design and the sampler, 0 .. 2^32 - 2"),
-        ("storage", "string", "`sqlite:///<stem>.db` beside the file", "Optuna storage URL "
+        ("storage", "string", "`sqlite:///<name>.db` in the working directory", "Optuna storage URL "
                                                                        "(`postgresql://user:pw@host/db` for many drivers); "
                                                                        "shown with its password masked, not stored "
                                                                        "with the study"),
