@@ -142,3 +142,30 @@ def test_constraints_stored_one_attribute_each_read_by_name():
                                     system_attrs={"constraints": [-0.2, 0.0]},
                                     user_attrs={"outcome": {"constraint_names": ["wheel lift", COMPLETES]}})
     assert engine.trial_constraints(new) == {"wheel lift": -0.2, COMPLETES: 0.0}
+
+
+def test_heartbeats_of_the_trials_in_flight_in_one_transaction(tmp_path):
+    """``record_heartbeats`` renews the heartbeat rows that exist and adds the missing ones: what a
+    heartbeat per trial does (the stale-trial check reads them)."""
+    import time
+
+    from optuna.storages._rdb import models
+    spec = spec_from_dict(_raw("beat", "random", 1, 4), source=str(tmp_path / "beat.toml"))
+    url = f"sqlite:///{tmp_path / 'beat.db'}"
+    with engine.quiet_optuna():
+        study = engine.open_study(spec, url, driver=True)
+        storage = study._storage
+        a, b = study.ask(), study.ask()
+        storage.record_heartbeat(a._trial_id)
+
+        def beats():
+            with storage._backend.engine.connect() as conn:
+                H = models.TrialHeartbeatModel.__table__
+                return dict(conn.execute(H.select().with_only_columns(H.c.trial_id, H.c.heartbeat)).all())
+        first = beats()
+        assert set(first) == {a._trial_id}
+        time.sleep(1.1)            # SQLite's CURRENT_TIMESTAMP counts whole seconds
+        storage.record_heartbeats([a._trial_id, b._trial_id])
+        second = beats()
+        assert set(second) == {a._trial_id, b._trial_id}
+        assert second[a._trial_id] > first[a._trial_id]

@@ -109,6 +109,25 @@ class DriverStorage(_CachedStorage):
         self._written(trial_id, lambda: self._backend.set_trial_intermediate_value(trial_id, step, intermediate_value),
                       lambda t: t.intermediate_values.__setitem__(step, float(intermediate_value)))
 
+    def record_heartbeats(self, trial_ids: list[int]) -> None:
+        """A heartbeat for each of ``trial_ids`` in one transaction (Optuna's ``record_heartbeat``
+        is a transaction per trial): the rows that exist updated in one statement, the missing
+        ones added by Optuna's own call."""
+        import sqlalchemy as sa
+        from optuna.storages._rdb import models
+        from optuna.storages._rdb.storage import _create_scoped_session
+        if not trial_ids:
+            return
+        H = models.TrialHeartbeatModel
+        with _create_scoped_session(self._backend.scoped_session, True) as session:
+            have = {i for (i,) in session.query(H.trial_id).filter(H.trial_id.in_(sorted(trial_ids)))}
+            if have:
+                now = session.execute(sa.func.now()).scalar_one()
+                session.execute(sa.update(H).where(H.trial_id.in_(sorted(have))).values(heartbeat=now))
+        for trial_id in trial_ids:
+            if trial_id not in have:
+                self._backend.record_heartbeat(trial_id)
+
     def get_trial(self, trial_id: int) -> FrozenTrial:
         with self._lock:
             held = self._held.get(trial_id)

@@ -629,10 +629,14 @@ class _Progress:
 
 
 def _beat(storage, in_flight) -> None:
-    """A heartbeat for every trial in flight."""
-    for batch in in_flight.values():
-        for trial, _p in batch:
-            storage.record_heartbeat(trial._trial_id)
+    """A heartbeat for every trial in flight (in one transaction where the storage can)."""
+    ids = [trial._trial_id for batch in in_flight.values() for trial, _p in batch]
+    many = getattr(storage, "record_heartbeats", None)
+    if many is not None:
+        many(ids)
+        return
+    for trial_id in ids:
+        storage.record_heartbeat(trial_id)
 
 
 def design_key(params: dict) -> tuple:
