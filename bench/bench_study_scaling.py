@@ -1,119 +1,187 @@
-"""How the study engine scales with workers when the model costs a fixed time per run.
+"""How the study engine scales with workers, on the example study's definition, in one run.
 
-The model's evaluation is stubbed: each design sleeps ``--run-ms`` x runs per design and returns
-fixed objective values, so what is measured is the engine alone -- the driver's Optuna ask and
-tell on the storage, the Dask scheduler, the transfers -- with 1, 2, 4 and 8 local Dask worker
-processes (no CPU used by the "model": the workers may outnumber the cores).  Throughput
-(trials per second over the trial loop) should grow in proportion to the workers until the
-driver or its storage saturates; the table shows where.  SQLite always; PostgreSQL when
-``--postgres URL`` is given (``.ci/postgres.sh`` starts a server in CI), else skipped.
+Prints, with the machine's load (``uptime``) before and after:
 
-Usage: ``python bench/bench_study_scaling.py [--run-ms 200] [--runs 6] [--trials-per-worker 12]``
+1. **The driver's CPU per trial** (``time.process_time`` over the trial loop: robust to the load
+   of the machine) with the model stubbed, for the driver as it is and with its storage work done
+   the way it was before (``legacy``: Optuna's own cached storage, which re-reads every running
+   trial on every read of the study, and one read and one write per constraint in ``tell``), for
+   the driver evaluating itself (``workers=0``) and with 2 and 8 stubbed Dask workers (more
+   trials in flight: the legacy re-read grows with them).
+2. **Trials per second with 1, 2, 4 and 8 local Dask workers**, the model stubbed to a sleep of
+   ``--run-ms`` x ``--runs`` per design (no CPU used by the "model": the workers may outnumber the
+   cores), so what is measured is the engine alone -- the driver's Optuna ask and tell on the
+   storage, the Dask scheduler, the transfers.  Throughput should grow in proportion to the
+   workers until the driver or its storage saturates; the efficiency column shows where.  SQLite
+   always; PostgreSQL when ``--postgres URL`` is given or ``OFFHIGHWAY_TEST_POSTGRES_URL`` is set
+   (``.ci/postgres.sh`` starts a server), else skipped with a line saying so.
+3. **The real example study** (``examples/front_axle_comfort.toml``: NSGA-II, three load cases x
+   three scenarios, four constraints) with one and with two local workers, two rounds in opposite
+   order: maneuver runs per second of the trial loop, the workers' CPU per run (it rises when
+   other processes share the cores) and the 2-worker / 1-worker ratio (the goal: >= 1.7 on 2 cores).
+
+Usage: ``python bench/bench_study_scaling.py [--run-ms 50] [--runs 9] [--trials-per-worker 12]
+[--real-trials 24] [--skip-real] [--postgres URL]``
 """
 from __future__ import annotations
 
 import argparse
+import os
+import subprocess
+import sys
 import tempfile
 import time
 import warnings
+from dataclasses import replace
 from pathlib import Path
 
-
-STUDY = """
-[study]
-name = "{name}"
-vehicle = "default"
-sampler = "random"
-trials = {trials}
-seed = 1
-batch = {batch}
-
-[[variables]]
-path = "front_suspension.damper.coefficient"
-low = 3000.0
-high = 14000.0
-
-[[variables]]
-path = "front_suspension.spring.rate"
-low = 100000.0
-high = 160000.0
-
-[[scenarios]]
-name = "bump"
-maneuver = "bump"
-
-[[objectives]]
-metric = "seat.a_w_z"
-
-[[objectives]]
-metric = "tyre_load.dlc_front"
-"""
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLE = ROOT / "examples" / "front_axle_comfort.toml"
 
 
-def stub_evaluate(run_s: float, runs: int):
-    """An evaluate_designs stand-in: ``run_s`` x ``runs`` seconds of sleep per design."""
+def stub_evaluate(run_s: float, runs: int, constraint_names: list[str]):
+    """An evaluate_designs stand-in: ``run_s`` x ``runs`` seconds of sleep per design, every
+    constraint of the study met, the example's two objectives from the design's values."""
     def evaluate(spec_raw, source, designs):
-        import os
         from offhighway.study.evaluate import COMPLETES, Outcome
         out = []
         for d in designs:
-            time.sleep(run_s * runs)
+            if run_s > 0:
+                time.sleep(run_s * runs)
             x = sum(float(v) for v in d.values()) if d else 0.0
-            out.append(Outcome(ok=True, values=[x, -x], constraints={COMPLETES: 0.0}, runs=runs,
-                               metrics={"worker_pid": float(os.getpid())}))
+            out.append(Outcome(ok=True, values=[x, -x], runs=runs,
+                               constraints={**{n: -1.0 for n in constraint_names}, COMPLETES: 0.0},
+                               metrics={f"case {i % 3}/scenario {i // 3}/metric": float(i) for i in range(27)}))
         return out
     return evaluate
+
+
+def legacy_tell(study, trial, outcome) -> bool:
+    """``tell`` as the driver wrote it before: one read and one write per constraint."""
+    from optuna.exceptions import UpdateFinishedTrialError
+    from optuna.trial import TrialState
+    try:
+        trial.set_user_attr("outcome", {"metrics": outcome.metrics, "cpu_s": outcome.cpu_s, "runs": outcome.runs,
+                                        "limits": list(outcome.limits)})
+        if outcome.ok:
+            for name, value in outcome.constraints.items():
+                trial.set_constraint(name, value)
+            study.tell(trial, outcome.values, skip_if_finished=True)
+        else:
+            trial.set_user_attr("failure", outcome.reason or "failed")
+            study.tell(trial, state=TrialState.FAIL, skip_if_finished=True)
+    except UpdateFinishedTrialError:
+        return False
+    return True
 
 
 def _no_warm_up() -> float:
     return 0.0
 
 
-def run(folder: Path, storage: str, workers: int, trials: int, run_s: float, runs: int, batch: int) -> dict:
-    import offhighway as oh
-    from offhighway.study import engine, evaluate
-    name = f"sim-{workers}-{int(time.time() * 1e3) % 10 ** 8}"
-    path = folder / f"{name}.toml"
-    path.write_text(STUDY.format(name=name, trials=trials, batch=batch))
-    real_eval, real_warm = engine.evaluate_designs, evaluate.warm_up
-    engine.evaluate_designs, evaluate.warm_up = stub_evaluate(run_s, runs), _no_warm_up
+def example_spec(name: str, trials: int, folder: Path):
+    from offhighway.study.spec import load_spec
+    spec = load_spec(EXAMPLE)
+    return replace(spec, name=name, trials=trials, source=str(folder / f"{name}.toml"))
+
+
+def stubbed_run(folder: Path, storage: str, workers: int, trials: int, run_s: float, runs: int,
+                legacy: bool = False) -> dict:
+    """The example study's definition with the model stubbed; ``legacy``: the driver's storage
+    work as before (see the module's text)."""
+    from offhighway.study import driver_storage, engine, evaluate
+    name = f"sim-{workers}-{'legacy' if legacy else 'lean'}-{time.time_ns() % 10 ** 10}"
+    spec = example_spec(name, trials, folder)
+    saved = engine.evaluate_designs, evaluate.warm_up, engine.tell, driver_storage.DriverStorage
+    engine.evaluate_designs = stub_evaluate(run_s, runs, [c.name for c in spec.constraints])
+    evaluate.warm_up = _no_warm_up
+    if legacy:
+        engine.tell = legacy_tell
+        driver_storage.DriverStorage = lambda backend: backend     # Optuna wraps it in its own cache
     try:
-        summary = oh.study.load(path, storage).run(workers=workers, progress=False)
+        summary = engine.run_study(spec, storage=storage, workers=workers, progress=False, check=False)
     finally:
-        engine.evaluate_designs, evaluate.warm_up = real_eval, real_warm
+        engine.evaluate_designs, evaluate.warm_up, engine.tell, driver_storage.DriverStorage = saved
     summary["trials_per_s"] = summary["finished"] / summary["loop_s"]
-    summary["ideal_per_s"] = workers / (run_s * runs) if run_s > 0 else float("inf")
+    summary["cpu_ms"] = summary["driver_cpu_s"] / summary["finished"] * 1e3
     return summary
+
+
+def real_run(folder: Path, workers: int, trials: int) -> dict:
+    from offhighway.study import engine
+    spec = example_spec(f"real-{workers}-{time.time_ns() % 10 ** 10}", trials, folder)
+    return engine.run_study(spec, storage=f"sqlite:///{folder / 'real.db'}", workers=workers, progress=False)
+
+
+def uptime() -> str:
+    try:
+        return subprocess.run(["uptime"], capture_output=True, text=True, timeout=5).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return "load " + " ".join(f"{x:.2f}" for x in os.getloadavg())
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--run-ms", type=float, default=200.0, help="stubbed model time per maneuver run [ms]")
-    ap.add_argument("--runs", type=int, default=6, help="maneuver runs per design (the example study: 6)")
-    ap.add_argument("--trials-per-worker", type=int, default=12)
+    ap.add_argument("--run-ms", type=float, default=50.0, help="stubbed model time per maneuver run [ms]")
+    ap.add_argument("--runs", type=int, default=9, help="maneuver runs per design (the example study: 9)")
+    ap.add_argument("--trials-per-worker", type=int, default=16)
     ap.add_argument("--workers", default="1,2,4,8")
-    ap.add_argument("--batch", type=int, default=0, help="designs per task (0: the engine's automatic choice)")
-    ap.add_argument("--postgres", default=None, metavar="URL", help="also a PostgreSQL storage (skipped if absent)")
+    ap.add_argument("--cpu-trials", type=int, default=48, help="trials of each driver-CPU measurement")
+    ap.add_argument("--real-trials", type=int, default=24, help="trials of the real example study, 1 worker "
+                    "(2 workers run twice as many)")
+    ap.add_argument("--skip-real", action="store_true", help="leave out the real example study")
+    ap.add_argument("--postgres", default=os.environ.get("OFFHIGHWAY_TEST_POSTGRES_URL"), metavar="URL",
+                    help="also a PostgreSQL storage (default $OFFHIGHWAY_TEST_POSTGRES_URL; skipped if absent)")
     args = ap.parse_args()
     warnings.simplefilter("ignore")
     counts = [int(w) for w in args.workers.split(",")]
     run_s = args.run_ms / 1e3
+    print(f"machine: {os.cpu_count()} cores; {uptime()}")
+    print(f"python {sys.version.split()[0]}; example study {EXAMPLE.name}")
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
-        storages = [("sqlite", f"sqlite:///{folder / 'sim.db'}")]
+        sqlite = f"sqlite:///{folder / 'sim.db'}"
+
+        print(f"\n1. driver CPU per trial, model stubbed ({args.cpu_trials} trials of the example's definition, "
+              "SQLite):")
+        print(f"  {'evaluation':24s} {'legacy ms':>10s} {'now ms':>8s} {'ratio':>6s}")
+        for label, w, sleep in (("in the driver (0)", 0, 0.0), ("2 Dask workers", 2, run_s), ("8 Dask workers", 8, run_s)):
+            old = stubbed_run(folder, sqlite, w, args.cpu_trials, sleep, args.runs, legacy=True)
+            new = stubbed_run(folder, sqlite, w, args.cpu_trials, sleep, args.runs)
+            print(f"  {label:24s} {old['cpu_ms']:10.1f} {new['cpu_ms']:8.1f} {old['cpu_ms'] / new['cpu_ms']:6.2f}")
+
+        storages = [("sqlite", sqlite)]
         if args.postgres:
             storages.append(("postgresql", args.postgres))
         else:
-            print("PostgreSQL: no server given (--postgres URL): skipped")
+            print("\nPostgreSQL: no server given (--postgres URL or OFFHIGHWAY_TEST_POSTGRES_URL): skipped")
         for label, url in storages:
-            print(f"\n{label}: model stubbed at {args.run_ms:g} ms x {args.runs} runs per design "
+            print(f"\n2. {label}: model stubbed at {args.run_ms:g} ms x {args.runs} runs per design "
                   f"({1 / (run_s * args.runs):.2f} designs/s per worker)")
             print(f"  {'workers':>7s} {'trials':>6s} {'loop s':>7s} {'trials/s':>9s} {'ideal':>7s} {'efficiency':>10s} "
                   f"{'driver CPU/trial':>16s}")
             for w in counts:
-                s = run(folder, url, w, args.trials_per_worker * w, run_s, args.runs, args.batch)
-                print(f"  {w:7d} {s['finished']:6d} {s['loop_s']:7.2f} {s['trials_per_s']:9.2f} {s['ideal_per_s']:7.2f} "
-                      f"{s['trials_per_s'] / s['ideal_per_s']:10.2f} {s['driver_cpu_s'] / s['finished'] * 1e3:13.1f} ms")
+                s = stubbed_run(folder, url, w, args.trials_per_worker * w, run_s, args.runs)
+                ideal = w / (run_s * args.runs)
+                print(f"  {w:7d} {s['finished']:6d} {s['loop_s']:7.2f} {s['trials_per_s']:9.2f} {ideal:7.2f} "
+                      f"{s['trials_per_s'] / ideal:10.2f} {s['cpu_ms']:13.1f} ms")
+
+        if not args.skip_real:
+            print(f"\n3. the real example study ({EXAMPLE.name}), trial loop; two rounds in opposite order "
+                  "(the load of the machine drifts):")
+            print(f"  {'workers':>7s} {'trials':>6s} {'runs':>5s} {'loop s':>7s} {'runs/s':>7s} {'worker CPU/run':>14s} "
+                  f"{'driver CPU/trial':>16s}")
+            rates: dict[int, list[float]] = {1: [], 2: []}
+            for order in ((1, 2), (2, 1)):
+                for w in order:
+                    s = real_run(folder, w, w * args.real_trials)
+                    rates[w].append(s["runs"] / s["loop_s"])
+                    print(f"  {w:7d} {s['finished']:6d} {s['runs']:5d} {s['loop_s']:7.1f} {rates[w][-1]:7.2f} "
+                          f"{s['cpu_s'] / max(s['runs'], 1) * 1e3:11.1f} ms {s['driver_cpu_s'] / s['finished'] * 1e3:13.1f} ms")
+            ratios = [two / one for one, two in zip(rates[1], rates[2])]
+            print(f"  2 workers / 1 worker: {', '.join(f'{r:.2f}x' for r in ratios)} by round, "
+                  f"{sum(rates[2]) / sum(rates[1]):.2f}x overall (goal >= 1.7)")
+    print(f"\nmachine after: {uptime()}")
 
 
 if __name__ == "__main__":
