@@ -494,8 +494,10 @@ def tell(study, trial, outcome: Outcome) -> bool:
         if outcome.ok:
             # every constraint in one write, in Optuna's list form (what its samplers read), the
             # names in the outcome: one write per trial, not a read and a write per constraint
-            study._storage.set_trial_system_attr(trial._trial_id, CONSTRAINTS_KEY,
-                                                 [float(v) for v in outcome.constraints.values()])
+            values = [float(v) for v in outcome.constraints.values()]
+            if any(math.isnan(v) for v in values):         # as Optuna's set_constraint refuses it
+                raise ValueError(f"trial {trial.number}: a constraint is NaN: {outcome.constraints}")
+            study._storage.set_trial_system_attr(trial._trial_id, CONSTRAINTS_KEY, values)
             study.tell(trial, outcome.values, skip_if_finished=True)
         else:
             trial.set_user_attr("failure", outcome.reason or "failed")
