@@ -21,7 +21,7 @@ Prints, with the machine's load (``uptime``) before and after:
    other processes share the cores) and the 2-worker / 1-worker ratio (the goal: >= 1.7 on 2 cores).
 
 Usage: ``python bench/bench_study_scaling.py [--run-ms 50] [--runs 9] [--trials-per-worker 12]
-[--real-trials 24] [--skip-real] [--postgres URL]``
+[--real-trials 24] [--skip-real] [--real-legacy] [--postgres URL]``
 """
 from __future__ import annotations
 
@@ -107,10 +107,18 @@ def stubbed_run(folder: Path, storage: str, workers: int, trials: int, run_s: fl
     return summary
 
 
-def real_run(folder: Path, workers: int, trials: int) -> dict:
-    from offhighway.study import engine
+def real_run(folder: Path, workers: int, trials: int, legacy: bool = False) -> dict:
+    """The real example study; ``legacy``: the driver's storage work as before."""
+    from offhighway.study import driver_storage, engine
     spec = example_spec(f"real-{workers}-{time.time_ns() % 10 ** 10}", trials, folder)
-    return engine.run_study(spec, storage=f"sqlite:///{folder / 'real.db'}", workers=workers, progress=False)
+    saved = engine.tell, driver_storage.DriverStorage
+    if legacy:
+        engine.tell = legacy_tell
+        driver_storage.DriverStorage = lambda backend: backend
+    try:
+        return engine.run_study(spec, storage=f"sqlite:///{folder / 'real.db'}", workers=workers, progress=False)
+    finally:
+        engine.tell, driver_storage.DriverStorage = saved
 
 
 def uptime() -> str:
@@ -130,6 +138,8 @@ def main() -> None:
     ap.add_argument("--real-trials", type=int, default=24, help="trials of the real example study, 1 worker "
                     "(2 workers run twice as many)")
     ap.add_argument("--skip-real", action="store_true", help="leave out the real example study")
+    ap.add_argument("--real-legacy", action="store_true", help="also the real example study with the driver's "
+                    "storage work as before (1 and 2 workers)")
     ap.add_argument("--postgres", default=os.environ.get("OFFHIGHWAY_TEST_POSTGRES_URL"), metavar="URL",
                     help="also a PostgreSQL storage (default $OFFHIGHWAY_TEST_POSTGRES_URL; skipped if absent)")
     args = ap.parse_args()
@@ -181,6 +191,11 @@ def main() -> None:
             ratios = [two / one for one, two in zip(rates[1], rates[2])]
             print(f"  2 workers / 1 worker: {', '.join(f'{r:.2f}x' for r in ratios)} by round, "
                   f"{sum(rates[2]) / sum(rates[1]):.2f}x overall (goal >= 1.7)")
+            if args.real_legacy:
+                old = {w: real_run(folder, w, w * args.real_trials, legacy=True) for w in (1, 2)}
+                r = {w: s["runs"] / s["loop_s"] for w, s in old.items()}
+                print(f"  legacy driver: 1 worker {r[1]:.2f} runs/s, 2 workers {r[2]:.2f} runs/s: {r[2] / r[1]:.2f}x "
+                      f"(driver CPU/trial {old[2]['driver_cpu_s'] / old[2]['finished'] * 1e3:.0f} ms with 2)")
     print(f"\nmachine after: {uptime()}")
 
 
