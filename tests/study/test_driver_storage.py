@@ -42,12 +42,20 @@ def _stub(spec):
 def _run(tmp_path, monkeypatch, name, sampler="random", constraints=1, trials=6, plain=False):
     spec = spec_from_dict(_raw(name, sampler, constraints, trials), source=str(tmp_path / f"{name}.toml"))
     monkeypatch.setattr(engine, "evaluate_designs", _stub(spec))
-    if plain:       # Optuna's own cached storage, for comparison
-        monkeypatch.setattr(driver_storage, "DriverStorage", lambda backend: backend)
+    if plain:       # Optuna's own storage, as the driver falls back to on an Optuna it does not fit
+        monkeypatch.setattr(driver_storage, "fits_this_optuna", lambda: False)
     url = f"sqlite:///{tmp_path / (name + '.db')}"
     summary = engine.run_study(spec, storage=url, workers=0, progress=False, check=False)
     assert summary["finished"] == trials
     return spec, url
+
+
+def test_the_installed_optuna_fits_the_driver_storage(tmp_path):
+    """The comparison below runs the held path for real: the installed Optuna has what the driver's
+    storage builds on (on one that does not, the driver uses Optuna's own storage)."""
+    assert driver_storage.fits_this_optuna()
+    backend = engine.make_storage(f"sqlite:///{tmp_path / 'fits.db'}")
+    assert driver_storage.DriverStorage(backend).has_cache_fields()
 
 
 def _stored(spec, url):

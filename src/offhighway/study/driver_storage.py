@@ -26,6 +26,27 @@ from optuna.storages import RDBStorage, _CachedStorage
 from optuna.trial import FrozenTrial, TrialState
 
 
+def fits_this_optuna() -> bool:
+    """Whether the installed Optuna has the private parts this storage builds on (its cache's
+    fields, its database models and session helper).  Where it does not, the driver uses Optuna's
+    own storage: the same trials, only the driver's CPU per trial higher."""
+    try:
+        from optuna.storages._cached_storage import _StudyInfo
+        from optuna.storages._rdb import models
+        from optuna.storages._rdb.storage import _create_scoped_session  # noqa: F401
+    except ImportError:
+        return False
+    from sqlalchemy import orm
+    orm.configure_mappers()             # the trial's relationships are back-references of others
+    info = _StudyInfo()
+    return (all(hasattr(info, a) for a in ("trials", "unfinished_trial_ids", "last_finished_trial_id"))
+            and all(hasattr(_CachedStorage, a) for a in ("_add_trials_to_cache", "_read_trials_from_remote_storage"))
+            and hasattr(RDBStorage, "_build_frozen_trial_from_trial_model")
+            and all(hasattr(models.TrialModel, a) for a in ("trial_id", "study_id", "params", "values",
+                                                             "user_attributes", "system_attributes",
+                                                             "intermediate_values")))
+
+
 class DriverStorage(_CachedStorage):
     """:class:`optuna.storages.RDBStorage` behind Optuna's cache, the driver's running trials held
     in memory (see the module's text).  ``held()`` counts them."""
@@ -39,6 +60,10 @@ class DriverStorage(_CachedStorage):
 
     def held(self) -> int:
         return len(self._held)
+
+    def has_cache_fields(self) -> bool:
+        """Whether Optuna's cache set the fields this storage reads (see :func:`fits_this_optuna`)."""
+        return all(hasattr(self, a) for a in ("_studies", "_trial_id_to_study_id_and_number", "_lock", "_backend"))
 
     def _hold(self, study_id: int, trial: FrozenTrial) -> None:
         with self._lock:

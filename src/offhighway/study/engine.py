@@ -291,12 +291,15 @@ def startup_designs(spec: StudySpec) -> list[dict]:
 def open_study(spec: StudySpec, storage_url: str | None = None, create: bool = True, *, driver: bool = False):
     """The Optuna study of ``spec`` in its storage (created with the spec stored in it, or
     checked against the stored one).  ``driver``: through the driver's storage, which holds the
-    trials it has in flight in memory (:mod:`.driver_storage`; for :func:`run_study`)."""
+    trials it has in flight in memory (:mod:`.driver_storage`; for :func:`run_study`), where the
+    installed Optuna has the parts it builds on (else Optuna's own)."""
     url = storage_url or spec.default_storage()
     storage = make_storage(url)
     if driver:
-        from .driver_storage import DriverStorage
-        storage = DriverStorage(storage)
+        from .driver_storage import DriverStorage, fits_this_optuna
+        if fits_this_optuna():
+            held = DriverStorage(storage)
+            storage = held if held.has_cache_fields() else storage
     with storage_errors(url):
         return _open_study(spec, storage, url, create)
 
