@@ -5,8 +5,9 @@
 * ``study best STUDY.toml|--storage URL [--study NAME] [--trial N] --out best.toml [--json [OUT]]``
 
 Without ``--storage`` (and no ``storage`` in the study file) the study lives in
-``<name>.db`` in the working directory (:func:`default_storage`): the command line writes only
-where it is told or where it runs, never beside a study file inside the package or a repository.
+``<name>.db`` in the working directory (:meth:`~offhighway.study.spec.StudySpec.default_storage`,
+the library's rule as well): the command line writes only where it is told or where it runs, never
+beside a study file inside the package or a repository.
 """
 from __future__ import annotations
 
@@ -56,10 +57,7 @@ def _study(args):
     from ..errors import MissingFieldError
     from ..study import from_storage, load
     if args.file:
-        st = load(args.file, args.storage)
-        if not args.storage and not st.spec.storage:
-            st.storage = default_storage(st.spec)
-        return st
+        return load(args.file, args.storage)
     if args.storage:
         return from_storage(args.storage, getattr(args, "study", None))
     raise MissingFieldError("<argument>", "STUDY.toml", None, "give a study file or --storage URL")
@@ -126,13 +124,6 @@ def display_units(text: str) -> dict[str, str]:
         table = {k: v for k, v in table.items() if parse_unit(k).dim != a.dim}
         table[stored] = shown
     return _display_table() if table is None else table
-
-
-def default_storage(spec) -> str:
-    """The command line's storage of a study without one: ``sqlite:///<name>.db`` in the working
-    directory."""
-    from pathlib import Path
-    return f"sqlite:///{(Path.cwd() / (spec.name + '.db')).resolve()}"
 
 
 def _run(args) -> int:
