@@ -145,6 +145,43 @@ def _solve8(ws, o, b):
         ws[b + i] = s
 
 
+@njit(cache=True, inline="always")
+def _solve8_mass(ws, o, b):
+    """:func:`_solve8` for the model's mass matrix, whose leading 3 x 3 block (the translations,
+    ``m I``) is diagonal: the factor's entries L[i, k] with i, k < 3, i != k, are zero (neither read
+    nor written here) and every product with one of them is left out.  The operations that remain
+    are :func:`_solve8`'s, in its order: called on its own it gives the same bits
+    (``tests/realtime/test_rhs_solve.py``); inlined in :func:`evaluate_into` the compiler may fuse
+    them into FMAs differently, a last-bit difference."""
+    n = 8
+    for j in range(3):                      # the diagonal block: D = A's diagonal there
+        d = ws[o + 8 * j + j]
+        for i in range(3, n):
+            ws[o + 8 * i + j] = ws[o + 8 * i + j] / d
+    for j in range(3, n):
+        d = ws[o + 8 * j + j]
+        for k in range(j):
+            d -= ws[o + 8 * j + k] * ws[o + 8 * j + k] * ws[o + 8 * k + k]
+        ws[o + 8 * j + j] = d
+        for i in range(j + 1, n):
+            s = ws[o + 8 * i + j]
+            for k in range(j):
+                s -= ws[o + 8 * i + k] * ws[o + 8 * j + k] * ws[o + 8 * k + k]
+            ws[o + 8 * i + j] = s / d
+    for i in range(3, n):                   # L z = b (z = b in the diagonal block)
+        s = ws[b + i]
+        for k in range(i):
+            s -= ws[o + 8 * i + k] * ws[b + k]
+        ws[b + i] = s
+    for i in range(n):                      # D w = z
+        ws[b + i] /= ws[o + 8 * i + i]
+    for i in range(n - 1, -1, -1):          # L^T y = w
+        s = ws[b + i]
+        for k in range(i + 1 if i >= 3 else 3, n):
+            s -= ws[o + 8 * k + i] * ws[b + k]
+        ws[b + i] = s
+
+
 #: :func:`evaluate_into`'s workspace ``ws``, flat (read and written in place, no views): per wheel
 #: (WS_WK, 15 each) the centre d (3), the travel direction (3), the spin axis (3), the force F (3)
 #: and moment M (3) in body axes; per front side (WS_FR, 9 each) the damper length, its rate per
@@ -552,7 +589,7 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
     ws[WS_B + 3] += M0 - (wy * Icw2 - wz * Icw1)
     ws[WS_B + 4] += M1 - (wz * Icw0 - wx * Icw2)
     ws[WS_B + 5] += M2 - (wx * Icw1 - wy * Icw0)
-    _solve8(ws, WS_M, WS_B)                 # the accelerations now at WS_B
+    _solve8_mass(ws, WS_M, WS_B)            # the accelerations now at WS_B
 
     # ---- kinematic equations
     dxdt[X_POS] = R00 * u + R01 * v + R02 * w
