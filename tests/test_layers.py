@@ -300,3 +300,63 @@ def test_the_module_graph_sees_function_level_and_relative_imports():
     graph = module_graph()
     assert "offhighway.mdf_codec" in graph["offhighway.result"]
     assert "offhighway.errors" in graph["offhighway"]
+
+
+# ---------------------------------------------------------------------- private attributes
+#: the classes whose private attributes no other module reads: (module file, class name).  The
+#: run owns its compiled loop's working set and hands it out whole (``RealtimeRun.arrays``); the
+#: driver its resampled path (``Driver.path_arrays``)
+PRIVATE_OWNERS = (("realtime/run.py", "RealtimeRun"), ("maneuvers/driver.py", "Driver"))
+
+
+def private_names(path: Path, cls: str) -> set[str]:
+    """The private attributes (``_x``, not dunders) class ``cls`` of ``path`` sets on ``self`` or
+    defines as methods."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    node = next(n for n in tree.body if isinstance(n, ast.ClassDef) and n.name == cls)
+    names = set()
+    for n in ast.walk(node):
+        if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef)) and n.name.startswith("_") \
+                and not n.name.startswith("__"):
+            names.add(n.name)
+        if isinstance(n, ast.Attribute) and isinstance(n.ctx, ast.Store) and isinstance(n.value, ast.Name) \
+                and n.value.id == "self" and n.attr.startswith("_") and not n.attr.startswith("__"):
+            names.add(n.attr)
+    return names
+
+
+def foreign_private_reads(source: str, names: set[str]) -> list[tuple[int, str]]:
+    """``(line, text)`` of each ``<object>._name`` in ``source`` with ``_name`` in ``names`` and the
+    object not ``self`` or ``cls`` (a class's own private attributes are its own business)."""
+    hits = []
+    for n in ast.walk(ast.parse(source)):
+        if isinstance(n, ast.Attribute) and n.attr in names \
+                and not (isinstance(n.value, ast.Name) and n.value.id in ("self", "cls")):
+            hits.append((n.lineno, ast.unparse(n)))
+    return hits
+
+
+def test_no_module_reads_the_private_attributes_of_the_run_or_the_driver():
+    """Outside its own module nothing reads a private attribute of the real-time run or of the
+    driver (their arrays go out whole through public names: ``RealtimeRun.arrays``,
+    ``Driver.path_arrays``), in the package and in the benchmarks."""
+    bad = []
+    for rel, cls in PRIVATE_OWNERS:
+        owner = PKG / rel
+        names = private_names(owner, cls)
+        assert names, (rel, cls)
+        for path in sorted(PKG.rglob("*.py")) + sorted((PKG.parents[1] / "bench").glob("*.py")):
+            if path == owner:
+                continue
+            for line, text in foreign_private_reads(path.read_text(encoding="utf-8"), names):
+                bad.append(f"{path.relative_to(PKG.parents[1])}:{line}: {text} ({cls})")
+    assert not bad, "\n".join(bad)
+
+
+def test_the_private_read_check_finds_a_made_up_read():
+    """The check can fail: the run's output row read from outside is found, its own ``self._row``
+    and a dunder are not."""
+    names = private_names(PKG / "realtime" / "run.py", "RealtimeRun")
+    assert {"_a", "_raise", "_owns_setup"} <= names and not any(n.startswith("__") for n in names)
+    src = "def f(run, d):\n    x = run._a\n    return self._a, d.__class__, run._raise(1, 2, 3)\n"
+    assert foreign_private_reads(src, names) == [(2, "run._a"), (3, "run._raise")]

@@ -59,8 +59,8 @@ class Pair:
         return nt.call(self.ints, self.reals)
 
     def snapshot(self):
-        r = self.run
-        return [a.copy() for a in (r.x, r.p, r._drv_state, r._row, r._osc_last, r._osc_count, self.ints)]
+        a = self.run.arrays
+        return [v.copy() for v in (a.x, a.p, a.drv_st, a.row, a.osc_last, a.osc_count, self.ints)]
 
 
 @pytest.fixture(scope="module")
@@ -86,9 +86,9 @@ def test_native_steps_are_the_host_steps_bit_for_bit(tractor):
         row = pair.ref.host_step(w, n)
         t += n * h
         assert pair.ints[nt.I_K] == pair.ref.k
-        assert np.array_equal(pair.run.x, pair.ref.x) and np.array_equal(pair.run._row, row), j
+        assert np.array_equal(pair.run.x, pair.ref.x) and np.array_equal(pair.run.arrays.row, row), j
     assert np.array_equal(pair.run.p, pair.ref.p)
-    assert np.array_equal(pair.run._osc_count, pair.ref._osc_count)
+    assert np.array_equal(pair.run.arrays.osc_count, pair.ref.arrays.osc_count)
 
 
 def test_native_outputs_with_new_inputs_leave_the_run_as_it_was(tractor):

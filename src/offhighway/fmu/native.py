@@ -70,6 +70,9 @@ NATIVE_SLOW, NATIVE_OK, NATIVE_FAILED = 0, 1, 2
 ARRAYS = ("inputs", "low", "high", "host", "x", "xn", "p", "tab", "drv_p", "drv_st", "path_x", "path_y",
           "path_s", "v_target", "rack_open", "posts", "kb", "ws", "row", "aux", "osc_last", "osc_count")
 _A = {name: I_ARRAYS + 3 * i for i, name in enumerate(ARRAYS)}
+#: the context's arrays that are the run's: the fields of its RunArrays of the same names (the C
+#: shim reads "row" at its slot, native_shim.c: A_ROW)
+_RUN_ARRAYS = ARRAYS[4:]
 N_INTS = I_ARRAYS + 3 * len(ARRAYS)
 # the table slots as module constants (numba freezes integer globals, not a dict's items)
 (_A_INPUTS, _A_LOW, _A_HIGH, _A_HOST, _A_X, _A_XN, _A_P, _A_TAB, _A_DRV_P, _A_DRV_ST, _A_PATH_X, _A_PATH_Y,
@@ -147,29 +150,16 @@ def _native_step(ints, reals):
     for i in range(6):
         w[1 + i] = u[2 + i]
     w[7] = n * h
-    x = _vector(ints, _A_X)
-    xn = _vector(ints, _A_XN)
     p = _vector(ints, _A_P)
-    tab = _vector(ints, _A_TAB)
-    drv_p = _vector(ints, _A_DRV_P)
     drv_st = _vector(ints, _A_DRV_ST)
-    path_x = _vector(ints, _A_PATH_X)
-    path_y = _vector(ints, _A_PATH_Y)
-    path_s = _vector(ints, _A_PATH_S)
-    v_target = _vector(ints, _A_V_TARGET)
-    rack_open = _vector(ints, _A_RACK_OPEN)
-    posts = _matrix(ints, _A_POSTS)
-    kb = _matrix(ints, _A_KB)
-    ws = _vector(ints, _A_WS)
-    row = _vector(ints, _A_ROW)
-    aux = _vector(ints, _A_AUX)
-    osc_last = _vector(ints, _A_OSC_LAST)
-    osc_count = carray(_i8ptr(ints[_A_OSC_COUNT]), (ints[_A_OSC_COUNT + 1],))
-    ctrl_every = ints[I_CTRL_EVERY]
+    # the run's arrays as the stepper takes them (RunArrays' field order, a plain tuple)
+    a = (_vector(ints, _A_X), _vector(ints, _A_XN), p, _vector(ints, _A_TAB), h, ints[I_CTRL_EVERY],
+         _vector(ints, _A_DRV_P), drv_st, _vector(ints, _A_PATH_X), _vector(ints, _A_PATH_Y),
+         _vector(ints, _A_PATH_S), _vector(ints, _A_V_TARGET), _vector(ints, _A_RACK_OPEN), _matrix(ints, _A_POSTS),
+         reals[R_POSTS_DT], _matrix(ints, _A_KB), _vector(ints, _A_WS), _vector(ints, _A_ROW), _vector(ints, _A_AUX),
+         _vector(ints, _A_OSC_LAST), carray(_i8ptr(ints[_A_OSC_COUNT]), (ints[_A_OSC_COUNT + 1],)))
     if mode == MODE_STEP:
-        st, k_end = advance_host(w, k, n, x, xn, p, h, tab, ctrl_every, drv_p, drv_st, path_x, path_y, path_s,
-                                 v_target, rack_open, posts, reals[R_POSTS_DT], kb, ws, row, aux, osc_last,
-                                 osc_count)
+        st, k_end = advance_host(w, k, n, a)
         if st != STATUS_OK:
             ints[I_STATUS] = st
             ints[I_FAIL_K] = k_end
@@ -181,8 +171,7 @@ def _native_step(ints, reals):
         scalars = p[:N_SCALARS].copy()
         drv = drv_st.copy()
         put_host_inputs(p, w)
-        outputs_at(k, x, p, h, ctrl_every, drv_p, drv, path_x, path_y, path_s, v_target, rack_open, posts,
-                   reals[R_POSTS_DT], kb, ws, row, aux)
+        outputs_at(k, drv, a)
         p[:N_SCALARS] = scalars
     ints[I_DIRTY] = 0
     return NATIVE_OK
@@ -239,12 +228,11 @@ def context(run, inputs, low, high, host, gain: float, t0: float, ints=None):
 
 def run_arrays(run) -> dict:
     """The arrays of ``run`` (a host-input :class:`~offhighway.realtime.run.RealtimeRun`) the
-    context points into, by context name: the run, its driver's and its schedule's."""
-    s, d = run.schedule, run.driver
-    return {"x": run.x, "xn": run._xn, "p": run.p, "tab": run._tab, "drv_p": d.p, "drv_st": run._drv_state,
-            "path_x": d._px, "path_y": d._py, "path_s": d._ps, "v_target": s.v_target, "rack_open": s.rack_open,
-            "posts": s.posts, "kb": run._kb, "ws": run._ws, "row": run._row, "aux": run._aux,
-            "osc_last": run._osc_last, "osc_count": run._osc_count}
+    context points into, by context name: the arrays of its
+    :class:`~offhighway.realtime.stepper.RunArrays` (the scalars among them travel in ``ints``
+    and ``reals``)."""
+    arrays = run.arrays
+    return {name: getattr(arrays, name) for name in _RUN_ARRAYS}
 
 
 def call(ints, reals) -> int:

@@ -363,7 +363,7 @@ class OffhighwaySlave(Fmi2Slave):
             else:
                 # the run's row holds the latest evaluation of either side (a failed step leaves
                 # the last good one): a host reading after a refusal gets those, as from a plain FMU
-                self._v[self._out0:] = run._row[self._out_cols]
+                self._v[self._out0:] = run.arrays.row[self._out_cols]
         status = int(self._ints[I_STATUS])
         if status:
             self._ints[I_STATUS] = 0

@@ -267,6 +267,13 @@ class Driver:
         """The parameter vector passed to :func:`driver_step`."""
         return self.p
 
+    @property
+    def path_arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The path the follower searches, resampled to vertices at most ``PATH_SPACING`` apart:
+        ``(x [m], y [m], arc length [m])`` (zeros of two for open-loop steering); the driver's own
+        arrays, set once, passed to :func:`driver_step`."""
+        return self._px, self._py, self._ps
+
     def reset(self) -> None:
         """Forget the integrator, filters, path index and last rack position."""
         self.state[:] = 0.0

@@ -22,14 +22,16 @@ from .outputs import N_OUT
 from .params import build
 from ..vehicle.provenance import run_provenance
 from .run import DEFAULT_METHOD, DEFAULT_STEP, RealtimeRun, prepare, result_from
-from .stepper import (STATUS_DIVERGED, STATUS_OFF_ROAD, STATUS_OFF_TABLES, STATUS_OK, STATUS_OSCILLATING, integrate,
-                      new_guard, new_work, outputs_at)
+from .stepper import (A_CTRL_EVERY, A_H, A_PATH_S, A_PATH_X, A_PATH_Y, A_POSTS, A_POSTS_DT, A_RACK_OPEN, A_ROW,
+                      A_TAB, A_V_TARGET, STATUS_DIVERGED, STATUS_OFF_ROAD, STATUS_OFF_TABLES, STATUS_OK,
+                      STATUS_OSCILLATING, integrate, new_guard, new_work, outputs_at)
 
 @njit(parallel=True, cache=True)
-def _run_many(P, X0, h, n_steps, tab, ctrl_every, out_every, DRV_P, DRV_ST, path_x, path_y, path_s, V_T, R_O,
-              posts, posts_dt, OUT, STATUS, KSTOP):
+def _run_many(P, X0, DRV_P, DRV_ST, a0, n_steps, out_every, OUT, STATUS, KSTOP):
     """Every variant's whole run (the compiled loop of a single run, with the outputs at the final
-    time), in parallel over the variants."""
+    time), in parallel over the variants.  ``a0``: the first variant's run arrays
+    (:class:`~.stepper.RunArrays` as a plain tuple), whose method, schedule and driver path every
+    variant shares; each variant gets its own state, parameters, driver and work arrays."""
     n = P.shape[0]
     n_rows = OUT.shape[1]
     for v in prange(n):
@@ -37,19 +39,17 @@ def _run_many(P, X0, h, n_steps, tab, ctrl_every, out_every, DRV_P, DRV_ST, path
         st = DRV_ST[v].copy()
         x = X0[v].copy()
         kb, ws = new_work(x.shape[0])
-        row = np.zeros(N_OUT)
-        aux = np.zeros(8)
         osc_last, osc_count = new_guard()
+        a = (x, np.empty_like(x), p, a0[A_TAB], a0[A_H], a0[A_CTRL_EVERY], DRV_P[v], st, a0[A_PATH_X],
+             a0[A_PATH_Y], a0[A_PATH_S], a0[A_V_TARGET], a0[A_RACK_OPEN], a0[A_POSTS], a0[A_POSTS_DT], kb, ws,
+             np.zeros(N_OUT), np.zeros(8), osc_last, osc_count)
         times = np.zeros(n_rows)
         states = np.zeros((n_rows, x.shape[0]))
         outs = OUT[v]
-        j, status, k = integrate(0, n_steps, x, p, h, tab, ctrl_every, out_every, DRV_P[v], st, path_x, path_y,
-                                 path_s, V_T, R_O, posts, posts_dt, kb, ws, row, aux, osc_last, osc_count, outs,
-                                 times, states)
+        j, status, k = integrate(0, n_steps, out_every, a, outs, times, states)
         if status == STATUS_OK and n_steps % out_every == 0:
-            outputs_at(n_steps, x, p, h, ctrl_every, DRV_P[v], st, path_x, path_y, path_s, V_T, R_O, posts,
-                       posts_dt, kb, ws, row, aux)
-            outs[j] = row
+            outputs_at(n_steps, st, a)
+            outs[j] = a[A_ROW]
         STATUS[v] = status
         KSTOP[v] = k
 
@@ -85,15 +85,13 @@ def simulate_batch(vehicle, maneuver, variants: Sequence[Mapping[str, Any]], *, 
     OUT = np.zeros((len(variants), n_out, N_OUT))
     STATUS = np.zeros(len(variants), dtype=np.int64)
     KSTOP = np.zeros(len(variants), dtype=np.int64)
-    d = first.driver
-    args = (first.step_size, sch.n_steps, first._tab, sch.ctrl_every, sch.out_every, DP, DS, d._px, d._py, d._ps,
-            sch.v_target, sch.rack_open, sch.posts, sch.posts_dt)
+    a0 = tuple(first.arrays)
     # compile (or load from the cache) outside the timed run
-    _run_many(P[:1].copy(), X0[:1], args[0], 1, *args[2:5], DP[:1], DS[:1].copy(), *args[7:], OUT[:1].copy(),
-              STATUS[:1].copy(), KSTOP[:1].copy())
+    _run_many(P[:1].copy(), X0[:1], DP[:1], DS[:1].copy(), a0, 1, sch.out_every, OUT[:1].copy(), STATUS[:1].copy(),
+              KSTOP[:1].copy())
     c0 = time.process_time()
     w0 = time.perf_counter()
-    _run_many(P, X0, *args, OUT, STATUS, KSTOP)
+    _run_many(P, X0, DP, DS, a0, sch.n_steps, sch.out_every, OUT, STATUS, KSTOP)
     cpu = time.process_time() - c0
     wall = time.perf_counter() - w0
     step = first.step_size

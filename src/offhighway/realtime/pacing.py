@@ -29,7 +29,7 @@ from ..vehicle.provenance import run_provenance
 from .run import DEFAULT_METHOD, DEFAULT_STEP, RealtimeRun, result_from
 from .model import N_WS, evaluate_into
 from .outputs import N_OUT
-from .stepper import STATUS_OK, step_into
+from .stepper import A_H, A_P, A_X, STATUS_OK, step_into
 
 #: the last part of each wait is spun on the clock, not slept (a sleeping thread wakes ~50 us late)
 SPIN_S = 2e-4
@@ -116,19 +116,21 @@ if _GETTIME is not None:
         _C_NANOSLEEP(_CLOCK_MONOTONIC, _TIMER_ABSTIME, ts.ctypes, 0)
 
     @njit(cache=True)
-    def _paced_loop(n_steps, period, spin_s, x, xn, p, h, tab, ctrl_every, drv_p, drv_st, path_x, path_y, path_s,
-                    v_target, rack_open, posts, posts_dt, kb, ws, aux, osc_last, osc_count, outs, compute, ts, scratch):
-        """The paced loop compiled whole (no Python per step): step ``k`` (:func:`.stepper.step_into`,
+    def _paced_loop(n_steps, period, spin_s, a, outs, compute, ts, scratch):
+        """The paced loop compiled whole (no Python per step) over the run's arrays ``a`` (its
+        :class:`~.stepper.RunArrays` as a plain tuple): step ``k`` (:func:`.stepper.step_into`,
         its outputs into ``outs[k]``), its compute time into ``compute[k]`` (from the end of the
         previous wait), then a wait until ``t_start + (k + 1) period`` (slept but for its last
         ``spin_s`` [s], which are spun).  Returns ``(steps taken,
         status, overruns, wall time [s])``."""
+        x = a[A_X]
+        p = a[A_P]
+        h = a[A_H]
         t_start = _clock(ts)
         c0 = t_start
         overruns = 0
         for k in range(n_steps):
-            st = step_into(k, x, xn, p, h, tab, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target,
-                           rack_open, posts, posts_dt, kb, ws, aux, osc_last, osc_count, outs, k)
+            st = step_into(k, a, outs, k)
             now = _clock(ts)
             compute[k] = now - c0
             if st != STATUS_OK:
@@ -201,15 +203,12 @@ def spin_window(period: float, spin: bool | None) -> float:
 
 def _compiled(run, outs, compute, period, spin_s):
     """The whole paced run in the compiled loop; returns ``(overruns, wall time [s])``."""
-    s, d = run.schedule, run.driver
-    args = (run.x, run._xn, run.p, run.step_size, run._tab, s.ctrl_every, d.p, run._drv_state, d._px, d._py, d._ps,
-            s.v_target, s.rack_open, s.posts, s.posts_dt, run._kb, run._ws, run._aux, run._osc_last, run._osc_count,
-            outs, compute, np.zeros(2, dtype=np.int64), np.zeros((4, max(N_OUT, N_WS))))
+    args = (tuple(run.arrays), outs, compute, np.zeros(2, dtype=np.int64), np.zeros((4, max(N_OUT, N_WS))))
     _paced_loop(0, period, spin_s, *args)          # compile (or load) the loop outside the timed run
     k, status, overruns, wall = _paced_loop(len(outs), period, spin_s, *args)
     run.k = k + (status != STATUS_OK)
     if status != STATUS_OK:
-        run._raise(status, k, np.empty((0, run.n_states)))
+        run.fail(status, k)
     return overruns, wall
 
 

@@ -44,9 +44,9 @@ from .model import evaluate, rhs, rotation
 from .outputs import COLUMN, N_OUT, O_LIMITS, TYRE_FZ
 from .params import build
 from .prep_cache import PARAMETER_ARRAYS
-from .stepper import (STATUS_DIVERGED, STATUS_OFF_ROAD, STATUS_OFF_TABLES, STATUS_OK, STATUS_OSCILLATING, advance,
-                      advance_host, advance_n, integrate, new_guard, new_work, outputs_at, put_host_inputs,
-                      set_inputs, step_into, violations)
+from .stepper import (A_DRV_ST, STATUS_DIVERGED, STATUS_OFF_ROAD, STATUS_OFF_TABLES, STATUS_OK, STATUS_OSCILLATING,
+                      RunArrays, advance_host, advance_n, integrate, new_guard, new_work, outputs_at,
+                      put_host_inputs, set_inputs, step_into, step_row, violations)
 
 #: default output sample period [s] (a multiple of the step; the step itself when coarser)
 OUTPUT_PERIOD = 2e-3
@@ -331,10 +331,7 @@ class RealtimeRun:
         else:
             self.x0 = static_state(self.setup, *maneuver.start)
         set_rolling_speed(self.x0, self.setup, maneuver.initial_speed)
-        self._tab = self.integrator.packed()
-        self._kb, self._ws = new_work(self.n_states)
-        self._row = np.zeros(N_OUT)
-        self._aux = np.zeros(8)
+        kb, ws = new_work(self.n_states)
         self.prep_s = time.perf_counter() - t0
         # the run's parameter array; the run writes only the inputs' scalar slots of it, so a
         # reset restores those.  A model prepared here belongs to this run alone and is stepped in
@@ -359,18 +356,35 @@ class RealtimeRun:
             self._scalars0[P_U_HOST] = 1.0
             self._scalars0[P_U_HOLD] = self._scalars0[P_U_NEXT_HOLD] = self.schedule.ctrl_period
             self._scalars0[P_U_PENDING] = 1.0
+        s, d = self.schedule, self.driver
+        path_x, path_y, path_s = d.path_arrays
+        osc_last, osc_count = new_guard()
+        self.arrays = RunArrays(
+            x=self.x0.copy(), xn=np.empty_like(self.x0), p=self.p, tab=self.integrator.packed(), h=self.step_size,
+            ctrl_every=s.ctrl_every, drv_p=d.p, drv_st=d.state.copy(), path_x=path_x, path_y=path_y,
+            path_s=path_s, v_target=s.v_target, rack_open=s.rack_open, posts=s.posts, posts_dt=s.posts_dt,
+            kb=kb, ws=ws, row=np.zeros(N_OUT), aux=np.zeros(8), osc_last=osc_last, osc_count=osc_count)
+        # what the compiled kernels take: a plain tuple (see RunArrays)
+        self._a = tuple(self.arrays)
         self.reset()
 
     # ------------------------------------------------------------------ state
+    @property
+    def x(self) -> np.ndarray:
+        """The current state (:attr:`n_states` floats, SI; the run's own buffer, changed in place)."""
+        return self.arrays.x
+
     def reset(self) -> None:
-        """Back to the prepared initial state at t = 0 (driver and guards reset)."""
+        """Back to the prepared initial state at t = 0 (driver and guards reset), in place: the
+        run's arrays stay the same objects."""
+        a = self.arrays
         self.k = 0
-        self.x = self.x0.copy()
-        self._xn = np.empty_like(self.x)
+        a.x[:] = self.x0
         self.p[:N_SCALARS] = self._scalars0
         self.driver.reset()
-        self._drv_state = self.driver.state.copy()
-        self._osc_last, self._osc_count = new_guard()
+        a.drv_st[:] = self.driver.state
+        a.osc_last[:] = 0.0
+        a.osc_count[:] = 0
 
     @property
     def t(self) -> float:
@@ -462,16 +476,12 @@ class RealtimeRun:
         those outputs (the run's own row: the next call or step overwrites it; equal to
         :meth:`outputs` while the host sets no new inputs, but for the struts' levelling, which is
         sampled at the next step).  Raises as :meth:`advance`."""
-        s, d = self.schedule, self.driver
-        status, k = advance_host(u, self.k, n, self.x, self._xn, self.p, self.step_size, self._tab, s.ctrl_every,
-                                 d.p, self._drv_state, d._px, d._py, d._ps, s.v_target, s.rack_open, s.posts,
-                                 s.posts_dt, self._kb, self._ws, self._row, self._aux, self._osc_last,
-                                 self._osc_count)
+        status, k = advance_host(u, self.k, n, self._a)
         if status != STATUS_OK:
             self.k = k + 1
             self._raise(status, k, np.empty((0, self.n_states)))
         self.k = k
-        return self._row
+        return self.arrays.row
 
     def driver_inputs(self) -> tuple[float, float, float]:
         """The inputs the driver has set at its last sample: ``(rack command [m], drive torque
@@ -497,11 +507,7 @@ class RealtimeRun:
         outs = np.zeros((m + spare_rows, N_OUT))
         times = np.zeros(m + spare_rows)
         states = np.zeros((m + spare_rows, self.n_states))
-        s, d = self.schedule, self.driver
-        j, status, k = integrate(k0, n, self.x, self.p, self.step_size, self._tab, s.ctrl_every, out_every, d.p,
-                                 self._drv_state, d._px, d._py, d._ps, s.v_target, s.rack_open, s.posts, s.posts_dt,
-                                 self._kb, self._ws, self._row, self._aux, self._osc_last, self._osc_count, outs,
-                                 times, states)
+        j, status, k = integrate(k0, n, out_every, self._a, outs, times, states)
         if status != STATUS_OK:
             self.k = k + 1
             try:
@@ -517,23 +523,16 @@ class RealtimeRun:
     def step(self) -> np.ndarray:
         """One step; returns the output channels at the step's start (a copy of the row).  The
         lean path of a paced run: one compiled call, nothing allocated but the returned row."""
-        s, d = self.schedule, self.driver
-        status = advance(self.k, self.x, self._xn, self.p, self.step_size, self._tab, s.ctrl_every, True,
-                         self._row, self._aux, d.p, self._drv_state, d._px, d._py, d._ps, s.v_target, s.rack_open,
-                         s.posts, s.posts_dt, self._kb, self._ws, self._osc_last, self._osc_count)
-        self.x, self._xn = self._xn, self.x
+        status = step_row(self.k, self._a)
         self.k += 1
         if status != STATUS_OK:
             self._raise(status, self.k - 1, np.empty((0, self.n_states)))
-        return self._row.copy()
+        return self.arrays.row.copy()
 
     def step_n(self, n: int) -> None:
         """Take ``n`` steps recording nothing: the lean path of a host's communication step (one
         compiled call).  Raises as :meth:`advance`; :meth:`outputs` gives the outputs after."""
-        s, d = self.schedule, self.driver
-        status, k = advance_n(self.k, n, self.x, self._xn, self.p, self.step_size, self._tab, s.ctrl_every, d.p,
-                              self._drv_state, d._px, d._py, d._ps, s.v_target, s.rack_open, s.posts, s.posts_dt,
-                              self._kb, self._ws, self._row, self._aux, self._osc_last, self._osc_count)
+        status, k = advance_n(self.k, n, self._a)
         if status != STATUS_OK:
             self.k = k + 1
             self._raise(status, k, np.empty((0, self.n_states)))
@@ -543,10 +542,7 @@ class RealtimeRun:
         """One step, its outputs at the step's start written to ``outs[i]`` (``outs``: a C-ordered
         float array of rows of :data:`~.outputs.N_OUT`): the lean path of a paced run, one compiled
         call and nothing allocated."""
-        s, d = self.schedule, self.driver
-        status = step_into(self.k, self.x, self._xn, self.p, self.step_size, self._tab, s.ctrl_every, d.p,
-                           self._drv_state, d._px, d._py, d._ps, s.v_target, s.rack_open, s.posts, s.posts_dt,
-                           self._kb, self._ws, self._aux, self._osc_last, self._osc_count, outs, i)
+        status = step_into(self.k, self._a, outs, i)
         self.k += 1
         if status != STATUS_OK:
             self._raise(status, self.k - 1, np.empty((0, self.n_states)))
@@ -559,12 +555,10 @@ class RealtimeRun:
 
     def outputs_row(self) -> np.ndarray:
         """:meth:`outputs` into the run's own row (no copy: the next call or step overwrites it)."""
-        s, d = self.schedule, self.driver
         inputs = self.p[:N_SCALARS].copy()      # the inputs live in the scalar slots: restore them after
-        outputs_at(self.k, self.x, self.p, self.step_size, s.ctrl_every, d.p, self._drv_state.copy(), d._px, d._py,
-                   d._ps, s.v_target, s.rack_open, s.posts, s.posts_dt, self._kb, self._ws, self._row, self._aux)
+        outputs_at(self.k, self._a[A_DRV_ST].copy(), self._a)
         self.p[:N_SCALARS] = inputs
-        return self._row
+        return self.arrays.row
 
     def rhs(self, t: float, x) -> np.ndarray:
         """The state derivative at ``(t, x)`` with the inputs now in :attr:`p`."""
@@ -573,9 +567,7 @@ class RealtimeRun:
     def sample_driver(self) -> None:
         """Sample the driver at the current state and step (as a fixed-step run does at a
         driver sample) and set its commands in :attr:`p`."""
-        s, d = self.schedule, self.driver
-        set_inputs(self.k, self.x, self.p, self.step_size, s.ctrl_every, d.p, self._drv_state, d._px, d._py,
-                   d._ps, s.v_target, s.rack_open, s.posts, s.posts_dt)
+        set_inputs(self.k, self.x, self._a[A_DRV_ST], self._a)
 
     def fail(self, status: int, k: int) -> None:
         """Raise the error of a compiled step that returned ``status`` (nonzero) at step ``k``,
@@ -611,7 +603,7 @@ class RealtimeRun:
         if paths is None:
             paths = ("advance",) if self.inputs == "driver" else ("host_step", "step_n")
         ways = {"advance": lambda: self.advance(1), "step": self.step, "step_n": lambda: self.step_n(1),
-                "step_into": lambda: self.step_into(np.zeros((1, len(self._row))), 0),
+                "step_into": lambda: self.step_into(np.zeros((1, N_OUT)), 0),
                 "host_step": lambda: self.host_step(self.host_vector(), 1)}
         for name in paths:
             if name not in ways:

@@ -9,17 +9,15 @@ The lean paths -- :func:`advance_n` and :func:`advance_host` (many steps, nothin
 :func:`step_into` (one step, its outputs into a row of the caller's array) -- keep a paced loop or
 an FMU's communication step to one compiled call.
 
-Each step (:func:`advance`) returns a status: 0 finished; 1 a wheel left the road grid; 2 the
-state diverged (non-finite, or beyond :data:`BOUNDS`); 3 a tyre's transient slip oscillates at
-the step rate (its change alternates in sign :data:`OSC_STEPS` steps in a row by more than
-:data:`OSC_MIN`: an unstable mode held in a limit cycle by the tyre's saturation); 4 a front
-travel left the K&C tables' range (unless the run opted into extrapolating them) -- the
-caller raises :class:`~offhighway.errors.SimulationError` naming the time.  Both guards live in
-the step, so every caller (offline, batch, paced) has them.
+Every entry kernel takes the run's working set whole (:class:`RunArrays`, as a plain tuple) beside
+what changes from call to call (the step, counts, the caller's output arrays), unpacks it and runs
+the loop on its arrays (the private ``_advance``, ``_integrate`` ... below: the compiled loop
+itself, unchanged by the packing).
 """
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -56,6 +54,55 @@ STRUT_T_BOUNDS = (100.0, 1000.0)
 #: rows of the stepper's work array (:func:`new_work`): the stage derivatives, the stage state and
 #: the accumulator of the stage weights
 N_WORK_ROWS = MAX_STAGES + 2
+
+
+class RunArrays(NamedTuple):
+    """The working set of one run's compiled loop, owned by the run
+    (:attr:`RealtimeRun.arrays <offhighway.realtime.run.RealtimeRun>`) and passed whole to every
+    stepping kernel here.  Compiled code takes it as a plain tuple in this field order
+    (``tuple(arrays)``: numba dispatches a plain tuple of arrays as fast as loose arguments, a
+    named tuple several microseconds slower per call) and reads a field by its index constant
+    (``a[A_X]``, :data:`A_FIELDS`).  Every array is C-contiguous float64 (``osc_count`` int64);
+    the run changes them in place, never rebinds them, so a holder of the tuple (a paced loop, an
+    FMU's native step) stays bound to the run."""
+    #: the state [n_states] (SI, :data:`~.layout.STATE_NAMES` order) and the second state buffer
+    x: np.ndarray
+    xn: np.ndarray
+    #: the packed model with the inputs' scalar slots (:mod:`.params`, :mod:`.layout`)
+    p: np.ndarray
+    #: the method's packed tableau (:meth:`~.integrators.Integrator.packed`)
+    tab: np.ndarray
+    #: the model step [s] and the driver's period in model steps
+    h: float
+    ctrl_every: int
+    #: the driver's parameters and state (:mod:`offhighway.maneuvers.driver`)
+    drv_p: np.ndarray
+    drv_st: np.ndarray
+    #: the driver's path vertices: x, y [m] and arc length [m]
+    path_x: np.ndarray
+    path_y: np.ndarray
+    path_s: np.ndarray
+    #: the schedule's speed target [m/s] and open-loop rack [m] per driver sample, the posts
+    #: [samples, 4] [m] and their sample period [s] (:mod:`offhighway.maneuvers.schedule`)
+    v_target: np.ndarray
+    rack_open: np.ndarray
+    posts: np.ndarray
+    posts_dt: float
+    #: the work buffers (:func:`new_work`), the output row [N_OUT], the evaluation's auxiliaries [8]
+    kb: np.ndarray
+    ws: np.ndarray
+    row: np.ndarray
+    aux: np.ndarray
+    #: the oscillation guard (:func:`new_guard`)
+    osc_last: np.ndarray
+    osc_count: np.ndarray
+
+
+#: :class:`RunArrays`' field names, in order; ``A_<FIELD>``: each field's index (compiled code
+#: reads a plain tuple's field by its index; numba freezes these integers as constants)
+A_FIELDS = RunArrays._fields
+(A_X, A_XN, A_P, A_TAB, A_H, A_CTRL_EVERY, A_DRV_P, A_DRV_ST, A_PATH_X, A_PATH_Y, A_PATH_S, A_V_TARGET,
+ A_RACK_OPEN, A_POSTS, A_POSTS_DT, A_KB, A_WS, A_ROW, A_AUX, A_OSC_LAST, A_OSC_COUNT) = range(len(A_FIELDS))
 
 
 @njit(cache=True)
@@ -278,7 +325,7 @@ def driver_view(x, p):
 
 
 @njit(cache=True)
-def set_inputs(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts,
+def _set_inputs(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts,
                posts_dt):
     """The inputs at the start of step ``k``: the driver (sampled every ``ctrl_every`` steps, its
     drive and brake torques held between samples, its rack command reached by a first-order hold
@@ -326,13 +373,13 @@ def new_guard():
 
 
 @njit(cache=True)
-def advance(k, x, xn, p, h, tab, ctrl_every, want_out, row, aux, drv_p, drv_st, path_x, path_y, path_s,
+def _advance(k, x, xn, p, h, tab, ctrl_every, want_out, row, aux, drv_p, drv_st, path_x, path_y, path_s,
             v_target, rack_open, posts, posts_dt, kb, ws, osc_last, osc_count):
     """Step ``k`` -> ``k + 1`` from ``x`` into ``xn``: inputs, one integrator step (outputs at step
     ``k`` into ``row`` when ``want_out``; ``kb``, ``ws`` from :func:`new_work`), the divergence
     and oscillation guards (``osc_last``, ``osc_count`` from :func:`new_guard`, updated).
     Returns the status."""
-    set_inputs(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts, posts_dt)
+    _set_inputs(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts, posts_dt)
     st = step_once(tab, k * h, x, xn, h, p, aux, row, want_out, ctrl_every * h, posts, posts_dt, kb, ws)
     if st != 0:
         return STATUS_OFF_ROAD
@@ -358,7 +405,7 @@ def advance(k, x, xn, p, h, tab, ctrl_every, want_out, row, aux, drv_p, drv_st, 
 
 
 @njit(cache=True)
-def integrate(k0, n, x, p, h, tab, ctrl_every, out_every, drv_p, drv_st, path_x, path_y, path_s, v_target,
+def _integrate(k0, n, x, p, h, tab, ctrl_every, out_every, drv_p, drv_st, path_x, path_y, path_s, v_target,
               rack_open, posts, posts_dt, kb, ws, row, aux, osc_last, osc_count, outs, times, states):
     """Steps ``k0`` .. ``k0 + n - 1`` from the state ``x`` (overwritten by the last state reached).
 
@@ -371,7 +418,7 @@ def integrate(k0, n, x, p, h, tab, ctrl_every, out_every, drv_p, drv_st, path_x,
     j = 0
     for k in range(k0, k0 + n):
         want = k % out_every == 0
-        st = advance(k, xa, xn, p, h, tab, ctrl_every, want, row, aux, drv_p, drv_st, path_x, path_y, path_s,
+        st = _advance(k, xa, xn, p, h, tab, ctrl_every, want, row, aux, drv_p, drv_st, path_x, path_y, path_s,
                      v_target, rack_open, posts, posts_dt, kb, ws, osc_last, osc_count)
         if want:
             outs[j] = row
@@ -387,16 +434,16 @@ def integrate(k0, n, x, p, h, tab, ctrl_every, out_every, drv_p, drv_st, path_x,
 
 
 @njit(cache=True)
-def outputs_at(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts,
+def _outputs_at(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts,
                posts_dt, kb, ws, row, aux):
     """The output channels at step ``k``'s state ``x`` into ``row`` (the driver sampled there, as
     the step would); returns the evaluation's status."""
-    set_inputs(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts, posts_dt)
+    _set_inputs(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts, posts_dt)
     return evaluate_into(k * h, x, p, row, True, aux, kb[0], ws)
 
 
 @njit(cache=True)
-def advance_n(k0, n, x, xn, p, h, tab, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open,
+def _advance_n(k0, n, x, xn, p, h, tab, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open,
               posts, posts_dt, kb, ws, row, aux, osc_last, osc_count):
     """Steps ``k0`` .. ``k0 + n - 1`` from ``x`` (the state reached is written back to ``x``; ``xn``
     is the second state buffer), recording nothing: the lean path of a host's communication step.
@@ -405,7 +452,7 @@ def advance_n(k0, n, x, xn, p, h, tab, ctrl_every, drv_p, drv_st, path_x, path_y
     xa = x
     xb = xn
     for k in range(k0, k0 + n):
-        st = advance(k, xa, xb, p, h, tab, ctrl_every, False, row, aux, drv_p, drv_st, path_x, path_y, path_s,
+        st = _advance(k, xa, xb, p, h, tab, ctrl_every, False, row, aux, drv_p, drv_st, path_x, path_y, path_s,
                      v_target, rack_open, posts, posts_dt, kb, ws, osc_last, osc_count)
         if st != STATUS_OK:
             if (k - k0) % 2 == 1:          # the offending state is in x's buffer: nothing to copy
@@ -419,19 +466,19 @@ def advance_n(k0, n, x, xn, p, h, tab, ctrl_every, drv_p, drv_st, path_x, path_y
 
 
 @njit(cache=True)
-def step_into(k, x, xn, p, h, tab, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts,
+def _step_into(k, x, xn, p, h, tab, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts,
               posts_dt, kb, ws, aux, osc_last, osc_count, outs, i):
     """Step ``k`` -> ``k + 1`` with its outputs at step ``k`` written to ``outs[i]`` and the new state
     back in ``x`` (``xn``: scratch): the lean path of a paced run, one compiled call per step.
     Returns the status (with a nonzero status ``x`` is the offending state)."""
-    st = advance(k, x, xn, p, h, tab, ctrl_every, True, outs[i], aux, drv_p, drv_st, path_x, path_y, path_s,
+    st = _advance(k, x, xn, p, h, tab, ctrl_every, True, outs[i], aux, drv_p, drv_st, path_x, path_y, path_s,
                  v_target, rack_open, posts, posts_dt, kb, ws, osc_last, osc_count)
     x[:] = xn
     return st
 
 
 @njit(cache=True)
-def advance_host(u, k0, n, x, xn, p, h, tab, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target,
+def _advance_host(u, k0, n, x, xn, p, h, tab, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target,
                  rack_open, posts, posts_dt, kb, ws, row, aux, osc_last, osc_count):
     """The host's inputs ``u`` (:func:`put_host_inputs`, checked by the caller), :func:`advance_n`,
     then the outputs at the state reached into ``row`` (the inputs held there: what the next
@@ -439,10 +486,90 @@ def advance_host(u, k0, n, x, xn, p, h, tab, ctrl_every, drv_p, drv_st, path_x, 
     step in one compiled call.  The last evaluation changes nothing the next step uses (it
     recomputes the time-continuous inputs at that instant first).  Returns ``(status, k)``."""
     put_host_inputs(p, u)
-    st, k = advance_n(k0, n, x, xn, p, h, tab, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target,
+    st, k = _advance_n(k0, n, x, xn, p, h, tab, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target,
                       rack_open, posts, posts_dt, kb, ws, row, aux, osc_last, osc_count)
     if st == STATUS_OK:
         t = k * h
         inputs_at(t, p, ctrl_every * h, posts, posts_dt)
         evaluate_into(t, x, p, row, True, aux, kb[0], ws)
     return st, k
+
+
+# ---------------------------------------------------------------------- the entry kernels
+@njit(cache=True)
+def set_inputs(k, x, drv_st, a):
+    """:func:`_set_inputs` at step ``k`` from the state ``x`` into the run's parameters (``a``:
+    the run's :class:`RunArrays` as a plain tuple; ``drv_st``: the driver's state to update, the
+    run's own or a scratch copy)."""
+    (_x, _xn, p, _tab, h, ctrl_every, drv_p, _drv_st, path_x, path_y, path_s, v_target, rack_open, posts, posts_dt,
+     _kb, _ws, _row, _aux, _osc_last, _osc_count) = a
+    _set_inputs(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts,
+                posts_dt)
+
+
+@njit(cache=True)
+def integrate(k0, n, out_every, a, outs, times, states):
+    """:func:`_integrate`: steps ``k0`` .. ``k0 + n - 1`` from the run's state (``a``: its
+    :class:`RunArrays` as a plain tuple; the state is overwritten by the last one reached), the
+    outputs, times and states at every ``out_every``-th step into the next rows of ``outs``,
+    ``times``, ``states``.  Returns ``(rows written, status, k)``."""
+    (x, _xn, p, tab, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts, posts_dt,
+     kb, ws, row, aux, osc_last, osc_count) = a
+    return _integrate(k0, n, x, p, h, tab, ctrl_every, out_every, drv_p, drv_st, path_x, path_y, path_s, v_target,
+                      rack_open, posts, posts_dt, kb, ws, row, aux, osc_last, osc_count, outs, times, states)
+
+
+@njit(cache=True)
+def outputs_at(k, drv_st, a):
+    """:func:`_outputs_at`: the output channels at step ``k``'s state (the run's ``x``) into the
+    run's ``row``, the driver sampled with the state ``drv_st`` (a scratch copy keeps the run's
+    own); ``a``: the run's :class:`RunArrays` as a plain tuple.  Returns the evaluation's status."""
+    (x, _xn, p, _tab, h, ctrl_every, drv_p, _drv_st, path_x, path_y, path_s, v_target, rack_open, posts, posts_dt,
+     kb, ws, row, aux, _osc_last, _osc_count) = a
+    return _outputs_at(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts,
+                       posts_dt, kb, ws, row, aux)
+
+
+@njit(cache=True)
+def advance_n(k0, n, a):
+    """:func:`_advance_n`: steps ``k0`` .. ``k0 + n - 1`` from the run's state (``a``: its
+    :class:`RunArrays` as a plain tuple), recording nothing.  Returns ``(status, k)``."""
+    (x, xn, p, tab, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts, posts_dt,
+     kb, ws, row, aux, osc_last, osc_count) = a
+    return _advance_n(k0, n, x, xn, p, h, tab, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target,
+                      rack_open, posts, posts_dt, kb, ws, row, aux, osc_last, osc_count)
+
+
+@njit(cache=True)
+def step_into(k, a, outs, i):
+    """:func:`_step_into`: step ``k`` -> ``k + 1``, its outputs at step ``k`` into ``outs[i]``, the
+    new state back in the run's ``x`` (``a``: its :class:`RunArrays` as a plain tuple).  Returns
+    the status."""
+    (x, xn, p, tab, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts, posts_dt,
+     kb, ws, _row, aux, osc_last, osc_count) = a
+    return _step_into(k, x, xn, p, h, tab, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open,
+                      posts, posts_dt, kb, ws, aux, osc_last, osc_count, outs, i)
+
+
+@njit(cache=True)
+def step_row(k, a):
+    """Step ``k`` -> ``k + 1`` with its outputs at step ``k`` into the run's ``row`` and the new
+    state back in its ``x`` (``a``: its :class:`RunArrays` as a plain tuple): :func:`_advance` into
+    the second buffer, then copied.  Returns the status."""
+    (x, xn, p, tab, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts, posts_dt,
+     kb, ws, row, aux, osc_last, osc_count) = a
+    st = _advance(k, x, xn, p, h, tab, ctrl_every, True, row, aux, drv_p, drv_st, path_x, path_y, path_s, v_target,
+                  rack_open, posts, posts_dt, kb, ws, osc_last, osc_count)
+    x[:] = xn
+    return st
+
+
+@njit(cache=True)
+def advance_host(u, k0, n, a):
+    """:func:`_advance_host`: the host's inputs ``u``, ``n`` steps recording nothing, then the
+    outputs at the state reached into the run's ``row`` (``a``: its :class:`RunArrays` as a plain
+    tuple) -- a host's whole communication step in one compiled call.  Returns ``(status, k)``."""
+    (x, xn, p, tab, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts, posts_dt,
+     kb, ws, row, aux, osc_last, osc_count) = a
+    return _advance_host(u, k0, n, x, xn, p, h, tab, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target,
+                         rack_open, posts, posts_dt, kb, ws, row, aux, osc_last, osc_count)
