@@ -120,7 +120,7 @@ def test_compiled_step_matches_python(veh):
     s1, s2 = np.zeros(7), np.zeros(7)
     f = driver_step_compiled                 # what the real-time loop runs
     for k in range(50):
-        args = (k * 0.01, -30 + 0.04 * k, 0.01 * k, 0.002 * k, 3.0 + 0.01 * k, 4.0, d._px, d._py, d._ps, 0.0)
+        args = (k * 0.01, -30 + 0.04 * k, 0.01 * k, 0.002 * k, 3.0 + 0.01 * k, 4.0, *d.path_arrays, 0.0)
         a = driver_step(p, s1, *args)
         b = f(p, s2, *args)
         assert a == pytest.approx(b)
