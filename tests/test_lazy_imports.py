@@ -48,6 +48,18 @@ def test_every_public_name_resolves(package):
         getattr(mod, "no_such_name")  # noqa: B009  (the lazy loader's __getattr__, as a name lookup)
 
 
+@pytest.mark.parametrize("package", LAZY_PACKAGES)
+def test_no_future_import_among_the_public_names(package):
+    assert "annotations" not in dir(importlib.import_module(package))
+
+
+def test_the_top_level_names_every_subpackage_and_the_result_type():
+    import offhighway as oh
+    from offhighway.result import Result
+    assert set(oh._LAZY_SUBMODULES) <= set(oh.__all__) and len(set(oh.__all__)) == len(oh.__all__)
+    assert oh.Result is Result
+
+
 def test_a_name_stays_a_name_when_its_module_of_the_same_name_loads_first():
     """``maneuvers.standard`` is the function even when ``maneuvers/standard.py`` is imported by
     name before anyone asks the package for it (as an eager import in the package made it)."""

@@ -27,8 +27,8 @@ _LAZY_SUBMODULES = ("analysis", "realtime", "multibody", "validation", "wheel", 
                     "result", "fileio", "study", "fmu", "mdf", "surrogate", "tilt", "compare", "comfort", "kinematics",
                     "maneuvers", "road", "tire")
 __getattr__, __dir__ = lazy_names(__name__, {"Vehicle": ".vehicle", "equilibrium": ".vehicle",
-                                             "load_vehicle": ".vehicle"}, globals(), _LAZY_SUBMODULES)
+                                             "load_vehicle": ".vehicle", "Result": ".result"}, globals(),
+                                  _LAZY_SUBMODULES)
 
-__all__ = ["__version__", "load_vehicle", "equilibrium", "simulate", "Vehicle", "errors", "OffhighwayError",
-           "tire", "road", "kinematics", "maneuvers", "comfort", "analysis", "realtime", "multibody", "validation",
-           "wheel", "study", "tilt", "compare"]
+__all__ = ["__version__", "load_vehicle", "equilibrium", "simulate", "Vehicle", "Result", "errors",
+           "OffhighwayError", *_LAZY_SUBMODULES]

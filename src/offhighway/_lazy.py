@@ -9,6 +9,7 @@ each public name lives and imports that module the first time the name is asked 
 """
 from __future__ import annotations
 
+import __future__
 import importlib
 import importlib.util
 import sys
@@ -26,6 +27,8 @@ def lazy_names(package: str, names: dict[str, str], namespace: dict, submodules:
     the name, not the submodule, however the submodule is first imported: the import system's
     binding of a newly loaded submodule on its package is ignored for those names (as an eager
     ``from .standard import standard`` in the package overrode it)."""
+    if isinstance(namespace.get("annotations"), __future__._Feature):
+        del namespace["annotations"]     # ``from __future__ import annotations`` is no public name
     shadowed = frozenset(name for name, where in names.items() if where == "." + name)
     if shadowed:
         module = sys.modules[package]
