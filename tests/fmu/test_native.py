@@ -207,8 +207,12 @@ def test_a_host_without_python_runs_the_native_fmu(tmp_path):
                            str(vr["drive_torque"]), *(str(vr[n]) for n in names)],
                           capture_output=True, text=True, env=env, timeout=600)
     assert proc.returncode == 0, proc.stderr[-3000:]
-    got = np.array([[float(v) for v in line.split(",")] for line in proc.stdout.split()])
-    assert np.array_equal(got, np.array(expected))
+    got, ref = np.array([[float(v) for v in line.split(",")] for line in proc.stdout.split()]), np.array(expected)
+    # the same compiled steps, to rounding: a process that compiles the kernels afresh and one that
+    # loads them from numba's cache may fuse the RHS's products differently (a last-bit difference)
+    assert got.shape == ref.shape
+    for j, name in enumerate(names):
+        assert np.max(np.abs(got[:, j] - ref[:, j])) <= 1e-9 * max(np.max(np.abs(ref[:, j])), 1.0), name
     assert f"steps: native {steps} forwarded 0" in proc.stderr
 
 

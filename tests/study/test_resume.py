@@ -77,8 +77,9 @@ def test_kill_and_resume(small_study):
         assert trials[n].state == TrialState.FAIL and "interrupted" in trials[n].user_attrs
         retries = [t for t in trials.values() if t.system_attrs.get("failed_trial") == n]
         assert len(retries) == 1
-        if trials[n].params:                          # killed before its design was drawn: a new one is drawn
-            assert retries[0].params == trials[n].params
+        # the retry keeps what of the design was drawn (all of it, or the first variables when the
+        # kill came between two of the draw's writes) and draws the rest
+        assert trials[n].params.items() <= retries[0].params.items()
         assert retries[0].state in (TrialState.COMPLETE, TrialState.FAIL)
     complete = [tuple(sorted(t.params.items())) for t in trials.values() if t.state == TrialState.COMPLETE]
     assert len(complete) == len(set(complete))        # no design evaluated twice
