@@ -166,18 +166,13 @@ def test_build_without_a_compiler_is_a_typed_error(monkeypatch, tmp_path):
         nt.build_shim("OffhighwayRT", tmp_path / "x.so")
 
 
-def test_a_host_without_python_runs_the_native_fmu(tmp_path):
-    """A C host (``fmi_host.c``, compiled here) with a bare environment loads the native FMU: the
-    shim starts the exporting environment's Python, the steps are the shim's own, and every output
-    equals FMPy's (in this Python process) with the same inputs, to the bit."""
-    import os
+def _host_and_unzipped_native_fmu(tmp_path):
+    """``(host, fmu, folder)``: the C host ``fmi_host.c`` compiled into ``tmp_path``, a native
+    moose FMU of the default tractor, and that FMU unzipped."""
     import subprocess
     import zipfile
 
     from offhighway.fmu import export
-    from .conftest import FmuInstance
-    if nt.platform_folder() is None or nt.compiler() is None or nt.python_library() is None:
-        pytest.skip("needs a C compiler, 64-bit Linux and a shared libpython")
     host = tmp_path / "host"
     subprocess.run([nt.compiler(), "-O2", "-o", str(host), str(Path(__file__).with_name("fmi_host.c")), "-ldl",
                     "-lm"], check=True)
@@ -185,6 +180,20 @@ def test_a_host_without_python_runs_the_native_fmu(tmp_path):
     folder = tmp_path / "unzipped"
     with zipfile.ZipFile(path) as z:
         z.extractall(folder)
+    return host, path, folder
+
+
+def test_a_host_without_python_runs_the_native_fmu(tmp_path):
+    """A C host (``fmi_host.c``, compiled here) with a bare environment loads the native FMU: the
+    shim starts the exporting environment's Python, the steps are the shim's own, and every output
+    equals FMPy's (in this Python process) with the same inputs, to rounding."""
+    import os
+    import subprocess
+
+    from .conftest import FmuInstance
+    if nt.platform_folder() is None or nt.compiler() is None or nt.python_library() is None:
+        pytest.skip("needs a C compiler, 64-bit Linux and a shared libpython")
+    host, path, folder = _host_and_unzipped_native_fmu(tmp_path)
     fmu = FmuInstance(path)
     names = ["chassis.x", "chassis.roll", "tire_fl.fz", "driver.rack"]
     steps, h = 40, 0.01
@@ -227,20 +236,12 @@ def test_a_bare_host_unloads_python_cleanly_whatever_the_heap_layout(tmp_path):
     import os
     import shutil
     import subprocess
-    import zipfile
 
     from fmpy import read_model_description
 
-    from offhighway.fmu import export
     if nt.platform_folder() is None or nt.compiler() is None or nt.python_library() is None:
         pytest.skip("needs a C compiler, 64-bit Linux and a shared libpython")
-    host = tmp_path / "host"
-    subprocess.run([nt.compiler(), "-O2", "-o", str(host), str(Path(__file__).with_name("fmi_host.c")), "-ldl",
-                    "-lm"], check=True)
-    path = export(oh.load_vehicle(), maneuver_road="moose", native=True, out=tmp_path / "t.fmu")
-    folder = tmp_path / "unzipped"
-    with zipfile.ZipFile(path) as z:
-        z.extractall(folder)
+    host, path, folder = _host_and_unzipped_native_fmu(tmp_path)
     md = read_model_description(str(path))
     vr = {v.name: v.valueReference for v in md.modelVariables}
     cmd = [str(host), str(folder / "binaries" / "linux64" / "OffhighwayRT.so"), (folder / "resources").as_uri(),
