@@ -655,10 +655,8 @@ def spec_from_dict(raw: dict, source: str = "<memory>") -> StudySpec:
 def load_spec(path: str | Path) -> StudySpec:
     """Read and validate a study file (TOML); the base vehicle and the maneuvers are checked
     by :func:`offhighway.study.checks.check_spec` when the study is opened."""
-    try:
-        import tomllib
-    except ModuleNotFoundError:          # Python 3.10
-        import tomli as tomllib
+    import tomllib
+
     from ..fileio import parse_toml, read_input_bytes
     p = Path(path)
     if not p.exists():

@@ -135,10 +135,8 @@ def _converter(source, fld: str, expr: str, channel: str) -> tuple[float, float]
 
 def load_channel_map(path: str | Path) -> ChannelMap:
     """Read a channel map file (TOML, ``docs/validation.md``)."""
-    try:
-        import tomllib
-    except ModuleNotFoundError:          # Python 3.10
-        import tomli as tomllib  # type: ignore[no-redef]
+    import tomllib
+
     from ..fileio import parse_toml, read_input_bytes
     data = read_input_bytes(path, "channel map", MAX_MAP_BYTES)
     try:
