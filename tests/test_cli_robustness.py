@@ -57,6 +57,13 @@ def assert_one_line_refusal(rc, err, *words):
     (["strut", "test", "--stroke-amplitude", "0.01", "--frequencies", ","], ["--frequencies"]),
     (["study", "run", STUDY, "--trials", "-5"], ["--trials"]),
     (["study", "run", STUDY, "--workers", "1e3"], ["--workers"]),
+    # --set KEY=VALUE: a vehicle-file key (vehicle derive) and a maneuver option (simulate)
+    (["vehicle", "derive", "hydro", "--set", "nothing"], ["--set", "KEY=VALUE", "front_suspension.spring.rate="]),
+    (["vehicle", "derive", "hydro", "--set", "a b.c=1"], ["--set", "a dotted vehicle-file key"]),
+    (["vehicle", "derive", "hydro", "--set", "a.b=nan"], ["--set", "finite number"]),
+    (["simulate", "--maneuver", "bump", "--set", "speed="], ["--set", "KEY=VALUE", "speed=5"]),
+    (["simulate", "--maneuver", "bump", "--set", "front.speed=5"], ["--set", "an option name"]),
+    (["simulate", "--maneuver", "bump", "--set", "speed=inf"], ["--set", "finite number"]),
 ])
 def test_bad_arguments_are_refused_in_one_line(argv, words, tmp_path, capsys):
     if argv[0] in ("validate", "kc"):

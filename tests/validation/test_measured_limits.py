@@ -106,6 +106,18 @@ def test_the_library_has_the_clis_bounds(tmp_path, kw, fld):
     assert not (tmp_path / "out").exists()
 
 
+def test_an_output_folder_that_cannot_be_written_is_refused_first(tmp_path):
+    """As the validation against the multibody model: a file where the folder would be is refused
+    before the measurement is read (it does not exist) or a model runs."""
+    a_file = tmp_path / "plain.txt"
+    a_file.write_text("x")
+    for where in (a_file, a_file / "sub"):
+        with pytest.raises(InvalidValueError) as err:
+            validate_measured(None, "bump", tmp_path / "missing.csv", where, progress=False)
+        _one_line(err.value, "out_dir", "cannot be written")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["plain.txt"]
+
+
 def test_estimate_offset_bounds_its_window():
     t = np.arange(200) * 0.01
     r = Result(t, {"chassis.roll": np.sin(t)}, {"chassis.roll": "rad"})

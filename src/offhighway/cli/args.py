@@ -259,14 +259,23 @@ def key_value(text: str) -> tuple[str, object]:
     """``--set KEY=VALUE``: a dotted vehicle-file key (``front_suspension.spring.rate``) and its
     value: a finite number (``2.6e5``), or else the text as given (a value with its unit,
     ``'250 N/mm'``, or a name); the vehicle's own validation checks it."""
+    key, value = _split_key_value(text, r"[A-Za-z0-9_-]+(\.[A-Za-z0-9_-]+)*", "front_suspension.spring.rate=2.6e5",
+                                  "a dotted vehicle-file key such as front_suspension.spring.rate")
+    return key, _number_or_text(text, value)
+
+
+def _split_key_value(text: str, key_pattern: str, example: str, key_is: str) -> tuple[str, str]:
+    """``KEY=VALUE`` of the argument ``text`` as ``(key, value)``, both stripped: the ``=`` and
+    both sides are required (else the refusal shows ``example``), and the key must match
+    ``key_pattern`` whole (else the refusal says the key is ``key_is``)."""
     import re
     key, sep, value = str(text).partition("=")
     key, value = key.strip(), value.strip()
     if not sep or not key or not value:
-        raise _fail(text, "expected KEY=VALUE, e.g. front_suspension.spring.rate=2.6e5")
-    if not re.fullmatch(r"[A-Za-z0-9_-]+(\.[A-Za-z0-9_-]+)*", key):
-        raise _fail(text, "the key is a dotted vehicle-file key such as front_suspension.spring.rate")
-    return key, _number_or_text(text, value)
+        raise _fail(text, f"expected KEY=VALUE, e.g. {example}")
+    if not re.fullmatch(key_pattern, key):
+        raise _fail(text, f"the key is {key_is}")
+    return key, value
 
 
 def _number_or_text(text: str, value: str) -> object:
@@ -287,13 +296,7 @@ def option_value(text: str) -> tuple[str, object]:
     """``--set KEY=VALUE`` of a maneuver option (``speed=5``, ``side=right``): a name and its value,
     a number where it reads as one (an integer stays one), ``true``/``false``, else the text; the
     maneuver checks the value."""
-    import re
-    key, sep, value = str(text).partition("=")
-    key, value = key.strip(), value.strip()
-    if not sep or not key or not value:
-        raise _fail(text, "expected KEY=VALUE, e.g. speed=5")
-    if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", key):
-        raise _fail(text, "the key is an option name such as speed or duration")
+    key, value = _split_key_value(text, r"[A-Za-z_][A-Za-z0-9_]*", "speed=5", "an option name such as speed or duration")
     if value.lower() in ("true", "false"):
         return key, value.lower() == "true"
     return key, _number_or_text(text, value)

@@ -36,7 +36,6 @@ from typing import Callable, Sequence
 import numpy as np
 
 from ..errors import InvalidValueError
-from ..fileio import why_not_writable
 from .compare import GATES, NOISE_FLOORS, resample
 
 #: channels the offset is estimated from by default (those in both results whose model range is
@@ -218,7 +217,7 @@ def validate_measured(vehicle=None, maneuver: str = "bump", reference=None, out_
     from ..result import Result
     from ..vehicle import Vehicle, load_vehicle
     from .measurement import read_measurement
-    from .run import (EXIT_PASS, SCHEMA, ManeuverValidation, Validation, _build_maneuver, _progress_printer,
+    from .run import (EXIT_PASS, SCHEMA, ManeuverValidation, Validation, _build_maneuver, _outputs_and_progress,
                       _run_model, compare_results, exit_status, model_json, write_outputs)
     if not (_real(threshold) and 0 < threshold <= MAX_THRESHOLD_PCT):
         raise InvalidValueError("<argument>", "threshold", threshold, f"must be a percentage in (0, {MAX_THRESHOLD_PCT:g}]")
@@ -238,11 +237,7 @@ def validate_measured(vehicle=None, maneuver: str = "bump", reference=None, out_
         raise InvalidValueError("<argument>", "maneuver", maneuver, "a measurement is one run: give one maneuver")
     if reference is None:
         raise InvalidValueError("<argument>", "reference", None, "give the measurement (a file or a Result)")
-    if write:
-        why = why_not_writable(out_dir)
-        if why:
-            raise InvalidValueError("<argument>", "out_dir", str(out_dir), f"cannot be written: {why}")
-    emit = _progress_printer() if progress is True else (progress or (lambda msg: None))
+    emit = _outputs_and_progress(write, out_dir, progress)
     t_start = time.perf_counter()
 
     if isinstance(reference, Result):

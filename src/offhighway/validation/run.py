@@ -149,6 +149,18 @@ def _progress_printer(stream=sys.stderr) -> Callable[[str], None]:
     return emit
 
 
+def _outputs_and_progress(write: bool, out_dir, progress) -> Callable[[str], None]:
+    """What a validation (against the multibody model or a measurement) settles before any run:
+    ``out_dir`` must be writable where it ``write``s (else an
+    :class:`~offhighway.errors.InvalidValueError` naming it), and the progress callback of
+    ``progress`` (True: timed lines on stderr; a callable taking one line; False/None: nothing)."""
+    if write:
+        why = why_not_writable(out_dir)
+        if why:
+            raise InvalidValueError("<argument>", "out_dir", str(out_dir), f"cannot be written: {why}")
+    return _progress_printer() if progress is True else (progress or (lambda msg: None))
+
+
 def resolve_maneuvers(maneuvers, strut: bool = False) -> list[str]:
     """``"all"``, a name, a comma-separated string or a sequence of names -> list of names
     (``"all"``: :data:`MANEUVERS`, and with ``strut`` :data:`STRUT_MANEUVERS`)."""
@@ -338,11 +350,7 @@ def validate(vehicle=None, maneuvers="all", out_dir="out/validation", threshold:
         raise InvalidValueError("<argument>", "gate", gate, f"one of {GATES}")
     if duration is not None and not (math.isfinite(duration) and duration > 0):
         raise InvalidValueError("<argument>", "duration", duration, "must be > 0 s")
-    if write:
-        why = why_not_writable(out_dir)
-        if why:
-            raise InvalidValueError("<argument>", "out_dir", str(out_dir), f"cannot be written: {why}")
-    emit = _progress_printer() if progress is True else (progress or (lambda msg: None))
+    emit = _outputs_and_progress(write, out_dir, progress)
     veh = vehicle if isinstance(vehicle, Vehicle) else load_vehicle(vehicle)
     ref_veh = veh if reference_vehicle is None else reference_vehicle
     rt_opts = dict(rt_options or {})
