@@ -77,6 +77,21 @@ def moose_record(tractor):
     return res, commands
 
 
+#: the counters of ``offhighway_native_count(instance, which)`` (``native_shim.c``): the
+#: communication steps the shim took itself and those it forwarded to Python, the getReal and
+#: setReal calls it answered itself
+NATIVE_STEPS, FORWARDED_STEPS, NATIVE_GETS, NATIVE_SETS = 0, 1, 2, 3
+
+
+def native_counts(fmu, *which: int) -> tuple[int, ...]:
+    """The native shim's counters ``which`` of the FMPy instance ``fmu`` (FMI 2.0 or 3.0); an
+    ``AttributeError`` from a binary without the shim."""
+    import ctypes
+    count = fmu.dll.offhighway_native_count
+    count.argtypes, count.restype = [ctypes.c_void_p, ctypes.c_int], ctypes.c_int64
+    return tuple(int(count(fmu.component, w)) for w in which)
+
+
 class FmuInstance:
     """One FMU instantiated through FMPy's FMI 2.0 API, with its log messages collected."""
 
@@ -114,20 +129,14 @@ class FmuInstance:
         """``(native, forwarded)``: the communication steps the native shim took itself and those
         it forwarded to Python (a ``python`` FMU: ``(0, n)``); None from a plain FMU, which has
         no shim."""
-        import ctypes
         try:
-            count = self.fmu.dll.offhighway_native_count
+            return native_counts(self.fmu, NATIVE_STEPS, FORWARDED_STEPS)
         except AttributeError:
             return None
-        count.argtypes, count.restype = [ctypes.c_void_p, ctypes.c_int], ctypes.c_int64
-        return int(count(self.fmu.component, 0)), int(count(self.fmu.component, 1))
 
     def call_counts(self) -> tuple[int, int]:
         """``(getReal, setReal)`` calls the native shim answered itself (a native FMU only)."""
-        import ctypes
-        count = self.fmu.dll.offhighway_native_count
-        count.argtypes, count.restype = [ctypes.c_void_p, ctypes.c_int], ctypes.c_int64
-        return int(count(self.fmu.component, 2)), int(count(self.fmu.component, 3))
+        return native_counts(self.fmu, NATIVE_GETS, NATIVE_SETS)
 
     def close(self):
         self.fmu.terminate()

@@ -3,42 +3,13 @@
  * after each step as CSV (17 digits: exact) and, on stderr, the shim's step counts.
  * Arguments: binary, resources URI, GUID, steps, communication step [s], rack and drive torque
  * value references, output value references... */
-#include <dlfcn.h>
-#include <stdarg.h>
-#include <stdio.h>
-#include <stdlib.h>
 #include <math.h>
 
-typedef void *C;
-typedef struct {
-    void (*logger)(void *, const char *, int, const char *, const char *, ...);
-    void *(*alloc)(size_t, size_t);
-    void (*free)(void *);
-    void (*step_finished)(void *, int);
-    void *env;
-} Callbacks;
-
-static void logger(void *env, const char *name, int status, const char *cat, const char *msg, ...)
-{
-    va_list ap;
-    (void)env; (void)cat;
-    va_start(ap, msg);
-    fprintf(stderr, "[%s %d] ", name, status);
-    vfprintf(stderr, msg, ap);
-    fprintf(stderr, "\n");
-    va_end(ap);
-}
+#include "fmi2_host.h"
 
 int main(int argc, char **argv)
 {
     void *lib;
-    C (*inst)(const char *, int, const char *, const char *, const Callbacks *, int, int);
-    int (*setup)(C, int, double, double, int, double);
-    int (*enter)(C), (*exitm)(C), (*term)(C);
-    void (*freei)(C);
-    int (*setr)(C, const unsigned *, size_t, const double *);
-    int (*getr)(C, const unsigned *, size_t, double *);
-    int (*dostep)(C, double, double, int);
     Callbacks cb = {logger, calloc, free, NULL, NULL};
     C c;
     int steps, i, k, nout;
@@ -46,12 +17,8 @@ int main(int argc, char **argv)
     unsigned vin[2], *vout;
     double *out;
     if (argc < 9) return 2;
-    lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
-    if (!lib) { fprintf(stderr, "dlopen: %s\n", dlerror()); return 3; }
-    inst = dlsym(lib, "fmi2Instantiate"); setup = dlsym(lib, "fmi2SetupExperiment");
-    enter = dlsym(lib, "fmi2EnterInitializationMode"); exitm = dlsym(lib, "fmi2ExitInitializationMode");
-    term = dlsym(lib, "fmi2Terminate"); freei = dlsym(lib, "fmi2FreeInstance");
-    setr = dlsym(lib, "fmi2SetReal"); getr = dlsym(lib, "fmi2GetReal"); dostep = dlsym(lib, "fmi2DoStep");
+    lib = load_fmi2(argv[1]);
+    if (!lib) return 3;
     steps = atoi(argv[4]); dt = atof(argv[5]);
     vin[0] = (unsigned)atoi(argv[6]); vin[1] = (unsigned)atoi(argv[7]);
     nout = argc - 8;

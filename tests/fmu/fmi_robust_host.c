@@ -6,39 +6,9 @@
  * "out A B" for each good step of the fuzzed instance and "ref A B" of the reference (17 digits).
  * Arguments: binary, resources URI, GUID, value references of masses.m_sp, drive_torque, rack,
  * and the two outputs read. */
-#include <dlfcn.h>
 #include <math.h>
-#include <stdarg.h>
-#include <stdio.h>
-#include <stdlib.h>
 
-typedef void *C;
-typedef struct {
-    void (*logger)(void *, const char *, int, const char *, const char *, ...);
-    void *(*alloc)(size_t, size_t);
-    void (*free)(void *);
-    void (*step_finished)(void *, int);
-    void *env;
-} Callbacks;
-
-static void logger(void *env, const char *name, int status, const char *cat, const char *msg, ...)
-{
-    va_list ap;
-    (void)env; (void)cat;
-    va_start(ap, msg);
-    fprintf(stderr, "[%s %d] ", name, status);
-    vfprintf(stderr, msg, ap);
-    fprintf(stderr, "\n");
-    va_end(ap);
-}
-
-static C (*inst)(const char *, int, const char *, const char *, const Callbacks *, int, int);
-static int (*setup)(C, int, double, double, int, double);
-static int (*enter)(C), (*exitm)(C), (*term)(C);
-static void (*freei)(C);
-static int (*setr)(C, const unsigned *, size_t, const double *);
-static int (*getr)(C, const unsigned *, size_t, double *);
-static int (*dostep)(C, double, double, int);
+#include "fmi2_host.h"
 
 static void show(const char *name, int status) { printf("status %s %d\n", name, status); fflush(stdout); }
 
@@ -52,12 +22,8 @@ int main(int argc, char **argv)
     int k;
     const double h = 0.01;
     if (argc < 9) return 2;
-    lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
-    if (!lib) { fprintf(stderr, "dlopen: %s\n", dlerror()); return 3; }
-    inst = dlsym(lib, "fmi2Instantiate"); setup = dlsym(lib, "fmi2SetupExperiment");
-    enter = dlsym(lib, "fmi2EnterInitializationMode"); exitm = dlsym(lib, "fmi2ExitInitializationMode");
-    term = dlsym(lib, "fmi2Terminate"); freei = dlsym(lib, "fmi2FreeInstance");
-    setr = dlsym(lib, "fmi2SetReal"); getr = dlsym(lib, "fmi2GetReal"); dostep = dlsym(lib, "fmi2DoStep");
+    lib = load_fmi2(argv[1]);
+    if (!lib) return 3;
     m_sp = (unsigned)atoi(argv[4]);
     vin[0] = (unsigned)atoi(argv[5]); vin[1] = (unsigned)atoi(argv[6]);
     vout[0] = (unsigned)atoi(argv[7]); vout[1] = (unsigned)atoi(argv[8]);

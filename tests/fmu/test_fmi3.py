@@ -9,7 +9,7 @@ import pytest
 import offhighway as oh
 from offhighway.errors import InvalidValueError
 
-from .conftest import DURATION, _native_available
+from .conftest import DURATION, FORWARDED_STEPS, NATIVE_STEPS, _native_available, native_counts
 
 pytestmark = pytest.mark.skipif(not _native_available(), reason="an FMI 3.0 FMU needs the native shim "
                                                                 "(a C compiler on 64-bit Linux)")
@@ -43,10 +43,8 @@ class Fmu3:
         return self.fmu.getFloat64([self.vr[n] for n in names])
 
     def counts(self):
-        import ctypes
-        count = self.fmu.dll.offhighway_native_count
-        count.argtypes, count.restype = [ctypes.c_void_p, ctypes.c_int], ctypes.c_int64
-        return int(count(self.fmu.component, 0)), int(count(self.fmu.component, 1))
+        """``(native, forwarded)`` communication steps of the shim."""
+        return native_counts(self.fmu, NATIVE_STEPS, FORWARDED_STEPS)
 
     def close(self):
         self.fmu.terminate()
