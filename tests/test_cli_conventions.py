@@ -65,18 +65,19 @@ UNIT_SUFFIX = re.compile(r"_(kg|m|mm|m2|m3|s|ms|n|n_m|pa|hz|k|deg|deg_s|rad|rad_
 #: keys of numbers without a unit: counts, ratios, identifiers (docs/cli.md)
 UNITLESS = re.compile(r"(^|_)(samples|channels|rows|segments|points|layers|seed|trial|trials|inputs|parameters|"
                       r"outputs|ratio|ratio_range|share|factor|normalised|count|counts|index|version|number|"
-                      r"value|mu|zeta|solves|runs|finished|failed|recovered|hits|misses|speedup|margin|"
+                      r"mu|zeta|solves|runs|finished|failed|recovered|hits|misses|speedup|margin|"
                       r"correlation|exit_status|group|scale|sign)$|"
-                      r"^(n|n_[a-z_]+|held_out_rows|samples_outside|worst_excursion|tan_beta|dlnh_dlnp|"
+                      r"^(n|n_[a-z_]+|value|held_out_rows|samples_outside|worst_excursion|tan_beta|dlnh_dlnp|"
                       r"(rtf|real_time_factor)(_[a-z]+)?)$")
 #: tables keyed by names whose numbers are counts or ratios (``"outside_per_input": {"rate": 0}``)
 COUNT_TABLES = frozenset({"counts", "outside_per_input", "channel_correlation"})
 #: tables keyed by units, each number in its key's unit (``"noise_floors": {"N": 50.0}``)
 UNIT_KEYED_TABLES = frozenset({"noise_floors"})
 #: keys whose number is in the unit its document names (``"unit": "N"`` beside them): a value in a
-#: channel's own unit (a validated channel's errors, offset and level; a metric's value)
+#: channel's own unit (a validated channel's errors, offset and level; a metric's value), the
+#: surrogate check's worst input's value and envelope in that input's unit
 IN_DOCUMENT_UNIT = frozenset({"value", "max_abs_err", "offset", "level", "ref_range", "floor", "rt", "mb",
-                              "measured", "noise_std"})
+                              "measured", "noise_std", "envelope"})
 
 
 @functools.lru_cache(maxsize=1)
@@ -263,6 +264,10 @@ def test_the_unit_check_can_fail():
     assert _unitless_numbers({"channels": {"x": {"unit": "m", "t_max_err": 1.0}}}) == [".channels.x.t_max_err"]
     assert _unitless_numbers({"ltr.peak": 0.2, "roll.peak": 0.1, "roll.peak_deg": 5.0}) == [".roll.peak"]
     assert _unitless_numbers({"noise_floors": {"N*m": 5.0, "-": 1e-3, "left": 50.0}}) == [".noise_floors.left"]
+    # `value` alone is as before; the value of something (`worst_value`) names no unit: flagged
+    assert _unitless_numbers({"worst_value": 0.3, "worst_envelope": [0.0, 0.1], "value": 2}) == [
+        ".worst_value", ".worst_envelope"]
+    assert _unitless_numbers({"worst": {"value": 0.3, "envelope": [0.0, 0.1], "unit": "m/s"}}) == []
 
 
 #: verbs quick enough to run for real (seconds), with their extra arguments
@@ -357,6 +362,28 @@ def test_a_sequence_announces_every_file_and_keys_carry_units(group, tmp_path, c
     if group == "study":                           # --display-units reached the page: pressures in MPa
         html = Path(docs[("study", "report")]["report"]).read_text(encoding="utf-8")
         assert "[MPa]" in html and "[bar]" not in html
+
+
+def test_surrogate_check_outside_the_envelope_names_the_worst_inputs_unit(tmp_path, capsys, monkeypatch):
+    """Weights whose envelope admits strut rates of +-10 mm/s only: the bump leaves it on both
+    sides, and the check's JSON gives the worst input's value and envelope beside that input's
+    unit (the rate's, m/s); the excursion in envelope widths follows from them by hand."""
+    from offhighway.cli.surrogate import default_weights
+    from offhighway.suspension.surrogate_weights import load_weights
+    monkeypatch.chdir(tmp_path)
+    w = load_weights(default_weights())
+    k = w.inputs.index("rate")
+    w.envelope_min[k], w.envelope_max[k] = -0.01, 0.01
+    w.save(tmp_path / "narrow.npz")
+    doc = _run_checked(("surrogate", "check"), ["--weights", str(tmp_path / "narrow.npz"), "--maneuvers", "bump"],
+                       tmp_path, capsys)
+    rng = doc["maneuvers"]["bump"]["surrogate_range"]
+    assert set(rng) == {"fl", "fr"}
+    for side in rng.values():
+        worst = side["worst"]
+        assert worst["input"] == "rate" and worst["unit"] == "m/s" and worst["envelope"] == [-0.01, 0.01]
+        assert abs(worst["value"]) > 0.01 and side["samples_outside"] == side["outside_per_input"]["rate"] > 0
+        assert side["worst_excursion"] == pytest.approx((abs(worst["value"]) - 0.01) / 0.02, rel=1e-12)
 
 
 def test_simulate_set_and_metrics(tmp_path, capsys):

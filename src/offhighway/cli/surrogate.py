@@ -149,6 +149,30 @@ def default_weights() -> Path:
     return Path(__file__).resolve().parents[1] / "data" / "hydro_strut_surrogate.npz"
 
 
+def range_json(report: dict | None) -> dict | None:
+    """A run's input-range report (``meta["surrogate_range"]``: per front strut
+    :func:`~offhighway.suspension.surrogate_strut.range_report`) as the check's JSON: the counts
+    and the worst excursion (in envelope widths) as they are, and the worst input's value and
+    envelope in its own SI unit, named beside them (docs/cli.md: a ``value`` beside its ``unit``):
+    ``"worst": {"input": "rate", "value": 1.3, "envelope": [-1.0, 1.0], "unit": "m/s"}``, None
+    while every input stays inside the envelope."""
+    if report is None:
+        return None
+    from ..surrogate.data import INPUT_UNITS
+    from ..suspension.surrogate_kernel import STATE_MLP_INPUTS
+    units = dict(zip(STATE_MLP_INPUTS, INPUT_UNITS))
+    out = {}
+    for side, r in report.items():
+        worst = None
+        if r["worst_input"] is not None:
+            worst = {"input": r["worst_input"], "value": r["worst_value"], "envelope": r["worst_envelope"],
+                     "unit": units[r["worst_input"]]}
+        out[side] = {"samples": r["samples"], "samples_outside": r["samples_outside"],
+                     "outside_per_input": r["outside_per_input"], "worst_excursion": r["worst_excursion"],
+                     "worst": worst}
+    return out
+
+
 def _check(args) -> int:
     from ..fileio import atomic_write_bytes
     from ..maneuvers.standard import time_history_names as maneuver_names
@@ -169,7 +193,7 @@ def _check(args) -> int:
         doc["maneuvers"][name] = {"held_out": name in HELD_OUT_MANEUVERS, "worst_channel": ch,
                                   "worst_nrmse_pct": worst_pct,
                                   "rtf_physics": ref.meta["rtf"], "rtf_surrogate": cand.meta["rtf"],
-                                  "surrogate_range": cand.meta.get("surrogate_range"), "channels": met}
+                                  "surrogate_range": range_json(cand.meta.get("surrogate_range")), "channels": met}
     phys_res, sur_res = rig_loops(veh.front_suspension.strut, sur.front_suspension.strut)
     doc["rig_loops"] = loop_errors(phys_res, sur_res)
     if args.plot:
