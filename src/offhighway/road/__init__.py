@@ -9,7 +9,15 @@ inertial (x, y) [m], ISO 8855 axes (x forward, y left, z up).  ``from_spec(text)
 builds one from a road spec such as ``iso8608:C:3`` (grammar and bounds:
 :mod:`offhighway.road.spec`).
 """
+import typing as _typing
+
 from .._lazy import lazy_names
+
+if _typing.TYPE_CHECKING:
+    from pathlib import Path
+    from typing import Any
+
+    from .base import FlatRoad, Road
 
 #: where each public name lives: imported on first use (:mod:`offhighway._lazy`)
 _NAMES = {
@@ -28,13 +36,13 @@ _NAMES = {
 __getattr__, __dir__ = lazy_names(__name__, _NAMES, globals())
 
 
-def flat(z0: float = 0.0, mu: float = 1.0):
+def flat(z0: float = 0.0, mu: float = 1.0) -> "FlatRoad":
     """A horizontal, unbounded road at height ``z0`` [m] (a :class:`~.base.FlatRoad`)."""
     from .base import FlatRoad
     return FlatRoad(z0=z0, mu=mu)
 
 
-def load(path, **kw):
+def load(path: "str | Path", **kw: "Any") -> "Road":
     """Load a road file by its suffix: ``.crg`` (OpenCRG) or ``.rdf`` (Adams 2D poly_line); a :class:`Road`."""
     from pathlib import Path
     from ..errors import FileFormatError

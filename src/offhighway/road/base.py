@@ -25,8 +25,10 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from ..checks import finite_number
 from ..errors import InputError, InvalidValueError
@@ -51,7 +53,7 @@ def is_number(token: str) -> bool:
 MAX_ROAD_FILE_BYTES = 512 * 1024 ** 2
 
 
-def read_road_text(path, what: str, encoding: str) -> tuple:
+def read_road_text(path: str | Path, what: str, encoding: str) -> tuple[Path, str]:
     """``(Path, text)`` of a road file, or :class:`FileFormatError` naming the path as given
     when it cannot be read (missing, a folder, not a regular file, larger than
     :data:`MAX_ROAD_FILE_BYTES`, a name too long, a NUL in the name, ...:
@@ -63,7 +65,7 @@ def read_road_text(path, what: str, encoding: str) -> tuple:
     return Path(path), raw.decode(encoding, errors="replace")
 
 
-def check_finite_point(name, x, y) -> None:
+def check_finite_point(name: str, x: NDArray[Any], y: NDArray[Any]) -> None:
     """Raise :class:`InvalidValueError` for the first query point with a NaN/inf coordinate."""
     bad = ~(np.isfinite(x) & np.isfinite(y))
     if np.any(bad):
@@ -72,7 +74,7 @@ def check_finite_point(name, x, y) -> None:
                                 "road query points must be finite numbers [m]")
 
 
-def check_mu(src, mu) -> float:
+def check_mu(src: str, mu: float) -> float:
     """The friction scaling ``mu`` as a float, or :class:`InvalidValueError` unless finite and >= 0."""
     return finite_number(src, "mu", mu, 0.0)
 
@@ -88,40 +90,40 @@ class Road:
     #: ``"error"`` | ``"hold"`` | ``"flat"`` -- what happens outside :attr:`extent`
     extension = "error"
 
-    def __init__(self, extent=(-math.inf, math.inf, -math.inf, math.inf), mu: float = 1.0,
-                 extension: str = "error"):
-        self.extent = tuple(float(v) for v in extent)
+    def __init__(self, extent: tuple[float, ...] | list[float] = (-math.inf, math.inf, -math.inf, math.inf),
+                 mu: float = 1.0, extension: str = "error") -> None:
+        self.extent: tuple[float, ...] = tuple(float(v) for v in extent)
         self.mu = check_mu(self.name, mu)
         if extension not in ("error", "hold", "flat"):
             raise InvalidValueError(self.name, "extension", extension, "must be 'error', 'hold' or 'flat'")
         self.extension = extension
 
     # -- protocol -----------------------------------------------------------
-    def height(self, x, y):
+    def height(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]:
         """Road height z [m] at (x, y) [m] (inertial frame, z up)."""
-        x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
-        check_finite_point(self.name, x, y)
+        xa, ya = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+        check_finite_point(self.name, xa, ya)
         if self.extension == "flat":
-            outside = self._outside(x, y)
+            outside = self._outside(xa, ya)
             if np.any(outside):
-                z = np.full(x.shape, self.flat_level())
+                z = np.full(xa.shape, self.flat_level())
                 inside = ~outside
                 if np.any(inside):
-                    z[inside] = self._height(x[inside], y[inside])
+                    z[inside] = self._height(xa[inside], ya[inside])
                 return z
-            return self._height(x, y)
-        x, y = self._apply_extent(x, y)
-        return self._height(x, y)
+            return self._height(xa, ya)
+        xa, ya = self._apply_extent(xa, ya)
+        return self._height(xa, ya)
 
     def flat_level(self) -> float:
         """Height [m] used outside the extent by the ``"flat"`` policy: the mean of
         :meth:`_height` along the finite edges of :attr:`extent` (0 if none is finite)."""
-        cached = getattr(self, "_flat_level_cache", None)
+        cached: float | None = getattr(self, "_flat_level_cache", None)
         if cached is not None:
             return cached
         x0, x1, y0, y1 = self.extent
-        samples = []
-        def span(a, b, fallback):
+        samples: list[NDArray[np.float64]] = []
+        def span(a: float, b: float, fallback: float) -> NDArray[np.float64]:
             if math.isfinite(a) and math.isfinite(b):
                 return np.linspace(a, b, 201)
             return np.array([fallback])
@@ -137,59 +139,62 @@ class Road:
         self._flat_level_cache = level
         return level
 
-    def _outside(self, x, y):
+    def _outside(self, x: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray[np.bool_]:
         x0, x1, y0, y1 = self.extent
         return (x < x0) | (x > x1) | (y < y0) | (y > y1)
 
-    def normal(self, x, y, h: float = 1e-3):
+    def normal(self, x: ArrayLike, y: ArrayLike, h: float = 1e-3) -> NDArray[np.float64]:
         """Unit surface normal (nx, ny, nz), nz > 0, at (x, y) from central differences of
         :meth:`height` (step ``h`` m); shape ``broadcast(x, y).shape + (3,)``."""
-        x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+        xa, ya = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
         if self.extension == "error":
-            self._apply_extent(x, y)   # raise for the query point itself, not for x +- h
+            self._apply_extent(xa, ya)   # raise for the query point itself, not for x +- h
             x0, x1, y0, y1 = self.extent
             # one-sided differences at the very edge
-            xp, xm = np.minimum(x + h, x1), np.maximum(x - h, x0)
-            yp, ym = np.minimum(y + h, y1), np.maximum(y - h, y0)
+            xp, xm = np.minimum(xa + h, x1), np.maximum(xa - h, x0)
+            yp, ym = np.minimum(ya + h, y1), np.maximum(ya - h, y0)
             dx = np.where(xp - xm > 0, xp - xm, 1.0)
             dy = np.where(yp - ym > 0, yp - ym, 1.0)
-            dzdx = (self.height(xp, y) - self.height(xm, y)) / dx
-            dzdy = (self.height(x, yp) - self.height(x, ym)) / dy
+            dzdx = (self.height(xp, ya) - self.height(xm, ya)) / dx
+            dzdy = (self.height(xa, yp) - self.height(xa, ym)) / dy
             n = np.stack([-dzdx, -dzdy, np.ones_like(dzdx)], axis=-1)
-            return n / np.linalg.norm(n, axis=-1, keepdims=True)
-        dzdx = (self.height(x + h, y) - self.height(x - h, y)) / (2 * h)
-        dzdy = (self.height(x, y + h) - self.height(x, y - h)) / (2 * h)
+            edge: NDArray[np.float64] = n / np.linalg.norm(n, axis=-1, keepdims=True)
+            return edge
+        dzdx = (self.height(xa + h, ya) - self.height(xa - h, ya)) / (2 * h)
+        dzdy = (self.height(xa, ya + h) - self.height(xa, ya - h)) / (2 * h)
         n = np.stack([-dzdx, -dzdy, np.ones_like(dzdx)], axis=-1)
-        return n / np.linalg.norm(n, axis=-1, keepdims=True)
+        unit: NDArray[np.float64] = n / np.linalg.norm(n, axis=-1, keepdims=True)
+        return unit
 
-    def friction(self, x, y):
+    def friction(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]:
         """Road friction scaling [-] at (x, y) (multiplies the tyre's LMUX/LMUY)."""
-        x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
-        return np.full(x.shape, self.mu)
+        xa, _ = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+        return np.full(xa.shape, self.mu)
 
     @property
-    def metadata(self) -> dict:
+    def metadata(self) -> dict[str, Any]:
         """Descriptive facts about the road (name, source, synthetic flag, statistics ...)."""
-        meta = getattr(self, "_metadata", None)
+        meta: dict[str, Any] | None = getattr(self, "_metadata", None)
         if meta is None:
             meta = {}
             self._metadata = meta
         meta.setdefault("name", self.name)
         return meta
 
-    def describe(self) -> dict:
+    def describe(self) -> dict[str, Any]:
         """A JSON-ready summary: name, type, extent, extension policy, friction, metadata."""
-        def num(v):
+        def num(v: float) -> float | str | None:
             return v if math.isfinite(v) else (None if math.isnan(v) else ("inf" if v > 0 else "-inf"))
         return {"name": self.name, "type": type(self).__name__,
                 "extent": [num(v) for v in self.extent], "extension": self.extension,
                 "mu": self.mu, "metadata": dict(self.metadata)}
 
     # -- helpers ------------------------------------------------------------
-    def _height(self, x, y):  # pragma: no cover - abstract
+    def _height(self, x: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray[np.float64]:  # pragma: no cover - abstract
         raise NotImplementedError
 
-    def _apply_extent(self, x, y):
+    def _apply_extent(self, x: NDArray[np.float64], y: NDArray[np.float64]
+                      ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         x0, x1, y0, y1 = self.extent
         outside = (x < x0) | (x > x1) | (y < y0) | (y > y1)
         if not np.any(outside):
@@ -208,23 +213,23 @@ class FlatRoad(Road):
 
     name = "flat"
 
-    def __init__(self, z0: float = 0.0, mu: float = 1.0):
+    def __init__(self, z0: float = 0.0, mu: float = 1.0) -> None:
         super().__init__(mu=mu)
         if not (math.isfinite(z0) and abs(z0) <= MAX_ABS_M):
             raise InvalidValueError(self.name, "z0", z0, f"height must be finite, |z0| <= {MAX_ABS_M:g} m")
         self.z0 = float(z0)
 
-    def _height(self, x, y):
+    def _height(self, x: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray[np.float64]:
         return np.full(np.shape(x), self.z0)
 
-    def normal(self, x, y, h: float = 1e-3):
+    def normal(self, x: ArrayLike, y: ArrayLike, h: float = 1e-3) -> NDArray[np.float64]:
         shape = np.broadcast(np.asarray(x), np.asarray(y)).shape
         n = np.zeros(shape + (3,))
         n[..., 2] = 1.0
         return n
 
 
-def is_level_plane(road) -> bool:
+def is_level_plane(road: object) -> bool:
     """Whether ``road`` is the level plane :class:`FlatRoad` (by type or by the name ``"flat"``): it
     exists everywhere and any grid cell samples it exactly, so the road grids sample it on 1 m
     cells and over wherever a vehicle may go."""

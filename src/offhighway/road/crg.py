@@ -60,8 +60,10 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from ..errors import FileFormatError, InvalidValueError
 from .base import Road, RoadExtentError, check_finite_point
@@ -79,7 +81,7 @@ class CrgRoad(CrgReferenceLine, Road):
 
     name = "crg"
 
-    def __init__(self, data: dict, extension: str = "error", mu: float = 1.0):
+    def __init__(self, data: dict[str, Any], extension: str = "error", mu: float = 1.0) -> None:
         self.data = data
         p = data.get("source", data["path"])
         self.name = Path(data["path"]).stem
@@ -234,12 +236,12 @@ class CrgRoad(CrgReferenceLine, Road):
                           "curved": bool(np.ptp(np.unwrap(phi)) > 1e-12)}
 
     # -- protocol ----------------------------------------------------------
-    def _outside_uv(self, u, v):
+    def _outside_uv(self, u: NDArray[np.float64], v: NDArray[np.float64]) -> NDArray[np.bool_]:
         eps = 1e-9
-        inside = (u >= self.u[0] - eps) & (u <= self.u[-1] + eps) & (v >= self.v[0] - eps) & (v <= self.v[-1] + eps)
+        inside: NDArray[np.bool_] = (u >= self.u[0] - eps) & (u <= self.u[-1] + eps) & (v >= self.v[0] - eps) & (v <= self.v[-1] + eps)
         return ~inside
 
-    def height(self, x, y):
+    def height(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]:
         """Road height z [m] at inertial (x, y) [m]; never NaN (see the class and module doc)."""
         x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
         check_finite_point(self.name, x, y)
@@ -268,15 +270,15 @@ class CrgRoad(CrgReferenceLine, Road):
             z = np.where(off, 0.0 if self._flat_zero else self.flat_level(), z)
         return z
 
-    def _outside(self, x, y):
+    def _outside(self, x: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray[np.bool_]:
         u, v = self.xy_to_uv(x, y)
         return self._outside_uv(u, v)
 
-    def _apply_extent(self, x, y):
+    def _apply_extent(self, x: NDArray[np.float64], y: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         self.height(x, y)   # raises for points off the grid under the "error" policy
         return x, y
 
-    def _height(self, x, y):
+    def _height(self, x: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray[np.float64]:
         u, v = self.xy_to_uv(x, y)
         return self._z_uv(np.clip(u, self.u[0], self.u[-1]), np.clip(v, self.v[0], self.v[-1]))
 
@@ -286,7 +288,7 @@ class CrgRoad(CrgReferenceLine, Road):
             edge = np.concatenate([self._zf[0], self._zf[-1], self._zf[:, 0], self._zf[:, -1]])
         return float(np.nanmean(edge) + np.mean(self.rz))
 
-    def grid_points(self):
+    def grid_points(self) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
         """(x, y, z) [m] of every grid node (after NaN handling and mods; z is NaN at the
         nodes GRID_NAN_MODE 0 keeps undefined)."""
         U, V = np.meshgrid(self.u, self.v, indexing="ij")
@@ -296,7 +298,7 @@ class CrgRoad(CrgReferenceLine, Road):
             Z = np.where(self._undefined, np.nan, Z)
         return X, Y, Z
 
-    def statistics(self) -> dict:
+    def statistics(self) -> dict[str, float]:
         """Min, max, mean, RMS about the mean [m] of the elevation grid: its defined cells (the
         undefined ones of GRID_NAN_MODE 0 left out, their count is ``metadata["undefined_cells"]``),
         the reference line's z not included."""
@@ -305,7 +307,7 @@ class CrgRoad(CrgReferenceLine, Road):
                 "z_rms": float(np.sqrt(np.mean((z - z.mean()) ** 2)))}
 
 
-def load_crg(path, extension: str = "error", mu: float = 1.0) -> CrgRoad:
+def load_crg(path: str | Path, extension: str = "error", mu: float = 1.0) -> CrgRoad:
     """Read an OpenCRG text file (see module doc) into a :class:`CrgRoad`.
 
     ``extension``: ``"error"`` (default), ``"hold"``, ``"flat"`` or ``"file"`` (the

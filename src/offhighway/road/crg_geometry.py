@@ -6,8 +6,10 @@ has the conventions)."""
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 
 class CrgReferenceLine:
@@ -16,8 +18,26 @@ class CrgReferenceLine:
     sections' ``v`` and the filled grid ``_zf`` (with ``_undefined``, the cells GRID_NAN_MODE 0
     keeps undefined), all set by the road's constructor."""
 
+    #: the reference line's nodes u [m] (uniform, step ``uinc`` [m]) and the long sections' v [m]
+    u: NDArray[np.float64]
+    uinc: float
+    v: NDArray[np.float64]
+    #: the reference line at the nodes: x, y, z [m], heading phi [rad] (per segment), banking [m/m]
+    rx: NDArray[np.float64]
+    ry: NDArray[np.float64]
+    rz: NDArray[np.float64]
+    phi: NDArray[np.float64]
+    bank: NDArray[np.float64]
+    #: the filled elevation grid [m] (nu, nv) and the cells GRID_NAN_MODE 0 keeps undefined (None: none)
+    _zf: NDArray[np.float64]
+    _undefined: NDArray[np.bool_] | None
+    #: the node normals' x and y (scaled so that the offset along them is v), and a k-d tree of the nodes
+    nx: NDArray[np.float64]
+    ny: NDArray[np.float64]
+    _tree: Any
+
     # -- geometry ----------------------------------------------------------
-    def _build_normals(self):
+    def _build_normals(self) -> None:
         t = np.stack([np.cos(self.phi), np.sin(self.phi)], axis=1)
         nodes_t = np.vstack([t[:1], t[:-1] + t[1:], t[-1:]])
         nodes_t /= np.linalg.norm(nodes_t, axis=1, keepdims=True)
@@ -30,7 +50,7 @@ class CrgReferenceLine:
         from scipy.spatial import cKDTree
         self._tree = cKDTree(np.stack([self.rx, self.ry], axis=1))
 
-    def _transform(self, rot, cx, cy, tx, ty, dz):
+    def _transform(self, rot: float, cx: float, cy: float, tx: float, ty: float, dz: float) -> None:
         """Rotate the refline by ``rot`` about (cx, cy), then move (cx, cy) to (tx, ty); z += dz."""
         c, s = math.cos(rot), math.sin(rot)
         dx, dy = self.rx - cx, self.ry - cy
@@ -39,33 +59,33 @@ class CrgReferenceLine:
         self.rz = self.rz + dz
         self._build_normals()
 
-    def _node(self, u):
+    def _node(self, u: NDArray[np.float64]) -> tuple[NDArray[np.int_], NDArray[np.float64]]:
         """Segment index i (0 ... nu - 2) and the position s in node units of u [m] clipped to the grid."""
         s = np.clip((u - self.u[0]) / self.uinc, 0.0, self.u.size - 1)
         # clip the index, not s - 1e-12: at 16384 nodes and more nu - 1 - 1e-12 rounds to nu - 1
         return np.minimum(np.floor(s).astype(int), self.u.size - 2), s
 
-    def uv_to_xy(self, u, v):
+    def uv_to_xy(self, u: ArrayLike, v: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """Inertial (x, y) [m] of curved coordinates (u, v) [m]."""
-        u = np.asarray(u, dtype=float)
-        v = np.asarray(v, dtype=float)
-        i, s = self._node(u)
+        ua = np.asarray(u, dtype=np.float64)
+        va = np.asarray(v, dtype=np.float64)
+        i, s = self._node(ua)
         f = s - i
         # beyond the ends: extend along the end segments
-        ext = (u - self.u[0]) / self.uinc - s
+        ext = (ua - self.u[0]) / self.uinc - s
         f = f + ext
         rx = self.rx[i] + f * (self.rx[i + 1] - self.rx[i])
         ry = self.ry[i] + f * (self.ry[i + 1] - self.ry[i])
         nx = self.nx[i] + np.clip(f, 0, 1) * (self.nx[i + 1] - self.nx[i])
         ny = self.ny[i] + np.clip(f, 0, 1) * (self.ny[i + 1] - self.ny[i])
-        return rx + v * nx, ry + v * ny
+        return rx + va * nx, ry + va * ny
 
-    def xy_to_uv(self, x, y):
+    def xy_to_uv(self, x: ArrayLike, y: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """Curved coordinates (u, v) [m] of inertial points (x, y) [m] (may lie outside the grid)."""
-        x = np.asarray(x, dtype=float)
-        y = np.asarray(y, dtype=float)
-        shape = np.broadcast(x, y).shape
-        px, py = np.broadcast_to(x, shape).ravel(), np.broadcast_to(y, shape).ravel()
+        xa = np.asarray(x, dtype=np.float64)
+        ya = np.asarray(y, dtype=np.float64)
+        shape = np.broadcast(xa, ya).shape
+        px, py = np.broadcast_to(xa, shape).ravel(), np.broadcast_to(ya, shape).ravel()
         nseg = self.u.size - 1
         _, k = self._tree.query(np.stack([px, py], axis=1))
         k = np.minimum(k, self.u.size - 1)
@@ -96,7 +116,7 @@ class CrgReferenceLine:
             best_v[lost] = np.where(np.isfinite(vv), vv, np.inf)
         return best_u.reshape(shape), best_v.reshape(shape)
 
-    def _solve_segment(self, i, px, py):
+    def _solve_segment(self, i: NDArray[np.int_], px: NDArray[np.float64], py: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_]]:
         # P = R(t) + v N(t); R, N linear in t on segment i  ->  cross(P - R(t), N(t)) = 0, quadratic in t
         ax, ay = self.rx[i], self.ry[i]
         bx, by = self.rx[i + 1] - ax, self.ry[i + 1] - ay
@@ -124,11 +144,11 @@ class CrgReferenceLine:
             vv = ((px - rx) * nx + (py - ry) * ny) / n2
         return t, vv, ok & np.isfinite(vv)
 
-    def _phi_at(self, u):
+    def _phi_at(self, u: NDArray[np.float64]) -> NDArray[np.float64]:
         i, _ = self._node(u)
         return self.phi[i]
 
-    def _eval_uv(self, u, v):
+    def _eval_uv(self, u: NDArray[np.float64], v: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.bool_] | None]:
         """Heights [m] at (u, v) inside the grid from the filled grid, and a mask of the points
         whose interpolation uses a cell that GRID_NAN_MODE 0 keeps undefined (None: none)."""
         zr = np.interp(u, self.u, self.rz)
@@ -136,11 +156,12 @@ class CrgReferenceLine:
         zg, undefined = _bilinear(self.u, self.v, self._zf, u, v, self._undefined)
         return zr + b * v + zg, undefined
 
-    def _z_uv(self, u, v):
+    def _z_uv(self, u: NDArray[np.float64], v: NDArray[np.float64]) -> NDArray[np.float64]:
         return self._eval_uv(u, v)[0]
 
 
-def _bilinear(ug, vg, zg, u, v, undefined=None):
+def _bilinear(ug: NDArray[np.float64], vg: NDArray[np.float64], zg: NDArray[np.float64], u: NDArray[np.float64], v: NDArray[np.float64], undefined: NDArray[np.bool_] | None = None
+              ) -> tuple[NDArray[np.float64], NDArray[np.bool_] | None]:
     """Bilinear interpolation of ``zg`` on the grid (ug uniform, vg increasing) at (u, v) in it,
     and (with ``undefined``, a mask of zg's nodes) whether a node of nonzero weight is undefined."""
     su = np.clip((u - ug[0]) / (ug[1] - ug[0]), 0, ug.size - 1)

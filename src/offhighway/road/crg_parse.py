@@ -6,8 +6,11 @@ from __future__ import annotations
 
 import math
 import re
+from pathlib import Path
+from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from ..errors import FileFormatError, InvalidValueError, MissingFieldError
 from .base import MAX_ABS_M, is_number as _isnum, read_road_text
@@ -48,9 +51,10 @@ _OPT_KEYS = {"border_mode_u": "bdmu", "border_mode_v": "bdmv", "border_offset_u"
 _KEYWORD = {short: key.upper() for table in (_HEAD_KEYS, _MOD_KEYS, _OPT_KEYS) for key, short in table.items()}
 
 
-def _parse_kv(p, blockname, lines, table, where):
+def _parse_kv(p: Path, blockname: str, lines: list[tuple[int, str]], table: dict[str, str],
+              where: dict[str, int]) -> dict[str, float]:
     """``{short: value}`` of a ``KEY = value`` block; ``where[short]`` gets the value's line."""
-    out = {}
+    out: dict[str, float] = {}
     for ln, s in lines:
         s = re.sub(r"!.*", "", s).strip()
         if not s or s.startswith("*"):
@@ -73,13 +77,13 @@ def _parse_kv(p, blockname, lines, table, where):
     return out
 
 
-def _field(data, key):
+def _field(data: dict[str, Any], key: str) -> str:
     """``"line N: KEYWORD"`` of a header/mods/opts value (``"KEYWORD"`` when it has no line)."""
     ln = data.get("lines", {}).get(key)
     return f"line {ln}: {_KEYWORD[key]}" if ln else _KEYWORD[key]
 
 
-def read_crg(path) -> dict:
+def read_crg(path: str | Path) -> dict[str, Any]:
     """Parse an OpenCRG text file into a dict (head, mods, opts, z grid with NaNs, channels).
 
     Raises :class:`~offhighway.errors.FileFormatError`, ``InvalidValueError`` or
@@ -87,8 +91,8 @@ def read_crg(path) -> dict:
     p, text = read_road_text(path, "CRG file", "latin-1")
     lines = text.splitlines()
     blocks: dict[str, list[tuple[int, str]]] = {}
-    cur = None
-    data_start = None
+    cur: str | None = None
+    data_start: int | None = None
     for i, line in enumerate(lines, 1):
         s = line.rstrip()
         if s.startswith("$$$$"):
@@ -106,8 +110,8 @@ def read_crg(path) -> dict:
         raise FileFormatError(p, "$KD_Definition", None, "missing channel definition block (not an OpenCRG file?)")
     if data_start is None:
         raise FileFormatError(p, "$$$$", None, "missing end-of-header marker before the data")
-    fmt = None
-    chans = []   # (line, kind, name, unit, extra)
+    fmt: str | None = None
+    chans: list[tuple[int, str, str, str, list[str]]] = []   # (line, kind, name, unit, extra)
     for ln, s in blocks["KD_DEFINITION"]:
         s = s.strip()
         if not s or s.startswith("*") or s.startswith("!"):
@@ -128,8 +132,8 @@ def read_crg(path) -> dict:
     nd = len(dchans)
     if nd == 0:
         raise FileFormatError(p, "$KD_Definition", None, "no data channels ('D:long section 1,m', ...)")
-    rows = []
-    row_lines = []
+    rows: list[list[float]] = []
+    row_lines: list[int] = []
     for ln in range(data_start + 1, len(lines) + 1):
         s = lines[ln - 1].rstrip("\r\n")
         if not s.strip():
@@ -141,7 +145,7 @@ def read_crg(path) -> dict:
             toks = [t for t in toks if t != ""]
         if len(toks) != nd:
             raise FileFormatError(p, f"line {ln}", s.strip(), f"expected {nd} values of {width} characters ({fmt})")
-        row = []
+        row: list[float] = []
         for t, ch in zip(toks, dchans):
             if t.lower() == "*missing*":
                 row.append(np.nan)
@@ -168,7 +172,7 @@ def read_crg(path) -> dict:
     for key in ("ROAD_CRG_FILE",):
         if key in blocks:
             raise FileFormatError(p, f"${key}", None, "CRG file references are not supported; load the referenced file")
-    info = {"lines": where}
+    info: dict[str, Any] = {"lines": where}
     nu = kd.shape[0]
     # virtual u channel
     ubeg = head.get("ubeg", 0.0)
@@ -201,8 +205,10 @@ def read_crg(path) -> dict:
                                 f"inconsistent with start {ubeg:g} m + ({nu} - 1) cross sections x increment "
                                 f"{uinc:g} m = {ubeg + (nu - 1) * uinc:g} m")
     # dependent channels
-    ip = is_ = ib = None
-    lsec = []
+    ip: int | None = None
+    is_: int | None = None
+    ib: int | None = None
+    lsec: list[tuple[str, float, int, int]] = []
     for j, (ln, kind, name, unit, extra) in enumerate(dchans):
         if name == "reference line phi":
             if unit != "rad":
@@ -264,7 +270,7 @@ def read_crg(path) -> dict:
             "lines": where, "row_lines": row_lines}
 
 
-def _v_positions(p, head, info, nv):
+def _v_positions(p: Path, head: dict[str, float], info: dict[str, Any], nv: int) -> NDArray[np.floating[Any]]:
     """v [m] of ``nv`` numbered long sections from LONG_SECTION_V_RIGHT / LEFT / INCREMENT."""
     if "vmax" in head and "vmin" not in head:
         raise MissingFieldError(p, "$ROAD_CRG LONG_SECTION_V_RIGHT", None,
@@ -290,5 +296,5 @@ def _v_positions(p, head, info, nv):
     return vmin + np.arange(nv) * vinc
 
 
-def _glued(tok):
+def _glued(tok: str) -> bool:
     return bool(re.search(r"\d-\d|\d\*|\*\S+\*\S", tok))

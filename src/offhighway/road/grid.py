@@ -19,8 +19,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from .._numba import njit
 from ..caches import BoundedCache
@@ -36,12 +38,12 @@ class RoadGrid:
     dx: float
     y0: float
     dy: float
-    z: np.ndarray
+    z: NDArray[np.float64]
     mu: float
     name: str
 
     @property
-    def header(self) -> np.ndarray:
+    def header(self) -> NDArray[np.float64]:
         """(x0, dx, nx, y0, dy, ny, mu) as float64 -- the kernel's view of the grid."""
         nx, ny = self.z.shape
         return np.array([self.x0, self.dx, nx, self.y0, self.dy, ny, self.mu])
@@ -54,7 +56,7 @@ class RoadGrid:
 MAX_GRID_CELLS = 50_000_000
 
 
-def sample_road(road, x_min: float, x_max: float, y_min: float, y_max: float,
+def sample_road(road: Any, x_min: float, x_max: float, y_min: float, y_max: float,
                 dx: float = 0.01, dy: float = 0.05, max_cells: int = MAX_GRID_CELLS) -> RoadGrid:
     """Sample ``road.height`` on a regular grid covering [x_min, x_max] x [y_min, y_max] (inclusive).
 
@@ -98,7 +100,7 @@ def _nodes(span: float, step: float) -> float:
 
 
 @njit(cache=True)
-def _catmull_rom(t):
+def _catmull_rom(t: float) -> tuple[float, float, float, float, float, float, float, float]:
     """Catmull-Rom (cubic convolution, a = -0.5) weights of the 4 nodes -1, 0, 1, 2 at ``t`` in [0, 1],
     and their derivatives."""
     t2 = t * t
@@ -115,7 +117,8 @@ def _catmull_rom(t):
 
 
 @njit(cache=True)
-def grid_height_normal_s(rhead, rz, x, y):
+def grid_height_normal_s(rhead: NDArray[np.float64], rz: NDArray[np.float64], x: float, y: float
+                         ) -> tuple[float, float, float, float, bool]:
     """Height [m], unit normal (nx, ny, nz) and an in-grid flag at (x, y) on a road grid.
 
     Bicubic convolution (Catmull-Rom) through the grid heights: it interpolates the samples,
@@ -128,7 +131,8 @@ def grid_height_normal_s(rhead, rz, x, y):
 
 
 @njit(cache=True, inline="always")
-def grid_height_normal_at(hd, o_head, z, o_z, x, y):
+def grid_height_normal_at(hd: NDArray[np.float64], o_head: int, z: NDArray[np.float64], o_z: int, x: float, y: float
+                          ) -> tuple[float, float, float, float, bool]:
     """:func:`grid_height_normal_s` on flat storage, the form the real-time model's right-hand side
     inlines (no array views): the header's 7 values at ``hd[o_head:]``, the ``nx * ny`` heights
     (C order) at ``z[o_z:]``.  Returns ``(h, nx, ny, nz, ok)``."""
@@ -173,8 +177,8 @@ def grid_height_normal_at(hd, o_head, z, o_z, x, y):
     return h, -gx / nn, -gy / nn, 1.0 / nn, ok
 
 
-def contact_layers(grid: RoadGrid, front_tire, rear_tire, fz_front: float, fz_rear: float,
-                   keep: bool = True) -> np.ndarray:
+def contact_layers(grid: RoadGrid, front_tire: Any, rear_tire: Any, fz_front: float, fz_rear: float,
+                   keep: bool = True) -> NDArray[np.float64]:
     """The road heights [m] the front (layer 0) and rear (layer 1) tyres see on ``grid``: shape
     ``(2, nx, ny)``.
 
@@ -193,7 +197,7 @@ def contact_layers(grid: RoadGrid, front_tire, rear_tire, fz_front: float, fz_re
     return layers
 
 
-def layer_spec(tire, fz: float) -> tuple:
+def layer_spec(tire: Any, fz: float) -> tuple[Any, ...]:
     """Everything but the grid that the contact layer of ``tire`` at static load ``fz`` [N] is
     computed from: ``("point",)``, or ``("enveloping", r0, a, shift, length, height, order)`` (unloaded
     radius [m], contact half length at ``fz`` [m], the ``.tir`` file's ``ELLIPS_*`` cams)."""
@@ -213,13 +217,16 @@ _LAYERS = BoundedCache(8, "enveloped layers")
 CACHES = {"enveloped_layers": _LAYERS}
 
 
-def _enveloped_layer(grid: RoadGrid, r0, a, shift, length, height, order, keep: bool = True) -> np.ndarray:
+def _enveloped_layer(grid: RoadGrid, r0: float, a: float, shift: float, length: float, height: float, order: float,
+                     *, keep: bool = True) -> NDArray[np.float64]:
     """The enveloped layer, kept for the grid (``keep=False``: a one-off grid, neither looked up nor
     kept, so that it pushes no maneuver's layer out)."""
     key = (float(r0), int(round(shift * a / grid.dx)), float(shift), float(length), float(height), float(order))
-    hit = _LAYERS.get(key, grid) if keep else None
+    hit: NDArray[np.float64] | None = _LAYERS.get(key, grid) if keep else None
     if hit is not None:
         return hit
-    layer = enveloped_profile(grid.z, grid.dx, r0, a, shift=shift, length=length, height=height, order=order)
+    layer: NDArray[np.float64] = enveloped_profile(grid.z, grid.dx, r0, a, shift=shift, length=length, height=height,
+                                                   order=order)
     layer.setflags(write=False)
-    return _LAYERS.put(key, layer, grid) if keep else layer
+    kept: NDArray[np.float64] = _LAYERS.put(key, layer, grid) if keep else layer
+    return kept

@@ -20,8 +20,10 @@ from __future__ import annotations
 import csv
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from ..errors import FileFormatError, InvalidValueError, UnitError
 from ..units import LENGTH, parse_unit
@@ -30,7 +32,7 @@ from .iso8608 import _spectrum
 from .tracks import TrackRoad
 
 #: per track: length [m], default test speed [m/s], synthetic Gd(n0) [m^3], seed
-TRACKS = {
+TRACKS: dict[str, dict[str, Any]] = {
     "smooth": {"length": 100.0, "speed_kmh": 12.0, "Gd_n0": 512e-6, "seed": 5008_1},
     "rough": {"length": 35.0, "speed_kmh": 5.0, "Gd_n0": 4096e-6, "seed": 5008_2},
 }
@@ -38,14 +40,14 @@ SPACING = 0.08   #: ordinate spacing of the synthetic tracks [m]
 N_MIN = 0.1      #: lowest roughness spatial frequency of the synthetic tracks [cycles/m]
 
 
-def _check_kind(kind):
+def _check_kind(kind: object) -> str:
     k = str(kind).lower().replace("iso5008-", "")
     if k not in TRACKS:
         raise InvalidValueError("iso5008()", "track", kind, "must be 'smooth' or 'rough'")
     return k
 
 
-def synthetic_profile(kind: str):
+def synthetic_profile(kind: str) -> tuple[NDArray[np.floating[Any]], NDArray[np.floating[Any]], NDArray[np.floating[Any]]]:
     """(x [m], z_left [m], z_right [m]) of the synthetic stand-in of ``kind``."""
     k = _check_kind(kind)
     spec = TRACKS[k]
@@ -66,7 +68,8 @@ def synthetic_profile(kind: str):
     return x, zl - base * taper, zr - base * taper
 
 
-def iso5008(track: str = "smooth", vehicle=None, track_width: float | None = None, ordinates=None,
+def iso5008(track: str = "smooth", vehicle: Any = None, track_width: float | None = None,
+            ordinates: str | Path | None = None,
             extension: str = "flat", x0: float = 0.0) -> TrackRoad:
     """ISO 5008 track ``"smooth"`` (100 m) or ``"rough"`` (35 m) as a :class:`TrackRoad`.
 
@@ -96,7 +99,7 @@ def iso5008(track: str = "smooth", vehicle=None, track_width: float | None = Non
     return road
 
 
-def load_ordinates(path):
+def load_ordinates(path: str | Path) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """Read a two-track ordinate table: (x [m], z_left [m], z_right [m]).
 
     * ``.rdf``: an Adams 2D poly_line file (its [UNITS] honoured);
@@ -107,8 +110,8 @@ def load_ordinates(path):
     p = Path(path)
     if p.suffix.lower() == ".rdf":
         from .rdf import load_rdf
-        r = load_rdf(path)
-        return r.x, r.z_left, r.z_right
+        rdf = load_rdf(path)
+        return rdf.x, rdf.z_left, rdf.z_right
     p, text = read_road_text(path, "ordinate table", "utf-8")
     try:
         rows = [(i, r) for i, r in enumerate(csv.reader(text.splitlines()), 1)
@@ -118,7 +121,8 @@ def load_ordinates(path):
     if not rows:
         raise FileFormatError(path, "line 1", None, "empty table; expected header 'x [m], z_left [m], z_right [m]'")
     hl, header = rows[0]
-    names, factors = [], []
+    names: list[str] = []
+    factors: list[float] = []
     for cell in header:
         c = cell.strip()
         unit = "m"
@@ -135,11 +139,11 @@ def load_ordinates(path):
     need = ["x", "z_left", "z_right"]
     if [n for n in names[:3]] != need:
         raise FileFormatError(path, f"line {hl}", ",".join(header), "header must name the columns x, z_left, z_right")
-    data = []
+    data: list[list[float]] = []
     for ln, r in rows[1:]:
         if len(r) < 3:
             raise FileFormatError(path, f"line {ln}", ",".join(r), "expected 3 values: x, z_left, z_right")
-        vals = []
+        vals: list[float] = []
         for c, nm in zip(r[:3], need):
             try:
                 v = float(c)

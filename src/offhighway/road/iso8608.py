@@ -25,8 +25,10 @@ the behaviour of measured roads and of the isotropic-surface model); pass
 from __future__ import annotations
 
 import math
+from typing import Any, Callable
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from ..checks import finite_number
 from ..errors import InvalidValueError
@@ -55,9 +57,9 @@ def class_limits(road_class: str) -> tuple[float, float, float]:
     return lo, g, hi
 
 
-def psd(n, gd_n0: float, w: float = WAVINESS):
+def psd(n: ArrayLike, gd_n0: float, w: float = WAVINESS) -> NDArray[np.float64]:
     """Gd(n) [m^3] of the ISO 8608 straight-line model at spatial frequency n [cycles/m]."""
-    return gd_n0 * (np.asarray(n, dtype=float) / N0) ** (-w)
+    return gd_n0 * (np.asarray(n, dtype=np.float64) / N0) ** (-w)
 
 
 def classify(gd_n0: float) -> str:
@@ -68,7 +70,7 @@ def classify(gd_n0: float) -> str:
     return "H"
 
 
-def check_class(road_class, src):
+def check_class(road_class: object, src: str) -> str:
     """The ISO 8608 class letter ``road_class`` (A-H, any case) upper-cased, else
     :class:`InvalidValueError` naming ``src``."""
     c = str(road_class).strip().upper()
@@ -77,8 +79,9 @@ def check_class(road_class, src):
     return c
 
 
-def random_profile(length: float, dx: float, gd_n0: float, seed=None, n_min: float = 0.01,
-                   n_max: float | None = None, w: float = WAVINESS, rng=None):
+def random_profile(length: float, dx: float, gd_n0: float, seed: int | None = None, n_min: float = 0.01,
+                   n_max: float | None = None, w: float = WAVINESS, rng: np.random.Generator | None = None
+                   ) -> tuple[NDArray[np.floating[Any]], NDArray[np.float64]]:
     """One random profile (x [m], z [m]) with PSD ``gd_n0 (n/n0)^-w`` on [n_min, n_max]."""
     rng = np.random.default_rng(seed) if rng is None else rng
     N = int(round(length / dx))
@@ -88,7 +91,8 @@ def random_profile(length: float, dx: float, gd_n0: float, seed=None, n_min: flo
     return x, np.append(z, z[0])
 
 
-def _spectrum(N, dx, gd_n0, n_min, n_max, w, rng):
+def _spectrum(N: int, dx: float, gd_n0: float, n_min: float, n_max: float | None, w: float,
+              rng: np.random.Generator) -> tuple[NDArray[np.complex128], NDArray[np.floating[Any]]]:
     n = np.fft.rfftfreq(N, dx)
     dn = 1.0 / (N * dx)
     nyq = 0.5 / dx
@@ -104,7 +108,8 @@ def _spectrum(N, dx, gd_n0, n_min, n_max, w, rng):
 
 
 def iso8608(road_class: str = "C", length: float = 200.0, dx: float = 0.05, seed: int | None = 0,
-            track: float | None = None, vehicle=None, coherence=None, n_min: float = 0.01,
+            track: float | None = None, vehicle: Any = None,
+            coherence: float | Callable[[NDArray[np.floating[Any]]], ArrayLike] | None = None, n_min: float = 0.01,
             n_max: float | None = 10.0, gd_n0: float | None = None, lead_in: float = 0.0,
             extension: str = "error", mu: float = 1.0) -> TrackRoad:
     """An ISO 8608 random road of ``road_class`` (A-H) as a :class:`TrackRoad`.
@@ -180,24 +185,25 @@ def iso8608(road_class: str = "C", length: float = 200.0, dx: float = 0.05, seed
                      name=f"iso8608-{c}-seed{seed}", metadata=meta)
 
 
-def _real(src, field, value, low, high, unit, low_open=False):
+def _real(src: str, field: str, value: object, low: float, high: float, unit: str, low_open: bool = False) -> float:
     """``value`` as a finite float in [low, high] (``(low, high]`` with ``low_open``), else
     :class:`InvalidValueError` (:func:`offhighway.checks.finite_number`)."""
     return finite_number(src, field, value, low, high, unit=unit, low_open=low_open)
 
 
-def estimate_psd(z, dx: float, nperseg: int | None = None):
+def estimate_psd(z: ArrayLike, dx: float, nperseg: int | None = None) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Welch estimate (n [cycles/m], Gd [m^3]) of a profile sampled every ``dx`` m."""
     from scipy.signal import welch
-    z = np.asarray(z, dtype=float)
+    za = np.asarray(z, dtype=float)
     if nperseg is None:
-        nperseg = min(z.size, 2 ** int(np.log2(max(z.size // 8, 16))))
-    return welch(z - z.mean(), fs=1.0 / dx, nperseg=nperseg, detrend="linear")
+        nperseg = min(za.size, 2 ** int(np.log2(max(za.size // 8, 16))))
+    freq, density = welch(za - za.mean(), fs=1.0 / dx, nperseg=nperseg, detrend="linear")
+    return freq, density
 
 
-def fit_gd_n0(n, gd, band=(0.05, 2.0), w: float = WAVINESS) -> float:
+def fit_gd_n0(n: ArrayLike, gd: ArrayLike, band: tuple[float, float] = (0.05, 2.0), w: float = WAVINESS) -> float:
     """Least-squares (in log) Gd(n0) [m^3] of a PSD with a fixed waviness w over ``band``."""
-    n = np.asarray(n, float)
-    gd = np.asarray(gd, float)
-    sel = (n >= band[0]) & (n <= band[1]) & (gd > 0)
-    return float(np.exp(np.mean(np.log(gd[sel] * (n[sel] / N0) ** w))))
+    na = np.asarray(n, float)
+    ga = np.asarray(gd, float)
+    sel = (na >= band[0]) & (na <= band[1]) & (ga > 0)
+    return float(np.exp(np.mean(np.log(ga[sel] * (na[sel] / N0) ** w))))

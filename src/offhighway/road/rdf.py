@@ -24,11 +24,14 @@ from __future__ import annotations
 
 import math
 import re
+from pathlib import Path
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from ..errors import FileFormatError, InvalidValueError, UnitError
-from ..units import ANGLE, LENGTH, parse_unit
+from ..units import ANGLE, LENGTH, Dim, parse_unit
 from .base import MAX_ABS_M, RoadExtentError, check_finite_point, read_road_text
 from .base import is_number as _isnum
 from .tracks import TrackRoad
@@ -49,7 +52,7 @@ def _strip_comment(line: str) -> str:
     return s.strip()
 
 
-def _unit_factor(path, field, text, dim):
+def _unit_factor(path: Path, field: str, text: str, dim: Dim) -> float:
     key = _ALIASES.get(text.strip().lower(), text.strip())
     try:
         u = parse_unit(key)
@@ -62,14 +65,16 @@ def _unit_factor(path, field, text, dim):
     return u.factor
 
 
-def read_rdf(path):
-    """Parse an RDF file into a dict: ``units``, ``model``, ``parameters``, ``data`` (ndarray, SI)."""
+def read_rdf(path: str | Path) -> tuple[Path, dict[str, dict[str, tuple[int, str]]], dict[str, list[tuple[int, str]]]]:
+    """Parse an RDF file into ``(path, sections, blocks)``: ``sections[NAME][KEY] = (line, value text)``
+    of the ``[NAME]`` sections, ``blocks[NAME]`` the ``(line, row text)`` of the ``(NAME)`` data blocks
+    (as written, units not applied)."""
     p, text = read_road_text(path, "road file", "utf-8")
     lines = text.splitlines()
     sections: dict[str, dict[str, tuple[int, str]]] = {}
     blocks: dict[str, list[tuple[int, str]]] = {}
-    current = None
-    block = None
+    current: str | None = None
+    block: str | None = None
     for lineno, raw in enumerate(lines, 1):
         s = _strip_comment(raw)
         if not s:
@@ -99,7 +104,7 @@ def read_rdf(path):
     return p, sections, blocks
 
 
-def load_rdf(path, track: float = 1.0, extension: str = "error", name: str | None = None) -> TrackRoad:
+def load_rdf(path: str | Path, track: float = 1.0, extension: str = "error", name: str | None = None) -> TrackRoad:
     """Read an Adams 2D ``poly_line`` road file into a :class:`TrackRoad` (SI, see module doc).
 
     ``track`` [m]: lateral spacing assigned to the file's left/right columns.
@@ -122,7 +127,7 @@ def load_rdf(path, track: float = 1.0, extension: str = "error", name: str | Non
                               "only ROAD_TYPE = 'poly_line' is supported (use load_crg for 'crg')")
     params = sections.get("PARAMETERS", {})
 
-    def num(key, default):
+    def num(key: str, default: float) -> tuple[float, int | None]:
         if key not in params:
             return default, None
         ln, v = params[key]
@@ -147,8 +152,8 @@ def load_rdf(path, track: float = 1.0, extension: str = "error", name: str | Non
     rot = math.remainder(rot * af, 2 * math.pi)     # the same direction, in [-pi, pi]
     if "XZ_DATA" not in blocks or not blocks["XZ_DATA"]:
         raise FileFormatError(p, "(XZ_DATA)", None, "missing or empty data block (rows: X Z_LEFT [Z_RIGHT])")
-    rows = []
-    ncol = None
+    rows: list[list[float]] = []
+    ncol: int | None = None
     names = ("X", "Z_LEFT", "Z_RIGHT")
     for ln, s in blocks["XZ_DATA"]:
         toks = s.replace(",", " ").split()
@@ -192,19 +197,19 @@ def load_rdf(path, track: float = 1.0, extension: str = "error", name: str | Non
 class RdfRoad(TrackRoad):
     """A :class:`TrackRoad` whose x axis is rotated by ``rotation`` [rad] in the inertial XY plane."""
 
-    def __init__(self, *args, rotation: float = 0.0, **kw):
+    def __init__(self, *args: Any, rotation: float = 0.0, **kw: Any) -> None:
         super().__init__(*args, **kw)
         self.rotation = float(rotation)
         if self.rotation != 0.0:
             self.extent = (-math.inf, math.inf, -math.inf, math.inf)  # checked in road axes
 
-    def _to_road(self, x, y):
+    def _to_road(self, x: NDArray[np.float64], y: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         if self.rotation == 0.0:
             return x, y
         c, s = math.cos(self.rotation), math.sin(self.rotation)
         return c * x + s * y, -s * x + c * y
 
-    def height(self, x, y):
+    def height(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]:
         x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
         if self.rotation == 0.0:
             return super().height(x, y)

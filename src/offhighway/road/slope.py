@@ -44,8 +44,10 @@ down.  Its grade and cross slope are ``atan(tan(beta) sin(psi))`` and
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from ..checks import finite_number
 from ..errors import InvalidValueError
@@ -55,7 +57,7 @@ from .base import MAX_ABS_M, FlatRoad, Road, check_finite_point
 MAX_SLOPE_DEG = 60.0
 
 
-def check_slope_deg(source, field: str, value) -> float:
+def check_slope_deg(source: str, field: str, value: object) -> float:
     """``value`` [deg] as a float with |value| < :data:`MAX_SLOPE_DEG`, else
     :class:`~offhighway.errors.InvalidValueError` naming ``source`` and ``field``."""
     return finite_number(source, field, value, -MAX_SLOPE_DEG, MAX_SLOPE_DEG, unit="deg",
@@ -78,7 +80,8 @@ class SlopedRoad(Road):
     """
 
     def __init__(self, base: Road, grade: float = 0.0, cross: float = 0.0, name: str | None = None,
-                 metadata: dict | None = None, ramp_start: float = 0.0, ramp_length: float | None = None):
+                 metadata: dict[str, Any] | None = None, ramp_start: float = 0.0,
+                 ramp_length: float | None = None) -> None:
         src = name or "sloped road"
         if not isinstance(base, Road):
             raise InvalidValueError(src, "base", type(base).__name__, "must be a Road (offhighway.road)")
@@ -95,14 +98,14 @@ class SlopedRoad(Road):
         self.ramp_start = finite_number(src, "ramp_start", ramp_start, -MAX_ABS_M, MAX_ABS_M, unit="m")
         self.ramp_length = (None if ramp_length is None else
                             finite_number(src, "ramp_length", ramp_length, 0.0, MAX_ABS_M, unit="m", low_open=True))
-        meta = {"base": base.describe(), "grade_deg": math.degrees(self.grade),
+        meta: dict[str, Any] = {"base": base.describe(), "grade_deg": math.degrees(self.grade),
                 "cross_deg": math.degrees(self.cross), "slope_x": self.slope_x, "slope_y": self.slope_y}
         if self.ramp_length is not None:
             meta.update(ramp_start=self.ramp_start, ramp_length=self.ramp_length)
         meta.update(metadata or {})
         self._metadata = meta
 
-    def blend(self, x):
+    def blend(self, x: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
         """``(w, dw/dx [1/m], W [m])`` of the ramp at stations ``x`` [m] (module doc); without a
         ramp ``(1, 0, x)``."""
         x = np.asarray(x, dtype=float)
@@ -117,20 +120,20 @@ class SlopedRoad(Road):
                          L * t ** 4 * (2.5 + t * (-3.0 + t)))
         return w, dw, big_w
 
-    def _plane(self, x, y):
+    def _plane(self, x: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray[np.float64]:
         if self.ramp_length is None:
             return x * self.slope_x + y * self.slope_y
         w, _dw, big_w = self.blend(x)
         return big_w * self.slope_x + y * w * self.slope_y
 
-    def _plane_gradient(self, x, y):
+    def _plane_gradient(self, x: NDArray[np.float64], y: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """``(dz/dx, dz/dy)`` of the plane (with its ramp) at (x, y)."""
         if self.ramp_length is None:
             return np.full(np.shape(x), self.slope_x), np.full(np.shape(x), self.slope_y)
         w, dw, _ = self.blend(x)
         return w * self.slope_x + y * dw * self.slope_y, w * self.slope_y
 
-    def height(self, x, y):
+    def height(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]:
         """Road height z [m] at (x, y) [m]: the base road's plus the plane's."""
         x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
         check_finite_point(self.name, x, y)
@@ -144,7 +147,7 @@ class SlopedRoad(Road):
                                     "within +-1e300 m")
         return z
 
-    def _height(self, x, y):
+    def _height(self, x: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray[np.float64]:
         return self.base._height(x, y) + self._plane(x, y)
 
     def flat_level(self) -> float:
@@ -152,7 +155,7 @@ class SlopedRoad(Road):
         level; the plane is added on top of it)."""
         return self.base.flat_level()
 
-    def normal(self, x, y, h: float = 1e-3):
+    def normal(self, x: ArrayLike, y: ArrayLike, h: float = 1e-3) -> NDArray[np.float64]:
         """Unit surface normal (nx, ny, nz), nz > 0: the base road's gradient (from its own
         :meth:`normal`) plus the plane's, ``n = (-dz/dx, -dz/dy, 1) / norm``."""
         x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
@@ -162,13 +165,14 @@ class SlopedRoad(Road):
         gx = -nb[..., 0] / nb[..., 2] + px
         gy = -nb[..., 1] / nb[..., 2] + py
         n = np.stack([-gx, -gy, np.ones_like(gx)], axis=-1)
-        return n / np.linalg.norm(n, axis=-1, keepdims=True)
+        unit: NDArray[np.float64] = n / np.linalg.norm(n, axis=-1, keepdims=True)
+        return unit
 
-    def friction(self, x, y):
+    def friction(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]:
         """The base road's friction scaling [-] at (x, y)."""
         return self.base.friction(x, y)
 
-    def statistics(self) -> dict:
+    def statistics(self) -> dict[str, Any]:
         """The base road's statistics (``{}`` when it has none); the slopes are in :attr:`metadata`."""
         return dict(self.base.statistics()) if hasattr(self.base, "statistics") else {}
 
@@ -221,7 +225,7 @@ def tilt_plane(beta_deg: float, heading_deg: float, mu: float = 1.0) -> SlopedRo
                       metadata={"beta_deg": float(beta_deg), "heading_deg": float(heading_deg)})
 
 
-def _smootherstep(t):
+def _smootherstep(t: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """The quintic blend ``10 t^3 - 15 t^4 + 6 t^5`` of ``t`` clipped to [0, 1] and its derivative in t."""
     t = np.clip(t, 0.0, 1.0)
     return t ** 3 * (10.0 + t * (-15.0 + 6.0 * t)), 30.0 * t ** 2 * (1.0 - t) ** 2
@@ -253,8 +257,9 @@ class HillRoad(Road):
 
     name = "hill"
 
-    def __init__(self, centre=(0.0, 0.0), radius: float = 20.0, slope: float = 0.2, start_angle: float = -math.pi / 2,
-                 ramp_start: float = 5.0, ramp_length: float = 15.0, level_behind: float = 10.0, mu: float = 1.0):
+    def __init__(self, centre: tuple[float, float] | list[float] = (0.0, 0.0), radius: float = 20.0, slope: float = 0.2, start_angle: float = -math.pi / 2,
+                 ramp_start: float = 5.0, ramp_length: float = 15.0, level_behind: float = 10.0,
+                 mu: float = 1.0) -> None:
         src = "hill road"
         limit = math.radians(MAX_SLOPE_DEG)
         self.xc = finite_number(src, "centre[0]", centre[0], -MAX_ABS_M, MAX_ABS_M, unit="m")
@@ -279,14 +284,14 @@ class HillRoad(Road):
                           "full_slope_arc": [self.ramp_start + self.ramp_length,
                                              lap - self.level_behind - self.ramp_length]}
 
-    def contour_arc(self, x, y):
+    def contour_arc(self, x: ArrayLike, y: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """Arc length ``u`` [m] along the contour (counter-clockwise from the start point, in
         [0, 2 pi radius)) of the polar angle of (x, y), and the distance ``r`` [m] from the centre."""
         dx, dy = np.asarray(x, dtype=float) - self.xc, np.asarray(y, dtype=float) - self.yc
         theta = np.mod(np.arctan2(dy, dx) - self.start_angle, 2 * math.pi)
         return self.radius * theta, np.hypot(dx, dy)
 
-    def blend(self, u):
+    def blend(self, u: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """``(w, dw/du [1/m])`` at contour arc lengths ``u`` [m] (class doc)."""
         u = np.asarray(u, dtype=float)
         L, lap = self.ramp_length, 2 * math.pi * self.radius
@@ -294,12 +299,12 @@ class HillRoad(Road):
         down, ddown = _smootherstep((u - (lap - self.level_behind - L)) / L)
         return up - down, (dup - ddown) / L
 
-    def _height(self, x, y):
+    def _height(self, x: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray[np.float64]:
         u, r = self.contour_arc(x, y)
         w, _ = self.blend(u)
         return w * self.tan_slope * (self.radius - r)
 
-    def normal(self, x, y, h: float = 1e-3):
+    def normal(self, x: ArrayLike, y: ArrayLike, h: float = 1e-3) -> NDArray[np.float64]:
         """Unit normal (nx, ny, nz), nz > 0, from the analytic gradient (vertical at the apex)."""
         x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
         check_finite_point(self.name, x, y)
@@ -312,10 +317,11 @@ class HillRoad(Road):
         gx = np.where(r > 1e-12, dz_dr * ex - dz_dt * ey, 0.0)
         gy = np.where(r > 1e-12, dz_dr * ey + dz_dt * ex, 0.0)
         n = np.stack([-gx, -gy, np.ones_like(gx)], axis=-1)
-        return n / np.linalg.norm(n, axis=-1, keepdims=True)
+        unit: NDArray[np.float64] = n / np.linalg.norm(n, axis=-1, keepdims=True)
+        return unit
 
 
-def hill(radius: float = 20.0, slope_deg: float = 12.0, centre=None, ramp_start: float = 5.0,
+def hill(radius: float = 20.0, slope_deg: float = 12.0, centre: tuple[float, float] | None = None, ramp_start: float = 5.0,
          ramp_length: float = 15.0, level_behind: float = 10.0, mu: float = 1.0) -> HillRoad:
     """The conical hill of :class:`HillRoad` (``slope_deg`` [deg], positive rising towards the
     centre) whose contour of ``radius`` [m] passes through the origin heading +x when driven

@@ -43,11 +43,15 @@ from __future__ import annotations
 import math
 import re
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from ..errors import InvalidValueError
 from ..checks import finite_number
 from .iso8608 import MAX_PROFILE_POINTS, MAX_SEED, check_class
 from .slope import MAX_SLOPE_DEG
+
+if TYPE_CHECKING:
+    from .base import Road
 
 #: longest ISO 8608 road a spec may ask for [m]
 MAX_SPEC_LENGTH_M = 100_000.0
@@ -71,11 +75,12 @@ _GENERATORS = ("flat", "bump", "iso5008", "iso8608", "tilt")
 _SLOPE_KEYS = ("grade", "cross", "ramp", "ramp_x")
 
 
-def _fail(spec, part, value, reason):
+def _fail(spec: object, part: str, value: object, reason: str) -> InvalidValueError:
     return InvalidValueError(_SRC, f"road spec {spec!r}: {part}", value, f"{reason}; valid: {SPEC_SYNTAX}")
 
 
-def _number(spec, part, text, low, high, unit, **bounds):
+def _number(spec: object, part: str, text: object, low: float | None, high: float | None, unit: str,
+            **bounds: bool) -> float:
     """A number option within ``low`` ... ``high`` [``unit``] (``bounds``: ``low_open``,
     ``high_open`` of :func:`~offhighway.checks.finite_number`), else the spec's typed error."""
     try:
@@ -84,26 +89,27 @@ def _number(spec, part, text, low, high, unit, **bounds):
         raise _fail(spec, part, text, exc.reason) from None
 
 
-def _seed(spec, text):
+def _seed(spec: object, text: str) -> int:
     t = text.strip()
     if not re.fullmatch(r"[0-9]{1,19}", t) or int(t) > MAX_SEED:
         raise _fail(spec, "SEED", text, f"must be a decimal integer from 0 to {MAX_SEED}")
     return int(t)
 
 
-def _road_class(spec, text):
+def _road_class(spec: object, text: str) -> str:
     try:
         return check_class(text, _SRC)
     except InvalidValueError as exc:
         raise _fail(spec, "CLASS", text, exc.reason) from None
 
 
-def _angle(spec, part, text, low=-MAX_SLOPE_DEG, high=MAX_SLOPE_DEG, low_open=True):
+def _angle(spec: object, part: str, text: str, low: float = -MAX_SLOPE_DEG, high: float = MAX_SLOPE_DEG,
+           low_open: bool = True) -> float:
     """An angle option [deg] as radians, bounded (upper bound open)."""
     return math.radians(_number(spec, part, text, low, high, "deg", low_open=low_open, high_open=True))
 
 
-def _key_value(part):
+def _key_value(part: str) -> tuple[str, str] | None:
     """``(key, value)`` of a ``KEY=VALUE`` part (key lower-cased), or None."""
     if "=" not in part:
         return None
@@ -111,10 +117,10 @@ def _key_value(part):
     return key.lower(), value
 
 
-def _split_slope(spec, parts):
+def _split_slope(spec: object, parts: list[str]) -> tuple[list[str], dict[str, float]]:
     """``(parts, slope)``: the trailing ``grade=``/``cross=`` parts taken off ``parts``;
     ``slope`` is ``{}`` or ``{"grade", "cross"}`` [rad] (a key not given is 0)."""
-    found = {}
+    found: dict[str, float] = {}
     while parts:
         kv = _key_value(parts[-1])
         if kv is None or kv[0] not in _SLOPE_KEYS:
@@ -141,19 +147,19 @@ def _split_slope(spec, parts):
     return parts, out
 
 
-def _ramp_number(spec, part, text, low, low_open):
+def _ramp_number(spec: object, part: str, text: str, low: float, low_open: bool) -> float:
     """A ramp length or start [m] within the spec bounds."""
     return _number(spec, part, text, low, MAX_SPEC_LENGTH_M, "m", low_open=low_open)
 
 
-def _misplaced_slope(spec, part):
+def _misplaced_slope(spec: object, part: str) -> None:
     kv = _key_value(part)
     if kv is not None and kv[0] in _SLOPE_KEYS:
         raise _fail(spec, "option", part, "grade and cross come after the road's own options")
 
 
-def _tilt(spec, rest):
-    args = {}
+def _tilt(spec: object, rest: list[str]) -> tuple[str, dict[str, Any]]:
+    args: dict[str, Any] = {}
     for part in rest:
         kv = _key_value(part)
         if kv is None or kv[0] not in ("beta", "heading"):
@@ -172,7 +178,7 @@ def _tilt(spec, rest):
     return "tilt", args
 
 
-def parse_spec(spec) -> tuple[str, dict]:
+def parse_spec(spec: object) -> tuple[str, dict[str, Any]]:
     """``(kind, arguments)`` of a road spec (see the module doc): kind ``"file"`` (arguments
     ``{"path"}``), ``"flat"``, ``"bump"``, ``"iso5008"`` (``{"track"}``), ``"iso8608"``
     (``{"road_class", "seed", "length", "dx"}``, lengths in m) or ``"tilt"`` (``{"beta",
@@ -199,7 +205,7 @@ def parse_spec(spec) -> tuple[str, dict]:
     return kind, args
 
 
-def _generated(spec, head, rest) -> tuple[str, dict]:
+def _generated(spec: object, head: str, rest: list[str]) -> tuple[str, dict[str, Any]]:
     """``(kind, arguments)`` of a generated road's own options ``rest`` (slope taken off)."""
     for part in rest:
         _misplaced_slope(spec, part)
@@ -214,7 +220,7 @@ def _generated(spec, head, rest) -> tuple[str, dict]:
         if track not in ("smooth", "rough"):
             raise _fail(spec, "TRACK", rest[0], "must be smooth or rough")
         return "iso5008", {"track": track}
-    args = {"road_class": "C", "seed": 0, "length": 200.0, "dx": 0.05}
+    args: dict[str, Any] = {"road_class": "C", "seed": 0, "length": 200.0, "dx": 0.05}
     given = set()
     positional = ("road_class", "seed")
     for k, part in enumerate(rest):
@@ -248,7 +254,7 @@ def _generated(spec, head, rest) -> tuple[str, dict]:
     return "iso8608", args
 
 
-def with_path(spec: str, path) -> str:
+def with_path(spec: str, path: object) -> str:
     """The file spec ``spec`` naming ``path`` instead of its own file, its slope options kept
     (``with_path("a/track.crg:cross=5", "road.crg")`` -> ``"road.crg:cross=5"``)."""
     kind, args = parse_spec(spec)
@@ -258,12 +264,15 @@ def with_path(spec: str, path) -> str:
     return ":".join([str(path)] + tail)
 
 
-def from_spec(spec, **kw):
+def from_spec(spec: object, **kw: Any) -> Road:
     """The :class:`~offhighway.road.base.Road` named by ``spec`` (see the module doc).
 
     ``kw`` go to the file reader (``extension``, ``track`` ...) for a file spec and are
     not allowed otherwise."""
-    from . import bump, flat, iso5008, iso8608, load
+    from . import flat, load
+    from .iso5008 import iso5008
+    from .iso8608 import iso8608
+    from .tracks import bump
     from .slope import SlopedRoad, tilt_plane
     kind, args = parse_spec(spec)
     if kind == "file":

@@ -14,8 +14,10 @@ track: half-sine, trapezoid or rectangular cleat.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from ..errors import InvalidValueError
 from .base import MAX_ABS_M, Road
@@ -35,8 +37,9 @@ class TrackRoad(Road):
 
     name = "tracks"
 
-    def __init__(self, x, z_left, z_right=None, track: float = 1.0, mu: float = 1.0,
-                 extension: str = "error", name: str | None = None, metadata: dict | None = None):
+    def __init__(self, x: ArrayLike, z_left: ArrayLike, z_right: ArrayLike | None = None, track: float = 1.0,
+                 mu: float = 1.0, extension: str = "error", name: str | None = None,
+                 metadata: dict[str, Any] | None = None) -> None:
         x = np.asarray(x, dtype=float)
         zl = np.asarray(z_left, dtype=float)
         zr = zl if z_right is None else np.asarray(z_right, dtype=float)
@@ -72,23 +75,25 @@ class TrackRoad(Road):
         # the boundary in y is at infinity: use the mean of the four track ends
         return float(np.mean([self.z_left[0], self.z_left[-1], self.z_right[0], self.z_right[-1]]))
 
-    def profile(self, side: str, x):
+    def profile(self, side: str, x: ArrayLike) -> NDArray[np.float64]:
         """Height [m] of the ``"left"`` or ``"right"`` track at stations ``x`` (extension applied)."""
         y = {"left": 0.5 * self.track + 1.0, "right": -0.5 * self.track - 1.0}[side]
         return self.height(x, y)
 
-    def _height(self, x, y):
+    def _height(self, x: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray[np.float64]:
         zl = np.interp(x, self.x, self.z_left)
         zr = np.interp(x, self.x, self.z_right)
+        w: NDArray[np.float64]
         if self.track > 0:
             w = np.clip((y + 0.5 * self.track) / self.track, 0.0, 1.0)
         else:
             w = np.where(y > 0, 1.0, np.where(y < 0, 0.0, 0.5))
-        return zr + (zl - zr) * w
+        z: NDArray[np.float64] = zr + (zl - zr) * w
+        return z
 
-    def statistics(self) -> dict:
+    def statistics(self) -> dict[str, Any]:
         """RMS, min, max, peak-to-peak [m] of each track after removing its mean; length [m]."""
-        out = {"length": float(self.x[-1] - self.x[0]), "dx": float(np.median(np.diff(self.x)))}
+        out: dict[str, Any] = {"length": float(self.x[-1] - self.x[0]), "dx": float(np.median(np.diff(self.x)))}
         for side, z in (("left", self.z_left), ("right", self.z_right)):
             zc = z - z.mean()
             out[side] = {"mean": float(z.mean()), "rms": float(np.sqrt(np.mean(zc ** 2))),
@@ -122,7 +127,7 @@ class BumpRoad(Road):
 
     def __init__(self, side: str = "left", shape: str = "half-sine", height: float = 0.05,
                  length: float = 0.5, width: float = 0.5, x0: float = 5.0, track: float = 1.9,
-                 ramp: float | None = None, mu: float = 1.0):
+                 ramp: float | None = None, mu: float = 1.0) -> None:
         src = "bump()"
         if side not in ("left", "right"):
             raise InvalidValueError(src, "side", side, "must be 'left' or 'right'")
@@ -146,7 +151,7 @@ class BumpRoad(Road):
         self._metadata = {"side": side, "shape": shape, "height": self.h, "length": self.length,
                           "width": self.width, "x0": self.x0, "y_center": self.y_center}
 
-    def longitudinal(self, x):
+    def longitudinal(self, x: ArrayLike) -> NDArray[np.float64]:
         """Obstacle profile [m] along x on its track centre line."""
         s = np.asarray(x, dtype=float) - self.x0
         L = self.length
@@ -160,13 +165,13 @@ class BumpRoad(Road):
             z = np.ones_like(s)
         return np.where(inside, self.h * z, 0.0)
 
-    def _height(self, x, y):
+    def _height(self, x: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray[np.float64]:
         on_track = np.abs(y - self.y_center) <= 0.5 * self.width
         return np.where(on_track, self.longitudinal(x), 0.0)
 
 
 def bump(side: str = "left", shape: str = "half-sine", height: float = 0.05, length: float = 0.5,
-         width: float = 0.5, x0: float = 5.0, track: float | None = None, vehicle=None,
+         width: float = 0.5, x0: float = 5.0, track: float | None = None, vehicle: Any = None,
          ramp: float | None = None, mu: float = 1.0) -> BumpRoad:
     """A one-sided obstacle (see :class:`BumpRoad`); ``track`` [m] defaults to the
     vehicle's front track (or 1.9 m without a vehicle).  Heights/lengths in m."""
