@@ -20,8 +20,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from .._numba import njit
 from ..errors import InvalidValueError, NoEquilibriumError
@@ -52,7 +54,7 @@ class EndStops:
     damping_ramp: float = 0.005
     source: str = "<end stops>"
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for name in ("bump_travel", "rebound_travel", "stiffness", "damping", "damping_ramp"):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
@@ -65,10 +67,10 @@ class EndStops:
                                     (self.stiffness, self.damping, self.damping_ramp),
                                     "stiffness > 0, damping >= 0, damping_ramp > 0")
 
-    def packed(self) -> np.ndarray:
+    def packed(self) -> NDArray[np.float64]:
         return np.array([self.bump_travel, self.rebound_travel, self.stiffness, self.damping, self.damping_ramp])
 
-    def force(self, s, sdot=0.0):
+    def force(self, s: float, sdot: float = 0.0) -> float:
         """:func:`end_stop_force` for scalars (N on the wheel along +s)."""
         return float(end_stop_force(self.packed(), float(s), float(sdot)))
 
@@ -87,7 +89,7 @@ class EndStops:
 
 
 @njit(cache=True)
-def end_stop_force(sp, s, sdot):
+def end_stop_force(sp: NDArray[np.float64], s: float, sdot: float) -> float:
     """Force [N] of the stops on the wheel along its travel (bump +) at travel ``s`` [m] and rate
     ``sdot`` [m/s] (see the module docstring)."""
     d = s - sp[I_S_BUMP]
@@ -101,7 +103,7 @@ def end_stop_force(sp, s, sdot):
     return 0.0
 
 
-def end_stops_from(raw: dict, travel_min: float, travel_max: float, source: str = "<end stops>") -> EndStops:
+def end_stops_from(raw: dict[str, Any], travel_min: float, travel_max: float, source: str = "<end stops>") -> EndStops:
     """The stops of a vehicle file's ``[front_suspension.end_stops]`` values (already read by
     the schema, defaults filled) at the travel limits."""
     return EndStops(float(travel_max) + float(raw["bump_clearance"]), float(travel_min) - float(raw["rebound_clearance"]),

@@ -8,6 +8,9 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+from numpy.typing import NDArray
+
 from .._numba import njit
 from .hydro_tables import (I_A_A, I_A_AB, I_A_P, I_CD, I_CV_W, I_C_V, I_DIR_DP, I_DOUBLE, I_DPT, I_F_C, I_F_S,
                            I_GAMMA, I_K_STOP, I_MR_A, I_MR_P, I_P_AB, I_RHO, I_TAU, I_T_WALL, I_VG_A, I_VG_P,
@@ -17,7 +20,7 @@ from .surrogate_kernel import state_mlp_eval
 
 # ---------------------------------------------------------------------- compiled kernels
 @njit(cache=True)
-def _ramp(u):
+def _ramp(u: float) -> float:
     """C1 ramp: 0 below 0, 3u^2 - 2u^3 on [0, 1], 1 above."""
     if u <= 0.0:
         return 0.0
@@ -27,7 +30,7 @@ def _ramp(u):
 
 
 @njit(cache=True)
-def orifice_flow(sp, i_block, dp):
+def orifice_flow(sp: NDArray[np.float64], i_block: int, dp: float) -> float:
     """Flow [m^3/s] through an orifice block (``i_block`` = slot of its bump area) at the pressure
     drop ``dp`` [Pa] (chamber minus accumulator; positive flow: chamber -> accumulator, bump)."""
     a_b, a_r = sp[i_block], sp[i_block + 1]
@@ -37,11 +40,12 @@ def orifice_flow(sp, i_block, dp):
     area += sp[i_block + 3] * _ramp((dp - sp[i_block + 2]) / w)          # bump check valve
     area += sp[i_block + 5] * _ramp((-dp - sp[i_block + 4]) / w)         # rebound check valve
     dpt = sp[I_DPT]
-    return sp[I_CD] * area * math.sqrt(2.0 / sp[I_RHO]) * dp / math.sqrt(math.sqrt(dp * dp + dpt * dpt))
+    q: float = sp[I_CD] * area * math.sqrt(2.0 / sp[I_RHO]) * dp / math.sqrt(math.sqrt(dp * dp + dpt * dpt))
+    return q
 
 
 @njit(cache=True)
-def _single_area_drop(k, dpt, q):
+def _single_area_drop(k: float, dpt: float, q: float) -> float:
     """Pressure drop [Pa] of one fixed orifice of conductance ``k = C_d A sqrt(2/rho)`` passing
     ``q`` [m^3/s] (closed form: ``(q/k)^4 (dp^2 + dp_t^2) = dp^4``)."""
     r2 = (q / k) * (q / k)
@@ -51,7 +55,7 @@ def _single_area_drop(k, dpt, q):
 
 
 @njit(cache=True)
-def _ramp_slope(u):
+def _ramp_slope(u: float) -> float:
     """d/du of :func:`_ramp`."""
     if u <= 0.0 or u >= 1.0:
         return 0.0
@@ -59,7 +63,7 @@ def _ramp_slope(u):
 
 
 @njit(cache=True)
-def orifice_flow_slope(sp, i_block, dp):
+def orifice_flow_slope(sp: NDArray[np.float64], i_block: int, dp: float) -> tuple[float, float]:
     """:func:`orifice_flow` and its derivative d Q / d dp [m^3/(s Pa)], analytic."""
     a_b, a_r = sp[i_block], sp[i_block + 1]
     th = math.tanh(dp / sp[I_DIR_DP])
@@ -80,7 +84,7 @@ def orifice_flow_slope(sp, i_block, dp):
 
 
 @njit(cache=True)
-def orifice_pressure_drop(sp, i_block, q):
+def orifice_pressure_drop(sp: NDArray[np.float64], i_block: int, q: float) -> float:
     """The inverse of :func:`orifice_flow`: the pressure drop [Pa] that passes the flow ``q``
     [m^3/s].  The flow law is monotonic in ``dp``: Newton (analytic slope) inside a bracket (0 and
     the drop of the smallest of the block's areas), from the closed-form drop of the fixed area
@@ -118,15 +122,17 @@ def orifice_pressure_drop(sp, i_block, q):
 
 
 @njit(cache=True)
-def friction_force(sp, v):
+def friction_force(sp: NDArray[np.float64], v: float) -> float:
     """Seal friction [N] opposing the compression rate ``v`` [m/s] (Stribeck, smooth)."""
     fc, fs = sp[I_F_C], sp[I_F_S]
     vs = sp[I_V_ST]
-    return (fc + (fs - fc) * math.exp(-(v / vs) ** 2)) * math.tanh(v / sp[I_V_EPS]) + sp[I_C_V] * v
+    f: float = (fc + (fs - fc) * math.exp(-(v / vs) ** 2)) * math.tanh(v / sp[I_V_EPS]) + sp[I_C_V] * v
+    return f
 
 
 @njit(cache=True)
-def strut_eval(sp, x, v, state, q_level, dstate, out):
+def strut_eval(sp: NDArray[np.float64], x: float, v: float, state: NDArray[np.float64], q_level: float, dstate: NDArray[np.float64],
+               out: NDArray[np.float64]) -> float:
     """The strut at compression ``x`` [m] (from design, bump +) and rate ``v`` [m/s] with states
     ``state`` = (T_gp, T_ga, V_oil) and the levelling flow ``q_level`` [m^3/s] (into the cylinder):
     writes the state derivatives into ``dstate`` and :data:`OUTPUTS` into ``out``; returns the
@@ -179,22 +185,26 @@ def strut_eval(sp, x, v, state, q_level, dstate, out):
     out[3], out[4], out[5] = pann, pga, Va
     out[6], out[7], out[8] = ff, qp, qa
     out[9] = stop
-    return force
+    total: float = force
+    return total
 
 
 @njit(cache=True)
-def end_stop_force(sp, x):
+def end_stop_force(sp: NDArray[np.float64], x: float) -> float:
     """Force [N] of the elastic bump (rebound) stop at compression ``x`` [m] beyond the bump
     stroke (below minus the rebound stroke), compression +."""
     if x > sp[I_X_BUMP]:
-        return sp[I_K_STOP] * (x - sp[I_X_BUMP])
+        bump: float = sp[I_K_STOP] * (x - sp[I_X_BUMP])
+        return bump
     if x < -sp[I_X_REB]:
-        return sp[I_K_STOP] * (x + sp[I_X_REB])
+        rebound: float = sp[I_K_STOP] * (x + sp[I_X_REB])
+        return rebound
     return 0.0
 
 
 @njit(cache=True)
-def strut_step(sp, x, v, state0, dstate0, q_level, h, state1, dstate1, out):
+def strut_step(sp: NDArray[np.float64], x: float, v: float, state0: NDArray[np.float64], dstate0: NDArray[np.float64], q_level: float, h: float,
+               state1: NDArray[np.float64], dstate1: NDArray[np.float64], out: NDArray[np.float64]) -> float:
     """The strut at the end of a step of ``h`` [s] that ends at compression ``x`` [m] and rate
     ``v`` [m/s]: its states advanced from ``state0`` (derivative ``dstate0`` at the step's start)
     by the trapezoidal rule, ``state1 = state0 + h/2 (dstate0 + f(state1))``, solved by fixed-point
@@ -219,7 +229,7 @@ def strut_step(sp, x, v, state0, dstate0, q_level, h, state1, dstate1, out):
 
 
 @njit(cache=True)
-def levelling_step(lv, mem, error, dt):
+def levelling_step(lv: NDArray[np.float64], mem: NDArray[np.float64], error: float, dt: float) -> float:
     """One sample of the ride-height controller (digital, sampled with the driver): ``error`` [m]
     the compression above the design (positive: sitting too low), ``dt`` [s] since the last
     sample, ``mem`` = (valve mode, time the error has been outside the dead band [s]), updated.
@@ -240,7 +250,9 @@ def levelling_step(lv, mem, error, dt):
     elif abs(error) < stop or (mem[0] == LEVEL_FILL and error < 0.0) or (mem[0] == LEVEL_DRAIN and error > 0.0):
         mem[0] = LEVEL_OFF
     if mem[0] == LEVEL_FILL:
-        return lv[4]
+        q_fill: float = lv[4]
+        return q_fill
     if mem[0] == LEVEL_DRAIN:
-        return -lv[5]
+        q_drain: float = -lv[5]
+        return q_drain
     return 0.0

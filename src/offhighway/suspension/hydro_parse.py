@@ -5,6 +5,7 @@ each parameter checked against its physical range; the law registers itself unde
 from __future__ import annotations
 
 from dataclasses import fields
+from typing import Any
 
 from ..errors import GeometryError, InvalidValueError, UnitError
 from ..units import parse_unit, quantity_si, split_quantity
@@ -12,7 +13,7 @@ from .hydro_strut import HydroStrut, OrificeBlock
 from .hydro_tables import PARAMETER_DOCS
 
 
-def _as_float(value, source: str, dotted: str) -> float:
+def _as_float(value: Any, source: str, dotted: str) -> float:
     """``float(value)``; an integer beyond the float range (a 400-digit TOML integer) is a typed error."""
     try:
         return float(value)
@@ -26,7 +27,7 @@ ORIFICE_UNITS = {"bump_area": "m^2", "rebound_area": "m^2", "bump_valve_area": "
                  "bump_cracking_pressure": "Pa", "rebound_cracking_pressure": "Pa"}
 
 
-def _value(value, si_unit: str, source: str, dotted: str) -> float:
+def _value(value: object, si_unit: str, source: str, dotted: str) -> float:
     """A strut-table value in SI: a number (SI) or a string with its unit (``"30 bar"``,
     ``"1.4 l"``, ``"45 mm^2"``; a temperature in ``K``).  A unit of another dimension than the
     field's SI unit, an unknown one or text that is not a number is a typed one-line error."""
@@ -50,7 +51,7 @@ def _value(value, si_unit: str, source: str, dotted: str) -> float:
         raise UnitError(source, dotted, shown, str(exc)) from None
 
 
-def strut_from_dict(data: dict, static_force: float, source: str = "<strut>",
+def strut_from_dict(data: dict[str, Any], static_force: float, source: str = "<strut>",
                     prefix: str = "front_suspension.strut", check_load: bool = True) -> HydroStrut:
     """A :class:`HydroStrut` from a vehicle file's ``[front_suspension.strut]`` table
     (``piston_orifice`` and ``annulus_orifice`` sub-tables) with its design state at
@@ -59,7 +60,7 @@ def strut_from_dict(data: dict, static_force: float, source: str = "<strut>",
     the strut holds ``static_force`` (:meth:`HydroStrut.check_load`): the vehicle loader checks
     the vehicle's own static strut load instead."""
     known = {f.name for f in fields(HydroStrut)} - {"source", "field_prefix", "static_force", "check_design_load"}
-    kw = {}
+    kw: dict[str, Any] = {}
     for key, value in data.items():
         if key == "type":
             continue
@@ -95,7 +96,8 @@ def strut_from_dict(data: dict, static_force: float, source: str = "<strut>",
                       check_design_load=check_load, **kw)
 
 
-def _from_table(data: dict, static_force: float, base_dir, source: str, prefix: str, check_load: bool = True):
+def _from_table(data: dict[str, Any], static_force: float, base_dir: object, source: str, prefix: str,
+                check_load: bool = True) -> HydroStrut:
     return strut_from_dict(data, static_force, source=source, prefix=prefix, check_load=check_load)
 
 

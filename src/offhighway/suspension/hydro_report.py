@@ -29,7 +29,7 @@ def ride_frequency(wheel_rate: float, tire_rate: float, mass: float) -> tuple[fl
 
 
 def static_report(strut: HydroStrut, motion_ratio: float | None = None, *, force: float | None = None,
-                  motion_ratio_slope: float = 0.0) -> dict:
+                  motion_ratio_slope: float = 0.0) -> dict[str, float | None]:
     """The strut at rest at its design position, levelled to hold ``force`` [N] (default its
     design-state force :attr:`~HydroStrut.static_force`; in a vehicle, its own static strut load),
     isothermal: pressures [Pa], gas volumes [m^3], gas temperature [K], the force held and the

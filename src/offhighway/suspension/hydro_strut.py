@@ -5,8 +5,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, fields
+from typing import Any, NoReturn
 
 import numpy as np
+from numpy.typing import NDArray
 
 from ..errors import GeometryError, InvalidValueError
 from .hydro_tables import (N_PARAMS, ORIFICE_RANGES, PARAMETER_DOCS, PARAMETER_RANGES, S)
@@ -77,14 +79,14 @@ class HydroStrut:
     #: vehicle's own static strut load instead (the stand-in spring's force is not the load)
     check_design_load: bool = field(default=True, compare=False, repr=False)
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         self.validate()
 
     # ------------------------------------------------------------------ checks
-    def _bad(self, name, value, what):
+    def _bad(self, name: str, value: object, what: str) -> NoReturn:
         raise InvalidValueError(self.source, f"{self.field_prefix}.{name}", value, what)
 
-    def _number(self, name, value, strict, what=None):
+    def _number(self, name: str, value: object, strict: bool, what: str | None = None) -> None:
         """``value`` (of field ``name``) must be a finite real number, > 0 when ``strict`` else >= 0."""
         ok = (isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
               and (value > 0 if strict else value >= 0))
@@ -148,7 +150,7 @@ class HydroStrut:
                 self._bad("annulus_accumulator_volume", self.annulus_accumulator_volume,
                           "the rebound stroke would exhaust the annulus accumulator's gas")
 
-    def _check_orifice(self, ob, name):
+    def _check_orifice(self, ob: OrificeBlock, name: str) -> None:
         for f in fields(OrificeBlock):
             v = getattr(ob, f.name)
             self._number(f"{name}.{f.name}", v, strict=f.name in ("bump_area", "rebound_area"))
@@ -165,7 +167,7 @@ class HydroStrut:
     def annulus_area(self) -> float:
         return math.pi * (self.piston_diameter ** 2 - self.rod_diameter ** 2) / 4.0 if self.double_acting else 0.0
 
-    def design(self) -> dict:
+    def design(self) -> dict[str, float]:
         """The levelled design state at the wall temperature (isothermal): annulus and piston-side
         gas pressures [Pa] and volumes [m^3] that hold :attr:`static_force` with no flow."""
         A_p, A_a = self.piston_area, self.annulus_area
@@ -180,7 +182,7 @@ class HydroStrut:
             mr_a, V_a = 0.0, 1.0
         return {"p_gas_p": p_p, "V_gas_p": V_p, "mR_p": mr_p, "p_gas_a": p_a, "V_gas_a": V_a, "mR_a": mr_a}
 
-    def levelled(self, force: float | None = None) -> dict:
+    def levelled(self, force: float | None = None) -> dict[str, float]:
         """The strut at rest at its design position holding ``force`` [N] (push-apart +; default
         :attr:`static_force`), levelled, both gases at the wall temperature ``T_w``: the annulus
         side as in the design state (its gas follows the strut only), the piston side at
@@ -212,7 +214,7 @@ class HydroStrut:
                       f"{self.piston_area * self.bump_stroke * 1e3:.3f} l of the {lv['V_gas_p'] * 1e3:.3f} l of gas "
                       f"levelled to hold {held}: the gas would be exhausted")
 
-    def _gas_left_at_bump(self, lv: dict) -> bool:
+    def _gas_left_at_bump(self, lv: dict[str, float]) -> bool:
         """Whether the levelled state ``lv`` keeps more than 5 % of its piston-side gas when the
         strut is compressed by the bump stroke (the one rule of :meth:`check_load` and
         :meth:`levelled_oil`)."""
@@ -231,14 +233,14 @@ class HydroStrut:
             k += exponent * d["p_gas_a"] * self.annulus_area ** 2 / d["V_gas_a"]
         return k
 
-    def annotate_result(self, result, vehicle, strut_states=None) -> None:
+    def annotate_result(self, result: Any, vehicle: Any, strut_states: Any = None) -> None:
         """What this law adds to a finished run's meta (:mod:`.strut_types`): nothing."""
 
-    def files(self) -> dict:
+    def files(self) -> dict[str, str]:
         """The files this strut's table names, key -> resolved path (:mod:`.strut_types`): none."""
         return {}
 
-    def packed(self) -> np.ndarray:
+    def packed(self) -> NDArray[np.float64]:
         """The compiled kernel's parameter array (slots :data:`S`)."""
         d = self.design()
         p = np.zeros(N_PARAMS)
@@ -256,7 +258,7 @@ class HydroStrut:
         p[S["X_BUMP"]], p[S["X_REB"]], p[S["K_STOP"]] = self.bump_stroke, self.rebound_stroke, self.end_stop_rate
         return p
 
-    def initial_state(self, force: float | None = None) -> np.ndarray:
+    def initial_state(self, force: float | None = None) -> NDArray[np.float64]:
         """The levelled state at rest at the design position: both gases at the wall temperature
         and the oil the levelling has added (:meth:`levelled_oil`) to hold ``force`` [N] there
         (default :attr:`static_force`: no oil added)."""
@@ -283,7 +285,7 @@ class HydroStrut:
 
 
 # ---------------------------------------------------------------------- levelling controller
-def levelling_params(strut: HydroStrut) -> np.ndarray:
+def levelling_params(strut: HydroStrut) -> NDArray[np.float64]:
     """The controller's parameters: (enabled, dead band [m], hysteresis band [m], delay [s], pump
     flow, drain flow [m^3/s])."""
     return np.array([float(strut.levelling), strut.levelling_dead_band, strut.levelling_hysteresis_band,

@@ -19,9 +19,11 @@ locked configuration, never silently returned.
 """
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from ..errors import GeometryError
 from .templates import SuspensionTemplate
@@ -48,7 +50,7 @@ class KinematicsError(GeometryError):
     plus those of :class:`~offhighway.errors.GeometryError` (source, field, value, reason).
     """
 
-    def __init__(self, source, field, side: str, travel: float, rack: float, reason: str):
+    def __init__(self, source: object, field: str, side: str, travel: float, rack: float, reason: str) -> None:
         self.side = side
         self.travel = float(travel)
         self.rack = float(rack)
@@ -61,17 +63,17 @@ class KinematicsError(GeometryError):
 class Solution:
     """Solved loop for a batch of configurations (all arrays have the batch as first axis)."""
 
-    travel: np.ndarray
-    rack: np.ndarray
-    q: np.ndarray            # (N, n) generalised coordinates
-    dq_dtravel: np.ndarray   # (N, n)
-    dq_drack: np.ndarray     # (N, n)
-    residual: np.ndarray     # (N,) max |F| at the solution
-    closure: np.ndarray      # (N,) largest joint violation [m]
+    travel: NDArray[np.float64]
+    rack: NDArray[np.float64]
+    q: NDArray[np.float64]            # (N, n) generalised coordinates
+    dq_dtravel: NDArray[np.float64]   # (N, n)
+    dq_drack: NDArray[np.float64]     # (N, n)
+    residual: NDArray[np.float64]     # (N,) max |F| at the solution
+    closure: NDArray[np.float64]      # (N,) largest joint violation [m]
     iterations: int          # Newton iterations in all (the whole batch counts once per iteration)
 
 
-def jacobian(tpl: SuspensionTemplate, q, travel, rack, F0=None):
+def jacobian(tpl: SuspensionTemplate, q: NDArray[np.float64], travel: NDArray[np.float64], rack: NDArray[np.float64], F0: NDArray[np.float64] | None = None) -> NDArray[np.float64]:
     """Finite-difference Jacobian dF/dq, shape (N, n, n): central (error ~1e-12), or forward
     from ``F0 = F(q)`` when given (error ~1e-7: enough for the Newton corrector)."""
     n = q.shape[1]
@@ -87,13 +89,14 @@ def jacobian(tpl: SuspensionTemplate, q, travel, rack, F0=None):
     return J
 
 
-def _hadamard(J):
+def _hadamard(J: NDArray[np.float64]) -> NDArray[np.float64]:
     det = np.linalg.det(J)
     cols = np.prod(np.linalg.norm(J, axis=1), axis=-1)
-    return det / np.where(cols > 0, cols, 1.0)
+    ratio: NDArray[np.float64] = det / np.where(cols > 0, cols, 1.0)
+    return ratio
 
 
-def _dF_dparams(tpl, q, travel, rack):
+def _dF_dparams(tpl: SuspensionTemplate, q: NDArray[np.float64], travel: NDArray[np.float64], rack: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """dF/dtravel and dF/drack, shape (N, n) each."""
     n = q.shape[1]
     dFt = np.zeros((q.shape[0], n))
@@ -103,7 +106,7 @@ def _dF_dparams(tpl, q, travel, rack):
     return dFt, dFr
 
 
-def _safe_solve(J, b):
+def _safe_solve(J: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
     """Solve J x = b batchwise; singular systems give NaN."""
     out = np.full(b.shape, np.nan)
     ok = np.isfinite(J).all(axis=(1, 2)) & (np.abs(_hadamard(J)) > SINGULAR * 1e-3)
@@ -112,7 +115,8 @@ def _safe_solve(J, b):
     return out
 
 
-def _newton(tpl, q, travel, rack):
+def _newton(tpl: SuspensionTemplate, q: NDArray[np.float64], travel: NDArray[np.float64], rack: NDArray[np.float64]
+            ) -> tuple[NDArray[np.float64], NDArray[np.bool_], NDArray[np.int8], int]:
     """Corrector.  Returns (q, converged, why, iterations); why: 0 ok, 1 no convergence,
     2 singular Jacobian, 3 jump (a point that stops is frozen and reported)."""
     alive = np.ones(q.shape[0], dtype=bool)
@@ -150,7 +154,7 @@ _WHY = {
 }
 
 
-def solve(tpl: SuspensionTemplate, travel, rack, *, source: str = "<memory>",
+def solve(tpl: SuspensionTemplate, travel: ArrayLike, rack: ArrayLike, *, source: str = "<memory>",
           field: str = "front_suspension.hardpoints") -> Solution:
     """Solve the loop of ``tpl`` at each configuration ``(travel[k], rack[k])`` [m].
 
@@ -226,12 +230,12 @@ def design_sign(tpl: SuspensionTemplate, source: str = "<memory>",
 FINE_STEP = 1e-3
 
 
-def derivative5(f, h: float = FINE_STEP):
+def derivative5(f: Callable[[float], NDArray[np.float64]], h: float = FINE_STEP) -> NDArray[np.float64]:
     """``df/ds`` at ``s = 0`` by the five-point central difference of ``f(s)`` with step ``h``."""
     return (f(-2.0 * h) - 8.0 * f(-h) + 8.0 * f(h) - f(2.0 * h)) / (12.0 * h)
 
 
-def fine_jacobian(tpl: SuspensionTemplate, q, travel, rack):
+def fine_jacobian(tpl: SuspensionTemplate, q: NDArray[np.float64], travel: NDArray[np.float64], rack: NDArray[np.float64]) -> NDArray[np.float64]:
     """dF/dq, shape (N, n, n), by :func:`derivative5` (error ~1e-13)."""
     n = q.shape[1]
     J = np.empty((q.shape[0], n, n))
@@ -242,7 +246,7 @@ def fine_jacobian(tpl: SuspensionTemplate, q, travel, rack):
     return J
 
 
-def finish(tpl: SuspensionTemplate, q, travel, rack, iterations: int = 0) -> Solution:
+def finish(tpl: SuspensionTemplate, q: NDArray[np.float64], travel: NDArray[np.float64], rack: NDArray[np.float64], iterations: int = 0) -> Solution:
     """The :class:`Solution` at the solved coordinates ``q``: the derivatives from the five-point
     Jacobian, the residual and the closure (every solver's result is made here)."""
     J = fine_jacobian(tpl, q, travel, rack)

@@ -15,9 +15,12 @@ mechanical time scales (the kernels are compiled; a frequency sweep takes millis
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from .._numba import njit
 from ..errors import InvalidValueError
@@ -28,7 +31,8 @@ CONTROL_PERIOD = 0.01
 
 
 @njit(cache=True)
-def rk4_states(sp, xm, vm, x1, v1, q_level, h, state, k1, k2, k3, k4, xs, out):
+def rk4_states(sp: NDArray[np.float64], xm: float, vm: float, x1: float, v1: float, q_level: float, h: float, state: NDArray[np.float64],
+               k1: NDArray[np.float64], k2: NDArray[np.float64], k3: NDArray[np.float64], k4: NDArray[np.float64], xs: NDArray[np.float64], out: NDArray[np.float64]) -> None:
     """Advance the strut's states ``state`` (in place) by one classical Runge-Kutta step of ``h``
     [s] with the levelling flow ``q_level`` [m^3/s] held: ``k1`` is their derivative at the step's
     start (from the :func:`strut_eval` there), ``(xm, vm)`` the compression [m] and its rate [m/s]
@@ -47,14 +51,15 @@ def rk4_states(sp, xm, vm, x1, v1, q_level, h, state, k1, k2, k3, k4, xs, out):
 
 
 @njit(cache=True)
-def rk4_work():
+def rk4_work() -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """Zeroed work arrays of :func:`rk4_states`: ``(k1, k2, k3, k4, xs, out)``."""
     return (np.zeros(N_STATES), np.zeros(N_STATES), np.zeros(N_STATES), np.zeros(N_STATES), np.zeros(N_STATES),
             np.zeros(N_OUT))
 
 
 @njit(cache=True)
-def _sine_run(sp, amp, omega, h, n, state, F, X, V, PC, PA, TP, TA):
+def _sine_run(sp: NDArray[np.float64], amp: float, omega: float, h: float, n: int, state: NDArray[np.float64], F: NDArray[np.float64], X: NDArray[np.float64], V: NDArray[np.float64],
+              PC: NDArray[np.float64], PA: NDArray[np.float64], TP: NDArray[np.float64], TA: NDArray[np.float64]) -> None:
     """RK4 over ``n`` steps of ``h`` of the strut driven by x = amp sin(omega t); records force,
     displacement, velocity, cylinder and annulus pressure, both gas temperatures per step."""
     k1, k2, k3, k4, xs, out = rk4_work()
@@ -79,12 +84,12 @@ class SineResult:
     equivalent_damping: float
     peak_cylinder_pressure: float
     peak_annulus_pressure: float
-    gas_temperature_range: tuple
-    loop_x: np.ndarray
-    loop_v: np.ndarray
-    loop_force: np.ndarray
+    gas_temperature_range: tuple[float, float]
+    loop_x: NDArray[np.float64]
+    loop_v: NDArray[np.float64]
+    loop_force: NDArray[np.float64]
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> dict[str, Any]:
         return {"frequency_hz": self.frequency, "amplitude_m": self.amplitude,
                 "dynamic_stiffness_n_per_m": self.dynamic_stiffness, "loss_angle_rad": self.loss_angle,
                 "equivalent_damping_ns_per_m": self.equivalent_damping,
@@ -93,7 +98,7 @@ class SineResult:
                 "gas_temperature_range_k": list(self.gas_temperature_range)}
 
 
-def sine_test(strut: HydroStrut, amplitude: float, frequencies, *, cycles: int = 8,
+def sine_test(strut: HydroStrut, amplitude: float, frequencies: ArrayLike, *, cycles: int = 8,
               steps_per_cycle: int = 400) -> list[SineResult]:
     """The strut driven by ``x = amplitude sin(2 pi f t)`` [m] about its design position at each
     frequency [Hz]; at least ``cycles - 2`` cycles and five thermal time constants (at most 400
@@ -110,7 +115,7 @@ def sine_test(strut: HydroStrut, amplitude: float, frequencies, *, cycles: int =
     if freqs.size == 0 or not np.all(np.isfinite(freqs) & (freqs > 0)):
         raise InvalidValueError("<argument>", "frequencies", frequencies, "positive frequencies [Hz]")
     sp = strut.packed()
-    out = []
+    out: list[SineResult] = []
     for f in freqs:
         omega = 2.0 * math.pi * f
         period = 1.0 / f
@@ -144,7 +149,8 @@ def sine_test(strut: HydroStrut, amplitude: float, frequencies, *, cycles: int =
 
 
 @njit(cache=True)
-def _load_step_run(sp, lv, mass_of_t, g, h, n, ctrl_every, z, state, mem, X, QL, MODE):
+def _load_step_run(sp: NDArray[np.float64], lv: NDArray[np.float64], mass_of_t: NDArray[np.float64], g: float, h: float, n: int, ctrl_every: int, z: NDArray[np.float64],
+                   state: NDArray[np.float64], mem: NDArray[np.float64], X: NDArray[np.float64], QL: NDArray[np.float64], MODE: NDArray[np.float64]) -> None:
     """A mass (``mass_of_t[i]`` at step i) on the vertical strut: compression x = z[0], rate z[1];
     RK4 at ``h``, the levelling controller sampled every ``ctrl_every`` steps."""
     k = np.zeros((4, 2 + N_STATES))
@@ -181,23 +187,23 @@ def _load_step_run(sp, lv, mass_of_t, g, h, n, ctrl_every, z, state, mem, X, QL,
         state[j] = y[2 + j]
 
 
-def recovery_times(t, x, step_times, band: float) -> list:
+def recovery_times(t: ArrayLike, x: ArrayLike, step_times: Sequence[float], band: float) -> list[float | None]:
     """Per load change at ``step_times`` [s]: how long [s] after it the compression ``x`` [m] (at
     times ``t``) is back inside the dead band ``band`` [m] and stays there until the next change
     (0.0: never left it; None: still outside when the next change comes or the record ends)."""
-    t, x = np.asarray(t, dtype=float), np.asarray(x, dtype=float)
-    step = float(t[1] - t[0]) if t.size > 1 else 0.0
-    out = []
+    ta, xa = np.asarray(t, dtype=float), np.asarray(x, dtype=float)
+    step = float(ta[1] - ta[0]) if ta.size > 1 else 0.0
+    out: list[float | None] = []
     for k, ts in enumerate(step_times):
-        end = step_times[k + 1] if k + 1 < len(step_times) else t[-1] + step
-        window = np.flatnonzero((t >= ts) & (t < end))
-        outside = window[np.abs(x[window]) > band]
+        end = step_times[k + 1] if k + 1 < len(step_times) else ta[-1] + step
+        window = np.flatnonzero((ta >= ts) & (ta < end))
+        outside = window[np.abs(xa[window]) > band]
         if outside.size == 0:
             out.append(0.0)
         elif outside[-1] == window[-1]:
             out.append(None)                      # still outside the band when the window ends
         else:
-            out.append(float(t[outside[-1] + 1] - ts))
+            out.append(float(ta[outside[-1] + 1] - ts))
     return out
 
 
@@ -207,14 +213,15 @@ class LoadStepResult:
     per step, the time after it at which the height is back inside the dead band and stays (None:
     never)."""
 
-    t: np.ndarray
-    compression: np.ndarray
-    levelling_flow: np.ndarray
-    mode: np.ndarray
-    recovery_times: list
+    t: NDArray[np.floating[Any]]
+    compression: NDArray[np.float64]
+    levelling_flow: NDArray[np.float64]
+    mode: NDArray[np.float64]
+    recovery_times: list[float | None]
 
 
-def load_step_test(strut: HydroStrut, *, g: float = 9.81, steps=((2.0, 0.3), (40.0, -0.3)), duration: float = 80.0,
+def load_step_test(strut: HydroStrut, *, g: float = 9.81,
+                   steps: Sequence[tuple[float, float]] = ((2.0, 0.3), (40.0, -0.3)), duration: float = 80.0,
                    step: float = 1e-3) -> LoadStepResult:
     """A mass ``static_force / g`` standing on the strut, changed by the fractions ``steps`` =
     ((time [s], fraction of the mass), ...) -- a ballast or implement added and removed; the

@@ -23,6 +23,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy.typing import NDArray
 
 from .._numba import njit
 
@@ -41,7 +42,7 @@ MAX_WIDTH = 256
 
 
 @njit(cache=True)
-def _tanh(s):
+def _tanh(s: float) -> float:
     """tanh through one exp (cheaper than libm's tanh; within a few ulp of it)."""
     t = math.exp(-2.0 * abs(s))
     r = (1.0 - t) / (1.0 + t)
@@ -49,7 +50,7 @@ def _tanh(s):
 
 
 @njit(cache=True)
-def mlp_forward(blk, u, y):
+def mlp_forward(blk: NDArray[np.float64], u: NDArray[np.float64], y: NDArray[np.float64]) -> None:
     """The MLP packed in ``blk`` (the block above, from its slot 0) at the raw inputs ``u``
     (``n_0``) into the raw outputs ``y`` (``n_L``).  Each layer accumulates row by row of its
     weights (``b += a_i W[i, :]``: contiguous, independent sums the compiler vectorises)."""
@@ -92,7 +93,8 @@ def mlp_forward(blk, u, y):
 
 
 @njit(cache=True)
-def state_mlp_eval(sp, base, x, v, state, q_level, tau, t_wall, dstate, out):
+def state_mlp_eval(sp: NDArray[np.float64], base: int, x: float, v: float, state: NDArray[np.float64], q_level: float, tau: float,
+                   t_wall: float, dstate: NDArray[np.float64], out: NDArray[np.float64]) -> float:
     """The ``state-mlp`` strut law: the network packed at ``sp[base:]`` maps (compression ``x``
     [m], rate ``v`` [m/s], gas temperatures ``state[0:2]`` [K], oil added ``state[2]`` [m^3],
     levelling flow ``q_level`` [m^3/s]) to (hydraulic push-apart force [N] without the seal
@@ -122,4 +124,5 @@ def state_mlp_eval(sp, base, x, v, state, q_level, tau, t_wall, dstate, out):
     out[0] = y[1]
     for k in range(1, out.shape[0]):
         out[k] = 0.0
-    return y[0]
+    force: float = y[0]
+    return force

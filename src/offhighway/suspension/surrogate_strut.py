@@ -32,10 +32,13 @@ the design position (the physics strut's checks of a load the strut cannot hold 
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field, fields
 from pathlib import Path
+from typing import Any, cast
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from ..errors import InvalidValueError, SimulationError
 from .hydropneumatic import N_OUT, N_STATES, HydroStrut, strut_eval, strut_from_dict
@@ -50,7 +53,7 @@ SURROGATE_KEYS = ("weights", "on_range")
 class SurrogateRangeError(SimulationError):
     """A run took a surrogate strut outside its training envelope (``on_range = "raise"``)."""
 
-    def __init__(self, source, report: dict):
+    def __init__(self, source: object, report: dict[str, dict[str, Any]]) -> None:
         self.source, self.report = str(source), report
         worst = max(report.values(), key=lambda r: r["worst_excursion"])
         super().__init__(f"{source}: the strut surrogate left its training envelope: "
@@ -66,9 +69,11 @@ class SurrogateStrut(HydroStrut):
 
     weights_file: str = ""
     on_range: str = "count"
-    surrogate: SurrogateWeights | None = field(default=None, compare=False, repr=False)
+    #: the network, required: its None default is only there because the fields before it have defaults
+    #: (:meth:`__post_init__` refuses a strut without one)
+    surrogate: SurrogateWeights = field(default=cast(SurrogateWeights, None), compare=False, repr=False)
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         super().__post_init__()
         if self.on_range not in ON_RANGE:
             self._bad("on_range", self.on_range, f"one of {', '.join(ON_RANGE)}")
@@ -82,7 +87,7 @@ class SurrogateStrut(HydroStrut):
                                     f"{list(STATE_MLP_INPUTS)} and outputs {list(STATE_MLP_OUTPUTS)} "
                                     "(a 'narx' network has no strut states: offline comparison only)")
 
-    def packed(self) -> np.ndarray:
+    def packed(self) -> NDArray[np.float64]:
         """The physics slots, then the network (:mod:`.surrogate_kernel`)."""
         return np.concatenate([super().packed(), self.surrogate.packed_block()])
 
@@ -100,7 +105,7 @@ class SurrogateStrut(HydroStrut):
         ds, out = np.zeros(N_STATES), np.zeros(N_OUT)
         st = np.array([self.wall_temperature, self.wall_temperature, oil0])
 
-        def residual(oil):
+        def residual(oil: float) -> float:
             st[2] = oil
             return strut_eval(sp, 0.0, 0.0, st, 0.0, ds, out) - force
 
@@ -119,18 +124,18 @@ class SurrogateStrut(HydroStrut):
                 return float(oil)
         return oil0
 
-    def initial_state(self, force: float | None = None) -> np.ndarray:
+    def initial_state(self, force: float | None = None) -> NDArray[np.float64]:
         """The levelled state at rest at the design position: both gases at the wall temperature
         and the oil with which the network holds ``force`` [N] there (:meth:`levelled_oil`;
         default :attr:`static_force`)."""
         oil = self.levelled_oil(self.static_force if force is None else force)
         return np.array([self.wall_temperature, self.wall_temperature, oil])
 
-    def annotate_result(self, result, vehicle, strut_states=None) -> None:
+    def annotate_result(self, result: Any, vehicle: Any, strut_states: Any = None) -> None:
         """The input-range guard's report in ``result.meta["surrogate_range"]`` (:func:`annotate`)."""
         annotate(result, vehicle, strut_states)
 
-    def files(self) -> dict:
+    def files(self) -> dict[str, str]:
         """The weights file, as the table's ``weights`` key names it (resolved)."""
         return {"weights": self.weights_file}
 
@@ -139,7 +144,7 @@ class SurrogateStrut(HydroStrut):
         return HydroStrut(**{f.name: getattr(self, f.name) for f in fields(HydroStrut)})
 
 
-def surrogate_from_dict(data: dict, static_force: float, base_dir, source: str = "<strut>",
+def surrogate_from_dict(data: dict[str, Any], static_force: float, base_dir: str | Path, source: str = "<strut>",
                         prefix: str = "front_suspension.strut", check_load: bool = True) -> SurrogateStrut:
     """A :class:`SurrogateStrut` from a ``type = "surrogate"`` table: ``weights`` (a path relative
     to ``base_dir``, the vehicle file's folder), optional ``on_range``, and the physics strut's
@@ -160,15 +165,18 @@ def surrogate_from_dict(data: dict, static_force: float, base_dir, source: str =
 
 
 # ---------------------------------------------------------------------- input-range guard
-def range_report(inputs: dict, weights: SurrogateWeights) -> dict:
+def range_report(inputs: Mapping[str, ArrayLike], weights: SurrogateWeights) -> dict[str, Any]:
     """Against the envelope of ``weights``: ``inputs`` = {input name: samples (SI)} (any subset
     of the network's inputs).  Returns ``samples``, ``samples_outside`` (any input outside),
     ``worst_excursion`` (the largest distance outside, in envelope widths; 0 inside), its
     ``worst_input``, ``worst_value``, ``worst_envelope`` and per input the count outside."""
     n = 0
-    outside = None
-    worst, worst_name, worst_value, worst_env = 0.0, None, None, None
-    per = {}
+    outside: NDArray[np.bool_] | None = None
+    worst = 0.0
+    worst_name: str | None = None
+    worst_value: float | None = None
+    worst_env: list[float] | None = None
+    per: dict[str, int] = {}
     for k, name in enumerate(weights.inputs):
         if name not in inputs:
             continue
@@ -189,7 +197,7 @@ def range_report(inputs: dict, weights: SurrogateWeights) -> dict:
             "worst_envelope": worst_env, "outside_per_input": per}
 
 
-def strut_inputs_of(result, vehicle, tag: str, strut_states=None) -> dict:
+def strut_inputs_of(result: Any, vehicle: Any, tag: str, strut_states: ArrayLike | None = None) -> dict[str, NDArray[np.float64]]:
     """The surrogate's inputs of front strut ``tag`` (fl, fr) along a model's ``result``: from
     its channels the compression from the design length [m], the rate [m/s], the piston-side gas
     temperature [K], the oil added [m^3] and the levelling flow (the oil volume's rate, m^3/s);
@@ -209,7 +217,7 @@ def strut_inputs_of(result, vehicle, tag: str, strut_states=None) -> dict:
     return out
 
 
-def annotate(result, vehicle, strut_states=None) -> None:
+def annotate(result: Any, vehicle: Any, strut_states: ArrayLike | None = None) -> None:
     """``result.meta["surrogate_range"]`` for a vehicle with a surrogate strut (per front side,
     :func:`range_report` of :func:`strut_inputs_of`); raises :class:`SurrogateRangeError` if the
     strut says ``on_range = "raise"`` and a side left the envelope.  Nothing for other vehicles."""

@@ -24,9 +24,13 @@ from __future__ import annotations
 
 import io
 import json
+import os
+from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from ..errors import FileFormatError, InvalidValueError
 from .surrogate_kernel import ACT_RELU, ACT_TANH, KIND_NARX, KIND_STATE_MLP, MAX_WIDTH
@@ -51,18 +55,18 @@ class SurrogateWeights:
     """An MLP with its normalisation and training envelope (see the module docstring)."""
 
     formulation: str
-    inputs: tuple
-    outputs: tuple
+    inputs: tuple[str, ...]
+    outputs: tuple[str, ...]
     activation: str
-    weights: list                 # W_i, (n_i, n_{i+1})
-    biases: list                  # b_i, (n_{i+1},)
-    in_mean: np.ndarray
-    in_scale: np.ndarray
-    out_mean: np.ndarray
-    out_scale: np.ndarray
-    envelope_min: np.ndarray
-    envelope_max: np.ndarray
-    header: dict = field(default_factory=dict)
+    weights: list[NDArray[np.float64]]     # W_i, (n_i, n_{i+1})
+    biases: list[NDArray[np.float64]]      # b_i, (n_{i+1},)
+    in_mean: NDArray[np.float64]
+    in_scale: NDArray[np.float64]
+    out_mean: NDArray[np.float64]
+    out_scale: NDArray[np.float64]
+    envelope_min: NDArray[np.float64]
+    envelope_max: NDArray[np.float64]
+    header: dict[str, Any] = field(default_factory=dict)
     source: str = "<weights>"
 
     @property
@@ -70,7 +74,7 @@ class SurrogateWeights:
         return [self.weights[0].shape[0]] + [w.shape[1] for w in self.weights]
 
     # ------------------------------------------------------------------ inference (NumPy)
-    def predict(self, u) -> np.ndarray:
+    def predict(self, u: ArrayLike) -> NDArray[np.float64]:
         """Raw outputs (rows) at the raw inputs ``u`` (rows, :attr:`inputs` order, SI) -- the
         NumPy twin of :func:`~.surrogate_kernel.mlp_forward`."""
         a = (np.atleast_2d(np.asarray(u, dtype=float)) - self.in_mean) / self.in_scale
@@ -78,9 +82,10 @@ class SurrogateWeights:
             a = a @ w + b
             if k < len(self.weights) - 1:
                 a = np.tanh(a) if self.activation == "tanh" else np.maximum(a, 0.0)
-        return a * self.out_scale + self.out_mean
+        y: NDArray[np.float64] = a * self.out_scale + self.out_mean
+        return y
 
-    def packed_block(self) -> np.ndarray:
+    def packed_block(self) -> NDArray[np.float64]:
         """The block :mod:`~.surrogate_kernel` reads (appended to the physics strut's slots)."""
         lay = self.layers
         parts = [np.array([FORMULATIONS[self.formulation], len(self.weights), ACTIVATIONS[self.activation]], float),
@@ -97,7 +102,7 @@ class SurrogateWeights:
                        "activation": self.activation,
                        "envelope": {n: [float(lo), float(hi)]
                                     for n, lo, hi in zip(self.inputs, self.envelope_min, self.envelope_max)}})
-        arrays = {"header": np.array(json.dumps(header)), "in_mean": self.in_mean, "in_scale": self.in_scale,
+        arrays: dict[str, Any] = {"header": np.array(json.dumps(header)), "in_mean": self.in_mean, "in_scale": self.in_scale,
                   "out_mean": self.out_mean, "out_scale": self.out_scale,
                   "envelope_min": self.envelope_min, "envelope_max": self.envelope_max}
         for k, (w, b) in enumerate(zip(self.weights, self.biases)):
@@ -106,13 +111,13 @@ class SurrogateWeights:
         np.savez(buf, **arrays)
         return buf.getvalue()
 
-    def save(self, path) -> None:
+    def save(self, path: str | os.PathLike[str]) -> None:
         """Write the weights file atomically."""
         from ..fileio import atomic_write_bytes
         atomic_write_bytes(path, self.to_bytes())
 
 
-def _array(src, arrays, name, shape=None):
+def _array(src: str, arrays: Mapping[str, Any], name: str, shape: tuple[int, ...] | None = None) -> NDArray[np.float64]:
     if name not in arrays:
         raise FileFormatError(src, name, None, f"array missing from the weights file (has {sorted(arrays)})")
     a = arrays[name]
@@ -125,10 +130,11 @@ def _array(src, arrays, name, shape=None):
     if bad.any():
         idx = tuple(int(i) for i in np.argwhere(bad)[0])
         raise InvalidValueError(src, f"{name}{list(idx)}", float(a[idx]), "must be finite (a NaN or inf weight)")
-    return a
+    checked: NDArray[np.float64] = a
+    return checked
 
 
-def load_weights(path) -> SurrogateWeights:
+def load_weights(path: str | os.PathLike[str]) -> SurrogateWeights:
     """Read and check a weights file (see the module docstring); typed errors name the file,
     the field (array or header key) and the value."""
     from ..fileio import parse_json, read_input_bytes, read_npz
@@ -162,6 +168,8 @@ def load_weights(path) -> SurrogateWeights:
             or not all(isinstance(n, int) and not isinstance(n, bool) and 1 <= n <= MAX_WIDTH for n in lay)):
         raise InvalidValueError(src, "header.layers", lay,
                                 f"a list of 2 .. {MAX_LAYERS + 1} layer widths, each 1 .. {MAX_WIDTH}")
+    inputs: Any
+    outputs: Any
     inputs, outputs = header.get("inputs"), header.get("outputs")
     for key, names, n in (("inputs", inputs, lay[0]), ("outputs", outputs, lay[-1])):
         if not isinstance(names, list) or len(names) != n or not all(isinstance(s, str) for s in names):

@@ -33,7 +33,11 @@ Templates are looked up by the vehicle's ``front_suspension.type`` in
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
+from typing import Any
+
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from .geometry import rodrigues, rotate_about_axis, unit
 
@@ -52,13 +56,14 @@ class SuspensionTemplate:
     #: the bodies the damper's lower point R1 may be on, the first the default
     DAMPER_MOUNTS: tuple[str, ...] = ("spindle",)
 
-    def __init__(self, hardpoints, rack_axis, side: str, damper_mount: str | None = None):
+    def __init__(self, hardpoints: Mapping[str, ArrayLike], rack_axis: ArrayLike, side: str,
+                 damper_mount: str | None = None) -> None:
         self.damper_mount = damper_mount or self.DAMPER_MOUNTS[0]
         if self.damper_mount not in self.DAMPER_MOUNTS:
             from ..errors import InvalidValueError
             raise InvalidValueError("<template>", "front_suspension.damper_mount", self.damper_mount,
                                     f"a {self.type_name} damper mounts on: {', '.join(self.DAMPER_MOUNTS)}")
-        self.hp = {k: np.asarray(v, dtype=float) for k, v in hardpoints.items()}
+        self.hp: dict[str, NDArray[np.float64]] = {k: np.asarray(v, dtype=float) for k, v in hardpoints.items()}
         self.side = side
         self.sign = 1.0 if side == "left" else -1.0
         self.rack_axis = unit(np.asarray(rack_axis, dtype=float))
@@ -70,13 +75,13 @@ class SuspensionTemplate:
 
     # -- the hardpoint set, before anything is solved -------------------------------------
     @classmethod
-    def check(cls, hp: dict, side: str) -> list[tuple[str, list, str]]:
+    def check(cls, hp: dict[str, NDArray[np.float64]], side: str) -> list[tuple[str, list[float], str]]:
         """Violations of the type's hardpoint rules as ``(hardpoint, value, what is wrong)``
         (empty when the set is plausible).  Shared: the wheel centre on its side, W inboard of A,
         B below A."""
         sign = 1.0 if side == "left" else -1.0
         A, W, B = hp["A"], hp["W"], hp["B"]
-        out = []
+        out: list[tuple[str, list[float], str]] = []
         if sign * A[1] <= 0:
             out.append(("A", A.tolist(),
                         f"the {side} wheel centre must have y {'>' if sign > 0 else '<'} 0 (ISO 8855: y left)"))
@@ -87,7 +92,7 @@ class SuspensionTemplate:
         return out
 
     @classmethod
-    def body_cogs(cls, hp: dict) -> dict:
+    def body_cogs(cls, hp: dict[str, NDArray[np.float64]]) -> dict[str, NDArray[np.float64]]:
         """Default CoGs [m] of the bodies whose position depends on the linkage (the vehicle file
         may give its own): ``strut_f`` (the upright), ``wishbone_up``, ``wishbone_low``,
         ``steer_link`` (tie rod), ``wheel_f``."""
@@ -95,49 +100,53 @@ class SuspensionTemplate:
                 "steer_link": (hp["M"] + hp["N"]) / 2.0}
 
     # -- pieces shared by the templates ---------------------------------------------------
-    def lower_ball_joint(self, q: np.ndarray) -> np.ndarray:
+    def lower_ball_joint(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
         return rotate_about_axis(self.D0, self.E1, self.e_low, q[:, 0])
 
-    def upright(self, q: np.ndarray):
+    def upright(self, q: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """``(R, x_D)``: rotation (N, 3, 3) and lower-ball-joint position (N, 3) of the upright."""
         return rodrigues(q[:, -3:]), self.lower_ball_joint(q)
 
-    def point(self, R, xD, name: str) -> np.ndarray:
+    def point(self, R: NDArray[np.float64], xD: NDArray[np.float64], name: str) -> NDArray[np.float64]:
         """Position (N, 3) of the upright's hardpoint ``name``."""
-        return xD + np.einsum("nij,j->ni", R, self.hp[name] - self.D0)
+        p: NDArray[np.float64] = xD + np.einsum("nij,j->ni", R, self.hp[name] - self.D0)
+        return p
 
-    def rack_point(self, rack) -> np.ndarray:
-        rack = np.asarray(rack, dtype=float)
-        return self.hp["N"] + rack[:, None] * self.rack_axis
+    def rack_point(self, rack: ArrayLike) -> NDArray[np.float64]:
+        r = np.asarray(rack, dtype=np.float64)
+        return self.hp["N"] + r[:, None] * self.rack_axis
 
-    def tie_rod_error(self, R, xD, rack) -> np.ndarray:
+    def tie_rod_error(self, R: NDArray[np.float64], xD: NDArray[np.float64], rack: ArrayLike) -> NDArray[np.float64]:
         M = self.point(R, xD, "M")
-        return np.linalg.norm(M - self.rack_point(rack), axis=-1) - self.L_tie
+        err: NDArray[np.float64] = np.linalg.norm(M - self.rack_point(rack), axis=-1) - self.L_tie
+        return err
 
-    def travel_error(self, R, xD, travel) -> np.ndarray:
-        return self.point(R, xD, "A")[:, 2] - self.hp["A"][2] - travel
+    def travel_error(self, R: NDArray[np.float64], xD: NDArray[np.float64], travel: ArrayLike) -> NDArray[np.float64]:
+        err: NDArray[np.float64] = self.point(R, xD, "A")[:, 2] - self.hp["A"][2] - travel
+        return err
 
     # -- what each template defines -----------------------------------------------------
-    def residual(self, q, travel, rack) -> np.ndarray:  # pragma: no cover - abstract
+    def residual(self, q: NDArray[np.float64], travel: ArrayLike, rack: ArrayLike) -> NDArray[np.float64]:  # pragma: no cover - abstract
         raise NotImplementedError
 
-    def damper_ends(self, q):
+    def damper_ends(self, q: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """``(R1, R2)`` positions (N, 3) of the damper/strut ends."""
         raise NotImplementedError  # pragma: no cover
 
-    def damper_length(self, q) -> np.ndarray:
+    def damper_length(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
         r1, r2 = self.damper_ends(q)
-        return np.linalg.norm(r2 - r1, axis=-1)
+        length: NDArray[np.float64] = np.linalg.norm(r2 - r1, axis=-1)
+        return length
 
-    def kingpin(self, q):
+    def kingpin(self, q: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """``(lower, upper)`` points (N, 3) of the steering (kingpin) axis."""
         raise NotImplementedError  # pragma: no cover
 
-    def closure(self, q, rack) -> np.ndarray:
+    def closure(self, q: NDArray[np.float64], rack: ArrayLike) -> NDArray[np.float64]:
         """Largest joint-constraint violation per configuration [m] (independent of the residual's form)."""
         raise NotImplementedError  # pragma: no cover
 
-    def body_frames(self, q, rack) -> dict:
+    def body_frames(self, q: NDArray[np.float64], rack: ArrayLike) -> dict[str, tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]]:
         """Where each moving body of the corner is at ``q``: name (the vehicle file's body) ->
         ``(R (N, 3, 3), origin (N, 3), ref0 (3,))``, a body point of design position ``P`` being at
         ``origin + R (P - ref0)``.  Shared: the upright and the wheel on the upright's pose, the tie
@@ -149,7 +158,7 @@ class SuspensionTemplate:
         return {"strut_f": (R, xD, self.D0), "wheel_f": (R, xD, self.D0),
                 "steer_link": (eye, mid, 0.5 * (self.hp["M"] + self.hp["N"]))}
 
-    def lower_arm_frame(self, q):
+    def lower_arm_frame(self, q: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
         """``(R, origin, ref0)`` of the lower arm turned by ``q[:, 0]`` about E2->E1."""
         R = rodrigues(q[:, :1] * self.e_low)
         return R, np.broadcast_to(self.E1, (q.shape[0], 3)), self.E1
@@ -185,13 +194,14 @@ class DoubleWishbone(SuspensionTemplate):
     equations = ("upper ball joint x", "upper ball joint y", "upper ball joint z", "tie rod length", "travel")
     DAMPER_MOUNTS = ("spindle", "lower_wishbone", "upper_wishbone")
 
-    def __init__(self, hardpoints, rack_axis, side, damper_mount=None):
+    def __init__(self, hardpoints: Mapping[str, ArrayLike], rack_axis: ArrayLike, side: str,
+                 damper_mount: str | None = None) -> None:
         super().__init__(hardpoints, rack_axis, side, damper_mount)
         self.C1 = self.hp["C1"]
         self.e_up = unit(self.hp["C1"] - self.hp["C2"])
 
     @classmethod
-    def check(cls, hp, side):
+    def check(cls, hp: dict[str, NDArray[np.float64]], side: str) -> list[tuple[str, list[float], str]]:
         out = super().check(hp, side)
         for a, b, what in (("C1", "C2", "upper"), ("E1", "E2", "lower")):
             if hp[a][0] <= hp[b][0]:
@@ -202,14 +212,14 @@ class DoubleWishbone(SuspensionTemplate):
         return out
 
     @classmethod
-    def body_cogs(cls, hp):
+    def body_cogs(cls, hp: dict[str, NDArray[np.float64]]) -> dict[str, NDArray[np.float64]]:
         return {**super().body_cogs(hp), "strut_f": (hp["K"] + hp["D"] + hp["A"]) / 3.0,
                 "wishbone_up": (hp["C1"] + hp["C2"] + hp["K"]) / 3.0}
 
-    def upper_arm_joint(self, q):
+    def upper_arm_joint(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
         return rotate_about_axis(self.hp["K"], self.C1, self.e_up, q[:, 1])
 
-    def residual(self, q, travel, rack):
+    def residual(self, q: NDArray[np.float64], travel: ArrayLike, rack: ArrayLike) -> NDArray[np.float64]:
         R, xD = self.upright(q)
         F = np.empty((q.shape[0], 5))
         F[:, 0:3] = self.point(R, xD, "K") - self.upper_arm_joint(q)
@@ -217,7 +227,7 @@ class DoubleWishbone(SuspensionTemplate):
         F[:, 4] = self.travel_error(R, xD, travel)
         return F
 
-    def damper_ends(self, q):
+    def damper_ends(self, q: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         if self.damper_mount == "lower_wishbone":
             r1 = rotate_about_axis(self.hp["R1"], self.E1, self.e_low, q[:, 0])
         elif self.damper_mount == "upper_wishbone":
@@ -227,23 +237,24 @@ class DoubleWishbone(SuspensionTemplate):
             r1 = self.point(R, xD, "R1")
         return r1, np.broadcast_to(self.hp["R2"], r1.shape)
 
-    def kingpin(self, q):
+    def kingpin(self, q: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         R, xD = self.upright(q)
         return xD, self.point(R, xD, "K")
 
-    def body_frames(self, q, rack):
+    def body_frames(self, q: NDArray[np.float64], rack: ArrayLike) -> dict[str, tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]]:
         out = super().body_frames(q, rack)
         out["wishbone_low"] = self.lower_arm_frame(q)
         out["wishbone_up"] = (rodrigues(q[:, 1:2] * self.e_up), np.broadcast_to(self.C1, (q.shape[0], 3)), self.C1)
         return out
 
-    def closure(self, q, rack):
+    def closure(self, q: NDArray[np.float64], rack: ArrayLike) -> NDArray[np.float64]:
         R, xD = self.upright(q)
         k_err = np.linalg.norm(self.point(R, xD, "K") - self.upper_arm_joint(q), axis=-1)
         # the lower ball joint is shared by construction; check the arm radius anyway
         d_err = np.abs(np.linalg.norm(np.cross(xD - self.E1, self.e_low), axis=-1)
                        - np.linalg.norm(np.cross(self.D0 - self.E1, self.e_low)))
-        return np.maximum.reduce([k_err, d_err, np.abs(self.tie_rod_error(R, xD, rack))])
+        worst: NDArray[np.float64] = np.maximum.reduce([k_err, d_err, np.abs(self.tie_rod_error(R, xD, rack))])
+        return worst
 
 
 class McPherson(SuspensionTemplate):
@@ -274,7 +285,8 @@ class McPherson(SuspensionTemplate):
     equations = ("strut axis through top mount (1)", "strut axis through top mount (2)",
                  "tie rod length", "travel")
 
-    def __init__(self, hardpoints, rack_axis, side, damper_mount=None):
+    def __init__(self, hardpoints: Mapping[str, ArrayLike], rack_axis: ArrayLike, side: str,
+                 damper_mount: str | None = None) -> None:
         super().__init__(hardpoints, rack_axis, side, damper_mount)
         u0 = unit(self.hp["R2"] - self.hp["R1"])
         helper = np.array([1.0, 0.0, 0.0]) if abs(u0[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
@@ -283,7 +295,7 @@ class McPherson(SuspensionTemplate):
         self.u0 = u0
 
     @classmethod
-    def check(cls, hp, side):
+    def check(cls, hp: dict[str, NDArray[np.float64]], side: str) -> list[tuple[str, list[float], str]]:
         out = super().check(hp, side)
         if hp["E1"][0] <= hp["E2"][0]:
             out.append(("E1", hp["E1"].tolist(),
@@ -295,12 +307,12 @@ class McPherson(SuspensionTemplate):
         return out
 
     @classmethod
-    def body_cogs(cls, hp):
+    def body_cogs(cls, hp: dict[str, NDArray[np.float64]]) -> dict[str, NDArray[np.float64]]:
         # the upright carries the strut tube; the file's "wishbone_up" body stands for the strut rod
         return {**super().body_cogs(hp), "strut_f": (hp["R1"] + hp["D"] + hp["A"]) / 3.0,
                 "wishbone_up": (hp["R1"] + hp["R2"]) / 2.0}
 
-    def residual(self, q, travel, rack):
+    def residual(self, q: NDArray[np.float64], travel: ArrayLike, rack: ArrayLike) -> NDArray[np.float64]:
         R, xD = self.upright(q)
         d = self.hp["R2"] - self.point(R, xD, "R1")
         F = np.empty((q.shape[0], 4))
@@ -310,16 +322,16 @@ class McPherson(SuspensionTemplate):
         F[:, 3] = self.travel_error(R, xD, travel)
         return F
 
-    def damper_ends(self, q):
+    def damper_ends(self, q: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         R, xD = self.upright(q)
         r1 = self.point(R, xD, "R1")
         return r1, np.broadcast_to(self.hp["R2"], r1.shape)
 
-    def kingpin(self, q):
+    def kingpin(self, q: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         R, xD = self.upright(q)
         return xD, np.broadcast_to(self.hp["R2"], xD.shape)
 
-    def body_frames(self, q, rack):
+    def body_frames(self, q: NDArray[np.float64], rack: ArrayLike) -> dict[str, tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]]:
         out = super().body_frames(q, rack)
         out["wishbone_low"] = self.lower_arm_frame(q)
         # the strut rod (the file's "wishbone_up" body) hangs from the top mount R2 along the
@@ -328,11 +340,12 @@ class McPherson(SuspensionTemplate):
         out["wishbone_up"] = (R, np.broadcast_to(self.hp["R2"], (q.shape[0], 3)), self.hp["R2"])
         return out
 
-    def closure(self, q, rack):
+    def closure(self, q: NDArray[np.float64], rack: ArrayLike) -> NDArray[np.float64]:
         R, xD = self.upright(q)
         d = self.hp["R2"] - self.point(R, xD, "R1")
         line = np.linalg.norm(np.cross(d, R @ self.u0), axis=-1)   # distance of the top mount from the strut axis
-        return np.maximum(line, np.abs(self.tie_rod_error(R, xD, rack)))
+        worst: NDArray[np.float64] = np.maximum(line, np.abs(self.tie_rod_error(R, xD, rack)))
+        return worst
 
 
 #: suspension type (``front_suspension.type``) -> template class
@@ -342,7 +355,7 @@ TEMPLATES: dict[str, type[SuspensionTemplate]] = {
 }
 
 
-def template_for(vehicle, side: str) -> SuspensionTemplate:
+def template_for(vehicle: Any, side: str) -> SuspensionTemplate:
     """The template of ``vehicle``'s front suspension for ``side``."""
     fs = vehicle.front_suspension
     return template_class(fs.type, getattr(vehicle, "source", "<vehicle>"))(
