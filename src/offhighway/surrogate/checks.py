@@ -13,12 +13,18 @@
 from __future__ import annotations
 
 import copy
+from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..channels import STRUT_VALIDATION_CHANNELS, VALIDATION_CHANNELS
 from .data import Dataset
+
+if TYPE_CHECKING:
+    from ..suspension.strut_rig import SineResult
+    from ..suspension.surrogate_weights import SurrogateWeights
 
 #: the channels compared per maneuver
 CHANNELS = VALIDATION_CHANNELS + STRUT_VALIDATION_CHANNELS + ("strut_fr.gas_temperature", "strut_fr.oil_volume")
@@ -27,7 +33,7 @@ LOOP_AMPLITUDE = 0.02
 LOOP_FREQUENCIES = (0.5, 2.0, 3.5, 5.0)
 
 
-def with_surrogate(vehicle, weights, on_range: str = "count"):
+def with_surrogate(vehicle: Any, weights: str | Path, on_range: str = "count") -> Any:
     """``vehicle`` (with a ``[front_suspension.strut]``) with ``type = "surrogate"`` and the
     weights file ``weights`` (its path made absolute); the physics table kept."""
     from ..vehicle.loader import vehicle_from_dict
@@ -38,11 +44,11 @@ def with_surrogate(vehicle, weights, on_range: str = "count"):
                              base_dir=Path(vehicle.source).parent)
 
 
-def held_out_accuracy(ds: Dataset, weights) -> dict:
+def held_out_accuracy(ds: Dataset, weights: SurrogateWeights) -> dict[str, dict[str, float]]:
     """{group: {output: NRMSE [%]}} of the state-mlp ``weights`` on the held-out rows of ``ds``,
     per group (``rig``, ``maneuver``, ``measured``) that has held-out rows."""
     from ..validation.compare import nrmse_pct
-    out = {}
+    out: dict[str, dict[str, float]] = {}
     for group in ("rig", "maneuver", "measured"):
         m = ds.of_source(group + ":") & (ds.split == 1)
         if not m.any():
@@ -52,7 +58,8 @@ def held_out_accuracy(ds: Dataset, weights) -> dict:
     return out
 
 
-def compare_models(candidate, reference, channels=CHANNELS, threshold: float = 2.0) -> dict:
+def compare_models(candidate: Any, reference: Any, channels: Sequence[str] = CHANNELS,
+                   threshold: float = 2.0) -> dict[str, dict[str, Any]]:
     """{channel: metrics dict} of the ``candidate`` result against the ``reference`` result
     (:func:`offhighway.validation.compare.channel_metrics`, NRMSE gate ``threshold`` [%])."""
     from ..validation.compare import align, channel_metrics
@@ -61,16 +68,17 @@ def compare_models(candidate, reference, channels=CHANNELS, threshold: float = 2
     return {n: channel_metrics(t, a, b, n, reference.units[n], threshold).to_dict() for n, (a, b) in pairs.items()}
 
 
-def worst(metrics: dict) -> tuple[str, float]:
+def worst(metrics: dict[str, dict[str, Any]]) -> tuple[str, float]:
     """The excited channel with the largest NRMSE of :func:`compare_models`' ``metrics``."""
-    exc = {k: v["nrmse_pct"] for k, v in metrics.items() if v["excited"] and v["nrmse_pct"] is not None}
+    exc: dict[str, float] = {k: v["nrmse_pct"] for k, v in metrics.items() if v["excited"] and v["nrmse_pct"] is not None}
     if not exc:
         return "", 0.0
-    k = max(exc, key=exc.get)
+    k = max(exc, key=exc.__getitem__)
     return k, float(exc[k])
 
 
-def rig_loops(physics, surrogate, amplitude: float = LOOP_AMPLITUDE, frequencies=LOOP_FREQUENCIES):
+def rig_loops(physics: Any, surrogate: Any, amplitude: float = LOOP_AMPLITUDE,
+              frequencies: Sequence[float] = LOOP_FREQUENCIES) -> tuple[list[SineResult], list[SineResult]]:
     """The rig's sine test (:func:`~offhighway.suspension.strut_rig.sine_test`) of both struts:
     (physics results, surrogate results), ``amplitude`` [m] at each of ``frequencies`` [Hz].
     The default loops peak at 2 pi f A = 0.63 m/s (5 Hz), inside the bundled surrogate's rate
@@ -79,7 +87,7 @@ def rig_loops(physics, surrogate, amplitude: float = LOOP_AMPLITUDE, frequencies
     return sine_test(physics, amplitude, frequencies), sine_test(surrogate, amplitude, frequencies)
 
 
-def loop_errors(phys_res, sur_res) -> list:
+def loop_errors(phys_res: Sequence[SineResult], sur_res: Sequence[SineResult]) -> list[dict[str, float]]:
     """Per frequency of :func:`rig_loops`: ``frequency_hz``, the loop's peak rate
     ``peak_rate_m_s`` [m/s], the largest force difference ``max_force_error_n`` [N] of the
     surrogate's loop from the physics' (the same sample instants) and the physics loop's force
@@ -89,7 +97,7 @@ def loop_errors(phys_res, sur_res) -> list:
              "force_range_n": float(np.ptp(rp.loop_force))} for rp, rs in zip(phys_res, sur_res)]
 
 
-def loops_png(phys_res, sur_res, title: str) -> bytes:
+def loops_png(phys_res: Sequence[SineResult], sur_res: Sequence[SineResult], title: str) -> bytes:
     """Force-displacement and force-velocity loops, physics (solid) and surrogate (dashed), as PNG
     (:func:`offhighway.htmlpage.loops_png`)."""
     from ..htmlpage import loops_png as draw

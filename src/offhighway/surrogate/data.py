@@ -35,13 +35,18 @@ from __future__ import annotations
 import io
 import json
 import math
+import os
+from collections.abc import Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from .._numba import njit
 from ..errors import FileFormatError, InvalidValueError
-from ..suspension.hydropneumatic import N_OUT, N_STATES, end_stop_force, friction_force, strut_eval
+from ..suspension.hydropneumatic import N_OUT, N_STATES, HydroStrut, end_stop_force, friction_force, strut_eval
 from ..suspension.strut_rig import rk4_states, rk4_work
 from ..suspension.surrogate_kernel import STATE_MLP_INPUTS
 
@@ -75,17 +80,17 @@ FORMAT = "offhighway-strut-data"
 class Dataset:
     """Rows of (inputs ``U``, outputs ``Y``) with their segment, split and the segments' sources."""
 
-    U: np.ndarray
-    Y: np.ndarray
-    segment: np.ndarray
-    split: np.ndarray
-    sources: list = field(default_factory=list)       # per segment
-    header: dict = field(default_factory=dict)
+    U: NDArray[np.float64]
+    Y: NDArray[np.float64]
+    segment: NDArray[np.int_]
+    split: NDArray[np.int_]
+    sources: list[str] = field(default_factory=list)       # per segment
+    header: dict[str, Any] = field(default_factory=dict)
 
-    def select(self, mask) -> "Dataset":
+    def select(self, mask: NDArray[np.bool_]) -> "Dataset":
         return Dataset(self.U[mask], self.Y[mask], self.segment[mask], self.split[mask], self.sources, self.header)
 
-    def of_source(self, prefix: str) -> np.ndarray:
+    def of_source(self, prefix: str) -> NDArray[np.bool_]:
         """Row mask of the segments whose source starts with ``prefix``."""
         seg = np.array([s.startswith(prefix) for s in self.sources], dtype=bool)
         return seg[self.segment] if len(seg) else np.zeros(0, bool)
@@ -93,7 +98,7 @@ class Dataset:
 
 # ---------------------------------------------------------------------- the rig, recorded
 @njit(cache=True)
-def _drive(sp, X, V, Q, h, every, state, U, Y):
+def _drive(sp: NDArray[np.float64], X: NDArray[np.float64], V: NDArray[np.float64], Q: NDArray[np.float64], h: float, every: int, state: NDArray[np.float64], U: NDArray[np.float64], Y: NDArray[np.float64]) -> int:
     """The physics strut driven along compression ``X`` [m], rate ``V`` [m/s] and levelling flow
     ``Q`` [m^3/s] (per step of ``h``; RK4 for the states, the motion linear over a step); every
     ``every`` steps a row of inputs ``U`` and outputs ``Y`` (see the module docstring)."""
@@ -111,7 +116,7 @@ def _drive(sp, X, V, Q, h, every, state, U, Y):
 
 
 @njit(cache=True)
-def _evaluate_rows(sp, U, Y):
+def _evaluate_rows(sp: NDArray[np.float64], U: NDArray[np.float64], Y: NDArray[np.float64]) -> None:
     """The physics outputs ``Y`` at the input rows ``U`` (see the module docstring)."""
     ds = np.zeros(N_STATES)
     out = np.zeros(N_OUT)
@@ -122,25 +127,27 @@ def _evaluate_rows(sp, U, Y):
         Y[r, 0], Y[r, 1], Y[r, 2], Y[r, 3] = F - out[9] - out[6], out[0], ds[0], ds[1]
 
 
-def drive(strut, x, v, q, state0=None, h: float = RIG_STEP, sample: float = SAMPLE_STEP):
+def drive(strut: HydroStrut, x: ArrayLike, v: ArrayLike, q: ArrayLike, state0: ArrayLike | None = None, h: float = RIG_STEP,
+          sample: float = SAMPLE_STEP) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Rows (U, Y) of the physics ``strut`` driven along ``x``, ``v``, ``q`` (per rig step ``h``
     [s]) from ``state0`` (default the levelled design state), sampled every ``sample`` [s]."""
-    x, v, q = (np.ascontiguousarray(a, dtype=float) for a in (x, v, q))
+    xc, vc, qc = (np.ascontiguousarray(a, dtype=float) for a in (x, v, q))
     every = max(1, int(round(sample / h)))
-    n = (x.size - 2) // every + 1
+    n = (xc.size - 2) // every + 1
     U, Y = np.zeros((n, 6)), np.zeros((n, 4))
     st = strut.initial_state() if state0 is None else np.array(state0, dtype=float)
-    r = _drive(_physics_packed(strut), x, v, q, h, every, st, U, Y)
+    r = _drive(_physics_packed(strut), xc, vc, qc, h, every, st, U, Y)
     return U[:r], Y[:r]
 
 
-def _physics_packed(strut) -> np.ndarray:
+def _physics_packed(strut: HydroStrut) -> NDArray[np.float64]:
     """The physics slots of ``strut`` (a surrogate strut's network left off)."""
     from ..suspension.hydropneumatic import N_PARAMS
     return strut.packed()[:N_PARAMS]
 
 
-def _band_noise(rng, n, h, f_lo, f_hi, rms):
+def _band_noise(rng: np.random.Generator, n: int, h: float, f_lo: float, f_hi: float, rms: float
+                ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Zero-mean band-limited noise [m] (``n`` samples at ``h``), band ``f_lo .. f_hi`` [Hz],
     scaled to ``rms``, and its derivative."""
     spec = np.zeros(n // 2 + 1, complex)
@@ -152,22 +159,22 @@ def _band_noise(rng, n, h, f_lo, f_hi, rms):
     return x, np.gradient(x, h)
 
 
-def rig_segments(strut, seed: int = 0, scale: float = 1.0):
+def rig_segments(strut: HydroStrut, seed: int = 0, scale: float = 1.0) -> list[tuple[str, NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]]:
     """The rig's segments (see the module docstring): a list of (name, x, v, q, state0) at the
     rig step.  ``scale`` shortens every segment (tests)."""
     rng = np.random.default_rng(seed)
     h = RIG_STEP
     stroke = 0.9 * min(strut.bump_stroke, strut.rebound_stroke)
-    segs = []
+    segs: list[tuple[str, NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]] = []
 
-    def levelled(frac):
+    def levelled(frac: float) -> NDArray[np.float64]:
         st = strut.initial_state()
         st[2] = strut.levelled_oil(frac * strut.static_force)
         return st
 
     oil_lo, oil_hi = strut.levelled_oil(0.6 * strut.static_force), strut.levelled_oil(1.6 * strut.static_force)
 
-    def telegraph(n, st0):
+    def telegraph(n: int, st0: NDArray[np.float64]) -> NDArray[np.float64]:
         """A levelling flow switching between drain, off and fill after 0.3-3 s each, its sign
         chosen to keep the oil (its integral) within the levelled range of the loads below."""
         q = np.zeros(n)
@@ -221,9 +228,9 @@ def rig_segments(strut, seed: int = 0, scale: float = 1.0):
     return segs
 
 
-def rig_dataset(strut, seed: int = 0, scale: float = 1.0, held_out_every: int = 4) -> Dataset:
+def rig_dataset(strut: HydroStrut, seed: int = 0, scale: float = 1.0, held_out_every: int = 4) -> Dataset:
     """:func:`rig_segments` recorded; every ``held_out_every``-th segment is held out."""
-    parts = []
+    parts: list[tuple[str, NDArray[np.float64], NDArray[np.float64], int]] = []
     for k, (name, x, v, q, st0) in enumerate(rig_segments(strut, seed, scale)):
         U, Y = drive(strut, x, v, q, st0)
         parts.append((name, U, Y, int(k % held_out_every == held_out_every - 1)))
@@ -231,7 +238,7 @@ def rig_dataset(strut, seed: int = 0, scale: float = 1.0, held_out_every: int = 
 
 
 # ---------------------------------------------------------------------- maneuvers, recorded
-def maneuver_rows(vehicle, result, tag: str):
+def maneuver_rows(vehicle: Any, result: Any, tag: str) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Rows (U, Y) of front strut ``tag`` along a real-time result of ``vehicle`` (physics strut):
     the inputs from its channels and states, the levelling flow from the oil volume's steps
     (held over the sample), the outputs re-evaluated by the physics kernel."""
@@ -251,14 +258,15 @@ def maneuver_rows(vehicle, result, tag: str):
     return U, Y
 
 
-def maneuver_dataset(vehicle, names, held_out=(), duration: float | None = None) -> Dataset:
+def maneuver_dataset(vehicle: Any, names: Sequence[str], held_out: Sequence[str] = (),
+                     duration: float | None = None) -> Dataset:
     """Both front struts on the real-time model of ``vehicle`` (its physics strut) on each
     maneuver of ``names`` (``duration`` [s]: each cut short); those in ``held_out`` are held out."""
     from ..simulate import simulate
     if vehicle.front_suspension.strut is None:
         raise InvalidValueError(vehicle.source, "front_suspension.strut", None, "the vehicle has no strut")
     phys = physics_vehicle(vehicle)
-    parts = []
+    parts: list[tuple[str, NDArray[np.float64], NDArray[np.float64], int]] = []
     for name in names:
         res = simulate(phys, name, model="rt", output_period=SAMPLE_STEP, duration=duration)
         for tag in ("fl", "fr"):
@@ -267,7 +275,7 @@ def maneuver_dataset(vehicle, names, held_out=(), duration: float | None = None)
     return _assemble(parts)
 
 
-def physics_vehicle(vehicle):
+def physics_vehicle(vehicle: Any) -> Any:
     """``vehicle`` with the physics strut (a surrogate strut's network dropped)."""
     import copy
     strut = vehicle.front_suspension.strut
@@ -280,7 +288,7 @@ def physics_vehicle(vehicle):
 
 
 # ---------------------------------------------------------------------- measured records
-def measured_rows(strut, path):
+def measured_rows(strut: HydroStrut, path: str | Path) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Rows (U, Y) from a measured strut record (CSV with ``name [unit]`` headers, or ASAM MDF4
     with the columns as channels of one group; see the module docstring); typed errors name the
     file, the column and the value."""
@@ -324,7 +332,7 @@ QUICK_SCALE = 0.05
 QUICK_TRAIN, QUICK_HELD_OUT, QUICK_S = ("bump",), ("iso5008-smooth",), 3.0
 
 
-def build_dataset(vehicle, *, measured=(), seed: int = 0, quick: bool = False, progress: bool = False) -> Dataset:
+def build_dataset(vehicle: Any, *, measured: Sequence[str | Path] = (), seed: int = 0, quick: bool = False, progress: bool = False) -> Dataset:
     """The training data of ``vehicle``'s strut (module docstring): the rig, the real-time
     maneuvers (:data:`TRAIN_MANEUVERS`, :data:`HELD_OUT_MANEUVERS` held out) and the measured
     files ``measured``; ``quick``: a small set for examples and tests."""
@@ -333,11 +341,11 @@ def build_dataset(vehicle, *, measured=(), seed: int = 0, quick: bool = False, p
         raise InvalidValueError(vehicle.source, "front_suspension.strut", None,
                                 "the vehicle has no [front_suspension.strut] (try --vehicle hydro)")
     steps = ["rig", "maneuvers"] + [f"measured {m}" for m in measured]
-    bar = None
+    bar: Any = None
     if progress:
         from tqdm import tqdm
         bar = tqdm(total=len(steps), unit="part", desc="strut data", dynamic_ncols=True)
-    sets = []
+    sets: list[Dataset] = []
     try:
         sets.append(rig_dataset(strut, seed, QUICK_SCALE if quick else 1.0))
         if bar is not None:
@@ -367,7 +375,7 @@ def build_dataset(vehicle, *, measured=(), seed: int = 0, quick: bool = False, p
 
 
 # ---------------------------------------------------------------------- the file
-def _assemble(parts) -> Dataset:
+def _assemble(parts: Sequence[tuple[str, NDArray[np.float64], NDArray[np.float64], int]]) -> Dataset:
     if not parts:
         return Dataset(np.zeros((0, 6)), np.zeros((0, 4)), np.zeros(0, int), np.zeros(0, int), [])
     U = np.concatenate([p[1] for p in parts])
@@ -379,7 +387,7 @@ def _assemble(parts) -> Dataset:
 
 def merge(*sets: Dataset) -> Dataset:
     """One data set of several (segments renumbered)."""
-    parts = []
+    parts: list[tuple[str, NDArray[np.float64], NDArray[np.float64], int]] = []
     for d in sets:
         for k, name in enumerate(d.sources):
             m = d.segment == k
@@ -387,7 +395,7 @@ def merge(*sets: Dataset) -> Dataset:
     return _assemble(parts)
 
 
-def save_dataset(ds: Dataset, path) -> str:
+def save_dataset(ds: Dataset, path: str | os.PathLike[str]) -> str:
     """Write ``ds`` atomically (see the module docstring; ``ds.header`` joins the file's header);
     returns the file's SHA-256."""
     from ..fileio import atomic_write_bytes, sha256_hex
@@ -401,7 +409,7 @@ def save_dataset(ds: Dataset, path) -> str:
     return sha256_hex(data)
 
 
-def load_dataset(path) -> tuple[Dataset, str]:
+def load_dataset(path: str | os.PathLike[str]) -> tuple[Dataset, str]:
     """(data set, the file's SHA-256) of a file written by :func:`save_dataset`; typed errors name
     the file, the array and the value."""
     from ..fileio import parse_json, read_input_bytes, read_npz, sha256_hex

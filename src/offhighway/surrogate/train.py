@@ -30,8 +30,11 @@ from __future__ import annotations
 import io
 import math
 import platform
+from collections.abc import Sequence
+from typing import Any, Literal, overload
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from ..errors import InvalidValueError
 from ..suspension.surrogate_kernel import STATE_MLP_INPUTS, STATE_MLP_OUTPUTS
@@ -43,7 +46,8 @@ from .formulations import FORMULATIONS  # noqa: F401  (the names, with the train
 NARX_LAGS = 8
 
 
-def formulation_arrays(ds: Dataset, formulation: str, lags: int = NARX_LAGS):
+def formulation_arrays(ds: Dataset, formulation: str, lags: int = NARX_LAGS
+                       ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.int_], tuple[str, ...], tuple[str, ...]]:
     """(X, Y, split, input names, output names) of ``ds`` for ``formulation`` (the module
     docstring); for ``narx`` only rows with ``lags`` earlier samples in their segment."""
     if formulation == "state-mlp":
@@ -59,26 +63,47 @@ def formulation_arrays(ds: Dataset, formulation: str, lags: int = NARX_LAGS):
     if formulation != "narx":
         raise InvalidValueError("<argument>", "formulation", formulation, f"one of {', '.join(FORMULATIONS)}")
     names = tuple(f"{q}[k-{j}]" for j in range(lags + 1) for q in ("compression", "rate")) + ("V_oil",)
-    rows = []
+    runs: list[NDArray[np.intp]] = []
     for k in np.unique(ds.segment):
         idx = np.flatnonzero(ds.segment == k)
         if idx.size > lags:
-            rows.append(idx[lags:])
-    rows = np.concatenate(rows) if rows else np.zeros(0, int)
+            runs.append(idx[lags:])
+    rows: NDArray[np.int_] = np.concatenate(runs) if runs else np.zeros(0, int)
     X = np.column_stack([ds.U[rows - j, c] for j in range(lags + 1) for c in (0, 1)] + [ds.U[rows, 4]])
     return X, ds.Y[rows, :1], ds.split[rows], names, ("force_hydraulic",)
 
 
-def _versions() -> dict:
+def _versions() -> dict[str, str]:
     import numba
     import sklearn
     return {"python": platform.python_version(), "numpy": np.__version__, "scikit-learn": sklearn.__version__,
             "numba": numba.__version__}
 
 
-def fit(X, Y, *, inputs, outputs, formulation: str, hidden=(32, 32), seed: int = 0, epochs: int = 150,
-        lr: float = 3e-3, batch: int = 256, activation: str = "tanh", X_val=None, Y_val=None, envelope=None,
-        sample_weight=None, progress: bool = False, header: dict | None = None, return_model: bool = False):
+#: a learning curve: ``epoch``, ``train_mse``, ``val_mse`` per epoch
+Curve = dict[str, list[float]]
+
+
+@overload
+def fit(X: ArrayLike, Y: ArrayLike, *, inputs: Sequence[str], outputs: Sequence[str], formulation: str,
+        hidden: Sequence[int] = ..., seed: int = ..., epochs: int = ..., lr: float = ..., batch: int = ...,
+        activation: str = ..., X_val: NDArray[np.float64] | None = ..., Y_val: NDArray[np.float64] | None = ...,
+        envelope: tuple[ArrayLike, ArrayLike] | None = ..., sample_weight: ArrayLike | None = ...,
+        progress: bool = ..., header: dict[str, Any] | None = ...,
+        return_model: Literal[False] = ...) -> tuple[SurrogateWeights, Curve]: ...
+@overload
+def fit(X: ArrayLike, Y: ArrayLike, *, inputs: Sequence[str], outputs: Sequence[str], formulation: str,
+        hidden: Sequence[int] = ..., seed: int = ..., epochs: int = ..., lr: float = ..., batch: int = ...,
+        activation: str = ..., X_val: NDArray[np.float64] | None = ..., Y_val: NDArray[np.float64] | None = ...,
+        envelope: tuple[ArrayLike, ArrayLike] | None = ..., sample_weight: ArrayLike | None = ...,
+        progress: bool = ..., header: dict[str, Any] | None = ...,
+        return_model: Literal[True]) -> tuple[SurrogateWeights, Curve, Any]: ...
+def fit(X: ArrayLike, Y: ArrayLike, *, inputs: Sequence[str], outputs: Sequence[str], formulation: str,
+        hidden: Sequence[int] = (32, 32), seed: int = 0, epochs: int = 150, lr: float = 3e-3, batch: int = 256,
+        activation: str = "tanh", X_val: NDArray[np.float64] | None = None, Y_val: NDArray[np.float64] | None = None,
+        envelope: tuple[ArrayLike, ArrayLike] | None = None, sample_weight: ArrayLike | None = None,
+        progress: bool = False, header: dict[str, Any] | None = None,
+        return_model: bool = False) -> tuple[SurrogateWeights, Curve] | tuple[SurrogateWeights, Curve, Any]:
     """Train an MLP on rows ``X`` -> ``Y`` (raw, SI).  Returns (:class:`SurrogateWeights`,
     learning curve ``{"epoch", "train_mse", "val_mse"}`` in normalised units, unweighted), and
     with ``return_model`` the fitted ``MLPRegressor`` (on normalised rows) third.  ``envelope``:
@@ -107,7 +132,7 @@ def fit(X, Y, *, inputs, outputs, formulation: str, hidden=(32, 32), seed: int =
     model = MLPRegressor(hidden_layer_sizes=tuple(hidden), activation=activation, solver="adam",
                          learning_rate_init=lr, batch_size=min(batch, X.shape[0]), alpha=1e-7, random_state=seed,
                          shuffle=True, tol=0.0, n_iter_no_change=10 ** 9)
-    curve = {"epoch": [], "train_mse": [], "val_mse": []}
+    curve: Curve = {"epoch": [], "train_mse": [], "val_mse": []}
     bar = None
     if progress:
         from tqdm import tqdm
@@ -142,19 +167,20 @@ def fit(X, Y, *, inputs, outputs, formulation: str, hidden=(32, 32), seed: int =
     return (w, curve, model) if return_model else (w, curve)
 
 
-def rate_weights(rate, rate_weight: float | None) -> np.ndarray | None:
+def rate_weights(rate: ArrayLike, rate_weight: float | None) -> NDArray[np.float64] | None:
     """Per row ``1 / (1 + (rate / rate_weight)^2)`` (``rate`` [m/s], ``rate_weight`` [m/s] > 0;
     the module docstring), or None without ``rate_weight``."""
     if rate_weight is None:
         return None
     if not (isinstance(rate_weight, (int, float)) and math.isfinite(rate_weight) and rate_weight > 0):
         raise InvalidValueError("<argument>", "rate_weight", rate_weight, "a rate > 0 [m/s]")
-    return 1.0 / (1.0 + (np.asarray(rate, float) / rate_weight) ** 2)
+    w: NDArray[np.float64] = 1.0 / (1.0 + (np.asarray(rate, float) / rate_weight) ** 2)
+    return w
 
 
-def train(ds: Dataset, formulation: str = "state-mlp", *, hidden=(32, 32), seed: int = 0, epochs: int = 150,
-          lags: int = NARX_LAGS, data_sha256: str = "", progress: bool = False, lr: float = 3e-3,
-          max_rows: int = 40000, rate_weight: float | None = None):
+def train(ds: Dataset, formulation: str = "state-mlp", *, hidden: Sequence[int] = (32, 32), seed: int = 0,
+          epochs: int = 150, lags: int = NARX_LAGS, data_sha256: str = "", progress: bool = False, lr: float = 3e-3,
+          max_rows: int = 40000, rate_weight: float | None = None) -> tuple[SurrogateWeights, Curve]:
     """Train ``formulation`` on the training rows of ``ds`` (every k-th, at most ``max_rows``;
     the held-out rows, as many at most, give the learning curve's validation error); with
     ``rate_weight`` [m/s] the rows weighted by their compression rate (:func:`rate_weights`,
@@ -164,7 +190,7 @@ def train(ds: Dataset, formulation: str = "state-mlp", *, hidden=(32, 32), seed:
     envelope = (X[tr].min(0), X[tr].max(0))         # every training row, before the thinning
     tr = tr[::max(1, int(math.ceil(tr.size / max_rows)))]
     va = va[::max(1, int(math.ceil(va.size / max_rows)))]
-    header = {"data_sha256": data_sha256, "data_rows": int(tr.size), "held_out_rows": int(va.size),
+    header: dict[str, Any] = {"data_sha256": data_sha256, "data_rows": int(tr.size), "held_out_rows": int(va.size),
               "data_sources": sorted({s.split(":")[0] for s in ds.sources}), "max_rows": int(max_rows)}
     sw = None
     if rate_weight is not None:
@@ -179,7 +205,7 @@ def train(ds: Dataset, formulation: str = "state-mlp", *, hidden=(32, 32), seed:
                progress=progress, header=header)
 
 
-def learning_curve_png(curve: dict, title: str) -> bytes:
+def learning_curve_png(curve: Curve, title: str) -> bytes:
     """The training and held-out mean squared errors (normalised) per epoch, log scale (PNG)."""
     import matplotlib
     matplotlib.use("Agg")
