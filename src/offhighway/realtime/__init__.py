@@ -19,7 +19,7 @@ METHODS = tuple(INTEGRATORS)
 _LAZY = {
     "simulate_batch": "batch", "PacingStats": "pacing", "run_paced": "pacing",
     "reference_rt": "reference", "RealtimeRun": "run",
-    "StepDivergedError": "run", "prepare": "run", "static_state": "run", "simulate_rt": "simulate",
+    "StepDivergedError": "run", "prepare": "run", "static_state": "rest", "simulate_rt": "simulate",
 }
 
 

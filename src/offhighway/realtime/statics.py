@@ -8,7 +8,7 @@ velocity zero.  That horizontal problem is statically indeterminate (8 deflectio
 horizontal equations); this module takes the **compatible** solution:
 
 * the *touch-down pose* ``q_ref``: the pose the vertical-only solve gives (heave, roll, pitch and
-  the front travels in equilibrium, no horizontal tyre force, :func:`.run.static_state`), i.e.
+  the front travels in equilibrium, no horizontal tyre force, :func:`.rest.static_state`), i.e.
   the tractor lowered onto the slope and held there horizontally -- its contact patches glue to
   the ground where they touched;
 * released, the chassis moves to ``q`` (all six chassis coordinates and the two travels) and each
@@ -48,6 +48,7 @@ from ..wheel.loads import LIFT_FRACTION, peak_lateral_force
 from ..wheel.torques import HOLD_RATE
 from .model import evaluate, rotation
 from .outputs import COLUMN, N_OUT
+from .rest import level_pose, static_state
 
 WHEELS = ("fl", "fr", "rl", "rr")
 #: a failed search that ended with two wheels below this share of the mean wheel load: tipping
@@ -96,7 +97,6 @@ def _road(p):
 def laid_pose(setup, x_start: float, y_start: float, yaw: float) -> tuple[np.ndarray, float]:
     """A start guess laid on the road: the chassis pose (in a zero state) whose body plane follows the
     plane through the road heights under the four wheel centres, and that plane's largest slope [rad]."""
-    from .run import level_pose
     p = setup.p
     rhead, layers = _road(p)
     x = level_pose(setup, x_start, y_start, yaw)
@@ -145,7 +145,6 @@ def held_static_state(setup, x_start: float, y_start: float, yaw: float, brake_t
     Raises :class:`~offhighway.errors.TippingError` (two wheels unload: the vehicle overturns),
     :class:`~offhighway.errors.SlidingError` (friction or brakes exceeded) or
     :class:`~offhighway.errors.NoEquilibriumError` (otherwise), each naming the slope and loads."""
-    from .run import static_state
     t0 = time.perf_counter()
     p = setup.p
     guess, slope = laid_pose(setup, x_start, y_start, yaw)
