@@ -1,5 +1,5 @@
-"""The lean right-hand side: a scratch workspace that is really scratch, a solve that is a solve,
-steps that allocate nothing, and a warm-up that leaves a run as it found it."""
+"""The lean right-hand side: a scratch workspace that is really scratch, steps that allocate
+nothing, and a warm-up that leaves a run as it found it."""
 import os
 import subprocess
 import sys
@@ -10,7 +10,7 @@ import pytest
 
 import offhighway as oh
 from offhighway.realtime import RealtimeRun
-from offhighway.realtime.model import N_WS, WS_B, WS_M, _solve8, evaluate_into
+from offhighway.realtime.model import N_WS, evaluate_into
 from offhighway.realtime.outputs import N_OUT
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -47,24 +47,6 @@ def test_the_evaluation_reads_no_workspace_value_it_did_not_write(moving_run):
         assert got[0] == ref[0]
         for a, b in zip(got[1:], ref[1:]):
             assert np.array_equal(a, b)
-
-
-def test_the_in_place_solve_solves_the_system():
-    """The mass matrix's LDL^T solve against NumPy's dense solve on symmetric positive definite
-    systems (only the lower triangle is given, as the model fills it), conditioned like the
-    model's (masses of 1e1..1e4 kg, inertias of 1e2..1e4 kg m^2)."""
-    rng = np.random.default_rng(11)
-    for _ in range(20):
-        B = rng.normal(size=(8, 8))
-        A = B @ B.T + np.diag(10.0 ** rng.uniform(1, 4, size=8))
-        b = rng.normal(size=8) * 1e4
-        ws = np.full(WS_B + 8, np.nan)
-        ws[WS_M:WS_M + 64] = np.tril(A).ravel()
-        ws[WS_M:WS_M + 64][np.triu_indices(8, 1)[0] * 8 + np.triu_indices(8, 1)[1]] = np.nan   # never read
-        ws[WS_B:WS_B + 8] = b
-        _solve8(ws, WS_M, WS_B)
-        y = np.linalg.solve(A, b)
-        assert np.allclose(ws[WS_B:WS_B + 8], y, rtol=1e-10, atol=1e-12 * np.max(np.abs(y)))
 
 
 STEP_ALLOCATIONS = """

@@ -115,44 +115,18 @@ def _interp_extrap(p, off, n, x):
 
 
 @njit(cache=True, inline="always")
-def _solve8(ws, o, b):
+def _solve8_mass(ws, o, b):
     """Solve A y = b for the model's symmetric positive definite 8 x 8 mass matrix A, stored row
     major at ``ws[o:o + 64]``, its right-hand side at ``ws[b:b + 8]``, by an in-place LDL^T
     factorisation (no square roots; only A's lower triangle is read, and overwritten; the solution
-    replaces b).  Allocates nothing: the hot loop's form of :func:`_solve`."""
-    n = 8
-    for j in range(n):
-        d = ws[o + 8 * j + j]
-        for k in range(j):
-            d -= ws[o + 8 * j + k] * ws[o + 8 * j + k] * ws[o + 8 * k + k]
-        ws[o + 8 * j + j] = d
-        for i in range(j + 1, n):
-            s = ws[o + 8 * i + j]
-            for k in range(j):
-                s -= ws[o + 8 * i + k] * ws[o + 8 * j + k] * ws[o + 8 * k + k]
-            ws[o + 8 * i + j] = s / d
-    for i in range(n):                      # L z = b
-        s = ws[b + i]
-        for k in range(i):
-            s -= ws[o + 8 * i + k] * ws[b + k]
-        ws[b + i] = s
-    for i in range(n):                      # D w = z
-        ws[b + i] /= ws[o + 8 * i + i]
-    for i in range(n - 1, -1, -1):          # L^T y = w
-        s = ws[b + i]
-        for k in range(i + 1, n):
-            s -= ws[o + 8 * k + i] * ws[b + k]
-        ws[b + i] = s
+    replaces b).  Allocates nothing.
 
-
-@njit(cache=True, inline="always")
-def _solve8_mass(ws, o, b):
-    """:func:`_solve8` for the model's mass matrix, whose leading 3 x 3 block (the translations,
-    ``m I``) is diagonal: the factor's entries L[i, k] with i, k < 3, i != k, are zero (neither read
-    nor written here) and every product with one of them is left out.  The operations that remain
-    are :func:`_solve8`'s, in its order: called on its own it gives the same bits
-    (``tests/realtime/test_rhs_solve.py``); inlined in :func:`evaluate_into` the compiler may fuse
-    them into FMAs differently, a last-bit difference."""
+    A's leading 3 x 3 block (the translations, ``m I``) is diagonal: the factor's entries L[i, k]
+    with i, k < 3, i != k, are zero (neither read nor written here) and every product with one of
+    them is left out.  The operations that remain are the dense LDL^T's, in its order: called on
+    its own it gives the same bits as the dense factorisation (``tests/realtime/dense_solve.py``,
+    checked in ``tests/realtime/test_rhs_solve.py``); inlined in :func:`evaluate_into` the compiler
+    may fuse them into FMAs differently, a last-bit difference."""
     n = 8
     for j in range(3):                      # the diagonal block: D = A's diagonal there
         d = ws[o + 8 * j + j]
