@@ -14,9 +14,11 @@ import importlib
 import importlib.util
 import sys
 import types
+from typing import Any, Callable
 
 
-def lazy_names(package: str, names: dict[str, str], namespace: dict, submodules: tuple[str, ...] = ()):
+def lazy_names(package: str, names: dict[str, str], namespace: dict[str, Any], submodules: tuple[str, ...] = ()
+               ) -> tuple[Callable[[str], Any], Callable[[], list[str]]]:
     """``(__getattr__, __dir__)`` for the package ``package`` whose module dict is ``namespace``:
     each key of ``names`` is the attribute of that name of the module given as its value (a
     relative module name: ``".model"`` in the package, ``"..suspension"`` beside it); each name in
@@ -34,14 +36,14 @@ def lazy_names(package: str, names: dict[str, str], namespace: dict, submodules:
         module = sys.modules[package]
 
         class _Package(types.ModuleType):
-            def __setattr__(self, name, value):
+            def __setattr__(self, name: str, value: Any) -> None:
                 if name in shadowed and isinstance(value, types.ModuleType) and name not in self.__dict__:
                     return               # the submodule's binding: the name keeps its own value
                 super().__setattr__(name, value)
 
         module.__class__ = _Package
 
-    def __getattr__(name: str):
+    def __getattr__(name: str) -> Any:
         if name in names:
             value = getattr(importlib.import_module(names[name], package), name)
         elif name in submodules or (not name.startswith("__")
@@ -52,7 +54,7 @@ def lazy_names(package: str, names: dict[str, str], namespace: dict, submodules:
         namespace[name] = value
         return value
 
-    def __dir__():
+    def __dir__() -> list[str]:
         return sorted(set(namespace) | set(names) | set(submodules))
 
     return __getattr__, __dir__

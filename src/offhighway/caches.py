@@ -7,6 +7,8 @@ from __future__ import annotations
 import threading
 import weakref
 from collections import OrderedDict
+from collections.abc import Hashable
+from typing import Any
 
 
 class BoundedCache:
@@ -24,16 +26,17 @@ class BoundedCache:
         #: the size it was made with (:meth:`reserve` grows it from there, never below)
         self.default_maxsize = self.maxsize
         self.name = name
-        self._entries: OrderedDict = OrderedDict()
+        self._entries: OrderedDict[tuple[tuple[int, ...], Hashable],
+                                   tuple[tuple[weakref.ref[Any], ...], Any]] = OrderedDict()
         self._lock = threading.RLock()
         self.hits = 0
         self.misses = 0
 
     @staticmethod
-    def _full_key(key, guards):
+    def _full_key(key: Hashable, guards: tuple[object, ...]) -> tuple[tuple[int, ...], Hashable]:
         return (tuple(id(g) for g in guards), key)
 
-    def get(self, key, *guards):
+    def get(self, key: Hashable, *guards: object) -> Any:
         """The value stored under ``key`` for these ``guards``, or None."""
         full = self._full_key(key, guards)
         with self._lock:
@@ -47,7 +50,7 @@ class BoundedCache:
             self.hits += 1
             return entry[1]
 
-    def put(self, key, value, *guards):
+    def put(self, key: Hashable, value: Any, *guards: object) -> Any:
         """Store ``value`` under ``key`` for these ``guards`` (evicting the least recently used);
         returns ``value``."""
         try:
@@ -70,7 +73,7 @@ class BoundedCache:
             self.maxsize = max(self.default_maxsize, int(n))
             return self.maxsize
 
-    def values(self) -> list:
+    def values(self) -> list[Any]:
         """The stored values, most recently used first."""
         with self._lock:
             return [entry[1] for entry in reversed(self._entries.values())]
@@ -84,6 +87,6 @@ class BoundedCache:
     def __len__(self) -> int:
         return len(self._entries)
 
-    def info(self) -> dict:
+    def info(self) -> dict[str, int]:
         """``{"size", "maxsize", "hits", "misses"}``."""
         return {"size": len(self._entries), "maxsize": self.maxsize, "hits": self.hits, "misses": self.misses}

@@ -18,8 +18,16 @@ import base64
 import html
 import io
 import math
+from typing import TYPE_CHECKING, Any, Protocol, Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
+
+from ._typing import FloatArray, IntArray
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 #: largest number of points a time history is drawn with (:func:`thin`)
 MAX_POINTS = 3000
@@ -35,7 +43,7 @@ DISPLAY = {"Pa": ("bar", 1e-5), "m": ("mm", 1e3), "rad": ("deg", 180.0 / math.pi
 POSITIONS = ("chassis.x", "chassis.y", "chassis.z")
 #: how a model's curve is drawn: the reference (``"mb"``, a measurement) wide, dashed and behind,
 #: the candidate (``"rt"``) thin and solid on top, so that the reference shows where both agree
-MODEL_STYLE = {"rt": dict(ls="-", lw=1.1, zorder=3), "mb": dict(ls="--", lw=2.0, zorder=2, alpha=0.8)}
+MODEL_STYLE: dict[str, dict[str, Any]] = {"rt": dict(ls="-", lw=1.1, zorder=3), "mb": dict(ls="--", lw=2.0, zorder=2, alpha=0.8)}
 #: a history that crosses its mean more often than this is drawn as its envelope (:func:`overlay`):
 #: 60 cycles in a panel ~330 px wide are ~5 px a cycle, a solid band as a line
 MAX_CROSSINGS = 120
@@ -73,7 +81,7 @@ window.addEventListener('load', function () {
 """
 
 
-def figure(w: float, h: float):
+def figure(w: float, h: float) -> Figure:
     """A matplotlib figure of ``w`` x ``h`` inches on the Agg canvas (no display, no pyplot state)."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -87,10 +95,10 @@ class Png(str):
     the PNG] and the labels of its drawn axes (:func:`png_data_uri`)."""
     tick_px: float = math.nan
     text_px: float = math.nan
-    axes: tuple = ()
+    axes: tuple[str, ...] = ()
 
 
-def png_data_uri(fig, dpi: int = DPI) -> Png:
+def png_data_uri(fig: Figure, dpi: int = DPI) -> Png:
     """``fig`` as a ``data:image/png;base64,...`` URI that knows its smallest fonts (visible,
     non-empty tick labels of every axis, colour bars included; every visible text), in pixels of
     the PNG, and the labels (``Axes.set_label``) of its axes that hold a drawn curve or band.  A
@@ -103,13 +111,17 @@ def png_data_uri(fig, dpi: int = DPI) -> Png:
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=dpi)
     out = Png("data:image/png;base64," + base64.b64encode(buf.getvalue()).decode("ascii"))
-    ticks = [lab.get_fontsize() for ax in fig.axes for axis in (ax.xaxis, ax.yaxis)
+    # a text's size in points (a float; matplotlib's annotation also allows the names it resolves)
+    ticks = [float(lab.get_fontsize()) for ax in fig.axes for axis in (ax.xaxis, ax.yaxis)
              for lab in axis.get_ticklabels(which="both") if lab.get_visible() and lab.get_text().strip()]
-    texts = [t.get_fontsize() for t in fig.findobj(Text) if t.get_visible() and t.get_text().strip()]
+    texts = [float(t.get_fontsize()) for t in fig.findobj(Text) if t.get_visible() and t.get_text().strip()]
     out.tick_px = min(ticks) * dpi / 72.0 if ticks else math.nan
     out.text_px = min(texts) * dpi / 72.0 if texts else math.nan
-    out.axes = tuple(ax.get_label() for ax in fig.axes
-                     if ax.get_label() and (any(len(ln.get_xdata()) for ln in ax.lines) or ax.collections))
+    # an artist's label is the str set_label made of it; a line's x data is its 1-D array (both typed
+    # more loosely by matplotlib)
+    out.axes = tuple(str(ax.get_label()) for ax in fig.axes
+                     if ax.get_label() and (any(len(ln.get_xdata()) for ln in ax.lines)  # type: ignore[arg-type]
+                                            or ax.collections))
     return out
 
 
@@ -122,27 +134,28 @@ def img(uri: str, alt: str) -> str:
         v = getattr(uri, key, math.nan)
         if math.isfinite(v):
             attrs += f' {name}="{v:.2f}"'
-    if getattr(uri, "axes", ()):
-        attrs += f' data-axes="{html.escape(" ".join(uri.axes))}"'
+    axes = getattr(uri, "axes", ())
+    if axes:
+        attrs += f' data-axes="{html.escape(" ".join(axes))}"'
     return (f'<figure><img src="{uri}" alt="{html.escape(alt)}"{attrs}>'
             f"<figcaption>{html.escape(alt)}</figcaption></figure>")
 
 
-def thin(t, *ys):
+def thin(t: FloatArray, *ys: FloatArray) -> tuple[FloatArray, ...]:
     """``t`` and the arrays ``ys`` taken every k-th sample, k the smallest that leaves at most
     :data:`MAX_POINTS` points."""
     step = max(1, int(math.ceil(len(t) / MAX_POINTS)))
     return (t[::step],) + tuple(y[::step] for y in ys)
 
 
-def fmt(v, spec=".3g", none="n/a"):
+def fmt(v: object, spec: str = ".3g", none: str = "n/a") -> str:
     """``v`` formatted by ``spec``; ``none`` for None or a non-finite float."""
     if v is None or (isinstance(v, float) and not math.isfinite(v)):
         return none
     return format(v, spec)
 
 
-def esc(s) -> str:
+def esc(s: object) -> str:
     """``str(s)`` escaped for HTML text and attribute values."""
     return html.escape(str(s))
 
@@ -155,12 +168,12 @@ def display_unit(name: str, unit: str) -> tuple[str, float]:
     return DISPLAY.get(unit, (unit, 1.0))
 
 
-def log_label(v, _pos=None) -> str:
+def log_label(v: float, _pos: object = None) -> str:
     """A log axis' tick label without mathtext: ``0.3``, ``10``, ``1e-06``."""
     return f"{v:g}" if 1e-3 <= abs(v) < 1e4 else f"{v:.0e}"
 
 
-def plain_axes(ax) -> None:
+def plain_axes(ax: Axes) -> None:
     """Tick labels at :data:`FS_TICK`, at most 6 ticks per linear axis (10 pt labels of numbers
     with many digits would run into each other), plain log labels, a light grid."""
     from matplotlib.ticker import AutoLocator, FuncFormatter, LogLocator, MaxNLocator, NullFormatter
@@ -174,7 +187,7 @@ def plain_axes(ax) -> None:
     ax.grid(True, lw=0.3)
 
 
-def is_dense(y) -> bool:
+def is_dense(y: ArrayLike) -> bool:
     """Whether the history ``y`` crosses its mean more than :data:`MAX_CROSSINGS` times: drawn as
     a line it would fill its panel (a chirp of the comfort bench)."""
     y = np.asarray(y, dtype=float)
@@ -185,7 +198,7 @@ def is_dense(y) -> bool:
     return int(np.count_nonzero(s[1:] != s[:-1])) > MAX_CROSSINGS
 
 
-def envelope_edges(y, windows: int = ENVELOPE_WINDOWS) -> np.ndarray:
+def envelope_edges(y: ArrayLike, windows: int = ENVELOPE_WINDOWS) -> IntArray:
     """Sample indices that cut ``y`` into windows for :func:`envelope`: each window holds at least
     ``len(y) / windows`` samples and, where ``y`` oscillates, whole cycles (it ends at a crossing of
     the mean after at least two), so that the envelope follows the peaks, not the wave; where it
@@ -215,7 +228,7 @@ def envelope_edges(y, windows: int = ENVELOPE_WINDOWS) -> np.ndarray:
     return np.asarray(edges, dtype=int)
 
 
-def envelope(t, y, windows: int = ENVELOPE_WINDOWS):
+def envelope(t: ArrayLike, y: ArrayLike, windows: int = ENVELOPE_WINDOWS) -> tuple[FloatArray, FloatArray, FloatArray]:
     """``(t_mid, low, high)``: the running minimum and maximum of ``y`` over the windows of
     :func:`envelope_edges` (at the window's middle time); NaN samples ignored."""
     t = np.asarray(t, dtype=float)
@@ -232,7 +245,8 @@ def envelope(t, y, windows: int = ENVELOPE_WINDOWS):
     return np.array(mid), np.array(lo), np.array(hi)
 
 
-def overlay(ax, curves, dense: bool | None = None) -> bool:
+def overlay(ax: Axes, curves: Sequence[tuple[ArrayLike, ArrayLike, str, str, str | None]],
+            dense: bool | None = None) -> bool:
     """Draw ``curves`` -- ``(t, y, model, color, label)``, ``model`` a key of :data:`MODEL_STYLE` --
     on ``ax``, the reference's (``"mb"``) first so that the candidate's lie on top.  A dense history
     (``dense``; None: :func:`is_dense` of the first curve) is drawn as its envelope: the
@@ -256,7 +270,7 @@ def overlay(ax, curves, dense: bool | None = None) -> bool:
     return dense
 
 
-def error_trace(ax, t, e, unit: str, label: str, dense: bool = False) -> None:
+def error_trace(ax: Axes, t: ArrayLike, e: ArrayLike, unit: str, label: str, dense: bool = False) -> None:
     """The error ``e`` (candidate - reference, in ``unit``) against ``t`` on ``ax`` about a zero
     line; ``dense``: as its envelope (:func:`envelope`), a band."""
     t = np.asarray(t, dtype=float)
@@ -272,7 +286,22 @@ def error_trace(ax, t, e, unit: str, label: str, dense: bool = False) -> None:
     plain_axes(ax)
 
 
-def loops_figure(series, title: str):
+class SineLoop(Protocol):
+    """One loop of the strut rig's sine test as :func:`loops_figure` reads it
+    (:func:`~offhighway.suspension.strut_rig.sine_test` returns them): the frequency [Hz], the
+    compression [m] and its rate [m/s] (bump +), the force [N] (push-apart +) over one cycle."""
+
+    @property
+    def frequency(self) -> float: ...
+    @property
+    def loop_x(self) -> FloatArray: ...
+    @property
+    def loop_v(self) -> FloatArray: ...
+    @property
+    def loop_force(self) -> FloatArray: ...
+
+
+def loops_figure(series: Sequence[tuple[str, Sequence[SineLoop], str]], title: str) -> Figure:
     """The strut rig's sine-test loops, force against displacement (left) and against rate (right):
     ``series`` a list of ``(label, results, line style)``, ``results`` a
     :func:`~offhighway.suspension.strut_rig.sine_test` list (one loop per frequency, the same
@@ -299,7 +328,7 @@ def loops_figure(series, title: str):
     return fig
 
 
-def loops_png(series, title: str) -> bytes:
+def loops_png(series: Sequence[tuple[str, Sequence[SineLoop], str]], title: str) -> bytes:
     """:func:`loops_figure` as PNG bytes (110 dpi)."""
     buf = io.BytesIO()
     loops_figure(series, title).savefig(buf, format="png", dpi=110)

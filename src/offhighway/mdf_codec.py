@@ -25,7 +25,7 @@ import json
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any, Sequence
 
 import numpy as np
 
@@ -33,6 +33,14 @@ from .errors import FileFormatError
 from .fileio import atomic_write_bytes, parse_json, read_input_bytes
 
 if TYPE_CHECKING:                       # pragma: no cover
+    from types import TracebackType
+
+    from asammdf import MDF, Signal
+    from asammdf.blocks.mdf_v3 import Group as Group3
+    from asammdf.blocks.mdf_v4 import Group as Group4
+    from asammdf.blocks.v2_v3_blocks import Channel as Channel3
+    from asammdf.blocks.v4_blocks import Channel as Channel4
+
     from .result import Result
 
 #: the embedded attachment that holds ``Result.meta`` as JSON
@@ -45,7 +53,7 @@ MAX_MDF_BYTES = 1 << 30
 MDF_SUFFIXES = (".mf4", ".mdf")
 
 
-def _mdf_class():
+def _mdf_class() -> tuple[type[MDF], type[Signal]]:
     from asammdf import MDF, Signal
     return MDF, Signal
 
@@ -80,13 +88,13 @@ def mdf_bytes(result: "Result") -> bytes:
         mdf.close()
 
 
-def attach_meta(mdf, meta: dict, comment: str) -> None:
+def attach_meta(mdf: MDF, meta: dict[str, Any], comment: str) -> None:
     """Embed ``meta`` as JSON in the asammdf ``MDF`` object ``mdf`` (the :data:`META_ATTACHMENT`)."""
     mdf.attach(json.dumps(meta, allow_nan=True).encode("utf-8"), file_name=META_ATTACHMENT, comment=comment,
                embedded=True, mime="application/json")
 
 
-def saved_bytes(mdf) -> bytes:
+def saved_bytes(mdf: MDF) -> bytes:
     """The file of the asammdf ``MDF`` object ``mdf``, as bytes (saved in memory, so that the
     caller can write it atomically)."""
     buf = io.BytesIO()
@@ -135,7 +143,7 @@ class MdfFile:
     def __enter__(self) -> "MdfFile":
         return self
 
-    def __exit__(self, *exc) -> None:
+    def __exit__(self, *exc: type[BaseException] | BaseException | TracebackType | None) -> None:
         self.close()
 
     def close(self) -> None:
@@ -144,9 +152,13 @@ class MdfFile:
     # -------------------------------------------------------------- contents
     def names(self) -> list[str]:
         """The names of the channels that are not a group's master, in file order."""
-        out = []
-        for gi, grp in enumerate(self._mdf.groups):
-            for ci, ch in enumerate(grp.channels):
+        out: list[str] = []
+        # asammdf types the groups (and a group's channels) as a union of two list types: as one
+        # sequence each, so that an item has the attributes both kinds share
+        groups: Sequence[Group3 | Group4] = self._mdf.groups
+        for gi, grp in enumerate(groups):
+            channels: Sequence[Channel3 | Channel4] = grp.channels
+            for ci, ch in enumerate(channels):
                 if self._masters.get(gi) != ci and ch.name not in out:
                     out.append(ch.name)
         return out
@@ -156,13 +168,17 @@ class MdfFile:
         return [gi for gi, ci in self._mdf.channels_db.get(name, ()) if self._masters.get(gi) != ci]
 
     @property
-    def meta(self) -> dict | None:
+    def meta(self) -> dict[str, Any] | None:
         """The offhighway metadata (:data:`META_ATTACHMENT`), None when the file has none."""
         for i, att in enumerate(self._mdf.attachments):
             if getattr(att, "file_name", "") and Path(str(att.file_name)).name == META_ATTACHMENT:
                 try:
                     data, _name, _md5 = self._mdf.extract_attachment(i)
-                    return parse_json(bytes(data).decode("utf-8"), self.path, f"attachment {META_ATTACHMENT}")
+                    # an embedded attachment's data is bytes; asammdf's type allows str too, which
+                    # bytes() refuses with the TypeError taken below
+                    text = bytes(data).decode("utf-8")  # type: ignore[arg-type]
+                    meta: dict[str, Any] | None = parse_json(text, self.path, f"attachment {META_ATTACHMENT}")
+                    return meta
                 except FileFormatError:          # nested too deeply
                     raise
                 except (ValueError, UnicodeDecodeError, TypeError) as exc:
@@ -221,7 +237,8 @@ class MdfFile:
         return u.factor
 
 
-def read_result_parts(path: str | Path, group: int | None = None) -> tuple[np.ndarray, dict, dict, dict]:
+def read_result_parts(path: str | Path, group: int | None = None
+                      ) -> tuple[np.ndarray, dict[str, np.ndarray], dict[str, str], dict[str, Any]]:
     """The parts of a :class:`~offhighway.result.Result` -- ``(t, channels, units, meta)`` -- from an
     MDF4 file written by :func:`write_mdf`, or any MDF4 file whose channels share one channel group
     (channel names and units as they are, no conversion).  ``group``: the channel group to read
@@ -250,11 +267,8 @@ def read_result_parts(path: str | Path, group: int | None = None) -> tuple[np.nd
             group = next(iter(by_group))
         if group not in by_group:
             raise FileFormatError(f.path, "group", group, f"no such channel group; the file's: {sorted(by_group)}")
-        channels, units, t = {}, {}, None
-        for n in by_group[group]:
-            c = f.channel(n, group)
-            channels[n], units[n], t = c.values, c.unit, c.t if t is None else t
-        return t, channels, units, meta or {}
+        read = [f.channel(n, group) for n in by_group[group]]       # one group: the first's times are all's
+        return read[0].t, {c.name: c.values for c in read}, {c.name: c.unit for c in read}, meta or {}
 
 
 def is_mdf(path: str | Path) -> bool:

@@ -28,12 +28,17 @@ import io
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Mapping, Sequence
+from typing import TYPE_CHECKING, Any, Mapping, Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .errors import FileFormatError, InvalidValueError, UnitError
 from .fileio import atomic_write_group, parse_json, read_input_bytes, sha256_hex
+
+if TYPE_CHECKING:
+    import pandas as pd
+    from matplotlib.figure import Figure
 
 #: file suffixes :meth:`Result.write` and :meth:`Result.read` know, lower-case without the dot
 FORMATS = ("csv", "mf4")
@@ -62,7 +67,7 @@ class Result:
     units: dict[str, str]
     meta: dict[str, Any] = field(default_factory=dict)
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         self.t = np.asarray(self.t, dtype=float)
         for name, values in list(self.channels.items()):
             arr = np.asarray(values, dtype=float)
@@ -94,7 +99,7 @@ class Result:
                 raise InvalidValueError(self.meta.get("model", "<result>"), name, float(arr[i]),
                                         f"non-finite value at t = {self.t[i]:.6g} s")
 
-    def resample(self, t_new) -> "Result":
+    def resample(self, t_new: ArrayLike) -> "Result":
         """Linear interpolation of every channel onto ``t_new`` (inside the time base)."""
         t_new = np.asarray(t_new, dtype=float)
         return Result(t_new, {k: np.interp(t_new, self.t, v) for k, v in self.channels.items()},
@@ -204,7 +209,7 @@ class Result:
                    {n: u for n, u in zip(names[1:], units[1:])}, meta)
 
     # ---------------------------------------------------------------- pandas, plots
-    def to_pandas(self):
+    def to_pandas(self) -> pd.DataFrame:
         """The channels as a :class:`pandas.DataFrame` indexed by the time base (index ``"t"``
         [s]), one column per channel named as the channel (SI values as held);
         ``df.attrs["units"]``: column (and ``"t"``) -> unit, ``df.attrs["meta"]``: a copy of
@@ -217,7 +222,7 @@ class Result:
         return df
 
     @classmethod
-    def from_pandas(cls, df, units: Mapping[str, str] | None = None, meta: Mapping[str, Any] | None = None) -> "Result":
+    def from_pandas(cls, df: pd.DataFrame, units: Mapping[str, str] | None = None, meta: Mapping[str, Any] | None = None) -> "Result":
         """A result from a DataFrame indexed by time: one written by :meth:`to_pandas`, or a result
         CSV read by ``pandas.read_csv(path, index_col=0)`` (columns ``name [unit]``, index
         ``t [s]``/``t [ms]`` ...: the names and units are taken from the headers, the time in
@@ -249,8 +254,8 @@ class Result:
             out_units[name] = unit
         return cls(t, channels, out_units, copy.deepcopy(dict(meta if meta is not None else df.attrs.get("meta", {}) or {})))
 
-    def plot(self, names: str | Sequence[str], *, units: Mapping[str, str] | None = None, fig=None,
-             label: str | None = None, **line_kw):
+    def plot(self, names: str | Sequence[str], *, units: Mapping[str, str] | None = None, fig: Figure | None = None,
+             label: str | None = None, **line_kw: Any) -> Figure:
         """Plot channels against time with matplotlib and return the figure
         (:class:`matplotlib.figure.Figure`, headless: ``fig.savefig("roll.png")``, or shown
         inline by Jupyter).
@@ -321,7 +326,7 @@ def _plot_unit(name: str, unit: str, wanted: Mapping[str, str]) -> tuple[str, fl
     return target, want.factor / have.factor
 
 
-def _sidecar_meta(csv_path: Path, csv_bytes: bytes) -> dict:
+def _sidecar_meta(csv_path: Path, csv_bytes: bytes) -> dict[str, Any]:
     """The metadata of the sidecar beside ``csv_path`` ({} without one), checked against the CSV."""
     side = meta_path(csv_path)
     if not side.exists():
@@ -346,7 +351,7 @@ def _sidecar_meta(csv_path: Path, csv_bytes: bytes) -> dict:
     return meta
 
 
-def _time_factor(path, column: str, unit: str) -> float:
+def _time_factor(path: str | Path, column: str, unit: str) -> float:
     """Seconds per unit of a CSV's time column (``t [s]``, ``t [ms]``, ``t [min]`` ...): the time
     base is in seconds whatever the file's unit; a unit that is not a time is refused."""
     from .units import TIME, parse_unit
@@ -361,7 +366,7 @@ def _time_factor(path, column: str, unit: str) -> float:
     return float(u.factor)
 
 
-def _format_of(path) -> str:
+def _format_of(path: str | Path) -> str:
     fmt = Path(path).suffix[1:].lower()
     if fmt not in FORMATS:
         raise FileFormatError(path, "suffix", Path(path).suffix or "(none)",

@@ -11,9 +11,16 @@ cause at the front of the error's message.
 from __future__ import annotations
 
 import importlib
-from typing import Any
+from typing import TYPE_CHECKING, Any, Mapping
 
 from .errors import InvalidValueError, KinematicRangeError, SimulationError
+
+if TYPE_CHECKING:
+    from .maneuvers.standard import Maneuver
+    from .maneuvers.tilt_table import TiltTable
+    from .result import Result
+    from .tilt import TiltTableResult
+    from .vehicle.model import Vehicle
 
 #: the model a run uses unless told otherwise (the command line's default too)
 DEFAULT_MODEL = "rt"
@@ -25,7 +32,8 @@ MODELS: dict[str, str] = {
 }
 
 
-def simulate(vehicle, maneuver, model: str = DEFAULT_MODEL, **options: Any):
+def simulate(vehicle: Vehicle, maneuver: Maneuver | TiltTable | str, model: str = DEFAULT_MODEL,
+             **options: Any) -> Result | TiltTableResult:
     """Run ``maneuver`` (a :class:`~offhighway.maneuvers.Maneuver` or a standard name) on ``vehicle``.
 
     ``model``: ``"rt"`` (real-time functional model) or ``"mb"`` (Exudyn multibody
@@ -36,7 +44,7 @@ def simulate(vehicle, maneuver, model: str = DEFAULT_MODEL, **options: Any):
     if model not in MODELS:
         raise InvalidValueError("<argument>", "model", model, f"must be one of {sorted(MODELS)}")
     if isinstance(maneuver, str):
-        from .maneuvers import standard
+        from .maneuvers.standard import standard
         maneuver = standard(maneuver, vehicle)
     from .maneuvers.tilt_table import TiltTable
     if isinstance(maneuver, TiltTable):      # a sequence of static states, not a time history
@@ -45,14 +53,15 @@ def simulate(vehicle, maneuver, model: str = DEFAULT_MODEL, **options: Any):
     module_name, func_name = MODELS[model].split(":")
     run = getattr(importlib.import_module(module_name), func_name)
     try:
-        return run(vehicle, maneuver, **options)
+        result: Result = run(vehicle, maneuver, **options)
+        return result
     except SimulationError as exc:
         if model == "rt":
             _name_unstable_step(exc, vehicle, maneuver, options)
         raise
 
 
-def unstable_start_step(vehicle, maneuver, method: str, step: float) -> float | None:
+def unstable_start_step(vehicle: Vehicle, maneuver: Maneuver, method: str, step: float) -> float | None:
     """The largest stable step [s] of ``method`` for the real-time model at the start state of
     ``maneuver`` (:func:`offhighway.analysis.along.step_limit` at the linearisation there) when
     ``step`` [s] exceeds it, else None."""
@@ -62,7 +71,7 @@ def unstable_start_step(vehicle, maneuver, method: str, step: float) -> float | 
     return float(h_max) if step > h_max else None
 
 
-def _name_unstable_step(exc, vehicle, maneuver, options) -> None:
+def _name_unstable_step(exc: SimulationError, vehicle: Vehicle, maneuver: Maneuver, options: Mapping[str, Any]) -> None:
     """Put "step X exceeds the largest stable step Y for METHOD at the start state" in front of the
     message of a failed real-time run (divergence, oscillation, off the K&C tables) whose step does."""
     from .realtime import DEFAULT_METHOD, DEFAULT_STEP

@@ -19,14 +19,16 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy.typing import ArrayLike
 
+from .._typing import FloatArray
 from ..errors import InvalidValueError
 
 INF = math.inf
 SQ2 = 1 / math.sqrt(2)
 
 #: name -> (f1, f2, f3, f4, Q4, f5, Q5, f6, Q6, K); Hz; ISO 2631-1 Table A.2 / ISO 8041 Table
-PARAMETERS = {
+PARAMETERS: dict[str, tuple[float, float, float, float, float, float, float, float, float, float]] = {
     "Wk": (0.4, 100.0, 12.5, 12.5, 0.63, 2.37, 0.91, 3.35, 0.91, 1.0),
     "Wd": (0.4, 100.0, 2.0, 2.0, 0.63, INF, 1.0, INF, 1.0, 1.0),
     "Wc": (0.4, 100.0, 8.0, 8.0, 0.63, INF, 1.0, INF, 1.0, 1.0),
@@ -40,7 +42,7 @@ USE = {"Wk": "z-axis seat, health/comfort/perception", "Wd": "x/y-axis seat, hea
        "Wj": "recumbent head x-axis"}
 
 
-def _check(name):
+def _check(name: object) -> str:
     key = str(name).strip()
     for k in PARAMETERS:
         if k.lower() == key.lower():
@@ -48,7 +50,7 @@ def _check(name):
     raise InvalidValueError("<argument>", "weighting", name, f"known weightings: {', '.join(PARAMETERS)}")
 
 
-def analog(name: str):
+def analog(name: str) -> tuple[FloatArray, FloatArray]:
     """(numerator, denominator) polynomial coefficients in s of W(s), highest power first."""
     f1, f2, f3, f4, q4, f5, q5, f6, q6, K = PARAMETERS[_check(name)]
     w1, w2 = 2 * math.pi * f1, 2 * math.pi * f2
@@ -74,14 +76,14 @@ def analog(name: str):
     return num, den
 
 
-def frequency_weighting(name: str, f):
+def frequency_weighting(name: str, f: ArrayLike) -> FloatArray:
     """|W(f)| [-] of ISO 2631-1 weighting ``name`` (Wk, Wd, Wc, We, Wf, Wj) at f [Hz]."""
     num, den = analog(name)
     s = 2j * np.pi * np.asarray(f, dtype=float)
     return np.abs(np.polyval(num, s) / np.polyval(den, s))
 
 
-def _sections(name):
+def _sections(name: str) -> list[tuple[list[float], list[float], float]]:
     """The weighting split into second-order analog sections (num, den, prewarp frequency [Hz])."""
     f1, f2, f3, f4, q4, f5, q5, f6, q6, K = PARAMETERS[_check(name)]
     w1, w2 = 2 * math.pi * f1, 2 * math.pi * f2
@@ -119,7 +121,7 @@ def digital_sos(name: str, fs: float) -> np.ndarray:
     return np.array(sos)
 
 
-def _bilinear(num, den, k):
+def _bilinear(num: FloatArray, den: FloatArray, k: float) -> tuple[FloatArray, FloatArray]:
     """Bilinear map of a (<= 2nd order) analog section with s = k (1 - z^-1)/(1 + z^-1)."""
     n = max(len(num), len(den)) - 1
     n = 2 if n < 2 else n
@@ -139,7 +141,7 @@ def _bilinear(num, den, k):
     return bz, az
 
 
-def weight(signal_, fs: float, name: str, method: str = "iir"):
+def weight(signal_: ArrayLike, fs: float, name: str, method: str = "iir") -> FloatArray:
     """The frequency-weighted time history of ``signal_`` sampled at ``fs`` [Hz].
 
     ``method="iir"``: the prewarped bilinear filter (causal, as an instrument);
@@ -160,4 +162,5 @@ def weight(signal_, fs: float, name: str, method: str = "iir"):
     if method != "iir":
         raise InvalidValueError("<argument>", "method", method, "'iir' or 'fft'")
     from scipy import signal       # here, not at import: SciPy's signal package takes ~1 s to load
-    return signal.sosfilt(digital_sos(name, fs), x)
+    weighted: FloatArray = signal.sosfilt(digital_sos(name, fs), x)
+    return weighted

@@ -16,12 +16,17 @@ whose sampled heights equal a kept grid's, bit for bit, gets that grid as well.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..road.base import is_level_plane
 from ..caches import BoundedCache
 from ..road.grid import RoadGrid, sample_road
+
+if TYPE_CHECKING:
+    from ..vehicle.model import Vehicle
+    from .standard import Maneuver
 
 #: recent sampled grids by (maneuver, road) identity and (box, dx, dy); one ISO 5008 rough corridor
 #: is 23 MB
@@ -30,7 +35,7 @@ _GRIDS = BoundedCache(4, "road grids")
 CACHES = {"road_grids": _GRIDS}
 
 
-def corridor(vehicle, maneuver):
+def corridor(vehicle: Vehicle, maneuver: Maneuver) -> tuple[float, float, float, float]:
     """(x_min, x_max, y_min, y_max) [m] of road the maneuver can reach (road frame)."""
     g = vehicle.geometry
     x0, y0, yaw0 = maneuver.start
@@ -55,7 +60,8 @@ def corridor(vehicle, maneuver):
             pts[:, 1].max() + half + 2.0)
 
 
-def road_grid(vehicle, maneuver, dx=None, dy=None, clip_to_extent: bool = False):
+def road_grid(vehicle: Vehicle, maneuver: Maneuver, dx: float | None = None, dy: float | None = None,
+              clip_to_extent: bool = False) -> RoadGrid:
     """The maneuver's road sampled over :func:`corridor` (see the module docstring).
 
     ``clip_to_extent``: intersect the corridor with the ``extent`` of a road whose extension
@@ -79,9 +85,9 @@ def road_grid(vehicle, maneuver, dx=None, dy=None, clip_to_extent: bool = False)
         box[1] = box[0] + dx * (math.floor((box[1] - box[0]) / dx - 1e-6) - 0.5)
         box[3] = box[2] + dy * (math.floor((box[3] - box[2]) / dy - 1e-6) - 0.5)
     key = (tuple(float(b) for b in box), float(dx), float(dy))
-    grid = _GRIDS.get(key, maneuver, road)
+    grid: RoadGrid | None = _GRIDS.get(key, maneuver, road)
     if grid is None:
-        grid = _same_as_kept(sample_road(road, *box, dx=dx, dy=dy))
+        grid = _same_as_kept(sample_road(road, box[0], box[1], box[2], box[3], dx=dx, dy=dy))
         _GRIDS.put(key, grid, maneuver, road)
     return grid
 
@@ -89,7 +95,8 @@ def road_grid(vehicle, maneuver, dx=None, dy=None, clip_to_extent: bool = False)
 def _same_as_kept(grid: RoadGrid) -> RoadGrid:
     """A kept grid equal to ``grid`` bit for bit (origin, spacing, friction, name and every height),
     else ``grid``: a maneuver built anew on the same road then shares what was derived from it."""
-    for kept in _GRIDS.values():
+    grids: list[RoadGrid] = _GRIDS.values()
+    for kept in grids:
         if (kept is grid or kept.z.shape != grid.z.shape
                 or (kept.x0, kept.dx, kept.y0, kept.dy, kept.mu, kept.name)
                 != (grid.x0, grid.dx, grid.y0, grid.dy, grid.mu, grid.name)):

@@ -49,11 +49,18 @@ delta steers left, positive rack travel = rod to the left = steer left (see
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING, Any, Callable
 
 import numpy as np
 
 from .._numba import njit
+from .._typing import FloatArray
 from ..errors import InvalidValueError
+
+if TYPE_CHECKING:
+    from ..vehicle.model import Vehicle
+    from .path import Path
+    from .standard import Maneuver
 
 #: the follower's path is resampled to this vertex spacing [m] (its nearest-point search is by vertex)
 PATH_SPACING = 0.05
@@ -71,7 +78,9 @@ N_STATE = 7
 PATH_WINDOW = 80
 
 
-def driver_step(p, st, t, x, y, yaw, v, v_target, path_x, path_y, path_s, rack_open):
+def driver_step(p: FloatArray, st: FloatArray, t: float, x: float, y: float, yaw: float, v: float, v_target: float,
+                path_x: FloatArray, path_y: FloatArray, path_s: FloatArray, rack_open: float
+                ) -> tuple[float, float, float]:
     """One driver update.  Returns (rack [m], drive torque [N m] >= 0, brake torque [N m] >= 0).
 
     ``p``: parameter vector (see :meth:`Driver.params`), ``st``: state vector (updated in place),
@@ -200,11 +209,13 @@ class Driver:
 
     def __init__(self, *, mass: float, wheel_radius: float, max_drive_torque: float, max_brake_torque: float,
                  engine_power: float, wheelbase: float, stroke: float, rack_per_rad: float | None = None,
-                 max_wheel_angle: float = 0.70, speed=0.0, path=None, steering=None,
+                 max_wheel_angle: float = 0.70, speed: float | Callable[[float], float] = 0.0, path: Path | None = None,
+                 steering: Callable[[float], float] | None = None,
                  kp: float | None = None, ki: float | None = None, kd: float = 0.0, tau_d: float = 0.05,
-                 speed_time_constant: float = 1.0, setpoint_weight: float = 0.0, preview=(2.0, 0.5), rack_rate: float = 0.0,
+                 speed_time_constant: float = 1.0, setpoint_weight: float = 0.0,
+                 preview: tuple[float, float] = (2.0, 0.5), rack_rate: float = 0.0,
                  parking_brake: bool = False, stand_speed: float = STAND_SPEED,
-                 parking_brake_torque: float | None = None, brake_hold: bool = False):
+                 parking_brake_torque: float | None = None, brake_hold: bool = False) -> None:
         src = "Driver"
         for nm, val in (("mass", mass), ("wheel_radius", wheel_radius), ("max_drive_torque", max_drive_torque),
                         ("max_brake_torque", max_brake_torque), ("engine_power", engine_power),
@@ -249,12 +260,12 @@ class Driver:
         self.state = np.zeros(N_STATE)
 
     @classmethod
-    def for_vehicle(cls, vehicle, maneuver=None, **kw) -> "Driver":
+    def for_vehicle(cls, vehicle: Vehicle, maneuver: Maneuver | None = None, **kw: Any) -> "Driver":
         """A driver with limits from ``vehicle`` (drive, steering, geometry) and, if given,
         the target speed, path or open-loop steering of ``maneuver``."""
         d = vehicle.drive
         radius = float(getattr(vehicle, "rear_wheel_center_z", 0.88))
-        args = dict(mass=float(vehicle.total_mass), wheel_radius=radius, max_drive_torque=d.max_wheel_torque,
+        args: dict[str, Any] = dict(mass=float(vehicle.total_mass), wheel_radius=radius, max_drive_torque=d.max_wheel_torque,
                     max_brake_torque=d.max_brake_torque, engine_power=d.engine_power,
                     wheelbase=float(vehicle.geometry["w"]), stroke=float(vehicle.steering.stroke))
         if maneuver is not None:
@@ -281,7 +292,7 @@ class Driver:
     def target_speed(self, t: float) -> float:
         return float(self.speed(t)) if callable(self.speed) else float(self.speed)
 
-    def command(self, t: float, state) -> tuple[float, float, float]:
+    def command(self, t: float, state: Any) -> tuple[float, float, float]:
         """(rack [m], drive torque [N m], brake torque [N m]) at time t [s].
 
         ``state``: a mapping or object with ``x``, ``y`` [m], ``yaw`` [rad], ``v`` [m/s]

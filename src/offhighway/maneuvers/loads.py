@@ -12,9 +12,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
+from .._typing import FloatArray
 from ..errors import InvalidValueError
 
 
@@ -30,7 +33,7 @@ class LoadStep:
     ramp: float = 1.0
     g: float = 9.81
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for name in ("mass", "t_on", "t_off", "ramp", "g"):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v < 0:
@@ -41,24 +44,25 @@ class LoadStep:
             raise InvalidValueError("load step", "t_off", self.t_off,
                                     f"must be at least t_on + ramp = {self.t_on + self.ramp} s")
 
-    def fraction(self, t):
+    def fraction(self, t: ArrayLike) -> FloatArray:
         """How much of the weight acts at ``t`` [s] (0..1)."""
         t = np.asarray(t, dtype=float)
 
-        def smooth(u):
+        def smooth(u: FloatArray) -> FloatArray:
             u = np.clip(u, 0.0, 1.0)
-            return u * u * (3.0 - 2.0 * u)
+            s: FloatArray = u * u * (3.0 - 2.0 * u)
+            return s
         if self.ramp > 0:
             on = smooth((t - self.t_on) / self.ramp) - smooth((t - self.t_off) / self.ramp)
         else:
             on = ((t >= self.t_on) & (t < self.t_off)).astype(float)
         return on
 
-    def force(self, t):
+    def force(self, t: ArrayLike) -> float | FloatArray:
         """Vertical force [N] at ``t`` [s], inertial z, up + (a weight: negative)."""
         f = -self.mass * self.g * self.fraction(t)
         return float(f) if np.ndim(f) == 0 else f
 
-    def describe(self) -> dict:
+    def describe(self) -> dict[str, Any]:
         return {"mass_kg": self.mass, "point_m": [float(c) for c in self.point], "t_on_s": self.t_on,
                 "t_off_s": self.t_off, "ramp_s": self.ramp}

@@ -9,16 +9,19 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any, cast
 
 import numpy as np
+from numpy.typing import ArrayLike
 
+from .._typing import FloatArray
 from ..errors import InvalidValueError
 
 
 class Path:
     """A polyline path; ``x``, ``y`` [m] sampled densely, ``s`` [m] arc length from the first point."""
 
-    def __init__(self, x, y, name: str = "path"):
+    def __init__(self, x: ArrayLike, y: ArrayLike, name: str = "path"):
         x = np.asarray(x, dtype=float)
         y = np.asarray(y, dtype=float)
         if x.ndim != 1 or x.shape != y.shape or x.size < 2:
@@ -27,11 +30,12 @@ class Path:
         self.s = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(x), np.diff(y)))])
         self.heading = np.unwrap(np.arctan2(np.gradient(y), np.gradient(x)))
 
-    def lateral(self, x):
+    def lateral(self, x: float | FloatArray) -> FloatArray:
         """y [m] of a path that is a function of x (lane changes), interpolated."""
-        return np.interp(x, self.x, self.y)
+        y: FloatArray = np.interp(x, self.x, self.y)
+        return y
 
-    def point_at(self, s):
+    def point_at(self, s: ArrayLike) -> tuple[FloatArray, FloatArray]:
         """(x, y) [m] at arc length s [m] (clamped to the path; straight extension beyond)."""
         s = np.asarray(s, dtype=float)
         x = np.interp(s, self.s, self.x)
@@ -43,7 +47,7 @@ class Path:
         y = np.where(over > 0, self.y[-1] + over * np.sin(h1), np.where(under < 0, self.y[0] + under * np.sin(h0), y))
         return x, y
 
-    def to_dict(self):
+    def to_dict(self) -> dict[str, Any]:
         return {"name": self.name, "length": float(self.s[-1]), "x": self.x.tolist(), "y": self.y.tolist()}
 
 
@@ -113,15 +117,18 @@ def lane_change_path(lanes: list[Lane], run_in: float = 30.0, run_out: float = 3
     """The centre-line path through ``lanes``: straight along each lane's centre,
     cosine transitions across the free sections; ``run_in``/``run_out`` [m] straight before/after."""
     coned = [ln for ln in lanes if ln.width is not None]
+    # a coned section has its centre (a free one has neither width nor centre)
+    center = [cast(float, ln.center) for ln in coned]
     x = np.arange(lanes[0].x_start - run_in, lanes[-1].x_end + run_out + dx / 2, dx)
-    y = np.full_like(x, coned[0].center)
-    for a, b in zip(coned[:-1], coned[1:]):
+    y = np.full_like(x, center[0])
+    for i, (a, b) in enumerate(zip(coned[:-1], coned[1:])):
         xa, xb = a.x_end, b.x_start
+        ca, cb = center[i], center[i + 1]
         if xb <= xa:   # adjacent coned sections of one lane (same centre)
-            y = np.where(x >= xb, b.center, y)
+            y = np.where(x >= xb, cb, y)
             continue
         f = np.clip((x - xa) / (xb - xa), 0.0, 1.0)
-        blend = a.center + (b.center - a.center) * (0.5 - 0.5 * np.cos(np.pi * f))
+        blend = ca + (cb - ca) * (0.5 - 0.5 * np.cos(np.pi * f))
         y = np.where(x >= xa, blend, y)
     return Path(x, y, name=name)
 

@@ -20,12 +20,20 @@ from __future__ import annotations
 import math
 import numbers
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Callable
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._numba import njit
+from .._typing import FloatArray
 from ..errors import InvalidValueError
 from .setup import DRIVER_PERIOD
+
+if TYPE_CHECKING:
+    from ..road.posts import SweptSinePosts
+    from .loads import LoadStep
+    from .standard import Maneuver
 
 #: sample period [s] of the comfort-bench post displacements of a fixed-step run
 POSTS_PERIOD = 5e-4
@@ -67,7 +75,7 @@ class InputSchedule:
         return self.ctrl_every * self.step
 
 
-def sampled(fn_or_value, times) -> np.ndarray:
+def sampled(fn_or_value: float | Callable[[float], float], times: FloatArray) -> FloatArray:
     """A number, or a callable of time, at ``times``."""
     if callable(fn_or_value):
         return np.array([float(fn_or_value(t)) for t in times])
@@ -103,7 +111,7 @@ class OutputPeriodWarning(UserWarning):
     """The output period asked for was rounded to a whole number of steps."""
 
 
-def input_schedule(maneuver, step: float, duration: float | None = None, output_period: float | None = None,
+def input_schedule(maneuver: Maneuver, step: float, duration: float | None = None, output_period: float | None = None,
                    default_output_period: float = 2e-3) -> InputSchedule:
     """Sample ``maneuver``'s inputs for a run with fixed ``step`` [s] over ``duration`` [s] (default
     the maneuver's), outputs every ``output_period`` s (default ``max(default_output_period,
@@ -144,7 +152,7 @@ def input_schedule(maneuver, step: float, duration: float | None = None, output_
 
 
 @njit(cache=True)
-def rack_hold(t, t0, previous, command, period):
+def rack_hold(t: float, t0: float, previous: float, command: float, period: float) -> tuple[float, float]:
     """Rack travel [m] and its rate [m/s] at time ``t`` [s] of the first-order hold that left
     ``previous`` at the sample time ``t0`` for ``command``, reached one ``period`` later.  The
     rate is the hold's up to and including the period's end (a stage at the end of a step that
@@ -162,7 +170,8 @@ def rack_hold(t, t0, previous, command, period):
 
 
 @njit(cache=True)
-def posts_into(t, posts, posts_dt, out, i_disp, i_vel, i_load):
+def posts_into(t: float, posts: FloatArray, posts_dt: float, out: FloatArray, i_disp: int, i_vel: int,
+               i_load: int) -> None:
     """Post displacements [m] and velocities [m/s] of fl, fr, rl, rr at ``t`` [s] into
     ``out[i_disp:i_disp+4]`` and ``out[i_vel:i_vel+4]``, the external chassis load [N] into
     ``out[i_load]``: ``posts`` sampled every ``posts_dt`` s, linear between samples, held after
@@ -184,7 +193,8 @@ def posts_into(t, posts, posts_dt, out, i_disp, i_vel, i_load):
             out[i_load] = posts[i0, 4] + f * (posts[i0 + 1, 4] - posts[i0, 4])
 
 
-def post_histories(posts, times, velocities: bool = True) -> tuple[np.ndarray, np.ndarray]:
+def post_histories(posts: SweptSinePosts | None, times: ArrayLike, velocities: bool = True
+                   ) -> tuple[FloatArray, FloatArray]:
     """Post lift [m] and its rate [m/s] (central difference over +-10 us; zeros unless
     ``velocities``) under fl, fr, rl, rr at ``times`` [s], each (len(times), 4); zeros without
     posts."""
@@ -202,10 +212,11 @@ def post_histories(posts, times, velocities: bool = True) -> tuple[np.ndarray, n
     return z, v
 
 
-def load_history(load, times) -> np.ndarray:
+def load_history(load: LoadStep | None, times: ArrayLike) -> FloatArray:
     """The external chassis load's vertical force [N] (inertial z, up +) at ``times`` [s]; zeros
     without one."""
     times = np.asarray(times, dtype=float)
     if load is None:
         return np.zeros(len(times))
-    return np.asarray(load.force(times), dtype=float) * np.ones_like(times)
+    force: FloatArray = np.asarray(load.force(times), dtype=float) * np.ones_like(times)
+    return force

@@ -15,15 +15,22 @@
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from .driver import Driver
+
+if TYPE_CHECKING:
+    from ..kinematics.tables import KCTables
+    from ..vehicle.model import Vehicle
+    from .standard import Maneuver
 
 #: driver sample period [s], both models
 DRIVER_PERIOD = 0.01
 
 
-def rack_per_rad(vehicle, kc=None) -> float:
+def rack_per_rad(vehicle: Vehicle, kc: KCTables | None = None) -> float:
     """Rack travel per radian of mean road-wheel steer angle at zero travel [m/rad].
 
     From the K&C tables' steer angle (left +) versus rack at zero travel, by a
@@ -40,7 +47,7 @@ def rack_per_rad(vehicle, kc=None) -> float:
     return float(1.0 / slope)
 
 
-def make_driver(vehicle, maneuver, kc=None) -> Driver:
+def make_driver(vehicle: Vehicle, maneuver: Maneuver, kc: KCTables | None = None) -> Driver:
     """The driver both models use for ``maneuver`` (steering gain from the kinematics)."""
     return Driver.for_vehicle(vehicle, maneuver, rack_per_rad=rack_per_rad(vehicle, kc))
 

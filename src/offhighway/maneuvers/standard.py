@@ -44,15 +44,21 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import TYPE_CHECKING, Any, Callable, Sequence, overload
 
 import numpy as np
+from numpy.typing import ArrayLike
 
+from .._typing import FloatArray
 from ..errors import InvalidValueError
-from ..road import FlatRoad, SweptSinePosts, bump as make_bump, iso5008
+from ..road import FlatRoad, SweptSinePosts, bump as make_bump
+from ..road.iso5008 import iso5008
 from ..road.slope import SlopedRoad, check_slope_deg
-from .path import circle_path, iso3888_1_lanes, iso3888_2_lanes, lane_change_path, straight
-from .tilt_table import tilt_table
+from .path import Lane, circle_path, iso3888_1_lanes, iso3888_2_lanes, lane_change_path, straight
+from .tilt_table import TiltTable, tilt_table
+
+if TYPE_CHECKING:
+    from ..vehicle.model import Vehicle
 
 
 class UnknownManeuverError(InvalidValueError):
@@ -98,13 +104,13 @@ class Maneuver:
     posts: Any = None
     load: Any = None
     start: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    lanes: list = field(default_factory=list)
+    lanes: list[Lane] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
-    driver_options: dict = field(default_factory=dict)
+    driver_options: dict[str, Any] = field(default_factory=dict)
     road_spacing: tuple[float, float] | None = None
     event: tuple[float, float] | None = None
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> dict[str, Any]:
         """JSON-ready summary (no arrays except lane data)."""
         # a speed profile with a description reads "v0 -> v1" (m/s), its details in speed_profile
         sp = self.speed if not callable(self.speed) else (str(self.speed) if hasattr(self.speed, "describe")
@@ -134,14 +140,20 @@ class Steer:
     """
 
     def __init__(self, kind: str, amplitude: float, t0: float = 1.0, rise: float = 0.2, rate: float | None = None,
-                 frequency: float = 0.5, cycles: float = 1.0):
+                 frequency: float = 0.5, cycles: float = 1.0) -> None:
         if kind not in ("step", "ramp", "sine"):
             raise InvalidValueError("steering", "kind", kind, "must be 'step', 'ramp' or 'sine'")
         self.kind, self.amplitude, self.t0, self.rise = kind, float(amplitude), float(t0), float(rise)
         self.rate = rate if rate is not None else amplitude / 10.0
         self.frequency, self.cycles = float(frequency), float(cycles)
 
-    def __call__(self, t):
+    @overload
+    def __call__(self, t: float) -> float: ...
+    @overload
+    def __call__(self, t: FloatArray) -> float | FloatArray: ...
+
+    def __call__(self, t: ArrayLike) -> float | FloatArray:
+        """The rack travel [m] at ``t`` [s] (a float for a scalar time)."""
         t = np.asarray(t, dtype=float)
         tau = t - self.t0
         if self.kind == "step":
@@ -153,7 +165,7 @@ class Steer:
             r = np.where(on, self.amplitude * np.sin(2 * np.pi * self.frequency * tau), 0.0)
         return float(r) if r.ndim == 0 else r
 
-    def describe(self):
+    def describe(self) -> dict[str, Any]:
         return {"kind": self.kind, "amplitude": self.amplitude, "t0": self.t0, "rise": self.rise,
                 "rate": self.rate, "frequency": self.frequency, "cycles": self.cycles}
 
@@ -162,18 +174,29 @@ class SpeedRamp:
     """Target speed v(t) [m/s]: ``v0`` until ``t0`` [s], then rising (or falling) at ``accel``
     [m/s^2] > 0 until it reaches ``v1``, then held."""
 
-    def __init__(self, v0: float, v1: float, accel: float, t0: float = 0.0):
+    def __init__(self, v0: float, v1: float, accel: float, t0: float = 0.0) -> None:
         self.v0, self.v1, self.accel, self.t0 = float(v0), float(v1), float(accel), float(t0)
         #: time [s] at which ``v1`` is reached
         self.t1 = self.t0 + abs(self.v1 - self.v0) / self.accel
 
-    def __call__(self, t):
+    @overload
+    def __call__(self, t: float) -> float: ...
+    @overload
+    def __call__(self, t: FloatArray) -> float | FloatArray: ...
+
+    def __call__(self, t: ArrayLike) -> float | FloatArray:
+        """The target speed [m/s] at ``t`` [s] (a float for a scalar time)."""
         t = np.asarray(t, dtype=float)
         tau = np.clip(t - self.t0, 0.0, self.t1 - self.t0)
         v = self.v0 + np.sign(self.v1 - self.v0) * self.accel * tau
         return float(v) if v.ndim == 0 else v
 
-    def distance(self, t):
+    @overload
+    def distance(self, t: float) -> float: ...
+    @overload
+    def distance(self, t: FloatArray) -> float | FloatArray: ...
+
+    def distance(self, t: ArrayLike) -> float | FloatArray:
         """Distance [m] driven at the target speed from t = 0 to ``t`` [s]."""
         t = np.asarray(t, dtype=float)
         tau = np.clip(t - self.t0, 0.0, self.t1 - self.t0)
@@ -191,21 +214,27 @@ class SpeedRamp:
             lo, hi = (mid, hi) if self.distance(mid) < s else (lo, mid)
         return 0.5 * (lo + hi)
 
-    def __str__(self):
+    def __str__(self) -> str:
         return f"{self.v0:g} -> {self.v1:g}"
 
-    def describe(self):
+    def describe(self) -> dict[str, Any]:
         return {"kind": "ramp", "v0": self.v0, "v1": self.v1, "accel": self.accel, "t0": self.t0, "t1": self.t1}
 
 
-def _positive(name, field_, value, unit):
+def _positive(name: str, field_: str, value: float, unit: str) -> float:
     v = float(value)
     if not (math.isfinite(v) and v > 0):
         raise InvalidValueError(f"maneuver {name!r}", field_, value, f"must be a finite number > 0 {unit}")
     return v
 
 
-def _speed(name, value):
+@overload
+def _speed(name: str, value: float) -> float: ...
+@overload
+def _speed(name: str, value: Callable[[float], float]) -> Callable[[float], float]: ...
+
+
+def _speed(name: str, value: float | Callable[[float], float]) -> float | Callable[[float], float]:
     if callable(value):
         return value
     v = float(value)
@@ -214,7 +243,7 @@ def _speed(name, value):
     return v
 
 
-def _passing(x_on: float, x_off: float, wheelbase: float, speed: float):
+def _passing(x_on: float, x_off: float, wheelbase: float, speed: float) -> tuple[float, float] | None:
     """``(t_start, t_end)`` [s] of a stretch from ``x_on`` to ``x_off`` [m] ahead of the front axle's
     start, driven at ``speed`` [m/s]: the front axle reaching it to the rear axle leaving it (None at
     standstill)."""
@@ -223,8 +252,8 @@ def _passing(x_on: float, x_off: float, wheelbase: float, speed: float):
     return (float(x_on) / speed, (float(x_off) + float(wheelbase)) / speed)
 
 
-def _bump(vehicle, speed=10 * KMH, side="left", shape="half-sine", height=0.08, length=0.5, width=0.6,
-          x_bump=10.0, **kw):
+def _bump(vehicle: Vehicle, speed: float = 10 * KMH, side: str = "left", shape: str = "half-sine",
+          height: float = 0.08, length: float = 0.5, width: float = 0.6, x_bump: float = 10.0, **kw: Any) -> Maneuver:
     road = make_bump(side=side, shape=shape, height=height, length=length, width=width, x0=x_bump, vehicle=vehicle)
     sp = _speed("bump", speed)
     w = float(vehicle.geometry["w"])
@@ -235,8 +264,9 @@ def _bump(vehicle, speed=10 * KMH, side="left", shape="half-sine", height=0.08, 
                     path=straight(x0=-20.0, length=x_bump + 200.0), **kw)
 
 
-def _iso5008(kind):
-    def build(vehicle, speed=None, ordinates=None, x_track=10.0, **kw):
+def _iso5008(kind: str) -> Callable[..., Maneuver]:
+    def build(vehicle: Vehicle, speed: float | None = None, ordinates: Any = None, x_track: float = 10.0,
+              **kw: Any) -> Maneuver:
         from ..road.iso5008 import TRACKS
         sp = _speed(f"iso5008-{kind}", TRACKS[kind]["speed_kmh"] * KMH if speed is None else speed)
         road = iso5008(kind, vehicle=vehicle, ordinates=ordinates, x0=x_track)
@@ -244,7 +274,7 @@ def _iso5008(kind):
         w = float(vehicle.geometry["w"])
         dur = kw.pop("duration", (x_track + L + w + 5.0) / max(sp, 0.5))
         kw.setdefault("event", _passing(x_track, x_track + L, w, sp))
-        notes = []
+        notes: list[str] = []
         if road.metadata.get("synthetic"):
             notes.append("SYNTHETIC stand-in for the ISO 5008 ordinates (licensed, not bundled): "
                          "not valid for reporting ISO 5008 results; pass ordinates= your licensed table")
@@ -254,8 +284,8 @@ def _iso5008(kind):
     return build
 
 
-def _lane_change(kind):
-    def build(vehicle, speed=25 * KMH, **kw):
+def _lane_change(kind: str) -> Callable[..., Maneuver]:
+    def build(vehicle: Vehicle, speed: float = 25 * KMH, **kw: Any) -> Maneuver:
         w = float(vehicle.geometry["overall_width"])
         lanes = (iso3888_2_lanes if kind == "moose" else iso3888_1_lanes)(w, x0=0.0)
         path = lane_change_path(lanes, name=f"ISO 3888-{'2' if kind == 'moose' else '1'} centre line")
@@ -278,8 +308,9 @@ def _lane_change(kind):
 BENCH_HOLD_RATE = 150.0
 
 
-def _bench(vehicle, amplitude=0.01, f_start=0.5, f_end=15.0, duration=60.0, wheels=("fl", "fr"),
-           constant="displacement", parking_brake=True, parking_brake_torque=None, **kw):
+def _bench(vehicle: Vehicle, amplitude: float = 0.01, f_start: float = 0.5, f_end: float = 15.0,
+           duration: float = 60.0, wheels: Sequence[str] = ("fl", "fr"), constant: str = "displacement",
+           parking_brake: bool = True, parking_brake_torque: float | None = None, **kw: Any) -> Maneuver:
     """The comfort bench: posts under ``wheels``, a log sine sweep, the tractor standing.
 
     ``parking_brake`` (default True): the driver holds the tractor on its brakes (no drive,
@@ -337,7 +368,8 @@ LOAD_CHANNELS = ("chassis.z", "chassis.pitch", "susp_fl.travel", "susp_fr.travel
                  "tire_rl.fz", "tire_rr.fz")
 
 
-def _load_step(vehicle, mass=600.0, x=1.2, z=0.7, t_on=2.0, t_off=40.0, ramp=1.0, duration=80.0, **kw):
+def _load_step(vehicle: Vehicle, mass: float = 600.0, x: float = 1.2, z: float = 0.7, t_on: float = 2.0,
+               t_off: float = 40.0, ramp: float = 1.0, duration: float = 80.0, **kw: Any) -> Maneuver:
     """A front ballast (``mass`` [kg] at ``x`` [m] ahead of the front axle, height ``z``) set on the
     standing tractor at ``t_on`` and taken off at ``t_off``."""
     from .loads import LoadStep
@@ -350,10 +382,10 @@ def _load_step(vehicle, mass=600.0, x=1.2, z=0.7, t_on=2.0, t_off=40.0, ramp=1.0
                            "brakes hold the tractor (target speed 0)"], **kw)
 
 
-def _open_loop(kind):
+def _open_loop(kind: str) -> Callable[..., Maneuver]:
     defaults = {"step": (15 * KMH, 6.0), "ramp": (10 * KMH, 14.0), "sine": (15 * KMH, 8.0)}
 
-    def build(vehicle, speed=None, amplitude=None, **kw):
+    def build(vehicle: Vehicle, speed: float | None = None, amplitude: float | None = None, **kw: Any) -> Maneuver:
         sp = _speed(f"{kind}-steer", defaults[kind][0] if speed is None else speed)
         stroke = float(vehicle.steering.stroke)
         amp = (stroke if kind == "ramp" else 0.25 * stroke) if amplitude is None else float(amplitude)
@@ -373,14 +405,15 @@ def _open_loop(kind):
 SLOPE_GRID_SPACING = 0.25
 
 
-def _slope_road(base, cross_deg, ramp_start, ramp_length, name):
+def _slope_road(base: Any, cross_deg: float, ramp_start: float, ramp_length: float, name: str) -> SlopedRoad:
     c = check_slope_deg(f"maneuver {name!r}", "cross", cross_deg)
     _positive(name, "ramp_length", ramp_length, "m")
     return SlopedRoad(base, 0.0, math.radians(c), ramp_start=float(ramp_start), ramp_length=float(ramp_length))
 
 
-def _slope_turn(vehicle, speed=2.5, speed_end=9.0, accel=0.45, radius=20.0, cross=15.0, ramp_start=5.0,
-                ramp_length=15.0, level_behind=10.0, **kw):
+def _slope_turn(vehicle: Vehicle, speed: float = 2.5, speed_end: float = 9.0, accel: float = 0.45,
+                radius: float = 20.0, cross: float = 15.0, ramp_start: float = 5.0, ramp_length: float = 15.0,
+                level_behind: float = 10.0, **kw: Any) -> Maneuver:
     """A left-hand turn of ``radius`` [m] round the contour line of a conical hill (cross slope
     ``cross`` [deg], rising to the left, towards the centre) at a rising speed.
 
@@ -431,8 +464,9 @@ def _slope_turn(vehicle, speed=2.5, speed_end=9.0, accel=0.45, radius=20.0, cros
                            f"(arc {s_end:.1f} m)"], **kw)
 
 
-def _slope_bump(vehicle, speed=10 * KMH, cross=10.0, ramp_start=5.0, ramp_length=15.0, side="left",
-                shape="half-sine", height=0.08, length=0.5, width=0.6, x_bump=30.0, **kw):
+def _slope_bump(vehicle: Vehicle, speed: float = 10 * KMH, cross: float = 10.0, ramp_start: float = 5.0,
+                ramp_length: float = 15.0, side: str = "left", shape: str = "half-sine", height: float = 0.08,
+                length: float = 0.5, width: float = 0.6, x_bump: float = 30.0, **kw: Any) -> Maneuver:
     """Straight along the contour line of a ``cross`` [deg] cross slope (rising to the left, +y,
     ramped in over ``ramp_length`` [m] from ``ramp_start`` [m]) over a one-sided bump at ``x_bump``
     [m] under the ``side`` wheels (``"left"``: uphill, default; ``"right"``: downhill)."""
@@ -454,7 +488,7 @@ def _slope_bump(vehicle, speed=10 * KMH, cross=10.0, ramp_start=5.0, ramp_length
                            f"{float(ramp_start) + float(ramp_length):g} m, along its contour line y = 0"], **kw)
 
 
-_BUILDERS = {
+_BUILDERS: dict[str, Callable[..., Maneuver | TiltTable]] = {
     "bump": _bump, "iso5008-smooth": _iso5008("smooth"), "iso5008-rough": _iso5008("rough"),
     "moose": _lane_change("moose"), "dlc": _lane_change("dlc"), "comfort-bench": _bench,
     "step-steer": _open_loop("step"), "ramp-steer": _open_loop("ramp"), "sine-steer": _open_loop("sine"),
@@ -503,8 +537,9 @@ def time_history_names() -> list[str]:
     return [n for n in _BUILDERS if not is_static_test(n)]
 
 
-def standard(name: str, vehicle=None, **overrides) -> Maneuver:
-    """The standard maneuver ``name`` for ``vehicle`` (default: the bundled tractor).
+def standard(name: str, vehicle: Vehicle | None = None, **overrides: Any) -> Maneuver | TiltTable:
+    """The standard maneuver ``name`` for ``vehicle`` (default: the bundled tractor); the tilt table
+    (:data:`STATIC_TESTS`) is a :class:`~offhighway.maneuvers.tilt_table.TiltTable`.
 
     ``overrides`` change its parameters (``speed`` [m/s], ``duration`` [s], bump
     ``height``/``length``/``side``/``shape``, bench ``amplitude``/``f_start``/``f_end``,
@@ -528,6 +563,6 @@ def standard(name: str, vehicle=None, **overrides) -> Maneuver:
         raise InvalidValueError(f"maneuver {key!r}", "overrides", sorted(overrides), str(exc)) from None
 
 
-def describe(name: str, vehicle=None, **overrides) -> dict:
+def describe(name: str, vehicle: Vehicle | None = None, **overrides: Any) -> dict[str, Any]:
     """JSON-ready summary of a standard maneuver."""
     return standard(name, vehicle, **overrides).to_dict()

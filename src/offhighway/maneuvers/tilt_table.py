@@ -27,8 +27,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, Sequence
 
 from ..errors import InvalidValueError
+
+if TYPE_CHECKING:
+    from ..vehicle.model import Vehicle
 
 #: headings [deg] of the default test: both sides, the ends and the diagonals
 DEFAULT_HEADINGS = (0.0, 45.0, 90.0, 135.0, 180.0, 225.0, 270.0, 315.0)
@@ -58,7 +62,7 @@ class TiltTable:
     name: str = "tilt-table"
     description: str = field(default="")
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         src = "tilt-table"
         try:
             heads = tuple(float(h) for h in self.headings)
@@ -81,19 +85,19 @@ class TiltTable:
                 f"tilt table: the standing vehicle on a platform tilted in {self.step:g} deg steps at headings "
                 f"{', '.join(f'{h:g}' for h in heads)} deg, limits to {self.resolution:g} deg"))
 
-    def holding_torque(self, vehicle) -> float:
+    def holding_torque(self, vehicle: Vehicle) -> float:
         """The wheels' holding torque [N m, all wheels] on ``vehicle``."""
         return float(self.brake_torque if self.brake_torque is not None else CHOCK_TORQUE)
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> dict[str, Any]:
         return {"name": self.name, "description": self.description, "headings_deg": list(self.headings),
                 "step_deg": self.step, "resolution_deg": self.resolution, "platform_mu": self.mu,
                 "brake_torque_n_m": self.brake_torque, "max_tilt_deg": MAX_TILT_DEG}
 
 
-def tilt_table(vehicle=None, headings=DEFAULT_HEADINGS, step: float = DEFAULT_STEP_DEG,
-               resolution: float = DEFAULT_RESOLUTION_DEG, mu: float = PLATFORM_MU, brake_torque=None,
-               **unknown) -> TiltTable:
+def tilt_table(vehicle: Vehicle | None = None, headings: float | Sequence[float] = DEFAULT_HEADINGS,
+               step: float = DEFAULT_STEP_DEG, resolution: float = DEFAULT_RESOLUTION_DEG, mu: float = PLATFORM_MU,
+               brake_torque: float | None = None, **unknown: object) -> TiltTable:
     """The builder :func:`offhighway.maneuvers.standard` calls for ``"tilt-table"``."""
     if unknown:
         raise InvalidValueError("tilt-table", "overrides", sorted(unknown),
