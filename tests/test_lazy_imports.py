@@ -14,7 +14,8 @@ ROOT = Path(__file__).resolve().parents[1]
 
 LAZY_PACKAGES = ("offhighway", "offhighway.comfort", "offhighway.kinematics", "offhighway.maneuvers",
                  "offhighway.road", "offhighway.tire", "offhighway.vehicle", "offhighway.suspension",
-                 "offhighway.validation", "offhighway.wheel", "offhighway.analysis", "offhighway.tilt")
+                 "offhighway.validation", "offhighway.wheel", "offhighway.analysis", "offhighway.tilt",
+                 "offhighway.realtime")
 
 LIGHT = """
 import json, sys

@@ -1,4 +1,4 @@
-"""The real-time functional model: K&C tables, lumped masses, MF 5.2 tyres, compiled fixed-step loop.
+"""The real-time functional model: K&C tables, lumped masses, Magic Formula (5.2, 6.x) tyres, compiled fixed-step loop.
 
 :class:`RealtimeRun` (one prepared run: step, advance, outputs, state), ``simulate_rt`` (one
 run to the end), ``simulate_batch`` (N variants in parallel, each bit-equal to its single run),
@@ -9,28 +9,17 @@ The names load on first use (the integrator table alone imports no compiled code
 """
 from __future__ import annotations
 
-import importlib
-
+from .._lazy import lazy_names
 from .integrators import DEFAULT_METHOD, DEFAULT_STEP, INTEGRATORS, Integrator
 
 #: the method names, for messages and command-line help
 METHODS = tuple(INTEGRATORS)
 
-_LAZY = {
-    "simulate_batch": "batch", "PacingStats": "pacing", "run_paced": "pacing",
-    "reference_rt": "reference", "RealtimeRun": "run",
-    "StepDivergedError": "run", "prepare": "run", "static_state": "run", "simulate_rt": "simulate",
-}
-
-
-def __getattr__(name):
-    if name in _LAZY:
-        return getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__():
-    return sorted(list(globals()) + list(_LAZY))
+__getattr__, __dir__ = lazy_names(__name__, {
+    "simulate_batch": ".batch", "PacingStats": ".pacing", "run_paced": ".pacing",
+    "reference_rt": ".reference", "RealtimeRun": ".run",
+    "StepDivergedError": ".run", "prepare": ".run", "static_state": ".run", "simulate_rt": ".simulate",
+}, globals())
 
 
 __all__ = ["RealtimeRun", "simulate_rt", "simulate_batch", "run_paced", "PacingStats",

@@ -8,37 +8,24 @@ each heading, and what separates the models from the rigid calculation
 """
 from __future__ import annotations
 
-import html
 import json
-import math
 
 from ..fileio import atomic_write_group
-from ..htmlpage import CSS, SCRIPT, png_data_uri
+from ..htmlpage import CSS, SCRIPT, esc, figure, fmt, png_data_uri
 
 WHEELS = ("fl", "fr", "rl", "rr")
 STYLE = {"rt": dict(color="#d62728", lw=1.2, label="RT"), "mb": dict(color="#1f1f1f", lw=1.8, label="MB")}
 WHEEL_COLORS = {"fl": "#1f77b4", "fr": "#ff7f0e", "rl": "#2ca02c", "rr": "#9467bd"}
 
 
-def _figure(w, h):
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-    fig = Figure(figsize=(w, h))
-    FigureCanvasAgg(fig)
-    return fig
-
-
-def _e(s) -> str:
-    return html.escape(str(s))
-
-
 def _deg(v) -> str:
-    return "n/a" if v is None or (isinstance(v, float) and not math.isfinite(v)) else f"{v:.2f}"
+    """An angle [deg] with two decimals; "n/a" for None or a non-finite value."""
+    return fmt(v, ".2f")
 
 
 def angles_figure(result) -> str:
     """Overturning (solid) and first lift-off (dashed) angle over the heading, each model, and the rigid angle."""
-    fig = _figure(7.5, 3.6)
+    fig = figure(7.5, 3.6)
     ax = fig.add_subplot(111)
     heads = list(result.table.headings)
     ax.plot(heads, [r.angle_deg for r in result.rigid], "s:", color="#7f7f7f", label="rigid (ISO 16231-2 style)")
@@ -60,7 +47,7 @@ def angles_figure(result) -> str:
 
 def loads_figure(result, i: int) -> str:
     """The four wheel loads over the tilt at heading ``i``: RT lines, MB markers."""
-    fig = _figure(4.2, 3.0)
+    fig = figure(4.2, 3.0)
     ax = fig.add_subplot(111)
     for m, sweeps in result.sweeps.items():
         s = sweeps[i]
@@ -94,11 +81,11 @@ def _table(result) -> str:
     rows = []
     for i, h in enumerate(result.table.headings):
         r = result.rigid[i]
-        cells = f"<td>{h:g}</td><td>{r.angle_deg:.2f}</td><td>{_e(r.edge_name)}</td>"
+        cells = f"<td>{h:g}</td><td>{r.angle_deg:.2f}</td><td>{esc(r.edge_name)}</td>"
         for m in models:
             s = result.sweeps[m][i]
-            cells += (f"<td>{_deg(s.beta_lift)}</td><td>{_e(s.lift_wheel or '-')}</td><td>{_deg(s.beta_tip)}</td>"
-                      f"<td title=\"{_e(s.message)}\">{_e(s.limit)}</td>")
+            cells += (f"<td>{_deg(s.beta_lift)}</td><td>{esc(s.lift_wheel or '-')}</td><td>{_deg(s.beta_tip)}</td>"
+                      f"<td title=\"{esc(s.message)}\">{esc(s.limit)}</td>")
         if "rt" in models and "mb" in models:
             cells += f"<td>{result.sweeps['rt'][i].beta_tip - result.sweeps['mb'][i].beta_tip:+.2f}</td>"
         rows.append(f"<tr>{cells}</tr>")
@@ -118,11 +105,11 @@ def render_html(result) -> str:
                    for i, h in enumerate(result.table.headings))
     t = result.table
     return f"""<!doctype html>
-<html lang="en"><head><meta charset="utf-8"><title>tilt table: {_e(result.vehicle)}</title>
+<html lang="en"><head><meta charset="utf-8"><title>tilt table: {esc(result.vehicle)}</title>
 <style>{CSS} .grid{{display:flex;flex-wrap:wrap;gap:.5em}} .grid figure{{margin:0}}</style></head>
 <body>
-<h1>Tilt table: {_e(result.vehicle)}</h1>
-<p>{_e(t.description)}. Platform grip {t.mu:g} (a stop bar holds the downhill wheels), wheels held with
+<h1>Tilt table: {esc(result.vehicle)}</h1>
+<p>{esc(t.description)}. Platform grip {t.mu:g} (a stop bar holds the downhill wheels), wheels held with
 {_holding(t)}. Headings: 0 deg left side up, 90 deg nose up,
 180 deg right side up, 270 deg nose down.</p>
 <ul>{summary}</ul>
