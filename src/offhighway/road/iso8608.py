@@ -86,7 +86,7 @@ def random_profile(length: float, dx: float, gd_n0: float, seed: int | None = No
     rng = np.random.default_rng(seed) if rng is None else rng
     N = int(round(length / dx))
     x = np.arange(N + 1) * dx
-    spec = _spectrum(N, dx, gd_n0, n_min, n_max, w, rng)
+    spec, _n = _spectrum(N, dx, gd_n0, n_min, n_max, w, rng)
     z = np.fft.irfft(spec, n=N) * N
     return x, np.append(z, z[0])
 
