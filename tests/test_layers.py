@@ -257,9 +257,6 @@ def file_circles(graph: dict[str, set[str]]) -> list[list[str]]:
 KNOWN_CIRCLES = {
     frozenset({"offhighway.tire.mf52", "offhighway.tire.mf6"}): "owned by the RHS work; to be broken next",
     frozenset({"offhighway.realtime.run", "offhighway.realtime.statics"}): "owned by the RHS work; to be broken next",
-    frozenset({"offhighway.vehicle.assembly", "offhighway.vehicle.equilibrium", "offhighway.vehicle.model",
-               "offhighway.vehicle.strut_load", "offhighway.vehicle.variants"}):
-        "Vehicle.with_changes/with_masses/save call variants, which rebuild through the assembly; to be broken next",
 }
 
 

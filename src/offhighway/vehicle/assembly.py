@@ -1,6 +1,7 @@
-"""The vehicle assembled from a validated vehicle file's tree: bodies, added masses, spring,
-damper, strut, end stops, steering and drive into a :class:`~offhighway.vehicle.model.Vehicle`
-(:func:`vehicle_from_dict`; reading: :mod:`.file_reader`, checks: :mod:`.file_checks`)."""
+"""The vehicle file's tree assembled into a vehicle's parts: bodies, added masses, spring, damper,
+strut, end stops, steering and drive, as the fields of a :class:`~offhighway.vehicle.model.Vehicle`
+(:func:`assemble`; reading: :mod:`.file_reader`, checks: :mod:`.file_checks`).  It knows nothing of
+the vehicle class: :func:`offhighway.vehicle.model.vehicle_from_dict` builds the vehicle from them."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -8,34 +9,22 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import GeometryError, InputError, InvalidValueError, MissingFieldError
+from ..errors import GeometryError, InvalidValueError, MissingFieldError
 from ..suspension import template_class
-from .file_checks import _check_assembles, _check_gyration, _check_hardpoints, _check_tires, _mirror, _read_hardpoints
+from .file_checks import _check_assembles, _check_gyration, _check_hardpoints, _mirror, _read_hardpoints
 from .file_reader import _Reader, _brief
 from .masses import AddedMass, combined_body
-from .model import Body, Damper, Drive, FrontSuspension, Spring, Steering, Vehicle
+from .parts import Body, Damper, Drive, FrontSuspension, Spring, Steering
 from .schema import ADDED_MASS_FIELDS, BODY_MASS_NAMES, MAX_ADDED_MASSES, SCHEMA
 
 
-def vehicle_from_dict(data: dict[str, Any], source: str = "<memory>", base_dir: Path | str = ".") -> Vehicle:
-    """Validate a vehicle given as a nested dict (as parsed from TOML).
-
-    Raises a subclass of :class:`~offhighway.errors.InputError` naming ``source``, the dotted
-    field and the value (abbreviated when too long for one line)."""
-    try:
-        return _vehicle_from_dict(data, source, base_dir)
-    except InputError as exc:
-        shown = _brief(exc.value)
-        if shown is exc.value:
-            raise
-        try:
-            short = type(exc)(exc.source, exc.field, shown, exc.reason)
-        except TypeError:                         # a subclass with its own signature: keep it
-            raise exc from None
-        raise short from exc
-
-
-def _vehicle_from_dict(data: dict[str, Any], source: str, base_dir: Path | str) -> Vehicle:
+def assemble(data: dict[str, Any], source: str, base_dir: Path | str) -> dict[str, Any]:
+    """The fields of a :class:`~offhighway.vehicle.model.Vehicle` (by name) from a vehicle file's
+    tree ``data`` (as parsed from TOML; relative paths against ``base_dir``): every value read and
+    checked against the schema, the parts built, the linkage checked to assemble.  The checks that
+    need the whole vehicle come once it is built (:func:`offhighway.vehicle.model.vehicle_from_dict`).
+    Raises a subclass of :class:`~offhighway.errors.InputError` naming ``source``, the dotted field
+    and the value."""
     if not isinstance(data, dict):
         raise InvalidValueError(source, "", data, "a vehicle file is a TOML document of tables")
     file_data = dict(data)              # what the vehicle keeps as its file data: [units] included
@@ -108,7 +97,7 @@ def _vehicle_from_dict(data: dict[str, Any], source: str, base_dir: Path | str) 
     _check_assembles(rd, "front_suspension.hardpoints_right", hp_r, "right", stype, axis / n, mount)
 
     bodies = _bodies(v, hp, g, data)
-    veh = Vehicle(
+    return dict(
         name=v["meta"]["name"], description=v["meta"]["description"], source=source,
         masses=dict(m), geometry=dict(g), bodies=bodies,
         front_suspension=FrontSuspension(stype, hp, hp_r, fs["travel_min"], fs["travel_max"], spring, damper,
@@ -122,11 +111,6 @@ def _vehicle_from_dict(data: dict[str, Any], source: str, base_dir: Path | str) 
         added_masses=added, bare_sprung=bare_sprung, base_dir=Path(base_dir),
         tire_coefficients=coefficients,
     )
-    _check_tires(veh)
-    if strut is not None:
-        from .strut_load import check_strut_load
-        check_strut_load(veh)
-    return veh
 
 
 def _added_masses(rd: _Reader, raw: Any) -> tuple[AddedMass, ...]:

@@ -58,7 +58,7 @@ tips) or a loaded radius <= 0 (the tyre deflects by more than its radius) -- rai
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import math
 
@@ -66,7 +66,9 @@ import numpy as np
 
 from ..errors import InputError, InvalidValueError, NoEquilibriumError
 from ..tire.tir import read_tir_cached
-from .model import Vehicle
+
+if TYPE_CHECKING:                       # pragma: no cover
+    from .model import Vehicle
 
 
 def steiner(mass: float, offset: np.ndarray) -> np.ndarray:

@@ -13,7 +13,7 @@ raises an :class:`~offhighway.errors.OffhighwayError`, never another exception.
 
 The reader lives in sibling modules, named here (the public path): the schema reader
 (:mod:`.file_reader`), the checks beyond single values (:mod:`.file_checks`) and the assembly
-(:mod:`.assembly`: :func:`vehicle_from_dict`).
+(:mod:`.assembly`), and the vehicle built from them (:func:`~offhighway.vehicle.model.vehicle_from_dict`).
 """
 from __future__ import annotations
 
@@ -22,11 +22,10 @@ from pathlib import Path
 
 from ..errors import FileFormatError
 from ..fileio import parse_toml
-from .assembly import vehicle_from_dict
 # the reader's constants keep their loader path; fmu.parameters converts a key's units with _Reader
 from .file_reader import (BASE_FACTOR_RANGE, BASE_QUANTITIES, COINCIDENT_TOL, MAX_VALUE_CHARS,  # noqa: F401
                           _Reader, _cut, _read_text)
-from .model import Vehicle
+from .model import Vehicle, vehicle_from_dict
 
 
 def default_vehicle_path() -> Path:

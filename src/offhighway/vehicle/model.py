@@ -1,107 +1,39 @@
-"""In-memory vehicle: validated parameters in SI units, chassis frame.
+"""In-memory vehicle: validated parameters in SI units, chassis frame, and its construction from
+a vehicle file's data (:func:`vehicle_from_dict`).
 
 Chassis frame (ISO 8855): x forward, y left, z up; origin on the ground plane
 below the midpoint of the front wheel centres, vehicle in its design (static)
 position.  Hardpoints are for the left front wheel; the right side is the
 mirror image (y -> -y) unless the file gives ``hardpoints_right``.
+
+The vehicle sits on top of its package's modules: the parts it holds (:mod:`.parts`, named here
+too), the assembly of a file's tree into them (:mod:`.assembly`, which knows nothing of this
+class), the checks that need the whole vehicle (the tyre files, the strut's static load) and the
+file data of its variants (:mod:`.variants`) are all below it, so :meth:`Vehicle.with_changes`,
+:meth:`Vehicle.with_masses` and :meth:`Vehicle.save` build their vehicle here.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
-from typing import Any, Iterable, Mapping
+from typing import TYPE_CHECKING, Any, Iterable, Mapping
 
 import numpy as np
 
+from ..errors import InputError
+from .assembly import assemble
+from .file_checks import _check_tires
+from .file_reader import _brief
+# the parts keep their public path here
+from .parts import Body, Damper, Drive, FrontSuspension, Spring, Steering
+from .variants import derived_data, file_text, save_target
 
-@dataclass(frozen=True)
-class Body:
-    """A rigid body: mass [kg], inertia tensor about its CoG in chassis axes [kg m^2], CoG [m]."""
+if TYPE_CHECKING:                       # pragma: no cover
+    from ..tire import Tire
+    from .masses import AddedMass
 
-    name: str
-    mass: float
-    inertia: np.ndarray
-    cog: np.ndarray
-
-
-@dataclass(frozen=True)
-class Spring:
-    """Suspension spring along R1-R2.  ``force(length)`` is the compression force [N] (pushes R1, R2 apart)."""
-
-    type: str
-    design_length: float
-    rate: float | None = None
-    force_at_design: float | None = None
-    table_length: np.ndarray | None = None
-    table_force: np.ndarray | None = None
-
-    def force(self, length):
-        """Spring force [N], positive in compression, at spring length ``length`` [m]."""
-        if self.type == "linear":
-            return self.force_at_design + self.rate * (self.design_length - np.asarray(length, dtype=float))
-        return np.interp(length, self.table_length, self.table_force)
-
-    def stiffness(self, length=None) -> float:
-        """-dF/dlength [N/m] (the rate); for a table, the local slope at ``length`` (design if None)."""
-        if self.type == "linear":
-            return float(self.rate)
-        x = self.design_length if length is None else float(length)
-        i = int(np.clip(np.searchsorted(self.table_length, x) - 1, 0, len(self.table_length) - 2))
-        dl = self.table_length[i + 1] - self.table_length[i]
-        return float(-(self.table_force[i + 1] - self.table_force[i]) / dl)
-
-
-@dataclass(frozen=True)
-class Damper:
-    """Damper along R1-R2.  ``force(v)`` is the force [N] resisting extension velocity ``v`` [m/s]
-    (positive in rebound, i.e. the element pulls R1 and R2 together when extending)."""
-
-    type: str
-    coefficient: float | None = None
-    table_velocity: np.ndarray | None = None
-    table_force: np.ndarray | None = None
-
-    def force(self, velocity):
-        v = np.asarray(velocity, dtype=float)
-        if self.type == "linear":
-            return self.coefficient * v
-        return np.interp(v, self.table_velocity, self.table_force)
-
-
-@dataclass(frozen=True)
-class FrontSuspension:
-    type: str
-    hardpoints: Mapping[str, np.ndarray]
-    hardpoints_right: Mapping[str, np.ndarray]
-    travel_min: float
-    travel_max: float
-    spring: Spring
-    damper: Damper
-    #: the hydro-pneumatic strut (:class:`offhighway.suspension.hydropneumatic.HydroStrut`), if the
-    #: file has ``[front_suspension.strut]``; None: the spring and damper are the strut
-    strut: Any = None
-    #: the bump and rebound stops (:class:`offhighway.suspension.end_stops.EndStops`)
-    end_stops: Any = None
-    #: the body the damper's lower point R1 is on (double wishbone: "spindle", "lower_wishbone",
-    #: "upper_wishbone"; the McPherson strut's R1 is on the upright)
-    damper_mount: str = "spindle"
-
-
-@dataclass(frozen=True)
-class Steering:
-    stroke: float
-    axis: np.ndarray
-
-
-@dataclass(frozen=True)
-class Drive:
-    layout: str
-    front_torque_share: float
-    engine_power: float
-    max_wheel_torque: float
-    max_brake_torque: float
-    brake_front_share: float
+__all__ = ["Body", "Damper", "Drive", "FrontSuspension", "Spring", "Steering", "Vehicle", "vehicle_from_dict"]
 
 
 @dataclass(frozen=True)
@@ -134,7 +66,7 @@ class Vehicle:
     #: inflation pressure [Pa] per axle set by the vehicle file (None: the tyre file's INFLPRES)
     tire_pressures: Mapping[str, float | None] = field(default_factory=dict)
     #: the file's ``[[added_masses]]`` (:class:`~offhighway.vehicle.masses.AddedMass`, SI)
-    added_masses: tuple = ()
+    added_masses: tuple[AddedMass, ...] = ()
     #: the file's sprung body without its added masses (mass, CoG ``(-w_f, 0, h_cog)``, inertia)
     bare_sprung: Body | None = None
     #: the folder the file's relative paths (tyres, a surrogate's weights) are resolved against
@@ -179,7 +111,7 @@ class Vehicle:
         b = self.bare_sprung if self.bare_sprung is not None else self.bodies["sprung"]
         return {"masses.m_sp": float(b.mass), "geometry.w_f": float(-b.cog[0]), "geometry.h_cog": float(b.cog[2])}
 
-    def with_changes(self, changes: Mapping[str, Any], masses: Iterable | None = None) -> "Vehicle":
+    def with_changes(self, changes: Mapping[str, Any], masses: Iterable[Any] | None = None) -> Vehicle:
         """A new validated vehicle with the dotted vehicle-file keys of ``changes`` replaced, e.g.
         ``{"front_suspension.strut.precharge_pressure": 3.0e6, "tire.front.LMUY": 0.9}``: values
         as the file would give them (plain numbers in the file's ``[units]``, SI unless it has one,
@@ -187,25 +119,35 @@ class Vehicle:
         ``masses`` (as :meth:`with_masses` takes them) added in the same step.  Raises
         :class:`~offhighway.errors.InvalidValueError` for a key the file does not have (with the
         nearest one it has) and whatever the file's own validation raises for the new values
-        (:func:`offhighway.vehicle.variants.derive`; the keys: :mod:`offhighway.vehicle.changes`)."""
-        from .variants import derive
-        return derive(self, changes=changes, masses=masses)
+        (the file data: :func:`offhighway.vehicle.variants.derived_data`; the keys:
+        :mod:`offhighway.vehicle.changes`)."""
+        data, source, base_dir = derived_data(self, changes=changes, masses=masses)
+        return vehicle_from_dict(data, source=source, base_dir=base_dir)
 
-    def with_masses(self, masses: Iterable) -> "Vehicle":
+    def with_masses(self, masses: Iterable[Any]) -> Vehicle:
         """A new validated vehicle with ``masses`` appended to its ``[[added_masses]]``: mappings
         ``{"name", "mass" [kg], "position" [x, 0, z] m chassis frame, "inertia" [Ixx, Iyy, Izz]
         kg m^2 about its own CoG (optional)}`` or objects with those attributes (a study's
         ``PointMass``).  Checked as the file's entries are."""
-        from .variants import derive
-        return derive(self, masses=masses)
+        data, source, base_dir = derived_data(self, masses=masses)
+        return vehicle_from_dict(data, source=source, base_dir=base_dir)
 
-    def save(self, path) -> Path:
-        """Write this vehicle as a vehicle file at ``path`` (atomically) that loads to the same
-        vehicle; returns the path (:func:`offhighway.vehicle.variants.save_vehicle`)."""
-        from .variants import save_vehicle
-        return save_vehicle(self, path)
+    def save(self, path: str | Path) -> Path:
+        """Write this vehicle as a vehicle file at ``path`` (atomically: a temporary beside it, then
+        a rename) that loads to the same vehicle; returns the path.  The text is validated before it
+        is written: it loads to the same vehicle.  A path inside the bundled data folder
+        (:func:`offhighway.vehicle.variants.bundled_data_dir`) or an existing folder is an
+        :class:`~offhighway.errors.InvalidValueError`: those files are offhighway's own."""
+        import tomllib
 
-    def tire(self, axle: str):
+        from ..fileio import atomic_write_text
+        path = Path(path)
+        target = save_target(path)
+        text = file_text(self, target)
+        vehicle_from_dict(tomllib.loads(text), source=str(path), base_dir=target.parent)
+        return atomic_write_text(path, text)
+
+    def tire(self, axle: str) -> Tire:
         """The :class:`~offhighway.tire.Tire` of ``axle`` = ``"front"`` or ``"rear"`` (read on demand):
         the tyre file's, with the file's ``[tire.<axle>]`` coefficients replacing its own
         (:attr:`tire_coefficients`) and at the file's inflation pressure for it when one is set
@@ -216,7 +158,8 @@ class Vehicle:
 
 
 @lru_cache(maxsize=128)
-def _changed_tire(path: str, coefficients: tuple, pressure: float | None, source: str):
+def _changed_tire(path: str, coefficients: tuple[tuple[str, float], ...], pressure: float | None,
+                  source: str) -> Tire:
     """The tyre of the file ``path`` with ``coefficients`` ((name, SI value) pairs) replaced and
     at ``pressure`` [Pa] (None: the file's), one object per distinct set (tyres are treated as
     immutable values)."""
@@ -225,3 +168,32 @@ def _changed_tire(path: str, coefficients: tuple, pressure: float | None, source
     if coefficients:
         tire = tire.with_coefficients(dict(coefficients), source=source)
     return tire if pressure is None else tire.with_pressure(pressure)
+
+
+def vehicle_from_dict(data: dict[str, Any], source: str = "<memory>", base_dir: Path | str = ".") -> Vehicle:
+    """Validate a vehicle given as a nested dict (as parsed from TOML): the file's tree assembled
+    into its parts (:func:`~offhighway.vehicle.assembly.assemble`), then the checks that need the
+    whole vehicle (the tyre files; a strut's static load, :mod:`offhighway.vehicle.strut_load`).
+
+    Raises a subclass of :class:`~offhighway.errors.InputError` naming ``source``, the dotted
+    field and the value (abbreviated when too long for one line)."""
+    try:
+        return _vehicle_from_dict(data, source, base_dir)
+    except InputError as exc:
+        shown = _brief(exc.value)
+        if shown is exc.value:
+            raise
+        try:
+            short = type(exc)(exc.source, exc.field, shown, exc.reason)
+        except TypeError:                         # a subclass with its own signature: keep it
+            raise exc from None
+        raise short from exc
+
+
+def _vehicle_from_dict(data: dict[str, Any], source: str, base_dir: Path | str) -> Vehicle:
+    veh = Vehicle(**assemble(data, source, base_dir))
+    _check_tires(veh)
+    if veh.front_suspension.strut is not None:
+        from .strut_load import check_strut_load
+        check_strut_load(veh)
+    return veh

@@ -1,11 +1,14 @@
-"""A vehicle as a value: variants by dotted-key changes and added masses, and saving one as a file.
+"""A vehicle's variants and saved files as data: dotted-key changes and added masses, and a
+vehicle's file text.
 
-:func:`derive` is what :meth:`Vehicle.with_changes <offhighway.vehicle.model.Vehicle.with_changes>`
-and :meth:`Vehicle.with_masses <offhighway.vehicle.model.Vehicle.with_masses>` call: the vehicle's
+:func:`derived_data` is what :meth:`Vehicle.with_changes <offhighway.vehicle.model.Vehicle.with_changes>`
+and :meth:`Vehicle.with_masses <offhighway.vehicle.model.Vehicle.with_masses>` validate: the vehicle's
 file data (:attr:`Vehicle.raw`, its ``[units]`` included) with the changes replaced
 (:func:`offhighway.vehicle.changes.with_changes`, the same checks and messages as a batch run's or
-a study's variants) and the masses appended to its ``[[added_masses]]``, validated again as a file
-is.  :func:`save_vehicle` writes that data as a vehicle file that loads to the same vehicle.
+a study's variants) and the masses appended to its ``[[added_masses]]``.  :func:`file_text` is the
+text :meth:`Vehicle.save <offhighway.vehicle.model.Vehicle.save>` writes (to :func:`save_target`),
+a vehicle file that loads to the same vehicle.  This module only reads a vehicle (the class is a
+type here), so the vehicle's module builds on it.
 """
 from __future__ import annotations
 
@@ -13,12 +16,15 @@ import copy
 from collections.abc import Mapping
 from importlib import resources
 from pathlib import Path
-from typing import Any, Iterable
+from typing import TYPE_CHECKING, Any, Iterable
 
 import numpy as np
 
 from ..errors import InvalidValueError
 from .changes import with_changes
+
+if TYPE_CHECKING:                       # pragma: no cover
+    from .model import Vehicle
 
 #: appended to a derived vehicle's source (once)
 VARIANT_TAG = " (variant)"
@@ -92,11 +98,13 @@ def _with_si_units(entry: dict) -> dict:
     return out
 
 
-def derive(vehicle, changes: Mapping[str, Any] | None = None, masses: Iterable | None = None):
-    """A new validated vehicle: ``vehicle``'s file data with the dotted keys of ``changes``
-    replaced (values as the file gives them: plain numbers in its ``[units]``), then ``masses``
-    appended to its ``[[added_masses]]`` (plain numbers SI: kg, m, kg m^2, whatever the file's
-    ``[units]``; strings with a unit as given).
+def derived_data(vehicle: Vehicle, changes: Mapping[str, Any] | None = None,
+                 masses: Iterable[Any] | None = None) -> tuple[dict[str, Any], str, Path]:
+    """A new vehicle's file data, its source and the folder its relative paths resolve against:
+    ``vehicle``'s file data with the dotted keys of ``changes`` replaced (values as the file gives
+    them: plain numbers in its ``[units]``), then ``masses`` appended to its ``[[added_masses]]``
+    (plain numbers SI: kg, m, kg m^2, whatever the file's ``[units]``; strings with a unit as given).
+    :meth:`Vehicle.with_changes <offhighway.vehicle.model.Vehicle.with_changes>` validates it.
 
     A Magic Formula coefficient ``tire.front.NAME`` goes into the file's ``[tire.front]`` table
     (:mod:`offhighway.vehicle.changes`), so the new vehicle's tyre has it and a saved file keeps it."""
@@ -112,9 +120,14 @@ def derive(vehicle, changes: Mapping[str, Any] | None = None, masses: Iterable |
         if not _file_units_are_si(data.get("units")):     # the API's numbers are SI whatever the file's units
             new = [_with_si_units(e) for e in new]
         data["added_masses"] = present + new
-    from .assembly import vehicle_from_dict
     base_dir = vehicle.base_dir if vehicle.base_dir is not None else Path(vehicle.source).parent
-    return vehicle_from_dict(data, source=source, base_dir=base_dir)
+    return data, source, base_dir
+
+
+def derive(vehicle: Vehicle, changes: Mapping[str, Any] | None = None, masses: Iterable[Any] | None = None) -> Vehicle:
+    """A new validated vehicle from :func:`derived_data`: :meth:`Vehicle.with_changes
+    <offhighway.vehicle.model.Vehicle.with_changes>` (its path by function)."""
+    return vehicle.with_changes(changes or {}, masses)
 
 
 def bundled_data_dir() -> Path:
@@ -158,17 +171,10 @@ def file_text(vehicle, path: str | Path) -> str:
     return f"# {origin}\n" + tomli_w.dumps(data)
 
 
-def save_vehicle(vehicle, path: str | Path) -> Path:
-    """Write ``vehicle`` as the vehicle file ``path`` (atomically: a temporary beside it, then a
-    rename) and return the path.  The text is validated before it is written: it loads to the
-    same vehicle.  A path inside the bundled data folder (:func:`bundled_data_dir`) is an
-    :class:`~offhighway.errors.InvalidValueError`: those files are offhighway's own."""
-    try:
-        import tomllib
-    except ModuleNotFoundError:  # pragma: no cover - Python 3.10
-        import tomli as tomllib  # type: ignore[no-redef]
-    from ..fileio import atomic_write_text
-    from .assembly import vehicle_from_dict
+def save_target(path: str | Path) -> Path:
+    """The resolved file a vehicle is saved to at ``path``; an
+    :class:`~offhighway.errors.InvalidValueError` for an empty name, a path inside the bundled data
+    folder (:func:`bundled_data_dir`: those files are offhighway's own) or an existing folder."""
     path = Path(path)
     if not str(path).strip():
         raise InvalidValueError("<save>", "path", str(path), "expected a file name")
@@ -180,6 +186,10 @@ def save_vehicle(vehicle, path: str | Path) -> Path:
                                 "own, save the vehicle elsewhere")
     if target.is_dir():
         raise InvalidValueError("<save>", "path", str(path), "is an existing folder; give a file name")
-    text = file_text(vehicle, target)
-    vehicle_from_dict(tomllib.loads(text), source=str(path), base_dir=target.parent)
-    return atomic_write_text(path, text)
+    return target
+
+
+def save_vehicle(vehicle: Vehicle, path: str | Path) -> Path:
+    """Write ``vehicle`` as the vehicle file ``path``: :meth:`Vehicle.save
+    <offhighway.vehicle.model.Vehicle.save>` (its path by function)."""
+    return vehicle.save(path)
