@@ -41,8 +41,8 @@ import numpy as np
 
 from ..errors import InvalidValueError
 from ..suspension.geometry import unit
-from .compiled import solve as compiled_solve
-from ..suspension.loop_solver import FINE_STEP, derivative5, solve
+# the motion ratio lives with the upright's motion, below the vehicle package that needs it too
+from ..suspension.motion import motion_ratio, upright_motion  # noqa: F401
 from ..suspension import template_for
 # the table names, units and curves and the tables themselves live with their file format (tables.py);
 # the bench's module path keeps naming them
@@ -85,9 +85,11 @@ class BenchSolver(Protocol):
 
 
 class HardpointSolver:
-    """The kinematic loop solver on the vehicle's hardpoints: compiled and warm-started along the
-    sweep (:mod:`.compiled`), or with ``compiled=False`` the reference batch solver of
-    :mod:`.solver` (the same tables to the Newton tolerance)."""
+    """The kinematic loop solver on the vehicle's hardpoints
+    (:func:`offhighway.suspension.motion.upright_motion`): compiled and warm-started along the
+    sweep (:mod:`offhighway.suspension.loop_compiled`), or with ``compiled=False`` the reference
+    batch solver of :mod:`offhighway.suspension.loop_solver` (the same tables to the Newton
+    tolerance)."""
 
     name = "hardpoints"
 
@@ -95,29 +97,7 @@ class HardpointSolver:
         self.compiled = bool(compiled)
 
     def poses(self, vehicle, side, travel, rack) -> Poses:
-        tpl = template_for(vehicle, side)
-        fieldname = "front_suspension.hardpoints" + ("" if side == "left" else "_right")
-        solve_ = compiled_solve if self.compiled else solve
-        sol = solve_(tpl, travel, rack, source=vehicle.source, field=fieldname)
-        q = sol.q
-
-        def pose(qq):
-            R, xD = tpl.upright(qq)
-            return R, tpl.point(R, xD, "A"), tpl.damper_length(qq)
-
-        # the pose and, by the solver's five-point difference along the travel (its rounding error
-        # ~1e-13 does not depend on the root's last bits), its derivatives: one batch of 5 N
-        n = q.shape[0]
-        h = FINE_STEP
-        qs = np.concatenate([q] + [q + s * sol.dq_dtravel for s in (-2.0 * h, -h, h, 2.0 * h)])
-        Rs, os_, ls = pose(qs)
-        R, origin, length = Rs[:n], os_[:n], ls[:n]
-        dR, do, dl = (derivative5(lambda s, a=a: a[n * (1 + {-2: 0, -1: 1, 1: 2, 2: 3}[round(s / h)]):][:n])
-                      for a in (Rs, os_, ls))
-        low, up = tpl.kingpin(q)
-        return Poses(R=R, origin=origin, dR_dtravel=dR, dorigin_dtravel=do,
-                     kingpin_low=np.array(low), kingpin_up=np.array(up), damper_length=length,
-                     damper_rate=dl, closure=sol.closure)
+        return Poses(**upright_motion(vehicle, side, travel, rack, self.compiled)._asdict())
 
 
 #: solver name -> class, or ``"module:class"`` of a solver in a package above this one (loaded when
@@ -350,12 +330,6 @@ def _summary(vehicle, bounce, steer, curves, tg, rg) -> dict:
                                            float(curves["ackermann_percent"][-1])],
     }
     return doc
-
-
-def motion_ratio(vehicle, side: str = "left") -> float:
-    """Strut travel per wheel travel at the design position and zero rack [-] (``-damper_rate``)."""
-    p = HardpointSolver().poses(vehicle, side, np.zeros(1), np.zeros(1))
-    return float(-p.damper_rate[0])
 
 
 def compare(a: KCTables, b: KCTables, quantities_: tuple[str, ...] | None = None) -> dict[str, dict[str, float]]:

@@ -28,7 +28,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..suspension.templates import template_for
-from .compiled import solve
+from ..suspension.loop_compiled import solve
 
 #: finite-difference step in travel [m]
 H = 1e-5

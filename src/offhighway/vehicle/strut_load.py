@@ -13,8 +13,9 @@ centre's path is not quite vertical).  It is not the linear stand-in spring's de
 (``front_suspension.spring`` at its design length), which stays the strut's design-state
 reference (:attr:`~offhighway.suspension.hydropneumatic.HydroStrut.static_force`).
 
-The motion ratio comes from the kinematics' hardpoint solver, imported when called (as the
-loader's assembly check does): the kinematics package sits below this one.
+The motion ratio comes from the upright's motion on the hardpoints
+(:func:`offhighway.suspension.motion.motion_ratio`, the one the K&C bench reports), imported when
+called: its compiled loop solver loads only for a vehicle with a strut.
 """
 from __future__ import annotations
 
@@ -43,7 +44,7 @@ _MOTION_RATIOS_KEPT = 64
 
 
 def _motion_ratio(vehicle) -> float:
-    """:func:`offhighway.kinematics.motion_ratio` of ``vehicle``, kept by what it depends on: the
+    """:func:`offhighway.suspension.motion.motion_ratio` of ``vehicle``, kept by what it depends on: the
     suspension type, the damper mount, the steering axis and the left hardpoints."""
     fs = vehicle.front_suspension
     parts = [fs.type.encode(), str(fs.damper_mount).encode(),
@@ -52,7 +53,7 @@ def _motion_ratio(vehicle) -> float:
     key = b"|".join(parts)
     mr = _MOTION_RATIOS.get(key)
     if mr is None:
-        from ..kinematics import motion_ratio
+        from ..suspension.motion import motion_ratio
         mr = motion_ratio(vehicle)
         if len(_MOTION_RATIOS) >= _MOTION_RATIOS_KEPT:
             _MOTION_RATIOS.clear()
