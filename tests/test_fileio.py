@@ -9,7 +9,8 @@ import textwrap
 
 import pytest
 
-from offhighway.fileio import atomic_write_bytes, atomic_write_group, sweep_stale_temporaries
+from offhighway.errors import FileFormatError
+from offhighway.fileio import atomic_write_bytes, atomic_write_group, npz_json_header, sweep_stale_temporaries
 
 
 def _kill_during_write(folder, body: str) -> int:
@@ -146,3 +147,25 @@ def test_every_reader_refuses_a_fifo_a_folder_and_a_missing_file_by_name(reader,
         with pytest.raises(FileFormatError) as info:
             load(path)
         assert str(path) in str(info.value) and words in str(info.value), str(info.value)
+
+
+@pytest.mark.parametrize("text, field, value", [
+    ('{"format": "f", "version": 1, "x": 2}', None, None),
+    (b'{"format": "f", "version": 1, "x": 2}', None, None),
+    ("{nope", "header", None),
+    (b"\xff{}", "header", None),
+    ('["f", 1]', "header", "list"),
+    ('{"version": 1}', "header.format", None),
+    ('{"format": "g", "version": 1}', "header.format", "g"),
+    ('{"format": "f", "version": "1"}', "header.version", "1"),
+])
+def test_an_npz_json_header_is_an_object_of_its_format_and_version(text, field, value):
+    """One check for every .npz file's embedded JSON header: the object comes back whole, anything
+    else is a one-line FileFormatError naming the file, the field and the value."""
+    if field is None:
+        assert npz_json_header(text, "w.npz", file_format="f", version=1) == {"format": "f", "version": 1, "x": 2}
+        return
+    with pytest.raises(FileFormatError) as ei:
+        npz_json_header(text, "w.npz", file_format="f", version=1)
+    assert (ei.value.source, ei.value.field, ei.value.value) == ("w.npz", field, value)
+    assert "\n" not in str(ei.value) and "w.npz" in str(ei.value)

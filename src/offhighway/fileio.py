@@ -8,7 +8,8 @@ before they allocate: :func:`read_input_bytes` (a regular file only -- a FIFO or
 is never opened --, its size capped before reading), :func:`parse_toml` /
 :func:`parse_json` (nesting depth capped: :data:`MAX_NESTING`), :func:`read_npz` (every
 member's declared shape and dtype checked against the caller's limits before its data is
-decompressed; never unpickled).  Each refusal is a one-line
+decompressed; never unpickled) and :func:`npz_json_header` (an ``.npz`` file's embedded JSON
+header: an object of the expected ``format`` and ``version``).  Each refusal is a one-line
 :class:`~offhighway.errors.FileFormatError` / :class:`~offhighway.errors.InvalidValueError`
 naming the file, the field and the value.
 """
@@ -352,6 +353,31 @@ def read_npz(data: bytes, source: Any, what: str, *, max_array_bytes: int, max_t
                 raise FileFormatError(source, name, f"{len(raw)} of {nbytes} bytes", "truncated array data")
             out[name] = np.frombuffer(raw, dtype=dtype).reshape(shape, order="F" if fortran else "C").copy()
     return out
+
+
+def npz_json_header(text: str | bytes, source: Any, *, file_format: str, version: int,
+                    fld: str = "header") -> dict[str, Any]:
+    """The JSON object an ``.npz`` file embeds as its header array ``fld`` (its text: UTF-8 bytes
+    or a string, as the file's reader decodes its array), checked once for every such file: valid
+    JSON with its nesting bounded (:func:`parse_json`), an object, its ``format`` equal to
+    ``file_format`` and its ``version`` to ``version``.  Anything else is a one-line
+    :class:`~offhighway.errors.FileFormatError` naming ``source``, the field (``header``,
+    ``header.format``, ``header.version``) and the value."""
+    from .errors import FileFormatError, InputError
+    try:
+        head = parse_json(text, source, fld)
+    except InputError:                              # nested too deeply: already names the file
+        raise
+    except ValueError as exc:                       # JSONDecodeError, UnicodeDecodeError
+        line = str(exc).strip().splitlines()[0][:160] if str(exc).strip() else type(exc).__name__
+        raise FileFormatError(source, fld, None, f"not valid JSON ({line})") from None
+    if not isinstance(head, dict):
+        raise FileFormatError(source, fld, type(head).__name__, "expected a JSON object")
+    if head.get("format") != file_format:
+        raise FileFormatError(source, f"{fld}.format", head.get("format"), f"expected {file_format!r}")
+    if head.get("version") != version:
+        raise FileFormatError(source, f"{fld}.version", head.get("version"), f"this reader knows version {version}")
+    return head
 
 
 def sha256_hex(data: bytes) -> str:

@@ -109,6 +109,8 @@ def test_an_object_array_is_never_unpickled(tmp_path):
     (json.dumps({"format": "offhighway-kc", "version": 1, "quantities": {"toe": "rad"}}).encode(), "header.sides"),
     (json.dumps({"format": "offhighway-kc", "version": 1, "sides": ["left"]}).encode(), "header.quantities"),
     (b"[" * 100 + b"]" * 100, "header"),
+    (json.dumps({"format": "offhighway-strut-surrogate", "version": 1}).encode(), "header.format"),
+    (json.dumps({"format": "offhighway-kc", "version": 2}).encode(), "header.version"),
 ])
 def test_a_malformed_header(tmp_path, header, field):
     path = tmp_path / "head.npz"

@@ -87,6 +87,20 @@ def test_wrong_formulation_name(good):
     _check(ei.value, good, "header.formulation", "lstm")
 
 
+@pytest.mark.parametrize("key, value", [("format", "offhighway-kc"), ("version", 2)])
+def test_another_format_or_version_is_refused_by_its_header(good, key, value):
+    """The header check shared with the K&C table files (offhighway.fileio.npz_json_header):
+    another file's format or a version this reader does not know, named with its value."""
+    def other(a):
+        h = json.loads(str(a["header"][()]))
+        h[key] = value
+        a["header"] = np.array(json.dumps(h))
+    _rewrite(good, other)
+    with pytest.raises(FileFormatError) as ei:
+        load_weights(good)
+    _check(ei.value, good, f"header.{key}", value)
+
+
 def test_a_narx_network_is_refused_as_a_vehicle_strut(hydro, rig_data, tmp_path):
     from offhighway.surrogate.checks import with_surrogate
     from offhighway.surrogate.train import train

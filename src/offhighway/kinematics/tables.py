@@ -260,7 +260,7 @@ def read_kc(path) -> KCTables:
     data is decompressed, never unpickled).  A file that is missing, not a regular file, too
     large or malformed is a one-line :class:`~offhighway.errors.FileFormatError` (or
     :class:`~offhighway.errors.InvalidValueError`) naming the file, the field and the value."""
-    from ..fileio import read_input_bytes, read_npz
+    from ..fileio import npz_json_header, read_input_bytes, read_npz
     path = Path(path)
     raw = read_input_bytes(path, "K&C table file", MAX_FILE_BYTES)
     if path.suffix.lower() == ".csv":
@@ -273,18 +273,7 @@ def read_kc(path) -> KCTables:
                     max_total_bytes=MAX_FILE_BYTES, max_members=MAX_MEMBERS, kinds="biuf")
     if "header" not in data:
         raise FileFormatError(path, "header", None, f"missing: not an {FORMAT} file")
-    try:
-        head = parse_json(bytes(data["header"].astype(np.uint8)), path, "header")
-    except InputError:                              # nested too deeply: already names the file
-        raise
-    except (ValueError, UnicodeDecodeError) as exc:
-        raise FileFormatError(path, "header", None, f"not valid JSON ({_first_line(exc)})") from None
-    if not isinstance(head, dict):
-        raise FileFormatError(path, "header", type(head).__name__, "expected a JSON object")
-    if head.get("format") != FORMAT:
-        raise FileFormatError(path, "header.format", head.get("format"), f"expected {FORMAT!r}")
-    if head.get("version") != VERSION:
-        raise FileFormatError(path, "header.version", head.get("version"), f"this reader knows version {VERSION}")
+    head = npz_json_header(bytes(data["header"].astype(np.uint8)), path, file_format=FORMAT, version=VERSION)
     sides, quantities, curve_names = head.get("sides"), head.get("quantities"), head.get("curves", {})
     if not (isinstance(sides, list) and sides and all(isinstance(x, str) for x in sides)):
         raise FileFormatError(path, "header.sides", sides, "expected a non-empty list of side names")

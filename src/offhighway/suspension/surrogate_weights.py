@@ -131,7 +131,7 @@ def _array(src, arrays, name, shape=None):
 def load_weights(path) -> SurrogateWeights:
     """Read and check a weights file (see the module docstring); typed errors name the file,
     the field (array or header key) and the value."""
-    from ..fileio import parse_json, read_input_bytes, read_npz
+    from ..fileio import npz_json_header, read_input_bytes, read_npz
     src = str(path)
     data = read_input_bytes(path, "strut surrogate weights file", MAX_BYTES)
     npz = read_npz(data, src, "strut surrogate weights file", max_array_bytes=MAX_ARRAY_BYTES,
@@ -141,16 +141,7 @@ def load_weights(path) -> SurrogateWeights:
     if npz["header"].dtype.kind != "U" or npz["header"].shape != ():
         raise FileFormatError(src, "header", f"{npz['header'].dtype} {npz['header'].shape}",
                               "must be one string of JSON")
-    try:
-        header = parse_json(str(npz["header"][()]), src, "header")
-    except json.JSONDecodeError as exc:
-        raise FileFormatError(src, "header", None, f"not JSON ({exc})") from None
-    if not isinstance(header, dict):
-        raise FileFormatError(src, "header", type(header).__name__, "must be a JSON object")
-    if header.get("format") != FORMAT:
-        raise FileFormatError(src, "header.format", header.get("format"), f"must be {FORMAT!r}")
-    if header.get("version") != VERSION:
-        raise InvalidValueError(src, "header.version", header.get("version"), f"this reader knows {VERSION}")
+    header = npz_json_header(str(npz["header"][()]), src, file_format=FORMAT, version=VERSION)
     form = header.get("formulation")
     if form not in FORMULATIONS:
         raise InvalidValueError(src, "header.formulation", form, f"one of {sorted(FORMULATIONS)}")
