@@ -45,7 +45,7 @@ def upright_motion(vehicle: Any, side: str, travel: FloatArray, rack: FloatArray
     ``compiled=False`` the reference batch solver (:mod:`.loop_solver`; the same poses to the
     Newton tolerance).  Raises :class:`~offhighway.suspension.loop_solver.KinematicsError` naming
     the side's hardpoint field where the loop does not close."""
-    tpl = template_for(vehicle, side)
+    tpl: Any = template_for(vehicle, side)          # a SuspensionTemplate of the corner's type
     fieldname = "front_suspension.hardpoints" + ("" if side == "left" else "_right")
     solve_ = compiled_solve if compiled else solve
     sol = solve_(tpl, travel, rack, source=vehicle.source, field=fieldname)

@@ -5,7 +5,7 @@ the vehicle class: :func:`offhighway.vehicle.model.vehicle_from_dict` builds the
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -16,6 +16,9 @@ from .file_reader import _Reader, _brief
 from .masses import AddedMass, combined_body
 from .parts import Body, Damper, Drive, FrontSuspension, Spring, Steering
 from .schema import ADDED_MASS_FIELDS, BODY_MASS_NAMES, MAX_ADDED_MASSES, SCHEMA
+
+#: a point or principal moments, three numbers (the schema's vector3)
+Vec3 = tuple[float, float, float]
 
 
 def assemble(data: dict[str, Any], source: str, base_dir: Path | str) -> dict[str, Any]:
@@ -125,7 +128,8 @@ def _added_masses(rd: _Reader, raw: Any) -> tuple[AddedMass, ...]:
     if len(raw) > MAX_ADDED_MASSES:
         raise InvalidValueError(rd.source, "added_masses", _brief(raw),
                                 f"{len(raw)} entries: at most {MAX_ADDED_MASSES}")
-    out, names = [], {}
+    out: list[AddedMass] = []
+    names: dict[str, int] = {}
     for i, entry in enumerate(raw):
         dotted = f"added_masses[{i}]"
         e = rd.table(dotted, entry, ADDED_MASS_FIELDS)
@@ -146,12 +150,12 @@ def _added_masses(rd: _Reader, raw: Any) -> tuple[AddedMass, ...]:
             raise InvalidValueError(rd.source, f"{dotted}.inertia", _brief(entry.get("inertia")),
                                     "principal moments violate the triangle inequality I1 + I2 >= I3 "
                                     "(no real body has them)")
-        out.append(AddedMass(name, float(e["mass"]), tuple(float(x) for x in pos),
-                             tuple(float(x) for x in e["inertia"])))
+        out.append(AddedMass(name, float(e["mass"]), cast(Vec3, tuple(float(x) for x in pos)),
+                             cast(Vec3, tuple(float(x) for x in e["inertia"]))))
     return tuple(out)
 
 
-def _combine_added_masses(rd: _Reader, raw: Any, added: tuple[AddedMass, ...], bare: Body, v: dict) -> None:
+def _combine_added_masses(rd: _Reader, raw: Any, added: tuple[AddedMass, ...], bare: Body, v: dict[str, Any]) -> None:
     """Put the combined sprung body (:func:`~offhighway.vehicle.masses.combined_body`) into the read
     values ``v`` (``masses.m_sp``, ``geometry.w_f``, ``geometry.h_cog``, ``inertias.I_sp``): what
     every model and the equilibrium read.  Its CoG must lie between the axles and above ground."""
@@ -170,7 +174,7 @@ def _combine_added_masses(rd: _Reader, raw: Any, added: tuple[AddedMass, ...], b
     v["inertias"]["I_sp"] = inertia
 
 
-def _strut(rd: _Reader, raw: Any, static_force: float):
+def _strut(rd: _Reader, raw: Any, static_force: float) -> Any:
     """The ``[front_suspension.strut]`` table (None if absent), its design state at the force the
     stand-in spring carries at the design length [N] (values in SI or strings with units)."""
     if raw is None:
@@ -182,7 +186,7 @@ def _strut(rd: _Reader, raw: Any, static_force: float):
     return strut_from_table(raw, static_force, rd.base_dir, source=rd.source, prefix=dotted, check_load=False)
 
 
-def _spring(rd: _Reader, s: dict[str, Any], design_length: float, data: dict) -> Spring:
+def _spring(rd: _Reader, s: dict[str, Any], design_length: float, data: dict[str, Any]) -> Spring:
     src = rd.source
     if s["type"] == "linear":
         for key in ("rate", "force_at_design"):
@@ -203,7 +207,7 @@ def _spring(rd: _Reader, s: dict[str, Any], design_length: float, data: dict) ->
     return Spring("table", design_length, table_length=s["length"], table_force=s["force"])
 
 
-def _damper(rd: _Reader, d: dict[str, Any], data: dict) -> Damper:
+def _damper(rd: _Reader, d: dict[str, Any], data: dict[str, Any]) -> Damper:
     src = rd.source
     if d["type"] == "linear":
         if d["coefficient"] is None:
@@ -224,7 +228,7 @@ def _damper(rd: _Reader, d: dict[str, Any], data: dict) -> Damper:
     return Damper("table", table_velocity=vel, table_force=force)
 
 
-def _bodies(v: dict[str, Any], hp: dict[str, np.ndarray], g: dict[str, float], data: dict) -> dict[str, Body]:
+def _bodies(v: dict[str, Any], hp: dict[str, np.ndarray], g: dict[str, float], data: dict[str, Any]) -> dict[str, Body]:
     """Bodies of the left side (and the centre ones) with their CoGs in the chassis frame."""
     cogs = v["cogs"]
     hp_cog = template_class(v["front_suspension"]["type"]).body_cogs(hp)   # CoGs set by the linkage

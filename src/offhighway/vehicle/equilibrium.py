@@ -58,7 +58,7 @@ tips) or a loaded radius <= 0 (the tyre deflects by more than its radius) -- rai
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 import math
 
@@ -68,20 +68,22 @@ from ..errors import InputError, InvalidValueError, NoEquilibriumError
 from ..tire.tir import read_tir_cached
 
 if TYPE_CHECKING:                       # pragma: no cover
+    from ..tire.vertical import VerticalModel
     from .model import Vehicle
 
 
 def steiner(mass: float, offset: np.ndarray) -> np.ndarray:
     """Huygens-Steiner term ``m (|d|^2 E - d d^T)`` [kg m^2] for a CoG offset ``d`` [m]."""
     d = np.asarray(offset, dtype=float)
-    return mass * (float(d @ d) * np.eye(3) - np.outer(d, d))
+    term: np.ndarray = mass * (float(d @ d) * np.eye(3) - np.outer(d, d))
+    return term
 
 
 def combine(parts: list[tuple[float, np.ndarray, np.ndarray]]) -> tuple[float, np.ndarray, np.ndarray]:
     """Combine bodies ``(mass, cog, inertia_about_own_cog)`` into one: (mass, CoG, inertia about CoG)."""
-    mass = sum(p[0] for p in parts)
-    cog = sum(p[0] * np.asarray(p[1], dtype=float) for p in parts) / mass
-    inertia = sum(np.asarray(p[2], dtype=float) + steiner(p[0], np.asarray(p[1]) - cog) for p in parts)
+    mass: float = sum(p[0] for p in parts)
+    cog = cast(np.ndarray, sum(p[0] * np.asarray(p[1], dtype=float) for p in parts) / mass)
+    inertia = cast(np.ndarray, sum(np.asarray(p[2], dtype=float) + steiner(p[0], np.asarray(p[1]) - cog) for p in parts))
     return mass, cog, inertia
 
 
@@ -89,12 +91,12 @@ def combine(parts: list[tuple[float, np.ndarray, np.ndarray]]) -> tuple[float, n
 _RENAMED = {"Fz_tire_r": "Fz_tire_r_refined"}
 
 
-class Loads(dict):
+class Loads(dict[str, float]):
     """A dict of named loads [N] and radii [m].  Reading a key that was renamed to the reference study's
     nomenclature (the refined ``Fz_tire_r`` -> ``Fz_tire_r_refined``, eq A3) still works, with a
     :class:`DeprecationWarning`."""
 
-    def __missing__(self, key):
+    def __missing__(self, key: str) -> float:
         new = _RENAMED.get(key)
         if new is not None and new in self:
             import warnings
@@ -170,7 +172,7 @@ for _k, (_s, _r, _what) in EQUATION_TABLE.items():
         EQUATIONS[f"{_k}_simple"] = f"eq {_s}: {_what}"
 
 
-def _distance_to_axis(point, a, b) -> float:
+def _distance_to_axis(point: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
     axis = (b - a) / np.linalg.norm(b - a)
     r = point - a
     return float(np.linalg.norm(r - (r @ axis) * axis))
@@ -198,7 +200,7 @@ def static_equivalent_perc_sprung(vehicle: Vehicle) -> dict[str, float]:
     return {"wishbone_up": up, "wishbone_low": low, "steer_link": rod, "mass_weighted": mean}
 
 
-def _vertical(vehicle: Vehicle, axle: str):
+def _vertical(vehicle: Vehicle, axle: str) -> VerticalModel:
     """The vertical model of ``axle``'s tyre the models use (its file's stiffness at the tyre's
     inflation pressure, MF 6.x); a tyre the vehicle cannot stand on (a static deflection beyond
     its section, ...) is a :class:`~offhighway.errors.NoEquilibriumError` naming ``tires.<axle>``."""

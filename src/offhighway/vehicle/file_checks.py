@@ -83,11 +83,11 @@ def _check_assembles(rd: _Reader, dotted: str, hp: dict[str, np.ndarray], side: 
 
 #: linkages that passed :func:`_check_assembles` (the check costs ~30 ms a side, more than the rest of
 #: the load): variants of a vehicle that keep its hardpoints are not solved again
-_ASSEMBLES_CHECKED: set[tuple] = set()
+_ASSEMBLES_CHECKED: set[tuple[str, str, str, bytes, tuple[tuple[str, bytes], ...]]] = set()
 _ASSEMBLES_CHECKED_KEPT = 64
 
 
-def _check_gyration(source: str, data: dict, v: dict[str, Any]) -> None:
+def _check_gyration(source: str, data: dict[str, Any], v: dict[str, Any]) -> None:
     """Each body's principal moments [kg m^2] against its mass [kg]: the radius of gyration
     ``sqrt(I/m)`` of each must lie within ``GYRATION_RADIUS`` (a tensor that does not fit its
     mass is a unit or a typing slip: 2100 kg*m^2 written for a 30 kg wishbone)."""
@@ -114,7 +114,7 @@ _TIRES_CHECKED: set[tuple[str, bytes]] = set()
 _TIRES_CHECKED_KEPT = 64
 
 
-def _tire_file_stamp(path) -> tuple[str, bytes] | None:
+def _tire_file_stamp(path: str | os.PathLike[str]) -> tuple[str, bytes] | None:
     """(absolute path, digest of its content) of a tyre file, None if it cannot be read (the
     parser then reports why)."""
     try:
@@ -169,7 +169,7 @@ def _check_tires(veh: Vehicle) -> None:
             raise InvalidValueError(veh.source, field, pressure, _cut(str(exc))) from exc
 
 
-def _check_tire_file(path) -> None:
+def _check_tire_file(path: str | os.PathLike[str]) -> None:
     """Read the tyre property file ``path``; its parameters the models need at once must lie in
     their physical ranges (errors name the tyre file and its line)."""
     from ..tire.tir import read_tir

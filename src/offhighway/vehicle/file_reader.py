@@ -14,13 +14,13 @@ import re
 import reprlib
 import stat
 from pathlib import Path
-from typing import Any
+from typing import Any, Iterable
 
 import numpy as np
 
 from ..errors import FileFormatError, InvalidValueError, MissingFieldError, UnitError, UnknownFieldError
 from ..fileio import read_input_bytes
-from ..units import ANGLE, DIMENSIONLESS, Dim, FORCE, LENGTH, MASS, POWER, TIME, dim_name, parse_unit
+from ..units import ANGLE, DIMENSIONLESS, Dim, FORCE, LENGTH, MASS, POWER, TIME, Unit, dim_name, parse_unit
 from .schema import Field, MAX_FILE_BYTES, MAX_TABLE_POINTS, REQUIRED, range_text, si_unit
 
 
@@ -124,7 +124,7 @@ class _Reader:
                                 f"{BASE_FACTOR_RANGE[0]:g} and {BASE_FACTOR_RANGE[1]:g} {si}")
             self.symbols[q] = (u.factor, dim)
 
-    def _parse(self, expr: str, dotted: str, value: Any):
+    def _parse(self, expr: str, dotted: str, value: Any) -> Unit:
         try:
             return parse_unit(expr)
         except KeyError as exc:
@@ -132,7 +132,7 @@ class _Reader:
         except ValueError as exc:
             raise UnitError(self.source, dotted, _brief(value), str(exc)) from None
 
-    def _field_unit(self, spec: Field):
+    def _field_unit(self, spec: Field) -> tuple[float, Dim]:
         if not spec.unit:
             return 1.0, DIMENSIONLESS
         hit = self._units.get(spec.unit)
@@ -316,7 +316,7 @@ def _range_hint(spec: Field, lead: str = " within ") -> str:
     return "" if spec.low is None and spec.high is None else f"{lead}{range_text(spec)}"
 
 
-def _suggest(key: str, schema) -> str:
+def _suggest(key: str, schema: Iterable[str]) -> str:
     if len(key) > 2 * _MAX_KEY_CHARS:   # difflib is quadratic in the key's length
         return f"unknown key. Valid keys here: {', '.join(schema)}"
     close = difflib.get_close_matches(key, list(schema), n=1)

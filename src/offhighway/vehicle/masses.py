@@ -21,9 +21,10 @@ the sprung CoG at y = 0, so a mass off the centre plane would be silently mispla
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Iterable
+from typing import Any, Iterable, cast
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 
 @dataclass(frozen=True)
@@ -37,36 +38,37 @@ class AddedMass:
     position: tuple[float, float, float]
     inertia: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> dict[str, Any]:
         """The entry as a vehicle file's ``[[added_masses]]`` table holds it (SI numbers)."""
         return {"name": self.name, "mass": float(self.mass), "position": [float(v) for v in self.position],
                 "inertia": [float(v) for v in self.inertia]}
 
 
-def point_mass_tensor(d) -> np.ndarray:
+def point_mass_tensor(d: ArrayLike) -> np.ndarray:
     """The inertia tensor [m^2 per kg] of a unit point mass at offset ``d`` [m] from the
     reference point: ``|d|^2 E - d d^T``."""
-    d = np.asarray(d, dtype=float)
-    return float(d @ d) * np.eye(3) - np.outer(d, d)
+    v = np.asarray(d, dtype=float)
+    tensor: np.ndarray = float(v @ v) * np.eye(3) - np.outer(v, v)
+    return tensor
 
 
-def inertia_matrix(value) -> np.ndarray:
+def inertia_matrix(value: ArrayLike) -> np.ndarray:
     """A 3x3 inertia tensor from ``[Ixx, Iyy, Izz]`` (principal, chassis axes) or 3x3 rows."""
     a = np.asarray(value, dtype=float)
     return np.diag(a) if a.shape == (3,) else a.reshape(3, 3)
 
 
-def combined_body(mass: float, cog, inertia, added: Iterable) -> tuple[float, np.ndarray, np.ndarray]:
+def combined_body(mass: float, cog: ArrayLike, inertia: ArrayLike,
+                  added: Iterable[Any]) -> tuple[float, np.ndarray, np.ndarray]:
     """(mass [kg], CoG [m], inertia tensor about that CoG [kg m^2]) of a body of ``mass`` at
     ``cog`` with ``inertia`` (about its CoG, 3x3 or principal) and the ``added`` masses (objects
     with ``mass``, ``position``, ``inertia`` = principal moments about their own CoG) fixed to it.
     With nothing added, the body itself (its inertia as a 3x3 tensor)."""
-    cog = np.asarray(cog, dtype=float)
-    parts = [(float(mass), cog, inertia_matrix(inertia))]
+    parts = [(float(mass), np.asarray(cog, dtype=float), inertia_matrix(inertia))]
     parts += [(float(pm.mass), np.asarray(pm.position, dtype=float), inertia_matrix(pm.inertia)) for pm in added]
     if len(parts) == 1:
         return parts[0]
-    m = sum(p[0] for p in parts)
-    c = sum(p[0] * p[1] for p in parts) / m
-    inertia_c = sum(p[2] + p[0] * point_mass_tensor(p[1] - c) for p in parts)
+    m: float = sum(p[0] for p in parts)
+    c = cast(np.ndarray, sum(p[0] * p[1] for p in parts) / m)
+    inertia_c = cast(np.ndarray, sum(p[2] + p[0] * point_mass_tensor(p[1] - c) for p in parts))
     return m, c, inertia_c

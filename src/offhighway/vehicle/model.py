@@ -30,7 +30,7 @@ from .parts import Body, Damper, Drive, FrontSuspension, Spring, Steering
 from .variants import derived_data, file_text, save_target
 
 if TYPE_CHECKING:                       # pragma: no cover
-    from ..tire import Tire
+    from ..tire.model import Tire
     from .masses import AddedMass
 
 __all__ = ["Body", "Damper", "Drive", "FrontSuspension", "Spring", "Steering", "Vehicle", "vehicle_from_dict"]
@@ -62,7 +62,7 @@ class Vehicle:
     tire_files: Mapping[str, Path]
     rear_wheel_center_z: float
     description: str = ""
-    raw: Mapping = field(default_factory=dict, repr=False)
+    raw: Mapping[str, Any] = field(default_factory=dict, repr=False)
     #: inflation pressure [Pa] per axle set by the vehicle file (None: the tyre file's INFLPRES)
     tire_pressures: Mapping[str, float | None] = field(default_factory=dict)
     #: the file's ``[[added_masses]]`` (:class:`~offhighway.vehicle.masses.AddedMass`, SI)
@@ -75,10 +75,10 @@ class Vehicle:
     #: ``[tire.rear]``; SI): ``{"front": {"LMUY": 0.9}}``
     tire_coefficients: Mapping[str, Mapping[str, float]] = field(default_factory=dict)
 
-    def __getattr__(self, name: str):
+    def __getattr__(self, name: str) -> float:
         # nomenclature shortcuts: vehicle.m_sp, vehicle.w_f, vehicle.track_f ...
         for table in ("masses", "geometry"):
-            d = object.__getattribute__(self, table)
+            d: Mapping[str, float] = object.__getattribute__(self, table)
             if name in d:
                 return d[name]
         raise AttributeError(name)
@@ -164,7 +164,7 @@ def _changed_tire(path: str, coefficients: tuple[tuple[str, float], ...], pressu
     at ``pressure`` [Pa] (None: the file's), one object per distinct set (tyres are treated as
     immutable values)."""
     from ..tire import load_tire
-    tire = load_tire(path)
+    tire: Tire = load_tire(path)
     if coefficients:
         tire = tire.with_coefficients(dict(coefficients), source=source)
     return tire if pressure is None else tire.with_pressure(pressure)

@@ -9,9 +9,12 @@ Below the vehicle file's assembly (:mod:`.assembly`), which builds them, and the
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Mapping
+from typing import Any, Mapping, cast
 
 import numpy as np
+from numpy.typing import NDArray
+
+FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True)
@@ -35,20 +38,23 @@ class Spring:
     table_length: np.ndarray | None = None
     table_force: np.ndarray | None = None
 
-    def force(self, length):
+    def force(self, length: float | FloatArray) -> FloatArray | float:
         """Spring force [N], positive in compression, at spring length ``length`` [m]."""
-        if self.type == "linear":
-            return self.force_at_design + self.rate * (self.design_length - np.asarray(length, dtype=float))
-        return np.interp(length, self.table_length, self.table_force)
+        if self.type == "linear":             # a linear spring has its rate and design force (assembly)
+            f0, rate = cast(float, self.force_at_design), cast(float, self.rate)
+            out: FloatArray | float = f0 + rate * (self.design_length - np.asarray(length, dtype=float))
+            return out
+        return np.interp(length, cast(FloatArray, self.table_length), cast(FloatArray, self.table_force))
 
-    def stiffness(self, length=None) -> float:
+    def stiffness(self, length: float | None = None) -> float:
         """-dF/dlength [N/m] (the rate); for a table, the local slope at ``length`` (design if None)."""
         if self.type == "linear":
-            return float(self.rate)
+            return float(cast(float, self.rate))
         x = self.design_length if length is None else float(length)
-        i = int(np.clip(np.searchsorted(self.table_length, x) - 1, 0, len(self.table_length) - 2))
-        dl = self.table_length[i + 1] - self.table_length[i]
-        return float(-(self.table_force[i + 1] - self.table_force[i]) / dl)
+        tl, tf = cast(FloatArray, self.table_length), cast(FloatArray, self.table_force)   # a table spring has both
+        i = int(np.clip(np.searchsorted(tl, x) - 1, 0, len(tl) - 2))
+        dl = tl[i + 1] - tl[i]
+        return float(-(tf[i + 1] - tf[i]) / dl)
 
 
 @dataclass(frozen=True)
@@ -61,11 +67,14 @@ class Damper:
     table_velocity: np.ndarray | None = None
     table_force: np.ndarray | None = None
 
-    def force(self, velocity):
+    def force(self, velocity: float | FloatArray) -> FloatArray | float:
+        """Damper force [N] at extension velocity ``velocity`` [m/s] (positive in rebound)."""
         v = np.asarray(velocity, dtype=float)
-        if self.type == "linear":
-            return self.coefficient * v
-        return np.interp(v, self.table_velocity, self.table_force)
+        if self.type == "linear":             # a linear damper has its coefficient (assembly)
+            out: FloatArray | float = cast(float, self.coefficient) * v
+        else:
+            out = np.interp(v, cast(FloatArray, self.table_velocity), cast(FloatArray, self.table_force))
+        return out
 
 
 @dataclass(frozen=True)

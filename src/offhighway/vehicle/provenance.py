@@ -20,14 +20,15 @@ import hashlib
 import json
 import os
 from pathlib import Path
+from typing import Any
 
 #: (path, size, mtime_ns) -> SHA-256 of the file's bytes
-_FILE_DIGESTS: dict[tuple, str] = {}
+_FILE_DIGESTS: dict[tuple[str, int, int], str] = {}
 #: at most this many file digests are kept
 MAX_DIGESTS = 256
 
 
-def file_sha256(path) -> str | None:
+def file_sha256(path: str | os.PathLike[str]) -> str | None:
     """The SHA-256 of the regular file ``path``'s bytes, or None if it is not one."""
     try:
         p = Path(path)
@@ -50,13 +51,13 @@ def file_sha256(path) -> str | None:
     return hit
 
 
-def data_sha256(raw) -> str:
+def data_sha256(raw: Any) -> str:
     """The SHA-256 of a vehicle's file data as canonical JSON (sorted keys, values as written)."""
     text = json.dumps(raw, sort_keys=True, separators=(",", ":"), default=str)
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
-def vehicle_provenance(vehicle) -> dict:
+def vehicle_provenance(vehicle: Any) -> dict[str, Any]:
     """The JSON-ready provenance of ``vehicle`` (see the module doc)."""
     tires = {}
     for axle, path in dict(getattr(vehicle, "tire_files", {}) or {}).items():
@@ -69,7 +70,7 @@ def vehicle_provenance(vehicle) -> dict:
             "added_masses": [m.name for m in getattr(vehicle, "added_masses", ()) or ()]}
 
 
-def run_provenance(vehicle, maneuver) -> dict:
+def run_provenance(vehicle: Any, maneuver: Any) -> dict[str, Any]:
     """``meta`` entries both models add to a result: ``vehicle`` (:func:`vehicle_provenance`),
     ``maneuver_spec`` (the maneuver's own JSON-ready description, every option it was built with)
     and ``version`` (the package's)."""
@@ -79,7 +80,7 @@ def run_provenance(vehicle, maneuver) -> dict:
             "version": __version__}
 
 
-def _plain(value):
+def _plain(value: Any) -> Any:
     """JSON for the numpy values a maneuver's description may hold."""
     tolist = getattr(value, "tolist", None)
     return tolist() if callable(tolist) else str(value)

@@ -96,7 +96,7 @@ def _inertia(doc: str) -> Field:
     return Field("tensor3", "mass*length^2", check="inertia", doc=doc, low=-1.0e8, high=1.0e8)
 
 
-def _length(doc: str, low: float, high: float, check: str | None = "finite", **kw) -> Field:
+def _length(doc: str, low: float, high: float, check: str | None = "finite", **kw: Any) -> Field:
     return Field("number", "length", check=check, doc=doc, low=low, high=high, **kw)
 
 

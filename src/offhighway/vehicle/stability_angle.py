@@ -42,12 +42,17 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, Iterable
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..checks import finite_number
 from ..errors import NoEquilibriumError
-from .equilibrium import equilibrium
+from .equilibrium import Equilibrium, equilibrium
+
+if TYPE_CHECKING:                       # pragma: no cover
+    from .model import Vehicle
 
 #: the wheels in the support polygon's counter-clockwise order seen from above
 WHEELS = ("fl", "rl", "rr", "fr")
@@ -64,7 +69,7 @@ class Support:
     """The rigid vehicle's support: contact points and CoG in the chassis frame [m], and the
     ground plane through the contacts (origin, unit axes e_x forward, e_y left, n up)."""
 
-    contacts: dict
+    contacts: dict[str, np.ndarray]
     cog: np.ndarray
     mass: float
     origin: np.ndarray
@@ -92,17 +97,17 @@ class StabilityAngle:
     angle_deg: float
     angle: float
     tan_beta: float
-    edge: tuple
+    edge: tuple[str, str]
     edge_name: str
     corner: str | None
     distance: float
     cog_height: float
     cog: np.ndarray
     cog_ground: np.ndarray
-    contacts: dict = field(repr=False)
+    contacts: dict[str, np.ndarray] = field(repr=False)
     mass: float = 0.0
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> dict[str, Any]:
         """JSON-ready form, each number's unit the suffix of its key (docs/cli.md)."""
         return {"heading_deg": self.heading_deg, "angle_deg": self.angle_deg, "angle_rad": self.angle,
                 "tan_beta": self.tan_beta, "edge": list(self.edge), "edge_name": self.edge_name,
@@ -112,11 +117,11 @@ class StabilityAngle:
                 "method": "rigid (ISO 16231-2 style): tan(beta) = s / h"}
 
 
-def _cannot_stand(src, what) -> NoEquilibriumError:
+def _cannot_stand(src: str, what: str) -> NoEquilibriumError:
     return NoEquilibriumError(f"{src}: the vehicle cannot stand on its wheels: {what}")
 
 
-def support(vehicle, eq=None) -> Support:
+def support(vehicle: Vehicle, eq: Equilibrium | None = None) -> Support:
     """The contact points, CoG and ground plane of ``vehicle`` (``eq``: its
     :func:`~offhighway.vehicle.equilibrium.equilibrium`, computed when None).
 
@@ -134,7 +139,7 @@ def support(vehicle, eq=None) -> Support:
     return support_from(contacts, eq.total_cog, float(eq.total_mass), src, str(vehicle.front_suspension.type))
 
 
-def support_from(contacts: dict, cog, mass: float = 0.0, source: str = "<argument>",
+def support_from(contacts: dict[str, np.ndarray], cog: ArrayLike, mass: float = 0.0, source: str = "<argument>",
                  front_suspension: str = "") -> Support:
     """The :class:`Support` of four contact points ``contacts`` (``{"fl", "fr", "rl", "rr"}``,
     chassis frame [m]) and a CoG ``cog`` [m]: the ground plane through the contacts (e_x from
@@ -176,7 +181,7 @@ def support_from(contacts: dict, cog, mass: float = 0.0, source: str = "<argumen
                    front_suspension=front_suspension, source=src)
 
 
-def _edges(polygon, point):
+def _edges(polygon: np.ndarray, point: np.ndarray) -> list[tuple[float, np.ndarray]]:
     """For each edge k (wheel k to wheel k+1): (distance of ``point`` inside it [m], outward unit normal)."""
     out = []
     for k in range(len(polygon)):
@@ -212,13 +217,13 @@ def tipping(sup: Support, heading_deg: float) -> StabilityAngle:
                           cog_ground=sup.cog_ground.copy(), contacts=dict(sup.contacts), mass=sup.mass)
 
 
-def check_heading(heading_deg) -> float:
+def check_heading(heading_deg: Any) -> float:
     """``heading_deg`` [deg] as a float in [0, 360), else a typed
     :class:`~offhighway.errors.InvalidValueError` naming it."""
     return finite_number("<argument>", "heading_deg", heading_deg, 0.0, 360.0, unit="deg", high_open=True)
 
 
-def rigid_stability_angle(vehicle, heading_deg: float) -> StabilityAngle:
+def rigid_stability_angle(vehicle: Vehicle, heading_deg: float) -> StabilityAngle:
     """The tilt-table angle [deg] at which the rigid ``vehicle`` at heading ``heading_deg`` [deg]
     (0 left side up, 90 nose up, 180 right side up, 270 nose down; in [0, 360)) starts to tip.
 
@@ -229,7 +234,8 @@ def rigid_stability_angle(vehicle, heading_deg: float) -> StabilityAngle:
     return tipping(support(vehicle), psi)
 
 
-def rigid_stability_angles(vehicle, headings_deg=(0.0, 45.0, 90.0, 135.0, 180.0, 225.0, 270.0, 315.0)) -> list:
+def rigid_stability_angles(vehicle: Vehicle, headings_deg: Iterable[float] = (0.0, 45.0, 90.0, 135.0, 180.0, 225.0,
+                                                                           270.0, 315.0)) -> list[StabilityAngle]:
     """:func:`rigid_stability_angle` at each heading [deg] (the support computed once)."""
     psis = [check_heading(h) for h in headings_deg]
     sup = support(vehicle)

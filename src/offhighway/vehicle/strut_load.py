@@ -19,12 +19,15 @@ called: its compiled loop solver loads only for a vehicle with a strut.
 """
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
 from ..errors import OffhighwayError
-from .equilibrium import equilibrium
+from .equilibrium import Equilibrium, equilibrium
+
+if TYPE_CHECKING:                       # pragma: no cover
+    from .model import Vehicle
 
 
 class StrutLoad(NamedTuple):
@@ -43,7 +46,7 @@ _MOTION_RATIOS: dict[bytes, float] = {}
 _MOTION_RATIOS_KEPT = 64
 
 
-def _motion_ratio(vehicle) -> float:
+def _motion_ratio(vehicle: Vehicle) -> float:
     """:func:`offhighway.suspension.motion.motion_ratio` of ``vehicle``, kept by what it depends on: the
     suspension type, the damper mount, the steering axis and the left hardpoints."""
     fs = vehicle.front_suspension
@@ -61,7 +64,7 @@ def _motion_ratio(vehicle) -> float:
     return mr
 
 
-def static_strut_load(vehicle, eq=None) -> StrutLoad:
+def static_strut_load(vehicle: Vehicle, eq: Equilibrium | None = None) -> StrutLoad:
     """The static load of the vehicle's front strut (either side: the vehicle is symmetric at rest)
     from its equilibrium ``eq`` (default :func:`~offhighway.vehicle.equilibrium.equilibrium`)."""
     eq = equilibrium(vehicle) if eq is None else eq
@@ -70,7 +73,7 @@ def static_strut_load(vehicle, eq=None) -> StrutLoad:
     return StrutLoad(corner / mr, corner, mr)
 
 
-def check_strut_load(vehicle) -> None:
+def check_strut_load(vehicle: Vehicle) -> None:
     """The vehicle's strut must hold the vehicle's own static load
     (:meth:`~offhighway.suspension.hydropneumatic.HydroStrut.check_load`: the precharge below the
     levelled static pressure, gas left at the bump stroke); a typed error naming the strut field

@@ -46,17 +46,19 @@ def _plain(value: Any) -> Any:
     return value
 
 
-def _mass_entry(mass: Any) -> dict:
+def _mass_entry(mass: Any) -> dict[str, Any]:
     """One ``[[added_masses]]`` table from a mapping (copied as given: the loader checks it) or an
     object with ``mass``, ``position`` and optionally ``name`` and ``inertia``."""
     if isinstance(mass, Mapping):
-        return _plain(mass)
+        plain: dict[str, Any] = _plain(mass)
+        return plain
     if hasattr(mass, "mass") and hasattr(mass, "position"):
         entry = {"mass": mass.mass, "position": mass.position}
         for key in ("name", "inertia"):
             if getattr(mass, key, None) is not None:
                 entry[key] = getattr(mass, key)
-        return _plain(entry)
+        plain_entry: dict[str, Any] = _plain(entry)
+        return plain_entry
     raise InvalidValueError("<masses>", "added_masses", mass,
                             "expected a table {name, mass, position, inertia} or an object with mass and position")
 
@@ -83,10 +85,10 @@ def _file_units_are_si(units: Any) -> bool:
     return True
 
 
-def _with_si_units(entry: dict) -> dict:
+def _with_si_units(entry: dict[str, Any]) -> dict[str, Any]:
     """``entry`` with its plain numbers written with their SI units (``800 -> "800 kg"``): a file
     whose ``[units]`` are not kg and m reads them as SI all the same."""
-    def tag(v, unit):
+    def tag(v: Any, unit: str) -> Any:
         if isinstance(v, (int, float)) and not isinstance(v, bool):
             return f"{float(v)!r} {unit}"
         return v
@@ -147,12 +149,12 @@ def _path_for(path: Path, folder: Path | None) -> str:
         return str(path)
 
 
-def file_data(vehicle, folder: str | Path | None = None) -> dict:
+def file_data(vehicle: Vehicle, folder: str | Path | None = None) -> dict[str, Any]:
     """``vehicle``'s file data (plain TOML values) with the tyre files' and the strut's files'
     (a surrogate's weights) paths relative to ``folder`` when they lie in it or below, else absolute
     (``folder`` None: always absolute, for data written anywhere)."""
     folder = None if folder is None else Path(folder).resolve()
-    data = _plain(copy.deepcopy(dict(vehicle.raw)))
+    data: dict[str, Any] = _plain(copy.deepcopy(dict(vehicle.raw)))
     tires = data.setdefault("tires", {})
     for axle, tire_path in vehicle.tire_files.items():
         tires[axle] = _path_for(tire_path, folder)
@@ -162,7 +164,7 @@ def file_data(vehicle, folder: str | Path | None = None) -> dict:
     return data
 
 
-def file_text(vehicle, path: str | Path) -> str:
+def file_text(vehicle: Vehicle, path: str | Path) -> str:
     """The text of ``vehicle`` as a vehicle file at ``path``: a comment line naming its origin,
     then its file data (TOML, :func:`file_data` with paths relative to ``path``'s folder)."""
     import tomli_w
