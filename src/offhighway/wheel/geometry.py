@@ -30,12 +30,16 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy.typing import NDArray
 
 from .._numba import njit
 
+FloatArray = NDArray[np.float64]
+
 
 @njit(cache=True)
-def w_axis_frame_s(sx, sy, sz, nx, ny, nz):
+def w_axis_frame_s(sx: float, sy: float, sz: float, nx: float, ny: float,
+                   nz: float) -> tuple[float, float, float, float, float, float, float]:
     """Scalar core of :func:`w_axis_frame`: (x_w, y_w as 6 floats, gamma)."""
     xwx = sy * nz - sz * ny
     xwy = sz * nx - sx * nz
@@ -53,7 +57,8 @@ def w_axis_frame_s(sx, sy, sz, nx, ny, nz):
 
 
 @njit(cache=True)
-def radial_contact_s(cx, cy, cz, sx, sy, sz, px, py, pz, nx, ny, nz):
+def radial_contact_s(cx: float, cy: float, cz: float, sx: float, sy: float, sz: float, px: float, py: float,
+                     pz: float, nx: float, ny: float, nz: float) -> tuple[float, float, float, float]:
     """Scalar core of :func:`radial_contact`: (rho, down as 3 floats)."""
     sn = sx * nx + sy * ny + sz * nz
     dx = -(nx - sn * sx)
@@ -69,7 +74,8 @@ def radial_contact_s(cx, cy, cz, sx, sy, sz, px, py, pz, nx, ny, nz):
 
 
 @njit(cache=True)
-def slips_s(vx, vy, vz, omega, xwx, xwy, xwz, ywx, ywy, ywz, r_eff, v_low):
+def slips_s(vx: float, vy: float, vz: float, omega: float, xwx: float, xwy: float, xwz: float, ywx: float,
+            ywy: float, ywz: float, r_eff: float, v_low: float) -> tuple[float, float, float, float]:
     """Scalar core of :func:`slips`: (kappa, alpha, V_cx, V_cy)."""
     vcx = vx * xwx + vy * xwy + vz * xwz
     vcy = vx * ywx + vy * ywy + vz * ywz
@@ -78,7 +84,9 @@ def slips_s(vx, vy, vz, omega, xwx, xwy, xwz, ywx, ywy, ywz, r_eff, v_low):
 
 
 @njit(cache=True)
-def wrench_on_center_s(fx, fy, fz, mx, my, mz, xwx, xwy, xwz, ywx, ywy, ywz, nx, ny, nz, rx, ry, rz):
+def wrench_on_center_s(fx: float, fy: float, fz: float, mx: float, my: float, mz: float, xwx: float, xwy: float,
+                       xwz: float, ywx: float, ywy: float, ywz: float, nx: float, ny: float, nz: float, rx: float,
+                       ry: float, rz: float) -> tuple[float, float, float, float, float, float]:
     """Scalar core of :func:`wrench_on_center`; (rx, ry, rz) = contact point - centre.  Returns 6 floats."""
     f0 = fx * xwx + fy * ywx + fz * nx
     f1 = fx * xwy + fy * ywy + fz * ny
@@ -90,7 +98,7 @@ def wrench_on_center_s(fx, fy, fz, mx, my, mz, xwx, xwy, xwz, ywx, ywy, ywz, nx,
 
 
 @njit(cache=True)
-def w_axis_frame(spin_axis, normal):
+def w_axis_frame(spin_axis: FloatArray, normal: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, float]:
     """W-axis unit vectors ``(x_w, y_w, z_w)`` and inclination ``gamma`` [rad].
 
     ``spin_axis``: unit vector along the wheel's spin axis, pointing to the
@@ -106,7 +114,8 @@ def w_axis_frame(spin_axis, normal):
 
 
 @njit(cache=True)
-def radial_contact(center, spin_axis, plane_point, normal):
+def radial_contact(center: FloatArray, spin_axis: FloatArray, plane_point: FloatArray,
+                   normal: FloatArray) -> tuple[float, FloatArray, FloatArray]:
     """Contact of a rigid disc with the plane through ``plane_point`` with unit ``normal``.
 
     Returns ``(rho, down, contact_point)``: ``rho`` [m] the distance from the
@@ -122,14 +131,17 @@ def radial_contact(center, spin_axis, plane_point, normal):
 
 
 @njit(cache=True)
-def slips(center_velocity, omega, x_w, y_w, r_eff, v_low):
+def slips(center_velocity: FloatArray, omega: float, x_w: FloatArray, y_w: FloatArray, r_eff: float,
+          v_low: float) -> tuple[float, float, float, float]:
     """``(kappa, alpha, V_cx, V_cy)`` from the wheel-centre velocity [m/s] and spin rate [rad/s]."""
     return slips_s(center_velocity[0], center_velocity[1], center_velocity[2], omega, x_w[0], x_w[1], x_w[2],
                    y_w[0], y_w[1], y_w[2], r_eff, v_low)
 
 
 @njit(cache=True)
-def wrench_on_center(fx, fy, fz, mx, my, mz, x_w, y_w, z_w, contact_point, center):
+def wrench_on_center(fx: float, fy: float, fz: float, mx: float, my: float, mz: float, x_w: FloatArray,
+                     y_w: FloatArray, z_w: FloatArray, contact_point: FloatArray,
+                     center: FloatArray) -> tuple[FloatArray, FloatArray]:
     """Force [N] and moment [N m] about the wheel centre, inertial frame, of a tyre wrench
     given in the W-axis system at the contact point."""
     r = contact_point - center

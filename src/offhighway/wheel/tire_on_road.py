@@ -39,14 +39,26 @@ plain MF 5.2); commercial codes add comparable low-speed damping to their relaxa
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import NDArray
 
 from .._numba import njit
 from ..caches import BoundedCache
 from ..road.grid import RoadGrid, contact_layers, grid_height_normal_at, layer_spec
 from ..tire.kernel import deflection_rhs_rates, mf52_eval_flags
 from .geometry import radial_contact_s, w_axis_frame_s, wrench_on_center_s
+
+if TYPE_CHECKING:                       # pragma: no cover
+    from ..tire.model import Tire
+    from ..vehicle.equilibrium import Equilibrium
+    from ..vehicle.model import Vehicle
+
+FloatArray = NDArray[np.float64]
+#: what :func:`tire_on_grid` returns: the values of :data:`RESULT_NAMES`, in order (``ok`` 1.0/0.0,
+#: ``limited`` a bitmask)
+TireResult = tuple[float, ...]
 
 #: deflection grid of the tabulated load-deflection curve [m]
 VERTICAL_TABLE = np.linspace(0.0, 0.30, 121)
@@ -66,7 +78,7 @@ assert RESULT_NAMES[R_WFX] == "fx" and RESULT_NAMES[R_WFZ] == "fz" and RESULT_NA
 assert RESULT_NAMES[R_LIMITED] == "limited" and len(RESULT_NAMES) == R_LIMITED + 1
 
 
-def pack_tire(tire, side: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def pack_tire(tire: Tire, side: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(tp, vt, extra) float64 arrays for :func:`tire_on_grid` of ``tire`` mounted on ``side``."""
     tp = tire.pack(side)
     fz = np.asarray(tire.vertical_force(VERTICAL_TABLE, 0.0), dtype=float)
@@ -89,7 +101,8 @@ _ROAD_BLOCKS = BoundedCache(4, "contact road blocks")
 CACHES = {"road_blocks": _ROAD_BLOCKS}
 
 
-def contact_road_block(vehicle, grid: RoadGrid, eq=None, keep: bool = True) -> np.ndarray:
+def contact_road_block(vehicle: Vehicle, grid: RoadGrid, eq: Equilibrium | None = None,
+                       keep: bool = True) -> np.ndarray:
     """The grid's header (:attr:`~offhighway.road.grid.RoadGrid.header`, 7 values) followed by the
     contact layers of :func:`vehicle_contact_layers` (``2 * nx * ny`` heights [m], C order), as one
     read-only float64 array shared by every caller -- the road part of the real-time model's
@@ -108,7 +121,7 @@ def contact_road_block(vehicle, grid: RoadGrid, eq=None, keep: bool = True) -> n
     front, rear = vehicle.tire("front"), vehicle.tire("rear")
     fz_f, fz_r = loads["Fz_tire_f"], loads["Fz_tire_r_refined"]
     key = (layer_spec(front, fz_f), layer_spec(rear, fz_r))
-    block = _ROAD_BLOCKS.get(key, grid) if keep else None
+    block: np.ndarray | None = _ROAD_BLOCKS.get(key, grid) if keep else None
     if block is None:
         layers = contact_layers(grid, front, rear, fz_f, fz_r, keep=keep)
         block = np.concatenate([grid.header, layers.ravel()])
@@ -118,7 +131,7 @@ def contact_road_block(vehicle, grid: RoadGrid, eq=None, keep: bool = True) -> n
     return block
 
 
-def vehicle_contact_layers(vehicle, grid: RoadGrid, eq=None) -> np.ndarray:
+def vehicle_contact_layers(vehicle: Vehicle, grid: RoadGrid, eq: Equilibrium | None = None) -> np.ndarray:
     """The road layers ``vehicle``'s front and rear tyres see on ``grid``
     (:func:`~offhighway.road.grid.contact_layers`) at its static tyre loads (eqs 3.3/3.4), shape
     ``(2, nx, ny)`` [m], the caller's own (writable) copy of :func:`contact_road_block`'s;
@@ -128,40 +141,44 @@ def vehicle_contact_layers(vehicle, grid: RoadGrid, eq=None) -> np.ndarray:
 
 
 @njit(cache=True)
-def table_value(vt, x):
+def table_value(vt: FloatArray, x: float) -> float:
     """Piecewise-linear table ``vt`` = (x grid [n], y [n]) at ``x``, continued linearly beyond both ends.
     The grid must be uniform (as :data:`VERTICAL_TABLE`): the cell is found in O(1)."""
     return table_value_at(vt, 0, vt.shape[0] // 2, x)
 
 
 @njit(cache=True, inline="always")
-def table_value_at(a, o, n, x):
+def table_value_at(a: FloatArray, o: int, n: int, x: float) -> float:
     """:func:`table_value` of the table stored at ``a[o:o + 2 n]``."""
     dx = (a[o + n - 1] - a[o]) / (n - 1)
     u = (x - a[o]) / dx
     i = int(math.floor(u))
     i = 0 if i < 0 else (n - 2 if i > n - 2 else i)
     f = u - i
-    return a[o + n + i] + f * (a[o + n + i + 1] - a[o + n + i])
+    value: float = a[o + n + i] + f * (a[o + n + i + 1] - a[o + n + i])
+    return value
 
 
 @njit(cache=True)
-def effective_radius(extra, defl):
+def effective_radius(extra: FloatArray, defl: float) -> float:
     """MF 5.2 effective rolling radius [m] at radial deflection ``defl`` [m]:
     ``Re = R0 - rho_Fz0 (DREFF atan(BREFF rho/rho_Fz0) + FREFF rho/rho_Fz0)``."""
     return effective_radius_at(extra, 0, defl)
 
 
 @njit(cache=True, inline="always")
-def effective_radius_at(a, o, defl):
+def effective_radius_at(a: FloatArray, o: int, defl: float) -> float:
     """:func:`effective_radius` with the tyre's ``extra`` values stored at ``a[o:o + 8]``."""
     rd = defl / a[o + 2]
-    return a[o + 1] - a[o + 2] * (a[o + 4] * math.atan(a[o + 3] * rd) + a[o + 5] * rd)
+    radius: float = a[o + 1] - a[o + 2] * (a[o + 4] * math.atan(a[o + 3] * rd) + a[o + 5] * rd)
+    return radius
 
 
 @njit(cache=True)
-def tire_on_grid(tp, vt, extra, rhead, rz, post_dz, cx, cy, cz, vx, vy, vz, sx, sy, sz, omega,
-                 u_x, u_y, mu_road, combined):
+def tire_on_grid(tp: FloatArray, vt: FloatArray, extra: FloatArray, rhead: FloatArray, rz: FloatArray,
+                 post_dz: float, cx: float, cy: float, cz: float, vx: float, vy: float, vz: float, sx: float,
+                 sy: float, sz: float, omega: float, u_x: float, u_y: float, mu_road: float,
+                 combined: int) -> TireResult:
     """Tyre wrench and slip dynamics of one wheel; see the module docstring.
 
     Inputs (inertial frame, SI): wheel centre (cx, cy, cz) [m] and its velocity (vx, vy, vz) [m/s];
@@ -176,8 +193,10 @@ def tire_on_grid(tp, vt, extra, rhead, rz, post_dz, cx, cy, cz, vx, vy, vz, sx, 
 
 
 @njit(cache=True, inline="always")
-def tire_on_grid_at(tp, vt, o_vt, n_vt, extra, o_extra, hd, o_head, z, o_z, post_dz, cx, cy, cz, vx, vy, vz,
-                    sx, sy, sz, omega, u_x, u_y, mu_road, combined):
+def tire_on_grid_at(tp: FloatArray, vt: FloatArray, o_vt: int, n_vt: int, extra: FloatArray, o_extra: int,
+                    hd: FloatArray, o_head: int, z: FloatArray, o_z: int, post_dz: float, cx: float, cy: float,
+                    cz: float, vx: float, vy: float, vz: float, sx: float, sy: float, sz: float, omega: float,
+                    u_x: float, u_y: float, mu_road: float, combined: int) -> TireResult:
     """:func:`tire_on_grid` -- the one implementation -- with its tables read in place from flat
     storage, the form the real-time model's right-hand side inlines (no array views, no call):
     the load-deflection table (``n_vt`` deflections, then the forces) at ``vt[o_vt:]``, the
