@@ -35,9 +35,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import InvalidValueError
 from ..suspension.geometry import unit
@@ -48,6 +49,9 @@ from ..suspension import template_for
 # the bench's module path keeps naming them
 from .tables import (CURVES, EXTRA_QUANTITIES, QUANTITIES, SIDES, TABLE_QUANTITIES,  # noqa: F401
                      KCTables, _anti_dive)
+
+if TYPE_CHECKING:                       # pragma: no cover
+    from ..vehicle.model import Vehicle
 
 
 # ---------------------------------------------------------------------------------------
@@ -79,7 +83,7 @@ class BenchSolver(Protocol):
 
     name: str
 
-    def poses(self, vehicle, side: str, travel: np.ndarray, rack: np.ndarray) -> Poses:
+    def poses(self, vehicle: Vehicle, side: str, travel: np.ndarray, rack: np.ndarray) -> Poses:
         """Poses at the flat configurations ``(travel[k], rack[k])`` [m]."""
         ...  # pragma: no cover
 
@@ -93,10 +97,10 @@ class HardpointSolver:
 
     name = "hardpoints"
 
-    def __init__(self, compiled: bool = True):
+    def __init__(self, compiled: bool = True) -> None:
         self.compiled = bool(compiled)
 
-    def poses(self, vehicle, side, travel, rack) -> Poses:
+    def poses(self, vehicle: Vehicle, side: str, travel: np.ndarray, rack: np.ndarray) -> Poses:
         return Poses(**upright_motion(vehicle, side, travel, rack, self.compiled)._asdict())
 
 
@@ -110,22 +114,24 @@ def bench_solver(name: str) -> BenchSolver:
     """A new solver of :data:`SOLVERS` by name; a typed error naming the known ones otherwise."""
     if name not in SOLVERS:
         raise InvalidValueError("<argument>", "solver", name, f"one of {sorted(SOLVERS)}")
-    cls = SOLVERS[name]
+    cls: Any = SOLVERS[name]
     if isinstance(cls, str):
         import importlib
         module, attr = cls.split(":")
         cls = getattr(importlib.import_module(module), attr)
-    return cls()
+    made: BenchSolver = cls()
+    return made
 
 
 # ---------------------------------------------------------------------------------------
 # quantities from poses
 # ---------------------------------------------------------------------------------------
-def _body_point(p: Poses, P0, A0):
-    return p.origin + np.einsum("nij,j->ni", p.R, np.asarray(P0, float) - A0)
+def _body_point(p: Poses, P0: ArrayLike, A0: np.ndarray) -> np.ndarray:
+    point: np.ndarray = p.origin + np.einsum("nij,j->ni", p.R, np.asarray(P0, float) - A0)
+    return point
 
 
-def quantities(vehicle, side: str, p: Poses) -> dict[str, np.ndarray]:
+def quantities(vehicle: Vehicle, side: str, p: Poses) -> dict[str, np.ndarray]:
     """Every grid quantity (see :data:`QUANTITIES`) and the contact point's material velocity."""
     hp = vehicle.hardpoints_side(side)
     sgn = 1.0 if side == "left" else -1.0
@@ -160,7 +166,7 @@ def quantities(vehicle, side: str, p: Poses) -> dict[str, np.ndarray]:
     }
 
 
-def _roll_centre(cl, vl, cr, vr):
+def _roll_centre(cl: np.ndarray, vl: np.ndarray, cr: np.ndarray, vr: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Intersection, in the front (y-z) view, of the lines through each contact point normal
     to its material velocity.  Returns (y, z)."""
     dl = np.stack([-vl[:, 2], vl[:, 1]], axis=1)
@@ -175,7 +181,7 @@ def _roll_centre(cl, vl, cr, vr):
 # ---------------------------------------------------------------------------------------
 # the tables
 # ---------------------------------------------------------------------------------------
-def _grid(spec, lo: float, hi: float, n_default: int, name: str) -> np.ndarray:
+def _grid(spec: Any, lo: float, hi: float, n_default: int, name: str) -> np.ndarray:
     """A regular grid from None (defaults), N, (min, max, N) or an array of equally spaced values."""
     src = "<argument>"
     if spec is None:
@@ -198,7 +204,7 @@ def _grid(spec, lo: float, hi: float, n_default: int, name: str) -> np.ndarray:
     return np.linspace(arr[0], arr[-1], arr.size)
 
 
-def kc_tables(vehicle, travel=None, rack=None, *, solver: BenchSolver | str | None = None,
+def kc_tables(vehicle: Vehicle, travel: Any = None, rack: Any = None, *, solver: BenchSolver | str | None = None,
               sides: tuple[str, ...] = SIDES) -> KCTables:
     """Run the virtual K&C bench on ``vehicle``.
 
@@ -221,7 +227,9 @@ def kc_tables(vehicle, travel=None, rack=None, *, solver: BenchSolver | str | No
     tables: dict[str, dict[str, np.ndarray]] = {}
     closure = 0.0
     zr = np.zeros(n)
-    bounce, roll, steer = {}, {}, {}
+    bounce: dict[str, dict[str, np.ndarray]] = {}
+    roll: dict[str, dict[str, np.ndarray]] = {}
+    steer: dict[str, dict[str, np.ndarray]] = {}
     mn = m * n
     # the grid, then the 1-D sweeps (bounce and roll at rack 0, steer at travel 0: solved directly,
     # not interpolated), in one batch per side
@@ -239,7 +247,7 @@ def kc_tables(vehicle, travel=None, rack=None, *, solver: BenchSolver | str | No
     curves: dict[str, np.ndarray] = {}
     if set(sides) == set(SIDES):
         curves = _curves(vehicle, bounce, roll, steer)
-    meta = {"vehicle": vehicle.name, "source": vehicle.source, "suspension_type": fs.type,
+    meta: dict[str, Any] = {"vehicle": vehicle.name, "source": vehicle.source, "suspension_type": fs.type,
             "solver": getattr(solver, "name", type(solver).__name__), "max_closure": closure}
     kc = KCTables(tg, rg, tables, curves, meta)
     if set(sides) == set(SIDES):
@@ -249,7 +257,7 @@ def kc_tables(vehicle, travel=None, rack=None, *, solver: BenchSolver | str | No
     return kc
 
 
-def _curves(vehicle, bounce, roll, steer) -> dict[str, np.ndarray]:
+def _curves(vehicle: Vehicle, bounce: dict[str, dict[str, np.ndarray]], roll: dict[str, dict[str, np.ndarray]], steer: dict[str, dict[str, np.ndarray]]) -> dict[str, np.ndarray]:
     out = {}
     L, R = bounce["left"], bounce["right"]
     y, z = _roll_centre(L["_contact"], L["_contact_velocity"], R["_contact"], R["_contact_velocity"])
@@ -284,11 +292,11 @@ def _curves(vehicle, bounce, roll, steer) -> dict[str, np.ndarray]:
     return out
 
 
-def _kingpin_track(vehicle) -> float:
+def _kingpin_track(vehicle: Vehicle) -> float:
     """Distance between the two steering axes' ground points at design [m]."""
     ys = []
     for side in SIDES:
-        tpl = template_for(vehicle, side)
+        tpl: Any = template_for(vehicle, side)          # a SuspensionTemplate of the corner's type
         low, up = tpl.kingpin(np.zeros((1, tpl.n_unknowns)))
         k = unit(up - low)[0]
         lam = (vehicle.hardpoints_side(side)["B"][2] - low[0, 2]) / k[2]
@@ -296,12 +304,13 @@ def _kingpin_track(vehicle) -> float:
     return float(ys[0] - ys[1])
 
 
-def _summary(vehicle, bounce, steer, curves, tg, rg) -> dict:
+def _summary(vehicle: Vehicle, bounce: dict[str, dict[str, np.ndarray]], steer: dict[str, dict[str, np.ndarray]], curves: dict[str, np.ndarray],
+             tg: np.ndarray, rg: np.ndarray) -> dict[str, Any]:
     i0 = int(np.argmin(np.abs(tg)))
     L = bounce["left"]
     deg = 180.0 / math.pi
 
-    def slope(y):
+    def slope(y: np.ndarray) -> float:
         return float(np.polyfit(tg, y, 1)[0])
 
     doc = {

@@ -25,6 +25,8 @@ momentum about the wheel centre is ``sum m_b (P_b - A) x dP_b/ds + I_b w_b`` (``
 """
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from ..suspension.templates import template_for
@@ -34,13 +36,14 @@ from ..suspension.loop_compiled import solve
 H = 1e-5
 
 
-def _rotation_rate(Rp, Rm, R, h):
+def _rotation_rate(Rp: np.ndarray, Rm: np.ndarray, R: np.ndarray, h: float) -> np.ndarray:
     """The angular velocity vector per unit travel from R(s +- h)."""
     W = (Rp - Rm) / (2.0 * h) @ R.T
-    return 0.5 * np.array([W[2, 1] - W[1, 2], W[0, 2] - W[2, 0], W[1, 0] - W[0, 1]])
+    omega: np.ndarray = 0.5 * np.array([W[2, 1] - W[1, 2], W[0, 2] - W[2, 0], W[1, 0] - W[0, 1]])
+    return omega
 
 
-def inertial_unsprung_mass(vehicle, side: str = "left", travel: float = 0.0) -> dict:
+def inertial_unsprung_mass(vehicle: Any, side: str = "left", travel: float = 0.0) -> dict[str, Any]:
     """``{"mass": m_us_dyn [kg], "bodies": {name: kg}, "path": e.e, "coupling": kg,
     "coupling_bodies": {name: kg}, "momentum": (3,) kg, "moment": (3,) kg m}`` of ``vehicle``'s
     front corner on ``side`` at ``travel`` [m] (rack centred): each body's share of the kinetic

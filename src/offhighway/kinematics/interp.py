@@ -20,23 +20,33 @@ The compiled kernels are ``bilinear``, ``bicubic`` (and the array loops
 """
 from __future__ import annotations
 
+from typing import Any, Callable, TypeVar
+
 import numpy as np
+from numpy.typing import NDArray
+
+FloatArray = NDArray[np.float64]
+F = TypeVar("F", bound=Callable[..., Any])
+#: a point's value and its two partial derivatives (d/dt, d/dr)
+Value3 = tuple[float, float, float]
 
 try:
     import numba
 
-    def _jit(fn):
-        out = numba.njit(cache=True, nogil=True)(fn)
+    def _jit(fn: F) -> F:
+        out: Any = numba.njit(cache=True, nogil=True)(fn)
         if not hasattr(out, "py_func"):      # NUMBA_DISABLE_JIT=1 returns the function itself
             out.py_func = fn
-        return out
+        jitted: F = out
+        return jitted
 except ImportError:  # pragma: no cover - numba is a dependency; keep the source usable
-    def _jit(fn):
-        fn.py_func = fn
+    def _jit(fn: F) -> F:
+        plain: Any = fn
+        plain.py_func = fn
         return fn
 
 
-def _cell(x, x0, dx, n):
+def _cell(x: float, x0: float, dx: float, n: int) -> tuple[int, float]:
     """Cell index i in [0, n-2] and local coordinate u = (x - x_i)/dx (not clamped)."""
     s = (x - x0) / dx
     i = int(np.floor(s))
@@ -47,7 +57,8 @@ def _cell(x, x0, dx, n):
     return i, s - i
 
 
-def _bilinear(f, nt, nr, t0, dt, r0, dr, t, r):
+def _bilinear(f: FloatArray, nt: int, nr: int, t0: float, dt: float, r0: float, dr: float, t: float,
+              r: float) -> Value3:
     i, u = _cell(t, t0, dt, nt)
     j, v = _cell(r, r0, dr, nr)
     k = i * nr + j
@@ -62,7 +73,7 @@ def _bilinear(f, nt, nr, t0, dt, r0, dr, t, r):
     return val, dval_du / dt, (b - a) / dr
 
 
-def _hermite(u):
+def _hermite(u: float) -> tuple[float, float, float, float, float, float, float, float]:
     """Cubic Hermite basis (h00, h10, h01, h11) and their derivatives at u."""
     u2 = u * u
     u3 = u2 * u
@@ -70,7 +81,8 @@ def _hermite(u):
             6.0 * u2 - 6.0 * u, 3.0 * u2 - 4.0 * u + 1.0, -6.0 * u2 + 6.0 * u, 3.0 * u2 - 2.0 * u)
 
 
-def _bicubic_at(f, ft, fr, ftr, i, j, nr, dt, dr, ha, hb):
+def _bicubic_at(f: FloatArray, ft: FloatArray, fr: FloatArray, ftr: FloatArray, i: int, j: int, nr: int,
+                dt: float, dr: float, ha: tuple[float, ...], hb: tuple[float, ...]) -> Value3:
     """Bicubic Hermite patch of cell (i, j) with basis values ``ha`` (in u) and ``hb`` (in v):
     (value, d/du, d/dv) in cell coordinates."""
     a00, a10, a01, a11, da00, da10, da01, da11 = ha
@@ -99,7 +111,8 @@ def _bicubic_at(f, ft, fr, ftr, i, j, nr, dt, dr, ha, hb):
     return val, dval_u, dval_v
 
 
-def _clamped_cell(nt, nr, t0, dt, r0, dr, t, r):
+def _clamped_cell(nt: int, nr: int, t0: float, dt: float, r0: float, dr: float, t: float,
+                  r: float) -> tuple[float, float, int, float, int, float]:
     """(tc, rc, i, u, j, v): the point clamped to the grid, its cell and cell coordinates."""
     tc = min(max(t, t0), t0 + (nt - 1) * dt)
     rc = min(max(r, r0), r0 + (nr - 1) * dr)
@@ -108,7 +121,8 @@ def _clamped_cell(nt, nr, t0, dt, r0, dr, t, r):
     return tc, rc, i, u, j, v
 
 
-def _bicubic(f, ft, fr, ftr, nt, nr, t0, dt, r0, dr, t, r):
+def _bicubic(f: FloatArray, ft: FloatArray, fr: FloatArray, ftr: FloatArray, nt: int, nr: int, t0: float,
+             dt: float, r0: float, dr: float, t: float, r: float) -> Value3:
     tc, rc, i, u, j, v = _clamped_cell(nt, nr, t0, dt, r0, dr, t, r)
     val, dval_u, dval_v = _bicubic_at(f, ft, fr, ftr, i, j, nr, dt, dr, _hermite(u), _hermite(v))
     d_t = dval_u / dt
@@ -126,7 +140,8 @@ bilinear = _jit(_bilinear)
 bicubic = _jit(_bicubic)
 
 
-def _bilinear_many(f, nt, nr, t0, dt, r0, dr, t, r):
+def _bilinear_many(f: FloatArray, nt: int, nr: int, t0: float, dt: float, r0: float, dr: float, t: FloatArray,
+                   r: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
     n = t.shape[0]
     v = np.empty(n)
     vt = np.empty(n)
@@ -136,7 +151,9 @@ def _bilinear_many(f, nt, nr, t0, dt, r0, dr, t, r):
     return v, vt, vr
 
 
-def _bicubic_many(f, ft, fr, ftr, nt, nr, t0, dt, r0, dr, t, r):
+def _bicubic_many(f: FloatArray, ft: FloatArray, fr: FloatArray, ftr: FloatArray, nt: int, nr: int, t0: float,
+                  dt: float, r0: float, dr: float, t: FloatArray,
+                  r: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
     n = t.shape[0]
     v = np.empty(n)
     vt = np.empty(n)
@@ -161,7 +178,8 @@ _HM = np.array([[1.0, 0.0, -3.0, 2.0],     # h00: value at 0
                 [0.0, 0.0, -1.0, 1.0]])    # h11: slope at 1
 
 
-def cell_coefficients(f, ft, fr, ftr, nt, nr, dt, dr):
+def cell_coefficients(f: FloatArray, ft: FloatArray, fr: FloatArray, ftr: FloatArray, nt: int, nr: int, dt: float,
+                      dr: float) -> FloatArray:
     """Monomial coefficients ``A[i, j, 4*a + b]`` of the bicubic Hermite patch of every cell (i, j):
     ``value(u, v) = sum_ab A[.., 4a+b] u^a v^b`` with u, v the cell coordinates in [0, 1] -- the
     very polynomial :func:`bicubic` evaluates, rearranged.  Inputs as for :func:`bicubic`."""
@@ -179,7 +197,8 @@ def cell_coefficients(f, ft, fr, ftr, nt, nr, dt, dr):
     return np.ascontiguousarray(A.reshape(nt - 1, nr - 1, 16))
 
 
-def _poly_block(coef, nq, nt, nr, t0, dt, r0, dr, t, r, out):
+def _poly_block(coef: FloatArray, nq: int, nt: int, nr: int, t0: float, dt: float, r0: float, dr: float, t: float,
+                r: float, out: FloatArray) -> None:
     """Evaluate ``nq`` quantities from per-cell coefficients ``coef`` (flat, cell-major:
     ``[(i * (nr-1) + j) * nq + q] * 16 + 4a + b``) at one point; fills ``out[q] = (value, d/dt, d/dr)``.
     Outside the grid the input is clamped and continued linearly (as :func:`bicubic`)."""

@@ -7,19 +7,24 @@ from __future__ import annotations
 
 import io
 import math
+import os
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..fileio import atomic_write_bytes
 from .tables import QUANTITIES, KCTables
 
+if TYPE_CHECKING:                       # pragma: no cover
+    from matplotlib.figure import Figure
+
 #: display scale and unit per SI unit
 _DISPLAY = {"rad": (180.0 / math.pi, "deg"), "m": (1000.0, "mm"), "m/m": (1.0, "m/m"), "1": (100.0, "%"),
             "%": (1.0, "%")}
 
 
-def _figure(width=12.0, height=3.8):
+def _figure(width: float = 12.0, height: float = 3.8) -> Figure:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
     fig = Figure(figsize=(width, height), dpi=100)
@@ -27,13 +32,13 @@ def _figure(width=12.0, height=3.8):
     return fig
 
 
-def _save(fig, path: Path) -> Path:
+def _save(fig: Figure, path: Path) -> Path:
     buf = io.BytesIO()
     fig.savefig(buf, format="png")
     return atomic_write_bytes(path, buf.getvalue())
 
 
-def plot_quantity(kc: KCTables, quantity: str, path) -> Path:
+def plot_quantity(kc: KCTables, quantity: str, path: str | os.PathLike[str]) -> Path:
     """Three panels: versus travel (both wheels, pure bounce), versus opposite travel (pure roll:
     left +travel, right -travel, plotted over the left travel) and versus rack (pure steer)."""
     unit = QUANTITIES.get(quantity, ("", ""))[0]
@@ -65,7 +70,7 @@ def plot_quantity(kc: KCTables, quantity: str, path) -> Path:
     return _save(fig, Path(path))
 
 
-def plot_curves(kc: KCTables, path) -> Path:
+def plot_curves(kc: KCTables, path: str | os.PathLike[str]) -> Path:
     """Roll centre, anti-dive, road-wheel steer angles and Ackermann error."""
     fig = _figure(12.0, 7.5)
     axes = fig.subplots(2, 2).ravel()
@@ -91,7 +96,7 @@ def plot_curves(kc: KCTables, path) -> Path:
     return _save(fig, Path(path))
 
 
-def plot_all(kc: KCTables, out_dir) -> list[Path]:
+def plot_all(kc: KCTables, out_dir: str | os.PathLike[str]) -> list[Path]:
     out = Path(out_dir)
     paths = [plot_quantity(kc, q, out / f"kc_{q}.png") for q in kc.quantities]
     if kc.curves:

@@ -22,10 +22,13 @@ from __future__ import annotations
 
 import io
 import json
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any, Literal
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import FileFormatError, InputError
 from ..fileio import atomic_write_bytes, atomic_write_text, parse_json
@@ -87,7 +90,7 @@ class KCTables:
     rack: np.ndarray
     tables: dict[str, dict[str, np.ndarray]]
     curves: dict[str, np.ndarray] = field(default_factory=dict)
-    meta: dict = field(default_factory=dict)
+    meta: dict[str, Any] = field(default_factory=dict)
 
     def get(self, side: str, quantity: str) -> np.ndarray:
         if side not in self.tables:
@@ -116,22 +119,25 @@ class KCTables:
         t, r = self.travel, self.rack
         return (t.size, r.size, float(t[0]), float(t[1] - t[0]), float(r[0]), float(r[1] - r[0]))
 
-    def flat(self, side: str, quantity: str):
+    def flat(self, side: str, quantity: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """``(f, df/dtravel, df/drack, d2f/dtravel drack)`` as flat C-order arrays for
         :func:`.interp.bicubic` (the derivatives are second-order finite differences)."""
         key = (side, quantity)
-        cache = self.__dict__.setdefault("_flat", {})
+        cache: dict[tuple[str, str], tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = \
+            self.__dict__.setdefault("_flat", {})
         if key not in cache:
             f = np.ascontiguousarray(self.get(side, quantity), dtype=float)
-            et = 2 if f.shape[0] > 2 else 1
-            er = 2 if f.shape[1] > 2 else 1
+            et: Literal[1, 2] = 2 if f.shape[0] > 2 else 1
+            er: Literal[1, 2] = 2 if f.shape[1] > 2 else 1
             ft = np.gradient(f, self.travel, axis=0, edge_order=et)
             fr = np.gradient(f, self.rack, axis=1, edge_order=er)
             ftr = np.gradient(ft, self.rack, axis=1, edge_order=er)
-            cache[key] = tuple(np.ascontiguousarray(a).ravel() for a in (f, ft, fr, ftr))
+            cache[key] = (np.ascontiguousarray(f).ravel(), np.ascontiguousarray(ft).ravel(),
+                          np.ascontiguousarray(fr).ravel(), np.ascontiguousarray(ftr).ravel())
         return cache[key]
 
-    def evaluate(self, side: str, quantity: str, travel, rack, method: str = "bicubic"):
+    def evaluate(self, side: str, quantity: str, travel: ArrayLike, rack: ArrayLike,
+                 method: str = "bicubic") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Interpolated value, d/dtravel and d/drack at ``travel``, ``rack`` (arrays broadcast)."""
         from . import interp
         t, r = np.broadcast_arrays(np.asarray(travel, float), np.asarray(rack, float))
@@ -145,23 +151,25 @@ class KCTables:
             raise ValueError(f"method must be 'bicubic' or 'bilinear', not {method!r}")
         return v.reshape(t.shape), vt.reshape(t.shape), vr.reshape(t.shape)
 
-    def write(self, path):
+    def write(self, path: str | os.PathLike[str]) -> Path:
         """Write to ``path`` (``.npz``, or ``.csv`` for the long-format text export), atomically."""
         return write_kc(self, path)
 
     @classmethod
-    def read(cls, path) -> "KCTables":
+    def read(cls, path: str | os.PathLike[str]) -> KCTables:
         return read_kc(path)
 
-    def summary(self) -> dict:
+    def summary(self) -> dict[str, Any]:
         """Design values and gains (numbers for ``--json`` and reports)."""
-        return self.meta.get("summary", {})
+        summary: dict[str, Any] = self.meta.get("summary", {})
+        return summary
 
     @property
     def geometry_tables(self) -> "KCTables":
         """The tables object this one shares its grid tables with (itself unless made by
         :meth:`with_anti_dive`): what depends on the linkage alone is kept by it."""
-        return self.__dict__.get("_geometry", self)
+        geometry: KCTables = self.__dict__.get("_geometry", self)
+        return geometry
 
     def with_anti_dive(self, h_cog: float, wheelbase: float, brake_front_share: float) -> "KCTables":
         """These tables with the anti-dive curves for another CoG height [m], wheelbase [m] or front
@@ -192,7 +200,7 @@ class KCTables:
         return out
 
 
-def _anti_dive(angle, h_cog: float, wheelbase: float, brake_front_share: float):
+def _anti_dive(angle: ArrayLike, h_cog: float, wheelbase: float, brake_front_share: float) -> Any:
     """Anti-dive fraction [-] from the side-view angle of the contact point's path [rad]."""
     return np.tan(angle) * wheelbase / h_cog * brake_front_share
 
@@ -203,7 +211,7 @@ VERSION = 1
 CSV_MAGIC = "# offhighway-kc-csv 1"
 
 
-def _json_safe(obj):
+def _json_safe(obj: Any) -> Any:
     if isinstance(obj, dict):
         return {k: _json_safe(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
@@ -215,7 +223,7 @@ def _json_safe(obj):
     return obj
 
 
-def _header(kc: KCTables) -> dict:
+def _header(kc: KCTables) -> dict[str, Any]:
     return {
         "format": FORMAT, "version": VERSION, "sides": list(kc.tables),
         "quantities": {q: QUANTITIES.get(q, ("", ""))[0] for q in kc.quantities},
@@ -226,7 +234,7 @@ def _header(kc: KCTables) -> dict:
     }
 
 
-def write_kc(kc: KCTables, path) -> Path:
+def write_kc(kc: KCTables, path: str | os.PathLike[str]) -> Path:
     """Write ``kc`` to ``path``: ``.csv`` gives the text format, anything else the ``.npz``."""
     path = Path(path)
     if path.suffix.lower() == ".csv":
@@ -239,7 +247,8 @@ def write_kc(kc: KCTables, path) -> Path:
     for c, a in kc.curves.items():
         arrays[f"curve/{c}"] = np.asarray(a, dtype=float)
     buf = io.BytesIO()
-    np.savez(buf, **arrays)
+    # numpy's stub checks the keyword arrays against savez's allow_pickle flag
+    np.savez(buf, **arrays)  # type: ignore[arg-type]
     return atomic_write_bytes(path, buf.getvalue())
 
 
@@ -251,7 +260,7 @@ MAX_ARRAY_BYTES = 16 * 1024 ** 2
 MAX_MEMBERS = 256
 
 
-def read_kc(path) -> KCTables:
+def read_kc(path: str | os.PathLike[str]) -> KCTables:
     """Read a table file written by :func:`write_kc` (``.npz`` or ``.csv``).
 
     The file is read bounded (:func:`offhighway.fileio.read_input_bytes`: a regular file only,
@@ -314,7 +323,7 @@ def _first_line(exc: Exception) -> str:
     return text.splitlines()[0][:160] if text else type(exc).__name__
 
 
-def _check_grid(path, travel, rack):
+def _check_grid(path: Path, travel: np.ndarray, rack: np.ndarray) -> None:
     for name, g in (("travel", travel), ("rack", rack)):
         d = np.diff(g)
         if g.size < 2 or np.any(d <= 0) or np.max(np.abs(d - d.mean())) > 1e-9 * max(1.0, np.abs(g).max()):
@@ -375,10 +384,11 @@ def _read_csv(path: Path, body: str) -> KCTables:
             rows.setdefault(parts[0], []).append([float(v) for v in parts[1:]])
         except ValueError:
             raise FileFormatError(path, f"line {n}", line, "fields after the side must be numbers") from None
-    tables = {}
-    travel = rack = None
-    for side, vals in rows.items():
-        a = np.array(vals)
+    tables: dict[str, dict[str, np.ndarray]] = {}
+    travel: np.ndarray | None = None
+    rack: np.ndarray | None = None
+    for side, side_rows in rows.items():
+        a = np.array(side_rows)
         t_u, r_u = np.unique(a[:, 0]), np.unique(a[:, 1])
         if t_u.size * r_u.size != a.shape[0]:
             raise FileFormatError(path, f"side {side}", a.shape[0], "rows do not form a full travel x rack grid")
@@ -386,7 +396,7 @@ def _read_csv(path: Path, body: str) -> KCTables:
         order = np.lexsort((a[:, 1], a[:, 0]))
         a = a[order]
         tables[side] = {q: a[:, 2 + i].reshape(t_u.size, r_u.size) for i, q in enumerate(qs)}
-    if travel is None:
+    if travel is None or rack is None:               # both are set by any row
         raise FileFormatError(path, "rows", 0, "no table rows")
     _check_grid(path, travel, rack)
     return KCTables(travel, rack, tables, curves, meta)
