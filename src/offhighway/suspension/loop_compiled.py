@@ -24,10 +24,16 @@ from __future__ import annotations
 
 import math
 
+from typing import Any
+
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from .._numba import HAVE_NUMBA, njit
 from . import loop_solver as ref
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
 
 #: template type name -> kernel number
 KINDS = {"double_wishbone": 0, "mcpherson": 1}
@@ -37,15 +43,16 @@ _D0, _E1, _ELOW, _N, _RAX, _LTIE, _DA, _AZ, _DM, _X1, _X2, _X3, _X4 = 0, 3, 6, 9
 _NP = 35
 
 
-def available(tpl) -> bool:
+def available(tpl: Any) -> bool:
     """Whether ``tpl`` is solved here (its type has a kernel, and numba compiles)."""
     if not HAVE_NUMBA or type(tpl).__name__ not in ("DoubleWishbone", "McPherson"):
         return False
     import numba
-    return not numba.config.DISABLE_JIT and tpl.type_name in KINDS
+    disabled: bool = numba.config.DISABLE_JIT                 # type: ignore[attr-defined]  # set at import by numba
+    return not disabled and tpl.type_name in KINDS
 
 
-def pack(tpl) -> np.ndarray:
+def pack(tpl: Any) -> np.ndarray:
     """The template's hardpoints as the kernels read them (:data:`_NP` floats)."""
     hp = tpl.hp
     P = np.zeros(_NP)
@@ -75,7 +82,7 @@ def pack(tpl) -> np.ndarray:
 # the loop equations (the templates' residuals, one configuration)
 # ---------------------------------------------------------------------------------------------
 @njit(cache=True)
-def _rodrigues(wx, wy, wz, R):
+def _rodrigues(wx: float, wy: float, wz: float, R: FloatArray) -> None:
     """``R = exp([w]x)`` (as :func:`offhighway.suspension.geometry.rodrigues`)."""
     th2 = wx * wx + wy * wy + wz * wz
     th = math.sqrt(th2)
@@ -99,7 +106,7 @@ def _rodrigues(wx, wy, wz, R):
 
 
 @njit(cache=True)
-def _rotate(P, p0, base, axis, angle, out):
+def _rotate(P: FloatArray, p0: int, base: int, axis: int, angle: float, out: FloatArray) -> None:
     """The point ``P[p0:p0+3]`` turned by ``angle`` about the line through ``P[base:]`` along the
     unit ``P[axis:]`` (as :func:`offhighway.suspension.geometry.rotate_about_axis`)."""
     r0 = P[p0] - P[base]
@@ -114,14 +121,15 @@ def _rotate(P, p0, base, axis, angle, out):
 
 
 @njit(cache=True)
-def _body(R, xD, P, off, out):
+def _body(R: FloatArray, xD: FloatArray, P: FloatArray, off: int, out: FloatArray) -> None:
     """The upright's point of design offset ``P[off:off+3]`` from D: ``xD + R d``."""
     for i in range(3):
         out[i] = xD[i] + R[i, 0] * P[off] + R[i, 1] * P[off + 1] + R[i, 2] * P[off + 2]
 
 
 @njit(cache=True)
-def residual(kind, P, q, travel, rack, F, R, xD, tmp, tmp2):
+def residual(kind: int, P: FloatArray, q: FloatArray, travel: float, rack: float, F: FloatArray, R: FloatArray, xD: FloatArray, tmp: FloatArray,
+             tmp2: FloatArray) -> None:
     """``F(q; travel, rack)`` of the template ``kind`` into ``F`` (``R`` 3x3, ``xD``, ``tmp``,
     ``tmp2`` scratch of 3)."""
     n = q.size
@@ -161,7 +169,7 @@ def residual(kind, P, q, travel, rack, F, R, xD, tmp, tmp2):
 
 
 @njit(cache=True)
-def residuals(kind, P, q, travel, rack):
+def residuals(kind: int, P: FloatArray, q: FloatArray, travel: FloatArray, rack: FloatArray) -> FloatArray:
     """:func:`residual` over a batch (``q`` (N, n)): for the tests against the templates."""
     N, n = q.shape
     out = np.empty((N, n))
@@ -178,7 +186,7 @@ def residuals(kind, P, q, travel, rack):
 # Newton and continuation, one configuration
 # ---------------------------------------------------------------------------------------------
 @njit(cache=True)
-def _solve_lu(J, b, x, A):
+def _solve_lu(J: FloatArray, b: FloatArray, x: FloatArray, A: FloatArray) -> float:
     """Solve ``J x = b`` (n <= 5) by Gaussian elimination with partial pivoting into ``x``;
     returns the Hadamard ratio ``det J / prod |columns|`` (0 for a non-finite system)."""
     n = b.size
@@ -222,7 +230,8 @@ def _solve_lu(J, b, x, A):
 
 
 @njit(cache=True)
-def _jac_forward(kind, P, q, travel, rack, F0, J, F, qq, R, xD, tmp, tmp2):
+def _jac_forward(kind: int, P: FloatArray, q: FloatArray, travel: float, rack: float, F0: FloatArray, J: FloatArray, F: FloatArray, qq: FloatArray,
+                 R: FloatArray, xD: FloatArray, tmp: FloatArray, tmp2: FloatArray) -> None:
     """Forward-difference Jacobian from ``F0 = F(q)`` (the reference's step 1e-7)."""
     n = q.size
     for k in range(n):
@@ -235,7 +244,7 @@ def _jac_forward(kind, P, q, travel, rack, F0, J, F, qq, R, xD, tmp, tmp2):
 
 
 @njit(cache=True)
-def _maxabs(v):
+def _maxabs(v: FloatArray) -> float:
     m = 0.0
     for i in range(v.size):
         a = abs(v[i])
@@ -245,7 +254,8 @@ def _maxabs(v):
 
 
 @njit(cache=True)
-def _newton(kind, P, q, travel, rack, J, F, F2, dq, qq, A, R, xD, tmp, tmp2):
+def _newton(kind: int, P: FloatArray, q: FloatArray, travel: float, rack: float, J: FloatArray, F: FloatArray, F2: FloatArray, dq: FloatArray, qq: FloatArray,
+            A: FloatArray, R: FloatArray, xD: FloatArray, tmp: FloatArray, tmp2: FloatArray) -> tuple[int, int]:
     """The reference's corrector on one configuration, ``q`` updated in place.  Returns
     (why, iterations): 0 converged, 1 no convergence, 2 singular Jacobian, 3 jump."""
     n = q.size
@@ -275,7 +285,8 @@ def _newton(kind, P, q, travel, rack, J, F, F2, dq, qq, A, R, xD, tmp, tmp2):
 
 
 @njit(cache=True)
-def _path(kind, P, qa, Ja, t0, r0, t1, r1, det_sign, qout, Jout):
+def _path(kind: int, P: FloatArray, qa: FloatArray, Ja: FloatArray, t0: float, r0: float, t1: float, r1: float, det_sign: float,
+          qout: FloatArray, Jout: FloatArray) -> tuple[int, int]:
     """Continuation from the solution ``qa`` at ``(t0, r0)`` to ``(t1, r1)`` [m] along the straight
     line, steps of at most MAX_STEP, halved on failure to MIN_STEP.  ``Ja``: the forward-difference
     Jacobian at ``qa`` (the predictor's; ``Jout`` gets the one at the end, which the next path from
@@ -337,7 +348,8 @@ def _path(kind, P, qa, Ja, t0, r0, t1, r1, det_sign, qout, Jout):
 
 
 @njit(cache=True)
-def _run(kind, P, n, parent, tn, rn, det_sign):
+def _run(kind: int, P: FloatArray, n: int, parent: IntArray, tn: FloatArray, rn: FloatArray,
+         det_sign: float) -> tuple[FloatArray, int, int, int]:
     """Solve every node of the chain from its parent's solution (node 0 = the design, q = 0).
     Returns (Q (nodes, n), why, failing node, Newton iterations)."""
     m = parent.size
@@ -359,7 +371,7 @@ def _run(kind, P, n, parent, tn, rn, det_sign):
 
 
 @njit(cache=True)
-def design_hadamard(kind, P, n, h):
+def design_hadamard(kind: int, P: FloatArray, n: int, h: float) -> float:
     """The Hadamard ratio of the five-point Jacobian at the design position (q = 0)."""
     q = np.zeros(n)
     J = np.empty((n, n))
@@ -383,7 +395,7 @@ def design_hadamard(kind, P, n, h):
 
 
 @njit(cache=True)
-def _finish(kind, P, Q, travel, rack, h):
+def _finish(kind: int, P: FloatArray, Q: FloatArray, travel: FloatArray, rack: FloatArray, h: float) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Per configuration: dq/dtravel and dq/drack from the five-point Jacobian (step ``h``, as
     :func:`.loop_solver.finish`) and max |F| at ``Q``."""
     N, n = Q.shape
@@ -428,7 +440,7 @@ def _finish(kind, P, Q, travel, rack, h):
 
 
 @njit(cache=True)
-def chain(travel, rack):
+def chain(travel: FloatArray, rack: FloatArray) -> tuple[IntArray, FloatArray, FloatArray, IntArray]:
     """The sweep's chain: ``(parent, node travel, node rack, node of each configuration)``.
 
     Node 0 is the design; the racks at zero travel follow outward from it (ascending above 0,
@@ -490,7 +502,7 @@ def chain(travel, rack):
     return parent[:m].copy(), tn[:m].copy(), rn[:m].copy(), node
 
 
-def solve(tpl, travel, rack, *, source: str = "<memory>", field: str = "front_suspension.hardpoints") -> ref.Solution:
+def solve(tpl: Any, travel: ArrayLike, rack: ArrayLike, *, source: str = "<memory>", field: str = "front_suspension.hardpoints") -> ref.Solution:
     """:func:`.loop_solver.solve`'s result, the loop solved by the compiled chain (the reference
     solver when the template has no kernel, or when any path fails: its result or its
     :class:`~.loop_solver.KinematicsError`)."""
