@@ -36,7 +36,7 @@ LOOP_FREQUENCIES = (0.5, 2.0, 3.5, 5.0)
 def with_surrogate(vehicle: Any, weights: str | Path, on_range: str = "count") -> Any:
     """``vehicle`` (with a ``[front_suspension.strut]``) with ``type = "surrogate"`` and the
     weights file ``weights`` (its path made absolute); the physics table kept."""
-    from ..vehicle.loader import vehicle_from_dict
+    from ..vehicle import vehicle_from_dict
     data = copy.deepcopy(dict(vehicle.raw))
     strut = data["front_suspension"]["strut"]
     strut.update({"type": "surrogate", "weights": str(Path(weights).resolve()), "on_range": on_range})

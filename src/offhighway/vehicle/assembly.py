@@ -1,41 +1,33 @@
-"""The vehicle assembled from a validated vehicle file's tree: bodies, added masses, spring,
-damper, strut, end stops, steering and drive into a :class:`~offhighway.vehicle.model.Vehicle`
-(:func:`vehicle_from_dict`; reading: :mod:`.file_reader`, checks: :mod:`.file_checks`)."""
+"""The vehicle file's tree assembled into a vehicle's parts: bodies, added masses, spring, damper,
+strut, end stops, steering and drive, as the fields of a :class:`~offhighway.vehicle.model.Vehicle`
+(:func:`assemble`; reading: :mod:`.file_reader`, checks: :mod:`.file_checks`).  It knows nothing of
+the vehicle class: :func:`offhighway.vehicle.model.vehicle_from_dict` builds the vehicle from them."""
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
-from ..errors import GeometryError, InputError, InvalidValueError, MissingFieldError
+from ..errors import GeometryError, InvalidValueError, MissingFieldError
 from ..suspension import template_class
-from .file_checks import _check_assembles, _check_gyration, _check_hardpoints, _check_tires, _mirror, _read_hardpoints
+from .file_checks import _check_assembles, _check_gyration, _check_hardpoints, _mirror, _read_hardpoints
 from .file_reader import _Reader, _brief
 from .masses import AddedMass, combined_body
-from .model import Body, Damper, Drive, FrontSuspension, Spring, Steering, Vehicle
+from .parts import Body, Damper, Drive, FrontSuspension, Spring, Steering
 from .schema import ADDED_MASS_FIELDS, BODY_MASS_NAMES, MAX_ADDED_MASSES, SCHEMA
 
-
-def vehicle_from_dict(data: dict[str, Any], source: str = "<memory>", base_dir: Path | str = ".") -> Vehicle:
-    """Validate a vehicle given as a nested dict (as parsed from TOML).
-
-    Raises a subclass of :class:`~offhighway.errors.InputError` naming ``source``, the dotted
-    field and the value (abbreviated when too long for one line)."""
-    try:
-        return _vehicle_from_dict(data, source, base_dir)
-    except InputError as exc:
-        shown = _brief(exc.value)
-        if shown is exc.value:
-            raise
-        try:
-            short = type(exc)(exc.source, exc.field, shown, exc.reason)
-        except TypeError:                         # a subclass with its own signature: keep it
-            raise exc from None
-        raise short from exc
+#: a point or principal moments, three numbers (the schema's vector3)
+Vec3 = tuple[float, float, float]
 
 
-def _vehicle_from_dict(data: dict[str, Any], source: str, base_dir: Path | str) -> Vehicle:
+def assemble(data: dict[str, Any], source: str, base_dir: Path | str) -> dict[str, Any]:
+    """The fields of a :class:`~offhighway.vehicle.model.Vehicle` (by name) from a vehicle file's
+    tree ``data`` (as parsed from TOML; relative paths against ``base_dir``): every value read and
+    checked against the schema, the parts built, the linkage checked to assemble.  The checks that
+    need the whole vehicle come once it is built (:func:`offhighway.vehicle.model.vehicle_from_dict`).
+    Raises a subclass of :class:`~offhighway.errors.InputError` naming ``source``, the dotted field
+    and the value."""
     if not isinstance(data, dict):
         raise InvalidValueError(source, "", data, "a vehicle file is a TOML document of tables")
     file_data = dict(data)              # what the vehicle keeps as its file data: [units] included
@@ -108,7 +100,7 @@ def _vehicle_from_dict(data: dict[str, Any], source: str, base_dir: Path | str) 
     _check_assembles(rd, "front_suspension.hardpoints_right", hp_r, "right", stype, axis / n, mount)
 
     bodies = _bodies(v, hp, g, data)
-    veh = Vehicle(
+    return dict(
         name=v["meta"]["name"], description=v["meta"]["description"], source=source,
         masses=dict(m), geometry=dict(g), bodies=bodies,
         front_suspension=FrontSuspension(stype, hp, hp_r, fs["travel_min"], fs["travel_max"], spring, damper,
@@ -122,11 +114,6 @@ def _vehicle_from_dict(data: dict[str, Any], source: str, base_dir: Path | str) 
         added_masses=added, bare_sprung=bare_sprung, base_dir=Path(base_dir),
         tire_coefficients=coefficients,
     )
-    _check_tires(veh)
-    if strut is not None:
-        from .strut_load import check_strut_load
-        check_strut_load(veh)
-    return veh
 
 
 def _added_masses(rd: _Reader, raw: Any) -> tuple[AddedMass, ...]:
@@ -141,7 +128,8 @@ def _added_masses(rd: _Reader, raw: Any) -> tuple[AddedMass, ...]:
     if len(raw) > MAX_ADDED_MASSES:
         raise InvalidValueError(rd.source, "added_masses", _brief(raw),
                                 f"{len(raw)} entries: at most {MAX_ADDED_MASSES}")
-    out, names = [], {}
+    out: list[AddedMass] = []
+    names: dict[str, int] = {}
     for i, entry in enumerate(raw):
         dotted = f"added_masses[{i}]"
         e = rd.table(dotted, entry, ADDED_MASS_FIELDS)
@@ -162,12 +150,12 @@ def _added_masses(rd: _Reader, raw: Any) -> tuple[AddedMass, ...]:
             raise InvalidValueError(rd.source, f"{dotted}.inertia", _brief(entry.get("inertia")),
                                     "principal moments violate the triangle inequality I1 + I2 >= I3 "
                                     "(no real body has them)")
-        out.append(AddedMass(name, float(e["mass"]), tuple(float(x) for x in pos),
-                             tuple(float(x) for x in e["inertia"])))
+        out.append(AddedMass(name, float(e["mass"]), cast(Vec3, tuple(float(x) for x in pos)),
+                             cast(Vec3, tuple(float(x) for x in e["inertia"]))))
     return tuple(out)
 
 
-def _combine_added_masses(rd: _Reader, raw: Any, added: tuple[AddedMass, ...], bare: Body, v: dict) -> None:
+def _combine_added_masses(rd: _Reader, raw: Any, added: tuple[AddedMass, ...], bare: Body, v: dict[str, Any]) -> None:
     """Put the combined sprung body (:func:`~offhighway.vehicle.masses.combined_body`) into the read
     values ``v`` (``masses.m_sp``, ``geometry.w_f``, ``geometry.h_cog``, ``inertias.I_sp``): what
     every model and the equilibrium read.  Its CoG must lie between the axles and above ground."""
@@ -186,7 +174,7 @@ def _combine_added_masses(rd: _Reader, raw: Any, added: tuple[AddedMass, ...], b
     v["inertias"]["I_sp"] = inertia
 
 
-def _strut(rd: _Reader, raw: Any, static_force: float):
+def _strut(rd: _Reader, raw: Any, static_force: float) -> Any:
     """The ``[front_suspension.strut]`` table (None if absent), its design state at the force the
     stand-in spring carries at the design length [N] (values in SI or strings with units)."""
     if raw is None:
@@ -198,7 +186,7 @@ def _strut(rd: _Reader, raw: Any, static_force: float):
     return strut_from_table(raw, static_force, rd.base_dir, source=rd.source, prefix=dotted, check_load=False)
 
 
-def _spring(rd: _Reader, s: dict[str, Any], design_length: float, data: dict) -> Spring:
+def _spring(rd: _Reader, s: dict[str, Any], design_length: float, data: dict[str, Any]) -> Spring:
     src = rd.source
     if s["type"] == "linear":
         for key in ("rate", "force_at_design"):
@@ -219,7 +207,7 @@ def _spring(rd: _Reader, s: dict[str, Any], design_length: float, data: dict) ->
     return Spring("table", design_length, table_length=s["length"], table_force=s["force"])
 
 
-def _damper(rd: _Reader, d: dict[str, Any], data: dict) -> Damper:
+def _damper(rd: _Reader, d: dict[str, Any], data: dict[str, Any]) -> Damper:
     src = rd.source
     if d["type"] == "linear":
         if d["coefficient"] is None:
@@ -240,7 +228,7 @@ def _damper(rd: _Reader, d: dict[str, Any], data: dict) -> Damper:
     return Damper("table", table_velocity=vel, table_force=force)
 
 
-def _bodies(v: dict[str, Any], hp: dict[str, np.ndarray], g: dict[str, float], data: dict) -> dict[str, Body]:
+def _bodies(v: dict[str, Any], hp: dict[str, np.ndarray], g: dict[str, float], data: dict[str, Any]) -> dict[str, Body]:
     """Bodies of the left side (and the centre ones) with their CoGs in the chassis frame."""
     cogs = v["cogs"]
     hp_cog = template_class(v["front_suspension"]["type"]).body_cogs(hp)   # CoGs set by the linkage
