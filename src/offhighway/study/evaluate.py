@@ -133,6 +133,25 @@ def load_case_masses(lc) -> list:
              "inertia": list(m.inertia)} for m in lc.masses]
 
 
+def changes_key(changes: Mapping[str, Any]) -> str | None:
+    """An exact key of a design's vehicle changes (dotted key -> value): JSON with the keys sorted,
+    floats as their shortest round-trip text (so two keys are equal only when every value is equal
+    bit for bit, ``-0.0`` and ``0.0`` apart, and ``1``, ``1.0`` and ``True`` apart), NumPy arrays
+    and scalars as their Python values; None when a value has no such text."""
+    import json
+
+    def plain(value: Any) -> Any:
+        if isinstance(value, np.ndarray):
+            return value.tolist()
+        if isinstance(value, np.generic):
+            return value.item()
+        raise TypeError(type(value).__name__)
+    try:
+        return json.dumps(changes, sort_keys=True, default=plain)
+    except (TypeError, ValueError):
+        return None
+
+
 class StudyContext:
     """Per process: the spec, the base vehicle and the scenarios' maneuvers of one study."""
 
@@ -143,6 +162,9 @@ class StudyContext:
         self.base = load_vehicle(spec.resolved_vehicle())
         self._maneuvers: dict[tuple[str, str], Any] = {}
         self._lc_vehicles: dict[str, Any] = {}
+        # the vehicles of the design evaluated last, by load case name, and its changes' key
+        self._design_key: str | None = None
+        self._design_vehicles: dict[str, Any] = {}
         # the runs every design makes: the road and layer caches hold them all (a design then
         # pays only for what its own changes touch)
         self.cache_sizes = reserve_for(len(spec.runs()))
@@ -164,10 +186,23 @@ class StudyContext:
 
     def vehicle(self, changes: Mapping[str, Any], lc):
         """The design's vehicle with the load case's masses on it (one derivation:
-        :meth:`Vehicle.with_changes <offhighway.vehicle.model.Vehicle.with_changes>`)."""
+        :meth:`Vehicle.with_changes <offhighway.vehicle.model.Vehicle.with_changes>`), kept for the
+        design being evaluated: its linkage check and its runs on the load case share one vehicle
+        (a design that moves a hardpoint derives and checks its vehicle ~30 ms).  Kept by the
+        changes' values (:func:`changes_key`) and the load case's name; a new design's changes
+        drop the previous design's vehicles."""
         if not changes:
             return self.load_case_vehicle(lc)
-        return self.base.with_changes(changes, masses=load_case_masses(lc) or None)
+        key = changes_key(changes)
+        if key is None:                     # a value with no exact key: derived every time
+            return self.base.with_changes(changes, masses=load_case_masses(lc) or None)
+        if key != self._design_key:
+            self._design_key, self._design_vehicles = key, {}
+        veh = self._design_vehicles.get(lc.name)
+        if veh is None:
+            veh = self.base.with_changes(changes, masses=load_case_masses(lc) or None)
+            self._design_vehicles[lc.name] = veh
+        return veh
 
     def run(self, changes: Mapping[str, Any], lc, sc):
         """The real-time result of one (design, load case, scenario): a time history (a run that
