@@ -37,3 +37,25 @@ def test_poly_block_reproduces_a_bicubic_polynomial_exactly():
         interp.poly_block(coef, 1, nt, nr, t0, dt, r0, dr, t, r, out)
         exact = (1 + 2 * t - t ** 3 + 0.5 * r ** 2 * t + r ** 3, 2 - 3 * t ** 2 + 0.5 * r ** 2, r * t + 3 * r ** 2)
         assert np.allclose(out[0], exact, rtol=1e-12, atol=1e-12)
+
+
+def test_compiled_patch_coefficients_are_numpys_einsum_bit_for_bit(monkeypatch):
+    """The compiled per-cell coefficients are ``HM^T G HM`` summed as numpy.einsum sums it: every
+    bit equal (signed zeros included) over values spanning twelve decades and grids down to one
+    cell; and :func:`cell_coefficients` gives the same bits compiled and not."""
+    rng = np.random.default_rng(5)
+    hm = interp._HM
+    for shape in ((1, 1), (2, 9), (30, 20), (40, 20)):
+        G = rng.standard_normal(shape + (4, 4)) * 10.0 ** rng.uniform(-6, 6, shape + (4, 4))
+        G[0, 0, 1, 2] = -0.0
+        ref = np.einsum("pa,xypq,qb->xyab", hm, G, hm).reshape(shape + (16,))
+        out = np.empty(shape + (16,))
+        interp.patch_monomials(G, hm, out)
+        assert np.array_equal(out.view(np.int64), ref.view(np.int64)), shape
+    nt, nr, dt, dr = 9, 6, 0.01, 0.03
+    f, ft, fr, ftr = (rng.standard_normal(nt * nr) for _ in range(4))
+    compiled = interp.cell_coefficients(f, ft, fr, ftr, nt, nr, dt, dr)
+    monkeypatch.setattr(interp, "COMPILED", False)
+    plain = interp.cell_coefficients(f, ft, fr, ftr, nt, nr, dt, dr)
+    assert compiled.shape == plain.shape == (nt - 1, nr - 1, 16)
+    assert np.array_equal(compiled.view(np.int64), plain.view(np.int64))

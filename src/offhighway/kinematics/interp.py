@@ -30,10 +30,13 @@ try:
         if not hasattr(out, "py_func"):      # NUMBA_DISABLE_JIT=1 returns the function itself
             out.py_func = fn
         return out
+    #: whether the kernels run compiled (not under NUMBA_DISABLE_JIT=1)
+    COMPILED = not numba.config.DISABLE_JIT
 except ImportError:  # pragma: no cover - numba is a dependency; keep the source usable
     def _jit(fn):
         fn.py_func = fn
         return fn
+    COMPILED = False
 
 
 def _cell(x, x0, dx, n):
@@ -175,8 +178,34 @@ def cell_coefficients(f, ft, fr, ftr, nt, nr, dt, dr):
         for b, (dj, kind_r) in enumerate(((0, 0), (1, 0), (0, 1), (1, 1))):
             src = (F, Fr, Ft, Ftr)[kind_t * 2 + kind_r]
             G[:, :, a, b] = src[di:nt - 1 + di, dj:nr - 1 + dj]
+    if COMPILED:                  # the same sums, compiled (numpy's three-operand einsum is ~10x slower)
+        A = np.empty((nt - 1, nr - 1, 16))
+        patch_monomials(G, _HM, A)
+        return A
     A = np.einsum("pa,xypq,qb->xyab", _HM, G, _HM)          # A = HM^T G HM, per cell
     return np.ascontiguousarray(A.reshape(nt - 1, nr - 1, 16))
+
+
+def _patch_monomials(G, hm, out):
+    """``out[x, y, 4a + b] = sum_pq (hm[p, a] G[x, y, p, q]) hm[q, b]`` (``HM^T G HM`` per cell):
+    each sum from +0 over p, then q, each product left to right -- the order and rounding of
+    ``numpy.einsum("pa,xypq,qb->xyab", hm, G, hm)``, so that both give the same bits (compiled
+    without fused multiply-adds)."""
+    acc = np.empty(16)
+    for x in range(G.shape[0]):
+        for y in range(G.shape[1]):
+            acc[:] = 0.0
+            for p in range(4):
+                for q in range(4):
+                    g = G[x, y, p, q]
+                    for a in range(4):
+                        t = hm[p, a] * g
+                        for b in range(4):
+                            acc[4 * a + b] = t * hm[q, b] + acc[4 * a + b]
+            out[x, y, :] = acc
+
+
+patch_monomials = _jit(_patch_monomials)
 
 
 def _poly_block(coef, nq, nt, nr, t0, dt, r0, dr, t, r, out):
