@@ -2,10 +2,11 @@
 metrics, and the objectives and constraints aggregated from them.
 
 This is what a worker runs.  A worker keeps, per study, the base vehicle, the load cases'
-vehicles and the scenarios' maneuvers (built once per process); the real-time model's own
-caches (K&C tables keyed on the geometry, the sampled road grid per maneuver, the tyre contact
-layers per load) make a design that changes no hardpoint pay only for its own vehicle,
-static state and integration.
+vehicles and the scenarios' maneuvers (built once per process), and the vehicles of the design it
+is evaluating (one per load case: a hardpoint design's linkage check and its runs share them); the
+real-time model's own caches (K&C tables keyed on the geometry, the sampled road grid per
+maneuver, the tyre contact layers per load) make a design that changes no hardpoint pay only for
+its own vehicle, static state and integration.
 
 A run that reaches a physical limit of the tractor (:func:`physical_limit`: it overturns, it
 runs off the road's course, it cannot stand on a slope) ranks its design as **infeasible, with
@@ -162,9 +163,8 @@ class StudyContext:
         self.base = load_vehicle(spec.resolved_vehicle())
         self._maneuvers: dict[tuple[str, str], Any] = {}
         self._lc_vehicles: dict[str, Any] = {}
-        # the vehicles of the design evaluated last, by load case name, and its changes' key
-        self._design_key: str | None = None
-        self._design_vehicles: dict[str, Any] = {}
+        # the design evaluated last: its changes' key and its vehicles by load case name
+        self._design: tuple[str | None, dict[str, Any]] = (None, {})
         # the runs every design makes: the road and layer caches hold them all (a design then
         # pays only for what its own changes touch)
         self.cache_sizes = reserve_for(len(spec.runs()))
@@ -188,20 +188,22 @@ class StudyContext:
         """The design's vehicle with the load case's masses on it (one derivation:
         :meth:`Vehicle.with_changes <offhighway.vehicle.model.Vehicle.with_changes>`), kept for the
         design being evaluated: its linkage check and its runs on the load case share one vehicle
-        (a design that moves a hardpoint derives and checks its vehicle ~30 ms).  Kept by the
-        changes' values (:func:`changes_key`) and the load case's name; a new design's changes
-        drop the previous design's vehicles."""
+        (a derivation validates the whole file again and, for a moved linkage, checks that it
+        assembles and holds the strut's load).  Kept by the changes' values (:func:`changes_key`)
+        and the load case's name; a new design's changes drop the previous design's vehicles."""
         if not changes:
             return self.load_case_vehicle(lc)
         key = changes_key(changes)
         if key is None:                     # a value with no exact key: derived every time
             return self.base.with_changes(changes, masses=load_case_masses(lc) or None)
-        if key != self._design_key:
-            self._design_key, self._design_vehicles = key, {}
-        veh = self._design_vehicles.get(lc.name)
+        # one (key, vehicles) pair read and replaced whole: threads evaluating two designs at once
+        # each keep to their own design's vehicles
+        design = self._design
+        if design[0] != key:
+            design = self._design = (key, {})
+        veh = design[1].get(lc.name)
         if veh is None:
-            veh = self.base.with_changes(changes, masses=load_case_masses(lc) or None)
-            self._design_vehicles[lc.name] = veh
+            veh = design[1][lc.name] = self.base.with_changes(changes, masses=load_case_masses(lc) or None)
         return veh
 
     def run(self, changes: Mapping[str, Any], lc, sc):
