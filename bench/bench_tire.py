@@ -1,6 +1,6 @@
 """Benchmark: combined-slip single-tyre Magic Formula 5.2 evaluations per second, one core.
 
-Runs the compiled kernel :func:`offhighway.tire.kernel.mf52_eval` inside a
+Runs the compiled kernel :func:`offhighway.tire.kernel.mf_eval` inside a
 compiled loop (as the real-time model's right-hand side calls it), over varied
 inputs from the bundled rear tyre, and prints evaluations per second and the
 ratio to the 2 million/s target.  Also prints the numpy path's rate and the
@@ -20,7 +20,7 @@ os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 import numpy as np  # noqa: E402
 from numba import njit  # noqa: E402
 
-from offhighway.tire import Tire, mf52_eval, mf52_eval4, pack_params  # noqa: E402
+from offhighway.tire import Tire, mf_eval, mf_eval4, pack_params  # noqa: E402
 
 TARGET = 2.0e6
 ROOT = Path(__file__).resolve().parents[1]
@@ -32,7 +32,7 @@ def _loop(p, fz, kappa, alpha, gamma, vx, n_rep):
     n = fz.shape[0]
     for _ in range(n_rep):
         for i in range(n):
-            fx, fy, mx, my, mz = mf52_eval(p, fz[i], kappa[i], alpha[i], gamma[i], vx[i], 1.0, 1)
+            fx, fy, mx, my, mz = mf_eval(p, fz[i], kappa[i], alpha[i], gamma[i], vx[i], 1.0, 1)
             acc += fx + fy + mx + my + mz
     return acc
 
@@ -45,7 +45,7 @@ def _loop4(P, fz, kappa, alpha, gamma, vx, n_rep, out):
     for _ in range(n_rep):
         for i in range(n):
             j = 4 * i
-            mf52_eval4(P, fz[j:j + 4], kappa[j:j + 4], alpha[j:j + 4], gamma[j:j + 4], vx[j:j + 4], mu, 1, out)
+            mf_eval4(P, fz[j:j + 4], kappa[j:j + 4], alpha[j:j + 4], gamma[j:j + 4], vx[j:j + 4], mu, 1, out)
             acc += out[0, 0] + out[3, 4]
     return acc
 

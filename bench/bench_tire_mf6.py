@@ -2,7 +2,7 @@
 
 Both tyres are the tractor's rear tyre: the bundled MF 5.2 file and its MF 6.1 rewrite
 (``tests/data/tir/mf61_rear_650_65R38.tir``, every 6.x term non-zero).  The kernel
-:func:`offhighway.tire.kernel.mf52_eval` runs inside a compiled loop (as the real-time model's
+:func:`offhighway.tire.kernel.mf_eval` runs inside a compiled loop (as the real-time model's
 right-hand side calls it) over the same varied inputs (loads 0.3-1.8 FNOMIN, slips, slip angles,
 cambers of both signs, so MF 6.x's second lateral-force evaluation at zero camber is needed), pure
 and combined slip; the script prints the rates and the ratio MF 6.1 / MF 5.2.  Timings are the best
@@ -22,7 +22,7 @@ os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 import numpy as np  # noqa: E402
 from numba import njit  # noqa: E402
 
-from offhighway.tire import Tire, mf52_eval, pack_params  # noqa: E402
+from offhighway.tire import Tire, mf_eval, pack_params  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 MF52 = ROOT / "src" / "offhighway" / "data" / "tires" / "rear_650_65R38.tir"
@@ -34,7 +34,7 @@ def _loop(p, fz, kappa, alpha, gamma, vx, combined, n_rep):
     acc = 0.0
     for _ in range(n_rep):
         for i in range(fz.shape[0]):
-            fx, fy, mx, my, mz = mf52_eval(p, fz[i], kappa[i], alpha[i], gamma[i], vx[i], 1.0, combined)
+            fx, fy, mx, my, mz = mf_eval(p, fz[i], kappa[i], alpha[i], gamma[i], vx[i], 1.0, combined)
             acc += fx + fy + mx + my + mz
     return acc
 

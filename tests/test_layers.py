@@ -255,7 +255,6 @@ def file_circles(graph: dict[str, set[str]]) -> list[list[str]]:
 #: file circles inside modules that other work owns right now, each to be broken there; a circle
 #: not named here fails the test below (an entry that no longer closes a circle is dropped)
 KNOWN_CIRCLES = {
-    frozenset({"offhighway.tire.mf52", "offhighway.tire.mf6"}): "owned by the RHS work; to be broken next",
     frozenset({"offhighway.realtime.run", "offhighway.realtime.statics"}): "owned by the RHS work; to be broken next",
     frozenset({"offhighway.vehicle.assembly", "offhighway.vehicle.equilibrium", "offhighway.vehicle.model",
                "offhighway.vehicle.strut_load", "offhighway.vehicle.variants"}):

@@ -97,7 +97,7 @@ def test_tyre_scaling_parameter_is_the_tyre_with_that_scaling(tractor, axle, nam
     from offhighway.realtime import prepare
     from offhighway.realtime.layout import P_TY_N, P_TY_OFF
     from offhighway.tire.coefficients import N_PARAMS
-    from offhighway.tire.kernel import mf52_eval
+    from offhighway.tire.kernel import mf_eval
     man = oh.maneuvers.standard("bump", tractor, x_bump=1.0, duration=0.1)
     base = prepare(tractor, man).p
     p = prepare(tractor.with_changes({f"tire.{axle}.{name}": 0.8}), man).p
@@ -117,7 +117,7 @@ def test_tyre_scaling_parameter_is_the_tyre_with_that_scaling(tractor, axle, nam
     old, new = base[ty_off + w * ty_n:][:N_PARAMS], p[ty_off + w * ty_n:][:N_PARAMS]
 
     def forces(tp, kappa, alpha):
-        r = mf52_eval(tp, fz, kappa, alpha, 0.0, 5.0, 1.0, True)
+        r = mf_eval(tp, fz, kappa, alpha, 0.0, 5.0, 1.0, True)
         return np.asarray(r[0], dtype=float), np.asarray(r[1], dtype=float)
 
     slip = {"LMUX": (0.5, 0.0), "LKX": (0.005, 0.0), "LMUY": (0.0, 0.5), "LKY": (0.0, 0.005)}[name]

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from offhighway.tire import mf52_eval
+from offhighway.tire import mf_eval
 from offhighway.wheel import geometry as wc
 
 
@@ -48,7 +48,7 @@ class WheelTire:
 
     def magic_formula(self, fz, kappa, alpha, gamma, vx, mu):
         if self.kernel == "compiled":
-            return mf52_eval(self.packed, fz, kappa, alpha, gamma, vx, mu, 1 if self.combined else 0)
+            return mf_eval(self.packed, fz, kappa, alpha, gamma, vx, mu, 1 if self.combined else 0)
         out = self.tire.steady_state(fz, kappa, alpha, gamma, vx=vx, mu=mu, side=self.side,
                                      mode="combined" if self.combined else "pure")
         return tuple(float(np.asarray(o)) for o in out)

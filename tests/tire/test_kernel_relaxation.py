@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from offhighway.tire import Tire, mf52_batch, mf52_eval, mf52_eval4, pack_params
+from offhighway.tire import Tire, mf_batch, mf_eval, mf_eval4, pack_params
 from offhighway.tire import kernel
 from offhighway.tire.coefficients import N_PARAMS
 
@@ -47,12 +47,12 @@ def test_kernel_equals_numpy(tire, mode, side):
     ref = np.stack(tire.steady_state(fz, kappa, alpha, gamma, vx=vx, mode=mode, mu=mu, side=side), axis=1)
     p = pack_params(tire, side)
     assert p.shape == (N_PARAMS,) and p.dtype == np.float64
-    out = mf52_batch(p, fz, kappa, alpha, gamma, vx, mu, int(mode == "combined"), np.zeros((len(fz), 5)))
+    out = mf_batch(p, fz, kappa, alpha, gamma, vx, mu, int(mode == "combined"), np.zeros((len(fz), 5)))
     scale = tire.fnomin
     np.testing.assert_allclose(out, ref, rtol=1e-9, atol=1e-9 * scale)
     # the uncompiled top level gives the same
     for i in range(0, len(fz), 37):
-        r = mf52_eval.py_func(p, fz[i], kappa[i], alpha[i], gamma[i], vx[i], mu[i], int(mode == "combined"))
+        r = mf_eval.py_func(p, fz[i], kappa[i], alpha[i], gamma[i], vx[i], mu[i], int(mode == "combined"))
         np.testing.assert_allclose(r, ref[i], rtol=1e-9, atol=1e-9 * scale)
 
 
@@ -66,17 +66,38 @@ def test_four_tyre_kernel_matches_single():
     gamma = np.array([0.01, -0.01, 0.0, 0.02])
     vx = np.full(4, 8.0)
     mu = np.ones(4)
-    out = mf52_eval4(P, fz, kappa, alpha, gamma, vx, mu, 1, np.zeros((4, 5)))
+    out = mf_eval4(P, fz, kappa, alpha, gamma, vx, mu, 1, np.zeros((4, 5)))
     for i in range(4):
-        np.testing.assert_allclose(out[i], mf52_eval(P[i], fz[i], kappa[i], alpha[i], gamma[i], vx[i], 1.0, 1))
+        np.testing.assert_allclose(out[i], mf_eval(P[i], fz[i], kappa[i], alpha[i], gamma[i], vx[i], 1.0, 1))
+
+
+def test_deprecated_names_warn_at_each_use_and_give_the_new_ones():
+    """The kernels' former ``mf52_*`` names, on the package and on the kernel module, and the
+    label-only ``check_mf52_format`` still resolve: each use warns and gives the function now named
+    otherwise (the label: the first item of ``check_mf_format``)."""
+    import offhighway.tire as tire_pkg
+    from offhighway.tire import tir
+    for old, new in (("mf52_eval", mf_eval), ("mf52_eval_flags", kernel.mf_eval_flags), ("mf52_eval4", mf_eval4),
+                     ("mf52_batch", mf_batch)):
+        for module in (tire_pkg, kernel, tire_pkg):          # twice on the package: never cached there
+            with pytest.warns(DeprecationWarning, match=f"{old} is deprecated: use .*{new.__name__}"):
+                assert getattr(module, old) is new
+    parsed = tir.read_tir(FRONT)
+    for module in (tire_pkg, tir):
+        with pytest.warns(DeprecationWarning, match=r"check_mf52_format is deprecated: use .*check_mf_format\(tir\)\[0\]"):
+            label = module.check_mf52_format(parsed)
+        assert label == tir.check_mf_format(parsed)[0] == "PAC2002"
+    assert "mf52_eval" not in tire_pkg.__all__ and "mf52_eval" not in vars(tire_pkg)
+    with pytest.raises(AttributeError):
+        _ = kernel.mf52_nothing
 
 
 def test_kernel_runs_with_jit_disabled():
-    code = ("import numpy as np; from offhighway.tire import Tire, pack_params, mf52_eval;"
+    code = ("import numpy as np; from offhighway.tire import Tire, pack_params, mf_eval;"
             f"t = Tire.from_tir(r'{FRONT}'); p = pack_params(t, 'right');"
-            "r = mf52_eval(p, 15000.0, 0.1, 0.05, 0.02, 6.0, 0.9, 1);"
+            "r = mf_eval(p, 15000.0, 0.1, 0.05, 0.02, 6.0, 0.9, 1);"
             "e = [float(v) for v in t.steady_state(15000.0, 0.1, 0.05, 0.02, vx=6.0, mu=0.9, side='right')];"
-            "assert type(mf52_eval).__name__ == 'function', type(mf52_eval);"
+            "assert type(mf_eval).__name__ == 'function', type(mf_eval);"
             "assert np.allclose(r, e, rtol=1e-9), (r, e); print('ok')")
     env = dict(os.environ, NUMBA_DISABLE_JIT="1", PYTHONPATH=str(ROOT / "src"))
     res = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)

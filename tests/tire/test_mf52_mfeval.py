@@ -33,7 +33,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from offhighway.tire import Tire, mf52_batch, pack_params
+from offhighway.tire import Tire, mf_batch, pack_params
 
 from .helpers import FEDA, MAN, ref_tir
 
@@ -52,7 +52,7 @@ def _ours(tire, ref, compiled):
     if not compiled:
         return dict(zip(NAMES, tire.steady_state(*args, vx=ref["vx"], mode="combined", limit_inputs=False)))
     n = len(ref["fz"])
-    out = mf52_batch(pack_params(tire, "left", limit_inputs=False), *args, ref["vx"], np.ones(n), 1,
+    out = mf_batch(pack_params(tire, "left", limit_inputs=False), *args, ref["vx"], np.ones(n), 1,
                      np.zeros((n, 5)))
     return dict(zip(NAMES, out.T))
 

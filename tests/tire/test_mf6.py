@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from offhighway.errors import FileFormatError, InvalidValueError, MissingFieldError, OffhighwayError
-from offhighway.tire import Tire, mf52_batch, pack_params
+from offhighway.tire import Tire, mf_batch, pack_params
 from offhighway.tire.coefficients import INDEX, MF6_ONLY
 from offhighway.tire.kernel import relaxation_lengths
 
@@ -211,7 +211,7 @@ def test_numpy_and_kernel_match_the_independent_reference(path, combined):
             rel = np.abs(ours - ref[m]) / scale[m]
             assert rel.max() < 1e-9, (NAMES[int(np.argmax(rel.max(0)))], rel.max())
             out = np.zeros((int(m.sum()), 5))
-            mf52_batch(pack_params(t), fz[m], k[m], a[m], g[m], v[m], np.ones(int(m.sum())), int(combined), out)
+            mf_batch(pack_params(t), fz[m], k[m], a[m], g[m], v[m], np.ones(int(m.sum())), int(combined), out)
             rel = np.abs(out - ref[m]) / scale[m]
             assert rel.max() < 1e-9, (NAMES[int(np.argmax(rel.max(0)))], rel.max())
 
@@ -233,7 +233,7 @@ def test_kernel_matches_numpy_with_limits_mirroring_modes_and_low_speed(front):
         t.use_mode = use_mode
         for combined in (0, 1):
             out = np.zeros((n, 5))
-            mf52_batch(pack_params(t, side, limit), fz, k, a, g, vx, mu, combined, out)
+            mf_batch(pack_params(t, side, limit), fz, k, a, g, vx, mu, combined, out)
             ref = np.stack(t.steady_state(fz, k, a, g, vx=vx, mu=mu, side=side, limit_inputs=limit,
                                           mode="combined" if combined else "pure"), -1)
             assert np.all(np.isfinite(out))

@@ -43,7 +43,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from offhighway.tire import Tire, mf52_batch, mf6, pack_params
+from offhighway.tire import Tire, mf_batch, mf6, pack_params
 
 DATA = Path(__file__).resolve().parents[1] / "data" / "tir"
 CSV = DATA / "mfeval" / "mfeval61_owned_reference.csv"
@@ -71,7 +71,7 @@ def _ours(tire, ref, compiled=False, forces=None):
             res = forces(t.params, *args, vx=ref["vx"][m], combined=True, limit=False, pressure=pres)
         elif compiled:
             n = int(m.sum())
-            res = mf52_batch(pack_params(t, "left", limit_inputs=False), *args, ref["vx"][m], np.ones(n), 1,
+            res = mf_batch(pack_params(t, "left", limit_inputs=False), *args, ref["vx"][m], np.ones(n), 1,
                              np.zeros((n, 5))).T
         else:
             res = t.steady_state(*args, vx=ref["vx"][m], mode="combined")      # fitted side: no mirroring

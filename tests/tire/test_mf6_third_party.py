@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from offhighway.tire import Tire, mf52_batch, pack_params
+from offhighway.tire import Tire, mf_batch, pack_params
 
 from .helpers import REFERENCE
 
@@ -63,7 +63,7 @@ def test_finite_over_its_validity_ranges(tire):
         ours = np.stack(t.steady_state(F, K, A, G, vx=16.6, side=side, mode=mode), -1)
         assert np.all(np.isfinite(ours)), (pres, side, mode)
         out = np.zeros((F.size, 5))
-        mf52_batch(pack_params(t, side), F, K, A, G, np.full(F.size, 16.6), np.ones(F.size), int(mode == "combined"), out)
+        mf_batch(pack_params(t, side), F, K, A, G, np.full(F.size, 16.6), np.ones(F.size), int(mode == "combined"), out)
         np.testing.assert_allclose(out, ours, rtol=1e-9, atol=1e-9 * t.fnomin)
         sk, sa = t.relaxation_lengths(fz)
         assert np.all(np.isfinite(sk)) and np.all(np.isfinite(sa))

@@ -6,8 +6,8 @@ import re
 import numpy as np
 import pytest
 
-from offhighway.tire import Tire, mf52
-from offhighway.tire.kernel import mf52_batch, mf52_eval_flags
+from offhighway.tire import Tire, mf52, mf_common
+from offhighway.tire.kernel import mf_batch, mf_eval_flags
 from offhighway.tire.limits import BITS, LIM_ALPHA, LIM_FZ_MAX, LIM_FZ_MIN, LIM_GAMMA, LIM_KAPPA, counts
 
 from .helpers import FRONT, REAR
@@ -90,7 +90,7 @@ def test_lift_off_stays_zero_and_unflagged(front):
         assert all(float(v) == 0.0 for v in front.steady_state(fz, 3.0, 1.0, 0.5))
         assert not any(bool(v) for v in front.limited(fz, 3.0, 1.0, 0.5).values())
     p = front.pack()
-    assert mf52_eval_flags(p, 0.0, 3.0, 1.0, 0.5, 8.0, 1.0, 1)[5] == 0.0
+    assert mf_eval_flags(p, 0.0, 3.0, 1.0, 0.5, 8.0, 1.0, 1)[5] == 0.0
 
 
 def test_limited_names_each_input(front):
@@ -128,11 +128,11 @@ def test_switch_on_the_tyre_and_with_limits(front):
     raw = front.with_limits(False)
     assert front.limit_inputs and not raw.limit_inputs
     _same(raw.steady_state(FZ, 1.5, 0.0, 0.0), front.steady_state(FZ, 1.5, 0.0, 0.0, limit_inputs=False))
-    assert raw.pack()[mf52_index("LIMIT")] == 0.0 and front.pack()[mf52_index("LIMIT")] == 1.0
-    assert front.pack(limit_inputs=False)[mf52_index("LIMIT")] == 0.0
+    assert raw.pack()[pack_index("LIMIT")] == 0.0 and front.pack()[pack_index("LIMIT")] == 1.0
+    assert front.pack(limit_inputs=False)[pack_index("LIMIT")] == 0.0
 
 
-def mf52_index(name):
+def pack_index(name):
     from offhighway.tire.coefficients import INDEX
     return INDEX[name]
 
@@ -154,13 +154,13 @@ def test_numpy_and_kernel_agree(tir, side, limit):
     mu = rng.uniform(0.3, 1.2, n)
     mirror = t.mirrored(side)
     ref = mf52.forces(t.params, fz, kappa, alpha, gamma, vx=vx, mu=mu, combined=True, mirror=mirror, limit=limit)
-    out = mf52_batch(t.pack(side, limit_inputs=limit), fz, kappa, alpha, gamma, vx, mu, 1, np.zeros((n, 5)))
+    out = mf_batch(t.pack(side, limit_inputs=limit), fz, kappa, alpha, gamma, vx, mu, 1, np.zeros((n, 5)))
     scale = np.array([1.0, 1.0, t.unloaded_radius, t.unloaded_radius, t.unloaded_radius]) * t.fnomin
     for c in range(5):
         np.testing.assert_allclose(out[:, c], ref[c], rtol=1e-9, atol=1e-9 * scale[c])
     p = t.pack(side, limit_inputs=limit)
-    masks = np.array([mf52_eval_flags(p, *a, 1.0, 1)[5] for a in zip(fz, kappa, alpha, gamma, vx)])
-    np.testing.assert_array_equal(masks.astype(int), mf52.limit_flags(t.params, fz, kappa, alpha, gamma, mirror))
+    masks = np.array([mf_eval_flags(p, *a, 1.0, 1)[5] for a in zip(fz, kappa, alpha, gamma, vx)])
+    np.testing.assert_array_equal(masks.astype(int), mf_common.limit_flags(t.params, fz, kappa, alpha, gamma, mirror))
     for bit in (LIM_FZ_MAX, LIM_FZ_MIN, LIM_KAPPA, LIM_ALPHA, LIM_GAMMA):
         assert np.any(masks.astype(int) & bit)                   # every limit was exercised
 

@@ -1,4 +1,4 @@
-"""FMI 2.0 co-simulation export of the real-time model.
+"""FMI 2.0 and 3.0 co-simulation export of the real-time model (3.0 through the native shim).
 
 :func:`export` writes an FMU (built with pythonfmu) whose inputs are a host's rack (or road-wheel
 angle), drive and brake torques and road heights, whose parameters are the vehicle file's main

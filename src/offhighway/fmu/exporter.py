@@ -1,5 +1,5 @@
-"""``export(vehicle, ..., out=...)``: write the real-time model of a vehicle as an FMI 2.0
-co-simulation FMU (pythonfmu).
+"""``export(vehicle, ..., out=...)``: write the real-time model of a vehicle as an FMI 2.0 or 3.0
+co-simulation FMU (pythonfmu; 3.0 through the native shim, :mod:`.fmi3`).
 
 The FMU embeds, under ``resources/``, the vehicle file (with its tyre files and a surrogate strut's
 weights file beside it under fixed names, so the FMU depends on no path of the exporting

@@ -46,7 +46,7 @@ import numpy as np
 
 from .._numba import njit
 from ..road.grid import grid_height_normal_s
-from ..tire import mf52_eval
+from ..tire import mf_eval
 from ..tire.kernel import relaxation_lengths
 from ..wheel.geometry import radial_contact_s
 from ..wheel.tire_on_road import (R_ALPHA, R_DALPHA, R_DKAPPA, R_F_X, R_GAMMA, R_KAPPA, R_LIMITED, R_OK, R_R_EFF,
@@ -236,10 +236,10 @@ def tires_eval(q, qt, widx, cidx, loc, ax0, tp, vt, extra, rhead, rz, post, vpos
             dk, da = 1e-4, 1e-4
             vref = max(abs(vx), 1.0)
             kt, at = r[R_KAPPA], r[R_ALPHA]
-            fxp, _a, _b, _c, _d = mf52_eval(tp[i], fz, kt + dk, at, r[R_GAMMA], vref, mu, combined)
-            fxm, _a, _b, _c, _d = mf52_eval(tp[i], fz, kt - dk, at, r[R_GAMMA], vref, mu, combined)
-            _a, fyp, _b, _c, _d = mf52_eval(tp[i], fz, kt, at + da, r[R_GAMMA], vref, mu, combined)
-            _a, fym, _b, _c, _d = mf52_eval(tp[i], fz, kt, at - da, r[R_GAMMA], vref, mu, combined)
+            fxp, _a, _b, _c, _d = mf_eval(tp[i], fz, kt + dk, at, r[R_GAMMA], vref, mu, combined)
+            fxm, _a, _b, _c, _d = mf_eval(tp[i], fz, kt - dk, at, r[R_GAMMA], vref, mu, combined)
+            _a, fyp, _b, _c, _d = mf_eval(tp[i], fz, kt, at + da, r[R_GAMMA], vref, mu, combined)
+            _a, fym, _b, _c, _d = mf_eval(tp[i], fz, kt, at - da, r[R_GAMMA], vref, mu, combined)
             o[C_K_KAPPA] = (fxp - fxm) / (2 * dk)
             o[C_K_ALPHA] = (fyp - fym) / (2 * da)
         if r[R_OK] == 0.0:

@@ -26,11 +26,27 @@ The contact frame is TYDEX W: ``x_dir = spin_axis x n`` normalised, ``y_dir = n 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any, Protocol
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import InvalidValueError
+from ._types import FloatArray
+
+
+class RoadSurface(Protocol):
+    """What the contact search asks of a road (:class:`offhighway.road.base.Road` answers it): the
+    height [m], the unit normal and the friction factor [-] at the ground coordinates ``x``, ``y``
+    [m] (numbers or arrays)."""
+
+    def height(self, x: Any, y: Any) -> Any: ...
+
+    def normal(self, x: Any, y: Any) -> Any: ...
+
+    def friction(self, x: Any, y: Any) -> Any: ...
 
 
 @dataclass(frozen=True)
@@ -55,12 +71,13 @@ class Contact:
     friction: float
 
 
-def _unit(v):
+def _unit(v: FloatArray) -> FloatArray:
     n = np.linalg.norm(v)
     return v / n if n > 0 else v
 
 
-def plane_contact(center, spin_axis, p0, n, r0, friction=1.0, model="point", slope=0.0) -> Contact:
+def plane_contact(center: ArrayLike, spin_axis: ArrayLike, p0: Any, n: ArrayLike, r0: float, friction: float = 1.0,
+                  model: str = "point", slope: float = 0.0) -> Contact:
     """Contact of a wheel (centre ``center``, ``spin_axis``, free radius ``r0`` [m]) with the plane
     through ``p0`` with unit normal ``n``: the contact point is where the wheel-plane radius
     perpendicular to the spin axis, pointing towards the road, meets the plane."""
@@ -79,7 +96,7 @@ def plane_contact(center, spin_axis, p0, n, r0, friction=1.0, model="point", slo
                    float(p0[2]), float(slope), float(friction))
 
 
-def point_contact(road, center, spin_axis, r0) -> Contact:
+def point_contact(road: RoadSurface, center: Any, spin_axis: ArrayLike, r0: float) -> Contact:
     """Single-point contact on ``road`` (an :class:`offhighway.road.base.Road`)."""
     cx, cy = float(center[0]), float(center[1])
     h = float(np.asarray(road.height(cx, cy)))
@@ -89,7 +106,7 @@ def point_contact(road, center, spin_axis, r0) -> Contact:
     return plane_contact(center, spin_axis, (cx, cy, h), n, r0, mu, "point", slope)
 
 
-def contact_half_length(rho, r0, q_a1=None, q_a2=None):
+def contact_half_length(rho: float, r0: float, q_a1: float | None = None, q_a2: float | None = None) -> float:
     """Contact patch half length ``a`` [m] at deflection ``rho`` [m]: MF-Swift
     ``R0 (Q_A2 rho/R0 + Q_A1 sqrt(rho/R0))`` when Q_A1/Q_A2 are given, else the
     geometric chord ``sqrt(2 R0 rho - rho^2)`` of the undeformed circle."""
@@ -102,12 +119,12 @@ def contact_half_length(rho, r0, q_a1=None, q_a2=None):
     return math.sqrt(max(2.0 * r0 * rho - rho * rho, 0.0))
 
 
-def check_cams(source, shift, length, height, order, r0=None) -> None:
+def check_cams(source: str, shift: Any, length: Any, height: Any, order: Any, r0: Any = None) -> None:
     """Raise :class:`~offhighway.errors.InvalidValueError` for tandem-cam parameters that break
     the cams: ``shift`` [-] must be finite and >= 0, ``length``, ``height`` [-] finite and > 0,
     ``order`` [-] finite and >= 1 (the superellipse exponent, a divisor), ``r0`` [m] finite and
     > 0 when given.  ``source`` names the caller in the message."""
-    checks = (("ELLIPS_SHIFT", shift, lambda v: v >= 0.0, ">= 0"),
+    checks: tuple[tuple[str, Any, Callable[[float], bool], str], ...] = (("ELLIPS_SHIFT", shift, lambda v: v >= 0.0, ">= 0"),
               ("ELLIPS_LENGTH", length, lambda v: v > 0.0, "> 0"),
               ("ELLIPS_HEIGHT", height, lambda v: v > 0.0, "> 0"),
               ("ELLIPS_ORDER", order, lambda v: v >= 1.0, ">= 1"))
@@ -122,15 +139,17 @@ def check_cams(source, shift, length, height, order, r0=None) -> None:
             raise InvalidValueError(source, name, value, f"must be finite and {rule}")
 
 
-def cam_offsets(u, be, ce):
+def cam_offsets(u: ArrayLike, be: float, ce: float) -> FloatArray:
     """Height [m] of a superellipse cam's lower boundary above its lowest point at
     normalised position ``u = x/ae`` in [-1, 1]: ``be (1 - (1 - |u|^ce)^(1/ce))``."""
-    u = np.clip(np.abs(u), 0.0, 1.0)
-    return be * (1.0 - (1.0 - u ** ce) ** (1.0 / ce))
+    w: FloatArray = np.clip(np.abs(u), 0.0, 1.0)
+    return be * (1.0 - (1.0 - w ** ce) ** (1.0 / ce))
 
 
-def enveloping_contact(road, center, spin_axis, r0, *, shift=0.8, length=1.0, height=1.0, order=1.8,
-                       q_a1=None, q_a2=None, deflection_hint=None, step=0.005) -> Contact:
+def enveloping_contact(road: RoadSurface, center: Any, spin_axis: ArrayLike, r0: float, *, shift: float = 0.8,
+                       length: float = 1.0, height: float = 1.0, order: float = 1.8, q_a1: float | None = None,
+                       q_a2: float | None = None, deflection_hint: float | None = None,
+                       step: float = 0.005) -> Contact:
     """Tandem elliptical-cam effective road contact (see the module docstring).
 
     ``deflection_hint`` [m] sets the contact length (and so the tandem base);
@@ -166,7 +185,8 @@ def enveloping_contact(road, center, spin_axis, r0, *, shift=0.8, length=1.0, he
     return plane_contact(center, spin_axis, (cx, cy, w), n_eff, r0, base.friction, "enveloping", tan_b)
 
 
-def enveloped_profile(z, dx, r0, half_length, *, shift=0.8, length=1.0, height=1.0, order=1.8):
+def enveloped_profile(z: ArrayLike, dx: float, r0: float, half_length: float, *, shift: float = 0.8,
+                      length: float = 1.0, height: float = 1.0, order: float = 1.8) -> FloatArray:
     """The tandem-cam effective road height of profiles sampled every ``dx`` [m] along axis 0 of ``z``
     [m] (axis 1: independent profiles, e.g. the lateral columns of a road grid driven along +x).
 
@@ -191,7 +211,7 @@ def enveloped_profile(z, dx, r0, half_length, *, shift=0.8, length=1.0, height=1
     z2 = z.reshape(z.shape[0], -1)
     # one cam centred on every sample: a grey-scale dilation by the cam's (symmetric) lower boundary
     from scipy import ndimage      # here, not at import: SciPy takes ~1 s to load
-    cam = ndimage.grey_dilation(z2, structure=(-lift)[:, None], mode="nearest")
+    cam: FloatArray = ndimage.grey_dilation(z2, structure=(-lift)[:, None], mode="nearest")
     idx = np.arange(z2.shape[0])
     front = cam[np.clip(idx + half_base, 0, z2.shape[0] - 1)]
     rear = cam[np.clip(idx - half_base, 0, z2.shape[0] - 1)]

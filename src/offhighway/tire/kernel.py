@@ -4,42 +4,225 @@ The same equations as :func:`offhighway.tire.mf52.forces` and, for a pack whose 
 61 or 62, :func:`offhighway.tire.mf6.forces` (see there for axes and signs; the 6.x part is
 :func:`_mf6_core`, at the inflation pressure in the pack's ``PRES`` slot), written as scalar plain
 Python with :mod:`math` and compiled with
-numba (``NUMBA_DISABLE_JIT=1`` runs it uncompiled; ``mf52_eval.py_func`` is the
+numba (``NUMBA_DISABLE_JIT=1`` runs it uncompiled; ``mf_eval.py_func`` is the
 uncompiled top level).
 
 Interface: a flat float64 parameter array ``p`` from
 :func:`offhighway.tire.pack_params` (layout :data:`offhighway.tire.coefficients.PACK_NAMES`,
 per wheel: it carries the wheel's mirroring and USE_MODE flags) and scalar inputs
 
-    mf52_eval(p, fz, kappa, alpha, gamma, vx, mu, combined) -> (Fx, Fy, Mx, My, Mz)
+    mf_eval(p, fz, kappa, alpha, gamma, vx, mu, combined) -> (Fx, Fy, Mx, My, Mz)
 
 ``fz`` [N], ``kappa`` [-], ``alpha``/``gamma`` [rad], ``vx`` [m/s], ``mu`` road
 friction scaling [-], ``combined`` 1 (combined slip) or 0 (pure slip).  The inputs are limited
 to the file's validity ranges packed in ``p`` when its ``LIMIT`` slot is 1 (the rules:
-:mod:`offhighway.tire.limits`); :func:`mf52_eval_flags` also returns the bitmask of the inputs
-that were outside them.  :func:`mf52_eval4` evaluates four wheels into a (4, 5) array,
-:func:`mf52_batch` a vector of inputs, :func:`relaxation_rhs` gives the slip-state derivatives.
+:mod:`offhighway.tire.limits`); :func:`mf_eval_flags` also returns the bitmask of the inputs
+that were outside them.  :func:`mf_eval4` evaluates four wheels into a (4, 5) array,
+:func:`mf_batch` a vector of inputs, :func:`relaxation_rhs` gives the slip-state derivatives.
 """
 from __future__ import annotations
 
 import math
+import warnings
+from typing import TYPE_CHECKING
 
-
+from .._numba import njit
 from .coefficients import INDEX
 from .limits import LIM_ALPHA, LIM_FZ_MAX, LIM_FZ_MIN, LIM_GAMMA, LIM_KAPPA
 
-try:  # pragma: no cover - numba is a declared dependency
-    from numba import njit
-except ImportError:  # pragma: no cover
-    def njit(*args, **kwargs):
-        if args and callable(args[0]):
-            return args[0]
-        return lambda f: f
+if TYPE_CHECKING:
+    from ._types import FloatArray
 
-# index constants _NAME (compile-time constants for numba)
-for _name, _idx in INDEX.items():
-    globals()["_" + _name] = _idx
-del _name, _idx
+# the packed array's index of each coefficient the kernel reads, ``_NAME = INDEX["NAME"]``: module
+# globals, so that numba compiles them in as constants
+_FZ0 = INDEX["FZ0"]
+_R0 = INDEX["R0"]
+_V0 = INDEX["V0"]
+_VXLOW = INDEX["VXLOW"]
+_USE_FX = INDEX["USE_FX"]
+_USE_FY = INDEX["USE_FY"]
+_MIRROR = INDEX["MIRROR"]
+_LIMIT = INDEX["LIMIT"]
+_KPUMIN = INDEX["KPUMIN"]
+_KPUMAX = INDEX["KPUMAX"]
+_ALPMIN = INDEX["ALPMIN"]
+_ALPMAX = INDEX["ALPMAX"]
+_CAMMIN = INDEX["CAMMIN"]
+_CAMMAX = INDEX["CAMMAX"]
+_FZMIN = INDEX["FZMIN"]
+_FZMAX = INDEX["FZMAX"]
+_MFVER = INDEX["MFVER"]
+_PRES = INDEX["PRES"]
+_NOMPRES = INDEX["NOMPRES"]
+_PRESMIN = INDEX["PRESMIN"]
+_PRESMAX = INDEX["PRESMAX"]
+_LONGITUDINAL_STIFFNESS = INDEX["LONGITUDINAL_STIFFNESS"]
+_LATERAL_STIFFNESS = INDEX["LATERAL_STIFFNESS"]
+_LFZO = INDEX["LFZO"]
+_LCX = INDEX["LCX"]
+_LMUX = INDEX["LMUX"]
+_LEX = INDEX["LEX"]
+_LKX = INDEX["LKX"]
+_LHX = INDEX["LHX"]
+_LVX = INDEX["LVX"]
+_LGAX = INDEX["LGAX"]
+_LCY = INDEX["LCY"]
+_LMUY = INDEX["LMUY"]
+_LEY = INDEX["LEY"]
+_LKY = INDEX["LKY"]
+_LHY = INDEX["LHY"]
+_LVY = INDEX["LVY"]
+_LGAY = INDEX["LGAY"]
+_LTR = INDEX["LTR"]
+_LRES = INDEX["LRES"]
+_LGAZ = INDEX["LGAZ"]
+_LXAL = INDEX["LXAL"]
+_LYKA = INDEX["LYKA"]
+_LVYKA = INDEX["LVYKA"]
+_LS = INDEX["LS"]
+_LSGKP = INDEX["LSGKP"]
+_LSGAL = INDEX["LSGAL"]
+_LMX = INDEX["LMX"]
+_LVMX = INDEX["LVMX"]
+_LMY = INDEX["LMY"]
+_PCX1 = INDEX["PCX1"]
+_PDX1 = INDEX["PDX1"]
+_PDX2 = INDEX["PDX2"]
+_PDX3 = INDEX["PDX3"]
+_PEX1 = INDEX["PEX1"]
+_PEX2 = INDEX["PEX2"]
+_PEX3 = INDEX["PEX3"]
+_PEX4 = INDEX["PEX4"]
+_PKX1 = INDEX["PKX1"]
+_PKX2 = INDEX["PKX2"]
+_PKX3 = INDEX["PKX3"]
+_PHX1 = INDEX["PHX1"]
+_PHX2 = INDEX["PHX2"]
+_PVX1 = INDEX["PVX1"]
+_PVX2 = INDEX["PVX2"]
+_RBX1 = INDEX["RBX1"]
+_RBX2 = INDEX["RBX2"]
+_RCX1 = INDEX["RCX1"]
+_REX1 = INDEX["REX1"]
+_REX2 = INDEX["REX2"]
+_RHX1 = INDEX["RHX1"]
+_PTX1 = INDEX["PTX1"]
+_PTX2 = INDEX["PTX2"]
+_PTX3 = INDEX["PTX3"]
+_QSX1 = INDEX["QSX1"]
+_QSX2 = INDEX["QSX2"]
+_QSX3 = INDEX["QSX3"]
+_PCY1 = INDEX["PCY1"]
+_PDY1 = INDEX["PDY1"]
+_PDY2 = INDEX["PDY2"]
+_PDY3 = INDEX["PDY3"]
+_PEY1 = INDEX["PEY1"]
+_PEY2 = INDEX["PEY2"]
+_PEY3 = INDEX["PEY3"]
+_PEY4 = INDEX["PEY4"]
+_PKY1 = INDEX["PKY1"]
+_PKY2 = INDEX["PKY2"]
+_PKY3 = INDEX["PKY3"]
+_PHY1 = INDEX["PHY1"]
+_PHY2 = INDEX["PHY2"]
+_PHY3 = INDEX["PHY3"]
+_PVY1 = INDEX["PVY1"]
+_PVY2 = INDEX["PVY2"]
+_PVY3 = INDEX["PVY3"]
+_PVY4 = INDEX["PVY4"]
+_RBY1 = INDEX["RBY1"]
+_RBY2 = INDEX["RBY2"]
+_RBY3 = INDEX["RBY3"]
+_RCY1 = INDEX["RCY1"]
+_REY1 = INDEX["REY1"]
+_REY2 = INDEX["REY2"]
+_RHY1 = INDEX["RHY1"]
+_RHY2 = INDEX["RHY2"]
+_RVY1 = INDEX["RVY1"]
+_RVY2 = INDEX["RVY2"]
+_RVY3 = INDEX["RVY3"]
+_RVY4 = INDEX["RVY4"]
+_RVY5 = INDEX["RVY5"]
+_RVY6 = INDEX["RVY6"]
+_PTY1 = INDEX["PTY1"]
+_PTY2 = INDEX["PTY2"]
+_QSY1 = INDEX["QSY1"]
+_QSY2 = INDEX["QSY2"]
+_QSY3 = INDEX["QSY3"]
+_QSY4 = INDEX["QSY4"]
+_QBZ1 = INDEX["QBZ1"]
+_QBZ2 = INDEX["QBZ2"]
+_QBZ3 = INDEX["QBZ3"]
+_QBZ4 = INDEX["QBZ4"]
+_QBZ5 = INDEX["QBZ5"]
+_QBZ9 = INDEX["QBZ9"]
+_QBZ10 = INDEX["QBZ10"]
+_QCZ1 = INDEX["QCZ1"]
+_QDZ1 = INDEX["QDZ1"]
+_QDZ2 = INDEX["QDZ2"]
+_QDZ3 = INDEX["QDZ3"]
+_QDZ4 = INDEX["QDZ4"]
+_QDZ6 = INDEX["QDZ6"]
+_QDZ7 = INDEX["QDZ7"]
+_QDZ8 = INDEX["QDZ8"]
+_QDZ9 = INDEX["QDZ9"]
+_QEZ1 = INDEX["QEZ1"]
+_QEZ2 = INDEX["QEZ2"]
+_QEZ3 = INDEX["QEZ3"]
+_QEZ4 = INDEX["QEZ4"]
+_QEZ5 = INDEX["QEZ5"]
+_QHZ1 = INDEX["QHZ1"]
+_QHZ2 = INDEX["QHZ2"]
+_QHZ3 = INDEX["QHZ3"]
+_QHZ4 = INDEX["QHZ4"]
+_SSZ1 = INDEX["SSZ1"]
+_SSZ2 = INDEX["SSZ2"]
+_SSZ3 = INDEX["SSZ3"]
+_SSZ4 = INDEX["SSZ4"]
+_LKYC = INDEX["LKYC"]
+_LKZC = INDEX["LKZC"]
+_PPX1 = INDEX["PPX1"]
+_PPX2 = INDEX["PPX2"]
+_PPX3 = INDEX["PPX3"]
+_PPX4 = INDEX["PPX4"]
+_RBX3 = INDEX["RBX3"]
+_QSX4 = INDEX["QSX4"]
+_QSX5 = INDEX["QSX5"]
+_QSX6 = INDEX["QSX6"]
+_QSX7 = INDEX["QSX7"]
+_QSX8 = INDEX["QSX8"]
+_QSX9 = INDEX["QSX9"]
+_QSX10 = INDEX["QSX10"]
+_QSX11 = INDEX["QSX11"]
+_QSX12 = INDEX["QSX12"]
+_QSX13 = INDEX["QSX13"]
+_QSX14 = INDEX["QSX14"]
+_PPMX1 = INDEX["PPMX1"]
+_PEY5 = INDEX["PEY5"]
+_PKY4 = INDEX["PKY4"]
+_PKY5 = INDEX["PKY5"]
+_PKY6 = INDEX["PKY6"]
+_PKY7 = INDEX["PKY7"]
+_PPY1 = INDEX["PPY1"]
+_PPY2 = INDEX["PPY2"]
+_PPY3 = INDEX["PPY3"]
+_PPY4 = INDEX["PPY4"]
+_PPY5 = INDEX["PPY5"]
+_RBY4 = INDEX["RBY4"]
+_QSY5 = INDEX["QSY5"]
+_QSY6 = INDEX["QSY6"]
+_QSY7 = INDEX["QSY7"]
+_QSY8 = INDEX["QSY8"]
+_QDZ10 = INDEX["QDZ10"]
+_QDZ11 = INDEX["QDZ11"]
+_PPZ1 = INDEX["PPZ1"]
+_PPZ2 = INDEX["PPZ2"]
+_PCFX1 = INDEX["PCFX1"]
+_PCFX2 = INDEX["PCFX2"]
+_PCFX3 = INDEX["PCFX3"]
+_PCFY1 = INDEX["PCFY1"]
+_PCFY2 = INDEX["PCFY2"]
+_PCFY3 = INDEX["PCFY3"]
 
 EPS = 1e-9
 G_ARG_MAX = 0.5 * math.pi * (1.0 - 1e-6)
@@ -54,7 +237,7 @@ _B_ALPHA, _B_GAMMA = float(LIM_ALPHA), float(LIM_GAMMA)
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
-def _sgn(x):
+def _sgn(x: float) -> float:
     if x > 0.0:
         return 1.0
     if x < 0.0:
@@ -63,7 +246,7 @@ def _sgn(x):
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
-def _weight(B, C, E, x):
+def _weight(B: float, C: float, E: float, x: float) -> float:
     """cos(C atan(Bx - E (Bx - atan Bx))), the argument clamped to +-G_ARG_MAX.  For C = 1 (the
     usual RCX1, RCY1) it is evaluated as 1/sqrt(1 + y^2) = cos(atan y), floored at G_MIN -- the same
     value, without an atan and a cos."""
@@ -85,7 +268,8 @@ def _weight(B, C, E, x):
 # separately compiled call lets LLVM regroup the caller's arithmetic differently, which changes the
 # last bits of Fy and Mz.
 @njit(cache=True, inline="always", error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
-def _combined_fxy(p, Fz, dfz, kappa, alpha, Fx0, Fy0, muy, fade, rbx1, rby1, gvy):
+def _combined_fxy(p: FloatArray, Fz: float, dfz: float, kappa: float, alpha: float, Fx0: float, Fy0: float, muy: float,
+                  fade: float, rbx1: float, rby1: float, gvy: float) -> tuple[float, float, float, float]:
     """Combined-slip forces from the pure-slip ones: ``(Fx, Fy, Gyk, SVyk)`` [N, N, -, N].
 
     ``Fx0``, ``Fy0`` [N] the pure-slip forces at load ``Fz`` [N] (``dfz`` [-] its normalised
@@ -126,7 +310,7 @@ def _combined_fxy(p, Fz, dfz, kappa, alpha, Fx0, Fy0, muy, fade, rbx1, rby1, gvy
 
 
 @njit(cache=True, inline="always", error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
-def _alpha_eq(q, kappa, at, ar):
+def _alpha_eq(q: float, kappa: float, at: float, ar: float) -> tuple[float, float]:
     """The equivalent slip angles [rad] of combined-slip Mz, ``sqrt(a^2 + (q kappa)^2) sgn(a)`` of
     ``at`` (trail) and ``ar`` (residual torque) [rad], at slip ratio ``kappa`` [-];
     ``q = Kx / Kya`` [rad]."""
@@ -135,7 +319,8 @@ def _alpha_eq(q, kappa, at, ar):
 
 
 @njit(cache=True, inline="always", error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
-def _trail_residual(Bt, Ct, Dt, Et, Br, Dr, at, ar, cos_a):
+def _trail_residual(Bt: float, Ct: float, Dt: float, Et: float, Br: float, Dr: float, at: float, ar: float,
+                    cos_a: float) -> tuple[float, float]:
     """``(t, Mzr)``: the pneumatic trail [m] at slip angle ``at`` and the residual torque [N m] at
     ``ar`` [rad], each with one factor ``cos_a = cos(alpha)`` [-]; ``Dt`` [m] and ``Dr`` [N m] the
     peaks, ``Bt``, ``Ct``, ``Et``, ``Br`` the shape factors [-]."""
@@ -146,15 +331,17 @@ def _trail_residual(Bt, Ct, Dt, Et, Br, Dr, at, ar, cos_a):
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
-def mf52_eval(p, fz, kappa, alpha, gamma, vx, mu, combined):
+def mf_eval(p: FloatArray, fz: float, kappa: float, alpha: float, gamma: float, vx: float, mu: float,
+            combined: int) -> tuple[float, float, float, float, float]:
     """Fx, Fy, Mx, My, Mz [N, N m] of one tyre (W-axis system); see the module docstring."""
-    fx, fy, mx, my, mz, _mask = mf52_eval_flags(p, fz, kappa, alpha, gamma, vx, mu, combined)
+    fx, fy, mx, my, mz, _mask = mf_eval_flags(p, fz, kappa, alpha, gamma, vx, mu, combined)
     return fx, fy, mx, my, mz
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
-def mf52_eval_flags(p, fz, kappa, alpha, gamma, vx, mu, combined):
-    """:func:`mf52_eval` plus the bitmask (a float) of the inputs outside the validity ranges
+def mf_eval_flags(p: FloatArray, fz: float, kappa: float, alpha: float, gamma: float, vx: float, mu: float,
+                  combined: int) -> tuple[float, float, float, float, float, float]:
+    """:func:`mf_eval` plus the bitmask (a float) of the inputs outside the validity ranges
     (:mod:`offhighway.tire.limits` bits; 0 on lift-off): ``(Fx, Fy, Mx, My, Mz, mask)``."""
     if fz <= 0.0:
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
@@ -292,7 +479,7 @@ def mf52_eval_flags(p, fz, kappa, alpha, gamma, vx, mu, combined):
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
-def _finish(p, Fx, Fy, Mx, My, Mz, mask):
+def _finish(p: FloatArray, Fx: float, Fy: float, Mx: float, My: float, Mz: float, mask: float) -> tuple[float, float, float, float, float, float]:
     """The USE_MODE groups and the mirroring applied to raw outputs; returns them with ``mask``."""
     if p[_USE_FX] == 0.0:
         Fx = 0.0
@@ -309,7 +496,7 @@ def _finish(p, Fx, Fy, Mx, My, Mz, mask):
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
-def pressure_dpi(p, limit):
+def pressure_dpi(p: FloatArray, limit: bool) -> tuple[float, float]:
     """(dpi, pressure [Pa]) of the pack: the ``PRES`` slot, clipped to [PRESMIN, PRESMAX] when
     ``limit``; ``dpi = (p - NOMPRES)/NOMPRES``, 0 where the file gives no NOMPRES."""
     pres = p[_PRES]
@@ -325,16 +512,17 @@ def pressure_dpi(p, limit):
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
-def _kya6(p, Fz, dpi, g):
+def _kya6(p: FloatArray, Fz: float, dpi: float, g: float) -> float:
     """MF 6.x cornering stiffness Kya [N/rad] at load ``Fz`` [N], camber ``g`` [rad] (4.E25)."""
     Fz0 = p[_FZ0]
     u = Fz / ((p[_PKY2] + p[_PKY5] * g * g) * (1.0 + p[_PPY2] * dpi) * Fz0 + EPS)
-    return (p[_PKY1] * Fz0 * (1.0 + p[_PPY1] * dpi) * (1.0 - p[_PKY3] * abs(g))
-            * math.sin(p[_PKY4] * math.atan(u)) * p[_LKY])
+    kya: float = (p[_PKY1] * Fz0 * (1.0 + p[_PPY1] * dpi) * (1.0 - p[_PKY3] * abs(g))
+                  * math.sin(p[_PKY4] * math.atan(u)) * p[_LKY])
+    return kya
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
-def _fy0_6(p, Fz, dfz, dpi, alpha, g, LMUY, fade):
+def _fy0_6(p: FloatArray, Fz: float, dfz: float, dpi: float, alpha: float, g: float, LMUY: float, fade: float) -> tuple[float, float, float, float, float, float, float]:
     """MF 6.x pure lateral force at camber ``g``: (Fy0, Kya, By, Cy, muy, SHy, SVy) (4.E19-4.E30)."""
     Kya = _kya6(p, Fz, dpi, g)
     Kyg0 = Fz * (p[_PKY6] + p[_PKY7] * dfz) * (1.0 + p[_PPY5] * dpi) * p[_LKYC]
@@ -357,7 +545,8 @@ def _fy0_6(p, Fz, dfz, dpi, alpha, g, LMUY, fade):
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
-def _mf6_core(p, Fz, Fz_mz, kappa, alpha, gamma, vx, mu, combined, fade, vsign, limit):
+def _mf6_core(p: FloatArray, Fz: float, Fz_mz: float, kappa: float, alpha: float, gamma: float, vx: float, mu: float,
+              combined: int, fade: float, vsign: float, limit: bool) -> tuple[float, float, float, float, float]:
     """MF 6.1/6.2 (Fx, Fy, Mx, My, Mz) of inputs already limited and mirrored (see
     :func:`offhighway.tire.mf6.forces` for the equations); the pressure is limited here."""
     dpi, pres = pressure_dpi(p, limit)
@@ -456,10 +645,11 @@ def _mf6_core(p, Fz, Fz_mz, kappa, alpha, gamma, vx, mu, combined, fade, vsign, 
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
-def mf52_batch(p, fz, kappa, alpha, gamma, vx, mu, combined, out):
+def mf_batch(p: FloatArray, fz: FloatArray, kappa: FloatArray, alpha: FloatArray, gamma: FloatArray, vx: FloatArray,
+             mu: FloatArray, combined: int, out: FloatArray) -> FloatArray:
     """Evaluate one tyre ``p`` over 1-D input arrays (same length n) into ``out`` (n, 5)."""
     for i in range(fz.shape[0]):
-        fx, fy, mx, my, mz = mf52_eval(p, fz[i], kappa[i], alpha[i], gamma[i], vx[i], mu[i], combined)
+        fx, fy, mx, my, mz = mf_eval(p, fz[i], kappa[i], alpha[i], gamma[i], vx[i], mu[i], combined)
         out[i, 0] = fx
         out[i, 1] = fy
         out[i, 2] = mx
@@ -469,10 +659,11 @@ def mf52_batch(p, fz, kappa, alpha, gamma, vx, mu, combined, out):
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
-def mf52_eval4(P, fz, kappa, alpha, gamma, vx, mu, combined, out):
+def mf_eval4(P: FloatArray, fz: FloatArray, kappa: FloatArray, alpha: FloatArray, gamma: FloatArray, vx: FloatArray,
+             mu: FloatArray, combined: int, out: FloatArray) -> FloatArray:
     """Four wheels: ``P`` (4, N_PARAMS) packed rows, inputs of length 4, ``out`` (4, 5)."""
     for i in range(4):
-        fx, fy, mx, my, mz = mf52_eval(P[i], fz[i], kappa[i], alpha[i], gamma[i], vx[i], mu[i], combined)
+        fx, fy, mx, my, mz = mf_eval(P[i], fz[i], kappa[i], alpha[i], gamma[i], vx[i], mu[i], combined)
         out[i, 0] = fx
         out[i, 1] = fy
         out[i, 2] = mx
@@ -482,28 +673,30 @@ def mf52_eval4(P, fz, kappa, alpha, gamma, vx, mu, combined, out):
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
-def _sigma6_x(p, Fz, dfz):
+def _sigma6_x(p: FloatArray, Fz: float, dfz: float) -> float:
     """MF 6.x longitudinal relaxation length [m]: |Kxk / Cx| (LSGKP scaled), Cx the carcass's
     LONGITUDINAL_STIFFNESS with its load (PCFX1, PCFX2) and pressure (PCFX3) terms."""
     dpi, _pres = pressure_dpi(p, p[_LIMIT] != 0.0)
     Kx = Fz * (p[_PKX1] + p[_PKX2] * dfz) * math.exp(p[_PKX3] * dfz) * (1.0 + p[_PPX1] * dpi + p[_PPX2] * dpi * dpi) \
         * p[_LKX]
     Cx = p[_LONGITUDINAL_STIFFNESS] * (1.0 + p[_PCFX1] * dfz + p[_PCFX2] * dfz * dfz) * (1.0 + p[_PCFX3] * dpi)
-    return abs(Kx / (Cx if Cx != 0.0 else EPS)) * p[_LSGKP]
+    sk: float = abs(Kx / (Cx if Cx != 0.0 else EPS)) * p[_LSGKP]
+    return sk
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
-def _sigma6_y(p, Fz, dfz, gamma):
+def _sigma6_y(p: FloatArray, Fz: float, dfz: float, gamma: float) -> float:
     """MF 6.x lateral relaxation length [m]: |Kya / Cy| (LSGAL scaled), Cy the carcass's
     LATERAL_STIFFNESS with its load (PCFY1, PCFY2) and pressure (PCFY3) terms."""
     dpi, _pres = pressure_dpi(p, p[_LIMIT] != 0.0)
     Kya = _kya6(p, Fz, dpi, gamma)
     Cy = p[_LATERAL_STIFFNESS] * (1.0 + p[_PCFY1] * dfz + p[_PCFY2] * dfz * dfz) * (1.0 + p[_PCFY3] * dpi)
-    return abs(Kya / (Cy if Cy != 0.0 else EPS)) * p[_LSGAL]
+    sa: float = abs(Kya / (Cy if Cy != 0.0 else EPS)) * p[_LSGAL]
+    return sa
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
-def _relaxation_lengths6(p, fz, gamma):
+def _relaxation_lengths6(p: FloatArray, fz: float, gamma: float) -> tuple[float, float]:
     """MF 6.x (sigma_kappa, sigma_alpha) [m]: :func:`_sigma6_x` / :func:`_sigma6_y` where the file
     gives the carcass stiffness of that direction, else the MF 5.2 length; floored at SIGMA_MIN."""
     Fz = fz if fz > 0.0 else 0.0
@@ -530,7 +723,7 @@ def _relaxation_lengths6(p, fz, gamma):
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
-def relaxation_lengths(p, fz, gamma):
+def relaxation_lengths(p: FloatArray, fz: float, gamma: float) -> tuple[float, float]:
     """(sigma_kappa, sigma_alpha) [m] at load ``fz`` [N], camber ``gamma`` [rad]
     (MF 5.2: PTX1..3, PTY1..2, LSGKP, LSGAL; MF 6.x with the carcass stiffnesses given:
     :func:`_sigma6_x`, :func:`_sigma6_y`), floored at :data:`SIGMA_MIN`."""
@@ -554,24 +747,26 @@ def relaxation_lengths(p, fz, gamma):
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
-def relaxation_rhs(p, kappa_p, alpha_p, vx, vsx, vcy, fz, gamma):
+def relaxation_rhs(p: FloatArray, kappa_p: float, alpha_p: float, vx: float, vsx: float, vcy: float, fz: float,
+                   gamma: float) -> tuple[float, float]:
     """d/dt of the transient slip states (kappa', alpha') [1/s].
 
     ``sigma_k dkappa'/dt + |Vx| kappa' = -Vsx`` and
-    ``sigma_a dalpha'/dt + |Vx| alpha' = Vcy`` (first-order relaxation, MF 5.2
-    relaxation lengths): at constant speed and slip the states follow the slip
+    ``sigma_a dalpha'/dt + |Vx| alpha' = Vcy`` (first-order relaxation, the
+    lengths of :func:`relaxation_lengths`, MF 5.2 or 6.x): at constant speed and slip the states follow the slip
     with time constant ``sigma/|Vx|``; at standstill they integrate the slip
     velocity, so the tyre acts as a spring (no singularity at Vx = 0).
     ``vx`` [m/s] wheel-centre speed along x_W, ``vsx = vx - Omega*Re`` [m/s]
     longitudinal slip velocity, ``vcy`` [m/s] lateral contact-point velocity.
-    Feed ``kappa'``, ``alpha'`` to :func:`mf52_eval` as the slips.
+    Feed ``kappa'``, ``alpha'`` to :func:`mf_eval` as the slips.
     """
     dk, da, _rk, _ra = relaxation_rhs_rates(p, kappa_p, alpha_p, vx, vsx, vcy, fz, gamma)
     return dk, da
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
-def relaxation_rhs_rates(p, kappa_p, alpha_p, vx, vsx, vcy, fz, gamma):
+def relaxation_rhs_rates(p: FloatArray, kappa_p: float, alpha_p: float, vx: float, vsx: float, vcy: float, fz: float,
+                         gamma: float) -> tuple[float, float, float, float]:
     """:func:`relaxation_rhs` plus the decay rates ``|Vx|/sigma_kappa``, ``|Vx|/sigma_alpha`` [1/s]
     (minus the diagonal of the states' Jacobian, for semi-implicit integrators)."""
     sk, sa = relaxation_lengths(p, fz, gamma)
@@ -579,8 +774,10 @@ def relaxation_rhs_rates(p, kappa_p, alpha_p, vx, vsx, vcy, fz, gamma):
     return (-vsx - avx * kappa_p) / sk, (vcy - avx * alpha_p) / sa, avx / sk, avx / sa
 
 
-@njit(cache=True)
-def deflection_rhs_rates(p, u, v, vx, vsx, vcy, fz, gamma):
+# compiled with numba's plain options (Python's error model, strict IEEE arithmetic), not the fast ones
+# of the kernels above
+@njit(cache=True, error_model="python", fastmath=False)
+def deflection_rhs_rates(p: FloatArray, u: float, v: float, vx: float, vsx: float, vcy: float, fz: float, gamma: float) -> tuple[float, float, float, float, float, float, float, float]:
     """The contact patch's carcass deflections as the transient states: ``u`` [m] longitudinal,
     ``v`` [m] lateral, ``du/dt = -Vsx - |Vx| u / sigma_kappa``, ``dv/dt = Vcy - |Vx| v /
     sigma_alpha``; the transient slips are ``kappa' = u / sigma_kappa``, ``alpha' = v /
@@ -593,3 +790,18 @@ def deflection_rhs_rates(p, u, v, vx, vsx, vcy, fz, gamma):
     kap = u / sk
     alp = v / sa
     return -vsx - avx * kap, vcy - avx * alp, avx / sk, avx / sa, kap, alp, sk, sa
+
+
+#: deprecated kernel names -> the names to use (the kernels evaluate MF 5.2 and 6.x alike)
+_DEPRECATED = {"mf52_eval": "mf_eval", "mf52_eval_flags": "mf_eval_flags", "mf52_eval4": "mf_eval4",
+               "mf52_batch": "mf_batch"}
+
+
+def __getattr__(name: str) -> object:
+    """A deprecated kernel name: the kernel, with a :class:`DeprecationWarning` at each use."""
+    new = _DEPRECATED.get(name)
+    if new is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    warnings.warn(f"offhighway.tire.kernel.{name} is deprecated: use {new}", DeprecationWarning, stacklevel=2)
+    return globals()[new]
+

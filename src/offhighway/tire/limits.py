@@ -5,7 +5,7 @@ A fitted Magic Formula is only meant to be used inside the ranges its ``.tir`` f
 ``[SLIP_ANGLE_RANGE]`` ALPMIN/ALPMAX, ``[INCLINATION_ANGLE_RANGE]`` CAMMIN/CAMMAX); beyond them
 the fitted polynomials can do anything.  MF-Tyre and MFeval therefore limit the inputs before
 they evaluate the equations (MFeval's "limit checks"), and so do
-:func:`offhighway.tire.mf52.forces` and :func:`offhighway.tire.kernel.mf52_eval`:
+:func:`offhighway.tire.mf52.forces` and :func:`offhighway.tire.kernel.mf_eval`:
 
 * ``Fz <= 0``: lift-off, every output zero (no limit involved);
 * ``Fz > FZMAX``: the equations are evaluated at ``FZMAX``;
@@ -24,7 +24,11 @@ counts that the vehicle models put into their results' ``meta["tire_limits"]``.
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
+from typing import Any
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 #: bit of the mask: Fz above FZMAX
 LIM_FZ_MAX = 1
@@ -41,18 +45,18 @@ BITS: dict[str, int] = {"fz_max": LIM_FZ_MAX, "fz_min": LIM_FZ_MIN, "kappa": LIM
                         "gamma": LIM_GAMMA}
 
 
-def counts(masks) -> dict[str, int]:
+def counts(masks: ArrayLike) -> dict[str, int]:
     """How many of the masks ``masks`` (any shape; floats or ints holding the ``LIM_*`` bits) have
     each bit set, as ``{name: count}`` (plain ints, JSON-ready)."""
     m = np.asarray(masks).astype(np.int64).ravel()
     return {name: int(np.count_nonzero(m & bit)) for name, bit in BITS.items()}
 
 
-def summary(masks_by_wheel: dict, applied: dict | None = None) -> dict:
+def summary(masks_by_wheel: Mapping[str, ArrayLike], applied: Mapping[str, object] | None = None) -> dict[str, Any]:
     """``meta["tire_limits"]`` of a run: ``{"samples": n, "applied": {wheel: bool},
     "counts": {wheel: {name: count}}}`` from each wheel's mask history (``n`` samples each);
     ``applied`` tells whether each wheel's tyre limited its inputs or only flagged them."""
-    out: dict = {"samples": 0}
+    out: dict[str, Any] = {"samples": 0}
     if masks_by_wheel:
         out["samples"] = int(min(np.asarray(m).size for m in masks_by_wheel.values()))
     if applied is not None:

@@ -24,136 +24,26 @@ never reverse the force (they stay in (0, 1] when their shifts are zero); below
 ``VXLOW`` the shifts (SHx, SVx, SHy, SVy, SVyk), the residual torque and My fade
 out with a smooth factor so that zero slip gives zero force at standstill.  With ``limit`` the
 inputs are first limited to the file's validity ranges (:mod:`offhighway.tire.limits`).
+
+:func:`forces` is the numpy entry point of both versions: it hands an MF 6.x mapping (``MFVER``
+61 or 62) to :func:`offhighway.tire.mf6.forces`.  The parts both versions share live in
+:mod:`offhighway.tire.mf_common`.
 """
 from __future__ import annotations
 
-import math
+from collections.abc import Callable
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from .limits import LIM_ALPHA, LIM_FZ_MAX, LIM_FZ_MIN, LIM_GAMMA, LIM_KAPPA
+from . import mf6
+from ._types import Coefficients, FloatArray
+from .mf_common import EPS, combined_fxy, finish, limited_inputs, low_speed_factors, magic_formula, trail_residual
 
-EPS = 1e-9
-#: largest |C * atan(.)| argument of a combined-slip weighting cosine
-G_ARG_MAX = 0.5 * math.pi * (1.0 - 1e-6)
-
-
-def low_speed_factors(vx, vxlow):
-    """(fade, sign) for speed ``vx`` [m/s]: ``fade`` rises 0 -> 1 as a half cosine over |vx| in
-    [0, VXLOW]; ``sign`` is a smooth sign(vx), ``sin(pi/2 * clip(vx/VXLOW, -1, 1))``."""
-    r = np.clip(np.asarray(vx, dtype=float) / max(vxlow, EPS), -1.0, 1.0)
-    fade = 0.5 * (1.0 - np.cos(np.pi * np.abs(r)))
-    return fade, np.sin(0.5 * np.pi * r)
-
-
-def _mf(B, C, D, E, x):
-    Bx = B * x
-    return D * np.sin(C * np.arctan(Bx - E * (Bx - np.arctan(Bx))))
-
-
-def _weight(B, C, E, x):
-    Bx = B * x
-    arg = C * np.arctan(Bx - E * (Bx - np.arctan(Bx)))
-    return np.cos(np.clip(arg, -G_ARG_MAX, G_ARG_MAX))
-
-
-def _combined_fxy(c, Fz, dfz, kappa, alpha, Fx0, Fy0, muy, fade, rbx1, rby1, gvy):
-    """Combined-slip forces from the pure-slip ones: ``(Fx, Fy, Gyk, SVyk)`` [N, N, -, N].
-
-    ``c`` the coefficient mapping, ``Fx0``, ``Fy0`` [N] the pure-slip forces at load ``Fz`` [N]
-    (``dfz`` its increment), ``muy`` the lateral friction [-], ``fade`` the low-speed factor of
-    SVyk.  MF 5.2 and 6.x differ only in the camber terms, which come in as arguments: ``rbx1``,
-    ``rby1`` the stiffness factors of the weights Gxa, Gyk (MF 5.2: RBX1, RBY1; MF 6.x: RBX1 + RBX3
-    gamma^2, RBY1 + RBY4 gamma^2) and ``gvy`` [rad] the camber of DVyk's RVY3 term (MF 5.2: gamma
-    LGAY; MF 6.x: gamma)."""
-    Bxa = rbx1 * np.cos(np.arctan(c["RBX2"] * kappa)) * c["LXAL"]
-    Cxa = c["RCX1"]
-    Exa = np.minimum(c["REX1"] + c["REX2"] * dfz, 1.0)
-    SHxa = c["RHX1"]
-    Gxa = _weight(Bxa, Cxa, Exa, alpha + SHxa) / _weight(Bxa, Cxa, Exa, SHxa)
-    Fx = Gxa * Fx0
-    DVyk = muy * Fz * (c["RVY1"] + c["RVY2"] * dfz + c["RVY3"] * gvy) * np.cos(np.arctan(c["RVY4"] * alpha))
-    SVyk = DVyk * np.sin(c["RVY5"] * np.arctan(c["RVY6"] * kappa)) * c["LVYKA"] * fade
-    SHyk = c["RHY1"] + c["RHY2"] * dfz
-    Eyk = np.minimum(c["REY1"] + c["REY2"] * dfz, 1.0)
-    Cyk = c["RCY1"]
-    Byk = rby1 * np.cos(np.arctan(c["RBY2"] * (alpha - c["RBY3"]))) * c["LYKA"]
-    Gyk = _weight(Byk, Cyk, Eyk, kappa + SHyk) / _weight(Byk, Cyk, Eyk, SHyk)
-    return Fx, Gyk * Fy0 + SVyk, Gyk, SVyk
-
-
-def _trail_residual(Bt, Ct, Dt, Et, Br, Dr, at, ar, cos_a):
-    """``(t, Mzr)``: the pneumatic trail [m] at slip angle ``at`` and the residual torque [N m] at
-    ``ar`` [rad], each with one factor ``cos_a = cos(alpha)``."""
-    t = Dt * np.cos(Ct * np.arctan(Bt * at - Et * (Bt * at - np.arctan(Bt * at)))) * cos_a
-    return t, Dr * np.cos(np.arctan(Br * ar)) * cos_a
-
-
-def ranges(c):
-    """The validity ranges of coefficient mapping ``c`` as floats, -inf/+inf where not given:
-    ``(FZMIN, FZMAX, KPUMIN, KPUMAX, ALPMIN, ALPMAX, CAMMIN, CAMMAX)`` (SI)."""
-    lo, hi = -math.inf, math.inf
-    return (c.get("FZMIN", lo), c.get("FZMAX", hi), c.get("KPUMIN", lo), c.get("KPUMAX", hi),
-            c.get("ALPMIN", lo), c.get("ALPMAX", hi), c.get("CAMMIN", lo), c.get("CAMMAX", hi))
-
-
-def limit_flags(c, fz, kappa, alpha, gamma, mirror=False):
-    """Bitmask (int array of the broadcast shape) of the inputs outside the validity ranges of
-    ``c``: the :mod:`offhighway.tire.limits` bits; 0 where ``fz <= 0``.  ``alpha``, ``gamma`` are
-    those of the mounted tyre (``mirror``: compared with the fitted side's ranges negated)."""
-    fz, kappa, alpha, gamma = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (fz, kappa, alpha, gamma)))
-    if mirror:
-        alpha, gamma = -alpha, -gamma
-    fzmin, fzmax, kmin, kmax, amin, amax, gmin, gmax = ranges(c)
-    loaded = fz > 0.0
-    m = np.zeros(fz.shape, dtype=np.int64)
-    m |= np.where(fz > fzmax, LIM_FZ_MAX, 0)
-    m |= np.where(fz < fzmin, LIM_FZ_MIN, 0)
-    m |= np.where((kappa < kmin) | (kappa > kmax), LIM_KAPPA, 0)
-    m |= np.where((alpha < amin) | (alpha > amax), LIM_ALPHA, 0)
-    m |= np.where((gamma < gmin) | (gamma > gmax), LIM_GAMMA, 0)
-    return np.where(loaded, m, 0)
-
-
-def _limited_inputs(c, fz, kappa, alpha, gamma, mirror, limit):
-    """The broadcast inputs as the equations see them: ``(loaded, Fz, Fz_mz, kappa, alpha, gamma)``.
-
-    ``loaded`` where ``fz > 0``; ``Fz`` [N] the load (0 when lifted); ``Fz_mz`` [N] the load of the
-    trail and the residual torque; ``alpha``, ``gamma`` [rad] negated for the ``mirror`` tyre; with
-    ``limit`` the inputs limited to the validity ranges of ``c`` (:mod:`offhighway.tire.limits`: FZMAX
-    caps Fz, FZMIN floors only Fz_mz)."""
-    if mirror:
-        alpha, gamma = -alpha, -gamma
-    loaded = fz > 0.0
-    Fz = np.where(loaded, fz, 0.0)
-    Fz_mz = Fz
-    if limit:
-        fzmin, fzmax, kmin, kmax, amin, amax, gmin, gmax = ranges(c)
-        Fz = np.minimum(Fz, fzmax)
-        Fz_mz = np.where(loaded & (Fz < fzmin), fzmin, Fz)
-        kappa = np.clip(kappa, kmin, kmax)
-        alpha = np.clip(alpha, amin, amax)
-        gamma = np.clip(gamma, gmin, gmax)
-    return loaded, Fz, Fz_mz, kappa, alpha, gamma
-
-
-def _finish(Fx, Fy, Mx, My, Mz, loaded, use_fx, use_fy, mirror):
-    """The raw outputs zeroed where not ``loaded`` and for the groups switched off (``use_fx``: Fx,
-    My; ``use_fy``: Fy, Mx, Mz), then Fy, Mx, Mz negated for the ``mirror`` tyre."""
-    zx = loaded & bool(use_fx)
-    zy = loaded & bool(use_fy)
-    Fx = np.where(zx, Fx, 0.0)
-    My = np.where(zx, My, 0.0)
-    Fy = np.where(zy, Fy, 0.0)
-    Mx = np.where(zy, Mx, 0.0)
-    Mz = np.where(zy, Mz, 0.0)
-    if mirror:
-        Fy, Mx, Mz = -Fy, -Mx, -Mz
-    return Fx, Fy, Mx, My, Mz
-
-
-def forces(c, fz, kappa, alpha, gamma, vx=None, mu=1.0, combined=True, mirror=False,
-           use_fx=True, use_fy=True, limit=True, pressure=None):
+def forces(c: Coefficients, fz: ArrayLike, kappa: ArrayLike, alpha: ArrayLike, gamma: ArrayLike,
+           vx: ArrayLike | None = None, mu: ArrayLike = 1.0, combined: bool = True, mirror: bool = False,
+           use_fx: bool = True, use_fy: bool = True, limit: bool = True, pressure: ArrayLike | None = None
+           ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
     """Steady-state (Fx, Fy, Mx, My, Mz) of coefficient mapping ``c`` (name -> SI float).
 
     An MF 6.x mapping (``c["MFVER"]`` 61 or 62) is evaluated by :func:`offhighway.tire.mf6.forces`
@@ -166,14 +56,13 @@ def forces(c, fz, kappa, alpha, gamma, vx=None, mu=1.0, combined=True, mirror=Fa
     :mod:`offhighway.tire.limits`).
     """
     if c.get("MFVER", 0.0):
-        from . import mf6
         return mf6.forces(c, fz, kappa, alpha, gamma, vx=vx, mu=mu, combined=combined, mirror=mirror,
                           use_fx=use_fx, use_fy=use_fy, limit=limit, pressure=pressure)
-    g = lambda n: c[n]  # noqa: E731  (short accessor)
+    g: Callable[[str], float] = lambda n: c[n]  # noqa: E731  (short accessor)
     V0 = g("LONGVL")
     fz_in, kappa, alpha, gamma, mu, vx_arr = np.broadcast_arrays(
         *(np.asarray(v, dtype=float) for v in (fz, kappa, alpha, gamma, mu, V0 if vx is None else vx)))
-    loaded, Fz, Fz_mz, kappa, alpha, gamma = _limited_inputs(c, fz_in, kappa, alpha, gamma, mirror, limit)
+    loaded, Fz, Fz_mz, kappa, alpha, gamma = limited_inputs(c, fz_in, kappa, alpha, gamma, mirror, limit)
     R0 = g("UNLOADED_RADIUS")
     fade, vsign = low_speed_factors(vx_arr, g("VXLOW"))
     Fz0 = g("FNOMIN") * g("LFZO")
@@ -194,7 +83,7 @@ def forces(c, fz, kappa, alpha, gamma, vx=None, mu=1.0, combined=True, mirror=Fa
     Kx = Fz * (g("PKX1") + g("PKX2") * dfz) * np.exp(g("PKX3") * dfz) * g("LKX")
     Bx = Kx / (Cx * Dx + np.where(Cx * Dx >= 0, EPS, -EPS))
     SVx = Fz * (g("PVX1") + g("PVX2") * dfz) * g("LVX") * LMUX * fade
-    Fx0 = _mf(Bx, Cx, Dx, Ex, kx) + SVx
+    Fx0 = magic_formula(Bx, Cx, Dx, Ex, kx) + SVx
 
     # ---------------------------------------------------------- pure lateral
     gy = gamma * g("LGAY")
@@ -208,7 +97,7 @@ def forces(c, fz, kappa, alpha, gamma, vx=None, mu=1.0, combined=True, mirror=Fa
            * (1.0 - g("PKY3") * np.abs(gy)) * g("LKY"))
     By = Kya / (Cy * Dy + np.where(Cy * Dy >= 0, EPS, -EPS))
     SVy = Fz * ((g("PVY1") + g("PVY2") * dfz) * g("LVY") + (g("PVY3") + g("PVY4") * dfz) * gy) * LMUY * fade
-    Fy0 = _mf(By, Cy, Dy, Ey, ay) + SVy
+    Fy0 = magic_formula(By, Cy, Dy, Ey, ay) + SVy
 
     # ---------------------------------------------------------- aligning (pure parts)
     gz = gamma * g("LGAZ")
@@ -228,26 +117,26 @@ def forces(c, fz, kappa, alpha, gamma, vx=None, mu=1.0, combined=True, mirror=Fa
     cos_a = np.cos(alpha)
 
     if combined:
-        Fx, Fy, _Gyk, SVyk = _combined_fxy(c, Fz, dfz, kappa, alpha, Fx0, Fy0, muy, fade, g("RBX1"), g("RBY1"), gy)
+        Fx, Fy, _Gyk, SVyk = combined_fxy(c, Fz, dfz, kappa, alpha, Fx0, Fy0, muy, fade, g("RBX1"), g("RBY1"), gy)
         r2 = (Kx / Kya_s) ** 2 * kappa ** 2
         at_eq = np.sqrt(at ** 2 + r2) * np.sign(at)
         ar_eq = np.sqrt(ar ** 2 + r2) * np.sign(ar)
         s = (g("SSZ1") + g("SSZ2") * (Fy / Fz0) + (g("SSZ3") + g("SSZ4") * dfz) * gz) * R0 * g("LS")
-        t, Mzr = _trail_residual(Bt, Ct, Dt, Et, Br, Dr, at_eq, ar_eq, cos_a)
+        t, Mzr = trail_residual(Bt, Ct, Dt, Et, Br, Dr, at_eq, ar_eq, cos_a)
         Mz = -t * (Fy - SVyk) + Mzr + s * Fx
     else:
         Fx, Fy = Fx0, Fy0
-        t, Mzr = _trail_residual(Bt, Ct, Dt, Et, Br, Dr, at, ar, cos_a)
+        t, Mzr = trail_residual(Bt, Ct, Dt, Et, Br, Dr, at, ar, cos_a)
         Mz = -t * Fy0 + Mzr
 
     Mx = R0 * Fz * (g("QSX1") * g("LVMX") - g("QSX2") * gamma + g("QSX3") * Fy / Fz0) * g("LMX")
     vr = vx_arr / V0
     My = -vsign * R0 * Fz * (g("QSY1") + g("QSY2") * Fx / Fz0 + g("QSY3") * np.abs(vr) + g("QSY4") * vr ** 4) * g("LMY")
 
-    return _finish(Fx, Fy, Mx, My, Mz, loaded, use_fx, use_fy, mirror)
+    return finish(Fx, Fy, Mx, My, Mz, loaded, use_fx, use_fy, mirror)
 
 
-def slip_stiffnesses(c, fz, gamma=0.0):
+def slip_stiffnesses(c: Coefficients, fz: ArrayLike, gamma: ArrayLike = 0.0) -> tuple[FloatArray, FloatArray]:
     """(Kx [N/-], Kya [N/rad]) of the pure-slip curves at load ``fz`` [N], camber ``gamma`` [rad]."""
     Fz = np.maximum(np.asarray(fz, dtype=float), 0.0)
     Fz0 = c["FNOMIN"] * c["LFZO"]
@@ -259,7 +148,8 @@ def slip_stiffnesses(c, fz, gamma=0.0):
     return Kx, Kya
 
 
-def peak_factors(c, fz, gamma=0.0, mu=1.0):
+def peak_factors(c: Coefficients, fz: ArrayLike, gamma: ArrayLike = 0.0, mu: ArrayLike = 1.0
+                 ) -> tuple[FloatArray, FloatArray]:
     """(Dx, Dy) [N]: the peak factors of the pure-slip curves (without vertical shifts)."""
     Fz = np.maximum(np.asarray(fz, dtype=float), 0.0)
     Fz0 = c["FNOMIN"] * c["LFZO"]

@@ -37,17 +37,21 @@ in turn slip, neither modelled here).
 """
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
+from numpy.typing import ArrayLike
 
-from .mf52 import EPS, _combined_fxy, _finish, _limited_inputs, _mf, _trail_residual, low_speed_factors
+from ._types import Coefficients, FloatArray
+from .mf_common import EPS, combined_fxy, finish, limited_inputs, low_speed_factors, magic_formula, trail_residual
 
 
-def pressure_range(c) -> tuple[float, float]:
+def pressure_range(c: Coefficients) -> tuple[float, float]:
     """(PRESMIN, PRESMAX) [Pa] of coefficient mapping ``c``, -inf/+inf where not given."""
     return c.get("PRESMIN", -np.inf), c.get("PRESMAX", np.inf)
 
 
-def dpi_of(c, pressure, limit=True):
+def dpi_of(c: Coefficients, pressure: ArrayLike, limit: bool = True) -> tuple[FloatArray, FloatArray]:
     """Normalised pressure increment ``(p - NOMPRES)/NOMPRES`` [-] (0 without NOMPRES); ``limit``
     clips ``pressure`` [Pa] to [PRESMIN, PRESMAX] first."""
     p = np.asarray(pressure, dtype=float)
@@ -58,16 +62,17 @@ def dpi_of(c, pressure, limit=True):
     return (p - pi0) / pi0 if pi0 > 0.0 else np.zeros_like(p), p
 
 
-def _signed_eps(x):
+def _signed_eps(x: FloatArray) -> FloatArray:
     return np.where(x >= 0, EPS, -EPS)
 
 
-def _pressure_or_inflation(c, pressure):
+def _pressure_or_inflation(c: Coefficients, pressure: ArrayLike | None) -> ArrayLike:
     """``pressure`` [Pa]; where None the file's INFLPRES (else NOMPRES, else 0)."""
     return c.get("INFLPRES", c.get("NOMPRES", 0.0)) if pressure is None else pressure
 
 
-def _load_terms(c, fz, pressure, limit):
+def _load_terms(c: Coefficients, fz: ArrayLike, pressure: ArrayLike | None, limit: bool
+                ) -> tuple[FloatArray, FloatArray, float, FloatArray]:
     """``(dpi, Fz, Fz0, dfz)`` of the coefficient functions below: the pressure increment [-] at
     ``pressure`` [Pa] (None: INFLPRES; clipped with ``limit``), the load ``fz`` floored at 0 [N],
     the nominal load FNOMIN LFZO [N] and the load increment (Fz - Fz0)/Fz0 [-]."""
@@ -77,13 +82,15 @@ def _load_terms(c, fz, pressure, limit):
     return dpi, Fz, Fz0, (Fz - Fz0) / Fz0
 
 
-def _kxk(c, Fz, dfz, dpi):
+def _kxk(c: Coefficients, Fz: FloatArray, dfz: FloatArray, dpi: FloatArray) -> FloatArray:
     """Longitudinal slip stiffness Kxk [N/-] at load ``Fz`` [N] (4.E15, pressure terms PPX1, PPX2)."""
     return (Fz * (c["PKX1"] + c["PKX2"] * dfz) * np.exp(c["PKX3"] * dfz) * (1.0 + c["PPX1"] * dpi + c["PPX2"] * dpi ** 2)
             * c["LKX"])
 
 
-def _fy0(c, Fz, dfz, dpi, alpha, g, LMUY, fade):
+def _fy0(c: Coefficients, Fz: FloatArray, dfz: FloatArray, dpi: FloatArray, alpha: FloatArray | float,
+         g: FloatArray, LMUY: FloatArray | float, fade: FloatArray | float
+         ) -> tuple[FloatArray, FloatArray, FloatArray, float, FloatArray, FloatArray, FloatArray]:
     """Pure lateral force at camber ``g``: (Fy0, Kya, By, Cy, muy, SHy, SVy)."""
     Fz0 = c["FNOMIN"] * c["LFZO"]
     Kya = (c["PKY1"] * Fz0 * (1.0 + c["PPY1"] * dpi) * (1.0 - c["PKY3"] * np.abs(g))
@@ -100,20 +107,22 @@ def _fy0(c, Fz, dfz, dpi, alpha, g, LMUY, fade):
     Ey = np.minimum((c["PEY1"] + c["PEY2"] * dfz) * (1.0 + c["PEY5"] * g ** 2 - (c["PEY3"] + c["PEY4"] * g) * np.sign(ay))
                     * c["LEY"], 1.0)
     By = Kya / (Cy * Dy + _signed_eps(Cy * Dy))
-    return _mf(By, Cy, Dy, Ey, ay) + SVy, Kya, By, Cy, muy, SHy, SVy
+    return magic_formula(By, Cy, Dy, Ey, ay) + SVy, Kya, By, Cy, muy, SHy, SVy
 
 
-def forces(c, fz, kappa, alpha, gamma, vx=None, mu=1.0, combined=True, mirror=False,
-           use_fx=True, use_fy=True, limit=True, pressure=None):
+def forces(c: Coefficients, fz: ArrayLike, kappa: ArrayLike, alpha: ArrayLike, gamma: ArrayLike,
+           vx: ArrayLike | None = None, mu: ArrayLike = 1.0, combined: bool = True, mirror: bool = False,
+           use_fx: bool = True, use_fy: bool = True, limit: bool = True, pressure: ArrayLike | None = None
+           ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
     """Steady-state (Fx, Fy, Mx, My, Mz) of an MF 6.1/6.2 coefficient mapping ``c`` (SI); the
     arguments as :func:`offhighway.tire.mf52.forces`, plus ``pressure`` [Pa] (None: INFLPRES,
     else NOMPRES).  All inputs broadcast; ``fz <= 0`` gives zeros."""
-    g_ = lambda n: c[n]  # noqa: E731  (short accessor)
+    g_: Callable[[str], float] = lambda n: c[n]  # noqa: E731  (short accessor)
     V0 = g_("LONGVL")
     pressure = _pressure_or_inflation(c, pressure)
     fz_in, kappa, alpha, gamma, mu, vx_arr, pres = np.broadcast_arrays(
         *(np.asarray(v, dtype=float) for v in (fz, kappa, alpha, gamma, mu, V0 if vx is None else vx, pressure)))
-    loaded, Fz, Fz_mz, kappa, alpha, gamma = _limited_inputs(c, fz_in, kappa, alpha, gamma, mirror, limit)
+    loaded, Fz, Fz_mz, kappa, alpha, gamma = limited_inputs(c, fz_in, kappa, alpha, gamma, mirror, limit)
     R0 = g_("UNLOADED_RADIUS")
     fade, vsign = low_speed_factors(vx_arr, g_("VXLOW"))
     dpi, pres = dpi_of(c, pres, limit)
@@ -136,7 +145,7 @@ def forces(c, fz, kappa, alpha, gamma, vx=None, mu=1.0, combined=True, mirror=Fa
     Kx = _kxk(c, Fz, dfz, dpi)
     Bx = Kx / (Cx * Dx + _signed_eps(Cx * Dx))
     SVx = Fz * (g_("PVX1") + g_("PVX2") * dfz) * g_("LVX") * LMUX * fade
-    Fx0 = _mf(Bx, Cx, Dx, Ex, kx) + SVx
+    Fx0 = magic_formula(Bx, Cx, Dx, Ex, kx) + SVx
 
     # ---------------------------------------------------------- pure lateral (4.E19-4.E30)
     Fy0, Kya, By, Cy, muy, SHy, SVy = _fy0(c, Fz, dfz, dpi, alpha, g, LMUY, fade)
@@ -164,17 +173,17 @@ def forces(c, fz, kappa, alpha, gamma, vx=None, mu=1.0, combined=True, mirror=Fa
 
     if combined:
         # -------------------------------------------------- combined Fx, Fy (4.E50-4.E67), Mz (4.E71-4.E78)
-        Fx, Fy, Gyk, _SVyk = _combined_fxy(c, Fz, dfz, kappa, alpha, Fx0, Fy0, muy, fade,
+        Fx, Fy, Gyk, _SVyk = combined_fxy(c, Fz, dfz, kappa, alpha, Fx0, Fy0, muy, fade,
                                            g_("RBX1") + g_("RBX3") * g ** 2, g_("RBY1") + g_("RBY4") * g ** 2, g)
         r2 = (Kx / Kya_s) ** 2 * kappa ** 2
         at_eq = np.sqrt(at ** 2 + r2) * np.sign(at)
         ar_eq = np.sqrt(ar ** 2 + r2) * np.sign(ar)
         s = (g_("SSZ1") + g_("SSZ2") * (Fy / Fz0) + (g_("SSZ3") + g_("SSZ4") * dfz) * g) * R0 * g_("LS")
-        t, Mzr = _trail_residual(Bt, Ct, Dt, Et, Br, Dr, at_eq, ar_eq, cos_a)
+        t, Mzr = trail_residual(Bt, Ct, Dt, Et, Br, Dr, at_eq, ar_eq, cos_a)
         Mz = -t * (Gyk * Fy0_g0) + Mzr + s * Fx
     else:
         Fx, Fy = Fx0, Fy0
-        t, Mzr = _trail_residual(Bt, Ct, Dt, Et, Br, Dr, at, ar, cos_a)
+        t, Mzr = trail_residual(Bt, Ct, Dt, Et, Br, Dr, at, ar, cos_a)
         Mz = -t * Fy0_g0 + Mzr
 
     # ---------------------------------------------------------- overturning (A47 / MF-Tyre manual)
@@ -194,10 +203,11 @@ def forces(c, fz, kappa, alpha, gamma, vx=None, mu=1.0, combined=True, mirror=Fa
     My = -vsign * R0 * Fz0n * g_("LMY") * (g_("QSY1") + g_("QSY2") * Fx / Fz0n + g_("QSY3") * np.abs(vr)
                                            + g_("QSY4") * vr ** 4 + (g_("QSY5") + g_("QSY6") * fzr) * g ** 2) * load_p
 
-    return _finish(Fx, Fy, Mx, My, Mz, loaded, use_fx, use_fy, mirror)
+    return finish(Fx, Fy, Mx, My, Mz, loaded, use_fx, use_fy, mirror)
 
 
-def slip_stiffnesses(c, fz, gamma=0.0, pressure=None, limit=True):
+def slip_stiffnesses(c: Coefficients, fz: ArrayLike, gamma: ArrayLike = 0.0, pressure: ArrayLike | None = None,
+                     limit: bool = True) -> tuple[FloatArray, FloatArray]:
     """(Kxk [N/-], Kya [N/rad]) of the MF 6.x pure-slip curves at load ``fz`` [N], camber ``gamma``
     [rad] and ``pressure`` [Pa] (None: INFLPRES)."""
     dpi, Fz, _Fz0, dfz = _load_terms(c, fz, pressure, limit)
@@ -207,7 +217,8 @@ def slip_stiffnesses(c, fz, gamma=0.0, pressure=None, limit=True):
     return Kx, Kya
 
 
-def peak_factors(c, fz, gamma=0.0, mu=1.0, pressure=None, limit=True):
+def peak_factors(c: Coefficients, fz: ArrayLike, gamma: ArrayLike = 0.0, mu: ArrayLike = 1.0,
+                 pressure: ArrayLike | None = None, limit: bool = True) -> tuple[FloatArray, FloatArray]:
     """(Dx, Dy) [N]: the MF 6.x peak factors (without vertical shifts) at ``pressure`` [Pa]."""
     dpi, Fz, _Fz0, dfz = _load_terms(c, fz, pressure, limit)
     g = np.asarray(gamma, dtype=float)
@@ -218,7 +229,8 @@ def peak_factors(c, fz, gamma=0.0, mu=1.0, pressure=None, limit=True):
     return Dx, Dy
 
 
-def relaxation_lengths(c, fz, gamma=0.0, pressure=None, limit=True):
+def relaxation_lengths(c: Coefficients, fz: ArrayLike, gamma: ArrayLike = 0.0, pressure: ArrayLike | None = None,
+                       limit: bool = True) -> tuple[FloatArray, FloatArray]:
     """(sigma_kappa, sigma_alpha) [m] of MF 6.x (paper eq. 19): ``|Kxk / Cx| LSGKP``, ``|Kya / Cy| LSGAL``
     with the carcass stiffnesses ``Cx = LONGITUDINAL_STIFFNESS (1 + PCFX1 dfz + PCFX2 dfz^2)(1 +
     PCFX3 dpi)``, ``Cy = LATERAL_STIFFNESS (1 + PCFY1 dfz + PCFY2 dfz^2)(1 + PCFY3 dpi)``; where the

@@ -6,19 +6,25 @@ import math
 import os
 from functools import lru_cache
 from pathlib import Path
-from typing import Any
+from collections.abc import Iterable, Mapping
+from typing import TYPE_CHECKING, Any, Self
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from ..errors import InvalidValueError, MissingFieldError
-from . import mf6, mf52
+from . import mf6, mf52, mf_common
 from .coefficients import (COEFFICIENTS, INDEX, MF6_DEFAULTS, MF6_ONLY, MF52_ONLY, MF6_SETTINGS, N_PARAMS, PRESSURE_COEFFICIENTS,
                            RANGES, SETTINGS)
-from .contact import Contact, enveloping_contact, point_contact
+from ._types import FloatArray
+from .contact import Contact, RoadSurface, enveloping_contact, point_contact
 from .limits import BITS
 from .tir import TirFile, check_mf_format, read_tir
 from .validity import check_file_values, check_model
 from .vertical import VerticalModel
+
+if TYPE_CHECKING:
+    from _typeshed import SupportsKeysAndGetItem
 
 CONTACT_MODELS = ("point", "enveloping")
 SIDES = ("left", "right")
@@ -28,13 +34,13 @@ _RANGE_PAIRS = (("FZMIN", "FZMAX"), ("KPUMIN", "KPUMAX"), ("ALPMIN", "ALPMAX"), 
 _COEFFICIENT_NAMES = frozenset(c[1] for c in COEFFICIENTS)
 
 
-def _brief_values(values) -> str:
+def _brief_values(values: Mapping[str, object]) -> str:
     """``"LMUY=0.9, LKY=1.1"``: the changed coefficients as one short line."""
     text = ", ".join(f"{k}={v!r}" for k, v in values.items())
     return text if len(text) <= 120 else text[:117] + "..."
 
 
-class _Params(dict):
+class _Params(dict[str, float]):
     """A tyre's ``params``: a plain ``name -> SI value`` dict that also keeps the packed kernel
     arrays of :meth:`Tire.steady_state`'s scalar path and forgets them on any change, so that
     ``tire.params["LKY"] = 1.1`` takes effect at the next call."""
@@ -44,44 +50,48 @@ class _Params(dict):
         if packed:
             packed.clear()
 
-    def packed_cache(self) -> dict:
+    def packed_cache(self) -> dict[tuple[bool, int, bool, float | None], FloatArray]:
         """The memo ``key -> packed array`` (private: not to be written), emptied by every change."""
-        return self.__dict__.setdefault("_packed", {})
+        cache: dict[tuple[bool, int, bool, float | None], FloatArray] = self.__dict__.setdefault("_packed", {})
+        return cache
 
-    def __setitem__(self, key, value):
+    def __setitem__(self, key: str, value: float) -> None:
         super().__setitem__(key, value)
         self._changed()
 
-    def __delitem__(self, key):
+    def __delitem__(self, key: str) -> None:
         super().__delitem__(key)
         self._changed()
 
-    def __ior__(self, other):
+    # mypy checks an __ior__ override against dict's __or__, whose stub returns a widened dict where
+    # __ior__ returns Self: every dict subclass that overrides __ior__ trips that check
+    def __ior__(self, other: SupportsKeysAndGetItem[str, float] | Iterable[tuple[str, float]]  # type: ignore[misc,override]
+                ) -> Self:
         self._changed()
         return super().__ior__(other)
 
-    def update(self, *args, **kwargs):
+    def update(self, *args: Any, **kwargs: float) -> None:
         super().update(*args, **kwargs)
         self._changed()
 
-    def setdefault(self, key, default=None):
+    def setdefault(self, key: str, default: Any = None) -> Any:
         self._changed()
         return super().setdefault(key, default)
 
-    def pop(self, *args):
+    def pop(self, *args: Any) -> Any:
         self._changed()
         return super().pop(*args)
 
-    def popitem(self):
+    def popitem(self) -> tuple[str, float]:
         self._changed()
         return super().popitem()
 
-    def clear(self):
+    def clear(self) -> None:
         super().clear()
         self._changed()
 
 
-def _scalar(x):
+def _scalar(x: Any) -> float | None:
     """``x`` as a finite Python float when it is one number (Python int/float, numpy scalar or 0-d
     array), else None."""
     t = type(x)
@@ -132,7 +142,7 @@ class Tire:
         return self._params
 
     @params.setter
-    def params(self, value) -> None:
+    def params(self, value: Mapping[str, float]) -> None:
         self._params = value if isinstance(value, _Params) else _Params(value)
 
     def __init__(self, tir: TirFile, contact: str | None = None, pressure: float | None = None):
@@ -238,7 +248,7 @@ class Tire:
             return None
         return self.params.get("INFLPRES", self.params.get("NOMPRES"))
 
-    def _checked_pressure(self, pressure) -> float:
+    def _checked_pressure(self, pressure: Any) -> float:
         """``pressure`` [Pa] as a float: finite, > 0, and a tyre whose file has pressure terms."""
         if self.mf_version == 52:
             raise InvalidValueError(self.path, "pressure", pressure,
@@ -255,7 +265,7 @@ class Tire:
 
     # ------------------------------------------------------------ construction
     @classmethod
-    def from_tir(cls, path: str | os.PathLike, contact: str | None = None, pressure: float | None = None) -> "Tire":
+    def from_tir(cls, path: str | os.PathLike[str], contact: str | None = None, pressure: float | None = None) -> "Tire":
         """Read ``path``; ``contact`` overrides the contact model (``"point"``/``"enveloping"``);
         ``pressure`` [Pa] the MF 6.x inflation pressure (None: the file's INFLPRES)."""
         return cls(read_tir(path), contact=contact, pressure=pressure)
@@ -267,7 +277,7 @@ class Tire:
         t._pressure = self._checked_pressure(pressure)
         return t
 
-    def with_coefficients(self, values, source: str = "<tyre>") -> "Tire":
+    def with_coefficients(self, values: Mapping[str, object], source: str = "<tyre>") -> "Tire":
         """A copy with the Magic Formula coefficients ``values`` (name -> SI value, names of
         :data:`~offhighway.tire.coefficients.COEFFICIENTS`: scaling factors and MF coefficients,
         LFZO included) replacing the file's, each checked against the plausibility limits a file's
@@ -325,7 +335,7 @@ class Tire:
         factor = 1.0 + self.params.get("PFZ1", 0.0) * self._dpi() if self.mf_version != 52 else 1.0
         if factor == 1.0:
             return self._vertical_base
-        cache = self.__dict__.setdefault("_vertical_scaled", {})
+        cache: dict[float, VerticalModel] = self.__dict__.setdefault("_vertical_scaled", {})
         v = cache.get(factor)
         if v is None:
             v = cache[factor] = self._vertical_base.scaled(factor)
@@ -384,13 +394,14 @@ class Tire:
         """Validity ranges of the fit (SI: kappa [-], alpha/gamma [rad], Fz [N]); None when not given."""
         return {k: self.params.get(k) for k in RANGES}
 
-    def limited(self, fz, kappa, alpha, gamma=0.0, side: str | None = None) -> dict[str, np.ndarray]:
+    def limited(self, fz: ArrayLike, kappa: ArrayLike, alpha: ArrayLike, gamma: ArrayLike = 0.0,
+                side: str | None = None) -> dict[str, NDArray[np.bool_]]:
         """Which inputs lie outside the validity ranges (those :meth:`steady_state` limits when
         :attr:`limit_inputs`): ``{"fz_max", "fz_min", "kappa", "alpha", "gamma"} -> bool array``
         of the broadcast shape; ``fz`` [N] (<= 0: lift-off, nothing limited), ``kappa`` [-],
         ``alpha``, ``gamma`` [rad] of the tyre mounted on ``side`` (mirroring as in
         :meth:`steady_state`)."""
-        m = mf52.limit_flags(self.params, fz, kappa, alpha, gamma, mirror=self.mirrored(side))
+        m = mf_common.limit_flags(self.params, fz, kappa, alpha, gamma, mirror=self.mirrored(side))
         return {name: (m & bit) != 0 for name, bit in BITS.items()}
 
     def mirrored(self, side: str | None) -> bool:
@@ -403,8 +414,9 @@ class Tire:
         return flip != (self.use_mode < 0)
 
     # ------------------------------------------------------------ steady state
-    def steady_state(self, fz, kappa, alpha, gamma=0.0, vx=None, mode: str | None = None, mu=1.0,
-                     side: str | None = None, limit_inputs: bool | None = None):
+    def steady_state(self, fz: ArrayLike, kappa: ArrayLike, alpha: ArrayLike, gamma: ArrayLike = 0.0,
+                     vx: ArrayLike | None = None, mode: str | None = None, mu: ArrayLike = 1.0,
+                     side: str | None = None, limit_inputs: bool | None = None) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
         """Steady-state (Fx, Fy, Mx, My, Mz) [N, N, N m, N m, N m], W-axis system.
 
         ``fz`` [N] vertical load (<= 0: lift-off, all zero); ``kappa`` [-]
@@ -420,7 +432,7 @@ class Tire:
         broadcast shape (0-d for scalar inputs).
 
         One point (every input a number or a 0-d array) goes through the compiled kernel
-        :func:`~offhighway.tire.kernel.mf52_eval` (a few microseconds; the packed parameters are
+        :func:`~offhighway.tire.kernel.mf_eval` (a few microseconds; the packed parameters are
         kept with :attr:`params` until it changes); arrays through numpy
         (:func:`offhighway.tire.mf52.forces`).  Both give the same numbers (to rounding).
         """
@@ -435,20 +447,20 @@ class Tire:
         c = self._params
         f, k, a, g, m = _scalar(fz), _scalar(kappa), _scalar(alpha), _scalar(gamma), _scalar(mu)
         v = c["LONGVL"] if vx is None else _scalar(vx)
-        if None not in (f, k, a, g, m, v):
+        if f is not None and k is not None and a is not None and g is not None and m is not None and v is not None:
             cache = c.packed_cache()
             key = (mirror, self.use_mode, limit, self._pressure)
             p = cache.get(key)
             if p is None:
                 p = cache[key] = self._pack(mirror, limit)
-            from .kernel import mf52_eval      # the compiled kernel (numba) loads on first use
-            r = mf52_eval(p, f, k, a, g, v, m, 1 if combined else 0)
+            from .kernel import mf_eval      # the compiled kernel (numba) loads on first use
+            r = mf_eval(p, f, k, a, g, v, m, 1 if combined else 0)
             return np.array(r[0]), np.array(r[1]), np.array(r[2]), np.array(r[3]), np.array(r[4])
         um = abs(self.use_mode) % 10
         return mf52.forces(c, fz, kappa, alpha, gamma, vx=vx, mu=mu, combined=combined, mirror=mirror,
                            use_fx=um in (1, 3, 4), use_fy=um in (2, 3, 4), limit=limit, pressure=self._pressure)
 
-    def slip_stiffness(self, fz, gamma=0.0):
+    def slip_stiffness(self, fz: ArrayLike, gamma: ArrayLike = 0.0) -> tuple[FloatArray, FloatArray]:
         """(Kx [N], Kya [N/rad]) at load ``fz`` [N]: dFx0/dkappa and dFy0/dalpha at zero slip
         (without shifts); Kya has the file's sign (negative for usual W-axis fits); MF 6.x at
         :attr:`pressure`."""
@@ -456,7 +468,7 @@ class Tire:
             return mf6.slip_stiffnesses(self.params, fz, gamma, self._pressure, self.limit_inputs)
         return mf52.slip_stiffnesses(self.params, fz, gamma)
 
-    def peak_factors(self, fz, gamma=0.0, mu=1.0):
+    def peak_factors(self, fz: ArrayLike, gamma: ArrayLike = 0.0, mu: ArrayLike = 1.0) -> tuple[FloatArray, FloatArray]:
         """(Dx, Dy) [N]: peak factors mu_x Fz and mu_y Fz of the pure-slip curves (MF 6.x at
         :attr:`pressure`)."""
         if self.mf_version != 52:
@@ -464,14 +476,14 @@ class Tire:
         return mf52.peak_factors(self.params, fz, gamma, mu)
 
     @staticmethod
-    def steady_slips(vx, vsx, vcy, vxlow: float = 1.0):
+    def steady_slips(vx: ArrayLike, vsx: ArrayLike, vcy: ArrayLike, vxlow: float = 1.0) -> tuple[FloatArray, FloatArray]:
         """Steady-state slips from velocities: ``kappa = -vsx/max(|vx|, vxlow)``,
         ``alpha = atan(vcy/max(|vx|, vxlow))`` (the floor keeps them finite at standstill)."""
         d = np.maximum(np.abs(np.asarray(vx, dtype=float)), vxlow)
         return -np.asarray(vsx, dtype=float) / d, np.arctan(np.asarray(vcy, dtype=float) / d)
 
     # ------------------------------------------------------------ relaxation
-    def relaxation_lengths(self, fz, gamma=0.0):
+    def relaxation_lengths(self, fz: ArrayLike, gamma: ArrayLike = 0.0) -> tuple[FloatArray, FloatArray]:
         """(sigma_kappa, sigma_alpha) [m] at load ``fz`` [N] (MF 5.2 PTX*, PTY*; MF 6.x: the slip
         stiffness over the carcass stiffness where the file gives LONGITUDINAL_STIFFNESS /
         LATERAL_STIFFNESS, :func:`offhighway.tire.mf6.relaxation_lengths`), floored at
@@ -486,11 +498,12 @@ class Tire:
         dfz = (Fz - Fz0) / Fz0
         R0 = c["UNLOADED_RADIUS"]
         sk = Fz * (c["PTX1"] + c["PTX2"] * dfz) * np.exp(-c["PTX3"] * dfz) * (R0 / Fz0) * c["LSGKP"]
-        sa = (c["PTY1"] * np.sin(2.0 * np.arctan(Fz / (c["PTY2"] * Fz0 + mf52.EPS)))
+        sa = (c["PTY1"] * np.sin(2.0 * np.arctan(Fz / (c["PTY2"] * Fz0 + mf_common.EPS)))
               * (1.0 - c["PKY3"] * np.abs(np.asarray(gamma, dtype=float) * c["LGAY"])) * R0 * c["LFZO"] * c["LSGAL"])
         return np.maximum(sk, SIGMA_MIN), np.maximum(sa, SIGMA_MIN)
 
-    def relaxation_rhs(self, state, vx, vsx, vcy, fz, gamma=0.0):
+    def relaxation_rhs(self, state: tuple[ArrayLike, ArrayLike] | FloatArray, vx: ArrayLike, vsx: ArrayLike, vcy: ArrayLike, fz: ArrayLike,
+                       gamma: ArrayLike = 0.0) -> FloatArray:
         """d/dt of the slip states ``state = (kappa', alpha')`` [1/s, rad/s].
 
         ``sigma_k dkappa'/dt + |vx| kappa' = -vsx``;
@@ -505,19 +518,20 @@ class Tire:
         return np.array([(-np.asarray(vsx) - avx * kp) / sk, (np.asarray(vcy) - avx * ap) / sa])
 
     # ------------------------------------------------------------ vertical
-    def vertical_force(self, deflection, deflection_rate=0.0):
+    def vertical_force(self, deflection: ArrayLike, deflection_rate: ArrayLike = 0.0) -> FloatArray:
         """Fz [N] >= 0 at deflection [m] (R0 - loaded radius) and its rate [m/s]; 0 on lift-off."""
         return self.vertical.force(deflection, deflection_rate)
 
-    def static_deflection(self, fz):
+    def static_deflection(self, fz: ArrayLike) -> FloatArray | float:
         """Deflection [m] under static load ``fz`` [N] (stiffness or load curve, bottoming included)."""
         return self.vertical.static_deflection(fz)
 
-    def loaded_radius(self, fz):
+    def loaded_radius(self, fz: ArrayLike) -> FloatArray:
         """Loaded radius [m] = R0 - static deflection under ``fz`` [N]."""
-        return self.unloaded_radius - np.asarray(self.static_deflection(fz))
+        rho: FloatArray = np.asarray(self.static_deflection(fz))
+        return self.unloaded_radius - rho
 
-    def effective_rolling_radius(self, fz=None, deflection=None):
+    def effective_rolling_radius(self, fz: ArrayLike | None = None, deflection: ArrayLike | None = None) -> FloatArray:
         """Effective rolling radius Re [m] (MF 5.2):
         ``Re = R0 - rho_Fz0 (DREFF atan(BREFF rho_d) + FREFF rho_d)``, ``rho_d = rho/rho_Fz0``,
         ``rho_Fz0 = FNOMIN*LFZO / Cz``; give the deflection [m] or the load [N]."""
@@ -526,13 +540,14 @@ class Tire:
                 raise InvalidValueError("<argument>", "fz/deflection", None, "give one of them")
             deflection = self.static_deflection(fz)
         c = self.params
-        rho = np.maximum(np.asarray(deflection, dtype=float), 0.0)
+        rho: FloatArray = np.maximum(np.asarray(deflection, dtype=float), 0.0)
         rho0 = c["FNOMIN"] * c["LFZO"] / self.vertical_stiffness
         rd = rho / rho0
         return c["UNLOADED_RADIUS"] - rho0 * (c["DREFF"] * np.arctan(c["BREFF"] * rd) + c["FREFF"] * rd)
 
     # ------------------------------------------------------------ contact
-    def contact(self, road, center, spin_axis, model: str | None = None, deflection_hint=None) -> Contact:
+    def contact(self, road: RoadSurface, center: ArrayLike, spin_axis: ArrayLike, model: str | None = None,
+                deflection_hint: float | None = None) -> Contact:
         """Contact with ``road`` of the wheel at ``center`` [m] with unit ``spin_axis`` (inertial
         frame); ``model`` overrides :attr:`contact_model`.  See :mod:`offhighway.tire.contact`."""
         model = model or self.contact_model
@@ -548,13 +563,13 @@ class Tire:
         raise InvalidValueError("<argument>", "contact model", model, f"one of {CONTACT_MODELS}")
 
     # ------------------------------------------------------------ compiled kernel
-    def pack(self, side: str | None = None, limit_inputs: bool | None = None) -> np.ndarray:
-        """Flat float64 parameter array for :func:`offhighway.tire.kernel.mf52_eval` (one wheel
+    def pack(self, side: str | None = None, limit_inputs: bool | None = None) -> FloatArray:
+        """Flat float64 parameter array for :func:`offhighway.tire.kernel.mf_eval` (one wheel
         mounted on ``side``; ``limit_inputs`` None: :attr:`limit_inputs`).  A new array each call."""
         limit = self.limit_inputs if limit_inputs is None else bool(limit_inputs)
         return self._pack(self.mirrored(side), limit)
 
-    def _pack(self, mirror: bool, limit: bool) -> np.ndarray:
+    def _pack(self, mirror: bool, limit: bool) -> FloatArray:
         c = self.params
         p = np.zeros(N_PARAMS)
         for name, i in INDEX.items():
@@ -619,7 +634,7 @@ def _load_cached(path: str) -> Tire:
     return Tire.from_tir(path)
 
 
-def load_tire(path: str | os.PathLike) -> Tire:
+def load_tire(path: str | os.PathLike[str]) -> Tire:
     """:meth:`Tire.from_tir` cached by resolved path (the same object for the same file)."""
     try:
         resolved = str(Path(path).resolve())
@@ -628,7 +643,7 @@ def load_tire(path: str | os.PathLike) -> Tire:
     return _load_cached(resolved)
 
 
-def pack_params(tire: Tire, side: str | None = None, limit_inputs: bool | None = None) -> np.ndarray:
+def pack_params(tire: Tire, side: str | None = None, limit_inputs: bool | None = None) -> FloatArray:
     """The flat parameter array of ``tire`` mounted on ``side`` for the compiled kernel
     (``limit_inputs``: see :meth:`Tire.pack`)."""
     return tire.pack(side, limit_inputs)

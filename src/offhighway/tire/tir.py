@@ -26,6 +26,7 @@ from __future__ import annotations
 import math
 import os
 import re
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -290,7 +291,7 @@ def _decode(p: str, data: bytes) -> str:
         return data.decode("latin-1")
 
 
-def read_tir(path: str | os.PathLike) -> TirFile:
+def read_tir(path: str | os.PathLike[str]) -> TirFile:
     """Parse a ``.tir`` file.
 
     Raises :class:`~offhighway.errors.FileFormatError` naming the file and the
@@ -370,11 +371,11 @@ def _parse(p: str, text: str) -> TirFile:
     return tir
 
 
-_READ_CACHE: dict[tuple, TirFile] = {}
+_READ_CACHE: dict[tuple[str, bytes], TirFile] = {}
 _READ_KEPT = 16
 
 
-def read_tir_cached(path: str | os.PathLike) -> TirFile:
+def read_tir_cached(path: str | os.PathLike[str]) -> TirFile:
     """:func:`read_tir`, kept per file path and content (a digest of its bytes: an edited file is
     read again); the same object is returned for the same content, treat it as read-only."""
     import hashlib
@@ -473,15 +474,18 @@ def check_mf_format(tir: TirFile) -> tuple[str, int]:
                                   f"unknown FITTYP {ft}: MF 5.x / PAC2002 fits have FITTYP {MF52_FITTYPS}, "
                                   f"MF 6.1 and 6.2 fits {MF6_FITTYPS}")
         fit_version = 52 if ft in MF52_FITTYPS else ft
-    if fmt_version is None and fit_version is None:
-        raise FileFormatError(tir.path, where, fmt_raw,
-                              "this PROPERTY_FILE_FORMAT names no Magic Formula version: give FITTYP "
-                              f"(MF 5.x: {MF52_FITTYPS}, MF 6.1/6.2: {MF6_FITTYPS})")
     if fmt_version is not None and fit_version is not None and fmt_version != fit_version:
         raise FileFormatError(tir.path, _field(tir, "FITTYP"), fittyp,
                               f"FITTYP says MF {fit_version / 10:.1f} but PROPERTY_FILE_FORMAT {fmt_raw!r} "
                               f"({where}) says MF {fmt_version / 10:.1f}")
-    version = fit_version if fit_version is not None else fmt_version
+    if fit_version is not None:
+        version = fit_version
+    elif fmt_version is not None:
+        version = fmt_version
+    else:
+        raise FileFormatError(tir.path, where, fmt_raw,
+                              "this PROPERTY_FILE_FORMAT names no Magic Formula version: give FITTYP "
+                              f"(MF 5.x: {MF52_FITTYPS}, MF 6.1/6.2: {MF6_FITTYPS})")
     if version == 52:
         for name in _MF6_MARKERS:
             if tir.has(name):
@@ -494,7 +498,17 @@ def check_mf_format(tir: TirFile) -> tuple[str, int]:
     return label, int(version)
 
 
-def check_mf52_format(tir: TirFile) -> str:
-    """The format label of :func:`check_mf_format` (kept for callers that only need the label; MF
-    6.1/6.2 files pass too since this model evaluates them)."""
+def _format_label(tir: TirFile) -> str:
+    """The format label of :func:`check_mf_format`: the value of the deprecated name
+    ``check_mf52_format`` (MF 5.x and 6.1/6.2 files alike)."""
     return check_mf_format(tir)[0]
+
+
+def __getattr__(name: str) -> object:
+    """The deprecated ``check_mf52_format`` (:func:`check_mf_format` ``(tir)[0]``), with a
+    :class:`DeprecationWarning` at each use."""
+    if name == "check_mf52_format":
+        warnings.warn("offhighway.tire.tir.check_mf52_format is deprecated: use check_mf_format(tir)[0]",
+                      DeprecationWarning, stacklevel=2)
+        return _format_label
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..errors import InvalidValueError
+from ._types import FloatArray
 from .coefficients import VALIDITY, VALIDITY_ROWS
 from .tir import TirFile
 
@@ -76,7 +77,7 @@ def check_file_values(tir: TirFile) -> None:
                                     f"must be > 0 where {factor} = {tir.get(factor)!r} is not zero: {what}")
 
 
-def _first_bad(arr) -> tuple[int, ...] | None:
+def _first_bad(arr: FloatArray) -> tuple[int, ...] | None:
     bad = ~np.isfinite(arr)
     return tuple(int(i) for i in np.argwhere(bad)[0]) if bad.any() else None
 

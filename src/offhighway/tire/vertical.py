@@ -9,14 +9,16 @@ from __future__ import annotations
 
 import copy
 import math
+from typing import Any, cast
 
 import numpy as np
 
 from ..errors import FileFormatError, InvalidValueError, MissingFieldError
+from ._types import FloatArray
 from .tir import TABLE_UNITS, TirFile
 
 
-def _table(tir: TirFile, section: str, r0: float | None = None):
+def _table(tir: TirFile, section: str, r0: float | None = None) -> tuple[FloatArray, FloatArray] | None:
     """(pen [m], fz [N]) arrays of a two-column table, columns by header name when given; None
     when the file has no such section.
 
@@ -44,12 +46,12 @@ def _table(tir: TirFile, section: str, r0: float | None = None):
         raise FileFormatError(tir.path, where, tab.rows,
                               "a curve needs at least two rows 'pen fz' (deflection, vertical force)")
     units = TABLE_UNITS[section]
-    rows = tir.table_si(section, [units[c] for c in cols])
-    arr = np.array([r[:2] for r in rows], dtype=float)
+    rows = cast("list[list[float]]", tir.table_si(section, [units[c] for c in cols]))   # the table is there (tab)
+    arr = np.array([r[:2] for r in rows], dtype=np.float64)
     pen, fz = (arr[:, 0], arr[:, 1]) if cols[0] == "pen" else (arr[:, 1], arr[:, 0])
     lines = tab.row_lines if len(tab.row_lines) == len(rows) else [tab.line] * len(rows)
 
-    def bad(i, cls, reason):
+    def bad(i: int, cls: type[FileFormatError] | type[InvalidValueError], reason: str) -> Exception:
         return cls(tir.path, f"line {lines[i]}: [{section}]", tab.rows[i], reason)
 
     for i in range(len(pen)):
@@ -72,11 +74,11 @@ def _table(tir: TirFile, section: str, r0: float | None = None):
     return pen, fz
 
 
-def _interp_extrap(x, xp, fp):
+def _interp_extrap(x: Any, xp: FloatArray, fp: FloatArray) -> FloatArray:
     """Piecewise linear through (xp, fp), continued with the last segment's slope above
     ``xp[-1]`` and held at ``fp[0]`` below ``xp[0]``."""
     x = np.asarray(x, dtype=float)
-    y = np.interp(x, xp, fp)
+    y: FloatArray = np.interp(x, xp, fp)
     if len(xp) >= 2:
         slope = (fp[-1] - fp[-2]) / (xp[-1] - xp[-2])
         y = np.where(x > xp[-1], fp[-1] + slope * (x - xp[-1]), y)
@@ -135,7 +137,7 @@ class VerticalModel:
         return v
 
     # ------------------------------------------------------------------ forces
-    def spring_force(self, rho):
+    def spring_force(self, rho: Any) -> FloatArray:
         """Elastic vertical force [N] at deflection ``rho`` [m] (no damping, no clipping of rho)."""
         rho = np.asarray(rho, dtype=float)
         if self.curve is not None:
@@ -148,14 +150,14 @@ class VerticalModel:
             f = f + self.bottom_stiff * np.maximum(rho - self.bottom_start, 0.0)
         return np.where(rho > 0, f, 0.0)
 
-    def force(self, rho, rho_dot=0.0):
+    def force(self, rho: Any, rho_dot: Any = 0.0) -> FloatArray:
         """Fz [N] >= 0 at deflection ``rho`` [m] and deflection rate ``rho_dot`` [m/s]
         (positive when compressing); zero on lift-off (``rho <= 0``)."""
         rho = np.asarray(rho, dtype=float)
         f = self.spring_force(rho) + self.damping * np.asarray(rho_dot, dtype=float)
         return np.where(rho > 0, np.maximum(f, 0.0), 0.0)
 
-    def _invert_spring(self, fz):
+    def _invert_spring(self, fz: float) -> float:
         """Static deflection [m] at load ``fz`` [N] (scalar), by bisection on the monotone spring."""
         if fz <= 0:
             return 0.0
@@ -176,7 +178,7 @@ class VerticalModel:
                 break
         return 0.5 * (lo + hi)
 
-    def static_deflection(self, fz):
+    def static_deflection(self, fz: Any) -> FloatArray | float:
         """Deflection [m] at which the spring carries ``fz`` [N] (vectorised)."""
         fz = np.asarray(fz, dtype=float)
         out = np.vectorize(self._invert_spring, otypes=[float])(fz)

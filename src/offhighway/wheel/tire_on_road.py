@@ -45,7 +45,7 @@ import numpy as np
 from .._numba import njit
 from ..caches import BoundedCache
 from ..road.grid import RoadGrid, contact_layers, grid_height_normal_at, layer_spec
-from ..tire.kernel import deflection_rhs_rates, mf52_eval_flags
+from ..tire.kernel import deflection_rhs_rates, mf_eval_flags
 from .geometry import radial_contact_s, w_axis_frame_s, wrench_on_center_s
 
 #: deflection grid of the tabulated load-deflection curve [m]
@@ -207,7 +207,7 @@ def tire_on_grid_at(tp, vt, o_vt, n_vt, extra, o_extra, hd, o_head, z, o_z, post
         # AIRBORNE_RATE, so a wheel lands undeflected whatever it did in the air
         dk, da, rk, ra = -AIRBORNE_RATE * u_x, -AIRBORNE_RATE * u_y, AIRBORNE_RATE, AIRBORNE_RATE
     # the low-speed damping acts on the slips' rates, d kappa'/dt = (du/dt) / sigma_kappa
-    fx, fy, mx, my, mz, lim = mf52_eval_flags(tp, fz, kap_p + extra[o_extra + 6] * dk / sk,
+    fx, fy, mx, my, mz, lim = mf_eval_flags(tp, fz, kap_p + extra[o_extra + 6] * dk / sk,
                                               alp_p + extra[o_extra + 7] * da / sa, gamma, vcx, mu_road, combined)
     fwx, fwy, fwz, mwx, mwy, mwz = wrench_on_center_s(fx, fy, fz, mx, my, mz, xwx, xwy, xwz, ywx, ywy, ywz,
                                                       nx, ny, nz, rho * dx_, rho * dy_, rho * dz_)
