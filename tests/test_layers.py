@@ -252,11 +252,9 @@ def file_circles(graph: dict[str, set[str]]) -> list[list[str]]:
     return out
 
 
-#: file circles inside modules that other work owns right now, each to be broken there; a circle
-#: not named here fails the test below (an entry that no longer closes a circle is dropped)
-KNOWN_CIRCLES = {
-    frozenset({"offhighway.tire.mf52", "offhighway.tire.mf6"}): "owned by the RHS work; to be broken next",
-}
+#: file circles a change has to leave for now, each with its reason (none are left); a circle not
+#: named here fails the test below, and an entry that no longer closes a circle fails the next one
+KNOWN_CIRCLES: dict[frozenset[str], str] = {}
 
 
 def _unexplained(circles: list[list[str]]) -> list[list[str]]:

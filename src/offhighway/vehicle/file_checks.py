@@ -153,7 +153,7 @@ def _check_tires(veh: Vehicle) -> None:
             if len(_TIRES_CHECKED) >= _TIRES_CHECKED_KEPT:
                 _TIRES_CHECKED.clear()
             _TIRES_CHECKED.add(stamp)
-    from ..tire import load_tire
+    from ..tire.model import load_tire
     for axle in veh.tire_coefficients:            # the changed tyre must be a valid one (its error names the key)
         veh.tire(axle)
     for axle, pressure in veh.tire_pressures.items():

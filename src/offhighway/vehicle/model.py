@@ -163,7 +163,7 @@ def _changed_tire(path: str, coefficients: tuple[tuple[str, float], ...], pressu
     """The tyre of the file ``path`` with ``coefficients`` ((name, SI value) pairs) replaced and
     at ``pressure`` [Pa] (None: the file's), one object per distinct set (tyres are treated as
     immutable values)."""
-    from ..tire import load_tire
+    from ..tire.model import load_tire
     tire: Tire = load_tire(path)
     if coefficients:
         tire = tire.with_coefficients(dict(coefficients), source=source)
