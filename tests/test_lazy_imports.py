@@ -72,3 +72,48 @@ def test_a_name_stays_a_name_when_its_module_of_the_same_name_loads_first():
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=300,
                          cwd=ROOT)
     assert res.returncode == 0, res.stderr[-2000:]
+
+
+def _lazy_table_and_type_imports(package: str) -> tuple[dict[str, str], dict[str, str]]:
+    """A lazy package's table (name -> its module, as ``lazy_names`` gets it) and the names its
+    ``if TYPE_CHECKING:`` block imports (name -> the module it imports it from), read from the source."""
+    import ast
+    path = ROOT / "src" / Path(*package.split(".")) / "__init__.py"
+    tree = ast.parse(path.read_text())
+    call = next(n for n in ast.walk(tree) if isinstance(n, ast.Call) and getattr(n.func, "id", None) == "lazy_names")
+    table = call.args[1]
+    if isinstance(table, ast.Name):
+        table = next(n.value for n in tree.body if isinstance(n, ast.Assign)
+                     and any(getattr(t, "id", None) == call.args[1].id for t in n.targets))
+    lazy = ast.literal_eval(table)
+    typed = {}
+    for node in tree.body:
+        if isinstance(node, ast.If) and getattr(node.test, "id", None) == "TYPE_CHECKING":
+            for imp in node.body:
+                assert isinstance(imp, ast.ImportFrom), ast.dump(imp)
+                for alias in imp.names:
+                    assert alias.asname == alias.name, f"{package}: {alias.name} re-exported as {alias.asname}"
+                    typed[alias.name] = "." * imp.level + (imp.module or "")
+    return lazy, typed
+
+
+@pytest.mark.parametrize("package", LAZY_PACKAGES)
+def test_a_type_checker_sees_every_lazy_name_where_it_loads(package):
+    """Each name loaded on first use is imported, for a type checker only, from the module it is
+    loaded from (``from .model import Tire as Tire``): ``mypy`` sees ``offhighway.tire.Tire`` as the
+    class, not as the ``object`` a module ``__getattr__`` returns."""
+    lazy, typed = _lazy_table_and_type_imports(package)
+    assert typed == lazy
+
+
+def test_the_type_check_view_check_can_fail(tmp_path, monkeypatch):
+    """A package whose lazy table and type-checking imports disagree is found."""
+    pkg = tmp_path / "src" / "fakepkg"
+    pkg.mkdir(parents=True)
+    (pkg / "__init__.py").write_text(
+        "from typing import TYPE_CHECKING\nfrom offhighway._lazy import lazy_names\n"
+        "__getattr__, __dir__ = lazy_names(__name__, {'A': '.a', 'B': '.b'}, globals())\n"
+        "if TYPE_CHECKING:\n    from .a import A as A\n")
+    monkeypatch.setattr(sys.modules[__name__], "ROOT", tmp_path)
+    lazy, typed = _lazy_table_and_type_imports("fakepkg")
+    assert lazy == {"A": ".a", "B": ".b"} and typed == {"A": ".a"}

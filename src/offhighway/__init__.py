@@ -12,6 +12,8 @@ Units are SI everywhere; axes ISO 8855 (x forward, y left, z up).
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from ._version import __version__
 
 from . import errors
@@ -29,6 +31,11 @@ _LAZY_SUBMODULES = ("analysis", "realtime", "multibody", "validation", "wheel", 
 __getattr__, __dir__ = lazy_names(__name__, {"Vehicle": ".vehicle", "equilibrium": ".vehicle",
                                              "load_vehicle": ".vehicle", "Result": ".result"}, globals(),
                                   _LAZY_SUBMODULES)
+
+if TYPE_CHECKING:     # the lazily loaded names as a type checker sees them
+    from .result import Result as Result
+    from .vehicle import Vehicle as Vehicle, equilibrium as equilibrium, load_vehicle as load_vehicle
+
 
 __all__ = ["__version__", "load_vehicle", "equilibrium", "simulate", "Vehicle", "Result", "errors",
            "OffhighwayError", *_LAZY_SUBMODULES]

@@ -6,6 +6,9 @@
 * :func:`modes`: eigenvalues, natural frequency, damping ratio, shapes, participation factors;
 * :func:`analyse`: linearise a maneuver run at N times, limits per method, critical mode, sensitivities.
 """
+
+from typing import TYPE_CHECKING
+
 from .._lazy import lazy_names
 
 #: where each public name lives: imported on first use (:mod:`offhighway._lazy`)
@@ -21,6 +24,16 @@ _NAMES.update({name: ".along" for name in ("analyse", "linearize_run", "lineariz
                                           "sensitivities", "RunSampler", "explain_divergence",
                                           "Linearization", "StabilityReport")})
 __getattr__, __dir__ = lazy_names(__name__, _NAMES, globals())
+
+if TYPE_CHECKING:     # the lazily loaded names as a type checker sees them
+    from .jacobian import jacobian as jacobian, rt_jacobian as rt_jacobian
+    from .modes import Mode as Mode, modes as modes
+    from .stability import (
+        AMPLIFICATION as AMPLIFICATION, MapLimit as MapLimit, StepLimit as StepLimit, amplification as amplification,
+        amplification_matrix as amplification_matrix, classify as classify, map_stable_step as map_stable_step,
+        max_stable_step as max_stable_step, ray_exit as ray_exit,
+    )
+
 
 
 __all__ = ["max_stable_step", "map_stable_step", "StepLimit", "MapLimit", "amplification", "amplification_matrix",

@@ -23,9 +23,8 @@ from __future__ import annotations
 from typing import Any, Callable, TypeVar
 
 import numpy as np
-from numpy.typing import NDArray
 
-FloatArray = NDArray[np.float64]
+from .._typing import FloatArray
 F = TypeVar("F", bound=Callable[..., Any])
 #: a point's value and its two partial derivatives (d/dt, d/dr)
 Value3 = tuple[float, float, float]

@@ -9,6 +9,8 @@ The names load on first use (the integrator table alone imports no compiled code
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from .._lazy import lazy_names
 from .integrators import DEFAULT_METHOD, DEFAULT_STEP, INTEGRATORS, Integrator
 
@@ -20,6 +22,15 @@ __getattr__, __dir__ = lazy_names(__name__, {
     "reference_rt": ".reference", "RealtimeRun": ".run",
     "StepDivergedError": ".run", "prepare": ".run", "static_state": ".rest", "simulate_rt": ".simulate",
 }, globals())
+
+if TYPE_CHECKING:     # the lazily loaded names as a type checker sees them
+    from .batch import simulate_batch as simulate_batch
+    from .pacing import PacingStats as PacingStats, run_paced as run_paced
+    from .reference import reference_rt as reference_rt
+    from .rest import static_state as static_state
+    from .run import RealtimeRun as RealtimeRun, StepDivergedError as StepDivergedError, prepare as prepare
+    from .simulate import simulate_rt as simulate_rt
+
 
 
 __all__ = ["RealtimeRun", "simulate_rt", "simulate_batch", "run_paced", "PacingStats",

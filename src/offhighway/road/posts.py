@@ -13,7 +13,7 @@ fade-in/out of ``fade`` [s].  Instantaneous frequency
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -27,7 +27,7 @@ class SweptSinePosts:
     """Vertical post motion z(t) [m] under the wheels in ``wheels`` (others stay at 0)."""
 
     def __init__(self, amplitude: float = 0.01, f_start: float = 0.5, f_end: float = 15.0,
-                 duration: float = 60.0, wheels: tuple[str, ...] | list[str] = ("fl", "fr"), phase_lr: float = 0.0, fade: float = 1.0,
+                 duration: float = 60.0, wheels: Sequence[str] = ("fl", "fr"), phase_lr: float = 0.0, fade: float = 1.0,
                  constant: str = "displacement") -> None:
         src = "comfort-bench posts"
         if not (amplitude > 0 and math.isfinite(amplitude)):

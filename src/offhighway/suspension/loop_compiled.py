@@ -32,7 +32,7 @@ from numpy.typing import ArrayLike, NDArray
 from .._numba import HAVE_NUMBA, njit
 from . import loop_solver as ref
 
-FloatArray = NDArray[np.float64]
+from .._typing import FloatArray
 IntArray = NDArray[np.int64]
 
 #: template type name -> kernel number

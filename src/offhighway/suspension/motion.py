@@ -13,13 +13,12 @@ from __future__ import annotations
 from typing import Any, Callable, NamedTuple
 
 import numpy as np
-from numpy.typing import NDArray
 
 from .loop_compiled import solve as compiled_solve
 from .loop_solver import FINE_STEP, derivative5, solve
 from .templates import template_for
 
-FloatArray = NDArray[np.float64]
+from .._typing import FloatArray
 
 
 class UprightMotion(NamedTuple):

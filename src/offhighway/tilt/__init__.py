@@ -12,6 +12,8 @@ brackets them, a few of its angles below them sample the loads): the multibody s
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
 import time
 from dataclasses import dataclass, field
@@ -25,6 +27,10 @@ from .._lazy import lazy_names
 
 # the sweep imports the compiled wheel-load indicators (numba): loaded on first use
 __getattr__, __dir__ = lazy_names(__name__, {"HeadingSweep": ".sweep", "sweep": ".sweep"}, globals())
+
+if TYPE_CHECKING:     # the lazily loaded names as a type checker sees them
+    from .sweep import HeadingSweep as HeadingSweep, sweep as sweep
+
 
 
 __all__ = ["tilt_table", "TiltTableResult", "HeadingSweep", "TiltTable"]

@@ -16,6 +16,8 @@ evaluate MF 6.x too) and ``check_mf52_format`` are deprecated: each use warns
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import importlib
 import warnings
 
@@ -40,6 +42,18 @@ _DEPRECATED = {
     "check_mf52_format": (".tir", "_format_label", "offhighway.tire.check_mf_format(tir)[0]"),
 }
 _lazy_getattr, __dir__ = lazy_names(__name__, _NAMES, globals())
+
+if TYPE_CHECKING:     # the lazily loaded names as a type checker sees them
+    from .contact import Contact as Contact, enveloping_contact as enveloping_contact, point_contact as point_contact
+    from .kernel import (
+        mf_batch as mf_batch, mf_eval as mf_eval, mf_eval4 as mf_eval4, mf_eval_flags as mf_eval_flags,
+        relaxation_rhs as relaxation_rhs,
+    )
+    from .model import Tire as Tire, load_tire as load_tire, pack_params as pack_params
+    from .tir import (
+        TirFile as TirFile, TirTable as TirTable, check_mf_format as check_mf_format, read_tir as read_tir,
+    )
+
 
 
 def __getattr__(name: str) -> object:

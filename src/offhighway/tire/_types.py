@@ -1,12 +1,9 @@
-"""Type names of the tyre package's annotations."""
+"""Type names of the tyre package's annotations: the shared array alias, and a coefficient set."""
 from __future__ import annotations
 
 from collections.abc import Mapping
 
-import numpy as np
-from numpy.typing import NDArray
+from .._typing import FloatArray as FloatArray
 
-#: a float64 array (in the SI unit of the quantity it holds)
-FloatArray = NDArray[np.float64]
 #: a coefficient mapping, name -> SI value (:attr:`offhighway.tire.Tire.params`)
 Coefficients = Mapping[str, float]

@@ -15,6 +15,9 @@
 
 See ``docs/validation.md``.
 """
+
+from typing import TYPE_CHECKING
+
 from .._lazy import lazy_names
 
 #: where each public name lives: imported on first use (:mod:`offhighway._lazy`)
@@ -29,6 +32,25 @@ _NAMES = {
     "format_table": ".run", "read_summary": ".run", "validate": ".run",
 }
 __getattr__, __dir__ = lazy_names(__name__, _NAMES, globals())
+
+if TYPE_CHECKING:     # the lazily loaded names as a type checker sees them
+    from .compare import (
+        ChannelMetrics as ChannelMetrics, NOISE_FLOORS as NOISE_FLOORS, align as align,
+        channel_metrics as channel_metrics, common_time_base as common_time_base, diagnose as diagnose,
+        nrmse_pct as nrmse_pct, peak_err_pct as peak_err_pct, resample as resample, scalar_metrics as scalar_metrics,
+    )
+    from .measured import (
+        Alignment as Alignment, estimate_offset as estimate_offset, validate_measured as validate_measured,
+    )
+    from .measurement import (
+        ChannelMap as ChannelMap, ChannelSpec as ChannelSpec, channel_map_from_dict as channel_map_from_dict,
+        load_channel_map as load_channel_map, read_measurement as read_measurement,
+    )
+    from .run import (
+        MANEUVERS as MANEUVERS, QUICK_DURATIONS as QUICK_DURATIONS, Validation as Validation,
+        exit_status as exit_status, format_table as format_table, read_summary as read_summary, validate as validate,
+    )
+
 
 __all__ = ["validate", "read_summary", "Validation", "exit_status", "format_table", "MANEUVERS", "QUICK_DURATIONS",
            "nrmse_pct", "peak_err_pct", "channel_metrics", "scalar_metrics", "common_time_base", "align", "resample",

@@ -12,9 +12,8 @@ from dataclasses import dataclass
 from typing import Any, Mapping, cast
 
 import numpy as np
-from numpy.typing import NDArray
 
-FloatArray = NDArray[np.float64]
+from .._typing import FloatArray
 
 
 @dataclass(frozen=True)

@@ -30,11 +30,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numpy.typing import NDArray
 
 from .._numba import njit
 
-FloatArray = NDArray[np.float64]
+from .._typing import FloatArray
 
 
 @njit(cache=True)

@@ -42,7 +42,6 @@ import math
 from typing import TYPE_CHECKING
 
 import numpy as np
-from numpy.typing import NDArray
 
 from .._numba import njit
 from ..caches import BoundedCache
@@ -55,7 +54,7 @@ if TYPE_CHECKING:                       # pragma: no cover
     from ..vehicle.equilibrium import Equilibrium
     from ..vehicle.model import Vehicle
 
-FloatArray = NDArray[np.float64]
+from .._typing import FloatArray
 #: what :func:`tire_on_grid` returns: the values of :data:`RESULT_NAMES`, in order (``ok`` 1.0/0.0,
 #: ``limited`` a bitmask)
 TireResult = tuple[float, ...]
