@@ -21,6 +21,7 @@ Usage: ``python bench/bench_fmu.py [--seconds 5] [--paced-seconds 3]``.  Wall-cl
 run on a quiet machine (other processes on the cores change them); the script prints the
 machine-speed index of ``bench_realtime.py`` before and after.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -80,10 +81,15 @@ def fmu_exchange(path, comm_step: float, seconds: float, outputs):
     """(doStep alone, set+doStep+get) wall time per communication step [s], and the loop's RTF."""
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave
+
     md = read_model_description(str(path))
     vr = {v.name: v.valueReference for v in md.modelVariables}
-    fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(path)), modelIdentifier=md.coSimulation.modelIdentifier,
-                    instanceName="bench")
+    fmu = FMU2Slave(
+        guid=md.guid,
+        unzipDirectory=extract(str(path)),
+        modelIdentifier=md.coSimulation.modelIdentifier,
+        instanceName="bench",
+    )
     fmu.instantiate()
     fmu.setupExperiment(startTime=0.0)
     fmu.enterInitializationMode()
@@ -126,12 +132,17 @@ def threaded_speedup(path, comm_step: float, steps: int) -> tuple[float, float]:
 
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave
+
     md = read_model_description(str(path))
     folder = extract(str(path))
     fmus = []
     for i in range(2):
-        fmu = FMU2Slave(guid=md.guid, unzipDirectory=folder, modelIdentifier=md.coSimulation.modelIdentifier,
-                        instanceName=f"thread{i}")
+        fmu = FMU2Slave(
+            guid=md.guid,
+            unzipDirectory=folder,
+            modelIdentifier=md.coSimulation.modelIdentifier,
+            instanceName=f"thread{i}",
+        )
         fmu.instantiate()
         fmu.setupExperiment(startTime=0.0)
         fmu.enterInitializationMode()
@@ -178,44 +189,62 @@ def main() -> None:
     # the same loop with no waits (every deadline already past): the loop's own Python cost, hot caches
     _res, hot = run_paced(veh, paced_man, speedup=1e6)
     _res, spun = run_paced(veh, paced_man, speedup=1.0, spin=True)
-    _res, fast = run_paced(veh, paced_man, step=1e-3, speedup=1.0)      # the default spins a 1 ms cycle
-    print(f"  paced, 10 ms steps: compute {st.compute_mean * 1e6:.1f} us mean, {st.compute_p99 * 1e6:.1f} us p99 "
-          f"per step -> overhead {st.compute_mean * 1e6 - step10:.1f} us mean, {st.compute_p99 * 1e6 - step10:.1f} "
-          f"us p99; {st.overruns} overruns")
-    print(f"  paced, 10 ms steps, spinning through the waits (spin=True): compute {spun.compute_mean * 1e6:.1f} us "
-          f"mean, {spun.compute_p99 * 1e6:.1f} us p99 -> overhead {spun.compute_mean * 1e6 - step10:.1f} us mean, "
-          f"{spun.compute_p99 * 1e6 - step10:.1f} us p99; {spun.overruns} overruns")
-    print(f"  paced, 1 ms steps (default: spins a cycle of 2 ms or less): compute {fast.compute_mean * 1e6:.1f} us "
-          f"mean, {fast.compute_p99 * 1e6:.1f} us p99 -> overhead {fast.compute_mean * 1e6 - step1:.1f} us mean, "
-          f"{fast.compute_p99 * 1e6 - step1:.1f} us p99; {fast.overruns} overruns")
-    print(f"  paced loop without waits (hot caches): {hot.compute_mean * 1e6:.1f} us mean per step -> "
-          f"overhead {hot.compute_mean * 1e6 - step10:.1f} us; the rest of the paced overhead is the machine "
-          "waking from the wait (cold caches, a descheduled core)")
-    print(f"  paced, the previous loop (step() + row copy): {old.mean() * 1e6:.1f} us mean, "
-          f"{np.percentile(old, 99) * 1e6:.1f} us p99 -> overhead {old.mean() * 1e6 - step10:.1f} us mean")
+    _res, fast = run_paced(veh, paced_man, step=1e-3, speedup=1.0)  # the default spins a 1 ms cycle
+    print(
+        f"  paced, 10 ms steps: compute {st.compute_mean * 1e6:.1f} us mean, {st.compute_p99 * 1e6:.1f} us p99 "
+        f"per step -> overhead {st.compute_mean * 1e6 - step10:.1f} us mean, {st.compute_p99 * 1e6 - step10:.1f} "
+        f"us p99; {st.overruns} overruns"
+    )
+    print(
+        f"  paced, 10 ms steps, spinning through the waits (spin=True): compute {spun.compute_mean * 1e6:.1f} us "
+        f"mean, {spun.compute_p99 * 1e6:.1f} us p99 -> overhead {spun.compute_mean * 1e6 - step10:.1f} us mean, "
+        f"{spun.compute_p99 * 1e6 - step10:.1f} us p99; {spun.overruns} overruns"
+    )
+    print(
+        f"  paced, 1 ms steps (default: spins a cycle of 2 ms or less): compute {fast.compute_mean * 1e6:.1f} us "
+        f"mean, {fast.compute_p99 * 1e6:.1f} us p99 -> overhead {fast.compute_mean * 1e6 - step1:.1f} us mean, "
+        f"{fast.compute_p99 * 1e6 - step1:.1f} us p99; {fast.overruns} overruns"
+    )
+    print(
+        f"  paced loop without waits (hot caches): {hot.compute_mean * 1e6:.1f} us mean per step -> "
+        f"overhead {hot.compute_mean * 1e6 - step10:.1f} us; the rest of the paced overhead is the machine "
+        "waking from the wait (cold caches, a descheduled core)"
+    )
+    print(
+        f"  paced, the previous loop (step() + row copy): {old.mean() * 1e6:.1f} us mean, "
+        f"{np.percentile(old, 99) * 1e6:.1f} us p99 -> overhead {old.mean() * 1e6 - step10:.1f} us mean"
+    )
 
     from offhighway.channels import standard_channels
     from offhighway.fmu import export
+
     names = [c for c in standard_channels() if c != "driver.speed_target"]
     from offhighway.fmu.native import compiler, platform_folder
-    kinds = ((True, "native shim"), (False, "pythonfmu")) if platform_folder() and compiler() else \
-        ((False, "pythonfmu"),)
+
+    kinds = (
+        ((True, "native shim"), (False, "pythonfmu")) if platform_folder() and compiler() else ((False, "pythonfmu"),)
+    )
     with tempfile.TemporaryDirectory() as tmp:
         for native, kind in kinds:
-            path = export(veh, maneuver_road="moose", step=1e-3, native=native,
-                          out=Path(tmp) / f"tractor_1ms_{native}.fmu")
+            path = export(
+                veh, maneuver_road="moose", step=1e-3, native=native, out=Path(tmp) / f"tractor_1ms_{native}.fmu"
+            )
             for comm in (1e-3, 1e-2):
                 m = int(round(comm / 1e-3))
                 do, whole, rtf, floor = fmu_exchange(path, comm, args.seconds, names)
-                print(f"  FMU ({kind}, 1 ms model step), communication step {comm * 1e3:g} ms ({m} model "
-                      f"steps): doStep {np.mean(do) * 1e6:.1f} us mean, {np.percentile(do, 99) * 1e6:.1f} us p99; "
-                      f"set + doStep + get {len(names)} outputs {np.mean(whole) * 1e6:.1f} us; overhead per "
-                      f"model step: doStep {(np.mean(do) * 1e6 - m * step1) / m:.1f} us, whole exchange "
-                      f"{(np.mean(whole) * 1e6 - m * step1) / m:.1f} us; RTF {rtf:.0f}; one getReal "
-                      f"{floor * 1e6:.1f} us")
+                print(
+                    f"  FMU ({kind}, 1 ms model step), communication step {comm * 1e3:g} ms ({m} model "
+                    f"steps): doStep {np.mean(do) * 1e6:.1f} us mean, {np.percentile(do, 99) * 1e6:.1f} us p99; "
+                    f"set + doStep + get {len(names)} outputs {np.mean(whole) * 1e6:.1f} us; overhead per "
+                    f"model step: doStep {(np.mean(do) * 1e6 - m * step1) / m:.1f} us, whole exchange "
+                    f"{(np.mean(whole) * 1e6 - m * step1) / m:.1f} us; RTF {rtf:.0f}; one getReal "
+                    f"{floor * 1e6:.1f} us"
+                )
             serial, parallel = threaded_speedup(path, 1e-2, int(round(args.seconds / 1e-2)))
-            print(f"  FMU ({kind}): two instances, 10 ms communication steps, one after the other {serial:.3f} s, "
-                  f"in two threads {parallel:.3f} s (ratio {serial / parallel:.2f})")
+            print(
+                f"  FMU ({kind}): two instances, 10 ms communication steps, one after the other {serial:.3f} s, "
+                f"in two threads {parallel:.3f} s (ratio {serial / parallel:.2f})"
+            )
     print(f"  machine-speed index after: {machine_index():.2f} ns per reference step")
 
 

@@ -10,6 +10,7 @@ design solves its K&C tables (once: its load cases share them).  The two run alt
 
 Usage: ``python bench/bench_hardpoint_study.py [--trials 16] [--workers 1] [--repeat 2]``
 """
+
 from __future__ import annotations
 
 import argparse
@@ -38,6 +39,7 @@ def kc_times(repeat: int) -> tuple[list[float], list[float]]:
     import offhighway as oh
     from offhighway.kinematics import kc_tables
     from offhighway.kinematics.bench import HardpointSolver
+
     veh = oh.load_vehicle("hydro")
     grid = dict(travel=(-0.05, 0.05, 41), rack=(-0.12, 0.12, 21))
     kc_tables(veh, **grid)
@@ -58,8 +60,10 @@ def main() -> None:
     args = ap.parse_args()
     warnings.simplefilter("ignore")
     fast, ref = kc_times(5)
-    print(f"kc_tables 41 x 21 both sides, CPU: compiled {min(fast):.3f}-{max(fast):.3f} s, reference "
-          f"{min(ref):.3f}-{max(ref):.3f} s ({min(ref) / max(fast):.1f}-{max(ref) / min(fast):.1f}x)")
+    print(
+        f"kc_tables 41 x 21 both sides, CPU: compiled {min(fast):.3f}-{max(fast):.3f} s, reference "
+        f"{min(ref):.3f}-{max(ref):.3f} s ({min(ref) / max(fast):.1f}-{max(ref) / min(fast):.1f}x)"
+    )
     rows, ratios = [], []
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
@@ -69,12 +73,16 @@ def main() -> None:
             rows += [(f"strut (precharge, orifice) #{i + 1}", strut), (f"hardpoints (R1.z, E1.z) #{i + 1}", hard)]
             ratios.append(per_hour(hard, "loop_s") / per_hour(strut, "loop_s"))
     print(f"\nstudies, {args.workers} worker(s), {args.trials} trials x 3 runs (hydro, 3 load cases, ISO 5008 rough):")
-    print(f"  {'study':34s} {'trials':>6s} {'runs':>5s} {'loop s':>7s} {'runs/h (loop)':>14s} {'CPU/run ms':>10s} "
-          f"{'K&C misses':>10s}")
+    print(
+        f"  {'study':34s} {'trials':>6s} {'runs':>5s} {'loop s':>7s} {'runs/h (loop)':>14s} {'CPU/run ms':>10s} "
+        f"{'K&C misses':>10s}"
+    )
     for label, s in rows:
         kc = s.get("caches", {}).get("kc_tables", {})
-        print(f"  {label:34s} {s['finished']:6d} {s['runs']:5d} {s['loop_s']:7.1f} {per_hour(s, 'loop_s'):14.0f} "
-              f"{s['cpu_s'] / max(s['runs'], 1) * 1e3:10.1f} {kc.get('misses', 0):10d}")
+        print(
+            f"  {label:34s} {s['finished']:6d} {s['runs']:5d} {s['loop_s']:7.1f} {per_hour(s, 'loop_s'):14.0f} "
+            f"{s['cpu_s'] / max(s['runs'], 1) * 1e3:10.1f} {kc.get('misses', 0):10d}"
+        )
     print(f"\nhardpoint study / strut study runs per hour: {min(ratios):.2f}-{max(ratios):.2f} (goal >= 0.8)")
 
 

@@ -8,6 +8,7 @@ A second solver (e.g. the multibody model, once it registers in
 ``offhighway.kinematics.SOLVERS``) is timed and compared on the same grid with
 ``--solver NAME``.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -30,9 +31,12 @@ def main() -> int:
     veh = oh.load_vehicle()
     grid = dict(travel=(-0.05, 0.05, 41), rack=(-0.12, 0.12, 21))
     times, cpu, ref_times, ref_cpu = [], [], [], []
-    kc = kc_tables(veh, **grid)                               # compile (or load the cache)
+    kc = kc_tables(veh, **grid)  # compile (or load the cache)
     for _ in range(args.repeat):
-        for solver, wall, proc in ((HardpointSolver(), times, cpu), (HardpointSolver(compiled=False), ref_times, ref_cpu)):
+        for solver, wall, proc in (
+            (HardpointSolver(), times, cpu),
+            (HardpointSolver(compiled=False), ref_times, ref_cpu),
+        ):
             t0, c0 = time.perf_counter(), time.process_time()
             kc_tables(veh, solver=solver, **grid)
             wall.append(time.perf_counter() - t0)
@@ -45,7 +49,7 @@ def main() -> int:
         ts.append(time.perf_counter() - t0)
     f, ft, fr, ftr = kc.flat("left", "toe")
     g = kc.grid
-    interp.bicubic(f, ft, fr, ftr, *g, 0.01, 0.02)          # compile (or load the cache)
+    interp.bicubic(f, ft, fr, ftr, *g, 0.01, 0.02)  # compile (or load the cache)
     interp.bilinear(f, *g, 0.01, 0.02)
     n = 200_000
     tt = np.random.default_rng(0).uniform(-0.05, 0.05, n)
@@ -59,13 +63,19 @@ def main() -> int:
     interp.bilinear_many(f, *g, tt, rr)
     t_lin = (time.perf_counter() - t0) / n
     best = min(times)
-    print(f"kc_tables 41 x 21, both sides (+ 1-D sweeps), compiled: {best:.3f} s wall (best of {args.repeat}, "
-          f"worst {max(times):.3f}), CPU {min(cpu):.3f}-{max(cpu):.3f} s; target < {TARGET_S:.2f} s: "
-          f"{'OK' if best < TARGET_S else 'SLOW'}")
-    print(f"  reference batch solver: {min(ref_times):.3f} s wall (worst {max(ref_times):.3f}), CPU "
-          f"{min(ref_cpu):.3f}-{max(ref_cpu):.3f} s; compiled faster by {min(ref_cpu) / max(cpu):.1f}-"
-          f"{max(ref_cpu) / min(cpu):.1f}x (CPU)")
-    print(f"  reference loop solve only: left {ts[0]:.3f} s, right {ts[1]:.3f} s; max closure {kc.meta['max_closure']:.1e} m")
+    print(
+        f"kc_tables 41 x 21, both sides (+ 1-D sweeps), compiled: {best:.3f} s wall (best of {args.repeat}, "
+        f"worst {max(times):.3f}), CPU {min(cpu):.3f}-{max(cpu):.3f} s; target < {TARGET_S:.2f} s: "
+        f"{'OK' if best < TARGET_S else 'SLOW'}"
+    )
+    print(
+        f"  reference batch solver: {min(ref_times):.3f} s wall (worst {max(ref_times):.3f}), CPU "
+        f"{min(ref_cpu):.3f}-{max(ref_cpu):.3f} s; compiled faster by {min(ref_cpu) / max(cpu):.1f}-"
+        f"{max(ref_cpu) / min(cpu):.1f}x (CPU)"
+    )
+    print(
+        f"  reference loop solve only: left {ts[0]:.3f} s, right {ts[1]:.3f} s; max closure {kc.meta['max_closure']:.1e} m"
+    )
     print(f"  table lookup (compiled): bicubic {t_cub * 1e9:.0f} ns, bilinear {t_lin * 1e9:.0f} ns per call")
     if args.solver:
         t0 = time.perf_counter()

@@ -13,6 +13,7 @@
 
 Run it on a quiet machine: the ratios are of one run, the absolute figures move with the load.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -26,15 +27,16 @@ from offhighway.tilt import tilt_table
 
 def ballasted_hydro():
     hyd = oh.load_vehicle("hydro")
-    weights = LoadCase(name="front ballast", masses=(PointMass(name="front weights", mass=800.0,
-                                                                position=(0.9, 0.0, 0.75),
-                                                                inertia=(150.0, 40.0, 150.0)),))
+    weights = LoadCase(
+        name="front ballast",
+        masses=(PointMass(name="front weights", mass=800.0, position=(0.9, 0.0, 0.75), inertia=(150.0, 40.0, 150.0)),),
+    )
     return hyd.with_masses(weights.masses)
 
 
 def rt_rtf(veh, man, repeat: int) -> tuple[float, float]:
     """(best real-time factor, its CPU seconds) of the RT model's stepping over ``repeat`` runs."""
-    oh.simulate(veh, man, model="rt")            # compile / load the kernels, prepare once
+    oh.simulate(veh, man, model="rt")  # compile / load the kernels, prepare once
     best = None
     for _ in range(repeat):
         res = oh.simulate(veh, man, model="rt")
@@ -55,10 +57,15 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     hyd = ballasted_hydro()
     veh = oh.load_vehicle()
-    cases = [("moose 9.5 m/s, ballasted hydro (rear wheel lifts)", hyd, oh.maneuvers.standard("moose", hyd, speed=9.5)),
-             ("moose 8.5 m/s, ballasted hydro (no lift)", hyd, oh.maneuvers.standard("moose", hyd, speed=8.5)),
-             ("bump 150 mm under the left wheels, 4 m/s (both lift)", veh,
-              oh.maneuvers.standard("bump", veh, height=0.15, length=0.3, speed=4.0))]
+    cases = [
+        ("moose 9.5 m/s, ballasted hydro (rear wheel lifts)", hyd, oh.maneuvers.standard("moose", hyd, speed=9.5)),
+        ("moose 8.5 m/s, ballasted hydro (no lift)", hyd, oh.maneuvers.standard("moose", hyd, speed=8.5)),
+        (
+            "bump 150 mm under the left wheels, 4 m/s (both lift)",
+            veh,
+            oh.maneuvers.standard("bump", veh, height=0.15, length=0.3, speed=4.0),
+        ),
+    ]
     print(f"{'maneuver':56s} {'RT RTF':>8s} {'RT us/step':>10s} {'MB RTF':>8s} {'RT/MB':>7s}")
     for name, v, man in cases:
         rtf, cpu = rt_rtf(v, man, args.repeat)
@@ -70,15 +77,17 @@ def main(argv=None) -> int:
         print(line, flush=True)
     table = TiltTable(headings=(0.0,))
     models = ("rt",) if args.no_mb else ("rt", "mb")
-    tilt_table(veh, TiltTable(headings=(0.0,), step=10.0, resolution=1.0))     # warm the static solve
+    tilt_table(veh, TiltTable(headings=(0.0,), step=10.0, resolution=1.0))  # warm the static solve
     t0 = time.perf_counter()
     res = tilt_table(veh, table, models=models)
     wall = time.perf_counter() - t0
     print(f"tilt table, heading 0 (0.02 deg), default tractor: wall {wall:.1f} s")
     for m in models:
         s = res.sweeps[m][0]
-        print(f"  {m}: overturning {s.beta_tip:.2f} deg, first lift {s.beta_lift:.2f} deg, "
-              f"{s.solves} static solves, CPU {res.cpu_s[m]:.2f} s ({res.cpu_s[m] / s.solves * 1e3:.1f} ms per solve)")
+        print(
+            f"  {m}: overturning {s.beta_tip:.2f} deg, first lift {s.beta_lift:.2f} deg, "
+            f"{s.solves} static solves, CPU {res.cpu_s[m]:.2f} s ({res.cpu_s[m] / s.solves * 1e3:.1f} ms per solve)"
+        )
     if "mb" in models:
         r, m = res.cpu_s["rt"] / res.sweeps["rt"][0].solves, res.cpu_s["mb"] / res.sweeps["mb"][0].solves
         print(f"  MB / RT CPU per static solve: {m / r:.0f}")

@@ -11,6 +11,7 @@ Newton residual, incl. reading the coordinates and writing the 12 Exudyn loads) 
 previous pure-Python chain (``Tire.contact`` + ``vertical_force`` + ``wheel.geometry`` + MF kernel
 per wheel, ``tests/multibody/reference_chain.wheel_forces``) on the same states.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -30,7 +31,7 @@ from offhighway.multibody.tires import COL, N_OUT
 from offhighway.multibody.vehicle_sim import VehicleSimulation
 from offhighway.road import FlatRoad
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))      # the tests' reference chain
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the tests' reference chain
 from tests.multibody.reference_chain import WheelTire, wheel_forces  # noqa: E402
 
 MANEUVERS = ("bump", "iso5008-smooth", "iso5008-rough", "moose", "dlc", "comfort-bench")
@@ -56,17 +57,18 @@ def callback_timing(veh, n=2000):
         sim.evaluate(q, qt, out)
     kern = (time.process_time() - t0) / n
     road = FlatRoad()
-    wts = [WheelTire(sim.tires.tires[k], sim.model.corners[t].side, contact_model="point")
-           for k, t in enumerate(sim.tags)]
+    wts = [
+        WheelTire(sim.tires.tires[k], sim.model.corners[t].side, contact_model="point") for k, t in enumerate(sim.tags)
+    ]
     states = []
     for k, tag in enumerate(sim.tags):
         i = sim.model.corners[tag].wheel.ode2
-        e = q[i + 3:i + 7]
-        om = 2 * g_matrices(e[None])[0] @ qt[i + 3:i + 7]
+        e = q[i + 3 : i + 7]
+        om = 2 * g_matrices(e[None])[0] @ qt[i + 3 : i + 7]
         c = out[k, 26:29]
-        states.append((c, out[k, 6:9], qt[i:i + 3] + np.cross(om, c - q[i:i + 3]), float(om @ out[k, 6:9])))
+        states.append((c, out[k, 6:9], qt[i : i + 3] + np.cross(om, c - q[i : i + 3]), float(om @ out[k, 6:9])))
     m = max(n // 10, 50)
-    for k in range(4):                         # warm-up (numba dispatch / caches)
+    for k in range(4):  # warm-up (numba dispatch / caches)
         wheel_forces(wts[k], road, *states[k])
     t0 = time.process_time()
     for _ in range(m):
@@ -96,12 +98,16 @@ def main():
     a = ap.parse_args()
     veh = oh.load_vehicle()
     c = MultibodyModel(veh).counts()
-    print(f"model: {c['bodies']} bodies, {c['joints']} joints, {c['joint_constraint_equations']} joint "
-          f"constraint equations (+{c['euler_parameter_constraints']} Euler-parameter), {c['dof']} DOF, "
-          f"{c['ode2_coordinates']} ODE2 coordinates")
+    print(
+        f"model: {c['bodies']} bodies, {c['joints']} joints, {c['joint_constraint_equations']} joint "
+        f"constraint equations (+{c['euler_parameter_constraints']} Euler-parameter), {c['dof']} DOF, "
+        f"{c['ode2_coordinates']} ODE2 coordinates"
+    )
     full, kern, py, _ = callback_timing(veh)
-    print(f"tyre callback, 4 tyres: compiled chain {full:7.1f} us (kernel {kern:.1f} us, rest = coordinates in, "
-          f"12 loads out) | Python chain {py:7.1f} us -> {py / full:.0f}x cheaper")
+    print(
+        f"tyre callback, 4 tyres: compiled chain {full:7.1f} us (kernel {kern:.1f} us, rest = coordinates in, "
+        f"12 loads out) | Python chain {py:7.1f} us -> {py / full:.0f}x cheaper"
+    )
     for impl in ("native", "symbolic", "python"):
         print(f"strut {impl:8s}: {strut_timing(veh, impl) * 1e3:7.1f} ms CPU / 1000 steps (held chassis)")
     print(f"RTF = simulated time / CPU time of the integration (> 1: faster than real time); step {a.step:g} s")
@@ -115,10 +121,12 @@ def main():
         m = r.meta
         n_steps = m["sim_time_s"] / a.step
         cb = m["tire_callback_s"] / max(m["tire_evaluations"], 1) * 1e6
-        print(f"{name:15s} RTF {m['rtf']:5.2f}  {m['sim_time_s']:6.1f} s in {m['cpu_s']:5.1f} s CPU, "
-              f"{m['tire_evaluations'] / n_steps:.1f} residuals/step, {m['jacobian_updates']} Jacobians, "
-              f"callback {cb:.0f} us = {m['tire_callback_s'] / m['cpu_s'] * 100:.0f} % of CPU, "
-              f"max joint residual {m['max_joint_residual']:.1e} m ({m['worst_joint']})")
+        print(
+            f"{name:15s} RTF {m['rtf']:5.2f}  {m['sim_time_s']:6.1f} s in {m['cpu_s']:5.1f} s CPU, "
+            f"{m['tire_evaluations'] / n_steps:.1f} residuals/step, {m['jacobian_updates']} Jacobians, "
+            f"callback {cb:.0f} us = {m['tire_callback_s'] / m['cpu_s'] * 100:.0f} % of CPU, "
+            f"max joint residual {m['max_joint_residual']:.1e} m ({m['worst_joint']})"
+        )
 
 
 if __name__ == "__main__":

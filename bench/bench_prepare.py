@@ -23,6 +23,7 @@ a fixed compiled loop) is printed before and after.  The script also runs on cod
 preparation caches (it then cannot empty them, and makes a fresh vehicle object instead) to
 measure a before/after pair on the same machine.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -30,14 +31,14 @@ import statistics
 import time
 
 import offhighway as oh
-from bench_realtime import machine_index            # the machine-speed index both benches print
+from bench_realtime import machine_index  # the machine-speed index both benches print
 from offhighway.realtime import DEFAULT_METHOD, DEFAULT_STEP, simulate_rt
 from offhighway.realtime.batch import vary_vehicle
 from offhighway.realtime.run import RealtimeRun
 
 try:
     from offhighway.realtime.prep_cache import cache_info, clear_caches
-except ImportError:                      # code without the preparation caches (a "before" figure)
+except ImportError:  # code without the preparation caches (a "before" figure)
     cache_info = clear_caches = None
 
 
@@ -58,8 +59,10 @@ def timed_call(vehicle, maneuver) -> dict:
 
 def line(label: str, c: dict) -> str:
     """A printed figure: wall [ms], integration [ms] and its share, whole-call RTF."""
-    return (f"    {label:<22s} wall {c['wall'] * 1e3:8.1f} ms   integration {c['integration'] * 1e3:6.1f} ms "
-            f"({100 * c['integration'] / c['wall']:5.1f} %)   whole-call RTF {c['sim'] / c['wall']:7.0f}")
+    return (
+        f"    {label:<22s} wall {c['wall'] * 1e3:8.1f} ms   integration {c['integration'] * 1e3:6.1f} ms "
+        f"({100 * c['integration'] / c['wall']:5.1f} %)   whole-call RTF {c['sim'] / c['wall']:7.0f}"
+    )
 
 
 def median_call(calls: list[dict]) -> dict:
@@ -71,8 +74,10 @@ def simulate_figures(name: str, n_calls: int) -> None:
     """First, second and later calls of ``oh.simulate`` by name, then with one maneuver object."""
     veh = cold_vehicle()
     calls = [timed_call(veh, name) for _ in range(2 + n_calls)]
-    print(f"  {name}: oh.simulate(veh, {name!r}) (maneuver rebuilt by name on every call), "
-          f"simulated {calls[0]['sim']:.2f} s")
+    print(
+        f"  {name}: oh.simulate(veh, {name!r}) (maneuver rebuilt by name on every call), "
+        f"simulated {calls[0]['sim']:.2f} s"
+    )
     print(line("first call (cold)", calls[0]))
     print(line("second call", calls[1]))
     print(line(f"median of next {n_calls}", median_call(calls[2:])))
@@ -90,15 +95,17 @@ def variant_changes(vehicle, i: int, n: int) -> dict:
     +20 .. -20 % of its own."""
     fs = vehicle.raw["front_suspension"]
     u = i / max(n - 1, 1)
-    return {"front_suspension.spring.rate": fs["spring"]["rate"] * (0.8 + 0.4 * u),
-            "front_suspension.damper.coefficient": fs["damper"]["coefficient"] * (1.2 - 0.4 * u)}
+    return {
+        "front_suspension.spring.rate": fs["spring"]["rate"] * (0.8 + 0.4 * u),
+        "front_suspension.damper.coefficient": fs["damper"]["coefficient"] * (1.2 - 0.4 * u),
+    }
 
 
 def variant_figures(name: str, n_variants: int) -> None:
     """Per-variant wall time and whole-call RTF of ``RealtimeRun(variant, man).run()``."""
     base = oh.load_vehicle()
     man = oh.maneuvers.standard(name, base)
-    RealtimeRun(base, man).run()                 # the base vehicle has been run before the study
+    RealtimeRun(base, man).run()  # the base vehicle has been run before the study
     rows = []
     for i in range(n_variants):
         t0 = time.perf_counter()
@@ -108,18 +115,32 @@ def variant_figures(name: str, n_variants: int) -> None:
         t2 = time.perf_counter()
         res = run.run()
         t3 = time.perf_counter()
-        rows.append({"wall": t3 - t0, "vary": t1 - t0, "prepare": t2 - t1, "run": t3 - t2,
-                     "integration": res.meta["wall_s"], "sim": res.meta["sim_time_s"]})
+        rows.append(
+            {
+                "wall": t3 - t0,
+                "vary": t1 - t0,
+                "prepare": t2 - t1,
+                "run": t3 - t2,
+                "integration": res.meta["wall_s"],
+                "sim": res.meta["sim_time_s"],
+            }
+        )
     walls = [r["wall"] for r in rows]
     med = median_call(rows)
     rtfs = sorted(r["sim"] / r["wall"] for r in rows)
     print(f"  {name}: {n_variants} spring/damper variants, vary_vehicle + RealtimeRun(...) + run() each")
-    print(f"    per variant wall      median {statistics.median(walls) * 1e3:7.1f} ms   "
-          f"min {min(walls) * 1e3:7.1f}   max {max(walls) * 1e3:7.1f} ms")
-    print(f"    median variant split  vary_vehicle {med['vary'] * 1e3:5.1f} ms   RealtimeRun() {med['prepare'] * 1e3:6.1f} ms"
-          f"   run() {med['run'] * 1e3:6.1f} ms (integration {med['integration'] * 1e3:5.1f} ms)")
-    print(f"    whole-call RTF        median {statistics.median(rtfs):7.0f}   min {rtfs[0]:7.0f}   "
-          f"max {rtfs[-1]:7.0f}   (simulated {med['sim']:.2f} s each)")
+    print(
+        f"    per variant wall      median {statistics.median(walls) * 1e3:7.1f} ms   "
+        f"min {min(walls) * 1e3:7.1f}   max {max(walls) * 1e3:7.1f} ms"
+    )
+    print(
+        f"    median variant split  vary_vehicle {med['vary'] * 1e3:5.1f} ms   RealtimeRun() {med['prepare'] * 1e3:6.1f} ms"
+        f"   run() {med['run'] * 1e3:6.1f} ms (integration {med['integration'] * 1e3:5.1f} ms)"
+    )
+    print(
+        f"    whole-call RTF        median {statistics.median(rtfs):7.0f}   min {rtfs[0]:7.0f}   "
+        f"max {rtfs[-1]:7.0f}   (simulated {med['sim']:.2f} s each)"
+    )
 
 
 def main() -> None:
@@ -127,8 +148,10 @@ def main() -> None:
     ap.add_argument("--variants", type=int, default=20, help="spring/damper variants per maneuver")
     ap.add_argument("--calls", type=int, default=5, help="calls after the second one (their median is printed)")
     args = ap.parse_args()
-    print(f"offhighway {oh.__version__} preparation benchmark ({oh.__file__}); default {DEFAULT_METHOD} at "
-          f"{DEFAULT_STEP * 1e3:g} ms; preparation caches: {'yes' if clear_caches else 'no'}")
+    print(
+        f"offhighway {oh.__version__} preparation benchmark ({oh.__file__}); default {DEFAULT_METHOD} at "
+        f"{DEFAULT_STEP * 1e3:g} ms; preparation caches: {'yes' if clear_caches else 'no'}"
+    )
     t0 = time.perf_counter()
     warm_veh = oh.load_vehicle()
     simulate_rt(warm_veh, oh.maneuvers.standard("bump", warm_veh), duration=0.05)
@@ -140,9 +163,14 @@ def main() -> None:
         variant_figures(name, args.variants)
     print(f"  machine-speed index after:  {machine_index():.2f} ns per reference step")
     if cache_info is not None:
-        print("  caches: " + ", ".join(f"{k} {v['size']}" + (f" ({v['hits']} hits / {v['misses']} misses)"
-                                                              if "hits" in v else f" ({v['reused']} reused)")
-                                       for k, v in cache_info().items()))
+        print(
+            "  caches: "
+            + ", ".join(
+                f"{k} {v['size']}"
+                + (f" ({v['hits']} hits / {v['misses']} misses)" if "hits" in v else f" ({v['reused']} reused)")
+                for k, v in cache_info().items()
+            )
+        )
 
 
 if __name__ == "__main__":

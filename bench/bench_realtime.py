@@ -14,6 +14,7 @@ change speed by up to 1.5x from one minute to the next, so the script also print
 index before and after the figures -- the time of one step of a fixed compiled scalar loop
 (an atan and a square root) -- to tell a slow phase of the machine from a slow model.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -64,8 +65,10 @@ def main() -> None:
     ap.add_argument("--variants", type=int, default=8, help="batch size")
     args = ap.parse_args()
     veh = oh.load_vehicle()
-    print(f"offhighway {oh.__version__} real-time model benchmark  (default: {DEFAULT_METHOD} at "
-          f"{DEFAULT_STEP * 1e3:g} ms; cores: {os.cpu_count()})")
+    print(
+        f"offhighway {oh.__version__} real-time model benchmark  (default: {DEFAULT_METHOD} at "
+        f"{DEFAULT_STEP * 1e3:g} ms; cores: {os.cpu_count()})"
+    )
     t0 = time.perf_counter()
     warm = oh.maneuvers.standard("moose", veh)
     simulate_rt(veh, warm, duration=0.1)
@@ -82,22 +85,26 @@ def main() -> None:
         f_rk4, _ = rtf(veh, man, setup, "rk4", 1e-3)
         figures[name] = (f_def, res)
         us_step = res.meta["cpu_s"] / (res.meta["sim_time_s"] / DEFAULT_STEP) * 1e6
-        print(f"  {name:14s} {res.meta['sim_time_s']:5.1f} s simulated: RTF {f_def:7.0f} ({DEFAULT_METHOD} "
-              f"{DEFAULT_STEP * 1e3:g} ms, {us_step:.1f} us/step)   RTF {f_rk4:6.0f} (rk4 1 ms)   "
-              f"prepare {prep:.2f} s")
+        print(
+            f"  {name:14s} {res.meta['sim_time_s']:5.1f} s simulated: RTF {f_def:7.0f} ({DEFAULT_METHOD} "
+            f"{DEFAULT_STEP * 1e3:g} ms, {us_step:.1f} us/step)   RTF {f_rk4:6.0f} (rk4 1 ms)   "
+            f"prepare {prep:.2f} s"
+        )
     # batch throughput
     man = oh.maneuvers.standard("iso5008-rough", veh)
     rates = np.linspace(1.8e5, 3.2e5, args.variants)
     variants = [{"front_suspension.spring.rate": float(k)} for k in rates]
-    simulate_batch(veh, man, variants[:2], duration=0.1)       # compile the parallel loop
+    simulate_batch(veh, man, variants[:2], duration=0.1)  # compile the parallel loop
     c0 = time.process_time()
     res = simulate_batch(veh, man, variants)
     cpu = time.process_time() - c0
     loop_cpu = res[0].meta["cpu_s"]
     sim = res[0].meta["sim_time_s"] * len(variants)
-    print(f"  batch of {len(variants)} spring-rate variants on iso5008-rough: {sim / loop_cpu:7.0f} variant-s per "
-          f"CPU-s in the parallel loop ({sim / res[0].meta['wall_s']:.0f} per wall-s; "
-          f"{sim / cpu:.0f} per CPU-s including the per-variant preparation)")
+    print(
+        f"  batch of {len(variants)} spring-rate variants on iso5008-rough: {sim / loop_cpu:7.0f} variant-s per "
+        f"CPU-s in the parallel loop ({sim / res[0].meta['wall_s']:.0f} per wall-s; "
+        f"{sim / cpu:.0f} per CPU-s including the per-variant preparation)"
+    )
     # speedup over the multibody model
     if args.mb_seconds > 0:
         man = oh.maneuvers.standard("moose", veh)
@@ -106,8 +113,10 @@ def main() -> None:
             rt = simulate_rt(veh, man, duration=args.mb_seconds)
             f_mb = mb.meta["sim_time_s"] / mb.meta["cpu_s"]
             f_rt = rt.meta["sim_time_s"] / rt.meta["cpu_s"]
-            print(f"  moose, first {args.mb_seconds:g} s: MB RTF {f_mb:.2f}, RT RTF {f_rt:.0f}: "
-                  f"RT is {f_rt / f_mb:,.0f} x faster than MB")
+            print(
+                f"  moose, first {args.mb_seconds:g} s: MB RTF {f_mb:.2f}, RT RTF {f_rt:.0f}: "
+                f"RT is {f_rt / f_mb:,.0f} x faster than MB"
+            )
         except Exception as exc:  # the MB model is the reference; report, don't hide
             print(f"  MB comparison failed: {type(exc).__name__}: {exc}")
     print(f"  machine-speed index after: {machine_index():.2f} ns per reference step")

@@ -21,6 +21,7 @@ Before/after comparisons across commits: run this script once per checkout in al
 Usage: ``python bench/bench_rhs.py [--repeat 7] [--accuracy-seconds 6]`` (``--accuracy-seconds 0``
 skips the RK4 reference runs, the slow part).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -36,8 +37,10 @@ from offhighway.realtime.outputs import N_OUT
 
 try:
     import numba
-    _jit = numba.njit(cache=False)   # not cached: numba's cache would keep a stale inlined callee
+
+    _jit = numba.njit(cache=False)  # not cached: numba's cache would keep a stale inlined callee
 except ImportError:  # pragma: no cover
+
     def _jit(f):
         return f
 
@@ -105,11 +108,13 @@ def us_per_rhs(run: RealtimeRun, t_state: float, want_out: bool, repeat: int, n=
 def worst_nrmse(veh, name: str, seconds: float) -> tuple[float, str]:
     """Worst NRMSE [%] over the validation channels of the default method against RK4 at 0.1 ms."""
     from offhighway.channels import VALIDATION_CHANNELS
+
     man = oh.maneuvers.standard(name, veh)
     setup = prepare(veh, man)
     dflt = simulate_rt(veh, man, duration=seconds, setup=setup)
-    fine = simulate_rt(veh, man, method="rk4", step=1e-4, duration=seconds, setup=setup,
-                       output_period=float(dflt.t[1] - dflt.t[0]))
+    fine = simulate_rt(
+        veh, man, method="rk4", step=1e-4, duration=seconds, setup=setup, output_period=float(dflt.t[1] - dflt.t[0])
+    )
     worst, where = 0.0, ""
     for ch in VALIDATION_CHANNELS:
         ref = fine[ch]
@@ -124,12 +129,18 @@ def worst_nrmse(veh, name: str, seconds: float) -> tuple[float, str]:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=7, help="repeats per figure (the best is printed)")
-    ap.add_argument("--accuracy-seconds", type=float, default=6.0,
-                    help="simulated seconds of the RK4-at-0.1-ms accuracy check (0: skip)")
+    ap.add_argument(
+        "--accuracy-seconds",
+        type=float,
+        default=6.0,
+        help="simulated seconds of the RK4-at-0.1-ms accuracy check (0: skip)",
+    )
     args = ap.parse_args()
     veh = oh.load_vehicle()
-    print(f"offhighway {oh.__version__} right-hand-side benchmark (default: {DEFAULT_METHOD} at "
-          f"{DEFAULT_STEP * 1e3:g} ms)")
+    print(
+        f"offhighway {oh.__version__} right-hand-side benchmark (default: {DEFAULT_METHOD} at "
+        f"{DEFAULT_STEP * 1e3:g} ms)"
+    )
     print(f"  machine-speed index before: {machine_index():.2f} ns per reference step")
     for name in ("moose", "iso5008-rough"):
         man = oh.maneuvers.standard(name, veh)
@@ -137,8 +148,10 @@ def main() -> None:
         run = RealtimeRun(veh, man, setup=setup)
         us = us_per_step(run, args.repeat)
         rtf = max(simulate_rt(veh, man, setup=setup).meta["rtf"] for _ in range(args.repeat))
-        line = (f"  {name:14s} {DEFAULT_METHOD} {DEFAULT_STEP * 1e3:g} ms: {us:6.2f} us/step "
-                f"({DEFAULT_STEP / (us * 1e-6):6.0f} steps-RTF, nothing recorded), RTF {rtf:6.0f} recorded")
+        line = (
+            f"  {name:14s} {DEFAULT_METHOD} {DEFAULT_STEP * 1e3:g} ms: {us:6.2f} us/step "
+            f"({DEFAULT_STEP / (us * 1e-6):6.0f} steps-RTF, nothing recorded), RTF {rtf:6.0f} recorded"
+        )
         if name == "moose":
             r0 = us_per_rhs(run, 3.0, False, args.repeat)
             r1 = us_per_rhs(run, 3.0, True, args.repeat)
@@ -150,8 +163,10 @@ def main() -> None:
     if args.accuracy_seconds > 0:
         for name in ("bump", "moose"):
             err, ch = worst_nrmse(veh, name, args.accuracy_seconds)
-            print(f"  {name:14s} worst NRMSE against RK4 0.1 ms, first {args.accuracy_seconds:g} s: "
-                  f"{err:.3f} % ({ch})", flush=True)
+            print(
+                f"  {name:14s} worst NRMSE against RK4 0.1 ms, first {args.accuracy_seconds:g} s: {err:.3f} % ({ch})",
+                flush=True,
+            )
     print(f"  machine-speed index after: {machine_index():.2f} ns per reference step")
 
 

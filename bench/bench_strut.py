@@ -8,6 +8,7 @@ NRMSE of the default step against RK4 at 1 ms over the strut and ride channels.
 
 Usage: ``python bench/bench_strut.py [--no-mb]``.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -20,8 +21,15 @@ from offhighway.realtime.run import RealtimeRun
 from offhighway.validation.compare import nrmse_pct
 from offhighway.validation.strut import linear_stand_in
 
-CHANNELS = ("susp_fl.travel", "tire_fl.fz", "chassis.az", "seat.az", "strut_fl.force", "strut_fl.pressure",
-            "strut_fl.gas_temperature")
+CHANNELS = (
+    "susp_fl.travel",
+    "tire_fl.fz",
+    "chassis.az",
+    "seat.az",
+    "strut_fl.force",
+    "strut_fl.pressure",
+    "strut_fl.gas_temperature",
+)
 
 
 def rt_rtf(vehicle, name, repeats=3):
@@ -41,8 +49,9 @@ def main(argv=None) -> int:
     for name in ("moose", "iso5008-rough", "bump"):
         a, b = rt_rtf(hydro, name), rt_rtf(linear, name)
         print(f"  {name:<16} {a:>10.0f} {b:>11.0f} {a / b:>13.2f}")
-    print("default step (rk3, 10 ms) against RK4 at 1 ms, with the strut: largest NRMSE [%] over "
-          + ", ".join(CHANNELS))
+    print(
+        "default step (rk3, 10 ms) against RK4 at 1 ms, with the strut: largest NRMSE [%] over " + ", ".join(CHANNELS)
+    )
     for name in ("moose", "iso5008-rough", "bump"):
         man = standard(name, hydro)
         run = RealtimeRun(hydro, man)
@@ -52,6 +61,7 @@ def main(argv=None) -> int:
         print(f"  {name:<16} {worst[0]:.3f} % ({worst[1]})")
     if not args.no_mb:
         from offhighway.multibody.simulate import simulate_mb
+
         print("multibody model, 5 s bump (generalized-alpha, 2 ms):")
         rtf = {}
         for key, veh in (("hydro", hydro), ("linear", linear)):

@@ -13,6 +13,7 @@ Prints, for the bundled hydro tractor's front strut:
 Usage: ``python bench/bench_strut_surrogate.py [--weights W] [--maneuvers a,b]``.  Wall-clock
 figures: run on a quiet machine (other processes on the cores change them).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -87,9 +88,13 @@ def main() -> None:
     veh = oh.load_vehicle("hydro")
     sur = with_surrogate(veh, args.weights)
     from offhighway.surrogate.data import rig_segments, drive
+
     # the inputs of one rig segment: a 15 mm sweep at 0.8 x the design load (rates to 0.25 m/s)
-    name, x, v, q, st0 = next(s for s in rig_segments(veh.front_suspension.strut, seed=0, scale=0.2)
-                              if s[0].startswith("rig:sweep 15 mm, 0.25 m/s, load 0.8"))
+    name, x, v, q, st0 = next(
+        s
+        for s in rig_segments(veh.front_suspension.strut, seed=0, scale=0.2)
+        if s[0].startswith("rig:sweep 15 mm, 0.25 m/s, load 0.8")
+    )
     U, _Y = drive(veh.front_suspension.strut, x, v, q, st0)
     U = np.ascontiguousarray(U)
     phys_ns = ns_per_call(veh.front_suspension.strut.packed(), U)

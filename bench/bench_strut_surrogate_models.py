@@ -21,6 +21,7 @@ Usage: ``python bench/bench_strut_surrogate_models.py [--weights W] [--maneuvers
 [--duration T] [--json OUT]`` (``--duration`` [s] cuts every maneuver short, the load step
 taking its ballast off at half of it; ``--json`` writes every channel's metrics, atomically).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -34,10 +35,12 @@ from offhighway.surrogate.data import HELD_OUT_MANEUVERS
 from offhighway.validation.run import MANEUVERS, STRUT_MANEUVERS
 
 #: (key, candidate run, reference run, heading)
-PAIRS = (("rt_surrogate_vs_mb_physics", "rt surrogate", "mb physics", "RT surrogate vs MB physics"),
-         ("rt_physics_vs_mb_physics", "rt physics", "mb physics", "RT physics vs MB physics"),
-         ("mb_surrogate_vs_mb_physics", "mb surrogate", "mb physics", "MB surrogate vs MB physics"),
-         ("rt_surrogate_vs_rt_physics", "rt surrogate", "rt physics", "RT surrogate vs RT physics"))
+PAIRS = (
+    ("rt_surrogate_vs_mb_physics", "rt surrogate", "mb physics", "RT surrogate vs MB physics"),
+    ("rt_physics_vs_mb_physics", "rt physics", "mb physics", "RT physics vs MB physics"),
+    ("mb_surrogate_vs_mb_physics", "mb surrogate", "mb physics", "MB surrogate vs MB physics"),
+    ("rt_surrogate_vs_rt_physics", "rt surrogate", "rt physics", "RT surrogate vs RT physics"),
+)
 
 
 def maneuver_of(name: str, vehicle, duration: float | None):
@@ -71,8 +74,12 @@ def run(maneuvers, weights, duration=None, progress=print) -> dict:
                 res[f"{model} {label}"] = oh.simulate(veh, man, model=model)
                 cpu[f"{model} {label}"] = time.process_time() - c0
                 progress(f"  {name}: {model} {label} done ({cpu[f'{model} {label}']:.1f} s CPU)")
-        entry = {"duration_s": float(man.duration), "held_out": name in HELD_OUT_MANEUVERS,
-                 "outside": {k: outside(r) for k, r in res.items() if "surrogate" in k}, "cpu_s": cpu}
+        entry = {
+            "duration_s": float(man.duration),
+            "held_out": name in HELD_OUT_MANEUVERS,
+            "outside": {k: outside(r) for k, r in res.items() if "surrogate" in k},
+            "cpu_s": cpu,
+        }
         for key, cand, ref, _head in PAIRS:
             met = compare_models(res[cand], res[ref])
             ch, pct = worst(met)
@@ -100,6 +107,7 @@ def main() -> None:
         print(f"  {name:16s} " + ", ".join(f"{k} {v}" for k, v in e["outside"].items()))
     if args.json:
         from offhighway.fileio import atomic_write_json
+
         atomic_write_json(args.json, {"weights": args.weights, "duration_s": args.duration, "maneuvers": doc})
         print(f"wrote {args.json}")
 

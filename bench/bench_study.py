@@ -16,6 +16,7 @@ Prints:
 Runs per hour are counted over the study's trial loop (the cluster's start and the baseline
 excluded) and over the whole call.  Usage: ``python bench/bench_study.py [--trials N]``.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -76,12 +77,15 @@ high = 9.0e-5
 log = true
 """
 
-GEOMETRY = FIXED + """
+GEOMETRY = (
+    FIXED
+    + """
 [[variables]]
 path = "front_suspension.hardpoints.R1.z"
 low = 0.43
 high = 0.47
 """
+)
 
 
 def whole_call_rtf() -> dict:
@@ -89,6 +93,7 @@ def whole_call_rtf() -> dict:
     RTF of the integration alone)."""
     import offhighway as oh
     from offhighway.maneuvers import standard
+
     veh = oh.load_vehicle()
     out = {}
     for name in ("moose", "iso5008-rough"):
@@ -113,6 +118,7 @@ def batch_runner_scaling() -> tuple[float, float]:
     import offhighway as oh
     from offhighway.maneuvers import standard
     from offhighway.realtime.batch import simulate_batch
+
     veh = oh.load_vehicle()
     man = standard("iso5008-rough", veh)
     variants = [{"front_suspension.damper.coefficient": 4000.0 + 500.0 * i} for i in range(16)]
@@ -121,7 +127,7 @@ def batch_runner_scaling() -> tuple[float, float]:
     for threads in (1, 2):
         numba.set_num_threads(threads)
         best = 0.0
-        for _ in range(3):             # the loop takes well under a second: the best of three
+        for _ in range(3):  # the loop takes well under a second: the best of three
             res = simulate_batch(veh, man, variants)
             best = max(best, sum(float(r.t[-1]) for r in res) / res[0].meta["wall_s"])
         rates.append(best)
@@ -131,6 +137,7 @@ def batch_runner_scaling() -> tuple[float, float]:
 
 def run_study(folder: Path, name: str, variables: str, trials: int, workers: int, batch: int) -> dict:
     import offhighway as oh
+
     path = folder / f"{name}.toml"
     path.write_text(STUDY.format(name=name, trials=trials, batch=batch, variables=variables))
     t0 = time.perf_counter()
@@ -154,8 +161,10 @@ def main() -> None:
     for name, (by_name, same, integ) in rtf.items():
         print(f"  {name:14s} {by_name:20.0f} {same:21.0f} {integ:12.0f}")
     one_t, two_t = batch_runner_scaling()
-    print(f"batch runner (16 variants, ISO 5008 rough): {one_t:.0f} simulated s per s on 1 thread, "
-          f"{two_t:.0f} on 2 ({two_t / one_t:.2f}x)")
+    print(
+        f"batch runner (16 variants, ISO 5008 rough): {one_t:.0f} simulated s per s on 1 thread, "
+        f"{two_t:.0f} on 2 ({two_t / one_t:.2f}x)"
+    )
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         one = run_study(folder, "fixed-1", FIXED, args.trials // 2, workers=1, batch=8)
@@ -163,18 +172,26 @@ def main() -> None:
         geo = run_study(folder, "geometry-2", GEOMETRY, max(8, args.trials // 6), workers=2, batch=2)
     print("\nstudies (hydro tractor, 3 load cases x full ISO 5008 rough = 3 maneuver runs per trial):")
     print(f"  {'study':34s} {'trials':>6s} {'runs':>5s} {'loop s':>7s} {'runs/h (loop)':>14s} {'runs/h (call)':>14s}")
-    for label, s in (("fixed geometry, 1 worker", one), ("fixed geometry, 2 workers", two),
-                     ("hardpoint R1.z varied, 2 workers", geo)):
-        print(f"  {label:34s} {s['finished']:6d} {s['runs']:5d} {s['loop_s']:7.1f} {per_hour(s, 'loop_s'):14.0f} "
-              f"{per_hour(s, 'call_s'):14.0f}")
+    for label, s in (
+        ("fixed geometry, 1 worker", one),
+        ("fixed geometry, 2 workers", two),
+        ("hardpoint R1.z varied, 2 workers", geo),
+    ):
+        print(
+            f"  {label:34s} {s['finished']:6d} {s['runs']:5d} {s['loop_s']:7.1f} {per_hour(s, 'loop_s'):14.0f} "
+            f"{per_hour(s, 'call_s'):14.0f}"
+        )
     eff = per_hour(two, "loop_s") / per_hour(one, "loop_s")
     print(f"\nbatch efficiency (2 workers over 1 worker, trial loop): {eff:.2f}x")
-    print(f"fixed-geometry study throughput, 2 workers: {per_hour(two, 'loop_s'):.0f} maneuver runs per hour "
-          f"(goal 60000)")
+    print(
+        f"fixed-geometry study throughput, 2 workers: {per_hour(two, 'loop_s'):.0f} maneuver runs per hour (goal 60000)"
+    )
     cpu_per_run = two["cpu_s"] / max(two["runs"], 1)
-    print(f"worker CPU per maneuver run: {cpu_per_run * 1e3:.1f} ms (the run simulates 37.9 s); "
-          f"driver CPU per trial (Optuna ask/tell, the scheduler): {two['driver_cpu_s'] / two['finished'] * 1e3:.0f} ms, "
-          f"{two['driver_cpu_s'] / two['loop_s'] * 100:.0f} % of one core")
+    print(
+        f"worker CPU per maneuver run: {cpu_per_run * 1e3:.1f} ms (the run simulates 37.9 s); "
+        f"driver CPU per trial (Optuna ask/tell, the scheduler): {two['driver_cpu_s'] / two['finished'] * 1e3:.0f} ms, "
+        f"{two['driver_cpu_s'] / two['loop_s'] * 100:.0f} % of one core"
+    )
 
 
 if __name__ == "__main__":

@@ -23,6 +23,7 @@ Prints, with the machine's load (``uptime``) before and after:
 Usage: ``python bench/bench_study_scaling.py [--run-ms 50] [--runs 9] [--trials-per-worker 12]
 [--real-trials 24] [--skip-real] [--real-legacy] [--postgres URL]``
 """
+
 from __future__ import annotations
 
 import argparse
@@ -42,17 +43,26 @@ EXAMPLE = ROOT / "examples" / "front_axle_comfort.toml"
 def stub_evaluate(run_s: float, runs: int, constraint_names: list[str]):
     """An evaluate_designs stand-in: ``run_s`` x ``runs`` seconds of sleep per design, every
     constraint of the study met, the example's two objectives from the design's values."""
+
     def evaluate(spec_raw, source, designs):
         from offhighway.study.evaluate import COMPLETES, Outcome
+
         out = []
         for d in designs:
             if run_s > 0:
                 time.sleep(run_s * runs)
             x = sum(float(v) for v in d.values()) if d else 0.0
-            out.append(Outcome(ok=True, values=[x, -x], runs=runs,
-                               constraints={**{n: -1.0 for n in constraint_names}, COMPLETES: 0.0},
-                               metrics={f"case {i % 3}/scenario {i // 3}/metric": float(i) for i in range(27)}))
+            out.append(
+                Outcome(
+                    ok=True,
+                    values=[x, -x],
+                    runs=runs,
+                    constraints={**{n: -1.0 for n in constraint_names}, COMPLETES: 0.0},
+                    metrics={f"case {i % 3}/scenario {i // 3}/metric": float(i) for i in range(27)},
+                )
+            )
         return out
+
     return evaluate
 
 
@@ -60,9 +70,12 @@ def legacy_tell(study, trial, outcome) -> bool:
     """``tell`` as the driver wrote it before: one read and one write per constraint."""
     from optuna.exceptions import UpdateFinishedTrialError
     from optuna.trial import TrialState
+
     try:
-        trial.set_user_attr("outcome", {"metrics": outcome.metrics, "cpu_s": outcome.cpu_s, "runs": outcome.runs,
-                                        "limits": list(outcome.limits)})
+        trial.set_user_attr(
+            "outcome",
+            {"metrics": outcome.metrics, "cpu_s": outcome.cpu_s, "runs": outcome.runs, "limits": list(outcome.limits)},
+        )
         if outcome.ok:
             for name, value in outcome.constraints.items():
                 trial.set_constraint(name, value)
@@ -81,23 +94,26 @@ def _no_warm_up() -> float:
 
 def example_spec(name: str, trials: int, folder: Path):
     from offhighway.study.spec import load_spec
+
     spec = load_spec(EXAMPLE)
     return replace(spec, name=name, trials=trials, source=str(folder / f"{name}.toml"))
 
 
-def stubbed_run(folder: Path, storage: str, workers: int, trials: int, run_s: float, runs: int,
-                legacy: bool = False) -> dict:
+def stubbed_run(
+    folder: Path, storage: str, workers: int, trials: int, run_s: float, runs: int, legacy: bool = False
+) -> dict:
     """The example study's definition with the model stubbed; ``legacy``: the driver's storage
     work as before (see the module's text)."""
     from offhighway.study import driver_storage, engine, evaluate
-    name = f"sim-{workers}-{'legacy' if legacy else 'lean'}-{time.time_ns() % 10 ** 10}"
+
+    name = f"sim-{workers}-{'legacy' if legacy else 'lean'}-{time.time_ns() % 10**10}"
     spec = example_spec(name, trials, folder)
     saved = engine.evaluate_designs, evaluate.warm_up, engine.tell, driver_storage.DriverStorage
     engine.evaluate_designs = stub_evaluate(run_s, runs, [c.name for c in spec.constraints])
     evaluate.warm_up = _no_warm_up
     if legacy:
         engine.tell = legacy_tell
-        driver_storage.DriverStorage = lambda backend: backend     # Optuna wraps it in its own cache
+        driver_storage.DriverStorage = lambda backend: backend  # Optuna wraps it in its own cache
     try:
         summary = engine.run_study(spec, storage=storage, workers=workers, progress=False, check=False)
     finally:
@@ -110,7 +126,8 @@ def stubbed_run(folder: Path, storage: str, workers: int, trials: int, run_s: fl
 def real_run(folder: Path, workers: int, trials: int, legacy: bool = False) -> dict:
     """The real example study; ``legacy``: the driver's storage work as before."""
     from offhighway.study import driver_storage, engine
-    spec = example_spec(f"real-{workers}-{time.time_ns() % 10 ** 10}", trials, folder)
+
+    spec = example_spec(f"real-{workers}-{time.time_ns() % 10**10}", trials, folder)
     saved = engine.tell, driver_storage.DriverStorage
     if legacy:
         engine.tell = legacy_tell
@@ -135,13 +152,24 @@ def main() -> None:
     ap.add_argument("--trials-per-worker", type=int, default=16)
     ap.add_argument("--workers", default="1,2,4,8")
     ap.add_argument("--cpu-trials", type=int, default=48, help="trials of each driver-CPU measurement")
-    ap.add_argument("--real-trials", type=int, default=24, help="trials of the real example study, 1 worker "
-                    "(2 workers run twice as many)")
+    ap.add_argument(
+        "--real-trials",
+        type=int,
+        default=24,
+        help="trials of the real example study, 1 worker (2 workers run twice as many)",
+    )
     ap.add_argument("--skip-real", action="store_true", help="leave out the real example study")
-    ap.add_argument("--real-legacy", action="store_true", help="also the real example study with the driver's "
-                    "storage work as before (1 and 2 workers)")
-    ap.add_argument("--postgres", default=os.environ.get("OFFHIGHWAY_TEST_POSTGRES_URL"), metavar="URL",
-                    help="also a PostgreSQL storage (default $OFFHIGHWAY_TEST_POSTGRES_URL; skipped if absent)")
+    ap.add_argument(
+        "--real-legacy",
+        action="store_true",
+        help="also the real example study with the driver's storage work as before (1 and 2 workers)",
+    )
+    ap.add_argument(
+        "--postgres",
+        default=os.environ.get("OFFHIGHWAY_TEST_POSTGRES_URL"),
+        metavar="URL",
+        help="also a PostgreSQL storage (default $OFFHIGHWAY_TEST_POSTGRES_URL; skipped if absent)",
+    )
     args = ap.parse_args()
     warnings.simplefilter("ignore")
     counts = [int(w) for w in args.workers.split(",")]
@@ -152,10 +180,15 @@ def main() -> None:
         folder = Path(tmp)
         sqlite = f"sqlite:///{folder / 'sim.db'}"
 
-        print(f"\n1. driver CPU per trial, model stubbed ({args.cpu_trials} trials of the example's definition, "
-              "SQLite):")
+        print(
+            f"\n1. driver CPU per trial, model stubbed ({args.cpu_trials} trials of the example's definition, SQLite):"
+        )
         print(f"  {'evaluation':24s} {'legacy ms':>10s} {'now ms':>8s} {'ratio':>6s}")
-        for label, w, sleep in (("in the driver (0)", 0, 0.0), ("2 Dask workers", 2, run_s), ("8 Dask workers", 8, run_s)):
+        for label, w, sleep in (
+            ("in the driver (0)", 0, 0.0),
+            ("2 Dask workers", 2, run_s),
+            ("8 Dask workers", 8, run_s),
+        ):
             old = stubbed_run(folder, sqlite, w, args.cpu_trials, sleep, args.runs, legacy=True)
             new = stubbed_run(folder, sqlite, w, args.cpu_trials, sleep, args.runs)
             print(f"  {label:24s} {old['cpu_ms']:10.1f} {new['cpu_ms']:8.1f} {old['cpu_ms'] / new['cpu_ms']:6.2f}")
@@ -166,36 +199,52 @@ def main() -> None:
         else:
             print("\nPostgreSQL: no server given (--postgres URL or OFFHIGHWAY_TEST_POSTGRES_URL): skipped")
         for label, url in storages:
-            print(f"\n2. {label}: model stubbed at {args.run_ms:g} ms x {args.runs} runs per design "
-                  f"({1 / (run_s * args.runs):.2f} designs/s per worker)")
-            print(f"  {'workers':>7s} {'trials':>6s} {'loop s':>7s} {'trials/s':>9s} {'ideal':>7s} {'efficiency':>10s} "
-                  f"{'driver CPU/trial':>16s}")
+            print(
+                f"\n2. {label}: model stubbed at {args.run_ms:g} ms x {args.runs} runs per design "
+                f"({1 / (run_s * args.runs):.2f} designs/s per worker)"
+            )
+            print(
+                f"  {'workers':>7s} {'trials':>6s} {'loop s':>7s} {'trials/s':>9s} {'ideal':>7s} {'efficiency':>10s} "
+                f"{'driver CPU/trial':>16s}"
+            )
             for w in counts:
                 s = stubbed_run(folder, url, w, args.trials_per_worker * w, run_s, args.runs)
                 ideal = w / (run_s * args.runs)
-                print(f"  {w:7d} {s['finished']:6d} {s['loop_s']:7.2f} {s['trials_per_s']:9.2f} {ideal:7.2f} "
-                      f"{s['trials_per_s'] / ideal:10.2f} {s['cpu_ms']:13.1f} ms")
+                print(
+                    f"  {w:7d} {s['finished']:6d} {s['loop_s']:7.2f} {s['trials_per_s']:9.2f} {ideal:7.2f} "
+                    f"{s['trials_per_s'] / ideal:10.2f} {s['cpu_ms']:13.1f} ms"
+                )
 
         if not args.skip_real:
-            print(f"\n3. the real example study ({EXAMPLE.name}), trial loop; two rounds in opposite order "
-                  "(the load of the machine drifts):")
-            print(f"  {'workers':>7s} {'trials':>6s} {'runs':>5s} {'loop s':>7s} {'runs/s':>7s} {'worker CPU/run':>14s} "
-                  f"{'driver CPU/trial':>16s}")
+            print(
+                f"\n3. the real example study ({EXAMPLE.name}), trial loop; two rounds in opposite order "
+                "(the load of the machine drifts):"
+            )
+            print(
+                f"  {'workers':>7s} {'trials':>6s} {'runs':>5s} {'loop s':>7s} {'runs/s':>7s} {'worker CPU/run':>14s} "
+                f"{'driver CPU/trial':>16s}"
+            )
             rates: dict[int, list[float]] = {1: [], 2: []}
             for order in ((1, 2), (2, 1)):
                 for w in order:
                     s = real_run(folder, w, w * args.real_trials)
                     rates[w].append(s["runs"] / s["loop_s"])
-                    print(f"  {w:7d} {s['finished']:6d} {s['runs']:5d} {s['loop_s']:7.1f} {rates[w][-1]:7.2f} "
-                          f"{s['cpu_s'] / max(s['runs'], 1) * 1e3:11.1f} ms {s['driver_cpu_s'] / s['finished'] * 1e3:13.1f} ms")
+                    print(
+                        f"  {w:7d} {s['finished']:6d} {s['runs']:5d} {s['loop_s']:7.1f} {rates[w][-1]:7.2f} "
+                        f"{s['cpu_s'] / max(s['runs'], 1) * 1e3:11.1f} ms {s['driver_cpu_s'] / s['finished'] * 1e3:13.1f} ms"
+                    )
             ratios = [two / one for one, two in zip(rates[1], rates[2])]
-            print(f"  2 workers / 1 worker: {', '.join(f'{r:.2f}x' for r in ratios)} by round, "
-                  f"{sum(rates[2]) / sum(rates[1]):.2f}x overall (goal >= 1.7)")
+            print(
+                f"  2 workers / 1 worker: {', '.join(f'{r:.2f}x' for r in ratios)} by round, "
+                f"{sum(rates[2]) / sum(rates[1]):.2f}x overall (goal >= 1.7)"
+            )
             if args.real_legacy:
                 old = {w: real_run(folder, w, w * args.real_trials, legacy=True) for w in (1, 2)}
                 r = {w: s["runs"] / s["loop_s"] for w, s in old.items()}
-                print(f"  legacy driver: 1 worker {r[1]:.2f} runs/s, 2 workers {r[2]:.2f} runs/s: {r[2] / r[1]:.2f}x "
-                      f"(driver CPU/trial {old[2]['driver_cpu_s'] / old[2]['finished'] * 1e3:.0f} ms with 2)")
+                print(
+                    f"  legacy driver: 1 worker {r[1]:.2f} runs/s, 2 workers {r[2]:.2f} runs/s: {r[2] / r[1]:.2f}x "
+                    f"(driver CPU/trial {old[2]['driver_cpu_s'] / old[2]['finished'] * 1e3:.0f} ms with 2)"
+                )
     print(f"\nmachine after: {uptime()}")
 
 

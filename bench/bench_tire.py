@@ -8,6 +8,7 @@ ratio to the 2 million/s target.  Also prints the numpy path's rate and the
 
     python bench/bench_tire.py [--n N] [--repeat R]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -45,7 +46,7 @@ def _loop4(P, fz, kappa, alpha, gamma, vx, n_rep, out):
     for _ in range(n_rep):
         for i in range(n):
             j = 4 * i
-            mf_eval4(P, fz[j:j + 4], kappa[j:j + 4], alpha[j:j + 4], gamma[j:j + 4], vx[j:j + 4], mu, 1, out)
+            mf_eval4(P, fz[j : j + 4], kappa[j : j + 4], alpha[j : j + 4], gamma[j : j + 4], vx[j : j + 4], mu, 1, out)
             acc += out[0, 0] + out[3, 4]
     return acc
 
@@ -64,7 +65,7 @@ def main(argv=None) -> int:
     alpha = rng.uniform(-0.3, 0.3, n)
     gamma = rng.uniform(-0.05, 0.05, n)
     vx = rng.uniform(0.5, 12.0, n)
-    _loop(p, fz[:8], kappa[:8], alpha[:8], gamma[:8], vx[:8], 1)          # compile
+    _loop(p, fz[:8], kappa[:8], alpha[:8], gamma[:8], vx[:8], 1)  # compile
     best = np.inf
     for _ in range(3):
         t0 = time.perf_counter()
@@ -83,8 +84,10 @@ def main(argv=None) -> int:
     tire.steady_state(fz, kappa, alpha, gamma, vx=vx, mode="combined")
     rate_np = n / (time.perf_counter() - t0)
 
-    print(f"kernel (combined slip, single tyre, 1 core): {rate / 1e6:.2f} M evaluations/s "
-          f"({rate / TARGET:.2f} x the 2 M/s target)")
+    print(
+        f"kernel (combined slip, single tyre, 1 core): {rate / 1e6:.2f} M evaluations/s "
+        f"({rate / TARGET:.2f} x the 2 M/s target)"
+    )
     print(f"4-tyre kernel: {rate4 / 1e6:.2f} M tyre evaluations/s")
     print(f"numpy path (vectorised, n={n}): {rate_np / 1e6:.2f} M evaluations/s")
     return 0 if rate >= TARGET else 1

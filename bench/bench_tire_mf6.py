@@ -10,6 +10,7 @@ of three passes; nothing is asserted.
 
     python bench/bench_tire_mf6.py [--n N] [--repeat R]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -42,7 +43,7 @@ def _loop(p, fz, kappa, alpha, gamma, vx, combined, n_rep):
 def _rate(p, inputs, combined, repeat):
     """Best-of-three evaluations per second of pack ``p`` over ``inputs``."""
     n = inputs[0].shape[0]
-    _loop(p, *(x[:8] for x in inputs), combined, 1)             # compile
+    _loop(p, *(x[:8] for x in inputs), combined, 1)  # compile
     best = np.inf
     for _ in range(3):
         t0 = time.perf_counter()
@@ -59,13 +60,19 @@ def main(argv=None) -> int:
     t52, t61 = Tire.from_tir(MF52), Tire.from_tir(MF61)
     rng = np.random.default_rng(1)
     n = args.n
-    inputs = (rng.uniform(0.3, 1.8, n) * t52.fnomin, rng.uniform(-0.4, 0.4, n), rng.uniform(-0.3, 0.3, n),
-              rng.uniform(-0.05, 0.05, n), rng.uniform(0.5, 12.0, n))
+    inputs = (
+        rng.uniform(0.3, 1.8, n) * t52.fnomin,
+        rng.uniform(-0.4, 0.4, n),
+        rng.uniform(-0.3, 0.3, n),
+        rng.uniform(-0.05, 0.05, n),
+        rng.uniform(0.5, 12.0, n),
+    )
     for combined, label in ((1, "combined slip"), (0, "pure slip")):
         r52 = _rate(pack_params(t52, "left"), inputs, combined, args.repeat)
         r61 = _rate(pack_params(t61, "left"), inputs, combined, args.repeat)
-        print(f"{label:>13}: MF 5.2 {r52 / 1e6:6.2f} M/s   MF 6.1 {r61 / 1e6:6.2f} M/s   "
-              f"ratio 6.1/5.2 = {r61 / r52:.2f}")
+        print(
+            f"{label:>13}: MF 5.2 {r52 / 1e6:6.2f} M/s   MF 6.1 {r61 / 1e6:6.2f} M/s   ratio 6.1/5.2 = {r61 / r52:.2f}"
+        )
     return 0
 
 

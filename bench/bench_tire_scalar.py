@@ -14,6 +14,7 @@ call of at most 10 us).
 
     python bench/bench_tire_scalar.py [--calls N] [--n N]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -58,13 +59,18 @@ def main(argv=None) -> int:
     def call(f, k, a, g, v):
         return tire.steady_state(f, k, a, g, vx=v, mode="combined", side="right")
 
-    call(*scalar_pts[0])                        # compile (or load from numba's cache), fill the cache
+    call(*scalar_pts[0])  # compile (or load from numba's cache), fill the cache
     call(*vector_pts[0])
     t_scalar = _per_call_us(call, scalar_pts)
     t_vector1 = _per_call_us(call, vector_pts)
     n = args.n
-    big = (rng.uniform(0.3, 1.8, n) * tire.fnomin, rng.uniform(-0.4, 0.4, n), rng.uniform(-0.3, 0.3, n),
-           rng.uniform(-0.05, 0.05, n), rng.uniform(0.5, 12.0, n))
+    big = (
+        rng.uniform(0.3, 1.8, n) * tire.fnomin,
+        rng.uniform(-0.4, 0.4, n),
+        rng.uniform(-0.3, 0.3, n),
+        rng.uniform(-0.05, 0.05, n),
+        rng.uniform(0.5, 12.0, n),
+    )
     t_vector_n = _per_call_us(call, [big]) / n
 
     print(f"scalar path (compiled kernel):        {t_scalar:8.2f} us per call (target <= {TARGET_US:g} us)")

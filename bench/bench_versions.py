@@ -9,6 +9,7 @@ Usage: ``python bench/bench_versions.py OLD_CHECKOUT [--rounds 3]`` where ``OLD_
 work tree of another commit (e.g. ``git worktree add /tmp/old <commit>``).  Both trees compile
 their own numba caches on the first round; the figures of a round exclude the compile.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -38,8 +39,9 @@ json.dump(out, sys.stdout)
 
 def measure(src: Path) -> dict:
     env = dict(os.environ, PYTHONPATH=str(src))
-    res = subprocess.run([sys.executable, "-c", MEASURE], capture_output=True, text=True, env=env, cwd=src.parent,
-                         timeout=1200)
+    res = subprocess.run(
+        [sys.executable, "-c", MEASURE], capture_output=True, text=True, env=env, cwd=src.parent, timeout=1200
+    )
     if res.returncode != 0:
         raise SystemExit(f"measurement failed for {src}:\n{res.stderr[-3000:]}")
     return json.loads(res.stdout.strip().splitlines()[-1])
@@ -50,21 +52,23 @@ def main(argv=None) -> int:
     ap.add_argument("old", type=Path, nargs="?", help="work tree of the commit to compare against")
     ap.add_argument("--rounds", type=int, default=3)
     args = ap.parse_args(argv)
-    if args.old is None:          # `make bench` runs every script without arguments
+    if args.old is None:  # `make bench` runs every script without arguments
         print("bench_versions: no other checkout given (python bench/bench_versions.py OLD_CHECKOUT); skipped")
         return 0
     trees = {"new": HERE / "src", "old": args.old.resolve() / "src"}
     for t in trees.values():
         if not (t / "offhighway").is_dir():
             raise SystemExit(f"no offhighway package under {t}")
-    for t in trees.values():          # compile both caches outside the measured rounds
+    for t in trees.values():  # compile both caches outside the measured rounds
         measure(t)
     rows = {"new": [], "old": []}
     for r in range(args.rounds):
         for tag in ("old", "new"):
             rows[tag].append(measure(trees[tag]))
-        print(f"round {r + 1}: " + "; ".join(f"{k}: old {rows['old'][-1][k]:.0f}x new {rows['new'][-1][k]:.0f}x"
-                                             for k in rows["new"][-1]))
+        print(
+            f"round {r + 1}: "
+            + "; ".join(f"{k}: old {rows['old'][-1][k]:.0f}x new {rows['new'][-1][k]:.0f}x" for k in rows["new"][-1])
+        )
     print("\nreal-time factor (simulated s per CPU s), median over rounds, and the ratio new / old:")
     for k in rows["new"][0]:
         o = statistics.median(x[k] for x in rows["old"])

@@ -18,6 +18,7 @@ Usage: ``OFFHIGHWAY_LFDM_SRC=/path/to/low-fidelity-dynamic-models python bench/b
 [--step 1e-3] [--seconds 20] [--repeat 5]``.  ``--step``: their integration step [s] (the paper's
 real-time figures use 1 ms).  Run on a quiet machine, or compare only the ratios of one run.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -69,9 +70,11 @@ int main(int argc, char** argv) {
 def _harness(dof: int) -> str:
     src = HARNESS.replace("@N@", str(dof))
     if dof == 24:
-        return (src.replace("@SUS@", ', dir + "/suspension.json"')
-                .replace("@SUSDECL@", "d24::SuspensionState slf, srf, slr, srr;")
-                .replace("@SUSARGS@", ", slf, srf, slr, srr"))
+        return (
+            src.replace("@SUS@", ', dir + "/suspension.json"')
+            .replace("@SUSDECL@", "d24::SuspensionState slf, srf, slr, srr;")
+            .replace("@SUSARGS@", ", slf, srf, slr, srr")
+        )
     return src.replace("@SUS@", "").replace("@SUSDECL@", "").replace("@SUSARGS@", "")
 
 
@@ -88,8 +91,18 @@ def build(src: Path, dof: int, out: Path) -> Path | str:
     cxx = os.environ.get("CXX") or shutil.which("g++") or shutil.which("c++")
     if cxx is None:
         return "no C++ compiler (set CXX)"
-    cmd = [cxx, "-O3", "-std=c++17", f"-I{model}", f"-I{model.parent / 'utils'}", f"-I{model.parent / 'third_party'}",
-           str(harness), *map(str, files), "-o", str(exe)]
+    cmd = [
+        cxx,
+        "-O3",
+        "-std=c++17",
+        f"-I{model}",
+        f"-I{model.parent / 'utils'}",
+        f"-I{model.parent / 'third_party'}",
+        str(harness),
+        *map(str, files),
+        "-o",
+        str(exe),
+    ]
     res = subprocess.run(cmd, capture_output=True, text=True)
     if res.returncode != 0:
         return f"build failed: {res.stderr.strip().splitlines()[-1] if res.stderr.strip() else res.returncode}"
@@ -102,8 +115,9 @@ def theirs(exe: Path, src: Path, dof: int, step: float, seconds: float, repeat: 
     needed = ["vehicle.json", "tmeasy.json"] + (["suspension.json"] if dof == 24 else [])
     if not all((data / n).is_file() for n in needed):
         return f"missing the HMMWV parameter files in {data}"
-    res = subprocess.run([str(exe), str(data), repr(step), repr(seconds), str(repeat)], capture_output=True,
-                         text=True, timeout=600)
+    res = subprocess.run(
+        [str(exe), str(data), repr(step), repr(seconds), str(repeat)], capture_output=True, text=True, timeout=600
+    )
     if res.returncode != 0:
         return f"run failed: {(res.stdout + res.stderr).strip()[-200:]}"
     return float(res.stdout.strip().splitlines()[-1])
@@ -113,10 +127,11 @@ def ours(repeat: int) -> float:
     """Our CPU seconds per simulated second: moose, default method and step (best of ``repeat``)."""
     import offhighway as oh
     from offhighway.realtime import prepare, simulate_rt
+
     veh = oh.load_vehicle()
     man = oh.maneuvers.standard("moose", veh)
     setup = prepare(veh, man)
-    simulate_rt(veh, man, setup=setup, duration=0.1)          # compile or load the cache
+    simulate_rt(veh, man, setup=setup, duration=0.1)  # compile or load the cache
     return min(1.0 / simulate_rt(veh, man, setup=setup).meta["rtf"] for _ in range(repeat))
 
 
@@ -128,8 +143,10 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     where = os.environ.get(ENV)
     if not where or not Path(where, "wheeled_vehicle_models").is_dir():
-        print(f"bench_wisconsin: skipped -- set {ENV} to a checkout of {SOURCE_URL} "
-              f"(JOSS doi:10.21105/joss.06548){'; ' + where + ' has no wheeled_vehicle_models/' if where else ''}")
+        print(
+            f"bench_wisconsin: skipped -- set {ENV} to a checkout of {SOURCE_URL} "
+            f"(JOSS doi:10.21105/joss.06548){'; ' + where + ' has no wheeled_vehicle_models/' if where else ''}"
+        )
         return 0
     src = Path(where)
     with tempfile.TemporaryDirectory(prefix="lfdm-") as tmp:
@@ -139,8 +156,10 @@ def main(argv=None) -> int:
                 print(f"  {dof}-DOF: {exe}")
         t0 = time.process_time()
         mine = ours(args.repeat)
-        print(f"offhighway real-time model, moose at its default step: {mine * 1e3:.3f} ms CPU per simulated s "
-              f"({time.process_time() - t0:.1f} s to measure)")
+        print(
+            f"offhighway real-time model, moose at its default step: {mine * 1e3:.3f} ms CPU per simulated s "
+            f"({time.process_time() - t0:.1f} s to measure)"
+        )
         for dof, exe in exes.items():
             if isinstance(exe, str):
                 continue
@@ -148,8 +167,10 @@ def main(argv=None) -> int:
             if isinstance(other, str):
                 print(f"  {dof}-DOF: {other}")
                 continue
-            print(f"  Wisconsin {dof}-DOF (half-implicit, {args.step * 1e3:g} ms): {other * 1e3:.3f} ms CPU per "
-                  f"simulated s; ours / theirs = {mine / other:.2f} (<= 1: ours ahead)")
+            print(
+                f"  Wisconsin {dof}-DOF (half-implicit, {args.step * 1e3:g} ms): {other * 1e3:.3f} ms CPU per "
+                f"simulated s; ours / theirs = {mine / other:.2f} (<= 1: ours ahead)"
+            )
     return 0
 
 

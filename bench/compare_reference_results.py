@@ -19,6 +19,7 @@ Usage: ``python bench/compare_reference_results.py OLD_CHECKOUT [--seconds 0.6] 
 (``git worktree add /tmp/base REF``); ``--old-cache`` keeps the other tree's results in FILE and
 reuses them when it exists.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -70,8 +71,14 @@ np.savez(dest, **arrays)
 
 def run_tree(src: Path, dest: Path, seconds: float) -> dict:
     env = dict(os.environ, PYTHONPATH=str(src))
-    res = subprocess.run([sys.executable, "-c", RUN, str(seconds), str(dest), ",".join(VEHICLES)],
-                         capture_output=True, text=True, env=env, cwd=src.parent, timeout=7200)
+    res = subprocess.run(
+        [sys.executable, "-c", RUN, str(seconds), str(dest), ",".join(VEHICLES)],
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=src.parent,
+        timeout=7200,
+    )
     if res.returncode != 0:
         raise SystemExit(f"run failed for {src}:\n{res.stderr[-3000:]}")
     with np.load(dest) as z:
@@ -96,8 +103,10 @@ def report(old: dict, new: dict, tol: float) -> int:
             if diff > tol:
                 bad.append((key, f"{diff:.3e}"))
     groups = {g: sum(1 for k in old if k.startswith(g + "|")) for g in ("kc", "eq", "mb")}
-    print(f"compared {len(old)} arrays (K&C {groups['kc']}, equilibrium {groups['eq']}, multibody {groups['mb']}): "
-          f"{len(bad)} differ by more than {tol:g}")
+    print(
+        f"compared {len(old)} arrays (K&C {groups['kc']}, equilibrium {groups['eq']}, multibody {groups['mb']}): "
+        f"{len(bad)} differ by more than {tol:g}"
+    )
     for key, what in bad[:40]:
         print(f"  {key}: {what}")
     return 1 if bad else 0
@@ -110,9 +119,11 @@ def main(argv=None) -> int:
     ap.add_argument("--tol", type=float, default=0.0, help="largest absolute difference allowed")
     ap.add_argument("--old-cache", type=Path, help="the other tree's results: reused if present, else written")
     args = ap.parse_args(argv)
-    if args.old is None:          # `make bench` runs every script without arguments
-        print("compare_reference_results: no other checkout given "
-              "(python bench/compare_reference_results.py OLD); skipped")
+    if args.old is None:  # `make bench` runs every script without arguments
+        print(
+            "compare_reference_results: no other checkout given "
+            "(python bench/compare_reference_results.py OLD); skipped"
+        )
         return 0
     with tempfile.TemporaryDirectory() as tmp:
         if args.old_cache is not None and args.old_cache.exists():

@@ -17,6 +17,7 @@ Usage: ``python bench/compare_rhs_results.py OLD_CHECKOUT [--seconds 2] [--tol 1
 reuses them when it exists (the other tree does not change between comparisons); ``--new-cache``
 writes this tree's (run afresh unless ``--compare-only``, which compares the two cache files).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -58,8 +59,14 @@ np.savez(dest, **arrays)
 def run_tree(src: Path, dest: Path, seconds: float) -> dict:
     env = dict(os.environ, PYTHONPATH=str(src))
     methods = ",".join(f"{m}@{s:g}" for m, s in METHODS)
-    res = subprocess.run([sys.executable, "-c", RUN, str(seconds), str(dest), ",".join(VEHICLES), methods],
-                         capture_output=True, text=True, env=env, cwd=src.parent, timeout=3600)
+    res = subprocess.run(
+        [sys.executable, "-c", RUN, str(seconds), str(dest), ",".join(VEHICLES), methods],
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=src.parent,
+        timeout=3600,
+    )
     if res.returncode != 0:
         raise SystemExit(f"run failed for {src}:\n{res.stderr[-3000:]}")
     with np.load(dest) as z:
@@ -71,13 +78,17 @@ def main(argv=None) -> int:
     ap.add_argument("old", type=Path, nargs="?", help="work tree of the commit to compare against")
     ap.add_argument("--seconds", type=float, default=2.0, help="simulated seconds per maneuver")
     ap.add_argument("--tol", type=float, default=1e-9, help="largest difference allowed, relative to the range")
-    ap.add_argument("--floor", type=float, default=1e-6,
-                    help="smallest range a channel is compared against, relative to its largest magnitude")
+    ap.add_argument(
+        "--floor",
+        type=float,
+        default=1e-6,
+        help="smallest range a channel is compared against, relative to its largest magnitude",
+    )
     ap.add_argument("--old-cache", type=Path, help="the other tree's results: reused if present, else written")
     ap.add_argument("--new-cache", type=Path, help="this tree's results are written there")
     ap.add_argument("--compare-only", action="store_true", help="compare the two cache files, run nothing")
     args = ap.parse_args(argv)
-    if args.old is None:          # `make bench` runs every script without arguments
+    if args.old is None:  # `make bench` runs every script without arguments
         print("compare_rhs_results: no other checkout given (python bench/compare_rhs_results.py OLD); skipped")
         return 0
     if args.compare_only:
@@ -95,8 +106,9 @@ def main(argv=None) -> int:
         else:
             dest = args.old_cache if args.old_cache is not None else Path(tmp) / "old.npz"
             old = run_tree(args.old.resolve() / "src", dest, args.seconds)
-        new = run_tree(HERE / "src", args.new_cache if args.new_cache is not None else Path(tmp) / "new.npz",
-                       args.seconds)
+        new = run_tree(
+            HERE / "src", args.new_cache if args.new_cache is not None else Path(tmp) / "new.npz", args.seconds
+        )
     return report(old, new, args.floor, args.tol)
 
 
@@ -105,14 +117,14 @@ def report(old: dict, new: dict, floor_rel: float, tol: float) -> int:
     if set(old) != set(new):
         print(f"different runs or channels: {sorted(set(old) ^ set(new))[:10]}")
         return 1
-    scale: dict[str, float] = {}            # channel name -> its largest magnitude over every run
+    scale: dict[str, float] = {}  # channel name -> its largest magnitude over every run
     for key, a in old.items():
         ch = key.split("|")[3]
         finite = a[np.isfinite(a)]
         if finite.size:
             scale[ch] = max(scale.get(ch, 0.0), float(np.max(np.abs(finite))))
     worst: dict[str, tuple[float, str]] = {}
-    noise = (0.0, "")                      # the worst difference of a channel under the floor, of its scale
+    noise = (0.0, "")  # the worst difference of a channel under the floor, of its scale
     noise_keys = set()
     for key, a in old.items():
         b = new[key]
@@ -128,7 +140,7 @@ def report(old: dict, new: dict, floor_rel: float, tol: float) -> int:
             rng = float(np.ptp(a[finite]))
             diff = float(np.max(np.abs(b[finite] - a[finite])))
             sc = scale.get(key.split("|")[3], 0.0)
-            if rng < floor_rel * sc or rng == 0.0:     # noise: against the channel's scale
+            if rng < floor_rel * sc or rng == 0.0:  # noise: against the channel's scale
                 noise_keys.add(key)
                 err = diff / sc if diff > 0.0 else 0.0
                 if err > noise[0]:
@@ -141,8 +153,10 @@ def report(old: dict, new: dict, floor_rel: float, tol: float) -> int:
     for method, (err, key) in worst.items():
         print(f"  {method:18s} worst {err:.3e} of the range ({key})")
     n_signal = sum(1 for k in old if k not in noise_keys)
-    print(f"  channels with a range under {floor_rel:g} of their scale ({len(old) - n_signal}): worst difference "
-          f"{noise[0]:.3e} of the scale ({noise[1] or '-'})")
+    print(
+        f"  channels with a range under {floor_rel:g} of their scale ({len(old) - n_signal}): worst difference "
+        f"{noise[0]:.3e} of the scale ({noise[1] or '-'})"
+    )
     err, key = max(worst.values()) if worst else (0.0, "-")
     print(f"worst relative difference over {n_signal} channel runs with a signal: {err:.3e} of the range ({key})")
     return 0 if max(err, noise[0]) <= tol else 1

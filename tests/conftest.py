@@ -1,4 +1,5 @@
 """Shared test fixtures: paths to the bundled data and the third-party reference files."""
+
 from __future__ import annotations
 
 from pathlib import Path

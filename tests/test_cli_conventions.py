@@ -5,6 +5,7 @@ in a scratch folder, where every file that appears must have been announced by `
 standard error, the JSON's numbers must carry their units in their keys and nothing may warn.
 The defaults are compared with the library's constants, not with literals.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -38,10 +39,14 @@ VERBS = dict(_verbs(build_parser()))
 
 #: the smallest valid command line of each verb ({tmp}: a scratch folder); --dry-run is added
 MINIMAL = {
-    ("vehicle", "show"): [], ("vehicle", "schema"): [],
+    ("vehicle", "show"): [],
+    ("vehicle", "schema"): [],
     ("vehicle", "derive"): ["hydro", "--out", "{tmp}/v.toml"],
-    ("tire", "show"): [str(TIR)], ("tire", "curves"): [str(TIR), "--out", "{tmp}/c.png"],
-    ("road", "show"): ["flat"], ("maneuver", "list"): [], ("maneuver", "show"): ["bump"],
+    ("tire", "show"): [str(TIR)],
+    ("tire", "curves"): [str(TIR), "--out", "{tmp}/c.png"],
+    ("road", "show"): ["flat"],
+    ("maneuver", "list"): [],
+    ("maneuver", "show"): ["bump"],
     ("kc",): ["--out", "{tmp}/kc"],
     ("simulate",): ["--maneuver", "bump", "--out", "{tmp}/r.csv"],
     ("strut", "show"): ["--vehicle", "hydro"],
@@ -49,9 +54,11 @@ MINIMAL = {
     ("surrogate", "data"): ["--vehicle", "hydro", "--out", "{tmp}/d.npz"],
     ("surrogate", "train"): ["{tmp}/d.npz", "--out", "{tmp}/w.npz"],
     ("surrogate", "check"): ["--vehicle", "hydro"],
-    ("stability",): ["--maneuver", "bump"], ("stability-angle",): [],
+    ("stability",): ["--maneuver", "bump"],
+    ("stability-angle",): [],
     ("validate",): ["--out", "{tmp}/val"],
-    ("study", "run"): [str(STUDY)], ("study", "report"): [str(STUDY), "--out", "{tmp}/st"],
+    ("study", "run"): [str(STUDY)],
+    ("study", "report"): [str(STUDY), "--out", "{tmp}/st"],
     ("study", "best"): [str(STUDY), "--out", "{tmp}/best.toml"],
     ("fmu", "export"): ["--out", "{tmp}/t.fmu"],
     ("compare",): ["--vehicle", "hydro", "--maneuver", "bump", "--out", "{tmp}/cmp"],
@@ -60,15 +67,19 @@ MINIMAL = {
 NO_JSON = {("vehicle", "schema"), ("tire", "curves")}
 
 #: unit suffixes of JSON keys (SI, and deg where a number is an angle in degrees)
-UNIT_SUFFIX = re.compile(r"_(kg|m|mm|m2|m3|s|ms|n|n_m|pa|hz|k|deg|deg_s|rad|rad_s|m_s|m_s2|m_per_s1_75|kg_m2|"
-                         r"pct|per_m|per_s|n_per_m|n_s_per_m|j|w|bar|l|kmh)$")
+UNIT_SUFFIX = re.compile(
+    r"_(kg|m|mm|m2|m3|s|ms|n|n_m|pa|hz|k|deg|deg_s|rad|rad_s|m_s|m_s2|m_per_s1_75|kg_m2|"
+    r"pct|per_m|per_s|n_per_m|n_s_per_m|j|w|bar|l|kmh)$"
+)
 #: keys of numbers without a unit: counts, ratios, identifiers (docs/cli.md)
-UNITLESS = re.compile(r"(^|_)(samples|channels|rows|segments|points|layers|seed|trial|trials|inputs|parameters|"
-                      r"outputs|ratio|ratio_range|share|factor|normalised|count|counts|index|version|number|"
-                      r"mu|zeta|solves|runs|finished|failed|recovered|hits|misses|speedup|margin|"
-                      r"correlation|exit_status|group|scale|sign)$|"
-                      r"^(n|n_[a-z_]+|value|held_out_rows|samples_outside|worst_excursion|tan_beta|dlnh_dlnp|"
-                      r"(rtf|real_time_factor)(_[a-z]+)?)$")
+UNITLESS = re.compile(
+    r"(^|_)(samples|channels|rows|segments|points|layers|seed|trial|trials|inputs|parameters|"
+    r"outputs|ratio|ratio_range|share|factor|normalised|count|counts|index|version|number|"
+    r"mu|zeta|solves|runs|finished|failed|recovered|hits|misses|speedup|margin|"
+    r"correlation|exit_status|group|scale|sign)$|"
+    r"^(n|n_[a-z_]+|value|held_out_rows|samples_outside|worst_excursion|tan_beta|dlnh_dlnp|"
+    r"(rtf|real_time_factor)(_[a-z]+)?)$"
+)
 #: tables keyed by names whose numbers are counts or ratios (``"outside_per_input": {"rate": 0}``)
 COUNT_TABLES = frozenset({"counts", "outside_per_input", "channel_correlation"})
 #: tables keyed by units, each number in its key's unit (``"noise_floors": {"N": 50.0}``)
@@ -76,8 +87,9 @@ UNIT_KEYED_TABLES = frozenset({"noise_floors"})
 #: keys whose number is in the unit its document names (``"unit": "N"`` beside them): a value in a
 #: channel's own unit (a validated channel's errors, offset and level; a metric's value), the
 #: surrogate check's worst input's value and envelope in that input's unit
-IN_DOCUMENT_UNIT = frozenset({"value", "max_abs_err", "offset", "level", "ref_range", "floor", "rt", "mb",
-                              "measured", "noise_std", "envelope"})
+IN_DOCUMENT_UNIT = frozenset(
+    {"value", "max_abs_err", "offset", "level", "ref_range", "floor", "rt", "mb", "measured", "noise_std", "envelope"}
+)
 
 
 @functools.lru_cache(maxsize=1)
@@ -85,16 +97,30 @@ def _dimensionless_metrics() -> frozenset:
     """The study metric library's dimensionless metrics: a KPI table's key is the metric's name
     and its unit's suffix (``roll.peak_deg``), the name alone for these (``ltr.peak``)."""
     from offhighway.study.metrics import METRICS
+
     return frozenset(n for n, (unit, _doc) in METRICS.items() if unit in ("-", "", "1"))
 
 
 #: sub-documents that keep a file format's or a publication's names, their units beside them
 #: (docs/cli.md): verb -> top-level keys
-EXEMPT = {("tire", "show"): {"coefficients", "dimension", "vertical", "ranges", "model", "mf_version", "use_mode"},
-          ("vehicle", "show"): {"inputs", "equilibrium", "lumping", "sprung", "unsprung_front"},
-          ("road", "show"): {"metadata", "statistics", "mu"},
-          ("maneuver", "show"): {"road", "path", "lanes", "start", "speed_kmh", "options", "steering", "posts",
-                                 "load", "speed_profile", "road_spacing"}}
+EXEMPT = {
+    ("tire", "show"): {"coefficients", "dimension", "vertical", "ranges", "model", "mf_version", "use_mode"},
+    ("vehicle", "show"): {"inputs", "equilibrium", "lumping", "sprung", "unsprung_front"},
+    ("road", "show"): {"metadata", "statistics", "mu"},
+    ("maneuver", "show"): {
+        "road",
+        "path",
+        "lanes",
+        "start",
+        "speed_kmh",
+        "options",
+        "steering",
+        "posts",
+        "load",
+        "speed_profile",
+        "road_spacing",
+    },
+}
 
 
 def _argv(verb, tmp):
@@ -107,7 +133,10 @@ def test_every_verb_has_a_minimal_line():
 
 def test_verb_modules_are_the_cli_package():
     on_disk = {f"offhighway.cli.{p.stem}" for p in CLI.glob("*.py")} - {
-        "offhighway.cli.__init__", "offhighway.cli.args", "offhighway.cli.output"}
+        "offhighway.cli.__init__",
+        "offhighway.cli.args",
+        "offhighway.cli.output",
+    }
     assert set(VERB_MODULES) == on_disk
 
 
@@ -115,10 +144,9 @@ def test_verb_modules_are_the_cli_package():
 def test_help_and_dry_run(verb, tmp_path, capsys):
     assert main(list(verb) + ["--help"]) == 0
     text = capsys.readouterr().out
-    for stale in ("MF 5.2 only", "FMI 2.0 only", "Magic Formula 5.2 (", "FMI 2.0 co-simulation FMU",
-                  "default hydro"):
+    for stale in ("MF 5.2 only", "FMI 2.0 only", "Magic Formula 5.2 (", "FMI 2.0 co-simulation FMU", "default hydro"):
         assert stale not in text, f"{' '.join(verb)} --help says {stale!r}"
-    if "eqs 3.1" in text:                          # the equations are the reference study's, named so
+    if "eqs 3.1" in text:  # the equations are the reference study's, named so
         assert "reference study's eqs 3.1" in " ".join(text.split())
     assert main(_argv(verb, tmp_path) + ["--dry-run"]) == 0, capsys.readouterr().err
     assert list(tmp_path.iterdir()) == [], "a dry run wrote something"
@@ -134,13 +162,14 @@ def test_defaults_are_the_librarys(verb):
     from offhighway.realtime.integrators import DEFAULT_METHOD
     from offhighway.simulate import DEFAULT_MODEL
     from offhighway.vehicle import load_vehicle
+
     p = VERBS[verb]
     veh = _option(p, "--vehicle")
     if veh is not None:
         assert veh.default == DEFAULT_VEHICLE
         assert load_vehicle(veh.default).source == load_vehicle("default").source
     model = _option(p, "--model")
-    if model is not None and verb != ("validate",):          # validate: --model only with --reference
+    if model is not None and verb != ("validate",):  # validate: --model only with --reference
         assert model.default == DEFAULT_MODEL
     method = _option(p, "--method") or _option(p, "--rt-method")
     if method is not None:
@@ -157,8 +186,9 @@ def test_help_lists_come_from_the_librarys_tables(capsys):
     from offhighway.cli.maneuver import options_markdown
     from offhighway.maneuvers.standard import time_history_names
     from offhighway.study.metrics import METRICS
+
     main(["simulate", "--help"])
-    text = "".join(capsys.readouterr().out.split())        # argparse wraps lines at hyphens
+    text = "".join(capsys.readouterr().out.split())  # argparse wraps lines at hyphens
     for name in list(METRICS) + time_history_names():
         assert name.replace(" ", "") in text, name
     assert options_markdown() in (ROOT / "docs" / "cli.md").read_text(encoding="utf-8")
@@ -177,8 +207,9 @@ def _numeric(v) -> bool:
 
 def _is_unit(key: str) -> bool:
     from offhighway.units import parse_unit
+
     try:
-        return key in ("-", "K") or parse_unit(key) is not None     # K: temperatures, outside the unit table
+        return key in ("-", "K") or parse_unit(key) is not None  # K: temperatures, outside the unit table
     except (KeyError, ValueError):
         return False
 
@@ -186,10 +217,11 @@ def _is_unit(key: str) -> bool:
 def test_display_units_come_from_the_reports_table(capsys):
     from offhighway.cli.study import QUANTITY_NAMES, display_units_markdown
     from offhighway.study.report import DISPLAY_UNITS
+
     assert set(DISPLAY_UNITS) <= set(QUANTITY_NAMES), "a display unit without a quantity name"
     assert display_units_markdown() in (ROOT / "docs" / "cli.md").read_text(encoding="utf-8")
     main(["study", "report", "--help"])
-    text = "".join(capsys.readouterr().out.split())        # argparse wraps lines at hyphens
+    text = "".join(capsys.readouterr().out.split())  # argparse wraps lines at hyphens
     for stored, shown in DISPLAY_UNITS.items():
         assert f"{QUANTITY_NAMES[stored]}{stored}->{shown}" in text
 
@@ -199,6 +231,7 @@ def test_display_units_spec():
     default's entry of its dimension, a quantity by name or by any of its units."""
     from offhighway.cli.study import display_units
     from offhighway.study.report import DISPLAY_UNITS
+
     assert display_units("si") == {}
     assert display_units("default") == DISPLAY_UNITS
     assert display_units("si,pressure=MPa,angle=deg") == {"Pa": "MPa", "rad": "deg"}
@@ -210,9 +243,11 @@ def test_display_units_reach_the_reports_call(tmp_path, monkeypatch, capsys):
     """``study report --display-units`` is ``Study.report(out, display_units=...)``; without it, the
     report's default (None)."""
     from offhighway.study import Study
+
     calls = []
-    monkeypatch.setattr(Study, "report", lambda self, out, display_units=None: calls.append(display_units)
-                        or Path(out) / "report.html")
+    monkeypatch.setattr(
+        Study, "report", lambda self, out, display_units=None: calls.append(display_units) or Path(out) / "report.html"
+    )
     monkeypatch.chdir(tmp_path)
     for extra in (["--display-units", "si,pressure=kPa"], []):
         assert main(["study", "report", str(STUDY), "--out", str(tmp_path / "st"), *extra]) == 0
@@ -241,8 +276,12 @@ def _unitless_numbers(doc, path="", inherited=False):
             if isinstance(v, dict) and k in UNIT_KEYED_TABLES:
                 out += [f"{path}.{k}.{u}" for u in v if not _is_unit(u)]
             elif _numeric(v):
-                if not (suffixed or UNITLESS.search(k) or k in _dimensionless_metrics()
-                        or (in_unit and k in IN_DOCUMENT_UNIT)):
+                if not (
+                    suffixed
+                    or UNITLESS.search(k)
+                    or k in _dimensionless_metrics()
+                    or (in_unit and k in IN_DOCUMENT_UNIT)
+                ):
                     out.append(f"{path}.{k}")
             else:
                 out += _unitless_numbers(v, f"{path}.{k}", inherited=suffixed and isinstance(v, dict))
@@ -266,7 +305,9 @@ def test_the_unit_check_can_fail():
     assert _unitless_numbers({"noise_floors": {"N*m": 5.0, "-": 1e-3, "left": 50.0}}) == [".noise_floors.left"]
     # `value` alone is as before; the value of something (`worst_value`) names no unit: flagged
     assert _unitless_numbers({"worst_value": 0.3, "worst_envelope": [0.0, 0.1], "value": 2}) == [
-        ".worst_value", ".worst_envelope"]
+        ".worst_value",
+        ".worst_envelope",
+    ]
     assert _unitless_numbers({"worst": {"value": 0.3, "envelope": [0.0, 0.1], "unit": "m/s"}}) == []
 
 
@@ -274,9 +315,13 @@ def test_the_unit_check_can_fail():
 RUN = {
     ("vehicle", "show"): ["--vehicle", "hydro"],
     ("vehicle", "derive"): ["--add-mass", "w,100,0.5,0,0.8"],
-    ("tire", "show"): [], ("tire", "curves"): ["--loads", "1", "--cambers", "0"],
-    ("road", "show"): [], ("maneuver", "list"): [], ("maneuver", "show"): [],
-    ("strut", "show"): [], ("strut", "test"): ["--plot", "{tmp}/loops.png"],
+    ("tire", "show"): [],
+    ("tire", "curves"): ["--loads", "1", "--cambers", "0"],
+    ("road", "show"): [],
+    ("maneuver", "list"): [],
+    ("maneuver", "show"): [],
+    ("strut", "show"): [],
+    ("strut", "test"): ["--plot", "{tmp}/loops.png"],
     ("simulate",): ["--duration", "1", "--metrics", "roll.peak,seat.a_w_z"],
     ("stability-angle",): ["--headings", "0", "--out", "{tmp}/tilt"],
     ("fmu", "export"): ["--native", "no"],
@@ -326,7 +371,7 @@ def _run_checked(verb, extra, tmp_path, capsys):
     if verb not in NO_JSON:
         argv += ["--json", str(out)]
     with warnings.catch_warnings():
-        warnings.simplefilter("error")             # a warning reaching the console fails the verb
+        warnings.simplefilter("error")  # a warning reaching the console fails the verb
         assert main(argv) == 0, capsys.readouterr().err
     err = capsys.readouterr().err
     written = {p for p, t in _files(tmp_path).items() if before.get(p) != t and not NOT_OUTPUTS.search(p)}
@@ -348,7 +393,9 @@ def test_a_run_announces_every_file_and_keys_carry_units(verb, tmp_path, capsys,
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(("verb", "extra"), SLOW_RUN, ids=[" ".join(v) + (" --reference" if "--reference" in e else "") for v, e in SLOW_RUN])
+@pytest.mark.parametrize(
+    ("verb", "extra"), SLOW_RUN, ids=[" ".join(v) + (" --reference" if "--reference" in e else "") for v, e in SLOW_RUN]
+)
 def test_a_long_run_announces_every_file_and_keys_carry_units(verb, extra, tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)
     _run_checked(verb, extra, tmp_path, capsys)
@@ -357,9 +404,9 @@ def test_a_long_run_announces_every_file_and_keys_carry_units(verb, extra, tmp_p
 @pytest.mark.slow
 @pytest.mark.parametrize("group", sorted(SEQUENCES))
 def test_a_sequence_announces_every_file_and_keys_carry_units(group, tmp_path, capsys, monkeypatch):
-    monkeypatch.chdir(tmp_path)                    # the study's default storage: the working directory
+    monkeypatch.chdir(tmp_path)  # the study's default storage: the working directory
     docs = {verb: _run_checked(verb, SEQUENCE_ARGS[verb], tmp_path, capsys) for verb in SEQUENCES[group]}
-    if group == "study":                           # --display-units reached the page: pressures in MPa
+    if group == "study":  # --display-units reached the page: pressures in MPa
         html = Path(docs[("study", "report")]["report"]).read_text(encoding="utf-8")
         assert "[MPa]" in html and "[bar]" not in html
 
@@ -370,13 +417,15 @@ def test_surrogate_check_outside_the_envelope_names_the_worst_inputs_unit(tmp_pa
     unit (the rate's, m/s); the excursion in envelope widths follows from them by hand."""
     from offhighway.cli.surrogate import default_weights
     from offhighway.suspension.surrogate_weights import load_weights
+
     monkeypatch.chdir(tmp_path)
     w = load_weights(default_weights())
     k = w.inputs.index("rate")
     w.envelope_min[k], w.envelope_max[k] = -0.01, 0.01
     w.save(tmp_path / "narrow.npz")
-    doc = _run_checked(("surrogate", "check"), ["--weights", str(tmp_path / "narrow.npz"), "--maneuvers", "bump"],
-                       tmp_path, capsys)
+    doc = _run_checked(
+        ("surrogate", "check"), ["--weights", str(tmp_path / "narrow.npz"), "--maneuvers", "bump"], tmp_path, capsys
+    )
     rng = doc["maneuvers"]["bump"]["surrogate_range"]
     assert set(rng) == {"fl", "fr"}
     for side in rng.values():
@@ -390,13 +439,31 @@ def test_simulate_set_and_metrics(tmp_path, capsys):
     """--set reaches the maneuver (a faster bump arrives sooner: the run's speed channel says so)
     and the KPIs print with their units."""
     from offhighway.result import Result
+
     out = tmp_path / "r.csv"
-    assert main(["simulate", "--maneuver", "bump", "--set", "speed=5", "--duration", "0.5", "--out", str(out),
-                 "--metrics", "channel:chassis.vx:mean,roll.peak", "--json"]) == 0
+    assert (
+        main(
+            [
+                "simulate",
+                "--maneuver",
+                "bump",
+                "--set",
+                "speed=5",
+                "--duration",
+                "0.5",
+                "--out",
+                str(out),
+                "--metrics",
+                "channel:chassis.vx:mean,roll.peak",
+                "--json",
+            ]
+        )
+        == 0
+    )
     doc = json.loads(capsys.readouterr().out)
     assert doc["options"] == {"speed": 5}
     kpi = {m["name"]: m for m in doc["metrics"]}
-    assert kpi["channel:chassis.vx:mean"]["value"] == pytest.approx(5.0, abs=0.1)      # default 2.78 m/s
+    assert kpi["channel:chassis.vx:mean"]["value"] == pytest.approx(5.0, abs=0.1)  # default 2.78 m/s
     assert kpi["roll.peak"]["unit"] == "rad"
     res = Result.read(out)
     assert float(res["chassis.vx"].mean()) == pytest.approx(kpi["channel:chassis.vx:mean"]["value"], rel=1e-6)
@@ -404,6 +471,7 @@ def test_simulate_set_and_metrics(tmp_path, capsys):
 
 def test_simulate_refuses_a_bad_option_with_the_valid_ones(tmp_path, capsys):
     from offhighway.maneuvers.standard import options
+
     assert main(["simulate", "--maneuver", "bump", "--set", "sped=5", "--out", str(tmp_path / "r.csv")]) == 2
     err = capsys.readouterr().err
     assert "'sped'" in err and all(k in err for k in options("bump")) and len(err.strip().splitlines()) == 1
@@ -428,10 +496,11 @@ def test_strut_without_a_strut_says_so_in_one_line(capsys):
 
 def test_the_default_study_storage_is_the_working_directory(tmp_path, monkeypatch):
     from offhighway.cli.study import _study
+
     monkeypatch.chdir(tmp_path)
     st = _study(argparse.Namespace(file=STUDY, storage=None, study=None))
     assert st.storage == f"sqlite:///{tmp_path.resolve() / (st.spec.name + '.db')}"
-    assert list(tmp_path.iterdir()) == []          # named, not yet made
+    assert list(tmp_path.iterdir()) == []  # named, not yet made
 
 
 def test_sobol_start_up_designs_of_any_size_do_not_warn():
@@ -439,6 +508,7 @@ def test_sobol_start_up_designs_of_any_size_do_not_warn():
 
     from offhighway.study.engine import startup_designs
     from offhighway.study.spec import load_spec
+
     spec = replace(load_spec(STUDY), startup="sobol", startup_trials=5)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
@@ -446,8 +516,20 @@ def test_sobol_start_up_designs_of_any_size_do_not_warn():
 
 
 #: calls that write a file; a verb function making one says so with wrote / announce_files / emit_json
-_WRITERS = {"atomic_write_bytes", "atomic_write_json", "atomic_write_text", "write", "save", "write_report",
-            "export", "write_kc", "plot_all", "save_dataset", "report", "best"}
+_WRITERS = {
+    "atomic_write_bytes",
+    "atomic_write_json",
+    "atomic_write_text",
+    "write",
+    "save",
+    "write_report",
+    "export",
+    "write_kc",
+    "plot_all",
+    "save_dataset",
+    "report",
+    "best",
+}
 _ANNOUNCERS = {"wrote", "announce_files"}
 
 
@@ -460,9 +542,11 @@ def test_every_writing_function_announces_its_files():
         for fn in ast.walk(ast.parse(path.read_text())):
             if not isinstance(fn, ast.FunctionDef) or not fn.name.startswith("_"):
                 continue
-            called = {c.func.attr if isinstance(c.func, ast.Attribute) else getattr(c.func, "id", None)
-                      for c in ast.walk(fn) if isinstance(c, ast.Call)
-                      and ast.unparse(c.func) not in ("sys.stdout.write", "sys.stderr.write")}
+            called = {
+                c.func.attr if isinstance(c.func, ast.Attribute) else getattr(c.func, "id", None)
+                for c in ast.walk(fn)
+                if isinstance(c, ast.Call) and ast.unparse(c.func) not in ("sys.stdout.write", "sys.stderr.write")
+            }
             if called & _WRITERS and not called & _ANNOUNCERS:
                 missing.append(f"{path.name}:{fn.name}")
     assert not missing, f"functions that write without 'wrote PATH': {missing}"

@@ -6,6 +6,7 @@ docs/*.md.  Each runs from a scratch folder that links the repository's ``src`` 
 take minutes (full validations, studies) and are run with ``--dry-run``: their arguments and
 output paths are checked, nothing is computed.
 """
+
 from __future__ import annotations
 
 import re

@@ -1,4 +1,5 @@
 """The command line refuses bad arguments and unwritable outputs up front: exit 2, one line, no traceback."""
+
 from __future__ import annotations
 
 import math
@@ -35,36 +36,39 @@ def assert_one_line_refusal(rc, err, *words):
 
 
 # ----------------------------------------------------------------------------- the reproducers
-@pytest.mark.parametrize("argv, words", [
-    (["validate", "--duration", "-1"], ["--duration", "-1"]),
-    (["validate", "--duration", "nan"], ["--duration", "nan"]),
-    (["validate", "--duration", "1e9"], ["--duration", "1e9"]),
-    (["validate", "--duration", "0"], ["--duration"]),
-    (["validate", "--rt-step", "-1"], ["--rt-step"]),
-    (["validate", "--rt-step", "inf"], ["--rt-step"]),
-    (["validate", "--threshold", "nan"], ["--threshold"]),
-    (["simulate", "--model", "rt", "--maneuver", "bump", "--duration", "0"], ["--duration"]),
-    (["simulate", "--model", "rt", "--maneuver", "bump", "--step", "-0.01"], ["--step"]),
-    (["simulate", "--model", "xx", "--maneuver", "bump"], ["--model"]),
-    (["simulate", "--model", "rt", "--maneuver", "bumpy"], ["--maneuver", "bumpy"]),
-    (["kc", "--travel=-0.05:0.05:5000000"], ["--travel", "5000000"]),
-    (["kc", "--rack=0.05:-0.05:5"], ["--rack"]),
-    (["kc", "--travel=a:b:c"], ["--travel"]),
-    (["stability", "--maneuver", "bump", "--linearizations", "0"], ["--linearizations"]),
-    (["stability", "--maneuver", "bump", "--method", "euler9"], ["--method"]),
-    (["strut", "test", "--stroke-amplitude", "nan", "--frequencies", "1"], ["--stroke-amplitude"]),
-    (["strut", "test", "--stroke-amplitude", "0.01", "--frequencies", "1,x"], ["--frequencies"]),
-    (["strut", "test", "--stroke-amplitude", "0.01", "--frequencies", ","], ["--frequencies"]),
-    (["study", "run", STUDY, "--trials", "-5"], ["--trials"]),
-    (["study", "run", STUDY, "--workers", "1e3"], ["--workers"]),
-    # --set KEY=VALUE: a vehicle-file key (vehicle derive) and a maneuver option (simulate)
-    (["vehicle", "derive", "hydro", "--set", "nothing"], ["--set", "KEY=VALUE", "front_suspension.spring.rate="]),
-    (["vehicle", "derive", "hydro", "--set", "a b.c=1"], ["--set", "a dotted vehicle-file key"]),
-    (["vehicle", "derive", "hydro", "--set", "a.b=nan"], ["--set", "finite number"]),
-    (["simulate", "--maneuver", "bump", "--set", "speed="], ["--set", "KEY=VALUE", "speed=5"]),
-    (["simulate", "--maneuver", "bump", "--set", "front.speed=5"], ["--set", "an option name"]),
-    (["simulate", "--maneuver", "bump", "--set", "speed=inf"], ["--set", "finite number"]),
-])
+@pytest.mark.parametrize(
+    "argv, words",
+    [
+        (["validate", "--duration", "-1"], ["--duration", "-1"]),
+        (["validate", "--duration", "nan"], ["--duration", "nan"]),
+        (["validate", "--duration", "1e9"], ["--duration", "1e9"]),
+        (["validate", "--duration", "0"], ["--duration"]),
+        (["validate", "--rt-step", "-1"], ["--rt-step"]),
+        (["validate", "--rt-step", "inf"], ["--rt-step"]),
+        (["validate", "--threshold", "nan"], ["--threshold"]),
+        (["simulate", "--model", "rt", "--maneuver", "bump", "--duration", "0"], ["--duration"]),
+        (["simulate", "--model", "rt", "--maneuver", "bump", "--step", "-0.01"], ["--step"]),
+        (["simulate", "--model", "xx", "--maneuver", "bump"], ["--model"]),
+        (["simulate", "--model", "rt", "--maneuver", "bumpy"], ["--maneuver", "bumpy"]),
+        (["kc", "--travel=-0.05:0.05:5000000"], ["--travel", "5000000"]),
+        (["kc", "--rack=0.05:-0.05:5"], ["--rack"]),
+        (["kc", "--travel=a:b:c"], ["--travel"]),
+        (["stability", "--maneuver", "bump", "--linearizations", "0"], ["--linearizations"]),
+        (["stability", "--maneuver", "bump", "--method", "euler9"], ["--method"]),
+        (["strut", "test", "--stroke-amplitude", "nan", "--frequencies", "1"], ["--stroke-amplitude"]),
+        (["strut", "test", "--stroke-amplitude", "0.01", "--frequencies", "1,x"], ["--frequencies"]),
+        (["strut", "test", "--stroke-amplitude", "0.01", "--frequencies", ","], ["--frequencies"]),
+        (["study", "run", STUDY, "--trials", "-5"], ["--trials"]),
+        (["study", "run", STUDY, "--workers", "1e3"], ["--workers"]),
+        # --set KEY=VALUE: a vehicle-file key (vehicle derive) and a maneuver option (simulate)
+        (["vehicle", "derive", "hydro", "--set", "nothing"], ["--set", "KEY=VALUE", "front_suspension.spring.rate="]),
+        (["vehicle", "derive", "hydro", "--set", "a b.c=1"], ["--set", "a dotted vehicle-file key"]),
+        (["vehicle", "derive", "hydro", "--set", "a.b=nan"], ["--set", "finite number"]),
+        (["simulate", "--maneuver", "bump", "--set", "speed="], ["--set", "KEY=VALUE", "speed=5"]),
+        (["simulate", "--maneuver", "bump", "--set", "front.speed=5"], ["--set", "an option name"]),
+        (["simulate", "--maneuver", "bump", "--set", "speed=inf"], ["--set", "finite number"]),
+    ],
+)
 def test_bad_arguments_are_refused_in_one_line(argv, words, tmp_path, capsys):
     if argv[0] in ("validate", "kc"):
         argv = argv + ["--out", str(tmp_path / "new")]
@@ -97,7 +101,7 @@ def unwritable_places(tmp_path):
         (str(a_file / "x.csv"), str(a_file / "sub"), "below a file"),
         ("/proc/offhighway/x.csv", "/proc/offhighway", "a read-only file system"),
     ]
-    if not IS_ROOT:                      # permission bits do not stop root
+    if not IS_ROOT:  # permission bits do not stop root
         ro = tmp_path / "ro"
         ro.mkdir()
         ro.chmod(0o555)
@@ -105,17 +109,26 @@ def unwritable_places(tmp_path):
     return places
 
 
-@pytest.mark.parametrize("command", [
-    lambda f, d: ["simulate", "--model", "rt", "--maneuver", "bump", "--out", f],
-    lambda f, d: ["tire", "curves", TIR, "--out", f.replace(".csv", ".png") if f.endswith(".csv") else f],
-    lambda f, d: ["tire", "show", TIR, "--json", f.replace(".csv", ".json") if f.endswith(".csv") else f],
-    lambda f, d: ["stability", "--maneuver", "bump", "--plot", f.replace(".csv", ".png") if f.endswith(".csv") else f],
-    lambda f, d: ["validate", "--out", d],
-    lambda f, d: ["kc", "--out", d],
-    lambda f, d: ["study", "report", STUDY, "--out", d],
-    lambda f, d: ["study", "best", STUDY, "--out", f.replace(".csv", ".toml") if f.endswith(".csv") else f],
-], ids=["simulate", "tire-curves", "tire-show-json", "stability-plot", "validate", "kc", "study-report",
-        "study-best"])
+@pytest.mark.parametrize(
+    "command",
+    [
+        lambda f, d: ["simulate", "--model", "rt", "--maneuver", "bump", "--out", f],
+        lambda f, d: ["tire", "curves", TIR, "--out", f.replace(".csv", ".png") if f.endswith(".csv") else f],
+        lambda f, d: ["tire", "show", TIR, "--json", f.replace(".csv", ".json") if f.endswith(".csv") else f],
+        lambda f, d: [
+            "stability",
+            "--maneuver",
+            "bump",
+            "--plot",
+            f.replace(".csv", ".png") if f.endswith(".csv") else f,
+        ],
+        lambda f, d: ["validate", "--out", d],
+        lambda f, d: ["kc", "--out", d],
+        lambda f, d: ["study", "report", STUDY, "--out", d],
+        lambda f, d: ["study", "best", STUDY, "--out", f.replace(".csv", ".toml") if f.endswith(".csv") else f],
+    ],
+    ids=["simulate", "tire-curves", "tire-show-json", "stability-plot", "validate", "kc", "study-report", "study-best"],
+)
 def test_unwritable_outputs_are_refused_before_any_work(command, tmp_path, capsys):
     for f, d, what in unwritable_places(tmp_path):
         rc, _out, err = run(command(f, d), capsys)
@@ -123,13 +136,16 @@ def test_unwritable_outputs_are_refused_before_any_work(command, tmp_path, capsy
         assert "cannot" in err or "empty" in err or "folder" in err, (what, err)
 
 
-@pytest.mark.parametrize("argv", [
-    ["tire", "curves", TIR, "--out", "fig.xyz"],
-    ["simulate", "--model", "rt", "--maneuver", "bump", "--out", "r.txt"],
-    ["stability", "--maneuver", "bump", "--plot", "fig.jpg"],
-    ["tire", "show", TIR, "--json", "doc.yaml"],
-    ["study", "best", STUDY, "--out", "best.json"],
-])
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["tire", "curves", TIR, "--out", "fig.xyz"],
+        ["simulate", "--model", "rt", "--maneuver", "bump", "--out", "r.txt"],
+        ["stability", "--maneuver", "bump", "--plot", "fig.jpg"],
+        ["tire", "show", TIR, "--json", "doc.yaml"],
+        ["study", "best", STUDY, "--out", "best.json"],
+    ],
+)
 def test_unknown_output_formats_are_refused(argv, capsys):
     rc, _out, err = run(argv, capsys)
     assert_one_line_refusal(rc, err, "format")
@@ -147,10 +163,12 @@ def test_dry_run_checks_and_stops(tmp_path, capsys):
 def test_output_period_below_the_step_is_an_error(tractor_for_cli):
     from offhighway.maneuvers import standard
     from offhighway.realtime import simulate_rt
+
     man = standard("bump", tractor_for_cli)
     with pytest.raises(InvalidValueError, match="output_period"):
         simulate_rt(tractor_for_cli, man, step=0.01, duration=0.1, output_period=0.004)
     from offhighway.maneuvers.schedule import OutputPeriodWarning, output_every
+
     with pytest.warns(OutputPeriodWarning, match="every 3 steps = 0.03 s"):
         assert output_every(0.027, 0.01) == 3
     with warnings.catch_warnings():
@@ -165,15 +183,51 @@ def test_output_period_below_the_step_is_an_error(tractor_for_cli):
 @pytest.fixture(scope="module")
 def tractor_for_cli():
     import offhighway as oh
+
     return oh.load_vehicle()
 
 
 # ----------------------------------------------------------------------------- fuzz
 #: nasty argument values
-TOKENS = ["", "-1", "0", "1", "0.5", "nan", "inf", "-inf", "1e400", "1e9", "1e-300", "abc", "1,2,x", ",",
-          "-0.05:0.05:5000000", "1:0:3", "0.1:0.2:3", "/proc/x/y.csv", "/tmp", "a.xyz", "x" * 300 + ".csv",
-          "iso8608:C:abc", "iso8608:Z", "iso8608:C:1:length=1e9", "iso5008:bumpy", "bump", "flat", TIR,
-          str(ROOT / "pyproject.toml"), str(ROOT), "all", "bump,moose", "moose,,", "hydro", "rk4", "é", "-"]
+TOKENS = [
+    "",
+    "-1",
+    "0",
+    "1",
+    "0.5",
+    "nan",
+    "inf",
+    "-inf",
+    "1e400",
+    "1e9",
+    "1e-300",
+    "abc",
+    "1,2,x",
+    ",",
+    "-0.05:0.05:5000000",
+    "1:0:3",
+    "0.1:0.2:3",
+    "/proc/x/y.csv",
+    "/tmp",
+    "a.xyz",
+    "x" * 300 + ".csv",
+    "iso8608:C:abc",
+    "iso8608:Z",
+    "iso8608:C:1:length=1e9",
+    "iso5008:bumpy",
+    "bump",
+    "flat",
+    TIR,
+    str(ROOT / "pyproject.toml"),
+    str(ROOT),
+    "all",
+    "bump,moose",
+    "moose,,",
+    "hydro",
+    "rk4",
+    "é",
+    "-",
+]
 
 
 def _options(parser):
@@ -208,7 +262,7 @@ def command_lines(draw):
     for _p in positionals:
         argv.append(draw(st.sampled_from(TOKENS)))
     options = _options(parser)
-    for opt, takes in (draw(st.lists(st.sampled_from(options), max_size=4)) if options else []):
+    for opt, takes in draw(st.lists(st.sampled_from(options), max_size=4)) if options else []:
         argv.append(opt)
         if takes:
             argv.append(draw(st.sampled_from(TOKENS)))

@@ -3,6 +3,7 @@ two models do not import each other, the models and tools load lazily (Exudyn on
 who touches the multibody model), the command line is its own layer on top (no other package
 imports it), the import graph of the subpackages has no cycle and no module imports, even inside a
 function, a module that imports it back (the file circles left are named, each with its reason)."""
+
 import ast
 import subprocess
 import sys
@@ -23,7 +24,7 @@ def _imports(path: Path) -> set[str]:
     for node in ast.walk(tree):
         if isinstance(node, ast.ImportFrom):
             if node.level:
-                base = list(rel_base)[:len(rel_base) - (node.level - 1)] if node.level > 1 else list(rel_base)
+                base = list(rel_base)[: len(rel_base) - (node.level - 1)] if node.level > 1 else list(rel_base)
                 parts = base + (node.module.split(".") if node.module else [])
             elif node.module and node.module.startswith("offhighway"):
                 parts = node.module.split(".")[1:]
@@ -53,9 +54,9 @@ def _import_statements(path: Path) -> set[str]:
     for node in ast.walk(tree):
         if isinstance(node, ast.ImportFrom):
             if node.level:
-                base = list(rel_base)[:len(rel_base) - (node.level - 1)]
+                base = list(rel_base)[: len(rel_base) - (node.level - 1)]
                 parts = base + (node.module.split(".") if node.module else [])
-                if not parts:                     # ``from . import x`` in the top-level package
+                if not parts:  # ``from . import x`` in the top-level package
                     out.update(a.name for a in node.names)
                     continue
             elif node.module and (node.module == "offhighway" or node.module.startswith("offhighway.")):
@@ -83,6 +84,7 @@ def package_graph() -> dict[str, set[str]]:
 
 def test_the_package_graph_has_no_cycle():
     import graphlib
+
     graph = package_graph()
     try:
         order = list(graphlib.TopologicalSorter(graph).static_order())
@@ -94,6 +96,7 @@ def test_the_package_graph_has_no_cycle():
 def test_the_cycle_check_finds_a_cycle():
     """The check above can fail: a made-up edge from tire/ up to road/ closes a cycle."""
     import graphlib
+
     graph = package_graph()
     assert "tire" in graph["road"]
     graph["tire"].add("road")
@@ -140,14 +143,16 @@ def test_the_models_do_not_import_each_other(package, other):
 
 
 def test_submodules_load_lazily_without_exudyn():
-    code = ("import sys, offhighway as oh\n"
-            "assert 'exudyn' not in sys.modules and 'offhighway.realtime' not in sys.modules\n"
-            "h = oh.analysis.max_stable_step([-1.0], 'rk4').h\n"
-            "assert abs(h - 2.785293563405) < 1e-9\n"
-            "assert callable(oh.analysis.analyse) and callable(oh.realtime.simulate_rt)\n"
-            "assert callable(oh.validation.nrmse_pct)\n"
-            "assert 'exudyn' not in sys.modules\n"
-            "assert oh.multibody.MultibodyModel and 'exudyn' in sys.modules\n")
+    code = (
+        "import sys, offhighway as oh\n"
+        "assert 'exudyn' not in sys.modules and 'offhighway.realtime' not in sys.modules\n"
+        "h = oh.analysis.max_stable_step([-1.0], 'rk4').h\n"
+        "assert abs(h - 2.785293563405) < 1e-9\n"
+        "assert callable(oh.analysis.analyse) and callable(oh.realtime.simulate_rt)\n"
+        "assert callable(oh.validation.nrmse_pct)\n"
+        "assert 'exudyn' not in sys.modules\n"
+        "assert oh.multibody.MultibodyModel and 'exudyn' in sys.modules\n"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr[-2000:]
 
@@ -156,8 +161,9 @@ def test_design_studies_use_the_real_time_model_only():
     """A study runs the real-time model; the multibody model (Exudyn) is the user's separate
     validation step (``offhighway validate --vehicle best.toml``), never loaded by a worker."""
     for path in _modules("study"):
-        assert not _imports(path) & {"multibody", "validation"}, \
+        assert not _imports(path) & {"multibody", "validation"}, (
             f"{path.relative_to(PKG)} imports a model other than the real-time one"
+        )
 
 
 # ------------------------------------------------------------------------------------- file circles
@@ -171,8 +177,11 @@ def _type_checking_only(tree: ast.AST) -> set[int]:
     """ids of the import nodes under ``if TYPE_CHECKING:`` (never run, so no load-order edge)."""
     out = set()
     for node in ast.walk(tree):
-        if isinstance(node, ast.If) and isinstance(node.test, (ast.Name, ast.Attribute)) and \
-                (getattr(node.test, "id", None) or getattr(node.test, "attr", None)) == "TYPE_CHECKING":
+        if (
+            isinstance(node, ast.If)
+            and isinstance(node.test, (ast.Name, ast.Attribute))
+            and (getattr(node.test, "id", None) or getattr(node.test, "attr", None)) == "TYPE_CHECKING"
+        ):
             out.update(id(n) for stmt in node.body for n in ast.walk(stmt))
     return out
 
@@ -200,7 +209,7 @@ def module_graph() -> dict[str, set[str]]:
                 continue
             if isinstance(node, ast.ImportFrom):
                 if node.level:
-                    base = package.split(".")[:len(package.split(".")) - (node.level - 1)]
+                    base = package.split(".")[: len(package.split(".")) - (node.level - 1)]
                     full = ".".join(base + ([node.module] if node.module else []))
                 elif node.module and node.module.split(".")[0] == "offhighway":
                     full = node.module
@@ -308,11 +317,20 @@ def private_names(path: Path, cls: str) -> set[str]:
     node = next(n for n in tree.body if isinstance(n, ast.ClassDef) and n.name == cls)
     names = set()
     for n in ast.walk(node):
-        if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef)) and n.name.startswith("_") \
-                and not n.name.startswith("__"):
+        if (
+            isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef))
+            and n.name.startswith("_")
+            and not n.name.startswith("__")
+        ):
             names.add(n.name)
-        if isinstance(n, ast.Attribute) and isinstance(n.ctx, ast.Store) and isinstance(n.value, ast.Name) \
-                and n.value.id == "self" and n.attr.startswith("_") and not n.attr.startswith("__"):
+        if (
+            isinstance(n, ast.Attribute)
+            and isinstance(n.ctx, ast.Store)
+            and isinstance(n.value, ast.Name)
+            and n.value.id == "self"
+            and n.attr.startswith("_")
+            and not n.attr.startswith("__")
+        ):
             names.add(n.attr)
     return names
 
@@ -322,8 +340,11 @@ def foreign_private_reads(source: str, names: set[str]) -> list[tuple[int, str]]
     object not ``self`` or ``cls`` (a class's own private attributes are its own business)."""
     hits = []
     for n in ast.walk(ast.parse(source)):
-        if isinstance(n, ast.Attribute) and n.attr in names \
-                and not (isinstance(n.value, ast.Name) and n.value.id in ("self", "cls")):
+        if (
+            isinstance(n, ast.Attribute)
+            and n.attr in names
+            and not (isinstance(n.value, ast.Name) and n.value.id in ("self", "cls"))
+        ):
             hits.append((n.lineno, ast.unparse(n)))
     return hits
 

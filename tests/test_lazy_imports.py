@@ -1,6 +1,7 @@
 """Start-up: the package and its subpackages load their names on first use, so that importing
 offhighway (every command line does, ``--help`` included) loads neither numba nor SciPy, and every
 public name still resolves."""
+
 import importlib
 import json
 import os
@@ -12,10 +13,22 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 
-LAZY_PACKAGES = ("offhighway", "offhighway.comfort", "offhighway.kinematics", "offhighway.maneuvers",
-                 "offhighway.road", "offhighway.tire", "offhighway.vehicle", "offhighway.suspension",
-                 "offhighway.validation", "offhighway.wheel", "offhighway.analysis", "offhighway.tilt",
-                 "offhighway.fmu", "offhighway.realtime")
+LAZY_PACKAGES = (
+    "offhighway",
+    "offhighway.comfort",
+    "offhighway.kinematics",
+    "offhighway.maneuvers",
+    "offhighway.road",
+    "offhighway.tire",
+    "offhighway.vehicle",
+    "offhighway.suspension",
+    "offhighway.validation",
+    "offhighway.wheel",
+    "offhighway.analysis",
+    "offhighway.tilt",
+    "offhighway.fmu",
+    "offhighway.realtime",
+)
 
 LIGHT = """
 import json, sys
@@ -32,8 +45,7 @@ json.dump({m: m in sys.modules for m in ("numba", "scipy", "scipy.signal", "scip
 
 def test_importing_the_package_loads_neither_numba_nor_scipy():
     env = dict(os.environ, PYTHONPATH=str(ROOT / "src"))
-    res = subprocess.run([sys.executable, "-c", LIGHT], capture_output=True, text=True, env=env, timeout=300,
-                         cwd=ROOT)
+    res = subprocess.run([sys.executable, "-c", LIGHT], capture_output=True, text=True, env=env, timeout=300, cwd=ROOT)
     assert res.returncode == 0, res.stderr[-2000:]
     loaded = json.loads(res.stdout.strip().splitlines()[-1])
     assert not any(loaded.values()), loaded
@@ -57,6 +69,7 @@ def test_no_future_import_among_the_public_names(package):
 def test_the_top_level_names_every_subpackage_and_the_result_type():
     import offhighway as oh
     from offhighway.result import Result
+
     assert set(oh._LAZY_SUBMODULES) <= set(oh.__all__) and len(set(oh.__all__)) == len(oh.__all__)
     assert oh.Result is Result
 
@@ -64,13 +77,14 @@ def test_the_top_level_names_every_subpackage_and_the_result_type():
 def test_a_name_stays_a_name_when_its_module_of_the_same_name_loads_first():
     """``maneuvers.standard`` is the function even when ``maneuvers/standard.py`` is imported by
     name before anyone asks the package for it (as an eager import in the package made it)."""
-    code = ("import offhighway.maneuvers.standard as m, offhighway.vehicle.equilibrium, offhighway.analysis.modes\n"
-            "import offhighway.maneuvers as M, offhighway.vehicle as V, offhighway.analysis as A\n"
-            "assert callable(M.standard) and callable(V.equilibrium) and callable(A.modes)\n"
-            "from offhighway.maneuvers import standard; assert callable(standard)\n")
+    code = (
+        "import offhighway.maneuvers.standard as m, offhighway.vehicle.equilibrium, offhighway.analysis.modes\n"
+        "import offhighway.maneuvers as M, offhighway.vehicle as V, offhighway.analysis as A\n"
+        "assert callable(M.standard) and callable(V.equilibrium) and callable(A.modes)\n"
+        "from offhighway.maneuvers import standard; assert callable(standard)\n"
+    )
     env = dict(os.environ, PYTHONPATH=str(ROOT / "src"))
-    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=300,
-                         cwd=ROOT)
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=300, cwd=ROOT)
     assert res.returncode == 0, res.stderr[-2000:]
 
 
@@ -78,13 +92,17 @@ def _lazy_table_and_type_imports(package: str) -> tuple[dict[str, str], dict[str
     """A lazy package's table (name -> its module, as ``lazy_names`` gets it) and the names its
     ``if TYPE_CHECKING:`` block imports (name -> the module it imports it from), read from the source."""
     import ast
+
     path = ROOT / "src" / Path(*package.split(".")) / "__init__.py"
     tree = ast.parse(path.read_text())
     call = next(n for n in ast.walk(tree) if isinstance(n, ast.Call) and getattr(n.func, "id", None) == "lazy_names")
     table = call.args[1]
     if isinstance(table, ast.Name):
-        table = next(n.value for n in tree.body if isinstance(n, ast.Assign)
-                     and any(getattr(t, "id", None) == call.args[1].id for t in n.targets))
+        table = next(
+            n.value
+            for n in tree.body
+            if isinstance(n, ast.Assign) and any(getattr(t, "id", None) == call.args[1].id for t in n.targets)
+        )
     lazy = ast.literal_eval(table)
     typed = {}
     for node in tree.body:
@@ -113,7 +131,8 @@ def test_the_type_check_view_check_can_fail(tmp_path, monkeypatch):
     (pkg / "__init__.py").write_text(
         "from typing import TYPE_CHECKING\nfrom offhighway._lazy import lazy_names\n"
         "__getattr__, __dir__ = lazy_names(__name__, {'A': '.a', 'B': '.b'}, globals())\n"
-        "if TYPE_CHECKING:\n    from .a import A as A\n")
+        "if TYPE_CHECKING:\n    from .a import A as A\n"
+    )
     monkeypatch.setattr(sys.modules[__name__], "ROOT", tmp_path)
     lazy, typed = _lazy_table_and_type_imports("fakepkg")
     assert lazy == {"A": ".a", "B": ".b"} and typed == {"A": ".a"}

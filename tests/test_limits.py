@@ -2,6 +2,7 @@
 device without opening it, refuses text nested deeper than MAX_NESTING before its parser
 recurses, and refuses an .npz array by its declared header before decompressing it -- each
 with a one-line typed error naming the file, the field and the value."""
+
 from __future__ import annotations
 
 import io
@@ -28,8 +29,9 @@ def _within(fn, limit_s=60.0):
     def run():
         try:
             box["value"] = fn()
-        except BaseException as exc:      # noqa: BLE001 - handed to the test
+        except BaseException as exc:  # noqa: BLE001 - handed to the test
             box["error"] = exc
+
     th = threading.Thread(target=run, daemon=True)
     th.start()
     th.join(limit_s)
@@ -55,9 +57,18 @@ def _readers():
     from offhighway.suspension.surrogate_weights import load_weights
     from offhighway.tire.tir import read_tir
     from offhighway.validation.measurement import load_channel_map, read_measurement
-    return [(".toml", oh.load_vehicle), (".toml", load_spec), (".tir", read_tir), (".crg", read_crg),
-            (".rdf", read_rdf), (".csv", read_measurement), (".mf4", read_measurement),
-            (".toml", load_channel_map), (".npz", load_weights)]
+
+    return [
+        (".toml", oh.load_vehicle),
+        (".toml", load_spec),
+        (".tir", read_tir),
+        (".crg", read_crg),
+        (".rdf", read_rdf),
+        (".csv", read_measurement),
+        (".mf4", read_measurement),
+        (".toml", load_channel_map),
+        (".npz", load_weights),
+    ]
 
 
 READER_IDS = ["vehicle", "study", "tir", "crg", "rdf", "csv", "mdf", "channel-map", "weights"]
@@ -89,7 +100,7 @@ def test_nesting_depth_by_hand():
     assert nesting_depth([]) == 1
     assert nesting_depth({"a": [1, {"b": [2]}]}) == 4
     deep = x = []
-    for _ in range(5000):                         # deeper than Python's recursion limit
+    for _ in range(5000):  # deeper than Python's recursion limit
         x.append([])
         x = x[0]
     assert nesting_depth(deep) == 5001
@@ -110,9 +121,11 @@ def test_nesting_within_the_bound_and_brackets_in_strings_are_read():
     text = "[" * MAX_NESTING + "]" * MAX_NESTING
     assert nesting_depth(parse_json(text, "f", "x")) == MAX_NESTING
     assert parse_json('{"a": "[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[["}', "f") == {"a": "[" * 42}
-    assert parse_toml('a = "' + "[" * 80 + '" # ' + "{" * 80 + "\nb = '" + "[" * 80 + "'", "f") == \
-        {"a": "[" * 80, "b": "[" * 80}
-    with pytest.raises(json.JSONDecodeError):          # a syntax error stays the parser's own
+    assert parse_toml('a = "' + "[" * 80 + '" # ' + "{" * 80 + "\nb = '" + "[" * 80 + "'", "f") == {
+        "a": "[" * 80,
+        "b": "[" * 80,
+    }
+    with pytest.raises(json.JSONDecodeError):  # a syntax error stays the parser's own
         parse_json("[1,", "f")
 
 
@@ -121,9 +134,9 @@ def test_deep_text_in_each_reader_is_refused_typed(tmp_path):
     from offhighway.result import Result
     from offhighway.study.spec import load_spec
     from offhighway.validation.measurement import load_channel_map
+
     deep = "[" * 5000 + "]" * 5000
-    for name, reader in (("vehicle.toml", oh.load_vehicle), ("study.toml", load_spec),
-                         ("map.toml", load_channel_map)):
+    for name, reader in (("vehicle.toml", oh.load_vehicle), ("study.toml", load_spec), ("map.toml", load_channel_map)):
         p = tmp_path / name
         p.write_text(f"x = {deep}\n")
         with pytest.raises(FileFormatError) as err:
@@ -139,6 +152,7 @@ def test_deep_text_in_each_reader_is_refused_typed(tmp_path):
 def test_deep_meta_attachment_of_an_mdf_file_is_refused(tmp_path):
     from offhighway.mdf import MdfFile, attach_meta, saved_bytes
     from asammdf import MDF, Signal
+
     meta = x = {}
     for _ in range(100):
         x["a"] = {}
@@ -156,6 +170,7 @@ def test_deep_meta_attachment_of_an_mdf_file_is_refused(tmp_path):
 
 
 # ------------------------------------------------------------------------------- .npz
+
 
 def _npy_header(shape, descr="<f8") -> bytes:
     """A version 1.0 .npy header declaring ``shape`` (the format's published layout: magic,
@@ -178,9 +193,14 @@ def test_an_array_declared_huge_is_refused_before_it_is_allocated(tmp_path):
     """A weights file of a few hundred bytes whose member declares a 1 GiB float64 array: the
     declared size is refused by the header alone, nothing near it is allocated."""
     from offhighway.suspension.surrogate_weights import load_weights
-    gib = 1024 ** 3
-    data = _zip({"header.npy": _npy_header((), "<U2") + "{}".encode("utf-32-le"),
-                 "W0.npy": _npy_header((gib // 8,)) + b"\0" * 64})
+
+    gib = 1024**3
+    data = _zip(
+        {
+            "header.npy": _npy_header((), "<U2") + "{}".encode("utf-32-le"),
+            "W0.npy": _npy_header((gib // 8,)) + b"\0" * 64,
+        }
+    )
     assert len(data) < 1 << 20
     p = tmp_path / "bomb.npz"
     p.write_bytes(data)
@@ -192,7 +212,7 @@ def test_an_array_declared_huge_is_refused_before_it_is_allocated(tmp_path):
     finally:
         tracemalloc.stop()
     _one_line_error(err.value, str(p), "W0", f"declares {gib} bytes")
-    assert peak < 64 * 1024 ** 2
+    assert peak < 64 * 1024**2
 
 
 def test_a_member_that_decompresses_past_its_header_is_read_no_further():
@@ -212,7 +232,7 @@ def test_a_member_that_decompresses_past_its_header_is_read_no_further():
     finally:
         tracemalloc.stop()
     assert arrays["a"].tolist() == [0.0, 1.0, 2.0, 3.0]
-    assert peak < 16 * 1024 ** 2
+    assert peak < 16 * 1024**2
 
 
 class _Trap:
@@ -227,6 +247,7 @@ class _Trap:
 
 def test_an_object_array_is_refused_never_unpickled(tmp_path):
     from offhighway.suspension.surrogate_weights import load_weights
+
     sprung = tmp_path / "unpickled"
     p = tmp_path / "w.npz"
     np.savez(p, header=np.array("{}"), W0=np.array([_Trap(str(sprung))], dtype=object))
@@ -240,6 +261,7 @@ def test_an_object_array_is_refused_never_unpickled(tmp_path):
 def test_a_file_that_is_no_npz_is_refused_without_numpys_pickle_advice(tmp_path, payload):
     import pickle
     from offhighway.suspension.surrogate_weights import load_weights
+
     sprung = tmp_path / "unpickled"
     p = tmp_path / "w.npz"
     if payload == "npy":
@@ -266,4 +288,3 @@ def test_npz_round_trip_and_member_count():
         read_npz(buf.getvalue(), "f", "test file", max_array_bytes=1024, max_total_bytes=4096, max_members=2)
     with pytest.raises(InvalidValueError, match="hold at most 50 bytes"):
         read_npz(buf.getvalue(), "f", "test file", max_array_bytes=1024, max_total_bytes=50)
-

@@ -1,4 +1,5 @@
 """The README's Python example runs as written, and gives what the README and the data docs say."""
+
 import re
 from pathlib import Path
 
@@ -45,6 +46,7 @@ def test_readme_names_the_two_commands_and_every_cli_command():
     text = README.read_text()
     assert "make demo" in text and "make test" in text
     from offhighway.cli import build_parser
+
     sub = next(a for a in build_parser()._actions if a.__class__.__name__ == "_SubParsersAction")
     for name in sub.choices:
         assert f"offhighway {name}" in text, name

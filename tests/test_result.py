@@ -1,4 +1,5 @@
 """Result: named channels with units, CSV round trip, and bad input."""
+
 import numpy as np
 import pytest
 
@@ -9,8 +10,12 @@ from offhighway.result import Result
 
 def make():
     t = np.linspace(0, 1, 11)
-    return Result(t, {"chassis.roll": np.sin(t) * 1e-3, "tire_fl.fz": 1e4 + t / 3},
-                  {"chassis.roll": "rad", "tire_fl.fz": "N"}, {"model": "rt", "step": 1e-3})
+    return Result(
+        t,
+        {"chassis.roll": np.sin(t) * 1e-3, "tire_fl.fz": 1e4 + t / 3},
+        {"chassis.roll": "rad", "tire_fl.fz": "N"},
+        {"model": "rt", "step": 1e-3},
+    )
 
 
 def test_csv_round_trip_is_exact(tmp_path):
@@ -21,7 +26,9 @@ def test_csv_round_trip_is_exact(tmp_path):
     for n in r.names():
         assert np.array_equal(back[n], r[n]) and back.units[n] == r.units[n]
     assert back.meta == r.meta
-    assert p.read_text().splitlines()[0].startswith("t [s],chassis.roll [rad],tire_fl.fz [N]")   # the header first: no comment lines
+    assert (
+        p.read_text().splitlines()[0].startswith("t [s],chassis.roll [rad],tire_fl.fz [N]")
+    )  # the header first: no comment lines
 
 
 def test_bad_results_and_files(tmp_path):

@@ -1,5 +1,6 @@
 """Result and pandas: the CSV a plain ``pd.read_csv`` reads, its metadata sidecar, the older
 ``#``-line layout, ``to_pandas``/``from_pandas`` and ``plot``."""
+
 import json
 
 import numpy as np
@@ -9,28 +10,37 @@ import pytest
 from offhighway.errors import FileFormatError, InvalidValueError, UnitError
 from offhighway.result import Result, meta_path
 
-META = {"model": "rt", "step": 1e-3, "vehicle": {"name": "hydro", "digests": [1, 2]}, "ended": None,
-        "bad": float("nan")}
+META = {
+    "model": "rt",
+    "step": 1e-3,
+    "vehicle": {"name": "hydro", "digests": [1, 2]},
+    "ended": None,
+    "bad": float("nan"),
+}
 
 
 def make():
     t = np.linspace(0.0, 1.0, 11)
-    return Result(t, {"chassis.roll": np.sin(t) * 1e-3, "tire_fl.fz": 1e4 + t / 3},
-                  {"chassis.roll": "rad", "tire_fl.fz": "N"}, json.loads(json.dumps(META)))
+    return Result(
+        t,
+        {"chassis.roll": np.sin(t) * 1e-3, "tire_fl.fz": 1e4 + t / 3},
+        {"chassis.roll": "rad", "tire_fl.fz": "N"},
+        json.loads(json.dumps(META)),
+    )
 
 
 def _same_meta(a, b):
-    assert json.dumps(a, sort_keys=True) == json.dumps(b, sort_keys=True)      # NaN == NaN as text
+    assert json.dumps(a, sort_keys=True) == json.dumps(b, sort_keys=True)  # NaN == NaN as text
 
 
 def test_plain_read_csv_reads_a_result_and_the_values_are_exact(tmp_path):
     r = make()
     p = r.to_csv(tmp_path / "run.csv")
     assert sorted(x.name for x in tmp_path.iterdir()) == ["run.csv", "run.csv.meta.json"]
-    df = pd.read_csv(p)                                     # no options at all
+    df = pd.read_csv(p)  # no options at all
     assert list(df.columns) == ["t [s]", "chassis.roll [rad]", "tire_fl.fz [N]"]
     assert np.array_equal(df["t [s]"].to_numpy(), r.t)
-    assert np.array_equal(df["chassis.roll [rad]"].to_numpy(), r["chassis.roll"])       # %.17g: bit for bit
+    assert np.array_equal(df["chassis.roll [rad]"].to_numpy(), r["chassis.roll"])  # %.17g: bit for bit
     back = Result.read(p)
     _same_meta(back.meta, r.meta)
     assert back.units == r.units and np.array_equal(back["tire_fl.fz"], r["tire_fl.fz"])
@@ -38,6 +48,7 @@ def test_plain_read_csv_reads_a_result_and_the_values_are_exact(tmp_path):
 
 def test_sidecar_names_the_csv_by_its_digest(tmp_path):
     import hashlib
+
     p = make().to_csv(tmp_path / "run.csv")
     side = json.loads(meta_path(p).read_text())
     assert side["csv"] == "run.csv" and side["csv_sha256"] == hashlib.sha256(p.read_bytes()).hexdigest()
@@ -46,20 +57,23 @@ def test_sidecar_names_the_csv_by_its_digest(tmp_path):
 
 def test_a_csv_changed_after_writing_refuses_its_stale_sidecar(tmp_path):
     p = make().to_csv(tmp_path / "run.csv")
-    p.write_text(p.read_text().replace("\n1,", "\n1.0,", 1))        # edited in another tool
+    p.write_text(p.read_text().replace("\n1,", "\n1.0,", 1))  # edited in another tool
     with pytest.raises(FileFormatError) as err:
         Result.read(p)
     msg = str(err.value)
     assert "run.csv.meta.json" in msg and "csv_sha256" in msg and "\n" not in msg
-    meta_path(p).unlink()                                            # the data alone reads, without meta
+    meta_path(p).unlink()  # the data alone reads, without meta
     assert Result.read(p).meta == {}
 
 
 def test_bad_sidecars_are_refused_in_one_line(tmp_path):
     p = make().to_csv(tmp_path / "run.csv")
     side = meta_path(p)
-    for text, field in (("{not json", "JSON"), ('{"format": "something else"}', "format"),
-                        (json.dumps({"format": "offhighway result metadata", "version": 99}), "version")):
+    for text, field in (
+        ("{not json", "JSON"),
+        ('{"format": "something else"}', "format"),
+        (json.dumps({"format": "offhighway result metadata", "version": 99}), "version"),
+    ):
         side.write_text(text)
         with pytest.raises(FileFormatError) as err:
             Result.read(p)
@@ -93,7 +107,7 @@ def test_to_pandas_indexes_by_time_with_units_and_meta():
     assert list(df.columns) == ["chassis.roll", "tire_fl.fz"]
     assert df.attrs["units"] == {"t": "s", "chassis.roll": "rad", "tire_fl.fz": "N"}
     _same_meta(df.attrs["meta"], r.meta)
-    df.attrs["meta"]["vehicle"]["name"] = "changed"                  # a copy: the result keeps its own
+    df.attrs["meta"]["vehicle"]["name"] = "changed"  # a copy: the result keeps its own
     assert r.meta["vehicle"]["name"] == "hydro"
     # pandas on it as on any frame: the peak roll and where it is
     assert df["chassis.roll"].idxmax() == r.t[np.argmax(r["chassis.roll"])]
@@ -104,13 +118,17 @@ def test_to_pandas_indexes_by_time_with_units_and_meta():
 def test_from_pandas_round_trips_the_frame_and_a_plain_read_csv(tmp_path):
     r = make()
     back = Result.from_pandas(r.to_pandas())
-    assert back.units == r.units and np.array_equal(back.t, r.t) and np.array_equal(back["chassis.roll"], r["chassis.roll"])
+    assert (
+        back.units == r.units
+        and np.array_equal(back.t, r.t)
+        and np.array_equal(back["chassis.roll"], r["chassis.roll"])
+    )
     _same_meta(back.meta, r.meta)
     p = r.to_csv(tmp_path / "run.csv")
-    plain = Result.from_pandas(pd.read_csv(p, index_col=0))          # units from the 'name [unit]' headers
+    plain = Result.from_pandas(pd.read_csv(p, index_col=0))  # units from the 'name [unit]' headers
     assert plain.units == r.units and np.array_equal(plain["tire_fl.fz"], r["tire_fl.fz"])
     ms = pd.DataFrame({"x [m]": [1.0, 2.0]}, index=pd.Index([0.0, 500.0], name="t [ms]"))
-    assert np.array_equal(Result.from_pandas(ms).t, [0.0, 0.5])       # the time base in seconds
+    assert np.array_equal(Result.from_pandas(ms).t, [0.0, 0.5])  # the time base in seconds
     with pytest.raises(InvalidValueError, match="needs a unit"):
         Result.from_pandas(pd.DataFrame({"x": [1.0]}, index=pd.Index([0.0], name="t")))
     with pytest.raises(InvalidValueError, match="time"):
@@ -123,7 +141,7 @@ def test_plot_puts_one_unit_per_axis_and_converts_on_request():
     assert [ax.get_ylabel() for ax in fig.axes] == ["chassis.roll [deg]", "tire_fl.fz [N]"]
     assert fig.axes[-1].get_xlabel() == "t [s]"
     y = fig.axes[0].get_lines()[0].get_ydata()
-    assert np.allclose(y, np.degrees(r["chassis.roll"]), rtol=1e-12)          # 1 rad = 180/pi deg
+    assert np.allclose(y, np.degrees(r["chassis.roll"]), rtol=1e-12)  # 1 rad = 180/pi deg
     # a second result into the same figure: overlaid on the same axes
     other = make()
     other.channels["tire_fl.fz"] = other.channels["tire_fl.fz"] * 2

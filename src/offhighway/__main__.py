@@ -1,4 +1,5 @@
 """``python -m offhighway`` is the ``offhighway`` command."""
+
 import sys
 
 from .cli import main

@@ -3,6 +3,7 @@
 Every compiled kernel in the package is plain Python that also runs
 uncompiled (set ``NUMBA_DISABLE_JIT=1``); tests compare the two.
 """
+
 from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any, Callable, TypeVar, overload
@@ -12,6 +13,7 @@ F = TypeVar("F", bound=Callable[..., Any])
 try:
     import numba
     from numba import prange  # noqa: F401
+
     HAVE_NUMBA = True
 
     #: compile options of the package's kernels: numpy's floating-point error model (no Python

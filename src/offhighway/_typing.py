@@ -3,6 +3,7 @@
 ``FloatArray``: a NumPy array of float64 (SI values, time bases, packed parameters);
 ``IntArray``: a NumPy array of the platform's default integer (indices).
 """
+
 from __future__ import annotations
 
 import numpy as np

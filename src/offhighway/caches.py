@@ -2,6 +2,7 @@
 identity of the objects it was derived from (:class:`BoundedCache`): the one implementation, used by
 the road grid, the maneuvers' corridor, the wheel's contact road and the real-time model's
 preparation."""
+
 from __future__ import annotations
 
 import threading
@@ -26,8 +27,9 @@ class BoundedCache:
         #: the size it was made with (:meth:`reserve` grows it from there, never below)
         self.default_maxsize = self.maxsize
         self.name = name
-        self._entries: OrderedDict[tuple[tuple[int, ...], Hashable],
-                                   tuple[tuple[weakref.ref[Any], ...], Any]] = OrderedDict()
+        self._entries: OrderedDict[tuple[tuple[int, ...], Hashable], tuple[tuple[weakref.ref[Any], ...], Any]] = (
+            OrderedDict()
+        )
         self._lock = threading.RLock()
         self.hits = 0
         self.misses = 0
@@ -42,7 +44,7 @@ class BoundedCache:
         with self._lock:
             entry = self._entries.get(full)
             if entry is None or any(ref() is not g for ref, g in zip(entry[0], guards)):
-                if entry is not None:             # a guard died and its id was reused
+                if entry is not None:  # a guard died and its id was reused
                     del self._entries[full]
                 self.misses += 1
                 return None
@@ -55,7 +57,7 @@ class BoundedCache:
         returns ``value``."""
         try:
             refs = tuple(weakref.ref(g) for g in guards)
-        except TypeError:                         # a guard without weak references: not kept
+        except TypeError:  # a guard without weak references: not kept
             return value
         full = self._full_key(key, guards)
         with self._lock:

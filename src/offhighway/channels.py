@@ -32,6 +32,7 @@ two results is a join on channel names.  Conventions:
 
 ``XX`` is ``fl``, ``fr``, ``rl``, ``rr``.
 """
+
 from __future__ import annotations
 
 from typing import Any
@@ -98,15 +99,31 @@ def standard_channels(strut: bool = False) -> dict[str, str]:
 
 #: the channels the validation compares on every maneuver
 VALIDATION_CHANNELS = (
-    "wheel_fl.center.x", "wheel_fl.center.y", "wheel_fl.center.z",
-    "chassis.roll", "chassis.pitch", "chassis.yaw",
-    "chassis.az", "chassis.ay", "chassis.yaw_rate",
-    "susp_fl.travel", "susp_fr.travel",
-    "tire_fl.fz", "tire_fr.fz", "tire_rl.fz", "tire_rr.fz",
+    "wheel_fl.center.x",
+    "wheel_fl.center.y",
+    "wheel_fl.center.z",
+    "chassis.roll",
+    "chassis.pitch",
+    "chassis.yaw",
+    "chassis.az",
+    "chassis.ay",
+    "chassis.yaw_rate",
+    "susp_fl.travel",
+    "susp_fr.travel",
+    "tire_fl.fz",
+    "tire_fr.fz",
+    "tire_rl.fz",
+    "tire_rr.fz",
 )
 #: the channels the validation compares as well on a vehicle with hydro-pneumatic struts
-STRUT_VALIDATION_CHANNELS = ("strut_fl.force", "strut_fr.force", "strut_fl.pressure", "strut_fr.pressure",
-                             "strut_fl.gas_temperature", "strut_fl.oil_volume")
+STRUT_VALIDATION_CHANNELS = (
+    "strut_fl.force",
+    "strut_fr.force",
+    "strut_fl.pressure",
+    "strut_fr.pressure",
+    "strut_fl.gas_temperature",
+    "strut_fl.oil_volume",
+)
 
 
 def has_strut(vehicle: Any) -> bool:

@@ -5,6 +5,7 @@ size) is an :class:`OffhighwayError`.  Input errors carry the *source* (a file
 path or ``"<argument>"``), the *field* (a dotted key, a line number) and the
 offending *value*, and their message says what would be valid.
 """
+
 from __future__ import annotations
 
 from typing import Any

@@ -13,6 +13,7 @@ header: an object of the expected ``format`` and ``version``).  Each refusal is 
 :class:`~offhighway.errors.FileFormatError` / :class:`~offhighway.errors.InvalidValueError`
 naming the file, the field and the value.
 """
+
 from __future__ import annotations
 
 import hashlib
@@ -40,7 +41,7 @@ def _pid_alive(pid: int) -> bool:
         os.kill(pid, 0)
     except ProcessLookupError:
         return False
-    except PermissionError:          # alive, another user's
+    except PermissionError:  # alive, another user's
         return True
     return True
 
@@ -50,6 +51,7 @@ def sweep_stale_temporaries(folder: str | os.PathLike[str]) -> list[Path]:
     killed: their process is gone and the file has not been written for :data:`STALE_AFTER_S`.
     Returns the paths removed."""
     import time
+
     removed: list[Path] = []
     try:
         entries = list(os.scandir(os.fspath(folder)))
@@ -75,8 +77,11 @@ def _temporary_prefix(name: str) -> str:
     name is cut and tagged with its digest, so the temporary's name stays within the file
     system's 255 bytes whenever the target's does)."""
     if len(name.encode()) > _NAME_KEPT:
-        name = name.encode()[:_NAME_KEPT - 9].decode(errors="ignore") + "~" + \
-            hashlib.blake2b(name.encode(), digest_size=4).hexdigest()
+        name = (
+            name.encode()[: _NAME_KEPT - 9].decode(errors="ignore")
+            + "~"
+            + hashlib.blake2b(name.encode(), digest_size=4).hexdigest()
+        )
     return f".{name}.{_HOST}-{os.getpid()}."
 
 
@@ -169,28 +174,32 @@ def read_input_bytes(path: str | os.PathLike[str], what: str, max_bytes: int) ->
     never end: it is never opened), or larger than ``max_bytes`` (checked before reading)."""
     import stat as stat_mod
     from .errors import FileFormatError
+
     shown = os.fsdecode(path) if isinstance(path, bytes) else str(path)
 
     def cannot(reason: str) -> FileFormatError:
         return FileFormatError(shown, "file", shown, f"cannot read {what} ({reason})")
+
     try:
         st = os.stat(path)
     except OSError as exc:
         raise cannot(exc.strerror or type(exc).__name__) from None
-    except ValueError as exc:                  # an embedded NUL character in the path
+    except ValueError as exc:  # an embedded NUL character in the path
         raise cannot(str(exc)) from None
     if stat_mod.S_ISDIR(st.st_mode):
         raise cannot("it is a directory")
     if not stat_mod.S_ISREG(st.st_mode):
         raise cannot("not a regular file")
     if st.st_size > max_bytes:
-        raise FileFormatError(shown, "file", f"{st.st_size} bytes", f"too large for a {what} (at most {max_bytes} bytes)")
+        raise FileFormatError(
+            shown, "file", f"{st.st_size} bytes", f"too large for a {what} (at most {max_bytes} bytes)"
+        )
     try:
         with open(path, "rb") as fh:
             data = fh.read(max_bytes + 1)
     except OSError as exc:
         raise cannot(exc.strerror or type(exc).__name__) from None
-    if len(data) > max_bytes:                  # grew while being read
+    if len(data) > max_bytes:  # grew while being read
         raise FileFormatError(shown, "file", f"more than {max_bytes} bytes", f"too large for a {what}")
     return data
 
@@ -220,8 +229,13 @@ def nesting_depth(obj: Any) -> int:
 
 def _too_deep(source: Any, fld: str, max_depth: int, depth: Any = None) -> Exception:
     from .errors import FileFormatError
-    return FileFormatError(source, fld, depth if depth is not None else f"more than {max_depth} levels",
-                           f"arrays or tables nested too deeply (at most {max_depth} levels)")
+
+    return FileFormatError(
+        source,
+        fld,
+        depth if depth is not None else f"more than {max_depth} levels",
+        f"arrays or tables nested too deeply (at most {max_depth} levels)",
+    )
 
 
 def _bracket_depth(text: str) -> int:
@@ -238,7 +252,7 @@ def _bracket_depth(text: str) -> int:
                 j += 2 if c == '"' and text[j] == "\\" else 1
             i = j + 1
             continue
-        if c == "#":                       # a TOML comment (JSON has none; '#' is only in strings there)
+        if c == "#":  # a TOML comment (JSON has none; '#' is only in strings there)
             j = text.find("\n", i)
             i = n if j < 0 else j + 1
             continue
@@ -256,6 +270,7 @@ def parse_toml(text: str, source: Any, fld: str = "TOML", max_depth: int = MAX_N
     tables; deeper is a :class:`~offhighway.errors.FileFormatError` naming ``source`` and
     ``fld``); a syntax error is TOML's own ``TOMLDecodeError``, left to the caller."""
     import tomllib
+
     # dotted keys and [a.b.c] headers nest too, without brackets: the parsed depth is checked after
     data: dict[str, Any] = _bounded_loads(tomllib.loads, text, source, fld, max_depth, max_depth + 2)
     return data
@@ -284,8 +299,16 @@ def _bounded_loads(loads: Any, text: str, source: Any, fld: str, max_depth: int,
     return data
 
 
-def read_npz(data: bytes, source: Any, what: str, *, max_array_bytes: int, max_total_bytes: int,
-             max_members: int = 64, kinds: str = "biufU") -> dict[str, Any]:
+def read_npz(
+    data: bytes,
+    source: Any,
+    what: str,
+    *,
+    max_array_bytes: int,
+    max_total_bytes: int,
+    max_members: int = 64,
+    kinds: str = "biufU",
+) -> dict[str, Any]:
     """The arrays ``{name: ndarray}`` of the ``.npz`` archive ``data`` (a ``what``: "weights
     file", ...), read without ``numpy.load``: each member's ``.npy`` header is read first
     (``numpy.lib.format.read_array_header_*``) and its declared dtype (kind in ``kinds``; never
@@ -301,11 +324,13 @@ def read_npz(data: bytes, source: Any, what: str, *, max_array_bytes: int, max_t
     from numpy.lib import format as npy_format
 
     from .errors import FileFormatError, InvalidValueError
+
     try:
         archive = zipfile.ZipFile(io.BytesIO(data))
     except (zipfile.BadZipFile, OSError, ValueError, EOFError):
-        raise FileFormatError(source, "file", f"{len(data)} bytes",
-                              f"not a {what}: not an .npz archive (a zip file of .npy arrays)") from None
+        raise FileFormatError(
+            source, "file", f"{len(data)} bytes", f"not a {what}: not an .npz archive (a zip file of .npy arrays)"
+        ) from None
     with archive:
         infos = archive.infolist()
         if len(infos) > max_members:
@@ -327,24 +352,40 @@ def read_npz(data: bytes, source: Any, what: str, *, max_array_bytes: int, max_t
                     else:
                         raise ValueError(f"unknown .npy format version {version}")
                     if dtype.hasobject or dtype.kind not in kinds or dtype.fields is not None:
-                        raise InvalidValueError(source, name, str(dtype),
-                                                f"a {what} holds plain arrays of kinds {kinds!r} only "
-                                                "(object arrays are never unpickled)")
+                        raise InvalidValueError(
+                            source,
+                            name,
+                            str(dtype),
+                            f"a {what} holds plain arrays of kinds {kinds!r} only (object arrays are never unpickled)",
+                        )
                     count = 1
                     for n in shape:
                         count *= int(n)
                     nbytes = count * dtype.itemsize
                     if nbytes > max_array_bytes:
-                        raise InvalidValueError(source, name, f"shape {tuple(shape)} of {dtype}",
-                                                f"declares {nbytes} bytes; a {what}'s array has at most "
-                                                f"{max_array_bytes}")
+                        raise InvalidValueError(
+                            source,
+                            name,
+                            f"shape {tuple(shape)} of {dtype}",
+                            f"declares {nbytes} bytes; a {what}'s array has at most {max_array_bytes}",
+                        )
                     total += nbytes
                     if total > max_total_bytes:
-                        raise InvalidValueError(source, name, f"{total} bytes so far",
-                                                f"the arrays of a {what} hold at most {max_total_bytes} bytes")
+                        raise InvalidValueError(
+                            source,
+                            name,
+                            f"{total} bytes so far",
+                            f"the arrays of a {what} hold at most {max_total_bytes} bytes",
+                        )
                     raw = fh.read(nbytes)
-            except (zipfile.BadZipFile, OSError, EOFError, ValueError, NotImplementedError,
-                    zipfile.LargeZipFile) as exc:
+            except (
+                zipfile.BadZipFile,
+                OSError,
+                EOFError,
+                ValueError,
+                NotImplementedError,
+                zipfile.LargeZipFile,
+            ) as exc:
                 if isinstance(exc, InvalidValueError):
                     raise
                 text = str(exc).strip().splitlines()[0][:160] if str(exc).strip() else type(exc).__name__
@@ -355,8 +396,9 @@ def read_npz(data: bytes, source: Any, what: str, *, max_array_bytes: int, max_t
     return out
 
 
-def npz_json_header(text: str | bytes, source: Any, *, file_format: str, version: int,
-                    fld: str = "header") -> dict[str, Any]:
+def npz_json_header(
+    text: str | bytes, source: Any, *, file_format: str, version: int, fld: str = "header"
+) -> dict[str, Any]:
     """The JSON object an ``.npz`` file embeds as its header array ``fld`` (its text: UTF-8 bytes
     or a string, as the file's reader decodes its array), checked once for every such file: valid
     JSON with its nesting bounded (:func:`parse_json`), an object, its ``format`` equal to
@@ -364,11 +406,12 @@ def npz_json_header(text: str | bytes, source: Any, *, file_format: str, version
     :class:`~offhighway.errors.FileFormatError` naming ``source``, the field (``header``,
     ``header.format``, ``header.version``) and the value."""
     from .errors import FileFormatError, InputError
+
     try:
         head = parse_json(text, source, fld)
-    except InputError:                              # nested too deeply: already names the file
+    except InputError:  # nested too deeply: already names the file
         raise
-    except ValueError as exc:                       # JSONDecodeError, UnicodeDecodeError
+    except ValueError as exc:  # JSONDecodeError, UnicodeDecodeError
         line = str(exc).strip().splitlines()[0][:160] if str(exc).strip() else type(exc).__name__
         raise FileFormatError(source, fld, None, f"not valid JSON ({line})") from None
     if not isinstance(head, dict):
@@ -399,6 +442,7 @@ def emit_json(obj: Any, target: str) -> None:
     """The CLIs' ``--json [OUT]``: print ``obj`` as JSON for ``"-"``, else write it to ``target`` atomically."""
     if target == "-":
         import sys
+
         json.dump(obj, sys.stdout, indent=2)
         sys.stdout.write("\n")
     else:

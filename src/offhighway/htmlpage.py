@@ -12,6 +12,7 @@ the network).  :data:`SCRIPT` marks ``<body data-images-total=N data-images-deco
 page has loaded, and each image with ``data-shown-scale`` (its width on the page over the PNG's),
 which the browser tests read (``tests/browser.py``).
 """
+
 from __future__ import annotations
 
 import base64
@@ -43,7 +44,10 @@ DISPLAY = {"Pa": ("bar", 1e-5), "m": ("mm", 1e3), "rad": ("deg", 180.0 / math.pi
 POSITIONS = ("chassis.x", "chassis.y", "chassis.z")
 #: how a model's curve is drawn: the reference (``"mb"``, a measurement) wide, dashed and behind,
 #: the candidate (``"rt"``) thin and solid on top, so that the reference shows where both agree
-MODEL_STYLE: dict[str, dict[str, Any]] = {"rt": dict(ls="-", lw=1.1, zorder=3), "mb": dict(ls="--", lw=2.0, zorder=2, alpha=0.8)}
+MODEL_STYLE: dict[str, dict[str, Any]] = {
+    "rt": dict(ls="-", lw=1.1, zorder=3),
+    "mb": dict(ls="--", lw=2.0, zorder=2, alpha=0.8),
+}
 #: a history that crosses its mean more often than this is drawn as its envelope (:func:`overlay`):
 #: 60 cycles in a panel ~330 px wide are ~5 px a cycle, a solid band as a line
 MAX_CROSSINGS = 120
@@ -85,6 +89,7 @@ def figure(w: float, h: float) -> Figure:
     """A matplotlib figure of ``w`` x ``h`` inches on the Agg canvas (no display, no pyplot state)."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
+
     fig = Figure(figsize=(w, h))
     FigureCanvasAgg(fig)
     return fig
@@ -93,6 +98,7 @@ def figure(w: float, h: float) -> Figure:
 class Png(str):
     """A figure as a PNG data URI, with the smallest tick-label and text sizes drawn in it [px of
     the PNG] and the labels of its drawn axes (:func:`png_data_uri`)."""
+
     tick_px: float = math.nan
     text_px: float = math.nan
     axes: tuple[str, ...] = ()
@@ -105,6 +111,7 @@ def png_data_uri(fig: Figure, dpi: int = DPI) -> Png:
     figure wider than :data:`MAX_FIGURE_WIDTH` is scaled down to it first (wider than the page,
     the browser would shrink its text)."""
     from matplotlib.text import Text
+
     w = fig.get_figwidth()
     if w > MAX_FIGURE_WIDTH:
         fig.set_size_inches(MAX_FIGURE_WIDTH, fig.get_figheight() * MAX_FIGURE_WIDTH / w)
@@ -112,16 +119,27 @@ def png_data_uri(fig: Figure, dpi: int = DPI) -> Png:
     fig.savefig(buf, format="png", dpi=dpi)
     out = Png("data:image/png;base64," + base64.b64encode(buf.getvalue()).decode("ascii"))
     # a text's size in points (a float; matplotlib's annotation also allows the names it resolves)
-    ticks = [float(lab.get_fontsize()) for ax in fig.axes for axis in (ax.xaxis, ax.yaxis)
-             for lab in axis.get_ticklabels(which="both") if lab.get_visible() and lab.get_text().strip()]
+    ticks = [
+        float(lab.get_fontsize())
+        for ax in fig.axes
+        for axis in (ax.xaxis, ax.yaxis)
+        for lab in axis.get_ticklabels(which="both")
+        if lab.get_visible() and lab.get_text().strip()
+    ]
     texts = [float(t.get_fontsize()) for t in fig.findobj(Text) if t.get_visible() and t.get_text().strip()]
     out.tick_px = min(ticks) * dpi / 72.0 if ticks else math.nan
     out.text_px = min(texts) * dpi / 72.0 if texts else math.nan
     # an artist's label is the str set_label made of it; a line's x data is its 1-D array (both typed
     # more loosely by matplotlib)
-    out.axes = tuple(str(ax.get_label()) for ax in fig.axes
-                     if ax.get_label() and (any(len(ln.get_xdata()) for ln in ax.lines)  # type: ignore[arg-type]
-                                            or ax.collections))
+    out.axes = tuple(
+        str(ax.get_label())
+        for ax in fig.axes
+        if ax.get_label()
+        and (
+            any(len(ln.get_xdata()) for ln in ax.lines)  # type: ignore[arg-type]
+            or ax.collections
+        )
+    )
     return out
 
 
@@ -137,8 +155,9 @@ def img(uri: str, alt: str) -> str:
     axes = getattr(uri, "axes", ())
     if axes:
         attrs += f' data-axes="{html.escape(" ".join(axes))}"'
-    return (f'<figure><img src="{uri}" alt="{html.escape(alt)}"{attrs}>'
-            f"<figcaption>{html.escape(alt)}</figcaption></figure>")
+    return (
+        f'<figure><img src="{uri}" alt="{html.escape(alt)}"{attrs}><figcaption>{html.escape(alt)}</figcaption></figure>'
+    )
 
 
 def thin(t: FloatArray, *ys: FloatArray) -> tuple[FloatArray, ...]:
@@ -177,11 +196,12 @@ def plain_axes(ax: Axes) -> None:
     """Tick labels at :data:`FS_TICK`, at most 6 ticks per linear axis (10 pt labels of numbers
     with many digits would run into each other), plain log labels, a light grid."""
     from matplotlib.ticker import AutoLocator, FuncFormatter, LogLocator, MaxNLocator, NullFormatter
+
     ax.tick_params(labelsize=FS_TICK)
     for axis in (ax.xaxis, ax.yaxis):
-        if isinstance(axis.get_major_locator(), AutoLocator):          # not log, not fixed (categories)
+        if isinstance(axis.get_major_locator(), AutoLocator):  # not log, not fixed (categories)
             axis.set_major_locator(MaxNLocator(nbins=5, steps=[1, 2, 2.5, 5, 10]))
-        elif isinstance(axis.get_major_locator(), LogLocator):         # plain text: mathtext is off
+        elif isinstance(axis.get_major_locator(), LogLocator):  # plain text: mathtext is off
             axis.set_major_formatter(FuncFormatter(log_label))
             axis.set_minor_formatter(NullFormatter())
     ax.grid(True, lw=0.3)
@@ -212,7 +232,7 @@ def envelope_edges(y: ArrayLike, windows: int = ENVELOPE_WINDOWS) -> IntArray:
     crossings = np.flatnonzero(s[1:] != s[:-1]) + 1
     edges, since = [0], 0
     for c in crossings:
-        while c - edges[-1] > 10 * shortest:          # a long stretch without a whole cycle
+        while c - edges[-1] > 10 * shortest:  # a long stretch without a whole cycle
             edges.append(edges[-1] + 10 * shortest)
             since = 0
         since += 1
@@ -245,8 +265,9 @@ def envelope(t: ArrayLike, y: ArrayLike, windows: int = ENVELOPE_WINDOWS) -> tup
     return np.array(mid), np.array(lo), np.array(hi)
 
 
-def overlay(ax: Axes, curves: Sequence[tuple[ArrayLike, ArrayLike, str, str, str | None]],
-            dense: bool | None = None) -> bool:
+def overlay(
+    ax: Axes, curves: Sequence[tuple[ArrayLike, ArrayLike, str, str, str | None]], dense: bool | None = None
+) -> bool:
     """Draw ``curves`` -- ``(t, y, model, color, label)``, ``model`` a key of :data:`MODEL_STYLE` --
     on ``ax``, the reference's (``"mb"``) first so that the candidate's lie on top.  A dense history
     (``dense``; None: :func:`is_dense` of the first curve) is drawn as its envelope: the

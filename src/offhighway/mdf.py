@@ -6,12 +6,25 @@ this module names in full; :func:`read_mdf` is :meth:`Result.from_mdf
 <offhighway.result.Result.from_mdf>` (the result type builds itself from the codec's parts, so the
 codec and the result type do not import each other).
 """
+
 from __future__ import annotations
 
 from pathlib import Path
 
-from .mdf_codec import (GROUP_COMMENT, MAX_MDF_BYTES, MDF_SUFFIXES, META_ATTACHMENT, MdfChannel, MdfFile,
-                        attach_meta, is_mdf, mdf_bytes, read_result_parts, saved_bytes, write_mdf)
+from .mdf_codec import (
+    GROUP_COMMENT,
+    MAX_MDF_BYTES,
+    MDF_SUFFIXES,
+    META_ATTACHMENT,
+    MdfChannel,
+    MdfFile,
+    attach_meta,
+    is_mdf,
+    mdf_bytes,
+    read_result_parts,
+    saved_bytes,
+    write_mdf,
+)
 from .result import Result
 
 
@@ -25,5 +38,18 @@ def read_mdf(path: str | Path, group: int | None = None) -> Result:
     return Result.from_mdf(path, group)
 
 
-__all__ = ["write_mdf", "read_mdf", "mdf_bytes", "MdfFile", "MdfChannel", "META_ATTACHMENT", "MAX_MDF_BYTES",
-           "is_mdf", "attach_meta", "saved_bytes", "read_result_parts", "GROUP_COMMENT", "MDF_SUFFIXES"]
+__all__ = [
+    "write_mdf",
+    "read_mdf",
+    "mdf_bytes",
+    "MdfFile",
+    "MdfChannel",
+    "META_ATTACHMENT",
+    "MAX_MDF_BYTES",
+    "is_mdf",
+    "attach_meta",
+    "saved_bytes",
+    "read_result_parts",
+    "GROUP_COMMENT",
+    "MDF_SUFFIXES",
+]

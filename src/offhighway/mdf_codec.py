@@ -18,6 +18,7 @@ Reading goes through :func:`offhighway.fileio.read_input_bytes` (regular files o
 a file that is not MDF, or a channel that is not numeric, is a
 :class:`~offhighway.errors.FileFormatError` naming the file, the channel and the value.
 """
+
 from __future__ import annotations
 
 import io
@@ -32,7 +33,7 @@ import numpy as np
 from .errors import FileFormatError
 from .fileio import atomic_write_bytes, parse_json, read_input_bytes
 
-if TYPE_CHECKING:                       # pragma: no cover
+if TYPE_CHECKING:  # pragma: no cover
     from types import TracebackType
 
     from asammdf import MDF, Signal
@@ -55,6 +56,7 @@ MDF_SUFFIXES = (".mf4", ".mdf")
 
 def _mdf_class() -> tuple[type[MDF], type[Signal]]:
     from asammdf import MDF, Signal
+
     return MDF, Signal
 
 
@@ -69,16 +71,20 @@ def mdf_bytes(result: "Result") -> bytes:
     t = np.ascontiguousarray(result.t, dtype=np.float64)
     mdf = MDF(version="4.10")
     try:
-        signals = [Signal(np.ascontiguousarray(v, dtype=np.float64), t, name=n, unit=result.units[n])
-                   for n, v in result.channels.items()]
-        if not signals:                  # a time base alone: the master needs a channel beside it
+        signals = [
+            Signal(np.ascontiguousarray(v, dtype=np.float64), t, name=n, unit=result.units[n])
+            for n, v in result.channels.items()
+        ]
+        if not signals:  # a time base alone: the master needs a channel beside it
             signals = [Signal(np.zeros_like(t), t, name="__empty__", unit="")]
         mdf.append(signals, comment=GROUP_COMMENT)
         what = ", ".join(f"{k} {result.meta[k]}" for k in ("model", "maneuver") if k in result.meta)
         vehicle = result.meta.get("vehicle")
-        if isinstance(vehicle, dict):      # what produced it, readable without the attachment too
-            what += (f"; vehicle {vehicle.get('name', '')!r} from {vehicle.get('source', '')} "
-                     f"(data sha256 {str(vehicle.get('data_sha256', ''))[:16]}...)")
+        if isinstance(vehicle, dict):  # what produced it, readable without the attachment too
+            what += (
+                f"; vehicle {vehicle.get('name', '')!r} from {vehicle.get('source', '')} "
+                f"(data sha256 {str(vehicle.get('data_sha256', ''))[:16]}...)"
+            )
         if "version" in result.meta:
             what += f"; offhighway {result.meta['version']}"
         mdf.header.comment = f"offhighway result{': ' + what if what else ''}"
@@ -90,8 +96,13 @@ def mdf_bytes(result: "Result") -> bytes:
 
 def attach_meta(mdf: MDF, meta: dict[str, Any], comment: str) -> None:
     """Embed ``meta`` as JSON in the asammdf ``MDF`` object ``mdf`` (the :data:`META_ATTACHMENT`)."""
-    mdf.attach(json.dumps(meta, allow_nan=True).encode("utf-8"), file_name=META_ATTACHMENT, comment=comment,
-               embedded=True, mime="application/json")
+    mdf.attach(
+        json.dumps(meta, allow_nan=True).encode("utf-8"),
+        file_name=META_ATTACHMENT,
+        comment=comment,
+        embedded=True,
+        mime="application/json",
+    )
 
 
 def saved_bytes(mdf: MDF) -> bytes:
@@ -134,9 +145,10 @@ class MdfFile:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
                 self._mdf = MDF(io.BytesIO(data))
-        except Exception as exc:         # noqa: BLE001 (asammdf raises many types on a broken file)
-            raise FileFormatError(self.path, "file", f"{len(data)} bytes",
-                                  f"not a readable ASAM MDF file ({_short(exc)})") from None
+        except Exception as exc:  # noqa: BLE001 (asammdf raises many types on a broken file)
+            raise FileFormatError(
+                self.path, "file", f"{len(data)} bytes", f"not a readable ASAM MDF file ({_short(exc)})"
+            ) from None
         self._masters = dict(self._mdf.masters_db)
 
     # -------------------------------------------------------------- context
@@ -179,11 +191,12 @@ class MdfFile:
                     text = bytes(data).decode("utf-8")  # type: ignore[arg-type]
                     meta: dict[str, Any] | None = parse_json(text, self.path, f"attachment {META_ATTACHMENT}")
                     return meta
-                except FileFormatError:          # nested too deeply
+                except FileFormatError:  # nested too deeply
                     raise
                 except (ValueError, UnicodeDecodeError, TypeError) as exc:
-                    raise FileFormatError(self.path, f"attachment {META_ATTACHMENT}", None,
-                                          f"not valid JSON ({exc})") from None
+                    raise FileFormatError(
+                        self.path, f"attachment {META_ATTACHMENT}", None, f"not valid JSON ({exc})"
+                    ) from None
         return None
 
     def channel(self, name: str, group: int | None = None) -> MdfChannel:
@@ -194,33 +207,48 @@ class MdfFile:
         groups = self.groups_of(name)
         if not groups:
             import difflib
+
             close = difflib.get_close_matches(name, self.names(), n=3)
-            raise FileFormatError(self.path, "channel", name, "no such channel in the file"
-                                  + (f"; closest: {', '.join(close)}" if close else
-                                     f" ({len(self.names())} channels)"))
+            raise FileFormatError(
+                self.path,
+                "channel",
+                name,
+                "no such channel in the file"
+                + (f"; closest: {', '.join(close)}" if close else f" ({len(self.names())} channels)"),
+            )
         if group is None:
             group = groups[0]
         elif group not in groups:
-            raise FileFormatError(self.path, f"channel {name!r}: group", group,
-                                  f"the channel is in group(s) {', '.join(map(str, groups))}")
+            raise FileFormatError(
+                self.path,
+                f"channel {name!r}: group",
+                group,
+                f"the channel is in group(s) {', '.join(map(str, groups))}",
+            )
         ci = next(ci for gi, ci in self._mdf.channels_db[name] if gi == group)
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
                 sig = self._mdf.get(name, group=group, index=ci)
-        except Exception as exc:         # noqa: BLE001
+        except Exception as exc:  # noqa: BLE001
             raise FileFormatError(self.path, "channel", name, f"cannot be read ({_short(exc)})") from None
         values = np.asarray(sig.samples)
         if values.ndim != 1 or values.dtype.kind not in "biuf":
-            raise FileFormatError(self.path, "channel", name,
-                                  f"not a numeric scalar channel (samples {values.dtype}, shape {values.shape})")
+            raise FileFormatError(
+                self.path,
+                "channel",
+                name,
+                f"not a numeric scalar channel (samples {values.dtype}, shape {values.shape})",
+            )
         t = np.asarray(sig.timestamps, dtype=np.float64) * self._master_factor(group)
-        return MdfChannel(name, group, str(sig.unit or "").strip(), t, values.astype(np.float64, copy=False),
-                          str(sig.comment or ""))
+        return MdfChannel(
+            name, group, str(sig.unit or "").strip(), t, values.astype(np.float64, copy=False), str(sig.comment or "")
+        )
 
     def _master_factor(self, group: int) -> float:
         """Seconds per unit of ``group``'s master channel (a master without a unit counts as s)."""
         from .units import TIME, parse_unit
+
         ci = self._masters.get(group)
         if ci is None:
             raise FileFormatError(self.path, f"group {group}", None, "has no master (time) channel")
@@ -232,13 +260,18 @@ class MdfFile:
         except (KeyError, ValueError):
             u = None
         if u is None or u.dim != TIME:
-            raise FileFormatError(self.path, f"group {group} master channel unit", unit,
-                                  "the master channel must be a time in s (or ms, min, h)")
+            raise FileFormatError(
+                self.path,
+                f"group {group} master channel unit",
+                unit,
+                "the master channel must be a time in s (or ms, min, h)",
+            )
         return u.factor
 
 
-def read_result_parts(path: str | Path, group: int | None = None
-                      ) -> tuple[np.ndarray, dict[str, np.ndarray], dict[str, str], dict[str, Any]]:
+def read_result_parts(
+    path: str | Path, group: int | None = None
+) -> tuple[np.ndarray, dict[str, np.ndarray], dict[str, str], dict[str, Any]]:
     """The parts of a :class:`~offhighway.result.Result` -- ``(t, channels, units, meta)`` -- from an
     MDF4 file written by :func:`write_mdf`, or any MDF4 file whose channels share one channel group
     (channel names and units as they are, no conversion).  ``group``: the channel group to read
@@ -259,15 +292,20 @@ def read_result_parts(path: str | Path, group: int | None = None
                 by_group.setdefault(gi, []).append(n)
         if group is None:
             if len(by_group) > 1:
-                shown = "; ".join(f"{gi}: {', '.join(ns[:3])}{', ...' if len(ns) > 3 else ''}"
-                                  for gi, ns in sorted(by_group.items()))
-                raise FileFormatError(f.path, "channel groups", len(by_group),
-                                      f"channels in several groups ({shown}): give group=, or read it as a "
-                                      "measurement (offhighway.validation.read_measurement resamples them)")
+                shown = "; ".join(
+                    f"{gi}: {', '.join(ns[:3])}{', ...' if len(ns) > 3 else ''}" for gi, ns in sorted(by_group.items())
+                )
+                raise FileFormatError(
+                    f.path,
+                    "channel groups",
+                    len(by_group),
+                    f"channels in several groups ({shown}): give group=, or read it as a "
+                    "measurement (offhighway.validation.read_measurement resamples them)",
+                )
             group = next(iter(by_group))
         if group not in by_group:
             raise FileFormatError(f.path, "group", group, f"no such channel group; the file's: {sorted(by_group)}")
-        read = [f.channel(n, group) for n in by_group[group]]       # one group: the first's times are all's
+        read = [f.channel(n, group) for n in by_group[group]]  # one group: the first's times are all's
         return read[0].t, {c.name: c.values for c in read}, {c.name: c.unit for c in read}, meta or {}
 
 
@@ -281,5 +319,13 @@ def _short(exc: Exception) -> str:
     return text[:160]
 
 
-__all__ = ["write_mdf", "read_result_parts", "mdf_bytes", "MdfFile", "MdfChannel", "META_ATTACHMENT", "MAX_MDF_BYTES",
-           "is_mdf"]
+__all__ = [
+    "write_mdf",
+    "read_result_parts",
+    "mdf_bytes",
+    "MdfFile",
+    "MdfChannel",
+    "META_ATTACHMENT",
+    "MAX_MDF_BYTES",
+    "is_mdf",
+]

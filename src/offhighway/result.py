@@ -21,6 +21,7 @@ leading ``# key: JSON`` lines.
 For analysis: :meth:`Result.to_pandas` (a DataFrame indexed by ``t``, units and metadata in its
 ``attrs``), :meth:`Result.from_pandas` and :meth:`Result.plot` (matplotlib, one axis per unit).
 """
+
 from __future__ import annotations
 
 import copy
@@ -72,8 +73,9 @@ class Result:
         for name, values in list(self.channels.items()):
             arr = np.asarray(values, dtype=float)
             if arr.shape != self.t.shape:
-                raise InvalidValueError("<result>", name, arr.shape,
-                                        f"channel length must equal the time base {self.t.shape}")
+                raise InvalidValueError(
+                    "<result>", name, arr.shape, f"channel length must equal the time base {self.t.shape}"
+                )
             self.channels[name] = arr
             if name not in self.units:
                 raise InvalidValueError("<result>", name, None, "every channel needs a unit")
@@ -96,14 +98,19 @@ class Result:
             bad = ~np.isfinite(arr)
             if bad.any():
                 i = int(np.argmax(bad))
-                raise InvalidValueError(self.meta.get("model", "<result>"), name, float(arr[i]),
-                                        f"non-finite value at t = {self.t[i]:.6g} s")
+                raise InvalidValueError(
+                    self.meta.get("model", "<result>"),
+                    name,
+                    float(arr[i]),
+                    f"non-finite value at t = {self.t[i]:.6g} s",
+                )
 
     def resample(self, t_new: ArrayLike) -> "Result":
         """Linear interpolation of every channel onto ``t_new`` (inside the time base)."""
         t_new = np.asarray(t_new, dtype=float)
-        return Result(t_new, {k: np.interp(t_new, self.t, v) for k, v in self.channels.items()},
-                      dict(self.units), dict(self.meta))
+        return Result(
+            t_new, {k: np.interp(t_new, self.t, v) for k, v in self.channels.items()}, dict(self.units), dict(self.meta)
+        )
 
     # ---------------------------------------------------------------- by suffix
     def write(self, path: str | Path) -> Path:
@@ -122,6 +129,7 @@ class Result:
         """Write atomically as ASAM MDF4 (:func:`offhighway.mdf_codec.write_mdf`: master channel ``t``
         [s], every channel float64 with its unit, ``meta`` as a JSON attachment)."""
         from .mdf_codec import write_mdf
+
         return write_mdf(self, path)
 
     @classmethod
@@ -130,6 +138,7 @@ class Result:
         or one channel ``group`` of a file with several (:func:`offhighway.mdf_codec.read_result_parts`; a
         measurement from a logger: :func:`offhighway.validation.read_measurement`)."""
         from .mdf_codec import read_result_parts
+
         return Result(*read_result_parts(path, group))
 
     # ---------------------------------------------------------------- CSV
@@ -144,12 +153,18 @@ class Result:
         data = np.column_stack([self.t] + [self.channels[n] for n in names])
         np.savetxt(buf, data, delimiter=",", fmt="%.17g")
         body = buf.getvalue().encode("utf-8")
-        side = {"format": META_FORMAT, "version": META_VERSION, "csv": target.name,
-                "csv_sha256": sha256_hex(body), "meta": self.meta}
+        side = {
+            "format": META_FORMAT,
+            "version": META_VERSION,
+            "csv": target.name,
+            "csv_sha256": sha256_hex(body),
+            "meta": self.meta,
+        }
         sidecar = meta_path(target)
         # the sidecar last: it names the CSV by its digest
-        atomic_write_group(target.parent, {target.name: body,
-                                           sidecar.name: (json.dumps(side, indent=1) + "\n").encode("utf-8")})
+        atomic_write_group(
+            target.parent, {target.name: body, sidecar.name: (json.dumps(side, indent=1) + "\n").encode("utf-8")}
+        )
         return target
 
     @classmethod
@@ -165,8 +180,9 @@ class Result:
             try:
                 text = raw.decode("utf-8")
             except UnicodeDecodeError as exc:
-                raise FileFormatError(p, f"byte {exc.start}", repr(raw[exc.start:exc.start + 8]),
-                                      "not UTF-8 text") from None
+                raise FileFormatError(
+                    p, f"byte {exc.start}", repr(raw[exc.start : exc.start + 8]), "not UTF-8 text"
+                ) from None
         else:
             raw = text.encode("utf-8")
         lines = text.splitlines()
@@ -194,7 +210,7 @@ class Result:
             raise FileFormatError(p, "header column 1", header[0], "the first column must be 't [s]'")
         t_factor = _time_factor(p, header[0], units[0])
         rows = []
-        for k, line in enumerate(lines[i + 1:], start=i + 2):
+        for k, line in enumerate(lines[i + 1 :], start=i + 2):
             if not line.strip():
                 continue
             try:
@@ -205,8 +221,12 @@ class Result:
                 raise FileFormatError(p, f"line {k}", len(row), f"expected {len(names)} columns")
             rows.append(row)
         data = np.array(rows, dtype=float).reshape(-1, len(names))
-        return cls(data[:, 0] * t_factor if t_factor != 1.0 else data[:, 0], {n: data[:, j] for j, n in enumerate(names) if j > 0},
-                   {n: u for n, u in zip(names[1:], units[1:])}, meta)
+        return cls(
+            data[:, 0] * t_factor if t_factor != 1.0 else data[:, 0],
+            {n: data[:, j] for j, n in enumerate(names) if j > 0},
+            {n: u for n, u in zip(names[1:], units[1:])},
+            meta,
+        )
 
     # ---------------------------------------------------------------- pandas, plots
     def to_pandas(self) -> pd.DataFrame:
@@ -215,14 +235,19 @@ class Result:
         ``df.attrs["units"]``: column (and ``"t"``) -> unit, ``df.attrs["meta"]``: a copy of
         :attr:`meta`."""
         import pandas as pd
-        df = pd.DataFrame({n: np.array(v, dtype=float) for n, v in self.channels.items()},
-                          index=pd.Index(np.array(self.t, dtype=float), name="t"))
+
+        df = pd.DataFrame(
+            {n: np.array(v, dtype=float) for n, v in self.channels.items()},
+            index=pd.Index(np.array(self.t, dtype=float), name="t"),
+        )
         df.attrs["units"] = {"t": "s", **self.units}
         df.attrs["meta"] = copy.deepcopy(self.meta)
         return df
 
     @classmethod
-    def from_pandas(cls, df: pd.DataFrame, units: Mapping[str, str] | None = None, meta: Mapping[str, Any] | None = None) -> "Result":
+    def from_pandas(
+        cls, df: pd.DataFrame, units: Mapping[str, str] | None = None, meta: Mapping[str, Any] | None = None
+    ) -> "Result":
         """A result from a DataFrame indexed by time: one written by :meth:`to_pandas`, or a result
         CSV read by ``pandas.read_csv(path, index_col=0)`` (columns ``name [unit]``, index
         ``t [s]``/``t [ms]`` ...: the names and units are taken from the headers, the time in
@@ -237,7 +262,9 @@ class Result:
         try:
             t = np.asarray(df.index, dtype=float) * _time_factor(src, str(df.index.name), t_unit)
         except (TypeError, ValueError):
-            raise InvalidValueError(src, "index", str(df.index.dtype), "the index must be the time base in numbers") from None
+            raise InvalidValueError(
+                src, "index", str(df.index.dtype), "the index must be the time base in numbers"
+            ) from None
         except FileFormatError as exc:
             raise InvalidValueError(src, "index", df.index.name, exc.reason) from None
         channels, out_units = {}, {}
@@ -245,17 +272,30 @@ class Result:
             name, unit = _split_header(str(col))
             unit = given.get(str(col), given.get(name, unit))
             if unit is None:
-                raise InvalidValueError(src, str(col), None, "every column needs a unit: name it 'name [unit]', "
-                                        "or give units={name: unit} or df.attrs['units']")
+                raise InvalidValueError(
+                    src,
+                    str(col),
+                    None,
+                    "every column needs a unit: name it 'name [unit]', or give units={name: unit} or df.attrs['units']",
+                )
             try:
                 channels[name] = np.asarray(df[col], dtype=float)
             except (TypeError, ValueError):
                 raise InvalidValueError(src, str(col), str(df[col].dtype), "not a numeric column") from None
             out_units[name] = unit
-        return cls(t, channels, out_units, copy.deepcopy(dict(meta if meta is not None else df.attrs.get("meta", {}) or {})))
+        return cls(
+            t, channels, out_units, copy.deepcopy(dict(meta if meta is not None else df.attrs.get("meta", {}) or {}))
+        )
 
-    def plot(self, names: str | Sequence[str], *, units: Mapping[str, str] | None = None, fig: Figure | None = None,
-             label: str | None = None, **line_kw: Any) -> Figure:
+    def plot(
+        self,
+        names: str | Sequence[str],
+        *,
+        units: Mapping[str, str] | None = None,
+        fig: Figure | None = None,
+        label: str | None = None,
+        **line_kw: Any,
+    ) -> Figure:
         """Plot channels against time with matplotlib and return the figure
         (:class:`matplotlib.figure.Figure`, headless: ``fig.savefig("roll.png")``, or shown
         inline by Jupyter).
@@ -272,12 +312,13 @@ class Result:
             raise InvalidValueError("<plot>", "names", names, "name at least one channel")
         groups: dict[str, list[tuple[str, np.ndarray]]] = {}
         for n in names:
-            values = self[n]                        # a KeyError naming the channels there are
+            values = self[n]  # a KeyError naming the channels there are
             unit, factor = _plot_unit(n, self.units[n], units or {})
             groups.setdefault(unit, []).append((n, values / factor if factor != 1.0 else values))
         if fig is None:
             from matplotlib.backends.backend_agg import FigureCanvasAgg
             from matplotlib.figure import Figure
+
             fig = Figure(figsize=(9.0, 1.0 + 2.4 * len(groups)), layout="constrained")
             FigureCanvasAgg(fig)
             first = None
@@ -287,8 +328,9 @@ class Result:
         else:
             new = False
             if len(fig.axes) != len(groups):
-                raise InvalidValueError("<plot>", "fig", f"{len(fig.axes)} axes",
-                                        f"these channels need {len(groups)} (one per unit)")
+                raise InvalidValueError(
+                    "<plot>", "fig", f"{len(fig.axes)} axes", f"these channels need {len(groups)} (one per unit)"
+                )
         for ax, (unit, items) in zip(fig.axes, groups.items()):
             for n, y in items:
                 ax.plot(self.t, y, label=f"{label}: {n}" if label else n, **line_kw)
@@ -317,6 +359,7 @@ def _plot_unit(name: str, unit: str, wanted: Mapping[str, str]) -> tuple[str, fl
     if target is None or target == unit:
         return unit, 1.0
     from .units import dim_name, parse_unit
+
     try:
         have, want = parse_unit(unit), parse_unit(target)
     except (KeyError, ValueError) as exc:
@@ -337,14 +380,22 @@ def _sidecar_meta(csv_path: Path, csv_bytes: bytes) -> dict[str, Any]:
     except (json.JSONDecodeError, UnicodeDecodeError) as exc:
         raise FileFormatError(side, "JSON", None, f"not JSON ({exc})") from None
     if not isinstance(doc, dict) or doc.get("format") != META_FORMAT:
-        raise FileFormatError(side, "format", doc.get("format") if isinstance(doc, dict) else type(doc).__name__,
-                              f"not a result's metadata (expected format {META_FORMAT!r})")
+        raise FileFormatError(
+            side,
+            "format",
+            doc.get("format") if isinstance(doc, dict) else type(doc).__name__,
+            f"not a result's metadata (expected format {META_FORMAT!r})",
+        )
     if doc.get("version") != META_VERSION:
         raise FileFormatError(side, "version", doc.get("version"), f"this version reads version {META_VERSION}")
     if doc.get("csv_sha256") != sha256_hex(csv_bytes):
-        raise FileFormatError(side, "csv_sha256", doc.get("csv_sha256"),
-                              f"describes another content of {csv_path.name} (changed since it was written): "
-                              "delete the sidecar or write both again")
+        raise FileFormatError(
+            side,
+            "csv_sha256",
+            doc.get("csv_sha256"),
+            f"describes another content of {csv_path.name} (changed since it was written): "
+            "delete the sidecar or write both again",
+        )
     meta = doc.get("meta", {})
     if not isinstance(meta, dict):
         raise FileFormatError(side, "meta", type(meta).__name__, "expected a JSON object")
@@ -355,6 +406,7 @@ def _time_factor(path: str | Path, column: str, unit: str) -> float:
     """Seconds per unit of a CSV's time column (``t [s]``, ``t [ms]``, ``t [min]`` ...): the time
     base is in seconds whatever the file's unit; a unit that is not a time is refused."""
     from .units import TIME, parse_unit
+
     if unit.strip() == "s":
         return 1.0
     try:
@@ -369,6 +421,10 @@ def _time_factor(path: str | Path, column: str, unit: str) -> float:
 def _format_of(path: str | Path) -> str:
     fmt = Path(path).suffix[1:].lower()
     if fmt not in FORMATS:
-        raise FileFormatError(path, "suffix", Path(path).suffix or "(none)",
-                              f"unknown result format; one of {', '.join('.' + f for f in FORMATS)}")
+        raise FileFormatError(
+            path,
+            "suffix",
+            Path(path).suffix or "(none)",
+            f"unknown result format; one of {', '.join('.' + f for f in FORMATS)}",
+        )
     return fmt

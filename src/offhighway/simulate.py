@@ -8,6 +8,7 @@ tables -- with a fixed step beyond the largest stable step of its method at the 
 (:mod:`offhighway.analysis`: the model linearised there, only on failure) names that as the likely
 cause at the front of the error's message.
 """
+
 from __future__ import annotations
 
 import importlib
@@ -32,8 +33,9 @@ MODELS: dict[str, str] = {
 }
 
 
-def simulate(vehicle: Vehicle, maneuver: Maneuver | TiltTable | str, model: str = DEFAULT_MODEL,
-             **options: Any) -> Result | TiltTableResult:
+def simulate(
+    vehicle: Vehicle, maneuver: Maneuver | TiltTable | str, model: str = DEFAULT_MODEL, **options: Any
+) -> Result | TiltTableResult:
     """Run ``maneuver`` (a :class:`~offhighway.maneuvers.Maneuver` or a standard name) on ``vehicle``.
 
     ``model``: ``"rt"`` (real-time functional model) or ``"mb"`` (Exudyn multibody
@@ -45,10 +47,13 @@ def simulate(vehicle: Vehicle, maneuver: Maneuver | TiltTable | str, model: str 
         raise InvalidValueError("<argument>", "model", model, f"must be one of {sorted(MODELS)}")
     if isinstance(maneuver, str):
         from .maneuvers.standard import standard
+
         maneuver = standard(maneuver, vehicle)
     from .maneuvers.tilt_table import TiltTable
-    if isinstance(maneuver, TiltTable):      # a sequence of static states, not a time history
+
+    if isinstance(maneuver, TiltTable):  # a sequence of static states, not a time history
         from .tilt import tilt_table
+
         return tilt_table(vehicle, maneuver, models=(model,), **options)
     module_name, func_name = MODELS[model].split(":")
     run = getattr(importlib.import_module(module_name), func_name)
@@ -66,6 +71,7 @@ def unstable_start_step(vehicle: Vehicle, maneuver: Maneuver, method: str, step:
     ``maneuver`` (:func:`offhighway.analysis.along.step_limit` at the linearisation there) when
     ``step`` [s] exceeds it, else None."""
     from .analysis.along import RunSampler, linearize, step_limit
+
     lin = linearize(*RunSampler(vehicle, maneuver).state_at(0.0))
     h_max, _index = step_limit(lin, method)
     return float(h_max) if step > h_max else None
@@ -76,14 +82,17 @@ def _name_unstable_step(exc: SimulationError, vehicle: Vehicle, maneuver: Maneuv
     message of a failed real-time run (divergence, oscillation, off the K&C tables) whose step does."""
     from .realtime import DEFAULT_METHOD, DEFAULT_STEP
     from .realtime.run import StepDivergedError
+
     if not isinstance(exc, (StepDivergedError, KinematicRangeError)):
         return
     method = options.get("method", DEFAULT_METHOD)
     step = float(options.get("step", DEFAULT_STEP))
     try:
         h_max = unstable_start_step(vehicle, maneuver, method, step)
-    except Exception:                  # noqa: BLE001 (the run's own error is the one to report)
+    except Exception:  # noqa: BLE001 (the run's own error is the one to report)
         return
     if h_max is not None:
-        exc.args = (f"step {step * 1e3:.3g} ms exceeds the largest stable step {h_max * 1e3:.3g} ms for "
-                    f"{method} at the start state: {exc}",) + exc.args[1:]
+        exc.args = (
+            f"step {step * 1e3:.3g} ms exceeds the largest stable step {h_max * 1e3:.3g} ms for "
+            f"{method} at the start state: {exc}",
+        ) + exc.args[1:]

@@ -10,6 +10,7 @@ and the unit's dimension as exponents of (mass, length, time, angle).  Angles
 are kept as a dimension of their own so that a stiffness given in ``N/deg`` is
 not silently accepted where ``N/m`` is meant.
 """
+
 from __future__ import annotations
 
 import math
@@ -25,45 +26,85 @@ LENGTH: Dim = (0, 1, 0, 0)
 TIME: Dim = (0, 0, 1, 0)
 ANGLE: Dim = (0, 0, 0, 1)
 FORCE: Dim = (1, 1, -2, 0)
-STIFFNESS: Dim = (1, 0, -2, 0)          # N/m
-DAMPING: Dim = (1, 0, -1, 0)            # N*s/m
-INERTIA: Dim = (1, 2, 0, 0)             # kg*m^2
+STIFFNESS: Dim = (1, 0, -2, 0)  # N/m
+DAMPING: Dim = (1, 0, -1, 0)  # N*s/m
+INERTIA: Dim = (1, 2, 0, 0)  # kg*m^2
 VELOCITY: Dim = (0, 1, -1, 0)
 POWER: Dim = (1, 2, -3, 0)
 TORQUE: Dim = (1, 2, -2, 0)
 ACCELERATION: Dim = (0, 1, -2, 0)
-PRESSURE: Dim = (1, -1, -2, 0)          # Pa = N/m^2
-AREA: Dim = (0, 2, 0, 0)                # m^2
-VOLUME: Dim = (0, 3, 0, 0)              # m^3
-FLOW: Dim = (0, 3, -1, 0)               # m^3/s
+PRESSURE: Dim = (1, -1, -2, 0)  # Pa = N/m^2
+AREA: Dim = (0, 2, 0, 0)  # m^2
+VOLUME: Dim = (0, 3, 0, 0)  # m^3
+FLOW: Dim = (0, 3, -1, 0)  # m^3/s
 
 _SYMBOLS: dict[str, tuple[float, Dim]] = {
     # mass
-    "kg": (1.0, MASS), "g": (1e-3, MASS), "t": (1e3, MASS), "tonne": (1e3, MASS),
-    "lb": (0.45359237, MASS), "lbm": (0.45359237, MASS),
+    "kg": (1.0, MASS),
+    "g": (1e-3, MASS),
+    "t": (1e3, MASS),
+    "tonne": (1e3, MASS),
+    "lb": (0.45359237, MASS),
+    "lbm": (0.45359237, MASS),
     # length
-    "m": (1.0, LENGTH), "mm": (1e-3, LENGTH), "cm": (1e-2, LENGTH), "km": (1e3, LENGTH),
-    "in": (0.0254, LENGTH), "inch": (0.0254, LENGTH), "ft": (0.3048, LENGTH),
-    "meter": (1.0, LENGTH), "millimeter": (1e-3, LENGTH), "centimeter": (1e-2, LENGTH),
-    "kilometer": (1e3, LENGTH), "foot": (0.3048, LENGTH),
+    "m": (1.0, LENGTH),
+    "mm": (1e-3, LENGTH),
+    "cm": (1e-2, LENGTH),
+    "km": (1e3, LENGTH),
+    "in": (0.0254, LENGTH),
+    "inch": (0.0254, LENGTH),
+    "ft": (0.3048, LENGTH),
+    "meter": (1.0, LENGTH),
+    "millimeter": (1e-3, LENGTH),
+    "centimeter": (1e-2, LENGTH),
+    "kilometer": (1e3, LENGTH),
+    "foot": (0.3048, LENGTH),
     # time
-    "s": (1.0, TIME), "ms": (1e-3, TIME), "min": (60.0, TIME), "h": (3600.0, TIME),
-    "second": (1.0, TIME), "millisecond": (1e-3, TIME), "minute": (60.0, TIME), "hour": (3600.0, TIME),
+    "s": (1.0, TIME),
+    "ms": (1e-3, TIME),
+    "min": (60.0, TIME),
+    "h": (3600.0, TIME),
+    "second": (1.0, TIME),
+    "millisecond": (1e-3, TIME),
+    "minute": (60.0, TIME),
+    "hour": (3600.0, TIME),
     # angle
-    "rad": (1.0, ANGLE), "radian": (1.0, ANGLE), "radians": (1.0, ANGLE),
-    "deg": (0.017453292519943295, ANGLE), "degree": (0.017453292519943295, ANGLE),
+    "rad": (1.0, ANGLE),
+    "radian": (1.0, ANGLE),
+    "radians": (1.0, ANGLE),
+    "deg": (0.017453292519943295, ANGLE),
+    "degree": (0.017453292519943295, ANGLE),
     "degrees": (0.017453292519943295, ANGLE),
     # derived
-    "N": (1.0, FORCE), "kN": (1e3, FORCE), "newton": (1.0, FORCE), "kilonewton": (1e3, FORCE),
-    "lbf": (4.4482216152605, FORCE), "pound_force": (4.4482216152605, FORCE),
-    "kgf": (9.80665, FORCE), "kilogram_force": (9.80665, FORCE),
-    "W": (1.0, POWER), "kW": (1e3, POWER), "hp": (745.69987158227, POWER),
-    "Pa": (1.0, PRESSURE), "kPa": (1e3, PRESSURE), "MPa": (1e6, PRESSURE),
-    "bar": (1e5, PRESSURE), "mbar": (1e2, PRESSURE), "psi": (6894.757293168, PRESSURE),
+    "N": (1.0, FORCE),
+    "kN": (1e3, FORCE),
+    "newton": (1.0, FORCE),
+    "kilonewton": (1e3, FORCE),
+    "lbf": (4.4482216152605, FORCE),
+    "pound_force": (4.4482216152605, FORCE),
+    "kgf": (9.80665, FORCE),
+    "kilogram_force": (9.80665, FORCE),
+    "W": (1.0, POWER),
+    "kW": (1e3, POWER),
+    "hp": (745.69987158227, POWER),
+    "Pa": (1.0, PRESSURE),
+    "kPa": (1e3, PRESSURE),
+    "MPa": (1e6, PRESSURE),
+    "bar": (1e5, PRESSURE),
+    "mbar": (1e2, PRESSURE),
+    "psi": (6894.757293168, PRESSURE),
     # volume (a cubic centimetre is "cm^3")
-    "l": (1e-3, VOLUME), "L": (1e-3, VOLUME), "litre": (1e-3, VOLUME), "liter": (1e-3, VOLUME),
-    "ml": (1e-6, VOLUME), "mL": (1e-6, VOLUME), "millilitre": (1e-6, VOLUME), "milliliter": (1e-6, VOLUME),
-    "Hz": (1.0, (0, 0, -1, 0)), "1": (1.0, DIMENSIONLESS), "-": (1.0, DIMENSIONLESS),
+    "l": (1e-3, VOLUME),
+    "L": (1e-3, VOLUME),
+    "litre": (1e-3, VOLUME),
+    "liter": (1e-3, VOLUME),
+    "ml": (1e-6, VOLUME),
+    "mL": (1e-6, VOLUME),
+    "millilitre": (1e-6, VOLUME),
+    "milliliter": (1e-6, VOLUME),
+    "Hz": (1.0, (0, 0, -1, 0)),
+    "1": (1.0, DIMENSIONLESS),
+    "-": (1.0, DIMENSIONLESS),
 }
 
 _TOKEN = re.compile(r"\s*([A-Za-z_]+|1|-)\s*(?:\^\s*(-?\d+))?\s*")
@@ -122,7 +163,7 @@ def parse_unit(expr: str, symbols: dict[str, tuple[float, Dim]] | None = None) -
         f, d = table[sym]
         p = sign * power
         try:
-            factor *= f ** p
+            factor *= f**p
         except (OverflowError, ZeroDivisionError):
             factor = math.inf
         # an overflow (inf) or an underflow (0) would turn every value into inf or 0

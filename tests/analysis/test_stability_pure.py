@@ -1,10 +1,11 @@
 """Analytic stability limits, Jacobians of known functions, modes of a known oscillator (no vehicle)."""
+
 import math
 
 import numpy as np
 import pytest
 
-from offhighway.analysis import (amplification, map_stable_step, max_stable_step, modes, ray_exit)
+from offhighway.analysis import amplification, map_stable_step, max_stable_step, modes, ray_exit
 from offhighway.analysis.jacobian import central, richardson
 from offhighway.errors import InvalidValueError
 
@@ -73,7 +74,7 @@ def test_damped_oscillator_closed_form():
     assert len(ms) == 1
     assert ms[0].omega_n == pytest.approx(wn, rel=1e-12)
     assert ms[0].zeta == pytest.approx(zeta, rel=1e-12)
-    assert ms[0].damped_freq_hz == pytest.approx(wn * math.sqrt(1 - zeta ** 2) / (2 * math.pi), rel=1e-12)
+    assert ms[0].damped_freq_hz == pytest.approx(wn * math.sqrt(1 - zeta**2) / (2 * math.pi), rel=1e-12)
     # participation of a symmetric 2-state oscillator: both states 1/2
     assert ms[0].participation == pytest.approx([0.5, 0.5], abs=1e-12)
     # explicit Euler: |1 + h lambda| = 1  ->  h = 2 zeta / wn
@@ -101,8 +102,12 @@ def test_jacobian_of_known_function():
         return np.array([math.sin(x[0]) * x[1], x[0] ** 3 + math.exp(x[1]), x[2] / (1 + x[0] ** 2)])
 
     x = np.array([0.3, -0.7, 2.0])
-    exact = np.array([[math.cos(x[0]) * x[1], math.sin(x[0]), 0.0],
-                      [3 * x[0] ** 2, math.exp(x[1]), 0.0],
-                      [-2 * x[0] * x[2] / (1 + x[0] ** 2) ** 2, 0.0, 1 / (1 + x[0] ** 2)]])
+    exact = np.array(
+        [
+            [math.cos(x[0]) * x[1], math.sin(x[0]), 0.0],
+            [3 * x[0] ** 2, math.exp(x[1]), 0.0],
+            [-2 * x[0] * x[2] / (1 + x[0] ** 2) ** 2, 0.0, 1 / (1 + x[0] ** 2)],
+        ]
+    )
     assert np.max(np.abs(central(f, x) - exact)) < 1e-9
     assert np.max(np.abs(richardson(f, x) - exact)) < 1e-11

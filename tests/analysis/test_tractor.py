@@ -1,4 +1,5 @@
 """Closing the loop on the default tractor: linearise a straight run, predict the largest step, run around it."""
+
 import numpy as np
 import pytest
 
@@ -12,7 +13,7 @@ from offhighway.realtime.layout import N_STATES, X_KAP
 @pytest.fixture(scope="module")
 def straight():
     veh = oh.load_vehicle()
-    man = oh.maneuvers.standard("step-steer", veh, amplitude=0.0, duration=3.0)   # straight, flat, 15 km/h
+    man = oh.maneuvers.standard("step-steer", veh, amplitude=0.0, duration=3.0)  # straight, flat, 15 km/h
     lins = linearize_run(veh, man, 3)
     return veh, man, lins, limits_along(lins, ("euler", "rk4", "semi-implicit"))
 
@@ -27,7 +28,7 @@ def test_jacobian_methods_agree(straight):
 def test_modes_named_and_neutral_reported(straight):
     lin = straight[2][0]
     kinds = {m.kind for m in lin.modes}
-    assert "neutral" in kinds                      # position X, Y (and heading) on a flat road
+    assert "neutral" in kinds  # position X, Y (and heading) on a flat road
     lim = straight[3]["rk4"]
     assert "tyre longitudinal relaxation" in lim.mode.name
     assert 0 < lim.mode.zeta < 1
@@ -35,7 +36,7 @@ def test_modes_named_and_neutral_reported(straight):
 
 def _late_ptp(res, name="tire_fl.kappa"):
     k = res[name]
-    return float(np.ptp(k[-len(k) // 4:]))
+    return float(np.ptp(k[-len(k) // 4 :]))
 
 
 def test_rk4_below_bounded_above_unstable(straight):
@@ -44,8 +45,8 @@ def test_rk4_below_bounded_above_unstable(straight):
     below = oh.simulate(veh, man, method="rk4", step=0.9 * h)
     above = oh.simulate(veh, man, method="rk4", step=1.1 * h)
     assert np.all(np.isfinite(below["tire_fl.kappa"]))
-    assert _late_ptp(below) < 0.01                    # the slip oscillation has decayed
-    assert _late_ptp(above) > 20 * _late_ptp(below)   # ... and grows into a limit cycle above the limit
+    assert _late_ptp(below) < 0.01  # the slip oscillation has decayed
+    assert _late_ptp(above) > 20 * _late_ptp(below)  # ... and grows into a limit cycle above the limit
 
 
 def test_euler_below_bounded_above_unstable(straight):
@@ -59,14 +60,17 @@ def test_euler_below_bounded_above_unstable(straight):
     above = oh.simulate(veh, man, method="euler", step=1.2 * h)
     k_a = above[channel]
     n = len(k_a)
-    assert np.ptp(k_a[-n // 4:]) > 3 * np.ptp(k_a[n // 4:n // 2])          # growing above
+    assert np.ptp(k_a[-n // 4 :]) > 3 * np.ptp(k_a[n // 4 : n // 2])  # growing above
     assert _late_ptp(below, channel) < _late_ptp(above, channel) / 10
 
 
-@pytest.mark.xfail(strict=True, reason="just above RK4's limit (1.1x) the unstable slip/spin mode saturates in the "
-                                       "tyre into a bounded limit cycle with ~100 deg phase per step during this 3 s "
-                                       "run: neither the bounds nor the step-rate oscillation detector (alternating "
-                                       "increments) see it; see test_well_above_raises_step_diverged")
+@pytest.mark.xfail(
+    strict=True,
+    reason="just above RK4's limit (1.1x) the unstable slip/spin mode saturates in the "
+    "tyre into a bounded limit cycle with ~100 deg phase per step during this 3 s "
+    "run: neither the bounds nor the step-rate oscillation detector (alternating "
+    "increments) see it; see test_well_above_raises_step_diverged",
+)
 def test_just_above_raises_step_diverged(straight):
     veh, man, _lins, lim = straight
     with pytest.raises(StepDivergedError):
@@ -82,6 +86,7 @@ def test_well_above_raises_step_diverged(straight):
     the tractor survives for seconds.)"""
     from offhighway.analysis.modes import mode_of
     from offhighway.analysis.stability import max_stable_step
+
     veh, man, lins, lim = straight
     h = 1.9 * lim["rk4"].h
     with pytest.raises(StepDivergedError) as info:
@@ -102,7 +107,7 @@ def test_well_above_raises_step_diverged(straight):
 def test_divergence_names_the_suspect_mode(straight):
     _veh, _man, lins, lim = straight
     x = lins[1].x.copy()
-    x[X_KAP] = 1e6                                  # the state the error would report
+    x[X_KAP] = 1e6  # the state the error would report
     err = StepDivergedError(1.0, 0.06, "rk4", x)
     assert err.state == "front-left tyre longitudinal relaxation"
     text = explain_divergence(err, lins)

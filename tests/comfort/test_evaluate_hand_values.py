@@ -15,6 +15,7 @@ a_v = sqrt(sum (k_i a_wi)^2) (eq. 10, seated health k = 1.4, 1.4, 1); VDV total
 analog weighting (within 1.5 % of Table 3, ``test_weighting.py``) and the filter's start-up
 transient (2 s of 60 s).  Wd instead of Wk on z changes a_w,z by -76 %.
 """
+
 import numpy as np
 import pytest
 
@@ -22,7 +23,7 @@ from offhighway.comfort import evaluate
 
 FS = 400.0
 T = 60.0
-CASES = {"x": (10 ** 0.0, 1.0, "Wd", 1.011), "y": (10 ** 0.3, 0.5, "Wd", 0.890), "z": (10 ** 0.9, 1.5, "Wk", 1.036)}
+CASES = {"x": (10**0.0, 1.0, "Wd", 1.011), "y": (10**0.3, 0.5, "Wd", 0.890), "z": (10**0.9, 1.5, "Wk", 1.036)}
 K = (1.4, 1.4, 1.0)
 
 
@@ -44,7 +45,7 @@ def test_evaluate_per_axis_and_totals_against_iso_table_values():
         # the 1 s running r.m.s. of a steady sine is a_w; the weighting filter's start-up overshoot
         # (first second) may raise the maximum a little (+5.5 % at 1 Hz here), never lower it
         assert 0.98 * aw[ax] <= out[ax]["mtvv"] <= 1.10 * aw[ax], ax
-        assert out[ax]["crest_factor"] >= 0.98 * np.sqrt(2.0), ax   # the overshoot lifts the peak (up to +14 % here)
+        assert out[ax]["crest_factor"] >= 0.98 * np.sqrt(2.0), ax  # the overshoot lifts the peak (up to +14 % here)
     a_v = np.sqrt(sum((k * aw[ax]) ** 2 for k, ax in zip(K, "xyz")))
     vdv_total = sum((k * vd[ax]) ** 4 for k, ax in zip(K, "xyz")) ** 0.25
     assert out["a_v"] == pytest.approx(a_v, rel=0.02)

@@ -7,11 +7,20 @@ Independent values:
   We 0.06287, Wj 1.019 (as quoted by the ZETLAB weighting-filter page, which cites ISO 8041);
 * analytic results for sine signals (RMS = A |W(f)| / sqrt 2; VDV of a sine).
 """
+
 import numpy as np
 import pytest
 
-from offhighway.comfort import (combine_axes, crest_factor, frequency_weighting, mtvv, running_rms, vdv, weight,
-                                weighted_rms)
+from offhighway.comfort import (
+    combine_axes,
+    crest_factor,
+    frequency_weighting,
+    mtvv,
+    running_rms,
+    vdv,
+    weight,
+    weighted_rms,
+)
 from offhighway.errors import InvalidValueError
 
 TABLE3 = {  # band number k (f = 10^(k/10) Hz) -> factor x 1000
@@ -41,8 +50,8 @@ def test_digital_filter_rms_of_sine(f0):
     a = 1.3 * np.sin(2 * np.pi * f0 * t)
     expect = 1.3 * frequency_weighting("Wk", f0) / np.sqrt(2)
     aw = weight(a, fs, "Wk")
-    steady = aw[int(10 * fs):]
-    assert np.sqrt(np.mean(steady ** 2)) == pytest.approx(expect, rel=0.02)
+    steady = aw[int(10 * fs) :]
+    assert np.sqrt(np.mean(steady**2)) == pytest.approx(expect, rel=0.02)
     assert weighted_rms(a, fs, "Wk", method="fft") == pytest.approx(expect, rel=0.01)
 
 
@@ -57,7 +66,7 @@ def test_metrics_on_sine():
     burst = np.where((t > 5) & (t < 6), aw, 0.0)
     assert mtvv(burst, fs) == pytest.approx(A / np.sqrt(2), rel=0.01)
     assert running_rms(burst, fs)[int(3 * fs)] == 0.0
-    assert combine_axes(1.0, 1.0, 1.0) == pytest.approx(np.sqrt(1.4 ** 2 * 2 + 1))
+    assert combine_axes(1.0, 1.0, 1.0) == pytest.approx(np.sqrt(1.4**2 * 2 + 1))
 
 
 def test_bad_input():

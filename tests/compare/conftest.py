@@ -1,6 +1,7 @@
 """A small comparison shared by the tests: two vehicles (the hydro tractor, with struts, and the
 default one, without) x two short maneuvers (a bump reached at once, a step steer) on the
 real-time model: four runs of 3 s simulated each."""
+
 from __future__ import annotations
 
 import pytest
@@ -14,6 +15,7 @@ DURATION_S = 3.0
 @pytest.fixture(scope="package")
 def rt_comp():
     import offhighway as oh
+
     return oh.compare(list(VEHICLES), list(MANEUVERS), models="rt", duration=DURATION_S, progress=False)
 
 

@@ -1,6 +1,7 @@
 """``offhighway compare``: the dry run checks and stops, bad input is exit 2 with one line before
 any run, --json prints the table, every file written is announced on stderr, a model failing at
 run time is exit 3 with the other files still written; ``oh.compare`` is callable."""
+
 from __future__ import annotations
 
 import json
@@ -28,17 +29,29 @@ def test_dry_run_checks_and_writes_nothing(tmp_path, capsys):
     assert not out.exists()
 
 
-@pytest.mark.parametrize("args, says", [
-    (["--vehicle", "hydro", "--variant", "hydro+front_suspension.strut.precharge_presure=3e6", "--maneuver", "moose"],
-     "did you mean 'front_suspension.strut.precharge_pressure'"),
-    (["--vehicle", "nope.toml", "--maneuver", "moose"], "no such vehicle file"),
-    (["--vehicle", "hydro", "--maneuver", "tilt-table"], "stability-angle"),
-    (["--vehicle", "hydro", "--maneuver", "moose:speed=-3"], "speed"),
-    (["--vehicle", "hydro", "--maneuver", "moose", "--kpi", "roll.peek"], "did you mean 'roll.peak'"),
-    (["--vehicle", "hydro"], "at least one --maneuver"),
-    (["--maneuver", "moose"], "at least one --vehicle"),
-    (["--vehicle", "hydro", "--maneuver", "moose", "--model", "xx"], "invalid choice"),
-])
+@pytest.mark.parametrize(
+    "args, says",
+    [
+        (
+            [
+                "--vehicle",
+                "hydro",
+                "--variant",
+                "hydro+front_suspension.strut.precharge_presure=3e6",
+                "--maneuver",
+                "moose",
+            ],
+            "did you mean 'front_suspension.strut.precharge_pressure'",
+        ),
+        (["--vehicle", "nope.toml", "--maneuver", "moose"], "no such vehicle file"),
+        (["--vehicle", "hydro", "--maneuver", "tilt-table"], "stability-angle"),
+        (["--vehicle", "hydro", "--maneuver", "moose:speed=-3"], "speed"),
+        (["--vehicle", "hydro", "--maneuver", "moose", "--kpi", "roll.peek"], "did you mean 'roll.peak'"),
+        (["--vehicle", "hydro"], "at least one --maneuver"),
+        (["--maneuver", "moose"], "at least one --vehicle"),
+        (["--vehicle", "hydro", "--maneuver", "moose", "--model", "xx"], "invalid choice"),
+    ],
+)
 def test_bad_input_is_exit_2_with_one_line(args, says, capsys):
     assert main(["compare", *args, "--dry-run"]) == 2
     line = _one_line(capsys.readouterr().err)
@@ -51,7 +64,7 @@ def test_json_to_stdout(capsys):
     doc = json.loads(cap.out)
     assert [(r["vehicle"], r["model"], r["status"]) for r in doc["rows"]] == [("hydro", "rt", "ok")]
     assert doc["rows"][0]["roll.peak_deg"] > 0
-    assert "wrote" not in cap.err                                  # nothing written without --out
+    assert "wrote" not in cap.err  # nothing written without --out
 
 
 def test_out_writes_and_announces_every_file(tmp_path, capsys):
@@ -79,6 +92,7 @@ def test_the_documented_ballast_command_is_one_valid_line(capsys, tmp_path, monk
     """docs/compare.md's ballast command (both vehicles, rough ride and moose, both models) passes
     the dry run as written."""
     import shlex
+
     block = re.search(r"```sh\n(offhighway compare .*?)```", DOC.read_text(), re.S).group(1)
     argv = shlex.split(block.replace("\\\n", " "))
     assert argv[:2] == ["offhighway", "compare"] and "both" in argv and "iso5008-rough" in argv
@@ -89,6 +103,7 @@ def test_the_documented_ballast_command_is_one_valid_line(capsys, tmp_path, monk
 def test_oh_compare_is_callable_after_the_cli_imported_the_package():
     import offhighway as oh
     import offhighway.cli.compare  # noqa: F401  (imports the compare package, binding it to oh.compare)
+
     assert callable(oh.compare) and oh.compare.compare is not None
     comp = oh.compare("hydro", "bump:x_bump=2", duration=1.0, progress=False)
     assert isinstance(comp, oh.compare.Comparison) and comp.runs[0].ok

@@ -1,6 +1,7 @@
 """A comparison's files: the CSV and JSON table read back (units in the names), the MDF4 file read
 back with asammdf (a channel group per run, each run's channels bit for bit), the HTML report in
 headless Chromium (a row per run, a KPI table per maneuver, no NaN text)."""
+
 from __future__ import annotations
 
 import csv
@@ -27,8 +28,12 @@ def test_csv_has_units_in_its_header_and_the_runs_values(rt_comp, written):
     assert len(rows) == N_RUNS
     assert "roll.peak [deg]" in rows[0] and "strut.peak_pressure [Pa]" in rows[0] and "t_start [s]" in rows[0]
     for row, run in zip(rows, rt_comp.runs):
-        assert (row["vehicle"], row["maneuver"], row["model"], row["status"]) == \
-            (run.vehicle, run.maneuver, run.model, "ok")
+        assert (row["vehicle"], row["maneuver"], row["model"], row["status"]) == (
+            run.vehicle,
+            run.maneuver,
+            run.model,
+            "ok",
+        )
         assert float(row["roll.peak [deg]"]) == pytest.approx(run.kpis["roll.peak"], rel=1e-9)
     # a KPI not applicable (no strut on the default tractor) is an empty cell
     plain = [r for r in rows if r["vehicle"] == "default"]
@@ -57,6 +62,7 @@ def test_mdf4_has_one_group_per_run(rt_comp, written):
     from asammdf import MDF
 
     from offhighway.mdf import read_mdf
+
     path = written / "runs.mf4"
     with MDF(str(path)) as mdf:
         assert len(mdf.groups) == N_RUNS
@@ -72,6 +78,7 @@ def test_mdf4_has_one_group_per_run(rt_comp, written):
 
 def test_report_renders_in_chromium_with_a_row_per_run(rt_comp, written, tmp_path):
     from ..helpers.browser import NO_CHROMIUM, check_renders, chromium
+
     if chromium() is None:
         pytest.skip(NO_CHROMIUM)
     page = written / "report.html"
@@ -79,13 +86,18 @@ def test_report_renders_in_chromium_with_a_row_per_run(rt_comp, written, tmp_pat
     import subprocess
 
     from ..helpers.browser import CHROMIUM_FLAGS
-    dom = subprocess.run([chromium(), *CHROMIUM_FLAGS, f"--user-data-dir={tmp_path / 'p2'}", "--dump-dom",
-                          page.resolve().as_uri()], capture_output=True, text=True, timeout=120).stdout
+
+    dom = subprocess.run(
+        [chromium(), *CHROMIUM_FLAGS, f"--user-data-dir={tmp_path / 'p2'}", "--dump-dom", page.resolve().as_uri()],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    ).stdout
     runs_table = re.search(r"<table class=\"runs\">(.*?)</table>", dom, re.S).group(1)
-    assert runs_table.count("<tr") == 1 + N_RUNS                  # the header and a row per run
+    assert runs_table.count("<tr") == 1 + N_RUNS  # the header and a row per run
     assert dom.count('<table class="kpis"') == len(MANEUVERS)
     text = re.sub(r"<[^>]+>", " ", re.sub(r"<(script|style)\b.*?</\1>", " ", dom, flags=re.S))
     text = re.sub(r"data:image/png;base64,\S+", " ", text)
     assert not re.search(r"\bnan\b", text, re.I)
-    assert "n/a" in text                                           # the default tractor's strut pressure
-    assert "bar" in text and "deg" in text                        # display units shown
+    assert "n/a" in text  # the default tractor's strut pressure
+    assert "bar" in text and "deg" in text  # display units shown

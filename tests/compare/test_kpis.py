@@ -1,6 +1,7 @@
 """The KPIs of a comparison against values computed independently on each run's result: the study
 metric evaluated directly, and hand calculations from the channels (peak roll, roll gradient,
 peak strut pressure)."""
+
 from __future__ import annotations
 
 import math
@@ -45,7 +46,7 @@ def test_peak_roll_and_roll_gradient_by_hand(rt_comp):
     roll = np.asarray(r.result["chassis.roll"])
     ay = np.asarray(r.result["chassis.ay"])
     peak_deg = np.degrees(np.max(np.abs(roll)))
-    assert peak_deg > 0.1                               # the step steer does roll the tractor
+    assert peak_deg > 0.1  # the step steer does roll the tractor
     assert r.kpis["roll.peak"] == pytest.approx(peak_deg, rel=1e-12)
     assert np.max(np.abs(ay)) > ROLL_GRADIENT_MIN_AY
     assert r.kpis["roll.gradient"] == pytest.approx(peak_deg / np.max(np.abs(ay)), rel=1e-12)
@@ -73,6 +74,7 @@ def test_the_left_bump_lifts_the_left_wheel_more(rt_comp):
 
 def test_kpi_sets_name_library_metrics_only():
     from offhighway.study.metrics import METRICS
+
     for name, _ks in KPI_SETS.items():
         for k in kpis_for(name):
             assert all(m in METRICS or m.startswith("channel:") for m in k.metrics), (name, k.name)
@@ -95,8 +97,8 @@ def test_unit_keys():
 
 
 def test_window_start():
-    assert window_start("iso5008-rough", 38.0) == 2.0           # the bundled study's run-in
-    assert window_start("iso5008-rough", 2.0) == 0.5            # a quarter of a short run
+    assert window_start("iso5008-rough", 38.0) == 2.0  # the bundled study's run-in
+    assert window_start("iso5008-rough", 2.0) == 0.5  # a quarter of a short run
     assert window_start("moose", 16.0) == 0.0
     assert window_start("moose", 16.0, t_start=3.0) == 3.0
 
@@ -105,28 +107,30 @@ def test_undefined_kpi_is_not_applicable(rt_comp):
     """The yaw-rate gain of an unsteered run is undefined: n/a with the library's reason (the
     bump's result with its steer angles set to zero)."""
     from offhighway.result import Result
+
     r = rt_comp.run("hydro", "bump (x_bump=2)", "rt").result
     channels = dict(r.channels)
     for c in ("steer_fl.angle", "steer_fr.angle"):
         channels[c] = np.zeros_like(r.t)
     value, why = evaluate(KPIS["yaw_rate.gain"], Result(r.t, channels, dict(r.units), dict(r.meta)))
     assert value is None and "steer" in why
-    assert evaluate(KPIS["yaw_rate.gain"], r)[0] > 0              # the driver's small corrections
+    assert evaluate(KPIS["yaw_rate.gain"], r)[0] > 0  # the driver's small corrections
 
 
 def test_variant_text():
-    v = parse_variant("ballast=hydro+front_suspension.strut.precharge_pressure=3e+6"
-                      "+mass=front weights,800,0.9,0,0.75")
+    v = parse_variant("ballast=hydro+front_suspension.strut.precharge_pressure=3e+6+mass=front weights,800,0.9,0,0.75")
     assert v.label == "ballast" and v.base == "hydro"
     assert v.changes == (("front_suspension.strut.precharge_pressure", 3.0e6),)
     assert v.masses[0]["mass"] == 800.0 and v.masses[0]["position"] == [0.9, 0.0, 0.75]
     import offhighway as oh
     from offhighway.vehicle.provenance import data_sha256
-    same = oh.load_vehicle("hydro").with_changes({"front_suspension.strut.precharge_pressure": 3.0e6},
-                                                 masses=[v.masses[0]])
+
+    same = oh.load_vehicle("hydro").with_changes(
+        {"front_suspension.strut.precharge_pressure": 3.0e6}, masses=[v.masses[0]]
+    )
     assert data_sha256(v.build().raw) == data_sha256(same.raw)
     with pytest.raises(InvalidValueError):
-        parse_variant("hydro")                                    # no change at all
+        parse_variant("hydro")  # no change at all
     with pytest.raises(InvalidValueError, match="y must be 0"):
         parse_variant("hydro+mass=w,800,0.9,0.2,0.75")
 

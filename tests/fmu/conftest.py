@@ -1,5 +1,6 @@
 """Fixtures of the FMU tests: one exported FMU of the bundled tractor on the moose road, and the
 moose run it is checked against (its driver's commands recorded per step)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -18,6 +19,7 @@ def tractor():
 
 def _native_available() -> bool:
     from offhighway.fmu.native import compiler, platform_folder
+
     return platform_folder() is not None and compiler() is not None
 
 
@@ -36,15 +38,20 @@ def moose_fmu(request, tractor, tmp_path_factory):
     import warnings
 
     from offhighway.fmu import export
+
     kind = request.param
     if not _native_available():
         if kind == "native":
             pytest.skip("the native shim needs a C compiler on 64-bit Linux")
-        kind = "plain"                          # native=False without a compiler: pythonfmu's binary alone
+        kind = "plain"  # native=False without a compiler: pythonfmu's binary alone
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
-        return export(tractor, maneuver_road="moose", native=kind == "native",
-                      out=tmp_path_factory.mktemp("fmu") / f"tractor_{kind}.fmu")
+        return export(
+            tractor,
+            maneuver_road="moose",
+            native=kind == "native",
+            out=tmp_path_factory.mktemp("fmu") / f"tractor_{kind}.fmu",
+        )
 
 
 @pytest.fixture(scope="session")
@@ -52,12 +59,14 @@ def plain_fmu(tractor, tmp_path_factory):
     """The moose-road FMU exported as on a machine without a C compiler: pythonfmu's binary alone."""
     from offhighway.fmu import export
     from offhighway.fmu import native as nt
+
     mp = pytest.MonkeyPatch()
     mp.setattr(nt, "compiler", lambda: None)
     try:
         with pytest.warns(RuntimeWarning, match="plain pythonfmu FMU .*answered fmi2OK"):
-            return export(tractor, maneuver_road="moose", native=None,
-                          out=tmp_path_factory.mktemp("plain") / "tractor_plain.fmu")
+            return export(
+                tractor, maneuver_road="moose", native=None, out=tmp_path_factory.mktemp("plain") / "tractor_plain.fmu"
+            )
     finally:
         mp.undo()
 
@@ -67,6 +76,7 @@ def moose_record(tractor):
     """``(result, commands)``: ``oh.simulate``'s moose run with outputs every step, and per step
     ``k`` the driver's (rack command, drive torque, brake torque) taken at that step."""
     from offhighway.realtime import RealtimeRun
+
     man = oh.maneuvers.standard("moose", tractor, duration=DURATION)
     res = oh.simulate(tractor, man, model="rt", output_period=oh.realtime.DEFAULT_STEP)
     run = RealtimeRun(tractor, man, output_period=oh.realtime.DEFAULT_STEP)
@@ -87,6 +97,7 @@ def native_counts(fmu, *which: int) -> tuple[int, ...]:
     """The native shim's counters ``which`` of the FMPy instance ``fmu`` (FMI 2.0 or 3.0); an
     ``AttributeError`` from a binary without the shim."""
     import ctypes
+
     count = fmu.dll.offhighway_native_count
     count.argtypes, count.restype = [ctypes.c_void_p, ctypes.c_int], ctypes.c_int64
     return tuple(int(count(fmu.component, w)) for w in which)
@@ -97,21 +108,34 @@ class FmuInstance:
 
     def __init__(self, path, start_values=None, messages=None):
         from fmpy import extract, read_model_description
-        from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, \
-            fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, calloc, free
+        from fmpy.fmi2 import (
+            FMU2Slave,
+            fmi2CallbackFunctions,
+            fmi2CallbackLoggerTYPE,
+            fmi2CallbackAllocateMemoryTYPE,
+            fmi2CallbackFreeMemoryTYPE,
+            calloc,
+            free,
+        )
+
         self.md = read_model_description(str(path))
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
         self.messages: list[str] = [] if messages is None else messages
 
         def logger(env, name, status, category, message):
             self.messages.append(message.decode(errors="replace"))
+
         cb = fmi2CallbackFunctions()
         cb.logger = fmi2CallbackLoggerTYPE(logger)
         cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
         cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
         self._cb = cb
-        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=extract(str(path)),
-                             modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName="test")
+        self.fmu = FMU2Slave(
+            guid=self.md.guid,
+            unzipDirectory=extract(str(path)),
+            modelIdentifier=self.md.coSimulation.modelIdentifier,
+            instanceName="test",
+        )
         self.fmu.instantiate(callbacks=cb, loggingOn=True)
         self.fmu.setupExperiment(startTime=0.0)
         self.fmu.enterInitializationMode()

@@ -9,6 +9,7 @@ a good sequence, and alongside a reference instance that makes only the good cal
 JSON object: ``calls`` (each call's name and FMI status), ``outputs`` and ``reference`` (the
 output read after each good step), ``messages`` (the logged messages with their status).
 """
+
 from __future__ import annotations
 
 import ctypes as C
@@ -31,15 +32,26 @@ def main(binary, resources, guid, version, vr_json):
 
         def log(env, status, category, message):
             messages.append([status, message.decode(errors="replace")])
+
         logger = LOG(log)
         lib.fmi3InstantiateCoSimulation.restype = C.c_void_p
-        lib.fmi3InstantiateCoSimulation.argtypes = [C.c_char_p, C.c_char_p, C.c_char_p, C.c_bool, C.c_bool,
-                                                    C.c_bool, C.c_bool, C.c_void_p, C.c_size_t, C.c_void_p, LOG,
-                                                    C.c_void_p]
+        lib.fmi3InstantiateCoSimulation.argtypes = [
+            C.c_char_p,
+            C.c_char_p,
+            C.c_char_p,
+            C.c_bool,
+            C.c_bool,
+            C.c_bool,
+            C.c_bool,
+            C.c_void_p,
+            C.c_size_t,
+            C.c_void_p,
+            LOG,
+            C.c_void_p,
+        ]
         for name in ("fmi3ExitInitializationMode", "fmi3Terminate"):
             getattr(lib, name).argtypes = [C.c_void_p]
-        lib.fmi3EnterInitializationMode.argtypes = [C.c_void_p, C.c_bool, C.c_double, C.c_double, C.c_bool,
-                                                    C.c_double]
+        lib.fmi3EnterInitializationMode.argtypes = [C.c_void_p, C.c_bool, C.c_double, C.c_double, C.c_bool, C.c_double]
         lib.fmi3SetFloat64.argtypes = [C.c_void_p, C.POINTER(u32), C.c_size_t, C.POINTER(C.c_double), C.c_size_t]
         lib.fmi3GetFloat64.argtypes = lib.fmi3SetFloat64.argtypes
         b = C.POINTER(C.c_bool)
@@ -48,8 +60,9 @@ def main(binary, resources, guid, version, vr_json):
         lib.fmi3FreeInstance.restype = None
 
         def instantiate(name):
-            return lib.fmi3InstantiateCoSimulation(name.encode(), guid.encode(), resources.encode(), False, True,
-                                                   False, False, None, 0, None, logger, None)
+            return lib.fmi3InstantiateCoSimulation(
+                name.encode(), guid.encode(), resources.encode(), False, True, False, False, None, 0, None, logger, None
+            )
 
         def setup_enter(c):
             return [("enterInitializationMode", lib.fmi3EnterInitializationMode(c, False, 0.0, 0.0, False, 0.0))]
@@ -87,13 +100,26 @@ def main(binary, resources, guid, version, vr_json):
             messages.append([status, message.decode(errors="replace")])
 
         class Callbacks(C.Structure):
-            _fields_ = [("logger", LOG), ("allocateMemory", C.c_void_p), ("freeMemory", C.c_void_p),
-                        ("stepFinished", C.c_void_p), ("componentEnvironment", C.c_void_p)]
+            _fields_ = [
+                ("logger", LOG),
+                ("allocateMemory", C.c_void_p),
+                ("freeMemory", C.c_void_p),
+                ("stepFinished", C.c_void_p),
+                ("componentEnvironment", C.c_void_p),
+            ]
+
         libc = C.CDLL(None)
         cb = Callbacks(LOG(log), C.cast(libc.calloc, C.c_void_p), C.cast(libc.free, C.c_void_p), None, None)
         lib.fmi2Instantiate.restype = C.c_void_p
-        lib.fmi2Instantiate.argtypes = [C.c_char_p, C.c_int, C.c_char_p, C.c_char_p, C.POINTER(Callbacks), C.c_int,
-                                        C.c_int]
+        lib.fmi2Instantiate.argtypes = [
+            C.c_char_p,
+            C.c_int,
+            C.c_char_p,
+            C.c_char_p,
+            C.POINTER(Callbacks),
+            C.c_int,
+            C.c_int,
+        ]
         for name in ("fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Terminate"):
             getattr(lib, name).argtypes = [C.c_void_p]
         lib.fmi2SetupExperiment.argtypes = [C.c_void_p, C.c_int, C.c_double, C.c_double, C.c_int, C.c_double]
@@ -107,8 +133,10 @@ def main(binary, resources, guid, version, vr_json):
             return lib.fmi2Instantiate(name.encode(), 1, guid.encode(), resources.encode(), C.byref(cb), 0, 1)
 
         def setup_enter(c):
-            return [("setupExperiment", lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0)),
-                    ("enterInitializationMode", lib.fmi2EnterInitializationMode(c))]
+            return [
+                ("setupExperiment", lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0)),
+                ("enterInitializationMode", lib.fmi2EnterInitializationMode(c)),
+            ]
 
         def enter(c):
             return lib.fmi2EnterInitializationMode(c)
@@ -159,8 +187,14 @@ def main(binary, resources, guid, version, vr_json):
     call("exitInitializationMode", exit_(c))
     exit_(ref)
     call("enterInitializationMode again", enter(c))
-    for name, t, dt in (("doStep t=NaN", math.nan, H), ("doStep dt=1e300", 0.0, 1e300), ("doStep dt=1e5", 0.0, 1e5),
-                        ("doStep dt=-h", 0.0, -H), ("doStep dt=NaN", 0.0, math.nan), ("doStep t=0.5", 0.5, H)):
+    for name, t, dt in (
+        ("doStep t=NaN", math.nan, H),
+        ("doStep dt=1e300", 0.0, 1e300),
+        ("doStep dt=1e5", 0.0, 1e5),
+        ("doStep dt=-h", 0.0, -H),
+        ("doStep dt=NaN", 0.0, math.nan),
+        ("doStep t=0.5", 0.5, H),
+    ):
         call(name, step(c, t, dt))
     call("setReal masses.m_sp after init", set_(c, [m_sp], [4000.0]))
     outputs, reference = [], []

@@ -1,6 +1,7 @@
 """What the FMU embeds and reads at instantiation: a surrogate strut's weights, the tyre scaling
 parameters (and not LFZO), the config's format; a read of the outputs between setting inputs and
 stepping changes nothing."""
+
 from __future__ import annotations
 
 import copy
@@ -24,6 +25,7 @@ def surrogate_vehicle_file(tmp_path_factory):
     import tomli_w
 
     from pathlib import Path
+
     hydro = oh.load_vehicle("hydro")
     raw = copy.deepcopy(hydro.raw)
     folder = tmp_path_factory.mktemp("surrogate_vehicle")
@@ -43,17 +45,23 @@ def test_surrogate_strut_weights_are_embedded(surrogate_vehicle_file, tmp_path):
 
     from offhighway.fmu import export
     from offhighway.fmu.contents import DATA_DIR, STRUT_WEIGHTS_NAME
+
     veh = oh.load_vehicle(surrogate_vehicle_file)
     assert type(veh.front_suspension.strut).__name__ == "SurrogateStrut"
-    out = export(veh, road="flat", road_length=40.0, outputs=["chassis.z", "strut_fl.force", "tire_fl.fz"],
-                 out=tmp_path / "surrogate.fmu")
+    out = export(
+        veh,
+        road="flat",
+        road_length=40.0,
+        outputs=["chassis.z", "strut_fl.force", "tire_fl.fz"],
+        out=tmp_path / "surrogate.fmu",
+    )
     assert validate_fmu(str(out)) == []
     with zipfile.ZipFile(out) as z:
         names = z.namelist()
         vehicle_text = z.read(f"resources/{DATA_DIR}/vehicle.toml").decode()
     assert f"resources/{DATA_DIR}/{STRUT_WEIGHTS_NAME}" in names
     assert f'weights = "{STRUT_WEIGHTS_NAME}"' in vehicle_text
-    (surrogate_vehicle_file.parent / "strut.npz").unlink()     # the FMU must not need it
+    (surrogate_vehicle_file.parent / "strut.npz").unlink()  # the FMU must not need it
     fmu = FmuInstance(out)
     try:
         z0, f0 = fmu.get(["chassis.z", "strut_fl.force"])
@@ -63,8 +71,8 @@ def test_surrogate_strut_weights_are_embedded(surrogate_vehicle_file, tmp_path):
     finally:
         fmu.close()
     assert all(np.isfinite([z0, f0, z, f, fz]))
-    assert f > 0.0 and fz > 0.0          # the strut carries the corner's load: the network runs
-    assert abs(z - z0) < 0.01            # standing on a flat road: it stays where it started
+    assert f > 0.0 and fz > 0.0  # the strut carries the corner's load: the network runs
+    assert abs(z - z0) < 0.01  # standing on a flat road: it stays where it started
 
 
 # ---------------------------------------------------------------------- tyre scalings
@@ -75,14 +83,17 @@ def test_lfzo_parameter_moves_the_nominal_load_the_packed_tyre_derives(tractor):
     from offhighway.realtime import prepare
     from offhighway.realtime.layout import P_TY_N, P_TY_OFF
     from offhighway.tire.coefficients import INDEX
+
     names = {p.name for p in catalogue(tractor)}
     assert {"tire.front.LFZO", "tire.rear.LFZO", "tire.front.LMUY"} <= names
     man = oh.maneuvers.standard("bump", tractor, x_bump=1.0, duration=0.1)
     base = prepare(tractor, man).p
     p = prepare(tractor.with_changes({"tire.front.LFZO": 1.1}), man).p
     ty_n, ty_off = int(p[P_TY_N]), int(p[P_TY_OFF])
+
     def fz0(arr, w):
         return arr[ty_off + w * ty_n + INDEX["FZ0"]]
+
     fnomin = tractor.tire("front").fnomin
     assert fz0(p, 0) == fz0(p, 1) == pytest.approx(1.1 * fnomin, rel=1e-12)
     assert fz0(p, 2) == fz0(base, 2) and fz0(base, 0) == pytest.approx(fnomin * tractor.tire("front").params["LFZO"])
@@ -98,6 +109,7 @@ def test_tyre_scaling_parameter_is_the_tyre_with_that_scaling(tractor, axle, nam
     from offhighway.realtime.layout import P_TY_N, P_TY_OFF
     from offhighway.tire.coefficients import N_PARAMS
     from offhighway.tire.kernel import mf_eval
+
     man = oh.maneuvers.standard("bump", tractor, x_bump=1.0, duration=0.1)
     base = prepare(tractor, man).p
     p = prepare(tractor.with_changes({f"tire.{axle}.{name}": 0.8}), man).p
@@ -114,7 +126,7 @@ def test_tyre_scaling_parameter_is_the_tyre_with_that_scaling(tractor, axle, nam
     # the forces: pure slip at the nominal load, a small slip (stiffness) and a large one (peak)
     fz = tractor.tire(axle).fnomin
     w = wheels[0]
-    old, new = base[ty_off + w * ty_n:][:N_PARAMS], p[ty_off + w * ty_n:][:N_PARAMS]
+    old, new = base[ty_off + w * ty_n :][:N_PARAMS], p[ty_off + w * ty_n :][:N_PARAMS]
 
     def forces(tp, kappa, alpha):
         r = mf_eval(tp, fz, kappa, alpha, 0.0, 5.0, 1.0, True)
@@ -130,6 +142,7 @@ def test_tyre_scaling_parameter_is_the_tyre_with_that_scaling(tractor, axle, nam
 def test_bad_config_is_a_file_format_error(tmp_path):
     from offhighway.fmu.contents import CONFIG_NAME, DATA_DIR
     from offhighway.fmu.slave import read_config
+
     folder = tmp_path / DATA_DIR
     folder.mkdir()
     for text, field in ((json.dumps({"format": 99}), "format"), ("{not json", "line 1"), ("[1]", "<config>")):
@@ -164,6 +177,7 @@ def test_a_read_leaves_the_runs_waiting_inputs(moose_fmu, tmp_path):
     """In process: the slave's read after set_real leaves the run's input slots as they were."""
     from offhighway.fmu.slave import OffhighwaySlave
     from offhighway.realtime.layout import N_SCALARS
+
     with zipfile.ZipFile(moose_fmu) as z:
         z.extractall(tmp_path)
     slave = OffhighwaySlave(instance_name="t", resources=str(tmp_path / "resources"))

@@ -1,6 +1,7 @@
 """The FMI 3.0 co-simulation FMU (``export(..., fmi_version=3)``): valid for FMPy, the FMI 2.0
 FMU's variables as ``Float64`` plus ``time``, reproduces ``oh.simulate`` from the driver's
 recorded inputs through FMI 3.0 calls, and refuses what the FMI 2.0 FMU refuses."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -11,13 +12,15 @@ from offhighway.errors import InvalidValueError
 
 from .conftest import DURATION, FORWARDED_STEPS, NATIVE_STEPS, _native_available, native_counts
 
-pytestmark = pytest.mark.skipif(not _native_available(), reason="an FMI 3.0 FMU needs the native shim "
-                                                                "(a C compiler on 64-bit Linux)")
+pytestmark = pytest.mark.skipif(
+    not _native_available(), reason="an FMI 3.0 FMU needs the native shim (a C compiler on 64-bit Linux)"
+)
 
 
 @pytest.fixture(scope="module")
 def fmu3(tractor, tmp_path_factory):
     from offhighway.fmu import export
+
     return export(tractor, maneuver_road="moose", fmi_version=3, out=tmp_path_factory.mktemp("fmi3") / "t3.fmu")
 
 
@@ -27,14 +30,20 @@ class Fmu3:
     def __init__(self, path):
         from fmpy import extract, read_model_description
         from fmpy.fmi3 import FMU3Slave
+
         self.md = read_model_description(str(path))
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
         self.messages: list[str] = []
 
         def log(env, status, category, message):
             self.messages.append(message.decode(errors="replace"))
-        self.fmu = FMU3Slave(guid=self.md.guid, unzipDirectory=extract(str(path)),
-                             modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName="fmi3")
+
+        self.fmu = FMU3Slave(
+            guid=self.md.guid,
+            unzipDirectory=extract(str(path)),
+            modelIdentifier=self.md.coSimulation.modelIdentifier,
+            instanceName="fmi3",
+        )
         self.fmu.instantiate(logMessage=log, loggingOn=True)
         self.fmu.enterInitializationMode(startTime=0.0)
         self.fmu.exitInitializationMode()
@@ -56,6 +65,7 @@ def test_fmpy_validates_the_fmi3_fmu_and_it_has_the_fmi2_variables(fmu3, moose_f
 
     from fmpy import read_model_description
     from fmpy.validation import validate_fmu
+
     assert validate_fmu(str(fmu3)) == []
     md3, md2 = read_model_description(str(fmu3)), read_model_description(str(moose_fmu))
     assert md3.fmiVersion == "3.0" and md3.coSimulation.modelIdentifier == "OffhighwayRT"
@@ -90,16 +100,17 @@ def test_fmi3_steps_reproduce_every_channel(fmu3, moose_record):
     finally:
         f.close()
     for j, c in enumerate(names):
-        ref = res[c][:len(cmds)]
-        assert np.max(np.abs(got[:, j] - ref)) <= 1e-9 * max(np.max(np.abs(ref)), 1.0), c     # to rounding
+        ref = res[c][: len(cmds)]
+        assert np.max(np.abs(got[:, j] - ref)) <= 1e-9 * max(np.max(np.abs(ref)), 1.0), c  # to rounding
     assert len(cmds) * h == pytest.approx(DURATION, abs=h)
 
 
 def test_fmi3_refusals_are_logged_and_answered(fmu3):
     from fmpy.fmi1 import FMICallException
+
     f = Fmu3(fmu3)
     try:
-        with pytest.raises(FMICallException, match="error"):       # a bad argument
+        with pytest.raises(FMICallException, match="error"):  # a bad argument
             f.fmu.doStep(0.0, 0.015)
         assert "whole number of model steps" in f.messages[-1]
         f.fmu.setFloat64([f.vr["rack"]], [0.5])
@@ -118,6 +129,7 @@ def test_fmi3_refusals_are_logged_and_answered(fmu3):
 
 def test_fmi3_needs_the_native_shim(tmp_path):
     from offhighway.fmu import export
+
     with pytest.raises(InvalidValueError, match="native"):
         export(None, fmi_version=3, native=False, out=tmp_path / "x.fmu")
     with pytest.raises(InvalidValueError, match="fmi_version"):
@@ -129,8 +141,26 @@ def test_cli_exports_an_fmi3_fmu(tmp_path, capsys):
     from fmpy.validation import validate_fmu
 
     from offhighway.cli import main
+
     out = tmp_path / "flat3.fmu"
-    assert main(["fmu", "export", "--road", "flat", "--road-length", "40", "--fmi-version", "3", "--outputs",
-                 "chassis.z", "--out", str(out)]) == 0
+    assert (
+        main(
+            [
+                "fmu",
+                "export",
+                "--road",
+                "flat",
+                "--road-length",
+                "40",
+                "--fmi-version",
+                "3",
+                "--outputs",
+                "chassis.z",
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
     assert "FMI 3.0 co-simulation (native shim)" in capsys.readouterr().out
     assert validate_fmu(str(out)) == []

@@ -1,5 +1,6 @@
 """The exported FMU: valid for FMPy, reproduces ``oh.simulate`` from the driver's recorded inputs,
 refuses bad inputs, parameters and communication steps with a logged message."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -11,8 +12,16 @@ from .conftest import DURATION, FmuInstance, fmu_kind
 
 #: the channels that depend on the inputs at the same instant (direct feedthrough): the driver's
 #: torques and, through them, the accelerations
-FEEDTHROUGH = ("driver.drive_torque", "driver.brake_torque", "chassis.ax", "chassis.ay", "chassis.az",
-               "seat.ax", "seat.ay", "seat.az")
+FEEDTHROUGH = (
+    "driver.drive_torque",
+    "driver.brake_torque",
+    "chassis.ax",
+    "chassis.ay",
+    "chassis.az",
+    "seat.ax",
+    "seat.ay",
+    "seat.az",
+)
 
 
 def _expect_steps(fmu, path, native: int, forwarded: int) -> None:
@@ -36,11 +45,13 @@ def _rel_error(a, b):
 
 def test_fmpy_validation_finds_no_problem(moose_fmu):
     from fmpy.validation import validate_fmu
+
     assert validate_fmu(str(moose_fmu)) == []
 
 
 def test_model_description(moose_fmu, tractor):
     from fmpy import read_model_description
+
     md = read_model_description(str(moose_fmu))
     by_name = {v.name: v for v in md.modelVariables}
     assert md.coSimulation.modelIdentifier == "OffhighwayRT"
@@ -59,6 +70,7 @@ def test_simulate_fmu_reproduces_oh_simulate(moose_fmu, moose_record):
     exactly; the feedthrough channels are sampled by simulate_fmu after the step and before the
     next input (so they carry the previous step's torques: checked one sample shifted)."""
     from fmpy import simulate_fmu
+
     res, cmds = moose_record
     h = oh.realtime.DEFAULT_STEP
     n = len(cmds)
@@ -74,7 +86,7 @@ def test_simulate_fmu_reproduces_oh_simulate(moose_fmu, moose_record):
             continue
         assert _rel_error(out[c][:m], res[c][:m]) <= 1e-9, c
     # a torque recorded at t_k is the one held over the step that ended there
-    assert _rel_error(out["driver.drive_torque"][1:m], res["driver.drive_torque"][:m - 1]) <= 1e-9
+    assert _rel_error(out["driver.drive_torque"][1:m], res["driver.drive_torque"][: m - 1]) <= 1e-9
 
 
 def test_fmi_steps_reproduce_every_channel(moose_fmu, moose_record):
@@ -91,12 +103,12 @@ def test_fmi_steps_reproduce_every_channel(moose_fmu, moose_record):
             got[k] = fmu.get(names)
             fmu.fmu.doStep(k * h, h)
         _expect_steps(fmu, moose_fmu, len(cmds), 0)
-        if "native" in moose_fmu.name:          # every set and get answered by the shim too
+        if "native" in moose_fmu.name:  # every set and get answered by the shim too
             assert fmu.call_counts() == (len(cmds), len(cmds))
     finally:
         fmu.close()
     for j, c in enumerate(names):
-        assert _rel_error(got[:, j], res[c][:len(cmds)]) <= 1e-9, c
+        assert _rel_error(got[:, j], res[c][: len(cmds)]) <= 1e-9, c
 
 
 def _refused(fmu, t, dt, *words, status="discard"):
@@ -105,6 +117,7 @@ def _refused(fmu, t, dt, *words, status="discard"):
     cannot take) from a native FMU, with fmi2Discard from pythonfmu's binary alone (a plain FMU:
     it answers a refused step with nothing else)."""
     from fmpy.fmi1 import FMICallException
+
     native = fmu.step_counts() is not None
     with pytest.raises(FMICallException, match=status if native else "discard"):
         fmu.fmu.doStep(t, dt)
@@ -117,15 +130,15 @@ def test_bad_communication_step_and_input_are_refused_with_a_message(moose_fmu):
         before = fmu.get(["chassis.x"])
         _refused(fmu, 0.0, 0.015, "0.015", "whole number of model steps", status="error")
         assert fmu.get(["chassis.x"]) == before
-        fmu.set(rack=0.5)                    # beyond the +-0.12 m stroke
+        fmu.set(rack=0.5)  # beyond the +-0.12 m stroke
         _refused(fmu, 0.0, 0.01, "input rack = 0.5", "outside")
         fmu.set(rack=0.0, brake_torque=float("nan"))
         _refused(fmu, 0.0, 0.01, "input brake_torque = nan")
-        fmu.set(brake_torque=0.0, steering_angle=2.0)    # 2 rad of road-wheel angle: beyond the stroke
+        fmu.set(brake_torque=0.0, steering_angle=2.0)  # 2 rad of road-wheel angle: beyond the stroke
         _refused(fmu, 0.0, 0.01, "beyond the stroke")
         fmu.set(steering_angle=0.0)
         _refused(fmu, 0.05, 0.01, "communication points must follow each other", status="error")
-        fmu.fmu.doStep(0.0, 0.02)            # two model steps: accepted
+        fmu.fmu.doStep(0.0, 0.02)  # two model steps: accepted
         assert fmu.get(["chassis.x"]) != before
         _expect_steps(fmu, moose_fmu, 1, 5)  # each refusal is Python's
     finally:
@@ -137,8 +150,9 @@ def test_bad_parameter_is_refused_with_a_message(moose_fmu):
     and the valid range (a native FMU answers fmi2Error; pythonfmu's binary alone can answer only
     fmi2OK) and the value is not taken: the instance initializes with the default."""
     from fmpy.fmi1 import FMICallException
+
     messages = []
-    if fmu_kind(moose_fmu) != "plain":         # the shim answers the refusal's status
+    if fmu_kind(moose_fmu) != "plain":  # the shim answers the refusal's status
         with pytest.raises(FMICallException, match=r"fmi2SetReal failed with status 3 \(error\)"):
             FmuInstance(moose_fmu, start_values={"masses.m_sp": -5.0}, messages=messages)
     else:
@@ -170,13 +184,29 @@ def test_cli_export_on_a_road_spec(tmp_path, capsys):
     from offhighway.cli import main
     from offhighway.errors import InvalidValueError
     from offhighway.fmu import export
+
     out = tmp_path / "flat.fmu"
-    assert main(["fmu", "export", "--road", "flat", "--road-length", "40", "--outputs", "chassis.z,tire_fl.fz",
-                 "--out", str(out)]) == 0
+    assert (
+        main(
+            [
+                "fmu",
+                "export",
+                "--road",
+                "flat",
+                "--road-length",
+                "40",
+                "--outputs",
+                "chassis.z,tire_fl.fz",
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
     assert "2 outputs" in capsys.readouterr().out
     assert validate_fmu(str(out)) == []
     with pytest.raises(InvalidValueError, match="strut_fl.force"):
-        export(None, outputs=["strut_fl.force"], out=tmp_path / "no.fmu")      # a vehicle without struts
+        export(None, outputs=["strut_fl.force"], out=tmp_path / "no.fmu")  # a vehicle without struts
     with pytest.raises(InvalidValueError, match="maneuver"):
         export(None, road="flat", maneuver_road="moose", out=tmp_path / "no.fmu")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["flat.fmu"]
@@ -187,6 +217,7 @@ def test_a_failed_run_is_reported_once_and_stops_the_fmu(moose_fmu):
     steps: that step is refused with the run's own message (the time and the wheel), and every
     later one as a stopped run; a native FMU hands the failed step to Python to report."""
     from fmpy.fmi1 import FMICallException
+
     fmu = FmuInstance(moose_fmu)
     try:
         fmu.set(**{"road__fl": -1.0, "road__fr": 1.0})
@@ -212,9 +243,15 @@ def test_an_mf6_tyre_pressure_is_an_fmu_parameter(tmp_path):
     from offhighway.fmu import export
     from offhighway.vehicle.changes import with_changes
     from offhighway.vehicle.loader import default_vehicle_path, vehicle_from_dict
+
     data_dir = Path(__file__).resolve().parents[1] / "data" / "tir"
-    data = with_changes(oh.load_vehicle().raw, {"tires.front": str(data_dir / "mf61_front_540_65R28.tir"),
-                                                "tires.rear": str(data_dir / "mf61_rear_650_65R38.tir")})
+    data = with_changes(
+        oh.load_vehicle().raw,
+        {
+            "tires.front": str(data_dir / "mf61_front_540_65R28.tir"),
+            "tires.rear": str(data_dir / "mf61_rear_650_65R38.tir"),
+        },
+    )
     veh = vehicle_from_dict(data, source="tractor on MF 6.1 tyres", base_dir=default_vehicle_path().parent)
     path = export(veh, maneuver_road="moose", out=tmp_path / "mf61.fmu")
     by_name = {v.name: v for v in read_model_description(str(path)).modelVariables}

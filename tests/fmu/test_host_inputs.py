@@ -1,4 +1,5 @@
 """The real-time run's host-input mode: the same compiled step driven by a host's inputs."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -17,7 +18,7 @@ def bump(tractor):
 
 @pytest.fixture(scope="module")
 def moose(tractor):
-    man = oh.maneuvers.standard("moose", tractor, duration=7.5)     # the lane change starts at 6 s
+    man = oh.maneuvers.standard("moose", tractor, duration=7.5)  # the lane change starts at 6 s
     return man, prepare(tractor, man)
 
 
@@ -39,7 +40,7 @@ def test_host_run_fed_the_drivers_commands_is_bit_equal(tractor, moose):
             racks.append(cmd[0])
             host.set_host_inputs(*cmd, hold=period)
         rows_h.append(host.step())
-    assert np.ptp(racks) > 0.01                         # the rack does move: the holds are exercised
+    assert np.ptp(racks) > 0.01  # the rack does move: the holds are exercised
     assert np.array_equal(np.array(rows_d), np.array(rows_h))
     assert np.array_equal(driven.x, host.x)
     # the lean path: one compiled call per driver period (the inputs, ``every`` steps, the outputs)
@@ -68,15 +69,24 @@ def test_host_road_heights_lift_the_wheels(tractor, bump):
         run.step_n(20)
     a, b = flat.outputs(), raised.outputs()
     from offhighway.realtime.outputs import COLUMN
+
     assert b[COLUMN["wheel_fl.center.z"]] > a[COLUMN["wheel_fl.center.z"]] + 0.01
     assert b[COLUMN["tire_fl.fz"]] > a[COLUMN["tire_fl.fz"]]
 
 
-@pytest.mark.parametrize("kw, field", [
-    ({"rack": 0.5}, "rack"), ({"rack": float("nan")}, "rack"), ({"brake": -1.0}, "brake"),
-    ({"drive": float("inf")}, "drive"), ({"road": [0.0, 2.0, 0.0, 0.0]}, "road.fr"), ({"road": [0.0]}, "road"),
-    ({"hold": 1e-6}, "hold"), ({"drive": "x"}, "drive"),
-])
+@pytest.mark.parametrize(
+    "kw, field",
+    [
+        ({"rack": 0.5}, "rack"),
+        ({"rack": float("nan")}, "rack"),
+        ({"brake": -1.0}, "brake"),
+        ({"drive": float("inf")}, "drive"),
+        ({"road": [0.0, 2.0, 0.0, 0.0]}, "road.fr"),
+        ({"road": [0.0]}, "road"),
+        ({"hold": 1e-6}, "hold"),
+        ({"drive": "x"}, "drive"),
+    ],
+)
 def test_bad_host_inputs_are_typed_errors(tractor, bump, kw, field):
     man, setup = bump
     run = RealtimeRun(tractor, man, setup=setup, inputs="host")
@@ -97,5 +107,6 @@ def test_steering_gain_and_stroke(tractor, bump):
     man, setup = bump
     run = RealtimeRun(tractor, man, setup=setup, inputs="host")
     from offhighway.maneuvers.setup import rack_per_rad
+
     assert run.rack_per_rad == pytest.approx(rack_per_rad(tractor, setup.kc))
     assert run.rack_stroke == tractor.steering.stroke

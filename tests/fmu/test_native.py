@@ -1,6 +1,7 @@
 """The native FMU step (:mod:`offhighway.fmu.native`): the compiled step over a run's arrays is
 the run's own host step bit for bit, declines (changing nothing) whatever the Python slave would
 refuse, and reports a failed run; the C shim's slots are the context's."""
+
 from __future__ import annotations
 
 import re
@@ -24,11 +25,21 @@ def test_the_shims_slots_are_the_contexts():
     source: a slot moved on one side only breaks this)."""
     src = nt.SHIM_SOURCE.read_text()
     enums = {m.group(1): m.group(2) for m in re.finditer(r"\b([A-Z][A-Z0-9_]*) = ([^,}]+)", src)}
-    slots = {"I_MODE": nt.I_MODE, "I_K": nt.I_K, "I_DIRTY": nt.I_DIRTY, "I_N_IN": nt.I_N_IN,
-             "I_VERDICT": nt.I_VERDICT, "I_ARRAYS": nt.I_ARRAYS,
-             "R_T": nt.R_T, "R_DT": nt.R_DT, "R_T0": nt.R_T0, "R_H": nt.R_H,
-             "MODE_STEP": nt.MODE_STEP,
-             "MODE_OUTPUTS": nt.MODE_OUTPUTS, "NATIVE_OK": nt.NATIVE_OK}
+    slots = {
+        "I_MODE": nt.I_MODE,
+        "I_K": nt.I_K,
+        "I_DIRTY": nt.I_DIRTY,
+        "I_N_IN": nt.I_N_IN,
+        "I_VERDICT": nt.I_VERDICT,
+        "I_ARRAYS": nt.I_ARRAYS,
+        "R_T": nt.R_T,
+        "R_DT": nt.R_DT,
+        "R_T0": nt.R_T0,
+        "R_H": nt.R_H,
+        "MODE_STEP": nt.MODE_STEP,
+        "MODE_OUTPUTS": nt.MODE_OUTPUTS,
+        "NATIVE_OK": nt.NATIVE_OK,
+    }
     for name, value in slots.items():
         assert int(enums[name]) == value, name
     for name, array in (("A_INPUTS", "inputs"), ("A_ROW", "row")):
@@ -50,7 +61,7 @@ class Pair:
         self.low = np.array([-np.inf if s.low is None else s.low for s in specs])
         self.high = np.array([np.inf if s.high is None else s.high for s in specs])
         self.w = np.zeros(8)
-        self.gain = self.run.rack_per_rad / 2.0            # a steering ratio of 2
+        self.gain = self.run.rack_per_rad / 2.0  # a steering ratio of 2
         self.ints, self.reals = nt.context(self.run, self.u, self.low, self.high, self.w, self.gain, 0.0)
 
     def native(self, mode, t=0.0, dt=0.0):
@@ -121,11 +132,11 @@ def test_native_step_declines_what_python_refuses_and_changes_nothing(tractor, b
     h = pair.run.step_size
     t, dt = 0.0, h
     if bad == "rack":
-        pair.u[0] = 0.5                          # beyond the stroke bound
+        pair.u[0] = 0.5  # beyond the stroke bound
     elif bad == "nan":
         pair.u[3] = np.nan
     elif bad == "steer":
-        pair.u[1] = 2.0 / pair.gain * pair.run.rack_stroke     # within no bound, beyond the stroke as rack
+        pair.u[1] = 2.0 / pair.gain * pair.run.rack_stroke  # within no bound, beyond the stroke as rack
     elif bad == "dt":
         dt = 1.5 * h
     else:
@@ -173,9 +184,11 @@ def _host_and_unzipped_native_fmu(tmp_path):
     import zipfile
 
     from offhighway.fmu import export
+
     host = tmp_path / "host"
-    subprocess.run([nt.compiler(), "-O2", "-o", str(host), str(Path(__file__).with_name("fmi_host.c")), "-ldl",
-                    "-lm"], check=True)
+    subprocess.run(
+        [nt.compiler(), "-O2", "-o", str(host), str(Path(__file__).with_name("fmi_host.c")), "-ldl", "-lm"], check=True
+    )
     path = export(oh.load_vehicle(), maneuver_road="moose", native=True, out=tmp_path / "t.fmu")
     folder = tmp_path / "unzipped"
     with zipfile.ZipFile(path) as z:
@@ -191,6 +204,7 @@ def test_a_host_without_python_runs_the_native_fmu(tmp_path):
     import subprocess
 
     from .conftest import FmuInstance
+
     if nt.platform_folder() is None or nt.compiler() is None or nt.python_library() is None:
         pytest.skip("needs a C compiler, 64-bit Linux and a shared libpython")
     host, path, folder = _host_and_unzipped_native_fmu(tmp_path)
@@ -208,13 +222,26 @@ def test_a_host_without_python_runs_the_native_fmu(tmp_path):
     finally:
         fmu.close()
     env = {"PATH": "/usr/bin:/bin", "HOME": os.environ.get("HOME", "/tmp")}
-    for name in ("NUMBA_CACHE_DIR", "PYTHONPATH"):       # PYTHONPATH: the offhighway under test, if not installed
+    for name in ("NUMBA_CACHE_DIR", "PYTHONPATH"):  # PYTHONPATH: the offhighway under test, if not installed
         if name in os.environ:
             env[name] = os.environ[name]
-    proc = subprocess.run([str(host), str(folder / "binaries" / "linux64" / "OffhighwayRT.so"),
-                           (folder / "resources").as_uri(), guid, str(steps), str(h), str(vr["rack"]),
-                           str(vr["drive_torque"]), *(str(vr[n]) for n in names)],
-                          capture_output=True, text=True, env=env, timeout=600)
+    proc = subprocess.run(
+        [
+            str(host),
+            str(folder / "binaries" / "linux64" / "OffhighwayRT.so"),
+            (folder / "resources").as_uri(),
+            guid,
+            str(steps),
+            str(h),
+            str(vr["rack"]),
+            str(vr["drive_torque"]),
+            *(str(vr[n]) for n in names),
+        ],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=600,
+    )
     assert proc.returncode == 0, proc.stderr[-3000:]
     got, ref = np.array([[float(v) for v in line.split(",")] for line in proc.stdout.split()]), np.array(expected)
     # the same compiled steps, to rounding: a process that compiles the kernels afresh and one that
@@ -244,8 +271,17 @@ def test_a_bare_host_unloads_python_cleanly_whatever_the_heap_layout(tmp_path):
     host, path, folder = _host_and_unzipped_native_fmu(tmp_path)
     md = read_model_description(str(path))
     vr = {v.name: v.valueReference for v in md.modelVariables}
-    cmd = [str(host), str(folder / "binaries" / "linux64" / "OffhighwayRT.so"), (folder / "resources").as_uri(),
-           md.guid, "5", "0.01", str(vr["rack"]), str(vr["drive_torque"]), str(vr["chassis.x"])]
+    cmd = [
+        str(host),
+        str(folder / "binaries" / "linux64" / "OffhighwayRT.so"),
+        (folder / "resources").as_uri(),
+        md.guid,
+        "5",
+        "0.01",
+        str(vr["rack"]),
+        str(vr["drive_torque"]),
+        str(vr["chassis.x"]),
+    ]
     setarch = shutil.which("setarch")
     if setarch is not None and subprocess.run([setarch, "-R", "true"], capture_output=True).returncode == 0:
         cmd = [setarch, "-R", *cmd]
@@ -270,6 +306,7 @@ def test_the_uarray_error_is_held_once_per_call():
     import scipy.fft  # noqa: F401 -- loads the uarray extension module
 
     from offhighway.fmu import slave
+
     error = getattr(sys.modules[slave.UARRAY_MODULE], slave.UARRAY_ERROR)
     before = sys.getrefcount(error)
     assert slave.hold_uarray_error() is True
@@ -280,12 +317,15 @@ def test_the_uarray_error_is_held_once_per_call():
 def fmu_pair(tmp_path_factory):
     """The moose-road FMU with native steps and without (the shim in front, every call through Python)."""
     from offhighway.fmu import export
+
     if nt.platform_folder() is None or nt.compiler() is None:
         pytest.skip("the native shim needs a C compiler on 64-bit Linux")
     folder = tmp_path_factory.mktemp("pair")
     veh = oh.load_vehicle()
-    return (export(veh, maneuver_road="moose", native=True, out=folder / "native.fmu"),
-            export(veh, maneuver_road="moose", native=False, out=folder / "python.fmu"))
+    return (
+        export(veh, maneuver_road="moose", native=True, out=folder / "native.fmu"),
+        export(veh, maneuver_road="moose", native=False, out=folder / "python.fmu"),
+    )
 
 
 def test_native_and_plain_fmus_answer_alike_through_refusals_and_a_failure(fmu_pair):
@@ -294,11 +334,17 @@ def test_native_and_plain_fmus_answer_alike_through_refusals_and_a_failure(fmu_p
     from fmpy.fmi1 import FMICallException
 
     from .conftest import FmuInstance
+
     native, plain = (FmuInstance(p) for p in fmu_pair)
     names = [v.name for v in native.md.modelVariables if v.causality == "output"]
-    script = [dict(drive_torque=3000.0)] * 3 + [dict(brake_torque=float("nan"))] + [dict(brake_torque=0.0)] * 2 \
-        + [dict(rack=0.5), dict(rack=0.01)] + [{"road__fl": -1.0, "road__fr": 1.0}, {"road__fl": 1.0, "road__fr": -1.0}] \
+    script = (
+        [dict(drive_torque=3000.0)] * 3
+        + [dict(brake_torque=float("nan"))]
+        + [dict(brake_torque=0.0)] * 2
+        + [dict(rack=0.5), dict(rack=0.01)]
+        + [{"road__fl": -1.0, "road__fr": 1.0}, {"road__fl": 1.0, "road__fr": -1.0}]
         + [dict(rack=0.0)]
+    )
     try:
         t = {id(native): 0.0, id(plain): 0.0}
         statuses = []
@@ -307,9 +353,9 @@ def test_native_and_plain_fmus_answer_alike_through_refusals_and_a_failure(fmu_p
             for f in (native, plain):
                 try:
                     f.set(**inputs)
-                except FMICallException:        # after the run stopped: fmi2Error from either
+                except FMICallException:  # after the run stopped: fmi2Error from either
                     assert "stopped" in f.messages[-1]
-                read = f.get(names)                   # the feedthrough read (refused inputs: last good)
+                read = f.get(names)  # the feedthrough read (refused inputs: last good)
                 try:
                     f.fmu.doStep(t[id(f)], 0.01)
                     t[id(f)] += 0.01
@@ -331,6 +377,7 @@ def test_a_reset_native_fmu_steps_natively_again(fmu_pair):
     """fmi2Reset: pythonfmu builds a new slave, which attaches to the shim again: after the second
     initialization the steps are native and the outputs those of a fresh instance."""
     from .conftest import FmuInstance
+
     f, fresh = FmuInstance(fmu_pair[0]), FmuInstance(fmu_pair[0])
     names = ["chassis.x", "chassis.vx", "tire_fl.fz"]
     try:

@@ -4,6 +4,7 @@ is refused with a logged message (a native FMU: fmi2Error, or fmi2Discard for a 
 cannot take; never fmi2Fatal), changes nothing, and the instance steps on as one that never saw
 them.  Also: the model description as tools read it (units, initial unknowns), and the road
 inputs wired to their own wheels."""
+
 from __future__ import annotations
 
 import json
@@ -30,6 +31,7 @@ OK, DISCARD, ERROR = 0, 2, 3
 @pytest.fixture(scope="module")
 def fmu3(tractor, tmp_path_factory):
     from offhighway.fmu import export
+
     if not _native_available():
         pytest.skip("an FMI 3.0 FMU needs the native shim (a C compiler on 64-bit Linux)")
     return export(tractor, maneuver_road="moose", fmi_version=3, out=tmp_path_factory.mktemp("robust3") / "t3.fmu")
@@ -45,6 +47,7 @@ def _unzipped(path, tmp_path):
 def _ctypes_host(path, tmp_path, version):
     """The ctypes host (``ctypes_host.py``) on the FMU ``path``, in its own process."""
     from fmpy import read_model_description
+
     md = read_model_description(str(path))
     vr = {v.name: v.valueReference for v in md.modelVariables}
     folder = _unzipped(path, tmp_path)
@@ -52,8 +55,12 @@ def _ctypes_host(path, tmp_path, version):
         binary, resources = folder / "binaries" / "x86_64-linux" / "OffhighwayRT.so", f"{folder / 'resources'}/"
     else:
         binary, resources = folder / "binaries" / "linux64" / "OffhighwayRT.so", (folder / "resources").as_uri()
-    proc = subprocess.run([sys.executable, str(HERE / "ctypes_host.py"), str(binary), resources, md.guid,
-                           str(version), json.dumps(vr)], capture_output=True, text=True, timeout=900)
+    proc = subprocess.run(
+        [sys.executable, str(HERE / "ctypes_host.py"), str(binary), resources, md.guid, str(version), json.dumps(vr)],
+        capture_output=True,
+        text=True,
+        timeout=900,
+    )
     assert proc.returncode == 0, (proc.returncode, proc.stdout[-2000:], proc.stderr[-3000:])
     return json.loads(proc.stdout)
 
@@ -61,13 +68,13 @@ def _ctypes_host(path, tmp_path, version):
 #: the statuses a native FMU answers the ctypes host's calls with, in order (the good sequence's
 #: 5 steps of set, step, get in between)
 NATIVE_STATUSES = (
-    [ERROR] * 3                     # masses.m_sp = -1, -2, -3: out of bounds
-    + [ERROR, ERROR, ERROR]         # setReal / getReal of 0xFFFFFFFF; setReal of an output
-    + [OK, OK]                      # a good m_sp, exitInitializationMode
-    + [ERROR]                       # enterInitializationMode again
-    + [ERROR] * 6                   # doStep at NaN, over 1e300 s, 1e5 s, -h, NaN, at the wrong time
-    + [ERROR]                       # a parameter after initialization
-    + [OK] * 15                     # the good sequence
+    [ERROR] * 3  # masses.m_sp = -1, -2, -3: out of bounds
+    + [ERROR, ERROR, ERROR]  # setReal / getReal of 0xFFFFFFFF; setReal of an output
+    + [OK, OK]  # a good m_sp, exitInitializationMode
+    + [ERROR]  # enterInitializationMode again
+    + [ERROR] * 6  # doStep at NaN, over 1e300 s, 1e5 s, -h, NaN, at the wrong time
+    + [ERROR]  # a parameter after initialization
+    + [OK] * 15  # the good sequence
     + [OK, ERROR, ERROR, OK, ERROR]  # terminate; doStep, setReal after it; getReal; terminate again
 )
 
@@ -79,7 +86,7 @@ def _check_ctypes_host(result, shim: bool, first: int) -> None:
     assert [c[1] for c in result["calls"][:first]] == [OK] * first
     names = [c[0] for c in result["calls"][first:]]
     statuses = [c[1] for c in result["calls"][first:]]
-    if shim:                         # native steps or not, the shim answers each refusal's status
+    if shim:  # native steps or not, the shim answers each refusal's status
         assert statuses == NATIVE_STATUSES, list(zip(names, statuses))
     else:
         # pythonfmu's binary alone answers a refused step with fmi2Discard and any other refused
@@ -88,14 +95,23 @@ def _check_ctypes_host(result, shim: bool, first: int) -> None:
         assert statuses == expected, list(zip(names, statuses))
     errors = [m for s, m in result["messages"] if s == ERROR]
     assert len(errors) == NATIVE_STATUSES.count(ERROR), errors
-    for words in ("masses.m_sp = -3.0", "value reference 4294967295", "chassis.x is an output",
-                  "enterInitializationMode", "t = nan", "1e+300 s", "100000.0 s", "fixed after initialization",
-                  "doStep is not allowed after terminate", "setReal is not allowed after terminate"):
+    for words in (
+        "masses.m_sp = -3.0",
+        "value reference 4294967295",
+        "chassis.x is an output",
+        "enterInitializationMode",
+        "t = nan",
+        "1e+300 s",
+        "100000.0 s",
+        "fixed after initialization",
+        "doStep is not allowed after terminate",
+        "setReal is not allowed after terminate",
+    ):
         assert any(words in m for m in errors), (words, errors)
     assert not any(s == 4 for s, _m in result["messages"])
     assert result["outputs"] == result["reference"]
     x = [row[0] for row in result["outputs"]]
-    assert all(b != a for a, b in zip(x, x[1:]))          # the good steps do move the vehicle
+    assert all(b != a for a, b in zip(x, x[1:]))  # the good steps do move the vehicle
 
 
 @pytest.mark.slow
@@ -128,30 +144,47 @@ def test_a_c_host_without_python_survives_the_refusals(moose_fmu, tmp_path):
     if nt.compiler() is None or nt.python_library() is None:
         pytest.skip("needs a C compiler and a shared libpython")
     from fmpy import read_model_description
+
     host = tmp_path / "host"
-    subprocess.run([nt.compiler(), "-O2", "-o", str(host), str(HERE / "fmi_robust_host.c"), "-ldl", "-lm"],
-                   check=True)
+    subprocess.run([nt.compiler(), "-O2", "-o", str(host), str(HERE / "fmi_robust_host.c"), "-ldl", "-lm"], check=True)
     md = read_model_description(str(moose_fmu))
     vr = {v.name: v.valueReference for v in md.modelVariables}
     folder = _unzipped(moose_fmu, tmp_path)
     env = {"PATH": "/usr/bin:/bin", "HOME": os.environ.get("HOME", "/tmp")}
-    for name in ("NUMBA_CACHE_DIR", "PYTHONPATH"):       # PYTHONPATH: the offhighway under test, if not installed
+    for name in ("NUMBA_CACHE_DIR", "PYTHONPATH"):  # PYTHONPATH: the offhighway under test, if not installed
         if name in os.environ:
             env[name] = os.environ[name]
-    proc = subprocess.run([str(host), str(folder / "binaries" / "linux64" / "OffhighwayRT.so"),
-                           (folder / "resources").as_uri(), md.guid,
-                           *(str(vr[n]) for n in ("masses.m_sp", "drive_torque", "rack", "chassis.x", "tire_fl.fz"))],
-                          capture_output=True, text=True, env=env, timeout=900)
+    proc = subprocess.run(
+        [
+            str(host),
+            str(folder / "binaries" / "linux64" / "OffhighwayRT.so"),
+            (folder / "resources").as_uri(),
+            md.guid,
+            *(str(vr[n]) for n in ("masses.m_sp", "drive_torque", "rack", "chassis.x", "tire_fl.fz")),
+        ],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=900,
+    )
     assert proc.returncode == 0, (proc.returncode, proc.stderr[-3000:])
     lines = proc.stdout.splitlines()
     status = [(ln.split()[1], int(ln.split()[2])) for ln in lines if ln.startswith("status ")]
-    expected = ([("setupExperiment", OK), ("enterInitializationMode", OK)]
-                + [(f"setReal_m_sp_{v}", ERROR) for v in (-1, -2, -3)]
-                + [("setReal_0xFFFFFFFF", ERROR), ("setReal_m_sp_4600", OK), ("exitInitializationMode", OK),
-                   ("enterInitializationMode_again", ERROR), ("doStep_t_NaN", ERROR), ("doStep_dt_1e300", ERROR),
-                   ("doStep_dt_1e5", ERROR)]
-                + [("setReal_inputs", OK), ("doStep", OK), ("getReal", OK)] * 5
-                + [("terminate", OK), ("doStep_after_terminate", ERROR), ("setReal_after_terminate", ERROR)])
+    expected = (
+        [("setupExperiment", OK), ("enterInitializationMode", OK)]
+        + [(f"setReal_m_sp_{v}", ERROR) for v in (-1, -2, -3)]
+        + [
+            ("setReal_0xFFFFFFFF", ERROR),
+            ("setReal_m_sp_4600", OK),
+            ("exitInitializationMode", OK),
+            ("enterInitializationMode_again", ERROR),
+            ("doStep_t_NaN", ERROR),
+            ("doStep_dt_1e300", ERROR),
+            ("doStep_dt_1e5", ERROR),
+        ]
+        + [("setReal_inputs", OK), ("doStep", OK), ("getReal", OK)] * 5
+        + [("terminate", OK), ("doStep_after_terminate", ERROR), ("setReal_after_terminate", ERROR)]
+    )
     assert status == expected
     out = [ln.split()[1:] for ln in lines if ln.startswith("out ")]
     ref = [ln.split()[1:] for ln in lines if ln.startswith("ref ")]
@@ -166,8 +199,15 @@ def _description(path) -> ET.Element:
 
 
 #: SI base-unit exponents of units, written out by hand (kg, m, s, rad)
-HAND_UNITS = {"N": {"kg": 1, "m": 1, "s": -2}, "N*m": {"kg": 1, "m": 2, "s": -2}, "m/s^2": {"m": 1, "s": -2},
-              "rad/s": {"rad": 1, "s": -1}, "N/m": {"kg": 1, "s": -2}, "N*s/m": {"kg": 1, "s": -1}, "1": {}}
+HAND_UNITS = {
+    "N": {"kg": 1, "m": 1, "s": -2},
+    "N*m": {"kg": 1, "m": 2, "s": -2},
+    "m/s^2": {"m": 1, "s": -2},
+    "rad/s": {"rad": 1, "s": -1},
+    "N/m": {"kg": 1, "s": -2},
+    "N*s/m": {"kg": 1, "s": -1},
+    "1": {},
+}
 
 
 def _check_description(root, version):
@@ -179,13 +219,17 @@ def _check_description(root, version):
     deg = units["rad"].find("DisplayUnit")
     assert deg.get("name") == "deg" and float(deg.get("factor")) == pytest.approx(180.0 / math.pi, rel=1e-15)
     if version == 2:
-        variables = [(sv.get("name"), sv.get("causality"), sv.get("initial"), sv.find("Real"))
-                     for sv in root.find("ModelVariables").findall("ScalarVariable")]
+        variables = [
+            (sv.get("name"), sv.get("causality"), sv.get("initial"), sv.find("Real"))
+            for sv in root.find("ModelVariables").findall("ScalarVariable")
+        ]
         index = {i + 1: v[0] for i, v in enumerate(variables)}
         unknowns = [index[int(u.get("index"))] for u in root.find("ModelStructure/InitialUnknowns")]
     else:
-        variables = [(fv.get("name"), fv.get("causality"), fv.get("initial"), fv)
-                     for fv in root.find("ModelVariables").findall("Float64")]
+        variables = [
+            (fv.get("name"), fv.get("causality"), fv.get("initial"), fv)
+            for fv in root.find("ModelVariables").findall("Float64")
+        ]
         vr = {fv.get("valueReference"): fv.get("name") for fv in root.find("ModelVariables")}
         unknowns = [vr[u.get("valueReference")] for u in root.find("ModelStructure").findall("InitialUnknown")]
     outputs = [name for name, causality, _i, _r in variables if causality == "output"]
@@ -207,6 +251,7 @@ def test_model_description_declares_units_and_initial_unknowns(moose_fmu):
     validation and its reading of the model structure agree."""
     from fmpy import read_model_description
     from fmpy.validation import validate_fmu
+
     _check_description(_description(moose_fmu), 2)
     assert validate_fmu(str(moose_fmu)) == []
     md = read_model_description(str(moose_fmu))
@@ -215,6 +260,7 @@ def test_model_description_declares_units_and_initial_unknowns(moose_fmu):
 
 def test_fmi3_model_description_declares_units_and_initial_unknowns(fmu3):
     from fmpy.validation import validate_fmu
+
     root = _description(fmu3)
     _check_description(root, 3)
     time = [v for v in root.find("ModelVariables") if v.get("name") == "time"][0]
@@ -243,6 +289,7 @@ def test_road_inputs_reach_their_own_wheels_bit_for_bit(moose_fmu, tractor):
     from offhighway.fmu.road import host_maneuver
     from offhighway.realtime.outputs import COLUMN
     from offhighway.realtime.run import RealtimeRun, prepare
+
     wheels = ("fl", "fr", "rl", "rr")
     h, n = oh.realtime.DEFAULT_STEP, 40
     man = host_maneuver(tractor, {"kind": "maneuver", "name": "moose"})
@@ -269,7 +316,7 @@ def test_road_inputs_reach_their_own_wheels_bit_for_bit(moose_fmu, tractor):
         raised = RealtimeRun(tractor, man, step=h, setup=setup, inputs="host")
         for k in range(30):
             road = [0.0] * 4
-            road[i] = 0.03 * min(1.0, (k + 1) / 10)          # ramped up over 0.1 s, then held
+            road[i] = 0.03 * min(1.0, (k + 1) / 10)  # ramped up over 0.1 s, then held
             raised.host_step(raised.host_vector(0.0, 0.0, 0.0, road, hold=h), 1)
         lift = raised.outputs()[z] - base
         assert int(np.argmax(lift)) == i and lift[i] > 0.015, (w, lift)

@@ -5,6 +5,7 @@ fmi2OK (a refused step: fmi2Discard).  Never fmi2Fatal, and the instance stays u
 sequence after the refusals gives, to the bit, the outputs of an instance that made only the good
 calls.  Also: the embedded config read bounded (a deep or oversized one is a typed error, the
 instantiation fails with it and the process lives)."""
+
 from __future__ import annotations
 
 import os
@@ -32,26 +33,40 @@ class Host:
 
     def __init__(self, path):
         from fmpy import extract, read_model_description
-        from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, \
-            fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, calloc, free
+        from fmpy.fmi2 import (
+            FMU2Slave,
+            fmi2CallbackFunctions,
+            fmi2CallbackLoggerTYPE,
+            fmi2CallbackAllocateMemoryTYPE,
+            fmi2CallbackFreeMemoryTYPE,
+            calloc,
+            free,
+        )
+
         md = read_model_description(str(path))
         self.vr = {v.name: v.valueReference for v in md.modelVariables}
         self.messages: list[tuple[int, str]] = []
 
         def logger(env, name, status, category, message):
             self.messages.append((int(status), message.decode(errors="replace")))
+
         cb = fmi2CallbackFunctions()
         cb.logger = fmi2CallbackLoggerTYPE(logger)
         cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
         cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
         self._cb = cb
-        self.fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(path)),
-                             modelIdentifier=md.coSimulation.modelIdentifier, instanceName="status")
+        self.fmu = FMU2Slave(
+            guid=md.guid,
+            unzipDirectory=extract(str(path)),
+            modelIdentifier=md.coSimulation.modelIdentifier,
+            instanceName="status",
+        )
         self.fmu.instantiate(callbacks=cb, loggingOn=True)
 
     def status(self, name, *args) -> int:
         """The FMI status of ``self.fmu.<name>(*args)``."""
         from fmpy.fmi1 import FMICallException
+
         try:
             getattr(self.fmu, name)(*args)
         except FMICallException as exc:
@@ -95,11 +110,15 @@ def _refusals_then_good(path):
 def _check(path, expected):
     statuses, messages, outputs, reference = _refusals_then_good(path)
     assert statuses == expected
-    assert outputs == reference                      # to the bit: the refusals changed nothing
-    assert outputs[-1][0] != outputs[0][0]           # and the good steps moved the vehicle
+    assert outputs == reference  # to the bit: the refusals changed nothing
+    assert outputs[-1][0] != outputs[0][0]  # and the good steps moved the vehicle
     errors = [m for s, m in messages if s == ERROR]
-    for words in ("masses.m_sp = -1.0", "masses.m_sp = -3.0", "value reference 4294967295",
-                  "doStep is not allowed in initialization mode"):
+    for words in (
+        "masses.m_sp = -1.0",
+        "masses.m_sp = -3.0",
+        "value reference 4294967295",
+        "doStep is not allowed in initialization mode",
+    ):
         assert any(words in m for m in errors), (words, errors)
     assert not any(s == FATAL for s, _m in messages)
 
@@ -116,7 +135,7 @@ def test_refusals_of_a_plain_fmu_are_logged_and_answered_ok(plain_fmu):
     """pythonfmu's binary alone (exported without a C compiler, with a RuntimeWarning): each
     refusal logged at status error and answered fmi2OK, a refused step fmi2Discard."""
     with zipfile.ZipFile(plain_fmu) as z:
-        assert not any(n.endswith("_python.so") for n in z.namelist())      # no shim
+        assert not any(n.endswith("_python.so") for n in z.namelist())  # no shim
     _check(plain_fmu, [OK] * 4 + [DISCARD])
 
 
@@ -125,6 +144,7 @@ def test_native_false_keeps_every_step_in_python(moose_fmu):
     if fmu_kind(moose_fmu) != "python":
         pytest.skip("the native=False FMU with the shim")
     from .conftest import FmuInstance
+
     f = FmuInstance(moose_fmu)
     try:
         for k in range(3):
@@ -144,33 +164,38 @@ def _resources(tmp_path, text: str | bytes) -> Path:
     return folder
 
 
-@pytest.mark.parametrize("text, words", [
-    ("[" * 100_000 + "]" * 100_000, "nested too deeply"),
-    ('{"a": ' * 40 + "1" + "}" * 40, "nested too deeply"),
-    (" " * (4 * 1024 * 1024 + 1) + "{}", "too large for a config file"),
-    (b'{"format": "\xff"}', "not UTF-8"),
-    ("{", "not JSON"),
-    ("[1]", "expected a JSON object"),
-])
+@pytest.mark.parametrize(
+    "text, words",
+    [
+        ("[" * 100_000 + "]" * 100_000, "nested too deeply"),
+        ('{"a": ' * 40 + "1" + "}" * 40, "nested too deeply"),
+        (" " * (4 * 1024 * 1024 + 1) + "{}", "too large for a config file"),
+        (b'{"format": "\xff"}', "not UTF-8"),
+        ("{", "not JSON"),
+        ("[1]", "expected a JSON object"),
+    ],
+)
 def test_a_bad_config_is_a_typed_error(tmp_path, text, words):
     """The bounded reader refuses before it parses or recurses: a deep (a hundred thousand
     brackets, or 40 levels > 32), an oversized (4 MiB + 1 byte), a non-UTF-8 or non-JSON config."""
     from offhighway.fmu.slave import read_config
+
     with pytest.raises(FileFormatError, match=words):
         read_config(_resources(tmp_path, text))
 
 
 def test_a_config_that_is_a_fifo_is_refused_unopened(tmp_path):
     from offhighway.fmu.slave import read_config
+
     folder = tmp_path / "resources"
     (folder / "offhighway_fmu").mkdir(parents=True)
     os.mkfifo(folder / "offhighway_fmu" / "config.json")
     with pytest.raises(FileFormatError, match="not a regular file"):
-        read_config(folder)                           # opening a FIFO would block
+        read_config(folder)  # opening a FIFO would block
 
 
 #: a host that instantiates an FMU whose config was replaced, then a good copy in the same process
-_HOST = r'''
+_HOST = r"""
 import sys
 from pathlib import Path
 from fmpy import extract, read_model_description
@@ -195,15 +220,14 @@ g.doStep(0.0, 0.01)
 print("good", g.getReal([md.modelVariables[0].valueReference]))
 g.terminate()
 g.freeInstance()
-'''
+"""
 
 
 @pytest.mark.slow
 def test_an_fmu_with_a_deep_config_fails_to_instantiate_and_the_host_lives(moose_fmu):
     """A deeply nested config: fmi2Instantiate answers NULL (FMI 2.0's failure) with the typed
     error logged, the host process lives, and a good instance in it initializes and steps."""
-    proc = subprocess.run([sys.executable, "-c", _HOST, str(moose_fmu)], capture_output=True, text=True,
-                          timeout=900)
+    proc = subprocess.run([sys.executable, "-c", _HOST, str(moose_fmu)], capture_output=True, text=True, timeout=900)
     assert proc.returncode == 0, proc.stderr[-3000:]
     assert "refused: Failed to instantiate" in proc.stdout, proc.stdout
     assert "nested too deeply (at most 32 levels)" in proc.stdout + proc.stderr
@@ -217,9 +241,10 @@ def test_cli_native_no_reports_python_steps(tmp_path, capsys):
     import warnings
 
     from offhighway.cli import main
+
     out = tmp_path / "python.fmu"
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)          # no compiler: a plain FMU
+        warnings.simplefilter("ignore", RuntimeWarning)  # no compiler: a plain FMU
         assert main(["fmu", "export", "--native", "no", "--out", str(out), "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
     assert doc["native"] is False
@@ -227,5 +252,6 @@ def test_cli_native_no_reports_python_steps(tmp_path, capsys):
         cfg = json.loads(z.read("resources/offhighway_fmu/config.json"))
         shim = any(n.endswith("_python.so") for n in z.namelist())
     from offhighway.fmu import native as nt
+
     assert cfg["native_steps"] is False
     assert shim == (nt.platform_folder() is not None and nt.compiler() is not None)

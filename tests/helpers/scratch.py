@@ -1,4 +1,5 @@
 """Writing test inputs into a scratch folder (text as UTF-8, or raw bytes)."""
+
 from __future__ import annotations
 
 from pathlib import Path

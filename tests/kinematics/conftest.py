@@ -1,4 +1,5 @@
 """Fixtures for the kinematics tests: vehicles built from the default tractor with other hardpoints."""
+
 from __future__ import annotations
 
 import copy
@@ -15,19 +16,26 @@ from offhighway.vehicle.loader import default_vehicle_path
 #: tie rod parallel to the arms and of the same length: a parallelogram linkage
 L_ARM = 0.4
 PARALLEL = {
-    "A": [0.0, 0.96, 0.65], "B": [0.0, 0.96, 0.0], "W": [0.0, 0.80, 0.65],
-    "C1": [0.2, 0.46, 0.90], "C2": [-0.2, 0.46, 0.90], "K": [0.0, 0.86, 0.90],
-    "E1": [0.2, 0.46, 0.40], "E2": [-0.2, 0.46, 0.40], "D": [0.0, 0.86, 0.40],
-    "M": [-0.2, 0.86, 0.65], "N": [-0.2, 0.46, 0.65],
-    "R1": [0.0, 0.66, 0.40], "R2": [0.0, 0.56, 1.00],
+    "A": [0.0, 0.96, 0.65],
+    "B": [0.0, 0.96, 0.0],
+    "W": [0.0, 0.80, 0.65],
+    "C1": [0.2, 0.46, 0.90],
+    "C2": [-0.2, 0.46, 0.90],
+    "K": [0.0, 0.86, 0.90],
+    "E1": [0.2, 0.46, 0.40],
+    "E2": [-0.2, 0.46, 0.40],
+    "D": [0.0, 0.86, 0.40],
+    "M": [-0.2, 0.86, 0.65],
+    "N": [-0.2, 0.46, 0.65],
+    "R1": [0.0, 0.66, 0.40],
+    "R2": [0.0, 0.56, 1.00],
 }
 
 #: a McPherson variant of the tractor: same wheel, lower arm and tie rod, strut R1 -> R2
 MCPHERSON_STRUT = {"R1": [0.0, 0.70, 0.85], "R2": [-0.03, 0.62, 1.35]}
 
 
-def make_vehicle(hardpoints: dict, susp_type: str = "double_wishbone", hardpoints_right: dict | None = None,
-                 **front):
+def make_vehicle(hardpoints: dict, susp_type: str = "double_wishbone", hardpoints_right: dict | None = None, **front):
     raw = copy.deepcopy(oh.load_vehicle().raw)
     fs = raw["front_suspension"]
     fs["type"] = susp_type
@@ -39,8 +47,11 @@ def make_vehicle(hardpoints: dict, susp_type: str = "double_wishbone", hardpoint
 
 
 def mcpherson_hardpoints() -> dict:
-    hp = {k: [float(x) for x in v] for k, v in oh.load_vehicle().hardpoints.items()
-          if k in ("A", "B", "W", "D", "E1", "E2", "M", "N")}
+    hp = {
+        k: [float(x) for x in v]
+        for k, v in oh.load_vehicle().hardpoints.items()
+        if k in ("A", "B", "W", "D", "E1", "E2", "M", "N")
+    }
     hp.update(copy.deepcopy(MCPHERSON_STRUT))
     return hp
 
@@ -57,7 +68,7 @@ def tractor_kc(tractor):
 
 @pytest.fixture(scope="session")
 def parallel_vehicle():
-    return make_vehicle(PARALLEL, damper_mount="lower_wishbone")        # R1 on the lower arm
+    return make_vehicle(PARALLEL, damper_mount="lower_wishbone")  # R1 on the lower arm
 
 
 @pytest.fixture(scope="session")

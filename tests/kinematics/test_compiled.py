@@ -1,5 +1,6 @@
 """The compiled, warm-started loop solver against the reference batch solver, and the K&C tables
 solved once per design with the anti-dive curves derived per load."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -38,8 +39,9 @@ def test_fast_tables_equal_the_reference(name):
     """Every table and curve to 1e-9 of its range (a curve that stays at one value: of
     :data:`FLOOR`)."""
     if name == "moved hardpoints":
-        veh = oh.load_vehicle().with_changes({"front_suspension.hardpoints.R1": [0.02, 0.76, 0.47],
-                                              "front_suspension.hardpoints.E1": [0.24, 0.32, 0.40]})
+        veh = oh.load_vehicle().with_changes(
+            {"front_suspension.hardpoints.R1": [0.02, 0.76, 0.47], "front_suspension.hardpoints.E1": [0.24, 0.32, 0.40]}
+        )
     else:
         veh = oh.load_vehicle(name)
     fast = kc_tables(veh, solver=HardpointSolver(compiled=True), **GRID)
@@ -94,6 +96,7 @@ def test_anti_dive_derived_per_load_equals_a_fresh_bench():
     brake share) equals the bench run on the loaded vehicle from scratch."""
     from offhighway.realtime import params
     from offhighway.realtime.prep_cache import clear_caches
+
     clear_caches()
     base = oh.load_vehicle()
     loaded = base.with_masses([{"name": "ballast", "mass": 900.0, "position": [0.9, 0.0, 1.1]}])
@@ -104,11 +107,17 @@ def test_anti_dive_derived_per_load_equals_a_fresh_bench():
     assert b.tables is a.tables and b.geometry_tables is a
     assert params.kc_block(b) is params.kc_block(a)
     fs, st = loaded.front_suspension, loaded.steering
-    fresh = kc_tables(loaded, travel=(fs.end_stops.rebound_travel - params.KC_MARGIN,
-                                      fs.end_stops.bump_travel + params.KC_MARGIN, params.KC_POINTS[0]),
-                      rack=(-st.stroke, st.stroke, params.KC_POINTS[1]))
+    fresh = kc_tables(
+        loaded,
+        travel=(
+            fs.end_stops.rebound_travel - params.KC_MARGIN,
+            fs.end_stops.bump_travel + params.KC_MARGIN,
+            params.KC_POINTS[0],
+        ),
+        rack=(-st.stroke, st.stroke, params.KC_POINTS[1]),
+    )
     for side in ("left", "right"):
         np.testing.assert_allclose(b.curve(f"anti_dive_{side}"), fresh.curve(f"anti_dive_{side}"), rtol=1e-12)
         assert not np.allclose(b.curve(f"anti_dive_{side}"), a.curve(f"anti_dive_{side}"))
     assert b.summary()["design"]["anti_dive"] == pytest.approx(fresh.summary()["design"]["anti_dive"], rel=1e-12)
-    assert params.default_kc(loaded) is b          # one object per load: its packed block is kept
+    assert params.default_kc(loaded) is b  # one object per load: its packed block is kept

@@ -1,4 +1,5 @@
 """The default tractor: loop closure, smooth and monotonic tables, design values by hand."""
+
 from __future__ import annotations
 
 import math
@@ -20,8 +21,9 @@ def test_closure_residuals(tractor, tractor_kc):
         assert np.max(sol.closure) < 1e-11
         # the travel is the wheel centre's z displacement, exactly
         R, xD = tpl.upright(sol.q)
-        np.testing.assert_allclose(tpl.point(R, xD, "A")[:, 2] - tractor.hardpoints_side(side)["A"][2],
-                                   t.ravel(), atol=1e-12)
+        np.testing.assert_allclose(
+            tpl.point(R, xD, "A")[:, 2] - tractor.hardpoints_side(side)["A"][2], t.ravel(), atol=1e-12
+        )
 
 
 def test_design_values_by_hand(tractor, tractor_kc):
@@ -34,10 +36,10 @@ def test_design_values_by_hand(tractor, tractor_kc):
     k = K - D
     assert kc.get("left", "caster")[i0, j0] == pytest.approx(math.atan2(-k[0], k[2]), abs=1e-12)
     assert kc.get("left", "kpi")[i0, j0] == pytest.approx(math.atan2(-k[1], k[2]), abs=1e-12)
-    g = D + (B[2] - D[2]) / k[2] * k                 # steering axis meets the ground
+    g = D + (B[2] - D[2]) / k[2] * k  # steering axis meets the ground
     assert kc.get("left", "scrub_radius")[i0, j0] == pytest.approx(A[1] - g[1], abs=1e-12)
     assert kc.get("left", "trail")[i0, j0] == pytest.approx(g[0] - A[0], abs=1e-12)
-    for q in ("toe", "camber", "wc_dx", "wc_dy"):    # W at the height of A, in the y-z plane
+    for q in ("toe", "camber", "wc_dx", "wc_dy"):  # W at the height of A, in the y-z plane
         assert kc.get("left", q)[i0, j0] == pytest.approx(0.0, abs=1e-12)
 
 
@@ -83,8 +85,15 @@ def test_tables_resolve_the_kinematics(tractor, tractor_kc):
     T, R = np.meshgrid(tm, rm, indexing="ij")
     for side in ("left", "right"):
         direct = quantities(tractor, side, HardpointSolver().poses(tractor, side, T.ravel(), R.ravel()))
-        for q, tol in (("toe", 3.5e-4), ("camber", 3.5e-4), ("caster", 3.5e-4), ("wc_dx", 3e-5), ("wc_dy", 3e-5),
-                       ("damper_length", 1e-5), ("damper_rate", 1e-3)):
+        for q, tol in (
+            ("toe", 3.5e-4),
+            ("camber", 3.5e-4),
+            ("caster", 3.5e-4),
+            ("wc_dx", 3e-5),
+            ("wc_dy", 3e-5),
+            ("damper_length", 1e-5),
+            ("damper_rate", 1e-3),
+        ):
             v = kc.evaluate(side, q, T, R)[0].ravel()
             assert np.max(np.abs(v - direct[q])) < tol, (side, q)
 
@@ -101,13 +110,14 @@ def test_anti_dive_by_hand(tractor, tractor_kc):
     hp = {k: np.asarray(v) for k, v in tractor.hardpoints.items()}
     up, low = hp["C1"] - hp["C2"], hp["E1"] - hp["E2"]
     ic = line_intersection_2d(hp["K"][[0, 2]], up[[0, 2]], hp["D"][[0, 2]], low[[0, 2]])
-    tan_hand = ic[1] / (hp["B"][0] - ic[0])          # from the contact point up to the IC
+    tan_hand = ic[1] / (hp["B"][0] - ic[0])  # from the contact point up to the IC
     i0 = 20
     tan_kc = math.tan(tractor_kc.curve("anti_dive_angle_left")[i0])
     assert tan_kc == pytest.approx(tan_hand, rel=0.05)
     g = tractor.geometry
     assert tractor_kc.curve("anti_dive_left")[i0] == pytest.approx(
-        tan_kc * g["w"] / g["h_cog"] * tractor.drive.brake_front_share, rel=1e-12)
+        tan_kc * g["w"] / g["h_cog"] * tractor.drive.brake_front_share, rel=1e-12
+    )
 
 
 def test_roll_centre_by_hand(tractor, tractor_kc):

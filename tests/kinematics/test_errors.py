@@ -1,4 +1,5 @@
 """Configurations that cannot assemble raise KinematicsError naming the side, travel and rack."""
+
 from __future__ import annotations
 
 import math
@@ -26,7 +27,7 @@ def test_locked_tie_rod(parallel_vehicle):
     """Steering arm 0.2 m, tie rod 0.4 m, N at (-0.2, 0.46 + r): the two are stretched in line
     (dead centre) when |P - N| = 0.6 with P the kingpin, i.e. at r = 0.4 - sqrt(0.32) = -0.166 m."""
     r_lock = 0.4 - math.sqrt(0.32)
-    kc_tables(parallel_vehicle, travel=(-0.01, 0.01, 3), rack=(r_lock + 0.002, 0.0, 5))   # just short of it: fine
+    kc_tables(parallel_vehicle, travel=(-0.01, 0.01, 3), rack=(r_lock + 0.002, 0.0, 5))  # just short of it: fine
     with pytest.raises(KinematicsError) as info:
         kc_tables(parallel_vehicle, travel=(-0.01, 0.01, 3), rack=(-0.2, 0.0, 5))
     e = info.value
@@ -44,7 +45,7 @@ def test_right_side_error_names_its_field(parallel_vehicle):
 def test_short_tie_rod_cannot_follow_bump():
     """A tie rod much shorter than the arms, mounted high: it reaches dead centre within the travel."""
     hp = dict(PARALLEL)
-    hp["N"] = [-0.2, 0.76, 0.65]                    # tie rod 0.1 m long, arms 0.4 m
+    hp["N"] = [-0.2, 0.76, 0.65]  # tie rod 0.1 m long, arms 0.4 m
     veh = make_vehicle(hp)
     with pytest.raises(KinematicsError) as info:
         kc_tables(veh, travel=(-0.15, 0.15, 7), rack=(-0.01, 0.01, 3))

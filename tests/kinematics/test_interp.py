@@ -1,5 +1,6 @@
 """The O(1) table kernels: exact on bilinear functions, derivatives consistent with finite differences,
 compiled and uncompiled source agree."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -50,12 +51,12 @@ def test_outside_the_grid_continues_linearly():
     kc = _kc(bil)
     f, ft, fr, ftr = kc.flat("left", "toe")
     g = kc.grid
-    t, r = 0.07, -0.15                                  # beyond both ends
+    t, r = 0.07, -0.15  # beyond both ends
     v, vt, vr = interp.bicubic(f, ft, fr, ftr, *g, t, r)
     tc, rc = T[-1], R[0]
     expect = bil(tc, rc) + (-2.0 + 5.0 * rc) * (t - tc) + (0.7 + 5.0 * tc) * (r - rc)
     assert v == pytest.approx(expect, abs=1e-12)
-    assert interp.bilinear(f, *g, t, r)[0] == pytest.approx(bil(t, r), abs=1e-12)   # edge patch extrapolates
+    assert interp.bilinear(f, *g, t, r)[0] == pytest.approx(bil(t, r), abs=1e-12)  # edge patch extrapolates
 
 
 @pytest.mark.parametrize("method", ["bicubic", "bilinear"])
@@ -67,8 +68,12 @@ def test_derivatives_match_finite_differences(method):
     # keep the FD stencil inside one cell (the bilinear derivative jumps at cell edges)
     dt, dr = T[1] - T[0], R[1] - R[0]
     inside = (np.abs(((t - T[0]) / dt) % 1 - 0.5) < 0.45) & (np.abs(((r - R[0]) / dr) % 1 - 0.5) < 0.45)
-    fd_t = (kc.evaluate("left", "toe", t + h, r, method=method)[0] - kc.evaluate("left", "toe", t - h, r, method=method)[0]) / (2 * h)
-    fd_r = (kc.evaluate("left", "toe", t, r + h, method=method)[0] - kc.evaluate("left", "toe", t, r - h, method=method)[0]) / (2 * h)
+    fd_t = (
+        kc.evaluate("left", "toe", t + h, r, method=method)[0] - kc.evaluate("left", "toe", t - h, r, method=method)[0]
+    ) / (2 * h)
+    fd_r = (
+        kc.evaluate("left", "toe", t, r + h, method=method)[0] - kc.evaluate("left", "toe", t, r - h, method=method)[0]
+    ) / (2 * h)
     np.testing.assert_allclose(vt[inside], fd_t[inside], rtol=1e-6, atol=1e-6)
     np.testing.assert_allclose(vr[inside], fd_r[inside], rtol=1e-6, atol=1e-6)
 

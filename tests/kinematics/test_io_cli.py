@@ -1,4 +1,5 @@
 """Table files round-trip; the CLI writes tables and plots; a second solver compares on the same grid."""
+
 from __future__ import annotations
 
 import json
@@ -28,7 +29,7 @@ def test_round_trip(small_kc, tmp_path, suffix):
     for c in small_kc.curves:
         np.testing.assert_array_equal(back.curve(c), small_kc.curve(c))
     assert back.meta["suspension_type"] == "double_wishbone"
-    assert [p.name for p in tmp_path.iterdir()] == [f"kc{suffix}"]     # no temporary left over
+    assert [p.name for p in tmp_path.iterdir()] == [f"kc{suffix}"]  # no temporary left over
 
 
 def test_bad_files(tmp_path):
@@ -50,7 +51,7 @@ def test_cli_writes_tables_and_plots(tmp_path, capsys):
     assert rc == 0
     doc = json.loads(capsys.readouterr().out)
     assert doc["grid"]["travel_m"] == [-0.05, 0.05] and doc["grid"]["travel_points"] == 5
-    assert 0.85 < doc["design"]["motion_ratio"] < 0.95          # the strut on the spindle
+    assert 0.85 < doc["design"]["motion_ratio"] < 0.95  # the strut on the spindle
     kc = read_kc(out / "kc_tables.npz")
     assert kc.get("left", "toe").shape == (5, 3)
     for q in ("toe", "camber", "caster", "wc_dx", "wc_dy", "damper_length", "damper_rate"):

@@ -1,5 +1,6 @@
 """McPherson strut through the same interface: it solves, and its camber gain matches the
 front-view instant centre worked out by hand."""
+
 from __future__ import annotations
 
 import math
@@ -25,7 +26,7 @@ def test_solves_and_closes(mcpherson_vehicle, mc_kc):
     hp = {k: np.asarray(v) for k, v in mcpherson_vehicle.hardpoints.items()}
     i0, j0 = 10, 5
     assert mc_kc.get("left", "damper_length")[i0, j0] == pytest.approx(np.linalg.norm(hp["R2"] - hp["R1"]), abs=1e-12)
-    k = hp["R2"] - hp["D"]                          # steering axis: lower ball joint to top mount
+    k = hp["R2"] - hp["D"]  # steering axis: lower ball joint to top mount
     assert mc_kc.get("left", "kpi")[i0, j0] == pytest.approx(math.atan2(-k[1], k[2]), abs=1e-12)
     assert mc_kc.get("left", "caster")[i0, j0] == pytest.approx(math.atan2(-k[0], k[2]), abs=1e-12)
     # the strut shortens in bump, by about the travel (the strut is nearly vertical, on the upright)
@@ -44,7 +45,7 @@ def test_camber_gain_from_the_instant_centre(mcpherson_vehicle, mc_kc):
     camber = mc_kc.get("left", "camber")[:, 5]
     gain = np.gradient(camber, mc_kc.travel)[10]
     assert gain == pytest.approx(gain_hand, rel=0.1)
-    assert gain < 0                                  # negative camber in bump
+    assert gain < 0  # negative camber in bump
     assert abs(np.ptp(camber)) * 180 / math.pi < 1.5
 
 
@@ -57,11 +58,11 @@ def test_swap_suspension_type_and_compare(tractor, mcpherson_vehicle):
 
 def test_loader_checks_mcpherson_hardpoints():
     hp = mcpherson_hardpoints()
-    hp["R2"] = [0.0, 0.62, 0.80]                    # top mount below the strut lower point
+    hp["R2"] = [0.0, 0.62, 0.80]  # top mount below the strut lower point
     with pytest.raises(GeometryError, match="R2"):
         make_vehicle(hp, "mcpherson")
     hp = mcpherson_hardpoints()
-    hp["K"] = [0.0, 0.77, 0.89]                     # not a McPherson hardpoint
+    hp["K"] = [0.0, 0.77, 0.89]  # not a McPherson hardpoint
     with pytest.raises(UnknownFieldError, match="K"):
         make_vehicle(hp, "mcpherson")
 

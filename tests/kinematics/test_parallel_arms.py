@@ -4,6 +4,7 @@ The upright translates without rotating along a circle of radius L: at travel t 
 are at theta = asin(t/L), camber and toe do not change and the wheel centre moves
 inward by L (1 - cos theta).
 """
+
 from __future__ import annotations
 
 import math
@@ -19,7 +20,7 @@ from .conftest import L_ARM, PARALLEL
 
 def test_parallelogram_by_hand(parallel_vehicle):
     kc = kc_tables(parallel_vehicle, travel=(-0.12, 0.12, 25), rack=(-0.04, 0.04, 5))
-    j0 = 2                                            # rack = 0
+    j0 = 2  # rack = 0
     assert kc.rack[j0] == 0.0
     t = kc.travel
     theta = np.arcsin(t / L_ARM)
@@ -56,7 +57,7 @@ def test_steer_by_hand(parallel_vehicle):
     (0.2 m, pointing rearward) and the tie rod (0.4 m) close on the moved rack point N."""
     kc = kc_tables(parallel_vehicle, travel=(-0.02, 0.02, 3), rack=(-0.1, 0.1, 11))
 
-    def closing(delta, r):   # |M(delta) - N(r)|^2 - 0.4^2, M = P + Rz(delta) (-0.2, 0)
+    def closing(delta, r):  # |M(delta) - N(r)|^2 - 0.4^2, M = P + Rz(delta) (-0.2, 0)
         mx, my = -0.2 * math.cos(delta), 0.86 - 0.2 * math.sin(delta)
         return (mx + 0.2) ** 2 + (my - (0.46 + r)) ** 2 - 0.16
 
@@ -73,12 +74,13 @@ def test_inertial_unsprung_mass_by_hand(parallel_vehicle):
     full mass), each arm turns at 1/L about its pivot axis (x): m rho^2 / L^2 + I_xx / L^2, the tie
     rod's midpoint moves at half the travel rate (its rotation is neglected)."""
     from offhighway.kinematics.inertia import inertial_unsprung_mass
+
     b = parallel_vehicle.bodies
     res = inertial_unsprung_mass(parallel_vehicle, "left")
-    assert res["path"] == pytest.approx(1.0, abs=1e-9)             # e = (0, 0, 1): vertical travel
+    assert res["path"] == pytest.approx(1.0, abs=1e-9)  # e = (0, 0, 1): vertical travel
     for name, pivot in (("wishbone_low", PARALLEL["E1"]), ("wishbone_up", PARALLEL["C1"])):
         rho2 = (b[name].cog[1] - pivot[1]) ** 2 + (b[name].cog[2] - pivot[2]) ** 2
-        hand = (b[name].mass * rho2 + b[name].inertia[0, 0]) / L_ARM ** 2
+        hand = (b[name].mass * rho2 + b[name].inertia[0, 0]) / L_ARM**2
         assert res["bodies"][name] == pytest.approx(hand, rel=1e-6)
     assert res["bodies"]["strut_f"] == pytest.approx(b["strut_f"].mass, rel=1e-6)
     assert res["bodies"]["wheel_f"] == pytest.approx(b["wheel_f"].mass, rel=1e-6)
@@ -92,6 +94,7 @@ def test_inertial_coupling_by_hand(parallel_vehicle):
     upright and the wheel at the full rate, the tie rod's midpoint at half; the angular momentum
     about the wheel centre A adds each arm's own I w."""
     from offhighway.kinematics.inertia import inertial_unsprung_mass
+
     b = parallel_vehicle.bodies
     res = inertial_unsprung_mass(parallel_vehicle, "left")
     A = np.array(PARALLEL["A"])
@@ -102,7 +105,7 @@ def test_inertial_coupling_by_hand(parallel_vehicle):
         cog = np.asarray(b[name].cog, dtype=float)
         v = np.cross(w, cog - np.asarray(pivot))
         assert res["coupling_bodies"][name] == pytest.approx(b[name].mass * (cog[1] - pivot[1]) / L_ARM, rel=1e-6)
-        assert res["coupling_bodies"][name] > res["bodies"][name]        # r < 1: m r > m r^2
+        assert res["coupling_bodies"][name] > res["bodies"][name]  # r < 1: m r > m r^2
         moment += b[name].mass * np.cross(cog - A, v) + np.asarray(b[name].inertia, dtype=float) @ w
     for name, rate in (("strut_f", 1.0), ("wheel_f", 1.0), ("steer_link", 0.5)):
         assert res["coupling_bodies"][name] == pytest.approx(rate * b[name].mass, rel=1e-6)

@@ -1,4 +1,5 @@
 """The per-cell polynomial form of the K&C tables (the real-time model's) is the bicubic patch."""
+
 import numpy as np
 
 from offhighway.kinematics import interp
@@ -8,7 +9,7 @@ def test_poly_block_equals_bicubic_inside_and_outside_the_grid():
     nt, nr, t0, dt, r0, dr = 7, 5, -0.05, 0.02, -0.1, 0.05
     T, R = np.meshgrid(t0 + dt * np.arange(nt), r0 + dr * np.arange(nr), indexing="ij")
     tables = []
-    for f in (np.sin(30 * T) * np.cos(8 * R), T ** 3 - 2 * T * R + R ** 2):
+    for f in (np.sin(30 * T) * np.cos(8 * R), T**3 - 2 * T * R + R**2):
         ft = np.gradient(f, dt, axis=0)
         fr = np.gradient(f, dr, axis=1)
         ftr = np.gradient(ft, dr, axis=1)
@@ -27,15 +28,15 @@ def test_poly_block_reproduces_a_bicubic_polynomial_exactly():
     """A polynomial of degree <= 3 in each variable with exact derivative tables is reproduced."""
     nt, nr, t0, dt, r0, dr = 5, 4, 0.0, 0.1, 0.0, 0.2
     T, R = np.meshgrid(t0 + dt * np.arange(nt), r0 + dr * np.arange(nr), indexing="ij")
-    f = 1 + 2 * T - T ** 3 + 0.5 * R ** 2 * T + R ** 3
-    ft = 2 - 3 * T ** 2 + 0.5 * R ** 2
-    fr = R * T + 3 * R ** 2
+    f = 1 + 2 * T - T**3 + 0.5 * R**2 * T + R**3
+    ft = 2 - 3 * T**2 + 0.5 * R**2
+    fr = R * T + 3 * R**2
     ftr = R
     coef = interp.cell_coefficients(f.ravel(), ft.ravel(), fr.ravel(), ftr.ravel(), nt, nr, dt, dr).ravel()
     out = np.zeros((1, 3))
     for t, r in ((0.05, 0.1), (0.33, 0.55), (0.4, 0.6)):
         interp.poly_block(coef, 1, nt, nr, t0, dt, r0, dr, t, r, out)
-        exact = (1 + 2 * t - t ** 3 + 0.5 * r ** 2 * t + r ** 3, 2 - 3 * t ** 2 + 0.5 * r ** 2, r * t + 3 * r ** 2)
+        exact = (1 + 2 * t - t**3 + 0.5 * r**2 * t + r**3, 2 - 3 * t**2 + 0.5 * r**2, r * t + 3 * r**2)
         assert np.allclose(out[0], exact, rtol=1e-12, atol=1e-12)
 
 

@@ -1,4 +1,5 @@
 """Left and right with mirrored hardpoints: right(travel, rack) = mirror of left(travel, -rack)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -12,7 +13,7 @@ SAME = ("toe", "camber", "caster", "wc_dx", "damper_length", "damper_rate", "kpi
 
 def test_mirrored_sides(tractor_kc):
     kc = tractor_kc
-    np.testing.assert_allclose(kc.rack, -kc.rack[::-1], atol=1e-15)     # symmetric rack grid
+    np.testing.assert_allclose(kc.rack, -kc.rack[::-1], atol=1e-15)  # symmetric rack grid
     for q in SAME:
         np.testing.assert_allclose(kc.get("right", q), kc.get("left", q)[:, ::-1], atol=1e-10, err_msg=q)
     for q in ("wc_dy", "steer"):

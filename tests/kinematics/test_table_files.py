@@ -1,6 +1,7 @@
 """The K&C table files are read bounded: a regular file only, size-capped, an .npz's arrays
 checked by their declared header before any data is decompressed, never unpickled; every bad
 input is a one-line typed error naming the file."""
+
 import io
 import json
 import os
@@ -16,9 +17,8 @@ from offhighway.kinematics import KCTables, read_kc, tables
 
 def _small():
     travel, rack = np.linspace(-0.05, 0.05, 5), np.linspace(-0.1, 0.1, 3)
-    toe = np.add.outer(travel, 2.0 * rack)               # any regular values: they must come back
-    return KCTables(travel, rack, {"left": {"toe": toe}}, {"roll_centre_height": 0.3 + travel},
-                    {"vehicle": "made up"})
+    toe = np.add.outer(travel, 2.0 * rack)  # any regular values: they must come back
+    return KCTables(travel, rack, {"left": {"toe": toe}}, {"roll_centre_height": 0.3 + travel}, {"vehicle": "made up"})
 
 
 def _npz(members: dict[str, bytes]) -> bytes:
@@ -59,7 +59,7 @@ def test_a_small_table_file_round_trips(tmp_path, suffix):
 @pytest.mark.parametrize("suffix", [".npz", ".csv"])
 def test_a_fifo_is_never_opened(tmp_path, suffix):
     fifo = tmp_path / f"kc{suffix}"
-    os.mkfifo(fifo)                          # opening it would block: the reader must refuse first
+    os.mkfifo(fifo)  # opening it would block: the reader must refuse first
     with pytest.raises(FileFormatError, match="not a regular file") as err:
         read_kc(fifo)
     _one_line_naming(err, fifo)
@@ -103,15 +103,18 @@ def test_an_object_array_is_never_unpickled(tmp_path):
     _one_line_naming(err, path)
 
 
-@pytest.mark.parametrize("header, field", [
-    (b"{not json", "header"),
-    (b"[1, 2]", "header"),
-    (json.dumps({"format": "offhighway-kc", "version": 1, "quantities": {"toe": "rad"}}).encode(), "header.sides"),
-    (json.dumps({"format": "offhighway-kc", "version": 1, "sides": ["left"]}).encode(), "header.quantities"),
-    (b"[" * 100 + b"]" * 100, "header"),
-    (json.dumps({"format": "offhighway-strut-surrogate", "version": 1}).encode(), "header.format"),
-    (json.dumps({"format": "offhighway-kc", "version": 2}).encode(), "header.version"),
-])
+@pytest.mark.parametrize(
+    "header, field",
+    [
+        (b"{not json", "header"),
+        (b"[1, 2]", "header"),
+        (json.dumps({"format": "offhighway-kc", "version": 1, "quantities": {"toe": "rad"}}).encode(), "header.sides"),
+        (json.dumps({"format": "offhighway-kc", "version": 1, "sides": ["left"]}).encode(), "header.quantities"),
+        (b"[" * 100 + b"]" * 100, "header"),
+        (json.dumps({"format": "offhighway-strut-surrogate", "version": 1}).encode(), "header.format"),
+        (json.dumps({"format": "offhighway-kc", "version": 2}).encode(), "header.version"),
+    ],
+)
 def test_a_malformed_header(tmp_path, header, field):
     path = tmp_path / "head.npz"
     members = _members_of(_small().write(tmp_path / "kc.npz"))
@@ -131,11 +134,14 @@ def test_a_truncated_archive(tmp_path):
     _one_line_naming(err, path)
 
 
-@pytest.mark.parametrize("body, where", [
-    (b"\xff\xfe not text", "UTF-8"),
-    (b"# offhighway-kc-csv 1\n# curve roll_centre_height [m] vs travel: 0.1,abc\n", "line 2"),
-    (b"# offhighway-kc-csv 1\n# meta: {bad\n", "line 2"),
-])
+@pytest.mark.parametrize(
+    "body, where",
+    [
+        (b"\xff\xfe not text", "UTF-8"),
+        (b"# offhighway-kc-csv 1\n# curve roll_centre_height [m] vs travel: 0.1,abc\n", "line 2"),
+        (b"# offhighway-kc-csv 1\n# meta: {bad\n", "line 2"),
+    ],
+)
 def test_a_malformed_csv(tmp_path, body, where):
     path = tmp_path / "bad.csv"
     path.write_bytes(body)

@@ -1,5 +1,6 @@
 """Every standard maneuver's declared channels (``Maneuver.channels``, what the test is judged on)
 are in both models' results."""
+
 from __future__ import annotations
 
 import pytest

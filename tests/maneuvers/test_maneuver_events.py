@@ -1,6 +1,7 @@
 """Each standard maneuver's event (``Maneuver.event``) from its geometry and target speed, by hand:
 the vehicle's front axle starts at the path's start (the origin, or the lane change's run-in) and
 runs at the target speed, its rear axle a wheelbase ``w`` behind."""
+
 from __future__ import annotations
 
 import pytest
@@ -44,7 +45,7 @@ def test_iso5008_track(veh, kind, length, kmh):
 
 
 def test_standing_tests(veh):
-    assert standard("load-step", veh).event == pytest.approx((2.0, 41.0))        # on at 2 s, off 40-41 s
+    assert standard("load-step", veh).event == pytest.approx((2.0, 41.0))  # on at 2 s, off 40-41 s
     assert standard("load-step", veh, t_off=20.0).event == pytest.approx((2.0, 21.0))
     assert standard("comfort-bench", veh, duration=8.0).event == pytest.approx((0.0, 8.0))
 

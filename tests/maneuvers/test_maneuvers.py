@@ -1,4 +1,5 @@
 """Maneuvers as data, ISO 3888 lanes, the driver on simple plants."""
+
 import math
 
 import numpy as np
@@ -6,8 +7,16 @@ import pytest
 
 import offhighway as oh
 from offhighway.errors import InvalidValueError
-from offhighway.maneuvers import (Driver, UnknownManeuverError, driver_step, driver_step_compiled, iso3888_2_lanes,
-                                  lane_change_path, names, standard)
+from offhighway.maneuvers import (
+    Driver,
+    UnknownManeuverError,
+    driver_step,
+    driver_step_compiled,
+    iso3888_2_lanes,
+    lane_change_path,
+    names,
+    standard,
+)
 
 
 @pytest.fixture(scope="module")
@@ -17,6 +26,7 @@ def veh():
 
 def test_all_standard_maneuvers_build(veh):
     from offhighway.maneuvers.standard import time_history_names
+
     assert set(names()) - set(time_history_names()) == {"tilt-table"}
     assert standard("tilt-table", veh).to_dict()["name"] == "tilt-table"
     for n in time_history_names():
@@ -77,9 +87,9 @@ def test_speed_step_on_point_mass_no_overshoot(veh):
         v += dt * (drive - brake) / r / m
         vmax = max(vmax, v)
         hist.append(v)
-    assert vmax <= 5.0 * 1.02            # stated bound: overshoot <= 2 %
+    assert vmax <= 5.0 * 1.02  # stated bound: overshoot <= 2 %
     assert hist[-1] == pytest.approx(5.0, abs=0.01)
-    assert hist[int(15 / dt)] == pytest.approx(5.0, abs=0.1)   # settled within 15 s
+    assert hist[int(15 / dt)] == pytest.approx(5.0, abs=0.1)  # settled within 15 s
     # a step down brakes, and the brake saturation does not wind up the integrator
     d.speed = 1.0
     for k in range(3000, 6000):
@@ -94,7 +104,7 @@ def test_path_follower_lane_change_on_kinematic_bicycle(veh):
     d = Driver.for_vehicle(veh, man)
     stroke, L = veh.steering.stroke, veh.geometry["w"]
     gain = d.p[12]
-    x, y, yaw, v = man.start[0] - L, 0.0, 0.0, man.speed    # rear axle
+    x, y, yaw, v = man.start[0] - L, 0.0, 0.0, man.speed  # rear axle
     dt = 0.01
     err = []
     while x < man.lanes[-1].x_end:
@@ -111,14 +121,14 @@ def test_path_follower_lane_change_on_kinematic_bicycle(veh):
                 if lane.width is not None and lane.x_start <= xa <= lane.x_end:
                     err.append(abs(ya - lane.center) - (lane.width - veh.geometry["overall_width"]) / 2)
     # the vehicle body (width w) stays inside the cone lanes (allow a 0.1 m cone strike margin)
-    assert max(err) < 0.1   # both axles (body width w) inside the cone lanes within 0.1 m
+    assert max(err) < 0.1  # both axles (body width w) inside the cone lanes within 0.1 m
 
 
 def test_compiled_step_matches_python(veh):
     d = _driver(veh, speed=4.0, path=lane_change_path(iso3888_2_lanes(2.55)))
     p = d.params()
     s1, s2 = np.zeros(7), np.zeros(7)
-    f = driver_step_compiled                 # what the real-time loop runs
+    f = driver_step_compiled  # what the real-time loop runs
     for k in range(50):
         args = (k * 0.01, -30 + 0.04 * k, 0.01 * k, 0.002 * k, 3.0 + 0.01 * k, 4.0, *d.path_arrays, 0.0)
         a = driver_step(p, s1, *args)

@@ -1,4 +1,5 @@
 """The driver's parking brake and the braked comfort bench (both models share the driver)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -10,17 +11,27 @@ from offhighway.maneuvers.driver import P_PARK, P_PARKTQ, S_INT
 
 
 def _driver(**kw):
-    return Driver(mass=6900.0, wheel_radius=0.88, max_drive_torque=45e3, max_brake_torque=60e3,
-                  engine_power=116e3, wheelbase=2.7, stroke=0.1, speed=0.0, steering=lambda t: 0.0, **kw)
+    return Driver(
+        mass=6900.0,
+        wheel_radius=0.88,
+        max_drive_torque=45e3,
+        max_brake_torque=60e3,
+        engine_power=116e3,
+        wheelbase=2.7,
+        stroke=0.1,
+        speed=0.0,
+        steering=lambda t: 0.0,
+        **kw,
+    )
 
 
 def test_parking_brake_holds_with_full_torque_and_no_drive():
     d = _driver(parking_brake=True)
-    assert d.p[P_PARK] == 1.0 and d.p[P_PARKTQ] == 60e3           # default: the full brake torque
+    assert d.p[P_PARK] == 1.0 and d.p[P_PARKTQ] == 60e3  # default: the full brake torque
     for k, v in enumerate((0.0, 0.004, -0.003, 0.02)):
         rack, drive, brake = d.command(0.01 * k, (0.0, 0.0, 0.0, v))
         assert (drive, brake) == (0.0, 60e3)
-    assert d.state[S_INT] == 0.0                                   # integrator held while parked
+    assert d.state[S_INT] == 0.0  # integrator held while parked
     # the old law (no parking brake): only the speed controller, a few N m against a creep
     free = _driver()
     torques = [free.command(0.01 * k, (0.0, 0.0, 0.0, 0.004))[1:] for k in range(5)]
@@ -68,19 +79,20 @@ def test_rt_bench_holds_on_the_parking_brake():
     free = oh.simulate(veh, standard("comfort-bench", veh, duration=10.0, parking_brake=False), model="rt")
     tq = standard("comfort-bench", veh).driver_options["parking_brake_torque"]
     assert np.all(held["driver.brake_torque"] == tq) and np.all(held["driver.drive_torque"] == 0.0)
-    assert free["driver.brake_torque"].max() < 1e3                 # the old free-rolling bench
+    assert free["driver.brake_torque"].max() < 1e3  # the old free-rolling bench
     for res in (held, free):
         assert np.all(np.isfinite(res["chassis.az"]))
     assert np.abs(held["wheel_fl.omega"]).max() < 0.15 and np.abs(held["wheel_rl.omega"]).max() < 0.15
     creep_held = abs(held["chassis.x"][-1] - held["chassis.x"][0])
     creep_free = abs(free["chassis.x"][-1] - free["chassis.x"][0])
-    assert creep_held < 0.3 * creep_free and creep_held < 0.005     # 3.3 mm vs 17.2 mm
+    assert creep_held < 0.3 * creep_free and creep_held < 0.005  # 3.3 mm vs 17.2 mm
 
 
 def test_mb_bench_holds_on_the_parking_brake():
     """Multibody model, 3 s bench (the same driver): brake applied throughout, the wheels held."""
     pytest.importorskip("exudyn")
     from offhighway.multibody import simulate_mb
+
     veh = oh.load_vehicle()
     man = standard("comfort-bench", veh, duration=3.0)
     res = simulate_mb(veh, man)

@@ -1,4 +1,5 @@
 """The slope maneuvers as data: the contour circle, the speed ramp, the roads, the sampled grid."""
+
 import json
 import math
 
@@ -44,7 +45,7 @@ def test_circle_path_radius_and_entry():
     assert p.x[0] == -10.0 and p.y[0] == 0.0
     # heading +x at the entry, turning left (counter-clockwise): +90 deg a quarter lap on
     i = np.argmin(np.abs(p.s - (10.0 + 0.25 * 2 * math.pi * 20)))
-    assert (p.x[i], p.y[i]) == pytest.approx((20.0, 20.0), abs=0.05)   # polyline arc length
+    assert (p.x[i], p.y[i]) == pytest.approx((20.0, 20.0), abs=0.05)  # polyline arc length
     assert p.s[-1] == pytest.approx(10.0 + 0.75 * 2 * math.pi * 20 + 5.0, rel=1e-3)
     with pytest.raises(InvalidValueError, match="radius"):
         circle_path(0.0)
@@ -84,10 +85,10 @@ def test_slope_bump_definition(veh):
     m = standard("slope-bump", veh)
     t10 = math.tan(math.radians(10.0))
     r = m.road
-    assert r.height(0.0, 0.95) == 0.0                         # level start
+    assert r.height(0.0, 0.95) == 0.0  # level start
     assert r.height(25.0, 0.95) == pytest.approx(0.95 * t10)  # full slope, left side up
     b = float(veh.geometry["track_f"]) / 2
-    assert r.height(30.25, b) == pytest.approx(0.08 + b * t10)   # the bump's crest on the uphill track
+    assert r.height(30.25, b) == pytest.approx(0.08 + b * t10)  # the bump's crest on the uphill track
     assert r.height(30.25, -b) == pytest.approx(-b * t10)
     assert "uphill" in m.description
     assert "downhill" in standard("slope-bump", veh, side="right").description

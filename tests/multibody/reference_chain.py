@@ -2,6 +2,7 @@
 slip tyre wrench on one wheel from the tyre package's Python pieces (``Tire.contact``,
 ``vertical_force``, the W-axis geometry and slips, the MF kernel), independent of the compiled
 chain :func:`offhighway.wheel.tire_on_road.tire_on_grid` the models call."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -14,8 +15,8 @@ from offhighway.wheel import geometry as wc
 
 @dataclass
 class WheelForces:
-    force: np.ndarray        # (3,) inertial, on the wheel at its centre [N]
-    moment: np.ndarray       # (3,) inertial, about the wheel centre [N m]
+    force: np.ndarray  # (3,) inertial, on the wheel at its centre [N]
+    moment: np.ndarray  # (3,) inertial, about the wheel centre [N m]
     fx: float
     fy: float
     fz: float
@@ -25,7 +26,7 @@ class WheelForces:
     kappa: float
     alpha: float
     gamma: float
-    deflection: float        # [m]
+    deflection: float  # [m]
     in_contact: bool
 
 
@@ -36,8 +37,9 @@ class WheelTire:
     """Reference chain (not used by the simulation): a tyre mounted on one wheel, the contact
     model (``"point"``/``"enveloping"``), the MF kernel (``"compiled"`` or ``"numpy"``)."""
 
-    def __init__(self, tire, side: str, contact_model: str | None = None, kernel: str = "compiled",
-                 mode: str | None = None):
+    def __init__(
+        self, tire, side: str, contact_model: str | None = None, kernel: str = "compiled", mode: str | None = None
+    ):
         if kernel not in ("compiled", "numpy"):
             raise ValueError("kernel must be 'compiled' or 'numpy'")
         self.tire, self.side, self.kernel = tire, side, kernel
@@ -49,13 +51,15 @@ class WheelTire:
     def magic_formula(self, fz, kappa, alpha, gamma, vx, mu):
         if self.kernel == "compiled":
             return mf_eval(self.packed, fz, kappa, alpha, gamma, vx, mu, 1 if self.combined else 0)
-        out = self.tire.steady_state(fz, kappa, alpha, gamma, vx=vx, mu=mu, side=self.side,
-                                     mode="combined" if self.combined else "pure")
+        out = self.tire.steady_state(
+            fz, kappa, alpha, gamma, vx=vx, mu=mu, side=self.side, mode="combined" if self.combined else "pure"
+        )
         return tuple(float(np.asarray(o)) for o in out)
 
 
-def wheel_forces(wt: WheelTire, road, center, spin_axis, v_center, omega_spin, *, road_velocity: float = 0.0
-                 ) -> WheelForces:
+def wheel_forces(
+    wt: WheelTire, road, center, spin_axis, v_center, omega_spin, *, road_velocity: float = 0.0
+) -> WheelForces:
     """Reference: steady-state-slip tyre wrench on one wheel from the tyre package's Python pieces
     (``omega_spin`` [rad/s] the spin rate about ``spin_axis``)."""
     c = np.asarray(center, dtype=float)
@@ -75,5 +79,18 @@ def wheel_forces(wt: WheelTire, road, center, spin_axis, v_center, omega_spin, *
     else:
         Fx, Fy, Mx, My, Mz = wt.magic_formula(fz, kappa, alpha, gamma, vcx, con.friction)
     F, M = wc.wrench_on_center(Fx, Fy, fz, Mx, My, Mz, x_w, y_w, z_w, np.asarray(con.point, dtype=float), c)
-    return WheelForces(F, M, float(Fx), float(Fy), fz, float(Mx), float(My), float(Mz), float(kappa),
-                       float(alpha), float(gamma), float(rho), True)
+    return WheelForces(
+        F,
+        M,
+        float(Fx),
+        float(Fy),
+        fz,
+        float(Mx),
+        float(My),
+        float(Mz),
+        float(kappa),
+        float(alpha),
+        float(gamma),
+        float(rho),
+        True,
+    )

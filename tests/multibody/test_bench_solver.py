@@ -1,6 +1,7 @@
 """The multibody model as a second solver behind the kinematics bench's interface: the K&C
 tables from Exudyn static solves of the bench model agree with the hardpoint loop solver's --
 two independent solutions of the same closed loops -- for both suspension templates."""
+
 from pathlib import Path
 
 import numpy as np
@@ -24,7 +25,7 @@ def test_multibody_solver_reproduces_the_hardpoint_tables(vehicle_file):
             a, b = hp.get(side, q), mb.get(side, q)
             scale = max(np.ptp(a), 1e-3)
             assert np.max(np.abs(a - b)) < 1e-6 * scale, (side, q)
-    for c in hp.curves:             # metres, radians, percent; NaN where undefined (Ackermann at zero steer)
+    for c in hp.curves:  # metres, radians, percent; NaN where undefined (Ackermann at zero steer)
         assert np.allclose(hp.curve(c), mb.curve(c), rtol=1e-6, atol=1e-7, equal_nan=True), c
 
 

@@ -1,4 +1,5 @@
 """Maneuver runs on the multibody model: channels, residuals, errors, CLI."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -30,8 +31,8 @@ def test_short_bump_run_fills_every_channel(veh):
     assert fz0 == pytest.approx(veh.total_mass * veh.geometry["g"], rel=0.01)
     assert res.meta["max_joint_residual"] < 1e-8
     assert res["chassis.vx"][0] == pytest.approx(man.initial_speed, rel=0.01)
-    assert abs(res["chassis.roll"]).max() < 1e-6          # symmetric vehicle, bump not reached yet
-    assert np.all(res["wheel_fl.omega"] > 0)               # rolling forward
+    assert abs(res["chassis.roll"]).max() < 1e-6  # symmetric vehicle, bump not reached yet
+    assert np.all(res["wheel_fl.omega"] > 0)  # rolling forward
 
 
 def test_body_leaving_the_road_raises(veh):
@@ -52,9 +53,26 @@ def test_body_leaving_the_road_raises(veh):
 
 def test_cli_simulate(tmp_path, veh):
     from offhighway.cli import main
+
     out = tmp_path / "r.csv"
-    assert main(["simulate", "--model", "mb", "--maneuver", "bump", "--duration", "0.05", "--step", "0.005",
-                 "--out", str(out)]) == 0
+    assert (
+        main(
+            [
+                "simulate",
+                "--model",
+                "mb",
+                "--maneuver",
+                "bump",
+                "--duration",
+                "0.05",
+                "--step",
+                "0.005",
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
     res = Result.from_csv(out)
     assert "tire_fl.fz" in res and res.units["chassis.roll"] == "rad"
 
@@ -74,7 +92,7 @@ def test_bump_maneuver(veh):
     _check_run(res, veh)
     assert res["susp_fl.travel"].max() > res["susp_fr.travel"].max() + 0.003
     assert abs(res["chassis.roll"]).max() > 1e-3
-    assert res["chassis.x"][-1] > 10.0 + veh.geometry["w"]                  # both axles crossed it
+    assert res["chassis.x"][-1] > 10.0 + veh.geometry["w"]  # both axles crossed it
     assert res["chassis.vx"][-1] == pytest.approx(man.speed, rel=0.1)
 
 
@@ -84,6 +102,7 @@ def test_iso5008_tracks(veh, name):
     """The full ISO 5008 (synthetic stand-in) tracks: both axles cross the whole track, the
     tractor stays on its straight path (lateral offset < 1.5 m), loads vary around the static ones."""
     from offhighway.road.iso5008 import TRACKS
+
     man = standard(name, veh)
     res = simulate_mb(veh, man)
     _check_run(res, veh)
@@ -110,7 +129,7 @@ def test_lane_changes(veh, name):
     assert abs(res["chassis.y"][-1]) < 0.3
     k = int(np.argmax(res["chassis.yaw_rate"]))
     n = int(0.25 / (res.t[1] - res.t[0]))
-    assert res["chassis.ay"][k - n:k + n].mean() > 0.0          # 0.5 s mean (rack steps ripple ay)
+    assert res["chassis.ay"][k - n : k + n].mean() > 0.0  # 0.5 s mean (rack steps ripple ay)
     assert res["chassis.vx"].min() > 0.8 * man.speed
 
 
@@ -125,14 +144,15 @@ def test_comfort_bench_matches_the_quarter_car(veh):
     import scipy.signal as sg
     from offhighway.kinematics import kc_tables
     from offhighway.tire import load_tire
-    man = standard("comfort-bench", veh, parking_brake=False)     # free rolling, as the quarter car
+
+    man = standard("comfort-bench", veh, parking_brake=False)  # free rolling, as the quarter car
     res = simulate_mb(veh, man)
     _check_run(res, veh)
     t = res.t
     fs = 1.0 / (t[1] - t[0])
     zp = man.posts.displacement(t, "fl")
     zw = res["wheel_fl.center.z"] - res["wheel_fl.center.z"][0]
-    zb = zw - (res["susp_fl.travel"] - res["susp_fl.travel"][0])       # chassis point above the wheel
+    zb = zw - (res["susp_fl.travel"] - res["susp_fl.travel"][0])  # chassis point above the wheel
     n = int(10 * fs)
     f, pxx = sg.welch(zp, fs, nperseg=n)
     hw = np.abs(sg.csd(zp, zw, fs, nperseg=n)[1] / pxx)
@@ -144,8 +164,8 @@ def test_comfort_bench_matches_the_quarter_car(veh):
     kc = kc_tables(veh, travel=np.array([-0.01, 0.0, 0.01]), rack=np.array([-0.01, 0.0, 0.01]))
     L = kc.get("left", "damper_length")[:, 1]
     mr = abs(L[2] - L[0]) / 0.02
-    ks = veh.front_suspension.spring.rate * mr ** 2
-    cs = veh.front_suspension.damper.coefficient * mr ** 2
+    ks = veh.front_suspension.spring.rate * mr**2
+    cs = veh.front_suspension.damper.coefficient * mr**2
     tire = load_tire(veh.tire_files["front"])
     d0 = float(tire.static_deflection(eq.refined["Fz_tire_f"]))
     kt = float(tire.vertical_force(d0 + 1e-4, 0.0) - tire.vertical_force(d0 - 1e-4, 0.0)) / 2e-4
@@ -153,7 +173,9 @@ def test_comfort_bench_matches_the_quarter_car(veh):
     fa = np.linspace(0.5, 14.0, 5000)
     hs_a, hu_a = [], []
     for s in 2j * np.pi * fa:
-        A = np.array([[ms * s * s + cs * s + ks, -(cs * s + ks)], [-(cs * s + ks), mu * s * s + (cs + ct) * s + ks + kt]])
+        A = np.array(
+            [[ms * s * s + cs * s + ks, -(cs * s + ks)], [-(cs * s + ks), mu * s * s + (cs + ct) * s + ks + kt]]
+        )
         x = np.linalg.solve(A, np.array([0.0, ct * s + kt]))
         hs_a.append(abs(x[0]))
         hu_a.append(abs(x[1]))

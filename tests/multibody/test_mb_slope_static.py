@@ -1,6 +1,7 @@
 """The multibody model at rest on a sloped road: the held static equilibrium (VehicleSimulation.settle
 with held=True, multibody/statics.py) against the real-time model's (realtime/statics.py, the same
 compatible solution), a run started from it, the three-wheel stance and the typed limits."""
+
 import math
 
 import numpy as np
@@ -18,13 +19,20 @@ WHEELS = ("fl", "fr", "rl", "rr")
 
 def standing(grade=0.0, cross=0.0, duration=1.0, road=None):
     road = oh.road.plane(grade, cross) if road is None else road
-    return Maneuver("slope", "standing on a plane", road, 0.0, duration, ("tire_fl.fz",), initial_speed=0.0,
-                    driver_options=dict(parking_brake=True, brake_hold=True))
+    return Maneuver(
+        "slope",
+        "standing on a plane",
+        road,
+        0.0,
+        duration,
+        ("tire_fl.fz",),
+        initial_speed=0.0,
+        driver_options=dict(parking_brake=True, brake_hold=True),
+    )
 
 
 def rt_loads(veh, grade, cross):
-    return held_static_state(prepare(veh, standing(grade, cross)), 0.0, 0.0, 0.0,
-                             float(veh.drive.max_brake_torque)).fz
+    return held_static_state(prepare(veh, standing(grade, cross)), 0.0, 0.0, 0.0, float(veh.drive.max_brake_torque)).fz
 
 
 @pytest.fixture(scope="module")
@@ -44,14 +52,14 @@ def check_within(mb, rt, rel):
 
 def test_cross_slope_matches_rt(veh, held):
     fz, st = mb_static_loads(veh, oh.road.plane(0.0, 10.0), model=held)
-    check_within(fz, rt_loads(veh, 0.0, 10.0), 0.01)            # measured: 0.12 % at most
+    check_within(fz, rt_loads(veh, 0.0, 10.0), 0.01)  # measured: 0.12 % at most
     beta = math.radians(10.0)
     W = veh.total_mass * float(veh.geometry["g"])
     assert sum(fz.values()) == pytest.approx(W * math.cos(beta), rel=2e-3)
     assert sum(st.fy.values()) == pytest.approx(W * math.sin(beta), rel=1e-2)
     assert not st.lifted
     sim, calls = held.sim, held.calls
-    st12 = held.solve(oh.road.plane(0.0, 12.0))                  # the built model reused
+    st12 = held.solve(oh.road.plane(0.0, 12.0))  # the built model reused
     assert held.sim is sim and held.calls == calls + 1
     assert sum(st12.fz.values()) == pytest.approx(W * math.cos(math.radians(12.0)), rel=2e-3)
 
@@ -66,7 +74,7 @@ def test_held_loads_match_rt(veh, held, grade, cross):
 def test_hydro_struts_level_and_match_rt():
     hyd = oh.load_vehicle("hydro")
     st = HeldStatics(hyd).solve(oh.road.plane(0.0, 10.0))
-    check_within(st.fz, rt_loads(hyd, 0.0, 10.0), 0.01)          # measured: 0.08 %
+    check_within(st.fz, rt_loads(hyd, 0.0, 10.0), 0.01)  # measured: 0.08 %
     assert st.strut["fr"]["damper_length"] == pytest.approx(st.strut["fl"]["damper_length"], abs=2e-6)
     assert st.strut["fr"]["oil_volume"] > st.strut["fl"]["oil_volume"]
 
@@ -95,11 +103,11 @@ def test_three_wheel_stance_on_a_steep_cross_slope(veh, held):
 
 
 def test_limits_are_typed(veh, held):
-    with pytest.raises(SlidingError, match="tyres slide"):          # 38 deg: beyond the tyres' friction
+    with pytest.raises(SlidingError, match="tyres slide"):  # 38 deg: beyond the tyres' friction
         held.solve(oh.road.plane(0.0, 38.0))
     with pytest.raises(SlidingError, match="brake of wheel"):
         held.solve(oh.road.plane(20.0, 0.0), brake_torque=5000.0)
-    with pytest.raises(TippingError, match="tips"):                 # a grippy road: it overturns first
+    with pytest.raises(TippingError, match="tips"):  # a grippy road: it overturns first
         held.solve(oh.road.sloped(oh.road.flat(mu=1.6), cross_deg=43.0))
     # the model is reused after errors
     assert held.solve(oh.road.plane(0.0, 10.0)).fz["rr"] > 20000.0

@@ -1,6 +1,7 @@
 """The hydro-pneumatic front strut on the multibody model (bundled ``hydro_tractor.toml``): the
 levelled static state, a bump run's strut channels against the adiabatic closed form, the
 levelling's answer to a front ballast, and the default vehicle's channels unchanged."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -79,12 +80,12 @@ def test_bump_run_strut_channels_and_adiabatic_gas(hydro, bump_run):
             assert np.all(np.isfinite(c)) and res.units[f"strut_{tag}.{name}"] == unit
     # the recorded compression is the force element's: its rate is minus the damper velocity
     x = compression(res, "fl")
-    assert np.ptp(x) > 0.02                      # the bump moves the strut by centimetres
+    assert np.ptp(x) > 0.02  # the bump moves the strut by centimetres
     T = res.channels["strut_fl.gas_temperature"]
     oil = res.channels["strut_fl.oil_volume"]
     Tw = strut.wall_temperature
     i = int(np.argmax(np.abs(T - Tw)))
-    assert abs(T[i] - Tw) > 3.0                  # a fast stroke heats / cools the gas by kelvins
+    assert abs(T[i] - Tw) > 3.0  # a fast stroke heats / cools the gas by kelvins
     # adiabatic closed form from the gas volume change: T / T0 = (V0 / V)^(gamma - 1); the heat
     # transfer (tau = 2 s) over the ~0.2 s stroke only pulls it back toward the wall a little
     sp = strut.packed()

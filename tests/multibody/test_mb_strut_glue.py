@@ -3,6 +3,7 @@ Exudyn calls it, without a simulation: the user function's compression and rate 
 ``deltaL`` is extension), against the gas law's adiabatic rate ``gamma p A^2 / V`` over a short
 step and against the orifice equation's damping force; the levelling samples each side on its
 own compression."""
+
 import dataclasses
 import math
 
@@ -29,10 +30,17 @@ def _gas_rate(strut, n):
     A_p, A_a = strut.piston_area, strut.annulus_area
     p_a = strut.annulus_design_pressure
     p_p = (strut.static_force + p_a * A_a) / A_p
-    V_p = strut.precharge_pressure * strut.accumulator_volume / strut.precharge_temperature * strut.wall_temperature / p_p
-    V_a = (strut.annulus_precharge_pressure * strut.annulus_accumulator_volume / strut.precharge_temperature
-           * strut.wall_temperature / p_a)
-    return n * (p_p * A_p ** 2 / V_p + p_a * A_a ** 2 / V_a)
+    V_p = (
+        strut.precharge_pressure * strut.accumulator_volume / strut.precharge_temperature * strut.wall_temperature / p_p
+    )
+    V_a = (
+        strut.annulus_precharge_pressure
+        * strut.annulus_accumulator_volume
+        / strut.precharge_temperature
+        * strut.wall_temperature
+        / p_a
+    )
+    return n * (p_p * A_p**2 / V_p + p_a * A_a**2 / V_a)
 
 
 def test_user_function_force_rises_under_compression_at_the_adiabatic_gas_rate():
@@ -42,8 +50,15 @@ def test_user_function_force_rises_under_compression_at_the_adiabatic_gas_rate()
     change, so the push-apart force (minus the tension returned) rises by gamma p A^2 / V dx.  The
     rate's sign decides the temperature's direction: reversed, the rise would be (2 - gamma) p A^2 / V dx."""
     big = OrificeBlock(1.0, 1.0)
-    s = dataclasses.replace(STRUT, piston_orifice=big, annulus_orifice=big, coulomb_friction=0.0,
-                            breakaway_friction=0.0, viscous_friction=0.0, thermal_time_constant=1e6)
+    s = dataclasses.replace(
+        STRUT,
+        piston_orifice=big,
+        annulus_orifice=big,
+        coulomb_friction=0.0,
+        breakaway_friction=0.0,
+        viscous_friction=0.0,
+        thermal_time_constant=1e6,
+    )
     struts = HydroStruts(s)
     F0 = struts.set_state("fr", s.initial_state(), 0.0, 0.0)
     assert F0 == pytest.approx(s.static_force, rel=1e-12)
@@ -81,8 +96,9 @@ def test_user_function_damps_a_compression_rate_by_the_orifice_drop():
         dp_p = drop(po.bump_area if v > 0 else po.rebound_area, s.piston_area * v)
         dp_a = drop(ao.rebound_area if v > 0 else ao.bump_area, -s.annulus_area * v)
         assert abs(dp_p) < po.bump_cracking_pressure
-        damping = s.piston_area * dp_p - s.annulus_area * dp_a + math.copysign(s.coulomb_friction, v) \
-            + s.viscous_friction * v
+        damping = (
+            s.piston_area * dp_p - s.annulus_area * dp_a + math.copysign(s.coulomb_friction, v) + s.viscous_friction * v
+        )
         F = -_step(struts, "fl", 0.0, v, 1e-6)
         assert F - F0 == pytest.approx(damping, rel=1e-3), v
         assert math.copysign(1.0, F - F0) == math.copysign(1.0, v)

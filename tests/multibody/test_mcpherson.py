@@ -2,6 +2,7 @@
 assembly, the unsupported-type error, the Exudyn K&C bench against the kinematics package's
 hardpoint solver (independent of Exudyn), energy conservation of the strut joint, and the
 real-time model (independent of the multibody model) against it on the bump and moose runs."""
+
 from __future__ import annotations
 
 import dataclasses
@@ -98,6 +99,7 @@ def test_corner_templates_match_the_kinematics_templates_and_the_schema():
     list, and the upright points its bench reports are hardpoints of that type."""
     from offhighway.suspension import TEMPLATES
     from offhighway.vehicle.schema import SUSPENSION_HARDPOINTS
+
     assert set(CORNER_TEMPLATES) <= set(TEMPLATES) & set(SUSPENSION_HARDPOINTS)
     for name, cls in CORNER_TEMPLATES.items():
         assert cls.type_name == name
@@ -114,8 +116,14 @@ def test_kc_bench_matches_the_kinematics_tables(veh):
     assert bench.residual < 1e-8
     kc = kc_tables(veh, travel=tr, rack=rk)
     for side in ("left", "right"):
-        for q, tol in (("camber", 1e-7), ("toe", 1e-7), ("caster", 1e-7), ("wc_dx", 1e-7), ("wc_dy", 1e-7),
-                       ("damper_length", 1e-7)):
+        for q, tol in (
+            ("camber", 1e-7),
+            ("toe", 1e-7),
+            ("caster", 1e-7),
+            ("wc_dx", 1e-7),
+            ("wc_dy", 1e-7),
+            ("damper_length", 1e-7),
+        ):
             assert np.abs(kc.get(side, q) - bench.get(side, q)).max() < tol, (side, q)
         assert np.all(np.diff(bench.get(side, "damper_length")[:, 1]) < 0)
 

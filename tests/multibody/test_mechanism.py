@@ -1,4 +1,5 @@
 """Multibody mechanism: counts, assembly, static equilibrium, K&C bench, energy conservation."""
+
 from __future__ import annotations
 
 import dataclasses
@@ -11,8 +12,7 @@ import offhighway as oh
 from offhighway.errors import GeometryError
 from offhighway.multibody import MultibodyModel, StrutLaw, kc_bench
 from offhighway.road import FlatRoad
-from offhighway.multibody.euler_parameters import (angular_velocity, g_matrices, rotation_matrices,
-                                                  rotation_matrix)
+from offhighway.multibody.euler_parameters import angular_velocity, g_matrices, rotation_matrices, rotation_matrix
 from offhighway.multibody.vehicle_sim import VehicleSimulation
 
 
@@ -67,6 +67,7 @@ def test_kc_bench_matches_the_kinematics_solver(veh):
     from offhighway.suspension.geometry import rodrigues
     from offhighway.kinematics.solver import solve
     from offhighway.suspension import template_for
+
     tr = np.linspace(-0.05, 0.05, 5)
     rk = np.linspace(-0.1, 0.1, 3)
     b = kc_bench(veh, tr, rk)
@@ -79,7 +80,7 @@ def test_kc_bench_matches_the_kinematics_solver(veh):
         xD = tpl.lower_ball_joint(sol.q)
         for pn in ("A", "W", "K", "M"):
             P = tpl.point(R, xD, pn).reshape(5, 3, 3)
-            assert np.abs(P - b.get(side, "points")[pn]).max() < 1e-4 * 1e-3   # 0.1 um
+            assert np.abs(P - b.get(side, "points")[pn]).max() < 1e-4 * 1e-3  # 0.1 um
         ang = np.abs(R.reshape(5, 3, 3, 3) - b.get(side, "R")).max()
         assert ang < np.radians(0.01) * 1e-3
         # damper length: same hardpoint geometry
@@ -101,8 +102,14 @@ def test_kc_tables_cross_check(veh):
     kc = kin.kc_tables(veh, travel=tr, rack=rk)
     b = kc_bench(veh, tr, rk)
     for side in ("left", "right"):
-        for q, tol in (("toe", np.radians(0.01)), ("camber", np.radians(0.01)), ("caster", np.radians(0.01)),
-                       ("wc_dx", 1e-4), ("wc_dy", 1e-4), ("damper_length", 1e-4)):
+        for q, tol in (
+            ("toe", np.radians(0.01)),
+            ("camber", np.radians(0.01)),
+            ("caster", np.radians(0.01)),
+            ("wc_dx", 1e-4),
+            ("wc_dy", 1e-4),
+            ("damper_length", 1e-4),
+        ):
             assert np.abs(np.asarray(kc.get(side, q)) - b.get(side, q)).max() < tol, (side, q)
 
 
@@ -130,8 +137,10 @@ def undamped_drop(veh):
     energy at the double wishbone's squared motion ratio, 0.4 -- a lower bound for a McPherson
     strut's, ~0.95 -- plus the unsprung weight over the swing) and the model."""
     # the end stops out of reach: the swing from the design position without a tyre goes past them
-    fs = dataclasses.replace(veh.front_suspension, end_stops=dataclasses.replace(
-        veh.front_suspension.end_stops, bump_travel=1.0, rebound_travel=-1.0))
+    fs = dataclasses.replace(
+        veh.front_suspension,
+        end_stops=dataclasses.replace(veh.front_suspension.end_stops, bump_travel=1.0, rebound_travel=-1.0),
+    )
     veh = dataclasses.replace(veh, front_suspension=fs)
     sp = veh.front_suspension.spring
     zero_damper = dataclasses.replace(veh.front_suspension.damper, coefficient=0.0)
@@ -155,7 +164,7 @@ def undamped_drop(veh):
     model.mbs.SetPostStepUserFunction(post)
     assert model.mbs.SolveDynamic(ss)
     swing = np.ptp(travel)
-    scale = 0.5 * sp.rate * 0.4 * swing ** 2 + 300 * veh.geometry["g"] * swing
+    scale = 0.5 * sp.rate * 0.4 * swing**2 + 300 * veh.geometry["g"] * swing
     return np.array(energies), E0, np.array(travel), scale, model
 
 
@@ -163,7 +172,7 @@ def test_undamped_drop_conserves_energy(veh):
     """The wheels and links swing on the springs under gravity; the energy stays constant to 1e-3
     of the swing's energy scale."""
     energies, E0, travel, scale, model = undamped_drop(veh)
-    assert np.ptp(travel) > 1e-3                     # it really moved
+    assert np.ptp(travel) > 1e-3  # it really moved
     assert np.abs(energies - E0).max() < 1e-3 * scale
     assert model.max_residual()[1] < 1e-8
 
@@ -174,8 +183,13 @@ def test_euler_parameter_kinematics_agree_with_exudyn():
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
     from exudyn.utilities import RigidBodyInertia
-    b = mbs.CreateRigidBody(referencePosition=[0, 0, 0], inertia=RigidBodyInertia(1.0, np.diag([1, 2, 3.0])),
-                            initialAngularVelocity=[0.3, -1.2, 2.0], returnDict=True)
+
+    b = mbs.CreateRigidBody(
+        referencePosition=[0, 0, 0],
+        inertia=RigidBodyInertia(1.0, np.diag([1, 2, 3.0])),
+        initialAngularVelocity=[0.3, -1.2, 2.0],
+        returnDict=True,
+    )
     mbs.Assemble()
     ss = exu.SimulationSettings()
     ss.timeIntegration.numberOfSteps, ss.timeIntegration.endTime = 100, 0.7
@@ -184,11 +198,11 @@ def test_euler_parameter_kinematics_agree_with_exudyn():
     mbs.SolveDynamic(ss)
     n = b["nodeNumber"]
     i = mbs.GetNodeODE2Index(n)
-    q = np.asarray(mbs.systemData.GetODE2Coordinates())[i + 3:i + 7] + [1, 0, 0, 0]
-    qt = np.asarray(mbs.systemData.GetODE2Coordinates_t())[i + 3:i + 7]
+    q = np.asarray(mbs.systemData.GetODE2Coordinates())[i + 3 : i + 7] + [1, 0, 0, 0]
+    qt = np.asarray(mbs.systemData.GetODE2Coordinates_t())[i + 3 : i + 7]
     R = np.asarray(mbs.GetNodeOutput(n, exu.OutputVariableType.RotationMatrix)).reshape(3, 3)
     w = np.asarray(mbs.GetNodeOutput(n, exu.OutputVariableType.AngularVelocity))
     assert np.allclose(rotation_matrices(q[None])[0], R, atol=1e-12)
     assert np.allclose(2 * g_matrices(q[None])[0] @ qt, w, atol=1e-10)
-    assert np.allclose(rotation_matrix(3.0 * q, 0), R, atol=1e-12)        # normalises its input
+    assert np.allclose(rotation_matrix(3.0 * q, 0), R, atol=1e-12)  # normalises its input
     assert np.allclose(angular_velocity(q, qt, 0), w, atol=1e-10)

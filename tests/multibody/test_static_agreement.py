@@ -16,6 +16,7 @@ The hand values are :mod:`tests.realtime.test_static_strut_load`'s (the whole ve
 balance, the corner's virtual work).  Before, the real-time model's strut force was 20 N below
 the multibody model's, its front tyre loads 2.2 N above.
 """
+
 from __future__ import annotations
 
 import pytest

@@ -1,4 +1,5 @@
 """Shared fixtures: the default tractor and packed RT models (the numba compile happens once)."""
+
 import pytest
 
 import offhighway as oh

@@ -1,5 +1,6 @@
 """The dense in-place LDL^T solve of an 8 x 8 system: the reference that the model's structured
 solve (:func:`offhighway.realtime.model._solve8_mass`) is checked against bit for bit."""
+
 from offhighway._numba import njit
 
 
@@ -21,14 +22,14 @@ def solve8_dense(ws, o, b):
             for k in range(j):
                 s -= ws[o + 8 * i + k] * ws[o + 8 * j + k] * ws[o + 8 * k + k]
             ws[o + 8 * i + j] = s / d
-    for i in range(n):                      # L z = b
+    for i in range(n):  # L z = b
         s = ws[b + i]
         for k in range(i):
             s -= ws[o + 8 * i + k] * ws[b + k]
         ws[b + i] = s
-    for i in range(n):                      # D w = z
+    for i in range(n):  # D w = z
         ws[b + i] /= ws[o + 8 * i + i]
-    for i in range(n - 1, -1, -1):          # L^T y = w
+    for i in range(n - 1, -1, -1):  # L^T y = w
         s = ws[b + i]
         for k in range(i + 1, n):
             s -= ws[o + 8 * k + i] * ws[b + k]

@@ -1,6 +1,7 @@
 """What preparing a real-time run keeps for the next one: a cached run is bit-equal to a cold one,
 each kept thing is reused when what it depends on is unchanged and recomputed when it changes, and
 every cache is bounded."""
+
 import gc
 
 import numpy as np
@@ -49,7 +50,7 @@ def test_cached_runs_are_bit_equal_to_a_cold_run(cold, name):
     veh = oh.load_vehicle()
     man = oh.maneuvers.standard(name, veh, duration=DURATION[name])
     second = simulate_rt(veh, man)
-    third = simulate_rt(veh, man)                                   # the same maneuver object
+    third = simulate_rt(veh, man)  # the same maneuver object
     rebuilt = simulate_rt(veh, oh.maneuvers.standard(name, veh, duration=DURATION[name]))
     for res in (second, third, rebuilt):
         _assert_bit_equal(first, res)
@@ -62,8 +63,7 @@ def test_cached_runs_are_bit_equal_to_a_cold_run(cold, name):
 def test_a_spring_variant_reuses_the_kc_tables_and_a_hardpoint_variant_does_not():
     veh = oh.load_vehicle()
     kc = default_kc(veh)
-    spring = veh.with_changes({"front_suspension.spring.rate": 2.6e5,
-                                "front_suspension.damper.coefficient": 8000.0})
+    spring = veh.with_changes({"front_suspension.spring.rate": 2.6e5, "front_suspension.damper.coefficient": 8000.0})
     assert spring is not veh and default_kc(spring) is kc
     mass = veh.with_changes({"masses.m_sp": veh.masses["m_sp"] + 300.0})
     assert default_kc(mass) is kc
@@ -99,10 +99,10 @@ def test_a_mass_variant_recomputes_the_contact_layers_and_equals_its_cold_run(co
     misses = cache_info()["road_blocks"]["misses"]
     heavy_block = contact_road_block(heavy, grid)
     assert heavy_block is not base_block and cache_info()["road_blocks"]["misses"] == misses + 1
-    assert not np.array_equal(heavy_block, base_block)          # a longer contact patch: other layers
-    assert contact_road_block(heavy, grid) is heavy_block       # and kept for the next run
+    assert not np.array_equal(heavy_block, base_block)  # a longer contact patch: other layers
+    assert contact_road_block(heavy, grid) is heavy_block  # and kept for the next run
     assert not heavy_block.flags.writeable
-    layers = vehicle_contact_layers(heavy, grid)                # the caller's own copy
+    layers = vehicle_contact_layers(heavy, grid)  # the caller's own copy
     assert layers.flags.writeable and np.array_equal(layers.ravel(), heavy_block[7:])
     cached = simulate_rt(heavy, man)
     _assert_bit_equal(cached, _cold_run(changes, "iso5008-rough"))
@@ -113,7 +113,7 @@ def test_bounded_cache_is_lru_bounded_and_guards_identity():
     for i in range(5):
         cache.put(i, f"v{i}")
     assert len(cache) == 3 and cache.get(0) is None and cache.get(1) is None
-    assert cache.get(2) == "v2"                                   # now the most recently used
+    assert cache.get(2) == "v2"  # now the most recently used
     cache.put(5, "v5")
     assert cache.get(3) is None and cache.get(2) == "v2" and len(cache) == 3
 
@@ -125,13 +125,13 @@ def test_bounded_cache_is_lru_bounded_and_guards_identity():
     assert cache.get("k", guard) == "data of the first thing"
     del guard
     gc.collect()
-    for _ in range(50):                                           # ids of dead objects are reused
+    for _ in range(50):  # ids of dead objects are reused
         assert cache.get("k", Thing()) is None
 
 
 def test_the_preparation_caches_are_bounded():
     veh = oh.load_vehicle()
-    for n in range(3, 3 + 20):                                    # more resolutions than the cache keeps
+    for n in range(3, 3 + 20):  # more resolutions than the cache keeps
         default_kc(veh, n, 3)
     for name, info in cache_info().items():
         if name != "parameter_arrays":
@@ -150,12 +150,12 @@ def test_the_array_pool_reuses_only_arrays_no_one_references():
     view = a[10:20]
     del a
     b = pool.empty(1000)
-    assert b.ctypes.data != address                               # a view still uses the first one
+    assert b.ctypes.data != address  # a view still uses the first one
     del view
     c = pool.empty(1000)
     assert c.ctypes.data == address and c.shape == (1000,)
     del b, c
-    big = pool.empty(200_000)                                     # 1.6 MB: over the pool's bound
+    big = pool.empty(200_000)  # 1.6 MB: over the pool's bound
     assert pool.info()["bytes"] <= pool.info()["max_bytes"] and big.size == 200_000
 
 
@@ -170,4 +170,3 @@ def test_a_changed_tyre_file_is_validated_again(tmp_path):
     tir.write_text("\n".join(bad) + "\n", encoding="utf-8")
     with pytest.raises(InvalidValueError, match="FNOMIN"):
         veh.with_changes({"tires.front": str(tir)})
-

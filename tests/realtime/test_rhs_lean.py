@@ -1,5 +1,6 @@
 """The lean right-hand side: a scratch workspace that is really scratch, steps that allocate
 nothing, and a warm-up that leaves a run as it found it."""
+
 import os
 import subprocess
 import sys
@@ -75,16 +76,19 @@ def test_the_integrators_allocate_nothing_per_step():
     allocations -- the driver's, once per 10 ms sample, none of the integrator's (numba's runtime
     counts them: NUMBA_NRT_STATS); the semi-implicit step used to allocate three arrays per step."""
     env = dict(os.environ, NUMBA_NRT_STATS="1", PYTHONPATH=str(ROOT / "src"))
-    res = subprocess.run([sys.executable, "-c", STEP_ALLOCATIONS], capture_output=True, text=True, env=env,
-                         timeout=900, cwd=ROOT)
+    res = subprocess.run(
+        [sys.executable, "-c", STEP_ALLOCATIONS], capture_output=True, text=True, env=env, timeout=900, cwd=ROOT
+    )
     assert res.returncode == 0, res.stderr[-2000:]
     import json
+
     counts = json.loads(res.stdout.strip().splitlines()[-1])
     assert len(set(counts.values())) == 1 and counts["default euler"] < 200, counts
 
 
 def test_warm_up_compiles_a_run_and_leaves_nothing_behind():
     from offhighway.realtime.warm import warm_up
+
     seconds = warm_up(vehicles=("default",))
     assert seconds > 0.0
     veh = oh.load_vehicle()

@@ -1,5 +1,6 @@
 """The structured solve of the real-time model's mass matrix, against NumPy's dense solve and, bit
 for bit, against the dense in-place LDL^T it leaves products out of."""
+
 import numpy as np
 
 from offhighway.realtime.model import WS_B, WS_M, _solve8_mass
@@ -23,11 +24,11 @@ def _mass_like(rng):
 
 def _solve_with(fn, A, b):
     ws = np.full(WS_B + 8, np.nan)
-    ws[WS_M:WS_M + 64] = np.tril(A).ravel()
-    ws[WS_M:WS_M + 64][np.triu_indices(8, 1)[0] * 8 + np.triu_indices(8, 1)[1]] = np.nan   # never read
-    ws[WS_B:WS_B + 8] = b
+    ws[WS_M : WS_M + 64] = np.tril(A).ravel()
+    ws[WS_M : WS_M + 64][np.triu_indices(8, 1)[0] * 8 + np.triu_indices(8, 1)[1]] = np.nan  # never read
+    ws[WS_B : WS_B + 8] = b
     fn(ws, WS_M, WS_B)
-    return ws[WS_B:WS_B + 8].copy()
+    return ws[WS_B : WS_B + 8].copy()
 
 
 def test_structured_solve_solves_the_model_shaped_system():
@@ -54,13 +55,13 @@ def test_structured_solve_never_reads_the_translations_off_diagonal():
     A = _mass_like(rng)
     b = rng.normal(size=8)
     ws = np.full(WS_B + 8, np.nan)
-    ws[WS_M:WS_M + 64] = np.tril(A).ravel()
+    ws[WS_M : WS_M + 64] = np.tril(A).ravel()
     for i, k in ((1, 0), (2, 0), (2, 1)):
         ws[WS_M + 8 * i + k] = np.nan
-    ws[WS_M:WS_M + 64][np.triu_indices(8, 1)[0] * 8 + np.triu_indices(8, 1)[1]] = np.nan
-    ws[WS_B:WS_B + 8] = b
+    ws[WS_M : WS_M + 64][np.triu_indices(8, 1)[0] * 8 + np.triu_indices(8, 1)[1]] = np.nan
+    ws[WS_B : WS_B + 8] = b
     _solve8_mass(ws, WS_M, WS_B)
-    assert np.allclose(ws[WS_B:WS_B + 8], np.linalg.solve(A, b), rtol=1e-10)
+    assert np.allclose(ws[WS_B : WS_B + 8], np.linalg.solve(A, b), rtol=1e-10)
 
 
 def test_the_dense_reference_solves_the_system():
@@ -73,9 +74,9 @@ def test_the_dense_reference_solves_the_system():
         A = B @ B.T + np.diag(10.0 ** rng.uniform(1, 4, size=8))
         b = rng.normal(size=8) * 1e4
         ws = np.full(WS_B + 8, np.nan)
-        ws[WS_M:WS_M + 64] = np.tril(A).ravel()
-        ws[WS_M:WS_M + 64][np.triu_indices(8, 1)[0] * 8 + np.triu_indices(8, 1)[1]] = np.nan   # never read
-        ws[WS_B:WS_B + 8] = b
+        ws[WS_M : WS_M + 64] = np.tril(A).ravel()
+        ws[WS_M : WS_M + 64][np.triu_indices(8, 1)[0] * 8 + np.triu_indices(8, 1)[1]] = np.nan  # never read
+        ws[WS_B : WS_B + 8] = b
         solve8_dense(ws, WS_M, WS_B)
         y = np.linalg.solve(A, b)
-        assert np.allclose(ws[WS_B:WS_B + 8], y, rtol=1e-10, atol=1e-12 * np.max(np.abs(y)))
+        assert np.allclose(ws[WS_B : WS_B + 8], y, rtol=1e-10, atol=1e-12 * np.max(np.abs(y)))

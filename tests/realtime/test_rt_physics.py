@@ -1,5 +1,6 @@
 """Real-time model physics against independent references: equilibrium relations, a straight run,
 the linear single-track (bicycle) model, and a variable-step reference solution."""
+
 import numpy as np
 import pytest
 
@@ -20,7 +21,7 @@ def test_settled_state_reproduces_equilibrium_relations(tractor, bump_setup):
     x = static_state(setup, 0.0, 0.0, 0.0)
     out = np.zeros(N_OUT)
     d, status = evaluate(0.0, x, setup.p, out, True, np.zeros(8))
-    fz = out[list(TYRE_FZ)]                          # tire_fl.fz, fr, rl, rr
+    fz = out[list(TYRE_FZ)]  # tire_fl.fz, fr, rl, rr
     eq = oh.equilibrium(tractor)
     # the RT model lumps exactly as eqs 3.7-3.12: loads agree to 0.1 %
     assert fz[0] == pytest.approx(eq.refined["Fz_tire_f"], rel=1e-3)
@@ -71,8 +72,8 @@ def test_steady_circle_matches_linear_bicycle_model(tractor):
     r = float(np.mean(res["chassis.yaw_rate"][i]))
     delta = float(np.mean(0.5 * (res["steer_fl.angle"][i] + res["steer_fr.angle"][i])))
     ay = float(np.mean(res["chassis.ay"][i]))
-    assert abs(ay) < 1.0                      # low lateral acceleration: the linear range
-    assert ay == pytest.approx(v * r, rel=0.01)   # steady circle: ay = v r
+    assert abs(ay) < 1.0  # low lateral acceleration: the linear range
+    assert ay == pytest.approx(v * r, rel=0.01)  # steady circle: ay = v r
     eq = oh.equilibrium(tractor)
     g, L = tractor.geometry["g"], tractor.geometry["w"]
     tf, tr = tractor.tire("front"), tractor.tire("rear")
@@ -86,6 +87,7 @@ def test_steady_circle_matches_linear_bicycle_model(tractor):
     def trail(tire, fz):
         _fx, fy, _mx, _my, mz = tire.steady_state(fz, 0.0, 0.003, 0.0, vx=v, mode="pure")
         return float(-mz / fy)
+
     t_f, t_r = trail(tf, fzf), trail(tr, fzr)
     K = m * ((b + t_r) / cf - (a - t_f) / cr) / (L - t_f + t_r)
     r_bicycle = v * delta / (L + K * v * v)
@@ -98,6 +100,17 @@ def test_rk4_1ms_agrees_with_variable_step_reference_on_bump(tractor, bump_setup
     man, setup = bump_setup
     ref = reference_rt(tractor, man, setup=setup, duration=4.0)
     res = simulate_rt(tractor, man, method="rk4", step=1e-3, duration=4.0, setup=setup)
-    for name in ("chassis.z", "chassis.roll", "chassis.pitch", "chassis.az", "susp_fl.travel", "susp_fr.travel",
-                 "tire_fl.fz", "tire_fr.fz", "tire_rl.fz", "tire_rr.fz", "wheel_fl.center.z"):
+    for name in (
+        "chassis.z",
+        "chassis.roll",
+        "chassis.pitch",
+        "chassis.az",
+        "susp_fl.travel",
+        "susp_fr.travel",
+        "tire_fl.fz",
+        "tire_fr.fz",
+        "tire_rl.fz",
+        "tire_rr.fz",
+        "wheel_fl.center.z",
+    ):
         assert nrmse(np.interp(ref.t, res.t, res[name]), ref[name]) < 0.1, name

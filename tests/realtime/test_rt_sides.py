@@ -3,6 +3,7 @@ chassis (m r, not the m r^2 of the travel's inertia) by the momentum balance of 
 tractor, against the parallelogram linkage's hand value; the levelling of an off-centre ballast,
 each strut's oil following its own corner's load (the isothermal gas law at rest); the right
 side's channels on a right-side bump as the mirror image of the left side's on a left-side one."""
+
 import dataclasses
 
 import numpy as np
@@ -12,8 +13,20 @@ import offhighway as oh
 from offhighway.kinematics.inertia import inertial_unsprung_mass
 from offhighway.maneuvers.loads import LoadStep
 from offhighway.maneuvers.standard import standard
-from offhighway.realtime.layout import (P_BRAKE_HOLD, P_G, P_M_US, P_U_BRAKE, P_U_DRIVE, X_ANG, X_OMG, X_POS, X_S, X_SD,
-                                        X_VEL, X_W)
+from offhighway.realtime.layout import (
+    P_BRAKE_HOLD,
+    P_G,
+    P_M_US,
+    P_U_BRAKE,
+    P_U_DRIVE,
+    X_ANG,
+    X_OMG,
+    X_POS,
+    X_S,
+    X_SD,
+    X_VEL,
+    X_W,
+)
 from offhighway.realtime.model import evaluate
 from offhighway.realtime.outputs import COLUMNS, N_OUT
 from offhighway.realtime.run import RealtimeRun, level_pose, prepare
@@ -29,8 +42,13 @@ def _free_floating(p, x):
     p[P_G] = 0.0
     p[P_U_DRIVE] = p[P_U_BRAKE] = p[P_BRAKE_HOLD] = 0.0
     x = x.copy()
-    for sl in (slice(X_ANG, X_ANG + 3), slice(X_VEL, X_VEL + 3), slice(X_OMG, X_OMG + 3), slice(X_SD, X_SD + 2),
-               slice(X_W, X_W + 4)):
+    for sl in (
+        slice(X_ANG, X_ANG + 3),
+        slice(X_VEL, X_VEL + 3),
+        slice(X_OMG, X_OMG + 3),
+        slice(X_SD, X_SD + 2),
+        slice(X_W, X_W + 4),
+    ):
         x[sl] = 0.0
     x[X_POS + 2] += 1.0
     return p, x
@@ -54,12 +72,12 @@ def _momentum_rates(p, x, mtot, coupling, moment=None, chassis_inertia=None, h=1
     CoG, S = m_us sum d, e = d(wheel centre)/ds by central differences of the model's own K&C path."""
     dxdt, o = _eval(p, x)
     assert all(o[f"tire_{w}.fz"] == 0.0 for w in ("fl", "fr", "rl", "rr"))
-    a, dW, sdd = dxdt[X_VEL:X_VEL + 3], dxdt[X_OMG:X_OMG + 3], dxdt[X_SD:X_SD + 2]
+    a, dW, sdd = dxdt[X_VEL : X_VEL + 3], dxdt[X_OMG : X_OMG + 3], dxdt[X_SD : X_SD + 2]
     m_us = p[P_M_US]
     P = mtot * a
     H = None if chassis_inertia is None else chassis_inertia @ dW
     for i, tag in enumerate(("fl", "fr")):
-        d = _centre(o, tag) - x[X_POS:X_POS + 3]
+        d = _centre(o, tag) - x[X_POS : X_POS + 3]
         xp, xm = x.copy(), x.copy()
         xp[X_S + i] += h
         xm[X_S + i] -= h
@@ -81,10 +99,11 @@ def test_linkage_coupling_conserves_the_free_tractors_momentum():
     p, x = _free_floating(run.p, run.x0)
     x[X_S], x[X_S + 1] = 0.02, -0.01
     us = [inertial_unsprung_mass(veh, side) for side in ("left", "right")]
-    assert abs(us[0]["coupling"] - us[0]["mass"]) > 0.03 * us[0]["mass"]     # the two differ here
-    P, H, a, sdd = _momentum_rates(p, x, veh.total_mass, [u["coupling"] for u in us], [u["moment"] for u in us],
-                                   run.setup.chassis_inertia)
-    scale = veh.total_mass * np.abs(a).max()                   # N: the struts' push, seen by the chassis
+    assert abs(us[0]["coupling"] - us[0]["mass"]) > 0.03 * us[0]["mass"]  # the two differ here
+    P, H, a, sdd = _momentum_rates(
+        p, x, veh.total_mass, [u["coupling"] for u in us], [u["moment"] for u in us], run.setup.chassis_inertia
+    )
+    scale = veh.total_mass * np.abs(a).max()  # N: the struts' push, seen by the chassis
     assert scale > 1e4 and np.all(np.abs(sdd) > 10.0)
     np.testing.assert_allclose(P, 0.0, atol=1e-9 * scale)
     # the angular momentum about the chassis CoG (its inertia from the lumping), N m
@@ -98,14 +117,18 @@ def test_linkage_coupling_by_hand_on_the_parallelogram():
     rod's.  Free-floating, the model's linear momentum with that hand value stays zero."""
     veh = make_vehicle(PARALLEL, damper_mount="lower_wishbone")
     b = veh.bodies
-    hand = sum(b[n].mass * (b[n].cog[1] - PARALLEL[pivot][1]) / L_ARM
-               for n, pivot in (("wishbone_low", "E1"), ("wishbone_up", "C1")))
+    hand = sum(
+        b[n].mass * (b[n].cog[1] - PARALLEL[pivot][1]) / L_ARM
+        for n, pivot in (("wishbone_low", "E1"), ("wishbone_up", "C1"))
+    )
     hand += b["strut_f"].mass + b["wheel_f"].mass + 0.5 * b["steer_link"].mass
-    m_r2 = sum(b[n].mass * ((b[n].cog[1] - PARALLEL[pivot][1]) ** 2 + (b[n].cog[2] - PARALLEL[pivot][2]) ** 2)
-               / L_ARM ** 2 + b[n].inertia[0, 0] / L_ARM ** 2 for n, pivot in (("wishbone_low", "E1"),
-                                                                                ("wishbone_up", "C1")))
+    m_r2 = sum(
+        b[n].mass * ((b[n].cog[1] - PARALLEL[pivot][1]) ** 2 + (b[n].cog[2] - PARALLEL[pivot][2]) ** 2) / L_ARM**2
+        + b[n].inertia[0, 0] / L_ARM**2
+        for n, pivot in (("wishbone_low", "E1"), ("wishbone_up", "C1"))
+    )
     m_r2 += b["strut_f"].mass + b["wheel_f"].mass + 0.25 * b["steer_link"].mass
-    assert hand - m_r2 > 5.0                                   # kg: what the coupling law tells apart
+    assert hand - m_r2 > 5.0  # kg: what the coupling law tells apart
     setup = prepare(veh, standard("bump", veh, duration=0.2))
     p, x = _free_floating(setup.p, level_pose(setup, 0.0, 0.0, 0.0))
     P, _H, a, sdd = _momentum_rates(p, x, veh.total_mass, [hand, hand])
@@ -153,15 +176,15 @@ def test_off_centre_ballast_each_strut_levels_its_own_corner(hydro, y):
         x = L[0] - L
         oil = res.channels[f"strut_{tag}.oil_volume"]
         F = res.channels[f"strut_{tag}.force"]
-        assert x.max() > 2 * band                             # the ballast pushed it out of the band ...
-        assert abs(x[-1]) < band                               # ... and its own levelling brought it back
+        assert x.max() > 2 * band  # the ballast pushed it out of the band ...
+        assert abs(x[-1]) < band  # ... and its own levelling brought it back
         assert oil[0] == pytest.approx(_gas_law_oil(strut, x[0], F[0]), abs=1e-9)
         # settled (the valve shut for ten thermal time constants): the gas law at the wall temperature
         assert oil[-1] == pytest.approx(_gas_law_oil(strut, x[-1], F[-1]), rel=2e-3)
         end[tag] = (oil[-1], F[-1])
-    assert end[near][1] > end[far][1] + 2000.0                 # N: the near corner carries more
+    assert end[near][1] > end[far][1] + 2000.0  # N: the near corner carries more
     need = strut.levelled_oil(end[near][1]) - strut.levelled_oil(end[far][1])
-    assert need > 1.2 * strut.piston_area * band               # more than the dead band's worth
+    assert need > 1.2 * strut.piston_area * band  # more than the dead band's worth
     assert end[near][0] - end[far][0] == pytest.approx(need, abs=strut.piston_area * 2 * band)
     assert end[near][0] - end[far][0] > 0.2 * need
 
@@ -172,10 +195,12 @@ def test_right_side_channels_mirror_the_left_sides_on_the_mirrored_bump(hydro):
     over a bump under the right wheels, every right-side channel is the left-side channel of the
     bump under the left wheels, the lateral ones negated -- to rounding (1e-7 of each channel's
     range), so a right side reading the left's state, flow or kinematics shows."""
-    runs = {side: RealtimeRun(hydro, standard("bump", hydro, side=side, duration=2.5, x_bump=2.0)).run()
-            for side in ("left", "right")}
+    runs = {
+        side: RealtimeRun(hydro, standard("bump", hydro, side=side, duration=2.5, x_bump=2.0)).run()
+        for side in ("left", "right")
+    }
     L, R = runs["left"], runs["right"]
-    assert np.ptp(L.channels["strut_fl.force"]) > 1.2 * np.ptp(L.channels["strut_fr.force"]) > 0   # one-sided
+    assert np.ptp(L.channels["strut_fl.force"]) > 1.2 * np.ptp(L.channels["strut_fr.force"]) > 0  # one-sided
     pairs = [(a, b) for a, b in (("fl", "fr"), ("fr", "fl"), ("rl", "rr"), ("rr", "rl"))]
     checked = 0
     for a, b in pairs:
@@ -192,5 +217,6 @@ def test_right_side_channels_mirror_the_left_sides_on_the_mirrored_bump(hydro):
             checked += 1
     assert checked >= 4 * 10
     for name, sign in (("chassis.roll", -1.0), ("chassis.y", -1.0), ("chassis.z", 1.0), ("chassis.pitch", 1.0)):
-        np.testing.assert_allclose(sign * R.channels[name], L.channels[name], rtol=0,
-                                   atol=1e-7 * np.ptp(L.channels[name]))
+        np.testing.assert_allclose(
+            sign * R.channels[name], L.channels[name], rtol=0, atol=1e-7 * np.ptp(L.channels[name])
+        )

@@ -1,5 +1,6 @@
 """The real-time model's solver: compiled == uncompiled, batch == single, paced == offline,
 divergence raised, and the default method/step against a 0.1 ms RK4 run."""
+
 import json
 import os
 import subprocess
@@ -12,8 +13,15 @@ import pytest
 
 import offhighway as oh
 from offhighway.errors import InvalidValueError
-from offhighway.realtime import (DEFAULT_METHOD, DEFAULT_STEP, StepDivergedError, prepare, run_paced,
-                                 simulate_batch, simulate_rt)
+from offhighway.realtime import (
+    DEFAULT_METHOD,
+    DEFAULT_STEP,
+    StepDivergedError,
+    prepare,
+    run_paced,
+    simulate_batch,
+    simulate_rt,
+)
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -34,8 +42,9 @@ def test_compiled_and_uncompiled_loops_agree(tractor):
     runs = {}
     for flag in ("0", "1"):
         env = dict(os.environ, NUMBA_DISABLE_JIT=flag, PYTHONPATH=str(ROOT / "src"))
-        out = subprocess.run([sys.executable, "-c", SCRIPT], capture_output=True, text=True, env=env,
-                             timeout=600, cwd=ROOT)
+        out = subprocess.run(
+            [sys.executable, "-c", SCRIPT], capture_output=True, text=True, env=env, timeout=600, cwd=ROOT
+        )
         assert out.returncode == 0, out.stderr[-2000:]
         runs[flag] = json.loads(out.stdout)
     for name, a in runs["0"].items():
@@ -60,6 +69,7 @@ def test_batch_variants_are_bit_equal_to_single_runs(tractor):
 
 def test_the_default_spins_a_short_cycle_and_sleeps_a_long_one():
     from offhighway.realtime.pacing import SPIN_PERIOD_S, SPIN_S, spin_window
+
     assert spin_window(1e-3, None) == 1e-3 and spin_window(SPIN_PERIOD_S, None) == SPIN_PERIOD_S
     assert spin_window(1e-2, None) == SPIN_S and spin_window(1e-3, False) == SPIN_S
     assert spin_window(1e-2, True) == 1e-2
@@ -87,7 +97,7 @@ def test_paced_run_counts_overruns(tractor):
     man = oh.maneuvers.standard("bump", tractor, x_bump=1.0)
     setup = prepare(tractor, man)
     slow = {3, 7, 11}
-    k = iter(range(10 ** 6))
+    k = iter(range(10**6))
 
     def some_slow(t, row):
         if next(k) in slow:
@@ -96,8 +106,7 @@ def test_paced_run_counts_overruns(tractor):
     _, stats = run_paced(tractor, man, duration=0.2, speedup=4.0, setup=setup, on_step=some_slow)
     assert len(slow) <= stats.overruns <= stats.steps
     assert stats.compute_max >= 6e-3
-    _, stats = run_paced(tractor, man, duration=0.1, speedup=4.0, setup=setup,
-                         on_step=lambda t, row: time.sleep(6e-3))
+    _, stats = run_paced(tractor, man, duration=0.1, speedup=4.0, setup=setup, on_step=lambda t, row: time.sleep(6e-3))
     assert stats.overruns == stats.steps
 
 
@@ -109,22 +118,31 @@ def test_divergence_is_raised_with_time_step_and_state(tractor):
         simulate_rt(tractor, man, method="rk3", step=6e-2)
     err = info.value
     assert err.step == 6e-2 and 0 < err.time < man.duration
-    assert "tyre longitudinal relaxation" in err.state       # the spin/slip mode (docs/stability.md)
+    assert "tyre longitudinal relaxation" in err.state  # the spin/slip mode (docs/stability.md)
     assert "diverged" in str(err) and "step 0.06" in str(err) and err.state in str(err)
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name, duration", [("bump", 6.0), ("iso5008-smooth", 8.0), ("iso5008-rough", 8.0),
-                                            ("moose", 6.0)])
+@pytest.mark.parametrize(
+    "name, duration", [("bump", 6.0), ("iso5008-smooth", 8.0), ("iso5008-rough", 8.0), ("moose", 6.0)]
+)
 def test_default_method_within_half_percent_of_fine_rk4(tractor, name, duration):
     from offhighway.channels import VALIDATION_CHANNELS
+
     man = oh.maneuvers.standard(name, tractor)
     setup = prepare(tractor, man)
     dflt = simulate_rt(tractor, man, method=DEFAULT_METHOD, step=DEFAULT_STEP, duration=duration, setup=setup)
     # the reference sampled at the default run's output times: the comparison sees the integration
     # error, not the linear interpolation between a coarser run's samples
-    fine = simulate_rt(tractor, man, method="rk4", step=1e-4, duration=duration, setup=setup,
-                       output_period=float(dflt.t[1] - dflt.t[0]))
+    fine = simulate_rt(
+        tractor,
+        man,
+        method="rk4",
+        step=1e-4,
+        duration=duration,
+        setup=setup,
+        output_period=float(dflt.t[1] - dflt.t[0]),
+    )
     assert np.allclose(fine.t, dflt.t)
     for ch in VALIDATION_CHANNELS:
         ref = fine[ch]

@@ -7,6 +7,7 @@ Fz_r = m g / 2 - Fz_f = 20 313 N.  Tolerance 0.3 % of each load after 3 s standi
 within 0.01 % of them).  A sign error in the unsprung masses' gravity moments (the particle terms
 of ``evaluate_into``) moves about 4.8 kN from the front axle to the rear.
 """
+
 import pytest
 
 import offhighway as oh

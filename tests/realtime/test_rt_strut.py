@@ -2,6 +2,7 @@
 step and its levelling, the strut's modes, the default step's accuracy, batch variants of the
 strut.  References: weight balance (conservation), the strut's closed-form levelled oil volume,
 the thermal time constant, a fine RK4 run."""
+
 import numpy as np
 import pytest
 
@@ -14,8 +15,9 @@ from offhighway.realtime.layout import N_STATES_STRUT, X_STRUT
 from offhighway.realtime.run import RealtimeRun
 from offhighway.validation.compare import nrmse_pct
 
-STRUT_CHANNELS = [f"strut_{s}.{c}" for s in ("fl", "fr") for c in ("force", "pressure", "gas_temperature",
-                                                                    "oil_volume")]
+STRUT_CHANNELS = [
+    f"strut_{s}.{c}" for s in ("fl", "fr") for c in ("force", "pressure", "gas_temperature", "oil_volume")
+]
 
 
 @pytest.fixture(scope="module")
@@ -30,18 +32,20 @@ def load_step(hydro):
 
 def test_the_levelled_static_state_holds_the_design_length_and_the_weight(hydro):
     strut = hydro.front_suspension.strut
-    run = RealtimeRun(hydro, standard("load-step", hydro, duration=0.1))   # standing, before the ballast
+    run = RealtimeRun(hydro, standard("load-step", hydro, duration=0.1))  # standing, before the ballast
     assert run.n_states == N_STATES_STRUT and "front-left strut oil volume" in run.state_names
     out = dict(zip(oh.realtime.outputs.COLUMNS, run.outputs()))
     hp = {s: hydro.hardpoints_side(s) for s in ("left", "right")}
     for tag, side in (("fl", "left"), ("fr", "right")):
         # at the design length, gases at the wall temperature ...
-        assert out[f"susp_{tag}.damper_length"] == pytest.approx(np.linalg.norm(hp[side]["R2"] - hp[side]["R1"]),
-                                                                 abs=1e-9)
+        assert out[f"susp_{tag}.damper_length"] == pytest.approx(
+            np.linalg.norm(hp[side]["R2"] - hp[side]["R1"]), abs=1e-9
+        )
         assert out[f"strut_{tag}.gas_temperature"] == strut.wall_temperature
         # ... with the oil the closed form gives for the force it holds
-        assert out[f"strut_{tag}.oil_volume"] == pytest.approx(strut.levelled_oil(out[f"strut_{tag}.force"]),
-                                                               rel=1e-6, abs=1e-12)
+        assert out[f"strut_{tag}.oil_volume"] == pytest.approx(
+            strut.levelled_oil(out[f"strut_{tag}.force"]), rel=1e-6, abs=1e-12
+        )
     # conservation: the four tyres carry the whole vehicle's weight
     fz = sum(out[f"tire_{w}.fz"] for w in ("fl", "fr", "rl", "rr"))
     assert fz == pytest.approx(hydro.total_mass * hydro.geometry["g"], rel=1e-6)
@@ -53,7 +57,7 @@ def test_a_ballast_set_on_and_taken_off_is_levelled_out(hydro, load_step):
     t = res.t
     band = strut.levelling_dead_band
     L0 = res.channels["susp_fl.damper_length"][0]
-    x = L0 - res.channels["susp_fl.damper_length"]          # strut compression from the design length
+    x = L0 - res.channels["susp_fl.damper_length"]  # strut compression from the design length
     oil = res.channels["strut_fl.oil_volume"]
     on, off = man.load.t_on, man.load.t_off
     # the ballast compresses the strut beyond the dead band, then the levelling brings it back
@@ -90,10 +94,17 @@ def test_the_default_step_is_within_half_a_percent_of_a_fine_rk4_run(hydro, mane
     man = standard(maneuver, hydro, duration=6.0)
     run = RealtimeRun(hydro, man)
     default = run.run()
-    fine = RealtimeRun(hydro, man, method="rk4", step=1e-3, output_period=default.meta["step"] * 5,
-                       setup=run.setup).run()
-    for name in ("susp_fl.travel", "tire_fl.fz", "chassis.az", "strut_fl.force", "strut_fl.pressure",
-                 "strut_fl.gas_temperature"):
+    fine = RealtimeRun(
+        hydro, man, method="rk4", step=1e-3, output_period=default.meta["step"] * 5, setup=run.setup
+    ).run()
+    for name in (
+        "susp_fl.travel",
+        "tire_fl.fz",
+        "chassis.az",
+        "strut_fl.force",
+        "strut_fl.pressure",
+        "strut_fl.gas_temperature",
+    ):
         a = np.interp(fine.t, default.t, default.channels[name])
         assert nrmse_pct(a, fine.channels[name]) < 0.5, name
 
@@ -124,7 +135,7 @@ def test_a_vehicle_without_struts_keeps_its_28_states_and_channels():
 def test_strut_states_out_of_bounds_name_the_state(hydro):
     run = RealtimeRun(hydro, standard("bump", hydro, duration=0.5))
     x = run.get_state()
-    x[X_STRUT] = 5000.0                                     # a gas temperature no strut reaches
+    x[X_STRUT] = 5000.0  # a gas temperature no strut reaches
     run.set_state(x)
     with pytest.raises(oh.realtime.StepDivergedError, match="front-left strut gas temperature"):
         run.run()

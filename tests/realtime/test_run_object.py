@@ -1,6 +1,7 @@
 """The real-time run object: one prepared run that single, paced, batch and reference runs and the
 stability analyser share -- stepping in pieces equals one run, the state can be read and set,
 the guards act in every mode, and preparation derives each thing once."""
+
 import numpy as np
 import pytest
 
@@ -46,16 +47,16 @@ def test_step_equals_advance_and_reset_restarts(tractor, bump):
 
 
 def test_set_state_moves_the_run_and_rejects_bad_states(tractor):
-    man = oh.maneuvers.standard("step-steer", tractor, amplitude=0.0, duration=3.0)   # straight, flat
+    man = oh.maneuvers.standard("step-steer", tractor, amplitude=0.0, duration=3.0)  # straight, flat
     run = RealtimeRun(tractor, man)
     x = run.get_state()
-    x[X_POS + 2] += 0.02                          # drop the chassis from 20 mm above equilibrium
+    x[X_POS + 2] += 0.02  # drop the chassis from 20 mm above equilibrium
     run.set_state(x)
     _o, _t, states = run.advance(150, every=1)
     heave = states[:, X_POS + 2] - run.x0[X_POS + 2]
     assert heave[0] == pytest.approx(0.02)
-    assert np.min(heave) < 0.0 < heave[0]          # it falls through equilibrium ...
-    assert abs(heave[-1]) < 0.25 * 0.02            # ... and the suspension damps it out
+    assert np.min(heave) < 0.0 < heave[0]  # it falls through equilibrium ...
+    assert abs(heave[-1]) < 0.25 * 0.02  # ... and the suspension damps it out
     with pytest.raises(InvalidValueError, match="state"):
         run.set_state(np.zeros(N_STATES - 1))
     bad = run.get_state()
@@ -82,10 +83,12 @@ def test_preparation_derives_the_equilibrium_and_kc_once(tractor, monkeypatch):
     K&C tables."""
     import importlib
     import offhighway.realtime.params as params
+
     eq_mod = importlib.import_module("offhighway.vehicle.equilibrium")
     calls = {"eq": 0, "kc": 0}
     real_eq = eq_mod.equilibrium
     import offhighway.kinematics as kin
+
     real_kc = kin.kc_tables
 
     def counting_eq(v):
@@ -99,7 +102,7 @@ def test_preparation_derives_the_equilibrium_and_kc_once(tractor, monkeypatch):
     monkeypatch.setattr(params, "equilibrium", counting_eq)
     monkeypatch.setattr(eq_mod, "equilibrium", counting_eq)
     monkeypatch.setattr(kin, "kc_tables", counting_kc)
-    veh = oh.load_vehicle()                          # a fresh object: nothing cached for it yet
+    veh = oh.load_vehicle()  # a fresh object: nothing cached for it yet
     man = oh.maneuvers.standard("bump", veh)
     simulate_rt(veh, man, duration=0.05)
     assert calls == {"eq": 1, "kc": 1}
@@ -117,12 +120,13 @@ def test_negative_step_count_is_a_typed_error(tractor, bump):
 def test_kc_tables_are_not_served_stale_after_an_in_place_change(monkeypatch):
     import offhighway.kinematics as kin
     import offhighway.realtime.params as params
+
     calls = []
     real = kin.kc_tables
     monkeypatch.setattr(kin, "kc_tables", lambda *a, **k: calls.append(1) or real(*a, **k))
     veh = oh.load_vehicle()
     a = params.default_kc(veh, 5, 3)
     assert params.default_kc(veh, 5, 3) is a and len(calls) == 1
-    veh.front_suspension.hardpoints["N"][2] += 0.01          # tie-rod inner point moved in place
+    veh.front_suspension.hardpoints["N"][2] += 0.01  # tie-rod inner point moved in place
     b = params.default_kc(veh, 5, 3)
     assert len(calls) == 2 and not np.array_equal(a.get("left", "toe"), b.get("left", "toe"))

@@ -6,6 +6,7 @@ Checks: the left-right load transfer on a cross slope against the hand moment ba
 ``b`` the level front load's lever); a run started from it stays at rest on the brakes' hold law;
 the hydro tractor's struts level to their design length at unequal loads; beyond the tipping and
 sliding points the solve raises typed errors."""
+
 import math
 
 import numpy as np
@@ -45,9 +46,16 @@ class PlaneRoad(Road):
 
 def standing(grade_deg=0.0, cross_deg=0.0, duration=3.0):
     """Standing on the plane, parking brake on with the static hold law."""
-    return Maneuver("slope", "standing on a plane", PlaneRoad(math.radians(grade_deg), math.radians(cross_deg)),
-                    0.0, duration, ("tire_fl.fz",), initial_speed=0.0,
-                    driver_options=dict(parking_brake=True, brake_hold=True))
+    return Maneuver(
+        "slope",
+        "standing on a plane",
+        PlaneRoad(math.radians(grade_deg), math.radians(cross_deg)),
+        0.0,
+        duration,
+        ("tire_fl.fz",),
+        initial_speed=0.0,
+        driver_options=dict(parking_brake=True, brake_hold=True),
+    )
 
 
 def solve(veh, grade=0.0, cross=0.0):
@@ -103,9 +111,9 @@ def test_hydro_struts_level_at_unequal_loads():
     hyd = oh.load_vehicle("hydro")
     st = solve(hyd, cross=10.0)
     l0 = st.strut["fl"]["damper_length"]
-    assert st.strut["fr"]["damper_length"] == pytest.approx(l0, abs=1e-6)     # both at the design length
-    assert st.fz["fr"] > st.fz["fl"] + 3000                                   # downhill side loaded more
-    assert st.strut["fr"]["oil_volume"] > st.strut["fl"]["oil_volume"]        # ... with more oil
+    assert st.strut["fr"]["damper_length"] == pytest.approx(l0, abs=1e-6)  # both at the design length
+    assert st.fz["fr"] > st.fz["fl"] + 3000  # downhill side loaded more
+    assert st.strut["fr"]["oil_volume"] > st.strut["fl"]["oil_volume"]  # ... with more oil
     res = oh.simulate(hyd, standing(0.0, 10.0, duration=2.0), model="rt")
     n = int(round(0.2 / (res.t[1] - res.t[0]))) + 1
     assert np.abs(res["chassis.ay"][:n]).max() < 0.02 and np.abs(res["chassis.az"][:n]).max() < 0.02
@@ -114,11 +122,21 @@ def test_hydro_struts_level_at_unequal_loads():
 
 def test_beyond_the_limits_is_typed(veh):
     # on a plane with the grip of a tilt table's stop bar: the tractor tips (rigid: 45.1 deg)
-    setup = prepare(veh, Maneuver("tilt", "standing", oh.road.tilt_plane(45.0, 0.0, mu=3.0), 0.0, 1.0,
-                                  ("tire_fl.fz",), driver_options=dict(parking_brake=True, brake_hold=True)))
+    setup = prepare(
+        veh,
+        Maneuver(
+            "tilt",
+            "standing",
+            oh.road.tilt_plane(45.0, 0.0, mu=3.0),
+            0.0,
+            1.0,
+            ("tire_fl.fz",),
+            driver_options=dict(parking_brake=True, brake_hold=True),
+        ),
+    )
     with pytest.raises(TippingError, match="tips over"):
         held_static_state(setup, 0.0, 0.0, 0.0, 1e7)
-    with pytest.raises(SlidingError, match="slide"):           # on grip 1 it slides first
+    with pytest.raises(SlidingError, match="slide"):  # on grip 1 it slides first
         solve(veh, cross=45.0)
     with pytest.raises(SlidingError, match="slide"):
         solve(veh, grade=45.0)

@@ -20,6 +20,7 @@ Before the models carried the links' own weight, the real-time model's lumped sp
 (``perc_sprung`` particles at the wheel centre and at the axle CoG) held the strut 20 N below
 the multibody model's (16 005 against 16 025 N).
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -30,7 +31,7 @@ from offhighway.kinematics.solver import solve
 from offhighway.maneuvers import standard
 from offhighway.suspension.templates import template_for
 
-H = 1e-3        # travel step of the central differences [m]
+H = 1e-3  # travel step of the central differences [m]
 MIRROR = np.array([1.0, -1.0, 1.0])
 FRONT_BODIES = ("wheel_f", "strut_f", "wishbone_up", "wishbone_low", "steer_link")
 

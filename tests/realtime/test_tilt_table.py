@@ -43,6 +43,7 @@ models start from the same (level-body) static state and follow the same transie
 RT and MB transfers agree to 0.4 % and agree with the hand balance (the posts tilt the contact points
 about the world x axis, the same balance to cos(beta) = 0.9994).  Same 2 % tolerance.
 """
+
 import math
 
 import numpy as np
@@ -53,7 +54,7 @@ from offhighway.kinematics import motion_ratio
 from offhighway.maneuvers.standard import Maneuver
 from offhighway.road.base import FlatRoad, Road
 
-BETA = math.radians(2.0)   # at 3 deg and more the RT static solve fails (a start-pose problem)
+BETA = math.radians(2.0)  # at 3 deg and more the RT static solve fails (a start-pose problem)
 WHEELS = ("fl", "fr", "rl", "rr")
 #: bodies of the vehicle file that exist once per side (the rest once)
 PER_SIDE = ("wheel_f", "wheel_r", "strut_f", "strut_r", "wishbone_up", "wishbone_low", "steer_link")
@@ -97,14 +98,16 @@ class TiltPosts:
 
 def _front_roll_centre_height(hp):
     """Front-view kinematic roll centre of the double wishbone (left hardpoints, y-z plane) [m]."""
+
     def line(inner1, inner2, outer):
         yi, zi = 0.5 * (hp[inner1][1] + hp[inner2][1]), 0.5 * (hp[inner1][2] + hp[inner2][2])
         return np.array([yi, zi]), np.array([hp[outer][1] - yi, hp[outer][2] - zi])
+
     pu, du = line("C1", "C2", "K")
     pl, dl = line("E1", "E2", "D")
     s = np.linalg.solve(np.column_stack([du, -dl]), pl - pu)
-    ic = pu + s[0] * du                                     # instant centre
-    b = np.array([hp["B"][1], hp["B"][2]])                  # contact patch
+    ic = pu + s[0] * du  # instant centre
+    b = np.array([hp["B"][1], hp["B"][2]])  # contact patch
     return float(b[1] + (ic[1] - b[1]) * (0.0 - b[0]) / (ic[0] - b[0]))
 
 
@@ -117,13 +120,13 @@ def hand_transfer(veh, beta):
         n = 2 if name in PER_SIDE else 1
         S += n * body.mass * float(body.cog[2])
         m_tot += n * body.mass
-    assert m_tot == pytest.approx(veh.total_mass, rel=1e-9)        # every body counted once per copy
+    assert m_tot == pytest.approx(veh.total_mass, rel=1e-9)  # every body counted once per copy
     t_f, t_r = float(veh.geometry["track_f"]), float(veh.geometry["track_r"])
     spring = veh.raw["front_suspension"]["spring"]
     assert spring["type"] == "linear"
     k_wheel = float(spring["rate"]) * motion_ratio(veh) ** 2
     c_f, c_r = veh.tire("front").vertical_stiffness, veh.tire("rear").vertical_stiffness
-    K_sf, K_tf, K_r = k_wheel * t_f ** 2 / 2, c_f * t_f ** 2 / 2, c_r * t_r ** 2 / 2
+    K_sf, K_tf, K_r = k_wheel * t_f**2 / 2, c_f * t_f**2 / 2, c_r * t_r**2 / 2
     K_f = 1.0 / (1.0 / K_sf + 1.0 / K_tf)
     phi = g * math.sin(beta) * S / (K_f + K_r - g * math.cos(beta) * S)
     d_f, d_r = K_f * phi / (t_f / 2), K_r * phi / (t_r / 2)
@@ -149,10 +152,11 @@ def test_hand_model_assumptions(veh):
 
 
 def test_tilted_road_load_transfer_matches_hand_balance(veh):
-    man = Maneuver("tilt", "standing on a 2 deg side slope", TiltedRoad(BETA), 0.0, 30.0, ("tire_fl.fz",),
-                   initial_speed=0.0)
+    man = Maneuver(
+        "tilt", "standing on a 2 deg side slope", TiltedRoad(BETA), 0.0, 30.0, ("tire_fl.fz",), initial_speed=0.0
+    )
     res = oh.simulate(veh, man, model="rt")
-    n_tail = (len(res["tire_fl.fz"]) - 1) // 15          # the last 2 s of 30 s
+    n_tail = (len(res["tire_fl.fz"]) - 1) // 15  # the last 2 s of 30 s
     total, front, rear = _transfer(res, n_tail)
     hand_total, hand_f, hand_r, hand_phi, hand_moment = hand_transfer(veh, BETA)
     t_f, t_r = float(veh.geometry["track_f"]), float(veh.geometry["track_r"])
@@ -167,8 +171,16 @@ def test_tilted_road_load_transfer_matches_hand_balance(veh):
 
 def test_tilt_posts_rt_matches_multibody(veh):
     t_f, t_r = float(veh.geometry["track_f"]), float(veh.geometry["track_r"])
-    man = Maneuver("tilt-posts", "standing on posts tilting it by 2 deg", FlatRoad(), 0.0, 20.0, ("tire_fl.fz",),
-                   initial_speed=0.0, posts=TiltPosts(BETA, t_f, t_r))
+    man = Maneuver(
+        "tilt-posts",
+        "standing on posts tilting it by 2 deg",
+        FlatRoad(),
+        0.0,
+        20.0,
+        ("tire_fl.fz",),
+        initial_speed=0.0,
+        posts=TiltPosts(BETA, t_f, t_r),
+    )
     rt = _transfer(oh.simulate(veh, man, model="rt"), 1)
     mb = _transfer(oh.simulate(veh, man, model="mb"), 1)
     hand_total = hand_transfer(veh, BETA)[0]

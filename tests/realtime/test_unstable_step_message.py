@@ -4,6 +4,7 @@ says so, with the numbers; the message suggests no option the command line does 
 Explicit Euler is stable for an eigenvalue ``lam`` of the linearised model while
 ``|1 + h lam| <= 1``, i.e. up to ``h = -2 Re(lam) / |lam|^2``: the limit is the smallest of those
 over the start state's eigenvalues (the marginal, neutral ones -- position, heading -- excepted)."""
+
 from __future__ import annotations
 
 import re
@@ -36,8 +37,11 @@ def test_an_unstable_euler_step_is_named_as_the_likely_cause(tractor):
     with pytest.raises(SimulationError) as ei:
         oh.simulate(tractor, man, model="rt", method="euler", step=0.05)
     msg = str(ei.value)
-    m = re.match(r"step 50 ms exceeds the largest stable step ([\d.]+) ms for euler at the start state: "
-                 r"real-time model", msg)
+    m = re.match(
+        r"step 50 ms exceeds the largest stable step ([\d.]+) ms for euler at the start state: "
+        r"real-time model",
+        msg,
+    )
     assert m, msg
     assert float(m.group(1)) == pytest.approx(1e3 * euler_limit(tractor, man), rel=0.01)
     # no Python and no option the command line lacks
@@ -50,6 +54,7 @@ def test_a_failure_within_the_stable_step_keeps_its_own_message(tractor):
     import copy
     from pathlib import Path
     from offhighway.vehicle.loader import vehicle_from_dict
+
     data = copy.deepcopy(dict(tractor.raw))
     data["front_suspension"]["spring"]["rate"] = 0.01 * tractor.front_suspension.spring.rate
     data["front_suspension"]["end_stops"] = {"stiffness": 1e2, "damping": 0.0}

@@ -1,5 +1,6 @@
 """The road each axle's tyres see: the tandem-cam effective road on a grid (enveloping tyres)
 against its hand geometry and against the tyre package's own per-point enveloping contact."""
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -30,7 +31,8 @@ class StepRoad(Road):
     def _height(self, x, y):
         return np.where(x >= 0.0, self.H, 0.0)
 
-R0, A = 0.685, 0.2          # cam size and contact half length of the hand checks [m]
+
+R0, A = 0.685, 0.2  # cam size and contact half length of the hand checks [m]
 DX = 0.01
 
 
@@ -42,7 +44,7 @@ def _cam_on_step(y, x_step, H, ae, be, ce):
     u = (x_step - y) / ae
     if u >= 1.0:
         return 0.0
-    return max(0.0, H - be * (1.0 - (1.0 - u ** ce) ** (1.0 / ce)))
+    return max(0.0, H - be * (1.0 - (1.0 - u**ce) ** (1.0 / ce)))
 
 
 def test_flat_and_inclined_profiles_keep_their_slope():
@@ -52,10 +54,10 @@ def test_flat_and_inclined_profiles_keep_their_slope():
     s = 0.04
     ramp = (s * xs)[:, None] * np.ones(3)
     env = enveloped_profile(ramp, DX, R0, A)
-    inner = slice(int(1.5 / DX), int(4.5 / DX))                      # away from the held ends
+    inner = slice(int(1.5 / DX), int(4.5 / DX))  # away from the held ends
     lift = env[inner] - ramp[inner]
-    assert np.ptp(lift) < 1e-12                                      # a constant lift: the slope is kept
-    assert 0.0 <= lift[0, 0] < 2e-3                                  # of second order in the slope
+    assert np.ptp(lift) < 1e-12  # a constant lift: the slope is kept
+    assert 0.0 <= lift[0, 0] < 2e-3  # of second order in the slope
 
 
 def test_step_is_the_mean_of_two_cams_by_hand():
@@ -63,13 +65,14 @@ def test_step_is_the_mean_of_two_cams_by_hand():
     xs = np.arange(0.0, 6.0, DX)
     z = np.where(xs >= x_step - 1e-9, H, 0.0)[:, None]
     env = enveloped_profile(z, DX, R0, A)[:, 0]
-    d = round(0.8 * A / DX) * DX                                     # half the tandem base, on the samples
-    hand = np.array([0.5 * (_cam_on_step(x + d, x_step, H, R0, R0, 1.8) + _cam_on_step(x - d, x_step, H, R0, R0, 1.8))
-                     for x in xs])
+    d = round(0.8 * A / DX) * DX  # half the tandem base, on the samples
+    hand = np.array(
+        [0.5 * (_cam_on_step(x + d, x_step, H, R0, R0, 1.8) + _cam_on_step(x - d, x_step, H, R0, R0, 1.8)) for x in xs]
+    )
     assert np.max(np.abs(env - hand)) < 1e-12
     assert np.all(np.diff(env) >= 0.0) and env[0] == 0.0 and env[-1] == H
     rising = xs[(env > 0.02 * H) & (env < 0.98 * H)]
-    assert rising.max() - rising.min() > 2 * d                       # a ramp at least the tandem base long
+    assert rising.max() - rising.min() > 2 * d  # a ramp at least the tandem base long
 
 
 def test_grid_layer_equals_the_tyre_packages_enveloping_contact_on_a_bump():
@@ -80,15 +83,15 @@ def test_grid_layer_equals_the_tyre_packages_enveloping_contact_on_a_bump():
     fz = 13_500.0
     rho = float(tire.static_deflection(fz))
     layers = contact_layers(grid, tire, tire.with_contact("point"), fz, fz)
-    assert np.array_equal(layers[1], grid.z)                         # the point-contact axle sees the road
-    j = int(round((1.0 - grid.y0) / grid.dy))                        # the left wheel's track, y = 1 m
+    assert np.array_equal(layers[1], grid.z)  # the point-contact axle sees the road
+    j = int(round((1.0 - grid.y0) / grid.dy))  # the left wheel's track, y = 1 m
     for x in (1.6, 1.8, 2.0, 2.1, 2.25, 2.5, 2.7, 2.9):
         i = int(round((x - grid.x0) / grid.dx))
         c = tire.contact(road, [x, 1.0, R0], [0.0, 1.0, 0.0], deflection_hint=rho)
         assert layers[0][i, j] == pytest.approx(c.road_height, abs=1.5e-3), x
-    assert layers[0][:, j].max() < 0.08                              # lower than the bump: the tyre bridges it
+    assert layers[0][:, j].max() < 0.08  # lower than the bump: the tyre bridges it
     wide = np.flatnonzero(layers[0][:, j] > 1e-4)
-    assert (wide[-1] - wide[0]) * grid.dx > 1.5 * 0.5                # and longer
+    assert (wide[-1] - wide[0]) * grid.dx > 1.5 * 0.5  # and longer
 
 
 def test_vehicle_layers_use_the_static_loads_and_leave_a_flat_grid_alone():
@@ -103,11 +106,12 @@ def test_vehicle_layers_use_the_static_loads_and_leave_a_flat_grid_alone():
         a = contact_half_length(float(t.static_deflection(eq[key])), t.unloaded_radius)
         want = enveloped_profile(step.z, DX, t.unloaded_radius, a)
         assert np.array_equal(layers[k], want)
-    assert not np.array_equal(layers[0], layers[1])                  # different tyres, different roads
+    assert not np.array_equal(layers[0], layers[1])  # different tyres, different roads
 
 
 def test_bad_cam_inputs_raise_a_typed_error():
     from offhighway.errors import InvalidValueError
+
     with pytest.raises(InvalidValueError, match="dx"):
         enveloped_profile(np.zeros((5, 2)), -0.01, R0, A)
     with pytest.raises(InvalidValueError, match="half_length"):

@@ -1,4 +1,5 @@
 """Reference road files (read in place from ../shared/reference/roads) and malformed input."""
+
 from pathlib import Path
 
 import numpy as np
@@ -23,9 +24,14 @@ def _crg_grid_from_text(path):
     lines = path.read_text().splitlines()
     k = next(i for i, l in enumerate(lines) if l.startswith("$$$$"))
     rows = []
-    for l in lines[k + 1:]:
+    for l in lines[k + 1 :]:
         if l.strip():
-            rows.append([np.nan if "*missing*" in l[j:j + 10] else float(l[j:j + 10]) for j in range(0, len(l.rstrip()), 10)])
+            rows.append(
+                [
+                    np.nan if "*missing*" in l[j : j + 10] else float(l[j : j + 10])
+                    for j in range(0, len(l.rstrip()), 10)
+                ]
+            )
     return np.array(rows)
 
 
@@ -39,7 +45,7 @@ def test_crg_heights_at_grid_points_and_missing_cells():
     u = np.arange(nu) * 1.0
     v = (np.arange(nv) - (nv - 1) / 2) * 0.5
     U, V = np.meshgrid(u, v, indexing="ij")
-    h = road.height(U, V)          # straight refline from the origin, heading 0: x = u, y = v
+    h = road.height(U, V)  # straight refline from the origin, heading 0: x = u, y = v
     ok = ~np.isnan(z)
     np.testing.assert_allclose(h[ok], z[ok], atol=1e-9)
     # OpenCRG default GRID_NAN_MODE 2: a missing cell takes the last valid value of its cross section
@@ -111,13 +117,21 @@ def test_crg_curved_reference_line(tmp_path):
     assert float(u) == pytest.approx(20.5, abs=1e-6) and float(v) == pytest.approx(0.5, abs=1e-6)
 
 
-@pytest.mark.parametrize("text,match", [
-    ("$ROAD_CRG\nREFERENCE_LINE_INCREMENT = abc\n$KD_Definition\n#:LRFI\nD:long section 1,m\nD:long section 2,m\n$$$$\n 0.0 0.0\n 0.0 0.0\n",
-     "REFERENCE_LINE_INCREMENT"),
-    ("$KD_Definition\n#:LRFI\nD:long section 1,m\nD:long section 2,m\n$$$$\n 0.0000000 0.0000000\n 0.0000000 x.0000000\n", "line 7"),
-    ("$KD_Definition\n#:KRBI\nD:long section 1,m\n$$$$\n", "KRBI"),
-    ("$ROAD_CRG\nREFERENCE_LINE_INCREMENT = 1\n", "KD_Definition"),
-])
+@pytest.mark.parametrize(
+    "text,match",
+    [
+        (
+            "$ROAD_CRG\nREFERENCE_LINE_INCREMENT = abc\n$KD_Definition\n#:LRFI\nD:long section 1,m\nD:long section 2,m\n$$$$\n 0.0 0.0\n 0.0 0.0\n",
+            "REFERENCE_LINE_INCREMENT",
+        ),
+        (
+            "$KD_Definition\n#:LRFI\nD:long section 1,m\nD:long section 2,m\n$$$$\n 0.0000000 0.0000000\n 0.0000000 x.0000000\n",
+            "line 7",
+        ),
+        ("$KD_Definition\n#:KRBI\nD:long section 1,m\n$$$$\n", "KRBI"),
+        ("$ROAD_CRG\nREFERENCE_LINE_INCREMENT = 1\n", "KD_Definition"),
+    ],
+)
 def test_crg_malformed(tmp_path, text, match):
     f = tmp_path / "bad.crg"
     f.write_text(text)
@@ -132,7 +146,7 @@ def test_rdf_heights_units_and_extent():
     # independent read of (XZ_DATA): X Z_left Z_right in metres
     lines = RDF.read_text().splitlines()
     k = next(i for i, l in enumerate(lines) if l.strip() == "(XZ_DATA)")
-    data = np.array([[float(t) for t in l.split()] for l in lines[k + 1:] if l.strip()])
+    data = np.array([[float(t) for t in l.split()] for l in lines[k + 1 :] if l.strip()])
     np.testing.assert_allclose(road.height(data[:, 0], 0.5), data[:, 1], atol=1e-12)
     np.testing.assert_allclose(road.height(data[:, 0], -0.5), data[:, 2], atol=1e-12)
     assert road.height(45.25, 0.0) == pytest.approx(0.5 * (0.036 + 0.137))
@@ -163,16 +177,19 @@ def test_rdf_units_offset_rotation(tmp_path):
     road = load_rdf(f, track=0.2)
     # road x axis = inertial +y (90 deg); lengths in mm; offset 10 mm
     assert road.height(0.0, 1.0) == pytest.approx(0.01 + 0.5 * (0.1 + 0.05), abs=1e-12)
-    assert road.height(-0.3, 1.0) == pytest.approx(0.01 + 0.1)   # x_road = 1 m, y_road = +0.3 (left)
+    assert road.height(-0.3, 1.0) == pytest.approx(0.01 + 0.1)  # x_road = 1 m, y_road = +0.3 (left)
     assert road.height(0.3, 1.0) == pytest.approx(0.01 + 0.05)
 
 
-@pytest.mark.parametrize("patch,exc,match", [
-    (("LENGTH = 'mm'", "LENGTH = 'furlong'"), UnitError, "LENGTH"),
-    (("1000 100 50", "1000 1x0 50"), FileFormatError, "line 12"),
-    (("2000 0 0", "500 0 0"), FileFormatError, "line 13"),
-    (("ROAD_TYPE = 'poly_line'", "ROAD_TYPE = 'flat'"), FileFormatError, "ROAD_TYPE"),
-])
+@pytest.mark.parametrize(
+    "patch,exc,match",
+    [
+        (("LENGTH = 'mm'", "LENGTH = 'furlong'"), UnitError, "LENGTH"),
+        (("1000 100 50", "1000 1x0 50"), FileFormatError, "line 12"),
+        (("2000 0 0", "500 0 0"), FileFormatError, "line 13"),
+        (("ROAD_TYPE = 'poly_line'", "ROAD_TYPE = 'flat'"), FileFormatError, "ROAD_TYPE"),
+    ],
+)
 def test_rdf_malformed(tmp_path, patch, exc, match):
     f = tmp_path / "bad.rdf"
     f.write_text(RDF_MM.replace(*patch))

@@ -16,6 +16,7 @@ Hand values from that definition (not from the generator):
 * no content above 6.25 cycles/m: < 1 % of the variance above 7 cycles/m (the taper leaks a little);
 * the documented statistics table (RMS, peak-to-peak, correlation) to its printed digits.
 """
+
 import numpy as np
 import pytest
 
@@ -36,7 +37,7 @@ def test_synthetic_track_statistics(kind):
     assert x[0] == 0.0 and x[-1] == pytest.approx(L)
     assert np.diff(x) == pytest.approx(0.08, rel=0.01)
     assert min(zl.min(), zr.min()) == 0.0 and zl[0] == zl[-1] == zr[0] == zr[-1] == 0.0
-    sigma = np.sqrt(d["Gd"] * N0 ** 2 * (1 / 0.1 - 1 / 6.25))
+    sigma = np.sqrt(d["Gd"] * N0**2 * (1 / 0.1 - 1 / 6.25))
     interior = (x >= 0.5) & (x <= L - 0.5)
     dx = x[1] - x[0]
     for z in (zl, zr):
@@ -55,4 +56,4 @@ def test_synthetic_track_statistics(kind):
         assert 1000 * st[side]["rms"] == pytest.approx(rms, abs=0.05)
         assert 1000 * st[side]["peak_to_peak"] == pytest.approx(p2p, abs=0.5)
     assert st["left_right_correlation"] == pytest.approx(d["corr"], abs=0.005)
-    assert abs(st["left_right_correlation"]) < 0.5          # uncorrelated tracks (one realisation)
+    assert abs(st["left_right_correlation"]) < 0.5  # uncorrelated tracks (one realisation)

@@ -1,5 +1,6 @@
 """One ISO 8608 profile (``random_profile``): stations and heights pair up, the profile closes on
 itself, and its variance is the PSD's integral over the band (Parseval, and the closed form)."""
+
 import numpy as np
 import pytest
 
@@ -26,5 +27,5 @@ def test_variance_is_the_psd_integral_over_the_band():
     band = n[(n >= n_min) & (n <= n_max)]
     parseval = float(np.sum(gd * (band / N0) ** -2.0 * dn))
     assert np.var(z[:-1]) == pytest.approx(parseval, rel=1e-9)
-    closed_form = gd * N0 ** 2 * (1.0 / n_min - 1.0 / n_max)
+    closed_form = gd * N0**2 * (1.0 / n_min - 1.0 / n_max)
     assert np.var(z[:-1]) == pytest.approx(closed_form, rel=0.02)

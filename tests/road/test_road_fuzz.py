@@ -11,6 +11,7 @@ Seeds: the third-party reference files (read in place, skipped when absent) and 
 inline files that use the keys the reference files do not (heading channel, modifiers,
 options, units, rotation).  About 300 examples in all, a few seconds.
 """
+
 from __future__ import annotations
 
 import math
@@ -115,8 +116,11 @@ def _seeds():
         p = REF / name
         if p.exists():
             out.append((name, suffix, p.read_bytes()))
-    out += [("curved", ".crg", CURVED_CRG.encode()), ("positioned", ".crg", POSITIONED_CRG.encode()),
-            ("units", ".rdf", UNITS_RDF.encode())]
+    out += [
+        ("curved", ".crg", CURVED_CRG.encode()),
+        ("positioned", ".crg", POSITIONED_CRG.encode()),
+        ("units", ".rdf", UNITS_RDF.encode()),
+    ]
     return out
 
 
@@ -127,19 +131,43 @@ RDF_SEEDS = [s for s in SEEDS if s[1] == ".rdf"]
 # ----------------------------------------------------------------------------- mutations
 NUMBER_RE = re.compile(rb"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
 
-special = st.sampled_from([b"nan", b"NaN", b"inf", b"-inf", b"1e308", b"-1e308", b"1e-308", b"0", b"-0",
-                           b"0.0", b"1e9", b"1e10", b"", b"*missing*", b"abc", b"1,5", b"--1", b"1e", b".",
-                           b"2.000000000+e00", b"\xff\xfe", b"9" * 400])
+special = st.sampled_from(
+    [
+        b"nan",
+        b"NaN",
+        b"inf",
+        b"-inf",
+        b"1e308",
+        b"-1e308",
+        b"1e-308",
+        b"0",
+        b"-0",
+        b"0.0",
+        b"1e9",
+        b"1e10",
+        b"",
+        b"*missing*",
+        b"abc",
+        b"1,5",
+        b"--1",
+        b"1e",
+        b".",
+        b"2.000000000+e00",
+        b"\xff\xfe",
+        b"9" * 400,
+    ]
+)
 finite_floats = st.floats(allow_nan=True, allow_infinity=True).map(lambda v: repr(v).encode())
-ints = st.integers(min_value=-10 ** 30, max_value=10 ** 30).map(lambda v: str(v).encode())
+ints = st.integers(min_value=-(10**30), max_value=10**30).map(lambda v: str(v).encode())
 words = st.text(alphabet=st.characters(codec="latin-1"), max_size=12).map(lambda s: s.encode("latin-1"))
 token = st.one_of(special, finite_floats, ints, words)
 
 
 @st.composite
 def mutation(draw, data: bytes) -> bytes:
-    kind = draw(st.sampled_from(["number", "number", "number", "delete", "duplicate", "swap", "truncate",
-                                 "splice", "random"]))
+    kind = draw(
+        st.sampled_from(["number", "number", "number", "delete", "duplicate", "swap", "truncate", "splice", "random"])
+    )
     lines = data.split(b"\n")
     if kind == "number":
         spans = [m.span() for m in NUMBER_RE.finditer(data)]
@@ -149,16 +177,16 @@ def mutation(draw, data: bytes) -> bytes:
         return data[:a] + draw(token) + data[b:]
     if kind == "delete":
         i = draw(st.integers(0, len(lines) - 1))
-        return b"\n".join(lines[:i] + lines[i + 1:])
+        return b"\n".join(lines[:i] + lines[i + 1 :])
     if kind == "duplicate":
         i = draw(st.integers(0, len(lines) - 1))
-        return b"\n".join(lines[:i + 1] + lines[i:])
+        return b"\n".join(lines[: i + 1] + lines[i:])
     if kind == "swap":
         i, j = draw(st.integers(0, len(lines) - 1)), draw(st.integers(0, len(lines) - 1))
         lines[i], lines[j] = lines[j], lines[i]
         return b"\n".join(lines)
     if kind == "truncate":
-        return data[:draw(st.integers(0, len(data)))]
+        return data[: draw(st.integers(0, len(data)))]
     if kind == "splice":
         k = draw(st.integers(0, len(data)))
         return data[:k] + draw(st.binary(min_size=1, max_size=16)) + data[k:]
@@ -176,8 +204,10 @@ def mutated_file(draw, seeds):
 @contextmanager
 def time_limit(seconds: float):
     """Fail (instead of hanging) when the body takes longer than ``seconds``."""
+
     def alarm(signum, frame):
         raise TimeoutError(f"road reader ran past {seconds} s")
+
     old = signal.signal(signal.SIGALRM, alarm)
     signal.setitimer(signal.ITIMER_REAL, seconds)
     try:
@@ -207,30 +237,36 @@ def _check(tmp_path, name, suffix, data, extension):
     f.write_bytes(data)
     with time_limit(10.0):
         try:
-            road = load_crg(f, extension=extension) if suffix == ".crg" else \
-                load_rdf(f, extension="error" if extension == "file" else extension)
+            road = (
+                load_crg(f, extension=extension)
+                if suffix == ".crg"
+                else load_rdf(f, extension="error" if extension == "file" else extension)
+            )
         except OffhighwayError as exc:
             msg = str(exc)
             assert "\n" not in msg and str(f) in msg, msg
             return
         X, Y = _query_points(road)
-        for x, y in zip(X, Y):            # one by one: an error at one point must not hide others
+        for x, y in zip(X, Y):  # one by one: an error at one point must not hide others
             try:
                 z = road.height(x, y)
             except OffhighwayError:
                 continue
             assert np.all(np.isfinite(z)), (x, y, z)
         try:
-            z = road.height(X, Y)          # and all at once
+            z = road.height(X, Y)  # and all at once
         except OffhighwayError:
             return
         assert z.shape == X.shape and np.all(np.isfinite(z))
         assert math.isfinite(road.mu)
 
 
-FUZZ = settings(max_examples=120, deadline=None, database=None,
-                suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow,
-                                       HealthCheck.data_too_large])
+FUZZ = settings(
+    max_examples=120,
+    deadline=None,
+    database=None,
+    suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow, HealthCheck.data_too_large],
+)
 
 
 @FUZZ
@@ -246,12 +282,43 @@ def test_fuzz_rdf(tmp_path, case, extension):
 
 
 # ----------------------------------------------------------------------------- road specs
-spec_head = st.sampled_from(["iso8608", "ISO8608", "iso5008", "bump", "flat", "iso8608x", "", "road.crg",
-                             "nowhere/road.rdf"])
+spec_head = st.sampled_from(
+    ["iso8608", "ISO8608", "iso5008", "bump", "flat", "iso8608x", "", "road.crg", "nowhere/road.rdf"]
+)
 spec_part = st.one_of(
-    st.sampled_from(["A", "C", "H", "Z", "c", "AB", "smooth", "rough", "wet", "0", "7", "-1", "abc", "1e3",
-                     "99999999999999999999", "length=50", "length=1e9", "length=nan", "length=", "dx=0.1",
-                     "dx=0", "dx=inf", "dx=1e-9", "seed=3", "class=B", "speed=3", "=", "", " "]),
+    st.sampled_from(
+        [
+            "A",
+            "C",
+            "H",
+            "Z",
+            "c",
+            "AB",
+            "smooth",
+            "rough",
+            "wet",
+            "0",
+            "7",
+            "-1",
+            "abc",
+            "1e3",
+            "99999999999999999999",
+            "length=50",
+            "length=1e9",
+            "length=nan",
+            "length=",
+            "dx=0.1",
+            "dx=0",
+            "dx=inf",
+            "dx=1e-9",
+            "seed=3",
+            "class=B",
+            "speed=3",
+            "=",
+            "",
+            " ",
+        ]
+    ),
     st.text(alphabet="0123456789.e-+=:abcdxlngthsC ", max_size=10),
 )
 
@@ -273,11 +340,11 @@ def test_fuzz_spec(spec):
             assert "\n" not in str(exc)
             return
         if kind == "iso8608" and args["length"] / args["dx"] > 20_000:
-            return                     # valid, only slow to build; the bounds are tested elsewhere
+            return  # valid, only slow to build; the bounds are tested elsewhere
         try:
             road = from_spec(spec)
         except OffhighwayError:
-            assert kind == "file"      # a file that does not exist
+            assert kind == "file"  # a file that does not exist
             return
         X, Y = _query_points(road)
         assert np.all(np.isfinite(road.height(X, Y)))

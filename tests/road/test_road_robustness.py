@@ -4,6 +4,7 @@ path, the line and the value -- never a raw exception, never a NaN height.
 Each test pins one kind of bad input (a value that would reach numpy or scipy unchecked, or make
 NaN heights) to its typed error; ``test_road_fuzz.py`` looks for more.
 """
+
 from __future__ import annotations
 
 import math
@@ -14,8 +15,18 @@ import numpy as np
 import pytest
 
 from offhighway.errors import FileFormatError, InvalidValueError, MissingFieldError, OffhighwayError, UnitError
-from offhighway.road import (FlatRoad, RoadExtentError, TrackRoad, bump, from_spec, iso8608, load, load_crg,
-                             load_rdf, parse_spec)
+from offhighway.road import (
+    FlatRoad,
+    RoadExtentError,
+    TrackRoad,
+    bump,
+    from_spec,
+    iso8608,
+    load,
+    load_crg,
+    load_rdf,
+    parse_spec,
+)
 from offhighway.road.crg import MIN_INCREMENT
 from offhighway.road.grid import MAX_GRID_CELLS, sample_road
 from offhighway.road.iso8608 import MAX_PROFILE_POINTS
@@ -63,8 +74,13 @@ def test_crg_reference_line_increment_bad(tmp_path, value):
     # nan/inf/1e308 and 0 are not increments: a typed error, not scipy's or numpy's
     text = _text(CRG).replace("REFERENCE_LINE_INCREMENT = 1.0", f"REFERENCE_LINE_INCREMENT = {value}")
     f = _write(tmp_path, "uinc.crg", text)
-    _raises_at(InvalidValueError, f, _line_of(text, "REFERENCE_LINE_INCREMENT"), "REFERENCE_LINE_INCREMENT",
-               lambda: load_crg(f))
+    _raises_at(
+        InvalidValueError,
+        f,
+        _line_of(text, "REFERENCE_LINE_INCREMENT"),
+        "REFERENCE_LINE_INCREMENT",
+        lambda: load_crg(f),
+    )
 
 
 @pytest.mark.parametrize("value", ["0", "nan", "-0.5", "1e308"])
@@ -72,12 +88,18 @@ def test_crg_long_section_v_increment_bad(tmp_path, value):
     # 0 would make a zero-width grid (NaN heights on its centre line)
     text = _text(CRG).replace("LONG_SECTION_V_INCREMENT = 0.50", f"LONG_SECTION_V_INCREMENT = {value}")
     f = _write(tmp_path, "vinc.crg", text)
-    _raises_at(InvalidValueError, f, _line_of(text, "LONG_SECTION_V_INCREMENT"), "LONG_SECTION_V_INCREMENT",
-               lambda: load_crg(f))
+    _raises_at(
+        InvalidValueError,
+        f,
+        _line_of(text, "LONG_SECTION_V_INCREMENT"),
+        "LONG_SECTION_V_INCREMENT",
+        lambda: load_crg(f),
+    )
 
 
-@pytest.mark.parametrize("key,value", [("GRID_NAN_MODE", "nan"), ("GRID_NAN_MODE", "inf"), ("GRID_NAN_MODE", "1.5"),
-                                       ("GRID_NAN_MODE", "3")])
+@pytest.mark.parametrize(
+    "key,value", [("GRID_NAN_MODE", "nan"), ("GRID_NAN_MODE", "inf"), ("GRID_NAN_MODE", "1.5"), ("GRID_NAN_MODE", "3")]
+)
 def test_crg_grid_nan_mode_bad(tmp_path, key, value):
     # nan: "cannot convert float NaN to integer" (ValueError), inf: OverflowError
     text = _text(CRG).replace("$KD_Definition", f"$ROAD_CRG_MODS\n{key} = {value}\n$\n$KD_Definition")
@@ -89,8 +111,9 @@ def test_crg_grid_nan_mode_bad(tmp_path, key, value):
 def test_crg_border_mode_bad(tmp_path, value):
     text = _text(CRG).replace("$KD_Definition", f"$ROAD_CRG_OPTS\nBORDER_MODE_U = {value}\n$\n$KD_Definition")
     f = _write(tmp_path, "bdm.crg", text)
-    _raises_at(InvalidValueError, f, _line_of(text, "BORDER_MODE_U"), "BORDER_MODE_U",
-               lambda: load_crg(f, extension="file"))
+    _raises_at(
+        InvalidValueError, f, _line_of(text, "BORDER_MODE_U"), "BORDER_MODE_U", lambda: load_crg(f, extension="file")
+    )
 
 
 def _mode0(tmp_path, extra=""):
@@ -101,16 +124,16 @@ def _mode0(tmp_path, extra=""):
 def test_crg_grid_nan_mode_0_keeps_cells_off_the_road(tmp_path):
     # OpenCRG mode 0 keeps *missing* cells undefined: a query there follows the off-extent policy
     f = _mode0(tmp_path)
-    ref = load_crg(CRG)                     # mode 2 (default): last valid value of the cross section
+    ref = load_crg(CRG)  # mode 2 (default): last valid value of the cross section
     road = load_crg(f)
-    assert road.height(1.0, 0.0) == pytest.approx(ref.height(1.0, 0.0), abs=1e-12)   # a defined cell
+    assert road.height(1.0, 0.0) == pytest.approx(ref.height(1.0, 0.0), abs=1e-12)  # a defined cell
     # cross section 3 (u = 2 m, line 37) is missing at v = 1.0 and 1.5 m
     with pytest.raises(RoadExtentError, match="GRID_NAN_MODE = 0"):
         road.height(2.0, 1.5)
-    with pytest.raises(RoadExtentError):    # between a defined and an undefined node
+    with pytest.raises(RoadExtentError):  # between a defined and an undefined node
         road.height(2.0, 0.75)
-    assert road.height(2.0, 0.5) == pytest.approx(ref.height(2.0, 0.5), abs=1e-12)   # on the last defined node
-    held = load_crg(f, extension="hold")    # continues the last valid value, like mode 2
+    assert road.height(2.0, 0.5) == pytest.approx(ref.height(2.0, 0.5), abs=1e-12)  # on the last defined node
+    held = load_crg(f, extension="hold")  # continues the last valid value, like mode 2
     assert held.height(2.0, 1.5) == pytest.approx(ref.height(2.0, 1.5), abs=1e-12)
     flat = load_crg(f, extension="flat")
     assert flat.height(2.0, 1.5) == pytest.approx(flat.flat_level())
@@ -126,8 +149,7 @@ def test_crg_grid_nan_mode_0_keeps_cells_off_the_road(tmp_path):
 
 def test_crg_grid_nan_mode_0_with_offset_is_refused(tmp_path):
     f = _mode0(tmp_path, "GRID_NAN_OFFSET = 0.1\n")
-    _raises_at(InvalidValueError, f, _line_of(f.read_text(), "GRID_NAN_OFFSET"), "GRID_NAN_OFFSET",
-               lambda: load_crg(f))
+    _raises_at(InvalidValueError, f, _line_of(f.read_text(), "GRID_NAN_OFFSET"), "GRID_NAN_OFFSET", lambda: load_crg(f))
 
 
 # ----------------------------------------------------------------------------- OpenCRG grid and channels
@@ -154,51 +176,78 @@ def test_crg_many_cross_sections_query_at_the_end(tmp_path):
     assert road.height(n - 1.5, 0.0) == pytest.approx(0.5 * 0.001 * (n - 1.5), rel=1e-9)
 
 
-@pytest.mark.parametrize("chans,rows,exc,fragment,line", [
-    # two long sections at the same v: 0/0 in the interpolation, NaN heights
-    ("D:long section at v = 0.5,m\nD:long section at v = 0.5,m", ROWS2, InvalidValueError, "0.001 m apart", 7),
-    # "at v = abc": a raw ValueError from float()
-    ("D:long section at v = abc,m\nD:long section at v = 1,m", ROWS2, FileFormatError, "at v = abc", 6),
-    # a NaN increment in the virtual u channel reached scipy
-    ("U:reference line u,m,0,nan\n" + TWO, ROWS2, InvalidValueError, "U:reference line u", 6),
-    # a *missing* heading reached scipy as NaN
-    ("D:reference line phi,rad\n" + TWO, " 0.0 0.0 0.0\n *missing* 0.0 0.0\n 0.0 0.0 0.0\n", FileFormatError,
-     "reference line phi", 12),
-    # a reference line that folds back (heading 0 then pi): the bisector normal is 0/0
-    ("D:reference line phi,rad\n" + TWO, " 0.0 0.0 0.0\n 0.0 0.0 0.0\n 3.1415927 0.0 0.0\n", InvalidValueError,
-     "folds back", 13),
-    # literal nan/inf cells (the text formats write *missing*)
-    (TWO, " 0.0000000       nan\n 0.0000000 0.1000000\n", InvalidValueError, "*missing*", 10),
-    (TWO, " 0.0000000       inf\n 0.0000000 0.1000000\n", InvalidValueError, "long section 2", 10),
-    (TWO, " 0.0000000    1e+308\n 0.0000000 0.1000000\n", InvalidValueError, "long section 2", 10),
-    # inconsistent column counts, an all-missing grid, a hole inside a cross section
-    (TWO, " 0.0000000 0.1000000\n 0.0000000\n", FileFormatError, "expected 2 values", 11),
-    (TWO, " *missing* *missing*\n *missing* *missing*\n", FileFormatError, "cross section 1", 10),
-    ("D:long section 1,m\nD:long section 2,m\nD:long section 3,m", " 0.0000000 *missing* 0.0000000\n 0.0 0.0 0.0\n",
-     FileFormatError, "*missing* inside", 11),
-])
+@pytest.mark.parametrize(
+    "chans,rows,exc,fragment,line",
+    [
+        # two long sections at the same v: 0/0 in the interpolation, NaN heights
+        ("D:long section at v = 0.5,m\nD:long section at v = 0.5,m", ROWS2, InvalidValueError, "0.001 m apart", 7),
+        # "at v = abc": a raw ValueError from float()
+        ("D:long section at v = abc,m\nD:long section at v = 1,m", ROWS2, FileFormatError, "at v = abc", 6),
+        # a NaN increment in the virtual u channel reached scipy
+        ("U:reference line u,m,0,nan\n" + TWO, ROWS2, InvalidValueError, "U:reference line u", 6),
+        # a *missing* heading reached scipy as NaN
+        (
+            "D:reference line phi,rad\n" + TWO,
+            " 0.0 0.0 0.0\n *missing* 0.0 0.0\n 0.0 0.0 0.0\n",
+            FileFormatError,
+            "reference line phi",
+            12,
+        ),
+        # a reference line that folds back (heading 0 then pi): the bisector normal is 0/0
+        (
+            "D:reference line phi,rad\n" + TWO,
+            " 0.0 0.0 0.0\n 0.0 0.0 0.0\n 3.1415927 0.0 0.0\n",
+            InvalidValueError,
+            "folds back",
+            13,
+        ),
+        # literal nan/inf cells (the text formats write *missing*)
+        (TWO, " 0.0000000       nan\n 0.0000000 0.1000000\n", InvalidValueError, "*missing*", 10),
+        (TWO, " 0.0000000       inf\n 0.0000000 0.1000000\n", InvalidValueError, "long section 2", 10),
+        (TWO, " 0.0000000    1e+308\n 0.0000000 0.1000000\n", InvalidValueError, "long section 2", 10),
+        # inconsistent column counts, an all-missing grid, a hole inside a cross section
+        (TWO, " 0.0000000 0.1000000\n 0.0000000\n", FileFormatError, "expected 2 values", 11),
+        (TWO, " *missing* *missing*\n *missing* *missing*\n", FileFormatError, "cross section 1", 10),
+        (
+            "D:long section 1,m\nD:long section 2,m\nD:long section 3,m",
+            " 0.0000000 *missing* 0.0000000\n 0.0 0.0 0.0\n",
+            FileFormatError,
+            "*missing* inside",
+            11,
+        ),
+    ],
+)
 def test_crg_bad_channels_and_cells(tmp_path, chans, rows, exc, fragment, line):
     f = _write(tmp_path, "bad.crg", HEAD.format(extra="", chans=chans) + rows)
     _raises_at(exc, f, line, fragment, lambda: load_crg(f))
 
 
-@pytest.mark.parametrize("extra,exc,fragment,line", [
-    ("REFERENCE_LINE_START_U = 0\nREFERENCE_LINE_END_U = 7\n", InvalidValueError, "REFERENCE_LINE_END_U", 4),
-    ("REFERENCE_LINE_END_U = 1\n", MissingFieldError, "REFERENCE_LINE_START_U", 3),
-    ("LONG_SECTION_V_LEFT = 1\n", MissingFieldError, "LONG_SECTION_V_RIGHT", 3),
-    ("LONG_SECTION_V_RIGHT = 1\nLONG_SECTION_V_LEFT = -1\n", InvalidValueError, "LONG_SECTION_V_LEFT", 4),
-    ("$\n$ROAD_CRG_MODS\nSCALE_Z_GRID = 1e300\n", InvalidValueError, "SCALE_Z_GRID", 5),
-    ("$\n$ROAD_CRG_MODS\nSCALE_LENGTH = 1e-6\n", InvalidValueError, "SCALE_LENGTH", 5),
-    ("$\n$ROAD_CRG_MODS\nSCALE_WIDTH = 0\n", InvalidValueError, "SCALE_WIDTH", 5),
-])
+@pytest.mark.parametrize(
+    "extra,exc,fragment,line",
+    [
+        ("REFERENCE_LINE_START_U = 0\nREFERENCE_LINE_END_U = 7\n", InvalidValueError, "REFERENCE_LINE_END_U", 4),
+        ("REFERENCE_LINE_END_U = 1\n", MissingFieldError, "REFERENCE_LINE_START_U", 3),
+        ("LONG_SECTION_V_LEFT = 1\n", MissingFieldError, "LONG_SECTION_V_RIGHT", 3),
+        ("LONG_SECTION_V_RIGHT = 1\nLONG_SECTION_V_LEFT = -1\n", InvalidValueError, "LONG_SECTION_V_LEFT", 4),
+        ("$\n$ROAD_CRG_MODS\nSCALE_Z_GRID = 1e300\n", InvalidValueError, "SCALE_Z_GRID", 5),
+        ("$\n$ROAD_CRG_MODS\nSCALE_LENGTH = 1e-6\n", InvalidValueError, "SCALE_LENGTH", 5),
+        ("$\n$ROAD_CRG_MODS\nSCALE_WIDTH = 0\n", InvalidValueError, "SCALE_WIDTH", 5),
+    ],
+)
 def test_crg_bad_header_combinations(tmp_path, extra, exc, fragment, line):
     f = _write(tmp_path, "bad.crg", HEAD.format(extra=extra, chans=TWO) + ROWS2)
     _raises_at(exc, f, line, fragment, lambda: load_crg(f))
 
 
 def test_crg_end_u_gives_the_increment(tmp_path):
-    f = _write(tmp_path, "end.crg", HEAD.format(extra="", chans=TWO).replace(
-        "REFERENCE_LINE_INCREMENT = 1.0", "REFERENCE_LINE_START_U = 0\nREFERENCE_LINE_END_U = 4") + ROWS2)
+    f = _write(
+        tmp_path,
+        "end.crg",
+        HEAD.format(extra="", chans=TWO).replace(
+            "REFERENCE_LINE_INCREMENT = 1.0", "REFERENCE_LINE_START_U = 0\nREFERENCE_LINE_END_U = 4"
+        )
+        + ROWS2,
+    )
     road = load_crg(f)
     assert road.u[-1] == pytest.approx(4.0) and MIN_INCREMENT <= road.uinc
 
@@ -208,7 +257,7 @@ def test_crg_end_u_gives_the_increment(tmp_path):
 def test_unreadable_paths(tmp_path, loader, suffix):
     for path in (tmp_path, tmp_path / f"missing{suffix}", tmp_path / ("x" * 300 + suffix)):
         _raises_at(FileFormatError, path, None, "cannot read", lambda: loader(path))  # noqa: B023  (called here)
-    nul = str(tmp_path / f"a\0b{suffix}")        # an embedded NUL: ValueError inside open()
+    nul = str(tmp_path / f"a\0b{suffix}")  # an embedded NUL: ValueError inside open()
     with pytest.raises(FileFormatError, match="cannot read"):
         loader(nul)
 
@@ -231,17 +280,25 @@ def test_truncated_and_non_utf8_files(tmp_path):
 
 
 # ----------------------------------------------------------------------------- Adams RDF
-@pytest.mark.parametrize("old,new,exc,fragment", [
-    ("43.500 0.036 0.036", "nan 0.036 0.036", InvalidValueError, "X"),           # was an IndexError
-    ("43.500 0.036 0.036", "43.500 nan 0.036", InvalidValueError, "Z_LEFT"),     # named the stem and z_left[3]
-    ("43.500 0.036 0.036", "43.500 0.036 inf", InvalidValueError, "Z_RIGHT"),
-    ("43.500 0.036 0.036", "43.500 1e308 -1e308", InvalidValueError, "Z_LEFT"),  # inf - inf between the tracks
-    ("MU                      =  1.0", "MU = nan", InvalidValueError, "MU"),        # NaN friction
-    ("MU                      =  1.0", "MU = -1", InvalidValueError, "MU"),
-    ("ROTATION_ANGLE_XY_PLANE =    0", "ROTATION_ANGLE_XY_PLANE = inf", InvalidValueError, "ROTATION"),  # math domain error
-    ("OFFSET                  =    0", "OFFSET = 1e300", InvalidValueError, "OFFSET"),
-    ("LENGTH             = 'meter'", "LENGTH = 'mm^-400'", UnitError, "LENGTH"),  # OverflowError in the unit
-])
+@pytest.mark.parametrize(
+    "old,new,exc,fragment",
+    [
+        ("43.500 0.036 0.036", "nan 0.036 0.036", InvalidValueError, "X"),  # was an IndexError
+        ("43.500 0.036 0.036", "43.500 nan 0.036", InvalidValueError, "Z_LEFT"),  # named the stem and z_left[3]
+        ("43.500 0.036 0.036", "43.500 0.036 inf", InvalidValueError, "Z_RIGHT"),
+        ("43.500 0.036 0.036", "43.500 1e308 -1e308", InvalidValueError, "Z_LEFT"),  # inf - inf between the tracks
+        ("MU                      =  1.0", "MU = nan", InvalidValueError, "MU"),  # NaN friction
+        ("MU                      =  1.0", "MU = -1", InvalidValueError, "MU"),
+        (
+            "ROTATION_ANGLE_XY_PLANE =    0",
+            "ROTATION_ANGLE_XY_PLANE = inf",
+            InvalidValueError,
+            "ROTATION",
+        ),  # math domain error
+        ("OFFSET                  =    0", "OFFSET = 1e300", InvalidValueError, "OFFSET"),
+        ("LENGTH             = 'meter'", "LENGTH = 'mm^-400'", UnitError, "LENGTH"),  # OverflowError in the unit
+    ],
+)
 def test_rdf_bad_values(tmp_path, old, new, exc, fragment):
     text = _text(RDF)
     assert old in text
@@ -259,13 +316,22 @@ def test_rdf_single_row(tmp_path):
 
 
 # ----------------------------------------------------------------------------- ISO 5008 ordinate tables
-@pytest.mark.parametrize("data,exc,line,fragment", [
-    (b"x [m], z_left [mm], z_right [mm]\n0,0,0\n1,\xff\xfe,0\n", FileFormatError, 3, "z_left"),  # UnicodeDecodeError
-    (b"x [mm^-400], z_left [mm], z_right [mm]\n0,0,0\n1,1,0\n", UnitError, 1, "mm^-400"),        # OverflowError
-    (b"x [m], z_left [m], z_right [m]\n0,1e308,0\n1,-1e308,0\n", InvalidValueError, 2, "z_left"),  # inf heights
-])
+@pytest.mark.parametrize(
+    "data,exc,line,fragment",
+    [
+        (
+            b"x [m], z_left [mm], z_right [mm]\n0,0,0\n1,\xff\xfe,0\n",
+            FileFormatError,
+            3,
+            "z_left",
+        ),  # UnicodeDecodeError
+        (b"x [mm^-400], z_left [mm], z_right [mm]\n0,0,0\n1,1,0\n", UnitError, 1, "mm^-400"),  # OverflowError
+        (b"x [m], z_left [m], z_right [m]\n0,1e308,0\n1,-1e308,0\n", InvalidValueError, 2, "z_left"),  # inf heights
+    ],
+)
 def test_ordinate_tables(tmp_path, data, exc, line, fragment):
     from offhighway.road.iso5008 import load_ordinates
+
     f = _write(tmp_path, "track.csv", data)
     _raises_at(exc, f, line, fragment, lambda: load_ordinates(f))
 
@@ -284,16 +350,35 @@ def test_non_finite_query_points_raise():
 
 
 # ----------------------------------------------------------------------------- road specs
-@pytest.mark.parametrize("spec,part", [
-    ("iso8608:C:abc", "SEED"), ("iso8608:C:-1", "SEED"), ("iso8608:C:1e3", "SEED"),
-    ("iso8608:C:99999999999999999999", "SEED"), ("iso8608:Z", "CLASS"), ("iso8608:AB", "CLASS"),
-    ("iso8608:", "CLASS"), ("iso8608:C:1:length=abc", "length"), ("iso8608:C:1:length=1e9", "length"),
-    ("iso8608:C:1:length=nan", "length"), ("iso8608:C:1:dx=0", "dx"), ("iso8608:C:1:dx=inf", "dx"),
-    ("iso8608:C:1:length=1:dx=0.1", "length/dx"), ("iso8608:C:1:speed=3", "option"),
-    ("iso8608:length=10:C", "option"), ("iso8608:C:1:seed=2", "option"), ("iso5008:wet", "TRACK"),
-    ("iso5008:smooth:x", "option"), ("bump:left", "option"), ("flat:1", "option"), ("", "spec"),
-    ("   ", "spec"), ("road", "spec"), ("iso8608x:C", "spec"),
-])
+@pytest.mark.parametrize(
+    "spec,part",
+    [
+        ("iso8608:C:abc", "SEED"),
+        ("iso8608:C:-1", "SEED"),
+        ("iso8608:C:1e3", "SEED"),
+        ("iso8608:C:99999999999999999999", "SEED"),
+        ("iso8608:Z", "CLASS"),
+        ("iso8608:AB", "CLASS"),
+        ("iso8608:", "CLASS"),
+        ("iso8608:C:1:length=abc", "length"),
+        ("iso8608:C:1:length=1e9", "length"),
+        ("iso8608:C:1:length=nan", "length"),
+        ("iso8608:C:1:dx=0", "dx"),
+        ("iso8608:C:1:dx=inf", "dx"),
+        ("iso8608:C:1:length=1:dx=0.1", "length/dx"),
+        ("iso8608:C:1:speed=3", "option"),
+        ("iso8608:length=10:C", "option"),
+        ("iso8608:C:1:seed=2", "option"),
+        ("iso5008:wet", "TRACK"),
+        ("iso5008:smooth:x", "option"),
+        ("bump:left", "option"),
+        ("flat:1", "option"),
+        ("", "spec"),
+        ("   ", "spec"),
+        ("road", "spec"),
+        ("iso8608x:C", "spec"),
+    ],
+)
 def test_malformed_specs(spec, part):
     # "iso8608:C:abc": a seed that is not an integer, named in a one-line error
     with pytest.raises(InvalidValueError) as ei:
@@ -306,7 +391,9 @@ def test_malformed_specs(spec, part):
 def test_good_specs():
     assert parse_spec("iso8608") == ("iso8608", {"road_class": "C", "seed": 0, "length": 200.0, "dx": 0.05})
     assert parse_spec("ISO8608:h:7:dx=0.1:length=50") == (
-        "iso8608", {"road_class": "H", "seed": 7, "length": 50.0, "dx": 0.1})
+        "iso8608",
+        {"road_class": "H", "seed": 7, "length": 50.0, "dx": 0.1},
+    )
     assert parse_spec("iso5008:rough") == ("iso5008", {"track": "rough"})
     assert parse_spec("some/dir/road.CRG") == ("file", {"path": "some/dir/road.CRG"})
     r = from_spec("iso8608:D:3:length=40")
@@ -337,7 +424,7 @@ def test_sample_road_non_finite_or_overflowing_box(box):
 def test_sample_road_cell_limit():
     with pytest.raises(InvalidValueError, match="MAX_GRID_CELLS") as ei:
         sample_road(FlatRoad(), 0.0, 1e5, -500.0, 500.0, dx=0.01, dy=0.05)
-    assert "2e+11" in str(ei.value)            # names the size asked for
+    assert "2e+11" in str(ei.value)  # names the size asked for
     nx = 1000
     ok = sample_road(FlatRoad(), 0.0, nx - 1.0, 0.0, 1.0, dx=1.0, dy=1.0, max_cells=2 * nx)
     assert ok.z.shape == (nx, 2) and 2 * nx <= MAX_GRID_CELLS
@@ -350,6 +437,7 @@ def test_vehicle_of_absurd_size_gives_a_typed_grid_error():
     from offhighway.maneuvers import standard
     from offhighway.maneuvers.corridor import road_grid
     from offhighway.vehicle import load_vehicle
+
     veh = load_vehicle(None)
     man = standard("bump", veh)
     huge = SimpleNamespace(geometry=dict(veh.geometry, w=1e308))
@@ -357,21 +445,24 @@ def test_vehicle_of_absurd_size_gives_a_typed_grid_error():
         road_grid(huge, man)
 
 
-@pytest.mark.parametrize("make", [
-    lambda: TrackRoad([0.0, math.nan, 2.0], [0, 0, 0]),       # was an IndexError
-    lambda: TrackRoad([0.0, 1.0, 2.0], [0, 1e308, 0], [0, -1e308, 0]),
-    lambda: TrackRoad([0.0, 1.0], [0, 0], mu=math.nan),
-    lambda: TrackRoad([0.0, 1.0], [0, 0], extension="sideways"),
-    lambda: TrackRoad([0.0, 1.0], [0, 0], track=math.inf),
-    lambda: FlatRoad(z0=math.nan),
-    lambda: bump(x0=math.nan),
-    lambda: bump(height=1e308),
-    lambda: iso8608("C", length=math.inf),
-    lambda: iso8608("C", length=1e9, dx=1e-3),                 # 1e12 stations: refused before allocating
-    lambda: iso8608("C", seed=-1),                             # a raw ValueError from numpy
-    lambda: iso8608("C", n_min=math.nan),
-    lambda: iso8608("C", gd_n0=-1.0),
-])
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda: TrackRoad([0.0, math.nan, 2.0], [0, 0, 0]),  # was an IndexError
+        lambda: TrackRoad([0.0, 1.0, 2.0], [0, 1e308, 0], [0, -1e308, 0]),
+        lambda: TrackRoad([0.0, 1.0], [0, 0], mu=math.nan),
+        lambda: TrackRoad([0.0, 1.0], [0, 0], extension="sideways"),
+        lambda: TrackRoad([0.0, 1.0], [0, 0], track=math.inf),
+        lambda: FlatRoad(z0=math.nan),
+        lambda: bump(x0=math.nan),
+        lambda: bump(height=1e308),
+        lambda: iso8608("C", length=math.inf),
+        lambda: iso8608("C", length=1e9, dx=1e-3),  # 1e12 stations: refused before allocating
+        lambda: iso8608("C", seed=-1),  # a raw ValueError from numpy
+        lambda: iso8608("C", n_min=math.nan),
+        lambda: iso8608("C", gd_n0=-1.0),
+    ],
+)
 def test_constructors_refuse_bad_arguments(make):
     with pytest.raises(InvalidValueError):
         make()
@@ -384,6 +475,7 @@ def test_errors_are_offhighway_errors():
 def test_documented_bounds_match_the_code():
     from offhighway.road.base import MAX_ABS_M
     from offhighway.road.spec import MAX_SPEC_DX_M, MAX_SPEC_LENGTH_M, MIN_SPEC_DX_M
+
     doc = (Path(__file__).resolve().parents[2] / "docs" / "roads-maneuvers-comfort.md").read_text()
     assert MAX_GRID_CELLS == 50_000_000 and "50 million nodes" in doc
     assert MAX_PROFILE_POINTS == 5_000_000 and "5 million stations" in doc

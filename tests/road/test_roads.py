@@ -1,12 +1,22 @@
 """Generated roads: ISO 8608 classes, bumps, ISO 5008 stand-in, extension policies."""
+
 import math
 
 import numpy as np
 import pytest
 
 from offhighway.errors import InvalidValueError
-from offhighway.road import (FlatRoad, RoadExtentError, TrackRoad, bump, class_limits, estimate_psd,
-                             fit_gd_n0, iso5008, iso8608)
+from offhighway.road import (
+    FlatRoad,
+    RoadExtentError,
+    TrackRoad,
+    bump,
+    class_limits,
+    estimate_psd,
+    fit_gd_n0,
+    iso5008,
+    iso8608,
+)
 
 
 @pytest.mark.parametrize("cls", ["A", "C", "E", "H"])
@@ -38,6 +48,7 @@ def test_iso8608_variance_matches_integral_and_seed():
 
 def test_iso8608_coherence():
     from scipy.signal import coherence
+
     road = iso8608("C", length=2000.0, dx=0.1, seed=2, track=1.9, n_min=0.01, n_max=4.0)
     n, c = coherence(road.z_left, road.z_right, fs=10.0, nperseg=2048)
     for nq in (0.02, 0.06):
@@ -45,7 +56,7 @@ def test_iso8608_coherence():
         sel = slice(max(i - 3, 1), i + 4)
         assert np.mean(c[sel]) == pytest.approx(np.exp(-2 * np.pi * nq * 1.9) ** 2, abs=0.1)
     hi = (n > 1.0) & (n < 3.0)
-    assert np.mean(c[hi]) < 0.2      # short waves uncorrelated (estimator bias ~ 1/segments)
+    assert np.mean(c[hi]) < 0.2  # short waves uncorrelated (estimator bias ~ 1/segments)
     same = iso8608("C", length=200.0, seed=2, coherence=1.0)
     np.testing.assert_allclose(same.z_left, same.z_right, atol=1e-12)
     with pytest.raises(InvalidValueError, match="road_class"):
@@ -56,10 +67,10 @@ def test_iso8608_coherence():
 def test_bump_shapes_one_sided(shape):
     r = bump(side="right", shape=shape, height=0.1, length=0.6, width=0.5, x0=2.0, track=1.9, ramp=0.15)
     yr, yl = -0.95, 0.95
-    assert r.height(2.3, yr) == pytest.approx(0.1)          # middle of the obstacle, right track
-    assert r.height(2.3, yl) == 0.0                         # left track untouched
+    assert r.height(2.3, yr) == pytest.approx(0.1)  # middle of the obstacle, right track
+    assert r.height(2.3, yl) == 0.0  # left track untouched
     assert r.height(1.9, yr) == 0.0 and r.height(2.7, yr) == 0.0
-    assert r.height(2.3, yr + 0.3) == 0.0                   # beyond its width
+    assert r.height(2.3, yr + 0.3) == 0.0  # beyond its width
     q = r.height(2.15, yr)
     expect = {"half-sine": 0.1 * math.sin(math.pi * 0.15 / 0.6), "trapezoid": 0.1, "cleat": 0.1}[shape]
     assert q == pytest.approx(expect)
@@ -91,7 +102,7 @@ def test_extension_policies_on_track_road():
     hold = TrackRoad(x, [0.1, 0.2, 0.3], track=1.0, extension="hold")
     assert hold.height(5.0, 0.0) == pytest.approx(0.3)
     flat = TrackRoad(x, [0.1, 0.2, 0.3], track=1.0, extension="flat")
-    assert flat.height(5.0, 0.0) == pytest.approx(0.2)      # mean of the track ends
+    assert flat.height(5.0, 0.0) == pytest.approx(0.2)  # mean of the track ends
     assert flat.height(1.0, 0.0) == pytest.approx(0.2)
     np.testing.assert_allclose(flat.normal(5.0, 0.0), [0, 0, 1])
     n = err.normal(1.0, 0.0)

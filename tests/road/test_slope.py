@@ -1,5 +1,6 @@
 """Sloped roads and the tilt plane: heights and normals against hand values, sums over base
 roads, the sampled grid, the spec grammar."""
+
 import math
 
 import numpy as np
@@ -7,8 +8,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from offhighway.errors import InvalidValueError
-from offhighway.road import (SlopedRoad, bump, flat, from_spec, iso8608, parse_spec, plane, sloped,
-                             tilt_plane)
+from offhighway.road import SlopedRoad, bump, flat, from_spec, iso8608, parse_spec, plane, sloped, tilt_plane
 from offhighway.road.grid import grid_height_normal_s, sample_road
 from offhighway.road.spec import with_path
 
@@ -21,7 +21,7 @@ def test_plane_height_and_normal_by_hand():
     assert p.height(10.0, 2.0) == pytest.approx(10 * T5 + 2 * T10, rel=1e-14)
     assert p.height(0.0, 0.0) == 0.0
     n = p.normal(3.0, -1.0)
-    expect = np.array([-T5, -T10, 1.0]) / math.sqrt(T5 ** 2 + T10 ** 2 + 1)
+    expect = np.array([-T5, -T10, 1.0]) / math.sqrt(T5**2 + T10**2 + 1)
     np.testing.assert_allclose(n, expect, rtol=1e-14)
     # signs: positive grade rises forward, positive cross rises to the left (+y)
     assert p.height(1.0, 0.0) > 0 and p.height(0.0, 1.0) > 0
@@ -44,8 +44,10 @@ def test_slope_over_a_bump_and_iso8608_is_the_sum():
         np.testing.assert_allclose(r.height(x, y), base.height(x, y) + plane_z, rtol=0, atol=1e-13)
         # normal: the base's gradient plus the plane's
         nb = base.normal(x, y)
-        g = np.stack([-nb[:, 0] / nb[:, 2] + math.tan(math.radians(-3.0)),
-                      -nb[:, 1] / nb[:, 2] + math.tan(math.radians(8.0))], axis=-1)
+        g = np.stack(
+            [-nb[:, 0] / nb[:, 2] + math.tan(math.radians(-3.0)), -nb[:, 1] / nb[:, 2] + math.tan(math.radians(8.0))],
+            axis=-1,
+        )
         n = np.concatenate([-g, np.ones((x.size, 1))], axis=1)
         np.testing.assert_allclose(r.normal(x, y), n / np.linalg.norm(n, axis=1, keepdims=True), atol=1e-12)
         assert r.extent == base.extent and r.extension == base.extension
@@ -83,12 +85,19 @@ def test_tilt_plane_heading_convention():
     assert p.metadata["beta_deg"] == 20.0 and p.metadata["heading_deg"] == 45.0
 
 
-@pytest.mark.parametrize("call,field", [
-    (lambda: sloped(flat(), grade_deg=60.0), "grade_deg"), (lambda: sloped(flat(), cross_deg=-75), "cross_deg"),
-    (lambda: sloped(flat(), grade_deg=math.nan), "grade_deg"), (lambda: plane(cross_deg="x"), "cross_deg"),
-    (lambda: tilt_plane(-1.0, 0.0), "beta_deg"), (lambda: tilt_plane(10.0, 360.0), "heading_deg"),
-    (lambda: tilt_plane(10.0, math.inf), "heading_deg"), (lambda: SlopedRoad("flat"), "base"),
-])
+@pytest.mark.parametrize(
+    "call,field",
+    [
+        (lambda: sloped(flat(), grade_deg=60.0), "grade_deg"),
+        (lambda: sloped(flat(), cross_deg=-75), "cross_deg"),
+        (lambda: sloped(flat(), grade_deg=math.nan), "grade_deg"),
+        (lambda: plane(cross_deg="x"), "cross_deg"),
+        (lambda: tilt_plane(-1.0, 0.0), "beta_deg"),
+        (lambda: tilt_plane(10.0, 360.0), "heading_deg"),
+        (lambda: tilt_plane(10.0, math.inf), "heading_deg"),
+        (lambda: SlopedRoad("flat"), "base"),
+    ],
+)
 def test_bad_slopes_are_typed(call, field):
     with pytest.raises(InvalidValueError) as ei:
         call()
@@ -145,13 +154,13 @@ def test_slope_specs_parse():
     assert parse_spec("flat:grade=5:cross=10") == ("flat", {"grade": rad(5), "cross": rad(10)})
     assert parse_spec("FLAT:Cross=10:GRADE=5") == ("flat", {"grade": rad(5), "cross": rad(10)})
     assert parse_spec("iso8608:C:3:cross=8") == (
-        "iso8608", {"road_class": "C", "seed": 3, "length": 200.0, "dx": 0.05, "grade": 0.0, "cross": rad(8)})
+        "iso8608",
+        {"road_class": "C", "seed": 3, "length": 200.0, "dx": 0.05, "grade": 0.0, "cross": rad(8)},
+    )
     assert parse_spec("iso5008:rough:grade=-2") == ("iso5008", {"track": "rough", "grade": rad(-2), "cross": 0.0})
     assert parse_spec("bump:cross=3") == ("bump", {"grade": 0.0, "cross": rad(3)})
-    assert parse_spec("roads/track.crg:cross=5") == ("file", {"path": "roads/track.crg", "grade": 0.0,
-                                                              "cross": rad(5)})
-    assert parse_spec(r"C:\roads\a.rdf:grade=1") == ("file", {"path": r"C:\roads\a.rdf", "grade": rad(1),
-                                                              "cross": 0.0})
+    assert parse_spec("roads/track.crg:cross=5") == ("file", {"path": "roads/track.crg", "grade": 0.0, "cross": rad(5)})
+    assert parse_spec(r"C:\roads\a.rdf:grade=1") == ("file", {"path": r"C:\roads\a.rdf", "grade": rad(1), "cross": 0.0})
     assert parse_spec("tilt:beta=30:heading=90") == ("tilt", {"beta": rad(30), "heading": rad(90)})
     assert parse_spec("tilt:beta=30") == ("tilt", {"beta": rad(30), "heading": 0.0})
     # without a slope the arguments are as before
@@ -168,17 +177,32 @@ def test_slope_specs_build():
     assert s.height(12.0, 0.5) == pytest.approx(base.height(12.0, 0.5) + 0.5 * math.tan(math.radians(8)))
     t = from_spec("tilt:beta=30:heading=90")
     assert t.height(1.0, 0.0) == pytest.approx(math.tan(math.radians(30))) and t.metadata["beta_deg"] == 30.0
-    assert from_spec("flat") .__class__.__name__ == "FlatRoad"
+    assert from_spec("flat").__class__.__name__ == "FlatRoad"
 
 
-@pytest.mark.parametrize("spec,part", [
-    ("flat:grade=60", "grade"), ("flat:cross=-60", "cross"), ("flat:grade=abc", "grade"),
-    ("flat:grade=nan", "grade"), ("flat:grade=5:grade=3", "option"), ("flat:slope=3", "option"),
-    ("iso8608:C:grade=5:3", "option"), ("iso5008:grade=2:rough", "option"), ("bump:left:cross=3", "option"),
-    ("tilt", "beta"), ("tilt:heading=90", "beta"), ("tilt:beta=30:grade=2", "option"),
-    ("tilt:beta=60", "beta"), ("tilt:beta=-1", "beta"), ("tilt:beta=10:heading=360", "heading"),
-    ("tilt:30", "option"), ("track.crg:grade=61", "grade"), ("track.txt:grade=1", "spec"),
-])
+@pytest.mark.parametrize(
+    "spec,part",
+    [
+        ("flat:grade=60", "grade"),
+        ("flat:cross=-60", "cross"),
+        ("flat:grade=abc", "grade"),
+        ("flat:grade=nan", "grade"),
+        ("flat:grade=5:grade=3", "option"),
+        ("flat:slope=3", "option"),
+        ("iso8608:C:grade=5:3", "option"),
+        ("iso5008:grade=2:rough", "option"),
+        ("bump:left:cross=3", "option"),
+        ("tilt", "beta"),
+        ("tilt:heading=90", "beta"),
+        ("tilt:beta=30:grade=2", "option"),
+        ("tilt:beta=60", "beta"),
+        ("tilt:beta=-1", "beta"),
+        ("tilt:beta=10:heading=360", "heading"),
+        ("tilt:30", "option"),
+        ("track.crg:grade=61", "grade"),
+        ("track.txt:grade=1", "spec"),
+    ],
+)
 def test_malformed_slope_specs(spec, part):
     with pytest.raises(InvalidValueError) as ei:
         from_spec(spec)
@@ -190,6 +214,7 @@ def test_malformed_slope_specs(spec, part):
 def test_cli_road_show_takes_a_sloped_spec(capsys):
     from offhighway.cli.args import road_spec
     from offhighway.cli.road import road_summary
+
     assert road_spec("iso8608:C:cross=8") == "iso8608:C:cross=8"
     doc = road_summary("iso8608:C:1:length=30:grade=3:cross=8")
     assert doc["type"] == "SlopedRoad" and doc["metadata"]["cross_deg"] == pytest.approx(8.0)

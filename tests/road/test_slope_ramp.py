@@ -1,5 +1,6 @@
 """The ramp-in of a sloped road and the conical hill: heights and normals against hand values,
 C1/C2 continuity, the spec grammar, the refusals."""
+
 import math
 
 import numpy as np
@@ -66,8 +67,12 @@ def test_spec_with_a_ramp():
     assert (r.ramp_start, r.ramp_length) == (5.0, 15.0)
     assert r.height(4.0, 1.0) == 0.0 and r.height(20.0, 1.0) == pytest.approx(T10)
     assert from_spec("flat:grade=3:ramp=10").ramp_start == 0.0
-    for bad, part in (("flat:ramp=5", "need a grade"), ("flat:cross=5:ramp_x=3", "needs the ramp length"),
-                      ("flat:cross=5:ramp=0", "ramp"), ("flat:cross=5:ramp=1e9", "ramp")):
+    for bad, part in (
+        ("flat:ramp=5", "need a grade"),
+        ("flat:cross=5:ramp_x=3", "needs the ramp length"),
+        ("flat:cross=5:ramp=0", "ramp"),
+        ("flat:cross=5:ramp=1e9", "ramp"),
+    ):
         with pytest.raises(InvalidValueError, match=part):
             from_spec(bad)
 
@@ -80,7 +85,7 @@ def test_ramp_refusals():
 
 
 def test_hill_contour_by_hand():
-    r = hill(radius=20.0, slope_deg=15.0)            # centre (0, 20), start at the origin
+    r = hill(radius=20.0, slope_deg=15.0)  # centre (0, 20), start at the origin
     assert isinstance(r, HillRoad)
     # level at the start (and behind it), z = 0 on the contour everywhere
     assert r.height(0.0, -1.0) == 0.0 and r.height(-5.0, 0.5) == 0.0

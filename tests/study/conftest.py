@@ -1,5 +1,6 @@
 """Small study files for the study tests: a few seconds of the ISO 5008 rough track and a bump,
 two damping/spring variables, two load cases."""
+
 import textwrap
 
 import pytest
@@ -70,4 +71,5 @@ def small_study(tmp_path):
         path = tmp_path / f"{kw.get('name', 'small')}.toml"
         path.write_text(small_study_text(**kw))
         return path
+
     return make

@@ -1,6 +1,7 @@
 """A study without a storage lives in ``<name>.db`` in the working directory, in Python as on the
 command line: never beside its study file (inside the package or a repository), never inside the
 installed package, never outside the working directory by its name."""
+
 from pathlib import Path
 
 import pytest
@@ -17,7 +18,7 @@ PACKAGE = Path(oh.__file__).resolve().parent
 
 def _url_path(url: str) -> Path:
     assert url.startswith("sqlite:///")
-    return Path(url[len("sqlite:///"):])
+    return Path(url[len("sqlite:///") :])
 
 
 def test_the_api_default_is_the_working_directory_not_beside_the_file(tmp_path, monkeypatch):
@@ -29,7 +30,7 @@ def test_the_api_default_is_the_working_directory_not_beside_the_file(tmp_path, 
     monkeypatch.chdir(work)
     st = oh.study.load(path)
     assert _url_path(st.storage) == work.resolve() / "my-study.db"
-    assert list(files.iterdir()) == [path] and list(work.iterdir()) == []     # named, not yet made
+    assert list(files.iterdir()) == [path] and list(work.iterdir()) == []  # named, not yet made
 
 
 def test_the_bundled_example_loaded_from_elsewhere_writes_nothing_into_the_repository(tmp_path, monkeypatch):
@@ -45,25 +46,35 @@ def test_a_storage_given_or_in_the_file_is_kept(tmp_path, monkeypatch):
     path = tmp_path / "s.toml"
     path.write_text(small_study_text(name="s"))
     assert oh.study.load(path, "sqlite:////elsewhere/x.db").storage == "sqlite:////elsewhere/x.db"
-    path.write_text(small_study_text(name="s").replace('[study]\n', '[study]\nstorage = "sqlite:////f/y.db"\n'))
+    path.write_text(small_study_text(name="s").replace("[study]\n", '[study]\nstorage = "sqlite:////f/y.db"\n'))
     assert oh.study.load(path).storage == "sqlite:////f/y.db"
 
 
 def test_inside_the_package_folder_it_is_refused(monkeypatch):
     monkeypatch.chdir(PACKAGE / "study")
-    spec = spec_from_dict({"study": {"name": "s", "trials": 2}, "variables": [
-        {"path": "front_suspension.damper.coefficient", "low": 3000.0, "high": 14000.0}],
-        "scenarios": [{"name": "bump", "maneuver": "bump"}], "objectives": [{"metric": "seat.a_w_z"}]},
-        source="<memory>")
+    spec = spec_from_dict(
+        {
+            "study": {"name": "s", "trials": 2},
+            "variables": [{"path": "front_suspension.damper.coefficient", "low": 3000.0, "high": 14000.0}],
+            "scenarios": [{"name": "bump", "maneuver": "bump"}],
+            "objectives": [{"metric": "seat.a_w_z"}],
+        },
+        source="<memory>",
+    )
     with pytest.raises(InvalidValueError, match="inside the package"):
         spec.default_storage()
 
 
 def test_a_name_that_leaves_the_working_directory_is_refused(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
-    spec = spec_from_dict({"study": {"name": "sub/s", "trials": 2}, "variables": [
-        {"path": "front_suspension.damper.coefficient", "low": 3000.0, "high": 14000.0}],
-        "scenarios": [{"name": "bump", "maneuver": "bump"}], "objectives": [{"metric": "seat.a_w_z"}]},
-        source=str(tmp_path / "s.toml"))
+    spec = spec_from_dict(
+        {
+            "study": {"name": "sub/s", "trials": 2},
+            "variables": [{"path": "front_suspension.damper.coefficient", "low": 3000.0, "high": 14000.0}],
+            "scenarios": [{"name": "bump", "maneuver": "bump"}],
+            "objectives": [{"metric": "seat.a_w_z"}],
+        },
+        source=str(tmp_path / "s.toml"),
+    )
     with pytest.raises(InvalidValueError, match="outside the working directory"):
         spec.default_storage()

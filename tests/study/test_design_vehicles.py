@@ -1,6 +1,7 @@
 """A design's vehicle is derived once per load case: the linkage check and the runs of a design
 share it, kept by the exact values of the design's changes and the load case (derivations
 counted, not timed)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -12,17 +13,24 @@ from offhighway.study.spec import spec_from_dict
 from offhighway.vehicle.model import Vehicle
 
 R1Z = "front_suspension.hardpoints.R1.z"
-LOAD_CASES = [{"name": "as built"},
-              {"name": "front ballast", "masses": [{"mass": 500.0, "position": [0.9, 0.0, 0.75]}]}]
+LOAD_CASES = [
+    {"name": "as built"},
+    {"name": "front ballast", "masses": [{"mass": 500.0, "position": [0.9, 0.0, 0.75]}]},
+]
 
 
 def _ctx() -> StudyContext:
-    return StudyContext(spec_from_dict({
-        "study": {"name": "design vehicles", "vehicle": "default", "sampler": "random", "trials": 2},
-        "variables": [{"path": R1Z, "delta": 0.01}],
-        "load_cases": LOAD_CASES,
-        "scenarios": [{"name": "bump", "maneuver": "bump", "options": {"duration": 0.2}}],
-        "objectives": [{"metric": "seat.a_w_z"}]}))
+    return StudyContext(
+        spec_from_dict(
+            {
+                "study": {"name": "design vehicles", "vehicle": "default", "sampler": "random", "trials": 2},
+                "variables": [{"path": R1Z, "delta": 0.01}],
+                "load_cases": LOAD_CASES,
+                "scenarios": [{"name": "bump", "maneuver": "bump", "options": {"duration": 0.2}}],
+                "objectives": [{"metric": "seat.a_w_z"}],
+            }
+        )
+    )
 
 
 @pytest.fixture
@@ -34,6 +42,7 @@ def derivations(monkeypatch) -> list:
     def counting(self, changes, masses=None):
         calls.append(dict(changes))
         return original(self, changes, masses=masses)
+
     monkeypatch.setattr(Vehicle, "with_changes", counting)
     return calls
 

@@ -1,5 +1,6 @@
 """docs/studies.md's study-file reference is the one generated from the reader's own field table
 and the metric library, and the bundled example study is valid against the bundled vehicle."""
+
 from pathlib import Path
 
 import offhighway as oh
@@ -14,8 +15,9 @@ def test_reference_is_current():
     text = (ROOT / "docs" / "studies.md").read_text()
     a = text.index("<!-- BEGIN GENERATED REFERENCE -->") + len("<!-- BEGIN GENERATED REFERENCE -->")
     b = text.index("<!-- END GENERATED REFERENCE -->")
-    assert text[a:b].strip() == reference_markdown().strip(), \
+    assert text[a:b].strip() == reference_markdown().strip(), (
         "regenerate the block from offhighway.study.spec.reference_markdown()"
+    )
 
 
 def test_example_study_is_valid():

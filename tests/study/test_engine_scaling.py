@@ -1,6 +1,7 @@
 """The engine with several Dask worker processes and the model stubbed to a fixed sleep: every
 trial is told once, the batches are spread over the workers (mechanics only; the throughput per
 worker count is bench/bench_study_scaling.py's)."""
+
 from __future__ import annotations
 
 import os
@@ -14,10 +15,12 @@ from offhighway.study import Study, engine, evaluate
 from offhighway.study.evaluate import COMPLETES, Outcome
 from offhighway.study.spec import spec_from_dict
 
-RAW = {"study": {"name": "sim", "vehicle": "default", "sampler": "random", "trials": 24, "batch": 2},
-       "variables": [{"path": "front_suspension.damper.coefficient", "low": 3000.0, "high": 14000.0}],
-       "scenarios": [{"name": "bump", "maneuver": "bump"}],
-       "objectives": [{"metric": "seat.a_w_z"}]}
+RAW = {
+    "study": {"name": "sim", "vehicle": "default", "sampler": "random", "trials": 24, "batch": 2},
+    "variables": [{"path": "front_suspension.damper.coefficient", "low": 3000.0, "high": 14000.0}],
+    "scenarios": [{"name": "bump", "maneuver": "bump"}],
+    "objectives": [{"metric": "seat.a_w_z"}],
+}
 
 
 def _stub(spec_raw, source, designs):
@@ -26,8 +29,9 @@ def _stub(spec_raw, source, designs):
     for d in designs:
         time.sleep(0.05)
         x = float(d.get("front_suspension.damper.coefficient", 0.0))
-        out.append(Outcome(ok=True, values=[x], constraints={COMPLETES: 0.0}, runs=1,
-                           metrics={"pid": float(os.getpid())}))
+        out.append(
+            Outcome(ok=True, values=[x], constraints={COMPLETES: 0.0}, runs=1, metrics={"pid": float(os.getpid())})
+        )
     return out
 
 
@@ -46,7 +50,7 @@ def test_four_workers_share_the_trials(tmp_path, monkeypatch):
     assert summary["finished"] == 24 and summary["failed"] == 0 and summary["runs"] == 24
     rows = [r for r in st.trials() if r.state == "COMPLETE"]
     assert len(rows) == 24
-    for r in rows:                      # each trial scored with its own design
+    for r in rows:  # each trial scored with its own design
         assert r.values["seat.a_w_z"] == pytest.approx(r.params["front_suspension.damper.coefficient"])
     pids = {r.metrics["pid"] for r in rows}
     assert len(pids) >= 2 and os.getpid() not in pids

@@ -1,6 +1,7 @@
 """Hardpoint studies as users write them: bounds about the design value, a linkage that cannot
 assemble or binds is an infeasible design with its reason, the report's kinematics panel, and the
 bundled example run at small size."""
+
 from __future__ import annotations
 
 import copy
@@ -22,16 +23,24 @@ EXAMPLE = ROOT / "examples" / "front_axle_kinematics.toml"
 
 
 def _raw(variables, vehicle="default"):
-    return {"study": {"name": "hp", "vehicle": vehicle, "sampler": "random", "trials": 2},
-            "variables": variables,
-            "scenarios": [{"name": "bump", "maneuver": "bump", "options": {"duration": 0.3}}],
-            "objectives": [{"metric": "seat.a_w_z"}]}
+    return {
+        "study": {"name": "hp", "vehicle": vehicle, "sampler": "random", "trials": 2},
+        "variables": variables,
+        "scenarios": [{"name": "bump", "maneuver": "bump", "options": {"duration": 0.3}}],
+        "objectives": [{"metric": "seat.a_w_z"}],
+    }
 
 
 def test_relative_bounds_are_about_the_base_value():
     hp = oh.load_vehicle().front_suspension.hardpoints
-    spec = spec_from_dict(_raw([{"path": "front_suspension.hardpoints.R1.z", "delta": 0.02},
-                                {"path": "front_suspension.damper.coefficient", "low": 3000.0, "high": 9000.0}]))
+    spec = spec_from_dict(
+        _raw(
+            [
+                {"path": "front_suspension.hardpoints.R1.z", "delta": 0.02},
+                {"path": "front_suspension.damper.coefficient", "low": 3000.0, "high": 9000.0},
+            ]
+        )
+    )
     r1z, damper = spec.variables
     assert r1z.base == float(hp["R1"][2])
     assert (r1z.low, r1z.high) == (pytest.approx(hp["R1"][2] - 0.02), pytest.approx(hp["R1"][2] + 0.02))
@@ -39,13 +48,16 @@ def test_relative_bounds_are_about_the_base_value():
     assert moves_linkage(spec)
 
 
-@pytest.mark.parametrize("var, why", [
-    ({"path": "front_suspension.hardpoints.R1.z", "delta": 0.02, "low": 0.4}, "not both"),
-    ({"path": "front_suspension.hardpoints.R1.z", "delta": 0.0}, "> 0"),
-    ({"path": "front_suspension.hardpoints.R1.z", "delta": -0.01}, "> 0"),
-    ({"path": "front_suspension.hardpoints.R1", "delta": 0.01}, "need a number"),
-    ({"path": "front_suspension.damper.coefficient", "delta": 1e9, "log": True}, "log-scale"),
-])
+@pytest.mark.parametrize(
+    "var, why",
+    [
+        ({"path": "front_suspension.hardpoints.R1.z", "delta": 0.02, "low": 0.4}, "not both"),
+        ({"path": "front_suspension.hardpoints.R1.z", "delta": 0.0}, "> 0"),
+        ({"path": "front_suspension.hardpoints.R1.z", "delta": -0.01}, "> 0"),
+        ({"path": "front_suspension.hardpoints.R1", "delta": 0.01}, "need a number"),
+        ({"path": "front_suspension.damper.coefficient", "delta": 1e9, "log": True}, "log-scale"),
+    ],
+)
 def test_bad_relative_bounds_are_refused_naming_the_field(var, why):
     with pytest.raises(InvalidValueError, match=why) as info:
         spec_from_dict(_raw([var]))
@@ -80,10 +92,11 @@ def test_design_metrics_carry_the_kinematics():
     """The stored numbers are the bench's own: the motion ratio equals -d(damper length)/d(travel)
     solved at +-1 mm of travel."""
     from offhighway.kinematics import solve, template_for
+
     ctx = _ctx([{"path": "front_suspension.hardpoints.R1.z", "delta": 0.02}])
     out = evaluate_design(ctx, {})
     assert out.ok
-    km = {k[len(kinematics_panel.PREFIX):]: v for k, v in out.metrics.items() if k.startswith(kinematics_panel.PREFIX)}
+    km = {k[len(kinematics_panel.PREFIX) :]: v for k, v in out.metrics.items() if k.startswith(kinematics_panel.PREFIX)}
     assert set(km) == set(kinematics_panel.QUANTITIES)
     tpl = template_for(ctx.base, "left")
     h = 1e-3
@@ -92,30 +105,54 @@ def test_design_metrics_carry_the_kinematics():
 
 
 def _report(kin):
-    base = TrialRow(number=-1, state="COMPLETE", params={"x": 0.45}, values={"f": 1.0}, constraints={},
-                    metrics={kinematics_panel.PREFIX + n: v for n, v in kin.items()})
-    rows = [TrialRow(number=i, state="COMPLETE", params={"x": 0.44 + 0.01 * i}, values={"f": 1.0 - 0.1 * i},
-                     constraints={}, metrics={kinematics_panel.PREFIX + n: v * (1 + 0.1 * i) for n, v in kin.items()})
-            for i in range(3)]
-    return ReportData(title="t", study_name="t", storage="sqlite:///x.db",
-                      variables=[{"name": "x", "low": 0.4, "high": 0.5, "log": False, "choices": None}],
-                      objectives=[{"name": "f", "direction": "minimize", "unit": "-", "doc": ""}], constraints=[],
-                      trials=rows, baseline=base, importances={}, histories={}, history_channels=[],
-                      seat_values={}, notes=[])
+    base = TrialRow(
+        number=-1,
+        state="COMPLETE",
+        params={"x": 0.45},
+        values={"f": 1.0},
+        constraints={},
+        metrics={kinematics_panel.PREFIX + n: v for n, v in kin.items()},
+    )
+    rows = [
+        TrialRow(
+            number=i,
+            state="COMPLETE",
+            params={"x": 0.44 + 0.01 * i},
+            values={"f": 1.0 - 0.1 * i},
+            constraints={},
+            metrics={kinematics_panel.PREFIX + n: v * (1 + 0.1 * i) for n, v in kin.items()},
+        )
+        for i in range(3)
+    ]
+    return ReportData(
+        title="t",
+        study_name="t",
+        storage="sqlite:///x.db",
+        variables=[{"name": "x", "low": 0.4, "high": 0.5, "log": False, "choices": None}],
+        objectives=[{"name": "f", "direction": "minimize", "unit": "-", "doc": ""}],
+        constraints=[],
+        trials=rows,
+        baseline=base,
+        importances={},
+        histories={},
+        history_channels=[],
+        seat_values={},
+        notes=[],
+    )
 
 
 def test_report_panel_shows_each_pareto_design_against_the_baseline():
     kin = {"motion_ratio": 0.8, "roll_centre_height": 0.3, "camber_gain": -5.0, "bump_steer": 0.4, "anti_dive": 0.2}
     page = render_html(_report(kin))
     assert "Kinematics of the Pareto designs" in page
-    section = page[page.index("id=kinematics"):]
+    section = page[page.index("id=kinematics") :]
     assert "motion ratio" in section and "anti-dive [%]" in section and "<td>trial 2</td>" in section
     assert "data:image/png;base64," in section
     # trial 2 (the best) is 20 % above the baseline in every number: its roll-centre height in mm
     assert "<td>360 <small>(+60)</small></td>" in section
     plain = _report(kin)
     plain.baseline.metrics = {}
-    assert "id=kinematics" not in render_html(plain)        # no linkage moved: no panel
+    assert "id=kinematics" not in render_html(plain)  # no linkage moved: no panel
 
 
 @pytest.mark.slow
@@ -123,6 +160,7 @@ def test_the_example_runs_at_small_size(tmp_path):
     """examples/front_axle_kinematics.toml with 3 trials, its maneuvers cut short."""
     from offhighway.fileio import parse_toml
     from offhighway.study import Study
+
     raw = parse_toml(EXAMPLE.read_text(), str(EXAMPLE))
     raw = copy.deepcopy(raw)
     raw["study"].update(trials=3, startup_trials=2, population=2)
@@ -137,7 +175,7 @@ def test_the_example_runs_at_small_size(tmp_path):
     assert summary["finished"] == 3 and summary["failed"] == 0
     rows = [r for r in st.trials() if r.state == "COMPLETE"]
     assert len(rows) == 3 and all(kinematics_panel.PREFIX + "motion_ratio" in r.metrics for r in rows)
-    assert summary["caches"]["kc_tables"]["misses"] <= 3          # one solve per design, not per load case
+    assert summary["caches"]["kc_tables"]["misses"] <= 3  # one solve per design, not per load case
     page = st.report(tmp_path / "report").read_text()
     assert "Kinematics of the Pareto designs" in page
     for v in spec.variables:

@@ -10,6 +10,7 @@ that reaches a physical limit ranking its design as infeasible with its values.
   (the real-time model leaves the road's course: ``OffRoadError``): the design is scored on the
   record up to there, and the constraint ``runs to the end`` carries the share not driven.
 """
+
 import tomllib
 
 import numpy as np
@@ -35,17 +36,22 @@ def _record(t, **channels):
 
 
 def test_ltr_and_airborne_metrics_by_hand():
-    t = np.arange(1000) * 0.01                                   # 10 s at 100 Hz
+    t = np.arange(1000) * 0.01  # 10 s at 100 Hz
     ltr_r = 0.9 * np.sin(2 * np.pi * 0.5 * t)
-    air = ((t >= 2.0) & (t < 2.35)).astype(float)               # 35 samples: 0.35 s off the ground
+    air = ((t >= 2.0) & (t < 2.35)).astype(float)  # 35 samples: 0.35 s off the ground
     air2 = ((t >= 5.0) & (t < 5.1)) | ((t >= 6.0) & (t < 6.25))  # 0.35 s in two hops
-    res = _record(t, axle_f__ltr=-0.4 * np.ones_like(t), axle_r__ltr=ltr_r, tire_rl__airborne=air,
-                  tire_fr__airborne=air2.astype(float))
+    res = _record(
+        t,
+        axle_f__ltr=-0.4 * np.ones_like(t),
+        axle_r__ltr=ltr_r,
+        tire_rl__airborne=air,
+        tire_fr__airborne=air2.astype(float),
+    )
     assert parse_metric("ltr.peak_front").value(res) == pytest.approx(0.4)
     assert parse_metric("ltr.peak_rear").value(res) == pytest.approx(np.max(np.abs(ltr_r)))
     assert parse_metric("ltr.peak").value(res) == pytest.approx(np.max(np.abs(ltr_r)))
     assert parse_metric("airborne.time").value(res) == pytest.approx(0.35)
-    assert parse_metric("airborne.time", t_start=2.2).value(res) == pytest.approx(0.35)   # fr's hops
+    assert parse_metric("airborne.time", t_start=2.2).value(res) == pytest.approx(0.35)  # fr's hops
     assert parse_metric("airborne.time", t_start=7.0).value(res) == 0.0
 
 
@@ -107,10 +113,14 @@ def test_a_physical_limit_is_infeasible_with_its_values(spec):
     assert len(out.limits) == 1 and out.limits[0].startswith("as built/hill: ran off the course")
     # the run got most of the way: the share not driven is small and positive
     assert 0.0 < out.constraints[COMPLETES] < 0.3
-    assert out.constraints["rear wheel load"] == pytest.approx(0.05 - out.metrics["as built/hill/tyre_load.min_ratio_rear"])
-    assert np.isfinite(out.values[0]) and out.values[0] > np.radians(20.0)      # the roll on the 26 deg hill
+    assert out.constraints["rear wheel load"] == pytest.approx(
+        0.05 - out.metrics["as built/hill/tyre_load.min_ratio_rear"]
+    )
+    assert np.isfinite(out.values[0]) and out.values[0] > np.radians(20.0)  # the roll on the 26 deg hill
     # the tilt-table scenario: the static stability angle, as the tilt table gives it directly
-    direct = oh.tilt.tilt_table(ctx.vehicle({}, spec.load_cases[0]), ctx.maneuver(spec.load_cases[0], spec.scenarios[1]))
+    direct = oh.tilt.tilt_table(
+        ctx.vehicle({}, spec.load_cases[0]), ctx.maneuver(spec.load_cases[0], spec.scenarios[1])
+    )
     assert out.metrics["as built/tilt/stability.angle"] == pytest.approx(direct.stability_angle("rt"))
     assert out.constraints["stability"] == pytest.approx(35.0 - direct.stability_angle("rt"))
 
@@ -121,6 +131,6 @@ def test_metric_kinds_must_match_their_scenarios():
     with pytest.raises(InvalidValueError, match="tilt-table metric"):
         spec_from_dict(raw, source="limits.toml")
     raw = tomllib.loads(SPEC)
-    del raw["objectives"][0]["scenarios"]                      # all scenarios: the tilt one too
+    del raw["objectives"][0]["scenarios"]  # all scenarios: the tilt one too
     with pytest.raises(InvalidValueError, match="time-history metric"):
         spec_from_dict(raw, source="limits.toml")

@@ -1,6 +1,7 @@
 """Load cases against hand calculations: the combined sprung body (parallel-axis theorem) for
 round numbers, and the static axle loads of the loaded tractor (a load case's masses put on the
 vehicle by ``Vehicle.with_masses``, as a study's context does) against a moment balance."""
+
 import numpy as np
 import pytest
 
@@ -12,14 +13,16 @@ from offhighway.study.spec import LoadCase, PointMass
 def test_round_numbers_by_hand():
     # 1000 kg at (-1, 0, 1) with diag(100, 200, 300); + 1000 kg point at (1, 0, 1)
     # -> 2000 kg at (0, 0, 1); Iyy = 200 + 1000*1 + 1000*1 = 2200, Izz = 300 + 2000 = 2300, Ixx = 100
-    m, c, inertia = combined_sprung_body(1000.0, [-1.0, 0.0, 1.0], np.diag([100.0, 200.0, 300.0]),
-                                         [PointMass("p", 1000.0, (1.0, 0.0, 1.0))])
+    m, c, inertia = combined_sprung_body(
+        1000.0, [-1.0, 0.0, 1.0], np.diag([100.0, 200.0, 300.0]), [PointMass("p", 1000.0, (1.0, 0.0, 1.0))]
+    )
     assert m == 2000.0
     np.testing.assert_allclose(c, [0.0, 0.0, 1.0])
     np.testing.assert_allclose(inertia, np.diag([100.0, 2200.0, 2300.0]), atol=1e-9)
     # a mass above: xz products appear with the right sign (-m dx dz)
-    m, c, inertia = combined_sprung_body(1000.0, [0.0, 0.0, 0.0], np.zeros((3, 3)),
-                                         [PointMass("p", 1000.0, (2.0, 0.0, 2.0), (10.0, 20.0, 30.0))])
+    m, c, inertia = combined_sprung_body(
+        1000.0, [0.0, 0.0, 0.0], np.zeros((3, 3)), [PointMass("p", 1000.0, (2.0, 0.0, 2.0), (10.0, 20.0, 30.0))]
+    )
     # CoG (1, 0, 1); each part at distance (+-1, 0, +-1): Ixz = -sum m dx dz = -2000
     np.testing.assert_allclose(c, [1.0, 0.0, 1.0])
     np.testing.assert_allclose(inertia, [[2010.0, 0.0, -2000.0], [0.0, 4020.0, 0.0], [-2000.0, 0.0, 2030.0]])
@@ -42,6 +45,7 @@ def test_a_vehicle_file_in_other_units_takes_a_load_case_all_the_same(tmp_path):
     """A file giving w_f in mm loads a load case's masses (SI) to the same tractor as the SI file."""
     import shutil
     from offhighway.vehicle.loader import bundled_vehicle_path
+
     src = bundled_vehicle_path("default")
     text = src.read_text().replace("w_f = 1.775 ", 'w_f = "1775 mm" ', 1)
     assert 'w_f = "1775 mm"' in text

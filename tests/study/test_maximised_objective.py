@@ -2,6 +2,7 @@
 engine's own ``tell`` into a study whose second objective is maximised; the study's Pareto set,
 its knee, the progress line and the report's Pareto set are the front known by hand (treating the
 maximised objective as minimised would leave a single design)."""
+
 import copy
 import tomllib
 
@@ -21,8 +22,15 @@ pytestmark = pytest.mark.filterwarnings("ignore:Heartbeat of storage")
 #: second objective maximised, A, B and D are non-dominated; C is dominated by A (worse in both),
 #: E by B; F would dominate everything but is infeasible, G failed.  Minimising both, D alone
 #: would dominate all the feasible rest.
-ROWS = {"A": (1.0, 5.0, -0.1), "B": (2.0, 6.0, -0.2), "C": (2.0, 4.0, -0.1), "D": (0.5, 1.0, -0.3),
-        "E": (3.0, 6.0, 0.0), "F": (0.1, 9.0, 0.2), "G": None}
+ROWS = {
+    "A": (1.0, 5.0, -0.1),
+    "B": (2.0, 6.0, -0.2),
+    "C": (2.0, 4.0, -0.1),
+    "D": (0.5, 1.0, -0.3),
+    "E": (3.0, 6.0, 0.0),
+    "F": (0.1, 9.0, 0.2),
+    "G": None,
+}
 FRONT = {"A", "B", "D"}
 # the knee by hand: over the front the objectives normalise (best 0, worst 1) to D (0, 1),
 # A (1/3, 1/5), B (1, 0); A is nearest the utopia point (0, 0)
@@ -45,8 +53,9 @@ def stored(tmp_path):
         if row is None:
             outcome = Outcome(ok=False, reason="diverged")
         else:
-            outcome = Outcome(ok=True, values=[row[0], row[1]],
-                              constraints={"wheel lift": row[2], "runs to the end": 0.0})
+            outcome = Outcome(
+                ok=True, values=[row[0], row[1]], constraints={"wheel lift": row[2], "runs to the end": 0.0}
+            )
         assert tell(study, trial, outcome)
         numbers[trial.number] = label
     return spec, url, study, numbers
@@ -54,6 +63,7 @@ def stored(tmp_path):
 
 def test_the_optuna_study_maximises_the_second_objective(stored):
     from optuna.study import StudyDirection
+
     _spec, _url, study, _numbers = stored
     assert study.directions == [StudyDirection.MINIMIZE, StudyDirection.MAXIMIZE]
 
@@ -74,13 +84,23 @@ def test_the_progress_line_counts_the_front_with_a_maximised_objective(stored):
 
 def test_the_reports_pareto_set_with_a_maximised_objective(stored):
     spec, _url, study, numbers = stored
-    data = ReportData(title="t", study_name=spec.name, storage="sqlite:///x.db", variables=[],
-                      objectives=[{"name": o.name, "direction": o.direction, "unit": "", "doc": ""}
-                                  for o in spec.objectives],
-                      constraints=[{"name": c, "unit": "", "doc": "", "bound": 0.0, "sense": "<="}
-                                   for c in ("wheel lift", "runs to the end")],
-                      trials=trial_rows(study, spec), baseline=None, importances={}, histories={},
-                      history_channels=[], seat_values={}, notes=[])
+    data = ReportData(
+        title="t",
+        study_name=spec.name,
+        storage="sqlite:///x.db",
+        variables=[],
+        objectives=[{"name": o.name, "direction": o.direction, "unit": "", "doc": ""} for o in spec.objectives],
+        constraints=[
+            {"name": c, "unit": "", "doc": "", "bound": 0.0, "sense": "<="} for c in ("wheel lift", "runs to the end")
+        ],
+        trials=trial_rows(study, spec),
+        baseline=None,
+        importances={},
+        histories={},
+        history_channels=[],
+        seat_values={},
+        notes=[],
+    )
     assert {numbers[r.number] for r in pareto_trials(data)} == FRONT
     assert numbers[knee_trial(data).number] == KNEE
 

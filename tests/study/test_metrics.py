@@ -14,6 +14,7 @@ all zero except the static tyre loads and the signals under test, whose metric i
   VDV = A |W| (3 T / 8)^(1/4) (the mean of sin^4 is 3/8), a_v = sqrt((1.4 a_wx)^2 + (1.4 a_wy)^2 + a_wz^2).
   Tolerance 2 %: the digital realisation of the weighting and its start-up transient.
 """
+
 import math
 
 import numpy as np
@@ -52,11 +53,14 @@ def _value(name, res, **kw):
 
 # ------------------------------------------------------------------------------------------ tyre load
 def test_dynamic_tyre_load_coefficient_and_min_ratio_of_a_sine():
-    t = _t(2.0, 1000.0)                       # 2 s = 10 whole periods of 5 Hz
+    t = _t(2.0, 1000.0)  # 2 s = 10 whole periods of 5 Hz
     A = 3000.0
-    res = _result(t, tire_fl__fz=F0["fl"] + A * np.sin(2 * np.pi * 5.0 * t),
-                  tire_fr__fz=F0["fr"] + 0.5 * A * np.sin(2 * np.pi * 5.0 * t),
-                  tire_rr__fz=F0["rr"] + 1.2 * F0["rr"] * np.sin(2 * np.pi * 5.0 * t))
+    res = _result(
+        t,
+        tire_fl__fz=F0["fl"] + A * np.sin(2 * np.pi * 5.0 * t),
+        tire_fr__fz=F0["fr"] + 0.5 * A * np.sin(2 * np.pi * 5.0 * t),
+        tire_rr__fz=F0["rr"] + 1.2 * F0["rr"] * np.sin(2 * np.pi * 5.0 * t),
+    )
     assert _value("tyre_load.dlc_front", res) == pytest.approx(A / math.sqrt(2) / F0["fl"], rel=1e-9)
     assert _value("tyre_load.min_ratio_front", res) == pytest.approx((F0["fl"] - A) / F0["fl"], rel=1e-6)
     assert _value("tyre_load.min_front", res) == pytest.approx(F0["fl"] - A, rel=1e-6)
@@ -76,7 +80,8 @@ def test_tyre_load_static_value_stays_at_t0_under_a_window():
     res = _result(t, tire_fl__fz=fz["fl"], tire_fr__fz=fz["fr"])
     assert _value("tyre_load.dlc_front", res, t_start=1.0) == pytest.approx(A / math.sqrt(2) / F0["fl"], rel=1e-9)
     assert _value("tyre_load.min_ratio_front", res, t_start=1.0) == pytest.approx(
-        (1.5 * F0["fl"] - A) / F0["fl"], rel=1e-6)
+        (1.5 * F0["fl"] - A) / F0["fl"], rel=1e-6
+    )
     # without the window the run-in at F0 is the minimum: ratio 1
     assert _value("tyre_load.min_ratio_front", res, t_start=0.0) == pytest.approx(1.0)
 
@@ -91,7 +96,7 @@ def test_zero_static_tyre_load_is_a_simulation_error():
 def test_roll_triangle_peak_and_rate():
     fs = 100.0
     t = _t(4.0, fs)
-    roll = -0.05 * np.clip(1.0 - np.abs(t - 2.0), 0.0, None)          # peak -0.05 rad at t = 2 s
+    roll = -0.05 * np.clip(1.0 - np.abs(t - 2.0), 0.0, None)  # peak -0.05 rad at t = 2 s
     rate = np.where((t > 1.0) & (t < 2.0), -0.05, np.where((t > 2.0) & (t < 3.0), 0.05, 0.0))
     rate[(t > 1.5) & (t < 1.6)] = -0.07
     res = _result(t, chassis__roll=roll, chassis__roll_rate=rate)
@@ -102,8 +107,7 @@ def test_roll_triangle_peak_and_rate():
 def test_yaw_rate_gain():
     t = _t(2.0, 100.0)
     ramp = np.clip(t, 0.0, 1.0)
-    res = _result(t, steer_fl__angle=0.10 * ramp, steer_fr__angle=0.08 * ramp,
-                  chassis__yaw_rate=-0.45 * ramp)
+    res = _result(t, steer_fl__angle=0.10 * ramp, steer_fr__angle=0.08 * ramp, chassis__yaw_rate=-0.45 * ramp)
     assert _value("yaw_rate.gain", res) == pytest.approx(0.45 / 0.09, rel=1e-12)
 
 
@@ -115,8 +119,11 @@ def test_yaw_rate_gain_without_steering_is_a_typed_error():
 
 def test_travel_metrics():
     t = _t(1.0, 1000.0)
-    res = _result(t, susp_fl__travel=0.05 * np.sin(2 * np.pi * t) + 0.01,   # +0.06 .. -0.04
-                  susp_fr__travel=-0.08 * np.sin(2 * np.pi * 2.0 * t) ** 2)  # 0 .. -0.08
+    res = _result(
+        t,
+        susp_fl__travel=0.05 * np.sin(2 * np.pi * t) + 0.01,  # +0.06 .. -0.04
+        susp_fr__travel=-0.08 * np.sin(2 * np.pi * 2.0 * t) ** 2,
+    )  # 0 .. -0.08
     assert _value("travel.max_bump", res) == pytest.approx(0.06, rel=1e-9)
     assert _value("travel.max_rebound", res) == pytest.approx(0.08, rel=1e-9)
     assert _value("travel.range", res) == pytest.approx(0.14, rel=1e-9)
@@ -125,18 +132,17 @@ def test_travel_metrics():
 def test_end_stop_contact_time_of_overlapping_pulses():
     fs = 1000.0
     t = _t(2.0, fs)
-    fl = np.where((t >= 1.0 - 1e-9) & (t < 1.25 - 1e-9), -500.0, 0.0)   # 250 samples on the bump stop
-    fr = np.where((t >= 1.2 - 1e-9) & (t < 1.5 - 1e-9), 300.0, 0.5)     # rebound stop; 0.5 N is "off"
+    fl = np.where((t >= 1.0 - 1e-9) & (t < 1.25 - 1e-9), -500.0, 0.0)  # 250 samples on the bump stop
+    fr = np.where((t >= 1.2 - 1e-9) & (t < 1.5 - 1e-9), 300.0, 0.5)  # rebound stop; 0.5 N is "off"
     res = _result(t, susp_fl__stop_force=fl, susp_fr__stop_force=fr)
     assert np.count_nonzero(fl) == 250
-    assert _value("end_stop.contact_time", res) == pytest.approx(0.5, rel=1e-9)    # union [1.0, 1.5)
+    assert _value("end_stop.contact_time", res) == pytest.approx(0.5, rel=1e-9)  # union [1.0, 1.5)
     assert _value("end_stop.contact_time", res, t_start=1.3) == pytest.approx(0.2, rel=1e-9)
 
 
 def test_strut_peak_pressure_and_its_missing_channels():
     t = _t(1.0, 100.0)
-    res = _result(t, strut=True, strut_fl__pressure=8e6 + 1e6 * np.sin(2 * np.pi * t),
-                  strut_fr__pressure=8.5e6)
+    res = _result(t, strut=True, strut_fl__pressure=8e6 + 1e6 * np.sin(2 * np.pi * t), strut_fr__pressure=8.5e6)
     assert _value("strut.peak_pressure", res) == pytest.approx(9e6, rel=1e-9)
     m = parse_metric("strut.peak_pressure", source="study.toml", field="objectives[0].metric")
     with pytest.raises(InvalidValueError, match="hydro-pneumatic struts") as exc:
@@ -149,11 +155,19 @@ def test_strut_peak_pressure_and_its_missing_channels():
 
 # ------------------------------------------------------------------------------------------- generic
 def test_generic_channel_reducers_on_a_ramp():
-    t = _t(2.01, 100.0)                                  # 201 samples
+    t = _t(2.01, 100.0)  # 201 samples
     assert t.size == 201
-    res = _result(t, chassis__ay=-0.01 * np.arange(201))     # 0 .. -2
-    expected = {"max_abs": 2.0, "p95": 1.9, "max": 0.0, "min": -2.0, "mean": -1.0, "range": 2.0,
-                "rms": math.sqrt(1e-4 * 200 * 401 / 6), "std": math.sqrt(1e-4 * (201 ** 2 - 1) / 12)}
+    res = _result(t, chassis__ay=-0.01 * np.arange(201))  # 0 .. -2
+    expected = {
+        "max_abs": 2.0,
+        "p95": 1.9,
+        "max": 0.0,
+        "min": -2.0,
+        "mean": -1.0,
+        "range": 2.0,
+        "rms": math.sqrt(1e-4 * 200 * 401 / 6),
+        "std": math.sqrt(1e-4 * (201**2 - 1) / 12),
+    }
     assert set(expected) == set(REDUCERS)
     for reducer, value in expected.items():
         m = parse_metric(f"channel:chassis.ay:{reducer}")
@@ -195,13 +209,13 @@ def _wd(f):
 
 
 def test_hand_weights_match_iso_table_and_library():
-    assert _wk(10 ** 0.7) == pytest.approx(1.039, abs=1.5e-3)          # ISO 2631-1 Table 3, 5 Hz band
-    assert _wd(1.0) == pytest.approx(1.011, abs=1.5e-3)                # 1 Hz band
+    assert _wk(10**0.7) == pytest.approx(1.039, abs=1.5e-3)  # ISO 2631-1 Table 3, 5 Hz band
+    assert _wd(1.0) == pytest.approx(1.011, abs=1.5e-3)  # 1 Hz band
     assert _wk(5.0) == pytest.approx(float(frequency_weighting("Wk", 5.0)), rel=1e-9)
 
 
 FS, T = 400.0, 40.0
-SINES = {"x": (1.0, 1.0, _wd), "y": (2.0, 0.5, _wd), "z": (5.0, 1.5, _wk)}   # axis: (f [Hz], A [m/s^2], weight)
+SINES = {"x": (1.0, 1.0, _wd), "y": (2.0, 0.5, _wd), "z": (5.0, 1.5, _wk)}  # axis: (f [Hz], A [m/s^2], weight)
 
 
 def _seat(t, t0=0.0):
@@ -220,9 +234,11 @@ def test_seat_comfort_metrics_of_sines():
     f, A, _ = SINES["z"]
     assert _value("seat.a_w_z", res) == pytest.approx(float(frequency_weighting("Wk", f)) * A / math.sqrt(2), rel=0.02)
     assert _value("seat.a_v", res) == pytest.approx(
-        math.sqrt((1.4 * aw["x"]) ** 2 + (1.4 * aw["y"]) ** 2 + aw["z"] ** 2), rel=0.02)
+        math.sqrt((1.4 * aw["x"]) ** 2 + (1.4 * aw["y"]) ** 2 + aw["z"] ** 2), rel=0.02
+    )
     assert _value("seat.vdv_total", res) == pytest.approx(
-        ((1.4 * vdv["x"]) ** 4 + (1.4 * vdv["y"]) ** 4 + vdv["z"] ** 4) ** 0.25, rel=0.02)
+        ((1.4 * vdv["x"]) ** 4 + (1.4 * vdv["y"]) ** 4 + vdv["z"] ** 4) ** 0.25, rel=0.02
+    )
     assert parse_metric("seat.a_w_z").unit == "m/s^2" and parse_metric("seat.vdv_total").unit == "m/s^1.75"
 
 
@@ -230,7 +246,7 @@ def test_seat_comfort_window_ignores_the_run_in():
     t0, dur = 5.0, 30.0
     t = _t(t0 + dur, FS)
     seat = _seat(t, t0)
-    seat["seat__az"] = np.where(t < t0, 20.0 * np.sin(2 * np.pi * 4.0 * t), seat["seat__az"])   # a violent run-in
+    seat["seat__az"] = np.where(t < t0, 20.0 * np.sin(2 * np.pi * 4.0 * t), seat["seat__az"])  # a violent run-in
     res = _result(t, **seat)
     f, A, W = SINES["z"]
     assert _value("seat.a_w_z", res, t_start=t0) == pytest.approx(A * W(f) / math.sqrt(2), rel=0.02)
@@ -284,9 +300,15 @@ def test_missing_generic_channel():
         m.value(_result(_t(1.0, 10.0)))
 
 
-@pytest.mark.parametrize("name,channel", [("roll.peak", "chassis.roll"), ("seat.a_v", "seat.ay"),
-                                          ("tyre_load.dlc_front", "tire_fr.fz"),
-                                          ("channel:chassis.roll:rms", "chassis.roll")])
+@pytest.mark.parametrize(
+    "name,channel",
+    [
+        ("roll.peak", "chassis.roll"),
+        ("seat.a_v", "seat.ay"),
+        ("tyre_load.dlc_front", "tire_fr.fz"),
+        ("channel:chassis.roll:rms", "chassis.roll"),
+    ],
+)
 def test_non_finite_channel_raises_simulation_error_naming_metric_and_channel(name, channel):
     t = _t(2.0, 100.0)
     x = np.zeros_like(t) + (9000.0 if channel.startswith("tire") else 0.0)
@@ -295,7 +317,7 @@ def test_non_finite_channel_raises_simulation_error_naming_metric_and_channel(na
     with pytest.raises(SimulationError) as exc:
         parse_metric(name).value(res)
     assert name in str(exc.value) and channel in str(exc.value) and "1.5" in str(exc.value)
-    if name == "roll.peak":   # a NaN before the window is ignored
+    if name == "roll.peak":  # a NaN before the window is ignored
         assert parse_metric(name, t_start=1.6).value(res) == 0.0
 
 
@@ -310,11 +332,20 @@ def test_library_table_lists_every_metric_and_each_parses():
         if not name.startswith("channel:"):
             m = parse_metric(name)
             assert isinstance(m, Metric) and (m.unit, m.doc) == (unit, doc) and m.name == name
-    for line in lines[2:]:       # '|' inside a definition is escaped: exactly 4 cell separators
+    for line in lines[2:]:  # '|' inside a definition is escaped: exactly 4 cell separators
         assert line.replace("\\|", "").count("|") == 4, line
-    assert {"seat.a_w_x", "seat.a_v", "seat.vdv_total", "tyre_load.dlc_front", "tyre_load.min_ratio_rear",
-            "roll.peak_rate", "yaw_rate.gain", "travel.range", "end_stop.contact_time",
-            "strut.peak_pressure"} <= set(METRICS)
+    assert {
+        "seat.a_w_x",
+        "seat.a_v",
+        "seat.vdv_total",
+        "tyre_load.dlc_front",
+        "tyre_load.min_ratio_rear",
+        "roll.peak_rate",
+        "yaw_rate.gain",
+        "travel.range",
+        "end_stop.contact_time",
+        "strut.peak_pressure",
+    } <= set(METRICS)
 
 
 def test_metric_keeps_the_name_as_written_and_is_frozen():

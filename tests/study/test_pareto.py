@@ -1,4 +1,5 @@
 """Pareto utilities: known fronts by hand, and the defining properties on random sets (hypothesis)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -85,7 +86,7 @@ def test_knee_normalises_over_the_pareto_set():
 
 def test_knee_returns_index_into_the_given_rows_and_ignores_dominated_ones():
     v = np.array([[9.0, 9.0], [0.0, 1.0], [0.1, 0.1], [1.0, 0.0], [0.1, 0.1]])
-    assert knee_point(v, ["minimize"] * 2) == 2        # ties: the lowest index
+    assert knee_point(v, ["minimize"] * 2) == 2  # ties: the lowest index
 
 
 def test_dominates():
@@ -105,9 +106,14 @@ def _dominates_min(a, b):
 
 values_strategy = st.integers(1, 4).flatmap(
     lambda k: st.tuples(
-        arrays(np.float64, st.tuples(st.integers(0, 30), st.just(k)),
-               elements=st.sampled_from([0.0, 1.0, 2.0, 3.0, -1.5, 0.25, 7.0]) | st.floats(-100, 100)),
-        st.lists(st.sampled_from(["minimize", "maximize"]), min_size=k, max_size=k)))
+        arrays(
+            np.float64,
+            st.tuples(st.integers(0, 30), st.just(k)),
+            elements=st.sampled_from([0.0, 1.0, 2.0, 3.0, -1.5, 0.25, 7.0]) | st.floats(-100, 100),
+        ),
+        st.lists(st.sampled_from(["minimize", "maximize"]), min_size=k, max_size=k),
+    )
+)
 
 
 @settings(max_examples=150, deadline=None)
@@ -121,9 +127,9 @@ def test_property_front_is_exactly_the_non_dominated_set(case):
     if n:
         assert mask.any()
     kept = np.flatnonzero(mask)
-    for i in kept:                      # no returned point is dominated by any other point
+    for i in kept:  # no returned point is dominated by any other point
         assert not any(_dominates_min(m[j], m[i]) for j in range(n))
-    for i in np.flatnonzero(~mask):     # every excluded point is dominated by some returned one
+    for i in np.flatnonzero(~mask):  # every excluded point is dominated by some returned one
         assert any(_dominates_min(m[j], m[i]) for j in kept)
     if n:
         kp = knee_point(values, directions)

@@ -2,6 +2,7 @@
 variables with units, engineering display units on the page and SI in trials.csv, spectra,
 the significance note, legible figures, and the frames of a study; checked on a tiny version of
 the bundled example study in headless Chromium."""
+
 from __future__ import annotations
 
 import math
@@ -19,42 +20,83 @@ from ..helpers.browser import CHROMIUM_FLAGS, NO_CHROMIUM, check_renders, chromi
 
 from offhighway.errors import UnitError
 from offhighway.result import Result
-from offhighway.study.report import (ReportData, TrialRow, displayed, margin, psd, quantity, render_html,
-                                     significance_notes, trials_csv)
+from offhighway.study.report import (
+    ReportData,
+    TrialRow,
+    displayed,
+    margin,
+    psd,
+    quantity,
+    render_html,
+    significance_notes,
+    trials_csv,
+)
 
 ROOT = Path(__file__).resolve().parents[2]
 
-PRESSURE = {"name": "strut pressure", "unit": "Pa", "doc": "", "lower": None, "upper": 2.0e7, "bound": 2.0e7,
-            "sense": "<="}
+PRESSURE = {
+    "name": "strut pressure",
+    "unit": "Pa",
+    "doc": "",
+    "lower": None,
+    "upper": 2.0e7,
+    "bound": 2.0e7,
+    "sense": "<=",
+}
 LIFT = {"name": "wheel load", "unit": "-", "doc": "", "lower": 0.3, "upper": None, "bound": 0.3, "sense": ">="}
 RANGE = {"name": "travel", "unit": "m", "doc": "", "lower": 0.01, "upper": 0.05}
-VARS = [{"name": "precharge", "low": 1.5e6, "high": 2.8e6, "log": False, "choices": None, "unit": "Pa"},
-        {"name": "gas volume", "low": 1e-3, "high": 3e-3, "log": True, "choices": None, "unit": "m^3"},
-        {"name": "bump orifice", "low": 2e-5, "high": 9e-5, "log": True, "choices": None, "unit": "m^2"}]
-OBJS = [{"name": "seat a_v", "direction": "minimize", "unit": "m/s^2", "doc": ""},
-        {"name": "roll", "direction": "minimize", "unit": "rad", "doc": ""}]
+VARS = [
+    {"name": "precharge", "low": 1.5e6, "high": 2.8e6, "log": False, "choices": None, "unit": "Pa"},
+    {"name": "gas volume", "low": 1e-3, "high": 3e-3, "log": True, "choices": None, "unit": "m^3"},
+    {"name": "bump orifice", "low": 2e-5, "high": 9e-5, "log": True, "choices": None, "unit": "m^2"},
+]
+OBJS = [
+    {"name": "seat a_v", "direction": "minimize", "unit": "m/s^2", "doc": ""},
+    {"name": "roll", "direction": "minimize", "unit": "rad", "doc": ""},
+]
 
 
 def _row(n, p, v, q, state="COMPLETE"):
     """A trial with the quantities ``q`` (name -> value) and the solver's constraint values."""
     cons = {"strut pressure": q["strut pressure"] - 2.0e7, "wheel load": 0.3 - q["wheel load"]}
-    return TrialRow(n, state, {"precharge": p, "gas volume": v, "bump orifice": 4.5e-5},
-                    {"seat a_v": 1.6 + 0.01 * n, "roll": 0.05 - 0.001 * n}, cons, {}, quantities=dict(q))
+    return TrialRow(
+        n,
+        state,
+        {"precharge": p, "gas volume": v, "bump orifice": 4.5e-5},
+        {"seat a_v": 1.6 + 0.01 * n, "roll": 0.05 - 0.001 * n},
+        cons,
+        {},
+        quantities=dict(q),
+    )
 
 
 def _data(**over):
-    rows = [_row(0, 2.0e6, 1.4e-3, {"strut pressure": 1.2e7, "wheel load": 0.42}),
-            _row(1, 2.5e6, 2.0e-3, {"strut pressure": 2.3e7, "wheel load": 0.31}),      # over the pressure bound
-            _row(2, 1.7e6, 2.6e-3, {"strut pressure": 0.9e7, "wheel load": 0.25})]      # a wheel near lifting
-    kw = dict(title="t", study_name="s", storage="sqlite:///x.db", variables=VARS, objectives=OBJS,
-              constraints=[PRESSURE, LIFT], trials=rows, baseline=_row(-1, 2.5e6, 1.4e-3,
-                                                                        {"strut pressure": 1.5e7, "wheel load": 0.40}),
-              importances={}, histories={}, history_channels=[], seat_values={}, notes=[])
+    rows = [
+        _row(0, 2.0e6, 1.4e-3, {"strut pressure": 1.2e7, "wheel load": 0.42}),
+        _row(1, 2.5e6, 2.0e-3, {"strut pressure": 2.3e7, "wheel load": 0.31}),  # over the pressure bound
+        _row(2, 1.7e6, 2.6e-3, {"strut pressure": 0.9e7, "wheel load": 0.25}),
+    ]  # a wheel near lifting
+    kw = dict(
+        title="t",
+        study_name="s",
+        storage="sqlite:///x.db",
+        variables=VARS,
+        objectives=OBJS,
+        constraints=[PRESSURE, LIFT],
+        trials=rows,
+        baseline=_row(-1, 2.5e6, 1.4e-3, {"strut pressure": 1.5e7, "wheel load": 0.40}),
+        importances={},
+        histories={},
+        history_channels=[],
+        seat_values={},
+        notes=[],
+    )
     kw.update(over)
     return ReportData(**kw)
 
 
 # ------------------------------------------------------------------------------ quantities
+
 
 def test_quantity_and_margin_from_stored_values_and_from_one_bound():
     stored = TrialRow(0, "COMPLETE", {}, {}, {"wheel load": 0.3 - 0.42}, {}, quantities={"wheel load": 0.42})
@@ -68,12 +110,13 @@ def test_quantity_and_margin_from_stored_values_and_from_one_bound():
     assert quantity(both, RANGE) == 0.028 and margin(both, RANGE) == pytest.approx(0.018)
     assert math.isnan(quantity(TrialRow(0, "COMPLETE", {}, {}, {"travel": -0.018}, {}), RANGE))
     on = TrialRow(0, "COMPLETE", {}, {}, {"strut pressure": 0.0}, {})
-    assert str(margin(on, PRESSURE)) == "0.0"                     # never "-0.0"
+    assert str(margin(on, PRESSURE)) == "0.0"  # never "-0.0"
 
 
 def test_trials_csv_holds_the_quantity_and_its_margin_in_si():
     import csv
     import io
+
     rows = list(csv.DictReader(io.StringIO(trials_csv(_data()))))
     assert [float(r["strut pressure [Pa]"]) for r in rows] == [1.2e7, 2.3e7, 0.9e7]
     assert [float(r["strut pressure margin to <= 2e+07 [Pa]"]) for r in rows] == [8.0e6, -3.0e6, 1.1e7]
@@ -85,19 +128,19 @@ def test_trials_csv_holds_the_quantity_and_its_margin_in_si():
 
 def test_page_shows_bar_l_mm2_and_the_files_keep_si():
     data = _data()
-    shown = displayed(data)                                          # DISPLAY_UNITS
+    shown = displayed(data)  # DISPLAY_UNITS
     v = {d["name"]: d for d in shown.variables}
-    assert v["precharge"]["unit"] == "bar" and v["precharge"]["low"] == pytest.approx(15.0)     # 1 bar = 1e5 Pa
-    assert v["gas volume"]["unit"] == "l" and v["gas volume"]["high"] == pytest.approx(3.0)     # 1 l = 1e-3 m^3
+    assert v["precharge"]["unit"] == "bar" and v["precharge"]["low"] == pytest.approx(15.0)  # 1 bar = 1e5 Pa
+    assert v["gas volume"]["unit"] == "l" and v["gas volume"]["high"] == pytest.approx(3.0)  # 1 l = 1e-3 m^3
     assert v["bump orifice"]["unit"] == "mm^2" and v["bump orifice"]["low"] == pytest.approx(20.0)
     t0 = shown.trials[0]
     assert t0.params["precharge"] == pytest.approx(20.0) and t0.params["gas volume"] == pytest.approx(1.4)
     assert t0.params["bump orifice"] == pytest.approx(45.0)
     assert quantity(t0, shown.constraints[0]) == pytest.approx(120.0) and shown.constraints[0]["unit"] == "bar"
-    assert margin(t0, shown.constraints[0]) == pytest.approx(80.0)           # 200 bar - 120 bar
+    assert margin(t0, shown.constraints[0]) == pytest.approx(80.0)  # 200 bar - 120 bar
     assert shown.objectives[1]["unit"] == "deg" and t0.values["roll"] == pytest.approx(math.degrees(0.05))
-    assert shown.objectives[0]["unit"] == "m/s^2" and t0.values["seat a_v"] == 1.6        # no entry: as it is
-    assert data.trials[0].params["precharge"] == 2.0e6                       # the data itself is untouched
+    assert shown.objectives[0]["unit"] == "m/s^2" and t0.values["seat a_v"] == 1.6  # no entry: as it is
+    assert data.trials[0].params["precharge"] == 2.0e6  # the data itself is untouched
     assert displayed(data, {}) is data
     assert displayed(data, {"Pa": "MPa"}).trials[0].params["precharge"] == pytest.approx(2.0)
     with pytest.raises(UnitError, match="Pa"):
@@ -110,10 +153,12 @@ def test_variable_units_come_from_the_vehicle_file_and_the_strut_table():
     import offhighway as oh
     from offhighway.study.outputs import variable_unit
     from offhighway.study.spec import Variable
+
     hyd = oh.load_vehicle("hydro")
 
     def unit(path, veh=hyd):
         return variable_unit(veh, Variable(name=path, path=path, low=0.0, high=1.0))
+
     assert unit("front_suspension.strut.precharge_pressure") == "Pa"
     assert unit("front_suspension.strut.accumulator_volume") == "m^3"
     assert unit("front_suspension.strut.piston_orifice.bump_area") == "m^2"
@@ -130,18 +175,21 @@ def test_variable_units_come_from_the_vehicle_file_and_the_strut_table():
 
 # ------------------------------------------------------------------------------ page pieces
 
+
 def test_significance_note_when_the_front_barely_moves_an_objective():
     data = _data()
-    front = [_row(5, 2e6, 1e-3, {"strut pressure": 1e7, "wheel load": 0.4}),
-             _row(6, 2e6, 1e-3, {"strut pressure": 1e7, "wheel load": 0.4})]
+    front = [
+        _row(5, 2e6, 1e-3, {"strut pressure": 1e7, "wheel load": 0.4}),
+        _row(6, 2e6, 1e-3, {"strut pressure": 1e7, "wheel load": 0.4}),
+    ]
     front[0].values = {"seat a_v": 1.600, "roll": 0.040}
-    front[1].values = {"seat a_v": 1.6048, "roll": 0.050}                 # 0.3 % of 1.6; 20 % of 0.05
+    front[1].values = {"seat a_v": 1.6048, "roll": 0.050}  # 0.3 % of 1.6; 20 % of 0.05
     data.baseline.values = {"seat a_v": 1.6, "roll": 0.05}
     notes = significance_notes(data, front)
     assert len(notes) == 1 and "seat a_v by 0.3 %" in notes[0] and "within the noise" in notes[0]
-    front[1].values["seat a_v"] = 1.70                                    # 6 %: a real trade-off
+    front[1].values["seat a_v"] = 1.70  # 6 %: a real trade-off
     assert significance_notes(data, front) == []
-    data.objectives = OBJS[:1]                                            # one objective: best against baseline
+    data.objectives = OBJS[:1]  # one objective: best against baseline
     notes = significance_notes(data, [TrialRow(7, "COMPLETE", {}, {"seat a_v": 1.6048}, {}, {})])
     assert len(notes) == 1 and "changes seat a_v by 0.3 %" in notes[0]
 
@@ -149,24 +197,34 @@ def test_significance_note_when_the_front_barely_moves_an_objective():
 def test_psd_integrates_to_the_variance_and_peaks_at_the_tone():
     fs, a, f0 = 100.0, 0.7, 2.5
     t = np.arange(0.0, 60.0, 1.0 / fs)
-    y = a * np.sin(2 * np.pi * f0 * t) + 3.0                               # the mean is removed
+    y = a * np.sin(2 * np.pi * f0 * t) + 3.0  # the mean is removed
     f, p = psd(t, y)
     assert f[np.argmax(p)] == pytest.approx(f0, abs=f[1] - f[0])
-    assert np.trapezoid(p, f) == pytest.approx(a ** 2 / 2, rel=0.02)       # Parseval: the variance of a sine
+    assert np.trapezoid(p, f) == pytest.approx(a**2 / 2, rel=0.02)  # Parseval: the variance of a sine
     _, p_half = psd(t, 0.5 * (y - 3.0))
     k = np.argmax(p)
-    assert math.sqrt(p_half[k] / p[k]) == pytest.approx(0.5, rel=1e-9)    # transmissibility of a scaled output
+    assert math.sqrt(p_half[k] / p[k]) == pytest.approx(0.5, rel=1e-9)  # transmissibility of a scaled output
 
 
 def test_histories_draw_spectra_and_convert_channels():
     t = np.linspace(0.0, 4.0, 401)
 
     def res(s):
-        return Result(t, {"seat.az": s * np.sin(2 * np.pi * 3 * t), "tire_fl.fz": 1.2e4 + s * 500 * np.sin(t),
-                          "chassis.roll": s * 0.01 * np.sin(t), "susp_fl.travel": s * 0.02 * np.sin(t)},
-                      {"seat.az": "m/s^2", "tire_fl.fz": "N", "chassis.roll": "rad", "susp_fl.travel": "m"})
-    data = _data(histories={"baseline": {"a/b": res(1.0)}, "trial 0": {"a/b": res(0.8)}},
-                 history_channels=["seat.az", "chassis.roll", "susp_fl.travel"])
+        return Result(
+            t,
+            {
+                "seat.az": s * np.sin(2 * np.pi * 3 * t),
+                "tire_fl.fz": 1.2e4 + s * 500 * np.sin(t),
+                "chassis.roll": s * 0.01 * np.sin(t),
+                "susp_fl.travel": s * 0.02 * np.sin(t),
+            },
+            {"seat.az": "m/s^2", "tire_fl.fz": "N", "chassis.roll": "rad", "susp_fl.travel": "m"},
+        )
+
+    data = _data(
+        histories={"baseline": {"a/b": res(1.0)}, "trial 0": {"a/b": res(0.8)}},
+        history_channels=["seat.az", "chassis.roll", "susp_fl.travel"],
+    )
     shown = displayed(data)
     r = shown.histories["trial 0"]["a/b"]
     assert r.units["chassis.roll"] == "deg" and r.units["susp_fl.travel"] == "mm"
@@ -190,15 +248,18 @@ def test_figures_state_their_smallest_fonts_and_fit_the_page():
         import io
 
         import matplotlib.image as mpimg
+
         png = base64.b64decode(re.search(r'src="data:image/png;base64,([^"]+)"', tag).group(1))
-        assert mpimg.imread(io.BytesIO(png), format="png").shape[1] <= 1200          # no wider than the page
+        assert mpimg.imread(io.BytesIO(png), format="png").shape[1] <= 1200  # no wider than the page
 
 
 # ------------------------------------------------------------------------------ a real tiny study
 
+
 def _tiny_study(tmp_path, trials=3):
     """The bundled example study, cut to ``trials`` trials of 2 s maneuvers and a coarse tilt table."""
     import tomli_w
+
     raw = tomllib.loads((ROOT / "examples" / "front_axle_comfort.toml").read_text())
     raw["study"].update(name="tiny-demo", trials=trials, startup_trials=2, population=2, seed=3)
     for sc in raw["scenarios"]:
@@ -216,6 +277,7 @@ def _tiny_study(tmp_path, trials=3):
 @pytest.fixture(scope="module")
 def tiny(tmp_path_factory):
     import offhighway as oh
+
     tmp = tmp_path_factory.mktemp("tiny")
     st = oh.study.load(_tiny_study(tmp), storage=f"sqlite:///{tmp / 'study.db'}")
     st.run(trials=3, workers=0, progress=False)
@@ -264,8 +326,12 @@ def _number(text: str) -> float:
 def _dom(path, tmp_path, width=1400):
     exe = chromium()
     flags = CHROMIUM_FLAGS + [f"--user-data-dir={tmp_path / 'profile'}", f"--window-size={width},2000"]
-    r = subprocess.run([exe, *flags, "--virtual-time-budget=10000", "--dump-dom", path.resolve().as_uri()],
-                       capture_output=True, text=True, timeout=180)
+    r = subprocess.run(
+        [exe, *flags, "--virtual-time-budget=10000", "--dump-dom", path.resolve().as_uri()],
+        capture_output=True,
+        text=True,
+        timeout=180,
+    )
     assert r.returncode == 0, r.stderr[-2000:]
     return r.stdout
 
@@ -284,8 +350,15 @@ def test_tiny_demo_report_in_chromium_shows_no_negative_quantity(tiny, tmp_path)
         rows = [r for r in t["rows"] if len(r) == len(heads)]
         assert rows, tid
         # units shown: the strut's variables in bar, l and mm^2, the pressure constraint in bar
-        for needed in ("precharge [bar]", "gas volume [l]", "bump orifice [mm^2]", "rebound orifice [mm^2]",
-                       "strut pressure [bar]", "front wheel load in moose [-]", "static stability angle [deg]"):
+        for needed in (
+            "precharge [bar]",
+            "gas volume [l]",
+            "bump orifice [mm^2]",
+            "rebound orifice [mm^2]",
+            "strut pressure [bar]",
+            "front wheel load in moose [-]",
+            "static stability angle [deg]",
+        ):
             assert any(h.startswith(needed) for h in heads), (tid, needed, heads)
         # every quantity of this study is one that cannot be negative: pressures, volumes, areas, load
         # ratios, angles, seat values; only a margin may be
@@ -301,10 +374,11 @@ def test_tiny_demo_report_in_chromium_shows_no_negative_quantity(tiny, tmp_path)
             if math.isfinite(p_strut):
                 # the cylinder's peak pressure is above the gas precharge: the static pressure alone is
                 assert p_strut > p_pre
-                lo = _number(r[col["front wheel load in moose"] + 1])          # its margin: value - 0.3
+                lo = _number(r[col["front wheel load in moose"] + 1])  # its margin: value - 0.3
                 assert lo == pytest.approx(_number(r[col["front wheel load in moose"]]) - 0.3, abs=2e-3)
     # the page's bar is the file's Pa / 1e5
     import pandas as pd
+
     csv = pd.read_csv(out / "report" / "trials.csv", index_col="number")
     t = tables.tables["trials-table"]
     heads = [h for h, _ in t["head"]]
@@ -326,6 +400,7 @@ def test_tiny_demo_report_in_chromium_shows_no_negative_quantity(tiny, tmp_path)
 @pytest.mark.slow
 def test_tiny_demo_frames_match_the_csv_and_the_stored_metrics(tiny):
     import pandas as pd
+
     st, out, _ = tiny
     df = st.trials_frame()
     csv = pd.read_csv(out / "report" / "trials.csv", index_col="number")

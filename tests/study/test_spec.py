@@ -1,5 +1,6 @@
 """Study files: a valid one reads as written; each kind of bad input is a typed error naming
 the field (before any run)."""
+
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -24,8 +25,11 @@ def test_reads_the_small_study(small_study):
     # one run per (load case, scenario), each with every metric needed there
     runs = spec.runs()
     assert set(runs) == {("as built", "rough"), ("rear implement", "rough")}
-    assert {m.name for m in runs[("as built", "rough")]} == {"seat.a_w_z", "tyre_load.dlc_front",
-                                                            "tyre_load.min_ratio_front"}
+    assert {m.name for m in runs[("as built", "rough")]} == {
+        "seat.a_w_z",
+        "tyre_load.dlc_front",
+        "tyre_load.min_ratio_front",
+    }
 
 
 def _bad(tmp_path, old, new):
@@ -36,19 +40,26 @@ def _bad(tmp_path, old, new):
     return path
 
 
-@pytest.mark.parametrize("old, new, error, field", [
-    ("low = 3000.0", "low = 20000.0", InvalidValueError, "variables[0].high"),             # bounds reversed
-    ("log = true", "log = 1", InvalidValueError, "variables[0].log"),
-    ("low = 100000.0", "lo = 100000.0", UnknownFieldError, "variables[1].lo"),
-    ('metric = "seat.a_w_z"', 'metric = "seat.a_w_q"', InvalidValueError, "objectives[0].metric"),
-    ('aggregate = "weighted"', 'aggregate = "median"', InvalidValueError, "objectives[1].aggregate"),
-    ("lower = 0.3", "", MissingFieldError, "constraints[0].upper"),
-    ('sampler = "nsga2"', 'sampler = "cmaes"', InvalidValueError, "study.sampler"),
-    ("mass = 600.0", "mass = -600.0", InvalidValueError, "load_cases[1].masses[0].mass"),
-    ("position = [-3.6, 0.0, 0.9]", "position = [-3.6, 0.4, 0.9]", InvalidValueError,
-     "load_cases[1].masses[0].position"),
-    ('aggregate = "max"', 'aggregate = "max"\nscenarios = ["moose"]', InvalidValueError, "objectives[0].scenarios"),
-])
+@pytest.mark.parametrize(
+    "old, new, error, field",
+    [
+        ("low = 3000.0", "low = 20000.0", InvalidValueError, "variables[0].high"),  # bounds reversed
+        ("log = true", "log = 1", InvalidValueError, "variables[0].log"),
+        ("low = 100000.0", "lo = 100000.0", UnknownFieldError, "variables[1].lo"),
+        ('metric = "seat.a_w_z"', 'metric = "seat.a_w_q"', InvalidValueError, "objectives[0].metric"),
+        ('aggregate = "weighted"', 'aggregate = "median"', InvalidValueError, "objectives[1].aggregate"),
+        ("lower = 0.3", "", MissingFieldError, "constraints[0].upper"),
+        ('sampler = "nsga2"', 'sampler = "cmaes"', InvalidValueError, "study.sampler"),
+        ("mass = 600.0", "mass = -600.0", InvalidValueError, "load_cases[1].masses[0].mass"),
+        (
+            "position = [-3.6, 0.0, 0.9]",
+            "position = [-3.6, 0.4, 0.9]",
+            InvalidValueError,
+            "load_cases[1].masses[0].position",
+        ),
+        ('aggregate = "max"', 'aggregate = "max"\nscenarios = ["moose"]', InvalidValueError, "objectives[0].scenarios"),
+    ],
+)
 def test_bad_study_file_is_a_typed_error_naming_the_field(tmp_path, old, new, error, field):
     with pytest.raises(error) as exc:
         load_spec(_bad(tmp_path, old, new))
@@ -63,11 +74,14 @@ def test_unknown_vehicle_path_is_caught_before_any_run(tmp_path):
     assert "front_suspension.spring.rat" in str(exc.value)
 
 
-@pytest.mark.parametrize("old, new, field", [
-    ("low = 100000.0", "low = -100000.0", "variables[1].low"),                 # a bound the vehicle rejects
-    ('metric = "seat.a_w_z"', 'metric = "strut.peak_pressure"', "objectives[0].metric"),   # no strut here
-    ('maneuver = "iso5008-rough"', 'maneuver = "iso5008-bumpy"', "scenarios[0]"),
-])
+@pytest.mark.parametrize(
+    "old, new, field",
+    [
+        ("low = 100000.0", "low = -100000.0", "variables[1].low"),  # a bound the vehicle rejects
+        ('metric = "seat.a_w_z"', 'metric = "strut.peak_pressure"', "objectives[0].metric"),  # no strut here
+        ('maneuver = "iso5008-rough"', 'maneuver = "iso5008-bumpy"', "scenarios[0]"),
+    ],
+)
 def test_bad_input_against_the_vehicle_is_caught_before_any_run(tmp_path, old, new, field):
     spec = load_spec(_bad(tmp_path, old, new))
     with pytest.raises(InputError) as exc:
@@ -83,8 +97,14 @@ def test_not_toml(tmp_path):
     assert "broken.toml" in exc.value.source
 
 
-_VALUES = st.one_of(st.none(), st.booleans(), st.integers(-10**9, 10**9), st.floats(allow_nan=True),
-                    st.text(max_size=12), st.lists(st.floats(-10, 10), max_size=4))
+_VALUES = st.one_of(
+    st.none(),
+    st.booleans(),
+    st.integers(-(10**9), 10**9),
+    st.floats(allow_nan=True),
+    st.text(max_size=12),
+    st.lists(st.floats(-10, 10), max_size=4),
+)
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
@@ -94,9 +114,11 @@ def test_any_value_in_any_field_reads_or_is_a_typed_error(data):
     value: the reader accepts it or raises an InputError naming the file -- never another error."""
     import copy
     import tomllib
+
     raw = tomllib.loads(small_study_text())
-    tables = [("study", raw["study"])] + [(k, t) for k in ("variables", "load_cases", "scenarios", "objectives",
-                                                           "constraints") for t in raw[k]]
+    tables = [("study", raw["study"])] + [
+        (k, t) for k in ("variables", "load_cases", "scenarios", "objectives", "constraints") for t in raw[k]
+    ]
     _name, table = data.draw(st.sampled_from(tables))
     key = data.draw(st.sampled_from(sorted(table) + ["unexpected"]))
     raw = copy.deepcopy(raw)

@@ -3,6 +3,7 @@
 dropped, values replaced by arbitrary TOML values, entries duplicated or emptied) -- read as a
 valid study (whose summary and fingerprint then work) or raise a typed InputError naming the
 file, never another exception."""
+
 import copy
 import tomllib
 from pathlib import Path
@@ -19,11 +20,14 @@ RAW = tomllib.loads(TEXT)
 LISTS = ("variables", "load_cases", "scenarios", "objectives", "constraints")
 
 #: arbitrary TOML-representable values, nested a little
-SCALARS = st.one_of(st.booleans(), st.integers(-10**20, 10**20), st.floats(allow_nan=True, allow_infinity=True),
-                    st.text(max_size=10))
-VALUES = st.recursive(SCALARS, lambda inner: st.one_of(st.lists(inner, max_size=3),
-                                                       st.dictionaries(st.text(max_size=6), inner, max_size=3)),
-                      max_leaves=6)
+SCALARS = st.one_of(
+    st.booleans(), st.integers(-(10**20), 10**20), st.floats(allow_nan=True, allow_infinity=True), st.text(max_size=10)
+)
+VALUES = st.recursive(
+    SCALARS,
+    lambda inner: st.one_of(st.lists(inner, max_size=3), st.dictionaries(st.text(max_size=6), inner, max_size=3)),
+    max_leaves=6,
+)
 #: characters a text edit inserts: TOML's syntax, digits, letters, a non-ASCII one
 ALPHABET = st.sampled_from(list("[]{}=\",.#\n -+_e0123456789.aznx\t'") + ["ä", "\u2028"])
 
@@ -39,14 +43,17 @@ def test_the_example_reads():
 
 
 @settings(max_examples=50, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
-@given(edits=st.lists(st.tuples(st.integers(0, len(TEXT)), st.integers(0, 40), st.text(ALPHABET, max_size=8)),
-                      min_size=1, max_size=3))
+@given(
+    edits=st.lists(
+        st.tuples(st.integers(0, len(TEXT)), st.integers(0, 40), st.text(ALPHABET, max_size=8)), min_size=1, max_size=3
+    )
+)
 def test_text_edits_of_the_example_read_or_are_a_typed_error(tmp_path, edits):
     """Each edit replaces ``length`` characters at ``position`` with a few of TOML's own."""
     text = TEXT
     for pos, length, insert in edits:
         pos = min(pos, len(text))
-        text = text[:pos] + insert + text[pos + length:]
+        text = text[:pos] + insert + text[pos + length :]
     path = tmp_path / "mutated.toml"
     path.write_text(text, encoding="utf-8")
     try:

@@ -1,4 +1,5 @@
 """A small strut data set and surrogate, made once per session (the rig only: seconds)."""
+
 import pytest
 
 import offhighway as oh
@@ -14,8 +15,9 @@ def hydro():
 def rig_data(hydro):
     strut = hydro.front_suspension.strut
     ds = rig_dataset(strut, seed=1, scale=0.02)
-    ds.header = {"strut": {"thermal_time_constant": strut.thermal_time_constant,
-                           "wall_temperature": strut.wall_temperature}}
+    ds.header = {
+        "strut": {"thermal_time_constant": strut.thermal_time_constant, "wall_temperature": strut.wall_temperature}
+    }
     return ds
 
 
@@ -23,6 +25,16 @@ def rig_data(hydro):
 def tiny(rig_data):
     """(weights, curve, sklearn model) of a small state-mlp, 3 epochs."""
     from offhighway.surrogate.train import fit, formulation_arrays
+
     X, Y, split, inputs, outputs = formulation_arrays(rig_data, "state-mlp")
-    return fit(X, Y, inputs=inputs, outputs=outputs, formulation="state-mlp", hidden=(12, 12), seed=3, epochs=3,
-               return_model=True)
+    return fit(
+        X,
+        Y,
+        inputs=inputs,
+        outputs=outputs,
+        formulation="state-mlp",
+        hidden=(12, 12),
+        seed=3,
+        epochs=3,
+        return_model=True,
+    )

@@ -1,4 +1,5 @@
 """The rig's training segments: the rates they reach, and a hold-out that spares every kind."""
+
 import math
 import re
 

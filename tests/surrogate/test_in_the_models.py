@@ -1,4 +1,5 @@
 """The bundled surrogate in the real-time model: finite, close to the physics strut, guarded."""
+
 import numpy as np
 import pytest
 
@@ -36,6 +37,7 @@ def test_a_short_rt_run_is_finite_and_close_to_the_physics_run(hydro, sur):
 
 def test_the_range_guard_counts_and_raises(hydro, sur, tmp_path):
     from offhighway.suspension.surrogate_weights import load_weights
+
     w = load_weights(default_weights())
     # a narrowed envelope: the compression only within +-1 mm
     k = w.inputs.index("compression")
@@ -54,6 +56,7 @@ def test_the_range_guard_counts_and_raises(hydro, sur, tmp_path):
 
 def test_a_bad_on_range_is_a_typed_error(hydro):
     from offhighway.errors import InvalidValueError
+
     with pytest.raises(InvalidValueError) as ei:
         with_surrogate(hydro, default_weights(), on_range="ignore")
     assert ei.value.field.endswith("on_range") and ei.value.value == "ignore"
@@ -63,6 +66,7 @@ def test_the_levelled_oil_holds_the_load_with_the_network(hydro, sur):
     """At rest at the design position, gases at the wall temperature, the network's force with
     the surrogate's levelled oil is the load (the physics strut's oil holds it with physics)."""
     from offhighway.suspension.hydropneumatic import N_OUT, N_STATES, strut_eval
+
     s, phys = sur.front_suspension.strut, hydro.front_suspension.strut
     ds, out = np.zeros(N_STATES), np.zeros(N_OUT)
     tw = s.wall_temperature
@@ -88,6 +92,7 @@ def test_the_rig_loops_up_to_5_hz_stay_in_the_envelope_and_on_the_physics(hydro,
 
     from offhighway.surrogate.checks import LOOP_AMPLITUDE, LOOP_FREQUENCIES, rig_loops
     from offhighway.validation.compare import nrmse_pct
+
     w = sur.front_suspension.strut.surrogate
     k = w.inputs.index("rate")
     assert max(LOOP_FREQUENCIES) >= 5.0

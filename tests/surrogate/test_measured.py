@@ -1,4 +1,5 @@
 """A measured strut record (CSV or MDF4) becomes training rows; a bad one is a typed error."""
+
 import numpy as np
 import pytest
 
@@ -12,6 +13,7 @@ def _record(strut, path, drop=None, unit_of_force="N"):
     U, Y = drive(strut, x, v, np.zeros_like(q), strut.initial_state(), sample=0.01)
     t = np.arange(len(U)) * 0.01
     from offhighway.suspension.hydropneumatic import N_PARAMS, end_stop_force, friction_force
+
     sp = strut.packed()[:N_PARAMS]
     force = Y[:, 0] + np.array([end_stop_force(sp, a) + friction_force(sp, b) for a, b in U[:, :2]])
     ch = {"compression": U[:, 0], "rate": U[:, 1], "force": force, "pressure": Y[:, 1]}
@@ -29,7 +31,7 @@ def test_a_record_of_the_physics_gives_the_physics_rows(hydro, tmp_path, suffix)
     Um, Ym = measured_rows(strut, tmp_path / f"rec.{suffix}")
     assert Um.shape == U.shape
     assert np.allclose(Ym[:, 0], Y[:, 0], atol=1e-6 * np.ptp(Y[:, 0]))
-    assert np.allclose(Um[:, 2], U[:, 2], atol=1.0)     # the states, reconstructed from a 100 Hz record
+    assert np.allclose(Um[:, 2], U[:, 2], atol=1.0)  # the states, reconstructed from a 100 Hz record
 
 
 @pytest.mark.parametrize("drop, unit, field", [("force", "N", "force"), (None, "kN", "force unit")])

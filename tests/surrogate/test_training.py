@@ -1,4 +1,5 @@
 """Training is seeded and reproducible; the compiled inference equals scikit-learn's; a known law is recovered."""
+
 import numpy as np
 
 from offhighway.suspension.surrogate_kernel import mlp_forward
@@ -34,8 +35,17 @@ def test_a_tiny_network_recovers_an_analytic_spring_damper():
     rng = np.random.default_rng(0)
     X = np.column_stack([rng.uniform(-0.05, 0.05, 4000), rng.uniform(-0.5, 0.5, 4000)])
     Y = (k * X[:, 0] + c * X[:, 1])[:, None]
-    w, _ = fit(X, Y, inputs=("compression", "rate"), outputs=("force",), formulation="state-mlp", hidden=(6,),
-               seed=0, epochs=80, lr=1e-2)
+    w, _ = fit(
+        X,
+        Y,
+        inputs=("compression", "rate"),
+        outputs=("force",),
+        formulation="state-mlp",
+        hidden=(6,),
+        seed=0,
+        epochs=80,
+        lr=1e-2,
+    )
     g = np.column_stack([rng.uniform(-0.05, 0.05, 2000), rng.uniform(-0.5, 0.5, 2000)])
     coef = np.linalg.lstsq(np.column_stack([g, np.ones(len(g))]), w.predict(g)[:, 0], rcond=None)[0]
     assert abs(coef[0] / k - 1) < 0.02, coef
@@ -51,6 +61,7 @@ def test_rate_weights_halve_at_the_weighting_rate_and_are_recorded(rig_data):
 
     from offhighway.errors import InvalidValueError
     from offhighway.surrogate.train import rate_weights
+
     assert np.allclose(rate_weights([0.0, 0.2, -0.2, 0.6], 0.2), [1.0, 0.5, 0.5, 0.1])
     assert rate_weights([0.1], None) is None
     with pytest.raises(InvalidValueError):

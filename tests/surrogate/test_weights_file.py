@@ -1,4 +1,5 @@
 """Bad weights files give typed errors naming the file, the field and the value."""
+
 import io
 import json
 
@@ -59,6 +60,7 @@ def test_nan_weight(good):
     def nan(a):
         a["W0"] = a["W0"].copy()
         a["W0"][2, 3] = np.nan
+
     _rewrite(good, nan)
     with pytest.raises(InvalidValueError) as ei:
         load_weights(good)
@@ -81,6 +83,7 @@ def test_wrong_formulation_name(good):
         h = json.loads(str(a["header"][()]))
         h["formulation"] = "lstm"
         a["header"] = np.array(json.dumps(h))
+
     _rewrite(good, form)
     with pytest.raises(InvalidValueError) as ei:
         load_weights(good)
@@ -91,10 +94,12 @@ def test_wrong_formulation_name(good):
 def test_another_format_or_version_is_refused_by_its_header(good, key, value):
     """The header check shared with the K&C table files (offhighway.fileio.npz_json_header):
     another file's format or a version this reader does not know, named with its value."""
+
     def other(a):
         h = json.loads(str(a["header"][()]))
         h[key] = value
         a["header"] = np.array(json.dumps(h))
+
     _rewrite(good, other)
     with pytest.raises(FileFormatError) as ei:
         load_weights(good)
@@ -104,6 +109,7 @@ def test_another_format_or_version_is_refused_by_its_header(good, key, value):
 def test_a_narx_network_is_refused_as_a_vehicle_strut(hydro, rig_data, tmp_path):
     from offhighway.surrogate.checks import with_surrogate
     from offhighway.surrogate.train import train
+
     w, _ = train(rig_data, "narx", hidden=(4,), epochs=1)
     path = tmp_path / "narx.npz"
     w.save(path)

@@ -1,5 +1,6 @@
 """The bump and rebound stops: the element against its closed form, both models on a spring too
 soft for the bump, the static solve that names a vehicle resting on a stop, the K&C range guard."""
+
 import copy
 from pathlib import Path
 
@@ -46,8 +47,10 @@ def test_the_element_against_its_closed_form():
 
 def test_the_vehicle_file_reads_the_stops_with_defaults_and_typed_errors(tractor):
     st = tractor.front_suspension.end_stops
-    assert (st.bump_travel, st.rebound_travel) == (tractor.front_suspension.travel_max,
-                                                   tractor.front_suspension.travel_min)
+    assert (st.bump_travel, st.rebound_travel) == (
+        tractor.front_suspension.travel_max,
+        tractor.front_suspension.travel_min,
+    )
     data = copy.deepcopy(dict(tractor.raw))
     data["front_suspension"]["end_stops"] = {"bump_clearance": 0.01, "stiffness": 3e6}
     v = vehicle_from_dict(data, source=tractor.source, base_dir=Path(tractor.source).parent)
@@ -79,21 +82,31 @@ def test_both_models_stop_the_wheel_on_the_bump_alike(short_travel):
 
 def test_a_vehicle_resting_on_its_bump_stop_is_named_with_the_numbers(tractor):
     fs = tractor.front_suspension
-    weak = tractor.with_changes({"front_suspension.spring.rate": 0.01 * fs.spring.rate,
-                                  "front_suspension.spring.force_at_design": 0.01 * fs.spring.force_at_design})
-    with pytest.raises(NoEquilibriumError, match=r"fl wheel would sit at \+0\.0\d+ m, beyond its bump stop at "
-                                                  r"\+0\.050 m, the stop carrying \d+ N"):
+    weak = tractor.with_changes(
+        {
+            "front_suspension.spring.rate": 0.01 * fs.spring.rate,
+            "front_suspension.spring.force_at_design": 0.01 * fs.spring.force_at_design,
+        }
+    )
+    with pytest.raises(
+        NoEquilibriumError,
+        match=r"fl wheel would sit at \+0\.0\d+ m, beyond its bump stop at "
+        r"\+0\.050 m, the stop carrying \d+ N",
+    ):
         oh.simulate(weak, standard("bump", weak, duration=0.5), model="rt")
 
 
 def test_a_travel_beyond_the_tables_is_a_typed_error_or_recorded_when_opted_in(soft):
     data = copy.deepcopy(dict(soft.raw))
-    data["front_suspension"]["end_stops"] = {"stiffness": 1e2, "damping": 0.0}   # a stop that does not stop
+    data["front_suspension"]["end_stops"] = {"stiffness": 1e2, "damping": 0.0}  # a stop that does not stop
     data["front_suspension"]["travel_min"], data["front_suspension"]["travel_max"] = -0.02, 0.02  # tables +-50 mm
     v = vehicle_from_dict(data, source="soft tractor", base_dir=Path(oh.load_vehicle().source).parent)
     man = standard("bump", v, duration=4.0)
-    with pytest.raises(KinematicRangeError, match=r"front-(left|right) wheel's travel -0\.\d+ m left the K&C "
-                                                  r"tables' range \[-0\.050, \+0\.050\] m at t = \d"):
+    with pytest.raises(
+        KinematicRangeError,
+        match=r"front-(left|right) wheel's travel -0\.\d+ m left the K&C "
+        r"tables' range \[-0\.050, \+0\.050\] m at t = \d",
+    ):
         oh.simulate(v, man, model="rt")
     res = oh.simulate(v, man, model="rt", kc_extrapolation=True)
     ex = res.meta["kc_extrapolated"]

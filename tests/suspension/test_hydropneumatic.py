@@ -1,6 +1,7 @@
 """The hydro-pneumatic strut against closed forms: the gas spring (isothermal at low, adiabatic at
 high frequency, the thermal relaxation's loss-angle peak), the orifice equation and its laminar
 limit, energy over a lossless cycle, the levelling after a load step, and bad input."""
+
 import dataclasses
 import math
 
@@ -8,17 +9,35 @@ import numpy as np
 import pytest
 
 from offhighway.errors import InvalidValueError
-from offhighway.suspension.hydropneumatic import (N_OUT, S, HydroStrut, OrificeBlock, orifice_flow, orifice_pressure_drop,
-                                                  static_report, strut_eval)
+from offhighway.suspension.hydropneumatic import (
+    N_OUT,
+    S,
+    HydroStrut,
+    OrificeBlock,
+    orifice_flow,
+    orifice_pressure_drop,
+    static_report,
+    strut_eval,
+)
 from offhighway.suspension.strut_rig import load_step_test, sine_test
 
 
 def _strut(**kw):
-    base = dict(piston_diameter=0.08, rod_diameter=0.05, double_acting=True, precharge_pressure=2.5e6,
-                precharge_temperature=293.15, accumulator_volume=1.4e-3, static_force=16000.0,
-                piston_orifice=OrificeBlock(2.7e-5, 2.0e-5, 4e-5, 2e6, 0.0, 1e7),
-                annulus_precharge_pressure=1.0e6, annulus_accumulator_volume=1.0e-3, annulus_design_pressure=2.0e6,
-                annulus_orifice=OrificeBlock(4e-5, 4e-5), thermal_time_constant=2.0)
+    base = dict(
+        piston_diameter=0.08,
+        rod_diameter=0.05,
+        double_acting=True,
+        precharge_pressure=2.5e6,
+        precharge_temperature=293.15,
+        accumulator_volume=1.4e-3,
+        static_force=16000.0,
+        piston_orifice=OrificeBlock(2.7e-5, 2.0e-5, 4e-5, 2e6, 0.0, 1e7),
+        annulus_precharge_pressure=1.0e6,
+        annulus_accumulator_volume=1.0e-3,
+        annulus_design_pressure=2.0e6,
+        annulus_orifice=OrificeBlock(4e-5, 4e-5),
+        thermal_time_constant=2.0,
+    )
     base.update(kw)
     return HydroStrut(**base)
 
@@ -26,8 +45,14 @@ def _strut(**kw):
 def _lossless(**kw):
     """No friction, orifices so large that their pressure drop vanishes."""
     big = OrificeBlock(0.5, 0.5)
-    return _strut(piston_orifice=big, annulus_orifice=big, coulomb_friction=0.0, breakaway_friction=0.0,
-                  viscous_friction=0.0, **kw)
+    return _strut(
+        piston_orifice=big,
+        annulus_orifice=big,
+        coulomb_friction=0.0,
+        breakaway_friction=0.0,
+        viscous_friction=0.0,
+        **kw,
+    )
 
 
 def test_design_state_holds_the_static_load():
@@ -101,8 +126,8 @@ def test_lossless_adiabatic_cycle_returns_the_work():
     r = sine_test(s, amp, [f], cycles=3, steps_per_cycle=2000)[0]
     work = _loop_work(r)
     k = s.discharge_coefficient * 0.5 * math.sqrt(2 / s.oil_density)
-    c_lam = (s.piston_area ** 2 + s.annulus_area ** 2) * math.sqrt(s.transition_pressure) / k
-    expected = math.pi * c_lam * 2 * math.pi * f * amp ** 2
+    c_lam = (s.piston_area**2 + s.annulus_area**2) * math.sqrt(s.transition_pressure) / k
+    expected = math.pi * c_lam * 2 * math.pi * f * amp**2
     assert work == pytest.approx(expected, rel=0.05)
     assert work < 1e-5 * np.ptp(r.loop_force) * np.ptp(r.loop_x)
     r_d = sine_test(_strut(thermal_time_constant=1e6), amp, [f], cycles=3, steps_per_cycle=2000)[0]
@@ -113,9 +138,9 @@ def test_levelling_restores_the_height_after_a_load_step():
     s = _strut(levelling_delay=0.5)
     res = load_step_test(s, steps=((1.0, 0.3), (60.0, -0.3)), duration=120.0)
     first, second = res.recovery_times
-    assert first is not None and second is not None                  # back inside the dead band ...
+    assert first is not None and second is not None  # back inside the dead band ...
     end_1 = res.t < 60.0
-    assert abs(res.compression[end_1][-1]) < s.levelling_dead_band    # ... and staying there
+    assert abs(res.compression[end_1][-1]) < s.levelling_dead_band  # ... and staying there
     assert abs(res.compression[-1]) < s.levelling_dead_band
     # no limit cycle: the valve switches a handful of times, then rests
     switches = np.count_nonzero(np.diff(res.mode) != 0)
@@ -128,28 +153,31 @@ def test_levelling_restores_the_height_after_a_load_step():
 def test_static_report_keys_and_wheel_rate():
     s = _strut()
     rep = static_report(s, motion_ratio=0.627, motion_ratio_slope=0.15)
-    k_oil = s.bulk_modulus * s.piston_area ** 2 / s.cylinder_oil_volume
+    k_oil = s.bulk_modulus * s.piston_area**2 / s.cylinder_oil_volume
     k_ad = s.stiffness(s.gamma)
     # the gas spring as the models run it; the oil column only in the series value
     assert rep["stiffness_adiabatic_n_per_m"] == pytest.approx(k_ad)
     assert rep["stiffness_adiabatic_with_oil_n_per_m"] == pytest.approx(k_ad * k_oil / (k_ad + k_oil))
     # at the wheel: motion ratio squared plus the force times the motion ratio's travel slope
-    assert rep["wheel_rate_adiabatic_n_per_m"] == pytest.approx(k_ad * 0.627 ** 2 + 16000.0 * 0.15)
+    assert rep["wheel_rate_adiabatic_n_per_m"] == pytest.approx(k_ad * 0.627**2 + 16000.0 * 0.15)
     assert rep["static_force_n"] == 16000.0 and rep["gas_temperature_k"] == pytest.approx(293.15)
     assert rep["oil_added_m3"] == 0.0 and rep["design_force_n"] == 16000.0
 
 
-@pytest.mark.parametrize("change, field", [
-    (dict(precharge_pressure=-1e5), "precharge_pressure"),
-    (dict(accumulator_volume=0.0), "accumulator_volume"),
-    (dict(precharge_pressure=6e6), "precharge_pressure"),                  # above the static pressure
-    (dict(rod_diameter=0.09), "rod_diameter"),                              # rod larger than the piston
-    (dict(accumulator_volume=4e-4, precharge_pressure=2.0e6), "accumulator_volume"),   # gas exhausted
-    (dict(annulus_precharge_pressure=3e6), "annulus_precharge_pressure"),
-    (dict(piston_orifice=OrificeBlock(-1e-5, 2e-5)), "piston_orifice.bump_area"),
-    (dict(gamma=2.5), "gamma"),
-    (dict(levelling_hysteresis_band=0.02), "levelling_hysteresis_band"),
-])
+@pytest.mark.parametrize(
+    "change, field",
+    [
+        (dict(precharge_pressure=-1e5), "precharge_pressure"),
+        (dict(accumulator_volume=0.0), "accumulator_volume"),
+        (dict(precharge_pressure=6e6), "precharge_pressure"),  # above the static pressure
+        (dict(rod_diameter=0.09), "rod_diameter"),  # rod larger than the piston
+        (dict(accumulator_volume=4e-4, precharge_pressure=2.0e6), "accumulator_volume"),  # gas exhausted
+        (dict(annulus_precharge_pressure=3e6), "annulus_precharge_pressure"),
+        (dict(piston_orifice=OrificeBlock(-1e-5, 2e-5)), "piston_orifice.bump_area"),
+        (dict(gamma=2.5), "gamma"),
+        (dict(levelling_hysteresis_band=0.02), "levelling_hysteresis_band"),
+    ],
+)
 def test_bad_input_is_a_typed_error_naming_the_field(change, field):
     with pytest.raises(InvalidValueError) as info:
         _strut(**change)
@@ -171,6 +199,11 @@ def test_sine_test_rejects_a_stroke_beyond_the_strut():
 
 def test_every_strut_parameter_is_documented():
     from offhighway.suspension.hydropneumatic import PARAMETER_DOCS
-    names = {f.name for f in dataclasses.fields(HydroStrut)} - {"source", "field_prefix", "static_force",
-                                                                  "check_design_load"}
+
+    names = {f.name for f in dataclasses.fields(HydroStrut)} - {
+        "source",
+        "field_prefix",
+        "static_force",
+        "check_design_load",
+    }
     assert names == set(PARAMETER_DOCS)

@@ -3,6 +3,7 @@ levelling controller's dead band, hysteresis band and delay on a hand-built sequ
 errors; the rebound check valve's direction (orifice equation, the strut's force asymmetry); the
 seal friction's sign and its work over a sine stroke (4 F_c X + pi c omega X^2); the elastic end
 stops beyond both strokes on top of the isothermal gas law."""
+
 import copy
 import dataclasses
 import math
@@ -11,10 +12,22 @@ import numpy as np
 import pytest
 
 import offhighway as oh
-from offhighway.suspension.hydropneumatic import (LEVEL_DRAIN, LEVEL_FILL, LEVEL_OFF, N_OUT, OrificeBlock, S,
-                                                  friction_force, levelling_params, levelling_step, orifice_flow,
-                                                  orifice_flow_slope, orifice_pressure_drop, strut_eval,
-                                                  strut_from_dict)
+from offhighway.suspension.hydropneumatic import (
+    LEVEL_DRAIN,
+    LEVEL_FILL,
+    LEVEL_OFF,
+    N_OUT,
+    OrificeBlock,
+    S,
+    friction_force,
+    levelling_params,
+    levelling_step,
+    orifice_flow,
+    orifice_flow_slope,
+    orifice_pressure_drop,
+    strut_eval,
+    strut_from_dict,
+)
 from offhighway.suspension.strut_rig import sine_test
 
 HYDRO = oh.load_vehicle("hydro")
@@ -50,26 +63,26 @@ def test_levelling_opens_outside_the_dead_band_after_the_delay_and_closes_inside
     1 s delay).  The valve opens only after the error has stayed beyond the 10 mm dead band for
     the whole delay (an error between the 4 mm and 10 mm bands never opens it), a return inside
     the dead band restarts the count, and an open valve stays open down to the 4 mm band."""
-    strut = dataclasses.replace(STRUT, pump_flow=2.0e-5, drain_flow=1.0e-5)   # distinct, to tell them apart
+    strut = dataclasses.replace(STRUT, pump_flow=2.0e-5, drain_flow=1.0e-5)  # distinct, to tell them apart
     lv = levelling_params(strut)
     band, stop = strut.levelling_dead_band, strut.levelling_hysteresis_band
     dt = 0.125
-    n_delay = round(strut.levelling_delay / dt)                  # 8 samples
+    n_delay = round(strut.levelling_delay / dt)  # 8 samples
     mem = np.zeros(2)
-    seq = []                                                     # (error [m], expected mode after the sample)
-    seq += [(0.7 * band, LEVEL_OFF)] * (3 * n_delay)             # between the bands: never opens
-    seq += [(1.2 * band, LEVEL_OFF)] * (n_delay - 1)             # beyond the dead band, delay not yet over
-    seq += [(0.9 * band, LEVEL_OFF)]                             # back inside: the count restarts
+    seq = []  # (error [m], expected mode after the sample)
+    seq += [(0.7 * band, LEVEL_OFF)] * (3 * n_delay)  # between the bands: never opens
+    seq += [(1.2 * band, LEVEL_OFF)] * (n_delay - 1)  # beyond the dead band, delay not yet over
+    seq += [(0.9 * band, LEVEL_OFF)]  # back inside: the count restarts
     seq += [(1.2 * band, LEVEL_OFF)] * (n_delay - 1)
-    seq += [(1.2 * band, LEVEL_FILL)]                            # the delay's last sample: fill
+    seq += [(1.2 * band, LEVEL_FILL)]  # the delay's last sample: fill
     seq += [(0.9 * band, LEVEL_FILL), (0.5 * band, LEVEL_FILL), (1.1 * stop, LEVEL_FILL)]  # above 4 mm: filling
-    seq += [(0.9 * stop, LEVEL_OFF)]                             # inside the hysteresis band: closed
-    seq += [(0.9 * band, LEVEL_OFF)] * (2 * n_delay)             # closed again, needs the dead band to reopen
-    seq += [(-1.2 * band, LEVEL_OFF)] * (n_delay - 1) + [(-1.2 * band, LEVEL_DRAIN)]   # too high: drain
+    seq += [(0.9 * stop, LEVEL_OFF)]  # inside the hysteresis band: closed
+    seq += [(0.9 * band, LEVEL_OFF)] * (2 * n_delay)  # closed again, needs the dead band to reopen
+    seq += [(-1.2 * band, LEVEL_OFF)] * (n_delay - 1) + [(-1.2 * band, LEVEL_DRAIN)]  # too high: drain
     seq += [(-0.5 * band, LEVEL_DRAIN), (-1.1 * stop, LEVEL_DRAIN)]
-    seq += [(1.5 * stop, LEVEL_OFF)]                             # the error changed sign: closed
+    seq += [(1.5 * stop, LEVEL_OFF)]  # the error changed sign: closed
     seq += [(1.2 * band, LEVEL_OFF)] * (n_delay - 1) + [(1.2 * band, LEVEL_FILL)]
-    seq += [(-1.5 * stop, LEVEL_OFF)]                            # overshoot while filling: closed
+    seq += [(-1.5 * stop, LEVEL_OFF)]  # overshoot while filling: closed
     flows = {LEVEL_OFF: 0.0, LEVEL_FILL: strut.pump_flow, LEVEL_DRAIN: -strut.drain_flow}
     for k, (error, mode) in enumerate(seq):
         q = levelling_step(lv, mem, error, dt)
@@ -93,7 +106,7 @@ def _valve_strut(**orifice):
     return strut_from_dict(table, STRUT.static_force, source="valve.toml")
 
 
-A_V, P_CR = 2.0e-5, 5.0e5          # rebound valve area [m^2], cracking pressure [Pa]
+A_V, P_CR = 2.0e-5, 5.0e5  # rebound valve area [m^2], cracking pressure [Pa]
 
 
 def test_rebound_check_valve_opens_on_rebound_flow_only():
@@ -109,7 +122,7 @@ def test_rebound_check_valve_opens_on_rebound_flow_only():
     def turbulent(area, dp):
         return math.copysign(cd * area * math.sqrt(2 * abs(dp) / rho), dp)
 
-    dp_open = P_CR + w + 0.8e6                                   # beyond the fully open point
+    dp_open = P_CR + w + 0.8e6  # beyond the fully open point
     assert orifice_flow(sp, i, -dp_open) == pytest.approx(turbulent(ob.rebound_area + A_V, -dp_open), rel=1e-4)
     # the same pressure the other way: the bump area alone (its own valve cracks at 20 bar)
     assert dp_open < ob.bump_cracking_pressure
@@ -117,7 +130,8 @@ def test_rebound_check_valve_opens_on_rebound_flow_only():
     # below the cracking pressure the valve is shut; half-way up its opening ramp, half open
     assert orifice_flow(sp, i, -0.8 * P_CR) == pytest.approx(turbulent(ob.rebound_area, -0.8 * P_CR), rel=1e-3)
     assert orifice_flow(sp, i, -(P_CR + 0.5 * w)) == pytest.approx(
-        turbulent(ob.rebound_area + 0.5 * A_V, -(P_CR + 0.5 * w)), rel=1e-3)
+        turbulent(ob.rebound_area + 0.5 * A_V, -(P_CR + 0.5 * w)), rel=1e-3
+    )
     # the analytic slope is the flow law's derivative through the valve's ramp (central difference)
     for dp in (-(P_CR + 0.2 * w), -(P_CR + 0.7 * w), -3e6, 2.5e6):
         h = 1.0
@@ -139,9 +153,9 @@ def test_rebound_check_valve_softens_only_the_rebound_force():
     dpt = valve.transition_pressure
     A_p, A_a = valve.piston_area, valve.annulus_area
     d = valve.design()
-    v = -0.4                                                     # m/s, extension
+    v = -0.4  # m/s, extension
     dp_p = _drop(k * (valve.piston_orifice.rebound_area + A_V), dpt, A_p * v)
-    assert -dp_p > P_CR + valve.valve_opening_width              # the valve is fully open: the closed form holds
+    assert -dp_p > P_CR + valve.valve_opening_width  # the valve is fully open: the closed form holds
     dp_a = _drop(k * valve.annulus_orifice.bump_area, dpt, -A_a * v)
     F_valve, out = _force(valve, 0.0, v)
     assert out[0] == pytest.approx(d["p_gas_p"] + dp_p, rel=1e-6)
@@ -174,8 +188,9 @@ def test_seal_friction_opposes_the_motion():
     lossy = dataclasses.replace(s, coulomb_friction=300.0, breakaway_friction=300.0)
     for v in (0.05, -0.05):
         F1, out1 = _force(lossy, 0.0, v)
-        F0, _ = _force(dataclasses.replace(lossy, coulomb_friction=0.0, breakaway_friction=0.0,
-                                           viscous_friction=0.0), 0.0, v)
+        F0, _ = _force(
+            dataclasses.replace(lossy, coulomb_friction=0.0, breakaway_friction=0.0, viscous_friction=0.0), 0.0, v
+        )
         assert F1 - F0 == pytest.approx(math.copysign(300.0, v) + s.viscous_friction * v, rel=1e-9)
         assert out1[6] == pytest.approx(F1 - F0, rel=1e-9)
 
@@ -195,16 +210,23 @@ def test_seal_friction_cycle_work_is_4_fc_x_plus_pi_c_omega_x2():
     1 mm/s against a 0.28 m/s peak rate changes it by under 1e-5)."""
     fc, cv = 200.0, 600.0
     big = OrificeBlock(0.5, 0.5)
-    s = dataclasses.replace(STRUT, piston_orifice=big, annulus_orifice=big, thermal_time_constant=1e6,
-                            coulomb_friction=fc, breakaway_friction=fc, viscous_friction=cv,
-                            friction_smoothing_velocity=1e-3)
+    s = dataclasses.replace(
+        STRUT,
+        piston_orifice=big,
+        annulus_orifice=big,
+        thermal_time_constant=1e6,
+        coulomb_friction=fc,
+        breakaway_friction=fc,
+        viscous_friction=cv,
+        friction_smoothing_velocity=1e-3,
+    )
     amp, f = 0.03, 1.5
     w = 2 * math.pi * f
     r = sine_test(s, amp, [f], cycles=3, steps_per_cycle=1500)[0]
     k = s.discharge_coefficient * 0.5 * math.sqrt(2 / s.oil_density)
-    c_lam = (s.piston_area ** 2 + s.annulus_area ** 2) * math.sqrt(s.transition_pressure) / k
-    coulomb, viscous = 4 * fc * amp, math.pi * (cv + c_lam) * w * amp ** 2
-    assert coulomb > 0.2 * viscous and viscous > 0.2 * coulomb        # both laws weigh in
+    c_lam = (s.piston_area**2 + s.annulus_area**2) * math.sqrt(s.transition_pressure) / k
+    coulomb, viscous = 4 * fc * amp, math.pi * (cv + c_lam) * w * amp**2
+    assert coulomb > 0.2 * viscous and viscous > 0.2 * coulomb  # both laws weigh in
     assert _loop_work(r) == pytest.approx(coulomb + viscous, rel=2e-3)
 
 
@@ -222,9 +244,9 @@ def test_seal_friction_work_of_the_smooth_law_over_a_sine_stroke():
     F = np.array([friction_force(sp, vi) for vi in v])
     work = float(np.trapezoid(F * v, t))
     fc, fs, vs, cv = s.coulomb_friction, s.breakaway_friction, s.stribeck_velocity, s.viscous_friction
-    stribeck = 2 * (fs - fc) * vs ** 2 / (amp * w ** 2)
-    assert stribeck > 1e-3 * work                               # the term is resolved by the check below
-    assert work == pytest.approx(4 * fc * amp + math.pi * cv * w * amp ** 2 + stribeck, rel=2e-4)
+    stribeck = 2 * (fs - fc) * vs**2 / (amp * w**2)
+    assert stribeck > 1e-3 * work  # the term is resolved by the check below
+    assert work == pytest.approx(4 * fc * amp + math.pi * cv * w * amp**2 + stribeck, rel=2e-4)
 
 
 # ------------------------------------------------------------------------------- end stops

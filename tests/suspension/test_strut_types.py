@@ -1,4 +1,5 @@
 """Strut laws as a registry: the file's ``type`` picks the law, a new law needs this package only."""
+
 from dataclasses import dataclass, fields
 
 import numpy as np
@@ -31,8 +32,13 @@ class _TaggedStrut(HydroStrut):
 
 
 def _tagged_from_table(raw, static_force, base_dir, source, prefix, check_load=True):
-    phys = strut_from_dict({k: v for k, v in raw.items() if k != "type"} | {"type": "hydropneumatic"},
-                           static_force, source=source, prefix=prefix, check_load=check_load)
+    phys = strut_from_dict(
+        {k: v for k, v in raw.items() if k != "type"} | {"type": "hydropneumatic"},
+        static_force,
+        source=source,
+        prefix=prefix,
+        check_load=check_load,
+    )
     return _TaggedStrut(**{f.name: getattr(phys, f.name) for f in fields(HydroStrut)})
 
 
@@ -55,6 +61,7 @@ def test_no_other_package_names_a_strut_type():
     law's module or its type string: the models, the loader and the exporters ask the strut."""
     import re
     from pathlib import Path
+
     root = Path(oh.__file__).resolve().parent
     pattern = re.compile(r"surrogate_strut|SurrogateStrut|[\"'](hydropneumatic|surrogate)[\"']")
     offenders = []

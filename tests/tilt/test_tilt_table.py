@@ -15,6 +15,7 @@
   the rear uphill wheel lifts first, and the tractor stands on three wheels for several degrees
   before it overturns.
 """
+
 import math
 import tempfile
 from pathlib import Path
@@ -47,21 +48,21 @@ def test_wheel_loads_carry_the_normal_weight(veh, lateral):
 
 
 def test_left_and_right_mirror(lateral):
-    a, b = lateral.sweeps["rt"][0], lateral.sweeps["rt"][3]          # 0 and 180
+    a, b = lateral.sweeps["rt"][0], lateral.sweeps["rt"][3]  # 0 and 180
     assert a.beta_tip == pytest.approx(b.beta_tip, abs=0.05)
     assert a.beta_lift == pytest.approx(b.beta_lift, abs=0.05)
-    assert (a.lift_wheel, b.lift_wheel) == ("rl", "rr")                # the uphill wheel of the rear axle
-    c, d = lateral.sweeps["rt"][1], lateral.sweeps["rt"][2]          # 45 and 135
+    assert (a.lift_wheel, b.lift_wheel) == ("rl", "rr")  # the uphill wheel of the rear axle
+    c, d = lateral.sweeps["rt"][1], lateral.sweeps["rt"][2]  # 45 and 135
     assert c.beta_tip == pytest.approx(d.beta_tip, abs=0.05)
 
 
 def test_three_wheel_stance_before_overturning(lateral):
     s = lateral.sweeps["rt"][0]
-    assert s.limit == "tipping" and s.tip_wheels == ("fl", "rl")      # both uphill wheels off
-    assert s.beta_tip - s.beta_lift > 4.0                              # the rear lifts first, long before
+    assert s.limit == "tipping" and s.tip_wheels == ("fl", "rl")  # both uphill wheels off
+    assert s.beta_tip - s.beta_lift > 4.0  # the rear lifts first, long before
     k = [i for i, b in enumerate(s.beta) if s.beta_lift + 0.5 < b < s.beta_tip - 0.5]
     assert k and all(s.fz["rl"][i] == 0.0 and s.fz["fl"][i] > 0.0 for i in k)
-    assert all("\n" not in x.message and x.message for x in lateral.sweeps["rt"])    # one-line reasons
+    assert all("\n" not in x.message and x.message for x in lateral.sweeps["rt"])  # one-line reasons
     # the stability angle is the smallest overturning angle over the headings, and below the rigid one
     assert lateral.stability_angle("rt") == pytest.approx(min(x.beta_tip for x in lateral.sweeps["rt"]))
     assert lateral.stability_angle("rt") < lateral.rigid_angle()
@@ -69,6 +70,7 @@ def test_three_wheel_stance_before_overturning(lateral):
 
 def test_stiffened_model_tends_to_the_rigid_angle(veh):
     from offhighway.analysis.along import modified_vehicle
+
     with tempfile.TemporaryDirectory() as wd:
         v = modified_vehicle(veh, ("toml", "front_suspension", "spring", "rate"), 20.0, Path(wd))
         for axle in ("front", "rear"):
@@ -78,7 +80,7 @@ def test_stiffened_model_tends_to_the_rigid_angle(veh):
     assert s.limit == "tipping"
     assert abs(s.beta_tip - rigid) < 0.6
     base = tilt_table(veh, TiltTable(headings=(0.0,))).sweeps["rt"][0]
-    assert base.beta_tip < s.beta_tip - 1.5                  # the compliances cost degrees
+    assert base.beta_tip < s.beta_tip - 1.5  # the compliances cost degrees
 
 
 def test_bad_input_is_typed(veh):
@@ -95,6 +97,7 @@ def test_bad_input_is_typed(veh):
 def test_a_vehicle_that_cannot_stand_is_typed(veh):
     """Rear tyres a hundred times too soft: the tractor does not stand on them, level or tilted."""
     from offhighway.analysis.along import modified_vehicle
+
     with tempfile.TemporaryDirectory() as wd:
         with pytest.raises(NoEquilibriumError) as info:
             soft = modified_vehicle(veh, ("tir", "rear", "VERTICAL_STIFFNESS"), 1e-2, Path(wd))
@@ -104,11 +107,13 @@ def test_a_vehicle_that_cannot_stand_is_typed(veh):
 
 def test_simulate_dispatches_and_summary_is_finite(veh, tmp_path):
     from offhighway.tilt.report import write_report
+
     res = oh.simulate(veh, oh.maneuvers.standard("tilt-table", veh, headings=(0.0,)), model="rt")
     doc = res.to_dict()
     assert doc["stability_angle_deg"]["rt"] == pytest.approx(res.sweeps["rt"][0].beta_tip)
     write_report(res, tmp_path)
     import json
+
     back = json.loads((tmp_path / "summary.json").read_text())
     assert back["rows"][0]["rt_limit"] == "tipping"
     assert all(np.isfinite(v) for v in back["sweeps"]["rt"][0]["fz_n"]["fl"])
@@ -138,9 +143,11 @@ def test_real_time_and_multibody_tilt_within_one_degree(veh):
 
 def test_report_renders_in_headless_chromium(veh, tmp_path):
     from ..helpers.browser import NO_CHROMIUM, check_renders, chromium
+
     if chromium() is None:
         pytest.skip(NO_CHROMIUM)
     from offhighway.tilt.report import write_report
+
     res = tilt_table(veh, TiltTable(headings=(0.0, 90.0)))
     write_report(res, tmp_path / "tilt")
     check_renders(tmp_path / "tilt" / "report.html", tmp_path, n_images=3, min_non_white=0.02)

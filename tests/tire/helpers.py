@@ -1,4 +1,5 @@
 """Shared paths and tiny roads for the tyre tests."""
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -27,10 +28,49 @@ MAN = "MAN_5t_pacejka.tir"
 FEDA = "335_65R22_5_G275MSA_60psi.tir"
 
 #: shift / asymmetry coefficients zeroed for the symmetry and weighting identities
-SHIFTS = ["PHX1", "PHX2", "PVX1", "PVX2", "PEX4", "PHY1", "PHY2", "PHY3", "PVY1", "PVY2", "PVY3", "PVY4",
-          "PEY3", "PEY4", "RHX1", "RHY1", "RHY2", "RBY3", "RVY1", "RVY2", "RVY3", "RVY4", "RVY5", "RVY6",
-          "QHZ1", "QHZ2", "QHZ3", "QHZ4", "QDZ6", "QDZ7", "QDZ8", "QDZ9", "QEZ4", "QEZ5",
-          "SSZ1", "SSZ2", "SSZ3", "SSZ4", "QSX1", "QSX2", "QSX3"]
+SHIFTS = [
+    "PHX1",
+    "PHX2",
+    "PVX1",
+    "PVX2",
+    "PEX4",
+    "PHY1",
+    "PHY2",
+    "PHY3",
+    "PVY1",
+    "PVY2",
+    "PVY3",
+    "PVY4",
+    "PEY3",
+    "PEY4",
+    "RHX1",
+    "RHY1",
+    "RHY2",
+    "RBY3",
+    "RVY1",
+    "RVY2",
+    "RVY3",
+    "RVY4",
+    "RVY5",
+    "RVY6",
+    "QHZ1",
+    "QHZ2",
+    "QHZ3",
+    "QHZ4",
+    "QDZ6",
+    "QDZ7",
+    "QDZ8",
+    "QDZ9",
+    "QEZ4",
+    "QEZ5",
+    "SSZ1",
+    "SSZ2",
+    "SSZ3",
+    "SSZ4",
+    "QSX1",
+    "QSX2",
+    "QSX3",
+]
 
 
 def zero_shifts(tire):

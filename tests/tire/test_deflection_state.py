@@ -2,6 +2,7 @@
 transient slips derived from them (kappa' = u / sigma): the steady state is the Magic Formula's,
 and a load swing -- which changes sigma -- changes the slip without pumping the state, so the
 comfort bench at 20 mm of post amplitude runs in both models and they agree."""
+
 import numpy as np
 import pytest
 
@@ -19,8 +20,8 @@ def packed():
 def test_steady_state_is_the_slip_and_the_state_is_the_deflection(packed):
     vx, kappa, alpha, fz, gamma = 5.0, -0.04, 0.03, 12000.0, 0.01
     sk, sa = relaxation_lengths(packed, fz, gamma)
-    vsx = -kappa * vx                             # kappa = -Vsx / |Vx|
-    vcy = alpha * vx                              # tan(alpha) ~ Vcy / |Vx| (small angles)
+    vsx = -kappa * vx  # kappa = -Vsx / |Vx|
+    vcy = alpha * vx  # tan(alpha) ~ Vcy / |Vx| (small angles)
     du, dv, rk, ra, kp, ap, sk2, sa2 = deflection_rhs_rates(packed, sk * kappa, sa * alpha, vx, vsx, vcy, fz, gamma)
     assert du == pytest.approx(0.0, abs=1e-12) and dv == pytest.approx(0.0, abs=1e-12)
     assert kp == pytest.approx(kappa) and ap == pytest.approx(alpha)
@@ -42,6 +43,7 @@ def test_a_load_change_changes_the_slip_not_the_deflection(packed):
 @pytest.mark.slow
 def test_the_bench_at_20_mm_runs_in_both_models_and_they_agree():
     from offhighway.validation.run import validate
+
     veh = oh.load_vehicle()
     man = standard("comfort-bench", veh, amplitude=0.02)
     val = validate(veh, [man], None, kc=False, stability=False, progress=False, write=False)

@@ -1,4 +1,5 @@
 """Compiled kernel == numpy path; relaxation = analytic first-order response."""
+
 from __future__ import annotations
 
 import math
@@ -58,8 +59,9 @@ def test_kernel_equals_numpy(tire, mode, side):
 
 def test_four_tyre_kernel_matches_single():
     front, rear = Tire.from_tir(FRONT), Tire.from_tir(REAR)
-    P = np.stack([pack_params(front, "left"), pack_params(front, "right"),
-                  pack_params(rear, "left"), pack_params(rear, "right")])
+    P = np.stack(
+        [pack_params(front, "left"), pack_params(front, "right"), pack_params(rear, "left"), pack_params(rear, "right")]
+    )
     fz = np.array([12000.0, 14000.0, 21000.0, 19000.0])
     kappa = np.array([0.02, -0.05, 0.1, 0.0])
     alpha = np.array([0.03, 0.03, -0.02, 0.01])
@@ -77,14 +79,21 @@ def test_deprecated_names_warn_at_each_use_and_give_the_new_ones():
     otherwise (the label: the first item of ``check_mf_format``)."""
     import offhighway.tire as tire_pkg
     from offhighway.tire import tir
-    for old, new in (("mf52_eval", mf_eval), ("mf52_eval_flags", kernel.mf_eval_flags), ("mf52_eval4", mf_eval4),
-                     ("mf52_batch", mf_batch)):
-        for module in (tire_pkg, kernel, tire_pkg):          # twice on the package: never cached there
+
+    for old, new in (
+        ("mf52_eval", mf_eval),
+        ("mf52_eval_flags", kernel.mf_eval_flags),
+        ("mf52_eval4", mf_eval4),
+        ("mf52_batch", mf_batch),
+    ):
+        for module in (tire_pkg, kernel, tire_pkg):  # twice on the package: never cached there
             with pytest.warns(DeprecationWarning, match=f"{old} is deprecated: use .*{new.__name__}"):
                 assert getattr(module, old) is new
     parsed = tir.read_tir(FRONT)
     for module in (tire_pkg, tir):
-        with pytest.warns(DeprecationWarning, match=r"check_mf52_format is deprecated: use .*check_mf_format\(tir\)\[0\]"):
+        with pytest.warns(
+            DeprecationWarning, match=r"check_mf52_format is deprecated: use .*check_mf_format\(tir\)\[0\]"
+        ):
             label = module.check_mf52_format(parsed)
         assert label == tir.check_mf_format(parsed)[0] == "PAC2002"
     assert "mf52_eval" not in tire_pkg.__all__ and "mf52_eval" not in vars(tire_pkg)
@@ -93,12 +102,14 @@ def test_deprecated_names_warn_at_each_use_and_give_the_new_ones():
 
 
 def test_kernel_runs_with_jit_disabled():
-    code = ("import numpy as np; from offhighway.tire import Tire, pack_params, mf_eval;"
-            f"t = Tire.from_tir(r'{FRONT}'); p = pack_params(t, 'right');"
-            "r = mf_eval(p, 15000.0, 0.1, 0.05, 0.02, 6.0, 0.9, 1);"
-            "e = [float(v) for v in t.steady_state(15000.0, 0.1, 0.05, 0.02, vx=6.0, mu=0.9, side='right')];"
-            "assert type(mf_eval).__name__ == 'function', type(mf_eval);"
-            "assert np.allclose(r, e, rtol=1e-9), (r, e); print('ok')")
+    code = (
+        "import numpy as np; from offhighway.tire import Tire, pack_params, mf_eval;"
+        f"t = Tire.from_tir(r'{FRONT}'); p = pack_params(t, 'right');"
+        "r = mf_eval(p, 15000.0, 0.1, 0.05, 0.02, 6.0, 0.9, 1);"
+        "e = [float(v) for v in t.steady_state(15000.0, 0.1, 0.05, 0.02, vx=6.0, mu=0.9, side='right')];"
+        "assert type(mf_eval).__name__ == 'function', type(mf_eval);"
+        "assert np.allclose(r, e, rtol=1e-9), (r, e); print('ok')"
+    )
     env = dict(os.environ, NUMBA_DISABLE_JIT="1", PYTHONPATH=str(ROOT / "src"))
     res = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)
     assert res.returncode == 0 and "ok" in res.stdout, res.stderr
@@ -108,9 +119,10 @@ def test_relaxation_lengths_hand_values():
     t = Tire.from_tir(ref_tir(MAN))
     c = t.params
     sk, sa = t.relaxation_lengths(c["FNOMIN"])
-    assert float(sk) == pytest.approx(c["PTX1"] * c["UNLOADED_RADIUS"], rel=1e-12)       # Fz = Fz0: dfz = 0
-    assert float(sa) == pytest.approx(c["PTY1"] * math.sin(2 * math.atan(1 / c["PTY2"])) * c["UNLOADED_RADIUS"],
-                                      rel=1e-12)
+    assert float(sk) == pytest.approx(c["PTX1"] * c["UNLOADED_RADIUS"], rel=1e-12)  # Fz = Fz0: dfz = 0
+    assert float(sa) == pytest.approx(
+        c["PTY1"] * math.sin(2 * math.atan(1 / c["PTY2"])) * c["UNLOADED_RADIUS"], rel=1e-12
+    )
     assert kernel.relaxation_lengths(pack_params(t), c["FNOMIN"], 0.0) == pytest.approx((float(sk), float(sa)))
     # the FEDA file has no relaxation coefficients: floored
     f = Tire.from_tir(ref_tir(FEDA))
@@ -120,12 +132,18 @@ def test_relaxation_lengths_hand_values():
 def test_relaxation_first_order_response():
     t = Tire.from_tir(FRONT)
     fz, vx = t.fnomin, 5.0
-    kappa_ss, alpha_ss = 0.01, 0.004                  # linear range
-    vsx, vcy = -kappa_ss * vx, alpha_ss * vx          # kappa = -vsx/|vx|, alpha ~ vcy/|vx|
+    kappa_ss, alpha_ss = 0.01, 0.004  # linear range
+    vsx, vcy = -kappa_ss * vx, alpha_ss * vx  # kappa = -vsx/|vx|, alpha ~ vcy/|vx|
     sk, sa = (float(v) for v in t.relaxation_lengths(fz))
     tau_k, tau_a = sk / vx, sa / vx
-    sol = solve_ivp(lambda _t, s: t.relaxation_rhs(s, vx, vsx, vcy, fz), (0, 8 * tau_a), [0.0, 0.0],
-                    rtol=1e-10, atol=1e-13, dense_output=True)
+    sol = solve_ivp(
+        lambda _t, s: t.relaxation_rhs(s, vx, vsx, vcy, fz),
+        (0, 8 * tau_a),
+        [0.0, 0.0],
+        rtol=1e-10,
+        atol=1e-13,
+        dense_output=True,
+    )
     for tt in (0.5 * tau_k, tau_k, 3 * tau_k):
         assert sol.sol(tt)[0] == pytest.approx(kappa_ss * (1 - math.exp(-tt / tau_k)), rel=1e-6)
     for tt in (0.5 * tau_a, tau_a, 3 * tau_a):

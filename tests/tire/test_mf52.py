@@ -1,4 +1,5 @@
 """Magic Formula 5.2 identities, checked against the equations (not against stored outputs)."""
+
 from __future__ import annotations
 
 import math
@@ -31,8 +32,9 @@ def test_cornering_stiffness_identity(ref, lky, lfzo):
     assert _dfy_dalpha(t, fz0) == pytest.approx(expected, rel=1e-6)
     # and at another load: PKY1 Fz0' sin(2 atan(Fz/(PKY2 Fz0')))
     fz = 1.7 * fz0
-    assert _dfy_dalpha(t, fz) == pytest.approx(c["PKY1"] * fz0 * math.sin(2 * math.atan(fz / (c["PKY2"] * fz0)))
-                                               * lky, rel=1e-6)
+    assert _dfy_dalpha(t, fz) == pytest.approx(
+        c["PKY1"] * fz0 * math.sin(2 * math.atan(fz / (c["PKY2"] * fz0))) * lky, rel=1e-6
+    )
 
 
 def test_slip_stiffness_identity(ref):
@@ -73,10 +75,17 @@ def test_combined_weighting_functions_in_unit_interval(ref):
         g = comb[m] / pure[m]
         assert np.all(g > 0.0) and np.all(g <= 1.0 + 1e-12)
     # no reduction at the pure-slip axes
-    np.testing.assert_allclose(t.steady_state(fz, k[:, 0], 0.0, mode="combined")[0],
-                               t.steady_state(fz, k[:, 0], 0.0, mode="pure")[0], rtol=1e-12)
-    np.testing.assert_allclose(t.steady_state(fz, 0.0, a[0], mode="combined")[1],
-                               t.steady_state(fz, 0.0, a[0], mode="pure")[1], rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(
+        t.steady_state(fz, k[:, 0], 0.0, mode="combined")[0],
+        t.steady_state(fz, k[:, 0], 0.0, mode="pure")[0],
+        rtol=1e-12,
+    )
+    np.testing.assert_allclose(
+        t.steady_state(fz, 0.0, a[0], mode="combined")[1],
+        t.steady_state(fz, 0.0, a[0], mode="pure")[1],
+        rtol=1e-12,
+        atol=1e-9,
+    )
 
 
 @pytest.mark.parametrize("mode", ["pure", "combined"])
@@ -97,7 +106,7 @@ def test_odd_symmetry_without_shifts(ref, mode):
 
 
 def test_tyreside_mirroring(ref):
-    t = Tire.from_tir(ref_tir(MAN))        # TYRESIDE LEFT, with shifts
+    t = Tire.from_tir(ref_tir(MAN))  # TYRESIDE LEFT, with shifts
     fz, k = t.fnomin, np.linspace(-0.3, 0.3, 7)
     a, g = 0.07, 0.03
     left = t.steady_state(fz, k, a, g, mode="combined", side="left")
@@ -114,15 +123,15 @@ def test_tyreside_mirroring(ref):
 def test_use_mode_groups(ref):
     fz, k, a = ref.fnomin, 0.05, 0.05
     full = ref.steady_state(fz, k, a, 0.0, mode="pure")
-    ref.use_mode = 1            # Fx, My only
+    ref.use_mode = 1  # Fx, My only
     out = ref.steady_state(fz, k, a, 0.0)
     assert out[0] == pytest.approx(full[0]) and out[1] == 0 and out[2] == 0 and out[4] == 0
-    ref.use_mode = 2            # Fy, Mx, Mz only
+    ref.use_mode = 2  # Fy, Mx, Mz only
     out = ref.steady_state(fz, k, a, 0.0)
     assert out[0] == 0 and out[3] == 0 and out[1] == pytest.approx(full[1])
     ref.use_mode = 0
     assert all(np.all(o == 0) for o in ref.steady_state(fz, k, a, 0.0))
-    ref.use_mode = 13           # default mode from USE_MODE: pure
+    ref.use_mode = 13  # default mode from USE_MODE: pure
     np.testing.assert_allclose(ref.steady_state(fz, k, a), full)
     with pytest.raises(ValueError):
         ref.steady_state(fz, k, a, mode="sideways")
@@ -144,11 +153,11 @@ def test_road_friction_scales_peak_only():
 def test_low_speed_and_lift_off(ref):
     fz = ref.fnomin
     out0 = ref.steady_state(fz, 0.0, 0.0, 0.02, vx=0.0, mode="combined")
-    assert all(float(o) == 0.0 for o in (out0[0], out0[1], out0[3]))       # no force at rest without slip
+    assert all(float(o) == 0.0 for o in (out0[0], out0[1], out0[3]))  # no force at rest without slip
     v = np.linspace(-3, 3, 601)
     out = ref.steady_state(fz, 0.01, 0.01, 0.0, vx=v, mode="combined")
     assert all(np.all(np.isfinite(o)) for o in out)
-    assert np.max(np.abs(np.diff(out[1]))) < 0.02 * abs(out[1]).max()     # continuous through vx = 0
+    assert np.max(np.abs(np.diff(out[1]))) < 0.02 * abs(out[1]).max()  # continuous through vx = 0
     hi = ref.steady_state(fz, 0.01, 0.01, 0.0, vx=ref.params["VXLOW"] * 1.5, mode="combined")
     full = ref.steady_state(fz, 0.01, 0.01, 0.0, vx=ref.params["LONGVL"], mode="combined")
     assert float(hi[1]) == pytest.approx(float(full[1]), rel=1e-12)
@@ -160,7 +169,7 @@ def test_rolling_resistance_and_overturning_hand_calc():
     t = Tire.from_tir(FRONT)
     c = t.params
     my = float(t.steady_state(c["FNOMIN"], 0.0, 0.0, vx=5.0)[3])
-    assert my == pytest.approx(-0.03 * 0.685 * 13500, rel=1e-12)    # QSY1 R0 Fz, opposing forward rolling
+    assert my == pytest.approx(-0.03 * 0.685 * 13500, rel=1e-12)  # QSY1 R0 Fz, opposing forward rolling
     assert float(t.steady_state(c["FNOMIN"], 0.0, 0.0, vx=-5.0)[3]) == pytest.approx(-my)
     t.params["QSX3"] = 0.1
     fz, a = 15000.0, 0.05
@@ -168,8 +177,9 @@ def test_rolling_resistance_and_overturning_hand_calc():
     assert float(mx) == pytest.approx(0.685 * fz * 0.1 * float(fy) / 13500, rel=1e-12)
 
 
-@pytest.mark.parametrize("path,ky,kx,sigma_a,sigma_k,qsy1", [(FRONT, 5.5, 9.0, 0.60, 0.35, 0.03),
-                                                              (REAR, 5.0, 8.0, 0.80, 0.45, 0.025)])
+@pytest.mark.parametrize(
+    "path,ky,kx,sigma_a,sigma_k,qsy1", [(FRONT, 5.5, 9.0, 0.60, 0.35, 0.03), (REAR, 5.0, 8.0, 0.80, 0.45, 0.025)]
+)
 def test_bundled_tyres_hit_their_derivation_targets(path, ky, kx, sigma_a, sigma_k, qsy1):
     """The figures README.md derives the coefficients from (hand numbers, not program output)."""
     t = Tire.from_tir(path)

@@ -25,6 +25,7 @@ Tolerances:
   max |Mz|, at kappa = -0.3 / 0.2 with alpha = 0.15-0.2.
 * Mx, My: 1e-7 relative (Mx is zero for both files: QSX1-3 = 0; My is checked on the MAN file).
 """
+
 from __future__ import annotations
 
 import csv
@@ -52,8 +53,7 @@ def _ours(tire, ref, compiled):
     if not compiled:
         return dict(zip(NAMES, tire.steady_state(*args, vx=ref["vx"], mode="combined", limit_inputs=False)))
     n = len(ref["fz"])
-    out = mf_batch(pack_params(tire, "left", limit_inputs=False), *args, ref["vx"], np.ones(n), 1,
-                     np.zeros((n, 5)))
+    out = mf_batch(pack_params(tire, "left", limit_inputs=False), *args, ref["vx"], np.ones(n), 1, np.zeros((n, 5)))
     return dict(zip(NAMES, out.T))
 
 
@@ -85,7 +85,9 @@ def test_camber_thrust_against_mfeval(name):
     fz, gamma, fy = ref["fz"][sel], ref["gamma"][sel], ref["Fy"][sel]
     fy0 = {f: fy[(fz == f) & (gamma == 0.0)][0] for f in np.unique(fz)}
     thrust_ref = np.array([y - fy0[f] for f, y in zip(fz, fy)])
-    thrust = tire.steady_state(fz, 0.0, 0.0, gamma, vx=15.0, mode="combined", limit_inputs=False)[1] - \
-        tire.steady_state(fz, 0.0, 0.0, 0.0, vx=15.0, mode="combined", limit_inputs=False)[1]
-    assert np.abs(thrust_ref).max() > 0.005 * fz.max()          # the grid holds a real camber thrust
+    thrust = (
+        tire.steady_state(fz, 0.0, 0.0, gamma, vx=15.0, mode="combined", limit_inputs=False)[1]
+        - tire.steady_state(fz, 0.0, 0.0, 0.0, vx=15.0, mode="combined", limit_inputs=False)[1]
+    )
+    assert np.abs(thrust_ref).max() > 0.005 * fz.max()  # the grid holds a real camber thrust
     np.testing.assert_allclose(thrust, thrust_ref, rtol=0, atol=1e-7 * np.abs(thrust_ref).max() + 1e-6)

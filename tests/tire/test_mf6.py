@@ -1,5 +1,6 @@
 """Magic Formula 6.1 / 6.2: the reader, the pressure, and the numpy and compiled evaluations against
 the independent plain-Python oracle ``mf61_reference`` (written from the published equations)."""
+
 from __future__ import annotations
 
 import itertools
@@ -20,7 +21,7 @@ from .helpers import FRONT
 DATA = Path(__file__).resolve().parents[1] / "data" / "tir"
 MF61_FRONT = DATA / "mf61_front_540_65R28.tir"
 MF61_REAR = DATA / "mf61_rear_650_65R38.tir"
-MF61_ALL = DATA / "mf61_allterms_540_65R28.tir"     # every steady-state coefficient non-zero
+MF61_ALL = DATA / "mf61_allterms_540_65R28.tir"  # every steady-state coefficient non-zero
 NAMES = ("Fx", "Fy", "Mx", "My", "Mz")
 
 
@@ -49,7 +50,7 @@ def test_mf61_file_reads_as_mf61(front):
     assert front.mf_version == 61 and front.format == "MF_61"
     assert front.pressure == 160000.0 and front.params["NOMPRES"] == 160000.0
     assert (front.params["PRESMIN"], front.params["PRESMAX"]) == (60000.0, 240000.0)
-    assert MF6_ONLY <= front.given | {"LKYC", "LKZC"}              # every 6.x term is in the test file
+    assert MF6_ONLY <= front.given | {"LKYC", "LKZC"}  # every 6.x term is in the test file
     p = pack_params(front, "left")
     assert p[INDEX["MFVER"]] == 61 and p[INDEX["PRES"]] == 160000.0 and p[INDEX["NOMPRES"]] == 160000.0
 
@@ -110,20 +111,25 @@ def test_pressure_terms_need_nompres(tmp_path):
         Tire.from_tir(_write(tmp_path, text))
 
 
-@pytest.mark.parametrize("edit, field", [
-    (("NOMPRES                  = 160000", "NOMPRES                  = 1.6"), "NOMPRES"),          # bar, no unit
-    (("PRESMIN                  = 60000", "PRESMIN                  = 300000"), "PRESMIN"),     # above PRESMAX
-    (("QSY7                     = 0.9", "QSY7                     = 40"), "QSY7"),
-    (("QSY7                     = 0.9", "QSY7                     = -0.5"), "QSY7"),  # My -> inf as Fz -> 0
-    (("LATERAL_STIFFNESS        = 123738", "LATERAL_STIFFNESS        = -5"), "LATERAL_STIFFNESS"),
-])
+@pytest.mark.parametrize(
+    "edit, field",
+    [
+        (("NOMPRES                  = 160000", "NOMPRES                  = 1.6"), "NOMPRES"),  # bar, no unit
+        (("PRESMIN                  = 60000", "PRESMIN                  = 300000"), "PRESMIN"),  # above PRESMAX
+        (("QSY7                     = 0.9", "QSY7                     = 40"), "QSY7"),
+        (("QSY7                     = 0.9", "QSY7                     = -0.5"), "QSY7"),  # My -> inf as Fz -> 0
+        (("LATERAL_STIFFNESS        = 123738", "LATERAL_STIFFNESS        = -5"), "LATERAL_STIFFNESS"),
+    ],
+)
 def test_implausible_mf6_values_name_the_field(tmp_path, edit, field):
     with pytest.raises(InvalidValueError, match=rf"line \d+: {field}"):
         Tire.from_tir(_write(tmp_path, _replace(_text(), *edit)))
 
 
 def test_pressure_unit_is_read(tmp_path, front):
-    text = _replace(_text(), "TIME                     = 'second'", "TIME                     = 'second'\nPRESSURE = 'kPa'")
+    text = _replace(
+        _text(), "TIME                     = 'second'", "TIME                     = 'second'\nPRESSURE = 'kPa'"
+    )
     for n, v in (("INFLPRES", 160000), ("NOMPRES", 160000), ("PRESMIN", 60000), ("PRESMAX", 240000)):
         text = text.replace(f"{n:<24} = {v:<12g}", f"{n:<24} = {v / 1000:<12g}")
     t = Tire.from_tir(_write(tmp_path, text))
@@ -182,8 +188,7 @@ def _grid(tire):
 
 
 def _oracle(tire, fz, k, a, g, vx, p, combined):
-    return np.array([mf61_reference.evaluate(tire.params, *x, combined=combined)
-                     for x in zip(fz, k, a, g, vx, p)])
+    return np.array([mf61_reference.evaluate(tire.params, *x, combined=combined) for x in zip(fz, k, a, g, vx, p)])
 
 
 def _tol(tire):
@@ -202,7 +207,7 @@ def test_numpy_and_kernel_match_the_independent_reference(path, combined):
     for vx in (12.0, 0.4):
         v = np.full(fz.shape, vx)
         ref = _oracle(tire, fz, k, a, g, v, p, combined)
-        scale = np.maximum(np.abs(ref), _tol(tire) * 1e9 * 1e-3)      # relative, floored at 1e-3 FNOMIN (R0)
+        scale = np.maximum(np.abs(ref), _tol(tire) * 1e9 * 1e-3)  # relative, floored at 1e-3 FNOMIN (R0)
         mode = "combined" if combined else "pure"
         for pres in np.unique(p):
             m = p == pres
@@ -227,17 +232,24 @@ def test_kernel_matches_numpy_with_limits_mirroring_modes_and_low_speed(front):
     k, a, g = rng.uniform(-1.5, 1.5, n), rng.uniform(-0.9, 0.9, n), rng.uniform(-0.2, 0.2, n)
     vx, mu = rng.choice([-2.0, 0.0, 0.3, 0.9, 5.0, 12.0], n), rng.uniform(0.3, 1.2, n)
     scale = _tol(front)
-    for pres, side, use_mode, limit in itertools.product((3e4, 1.6e5, 3e5), ("left", "right"), (4, 3, 2, 1, -4),
-                                                         (True, False)):
+    for pres, side, use_mode, limit in itertools.product(
+        (3e4, 1.6e5, 3e5), ("left", "right"), (4, 3, 2, 1, -4), (True, False)
+    ):
         t = front.with_pressure(pres)
         t.use_mode = use_mode
         for combined in (0, 1):
             out = np.zeros((n, 5))
             mf_batch(pack_params(t, side, limit), fz, k, a, g, vx, mu, combined, out)
-            ref = np.stack(t.steady_state(fz, k, a, g, vx=vx, mu=mu, side=side, limit_inputs=limit,
-                                          mode="combined" if combined else "pure"), -1)
+            ref = np.stack(
+                t.steady_state(
+                    fz, k, a, g, vx=vx, mu=mu, side=side, limit_inputs=limit, mode="combined" if combined else "pure"
+                ),
+                -1,
+            )
             assert np.all(np.isfinite(out))
-            np.testing.assert_allclose(out, ref, rtol=1e-9, atol=scale.max(), err_msg=str((pres, side, use_mode, limit)))
+            np.testing.assert_allclose(
+                out, ref, rtol=1e-9, atol=scale.max(), err_msg=str((pres, side, use_mode, limit))
+            )
 
 
 def test_scalar_call_follows_the_pressure(front):
@@ -269,8 +281,8 @@ def test_relaxation_lengths_kernel_numpy_and_definition(front):
         c = t.params
         dfz = (fz - c["FNOMIN"]) / c["FNOMIN"]
         dpi = (pres - c["NOMPRES"]) / c["NOMPRES"]
-        cx = c["LONGITUDINAL_STIFFNESS"] * (1 + c["PCFX1"] * dfz + c["PCFX2"] * dfz ** 2) * (1 + c["PCFX3"] * dpi)
-        cy = c["LATERAL_STIFFNESS"] * (1 + c["PCFY1"] * dfz + c["PCFY2"] * dfz ** 2) * (1 + c["PCFY3"] * dpi)
+        cx = c["LONGITUDINAL_STIFFNESS"] * (1 + c["PCFX1"] * dfz + c["PCFX2"] * dfz**2) * (1 + c["PCFX3"] * dpi)
+        cy = c["LATERAL_STIFFNESS"] * (1 + c["PCFY1"] * dfz + c["PCFY2"] * dfz**2) * (1 + c["PCFY3"] * dpi)
         np.testing.assert_allclose(sk, np.abs(kx / cx), rtol=1e-12)
         np.testing.assert_allclose(sa, np.abs(ky / cy), rtol=1e-12)
         p = pack_params(t)
@@ -283,8 +295,11 @@ def test_fuzzed_mf6_file_loads_finite_or_raises_typed(tmp_path):
     OffhighwayError (the full fuzz of the 5.2 files is test_tir_fuzz.py)."""
     rng = np.random.default_rng(6)
     lines = _text().splitlines()
-    mf6_lines = [i for i, l in enumerate(lines) if l.split("=")[0].strip() in MF6_ONLY | {"INFLPRES", "NOMPRES",
-                                                                                         "PRESMIN", "PRESMAX"}]
+    mf6_lines = [
+        i
+        for i, l in enumerate(lines)
+        if l.split("=")[0].strip() in MF6_ONLY | {"INFLPRES", "NOMPRES", "PRESMIN", "PRESMAX"}
+    ]
     for _trial in range(25):
         edited = list(lines)
         i = int(rng.choice(mf6_lines))
@@ -301,8 +316,9 @@ def test_fuzzed_mf6_file_loads_finite_or_raises_typed(tmp_path):
 def test_qsy7_bound_keeps_my_finite_at_vanishing_load(tmp_path):
     """QSY7 >= 0 (VALIDITY): at its bound My stays within |R0 FNOMIN (QSY1 + ...)| as Fz -> 0, where
     QSY7 = -0.5 gave My = -1e4 N m at Fz = 10 N on this tyre."""
-    t = Tire.from_tir(_write(tmp_path, _replace(_text(), "QSY7                     = 0.9",
-                                                "QSY7                     = 0"))).with_limits(False)
+    t = Tire.from_tir(
+        _write(tmp_path, _replace(_text(), "QSY7                     = 0.9", "QSY7                     = 0"))
+    ).with_limits(False)
     fz = np.array([10.0, 100.0, 1000.0])
     my = t.steady_state(fz, 0.0, 0.0, 0.0, vx=10.0)[3]
     assert np.all(np.isfinite(my)) and np.abs(my).max() < 0.1 * t.unloaded_radius * t.fnomin

@@ -34,6 +34,7 @@ Dt's camber term: MFeval evaluates ``1 + QDZ3 gamma + QDZ4 gamma^2`` (paper eq. 
 notes that the book's ``QDZ3 |gamma*|`` of 4.E43 did not match the TNO solver), as this model does;
 ``test_dt_camber_term_is_signed`` shows that the grid tells the two forms apart.
 """
+
 from __future__ import annotations
 
 import csv
@@ -58,7 +59,7 @@ def _reference(name):
 
 
 def _tire(name):
-    return Tire.from_tir(DATA / name).with_limits(False)        # MFeval ran without its limit checks
+    return Tire.from_tir(DATA / name).with_limits(False)  # MFeval ran without its limit checks
 
 
 def _ours(tire, ref, compiled=False, forces=None):
@@ -71,10 +72,11 @@ def _ours(tire, ref, compiled=False, forces=None):
             res = forces(t.params, *args, vx=ref["vx"][m], combined=True, limit=False, pressure=pres)
         elif compiled:
             n = int(m.sum())
-            res = mf_batch(pack_params(t, "left", limit_inputs=False), *args, ref["vx"][m], np.ones(n), 1,
-                             np.zeros((n, 5))).T
+            res = mf_batch(
+                pack_params(t, "left", limit_inputs=False), *args, ref["vx"][m], np.ones(n), 1, np.zeros((n, 5))
+            ).T
         else:
-            res = t.steady_state(*args, vx=ref["vx"][m], mode="combined")      # fitted side: no mirroring
+            res = t.steady_state(*args, vx=ref["vx"][m], mode="combined")  # fitted side: no mirroring
         for n, o in zip(NAMES, res):
             out[n][m] = o
     return out
@@ -83,8 +85,30 @@ def _ours(tire, ref, compiled=False, forces=None):
 def test_the_owned_files_exercise_every_term():
     t = Tire.from_tir(DATA / FILES[1])
     assert t.mf_version == 61
-    for n in ("QDZ3", "QDZ4", "QBZ4", "QBZ5", "QDZ8", "QDZ9", "QDZ10", "QDZ11", "PPZ1", "PPZ2", "PPMX1",
-              "PPX1", "PPX2", "PPX3", "PPX4", "PPY1", "PPY2", "PPY3", "PPY4", "PPY5", "QSY7", "QSY8"):
+    for n in (
+        "QDZ3",
+        "QDZ4",
+        "QBZ4",
+        "QBZ5",
+        "QDZ8",
+        "QDZ9",
+        "QDZ10",
+        "QDZ11",
+        "PPZ1",
+        "PPZ2",
+        "PPMX1",
+        "PPX1",
+        "PPX2",
+        "PPX3",
+        "PPX4",
+        "PPY1",
+        "PPY2",
+        "PPY3",
+        "PPY4",
+        "PPY5",
+        "QSY7",
+        "QSY8",
+    ):
         assert t.params[n] != 0.0, n
     ref = _reference(FILES[1])
     assert set(np.unique(ref["gamma"])) == {-0.08, 0.0, 0.05}
@@ -114,10 +138,11 @@ def test_mz_difference_is_the_alpha_eq_form(name):
     """With the paper's alpha_eq (A54/A55) put in a private copy of mf6.forces, Mz agrees with MFeval
     everywhere: the combined-slip tolerance above covers that documented difference and nothing else."""
     src = inspect.getsource(mf6)
-    paper = src.replace("at_eq = np.sqrt(at ** 2 + r2) * np.sign(at)",
-                        "at_eq = np.arctan(np.sqrt(np.tan(at) ** 2 + r2)) * np.sign(at)") \
-               .replace("ar_eq = np.sqrt(ar ** 2 + r2) * np.sign(ar)",
-                        "ar_eq = np.arctan(np.sqrt(np.tan(ar) ** 2 + r2)) * np.sign(ar)")
+    paper = src.replace(
+        "at_eq = np.sqrt(at ** 2 + r2) * np.sign(at)", "at_eq = np.arctan(np.sqrt(np.tan(at) ** 2 + r2)) * np.sign(at)"
+    ).replace(
+        "ar_eq = np.sqrt(ar ** 2 + r2) * np.sign(ar)", "ar_eq = np.arctan(np.sqrt(np.tan(ar) ** 2 + r2)) * np.sign(ar)"
+    )
     assert paper.count("np.tan(") == src.count("np.tan(") + 2
     ns = {"__name__": "offhighway.tire._mf6_paper_alpha_eq", "__package__": "offhighway.tire"}
     exec(compile(paper, "<mf6 with paper alpha_eq>", "exec"), ns)

@@ -15,6 +15,7 @@ digits; measured ~3e-11); Mz at kappa = 0 1e-6 (measured 7e-8: MFeval's cos(alph
 paper's alpha_eq = atan(sqrt(tan^2 alpha + ...)) where this model uses the book's sqrt(alpha^2 + ...),
 the same difference the MF 5.2 comparison (test_mf52_mfeval.py) documents.
 """
+
 from __future__ import annotations
 
 import csv
@@ -73,12 +74,13 @@ def test_matches_mfeval(tire):
     rows = list(csv.DictReader(CSV.open()))
     assert len(rows) == 540 and {r["file"] for r in rows} == {NAME}
     ref = {k: np.array([float(r[k]) for r in rows]) for k in rows[0] if k != "file"}
-    raw = tire.with_limits(False)                  # MFeval ran without its limit checks
+    raw = tire.with_limits(False)  # MFeval ran without its limit checks
     ours = {n: np.zeros(len(rows)) for n in OUT}
     for pres in np.unique(ref["p"]):
         m = ref["p"] == pres
-        out = raw.with_pressure(pres).steady_state(ref["fz"][m], ref["kappa"][m], ref["alpha"][m], ref["gamma"][m],
-                                                   vx=ref["vx"][m], mode="combined")     # fitted side: no mirroring
+        out = raw.with_pressure(pres).steady_state(
+            ref["fz"][m], ref["kappa"][m], ref["alpha"][m], ref["gamma"][m], vx=ref["vx"][m], mode="combined"
+        )  # fitted side: no mirroring
         for n, o in zip(OUT, out):
             ours[n][m] = o
     for n in ("Fx", "Fy", "Mx", "My"):

@@ -1,6 +1,7 @@
 """Both vehicle models on MF 6.1 tyres: the bundled tractor with its tyres replaced (through the
 vehicle file's ``tires.front`` / ``tires.rear``) by the MF 6.1 test files of its size
 (``tests/data/tir/README.md``)."""
+
 from __future__ import annotations
 
 import importlib.util
@@ -52,6 +53,7 @@ def test_rt_model_runs_on_mf61_tyres(tmp_path):
 def test_both_models_pack_the_mf6_tyre():
     """The per-wheel pack both models build (wheel.tire_on_road.pack_tire) carries the MF 6.x slots."""
     from offhighway.wheel.tire_on_road import pack_tire
+
     veh = _tractor()
     for axle, pres in (("front", 160000.0), ("rear", 140000.0)):
         for side in ("left", "right"):
@@ -71,6 +73,7 @@ def test_mb_model_runs_on_mf61_tyres():
 
 def _at_front_pressure(pressure):
     import copy
+
     data = copy.deepcopy(_tractor().raw)
     data["tires"]["front_pressure"] = pressure
     return vehicle_from_dict(data, source=f"tractor at {pressure:g} Pa front", base_dir=default_vehicle_path().parent)
@@ -83,12 +86,17 @@ def test_both_models_sit_lower_on_softer_front_tyres():
     equilibrium gives by hand (Fz (1/k_soft - 1/k); the rear tyres are unchanged, so the chassis
     reference point drops by less than that)."""
     from offhighway.vehicle.equilibrium import equilibrium
+
     base, soft = _tractor(), _at_front_pressure(1.2e5)
     extra = equilibrium(base).refined["R_w_load_f"] - equilibrium(soft).refined["R_w_load_f"]
     assert 5e-3 < extra < 2e-2
     for model in ("rt", "mb"):
-        z = [oh.simulate(v, oh.maneuvers.standard("step-steer", v, duration=0.1), model=model, duration=0.1)
-             ["chassis.z"][0] for v in (base, soft)]
+        z = [
+            oh.simulate(v, oh.maneuvers.standard("step-steer", v, duration=0.1), model=model, duration=0.1)[
+                "chassis.z"
+            ][0]
+            for v in (base, soft)
+        ]
         assert 0.2 * extra < z[0] - z[1] < extra, model
 
 
@@ -99,6 +107,7 @@ def test_the_vehicle_file_sets_the_tyre_pressure():
     from offhighway.vehicle.equilibrium import equilibrium
     from offhighway.wheel.tire_on_road import pack_tire
     import copy
+
     base = _tractor()
     data = copy.deepcopy(base.raw)
     data["tires"]["front_pressure"] = 1.2e5
@@ -108,6 +117,7 @@ def test_the_vehicle_file_sets_the_tyre_pressure():
     # the real-time model's parameter array: fl, fr, rl, rr tyre packs in its tyre block
     from offhighway.realtime.layout import P_TY_N, P_TY_OFF
     from offhighway.realtime.run import prepare
+
     p = prepare(veh, oh.maneuvers.standard("step-steer", veh, duration=0.2)).p
     off, n = int(p[P_TY_OFF]), int(p[P_TY_N])
     assert [p[off + i * n + TYRE_INDEX["PRES"]] for i in range(4)] == [1.2e5, 1.2e5, 140000.0, 140000.0]
@@ -122,6 +132,7 @@ def test_a_pressure_for_an_mf52_tyre_is_refused():
     import copy
 
     from offhighway.errors import InvalidValueError
+
     data = copy.deepcopy(oh.vehicle.load_vehicle().raw)
     data["tires"]["rear_pressure"] = 1.2e5
     with pytest.raises(InvalidValueError, match="tires.rear_pressure") as info:
@@ -136,6 +147,7 @@ def test_a_vehicle_with_a_tyre_pressure_goes_through_the_sensitivity_and_design_
 
     from offhighway.analysis.along import PARAMETERS, modified_vehicle
     from offhighway.study.design import design_file_data
+
     data = copy.deepcopy(_tractor().raw)
     data["tires"]["front_pressure"] = 1.2e5
     veh = vehicle_from_dict(data, source=str(default_vehicle_path()), base_dir=default_vehicle_path().parent)

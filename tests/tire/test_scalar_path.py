@@ -1,4 +1,5 @@
 """Tire.steady_state for one point (the compiled-kernel path) against the numpy path for arrays."""
+
 from __future__ import annotations
 
 import copy
@@ -36,19 +37,31 @@ def test_scalar_equals_vector_on_random_points(tir, use_mode):
         kappa, alpha = rng.uniform(-1.4, 1.4), rng.uniform(-0.9, 0.9)
         gamma, mu = rng.uniform(-0.15, 0.15), rng.uniform(0.2, 1.3)
         vx = [None, 0.0, 0.3, -0.5, 5.0, 15.0][i % 6]
-        kw = dict(vx=vx, mu=mu, side=[None, "left", "right"][i % 3], mode=[None, "combined", "pure"][i % 3],
-                  limit_inputs=[None, True, False][(i // 3) % 3])
+        kw = dict(
+            vx=vx,
+            mu=mu,
+            side=[None, "left", "right"][i % 3],
+            mode=[None, "combined", "pure"][i % 3],
+            limit_inputs=[None, True, False][(i // 3) % 3],
+        )
         got = t.steady_state(fz, kappa, alpha, gamma, **kw)
         assert all(isinstance(g, np.ndarray) and g.shape == () for g in got)
-        np.testing.assert_allclose(np.array([float(g) for g in got]), _vector(t, fz, kappa, alpha, gamma, **kw),
-                                   rtol=1e-9, atol=1e-9 * scale.max(), err_msg=str((fz, kappa, alpha, gamma, kw)))
+        np.testing.assert_allclose(
+            np.array([float(g) for g in got]),
+            _vector(t, fz, kappa, alpha, gamma, **kw),
+            rtol=1e-9,
+            atol=1e-9 * scale.max(),
+            err_msg=str((fz, kappa, alpha, gamma, kw)),
+        )
 
 
 def test_numpy_scalars_and_0d_arrays_take_the_scalar_path():
     t = Tire.from_tir(FRONT)
     ref = t.steady_state(13500.0, 0.05, -0.04, 0.01, vx=6.0, side="right")
-    for args in ((np.float64(13500.0), np.float32(0.05), np.array(-0.04), 0.01),
-                 (13500, np.array(0.05), -0.04, np.float64(0.01))):
+    for args in (
+        (np.float64(13500.0), np.float32(0.05), np.array(-0.04), 0.01),
+        (13500, np.array(0.05), -0.04, np.float64(0.01)),
+    ):
         got = t.steady_state(*args, vx=np.array(6.0), side="right")
         np.testing.assert_allclose([float(g) for g in got], [float(r) for r in ref], rtol=1e-6)
         assert all(g.shape == () for g in got)
@@ -69,7 +82,7 @@ def test_parameter_changes_take_effect():
     assert float(after) == pytest.approx(_vector(t, 13500.0, 0.0, 0.05, 0.0)[1], rel=1e-12)
     t.params.update({"LKY": 1.0})
     assert float(t.steady_state(13500.0, 0.0, 0.05, 0.0)[1]) == pytest.approx(float(before), rel=1e-12)
-    t.use_mode = 11                              # Fx and My only
+    t.use_mode = 11  # Fx and My only
     assert float(t.steady_state(13500.0, 0.0, 0.05, 0.0)[1]) == 0.0
 
 
@@ -86,5 +99,5 @@ def test_copies_and_pickles_evaluate_alike():
     for other in (copy.deepcopy(t), pickle.loads(pickle.dumps(t)), t.with_contact("point")):
         assert [float(v) for v in other.steady_state(13500.0, 0.1, 0.1, 0.0)] == ref
     d = copy.deepcopy(t)
-    d.params["LMUY"] = 0.5                       # a deep copy's change stays its own
+    d.params["LMUY"] = 0.5  # a deep copy's change stays its own
     assert [float(v) for v in t.steady_state(13500.0, 0.1, 0.1, 0.0)] == ref

@@ -11,6 +11,7 @@ succeeds and the tyre evaluates finite at a few points, or it raises an
 The examples are derandomized (the same ones every run, so that CI is reproducible); set
 ``OFFHIGHWAY_FUZZ_EXAMPLES`` to run more, and ``OFFHIGHWAY_FUZZ_RANDOM=1`` to draw new ones.
 """
+
 from __future__ import annotations
 
 import os
@@ -37,18 +38,55 @@ _ASSIGN = re.compile(rb"^(\s*[A-Za-z_][A-Za-z0-9_]*\s*=\s*)([^$\r\n]*)(.*)$")
 
 
 def _settings(n):
-    return settings(max_examples=n * _SCALE, deadline=None, derandomize=not _RANDOM, database=None,
-                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+    return settings(
+        max_examples=n * _SCALE,
+        deadline=None,
+        derandomize=not _RANDOM,
+        database=None,
+        suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
+    )
 
 
 #: replacement values: numbers of every size and sign, specials, strings, nothing
 VALUES = st.one_of(
     st.floats(allow_nan=True, allow_infinity=True).map(repr),
     st.floats(min_value=-1e6, max_value=1e6).map(lambda v: f"{v:.6g}"),
-    st.integers(min_value=-(10 ** 30), max_value=10 ** 30).map(str),
-    st.sampled_from(["1e400", "-1e400", "1e308", "-1e308", "1e-320", "1e300", "1e-300", "0", "-0", "nan", "inf",
-                     "-inf", "", "''", "'", "'x", "1.5D+03", "9" * 400, "1e", ".", "-", "LEFT", "'PAC2002'", "1_0",
-                     "0x10", "1,5", "{", "[X]", "=", "$", "!"]),
+    st.integers(min_value=-(10**30), max_value=10**30).map(str),
+    st.sampled_from(
+        [
+            "1e400",
+            "-1e400",
+            "1e308",
+            "-1e308",
+            "1e-320",
+            "1e300",
+            "1e-300",
+            "0",
+            "-0",
+            "nan",
+            "inf",
+            "-inf",
+            "",
+            "''",
+            "'",
+            "'x",
+            "1.5D+03",
+            "9" * 400,
+            "1e",
+            ".",
+            "-",
+            "LEFT",
+            "'PAC2002'",
+            "1_0",
+            "0x10",
+            "1,5",
+            "{",
+            "[X]",
+            "=",
+            "$",
+            "!",
+        ]
+    ),
     st.text(max_size=12).map(lambda s: s.replace("\n", " ")),
 )
 
@@ -58,10 +96,37 @@ def _lines(data: bytes) -> list[bytes]:
 
 
 #: parameters that divide, are exponents, select a mode or scale everything: drawn more often
-SENSITIVE = (b"USE_MODE", b"FITTYP", b"FNOMIN", b"UNLOADED_RADIUS", b"VERTICAL_STIFFNESS", b"LONGVL", b"VXLOW",
-             b"LFZO", b"PKY1", b"PKY2", b"PKX1", b"PKX3", b"PTX3", b"PTY1", b"PTY2", b"RIM_RADIUS", b"FZMIN",
-             b"FZMAX", b"CAMMIN", b"ELLIPS_ORDER", b"ELLIPS_LENGTH", b"BREFF", b"DREFF", b"LMUY", b"PCY1",
-             b"PDX1", b"QBZ1", b"LENGTH", b"FORCE")
+SENSITIVE = (
+    b"USE_MODE",
+    b"FITTYP",
+    b"FNOMIN",
+    b"UNLOADED_RADIUS",
+    b"VERTICAL_STIFFNESS",
+    b"LONGVL",
+    b"VXLOW",
+    b"LFZO",
+    b"PKY1",
+    b"PKY2",
+    b"PKX1",
+    b"PKX3",
+    b"PTX3",
+    b"PTY1",
+    b"PTY2",
+    b"RIM_RADIUS",
+    b"FZMIN",
+    b"FZMAX",
+    b"CAMMIN",
+    b"ELLIPS_ORDER",
+    b"ELLIPS_LENGTH",
+    b"BREFF",
+    b"DREFF",
+    b"LMUY",
+    b"PCY1",
+    b"PDX1",
+    b"QBZ1",
+    b"LENGTH",
+    b"FORCE",
+)
 
 
 def _replace_value(data: bytes, pick: int, value: str, sensitive: bool) -> bytes:
@@ -69,7 +134,7 @@ def _replace_value(data: bytes, pick: int, value: str, sensitive: bool) -> bytes
     idx = [i for i, line in enumerate(lines) if _ASSIGN.match(line)]
     if sensitive:
         idx = [i for i in idx if _ASSIGN.match(lines[i]).group(1).strip(b" \t=").upper() in SENSITIVE] or idx
-    if not idx:                                   # (an earlier mutation left no assignment)
+    if not idx:  # (an earlier mutation left no assignment)
         return data
     i = idx[pick % len(idx)]
     m = _ASSIGN.match(lines[i])
@@ -90,8 +155,9 @@ def _duplicate_line(data: bytes, pick: int, where: int) -> bytes:
 
 
 def _change_unit(data: bytes, base: str, unit: str) -> bytes:
-    new, n = re.subn(rb"(?mi)^(\s*" + base.encode() + rb"\s*=\s*)[^$\r\n]*", lambda m: m.group(1) + unit.encode(),
-                     data, count=1)
+    new, n = re.subn(
+        rb"(?mi)^(\s*" + base.encode() + rb"\s*=\s*)[^$\r\n]*", lambda m: m.group(1) + unit.encode(), data, count=1
+    )
     return new if n else data
 
 
@@ -114,21 +180,25 @@ def mutated(draw):
     for _ in range(draw(st.integers(1, 3))):
         kind = draw(st.sampled_from(["value", "value", "value", "delete", "duplicate", "units", "truncate", "bytes"]))
         if kind == "value":
-            pick, value, sensitive = draw(st.integers(0, 10 ** 6)), draw(VALUES), draw(st.booleans())
+            pick, value, sensitive = draw(st.integers(0, 10**6)), draw(VALUES), draw(st.booleans())
             data = _replace_value(data, pick, value, sensitive)
             done.append(f"{'sensitive ' if sensitive else ''}value #{pick} = {value!r}")
         elif kind == "delete":
-            pick = draw(st.integers(0, 10 ** 6))
+            pick = draw(st.integers(0, 10**6))
             data = _delete_line(data, pick)
             done.append(f"delete line #{pick}")
         elif kind == "duplicate":
-            pick, where = draw(st.integers(0, 10 ** 6)), draw(st.integers(0, 10 ** 6))
+            pick, where = draw(st.integers(0, 10**6)), draw(st.integers(0, 10**6))
             data = _duplicate_line(data, pick, where)
             done.append(f"duplicate line #{pick} at #{where}")
         elif kind == "units":
             base = draw(st.sampled_from(sorted(UNIT_NAMES)))
-            unit = draw(st.one_of(st.sampled_from(sorted(UNIT_NAMES[base])).map(lambda u: f"'{u}'"),
-                                  st.sampled_from(["'furlong'", "''", "1e400", "'KM'", "meter"])))
+            unit = draw(
+                st.one_of(
+                    st.sampled_from(sorted(UNIT_NAMES[base])).map(lambda u: f"'{u}'"),
+                    st.sampled_from(["'furlong'", "''", "1e400", "'KM'", "meter"]),
+                )
+            )
             data = _change_unit(data, base, unit)
             done.append(f"[UNITS] {base} = {unit}")
         elif kind == "truncate":
@@ -156,7 +226,7 @@ def _check(data: bytes, what) -> None:
         try:
             tire = Tire.from_tir(path)
         except OffhighwayError as exc:
-            assert "\n" not in str(exc), what                    # one line
+            assert "\n" not in str(exc), what  # one line
             return
         with np.errstate(all="ignore"):
             fz = _LOADS * tire.fnomin
@@ -183,9 +253,9 @@ def test_numbers_scaled_far_out_load_finite_or_raise_typed_errors(data):
     """Every number of a file scaled by one random factor (a wrong unit, a lost exponent)."""
     k = data.draw(st.integers(0, len(TEXTS) - 1))
     factor = data.draw(st.sampled_from([1e-300, 1e-30, 1e-6, 1e-3, -1.0, 0.0, 1e3, 1e6, 1e30, 1e300]))
-    share = data.draw(st.integers(1, 8))                     # every share-th number only
+    share = data.draw(st.integers(1, 8))  # every share-th number only
 
-    counter = iter(range(10 ** 9))
+    counter = iter(range(10**9))
 
     def scale(m):
         v = float(m.group(2).replace(b"D", b"e").replace(b"d", b"e"))

@@ -1,4 +1,5 @@
 """The .tir reader on real third-party files, units, and malformed input."""
+
 from __future__ import annotations
 
 import math
@@ -59,10 +60,34 @@ def test_man_file_comments_shape_header_and_commented_contact_section():
 
 def test_bundled_files_keep_vertical_and_dimension_values():
     front, rear = Tire.from_tir(FRONT), Tire.from_tir(REAR)
-    for t, vals in ((front, dict(UNLOADED_RADIUS=0.685, WIDTH=0.540, ASPECT_RATIO=0.65, RIM_RADIUS=0.356,
-                                 RIM_WIDTH=0.406, VERTICAL_STIFFNESS=380000, VERTICAL_DAMPING=2500, FNOMIN=13500)),
-                    (rear, dict(UNLOADED_RADIUS=0.925, WIDTH=0.650, ASPECT_RATIO=0.65, RIM_RADIUS=0.483,
-                                RIM_WIDTH=0.508, VERTICAL_STIFFNESS=480000, VERTICAL_DAMPING=3000, FNOMIN=20500))):
+    for t, vals in (
+        (
+            front,
+            dict(
+                UNLOADED_RADIUS=0.685,
+                WIDTH=0.540,
+                ASPECT_RATIO=0.65,
+                RIM_RADIUS=0.356,
+                RIM_WIDTH=0.406,
+                VERTICAL_STIFFNESS=380000,
+                VERTICAL_DAMPING=2500,
+                FNOMIN=13500,
+            ),
+        ),
+        (
+            rear,
+            dict(
+                UNLOADED_RADIUS=0.925,
+                WIDTH=0.650,
+                ASPECT_RATIO=0.65,
+                RIM_RADIUS=0.483,
+                RIM_WIDTH=0.508,
+                VERTICAL_STIFFNESS=480000,
+                VERTICAL_DAMPING=3000,
+                FNOMIN=20500,
+            ),
+        ),
+    ):
         for k, v in vals.items():
             assert t.tir.get(k) == v, k
         assert t.format == "PAC2002" and t.use_mode == 14
@@ -106,13 +131,23 @@ NOTE = 'a $ inside quotes is text'
 
 
 def test_units_are_converted(tmp_path):
-    si = Tire.from_tir(_write(tmp_path, MINIMAL.format(length="meter", force="newton", angle="radians", r0=0.5,
-                                                        cz=2.0e5, fz0=4000, alp=0.2), "si.tir"))
-    other = Tire.from_tir(_write(tmp_path, MINIMAL.format(length="mm", force="kN", angle="degrees", r0=500,
-                                                           cz=0.2, fz0=4.0, alp=math.degrees(0.2)), "mm.tir"))
+    si = Tire.from_tir(
+        _write(
+            tmp_path,
+            MINIMAL.format(length="meter", force="newton", angle="radians", r0=0.5, cz=2.0e5, fz0=4000, alp=0.2),
+            "si.tir",
+        )
+    )
+    other = Tire.from_tir(
+        _write(
+            tmp_path,
+            MINIMAL.format(length="mm", force="kN", angle="degrees", r0=500, cz=0.2, fz0=4.0, alp=math.degrees(0.2)),
+            "mm.tir",
+        )
+    )
     assert other.unloaded_radius == pytest.approx(0.5)
     assert other.fnomin == pytest.approx(4000)
-    assert other.vertical_stiffness == pytest.approx(2.0e5)       # kN/mm -> N/m
+    assert other.vertical_stiffness == pytest.approx(2.0e5)  # kN/mm -> N/m
     assert other.params["ALPMAX"] == pytest.approx(0.2)
     a = np.linspace(-0.3, 0.3, 7)
     np.testing.assert_allclose(other.steady_state(4000, 0, a)[1], si.steady_state(4000, 0, a)[1], rtol=1e-12)

@@ -4,6 +4,7 @@ Each test pins one kind of bad input (one that would end in a raw Python excepti
 accepted, a hang) or one plausibility limit of ``coefficients.VALIDITY`` to its typed error; the property-based fuzzing itself is in
 ``test_tir_fuzz.py``.
 """
+
 from __future__ import annotations
 
 import math
@@ -110,7 +111,7 @@ def test_fittyp_overflow_is_a_typed_error(tmp_path):
 def test_inf_use_mode_and_fittyp_in_a_tirfile_built_in_memory(tmp_path):
     for name in ("USE_MODE", "FITTYP"):
         tir = read_tir(_write(tmp_path, _text()))
-        tir.sections["MODEL"][name] = math.inf          # not from the reader: still no OverflowError
+        tir.sections["MODEL"][name] = math.inf  # not from the reader: still no OverflowError
         with pytest.raises(OffhighwayError, match=name):
             Tire(tir)
     tir = read_tir(_write(tmp_path, _text()))
@@ -130,9 +131,19 @@ def test_unit_conversion_overflow_is_rejected(tmp_path):
 
 
 # ---------------------------------------------------------------- enveloping contact values
-@pytest.mark.parametrize("name, value", [("ELLIPS_ORDER", "0"), ("ELLIPS_ORDER", "-2"), ("ELLIPS_LENGTH", "-0.5"),
-                                         ("ELLIPS_LENGTH", "0"), ("ELLIPS_HEIGHT", "0"), ("ELLIPS_SHIFT", "-1"),
-                                         ("Q_A1", "-1"), ("Q_A2", "1e5")])
+@pytest.mark.parametrize(
+    "name, value",
+    [
+        ("ELLIPS_ORDER", "0"),
+        ("ELLIPS_ORDER", "-2"),
+        ("ELLIPS_LENGTH", "-0.5"),
+        ("ELLIPS_LENGTH", "0"),
+        ("ELLIPS_HEIGHT", "0"),
+        ("ELLIPS_SHIFT", "-1"),
+        ("Q_A1", "-1"),
+        ("Q_A2", "1e5"),
+    ],
+)
 def test_contact_values_are_checked_at_construction(tmp_path, name, value):
     extra = f"[CONTACT_COEFFICIENTS]\nCONTACT_MODEL = 'ENVELOPING'\n{name} = {value}"
     text = _text(extra=extra)
@@ -151,16 +162,34 @@ def test_contact_functions_reject_broken_cams():
 
 
 # ---------------------------------------------------------------- plausibility limits
-@pytest.mark.parametrize("name, value", [("FNOMIN", "1e-300"), ("FNOMIN", "1e300"), ("FNOMIN", "5"),
-                                         ("FNOMIN", "3e6"), ("PKY1", "1e300"), ("PKY1", "-2e4"),
-                                         ("UNLOADED_RADIUS", "0.01"), ("UNLOADED_RADIUS", "5"),
-                                         ("VERTICAL_STIFFNESS", "1e12"), ("PKX3", "50"), ("LONGVL", "0"),
-                                         ("LFZO", "1e-6"), ("LMUY", "-1"), ("CAMMAX", "3")])
+@pytest.mark.parametrize(
+    "name, value",
+    [
+        ("FNOMIN", "1e-300"),
+        ("FNOMIN", "1e300"),
+        ("FNOMIN", "5"),
+        ("FNOMIN", "3e6"),
+        ("PKY1", "1e300"),
+        ("PKY1", "-2e4"),
+        ("UNLOADED_RADIUS", "0.01"),
+        ("UNLOADED_RADIUS", "5"),
+        ("VERTICAL_STIFFNESS", "1e12"),
+        ("PKX3", "50"),
+        ("LONGVL", "0"),
+        ("LFZO", "1e-6"),
+        ("LMUY", "-1"),
+        ("CAMMAX", "3"),
+    ],
+)
 def test_values_outside_their_plausible_range_are_rejected(tmp_path, name, value):
     text = _text()
     if name not in ("FNOMIN", "PKY1", "UNLOADED_RADIUS", "VERTICAL_STIFFNESS", "PKX3"):
-        section = {"LONGVL": "MODEL", "LFZO": "SCALING_COEFFICIENTS", "LMUY": "SCALING_COEFFICIENTS",
-                   "CAMMAX": "INCLINATION_ANGLE_RANGE"}[name]
+        section = {
+            "LONGVL": "MODEL",
+            "LFZO": "SCALING_COEFFICIENTS",
+            "LMUY": "SCALING_COEFFICIENTS",
+            "CAMMAX": "INCLINATION_ANGLE_RANGE",
+        }[name]
         text = text + f"[{section}]\n{name} = {value}\n"
     else:
         text = _set(text, name, value)
@@ -180,9 +209,11 @@ def test_limits_are_checked_in_si_after_units(tmp_path):
 
 
 def test_rules_between_values(tmp_path):
-    cases = [(_set(_text(), "PKY2", "0"), "PKY2"),
-             (_set(_text(), "FZMAX", "50"), "FZMIN"),
-             (_set(_text(), "RIM_RADIUS", "0.6"), "RIM_RADIUS")]
+    cases = [
+        (_set(_text(), "PKY2", "0"), "PKY2"),
+        (_set(_text(), "FZMAX", "50"), "FZMIN"),
+        (_set(_text(), "RIM_RADIUS", "0.6"), "RIM_RADIUS"),
+    ]
     for text, name in cases:
         with pytest.raises(InvalidValueError) as exc:
             Tire.from_tir(_write(tmp_path, text))
@@ -245,8 +276,12 @@ def test_utf16_and_binary_files(tmp_path):
 
 def test_paths_that_are_not_tyre_files(tmp_path):
     (tmp_path / "dir.tir").mkdir()
-    for path in (tmp_path / "dir.tir", tmp_path / ("x" * 300 + ".tir"), tmp_path / "missing.tir",
-                 str(tmp_path / "a\0b.tir")):
+    for path in (
+        tmp_path / "dir.tir",
+        tmp_path / ("x" * 300 + ".tir"),
+        tmp_path / "missing.tir",
+        str(tmp_path / "a\0b.tir"),
+    ):
         for reader in (read_tir, read_tir_cached, Tire.from_tir, load_tire):
             with pytest.raises(FileFormatError) as exc:
                 reader(path)
@@ -256,7 +291,7 @@ def test_paths_that_are_not_tyre_files(tmp_path):
 def test_huge_file_is_rejected_unread(tmp_path):
     p = tmp_path / "huge.tir"
     with open(p, "wb") as fh:
-        fh.truncate(MAX_FILE_BYTES + 1)                # sparse: no disk used
+        fh.truncate(MAX_FILE_BYTES + 1)  # sparse: no disk used
     for reader in (read_tir, read_tir_cached):
         with pytest.raises(FileFormatError, match="too large"):
             reader(p)
@@ -277,7 +312,7 @@ def test_fifo_is_not_opened(tmp_path):
     t = threading.Thread(target=read, daemon=True)
     t.start()
     t.join(10.0)
-    assert result and "not a regular file" in str(result[0])   # (before: blocked for ever)
+    assert result and "not a regular file" in str(result[0])  # (before: blocked for ever)
 
 
 def test_long_garbage_line_is_quoted_short(tmp_path):
@@ -291,8 +326,9 @@ def test_long_digit_run_is_rejected_in_linear_time(tmp_path):
     # a number pattern that backtracks quadratically took minutes on one such line
     text = _set(_text(), "PKY2", "1" * 200_000 + "x")
     result = []
-    t = threading.Thread(target=lambda: result.append(pytest.raises(FileFormatError, read_tir, _write(tmp_path, text))),
-                         daemon=True)
+    t = threading.Thread(
+        target=lambda: result.append(pytest.raises(FileFormatError, read_tir, _write(tmp_path, text))), daemon=True
+    )
     t.start()
     t.join(20.0)
     assert result and "PKY2" in str(result[0].value)
@@ -300,7 +336,7 @@ def test_long_digit_run_is_rejected_in_linear_time(tmp_path):
 
 def test_only_ascii_numbers(tmp_path):
     with pytest.raises(FileFormatError, match="FNOMIN"):
-        read_tir(_write(tmp_path, _set(_text(), "FNOMIN", "\u0664\u0660\u0660\u0660")))   # Arabic-Indic 4000
+        read_tir(_write(tmp_path, _set(_text(), "FNOMIN", "\u0664\u0660\u0660\u0660")))  # Arabic-Indic 4000
     curve = "[DEFLECTION_LOAD_CURVE]\n{pen fz}\n0 0\n0.02 1_000\n"
     with pytest.raises(FileFormatError, match="line"):
         read_tir(_write(tmp_path, _text(extra=curve)))
@@ -317,7 +353,7 @@ def test_parameter_given_twice_with_different_values(tmp_path):
         read_tir(_write(tmp_path, text))
     line = _line_of(text, "PKY2")
     assert f"line {line + 1}: PKY2" in _one_line(exc) and f"line {line}" in str(exc.value)
-    same = _text().replace("PKY2 = 2", "PKY2 = 2\nPKY2 = 2.0")     # the same value again is harmless
+    same = _text().replace("PKY2 = 2", "PKY2 = 2\nPKY2 = 2.0")  # the same value again is harmless
     assert Tire.from_tir(_write(tmp_path, same)).params["PKY2"] == 2.0
 
 
@@ -325,19 +361,22 @@ def test_parameter_given_twice_with_different_values(tmp_path):
 CURVE = "[DEFLECTION_LOAD_CURVE]\n{{pen fz}}\n{rows}"
 
 
-@pytest.mark.parametrize("rows, cls, what", [
-    ("", FileFormatError, "without rows"),
-    ("0.0 0.0\n", FileFormatError, "at least two rows"),
-    ("0.0 0.0\n0.02 4000\n0.01 6000\n", FileFormatError, "increase strictly"),
-    ("0.0 0.0\n0.02 4000\n0.02 6000\n", FileFormatError, "increase strictly"),
-    ("0.0 0.0\n0.02 4000\n0.03 3000\n", FileFormatError, "must not decrease"),
-    ("0.0 0.0\n0.02 nan\n", FileFormatError, "row of numbers"),
-    ("-0.01 0.0\n0.02 4000\n", InvalidValueError, "deflection"),
-    ("0.0 -5\n0.02 4000\n", InvalidValueError, "must be >= 0"),
-    ("0.0 0.0\n0.02 4000\n0.7 9000\n", InvalidValueError, "UNLOADED_RADIUS"),
-    ("0.0 0.0\n1e-320 4000\n", InvalidValueError, "slope"),
-    ("0.0 0.0 1\n0.02 4000 1\n", FileFormatError, "columns"),
-])
+@pytest.mark.parametrize(
+    "rows, cls, what",
+    [
+        ("", FileFormatError, "without rows"),
+        ("0.0 0.0\n", FileFormatError, "at least two rows"),
+        ("0.0 0.0\n0.02 4000\n0.01 6000\n", FileFormatError, "increase strictly"),
+        ("0.0 0.0\n0.02 4000\n0.02 6000\n", FileFormatError, "increase strictly"),
+        ("0.0 0.0\n0.02 4000\n0.03 3000\n", FileFormatError, "must not decrease"),
+        ("0.0 0.0\n0.02 nan\n", FileFormatError, "row of numbers"),
+        ("-0.01 0.0\n0.02 4000\n", InvalidValueError, "deflection"),
+        ("0.0 -5\n0.02 4000\n", InvalidValueError, "must be >= 0"),
+        ("0.0 0.0\n0.02 4000\n0.7 9000\n", InvalidValueError, "UNLOADED_RADIUS"),
+        ("0.0 0.0\n1e-320 4000\n", InvalidValueError, "slope"),
+        ("0.0 0.0 1\n0.02 4000 1\n", FileFormatError, "columns"),
+    ],
+)
 def test_broken_load_deflection_tables(tmp_path, rows, cls, what):
     text = _text(extra=CURVE.format(rows=rows))
     with pytest.raises(cls, match=what) as exc:
@@ -346,14 +385,19 @@ def test_broken_load_deflection_tables(tmp_path, rows, cls, what):
 
 
 def test_broken_tables_without_header_and_bottoming(tmp_path):
-    for extra, what in (("[BOTTOMING_CURVE]\n0.0 0.0\n0.1 5e5\n0.2 1e5\n", "must not decrease"),
-                        ("[BOTTOMING_CURVE]\n", "no table rows"),
-                        ("[DEFLECTION_LOAD_CURVE]\n0.0 0.0 0.0\n0.1 5e5 0.0\n", "two columns"),
-                        ("[DEFLECTION_LOAD_CURVE]\n0 0\n0.01 1e306\n", "overflow")):
-        text = _text(extra=extra, force="kN" if "1e306" in extra else "newton",
-                     cz=200 if "1e306" in extra else 2e5, fz0=4.0 if "1e306" in extra else 4000,
-                     fzmax=8.0 if "1e306" in extra else 8000).replace(
-                         "FZMIN = 100", "FZMIN = 0.1" if "1e306" in extra else "FZMIN = 100")
+    for extra, what in (
+        ("[BOTTOMING_CURVE]\n0.0 0.0\n0.1 5e5\n0.2 1e5\n", "must not decrease"),
+        ("[BOTTOMING_CURVE]\n", "no table rows"),
+        ("[DEFLECTION_LOAD_CURVE]\n0.0 0.0 0.0\n0.1 5e5 0.0\n", "two columns"),
+        ("[DEFLECTION_LOAD_CURVE]\n0 0\n0.01 1e306\n", "overflow"),
+    ):
+        text = _text(
+            extra=extra,
+            force="kN" if "1e306" in extra else "newton",
+            cz=200 if "1e306" in extra else 2e5,
+            fz0=4.0 if "1e306" in extra else 4000,
+            fzmax=8.0 if "1e306" in extra else 8000,
+        ).replace("FZMIN = 100", "FZMIN = 0.1" if "1e306" in extra else "FZMIN = 100")
         with pytest.raises(OffhighwayError, match=what):
             Tire.from_tir(_write(tmp_path, text))
 
@@ -369,8 +413,9 @@ def test_docs_list_the_validity_table():
     doc = (ROOT / "docs" / "tire.md").read_text(encoding="utf-8")
     m = re.search(r"<!-- validity-table:start -->\n(.*?)<!-- validity-table:end -->", doc, re.S)
     assert m, "docs/tire.md lacks the validity table markers"
-    assert m.group(1) == validity_table_markdown(), \
+    assert m.group(1) == validity_table_markdown(), (
         "docs/tire.md's validity table differs from coefficients.VALIDITY_ROWS: paste validity_table_markdown()"
+    )
 
 
 def test_bundled_files_are_inside_every_limit():

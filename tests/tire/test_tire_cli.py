@@ -1,4 +1,5 @@
 """``offhighway tire show`` / ``tire curves``."""
+
 from __future__ import annotations
 
 import json
@@ -23,7 +24,7 @@ def test_curves_writes_png_atomically(tmp_path):
     out = tmp_path / "sub" / "fig.png"
     assert main(["tire", "curves", str(FRONT), "--out", str(out), "--loads", "0.5", "1", "--cambers", "0", "3"]) == 0
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    assert [p.name for p in out.parent.iterdir()] == ["fig.png"]      # no temporary left behind
+    assert [p.name for p in out.parent.iterdir()] == ["fig.png"]  # no temporary left behind
 
 
 def test_bad_file_is_a_clean_error(tmp_path, capsys):

@@ -1,4 +1,5 @@
 """The .tir validity ranges as input limits (MF-Tyre / MFeval rules) and how often runs hit them."""
+
 from __future__ import annotations
 
 import re
@@ -94,11 +95,20 @@ def test_lift_off_stays_zero_and_unflagged(front):
 
 
 def test_limited_names_each_input(front):
-    lim = front.limited([45000.0, 500.0, FZ, FZ, FZ, FZ], [0.0, 0.0, 1.5, 0.0, 0.0, 0.5],
-                        [0.0, 0.0, 0.0, -0.7, 0.0, 0.5], [0.0, 0.0, 0.0, 0.0, 0.2, 0.05])
+    lim = front.limited(
+        [45000.0, 500.0, FZ, FZ, FZ, FZ],
+        [0.0, 0.0, 1.5, 0.0, 0.0, 0.5],
+        [0.0, 0.0, 0.0, -0.7, 0.0, 0.5],
+        [0.0, 0.0, 0.0, 0.0, 0.2, 0.05],
+    )
     assert set(lim) == set(BITS)
-    expected = {"fz_max": [1, 0, 0, 0, 0, 0], "fz_min": [0, 1, 0, 0, 0, 0], "kappa": [0, 0, 1, 0, 0, 0],
-                "alpha": [0, 0, 0, 1, 0, 0], "gamma": [0, 0, 0, 0, 1, 0]}
+    expected = {
+        "fz_max": [1, 0, 0, 0, 0, 0],
+        "fz_min": [0, 1, 0, 0, 0, 0],
+        "kappa": [0, 0, 1, 0, 0, 0],
+        "alpha": [0, 0, 0, 1, 0, 0],
+        "gamma": [0, 0, 0, 0, 1, 0],
+    }
     for name, want in expected.items():
         np.testing.assert_array_equal(lim[name], np.array(want, dtype=bool), err_msg=name)
 
@@ -111,8 +121,10 @@ def test_ranges_belong_to_the_fitted_side(tmp_path):
     assert t.limited(FZ, 0.0, 0.45, side="right")["alpha"] and not t.limited(FZ, 0.0, 0.45, side="left")["alpha"]
     # and -0.45 on the right is +0.45 for the fit: inside
     assert not t.limited(FZ, 0.0, -0.45, side="right")["alpha"]
-    _same(t.steady_state(FZ, 0.0, -0.45, 0.0, side="right"),
-          t.steady_state(FZ, 0.0, -0.45, 0.0, side="right", limit_inputs=False))
+    _same(
+        t.steady_state(FZ, 0.0, -0.45, 0.0, side="right"),
+        t.steady_state(FZ, 0.0, -0.45, 0.0, side="right", limit_inputs=False),
+    )
 
 
 def test_a_range_the_file_omits_is_no_limit(tmp_path, front):
@@ -134,6 +146,7 @@ def test_switch_on_the_tyre_and_with_limits(front):
 
 def pack_index(name):
     from offhighway.tire.coefficients import INDEX
+
     return INDEX[name]
 
 
@@ -146,7 +159,7 @@ def test_numpy_and_kernel_agree(tir, side, limit):
     n = 3000
     r = t.ranges()
     fz = rng.uniform(-0.1, 1.4, n) * r["FZMAX"]
-    fz[:200] = rng.uniform(1.0, 0.99 * r["FZMIN"], 200)          # below FZMIN, still loaded
+    fz[:200] = rng.uniform(1.0, 0.99 * r["FZMIN"], 200)  # below FZMIN, still loaded
     kappa = rng.uniform(-1.5, 1.5, n)
     alpha = rng.uniform(-0.9, 0.9, n)
     gamma = rng.uniform(-0.15, 0.15, n)
@@ -162,7 +175,7 @@ def test_numpy_and_kernel_agree(tir, side, limit):
     masks = np.array([mf_eval_flags(p, *a, 1.0, 1)[5] for a in zip(fz, kappa, alpha, gamma, vx)])
     np.testing.assert_array_equal(masks.astype(int), mf_common.limit_flags(t.params, fz, kappa, alpha, gamma, mirror))
     for bit in (LIM_FZ_MAX, LIM_FZ_MIN, LIM_KAPPA, LIM_ALPHA, LIM_GAMMA):
-        assert np.any(masks.astype(int) & bit)                   # every limit was exercised
+        assert np.any(masks.astype(int) & bit)  # every limit was exercised
 
 
 def test_counts_of_a_mask_history():
@@ -172,15 +185,18 @@ def test_counts_of_a_mask_history():
 
 # ---------------------------------------------------------------- in a vehicle run
 
+
 @pytest.fixture(scope="module")
 def tractor():
     import offhighway as oh
+
     return oh.load_vehicle()
 
 
 def test_rt_run_counts_are_zero_on_a_gentle_maneuver(tractor):
     from offhighway.maneuvers.standard import standard
     from offhighway.realtime import simulate_rt
+
     res = simulate_rt(tractor, standard("sine-steer", tractor))
     lim = res.meta["tire_limits"]
     assert lim["samples"] == res.t.size
@@ -193,6 +209,7 @@ def test_rt_run_counts_a_narrow_slip_angle_range(tractor, tmp_path):
     wheels (not on the rear ones); limited, the front side forces stay at their 0.01 rad value."""
     from offhighway.maneuvers.standard import standard
     from offhighway.realtime import simulate_rt
+
     narrow = _copy_with(tmp_path, {"ALPMIN": "-0.01", "ALPMAX": "0.01"}, name="narrow.tir")
     veh = tractor.with_changes({"tires.front": str(narrow.path)})
     man = standard("moose", veh)
@@ -205,8 +222,9 @@ def test_rt_run_counts_a_narrow_slip_angle_range(tractor, tmp_path):
     # each sample's side force stays within what +-0.01 rad gives at its load and camber
     for w, side in (("fl", "left"), ("fr", "right")):
         fz, gamma = res[f"tire_{w}.fz"], res[f"tire_{w}.gamma"]
-        cap = np.maximum(*(np.abs(narrow.steady_state(fz, 0.0, a, gamma, side=side, mode="pure")[1])
-                           for a in (-0.01, 0.01)))
+        cap = np.maximum(
+            *(np.abs(narrow.steady_state(fz, 0.0, a, gamma, side=side, mode="pure")[1]) for a in (-0.01, 0.01))
+        )
         assert np.all(np.abs(res[f"tire_{w}.fy"]) <= 1.001 * cap + 1.0), w
     # unlimited: the samples out of range are still counted, and the forces are the raw fit's
     raw = simulate_rt(veh, man, limit_inputs=False)
@@ -222,6 +240,7 @@ def test_multibody_counts_like_the_rt_model(tractor, tmp_path):
     from offhighway.maneuvers.standard import standard
     from offhighway.multibody import simulate_mb
     from offhighway.realtime import simulate_rt
+
     narrow = _copy_with(tmp_path, {"ALPMIN": "-0.01", "ALPMAX": "0.01"}, name="narrow.tir")
     veh = tractor.with_changes({"tires.front": str(narrow.path)})
     man = standard("step-steer", veh)

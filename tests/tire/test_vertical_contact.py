@@ -1,4 +1,5 @@
 """Vertical model, rolling radii and the two road contact models (on tiny test roads)."""
+
 from __future__ import annotations
 
 import math
@@ -25,8 +26,8 @@ def test_linear_static_deflection_and_loaded_radius():
 
 def test_load_curve_and_bottoming_curve():
     t = Tire.from_tir(ref_tir(FEDA))
-    assert t.static_deflection(21124.160) == pytest.approx(0.040, abs=1e-9)               # a table point
-    mid = 0.5 * (21124.160 + 24269.190)                                                   # linear between rows
+    assert t.static_deflection(21124.160) == pytest.approx(0.040, abs=1e-9)  # a table point
+    mid = 0.5 * (21124.160 + 24269.190)  # linear between rows
     assert t.static_deflection(mid) == pytest.approx(0.0425, abs=1e-9)
     assert float(t.vertical_force(0.0325)) == pytest.approx(0.5 * (15013.540 + 18030.227))
     # beyond the table: last slope, plus the bottoming curve once past 0.10546 m
@@ -34,7 +35,7 @@ def test_load_curve_and_bottoming_curve():
     bott = 563080.0 / (0.30546 - 0.10546)
     rho = 0.2
     assert float(t.vertical_force(rho)) == pytest.approx(54758.0 + slope * (rho - 0.1) + bott * (rho - 0.10546))
-    assert t.vertical_stiffness == pytest.approx(5.6519e5)                     # VERTICAL_STIFFNESS still given
+    assert t.vertical_stiffness == pytest.approx(5.6519e5)  # VERTICAL_STIFFNESS still given
 
 
 def test_effective_rolling_radius_limits():
@@ -48,9 +49,10 @@ def test_effective_rolling_radius_limits():
         slope0 = (float(t.effective_rolling_radius(deflection=h)) - R0) / h
         assert slope0 == pytest.approx(-(B * D + F), rel=1e-5)
         big = 50 * rho0
-        slope_inf = (float(t.effective_rolling_radius(deflection=big + 1e-4))
-                     - float(t.effective_rolling_radius(deflection=big))) / 1e-4
-        assert slope_inf == pytest.approx(-F, abs=2 * D / (B * 50 ** 2))   # D B/(1+B^2 rd^2) -> D/(B rd^2)
+        slope_inf = (
+            float(t.effective_rolling_radius(deflection=big + 1e-4)) - float(t.effective_rolling_radius(deflection=big))
+        ) / 1e-4
+        assert slope_inf == pytest.approx(-F, abs=2 * D / (B * 50**2))  # D B/(1+B^2 rd^2) -> D/(B rd^2)
         re_nom = float(t.effective_rolling_radius(fz=c["FNOMIN"]))
         assert re_nom == pytest.approx(R0 - rho0 * (D * math.atan(B) + F), rel=1e-12)
         assert float(t.loaded_radius(c["FNOMIN"])) < re_nom < R0
@@ -88,13 +90,14 @@ def test_enveloping_equals_point_on_flat_and_follows_slopes():
     assert b.model == "enveloping" and b.deflection == pytest.approx(a.deflection, abs=1e-12)
     s = 0.05
     c = t.contact(PlaneRoad(sx=s), center, [0, 1, 0])
-    assert c.slope == pytest.approx(s, rel=1e-6)                      # both cams shift by the same amount
+    assert c.slope == pytest.approx(s, rel=1e-6)  # both cams shift by the same amount
     assert abs(c.road_height - s * center[0]) < 2e-3
 
 
 def _sweep(tire, road, xs, zc, model):
-    return np.array([tire.contact(road, [x, 0.0, zc], [0, 1, 0], model=model, deflection_hint=0.04).road_height
-                     for x in xs])
+    return np.array(
+        [tire.contact(road, [x, 0.0, zc], [0, 1, 0], model=model, deflection_hint=0.04).road_height for x in xs]
+    )
 
 
 def test_step_point_jumps_enveloping_ramps():
@@ -105,19 +108,19 @@ def test_step_point_jumps_enveloping_ramps():
     zc = t.unloaded_radius - 0.03
     wp = _sweep(t, road, xs, zc, "point")
     we = _sweep(t, road, xs, zc, "enveloping")
-    assert np.max(np.diff(wp)) == pytest.approx(H)                    # a jump of the full step
-    assert np.max(np.diff(we)) < 0.1 * H                              # smooth ramp
-    assert np.all(np.diff(we) >= -1e-12)                              # monotone
+    assert np.max(np.diff(wp)) == pytest.approx(H)  # a jump of the full step
+    assert np.max(np.diff(we)) < 0.1 * H  # smooth ramp
+    assert np.all(np.diff(we) >= -1e-12)  # monotone
     assert we[0] == pytest.approx(0.0, abs=1e-12) and we[-1] == pytest.approx(H, abs=1e-12)
     # centre over the edge: front cam on the upper level, rear cam resting on the edge (hand geometry)
     R0, rho = t.unloaded_radius, 0.04
-    d = 0.8 * math.sqrt(2 * R0 * rho - rho ** 2)          # half the tandem base, ELLIPS_SHIFT * a
+    d = 0.8 * math.sqrt(2 * R0 * rho - rho**2)  # half the tandem base, ELLIPS_SHIFT * a
     ae, be, ce = R0, R0, 1.8
     zr = max(0.0, H - be * (1 - (1 - (d / ae) ** ce) ** (1 / ce)))
     w0 = t.contact(road, [0.0, 0.0, zc], [0, 1, 0], model="enveloping", deflection_hint=rho).road_height
     assert w0 == pytest.approx(0.5 * (H + zr), abs=2e-4)
     rising = xs[(we > 0.02 * H) & (we < 0.98 * H)]
-    assert rising.max() - rising.min() > 0.1                          # spread over a good part of the contact
+    assert rising.max() - rising.min() > 0.1  # spread over a good part of the contact
 
 
 def test_cleat_is_swallowed_by_enveloping_contact():
@@ -129,16 +132,16 @@ def test_cleat_is_swallowed_by_enveloping_contact():
     wp = _sweep(t, road, xs, zc, "point")
     we = _sweep(t, road, xs, zc, "enveloping")
     assert wp.max() == pytest.approx(H)
-    assert we.max() < 0.75 * H                                        # lower than the cleat
+    assert we.max() < 0.75 * H  # lower than the cleat
     wide = xs[we > 0.01 * H]
-    assert wide.max() - wide.min() > 5 * L                            # and longer
+    assert wide.max() - wide.min() > 5 * L  # and longer
     assert abs(np.trapezoid(wp, xs) - H * L) < 0.2 * H * L
 
 
 def test_contact_model_switch_per_tyre():
     shared = load_tire(FRONT)
-    assert load_tire(str(FRONT)) is shared                            # cached by path
-    assert shared.contact_model == "enveloping"                       # the bundled file's CONTACT_MODEL
+    assert load_tire(str(FRONT)) is shared  # cached by path
+    assert shared.contact_model == "enveloping"  # the bundled file's CONTACT_MODEL
     pt = shared.with_contact("point")
     assert pt.contact_model == "point" and shared.contact_model == "enveloping"
     with pytest.raises(ValueError):
@@ -147,6 +150,7 @@ def test_contact_model_switch_per_tyre():
 
 def test_vehicle_tire_uses_load_tire():
     from offhighway.vehicle.loader import load_vehicle
+
     veh = load_vehicle()
     front, rear = veh.tire("front"), veh.tire("rear")
     assert front.fnomin == 13500 and rear.fnomin == 20500

@@ -1,4 +1,5 @@
 """Shared, session-scoped validation runs on fast inputs (the real-time model as its own reference)."""
+
 from __future__ import annotations
 
 import pytest
@@ -29,8 +30,19 @@ def fast_validation(tractor, stiff_tractor, tmp_path_factory):
     """RT (the default method and step) against RT of the stiffer tractor (RK4, 1 ms) on quick maneuvers, everything on."""
     out = tmp_path_factory.mktemp("validation")
     lines: list[str] = []
-    val = validate(tractor, list(FAST_MANEUVERS), out, 5.0, quick=True, reference_model="rt",
-                   reference_vehicle=stiff_tractor, mb_options={"method": "rk4", "step": 1e-3},
-                   stability=True, stability_linearizations=2, kc=True, progress=lines.append)
+    val = validate(
+        tractor,
+        list(FAST_MANEUVERS),
+        out,
+        5.0,
+        quick=True,
+        reference_model="rt",
+        reference_vehicle=stiff_tractor,
+        mb_options={"method": "rk4", "step": 1e-3},
+        stability=True,
+        stability_linearizations=2,
+        kc=True,
+        progress=lines.append,
+    )
     val.progress_lines = lines
     return val

@@ -3,6 +3,7 @@ against its own mean level; a static offset over a range that is small against t
 reported as an offset, not as a percentage of the range.  Closed forms on synthetic signals:
 ``mb = L + A sin(w t)`` over whole periods has the range ``2 A``, the mean ``L``, and a constant
 error ``d`` has ``RMS(e) = mean(e) = d``, so the NRMSE is ``100 d / (2 A)``."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -39,7 +40,7 @@ def test_a_static_offset_over_a_small_range_is_an_offset():
 
 def test_an_offset_beyond_the_threshold_of_the_level_fails():
     t, mb = _pressure()
-    assert not C.channel_metrics(t, mb + 0.06 * 4.4e6, mb, "p", "Pa", threshold=5.0).passed   # 6 % of the level
+    assert not C.channel_metrics(t, mb + 0.06 * 4.4e6, mb, "p", "Pa", threshold=5.0).passed  # 6 % of the level
     assert C.channel_metrics(t, mb + 0.04 * 4.4e6, mb, "p", "Pa", threshold=5.0).passed
 
 
@@ -73,16 +74,22 @@ def test_a_level_means_nothing_for_other_units(unit, level):
 
 def test_the_noise_floor_comes_first():
     t = _t()
-    mb = 1.6e4 + 10.0 * np.sin(2 * np.pi * t)      # 20 N of range: below the 50 N floor
+    mb = 1.6e4 + 10.0 * np.sin(2 * np.pi * t)  # 20 N of range: below the 50 N floor
     m = C.channel_metrics(t, mb + 30.0, mb, "strut_fl.force", "N")
-    assert m.excitation == "noise" and m.passed      # |e| = 30 N <= 50 N
+    assert m.excitation == "noise" and m.passed  # |e| = 30 N <= 50 N
 
 
 def test_the_table_shows_the_offset_and_why():
     t, mb = _pressure()
     m = C.channel_metrics(t, mb - 4.0e3, mb, "strut_fl.pressure", "Pa", threshold=5.0)
-    summary = {"threshold_pct": 5.0, "gate": "nrmse", "models": {"mb": {"model": "mb"}}, "passed": True,
-               "exit_status": 0, "maneuvers": {"rough": {"status": "ok", "channels": {m.name: m.to_dict()}}}}
+    summary = {
+        "threshold_pct": 5.0,
+        "gate": "nrmse",
+        "models": {"mb": {"model": "mb"}},
+        "passed": True,
+        "exit_status": 0,
+        "maneuvers": {"rough": {"status": "ok", "channels": {m.name: m.to_dict()}}},
+    }
     text = format_table(summary)
     line = next(ln for ln in text.splitlines() if "strut_fl.pressure" in ln)
     assert "-4000" in line and "pass (not excited" in line and "offset 0.0909 % of the level" in line

@@ -6,6 +6,7 @@ This is the test of that sentence.  It runs both models over the full maneuvers 
 CPU on the project's 2-core machine), so it is marked ``slow`` (``make test`` runs it,
 ``make test-fast`` skips it).
 """
+
 from __future__ import annotations
 
 import json
@@ -25,8 +26,11 @@ def test_full_validation_passes_as_documented(tmp_path):
     not_ok = {name: m.get("errors") for name, m in ran.items() if m["status"] != "ok"}
     assert not not_ok, not_ok
     for name, m in ran.items():
-        assert m["channels"], name                      # something was compared
-    failed = {name: {ch: round(c["nrmse_pct"], 2) for ch, c in m["channels"].items() if not c["pass"]}
-              for name, m in ran.items() if m["failed_channels"]}
+        assert m["channels"], name  # something was compared
+    failed = {
+        name: {ch: round(c["nrmse_pct"], 2) for ch, c in m["channels"].items() if not c["pass"]}
+        for name, m in ran.items()
+        if m["failed_channels"]
+    }
     assert not failed, failed
     assert val.passed and val.exit_status == 0

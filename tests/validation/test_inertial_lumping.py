@@ -2,6 +2,7 @@
 perc_sprung split) -- the travel's own inertia and its coupling with the chassis -- brings its
 comfort-bench frequency response onto the multibody model's, whose links are bodies: within
 0.5 dB over 1-12 Hz, braked and free-rolling."""
+
 import pytest
 
 import offhighway as oh
@@ -16,13 +17,13 @@ BAND = (1.0, 12.0)
 
 def _lumping(setup, label):
     p = setup.p
-    if label == "static":                 # one particle of the static unsprung mass on the path
-        p[P_M_US_DYN:P_M_US_DYN + 2] = p[P_M_US]
-        p[P_M_US_CPL:P_M_US_CPL + 2] = p[P_M_US]
-        p[P_US_H:P_US_H + 6] = 0.0
-    elif label == "no coupling":          # the travel's inertia right, its coupling = the same particle
-        p[P_M_US_CPL:P_M_US_CPL + 2] = p[P_M_US_DYN:P_M_US_DYN + 2]
-        p[P_US_H:P_US_H + 6] = 0.0
+    if label == "static":  # one particle of the static unsprung mass on the path
+        p[P_M_US_DYN : P_M_US_DYN + 2] = p[P_M_US]
+        p[P_M_US_CPL : P_M_US_CPL + 2] = p[P_M_US]
+        p[P_US_H : P_US_H + 6] = 0.0
+    elif label == "no coupling":  # the travel's inertia right, its coupling = the same particle
+        p[P_M_US_CPL : P_M_US_CPL + 2] = p[P_M_US_DYN : P_M_US_DYN + 2]
+        p[P_US_H : P_US_H + 6] = 0.0
 
 
 @pytest.mark.slow

@@ -13,6 +13,7 @@ real-time model holds the stiff relaxation rates of an unloading tyre within its
 the same physics.  Also: the RT run never diverges, and the airborne channels are 0/1 flags whose
 time integral is the airborne time.
 """
+
 import numpy as np
 import pytest
 
@@ -20,8 +21,20 @@ import offhighway as oh
 from offhighway.validation.compare import align, nrmse_pct
 
 WHEELS = ("fl", "fr", "rl", "rr")
-CHANNELS = ("chassis.roll", "chassis.pitch", "chassis.ay", "chassis.yaw_rate", "susp_fl.travel", "susp_fr.travel",
-            "tire_fl.fz", "tire_fr.fz", "tire_rl.fz", "tire_rr.fz", "axle_f.ltr", "axle_r.ltr")
+CHANNELS = (
+    "chassis.roll",
+    "chassis.pitch",
+    "chassis.ay",
+    "chassis.yaw_rate",
+    "susp_fl.travel",
+    "susp_fr.travel",
+    "tire_fl.fz",
+    "tire_fr.fz",
+    "tire_rl.fz",
+    "tire_rr.fz",
+    "axle_f.ltr",
+    "axle_r.ltr",
+)
 
 
 def airborne_time(res, wheel: str) -> float:
@@ -32,9 +45,13 @@ def airborne_time(res, wheel: str) -> float:
 
 def _ballasted_hydro():
     from offhighway.study.spec import LoadCase, PointMass
+
     hyd = oh.load_vehicle("hydro")
-    weights = LoadCase(name="front ballast", weight=1.0, masses=(PointMass(
-        name="front weights", mass=800.0, position=(0.9, 0.0, 0.75), inertia=(150.0, 40.0, 150.0)),))
+    weights = LoadCase(
+        name="front ballast",
+        weight=1.0,
+        masses=(PointMass(name="front weights", mass=800.0, position=(0.9, 0.0, 0.75), inertia=(150.0, 40.0, 150.0)),),
+    )
     return hyd.with_masses(weights.masses)
 
 
@@ -44,7 +61,7 @@ def _compare(veh, man, lifted: dict):
     for w in WHEELS:
         a_rt, a_mb = airborne_time(rt, w), airborne_time(mb, w)
         if w in lifted:
-            assert a_mb == pytest.approx(lifted[w], rel=0.25)          # the scenario does what it says
+            assert a_mb == pytest.approx(lifted[w], rel=0.25)  # the scenario does what it says
             # a grazing lift: the time off the ground hangs on where a slowly falling load crosses
             # zero, so a few newtons of static load move it by tens of ms (the linkage's own weight
             # on the RT travel, 2.4 N on this wheel, moved it 0.25 -> 0.19 s); the loads themselves

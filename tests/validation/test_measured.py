@@ -6,6 +6,7 @@ The measurements are made here, from real-time model runs, with the shipped gene
 at 200 and 100 Hz, seeded noise, a known clock offset), so the truth is known exactly; the
 shipped synthetic file (from a multibody run) is checked the same way against its own truth.
 """
+
 from __future__ import annotations
 
 import importlib.util
@@ -20,19 +21,30 @@ import offhighway as oh
 from offhighway.cli import main
 from offhighway.errors import FileFormatError, InvalidValueError
 from offhighway.result import Result
-from offhighway.validation import align, channel_metrics, estimate_offset, read_measurement, read_summary, validate_measured
+from offhighway.validation import (
+    align,
+    channel_metrics,
+    estimate_offset,
+    read_measurement,
+    read_summary,
+    validate_measured,
+)
 
 from ..helpers.browser import NO_CHROMIUM, check_renders, chromium
 
 ROOT = Path(__file__).resolve().parents[2]
 DATA = ROOT / "src" / "offhighway" / "data" / "measurements"
-SHIPPED, SHIPPED_MAP, SHIPPED_TRUTH = DATA / "synthetic_bump.mf4", DATA / "synthetic_bump.map.toml", \
-    DATA / "synthetic_bump_truth.mf4"
+SHIPPED, SHIPPED_MAP, SHIPPED_TRUTH = (
+    DATA / "synthetic_bump.mf4",
+    DATA / "synthetic_bump.map.toml",
+    DATA / "synthetic_bump_truth.mf4",
+)
 
 
 def _generator():
-    spec = importlib.util.spec_from_file_location("make_synthetic_measurement",
-                                                  ROOT / "examples" / "make_synthetic_measurement.py")
+    spec = importlib.util.spec_from_file_location(
+        "make_synthetic_measurement", ROOT / "examples" / "make_synthetic_measurement.py"
+    )
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     return mod
@@ -89,13 +101,15 @@ def test_the_injected_offset_is_recovered(tractor, truth_same, tmp_path, offset_
 
 def test_alignment_on_a_known_signal_and_its_window():
     t = np.arange(0, 6, 0.01)
-    pulse = lambda tt: np.exp(-((tt - 2.0) / 0.15) ** 2)  # noqa: E731
-    model = Result(t, {"chassis.az": pulse(t), "chassis.roll": 1e-2 * pulse(t - 0.3)}, {"chassis.az": "m/s^2",
-                                                                                           "chassis.roll": "rad"})
+    pulse = lambda tt: np.exp(-(((tt - 2.0) / 0.15) ** 2))  # noqa: E731
+    model = Result(
+        t,
+        {"chassis.az": pulse(t), "chassis.roll": 1e-2 * pulse(t - 0.3)},
+        {"chassis.az": "m/s^2", "chassis.roll": "rad"},
+    )
     tm = np.arange(0, 6, 0.004)
     for tau in (0.0, 0.0123, -0.6071):
-        meas = Result(tm, {"chassis.az": pulse(tm - tau), "chassis.roll": 1e-2 * pulse(tm - tau - 0.3)},
-                      model.units)
+        meas = Result(tm, {"chassis.az": pulse(tm - tau), "chassis.roll": 1e-2 * pulse(tm - tau - 0.3)}, model.units)
         al = estimate_offset(model, meas, max_offset=1.0)
         assert abs(al.offset_s - tau) < 0.1 * 0.004, (tau, al.offset_s)
     with pytest.raises(InvalidValueError, match="edge of the"):
@@ -147,10 +161,23 @@ def shipped_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("shipped") / "v"
     import contextlib
     import io
+
     buf = io.StringIO()
     with contextlib.redirect_stdout(buf):
-        rc = main(["validate", "--reference", str(SHIPPED), "--channel-map", str(SHIPPED_MAP), "--maneuver", "bump",
-                   "--json", "--out", str(out)])
+        rc = main(
+            [
+                "validate",
+                "--reference",
+                str(SHIPPED),
+                "--channel-map",
+                str(SHIPPED_MAP),
+                "--maneuver",
+                "bump",
+                "--json",
+                "--out",
+                str(out),
+            ]
+        )
     return rc, out, json.loads(buf.getvalue())
 
 
@@ -166,6 +193,7 @@ def test_the_shipped_synthetic_measurement(tractor, shipped_run):
     # multibody-made measurement), so the command's status is 0
     assert rc == 0 and s["kind"] == "measurement" and s["reference"]["synthetic"] is True
     import hashlib
+
     assert s["reference"]["sha256"] == meas.meta["sha256"] == hashlib.sha256(SHIPPED.read_bytes()).hexdigest()
     # the RT model against a multibody 'vehicle': the offset within a fifth of a sample
     offset = s["alignment"]["offset_s"]
@@ -200,8 +228,9 @@ def test_the_measurement_report_renders(shipped_run, tmp_path):
 
 @pytest.mark.slow
 def test_both_models(tractor, tmp_path):
-    val = validate_measured(tractor, "bump", SHIPPED, tmp_path, channel_map=SHIPPED_MAP, models="both",
-                            duration=6.0, progress=False)
+    val = validate_measured(
+        tractor, "bump", SHIPPED, tmp_path, channel_map=SHIPPED_MAP, models="both", duration=6.0, progress=False
+    )
     assert sorted(val.summary["maneuvers"]) == ["bump:mb", "bump:rt"]
     assert val.summary["maneuvers"]["bump:mb"]["status"] == "ok"
 
@@ -209,13 +238,18 @@ def test_both_models(tractor, tmp_path):
 # ----------------------------------------------------------------------------- bad input
 def test_library_refusals(tractor, truth_same, tmp_path):
     f, m = write_measurement(tmp_path, truth_same, 0.1)
-    for kwargs, field in (({"maneuver": "all"}, "maneuver"), ({"maneuver": "bump,moose"}, "maneuver"),
-                          ({"models": ("rt", "xx")}, "models"), ({"threshold": math.nan}, "threshold"),
-                          ({"offset": math.inf}, "offset")):
+    for kwargs, field in (
+        ({"maneuver": "all"}, "maneuver"),
+        ({"maneuver": "bump,moose"}, "maneuver"),
+        ({"models": ("rt", "xx")}, "models"),
+        ({"threshold": math.nan}, "threshold"),
+        ({"offset": math.inf}, "offset"),
+    ):
         args = {"maneuver": "bump", **kwargs}
         with pytest.raises(InvalidValueError) as info:
-            validate_measured(tractor, args.pop("maneuver"), f, tmp_path, channel_map=m, progress=False, write=False,
-                              **args)
+            validate_measured(
+                tractor, args.pop("maneuver"), f, tmp_path, channel_map=m, progress=False, write=False, **args
+            )
         assert field in str(info.value)
     bad = tmp_path / "bad.toml"
     bad.write_text('[channels]\n"chassis.roll" = { name = "NoSuchChannel" }\n')
@@ -232,28 +266,37 @@ def _one_line(rc, err, *words):
         assert w in err, (w, err)
 
 
-@pytest.mark.parametrize("extra, words", [
-    (["--maneuver", "all"], ["--reference", "one --maneuver"]),
-    (["--maneuver", "bump,moose"], ["--reference", "one --maneuver"]),
-    ([], ["--reference", "one --maneuver"]),
-    (["--maneuver", "bump", "--quick"], ["--quick"]),
-    (["--maneuver", "bump", "--no-kc"], ["--no-kc", "not with --reference"]),
-    (["--maneuver", "bump", "--no-stability"], ["--no-stability", "not with --reference"]),
-    (["--maneuver", "bump", "--model", "xx"], ["--model"]),
-    (["--maneuver", "bump", "--max-offset", "-1"], ["--max-offset"]),
-])
+@pytest.mark.parametrize(
+    "extra, words",
+    [
+        (["--maneuver", "all"], ["--reference", "one --maneuver"]),
+        (["--maneuver", "bump,moose"], ["--reference", "one --maneuver"]),
+        ([], ["--reference", "one --maneuver"]),
+        (["--maneuver", "bump", "--quick"], ["--quick"]),
+        (["--maneuver", "bump", "--no-kc"], ["--no-kc", "not with --reference"]),
+        (["--maneuver", "bump", "--no-stability"], ["--no-stability", "not with --reference"]),
+        (["--maneuver", "bump", "--model", "xx"], ["--model"]),
+        (["--maneuver", "bump", "--max-offset", "-1"], ["--max-offset"]),
+    ],
+)
 def test_cli_refuses_bad_combinations(extra, words, tmp_path, capsys):
     rc = main(["validate", "--reference", str(SHIPPED), "--out", str(tmp_path / "v"), *extra, "--dry-run"])
     _one_line(rc, capsys.readouterr().err, *words)
 
 
-@pytest.mark.parametrize("argv, words", [
-    (["--reference", "nope.mf4", "--maneuver", "bump"], ["--reference", "no such measurement"]),
-    (["--reference", str(ROOT / "pyproject.toml"), "--maneuver", "bump"], ["--reference", "unknown format"]),
-    (["--channel-map", str(SHIPPED_MAP), "--maneuver", "bump"], ["--channel-map", "only with --reference"]),
-    (["--model", "mb"], ["--model", "only with --reference"]),
-    (["--reference", str(SHIPPED), "--channel-map", str(SHIPPED), "--maneuver", "bump"], ["--channel-map", "format"]),
-])
+@pytest.mark.parametrize(
+    "argv, words",
+    [
+        (["--reference", "nope.mf4", "--maneuver", "bump"], ["--reference", "no such measurement"]),
+        (["--reference", str(ROOT / "pyproject.toml"), "--maneuver", "bump"], ["--reference", "unknown format"]),
+        (["--channel-map", str(SHIPPED_MAP), "--maneuver", "bump"], ["--channel-map", "only with --reference"]),
+        (["--model", "mb"], ["--model", "only with --reference"]),
+        (
+            ["--reference", str(SHIPPED), "--channel-map", str(SHIPPED), "--maneuver", "bump"],
+            ["--channel-map", "format"],
+        ),
+    ],
+)
 def test_cli_refuses_bad_files(argv, words, tmp_path, capsys):
     rc = main(["validate", *argv, "--out", str(tmp_path / "v")])
     _one_line(rc, capsys.readouterr().err, *words)
@@ -263,7 +306,18 @@ def test_cli_refuses_bad_files(argv, words, tmp_path, capsys):
 def test_cli_a_bad_map_is_one_line(tmp_path, capsys):
     bad = tmp_path / "bad.toml"
     bad.write_text('[channels]\n"chassis.roll" = { name = "IMU_Roll", unit = "furlong" }\n')
-    rc = main(["validate", "--reference", str(SHIPPED), "--channel-map", str(bad), "--maneuver", "bump",
-               "--out", str(tmp_path / "w")])
+    rc = main(
+        [
+            "validate",
+            "--reference",
+            str(SHIPPED),
+            "--channel-map",
+            str(bad),
+            "--maneuver",
+            "bump",
+            "--out",
+            str(tmp_path / "w"),
+        ]
+    )
     _one_line(rc, capsys.readouterr().err, str(bad), 'channels."chassis.roll".unit', "furlong")
     assert not (tmp_path / "w").exists()

@@ -3,6 +3,7 @@ keys and values, or edits of the shipped map's text) is a map or a typed InputEr
 measurement (edits of a small CSV's text, byte edits of the shipped MDF4 file) is a result in
 SI -- increasing time, finite values -- or a typed InputError naming the file, never another
 exception."""
+
 import copy
 import gc
 import sys
@@ -16,8 +17,13 @@ from hypothesis import strategies as st
 from offhighway.channels import standard_channels
 from offhighway.errors import InputError
 from offhighway.result import Result
-from offhighway.validation.measurement import (ENTRY_KEYS, ChannelMap, channel_map_from_dict, load_channel_map,
-                                               read_measurement)
+from offhighway.validation.measurement import (
+    ENTRY_KEYS,
+    ChannelMap,
+    channel_map_from_dict,
+    load_channel_map,
+    read_measurement,
+)
 
 DATA = Path(__file__).resolve().parents[2] / "src" / "offhighway" / "data" / "measurements"
 MAP_TEXT = (DATA / "synthetic_bump.map.toml").read_text(encoding="utf-8")
@@ -25,12 +31,21 @@ MAP = tomllib.loads(MAP_TEXT)
 MDF = (DATA / "synthetic_bump.mf4").read_bytes()
 NAMES = sorted(standard_channels(strut=True))
 
-SCALARS = st.one_of(st.none(), st.booleans(), st.integers(-3, 3), st.floats(allow_nan=True, allow_infinity=True),
-                    st.text(max_size=8), st.sampled_from(["deg", "g", "m/s^2", "degC", "%", "kN", "rad/s", "s", ""]))
-VALUES = st.recursive(SCALARS, lambda inner: st.one_of(st.lists(inner, max_size=3),
-                                                       st.dictionaries(st.sampled_from(ENTRY_KEYS + ("x",)), inner,
-                                                                       max_size=4)),
-                      max_leaves=6)
+SCALARS = st.one_of(
+    st.none(),
+    st.booleans(),
+    st.integers(-3, 3),
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.text(max_size=8),
+    st.sampled_from(["deg", "g", "m/s^2", "degC", "%", "kN", "rad/s", "s", ""]),
+)
+VALUES = st.recursive(
+    SCALARS,
+    lambda inner: st.one_of(
+        st.lists(inner, max_size=3), st.dictionaries(st.sampled_from(ENTRY_KEYS + ("x",)), inner, max_size=4)
+    ),
+    max_leaves=6,
+)
 ALPHABET = st.sampled_from(list("[]{}=\",.#\n -+_e0123456789aznx\t'") + ["ä", "°"])
 SETTINGS = settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 
@@ -38,13 +53,14 @@ SETTINGS = settings(max_examples=40, deadline=None, suppress_health_check=[Healt
 def _edit(text, edits):
     for pos, length, insert in edits:
         pos = min(pos, len(text))
-        text = text[:pos] + insert + text[pos + length:]
+        text = text[:pos] + insert + text[pos + length :]
     return text
 
 
 def _edits(n):
-    return st.lists(st.tuples(st.integers(0, n), st.integers(0, 30), st.text(ALPHABET, max_size=8)),
-                    min_size=1, max_size=3)
+    return st.lists(
+        st.tuples(st.integers(0, n), st.integers(0, 30), st.text(ALPHABET, max_size=8)), min_size=1, max_size=3
+    )
 
 
 def _valid(res):
@@ -56,11 +72,12 @@ def _valid(res):
 
 # ------------------------------------------------------------------------------ channel maps
 @SETTINGS
-@given(st.dictionaries(st.one_of(st.sampled_from(NAMES), st.text(max_size=10)), VALUES, max_size=4),
-       st.sampled_from(["flat", "channels", "extra"]))
+@given(
+    st.dictionaries(st.one_of(st.sampled_from(NAMES), st.text(max_size=10)), VALUES, max_size=4),
+    st.sampled_from(["flat", "channels", "extra"]),
+)
 def test_any_channel_map_table_is_a_map_or_a_typed_error(table, shape):
-    doc = {"flat": table, "channels": {"channels": table},
-           "extra": {"channels": table, "description": 1.5}}[shape]
+    doc = {"flat": table, "channels": {"channels": table}, "extra": {"channels": table, "description": 1.5}}[shape]
     try:
         cmap = channel_map_from_dict(copy.deepcopy(doc), source="fuzz.map.toml")
     except InputError as exc:
@@ -85,9 +102,14 @@ def test_text_edits_of_the_shipped_map_read_or_are_a_typed_error(tmp_path, edits
 # ------------------------------------------------------------------------------ measurements
 def _csv_text():
     t = np.arange(0.0, 0.5, 0.01)
-    res = Result(t, {"chassis.roll": 0.01 * np.sin(t), "tire_fl.fz": 1e4 + 0 * t, "susp_fl.travel": 0.001 * t},
-                 {"chassis.roll": "rad", "tire_fl.fz": "N", "susp_fl.travel": "m"}, {"synthetic": True})
+    res = Result(
+        t,
+        {"chassis.roll": 0.01 * np.sin(t), "tire_fl.fz": 1e4 + 0 * t, "susp_fl.travel": 0.001 * t},
+        {"chassis.roll": "rad", "tire_fl.fz": "N", "susp_fl.travel": "m"},
+        {"synthetic": True},
+    )
     import io
+
     buf = io.StringIO()
     buf.write("# synthetic: true\n")
     buf.write(",".join(["t [s]"] + [f"{n} [{res.units[n]}]" for n in res.channels]) + "\n")
@@ -132,8 +154,10 @@ def test_byte_edits_of_the_shipped_mdf_read_or_are_a_typed_error(tmp_path, monke
 
 
 @SETTINGS
-@given(flips=st.lists(st.tuples(st.integers(0, len(MDF) - 1), st.integers(0, 255)), min_size=1, max_size=6),
-       cut=st.one_of(st.none(), st.integers(0, len(MDF))))
+@given(
+    flips=st.lists(st.tuples(st.integers(0, len(MDF) - 1), st.integers(0, 255)), min_size=1, max_size=6),
+    cut=st.one_of(st.none(), st.integers(0, len(MDF))),
+)
 def _byte_edits(tmp_path, flips, cut):
     data = bytearray(MDF)
     for pos, byte in flips:

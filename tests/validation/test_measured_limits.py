@@ -2,6 +2,7 @@
 infinite, a CSV whose time column is not in seconds, and the library's own bounds on the
 threshold and the offset search (shared with the CLI) -- each refused as one typed line before
 any model runs, or read correctly."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -91,13 +92,20 @@ def test_a_deeply_nested_csv_meta_line_or_map_is_refused_typed(tmp_path):
     _one_line(err.value, str(m), "nested too deeply")
 
 
-@pytest.mark.parametrize("kw, fld", [({"threshold": 1e308}, "threshold"), ({"threshold": 0.0}, "threshold"),
-                                     ({"threshold": float("nan")}, "threshold"),
-                                     ({"threshold": MAX_THRESHOLD_PCT * 1.01}, "threshold"),
-                                     ({"max_offset": 1e6}, "max_offset"),
-                                     ({"max_offset": MAX_OFFSET_LIMIT_S * 1.01}, "max_offset"),
-                                     ({"max_offset": 0.0}, "max_offset"), ({"duration": 1e308}, "duration"),
-                                     ({"offset": 1e308}, "offset")])
+@pytest.mark.parametrize(
+    "kw, fld",
+    [
+        ({"threshold": 1e308}, "threshold"),
+        ({"threshold": 0.0}, "threshold"),
+        ({"threshold": float("nan")}, "threshold"),
+        ({"threshold": MAX_THRESHOLD_PCT * 1.01}, "threshold"),
+        ({"max_offset": 1e6}, "max_offset"),
+        ({"max_offset": MAX_OFFSET_LIMIT_S * 1.01}, "max_offset"),
+        ({"max_offset": 0.0}, "max_offset"),
+        ({"duration": 1e308}, "duration"),
+        ({"offset": 1e308}, "offset"),
+    ],
+)
 def test_the_library_has_the_clis_bounds(tmp_path, kw, fld):
     """Refused before the measurement is read (it does not exist) or a model runs."""
     with pytest.raises(InvalidValueError) as err:
@@ -128,8 +136,19 @@ def test_estimate_offset_bounds_its_window():
 
 def test_the_cli_shares_the_offset_bound(tmp_path, capsys):
     p = _csv(tmp_path / "run.csv")
-    rc = main(["validate", "--reference", str(p), "--maneuver", "bump", "--max-offset", str(MAX_OFFSET_LIMIT_S * 2),
-               "--out", str(tmp_path / "v")])
+    rc = main(
+        [
+            "validate",
+            "--reference",
+            str(p),
+            "--maneuver",
+            "bump",
+            "--max-offset",
+            str(MAX_OFFSET_LIMIT_S * 2),
+            "--out",
+            str(tmp_path / "v"),
+        ]
+    )
     err = capsys.readouterr().err
     assert rc == 2 and len(err.strip().splitlines()) == 1 and "--max-offset" in err, err
 
@@ -137,7 +156,8 @@ def test_the_cli_shares_the_offset_bound(tmp_path, capsys):
 def test_a_bad_scale_is_one_line_exit_2_from_the_cli(tmp_path, capsys):
     p = _csv(tmp_path / "run.csv")
     m = _map(tmp_path / "map.toml", '{ name = "IMU_Roll", scale = 1e308 }')
-    rc = main(["validate", "--reference", str(p), "--channel-map", str(m), "--maneuver", "bump",
-               "--out", str(tmp_path / "v")])
+    rc = main(
+        ["validate", "--reference", str(p), "--channel-map", str(m), "--maneuver", "bump", "--out", str(tmp_path / "v")]
+    )
     err = capsys.readouterr().err
     assert rc == 2 and len(err.strip().splitlines()) == 1 and "scale" in err and "1e+308" in err, err

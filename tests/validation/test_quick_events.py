@@ -1,6 +1,7 @@
 """The quick validation runs each maneuver through its event (from the maneuver's geometry and
 speed, not a constant), and a run that ends before its event is reported as an advisory smoke
 test.  The real-time model is its own reference here (fast)."""
+
 from __future__ import annotations
 
 import pytest
@@ -39,8 +40,9 @@ def test_quick_never_exceeds_the_full_maneuver(veh):
 
 @pytest.fixture(scope="module")
 def quick_moose(veh):
-    return validate(veh, "moose", None, quick=True, reference_model="rt", kc=False, stability=False,
-                    progress=False, write=False)
+    return validate(
+        veh, "moose", None, quick=True, reference_model="rt", kc=False, stability=False, progress=False, write=False
+    )
 
 
 def test_quick_moose_excites_roll_and_yaw(quick_moose):
@@ -53,8 +55,17 @@ def test_quick_moose_excites_roll_and_yaw(quick_moose):
 
 def test_a_run_short_of_its_event_is_advisory(veh):
     lines = []
-    val = validate(veh, "moose", None, duration=3.0, reference_model="rt", kc=False, stability=False,
-                   progress=lines.append, write=False)
+    val = validate(
+        veh,
+        "moose",
+        None,
+        duration=3.0,
+        reference_model="rt",
+        kc=False,
+        stability=False,
+        progress=lines.append,
+        write=False,
+    )
     m = val.summary["maneuvers"]["moose"]
     assert m["advisory"] and not m["event"]["reached"]
     assert val.summary["advisory"] == ["moose"]

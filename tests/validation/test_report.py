@@ -1,4 +1,5 @@
 """The HTML report: one self-contained file with embedded images, rendered by headless Chromium."""
+
 from __future__ import annotations
 
 import base64
@@ -31,6 +32,7 @@ def test_single_self_contained_file(fast_validation):
     srcs = re.findall(r"<img[^>]*\ssrc=\"([^\"]+)\"", html)
     assert len(srcs) == EXPECTED_IMAGES
     import matplotlib.image as mpimg
+
     for s in srcs:
         assert s.startswith("data:image/png;base64,")
         raw = base64.b64decode(s.split(",", 1)[1], validate=True)
@@ -43,8 +45,17 @@ def test_report_content(fast_validation):
     html = _html(fast_validation)
     for name in ("bump", "iso5008-smooth", "comfort-bench"):
         assert f"id='m-{name}'" in html
-    for text in ("CPU time", "speedup", "K&amp;C", "Stability of the real-time model", "Frequency responses",
-                 "ISO 2631-1 at the seat point", "NRMSE", "susp_fl.travel", "tire_rr.fz"):
+    for text in (
+        "CPU time",
+        "speedup",
+        "K&amp;C",
+        "Stability of the real-time model",
+        "Frequency responses",
+        "ISO 2631-1 at the seat point",
+        "NRMSE",
+        "susp_fl.travel",
+        "tire_rr.fz",
+    ):
         assert text in html
     # every failing channel has a row marked FAIL
     for m in fast_validation.summary["maneuvers"].values():
@@ -65,8 +76,12 @@ SANE_PCT = 1000.0
 def _channels(val, excited: bool):
     """(maneuver, channel, its summary dict) of every compared time history, excited or not by the
     validation's own classification."""
-    return [(name, ch, d) for name, m in val.summary["maneuvers"].items() for ch, d in m["channels"].items()
-            if d.get("kind") == "time-history" and (d["excitation"] == "dynamic") == excited]
+    return [
+        (name, ch, d)
+        for name, m in val.summary["maneuvers"].items()
+        for ch, d in m["channels"].items()
+        if d.get("kind") == "time-history" and (d["excitation"] == "dynamic") == excited
+    ]
 
 
 def _section(html: str, maneuver: str) -> str:
@@ -87,8 +102,11 @@ def test_table_shows_no_percentage_of_a_channel_the_maneuver_does_not_excite(fas
         if m:
             assert abs(float(m.group(0))) <= SANE_PCT, text
     for maneuver, ch, d in unexcited:
-        row = re.search(rf"<tr class='[^']*' data-excitation='{d['excitation']}'><td class=l>{re.escape(ch)}</td>"
-                        r"<td class='?pct[^>]*>([^<]*)</td>", _section(html, maneuver))
+        row = re.search(
+            rf"<tr class='[^']*' data-excitation='{d['excitation']}'><td class=l>{re.escape(ch)}</td>"
+            r"<td class='?pct[^>]*>([^<]*)</td>",
+            _section(html, maneuver),
+        )
         assert row, (maneuver, ch)
         assert row.group(1) == "not excited" or row.group(1).startswith("offset "), row.group(1)
 
@@ -98,8 +116,11 @@ def test_table_values_are_in_the_display_unit(fast_validation):
     html = _section(_html(fast_validation), "bump")
     chans = fast_validation.summary["maneuvers"]["bump"]["channels"]
     for ch, unit, f in (("chassis.roll", "deg", 180.0 / math.pi), ("susp_fl.travel", "mm", 1e3)):
-        cells = re.search(rf"<td class=l>{re.escape(ch)}</td>(?:<td[^>]*>[^<]*</td>){{2}}<td>([^<]*)</td>"
-                          r"<td>[^<]*</td><td class=l>([^<]*)</td>", html)
+        cells = re.search(
+            rf"<td class=l>{re.escape(ch)}</td>(?:<td[^>]*>[^<]*</td>){{2}}<td>([^<]*)</td>"
+            r"<td>[^<]*</td><td class=l>([^<]*)</td>",
+            html,
+        )
         assert cells, ch
         assert cells.group(2) == unit
         assert float(cells.group(1)) == pytest.approx(chans[ch]["max_abs_err"] * f, rel=1e-3)
@@ -107,8 +128,13 @@ def test_table_values_are_in_the_display_unit(fast_validation):
 
 def _fake_maneuver(t, channels):
     from offhighway.validation.compare import channel_metrics
-    return types.SimpleNamespace(name="synthetic", t=t, aligned={n: (rt, mb) for n, (rt, mb, _u) in channels.items()},
-                                 metrics=[channel_metrics(t, rt, mb, n, u) for n, (rt, mb, u) in channels.items()])
+
+    return types.SimpleNamespace(
+        name="synthetic",
+        t=t,
+        aligned={n: (rt, mb) for n, (rt, mb, _u) in channels.items()},
+        metrics=[channel_metrics(t, rt, mb, n, u) for n, (rt, mb, u) in channels.items()],
+    )
 
 
 def test_long_chirp_is_an_envelope_and_an_unexcited_channel_has_no_panel():
@@ -116,8 +142,9 @@ def test_long_chirp_is_an_envelope_and_an_unexcited_channel_has_no_panel():
     beneath; a yaw of nano-radians (below the 1 mrad floor) gets no panel."""
     from offhighway.htmlpage import envelope, is_dense
     from offhighway.validation.report import overlay_figure
+
     t = np.arange(0.0, 60.0, 0.005)
-    phase = 2 * np.pi * (0.5 * t + 0.5 * (19.5 / 60.0) * t ** 2)
+    phase = 2 * np.pi * (0.5 * t + 0.5 * (19.5 / 60.0) * t**2)
     mb = 0.01 * np.sin(phase)
     rt = 0.011 * np.sin(phase + 0.05)
     slow = 0.01 * np.sin(2 * np.pi * 0.5 * t)
@@ -125,12 +152,13 @@ def test_long_chirp_is_an_envelope_and_an_unexcited_channel_has_no_panel():
     # a sine of amplitude A: every window spanning a whole period reaches +-A (to the sampling's
     # cos(pi f dt) at 20 Hz, 200 Hz: 0.951)
     tm, lo, hi = envelope(t, mb)
-    full = tm > 9.0            # a 0.3 s window holds a whole period above 3.3 Hz, reached at 8.7 s
+    full = tm > 9.0  # a 0.3 s window holds a whole period above 3.3 Hz, reached at 8.7 s
     assert np.all(hi <= 0.01 + 1e-12) and np.all(lo >= -0.01 - 1e-12)
     assert np.all(hi[full] > 0.0095) and np.all(lo[full] < -0.0095)
     assert tm[0] >= t[0] and tm[-1] <= t[-1] and np.all(np.diff(tm) > 0)
-    mv = _fake_maneuver(t, {"susp_fl.travel": (rt, mb, "m"),
-                            "chassis.yaw": (1e-9 * np.sin(t), 2e-9 * np.sin(t), "rad")})
+    mv = _fake_maneuver(
+        t, {"susp_fl.travel": (rt, mb, "m"), "chassis.yaw": (1e-9 * np.sin(t), 2e-9 * np.sin(t), "rad")}
+    )
     assert [m.excitation for m in mv.metrics] == ["dynamic", "noise"]
     uri = overlay_figure(mv)
     assert uri.axes == ("overlay:susp_fl.travel", "error:susp_fl.travel")
@@ -145,8 +173,18 @@ def test_chromium_shows_an_error_trace_per_excited_channel_and_no_panel_for_the_
     overlay and an error trace per excited channel and none for an unexcited one, which has its
     one-line row instead; every figure's tick labels are >= 10 px as shown."""
     flags = CHROMIUM_FLAGS + [f"--user-data-dir={tmp_path / 'profile'}", "--window-size=1400,2000"]
-    r = subprocess.run([chromium(), *flags, "--virtual-time-budget=10000", "--dump-dom",
-                        fast_validation.report_path.resolve().as_uri()], capture_output=True, text=True, timeout=180)
+    r = subprocess.run(
+        [
+            chromium(),
+            *flags,
+            "--virtual-time-budget=10000",
+            "--dump-dom",
+            fast_validation.report_path.resolve().as_uri(),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=180,
+    )
     assert r.returncode == 0, r.stderr[-2000:]
     dom = r.stdout
     for maneuver in fast_validation.summary["maneuvers"]:

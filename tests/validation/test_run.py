@@ -1,4 +1,5 @@
 """validate(): summary.json schema, exit-status logic, failing runs, the CLI."""
+
 from __future__ import annotations
 
 import json
@@ -21,10 +22,12 @@ CHANNEL_KEYS = {"nrmse_pct", "peak_err_pct", "max_abs_err", "unit", "pass"}
 def _strict_json(path):
     def bad(x):
         raise ValueError(f"non-standard JSON constant {x}")
+
     return json.loads(path.read_text(encoding="utf-8"), parse_constant=bad)
 
 
 # ------------------------------------------------------------------ exit status logic (pure)
+
 
 def _ch(ok):
     return {"nrmse_pct": 1.0, "peak_err_pct": 1.0, "max_abs_err": 0.1, "unit": "m", "pass": ok}
@@ -32,10 +35,18 @@ def _ch(ok):
 
 def test_exit_status_logic():
     assert exit_status({"a": {"status": "ok", "channels": {"x": _ch(True), "y": _ch(True)}}}) == EXIT_PASS == 0
-    assert exit_status({"a": {"status": "ok", "channels": {"x": _ch(True)}},
-                        "b": {"status": "ok", "channels": {"x": _ch(False)}}}) == EXIT_FAIL == 1
-    assert exit_status({"a": {"status": "failed", "channels": {}},
-                        "b": {"status": "ok", "channels": {"x": _ch(False)}}}) == EXIT_RUN_FAILED == 3
+    assert (
+        exit_status(
+            {"a": {"status": "ok", "channels": {"x": _ch(True)}}, "b": {"status": "ok", "channels": {"x": _ch(False)}}}
+        )
+        == EXIT_FAIL
+        == 1
+    )
+    assert (
+        exit_status({"a": {"status": "failed", "channels": {}}, "b": {"status": "ok", "channels": {"x": _ch(False)}}})
+        == EXIT_RUN_FAILED
+        == 3
+    )
 
 
 def test_resolve_maneuvers():
@@ -47,6 +58,7 @@ def test_resolve_maneuvers():
 
 
 # ------------------------------------------------------------------ the fast end-to-end run
+
 
 def test_summary_schema(fast_validation):
     s = _strict_json(fast_validation.summary_path)
@@ -98,8 +110,9 @@ def test_progress_lines(fast_validation):
 
 
 def test_identical_reference_passes_with_zero_error(tractor, tmp_path):
-    val = validate(tractor, "bump", tmp_path, 5.0, duration=2.0, reference_model="rt", kc=False,
-                   stability=False, progress=False)
+    val = validate(
+        tractor, "bump", tmp_path, 5.0, duration=2.0, reference_model="rt", kc=False, stability=False, progress=False
+    )
     m = val.summary["maneuvers"]["bump"]
     assert val.exit_status == 0 and val.passed
     for c in m["channels"].values():
@@ -108,8 +121,17 @@ def test_identical_reference_passes_with_zero_error(tractor, tmp_path):
 
 def test_a_failing_model_run_is_reported(tractor, tmp_path):
     # a step the reference model refuses (10^12 steps for the second): its run fails, the RT run is kept
-    val = validate(tractor, ["bump"], tmp_path, duration=1.0, reference_model="rt", mb_options={"step": 1e-12},
-                   kc=False, stability=False, progress=False)
+    val = validate(
+        tractor,
+        ["bump"],
+        tmp_path,
+        duration=1.0,
+        reference_model="rt",
+        mb_options={"step": 1e-12},
+        kc=False,
+        stability=False,
+        progress=False,
+    )
     s = _strict_json(tmp_path / "summary.json")
     m = s["maneuvers"]["bump"]
     assert m["status"] == "failed" and "step" in m["errors"]["mb"]
@@ -123,11 +145,14 @@ def test_bad_arguments(tractor, tmp_path):
         validate(tractor, "bump", tmp_path, threshold=-1)
     with pytest.raises(oh.errors.InvalidValueError):
         validate(tractor, "bump", tmp_path, duration=0.0)
-    for opts in ({"rt_options": {"step": -1.0}}, {"mb_options": {"step": math.nan}},
-                 {"rt_options": {"method": "euler-ish"}}):
+    for opts in (
+        {"rt_options": {"step": -1.0}},
+        {"mb_options": {"step": math.nan}},
+        {"rt_options": {"method": "euler-ish"}},
+    ):
         with pytest.raises(oh.errors.InvalidValueError):
             validate(tractor, "bump", tmp_path, **opts)
-    assert list(tmp_path.iterdir()) == []          # refused before any work: nothing written
+    assert list(tmp_path.iterdir()) == []  # refused before any work: nothing written
     a_file = tmp_path / "plain.txt"
     a_file.write_text("x")
     for where in (a_file, a_file / "sub"):
@@ -137,21 +162,39 @@ def test_bad_arguments(tractor, tmp_path):
 
 # ------------------------------------------------------------------ the CLI
 
+
 def stiff_rt(vehicle, maneuver, **options):
     """A stand-in reference model: the real-time model of the tractor with a doubled strut rate."""
     from offhighway.realtime import simulate_rt
+
     rate = float(vehicle.raw["front_suspension"]["spring"]["rate"])
     return simulate_rt(vehicle.with_changes({"front_suspension.spring.rate": 2 * rate}), maneuver, **options)
 
 
-@pytest.mark.parametrize("reference, threshold, status", [("offhighway.realtime:simulate_rt", "5", 0),
-                                                          ("tests.validation.test_run:stiff_rt", "0.5", 1)])
+@pytest.mark.parametrize(
+    "reference, threshold, status",
+    [("offhighway.realtime:simulate_rt", "5", 0), ("tests.validation.test_run:stiff_rt", "0.5", 1)],
+)
 def test_cli_exit_status_and_table(monkeypatch, tmp_path, capsys, reference, threshold, status):
     sim = sys.modules["offhighway.simulate"]
     from offhighway.cli import main
+
     monkeypatch.setitem(sim.MODELS, "mb", reference)
-    rc = main(["validate", "--maneuver", "bump", "--duration", "6", "--no-kc", "--no-stability",
-               "--threshold", threshold, "--out", str(tmp_path)])
+    rc = main(
+        [
+            "validate",
+            "--maneuver",
+            "bump",
+            "--duration",
+            "6",
+            "--no-kc",
+            "--no-stability",
+            "--threshold",
+            threshold,
+            "--out",
+            str(tmp_path),
+        ]
+    )
     cap = capsys.readouterr()
     out = cap.out
     assert rc == status
@@ -163,16 +206,25 @@ def test_cli_exit_status_and_table(monkeypatch, tmp_path, capsys, reference, thr
 
 def test_cli_rejects_bad_threshold(tmp_path, capsys):
     from offhighway.cli import main
+
     assert main(["validate", "--maneuver", "bump", "--threshold", "0", "--out", str(tmp_path)]) == 2
     assert "--threshold" in capsys.readouterr().err
 
 
-@pytest.mark.parametrize("args, where", [
-    (["--rt-step", "-1"], "--rt-step"), (["--mb-step", "nan"], "--mb-step"), (["--duration", "0"], "--duration"),
-    (["--duration", "1e9"], "--duration"), (["--maneuver", "bump,mooze"], "mooze"), (["--rt-method", "x"], "--rt-method"),
-])
+@pytest.mark.parametrize(
+    "args, where",
+    [
+        (["--rt-step", "-1"], "--rt-step"),
+        (["--mb-step", "nan"], "--mb-step"),
+        (["--duration", "0"], "--duration"),
+        (["--duration", "1e9"], "--duration"),
+        (["--maneuver", "bump,mooze"], "mooze"),
+        (["--rt-method", "x"], "--rt-method"),
+    ],
+)
 def test_cli_rejects_bad_arguments_before_any_work(tmp_path, capsys, args, where):
     from offhighway.cli import main
+
     out = tmp_path / "new"
     assert main(["validate", *args, "--out", str(out)]) == 2
     err = capsys.readouterr().err
@@ -183,11 +235,13 @@ def test_cli_rejects_bad_arguments_before_any_work(tmp_path, capsys, args, where
 def test_cli_comma_separated_and_repeated_maneuvers(monkeypatch, tmp_path):
     """``--maneuver bump,moose`` (as docs/validation.md says) and the repeated flag give the same list."""
     from offhighway.cli import build_parser
+
     p = build_parser()
     a = p.parse_args(["validate", "--maneuver", "bump,moose", "--out", str(tmp_path)])
     b = p.parse_args(["validate", "--maneuver", "bump", "--maneuver", "moose", "--out", str(tmp_path)])
     assert a.maneuver == b.maneuver == ["bump", "moose"]
     from offhighway.validation.run import resolve_maneuvers
+
     assert resolve_maneuvers(a.maneuver) == ["bump", "moose"]
 
 
@@ -197,6 +251,7 @@ def test_validation_outputs_are_a_consistent_pair(fast_validation, tmp_path, mon
     import hashlib
     from offhighway import fileio
     from offhighway.validation.run import read_summary, write_outputs
+
     d = fast_validation.out_dir
     s = read_summary(d)
     html = (d / "report.html").read_bytes()
@@ -204,6 +259,7 @@ def test_validation_outputs_are_a_consistent_pair(fast_validation, tmp_path, mon
     assert f"content='{s['run_id']}'".encode() in html
     # a second write of the same validation into a copy, stopped after the report's rename
     import shutil
+
     shutil.copytree(d, tmp_path / "v")
     real = fileio.os.replace
     calls = []
@@ -213,6 +269,7 @@ def test_validation_outputs_are_a_consistent_pair(fast_validation, tmp_path, mon
         if len(calls) == 2:
             raise KeyboardInterrupt
         return real(src, dst)
+
     monkeypatch.setattr(fileio.os, "replace", stop_after_first)
     with pytest.raises(KeyboardInterrupt):
         write_outputs(fast_validation, tmp_path / "v")
@@ -226,16 +283,16 @@ def test_validation_outputs_are_a_consistent_pair(fast_validation, tmp_path, mon
 
 # ------------------------------------------------------------------ the real multibody model
 
+
 @pytest.mark.slow
 def test_real_multibody_quick(tractor, tmp_path):
     """RT against the Exudyn model on the shortened bump and comfort bench (a failing MB run is reported)."""
-    val = validate(tractor, ["bump", "comfort-bench"], tmp_path, quick=True, kc=False, stability=False,
-                   progress=False)
+    val = validate(tractor, ["bump", "comfort-bench"], tmp_path, quick=True, kc=False, stability=False, progress=False)
     s = _strict_json(tmp_path / "summary.json")
     assert s["models"]["mb"]["model"] == "mb"
     for _name, m in s["maneuvers"].items():
         if m["status"] == "ok":
-            assert m["speedup"] > 1.0                       # the RT model is the faster one
+            assert m["speedup"] > 1.0  # the RT model is the faster one
             assert set(VALIDATION_CHANNELS) <= set(m["channels"])
             assert all(math.isfinite(c["max_abs_err"]) for c in m["channels"].values())
         else:

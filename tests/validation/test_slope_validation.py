@@ -1,5 +1,6 @@
 """The real-time model against the multibody one on shortened slope maneuvers: the validation
 channels and the load transfer ratios within 5 % NRMSE, the same peak LTR."""
+
 import numpy as np
 import pytest
 
@@ -31,12 +32,13 @@ def test_rt_matches_mb_on_the_slope(name):
     assert not bad, f"{name}: NRMSE above 5 %: {bad}"
     for c in LTR:
         a, b = al[c]
-        assert np.max(np.abs(b)) > 0.2                     # the slope loads the axles
+        assert np.max(np.abs(b)) > 0.2  # the slope loads the axles
         assert abs(np.max(np.abs(a)) - np.max(np.abs(b))) < 0.05
 
 
 def test_the_runner_compares_the_ltr_on_slope_maneuvers():
     from offhighway.validation.run import ManeuverValidation, compare_results
+
     veh = oh.load_vehicle()
     man = oh.maneuvers.standard("slope-bump", veh, duration=1.0)
     res = oh.simulate(veh, man, model="rt")

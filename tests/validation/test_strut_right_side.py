@@ -2,6 +2,7 @@
 channels (which the left-side validation never looks at) agree between the real-time and the
 multibody model within the validation's gate, and far closer than the other side's channels
 do, so a right strut fed the left's motion, states or flow in either model shows."""
+
 import pytest
 
 import offhighway as oh
@@ -23,7 +24,7 @@ def test_right_side_strut_channels_agree_between_the_models_on_a_right_side_bump
     _t, al = align(rt, mb, channels)
     for name in names:
         right = nrmse_pct(*al[name.format("fr")])
-        crossed = nrmse_pct(al[name.format("fl")][0], al[name.format("fr")][1])    # RT left vs MB right
+        crossed = nrmse_pct(al[name.format("fl")][0], al[name.format("fr")][1])  # RT left vs MB right
         assert right < GATE, (name, right)
         # the strut's own channels agree to well inside the gate; the sides differ by far more
         if name.startswith("strut"):

@@ -1,6 +1,7 @@
 """Validation of the hydro tractor: both models with the strut agree on a post test (the
 quarter-car-like bench) and on the load step's levelling; the report shows the levelling and the
 ride comparison against the linear stand-in."""
+
 import math
 
 import pytest
@@ -18,8 +19,9 @@ def hydro():
 @pytest.fixture(scope="module")
 def strut_validation(hydro, tmp_path_factory):
     out = tmp_path_factory.mktemp("hydro-validation")
-    return validate(hydro, "comfort-bench,load-step,iso5008-smooth", out, quick=True, kc=False, stability=False,
-                    progress=False)
+    return validate(
+        hydro, "comfort-bench,load-step,iso5008-smooth", out, quick=True, kc=False, stability=False, progress=False
+    )
 
 
 def test_all_includes_the_load_step_for_a_strut_vehicle_only():
@@ -32,8 +34,7 @@ def test_both_models_agree_with_the_strut_on_the_post_test_and_the_load_step(str
     for name in ("comfort-bench", "load-step"):
         m = s["maneuvers"][name]
         assert m["status"] == "ok", m.get("errors")
-        for ch in ("strut_fl.force", "strut_fl.pressure", "strut_fl.gas_temperature", "susp_fl.travel",
-                   "tire_fl.fz"):
+        for ch in ("strut_fl.force", "strut_fl.pressure", "strut_fl.gas_temperature", "susp_fl.travel", "tire_fl.fz"):
             assert m["channels"][ch]["pass"], (name, ch, m["channels"][ch])
     lv = s["maneuvers"]["load-step"]["levelling"]
     for model in ("rt", "mb"):
@@ -49,8 +50,13 @@ def test_both_models_agree_with_the_strut_on_the_post_test_and_the_load_step(str
 
 def test_the_report_shows_the_levelling_and_the_ride_comparison(strut_validation):
     html = strut_validation.report_path.read_text()
-    for text in ("Levelling", "back inside the dead band", "hydro-pneumatic strut against the linear stand-in",
-                 "strut_fl.pressure", "tyre-load coefficient"):
+    for text in (
+        "Levelling",
+        "back inside the dead band",
+        "hydro-pneumatic strut against the linear stand-in",
+        "strut_fl.pressure",
+        "tyre-load coefficient",
+    ):
         assert text in html
     sc = strut_validation.summary["strut_comfort"]
     assert set(sc) == {"iso5008-smooth"} and set(sc["iso5008-smooth"]) == {"hydro", "linear"}
@@ -77,6 +83,7 @@ def test_ride_values_of_a_known_signal():
     # a pure 4 Hz vertical sine of 1 m/s^2 amplitude at the seat: ISO 2631-1's Wk is within a few
     # per cent of 1 at 4 Hz, so a_w z is close to the r.m.s. 1/sqrt(2); constant tyre loads: 0
     import numpy as np
+
     t = np.arange(0, 20, 1e-3)
     ch = {"seat.ax": 0 * t, "seat.ay": 0 * t, "seat.az": np.sin(2 * np.pi * 4 * t)}
     ch.update({f"tire_{w}.fz": 1e4 + 0 * t for w in ("fl", "fr", "rl", "rr")})

@@ -5,6 +5,7 @@ the moose (figures of the full-length runs in docs/validation.md).  Each variant
 pass the 5 % gate on every compared channel and start at rest (the first tenth of a second's
 chassis vertical acceleration below 0.05 m/s^2: the real-time model starts in its own static
 equilibrium whatever the design position).  Figures: docs/validation.md."""
+
 import numpy as np
 import pytest
 
@@ -21,11 +22,11 @@ def _changes(veh, name):
     m, g = veh.raw["masses"], veh.raw["geometry"]
     fs = veh.raw["front_suspension"]
     w = g["w"]
-    if name == "lighter":                       # a lighter build: 700 kg less sprung mass
+    if name == "lighter":  # a lighter build: 700 kg less sprung mass
         return {"masses.m_sp": m["m_sp"] - 700.0}
-    if name == "front-ballast":                 # 800 kg of front weights, 0.23 m further forward
+    if name == "front-ballast":  # 800 kg of front weights, 0.23 m further forward
         return {"masses.m_sp": m["m_sp"] + 800.0, "geometry.w_f": g["w_f"] - 0.23}
-    if name == "rear-implement":                # 1200 kg on the hitch, 1.2 m behind the rear axle
+    if name == "rear-implement":  # 1200 kg on the hitch, 1.2 m behind the rear axle
         ms = m["m_sp"] + 1200.0
         return {"masses.m_sp": ms, "geometry.w_f": (m["m_sp"] * g["w_f"] + 1200.0 * (w + 1.2)) / ms}
     if name == "soft-spring":
@@ -39,8 +40,17 @@ def _changes(veh, name):
     raise KeyError(name)
 
 
-VARIANTS = ("lighter", "front-ballast", "rear-implement", "soft-spring", "stiff-spring", "soft-damper",
-            "hard-damper", "mcpherson", "hydro")
+VARIANTS = (
+    "lighter",
+    "front-ballast",
+    "rear-implement",
+    "soft-spring",
+    "stiff-spring",
+    "soft-damper",
+    "hard-damper",
+    "mcpherson",
+    "hydro",
+)
 
 
 def variant(name):

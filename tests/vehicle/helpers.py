@@ -1,4 +1,5 @@
 """Helpers for vehicle tests: the default file as a dict, and writing variants."""
+
 from __future__ import annotations
 
 import copy
@@ -22,7 +23,7 @@ def simple_vehicle_toml(front_tir: Path, rear_tir: Path, extra: str = "", **over
 name = "round-number test vehicle"
 
 [masses]
-m_sp = {v['m_sp']}
+m_sp = {v["m_sp"]}
 m_wheel_f = 20.0
 m_wheel_r = 30.0
 m_strut_f = 10.0
@@ -32,13 +33,13 @@ m_wishbone_up = 5.0
 m_wishbone_low = 10.0
 m_steer_link = 5.0
 m_steer_cyl = 10.0
-perc_sprung = {v['perc_sprung']}
+perc_sprung = {v["perc_sprung"]}
 
 [geometry]
-w = {v['w']}
-w_f = {v['w_f']}
+w = {v["w"]}
+w_f = {v["w_f"]}
 h_cog = 0.8
-x_axle_cog = {v['x_axle_cog']}
+x_axle_cog = {v["x_axle_cog"]}
 z_axle_cog = 0.5
 track_f = 1.6
 track_r = 1.6

@@ -1,6 +1,7 @@
 """Where the double wishbone's damper is mounted: the study's template (R1 on the spindle) is
 the default of schema-version-2 files, version-1 files keep R1 on the lower wishbone, and the
 two K&C solvers (the loop solver and the multibody bench) agree on every mount."""
+
 import copy
 from pathlib import Path
 
@@ -22,7 +23,7 @@ def _vehicle(data):
 
 def test_the_bundled_tractor_follows_the_studys_template_and_old_files_keep_their_mount():
     assert oh.load_vehicle().front_suspension.damper_mount == "spindle"
-    hydro = oh.load_vehicle("hydro")                      # a schema-version-1 file
+    hydro = oh.load_vehicle("hydro")  # a schema-version-1 file
     assert hydro.raw["meta"]["schema_version"] == 1 and hydro.front_suspension.damper_mount == "lower_wishbone"
     assert oh.load_vehicle("mcpherson").front_suspension.damper_mount == "spindle"
 

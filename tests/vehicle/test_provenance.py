@@ -5,6 +5,7 @@ result read back from CSV or MDF4 gives them back, and two variants differ in th
 The digests are checked against hashlib on the files' own bytes (independent of the code's cache);
 the data digest changes with a one-field change and with an added mass, and a saved copy names
 its own file as the source."""
+
 import hashlib
 import json
 
@@ -29,7 +30,10 @@ def test_both_models_record_the_vehicle_and_the_maneuver(runs):
         assert v["file_sha256"] == hashlib.sha256(open(veh.source, "rb").read()).hexdigest()
         for axle in ("front", "rear"):
             path = veh.tire_files[axle]
-            assert v["tires"][axle] == {"path": str(path), "sha256": hashlib.sha256(open(path, "rb").read()).hexdigest()}
+            assert v["tires"][axle] == {
+                "path": str(path),
+                "sha256": hashlib.sha256(open(path, "rb").read()).hexdigest(),
+            }
         assert res.meta["maneuver_spec"]["name"] == "bump" and res.meta["maneuver_spec"]["duration"] == 0.3
         assert res.meta["version"] == oh.__version__
     assert rt.meta["vehicle"] == mb.meta["vehicle"]
@@ -46,6 +50,7 @@ def test_results_read_back_with_their_provenance(runs, tmp_path):
 
 def test_the_data_digest_follows_the_data(runs, tmp_path):
     from offhighway.vehicle.provenance import vehicle_provenance
+
     veh = runs[0]
     saved = oh.load_vehicle(veh.save(tmp_path / "copy.toml"))
     a, b = vehicle_provenance(veh), vehicle_provenance(saved)

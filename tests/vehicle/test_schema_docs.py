@@ -1,4 +1,5 @@
 """The vehicle-file reference documents every key the loader accepts."""
+
 from pathlib import Path
 
 from offhighway.vehicle.schema import SCHEMA, SUSPENSION_HARDPOINTS, describe_markdown
@@ -44,6 +45,7 @@ def test_every_number_has_its_physical_range_in_the_doc():
     """Each numeric key's row shows its range (SI) as the reader enforces it."""
     from offhighway.vehicle.schema import Field, range_text
     from offhighway.suspension.hydropneumatic import PARAMETER_RANGES
+
     sections = _sections(DOC.read_text())
 
     def walk(table, prefix):
@@ -52,6 +54,7 @@ def test_every_number_has_its_physical_range_in_the_doc():
                 yield from walk(spec, f"{prefix}.{key}" if prefix else key)
             elif isinstance(spec, Field) and spec.kind in ("number", "vector3", "array", "tensor3"):
                 yield prefix, key, spec
+
     checked = 0
     for prefix, key, spec in walk(SCHEMA, ""):
         assert spec.low is not None and spec.high is not None, f"{prefix}.{key} has no physical range"
@@ -61,6 +64,6 @@ def test_every_number_has_its_physical_range_in_the_doc():
     assert checked > 60
     strut = sections["`[front_suspension.strut]`"]
     for name, (lo, hi) in PARAMETER_RANGES.items():
-        if name == "static_force":          # not a file key: the equilibrium's
+        if name == "static_force":  # not a file key: the equilibrium's
             continue
         assert any(r.startswith(f"| `{name}` |") and f"| {lo:g} .. {hi:g} |" in r for r in strut), name

@@ -1,5 +1,6 @@
 """The rigid static stability angle: hand values on a rectangle, an independent construction
 (rotate the rigid body, project along gravity, bisect on the tilt), the default tractor."""
+
 import math
 
 import numpy as np
@@ -12,8 +13,12 @@ from offhighway.vehicle.stability_angle import support_from, tipping
 
 
 def _box(track_f, track_r, w, cog):
-    contacts = {"fl": (0.0, track_f / 2, 0.0), "fr": (0.0, -track_f / 2, 0.0),
-                "rl": (-w, track_r / 2, 0.0), "rr": (-w, -track_r / 2, 0.0)}
+    contacts = {
+        "fl": (0.0, track_f / 2, 0.0),
+        "fr": (0.0, -track_f / 2, 0.0),
+        "rl": (-w, track_r / 2, 0.0),
+        "rr": (-w, -track_r / 2, 0.0),
+    }
     return support_from(contacts, cog)
 
 
@@ -21,10 +26,12 @@ def test_rectangle_by_hand():
     # track 2 m, wheelbase 3 m, CoG 1 m behind the front axle, 0.2 m left of centre, 1.25 m high
     sup = _box(2.0, 2.0, 3.0, (-1.0, 0.2, 1.25))
     h = 1.25
-    cases = {0.0: ((1.0 + 0.2) / h, ("rr", "fr")),      # left up: tips over the right side, 1.2 m away
-             180.0: ((1.0 - 0.2) / h, ("fl", "rl")),    # right up: the left side, 0.8 m away
-             90.0: (2.0 / h, ("rl", "rr")),             # nose up: the rear axle, 2 m behind the CoG
-             270.0: (1.0 / h, ("fr", "fl"))}            # nose down: the front axle, 1 m ahead
+    cases = {
+        0.0: ((1.0 + 0.2) / h, ("rr", "fr")),  # left up: tips over the right side, 1.2 m away
+        180.0: ((1.0 - 0.2) / h, ("fl", "rl")),  # right up: the left side, 0.8 m away
+        90.0: (2.0 / h, ("rl", "rr")),  # nose up: the rear axle, 2 m behind the CoG
+        270.0: (1.0 / h, ("fr", "fl")),
+    }  # nose down: the front axle, 1 m ahead
     for psi, (tan_b, edge) in cases.items():
         r = tipping(sup, psi)
         assert r.tan_beta == pytest.approx(tan_b, rel=1e-12) and r.edge == edge
@@ -46,13 +53,13 @@ def _tips_independently(contacts, cog, beta, psi):
     horizontal line perpendicular to u = (sin psi, cos psi)), project along -z, and test the
     point in the quadrilateral by the signs of cross products."""
     u = np.array([math.sin(psi), math.cos(psi), 0.0])
-    axis = np.cross(u, [0.0, 0.0, 1.0])             # rotating by +beta about it lifts +u
+    axis = np.cross(u, [0.0, 0.0, 1.0])  # rotating by +beta about it lifts +u
     axis /= np.linalg.norm(axis)
     K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
     R = np.eye(3) + math.sin(beta) * K + (1 - math.cos(beta)) * K @ K
     pts = [R @ np.asarray(contacts[k]) for k in ("fl", "rl", "rr", "fr")]
     g = R @ np.asarray(cog)
-    assert (R @ u)[2] > 0                           # uphill really went up
+    assert (R @ u)[2] > 0  # uphill really went up
     for a, b in zip(pts, pts[1:] + pts[:1]):
         if (b[0] - a[0]) * (g[1] - a[1]) - (b[1] - a[1]) * (g[0] - a[0]) < 0:
             return True
@@ -88,12 +95,16 @@ def _default_hand_calc():
     z_f = veh.hardpoints["A"][2] - eq.refined["R_w_load_f"]
     z_r = veh.rear_wheel_center_z - eq.refined["R_w_load_r"]
     w, tf, tr = veh.geometry["w"], veh.geometry["track_f"], veh.geometry["track_r"]
-    a = -xg                                        # CoG behind the front axle
-    h = zg - (z_f + (z_r - z_f) * a / w)           # above the ground line under it (pitch 1e-4 rad ignored)
-    half = tf / 2 + (tr / 2 - tf / 2) * a / w      # the side line's half width at the CoG
-    return {"lateral": math.degrees(math.atan(half / h)),              # heading 0 and 180 (y_G = 0)
-            "nose_up": math.degrees(math.atan((w - a) / h)),           # 90: the rear axle
-            "nose_down": math.degrees(math.atan(a / h)), "a": a, "h": h}
+    a = -xg  # CoG behind the front axle
+    h = zg - (z_f + (z_r - z_f) * a / w)  # above the ground line under it (pitch 1e-4 rad ignored)
+    half = tf / 2 + (tr / 2 - tf / 2) * a / w  # the side line's half width at the CoG
+    return {
+        "lateral": math.degrees(math.atan(half / h)),  # heading 0 and 180 (y_G = 0)
+        "nose_up": math.degrees(math.atan((w - a) / h)),  # 90: the rear axle
+        "nose_down": math.degrees(math.atan(a / h)),
+        "a": a,
+        "h": h,
+    }
 
 
 def test_default_tractor_against_a_hand_calc():
@@ -114,7 +125,7 @@ def test_default_tractor_against_a_hand_calc():
     assert one.angle_deg == res[0.0].angle_deg
     d = one.to_dict()
     assert d["edge"] == ["rr", "fr"] and d["angle_deg"] == pytest.approx(math.degrees(d["angle_rad"]), rel=1e-12)
-    assert d["tan_beta"] == pytest.approx(d["distance_m"] / d["cog_height_m"], rel=1e-12)      # tan(beta) = s / h
+    assert d["tan_beta"] == pytest.approx(d["distance_m"] / d["cog_height_m"], rel=1e-12)  # tan(beta) = s / h
 
 
 @pytest.mark.parametrize("heading", [math.nan, math.inf, -1.0, 360.0, 400.0, "north", True, None])
@@ -124,13 +135,16 @@ def test_bad_heading_is_typed(heading):
     assert ei.value.field == "heading_deg" and "\n" not in str(ei.value)
 
 
-@pytest.mark.parametrize("cog,contacts,match", [
-    ((-3.5, 0.0, 1.0), None, "outside the rear axle"),
-    ((-1.0, 1.2, 1.0), None, "outside the left side"),
-    ((-1.0, 0.0, -0.1), None, "above the ground plane"),
-    ((-1.0, 0.0, 1.0), {"fl": (0, 1, 0), "fr": (0, -1, 0), "rl": (-3, 1, 0), "rr": (-0.5, 0, 0)}, "convex"),
-    ((-1.0, 0.0, 1.0), {"fl": (0, 0, 0), "fr": (0, 0, 0), "rl": (-3, 0, 0), "rr": (-3, 0, 0)}, "span a plane"),
-])
+@pytest.mark.parametrize(
+    "cog,contacts,match",
+    [
+        ((-3.5, 0.0, 1.0), None, "outside the rear axle"),
+        ((-1.0, 1.2, 1.0), None, "outside the left side"),
+        ((-1.0, 0.0, -0.1), None, "above the ground plane"),
+        ((-1.0, 0.0, 1.0), {"fl": (0, 1, 0), "fr": (0, -1, 0), "rl": (-3, 1, 0), "rr": (-0.5, 0, 0)}, "convex"),
+        ((-1.0, 0.0, 1.0), {"fl": (0, 0, 0), "fr": (0, 0, 0), "rl": (-3, 0, 0), "rr": (-3, 0, 0)}, "span a plane"),
+    ],
+)
 def test_cannot_stand_is_typed(cog, contacts, match):
     contacts = contacts or {"fl": (0, 1, 0), "fr": (0, -1, 0), "rl": (-3, 1, 0), "rr": (-3, -1, 0)}
     with pytest.raises(NoEquilibriumError, match=match) as ei:

@@ -2,6 +2,7 @@
 a ballasted tractor against the lever rule, the wheel rate and the front corner's ride frequency
 (tyre in series) against hand calculations, the precharge check on the real static pressure, and
 the strut table's unit strings."""
+
 import copy
 import math
 import re
@@ -47,8 +48,11 @@ def _front_corner_load(raw, added):
     axle CoG (the study's lumping, eqs 3.7-3.10)."""
     m, g = raw["masses"], raw["geometry"]
     w, grav = g["w"], g.get("g", 9.81)
-    lump = m["m_axle"] + m["m_steer_cyl"] + 2 * m["perc_sprung"] * (m["m_wishbone_up"] + m["m_wishbone_low"]
-                                                                      + m["m_steer_link"])
+    lump = (
+        m["m_axle"]
+        + m["m_steer_cyl"]
+        + 2 * m["perc_sprung"] * (m["m_wishbone_up"] + m["m_wishbone_low"] + m["m_steer_link"])
+    )
     moment = m["m_sp"] * (w - g["w_f"]) + lump * (w + g["x_axle_cog"])
     moment += sum(a["mass"] * (w + a["position"][0]) for a in added)
     return moment * grav / w / 2
@@ -82,7 +86,7 @@ def test_wheel_rate_and_ride_frequency_with_the_tyre_in_series_by_hand(hydro):
         force = rep["static_force_n"]
         # wheel rate: the adiabatic gas spring through the motion ratio squared plus the force
         # times the motion ratio's travel slope (the bench's table, to its interpolation error)
-        k_w = rep["stiffness_adiabatic_n_per_m"] * mr ** 2 + force * mr_slope
+        k_w = rep["stiffness_adiabatic_n_per_m"] * mr**2 + force * mr_slope
         assert rep["wheel_rate_adiabatic_n_per_m"] == pytest.approx(k_w, rel=2e-4)
         assert rep["geometric_wheel_rate_n_per_m"] == pytest.approx(force * mr_slope, rel=2e-3)
         # the front tyre file's vertical stiffness, in series; the sprung corner mass from the load
@@ -143,23 +147,41 @@ def test_precharge_check_is_on_the_vehicles_own_static_pressure(hydro):
 def test_strut_table_takes_unit_strings(hydro):
     data = copy.deepcopy(dict(hydro.raw))
     st = data["front_suspension"]["strut"]
-    st.update(precharge_pressure="25 bar", accumulator_volume="1.4 l", piston_diameter="80 mm",
-              annulus_accumulator_volume="1000 cm^3", precharge_temperature="293.15 K",
-              pump_flow="0.9 l/min", viscous_friction="0.5 N*s/mm")
+    st.update(
+        precharge_pressure="25 bar",
+        accumulator_volume="1.4 l",
+        piston_diameter="80 mm",
+        annulus_accumulator_volume="1000 cm^3",
+        precharge_temperature="293.15 K",
+        pump_flow="0.9 l/min",
+        viscous_friction="0.5 N*s/mm",
+    )
     st["piston_orifice"] = dict(st["piston_orifice"], bump_area="45 mm^2")
     strut = _load(data).front_suspension.strut
     ref = hydro.front_suspension.strut
-    for name, value in (("precharge_pressure", 2.5e6), ("accumulator_volume", 1.4e-3), ("piston_diameter", 0.08),
-                        ("annulus_accumulator_volume", 1.0e-3), ("precharge_temperature", 293.15),
-                        ("pump_flow", 0.9e-3 / 60), ("viscous_friction", 500.0)):
+    for name, value in (
+        ("precharge_pressure", 2.5e6),
+        ("accumulator_volume", 1.4e-3),
+        ("piston_diameter", 0.08),
+        ("annulus_accumulator_volume", 1.0e-3),
+        ("precharge_temperature", 293.15),
+        ("pump_flow", 0.9e-3 / 60),
+        ("viscous_friction", 500.0),
+    ):
         assert getattr(strut, name) == pytest.approx(value, rel=1e-12), name
     assert strut.piston_orifice.bump_area == pytest.approx(4.5e-5, rel=1e-12)
     assert strut.piston_orifice.rebound_area == ref.piston_orifice.rebound_area
 
 
-@pytest.mark.parametrize("key, value", [("precharge_pressure", "30 kg"), ("accumulator_volume", "1.4 m"),
-                                        ("precharge_temperature", "20 degC"),
-                                        ("piston_orifice.bump_area", "45 mm")])
+@pytest.mark.parametrize(
+    "key, value",
+    [
+        ("precharge_pressure", "30 kg"),
+        ("accumulator_volume", "1.4 m"),
+        ("precharge_temperature", "20 degC"),
+        ("piston_orifice.bump_area", "45 mm"),
+    ],
+)
 def test_a_unit_that_does_not_fit_the_field_is_a_one_line_unit_error(hydro, key, value):
     data = copy.deepcopy(dict(hydro.raw))
     node = data["front_suspension"]["strut"]
@@ -180,6 +202,7 @@ def test_real_time_model_levels_to_the_same_static_pressure(hydro):
     motion ratio."""
     from offhighway.realtime.outputs import COLUMN
     from offhighway.realtime.run import RealtimeRun
+
     veh = hydro.with_masses([BALLAST])
     row = RealtimeRun(veh, oh.maneuvers.standard("bump")).outputs_row()
     rep = design_report(veh)

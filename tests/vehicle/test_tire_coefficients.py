@@ -1,6 +1,7 @@
 """Magic Formula coefficients as vehicle changes: ``tire.front.NAME`` is the vehicle file's
 ``[tire.front]`` key, applied when the vehicle reads its tyre, so every model, a saved file and a
 batch variant see the same tyre."""
+
 import numpy as np
 import pytest
 
@@ -16,8 +17,7 @@ def tractor():
 def _peak_fy(tire, fz):
     """Largest |Fy| [N] of the pure lateral slip curve at load ``fz`` (alpha 0 .. 0.6 rad)."""
     alpha = np.linspace(0.0, 0.6, 6001)
-    fy = tire.steady_state(np.full_like(alpha, fz), np.zeros_like(alpha), alpha, np.zeros_like(alpha),
-                           mode="pure")[1]
+    fy = tire.steady_state(np.full_like(alpha, fz), np.zeros_like(alpha), alpha, np.zeros_like(alpha), mode="pure")[1]
     return float(np.max(np.abs(fy)))
 
 
@@ -49,8 +49,13 @@ def test_lfzo_moves_the_nominal_load_everything_derives_from(tractor):
 
 
 def test_saved_file_keeps_the_coefficients_and_runs_bit_identical(tractor, tmp_path):
-    v = tractor.with_changes({"tire.front.LMUY": 0.85, "tire.rear.PDY1": 0.9 * tractor.tire("rear").params["PDY1"],
-                              "front_suspension.spring.rate": 1.1 * tractor.front_suspension.spring.rate})
+    v = tractor.with_changes(
+        {
+            "tire.front.LMUY": 0.85,
+            "tire.rear.PDY1": 0.9 * tractor.tire("rear").params["PDY1"],
+            "front_suspension.spring.rate": 1.1 * tractor.front_suspension.spring.rate,
+        }
+    )
     path = v.save(tmp_path / "grip.toml")
     assert "[tire.front]" in path.read_text()
     again = oh.load_vehicle(path)
@@ -74,16 +79,19 @@ def test_a_batch_variant_is_the_vehicle_with_the_change(tractor):
             assert np.array_equal(single[name], res[name]), (changes, name)
 
 
-@pytest.mark.parametrize("changes, match", [
-    ({"tire.front.LMUYY": 0.9}, r"not a Magic Formula coefficient; did you mean 'tire\.front\.LMUY'\?"),
-    ({"tire.middle.LMUY": 0.9}, "no axle 'middle'"),
-    ({"tire.front": 0.9}, "expected tire.front.NAME"),
-    ({"tire.front.LMUY": float("nan")}, "finite number"),
-    ({"tire.front.LMUY": "0.9"}, "finite number"),
-    ({"tire.front.LMUY": True}, "finite number"),
-    ({"tire.front.LMUY": 1.0e6}, "plausible range"),
-    ({"tire.front.LFZO": 0.0}, "plausible range"),
-])
+@pytest.mark.parametrize(
+    "changes, match",
+    [
+        ({"tire.front.LMUYY": 0.9}, r"not a Magic Formula coefficient; did you mean 'tire\.front\.LMUY'\?"),
+        ({"tire.middle.LMUY": 0.9}, "no axle 'middle'"),
+        ({"tire.front": 0.9}, "expected tire.front.NAME"),
+        ({"tire.front.LMUY": float("nan")}, "finite number"),
+        ({"tire.front.LMUY": "0.9"}, "finite number"),
+        ({"tire.front.LMUY": True}, "finite number"),
+        ({"tire.front.LMUY": 1.0e6}, "plausible range"),
+        ({"tire.front.LFZO": 0.0}, "plausible range"),
+    ],
+)
 def test_bad_coefficient_changes_are_one_line_errors(tractor, changes, match):
     with pytest.raises(InvalidValueError, match=match) as info:
         tractor.with_changes(changes)
@@ -103,6 +111,7 @@ def test_study_design_with_a_tyre_variable_writes_a_loadable_file(tractor, tmp_p
     design's vehicle."""
     import tomli_w
     from offhighway.study.design import design_file_data
+
     changes = {"tire.front.LKY": 0.9, "front_suspension.damper.coefficient": 5000.0}
     data = design_file_data(tractor, changes)
     path = tmp_path / "best.toml"

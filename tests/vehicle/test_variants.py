@@ -1,6 +1,7 @@
 """Added masses and the vehicle as a value: the parallel-axis combination against hand
 calculations, `with_masses` against the study's load cases, a saved variant against the in-memory
 one (bit-identical real-time runs), bad input typed, and `offhighway vehicle derive`."""
+
 from __future__ import annotations
 
 import contextlib
@@ -48,11 +49,16 @@ def test_two_half_boxes_make_the_whole_box():
     a, b, c, M = 1.2, 0.5, 0.3, 800.0
 
     def box(m, lx, ly, lz):
-        return (m / 12 * (ly ** 2 + lz ** 2), m / 12 * (lx ** 2 + lz ** 2), m / 12 * (lx ** 2 + ly ** 2))
+        return (m / 12 * (ly**2 + lz**2), m / 12 * (lx**2 + lz**2), m / 12 * (lx**2 + ly**2))
+
     centre = np.array([0.9, 0.0, 0.75])
     half = box(M / 2, a / 2, b, c)
-    m, cog, inertia = combined_body(M / 2, centre - [a / 4, 0, 0], np.diag(half),
-                                    [AddedMass("front half", M / 2, tuple(centre + [a / 4, 0, 0]), half)])
+    m, cog, inertia = combined_body(
+        M / 2,
+        centre - [a / 4, 0, 0],
+        np.diag(half),
+        [AddedMass("front half", M / 2, tuple(centre + [a / 4, 0, 0]), half)],
+    )
     assert m == pytest.approx(M)
     np.testing.assert_allclose(cog, centre, atol=1e-12)
     np.testing.assert_allclose(inertia, np.diag(box(M, a, b, c)), atol=1e-9)
@@ -129,8 +135,9 @@ def test_saved_tyre_paths_relative_below_the_file_else_absolute(hydro, tmp_path)
     (tmp_path / "tires").mkdir()
     for axle in ("front", "rear"):
         shutil.copy(hydro.tire_files[axle], tmp_path / "tires" / hydro.tire_files[axle].name)
-    local = hydro.with_changes({f"tires.{axle}": str(tmp_path / "tires" / hydro.tire_files[axle].name)
-                                for axle in ("front", "rear")})
+    local = hydro.with_changes(
+        {f"tires.{axle}": str(tmp_path / "tires" / hydro.tire_files[axle].name) for axle in ("front", "rear")}
+    )
     text = local.save(tmp_path / "local.toml").read_text()
     assert f'front = "tires/{hydro.tire_files["front"].name}"' in text
     (tmp_path / "elsewhere").mkdir()
@@ -152,6 +159,7 @@ def test_bundled_files_are_never_written(hydro):
 def test_with_masses_takes_si_numbers_in_a_file_in_tonnes(tmp_path):
     # the default tractor rewritten with [units] mass = "t": its masses and inertias / 1000
     import copy
+
     base = oh.load_vehicle()
     d = copy.deepcopy(dict(base.raw))
     d["units"] = {"mass": "t"}
@@ -159,7 +167,7 @@ def test_with_masses_takes_si_numbers_in_a_file_in_tonnes(tmp_path):
     d["inertias"] = {k: (np.asarray(v) / 1000).tolist() for k, v in d["inertias"].items()}
     tonnes = oh.vehicle.vehicle_from_dict(d, source="t.toml", base_dir=bundled_vehicle_path("default").parent)
     assert tonnes.masses["m_sp"] == pytest.approx(4490.0, rel=1e-12)
-    loaded = tonnes.with_masses([FRONT_WEIGHTS])          # 800 kg, not 800 t
+    loaded = tonnes.with_masses([FRONT_WEIGHTS])  # 800 kg, not 800 t
     assert loaded.masses["m_sp"] == pytest.approx(5290.0, rel=1e-12)
     assert loaded.geometry["w_f"] == pytest.approx(base.with_masses([FRONT_WEIGHTS]).geometry["w_f"], rel=1e-12)
     again = oh.load_vehicle(loaded.save(tmp_path / "t.toml"))
@@ -167,20 +175,26 @@ def test_with_masses_takes_si_numbers_in_a_file_in_tonnes(tmp_path):
 
 
 # ----------------------------------------------------------------------------- bad input
-@pytest.mark.parametrize("entry, field, error", [
-    ({"mass": float("nan"), "position": [0.9, 0, 0.75]}, "added_masses[0].mass", InvalidValueError),
-    ({"mass": -800, "position": [0.9, 0, 0.75]}, "added_masses[0].mass", InvalidValueError),
-    ({"mass": 0, "position": [0.9, 0, 0.75]}, "added_masses[0].mass", InvalidValueError),
-    ({"mass": 800, "position": [60.0, 0, 0.75]}, "added_masses[0].position[0]", InvalidValueError),
-    ({"mass": 800, "position": [0.9, 0.75]}, "added_masses[0].position", InvalidValueError),
-    ({"mass": 800, "position": [0.9, 0.3, 0.75]}, "added_masses[0].position", InvalidValueError),
-    ({"mass": "800 m", "position": [0.9, 0, 0.75]}, "added_masses[0].mass", UnitError),
-    ({"mass": 800, "position": [0.9, 0, 0.75], "inertia": [1, 1, 5]}, "added_masses[0].inertia", InvalidValueError),
-    ({"mass": 800, "position": [0.9, 0, 0.75], "inertia": [-1, 1, 1]}, "added_masses[0].inertia[0]",
-     InvalidValueError),
-    ({"mas": 800, "position": [0.9, 0, 0.75]}, "added_masses[0].mas", UnknownFieldError),
-    ({"mass": 1e5, "position": [-40.0, 0, 0.75]}, "added_masses", InvalidValueError),   # CoG behind the rear axle
-])
+@pytest.mark.parametrize(
+    "entry, field, error",
+    [
+        ({"mass": float("nan"), "position": [0.9, 0, 0.75]}, "added_masses[0].mass", InvalidValueError),
+        ({"mass": -800, "position": [0.9, 0, 0.75]}, "added_masses[0].mass", InvalidValueError),
+        ({"mass": 0, "position": [0.9, 0, 0.75]}, "added_masses[0].mass", InvalidValueError),
+        ({"mass": 800, "position": [60.0, 0, 0.75]}, "added_masses[0].position[0]", InvalidValueError),
+        ({"mass": 800, "position": [0.9, 0.75]}, "added_masses[0].position", InvalidValueError),
+        ({"mass": 800, "position": [0.9, 0.3, 0.75]}, "added_masses[0].position", InvalidValueError),
+        ({"mass": "800 m", "position": [0.9, 0, 0.75]}, "added_masses[0].mass", UnitError),
+        ({"mass": 800, "position": [0.9, 0, 0.75], "inertia": [1, 1, 5]}, "added_masses[0].inertia", InvalidValueError),
+        (
+            {"mass": 800, "position": [0.9, 0, 0.75], "inertia": [-1, 1, 1]},
+            "added_masses[0].inertia[0]",
+            InvalidValueError,
+        ),
+        ({"mas": 800, "position": [0.9, 0, 0.75]}, "added_masses[0].mas", UnknownFieldError),
+        ({"mass": 1e5, "position": [-40.0, 0, 0.75]}, "added_masses", InvalidValueError),  # CoG behind the rear axle
+    ],
+)
 def test_bad_masses_are_typed_one_line_errors(hydro, entry, field, error):
     with pytest.raises(error) as exc:
         hydro.with_masses([entry])
@@ -196,7 +210,7 @@ def test_unit_strings_and_names(hydro):
     with pytest.raises(InvalidValueError, match="unique"):
         hydro.with_masses([FRONT_WEIGHTS, FRONT_WEIGHTS])
     with pytest.raises(InvalidValueError):
-        hydro.with_masses(FRONT_WEIGHTS)               # one mapping, not a list of them
+        hydro.with_masses(FRONT_WEIGHTS)  # one mapping, not a list of them
 
 
 def test_bad_changes_name_the_nearest_key(hydro):
@@ -208,7 +222,7 @@ def test_bad_changes_name_the_nearest_key(hydro):
         hydro.with_changes({"tire.front.LMUYY": 0.8})
     with pytest.raises(InvalidValueError, match="no axle 'middle'"):
         hydro.with_changes({"tire.middle.LMUY": 0.8})
-    with pytest.raises(InputError, match="precharge_pressure"):          # the strut's own range check
+    with pytest.raises(InputError, match="precharge_pressure"):  # the strut's own range check
         hydro.with_changes({"front_suspension.strut.precharge_pressure": -1.0})
     assert hydro.with_changes({}).masses == hydro.masses
 
@@ -223,8 +237,17 @@ def _cli(*args):
 
 def test_cli_derive_round_trip(ballasted, tmp_path):
     out = tmp_path / "ballasted.toml"
-    rc, stdout, err = _cli("vehicle", "derive", "hydro", "--set", "front_suspension.strut.precharge_pressure=3e6",
-                           "--add-mass", "front weights,800,0.9,0,0.75,150,40,150", "--out", str(out))
+    rc, stdout, err = _cli(
+        "vehicle",
+        "derive",
+        "hydro",
+        "--set",
+        "front_suspension.strut.precharge_pressure=3e6",
+        "--add-mass",
+        "front weights,800,0.9,0,0.75,150,40,150",
+        "--out",
+        str(out),
+    )
     assert rc == 0, err
     veh = oh.load_vehicle(out)
     assert oh.equilibrium(veh).to_dict() == oh.equilibrium(ballasted).to_dict()
@@ -233,13 +256,16 @@ def test_cli_derive_round_trip(ballasted, tmp_path):
     assert rc == 0 and "front weights" in stdout and "combined sprung body" in stdout and "5290.0 kg" in stdout
 
 
-@pytest.mark.parametrize("args, says", [
-    (("--set", "front_suspension.strut.precharge_presure=3e6"), "did you mean"),
-    (("--set", "nothing"), "KEY=VALUE"),
-    (("--add-mass", "w,800,0.9,0.5,0.75"), "y must be 0"),
-    (("--add-mass", "w,-800,0.9,0,0.75"), "--add-mass"),
-    (("--add-mass", "w,800,0.9,0"), "NAME,m,x,y,z"),
-])
+@pytest.mark.parametrize(
+    "args, says",
+    [
+        (("--set", "front_suspension.strut.precharge_presure=3e6"), "did you mean"),
+        (("--set", "nothing"), "KEY=VALUE"),
+        (("--add-mass", "w,800,0.9,0.5,0.75"), "y must be 0"),
+        (("--add-mass", "w,-800,0.9,0,0.75"), "--add-mass"),
+        (("--add-mass", "w,800,0.9,0"), "NAME,m,x,y,z"),
+    ],
+)
 def test_cli_derive_refuses_bad_arguments(tmp_path, args, says):
     out = tmp_path / "x.toml"
     rc, _, err = _cli("vehicle", "derive", "hydro", *args, "--out", str(out))
@@ -260,6 +286,7 @@ def _readme_variant_block() -> str:
     """The README's Python block that derives the ballasted variant (the one calling with_changes)."""
     import re
     from pathlib import Path
+
     text = (Path(__file__).resolve().parents[2] / "README.md").read_text()
     blocks = [b for b in re.findall(r"```python\n(.*?)```", text, re.S) if "with_changes" in b and "masses=" in b]
     assert len(blocks) == 1, "the README has one variant example"
@@ -293,9 +320,10 @@ def test_readme_variant_example_runs_as_written(tmp_path, monkeypatch):
         exec(compile(_readme_variant_block(), "README.md", "exec"), {"oh": short})
     rows = [line.split() for line in out.getvalue().splitlines()]
     assert len(rows) == 4 and len(short.calls) == 8
-    peaks = {(" ".join(r[:-3]), r[-3]): (float(r[-2]), float(r[-1])) for r in rows}     # the source has spaces
-    (base_rt, var_rt), (base_mb, var_mb) = [[v for (src, m), v in peaks.items() if m == model]
-                                            for model in ("rt", "mb")]
+    peaks = {(" ".join(r[:-3]), r[-3]): (float(r[-2]), float(r[-1])) for r in rows}  # the source has spaces
+    (base_rt, var_rt), (base_mb, var_mb) = [
+        [v for (src, m), v in peaks.items() if m == model] for model in ("rt", "mb")
+    ]
     assert all(np.isfinite(x) and x > 0 for v in peaks.values() for x in v)
     assert base_rt != var_rt
     assert var_rt[0] == pytest.approx(var_mb[0], rel=0.1) and base_rt[0] == pytest.approx(base_mb[0], rel=0.1)

@@ -1,4 +1,5 @@
 """``offhighway vehicle show`` and ``--version`` as a user runs them."""
+
 from __future__ import annotations
 
 import json
@@ -10,9 +11,27 @@ import pytest
 import offhighway as oh
 from offhighway.cli import main
 
-INPUT_NAMES = ["m_sp", "m_wheel_f", "m_wheel_r", "m_strut_f", "m_strut_r", "m_axle", "m_wishbone_up",
-               "m_wishbone_low", "m_steer_link", "m_steer_cyl", "w", "w_f", "x_axle_CoG", "perc_sprung", "g", "R_w_f",
-               "R_w_r", "k_z_tire_f", "k_z_tire_r"]
+INPUT_NAMES = [
+    "m_sp",
+    "m_wheel_f",
+    "m_wheel_r",
+    "m_strut_f",
+    "m_strut_r",
+    "m_axle",
+    "m_wishbone_up",
+    "m_wishbone_low",
+    "m_steer_link",
+    "m_steer_cyl",
+    "w",
+    "w_f",
+    "x_axle_CoG",
+    "perc_sprung",
+    "g",
+    "R_w_f",
+    "R_w_r",
+    "k_z_tire_f",
+    "k_z_tire_r",
+]
 EQ_NAMES = ["Fz_susp_f", "Fz_susp_r", "Fz_tire_f", "R_w_load_f", "R_w_load_r", "Fz_susp_f_corner", "Fz_susp_r_corner"]
 
 
@@ -43,7 +62,9 @@ def test_vehicle_show_json_has_the_nomenclature():
     assert e["Fz_susp_f_corner_simple"] == pytest.approx(e["Fz_susp_f_simple"] / 2)
     assert e["Fz_susp_f"] == pytest.approx(2 * e["Fz_susp_f_corner"])
     assert "Fz_tire_r_simple" in e and "Fz_tire_r_refined" in e and "Fz_tire_r" not in e
-    assert doc["equations"]["Fz_susp_f"].startswith("eq 3.10") and doc["equations"]["Fz_tire_f_simple"].startswith("eq 3.3")
+    assert doc["equations"]["Fz_susp_f"].startswith("eq 3.10") and doc["equations"]["Fz_tire_f_simple"].startswith(
+        "eq 3.3"
+    )
     assert doc["inputs"]["x_axle_CoG"] == pytest.approx(0.05)
     assert doc["lumping"]["m_lump"] == pytest.approx(doc["lumping"]["m_lump_study"] + doc["inputs"]["m_steer_cyl"])
 
@@ -53,7 +74,7 @@ def test_vehicle_show_writes_json_file(tmp_path, capsys):
     assert main(["vehicle", "show", "--json", str(out)]) == 0
     doc = json.loads(out.read_text())
     assert doc["inputs"]["m_sp"] == 4490.0
-    assert not [p for p in out.parent.iterdir() if p.name.endswith(".tmp")]   # atomic: no leftovers
+    assert not [p for p in out.parent.iterdir() if p.name.endswith(".tmp")]  # atomic: no leftovers
 
 
 def test_vehicle_show_text():
@@ -75,6 +96,7 @@ def test_outputs_get_normal_permissions(tmp_path):
     import os
     import stat
     from offhighway.fileio import atomic_write_text
+
     p = atomic_write_text(tmp_path / "a.txt", "x")
     umask = os.umask(0)
     os.umask(umask)

@@ -1,4 +1,5 @@
 """Vehicle-file loading: units, defaults, and every kind of bad input gives a typed, named error."""
+
 from __future__ import annotations
 
 import math
@@ -7,8 +8,15 @@ import numpy as np
 import pytest
 
 import offhighway as oh
-from offhighway.errors import (FileFormatError, GeometryError, InputError, InvalidValueError,
-                               MissingFieldError, UnitError, UnknownFieldError)
+from offhighway.errors import (
+    FileFormatError,
+    GeometryError,
+    InputError,
+    InvalidValueError,
+    MissingFieldError,
+    UnitError,
+    UnknownFieldError,
+)
 from offhighway.vehicle import vehicle_from_dict
 
 from .helpers import DATA, DEFAULT_FILE, default_dict
@@ -27,7 +35,8 @@ def test_default_loads_with_documented_shape():
         assert np.allclose(veh.hardpoints_side("right")[name], p * [1, -1, 1])
     assert veh.m_sp == 4490.0 and veh.w == 2.70 and veh.perc_sprung == 0.65
     assert veh.front_suspension.spring.design_length == pytest.approx(
-        np.linalg.norm(veh.hardpoints["R2"] - veh.hardpoints["R1"]))
+        np.linalg.norm(veh.hardpoints["R2"] - veh.hardpoints["R1"])
+    )
     assert veh.tire_files["front"].name == "front_540_65R28.tir"
     # wheel travel about +-50 mm, wheelbase about 2.7 m
     assert veh.front_suspension.travel_min == -0.05 and veh.front_suspension.travel_max == 0.05
@@ -50,14 +59,14 @@ def test_units_section_converts_to_si(tmp_path):
     for k, v in d["geometry"].items():
         if k != "g":
             d["geometry"][k] = [c * mm for c in v] if isinstance(v, list) else v * mm
-    d["geometry"]["g"] *= mm          # mm/s^2
+    d["geometry"]["g"] *= mm  # mm/s^2
     for k, v in d["inertias"].items():  # t*mm^2 = 1e-3 kg * 1e-6 m^2 -> value * 1e9 / 1e3... in t*mm^2
         d["inertias"][k] = (np.asarray(v) * 1e-3 * 1e6).tolist()
     fs = d["front_suspension"]
     fs["travel_min"] *= mm
     fs["travel_max"] *= mm
     fs["hardpoints"] = {k: [c * mm for c in v] for k, v in fs["hardpoints"].items()}
-    fs["spring"]["rate"] /= 1e3 * mm      # kN/mm
+    fs["spring"]["rate"] /= 1e3 * mm  # kN/mm
     fs["spring"]["force_at_design"] /= 1e3
     fs["damper"]["coefficient"] /= 1e3 * mm
     d["steering"]["stroke"] *= mm
@@ -126,8 +135,7 @@ def test_missing_hardpoint():
     expect(MissingFieldError, d, "front_suspension.hardpoints.K")
 
 
-@pytest.mark.parametrize("unit, field", [("furlong", "units.length"), ("kg", "units.length"),
-                                         ("N/deg", "units.force")])
+@pytest.mark.parametrize("unit, field", [("furlong", "units.length"), ("kg", "units.length"), ("N/deg", "units.force")])
 def test_unit_that_cannot_be_converted(unit, field):
     d = default_dict()
     d["units"] = {field.split(".")[1]: unit}
@@ -141,20 +149,22 @@ def test_value_unit_of_wrong_dimension():
     assert "m" in err.reason
 
 
-@pytest.mark.parametrize("key, value", [("m_sp", 0.0), ("m_sp", -4490.0), ("m_wheel_f", -1.0),
-                                        ("m_axle", math.nan)])
+@pytest.mark.parametrize("key, value", [("m_sp", 0.0), ("m_sp", -4490.0), ("m_wheel_f", -1.0), ("m_axle", math.nan)])
 def test_zero_negative_or_nan_mass(key, value):
     d = default_dict()
     d["masses"][key] = value
     expect(InvalidValueError, d, f"masses.{key}")
 
 
-@pytest.mark.parametrize("tensor, why", [
-    ([10.0, -1.0, 10.0], "positive definite"),
-    ([0.0, 0.0, 0.0], "positive definite"),
-    ([1.0, 1.0, 5.0], "triangle"),
-    ([[10.0, 1.0, 0.0], [0.0, 10.0, 0.0], [0.0, 0.0, 10.0]], "symmetric"),
-])
+@pytest.mark.parametrize(
+    "tensor, why",
+    [
+        ([10.0, -1.0, 10.0], "positive definite"),
+        ([0.0, 0.0, 0.0], "positive definite"),
+        ([1.0, 1.0, 5.0], "triangle"),
+        ([[10.0, 1.0, 0.0], [0.0, 10.0, 0.0], [0.0, 0.0, 10.0]], "symmetric"),
+    ],
+)
 def test_bad_inertia(tensor, why):
     d = default_dict()
     d["inertias"]["I_wheel_f"] = tensor
@@ -211,10 +221,12 @@ def test_bad_choice_and_missing_tyre_file():
 
 def test_spring_and_damper_tables():
     d = default_dict()
-    d["front_suspension"]["spring"] = {"type": "table", "length": [0.5, 0.6, 0.7, 0.8],
-                                       "force": [60000.0, 35000.0, 10000.0, 0.0]}
-    d["front_suspension"]["damper"] = {"type": "table", "velocity": [-1.0, 0.0, 1.0],
-                                       "force": [-8000.0, 0.0, 15000.0]}
+    d["front_suspension"]["spring"] = {
+        "type": "table",
+        "length": [0.5, 0.6, 0.7, 0.8],
+        "force": [60000.0, 35000.0, 10000.0, 0.0],
+    }
+    d["front_suspension"]["damper"] = {"type": "table", "velocity": [-1.0, 0.0, 1.0], "force": [-8000.0, 0.0, 15000.0]}
     v = load(d)
     sp = v.front_suspension.spring
     assert sp.force(0.65) == pytest.approx(22500.0)
@@ -224,8 +236,7 @@ def test_spring_and_damper_tables():
     d["front_suspension"]["spring"]["force"] = [0.0, 10000.0, 35000.0, 60000.0]
     expect(InvalidValueError, d, "front_suspension.spring.force")
     d = default_dict()
-    d["front_suspension"]["damper"] = {"type": "table", "velocity": [-1.0, 0.0, 1.0],
-                                       "force": [8000.0, 0.0, 15000.0]}
+    d["front_suspension"]["damper"] = {"type": "table", "velocity": [-1.0, 0.0, 1.0], "force": [8000.0, 0.0, 15000.0]}
     expect(InvalidValueError, d, "front_suspension.damper.force")
 
 

@@ -8,6 +8,7 @@ a key deleted; an unknown key added; a number scaled) and on the bytes of the te
 truncation, a line dropped or repeated, deep nesting, another encoding).  Each example loads a
 ~10 kB file in ~5 ms; about 200 examples run in a few seconds.
 """
+
 from __future__ import annotations
 
 import copy
@@ -31,23 +32,55 @@ from .helpers import DATA
 
 TIRES = DATA / "tires"
 #: bundled vehicle name -> its text with absolute tyre paths
-TEXTS = {name: (DATA / file).read_text(encoding="utf-8").replace('"tires/', f'"{TIRES.as_posix()}/')
-         for name, file in BUNDLED.items()}
+TEXTS = {
+    name: (DATA / file).read_text(encoding="utf-8").replace('"tires/', f'"{TIRES.as_posix()}/')
+    for name, file in BUNDLED.items()
+}
 TREES = {name: tomllib.loads(text) for name, text in TEXTS.items()}
 #: seconds one example may take before it counts as a hang (a load takes milliseconds)
 HANG_S = 20
 
-UNITS = ["", "m", "mm", "km", "kg", "t", "N", "kN", "N/mm", "N*s/m", "kg*m^2", "deg", "rad", "W", "hp", "s",
-         "km^200", "mm^-9", "m^10", "parsec", "N/deg", "1/s", "m/s^2", "kg m^2", "**", "m^", "-"]
+UNITS = [
+    "",
+    "m",
+    "mm",
+    "km",
+    "kg",
+    "t",
+    "N",
+    "kN",
+    "N/mm",
+    "N*s/m",
+    "kg*m^2",
+    "deg",
+    "rad",
+    "W",
+    "hp",
+    "s",
+    "km^200",
+    "mm^-9",
+    "m^10",
+    "parsec",
+    "N/deg",
+    "1/s",
+    "m/s^2",
+    "kg m^2",
+    "**",
+    "m^",
+    "-",
+]
 
 NUMBERS = st.one_of(
     st.floats(allow_nan=True, allow_infinity=True),
-    st.sampled_from([0, -0.0, 1e308, -1e308, 1e-308, 5e-324, 10 ** 400, -(10 ** 400), 2 ** 63, -1, 1]),
-    st.integers(-10 ** 6, 10 ** 6),
-    st.integers(-(10 ** 500), 10 ** 500),
+    st.sampled_from([0, -0.0, 1e308, -1e308, 1e-308, 5e-324, 10**400, -(10**400), 2**63, -1, 1]),
+    st.integers(-(10**6), 10**6),
+    st.integers(-(10**500), 10**500),
 )
-WITH_UNIT = st.builds(lambda x, u: f"{x} {u}".strip(), st.one_of(st.floats(allow_nan=False), st.integers(-10 ** 30, 10 ** 30)),
-                      st.sampled_from(UNITS))
+WITH_UNIT = st.builds(
+    lambda x, u: f"{x} {u}".strip(),
+    st.one_of(st.floats(allow_nan=False), st.integers(-(10**30), 10**30)),
+    st.sampled_from(UNITS),
+)
 DATES = st.one_of(st.dates(), st.datetimes(), st.times())
 SCALARS = st.one_of(NUMBERS, st.booleans(), WITH_UNIT, st.sampled_from(UNITS), st.text(max_size=12), DATES)
 
@@ -61,12 +94,25 @@ def _nest(depth: int, leaf):
 VALUES = st.one_of(
     SCALARS,
     st.lists(NUMBERS, max_size=12),
-    st.lists(st.floats(-10.0, 10.0), min_size=3, max_size=3),          # a plausible vector
-    st.recursive(SCALARS, lambda inner: st.lists(inner, max_size=3) | st.dictionaries(st.text(min_size=1, max_size=4),
-                                                                                    inner, max_size=3), max_leaves=8),
-    st.builds(_nest, st.integers(1, 120), NUMBERS),                     # nested deep (but writable)
-    st.sampled_from([str(TIRES), str(DATA / "default_tractor.toml"), str(TIRES / "README.md"), "nope.tir",
-                     "a" * 300 + ".tir", "", ".", str(TIRES / "rear_650_65R38.tir")]),   # paths for [tires]
+    st.lists(st.floats(-10.0, 10.0), min_size=3, max_size=3),  # a plausible vector
+    st.recursive(
+        SCALARS,
+        lambda inner: st.lists(inner, max_size=3) | st.dictionaries(st.text(min_size=1, max_size=4), inner, max_size=3),
+        max_leaves=8,
+    ),
+    st.builds(_nest, st.integers(1, 120), NUMBERS),  # nested deep (but writable)
+    st.sampled_from(
+        [
+            str(TIRES),
+            str(DATA / "default_tractor.toml"),
+            str(TIRES / "README.md"),
+            "nope.tir",
+            "a" * 300 + ".tir",
+            "",
+            ".",
+            str(TIRES / "rear_650_65R38.tir"),
+        ]
+    ),  # paths for [tires]
 )
 
 
@@ -97,7 +143,7 @@ def mutated_trees(draw):
         if not nodes:
             break
         kind = draw(st.sampled_from(["replace", "replace", "scale", "scale", "delete", "add"]))
-        if kind == "scale":   # a number a little or far off: the vehicle often still loads
+        if kind == "scale":  # a number a little or far off: the vehicle often still loads
             nodes = [n for n in nodes if isinstance(_get(tree, n), float)]
             if not nodes:
                 continue
@@ -107,12 +153,14 @@ def mutated_trees(draw):
         if kind == "replace":
             parent[key] = draw(VALUES)
         elif kind == "scale":
-            parent[key] = parent[key] * draw(st.sampled_from([0.5, 2, 1.1, 10, -1, 0, 1e-3, 1e3, 1e300, 10 ** 300]))
+            parent[key] = parent[key] * draw(st.sampled_from([0.5, 2, 1.1, 10, -1, 0, 1e-3, 1e3, 1e300, 10**300]))
         elif kind == "delete":
             del parent[key]
         else:
             table = parent if isinstance(parent, dict) else tree
-            table[draw(st.sampled_from(["m_spp", "extra", "w", "type", "A"]) | st.text(min_size=1, max_size=8))] = draw(VALUES)
+            table[draw(st.sampled_from(["m_spp", "extra", "w", "type", "A"]) | st.text(min_size=1, max_size=8))] = draw(
+                VALUES
+            )
     return name, tree
 
 
@@ -125,7 +173,7 @@ def mutated_bytes(draw):
         pos = draw(st.integers(0, len(data)))
         if kind == "bytes":
             chunk = draw(st.binary(min_size=1, max_size=8))
-            data = data[:pos] + chunk + data[pos + len(chunk):]
+            data = data[:pos] + chunk + data[pos + len(chunk) :]
         elif kind == "insert":
             data = data[:pos] + draw(st.binary(min_size=1, max_size=16)) + data[pos:]
         elif kind == "truncate":
@@ -163,6 +211,7 @@ def no_hang(seconds: int = HANG_S):
 
     def on_alarm(signum, frame):
         raise Hang(f"loading took more than {seconds} s")
+
     old = signal.signal(signal.SIGALRM, on_alarm)
     signal.alarm(seconds)
     try:
@@ -209,7 +258,7 @@ def test_a_mutated_vehicle_tree_loads_or_raises_a_typed_error(fuzz_dir, case):
     name, tree = case
     try:
         text = tomli_w.dumps(tree)
-    except (TypeError, ValueError, RecursionError):     # a tree TOML cannot hold: nothing to load
+    except (TypeError, ValueError, RecursionError):  # a tree TOML cannot hold: nothing to load
         return
     p = fuzz_dir / "tree.toml"
     p.write_text(text, encoding="utf-8")
@@ -227,5 +276,5 @@ def test_a_mutated_vehicle_file_loads_or_raises_a_typed_error(fuzz_dir, case):
 
 def test_dates_and_booleans_survive_the_writer():
     """The tree mutations reach the loader: tomli_w writes every kind of value they make."""
-    tree = {"masses": {"m_sp": datetime.date(2020, 1, 1), "m_axle": True, "x": [[[1]]], "y": 10 ** 400}}
+    tree = {"masses": {"m_sp": datetime.date(2020, 1, 1), "m_axle": True, "x": [[[1]]], "y": 10**400}}
     assert tomllib.loads(tomli_w.dumps(tree)) == tree

@@ -1,6 +1,7 @@
 """Bad vehicle files -- each kind of input that would reach Python or numpy unchecked, or give a
 NaN result -- raise a typed OffhighwayError naming the file, the dotted field and the value, in
 one line."""
+
 from __future__ import annotations
 
 import dataclasses
@@ -11,8 +12,17 @@ from pathlib import Path
 import pytest
 
 import offhighway as oh
-from offhighway.errors import (FileFormatError, GeometryError, InputError, InvalidValueError, MissingFieldError,
-                               NoEquilibriumError, OffhighwayError, UnitError, UnknownFieldError)
+from offhighway.errors import (
+    FileFormatError,
+    GeometryError,
+    InputError,
+    InvalidValueError,
+    MissingFieldError,
+    NoEquilibriumError,
+    OffhighwayError,
+    UnitError,
+    UnknownFieldError,
+)
 from offhighway.units import parse_unit
 from offhighway.vehicle import vehicle_from_dict
 from offhighway.vehicle.schema import MAX_TABLE_POINTS, SCHEMA, Field
@@ -64,6 +74,7 @@ def test_the_bundled_vehicles_load_and_stand():
 
 # ---------------------------------------------------------------- the file itself
 
+
 def test_a_file_not_in_utf8_names_its_line(tmp_path):
     p = write(tmp_path, replaced('description = "', 'description = "\u00e9').encode("latin-1"))
     err = load_error(p, FileFormatError)
@@ -114,7 +125,7 @@ def test_a_value_or_unit_that_is_too_long(tmp_path):
 def test_parse_unit_keeps_the_factor_a_finite_nonzero_float():
     with pytest.raises(ValueError):
         parse_unit("km^200")
-    with pytest.raises(ValueError):                 # underflows to 0 before the last term brings it back
+    with pytest.raises(ValueError):  # underflows to 0 before the last term brings it back
         parse_unit("mm^9*mm^9*mm^9*mm^9*mm^9*mm^9*mm^9*mm^9*mm^9*mm^9*mm^9*mm^9/mm^9/mm^9/mm^9/mm^9/mm^9")
     with pytest.raises(ValueError):
         parse_unit("MPa^9*MPa^9*MPa^9*MPa^9*MPa^9*MPa^9*MPa^9")
@@ -148,17 +159,18 @@ def test_empty_file_directory_missing_file_and_fifo(tmp_path):
     load_error(tmp_path / "nope.toml", FileFormatError)
     fifo = tmp_path / "pipe.toml"
     os.mkfifo(fifo)
-    err = load_error(fifo, FileFormatError)        # reading it would block for ever
+    err = load_error(fifo, FileFormatError)  # reading it would block for ever
     assert "regular" in err.reason
 
 
 def test_a_file_larger_than_the_maximum(tmp_path):
     p = write(tmp_path, BASE_TEXT + "#" * (2 * 1024 * 1024))
     err = load_error(p, FileFormatError)
-    assert "too large" in err.reason and str(1024 ** 2) in err.reason
+    assert "too large" in err.reason and str(1024**2) in err.reason
 
 
 # ---------------------------------------------------------------- the tyre files
+
 
 def test_a_tyre_file_name_of_300_characters(tmp_path):
     p = write(tmp_path, replaced(FRONT_TIR.as_posix(), "a" * 300 + ".tir"))
@@ -168,11 +180,13 @@ def test_a_tyre_file_name_of_300_characters(tmp_path):
 
 @pytest.mark.parametrize("what", ["directory", "toml", "binary", "empty", "nul"])
 def test_a_tyre_file_that_is_not_one_names_the_vehicle_field(tmp_path, what):
-    target = {"directory": lambda: tmp_path,
-              "toml": lambda: DEFAULT_FILE,
-              "binary": lambda: write(tmp_path, bytes(range(256)) * 8, "bin.tir"),
-              "empty": lambda: write(tmp_path, "", "empty.tir"),
-              "nul": lambda: "x\\u0000.tir"}[what]()
+    target = {
+        "directory": lambda: tmp_path,
+        "toml": lambda: DEFAULT_FILE,
+        "binary": lambda: write(tmp_path, bytes(range(256)) * 8, "bin.tir"),
+        "empty": lambda: write(tmp_path, "", "empty.tir"),
+        "nul": lambda: "x\\u0000.tir",
+    }[what]()
     p = write(tmp_path, replaced(FRONT_TIR.as_posix(), Path(target).as_posix() if what != "nul" else target))
     err = load_error(p)
     assert err.field == "tires.front"
@@ -192,6 +206,7 @@ def test_a_tyre_parameter_outside_its_range_names_the_vehicle_field_and_the_line
 
 
 # ---------------------------------------------------------------- values
+
 
 def test_a_wheelbase_of_1e308(tmp_path):
     err = load_error(write(tmp_path, replaced("w = 2.70 ", "w = 1e308 ")), InvalidValueError)
@@ -215,7 +230,7 @@ def test_a_mass_of_1e308_in_a_vehicle_built_in_code_is_a_typed_equilibrium_error
 
 def test_a_vehicle_that_tips_or_crushes_its_tyres_has_no_equilibrium(tmp_path):
     d = default_dict()
-    d["masses"]["m_axle"] = 20000.0                 # a heavy axle housing far behind the rear axle
+    d["masses"]["m_axle"] = 20000.0  # a heavy axle housing far behind the rear axle
     d["geometry"]["x_axle_cog"] = -20.0
     d["inertias"]["I_axle"] = [2000.0, 2000.0, 2000.0]
     with pytest.raises(NoEquilibriumError, match="tips"):
@@ -230,14 +245,27 @@ def test_a_vehicle_that_tips_or_crushes_its_tyres_has_no_equilibrium(tmp_path):
         oh.equilibrium(vehicle_from_dict(d, source="soft.toml", base_dir=DATA))
 
 
-@pytest.mark.parametrize("toml_value, exc", [
-    ("true", InvalidValueError), ("false", InvalidValueError),            # a bool is an int in Python
-    ("1979-05-27", InvalidValueError), ("1979-05-27T07:32:00Z", InvalidValueError), ("07:32:00", InvalidValueError),
-    ("{ value = 4490.0 }", InvalidValueError), ("[4490.0]", InvalidValueError), ('"heavy"', InvalidValueError),
-    ("nan", InvalidValueError), ("inf", InvalidValueError), ("-inf", InvalidValueError),
-    ("0.0", InvalidValueError), ("-4490.0", InvalidValueError), ('"4490 parsec"', UnitError),
-    ('"4490 m"', UnitError), ('"' + "9" * 200 + ' kg"', InvalidValueError),
-])
+@pytest.mark.parametrize(
+    "toml_value, exc",
+    [
+        ("true", InvalidValueError),
+        ("false", InvalidValueError),  # a bool is an int in Python
+        ("1979-05-27", InvalidValueError),
+        ("1979-05-27T07:32:00Z", InvalidValueError),
+        ("07:32:00", InvalidValueError),
+        ("{ value = 4490.0 }", InvalidValueError),
+        ("[4490.0]", InvalidValueError),
+        ('"heavy"', InvalidValueError),
+        ("nan", InvalidValueError),
+        ("inf", InvalidValueError),
+        ("-inf", InvalidValueError),
+        ("0.0", InvalidValueError),
+        ("-4490.0", InvalidValueError),
+        ('"4490 parsec"', UnitError),
+        ('"4490 m"', UnitError),
+        ('"' + "9" * 200 + ' kg"', InvalidValueError),
+    ],
+)
 def test_a_mass_that_is_not_a_mass(tmp_path, toml_value, exc):
     err = load_error(write(tmp_path, replaced("m_sp = 4490.0", f"m_sp = {toml_value}")), exc)
     assert err.field == "masses.m_sp"
@@ -270,10 +298,13 @@ def test_hardpoints_that_cannot_assemble():
     assert "cannot assemble" in err.reason
 
 
-@pytest.mark.parametrize("body, tensor", [
-    ("I_wishbone_up", [420000.0, 420000.0, 800000.0]),   # kg*mm^2 written as kg*m^2: 120 m radius of gyration
-    ("I_axle", [1e-9, 1e-9, 1e-9]),                       # a 380 kg housing as small as a grain of sand
-])
+@pytest.mark.parametrize(
+    "body, tensor",
+    [
+        ("I_wishbone_up", [420000.0, 420000.0, 800000.0]),  # kg*mm^2 written as kg*m^2: 120 m radius of gyration
+        ("I_axle", [1e-9, 1e-9, 1e-9]),  # a 380 kg housing as small as a grain of sand
+    ],
+)
 def test_an_inertia_that_does_not_fit_its_mass(body, tensor):
     d = default_dict()
     d["inertias"][body] = tensor
@@ -284,8 +315,11 @@ def test_an_inertia_that_does_not_fit_its_mass(body, tensor):
 def test_a_damper_table_of_a_million_points_is_refused_quickly_and_shortly():
     d = default_dict()
     n = 1_000_000
-    d["front_suspension"]["damper"] = {"type": "table", "velocity": [float(i) for i in range(n)],
-                                       "force": [float(i) for i in range(n)]}
+    d["front_suspension"]["damper"] = {
+        "type": "table",
+        "velocity": [float(i) for i in range(n)],
+        "force": [float(i) for i in range(n)],
+    }
     err = dict_error(d, InvalidValueError, "front_suspension.damper.velocity")
     assert str(MAX_TABLE_POINTS) in err.reason
 
@@ -294,8 +328,9 @@ def test_a_damper_table_of_a_million_points_is_refused_quickly_and_shortly():
 def test_a_damper_table_too_long_in_a_file(tmp_path, n, exc):
     """Past the maximum a table is refused; a million points make the file too large to be read."""
     values = ",".join(["1"] * n)
-    text = replaced('type = "linear"\ncoefficient = 7100.0',
-                    f'type = "table"\nvelocity = [{values}]\nforce = [{values}]')
+    text = replaced(
+        'type = "linear"\ncoefficient = 7100.0', f'type = "table"\nvelocity = [{values}]\nforce = [{values}]'
+    )
     err = load_error(write(tmp_path, text), exc)
     assert err.field == ("front_suspension.damper.velocity" if exc is InvalidValueError else "file")
 
@@ -311,8 +346,10 @@ def test_an_unknown_key_that_is_long_or_holds_a_newline_stays_one_line(tmp_path)
 
 def test_a_huge_integer_in_the_strut():
     d = dict(oh.load_vehicle("hydro").raw)
-    d["front_suspension"] = {**d["front_suspension"],
-                             "strut": {**d["front_suspension"]["strut"], "piston_diameter": 10 ** 400}}
+    d["front_suspension"] = {
+        **d["front_suspension"],
+        "strut": {**d["front_suspension"]["strut"], "piston_diameter": 10**400},
+    }
     dict_error(d, InvalidValueError, "front_suspension.strut.piston_diameter")
 
 
@@ -323,6 +360,7 @@ def test_every_number_of_the_schema_has_a_physical_range():
                 yield from walk(spec, f"{prefix}{key}.")
             elif isinstance(spec, Field) and spec.kind in ("number", "vector3", "array", "tensor3"):
                 yield f"{prefix}{key}", spec
+
     for name, spec in walk(SCHEMA):
         assert spec.low is not None and spec.high is not None and spec.low <= spec.high, name
         if spec.check == "positive":

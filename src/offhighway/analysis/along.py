@@ -7,6 +7,7 @@ the run leaves the inputs it applied last (rack, drive and brake torque,
 post displacements) in its parameter array, so the linearisation sees
 exactly the inputs of that instant, held (the driver is not part of ``x``).
 """
+
 from __future__ import annotations
 
 import math
@@ -48,6 +49,7 @@ class RunSampler:
 
     def __init__(self, vehicle, maneuver, *, setup=None, method: str = REF_METHOD, step: float = REF_STEP):
         from ..realtime import RealtimeRun
+
         self.vehicle, self.maneuver = vehicle, maneuver
         self.run = RealtimeRun(vehicle, maneuver, method=method, step=step, setup=setup)
         self.setup = self.run.setup
@@ -58,14 +60,16 @@ class RunSampler:
         """(t_k, x, p) at the step nearest ``t``: the state and the parameter array with that step's
         inputs (the run leaves the inputs it applied last in its parameter array)."""
         from ..errors import SimulationError
+
         k = int(min(max(round(t / self.step), 0), self.n_steps))
         run = self.run
         run.reset()
         try:
             run.advance(k, every=max(k, 1))
         except SimulationError as exc:
-            raise SimulationError(f"stability analysis: the reference run ({self.method}, h = {self.step:g} s) "
-                                  f"stopped: {exc}") from exc
+            raise SimulationError(
+                f"stability analysis: the reference run ({self.method}, h = {self.step:g} s) stopped: {exc}"
+            ) from exc
         return k * self.step, run.get_state(), run.p.copy()
 
 
@@ -73,6 +77,7 @@ def lag_rates(t, x, p) -> np.ndarray:
     """The tyre lag decay rates |Vx|/sigma (fl..rr longitudinal, then lateral) the semi-implicit step uses."""
     from ..realtime.model import evaluate
     from ..realtime.outputs import N_OUT
+
     aux = np.zeros(8)
     evaluate(float(t), np.asarray(x, dtype=float), np.array(p, dtype=float), np.zeros(N_OUT), False, aux)
     return aux
@@ -82,12 +87,21 @@ def linearize(t, x, p, jac_method: str = "central") -> Linearization:
     """Linearise the real-time model at ``(t, x, p)``."""
     J = rt_jacobian(t, x, p, jac_method)
     ms = compute_modes(J)
-    return Linearization(float(t), np.asarray(x).copy(), np.array(p), J, np.linalg.eigvals(J), ms,
-                         lag_rates(t, x, p), float(x[6]))
+    return Linearization(
+        float(t), np.asarray(x).copy(), np.array(p), J, np.linalg.eigvals(J), ms, lag_rates(t, x, p), float(x[6])
+    )
 
 
-def linearize_run(vehicle, maneuver, n: int = 5, *, times=None, setup=None, jac_method: str = "central",
-                  sampler: RunSampler | None = None) -> list[Linearization]:
+def linearize_run(
+    vehicle,
+    maneuver,
+    n: int = 5,
+    *,
+    times=None,
+    setup=None,
+    jac_method: str = "central",
+    sampler: RunSampler | None = None,
+) -> list[Linearization]:
     """Linearisations at ``n`` times evenly spread over the maneuver (or at ``times``)."""
     if times is None:
         if n < 1:
@@ -107,13 +121,18 @@ class MethodLimit:
     h: float
     t: float | None
     mode: Mode | None
-    per_time: list = field(default_factory=list)     # [(t, h, mode name)]
+    per_time: list = field(default_factory=list)  # [(t, h, mode name)]
 
     def to_dict(self) -> dict:
-        return {"method": self.method, "h_max_s": self.h if math.isfinite(self.h) else None, "time_s": self.t,
-                "mode": None if self.mode is None else self.mode.to_dict(),
-                "per_time": [{"t_s": t, "h_max_s": h if math.isfinite(h) else None, "mode": m}
-                             for t, h, m in self.per_time]}
+        return {
+            "method": self.method,
+            "h_max_s": self.h if math.isfinite(self.h) else None,
+            "time_s": self.t,
+            "mode": None if self.mode is None else self.mode.to_dict(),
+            "per_time": [
+                {"t_s": t, "h_max_s": h if math.isfinite(h) else None, "mode": m} for t, h, m in self.per_time
+            ],
+        }
 
 
 def step_limit(lin: Linearization, method: str):
@@ -134,7 +153,7 @@ def _mode_for(lin, idx):
     if idx is None:
         return None
     m = mode_of(lin.modes, idx)
-    if m is None:   # the conjugate
+    if m is None:  # the conjugate
         j = int(np.argmin(np.abs(lin.eigenvalues - np.conj(lin.eigenvalues[idx]))))
         m = mode_of(lin.modes, j)
     return m
@@ -179,7 +198,7 @@ def _scale_tir(text: str, key: str, factor: float) -> str:
     m = pat.search(text)
     if m is None:
         raise InvalidValueError("<tyre file>", key, None, "not found in the .tir file")
-    return text[:m.start(2)] + repr(float(m.group(2)) * factor) + text[m.end(2):]
+    return text[: m.start(2)] + repr(float(m.group(2)) * factor) + text[m.end(2) :]
 
 
 def _scaled(obj, factor):
@@ -191,9 +210,10 @@ def _scaled(obj, factor):
 def modified_vehicle(vehicle, spec, factor: float, workdir: Path):
     """``vehicle`` with the parameter ``spec`` (see :data:`PARAMETERS`) multiplied by ``factor``."""
     from ..vehicle.loader import vehicle_from_dict
+
     data = deepcopy(dict(vehicle.raw))
     base = Path(vehicle.source).parent
-    for axle in ("front", "rear"):                  # the tyre files; the table's pressures stay
+    for axle in ("front", "rear"):  # the tyre files; the table's pressures stay
         data["tires"][axle] = str((base / data["tires"][axle]).resolve())
     if spec[0] == "tir":
         axle, key = spec[1], spec[2]
@@ -212,14 +232,17 @@ def modified_vehicle(vehicle, spec, factor: float, workdir: Path):
 @dataclass
 class Sensitivity:
     parameter: str
-    d_lambda: complex          # d lambda / d ln(parameter)  [1/s per 100 %]
-    d_h_rel: float             # d ln(h_max) / d ln(parameter)
+    d_lambda: complex  # d lambda / d ln(parameter)  [1/s per 100 %]
+    d_h_rel: float  # d ln(h_max) / d ln(parameter)
     lam_minus: complex
     lam_plus: complex
 
     def to_dict(self):
-        return {"parameter": self.parameter, "dlambda_dlnp_per_s": [self.d_lambda.real, self.d_lambda.imag],
-                "dlnh_dlnp": self.d_h_rel}
+        return {
+            "parameter": self.parameter,
+            "dlambda_dlnp_per_s": [self.d_lambda.real, self.d_lambda.imag],
+            "dlnh_dlnp": self.d_h_rel,
+        }
 
 
 def _track(lin: Linearization, ref: Mode) -> complex:
@@ -229,7 +252,8 @@ def _track(lin: Linearization, ref: Mode) -> complex:
         if abs(m.eigenvalue.imag) > 0 and m.eigenvalue.imag < 0:
             continue
         mac = abs(np.vdot(m.participation, ref.participation)) / (
-            np.linalg.norm(m.participation) * np.linalg.norm(ref.participation) + 1e-300)
+            np.linalg.norm(m.participation) * np.linalg.norm(ref.participation) + 1e-300
+        )
         d = abs(m.eigenvalue - ref.eigenvalue) / max(abs(ref.eigenvalue), 1e-12)
         s = d + (1.0 - mac)
         if s < score:
@@ -237,14 +261,16 @@ def _track(lin: Linearization, ref: Mode) -> complex:
     return best
 
 
-def sensitivities(vehicle, maneuver, t: float, ref_mode: Mode, method: str = "rk4", rel: float = 0.05,
-                  parameters=None, kc=None) -> list[Sensitivity]:
+def sensitivities(
+    vehicle, maneuver, t: float, ref_mode: Mode, method: str = "rk4", rel: float = 0.05, parameters=None, kc=None
+) -> list[Sensitivity]:
     """How each parameter moves the critical eigenvalue at time ``t``: central difference over +-``rel``.
 
     Each variant is rebuilt from the modified vehicle file (a modified ``.tir`` copy for tyre
     parameters), run to ``t`` and re-linearised; the critical eigenvalue is followed by nearness
     and participation (MAC).  Sorted by |d ln h_max / d ln p| (for ``method``), largest first."""
     from .. import realtime
+
     params = PARAMETERS if parameters is None else {k: PARAMETERS[k] for k in parameters}
     out = []
     with tempfile.TemporaryDirectory(prefix="oh-sens-") as wd:
@@ -258,8 +284,11 @@ def sensitivities(vehicle, maneuver, t: float, ref_mode: Mode, method: str = "rk
                 lams.append(lam)
                 hs.append(_ray_h(lam, method))
             dl = (lams[1] - lams[0]) / (math.log(1 + rel) - math.log(1 - rel))
-            dh = ((math.log(hs[1]) - math.log(hs[0])) / (math.log(1 + rel) - math.log(1 - rel))
-                  if all(h > 0 and math.isfinite(h) for h in hs) else math.nan)
+            dh = (
+                (math.log(hs[1]) - math.log(hs[0])) / (math.log(1 + rel) - math.log(1 - rel))
+                if all(h > 0 and math.isfinite(h) for h in hs)
+                else math.nan
+            )
             out.append(Sensitivity(name, complex(dl), dh, complex(lams[0]), complex(lams[1])))
     out.sort(key=lambda s: -(abs(s.d_h_rel) if math.isfinite(s.d_h_rel) else abs(s.d_lambda)))
     return out
@@ -281,7 +310,8 @@ class StabilityReport:
     def to_dict(self) -> dict:
         lim = self.limits[self.method]
         return {
-            "maneuver": self.maneuver, "method": self.method,
+            "maneuver": self.maneuver,
+            "method": self.method,
             "linearization_times_s": [l.t for l in self.lins],
             "h_max_s": {m: (v.h if math.isfinite(v.h) else None) for m, v in self.limits.items()},
             "limits": {m: v.to_dict() for m, v in self.limits.items()},
@@ -289,13 +319,24 @@ class StabilityReport:
             "sensitivities": [s.to_dict() for s in self.sensitivities],
             "neutral_or_unstable": [
                 {"t_s": l.t, "modes": [m.to_dict(top=3) for m in l.modes if m.kind in ("neutral", "unstable")]}
-                for l in self.lins],
-            "modes": [{"t_s": l.t, "speed_m_s": l.speed, "modes": [m.to_dict(top=3) for m in l.modes]} for l in self.lins],
+                for l in self.lins
+            ],
+            "modes": [
+                {"t_s": l.t, "speed_m_s": l.speed, "modes": [m.to_dict(top=3) for m in l.modes]} for l in self.lins
+            ],
         }
 
 
-def analyse(vehicle, maneuver, *, method: str = "rk4", n: int = 5, methods=ALL_METHODS,
-            with_sensitivities: bool = True, parameters=None) -> StabilityReport:
+def analyse(
+    vehicle,
+    maneuver,
+    *,
+    method: str = "rk4",
+    n: int = 5,
+    methods=ALL_METHODS,
+    with_sensitivities: bool = True,
+    parameters=None,
+) -> StabilityReport:
     """Linearise ``maneuver`` at ``n`` times; largest stable step per method; sensitivities for ``method``."""
     if method not in ALL_METHODS:
         raise InvalidValueError("<argument>", "method", method, f"one of {list(ALL_METHODS)}")
@@ -305,8 +346,9 @@ def analyse(vehicle, maneuver, *, method: str = "rk4", n: int = 5, methods=ALL_M
     rep = StabilityReport(maneuver.name, method, lins, lim)
     crit = lim[method]
     if with_sensitivities and crit.mode is not None:
-        rep.sensitivities = sensitivities(vehicle, maneuver, crit.t, crit.mode, method, parameters=parameters,
-                                          kc=sampler.setup.kc)
+        rep.sensitivities = sensitivities(
+            vehicle, maneuver, crit.t, crit.mode, method, parameters=parameters, kc=sampler.setup.kc
+        )
     return rep
 
 
@@ -317,5 +359,7 @@ def explain_divergence(exc, lins: list[Linearization]) -> str:
     m = suspect_mode(lin.modes, exc.state)
     if m is None:
         return f"state '{exc.state}' (no constrained mode found)"
-    return (f"mode '{m.name}' (lambda = {m.eigenvalue.real:.4g}{m.eigenvalue.imag:+.4g}j, "
-            f"{m.freq_hz:.2f} Hz, zeta {m.zeta:.3f}) -- the state '{exc.state}' participates most in it")
+    return (
+        f"mode '{m.name}' (lambda = {m.eigenvalue.real:.4g}{m.eigenvalue.imag:+.4g}j, "
+        f"{m.freq_hz:.2f} Hz, zeta {m.zeta:.3f}) -- the state '{exc.state}' participates most in it"
+    )

@@ -15,6 +15,7 @@ estimates are offered, and their agreement is the accuracy test:
 slips 1e-2, angles 0.1 rad, velocities 1 m/s ...), so that a state near zero
 is still perturbed by a meaningful amount.
 """
+
 from __future__ import annotations
 
 from typing import Callable
@@ -73,25 +74,26 @@ def jacobian(f, x, method: str = "central", **kw) -> np.ndarray:
     """``df/dx`` at ``x`` by ``method`` = ``"central"`` or ``"richardson"``."""
     if method not in METHODS:
         from ..errors import InvalidValueError
+
         raise InvalidValueError("<argument>", "jacobian method", method, f"one of {list(METHODS)}")
     return METHODS[method](f, x, **kw)
 
 
 def _state_scales() -> np.ndarray:
-    from ..realtime.layout import (N_STATES_STRUT, X_ALP, X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_STRUT, X_VEL,
-                                   X_W)
+    from ..realtime.layout import N_STATES_STRUT, X_ALP, X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_STRUT, X_VEL, X_W
+
     s = np.ones(N_STATES_STRUT)
-    s[X_POS:X_POS + 3] = 1.0          # m
-    s[X_ANG:X_ANG + 3] = 0.1          # rad
-    s[X_VEL:X_VEL + 3] = 1.0          # m/s
-    s[X_OMG:X_OMG + 3] = 0.1          # rad/s
-    s[X_S:X_S + 2] = 0.01             # m
-    s[X_SD:X_SD + 2] = 0.1            # m/s
-    s[X_W:X_W + 4] = 1.0              # rad/s
-    s[X_KAP:X_KAP + 4] = 0.01         # -
-    s[X_ALP:X_ALP + 4] = 0.01         # rad
-    for side in range(2):             # struts: gas temperatures [K], oil added [m^3]
-        s[X_STRUT + 3 * side:X_STRUT + 3 * side + 3] = (1.0, 1.0, 1e-5)
+    s[X_POS : X_POS + 3] = 1.0  # m
+    s[X_ANG : X_ANG + 3] = 0.1  # rad
+    s[X_VEL : X_VEL + 3] = 1.0  # m/s
+    s[X_OMG : X_OMG + 3] = 0.1  # rad/s
+    s[X_S : X_S + 2] = 0.01  # m
+    s[X_SD : X_SD + 2] = 0.1  # m/s
+    s[X_W : X_W + 4] = 1.0  # rad/s
+    s[X_KAP : X_KAP + 4] = 0.01  # -
+    s[X_ALP : X_ALP + 4] = 0.01  # rad
+    for side in range(2):  # struts: gas temperatures [K], oil added [m^3]
+        s[X_STRUT + 3 * side : X_STRUT + 3 * side + 3] = (1.0, 1.0, 1e-5)
     return s
 
 
@@ -104,8 +106,9 @@ def rt_jacobian(t: float, x, p, method: str = "central", rel: float | None = Non
     """Jacobian of the real-time model's ``rhs(t, x, p)`` with respect to its states (28, or 34 with
     struts; inputs in ``p`` held)."""
     from ..realtime.model import rhs
-    pp = np.array(p, dtype=float)        # rhs must not see a parameter array shared with a running loop
-    kw = {"scale": STATE_SCALES[:np.asarray(x).size]}
+
+    pp = np.array(p, dtype=float)  # rhs must not see a parameter array shared with a running loop
+    kw = {"scale": STATE_SCALES[: np.asarray(x).size]}
     if rel is not None:
         kw["rel"] = rel
     return jacobian(lambda xx: rhs(float(t), xx, pp), np.asarray(x, dtype=float), method, **kw)

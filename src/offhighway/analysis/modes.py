@@ -16,6 +16,7 @@ position and velocity of one motion belong together, so a mode is named by
 the group with the largest summed participation ("chassis heave",
 "front-left tyre lateral relaxation", "front-left wheel hop" ...).
 """
+
 from __future__ import annotations
 
 import math
@@ -27,8 +28,8 @@ WHEELS = ("front-left", "front-right", "rear-left", "rear-right")
 
 
 def _groups():
-    from ..realtime.layout import (N_STATES_STRUT, X_ALP, X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_STRUT, X_VEL,
-                                   X_W)
+    from ..realtime.layout import N_STATES_STRUT, X_ALP, X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_STRUT, X_VEL, X_W
+
     g = [""] * N_STATES_STRUT
     for k, name in enumerate(("chassis longitudinal", "chassis lateral", "chassis heave")):
         g[X_POS + k] = name
@@ -53,6 +54,7 @@ def _groups():
 def rt_state_names(n: int = 28) -> tuple[str, ...]:
     """The real-time model's first ``n`` state names (28; 34 with hydro-pneumatic struts)."""
     from ..realtime.layout import STATE_NAMES
+
     return tuple(STATE_NAMES[:n])
 
 
@@ -77,16 +79,23 @@ class Mode:
     name: str
     kind: str = ""
     pair: bool = False
-    contributions: list = field(default_factory=list)    # [(state name, participation)], largest first
-    groups: list = field(default_factory=list)           # [(group name, participation)], largest first
+    contributions: list = field(default_factory=list)  # [(state name, participation)], largest first
+    groups: list = field(default_factory=list)  # [(group name, participation)], largest first
 
     def to_dict(self, top: int = 5) -> dict:
-        return {"index": self.index, "name": self.name, "kind": self.kind,
-                "eigenvalue_per_s": [self.eigenvalue.real, self.eigenvalue.imag], "pair": self.pair,
-                "omega_n_rad_s": self.omega_n, "freq_hz": self.freq_hz, "damped_freq_hz": self.damped_freq_hz,
-                "zeta": self.zeta if math.isfinite(self.zeta) else None,
-                "states": [[n, float(v)] for n, v in self.contributions[:top]],
-                "groups": [[n, float(v)] for n, v in self.groups[:3]]}
+        return {
+            "index": self.index,
+            "name": self.name,
+            "kind": self.kind,
+            "eigenvalue_per_s": [self.eigenvalue.real, self.eigenvalue.imag],
+            "pair": self.pair,
+            "omega_n_rad_s": self.omega_n,
+            "freq_hz": self.freq_hz,
+            "damped_freq_hz": self.damped_freq_hz,
+            "zeta": self.zeta if math.isfinite(self.zeta) else None,
+            "states": [[n, float(v)] for n, v in self.contributions[:top]],
+            "groups": [[n, float(v)] for n, v in self.groups[:3]],
+        }
 
 
 def eigen(J: np.ndarray):
@@ -114,10 +123,14 @@ def participation_factors(V: np.ndarray, W: np.ndarray) -> np.ndarray:
 def modes(J: np.ndarray, state_names=None, groups=None, *, conjugate_pairs: bool = True) -> list[Mode]:
     """The eigenmodes of ``J``, fastest (largest |lambda|) first; a conjugate pair is one mode."""
     from .stability import classify
+
     lam, V, W = eigen(J)
     n = lam.size
-    names = list(state_names) if state_names is not None else (list(rt_state_names(n)) if n in RT_SIZES
-                                                                  else [f"x{k}" for k in range(n)])
+    names = (
+        list(state_names)
+        if state_names is not None
+        else (list(rt_state_names(n)) if n in RT_SIZES else [f"x{k}" for k in range(n)])
+    )
     grp = list(groups) if groups is not None else (list(STATE_GROUPS[:n]) if n in RT_SIZES else names)
     P = participation_factors(V, W)
     kinds = classify(lam)
@@ -137,8 +150,23 @@ def modes(J: np.ndarray, state_names=None, groups=None, *, conjugate_pairs: bool
             gsum[grp[k]] = gsum.get(grp[k], 0.0) + float(P[k, i])
         gs = sorted(gsum.items(), key=lambda t: -t[1])
         name = gs[0][0] if gs[1][1] < 0.6 * gs[0][1] else f"{gs[0][0]} + {gs[1][0]}"
-        out.append(Mode(i, l, wn, zeta, wn / (2 * math.pi), abs(l.imag) / (2 * math.pi), shape, P[:, i], name,
-                        str(kinds[i]), abs(l.imag) > 0, contrib, gs))
+        out.append(
+            Mode(
+                i,
+                l,
+                wn,
+                zeta,
+                wn / (2 * math.pi),
+                abs(l.imag) / (2 * math.pi),
+                shape,
+                P[:, i],
+                name,
+                str(kinds[i]),
+                abs(l.imag) > 0,
+                contrib,
+                gs,
+            )
+        )
     out.sort(key=lambda m: -m.omega_n)
     return out
 

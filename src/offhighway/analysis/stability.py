@@ -39,6 +39,7 @@ eigenvalue of ``M(h)`` from ``1 + h lambda_i`` by continuation in ``h``.  The
 same routine applied to the explicit methods' ``R(hJ)`` cross-checks the ray
 result.
 """
+
 from __future__ import annotations
 
 import math
@@ -67,11 +68,15 @@ def _check_method(method: str, need_polynomial: bool = True) -> None:
     if method in AMPLIFICATION:
         return
     if method in ALL_METHODS and need_polynomial:
-        raise InvalidValueError("<argument>", "method", method,
-                                "the semi-implicit method's stability region is not a function of the "
-                                "eigenvalues alone (it treats positions, velocities and tyre lags differently); "
-                                "use offhighway.analysis.map_stable_step(jacobian, 'semi-implicit', lag_rates=...) "
-                                f"or one of {sorted(AMPLIFICATION)}")
+        raise InvalidValueError(
+            "<argument>",
+            "method",
+            method,
+            "the semi-implicit method's stability region is not a function of the "
+            "eigenvalues alone (it treats positions, velocities and tyre lags differently); "
+            "use offhighway.analysis.map_stable_step(jacobian, 'semi-implicit', lag_rates=...) "
+            f"or one of {sorted(AMPLIFICATION)}",
+        )
     raise InvalidValueError("<argument>", "method", method, f"one of {list(ALL_METHODS)}")
 
 
@@ -92,16 +97,16 @@ def ray_exit(direction: complex, method: str) -> float:
     ``inf`` if it never leaves (cannot happen for a polynomial region)."""
     _check_method(method)
     d = complex(direction)
-    a = np.array([c * d ** k for k, c in enumerate(AMPLIFICATION[method])])   # ascending in r
-    b = np.real(np.convolve(a, np.conj(a)))                                  # |R(r d)|^2, ascending
+    a = np.array([c * d**k for k, c in enumerate(AMPLIFICATION[method])])  # ascending in r
+    b = np.real(np.convolve(a, np.conj(a)))  # |R(r d)|^2, ascending
     b[0] -= 1.0
-    g = b[1:]                                                                # g(r) / r, ascending
+    g = b[1:]  # g(r) / r, ascending
     scale = np.max(np.abs(g))
     g = np.where(np.abs(g) < 1e-14 * scale, 0.0, g)
     nz = np.flatnonzero(g)
     if nz.size == 0:
         return math.inf
-    if g[nz[0]] > 0:            # g > 0 right after r = 0: outside immediately
+    if g[nz[0]] > 0:  # g > 0 right after r = 0: outside immediately
         return 0.0
     roots = np.roots(g[::-1])
     cand = sorted(float(r.real) for r in roots if abs(r.imag) <= 1e-9 * max(1.0, abs(r)) and r.real > 1e-12)
@@ -177,15 +182,20 @@ class StepLimit:
 
     def to_dict(self) -> dict:
         lam = self.eigenvalue
-        return {"method": self.method, "h_max_s": None if not math.isfinite(self.h) else self.h,
-                "limiting_index": self.index,
-                "limiting_eigenvalue_per_s": None if lam is None else [lam.real, lam.imag],
-                "neutral": [int(i) for i in self.neutral], "unstable": [int(i) for i in self.unstable],
-                "note": self.note}
+        return {
+            "method": self.method,
+            "h_max_s": None if not math.isfinite(self.h) else self.h,
+            "limiting_index": self.index,
+            "limiting_eigenvalue_per_s": None if lam is None else [lam.real, lam.imag],
+            "neutral": [int(i) for i in self.neutral],
+            "unstable": [int(i) for i in self.unstable],
+            "note": self.note,
+        }
 
 
-def max_stable_step(eigenvalues: Sequence[complex], method: str, *, zero_tol: float = ZERO_TOL,
-                    marginal_tol: float = MARGINAL_TOL) -> StepLimit:
+def max_stable_step(
+    eigenvalues: Sequence[complex], method: str, *, zero_tol: float = ZERO_TOL, marginal_tol: float = MARGINAL_TOL
+) -> StepLimit:
     """The largest ``h`` with ``h lambda`` inside ``method``'s stability region for every constrained eigenvalue.
 
     A pure function of the eigenvalues (``method`` one of ``"euler"``, ``"heun"``, ``"rk3"``,
@@ -208,7 +218,7 @@ def max_stable_step(eigenvalues: Sequence[complex], method: str, *, zero_tol: fl
             d = complex(0.0, math.copysign(1.0, l.imag))
         else:
             continue
-        key = complex(round(d.real, 15), round(abs(d.imag), 15))   # the region is symmetric about the real axis
+        key = complex(round(d.real, 15), round(abs(d.imag), 15))  # the region is symmetric about the real axis
         if key not in cache:
             cache[key] = ray_exit(key, method)
         per[i] = cache[key] / abs(l)
@@ -223,13 +233,24 @@ def max_stable_step(eigenvalues: Sequence[complex], method: str, *, zero_tol: fl
         idx = max(ties, key=lambda i: lam[i].imag)
         h = float(per[idx])
         if h == 0.0:
-            note = (f"{method} has no stable step: eigenvalue {lam[idx]:.6g} ({kinds[idx]}) leaves its "
-                    f"stability region for every h > 0")
+            note = (
+                f"{method} has no stable step: eigenvalue {lam[idx]:.6g} ({kinds[idx]}) leaves its "
+                f"stability region for every h > 0"
+            )
     else:
         idx, h = None, math.inf
         note = "no damped or undamped mode: no stability limit from the linearisation"
-    return StepLimit(method, h, idx, lam, per, kinds, [int(i) for i in np.flatnonzero(kinds == KIND_NEUTRAL)],
-                     [int(i) for i in np.flatnonzero(kinds == KIND_UNSTABLE)], note)
+    return StepLimit(
+        method,
+        h,
+        idx,
+        lam,
+        per,
+        kinds,
+        [int(i) for i in np.flatnonzero(kinds == KIND_NEUTRAL)],
+        [int(i) for i in np.flatnonzero(kinds == KIND_UNSTABLE)],
+        note,
+    )
 
 
 def region_grid(method: str, re=(-3.5, 1.0), im=(-3.5, 3.5), n: int = 400):
@@ -240,11 +261,13 @@ def region_grid(method: str, re=(-3.5, 1.0), im=(-3.5, 3.5), n: int = 400):
 
 # ---------------------------------------------------------------- the one-step map
 
+
 def _partition(n: int = 28):
     from ..realtime.layout import X_ALP, X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_STRUT, X_VEL, X_W
+
     pos = [X_POS, X_POS + 1, X_POS + 2, X_ANG, X_ANG + 1, X_ANG + 2, X_S, X_S + 1]
     vel = [X_VEL + k for k in range(3)] + [X_OMG + k for k in range(3)] + [X_SD, X_SD + 1] + [X_W + k for k in range(4)]
-    vel += list(range(X_STRUT, n))           # the struts' states: explicit, as velocities are
+    vel += list(range(X_STRUT, n))  # the struts' states: explicit, as velocities are
     lag = [X_KAP + k for k in range(4)] + [X_ALP + k for k in range(4)]
     return np.array(pos), np.array(vel), np.array(lag)
 
@@ -291,10 +314,10 @@ class MapLimit:
 
     method: str
     h: float
-    index: int | None            # eigenvalue of J whose branch leaves the unit disk first
-    eigenvalues: np.ndarray      # of J
+    index: int | None  # eigenvalue of J whose branch leaves the unit disk first
+    eigenvalues: np.ndarray  # of J
     kinds: np.ndarray
-    spectral_radius: float       # over the constrained branches, just above h (>1)
+    spectral_radius: float  # over the constrained branches, just above h (>1)
     note: str = ""
 
     @property
@@ -303,13 +326,18 @@ class MapLimit:
 
     def to_dict(self) -> dict:
         lam = self.eigenvalue
-        return {"method": self.method, "h_max_s": None if not math.isfinite(self.h) else self.h,
-                "limiting_index": self.index, "limiting_eigenvalue_per_s": None if lam is None else [lam.real, lam.imag],
-                "note": self.note}
+        return {
+            "method": self.method,
+            "h_max_s": None if not math.isfinite(self.h) else self.h,
+            "limiting_index": self.index,
+            "limiting_eigenvalue_per_s": None if lam is None else [lam.real, lam.imag],
+            "note": self.note,
+        }
 
 
 def _match(prev, cur):
     from scipy.optimize import linear_sum_assignment
+
     cost = np.abs(prev[:, None] - cur[None, :])
     r, c = linear_sum_assignment(cost)
     out = np.empty_like(cur)
@@ -317,9 +345,17 @@ def _match(prev, cur):
     return out
 
 
-def map_stable_step(J: np.ndarray, method: str, lag_rates=None, *, h_max: float | None = None,
-                    n_grid: int = 600, tol: float = 1e-7, zero_tol: float = ZERO_TOL,
-                    marginal_tol: float = MARGINAL_TOL) -> MapLimit:
+def map_stable_step(
+    J: np.ndarray,
+    method: str,
+    lag_rates=None,
+    *,
+    h_max: float | None = None,
+    n_grid: int = 600,
+    tol: float = 1e-7,
+    zero_tol: float = ZERO_TOL,
+    marginal_tol: float = MARGINAL_TOL,
+) -> MapLimit:
     """Largest ``h`` for which the linearised one-step map keeps every constrained mode bounded.
 
     Each eigenvalue ``mu_i(h)`` of :func:`amplification_matrix` is tracked from
@@ -336,7 +372,7 @@ def map_stable_step(J: np.ndarray, method: str, lag_rates=None, *, h_max: float 
     big = float(np.max(np.abs(lam[con])))
     small = float(np.min(np.abs(lam[con])))
     h_lo = 1e-4 / big
-    h_hi = (h_max if h_max is not None else 50.0 / small)
+    h_hi = h_max if h_max is not None else 50.0 / small
     grid = np.geomspace(h_lo, h_hi, n_grid)
 
     def branches(h, prev_nu):

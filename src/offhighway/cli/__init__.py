@@ -6,6 +6,7 @@ exit status).  Every verb is a thin layer over one library call.  The convention
 keeps (the library's defaults, ``--json [OUT]``, ``wrote PATH`` on stderr, the exit statuses) are
 ``docs/cli.md``'s and ``tests/test_cli_conventions.py`` checks them over every verb.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -47,11 +48,14 @@ class _Parser(argparse.ArgumentParser):
 
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
-        prog="offhighway",
-        description="Off-highway vehicle dynamics: multibody reference, real-time model, validation.")
+        prog="offhighway", description="Off-highway vehicle dynamics: multibody reference, real-time model, validation."
+    )
     parser.add_argument("--version", action="version", version=f"offhighway {__version__}")
-    parser.add_argument("--dry-run", action="store_true",
-                        help="check the command's arguments and output paths, then stop without running it")
+    parser.add_argument(
+        "--dry-run",
+        action="store_true",
+        help="check the command's arguments and output paths, then stop without running it",
+    )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in VERB_MODULES:
         importlib.import_module(name).register(sub)
@@ -62,8 +66,12 @@ def build_parser() -> argparse.ArgumentParser:
 def _add_dry_run(subparsers) -> None:
     """``--dry-run`` after the command too (``offhighway validate ... --dry-run``)."""
     for p in set(subparsers.choices.values()):
-        p.add_argument("--dry-run", action="store_true", default=argparse.SUPPRESS,
-                       help="check the arguments and output paths, then stop without running")
+        p.add_argument(
+            "--dry-run",
+            action="store_true",
+            default=argparse.SUPPRESS,
+            help="check the arguments and output paths, then stop without running",
+        )
         p.set_defaults(command_prog=p.prog)
         for action in p._actions:
             if isinstance(action, argparse._SubParsersAction):
@@ -83,13 +91,13 @@ def _one_line(exc: BaseException) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     line = sys.argv[1:] if argv is None else list(argv)
-    if line == ["--version"]:            # answered before the verbs' modules are imported
+    if line == ["--version"]:  # answered before the verbs' modules are imported
         print(f"offhighway {__version__}")
         return 0
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
-    except SystemExit as exc:            # a rejected argument (status 2), --help, --version (0)
+    except SystemExit as exc:  # a rejected argument (status 2), --help, --version (0)
         return exc.code if isinstance(exc.code, int) else 2
     if not getattr(args, "func", None):
         parser.print_help()
@@ -98,25 +106,27 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{getattr(args, 'command_prog', 'offhighway')}: arguments checked, nothing run (--dry-run)")
         return 0
     import signal
+
     try:
         previous = signal.signal(signal.SIGTERM, _exit_on_sigterm)
-    except ValueError:                   # not the main thread (main() called from a thread)
+    except ValueError:  # not the main thread (main() called from a thread)
         previous = None
     try:
         return int(args.func(args) or 0)
-    except SimulationError as exc:       # the model failed at run time (a divergence, off the road ...)
+    except SimulationError as exc:  # the model failed at run time (a divergence, off the road ...)
         print(f"offhighway: error: {_one_line(exc)}", file=sys.stderr)
         return EXIT_RUN_FAILED
-    except OffhighwayError as exc:       # bad input: an argument, a file
+    except OffhighwayError as exc:  # bad input: an argument, a file
         print(f"offhighway: error: {_one_line(exc)}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    except BrokenPipeError:              # output piped into `head` & co.: stop quietly
+    except BrokenPipeError:  # output piped into `head` & co.: stop quietly
         import os
+
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
         return 0
     finally:
-        if previous is not None:         # main() embedded in a process: give its handler back
+        if previous is not None:  # main() embedded in a process: give its handler back
             signal.signal(signal.SIGTERM, previous)
 
 

@@ -11,6 +11,7 @@ The bounds are documented in ``docs/cli.md``; the library functions behind the c
 their own inputs too (with :class:`~offhighway.errors.InvalidValueError`), these bounds are the
 command line's, chosen so that a typo cannot ask for hours of work or gigabytes of memory.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -35,16 +36,25 @@ def _fail(text: str, reason: str) -> argparse.ArgumentTypeError:
     return argparse.ArgumentTypeError(f"{text!r}: {reason}")
 
 
-def real(low: float | None = None, high: float | None = None, *, unit: str = "",
-         low_open: bool = False, high_open: bool = False):
+def real(
+    low: float | None = None,
+    high: float | None = None,
+    *,
+    unit: str = "",
+    low_open: bool = False,
+    high_open: bool = False,
+):
     """A finite float within ``[low, high]`` (``low_open``/``high_open`` exclude the bound;
     :func:`offhighway.checks.finite_number`)."""
+
     def parse(text: str) -> float:
         try:
-            return finite_number("<argument>", "value", text, low, high, unit=unit, low_open=low_open,
-                                 high_open=high_open)
+            return finite_number(
+                "<argument>", "value", text, low, high, unit=unit, low_open=low_open, high_open=high_open
+            )
         except InvalidValueError as exc:
             raise _fail(text, exc.reason) from None
+
     parse.__name__ = "number"
     return parse
 
@@ -54,6 +64,7 @@ _number = real()
 
 def integer(low: int, high: int):
     """An integer within ``[low, high]``."""
+
     def parse(text: str) -> int:
         try:
             value = int(str(text).strip())
@@ -62,6 +73,7 @@ def integer(low: int, high: int):
         if not low <= value <= high:
             raise _fail(text, f"must be an integer from {low} to {high}")
         return value
+
     parse.__name__ = "integer"
     return parse
 
@@ -87,6 +99,7 @@ def real_list(low: float, high: float, *, unit: str = "", low_open: bool = False
         if len(items) > max_items:
             raise _fail(text, f"at most {max_items} values")
         return [one(s) for s in items]
+
     parse.__name__ = "list"
     return parse
 
@@ -112,6 +125,7 @@ def grid(text: str) -> tuple[float, float, int]:
 def names(known, *, allow_all: bool = True):
     """Comma-separated names out of ``known`` (a callable returning them, or a sequence);
     ``all`` too when ``allow_all``.  Returns the list, in the order given."""
+
     def parse(text: str) -> list[str]:
         choices = list(known() if callable(known) else known)
         out = []
@@ -125,6 +139,7 @@ def names(known, *, allow_all: bool = True):
         if not out:
             raise _fail(text, "give at least one name")
         return out
+
     parse.__name__ = "name"
     return parse
 
@@ -133,6 +148,7 @@ def names(known, *, allow_all: bool = True):
 def _guarded(parse, verb: str = "written"):
     """``parse`` with the OS's own refusals (name too long, a NUL byte, ...) as argument errors
     (``cannot be <verb> (reason)``)."""
+
     def checked(text: str):
         try:
             return parse(text)
@@ -141,6 +157,7 @@ def _guarded(parse, verb: str = "written"):
                 raise
             reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
             raise _fail(text, f"cannot be {verb} ({reason})") from None
+
     checked.__name__ = parse.__name__
     return checked
 
@@ -148,6 +165,7 @@ def _guarded(parse, verb: str = "written"):
 def output_file(formats: tuple[str, ...] | None = None, *, default_format: str | None = None):
     """An output file path that can be written, with a suffix out of ``formats`` (lower-case,
     without the dot; None: any).  ``default_format``: the format a name without a suffix gets."""
+
     def parse(text: str) -> Path:
         if not str(text).strip():
             raise _fail(text, "empty path")
@@ -157,14 +175,17 @@ def output_file(formats: tuple[str, ...] | None = None, *, default_format: str |
         if formats is not None:
             suffix = path.suffix[1:].lower() or (default_format or "")
             if suffix not in formats:
-                raise _fail(text, f"unknown format {path.suffix or '(no suffix)'!r}; "
-                                  f"one of {', '.join('.' + f for f in formats)}")
+                raise _fail(
+                    text,
+                    f"unknown format {path.suffix or '(no suffix)'!r}; one of {', '.join('.' + f for f in formats)}",
+                )
         why = why_not_writable(path.parent if str(path.parent) else Path("."))
         if why:
             raise _fail(text, f"cannot be written: {why}")
         if len(path.name.encode()) > os.pathconf(path.parent if path.parent.exists() else ".", "PC_NAME_MAX"):
             raise _fail(text, "cannot be written (file name too long)")
         return path
+
     parse.__name__ = "output file"
     return _guarded(parse)
 
@@ -205,18 +226,23 @@ def figure_file(text: str) -> Path:
 def input_file(what: str, formats: tuple[str, ...] | None = None):
     """An input file that exists and is a regular file (its content is the reader's to check),
     with a suffix out of ``formats`` (lower-case, without the dot; None: any)."""
+
     def parse(text: str) -> Path:
         path = Path(text)
         if not str(text).strip():
             raise _fail(text, "empty path")
         if formats is not None and path.suffix[1:].lower() not in formats:
-            raise _fail(text, f"unknown format {path.suffix or '(no suffix)'!r} for a {what}; "
-                              f"one of {', '.join('.' + f for f in formats)}")
+            raise _fail(
+                text,
+                f"unknown format {path.suffix or '(no suffix)'!r} for a {what}; "
+                f"one of {', '.join('.' + f for f in formats)}",
+            )
         if not path.exists():
             raise _fail(text, f"no such {what}")
         if not path.is_file():
             raise _fail(text, f"not a {what} (a folder or a special file)")
         return path
+
     parse.__name__ = what
     return _guarded(parse, "read")
 
@@ -229,14 +255,21 @@ def vehicle_option(parser, what: str = "vehicle") -> None:
     """The ``--vehicle F`` option, the same on every verb: a vehicle file or a bundled name, by
     default the bundled default tractor (:data:`DEFAULT_VEHICLE`)."""
     from ..vehicle.loader import BUNDLED
-    parser.add_argument("--vehicle", metavar="F", type=vehicle, default=DEFAULT_VEHICLE,
-                        help=f"{what}: a vehicle TOML file or a bundled name ({', '.join(BUNDLED)}; default: the "
-                             "bundled default tractor)")
+
+    parser.add_argument(
+        "--vehicle",
+        metavar="F",
+        type=vehicle,
+        default=DEFAULT_VEHICLE,
+        help=f"{what}: a vehicle TOML file or a bundled name ({', '.join(BUNDLED)}; default: the "
+        "bundled default tractor)",
+    )
 
 
 def vehicle(text: str) -> str:
     """``--vehicle``: a bundled vehicle's name or a vehicle file that exists."""
     from ..vehicle.loader import BUNDLED
+
     if text in BUNDLED:
         return text
     return str(input_file(f"vehicle file (or a bundled name: {', '.join(BUNDLED)})")(text))
@@ -246,6 +279,7 @@ def road_spec(text: str) -> str:
     """``--road``: a road spec of valid syntax (:func:`offhighway.road.spec.parse_spec`); a file spec
     names an existing regular file (its content is the reader's to check)."""
     from ..road.spec import parse_spec
+
     try:
         kind, args = parse_spec(text)
     except InvalidValueError as exc:
@@ -259,8 +293,12 @@ def key_value(text: str) -> tuple[str, object]:
     """``--set KEY=VALUE``: a dotted vehicle-file key (``front_suspension.spring.rate``) and its
     value: a finite number (``2.6e5``), or else the text as given (a value with its unit,
     ``'250 N/mm'``, or a name); the vehicle's own validation checks it."""
-    key, value = _split_key_value(text, r"[A-Za-z0-9_-]+(\.[A-Za-z0-9_-]+)*", "front_suspension.spring.rate=2.6e5",
-                                  "a dotted vehicle-file key such as front_suspension.spring.rate")
+    key, value = _split_key_value(
+        text,
+        r"[A-Za-z0-9_-]+(\.[A-Za-z0-9_-]+)*",
+        "front_suspension.spring.rate=2.6e5",
+        "a dotted vehicle-file key such as front_suspension.spring.rate",
+    )
     return key, _number_or_text(text, value)
 
 
@@ -269,6 +307,7 @@ def _split_key_value(text: str, key_pattern: str, example: str, key_is: str) -> 
     both sides are required (else the refusal shows ``example``), and the key must match
     ``key_pattern`` whole (else the refusal says the key is ``key_is``)."""
     import re
+
     key, sep, value = str(text).partition("=")
     key, value = key.strip(), value.strip()
     if not sep or not key or not value:
@@ -283,6 +322,7 @@ def _number_or_text(text: str, value: str) -> object:
     integer stays one; a non-finite one is refused), else the text itself."""
     import math
     import re
+
     try:
         number = float(value)
     except ValueError:
@@ -296,7 +336,9 @@ def option_value(text: str) -> tuple[str, object]:
     """``--set KEY=VALUE`` of a maneuver option (``speed=5``, ``side=right``): a name and its value,
     a number where it reads as one (an integer stays one), ``true``/``false``, else the text; the
     maneuver checks the value."""
-    key, value = _split_key_value(text, r"[A-Za-z_][A-Za-z0-9_]*", "speed=5", "an option name such as speed or duration")
+    key, value = _split_key_value(
+        text, r"[A-Za-z_][A-Za-z0-9_]*", "speed=5", "an option name such as speed or duration"
+    )
     if value.lower() in ("true", "false"):
         return key, value.lower() == "true"
     return key, _number_or_text(text, value)

@@ -1,5 +1,6 @@
 """What every verb writes, one way: JSON to standard output or a file, ``wrote PATH`` on standard
 error for every file written, progress on standard error (docs/cli.md, "Conventions")."""
+
 from __future__ import annotations
 
 import sys
@@ -20,6 +21,7 @@ def emit_json(doc: Any, target: str) -> None:
     """``--json [OUT]``: ``doc`` as JSON on standard output for ``"-"``, else written atomically
     to ``target`` (and ``wrote target`` said)."""
     from ..fileio import emit_json as emit
+
     emit(doc, target)
     if target != "-":
         wrote(target)
@@ -28,8 +30,16 @@ def emit_json(doc: Any, target: str) -> None:
 def json_option(parser, what: str = "the results") -> None:
     """The ``--json [OUT]`` option: print ``what`` as JSON, or write it to OUT (.json)."""
     from .args import json_target
-    parser.add_argument("--json", metavar="OUT", nargs="?", const="-", default=None, type=json_target,
-                        help=f"print {what} as JSON instead of the text (or write it to OUT, a .json file)")
+
+    parser.add_argument(
+        "--json",
+        metavar="OUT",
+        nargs="?",
+        const="-",
+        default=None,
+        type=json_target,
+        help=f"print {what} as JSON instead of the text (or write it to OUT, a .json file)",
+    )
 
 
 #: seconds between two updates of a progress line
@@ -40,9 +50,16 @@ def time_bar(total_s: float, desc: str) -> tuple[Callable[[float], None], Callab
     """A progress bar over simulated time on standard error (tqdm): ``(update(t), close())``,
     ``update`` taking the simulated time reached [s]."""
     from tqdm import tqdm
-    bar = tqdm(total=round(float(total_s), 3), desc=desc, unit="s", file=sys.stderr, mininterval=PROGRESS_INTERVAL_S,
-               bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.2f}/{total:.2f} s simulated "
-                          "[{elapsed}<{remaining}]", dynamic_ncols=True)
+
+    bar = tqdm(
+        total=round(float(total_s), 3),
+        desc=desc,
+        unit="s",
+        file=sys.stderr,
+        mininterval=PROGRESS_INTERVAL_S,
+        bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.2f}/{total:.2f} s simulated [{elapsed}<{remaining}]",
+        dynamic_ncols=True,
+    )
     state = {"t": 0.0}
 
     def update(t: float) -> None:
@@ -50,6 +67,7 @@ def time_bar(total_s: float, desc: str) -> tuple[Callable[[float], None], Callab
         if t > state["t"]:
             bar.update(t - state["t"])
             state["t"] = t
+
     return update, bar.close
 
 
@@ -68,12 +86,14 @@ def heartbeat(desc: str) -> Iterator[None]:
         if stop.wait(HEARTBEAT_AFTER_S):
             return
         from tqdm import tqdm
+
         bar = tqdm(desc=desc, file=sys.stderr, bar_format="{desc} ... {elapsed}", mininterval=PROGRESS_INTERVAL_S)
-        bar.start_t -= HEARTBEAT_AFTER_S                # the step began before the line appeared
+        bar.start_t -= HEARTBEAT_AFTER_S  # the step began before the line appeared
         bar.refresh()
         while not stop.wait(PROGRESS_INTERVAL_S):
             bar.refresh()
         bar.close()
+
     thread = threading.Thread(target=tick, daemon=True)
     thread.start()
     try:

@@ -2,6 +2,7 @@
 
 The method defaults to the real-time model's (:data:`offhighway.realtime.integrators.DEFAULT_METHOD`).
 """
+
 from __future__ import annotations
 
 import io
@@ -14,20 +15,41 @@ def register(sub) -> None:
     from ..analysis.stability import ALL_METHODS
     from ..realtime.integrators import DEFAULT_METHOD
     from .output import json_option
+
     p = sub.add_parser("stability", help="fixed-step stability: linearise along a run, modes, largest stable step")
-    p.add_argument("--maneuver", required=True, metavar="NAME", choices=maneuver_names(),
-                   help=f"standard maneuver: {', '.join(maneuver_names())}")
+    p.add_argument(
+        "--maneuver",
+        required=True,
+        metavar="NAME",
+        choices=maneuver_names(),
+        help=f"standard maneuver: {', '.join(maneuver_names())}",
+    )
     ca.vehicle_option(p)
-    p.add_argument("--method", default=DEFAULT_METHOD, choices=ALL_METHODS,
-                   help=f"integration method: {', '.join(ALL_METHODS)} (default {DEFAULT_METHOD}, the real-time "
-                        "model's)")
-    p.add_argument("--step", type=ca.step, default=None, help="step [s] shown in the plot (default: the real-time default)")
-    p.add_argument("--linearizations", type=ca.integer(1, 50), default=5, metavar="N",
-                   help="linearisation times along the run (1 to 50)")
+    p.add_argument(
+        "--method",
+        default=DEFAULT_METHOD,
+        choices=ALL_METHODS,
+        help=f"integration method: {', '.join(ALL_METHODS)} (default {DEFAULT_METHOD}, the real-time model's)",
+    )
+    p.add_argument(
+        "--step", type=ca.step, default=None, help="step [s] shown in the plot (default: the real-time default)"
+    )
+    p.add_argument(
+        "--linearizations",
+        type=ca.integer(1, 50),
+        default=5,
+        metavar="N",
+        help="linearisation times along the run (1 to 50)",
+    )
     p.add_argument("--no-sensitivities", action="store_true", help="skip the parameter sensitivities (faster)")
     json_option(p, "the analysis")
-    p.add_argument("--plot", metavar="PNG", default=None, type=ca.output_file(("png",)),
-                   help="figure (PNG): h*lambda over the method's stability region")
+    p.add_argument(
+        "--plot",
+        metavar="PNG",
+        default=None,
+        type=ca.output_file(("png",)),
+        help="figure (PNG): h*lambda over the method's stability region",
+    )
     p.set_defaults(func=_run)
 
 
@@ -37,15 +59,16 @@ def _run(args) -> int:
     from ..maneuvers import standard
     from ..vehicle import load_vehicle
     from ..analysis.along import analyse
+
     veh = load_vehicle(args.vehicle)
     man = standard(args.maneuver, veh)
     with heartbeat(f"stability {man.name}: linearising along the run"):
-        rep = analyse(veh, man, method=args.method, n=args.linearizations,
-                      with_sensitivities=not args.no_sensitivities)
+        rep = analyse(veh, man, method=args.method, n=args.linearizations, with_sensitivities=not args.no_sensitivities)
     doc = rep.to_dict()
     doc["vehicle"] = {"name": veh.name, "source": veh.source}
     if args.plot:
         from ..realtime import DEFAULT_STEP
+
         step = args.step if args.step else DEFAULT_STEP
         atomic_write_bytes(args.plot, plot_png(rep, args.method, step))
         wrote(args.plot)
@@ -61,17 +84,24 @@ def _fmt_h(h):
 
 
 def _print(rep, method) -> None:
-    print(f"maneuver {rep.maneuver}: {len(rep.lins)} linearisations at t = "
-          + ", ".join(f"{l.t:.2f}" for l in rep.lins) + " s")
+    print(
+        f"maneuver {rep.maneuver}: {len(rep.lins)} linearisations at t = "
+        + ", ".join(f"{l.t:.2f}" for l in rep.lins)
+        + " s"
+    )
     print("largest stable step per method (minimum along the run):")
     for m, lim in rep.limits.items():
         name = lim.mode.name if lim.mode else "-"
-        print(f"  {m:<14} {_fmt_h(lim.h):>22}   at t = {lim.t if lim.t is not None else float('nan'):.2f} s   mode: {name}")
+        print(
+            f"  {m:<14} {_fmt_h(lim.h):>22}   at t = {lim.t if lim.t is not None else float('nan'):.2f} s   mode: {name}"
+        )
     lim = rep.limits[method]
     if lim.mode is not None:
         m = lim.mode
-        print(f"critical mode for {method}: {m.name}, lambda = {m.eigenvalue.real:.4g} {m.eigenvalue.imag:+.4g}j "
-              f"({m.freq_hz:.2f} Hz, zeta {m.zeta:.3f})")
+        print(
+            f"critical mode for {method}: {m.name}, lambda = {m.eigenvalue.real:.4g} {m.eigenvalue.imag:+.4g}j "
+            f"({m.freq_hz:.2f} Hz, zeta {m.zeta:.3f})"
+        )
         print("  contributing states (participation):")
         for n, v in m.contributions[:6]:
             print(f"    {v:6.3f}  {n}")
@@ -90,10 +120,12 @@ def _print(rep, method) -> None:
 def plot_png(rep, method: str, step: float) -> bytes:
     """h*lambda of every linearisation over ``method``'s stability region at step ``step``."""
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     import numpy as np
     from ..analysis.stability import AMPLIFICATION, amplification_matrix, region_grid
+
     fig, ax = plt.subplots(figsize=(7, 6))
     if method in AMPLIFICATION:
         X, Y, A = region_grid(method, re=(-4, 1), im=(-4, 4))
@@ -105,7 +137,7 @@ def plot_png(rep, method: str, step: float) -> bytes:
         ax.set_xlabel("Re(h lambda)")
         ax.set_ylabel("Im(h lambda)")
         ax.set_title(f"{rep.maneuver}: h lambda, {method}, h = {step * 1e3:g} ms (green: |R| <= 1)")
-    else:   # the semi-implicit map: eigenvalues mu of M(h) against the unit circle
+    else:  # the semi-implicit map: eigenvalues mu of M(h) against the unit circle
         th = np.linspace(0, 2 * np.pi, 400)
         ax.plot(np.cos(th), np.sin(th), "g")
         for l in rep.lins:

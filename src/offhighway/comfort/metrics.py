@@ -10,6 +10,7 @@ All inputs are sampled at ``fs`` [Hz]; accelerations in m/s^2.
   comfort/health: kx = ky = 1.4, kz = 1 (health) -- comfort on the seat surface uses
   kx = ky = kz = 1 (ISO 2631-1 8.2.3); pass ``k=`` to choose.
 """
+
 from __future__ import annotations
 
 from typing import Any
@@ -58,13 +59,13 @@ def mtvv(aw: ArrayLike, fs: float, tau: float = 1.0) -> float:
     """Maximum transient vibration value [m/s^2] (max running r.m.s., full windows only)."""
     r = running_rms(aw, fs, tau)
     n = max(int(round(tau * fs)), 1)
-    return float(r[n - 1:].max() if r.size >= n else r.max())
+    return float(r[n - 1 :].max() if r.size >= n else r.max())
 
 
 def vdv(aw: ArrayLike, fs: float) -> float:
     """Fourth-power vibration dose value [m/s^1.75] of a weighted signal."""
     aw = _sig(aw, fs)
-    return float((np.sum(aw ** 4) / fs) ** 0.25)
+    return float((np.sum(aw**4) / fs) ** 0.25)
 
 
 def crest_factor(aw: ArrayLike) -> float:
@@ -80,14 +81,25 @@ def combine_axes(ax: float, ay: float, az: float, k: tuple[float, float, float] 
     return float(np.sqrt((kx * ax) ** 2 + (ky * ay) ** 2 + (kz * az) ** 2))
 
 
-def evaluate(ax: ArrayLike, ay: ArrayLike, az: ArrayLike, fs: float, k: tuple[float, float, float] = SEATED_HEALTH_K,
-             method: str = "iir") -> dict[str, Any]:
+def evaluate(
+    ax: ArrayLike,
+    ay: ArrayLike,
+    az: ArrayLike,
+    fs: float,
+    k: tuple[float, float, float] = SEATED_HEALTH_K,
+    method: str = "iir",
+) -> dict[str, Any]:
     """Seat evaluation: Wd on x/y, Wk on z; per axis a_w, MTVV, VDV, crest factor, and a_v, VDV total."""
     out: dict[str, Any] = {}
     for axis, sig, w in (("x", ax, "Wd"), ("y", ay, "Wd"), ("z", az, "Wk")):
         a = weight(_sig(sig, fs), fs, w, method=method)
-        out[axis] = {"weighting": w, "rms": rms(a), "mtvv": mtvv(a, fs), "vdv": vdv(a, fs),
-                     "crest_factor": crest_factor(a)}
+        out[axis] = {
+            "weighting": w,
+            "rms": rms(a),
+            "mtvv": mtvv(a, fs),
+            "vdv": vdv(a, fs),
+            "crest_factor": crest_factor(a),
+        }
     out["a_v"] = combine_axes(out["x"]["rms"], out["y"]["rms"], out["z"]["rms"], k)
     out["vdv_total"] = float(sum((ki * out[a]["vdv"]) ** 4 for ki, a in zip(k, "xyz")) ** 0.25)
     out["k"] = list(k)

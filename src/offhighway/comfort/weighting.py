@@ -14,6 +14,7 @@ in ISO 8041, see docs)::
 ``f = inf`` removes a factor's term.  Input acceleration in m/s^2 (rad/s^2 for
 We), output weighted acceleration in the same unit.
 """
+
 from __future__ import annotations
 
 import math
@@ -37,9 +38,14 @@ PARAMETERS: dict[str, tuple[float, float, float, float, float, float, float, flo
     "Wj": (0.4, 100.0, INF, INF, 1.0, 3.75, 0.91, 5.32, 0.91, 1.0),
 }
 #: what each weighting is for (ISO 2631-1 Table 1/2)
-USE = {"Wk": "z-axis seat, health/comfort/perception", "Wd": "x/y-axis seat, health/comfort/perception",
-       "Wc": "seat-back x-axis", "We": "rotational (roll, pitch, yaw), comfort", "Wf": "motion sickness (z)",
-       "Wj": "recumbent head x-axis"}
+USE = {
+    "Wk": "z-axis seat, health/comfort/perception",
+    "Wd": "x/y-axis seat, health/comfort/perception",
+    "Wc": "seat-back x-axis",
+    "We": "rotational (roll, pitch, yaw), comfort",
+    "Wf": "motion sickness (z)",
+    "Wj": "recumbent head x-axis",
+}
 
 
 def _check(name: object) -> str:
@@ -94,8 +100,7 @@ def _sections(name: str) -> list[tuple[list[float], list[float], float]]:
         secs.append((n3, [1.0 / (w4 * w4), 1.0 / (q4 * w4), 1.0], f4))
     if math.isfinite(f5):
         w5, w6 = 2 * math.pi * f5, 2 * math.pi * f6
-        secs.append((list(np.array([1.0, w5 / q5, w5 * w5])), [1.0, w6 / q6, w6 * w6],
-                     math.sqrt(f5 * f6)))
+        secs.append((list(np.array([1.0, w5 / q5, w5 * w5])), [1.0, w6 / q6, w6 * w6], math.sqrt(f5 * f6)))
     return secs
 
 
@@ -161,6 +166,7 @@ def weight(signal_: ArrayLike, fs: float, name: str, method: str = "iir") -> Flo
         return np.fft.irfft(X * H, n=x.size)
     if method != "iir":
         raise InvalidValueError("<argument>", "method", method, "'iir' or 'fft'")
-    from scipy import signal       # here, not at import: SciPy's signal package takes ~1 s to load
+    from scipy import signal  # here, not at import: SciPy's signal package takes ~1 s to load
+
     weighted: FloatArray = signal.sosfilt(digital_sos(name, fs), x)
     return weighted

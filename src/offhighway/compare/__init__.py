@@ -19,6 +19,7 @@ The module is callable: ``oh.compare(...)`` is :func:`compare` (``oh.compare.com
 
 See ``docs/compare.md``.
 """
+
 from __future__ import annotations
 
 import sys
@@ -28,8 +29,20 @@ from .comparison import Comparison, compare
 from .kpis import GENERIC, KPI_SETS, KPIS, Kpi, kpi, kpis_for
 from .runs import ManeuverSpec, Run, VariantSpec, parse_maneuver
 
-__all__ = ["compare", "Comparison", "Run", "Kpi", "KPIS", "KPI_SETS", "GENERIC", "kpi", "kpis_for",
-           "parse_maneuver", "VariantSpec", "ManeuverSpec"]
+__all__ = [
+    "compare",
+    "Comparison",
+    "Run",
+    "Kpi",
+    "KPIS",
+    "KPI_SETS",
+    "GENERIC",
+    "kpi",
+    "kpis_for",
+    "parse_maneuver",
+    "VariantSpec",
+    "ManeuverSpec",
+]
 
 
 class _CallableModule(types.ModuleType):

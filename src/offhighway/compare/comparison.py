@@ -1,4 +1,5 @@
 """``compare(vehicles, maneuvers, models)`` and what it returns, :class:`Comparison`."""
+
 from __future__ import annotations
 
 import sys
@@ -39,8 +40,12 @@ class Comparison:
         for r in self.runs:
             if (r.vehicle, r.maneuver, r.model) == (vehicle, maneuver, model):
                 return r
-        raise InvalidValueError("<compare>", "run", (vehicle, maneuver, model),
-                                "no such run; runs: " + "; ".join(r.label for r in self.runs))
+        raise InvalidValueError(
+            "<compare>",
+            "run",
+            (vehicle, maneuver, model),
+            "no such run; runs: " + "; ".join(r.label for r in self.runs),
+        )
 
     def result(self, vehicle: str, maneuver: str, model: str = "rt"):
         """The :class:`~offhighway.result.Result` of that run (None when it failed)."""
@@ -77,6 +82,7 @@ class Comparison:
         """The KPI table as a pandas DataFrame (needs pandas): the CSV's columns, units in the
         column names, one row per run."""
         import io
+
         try:
             import pandas as pd
         except ModuleNotFoundError:
@@ -87,13 +93,15 @@ class Comparison:
         """The KPI table as text: per maneuver a row per KPI, a column per vehicle and model
         (values in the report's display units: bar, mm, deg)."""
         from .report import display
+
         lines = []
         for label, ks in self.kpis.items():
             runs = [r for r in self.runs if r.maneuver == label]
             width = [max(10, len(r.vehicle) + 1 + len(r.model)) for r in runs]
             lines.append(f"{label}:")
-            lines.append("  " + "KPI".ljust(34) + "  ".join(f"{r.vehicle} {r.model}".rjust(w)
-                                                          for r, w in zip(runs, width)))
+            lines.append(
+                "  " + "KPI".ljust(34) + "  ".join(f"{r.vehicle} {r.model}".rjust(w) for r, w in zip(runs, width))
+            )
             for k in ks:
                 unit, scale = display(k)
                 cells = []
@@ -111,16 +119,19 @@ class Comparison:
         """A matplotlib Figure: ``channels`` (default the maneuver's own) of every run of
         ``maneuver`` overlaid (colour: vehicle; line: model)."""
         from .report import overlay_figure
+
         return overlay_figure(self, maneuver, channels)
 
     def kpi_figure(self, maneuver: str):
         """A matplotlib Figure: the maneuver's KPIs of each run relative to the first vehicle's."""
         from .report import kpi_figure
+
         return kpi_figure(self, maneuver)
 
     def report_html(self) -> str:
         """The self-contained HTML report (:mod:`offhighway.compare.report`)."""
         from .report import render_html
+
         return render_html(self)
 
     def mdf_bytes(self) -> bytes:
@@ -134,15 +145,19 @@ class Comparison:
         import json
 
         from ..fileio import atomic_write_group, why_not_writable
+
         out = Path(out_dir)
         why = why_not_writable(out)
         if why:
             raise InvalidValueError("<argument>", "out", str(out), f"cannot be written: {why}")
         if out.exists() and not out.is_dir():
             raise InvalidValueError("<argument>", "out", str(out), "exists and is not a folder")
-        files = {CSV_NAME: self.to_csv().encode("utf-8"), MDF_NAME: self.mdf_bytes(),
-                 REPORT_NAME: self.report_html().encode("utf-8"),
-                 JSON_NAME: (json.dumps(self.to_json(), indent=2) + "\n").encode("utf-8")}
+        files = {
+            CSV_NAME: self.to_csv().encode("utf-8"),
+            MDF_NAME: self.mdf_bytes(),
+            REPORT_NAME: self.report_html().encode("utf-8"),
+            JSON_NAME: (json.dumps(self.to_json(), indent=2) + "\n").encode("utf-8"),
+        }
         out.mkdir(parents=True, exist_ok=True)
         paths = atomic_write_group(out, files)
         self.out_dir, self.written = out, paths
@@ -152,9 +167,19 @@ class Comparison:
         return paths
 
 
-def compare(vehicles, maneuvers, models=("rt",), *, kpis=None, t_start: float | None = None,
-            duration: float | None = None, rt_options: dict | None = None, mb_options: dict | None = None,
-            out=None, progress: bool | Callable[[str], None] = True) -> Comparison:
+def compare(
+    vehicles,
+    maneuvers,
+    models=("rt",),
+    *,
+    kpis=None,
+    t_start: float | None = None,
+    duration: float | None = None,
+    rt_options: dict | None = None,
+    mb_options: dict | None = None,
+    out=None,
+    progress: bool | Callable[[str], None] = True,
+) -> Comparison:
     """Run every vehicle on every maneuver in every model and compute the KPIs.
 
     ``vehicles``: Vehicles (a variant: ``Vehicle.with_changes``), bundled names, vehicle files,
@@ -176,11 +201,20 @@ def compare(vehicles, maneuvers, models=("rt",), *, kpis=None, t_start: float | 
             kpis = [kpis]
         kpis = list(kpis)
         if not kpis:
-            raise InvalidValueError("<argument>", "kpis", kpis, "give at least one KPI, or None for each "
-                                    "maneuver's own")
-    runs, kpi_sets, built, vehs, models = run_all(vehicles, maneuvers, models, kpis, t_start=t_start,
-                                                  duration=duration, rt_options=rt_options,
-                                                  mb_options=mb_options, progress=progress)
+            raise InvalidValueError(
+                "<argument>", "kpis", kpis, "give at least one KPI, or None for each maneuver's own"
+            )
+    runs, kpi_sets, built, vehs, models = run_all(
+        vehicles,
+        maneuvers,
+        models,
+        kpis,
+        t_start=t_start,
+        duration=duration,
+        rt_options=rt_options,
+        mb_options=mb_options,
+        progress=progress,
+    )
     comp = Comparison(runs=runs, kpis=kpi_sets, vehicles=vehs, maneuvers=built, models=models)
     if out is not None:
         comp.write(out, announce=lambda line: print(line, file=sys.stderr))

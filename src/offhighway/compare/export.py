@@ -17,6 +17,7 @@
   per run its group and ``Result.meta``.  ``offhighway.mdf.read_mdf(path, group=i)`` reads run i
   back as a :class:`~offhighway.result.Result` (its ``meta`` the whole attachment).
 """
+
 from __future__ import annotations
 
 import csv
@@ -48,9 +49,16 @@ def _num(v):
 
 def row(run, kpi_set) -> dict:
     """One run's row of the JSON table (module docstring)."""
-    d = {"vehicle": run.vehicle, "maneuver": run.maneuver, "model": run.model,
-         "status": "ok" if run.ok else "failed", "error": run.error,
-         "t_start_s": run.t_start, "cpu_s": _num(run.cpu_s), "wall_s": _num(run.wall_s)}
+    d = {
+        "vehicle": run.vehicle,
+        "maneuver": run.maneuver,
+        "model": run.model,
+        "status": "ok" if run.ok else "failed",
+        "error": run.error,
+        "t_start_s": run.t_start,
+        "cpu_s": _num(run.cpu_s),
+        "wall_s": _num(run.wall_s),
+    }
     for k in kpi_set:
         d[k.key] = _num(run.kpis.get(k.name)) if run.ok else None
     if run.na:
@@ -64,20 +72,38 @@ def table_json(comparison) -> dict:
     vehicles = []
     for label, veh in comparison.vehicles:
         from ..vehicle.provenance import vehicle_provenance
+
         p = vehicle_provenance(veh)
-        vehicles.append({"label": label, "name": p["name"], "source": p["source"], "data_sha256": p["data_sha256"],
-                         "added_masses": p["added_masses"]})
+        vehicles.append(
+            {
+                "label": label,
+                "name": p["name"],
+                "source": p["source"],
+                "data_sha256": p["data_sha256"],
+                "added_masses": p["added_masses"],
+            }
+        )
     maneuvers = []
     for label, ks in comparison.kpis.items():
         man = comparison.maneuvers.get(label)
-        maneuvers.append({"label": label, "name": getattr(man, "name", label),
-                          "description": getattr(man, "description", ""),
-                          "duration_s": None if man is None else float(man.duration),
-                          "kpis": [k.key for k in ks]})
-    return {"schema": SCHEMA, "vehicles": vehicles, "maneuvers": maneuvers, "models": list(comparison.models),
-            "columns": [{"key": k.key, "kpi": k.name, "unit": k.unit, "definition": k.doc} for k in cols],
-            "rows": [row(r, comparison.kpis[r.maneuver]) for r in comparison.runs],
-            "failed_runs": sum(not r.ok for r in comparison.runs)}
+        maneuvers.append(
+            {
+                "label": label,
+                "name": getattr(man, "name", label),
+                "description": getattr(man, "description", ""),
+                "duration_s": None if man is None else float(man.duration),
+                "kpis": [k.key for k in ks],
+            }
+        )
+    return {
+        "schema": SCHEMA,
+        "vehicles": vehicles,
+        "maneuvers": maneuvers,
+        "models": list(comparison.models),
+        "columns": [{"key": k.key, "kpi": k.name, "unit": k.unit, "definition": k.doc} for k in cols],
+        "rows": [row(r, comparison.kpis[r.maneuver]) for r in comparison.runs],
+        "failed_runs": sum(not r.ok for r in comparison.runs),
+    }
 
 
 def table_csv(comparison) -> str:
@@ -85,11 +111,18 @@ def table_csv(comparison) -> str:
     cols = columns(comparison.kpis)
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
-    w.writerow(["vehicle", "maneuver", "model", "status", "t_start [s]", "cpu [s]"] + [k.column for k in cols]
-               + ["error"])
+    w.writerow(
+        ["vehicle", "maneuver", "model", "status", "t_start [s]", "cpu [s]"] + [k.column for k in cols] + ["error"]
+    )
     for r in comparison.runs:
-        cells = [r.vehicle, r.maneuver, r.model, "ok" if r.ok else "failed", f"{r.t_start:.10g}",
-                 "" if r.cpu_s is None else f"{r.cpu_s:.6g}"]
+        cells = [
+            r.vehicle,
+            r.maneuver,
+            r.model,
+            "ok" if r.ok else "failed",
+            f"{r.t_start:.10g}",
+            "" if r.cpu_s is None else f"{r.cpu_s:.6g}",
+        ]
         for k in cols:
             v = r.kpis.get(k.name) if r.ok else None
             cells.append("" if v is None or not math.isfinite(v) else f"{v:.10g}")
@@ -103,27 +136,49 @@ def mdf_bytes(comparison) -> bytes:
     from asammdf import MDF, Signal
 
     from ..mdf import attach_meta, saved_bytes
+
     mdf = MDF(version="4.10")
     try:
         index = []
         group = 0
         for i, r in enumerate(comparison.runs):
             if r.result is None:
-                index.append({"run": i, "group": None, "vehicle": r.vehicle, "maneuver": r.maneuver,
-                              "model": r.model, "error": r.error})
+                index.append(
+                    {
+                        "run": i,
+                        "group": None,
+                        "vehicle": r.vehicle,
+                        "maneuver": r.maneuver,
+                        "model": r.model,
+                        "error": r.error,
+                    }
+                )
                 continue
             res = r.result
             t = np.ascontiguousarray(res.t, dtype=np.float64)
-            signals = [Signal(np.ascontiguousarray(v, dtype=np.float64), t, name=n, unit=res.units[n])
-                       for n, v in res.channels.items()]
-            mdf.append(signals, comment=f"{GROUP_PREFIX} {i}: vehicle {r.vehicle}; maneuver {r.maneuver}; "
-                                        f"model {r.model}")
-            index.append({"run": i, "group": group, "vehicle": r.vehicle, "maneuver": r.maneuver, "model": r.model,
-                          "meta": res.meta})
+            signals = [
+                Signal(np.ascontiguousarray(v, dtype=np.float64), t, name=n, unit=res.units[n])
+                for n, v in res.channels.items()
+            ]
+            mdf.append(
+                signals, comment=f"{GROUP_PREFIX} {i}: vehicle {r.vehicle}; maneuver {r.maneuver}; model {r.model}"
+            )
+            index.append(
+                {
+                    "run": i,
+                    "group": group,
+                    "vehicle": r.vehicle,
+                    "maneuver": r.maneuver,
+                    "model": r.model,
+                    "meta": res.meta,
+                }
+            )
             group += 1
-        mdf.header.comment = (f"offhighway compare: {len(comparison.vehicles)} vehicles x "
-                              f"{len(comparison.kpis)} maneuvers x {len(comparison.models)} models, "
-                              f"{group} runs")
+        mdf.header.comment = (
+            f"offhighway compare: {len(comparison.vehicles)} vehicles x "
+            f"{len(comparison.kpis)} maneuvers x {len(comparison.models)} models, "
+            f"{group} runs"
+        )
         meta = {"compare": table_json(comparison), "runs": index}
         attach_meta(mdf, json.loads(json.dumps(meta, default=str)), "offhighway compare: KPI table and run meta (JSON)")
         return saved_bytes(mdf)

@@ -26,6 +26,7 @@ min(:data:`RIDE_RUN_IN_S`, duration / 4) -- the run-in the bundled study uses
 equals that study's objective; every other KPI is over the whole run (it starts in static
 equilibrium).  ``t_start=`` of :func:`offhighway.compare.compare` sets one window for all.
 """
+
 from __future__ import annotations
 
 import math
@@ -73,73 +74,179 @@ class Kpi:
 
 def _from_library(name: str, unit: str | None = None, scale: float = 1.0, doc: str | None = None) -> Kpi:
     from ..study.metrics import METRICS
+
     lib_unit, lib_doc = METRICS[name]
     return Kpi(name, unit or lib_unit, doc or lib_doc, (name,), scale)
 
 
 def _deg(name: str, unit: str) -> Kpi:
     from ..study.metrics import METRICS
+
     return Kpi(name, unit, METRICS[name][1] + ", in deg", (name,), _DEG)
 
 
 def _library_kpis() -> dict[str, Kpi]:
-    out = {n: _from_library(n) for n in (
-        "seat.a_w_x", "seat.a_w_y", "seat.a_w_z", "seat.a_v", "seat.vdv_z", "seat.vdv_total",
-        "tyre_load.dlc_front", "tyre_load.dlc_rear", "tyre_load.min_ratio_front", "tyre_load.min_ratio_rear",
-        "tyre_load.min_front", "tyre_load.min_rear", "ltr.peak_front", "ltr.peak_rear", "ltr.peak",
-        "airborne.time", "yaw_rate.gain", "travel.max_bump", "travel.max_rebound", "travel.range",
-        "end_stop.contact_time", "strut.peak_pressure")}
+    out = {
+        n: _from_library(n)
+        for n in (
+            "seat.a_w_x",
+            "seat.a_w_y",
+            "seat.a_w_z",
+            "seat.a_v",
+            "seat.vdv_z",
+            "seat.vdv_total",
+            "tyre_load.dlc_front",
+            "tyre_load.dlc_rear",
+            "tyre_load.min_ratio_front",
+            "tyre_load.min_ratio_rear",
+            "tyre_load.min_front",
+            "tyre_load.min_rear",
+            "ltr.peak_front",
+            "ltr.peak_rear",
+            "ltr.peak",
+            "airborne.time",
+            "yaw_rate.gain",
+            "travel.max_bump",
+            "travel.max_rebound",
+            "travel.range",
+            "end_stop.contact_time",
+            "strut.peak_pressure",
+        )
+    }
     out["roll.peak"] = _deg("roll.peak", "deg")
     out["roll.peak_rate"] = _deg("roll.peak_rate", "deg/s")
     out["roll.gradient"] = Kpi(
-        "roll.gradient", "deg/(m/s^2)",
+        "roll.gradient",
+        "deg/(m/s^2)",
         "roll.peak / channel:chassis.ay:max_abs: peak roll over peak lateral acceleration (chassis axes), in "
         f"deg per m/s^2; in a transient maneuver the ratio of the two peaks, not a steady-state slope; n/a "
         f"below a peak lateral acceleration of {ROLL_GRADIENT_MIN_AY:g} m/s^2",
-        ("roll.peak", "channel:chassis.ay:max_abs"), _DEG, ROLL_GRADIENT_MIN_AY)
+        ("roll.peak", "channel:chassis.ay:max_abs"),
+        _DEG,
+        ROLL_GRADIENT_MIN_AY,
+    )
     return out
 
 
 #: every KPI by name
 KPIS: dict[str, Kpi] = _library_kpis()
 
-_RIDE = ("seat.a_w_z", "seat.a_v", "seat.vdv_z", "tyre_load.dlc_front", "tyre_load.dlc_rear",
-         "tyre_load.min_ratio_front", "tyre_load.min_ratio_rear", "travel.max_bump", "travel.max_rebound",
-         "travel.range", "end_stop.contact_time", "airborne.time", "strut.peak_pressure")
-_HANDLING = ("roll.peak", "roll.gradient", "roll.peak_rate", "ltr.peak_front", "ltr.peak_rear",
-             "tyre_load.min_ratio_front", "tyre_load.min_ratio_rear", "yaw_rate.gain", "airborne.time",
-             "strut.peak_pressure")
-_BUMP = ("seat.vdv_z", "roll.peak", "travel.max_bump", "travel.max_rebound", "end_stop.contact_time",
-         "tyre_load.min_ratio_front", "tyre_load.min_ratio_rear", "ltr.peak", "airborne.time", "strut.peak_pressure")
-_SLOPE = ("ltr.peak_front", "ltr.peak_rear", "tyre_load.min_ratio_front", "tyre_load.min_ratio_rear",
-          "airborne.time", "roll.peak", "travel.range", "strut.peak_pressure")
+_RIDE = (
+    "seat.a_w_z",
+    "seat.a_v",
+    "seat.vdv_z",
+    "tyre_load.dlc_front",
+    "tyre_load.dlc_rear",
+    "tyre_load.min_ratio_front",
+    "tyre_load.min_ratio_rear",
+    "travel.max_bump",
+    "travel.max_rebound",
+    "travel.range",
+    "end_stop.contact_time",
+    "airborne.time",
+    "strut.peak_pressure",
+)
+_HANDLING = (
+    "roll.peak",
+    "roll.gradient",
+    "roll.peak_rate",
+    "ltr.peak_front",
+    "ltr.peak_rear",
+    "tyre_load.min_ratio_front",
+    "tyre_load.min_ratio_rear",
+    "yaw_rate.gain",
+    "airborne.time",
+    "strut.peak_pressure",
+)
+_BUMP = (
+    "seat.vdv_z",
+    "roll.peak",
+    "travel.max_bump",
+    "travel.max_rebound",
+    "end_stop.contact_time",
+    "tyre_load.min_ratio_front",
+    "tyre_load.min_ratio_rear",
+    "ltr.peak",
+    "airborne.time",
+    "strut.peak_pressure",
+)
+_SLOPE = (
+    "ltr.peak_front",
+    "ltr.peak_rear",
+    "tyre_load.min_ratio_front",
+    "tyre_load.min_ratio_rear",
+    "airborne.time",
+    "roll.peak",
+    "travel.range",
+    "strut.peak_pressure",
+)
 
 #: the KPIs of each standard maneuver (the reasons: module docstring)
 KPI_SETS: dict[str, tuple[str, ...]] = {
-    "iso5008-smooth": _RIDE, "iso5008-rough": _RIDE, "bump": _BUMP,
-    "moose": _HANDLING, "dlc": _HANDLING, "step-steer": _HANDLING, "ramp-steer": _HANDLING,
+    "iso5008-smooth": _RIDE,
+    "iso5008-rough": _RIDE,
+    "bump": _BUMP,
+    "moose": _HANDLING,
+    "dlc": _HANDLING,
+    "step-steer": _HANDLING,
+    "ramp-steer": _HANDLING,
     "sine-steer": _HANDLING,
-    "comfort-bench": ("seat.a_w_z", "seat.a_v", "tyre_load.dlc_front", "tyre_load.min_ratio_front",
-                      "travel.range", "strut.peak_pressure"),
-    "load-step": ("travel.max_bump", "travel.max_rebound", "travel.range", "tyre_load.min_ratio_rear",
-                  "strut.peak_pressure"),
-    "slope-turn": _SLOPE, "slope-bump": _SLOPE,
+    "comfort-bench": (
+        "seat.a_w_z",
+        "seat.a_v",
+        "tyre_load.dlc_front",
+        "tyre_load.min_ratio_front",
+        "travel.range",
+        "strut.peak_pressure",
+    ),
+    "load-step": (
+        "travel.max_bump",
+        "travel.max_rebound",
+        "travel.range",
+        "tyre_load.min_ratio_rear",
+        "strut.peak_pressure",
+    ),
+    "slope-turn": _SLOPE,
+    "slope-bump": _SLOPE,
 }
 #: the KPIs of a maneuver that is not a standard one
-GENERIC = ("roll.peak", "ltr.peak", "tyre_load.min_ratio_front", "tyre_load.min_ratio_rear", "travel.range",
-           "airborne.time", "strut.peak_pressure")
+GENERIC = (
+    "roll.peak",
+    "ltr.peak",
+    "tyre_load.min_ratio_front",
+    "tyre_load.min_ratio_rear",
+    "travel.range",
+    "airborne.time",
+    "strut.peak_pressure",
+)
 
 #: unit -> JSON key suffix (the units the KPIs and the library use)
-_UNIT_KEYS = {"-": "", "m/s^2": "m_per_s2", "m/s^1.75": "m_per_s1_75", "deg": "deg", "deg/s": "deg_per_s",
-              "deg/(m/s^2)": "deg_per_m_per_s2", "rad": "rad", "rad/s": "rad_per_s", "1/s": "per_s", "s": "s",
-              "m": "m", "m/s": "m_per_s", "N": "n", "N*m": "n_m", "Pa": "pa", "K": "k", "m^3": "m3"}
+_UNIT_KEYS = {
+    "-": "",
+    "m/s^2": "m_per_s2",
+    "m/s^1.75": "m_per_s1_75",
+    "deg": "deg",
+    "deg/s": "deg_per_s",
+    "deg/(m/s^2)": "deg_per_m_per_s2",
+    "rad": "rad",
+    "rad/s": "rad_per_s",
+    "1/s": "per_s",
+    "s": "s",
+    "m": "m",
+    "m/s": "m_per_s",
+    "N": "n",
+    "N*m": "n_m",
+    "Pa": "pa",
+    "K": "k",
+    "m^3": "m3",
+}
 
 
 def unit_key(name: str, unit: str) -> str:
     """``name`` with ``unit`` as a JSON key suffix: ``roll.peak`` + deg -> ``roll.peak_deg``;
     a dimensionless (``-``) value keeps its name."""
     suffix = _UNIT_KEYS.get(unit)
-    if suffix is None:                  # a unit of a channel: metric; spelled out plainly
+    if suffix is None:  # a unit of a channel: metric; spelled out plainly
         suffix = re.sub(r"_+", "_", re.sub(r"[^a-z0-9]+", "_", unit.lower().replace("/", "_per_"))).strip("_")
     return f"{name}_{suffix}" if suffix else name
 
@@ -152,14 +259,21 @@ def kpi(name: str, source="<compare>", field: str = "kpi") -> Kpi:
     if name in KPIS:
         return KPIS[name]
     from ..study.metrics import METRICS, parse_metric
+
     try:
         m = parse_metric(name, source=source, field=field)
     except InvalidValueError:
         import difflib
+
         close = difflib.get_close_matches(str(name).strip(), list(KPIS) + list(METRICS), n=1)
-        raise InvalidValueError(source, field, name, (f"did you mean {close[0]!r}? " if close else "")
-                                + f"not a KPI ({', '.join(KPIS)}) nor a metric of the study library "
-                                "(offhighway.study.metrics, channel:<channel>:<reducer> included)") from None
+        raise InvalidValueError(
+            source,
+            field,
+            name,
+            (f"did you mean {close[0]!r}? " if close else "")
+            + f"not a KPI ({', '.join(KPIS)}) nor a metric of the study library "
+            "(offhighway.study.metrics, channel:<channel>:<reducer> included)",
+        ) from None
     if m.static:
         raise InvalidValueError(source, field, name, "a tilt-table metric: use offhighway stability-angle")
     return Kpi(name, m.unit or "-", m.doc, (name,))
@@ -189,6 +303,7 @@ def evaluate(k: Kpi, result, t_start: float = 0.0) -> tuple[float | None, str | 
     run, a window of fewer than 2 samples).  A non-finite channel
     (:class:`~offhighway.errors.SimulationError`) propagates: the model failed."""
     from ..study.metrics import parse_metric
+
     metrics = [parse_metric(m, source="<compare>", field=k.name, t_start=t_start) for m in k.metrics]
     available = set(result.channels)
     for m in metrics:
@@ -202,7 +317,7 @@ def evaluate(k: Kpi, result, t_start: float = 0.0) -> tuple[float | None, str | 
     for m in metrics:
         try:
             values.append(m.value(result))
-        except InvalidValueError as exc:     # undefined for this run (an unsteered run's yaw-rate gain)
+        except InvalidValueError as exc:  # undefined for this run (an unsteered run's yaw-rate gain)
             return None, exc.reason
     if len(values) == 1:
         return values[0] * k.scale, None
@@ -212,5 +327,15 @@ def evaluate(k: Kpi, result, t_start: float = 0.0) -> tuple[float | None, str | 
     return num / den * k.scale, None
 
 
-__all__ = ["Kpi", "KPIS", "KPI_SETS", "GENERIC", "RIDE_RUN_IN_S", "kpi", "kpis_for", "window_start", "evaluate",
-           "unit_key"]
+__all__ = [
+    "Kpi",
+    "KPIS",
+    "KPI_SETS",
+    "GENERIC",
+    "RIDE_RUN_IN_S",
+    "kpi",
+    "kpis_for",
+    "window_start",
+    "evaluate",
+    "unit_key",
+]

@@ -10,6 +10,7 @@ overlaid (colour: vehicle; solid: RT, dashed: MB, drawn first and wider so that 
 visible; a long oscillating history as its envelope: :func:`offhighway.htmlpage.overlay`); the failed
 runs; the KPI definitions.  Files keep SI (angles in deg).
 """
+
 from __future__ import annotations
 
 import math
@@ -18,8 +19,7 @@ import numpy as np
 
 from ..htmlpage import CSS, DISPLAY, SCRIPT, display_unit, esc, figure, fmt, img, overlay, png_data_uri
 
-COLORS = ("#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22",
-          "#17becf")
+COLORS = ("#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf")
 #: the tick and axis-label sizes [pt]: at the figures' 90 dpi >= 10 px
 TICK_PT, LABEL_PT = 9, 10
 DPI = 90
@@ -64,7 +64,15 @@ def overlay_figure(comp, maneuver: str, channels=None):
             if name not in r.result:
                 continue
             unit, scale = display_unit(name, r.result.units.get(name, ""))
-            curves.append((r.result.t, np.asarray(r.result[name]) * scale, r.model, colors.get(r.vehicle, "k"), f"{r.vehicle} {r.model.upper()}"))
+            curves.append(
+                (
+                    r.result.t,
+                    np.asarray(r.result[name]) * scale,
+                    r.model,
+                    colors.get(r.vehicle, "k"),
+                    f"{r.vehicle} {r.model.upper()}",
+                )
+            )
         overlay(ax, curves)
         ax.set_title(name, fontsize=LABEL_PT)
         ax.set_ylabel(unit, fontsize=LABEL_PT)
@@ -72,12 +80,19 @@ def overlay_figure(comp, maneuver: str, channels=None):
         ax.grid(True, lw=0.3)
         if k >= len(chans) - ncol:
             ax.set_xlabel("t [s]", fontsize=LABEL_PT)
-    handles, labels = (fig.axes[0].get_legend_handles_labels() if fig.axes else ([], []))
+    handles, labels = fig.axes[0].get_legend_handles_labels() if fig.axes else ([], [])
     top = 1.0 - 0.8 / fig.get_figheight()
     fig.suptitle(f"{maneuver}: every run (colour: vehicle; solid RT, dashed MB)", fontsize=11, y=0.995)
     if handles:
-        fig.legend(handles, labels, loc="upper center", ncol=min(len(labels), 6), fontsize=LABEL_PT,
-                   bbox_to_anchor=(0.5, 1.0 - 0.3 / fig.get_figheight()), frameon=False)
+        fig.legend(
+            handles,
+            labels,
+            loc="upper center",
+            ncol=min(len(labels), 6),
+            fontsize=LABEL_PT,
+            bbox_to_anchor=(0.5, 1.0 - 0.3 / fig.get_figheight()),
+            frameon=False,
+        )
     fig.tight_layout(rect=(0, 0, 1, top))
     return fig
 
@@ -114,9 +129,15 @@ def kpi_figure(comp, maneuver: str):
     h = 0.8 / max(1, len(series))
     for j, ((veh, model), d) in enumerate(series):
         vals = np.array([d.get(k.name, np.nan) for k in ks])
-        ax.barh(y - 0.4 + h * (j + 0.5), vals, height=h, color=colors.get(veh, "k"),
-                alpha=1.0 if model == "rt" else 0.55, hatch=None if model == "rt" else "//",
-                label=f"{veh} {model.upper()}")
+        ax.barh(
+            y - 0.4 + h * (j + 0.5),
+            vals,
+            height=h,
+            color=colors.get(veh, "k"),
+            alpha=1.0 if model == "rt" else 0.55,
+            hatch=None if model == "rt" else "//",
+            label=f"{veh} {model.upper()}",
+        )
     ax.axvline(0.0, color="k", lw=0.8)
     ax.set_yticks(y)
     ax.set_yticklabels([k.name for k in ks], fontsize=TICK_PT)
@@ -137,8 +158,9 @@ def _kpi_table(comp, maneuver) -> str:
     changes = _changes(comp, maneuver)
     runs = _runs_of(comp, maneuver)
     head = "".join(f"<th data-run='{esc(r.label)}'>{esc(r.vehicle)}<br>{esc(r.model.upper())}</th>" for r in runs)
-    rows = [f"<table class=kpis data-maneuver='{esc(maneuver)}'><tr><th class=l>KPI</th><th class=l>unit</th>"
-            f"{head}</tr>"]
+    rows = [
+        f"<table class=kpis data-maneuver='{esc(maneuver)}'><tr><th class=l>KPI</th><th class=l>unit</th>{head}</tr>"
+    ]
     for k in ks:
         unit, scale = display(k)
         cells = []
@@ -152,53 +174,71 @@ def _kpi_table(comp, maneuver) -> str:
                 ch = changes.get((r.vehicle, r.model), {}).get(k.name)
                 extra = "" if ch is None else f" <span class=note>({ch:+.1f} %)</span>"
                 cells.append(f"<td>{fmt(v * scale, '.4g')}{extra}</td>")
-        rows.append(f"<tr><td class=l title='{esc(k.doc)}'>{esc(k.name)}</td><td class=l>{esc(unit)}</td>"
-                    + "".join(cells) + "</tr>")
+        rows.append(
+            f"<tr><td class=l title='{esc(k.doc)}'>{esc(k.name)}</td><td class=l>{esc(unit)}</td>"
+            + "".join(cells)
+            + "</tr>"
+        )
     rows.append("</table>")
     return "\n".join(rows)
 
 
 def _runs_table(comp) -> str:
     """A row per run: vehicle, maneuver, model, status, simulated and CPU time."""
-    rows = ["<table class=runs><tr><th class=l>vehicle</th><th class=l>maneuver</th><th class=l>model</th>"
-            "<th class=l>status</th><th>simulated [s]</th><th>CPU [s]</th><th>wall [s]</th></tr>"]
+    rows = [
+        "<table class=runs><tr><th class=l>vehicle</th><th class=l>maneuver</th><th class=l>model</th>"
+        "<th class=l>status</th><th>simulated [s]</th><th>CPU [s]</th><th>wall [s]</th></tr>"
+    ]
     for r in comp.runs:
         sim = None if r.result is None or not len(r.result.t) else float(r.result.t[-1] - r.result.t[0])
         status = "<span class=pass>ok</span>" if r.ok else f"<span class=fail>failed</span>: {esc(r.error)}"
-        rows.append(f"<tr class='{'' if r.ok else 'fail'}' data-run='{esc(r.label)}'><td class=l>{esc(r.vehicle)}</td>"
-                    f"<td class=l>{esc(r.maneuver)}</td><td class=l>{esc(r.model)}</td><td class=l>{status}</td>"
-                    f"<td>{fmt(sim, '.2f')}</td><td>{fmt(r.cpu_s, '.3g')}</td><td>{fmt(r.wall_s, '.3g')}</td></tr>")
+        rows.append(
+            f"<tr class='{'' if r.ok else 'fail'}' data-run='{esc(r.label)}'><td class=l>{esc(r.vehicle)}</td>"
+            f"<td class=l>{esc(r.maneuver)}</td><td class=l>{esc(r.model)}</td><td class=l>{status}</td>"
+            f"<td>{fmt(sim, '.2f')}</td><td>{fmt(r.cpu_s, '.3g')}</td><td>{fmt(r.wall_s, '.3g')}</td></tr>"
+        )
     rows.append("</table>")
     return "\n".join(rows)
 
 
 def _vehicle_table(comp) -> str:
     from ..vehicle.provenance import vehicle_provenance
-    rows = ["<table><tr><th class=l>label</th><th class=l>name</th><th class=l>source</th>"
-            "<th class=l>added masses</th><th class=l>data sha256</th></tr>"]
+
+    rows = [
+        "<table><tr><th class=l>label</th><th class=l>name</th><th class=l>source</th>"
+        "<th class=l>added masses</th><th class=l>data sha256</th></tr>"
+    ]
     for label, veh in comp.vehicles:
         p = vehicle_provenance(veh)
         masses = ", ".join(f"{m.name} ({m.mass:g} kg)" for m in getattr(veh, "added_masses", ()) or ()) or "none"
-        rows.append(f"<tr><td class=l>{esc(label)}</td><td class=l>{esc(p['name'])}</td>"
-                    f"<td class=l><code>{esc(p['source'])}</code></td><td class=l>{esc(masses)}</td>"
-                    f"<td class=l><code>{esc(p['data_sha256'][:16])}...</code></td></tr>")
+        rows.append(
+            f"<tr><td class=l>{esc(label)}</td><td class=l>{esc(p['name'])}</td>"
+            f"<td class=l><code>{esc(p['source'])}</code></td><td class=l>{esc(masses)}</td>"
+            f"<td class=l><code>{esc(p['data_sha256'][:16])}...</code></td></tr>"
+        )
     rows.append("</table>")
     return "\n".join(rows)
 
 
 def _definitions(comp) -> str:
     from .kpis import RIDE_MANEUVERS, RIDE_RUN_IN_S
+
     seen, items = set(), []
     for ks in comp.kpis.values():
         for k in ks:
             if k.name not in seen:
                 seen.add(k.name)
-                items.append(f"<li><b>{esc(k.name)}</b> [{esc(k.unit)}; shown in {esc(display(k)[0])}]: {esc(k.doc)}</li>")
-    return ("<ul>" + "".join(items) + "</ul><p class=note>KPIs come from the study metric library "
-            "(offhighway.study.metrics). Window: on the ride tracks (" + esc(", ".join(RIDE_MANEUVERS))
-            + f") the samples before min({RIDE_RUN_IN_S:g} s, duration / 4) are ignored (the bundled study's "
-            "run-in); elsewhere the whole run, which starts in static equilibrium. n/a: the run lacks a channel "
-            "the KPI needs (hover for why). Changes in brackets: against the first vehicle in the same model.</p>")
+                items.append(
+                    f"<li><b>{esc(k.name)}</b> [{esc(k.unit)}; shown in {esc(display(k)[0])}]: {esc(k.doc)}</li>"
+                )
+    return (
+        "<ul>" + "".join(items) + "</ul><p class=note>KPIs come from the study metric library "
+        "(offhighway.study.metrics). Window: on the ride tracks ("
+        + esc(", ".join(RIDE_MANEUVERS))
+        + f") the samples before min({RIDE_RUN_IN_S:g} s, duration / 4) are ignored (the bundled study's "
+        "run-in); elsewhere the whole run, which starts in static equilibrium. n/a: the run lacks a channel "
+        "the KPI needs (hover for why). Changes in brackets: against the first vehicle in the same model.</p>"
+    )
 
 
 def render_html(comp) -> str:
@@ -206,18 +246,26 @@ def render_html(comp) -> str:
     n_v, n_m, n_mod = len(comp.vehicles), len(comp.kpis), len(comp.models)
     failed = comp.failed
     title = f"offhighway compare: {n_v} vehicle{'s' if n_v > 1 else ''} x {n_m} maneuver{'s' if n_m > 1 else ''}"
-    verdict = ("<span class='verdict pass'>every run completed</span>" if not failed else
-               f"<span class='verdict fail'>{len(failed)} of {len(comp.runs)} runs failed (exit status 3)</span>")
-    parts = [f"<!DOCTYPE html><html lang=en><head><meta charset='utf-8'><title>{esc(title)}</title>"
-             f"<style>{CSS}</style></head><body>",
-             f"<h1>{esc(title)} x {n_mod} model{'s' if n_mod > 1 else ''}</h1>",
-             f"<p>{len(comp.runs)} runs: models {esc(', '.join(m.upper() for m in comp.models))} "
-             "(RT the real-time model, MB the multibody reference).</p>",
-             f"<p>{verdict}</p>",
-             "<nav>" + "".join(f"<a href='#m-{i}'>{esc(lab)}</a>" for i, lab in enumerate(comp.kpis))
-             + "<a href='#defs'>definitions</a></nav>",
-             "<h2 id=vehicles>Vehicles</h2>", _vehicle_table(comp),
-             "<h2 id=runs>Runs</h2>", _runs_table(comp)]
+    verdict = (
+        "<span class='verdict pass'>every run completed</span>"
+        if not failed
+        else f"<span class='verdict fail'>{len(failed)} of {len(comp.runs)} runs failed (exit status 3)</span>"
+    )
+    parts = [
+        f"<!DOCTYPE html><html lang=en><head><meta charset='utf-8'><title>{esc(title)}</title>"
+        f"<style>{CSS}</style></head><body>",
+        f"<h1>{esc(title)} x {n_mod} model{'s' if n_mod > 1 else ''}</h1>",
+        f"<p>{len(comp.runs)} runs: models {esc(', '.join(m.upper() for m in comp.models))} "
+        "(RT the real-time model, MB the multibody reference).</p>",
+        f"<p>{verdict}</p>",
+        "<nav>"
+        + "".join(f"<a href='#m-{i}'>{esc(lab)}</a>" for i, lab in enumerate(comp.kpis))
+        + "<a href='#defs'>definitions</a></nav>",
+        "<h2 id=vehicles>Vehicles</h2>",
+        _vehicle_table(comp),
+        "<h2 id=runs>Runs</h2>",
+        _runs_table(comp),
+    ]
     for i, (label, _ks) in enumerate(comp.kpis.items()):
         man = comp.maneuvers.get(label)
         parts.append(f"<h2 id='m-{i}'>{esc(label)}</h2>")
@@ -228,11 +276,16 @@ def render_html(comp) -> str:
         parts.append(_kpi_table(comp, label))
         ok = [r for r in _runs_of(comp, label) if r.result is not None]
         if n_v > 1 and ok:
-            parts.append(img(png_data_uri(kpi_figure(comp, label), dpi=DPI),
-                             f"{label}: KPIs against {comp.vehicles[0][0]}, same model"))
+            parts.append(
+                img(
+                    png_data_uri(kpi_figure(comp, label), dpi=DPI),
+                    f"{label}: KPIs against {comp.vehicles[0][0]}, same model",
+                )
+            )
         if ok:
-            parts.append(img(png_data_uri(overlay_figure(comp, label), dpi=DPI),
-                             f"{label}: time histories of every run"))
+            parts.append(
+                img(png_data_uri(overlay_figure(comp, label), dpi=DPI), f"{label}: time histories of every run")
+            )
     if failed:
         parts.append("<h2 id=failed>Failed runs</h2>")
         for r in failed:

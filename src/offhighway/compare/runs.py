@@ -16,6 +16,7 @@ A run that fails in the model (:class:`~offhighway.errors.SimulationError`, a so
 recorded with its one-line message and the others go on; bad input (an unknown key, a bad option)
 raises before the first run.
 """
+
 from __future__ import annotations
 
 import math
@@ -42,7 +43,9 @@ def _cost(model: str, duration: float) -> float:
     fixed, per_s = COST[model]
     return fixed + per_s * float(duration)
 
+
 # ----------------------------------------------------------------------------------- vehicles
+
 
 @dataclass(frozen=True)
 class VariantSpec:
@@ -59,6 +62,7 @@ class VariantSpec:
 
     def build(self):
         from ..vehicle import load_vehicle
+
         return load_vehicle(self.base).with_changes(dict(self.changes), masses=list(self.masses) or None)
 
     def default_label(self) -> str:
@@ -67,15 +71,17 @@ class VariantSpec:
 
 def _base_label(source: str) -> str:
     from ..vehicle.loader import BUNDLED
+
     return source if source in BUNDLED else Path(source).stem
 
 
 def _vehicle_label(vehicle) -> str:
     from ..vehicle.loader import BUNDLED
     from ..vehicle.variants import VARIANT_TAG
+
     src = str(getattr(vehicle, "source", "") or "")
     variant = src.endswith(VARIANT_TAG)
-    stem = Path(src[:-len(VARIANT_TAG)] if variant else src).stem or str(getattr(vehicle, "name", "vehicle"))
+    stem = Path(src[: -len(VARIANT_TAG)] if variant else src).stem or str(getattr(vehicle, "name", "vehicle"))
     for name, file in BUNDLED.items():
         if stem == Path(file).stem:
             stem = name
@@ -85,6 +91,7 @@ def _vehicle_label(vehicle) -> str:
 def resolve_vehicles(vehicles) -> list[tuple[str, Any]]:
     """``vehicles`` (module docstring) -> ``[(label, Vehicle)]``, labels made unique (``#2``)."""
     from ..vehicle import Vehicle, load_vehicle
+
     if isinstance(vehicles, (str, Path, Vehicle, VariantSpec)):
         vehicles = [vehicles]
     items = list(vehicles.items()) if isinstance(vehicles, Mapping) else [(None, v) for v in vehicles]
@@ -100,8 +107,9 @@ def resolve_vehicles(vehicles) -> list[tuple[str, Any]]:
             veh = load_vehicle(v)
             default = _base_label(str(v)) if v is not None else "default"
         else:
-            raise InvalidValueError("<argument>", "vehicles", type(v).__name__,
-                                    "a Vehicle, a bundled name, a vehicle file or a VariantSpec")
+            raise InvalidValueError(
+                "<argument>", "vehicles", type(v).__name__, "a Vehicle, a bundled name, a vehicle file or a VariantSpec"
+            )
         out.append((str(label) if label is not None else default, veh))
     return _unique(out)
 
@@ -117,6 +125,7 @@ def _unique(pairs):
 
 
 # ----------------------------------------------------------------------------------- maneuvers
+
 
 @dataclass(frozen=True)
 class ManeuverSpec:
@@ -134,8 +143,11 @@ class ManeuverSpec:
             return self.own_label
         if not self.options:
             return self.name
-        return f"{self.name} (" + ", ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}"
-                                            for k, v in self.options) + ")"
+        return (
+            f"{self.name} ("
+            + ", ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}" for k, v in self.options)
+            + ")"
+        )
 
     def build(self, vehicle, duration: float | None = None):
         """The maneuver for ``vehicle``; ``duration`` [s] overrides its length."""
@@ -143,8 +155,10 @@ class ManeuverSpec:
             if duration is None:
                 return self.maneuver
             import dataclasses
+
             return dataclasses.replace(self.maneuver, duration=float(duration))
         from ..maneuvers import standard
+
         opts = dict(self.options)
         if duration is not None:
             opts["duration"] = float(duration)
@@ -167,24 +181,37 @@ def parse_maneuver(text: str) -> ManeuverSpec:
     """``"NAME[:KEY=VALUE:...]"`` -> :class:`ManeuverSpec` (values: numbers, else text); the
     name must be a standard time-history maneuver."""
     from ..maneuvers.standard import is_static_test, time_history_names
+
     name, *rest = [p.strip() for p in str(text).split(":")]
     name = name.lower()
     if is_static_test(name):
-        raise InvalidValueError("<maneuver>", "name", name, "a static test, not a time history: use offhighway "
-                                "stability-angle (oh.tilt.tilt_table) for the tilt table")
+        raise InvalidValueError(
+            "<maneuver>",
+            "name",
+            name,
+            "a static test, not a time history: use offhighway stability-angle (oh.tilt.tilt_table) for the tilt table",
+        )
     if name not in time_history_names():
         import difflib
+
         close = difflib.get_close_matches(name, time_history_names(), n=1)
-        raise InvalidValueError("<maneuver>", "name", name, (f"did you mean {close[0]!r}? " if close else "")
-                                + f"one of {', '.join(time_history_names())}")
+        raise InvalidValueError(
+            "<maneuver>",
+            "name",
+            name,
+            (f"did you mean {close[0]!r}? " if close else "") + f"one of {', '.join(time_history_names())}",
+        )
     opts = []
     for part in rest:
         key, sep, value = part.partition("=")
         if not sep or not key.strip() or not value.strip():
-            raise InvalidValueError("<maneuver>", "option", part, f"expected KEY=VALUE in {text!r}, e.g. moose:speed=8.5")
+            raise InvalidValueError(
+                "<maneuver>", "option", part, f"expected KEY=VALUE in {text!r}, e.g. moose:speed=8.5"
+            )
         key, value = key.strip(), _value(value.strip())
-        if key == "duration":               # the command line's bound on a simulated time
+        if key == "duration":  # the command line's bound on a simulated time
             from ..checks import finite_number
+
             value = finite_number("<maneuver>", "duration", value, 0.0, None, unit="s", low_open=True)
         opts.append((key, value))
     return ManeuverSpec(name, tuple(opts))
@@ -193,6 +220,7 @@ def parse_maneuver(text: str) -> ManeuverSpec:
 def resolve_maneuvers(maneuvers) -> list[ManeuverSpec]:
     """``maneuvers`` (module docstring) -> specs, labels unique."""
     from ..maneuvers import Maneuver
+
     if isinstance(maneuvers, (str, Maneuver, ManeuverSpec)):
         maneuvers = [maneuvers]
     out = []
@@ -207,13 +235,20 @@ def resolve_maneuvers(maneuvers) -> list[ManeuverSpec]:
             spec = parse_maneuver(m[0])
             out.append(ManeuverSpec(spec.name, spec.options + tuple(m[1].items())))
         else:
-            raise InvalidValueError("<argument>", "maneuvers", m,
-                                    "a standard name ('moose:speed=8.5'), a (name, {options}) pair or a Maneuver")
+            raise InvalidValueError(
+                "<argument>",
+                "maneuvers",
+                m,
+                "a standard name ('moose:speed=8.5'), a (name, {options}) pair or a Maneuver",
+            )
     if not out:
         raise InvalidValueError("<argument>", "maneuvers", maneuvers, "give at least one maneuver")
     import dataclasses
-    return [s if lab == s.label else dataclasses.replace(s, own_label=lab)
-            for s, lab in zip(out, (lab for lab, _ in _unique([(s.label, s) for s in out])))]
+
+    return [
+        s if lab == s.label else dataclasses.replace(s, own_label=lab)
+        for s, lab in zip(out, (lab for lab, _ in _unique([(s.label, s) for s in out])))
+    ]
 
 
 def resolve_models(models) -> tuple[str, ...]:
@@ -232,6 +267,7 @@ def resolve_models(models) -> tuple[str, ...]:
 
 
 # ----------------------------------------------------------------------------------- runs
+
 
 @dataclass
 class Run:
@@ -272,13 +308,30 @@ def _progress_bar(total: float, n_runs: int, enabled):
     import sys
 
     from tqdm.auto import tqdm
-    return tqdm(total=total, desc="compare", file=sys.stderr, dynamic_ncols=True, mininterval=0.5,
-                bar_format="{desc}: {percentage:3.0f}%|{bar}| [{elapsed}<{remaining}{postfix}]",
-                postfix=f"0/{n_runs} runs")
+
+    return tqdm(
+        total=total,
+        desc="compare",
+        file=sys.stderr,
+        dynamic_ncols=True,
+        mininterval=0.5,
+        bar_format="{desc}: {percentage:3.0f}%|{bar}| [{elapsed}<{remaining}{postfix}]",
+        postfix=f"0/{n_runs} runs",
+    )
 
 
-def run_all(vehicles, maneuvers, models, kpi_names=None, *, t_start=None, duration=None, rt_options=None,
-            mb_options=None, progress: bool | Callable[[str], None] = True):
+def run_all(
+    vehicles,
+    maneuvers,
+    models,
+    kpi_names=None,
+    *,
+    t_start=None,
+    duration=None,
+    rt_options=None,
+    mb_options=None,
+    progress: bool | Callable[[str], None] = True,
+):
     """Simulate every vehicle x maneuver x model (in that nesting) and evaluate its KPIs.
 
     Returns ``(runs, kpis, maneuvers, vehicles, models)``: the :class:`Run` list, the KPIs per
@@ -286,6 +339,7 @@ def run_all(vehicles, maneuvers, models, kpi_names=None, *, t_start=None, durati
     the models in run order.  Every maneuver is built for every vehicle
     before the first run, so bad input fails first."""
     from ..simulate import simulate
+
     vehs = resolve_vehicles(vehicles)
     specs = resolve_maneuvers(maneuvers)
     models = resolve_models(models)
@@ -319,7 +373,7 @@ def run_all(vehicles, maneuvers, models, kpi_names=None, *, t_start=None, durati
                 res = simulate(veh, man, model=model, **options[model])
             except InputError:
                 raise
-            except Exception as exc:    # noqa: BLE001 (a model's failure at run time: recorded, the rest go on)
+            except Exception as exc:  # noqa: BLE001 (a model's failure at run time: recorded, the rest go on)
                 run.error = _one_line(exc)
                 res = None
             run.wall_s = time.perf_counter() - w0
@@ -336,7 +390,7 @@ def run_all(vehicles, maneuvers, models, kpi_names=None, *, t_start=None, durati
                             run.na[k.name] = why
                 except InputError:
                     raise
-                except Exception as exc:    # noqa: BLE001 (a non-finite channel: the model failed)
+                except Exception as exc:  # noqa: BLE001 (a non-finite channel: the model failed)
                     run.error = _one_line(exc)
             runs.append(run)
             if bar is not None:

@@ -16,7 +16,7 @@ from .._lazy import lazy_names
 _NAMES = {"export": ".exporter", "OffhighwaySlave": ".slave"}
 __getattr__, __dir__ = lazy_names(__name__, _NAMES, globals())
 
-if TYPE_CHECKING:     # the lazily loaded names as a type checker sees them
+if TYPE_CHECKING:  # the lazily loaded names as a type checker sees them
     from .exporter import export as export
     from .slave import OffhighwaySlave as OffhighwaySlave
 

@@ -6,6 +6,7 @@ step, method, outputs, parameters, road), the vehicle file (:data:`VEHICLE_NAME`
 files (``tires/front.tir``, ``tires/rear.tir``), a surrogate strut's weights file
 (:data:`STRUT_WEIGHTS_NAME`) and, for a road file, that file.
 """
+
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass
@@ -27,7 +28,10 @@ def strut_file_name(key: str, path) -> str:
     """The embedded name of a file the strut's table names under ``key`` (its ``files()``):
     ``strut_<key><suffix>`` (the weights: :data:`STRUT_WEIGHTS_NAME`)."""
     from pathlib import Path
+
     return f"strut_{key}{Path(str(path)).suffix}"
+
+
 #: the config's format (bumped when its keys change)
 CONFIG_FORMAT = 1
 
@@ -66,19 +70,51 @@ def input_specs(vehicle, max_road: float) -> list[InputSpec]:
     d = vehicle.drive
     stroke = float(vehicle.steering.stroke)
     specs = [
-        InputSpec("rack", 0.0, -stroke, stroke, "m",
-                  "rack travel, left + (steers left); reached linearly over the communication step"),
-        InputSpec("steering_angle", 0.0, None, None, "rad",
-                  "steering angle, left +: steering_ratio x the mean road-wheel steer angle; added to rack "
-                  "through the K&C steering gain (rack + steering_angle / steering_ratio * rack_per_rad)"),
-        InputSpec("drive_torque", 0.0, -float(d.max_wheel_torque), float(d.max_wheel_torque), "N*m",
-                  "drive torque of all wheels together (split by the vehicle's drive section), + drives forward; "
-                  "held over the communication step"),
-        InputSpec("brake_torque", 0.0, 0.0, float(d.max_brake_torque), "N*m",
-                  "brake torque of all wheels together (>= 0; opposes each wheel's spin); held over the step"),
+        InputSpec(
+            "rack",
+            0.0,
+            -stroke,
+            stroke,
+            "m",
+            "rack travel, left + (steers left); reached linearly over the communication step",
+        ),
+        InputSpec(
+            "steering_angle",
+            0.0,
+            None,
+            None,
+            "rad",
+            "steering angle, left +: steering_ratio x the mean road-wheel steer angle; added to rack "
+            "through the K&C steering gain (rack + steering_angle / steering_ratio * rack_per_rad)",
+        ),
+        InputSpec(
+            "drive_torque",
+            0.0,
+            -float(d.max_wheel_torque),
+            float(d.max_wheel_torque),
+            "N*m",
+            "drive torque of all wheels together (split by the vehicle's drive section), + drives forward; "
+            "held over the communication step",
+        ),
+        InputSpec(
+            "brake_torque",
+            0.0,
+            0.0,
+            float(d.max_brake_torque),
+            "N*m",
+            "brake torque of all wheels together (>= 0; opposes each wheel's spin); held over the step",
+        ),
     ]
     for w in ("fl", "fr", "rl", "rr"):
-        specs.append(InputSpec(f"road.{w}", 0.0, -max_road, max_road, "m",
-                               f"road height under the {w} wheel added to the embedded road, up +; "
-                               "reached linearly over the communication step"))
+        specs.append(
+            InputSpec(
+                f"road.{w}",
+                0.0,
+                -max_road,
+                max_road,
+                "m",
+                f"road height under the {w} wheel added to the embedded road, up +; "
+                "reached linearly over the communication step",
+            )
+        )
     return specs

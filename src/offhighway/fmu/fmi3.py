@@ -7,6 +7,7 @@ declared as FMI 3.0 ``Float64`` variables, plus the independent variable ``time`
 requires (value reference :func:`time_value_reference`, answered by the shim).  Its binary is
 for 64-bit Linux only (``binaries/x86_64-linux``).
 """
+
 from __future__ import annotations
 
 import copy
@@ -41,19 +42,38 @@ def model_description(xml2: bytes, step: float) -> bytes:
     if md2.get("fmiVersion") != "2.0":
         raise FileFormatError("<FMI 2.0 model description>", "fmiVersion", md2.get("fmiVersion"), "expected 2.0")
     cs2 = md2.find("CoSimulation")
-    root = ET.Element("fmiModelDescription", {
-        "fmiVersion": "3.0", "modelName": md2.get("modelName", ""), "instantiationToken": md2.get("guid", ""),
-        "description": md2.get("description", ""), "author": md2.get("author", ""),
-        "generationTool": f"offhighway ({md2.get('generationTool', 'PythonFMU')} runtime)",
-        "generationDateAndTime": md2.get("generationDateAndTime", ""), "variableNamingConvention": "structured"})
-    ET.SubElement(root, "CoSimulation", {
-        "modelIdentifier": cs2.get("modelIdentifier"), "needsExecutionTool": "true",
-        "canBeInstantiatedOnlyOncePerProcess": "false", "canGetAndSetFMUState": "false",
-        "canSerializeFMUState": "false", "canHandleVariableCommunicationStepSize": "true",
-        "fixedInternalStepSize": f"{step:.16g}", "hasEventMode": "false", "providesIntermediateUpdate": "false",
-        "mightReturnEarlyFromDoStep": "false", "canReturnEarlyAfterIntermediateUpdate": "false"})
+    root = ET.Element(
+        "fmiModelDescription",
+        {
+            "fmiVersion": "3.0",
+            "modelName": md2.get("modelName", ""),
+            "instantiationToken": md2.get("guid", ""),
+            "description": md2.get("description", ""),
+            "author": md2.get("author", ""),
+            "generationTool": f"offhighway ({md2.get('generationTool', 'PythonFMU')} runtime)",
+            "generationDateAndTime": md2.get("generationDateAndTime", ""),
+            "variableNamingConvention": "structured",
+        },
+    )
+    ET.SubElement(
+        root,
+        "CoSimulation",
+        {
+            "modelIdentifier": cs2.get("modelIdentifier"),
+            "needsExecutionTool": "true",
+            "canBeInstantiatedOnlyOncePerProcess": "false",
+            "canGetAndSetFMUState": "false",
+            "canSerializeFMUState": "false",
+            "canHandleVariableCommunicationStepSize": "true",
+            "fixedInternalStepSize": f"{step:.16g}",
+            "hasEventMode": "false",
+            "providesIntermediateUpdate": "false",
+            "mightReturnEarlyFromDoStep": "false",
+            "canReturnEarlyAfterIntermediateUpdate": "false",
+        },
+    )
     units = md2.find("UnitDefinitions")
-    if units is not None:                           # the same element in FMI 3.0 (time's unit added)
+    if units is not None:  # the same element in FMI 3.0 (time's unit added)
         units = copy.deepcopy(units)
         if not any(u.get("name") == "s" for u in units.findall("Unit")):
             ET.SubElement(ET.SubElement(units, "Unit", {"name": "s"}), "BaseUnit", {"s": "1"})
@@ -68,17 +88,28 @@ def model_description(xml2: bytes, step: float) -> bytes:
         ET.SubElement(root, "DefaultExperiment", dict(de.attrib))
     mv = ET.SubElement(root, "ModelVariables")
     variables = _variables(md2)
-    ET.SubElement(mv, "Float64", {"name": "time", "valueReference": str(time_value_reference(xml2)),
-                                  "causality": "independent", "variability": "continuous",
-                                  "description": "[s] simulation time",
-                                  **({"unit": "s"} if units is not None else {})})
+    ET.SubElement(
+        mv,
+        "Float64",
+        {
+            "name": "time",
+            "valueReference": str(time_value_reference(xml2)),
+            "causality": "independent",
+            "variability": "continuous",
+            "description": "[s] simulation time",
+            **({"unit": "s"} if units is not None else {}),
+        },
+    )
     outputs, unknowns = [], []
     for v in variables:
         real = v.find("Real")
         if real is None:
             raise FileFormatError("<FMI 2.0 model description>", v.get("name"), None, "not a Real variable")
-        attrs = {k: v.get(k) for k in ("name", "valueReference", "description", "causality", "variability",
-                                       "initial") if v.get(k) is not None}
+        attrs = {
+            k: v.get(k)
+            for k in ("name", "valueReference", "description", "causality", "variability", "initial")
+            if v.get(k) is not None
+        }
         attrs.update({k: real.get(k) for k in _REAL_ATTRIBUTES if real.get(k) is not None})
         ET.SubElement(mv, "Float64", attrs)
         if v.get("causality") == "output":
@@ -88,7 +119,7 @@ def model_description(xml2: bytes, step: float) -> bytes:
     ms = ET.SubElement(root, "ModelStructure")
     for vr in outputs:
         ET.SubElement(ms, "Output", {"valueReference": vr})
-    for vr in unknowns:                             # FMI 3.0: each output of initial calculated
+    for vr in unknowns:  # FMI 3.0: each output of initial calculated
         ET.SubElement(ms, "InitialUnknown", {"valueReference": vr})
     ET.indent(root, space="\t")
     return b'<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="utf-8")

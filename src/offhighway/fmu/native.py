@@ -22,6 +22,7 @@ that fails inside the step (divergence, a wheel off the road grid) returns
 :data:`NATIVE_FAILED` with the status kept in ``ints``; the forwarded Python ``do_step`` reports
 it.  So every error message, and every status returned to the host, is the Python slave's.
 """
+
 from __future__ import annotations
 
 import ctypes
@@ -67,17 +68,60 @@ NATIVE_SLOW, NATIVE_OK, NATIVE_FAILED = 0, 1, 2
 
 #: the arrays of the context, in table order: the slave's inputs as set, their bounds, the
 #: host vector, then the run's arrays of :func:`~offhighway.realtime.stepper.advance_host`
-ARRAYS = ("inputs", "low", "high", "host", "x", "xn", "p", "tab", "drv_p", "drv_st", "path_x", "path_y",
-          "path_s", "v_target", "rack_open", "posts", "kb", "ws", "row", "aux", "osc_last", "osc_count")
+ARRAYS = (
+    "inputs",
+    "low",
+    "high",
+    "host",
+    "x",
+    "xn",
+    "p",
+    "tab",
+    "drv_p",
+    "drv_st",
+    "path_x",
+    "path_y",
+    "path_s",
+    "v_target",
+    "rack_open",
+    "posts",
+    "kb",
+    "ws",
+    "row",
+    "aux",
+    "osc_last",
+    "osc_count",
+)
 _A = {name: I_ARRAYS + 3 * i for i, name in enumerate(ARRAYS)}
 #: the context's arrays that are the run's: the fields of its RunArrays of the same names (the C
 #: shim reads "row" at its slot, native_shim.c: A_ROW)
 _RUN_ARRAYS = ARRAYS[4:]
 N_INTS = I_ARRAYS + 3 * len(ARRAYS)
 # the table slots as module constants (numba freezes integer globals, not a dict's items)
-(_A_INPUTS, _A_LOW, _A_HIGH, _A_HOST, _A_X, _A_XN, _A_P, _A_TAB, _A_DRV_P, _A_DRV_ST, _A_PATH_X, _A_PATH_Y,
- _A_PATH_S, _A_V_TARGET, _A_RACK_OPEN, _A_POSTS, _A_KB, _A_WS, _A_ROW, _A_AUX, _A_OSC_LAST,
- _A_OSC_COUNT) = (_A[name] for name in ARRAYS)
+(
+    _A_INPUTS,
+    _A_LOW,
+    _A_HIGH,
+    _A_HOST,
+    _A_X,
+    _A_XN,
+    _A_P,
+    _A_TAB,
+    _A_DRV_P,
+    _A_DRV_ST,
+    _A_PATH_X,
+    _A_PATH_Y,
+    _A_PATH_S,
+    _A_V_TARGET,
+    _A_RACK_OPEN,
+    _A_POSTS,
+    _A_KB,
+    _A_WS,
+    _A_ROW,
+    _A_AUX,
+    _A_OSC_LAST,
+    _A_OSC_COUNT,
+) = (_A[name] for name in ARRAYS)
 
 
 @intrinsic
@@ -87,6 +131,7 @@ def _f8ptr(typingctx, address):
 
     def codegen(context, builder, signature, args):
         return builder.inttoptr(args[0], context.get_value_type(types.CPointer(types.float64)))
+
     return sig, codegen
 
 
@@ -97,6 +142,7 @@ def _i8ptr(typingctx, address):
 
     def codegen(context, builder, signature, args):
         return builder.inttoptr(args[0], context.get_value_type(types.CPointer(types.int64)))
+
     return sig, codegen
 
 
@@ -122,7 +168,7 @@ def _native_step(ints, reals):
     :data:`NATIVE_SLOW` or :data:`NATIVE_FAILED` (see the module doc)."""
     u, lo, hi = _vector(ints, _A_INPUTS), _vector(ints, _A_LOW), _vector(ints, _A_HIGH)
     for i in range(u.shape[0]):
-        if not (lo[i] <= u[i] <= hi[i]):          # a NaN fails too
+        if not (lo[i] <= u[i] <= hi[i]):  # a NaN fails too
             return NATIVE_SLOW
     rack = u[0] + u[1] * reals[R_GAIN]
     if not abs(rack) <= reals[R_STROKE]:
@@ -132,7 +178,7 @@ def _native_step(ints, reals):
     mode = ints[I_MODE]
     n = 1
     if mode == MODE_STEP:
-        if not abs(reals[R_T] - reals[R_T0] - k * h) <= 0.01 * h:     # a NaN time fails too
+        if not abs(reals[R_T] - reals[R_T0] - k * h) <= 0.01 * h:  # a NaN time fails too
             return NATIVE_SLOW
         dt = reals[R_DT]
         if dt == reals[R_LAST_DT]:
@@ -153,11 +199,29 @@ def _native_step(ints, reals):
     p = _vector(ints, _A_P)
     drv_st = _vector(ints, _A_DRV_ST)
     # the run's arrays as the stepper takes them (RunArrays' field order, a plain tuple)
-    a = (_vector(ints, _A_X), _vector(ints, _A_XN), p, _vector(ints, _A_TAB), h, ints[I_CTRL_EVERY],
-         _vector(ints, _A_DRV_P), drv_st, _vector(ints, _A_PATH_X), _vector(ints, _A_PATH_Y),
-         _vector(ints, _A_PATH_S), _vector(ints, _A_V_TARGET), _vector(ints, _A_RACK_OPEN), _matrix(ints, _A_POSTS),
-         reals[R_POSTS_DT], _matrix(ints, _A_KB), _vector(ints, _A_WS), _vector(ints, _A_ROW), _vector(ints, _A_AUX),
-         _vector(ints, _A_OSC_LAST), carray(_i8ptr(ints[_A_OSC_COUNT]), (ints[_A_OSC_COUNT + 1],)))
+    a = (
+        _vector(ints, _A_X),
+        _vector(ints, _A_XN),
+        p,
+        _vector(ints, _A_TAB),
+        h,
+        ints[I_CTRL_EVERY],
+        _vector(ints, _A_DRV_P),
+        drv_st,
+        _vector(ints, _A_PATH_X),
+        _vector(ints, _A_PATH_Y),
+        _vector(ints, _A_PATH_S),
+        _vector(ints, _A_V_TARGET),
+        _vector(ints, _A_RACK_OPEN),
+        _matrix(ints, _A_POSTS),
+        reals[R_POSTS_DT],
+        _matrix(ints, _A_KB),
+        _vector(ints, _A_WS),
+        _vector(ints, _A_ROW),
+        _vector(ints, _A_AUX),
+        _vector(ints, _A_OSC_LAST),
+        carray(_i8ptr(ints[_A_OSC_COUNT]), (ints[_A_OSC_COUNT + 1],)),
+    )
     if mode == MODE_STEP:
         st, k_end = advance_host(w, k, n, a)
         if st != STATUS_OK:
@@ -204,8 +268,12 @@ def context(run, inputs, low, high, host, gain: float, t0: float, ints=None):
         a = arrays[name]
         dtype = np.int64 if name == "osc_count" else np.float64
         if not (isinstance(a, np.ndarray) and a.dtype == dtype and a.flags.c_contiguous and 1 <= a.ndim <= 2):
-            raise InvalidValueError("<native FMU>", name, getattr(a, "dtype", type(a).__name__),
-                                    f"a C-contiguous {np.dtype(dtype).name} array of 1 or 2 dimensions")
+            raise InvalidValueError(
+                "<native FMU>",
+                name,
+                getattr(a, "dtype", type(a).__name__),
+                f"a C-contiguous {np.dtype(dtype).name} array of 1 or 2 dimensions",
+            )
         j = _A[name]
         ints[j] = a.ctypes.data
         ints[j + 1] = a.shape[0]
@@ -257,7 +325,7 @@ class NativeBuildError(InvalidValueError):
 def platform_folder() -> str | None:
     """The FMI 2.0 binaries folder of this platform (``linux64``), or None where the shim is not
     supported (it uses ``dlopen``/``dladdr``: Linux only)."""
-    if sys.platform.startswith("linux") and sys.maxsize > 2 ** 32:
+    if sys.platform.startswith("linux") and sys.maxsize > 2**32:
         return "linux64"
     return None
 
@@ -274,6 +342,7 @@ def python_library() -> str | None:
     """This interpreter's shared libpython (the shim loads it in a host without Python), or None
     for a statically linked interpreter."""
     import sysconfig
+
     if not sysconfig.get_config_var("Py_ENABLE_SHARED"):
         return None
     name = sysconfig.get_config_var("INSTSONAME") or sysconfig.get_config_var("LDLIBRARY")
@@ -294,25 +363,44 @@ def build_shim(model_identifier: str, dest: Path, time_value_reference: int | No
         raise NativeBuildError("<native FMU>", "platform", sys.platform, "the native shim is built on 64-bit Linux")
     cc = compiler()
     if cc is None:
-        raise NativeBuildError("<native FMU>", "compiler", None,
-                               "a C compiler (cc, gcc or clang on the PATH, or $CC) to build the native shim")
+        raise NativeBuildError(
+            "<native FMU>",
+            "compiler",
+            None,
+            "a C compiler (cc, gcc or clang on the PATH, or $CC) to build the native shim",
+        )
     if not model_identifier.isidentifier():
         raise NativeBuildError("<native FMU>", "model_identifier", model_identifier, "a C identifier")
     with tempfile.TemporaryDirectory(prefix="offhighway-shim-") as tmp:
         out = Path(tmp) / "shim.so"
-        defines = {"IMPL_NAME": f"{model_identifier}{IMPL_SUFFIX}.so", "PYTHON_LIB": python_library() or "",
-                   "PYTHON_EXE": sys.executable or ""}
+        defines = {
+            "IMPL_NAME": f"{model_identifier}{IMPL_SUFFIX}.so",
+            "PYTHON_LIB": python_library() or "",
+            "PYTHON_EXE": sys.executable or "",
+        }
         for name, value in defines.items():
             if '"' in value or "\\" in value:
                 raise NativeBuildError("<native FMU>", name, value, "a path without quotes or backslashes")
         numbers = [] if time_value_reference is None else [f"-DTIME_VR={int(time_value_reference)}u"]
-        cmd = [cc, "-O2", "-shared", "-fPIC", "-fvisibility=hidden",
-               *(f'-D{name}="{value}"' for name, value in defines.items()), *numbers, "-o", str(out),
-               str(SHIM_SOURCE), "-ldl", "-lpthread"]
+        cmd = [
+            cc,
+            "-O2",
+            "-shared",
+            "-fPIC",
+            "-fvisibility=hidden",
+            *(f'-D{name}="{value}"' for name, value in defines.items()),
+            *numbers,
+            "-o",
+            str(out),
+            str(SHIM_SOURCE),
+            "-ldl",
+            "-lpthread",
+        ]
         proc = subprocess.run(cmd, capture_output=True, text=True)
         if proc.returncode != 0:
-            raise NativeBuildError(str(SHIM_SOURCE), "compile", proc.returncode,
-                                   f"{' '.join(cmd)} failed: {proc.stderr.strip()[-2000:]}")
+            raise NativeBuildError(
+                str(SHIM_SOURCE), "compile", proc.returncode, f"{' '.join(cmd)} failed: {proc.stderr.strip()[-2000:]}"
+            )
         dest.write_bytes(out.read_bytes())
     return dest
 
@@ -337,10 +425,10 @@ class NativeLink:
             return None
         from .contents import MODEL_NAME
         from .fmi3 import PLATFORM
+
         # a native FMU's shim has pythonfmu's binary beside it (a plain FMU's binary is pythonfmu's)
         paths = [Path(resources).parent / "binaries" / f / f"{MODEL_NAME}.so" for f in (folder, PLATFORM)]
-        path = next((p for p in paths if p.is_file() and p.with_name(f"{MODEL_NAME}{IMPL_SUFFIX}.so").is_file()),
-                    None)
+        path = next((p for p in paths if p.is_file() and p.with_name(f"{MODEL_NAME}{IMPL_SUFFIX}.so").is_file()), None)
         if path is None:
             return None
         try:
@@ -372,8 +460,10 @@ class NativeLink:
         each output in value-reference order) and the first output's value reference; ``keep``:
         the slave's arrays the context points into.  The run's arrays (:func:`run_arrays`) and
         ``keep`` are held here as long as the link is attached."""
-        handle = np.array([ints.ctypes.data, reals.ctypes.data, out_cols.ctypes.data, n_out, out0,
-                           native_step().address], dtype=np.int64)
+        handle = np.array(
+            [ints.ctypes.data, reals.ctypes.data, out_cols.ctypes.data, n_out, out0, native_step().address],
+            dtype=np.int64,
+        )
         self._bound = run_arrays(run)
         self._keep = (ints, reals, out_cols, handle, self._bound) + tuple(keep)
         if self._lib.offhighway_native_attach(self._instance, handle.ctypes.data) != 0:  # pragma: no cover

@@ -10,6 +10,7 @@ coefficient, :mod:`offhighway.vehicle.changes`), or a run setting (``initial_spe
 passed to the vehicle data with its SI unit (``"118600.0 N/m"``), so the file's ``[units]`` cannot
 reinterpret it.  The bounds are the vehicle schema's (the FMI ``min``/``max``).
 """
+
 from __future__ import annotations
 
 import math
@@ -62,6 +63,7 @@ def _schema_field(dotted: str):
     """The schema's :class:`~offhighway.vehicle.schema.Field` of a dotted vehicle-file key (None
     when the key is not a field of the schema)."""
     from ..vehicle.schema import SCHEMA, Field
+
     node = SCHEMA
     for part in dotted.split("."):
         if not isinstance(node, dict) or part not in node:
@@ -79,10 +81,12 @@ def _table(data: dict, dotted: str):
 
 def catalogue(vehicle) -> list[Parameter]:
     """Every parameter of an FMU of ``vehicle``, defaults from its data (SI)."""
-    from ..vehicle.loader import _Reader          # the loader's own unit conversion of a key
+    from ..vehicle.loader import _Reader  # the loader's own unit conversion of a key
     from ..vehicle.schema import si_unit
+
     raw = vehicle.raw
     from pathlib import Path
+
     reader = _Reader(vehicle.source, Path(vehicle.source).parent, raw.get("units", {}))
     out: list[Parameter] = []
     for table in TABLES:
@@ -99,36 +103,81 @@ def catalogue(vehicle) -> list[Parameter]:
                 # units, meanings and physical ranges are the strut module's (docs/hydropneumatic.md)
                 if table.endswith("strut") and isinstance(value, (int, float)) and not isinstance(value, bool):
                     from ..suspension.hydropneumatic import PARAMETER_DOCS, PARAMETER_RANGES
+
                     unit, meaning, _typical = PARAMETER_DOCS.get(key, ("-", key, ""))
                     low, high = PARAMETER_RANGES.get(key, (None, None))
-                    out.append(Parameter(dotted, float(value), low, high, unit,
-                                         f"hydro-pneumatic strut: {meaning} (docs/hydropneumatic.md)", "vehicle"))
+                    out.append(
+                        Parameter(
+                            dotted,
+                            float(value),
+                            low,
+                            high,
+                            unit,
+                            f"hydro-pneumatic strut: {meaning} (docs/hydropneumatic.md)",
+                            "vehicle",
+                        )
+                    )
                 continue
             if field.kind != "number" or not isinstance(value, (int, float, str)):
                 continue
             si = reader.scalar(dotted, value, field)
-            out.append(Parameter(dotted, float(si), field.low, field.high, si_unit(field.unit) if field.unit else "-",
-                                 field.doc or dotted, "vehicle"))
+            out.append(
+                Parameter(
+                    dotted,
+                    float(si),
+                    field.low,
+                    field.high,
+                    si_unit(field.unit) if field.unit else "-",
+                    field.doc or dotted,
+                    "vehicle",
+                )
+            )
     for axle in ("front", "rear"):
         tire = vehicle.tire(axle)
-        if tire.pressure is not None:              # MF 6.x: the pressure, a vehicle-file key
+        if tire.pressure is not None:  # MF 6.x: the pressure, a vehicle-file key
             dotted = f"tires.{axle}_pressure"
             field = _schema_field(dotted)
-            out.append(Parameter(dotted, float(tire.pressure), field.low, field.high, si_unit(field.unit),
-                                 field.doc, "vehicle"))
+            out.append(
+                Parameter(
+                    dotted, float(tire.pressure), field.low, field.high, si_unit(field.unit), field.doc, "vehicle"
+                )
+            )
         for name in TYRE_SCALINGS:
-            out.append(Parameter(f"tire.{axle}.{name}", float(tire.params[name]), *SCALING_BOUNDS, "-",
-                                 f"Magic Formula scaling factor {name} of the {axle} tyres", "tyre"))
+            out.append(
+                Parameter(
+                    f"tire.{axle}.{name}",
+                    float(tire.params[name]),
+                    *SCALING_BOUNDS,
+                    "-",
+                    f"Magic Formula scaling factor {name} of the {axle} tyres",
+                    "tyre",
+                )
+            )
     return out
 
 
 def run_parameters(initial_speed: float) -> list[Parameter]:
     """The run settings: the initial speed and the steering ratio of the angle input."""
-    return [Parameter("initial_speed", float(initial_speed), 0.0, MAX_INITIAL_SPEED, "m/s",
-                      "forward speed at t = 0 (chassis moving, wheels rolling)", "run"),
-            Parameter("steering_ratio", 1.0, 0.01, 100.0, "-",
-                      "steering_angle input per mean road-wheel steer angle (1: the input is the road-wheel angle)",
-                      "run")]
+    return [
+        Parameter(
+            "initial_speed",
+            float(initial_speed),
+            0.0,
+            MAX_INITIAL_SPEED,
+            "m/s",
+            "forward speed at t = 0 (chassis moving, wheels rolling)",
+            "run",
+        ),
+        Parameter(
+            "steering_ratio",
+            1.0,
+            0.01,
+            100.0,
+            "-",
+            "steering_angle input per mean road-wheel steer angle (1: the input is the road-wheel angle)",
+            "run",
+        ),
+    ]
 
 
 def changes(parameters, values) -> dict:
@@ -138,6 +187,7 @@ def changes(parameters, values) -> dict:
     :class:`~offhighway.errors.InvalidValueError` naming it).  Vehicle-file values carry their SI
     unit; Magic Formula coefficients are SI numbers."""
     from ..vehicle.schema import si_unit
+
     out = {}
     for par in parameters:
         v = par.check(values.get(par.name, par.default))

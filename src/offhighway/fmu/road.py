@@ -12,6 +12,7 @@ stops the run with an error naming the time), the start pose and the initial spe
   straight path 20 m behind the start to ``L - 20`` m ahead, the lane a few metres wide each
   side), from rest; a road file is continued flat (at its edges' mean height) beyond its extent.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -32,20 +33,31 @@ def host_maneuver(vehicle, road: dict, initial_speed: float | None = None):
     from ..maneuvers import standard
     from ..maneuvers.path import straight
     from ..maneuvers.standard import Maneuver
+
     kind = road.get("kind")
     if kind == "maneuver":
         man = standard(road["name"], vehicle)
     elif kind == "spec":
         from ..road.spec import from_spec, parse_spec
+
         length = float(road.get("length", DEFAULT_LENGTH))
         if not LENGTH_BOUNDS[0] <= length <= LENGTH_BOUNDS[1]:
-            raise InvalidValueError("<FMU road>", "length", length,
-                                    f"must be within {LENGTH_BOUNDS[0]:g} .. {LENGTH_BOUNDS[1]:g} m")
+            raise InvalidValueError(
+                "<FMU road>", "length", length, f"must be within {LENGTH_BOUNDS[0]:g} .. {LENGTH_BOUNDS[1]:g} m"
+            )
         # a road file is continued flat beyond its extent (the corridor may reach past it)
         file_kw = {"extension": "flat"} if parse_spec(road["spec"])[0] == "file" else {}
         surface = from_spec(road["spec"], **file_kw)
-        man = Maneuver("fmu-road", f"host-driven on {getattr(surface, 'name', road['spec'])}", surface, 0.0,
-                       SPEC_DURATION, (), initial_speed=0.0, path=straight(length=length, x0=-20.0))
+        man = Maneuver(
+            "fmu-road",
+            f"host-driven on {getattr(surface, 'name', road['spec'])}",
+            surface,
+            0.0,
+            SPEC_DURATION,
+            (),
+            initial_speed=0.0,
+            path=straight(length=length, x0=-20.0),
+        )
     else:
         raise InvalidValueError("<FMU road>", "kind", kind, "'maneuver' or 'spec'")
     if initial_speed is not None and float(initial_speed) != man.initial_speed:

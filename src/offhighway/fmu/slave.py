@@ -30,6 +30,7 @@ compiled step then share the input values (the first slots of the value vector),
 staleness and the current model step (the context's ``ints``), so either side can take the next
 call.  Python is called only for the other calls and for every error, which it reports.
 """
+
 from __future__ import annotations
 
 import atexit
@@ -56,16 +57,28 @@ FMI_DISCARD, FMI_ERROR = 2, 3
 #: initialization mode, step mode (FMI 2.0 "stepComplete"), the run failed in a step (FMI 2.0
 #: "stepFailed": read, terminate, reset or free), terminated, error (a failed initialization)
 INSTANTIATED, INITIALIZATION, STEP, FAILED, TERMINATED, ERROR = range(6)
-STATE_NAMES = ("before enterInitializationMode", "in initialization mode", "in step mode",
-               "after the run stopped (terminate or reset)", "after terminate (reset or free the instance)",
-               "after a failed initialization (reset or free the instance)")
+STATE_NAMES = (
+    "before enterInitializationMode",
+    "in initialization mode",
+    "in step mode",
+    "after the run stopped (terminate or reset)",
+    "after terminate (reset or free the instance)",
+    "after a failed initialization (reset or free the instance)",
+)
 
 
 class _Real(Real):
     """A pythonfmu Real with ``min``/``max``, ``unit`` and ``displayUnit`` in the model description."""
 
-    def __init__(self, name: str, start: float | None, low: float | None = None, high: float | None = None,
-                 unit: str | None = None, **kw):
+    def __init__(
+        self,
+        name: str,
+        start: float | None,
+        low: float | None = None,
+        high: float | None = None,
+        unit: str | None = None,
+        **kw,
+    ):
         super().__init__(name, start=start, **kw)
         self._bounds = (low, high)
         self.unit = fmi_unit(unit)
@@ -96,20 +109,26 @@ def read_config(resources) -> dict:
     :class:`~offhighway.errors.FileFormatError` naming it."""
     from ..errors import FileFormatError
     from ..fileio import parse_json, read_input_bytes
+
     path = Path(resources) / DATA_DIR / CONFIG_NAME
     data = read_input_bytes(path, "config file", MAX_CONFIG_BYTES)
     try:
         config = parse_json(data, path, "<config>")
     except UnicodeDecodeError as exc:
-        raise FileFormatError(path, f"byte {exc.start}", data[exc.start:exc.start + 4], "not UTF-8 text") from None
+        raise FileFormatError(path, f"byte {exc.start}", data[exc.start : exc.start + 4], "not UTF-8 text") from None
     except json.JSONDecodeError as exc:
-        raise FileFormatError(path, f"line {exc.lineno}", exc.doc[max(0, exc.pos - 20):exc.pos + 20],
-                              f"not JSON ({exc.msg})") from None
+        raise FileFormatError(
+            path, f"line {exc.lineno}", exc.doc[max(0, exc.pos - 20) : exc.pos + 20], f"not JSON ({exc.msg})"
+        ) from None
     if not isinstance(config, dict):
         raise FileFormatError(path, "<config>", type(config).__name__, "expected a JSON object")
     if config.get("format") != CONFIG_FORMAT:
-        raise FileFormatError(path, "format", config.get("format"),
-                              f"this offhighway reads FMU config format {CONFIG_FORMAT} (re-export the FMU)")
+        raise FileFormatError(
+            path,
+            "format",
+            config.get("format"),
+            f"this offhighway reads FMU config format {CONFIG_FORMAT} (re-export the FMU)",
+        )
     return config
 
 
@@ -124,6 +143,7 @@ def hold_namespace(namespace: dict) -> None:
     executions: one reference taken per release, plus the import's, which keeps the namespace for
     the process's life."""
     import ctypes
+
     ctypes.pythonapi.Py_IncRef(ctypes.py_object(namespace))
 
 
@@ -150,6 +170,7 @@ def hold_uarray_error() -> bool:
     if error is None:
         return False
     import ctypes
+
     ctypes.pythonapi.Py_IncRef(ctypes.py_object(error))
     return True
 
@@ -179,27 +200,56 @@ class OffhighwaySlave(Fmi2Slave):
         self._v = np.zeros(n_in + n_par + len(self.output_names))
         for i, spec in enumerate(self.inputs):
             self._v[i] = spec.start
-            self.register_variable(_Real(spec.name, spec.start, spec.low, spec.high, spec.unit,
-                                         causality=Fmi2Causality.input, variability=Fmi2Variability.continuous,
-                                         description=f"[{spec.unit}] {spec.doc}"), nested=False)
+            self.register_variable(
+                _Real(
+                    spec.name,
+                    spec.start,
+                    spec.low,
+                    spec.high,
+                    spec.unit,
+                    causality=Fmi2Causality.input,
+                    variability=Fmi2Variability.continuous,
+                    description=f"[{spec.unit}] {spec.doc}",
+                ),
+                nested=False,
+            )
         for j, par in enumerate(self.parameters):
             self._v[n_in + j] = par.default
-            self.register_variable(_Real(par.name, par.default, par.low, par.high, par.unit,
-                                         causality=Fmi2Causality.parameter, variability=Fmi2Variability.fixed,
-                                         initial=Fmi2Initial.exact, description=f"[{par.unit}] {par.doc}"),
-                                   nested=False)
+            self.register_variable(
+                _Real(
+                    par.name,
+                    par.default,
+                    par.low,
+                    par.high,
+                    par.unit,
+                    causality=Fmi2Causality.parameter,
+                    variability=Fmi2Variability.fixed,
+                    initial=Fmi2Initial.exact,
+                    description=f"[{par.unit}] {par.doc}",
+                ),
+                nested=False,
+            )
         units = cfg["units"]
         for name in self.output_names:
             # initial="calculated", no start: the outputs are known once the run is prepared (at
             # exitInitializationMode); each is an InitialUnknown of the model structure (to_xml)
-            self.register_variable(_Real(name, None, unit=units[name], causality=Fmi2Causality.output,
-                                         variability=Fmi2Variability.continuous, initial=Fmi2Initial.calculated,
-                                         description=f"[{units[name]}] standard channel {name}"), nested=False)
+            self.register_variable(
+                _Real(
+                    name,
+                    None,
+                    unit=units[name],
+                    causality=Fmi2Causality.output,
+                    variability=Fmi2Variability.continuous,
+                    initial=Fmi2Initial.calculated,
+                    description=f"[{units[name]}] standard channel {name}",
+                ),
+                nested=False,
+            )
         self._n_vars = n_in + n_par + len(self.output_names)
-        self._v[self._out0:] = math.nan            # no output before the run is prepared
+        self._v[self._out0 :] = math.nan  # no output before the run is prepared
         self._lo = np.array([-math.inf if s.low is None else float(s.low) for s in self.inputs])
         self._hi = np.array([math.inf if s.high is None else float(s.high) for s in self.inputs])
-        self._u = self._v[:n_in]                              # the inputs as set (a view the shim writes into)
+        self._u = self._v[:n_in]  # the inputs as set (a view the shim writes into)
         self._par_index = {p.name: n_in + j for j, p in enumerate(self.parameters)}
         self._run = None
         self._state = INSTANTIATED
@@ -212,8 +262,8 @@ class OffhighwaySlave(Fmi2Slave):
         if self._native is not None:
             self._native.bind(self._ints)
         self._t0 = 0.0
-        self._steps = {}                 # communication step [s] -> model steps
-        self._w = None                   # the run's host vector
+        self._steps = {}  # communication step [s] -> model steps
+        self._w = None  # the run's host vector
         self._last_vrs, self._last_idx, self._last_bad = None, None, None
         self.last_error: str | None = None
 
@@ -222,6 +272,7 @@ class OffhighwaySlave(Fmi2Slave):
         initial unknown (``ModelStructure/InitialUnknowns``: FMI 2.0 lists there each output of
         initial "calculated")."""
         import xml.etree.ElementTree as ET
+
         root = super().to_xml({} if model_options is None else model_options)
         units = [v.unit for v in self.vars.values()]
         index = [i for i, child in enumerate(root) if child.tag == "CoSimulation"][0]
@@ -287,7 +338,7 @@ class OffhighwaySlave(Fmi2Slave):
             return
         try:
             self._run = self._prepare()
-        except Exception as exc:              # noqa: BLE001 -- any failure is the host's error status
+        except Exception as exc:  # noqa: BLE001 -- any failure is the host's error status
             self._state = ERROR
             self._error(f"{MODEL_NAME}: cannot initialize: {exc}")
             return
@@ -297,18 +348,25 @@ class OffhighwaySlave(Fmi2Slave):
         self._ints[I_STATUS] = 0
         if self._native is not None and self.config.get("native_steps", True):
             try:
-                ints, reals = context(self._run, self._u, self._lo, self._hi, self._w, self._angle_gain,
-                                      self._t0, ints=self._ints)
-                self._native.attach(self._run, ints, reals, self._out_cols, len(self.output_names), self._out0,
-                                    keep=(self._v, self._lo, self._hi, self._w))
-            except Exception as exc:          # noqa: BLE001 -- the Python path still steps the run
-                self.log(f"{MODEL_NAME}: native steps unavailable, stepping through Python: {exc}",
-                         Fmi2Status.warning)
+                ints, reals = context(
+                    self._run, self._u, self._lo, self._hi, self._w, self._angle_gain, self._t0, ints=self._ints
+                )
+                self._native.attach(
+                    self._run,
+                    ints,
+                    reals,
+                    self._out_cols,
+                    len(self.output_names),
+                    self._out0,
+                    keep=(self._v, self._lo, self._hi, self._w),
+                )
+            except Exception as exc:  # noqa: BLE001 -- the Python path still steps the run
+                self.log(f"{MODEL_NAME}: native steps unavailable, stepping through Python: {exc}", Fmi2Status.warning)
         self._dirty = True
 
     def terminate(self):
         if self._allowed("terminate", (STEP, FAILED)):
-            self._sync()                      # the outputs the native side evaluated last, kept
+            self._sync()  # the outputs the native side evaluated last, kept
             self._state = TERMINATED
             if self._native is not None:
                 self._native.detach()
@@ -318,6 +376,7 @@ class OffhighwaySlave(Fmi2Slave):
         from ..vehicle import load_vehicle
         from .parameters import changes
         from .road import host_maneuver
+
         cfg = self.config
         values = {p.name: float(self._v[self._par_index[p.name]]) for p in self.parameters}
         vehicle_changes = changes(self.parameters, values)
@@ -335,6 +394,7 @@ class OffhighwaySlave(Fmi2Slave):
         self._angle_gain = run.rack_per_rad / values["steering_ratio"]
         self._stroke = run.rack_stroke
         from ..realtime.outputs import COLUMN
+
         self._out_cols = np.array([COLUMN[n] for n in self.output_names])
         return run
 
@@ -358,19 +418,19 @@ class OffhighwaySlave(Fmi2Slave):
         if run is None:
             return None
         if self.native:
-            if not self._native.bound_to(run):      # the run rebound an array: Python only from here
+            if not self._native.bound_to(run):  # the run rebound an array: Python only from here
                 self._native.detach()
             else:
                 # the run's row holds the latest evaluation of either side (a failed step leaves
                 # the last good one): a host reading after a refusal gets those, as from a plain FMU
-                self._v[self._out0:] = run.arrays.row[self._out_cols]
+                self._v[self._out0 :] = run.arrays.row[self._out_cols]
         status = int(self._ints[I_STATUS])
         if status:
             self._ints[I_STATUS] = 0
             k = int(self._ints[I_FAIL_K])
             try:
                 run.fail(status, k)
-            except Exception as exc:              # noqa: BLE001 -- a failed run is the host's error status
+            except Exception as exc:  # noqa: BLE001 -- a failed run is the host's error status
                 self._stop(f"{MODEL_NAME}: {exc}")
             return None
         run.k = int(self._ints[I_K])
@@ -387,13 +447,15 @@ class OffhighwaySlave(Fmi2Slave):
         if not self._allowed("doStep", (STEP,)):
             return False
         run = self._sync()
-        if run is None:                        # a native step failed (reported)
+        if run is None:  # a native step failed (reported)
             return False
         h = self.step_size
         now = self._t0 + run.k * h
-        if not abs(current_time - now) <= 0.01 * h:     # a host's summed times drift by far less; NaN fails
-            self._error(f"{MODEL_NAME}: doStep at t = {current_time!r} s, but the model is at "
-                        f"t = {now!r} s (communication points must follow each other)")
+        if not abs(current_time - now) <= 0.01 * h:  # a host's summed times drift by far less; NaN fails
+            self._error(
+                f"{MODEL_NAME}: doStep at t = {current_time!r} s, but the model is at "
+                f"t = {now!r} s (communication points must follow each other)"
+            )
             return False
         n = self._steps.get(step_size)
         if n is None:
@@ -405,10 +467,10 @@ class OffhighwaySlave(Fmi2Slave):
             return False
         try:
             row = run.host_step(w, n)
-        except Exception as exc:              # noqa: BLE001 -- a failed run is the host's error status
+        except Exception as exc:  # noqa: BLE001 -- a failed run is the host's error status
             return self._stop(f"{MODEL_NAME}: {exc}")
         self._ints[I_K] = run.k
-        self._take_outputs(row)               # the outputs at the new time, the inputs held
+        self._take_outputs(row)  # the outputs at the new time, the inputs held
         return True
 
     def _model_steps(self, dt: float):
@@ -416,14 +478,18 @@ class OffhighwaySlave(Fmi2Slave):
         error logged when ``dt`` is not a whole positive number of them, at most
         :data:`~.native.MAX_MODEL_STEPS`."""
         h = self.step_size
-        if not (dt > 0 and dt <= (MAX_MODEL_STEPS + 0.5) * h):      # NaN and infinities fail too
-            self._error(f"{MODEL_NAME}: communication step {dt!r} s is not within (0, {MAX_MODEL_STEPS * h:g}] s "
-                        f"({MAX_MODEL_STEPS} model steps of {h:g} s at most per doStep)")
+        if not (dt > 0 and dt <= (MAX_MODEL_STEPS + 0.5) * h):  # NaN and infinities fail too
+            self._error(
+                f"{MODEL_NAME}: communication step {dt!r} s is not within (0, {MAX_MODEL_STEPS * h:g}] s "
+                f"({MAX_MODEL_STEPS} model steps of {h:g} s at most per doStep)"
+            )
             return None
         n = round(dt / h)
         if n < 1 or abs(n * h - dt) > 1e-9 * dt:
-            self._error(f"{MODEL_NAME}: communication step {dt!r} s is not a whole number of model steps of "
-                        f"{h:g} s (export the FMU with --step dividing the host's step)")
+            self._error(
+                f"{MODEL_NAME}: communication step {dt!r} s is not a whole number of model steps of "
+                f"{h:g} s (export the FMU with --step dividing the host's step)"
+            )
             return None
         self._steps[dt] = n
         return n
@@ -433,20 +499,26 @@ class OffhighwaySlave(Fmi2Slave):
         held over ``hold`` [s]; None for an input out of its bounds or a rack beyond the stroke,
         with the error logged (the step answered fmi2Discard) when ``report``."""
         u = self._u
-        bad = np.flatnonzero(~((self._lo <= u) & (u <= self._hi)))    # a NaN is out of bounds
+        bad = np.flatnonzero(~((self._lo <= u) & (u <= self._hi)))  # a NaN is out of bounds
         if bad.size:
             i = int(bad[0])
             s = self.inputs[i]
             if report:
-                self._error(f"{MODEL_NAME}: input {s.name} = {float(u[i])!r} {s.unit} outside "
-                            f"[{self._lo[i]:g}, {self._hi[i]:g}] (not stepped)", FMI_DISCARD)
+                self._error(
+                    f"{MODEL_NAME}: input {s.name} = {float(u[i])!r} {s.unit} outside "
+                    f"[{self._lo[i]:g}, {self._hi[i]:g}] (not stepped)",
+                    FMI_DISCARD,
+                )
             return None
         rack = float(u[0] + u[1] * self._angle_gain)
         if not abs(rack) <= self._stroke:
             if report:
-                self._error(f"{MODEL_NAME}: rack + steering_angle / steering_ratio * rack_per_rad = {rack!r} m "
-                            f"beyond the stroke +-{self._stroke:g} m (rack {float(u[0])!r} m, steering_angle "
-                            f"{float(u[1])!r} rad; not stepped)", FMI_DISCARD)
+                self._error(
+                    f"{MODEL_NAME}: rack + steering_angle / steering_ratio * rack_per_rad = {rack!r} m "
+                    f"beyond the stroke +-{self._stroke:g} m (rack {float(u[0])!r} m, steering_angle "
+                    f"{float(u[1])!r} rad; not stepped)",
+                    FMI_DISCARD,
+                )
             return None
         w = self._w
         w[0] = rack
@@ -459,17 +531,17 @@ class OffhighwaySlave(Fmi2Slave):
         """The outputs at the current state with the inputs as set now, into the value vector (the
         run's input slots are restored after: the next ``do_step`` takes the inputs again); inputs
         out of bounds leave the last good outputs (the step that takes them refuses them)."""
-        w = self._host_vector(self.step_size, report=False)    # the hold does not enter the outputs here
+        w = self._host_vector(self.step_size, report=False)  # the hold does not enter the outputs here
         if w is None:
             return
         p = self._run.p
-        scalars = p[:N_SCALARS].copy()                 # the waiting slots too: this read takes nothing
+        scalars = p[:N_SCALARS].copy()  # the waiting slots too: this read takes nothing
         put_host_inputs(p, w)
         self._take_outputs(self._run.outputs_row())
         p[:N_SCALARS] = scalars
 
     def _take_outputs(self, row) -> None:
-        self._v[self._out0:] = row[self._out_cols]
+        self._v[self._out0 :] = row[self._out_cols]
         self._dirty = False
 
     def _references(self, vrs) -> tuple[np.ndarray, list]:
@@ -486,12 +558,14 @@ class OffhighwaySlave(Fmi2Slave):
             self._last_idx, self._last_bad = self._references(vrs)
             self._last_vrs = list(vrs)
         if self._last_bad:
-            self._error(f"{MODEL_NAME}: getReal of value reference {self._last_bad[0]}: not a variable of this "
-                        f"FMU (0 .. {self._n_vars - 1})")
+            self._error(
+                f"{MODEL_NAME}: getReal of value reference {self._last_bad[0]}: not a variable of this "
+                f"FMU (0 .. {self._n_vars - 1})"
+            )
             out = self._v[self._last_idx].tolist()
             return [math.nan if not 0 <= v < self._n_vars else x for v, x in zip(vrs, out)]
         if self._state == INSTANTIATED:
-            self._allowed("getReal", ())               # refused, the values as they stand returned
+            self._allowed("getReal", ())  # refused, the values as they stand returned
         elif self._state in (INITIALIZATION, STEP):
             run = self._sync()
             if run is not None and self._dirty:
@@ -507,12 +581,14 @@ class OffhighwaySlave(Fmi2Slave):
             return
         _idx, bad = self._references(vrs)
         if bad:
-            self._error(f"{MODEL_NAME}: setReal of value reference {bad[0]}: not a variable of this FMU "
-                        f"(0 .. {self._n_vars - 1})")
+            self._error(
+                f"{MODEL_NAME}: setReal of value reference {bad[0]}: not a variable of this FMU "
+                f"(0 .. {self._n_vars - 1})"
+            )
             return
         n_in, checked = self._n_in, []
         for vr, value in zip(vrs, values):
-            if vr < n_in:                              # an input: checked at the next step or read
+            if vr < n_in:  # an input: checked at the next step or read
                 checked.append((vr, float(value)))
             elif vr < self._out0:
                 par = self.parameters[vr - n_in]
@@ -521,7 +597,7 @@ class OffhighwaySlave(Fmi2Slave):
                     return
                 try:
                     checked.append((vr, par.check(value)))
-                except Exception as exc:       # noqa: BLE001 -- logged and refused
+                except Exception as exc:  # noqa: BLE001 -- logged and refused
                     self._error(f"{MODEL_NAME}: {exc}")
                     return
             else:

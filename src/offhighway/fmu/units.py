@@ -7,6 +7,7 @@ FMI names a unit and gives its ``BaseUnit`` exponents of kg, m, s, A, K, mol, cd
 1, offset 0: every unit here is SI); a dimensionless value has the unit ``"1"``.  A
 ``DisplayUnit`` converts as ``display = factor * value + offset`` (FMI 2.0 and 3.0 alike).
 """
+
 from __future__ import annotations
 
 import math
@@ -19,9 +20,17 @@ from ..errors import InvalidValueError
 BASE = ("kg", "m", "s", "A", "K", "mol", "cd", "rad")
 #: the symbols the FMU's unit strings are made of: exponents of :data:`BASE`
 _SYMBOLS: dict[str, dict[str, int]] = {
-    "kg": {"kg": 1}, "m": {"m": 1}, "s": {"s": 1}, "K": {"K": 1}, "rad": {"rad": 1},
-    "N": {"kg": 1, "m": 1, "s": -2}, "Pa": {"kg": 1, "m": -1, "s": -2}, "W": {"kg": 1, "m": 2, "s": -3},
-    "J": {"kg": 1, "m": 2, "s": -2}, "Hz": {"s": -1}, "1": {},
+    "kg": {"kg": 1},
+    "m": {"m": 1},
+    "s": {"s": 1},
+    "K": {"K": 1},
+    "rad": {"rad": 1},
+    "N": {"kg": 1, "m": 1, "s": -2},
+    "Pa": {"kg": 1, "m": -1, "s": -2},
+    "W": {"kg": 1, "m": 2, "s": -3},
+    "J": {"kg": 1, "m": 2, "s": -2},
+    "Hz": {"s": -1},
+    "1": {},
 }
 #: the name of a dimensionless unit
 DIMENSIONLESS = "1"
@@ -56,8 +65,9 @@ def exponents(unit: str) -> dict[str, int]:
         for factor in filter(None, part.split("*")):
             m = _TOKEN.fullmatch(factor.strip())
             if m is None or m.group(1) not in _SYMBOLS:
-                raise InvalidValueError("<FMU unit>", "unit", unit,
-                                        f"products and quotients of {', '.join(_SYMBOLS)} with integer powers")
+                raise InvalidValueError(
+                    "<FMU unit>", "unit", unit, f"products and quotients of {', '.join(_SYMBOLS)} with integer powers"
+                )
             power = sign * int(m.group(2) or 1)
             for base, e in _SYMBOLS[m.group(1)].items():
                 out[base] = out.get(base, 0) + power * e
@@ -79,6 +89,7 @@ def unit_definitions(units) -> ET.Element:
         node = ET.SubElement(root, "Unit", {"name": name})
         ET.SubElement(node, "BaseUnit", {b: str(e) for b, e in exponents(name).items()})
         for shown, factor, offset in DISPLAY.get(name, ()):
-            ET.SubElement(node, "DisplayUnit",
-                          {"name": shown, "factor": repr(float(factor)), "offset": repr(float(offset))})
+            ET.SubElement(
+                node, "DisplayUnit", {"name": shown, "factor": repr(float(factor)), "offset": repr(float(offset))}
+            )
     return root

@@ -31,6 +31,7 @@ The solver hands the bench :class:`Poses` of the upright; every quantity is comp
 from them by the same code, so a second solver (the multibody model run as a
 virtual bench) is compared on the same grid with :func:`compare`.
 """
+
 from __future__ import annotations
 
 import math
@@ -42,15 +43,24 @@ from numpy.typing import ArrayLike
 
 from ..errors import InvalidValueError
 from ..suspension.geometry import unit
+
 # the motion ratio lives with the upright's motion, below the vehicle package that needs it too
 from ..suspension.motion import motion_ratio, upright_motion  # noqa: F401
 from ..suspension import template_for
+
 # the table names, units and curves and the tables themselves live with their file format (tables.py);
 # the bench's module path keeps naming them
-from .tables import (CURVES, EXTRA_QUANTITIES, QUANTITIES, SIDES, TABLE_QUANTITIES,  # noqa: F401
-                     KCTables, _anti_dive)
+from .tables import (
+    CURVES,  # noqa: F401
+    EXTRA_QUANTITIES,  # noqa: F401
+    QUANTITIES,  # noqa: F401
+    SIDES,
+    TABLE_QUANTITIES,  # noqa: F401
+    KCTables,
+    _anti_dive,
+)
 
-if TYPE_CHECKING:                       # pragma: no cover
+if TYPE_CHECKING:  # pragma: no cover
     from ..vehicle.model import Vehicle
 
 
@@ -66,15 +76,15 @@ class Poses:
     centre.  ``*_dtravel`` are derivatives with respect to travel at constant rack.
     """
 
-    R: np.ndarray                 # (N, 3, 3) rotation from design, chassis axes
-    origin: np.ndarray            # (N, 3) wheel centre A
-    dR_dtravel: np.ndarray        # (N, 3, 3)
-    dorigin_dtravel: np.ndarray   # (N, 3)
-    kingpin_low: np.ndarray       # (N, 3) steering-axis lower point
-    kingpin_up: np.ndarray        # (N, 3) steering-axis upper point
-    damper_length: np.ndarray     # (N,)
-    damper_rate: np.ndarray       # (N,) d damper_length / d travel
-    closure: np.ndarray | None = None   # (N,) largest loop violation [m], if the solver has one
+    R: np.ndarray  # (N, 3, 3) rotation from design, chassis axes
+    origin: np.ndarray  # (N, 3) wheel centre A
+    dR_dtravel: np.ndarray  # (N, 3, 3)
+    dorigin_dtravel: np.ndarray  # (N, 3)
+    kingpin_low: np.ndarray  # (N, 3) steering-axis lower point
+    kingpin_up: np.ndarray  # (N, 3) steering-axis upper point
+    damper_length: np.ndarray  # (N,)
+    damper_rate: np.ndarray  # (N,) d damper_length / d travel
+    closure: np.ndarray | None = None  # (N,) largest loop violation [m], if the solver has one
 
 
 class BenchSolver(Protocol):
@@ -106,8 +116,10 @@ class HardpointSolver:
 
 #: solver name -> class, or ``"module:class"`` of a solver in a package above this one (loaded when
 #: asked for: the kinematics package does not import the vehicle models)
-SOLVERS: dict[str, type | str] = {HardpointSolver.name: HardpointSolver,
-                                  "multibody": "offhighway.multibody.bench:MultibodyBenchSolver"}
+SOLVERS: dict[str, type | str] = {
+    HardpointSolver.name: HardpointSolver,
+    "multibody": "offhighway.multibody.bench:MultibodyBenchSolver",
+}
 
 
 def bench_solver(name: str) -> BenchSolver:
@@ -117,6 +129,7 @@ def bench_solver(name: str) -> BenchSolver:
     cls: Any = SOLVERS[name]
     if isinstance(cls, str):
         import importlib
+
         module, attr = cls.split(":")
         cls = getattr(importlib.import_module(module), attr)
     made: BenchSolver = cls()
@@ -138,7 +151,7 @@ def quantities(vehicle: Vehicle, side: str, p: Poses) -> dict[str, np.ndarray]:
     A0, W0, B0 = (np.asarray(hp[k], float) for k in ("A", "W", "B"))
     A = p.origin
     W = _body_point(p, W0, A0)
-    s = unit(A - W)                                   # spin axis, outward on both sides
+    s = unit(A - W)  # spin axis, outward on both sides
     sx, sy, sz = s[:, 0], s[:, 1], s[:, 2]
     toe = np.arctan2(sx, sgn * sy)
     camber = np.arctan2(-sz, np.hypot(sx, sy))
@@ -147,22 +160,30 @@ def quantities(vehicle: Vehicle, side: str, p: Poses) -> dict[str, np.ndarray]:
     kpi = np.arctan2(-sgn * k[:, 1], k[:, 2])
     radius = float(np.linalg.norm(A0 - B0))
     down = unit(np.array([0.0, 0.0, -1.0]) + sz[:, None] * s)
-    c = A + radius * down                             # contact point (lowest point of the wheel)
+    c = A + radius * down  # contact point (lowest point of the wheel)
     lam = (c[:, 2] - p.kingpin_low[:, 2]) / k[:, 2]
-    g = p.kingpin_low + lam[:, None] * k              # steering axis meets the ground
+    g = p.kingpin_low + lam[:, None] * k  # steering axis meets the ground
     hxy = np.hypot(sx, sy)
-    lat = np.stack([sx / hxy, sy / hxy, np.zeros_like(sx)], axis=1)           # outward
-    fwd = sgn * np.stack([sy / hxy, -sx / hxy, np.zeros_like(sx)], axis=1)    # heading
+    lat = np.stack([sx / hxy, sy / hxy, np.zeros_like(sx)], axis=1)  # outward
+    fwd = sgn * np.stack([sy / hxy, -sx / hxy, np.zeros_like(sx)], axis=1)  # heading
     scrub = np.einsum("ni,ni->n", c - g, lat)
     trail = np.einsum("ni,ni->n", g - c, fwd)
     # material velocity (per unit travel) of the upright's point at the contact point
     v_c = p.dorigin_dtravel + np.einsum("nij,nkj,nk->ni", p.dR_dtravel, p.R, c - A)
     return {
-        "toe": toe, "camber": camber, "caster": caster,
-        "wc_dx": A[:, 0] - A0[0], "wc_dy": A[:, 1] - A0[1],
-        "damper_length": np.asarray(p.damper_length, float), "damper_rate": np.asarray(p.damper_rate, float),
-        "steer": -sgn * toe, "kpi": kpi, "scrub_radius": scrub, "trail": trail,
-        "_contact": c, "_contact_velocity": v_c,
+        "toe": toe,
+        "camber": camber,
+        "caster": caster,
+        "wc_dx": A[:, 0] - A0[0],
+        "wc_dy": A[:, 1] - A0[1],
+        "damper_length": np.asarray(p.damper_length, float),
+        "damper_rate": np.asarray(p.damper_rate, float),
+        "steer": -sgn * toe,
+        "kpi": kpi,
+        "scrub_radius": scrub,
+        "trail": trail,
+        "_contact": c,
+        "_contact_velocity": v_c,
     }
 
 
@@ -173,7 +194,7 @@ def _roll_centre(cl: np.ndarray, vl: np.ndarray, cr: np.ndarray, vr: np.ndarray)
     dr = np.stack([-vr[:, 2], vr[:, 1]], axis=1)
     rhs = cr[:, 1:3] - cl[:, 1:3]
     det = dl[:, 0] * (-dr[:, 1]) - dl[:, 1] * (-dr[:, 0])
-    with np.errstate(divide="ignore", invalid="ignore"):   # parallel lines: at infinity (NaN/inf)
+    with np.errstate(divide="ignore", invalid="ignore"):  # parallel lines: at infinity (NaN/inf)
         a = (rhs[:, 0] * (-dr[:, 1]) - rhs[:, 1] * (-dr[:, 0])) / det
     return cl[:, 1] + a * dl[:, 0], cl[:, 2] + a * dl[:, 1]
 
@@ -204,8 +225,14 @@ def _grid(spec: Any, lo: float, hi: float, n_default: int, name: str) -> np.ndar
     return np.linspace(arr[0], arr[-1], arr.size)
 
 
-def kc_tables(vehicle: Vehicle, travel: Any = None, rack: Any = None, *, solver: BenchSolver | str | None = None,
-              sides: tuple[str, ...] = SIDES) -> KCTables:
+def kc_tables(
+    vehicle: Vehicle,
+    travel: Any = None,
+    rack: Any = None,
+    *,
+    solver: BenchSolver | str | None = None,
+    sides: tuple[str, ...] = SIDES,
+) -> KCTables:
     """Run the virtual K&C bench on ``vehicle``.
 
     ``travel``/``rack``: None (default: ``travel_min..travel_max`` in 41 points,
@@ -241,23 +268,36 @@ def kc_tables(vehicle: Vehicle, travel: Any = None, rack: Any = None, *, solver:
         tables[side] = {k: v[:mn].reshape(m, n) for k, v in qs.items() if not k.startswith("_")}
         if p.closure is not None:
             closure = max(closure, float(np.max(p.closure[:mn])))
-        bounce[side] = {k: v[mn:mn + m] for k, v in qs.items()}
-        roll[side] = {k: v[mn + m:mn + 2 * m] for k, v in qs.items()}
-        steer[side] = {k: v[mn + 2 * m:] for k, v in qs.items()}
+        bounce[side] = {k: v[mn : mn + m] for k, v in qs.items()}
+        roll[side] = {k: v[mn + m : mn + 2 * m] for k, v in qs.items()}
+        steer[side] = {k: v[mn + 2 * m :] for k, v in qs.items()}
     curves: dict[str, np.ndarray] = {}
     if set(sides) == set(SIDES):
         curves = _curves(vehicle, bounce, roll, steer)
-    meta: dict[str, Any] = {"vehicle": vehicle.name, "source": vehicle.source, "suspension_type": fs.type,
-            "solver": getattr(solver, "name", type(solver).__name__), "max_closure": closure}
+    meta: dict[str, Any] = {
+        "vehicle": vehicle.name,
+        "source": vehicle.source,
+        "suspension_type": fs.type,
+        "solver": getattr(solver, "name", type(solver).__name__),
+        "max_closure": closure,
+    }
     kc = KCTables(tg, rg, tables, curves, meta)
     if set(sides) == set(SIDES):
         meta["summary"] = _summary(vehicle, bounce, steer, curves, tg, rg)
-        meta["anti_dive_basis"] = [float(vehicle.geometry["h_cog"]), float(vehicle.geometry["w"]),
-                                   float(vehicle.drive.brake_front_share)]
+        meta["anti_dive_basis"] = [
+            float(vehicle.geometry["h_cog"]),
+            float(vehicle.geometry["w"]),
+            float(vehicle.drive.brake_front_share),
+        ]
     return kc
 
 
-def _curves(vehicle: Vehicle, bounce: dict[str, dict[str, np.ndarray]], roll: dict[str, dict[str, np.ndarray]], steer: dict[str, dict[str, np.ndarray]]) -> dict[str, np.ndarray]:
+def _curves(
+    vehicle: Vehicle,
+    bounce: dict[str, dict[str, np.ndarray]],
+    roll: dict[str, dict[str, np.ndarray]],
+    steer: dict[str, dict[str, np.ndarray]],
+) -> dict[str, np.ndarray]:
     out = {}
     L, R = bounce["left"], bounce["right"]
     y, z = _roll_centre(L["_contact"], L["_contact_velocity"], R["_contact"], R["_contact_velocity"])
@@ -296,7 +336,7 @@ def _kingpin_track(vehicle: Vehicle) -> float:
     """Distance between the two steering axes' ground points at design [m]."""
     ys = []
     for side in SIDES:
-        tpl: Any = template_for(vehicle, side)          # a SuspensionTemplate of the corner's type
+        tpl: Any = template_for(vehicle, side)  # a SuspensionTemplate of the corner's type
         low, up = tpl.kingpin(np.zeros((1, tpl.n_unknowns)))
         k = unit(up - low)[0]
         lam = (vehicle.hardpoints_side(side)["B"][2] - low[0, 2]) / k[2]
@@ -304,8 +344,14 @@ def _kingpin_track(vehicle: Vehicle) -> float:
     return float(ys[0] - ys[1])
 
 
-def _summary(vehicle: Vehicle, bounce: dict[str, dict[str, np.ndarray]], steer: dict[str, dict[str, np.ndarray]], curves: dict[str, np.ndarray],
-             tg: np.ndarray, rg: np.ndarray) -> dict[str, Any]:
+def _summary(
+    vehicle: Vehicle,
+    bounce: dict[str, dict[str, np.ndarray]],
+    steer: dict[str, dict[str, np.ndarray]],
+    curves: dict[str, np.ndarray],
+    tg: np.ndarray,
+    rg: np.ndarray,
+) -> dict[str, Any]:
     i0 = int(np.argmin(np.abs(tg)))
     L = bounce["left"]
     deg = 180.0 / math.pi
@@ -317,26 +363,32 @@ def _summary(vehicle: Vehicle, bounce: dict[str, dict[str, np.ndarray]], steer: 
         "design": {
             "damper_length_m": float(L["damper_length"][i0]),
             "motion_ratio": float(-L["damper_rate"][i0]),
-            "camber_deg": float(L["camber"][i0] * deg), "toe_deg": float(L["toe"][i0] * deg),
-            "caster_deg": float(L["caster"][i0] * deg), "kpi_deg": float(L["kpi"][i0] * deg),
-            "scrub_radius_m": float(L["scrub_radius"][i0]), "trail_m": float(L["trail"][i0]),
+            "camber_deg": float(L["camber"][i0] * deg),
+            "toe_deg": float(L["toe"][i0] * deg),
+            "caster_deg": float(L["caster"][i0] * deg),
+            "kpi_deg": float(L["kpi"][i0] * deg),
+            "scrub_radius_m": float(L["scrub_radius"][i0]),
+            "trail_m": float(L["trail"][i0]),
             "roll_centre_height_m": float(curves["roll_centre_height"][i0]),
             "anti_dive": float(curves["anti_dive_left"][i0]),
             "at_travel_m": float(tg[i0]),
         },
         "bounce_range_m": [float(tg[0]), float(tg[-1])],
-        "camber_change_deg": [float((L["camber"][0] - L["camber"][i0]) * deg),
-                              float((L["camber"][-1] - L["camber"][i0]) * deg)],
-        "toe_change_deg": [float((L["toe"][0] - L["toe"][i0]) * deg),
-                           float((L["toe"][-1] - L["toe"][i0]) * deg)],
+        "camber_change_deg": [
+            float((L["camber"][0] - L["camber"][i0]) * deg),
+            float((L["camber"][-1] - L["camber"][i0]) * deg),
+        ],
+        "toe_change_deg": [float((L["toe"][0] - L["toe"][i0]) * deg), float((L["toe"][-1] - L["toe"][i0]) * deg)],
         "camber_gain_deg_per_m": slope(L["camber"]) * deg,
         "bump_steer_deg_per_m": slope(L["toe"]) * deg,
         "wc_dy_range_m": [float(L["wc_dy"].min()), float(L["wc_dy"].max())],
         "wc_dx_range_m": [float(L["wc_dx"].min()), float(L["wc_dx"].max())],
         "motion_ratio_range": [float(-L["damper_rate"].max()), float(-L["damper_rate"].min())],
         "steer_range_deg": [float(steer["left"]["steer"].min() * deg), float(steer["left"]["steer"].max() * deg)],
-        "ackermann_percent_at_full_rack": [float(curves["ackermann_percent"][0]),
-                                           float(curves["ackermann_percent"][-1])],
+        "ackermann_percent_at_full_rack": [
+            float(curves["ackermann_percent"][0]),
+            float(curves["ackermann_percent"][-1]),
+        ],
     }
     return doc
 
@@ -344,9 +396,16 @@ def _summary(vehicle: Vehicle, bounce: dict[str, dict[str, np.ndarray]], steer: 
 def compare(a: KCTables, b: KCTables, quantities_: tuple[str, ...] | None = None) -> dict[str, dict[str, float]]:
     """Largest absolute difference of each table between two benches on the same grid
     (e.g. the hardpoint solver and the multibody model): ``{side: {quantity: max|a-b|}}``."""
-    if a.travel.shape != b.travel.shape or not np.allclose(a.travel, b.travel) \
-            or a.rack.shape != b.rack.shape or not np.allclose(a.rack, b.rack):
+    if (
+        a.travel.shape != b.travel.shape
+        or not np.allclose(a.travel, b.travel)
+        or a.rack.shape != b.rack.shape
+        or not np.allclose(a.rack, b.rack)
+    ):
         raise ValueError("the two tables are not on the same travel x rack grid")
     qs = quantities_ or tuple(TABLE_QUANTITIES)
-    return {side: {q: float(np.max(np.abs(a.get(side, q) - b.get(side, q)))) for q in qs}
-            for side in a.tables if side in b.tables}
+    return {
+        side: {q: float(np.max(np.abs(a.get(side, q) - b.get(side, q)))) for q in qs}
+        for side in a.tables
+        if side in b.tables
+    }

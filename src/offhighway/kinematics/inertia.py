@@ -23,6 +23,7 @@ linkage's momentum is ``sum m_b dP_b/ds`` (``"coupling"``: its component along `
 momentum about the wheel centre is ``sum m_b (P_b - A) x dP_b/ds + I_b w_b`` (``"moment"``
 [kg m], chassis axes): the links' CoGs inboard of the wheel centre and their rotation.
 """
+
 from __future__ import annotations
 
 from typing import Any
@@ -80,6 +81,12 @@ def inertial_unsprung_mass(vehicle: Any, side: str = "left", travel: float = 0.0
         coupling[name] = float(body.mass * (v @ e)) / ee
         momentum += body.mass * v
         moment += body.mass * np.cross(P[1] - A[1], v) + I @ w
-    return {"mass": float(sum(shares.values())), "bodies": shares, "path": ee,
-            "coupling": float(sum(coupling.values())), "coupling_bodies": coupling, "momentum": momentum,
-            "moment": moment}
+    return {
+        "mass": float(sum(shares.values())),
+        "bodies": shares,
+        "path": ee,
+        "coupling": float(sum(coupling.values())),
+        "coupling_bodies": coupling,
+        "momentum": momentum,
+        "moment": moment,
+    }

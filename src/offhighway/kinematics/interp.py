@@ -18,6 +18,7 @@ The compiled kernels are ``bilinear``, ``bicubic`` (and the array loops
 ``bilinear_many``, ``bicubic_many``); the uncompiled source of each is its
 ``.py_func`` (also when numba is absent).
 """
+
 from __future__ import annotations
 
 from typing import Any, Callable, TypeVar
@@ -25,6 +26,7 @@ from typing import Any, Callable, TypeVar
 import numpy as np
 
 from .._typing import FloatArray
+
 F = TypeVar("F", bound=Callable[..., Any])
 #: a point's value and its two partial derivatives (d/dt, d/dr)
 Value3 = tuple[float, float, float]
@@ -34,17 +36,20 @@ try:
 
     def _jit(fn: F) -> F:
         out: Any = numba.njit(cache=True, nogil=True)(fn)
-        if not hasattr(out, "py_func"):      # NUMBA_DISABLE_JIT=1 returns the function itself
+        if not hasattr(out, "py_func"):  # NUMBA_DISABLE_JIT=1 returns the function itself
             out.py_func = fn
         jitted: F = out
         return jitted
+
     #: whether the kernels run compiled (not under NUMBA_DISABLE_JIT=1)
     COMPILED = not numba.config.DISABLE_JIT  # type: ignore[attr-defined]  # set by numba at import
 except ImportError:  # pragma: no cover - numba is a dependency; keep the source usable
+
     def _jit(fn: F) -> F:
         plain: Any = fn
         plain.py_func = fn
         return fn
+
     COMPILED = False
 
 
@@ -59,8 +64,9 @@ def _cell(x: float, x0: float, dx: float, n: int) -> tuple[int, float]:
     return i, s - i
 
 
-def _bilinear(f: FloatArray, nt: int, nr: int, t0: float, dt: float, r0: float, dr: float, t: float,
-              r: float) -> Value3:
+def _bilinear(
+    f: FloatArray, nt: int, nr: int, t0: float, dt: float, r0: float, dr: float, t: float, r: float
+) -> Value3:
     i, u = _cell(t, t0, dt, nt)
     j, v = _cell(r, r0, dr, nr)
     k = i * nr + j
@@ -79,12 +85,31 @@ def _hermite(u: float) -> tuple[float, float, float, float, float, float, float,
     """Cubic Hermite basis (h00, h10, h01, h11) and their derivatives at u."""
     u2 = u * u
     u3 = u2 * u
-    return (2.0 * u3 - 3.0 * u2 + 1.0, u3 - 2.0 * u2 + u, -2.0 * u3 + 3.0 * u2, u3 - u2,
-            6.0 * u2 - 6.0 * u, 3.0 * u2 - 4.0 * u + 1.0, -6.0 * u2 + 6.0 * u, 3.0 * u2 - 2.0 * u)
+    return (
+        2.0 * u3 - 3.0 * u2 + 1.0,
+        u3 - 2.0 * u2 + u,
+        -2.0 * u3 + 3.0 * u2,
+        u3 - u2,
+        6.0 * u2 - 6.0 * u,
+        3.0 * u2 - 4.0 * u + 1.0,
+        -6.0 * u2 + 6.0 * u,
+        3.0 * u2 - 2.0 * u,
+    )
 
 
-def _bicubic_at(f: FloatArray, ft: FloatArray, fr: FloatArray, ftr: FloatArray, i: int, j: int, nr: int,
-                dt: float, dr: float, ha: tuple[float, ...], hb: tuple[float, ...]) -> Value3:
+def _bicubic_at(
+    f: FloatArray,
+    ft: FloatArray,
+    fr: FloatArray,
+    ftr: FloatArray,
+    i: int,
+    j: int,
+    nr: int,
+    dt: float,
+    dr: float,
+    ha: tuple[float, ...],
+    hb: tuple[float, ...],
+) -> Value3:
     """Bicubic Hermite patch of cell (i, j) with basis values ``ha`` (in u) and ``hb`` (in v):
     (value, d/du, d/dv) in cell coordinates."""
     a00, a10, a01, a11, da00, da10, da01, da11 = ha
@@ -113,8 +138,9 @@ def _bicubic_at(f: FloatArray, ft: FloatArray, fr: FloatArray, ftr: FloatArray, 
     return val, dval_u, dval_v
 
 
-def _clamped_cell(nt: int, nr: int, t0: float, dt: float, r0: float, dr: float, t: float,
-                  r: float) -> tuple[float, float, int, float, int, float]:
+def _clamped_cell(
+    nt: int, nr: int, t0: float, dt: float, r0: float, dr: float, t: float, r: float
+) -> tuple[float, float, int, float, int, float]:
     """(tc, rc, i, u, j, v): the point clamped to the grid, its cell and cell coordinates."""
     tc = min(max(t, t0), t0 + (nt - 1) * dt)
     rc = min(max(r, r0), r0 + (nr - 1) * dr)
@@ -123,8 +149,20 @@ def _clamped_cell(nt: int, nr: int, t0: float, dt: float, r0: float, dr: float, 
     return tc, rc, i, u, j, v
 
 
-def _bicubic(f: FloatArray, ft: FloatArray, fr: FloatArray, ftr: FloatArray, nt: int, nr: int, t0: float,
-             dt: float, r0: float, dr: float, t: float, r: float) -> Value3:
+def _bicubic(
+    f: FloatArray,
+    ft: FloatArray,
+    fr: FloatArray,
+    ftr: FloatArray,
+    nt: int,
+    nr: int,
+    t0: float,
+    dt: float,
+    r0: float,
+    dr: float,
+    t: float,
+    r: float,
+) -> Value3:
     tc, rc, i, u, j, v = _clamped_cell(nt, nr, t0, dt, r0, dr, t, r)
     val, dval_u, dval_v = _bicubic_at(f, ft, fr, ftr, i, j, nr, dt, dr, _hermite(u), _hermite(v))
     d_t = dval_u / dt
@@ -142,8 +180,9 @@ bilinear = _jit(_bilinear)
 bicubic = _jit(_bicubic)
 
 
-def _bilinear_many(f: FloatArray, nt: int, nr: int, t0: float, dt: float, r0: float, dr: float, t: FloatArray,
-                   r: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+def _bilinear_many(
+    f: FloatArray, nt: int, nr: int, t0: float, dt: float, r0: float, dr: float, t: FloatArray, r: FloatArray
+) -> tuple[FloatArray, FloatArray, FloatArray]:
     n = t.shape[0]
     v = np.empty(n)
     vt = np.empty(n)
@@ -153,9 +192,20 @@ def _bilinear_many(f: FloatArray, nt: int, nr: int, t0: float, dt: float, r0: fl
     return v, vt, vr
 
 
-def _bicubic_many(f: FloatArray, ft: FloatArray, fr: FloatArray, ftr: FloatArray, nt: int, nr: int, t0: float,
-                  dt: float, r0: float, dr: float, t: FloatArray,
-                  r: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+def _bicubic_many(
+    f: FloatArray,
+    ft: FloatArray,
+    fr: FloatArray,
+    ftr: FloatArray,
+    nt: int,
+    nr: int,
+    t0: float,
+    dt: float,
+    r0: float,
+    dr: float,
+    t: FloatArray,
+    r: FloatArray,
+) -> tuple[FloatArray, FloatArray, FloatArray]:
     n = t.shape[0]
     v = np.empty(n)
     vt = np.empty(n)
@@ -174,14 +224,19 @@ bicubic_many = _jit(_bicubic_many)
 # form: 16 coefficients per cell and quantity, contiguous, evaluated by two power vectors)
 
 #: Hermite basis (h00, h01, h10, h11) in the monomials (1, u, u^2, u^3): h = _HM @ (1, u, u^2, u^3)
-_HM = np.array([[1.0, 0.0, -3.0, 2.0],     # h00: value at 0
-                [0.0, 0.0, 3.0, -2.0],     # h01: value at 1
-                [0.0, 1.0, -2.0, 1.0],     # h10: slope at 0
-                [0.0, 0.0, -1.0, 1.0]])    # h11: slope at 1
+_HM = np.array(
+    [
+        [1.0, 0.0, -3.0, 2.0],  # h00: value at 0
+        [0.0, 0.0, 3.0, -2.0],  # h01: value at 1
+        [0.0, 1.0, -2.0, 1.0],  # h10: slope at 0
+        [0.0, 0.0, -1.0, 1.0],
+    ]
+)  # h11: slope at 1
 
 
-def cell_coefficients(f: FloatArray, ft: FloatArray, fr: FloatArray, ftr: FloatArray, nt: int, nr: int, dt: float,
-                      dr: float) -> FloatArray:
+def cell_coefficients(
+    f: FloatArray, ft: FloatArray, fr: FloatArray, ftr: FloatArray, nt: int, nr: int, dt: float, dr: float
+) -> FloatArray:
     """Monomial coefficients ``A[i, j, 4*a + b]`` of the bicubic Hermite patch of every cell (i, j):
     ``value(u, v) = sum_ab A[.., 4a+b] u^a v^b`` with u, v the cell coordinates in [0, 1] -- the
     very polynomial :func:`bicubic` evaluates, rearranged.  Inputs as for :func:`bicubic`."""
@@ -194,12 +249,12 @@ def cell_coefficients(f: FloatArray, ft: FloatArray, fr: FloatArray, ftr: FloatA
     for a, (di, kind_t) in enumerate(((0, 0), (1, 0), (0, 1), (1, 1))):
         for b, (dj, kind_r) in enumerate(((0, 0), (1, 0), (0, 1), (1, 1))):
             src = (F, Fr, Ft, Ftr)[kind_t * 2 + kind_r]
-            G[:, :, a, b] = src[di:nt - 1 + di, dj:nr - 1 + dj]
-    if COMPILED:                  # the same sums, compiled (numpy's three-operand einsum is ~10x slower)
+            G[:, :, a, b] = src[di : nt - 1 + di, dj : nr - 1 + dj]
+    if COMPILED:  # the same sums, compiled (numpy's three-operand einsum is ~10x slower)
         A = np.empty((nt - 1, nr - 1, 16))
         patch_monomials(G, _HM, A)
         return A
-    A = np.einsum("pa,xypq,qb->xyab", _HM, G, _HM)          # A = HM^T G HM, per cell
+    A = np.einsum("pa,xypq,qb->xyab", _HM, G, _HM)  # A = HM^T G HM, per cell
     return np.ascontiguousarray(A.reshape(nt - 1, nr - 1, 16))
 
 
@@ -225,8 +280,19 @@ def _patch_monomials(G: FloatArray, hm: FloatArray, out: FloatArray) -> None:
 patch_monomials = _jit(_patch_monomials)
 
 
-def _poly_block(coef: FloatArray, nq: int, nt: int, nr: int, t0: float, dt: float, r0: float, dr: float, t: float,
-                r: float, out: FloatArray) -> None:
+def _poly_block(
+    coef: FloatArray,
+    nq: int,
+    nt: int,
+    nr: int,
+    t0: float,
+    dt: float,
+    r0: float,
+    dr: float,
+    t: float,
+    r: float,
+    out: FloatArray,
+) -> None:
     """Evaluate ``nq`` quantities from per-cell coefficients ``coef`` (flat, cell-major:
     ``[(i * (nr-1) + j) * nq + q] * 16 + 4a + b``) at one point; fills ``out[q] = (value, d/dt, d/dr)``.
     Outside the grid the input is clamped and continued linearly (as :func:`bicubic`)."""

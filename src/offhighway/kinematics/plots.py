@@ -3,6 +3,7 @@
 Uses matplotlib's object API with the Agg canvas (no global backend switch); each
 figure is written atomically as PNG.
 """
+
 from __future__ import annotations
 
 import io
@@ -16,17 +17,23 @@ import numpy as np
 from ..fileio import atomic_write_bytes
 from .tables import QUANTITIES, KCTables
 
-if TYPE_CHECKING:                       # pragma: no cover
+if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
 
 #: display scale and unit per SI unit
-_DISPLAY = {"rad": (180.0 / math.pi, "deg"), "m": (1000.0, "mm"), "m/m": (1.0, "m/m"), "1": (100.0, "%"),
-            "%": (1.0, "%")}
+_DISPLAY = {
+    "rad": (180.0 / math.pi, "deg"),
+    "m": (1000.0, "mm"),
+    "m/m": (1.0, "m/m"),
+    "1": (100.0, "%"),
+    "%": (1.0, "%"),
+}
 
 
 def _figure(width: float = 12.0, height: float = 3.8) -> Figure:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
+
     fig = Figure(figsize=(width, height), dpi=100)
     FigureCanvasAgg(fig)
     return fig

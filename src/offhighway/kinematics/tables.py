@@ -18,6 +18,7 @@ format is documented in ``docs/kinematics.md``:
     ``side,travel [m],rack [m],<quantity> [<unit>],...`` and one row per side and grid
     point, travel-major (rack fastest).  Values in SI with 17 significant digits.
 """
+
 from __future__ import annotations
 
 import io
@@ -59,22 +60,30 @@ QUANTITIES = {**TABLE_QUANTITIES, **EXTRA_QUANTITIES}
 CURVES: dict[str, tuple[str, str, str]] = {
     "roll_centre_height": ("travel", "m", "kinematic roll-centre height above the ground, pure bounce"),
     "roll_centre_y": ("travel", "m", "roll-centre lateral position (chassis y), pure bounce"),
-    "roll_centre_height_roll": ("travel", "m",
-                                "roll-centre height above the mean contact height, pure roll "
-                                "(left travel = +travel, right = -travel)"),
+    "roll_centre_height_roll": (
+        "travel",
+        "m",
+        "roll-centre height above the mean contact height, pure roll (left travel = +travel, right = -travel)",
+    ),
     "roll_centre_y_roll": ("travel", "m", "roll-centre lateral position, pure roll"),
-    "anti_dive_angle_left": ("travel", "rad", "side-view angle of the contact point's path normal "
-                             "(tan = dx/dz of the upright at the contact point), left"),
+    "anti_dive_angle_left": (
+        "travel",
+        "rad",
+        "side-view angle of the contact point's path normal (tan = dx/dz of the upright at the contact point), left",
+    ),
     "anti_dive_angle_right": ("travel", "rad", "the same, right"),
     "anti_dive_left": ("travel", "1", "anti-dive fraction: tan(angle) * w / h_cog * brake_front_share, left"),
     "anti_dive_right": ("travel", "1", "the same, right"),
     "steer_left": ("rack", "rad", "left road-wheel steer angle, travel 0"),
     "steer_right": ("rack", "rad", "right road-wheel steer angle, travel 0"),
-    "ackermann_error": ("rack", "rad", "outer-wheel steer angle minus its Ackermann value for the "
-                        "inner wheel's angle (+ = towards parallel steer); NaN near straight ahead"),
+    "ackermann_error": (
+        "rack",
+        "rad",
+        "outer-wheel steer angle minus its Ackermann value for the "
+        "inner wheel's angle (+ = towards parallel steer); NaN near straight ahead",
+    ),
     "ackermann_percent": ("rack", "%", "(inner - outer) / (inner - ideal outer) x 100"),
 }
-
 
 
 @dataclass
@@ -123,8 +132,9 @@ class KCTables:
         """``(f, df/dtravel, df/drack, d2f/dtravel drack)`` as flat C-order arrays for
         :func:`.interp.bicubic` (the derivatives are second-order finite differences)."""
         key = (side, quantity)
-        cache: dict[tuple[str, str], tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = \
-            self.__dict__.setdefault("_flat", {})
+        cache: dict[tuple[str, str], tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = self.__dict__.setdefault(
+            "_flat", {}
+        )
         if key not in cache:
             f = np.ascontiguousarray(self.get(side, quantity), dtype=float)
             et: Literal[1, 2] = 2 if f.shape[0] > 2 else 1
@@ -132,14 +142,20 @@ class KCTables:
             ft = np.gradient(f, self.travel, axis=0, edge_order=et)
             fr = np.gradient(f, self.rack, axis=1, edge_order=er)
             ftr = np.gradient(ft, self.rack, axis=1, edge_order=er)
-            cache[key] = (np.ascontiguousarray(f).ravel(), np.ascontiguousarray(ft).ravel(),
-                          np.ascontiguousarray(fr).ravel(), np.ascontiguousarray(ftr).ravel())
+            cache[key] = (
+                np.ascontiguousarray(f).ravel(),
+                np.ascontiguousarray(ft).ravel(),
+                np.ascontiguousarray(fr).ravel(),
+                np.ascontiguousarray(ftr).ravel(),
+            )
         return cache[key]
 
-    def evaluate(self, side: str, quantity: str, travel: ArrayLike, rack: ArrayLike,
-                 method: str = "bicubic") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def evaluate(
+        self, side: str, quantity: str, travel: ArrayLike, rack: ArrayLike, method: str = "bicubic"
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Interpolated value, d/dtravel and d/drack at ``travel``, ``rack`` (arrays broadcast)."""
         from . import interp
+
         t, r = np.broadcast_arrays(np.asarray(travel, float), np.asarray(rack, float))
         nt, nr, t0, dt, r0, dr = self.grid
         f, ft, fr, ftr = self.flat(side, quantity)
@@ -205,7 +221,6 @@ def _anti_dive(angle: ArrayLike, h_cog: float, wheelbase: float, brake_front_sha
     return np.tan(angle) * wheelbase / h_cog * brake_front_share
 
 
-
 FORMAT = "offhighway-kc"
 VERSION = 1
 CSV_MAGIC = "# offhighway-kc-csv 1"
@@ -225,11 +240,15 @@ def _json_safe(obj: Any) -> Any:
 
 def _header(kc: KCTables) -> dict[str, Any]:
     return {
-        "format": FORMAT, "version": VERSION, "sides": list(kc.tables),
+        "format": FORMAT,
+        "version": VERSION,
+        "sides": list(kc.tables),
         "quantities": {q: QUANTITIES.get(q, ("", ""))[0] for q in kc.quantities},
         "curves": {c: [CURVES[c][0], CURVES[c][1]] for c in kc.curves},
-        "axes": {"travel": "m, wheel-centre z displacement from design, bump +",
-                 "rack": "m, tie-rod inner point N along steering.axis from design"},
+        "axes": {
+            "travel": "m, wheel-centre z displacement from design, bump +",
+            "rack": "m, tie-rod inner point N along steering.axis from design",
+        },
         "meta": _json_safe(kc.meta),
     }
 
@@ -239,8 +258,11 @@ def write_kc(kc: KCTables, path: str | os.PathLike[str]) -> Path:
     path = Path(path)
     if path.suffix.lower() == ".csv":
         return atomic_write_text(path, _csv_text(kc))
-    arrays = {"header": np.frombuffer(json.dumps(_header(kc)).encode("utf-8"), dtype=np.uint8),
-              "travel": kc.travel, "rack": kc.rack}
+    arrays = {
+        "header": np.frombuffer(json.dumps(_header(kc)).encode("utf-8"), dtype=np.uint8),
+        "travel": kc.travel,
+        "rack": kc.rack,
+    }
     for side, tabs in kc.tables.items():
         for q, a in tabs.items():
             arrays[f"table/{side}/{q}"] = np.asarray(a, dtype=float)
@@ -253,9 +275,9 @@ def write_kc(kc: KCTables, path: str | os.PathLike[str]) -> Path:
 
 
 #: largest K&C table file read [bytes] (the whole file is held in memory)
-MAX_FILE_BYTES = 256 * 1024 ** 2
+MAX_FILE_BYTES = 256 * 1024**2
 #: largest array a table file may declare [bytes]: a 1000 x 2000 float64 grid
-MAX_ARRAY_BYTES = 16 * 1024 ** 2
+MAX_ARRAY_BYTES = 16 * 1024**2
 #: most arrays in a table file: the axes and header, every side's tables, the curves
 MAX_MEMBERS = 256
 
@@ -270,6 +292,7 @@ def read_kc(path: str | os.PathLike[str]) -> KCTables:
     large or malformed is a one-line :class:`~offhighway.errors.FileFormatError` (or
     :class:`~offhighway.errors.InvalidValueError`) naming the file, the field and the value."""
     from ..fileio import npz_json_header, read_input_bytes, read_npz
+
     path = Path(path)
     raw = read_input_bytes(path, "K&C table file", MAX_FILE_BYTES)
     if path.suffix.lower() == ".csv":
@@ -278,8 +301,15 @@ def read_kc(path: str | os.PathLike[str]) -> KCTables:
         except UnicodeDecodeError as exc:
             raise FileFormatError(path, "file", f"byte {exc.start}", "not UTF-8 text: not a K&C table CSV") from None
         return _read_csv(path, text)
-    data = read_npz(raw, path, "K&C table file (.npz)", max_array_bytes=MAX_ARRAY_BYTES,
-                    max_total_bytes=MAX_FILE_BYTES, max_members=MAX_MEMBERS, kinds="biuf")
+    data = read_npz(
+        raw,
+        path,
+        "K&C table file (.npz)",
+        max_array_bytes=MAX_ARRAY_BYTES,
+        max_total_bytes=MAX_FILE_BYTES,
+        max_members=MAX_MEMBERS,
+        kinds="biuf",
+    )
     if "header" not in data:
         raise FileFormatError(path, "header", None, f"missing: not an {FORMAT} file")
     head = npz_json_header(bytes(data["header"].astype(np.uint8)), path, file_format=FORMAT, version=VERSION)
@@ -357,15 +387,16 @@ def _read_csv(path: Path, body: str) -> KCTables:
         line = text[k]
         try:
             if line.startswith("# meta: "):
-                meta = parse_json(line[len("# meta: "):], path, f"line {k + 1}")
+                meta = parse_json(line[len("# meta: ") :], path, f"line {k + 1}")
             elif line.startswith("# curve "):
-                head, _, vals = line[len("# curve "):].partition(": ")
+                head, _, vals = line[len("# curve ") :].partition(": ")
                 curves[head.split()[0]] = np.array([float(v) for v in vals.split(",")])
         except InputError:
             raise
         except (ValueError, IndexError) as exc:
-            raise FileFormatError(path, f"line {k + 1}", line[:80], f"not a meta or curve line ({_first_line(exc)})") \
-                from None
+            raise FileFormatError(
+                path, f"line {k + 1}", line[:80], f"not a meta or curve line ({_first_line(exc)})"
+            ) from None
         k += 1
     if k >= len(text):
         raise FileFormatError(path, "header row", None, "missing the column header row")
@@ -374,7 +405,7 @@ def _read_csv(path: Path, body: str) -> KCTables:
         raise FileFormatError(path, f"line {k + 1}", text[k], "expected 'side,travel [m],rack [m],...'")
     qs = [c.split(" [")[0] for c in cols[3:]]
     rows: dict[str, list[list[float]]] = {}
-    for n, line in enumerate(text[k + 1:], start=k + 2):
+    for n, line in enumerate(text[k + 1 :], start=k + 2):
         if not line.strip():
             continue
         parts = line.split(",")
@@ -396,7 +427,7 @@ def _read_csv(path: Path, body: str) -> KCTables:
         order = np.lexsort((a[:, 1], a[:, 0]))
         a = a[order]
         tables[side] = {q: a[:, 2 + i].reshape(t_u.size, r_u.size) for i, q in enumerate(qs)}
-    if travel is None or rack is None:               # both are set by any row
+    if travel is None or rack is None:  # both are set by any row
         raise FileFormatError(path, "rows", 0, "no table rows")
     _check_grid(path, travel, rack)
     return KCTables(travel, rack, tables, curves, meta)

@@ -13,6 +13,7 @@ derived from the grid (the tyres' contact layers, the packed road of the real-ti
 reused too.  A maneuver built anew (``oh.simulate(veh, "iso5008-rough")`` builds one per call)
 whose sampled heights equal a kept grid's, bit for bit, gets that grid as well.
 """
+
 from __future__ import annotations
 
 import math
@@ -43,8 +44,12 @@ def corridor(vehicle: Vehicle, maneuver: Maneuver) -> tuple[float, float, float,
     unbounded = is_level_plane(maneuver.road)
     if maneuver.path is not None and not unbounded:
         xs, ys = maneuver.path.x, maneuver.path.y
-        return (min(xs.min(), x0) - g["w"] - 5.0, max(xs.max(), x0) + 30.0,
-                min(ys.min(), y0) - half - 2.0, max(ys.max(), y0) + half + 2.0)
+        return (
+            min(xs.min(), x0) - g["w"] - 5.0,
+            max(xs.max(), x0) + 30.0,
+            min(ys.min(), y0) - half - 2.0,
+            max(ys.max(), y0) + half + 2.0,
+        )
     ts = np.linspace(0.0, maneuver.duration, 201)
     sp = np.array([maneuver.speed(t) if callable(maneuver.speed) else maneuver.speed for t in ts])
     reach = max(float(sp.max()), maneuver.initial_speed) * maneuver.duration * 1.3 + 10.0
@@ -52,16 +57,16 @@ def corridor(vehicle: Vehicle, maneuver: Maneuver) -> tuple[float, float, float,
         # a flat road: 1 m cells cost little, so the grid covers wherever the vehicle can reach -- a
         # tractor that spins out of a lane change goes on where the road goes on
         reach = max(reach, float(np.max(np.hypot(maneuver.path.x - x0, maneuver.path.y - y0))) * 1.3 + 10.0)
-    if maneuver.steering is not None or maneuver.path is not None:   # it may turn anywhere within reach
+    if maneuver.steering is not None or maneuver.path is not None:  # it may turn anywhere within reach
         return (x0 - reach - half, x0 + reach + half, y0 - reach - half, y0 + reach + half)
     c, s = math.cos(yaw0), math.sin(yaw0)
     pts = np.array([[x0 - (g["w"] + 5.0) * c, y0 - (g["w"] + 5.0) * s], [x0 + reach * c, y0 + reach * s]])
-    return (pts[:, 0].min() - half, pts[:, 0].max() + half, pts[:, 1].min() - half - 2.0,
-            pts[:, 1].max() + half + 2.0)
+    return (pts[:, 0].min() - half, pts[:, 0].max() + half, pts[:, 1].min() - half - 2.0, pts[:, 1].max() + half + 2.0)
 
 
-def road_grid(vehicle: Vehicle, maneuver: Maneuver, dx: float | None = None, dy: float | None = None,
-              clip_to_extent: bool = False) -> RoadGrid:
+def road_grid(
+    vehicle: Vehicle, maneuver: Maneuver, dx: float | None = None, dy: float | None = None, clip_to_extent: bool = False
+) -> RoadGrid:
     """The maneuver's road sampled over :func:`corridor` (see the module docstring).
 
     ``clip_to_extent``: intersect the corridor with the ``extent`` of a road whose extension
@@ -97,10 +102,13 @@ def _same_as_kept(grid: RoadGrid) -> RoadGrid:
     else ``grid``: a maneuver built anew on the same road then shares what was derived from it."""
     grids: list[RoadGrid] = _GRIDS.values()
     for kept in grids:
-        if (kept is grid or kept.z.shape != grid.z.shape
-                or (kept.x0, kept.dx, kept.y0, kept.dy, kept.mu, kept.name)
-                != (grid.x0, grid.dx, grid.y0, grid.dy, grid.mu, grid.name)):
+        if (
+            kept is grid
+            or kept.z.shape != grid.z.shape
+            or (kept.x0, kept.dx, kept.y0, kept.dy, kept.mu, kept.name)
+            != (grid.x0, grid.dx, grid.y0, grid.dy, grid.mu, grid.name)
+        ):
             continue
-        if np.array_equal(kept.z.view(np.int64), grid.z.view(np.int64)):     # bitwise (-0.0 != 0.0)
+        if np.array_equal(kept.z.view(np.int64), grid.z.view(np.int64)):  # bitwise (-0.0 != 0.0)
             return kept
     return grid

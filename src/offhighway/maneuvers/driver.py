@@ -46,6 +46,7 @@ Sign conventions: ISO 8855, yaw positive counter-clockwise from +x, positive
 delta steers left, positive rack travel = rod to the left = steer left (see
 ``vehicle.steering.axis``; flip ``rack_per_rad`` if your linkage is the other way).
 """
+
 from __future__ import annotations
 
 import math
@@ -66,8 +67,28 @@ if TYPE_CHECKING:
 PATH_SPACING = 0.05
 
 # parameter vector layout (float64) -------------------------------------------
-P_KP, P_KI, P_KD, P_TAUD, P_TMAX, P_BMAX, P_POWER, P_RADIUS, P_VMIN, P_L0, P_TP, P_WB, \
-    P_RACKGAIN, P_STROKE, P_RACKRATE, P_OPENLOOP, P_BWEIGHT, P_PARK, P_VSTAND, P_PARKTQ = range(20)
+(
+    P_KP,
+    P_KI,
+    P_KD,
+    P_TAUD,
+    P_TMAX,
+    P_BMAX,
+    P_POWER,
+    P_RADIUS,
+    P_VMIN,
+    P_L0,
+    P_TP,
+    P_WB,
+    P_RACKGAIN,
+    P_STROKE,
+    P_RACKRATE,
+    P_OPENLOOP,
+    P_BWEIGHT,
+    P_PARK,
+    P_VSTAND,
+    P_PARKTQ,
+) = range(20)
 N_PARAMS = 20
 #: the parking brake engages below this forward speed [m/s] (with a zero target speed)
 STAND_SPEED = 0.3
@@ -78,9 +99,20 @@ N_STATE = 7
 PATH_WINDOW = 80
 
 
-def driver_step(p: FloatArray, st: FloatArray, t: float, x: float, y: float, yaw: float, v: float, v_target: float,
-                path_x: FloatArray, path_y: FloatArray, path_s: FloatArray, rack_open: float
-                ) -> tuple[float, float, float]:
+def driver_step(
+    p: FloatArray,
+    st: FloatArray,
+    t: float,
+    x: float,
+    y: float,
+    yaw: float,
+    v: float,
+    v_target: float,
+    path_x: FloatArray,
+    path_y: FloatArray,
+    path_s: FloatArray,
+    rack_open: float,
+) -> tuple[float, float, float]:
     """One driver update.  Returns (rack [m], drive torque [N m] >= 0, brake torque [N m] >= 0).
 
     ``p``: parameter vector (see :meth:`Driver.params`), ``st``: state vector (updated in place),
@@ -207,19 +239,44 @@ class Driver:
     or ``steering`` a callable rack(t) [m] (open loop).
     """
 
-    def __init__(self, *, mass: float, wheel_radius: float, max_drive_torque: float, max_brake_torque: float,
-                 engine_power: float, wheelbase: float, stroke: float, rack_per_rad: float | None = None,
-                 max_wheel_angle: float = 0.70, speed: float | Callable[[float], float] = 0.0, path: Path | None = None,
-                 steering: Callable[[float], float] | None = None,
-                 kp: float | None = None, ki: float | None = None, kd: float = 0.0, tau_d: float = 0.05,
-                 speed_time_constant: float = 1.0, setpoint_weight: float = 0.0,
-                 preview: tuple[float, float] = (2.0, 0.5), rack_rate: float = 0.0,
-                 parking_brake: bool = False, stand_speed: float = STAND_SPEED,
-                 parking_brake_torque: float | None = None, brake_hold: bool = False) -> None:
+    def __init__(
+        self,
+        *,
+        mass: float,
+        wheel_radius: float,
+        max_drive_torque: float,
+        max_brake_torque: float,
+        engine_power: float,
+        wheelbase: float,
+        stroke: float,
+        rack_per_rad: float | None = None,
+        max_wheel_angle: float = 0.70,
+        speed: float | Callable[[float], float] = 0.0,
+        path: Path | None = None,
+        steering: Callable[[float], float] | None = None,
+        kp: float | None = None,
+        ki: float | None = None,
+        kd: float = 0.0,
+        tau_d: float = 0.05,
+        speed_time_constant: float = 1.0,
+        setpoint_weight: float = 0.0,
+        preview: tuple[float, float] = (2.0, 0.5),
+        rack_rate: float = 0.0,
+        parking_brake: bool = False,
+        stand_speed: float = STAND_SPEED,
+        parking_brake_torque: float | None = None,
+        brake_hold: bool = False,
+    ) -> None:
         src = "Driver"
-        for nm, val in (("mass", mass), ("wheel_radius", wheel_radius), ("max_drive_torque", max_drive_torque),
-                        ("max_brake_torque", max_brake_torque), ("engine_power", engine_power),
-                        ("wheelbase", wheelbase), ("stroke", stroke)):
+        for nm, val in (
+            ("mass", mass),
+            ("wheel_radius", wheel_radius),
+            ("max_drive_torque", max_drive_torque),
+            ("max_brake_torque", max_brake_torque),
+            ("engine_power", engine_power),
+            ("wheelbase", wheelbase),
+            ("stroke", stroke),
+        ):
             if not (val > 0 and math.isfinite(val)):
                 raise InvalidValueError(src, nm, val, "must be a finite value > 0 (SI)")
         if not (stand_speed >= 0 and math.isfinite(stand_speed)):
@@ -241,8 +298,12 @@ class Driver:
         p[P_BWEIGHT] = setpoint_weight
         park_torque = max_brake_torque if parking_brake_torque is None else float(parking_brake_torque)
         if parking_brake and not (0 < park_torque <= max_brake_torque):
-            raise InvalidValueError(src, "parking_brake_torque", parking_brake_torque,
-                                    f"must be > 0 and <= max_brake_torque = {max_brake_torque} N m")
+            raise InvalidValueError(
+                src,
+                "parking_brake_torque",
+                parking_brake_torque,
+                f"must be > 0 and <= max_brake_torque = {max_brake_torque} N m",
+            )
         p[P_PARK], p[P_VSTAND], p[P_PARKTQ] = (1.0 if parking_brake else 0.0), stand_speed, park_torque
         self.parking_brake = bool(parking_brake)
         # read by the vehicle models, not by the driver's step: their brakes then follow the static
@@ -265,9 +326,15 @@ class Driver:
         the target speed, path or open-loop steering of ``maneuver``."""
         d = vehicle.drive
         radius = float(getattr(vehicle, "rear_wheel_center_z", 0.88))
-        args: dict[str, Any] = dict(mass=float(vehicle.total_mass), wheel_radius=radius, max_drive_torque=d.max_wheel_torque,
-                    max_brake_torque=d.max_brake_torque, engine_power=d.engine_power,
-                    wheelbase=float(vehicle.geometry["w"]), stroke=float(vehicle.steering.stroke))
+        args: dict[str, Any] = dict(
+            mass=float(vehicle.total_mass),
+            wheel_radius=radius,
+            max_drive_torque=d.max_wheel_torque,
+            max_brake_torque=d.max_brake_torque,
+            engine_power=d.engine_power,
+            wheelbase=float(vehicle.geometry["w"]),
+            stroke=float(vehicle.steering.stroke),
+        )
         if maneuver is not None:
             args.update(speed=maneuver.speed, path=maneuver.path, steering=maneuver.steering)
             args.update(maneuver.driver_options)
@@ -304,6 +371,18 @@ class Driver:
         else:
             x, y, yaw, v = state
         rack_open = float(self.steering(t)) if self.steering is not None else 0.0
-        r, dr, br = driver_step(self.p, self.state, float(t), float(x), float(y), float(yaw), float(v),
-                                self.target_speed(t), self._px, self._py, self._ps, rack_open)
+        r, dr, br = driver_step(
+            self.p,
+            self.state,
+            float(t),
+            float(x),
+            float(y),
+            float(yaw),
+            float(v),
+            self.target_speed(t),
+            self._px,
+            self._py,
+            self._ps,
+            rack_open,
+        )
         return float(r), float(dr), float(br)

@@ -8,6 +8,7 @@ inertia is not added to the chassis (standing, the levelling's response is set b
 load; the added inertia would lower the body's frequency by about 5 % for a 600 kg front weight).
 Both models apply the force to their chassis at the same material point.
 """
+
 from __future__ import annotations
 
 import math
@@ -41,8 +42,9 @@ class LoadStep:
         if len(self.point) != 3 or not all(math.isfinite(float(c)) for c in self.point):
             raise InvalidValueError("load step", "point", self.point, "three finite coordinates [m]")
         if self.t_off < self.t_on + self.ramp:
-            raise InvalidValueError("load step", "t_off", self.t_off,
-                                    f"must be at least t_on + ramp = {self.t_on + self.ramp} s")
+            raise InvalidValueError(
+                "load step", "t_off", self.t_off, f"must be at least t_on + ramp = {self.t_on + self.ramp} s"
+            )
 
     def fraction(self, t: ArrayLike) -> FloatArray:
         """How much of the weight acts at ``t`` [s] (0..1)."""
@@ -52,6 +54,7 @@ class LoadStep:
             u = np.clip(u, 0.0, 1.0)
             s: FloatArray = u * u * (3.0 - 2.0 * u)
             return s
+
         if self.ramp > 0:
             on = smooth((t - self.t_on) / self.ramp) - smooth((t - self.t_off) / self.ramp)
         else:
@@ -64,5 +67,10 @@ class LoadStep:
         return float(f) if np.ndim(f) == 0 else f
 
     def describe(self) -> dict[str, Any]:
-        return {"mass_kg": self.mass, "point_m": [float(c) for c in self.point], "t_on_s": self.t_on,
-                "t_off_s": self.t_off, "ramp_s": self.ramp}
+        return {
+            "mass_kg": self.mass,
+            "point_m": [float(c) for c in self.point],
+            "t_on_s": self.t_on,
+            "t_off_s": self.t_off,
+            "ramp_s": self.ramp,
+        }

@@ -5,6 +5,7 @@ arc length ``s``; the driver follows it.  Lane-change paths are built from the
 lane centre lines joined by cosine (half-period) transitions, which are C1 and
 stay inside each lane section.
 """
+
 from __future__ import annotations
 
 import math
@@ -85,9 +86,13 @@ def iso3888_2_lanes(vehicle_width: float, x0: float = 0.0) -> list[Lane]:
     c5 = -b1 / 2 + b5 / 2
     L = [12.0, 13.5, 11.0, 12.5, 12.0]
     xs = x0 + np.concatenate([[0.0], np.cumsum(L)])
-    return [Lane("entry", xs[0], xs[1], b1, c1), Lane("offset 1", xs[1], xs[2], None, None),
-            Lane("side lane", xs[2], xs[3], b3, c3), Lane("offset 2", xs[3], xs[4], None, None),
-            Lane("exit", xs[4], xs[5], b5, c5)]
+    return [
+        Lane("entry", xs[0], xs[1], b1, c1),
+        Lane("offset 1", xs[1], xs[2], None, None),
+        Lane("side lane", xs[2], xs[3], b3, c3),
+        Lane("offset 2", xs[3], xs[4], None, None),
+        Lane("exit", xs[4], xs[5], b5, c5),
+    ]
 
 
 def iso3888_1_lanes(vehicle_width: float, x0: float = 0.0) -> list[Lane]:
@@ -107,13 +112,19 @@ def iso3888_1_lanes(vehicle_width: float, x0: float = 0.0) -> list[Lane]:
     c5 = -b1 / 2 + b5 / 2
     L = [15.0, 30.0, 25.0, 25.0, 15.0, 15.0]
     xs = x0 + np.concatenate([[0.0], np.cumsum(L)])
-    return [Lane("entry", xs[0], xs[1], b1, c1), Lane("transition 1", xs[1], xs[2], None, None),
-            Lane("side lane", xs[2], xs[3], b3, c3), Lane("transition 2", xs[3], xs[4], None, None),
-            Lane("exit", xs[4], xs[5], b5, c5), Lane("exit 2", xs[5], xs[6], b5, c5)]
+    return [
+        Lane("entry", xs[0], xs[1], b1, c1),
+        Lane("transition 1", xs[1], xs[2], None, None),
+        Lane("side lane", xs[2], xs[3], b3, c3),
+        Lane("transition 2", xs[3], xs[4], None, None),
+        Lane("exit", xs[4], xs[5], b5, c5),
+        Lane("exit 2", xs[5], xs[6], b5, c5),
+    ]
 
 
-def lane_change_path(lanes: list[Lane], run_in: float = 30.0, run_out: float = 30.0, dx: float = 0.1,
-                     name: str = "lane change") -> Path:
+def lane_change_path(
+    lanes: list[Lane], run_in: float = 30.0, run_out: float = 30.0, dx: float = 0.1, name: str = "lane change"
+) -> Path:
     """The centre-line path through ``lanes``: straight along each lane's centre,
     cosine transitions across the free sections; ``run_in``/``run_out`` [m] straight before/after."""
     coned = [ln for ln in lanes if ln.width is not None]
@@ -124,7 +135,7 @@ def lane_change_path(lanes: list[Lane], run_in: float = 30.0, run_out: float = 3
     for i, (a, b) in enumerate(zip(coned[:-1], coned[1:])):
         xa, xb = a.x_end, b.x_start
         ca, cb = center[i], center[i + 1]
-        if xb <= xa:   # adjacent coned sections of one lane (same centre)
+        if xb <= xa:  # adjacent coned sections of one lane (same centre)
             y = np.where(x >= xb, cb, y)
             continue
         f = np.clip((x - xa) / (xb - xa), 0.0, 1.0)
@@ -133,8 +144,16 @@ def lane_change_path(lanes: list[Lane], run_in: float = 30.0, run_out: float = 3
     return Path(x, y, name=name)
 
 
-def circle_path(radius: float, laps: float = 3.0, lead_in: float = 40.0, x0: float = 0.0, y0: float = 0.0,
-                ds: float = 0.1, run_out: float = 30.0, name: str = "circle") -> Path:
+def circle_path(
+    radius: float,
+    laps: float = 3.0,
+    lead_in: float = 40.0,
+    x0: float = 0.0,
+    y0: float = 0.0,
+    ds: float = 0.1,
+    run_out: float = 30.0,
+    name: str = "circle",
+) -> Path:
     """A straight lead-in along +x then a counter-clockwise (left-turning) circle, then straight on.
 
     The lead-in runs along y = ``y0`` from ``x0`` [m] for ``lead_in`` [m] to the entry point
@@ -152,10 +171,10 @@ def circle_path(radius: float, laps: float = 3.0, lead_in: float = 40.0, x0: flo
             raise InvalidValueError(src, nm, v, "must be a finite distance >= 0 m")
     R = float(radius)
     xe, ye = float(x0) + float(lead_in), float(y0)
-    n_lead = max(2, int(math.ceil(lead_in / ds)) + 1) if lead_in > 0 else 1   # no repeated point
+    n_lead = max(2, int(math.ceil(lead_in / ds)) + 1) if lead_in > 0 else 1  # no repeated point
     xl = np.linspace(float(x0), xe, n_lead)
     n_arc = max(8, int(math.ceil(2 * math.pi * R * laps / ds)))
-    phi = np.linspace(0.0, 2 * math.pi * laps, n_arc + 1)[1:]       # angle turned from the entry point
+    phi = np.linspace(0.0, 2 * math.pi * laps, n_arc + 1)[1:]  # angle turned from the entry point
     xa, ya = xe + R * np.sin(phi), ye + R * (1.0 - np.cos(phi))
     parts_x, parts_y = [xl, xa], [np.full(n_lead, ye), ya]
     if run_out > 0:

@@ -15,6 +15,7 @@ are held, how the comfort-bench posts are sampled.
   step so that a change of step changes the integration only; :func:`post_histories` samples them
   at given instants with a central-difference rate, for a model that needs them only there.
 """
+
 from __future__ import annotations
 
 import math
@@ -38,7 +39,7 @@ if TYPE_CHECKING:
 #: sample period [s] of the comfort-bench post displacements of a fixed-step run
 POSTS_PERIOD = 5e-4
 #: the most steps one fixed-step run may take (1e8 steps of the real-time model: ~15 min of CPU)
-MAX_STEPS = 10 ** 8
+MAX_STEPS = 10**8
 #: the smallest step [s] a run may take (a nanosecond: far below any vehicle dynamics, far above
 #: the subnormal numbers whose reciprocals overflow)
 MIN_STEP = 1e-9
@@ -92,18 +93,28 @@ def output_every(output_period: float | None, step: float, default_output_period
     """
     if output_period is None:
         return max(1, int(round(max(default_output_period, step) / step)))
-    if isinstance(output_period, bool) or not (isinstance(output_period, numbers.Real)
-                                                and math.isfinite(output_period) and output_period > 0):
+    if isinstance(output_period, bool) or not (
+        isinstance(output_period, numbers.Real) and math.isfinite(output_period) and output_period > 0
+    ):
         raise InvalidValueError("<argument>", "output_period", output_period, "must be a positive number of seconds")
     if output_period < step * (1.0 - 1e-9):
-        raise InvalidValueError("<argument>", "output_period", output_period,
-                                f"is shorter than the step {step:g} s; the outputs can be recorded at most "
-                                f"once per step (give output_period >= {step:g} s)")
+        raise InvalidValueError(
+            "<argument>",
+            "output_period",
+            output_period,
+            f"is shorter than the step {step:g} s; the outputs can be recorded at most "
+            f"once per step (give output_period >= {step:g} s)",
+        )
     every = max(1, int(round(output_period / step)))
     if abs(every * step - output_period) > 1e-9 * output_period:
         import warnings
-        warnings.warn(f"output_period {output_period:g} s is not a whole number of steps of {step:g} s; "
-                      f"recording every {every} steps = {every * step:g} s", OutputPeriodWarning, stacklevel=3)
+
+        warnings.warn(
+            f"output_period {output_period:g} s is not a whole number of steps of {step:g} s; "
+            f"recording every {every} steps = {every * step:g} s",
+            OutputPeriodWarning,
+            stacklevel=3,
+        )
     return every
 
 
@@ -111,8 +122,13 @@ class OutputPeriodWarning(UserWarning):
     """The output period asked for was rounded to a whole number of steps."""
 
 
-def input_schedule(maneuver: Maneuver, step: float, duration: float | None = None, output_period: float | None = None,
-                   default_output_period: float = 2e-3) -> InputSchedule:
+def input_schedule(
+    maneuver: Maneuver,
+    step: float,
+    duration: float | None = None,
+    output_period: float | None = None,
+    default_output_period: float = 2e-3,
+) -> InputSchedule:
     """Sample ``maneuver``'s inputs for a run with fixed ``step`` [s] over ``duration`` [s] (default
     the maneuver's), outputs every ``output_period`` s (default ``max(default_output_period,
     step)``)."""
@@ -131,9 +147,12 @@ def input_schedule(maneuver: Maneuver, step: float, duration: float | None = Non
     ratio = T / step
     n_steps = round(ratio) if math.isfinite(ratio) else MAX_STEPS + 1
     if not 1 <= n_steps <= MAX_STEPS:
-        raise InvalidValueError("<argument>", "step", step,
-                                f"a run of {T:g} s needs between 1 and {MAX_STEPS:.0e} steps of this size "
-                                f"(it would take {T / step:.3g})")
+        raise InvalidValueError(
+            "<argument>",
+            "step",
+            step,
+            f"a run of {T:g} s needs between 1 and {MAX_STEPS:.0e} steps of this size (it would take {T / step:.3g})",
+        )
     ctrl_every = max(1, int(round(DRIVER_PERIOD / step)))
     out_every = output_every(output_period, step, default_output_period)
     n_ctrl = n_steps // ctrl_every + 2
@@ -170,8 +189,9 @@ def rack_hold(t: float, t0: float, previous: float, command: float, period: floa
 
 
 @njit(cache=True)
-def posts_into(t: float, posts: FloatArray, posts_dt: float, out: FloatArray, i_disp: int, i_vel: int,
-               i_load: int) -> None:
+def posts_into(
+    t: float, posts: FloatArray, posts_dt: float, out: FloatArray, i_disp: int, i_vel: int, i_load: int
+) -> None:
     """Post displacements [m] and velocities [m/s] of fl, fr, rl, rr at ``t`` [s] into
     ``out[i_disp:i_disp+4]`` and ``out[i_vel:i_vel+4]``, the external chassis load [N] into
     ``out[i_load]``: ``posts`` sampled every ``posts_dt`` s, linear between samples, held after
@@ -193,8 +213,9 @@ def posts_into(t: float, posts: FloatArray, posts_dt: float, out: FloatArray, i_
             out[i_load] = posts[i0, 4] + f * (posts[i0 + 1, 4] - posts[i0, 4])
 
 
-def post_histories(posts: SweptSinePosts | None, times: ArrayLike, velocities: bool = True
-                   ) -> tuple[FloatArray, FloatArray]:
+def post_histories(
+    posts: SweptSinePosts | None, times: ArrayLike, velocities: bool = True
+) -> tuple[FloatArray, FloatArray]:
     """Post lift [m] and its rate [m/s] (central difference over +-10 us; zeros unless
     ``velocities``) under fl, fr, rl, rr at ``times`` [s], each (len(times), 4); zeros without
     posts."""
@@ -207,8 +228,14 @@ def post_histories(posts: SweptSinePosts | None, times: ArrayLike, velocities: b
     for i, w in enumerate(WHEELS):
         z[:, i] = np.asarray(posts.displacement(times, w), dtype=float) * np.ones_like(times)
         if velocities:
-            v[:, i] = (np.asarray(posts.displacement(times + d, w), dtype=float)
-                       - np.asarray(posts.displacement(times - d, w), dtype=float)) / (2 * d) * np.ones_like(times)
+            v[:, i] = (
+                (
+                    np.asarray(posts.displacement(times + d, w), dtype=float)
+                    - np.asarray(posts.displacement(times - d, w), dtype=float)
+                )
+                / (2 * d)
+                * np.ones_like(times)
+            )
     return z, v
 
 

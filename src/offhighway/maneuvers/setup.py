@@ -13,6 +13,7 @@
   origin), the chassis **yaw**, and the chassis reference point's forward
   speed ``chassis.vx``.
 """
+
 from __future__ import annotations
 
 from typing import TYPE_CHECKING
@@ -37,6 +38,7 @@ def rack_per_rad(vehicle: Vehicle, kc: KCTables | None = None) -> float:
     central difference over the rack grid's middle cells."""
     if kc is None:
         from ..kinematics import kc_tables
+
         stroke = vehicle.steering.stroke
         kc = kc_tables(vehicle, travel=np.array([-0.005, 0.0, 0.005]), rack=np.linspace(-0.1, 0.1, 5) * stroke)
     i0 = int(np.argmin(np.abs(kc.travel)))
@@ -50,4 +52,3 @@ def rack_per_rad(vehicle: Vehicle, kc: KCTables | None = None) -> float:
 def make_driver(vehicle: Vehicle, maneuver: Maneuver, kc: KCTables | None = None) -> Driver:
     """The driver both models use for ``maneuver`` (steering gain from the kinematics)."""
     return Driver.for_vehicle(vehicle, maneuver, rack_per_rad=rack_per_rad(vehicle, kc))
-

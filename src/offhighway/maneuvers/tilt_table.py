@@ -23,6 +23,7 @@ wheels are chocked (a holding torque of :data:`CHOCK_TORQUE`, the static brake l
 :class:`TiltTable` is what :func:`offhighway.maneuvers.standard` returns for ``"tilt-table"``;
 :func:`offhighway.tilt.tilt_table` runs it on a model.
 """
+
 from __future__ import annotations
 
 import math
@@ -81,27 +82,46 @@ class TiltTable:
         if self.brake_torque is not None and not (math.isfinite(self.brake_torque) and self.brake_torque > 0):
             raise InvalidValueError(src, "brake_torque", self.brake_torque, "a positive torque [N m] or None")
         if not self.description:
-            object.__setattr__(self, "description", (
-                f"tilt table: the standing vehicle on a platform tilted in {self.step:g} deg steps at headings "
-                f"{', '.join(f'{h:g}' for h in heads)} deg, limits to {self.resolution:g} deg"))
+            object.__setattr__(
+                self,
+                "description",
+                (
+                    f"tilt table: the standing vehicle on a platform tilted in {self.step:g} deg steps at headings "
+                    f"{', '.join(f'{h:g}' for h in heads)} deg, limits to {self.resolution:g} deg"
+                ),
+            )
 
     def holding_torque(self, vehicle: Vehicle) -> float:
         """The wheels' holding torque [N m, all wheels] on ``vehicle``."""
         return float(self.brake_torque if self.brake_torque is not None else CHOCK_TORQUE)
 
     def to_dict(self) -> dict[str, Any]:
-        return {"name": self.name, "description": self.description, "headings_deg": list(self.headings),
-                "step_deg": self.step, "resolution_deg": self.resolution, "platform_mu": self.mu,
-                "brake_torque_n_m": self.brake_torque, "max_tilt_deg": MAX_TILT_DEG}
+        return {
+            "name": self.name,
+            "description": self.description,
+            "headings_deg": list(self.headings),
+            "step_deg": self.step,
+            "resolution_deg": self.resolution,
+            "platform_mu": self.mu,
+            "brake_torque_n_m": self.brake_torque,
+            "max_tilt_deg": MAX_TILT_DEG,
+        }
 
 
-def tilt_table(vehicle: Vehicle | None = None, headings: float | Sequence[float] = DEFAULT_HEADINGS,
-               step: float = DEFAULT_STEP_DEG, resolution: float = DEFAULT_RESOLUTION_DEG, mu: float = PLATFORM_MU,
-               brake_torque: float | None = None, **unknown: object) -> TiltTable:
+def tilt_table(
+    vehicle: Vehicle | None = None,
+    headings: float | Sequence[float] = DEFAULT_HEADINGS,
+    step: float = DEFAULT_STEP_DEG,
+    resolution: float = DEFAULT_RESOLUTION_DEG,
+    mu: float = PLATFORM_MU,
+    brake_torque: float | None = None,
+    **unknown: object,
+) -> TiltTable:
     """The builder :func:`offhighway.maneuvers.standard` calls for ``"tilt-table"``."""
     if unknown:
-        raise InvalidValueError("tilt-table", "overrides", sorted(unknown),
-                                "known: headings, step, resolution, mu, brake_torque")
+        raise InvalidValueError(
+            "tilt-table", "overrides", sorted(unknown), "known: headings, step, resolution, mu, brake_torque"
+        )
     if isinstance(headings, (int, float)):
         headings = (headings,)
     return TiltTable(headings=tuple(headings), step=step, resolution=resolution, mu=mu, brake_torque=brake_torque)

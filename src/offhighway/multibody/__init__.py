@@ -16,11 +16,23 @@
 
 See ``docs/multibody.md``.
 """
+
 from .bench import BenchResult, kc_bench
 from .model import MultibodyModel, StrutLaw
 from .simulate import DEFAULT_STEP, MultibodyRun, simulate_mb
 from .statics import HeldStatics, mb_static_loads
 from .vehicle_sim import MbStaticState, VehicleSimulation
 
-__all__ = ["MultibodyModel", "StrutLaw", "kc_bench", "BenchResult", "VehicleSimulation", "MultibodyRun", "simulate_mb",
-           "DEFAULT_STEP", "HeldStatics", "mb_static_loads", "MbStaticState"]
+__all__ = [
+    "MultibodyModel",
+    "StrutLaw",
+    "kc_bench",
+    "BenchResult",
+    "VehicleSimulation",
+    "MultibodyRun",
+    "simulate_mb",
+    "DEFAULT_STEP",
+    "HeldStatics",
+    "mb_static_loads",
+    "MbStaticState",
+]

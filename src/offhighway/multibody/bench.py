@@ -25,6 +25,7 @@ Quantities per side (same conventions as ``offhighway.kinematics`` and DESIGN.md
   A, W, K, D, M; McPherson A, W, D, M, R1) [m], ``kingpin_low`` / ``kingpin_up``: the steering
   axis' points [m], and ``R``: upright rotation (chassis axes).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -38,10 +39,10 @@ from .model import FRONT_CORNERS, SIDES, MultibodyModel
 
 @dataclass
 class BenchResult:
-    travel: np.ndarray            # (m,)
-    rack: np.ndarray              # (n,)
-    data: dict                    # side -> quantity -> array (m, n) (points: (m, n, 3), R: (m, n, 3, 3))
-    residual: float               # largest joint residual over the grid [m]
+    travel: np.ndarray  # (m,)
+    rack: np.ndarray  # (n,)
+    data: dict  # side -> quantity -> array (m, n) (points: (m, n, 3), R: (m, n, 3, 3))
+    residual: float  # largest joint residual over the grid [m]
 
     def get(self, side: str, quantity: str) -> np.ndarray:
         return self.data[side][quantity]
@@ -76,13 +77,16 @@ def _solve_to(mdl, ss, vehicle, t_target, r_target):
         mdl.rack = r_now + s * (r_target - r_now)
         try:
             ok = mbs.SolveStatic(ss, updateInitialValues=True)
-        except Exception:          # exudyn.SolverError (singular / no convergence)
+        except Exception:  # exudyn.SolverError (singular / no convergence)
             ok = False
         if not ok:
-            raise GeometryError(vehicle.source, "front_suspension.hardpoints",
-                                {"travel": mdl.travel["left"], "rack": mdl.rack},
-                                "the suspension does not assemble on the K&C bench (static Newton "
-                                f"failed; worst joint {mdl.max_residual()})")
+            raise GeometryError(
+                vehicle.source,
+                "front_suspension.hardpoints",
+                {"travel": mdl.travel["left"], "rack": mdl.rack},
+                "the suspension does not assemble on the K&C bench (static Newton "
+                f"failed; worst joint {mdl.max_residual()})",
+            )
 
 
 #: the bench's default travels [m] and rack positions [m]
@@ -90,8 +94,7 @@ DEFAULT_TRAVEL = np.linspace(-0.05, 0.05, 11)
 DEFAULT_RACK = np.linspace(-0.1, 0.1, 5)
 
 
-def kc_bench(vehicle, travel=DEFAULT_TRAVEL, rack=DEFAULT_RACK,
-             model: MultibodyModel | None = None) -> BenchResult:
+def kc_bench(vehicle, travel=DEFAULT_TRAVEL, rack=DEFAULT_RACK, model: MultibodyModel | None = None) -> BenchResult:
     """Static solves of the bench model at every (travel[i], rack[j]) [m]; see the module docstring."""
     travel = np.asarray(travel, dtype=float)
     rack = np.asarray(rack, dtype=float)
@@ -99,9 +102,16 @@ def kc_bench(vehicle, travel=DEFAULT_TRAVEL, rack=DEFAULT_RACK,
     ss = _static_settings()
     m, n = travel.size, rack.size
     names = mdl.corner_template.upright_points
-    data = {s: {"points": {p: np.zeros((m, n, 3)) for p in names}, "R": np.zeros((m, n, 3, 3)),
-                "kingpin_low": np.zeros((m, n, 3)), "kingpin_up": np.zeros((m, n, 3)),
-                "damper_length": np.zeros((m, n))} for s in SIDES}
+    data = {
+        s: {
+            "points": {p: np.zeros((m, n, 3)) for p in names},
+            "R": np.zeros((m, n, 3, 3)),
+            "kingpin_low": np.zeros((m, n, 3)),
+            "kingpin_up": np.zeros((m, n, 3)),
+            "damper_length": np.zeros((m, n)),
+        }
+        for s in SIDES
+    }
     worst = 0.0
     # continuation: design -> rack sweep at zero travel is not needed; walk the grid from the
     # design point in small steps (the static solve converges from the previous solution)
@@ -137,14 +147,14 @@ def _derive(d, side, travel, hp):
     s = 1.0 if side == "left" else -1.0
     A, W = d["points"]["A"], d["points"]["W"]
     a = A - W
-    a /= np.linalg.norm(a, axis=-1, keepdims=True)          # outward spin axis
+    a /= np.linalg.norm(a, axis=-1, keepdims=True)  # outward spin axis
     # toe-in +: forward direction f = z x a_out (left: z x +y = -x ... use outward axis)
     # wheel heading angle psi of the rolling direction in the xy plane, left turn +
-    a_left = a * s                                           # spin axis pointing +y
+    a_left = a * s  # spin axis pointing +y
     steer = np.arctan2(-a_left[..., 0], a_left[..., 1])
     d["steer"] = steer
-    d["toe"] = -s * steer             # toe-in: left wheel turned right (-), right wheel left (+)
-    d["camber"] = np.arcsin(np.clip(-a[..., 2], -1, 1))       # top outward: outward axis tips down
+    d["toe"] = -s * steer  # toe-in: left wheel turned right (-), right wheel left (+)
+    d["camber"] = np.arcsin(np.clip(-a[..., 2], -1, 1))  # top outward: outward axis tips down
     kp = d["kingpin_up"] - d["kingpin_low"]
     d["caster"] = np.arctan2(-kp[..., 0], kp[..., 2])
     d["wc_dx"] = A[..., 0] - hp["A"][0]
@@ -176,6 +186,7 @@ class MultibodyBenchSolver:
 
     def poses(self, vehicle, side, travel, rack):
         from ..kinematics.bench import Poses
+
         mdl = self._bench(vehicle)
         ss = _static_settings()
         tag = FRONT_CORNERS[side]
@@ -201,7 +212,14 @@ class MultibodyBenchSolver:
                 if d == 0:
                     closure[k] = mdl.max_residual()[1]
         h2 = 2.0 * self.dtravel
-        return Poses(R=R[0], origin=out["origin"][0], dR_dtravel=(R[1] - R[2]) / h2,
-                     dorigin_dtravel=(out["origin"][1] - out["origin"][2]) / h2, kingpin_low=out["low"][0],
-                     kingpin_up=out["up"][0], damper_length=length[0], damper_rate=(length[1] - length[2]) / h2,
-                     closure=closure)
+        return Poses(
+            R=R[0],
+            origin=out["origin"][0],
+            dR_dtravel=(R[1] - R[2]) / h2,
+            dorigin_dtravel=(out["origin"][1] - out["origin"][2]) / h2,
+            kingpin_low=out["low"][0],
+            kingpin_up=out["up"][0],
+            damper_length=length[0],
+            damper_rate=(length[1] - length[2]) / h2,
+            closure=closure,
+        )

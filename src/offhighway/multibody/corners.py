@@ -24,6 +24,7 @@ Adding a suspension type: a class here, registered in :data:`CORNER_TEMPLATES` u
 ``front_suspension.type`` (beside its kinematics template in
 ``suspension/templates.py``, which owns its hardpoints, checks, body CoGs and kinematic loop).
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -82,8 +83,9 @@ class CornerTemplate:
         m.struts[tag] = strut_element(m, ends, tag)
         if not m.bench:
             m.stops[tag] = stop_element(m, upr, hp["A"], tag)
-        return Corner(tag, self.side, True, wheel, upr, hp["A"].copy(), axis_left, hp,
-                      damper=ends, kingpin=self.kingpin_ends())
+        return Corner(
+            tag, self.side, True, wheel, upr, hp["A"].copy(), axis_left, hp, damper=ends, kingpin=self.kingpin_ends()
+        )
 
     def tie_rod(self, upr: BodyInfo, tie: BodyInfo) -> None:
         """Spherical at M (upright - tie rod); universal at N (steering rod - tie rod): joint frame
@@ -101,10 +103,15 @@ class CornerTemplate:
             # travel: chassis-z of the upright point A relative to the (fixed) chassis, prescribed
             def travel_offset(mbs_, t, itemNumber, par, side=side):
                 return [0.0, 0.0, m.travel[side], 0.0, 0.0, 0.0]
-            setattr(m, f"_travel_offset_{side}", travel_offset)     # keep the user function alive
+
+            setattr(m, f"_travel_offset_{side}", travel_offset)  # keep the user function alive
             m.joints[f"travel_{tag}"] = m.mbs.CreateGenericJoint(
-                itemNumbers=[m.ground, upr.obj], position=hp["A"].tolist(), constrainedAxes=[0, 0, 1, 0, 0, 0],
-                offsetUserFunction=travel_offset, show=False)
+                itemNumbers=[m.ground, upr.obj],
+                position=hp["A"].tolist(),
+                constrainedAxes=[0, 0, 1, 0, 0, 0],
+                offsetUserFunction=travel_offset,
+                show=False,
+            )
             return None, axis_left
         wheel = self.body("wheel", "wheel_f")
         m.revolute(f"rev_wheel_{tag}", upr, wheel, hp["A"], axis_left, (hp["A"], hp["W"]))
@@ -198,9 +205,13 @@ def corner_template(vehicle) -> type[CornerTemplate]:
     try:
         return CORNER_TEMPLATES[stype]
     except KeyError:
-        raise InvalidValueError(vehicle.source, "front_suspension.type", stype,
-                                "the multibody model has no corner template for this suspension type; "
-                                f"it builds: {', '.join(sorted(CORNER_TEMPLATES))}") from None
+        raise InvalidValueError(
+            vehicle.source,
+            "front_suspension.type",
+            stype,
+            "the multibody model has no corner template for this suspension type; "
+            f"it builds: {', '.join(sorted(CORNER_TEMPLATES))}",
+        ) from None
 
 
 #: length [m] of the end stops' force element: from the wheel centre up along the chassis z axis
@@ -216,6 +227,7 @@ def stop_element(model, upr: BodyInfo, A, tag: str) -> int:
     whose shortening is the wheel travel; the stops' force (on the wheel along its travel) is its
     tension.  The last force is kept in ``model.stop_force[tag]``."""
     from ..suspension.end_stops import end_stop_force
+
     mbs, ch = model.mbs, model.chassis
     sp = model.vehicle.front_suspension.end_stops.packed()
     top = np.asarray(A, dtype=float) + np.array([0.0, 0.0, STOP_ELEMENT_LENGTH])
@@ -226,10 +238,15 @@ def stop_element(model, upr: BodyInfo, A, tag: str) -> int:
         model.stop_force[tag] = f
         return f
 
-    setattr(model, f"_stop_fn_{tag}", stop_force)          # keep the user function alive
-    return mbs.CreateSpringDamper(itemNumbers=[upr.obj, ch.obj], localPosition0=(np.asarray(A) - upr.cog).tolist(),
-                                  localPosition1=(top - ch.cog).tolist(), referenceLength=STOP_ELEMENT_LENGTH,
-                                  springForceUserFunction=stop_force, show=False)
+    setattr(model, f"_stop_fn_{tag}", stop_force)  # keep the user function alive
+    return mbs.CreateSpringDamper(
+        itemNumbers=[upr.obj, ch.obj],
+        localPosition0=(np.asarray(A) - upr.cog).tolist(),
+        localPosition1=(top - ch.cog).tolist(),
+        referenceLength=STOP_ELEMENT_LENGTH,
+        springForceUserFunction=stop_force,
+        show=False,
+    )
 
 
 def strut_element(model, ends, tag: str) -> int:
@@ -242,8 +259,13 @@ def strut_element(model, ends, tag: str) -> int:
     mbs = model.mbs
     L0 = float(np.linalg.norm(R2 - R1))
     fs = model.vehicle.front_suspension
-    kw = dict(itemNumbers=[b1.obj, b2.obj], localPosition0=(R1 - b1.cog).tolist(),
-              localPosition1=(R2 - b2.cog).tolist(), referenceLength=L0, show=False)
+    kw = dict(
+        itemNumbers=[b1.obj, b2.obj],
+        localPosition0=(R1 - b1.cog).tolist(),
+        localPosition1=(R2 - b2.cog).tolist(),
+        referenceLength=L0,
+        show=False,
+    )
     impl = model.strut_impl
     if impl == "hydro":
         # the hydro-pneumatic strut: compiled kernel with its states (see .hydro)
@@ -251,25 +273,28 @@ def strut_element(model, ends, tag: str) -> int:
     if impl == "native":
         # Exudyn: tension force = k (L - L0) + d L_t + force; the vehicle's law:
         # compression = F0 + k (L0 - L) - c L_t  ->  force = -F0
-        return mbs.CreateSpringDamper(stiffness=fs.spring.rate, damping=fs.damper.coefficient,
-                                      force=-fs.spring.force_at_design, **kw)
+        return mbs.CreateSpringDamper(
+            stiffness=fs.spring.rate, damping=fs.damper.coefficient, force=-fs.spring.force_at_design, **kw
+        )
     if impl == "python":
         law = model.strut
 
         def strut_force(mbs_, t, itemNumber, deltaL, deltaL_t, stiffness, damping, force, L0=L0):
             return -float(law.force(L0 + deltaL, deltaL_t))
 
-        setattr(model, f"_strut_fn_{tag}", strut_force)          # keep the user function alive
+        setattr(model, f"_strut_fn_{tag}", strut_force)  # keep the user function alive
         return mbs.CreateSpringDamper(springForceUserFunction=strut_force, **kw)
     if impl == "symbolic":
         from exudyn.advancedUtilities import CreateSymbolicUserFunction
+
         k, c, F0 = fs.spring.rate, fs.damper.coefficient, fs.spring.force_at_design
 
         def sym_force(mbs_, t, itemNumber, deltaL, deltaL_t, stiffness, damping, force):
             return k * deltaL + c * deltaL_t - F0
 
-        uf = CreateSymbolicUserFunction(mbs, sym_force, "springForceUserFunction",
-                                        itemTypeName="ObjectConnectorSpringDamper")
-        model.__dict__.setdefault("_sym_ufs", []).append(uf)   # keep the expression tree alive
+        uf = CreateSymbolicUserFunction(
+            mbs, sym_force, "springForceUserFunction", itemTypeName="ObjectConnectorSpringDamper"
+        )
+        model.__dict__.setdefault("_sym_ufs", []).append(uf)  # keep the expression tree alive
         return mbs.CreateSpringDamper(springForceUserFunction=uf, **kw)
     raise ValueError(f"strut_impl must be 'auto', 'native', 'python' or 'symbolic', not {impl!r}")

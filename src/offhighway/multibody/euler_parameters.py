@@ -5,6 +5,7 @@ Compiled scalar forms read a node's parameters from a coordinate vector ``q`` at
 normalise them (Newton's iterates drift off the unit sphere between steps); the vectorised NumPy
 forms take an ``(N, 4)`` array of already normalised parameters (the recorded history).
 """
+
 from __future__ import annotations
 
 import math
@@ -24,9 +25,17 @@ def rotation_entries(q, i):
     e1 /= n
     e2 /= n
     e3 /= n
-    return (e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3, 2 * (e1 * e2 - e0 * e3), 2 * (e1 * e3 + e0 * e2),
-            2 * (e1 * e2 + e0 * e3), e0 * e0 - e1 * e1 + e2 * e2 - e3 * e3, 2 * (e2 * e3 - e0 * e1),
-            2 * (e1 * e3 - e0 * e2), 2 * (e2 * e3 + e0 * e1), e0 * e0 - e1 * e1 - e2 * e2 + e3 * e3)
+    return (
+        e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3,
+        2 * (e1 * e2 - e0 * e3),
+        2 * (e1 * e3 + e0 * e2),
+        2 * (e1 * e2 + e0 * e3),
+        e0 * e0 - e1 * e1 + e2 * e2 - e3 * e3,
+        2 * (e2 * e3 - e0 * e1),
+        2 * (e1 * e3 - e0 * e2),
+        2 * (e2 * e3 + e0 * e1),
+        e0 * e0 - e1 * e1 - e2 * e2 + e3 * e3,
+    )
 
 
 @njit(cache=True)
@@ -57,9 +66,11 @@ def angular_velocity(q, qt, i):
     rates ``qt[i:i+4]`` (3-tuple)."""
     e0, e1, e2, e3 = q[i], q[i + 1], q[i + 2], q[i + 3]
     d0, d1, d2, d3 = qt[i], qt[i + 1], qt[i + 2], qt[i + 3]
-    return (2 * (-e1 * d0 + e0 * d1 - e3 * d2 + e2 * d3),
-            2 * (-e2 * d0 + e3 * d1 + e0 * d2 - e1 * d3),
-            2 * (-e3 * d0 - e2 * d1 + e1 * d2 + e0 * d3))
+    return (
+        2 * (-e1 * d0 + e0 * d1 - e3 * d2 + e2 * d3),
+        2 * (-e2 * d0 + e3 * d1 + e0 * d2 - e1 * d3),
+        2 * (-e3 * d0 - e2 * d1 + e1 * d2 + e0 * d3),
+    )
 
 
 def rotation_matrices(e: np.ndarray) -> np.ndarray:
@@ -81,5 +92,6 @@ def rotation_matrices(e: np.ndarray) -> np.ndarray:
 def g_matrices(e: np.ndarray) -> np.ndarray:
     """``G`` (N, 3, 4) of Euler parameters ``e`` (N, 4), ``omega = 2 G e_t``."""
     e0, e1, e2, e3 = e[:, 0], e[:, 1], e[:, 2], e[:, 3]
-    return np.stack([np.stack([-e1, e0, -e3, e2], -1), np.stack([-e2, e3, e0, -e1], -1),
-                     np.stack([-e3, -e2, e1, e0], -1)], 1)
+    return np.stack(
+        [np.stack([-e1, e0, -e3, e2], -1), np.stack([-e2, e3, e0, -e1], -1), np.stack([-e3, -e2, e1, e0], -1)], 1
+    )

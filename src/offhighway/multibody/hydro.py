@@ -17,6 +17,7 @@ Levelling: the digital ride-height controller
 start of a step, on the committed compression; its flow is held until the next sample (the start
 derivative is re-evaluated with the new flow: a zero-order hold over the step).
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -42,14 +43,14 @@ class HydroStruts:
         self.dstate0 = np.zeros((n, N_STATES))
         self.state1 = self.state0.copy()
         self.dstate1 = np.zeros((n, N_STATES))
-        self.out_it = np.zeros((n, N_OUT))        # the current Newton iterate's outputs (scratch)
-        self.out = np.zeros((n, N_OUT))           # at the committed state
-        self.q = np.zeros(n)                      # levelling flow [m^3/s], held between samples
-        self.mem = np.zeros((n, 2))               # controller memory (valve mode, time outside the band)
-        self.x = np.zeros(n)                      # committed compression [m] and rate [m/s]
+        self.out_it = np.zeros((n, N_OUT))  # the current Newton iterate's outputs (scratch)
+        self.out = np.zeros((n, N_OUT))  # at the committed state
+        self.q = np.zeros(n)  # levelling flow [m^3/s], held between samples
+        self.mem = np.zeros((n, 2))  # controller memory (valve mode, time outside the band)
+        self.x = np.zeros(n)  # committed compression [m] and rate [m/s]
         self.v = np.zeros(n)
-        self.force = np.zeros(n)                  # committed push-apart force [N]
-        self.h = 0.0                              # the step [s]; 0: states held (static equilibrium)
+        self.force = np.zeros(n)  # committed push-apart force [N]
+        self.h = 0.0  # the step [s]; 0: states held (static equilibrium)
         self._scratch = np.zeros(N_STATES)
         self._scratch_out = np.zeros(N_OUT)
         self._ufs = {}
@@ -65,7 +66,7 @@ class HydroStruts:
         def strut_force(mbs_, t, itemNumber, deltaL, deltaL_t, stiffness, damping, force):
             return -strut_step(sp, -deltaL, -deltaL_t, s0, ds0, q[i], self.h, s1, ds1, out)
 
-        self._ufs[tag] = strut_force          # keep it alive
+        self._ufs[tag] = strut_force  # keep it alive
         return strut_force
 
     # ------------------------------------------------------------------ states
@@ -90,8 +91,9 @@ class HydroStruts:
         the step (trapezoidal, :func:`strut_step`) and make them the next step's start values."""
         i = self.index[tag]
         s1, ds1 = self.state1[i], self.dstate1[i]
-        F = strut_step(self.sp, float(x), float(v), self.state0[i], self.dstate0[i], self.q[i], self.h, s1, ds1,
-                       self.out[i])
+        F = strut_step(
+            self.sp, float(x), float(v), self.state0[i], self.dstate0[i], self.q[i], self.h, s1, ds1, self.out[i]
+        )
         self.state0[i] = s1
         self.dstate0[i] = ds1
         self.x[i], self.v[i], self.force[i] = x, v, F
@@ -104,8 +106,9 @@ class HydroStruts:
             qn = levelling_step(self.lv, self.mem[i], float(self.x[i]), float(period))
             if qn != self.q[i]:
                 self.q[i] = qn
-                strut_eval(self.sp, float(self.x[i]), float(self.v[i]), self.state0[i], qn, self.dstate0[i],
-                           self._scratch_out)
+                strut_eval(
+                    self.sp, float(self.x[i]), float(self.v[i]), self.state0[i], qn, self.dstate0[i], self._scratch_out
+                )
 
     def record(self) -> np.ndarray:
         """(n sides, 4): :data:`RECORD` at the committed state (force [N], piston-side cylinder

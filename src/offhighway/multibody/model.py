@@ -38,6 +38,7 @@ loads by one Python ``PreNewtonResidualUserFunction`` per residual evaluation
 (:mod:`offhighway.multibody.tires`); their vertical stiffness enters the Newton
 Jacobian through a ``SystemJacobianUserFunction``.
 """
+
 from __future__ import annotations
 
 import math
@@ -54,8 +55,18 @@ from .hydro import HydroStruts
 from .euler_parameters import rotation_matrix
 from .parts import CORNERS, FRONT_CORNERS, REAR_CORNERS, SIDES, BodyInfo, Corner, JointCheck, mirror_body, unit
 
-__all__ = ["MultibodyModel", "StrutLaw", "joint_residuals", "BodyInfo", "Corner", "JointCheck",
-           "CORNERS", "FRONT_CORNERS", "REAR_CORNERS", "SIDES"]
+__all__ = [
+    "MultibodyModel",
+    "StrutLaw",
+    "joint_residuals",
+    "BodyInfo",
+    "Corner",
+    "JointCheck",
+    "CORNERS",
+    "FRONT_CORNERS",
+    "REAR_CORNERS",
+    "SIDES",
+]
 
 #: equations of the Exudyn joint types without a ``constrainedAxes`` list
 JOINT_EQUATIONS = {"JointRevoluteZ": 5, "JointPrismaticX": 5}
@@ -91,8 +102,16 @@ class MultibodyModel:
     gravity: include gravity (default True).
     """
 
-    def __init__(self, vehicle, *, strut=None, strut_impl: str = "auto", bench: bool = False,
-                 gravity: bool = True, fix_chassis: bool = False):
+    def __init__(
+        self,
+        vehicle,
+        *,
+        strut=None,
+        strut_impl: str = "auto",
+        bench: bool = False,
+        gravity: bool = True,
+        fix_chassis: bool = False,
+    ):
         self.vehicle = vehicle
         hydro = getattr(vehicle.front_suspension, "strut", None)
         # the hydro-pneumatic strut (a vehicle with [front_suspension.strut]) unless a custom law
@@ -102,14 +121,16 @@ class MultibodyModel:
             self.hydro = HydroStruts(hydro, tuple(FRONT_CORNERS[s] for s in SIDES))
         if self.hydro is not None:
             if strut_impl not in ("auto", "hydro"):
-                raise ValueError(f"strut_impl={strut_impl!r}: the hydro-pneumatic strut has its own user "
-                                 "function; use 'auto'")
+                raise ValueError(
+                    f"strut_impl={strut_impl!r}: the hydro-pneumatic strut has its own user function; use 'auto'"
+                )
             strut_impl = "hydro"
-        self.corner_template = corner_template(vehicle)   # the front-corner builder of its suspension type
+        self.corner_template = corner_template(vehicle)  # the front-corner builder of its suspension type
         self.bench = bench
         self.fix_chassis = fix_chassis or bench
-        self.strut = strut if strut is not None else StrutLaw(vehicle.front_suspension.spring,
-                                                                vehicle.front_suspension.damper)
+        self.strut = (
+            strut if strut is not None else StrutLaw(vehicle.front_suspension.spring, vehicle.front_suspension.damper)
+        )
         fs = vehicle.front_suspension
         linear = fs.spring.type == "linear" and fs.damper.type == "linear" and strut is None
         if strut_impl == "hydro" and self.hydro is None:
@@ -128,11 +149,11 @@ class MultibodyModel:
         self.corners: dict[str, Corner] = {}
         self.joints: dict[str, int] = {}
         self.struts: dict[str, int] = {}
-        self.stops: dict[str, int] = {}       # the end stops' force elements per front corner
+        self.stops: dict[str, int] = {}  # the end stops' force elements per front corner
         self.stop_force: dict[str, float] = {}  # their last force [N] (on the wheel, along its travel)
-        self.checks: list[JointCheck] = []   # every two-body joint's residual check, in build order
-        self.rack = 0.0                       # prescribed rack travel [m] (steer rod along steering.axis)
-        self.rack_fn = None                   # optional callable t -> rack (overrides self.rack)
+        self.checks: list[JointCheck] = []  # every two-body joint's residual check, in build order
+        self.rack = 0.0  # prescribed rack travel [m] (steer rod along steering.axis)
+        self.rack_fn = None  # optional callable t -> rack (overrides self.rack)
         self.travel = {"left": 0.0, "right": 0.0}  # bench only
         self._build()
         self.mbs.Assemble()
@@ -143,13 +164,23 @@ class MultibodyModel:
     # ------------------------------------------------------------------ build
     def add_body(self, name, mass, cog, inertia) -> BodyInfo:
         """A rigid body with its node at ``cog`` (chassis frame) and the inertia about the CoG."""
-        inert = RigidBodyInertia(mass=float(mass), inertiaTensor=np.asarray(inertia, dtype=float),
-                                 com=[0.0, 0.0, 0.0])
-        res = self.mbs.CreateRigidBody(name=name, referencePosition=np.asarray(cog, dtype=float).tolist(),
-                                       inertia=inert, gravity=[0.0, 0.0, -self.g], returnDict=True,
-                                       show=False)
-        info = BodyInfo(name, res["bodyNumber"], res["nodeNumber"], float(mass), np.asarray(cog, dtype=float),
-                        np.asarray(inertia, dtype=float))
+        inert = RigidBodyInertia(mass=float(mass), inertiaTensor=np.asarray(inertia, dtype=float), com=[0.0, 0.0, 0.0])
+        res = self.mbs.CreateRigidBody(
+            name=name,
+            referencePosition=np.asarray(cog, dtype=float).tolist(),
+            inertia=inert,
+            gravity=[0.0, 0.0, -self.g],
+            returnDict=True,
+            show=False,
+        )
+        info = BodyInfo(
+            name,
+            res["bodyNumber"],
+            res["nodeNumber"],
+            float(mass),
+            np.asarray(cog, dtype=float),
+            np.asarray(inertia, dtype=float),
+        )
         self.bodies[name] = info
         return info
 
@@ -164,29 +195,36 @@ class MultibodyModel:
     def revolute(self, name, a: BodyInfo, b: BodyInfo, position, axis, check_points):
         """Revolute joint about ``axis`` through ``position``; checked at ``check_points`` (two points
         of the axis: their distance is the axis misalignment times the lever)."""
-        self.joints[name] = self.mbs.CreateRevoluteJoint(itemNumbers=[a.obj, b.obj], position=position.tolist(),
-                                                         axis=axis.tolist(), show=False)
+        self.joints[name] = self.mbs.CreateRevoluteJoint(
+            itemNumbers=[a.obj, b.obj], position=position.tolist(), axis=axis.tolist(), show=False
+        )
         self.checks.append(JointCheck(name, a, b, tuple(check_points)))
 
     def spherical(self, name, a: BodyInfo, b: BodyInfo, position):
-        self.joints[name] = self.mbs.CreateSphericalJoint(itemNumbers=[a.obj, b.obj], position=position.tolist(),
-                                                          show=False)
+        self.joints[name] = self.mbs.CreateSphericalJoint(
+            itemNumbers=[a.obj, b.obj], position=position.tolist(), show=False
+        )
         self.checks.append(JointCheck(name, a, b, (position,)))
 
     def universal(self, name, a: BodyInfo, b: BodyInfo, position, frame):
         """Universal joint at ``position``: rotation about ``frame``'s z locked, about x (on ``a``)
         and y (on ``b``) free; checked at the joint point."""
-        self.joints[name] = self.mbs.CreateGenericJoint(itemNumbers=[a.obj, b.obj], position=position.tolist(),
-                                                        rotationMatrixAxes=frame,
-                                                        constrainedAxes=[1, 1, 1, 0, 0, 1], show=False)
+        self.joints[name] = self.mbs.CreateGenericJoint(
+            itemNumbers=[a.obj, b.obj],
+            position=position.tolist(),
+            rotationMatrixAxes=frame,
+            constrainedAxes=[1, 1, 1, 0, 0, 1],
+            show=False,
+        )
         self.checks.append(JointCheck(name, a, b, (position,)))
 
     def prismatic(self, name, a: BodyInfo, b: BodyInfo, position, axis, check_points):
         """Prismatic joint: ``b`` slides on ``a`` along ``axis`` (unit, fixed to ``a``) through
         ``position``, rotation locked; checked by the lateral gap at ``check_points`` (two on the
         axis for its alignment, one off it for the locked rotation)."""
-        self.joints[name] = self.mbs.CreatePrismaticJoint(itemNumbers=[a.obj, b.obj], position=position.tolist(),
-                                                          axis=axis.tolist(), show=False)
+        self.joints[name] = self.mbs.CreatePrismaticJoint(
+            itemNumbers=[a.obj, b.obj], position=position.tolist(), axis=axis.tolist(), show=False
+        )
         self.checks.append(JointCheck(name, a, b, tuple(check_points), axis=np.asarray(axis, dtype=float)))
 
     def _build(self):
@@ -194,16 +232,19 @@ class MultibodyModel:
         b = veh.bodies
         self.ground = mbs.CreateGround(show=False)
         # chassis: sprung mass + axle housing + both rear hubs, exact rigid merging
-        parts = [(b["sprung"].mass, b["sprung"].cog, b["sprung"].inertia),
-                 (b["axle"].mass, b["axle"].cog, b["axle"].inertia),
-                 (b["strut_r"].mass, b["strut_r"].cog, b["strut_r"].inertia),
-                 mirror_body(b["strut_r"].mass, b["strut_r"].cog, b["strut_r"].inertia)]
+        parts = [
+            (b["sprung"].mass, b["sprung"].cog, b["sprung"].inertia),
+            (b["axle"].mass, b["axle"].cog, b["axle"].inertia),
+            (b["strut_r"].mass, b["strut_r"].cog, b["strut_r"].inertia),
+            mirror_body(b["strut_r"].mass, b["strut_r"].cog, b["strut_r"].inertia),
+        ]
         m, cog, inertia = combine(parts)
         ch = self.add_body("chassis", m, cog, inertia)
         self.chassis = ch
         if self.fix_chassis:
             self.joints["chassis_fix"] = mbs.CreateGenericJoint(
-                itemNumbers=[self.ground, ch.obj], position=cog.tolist(), constrainedAxes=[1] * 6, show=False)
+                itemNumbers=[self.ground, ch.obj], position=cog.tolist(), constrainedAxes=[1] * 6, show=False
+            )
         # steering-cylinder rod, prescribed along steering.axis
         sc = b["steer_cyl"]
         rod = self.add_body("steer_rod", sc.mass, sc.cog, sc.inertia)
@@ -223,13 +264,23 @@ class MultibodyModel:
             if r == 0.0:
                 return [0.0] * 6
             R = mbs_.GetNodeOutput(ch_node, OV.RotationMatrix, configuration=CT.Current)
-            return [r * (R[0] * ax[0] + R[1] * ax[1] + R[2] * ax[2]), r * (R[3] * ax[0] + R[4] * ax[1] + R[5] * ax[2]),
-                    r * (R[6] * ax[0] + R[7] * ax[1] + R[8] * ax[2]), 0.0, 0.0, 0.0]
+            return [
+                r * (R[0] * ax[0] + R[1] * ax[1] + R[2] * ax[2]),
+                r * (R[3] * ax[0] + R[4] * ax[1] + R[5] * ax[2]),
+                r * (R[6] * ax[0] + R[7] * ax[1] + R[8] * ax[2]),
+                0.0,
+                0.0,
+                0.0,
+            ]
 
         self._rack_offset = rack_offset
         self.joints["steer_rod"] = mbs.CreateGenericJoint(
-            itemNumbers=[ch.obj, rod.obj], position=sc.cog.tolist(),
-            constrainedAxes=[1] * 6, offsetUserFunction=rack_offset, show=False)
+            itemNumbers=[ch.obj, rod.obj],
+            position=sc.cog.tolist(),
+            constrainedAxes=[1] * 6,
+            offsetUserFunction=rack_offset,
+            show=False,
+        )
         for side in SIDES:
             corner = self.corner_template(self, side, rod).build()
             self.corners[corner.name] = corner
@@ -252,9 +303,12 @@ class MultibodyModel:
         res = self.constraint_residuals()
         worst = max(res, key=res.get)
         if res[worst] > 1e-9:
-            raise GeometryError(self.vehicle.source, "front_suspension.hardpoints", worst,
-                                f"joint {worst} does not assemble in the design position "
-                                f"(residual {res[worst]:.3e} m)")
+            raise GeometryError(
+                self.vehicle.source,
+                "front_suspension.hardpoints",
+                worst,
+                f"joint {worst} does not assemble in the design position (residual {res[worst]:.3e} m)",
+            )
 
     def joint_equations(self) -> dict[str, int]:
         """Active constraint equations of each joint (generic joints keep a Lagrange multiplier
@@ -278,18 +332,25 @@ class MultibodyModel:
         n_ae = mbs.systemData.GetAECoordinates().size
         n_nodes = len(self.bodies)
         joint_eqs = sum(self.joint_equations().values())
-        return {"bodies": n_nodes, "joints": len(self.joints), "force_elements": len(self.struts),
-                "ode2_coordinates": n_ode2, "algebraic_equations": n_ae,
-                "joint_constraint_equations": joint_eqs, "euler_parameter_constraints": n_nodes,
-                "dof": 6 * n_nodes - joint_eqs}
+        return {
+            "bodies": n_nodes,
+            "joints": len(self.joints),
+            "force_elements": len(self.struts),
+            "ode2_coordinates": n_ode2,
+            "algebraic_equations": n_ae,
+            "joint_constraint_equations": joint_eqs,
+            "euler_parameter_constraints": n_nodes,
+            "dof": 6 * n_nodes - joint_eqs,
+        }
 
     # ------------------------------------------------------------------ state access
     def node_pose(self, body: BodyInfo, config=exu.ConfigurationType.Current):
         """(position of the node = CoG, rotation matrix) of ``body``."""
         mbs = self.mbs
         p = np.asarray(mbs.GetNodeOutput(body.node, exu.OutputVariableType.Position, configuration=config))
-        R = np.asarray(mbs.GetNodeOutput(body.node, exu.OutputVariableType.RotationMatrix,
-                                         configuration=config)).reshape(3, 3)
+        R = np.asarray(
+            mbs.GetNodeOutput(body.node, exu.OutputVariableType.RotationMatrix, configuration=config)
+        ).reshape(3, 3)
         return p, R
 
     def point(self, body: BodyInfo, design_point, config=exu.ConfigurationType.Current) -> np.ndarray:
@@ -369,8 +430,12 @@ class MultibodyModel:
         OV = exu.OutputVariableType
         mbs = self.mbs
         r1, r2 = self.point(b1, P1, config), self.point(b2, P2, config)
-        v1, v2 = (np.asarray(mbs.GetObjectOutputBody(b.obj, OV.Velocity, localPosition=(P - b.cog).tolist(),
-                                                    configuration=config)) for b, P in ((b1, P1), (b2, P2)))
+        v1, v2 = (
+            np.asarray(
+                mbs.GetObjectOutputBody(b.obj, OV.Velocity, localPosition=(P - b.cog).tolist(), configuration=config)
+            )
+            for b, P in ((b1, P1), (b2, P2))
+        )
         d = r2 - r1
         L = float(np.linalg.norm(d))
         L0 = float(np.linalg.norm(np.asarray(P2, dtype=float) - np.asarray(P1, dtype=float)))
@@ -417,8 +482,11 @@ def joint_residuals(q, tab, n_joints, ich, irod, d0, axis, res):
     Rr = rotation_matrix(q, irod + 3)
     dv = np.empty(3)
     for c in range(3):
-        dv[c] = (Rc[0, c] * (q[irod] - q[ich]) + Rc[1, c] * (q[irod + 1] - q[ich + 1])
-                 + Rc[2, c] * (q[irod + 2] - q[ich + 2])) - d0[c]
+        dv[c] = (
+            Rc[0, c] * (q[irod] - q[ich])
+            + Rc[1, c] * (q[irod + 1] - q[ich + 1])
+            + Rc[2, c] * (q[irod + 2] - q[ich + 2])
+        ) - d0[c]
     a = dv[0] * axis[0] + dv[1] * axis[1] + dv[2] * axis[2]
     lat = math.sqrt((dv[0] - a * axis[0]) ** 2 + (dv[1] - a * axis[1]) ** 2 + (dv[2] - a * axis[2]) ** 2)
     rot = 0.0
@@ -427,4 +495,3 @@ def joint_residuals(q, tab, n_joints, ich, irod, d0, axis, res):
             v = Rc[0, r] * Rr[0, c] + Rc[1, r] * Rr[1, c] + Rc[2, r] * Rr[2, c] - (1.0 if r == c else 0.0)
             rot += v * v
     res[n_joints] = max(lat, math.sqrt(rot))
-

@@ -5,6 +5,7 @@ Frames: chassis frame = Exudyn inertial frame in the design position (ISO 8855: 
 y left, z up); every body's reference rotation is the identity, so a body-fixed vector given
 in design (chassis) axes is also its body-local vector.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -49,7 +50,7 @@ class BodyInfo:
     mass: float
     cog: np.ndarray
     inertia: np.ndarray
-    ode2: int = -1          # first ODE2 coordinate index of the node (set after Assemble)
+    ode2: int = -1  # first ODE2 coordinate index of the node (set after Assemble)
 
 
 @dataclass
@@ -70,13 +71,13 @@ class JointCheck:
 class Corner:
     """Per-wheel bookkeeping."""
 
-    name: str               # fl, fr, rl, rr
+    name: str  # fl, fr, rl, rr
     side: str
     front: bool
     wheel: BodyInfo
-    carrier: BodyInfo       # upright (front) or chassis (rear)
-    A0: np.ndarray          # design wheel centre (chassis frame)
-    axis0: np.ndarray       # design spin axis, unit, pointing left (+y): forward rolling = + rotation
+    carrier: BodyInfo  # upright (front) or chassis (rear)
+    A0: np.ndarray  # design wheel centre (chassis frame)
+    axis0: np.ndarray  # design spin axis, unit, pointing left (+y): forward rolling = + rotation
     hp: dict = field(default_factory=dict)
     loads: dict = field(default_factory=dict)
     #: the strut's force-element ends ((body, design point), (body, design point)): length and

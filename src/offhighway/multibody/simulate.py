@@ -44,6 +44,7 @@ the output samples with an MF input outside its range, as the real-time model's 
 (a callable taking the simulated time reached [s], called at every output sample; the command
 line's progress bar).
 """
+
 from __future__ import annotations
 
 import math
@@ -76,33 +77,56 @@ OUTPUT_PERIOD = 2e-3
 
 #: most steps one multibody run takes (its records hold every step: about 8 bytes per step and
 #: recorded quantity; 10^7 steps are over 5 h simulated at the default 2 ms step)
-MAX_STEPS = 10 ** 7
+MAX_STEPS = 10**7
 
 
 class MultibodyRun:
     """One maneuver on the multibody model, prepared by the constructor and run by :meth:`run`
     (see the module docstring for the sequence and the options)."""
 
-    def __init__(self, vehicle, maneuver, *, step: float = DEFAULT_STEP, duration: float | None = None,
-                 spectral_radius: float = 0.8, tire_mode=None, strut_impl: str = "auto",
-                 output_period: float | None = None, check_residuals: bool = True, residual_tol: float = 1e-8,
-                 driver=None, verbose: bool = False, newton_tol: float = 1e-7, modified_newton: bool = True,
-                 road_dx: float | None = None, kc=None, grid=None, newton_options: dict | None = None,
-                 limit_inputs: bool | None = None, progress=None):
+    def __init__(
+        self,
+        vehicle,
+        maneuver,
+        *,
+        step: float = DEFAULT_STEP,
+        duration: float | None = None,
+        spectral_radius: float = 0.8,
+        tire_mode=None,
+        strut_impl: str = "auto",
+        output_period: float | None = None,
+        check_residuals: bool = True,
+        residual_tol: float = 1e-8,
+        driver=None,
+        verbose: bool = False,
+        newton_tol: float = 1e-7,
+        modified_newton: bool = True,
+        road_dx: float | None = None,
+        kc=None,
+        grid=None,
+        newton_options: dict | None = None,
+        limit_inputs: bool | None = None,
+        progress=None,
+    ):
         if not (step > 0 and math.isfinite(step)):
             raise InvalidValueError("<argument>", "step", step, "the time step must be > 0 s")
         T_end = float(maneuver.duration if duration is None else duration)
         if not (T_end > 0 and math.isfinite(T_end)):
             raise InvalidValueError("<argument>", "duration", T_end, "must be a finite number > 0 s")
         if T_end / step > MAX_STEPS:
-            raise InvalidValueError("<argument>", "step", step,
-                                    f"a run of {T_end:g} s would take {T_end / step:.3g} steps of this size; "
-                                    f"the multibody model takes at most {MAX_STEPS:.0e} (a larger step, or a "
-                                    f"shorter run)")
+            raise InvalidValueError(
+                "<argument>",
+                "step",
+                step,
+                f"a run of {T_end:g} s would take {T_end / step:.3g} steps of this size; "
+                f"the multibody model takes at most {MAX_STEPS:.0e} (a larger step, or a "
+                f"shorter run)",
+            )
         x0, y0, yaw0 = (tuple(maneuver.start) + (0.0, 0.0, 0.0))[:3]
         if abs(yaw0) > 1e-12:
-            raise InvalidValueError(f"maneuver {maneuver.name!r}", "start.yaw", yaw0,
-                                    "the multibody model starts heading along +x (yaw 0)")
+            raise InvalidValueError(
+                f"maneuver {maneuver.name!r}", "start.yaw", yaw0, "the multibody model starts heading along +x (yaw 0)"
+            )
         self.cpu0, self.wall0 = time.process_time(), time.perf_counter()
         self.vehicle, self.maneuver, self.step = vehicle, maneuver, float(step)
         self.offset = (x0, y0)
@@ -113,17 +137,22 @@ class MultibodyRun:
         self.grid = road_grid(vehicle, maneuver, dx=road_dx, clip_to_extent=True) if grid is None else grid
         combined = True if tire_mode is None else (tire_mode == "combined")
         self.load = getattr(maneuver, "load", None)
-        self.sim = sim = VehicleSimulation(vehicle, self.grid, step=step, shift=(x0, y0), strut_impl=strut_impl,
-                                           combined=combined,
-                                           load_point=None if self.load is None else self.load.point)
-        if limit_inputs is not None:          # before the static settle, which evaluates the tyres
+        self.sim = sim = VehicleSimulation(
+            vehicle,
+            self.grid,
+            step=step,
+            shift=(x0, y0),
+            strut_impl=strut_impl,
+            combined=combined,
+            load_point=None if self.load is None else self.load.point,
+        )
+        if limit_inputs is not None:  # before the static settle, which evaluates the tyres
             sim.tires.tp[:, TIRE_INDEX["LIMIT"]] = 1.0 if limit_inputs else 0.0
         self.model, self.mbs = sim.model, sim.mbs
         self.hydro = sim.hydro
         self.n_steps = int(round(T_end / step))
         # the external chassis load at every step's end time (index k + 1 for step k)
-        self.load_f = (load_history(self.load, np.arange(self.n_steps + 2) * step)
-                       if self.load is not None else None)
+        self.load_f = load_history(self.load, np.arange(self.n_steps + 2) * step) if self.load is not None else None
         if self.load is not None:
             sim.set_chassis_load(self.load_f[0])
         self.driver = make_driver(vehicle, maneuver, kc=kc) if driver is None else driver
@@ -147,9 +176,14 @@ class MultibodyRun:
         self.res_buf = np.zeros(len(self.joint_names))
         n_out = self.n_steps // self.out_every + 1
         n_coord = sim.n_ode2
-        self.rec = {"t": np.zeros(n_out), "q": np.zeros((n_out, n_coord)), "qt": np.zeros((n_out, n_coord)),
-                    "qtt": np.zeros((n_out, n_coord)), "tyres": np.zeros((n_out, 4, N_OUT)),
-                    "driver": np.zeros((n_out, 4))}
+        self.rec = {
+            "t": np.zeros(n_out),
+            "q": np.zeros((n_out, n_coord)),
+            "qt": np.zeros((n_out, n_coord)),
+            "qtt": np.zeros((n_out, n_coord)),
+            "tyres": np.zeros((n_out, 4, N_OUT)),
+            "driver": np.zeros((n_out, 4)),
+        }
         if self.hydro is not None:
             self.rec["strut"] = np.zeros((n_out, len(self.hydro.tags), 4))
         self.rec["stops"] = np.zeros((n_out, 2))
@@ -176,12 +210,12 @@ class MultibodyRun:
         qt = sd.GetODE2Coordinates_t()
         ch = self.model.chassis
         i = ch.ode2
-        e = q[i + 3:i + 7]
+        e = q[i + 3 : i + 7]
         e = e / np.linalg.norm(e)
         R = rotation_matrices(e[None])[0]
-        om = 2.0 * g_matrices(e[None])[0] @ qt[i + 3:i + 7]
-        po = q[i:i + 3] - R @ ch.cog                  # chassis-frame origin (front-axle centre, ground)
-        vref = qt[i:i + 3] + np.cross(om, R @ self.ref_local)
+        om = 2.0 * g_matrices(e[None])[0] @ qt[i + 3 : i + 7]
+        po = q[i : i + 3] - R @ ch.cog  # chassis-frame origin (front-axle centre, ground)
+        vref = qt[i : i + 3] + np.cross(om, R @ self.ref_local)
         yaw = math.atan2(R[1, 0], R[0, 0])
         return po[0] + self.offset[0], po[1] + self.offset[1], yaw, float(vref @ R[:, 0])
 
@@ -202,15 +236,25 @@ class MultibodyRun:
     def _check_joints(self, t):
         ich, irod, d0, axis = self.rod
         n_joints = len(self.joint_names) - 1
-        joint_residuals(self.mbs.systemData.GetODE2Coordinates() + self.sim.qref, self.joint_table, n_joints, ich,
-                        irod, d0 + axis * self.rack(t), axis, self.res_buf)
+        joint_residuals(
+            self.mbs.systemData.GetODE2Coordinates() + self.sim.qref,
+            self.joint_table,
+            n_joints,
+            ich,
+            irod,
+            d0 + axis * self.rack(t),
+            axis,
+            self.res_buf,
+        )
         jw = int(np.argmax(self.res_buf))
         r = float(self.res_buf[jw])
         if r > self.worst["r"]:
             self.worst["r"], self.worst["name"] = r, self.joint_names[jw]
         if not r < self.residual_tol:
-            raise SimulationError(f"multibody: joint {self.joint_names[jw]} residual {r:.3e} m exceeds "
-                                  f"{self.residual_tol:g} m at t = {t:.6g} s")
+            raise SimulationError(
+                f"multibody: joint {self.joint_names[jw]} residual {r:.3e} m exceeds "
+                f"{self.residual_tol:g} m at t = {t:.6g} s"
+            )
 
     def _pre_step(self, mbs_, t):
         k, sim = self.k, self.sim
@@ -267,7 +311,7 @@ class MultibodyRun:
         ti.newton.absoluteTolerance = 1e-10
         ti.newton.maxIterations = 25
         ti.reuseConstantMassMatrix = False
-        ti.newton.modifiedNewtonContractivity = 0.05     # refresh the Jacobian early: fewer residual calls
+        ti.newton.modifiedNewtonContractivity = 0.05  # refresh the Jacobian early: fewer residual calls
         for key, val in self.newton["options"].items():
             setattr(ti.newton, key, val)
         ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
@@ -328,8 +372,10 @@ class MultibodyRun:
         drv = {k: rec["driver"][:J, c] for c, k in enumerate(("rack", "drive_torque", "brake_torque", "speed_target"))}
         strut_log = None
         if self.hydro is not None:
-            strut_log = {tag: {k: rec["strut"][:J, i, c] for c, k in enumerate(HYDRO_RECORD)}
-                         for i, tag in enumerate(self.hydro.tags)}
+            strut_log = {
+                tag: {k: rec["strut"][:J, i, c] for c, k in enumerate(HYDRO_RECORD)}
+                for i, tag in enumerate(self.hydro.tags)
+            }
         stop_log = {tag: rec["stops"][:J, i] for i, tag in enumerate(("fl", "fr"))}
         res = sim.channels_from(T, rec["q"][:J], rec["qt"][:J], rec["qtt"][:J], tire_log, drv, strut_log, stop_log)
         x0, y0 = self.offset
@@ -346,36 +392,66 @@ class MultibodyRun:
         counts = self.model.counts()
         sim_time = self.n_steps * self.step
         veh = self.vehicle
-        res.meta.update({
-            "model": "mb", "maneuver": self.maneuver.name, "method": "generalized-alpha",
-            "spectral_radius": self.spectral_radius, "step": self.step,
-            "cpu_total_s": time.process_time() - self.cpu0, "wall_total_s": time.perf_counter() - self.wall0,
-            "cpu_s": cpu_run, "wall_s": wall, "sim_time_s": sim_time,
-            "rtf": sim_time / cpu_run if cpu_run > 0 else math.inf, "bodies": counts["bodies"],
-            "joint_constraint_equations": counts["joint_constraint_equations"], "dof": counts["dof"],
-            "max_joint_residual": self.worst["r"] if self.check_residuals else None,
-            "worst_joint": self.worst["name"], "tire_evaluations": sim.n_eval, "tire_callback_s": sim.t_eval,
-            "tire_kernel_s": sim.t_kernel, "jacobian_updates": sim.n_jac,
-            "contact": {axle: getattr(veh.tire(axle), "contact_model", "point") + " (shared road grid)"
-                        for axle in ("front", "rear")},
-            "road_grid": [float(v) for v in self.grid.header[:6]],
-            "rack_per_rad": float(self.driver.p[P_RACKGAIN]), "driver_period": DRIVER_PERIOD,
-            "notes": list(self.maneuver.notes), **run_provenance(veh, self.maneuver)})
+        res.meta.update(
+            {
+                "model": "mb",
+                "maneuver": self.maneuver.name,
+                "method": "generalized-alpha",
+                "spectral_radius": self.spectral_radius,
+                "step": self.step,
+                "cpu_total_s": time.process_time() - self.cpu0,
+                "wall_total_s": time.perf_counter() - self.wall0,
+                "cpu_s": cpu_run,
+                "wall_s": wall,
+                "sim_time_s": sim_time,
+                "rtf": sim_time / cpu_run if cpu_run > 0 else math.inf,
+                "bodies": counts["bodies"],
+                "joint_constraint_equations": counts["joint_constraint_equations"],
+                "dof": counts["dof"],
+                "max_joint_residual": self.worst["r"] if self.check_residuals else None,
+                "worst_joint": self.worst["name"],
+                "tire_evaluations": sim.n_eval,
+                "tire_callback_s": sim.t_eval,
+                "tire_kernel_s": sim.t_kernel,
+                "jacobian_updates": sim.n_jac,
+                "contact": {
+                    axle: getattr(veh.tire(axle), "contact_model", "point") + " (shared road grid)"
+                    for axle in ("front", "rear")
+                },
+                "road_grid": [float(v) for v in self.grid.header[:6]],
+                "rack_per_rad": float(self.driver.p[P_RACKGAIN]),
+                "driver_period": DRIVER_PERIOD,
+                "notes": list(self.maneuver.notes),
+                **run_provenance(veh, self.maneuver),
+            }
+        )
         res.meta["tire_limits"] = limits_summary(
             {tag: rec["tyres"][:J, i, COL["limited"]] for i, tag in enumerate(CORNERS)},
-            {tag: sim.tires.tp[i, TIRE_INDEX["LIMIT"]] != 0.0 for i, tag in enumerate(CORNERS)})
+            {tag: sim.tires.tp[i, TIRE_INDEX["LIMIT"]] != 0.0 for i, tag in enumerate(CORNERS)},
+        )
         if self.hydro is not None:
             st = sim.strut_settle
-            res.meta["strut"] = {"settle_passes": st["passes"], "settle_x": st["x"], "settle_force": st["force"],
-                                 "settle_oil_volume": st["oil_volume"],
-                                 "integration": "trapezoidal over the implicit step, committed after convergence"}
+            res.meta["strut"] = {
+                "settle_passes": st["passes"],
+                "settle_x": st["x"],
+                "settle_force": st["force"],
+                "settle_oil_volume": st["oil_volume"],
+                "integration": "trapezoidal over the implicit step, committed after convergence",
+            }
         if self.load is not None:
             res.meta["load"] = self.load.describe()
         if sim.static is not None:
             st = sim.static
-            res.meta["static"] = {"held": True, "fz": st.fz, "fx": st.fx, "fy": st.fy, "touchdown_fz": st.touchdown,
-                                  "lifted": list(st.lifted), "slope_deg": math.degrees(st.slope),
-                                  "solve_s": st.solve_s}
+            res.meta["static"] = {
+                "held": True,
+                "fz": st.fz,
+                "fx": st.fx,
+                "fy": st.fy,
+                "touchdown_fz": st.touchdown,
+                "lifted": list(st.lifted),
+                "slope_deg": math.degrees(st.slope),
+                "solve_s": st.solve_s,
+            }
         return res
 
 
@@ -385,6 +461,6 @@ def simulate_mb(vehicle, maneuver, **options) -> Result:
     takes the same)."""
     res = MultibodyRun(vehicle, maneuver, **options).run()
     strut = getattr(vehicle.front_suspension, "strut", None)
-    if strut is not None:                 # what the strut's law adds to the run (a surrogate's range guard)
+    if strut is not None:  # what the strut's law adds to the run (a surrogate's range guard)
         strut.annotate_result(res, vehicle)
     return res

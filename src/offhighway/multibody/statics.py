@@ -21,6 +21,7 @@ Each solve samples the road over the vehicle's footprint only (10 mm x 50 mm cel
 maneuvers' road grid) and reuses the built model: about 0.05-0.5 s per solve on this machine,
 about 2 s where it ends in an error (the continuation tries the steps down to the limit).
 """
+
 from __future__ import annotations
 
 import time
@@ -45,11 +46,12 @@ class HeldStatics:
 
     def __init__(self, vehicle, *, brake_torque: float | None = None, step: float = 2e-3, cell=CELL):
         from ..road.base import FlatRoad
+
         self.vehicle = vehicle
         self.cell = (float(cell[0]), float(cell[1]))
         self.brake_torque = float(vehicle.drive.max_brake_torque if brake_torque is None else brake_torque)
         w = float(vehicle.geometry["w"])
-        half = max([1.0] + [abs(float(b.cog[1])) for b in vehicle.bodies.values()])   # widest body CoG
+        half = max([1.0] + [abs(float(b.cog[1])) for b in vehicle.bodies.values()])  # widest body CoG
         self.extent = (-w - MARGIN_X, MARGIN_X, -half - MARGIN_Y, half + MARGIN_Y)
         self.sim = VehicleSimulation(vehicle, self._grid(FlatRoad(), (0.0, 0.0)), step=step)
         self.calls = 0
@@ -79,15 +81,21 @@ class HeldStatics:
         return st
 
 
-def mb_static_loads(vehicle, road, *, start=(0.0, 0.0), model: HeldStatics | None = None,
-                    brake_torque: float | None = None) -> tuple[dict, MbStaticState]:
+def mb_static_loads(
+    vehicle, road, *, start=(0.0, 0.0), model: HeldStatics | None = None, brake_torque: float | None = None
+) -> tuple[dict, MbStaticState]:
     """``(fz, state)``: the multibody model's wheel loads ``{fl, fr, rl, rr}`` [N] at its held static
     equilibrium on ``road`` (see :class:`HeldStatics`) and the whole :class:`.MbStaticState`.
     ``model``: a :class:`HeldStatics` of the same vehicle to reuse (built here if None)."""
     hs = HeldStatics(vehicle, brake_torque=brake_torque) if model is None else model
     if model is not None and model.vehicle is not vehicle:
         from ..errors import InvalidValueError
-        raise InvalidValueError("<argument>", "model", "HeldStatics of another vehicle",
-                                "pass the HeldStatics built for this vehicle (or None)")
+
+        raise InvalidValueError(
+            "<argument>",
+            "model",
+            "HeldStatics of another vehicle",
+            "pass the HeldStatics built for this vehicle (or None)",
+        )
     st = hs.solve(road, start=start, brake_torque=brake_torque)
     return dict(st.fz), st

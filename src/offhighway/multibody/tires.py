@@ -37,6 +37,7 @@ damping acts on the deflection rate.
 An independent pure-Python reference chain for the tests and ``bench/bench_multibody.py`` is in
 ``tests/multibody/reference_chain.py``.
 """
+
 from __future__ import annotations
 
 import math
@@ -49,64 +50,112 @@ from ..road.grid import grid_height_normal_s
 from ..tire import mf_eval
 from ..tire.kernel import relaxation_lengths
 from ..wheel.geometry import radial_contact_s
-from ..wheel.tire_on_road import (R_ALPHA, R_DALPHA, R_DKAPPA, R_F_X, R_GAMMA, R_KAPPA, R_LIMITED, R_OK, R_R_EFF,
-                                  R_RATE_ALPHA, R_RATE_KAPPA, R_WFX, R_WFZ, pack_tire, tire_on_grid)
+from ..wheel.tire_on_road import (
+    R_ALPHA,
+    R_DALPHA,
+    R_DKAPPA,
+    R_F_X,
+    R_GAMMA,
+    R_KAPPA,
+    R_LIMITED,
+    R_OK,
+    R_R_EFF,
+    R_RATE_ALPHA,
+    R_RATE_KAPPA,
+    R_WFX,
+    R_WFZ,
+    pack_tire,
+    tire_on_grid,
+)
 from .euler_parameters import angular_velocity, g_matrix, rotation_entries
 
 #: per-wheel output columns of :func:`tires_eval`
-OUT_NAMES = ("f_x", "f_y", "f_z", "m_x", "m_y", "m_z",          # 0-5 tyre wrench on the centre, inertial
-             "s_x", "s_y", "s_z", "omega", "omega_rel",           # 6-10 spin axis, abs / relative spin rate
-             "fx", "fy", "fz", "mx", "my", "mz",                   # 11-16 W-axis forces and moments
-             "kappa", "alpha", "u_kappa", "u_alpha", "rate_kappa", "rate_alpha",   # 17-22 slip states
-             "gamma", "r_eff", "ok", "c_x", "c_y", "c_z",          # 23-28
-             "sigma_kappa", "sigma_alpha", "w1_kappa", "w1_alpha",  # 29-32 Jacobian helpers
-             "k_kappa", "k_alpha",                                 # 33-34 tangent slip stiffnesses
-             "defl_x", "defl_y",                                   # 35-36 carcass deflections (the states) [m]
-             "limited",                                            # 37 bitmask of the MF inputs out of range
-             "n_x", "n_y", "n_z")                                  # 38-40 road normal under the centre
+OUT_NAMES = (
+    "f_x",
+    "f_y",
+    "f_z",
+    "m_x",
+    "m_y",
+    "m_z",  # 0-5 tyre wrench on the centre, inertial
+    "s_x",
+    "s_y",
+    "s_z",
+    "omega",
+    "omega_rel",  # 6-10 spin axis, abs / relative spin rate
+    "fx",
+    "fy",
+    "fz",
+    "mx",
+    "my",
+    "mz",  # 11-16 W-axis forces and moments
+    "kappa",
+    "alpha",
+    "u_kappa",
+    "u_alpha",
+    "rate_kappa",
+    "rate_alpha",  # 17-22 slip states
+    "gamma",
+    "r_eff",
+    "ok",
+    "c_x",
+    "c_y",
+    "c_z",  # 23-28
+    "sigma_kappa",
+    "sigma_alpha",
+    "w1_kappa",
+    "w1_alpha",  # 29-32 Jacobian helpers
+    "k_kappa",
+    "k_alpha",  # 33-34 tangent slip stiffnesses
+    "defl_x",
+    "defl_y",  # 35-36 carcass deflections (the states) [m]
+    "limited",  # 37 bitmask of the MF inputs out of range
+    "n_x",
+    "n_y",
+    "n_z",
+)  # 38-40 road normal under the centre
 N_OUT = len(OUT_NAMES)
 COL = {n: i for i, n in enumerate(OUT_NAMES)}
 
 #: the columns the compiled kernels write, by name (integer constants: numba folds them)
-C_ALPHA = COL['alpha']
-C_C_X = COL['c_x']
-C_DEFL_X = COL['defl_x']
-C_DEFL_Y = COL['defl_y']
-C_C_Y = COL['c_y']
-C_C_Z = COL['c_z']
-C_F_X = COL['f_x']
-C_F_Y = COL['f_y']
-C_F_Z = COL['f_z']
-C_GAMMA = COL['gamma']
-C_KAPPA = COL['kappa']
-C_K_ALPHA = COL['k_alpha']
-C_K_KAPPA = COL['k_kappa']
-C_LIMITED = COL['limited']
-C_M_X = COL['m_x']
-C_M_Y = COL['m_y']
-C_M_Z = COL['m_z']
-C_OK = COL['ok']
-C_OMEGA = COL['omega']
-C_OMEGA_REL = COL['omega_rel']
-C_RATE_ALPHA = COL['rate_alpha']
-C_RATE_KAPPA = COL['rate_kappa']
-C_R_EFF = COL['r_eff']
-C_SIGMA_ALPHA = COL['sigma_alpha']
-C_SIGMA_KAPPA = COL['sigma_kappa']
-C_S_X = COL['s_x']
-C_S_Y = COL['s_y']
-C_S_Z = COL['s_z']
-C_U_ALPHA = COL['u_alpha']
-C_U_KAPPA = COL['u_kappa']
-C_W1_ALPHA = COL['w1_alpha']
-C_W1_KAPPA = COL['w1_kappa']
-C_WFX = COL['fx']
-C_WFY = COL['fy']
-C_WFZ = COL['fz']
-C_WMX = COL['mx']
-C_WMY = COL['my']
-C_WMZ = COL['mz']
-C_N_X = COL['n_x']
+C_ALPHA = COL["alpha"]
+C_C_X = COL["c_x"]
+C_DEFL_X = COL["defl_x"]
+C_DEFL_Y = COL["defl_y"]
+C_C_Y = COL["c_y"]
+C_C_Z = COL["c_z"]
+C_F_X = COL["f_x"]
+C_F_Y = COL["f_y"]
+C_F_Z = COL["f_z"]
+C_GAMMA = COL["gamma"]
+C_KAPPA = COL["kappa"]
+C_K_ALPHA = COL["k_alpha"]
+C_K_KAPPA = COL["k_kappa"]
+C_LIMITED = COL["limited"]
+C_M_X = COL["m_x"]
+C_M_Y = COL["m_y"]
+C_M_Z = COL["m_z"]
+C_OK = COL["ok"]
+C_OMEGA = COL["omega"]
+C_OMEGA_REL = COL["omega_rel"]
+C_RATE_ALPHA = COL["rate_alpha"]
+C_RATE_KAPPA = COL["rate_kappa"]
+C_R_EFF = COL["r_eff"]
+C_SIGMA_ALPHA = COL["sigma_alpha"]
+C_SIGMA_KAPPA = COL["sigma_kappa"]
+C_S_X = COL["s_x"]
+C_S_Y = COL["s_y"]
+C_S_Z = COL["s_z"]
+C_U_ALPHA = COL["u_alpha"]
+C_U_KAPPA = COL["u_kappa"]
+C_W1_ALPHA = COL["w1_alpha"]
+C_W1_KAPPA = COL["w1_kappa"]
+C_WFX = COL["fx"]
+C_WFY = COL["fy"]
+C_WFZ = COL["fz"]
+C_WMX = COL["mx"]
+C_WMY = COL["my"]
+C_WMZ = COL["mz"]
+C_N_X = COL["n_x"]
 
 MODE_DYNAMIC, MODE_VERTICAL, MODE_HELD = 0, 1, 2
 
@@ -144,8 +193,7 @@ def wheel_state(q, qt, iw, ic, loc, ax0):
 
 
 @njit(cache=True)
-def tires_eval(q, qt, widx, cidx, loc, ax0, tp, vt, extra, rhead, rz, post, vpost, st0, h, mode, combined,
-               stiff, out):
+def tires_eval(q, qt, widx, cidx, loc, ax0, tp, vt, extra, rhead, rz, post, vpost, st0, h, mode, combined, stiff, out):
     """The four tyres at the coordinates ``q`` (total, reference included) and velocities ``qt``.
 
     ``widx``/``cidx``: first ODE2 index of each wheel's / carrier's node; ``loc``, ``ax0`` (4, 3);
@@ -176,8 +224,28 @@ def tires_eval(q, qt, widx, cidx, loc, ax0, tp, vt, extra, rhead, rz, post, vpos
         hh, nx, ny, nz, ok = grid_height_normal_s(rhead, rz[i // 2], cx, cy)
         o[C_N_X], o[C_N_X + 1], o[C_N_X + 2] = nx, ny, nz
         if mode == MODE_VERTICAL:
-            r = tire_on_grid(tp[i], vt[i], extra[i], rhead, rz[i // 2], post[i], cx, cy, cz, vx, vy, vzr, sx, sy, sz,
-                             om, 0.0, 0.0, mu, combined)
+            r = tire_on_grid(
+                tp[i],
+                vt[i],
+                extra[i],
+                rhead,
+                rz[i // 2],
+                post[i],
+                cx,
+                cy,
+                cz,
+                vx,
+                vy,
+                vzr,
+                sx,
+                sy,
+                sz,
+                om,
+                0.0,
+                0.0,
+                mu,
+                combined,
+            )
             fz = r[R_WFZ]
             rho, dx_, dy_, dz_ = radial_contact_s(cx, cy, cz, sx, sy, sz, cx, cy, hh + post[i], nx, ny, nz)
             f0, f1, f2 = fz * nx, fz * ny, fz * nz
@@ -198,19 +266,79 @@ def tires_eval(q, qt, widx, cidx, loc, ax0, tp, vt, extra, rhead, rz, post, vpos
             continue
         if mode == MODE_HELD:
             # pass 1: slip displacements of the pose change, the wheel turning with its carrier
-            r = tire_on_grid(tp[i], vt[i], extra[i], rhead, rz[i // 2], post[i], cx, cy, cz, vx, vy, vzr, sx, sy,
-                             sz, om - om_rel, 0.0, 0.0, mu, combined)
+            r = tire_on_grid(
+                tp[i],
+                vt[i],
+                extra[i],
+                rhead,
+                rz[i // 2],
+                post[i],
+                cx,
+                cy,
+                cz,
+                vx,
+                vy,
+                vzr,
+                sx,
+                sy,
+                sz,
+                om - om_rel,
+                0.0,
+                0.0,
+                mu,
+                combined,
+            )
             kap, alp = r[R_DKAPPA], r[R_DALPHA]
             # pass 2: the MF forces of those deflections at rest
-            r = tire_on_grid(tp[i], vt[i], extra[i], rhead, rz[i // 2], post[i], cx, cy, cz, 0.0, 0.0, 0.0, sx, sy,
-                             sz, 0.0, kap, alp, mu, combined)
+            r = tire_on_grid(
+                tp[i],
+                vt[i],
+                extra[i],
+                rhead,
+                rz[i // 2],
+                post[i],
+                cx,
+                cy,
+                cz,
+                0.0,
+                0.0,
+                0.0,
+                sx,
+                sy,
+                sz,
+                0.0,
+                kap,
+                alp,
+                mu,
+                combined,
+            )
             uk = ua = lk = la = 0.0
-            w1k = w1a = 1.0                     # the deflection is the displacement itself
+            w1k = w1a = 1.0  # the deflection is the displacement itself
         else:
             k0, a0 = st0[i, 0], st0[i, 1]
             # pass 1: the slip-state derivatives at the start-of-step states -> inputs and rates now
-            r = tire_on_grid(tp[i], vt[i], extra[i], rhead, rz[i // 2], post[i], cx, cy, cz, vx, vy, vzr, sx, sy,
-                             sz, om, k0, a0, mu, combined)
+            r = tire_on_grid(
+                tp[i],
+                vt[i],
+                extra[i],
+                rhead,
+                rz[i // 2],
+                post[i],
+                cx,
+                cy,
+                cz,
+                vx,
+                vy,
+                vzr,
+                sx,
+                sy,
+                sz,
+                om,
+                k0,
+                a0,
+                mu,
+                combined,
+            )
             lk, la = r[R_RATE_KAPPA], r[R_RATE_ALPHA]
             uk = r[R_DKAPPA] + lk * k0
             ua = r[R_DALPHA] + la * a0
@@ -219,15 +347,42 @@ def tires_eval(q, qt, widx, cidx, loc, ax0, tp, vt, extra, rhead, rz, post, vpos
             kap = ek * k0 + w0k * st0[i, 2] + w1k * uk
             alp = ea * a0 + w0a * st0[i, 3] + w1a * ua
             # pass 2: the MF forces from the end-of-step transient slips
-            r = tire_on_grid(tp[i], vt[i], extra[i], rhead, rz[i // 2], post[i], cx, cy, cz, vx, vy, vzr, sx, sy,
-                             sz, om, kap, alp, mu, combined)
+            r = tire_on_grid(
+                tp[i],
+                vt[i],
+                extra[i],
+                rhead,
+                rz[i // 2],
+                post[i],
+                cx,
+                cy,
+                cz,
+                vx,
+                vy,
+                vzr,
+                sx,
+                sy,
+                sz,
+                om,
+                kap,
+                alp,
+                mu,
+                combined,
+            )
         for c in range(6):
             o[C_F_X + c] = r[R_F_X + c]
         for c in range(6):
             o[C_WFX + c] = r[R_WFX + c]
         fz = r[R_WFZ]
-        o[C_DEFL_X], o[C_DEFL_Y], o[C_U_KAPPA], o[C_U_ALPHA], o[C_RATE_KAPPA], o[C_RATE_ALPHA] = kap, alp, uk, ua, lk, la
-        o[C_KAPPA], o[C_ALPHA] = r[R_KAPPA], r[R_ALPHA]          # the transient slips, from the deflections
+        o[C_DEFL_X], o[C_DEFL_Y], o[C_U_KAPPA], o[C_U_ALPHA], o[C_RATE_KAPPA], o[C_RATE_ALPHA] = (
+            kap,
+            alp,
+            uk,
+            ua,
+            lk,
+            la,
+        )
+        o[C_KAPPA], o[C_ALPHA] = r[R_KAPPA], r[R_ALPHA]  # the transient slips, from the deflections
         o[C_GAMMA], o[C_R_EFF], o[C_OK] = r[R_GAMMA], r[R_R_EFF], r[R_OK]
         o[C_LIMITED] = r[R_LIMITED]
         sk, sa = relaxation_lengths(tp[i], fz, r[R_GAMMA])
@@ -361,14 +516,15 @@ class TireSet:
     vt: np.ndarray
     extra: np.ndarray
     rhead: np.ndarray
-    rz: np.ndarray          # (2, nx, ny): the heights the front and rear tyres see
-    cz: np.ndarray          # vertical stiffness per wheel [N/m] (Jacobian)
+    rz: np.ndarray  # (2, nx, ny): the heights the front and rear tyres see
+    cz: np.ndarray  # vertical stiffness per wheel [N/m] (Jacobian)
     combined: float
     tires: tuple
 
     @classmethod
-    def build(cls, tires_and_sides, grid, *, combined=True, x_shift=0.0, y_shift=0.0, vertical_damping=True,
-              layers=None):
+    def build(
+        cls, tires_and_sides, grid, *, combined=True, x_shift=0.0, y_shift=0.0, vertical_damping=True, layers=None
+    ):
         """``tires_and_sides``: four (Tire, side) pairs in the order fl, fr, rl, rr; ``grid``: a
         :class:`~offhighway.road.grid.RoadGrid` in the road's frame, seen from a model
         frame whose origin is at (``x_shift``, ``y_shift``) of it; ``layers`` (2, nx, ny): the
@@ -388,5 +544,13 @@ class TireSet:
             layers = np.stack([grid.z, grid.z])
         if layers.shape != (2,) + grid.z.shape:
             raise ValueError(f"TireSet.build: layers of shape {layers.shape}, need {(2,) + grid.z.shape}")
-        return cls(tp, vt, extra, rhead, np.ascontiguousarray(layers, dtype=float), cz, 1.0 if combined else 0.0,
-                   tuple(t for t, _ in tires_and_sides))
+        return cls(
+            tp,
+            vt,
+            extra,
+            rhead,
+            np.ascontiguousarray(layers, dtype=float),
+            cz,
+            1.0 if combined else 0.0,
+            tuple(t for t, _ in tires_and_sides),
+        )

@@ -21,6 +21,7 @@ Drive and brake torques: the shared law of :mod:`offhighway.wheel.torques` (4WD 
 smoothed on the spin relative to the carrier), acting between the wheel and its carrier (upright
 in front, chassis at the rear).
 """
+
 from __future__ import annotations
 
 import time
@@ -89,10 +90,14 @@ def _fmt(fz: dict) -> str:
 
 def _quat_mul(a, b):
     """Product a * b of two quaternions (scalar first)."""
-    return np.array([a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
-                     a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
-                     a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
-                     a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]])
+    return np.array(
+        [
+            a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+            a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+            a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
+            a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0],
+        ]
+    )
 
 
 def default_grid(road, extent=(-30.0, 60.0, -6.0, 6.0)) -> RoadGrid:
@@ -112,9 +117,21 @@ class VehicleSimulation:
     over it).
     """
 
-    def __init__(self, vehicle, road, *, step: float = 1e-3, shift=(0.0, 0.0), combined: bool = True,
-                 strut_impl="auto", tires="mf", tire_damping: bool = True, model: MultibodyModel | None = None,
-                 strut=None, load_point=None):
+    def __init__(
+        self,
+        vehicle,
+        road,
+        *,
+        step: float = 1e-3,
+        shift=(0.0, 0.0),
+        combined: bool = True,
+        strut_impl="auto",
+        tires="mf",
+        tire_damping: bool = True,
+        model: MultibodyModel | None = None,
+        strut=None,
+        load_point=None,
+    ):
         if tires not in ("mf", "vertical"):
             raise ValueError("tires must be 'mf' or 'vertical'")
         self.vehicle = vehicle
@@ -126,7 +143,7 @@ class VehicleSimulation:
         self.regularize = 0.0
         self.h = float(step)
         m = self.model
-        self.hydro = m.hydro               # the hydro-pneumatic struts' states (None: spring + damper)
+        self.hydro = m.hydro  # the hydro-pneumatic struts' states (None: spring + damper)
         if self.hydro is not None:
             self.hydro.h = self.h
         self.strut_settle = None
@@ -137,55 +154,70 @@ class VehicleSimulation:
             c = m.corners[tag]
             pairs.append((vehicle.tire("front" if c.front else "rear"), c.side))
         self._tire_args = (pairs, combined, tire_damping)
-        self.tires = TireSet.build(pairs, self.grid, combined=combined, x_shift=shift[0], y_shift=shift[1],
-                                   vertical_damping=tire_damping, layers=vehicle_contact_layers(vehicle, self.grid))
+        self.tires = TireSet.build(
+            pairs,
+            self.grid,
+            combined=combined,
+            x_shift=shift[0],
+            y_shift=shift[1],
+            vertical_damping=tire_damping,
+            layers=vehicle_contact_layers(vehicle, self.grid),
+        )
         self.drive_split, self.brake_split = wheel_shares(vehicle.drive)
         self.brake_eps = BRAKE_EPS
         self.drive_split_l, self.brake_split_l = self.drive_split.tolist(), self.brake_split.tolist()
         self.drive_torque = 0.0
         self.brake_torque = 0.0
-        self.post = np.zeros(4)          # post lift under each wheel [m] at the step's end time
-        self.vpost = np.zeros(4)         # and its rate [m/s]
-        self.st0 = np.zeros((4, 6))      # transient slips and their inputs/rates at the step start
+        self.post = np.zeros(4)  # post lift under each wheel [m] at the step's end time
+        self.vpost = np.zeros(4)  # and its rate [m/s]
+        self.st0 = np.zeros((4, 6))  # transient slips and their inputs/rates at the step start
         self._unloaded = np.zeros(4, dtype=bool)
         # the static brake hold law (the driver's brake_hold): in a run, hold_torque with the damping
         # HOLD_RATE * I_spin; in the held static solve the same law on the rotation angle relative
         # to the carrier (a spring HOLD_RATE * I_spin [N m/rad] that makes the spin determinate)
         self.brake_hold = False
-        self.held = False                # the held static solve is running (MODE_HELD)
-        self.q_anchor = None             # total coordinates of the touch-down pose (MODE_HELD's origin)
-        self.hold_brake_torque = 0.0     # brake capacity [N m, all wheels] of the held static solve
-        self.crane = None                # (p0 [3], R0 [3x3], n0 [3]) while the touch-down crane holds
-        self.crane_k = CRANE_STIFFNESS   # its stiffness [N/m, N m/rad]
-        self.static = None               # the last held static state (:class:`.statics.MbStaticState`)
-        self.slope = 0.0                 # the road's largest slope under the wheels at the last settle [rad]
+        self.held = False  # the held static solve is running (MODE_HELD)
+        self.q_anchor = None  # total coordinates of the touch-down pose (MODE_HELD's origin)
+        self.hold_brake_torque = 0.0  # brake capacity [N m, all wheels] of the held static solve
+        self.crane = None  # (p0 [3], R0 [3x3], n0 [3]) while the touch-down crane holds
+        self.crane_k = CRANE_STIFFNESS  # its stiffness [N/m, N m/rad]
+        self.static = None  # the last held static state (:class:`.statics.MbStaticState`)
+        self.slope = 0.0  # the road's largest slope under the wheels at the last settle [rad]
         mbs = self.mbs
         self.loads = []
         for tag in tags:
             c = m.corners[tag]
             w = c.wheel
-            lf = mbs.CreateForce(itemNumber=w.obj, localPosition=(c.A0 - w.cog).tolist(), loadVector=[0, 0, 0],
-                                 show=False)
+            lf = mbs.CreateForce(
+                itemNumber=w.obj, localPosition=(c.A0 - w.cog).tolist(), loadVector=[0, 0, 0], show=False
+            )
             lt = mbs.CreateTorque(itemNumber=w.obj, loadVector=[0, 0, 0], show=False)
             lr = mbs.CreateTorque(itemNumber=c.carrier.obj, loadVector=[0, 0, 0], show=False)
             self.loads.append((lf, lt, lr))
         # the touch-down crane's force and torque on the chassis (zero unless it holds)
-        self.crane_loads = (mbs.CreateForce(itemNumber=m.chassis.obj, loadVector=[0.0, 0.0, 0.0], show=False),
-                            mbs.CreateTorque(itemNumber=m.chassis.obj, loadVector=[0.0, 0.0, 0.0], show=False))
+        self.crane_loads = (
+            mbs.CreateForce(itemNumber=m.chassis.obj, loadVector=[0.0, 0.0, 0.0], show=False),
+            mbs.CreateTorque(itemNumber=m.chassis.obj, loadVector=[0.0, 0.0, 0.0], show=False),
+        )
         # an external chassis load (a ballast): vertical force at a chassis point, global frame
         self.chassis_load = None
         if load_point is not None:
             ch = m.chassis
-            self.chassis_load = mbs.CreateForce(itemNumber=ch.obj, loadVector=[0.0, 0.0, 0.0], show=False,
-                                                localPosition=(np.asarray(load_point, dtype=float) - ch.cog).tolist())
+            self.chassis_load = mbs.CreateForce(
+                itemNumber=ch.obj,
+                loadVector=[0.0, 0.0, 0.0],
+                show=False,
+                localPosition=(np.asarray(load_point, dtype=float) - ch.cog).tolist(),
+            )
         mbs.SetPreNewtonResidualUserFunction(self._pre_newton)
         mbs.SetSystemJacobianUserFunction(self._jacobian)
         mbs.Assemble()
         for b in m.bodies.values():
             b.ode2 = int(mbs.GetNodeODE2Index(b.node))
         self.n_ode2 = mbs.systemData.GetODE2Coordinates().size
-        self.qref = np.asarray(mbs.systemData.GetODE2Coordinates(configuration=exu.ConfigurationType.Reference),
-                               dtype=float).copy()
+        self.qref = np.asarray(
+            mbs.systemData.GetODE2Coordinates(configuration=exu.ConfigurationType.Reference), dtype=float
+        ).copy()
         self.widx = np.array([m.corners[t].wheel.ode2 for t in tags], dtype=np.int64)
         self.cidx = np.array([m.corners[t].carrier.ode2 for t in tags], dtype=np.int64)
         self.loc = np.array([m.corners[t].A0 - m.corners[t].wheel.cog for t in tags], dtype=float)
@@ -194,10 +226,17 @@ class VehicleSimulation:
         self.i_spin = np.array([float(a @ m.corners[t].wheel.inertia @ a) for t, a in zip(tags, self.ax0)])
         self.hold_k = HOLD_RATE * self.i_spin
         # the coordinates the held tyre chain reads: the wheel nodes and their carriers' rotations
-        self.held_index = np.unique(np.concatenate([np.concatenate([np.arange(iw, iw + 7), np.arange(ic + 3, ic + 7)])
-                                                    for iw, ic in zip(self.widx, self.cidx)]))
-        self.q_design = np.asarray(mbs.systemData.GetODE2Coordinates(configuration=exu.ConfigurationType.Initial),
-                                   dtype=float).copy()
+        self.held_index = np.unique(
+            np.concatenate(
+                [
+                    np.concatenate([np.arange(iw, iw + 7), np.arange(ic + 3, ic + 7)])
+                    for iw, ic in zip(self.widx, self.cidx)
+                ]
+            )
+        )
+        self.q_design = np.asarray(
+            mbs.systemData.GetODE2Coordinates(configuration=exu.ConfigurationType.Initial), dtype=float
+        ).copy()
         self.out = np.zeros((4, N_OUT))
         self.error = None
         self.n_eval = 0
@@ -210,8 +249,9 @@ class VehicleSimulation:
     def tyres(self) -> TireSet:
         """The four tyres' set, by its former name: deprecated, :attr:`tires` is the one spelling
         of identifiers (a :class:`DeprecationWarning`)."""
-        warnings.warn("VehicleSimulation.tyres is deprecated: use VehicleSimulation.tires", DeprecationWarning,
-                      stacklevel=2)
+        warnings.warn(
+            "VehicleSimulation.tyres is deprecated: use VehicleSimulation.tires", DeprecationWarning, stacklevel=2
+        )
         return self.tires
 
     def evaluate(self, q, qt, out, *, mode=None, stiff=False) -> int:
@@ -223,10 +263,29 @@ class VehicleSimulation:
             else:
                 mode = MODE_VERTICAL if (self.static_mode or self.tire_kind == "vertical") else MODE_DYNAMIC
         if mode == MODE_HELD:
-            qt = q - self.q_anchor           # the pose change from touch-down, as velocities over unit time
+            qt = q - self.q_anchor  # the pose change from touch-down, as velocities over unit time
         ty = self.tires
-        return tires_eval(q, qt, self.widx, self.cidx, self.loc, self.ax0, ty.tp, ty.vt, ty.extra, ty.rhead, ty.rz,
-                          self.post, self.vpost, self.st0, self.h, mode, ty.combined, stiff, out)
+        return tires_eval(
+            q,
+            qt,
+            self.widx,
+            self.cidx,
+            self.loc,
+            self.ax0,
+            ty.tp,
+            ty.vt,
+            ty.extra,
+            ty.rhead,
+            ty.rz,
+            self.post,
+            self.vpost,
+            self.st0,
+            self.h,
+            mode,
+            ty.combined,
+            stiff,
+            out,
+        )
 
     def _apply(self, out):
         mbs = self.mbs
@@ -238,7 +297,7 @@ class VehicleSimulation:
             for i, (lf, lt, lr) in enumerate(self.loads):
                 set_load(lf, "loadVector", o[i][0:3])
                 set_load(lt, "loadVector", o[i][3:6])
-                set_load(lr, "loadVector", [0.0, 0.0, 0.0])     # no torques (a held solve may have left some)
+                set_load(lr, "loadVector", [0.0, 0.0, 0.0])  # no torques (a held solve may have left some)
             return
         td, tb, eps = self.drive_torque, self.brake_torque, self.brake_eps
         if self.held:
@@ -270,10 +329,12 @@ class VehicleSimulation:
                 bad = [self.tags[i] for i in range(4) if self.out[i, COL["ok"]] == 0.0]
                 k = self.tags.index(bad[0])
                 when = "in the static equilibrium" if self.static_mode else f"at t = {t:.6g} s"
-                raise SimulationError(f"multibody: wheel {', '.join(bad)} left the road (its sampled grid) {when}, at x, y = {self.out[k, COL['c_x']]:.3f}, "
-                                      f"{self.out[k, COL['c_y']]:.3f} m (model frame)")
+                raise SimulationError(
+                    f"multibody: wheel {', '.join(bad)} left the road (its sampled grid) {when}, at x, y = {self.out[k, COL['c_x']]:.3f}, "
+                    f"{self.out[k, COL['c_y']]:.3f} m (model frame)"
+                )
             self._apply(self.out)
-        except Exception as exc:   # kept and re-raised as a SimulationError by the caller
+        except Exception as exc:  # kept and re-raised as a SimulationError by the caller
             if self.error is None:
                 tag = ", ".join(self.tags[i] for i in range(4) if self.out[i, COL["ok"]] == 0.0) or "?"
                 self.error = (t, tag, exc)
@@ -327,9 +388,9 @@ class VehicleSimulation:
             s = o[6:9]
             tq = hold_torque(0.0, tb, 0.0, bs[i], o[10], o[3:6] @ s, hk[i])
             iw, ic = self.widx[i], self.cidx[i]
-            Q[iw:iw + 3] += o[0:3]
-            Q[iw + 3:iw + 7] += 2.0 * g_matrices(q[None, iw + 3:iw + 7])[0].T @ (o[3:6] + tq * s)
-            Q[ic + 3:ic + 7] -= 2.0 * g_matrices(q[None, ic + 3:ic + 7])[0].T @ (tq * s)
+            Q[iw : iw + 3] += o[0:3]
+            Q[iw + 3 : iw + 7] += 2.0 * g_matrices(q[None, iw + 3 : iw + 7])[0].T @ (o[3:6] + tq * s)
+            Q[ic + 3 : ic + 7] -= 2.0 * g_matrices(q[None, ic + 3 : ic + 7])[0].T @ (tq * s)
         return Q[self.held_index]
 
     def _held_triplets(self, q, fODE2):
@@ -356,7 +417,7 @@ class VehicleSimulation:
         want = np.empty(4)
         for i in range(4):
             o = out[i]
-            other = o[3:6] @ o[6:9]        # the tyre moment about the spin axis
+            other = o[3:6] @ o[6:9]  # the tyre moment about the spin axis
             want[i] = other + drive_torque * self.drive_split[i] + self.hold_k[i] * o[COL["omega_rel"]]
         return (np.abs(want) < brake_torque * self.brake_split).astype(float)
 
@@ -364,8 +425,8 @@ class VehicleSimulation:
     def _crane_state(self, q):
         """The chassis CoG [3] and rotation matrix of total coordinates ``q``."""
         i = self.model.chassis.ode2
-        e = q[i + 3:i + 7] / np.linalg.norm(q[i + 3:i + 7])
-        return q[i:i + 3], rotation_matrices(e[None])[0]
+        e = q[i + 3 : i + 7] / np.linalg.norm(q[i + 3 : i + 7])
+        return q[i : i + 3], rotation_matrices(e[None])[0]
 
     def _apply_crane(self):
         """The crane's force and torque on the chassis: springs on the in-plane CoG displacement and on
@@ -387,7 +448,7 @@ class VehicleSimulation:
         _p0, _R0, n0 = self.crane
         i = self.model.chassis.ode2
         P = np.eye(3) - np.outer(n0, n0)
-        G = g_matrices((q[i + 3:i + 7])[None])[0]
+        G = g_matrices((q[i + 3 : i + 7])[None])[0]
         Kr = -self.crane_k * 4.0 * G.T @ np.outer(n0, n0) @ G
         rows = []
         for blk, off in ((-self.crane_k * P, i), (Kr, i + 3)):
@@ -436,8 +497,15 @@ class VehicleSimulation:
         return out
 
     # ------------------------------------------------------------------ static equilibrium
-    def settle(self, tol: float = 1e-9, strut_tol: float = 1e-6, max_passes: int = 6, *, held: bool = False,
-               brake_torque: float | None = None) -> dict:
+    def settle(
+        self,
+        tol: float = 1e-9,
+        strut_tol: float = 1e-6,
+        max_passes: int = 6,
+        *,
+        held: bool = False,
+        brake_torque: float | None = None,
+    ) -> dict:
         """Static equilibrium at rest; returns the tyre loads [N] per corner (W-axis ``fz``).
 
         Default (``held=False``): gravity, struts and vertical tyre forces (no horizontal tyre forces
@@ -486,8 +554,10 @@ class VehicleSimulation:
             brake_torque = float(self.vehicle.drive.max_brake_torque)
         if not (brake_torque > 0.0 and np.isfinite(brake_torque)):
             from ..errors import InvalidValueError
-            raise InvalidValueError("<argument>", "brake_torque", brake_torque,
-                                    "the held static solve needs a brake capacity > 0 N m")
+
+            raise InvalidValueError(
+                "<argument>", "brake_torque", brake_torque, "the held static solve needs a brake capacity > 0 N m"
+            )
         return self._held_settle(tol, strut_tol, max_passes, float(brake_torque), fz, t0)
 
     def _levelled(self, tol, strut_tol, max_passes, *, fresh, settle_once):
@@ -498,7 +568,7 @@ class VehicleSimulation:
             return settle_once(tol)
         strut = hy.strut
         h = hy.h
-        hy.h = 0.0                        # states held in the static solve
+        hy.h = 0.0  # states held in the static solve
         hy.q[:] = 0.0
         hy.mem[:] = 0.0
         try:
@@ -519,9 +589,13 @@ class VehicleSimulation:
             hy.h = h
         for tag in hy.tags:
             hy.set_state(tag, hy.state0[hy.index[tag]].copy(), x[tag], 0.0)
-        self.strut_settle = {"passes": len(history), "x": history[-1], "history": history,
-                             "force": {tag: float(hy.force[hy.index[tag]]) for tag in hy.tags},
-                             "oil_volume": {tag: float(hy.state0[hy.index[tag], 2]) for tag in hy.tags}}
+        self.strut_settle = {
+            "passes": len(history),
+            "x": history[-1],
+            "history": history,
+            "force": {tag: float(hy.force[hy.index[tag]]) for tag in hy.tags},
+            "oil_volume": {tag: float(hy.state0[hy.index[tag], 2]) for tag in hy.tags},
+        }
         return fz
 
     def _held_levelled(self, tol, strut_tol, settle_once, max_solves: int = 16):
@@ -559,8 +633,9 @@ class VehicleSimulation:
             J = None
             while np.max(np.abs(x)) >= strut_tol and len(history) < max_solves:
                 if J is None:
-                    new = np.array([strut.initial_state(force=hy.static_force(tag, x[k]))[2]
-                                    for k, tag in enumerate(tags)])
+                    new = np.array(
+                        [strut.initial_state(force=hy.static_force(tag, x[k]))[2] for k, tag in enumerate(tags)]
+                    )
                     d = new - oil
                     J = np.diag(np.where(d != 0.0, -x / np.where(d != 0.0, d, 1.0), 1.0))
                 else:
@@ -572,9 +647,13 @@ class VehicleSimulation:
             hy.h = h
         for tag in tags:
             hy.set_state(tag, hy.state0[hy.index[tag]].copy(), self.model.strut_motion(tag)[0], 0.0)
-        self.strut_settle = {"passes": len(history), "x": history[-1], "history": history,
-                             "force": {tag: float(hy.force[hy.index[tag]]) for tag in tags},
-                             "oil_volume": {tag: float(hy.state0[hy.index[tag], 2]) for tag in tags}}
+        self.strut_settle = {
+            "passes": len(history),
+            "x": history[-1],
+            "history": history,
+            "force": {tag: float(hy.force[hy.index[tag]]) for tag in tags},
+            "oil_volume": {tag: float(hy.state0[hy.index[tag], 2]) for tag in tags},
+        }
         return fz
 
     def _held_settle(self, tol, strut_tol, max_passes, brake_torque, fz_ref, t0):
@@ -598,19 +677,22 @@ class VehicleSimulation:
                 self.error = None
                 fz = self._held_levelled(tol, strut_tol, self._ramped_solve)
             out = self.out.copy()
-            self.evaluate(np.asarray(sd.GetODE2Coordinates(configuration=CT.Initial)) + self.qref, None, out,
-                          stiff=False)
+            self.evaluate(
+                np.asarray(sd.GetODE2Coordinates(configuration=CT.Initial)) + self.qref, None, out, stiff=False
+            )
         except SimulationError as exc:
             raise self._no_hold(exc, deg, lift) from None
         finally:
             self.held = False
         if not np.all(np.isfinite(out)):
-            raise NoEquilibriumError(f"multibody: no static state on the {deg:.2f} deg slope: non-finite tyre "
-                                     f"forces in the held solve")
+            raise NoEquilibriumError(
+                f"multibody: no static state on the {deg:.2f} deg slope: non-finite tyre forces in the held solve"
+            )
         lifted = [t for t, f in fz.items() if f < lift]
         if len(lifted) >= 2:
-            raise TippingError(f"multibody: no static state on the {deg:.2f} deg slope: wheels {', '.join(lifted)} "
-                               f"lift ({_fmt(fz)})")
+            raise TippingError(
+                f"multibody: no static state on the {deg:.2f} deg slope: wheels {', '.join(lifted)} lift ({_fmt(fz)})"
+            )
         # the tyres' starting slip states: the held deflections, at rest
         self.st0[:] = 0.0
         self.st0[:, 0] = out[:, COL["defl_x"]]
@@ -618,16 +700,28 @@ class VehicleSimulation:
         # (a front wheel may rest on a stop here: on a steep slope the stop carries part of the load)
         st = None
         if self.hydro is not None:
-            st = {tag: {"oil_volume": float(self.hydro.state0[self.hydro.index[tag], 2]),
-                        "damper_length": float(self.model.strut_length(tag))} for tag in self.hydro.tags}
+            st = {
+                tag: {
+                    "oil_volume": float(self.hydro.state0[self.hydro.index[tag], 2]),
+                    "damper_length": float(self.model.strut_length(tag)),
+                }
+                for tag in self.hydro.tags
+            }
         tags = self.tags
         self.static = MbStaticState(
-            fz=dict(fz), fx={t: float(out[i, COL["fx"]]) for i, t in enumerate(tags)},
+            fz=dict(fz),
+            fx={t: float(out[i, COL["fx"]]) for i, t in enumerate(tags)},
             fy={t: float(out[i, COL["fy"]]) for i, t in enumerate(tags)},
             deflection={t: (float(out[i, COL["defl_x"]]), float(out[i, COL["defl_y"]])) for i, t in enumerate(tags)},
             brake={t: float(out[i, 3:6] @ out[i, 6:9]) for i, t in enumerate(tags)},
-            touchdown=dict(fz_ref), q=np.asarray(sd.GetODE2Coordinates(configuration=CT.Initial)) + self.qref,
-            anchor=q_ref, slope=self.slope, lifted=tuple(lifted), solve_s=time.perf_counter() - t0, strut=st)
+            touchdown=dict(fz_ref),
+            q=np.asarray(sd.GetODE2Coordinates(configuration=CT.Initial)) + self.qref,
+            anchor=q_ref,
+            slope=self.slope,
+            lifted=tuple(lifted),
+            solve_s=time.perf_counter() - t0,
+            strut=st,
+        )
         return fz
 
     def _ramped_solve(self, tol):
@@ -671,9 +765,11 @@ class VehicleSimulation:
             need = w_x * t[:, COL["fz"]] / max(t[:, COL["fz"]].sum(), 1e-9) * t[:, COL["r_eff"]]
             if np.any(need > cap):
                 k = int(np.argmax(need / cap))
-                return SlidingError(f"multibody: no static state on the {deg:.2f} deg slope: the brake of wheel "
-                                    f"{self.tags[k]} slips (about {need[k]:.0f} N m needed, {cap[k]:.0f} N m "
-                                    f"capacity)")
+                return SlidingError(
+                    f"multibody: no static state on the {deg:.2f} deg slope: the brake of wheel "
+                    f"{self.tags[k]} slips (about {need[k]:.0f} N m needed, {cap[k]:.0f} N m "
+                    f"capacity)"
+                )
             return NoEquilibriumError(f"multibody: no static state on the {deg:.2f} deg slope found ({exc})")
         # the last equilibrium of the continuation: the tyres carry the share ``f`` of the downhill
         # weight there (the crane the rest); the brake torques and friction it needs scale with f
@@ -688,35 +784,46 @@ class VehicleSimulation:
         force = np.hypot(out[:, COL["fx"]], out[:, COL["fy"]])
         # each tyre's horizontal force over its grip at its load (inf without load), scaled to the
         # whole downhill weight and the road's friction
-        grip = np.array([peak_lateral_force(t, out[i, COL["fz"]]) if out[i, COL["fz"]] > 0.0 else 0.0
-                         for i, t in enumerate(self.tires.tires)])
+        grip = np.array(
+            [
+                peak_lateral_force(t, out[i, COL["fz"]]) if out[i, COL["fz"]] > 0.0 else 0.0
+                for i, t in enumerate(self.tires.tires)
+            ]
+        )
         use = np.full(4, np.inf)
         np.divide(force, grip, out=use, where=grip > 0.0)
         use = use / mu / max(share, 1e-3)
-        use[~loaded] = 0.0                                # a (nearly) lifted wheel does not slide
+        use[~loaded] = 0.0  # a (nearly) lifted wheel does not slide
         peak = np.where(loaded, force / np.maximum(use * share, 1e-12), 0.0)
         total = horiz / share / max(float(peak.sum()), 1e-12)
         lifted = [t for t, f in fz.items() if f < lift]
         slight = [t for t, f in fz.items() if f < SLIGHT_FRACTION * mean]
         if np.any(need > cap):
             k = int(np.argmax(need / cap))
-            return SlidingError(f"multibody: no static state on the {deg:.2f} deg slope: the brake of wheel "
-                                f"{self.tags[k]} slips (about {need[k]:.0f} N m needed, {cap[k]:.0f} N m capacity; "
-                                f"{_fmt(fz)})")
+            return SlidingError(
+                f"multibody: no static state on the {deg:.2f} deg slope: the brake of wheel "
+                f"{self.tags[k]} slips (about {need[k]:.0f} N m needed, {cap[k]:.0f} N m capacity; "
+                f"{_fmt(fz)})"
+            )
         if lifted and len(slight) >= 2:
-            return TippingError(f"multibody: no static state on the {deg:.2f} deg slope: it tips (wheel "
-                                f"{', '.join(lifted)} lifted, {', '.join(t for t in slight if t not in lifted)} "
-                                f"unloading; {_fmt(fz)})")
+            return TippingError(
+                f"multibody: no static state on the {deg:.2f} deg slope: it tips (wheel "
+                f"{', '.join(lifted)} lifted, {', '.join(t for t in slight if t not in lifted)} "
+                f"unloading; {_fmt(fz)})"
+            )
         if total > 0.95 or np.max(use) > 1.05:
             k = int(np.argmax(use))
-            return SlidingError(f"multibody: no static state on the {deg:.2f} deg slope: the tyres slide "
-                                f"({total:.0%} of their friction in all, wheel {self.tags[k]} {use[k]:.0%}; "
-                                f"{_fmt(fz)})")
+            return SlidingError(
+                f"multibody: no static state on the {deg:.2f} deg slope: the tyres slide "
+                f"({total:.0%} of their friction in all, wheel {self.tags[k]} {use[k]:.0%}; "
+                f"{_fmt(fz)})"
+            )
         if lifted:
-            return TippingError(f"multibody: no static state on the {deg:.2f} deg slope: wheel "
-                                f"{', '.join(lifted)} lifted and the rest find no stance ({_fmt(fz)})")
-        return NoEquilibriumError(f"multibody: no static state on the {deg:.2f} deg slope found ({exc}; "
-                                  f"{_fmt(fz)})")
+            return TippingError(
+                f"multibody: no static state on the {deg:.2f} deg slope: wheel "
+                f"{', '.join(lifted)} lifted and the rest find no stance ({_fmt(fz)})"
+            )
+        return NoEquilibriumError(f"multibody: no static state on the {deg:.2f} deg slope found ({exc}; {_fmt(fz)})")
 
     def lay_on_road(self) -> float:
         """Lay the vehicle, in its design pose, on the plane through the road heights under the four
@@ -734,8 +841,10 @@ class VehicleSimulation:
             cx, cy = out[i, COL["c_x"]], out[i, COL["c_y"]]
             h, _nx, _ny, _nz, ok = grid_height_normal_s(ty.rhead, ty.rz[i // 2], cx, cy)
             if not ok:
-                raise SimulationError(f"multibody: wheel {self.tags[i]} stands off the road grid at x, y = "
-                                      f"{cx:.3f}, {cy:.3f} m (model frame)")
+                raise SimulationError(
+                    f"multibody: wheel {self.tags[i]} stands off the road grid at x, y = "
+                    f"{cx:.3f}, {cy:.3f} m (model frame)"
+                )
             pts[i] = cx, cy, h
         A = np.column_stack([np.ones(4), pts[:, 0], pts[:, 1]])
         a, b, c = np.linalg.lstsq(A, pts[:, 2], rcond=None)[0]
@@ -745,14 +854,14 @@ class VehicleSimulation:
         pitch = -np.arctan(b)
         roll = np.arctan(c * np.cos(pitch))
         cp, sp, cr, sr = np.cos(pitch / 2), np.sin(pitch / 2), np.cos(roll / 2), np.sin(roll / 2)
-        rq = np.array([cp * cr, cp * sr, cr * sp, -sp * sr])          # Ry(pitch) Rx(roll)
+        rq = np.array([cp * cr, cp * sr, cr * sp, -sp * sr])  # Ry(pitch) Rx(roll)
         R = rotation_matrices(rq[None])[0]
         lift = np.array([0.0, 0.0, a])
         qn = q.copy()
         for body in self.model.bodies.values():
             i = body.ode2
-            qn[i:i + 3] = lift + R @ q[i:i + 3]
-            qn[i + 3:i + 7] = _quat_mul(rq, q[i + 3:i + 7])
+            qn[i : i + 3] = lift + R @ q[i : i + 3]
+            qn[i + 3 : i + 7] = _quat_mul(rq, q[i + 3 : i + 7])
         sd = self.mbs.systemData
         sd.SetODE2Coordinates((qn - self.qref).tolist(), configuration=CT.Initial)
         sd.SetODE2Coordinates_t(np.zeros_like(qn).tolist(), configuration=CT.Initial)
@@ -765,8 +874,15 @@ class VehicleSimulation:
         pairs, combined, damping = self._tire_args
         limit = self.tires.tp[:, :].copy()
         self.grid = road if isinstance(road, RoadGrid) else default_grid(road)
-        self.tires = TireSet.build(pairs, self.grid, combined=combined, x_shift=shift[0], y_shift=shift[1],
-                                   vertical_damping=damping, layers=vehicle_contact_layers(self.vehicle, self.grid))
+        self.tires = TireSet.build(
+            pairs,
+            self.grid,
+            combined=combined,
+            x_shift=shift[0],
+            y_shift=shift[1],
+            vertical_damping=damping,
+            layers=vehicle_contact_layers(self.vehicle, self.grid),
+        )
         self.tires.tp[:, :] = limit
 
     def reset_pose(self):
@@ -793,9 +909,11 @@ class VehicleSimulation:
         try:
             return self._static_solve(tol)
         except SimulationError as exc:
-            raise SimulationError(f"{exc}. Check that the front spring (or strut) holds the static load within "
-                                  "the travel: the real-time model's static solve names the travel and the stop "
-                                  "when it does not (offhighway simulate --model rt)") from None
+            raise SimulationError(
+                f"{exc}. Check that the front spring (or strut) holds the static load within "
+                "the travel: the real-time model's static solve names the travel and the stop "
+                "when it does not (offhighway simulate --model rt)"
+            ) from None
 
     def _static_solve(self, tol):
         """One Exudyn static solve."""
@@ -821,7 +939,7 @@ class VehicleSimulation:
         self.model.rack_fn = None
         console = exu.config.printToConsole
         if self.held:
-            exu.config.printToConsole = False    # a failed try is answered by the caller, not the console
+            exu.config.printToConsole = False  # a failed try is answered by the caller, not the console
         try:
             ok = mbs.SolveStatic(ss, updateInitialValues=True)
         except Exception as exc:
@@ -851,10 +969,10 @@ class VehicleSimulation:
             qt[i] = v0
             if b.node in wheel_nodes and v0 != 0.0:
                 k = wheel_nodes[b.node]
-                e = q[i + 3:i + 7]
+                e = q[i + 3 : i + 7]
                 omega = out[k, 6:9] * v0 / out[k, COL["r_eff"]]
                 G = g_matrices(e[None])[0]
-                qt[i + 3:i + 7] = 0.5 * G.T @ omega / (e @ e)
+                qt[i + 3 : i + 7] = 0.5 * G.T @ omega / (e @ e)
         mbs.systemData.SetODE2Coordinates_t(qt.tolist(), configuration=CT.Initial)
         if self.static is not None and v0 == 0.0:
             # a start at rest from the held equilibrium keeps its carcass deflections (at rest their
@@ -882,8 +1000,10 @@ class VehicleSimulation:
                 return SimulationError(f"multibody: wheel {tag} left the road at t = {te:.6g} s: {inner}")
             if isinstance(inner, SimulationError):
                 return inner
-            return SimulationError(f"multibody: tyre/load evaluation of wheel {tag} failed at t = {te:.6g} s: "
-                                   f"{type(inner).__name__}: {inner}")
+            return SimulationError(
+                f"multibody: tyre/load evaluation of wheel {tag} failed at t = {te:.6g} s: "
+                f"{type(inner).__name__}: {inner}"
+            )
         if isinstance(exc, SimulationError):
             return exc
         return self._err(t, f"{what} failed ({type(exc).__name__}: {exc})")
@@ -900,8 +1020,8 @@ class VehicleSimulation:
 
         def kin(b):
             i = b.ode2
-            p, v, a = Q[:, i:i + 3], QT[:, i:i + 3], QTT[:, i:i + 3]
-            e, et, ett = Q[:, i + 3:i + 7], QT[:, i + 3:i + 7], QTT[:, i + 3:i + 7]
+            p, v, a = Q[:, i : i + 3], QT[:, i : i + 3], QTT[:, i : i + 3]
+            e, et, ett = Q[:, i + 3 : i + 7], QT[:, i + 3 : i + 7], QTT[:, i + 3 : i + 7]
             en = e / np.linalg.norm(e, axis=1, keepdims=True)
             R = rotation_matrices(en)
             G = g_matrices(en)
@@ -934,7 +1054,7 @@ class VehicleSimulation:
             out[f"chassis.{cname}"] = wl[:, j]
         for j, cname in enumerate(("ax", "ay", "az")):
             out[f"chassis.{cname}"] = al[:, j]
-        out["chassis.speed"] = np.hypot(vl[:, 0], vl[:, 1])      # as the RT model: chassis-axes x, y
+        out["chassis.speed"] = np.hypot(vl[:, 0], vl[:, 1])  # as the RT model: chassis-axes x, y
         _, _, aseat = point(kc, ch, veh.geometry["seat_point"])
         aseat = to_ch(aseat)
         for j, cname in enumerate(("ax", "ay", "az")):
@@ -950,7 +1070,7 @@ class VehicleSimulation:
             out[f"wheel_{tag}.omega"] = np.einsum("ni,ni->n", kw[3] - kcar[3], axis)
             if c.front:
                 pA, _, _ = point(kcar, c.carrier, c.A0)
-                pc0 = kc[0] + np.einsum("nij,j->ni", Rc, -ch.cog)      # chassis-frame origin
+                pc0 = kc[0] + np.einsum("nij,j->ni", Rc, -ch.cog)  # chassis-frame origin
                 out[f"susp_{tag}.travel"] = to_ch(pA - pc0)[:, 2] - c.A0[2]
                 # the strut's force-element ends (the corner template's R1 and R2 bodies)
                 (b1, P1), (b2, P2) = c.damper
@@ -962,8 +1082,9 @@ class VehicleSimulation:
                 out[f"susp_{tag}.damper_velocity"] = np.einsum("ni,ni->n", d, v2 - v1) / L
                 a_ch = to_ch(axis)
                 out[f"steer_{tag}.angle"] = np.arctan2(-a_ch[:, 0], a_ch[:, 1])
-                out[f"susp_{tag}.stop_force"] = (np.zeros(len(T)) if stop_log is None
-                                                 else np.asarray(stop_log[tag], dtype=float))
+                out[f"susp_{tag}.stop_force"] = (
+                    np.zeros(len(T)) if stop_log is None else np.asarray(stop_log[tag], dtype=float)
+                )
             for k in ("fx", "fy", "fz", "mx", "my", "mz", "kappa", "alpha", "gamma"):
                 out[f"tire_{tag}.{k}"] = tire_log[tag][k]
         for tag in self.tags:

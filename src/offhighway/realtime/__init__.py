@@ -7,6 +7,7 @@ integration methods are the table :data:`INTEGRATORS`.
 
 The names load on first use (the integrator table alone imports no compiled code).
 """
+
 from __future__ import annotations
 
 from typing import TYPE_CHECKING
@@ -17,13 +18,23 @@ from .integrators import DEFAULT_METHOD, DEFAULT_STEP, INTEGRATORS, Integrator
 #: the method names, for messages and command-line help
 METHODS = tuple(INTEGRATORS)
 
-__getattr__, __dir__ = lazy_names(__name__, {
-    "simulate_batch": ".batch", "PacingStats": ".pacing", "run_paced": ".pacing",
-    "reference_rt": ".reference", "RealtimeRun": ".run",
-    "StepDivergedError": ".run", "prepare": ".run", "static_state": ".rest", "simulate_rt": ".simulate",
-}, globals())
+__getattr__, __dir__ = lazy_names(
+    __name__,
+    {
+        "simulate_batch": ".batch",
+        "PacingStats": ".pacing",
+        "run_paced": ".pacing",
+        "reference_rt": ".reference",
+        "RealtimeRun": ".run",
+        "StepDivergedError": ".run",
+        "prepare": ".run",
+        "static_state": ".rest",
+        "simulate_rt": ".simulate",
+    },
+    globals(),
+)
 
-if TYPE_CHECKING:     # the lazily loaded names as a type checker sees them
+if TYPE_CHECKING:  # the lazily loaded names as a type checker sees them
     from .batch import simulate_batch as simulate_batch
     from .pacing import PacingStats as PacingStats, run_paced as run_paced
     from .reference import reference_rt as reference_rt
@@ -32,7 +43,19 @@ if TYPE_CHECKING:     # the lazily loaded names as a type checker sees them
     from .simulate import simulate_rt as simulate_rt
 
 
-
-__all__ = ["RealtimeRun", "simulate_rt", "simulate_batch", "run_paced", "PacingStats",
-           "reference_rt", "prepare", "static_state", "INTEGRATORS", "Integrator", "METHODS", "DEFAULT_METHOD",
-           "DEFAULT_STEP", "StepDivergedError"]
+__all__ = [
+    "RealtimeRun",
+    "simulate_rt",
+    "simulate_batch",
+    "run_paced",
+    "PacingStats",
+    "reference_rt",
+    "prepare",
+    "static_state",
+    "INTEGRATORS",
+    "Integrator",
+    "METHODS",
+    "DEFAULT_METHOD",
+    "DEFAULT_STEP",
+    "StepDivergedError",
+]

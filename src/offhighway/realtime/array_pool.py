@@ -2,6 +2,7 @@
 parameter arrays (:data:`PARAMETER_ARRAYS`): writing into memory the process already touched is
 several times cheaper than a fresh allocation (each new page is zeroed by the kernel, and on a
 virtual machine first touches can cost ~3 us per 4 KiB page)."""
+
 from __future__ import annotations
 
 import sys
@@ -31,7 +32,7 @@ class ArrayPool:
 
     def __init__(self, min_bytes: int = POOL_MIN_BYTES, max_bytes: int = POOL_MAX_BYTES):
         self.min_bytes, self.max_bytes = int(min_bytes), int(max_bytes)
-        self._arrays: list[np.ndarray] = []      # least recently handed out first
+        self._arrays: list[np.ndarray] = []  # least recently handed out first
         self._lock = threading.RLock()
         self.enabled = _refcounts_work()
         self.reused = 0
@@ -71,7 +72,7 @@ class ArrayPool:
         offset (the rest uninitialised)."""
         a = self.empty(n)
         for offset, block in placements:
-            a[offset:offset + block.size] = block.ravel()
+            a[offset : offset + block.size] = block.ravel()
         return a
 
     def _bytes(self) -> int:
@@ -95,8 +96,13 @@ class ArrayPool:
     def info(self) -> dict:
         """``{"size", "bytes", "max_bytes", "reused", "allocated"}``."""
         with self._lock:
-            return {"size": len(self._arrays), "bytes": self._bytes(), "max_bytes": self.max_bytes,
-                    "reused": self.reused, "allocated": self.allocated}
+            return {
+                "size": len(self._arrays),
+                "bytes": self._bytes(),
+                "max_bytes": self.max_bytes,
+                "reused": self.reused,
+                "allocated": self.allocated,
+            }
 
 
 #: the pool of the real-time model's parameter arrays (the packed model's and each run's own copy)

@@ -35,6 +35,7 @@ stability analyser builds its one-step map from the Jacobian.
 Adding an explicit method is adding one entry to :data:`INTEGRATORS` (and a test of its order
 and polynomial).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -121,9 +122,13 @@ class Integrator:
         conditions = [
             [sum(b) == 1],
             [dot(b, c) == F(1, 2)],
-            [dot(b, [x ** 2 for x in c]) == F(1, 3), dot(b, Ac) == F(1, 6)],
-            [dot(b, [x ** 3 for x in c]) == F(1, 4), dot(b, [x * y for x, y in zip(c, Ac)]) == F(1, 8),
-             dot(b, Ac2) == F(1, 12), dot(b, AAc) == F(1, 24)],
+            [dot(b, [x**2 for x in c]) == F(1, 3), dot(b, Ac) == F(1, 6)],
+            [
+                dot(b, [x**3 for x in c]) == F(1, 4),
+                dot(b, [x * y for x, y in zip(c, Ac)]) == F(1, 8),
+                dot(b, Ac2) == F(1, 12),
+                dot(b, AAc) == F(1, 24),
+            ],
         ]
         p = 0
         for conds in conditions:
@@ -158,32 +163,55 @@ class Integrator:
         t = np.zeros(TAB_SIZE)
         t[TAB_KIND] = self.kind
         t[TAB_STAGES] = self.stages
-        t[TAB_A_INV_DEN:TAB_A_INV_DEN + n] = 1.0
+        t[TAB_A_INV_DEN : TAB_A_INV_DEN + n] = 1.0
         t[TAB_B_INV_DEN] = 1.0
         if self.kind == KIND_EXPLICIT:
             for i, row in enumerate(self.a):
                 t[TAB_C + i] = float(self.c[i])
                 num, den = _row_arrays(list(row), n)
-                t[TAB_A_NUM + n * i:TAB_A_NUM + n * (i + 1)] = num
+                t[TAB_A_NUM + n * i : TAB_A_NUM + n * (i + 1)] = num
                 t[TAB_A_INV_DEN + i] = 1.0 / den
             num, den = _row_arrays(list(self.b), n)
-            t[TAB_B_NUM:TAB_B_NUM + n], t[TAB_B_INV_DEN] = num, 1.0 / den
+            t[TAB_B_NUM : TAB_B_NUM + n], t[TAB_B_INV_DEN] = num, 1.0 / den
         return t
 
 
 _h = F(1, 2)
 #: every method of the real-time stepper, by name
-INTEGRATORS: dict[str, Integrator] = {m.name: m for m in (
-    Integrator("euler", a=((),), b=(F(1),), c=(F(0),), description="explicit Euler"),
-    Integrator("heun", a=((), (F(1),)), b=(_h, _h), c=(F(0), F(1)),
-               description="Heun's method (explicit trapezoidal rule, RK2)"),
-    Integrator("rk3", a=((), (_h,), (F(-1), F(2))), b=(F(1, 6), F(4, 6), F(1, 6)), c=(F(0), _h, F(1)),
-               description="Kutta's third-order method"),
-    Integrator("rk4", a=((), (_h,), (F(0), _h), (F(0), F(0), F(1))), b=(F(1, 6), F(2, 6), F(2, 6), F(1, 6)),
-               c=(F(0), _h, _h, F(1)), description="the classical fourth-order Runge-Kutta method"),
-    Integrator("semi-implicit", kind=KIND_SEMI_IMPLICIT, fixed_order=1, fixed_evaluations=1,
-               description="symplectic Euler, tyre relaxation linearly implicit"),
-)}
+INTEGRATORS: dict[str, Integrator] = {
+    m.name: m
+    for m in (
+        Integrator("euler", a=((),), b=(F(1),), c=(F(0),), description="explicit Euler"),
+        Integrator(
+            "heun",
+            a=((), (F(1),)),
+            b=(_h, _h),
+            c=(F(0), F(1)),
+            description="Heun's method (explicit trapezoidal rule, RK2)",
+        ),
+        Integrator(
+            "rk3",
+            a=((), (_h,), (F(-1), F(2))),
+            b=(F(1, 6), F(4, 6), F(1, 6)),
+            c=(F(0), _h, F(1)),
+            description="Kutta's third-order method",
+        ),
+        Integrator(
+            "rk4",
+            a=((), (_h,), (F(0), _h), (F(0), F(0), F(1))),
+            b=(F(1, 6), F(2, 6), F(2, 6), F(1, 6)),
+            c=(F(0), _h, _h, F(1)),
+            description="the classical fourth-order Runge-Kutta method",
+        ),
+        Integrator(
+            "semi-implicit",
+            kind=KIND_SEMI_IMPLICIT,
+            fixed_order=1,
+            fixed_evaluations=1,
+            description="symplectic Euler, tyre relaxation linearly implicit",
+        ),
+    )
+}
 
 #: the largest decay per step ``h |Vx| / sigma`` the explicit methods integrate a tyre relaxation
 #: state with (soft limit, :func:`relaxation_rate_factor`): inside every explicit method's real
@@ -205,7 +233,7 @@ def relaxation_rate_factor(z):
         return 1.0
     r2 = r * r
     r4 = r2 * r2
-    return 1.0 / math.sqrt(math.sqrt(math.sqrt(1.0 + r4 * r4)))      # three roots: cheaper than a pow
+    return 1.0 / math.sqrt(math.sqrt(math.sqrt(1.0 + r4 * r4)))  # three roots: cheaper than a pow
 
 
 #: default integration method and step [s] of the real-time model (docs/realtime.md, "Choosing
@@ -214,13 +242,15 @@ DEFAULT_METHOD = "rk3"
 DEFAULT_STEP = 1e-2
 
 #: amplification polynomial coefficients (c_0, c_1, ...) of each explicit method
-AMPLIFICATION: dict[str, tuple[float, ...]] = {name: m.amplification for name, m in INTEGRATORS.items()
-                                               if m.amplification is not None}
+AMPLIFICATION: dict[str, tuple[float, ...]] = {
+    name: m.amplification for name, m in INTEGRATORS.items() if m.amplification is not None
+}
 
 
 def integrator(name: str) -> Integrator:
     """The method ``name``; a typed error naming the known ones otherwise."""
     from ..errors import InvalidValueError
+
     if name not in INTEGRATORS:
         raise InvalidValueError("<argument>", "method", name, f"one of {list(INTEGRATORS)}")
     return INTEGRATORS[name]

@@ -26,6 +26,7 @@ Inputs that change during a run (rack, drive and brake torque, post
 displacements) live in slots the stepping loop writes.  The host-input mode's slots
 (``U_HOST`` ... ``U_NEXT_HOLD``) come last, so that the slots before them keep their places.
 """
+
 from __future__ import annotations
 
 N_STATES = 28
@@ -37,58 +38,209 @@ N_STATES_STRUT = N_STATES + N_STRUT_STATES
 
 #: human-readable names of the states, for the stability analyser
 STATE_NAMES = (
-    ["chassis X", "chassis Y", "chassis Z (heave)", "chassis roll", "chassis pitch", "chassis yaw",
-     "chassis u (longitudinal velocity)", "chassis v (lateral velocity)", "chassis w (heave velocity)",
-     "chassis roll rate", "chassis pitch rate", "chassis yaw rate",
-     "front-left wheel travel", "front-right wheel travel",
-     "front-left wheel travel rate", "front-right wheel travel rate"]
+    [
+        "chassis X",
+        "chassis Y",
+        "chassis Z (heave)",
+        "chassis roll",
+        "chassis pitch",
+        "chassis yaw",
+        "chassis u (longitudinal velocity)",
+        "chassis v (lateral velocity)",
+        "chassis w (heave velocity)",
+        "chassis roll rate",
+        "chassis pitch rate",
+        "chassis yaw rate",
+        "front-left wheel travel",
+        "front-right wheel travel",
+        "front-left wheel travel rate",
+        "front-right wheel travel rate",
+    ]
     + [f"{w} wheel spin" for w in ("front-left", "front-right", "rear-left", "rear-right")]
     + [f"{w} tyre longitudinal relaxation" for w in ("front-left", "front-right", "rear-left", "rear-right")]
     + [f"{w} tyre lateral relaxation" for w in ("front-left", "front-right", "rear-left", "rear-right")]
-    + [f"{w} strut {what}" for w in ("front-left", "front-right")
-       for what in ("gas temperature (piston side)", "gas temperature (annulus side)", "oil volume")]
+    + [
+        f"{w} strut {what}"
+        for w in ("front-left", "front-right")
+        for what in ("gas temperature (piston side)", "gas temperature (annulus side)", "oil volume")
+    ]
 )
 
 # ---- scalar slots ------------------------------------------------------------
 _names = [
-    "G", "MC", "M_US",                                             # chassis mass, one front unsprung mass
-    "IC", None, None, None, None, None, None, None, None,          # 3x3 chassis inertia (row major)
-    "D0", None, None, None, None, None, None, None, None, None, None, None,   # 4 wheel centres rel. CoG (body)
-    "IW", None, None, None,                                        # spin inertias
-    "REF", None, None,                                             # chassis reference point rel. CoG
-    "SEAT", None, None,                                            # seat point rel. CoG
-    "FRONT_AXLE", None, None,                                      # front-axle ground point rel. CoG
-    "DRIVE_SHARE", None, None, None,                               # drive torque share fl..rr
-    "BRAKE_SHARE", None, None, None,                               # brake torque share fl..rr
-    "COMBINED", "BRAKE_EPS",
-    "U_RACK", "U_DRIVE", "U_BRAKE", "U_POST", None, None, None,    # inputs (posts fl, fr, rl, rr)
-    "U_POSTV", None, None, None,                                   # post velocities [m/s]
-    "U_RACK_PREV", "U_RACK_CMD", "U_RACK_T0",                      # first-order hold of the rack
-    "U_RACK_RATE",                                                 # its rate [m/s]
-    "KC_NT", "KC_NR", "KC_T0", "KC_DT", "KC_R0", "KC_DR", "KC_OFF",
-    "SPR_N", "SPR_OFF", "DMP_N", "DMP_OFF",
-    "TY_N", "TY_OFF",
-    "VT_OFF", None, None, None,                                    # load-deflection table offsets fl..rr
-    "TX", None, None, None, None, None, None, None, None, None, None, None,
-    None, None, None, None, None, None, None, None, None, None, None, None,
-    None, None, None, None, None, None, None, None,                            # tyre extras, 8 per wheel
-    "ROAD_OFF", "ROAD_NX", "ROAD_NY",
-    "STRUT_ON", "STRUT_OFF", "STRUT_N", "STRUT_L0", None,         # struts: flag, packed block, design lengths
-    "LV_OFF", "LV_MEM", None, None, None, "Q_LEVEL", None,         # levelling: params, (mode, timer) fl, fr, flows
-    "U_LOAD", "LOAD_PT", None, None,                               # external chassis load [N] and its point
-    "STOP_OFF", "KC_EXTRAP",                                       # end stops' packed block; extrapolate K&C
-    "M_US_DYN", None,                                              # front unsprung inertia fl, fr [kg]
-    "M_US_CPL", None,                                              # its coupling with the chassis fl, fr [kg]
-    "US_H", None, None, None, None, None,                          # linkage angular momentum per travel fl, fr [kg m]
+    "G",
+    "MC",
+    "M_US",  # chassis mass, one front unsprung mass
+    "IC",
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,  # 3x3 chassis inertia (row major)
+    "D0",
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,  # 4 wheel centres rel. CoG (body)
+    "IW",
+    None,
+    None,
+    None,  # spin inertias
+    "REF",
+    None,
+    None,  # chassis reference point rel. CoG
+    "SEAT",
+    None,
+    None,  # seat point rel. CoG
+    "FRONT_AXLE",
+    None,
+    None,  # front-axle ground point rel. CoG
+    "DRIVE_SHARE",
+    None,
+    None,
+    None,  # drive torque share fl..rr
+    "BRAKE_SHARE",
+    None,
+    None,
+    None,  # brake torque share fl..rr
+    "COMBINED",
+    "BRAKE_EPS",
+    "U_RACK",
+    "U_DRIVE",
+    "U_BRAKE",
+    "U_POST",
+    None,
+    None,
+    None,  # inputs (posts fl, fr, rl, rr)
+    "U_POSTV",
+    None,
+    None,
+    None,  # post velocities [m/s]
+    "U_RACK_PREV",
+    "U_RACK_CMD",
+    "U_RACK_T0",  # first-order hold of the rack
+    "U_RACK_RATE",  # its rate [m/s]
+    "KC_NT",
+    "KC_NR",
+    "KC_T0",
+    "KC_DT",
+    "KC_R0",
+    "KC_DR",
+    "KC_OFF",
+    "SPR_N",
+    "SPR_OFF",
+    "DMP_N",
+    "DMP_OFF",
+    "TY_N",
+    "TY_OFF",
+    "VT_OFF",
+    None,
+    None,
+    None,  # load-deflection table offsets fl..rr
+    "TX",
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,
+    None,  # tyre extras, 8 per wheel
+    "ROAD_OFF",
+    "ROAD_NX",
+    "ROAD_NY",
+    "STRUT_ON",
+    "STRUT_OFF",
+    "STRUT_N",
+    "STRUT_L0",
+    None,  # struts: flag, packed block, design lengths
+    "LV_OFF",
+    "LV_MEM",
+    None,
+    None,
+    None,
+    "Q_LEVEL",
+    None,  # levelling: params, (mode, timer) fl, fr, flows
+    "U_LOAD",
+    "LOAD_PT",
+    None,
+    None,  # external chassis load [N] and its point
+    "STOP_OFF",
+    "KC_EXTRAP",  # end stops' packed block; extrapolate K&C
+    "M_US_DYN",
+    None,  # front unsprung inertia fl, fr [kg]
+    "M_US_CPL",
+    None,  # its coupling with the chassis fl, fr [kg]
+    "US_H",
+    None,
+    None,
+    None,
+    None,
+    None,  # linkage angular momentum per travel fl, fr [kg m]
     # host-input mode (inputs from a host, e.g. an FMU's, instead of the driver and the schedule):
     # the flag, the hold period [s] of the rack's and the road's first-order hold, the road heights
     # under fl..rr held from (PREV) and towards (CMD), and the inputs waiting for the next step
-    "U_HOST", "U_HOLD", "U_ROAD_PREV", None, None, None, "U_ROAD_CMD", None, None, None,
-    "U_PENDING", "U_NEXT_RACK", "U_NEXT_DRIVE", "U_NEXT_BRAKE", "U_NEXT_ROAD", None, None, None, "U_NEXT_HOLD",
+    "U_HOST",
+    "U_HOLD",
+    "U_ROAD_PREV",
+    None,
+    None,
+    None,
+    "U_ROAD_CMD",
+    None,
+    None,
+    None,
+    "U_PENDING",
+    "U_NEXT_RACK",
+    "U_NEXT_DRIVE",
+    "U_NEXT_BRAKE",
+    "U_NEXT_ROAD",
+    None,
+    None,
+    None,
+    "U_NEXT_HOLD",
     # the brakes' static hold law: its damping rate [1/s] per unit spin inertia (0: the smoothed law)
     "BRAKE_HOLD",
     # the linkage's momentum per unit travel rate fl, fr [kg] (chassis axes): the travel's weight
-    "US_P", None, None, None, None, None,
+    "US_P",
+    None,
+    None,
+    None,
+    None,
+    None,
 ]
 SLOTS: dict[str, int] = {}
 for _i, _n in enumerate(_names):
@@ -170,6 +322,7 @@ N_HOST_INPUTS = 8
 def n_states(p) -> int:
     """How many states the model packed in ``p`` has (34 with struts, else 28)."""
     return N_STATES_STRUT if p[P_STRUT_ON] != 0.0 else N_STATES
+
 
 #: K&C quantities the model reads, in block order (per cell: 16 monomial coefficients each)
 KC_QUANTITIES = ("toe", "camber", "wc_dx", "wc_dy", "damper_length", "damper_rate", "caster")

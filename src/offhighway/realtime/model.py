@@ -41,6 +41,7 @@ between wheel and upright as in the multibody model: the side-view
 anti-dive/anti-lift of a torque reaction, the front-view jacking of the lateral
 force's moment.
 """
+
 from __future__ import annotations
 
 import math
@@ -54,24 +55,84 @@ from ..suspension.hydropneumatic import N_OUT as N_STRUT_OUT, strut_eval
 from ..wheel.loads import airborne, load_transfer_ratio
 from ..wheel.torques import hold_torque, spin_torque
 from ..wheel.tire_on_road import tire_on_grid_at
-from .layout import (P_BRAKE_EPS, P_BRAKE_HOLD, P_BRAKE_SHARE, P_COMBINED, P_D0, P_DMP_N, P_DMP_OFF, P_DRIVE_SHARE, P_G,
-                     P_IC, P_IW, P_KC_DR, P_KC_DT, P_KC_NR, P_KC_NT, P_KC_OFF, P_KC_R0, P_KC_T0, P_MC, P_M_US,
-                     P_LOAD_PT, P_M_US_CPL, P_M_US_DYN, P_Q_LEVEL, P_REF, P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF, P_SEAT,
-                     P_SPR_N, P_SPR_OFF, P_STOP_OFF, P_STRUT_L0, P_STRUT_N, P_STRUT_OFF, P_STRUT_ON, P_TX, P_TY_N,
-                     P_TY_OFF, P_U_BRAKE, P_U_DRIVE, P_U_LOAD, P_U_POST, P_U_POSTV, P_U_RACK, P_U_RACK_RATE, P_US_H,
-                     P_US_P, P_VT_OFF, N_KC_Q,
-                     Q_CAMBER, Q_CASTER, Q_DLEN, Q_DRATE, Q_TOE, Q_WCDX, Q_WCDY, X_ALP, X_ANG, X_KAP, X_OMG, X_POS,
-                     X_S, X_SD, X_STRUT, X_VEL, X_W, n_states)
+from .layout import (
+    P_BRAKE_EPS,
+    P_BRAKE_HOLD,
+    P_BRAKE_SHARE,
+    P_COMBINED,
+    P_D0,
+    P_DMP_N,
+    P_DMP_OFF,
+    P_DRIVE_SHARE,
+    P_G,
+    P_IC,
+    P_IW,
+    P_KC_DR,
+    P_KC_DT,
+    P_KC_NR,
+    P_KC_NT,
+    P_KC_OFF,
+    P_KC_R0,
+    P_KC_T0,
+    P_MC,
+    P_M_US,
+    P_LOAD_PT,
+    P_M_US_CPL,
+    P_M_US_DYN,
+    P_Q_LEVEL,
+    P_REF,
+    P_ROAD_NX,
+    P_ROAD_NY,
+    P_ROAD_OFF,
+    P_SEAT,
+    P_SPR_N,
+    P_SPR_OFF,
+    P_STOP_OFF,
+    P_STRUT_L0,
+    P_STRUT_N,
+    P_STRUT_OFF,
+    P_STRUT_ON,
+    P_TX,
+    P_TY_N,
+    P_TY_OFF,
+    P_U_BRAKE,
+    P_U_DRIVE,
+    P_U_LOAD,
+    P_U_POST,
+    P_U_POSTV,
+    P_U_RACK,
+    P_U_RACK_RATE,
+    P_US_H,
+    P_US_P,
+    P_VT_OFF,
+    N_KC_Q,
+    Q_CAMBER,
+    Q_CASTER,
+    Q_DLEN,
+    Q_DRATE,
+    Q_TOE,
+    Q_WCDX,
+    Q_WCDY,
+    X_ALP,
+    X_ANG,
+    X_KAP,
+    X_OMG,
+    X_POS,
+    X_S,
+    X_SD,
+    X_STRUT,
+    X_VEL,
+    X_W,
+    n_states,
+)
 from .outputs import O_DRIVER, O_LIMITS, O_LOADS, O_STRUTS, O_SUSPENSIONS, O_TYRES, O_WHEELS
-
 
 
 @njit(cache=True)
 def rotation(roll, pitch, yaw):
     """Chassis-to-inertial rotation matrix R = Rz(yaw) Ry(pitch) Rx(roll)."""
     R = np.empty((3, 3))
-    rotation_into(R, math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch), math.cos(yaw),
-                  math.sin(yaw))
+    rotation_into(R, math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch), math.cos(yaw), math.sin(yaw))
     return R
 
 
@@ -128,7 +189,7 @@ def _solve8_mass(ws, o, b):
     checked in ``tests/realtime/test_rhs_solve.py``); inlined in :func:`evaluate_into` the compiler
     may fuse them into FMAs differently, a last-bit difference."""
     n = 8
-    for j in range(3):                      # the diagonal block: D = A's diagonal there
+    for j in range(3):  # the diagonal block: D = A's diagonal there
         d = ws[o + 8 * j + j]
         for i in range(3, n):
             ws[o + 8 * i + j] = ws[o + 8 * i + j] / d
@@ -142,14 +203,14 @@ def _solve8_mass(ws, o, b):
             for k in range(j):
                 s -= ws[o + 8 * i + k] * ws[o + 8 * j + k] * ws[o + 8 * k + k]
             ws[o + 8 * i + j] = s / d
-    for i in range(3, n):                   # L z = b (z = b in the diagonal block)
+    for i in range(3, n):  # L z = b (z = b in the diagonal block)
         s = ws[b + i]
         for k in range(i):
             s -= ws[o + 8 * i + k] * ws[b + k]
         ws[b + i] = s
-    for i in range(n):                      # D w = z
+    for i in range(n):  # D w = z
         ws[b + i] /= ws[o + 8 * i + i]
-    for i in range(n - 1, -1, -1):          # L^T y = w
+    for i in range(n - 1, -1, -1):  # L^T y = w
         s = ws[b + i]
         for k in range(i + 1 if i >= 3 else 3, n):
             s -= ws[o + 8 * k + i] * ws[b + k]
@@ -230,12 +291,12 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
     wx, wy, wz = x[X_OMG], x[X_OMG + 1], x[X_OMG + 2]
     rack = p[P_U_RACK]
     rack_rate = p[P_U_RACK_RATE]
-    gbx, gby, gbz = -g * R20, -g * R21, -g * R22     # R^T (0, 0, -g)
+    gbx, gby, gbz = -g * R20, -g * R21, -g * R22  # R^T (0, 0, -g)
     road_off = int(p[P_ROAD_OFF])
     nxr = int(p[P_ROAD_NX])
     nyr = int(p[P_ROAD_NY])
     road_mu = p[road_off + 6]
-    layer_size = nxr * nyr                            # the front layer, then the rear
+    layer_size = nxr * nyr  # the front layer, then the rear
     status = 0
     ty_n = int(p[P_TY_N])
     ty_off = int(p[P_TY_OFF])
@@ -243,13 +304,13 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
     tq_drive = p[P_U_DRIVE]
     tq_brake = p[P_U_BRAKE]
     strut_on = p[P_STRUT_ON] != 0.0
-    kcv = ws[WS_KCV:WS_KCV + 3 * N_KC_Q].reshape((N_KC_Q, 3))
+    kcv = ws[WS_KCV : WS_KCV + 3 * N_KC_Q].reshape((N_KC_Q, 3))
     for i in range(4):
         k = WS_WK + 15 * i
         ws[k] = p[P_D0 + 3 * i]
         ws[k + 1] = p[P_D0 + 3 * i + 1]
         ws[k + 2] = p[P_D0 + 3 * i + 2]
-        if i >= 2:                           # rear: no travel; spin axis (0, 1, 0)
+        if i >= 2:  # rear: no travel; spin axis (0, 1, 0)
             ws[k + 3] = 0.0
             ws[k + 4] = 0.0
             ws[k + 5] = 0.0
@@ -263,7 +324,7 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
         s = x[X_S + side]
         size = (nt - 1) * (nr - 1) * 16 * N_KC_Q
         off = int(p[P_KC_OFF]) + side * size
-        poly_block(p[off:off + size], N_KC_Q, nt, nr, p[P_KC_T0], p[P_KC_DT], p[P_KC_R0], p[P_KC_DR], s, rack, kcv)
+        poly_block(p[off : off + size], N_KC_Q, nt, nr, p[P_KC_T0], p[P_KC_DT], p[P_KC_R0], p[P_KC_DR], s, rack, kcv)
         toe = kcv[Q_TOE, 0]
         cam = kcv[Q_CAMBER, 0]
         ddx, dxs = kcv[Q_WCDX, 0], kcv[Q_WCDX, 1]
@@ -302,7 +363,7 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
         ws[f] = L
         ws[f + 1] = rate
         ws[f + 2] = delta
-        ws[f + 3] = rate * x[X_SD + side] + kcv[Q_DLEN, 2] * rack_rate     # damper velocity [m/s]
+        ws[f + 3] = rate * x[X_SD + side] + kcv[Q_DLEN, 2] * rack_rate  # damper velocity [m/s]
         # the upright's rotation per unit travel (chassis axes): the spin axis e = Rz(delta) Rx(tilt) y
         # turns with d delta/ds about z and d tilt/ds about the horizontal wheel heading
         # h = (cos delta, sin delta, 0) -- not about the chassis x axis once the wheel is steered --
@@ -340,13 +401,36 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
         sy = R10 * e0 + R11 * e1 + R12 * e2
         sz = R20 * e0 + R21 * e1 + R22 * e2
         omega = x[X_W + i]
-        tp = p[ty_off + i * ty_n:ty_off + (i + 1) * ty_n]
-        (fwx, fwy, fwz, mwx, mwy, mwz, dk, da, lk, la, fx, fy, fz, mx, my, mz, gamma, re,
-         ok, kap_t, alp_t, limited) = tire_on_grid_at(tp, p, int(p[P_VT_OFF + i]), vt_n, p, P_TX + 8 * i, p,
-                                                      road_off, p, road_off + 7 + (i // 2) * layer_size,
-                                                      p[P_U_POST + i], cx, cy, cz, vx, vy, vz - p[P_U_POSTV + i],
-                                                      sx, sy, sz, omega, x[X_KAP + i], x[X_ALP + i], road_mu,
-                                                      p[P_COMBINED])
+        tp = p[ty_off + i * ty_n : ty_off + (i + 1) * ty_n]
+        (fwx, fwy, fwz, mwx, mwy, mwz, dk, da, lk, la, fx, fy, fz, mx, my, mz, gamma, re, ok, kap_t, alp_t, limited) = (
+            tire_on_grid_at(
+                tp,
+                p,
+                int(p[P_VT_OFF + i]),
+                vt_n,
+                p,
+                P_TX + 8 * i,
+                p,
+                road_off,
+                p,
+                road_off + 7 + (i // 2) * layer_size,
+                p[P_U_POST + i],
+                cx,
+                cy,
+                cz,
+                vx,
+                vy,
+                vz - p[P_U_POSTV + i],
+                sx,
+                sy,
+                sz,
+                omega,
+                x[X_KAP + i],
+                x[X_ALP + i],
+                road_mu,
+                p[P_COMBINED],
+            )
+        )
         if ok == 0.0:
             status = 1
         dxdt[X_KAP + i] = dk
@@ -370,14 +454,22 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
             carrier += sdot * (ws[f + 4] * e0 + ws[f + 5] * e1 + ws[f + 6] * e2)
         ws[WS_CARRIER + i] = carrier
         t_tyre = mwx * sx + mwy * sy + mwz * sz
-        if p[P_BRAKE_HOLD] > 0.0:        # the static hold law (a stick brake up to its capacity)
-            t_n = hold_torque(tq_drive, tq_brake, p[P_DRIVE_SHARE + i], p[P_BRAKE_SHARE + i], omega - carrier,
-                              t_tyre, p[P_BRAKE_HOLD] * p[P_IW + i])
+        if p[P_BRAKE_HOLD] > 0.0:  # the static hold law (a stick brake up to its capacity)
+            t_n = hold_torque(
+                tq_drive,
+                tq_brake,
+                p[P_DRIVE_SHARE + i],
+                p[P_BRAKE_SHARE + i],
+                omega - carrier,
+                t_tyre,
+                p[P_BRAKE_HOLD] * p[P_IW + i],
+            )
         else:
-            t_n = spin_torque(tq_drive, tq_brake, p[P_DRIVE_SHARE + i], p[P_BRAKE_SHARE + i], omega - carrier,
-                              p[P_BRAKE_EPS])
+            t_n = spin_torque(
+                tq_drive, tq_brake, p[P_DRIVE_SHARE + i], p[P_BRAKE_SHARE + i], omega - carrier, p[P_BRAKE_EPS]
+            )
         tau = t_tyre + t_n
-        ws[WS_TNET + i] = tau                # accelerates the spin: I_w omega' = tau
+        ws[WS_TNET + i] = tau  # accelerates the spin: I_w omega' = tau
         dxdt[X_W + i] = tau / p[P_IW + i]
         if want_out:
             ko = WS_TYO + 9 * i
@@ -387,14 +479,14 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
             ws[ko + 3] = mx
             ws[ko + 4] = my
             ws[ko + 5] = mz
-            ws[ko + 6] = kap_t               # the transient slips, from the carcass deflections
+            ws[ko + 6] = kap_t  # the transient slips, from the carcass deflections
             ws[ko + 7] = alp_t
             ws[ko + 8] = gamma
             kw = WS_WCP + 3 * i
             ws[kw] = cx
             ws[kw + 1] = cy
             ws[kw + 2] = cz
-            out[O_LIMITS + i] = limited      # the inputs the tyre's MF evaluation found out of range
+            out[O_LIMITS + i] = limited  # the inputs the tyre's MF evaluation found out of range
 
     # ---- Lagrange's equations: M acc = b, acc = (du, dv, dw, dp, dq, dr, s1'', s2'');
     # M row major at WS_M, only its lower triangle is read by the solve
@@ -470,8 +562,7 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
             for c in range(3):
                 ws[WS_M + 8 * (3 + r) + c] += m_us * D[r][c]
                 if c <= r:
-                    ws[WS_M + 8 * (3 + r) + 3 + c] -= m_us * (D[r][0] * D[0][c] + D[r][1] * D[1][c]
-                                                              + D[r][2] * D[2][c])
+                    ws[WS_M + 8 * (3 + r) + 3 + c] -= m_us * (D[r][0] * D[0][c] + D[r][1] * D[1][c] + D[r][2] * D[2][c])
         dxe0 = d1 * e2 - d2 * e1
         dxe1 = d2 * e0 - d0 * e2
         dxe2 = d0 * e1 - d1 * e0
@@ -525,18 +616,26 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
         if strut_on:
             so = int(p[P_STRUT_OFF])
             j0 = X_STRUT + 3 * i
-            for j in range(3):               # the element writes the derivatives its kind has
+            for j in range(3):  # the element writes the derivatives its kind has
                 dxdt[j0 + j] = 0.0
             for j in range(2, N_STRUT_WS):
                 ws[sw + j] = 0.0
-            fs = strut_eval(p[so:so + int(p[P_STRUT_N])], p[P_STRUT_L0 + i] - ws[f], -ws[f + 3], x[j0:j0 + 3],
-                            p[P_Q_LEVEL + i], dxdt[j0:j0 + 3], ws[sw + 2:sw + N_STRUT_WS])
+            fs = strut_eval(
+                p[so : so + int(p[P_STRUT_N])],
+                p[P_STRUT_L0 + i] - ws[f],
+                -ws[f + 3],
+                x[j0 : j0 + 3],
+                p[P_Q_LEVEL + i],
+                dxdt[j0 : j0 + 3],
+                ws[sw + 2 : sw + N_STRUT_WS],
+            )
         else:
-            fs = (_interp_extrap(p, int(p[P_SPR_OFF]), int(p[P_SPR_N]), ws[f])
-                  - _interp_extrap(p, int(p[P_DMP_OFF]), int(p[P_DMP_N]), ws[f + 3]))
+            fs = _interp_extrap(p, int(p[P_SPR_OFF]), int(p[P_SPR_N]), ws[f]) - _interp_extrap(
+                p, int(p[P_DMP_OFF]), int(p[P_DMP_N]), ws[f + 3]
+            )
         ws[sw] = fs
         # the bump / rebound stop, between the wheel and the chassis along the travel
-        stop = end_stop_force(p[int(p[P_STOP_OFF]):int(p[P_STOP_OFF]) + 5], x[X_S + i], x[X_SD + i])
+        stop = end_stop_force(p[int(p[P_STOP_OFF]) : int(p[P_STOP_OFF]) + 5], x[X_S + i], x[X_SD + i])
         ws[sw + 1] = stop
         # the moment the wheel bearing passes to the upright -- the tyre moment less the part that
         # spins the wheel up, i.e. with the drive/brake torque's reaction (both act between wheel
@@ -550,10 +649,20 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
         # gravity's work per unit travel is g . sum(m_b dP_b/ds), the linkage's momentum per unit
         # travel rate: each link carries its own weight on the travel (not the static lumping's)
         pu = P_US_P + 3 * i
-        ws[WS_B + 6 + i] = (ws[k + 9] * e0 + ws[k + 10] * e1 + ws[k + 11] * e2
-                            + gbx * p[pu] + gby * p[pu + 1] + gbz * p[pu + 2]
-                            + fs * ws[f + 1] + stop - m_cpl * (bi0 * e0 + bi1 * e1 + bi2 * e2)
-                            + mu0 * ws[f + 4] + mu1 * ws[f + 5] + mu2 * ws[f + 6])
+        ws[WS_B + 6 + i] = (
+            ws[k + 9] * e0
+            + ws[k + 10] * e1
+            + ws[k + 11] * e2
+            + gbx * p[pu]
+            + gby * p[pu + 1]
+            + gbz * p[pu + 2]
+            + fs * ws[f + 1]
+            + stop
+            - m_cpl * (bi0 * e0 + bi1 * e1 + bi2 * e2)
+            + mu0 * ws[f + 4]
+            + mu1 * ws[f + 5]
+            + mu2 * ws[f + 6]
+        )
     Icw0 = p[P_IC] * wx + p[P_IC + 1] * wy + p[P_IC + 2] * wz
     Icw1 = p[P_IC + 3] * wx + p[P_IC + 4] * wy + p[P_IC + 5] * wz
     Icw2 = p[P_IC + 6] * wx + p[P_IC + 7] * wy + p[P_IC + 8] * wz
@@ -563,7 +672,7 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
     ws[WS_B + 3] += M0 - (wy * Icw2 - wz * Icw1)
     ws[WS_B + 4] += M1 - (wz * Icw0 - wx * Icw2)
     ws[WS_B + 5] += M2 - (wx * Icw1 - wy * Icw0)
-    _solve8_mass(ws, WS_M, WS_B)            # the accelerations now at WS_B
+    _solve8_mass(ws, WS_M, WS_B)  # the accelerations now at WS_B
 
     # ---- kinematic equations
     dxdt[X_POS] = R00 * u + R01 * v + R02 * w
@@ -605,7 +714,7 @@ def _point_kinematics(ws, x, wxv0, wxv1, wxv2, r0, r1, r2):
     px = x[X_POS] + ws[q] * r0 + ws[q + 1] * r1 + ws[q + 2] * r2
     py = x[X_POS + 1] + ws[q + 3] * r0 + ws[q + 4] * r1 + ws[q + 5] * r2
     pz = x[X_POS + 2] + ws[q + 6] * r0 + ws[q + 7] * r1 + ws[q + 8] * r2
-    c0, c1, c2 = wy * r2 - wz * r1, wz * r0 - wx * r2, wx * r1 - wy * r0          # W x r
+    c0, c1, c2 = wy * r2 - wz * r1, wz * r0 - wx * r2, wx * r1 - wy * r0  # W x r
     vx = x[X_VEL] + c0
     vy = x[X_VEL + 1] + c1
     vz = x[X_VEL + 2] + c2
@@ -620,10 +729,12 @@ def _fill_outputs(x, p, ws, wxv0, wxv1, wxv2, out):
     """The standard channels (order of :data:`.outputs.COLUMNS`) from the workspace of the
     evaluation that just ran; ``wheel_XX.omega`` is the spin relative to the carrier (the state is
     the absolute spin); without struts their columns hold the spring-damper force and zeros."""
-    px, py, pz, vx, vy, vz, ax_, ay_, az_ = _point_kinematics(ws, x, wxv0, wxv1, wxv2, p[P_REF], p[P_REF + 1],
-                                                               p[P_REF + 2])
-    _sx, _sy, _sz, _svx, _svy, _svz, sax, say, saz = _point_kinematics(ws, x, wxv0, wxv1, wxv2, p[P_SEAT],
-                                                                       p[P_SEAT + 1], p[P_SEAT + 2])
+    px, py, pz, vx, vy, vz, ax_, ay_, az_ = _point_kinematics(
+        ws, x, wxv0, wxv1, wxv2, p[P_REF], p[P_REF + 1], p[P_REF + 2]
+    )
+    _sx, _sy, _sz, _svx, _svy, _svz, sax, say, saz = _point_kinematics(
+        ws, x, wxv0, wxv1, wxv2, p[P_SEAT], p[P_SEAT + 1], p[P_SEAT + 2]
+    )
     out[0], out[1], out[2] = px, py, pz
     out[3], out[4], out[5] = x[X_ANG], x[X_ANG + 1], x[X_ANG + 2]
     out[6], out[7], out[8] = vx, vy, vz
@@ -661,9 +772,9 @@ def _fill_outputs(x, p, ws, wxv0, wxv1, wxv2, out):
         sw = WS_SWS + N_STRUT_WS * side
         out[k] = ws[sw]
         if p[P_STRUT_ON] != 0.0:
-            out[k + 1] = ws[sw + 2]                      # cylinder pressure, piston side
-            out[k + 2] = x[X_STRUT + 3 * side]           # gas temperature, piston side
-            out[k + 3] = x[X_STRUT + 3 * side + 2]       # oil added
+            out[k + 1] = ws[sw + 2]  # cylinder pressure, piston side
+            out[k + 2] = x[X_STRUT + 3 * side]  # gas temperature, piston side
+            out[k + 3] = x[X_STRUT + 3 * side + 2]  # oil added
         else:
             out[k + 1] = 0.0
             out[k + 2] = 0.0
@@ -693,15 +804,27 @@ def strut_compressions(x, p, out):
     kcv = np.empty((N_KC_Q, 3))
     for side in range(2):
         off = int(p[P_KC_OFF]) + side * size
-        poly_block(p[off:off + size], N_KC_Q, nt, nr, p[P_KC_T0], p[P_KC_DT], p[P_KC_R0], p[P_KC_DR], x[X_S + side],
-                   p[P_U_RACK], kcv)
+        poly_block(
+            p[off : off + size],
+            N_KC_Q,
+            nt,
+            nr,
+            p[P_KC_T0],
+            p[P_KC_DT],
+            p[P_KC_R0],
+            p[P_KC_DR],
+            x[X_S + side],
+            p[P_U_RACK],
+            kcv,
+        )
         out[side] = p[P_STRUT_L0 + side] - kcv[Q_DLEN, 0]
 
 
 def state_names(p) -> tuple[str, ...]:
     """The names of the states of the model packed in ``p`` (:data:`.layout.STATE_NAMES`)."""
     from .layout import STATE_NAMES
-    return tuple(STATE_NAMES[:n_states(p)])
+
+    return tuple(STATE_NAMES[: n_states(p)])
 
 
 @njit(cache=True)
@@ -725,5 +848,13 @@ def position_rates_s(x):
     vin0 = cy * cp * u + (cy * sp * sr - sy * cr) * v + (cy * sp * cr + sy * sr) * w
     vin1 = sy * cp * u + (sy * sp * sr + cy * cr) * v + (sy * sp * cr - cy * sr) * w
     vin2 = -sp * u + cp * sr * v + cp * cr * w
-    return (vin0, vin1, vin2, W0 + (W1 * sr + W2 * cr) * math.tan(pitch), W1 * cr - W2 * sr,
-            (W1 * sr + W2 * cr) / cp, x[X_SD], x[X_SD + 1])
+    return (
+        vin0,
+        vin1,
+        vin2,
+        W0 + (W1 * sr + W2 * cr) * math.tan(pitch),
+        W1 * cr - W2 * sr,
+        (W1 * sr + W2 * cr) / cp,
+        x[X_SD],
+        x[X_SD + 1],
+    )

@@ -6,13 +6,15 @@ that are not channels: per tyre fl, fr, rl, rr the bitmask of its Magic Formula 
 file's validity ranges (:mod:`offhighway.tire.limits`), counted into ``meta["tire_limits"]``.
 :func:`offhighway.realtime.model.evaluate` fills a row; the block starts below are the columns
 where each group of channels begins."""
+
 from __future__ import annotations
 
 from ..channels import CORNERS, standard_channels
 
 #: the row's channel columns, in order
-CHANNEL_COLUMNS: tuple[str, ...] = tuple(name for name in standard_channels(strut=True)
-                                         if name != "driver.speed_target")
+CHANNEL_COLUMNS: tuple[str, ...] = tuple(
+    name for name in standard_channels(strut=True) if name != "driver.speed_target"
+)
 #: the diagnostic columns after them (not channels): each tyre's limited-input bitmask
 LIMIT_COLUMNS: tuple[str, ...] = tuple(f"tire_{w}.limited" for w in CORNERS)
 #: every column of the row, in order

@@ -14,6 +14,7 @@ process), the loop runs in Python around one compiled call per step.  Reported: 
 time (from the end of the previous wait to the end of the step and its callback: mean, p99,
 worst) and the overruns -- steps whose compute finished after their deadline.
 """
+
 from __future__ import annotations
 
 import ctypes
@@ -49,6 +50,7 @@ def _c_clock():
     """The C library's ``clock_gettime`` and ``clock_nanosleep`` as ctypes functions (Linux), or
     ``(None, None)`` where there are none (the paced loop then runs in Python)."""
     import sys
+
     if not sys.platform.startswith("linux"):
         return None, None
     try:
@@ -71,14 +73,18 @@ def _compiled_clock():
     this process's address into the code, which numba cannot cache); the ctypes functions where
     the loop runs uncompiled (no numba, ``NUMBA_DISABLE_JIT=1``)."""
     from .._numba import HAVE_NUMBA
+
     if _GETTIME is None or not HAVE_NUMBA:
         return _GETTIME, _NANOSLEEP
     import numba
+
     if numba.config.DISABLE_JIT:
         return _GETTIME, _NANOSLEEP
     t = numba.types
-    return (t.ExternalFunction("clock_gettime", t.intc(t.intc, t.voidptr)),
-            t.ExternalFunction("clock_nanosleep", t.intc(t.intc, t.intc, t.voidptr, t.voidptr)))
+    return (
+        t.ExternalFunction("clock_gettime", t.intc(t.intc, t.voidptr)),
+        t.ExternalFunction("clock_nanosleep", t.intc(t.intc, t.intc, t.voidptr, t.voidptr)),
+    )
 
 
 _C_GETTIME, _C_NANOSLEEP = _compiled_clock()
@@ -101,6 +107,7 @@ class PacingStats:
 
 
 if _GETTIME is not None:
+
     @njit(cache=True)
     def _clock(ts):
         """CLOCK_MONOTONIC [s] (``ts``: two int64 of scratch)."""
@@ -146,19 +153,29 @@ if _GETTIME is not None:
             warm = False
             while now < deadline:
                 if not warm and deadline - now < WARM_S:
-                    evaluate_into((k + 1) * h, x, p, scratch[0], True, scratch[1, :8], scratch[2, :x.shape[0]],
-                                  scratch[3, :N_WS])
+                    evaluate_into(
+                        (k + 1) * h, x, p, scratch[0], True, scratch[1, :8], scratch[2, : x.shape[0]], scratch[3, :N_WS]
+                    )
                     warm = True
                 now = _clock(ts)
             c0 = now
         return n_steps, STATUS_OK, overruns, _clock(ts) - t_start
-else:                                # pragma: no cover -- no C clock: the Python loop only
+else:  # pragma: no cover -- no C clock: the Python loop only
     _paced_loop = None
 
 
-def run_paced(vehicle, maneuver, *, method: str = DEFAULT_METHOD, step: float = DEFAULT_STEP,
-              duration: float | None = None, speedup: float = 1.0, on_step=None, setup=None,
-              spin: bool | None = None):
+def run_paced(
+    vehicle,
+    maneuver,
+    *,
+    method: str = DEFAULT_METHOD,
+    step: float = DEFAULT_STEP,
+    duration: float | None = None,
+    speedup: float = 1.0,
+    on_step=None,
+    setup=None,
+    spin: bool | None = None,
+):
     """Run ``maneuver`` paced to the wall clock (``speedup`` > 1 runs faster than real time).
 
     ``spin``: True: spin on the clock through every whole wait instead of sleeping it (one core
@@ -172,8 +189,7 @@ def run_paced(vehicle, maneuver, *, method: str = DEFAULT_METHOD, step: float = 
         raise InvalidValueError("<argument>", "speedup", speedup, "must be > 0")
     if spin is not None and not isinstance(spin, (bool, np.bool_)):
         raise InvalidValueError("<argument>", "spin", spin, "True, False or None")
-    run = RealtimeRun(vehicle, maneuver, method=method, step=step, duration=duration, output_period=step,
-                      setup=setup)
+    run = RealtimeRun(vehicle, maneuver, method=method, step=step, duration=duration, output_period=step, setup=setup)
     run.warm_up(("step_into",) if on_step is not None or _paced_loop is None else ())
     n_steps, h = run.n_steps, run.step_size
     outs = np.zeros((n_steps, len(run.outputs())))
@@ -185,12 +201,25 @@ def run_paced(vehicle, maneuver, *, method: str = DEFAULT_METHOD, step: float = 
     else:
         overruns, wall = _python_loop(run, outs, compute, period, on_step, spin_s)
     times = np.arange(n_steps) * h
-    stats = PacingStats(n_steps, h, float(compute.mean()), float(np.percentile(compute, 99)),
-                        float(compute.max()), overruns, wall)
-    res = result_from(outs, times, run.schedule, {"model": "rt", "maneuver": maneuver.name, "method": method,
-                                                  "step": h, "paced": True, "speedup": speedup,
-                                                  "pacing": stats.to_dict(), **run_provenance(run.vehicle, maneuver)},
-                       p=run.p)
+    stats = PacingStats(
+        n_steps, h, float(compute.mean()), float(np.percentile(compute, 99)), float(compute.max()), overruns, wall
+    )
+    res = result_from(
+        outs,
+        times,
+        run.schedule,
+        {
+            "model": "rt",
+            "maneuver": maneuver.name,
+            "method": method,
+            "step": h,
+            "paced": True,
+            "speedup": speedup,
+            "pacing": stats.to_dict(),
+            **run_provenance(run.vehicle, maneuver),
+        },
+        p=run.p,
+    )
     return res, stats
 
 
@@ -204,7 +233,7 @@ def spin_window(period: float, spin: bool | None) -> float:
 def _compiled(run, outs, compute, period, spin_s):
     """The whole paced run in the compiled loop; returns ``(overruns, wall time [s])``."""
     args = (tuple(run.arrays), outs, compute, np.zeros(2, dtype=np.int64), np.zeros((4, max(N_OUT, N_WS))))
-    _paced_loop(0, period, spin_s, *args)          # compile (or load) the loop outside the timed run
+    _paced_loop(0, period, spin_s, *args)  # compile (or load) the loop outside the timed run
     k, status, overruns, wall = _paced_loop(len(outs), period, spin_s, *args)
     run.k = k + (status != STATUS_OK)
     if status != STATUS_OK:
@@ -233,7 +262,7 @@ def _python_loop(run, outs, compute, period, on_step, spin_s):
             c0 = now
             continue
         left = deadline - now
-        while left > 0.0:             # sleep most of the wait, spin the last spin_s
+        while left > 0.0:  # sleep most of the wait, spin the last spin_s
             if left > spin_s + 1e-4:
                 sleep(left - spin_s)
             now = clock()

@@ -18,6 +18,7 @@ What a design study's runs share is derived once and kept (bounded, least recent
 * the inertial unsprung mass of each front corner, by the kinematics and the bodies;
 * the road with the tyres' contact layers (:func:`offhighway.wheel.tire_on_road.contact_road_block`).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -33,11 +34,51 @@ from ..vehicle.equilibrium import combine, equilibrium
 from ..wheel.torques import BRAKE_EPS, wheel_shares
 from ..wheel.tire_on_road import VERTICAL_TABLE, contact_road_block, pack_tire
 from .array_pool import PARAMETER_ARRAYS
-from .layout import (KC_QUANTITIES, N_SCALARS, P_BRAKE_EPS, P_BRAKE_SHARE, P_COMBINED, P_D0, P_DMP_N, P_DMP_OFF,
-                     P_DRIVE_SHARE, P_FRONT_AXLE, P_G, P_IC, P_IW, P_KC_DR, P_KC_DT, P_KC_NR, P_KC_NT, P_KC_OFF,
-                     P_KC_R0, P_KC_T0, P_LV_OFF, P_MC, P_M_US, P_M_US_CPL, P_M_US_DYN, P_REF, P_ROAD_NX, P_ROAD_NY,
-                     P_ROAD_OFF, P_SEAT, P_SPR_N, P_SPR_OFF, P_STOP_OFF, P_STRUT_L0, P_STRUT_N, P_STRUT_OFF, P_STRUT_ON,
-                     P_TX, P_TY_N, P_TY_OFF, P_US_H, P_US_P, P_VT_OFF)
+from .layout import (
+    KC_QUANTITIES,
+    N_SCALARS,
+    P_BRAKE_EPS,
+    P_BRAKE_SHARE,
+    P_COMBINED,
+    P_D0,
+    P_DMP_N,
+    P_DMP_OFF,
+    P_DRIVE_SHARE,
+    P_FRONT_AXLE,
+    P_G,
+    P_IC,
+    P_IW,
+    P_KC_DR,
+    P_KC_DT,
+    P_KC_NR,
+    P_KC_NT,
+    P_KC_OFF,
+    P_KC_R0,
+    P_KC_T0,
+    P_LV_OFF,
+    P_MC,
+    P_M_US,
+    P_M_US_CPL,
+    P_M_US_DYN,
+    P_REF,
+    P_ROAD_NX,
+    P_ROAD_NY,
+    P_ROAD_OFF,
+    P_SEAT,
+    P_SPR_N,
+    P_SPR_OFF,
+    P_STOP_OFF,
+    P_STRUT_L0,
+    P_STRUT_N,
+    P_STRUT_OFF,
+    P_STRUT_ON,
+    P_TX,
+    P_TY_N,
+    P_TY_OFF,
+    P_US_H,
+    P_US_P,
+    P_VT_OFF,
+)
 
 #: default K&C grid: travel margin beyond the end stops [m] (a stop's buffer is compressed by
 #: about 30 mm under 30 kN at the default 1 MN/m) and point counts
@@ -51,7 +92,7 @@ class RTSetup:
 
     p: np.ndarray
     chassis_mass: float
-    chassis_cog: np.ndarray          # chassis frame [m]
+    chassis_cog: np.ndarray  # chassis frame [m]
     chassis_inertia: np.ndarray
     unsprung_mass: float
     kc: Any
@@ -80,9 +121,12 @@ def _kinematic_fingerprint(vehicle) -> bytes:
     tables."""
     fs, st = vehicle.front_suspension, vehicle.steering
     stops = fs.end_stops
-    parts = [fs.type.encode(), str(getattr(fs, "damper_mount", "")).encode(),
-             np.array([stops.rebound_travel, stops.bump_travel, st.stroke], dtype=float).tobytes(),
-             np.asarray(st.axis, dtype=float).tobytes()]
+    parts = [
+        fs.type.encode(),
+        str(getattr(fs, "damper_mount", "")).encode(),
+        np.array([stops.rebound_travel, stops.bump_travel, st.stroke], dtype=float).tobytes(),
+        np.asarray(st.axis, dtype=float).tobytes(),
+    ]
     for hp in (fs.hardpoints, fs.hardpoints_right):
         for name in sorted(hp):
             parts.append(name.encode() + np.asarray(hp[name], dtype=float).tobytes())
@@ -108,15 +152,20 @@ def default_kc(vehicle, travel_points: int = KC_POINTS[0], rack_points: int = KC
     kept solve and those values, so that its packed coefficients are kept with it; ``meta`` names
     the vehicle the tables were first solved for)."""
     from ..kinematics import kc_tables
+
     key = kc_key(vehicle, travel_points, rack_points, kc_tables)
     solved = _KC_CACHE.get(key)
     if solved is None:
         fs = vehicle.front_suspension
         stroke = vehicle.steering.stroke
-        solved = _KC_CACHE.put(key, kc_tables(
-            vehicle, travel=(fs.end_stops.rebound_travel - KC_MARGIN, fs.end_stops.bump_travel + KC_MARGIN,
-                             travel_points),
-            rack=(-stroke, stroke, rack_points)))
+        solved = _KC_CACHE.put(
+            key,
+            kc_tables(
+                vehicle,
+                travel=(fs.end_stops.rebound_travel - KC_MARGIN, fs.end_stops.bump_travel + KC_MARGIN, travel_points),
+                rack=(-stroke, stroke, rack_points),
+            ),
+        )
     basis = (float(vehicle.geometry["h_cog"]), float(vehicle.geometry["w"]), float(vehicle.drive.brake_front_share))
     kc = _KC_LOADED.get(basis, solved)
     if kc is None:
@@ -128,14 +177,16 @@ def kc_block(kc) -> np.ndarray:
     """The K&C tables ``kc`` packed for the model (read-only): per side, per cell, the bicubic
     Hermite patch of each of :data:`KC_QUANTITIES` as 16 monomial coefficients (cell-major: one
     cell's quantities are contiguous), left side then right.  Kept per tables object."""
-    owner = getattr(kc, "geometry_tables", kc)       # tables for another load share the solve's block
+    owner = getattr(kc, "geometry_tables", kc)  # tables for another load share the solve's block
     block = _KC_BLOCKS.get((), owner)
     if block is not None:
         return block
     nt, nr = len(kc.travel), len(kc.rack)
     dt_kc, dr_kc = kc.travel[1] - kc.travel[0], kc.rack[1] - kc.rack[0]
-    sides = [np.stack([cell_coefficients(*kc.flat(side, q), nt, nr, dt_kc, dr_kc) for q in KC_QUANTITIES],
-                      axis=2).ravel() for side in ("left", "right")]
+    sides = [
+        np.stack([cell_coefficients(*kc.flat(side, q), nt, nr, dt_kc, dr_kc) for q in KC_QUANTITIES], axis=2).ravel()
+        for side in ("left", "right")
+    ]
     block = np.concatenate(sides)
     block.setflags(write=False)
     return _KC_BLOCKS.put((), block, owner)
@@ -147,8 +198,12 @@ def _bodies_fingerprint(vehicle, names=None) -> bytes:
     parts = []
     for name in sorted(vehicle.bodies if names is None else names):
         b = vehicle.bodies[name]
-        parts.append(name.encode() + np.concatenate([[float(b.mass)], np.asarray(b.cog, dtype=float).ravel(),
-                                                     np.asarray(b.inertia, dtype=float).ravel()]).tobytes())
+        parts.append(
+            name.encode()
+            + np.concatenate(
+                [[float(b.mass)], np.asarray(b.cog, dtype=float).ravel(), np.asarray(b.inertia, dtype=float).ravel()]
+            ).tobytes()
+        )
     return b"|".join(parts)
 
 
@@ -159,12 +214,14 @@ def unsprung_inertia(vehicle) -> tuple[dict, dict]:
     mass variant of the corner's bodies recomputes; a load case's masses on the sprung body do
     not: only the corner's moving bodies enter)."""
     from ..suspension.templates import template_for
+
     tpl = template_for(vehicle, "left")
     corner = tpl.body_frames(np.zeros((1, tpl.n_unknowns)), np.zeros(1))
     key = (_kinematic_fingerprint(vehicle), _bodies_fingerprint(vehicle, [n for n in corner if n in vehicle.bodies]))
     sides = _UNSPRUNG.get(key)
     if sides is None:
         from ..kinematics.inertia import inertial_unsprung_mass
+
         sides = []
         for side in ("left", "right"):
             r = inertial_unsprung_mass(vehicle, side)
@@ -199,7 +256,7 @@ def chassis_body(vehicle, eq=None):
     mirror = np.array([1.0, -1.0, 1.0])
     mir = np.diag(mirror)
     wheel_r = b["wheel_r"].inertia.copy()
-    wheel_r[1, 1] = 0.0            # the spin inertia belongs to the spin DOF
+    wheel_r[1, 1] = 0.0  # the spin inertia belongs to the spin DOF
     parts = [(eq.sprung_mass, eq.sprung_cog, eq.sprung_inertia)]
     for body, inertia in ((b["wheel_r"], wheel_r), (b["strut_r"], b["strut_r"].inertia)):
         parts.append((body.mass, body.cog, inertia))
@@ -267,11 +324,16 @@ def build(vehicle, road: RoadGrid, kc=None, combined: bool = True, keep_road: bo
 
     # the blocks behind the scalar slots, in this order
     blocks: list[tuple[str, np.ndarray]] = [
-        ("kc", kc_block(kc)), ("spring", np.concatenate(spr)), ("damper", np.concatenate(dmp)),
-        ("tyres", np.concatenate(packs))]
+        ("kc", kc_block(kc)),
+        ("spring", np.concatenate(spr)),
+        ("damper", np.concatenate(dmp)),
+        ("tyres", np.concatenate(packs)),
+    ]
     blocks += [(f"vertical{i}", vt) for i, (_tp, vt, _x) in enumerate(tyre_packs)]
-    blocks += [("road", contact_road_block(vehicle, road, eq, keep=keep_road)),
-               ("stops", vehicle.front_suspension.end_stops.packed())]
+    blocks += [
+        ("road", contact_road_block(vehicle, road, eq, keep=keep_road)),
+        ("stops", vehicle.front_suspension.end_stops.packed()),
+    ]
     strut = getattr(vehicle.front_suspension, "strut", None)
     if strut is not None:
         blocks += [("strut", strut.packed()), ("levelling", levelling_params(strut))]
@@ -289,17 +351,17 @@ def build(vehicle, road: RoadGrid, kc=None, combined: bool = True, keep_road: bo
     for i, us in enumerate(unsprung_inertia(vehicle)):
         p[P_M_US_DYN + i] = us["mass"]
         p[P_M_US_CPL + i] = us["coupling"]
-        p[P_US_H + 3 * i:P_US_H + 3 * i + 3] = us["moment"]
-        p[P_US_P + 3 * i:P_US_P + 3 * i + 3] = us["momentum"]
-    p[P_IC:P_IC + 9] = Ic.ravel()
+        p[P_US_H + 3 * i : P_US_H + 3 * i + 3] = us["moment"]
+        p[P_US_P + 3 * i : P_US_P + 3 * i + 3] = us["momentum"]
+    p[P_IC : P_IC + 9] = Ic.ravel()
     for i, c in enumerate(centres):
-        p[P_D0 + 3 * i:P_D0 + 3 * i + 3] = np.asarray(c) - cog
-    p[P_IW:P_IW + 4] = [vehicle.bodies["wheel_f"].inertia[1, 1]] * 2 + [vehicle.bodies["wheel_r"].inertia[1, 1]] * 2
-    p[P_REF:P_REF + 3] = np.array([-g["w_f"], 0.0, g["h_cog"]]) - cog
-    p[P_SEAT:P_SEAT + 3] = np.asarray(g["seat_point"]) - cog
-    p[P_FRONT_AXLE:P_FRONT_AXLE + 3] = -cog
+        p[P_D0 + 3 * i : P_D0 + 3 * i + 3] = np.asarray(c) - cog
+    p[P_IW : P_IW + 4] = [vehicle.bodies["wheel_f"].inertia[1, 1]] * 2 + [vehicle.bodies["wheel_r"].inertia[1, 1]] * 2
+    p[P_REF : P_REF + 3] = np.array([-g["w_f"], 0.0, g["h_cog"]]) - cog
+    p[P_SEAT : P_SEAT + 3] = np.asarray(g["seat_point"]) - cog
+    p[P_FRONT_AXLE : P_FRONT_AXLE + 3] = -cog
     d = vehicle.drive
-    p[P_DRIVE_SHARE:P_DRIVE_SHARE + 4], p[P_BRAKE_SHARE:P_BRAKE_SHARE + 4] = wheel_shares(d)
+    p[P_DRIVE_SHARE : P_DRIVE_SHARE + 4], p[P_BRAKE_SHARE : P_BRAKE_SHARE + 4] = wheel_shares(d)
     p[P_COMBINED] = 1.0 if combined else 0.0
     p[P_BRAKE_EPS] = BRAKE_EPS
     p[P_KC_NT], p[P_KC_NR] = nt, nr
@@ -309,9 +371,9 @@ def build(vehicle, road: RoadGrid, kc=None, combined: bool = True, keep_road: bo
     p[P_SPR_N], p[P_SPR_OFF] = len(spr[0]), offsets["spring"]
     p[P_DMP_N], p[P_DMP_OFF] = len(dmp[0]), offsets["damper"]
     p[P_TY_N], p[P_TY_OFF] = ty_n, offsets["tyres"]
-    p[P_VT_OFF:P_VT_OFF + 4] = vt_offsets
+    p[P_VT_OFF : P_VT_OFF + 4] = vt_offsets
     for i, (_tp, _vt, extra) in enumerate(tyre_packs):
-        p[P_TX + 8 * i:P_TX + 8 * i + 8] = extra
+        p[P_TX + 8 * i : P_TX + 8 * i + 8] = extra
     p[P_ROAD_OFF] = offsets["road"]
     p[P_STOP_OFF] = offsets["stops"]
     p[P_ROAD_NX], p[P_ROAD_NY] = road.z.shape
@@ -321,8 +383,21 @@ def build(vehicle, road: RoadGrid, kc=None, combined: bool = True, keep_road: bo
         p[P_STRUT_ON] = 1.0
         p[P_STRUT_OFF], p[P_STRUT_N] = offsets["strut"], strut.packed().size
         p[P_LV_OFF] = offsets["levelling"]
-    setup = RTSetup(p=p, chassis_mass=mc, chassis_cog=cog, chassis_inertia=Ic, unsprung_mass=eq.unsprung_mass_f,
-                    kc=kc, tires={k: v[0] for k, v in tires.items()},
-                    info={"equilibrium": eq, "offsets": offsets, "vertical_n": VERTICAL_TABLE.size, "grid": road,
-                          "strut": strut, "stops": vehicle.front_suspension.end_stops})
+    setup = RTSetup(
+        p=p,
+        chassis_mass=mc,
+        chassis_cog=cog,
+        chassis_inertia=Ic,
+        unsprung_mass=eq.unsprung_mass_f,
+        kc=kc,
+        tires={k: v[0] for k, v in tires.items()},
+        info={
+            "equilibrium": eq,
+            "offsets": offsets,
+            "vertical_n": VERTICAL_TABLE.size,
+            "grid": road,
+            "strut": strut,
+            "stops": vehicle.front_suspension.end_stops,
+        },
+    )
     return setup

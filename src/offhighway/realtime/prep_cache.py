@@ -36,6 +36,7 @@ The parameter arrays themselves (tens of MB on a rough track: most of it the roa
 one references any more.  Each module that keeps a cache names it in its ``CACHES``; this module
 reports, sizes and empties them.
 """
+
 from __future__ import annotations
 
 from .array_pool import PARAMETER_ARRAYS, POOL_MAX_BYTES, POOL_MIN_BYTES, ArrayPool  # noqa: F401 (its public names)
@@ -47,6 +48,7 @@ def _caches() -> dict:
     from ..road import grid
     from ..wheel import tire_on_road
     from . import params
+
     return {**corridor.CACHES, **grid.CACHES, **tire_on_road.CACHES, **params.CACHES}
 
 

@@ -5,6 +5,7 @@ two driver samples the model is integrated by ``scipy.integrate.solve_ivp`` (DOP
 with tight tolerances, the driver's commands held, and the outputs evaluated at the same output
 times.  Slow (Python-level stepping) but independent of the fixed-step integrators.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -22,8 +23,17 @@ from .run import RealtimeRun, result_from
 from .stepper import inputs_at
 
 
-def reference_rt(vehicle, maneuver, *, duration: float | None = None, output_period: float = 2e-3,
-                 rtol: float = 1e-9, atol: float = 1e-10, solver: str = "DOP853", setup=None) -> Result:
+def reference_rt(
+    vehicle,
+    maneuver,
+    *,
+    duration: float | None = None,
+    output_period: float = 2e-3,
+    rtol: float = 1e-9,
+    atol: float = 1e-10,
+    solver: str = "DOP853",
+    setup=None,
+) -> Result:
     """Variable-step reference run of ``maneuver`` on the RT model; returns the standard channels."""
     T = maneuver.duration if duration is None else float(duration)
     # the run object prepares the model, the driver and the initial state and samples the driver
@@ -79,7 +89,17 @@ def reference_rt(vehicle, maneuver, *, duration: float | None = None, output_per
             set_rack(t1)
         if t1 >= T:
             break
-    return result_from(outs, t_out, run.schedule, {"model": "rt", "maneuver": maneuver.name,
-                                                   "method": f"reference {solver}", "rtol": rtol, "atol": atol,
-                                                   **run_provenance(run.vehicle, maneuver)},
-                       p=p)
+    return result_from(
+        outs,
+        t_out,
+        run.schedule,
+        {
+            "model": "rt",
+            "maneuver": maneuver.name,
+            "method": f"reference {solver}",
+            "rtol": rtol,
+            "atol": atol,
+            **run_provenance(run.vehicle, maneuver),
+        },
+        p=p,
+    )

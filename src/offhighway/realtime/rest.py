@@ -5,6 +5,7 @@ struts the levelled state).
 A run starts from :func:`static_state` (:class:`~.run.RealtimeRun`); the held equilibrium on a
 slope (:mod:`.statics`) starts from it too, as its touch-down pose.
 """
+
 from __future__ import annotations
 
 import math
@@ -44,14 +45,15 @@ def static_state(setup, x_start: float, y_start: float, yaw: float, *, guess=Non
     p = setup.p
     x = level_pose(setup, x_start, y_start, yaw)
     if guess is not None:
-        x[X_POS:X_POS + 3] = guess[X_POS:X_POS + 3]
-        x[X_ANG:X_ANG + 3] = guess[X_ANG:X_ANG + 3]
+        x[X_POS : X_POS + 3] = guess[X_POS : X_POS + 3]
+        x[X_ANG : X_ANG + 3] = guess[X_ANG : X_ANG + 3]
     out = np.zeros(N_OUT)
     aux = np.zeros(8)
     idx = [X_POS + 2, X_ANG, X_ANG + 1, X_S, X_S + 1]
     acc = [X_VEL + 2, X_OMG, X_OMG + 1, X_SD, X_SD + 1]
     strut = setup.info.get("strut")
     if strut is None:
+
         def residual(q):
             xx = x.copy()
             xx[idx] = q
@@ -59,7 +61,7 @@ def static_state(setup, x_start: float, y_start: float, yaw: float, *, guess=Non
             return d[acc]
     else:
         for side in range(2):
-            x[X_STRUT + 3 * side:X_STRUT + 3 * side + 3] = strut.initial_state()
+            x[X_STRUT + 3 * side : X_STRUT + 3 * side + 3] = strut.initial_state()
         oil = [X_STRUT + 2, X_STRUT + 5]
         area = strut.piston_area
         lengths = [COLUMN["susp_fl.damper_length"], COLUMN["susp_fr.damper_length"]]
@@ -75,7 +77,7 @@ def static_state(setup, x_start: float, y_start: float, yaw: float, *, guess=Non
     q0 = x[idx] if strut is None else np.concatenate([x[idx], np.zeros(2)])
     sol = optimize.root(residual, q0, method="hybr", options={"xtol": 1e-12})
     if guess is not None and np.max(np.abs(residual(sol.x))) <= 1e-6:
-        sol.success = True           # a guess at the root: hybr may report no progress from there
+        sol.success = True  # a guess at the root: hybr may report no progress from there
     if (not sol.success or np.max(np.abs(residual(sol.x))) > 1e-6) and strut is None:
         # a spring that cannot hold the load puts the equilibrium on a stop, past the stop's kink:
         # start from there (the check below then names it)
@@ -89,8 +91,9 @@ def static_state(setup, x_start: float, y_start: float, yaw: float, *, guess=Non
                 sol = trial
                 break
     if not sol.success or np.max(np.abs(residual(sol.x))) > 1e-6:
-        raise SimulationError(f"real-time model: no static equilibrium found ({sol.message}); "
-                              f"residual accelerations {residual(sol.x)}")
+        raise SimulationError(
+            f"real-time model: no static equilibrium found ({sol.message}); residual accelerations {residual(sol.x)}"
+        )
     if strut is None:
         x[idx] = sol.x
     else:

@@ -17,6 +17,7 @@ The divergence and oscillation guards are inside the compiled step, so every way
 has them; a run that trips one raises :class:`StepDivergedError` (or a
 :class:`~offhighway.errors.SimulationError` for a wheel leaving the road grid) naming the time.
 """
+
 from __future__ import annotations
 
 import math
@@ -37,17 +38,55 @@ from ..maneuvers.driver import P_PARKTQ
 from ..wheel.tire_on_road import effective_radius
 from ..wheel.torques import HOLD_RATE
 from .integrators import DEFAULT_METHOD, DEFAULT_STEP, integrator
-from .layout import (P_BRAKE_HOLD, N_HOST_INPUTS, N_SCALARS, P_KC_EXTRAP, P_LOAD_PT, P_TX, P_TY_N, P_TY_OFF,
-                     P_U_BRAKE, P_U_DRIVE, P_U_HOLD, P_U_HOST, P_U_NEXT_HOLD, P_U_PENDING, P_U_RACK_CMD, STATE_NAMES,
-                     X_ANG, X_KAP, X_S, X_VEL, X_W, n_states)
+from .layout import (
+    P_BRAKE_HOLD,
+    N_HOST_INPUTS,
+    N_SCALARS,
+    P_KC_EXTRAP,
+    P_LOAD_PT,
+    P_TX,
+    P_TY_N,
+    P_TY_OFF,
+    P_U_BRAKE,
+    P_U_DRIVE,
+    P_U_HOLD,
+    P_U_HOST,
+    P_U_NEXT_HOLD,
+    P_U_PENDING,
+    P_U_RACK_CMD,
+    STATE_NAMES,
+    X_ANG,
+    X_KAP,
+    X_S,
+    X_VEL,
+    X_W,
+    n_states,
+)
 from .model import evaluate, rhs, rotation
 from .outputs import COLUMN, N_OUT, O_LIMITS, TYRE_FZ
 from .params import build
 from .prep_cache import PARAMETER_ARRAYS
 from .rest import level_pose as level_pose, static_state as static_state
-from .stepper import (A_DRV_ST, STATUS_DIVERGED, STATUS_OFF_ROAD, STATUS_OFF_TABLES, STATUS_OK, STATUS_OSCILLATING,
-                      RunArrays, advance_host, advance_n, integrate, new_guard, new_work, outputs_at,
-                      put_host_inputs, set_inputs, step_into, step_row, violations)
+from .stepper import (
+    A_DRV_ST,
+    STATUS_DIVERGED,
+    STATUS_OFF_ROAD,
+    STATUS_OFF_TABLES,
+    STATUS_OK,
+    STATUS_OSCILLATING,
+    RunArrays,
+    advance_host,
+    advance_n,
+    integrate,
+    new_guard,
+    new_work,
+    outputs_at,
+    put_host_inputs,
+    set_inputs,
+    step_into,
+    step_row,
+    violations,
+)
 
 #: default output sample period [s] (a multiple of the step; the step itself when coarser)
 OUTPUT_PERIOD = 2e-3
@@ -73,19 +112,19 @@ def set_rolling_speed(x, setup, v0: float) -> None:
         return
     R = rotation(x[X_ANG], x[X_ANG + 1], x[X_ANG + 2])
     yaw = x[X_ANG + 2]
-    x[X_VEL:X_VEL + 3] = R.T @ np.array([v0 * math.cos(yaw), v0 * math.sin(yaw), 0.0])
+    x[X_VEL : X_VEL + 3] = R.T @ np.array([v0 * math.cos(yaw), v0 * math.sin(yaw), 0.0])
     out = np.zeros(N_OUT)
     evaluate(0.0, x, setup.p, out, True, np.zeros(8))
     for i, tire in enumerate(setup.tires.values()):
         fz = out[TYRE_FZ[i]]
         defl = float(tire.static_deflection(max(fz, 0.0)))
-        x[X_W + i] = v0 / effective_radius(setup.p[P_TX + 8 * i:P_TX + 8 * i + 8], defl)
+        x[X_W + i] = v0 / effective_radius(setup.p[P_TX + 8 * i : P_TX + 8 * i + 8], defl)
 
 
 def kc_excursions(setup, states) -> dict:
     """Per front wheel, how far [m] its travel went beyond the K&C tables in ``states`` (0: never)."""
     lo, hi = float(setup.kc.travel[0]), float(setup.kc.travel[-1])
-    s = np.asarray(states)[:, X_S:X_S + 2]
+    s = np.asarray(states)[:, X_S : X_S + 2]
     return {tag: float(max(0.0, s[:, i].max() - hi, lo - s[:, i].min())) for i, tag in enumerate(("fl", "fr"))}
 
 
@@ -99,7 +138,8 @@ def kinematic_range_error(setup, x, t) -> KinematicRangeError:
         f"real-time model: the {wheel} wheel's travel {x[X_S + side]:+.4f} m left the K&C tables' range "
         f"[{lo:+.3f}, {hi:+.3f}] m at t = {t:.4f} s (its stops are at {setup.info['stops'].rebound_travel:+.3f} / "
         f"{setup.info['stops'].bump_travel:+.3f} m): the wheel went through a stop and past the tables' margin "
-        "(docs/realtime.md, End stops)")
+        "(docs/realtime.md, End stops)"
+    )
 
 
 class StepDivergedError(SimulationError):
@@ -114,12 +154,17 @@ class StepDivergedError(SimulationError):
         self.state_index = worst
         #: True: the state oscillates at the step rate; False: it left its bounds
         self.oscillating = bool(oscillating)
-        what = ("oscillates at the step rate (an unstable mode held bounded by the tyre's saturation)"
-                if oscillating else "is out of bounds")
-        super().__init__(f"real-time model diverged at t = {t:.4f} s with method {method!r} and step {step:g} s; "
-                         f"the state '{STATE_NAMES[worst]}' {what} (value {float(x[worst])!r}). "
-                         "Use a smaller step, or see `offhighway stability` for the largest stable step "
-                         "and the mode that limits it.")
+        what = (
+            "oscillates at the step rate (an unstable mode held bounded by the tyre's saturation)"
+            if oscillating
+            else "is out of bounds"
+        )
+        super().__init__(
+            f"real-time model diverged at t = {t:.4f} s with method {method!r} and step {step:g} s; "
+            f"the state '{STATE_NAMES[worst]}' {what} (value {float(x[worst])!r}). "
+            "Use a smaller step, or see `offhighway stability` for the largest stable step "
+            "and the mode that limits it."
+        )
 
 
 def _host_value(name: str, value, bound: float | None = None, unit: str = "N m", low: float | None = None) -> float:
@@ -140,7 +185,7 @@ def _host_value(name: str, value, bound: float | None = None, unit: str = "N m",
 
 def _oscillating_state(states, x_end):
     """Index of the transient-slip state whose last recorded increments alternate most."""
-    hist = np.vstack([states[-40:], x_end[None, :]])[:, X_KAP:X_KAP + 8]
+    hist = np.vstack([states[-40:], x_end[None, :]])[:, X_KAP : X_KAP + 8]
     d = np.diff(hist, axis=0)
     alternations = np.sum((d[1:] * d[:-1] < 0) & (np.abs(d[1:]) > 1e-3), axis=0)
     return X_KAP + int(np.argmax(alternations))
@@ -210,10 +255,23 @@ class RealtimeRun:
     reproduces the driven run bit for bit.
     """
 
-    def __init__(self, vehicle, maneuver, *, method: str = DEFAULT_METHOD, step: float = DEFAULT_STEP,
-                 duration: float | None = None, output_period: float | None = None, kc=None,
-                 combined: bool = True, road_dx: float | None = None, setup=None, kc_extrapolation: bool = False,
-                 limit_inputs: bool | None = None, inputs: str = "driver"):
+    def __init__(
+        self,
+        vehicle,
+        maneuver,
+        *,
+        method: str = DEFAULT_METHOD,
+        step: float = DEFAULT_STEP,
+        duration: float | None = None,
+        output_period: float | None = None,
+        kc=None,
+        combined: bool = True,
+        road_dx: float | None = None,
+        setup=None,
+        kc_extrapolation: bool = False,
+        limit_inputs: bool | None = None,
+        inputs: str = "driver",
+    ):
         t0 = time.perf_counter()
         if inputs not in INPUT_MODES:
             raise InvalidValueError("<argument>", "inputs", inputs, f"one of {', '.join(INPUT_MODES)}")
@@ -226,13 +284,14 @@ class RealtimeRun:
         self.setup = prepare(vehicle, maneuver, kc=kc, combined=combined, road_dx=road_dx) if setup is None else setup
         self.driver = make_driver(vehicle, maneuver, kc=self.setup.kc)
         self.n_states = n_states(self.setup.p)
-        self.state_names = tuple(STATE_NAMES[:self.n_states])
+        self.state_names = tuple(STATE_NAMES[: self.n_states])
         # a run that starts standing on brakes that hold starts from the held equilibrium (the
         # horizontal tyre forces that hold it on a slope, :mod:`.statics`)
         self.held = bool(getattr(self.driver, "brake_hold", False)) and maneuver.initial_speed == 0.0
         self.static = None
         if self.held:
             from .statics import held_static_state
+
             self.static = held_static_state(self.setup, *maneuver.start, float(self.driver.p[P_PARKTQ]))
             self.x0 = self.static.x.copy()
         else:
@@ -255,8 +314,8 @@ class RealtimeRun:
         self._scalars0[P_KC_EXTRAP] = 1.0 if self.kc_extrapolation else 0.0
         self._scalars0[P_BRAKE_HOLD] = HOLD_RATE if getattr(self.driver, "brake_hold", False) else 0.0
         load = getattr(maneuver, "load", None)
-        if load is not None:          # the load's point from the chassis CoG (body axes)
-            self._scalars0[P_LOAD_PT:P_LOAD_PT + 3] = np.asarray(load.point, dtype=float) - self.setup.chassis_cog
+        if load is not None:  # the load's point from the chassis CoG (body axes)
+            self._scalars0[P_LOAD_PT : P_LOAD_PT + 3] = np.asarray(load.point, dtype=float) - self.setup.chassis_cog
         self._u = np.zeros(N_HOST_INPUTS)
         if inputs == "host":
             # the host mode's flag, and zero inputs waiting for step 0 (held over a driver period)
@@ -267,10 +326,28 @@ class RealtimeRun:
         path_x, path_y, path_s = d.path_arrays
         osc_last, osc_count = new_guard()
         self.arrays = RunArrays(
-            x=self.x0.copy(), xn=np.empty_like(self.x0), p=self.p, tab=self.integrator.packed(), h=self.step_size,
-            ctrl_every=s.ctrl_every, drv_p=d.p, drv_st=d.state.copy(), path_x=path_x, path_y=path_y,
-            path_s=path_s, v_target=s.v_target, rack_open=s.rack_open, posts=s.posts, posts_dt=s.posts_dt,
-            kb=kb, ws=ws, row=np.zeros(N_OUT), aux=np.zeros(8), osc_last=osc_last, osc_count=osc_count)
+            x=self.x0.copy(),
+            xn=np.empty_like(self.x0),
+            p=self.p,
+            tab=self.integrator.packed(),
+            h=self.step_size,
+            ctrl_every=s.ctrl_every,
+            drv_p=d.p,
+            drv_st=d.state.copy(),
+            path_x=path_x,
+            path_y=path_y,
+            path_s=path_s,
+            v_target=s.v_target,
+            rack_open=s.rack_open,
+            posts=s.posts,
+            posts_dt=s.posts_dt,
+            kb=kb,
+            ws=ws,
+            row=np.zeros(N_OUT),
+            aux=np.zeros(8),
+            osc_last=osc_last,
+            osc_count=osc_count,
+        )
         # what the compiled kernels take: a plain tuple (see RunArrays)
         self._a = tuple(self.arrays)
         self.reset()
@@ -308,6 +385,7 @@ class RealtimeRun:
         """The K&C steering gain [m/rad]: rack travel per radian of mean road-wheel steer angle (left
         +) at zero travel, the driver's (:func:`offhighway.maneuvers.setup.rack_per_rad`)."""
         from ..maneuvers.driver import P_RACKGAIN
+
         return float(self.driver.p[P_RACKGAIN])
 
     @property
@@ -324,13 +402,18 @@ class RealtimeRun:
         x = np.asarray(x, dtype=float)
         n = self.n_states
         if x.shape != (n,) or not np.all(np.isfinite(x)):
-            raise InvalidValueError("<argument>", "state", x.shape if x.shape != (n,) else "non-finite",
-                                    f"need {n} finite values in the order of state_names")
+            raise InvalidValueError(
+                "<argument>",
+                "state",
+                x.shape if x.shape != (n,) else "non-finite",
+                f"need {n} finite values in the order of state_names",
+            )
         self.x[:] = x
 
     # ------------------------------------------------------------------ host inputs
-    def set_host_inputs(self, rack: float = 0.0, drive: float = 0.0, brake: float = 0.0, road=None, *,
-                        hold: float | None = None) -> None:
+    def set_host_inputs(
+        self, rack: float = 0.0, drive: float = 0.0, brake: float = 0.0, road=None, *, hold: float | None = None
+    ) -> None:
         """The host's inputs for the next steps (host-input mode only), taken at the next step.
 
         ``rack`` [m]: rack travel, left + (steers left; ``vehicle.steering.axis``), within
@@ -352,14 +435,16 @@ class RealtimeRun:
         u = self.host_vector(rack, drive, brake, road, hold=hold)
         put_host_inputs(self.p, u)
 
-    def host_vector(self, rack: float = 0.0, drive: float = 0.0, brake: float = 0.0, road=None, *,
-                    hold: float | None = None) -> np.ndarray:
+    def host_vector(
+        self, rack: float = 0.0, drive: float = 0.0, brake: float = 0.0, road=None, *, hold: float | None = None
+    ) -> np.ndarray:
         """The checked inputs of :meth:`set_host_inputs` as the vector the compiled step takes
         (:data:`~.layout.N_HOST_INPUTS` floats: rack, drive, brake, road fl..rr, hold; the run's
         own buffer, overwritten by the next call)."""
         if self.inputs != "host":
-            raise InvalidValueError("<argument>", "inputs", self.inputs,
-                                    "host inputs need a run made with inputs='host'")
+            raise InvalidValueError(
+                "<argument>", "inputs", self.inputs, "host inputs need a run made with inputs='host'"
+            )
         u = self._u
         u[0] = _host_value("rack", rack, self.rack_stroke, "m")
         u[1] = _host_value("drive", drive)
@@ -372,8 +457,11 @@ class RealtimeRun:
                 raise InvalidValueError("<host input>", "road", road, "four heights [m] under fl, fr, rl, rr")
             for i, w in enumerate(_WHEEL_TAGS):
                 u[3 + i] = _host_value(f"road.{w}", z[i], MAX_HOST_ROAD, "m")
-        u[7] = self.schedule.ctrl_period if hold is None else \
-            _host_value("hold", hold, low=self.step_size * (1 - 1e-9), unit="s")
+        u[7] = (
+            self.schedule.ctrl_period
+            if hold is None
+            else _host_value("hold", hold, low=self.step_size * (1 - 1e-9), unit="s")
+        )
         return u
 
     def host_step(self, u, n: int) -> np.ndarray:
@@ -420,7 +508,7 @@ class RealtimeRun:
             try:
                 self._raise(status, k, states[:j])
             except SimulationError as exc:
-                exc.partial = (outs[:j], times[:j], states[:j])      # what the run recorded before
+                exc.partial = (outs[:j], times[:j], states[:j])  # what the run recorded before
                 raise
         self.k = k
         if spare_rows:
@@ -462,7 +550,7 @@ class RealtimeRun:
 
     def outputs_row(self) -> np.ndarray:
         """:meth:`outputs` into the run's own row (no copy: the next call or step overwrites it)."""
-        inputs = self.p[:N_SCALARS].copy()      # the inputs live in the scalar slots: restore them after
+        inputs = self.p[:N_SCALARS].copy()  # the inputs live in the scalar slots: restore them after
         outputs_at(self.k, self._a[A_DRV_ST].copy(), self._a)
         self.p[:N_SCALARS] = inputs
         return self.arrays.row
@@ -486,16 +574,19 @@ class RealtimeRun:
     def _raise(self, status, k, states):
         h, method = self.step_size, self.method
         if status == STATUS_OFF_ROAD:
-            raise OffRoadError(f"real-time model: a wheel left the road grid at t = {k * h:.4f} s "
-                                  f"(maneuver {self.maneuver.name!r}, road {getattr(self.setup, 'road_name', '?')!r})")
+            raise OffRoadError(
+                f"real-time model: a wheel left the road grid at t = {k * h:.4f} s "
+                f"(maneuver {self.maneuver.name!r}, road {getattr(self.setup, 'road_name', '?')!r})"
+            )
         if status == STATUS_DIVERGED:
             raise StepDivergedError(k * h, h, method, self.x)
         if status == STATUS_OFF_TABLES:
             raise kinematic_range_error(self.setup, self.x, k * h)
         if status == STATUS_OSCILLATING:
             hist = states if len(states) else self.x[None, :]
-            raise StepDivergedError(k * h, h, method, self.x, state_index=_oscillating_state(hist, self.x),
-                                    oscillating=True)
+            raise StepDivergedError(
+                k * h, h, method, self.x, state_index=_oscillating_state(hist, self.x), oscillating=True
+            )
         raise SimulationError(f"real-time model: step {k} ended with status {status}")  # pragma: no cover
 
     # ------------------------------------------------------------------ whole runs
@@ -509,13 +600,17 @@ class RealtimeRun:
         path is a kernel of its own: a fresh process compiles only those it is asked for."""
         if paths is None:
             paths = ("advance",) if self.inputs == "driver" else ("host_step", "step_n")
-        ways = {"advance": lambda: self.advance(1), "step": self.step, "step_n": lambda: self.step_n(1),
-                "step_into": lambda: self.step_into(np.zeros((1, N_OUT)), 0),
-                "host_step": lambda: self.host_step(self.host_vector(), 1)}
+        ways = {
+            "advance": lambda: self.advance(1),
+            "step": self.step,
+            "step_n": lambda: self.step_n(1),
+            "step_into": lambda: self.step_into(np.zeros((1, N_OUT)), 0),
+            "host_step": lambda: self.host_step(self.host_vector(), 1),
+        }
         for name in paths:
             if name not in ways:
                 raise InvalidValueError("<argument>", "paths", name, f"one of {', '.join(self.WARM_UP_PATHS)}")
-            ways[name]()               # each from the initial state: step 0 only
+            ways[name]()  # each from the initial state: step 0 only
             self.reset()
         self.outputs()
         self.reset()
@@ -546,16 +641,32 @@ class RealtimeRun:
             error = exc
             outs, times, states = exc.partial
         finally:
-            if self._owns_setup:       # the packed model's own inputs back, whether the run ended or failed
+            if self._owns_setup:  # the packed model's own inputs back, whether the run ended or failed
                 self.setup.p[:N_SCALARS] = self._setup_scalars
         cpu, wall = time.process_time() - c0, time.perf_counter() - w0
-        sim = (self.n_steps - k_start) * self.step_size if error is None else float(times[-1]) - k_start * self.step_size
-        res = result_from(outs, times, self.schedule, {
-            "model": "rt", "maneuver": self.maneuver.name, "method": self.method, "step": self.step_size,
-            "cpu_s": cpu, "wall_s": wall, "prep_s": self.prep_s, "sim_time_s": float(times[-1]),
-            "rtf": sim / cpu if cpu > 0 else math.inf, "notes": list(self.maneuver.notes),
-            **run_provenance(self.vehicle, self.maneuver)},
-            strut=has_strut(self.vehicle), p=self.p)
+        sim = (
+            (self.n_steps - k_start) * self.step_size if error is None else float(times[-1]) - k_start * self.step_size
+        )
+        res = result_from(
+            outs,
+            times,
+            self.schedule,
+            {
+                "model": "rt",
+                "maneuver": self.maneuver.name,
+                "method": self.method,
+                "step": self.step_size,
+                "cpu_s": cpu,
+                "wall_s": wall,
+                "prep_s": self.prep_s,
+                "sim_time_s": float(times[-1]),
+                "rtf": sim / cpu if cpu > 0 else math.inf,
+                "notes": list(self.maneuver.notes),
+                **run_provenance(self.vehicle, self.maneuver),
+            },
+            strut=has_strut(self.vehicle),
+            p=self.p,
+        )
         if self.kc_extrapolation:
             res.meta["kc_extrapolated"] = kc_excursions(self.setup, states)
         res.check_finite()
@@ -563,6 +674,10 @@ class RealtimeRun:
         res.setup = self.setup
         res.error = error
         if error is not None:
-            res.meta["ended_early"] = {"time": float(times[-1]), "error": type(error).__name__, "message": str(error),
-                                       "duration": self.n_steps * self.step_size}
+            res.meta["ended_early"] = {
+                "time": float(times[-1]),
+                "error": type(error).__name__,
+                "message": str(error),
+                "duration": self.n_steps * self.step_size,
+            }
         return res

@@ -31,6 +31,7 @@ of the mean wheel load raise :class:`~offhighway.errors.TippingError` (on two wh
 balances at best on the line between them: the overturning point); tyres beyond their friction,
 or a brake beyond its capacity, raise :class:`~offhighway.errors.SlidingError`.
 """
+
 from __future__ import annotations
 
 import math
@@ -42,8 +43,25 @@ from scipy import optimize
 
 from ..errors import NoEquilibriumError, SimulationError, SlidingError, TippingError
 from ..road.grid import grid_height_normal_s
-from .layout import (P_BRAKE_HOLD, P_ROAD_NX, P_ROAD_NY, P_ROAD_OFF, P_STRUT_L0, P_U_BRAKE, P_U_DRIVE, X_ALP,
-                     X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_STRUT, X_VEL, X_W)
+from .layout import (
+    P_BRAKE_HOLD,
+    P_ROAD_NX,
+    P_ROAD_NY,
+    P_ROAD_OFF,
+    P_STRUT_L0,
+    P_U_BRAKE,
+    P_U_DRIVE,
+    X_ALP,
+    X_ANG,
+    X_KAP,
+    X_OMG,
+    X_POS,
+    X_S,
+    X_SD,
+    X_STRUT,
+    X_VEL,
+    X_W,
+)
 from ..wheel.loads import LIFT_FRACTION, peak_lateral_force
 from ..wheel.torques import HOLD_RATE
 from .model import evaluate, rotation
@@ -91,7 +109,7 @@ class StaticState:
 
 def _road(p):
     off, nx, ny = int(p[P_ROAD_OFF]), int(p[P_ROAD_NX]), int(p[P_ROAD_NY])
-    return p[off:off + 7], p[off + 7:off + 7 + 2 * nx * ny].reshape((2, nx, ny))
+    return p[off : off + 7], p[off + 7 : off + 7 + 2 * nx * ny].reshape((2, nx, ny))
 
 
 def laid_pose(setup, x_start: float, y_start: float, yaw: float) -> tuple[np.ndarray, float]:
@@ -109,10 +127,11 @@ def laid_pose(setup, x_start: float, y_start: float, yaw: float) -> tuple[np.nda
         wx, wy = out[cx], out[cy]
         h, _nx, _ny, _nz, ok = grid_height_normal_s(rhead, layers[i // 2], wx, wy)
         if not ok:
-            raise SimulationError(f"real-time model: wheel {WHEELS[i]} stands off the road grid at x, y = "
-                                  f"{wx:.3f}, {wy:.3f} m")
+            raise SimulationError(
+                f"real-time model: wheel {WHEELS[i]} stands off the road grid at x, y = {wx:.3f}, {wy:.3f} m"
+            )
         dx, dy = wx - x_start, wy - y_start
-        pts.append((c * dx + s * dy, -s * dx + c * dy, h))          # body-heading axes
+        pts.append((c * dx + s * dy, -s * dx + c * dy, h))  # body-heading axes
     pts = np.array(pts)
     A = np.column_stack([np.ones(4), pts[:, 0], pts[:, 1]])
     a, b, cc = np.linalg.lstsq(A, pts[:, 2], rcond=None)[0]
@@ -122,7 +141,7 @@ def laid_pose(setup, x_start: float, y_start: float, yaw: float) -> tuple[np.nda
     pitch = -math.atan(b)
     roll = math.atan(cc * math.cos(pitch))
     R = rotation(roll, pitch, yaw)
-    x[X_POS:X_POS + 3] = np.array([x_start, y_start, a]) + R @ cog
+    x[X_POS : X_POS + 3] = np.array([x_start, y_start, a]) + R @ cog
     x[X_ANG], x[X_ANG + 1] = roll, pitch
     return x, math.atan(math.hypot(b, cc))
 
@@ -134,8 +153,9 @@ def _body_rates(q, dang):
     return np.array([dang[0] - sp * dang[2], cr * dang[1] + sr * cp * dang[2], -sr * dang[1] + cr * cp * dang[2]])
 
 
-def held_static_state(setup, x_start: float, y_start: float, yaw: float, brake_torque: float,
-                      guess: np.ndarray | None = None) -> StaticState:
+def held_static_state(
+    setup, x_start: float, y_start: float, yaw: float, brake_torque: float, guess: np.ndarray | None = None
+) -> StaticState:
     """The held static equilibrium on the road of ``setup`` (see the module doc): the vehicle's
     front-axle ground point at (``x_start``, ``y_start``) [m], heading ``yaw`` [rad], the brakes holding
     with ``brake_torque`` [N m, all wheels, split by the vehicle's ``brake_front_share``] of capacity;
@@ -155,8 +175,10 @@ def held_static_state(setup, x_start: float, y_start: float, yaw: float, brake_t
     except NoEquilibriumError:
         raise
     except SimulationError as exc:
-        raise TippingError(f"real-time model: no static state on the {deg:.2f} deg slope: even without "
-                           f"horizontal tyre forces the wheels find no stance ({_one_line(exc)})") from None
+        raise TippingError(
+            f"real-time model: no static state on the {deg:.2f} deg slope: even without "
+            f"horizontal tyre forces the wheels find no stance ({_one_line(exc)})"
+        ) from None
     out = np.zeros(N_OUT)
     aux = np.zeros(8)
     evaluate(0.0, x_ref, p, out, True, aux)
@@ -167,10 +189,10 @@ def held_static_state(setup, x_start: float, y_start: float, yaw: float, brake_t
     strut = setup.info.get("strut")
     q_ref = x_ref[_POSE].copy()
     base = x_ref.copy()
-    base[X_VEL:X_VEL + 6] = 0.0
-    base[X_SD:X_SD + 2] = 0.0
-    base[X_W:X_W + 4] = 0.0
-    base[X_KAP:X_KAP + 8] = 0.0
+    base[X_VEL : X_VEL + 6] = 0.0
+    base[X_SD : X_SD + 2] = 0.0
+    base[X_W : X_W + 4] = 0.0
+    base[X_KAP : X_KAP + 8] = 0.0
     oil = [X_STRUT + 2, X_STRUT + 5]
     area = strut.piston_area if strut is not None else 1.0
     lengths = [COLUMN["susp_fl.damper_length"], COLUMN["susp_fr.damper_length"]]
@@ -183,21 +205,21 @@ def held_static_state(setup, x_start: float, y_start: float, yaw: float, brake_t
         xx[:] = base
         xx[_POSE] = q
         R = rotation(q[3], q[4], q[5])
-        xx[X_VEL:X_VEL + 3] = R.T @ (q[0:3] - q_ref[0:3])
-        xx[X_OMG:X_OMG + 3] = _body_rates(q, q[3:6] - q_ref[3:6])
-        xx[X_SD:X_SD + 2] = q[6:8] - q_ref[6:8]
+        xx[X_VEL : X_VEL + 3] = R.T @ (q[0:3] - q_ref[0:3])
+        xx[X_OMG : X_OMG + 3] = _body_rates(q, q[3:6] - q_ref[3:6])
+        xx[X_SD : X_SD + 2] = q[6:8] - q_ref[6:8]
         evaluate(0.0, xx, p, out, True, aux)
-        xx[X_W:X_W + 4] = -out[_OMEGA]                    # locked: each wheel turns with its carrier
+        xx[X_W : X_W + 4] = -out[_OMEGA]  # locked: each wheel turns with its carrier
         d, _st = evaluate(0.0, xx, p, out, False, aux)
-        return d[X_KAP:X_KAP + 4].copy(), d[X_ALP:X_ALP + 4].copy()
+        return d[X_KAP : X_KAP + 4].copy(), d[X_ALP : X_ALP + 4].copy()
 
     def state(z):
-        q = q_ref + z[:8]             # offsets from the touch-down pose: the solver's steps are absolute
+        q = q_ref + z[:8]  # offsets from the touch-down pose: the solver's steps are absolute
         u, v = deflections(q)
         xx[:] = base
         xx[_POSE] = q
-        xx[X_KAP:X_KAP + 4] = u
-        xx[X_ALP:X_ALP + 4] = v
+        xx[X_KAP : X_KAP + 4] = u
+        xx[X_ALP : X_ALP + 4] = v
         if strut is not None:
             xx[oil] = x_ref[oil] + z[8:] * area
         return xx.copy()
@@ -219,7 +241,7 @@ def held_static_state(setup, x_start: float, y_start: float, yaw: float, brake_t
         if np.max(np.abs(residual(sol.x))) > TOL:
             # Powell's hybrid method stalls where a stop or a wheel's lift puts a kink close to the
             # root; Levenberg-Marquardt steps over it, hybr then polishes
-            if np.any(z0 != 0.0):            # a guess that misled: from the touch-down pose itself
+            if np.any(z0 != 0.0):  # a guess that misled: from the touch-down pose itself
                 retry = optimize.root(residual, np.zeros_like(z0), method="hybr", options={"xtol": 1e-13})
                 if np.max(np.abs(residual(retry.x))) < np.max(np.abs(residual(sol.x))):
                     sol = retry
@@ -232,36 +254,52 @@ def held_static_state(setup, x_start: float, y_start: float, yaw: float, brake_t
         x = state(sol.x)
         d, _st = evaluate(0.0, x, p, out, True, aux)
         fz, fx, fy = out[_FZ].copy(), out[_FX].copy(), out[_FY].copy()
-        spin = d[X_W:X_W + 4].copy()
+        spin = d[X_W : X_W + 4].copy()
     finally:
         p[[P_U_BRAKE, P_U_DRIVE, P_BRAKE_HOLD]] = saved
     worst = float(np.max(np.abs(res)))
     _check_stance(fz, lift, deg, "held")
-    if worst > TOL:                   # (hybr may report no progress from a start at the root)
+    if worst > TOL:  # (hybr may report no progress from a start at the root)
         # no root found: where the search ended with two wheels all but unloaded, the vehicle is
         # going over (near the overturning point the equilibrium folds and Newton loses it)
         _check_stance(fz, TIP_FRACTION * weight / 4.0, deg, "where the search ended")
         use = _friction_use(setup, fz, fx, fy, TIP_FRACTION * weight / 4.0)
         if np.max(use) > 0.9:
             k = int(np.argmax(use))
-            raise SlidingError(f"real-time model: no static state on the {deg:.2f} deg slope: the tyres slide "
-                               f"(wheel {WHEELS[k]} at {use[k]:.0%} of its friction; loads {_fmt(fz)})")
-        raise NoEquilibriumError(f"real-time model: no static state on the {deg:.2f} deg slope found "
-                                 f"({_one_line(sol.message)}; residual {worst:.2e}; loads {_fmt(fz)})")
+            raise SlidingError(
+                f"real-time model: no static state on the {deg:.2f} deg slope: the tyres slide "
+                f"(wheel {WHEELS[k]} at {use[k]:.0%} of its friction; loads {_fmt(fz)})"
+            )
+        raise NoEquilibriumError(
+            f"real-time model: no static state on the {deg:.2f} deg slope found "
+            f"({_one_line(sol.message)}; residual {worst:.2e}; loads {_fmt(fz)})"
+        )
     if np.max(np.abs(spin)) > 1e-6:
         k = int(np.argmax(np.abs(spin)))
-        raise SlidingError(f"real-time model: no static state on the {deg:.2f} deg slope: the brake of wheel "
-                           f"{WHEELS[k]} slips (capacity {brake_torque:.0f} N m in all; loads {_fmt(fz)})")
+        raise SlidingError(
+            f"real-time model: no static state on the {deg:.2f} deg slope: the brake of wheel "
+            f"{WHEELS[k]} slips (capacity {brake_torque:.0f} N m in all; loads {_fmt(fz)})"
+        )
     evaluate(0.0, x, p, out, True, aux)
     st = None
     if strut is not None:
-        st = {tag: {"oil_volume": float(x[oil[k]]), "damper_length": float(out[lengths[k]])}
-              for k, tag in enumerate(("fl", "fr"))}
-    return StaticState(x=x, fz=dict(zip(WHEELS, map(float, fz))), fx=dict(zip(WHEELS, map(float, fx))),
-                       fy=dict(zip(WHEELS, map(float, fy))),
-                       deflection={w: (float(x[X_KAP + i]), float(x[X_ALP + i])) for i, w in enumerate(WHEELS)},
-                       reference=x_ref, slope=slope, solve_s=time.perf_counter() - t0,
-                       residual=worst, strut=st, offset=np.array(sol.x, dtype=float))
+        st = {
+            tag: {"oil_volume": float(x[oil[k]]), "damper_length": float(out[lengths[k]])}
+            for k, tag in enumerate(("fl", "fr"))
+        }
+    return StaticState(
+        x=x,
+        fz=dict(zip(WHEELS, map(float, fz))),
+        fx=dict(zip(WHEELS, map(float, fx))),
+        fy=dict(zip(WHEELS, map(float, fy))),
+        deflection={w: (float(x[X_KAP + i]), float(x[X_ALP + i])) for i, w in enumerate(WHEELS)},
+        reference=x_ref,
+        slope=slope,
+        solve_s=time.perf_counter() - t0,
+        residual=worst,
+        strut=st,
+        offset=np.array(sol.x, dtype=float),
+    )
 
 
 def _check_stance(fz, lift: float, deg: float, when: str) -> None:
@@ -270,8 +308,10 @@ def _check_stance(fz, lift: float, deg: float, when: str) -> None:
     the overturning point itself, an unstable balance the solver may still find."""
     lifted = [WHEELS[i] for i in range(4) if fz[i] < lift]
     if len(lifted) >= 2:
-        raise TippingError(f"real-time model: no static state on the {deg:.2f} deg slope: the vehicle tips over "
-                           f"(wheels {' and '.join(lifted)} off the ground {when}; loads {_fmt(fz)})")
+        raise TippingError(
+            f"real-time model: no static state on the {deg:.2f} deg slope: the vehicle tips over "
+            f"(wheels {' and '.join(lifted)} off the ground {when}; loads {_fmt(fz)})"
+        )
 
 
 def lifted_wheels(state: "StaticState", fraction: float = LIFT_FRACTION) -> list[str]:
@@ -295,7 +335,7 @@ def _friction_use(setup, fz, fx, fy, lift: float = 0.0) -> np.ndarray:
     use = np.zeros(4)
     mu = float(_road(setup.p)[0][6])
     for i, tire in enumerate(setup.tires.values()):
-        if fz[i] <= lift:         # (all but) off the ground: it holds nothing, and is asked for nothing
+        if fz[i] <= lift:  # (all but) off the ground: it holds nothing, and is asked for nothing
             continue
         peak = peak_lateral_force(tire, fz[i]) * mu
         use[i] = math.hypot(fx[i], fy[i]) / peak if peak > 0 else math.inf

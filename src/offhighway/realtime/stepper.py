@@ -14,6 +14,7 @@ what changes from call to call (the step, counts, the caller's output arrays), u
 the loop on its arrays (the private ``_advance``, ``_integrate`` ... below: the compiled loop
 itself, unchanged by the packing).
 """
+
 from __future__ import annotations
 
 import math
@@ -26,13 +27,60 @@ from ..maneuvers.driver import driver_step_compiled
 from ..maneuvers.schedule import posts_into, rack_hold
 from ..suspension.hydropneumatic import levelling_step
 from . import integrators
-from .integrators import (KIND_EXPLICIT, MAX_STAGES, TAB_A_INV_DEN, TAB_A_NUM, TAB_B_INV_DEN, TAB_B_NUM, TAB_C,
-                          TAB_KIND, TAB_STAGES)
-from .layout import (N_STATES, P_FRONT_AXLE, P_KC_DT, P_KC_EXTRAP, P_KC_NT, P_KC_T0, P_LV_MEM, P_LV_OFF, P_Q_LEVEL,
-                     P_REF, P_STRUT_ON, P_U_BRAKE, P_U_DRIVE, P_U_HOLD, P_U_HOST, P_U_LOAD, P_U_NEXT_BRAKE,
-                     P_U_NEXT_DRIVE, P_U_NEXT_HOLD, P_U_NEXT_RACK, P_U_NEXT_ROAD, P_U_PENDING, P_U_POST, P_U_POSTV,
-                     P_U_RACK, P_U_RACK_CMD, P_U_RACK_PREV, P_U_RACK_RATE, P_U_RACK_T0, P_U_ROAD_CMD, P_U_ROAD_PREV,
-                     X_ALP, X_ANG, X_KAP, X_OMG, X_POS, X_S, X_SD, X_STRUT, X_VEL, X_W)
+from .integrators import (
+    KIND_EXPLICIT,
+    MAX_STAGES,
+    TAB_A_INV_DEN,
+    TAB_A_NUM,
+    TAB_B_INV_DEN,
+    TAB_B_NUM,
+    TAB_C,
+    TAB_KIND,
+    TAB_STAGES,
+)
+from .layout import (
+    N_STATES,
+    P_FRONT_AXLE,
+    P_KC_DT,
+    P_KC_EXTRAP,
+    P_KC_NT,
+    P_KC_T0,
+    P_LV_MEM,
+    P_LV_OFF,
+    P_Q_LEVEL,
+    P_REF,
+    P_STRUT_ON,
+    P_U_BRAKE,
+    P_U_DRIVE,
+    P_U_HOLD,
+    P_U_HOST,
+    P_U_LOAD,
+    P_U_NEXT_BRAKE,
+    P_U_NEXT_DRIVE,
+    P_U_NEXT_HOLD,
+    P_U_NEXT_RACK,
+    P_U_NEXT_ROAD,
+    P_U_PENDING,
+    P_U_POST,
+    P_U_POSTV,
+    P_U_RACK,
+    P_U_RACK_CMD,
+    P_U_RACK_PREV,
+    P_U_RACK_RATE,
+    P_U_RACK_T0,
+    P_U_ROAD_CMD,
+    P_U_ROAD_PREV,
+    X_ALP,
+    X_ANG,
+    X_KAP,
+    X_OMG,
+    X_POS,
+    X_S,
+    X_SD,
+    X_STRUT,
+    X_VEL,
+    X_W,
+)
 from .model import N_WS, evaluate_into, position_rates_s, rotation, strut_compressions
 
 #: the tyre relaxation rule of the explicit methods, compiled from its one definition
@@ -65,6 +113,7 @@ class RunArrays(NamedTuple):
     (``a[A_X]``, :data:`A_FIELDS`).  Every array is C-contiguous float64 (``osc_count`` int64);
     the run changes them in place, never rebinds them, so a holder of the tuple (a paced loop, an
     FMU's native step) stays bound to the run."""
+
     #: the state [n_states] (SI, :data:`~.layout.STATE_NAMES` order) and the second state buffer
     x: np.ndarray
     xn: np.ndarray
@@ -101,8 +150,29 @@ class RunArrays(NamedTuple):
 #: :class:`RunArrays`' field names, in order; ``A_<FIELD>``: each field's index (compiled code
 #: reads a plain tuple's field by its index; numba freezes these integers as constants)
 A_FIELDS = RunArrays._fields
-(A_X, A_XN, A_P, A_TAB, A_H, A_CTRL_EVERY, A_DRV_P, A_DRV_ST, A_PATH_X, A_PATH_Y, A_PATH_S, A_V_TARGET,
- A_RACK_OPEN, A_POSTS, A_POSTS_DT, A_KB, A_WS, A_ROW, A_AUX, A_OSC_LAST, A_OSC_COUNT) = range(len(A_FIELDS))
+(
+    A_X,
+    A_XN,
+    A_P,
+    A_TAB,
+    A_H,
+    A_CTRL_EVERY,
+    A_DRV_P,
+    A_DRV_ST,
+    A_PATH_X,
+    A_PATH_Y,
+    A_PATH_S,
+    A_V_TARGET,
+    A_RACK_OPEN,
+    A_POSTS,
+    A_POSTS_DT,
+    A_KB,
+    A_WS,
+    A_ROW,
+    A_AUX,
+    A_OSC_LAST,
+    A_OSC_COUNT,
+) = range(len(A_FIELDS))
 
 
 @njit(cache=True)
@@ -231,9 +301,9 @@ def _semi_implicit(x, xn, h, k1, aux):
         xn[X_W + k] = x[X_W + k] + h * k1[X_W + k]
         xn[X_KAP + k] = x[X_KAP + k] + h * k1[X_KAP + k] / (1.0 + h * aux[k])
         xn[X_ALP + k] = x[X_ALP + k] + h * k1[X_ALP + k] / (1.0 + h * aux[4 + k])
-    for k in range(X_STRUT, x.shape[0]):          # the struts' states: explicit
+    for k in range(X_STRUT, x.shape[0]):  # the struts' states: explicit
         xn[k] = x[k] + h * k1[k]
-    q0, q1, q2, q3, q4, q5, q6, q7 = position_rates_s(xn)       # scalars: nothing allocated per step
+    q0, q1, q2, q3, q4, q5, q6, q7 = position_rates_s(xn)  # scalars: nothing allocated per step
     xn[X_POS] = x[X_POS] + h * q0
     xn[X_POS + 1] = x[X_POS + 1] + h * q1
     xn[X_POS + 2] = x[X_POS + 2] + h * q2
@@ -267,7 +337,7 @@ def host_inputs_at(t, p):
     by a first-order hold from its value at the host's last sample (``P_U_RACK_T0``) to the host's
     value over the hold period ``P_U_HOLD`` [s] -- the hold the driver's rack follows."""
     hold = p[P_U_HOLD]
-    if hold <= 0.0:              # no host sample yet: the inputs stay where they are
+    if hold <= 0.0:  # no host sample yet: the inputs stay where they are
         return
     t0 = p[P_U_RACK_T0]
     r, rate = rack_hold(t, t0, p[P_U_RACK_PREV], p[P_U_RACK_CMD], hold)
@@ -315,18 +385,17 @@ def put_host_inputs(p, u):
 def driver_view(x, p):
     """(x, y) of the front-axle ground point, yaw, forward speed of the chassis reference point."""
     R = rotation(x[X_ANG], x[X_ANG + 1], x[X_ANG + 2])
-    fa = p[P_FRONT_AXLE:P_FRONT_AXLE + 3]
+    fa = p[P_FRONT_AXLE : P_FRONT_AXLE + 3]
     px = x[X_POS] + R[0, 0] * fa[0] + R[0, 1] * fa[1] + R[0, 2] * fa[2]
     py = x[X_POS + 1] + R[1, 0] * fa[0] + R[1, 1] * fa[1] + R[1, 2] * fa[2]
-    ref = p[P_REF:P_REF + 3]
+    ref = p[P_REF : P_REF + 3]
     # forward speed of the reference point: u + (w x ref)_x
     vx = x[X_VEL] + x[X_OMG + 1] * ref[2] - x[X_OMG + 2] * ref[1]
     return px, py, x[X_ANG + 2], vx
 
 
 @njit(cache=True)
-def _set_inputs(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts,
-               posts_dt):
+def _set_inputs(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts, posts_dt):
     """The inputs at the start of step ``k``: the driver (sampled every ``ctrl_every`` steps, its
     drive and brake torques held between samples, its rack command reached by a first-order hold
     over one driver period), the struts' levelling (sampled with the driver: its flow held until
@@ -334,8 +403,8 @@ def _set_inputs(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v
     inputs, if any, take the driver's place (:func:`latch_host_inputs`) and the schedule is unused."""
     t = k * h
     ctrl_period = ctrl_every * h
-    inputs_at(t, p, ctrl_period, posts, posts_dt)        # the rack reached at t by the previous hold
-    if p[P_U_HOST] != 0.0:                               # host-input mode: the host's sample, no driver
+    inputs_at(t, p, ctrl_period, posts, posts_dt)  # the rack reached at t by the previous hold
+    if p[P_U_HOST] != 0.0:  # host-input mode: the host's sample, no driver
         if p[P_U_PENDING] != 0.0:
             latch_host_inputs(k, t, p)
     elif k % ctrl_every == 0:
@@ -343,8 +412,9 @@ def _set_inputs(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v
         if j >= v_target.shape[0]:
             j = v_target.shape[0] - 1
         px, py, yaw, vx = driver_view(x, p)
-        r, dr, br = driver_step_compiled(drv_p, drv_st, t, px, py, yaw, vx, v_target[j], path_x, path_y, path_s,
-                                    rack_open[j])
+        r, dr, br = driver_step_compiled(
+            drv_p, drv_st, t, px, py, yaw, vx, v_target[j], path_x, path_y, path_s, rack_open[j]
+        )
         if k == 0:
             p[P_U_RACK] = r
         p[P_U_RACK_PREV] = p[P_U_RACK]
@@ -352,13 +422,13 @@ def _set_inputs(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v
         p[P_U_RACK_T0] = t
         p[P_U_DRIVE] = dr
         p[P_U_BRAKE] = br
-    if k % ctrl_every == 0 and p[P_STRUT_ON] != 0.0:   # the levelling: sampled with the driver, in both modes
+    if k % ctrl_every == 0 and p[P_STRUT_ON] != 0.0:  # the levelling: sampled with the driver, in both modes
         comp = np.empty(2)
         strut_compressions(x, p, comp)
         lo = int(p[P_LV_OFF])
         for side in range(2):
             m0 = P_LV_MEM + 2 * side
-            p[P_Q_LEVEL + side] = levelling_step(p[lo:lo + 6], p[m0:m0 + 2], comp[side], ctrl_period)
+            p[P_Q_LEVEL + side] = levelling_step(p[lo : lo + 6], p[m0 : m0 + 2], comp[side], ctrl_period)
 
 
 #: guard buffers of a run (:func:`new_guard`): the last change of each transient slip, and how
@@ -373,8 +443,31 @@ def new_guard():
 
 
 @njit(cache=True)
-def _advance(k, x, xn, p, h, tab, ctrl_every, want_out, row, aux, drv_p, drv_st, path_x, path_y, path_s,
-            v_target, rack_open, posts, posts_dt, kb, ws, osc_last, osc_count):
+def _advance(
+    k,
+    x,
+    xn,
+    p,
+    h,
+    tab,
+    ctrl_every,
+    want_out,
+    row,
+    aux,
+    drv_p,
+    drv_st,
+    path_x,
+    path_y,
+    path_s,
+    v_target,
+    rack_open,
+    posts,
+    posts_dt,
+    kb,
+    ws,
+    osc_last,
+    osc_count,
+):
     """Step ``k`` -> ``k + 1`` from ``x`` into ``xn``: inputs, one integrator step (outputs at step
     ``k`` into ``row`` when ``want_out``; ``kb``, ``ws`` from :func:`new_work`), the divergence
     and oscillation guards (``osc_last``, ``osc_count`` from :func:`new_guard`, updated).
@@ -405,8 +498,34 @@ def _advance(k, x, xn, p, h, tab, ctrl_every, want_out, row, aux, drv_p, drv_st,
 
 
 @njit(cache=True)
-def _integrate(k0, n, x, p, h, tab, ctrl_every, out_every, drv_p, drv_st, path_x, path_y, path_s, v_target,
-              rack_open, posts, posts_dt, kb, ws, row, aux, osc_last, osc_count, outs, times, states):
+def _integrate(
+    k0,
+    n,
+    x,
+    p,
+    h,
+    tab,
+    ctrl_every,
+    out_every,
+    drv_p,
+    drv_st,
+    path_x,
+    path_y,
+    path_s,
+    v_target,
+    rack_open,
+    posts,
+    posts_dt,
+    kb,
+    ws,
+    row,
+    aux,
+    osc_last,
+    osc_count,
+    outs,
+    times,
+    states,
+):
     """Steps ``k0`` .. ``k0 + n - 1`` from the state ``x`` (overwritten by the last state reached).
 
     At every step ``k`` with ``k % out_every == 0`` the outputs, time and state at step ``k`` are
@@ -418,8 +537,31 @@ def _integrate(k0, n, x, p, h, tab, ctrl_every, out_every, drv_p, drv_st, path_x
     j = 0
     for k in range(k0, k0 + n):
         want = k % out_every == 0
-        st = _advance(k, xa, xn, p, h, tab, ctrl_every, want, row, aux, drv_p, drv_st, path_x, path_y, path_s,
-                     v_target, rack_open, posts, posts_dt, kb, ws, osc_last, osc_count)
+        st = _advance(
+            k,
+            xa,
+            xn,
+            p,
+            h,
+            tab,
+            ctrl_every,
+            want,
+            row,
+            aux,
+            drv_p,
+            drv_st,
+            path_x,
+            path_y,
+            path_s,
+            v_target,
+            rack_open,
+            posts,
+            posts_dt,
+            kb,
+            ws,
+            osc_last,
+            osc_count,
+        )
         if want:
             outs[j] = row
             states[j] = xa
@@ -428,14 +570,32 @@ def _integrate(k0, n, x, p, h, tab, ctrl_every, out_every, drv_p, drv_st, path_x
         if st != STATUS_OK:
             x[:] = xn
             return j, st, k
-        xa, xn = xn, xa                        # the new state; the old buffer takes the next step
+        xa, xn = xn, xa  # the new state; the old buffer takes the next step
     x[:] = xa
     return j, STATUS_OK, k0 + n
 
 
 @njit(cache=True)
-def _outputs_at(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts,
-               posts_dt, kb, ws, row, aux):
+def _outputs_at(
+    k,
+    x,
+    p,
+    h,
+    ctrl_every,
+    drv_p,
+    drv_st,
+    path_x,
+    path_y,
+    path_s,
+    v_target,
+    rack_open,
+    posts,
+    posts_dt,
+    kb,
+    ws,
+    row,
+    aux,
+):
     """The output channels at step ``k``'s state ``x`` into ``row`` (the driver sampled there, as
     the step would); returns the evaluation's status."""
     _set_inputs(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts, posts_dt)
@@ -443,8 +603,31 @@ def _outputs_at(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v
 
 
 @njit(cache=True)
-def _advance_n(k0, n, x, xn, p, h, tab, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open,
-              posts, posts_dt, kb, ws, row, aux, osc_last, osc_count):
+def _advance_n(
+    k0,
+    n,
+    x,
+    xn,
+    p,
+    h,
+    tab,
+    ctrl_every,
+    drv_p,
+    drv_st,
+    path_x,
+    path_y,
+    path_s,
+    v_target,
+    rack_open,
+    posts,
+    posts_dt,
+    kb,
+    ws,
+    row,
+    aux,
+    osc_last,
+    osc_count,
+):
     """Steps ``k0`` .. ``k0 + n - 1`` from ``x`` (the state reached is written back to ``x``; ``xn``
     is the second state buffer), recording nothing: the lean path of a host's communication step.
     Returns ``(status, k)`` as :func:`integrate` (with a nonzero status ``x`` is the offending
@@ -452,10 +635,33 @@ def _advance_n(k0, n, x, xn, p, h, tab, ctrl_every, drv_p, drv_st, path_x, path_
     xa = x
     xb = xn
     for k in range(k0, k0 + n):
-        st = _advance(k, xa, xb, p, h, tab, ctrl_every, False, row, aux, drv_p, drv_st, path_x, path_y, path_s,
-                     v_target, rack_open, posts, posts_dt, kb, ws, osc_last, osc_count)
+        st = _advance(
+            k,
+            xa,
+            xb,
+            p,
+            h,
+            tab,
+            ctrl_every,
+            False,
+            row,
+            aux,
+            drv_p,
+            drv_st,
+            path_x,
+            path_y,
+            path_s,
+            v_target,
+            rack_open,
+            posts,
+            posts_dt,
+            kb,
+            ws,
+            osc_last,
+            osc_count,
+        )
         if st != STATUS_OK:
-            if (k - k0) % 2 == 1:          # the offending state is in x's buffer: nothing to copy
+            if (k - k0) % 2 == 1:  # the offending state is in x's buffer: nothing to copy
                 return st, k
             x[:] = xb
             return st, k
@@ -466,28 +672,121 @@ def _advance_n(k0, n, x, xn, p, h, tab, ctrl_every, drv_p, drv_st, path_x, path_
 
 
 @njit(cache=True)
-def _step_into(k, x, xn, p, h, tab, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts,
-              posts_dt, kb, ws, aux, osc_last, osc_count, outs, i):
+def _step_into(
+    k,
+    x,
+    xn,
+    p,
+    h,
+    tab,
+    ctrl_every,
+    drv_p,
+    drv_st,
+    path_x,
+    path_y,
+    path_s,
+    v_target,
+    rack_open,
+    posts,
+    posts_dt,
+    kb,
+    ws,
+    aux,
+    osc_last,
+    osc_count,
+    outs,
+    i,
+):
     """Step ``k`` -> ``k + 1`` with its outputs at step ``k`` written to ``outs[i]`` and the new state
     back in ``x`` (``xn``: scratch): the lean path of a paced run, one compiled call per step.
     Returns the status (with a nonzero status ``x`` is the offending state)."""
-    st = _advance(k, x, xn, p, h, tab, ctrl_every, True, outs[i], aux, drv_p, drv_st, path_x, path_y, path_s,
-                 v_target, rack_open, posts, posts_dt, kb, ws, osc_last, osc_count)
+    st = _advance(
+        k,
+        x,
+        xn,
+        p,
+        h,
+        tab,
+        ctrl_every,
+        True,
+        outs[i],
+        aux,
+        drv_p,
+        drv_st,
+        path_x,
+        path_y,
+        path_s,
+        v_target,
+        rack_open,
+        posts,
+        posts_dt,
+        kb,
+        ws,
+        osc_last,
+        osc_count,
+    )
     x[:] = xn
     return st
 
 
 @njit(cache=True)
-def _advance_host(u, k0, n, x, xn, p, h, tab, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target,
-                 rack_open, posts, posts_dt, kb, ws, row, aux, osc_last, osc_count):
+def _advance_host(
+    u,
+    k0,
+    n,
+    x,
+    xn,
+    p,
+    h,
+    tab,
+    ctrl_every,
+    drv_p,
+    drv_st,
+    path_x,
+    path_y,
+    path_s,
+    v_target,
+    rack_open,
+    posts,
+    posts_dt,
+    kb,
+    ws,
+    row,
+    aux,
+    osc_last,
+    osc_count,
+):
     """The host's inputs ``u`` (:func:`put_host_inputs`, checked by the caller), :func:`advance_n`,
     then the outputs at the state reached into ``row`` (the inputs held there: what the next
     step's first evaluation sees unless the host sets new ones) -- a host's whole communication
     step in one compiled call.  The last evaluation changes nothing the next step uses (it
     recomputes the time-continuous inputs at that instant first).  Returns ``(status, k)``."""
     put_host_inputs(p, u)
-    st, k = _advance_n(k0, n, x, xn, p, h, tab, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target,
-                      rack_open, posts, posts_dt, kb, ws, row, aux, osc_last, osc_count)
+    st, k = _advance_n(
+        k0,
+        n,
+        x,
+        xn,
+        p,
+        h,
+        tab,
+        ctrl_every,
+        drv_p,
+        drv_st,
+        path_x,
+        path_y,
+        path_s,
+        v_target,
+        rack_open,
+        posts,
+        posts_dt,
+        kb,
+        ws,
+        row,
+        aux,
+        osc_last,
+        osc_count,
+    )
     if st == STATUS_OK:
         t = k * h
         inputs_at(t, p, ctrl_every * h, posts, posts_dt)
@@ -501,10 +800,30 @@ def set_inputs(k, x, drv_st, a):
     """:func:`_set_inputs` at step ``k`` from the state ``x`` into the run's parameters (``a``:
     the run's :class:`RunArrays` as a plain tuple; ``drv_st``: the driver's state to update, the
     run's own or a scratch copy)."""
-    (_x, _xn, p, _tab, h, ctrl_every, drv_p, _drv_st, path_x, path_y, path_s, v_target, rack_open, posts, posts_dt,
-     _kb, _ws, _row, _aux, _osc_last, _osc_count) = a
-    _set_inputs(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts,
-                posts_dt)
+    (
+        _x,
+        _xn,
+        p,
+        _tab,
+        h,
+        ctrl_every,
+        drv_p,
+        _drv_st,
+        path_x,
+        path_y,
+        path_s,
+        v_target,
+        rack_open,
+        posts,
+        posts_dt,
+        _kb,
+        _ws,
+        _row,
+        _aux,
+        _osc_last,
+        _osc_count,
+    ) = a
+    _set_inputs(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts, posts_dt)
 
 
 @njit(cache=True)
@@ -513,10 +832,57 @@ def integrate(k0, n, out_every, a, outs, times, states):
     :class:`RunArrays` as a plain tuple; the state is overwritten by the last one reached), the
     outputs, times and states at every ``out_every``-th step into the next rows of ``outs``,
     ``times``, ``states``.  Returns ``(rows written, status, k)``."""
-    (x, _xn, p, tab, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts, posts_dt,
-     kb, ws, row, aux, osc_last, osc_count) = a
-    return _integrate(k0, n, x, p, h, tab, ctrl_every, out_every, drv_p, drv_st, path_x, path_y, path_s, v_target,
-                      rack_open, posts, posts_dt, kb, ws, row, aux, osc_last, osc_count, outs, times, states)
+    (
+        x,
+        _xn,
+        p,
+        tab,
+        h,
+        ctrl_every,
+        drv_p,
+        drv_st,
+        path_x,
+        path_y,
+        path_s,
+        v_target,
+        rack_open,
+        posts,
+        posts_dt,
+        kb,
+        ws,
+        row,
+        aux,
+        osc_last,
+        osc_count,
+    ) = a
+    return _integrate(
+        k0,
+        n,
+        x,
+        p,
+        h,
+        tab,
+        ctrl_every,
+        out_every,
+        drv_p,
+        drv_st,
+        path_x,
+        path_y,
+        path_s,
+        v_target,
+        rack_open,
+        posts,
+        posts_dt,
+        kb,
+        ws,
+        row,
+        aux,
+        osc_last,
+        osc_count,
+        outs,
+        times,
+        states,
+    )
 
 
 @njit(cache=True)
@@ -524,20 +890,103 @@ def outputs_at(k, drv_st, a):
     """:func:`_outputs_at`: the output channels at step ``k``'s state (the run's ``x``) into the
     run's ``row``, the driver sampled with the state ``drv_st`` (a scratch copy keeps the run's
     own); ``a``: the run's :class:`RunArrays` as a plain tuple.  Returns the evaluation's status."""
-    (x, _xn, p, _tab, h, ctrl_every, drv_p, _drv_st, path_x, path_y, path_s, v_target, rack_open, posts, posts_dt,
-     kb, ws, row, aux, _osc_last, _osc_count) = a
-    return _outputs_at(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts,
-                       posts_dt, kb, ws, row, aux)
+    (
+        x,
+        _xn,
+        p,
+        _tab,
+        h,
+        ctrl_every,
+        drv_p,
+        _drv_st,
+        path_x,
+        path_y,
+        path_s,
+        v_target,
+        rack_open,
+        posts,
+        posts_dt,
+        kb,
+        ws,
+        row,
+        aux,
+        _osc_last,
+        _osc_count,
+    ) = a
+    return _outputs_at(
+        k,
+        x,
+        p,
+        h,
+        ctrl_every,
+        drv_p,
+        drv_st,
+        path_x,
+        path_y,
+        path_s,
+        v_target,
+        rack_open,
+        posts,
+        posts_dt,
+        kb,
+        ws,
+        row,
+        aux,
+    )
 
 
 @njit(cache=True)
 def advance_n(k0, n, a):
     """:func:`_advance_n`: steps ``k0`` .. ``k0 + n - 1`` from the run's state (``a``: its
     :class:`RunArrays` as a plain tuple), recording nothing.  Returns ``(status, k)``."""
-    (x, xn, p, tab, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts, posts_dt,
-     kb, ws, row, aux, osc_last, osc_count) = a
-    return _advance_n(k0, n, x, xn, p, h, tab, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target,
-                      rack_open, posts, posts_dt, kb, ws, row, aux, osc_last, osc_count)
+    (
+        x,
+        xn,
+        p,
+        tab,
+        h,
+        ctrl_every,
+        drv_p,
+        drv_st,
+        path_x,
+        path_y,
+        path_s,
+        v_target,
+        rack_open,
+        posts,
+        posts_dt,
+        kb,
+        ws,
+        row,
+        aux,
+        osc_last,
+        osc_count,
+    ) = a
+    return _advance_n(
+        k0,
+        n,
+        x,
+        xn,
+        p,
+        h,
+        tab,
+        ctrl_every,
+        drv_p,
+        drv_st,
+        path_x,
+        path_y,
+        path_s,
+        v_target,
+        rack_open,
+        posts,
+        posts_dt,
+        kb,
+        ws,
+        row,
+        aux,
+        osc_last,
+        osc_count,
+    )
 
 
 @njit(cache=True)
@@ -545,10 +994,54 @@ def step_into(k, a, outs, i):
     """:func:`_step_into`: step ``k`` -> ``k + 1``, its outputs at step ``k`` into ``outs[i]``, the
     new state back in the run's ``x`` (``a``: its :class:`RunArrays` as a plain tuple).  Returns
     the status."""
-    (x, xn, p, tab, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts, posts_dt,
-     kb, ws, _row, aux, osc_last, osc_count) = a
-    return _step_into(k, x, xn, p, h, tab, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open,
-                      posts, posts_dt, kb, ws, aux, osc_last, osc_count, outs, i)
+    (
+        x,
+        xn,
+        p,
+        tab,
+        h,
+        ctrl_every,
+        drv_p,
+        drv_st,
+        path_x,
+        path_y,
+        path_s,
+        v_target,
+        rack_open,
+        posts,
+        posts_dt,
+        kb,
+        ws,
+        _row,
+        aux,
+        osc_last,
+        osc_count,
+    ) = a
+    return _step_into(
+        k,
+        x,
+        xn,
+        p,
+        h,
+        tab,
+        ctrl_every,
+        drv_p,
+        drv_st,
+        path_x,
+        path_y,
+        path_s,
+        v_target,
+        rack_open,
+        posts,
+        posts_dt,
+        kb,
+        ws,
+        aux,
+        osc_last,
+        osc_count,
+        outs,
+        i,
+    )
 
 
 @njit(cache=True)
@@ -556,10 +1049,54 @@ def step_row(k, a):
     """Step ``k`` -> ``k + 1`` with its outputs at step ``k`` into the run's ``row`` and the new
     state back in its ``x`` (``a``: its :class:`RunArrays` as a plain tuple): :func:`_advance` into
     the second buffer, then copied.  Returns the status."""
-    (x, xn, p, tab, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts, posts_dt,
-     kb, ws, row, aux, osc_last, osc_count) = a
-    st = _advance(k, x, xn, p, h, tab, ctrl_every, True, row, aux, drv_p, drv_st, path_x, path_y, path_s, v_target,
-                  rack_open, posts, posts_dt, kb, ws, osc_last, osc_count)
+    (
+        x,
+        xn,
+        p,
+        tab,
+        h,
+        ctrl_every,
+        drv_p,
+        drv_st,
+        path_x,
+        path_y,
+        path_s,
+        v_target,
+        rack_open,
+        posts,
+        posts_dt,
+        kb,
+        ws,
+        row,
+        aux,
+        osc_last,
+        osc_count,
+    ) = a
+    st = _advance(
+        k,
+        x,
+        xn,
+        p,
+        h,
+        tab,
+        ctrl_every,
+        True,
+        row,
+        aux,
+        drv_p,
+        drv_st,
+        path_x,
+        path_y,
+        path_s,
+        v_target,
+        rack_open,
+        posts,
+        posts_dt,
+        kb,
+        ws,
+        osc_last,
+        osc_count,
+    )
     x[:] = xn
     return st
 
@@ -569,7 +1106,52 @@ def advance_host(u, k0, n, a):
     """:func:`_advance_host`: the host's inputs ``u``, ``n`` steps recording nothing, then the
     outputs at the state reached into the run's ``row`` (``a``: its :class:`RunArrays` as a plain
     tuple) -- a host's whole communication step in one compiled call.  Returns ``(status, k)``."""
-    (x, xn, p, tab, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts, posts_dt,
-     kb, ws, row, aux, osc_last, osc_count) = a
-    return _advance_host(u, k0, n, x, xn, p, h, tab, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target,
-                         rack_open, posts, posts_dt, kb, ws, row, aux, osc_last, osc_count)
+    (
+        x,
+        xn,
+        p,
+        tab,
+        h,
+        ctrl_every,
+        drv_p,
+        drv_st,
+        path_x,
+        path_y,
+        path_s,
+        v_target,
+        rack_open,
+        posts,
+        posts_dt,
+        kb,
+        ws,
+        row,
+        aux,
+        osc_last,
+        osc_count,
+    ) = a
+    return _advance_host(
+        u,
+        k0,
+        n,
+        x,
+        xn,
+        p,
+        h,
+        tab,
+        ctrl_every,
+        drv_p,
+        drv_st,
+        path_x,
+        path_y,
+        path_s,
+        v_target,
+        rack_open,
+        posts,
+        posts_dt,
+        kb,
+        ws,
+        row,
+        aux,
+        osc_last,
+        osc_count,
+    )

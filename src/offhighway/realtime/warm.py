@@ -15,6 +15,7 @@ What it compiles: a short run of the default vehicle with and without hydro-pneu
 compiled loop for every method (the tableau is data), so this covers them all.  A second call in a
 process, and a call in a later process, only loads the cache.
 """
+
 from __future__ import annotations
 
 import time
@@ -42,15 +43,16 @@ def warm_up(vehicles=VEHICLES, maneuver: str = "bump", verbose: bool = False) ->
             run = RealtimeRun(veh, man, duration=0.05, inputs=inputs)
             run.warm_up(paths)
             if verbose:
-                print(f"  {name} vehicle, {inputs} inputs ({', '.join(paths)}): "
-                      f"{time.perf_counter() - t1:.1f} s", flush=True)
+                print(
+                    f"  {name} vehicle, {inputs} inputs ({', '.join(paths)}): {time.perf_counter() - t1:.1f} s",
+                    flush=True,
+                )
     return time.perf_counter() - t0
 
 
 def main() -> int:
     """``python -m offhighway.realtime.warm``: warm the cache and say how long it took."""
-    print("offhighway: compiling the real-time model's kernels into numba's cache (once per install)...",
-          flush=True)
+    print("offhighway: compiling the real-time model's kernels into numba's cache (once per install)...", flush=True)
     seconds = warm_up(verbose=True)
     print(f"offhighway: real-time kernels ready ({seconds:.1f} s)")
     return 0

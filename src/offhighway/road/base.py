@@ -21,6 +21,7 @@ otherwise:
   :meth:`Road.flat_level`); the normal there is vertical.  Use it for roads
   that are driven onto from / off to level ground.
 """
+
 from __future__ import annotations
 
 import math
@@ -50,7 +51,7 @@ def is_number(token: str) -> bool:
 
 
 #: largest road file read [bytes] (a 1 km x 10 m OpenCRG grid at 1 cm is about 100 MB of text)
-MAX_ROAD_FILE_BYTES = 512 * 1024 ** 2
+MAX_ROAD_FILE_BYTES = 512 * 1024**2
 
 
 def read_road_text(path: str | Path, what: str, encoding: str) -> tuple[Path, str]:
@@ -70,8 +71,12 @@ def check_finite_point(name: str, x: NDArray[Any], y: NDArray[Any]) -> None:
     bad = ~(np.isfinite(x) & np.isfinite(y))
     if np.any(bad):
         i = int(np.flatnonzero(bad.ravel())[0])
-        raise InvalidValueError(name, "point (x, y)", (float(x.ravel()[i]), float(y.ravel()[i])),
-                                "road query points must be finite numbers [m]")
+        raise InvalidValueError(
+            name,
+            "point (x, y)",
+            (float(x.ravel()[i]), float(y.ravel()[i])),
+            "road query points must be finite numbers [m]",
+        )
 
 
 def check_mu(src: str, mu: float) -> float:
@@ -90,8 +95,12 @@ class Road:
     #: ``"error"`` | ``"hold"`` | ``"flat"`` -- what happens outside :attr:`extent`
     extension = "error"
 
-    def __init__(self, extent: tuple[float, ...] | list[float] = (-math.inf, math.inf, -math.inf, math.inf),
-                 mu: float = 1.0, extension: str = "error") -> None:
+    def __init__(
+        self,
+        extent: tuple[float, ...] | list[float] = (-math.inf, math.inf, -math.inf, math.inf),
+        mu: float = 1.0,
+        extension: str = "error",
+    ) -> None:
         self.extent: tuple[float, ...] = tuple(float(v) for v in extent)
         self.mu = check_mu(self.name, mu)
         if extension not in ("error", "hold", "flat"):
@@ -123,10 +132,12 @@ class Road:
             return cached
         x0, x1, y0, y1 = self.extent
         samples: list[NDArray[np.float64]] = []
+
         def span(a: float, b: float, fallback: float) -> NDArray[np.float64]:
             if math.isfinite(a) and math.isfinite(b):
                 return np.linspace(a, b, 201)
             return np.array([fallback])
+
         ys = span(y0, y1, 0.0)
         xs = span(x0, x1, 0.0)
         for xe in (x0, x1):
@@ -148,7 +159,7 @@ class Road:
         :meth:`height` (step ``h`` m); shape ``broadcast(x, y).shape + (3,)``."""
         xa, ya = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
         if self.extension == "error":
-            self._apply_extent(xa, ya)   # raise for the query point itself, not for x +- h
+            self._apply_extent(xa, ya)  # raise for the query point itself, not for x +- h
             x0, x1, y0, y1 = self.extent
             # one-sided differences at the very edge
             xp, xm = np.minimum(xa + h, x1), np.maximum(xa - h, x0)
@@ -183,18 +194,28 @@ class Road:
 
     def describe(self) -> dict[str, Any]:
         """A JSON-ready summary: name, type, extent, extension policy, friction, metadata."""
+
         def num(v: float) -> float | str | None:
             return v if math.isfinite(v) else (None if math.isnan(v) else ("inf" if v > 0 else "-inf"))
-        return {"name": self.name, "type": type(self).__name__,
-                "extent": [num(v) for v in self.extent], "extension": self.extension,
-                "mu": self.mu, "metadata": dict(self.metadata)}
+
+        return {
+            "name": self.name,
+            "type": type(self).__name__,
+            "extent": [num(v) for v in self.extent],
+            "extension": self.extension,
+            "mu": self.mu,
+            "metadata": dict(self.metadata),
+        }
 
     # -- helpers ------------------------------------------------------------
-    def _height(self, x: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray[np.float64]:  # pragma: no cover - abstract
+    def _height(
+        self, x: NDArray[np.float64], y: NDArray[np.float64]
+    ) -> NDArray[np.float64]:  # pragma: no cover - abstract
         raise NotImplementedError
 
-    def _apply_extent(self, x: NDArray[np.float64], y: NDArray[np.float64]
-                      ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    def _apply_extent(
+        self, x: NDArray[np.float64], y: NDArray[np.float64]
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         x0, x1, y0, y1 = self.extent
         outside = (x < x0) | (x > x1) | (y < y0) | (y > y1)
         if not np.any(outside):
@@ -202,9 +223,13 @@ class Road:
         if self.extension == "error":
             idx = np.flatnonzero(outside.ravel())[0]
             px, py = float(x.ravel()[idx]), float(y.ravel()[idx])
-            raise RoadExtentError(self.name, "point (x, y)", (px, py),
-                                  f"outside the road's extent x in [{x0}, {x1}], y in [{y0}, {y1}] m "
-                                  f"(extension policy 'error'; pass extension='hold' or 'flat' to continue it)")
+            raise RoadExtentError(
+                self.name,
+                "point (x, y)",
+                (px, py),
+                f"outside the road's extent x in [{x0}, {x1}], y in [{y0}, {y1}] m "
+                f"(extension policy 'error'; pass extension='hold' or 'flat' to continue it)",
+            )
         return np.clip(x, x0, x1), np.clip(y, y0, y1)
 
 

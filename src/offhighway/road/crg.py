@@ -56,6 +56,7 @@ Binary CRG formats (KRBI, KDBI) are not read.
 The parsing is :mod:`.crg_parse` (:func:`read_crg`), the reference line's geometry
 :mod:`.crg_geometry`; this module applies the MODS and the NaN handling and is the road.
 """
+
 from __future__ import annotations
 
 import math
@@ -120,25 +121,37 @@ class CrgRoad(CrgReferenceLine, Road):
         v = v * swth
         for axis, arr, key in (("u", u, "slth"), ("v", v, "swth")):
             if np.any(np.diff(arr) < _MIN_INC):
-                raise InvalidValueError(p, _field(data, key), m.get(key, 1.0),
-                                        f"the scaled {axis} increment {float(np.min(np.diff(arr))):.3g} m is below "
-                                        f"the OpenCRG minimum {MIN_INCREMENT:g} m")
+                raise InvalidValueError(
+                    p,
+                    _field(data, key),
+                    m.get(key, 1.0),
+                    f"the scaled {axis} increment {float(np.min(np.diff(arr))):.3g} m is below "
+                    f"the OpenCRG minimum {MIN_INCREMENT:g} m",
+                )
         if "scrv" in m and phi is not None:
             d = np.diff(np.unwrap(phi)) * m["scrv"]
             phi = np.concatenate([[phi[0]], phi[0] + np.cumsum(d)])
         # -- NaN handling (OpenCRG GRID_NAN_MODE, see the module doc)
         gnan = m.get("gnan", 2.0)
         if gnan not in (0, 1, 2):
-            raise InvalidValueError(p, _field(data, "gnan"), gnan, "must be 0 (keep undefined), 1 (set to "
-                                    "GRID_NAN_OFFSET) or 2 (last valid value of the cross section)")
+            raise InvalidValueError(
+                p,
+                _field(data, "gnan"),
+                gnan,
+                "must be 0 (keep undefined), 1 (set to GRID_NAN_OFFSET) or 2 (last valid value of the cross section)",
+            )
         gnan = int(gnan)
         gnao = m.get("gnao", 0.0)
         if gnan == 0 and "gnao" in m:
-            raise InvalidValueError(p, _field(data, "gnao"), gnao,
-                                    "GRID_NAN_MODE = 0 keeps the cells undefined: an offset has nothing to "
-                                    "apply to (OpenCRG rejects the pair); remove it or use mode 1 or 2")
+            raise InvalidValueError(
+                p,
+                _field(data, "gnao"),
+                gnao,
+                "GRID_NAN_MODE = 0 keeps the cells undefined: an offset has nothing to "
+                "apply to (OpenCRG rejects the pair); remove it or use mode 1 or 2",
+            )
         self.missing = np.isnan(z)
-        filled = z.copy()             # keep-last values: used by "hold" where mode 0 keeps NaN
+        filled = z.copy()  # keep-last values: used by "hold" where mode 0 keeps NaN
         for i in range(z.shape[0]):
             row = z[i]
             ok = np.flatnonzero(~np.isnan(row))
@@ -147,16 +160,17 @@ class CrgRoad(CrgReferenceLine, Road):
                 raise FileFormatError(p, where, "all *missing*", "a cross section needs at least one value")
             r, l = ok[0], ok[-1]
             if ok.size != l - r + 1:
-                raise FileFormatError(p, where, "*missing* inside",
-                                      "missing cells are allowed only at the edges of a cross section")
+                raise FileFormatError(
+                    p, where, "*missing* inside", "missing cells are allowed only at the edges of a cross section"
+                )
             filled[i, :r] = row[r]
-            filled[i, l + 1:] = row[l]
+            filled[i, l + 1 :] = row[l]
             if gnan == 2:
                 row[:r] = row[r] + gnao
-                row[l + 1:] = row[l] + gnao
+                row[l + 1 :] = row[l] + gnao
             elif gnan == 1:
                 row[:r] = gnao
-                row[l + 1:] = gnao
+                row[l + 1 :] = gnao
         if gnan != 0:
             filled = z
         self.u, self.v, self.z = u, v, z
@@ -172,9 +186,13 @@ class CrgRoad(CrgReferenceLine, Road):
         turn = np.abs(np.angle(np.exp(1j * np.diff(phi))))
         if np.any(turn >= _MAX_TURN):
             i = int(np.flatnonzero(turn >= _MAX_TURN)[0])
-            raise InvalidValueError(p, f"line {row_lines[i + 2]}: reference line phi", float(phi[i + 1]),
-                                    f"the heading turns by {math.degrees(turn[i]):.1f} deg from the previous "
-                                    f"segment (at most 179 deg): the reference line folds back on itself")
+            raise InvalidValueError(
+                p,
+                f"line {row_lines[i + 2]}: reference line phi",
+                float(phi[i + 1]),
+                f"the heading turns by {math.degrees(turn[i]):.1f} deg from the previous "
+                f"segment (at most 179 deg): the reference line folds back on itself",
+            )
         xbeg, ybeg = head.get("xbeg", 0.0), head.get("ybeg", 0.0)
         rx = np.concatenate([[xbeg], xbeg + np.cumsum(uinc * np.cos(phi))])
         ry = np.concatenate([[ybeg], ybeg + np.cumsum(uinc * np.sin(phi))])
@@ -208,8 +226,14 @@ class CrgRoad(CrgReferenceLine, Road):
             # the filled grid: a refpoint on a cell that mode 0 keeps undefined still has a height
             pz = float(self._z_uv(np.array([ru]), np.array([rv]))[0])
             pphi = float(self._phi_at(np.array([ru]))[0])
-            self._transform(m.get("rptp", 0.0) - pphi, float(px), float(py),
-                            m.get("rptx", 0.0), m.get("rpty", 0.0), m.get("rptz", 0.0) - pz)
+            self._transform(
+                m.get("rptp", 0.0) - pphi,
+                float(px),
+                float(py),
+                m.get("rptx", 0.0),
+                m.get("rpty", 0.0),
+                m.get("rptz", 0.0) - pz,
+            )
         elif byoff:
             rot = m.get("rlop", 0.0)
             cx, cy = m.get("rlrx", self.rx[0]), m.get("rlry", self.ry[0])
@@ -220,25 +244,44 @@ class CrgRoad(CrgReferenceLine, Road):
         self.extent = (float(cx.min()), float(cx.max()), float(cy.min()), float(cy.max()))
         # values of the file within MAX_ABS_M cannot overflow here; this guards combinations
         # (a huge scale times a huge offset ...) and keeps NaN out of every query
-        for label, arr in (("reference line x", self.rx), ("reference line y", self.ry),
-                           ("reference line z", self.rz), ("banking", self.bank), ("u", u), ("v", v),
-                           ("grid z", self._zf), ("extent", np.array(self.extent)),
-                           ("reference line normals", np.concatenate([self.nx, self.ny]))):
+        for label, arr in (
+            ("reference line x", self.rx),
+            ("reference line y", self.ry),
+            ("reference line z", self.rz),
+            ("banking", self.bank),
+            ("u", u),
+            ("v", v),
+            ("grid z", self._zf),
+            ("extent", np.array(self.extent)),
+            ("reference line normals", np.concatenate([self.nx, self.ny])),
+        ):
             if not np.all(np.isfinite(arr)):
-                raise InvalidValueError(p, label, "non-finite",
-                                        "overflows after applying the file's scaling and re-positioning "
-                                        "modifiers; check their magnitudes")
-        self._metadata = {"source": str(p), "format": f"OpenCRG {data['format']}",
-                          "u_range": [float(u[0]), float(u[-1])], "v_range": [float(v[0]), float(v[-1])],
-                          "nu": int(nu), "nv": int(v.size), "missing_cells": int(self.missing.sum()),
-                          "grid_nan_mode": gnan, "default_mods": default_mods,
-                          "undefined_cells": 0 if self._undefined is None else int(self._undefined.sum()),
-                          "curved": bool(np.ptp(np.unwrap(phi)) > 1e-12)}
+                raise InvalidValueError(
+                    p,
+                    label,
+                    "non-finite",
+                    "overflows after applying the file's scaling and re-positioning modifiers; check their magnitudes",
+                )
+        self._metadata = {
+            "source": str(p),
+            "format": f"OpenCRG {data['format']}",
+            "u_range": [float(u[0]), float(u[-1])],
+            "v_range": [float(v[0]), float(v[-1])],
+            "nu": int(nu),
+            "nv": int(v.size),
+            "missing_cells": int(self.missing.sum()),
+            "grid_nan_mode": gnan,
+            "default_mods": default_mods,
+            "undefined_cells": 0 if self._undefined is None else int(self._undefined.sum()),
+            "curved": bool(np.ptp(np.unwrap(phi)) > 1e-12),
+        }
 
     # -- protocol ----------------------------------------------------------
     def _outside_uv(self, u: NDArray[np.float64], v: NDArray[np.float64]) -> NDArray[np.bool_]:
         eps = 1e-9
-        inside: NDArray[np.bool_] = (u >= self.u[0] - eps) & (u <= self.u[-1] + eps) & (v >= self.v[0] - eps) & (v <= self.v[-1] + eps)
+        inside: NDArray[np.bool_] = (
+            (u >= self.u[0] - eps) & (u <= self.u[-1] + eps) & (v >= self.v[0] - eps) & (v <= self.v[-1] + eps)
+        )
         return ~inside
 
     def height(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]:
@@ -251,10 +294,13 @@ class CrgRoad(CrgReferenceLine, Road):
             if self.extension == "error":
                 i = int(np.flatnonzero(out.ravel())[0])
                 raise RoadExtentError(
-                    self.name, "point (x, y)", (float(x.ravel()[i]), float(y.ravel()[i])),
+                    self.name,
+                    "point (x, y)",
+                    (float(x.ravel()[i]), float(y.ravel()[i])),
                     f"outside the CRG grid: (u, v) = ({float(u.ravel()[i]):.4g}, {float(v.ravel()[i]):.4g}) m, "
                     f"grid u in [{self.u[0]}, {self.u[-1]}], v in [{self.v[0]}, {self.v[-1]}] m "
-                    f"(x-y bounding box {self.extent}); pass extension='hold' or 'flat'")
+                    f"(x-y bounding box {self.extent}); pass extension='hold' or 'flat'",
+                )
             u = np.clip(u, self.u[0], self.u[-1])
             v = np.clip(v, self.v[0], self.v[-1])
         z, undefined = self._eval_uv(u, v)
@@ -262,10 +308,13 @@ class CrgRoad(CrgReferenceLine, Road):
         if undefined is not None and np.any(undefined & ~out) and self.extension == "error":
             i = int(np.flatnonzero((undefined & ~out).ravel())[0])
             raise RoadExtentError(
-                self.name, "point (x, y)", (float(x.ravel()[i]), float(y.ravel()[i])),
+                self.name,
+                "point (x, y)",
+                (float(x.ravel()[i]), float(y.ravel()[i])),
                 f"on an undefined part of the CRG grid at (u, v) = ({float(u.ravel()[i]):.4g}, "
                 f"{float(v.ravel()[i]):.4g}) m: *missing* cells that GRID_NAN_MODE = 0 keeps undefined; "
-                f"pass extension='hold' (last valid value) or 'flat', or use GRID_NAN_MODE 1 or 2")
+                f"pass extension='hold' (last valid value) or 'flat', or use GRID_NAN_MODE 1 or 2",
+            )
         if self.extension == "flat" and np.any(off):
             z = np.where(off, 0.0 if self._flat_zero else self.flat_level(), z)
         return z
@@ -274,8 +323,10 @@ class CrgRoad(CrgReferenceLine, Road):
         u, v = self.xy_to_uv(x, y)
         return self._outside_uv(u, v)
 
-    def _apply_extent(self, x: NDArray[np.float64], y: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        self.height(x, y)   # raises for points off the grid under the "error" policy
+    def _apply_extent(
+        self, x: NDArray[np.float64], y: NDArray[np.float64]
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        self.height(x, y)  # raises for points off the grid under the "error" policy
         return x, y
 
     def _height(self, x: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -303,8 +354,12 @@ class CrgRoad(CrgReferenceLine, Road):
         undefined ones of GRID_NAN_MODE 0 left out, their count is ``metadata["undefined_cells"]``),
         the reference line's z not included."""
         z = self.z[~np.isnan(self.z)]
-        return {"z_min": float(z.min()), "z_max": float(z.max()), "z_mean": float(z.mean()),
-                "z_rms": float(np.sqrt(np.mean((z - z.mean()) ** 2)))}
+        return {
+            "z_min": float(z.min()),
+            "z_max": float(z.max()),
+            "z_mean": float(z.mean()),
+            "z_rms": float(np.sqrt(np.mean((z - z.mean()) ** 2))),
+        }
 
 
 def load_crg(path: str | Path, extension: str = "error", mu: float = 1.0) -> CrgRoad:

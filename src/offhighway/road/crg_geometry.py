@@ -3,6 +3,7 @@ interpolated along each segment, its re-positioning, and the height on the grid 
 reference line's z and banking.  :class:`CrgReferenceLine` is the part of
 :class:`~offhighway.road.crg.CrgRoad` that holds it (the module doc of :mod:`offhighway.road.crg`
 has the conventions)."""
+
 from __future__ import annotations
 
 import math
@@ -48,6 +49,7 @@ class CrgReferenceLine:
         cosh = np.einsum("ij,ij->i", nodes_t, seg_t[1:])
         self.nx, self.ny = n[:, 0] / cosh, n[:, 1] / cosh
         from scipy.spatial import cKDTree
+
         self._tree = cKDTree(np.stack([self.rx, self.ry], axis=1))
 
     def _transform(self, rot: float, cx: float, cy: float, tx: float, ty: float, dz: float) -> None:
@@ -116,7 +118,9 @@ class CrgReferenceLine:
             best_v[lost] = np.where(np.isfinite(vv), vv, np.inf)
         return best_u.reshape(shape), best_v.reshape(shape)
 
-    def _solve_segment(self, i: NDArray[np.int_], px: NDArray[np.float64], py: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_]]:
+    def _solve_segment(
+        self, i: NDArray[np.int_], px: NDArray[np.float64], py: NDArray[np.float64]
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_]]:
         # P = R(t) + v N(t); R, N linear in t on segment i  ->  cross(P - R(t), N(t)) = 0, quadratic in t
         ax, ay = self.rx[i], self.ry[i]
         bx, by = self.rx[i + 1] - ax, self.ry[i + 1] - ay
@@ -148,7 +152,9 @@ class CrgReferenceLine:
         i, _ = self._node(u)
         return self.phi[i]
 
-    def _eval_uv(self, u: NDArray[np.float64], v: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.bool_] | None]:
+    def _eval_uv(
+        self, u: NDArray[np.float64], v: NDArray[np.float64]
+    ) -> tuple[NDArray[np.float64], NDArray[np.bool_] | None]:
         """Heights [m] at (u, v) inside the grid from the filled grid, and a mask of the points
         whose interpolation uses a cell that GRID_NAN_MODE 0 keeps undefined (None: none)."""
         zr = np.interp(u, self.u, self.rz)
@@ -160,8 +166,14 @@ class CrgReferenceLine:
         return self._eval_uv(u, v)[0]
 
 
-def _bilinear(ug: NDArray[np.float64], vg: NDArray[np.float64], zg: NDArray[np.float64], u: NDArray[np.float64], v: NDArray[np.float64], undefined: NDArray[np.bool_] | None = None
-              ) -> tuple[NDArray[np.float64], NDArray[np.bool_] | None]:
+def _bilinear(
+    ug: NDArray[np.float64],
+    vg: NDArray[np.float64],
+    zg: NDArray[np.float64],
+    u: NDArray[np.float64],
+    v: NDArray[np.float64],
+    undefined: NDArray[np.bool_] | None = None,
+) -> tuple[NDArray[np.float64], NDArray[np.bool_] | None]:
     """Bilinear interpolation of ``zg`` on the grid (ug uniform, vg increasing) at (u, v) in it,
     and (with ``undefined``, a mask of zg's nodes) whether a node of nonzero weight is undefined."""
     su = np.clip((u - ug[0]) / (ug[1] - ug[0]), 0, ug.size - 1)
@@ -173,6 +185,10 @@ def _bilinear(ug: NDArray[np.float64], vg: NDArray[np.float64], zg: NDArray[np.f
     z = w00 * zg[i, j] + w01 * zg[i, j + 1] + w10 * zg[i + 1, j] + w11 * zg[i + 1, j + 1]
     if undefined is None:
         return z, None
-    bad = ((w00 > 0) & undefined[i, j]) | ((w01 > 0) & undefined[i, j + 1]) \
-        | ((w10 > 0) & undefined[i + 1, j]) | ((w11 > 0) & undefined[i + 1, j + 1])
+    bad = (
+        ((w00 > 0) & undefined[i, j])
+        | ((w01 > 0) & undefined[i, j + 1])
+        | ((w10 > 0) & undefined[i + 1, j])
+        | ((w11 > 0) & undefined[i + 1, j + 1])
+    )
     return z, bad

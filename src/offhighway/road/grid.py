@@ -15,6 +15,7 @@ tandem-cam effective road (:func:`offhighway.tire.contact.enveloped_profile`) co
 along the grid's x axis with the contact length at the axle's static load.  Both vehicle
 models read the same layers through the same kernel.
 """
+
 from __future__ import annotations
 
 import math
@@ -56,8 +57,16 @@ class RoadGrid:
 MAX_GRID_CELLS = 50_000_000
 
 
-def sample_road(road: Any, x_min: float, x_max: float, y_min: float, y_max: float,
-                dx: float = 0.01, dy: float = 0.05, max_cells: int = MAX_GRID_CELLS) -> RoadGrid:
+def sample_road(
+    road: Any,
+    x_min: float,
+    x_max: float,
+    y_min: float,
+    y_max: float,
+    dx: float = 0.01,
+    dy: float = 0.05,
+    max_cells: int = MAX_GRID_CELLS,
+) -> RoadGrid:
     """Sample ``road.height`` on a regular grid covering [x_min, x_max] x [y_min, y_max] (inclusive).
 
     Bounds and spacings in m.  Raises :class:`~offhighway.errors.InvalidValueError` for a
@@ -72,23 +81,30 @@ def sample_road(road: Any, x_min: float, x_max: float, y_min: float, y_max: floa
         raise InvalidValueError("<road grid>", "extent", box, "bounds and spacings must be finite [m]")
     x_min, x_max, y_min, y_max, dx, dy = vals
     if not (x_max > x_min and y_max > y_min and dx > 0 and dy > 0):
-        raise InvalidValueError("<road grid>", "extent", box,
-                                "need x_max > x_min, y_max > y_min and positive spacings")
+        raise InvalidValueError("<road grid>", "extent", box, "need x_max > x_min, y_max > y_min and positive spacings")
     # node counts in floating point first: a span of 1e308 m overflows to inf here, not in int()
     fx, fy = _nodes(x_max - x_min, dx), _nodes(y_max - y_min, dy)
     if not fx * fy <= max_cells:
-        raise InvalidValueError("<road grid>", "size (nx, ny)", (fx, fy),
-                                f"{fx * fy:.4g} nodes ({8 * fx * fy / 2**30:.3g} GiB of heights) exceed the "
-                                f"{max_cells:,} of MAX_GRID_CELLS; use a coarser spacing or a smaller area "
-                                f"(box x [{x_min:g}, {x_max:g}], y [{y_min:g}, {y_max:g}] m, dx {dx:g}, dy {dy:g} m)")
+        raise InvalidValueError(
+            "<road grid>",
+            "size (nx, ny)",
+            (fx, fy),
+            f"{fx * fy:.4g} nodes ({8 * fx * fy / 2**30:.3g} GiB of heights) exceed the "
+            f"{max_cells:,} of MAX_GRID_CELLS; use a coarser spacing or a smaller area "
+            f"(box x [{x_min:g}, {x_max:g}], y [{y_min:g}, {y_max:g}] m, dx {dx:g}, dy {dy:g} m)",
+        )
     nx, ny = int(fx), int(fy)
     xs = x_min + dx * np.arange(nx)
     ys = y_min + dy * np.arange(ny)
     X, Y = np.meshgrid(xs, ys, indexing="ij")
     z = np.ascontiguousarray(road.height(X, Y), dtype=float)
     if not np.all(np.isfinite(z)):
-        raise InvalidValueError(getattr(road, "name", "road"), "height", "non-finite",
-                                "the road returned NaN/inf heights inside the driven corridor")
+        raise InvalidValueError(
+            getattr(road, "name", "road"),
+            "height",
+            "non-finite",
+            "the road returned NaN/inf heights inside the driven corridor",
+        )
     mu = float(np.mean(road.friction(xs[:1], ys[:1]))) if hasattr(road, "friction") else 1.0
     return RoadGrid(float(x_min), float(dx), float(y_min), float(dy), z, mu, getattr(road, "name", "road"))
 
@@ -117,8 +133,9 @@ def _catmull_rom(t: float) -> tuple[float, float, float, float, float, float, fl
 
 
 @njit(cache=True)
-def grid_height_normal_s(rhead: NDArray[np.float64], rz: NDArray[np.float64], x: float, y: float
-                         ) -> tuple[float, float, float, float, bool]:
+def grid_height_normal_s(
+    rhead: NDArray[np.float64], rz: NDArray[np.float64], x: float, y: float
+) -> tuple[float, float, float, float, bool]:
     """Height [m], unit normal (nx, ny, nz) and an in-grid flag at (x, y) on a road grid.
 
     Bicubic convolution (Catmull-Rom) through the grid heights: it interpolates the samples,
@@ -131,13 +148,20 @@ def grid_height_normal_s(rhead: NDArray[np.float64], rz: NDArray[np.float64], x:
 
 
 @njit(cache=True, inline="always")
-def grid_height_normal_at(hd: NDArray[np.float64], o_head: int, z: NDArray[np.float64], o_z: int, x: float, y: float
-                          ) -> tuple[float, float, float, float, bool]:
+def grid_height_normal_at(
+    hd: NDArray[np.float64], o_head: int, z: NDArray[np.float64], o_z: int, x: float, y: float
+) -> tuple[float, float, float, float, bool]:
     """:func:`grid_height_normal_s` on flat storage, the form the real-time model's right-hand side
     inlines (no array views): the header's 7 values at ``hd[o_head:]``, the ``nx * ny`` heights
     (C order) at ``z[o_z:]``.  Returns ``(h, nx, ny, nz, ok)``."""
-    x0, dx, nx, y0, dy, ny = hd[o_head], hd[o_head + 1], int(hd[o_head + 2]), hd[o_head + 3], hd[o_head + 4], \
-        int(hd[o_head + 5])
+    x0, dx, nx, y0, dy, ny = (
+        hd[o_head],
+        hd[o_head + 1],
+        int(hd[o_head + 2]),
+        hd[o_head + 3],
+        hd[o_head + 4],
+        int(hd[o_head + 5]),
+    )
     u = (x - x0) / dx
     v = (y - y0) / dy
     ok = (u >= 0.0) and (v >= 0.0) and (u <= nx - 1) and (v <= ny - 1)
@@ -177,8 +201,9 @@ def grid_height_normal_at(hd: NDArray[np.float64], o_head: int, z: NDArray[np.fl
     return h, -gx / nn, -gy / nn, 1.0 / nn, ok
 
 
-def contact_layers(grid: RoadGrid, front_tire: Any, rear_tire: Any, fz_front: float, fz_rear: float,
-                   keep: bool = True) -> NDArray[np.float64]:
+def contact_layers(
+    grid: RoadGrid, front_tire: Any, rear_tire: Any, fz_front: float, fz_rear: float, keep: bool = True
+) -> NDArray[np.float64]:
     """The road heights [m] the front (layer 0) and rear (layer 1) tyres see on ``grid``: shape
     ``(2, nx, ny)``.
 
@@ -217,16 +242,18 @@ _LAYERS = BoundedCache(8, "enveloped layers")
 CACHES = {"enveloped_layers": _LAYERS}
 
 
-def _enveloped_layer(grid: RoadGrid, r0: float, a: float, shift: float, length: float, height: float, order: float,
-                     *, keep: bool = True) -> NDArray[np.float64]:
+def _enveloped_layer(
+    grid: RoadGrid, r0: float, a: float, shift: float, length: float, height: float, order: float, *, keep: bool = True
+) -> NDArray[np.float64]:
     """The enveloped layer, kept for the grid (``keep=False``: a one-off grid, neither looked up nor
     kept, so that it pushes no maneuver's layer out)."""
     key = (float(r0), int(round(shift * a / grid.dx)), float(shift), float(length), float(height), float(order))
     hit: NDArray[np.float64] | None = _LAYERS.get(key, grid) if keep else None
     if hit is not None:
         return hit
-    layer: NDArray[np.float64] = enveloped_profile(grid.z, grid.dx, r0, a, shift=shift, length=length, height=height,
-                                                   order=order)
+    layer: NDArray[np.float64] = enveloped_profile(
+        grid.z, grid.dx, r0, a, shift=shift, length=length, height=height, order=order
+    )
     layer.setflags(write=False)
     kept: NDArray[np.float64] = _LAYERS.put(key, layer, grid) if keep else layer
     return kept

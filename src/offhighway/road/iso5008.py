@@ -15,6 +15,7 @@ The standard's ordinates are licensed by ISO and are NOT bundled.  Two choices:
 * ``iso5008(kind, ordinates="my_track.csv")`` -- the user's own ordinate table
   (CSV or Adams RDF, see :func:`load_ordinates`), labelled ``synthetic: False``.
 """
+
 from __future__ import annotations
 
 import csv
@@ -36,8 +37,8 @@ TRACKS: dict[str, dict[str, Any]] = {
     "smooth": {"length": 100.0, "speed_kmh": 12.0, "Gd_n0": 512e-6, "seed": 5008_1},
     "rough": {"length": 35.0, "speed_kmh": 5.0, "Gd_n0": 4096e-6, "seed": 5008_2},
 }
-SPACING = 0.08   #: ordinate spacing of the synthetic tracks [m]
-N_MIN = 0.1      #: lowest roughness spatial frequency of the synthetic tracks [cycles/m]
+SPACING = 0.08  #: ordinate spacing of the synthetic tracks [m]
+N_MIN = 0.1  #: lowest roughness spatial frequency of the synthetic tracks [cycles/m]
 
 
 def _check_kind(kind: object) -> str:
@@ -47,7 +48,9 @@ def _check_kind(kind: object) -> str:
     return k
 
 
-def synthetic_profile(kind: str) -> tuple[NDArray[np.floating[Any]], NDArray[np.floating[Any]], NDArray[np.floating[Any]]]:
+def synthetic_profile(
+    kind: str,
+) -> tuple[NDArray[np.floating[Any]], NDArray[np.floating[Any]], NDArray[np.floating[Any]]]:
     """(x [m], z_left [m], z_right [m]) of the synthetic stand-in of ``kind``."""
     k = _check_kind(kind)
     spec = TRACKS[k]
@@ -61,16 +64,21 @@ def synthetic_profile(kind: str) -> tuple[NDArray[np.floating[Any]], NDArray[np.
         z = np.fft.irfft(s, n=N) * N
         out.append(np.append(z, z[0]))
     x = np.arange(N + 1) * dx
-    taper = np.clip(np.minimum(x, L - x) / 0.5, 0.0, 1.0)   # level 0.5 m at both ends
+    taper = np.clip(np.minimum(x, L - x) / 0.5, 0.0, 1.0)  # level 0.5 m at both ends
     zl, zr = (z * taper for z in out)
     # put the lowest ordinate at 0 (tracks are built up from a base)
     base = min(zl.min(), zr.min())
     return x, zl - base * taper, zr - base * taper
 
 
-def iso5008(track: str = "smooth", vehicle: Any = None, track_width: float | None = None,
-            ordinates: str | Path | None = None,
-            extension: str = "flat", x0: float = 0.0) -> TrackRoad:
+def iso5008(
+    track: str = "smooth",
+    vehicle: Any = None,
+    track_width: float | None = None,
+    ordinates: str | Path | None = None,
+    extension: str = "flat",
+    x0: float = 0.0,
+) -> TrackRoad:
     """ISO 5008 track ``"smooth"`` (100 m) or ``"rough"`` (35 m) as a :class:`TrackRoad`.
 
     ``track_width`` [m]: spacing of the left and right tracks, default the vehicle's
@@ -86,14 +94,25 @@ def iso5008(track: str = "smooth", vehicle: Any = None, track_width: float | Non
     if ordinates is None:
         x, zl, zr = synthetic_profile(k)
         name = f"iso5008-{k}-SYNTHETIC"
-        meta = {"standard": "ISO 5008 (synthetic stand-in, NOT the standard's ordinates)",
-                "synthetic": True, "track": k, "Gd_n0": TRACKS[k]["Gd_n0"], "spacing": SPACING,
-                "seed": TRACKS[k]["seed"], "default_speed": TRACKS[k]["speed_kmh"] / 3.6}
+        meta = {
+            "standard": "ISO 5008 (synthetic stand-in, NOT the standard's ordinates)",
+            "synthetic": True,
+            "track": k,
+            "Gd_n0": TRACKS[k]["Gd_n0"],
+            "spacing": SPACING,
+            "seed": TRACKS[k]["seed"],
+            "default_speed": TRACKS[k]["speed_kmh"] / 3.6,
+        }
     else:
         x, zl, zr = load_ordinates(ordinates)
         name = f"iso5008-{k}-{Path(ordinates).stem}"
-        meta = {"standard": "ISO 5008 (user ordinates)", "synthetic": False, "track": k,
-                "source": str(ordinates), "default_speed": TRACKS[k]["speed_kmh"] / 3.6}
+        meta = {
+            "standard": "ISO 5008 (user ordinates)",
+            "synthetic": False,
+            "track": k,
+            "source": str(ordinates),
+            "default_speed": TRACKS[k]["speed_kmh"] / 3.6,
+        }
     road = TrackRoad(np.asarray(x) + x0, zl, zr, track=track_width, extension=extension, name=name, metadata=meta)
     meta["statistics"] = road.statistics()
     return road
@@ -110,12 +129,16 @@ def load_ordinates(path: str | Path) -> tuple[NDArray[np.float64], NDArray[np.fl
     p = Path(path)
     if p.suffix.lower() == ".rdf":
         from .rdf import load_rdf
+
         rdf = load_rdf(path)
         return rdf.x, rdf.z_left, rdf.z_right
     p, text = read_road_text(path, "ordinate table", "utf-8")
     try:
-        rows = [(i, r) for i, r in enumerate(csv.reader(text.splitlines()), 1)
-                if r and not r[0].strip().startswith("#") and any(c.strip() for c in r)]
+        rows = [
+            (i, r)
+            for i, r in enumerate(csv.reader(text.splitlines()), 1)
+            if r and not r[0].strip().startswith("#") and any(c.strip() for c in r)
+        ]
     except csv.Error as exc:
         raise FileFormatError(path, "table", None, f"not a CSV table ({exc})") from None
     if not rows:
@@ -127,10 +150,10 @@ def load_ordinates(path: str | Path) -> tuple[NDArray[np.float64], NDArray[np.fl
         c = cell.strip()
         unit = "m"
         if "[" in c and c.endswith("]"):
-            c, unit = c[:c.index("[")].strip(), c[c.index("[") + 1:-1].strip()
+            c, unit = c[: c.index("[")].strip(), c[c.index("[") + 1 : -1].strip()
         try:
             u = parse_unit(unit)
-        except (KeyError, ValueError, ArithmeticError):   # ArithmeticError: a power like mm^-400
+        except (KeyError, ValueError, ArithmeticError):  # ArithmeticError: a power like mm^-400
             raise UnitError(path, f"line {hl}: column {c!r}", unit, "unknown length unit (m, mm, cm, in, ft)") from None
         if u.dim != LENGTH or not (math.isfinite(u.factor) and u.factor > 0):
             raise UnitError(path, f"line {hl}: column {c!r}", unit, "must be a length")
@@ -150,8 +173,9 @@ def load_ordinates(path: str | Path) -> tuple[NDArray[np.float64], NDArray[np.fl
             except ValueError:
                 raise FileFormatError(path, f"line {ln}: {nm}", c.strip(), "not a number") from None
             if not abs(v * factors[len(vals)]) <= MAX_ABS_M:
-                raise InvalidValueError(path, f"line {ln}: {nm}", c.strip(),
-                                        f"must be finite, |value| <= {MAX_ABS_M:g} m")
+                raise InvalidValueError(
+                    path, f"line {ln}: {nm}", c.strip(), f"must be finite, |value| <= {MAX_ABS_M:g} m"
+                )
             vals.append(v)
         data.append(vals)
     if len(data) < 2:

@@ -22,6 +22,7 @@ wavelengths, uncorrelated for wavelengths shorter than about the track width,
 the behaviour of measured roads and of the isotropic-surface model); pass
 ``coherence=`` a callable ``gamma(n)`` (or a number) to use another model.
 """
+
 from __future__ import annotations
 
 import math
@@ -34,18 +35,18 @@ from ..checks import finite_number
 from ..errors import InvalidValueError
 from .tracks import TrackRoad
 
-N0 = 0.1       #: reference spatial frequency [cycles/m]
+N0 = 0.1  #: reference spatial frequency [cycles/m]
 WAVINESS = 2.0  #: ISO 8608 exponent w
 
 #: class letter -> geometric mean Gd(n0) [m^3]
-CLASS_GD = {c: 16e-6 * 4 ** k for k, c in enumerate("ABCDEFGH")}
+CLASS_GD = {c: 16e-6 * 4**k for k, c in enumerate("ABCDEFGH")}
 
 #: most stations of one generated profile (``length / dx`` plus the lead-in): 5 million, 250 km at
 #: the default 5 cm.  Each track is then 40 MB and the FFTs need a few times that; beyond it a
 #: typo in ``length`` or ``dx`` would ask for gigabytes.
 MAX_PROFILE_POINTS = 5_000_000
 #: largest seed :func:`iso8608` accepts (seeds are integers 0 ... 2**63 - 1)
-MAX_SEED = 2 ** 63 - 1
+MAX_SEED = 2**63 - 1
 
 
 def class_limits(road_class: str) -> tuple[float, float, float]:
@@ -79,9 +80,16 @@ def check_class(road_class: object, src: str) -> str:
     return c
 
 
-def random_profile(length: float, dx: float, gd_n0: float, seed: int | None = None, n_min: float = 0.01,
-                   n_max: float | None = None, w: float = WAVINESS, rng: np.random.Generator | None = None
-                   ) -> tuple[NDArray[np.floating[Any]], NDArray[np.float64]]:
+def random_profile(
+    length: float,
+    dx: float,
+    gd_n0: float,
+    seed: int | None = None,
+    n_min: float = 0.01,
+    n_max: float | None = None,
+    w: float = WAVINESS,
+    rng: np.random.Generator | None = None,
+) -> tuple[NDArray[np.floating[Any]], NDArray[np.float64]]:
     """One random profile (x [m], z [m]) with PSD ``gd_n0 (n/n0)^-w`` on [n_min, n_max]."""
     rng = np.random.default_rng(seed) if rng is None else rng
     N = int(round(length / dx))
@@ -91,8 +99,9 @@ def random_profile(length: float, dx: float, gd_n0: float, seed: int | None = No
     return x, np.append(z, z[0])
 
 
-def _spectrum(N: int, dx: float, gd_n0: float, n_min: float, n_max: float | None, w: float,
-              rng: np.random.Generator) -> tuple[NDArray[np.complex128], NDArray[np.floating[Any]]]:
+def _spectrum(
+    N: int, dx: float, gd_n0: float, n_min: float, n_max: float | None, w: float, rng: np.random.Generator
+) -> tuple[NDArray[np.complex128], NDArray[np.floating[Any]]]:
     n = np.fft.rfftfreq(N, dx)
     dn = 1.0 / (N * dx)
     nyq = 0.5 / dx
@@ -107,11 +116,21 @@ def _spectrum(N: int, dx: float, gd_n0: float, n_min: float, n_max: float | None
     return 0.5 * amp * np.exp(1j * phase), n
 
 
-def iso8608(road_class: str = "C", length: float = 200.0, dx: float = 0.05, seed: int | None = 0,
-            track: float | None = None, vehicle: Any = None,
-            coherence: float | Callable[[NDArray[np.floating[Any]]], ArrayLike] | None = None, n_min: float = 0.01,
-            n_max: float | None = 10.0, gd_n0: float | None = None, lead_in: float = 0.0,
-            extension: str = "error", mu: float = 1.0) -> TrackRoad:
+def iso8608(
+    road_class: str = "C",
+    length: float = 200.0,
+    dx: float = 0.05,
+    seed: int | None = 0,
+    track: float | None = None,
+    vehicle: Any = None,
+    coherence: float | Callable[[NDArray[np.floating[Any]]], ArrayLike] | None = None,
+    n_min: float = 0.01,
+    n_max: float | None = 10.0,
+    gd_n0: float | None = None,
+    lead_in: float = 0.0,
+    extension: str = "error",
+    mu: float = 1.0,
+) -> TrackRoad:
     """An ISO 8608 random road of ``road_class`` (A-H) as a :class:`TrackRoad`.
 
     Parameters
@@ -143,14 +162,19 @@ def iso8608(road_class: str = "C", length: float = 200.0, dx: float = 0.05, seed
         raise InvalidValueError(src, "length/dx", (length, dx), "need length/dx >= 16")
     points = (length + lead_in) / dx
     if not points <= MAX_PROFILE_POINTS:
-        raise InvalidValueError(src, "(length + lead_in)/dx", points,
-                                f"at most {MAX_PROFILE_POINTS:,} stations per profile (MAX_PROFILE_POINTS); "
-                                f"use a larger dx or a shorter road")
+        raise InvalidValueError(
+            src,
+            "(length + lead_in)/dx",
+            points,
+            f"at most {MAX_PROFILE_POINTS:,} stations per profile (MAX_PROFILE_POINTS); "
+            f"use a larger dx or a shorter road",
+        )
     if track is None:
         track = float(vehicle.geometry["track_f"]) if vehicle is not None else 1.9
     track = _real(src, "track", track, 0.0, math.inf, "m")
-    if seed is not None and not (isinstance(seed, (int, np.integer)) and not isinstance(seed, bool)
-                                 and 0 <= seed <= MAX_SEED):
+    if seed is not None and not (
+        isinstance(seed, (int, np.integer)) and not isinstance(seed, bool) and 0 <= seed <= MAX_SEED
+    ):
         raise InvalidValueError(src, "seed", seed, f"must be None or an integer from 0 to {MAX_SEED}")
     N = int(round(length / dx))
     rng = np.random.default_rng(seed)
@@ -168,7 +192,7 @@ def iso8608(road_class: str = "C", length: float = 200.0, dx: float = 0.05, seed
             raise InvalidValueError(src, "coherence", coherence, "a constant gamma must be in [0, 1]")
         gamma = np.full_like(n, gv)
         coh_name = f"constant {gv}"
-    spec_r = gamma * spec_l + np.sqrt(1.0 - gamma ** 2) * spec_2
+    spec_r = gamma * spec_l + np.sqrt(1.0 - gamma**2) * spec_2
     zl = np.fft.irfft(spec_l, n=N) * N
     zr = np.fft.irfft(spec_r, n=N) * N
     x = np.arange(N + 1) * dx
@@ -179,10 +203,18 @@ def iso8608(road_class: str = "C", length: float = 200.0, dx: float = 0.05, seed
         x = np.concatenate([np.arange(-int(round(lead_in / dx)), 0) * dx, x])
         pad = np.zeros(x.size - zl.size)
         zl, zr = np.concatenate([pad, zl]), np.concatenate([pad, zr])
-    meta = {"standard": "ISO 8608", "class": c, "Gd_n0": g, "n0": N0, "w": WAVINESS,
-            "seed": seed, "n_band": [n_min, n_max], "coherence": coh_name, "track": track}
-    return TrackRoad(x, zl, zr, track=track, mu=mu, extension=extension,
-                     name=f"iso8608-{c}-seed{seed}", metadata=meta)
+    meta = {
+        "standard": "ISO 8608",
+        "class": c,
+        "Gd_n0": g,
+        "n0": N0,
+        "w": WAVINESS,
+        "seed": seed,
+        "n_band": [n_min, n_max],
+        "coherence": coh_name,
+        "track": track,
+    }
+    return TrackRoad(x, zl, zr, track=track, mu=mu, extension=extension, name=f"iso8608-{c}-seed{seed}", metadata=meta)
 
 
 def _real(src: str, field: str, value: object, low: float, high: float, unit: str, low_open: bool = False) -> float:
@@ -191,9 +223,12 @@ def _real(src: str, field: str, value: object, low: float, high: float, unit: st
     return finite_number(src, field, value, low, high, unit=unit, low_open=low_open)
 
 
-def estimate_psd(z: ArrayLike, dx: float, nperseg: int | None = None) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+def estimate_psd(
+    z: ArrayLike, dx: float, nperseg: int | None = None
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Welch estimate (n [cycles/m], Gd [m^3]) of a profile sampled every ``dx`` m."""
     from scipy.signal import welch
+
     za = np.asarray(z, dtype=float)
     if nperseg is None:
         nperseg = min(za.size, 2 ** int(np.log2(max(za.size // 8, 16))))

@@ -10,6 +10,7 @@ to ``f_end`` [Hz] over ``duration`` [s], constant displacement ``amplitude`` [m]
 fade-in/out of ``fade`` [s].  Instantaneous frequency
 ``f(t) = f_start * (f_end/f_start) ** (t/duration)``.
 """
+
 from __future__ import annotations
 
 import math
@@ -26,9 +27,17 @@ WHEELS = ("fl", "fr", "rl", "rr")
 class SweptSinePosts:
     """Vertical post motion z(t) [m] under the wheels in ``wheels`` (others stay at 0)."""
 
-    def __init__(self, amplitude: float = 0.01, f_start: float = 0.5, f_end: float = 15.0,
-                 duration: float = 60.0, wheels: Sequence[str] = ("fl", "fr"), phase_lr: float = 0.0, fade: float = 1.0,
-                 constant: str = "displacement") -> None:
+    def __init__(
+        self,
+        amplitude: float = 0.01,
+        f_start: float = 0.5,
+        f_end: float = 15.0,
+        duration: float = 60.0,
+        wheels: Sequence[str] = ("fl", "fr"),
+        phase_lr: float = 0.0,
+        fade: float = 1.0,
+        constant: str = "displacement",
+    ) -> None:
         src = "comfort-bench posts"
         if not (amplitude > 0 and math.isfinite(amplitude)):
             raise InvalidValueError(src, "amplitude", amplitude, "must be > 0 (m, m/s or m/s^2 per 'constant')")
@@ -75,6 +84,13 @@ class SweptSinePosts:
         return self._envelope(t) * np.sin(ph)
 
     def describe(self) -> dict[str, Any]:
-        return {"type": "swept-sine posts", "amplitude": self.amplitude, "constant": self.constant,
-                "band": [self.f_start, self.f_end], "duration": self.duration,
-                "wheels": list(self.wheels), "phase_lr": self.phase_lr, "fade": self.fade}
+        return {
+            "type": "swept-sine posts",
+            "amplitude": self.amplitude,
+            "constant": self.constant,
+            "band": [self.f_start, self.f_end],
+            "duration": self.duration,
+            "wheels": list(self.wheels),
+            "phase_lr": self.phase_lr,
+            "fade": self.fade,
+        }

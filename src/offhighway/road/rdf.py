@@ -20,6 +20,7 @@ every number finite, X and heights (after OFFSET and the LENGTH unit) within
 +-:data:`~offhighway.road.base.MAX_ABS_M`, X strictly increasing, MU finite and >= 0,
 ROTATION_ANGLE_XY_PLANE finite.
 """
+
 from __future__ import annotations
 
 import math
@@ -36,9 +37,23 @@ from .base import MAX_ABS_M, RoadExtentError, check_finite_point, read_road_text
 from .base import is_number as _isnum
 from .tracks import TrackRoad
 
-_ALIASES = {"meters": "m", "metre": "m", "metres": "m", "millimeters": "mm", "millimetre": "mm",
-            "millimetres": "mm", "centimeters": "cm", "inches": "in", "feet": "ft",
-            "deg": "deg", "degree": "deg", "degrees": "deg", "rad": "rad", "radian": "rad", "radians": "rad"}
+_ALIASES = {
+    "meters": "m",
+    "metre": "m",
+    "metres": "m",
+    "millimeters": "mm",
+    "millimetre": "mm",
+    "millimetres": "mm",
+    "centimeters": "cm",
+    "inches": "in",
+    "feet": "ft",
+    "deg": "deg",
+    "degree": "deg",
+    "degrees": "deg",
+    "rad": "rad",
+    "radian": "rad",
+    "radians": "rad",
+}
 
 
 def _strip_comment(line: str) -> str:
@@ -56,7 +71,7 @@ def _unit_factor(path: Path, field: str, text: str, dim: Dim) -> float:
     key = _ALIASES.get(text.strip().lower(), text.strip())
     try:
         u = parse_unit(key)
-    except (KeyError, ValueError, ArithmeticError):     # ArithmeticError: a power like mm^-400
+    except (KeyError, ValueError, ArithmeticError):  # ArithmeticError: a power like mm^-400
         raise UnitError(path, field, text, "unknown unit; use e.g. 'meter', 'mm', 'degree', 'radian'") from None
     if u.dim != dim:
         raise UnitError(path, field, text, "wrong dimension for this field")
@@ -90,7 +105,7 @@ def read_rdf(path: str | Path) -> tuple[Path, dict[str, dict[str, tuple[int, str
             blocks.setdefault(block, [])
             continue
         m = re.match(r"\{.*\}$", s)
-        if m:   # column header of a block
+        if m:  # column header of a block
             continue
         if block is not None and "=" not in s:
             blocks[block].append((lineno, s))
@@ -113,18 +128,28 @@ def load_rdf(path: str | Path, track: float = 1.0, extension: str = "error", nam
     """
     p, sections, blocks = read_rdf(path)
     units = sections.get("UNITS", {})
-    lf = _unit_factor(p, f"line {units['LENGTH'][0]}: [UNITS] LENGTH", units["LENGTH"][1], LENGTH) \
-        if "LENGTH" in units else 1.0
-    af = _unit_factor(p, f"line {units['ANGLE'][0]}: [UNITS] ANGLE", units["ANGLE"][1], ANGLE) \
-        if "ANGLE" in units else 1.0
+    lf = (
+        _unit_factor(p, f"line {units['LENGTH'][0]}: [UNITS] LENGTH", units["LENGTH"][1], LENGTH)
+        if "LENGTH" in units
+        else 1.0
+    )
+    af = (
+        _unit_factor(p, f"line {units['ANGLE'][0]}: [UNITS] ANGLE", units["ANGLE"][1], ANGLE)
+        if "ANGLE" in units
+        else 1.0
+    )
     model = sections.get("MODEL", {})
     method = model.get("METHOD", (0, "2D"))
     if method[1].upper() != "2D":
         raise FileFormatError(p, f"line {method[0]}: [MODEL] METHOD", method[1], "only METHOD = '2D' is supported")
     rtype = model.get("ROAD_TYPE", (0, "poly_line"))
     if rtype[1].lower() != "poly_line":
-        raise FileFormatError(p, f"line {rtype[0]}: [MODEL] ROAD_TYPE", rtype[1],
-                              "only ROAD_TYPE = 'poly_line' is supported (use load_crg for 'crg')")
+        raise FileFormatError(
+            p,
+            f"line {rtype[0]}: [MODEL] ROAD_TYPE",
+            rtype[1],
+            "only ROAD_TYPE = 'poly_line' is supported (use load_crg for 'crg')",
+        )
     params = sections.get("PARAMETERS", {})
 
     def num(key: str, default: float) -> tuple[float, int | None]:
@@ -141,15 +166,20 @@ def load_rdf(path: str | Path, track: float = 1.0, extension: str = "error", nam
 
     mu, ln = num("MU", 1.0)
     if mu < 0:
-        raise InvalidValueError(p, f"line {ln}: [PARAMETERS] MU", params["MU"][1],
-                                "friction scaling must be >= 0 (1 = the tyre's own friction)")
+        raise InvalidValueError(
+            p,
+            f"line {ln}: [PARAMETERS] MU",
+            params["MU"][1],
+            "friction scaling must be >= 0 (1 = the tyre's own friction)",
+        )
     offset, ln = num("OFFSET", 0.0)
     offset *= lf
     if not abs(offset) <= MAX_ABS_M:
-        raise InvalidValueError(p, f"line {ln}: [PARAMETERS] OFFSET", params["OFFSET"][1],
-                                f"|OFFSET| must be at most {MAX_ABS_M:g} m")
+        raise InvalidValueError(
+            p, f"line {ln}: [PARAMETERS] OFFSET", params["OFFSET"][1], f"|OFFSET| must be at most {MAX_ABS_M:g} m"
+        )
     rot, _ = num("ROTATION_ANGLE_XY_PLANE", 0.0)
-    rot = math.remainder(rot * af, 2 * math.pi)     # the same direction, in [-pi, pi]
+    rot = math.remainder(rot * af, 2 * math.pi)  # the same direction, in [-pi, pi]
     if "XZ_DATA" not in blocks or not blocks["XZ_DATA"]:
         raise FileFormatError(p, "(XZ_DATA)", None, "missing or empty data block (rows: X Z_LEFT [Z_RIGHT])")
     rows: list[list[float]] = []
@@ -163,35 +193,53 @@ def load_rdf(path: str | Path, track: float = 1.0, extension: str = "error", nam
             bad = next(t for t in toks if not _isnum(t))
             raise FileFormatError(p, f"line {ln}: (XZ_DATA)", bad, "not a number") from None
         if len(vals) not in (2, 3) or (ncol is not None and len(vals) != ncol):
-            raise FileFormatError(p, f"line {ln}: (XZ_DATA)", s,
-                                  f"expected {ncol or '2 or 3'} columns: X Z_LEFT [Z_RIGHT]")
+            raise FileFormatError(
+                p, f"line {ln}: (XZ_DATA)", s, f"expected {ncol or '2 or 3'} columns: X Z_LEFT [Z_RIGHT]"
+            )
         ncol = len(vals)
         for k, (t, v) in enumerate(zip(toks, vals)):
-            si = v * lf + (offset if k else 0.0)      # Python floats: overflow gives inf, no exception
+            si = v * lf + (offset if k else 0.0)  # Python floats: overflow gives inf, no exception
             if not abs(si) <= MAX_ABS_M:
-                raise InvalidValueError(p, f"line {ln}: (XZ_DATA) {names[k]}", t,
-                                        f"must be a finite number with |value| <= {MAX_ABS_M:g} m "
-                                        f"(after the LENGTH unit and OFFSET)")
+                raise InvalidValueError(
+                    p,
+                    f"line {ln}: (XZ_DATA) {names[k]}",
+                    t,
+                    f"must be a finite number with |value| <= {MAX_ABS_M:g} m (after the LENGTH unit and OFFSET)",
+                )
         rows.append(vals)
     if len(rows) < 2:
-        raise FileFormatError(p, f"line {blocks['XZ_DATA'][0][0]}: (XZ_DATA)", len(rows),
-                              "need at least 2 rows X Z_LEFT [Z_RIGHT]")
+        raise FileFormatError(
+            p, f"line {blocks['XZ_DATA'][0][0]}: (XZ_DATA)", len(rows), "need at least 2 rows X Z_LEFT [Z_RIGHT]"
+        )
     data = np.array(rows) * lf
     x = data[:, 0]
     ok = np.diff(x) > 0
     if not np.all(ok):
         i = int(np.flatnonzero(~ok)[0])
         ln = blocks["XZ_DATA"][i + 1][0]
-        raise FileFormatError(p, f"line {ln}: (XZ_DATA) X", rows[i + 1][0],
-                              f"X must increase strictly (previous {rows[i][0]})")
+        raise FileFormatError(
+            p, f"line {ln}: (XZ_DATA) X", rows[i + 1][0], f"X must increase strictly (previous {rows[i][0]})"
+        )
     zl = data[:, 1] + offset
     zr = (data[:, 2] if ncol == 3 else data[:, 1]) + offset
-    road = RdfRoad(x, zl, zr, track=track, mu=mu, extension=extension, name=name or p.stem,
-                   rotation=rot, metadata={"source": str(path), "format": "Adams RDF 2D poly_line",
-                                           "offset": offset, "rotation_angle_xy": rot, "mu": mu})
+    road = RdfRoad(
+        x,
+        zl,
+        zr,
+        track=track,
+        mu=mu,
+        extension=extension,
+        name=name or p.stem,
+        rotation=rot,
+        metadata={
+            "source": str(path),
+            "format": "Adams RDF 2D poly_line",
+            "offset": offset,
+            "rotation_angle_xy": rot,
+            "mu": mu,
+        },
+    )
     return road
-
-
 
 
 class RdfRoad(TrackRoad):
@@ -203,7 +251,9 @@ class RdfRoad(TrackRoad):
         if self.rotation != 0.0:
             self.extent = (-math.inf, math.inf, -math.inf, math.inf)  # checked in road axes
 
-    def _to_road(self, x: NDArray[np.float64], y: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    def _to_road(
+        self, x: NDArray[np.float64], y: NDArray[np.float64]
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         if self.rotation == 0.0:
             return x, y
         c, s = math.cos(self.rotation), math.sin(self.rotation)
@@ -220,13 +270,16 @@ class RdfRoad(TrackRoad):
         if np.any(out):
             if self.extension == "error":
                 i = int(np.flatnonzero(out.ravel())[0])
-                raise RoadExtentError(self.name, "point (x, y)", (float(x.ravel()[i]), float(y.ravel()[i])),
-                                      f"outside the road's extent x_road in [{x0}, {x1}] m "
-                                      f"(road axis rotated {math.degrees(self.rotation)} deg)")
+                raise RoadExtentError(
+                    self.name,
+                    "point (x, y)",
+                    (float(x.ravel()[i]), float(y.ravel()[i])),
+                    f"outside the road's extent x_road in [{x0}, {x1}] m "
+                    f"(road axis rotated {math.degrees(self.rotation)} deg)",
+                )
             if self.extension == "flat":
                 z = np.full(x.shape, self.flat_level())
                 z[~out] = self._height(xr[~out], yr[~out])
                 return z
             xr = np.clip(xr, x0, x1)
         return self._height(xr, yr)
-

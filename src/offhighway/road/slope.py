@@ -41,6 +41,7 @@ side up (the right side downhill); 90 deg: nose up; 180 deg: right side up; 270 
 down.  Its grade and cross slope are ``atan(tan(beta) sin(psi))`` and
 ``atan(tan(beta) cos(psi))``.
 """
+
 from __future__ import annotations
 
 import math
@@ -60,8 +61,7 @@ MAX_SLOPE_DEG = 60.0
 def check_slope_deg(source: str, field: str, value: object) -> float:
     """``value`` [deg] as a float with |value| < :data:`MAX_SLOPE_DEG`, else
     :class:`~offhighway.errors.InvalidValueError` naming ``source`` and ``field``."""
-    return finite_number(source, field, value, -MAX_SLOPE_DEG, MAX_SLOPE_DEG, unit="deg",
-                         low_open=True, high_open=True)
+    return finite_number(source, field, value, -MAX_SLOPE_DEG, MAX_SLOPE_DEG, unit="deg", low_open=True, high_open=True)
 
 
 class SlopedRoad(Road):
@@ -79,9 +79,16 @@ class SlopedRoad(Road):
         the plane everywhere.  Each |value| <= :data:`~offhighway.road.base.MAX_ABS_M`.
     """
 
-    def __init__(self, base: Road, grade: float = 0.0, cross: float = 0.0, name: str | None = None,
-                 metadata: dict[str, Any] | None = None, ramp_start: float = 0.0,
-                 ramp_length: float | None = None) -> None:
+    def __init__(
+        self,
+        base: Road,
+        grade: float = 0.0,
+        cross: float = 0.0,
+        name: str | None = None,
+        metadata: dict[str, Any] | None = None,
+        ramp_start: float = 0.0,
+        ramp_length: float | None = None,
+    ) -> None:
         src = name or "sloped road"
         if not isinstance(base, Road):
             raise InvalidValueError(src, "base", type(base).__name__, "must be a Road (offhighway.road)")
@@ -96,10 +103,18 @@ class SlopedRoad(Road):
         self.slope_x, self.slope_y = math.tan(self.grade), math.tan(self.cross)
         #: start [m] and length [m] of the ramp-in along x (length None: no ramp)
         self.ramp_start = finite_number(src, "ramp_start", ramp_start, -MAX_ABS_M, MAX_ABS_M, unit="m")
-        self.ramp_length = (None if ramp_length is None else
-                            finite_number(src, "ramp_length", ramp_length, 0.0, MAX_ABS_M, unit="m", low_open=True))
-        meta: dict[str, Any] = {"base": base.describe(), "grade_deg": math.degrees(self.grade),
-                "cross_deg": math.degrees(self.cross), "slope_x": self.slope_x, "slope_y": self.slope_y}
+        self.ramp_length = (
+            None
+            if ramp_length is None
+            else finite_number(src, "ramp_length", ramp_length, 0.0, MAX_ABS_M, unit="m", low_open=True)
+        )
+        meta: dict[str, Any] = {
+            "base": base.describe(),
+            "grade_deg": math.degrees(self.grade),
+            "cross_deg": math.degrees(self.cross),
+            "slope_x": self.slope_x,
+            "slope_y": self.slope_y,
+        }
         if self.ramp_length is not None:
             meta.update(ramp_start=self.ramp_start, ramp_length=self.ramp_length)
         meta.update(metadata or {})
@@ -113,11 +128,10 @@ class SlopedRoad(Road):
             return np.ones_like(x), np.zeros_like(x), x
         L = self.ramp_length
         t = np.clip((x - self.ramp_start) / L, 0.0, 1.0)
-        w = t ** 3 * (10.0 + t * (-15.0 + 6.0 * t))
-        dw = 30.0 * t ** 2 * (1.0 - t) ** 2 / L
+        w = t**3 * (10.0 + t * (-15.0 + 6.0 * t))
+        dw = 30.0 * t**2 * (1.0 - t) ** 2 / L
         # the integral of w: L (2.5 t^4 - 3 t^5 + t^6) on the ramp, then x - ramp_start - L / 2
-        big_w = np.where(x > self.ramp_start + L, x - self.ramp_start - 0.5 * L,
-                         L * t ** 4 * (2.5 + t * (-3.0 + t)))
+        big_w = np.where(x > self.ramp_start + L, x - self.ramp_start - 0.5 * L, L * t**4 * (2.5 + t * (-3.0 + t)))
         return w, dw, big_w
 
     def _plane(self, x: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -126,7 +140,9 @@ class SlopedRoad(Road):
         w, _dw, big_w = self.blend(x)
         return big_w * self.slope_x + y * w * self.slope_y
 
-    def _plane_gradient(self, x: NDArray[np.float64], y: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    def _plane_gradient(
+        self, x: NDArray[np.float64], y: NDArray[np.float64]
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """``(dz/dx, dz/dy)`` of the plane (with its ramp) at (x, y)."""
         if self.ramp_length is None:
             return np.full(np.shape(x), self.slope_x), np.full(np.shape(x), self.slope_y)
@@ -137,14 +153,17 @@ class SlopedRoad(Road):
         """Road height z [m] at (x, y) [m]: the base road's plus the plane's."""
         x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
         check_finite_point(self.name, x, y)
-        with np.errstate(over="ignore", invalid="ignore"):     # an overflow is reported below
+        with np.errstate(over="ignore", invalid="ignore"):  # an overflow is reported below
             z = self.base.height(x, y) + self._plane(x, y)
         if not np.all(np.isfinite(z)):
             # finite query points so far out that the plane's height overflows
             i = int(np.flatnonzero(~np.isfinite(z).ravel())[0])
-            raise InvalidValueError(self.name, "point (x, y)", (float(x.ravel()[i]), float(y.ravel()[i])),
-                                    "the sloped road's height overflows there; query points must be "
-                                    "within +-1e300 m")
+            raise InvalidValueError(
+                self.name,
+                "point (x, y)",
+                (float(x.ravel()[i]), float(y.ravel()[i])),
+                "the sloped road's height overflows there; query points must be within +-1e300 m",
+            )
         return z
 
     def _height(self, x: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -177,8 +196,13 @@ class SlopedRoad(Road):
         return dict(self.base.statistics()) if hasattr(self.base, "statistics") else {}
 
 
-def sloped(road: Road, grade_deg: float = 0.0, cross_deg: float = 0.0, ramp_start: float = 0.0,
-           ramp_length: float | None = None) -> SlopedRoad:
+def sloped(
+    road: Road,
+    grade_deg: float = 0.0,
+    cross_deg: float = 0.0,
+    ramp_start: float = 0.0,
+    ramp_length: float | None = None,
+) -> SlopedRoad:
     """``road`` with a constant grade and cross slope under it (:class:`SlopedRoad`).
 
     ``grade_deg`` [deg]: positive rises towards +x; ``cross_deg`` [deg]: positive rises towards
@@ -191,16 +215,22 @@ def sloped(road: Road, grade_deg: float = 0.0, cross_deg: float = 0.0, ramp_star
     return SlopedRoad(road, math.radians(g), math.radians(c), ramp_start=ramp_start, ramp_length=ramp_length)
 
 
-def plane(grade_deg: float = 0.0, cross_deg: float = 0.0, mu: float = 1.0, ramp_start: float = 0.0,
-          ramp_length: float | None = None) -> SlopedRoad:
+def plane(
+    grade_deg: float = 0.0,
+    cross_deg: float = 0.0,
+    mu: float = 1.0,
+    ramp_start: float = 0.0,
+    ramp_length: float | None = None,
+) -> SlopedRoad:
     """The unbounded plane ``z = x tan(grade) + y tan(cross)`` (angles in deg, signs as
     :func:`sloped`), friction scaling ``mu``; with ``ramp_length`` [m] > 0 level before
     ``ramp_start`` [m] and ramping in over ``ramp_length`` (module doc)."""
     src = "plane()"
     g = check_slope_deg(src, "grade_deg", grade_deg)
     c = check_slope_deg(src, "cross_deg", cross_deg)
-    return SlopedRoad(FlatRoad(mu=mu), math.radians(g), math.radians(c), name="plane", ramp_start=ramp_start,
-                      ramp_length=ramp_length)
+    return SlopedRoad(
+        FlatRoad(mu=mu), math.radians(g), math.radians(c), name="plane", ramp_start=ramp_start, ramp_length=ramp_length
+    )
 
 
 def tilt_slopes(beta_deg: float, heading_deg: float) -> tuple[float, float]:
@@ -221,14 +251,19 @@ def tilt_plane(beta_deg: float, heading_deg: float, mu: float = 1.0) -> SlopedRo
     up, 270 nose down; ``beta`` = ``beta_deg`` >= 0 the platform's tilt), friction scaling ``mu``.
     Its metadata names ``beta_deg`` and ``heading_deg``."""
     sx, sy = tilt_slopes(beta_deg, heading_deg)
-    return SlopedRoad(FlatRoad(mu=mu), math.atan(sx), math.atan(sy), name="tilt-plane",
-                      metadata={"beta_deg": float(beta_deg), "heading_deg": float(heading_deg)})
+    return SlopedRoad(
+        FlatRoad(mu=mu),
+        math.atan(sx),
+        math.atan(sy),
+        name="tilt-plane",
+        metadata={"beta_deg": float(beta_deg), "heading_deg": float(heading_deg)},
+    )
 
 
 def _smootherstep(t: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """The quintic blend ``10 t^3 - 15 t^4 + 6 t^5`` of ``t`` clipped to [0, 1] and its derivative in t."""
     t = np.clip(t, 0.0, 1.0)
-    return t ** 3 * (10.0 + t * (-15.0 + 6.0 * t)), 30.0 * t ** 2 * (1.0 - t) ** 2
+    return t**3 * (10.0 + t * (-15.0 + 6.0 * t)), 30.0 * t**2 * (1.0 - t) ** 2
 
 
 class HillRoad(Road):
@@ -257,9 +292,17 @@ class HillRoad(Road):
 
     name = "hill"
 
-    def __init__(self, centre: tuple[float, float] | list[float] = (0.0, 0.0), radius: float = 20.0, slope: float = 0.2, start_angle: float = -math.pi / 2,
-                 ramp_start: float = 5.0, ramp_length: float = 15.0, level_behind: float = 10.0,
-                 mu: float = 1.0) -> None:
+    def __init__(
+        self,
+        centre: tuple[float, float] | list[float] = (0.0, 0.0),
+        radius: float = 20.0,
+        slope: float = 0.2,
+        start_angle: float = -math.pi / 2,
+        ramp_start: float = 5.0,
+        ramp_length: float = 15.0,
+        level_behind: float = 10.0,
+        mu: float = 1.0,
+    ) -> None:
         src = "hill road"
         limit = math.radians(MAX_SLOPE_DEG)
         self.xc = finite_number(src, "centre[0]", centre[0], -MAX_ABS_M, MAX_ABS_M, unit="m")
@@ -273,16 +316,25 @@ class HillRoad(Road):
         lap = 2 * math.pi * self.radius
         need = self.ramp_start + 2 * self.ramp_length + self.level_behind
         if not need < lap:
-            raise InvalidValueError(src, "ramp_start + 2 ramp_length + level_behind", need,
-                                    f"must be shorter than the contour's length 2 pi radius = {lap:.4g} m")
+            raise InvalidValueError(
+                src,
+                "ramp_start + 2 ramp_length + level_behind",
+                need,
+                f"must be shorter than the contour's length 2 pi radius = {lap:.4g} m",
+            )
         super().__init__(mu=mu)
         #: dz/dr [m/m] on the full slope (negative for a hill rising towards its centre)
         self.tan_slope = math.tan(self.slope)
-        self._metadata = {"centre": [self.xc, self.yc], "radius": self.radius, "slope_deg": math.degrees(self.slope),
-                          "start_angle_deg": math.degrees(self.start_angle), "ramp_start": self.ramp_start,
-                          "ramp_length": self.ramp_length, "level_behind": self.level_behind,
-                          "full_slope_arc": [self.ramp_start + self.ramp_length,
-                                             lap - self.level_behind - self.ramp_length]}
+        self._metadata = {
+            "centre": [self.xc, self.yc],
+            "radius": self.radius,
+            "slope_deg": math.degrees(self.slope),
+            "start_angle_deg": math.degrees(self.start_angle),
+            "ramp_start": self.ramp_start,
+            "ramp_length": self.ramp_length,
+            "level_behind": self.level_behind,
+            "full_slope_arc": [self.ramp_start + self.ramp_length, lap - self.level_behind - self.ramp_length],
+        }
 
     def contour_arc(self, x: ArrayLike, y: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """Arc length ``u`` [m] along the contour (counter-clockwise from the start point, in
@@ -311,9 +363,9 @@ class HillRoad(Road):
         u, r = self.contour_arc(x, y)
         w, dw = self.blend(u)
         rs = np.maximum(r, 1e-12)
-        ex, ey = (x - self.xc) / rs, (y - self.yc) / rs          # radial unit vector
+        ex, ey = (x - self.xc) / rs, (y - self.yc) / rs  # radial unit vector
         dz_dr = -w * self.tan_slope
-        dz_dt = self.tan_slope * (self.radius - r) * dw * self.radius / rs   # (1/r) dz/dtheta
+        dz_dt = self.tan_slope * (self.radius - r) * dw * self.radius / rs  # (1/r) dz/dtheta
         gx = np.where(r > 1e-12, dz_dr * ex - dz_dt * ey, 0.0)
         gy = np.where(r > 1e-12, dz_dr * ey + dz_dt * ex, 0.0)
         n = np.stack([-gx, -gy, np.ones_like(gx)], axis=-1)
@@ -321,8 +373,15 @@ class HillRoad(Road):
         return unit
 
 
-def hill(radius: float = 20.0, slope_deg: float = 12.0, centre: tuple[float, float] | None = None, ramp_start: float = 5.0,
-         ramp_length: float = 15.0, level_behind: float = 10.0, mu: float = 1.0) -> HillRoad:
+def hill(
+    radius: float = 20.0,
+    slope_deg: float = 12.0,
+    centre: tuple[float, float] | None = None,
+    ramp_start: float = 5.0,
+    ramp_length: float = 15.0,
+    level_behind: float = 10.0,
+    mu: float = 1.0,
+) -> HillRoad:
     """The conical hill of :class:`HillRoad` (``slope_deg`` [deg], positive rising towards the
     centre) whose contour of ``radius`` [m] passes through the origin heading +x when driven
     counter-clockwise: ``centre`` defaults to ``(0, radius)``, the start point is the origin."""

@@ -38,6 +38,7 @@ A malformed spec raises :class:`~offhighway.errors.InvalidValueError` with sourc
 ``"<argument>"``, naming the spec, the part that is wrong and what would be valid.  A file
 that cannot be read raises the reader's error, naming the file path.
 """
+
 from __future__ import annotations
 
 import math
@@ -61,13 +62,15 @@ MIN_SPEC_LENGTH_M = 1.0
 MIN_SPEC_DX_M, MAX_SPEC_DX_M = 0.001, 1.0
 
 #: the grammar in one line, for messages and help texts
-SPEC_SYNTAX = ("a .crg/.rdf file, flat, bump, iso5008[:smooth|rough] or "
-               "iso8608[:CLASS[:SEED]][:length=M][:dx=M] (CLASS A-H, SEED 0 ... 2**63-1, "
-               f"length {MIN_SPEC_LENGTH_M:g} ... {MAX_SPEC_LENGTH_M:g} m, "
-               f"dx {MIN_SPEC_DX_M:g} ... {MAX_SPEC_DX_M:g} m), each optionally followed by "
-               f":grade=DEG and/or :cross=DEG (|angle| < {MAX_SLOPE_DEG:g} deg) and then "
-               f":ramp=M[:ramp_x=M] (ramp-in length and start); or "
-               f"tilt:beta=DEG[:heading=DEG] (beta 0 ... <{MAX_SLOPE_DEG:g}, heading 0 ... <360 deg)")
+SPEC_SYNTAX = (
+    "a .crg/.rdf file, flat, bump, iso5008[:smooth|rough] or "
+    "iso8608[:CLASS[:SEED]][:length=M][:dx=M] (CLASS A-H, SEED 0 ... 2**63-1, "
+    f"length {MIN_SPEC_LENGTH_M:g} ... {MAX_SPEC_LENGTH_M:g} m, "
+    f"dx {MIN_SPEC_DX_M:g} ... {MAX_SPEC_DX_M:g} m), each optionally followed by "
+    f":grade=DEG and/or :cross=DEG (|angle| < {MAX_SLOPE_DEG:g} deg) and then "
+    f":ramp=M[:ramp_x=M] (ramp-in length and start); or "
+    f"tilt:beta=DEG[:heading=DEG] (beta 0 ... <{MAX_SLOPE_DEG:g}, heading 0 ... <360 deg)"
+)
 
 _SRC = "<argument>"
 _GENERATORS = ("flat", "bump", "iso5008", "iso8608", "tilt")
@@ -79,8 +82,9 @@ def _fail(spec: object, part: str, value: object, reason: str) -> InvalidValueEr
     return InvalidValueError(_SRC, f"road spec {spec!r}: {part}", value, f"{reason}; valid: {SPEC_SYNTAX}")
 
 
-def _number(spec: object, part: str, text: object, low: float | None, high: float | None, unit: str,
-            **bounds: bool) -> float:
+def _number(
+    spec: object, part: str, text: object, low: float | None, high: float | None, unit: str, **bounds: bool
+) -> float:
     """A number option within ``low`` ... ``high`` [``unit``] (``bounds``: ``low_open``,
     ``high_open`` of :func:`~offhighway.checks.finite_number`), else the spec's typed error."""
     try:
@@ -103,8 +107,9 @@ def _road_class(spec: object, text: str) -> str:
         raise _fail(spec, "CLASS", text, exc.reason) from None
 
 
-def _angle(spec: object, part: str, text: str, low: float = -MAX_SLOPE_DEG, high: float = MAX_SLOPE_DEG,
-           low_open: bool = True) -> float:
+def _angle(
+    spec: object, part: str, text: str, low: float = -MAX_SLOPE_DEG, high: float = MAX_SLOPE_DEG, low_open: bool = True
+) -> float:
     """An angle option [deg] as radians, bounded (upper bound open)."""
     return math.radians(_number(spec, part, text, low, high, "deg", low_open=low_open, high_open=True))
 
@@ -137,8 +142,12 @@ def _split_slope(spec: object, parts: list[str]) -> tuple[list[str], dict[str, f
     if not found:
         return parts, {}
     if "grade" not in found and "cross" not in found:
-        raise _fail(spec, "option", ":".join(f"{k}={v}" for k, v in found.items()),
-                    "ramp and ramp_x need a grade=DEG or cross=DEG to ramp in")
+        raise _fail(
+            spec,
+            "option",
+            ":".join(f"{k}={v}" for k, v in found.items()),
+            "ramp and ramp_x need a grade=DEG or cross=DEG to ramp in",
+        )
     if "ramp_x" in found and "ramp" not in found:
         raise _fail(spec, "option", f"ramp_x={found['ramp_x']}", "ramp_x needs the ramp length ramp=M")
     out = {"grade": found.get("grade", 0.0), "cross": found.get("cross", 0.0)}
@@ -163,8 +172,13 @@ def _tilt(spec: object, rest: list[str]) -> tuple[str, dict[str, Any]]:
     for part in rest:
         kv = _key_value(part)
         if kv is None or kv[0] not in ("beta", "heading"):
-            raise _fail(spec, "option", part, "tilt takes beta=DEG and heading=DEG (a plane with a grade and "
-                                              "a cross slope is flat:grade=DEG:cross=DEG)")
+            raise _fail(
+                spec,
+                "option",
+                part,
+                "tilt takes beta=DEG and heading=DEG (a plane with a grade and "
+                "a cross slope is flat:grade=DEG:cross=DEG)",
+            )
         key, value = kv
         if key in args:
             raise _fail(spec, "option", part, f"{key} given twice")
@@ -230,8 +244,9 @@ def _generated(spec: object, head: str, rest: list[str]) -> tuple[str, dict[str,
             if key == "class":
                 key = "road_class"
             if key not in args:
-                raise _fail(spec, "option", part, "unknown; iso8608 options are class, seed, length, dx "
-                                                  "(then grade, cross)")
+                raise _fail(
+                    spec, "option", part, "unknown; iso8608 options are class, seed, length, dx (then grade, cross)"
+                )
         elif k < len(positional) and not any("=" in q for q in rest[:k]):
             key, value = positional[k], part
         else:
@@ -249,8 +264,12 @@ def _generated(spec: object, head: str, rest: list[str]) -> tuple[str, dict[str,
             args[key] = _number(spec, "dx", value, MIN_SPEC_DX_M, MAX_SPEC_DX_M, "m")
     points = args["length"] / args["dx"]
     if not 16 <= points <= MAX_PROFILE_POINTS:
-        raise _fail(spec, "length/dx", (args["length"], args["dx"]),
-                    f"{points:.4g} stations; need 16 ... {MAX_PROFILE_POINTS:,}")
+        raise _fail(
+            spec,
+            "length/dx",
+            (args["length"], args["dx"]),
+            f"{points:.4g} stations; need 16 ... {MAX_PROFILE_POINTS:,}",
+        )
     return "iso8608", args
 
 
@@ -260,7 +279,7 @@ def with_path(spec: str, path: object) -> str:
     kind, args = parse_spec(spec)
     if kind != "file":
         raise _fail(spec, "spec", spec, "is not a road file spec")
-    tail = spec.split(":")[len(args["path"].split(":")):]
+    tail = spec.split(":")[len(args["path"].split(":")) :]
     return ":".join([str(path)] + tail)
 
 
@@ -274,6 +293,7 @@ def from_spec(spec: object, **kw: Any) -> Road:
     from .iso8608 import iso8608
     from .tracks import bump
     from .slope import SlopedRoad, tilt_plane
+
     kind, args = parse_spec(spec)
     if kind == "file":
         road = load(args["path"], **kw)
@@ -291,7 +311,6 @@ def from_spec(spec: object, **kw: Any) -> Road:
         road = iso8608(args["road_class"], length=args["length"], dx=args["dx"], seed=args["seed"])
     if "grade" in args:
         if "ramp" in args:
-            return SlopedRoad(road, args["grade"], args["cross"], ramp_start=args["ramp_x"],
-                              ramp_length=args["ramp"])
+            return SlopedRoad(road, args["grade"], args["cross"], ramp_start=args["ramp_x"], ramp_length=args["ramp"])
         return SlopedRoad(road, args["grade"], args["cross"])
     return road

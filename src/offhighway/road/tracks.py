@@ -11,6 +11,7 @@ TrackRoads.
 :class:`BumpRoad` is a flat road with one obstacle on the left or right wheel
 track: half-sine, trapezoid or rectangular cleat.
 """
+
 from __future__ import annotations
 
 import math
@@ -37,9 +38,17 @@ class TrackRoad(Road):
 
     name = "tracks"
 
-    def __init__(self, x: ArrayLike, z_left: ArrayLike, z_right: ArrayLike | None = None, track: float = 1.0,
-                 mu: float = 1.0, extension: str = "error", name: str | None = None,
-                 metadata: dict[str, Any] | None = None) -> None:
+    def __init__(
+        self,
+        x: ArrayLike,
+        z_left: ArrayLike,
+        z_right: ArrayLike | None = None,
+        track: float = 1.0,
+        mu: float = 1.0,
+        extension: str = "error",
+        name: str | None = None,
+        metadata: dict[str, Any] | None = None,
+    ) -> None:
         x = np.asarray(x, dtype=float)
         zl = np.asarray(z_left, dtype=float)
         zr = zl if z_right is None else np.asarray(z_right, dtype=float)
@@ -47,20 +56,23 @@ class TrackRoad(Road):
         if name:
             self.name = name
         if x.ndim != 1 or x.size < 2 or zl.shape != x.shape or zr.shape != x.shape:
-            raise InvalidValueError(src, "x/z_left/z_right", (x.shape, zl.shape, zr.shape),
-                                    "need 1-D arrays of one length >= 2")
+            raise InvalidValueError(
+                src, "x/z_left/z_right", (x.shape, zl.shape, zr.shape), "need 1-D arrays of one length >= 2"
+            )
         # |values| <= MAX_ABS_M keeps every interpolation below finite (no inf - inf)
         for nm, a in (("x", x), ("z_left", zl), ("z_right", zr)):
-            bad = ~(np.abs(a) <= MAX_ABS_M)          # also true for NaN
+            bad = ~(np.abs(a) <= MAX_ABS_M)  # also true for NaN
             if np.any(bad):
                 i = int(np.flatnonzero(bad)[0])
-                raise InvalidValueError(src, f"{nm}[{i}]", float(a[i]),
-                                        f"must be finite with |value| <= {MAX_ABS_M:g} m")
+                raise InvalidValueError(
+                    src, f"{nm}[{i}]", float(a[i]), f"must be finite with |value| <= {MAX_ABS_M:g} m"
+                )
         step_ok = np.diff(x) > 0
         if not np.all(step_ok):
             i = int(np.flatnonzero(~step_ok)[0])
-            raise InvalidValueError(src, f"x[{i + 1}]", float(x[i + 1]),
-                                    f"stations must increase strictly (previous {x[i]})")
+            raise InvalidValueError(
+                src, f"x[{i + 1}]", float(x[i + 1]), f"stations must increase strictly (previous {x[i]})"
+            )
         try:
             track = float(track)
         except (TypeError, ValueError):
@@ -96,10 +108,19 @@ class TrackRoad(Road):
         out: dict[str, Any] = {"length": float(self.x[-1] - self.x[0]), "dx": float(np.median(np.diff(self.x)))}
         for side, z in (("left", self.z_left), ("right", self.z_right)):
             zc = z - z.mean()
-            out[side] = {"mean": float(z.mean()), "rms": float(np.sqrt(np.mean(zc ** 2))),
-                         "min": float(z.min()), "max": float(z.max()), "peak_to_peak": float(np.ptp(z))}
+            out[side] = {
+                "mean": float(z.mean()),
+                "rms": float(np.sqrt(np.mean(zc**2))),
+                "min": float(z.min()),
+                "max": float(z.max()),
+                "peak_to_peak": float(np.ptp(z)),
+            }
         if self.x.size > 8:
-            c = np.corrcoef(self.z_left, self.z_right)[0, 1] if np.std(self.z_left) > 0 and np.std(self.z_right) > 0 else 1.0
+            c = (
+                np.corrcoef(self.z_left, self.z_right)[0, 1]
+                if np.std(self.z_left) > 0 and np.std(self.z_right) > 0
+                else 1.0
+            )
             out["left_right_correlation"] = float(c)
         return out
 
@@ -125,9 +146,18 @@ class BumpRoad(Road):
 
     name = "bump"
 
-    def __init__(self, side: str = "left", shape: str = "half-sine", height: float = 0.05,
-                 length: float = 0.5, width: float = 0.5, x0: float = 5.0, track: float = 1.9,
-                 ramp: float | None = None, mu: float = 1.0) -> None:
+    def __init__(
+        self,
+        side: str = "left",
+        shape: str = "half-sine",
+        height: float = 0.05,
+        length: float = 0.5,
+        width: float = 0.5,
+        x0: float = 5.0,
+        track: float = 1.9,
+        ramp: float | None = None,
+        mu: float = 1.0,
+    ) -> None:
         src = "bump()"
         if side not in ("left", "right"):
             raise InvalidValueError(src, "side", side, "must be 'left' or 'right'")
@@ -148,8 +178,15 @@ class BumpRoad(Road):
         self.x0, self.track, self.ramp = float(x0), float(track), float(ramp)
         self.y_center = (0.5 if side == "left" else -0.5) * self.track
         self.name = f"bump-{shape}-{side}"
-        self._metadata = {"side": side, "shape": shape, "height": self.h, "length": self.length,
-                          "width": self.width, "x0": self.x0, "y_center": self.y_center}
+        self._metadata = {
+            "side": side,
+            "shape": shape,
+            "height": self.h,
+            "length": self.length,
+            "width": self.width,
+            "x0": self.x0,
+            "y_center": self.y_center,
+        }
 
     def longitudinal(self, x: ArrayLike) -> NDArray[np.float64]:
         """Obstacle profile [m] along x on its track centre line."""
@@ -170,12 +207,22 @@ class BumpRoad(Road):
         return np.where(on_track, self.longitudinal(x), 0.0)
 
 
-def bump(side: str = "left", shape: str = "half-sine", height: float = 0.05, length: float = 0.5,
-         width: float = 0.5, x0: float = 5.0, track: float | None = None, vehicle: Any = None,
-         ramp: float | None = None, mu: float = 1.0) -> BumpRoad:
+def bump(
+    side: str = "left",
+    shape: str = "half-sine",
+    height: float = 0.05,
+    length: float = 0.5,
+    width: float = 0.5,
+    x0: float = 5.0,
+    track: float | None = None,
+    vehicle: Any = None,
+    ramp: float | None = None,
+    mu: float = 1.0,
+) -> BumpRoad:
     """A one-sided obstacle (see :class:`BumpRoad`); ``track`` [m] defaults to the
     vehicle's front track (or 1.9 m without a vehicle).  Heights/lengths in m."""
     if track is None:
         track = float(vehicle.geometry["track_f"]) if vehicle is not None else 1.9
-    return BumpRoad(side=side, shape=shape, height=height, length=length, width=width, x0=x0,
-                    track=track, ramp=ramp, mu=mu)
+    return BumpRoad(
+        side=side, shape=shape, height=height, length=length, width=width, x0=x0, track=track, ramp=ramp, mu=mu
+    )

@@ -11,6 +11,7 @@ Dask distributed evaluates the real-time model.
 
 The study file's reference: ``docs/studies.md``.
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -27,26 +28,32 @@ class Study:
         self.spec = spec
         self.storage = storage or spec.default_storage()
 
-    def run(self, trials: int | None = None, workers: int | None = None, scheduler: str | None = None,
-            progress: bool = True) -> dict:
+    def run(
+        self, trials: int | None = None, workers: int | None = None, scheduler: str | None = None, progress: bool = True
+    ) -> dict:
         """Run or resume until ``trials`` trials are finished (see :func:`.engine.run_study`)."""
         from .engine import run_study
-        return run_study(self.spec, storage=self.storage, trials=trials, workers=workers, scheduler=scheduler,
-                         progress=progress)
+
+        return run_study(
+            self.spec, storage=self.storage, trials=trials, workers=workers, scheduler=scheduler, progress=progress
+        )
 
     def optuna_study(self):
         """The underlying :class:`optuna.Study` (for ``optuna-dashboard`` users and scripts)."""
         from .engine import open_study
+
         return open_study(self.spec, self.storage, create=False)
 
     def trials(self) -> list:
         """Every trial as a :class:`~offhighway.study.rows.TrialRow`."""
         from .engine import trial_rows
+
         return trial_rows(self.optuna_study(), self.spec)
 
     def pareto(self) -> list:
         """The feasible Pareto designs (rows), the knee point first."""
         from .engine import feasible_pareto
+
         return feasible_pareto(self.trials(), self.spec)
 
     def trials_frame(self):
@@ -55,12 +62,14 @@ class Study:
         constraint's physical quantity ``name [unit]`` and its margin (positive: met), feasible,
         failure, duration [s] (stored units: SI, or the vehicle file's for its keys)."""
         from .outputs import trials_frame
+
         return trials_frame(self.spec, self.storage)
 
     def pareto_frame(self):
         """:meth:`pareto` as a :class:`pandas.DataFrame` (the columns of :meth:`trials_frame`
         and ``knee``), the knee point first."""
         from .outputs import pareto_frame
+
         return pareto_frame(self.spec, self.storage)
 
     def report(self, out: str | Path, display_units=None) -> Path:
@@ -68,11 +77,13 @@ class Study:
         units by dimension (default :data:`~offhighway.study.report.DISPLAY_UNITS`: bar, l, mm^2,
         mm, deg; ``{}``: as stored); ``trials.csv`` keeps the stored units."""
         from .outputs import write_report
+
         return write_report(self.spec, out, self.storage, display_units=display_units)
 
     def best(self, out: str | Path, trial: int | None = None) -> Path:
         """Write the chosen design (``trial``, else the knee point) as a vehicle file."""
         from .outputs import write_best
+
         return write_best(self.spec, out, self.storage, trial)
 
 
@@ -84,4 +95,5 @@ def load(path: str | Path, storage: str | None = None) -> Study:
 def from_storage(storage: str, study_name: str | None = None) -> Study:
     """A study from its storage alone (the study file's data is stored with it)."""
     from .engine import spec_from_storage
+
     return Study(spec_from_storage(storage, study_name), storage)

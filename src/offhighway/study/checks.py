@@ -1,6 +1,7 @@
 """Checks of a study against its base vehicle, before any trial runs: every variable names a
 key the vehicle file has (and accepts the bounds' values), every scenario builds, every metric
 reads channels the model returns.  Each failure is a typed error naming the study file's field."""
+
 from __future__ import annotations
 
 from ..channels import has_strut, standard_channels
@@ -18,18 +19,27 @@ def check_spec(spec: StudySpec, ctx) -> None:
         except InvalidValueError as exc:
             raise InvalidValueError(spec.source, f"variables[{i}].path", var.path, exc.reason) from None
         if var.component is None and (isinstance(value, (dict, list)) or isinstance(value, bool)):
-            raise InvalidValueError(spec.source, f"variables[{i}].path", var.path,
-                                    "names a table or a vector; give a scalar key (a vector component as .x/.y/.z)")
+            raise InvalidValueError(
+                spec.source,
+                f"variables[{i}].path",
+                var.path,
+                "names a table or a vector; give a scalar key (a vector component as .x/.y/.z)",
+            )
     for i, var in enumerate(spec.variables):
-        picks = ((("low", var.low), ("high", var.high)) if var.choices is None else
-                 tuple((f"choices[{j}]", c) for j, c in enumerate(var.choices)))
+        picks = (
+            (("low", var.low), ("high", var.high))
+            if var.choices is None
+            else tuple((f"choices[{j}]", c) for j, c in enumerate(var.choices))
+        )
         for label, value in picks:
             try:
-                ctx.vehicle(design_changes(base, spec.variables, {var.name: value}, source=spec.source),
-                            spec.load_cases[0])
+                ctx.vehicle(
+                    design_changes(base, spec.variables, {var.name: value}, source=spec.source), spec.load_cases[0]
+                )
             except (InputError, ValueError, TypeError) as exc:
-                raise InvalidValueError(spec.source, f"variables[{i}].{label}", value,
-                                        f"the vehicle does not accept it: {exc}") from None
+                raise InvalidValueError(
+                    spec.source, f"variables[{i}].{label}", value, f"the vehicle does not accept it: {exc}"
+                ) from None
     channels = set(standard_channels(strut=has_strut(base)))
     for kind, crits in (("objectives", spec.objectives), ("constraints", spec.constraints)):
         for i, crit in enumerate(crits):

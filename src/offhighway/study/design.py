@@ -6,6 +6,7 @@ keys, their checks and their messages are :mod:`offhighway.vehicle.changes`'s.  
 vehicle is :meth:`Vehicle.with_changes <offhighway.vehicle.model.Vehicle.with_changes>` of them,
 built and validated exactly as a vehicle file is.
 """
+
 from __future__ import annotations
 
 from typing import Any, Mapping
@@ -28,8 +29,9 @@ def base_value(vehicle, variable, source: str = "<study>"):
     value = _value(vehicle, variable.key, source, variable.name)
     if variable.component is not None:
         if not isinstance(value, list) or len(value) != 3:
-            raise InvalidValueError(source, f"variables.{variable.name}", variable.path,
-                                    f"{variable.key} is not a 3-vector")
+            raise InvalidValueError(
+                source, f"variables.{variable.name}", variable.path, f"{variable.key} is not a 3-vector"
+            )
         return float(value[variable.component])
     return value
 
@@ -64,4 +66,5 @@ def design_file_data(vehicle, changes: Mapping[str, Any]) -> dict:
     coefficients in its ``[tire.<axle>]`` tables), tyre paths absolute (it may be written
     anywhere)."""
     from ..vehicle.variants import file_data
+
     return file_data(vehicle.with_changes(changes))

@@ -15,6 +15,7 @@ is finished, or when a write finds it finished by another driver; from then on i
 database again.  What a sampler may see late is only another driver's failing of a trial this
 driver still holds as running.
 """
+
 from __future__ import annotations
 
 import copy
@@ -37,14 +38,26 @@ def fits_this_optuna() -> bool:
     except ImportError:
         return False
     from sqlalchemy import orm
-    orm.configure_mappers()             # the trial's relationships are back-references of others
+
+    orm.configure_mappers()  # the trial's relationships are back-references of others
     info = _StudyInfo()
-    return (all(hasattr(info, a) for a in ("trials", "unfinished_trial_ids", "last_finished_trial_id"))
-            and all(hasattr(_CachedStorage, a) for a in ("_add_trials_to_cache", "_read_trials_from_remote_storage"))
-            and hasattr(RDBStorage, "_build_frozen_trial_from_trial_model")
-            and all(hasattr(models.TrialModel, a) for a in ("trial_id", "study_id", "params", "values",
-                                                             "user_attributes", "system_attributes",
-                                                             "intermediate_values")))
+    return (
+        all(hasattr(info, a) for a in ("trials", "unfinished_trial_ids", "last_finished_trial_id"))
+        and all(hasattr(_CachedStorage, a) for a in ("_add_trials_to_cache", "_read_trials_from_remote_storage"))
+        and hasattr(RDBStorage, "_build_frozen_trial_from_trial_model")
+        and all(
+            hasattr(models.TrialModel, a)
+            for a in (
+                "trial_id",
+                "study_id",
+                "params",
+                "values",
+                "user_attributes",
+                "system_attributes",
+                "intermediate_values",
+            )
+        )
+    )
 
 
 class DriverStorage(_CachedStorage):
@@ -94,7 +107,7 @@ class DriverStorage(_CachedStorage):
 
     def create_new_trial(self, study_id: int, template_trial: FrozenTrial | None = None) -> int:
         trial_id = super().create_new_trial(study_id, template_trial)
-        if template_trial is None:          # an ask's new trial: RUNNING, this driver's
+        if template_trial is None:  # an ask's new trial: RUNNING, this driver's
             with self._lock:
                 _sid, number = self._trial_id_to_study_id_and_number[trial_id]
                 self._held[trial_id] = self._studies[study_id].trials[number]
@@ -107,7 +120,7 @@ class DriverStorage(_CachedStorage):
             self._release(trial_id)
             raise
         if state == TrialState.RUNNING:
-            if changed:                     # a waiting trial popped by this driver's ask
+            if changed:  # a waiting trial popped by this driver's ask
                 trial = self._backend.get_trial(trial_id)
                 study_id, _number = self._trial_id_to_study_id_and_number[trial_id]
                 self._hold(study_id, trial)
@@ -119,20 +132,35 @@ class DriverStorage(_CachedStorage):
         def update(t: FrozenTrial) -> None:
             t.params[param_name] = distribution.to_external_repr(param_value_internal)
             t.distributions[param_name] = distribution
-        self._written(trial_id, lambda: super(DriverStorage, self).set_trial_param(
-            trial_id, param_name, param_value_internal, distribution), update)
+
+        self._written(
+            trial_id,
+            lambda: super(DriverStorage, self).set_trial_param(
+                trial_id, param_name, param_value_internal, distribution
+            ),
+            update,
+        )
 
     def set_trial_user_attr(self, trial_id: int, key: str, value: Any) -> None:
-        self._written(trial_id, lambda: self._backend.set_trial_user_attr(trial_id, key=key, value=value),
-                      lambda t: t.user_attrs.__setitem__(key, json.loads(json.dumps(value))))
+        self._written(
+            trial_id,
+            lambda: self._backend.set_trial_user_attr(trial_id, key=key, value=value),
+            lambda t: t.user_attrs.__setitem__(key, json.loads(json.dumps(value))),
+        )
 
     def set_trial_system_attr(self, trial_id: int, key: str, value: Any) -> None:
-        self._written(trial_id, lambda: self._backend.set_trial_system_attr(trial_id, key=key, value=value),
-                      lambda t: t.system_attrs.__setitem__(key, json.loads(json.dumps(value))))
+        self._written(
+            trial_id,
+            lambda: self._backend.set_trial_system_attr(trial_id, key=key, value=value),
+            lambda t: t.system_attrs.__setitem__(key, json.loads(json.dumps(value))),
+        )
 
     def set_trial_intermediate_value(self, trial_id: int, step: int, intermediate_value: float) -> None:
-        self._written(trial_id, lambda: self._backend.set_trial_intermediate_value(trial_id, step, intermediate_value),
-                      lambda t: t.intermediate_values.__setitem__(step, float(intermediate_value)))
+        self._written(
+            trial_id,
+            lambda: self._backend.set_trial_intermediate_value(trial_id, step, intermediate_value),
+            lambda t: t.intermediate_values.__setitem__(step, float(intermediate_value)),
+        )
 
     def record_heartbeats(self, trial_ids: list[int]) -> None:
         """A heartbeat for each of ``trial_ids`` in one transaction (Optuna's ``record_heartbeat``
@@ -141,6 +169,7 @@ class DriverStorage(_CachedStorage):
         import sqlalchemy as sa
         from optuna.storages._rdb import models
         from optuna.storages._rdb.storage import _create_scoped_session
+
         if not trial_ids:
             return
         H = models.TrialHeartbeatModel
@@ -157,7 +186,7 @@ class DriverStorage(_CachedStorage):
         with self._lock:
             held = self._held.get(trial_id)
             if held is not None:
-                return copy.deepcopy(held)    # a Trial changes its own copy as it suggests
+                return copy.deepcopy(held)  # a Trial changes its own copy as it suggests
         return super().get_trial(trial_id)
 
     def _read_trials_from_remote_storage(self, study_id: int) -> None:
@@ -168,11 +197,13 @@ class DriverStorage(_CachedStorage):
         with self._lock:
             if study_id not in self._studies:
                 from optuna.storages._cached_storage import _StudyInfo
+
                 self._studies[study_id] = _StudyInfo()
             study = self._studies[study_id]
             held = set(self._held)
-            trials = _read_trials(self._backend, study_id, study.unfinished_trial_ids - held,
-                                  study.last_finished_trial_id, held)
+            trials = _read_trials(
+                self._backend, study_id, study.unfinished_trial_ids - held, study.last_finished_trial_id, held
+            )
             if not trials:
                 return
             self._add_trials_to_cache(study_id, trials)
@@ -184,8 +215,9 @@ class DriverStorage(_CachedStorage):
                 study.unfinished_trial_ids.discard(trial._trial_id)
 
 
-def _read_trials(backend: RDBStorage, study_id: int, included: set[int], greater_than: int,
-                 excluded: set[int]) -> list[FrozenTrial]:
+def _read_trials(
+    backend: RDBStorage, study_id: int, included: set[int], greater_than: int, excluded: set[int]
+) -> list[FrozenTrial]:
     """The trials of ``study_id`` whose id is in ``included`` (those up to ``greater_than``) or
     above ``greater_than`` and not in ``excluded``: Optuna's query of ``RDBStorage._get_trials``
     with the exclusion added."""
@@ -193,6 +225,7 @@ def _read_trials(backend: RDBStorage, study_id: int, included: set[int], greater
     from sqlalchemy import orm
     from optuna.storages._rdb import models
     from optuna.storages._rdb.storage import _create_scoped_session
+
     T = models.TrialModel
     included = {i for i in included if i <= greater_than}
     newer = T.trial_id > greater_than
@@ -205,10 +238,16 @@ def _read_trials(backend: RDBStorage, study_id: int, included: set[int], greater
         ids = [i for (i,) in session.query(T.trial_id).filter(T.study_id == study_id, where)]
         if not ids:
             return []
-        query = (session.query(T)
-                 .options(orm.selectinload(T.params), orm.selectinload(T.values),
-                          orm.selectinload(T.user_attributes), orm.selectinload(T.system_attributes),
-                          orm.selectinload(T.intermediate_values))
-                 .filter(T.trial_id.in_(ids))
-                 .order_by(T.trial_id))
+        query = (
+            session.query(T)
+            .options(
+                orm.selectinload(T.params),
+                orm.selectinload(T.values),
+                orm.selectinload(T.user_attributes),
+                orm.selectinload(T.system_attributes),
+                orm.selectinload(T.intermediate_values),
+            )
+            .filter(T.trial_id.in_(ids))
+            .order_by(T.trial_id)
+        )
         return [backend._build_frozen_trial_from_trial_model(t) for t in query.all()]

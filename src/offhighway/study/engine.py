@@ -21,6 +21,7 @@
   whichever driver starts next; ``trials`` is the number of finished trials the study should
   reach, so the same command resumes a study.
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -54,6 +55,7 @@ def quiet_optuna():
     """Optuna's notices about the features this engine uses on purpose (the heartbeat outside
     ``Study.optimize``, experimental flags) silenced; its logging at WARNING."""
     import optuna
+
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     with warnings.catch_warnings():
         warnings.filterwarnings("ignore", category=optuna.exceptions.ExperimentalWarning)
@@ -68,23 +70,29 @@ class StudyMismatchError(InvalidValueError):
 def make_storage(url: str):
     """An Optuna RDB storage with heartbeats and the retry of stale trials."""
     from optuna.storages import RDBStorage
+
     kwargs = {}
     if url.startswith("sqlite"):
         kwargs["engine_kwargs"] = {"connect_args": {"timeout": 60}}
     else:
         kwargs["engine_kwargs"] = {"pool_pre_ping": True}
-        if url.startswith("postgresql") and "connect_timeout=" not in url:   # libpq's bound on connecting
+        if url.startswith("postgresql") and "connect_timeout=" not in url:  # libpq's bound on connecting
             kwargs["engine_kwargs"]["connect_args"] = {"connect_timeout": CONNECT_TIMEOUT_S}
     try:
         with quiet_optuna():
-            storage = RDBStorage(url, heartbeat_interval=HEARTBEAT_S, grace_period=GRACE_S,
-                                 heartbeat_stale_trial_callback=retry_interrupted,
-                                 **kwargs)
+            storage = RDBStorage(
+                url,
+                heartbeat_interval=HEARTBEAT_S,
+                grace_period=GRACE_S,
+                heartbeat_stale_trial_callback=retry_interrupted,
+                **kwargs,
+            )
         if url.startswith("sqlite"):
             _write_ahead_log(storage.engine)
-    except Exception as exc:       # SQLAlchemy's errors: a wrong URL, a server not reachable
-        raise InvalidValueError("<argument>", "storage", mask_url(url),
-                                f"cannot open the storage: {one_line(exc)}") from None
+    except Exception as exc:  # SQLAlchemy's errors: a wrong URL, a server not reachable
+        raise InvalidValueError(
+            "<argument>", "storage", mask_url(url), f"cannot open the storage: {one_line(exc)}"
+        ) from None
     return storage
 
 
@@ -93,14 +101,21 @@ def retry_interrupted(study, trial) -> None:
     parameters and the retry history only, none of the dead driver's marks."""
     import optuna
     from optuna.trial import TrialState
+
     history = list(trial.system_attrs.get("retry_history", [])) + [trial.number]
     if len(history) > MAX_RETRY:
         return
     user = {k: v for k, v in trial.user_attrs.items() if k == "startup"}
     user["retry_of"] = trial.number
-    study.add_trial(optuna.create_trial(state=TrialState.WAITING, params=trial.params,
-                                        distributions=trial.distributions, user_attrs=user,
-                                        system_attrs={"failed_trial": trial.number, "retry_history": history}))
+    study.add_trial(
+        optuna.create_trial(
+            state=TrialState.WAITING,
+            params=trial.params,
+            distributions=trial.distributions,
+            user_attrs=user,
+            system_attrs={"failed_trial": trial.number, "retry_history": history},
+        )
+    )
 
 
 def _write_ahead_log(engine) -> None:
@@ -116,7 +131,7 @@ def _write_ahead_log(engine) -> None:
         cur.close()
 
     sa.event.listen(engine, "connect", pragmas)
-    engine.dispose()              # connections opened before the listener reopen with it
+    engine.dispose()  # connections opened before the listener reopen with it
 
 
 #: libpq keys (and query parameters) whose value is a secret
@@ -138,6 +153,7 @@ def _mask_one_url(url: str) -> str:
     (libpq decodes them), and a query value that is itself a conninfo string is masked inside."""
     import re
     from urllib.parse import unquote_plus
+
     scheme, sep, rest = url.partition("://")
     if not sep:
         return url
@@ -147,7 +163,7 @@ def _mask_one_url(url: str) -> str:
         last_at = (rest[:q] if q >= 0 else rest).rfind("@")
         userinfo, rest = rest[:last_at], rest[last_at:]
         if ":" in userinfo:
-            userinfo = userinfo[:userinfo.index(":")] + ":***"
+            userinfo = userinfo[: userinfo.index(":")] + ":***"
         rest = userinfo + rest
     head, qmark, query = rest.partition("?")
     if qmark:
@@ -171,8 +187,9 @@ def mask_url(text: str) -> str:
     percent-encoded or not), and in libpq ``key=value`` conninfo text (``host=h password=PW``,
     ``password='P W'``).  What a storage URL is printed or stored as, everywhere."""
     import re
+
     text = str(text)
-    if re.match(_URL_IN_TEXT, text) and "\n" not in text:     # a URL alone: the whole of it
+    if re.match(_URL_IN_TEXT, text) and "\n" not in text:  # a URL alone: the whole of it
         text = _mask_one_url(text)
     else:
         text = re.sub(_URL_IN_TEXT, lambda m: _mask_one_url(m.group(0)), text)
@@ -189,7 +206,7 @@ def one_line(exc: BaseException, limit: int = 240) -> str:
         text = str(getattr(cause, "orig", None) or cause).strip() or text
     first = next((line.strip() for line in text.splitlines() if line.strip()), type(exc).__name__)
     first = mask_url(first)
-    return first if len(first) <= limit else first[:limit - 3] + "..."
+    return first if len(first) <= limit else first[: limit - 3] + "..."
 
 
 #: SQLAlchemy's connect_args that bound the time to connect [s] (a server that accepts and
@@ -201,6 +218,7 @@ def _storage_failures() -> tuple:
     """The exception types a storage raises when it cannot be read or written."""
     import optuna
     import sqlalchemy.exc
+
     return (sqlalchemy.exc.SQLAlchemyError, optuna.exceptions.StorageInternalError)
 
 
@@ -212,8 +230,9 @@ def storage_errors(url: str, what: str = "use"):
     try:
         yield
     except failures as exc:
-        raise InvalidValueError("<argument>", "storage", mask_url(url), f"cannot {what} the storage: "
-                                f"{one_line(exc)}") from None
+        raise InvalidValueError(
+            "<argument>", "storage", mask_url(url), f"cannot {what} the storage: {one_line(exc)}"
+        ) from None
 
 
 def stored_raw(raw: dict) -> dict:
@@ -227,7 +246,7 @@ def stored_raw(raw: dict) -> dict:
 
 #: the samplers' seeds are taken modulo this (NumPy's legacy seeding takes [0, 2^32 - 1]): a
 #: resumed study's seed (the file's plus the trials stored) stays a valid seed
-SEED_MODULUS = 2 ** 32
+SEED_MODULUS = 2**32
 
 
 def make_sampler(spec: StudySpec, offset: int = 0):
@@ -235,6 +254,7 @@ def make_sampler(spec: StudySpec, offset: int = 0):
     study does not draw the designs it drew before (the QMC sampler instead continues its
     sequence from the trials stored)."""
     import optuna
+
     seed = (spec.seed + offset) % SEED_MODULUS
     if spec.sampler == "nsga2":
         return optuna.samplers.NSGAIISampler(population_size=spec.population, seed=seed)
@@ -244,8 +264,9 @@ def make_sampler(spec: StudySpec, offset: int = 0):
         return optuna.samplers.GPSampler(seed=seed)
     if spec.sampler == "doe":
         # seeded apart from the start-up design, which draws its own Sobol points with spec.seed
-        return optuna.samplers.QMCSampler(qmc_type="sobol", scramble=True, seed=(spec.seed + 1) % SEED_MODULUS,
-                                          warn_asynchronous_seeding=False)
+        return optuna.samplers.QMCSampler(
+            qmc_type="sobol", scramble=True, seed=(spec.seed + 1) % SEED_MODULUS, warn_asynchronous_seeding=False
+        )
     return optuna.samplers.RandomSampler(seed=seed)
 
 
@@ -263,6 +284,7 @@ def suggest(trial, spec: StudySpec) -> dict:
 def startup_designs(spec: StudySpec) -> list[dict]:
     """``spec.startup_trials`` space-filling designs (scrambled Sobol or Latin hypercube, seeded)."""
     from scipy.stats import qmc
+
     n, d = spec.startup_trials, len(spec.variables)
     if n == 0:
         return []
@@ -297,6 +319,7 @@ def open_study(spec: StudySpec, storage_url: str | None = None, create: bool = T
     storage = make_storage(url)
     if driver:
         from .driver_storage import DriverStorage, fits_this_optuna
+
         if fits_this_optuna():
             held = DriverStorage(storage)
             storage = held if held.has_cache_fields() else storage
@@ -306,13 +329,15 @@ def open_study(spec: StudySpec, storage_url: str | None = None, create: bool = T
 
 def _open_study(spec: StudySpec, storage, url: str, create: bool):
     import optuna
+
     try:
         study = optuna.load_study(study_name=spec.name, storage=storage)
     except KeyError:
         if not create:
             raise InvalidValueError("<argument>", "study", spec.name, f"no such study in {mask_url(url)}") from None
-        study = optuna.create_study(study_name=spec.name, storage=storage, directions=spec.directions(),
-                                    load_if_exists=True)
+        study = optuna.create_study(
+            study_name=spec.name, storage=storage, directions=spec.directions(), load_if_exists=True
+        )
     if create and "fingerprint" not in study.user_attrs:
         # the first driver stores the definition (two drivers creating at once both write it, then
         # both compare what the storage holds)
@@ -320,9 +345,13 @@ def _open_study(spec: StudySpec, storage, url: str, create: bool):
         study.set_user_attr("fingerprint", spec.fingerprint())
     stored = optuna.load_study(study_name=spec.name, storage=storage).user_attrs.get("fingerprint")
     if stored is not None and stored != spec.fingerprint():
-        raise StudyMismatchError(spec.source, "study", spec.name,
-                                 f"the storage {mask_url(url)} holds a study of this name defined differently "
-                                 "(variables, load cases, scenarios or criteria changed): give it another name")
+        raise StudyMismatchError(
+            spec.source,
+            "study",
+            spec.name,
+            f"the storage {mask_url(url)} holds a study of this name defined differently "
+            "(variables, load cases, scenarios or criteria changed): give it another name",
+        )
     return study
 
 
@@ -341,14 +370,16 @@ def recover_stale(study) -> int:
     any host, a heartbeat older than the grace period.  Returns how many were recovered."""
     from optuna.storages import fail_stale_trials
     from optuna.trial import TrialState
+
     storage = study._storage
     n = 0
     import datetime
     from optuna.exceptions import UpdateFinishedTrialError
+
     now = datetime.datetime.now()
     for t in study.get_trials(deepcopy=False, states=(TrialState.RUNNING,)):
         drv = t.user_attrs.get("driver")
-        if drv is None:      # killed between ask and the driver's mark
+        if drv is None:  # killed between ask and the driver's mark
             dead = t.datetime_start is not None and (now - t.datetime_start).total_seconds() > ORPHAN_GRACE_S
             why = "its driver stopped before marking it"
         else:
@@ -361,7 +392,7 @@ def recover_stale(study) -> int:
             if storage.set_trial_state_values(t._trial_id, state=TrialState.FAIL):
                 storage.get_heartbeat_stale_trial_callback()(study, storage.get_trial(t._trial_id))
                 n += 1
-        except UpdateFinishedTrialError:      # another driver got there first
+        except UpdateFinishedTrialError:  # another driver got there first
             pass
     before = len(study.get_trials(deepcopy=False, states=(TrialState.FAIL,)))
     with quiet_optuna():
@@ -374,12 +405,14 @@ def _count(study, state) -> int:
     try:
         import sqlalchemy as sa
         from optuna.storages._rdb import models
-        storage = getattr(study._storage, "_backend", study._storage)    # behind Optuna's cache
+
+        storage = getattr(study._storage, "_backend", study._storage)  # behind Optuna's cache
         with storage.engine.connect() as conn:
             q = sa.select(sa.func.count(models.TrialModel.trial_id)).where(
-                models.TrialModel.study_id == study._study_id, models.TrialModel.state == state)
+                models.TrialModel.study_id == study._study_id, models.TrialModel.state == state
+            )
             return int(conn.execute(q).scalar_one())
-    except (ImportError, AttributeError):        # another storage: count by loading
+    except (ImportError, AttributeError):  # another storage: count by loading
         return len(study.get_trials(deepcopy=False, states=(state,)))
 
 
@@ -387,9 +420,11 @@ def finished_count(study) -> int:
     """Trials that count towards the target: complete, or failed for a reason of their own
     (not interrupted and retried)."""
     from optuna.trial import TrialState
+
     failed = study.get_trials(deepcopy=False, states=(TrialState.FAIL,))
     return _count(study, TrialState.COMPLETE) + sum(
-        1 for t in failed if "failure" in t.user_attrs and "interrupted" not in t.user_attrs)
+        1 for t in failed if "failure" in t.user_attrs and "interrupted" not in t.user_attrs
+    )
 
 
 class _Local:
@@ -399,7 +434,7 @@ class _Local:
         def __init__(self, fn, args):
             try:
                 self._value, self._exc = fn(*args), None
-            except Exception as exc:       # surfaced like a worker's exception
+            except Exception as exc:  # surfaced like a worker's exception
                 self._value, self._exc = None, exc
 
         def result(self):
@@ -428,38 +463,48 @@ class _Dask:
 
     def __init__(self, workers: int | None, scheduler: str | None):
         from distributed import Client, LocalCluster
+
         self.cluster = None
         self.cluster = self.client = None
         if scheduler:
             try:
                 self.client = Client(scheduler, timeout=30)
             except (OSError, ValueError, TypeError) as exc:
-                raise InvalidValueError("<argument>", "scheduler", scheduler, f"cannot connect: {one_line(exc)}") from None
+                raise InvalidValueError(
+                    "<argument>", "scheduler", scheduler, f"cannot connect: {one_line(exc)}"
+                ) from None
             try:
                 self.client.wait_for_workers(1, timeout=WORKER_WAIT_S)
             except (TimeoutError, OSError) as exc:
                 self.close()
-                raise InvalidValueError("<argument>", "scheduler", scheduler,
-                                        f"no worker joined the scheduler within {WORKER_WAIT_S:g} s "
-                                        f"({type(exc).__name__}): start dask workers on it "
-                                        "(dask worker ADDRESS) or run with --workers") from None
+                raise InvalidValueError(
+                    "<argument>",
+                    "scheduler",
+                    scheduler,
+                    f"no worker joined the scheduler within {WORKER_WAIT_S:g} s "
+                    f"({type(exc).__name__}): start dask workers on it "
+                    "(dask worker ADDRESS) or run with --workers",
+                ) from None
         else:
             import dask
+
             n = workers or os.cpu_count() or 1
             # the workers' statistical profiler samples every 10 ms: CPU the model runs would use
             with dask.config.set({"distributed.worker.profile.enabled": False}):
-                self.cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                            dashboard_address=None, silence_logs=50)
+                self.cluster = LocalCluster(
+                    n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=50
+                )
             try:
                 self.client = Client(self.cluster)
             except Exception:
                 self.cluster.close()
                 raise
         from .evaluate import warm_up
+
         try:
             self.client.run(warm_up)
         except Exception:
-            self.close()             # no cluster left behind when a worker cannot load the model
+            self.close()  # no cluster left behind when a worker cannot load the model
             raise
         self.n_workers = max(1, len(self.client.scheduler_info().get("workers", {})))
 
@@ -468,6 +513,7 @@ class _Dask:
 
     def wait(self, futures, timeout):
         from distributed import wait
+
         try:
             done, _ = wait(list(futures), timeout=timeout, return_when="FIRST_COMPLETED")
         except TimeoutError:
@@ -488,9 +534,14 @@ def tell(study, trial, outcome: Outcome) -> bool:
     reason; False when the trial was already finished (by another driver's recovery)."""
     from optuna.exceptions import UpdateFinishedTrialError
     from optuna.trial import TrialState
+
     try:
-        record = {"metrics": outcome.metrics, "cpu_s": outcome.cpu_s, "runs": outcome.runs,
-                  "limits": list(outcome.limits)}
+        record = {
+            "metrics": outcome.metrics,
+            "cpu_s": outcome.cpu_s,
+            "runs": outcome.runs,
+            "limits": list(outcome.limits),
+        }
         if outcome.ok:
             record[CONSTRAINT_NAMES] = list(outcome.constraints)
         trial.set_user_attr("outcome", record)
@@ -498,7 +549,7 @@ def tell(study, trial, outcome: Outcome) -> bool:
             # every constraint in one write, in Optuna's list form (what its samplers read), the
             # names in the outcome: one write per trial, not a read and a write per constraint
             values = [float(v) for v in outcome.constraints.values()]
-            if any(math.isnan(v) for v in values):         # as Optuna's set_constraint refuses it
+            if any(math.isnan(v) for v in values):  # as Optuna's set_constraint refuses it
                 raise ValueError(f"trial {trial.number}: a constraint is NaN: {outcome.constraints}")
             study._storage.set_trial_system_attr(trial._trial_id, CONSTRAINTS_KEY, values)
             study.tell(trial, outcome.values, skip_if_finished=True)
@@ -506,7 +557,7 @@ def tell(study, trial, outcome: Outcome) -> bool:
             trial.set_user_attr("failure", outcome.reason or "failed")
             study.tell(trial, state=TrialState.FAIL, skip_if_finished=True)
     except UpdateFinishedTrialError:
-        return False          # another driver took it for stale and retried it: its retry counts
+        return False  # another driver took it for stale and retried it: its retry counts
     return True
 
 
@@ -534,11 +585,13 @@ def evaluate_baseline(study, spec: StudySpec, executor) -> dict:
         try:
             [out] = fut.result()
         except Exception as exc:
-            raise SimulationError(f"study {spec.name!r}: the baseline could not be evaluated on the workers: "
-                                  f"{type(exc).__name__}: {exc}") from None
-        if not out.ok:      # the base vehicle itself cannot run the scenarios: every trial would fail alike
-            raise SimulationError(f"study {spec.name!r}: the base vehicle fails its own scenarios, so would every "
-                                  f"design: {out.reason}")
+            raise SimulationError(
+                f"study {spec.name!r}: the baseline could not be evaluated on the workers: {type(exc).__name__}: {exc}"
+            ) from None
+        if not out.ok:  # the base vehicle itself cannot run the scenarios: every trial would fail alike
+            raise SimulationError(
+                f"study {spec.name!r}: the base vehicle fails its own scenarios, so would every design: {out.reason}"
+            )
         study.set_user_attr("baseline", asdict(out))
     return study.user_attrs["baseline"]
 
@@ -553,9 +606,16 @@ def _batch_size(spec: StudySpec, remaining: int, n_workers: int) -> int:
 MAX_WORKERS = 1024
 
 
-def run_study(spec: StudySpec, *, storage: str | None = None, trials: int | None = None,
-              workers: int | None = None, scheduler: str | None = None, progress: bool = True,
-              check: bool = True) -> dict:
+def run_study(
+    spec: StudySpec,
+    *,
+    storage: str | None = None,
+    trials: int | None = None,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    progress: bool = True,
+    check: bool = True,
+) -> dict:
     """Run (or resume) the study until ``trials`` (default the study file's) trials are
     finished.  Returns a summary: trials finished (by this call), failed, recovered, runs, the
     workers' CPU time, the wall time of the call and of its trial loop (``loop_s``: from the
@@ -565,11 +625,14 @@ def run_study(spec: StudySpec, *, storage: str | None = None, trials: int | None
     from .checks import check_spec
     from .evaluate import context
     from .spec import MAX_TRIALS
-    if trials is not None and (isinstance(trials, bool) or not isinstance(trials, int)
-                               or not 1 <= trials <= MAX_TRIALS):
+
+    if trials is not None and (
+        isinstance(trials, bool) or not isinstance(trials, int) or not 1 <= trials <= MAX_TRIALS
+    ):
         raise InvalidValueError("<argument>", "trials", trials, f"must be an integer in 1 .. {MAX_TRIALS}")
-    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
-                                or not 0 <= workers <= MAX_WORKERS):
+    if workers is not None and (
+        isinstance(workers, bool) or not isinstance(workers, int) or not 0 <= workers <= MAX_WORKERS
+    ):
         raise InvalidValueError("<argument>", "workers", workers, f"must be an integer in 0 .. {MAX_WORKERS}")
     target = trials or spec.trials
     if check:
@@ -593,6 +656,7 @@ class _Progress:
 
     def __init__(self, study, spec: StudySpec):
         from optuna.trial import TrialState
+
         self.study, self.spec = study, spec
         self.feasible: list[tuple[int, list[float]]] = []
         #: outcome of every design evaluated, by its parameters (a sampler may draw one again)
@@ -602,14 +666,17 @@ class _Progress:
             if all(v <= 0 for v in constraints.values()):
                 self.feasible.append((t.number, list(t.values)))
             rec = t.user_attrs.get("outcome", {})
-            self.known[design_key(t.params)] = (t.number, Outcome(
-                ok=True, metrics=rec.get("metrics", {}), values=list(t.values), constraints=constraints))
+            self.known[design_key(t.params)] = (
+                t.number,
+                Outcome(ok=True, metrics=rec.get("metrics", {}), values=list(t.values), constraints=constraints),
+            )
         self.sync()
         self.done_at_start = self.done
 
     def sync(self) -> None:
         """Re-read the finished and running counts (every driver's) from the storage."""
         from optuna.trial import TrialState
+
         self.done = finished_count(self.study)
         self.running = _count(self.study, TrialState.RUNNING)
 
@@ -629,6 +696,7 @@ class _Progress:
             number, values = min(self.feasible, key=lambda nv: sign * nv[1][0])
             return f"best {spec.objectives[0].name} = {values[0]:.4g} (trial {number})"
         from .pareto import pareto_mask
+
         mask = pareto_mask(np.array([v for _n, v in self.feasible]), spec.directions())
         return f"{int(mask.sum())} Pareto designs of {len(self.feasible)} feasible"
 
@@ -676,8 +744,14 @@ def _drive(spec, study, target, recovered, storage, workers, scheduler, progress
         state = _Progress(study, spec)
         if progress:
             from tqdm.auto import tqdm
-            bar = tqdm(total=target, initial=min(state.done, target), desc=f"study {spec.name}", unit="trial",
-                       dynamic_ncols=True)
+
+            bar = tqdm(
+                total=target,
+                initial=min(state.done, target),
+                desc=f"study {spec.name}",
+                unit="trial",
+                dynamic_ncols=True,
+            )
         in_flight: dict[Any, list] = {}
         last_beat = t_loop = time.monotonic()
         c_loop = time.process_time()
@@ -693,7 +767,7 @@ def _drive(spec, study, target, recovered, storage, workers, scheduler, progress
                     trial.set_user_attr("driver", {"host": _HOST, "pid": os.getpid()})
                     params = suggest(trial, spec)
                     seen = state.known.get(design_key(params))
-                    if seen is not None:        # drawn before: its outcome, not a second run
+                    if seen is not None:  # drawn before: its outcome, not a second run
                         trial.set_user_attr("same_design_as", seen[0])
                         _record(study, state, summary, trial, params, replace(seen[1], cpu_s=0.0, runs=0, caches={}))
                         continue
@@ -702,7 +776,7 @@ def _drive(spec, study, target, recovered, storage, workers, scheduler, progress
                 if batch:
                     fut = executor.submit(evaluate_designs, spec.raw, spec.source, [p for _t, p in batch])
                     in_flight[fut] = batch
-                if time.monotonic() - last_beat > HEARTBEAT_S / 2:     # asking may take long (GP, TPE)
+                if time.monotonic() - last_beat > HEARTBEAT_S / 2:  # asking may take long (GP, TPE)
                     _beat(storage_obj, in_flight)
                     last_beat = time.monotonic()
             if not in_flight:
@@ -720,7 +794,7 @@ def _drive(spec, study, target, recovered, storage, workers, scheduler, progress
                 batch = in_flight.pop(fut)
                 try:
                     outcomes = fut.result()
-                except Exception as exc:   # a worker lost or an unexpected error: the trials fail, the study goes on
+                except Exception as exc:  # a worker lost or an unexpected error: the trials fail, the study goes on
                     outcomes = [Outcome(ok=False, reason=f"worker error: {type(exc).__name__}: {exc}")] * len(batch)
                 for (trial, params), outcome in zip(batch, outcomes):
                     _record(study, state, summary, trial, params, outcome)
@@ -750,11 +824,13 @@ def spec_from_storage(storage_url: str, study_name: str | None = None) -> StudyS
 def _spec_from_storage(storage, study_name: str | None) -> StudySpec:
     import optuna
     from .spec import spec_from_dict
+
     names = [s.study_name for s in optuna.get_all_study_summaries(storage, include_best_trial=False)]
     if study_name is None:
         if len(names) != 1:
-            raise InvalidValueError("<argument>", "study", None,
-                                    f"the storage holds {len(names)} studies ({', '.join(names)}); name one")
+            raise InvalidValueError(
+                "<argument>", "study", None, f"the storage holds {len(names)} studies ({', '.join(names)}); name one"
+            )
         study_name = names[0]
     if study_name not in names:
         raise InvalidValueError("<argument>", "study", study_name, f"not in the storage; it holds {', '.join(names)}")
@@ -769,6 +845,7 @@ def trial_rows(study, spec: StudySpec) -> list:
     """Every trial as a :class:`~offhighway.study.rows.TrialRow`."""
     from optuna.trial import TrialState
     from .rows import TrialRow
+
     rows = []
     names = [o.name for o in spec.objectives]
     for t in study.get_trials(deepcopy=False):
@@ -777,12 +854,23 @@ def trial_rows(study, spec: StudySpec) -> list:
         failure = t.user_attrs.get("failure", "")
         if t.state == TrialState.FAIL and not failure:
             failure = f"interrupted ({t.user_attrs.get('interrupted', 'heartbeat stale')}); retried"
-        dur = (t.datetime_complete - t.datetime_start).total_seconds() if t.datetime_complete and t.datetime_start \
+        dur = (
+            (t.datetime_complete - t.datetime_start).total_seconds()
+            if t.datetime_complete and t.datetime_start
             else float("nan")
-        rows.append(TrialRow(number=t.number, state=t.state.name, params=dict(t.params),
-                             values=dict(zip(names, t.values)) if t.values else {},
-                             constraints=trial_constraints(t), metrics=dict(t.user_attrs.get("outcome", {}).get("metrics", {})),
-                             failure=failure, duration_s=dur))
+        )
+        rows.append(
+            TrialRow(
+                number=t.number,
+                state=t.state.name,
+                params=dict(t.params),
+                values=dict(zip(names, t.values)) if t.values else {},
+                constraints=trial_constraints(t),
+                metrics=dict(t.user_attrs.get("outcome", {}).get("metrics", {})),
+                failure=failure,
+                duration_s=dur,
+            )
+        )
     return rows
 
 
@@ -790,6 +878,7 @@ def baseline_row(study, spec: StudySpec, base_vehicle):
     """The stored baseline as a TrialRow (number -1), its params the base vehicle's values."""
     from .design import base_value
     from .rows import TrialRow
+
     b = study.user_attrs.get("baseline")
     if not b:
         return None
@@ -798,9 +887,15 @@ def baseline_row(study, spec: StudySpec, base_vehicle):
         bv = base_value(base_vehicle, v, source=spec.source)
         if bv is not None:
             params[v.name] = bv
-    return TrialRow(number=-1, state="COMPLETE" if b["ok"] else "FAIL", params=params,
-                    values=dict(zip([o.name for o in spec.objectives], b["values"])), constraints=b["constraints"],
-                    metrics=b["metrics"], failure=b["reason"])
+    return TrialRow(
+        number=-1,
+        state="COMPLETE" if b["ok"] else "FAIL",
+        params=params,
+        values=dict(zip([o.name for o in spec.objectives], b["values"])),
+        constraints=b["constraints"],
+        metrics=b["metrics"],
+        failure=b["reason"],
+    )
 
 
 def feasible_pareto(rows: Sequence, spec: StudySpec) -> list:
@@ -808,6 +903,7 @@ def feasible_pareto(rows: Sequence, spec: StudySpec) -> list:
     its first trial), the knee point first."""
     from .pareto import knee_point, pareto_mask
     from .rows import distinct_designs
+
     names = [o.name for o in spec.objectives]
     ok = distinct_designs([r for r in rows if r.state == "COMPLETE" and all(v <= 0 for v in r.constraints.values())])
     if not ok:
@@ -820,5 +916,18 @@ def feasible_pareto(rows: Sequence, spec: StudySpec) -> list:
     return [front[knee]] + [r for i, r in enumerate(front) if i != knee]
 
 
-__all__ = ["run_study", "open_study", "make_storage", "mask_url", "one_line", "storage_errors", "stored_raw", "trial_rows", "baseline_row", "feasible_pareto",
-           "spec_from_storage", "StudyMismatchError", "OffhighwayError"]
+__all__ = [
+    "run_study",
+    "open_study",
+    "make_storage",
+    "mask_url",
+    "one_line",
+    "storage_errors",
+    "stored_raw",
+    "trial_rows",
+    "baseline_row",
+    "feasible_pareto",
+    "spec_from_storage",
+    "StudyMismatchError",
+    "OffhighwayError",
+]

@@ -17,6 +17,7 @@ off the K&C tables, an invalid design value) fails the whole design, with the re
 raises out of :func:`evaluate_designs`.  A tilt-table scenario (maneuver ``"tilt-table"``) is the
 static stability test of :mod:`offhighway.tilt`, scored by the ``stability.*`` metrics.
 """
+
 from __future__ import annotations
 
 import math
@@ -39,8 +40,13 @@ COMPLETES = "runs to the end"
 #: shorten in bump) or a run leaves its K&C tables' travel range; 0 otherwise
 LINKAGE = "linkage assembles"
 #: vehicle-file keys the K&C tables depend on (a study varying one checks each design's linkage)
-KINEMATIC_KEYS = ("front_suspension.hardpoints", "front_suspension.end_stops", "front_suspension.damper_mount",
-                  "front_suspension.type", "steering.")
+KINEMATIC_KEYS = (
+    "front_suspension.hardpoints",
+    "front_suspension.end_stops",
+    "front_suspension.damper_mount",
+    "front_suspension.type",
+    "steering.",
+)
 
 
 def moves_linkage(spec: StudySpec) -> bool:
@@ -56,6 +62,7 @@ def linkage_kinematics(vehicle) -> tuple[str | None, dict]:
         return fault, {}
     from ..realtime.params import default_kc
     from .kinematics_panel import kinematics_metrics
+
     return None, kinematics_metrics(default_kc(vehicle))
 
 
@@ -67,6 +74,7 @@ def linkage_fault(vehicle) -> str | None:
     (kept by :func:`~offhighway.realtime.params.default_kc`)."""
     from ..kinematics import KinematicsError
     from ..realtime.params import default_kc
+
     try:
         kc = default_kc(vehicle)
     except KinematicsError as exc:
@@ -75,8 +83,10 @@ def linkage_fault(vehicle) -> str | None:
         rate = kc.get(side, "damper_rate")[:, int(np.argmin(np.abs(kc.rack)))]
         bad = np.flatnonzero(~(rate < 0.0))
         if bad.size:
-            return (f"{side} damper does not shorten in bump: motion ratio {-rate[bad[0]]:.3g} <= 0 at travel = "
-                    f"{kc.travel[bad[0]]:+.4f} m (it binds)")
+            return (
+                f"{side} damper does not shorten in bump: motion ratio {-rate[bad[0]]:.3g} <= 0 at travel = "
+                f"{kc.travel[bad[0]]:+.4f} m (it binds)"
+            )
     return None
 
 
@@ -98,10 +108,10 @@ def physical_limit(exc) -> str | None:
     no static stance on the slope it starts on."""
     from ..errors import OffRoadError, SlidingError, TippingError
     from ..realtime.run import StepDivergedError
+
     if isinstance(exc, (TippingError, SlidingError)):
         return f"no stance: {exc}"
-    if isinstance(exc, StepDivergedError) and exc.state in ("chassis roll", "chassis pitch") \
-            and not exc.oscillating:
+    if isinstance(exc, StepDivergedError) and exc.state in ("chassis roll", "chassis pitch") and not exc.oscillating:
         return f"overturned: {exc.state} beyond 69 deg at t = {exc.time:.2f} s"
     if isinstance(exc, OffRoadError):
         return f"ran off the course: {exc}"
@@ -115,6 +125,7 @@ class Outcome:
     when <= 0 (``lower - x`` or ``x - upper``, the larger; and :data:`COMPLETES`); ``reason``: why it
     failed; ``limits``: the physical limits its runs reached (``"load case/scenario: what"``);
     ``caches``: the preparation caches' hits and misses while it ran."""
+
     ok: bool
     metrics: dict[str, float] = field(default_factory=dict)
     values: list[float] = field(default_factory=list)
@@ -130,8 +141,10 @@ class Outcome:
 def load_case_masses(lc) -> list:
     """The load case's masses as the vehicle's ``[[added_masses]]`` entries take them, each named
     ``"<load case>: <mass>"`` (apart from the masses the vehicle file carries itself)."""
-    return [{"name": f"{lc.name}: {m.name}", "mass": m.mass, "position": list(m.position),
-             "inertia": list(m.inertia)} for m in lc.masses]
+    return [
+        {"name": f"{lc.name}: {m.name}", "mass": m.mass, "position": list(m.position), "inertia": list(m.inertia)}
+        for m in lc.masses
+    ]
 
 
 def changes_key(changes: Mapping[str, Any]) -> str | None:
@@ -147,6 +160,7 @@ def changes_key(changes: Mapping[str, Any]) -> str | None:
         if isinstance(value, np.generic):
             return value.item()
         raise TypeError(type(value).__name__)
+
     try:
         return json.dumps(changes, sort_keys=True, default=plain)
     except (TypeError, ValueError):
@@ -159,6 +173,7 @@ class StudyContext:
     def __init__(self, spec: StudySpec):
         from ..realtime.prep_cache import reserve_for
         from ..vehicle import load_vehicle
+
         self.spec = spec
         self.base = load_vehicle(spec.resolved_vehicle())
         self._maneuvers: dict[tuple[str, str], Any] = {}
@@ -181,6 +196,7 @@ class StudyContext:
         key = (lc.name, sc.name)
         if key not in self._maneuvers:
             from ..maneuvers import standard
+
             self._maneuvers[key] = standard(sc.maneuver, self.load_case_vehicle(lc), **sc.options)
         return self._maneuvers[key]
 
@@ -194,7 +210,7 @@ class StudyContext:
         if not changes:
             return self.load_case_vehicle(lc)
         key = changes_key(changes)
-        if key is None:                     # a value with no exact key: derived every time
+        if key is None:  # a value with no exact key: derived every time
             return self.base.with_changes(changes, masses=load_case_masses(lc) or None)
         # one (key, vehicles) pair read and replaced whole: threads evaluating two designs at once
         # each keep to their own design's vehicles
@@ -212,10 +228,12 @@ class StudyContext:
         ``until_failure``), or for a tilt-table scenario the tilt table's result."""
         from ..maneuvers.tilt_table import TiltTable
         from ..realtime.run import DEFAULT_METHOD, DEFAULT_STEP, RealtimeRun
+
         veh = self.vehicle(changes, lc)
         man = self.maneuver(lc, sc)
         if isinstance(man, TiltTable):
             from ..tilt import tilt_table
+
             return tilt_table(veh, man, models=("rt",))
         options = dict(method=self.spec.method or DEFAULT_METHOD, step=self.spec.step or DEFAULT_STEP)
         return RealtimeRun(veh, man, **options).run(until_failure=True)
@@ -262,10 +280,12 @@ def constraint_value(criterion: Criterion, x: float) -> float:
 
 def score(spec: StudySpec, metrics: Mapping[str, float]) -> tuple[list[float], dict[str, float]]:
     """Objectives (in order) and constraint values from a design's per-run metrics."""
+
     def agg(crit):
         pairs = spec.pairs(crit)
         vals = [metrics[f"{lc.name}/{sc.name}/{metric_label(crit.metric)}"] for lc, sc in pairs]
         return aggregate(crit, vals, [lc.weight * sc.weight for lc, sc in pairs])
+
     values = [agg(o) for o in spec.objectives]
     cons = {c.name: constraint_value(c, agg(c)) for c in spec.constraints}
     return values, cons
@@ -275,16 +295,21 @@ def evaluate_design(ctx: StudyContext, params: Mapping[str, Any]) -> Outcome:
     """Run one design on every (load case, scenario) its criteria need and score it (with the
     preparation caches' hits and misses meanwhile)."""
     from ..realtime.prep_cache import counters
+
     before = counters()
     out = _evaluate_design(ctx, params)
-    out.caches = {name: [hits - before[name][0], misses - before[name][1]]
-                  for name, (hits, misses) in counters().items() if name in before}
+    out.caches = {
+        name: [hits - before[name][0], misses - before[name][1]]
+        for name, (hits, misses) in counters().items()
+        if name in before
+    }
     return out
 
 
 def _evaluate_design(ctx: StudyContext, params: Mapping[str, Any]) -> Outcome:
     from ..errors import GeometryError, KinematicRangeError
     from ..kinematics import KinematicsError
+
     spec = ctx.spec
     c0 = time.process_time()
     metrics: dict[str, float] = {}
@@ -297,7 +322,7 @@ def _evaluate_design(ctx: StudyContext, params: Mapping[str, Any]) -> Outcome:
         if linkage:
             try:
                 fault, numbers = linkage_kinematics(ctx.vehicle(changes, spec.load_cases[0]))
-            except GeometryError as exc:          # the hardpoints break the type's rules or lock at design
+            except GeometryError as exc:  # the hardpoints break the type's rules or lock at design
                 fault = str(exc)
             if fault is not None:
                 return infeasible_linkage(spec, fault, cpu_s=time.process_time() - c0)
@@ -309,13 +334,19 @@ def _evaluate_design(ctx: StudyContext, params: Mapping[str, Any]) -> Outcome:
                 res = ctx.run(changes, lc, sc)
             except OffhighwayError as exc:
                 if linkage and isinstance(exc, (KinematicRangeError, KinematicsError)):
-                    return infeasible_linkage(spec, f"{lc_name}/{sc_name}: {exc}", cpu_s=time.process_time() - c0,
-                                              runs=runs, metrics=metrics)
+                    return infeasible_linkage(
+                        spec, f"{lc_name}/{sc_name}: {exc}", cpu_s=time.process_time() - c0, runs=runs, metrics=metrics
+                    )
                 raise _RunFailed(f"{lc_name}/{sc_name}: {type(exc).__name__}: {exc}") from None
             error = getattr(res, "error", None)
             if linkage and isinstance(error, KinematicRangeError):
-                return infeasible_linkage(spec, f"{lc_name}/{sc_name}: the travel leaves the K&C tables: {error}",
-                                          cpu_s=time.process_time() - c0, runs=runs + 1, metrics=metrics)
+                return infeasible_linkage(
+                    spec,
+                    f"{lc_name}/{sc_name}: the travel leaves the K&C tables: {error}",
+                    cpu_s=time.process_time() - c0,
+                    runs=runs + 1,
+                    metrics=metrics,
+                )
             if error is not None:
                 limit = physical_limit(error)
                 if limit is None:
@@ -330,7 +361,7 @@ def _evaluate_design(ctx: StudyContext, params: Mapping[str, Any]) -> Outcome:
                 except OffhighwayError as exc:
                     raise _RunFailed(f"{lc_name}/{sc_name}: metric {m.name}: {exc}") from None
                 metrics[f"{lc_name}/{sc_name}/{metric_label(m)}"] = v
-            del res          # its packed model (tens of MB) goes back to the pool before the next run
+            del res  # its packed model (tens of MB) goes back to the pool before the next run
         values, cons = score(spec, metrics)
         cons[COMPLETES] = float(not_driven)
         if linkage:
@@ -338,17 +369,35 @@ def _evaluate_design(ctx: StudyContext, params: Mapping[str, Any]) -> Outcome:
         bad = [v for v in list(values) + list(cons.values()) if not math.isfinite(v)]
         if bad:
             raise _RunFailed(f"a non-finite objective or constraint value {bad[0]}")
-        return Outcome(ok=True, metrics=metrics, values=values, constraints=cons,
-                       cpu_s=time.process_time() - c0, runs=runs, limits=limits)
+        return Outcome(
+            ok=True,
+            metrics=metrics,
+            values=values,
+            constraints=cons,
+            cpu_s=time.process_time() - c0,
+            runs=runs,
+            limits=limits,
+        )
     except _RunFailed as exc:
-        return Outcome(ok=False, metrics=metrics, reason=str(exc), cpu_s=time.process_time() - c0, runs=runs,
-                       limits=limits)
+        return Outcome(
+            ok=False, metrics=metrics, reason=str(exc), cpu_s=time.process_time() - c0, runs=runs, limits=limits
+        )
     except OffhighwayError as exc:
-        return Outcome(ok=False, metrics=metrics, reason=f"design: {type(exc).__name__}: {exc}",
-                       cpu_s=time.process_time() - c0, runs=runs)
-    except Exception as exc:        # a defect, not the design's fault: this design fails, the batch goes on
-        return Outcome(ok=False, metrics=metrics, reason=f"internal error: {type(exc).__name__}: {exc}",
-                       cpu_s=time.process_time() - c0, runs=runs)
+        return Outcome(
+            ok=False,
+            metrics=metrics,
+            reason=f"design: {type(exc).__name__}: {exc}",
+            cpu_s=time.process_time() - c0,
+            runs=runs,
+        )
+    except Exception as exc:  # a defect, not the design's fault: this design fails, the batch goes on
+        return Outcome(
+            ok=False,
+            metrics=metrics,
+            reason=f"internal error: {type(exc).__name__}: {exc}",
+            cpu_s=time.process_time() - c0,
+            runs=runs,
+        )
 
 
 class _RunFailed(Exception):
@@ -368,6 +417,7 @@ _SPECS: dict[str, StudySpec] = {}
 
 def _spec_cache(raw: dict, source: str) -> StudySpec:
     import json
+
     key = source + json.dumps(raw, sort_keys=True, default=str)
     if key not in _SPECS:
         _SPECS.clear()
@@ -379,8 +429,10 @@ def warm_up() -> float:
     """Load the compiled real-time model into this process (numba's on-disk cache) with one
     short run; returns the seconds it took."""
     import offhighway as oh
+
     t0 = time.perf_counter()
     from ..maneuvers import standard
+
     veh = oh.load_vehicle()
     oh.simulate(veh, standard("bump", veh, duration=0.05))
     return time.perf_counter() - t0

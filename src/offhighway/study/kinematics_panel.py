@@ -16,6 +16,7 @@ their summary into a few numbers that the worker stores with the design's metric
 (value and change from the baseline) and a figure with one panel per quantity.  A study that
 does not move the linkage has none of these metrics and gets no panel.
 """
+
 from __future__ import annotations
 
 import math
@@ -103,11 +104,13 @@ def panel_html(data, front) -> str:
                 text += f" <small>({v - b:+.3g})</small>"
             cells.append(f"<td>{text}</td>")
         rows.append(f"<tr><td>{_e(label)}</td>{''.join(cells)}</tr>")
-    parts = ["<h2 id=kinematics>Kinematics of the Pareto designs</h2>",
-             "<p>Each design's front linkage at the design position and zero rack (camber gain and bump "
-             "steer: straight-line slopes over the K&amp;C tables' travel, left wheel; anti-dive for the first "
-             "load case's CoG), the change from the baseline in brackets.</p>",
-             f"<table class=kinematics><tr><th>design</th>{head}</tr>{''.join(rows)}</table>"]
+    parts = [
+        "<h2 id=kinematics>Kinematics of the Pareto designs</h2>",
+        "<p>Each design's front linkage at the design position and zero rack (camber gain and bump "
+        "steer: straight-line slopes over the K&amp;C tables' travel, left wheel; anti-dive for the first "
+        "load case's CoG), the change from the baseline in brackets.</p>",
+        f"<table class=kinematics><tr><th>design</th>{head}</tr>{''.join(rows)}</table>",
+    ]
     if front:
         parts.append(img(panel_figure(data, front), "kinematics of the Pareto designs against the baseline"))
     return "\n".join(parts)

@@ -20,6 +20,7 @@ Statistics over a record are over its samples: ``std`` is the population standar
 (``ddof = 0``), ``rms`` = sqrt(mean(x^2)).  A metric never returns NaN: a non-finite sample in a
 channel it reads raises :class:`~offhighway.errors.SimulationError` naming the metric and the channel.
 """
+
 from __future__ import annotations
 
 import difflib
@@ -67,17 +68,22 @@ class _Samples:
         self.mask = t >= metric.t_start
         if int(self.mask.sum()) < 2:
             end = float(t[-1]) if t.size else float("nan")
-            raise InvalidValueError(metric.source, metric.field, metric.name,
-                                    f"the window t >= {metric.t_start:g} s holds fewer than 2 samples "
-                                    f"(the run ends at t = {end:g} s)")
+            raise InvalidValueError(
+                metric.source,
+                metric.field,
+                metric.name,
+                f"the window t >= {metric.t_start:g} s holds fewer than 2 samples (the run ends at t = {end:g} s)",
+            )
         self.t = t[self.mask]
 
     def _finite(self, channel: str, values: np.ndarray, times: np.ndarray) -> np.ndarray:
         bad = ~np.isfinite(values)
         if bad.any():
             i = int(np.argmax(bad))
-            raise SimulationError(f"metric {self.metric.name!r}: channel {channel!r} is non-finite "
-                                  f"({values[i]!r}) at t = {times[i]:.6g} s")
+            raise SimulationError(
+                f"metric {self.metric.name!r}: channel {channel!r} is non-finite "
+                f"({values[i]!r}) at t = {times[i]:.6g} s"
+            )
         return values
 
     def __call__(self, channel: str) -> np.ndarray:
@@ -86,11 +92,16 @@ class _Samples:
 
     def static(self, channel: str) -> float:
         """The channel's value at t = 0 (the static equilibrium), which must be > 0."""
-        v = float(self._finite(channel, np.asarray(self.result[channel][:1], dtype=float),
-                               np.asarray(self.result.t[:1], dtype=float))[0])
+        v = float(
+            self._finite(
+                channel, np.asarray(self.result[channel][:1], dtype=float), np.asarray(self.result.t[:1], dtype=float)
+            )[0]
+        )
         if not v > 0:
-            raise SimulationError(f"metric {self.metric.name!r}: channel {channel!r} has a static "
-                                  f"(t = 0) value {v!r}, not > 0; the run must start at rest under load")
+            raise SimulationError(
+                f"metric {self.metric.name!r}: channel {channel!r} has a static "
+                f"(t = 0) value {v!r}, not > 0; the run must start at rest under load"
+            )
         return v
 
     def step(self) -> float:
@@ -98,9 +109,12 @@ class _Samples:
         d = np.diff(self.t)
         h = float((self.t[-1] - self.t[0]) / (self.t.size - 1))
         if not (h > 0) or np.max(np.abs(d - h)) > UNIFORM_STEP_TOL * h:
-            raise InvalidValueError(self.metric.source, self.metric.field, self.metric.name,
-                                    "needs a uniform time base (steps from "
-                                    f"{d.min():.6g} s to {d.max():.6g} s); use Result.resample")
+            raise InvalidValueError(
+                self.metric.source,
+                self.metric.field,
+                self.metric.name,
+                f"needs a uniform time base (steps from {d.min():.6g} s to {d.max():.6g} s); use Result.resample",
+            )
         return h
 
 
@@ -109,6 +123,7 @@ def _comfort(key: str, axis: str | None) -> Callable[[_Samples], float]:
         fs = 1.0 / s.step()
         ev = evaluate(*(s(c) for c in _SEAT), fs)
         return ev[axis][key] if axis else ev[key]
+
     return f
 
 
@@ -127,9 +142,13 @@ def _min_fz(axle: str) -> Callable[[_Samples], float]:
 def _yaw_rate_gain(s: _Samples) -> float:
     steer = np.max(np.abs(0.5 * (s(_STEER[0]) + s(_STEER[1]))))
     if not steer > STEER_ZERO:
-        raise InvalidValueError(s.metric.source, s.metric.field, s.metric.name,
-                                f"the front steer angle is zero throughout (max |mean| = {steer:.3g} rad "
-                                f"<= {STEER_ZERO:g} rad); yaw_rate.gain needs a steered maneuver")
+        raise InvalidValueError(
+            s.metric.source,
+            s.metric.field,
+            s.metric.name,
+            f"the front steer angle is zero throughout (max |mean| = {steer:.3g} rad "
+            f"<= {STEER_ZERO:g} rad); yaw_rate.gain needs a steered maneuver",
+        )
     return float(np.max(np.abs(s("chassis.yaw_rate")))) / float(steer)
 
 
@@ -156,68 +175,157 @@ def _both(reduce: Callable[[np.ndarray], float], channels: tuple[str, ...]) -> C
 
 #: name -> (unit, definition, channels read, evaluation)
 _LIBRARY: dict[str, tuple[str, str, tuple[str, ...], Callable[[_Samples], float]]] = {
-    "seat.a_w_x": ("m/s^2", "ISO 2631-1 frequency-weighted r.m.s. a_w of seat.ax (Wd), "
-                   "sqrt(mean(a_w(t)^2)); sample rate from the uniform time base", _SEAT, _comfort("rms", "x")),
+    "seat.a_w_x": (
+        "m/s^2",
+        "ISO 2631-1 frequency-weighted r.m.s. a_w of seat.ax (Wd), "
+        "sqrt(mean(a_w(t)^2)); sample rate from the uniform time base",
+        _SEAT,
+        _comfort("rms", "x"),
+    ),
     "seat.a_w_y": ("m/s^2", "ISO 2631-1 frequency-weighted r.m.s. a_w of seat.ay (Wd)", _SEAT, _comfort("rms", "y")),
     "seat.a_w_z": ("m/s^2", "ISO 2631-1 frequency-weighted r.m.s. a_w of seat.az (Wk)", _SEAT, _comfort("rms", "z")),
-    "seat.a_v": ("m/s^2", f"ISO 2631-1 vibration total value sqrt(({_k(_KX, 'a_w,x')})^2 + "
-                 f"({_k(_KY, 'a_w,y')})^2 + ({_k(_KZ, 'a_w,z')})^2) (eq. 10, the seated k factors of "
-                 "comfort.evaluate)", _SEAT, _comfort("a_v", None)),
-    "seat.vdv_x": ("m/s^1.75", "ISO 2631-1 vibration dose value (int a_w^4 dt)^(1/4) of seat.ax (Wd)",
-                   _SEAT, _comfort("vdv", "x")),
+    "seat.a_v": (
+        "m/s^2",
+        f"ISO 2631-1 vibration total value sqrt(({_k(_KX, 'a_w,x')})^2 + "
+        f"({_k(_KY, 'a_w,y')})^2 + ({_k(_KZ, 'a_w,z')})^2) (eq. 10, the seated k factors of "
+        "comfort.evaluate)",
+        _SEAT,
+        _comfort("a_v", None),
+    ),
+    "seat.vdv_x": (
+        "m/s^1.75",
+        "ISO 2631-1 vibration dose value (int a_w^4 dt)^(1/4) of seat.ax (Wd)",
+        _SEAT,
+        _comfort("vdv", "x"),
+    ),
     "seat.vdv_y": ("m/s^1.75", "ISO 2631-1 vibration dose value of seat.ay (Wd)", _SEAT, _comfort("vdv", "y")),
     "seat.vdv_z": ("m/s^1.75", "ISO 2631-1 vibration dose value of seat.az (Wk)", _SEAT, _comfort("vdv", "z")),
-    "seat.vdv_total": ("m/s^1.75", f"total VDV (({_k(_KX, 'VDV_x')})^4 + ({_k(_KY, 'VDV_y')})^4 + "
-                       f"({_k(_KZ, 'VDV_z')})^4)^(1/4) (the k factors of comfort.evaluate)", _SEAT,
-                       _comfort("vdv_total", None)),
-    "tyre_load.dlc_front": ("-", "dynamic tyre-load coefficient std(Fz) / static Fz (tire_fX.fz; static = "
-                            "value at t = 0), the larger of the two front wheels", _FZ["front"], _dlc("front")),
-    "tyre_load.dlc_rear": ("-", "dynamic tyre-load coefficient std(Fz) / static Fz, the larger of the two "
-                           "rear wheels (tire_rX.fz)", _FZ["rear"], _dlc("rear")),
-    "tyre_load.min_ratio_front": ("-", "min over the front wheels of min(Fz) / static Fz; <= 0 means wheel lift",
-                                  _FZ["front"], _min_ratio("front")),
-    "tyre_load.min_ratio_rear": ("-", "min over the rear wheels of min(Fz) / static Fz; <= 0 means wheel lift",
-                                 _FZ["rear"], _min_ratio("rear")),
-    "tyre_load.min_front": ("N", "minimum tyre vertical load Fz of the two front wheels (compression +)",
-                            _FZ["front"], _min_fz("front")),
-    "tyre_load.min_rear": ("N", "minimum tyre vertical load Fz of the two rear wheels (compression +)",
-                           _FZ["rear"], _min_fz("rear")),
-    "ltr.peak_front": ("-", "peak load transfer ratio of the front axle max |axle_f.ltr| "
-                       "(|Fz_left - Fz_right| / (Fz_left + Fz_right); 1: a wheel lifted)", _LTR["front"],
-                       _both(lambda x: np.max(np.abs(x)), _LTR["front"])),
-    "ltr.peak_rear": ("-", "peak load transfer ratio of the rear axle max |axle_r.ltr|", _LTR["rear"],
-                      _both(lambda x: np.max(np.abs(x)), _LTR["rear"])),
-    "ltr.peak": ("-", "peak load transfer ratio of either axle, max |axle_X.ltr|", _LTR["both"],
-                 _both(lambda x: np.max(np.abs(x)), _LTR["both"])),
-    "airborne.time": ("s", "the longest time any one wheel is off the ground (tire_XX.airborne, Fz <= 0): "
-                      "its samples off the ground x the sample period, the largest of the four wheels",
-                      _AIRBORNE, _airborne_time),
+    "seat.vdv_total": (
+        "m/s^1.75",
+        f"total VDV (({_k(_KX, 'VDV_x')})^4 + ({_k(_KY, 'VDV_y')})^4 + "
+        f"({_k(_KZ, 'VDV_z')})^4)^(1/4) (the k factors of comfort.evaluate)",
+        _SEAT,
+        _comfort("vdv_total", None),
+    ),
+    "tyre_load.dlc_front": (
+        "-",
+        "dynamic tyre-load coefficient std(Fz) / static Fz (tire_fX.fz; static = "
+        "value at t = 0), the larger of the two front wheels",
+        _FZ["front"],
+        _dlc("front"),
+    ),
+    "tyre_load.dlc_rear": (
+        "-",
+        "dynamic tyre-load coefficient std(Fz) / static Fz, the larger of the two rear wheels (tire_rX.fz)",
+        _FZ["rear"],
+        _dlc("rear"),
+    ),
+    "tyre_load.min_ratio_front": (
+        "-",
+        "min over the front wheels of min(Fz) / static Fz; <= 0 means wheel lift",
+        _FZ["front"],
+        _min_ratio("front"),
+    ),
+    "tyre_load.min_ratio_rear": (
+        "-",
+        "min over the rear wheels of min(Fz) / static Fz; <= 0 means wheel lift",
+        _FZ["rear"],
+        _min_ratio("rear"),
+    ),
+    "tyre_load.min_front": (
+        "N",
+        "minimum tyre vertical load Fz of the two front wheels (compression +)",
+        _FZ["front"],
+        _min_fz("front"),
+    ),
+    "tyre_load.min_rear": (
+        "N",
+        "minimum tyre vertical load Fz of the two rear wheels (compression +)",
+        _FZ["rear"],
+        _min_fz("rear"),
+    ),
+    "ltr.peak_front": (
+        "-",
+        "peak load transfer ratio of the front axle max |axle_f.ltr| "
+        "(|Fz_left - Fz_right| / (Fz_left + Fz_right); 1: a wheel lifted)",
+        _LTR["front"],
+        _both(lambda x: np.max(np.abs(x)), _LTR["front"]),
+    ),
+    "ltr.peak_rear": (
+        "-",
+        "peak load transfer ratio of the rear axle max |axle_r.ltr|",
+        _LTR["rear"],
+        _both(lambda x: np.max(np.abs(x)), _LTR["rear"]),
+    ),
+    "ltr.peak": (
+        "-",
+        "peak load transfer ratio of either axle, max |axle_X.ltr|",
+        _LTR["both"],
+        _both(lambda x: np.max(np.abs(x)), _LTR["both"]),
+    ),
+    "airborne.time": (
+        "s",
+        "the longest time any one wheel is off the ground (tire_XX.airborne, Fz <= 0): "
+        "its samples off the ground x the sample period, the largest of the four wheels",
+        _AIRBORNE,
+        _airborne_time,
+    ),
     "roll.peak": ("rad", "peak roll angle max |chassis.roll|", ("chassis.roll",), _peak_abs("chassis.roll")),
-    "roll.peak_rate": ("rad/s", "peak roll rate max |chassis.roll_rate|", ("chassis.roll_rate",),
-                       _peak_abs("chassis.roll_rate")),
-    "yaw_rate.gain": ("1/s", "max |chassis.yaw_rate| / max |(steer_fl.angle + steer_fr.angle) / 2| "
-                      "(road-wheel angle); undefined for an unsteered run", ("chassis.yaw_rate",) + _STEER,
-                      _yaw_rate_gain),
+    "roll.peak_rate": (
+        "rad/s",
+        "peak roll rate max |chassis.roll_rate|",
+        ("chassis.roll_rate",),
+        _peak_abs("chassis.roll_rate"),
+    ),
+    "yaw_rate.gain": (
+        "1/s",
+        "max |chassis.yaw_rate| / max |(steer_fl.angle + steer_fr.angle) / 2| "
+        "(road-wheel angle); undefined for an unsteered run",
+        ("chassis.yaw_rate",) + _STEER,
+        _yaw_rate_gain,
+    ),
     "travel.max_bump": ("m", "max of susp_fl.travel and susp_fr.travel (bump +)", _TRAVEL, _both(np.max, _TRAVEL)),
-    "travel.max_rebound": ("m", "max of -susp_fX.travel over both front wheels (rebound +)", _TRAVEL,
-                           _both(lambda x: np.max(-x), _TRAVEL)),
-    "travel.range": ("m", "max - min of susp_fX.travel over both front wheels together", _TRAVEL,
-                     _both(np.ptp, _TRAVEL)),
-    "end_stop.contact_time": ("s", f"time with either front wheel on an end stop (|susp_fX.stop_force| > "
-                              f"{STOP_CONTACT_FORCE:g} N): the number of such samples x the sample period",
-                              _STOP, _contact_time),
-    "strut.peak_pressure": ("Pa", "max of strut_fl.pressure and strut_fr.pressure (piston side; needs a "
-                            "vehicle with hydro-pneumatic struts)", _PRESSURE, _both(np.max, _PRESSURE)),
+    "travel.max_rebound": (
+        "m",
+        "max of -susp_fX.travel over both front wheels (rebound +)",
+        _TRAVEL,
+        _both(lambda x: np.max(-x), _TRAVEL),
+    ),
+    "travel.range": (
+        "m",
+        "max - min of susp_fX.travel over both front wheels together",
+        _TRAVEL,
+        _both(np.ptp, _TRAVEL),
+    ),
+    "end_stop.contact_time": (
+        "s",
+        f"time with either front wheel on an end stop (|susp_fX.stop_force| > "
+        f"{STOP_CONTACT_FORCE:g} N): the number of such samples x the sample period",
+        _STOP,
+        _contact_time,
+    ),
+    "strut.peak_pressure": (
+        "Pa",
+        "max of strut_fl.pressure and strut_fr.pressure (piston side; needs a vehicle with hydro-pneumatic struts)",
+        _PRESSURE,
+        _both(np.max, _PRESSURE),
+    ),
 }
 
 #: the tilt table's metrics, evaluated on a :class:`~offhighway.tilt.TiltTableResult` (a scenario whose
 #: maneuver is ``"tilt-table"``): name -> (unit, definition, evaluation)
 STATIC_METRICS: dict[str, tuple[str, str, Callable]] = {
-    "stability.angle": ("deg", "static stability angle on the tilt table: the smallest overturning angle over "
-                        "the scenario's headings (the real-time model, offhighway.tilt)",
-                        lambda r: r.stability_angle("rt")),
-    "stability.first_lift": ("deg", "the smallest tilt at which a wheel lifts, over the tilt table's headings",
-                             lambda r: r.first_lift_angle("rt")),
+    "stability.angle": (
+        "deg",
+        "static stability angle on the tilt table: the smallest overturning angle over "
+        "the scenario's headings (the real-time model, offhighway.tilt)",
+        lambda r: r.stability_angle("rt"),
+    ),
+    "stability.first_lift": (
+        "deg",
+        "the smallest tilt at which a wheel lifts, over the tilt table's headings",
+        lambda r: r.first_lift_angle("rt"),
+    ),
 }
 
 #: reducer -> (definition, function of the windowed samples)
@@ -237,8 +345,11 @@ _GENERIC = "channel:<channel>:<reducer>"
 #: the metric library, name -> (unit, definition), in documentation order
 METRICS: dict[str, tuple[str, str]] = {name: (u, d) for name, (u, d, _, _) in _LIBRARY.items()}
 METRICS.update({name: (u, d) for name, (u, d, _) in STATIC_METRICS.items()})
-METRICS[_GENERIC] = ("unit of the channel", "any channel x of the result reduced over the record by one of: "
-                     + "; ".join(f"{k} = {d}" for k, (d, _) in REDUCERS.items()))
+METRICS[_GENERIC] = (
+    "unit of the channel",
+    "any channel x of the result reduced over the record by one of: "
+    + "; ".join(f"{k} = {d}" for k, (d, _) in REDUCERS.items()),
+)
 
 
 @dataclass(frozen=True)
@@ -270,9 +381,14 @@ class Metric:
         :class:`~offhighway.result.Result`, or for a :attr:`static` metric a tilt table's result."""
         is_tilt = hasattr(result, "sweeps")
         if self.static != is_tilt:
-            raise InvalidValueError(self.source, self.field, self.name,
-                                    "a tilt-table metric needs a scenario whose maneuver is 'tilt-table'"
-                                    if self.static else "a time-history metric cannot score a tilt-table scenario")
+            raise InvalidValueError(
+                self.source,
+                self.field,
+                self.name,
+                "a tilt-table metric needs a scenario whose maneuver is 'tilt-table'"
+                if self.static
+                else "a time-history metric cannot score a tilt-table scenario",
+            )
         if self.static:
             out = float(STATIC_METRICS[self._key][2](result))
             if not np.isfinite(out):
@@ -284,8 +400,9 @@ class Metric:
         else:
             out = float(_LIBRARY[self._key][3](s))
         if not np.isfinite(out):
-            raise SimulationError(f"metric {self.name!r} of channels {', '.join(self.channels)} "
-                                  f"is non-finite ({out!r})")
+            raise SimulationError(
+                f"metric {self.name!r} of channels {', '.join(self.channels)} is non-finite ({out!r})"
+            )
         return out
 
     def unit_in(self, result) -> str:
@@ -302,16 +419,18 @@ class Metric:
                 reason = f"needs the channel {c!r}, which the run does not have"
                 if c.startswith("strut_"):
                     reason += " (needs a vehicle with hydro-pneumatic struts)"
-                raise InvalidValueError(self.source if source is None else source,
-                                        self.field if field is None else field, self.name, reason)
+                raise InvalidValueError(
+                    self.source if source is None else source, self.field if field is None else field, self.name, reason
+                )
 
     @property
     def _key(self) -> str:
         return self.name.strip()
 
 
-def parse_metric(text: str, source="<study>", field: str = "metric", t_start: float = 0.0,
-                 t_start_field: str = "t_start") -> Metric:
+def parse_metric(
+    text: str, source="<study>", field: str = "metric", t_start: float = 0.0, t_start_field: str = "t_start"
+) -> Metric:
     """The metric named ``text``: a library name (:data:`METRICS`) or ``channel:<channel>:<reducer>``.
 
     ``t_start`` [s] >= 0: ignore samples before it (the static tyre load stays the t = 0 value).
@@ -329,32 +448,46 @@ def parse_metric(text: str, source="<study>", field: str = "metric", t_start: fl
     key = text.strip()
     common = dict(t_start=t0, source=str(source), field=field)
     if key.startswith("channel:"):
-        channel, sep, reducer = key[len("channel:"):].rpartition(":")
+        channel, sep, reducer = key[len("channel:") :].rpartition(":")
         channel = channel.strip()
         if not sep or not channel:
             raise InvalidValueError(source, field, text, f"expected {_GENERIC}, e.g. 'channel:chassis.ay:max_abs'")
         reducer = reducer.strip()
         if reducer not in REDUCERS:
-            raise InvalidValueError(source, field, text,
-                                    f"unknown reducer {reducer!r}; valid reducers: {', '.join(REDUCERS)}")
-        return Metric(text, _CHANNEL_UNITS.get(channel, ""), f"{channel}: {REDUCERS[reducer][0]}",
-                      (channel,), reducer=reducer, **common)
+            raise InvalidValueError(
+                source, field, text, f"unknown reducer {reducer!r}; valid reducers: {', '.join(REDUCERS)}"
+            )
+        return Metric(
+            text,
+            _CHANNEL_UNITS.get(channel, ""),
+            f"{channel}: {REDUCERS[reducer][0]}",
+            (channel,),
+            reducer=reducer,
+            **common,
+        )
     if key in STATIC_METRICS:
         unit, doc, _ = STATIC_METRICS[key]
         return Metric(text, unit, doc, (), **common)
     if key not in _LIBRARY:
         close = difflib.get_close_matches(key, list(_LIBRARY) + list(STATIC_METRICS), n=1)
         hint = f"did you mean {close[0]!r}? " if close else ""
-        raise InvalidValueError(source, field, text, f"unknown metric; {hint}valid metrics: "
-                                f"{', '.join(list(_LIBRARY) + list(STATIC_METRICS))}, or {_GENERIC} with reducer one of {', '.join(REDUCERS)}")
+        raise InvalidValueError(
+            source,
+            field,
+            text,
+            f"unknown metric; {hint}valid metrics: "
+            f"{', '.join(list(_LIBRARY) + list(STATIC_METRICS))}, or {_GENERIC} with reducer one of {', '.join(REDUCERS)}",
+        )
     unit, doc, channels, _ = _LIBRARY[key]
     return Metric(text, unit, doc, channels, **common)
 
 
 def library_markdown() -> str:
     """The metric library as a markdown table (metric | unit | definition)."""
+
     def cell(s: str) -> str:
         return s.replace("|", "\\|")
+
     rows = ["| metric | unit | definition |", "|---|---|---|"]
     rows += [f"| `{cell(n)}` | {cell(u)} | {cell(d)} |" for n, (u, d) in METRICS.items()]
     return "\n".join(rows) + "\n"

@@ -15,6 +15,7 @@ its margin to the bound (positive inside) -- never the solver's constraint funct
 ``(spec, ctx, chosen) -> dict | None``, see :class:`~offhighway.study.rows.ReportData`'s
 ``sections``).
 """
+
 from __future__ import annotations
 
 import math
@@ -49,18 +50,19 @@ def _best_rows(rows, spec: StudySpec, n_best: int):
 
 def _histories(spec: StudySpec, ctx, rows_by_label: dict):
     from ..comfort.metrics import evaluate as seat_eval
+
     histories, seats = {}, {}
     for label, params in rows_by_label.items():
         changes = design_changes(ctx.base, spec.variables, params, source=spec.source)
         histories[label], seats[label] = {}, {}
         for lc in spec.load_cases:
             for sc in spec.scenarios:
-                if is_static_test(sc.maneuver):                     # no time history to show
+                if is_static_test(sc.maneuver):  # no time history to show
                     continue
                 key = f"{lc.name}/{sc.name}"
                 try:
                     res = ctx.run(changes, lc, sc)
-                except Exception:         # a failed run is already in the trial's record
+                except Exception:  # a failed run is already in the trial's record
                     continue
                 histories[label][key] = res
                 fs = 1.0 / float(res.t[1] - res.t[0])
@@ -72,6 +74,7 @@ def report_data(spec: StudySpec, storage: str | None = None, n_best: int = 3):
     """The :class:`~offhighway.study.rows.ReportData` of a stored study."""
     import optuna
     from .rows import ReportData
+
     study = open_study(spec, storage, create=False)
     ctx = context(spec)
     rows = trial_rows(study, spec)
@@ -80,25 +83,32 @@ def report_data(spec: StudySpec, storage: str | None = None, n_best: int = 3):
     complete = [r for r in rows if r.state == "COMPLETE"]
     if len(complete) >= 4:
         import warnings
+
         for i, o in enumerate(spec.objectives):
-            sign = 1.0 if o.direction == "minimize" else -1.0     # PED-ANOVA ranks towards low targets
+            sign = 1.0 if o.direction == "minimize" else -1.0  # PED-ANOVA ranks towards low targets
             try:
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore")
-                    importances[o.name] = dict(optuna.importance.get_param_importances(
-                        study, target=lambda t, i=i, sign=sign: sign * t.values[i],
-                        evaluator=optuna.importance.PedAnovaImportanceEvaluator()))
+                    importances[o.name] = dict(
+                        optuna.importance.get_param_importances(
+                            study,
+                            target=lambda t, i=i, sign=sign: sign * t.values[i],
+                            evaluator=optuna.importance.PedAnovaImportanceEvaluator(),
+                        )
+                    )
             except (ValueError, RuntimeError, ImportError):
                 pass
     chosen = {"baseline": {}}
     for r in _best_rows(rows, spec, n_best):
         chosen[f"trial {r.number}"] = r.params
     histories, seats = _histories(spec, ctx, chosen)
-    notes = [f"Sampler {spec.sampler}; {spec.startup_trials} start-up trials ({spec.startup}); seed {spec.seed}.",
-             "Objectives and constraints are from the real-time model; validate a chosen design against the "
-             "multibody model with `offhighway validate --vehicle best.toml`.",
-             "Load cases add point masses to the sprung body; each scenario's maneuver is built for the load case's "
-             "vehicle."]
+    notes = [
+        f"Sampler {spec.sampler}; {spec.startup_trials} start-up trials ({spec.startup}); seed {spec.seed}.",
+        "Objectives and constraints are from the real-time model; validate a chosen design against the "
+        "multibody model with `offhighway validate --vehicle best.toml`.",
+        "Load cases add point masses to the sprung body; each scenario's maneuver is built for the load case's "
+        "vehicle.",
+    ]
     variables, objectives, constraints = design_space(spec, ctx.base, rows + [baseline])
     constraint_quantities(spec, rows + ([baseline] if baseline is not None else []))
     sections = []
@@ -106,11 +116,22 @@ def report_data(spec: StudySpec, storage: str | None = None, n_best: int = 3):
         section = hook(spec, ctx, chosen)
         if section:
             sections.append(section)
-    return ReportData(title=f"Design study {spec.name}", study_name=spec.name,
-                      storage=mask_url(storage or spec.default_storage()), variables=variables, objectives=objectives,
-                      constraints=constraints, trials=rows, baseline=baseline, importances=importances,
-                      histories=histories, history_channels=list(HISTORY_CHANNELS), seat_values=seats, notes=notes,
-                      sections=sections)
+    return ReportData(
+        title=f"Design study {spec.name}",
+        study_name=spec.name,
+        storage=mask_url(storage or spec.default_storage()),
+        variables=variables,
+        objectives=objectives,
+        constraints=constraints,
+        trials=rows,
+        baseline=baseline,
+        importances=importances,
+        histories=histories,
+        history_channels=list(HISTORY_CHANNELS),
+        seat_values=seats,
+        notes=notes,
+        sections=sections,
+    )
 
 
 #: extra sections of the study report: callables ``(spec, ctx, chosen) -> dict | None`` called by
@@ -128,6 +149,7 @@ def variable_unit(vehicle, variable) -> str:
     the key has no known unit."""
     from ..vehicle.changes import is_tire_coefficient
     from ..vehicle.schema import SCHEMA, SI_UNIT_NAMES, Field
+
     key = variable.key
     if is_tire_coefficient(key):
         return "-"
@@ -136,7 +158,7 @@ def variable_unit(vehicle, variable) -> str:
     expr = None
     for i, part in enumerate(parts):
         if isinstance(node, str) and node.startswith("HARDPOINTS"):
-            expr = "length"                         # every hardpoint is a point in the chassis frame
+            expr = "length"  # every hardpoint is a point in the chassis frame
             break
         if isinstance(node, str) and node.startswith("STRUT"):
             return _strut_unit(parts[i:])
@@ -152,14 +174,14 @@ def variable_unit(vehicle, variable) -> str:
     if not expr:
         return "-"
     file_units = vehicle.raw.get("units", {}) if isinstance(getattr(vehicle, "raw", None), dict) else {}
-    return re.sub(r"[a-z]+", lambda m: str(file_units.get(m.group(0), SI_UNIT_NAMES.get(m.group(0), m.group(0)))),
-                  expr)
+    return re.sub(r"[a-z]+", lambda m: str(file_units.get(m.group(0), SI_UNIT_NAMES.get(m.group(0), m.group(0)))), expr)
 
 
 def _strut_unit(parts: list[str]) -> str:
     """The SI unit of a key inside the strut's table (``precharge_pressure``,
     ``piston_orifice.bump_area`` ...)."""
     from ..suspension.hydropneumatic import ORIFICE_RANGES, PARAMETER_DOCS
+
     if len(parts) == 1:
         unit = PARAMETER_DOCS.get(parts[0], ("",))[0]
         return "" if unit == "table" else unit
@@ -173,19 +195,47 @@ def design_space(spec: StudySpec, base_vehicle, rows=None) -> tuple[list[dict], 
     :class:`~offhighway.study.rows.ReportData` takes them, each with its unit; the constraints
     end with :data:`~offhighway.study.evaluate.COMPLETES`, which every design carries (left out
     where none of ``rows`` has it: a study stored before it existed)."""
-    variables = [{"name": v.name, "low": v.low, "high": v.high, "log": v.log, "unit": variable_unit(base_vehicle, v),
-                  "choices": list(v.choices) if v.choices is not None else None} for v in spec.variables]
-    objectives = [{"name": o.name, "direction": o.direction, "unit": o.metric.unit, "doc": _doc(o, spec)}
-                  for o in spec.objectives]
-    constraints = [{"name": c.name, "unit": c.metric.unit, "doc": _doc(c, spec), "lower": c.lower, "upper": c.upper,
-                    "bound": c.upper if c.upper is not None else c.lower,
-                    "sense": "<=" if c.upper is not None else ">="} for c in spec.constraints]
+    variables = [
+        {
+            "name": v.name,
+            "low": v.low,
+            "high": v.high,
+            "log": v.log,
+            "unit": variable_unit(base_vehicle, v),
+            "choices": list(v.choices) if v.choices is not None else None,
+        }
+        for v in spec.variables
+    ]
+    objectives = [
+        {"name": o.name, "direction": o.direction, "unit": o.metric.unit, "doc": _doc(o, spec)} for o in spec.objectives
+    ]
+    constraints = [
+        {
+            "name": c.name,
+            "unit": c.metric.unit,
+            "doc": _doc(c, spec),
+            "lower": c.lower,
+            "upper": c.upper,
+            "bound": c.upper if c.upper is not None else c.lower,
+            "sense": "<=" if c.upper is not None else ">=",
+        }
+        for c in spec.constraints
+    ]
     if rows is not None and not any(COMPLETES in r.constraints for r in rows if r is not None):
         return variables, objectives, constraints
-    constraints.append({"name": COMPLETES, "unit": "-", "lower": None, "upper": 0.0, "bound": 0.0, "sense": "<=",
-                        "doc": "the largest share of a run's duration the design did not get through because the "
-                               "tractor reached a physical limit (overturned, off the course, no stance); 0: every "
-                               "run to its end"})
+    constraints.append(
+        {
+            "name": COMPLETES,
+            "unit": "-",
+            "lower": None,
+            "upper": 0.0,
+            "bound": 0.0,
+            "sense": "<=",
+            "doc": "the largest share of a run's duration the design did not get through because the "
+            "tractor reached a physical limit (overturned, off the course, no stance); 0: every "
+            "run to its end",
+        }
+    )
     return variables, objectives, constraints
 
 
@@ -200,7 +250,9 @@ def constraint_quantities(spec: StudySpec, rows) -> None:
             pairs = spec.pairs(c)
             keys = [f"{lc.name}/{sc.name}/{metric_label(c.metric)}" for lc, sc in pairs]
             if keys and all(k in row.metrics for k in keys):
-                q[c.name] = aggregate(c, [float(row.metrics[k]) for k in keys], [lc.weight * sc.weight for lc, sc in pairs])
+                q[c.name] = aggregate(
+                    c, [float(row.metrics[k]) for k in keys], [lc.weight * sc.weight for lc, sc in pairs]
+                )
             else:
                 q[c.name] = math.nan
         if COMPLETES in row.constraints:
@@ -221,6 +273,7 @@ def write_report(spec: StudySpec, out: str | Path, storage: str | None = None, d
     ``display_units``: the units the page shows (:data:`~offhighway.study.report.DISPLAY_UNITS`
     by default; ``{}``: as stored); ``trials.csv`` stays in the stored units."""
     from .report import write_report as write
+
     return write(report_data(spec, storage), out, display_units=display_units)
 
 
@@ -258,16 +311,19 @@ def write_best(spec: StudySpec, out: str | Path, storage: str | None = None, tri
     import tomli_w
     from ..errors import FileFormatError
     from ..vehicle.loader import vehicle_from_dict
+
     row = choose(spec, storage, trial)
     ctx = context(spec)
     changes = design_changes(ctx.base, spec.variables, row.params, source=spec.source)
     data = design_file_data(ctx.base, changes)
-    header = [f"# Design of trial {row.number} of study {spec.name!r} ({mask_url(storage or spec.default_storage())}).",
-              f"# Base vehicle: {ctx.base.source}",
-              "# Design variables: " + ", ".join(f"{k} = {v:.6g}" if isinstance(v, float) else f"{k} = {v}"
-                                                for k, v in row.params.items()),
-              "# Objectives: " + ", ".join(f"{k} = {v:.6g}" for k, v in row.values.items()),
-              "# The load cases' masses are not in this file (it is the vehicle as built)."]
+    header = [
+        f"# Design of trial {row.number} of study {spec.name!r} ({mask_url(storage or spec.default_storage())}).",
+        f"# Base vehicle: {ctx.base.source}",
+        "# Design variables: "
+        + ", ".join(f"{k} = {v:.6g}" if isinstance(v, float) else f"{k} = {v}" for k, v in row.params.items()),
+        "# Objectives: " + ", ".join(f"{k} = {v:.6g}" for k, v in row.values.items()),
+        "# The load cases' masses are not in this file (it is the vehicle as built).",
+    ]
     text = "\n".join("# " + _comment(line[2:]) for line in header) + "\n\n" + tomli_w.dumps(data)
     target = Path(out)
     try:
@@ -276,20 +332,33 @@ def write_best(spec: StudySpec, out: str | Path, storage: str | None = None, tri
         raise FileFormatError(str(target), "TOML", None, f"the design's text does not parse back ({exc})") from None
     if back != tomllib.loads(tomli_w.dumps(data)):
         raise FileFormatError(str(target), "TOML", None, "the design's text reads back as other data")
-    vehicle_from_dict(back, source=str(target), base_dir=target.parent)     # what is written must load
+    vehicle_from_dict(back, source=str(target), base_dir=target.parent)  # what is written must load
     return atomic_write_text(target, text)
 
 
 def _frame_data(spec: StudySpec, storage: str | None):
     from .rows import ReportData
+
     study = open_study(spec, storage, create=False)
     ctx = context(spec)
     rows = trial_rows(study, spec)
     constraint_quantities(spec, rows)
     variables, objectives, constraints = design_space(spec, ctx.base, rows)
-    return ReportData(title="", study_name=spec.name, storage="", variables=variables, objectives=objectives,
-                      constraints=constraints, trials=rows, baseline=None, importances={}, histories={},
-                      history_channels=[], seat_values={}, notes=[])
+    return ReportData(
+        title="",
+        study_name=spec.name,
+        storage="",
+        variables=variables,
+        objectives=objectives,
+        constraints=constraints,
+        trials=rows,
+        baseline=None,
+        importances={},
+        histories={},
+        history_channels=[],
+        seat_values={},
+        notes=[],
+    )
 
 
 def trials_frame(spec: StudySpec, storage: str | None = None):
@@ -298,6 +367,7 @@ def trials_frame(spec: StudySpec, storage: str | None = None):
     ``name [unit]``, the objectives, each constraint's physical quantity and its margin,
     feasible, failure, duration [s]; ``df.attrs["units"]``: column -> unit."""
     from .report import trials_frame as frame
+
     return frame(_frame_data(spec, storage))
 
 
@@ -305,6 +375,7 @@ def pareto_frame(spec: StudySpec, storage: str | None = None):
     """The feasible Pareto designs (:func:`~offhighway.study.engine.feasible_pareto`, the knee
     point first) as :func:`trials_frame` rows, with a boolean column ``knee``."""
     from .report import trials_frame as frame
+
     data = _frame_data(spec, storage)
     front = feasible_pareto(data.trials, spec)
     df = frame(data, front)

@@ -13,6 +13,7 @@ Dominance (all objectives turned to minimisation): ``a`` dominates ``b`` when ``
 objective and ``a < b`` in at least one.  Identical rows do not dominate each other, so ties on the
 front are all kept.
 """
+
 from __future__ import annotations
 
 from typing import Sequence
@@ -117,5 +118,5 @@ def knee_point(values, directions: Sequence) -> int:
     span = front.max(axis=0) - lo
     safe = np.where(span > 0, span, 1.0)
     norm = np.where(span > 0, (front - lo) / safe, 0.0)
-    dist = np.sqrt(np.sum(norm ** 2, axis=1))
+    dist = np.sqrt(np.sum(norm**2, axis=1))
     return int(idx[int(np.argmin(dist))])

@@ -2,6 +2,7 @@
 (:class:`TrialRow`, what the engine reads back from storage), everything the report shows
 (:class:`ReportData`), a constraint's bounds, quantity and margin, feasibility, the Pareto set of
 distinct designs and its knee.  Shared by the engine, the outputs and the report."""
+
 from __future__ import annotations
 
 import math
@@ -28,12 +29,12 @@ SIGNIFICANCE = 0.01
 @dataclass
 class TrialRow:
     number: int
-    state: str                      # "COMPLETE", "FAIL", "RUNNING", "PRUNED"
+    state: str  # "COMPLETE", "FAIL", "RUNNING", "PRUNED"
     params: dict[str, float | str]  # design variable -> value
-    values: dict[str, float]        # objective name -> value (empty unless COMPLETE)
-    constraints: dict[str, float]   # constraint name -> value, feasible when <= 0
-    metrics: dict[str, float]       # every computed metric "loadcase/scenario/metric" -> value
-    failure: str = ""               # reason for FAIL
+    values: dict[str, float]  # objective name -> value (empty unless COMPLETE)
+    constraints: dict[str, float]  # constraint name -> value, feasible when <= 0
+    metrics: dict[str, float]  # every computed metric "loadcase/scenario/metric" -> value
+    failure: str = ""  # reason for FAIL
     duration_s: float = float("nan")
     #: constraint name -> the physical value of its quantity (the aggregated metric), in the
     #: constraint's unit; where absent it is recovered from the constraint value and its one bound
@@ -44,25 +45,24 @@ class TrialRow:
 class ReportData:
     title: str
     study_name: str
-    storage: str                    # URL shown in the report (password already masked)
-    variables: list[dict]           # {"name", "low", "high", "log", "choices", "unit"} (choices None unless
-                                    # categorical; unit optional: the unit of the values)
-    objectives: list[dict]          # {"name", "direction", "unit", "doc"}
-    constraints: list[dict]         # {"name", "unit", "doc", "bound", "sense"} (sense "<=" or ">="), or with
-                                    # "lower" and/or "upper" (both: feasible within them)
+    storage: str  # URL shown in the report (password already masked)
+    variables: list[dict]  # {"name", "low", "high", "log", "choices", "unit"} (choices None unless
+    # categorical; unit optional: the unit of the values)
+    objectives: list[dict]  # {"name", "direction", "unit", "doc"}
+    constraints: list[dict]  # {"name", "unit", "doc", "bound", "sense"} (sense "<=" or ">="), or with
+    # "lower" and/or "upper" (both: feasible within them)
     trials: list[TrialRow]
-    baseline: TrialRow | None       # the base vehicle's design evaluated the same way (number = -1)
-    importances: dict[str, dict[str, float]]   # objective -> {variable: importance}, may be empty
-    histories: dict[str, dict[str, Result]]    # label ("baseline", "trial 12") -> {"loadcase/scenario": Result}
-    history_channels: list[str]     # channels to overlay, e.g. ["seat.az", "tire_fl.fz", "chassis.roll"]
-    seat_values: dict[str, dict[str, dict]]    # label -> {"loadcase/scenario": comfort.evaluate(...) dict}
+    baseline: TrialRow | None  # the base vehicle's design evaluated the same way (number = -1)
+    importances: dict[str, dict[str, float]]  # objective -> {variable: importance}, may be empty
+    histories: dict[str, dict[str, Result]]  # label ("baseline", "trial 12") -> {"loadcase/scenario": Result}
+    history_channels: list[str]  # channels to overlay, e.g. ["seat.az", "tire_fl.fz", "chassis.roll"]
+    seat_values: dict[str, dict[str, dict]]  # label -> {"loadcase/scenario": comfort.evaluate(...) dict}
     notes: list[str]
     #: extra sections after the Pareto designs' table: {"anchor", "title", "html"} (the html as
     #: given, e.g. the Pareto designs' kinematics of another module)
     sections: list[dict] = field(default_factory=list)
     #: the relative spread below which an objective's front is reported as not significant
     significance: float = SIGNIFICANCE
-
 
 
 def as_float(v) -> float:
@@ -96,8 +96,10 @@ def objective_names_of(data: ReportData) -> list[str]:
 
 def directions_of(data: ReportData) -> list[str]:
     """The objectives' directions, ``"minimize"`` or ``"maximize"``."""
-    return [str(getattr(o.get("direction", "minimize"), "name", o.get("direction", "minimize"))).lower()
-            for o in data.objectives]
+    return [
+        str(getattr(o.get("direction", "minimize"), "name", o.get("direction", "minimize"))).lower()
+        for o in data.objectives
+    ]
 
 
 def bounds(con: dict) -> tuple[float | None, float | None]:
@@ -145,7 +147,7 @@ def margin(row: TrialRow, con: dict) -> float:
     satisfied, negative: violated by that much); NaN where unknown."""
     g = as_float(row.constraints.get(con["name"]))
     if math.isfinite(g):
-        return -g + 0.0                  # + 0.0: a margin of exactly 0 reads 0, not -0
+        return -g + 0.0  # + 0.0: a margin of exactly 0 reads 0, not -0
     q = quantity(row, con)
     lo, hi = bounds(con)
     parts = ([q - lo] if lo is not None else []) + ([hi - q] if hi is not None else [])
@@ -168,7 +170,9 @@ def complete_trials(data: ReportData) -> list[TrialRow]:
 
 def objective_matrix(rows: list[TrialRow], names: list[str]) -> np.ndarray:
     """The objective values of ``rows`` (a row each, a column per name; NaN where missing)."""
-    return np.array([[as_float(r.values.get(n)) for n in names] for r in rows], dtype=float).reshape(len(rows), len(names))
+    return np.array([[as_float(r.values.get(n)) for n in names] for r in rows], dtype=float).reshape(
+        len(rows), len(names)
+    )
 
 
 def pareto_trials(data: ReportData) -> list[TrialRow]:

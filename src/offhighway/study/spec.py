@@ -14,6 +14,7 @@ A study file is TOML (reference: ``docs/studies.md``)::
 
 Values are in the base vehicle file's units (SI for the bundled files).
 """
+
 from __future__ import annotations
 
 import hashlib
@@ -37,14 +38,14 @@ DIRECTIONS = ("minimize", "maximize")
 _COMPONENTS = {"x": 0, "y": 1, "z": 2}
 #: most finished trials a study may ask for (the CLI's ``--trials`` bound): each trial is a few
 #: rows in the storage and a design the driver keeps in memory
-MAX_TRIALS = 10 ** 6
+MAX_TRIALS = 10**6
 #: most start-up designs: each is enqueued in the storage (several writes) before the first trial
-MAX_STARTUP_TRIALS = 10 ** 4
+MAX_STARTUP_TRIALS = 10**4
 #: most NSGA-II population and designs per worker task
-MAX_POPULATION = 10 ** 4
+MAX_POPULATION = 10**4
 MAX_BATCH = 1000
 #: largest seed: NumPy's legacy seeding takes [0, 2^32 - 1] and the ``doe`` sampler seeds with seed + 1
-MAX_SEED = 2 ** 32 - 2
+MAX_SEED = 2**32 - 2
 #: largest |low|, |high| of a variable: high - low and the samplers' arithmetic on them (scaling,
 #: logarithms, Gaussian kernels) stay finite, and no vehicle-file value in any unit comes near it
 MAX_ABS_BOUND = 1e12
@@ -60,6 +61,7 @@ class Variable:
     component as ``front_suspension.hardpoints.R1.z``; a tyre coefficient as ``tire.front.LKY``.
     ``name``: the parameter's name in the study (default: the path).  Bounds are absolute
     (``low``, ``high``) or relative (``delta``: the base vehicle's value +- delta)."""
+
     name: str
     path: str
     low: float | None = None
@@ -87,6 +89,7 @@ class Variable:
 class PointMass:
     """A mass added to the sprung body (ballast, implement): ``mass`` [kg] at ``position``
     [m, chassis frame] with ``inertia`` [Ixx, Iyy, Izz] about its own CoG [kg m^2]."""
+
     name: str
     mass: float
     position: tuple[float, float, float]
@@ -96,6 +99,7 @@ class PointMass:
 @dataclass(frozen=True)
 class LoadCase:
     """A way the tractor is loaded: the base vehicle plus point masses on the sprung body."""
+
     name: str
     weight: float = 1.0
     masses: tuple[PointMass, ...] = ()
@@ -104,6 +108,7 @@ class LoadCase:
 @dataclass(frozen=True)
 class Scenario:
     """A maneuver every design runs, per load case: a standard maneuver with its options."""
+
     name: str
     maneuver: str
     options: dict = field(default_factory=dict)
@@ -114,6 +119,7 @@ class Scenario:
 class Criterion:
     """An objective or a constraint: ``metric`` aggregated over the selected load cases and
     scenarios.  A constraint has ``upper`` and/or ``lower`` (feasible within them)."""
+
     name: str
     metric: Metric
     aggregate: str = "max"
@@ -127,6 +133,7 @@ class Criterion:
 @dataclass(frozen=True)
 class StudySpec:
     """A whole study, validated (see the module docstring)."""
+
     name: str
     source: str
     vehicle: str
@@ -177,7 +184,7 @@ class StudySpec:
         keep["files"] = _vehicle_digests(self.resolved_vehicle())
         keep["solver"] = [self.method, self.step]
         digest = hashlib.sha256(json.dumps(keep, sort_keys=True, default=str).encode()).hexdigest()[:16]
-        object.__setattr__(self, "_fingerprint", digest)     # kept beside the frozen fields
+        object.__setattr__(self, "_fingerprint", digest)  # kept beside the frozen fields
         return digest
 
     def directions(self) -> list[str]:
@@ -186,6 +193,7 @@ class StudySpec:
     def resolved_vehicle(self) -> str:
         """The base vehicle as ``load_vehicle`` accepts it (a bundled name or an absolute path)."""
         from ..vehicle.loader import BUNDLED
+
         if self.vehicle in BUNDLED and not (Path(self.source).parent / self.vehicle).exists():
             return self.vehicle
         p = Path(self.vehicle)
@@ -199,16 +207,25 @@ class StudySpec:
         if self.storage:
             return self.storage
         from ..errors import InvalidValueError
+
         cwd = Path.cwd().resolve()
         path = (cwd / (self.name + ".db")).resolve()
         if path.parent != cwd:
-            raise InvalidValueError(self.source, "study.name", self.name,
-                                    "names a file outside the working directory: give the study a storage")
+            raise InvalidValueError(
+                self.source,
+                "study.name",
+                self.name,
+                "names a file outside the working directory: give the study a storage",
+            )
         package = Path(__file__).resolve().parents[1]
         if path.is_relative_to(package):
-            raise InvalidValueError("<argument>", "storage", None,
-                                    f"the default storage would be inside the package ({package}): run from "
-                                    "another folder or give a storage")
+            raise InvalidValueError(
+                "<argument>",
+                "storage",
+                None,
+                f"the default storage would be inside the package ({package}): run from "
+                "another folder or give a storage",
+            )
         return f"sqlite:///{path}"
 
 
@@ -216,26 +233,29 @@ def _vehicle_digests(vehicle: str) -> list[str]:
     """Digests of the base vehicle file's bytes and of its tyre files' (a bundled name resolved
     to its file); ``"unreadable"`` for a file that cannot be read (loading it then says why)."""
     from ..vehicle.loader import BUNDLED, bundled_vehicle_path
+
     path = bundled_vehicle_path(vehicle) if vehicle in BUNDLED and not Path(vehicle).exists() else Path(vehicle)
     from ..fileio import parse_toml, read_input_bytes
     from ..tire.tir import MAX_FILE_BYTES as MAX_TIR_BYTES
     from ..vehicle.schema import MAX_FILE_BYTES as MAX_VEHICLE_BYTES
+
     out = []
-    try:          # bounded like the loader: a FIFO or a device is never opened, a huge file never read
+    try:  # bounded like the loader: a FIFO or a device is never opened, a huge file never read
         data = read_input_bytes(path, "vehicle file", MAX_VEHICLE_BYTES)
     except InputError:
         return ["unreadable"]
     out.append(hashlib.sha256(data).hexdigest()[:16])
     try:
         tires = parse_toml(data.decode("utf-8-sig"), str(path)).get("tires", {})
-    except ValueError:          # not UTF-8, not TOML, nested too deeply: loading it then says why
+    except ValueError:  # not UTF-8, not TOML, nested too deeply: loading it then says why
         tires = {}
-    for t in (tires.values() if isinstance(tires, dict) else ()):
+    for t in tires.values() if isinstance(tires, dict) else ():
         if not isinstance(t, str):
             continue
         try:
-            out.append(hashlib.sha256(read_input_bytes(path.parent / t, "tyre property file",
-                                                       MAX_TIR_BYTES)).hexdigest()[:16])
+            out.append(
+                hashlib.sha256(read_input_bytes(path.parent / t, "tyre property file", MAX_TIR_BYTES)).hexdigest()[:16]
+            )
         except (InputError, ValueError):
             out.append("unreadable")
     return out
@@ -252,54 +272,100 @@ def metric_label(metric: Metric) -> str:
 #: exactly these keys and docs/studies.md's reference is generated from them
 FIELDS: dict[str, list[tuple[str, str, str, str]]] = {
     "study": [
-        ("name", "string", "the file's stem", "the study's name in its storage (one storage may hold many studies); "
-                                              "every name of a study file: at most 200 characters, no control "
-                                              "characters"),
+        (
+            "name",
+            "string",
+            "the file's stem",
+            "the study's name in its storage (one storage may hold many studies); "
+            "every name of a study file: at most 200 characters, no control "
+            "characters",
+        ),
         ("description", "string", "", "free text"),
-        ("vehicle", "string", '"default"', "the base vehicle: a bundled name (`default`, `hydro`, `mcpherson`) or "
-                                           "a vehicle file, relative to the study file"),
-        ("sampler", "string", '"nsga2"', "`nsga2`, `tpe` (multivariate), `gp`, `random`, or `doe` (scrambled Sobol "
-                                         "points for every trial)"),
+        (
+            "vehicle",
+            "string",
+            '"default"',
+            "the base vehicle: a bundled name (`default`, `hydro`, `mcpherson`) or "
+            "a vehicle file, relative to the study file",
+        ),
+        (
+            "sampler",
+            "string",
+            '"nsga2"',
+            "`nsga2`, `tpe` (multivariate), `gp`, `random`, or `doe` (scrambled Sobol points for every trial)",
+        ),
         ("startup_trials", "integer", "0", "space-filling designs enqueued once before the sampler's own (0 .. 10^4)"),
         ("startup", "string", '"sobol"', "the start-up design: `sobol` (scrambled) or `lhs` (Latin hypercube)"),
         ("population", "integer", "24", "NSGA-II population size (2 .. 10^4)"),
-        ("trials", "integer", "100", "finished trials to reach, 1 .. 10^6 (`--trials` overrides); the same command "
-                                     "resumes"),
+        (
+            "trials",
+            "integer",
+            "100",
+            "finished trials to reach, 1 .. 10^6 (`--trials` overrides); the same command resumes",
+        ),
         ("seed", "integer", "0", "seed of the start-up design and the sampler, 0 .. 2^32 - 2"),
-        ("storage", "string", "`sqlite:///<name>.db` in the working directory", "Optuna storage URL "
-                                                                       "(`postgresql://user:pw@host/db` for many drivers); "
-                                                                       "shown with its password masked, not stored "
-                                                                       "with the study"),
+        (
+            "storage",
+            "string",
+            "`sqlite:///<name>.db` in the working directory",
+            "Optuna storage URL "
+            "(`postgresql://user:pw@host/db` for many drivers); "
+            "shown with its password masked, not stored "
+            "with the study",
+        ),
         ("batch", "integer", "0 (automatic, 1-8)", "designs per worker task (at most 1000)"),
         ("method", "string", "the RT default (`rk3`)", "integration method of the real-time model"),
         ("step", "number [s]", "the RT default (0.01)", "fixed step of the real-time model"),
     ],
     "variables": [
-        ("path", "string", "required", "dotted vehicle-file key (`front_suspension.damper.coefficient`); a vector "
-                                       "component as `front_suspension.hardpoints.R1.z`; a Magic Formula coefficient "
-                                       "as `tire.front.LKY`"),
+        (
+            "path",
+            "string",
+            "required",
+            "dotted vehicle-file key (`front_suspension.damper.coefficient`); a vector "
+            "component as `front_suspension.hardpoints.R1.z`; a Magic Formula coefficient "
+            "as `tire.front.LKY`",
+        ),
         ("name", "string", "the path", "the parameter's name in the study, the report and trials.csv"),
-        ("low", "number", "required unless choices or delta", "lower bound, in the vehicle file's units "
-                                                              "(magnitude at most 1e12)"),
+        (
+            "low",
+            "number",
+            "required unless choices or delta",
+            "lower bound, in the vehicle file's units (magnitude at most 1e12)",
+        ),
         ("high", "number", "required unless choices or delta", "upper bound (> low; magnitude at most 1e12)"),
-        ("delta", "number", "", "bounds relative to the base vehicle's value instead of low/high: "
-                                "`delta = 0.02` on `front_suspension.hardpoints.R1.z` samples R1.z within "
-                                "+-0.02 m of the base vehicle's (> 0)"),
+        (
+            "delta",
+            "number",
+            "",
+            "bounds relative to the base vehicle's value instead of low/high: "
+            "`delta = 0.02` on `front_suspension.hardpoints.R1.z` samples R1.z within "
+            "+-0.02 m of the base vehicle's (> 0)",
+        ),
         ("log", "boolean", "false", "sample on a log scale (low > 0)"),
         ("choices", "array", "", "a categorical variable: the values it may take (instead of low/high)"),
     ],
     "load_cases": [
         ("name", "string", "required", "the load case's name"),
         ("weight", "number", "1", "weight in `weighted` aggregates"),
-        ("masses", "array of tables", "none", "point masses added to the sprung body: `name`, `mass` [kg], `position` "
-                                              "[x, 0, z] m in the chassis frame, `inertia` [Ixx, Iyy, Izz] kg m^2 about "
-                                              "their own CoG"),
+        (
+            "masses",
+            "array of tables",
+            "none",
+            "point masses added to the sprung body: `name`, `mass` [kg], `position` "
+            "[x, 0, z] m in the chassis frame, `inertia` [Ixx, Iyy, Izz] kg m^2 about "
+            "their own CoG",
+        ),
     ],
     "load_cases.masses": [
         ("name", "string", '"mass N"', "what it is (front weights, a mounted plough ...)"),
         ("mass", "number [kg]", "required", "> 0"),
-        ("position", "[x, y, z] m", "required", "CoG in the chassis frame (x forward from the front axle, z up from "
-                                                "the ground); y must be 0"),
+        (
+            "position",
+            "[x, y, z] m",
+            "required",
+            "CoG in the chassis frame (x forward from the front axle, z up from the ground); y must be 0",
+        ),
         ("inertia", "[Ixx, Iyy, Izz] kg m^2", "[0, 0, 0]", "about its own CoG, chassis axes"),
     ],
     "scenarios": [
@@ -312,8 +378,13 @@ FIELDS: dict[str, list[tuple[str, str, str, str]]] = {
         ("name", "string", "the metric", "the objective's name"),
         ("metric", "string", "required", "a metric of the library below, or `channel:<channel>:<reducer>`"),
         ("direction", "string", '"minimize"', "`minimize` or `maximize`"),
-        ("aggregate", "string", '"max"', "over the selected load cases x scenarios: `max`, `min`, `mean`, "
-                                         "`weighted` (load-case weight x scenario weight)"),
+        (
+            "aggregate",
+            "string",
+            '"max"',
+            "over the selected load cases x scenarios: `max`, `min`, `mean`, "
+            "`weighted` (load-case weight x scenario weight)",
+        ),
         ("load_cases", "array of names", "all", "the load cases it is evaluated on"),
         ("scenarios", "array of names", "all", "the scenarios it is evaluated on"),
         ("t_start", "number [s]", "0", "ignore the samples before it (a run-in)"),
@@ -338,6 +409,7 @@ def _keys(table: str) -> tuple[str, ...]:
 def reference_markdown() -> str:
     """The study-file reference: every table's fields, then the metric library."""
     from .metrics import library_markdown
+
     out = []
     for table, rows in FIELDS.items():
         head = f"[[{table}]]" if table != "study" else "[study]"
@@ -350,6 +422,7 @@ def reference_markdown() -> str:
 
 # ---------------------------------------------------------------------------------------------
 # reading
+
 
 class _Fields:
     """Typed access to one TOML table, naming ``source`` and the dotted field in every error."""
@@ -401,9 +474,11 @@ class _Fields:
         value = self.get(key, default)
         if value is default and default is not ...:
             return tuple(default)
-        if (not isinstance(value, list) or len(value) != 3
-                or not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
-                           for v in value)):
+        if (
+            not isinstance(value, list)
+            or len(value) != 3
+            or not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in value)
+        ):
             raise InvalidValueError(self.source, self.f(key), value, "expected three finite numbers")
         return tuple(float(v) for v in value)
 
@@ -417,6 +492,7 @@ def check_name(source, fld: str, value) -> str:
     string of at most :data:`MAX_NAME_CHARS` characters without control characters (a line
     break would start a new line in ``best.toml``'s comments, the CSV, the progress bar)."""
     import unicodedata
+
     if not isinstance(value, str) or not value.strip():
         raise InvalidValueError(source, fld, value, "expected a non-empty string")
     bad = next((c for c in value if unicodedata.category(c) in ("Cc", "Cf", "Zl", "Zp")), None)
@@ -448,9 +524,14 @@ def _variable(source, i, table) -> Variable:
     name = t.get("name", path, kind="name")
     if "choices" in table:
         choices = t.get("choices")
-        if not isinstance(choices, list) or len(choices) < 2 or not all(
-                isinstance(c, (int, float, str)) and not isinstance(c, bool) for c in choices):
-            raise InvalidValueError(source, t.f("choices"), choices, "expected a list of two or more numbers or strings")
+        if (
+            not isinstance(choices, list)
+            or len(choices) < 2
+            or not all(isinstance(c, (int, float, str)) and not isinstance(c, bool) for c in choices)
+        ):
+            raise InvalidValueError(
+                source, t.f("choices"), choices, "expected a list of two or more numbers or strings"
+            )
         if "low" in table or "high" in table:
             raise InvalidValueError(source, t.f("choices"), choices, "give either choices or low/high, not both")
         return Variable(name=name, path=path, choices=tuple(choices))
@@ -464,8 +545,12 @@ def _variable(source, i, table) -> Variable:
     low, high = t.get("low", kind=float), t.get("high", kind=float)
     for key, v in (("low", low), ("high", high)):
         if abs(v) > MAX_ABS_BOUND:
-            raise InvalidValueError(source, t.f(key), v, f"must be within +-{MAX_ABS_BOUND:g} (high - low and the "
-                                                         "samplers' arithmetic must stay finite)")
+            raise InvalidValueError(
+                source,
+                t.f(key),
+                v,
+                f"must be within +-{MAX_ABS_BOUND:g} (high - low and the samplers' arithmetic must stay finite)",
+            )
     log = t.get("log", False, kind=bool)
     if not low < high:
         raise InvalidValueError(source, t.f("high"), high, f"must be greater than low = {low:g}")
@@ -480,8 +565,8 @@ def _relative_bounds(source, vehicle: str, variables: list) -> list:
     from dataclasses import replace
     from ..vehicle import load_vehicle
     from .design import base_value
-    probe = StudySpec(name="", source=source, vehicle=vehicle, variables=(), load_cases=(), scenarios=(),
-                      objectives=())
+
+    probe = StudySpec(name="", source=source, vehicle=vehicle, variables=(), load_cases=(), scenarios=(), objectives=())
     veh = load_vehicle(probe.resolved_vehicle())
     out = []
     for i, v in enumerate(variables):
@@ -490,12 +575,20 @@ def _relative_bounds(source, vehicle: str, variables: list) -> list:
             continue
         base = base_value(veh, v, source)
         if isinstance(base, bool) or not isinstance(base, (int, float)) or not math.isfinite(base):
-            raise InvalidValueError(source, f"variables[{i}].delta", v.delta,
-                                    f"relative bounds need a number on the base vehicle; {v.path} is {base!r}")
+            raise InvalidValueError(
+                source,
+                f"variables[{i}].delta",
+                v.delta,
+                f"relative bounds need a number on the base vehicle; {v.path} is {base!r}",
+            )
         low, high = float(base) - v.delta, float(base) + v.delta
         if v.log and low <= 0.0:
-            raise InvalidValueError(source, f"variables[{i}].delta", v.delta,
-                                    f"a log-scale variable needs low > 0: {v.path} = {base:g} - {v.delta:g}")
+            raise InvalidValueError(
+                source,
+                f"variables[{i}].delta",
+                v.delta,
+                f"a log-scale variable needs low > 0: {v.path} = {base:g} - {v.delta:g}",
+            )
         if max(abs(low), abs(high)) > MAX_ABS_BOUND:
             raise InvalidValueError(source, f"variables[{i}].delta", v.delta, f"the bounds exceed +-{MAX_ABS_BOUND:g}")
         out.append(replace(v, low=low, high=high, base=float(base)))
@@ -515,13 +608,18 @@ def _load_case(source, i, table) -> LoadCase:
             raise InvalidValueError(source, mt.f("mass"), mass, "must be > 0 kg")
         pos = mt.vector("position")
         if abs(pos[1]) > 1e-9:
-            raise InvalidValueError(source, mt.f("position"), list(pos),
-                                    "y must be 0: the vehicle file's sprung CoG lies on the centre plane")
+            raise InvalidValueError(
+                source,
+                mt.f("position"),
+                list(pos),
+                "y must be 0: the vehicle file's sprung CoG lies on the centre plane",
+            )
         inertia = mt.vector("inertia", (0.0, 0.0, 0.0))
         if min(inertia) < 0.0:
             raise InvalidValueError(source, mt.f("inertia"), list(inertia), "moments of inertia must be >= 0")
-        masses.append(PointMass(name=mt.get("name", f"mass {j + 1}", kind="name"), mass=mass, position=pos,
-                                inertia=inertia))
+        masses.append(
+            PointMass(name=mt.get("name", f"mass {j + 1}", kind="name"), mass=mass, position=pos, inertia=inertia)
+        )
     return LoadCase(name=t.get("name", kind="name"), weight=weight, masses=tuple(masses))
 
 
@@ -534,8 +632,7 @@ def _scenario(source, i, table) -> Scenario:
     weight = t.get("weight", 1.0, kind=float)
     if weight <= 0.0:
         raise InvalidValueError(source, t.f("weight"), weight, "must be > 0")
-    return Scenario(name=t.get("name", maneuver, kind="name"), maneuver=maneuver, options=dict(options),
-                    weight=weight)
+    return Scenario(name=t.get("name", maneuver, kind="name"), maneuver=maneuver, options=dict(options), weight=weight)
 
 
 def _criterion(source, kind, i, table, lc_names, sc_names) -> Criterion:
@@ -555,8 +652,9 @@ def _criterion(source, kind, i, table, lc_names, sc_names) -> Criterion:
     for n in scs:
         if n not in sc_names:
             raise InvalidValueError(source, t.f("scenarios"), n, f"no such scenario; known: {', '.join(sc_names)}")
-    common = dict(name=t.get("name", metric_text, kind="name"), metric=metric, aggregate=aggregate, load_cases=lcs,
-                  scenarios=scs)
+    common = dict(
+        name=t.get("name", metric_text, kind="name"), metric=metric, aggregate=aggregate, load_cases=lcs, scenarios=scs
+    )
     if kind == "objectives":
         direction = t.get("direction", "minimize", kind=str)
         if direction not in DIRECTIONS:
@@ -578,10 +676,17 @@ def _check_metric_kinds(source, objectives, constraints, scenarios) -> None:
             scs = [sc for sc in scenarios if not c.scenarios or sc.name in c.scenarios]
             wrong = [sc.name for sc in scs if is_static_test(sc.maneuver) != c.metric.static]
             if wrong:
-                what = ("a tilt-table metric needs scenarios whose maneuver is 'tilt-table'" if c.metric.static
-                        else "a time-history metric cannot score a tilt-table scenario")
-                raise InvalidValueError(source, f"{kind}[{i}].scenarios", c.scenarios or "all",
-                                        f"{what}; name the scenarios (not {', '.join(wrong)})")
+                what = (
+                    "a tilt-table metric needs scenarios whose maneuver is 'tilt-table'"
+                    if c.metric.static
+                    else "a time-history metric cannot score a tilt-table scenario"
+                )
+                raise InvalidValueError(
+                    source,
+                    f"{kind}[{i}].scenarios",
+                    c.scenarios or "all",
+                    f"{what}; name the scenarios (not {', '.join(wrong)})",
+                )
 
 
 def spec_from_dict(raw: dict, source: str = "<memory>") -> StudySpec:
@@ -597,11 +702,12 @@ def spec_from_dict(raw: dict, source: str = "<memory>") -> StudySpec:
         raise InvalidValueError(source, "study.startup", startup, f"one of {', '.join(STARTUP_DESIGNS)}")
     ints = {}
     for key, default, lo, hi, why in (
-            ("startup_trials", 0, 0, MAX_STARTUP_TRIALS, "each is enqueued in the storage before the first trial"),
-            ("population", 24, 2, MAX_POPULATION, "a generation is evaluated before the next is drawn"),
-            ("trials", 100, 1, MAX_TRIALS, "the driver keeps every trial's design"),
-            ("seed", 0, 0, MAX_SEED, "NumPy seeds are 32-bit, and the doe sampler takes seed + 1"),
-            ("batch", 0, 0, MAX_BATCH, "designs per worker task")):
+        ("startup_trials", 0, 0, MAX_STARTUP_TRIALS, "each is enqueued in the storage before the first trial"),
+        ("population", 24, 2, MAX_POPULATION, "a generation is evaluated before the next is drawn"),
+        ("trials", 100, 1, MAX_TRIALS, "the driver keeps every trial's design"),
+        ("seed", 0, 0, MAX_SEED, "NumPy seeds are 32-bit, and the doe sampler takes seed + 1"),
+        ("batch", 0, 0, MAX_BATCH, "designs per worker task"),
+    ):
         v = st.get(key, default, kind=int)
         if not lo <= v <= hi:
             raise InvalidValueError(source, f"study.{key}", v, f"must be an integer in {lo} .. {hi} ({why})")
@@ -612,6 +718,7 @@ def spec_from_dict(raw: dict, source: str = "<memory>") -> StudySpec:
     method = st.get("method", None, kind=str)
     if method is not None:
         from ..realtime.integrators import INTEGRATORS
+
         if method not in INTEGRATORS:
             raise InvalidValueError(source, "study.method", method, f"one of {', '.join(INTEGRATORS)}")
 
@@ -630,26 +737,42 @@ def spec_from_dict(raw: dict, source: str = "<memory>") -> StudySpec:
         raise MissingFieldError(source, "scenarios", None, "a study needs at least one [[scenarios]] entry")
     _unique(source, "scenarios", [s.name for s in scenarios])
     lc_names, sc_names = [lc.name for lc in load_cases], [s.name for s in scenarios]
-    objectives = [_criterion(source, "objectives", i, v, lc_names, sc_names)
-                  for i, v in enumerate(_table_list(source, raw, "objectives"))]
+    objectives = [
+        _criterion(source, "objectives", i, v, lc_names, sc_names)
+        for i, v in enumerate(_table_list(source, raw, "objectives"))
+    ]
     if not objectives:
         raise MissingFieldError(source, "objectives", None, "a study needs at least one [[objectives]] entry")
-    constraints = [_criterion(source, "constraints", i, v, lc_names, sc_names)
-                   for i, v in enumerate(_table_list(source, raw, "constraints"))]
+    constraints = [
+        _criterion(source, "constraints", i, v, lc_names, sc_names)
+        for i, v in enumerate(_table_list(source, raw, "constraints"))
+    ]
     _unique(source, "objectives", [o.name for o in objectives])
     _unique(source, "constraints", [c.name for c in constraints])
     _check_metric_kinds(source, objectives, constraints, scenarios)
     clash = {o.name for o in objectives} & {c.name for c in constraints}
     if clash:
         i = [c.name for c in constraints].index(sorted(clash)[0])
-        raise InvalidValueError(source, f"constraints[{i}].name", constraints[i].name,
-                                "an objective has this name; names must be unique")
-    return StudySpec(name=st.get("name", Path(source).stem if source != "<memory>" else "study", kind="name"),
-                     source=source, vehicle=st.get("vehicle", "default", kind=str), variables=tuple(variables),
-                     load_cases=tuple(load_cases), scenarios=tuple(scenarios), objectives=tuple(objectives),
-                     constraints=tuple(constraints), sampler=sampler, startup=startup,
-                     storage=st.get("storage", None, kind=str), method=method, step=step,
-                     raw=json.loads(json.dumps(raw, default=str)), **ints)
+        raise InvalidValueError(
+            source, f"constraints[{i}].name", constraints[i].name, "an objective has this name; names must be unique"
+        )
+    return StudySpec(
+        name=st.get("name", Path(source).stem if source != "<memory>" else "study", kind="name"),
+        source=source,
+        vehicle=st.get("vehicle", "default", kind=str),
+        variables=tuple(variables),
+        load_cases=tuple(load_cases),
+        scenarios=tuple(scenarios),
+        objectives=tuple(objectives),
+        constraints=tuple(constraints),
+        sampler=sampler,
+        startup=startup,
+        storage=st.get("storage", None, kind=str),
+        method=method,
+        step=step,
+        raw=json.loads(json.dumps(raw, default=str)),
+        **ints,
+    )
 
 
 def load_spec(path: str | Path) -> StudySpec:
@@ -658,10 +781,11 @@ def load_spec(path: str | Path) -> StudySpec:
     import tomllib
 
     from ..fileio import parse_toml, read_input_bytes
+
     p = Path(path)
     if not p.exists():
         raise MissingFieldError(str(p), "<file>", None, "no such study file")
-    data = read_input_bytes(p, "study file", MAX_FILE_BYTES)      # a regular file, size-capped
+    data = read_input_bytes(p, "study file", MAX_FILE_BYTES)  # a regular file, size-capped
     try:
         raw = parse_toml(data.decode("utf-8-sig"), str(p), "<toml>")
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
@@ -671,7 +795,11 @@ def load_spec(path: str | Path) -> StudySpec:
 
 def spec_summary(spec: StudySpec) -> dict:
     """JSON-ready description of a spec (for the report and the storage)."""
-    return {"name": spec.name, "vehicle": spec.vehicle, "sampler": spec.sampler,
-            "variables": [asdict(v) for v in spec.variables],
-            "load_cases": [asdict(lc) for lc in spec.load_cases],
-            "scenarios": [asdict(s) for s in spec.scenarios]}
+    return {
+        "name": spec.name,
+        "vehicle": spec.vehicle,
+        "sampler": spec.sampler,
+        "variables": [asdict(v) for v in spec.variables],
+        "load_cases": [asdict(lc) for lc in spec.load_cases],
+        "scenarios": [asdict(s) for s in spec.scenarios],
+    }

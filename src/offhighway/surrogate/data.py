@@ -30,6 +30,7 @@ The file (:func:`save_dataset`) is a plain ``.npz``: ``U``, ``Y``, ``segment`` (
 (0 train, 1 held out), a JSON ``header`` (input / output names, units, sources, the sample step,
 the vehicle, the held-out maneuvers).
 """
+
 from __future__ import annotations
 
 import io
@@ -51,7 +52,7 @@ from ..suspension.strut_rig import rk4_states, rk4_work
 from ..suspension.surrogate_kernel import STATE_MLP_INPUTS
 
 #: largest data file read, and largest array it may declare [bytes]
-MAX_DATA_BYTES = 1024 ** 3
+MAX_DATA_BYTES = 1024**3
 #: the outputs of a data set (the physics' own: the temperature rates whole)
 DATA_OUTPUTS = ("force_hydraulic", "p_cyl", "dT_gp", "dT_ga")
 INPUT_UNITS = ("m", "m/s", "K", "K", "m^3", "m^3/s")
@@ -84,7 +85,7 @@ class Dataset:
     Y: NDArray[np.float64]
     segment: NDArray[np.int_]
     split: NDArray[np.int_]
-    sources: list[str] = field(default_factory=list)       # per segment
+    sources: list[str] = field(default_factory=list)  # per segment
     header: dict[str, Any] = field(default_factory=dict)
 
     def select(self, mask: NDArray[np.bool_]) -> "Dataset":
@@ -98,7 +99,17 @@ class Dataset:
 
 # ---------------------------------------------------------------------- the rig, recorded
 @njit(cache=True)
-def _drive(sp: NDArray[np.float64], X: NDArray[np.float64], V: NDArray[np.float64], Q: NDArray[np.float64], h: float, every: int, state: NDArray[np.float64], U: NDArray[np.float64], Y: NDArray[np.float64]) -> int:
+def _drive(
+    sp: NDArray[np.float64],
+    X: NDArray[np.float64],
+    V: NDArray[np.float64],
+    Q: NDArray[np.float64],
+    h: float,
+    every: int,
+    state: NDArray[np.float64],
+    U: NDArray[np.float64],
+    Y: NDArray[np.float64],
+) -> int:
     """The physics strut driven along compression ``X`` [m], rate ``V`` [m/s] and levelling flow
     ``Q`` [m^3/s] (per step of ``h``; RK4 for the states, the motion linear over a step); every
     ``every`` steps a row of inputs ``U`` and outputs ``Y`` (see the module docstring)."""
@@ -110,8 +121,22 @@ def _drive(sp: NDArray[np.float64], X: NDArray[np.float64], V: NDArray[np.float6
             U[r, 0], U[r, 1], U[r, 2], U[r, 3], U[r, 4], U[r, 5] = X[i], V[i], state[0], state[1], state[2], Q[i]
             Y[r, 0], Y[r, 1], Y[r, 2], Y[r, 3] = F - out[9] - out[6], out[0], k1[0], k1[1]
             r += 1
-        rk4_states(sp, 0.5 * (X[i] + X[i + 1]), 0.5 * (V[i] + V[i + 1]), X[i + 1], V[i + 1], Q[i], h, state,
-                   k1, k2, k3, k4, xs, out)
+        rk4_states(
+            sp,
+            0.5 * (X[i] + X[i + 1]),
+            0.5 * (V[i] + V[i + 1]),
+            X[i + 1],
+            V[i + 1],
+            Q[i],
+            h,
+            state,
+            k1,
+            k2,
+            k3,
+            k4,
+            xs,
+            out,
+        )
     return r
 
 
@@ -127,8 +152,15 @@ def _evaluate_rows(sp: NDArray[np.float64], U: NDArray[np.float64], Y: NDArray[n
         Y[r, 0], Y[r, 1], Y[r, 2], Y[r, 3] = F - out[9] - out[6], out[0], ds[0], ds[1]
 
 
-def drive(strut: HydroStrut, x: ArrayLike, v: ArrayLike, q: ArrayLike, state0: ArrayLike | None = None, h: float = RIG_STEP,
-          sample: float = SAMPLE_STEP) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+def drive(
+    strut: HydroStrut,
+    x: ArrayLike,
+    v: ArrayLike,
+    q: ArrayLike,
+    state0: ArrayLike | None = None,
+    h: float = RIG_STEP,
+    sample: float = SAMPLE_STEP,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Rows (U, Y) of the physics ``strut`` driven along ``x``, ``v``, ``q`` (per rig step ``h``
     [s]) from ``state0`` (default the levelled design state), sampled every ``sample`` [s]."""
     xc, vc, qc = (np.ascontiguousarray(a, dtype=float) for a in (x, v, q))
@@ -143,11 +175,13 @@ def drive(strut: HydroStrut, x: ArrayLike, v: ArrayLike, q: ArrayLike, state0: A
 def _physics_packed(strut: HydroStrut) -> NDArray[np.float64]:
     """The physics slots of ``strut`` (a surrogate strut's network left off)."""
     from ..suspension.hydropneumatic import N_PARAMS
+
     return strut.packed()[:N_PARAMS]
 
 
-def _band_noise(rng: np.random.Generator, n: int, h: float, f_lo: float, f_hi: float, rms: float
-                ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+def _band_noise(
+    rng: np.random.Generator, n: int, h: float, f_lo: float, f_hi: float, rms: float
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Zero-mean band-limited noise [m] (``n`` samples at ``h``), band ``f_lo .. f_hi`` [Hz],
     scaled to ``rms``, and its derivative."""
     spec = np.zeros(n // 2 + 1, complex)
@@ -159,7 +193,9 @@ def _band_noise(rng: np.random.Generator, n: int, h: float, f_lo: float, f_hi: f
     return x, np.gradient(x, h)
 
 
-def rig_segments(strut: HydroStrut, seed: int = 0, scale: float = 1.0) -> list[tuple[str, NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]]:
+def rig_segments(
+    strut: HydroStrut, seed: int = 0, scale: float = 1.0
+) -> list[tuple[str, NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]]:
     """The rig's segments (see the module docstring): a list of (name, x, v, q, state0) at the
     rig step.  ``scale`` shortens every segment (tests)."""
     rng = np.random.default_rng(seed)
@@ -185,7 +221,7 @@ def rig_segments(strut: HydroStrut, seed: int = 0, scale: float = 1.0) -> list[t
             flow = strut.pump_flow if mode > 0 else -strut.drain_flow if mode < 0 else 0.0
             if not oil_lo <= oil + flow * m * h <= oil_hi:
                 flow = 0.0
-            q[i:i + m] = flow
+            q[i : i + m] = flow
             oil += flow * m * h
             i += m
         return q
@@ -206,8 +242,15 @@ def rig_segments(strut: HydroStrut, seed: int = 0, scale: float = 1.0) -> list[t
             a = np.minimum(a, stroke)
             x = a * np.sin(phase)
             st0 = levelled(frac)
-            segs.append((f"rig:sweep {amp * 1e3:g} mm, {v_cap:g} m/s, load {frac:g}", x, np.gradient(x, h),
-                         telegraph(x.size, st0), st0))
+            segs.append(
+                (
+                    f"rig:sweep {amp * 1e3:g} mm, {v_cap:g} m/s, load {frac:g}",
+                    x,
+                    np.gradient(x, h),
+                    telegraph(x.size, st0),
+                    st0,
+                )
+            )
         # random road-like displacement, with a slow offset
         for rms, f_lo, f_hi in RANDOM:
             n = int(40.0 * scale / h)
@@ -215,8 +258,15 @@ def rig_segments(strut: HydroStrut, seed: int = 0, scale: float = 1.0) -> list[t
             off, dv = _band_noise(rng, n, h, 0.02, 0.3, 0.3 * rms)
             x, v = np.clip(x + off, -stroke, stroke), v + dv
             st0 = levelled(frac)
-            segs.append((f"rig:random {rms * 1e3:g} mm rms, {f_lo:g}-{f_hi:g} Hz, load {frac:g}", x, v,
-                         telegraph(x.size, st0), st0))
+            segs.append(
+                (
+                    f"rig:random {rms * 1e3:g} mm rms, {f_lo:g}-{f_hi:g} Hz, load {frac:g}",
+                    x,
+                    v,
+                    telegraph(x.size, st0),
+                    st0,
+                )
+            )
     # load steps: the compression jumps (ballast on / off), the levelling flow brings it back
     for sign in (1.0, -1.0):
         T = 20.0 * scale
@@ -244,25 +294,28 @@ def maneuver_rows(vehicle: Any, result: Any, tag: str) -> tuple[NDArray[np.float
     (held over the sample), the outputs re-evaluated by the physics kernel."""
     from ..realtime.layout import X_STRUT
     from ..suspension.surrogate_strut import strut_inputs_of
+
     strut = vehicle.front_suspension.strut
-    inp = strut_inputs_of(result, vehicle, tag, np.asarray(result.states)[:, X_STRUT:X_STRUT + 6])
+    inp = strut_inputs_of(result, vehicle, tag, np.asarray(result.states)[:, X_STRUT : X_STRUT + 6])
     t = np.asarray(result.t, dtype=float)
     oil = inp["V_oil"]
     q = np.zeros_like(oil)
     q[:-1] = np.diff(oil) / np.diff(t)
     levels = np.array([-strut.drain_flow, 0.0, strut.pump_flow])
-    q = levels[np.argmin(np.abs(q[:, None] - levels[None, :]), axis=1)]     # the held flows
+    q = levels[np.argmin(np.abs(q[:, None] - levels[None, :]), axis=1)]  # the held flows
     U = np.column_stack([inp["compression"], inp["rate"], inp["T_gp"], inp["T_ga"], oil, q])
     Y = np.zeros((U.shape[0], 4))
     _evaluate_rows(_physics_packed(strut), np.ascontiguousarray(U), Y)
     return U, Y
 
 
-def maneuver_dataset(vehicle: Any, names: Sequence[str], held_out: Sequence[str] = (),
-                     duration: float | None = None) -> Dataset:
+def maneuver_dataset(
+    vehicle: Any, names: Sequence[str], held_out: Sequence[str] = (), duration: float | None = None
+) -> Dataset:
     """Both front struts on the real-time model of ``vehicle`` (its physics strut) on each
     maneuver of ``names`` (``duration`` [s]: each cut short); those in ``held_out`` are held out."""
     from ..simulate import simulate
+
     if vehicle.front_suspension.strut is None:
         raise InvalidValueError(vehicle.source, "front_suspension.strut", None, "the vehicle has no strut")
     phys = physics_vehicle(vehicle)
@@ -278,6 +331,7 @@ def maneuver_dataset(vehicle: Any, names: Sequence[str], held_out: Sequence[str]
 def physics_vehicle(vehicle: Any) -> Any:
     """``vehicle`` with the physics strut (a surrogate strut's network dropped)."""
     import copy
+
     strut = vehicle.front_suspension.strut
     if not hasattr(strut, "physics"):
         return vehicle
@@ -293,13 +347,15 @@ def measured_rows(strut: HydroStrut, path: str | Path) -> tuple[NDArray[np.float
     with the columns as channels of one group; see the module docstring); typed errors name the
     file, the column and the value."""
     from ..result import Result
+
     res = Result.read(path)
     src = str(path)
     for name, unit in {**MEASURED_COLUMNS, **MEASURED_OPTIONAL}.items():
         if name not in res.channels:
             if name in MEASURED_COLUMNS:
-                raise InvalidValueError(src, name, None, f"column '{name} [{unit}]' required "
-                                        f"(has {sorted(res.channels)})")
+                raise InvalidValueError(
+                    src, name, None, f"column '{name} [{unit}]' required (has {sorted(res.channels)})"
+                )
             continue
         if res.units.get(name) != unit:
             raise InvalidValueError(src, f"{name} unit", res.units.get(name), f"must be [{unit}] (SI)")
@@ -314,12 +370,16 @@ def measured_rows(strut: HydroStrut, path: str | Path) -> tuple[NDArray[np.float
     x = np.interp(ti, t, res["compression"])
     v = np.interp(ti, t, res["rate"])
     U, _Y = drive(strut, x, v, np.zeros_like(x), sample=RIG_STEP)
-    Us = np.column_stack([np.interp(t, ti[:len(U)], U[:, j]) for j in range(6)])
+    Us = np.column_stack([np.interp(t, ti[: len(U)], U[:, j]) for j in range(6)])
     Y = np.zeros((t.size, 4))
     _evaluate_rows(_physics_packed(strut), np.ascontiguousarray(Us), Y)
     sp = _physics_packed(strut)
-    stop = np.array([end_stop_force(sp, float(xx)) + friction_force(sp, float(vv))
-                     for xx, vv in zip(res["compression"], res["rate"])])
+    stop = np.array(
+        [
+            end_stop_force(sp, float(xx)) + friction_force(sp, float(vv))
+            for xx, vv in zip(res["compression"], res["rate"])
+        ]
+    )
     Y[:, 0] = np.asarray(res["force"]) - stop
     if "pressure" in res.channels:
         Y[:, 1] = np.asarray(res["pressure"])
@@ -332,18 +392,25 @@ QUICK_SCALE = 0.05
 QUICK_TRAIN, QUICK_HELD_OUT, QUICK_S = ("bump",), ("iso5008-smooth",), 3.0
 
 
-def build_dataset(vehicle: Any, *, measured: Sequence[str | Path] = (), seed: int = 0, quick: bool = False, progress: bool = False) -> Dataset:
+def build_dataset(
+    vehicle: Any, *, measured: Sequence[str | Path] = (), seed: int = 0, quick: bool = False, progress: bool = False
+) -> Dataset:
     """The training data of ``vehicle``'s strut (module docstring): the rig, the real-time
     maneuvers (:data:`TRAIN_MANEUVERS`, :data:`HELD_OUT_MANEUVERS` held out) and the measured
     files ``measured``; ``quick``: a small set for examples and tests."""
     strut = physics_vehicle(vehicle).front_suspension.strut
     if strut is None:
-        raise InvalidValueError(vehicle.source, "front_suspension.strut", None,
-                                "the vehicle has no [front_suspension.strut] (try --vehicle hydro)")
+        raise InvalidValueError(
+            vehicle.source,
+            "front_suspension.strut",
+            None,
+            "the vehicle has no [front_suspension.strut] (try --vehicle hydro)",
+        )
     steps = ["rig", "maneuvers"] + [f"measured {m}" for m in measured]
     bar: Any = None
     if progress:
         from tqdm import tqdm
+
         bar = tqdm(total=len(steps), unit="part", desc="strut data", dynamic_ncols=True)
     sets: list[Dataset] = []
     try:
@@ -358,19 +425,29 @@ def build_dataset(vehicle: Any, *, measured: Sequence[str | Path] = (), seed: in
             bar.update(1)
         for path in measured:
             U, Y = measured_rows(strut, path)
-            cut = int(0.75 * len(U))          # the last quarter of a record held out
-            sets.append(_assemble([(f"measured:{path}", U[:cut], Y[:cut], 0),
-                                   (f"measured:{path} (held out)", U[cut:], Y[cut:], 1)]))
+            cut = int(0.75 * len(U))  # the last quarter of a record held out
+            sets.append(
+                _assemble(
+                    [(f"measured:{path}", U[:cut], Y[:cut], 0), (f"measured:{path} (held out)", U[cut:], Y[cut:], 1)]
+                )
+            )
             if bar is not None:
                 bar.update(1)
     finally:
         if bar is not None:
             bar.close()
     ds = merge(*sets)
-    ds.header = {"vehicle": vehicle.source, "seed": int(seed), "quick": bool(quick),
-                 "held_out_maneuvers": list(QUICK_HELD_OUT if quick else HELD_OUT_MANEUVERS),
-                 "strut": {"thermal_time_constant": strut.thermal_time_constant,
-                           "wall_temperature": strut.wall_temperature, "static_force": strut.static_force}}
+    ds.header = {
+        "vehicle": vehicle.source,
+        "seed": int(seed),
+        "quick": bool(quick),
+        "held_out_maneuvers": list(QUICK_HELD_OUT if quick else HELD_OUT_MANEUVERS),
+        "strut": {
+            "thermal_time_constant": strut.thermal_time_constant,
+            "wall_temperature": strut.wall_temperature,
+            "static_force": strut.static_force,
+        },
+    }
     return ds
 
 
@@ -399,9 +476,17 @@ def save_dataset(ds: Dataset, path: str | os.PathLike[str]) -> str:
     """Write ``ds`` atomically (see the module docstring; ``ds.header`` joins the file's header);
     returns the file's SHA-256."""
     from ..fileio import atomic_write_bytes, sha256_hex
-    head = {"format": FORMAT, "inputs": list(STATE_MLP_INPUTS), "input_units": list(INPUT_UNITS),
-            "outputs": list(DATA_OUTPUTS), "output_units": list(OUTPUT_UNITS), "sample_step_s": SAMPLE_STEP,
-            "sources": list(ds.sources), **ds.header}
+
+    head = {
+        "format": FORMAT,
+        "inputs": list(STATE_MLP_INPUTS),
+        "input_units": list(INPUT_UNITS),
+        "outputs": list(DATA_OUTPUTS),
+        "output_units": list(OUTPUT_UNITS),
+        "sample_step_s": SAMPLE_STEP,
+        "sources": list(ds.sources),
+        **ds.header,
+    }
     buf = io.BytesIO()
     np.savez(buf, U=ds.U, Y=ds.Y, segment=ds.segment, split=ds.split, header=np.array(json.dumps(head)))
     data = buf.getvalue()
@@ -413,10 +498,17 @@ def load_dataset(path: str | os.PathLike[str]) -> tuple[Dataset, str]:
     """(data set, the file's SHA-256) of a file written by :func:`save_dataset`; typed errors name
     the file, the array and the value."""
     from ..fileio import parse_json, read_input_bytes, read_npz, sha256_hex
+
     src = str(path)
     data = read_input_bytes(path, "strut surrogate data file", MAX_DATA_BYTES)
-    npz = read_npz(data, src, "strut surrogate data file", max_array_bytes=MAX_DATA_BYTES,
-                   max_total_bytes=MAX_DATA_BYTES, max_members=8)
+    npz = read_npz(
+        data,
+        src,
+        "strut surrogate data file",
+        max_array_bytes=MAX_DATA_BYTES,
+        max_total_bytes=MAX_DATA_BYTES,
+        max_members=8,
+    )
     for name in ("U", "Y", "segment", "split", "header"):
         if name not in npz:
             raise FileFormatError(src, name, None, f"array missing from the data file (has {sorted(npz)})")

@@ -14,6 +14,7 @@ at the step ``h`` (the real-time model's 10 ms by default): ``z' += h (F / m - g
 :func:`loop_run` returns the mass's displacement history; :func:`compare_in_loop` the RMS
 difference to the physics loop and whether each stayed bounded.
 """
+
 from __future__ import annotations
 
 import math
@@ -22,22 +23,37 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..suspension.hydropneumatic import (N_OUT, N_STATES, N_PARAMS, HydroStrut, end_stop_force, friction_force,
-                                         strut_eval)
+from ..suspension.hydropneumatic import (
+    N_OUT,
+    N_STATES,
+    N_PARAMS,
+    HydroStrut,
+    end_stop_force,
+    friction_force,
+    strut_eval,
+)
 from .data import _band_noise
 
 if TYPE_CHECKING:
     from ..suspension.surrogate_weights import SurrogateWeights
 
 
-def base_motion(seconds: float, h: float, seed: int = 7, rms: float = 0.008) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+def base_motion(
+    seconds: float, h: float, seed: int = 7, rms: float = 0.008
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Base displacement [m] and its rate at the step ``h`` [s] (band 0.3-12 Hz)."""
     rng = np.random.default_rng(seed)
     return _band_noise(rng, int(seconds / h), h, 0.3, 12.0, rms)
 
 
-def loop_run(strut: HydroStrut, r: NDArray[np.float64], rd: NDArray[np.float64], h: float, g: float = 9.81,
-             narx: SurrogateWeights | None = None) -> NDArray[np.float64]:
+def loop_run(
+    strut: HydroStrut,
+    r: NDArray[np.float64],
+    rd: NDArray[np.float64],
+    h: float,
+    g: float = 9.81,
+    narx: SurrogateWeights | None = None,
+) -> NDArray[np.float64]:
     """The mass's displacement [m] per step (NaN once it left +-1 m) on the packed strut of
     ``strut`` or, with ``narx`` (weights of that formulation), on the NARX force law."""
     m = strut.static_force / g
@@ -57,7 +73,7 @@ def loop_run(strut: HydroStrut, r: NDArray[np.float64], rd: NDArray[np.float64],
             hist = np.roll(hist, 1, axis=0)
             hist[0] = x, v
             if k < lags:
-                hist[k + 1:] = hist[0]
+                hist[k + 1 :] = hist[0]
             u = np.concatenate([hist.ravel(), [st[2]]])
             F = float(narx.predict(u)[0, 0]) + friction_force(sp, v) + end_stop_force(sp, x)
         zd += h * (F / m - g)
@@ -68,13 +84,20 @@ def loop_run(strut: HydroStrut, r: NDArray[np.float64], rd: NDArray[np.float64],
     return Z
 
 
-def compare_in_loop(physics: HydroStrut, surrogate: HydroStrut, narx: SurrogateWeights | None = None,
-                    seconds: float = 30.0, h: float = 0.01) -> dict[str, dict[str, Any]]:
+def compare_in_loop(
+    physics: HydroStrut,
+    surrogate: HydroStrut,
+    narx: SurrogateWeights | None = None,
+    seconds: float = 30.0,
+    h: float = 0.01,
+) -> dict[str, dict[str, Any]]:
     """{formulation: {"bounded", "rms_diff_m", "rms_diff_pct"}} against the physics loop
     (``rms_diff_pct``: of the physics displacement's range)."""
     r, rd = base_motion(seconds, h)
     ref = loop_run(physics, r, rd, h)
-    out: dict[str, dict[str, Any]] = {"physics": {"bounded": bool(np.all(np.isfinite(ref))), "range_m": float(np.ptp(ref))}}
+    out: dict[str, dict[str, Any]] = {
+        "physics": {"bounded": bool(np.all(np.isfinite(ref))), "range_m": float(np.ptp(ref))}
+    }
     runs = {"state-mlp": loop_run(surrogate, r, rd, h)}
     if narx is not None:
         runs["narx"] = loop_run(physics, r, rd, h, narx=narx)

@@ -25,6 +25,7 @@ spring sets the ride height, which the levelling controller's dead band reads), 
 high-rate rows (the orifices' blow-off, tens of kN) still set the envelope and are fitted to a
 looser, relative accuracy.  The normalisation stays that of the unweighted rows.
 """
+
 from __future__ import annotations
 
 import io
@@ -42,12 +43,14 @@ from ..suspension.surrogate_weights import SurrogateWeights
 from .data import SAMPLE_STEP, Dataset
 
 from .formulations import FORMULATIONS  # noqa: F401  (the names, with the training code)
+
 #: the NARX formulation's default lag count (samples of SAMPLE_STEP)
 NARX_LAGS = 8
 
 
-def formulation_arrays(ds: Dataset, formulation: str, lags: int = NARX_LAGS
-                       ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.int_], tuple[str, ...], tuple[str, ...]]:
+def formulation_arrays(
+    ds: Dataset, formulation: str, lags: int = NARX_LAGS
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.int_], tuple[str, ...], tuple[str, ...]]:
     """(X, Y, split, input names, output names) of ``ds`` for ``formulation`` (the module
     docstring); for ``narx`` only rows with ``lags`` earlier samples in their segment."""
     if formulation == "state-mlp":
@@ -55,8 +58,12 @@ def formulation_arrays(ds: Dataset, formulation: str, lags: int = NARX_LAGS
         th = ds.header.get("strut", {})
         tau, tw = th.get("thermal_time_constant"), th.get("wall_temperature")
         if tau is None or tw is None:
-            raise InvalidValueError(ds.header.get("source", "<data>"), "header.strut", th,
-                                    "the data's strut thermal_time_constant and wall_temperature are needed")
+            raise InvalidValueError(
+                ds.header.get("source", "<data>"),
+                "header.strut",
+                th,
+                "the data's strut thermal_time_constant and wall_temperature are needed",
+            )
         Y = ds.Y.copy()
         Y[:, 2:4] -= (tw - ds.U[:, 2:4]) / tau
         return ds.U, Y, ds.split, STATE_MLP_INPUTS, STATE_MLP_OUTPUTS
@@ -76,8 +83,13 @@ def formulation_arrays(ds: Dataset, formulation: str, lags: int = NARX_LAGS
 def _versions() -> dict[str, str]:
     import numba
     import sklearn
-    return {"python": platform.python_version(), "numpy": np.__version__, "scikit-learn": sklearn.__version__,
-            "numba": numba.__version__}
+
+    return {
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "scikit-learn": sklearn.__version__,
+        "numba": numba.__version__,
+    }
 
 
 #: a learning curve: ``epoch``, ``train_mse``, ``val_mse`` per epoch
@@ -85,25 +97,70 @@ Curve = dict[str, list[float]]
 
 
 @overload
-def fit(X: ArrayLike, Y: ArrayLike, *, inputs: Sequence[str], outputs: Sequence[str], formulation: str,
-        hidden: Sequence[int] = ..., seed: int = ..., epochs: int = ..., lr: float = ..., batch: int = ...,
-        activation: str = ..., X_val: NDArray[np.float64] | None = ..., Y_val: NDArray[np.float64] | None = ...,
-        envelope: tuple[ArrayLike, ArrayLike] | None = ..., sample_weight: ArrayLike | None = ...,
-        progress: bool = ..., header: dict[str, Any] | None = ...,
-        return_model: Literal[False] = ...) -> tuple[SurrogateWeights, Curve]: ...
+def fit(
+    X: ArrayLike,
+    Y: ArrayLike,
+    *,
+    inputs: Sequence[str],
+    outputs: Sequence[str],
+    formulation: str,
+    hidden: Sequence[int] = ...,
+    seed: int = ...,
+    epochs: int = ...,
+    lr: float = ...,
+    batch: int = ...,
+    activation: str = ...,
+    X_val: NDArray[np.float64] | None = ...,
+    Y_val: NDArray[np.float64] | None = ...,
+    envelope: tuple[ArrayLike, ArrayLike] | None = ...,
+    sample_weight: ArrayLike | None = ...,
+    progress: bool = ...,
+    header: dict[str, Any] | None = ...,
+    return_model: Literal[False] = ...,
+) -> tuple[SurrogateWeights, Curve]: ...
 @overload
-def fit(X: ArrayLike, Y: ArrayLike, *, inputs: Sequence[str], outputs: Sequence[str], formulation: str,
-        hidden: Sequence[int] = ..., seed: int = ..., epochs: int = ..., lr: float = ..., batch: int = ...,
-        activation: str = ..., X_val: NDArray[np.float64] | None = ..., Y_val: NDArray[np.float64] | None = ...,
-        envelope: tuple[ArrayLike, ArrayLike] | None = ..., sample_weight: ArrayLike | None = ...,
-        progress: bool = ..., header: dict[str, Any] | None = ...,
-        return_model: Literal[True]) -> tuple[SurrogateWeights, Curve, Any]: ...
-def fit(X: ArrayLike, Y: ArrayLike, *, inputs: Sequence[str], outputs: Sequence[str], formulation: str,
-        hidden: Sequence[int] = (32, 32), seed: int = 0, epochs: int = 150, lr: float = 3e-3, batch: int = 256,
-        activation: str = "tanh", X_val: NDArray[np.float64] | None = None, Y_val: NDArray[np.float64] | None = None,
-        envelope: tuple[ArrayLike, ArrayLike] | None = None, sample_weight: ArrayLike | None = None,
-        progress: bool = False, header: dict[str, Any] | None = None,
-        return_model: bool = False) -> tuple[SurrogateWeights, Curve] | tuple[SurrogateWeights, Curve, Any]:
+def fit(
+    X: ArrayLike,
+    Y: ArrayLike,
+    *,
+    inputs: Sequence[str],
+    outputs: Sequence[str],
+    formulation: str,
+    hidden: Sequence[int] = ...,
+    seed: int = ...,
+    epochs: int = ...,
+    lr: float = ...,
+    batch: int = ...,
+    activation: str = ...,
+    X_val: NDArray[np.float64] | None = ...,
+    Y_val: NDArray[np.float64] | None = ...,
+    envelope: tuple[ArrayLike, ArrayLike] | None = ...,
+    sample_weight: ArrayLike | None = ...,
+    progress: bool = ...,
+    header: dict[str, Any] | None = ...,
+    return_model: Literal[True],
+) -> tuple[SurrogateWeights, Curve, Any]: ...
+def fit(
+    X: ArrayLike,
+    Y: ArrayLike,
+    *,
+    inputs: Sequence[str],
+    outputs: Sequence[str],
+    formulation: str,
+    hidden: Sequence[int] = (32, 32),
+    seed: int = 0,
+    epochs: int = 150,
+    lr: float = 3e-3,
+    batch: int = 256,
+    activation: str = "tanh",
+    X_val: NDArray[np.float64] | None = None,
+    Y_val: NDArray[np.float64] | None = None,
+    envelope: tuple[ArrayLike, ArrayLike] | None = None,
+    sample_weight: ArrayLike | None = None,
+    progress: bool = False,
+    header: dict[str, Any] | None = None,
+    return_model: bool = False,
+) -> tuple[SurrogateWeights, Curve] | tuple[SurrogateWeights, Curve, Any]:
     """Train an MLP on rows ``X`` -> ``Y`` (raw, SI).  Returns (:class:`SurrogateWeights`,
     learning curve ``{"epoch", "train_mse", "val_mse"}`` in normalised units, unweighted), and
     with ``return_model`` the fitted ``MLPRegressor`` (on normalised rows) third.  ``envelope``:
@@ -113,6 +170,7 @@ def fit(X: ArrayLike, Y: ArrayLike, *, inputs: Sequence[str], outputs: Sequence[
 
     from sklearn.exceptions import ConvergenceWarning
     from sklearn.neural_network import MLPRegressor
+
     X, Y = np.asarray(X, float), np.asarray(Y, float)
     if X.shape[0] < 2:
         raise InvalidValueError("<data>", "rows", X.shape[0], "at least 2 training rows")
@@ -129,13 +187,23 @@ def fit(X: ArrayLike, Y: ArrayLike, *, inputs: Sequence[str], outputs: Sequence[
     has_val = X_val is not None and len(X_val) > 0
     if has_val:
         Xv, Yv = (np.asarray(X_val, float) - in_mean) / in_scale, (np.asarray(Y_val, float) - out_mean) / out_scale
-    model = MLPRegressor(hidden_layer_sizes=tuple(hidden), activation=activation, solver="adam",
-                         learning_rate_init=lr, batch_size=min(batch, X.shape[0]), alpha=1e-7, random_state=seed,
-                         shuffle=True, tol=0.0, n_iter_no_change=10 ** 9)
+    model = MLPRegressor(
+        hidden_layer_sizes=tuple(hidden),
+        activation=activation,
+        solver="adam",
+        learning_rate_init=lr,
+        batch_size=min(batch, X.shape[0]),
+        alpha=1e-7,
+        random_state=seed,
+        shuffle=True,
+        tol=0.0,
+        n_iter_no_change=10**9,
+    )
     curve: Curve = {"epoch": [], "train_mse": [], "val_mse": []}
     bar = None
     if progress:
         from tqdm import tqdm
+
         bar = tqdm(total=epochs, unit="epoch", desc=f"training {formulation}", dynamic_ncols=True)
     try:
         for e in range(epochs):
@@ -155,15 +223,34 @@ def fit(X: ArrayLike, Y: ArrayLike, *, inputs: Sequence[str], outputs: Sequence[
     finally:
         if bar is not None:
             bar.close()
-    lo, hi = (X.min(0), X.max(0)) if envelope is None else (np.asarray(envelope[0], float),
-                                                           np.asarray(envelope[1], float))
-    head = {"seed": int(seed), "epochs": int(epochs), "learning_rate": lr, "batch": int(batch),
-            "libraries": _versions(), "final_train_mse": curve["train_mse"][-1],
-            "final_val_mse": curve["val_mse"][-1], **(header or {})}
-    w = SurrogateWeights(formulation, tuple(inputs), tuple(outputs), activation,
-                         [np.array(c, float) for c in model.coefs_],
-                         [np.array(b, float) for b in model.intercepts_], in_mean, in_scale, out_mean, out_scale,
-                         lo, hi, head)
+    lo, hi = (
+        (X.min(0), X.max(0)) if envelope is None else (np.asarray(envelope[0], float), np.asarray(envelope[1], float))
+    )
+    head = {
+        "seed": int(seed),
+        "epochs": int(epochs),
+        "learning_rate": lr,
+        "batch": int(batch),
+        "libraries": _versions(),
+        "final_train_mse": curve["train_mse"][-1],
+        "final_val_mse": curve["val_mse"][-1],
+        **(header or {}),
+    }
+    w = SurrogateWeights(
+        formulation,
+        tuple(inputs),
+        tuple(outputs),
+        activation,
+        [np.array(c, float) for c in model.coefs_],
+        [np.array(b, float) for b in model.intercepts_],
+        in_mean,
+        in_scale,
+        out_mean,
+        out_scale,
+        lo,
+        hi,
+        head,
+    )
     return (w, curve, model) if return_model else (w, curve)
 
 
@@ -178,20 +265,36 @@ def rate_weights(rate: ArrayLike, rate_weight: float | None) -> NDArray[np.float
     return w
 
 
-def train(ds: Dataset, formulation: str = "state-mlp", *, hidden: Sequence[int] = (32, 32), seed: int = 0,
-          epochs: int = 150, lags: int = NARX_LAGS, data_sha256: str = "", progress: bool = False, lr: float = 3e-3,
-          max_rows: int = 40000, rate_weight: float | None = None) -> tuple[SurrogateWeights, Curve]:
+def train(
+    ds: Dataset,
+    formulation: str = "state-mlp",
+    *,
+    hidden: Sequence[int] = (32, 32),
+    seed: int = 0,
+    epochs: int = 150,
+    lags: int = NARX_LAGS,
+    data_sha256: str = "",
+    progress: bool = False,
+    lr: float = 3e-3,
+    max_rows: int = 40000,
+    rate_weight: float | None = None,
+) -> tuple[SurrogateWeights, Curve]:
     """Train ``formulation`` on the training rows of ``ds`` (every k-th, at most ``max_rows``;
     the held-out rows, as many at most, give the learning curve's validation error); with
     ``rate_weight`` [m/s] the rows weighted by their compression rate (:func:`rate_weights`,
     ``state-mlp`` only); see :func:`fit`."""
     X, Y, split, inputs, outputs = formulation_arrays(ds, formulation, lags)
     tr, va = np.flatnonzero(split == 0), np.flatnonzero(split == 1)
-    envelope = (X[tr].min(0), X[tr].max(0))         # every training row, before the thinning
-    tr = tr[::max(1, int(math.ceil(tr.size / max_rows)))]
-    va = va[::max(1, int(math.ceil(va.size / max_rows)))]
-    header: dict[str, Any] = {"data_sha256": data_sha256, "data_rows": int(tr.size), "held_out_rows": int(va.size),
-              "data_sources": sorted({s.split(":")[0] for s in ds.sources}), "max_rows": int(max_rows)}
+    envelope = (X[tr].min(0), X[tr].max(0))  # every training row, before the thinning
+    tr = tr[:: max(1, int(math.ceil(tr.size / max_rows)))]
+    va = va[:: max(1, int(math.ceil(va.size / max_rows)))]
+    header: dict[str, Any] = {
+        "data_sha256": data_sha256,
+        "data_rows": int(tr.size),
+        "held_out_rows": int(va.size),
+        "data_sources": sorted({s.split(":")[0] for s in ds.sources}),
+        "max_rows": int(max_rows),
+    }
     sw = None
     if rate_weight is not None:
         if formulation != "state-mlp":
@@ -200,16 +303,32 @@ def train(ds: Dataset, formulation: str = "state-mlp", *, hidden: Sequence[int] 
         header["rate_weight"] = float(rate_weight)
     if formulation == "narx":
         header.update({"lags": int(lags), "lag_step_s": SAMPLE_STEP})
-    return fit(X[tr], Y[tr], inputs=inputs, outputs=outputs, formulation=formulation, hidden=hidden, seed=seed,
-               epochs=epochs, lr=lr, X_val=X[va], Y_val=Y[va], envelope=envelope, sample_weight=sw,
-               progress=progress, header=header)
+    return fit(
+        X[tr],
+        Y[tr],
+        inputs=inputs,
+        outputs=outputs,
+        formulation=formulation,
+        hidden=hidden,
+        seed=seed,
+        epochs=epochs,
+        lr=lr,
+        X_val=X[va],
+        Y_val=Y[va],
+        envelope=envelope,
+        sample_weight=sw,
+        progress=progress,
+        header=header,
+    )
 
 
 def learning_curve_png(curve: Curve, title: str) -> bytes:
     """The training and held-out mean squared errors (normalised) per epoch, log scale (PNG)."""
     import matplotlib
+
     matplotlib.use("Agg")
     from matplotlib.figure import Figure
+
     fig = Figure(figsize=(6.4, 4.0), constrained_layout=True)
     ax = fig.subplots()
     ax.semilogy(curve["epoch"], curve["train_mse"], label="training rows")

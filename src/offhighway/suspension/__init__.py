@@ -8,15 +8,23 @@ from .._lazy import lazy_names
 
 #: where each public name lives: imported on first use (:mod:`offhighway._lazy`)
 _NAMES = {
-    "TEMPLATES": ".templates", "DoubleWishbone": ".templates", "McPherson": ".templates",
-    "SuspensionTemplate": ".templates", "template_class": ".templates", "template_for": ".templates",
+    "TEMPLATES": ".templates",
+    "DoubleWishbone": ".templates",
+    "McPherson": ".templates",
+    "SuspensionTemplate": ".templates",
+    "template_class": ".templates",
+    "template_for": ".templates",
 }
 __getattr__, __dir__ = lazy_names(__name__, _NAMES, globals())
 
-if TYPE_CHECKING:     # the lazily loaded names as a type checker sees them
+if TYPE_CHECKING:  # the lazily loaded names as a type checker sees them
     from .templates import (
-        DoubleWishbone as DoubleWishbone, McPherson as McPherson, SuspensionTemplate as SuspensionTemplate,
-        TEMPLATES as TEMPLATES, template_class as template_class, template_for as template_for,
+        DoubleWishbone as DoubleWishbone,
+        McPherson as McPherson,
+        SuspensionTemplate as SuspensionTemplate,
+        TEMPLATES as TEMPLATES,
+        template_class as template_class,
+        template_for as template_for,
     )
 
 

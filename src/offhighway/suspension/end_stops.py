@@ -16,6 +16,7 @@ it along a line through the wheel centre parallel to the chassis z axis.  A line
 default 1 MN/m puts the unsprung mass's stop mode at about 8 Hz, which the 10 ms real-time step
 resolves.
 """
+
 from __future__ import annotations
 
 import math
@@ -60,12 +61,19 @@ class EndStops:
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
                 raise InvalidValueError(self.source, f"front_suspension.end_stops.{name}", v, "a finite number (SI)")
         if not self.rebound_travel < 0.0 < self.bump_travel:
-            raise InvalidValueError(self.source, "front_suspension.end_stops", (self.rebound_travel, self.bump_travel),
-                                    "the stops must lie below (rebound) and above (bump) the design position")
+            raise InvalidValueError(
+                self.source,
+                "front_suspension.end_stops",
+                (self.rebound_travel, self.bump_travel),
+                "the stops must lie below (rebound) and above (bump) the design position",
+            )
         if not (self.stiffness > 0 and self.damping >= 0 and self.damping_ramp > 0):
-            raise InvalidValueError(self.source, "front_suspension.end_stops.stiffness",
-                                    (self.stiffness, self.damping, self.damping_ramp),
-                                    "stiffness > 0, damping >= 0, damping_ramp > 0")
+            raise InvalidValueError(
+                self.source,
+                "front_suspension.end_stops.stiffness",
+                (self.stiffness, self.damping, self.damping_ramp),
+                "stiffness > 0, damping >= 0, damping_ramp > 0",
+            )
 
     def packed(self) -> NDArray[np.float64]:
         return np.array([self.bump_travel, self.rebound_travel, self.stiffness, self.damping, self.damping_ramp])
@@ -85,7 +93,8 @@ class EndStops:
             f"{model}: no static equilibrium within the front travel: at rest the {tag} wheel would sit at "
             f"{s:+.4f} m, beyond its {which} stop at {at:+.3f} m, the stop carrying {abs(self.force(s)):.0f} N "
             f"of the corner's {tire_load:.0f} N tyre load; the spring (or strut) cannot hold the vehicle's "
-            "static load within its travel (check the spring rate, its preload force_at_design and the masses)")
+            "static load within its travel (check the spring rate, its preload force_at_design and the masses)"
+        )
 
 
 @njit(cache=True)
@@ -106,5 +115,11 @@ def end_stop_force(sp: NDArray[np.float64], s: float, sdot: float) -> float:
 def end_stops_from(raw: dict[str, Any], travel_min: float, travel_max: float, source: str = "<end stops>") -> EndStops:
     """The stops of a vehicle file's ``[front_suspension.end_stops]`` values (already read by
     the schema, defaults filled) at the travel limits."""
-    return EndStops(float(travel_max) + float(raw["bump_clearance"]), float(travel_min) - float(raw["rebound_clearance"]),
-                    float(raw["stiffness"]), float(raw["damping"]), float(raw["damping_ramp"]), source)
+    return EndStops(
+        float(travel_max) + float(raw["bump_clearance"]),
+        float(travel_min) - float(raw["rebound_clearance"]),
+        float(raw["stiffness"]),
+        float(raw["damping"]),
+        float(raw["damping_ramp"]),
+        source,
+    )

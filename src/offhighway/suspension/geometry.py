@@ -1,4 +1,5 @@
 """Vectorised rigid-body helpers (numpy, batched over the leading axis)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -38,7 +39,9 @@ def rodrigues(w: ArrayLike) -> NDArray[np.float64]:
     return rot
 
 
-def rotate_about_axis(p0: ArrayLike, base: NDArray[np.float64], axis: NDArray[np.float64], angle: ArrayLike) -> NDArray[np.float64]:
+def rotate_about_axis(
+    p0: ArrayLike, base: NDArray[np.float64], axis: NDArray[np.float64], angle: ArrayLike
+) -> NDArray[np.float64]:
     """Rotate the fixed point ``p0`` (3,) about the line ``base + s*axis`` (unit axis) by ``angle`` (N,) -> (N, 3)."""
     angle = np.asarray(angle, dtype=float)
     r = np.asarray(p0, dtype=float) - base
@@ -49,7 +52,9 @@ def rotate_about_axis(p0: ArrayLike, base: NDArray[np.float64], axis: NDArray[np
     return p
 
 
-def transform(R: NDArray[np.float64], origin: NDArray[np.float64], p0: ArrayLike, ref0: NDArray[np.float64]) -> NDArray[np.float64]:
+def transform(
+    R: NDArray[np.float64], origin: NDArray[np.float64], p0: ArrayLike, ref0: NDArray[np.float64]
+) -> NDArray[np.float64]:
     """World position of the body point whose design position is ``p0``: ``origin + R (p0 - ref0)``."""
     p: NDArray[np.float64] = origin + R @ (np.asarray(p0, dtype=float) - ref0)
     return p

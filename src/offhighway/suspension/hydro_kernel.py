@@ -4,6 +4,7 @@ surrogate's packed vector sends to its network), one implicit step of its states
 (:func:`strut_step`) and the levelling controller's sample (:func:`levelling_step`).  Units, sign
 conventions and the model: :mod:`offhighway.suspension.hydropneumatic`; the slots of the packed
 parameter vector ``sp``: :mod:`.hydro_tables`."""
+
 from __future__ import annotations
 
 import math
@@ -12,9 +13,37 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._numba import njit
-from .hydro_tables import (I_A_A, I_A_AB, I_A_P, I_CD, I_CV_W, I_C_V, I_DIR_DP, I_DOUBLE, I_DPT, I_F_C, I_F_S,
-                           I_GAMMA, I_K_STOP, I_MR_A, I_MR_P, I_P_AB, I_RHO, I_TAU, I_T_WALL, I_VG_A, I_VG_P,
-                           I_V_EPS, I_V_ST, I_X_BUMP, I_X_REB, LEVEL_DRAIN, LEVEL_FILL, LEVEL_OFF, N_PARAMS)
+from .hydro_tables import (
+    I_A_A,
+    I_A_AB,
+    I_A_P,
+    I_CD,
+    I_CV_W,
+    I_C_V,
+    I_DIR_DP,
+    I_DOUBLE,
+    I_DPT,
+    I_F_C,
+    I_F_S,
+    I_GAMMA,
+    I_K_STOP,
+    I_MR_A,
+    I_MR_P,
+    I_P_AB,
+    I_RHO,
+    I_TAU,
+    I_T_WALL,
+    I_VG_A,
+    I_VG_P,
+    I_V_EPS,
+    I_V_ST,
+    I_X_BUMP,
+    I_X_REB,
+    LEVEL_DRAIN,
+    LEVEL_FILL,
+    LEVEL_OFF,
+    N_PARAMS,
+)
 from .surrogate_kernel import state_mlp_eval
 
 
@@ -37,8 +66,8 @@ def orifice_flow(sp: NDArray[np.float64], i_block: int, dp: float) -> float:
     s = 0.5 * (1.0 + math.tanh(dp / sp[I_DIR_DP]))
     area = a_r + (a_b - a_r) * s
     w = sp[I_CV_W]
-    area += sp[i_block + 3] * _ramp((dp - sp[i_block + 2]) / w)          # bump check valve
-    area += sp[i_block + 5] * _ramp((-dp - sp[i_block + 4]) / w)         # rebound check valve
+    area += sp[i_block + 3] * _ramp((dp - sp[i_block + 2]) / w)  # bump check valve
+    area += sp[i_block + 5] * _ramp((-dp - sp[i_block + 4]) / w)  # rebound check valve
     dpt = sp[I_DPT]
     q: float = sp[I_CD] * area * math.sqrt(2.0 / sp[I_RHO]) * dp / math.sqrt(math.sqrt(dp * dp + dpt * dpt))
     return q
@@ -126,13 +155,20 @@ def friction_force(sp: NDArray[np.float64], v: float) -> float:
     """Seal friction [N] opposing the compression rate ``v`` [m/s] (Stribeck, smooth)."""
     fc, fs = sp[I_F_C], sp[I_F_S]
     vs = sp[I_V_ST]
-    f: float = (fc + (fs - fc) * math.exp(-(v / vs) ** 2)) * math.tanh(v / sp[I_V_EPS]) + sp[I_C_V] * v
+    f: float = (fc + (fs - fc) * math.exp(-((v / vs) ** 2))) * math.tanh(v / sp[I_V_EPS]) + sp[I_C_V] * v
     return f
 
 
 @njit(cache=True)
-def strut_eval(sp: NDArray[np.float64], x: float, v: float, state: NDArray[np.float64], q_level: float, dstate: NDArray[np.float64],
-               out: NDArray[np.float64]) -> float:
+def strut_eval(
+    sp: NDArray[np.float64],
+    x: float,
+    v: float,
+    state: NDArray[np.float64],
+    q_level: float,
+    dstate: NDArray[np.float64],
+    out: NDArray[np.float64],
+) -> float:
     """The strut at compression ``x`` [m] (from design, bump +) and rate ``v`` [m/s] with states
     ``state`` = (T_gp, T_ga, V_oil) and the levelling flow ``q_level`` [m^3/s] (into the cylinder):
     writes the state derivatives into ``dstate`` and :data:`OUTPUTS` into ``out``; returns the
@@ -203,8 +239,18 @@ def end_stop_force(sp: NDArray[np.float64], x: float) -> float:
 
 
 @njit(cache=True)
-def strut_step(sp: NDArray[np.float64], x: float, v: float, state0: NDArray[np.float64], dstate0: NDArray[np.float64], q_level: float, h: float,
-               state1: NDArray[np.float64], dstate1: NDArray[np.float64], out: NDArray[np.float64]) -> float:
+def strut_step(
+    sp: NDArray[np.float64],
+    x: float,
+    v: float,
+    state0: NDArray[np.float64],
+    dstate0: NDArray[np.float64],
+    q_level: float,
+    h: float,
+    state1: NDArray[np.float64],
+    dstate1: NDArray[np.float64],
+    out: NDArray[np.float64],
+) -> float:
     """The strut at the end of a step of ``h`` [s] that ends at compression ``x`` [m] and rate
     ``v`` [m/s]: its states advanced from ``state0`` (derivative ``dstate0`` at the step's start)
     by the trapezoidal rule, ``state1 = state0 + h/2 (dstate0 + f(state1))``, solved by fixed-point

@@ -2,6 +2,7 @@
 "hydropneumatic"``) read into a :class:`~.hydro_strut.HydroStrut`: numbers or strings with a unit,
 each parameter checked against its physical range; the law registers itself under its type here
 (:mod:`.strut_types`)."""
+
 from __future__ import annotations
 
 from dataclasses import fields
@@ -18,13 +19,23 @@ def _as_float(value: Any, source: str, dotted: str) -> float:
     try:
         return float(value)
     except OverflowError:
-        raise InvalidValueError(source, dotted, f"<an integer of about {int(value.bit_length() * 0.30103) + 1} digits>",
-                                "too large a number (SI)") from None
+        raise InvalidValueError(
+            source,
+            dotted,
+            f"<an integer of about {int(value.bit_length() * 0.30103) + 1} digits>",
+            "too large a number (SI)",
+        ) from None
 
 
 #: the SI unit of each orifice-block parameter
-ORIFICE_UNITS = {"bump_area": "m^2", "rebound_area": "m^2", "bump_valve_area": "m^2", "rebound_valve_area": "m^2",
-                 "bump_cracking_pressure": "Pa", "rebound_cracking_pressure": "Pa"}
+ORIFICE_UNITS = {
+    "bump_area": "m^2",
+    "rebound_area": "m^2",
+    "bump_valve_area": "m^2",
+    "rebound_valve_area": "m^2",
+    "bump_cracking_pressure": "Pa",
+    "rebound_cracking_pressure": "Pa",
+}
 
 
 def _value(value: object, si_unit: str, source: str, dotted: str) -> float:
@@ -39,9 +50,10 @@ def _value(value: object, si_unit: str, source: str, dotted: str) -> float:
     try:
         number, unit = split_quantity(value)
     except ValueError:
-        raise InvalidValueError(source, dotted, shown, f"expected a number, optionally with a unit: '1.5 {si_unit}'") \
-            from None
-    if si_unit == "K":                  # the unit parser has no temperature dimension: kelvin only
+        raise InvalidValueError(
+            source, dotted, shown, f"expected a number, optionally with a unit: '1.5 {si_unit}'"
+        ) from None
+    if si_unit == "K":  # the unit parser has no temperature dimension: kelvin only
         if unit not in ("", "K"):
             raise UnitError(source, dotted, shown, "a temperature: a number in K, e.g. '293.15 K'")
         return number
@@ -51,8 +63,13 @@ def _value(value: object, si_unit: str, source: str, dotted: str) -> float:
         raise UnitError(source, dotted, shown, str(exc)) from None
 
 
-def strut_from_dict(data: dict[str, Any], static_force: float, source: str = "<strut>",
-                    prefix: str = "front_suspension.strut", check_load: bool = True) -> HydroStrut:
+def strut_from_dict(
+    data: dict[str, Any],
+    static_force: float,
+    source: str = "<strut>",
+    prefix: str = "front_suspension.strut",
+    check_load: bool = True,
+) -> HydroStrut:
     """A :class:`HydroStrut` from a vehicle file's ``[front_suspension.strut]`` table
     (``piston_orifice`` and ``annulus_orifice`` sub-tables) with its design state at
     ``static_force`` [N].  Each value is a number in SI or a string with its unit (``"30 bar"``,
@@ -72,36 +89,49 @@ def strut_from_dict(data: dict[str, Any], static_force: float, source: str = "<s
             okeys = {f.name for f in fields(OrificeBlock)}
             for k in value:
                 if k not in okeys:
-                    raise InvalidValueError(source, f"{prefix}.{key}.{k}", value[k],
-                                            f"not an orifice parameter; known: {sorted(okeys)}")
+                    raise InvalidValueError(
+                        source, f"{prefix}.{key}.{k}", value[k], f"not an orifice parameter; known: {sorted(okeys)}"
+                    )
             missing = [k for k in ("bump_area", "rebound_area") if k not in value]
             if missing:
                 raise InvalidValueError(source, f"{prefix}.{key}.{missing[0]}", None, "required (m^2)")
-            value = OrificeBlock(**{k: _value(v, ORIFICE_UNITS[k], source, f"{prefix}.{key}.{k}")
-                                    for k, v in value.items()})
+            value = OrificeBlock(
+                **{k: _value(v, ORIFICE_UNITS[k], source, f"{prefix}.{key}.{k}") for k, v in value.items()}
+            )
         elif key in ("double_acting", "levelling"):
             if not isinstance(value, bool):
                 raise InvalidValueError(source, f"{prefix}.{key}", value, "true or false")
         else:
             value = _value(value, PARAMETER_DOCS[key][0], source, f"{prefix}.{key}")
         kw[key] = value
-    for req in ("piston_diameter", "double_acting", "precharge_pressure", "precharge_temperature",
-                "accumulator_volume", "piston_orifice"):
+    for req in (
+        "piston_diameter",
+        "double_acting",
+        "precharge_pressure",
+        "precharge_temperature",
+        "accumulator_volume",
+        "piston_orifice",
+    ):
         if req not in kw:
             raise InvalidValueError(source, f"{prefix}.{req}", None, "required for a hydro-pneumatic strut")
     kw.setdefault("rod_diameter", 0.0)
     if static_force <= 0:
         raise GeometryError(source, prefix, static_force, "the strut must carry a compressive static load")
-    return HydroStrut(static_force=float(static_force), source=source, field_prefix=prefix,
-                      check_design_load=check_load, **kw)
+    return HydroStrut(
+        static_force=float(static_force), source=source, field_prefix=prefix, check_design_load=check_load, **kw
+    )
 
 
-def _from_table(data: dict[str, Any], static_force: float, base_dir: object, source: str, prefix: str,
-                check_load: bool = True) -> HydroStrut:
+def _from_table(
+    data: dict[str, Any], static_force: float, base_dir: object, source: str, prefix: str, check_load: bool = True
+) -> HydroStrut:
     return strut_from_dict(data, static_force, source=source, prefix=prefix, check_load=check_load)
 
 
 from .strut_types import register as _register  # noqa: E402  (the registry sits beside this module)
 
-_register("hydropneumatic", _from_table, "the physics strut: gas springs, orifices, levelling, seal friction, "
-                                         "end stops (this module)")
+_register(
+    "hydropneumatic",
+    _from_table,
+    "the physics strut: gas springs, orifices, levelling, seal friction, end stops (this module)",
+)

@@ -1,6 +1,7 @@
 """The hydro-pneumatic strut's static report: its rate at the wheel as the models run it, the
 ride frequency with the tyre in series, and the design-state summary (``offhighway strut``).
 Units and the model: :mod:`offhighway.suspension.hydropneumatic`."""
+
 from __future__ import annotations
 
 import math
@@ -16,7 +17,7 @@ def corner_rate(strut_rate: float, force: float, motion_ratio: float, motion_rat
     ``d(F MR)/ds = k MR^2 + F dMR/ds``: the strut rate ``k`` [N/m] through the motion ratio
     squared plus the geometric term of the force turning with the linkage
     (``motion_ratio_slope`` = ``dMR/ds`` [1/m])."""
-    return strut_rate * motion_ratio ** 2 + force * motion_ratio_slope
+    return strut_rate * motion_ratio**2 + force * motion_ratio_slope
 
 
 def ride_frequency(wheel_rate: float, tire_rate: float, mass: float) -> tuple[float, float]:
@@ -28,8 +29,9 @@ def ride_frequency(wheel_rate: float, tire_rate: float, mass: float) -> tuple[fl
     return k, math.sqrt(k / mass) / (2.0 * math.pi)
 
 
-def static_report(strut: HydroStrut, motion_ratio: float | None = None, *, force: float | None = None,
-                  motion_ratio_slope: float = 0.0) -> dict[str, float | None]:
+def static_report(
+    strut: HydroStrut, motion_ratio: float | None = None, *, force: float | None = None, motion_ratio_slope: float = 0.0
+) -> dict[str, float | None]:
     """The strut at rest at its design position, levelled to hold ``force`` [N] (default its
     design-state force :attr:`~HydroStrut.static_force`; in a vehicle, its own static strut load),
     isothermal: pressures [Pa], gas volumes [m^3], gas temperature [K], the force held and the
@@ -42,15 +44,21 @@ def static_report(strut: HydroStrut, motion_ratio: float | None = None, *, force
     lv = strut.levelled(force)
     F = lv["force"]
     k_iso, k_ad = strut.stiffness(1.0, F), strut.stiffness(strut.gamma, F)
-    k_oil = strut.bulk_modulus * strut.piston_area ** 2 / strut.cylinder_oil_volume
-    out = {"piston_pressure_pa": lv["p_gas_p"], "piston_gas_volume_m3": lv["V_gas_p"],
-           "annulus_pressure_pa": lv["p_gas_a"] if strut.double_acting else None,
-           "annulus_gas_volume_m3": lv["V_gas_a"] if strut.double_acting else None,
-           "gas_temperature_k": strut.wall_temperature, "static_force_n": F,
-           "design_force_n": strut.static_force, "oil_added_m3": lv["oil"],
-           "stiffness_isothermal_n_per_m": k_iso, "stiffness_adiabatic_n_per_m": k_ad,
-           "oil_column_stiffness_n_per_m": k_oil,
-           "stiffness_adiabatic_with_oil_n_per_m": k_ad * k_oil / (k_ad + k_oil)}
+    k_oil = strut.bulk_modulus * strut.piston_area**2 / strut.cylinder_oil_volume
+    out = {
+        "piston_pressure_pa": lv["p_gas_p"],
+        "piston_gas_volume_m3": lv["V_gas_p"],
+        "annulus_pressure_pa": lv["p_gas_a"] if strut.double_acting else None,
+        "annulus_gas_volume_m3": lv["V_gas_a"] if strut.double_acting else None,
+        "gas_temperature_k": strut.wall_temperature,
+        "static_force_n": F,
+        "design_force_n": strut.static_force,
+        "oil_added_m3": lv["oil"],
+        "stiffness_isothermal_n_per_m": k_iso,
+        "stiffness_adiabatic_n_per_m": k_ad,
+        "oil_column_stiffness_n_per_m": k_oil,
+        "stiffness_adiabatic_with_oil_n_per_m": k_ad * k_oil / (k_ad + k_oil),
+    }
     if motion_ratio is not None:
         out["geometric_wheel_rate_n_per_m"] = F * motion_ratio_slope
         out["wheel_rate_isothermal_n_per_m"] = corner_rate(k_iso, F, motion_ratio, motion_ratio_slope)

@@ -1,6 +1,7 @@
 """The hydro-pneumatic strut's parameters as a value (:class:`HydroStrut`, its orifice blocks
 :class:`OrificeBlock`): validation, the design state, levelling to a load, the packed vector of the
 compiled law.  The model, units and sign conventions: :mod:`offhighway.suspension.hydropneumatic`."""
+
 from __future__ import annotations
 
 import math
@@ -11,7 +12,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import GeometryError, InvalidValueError
-from .hydro_tables import (N_PARAMS, ORIFICE_RANGES, PARAMETER_DOCS, PARAMETER_RANGES, S)
+from .hydro_tables import N_PARAMS, ORIFICE_RANGES, PARAMETER_DOCS, PARAMETER_RANGES, S
 
 
 @dataclass(frozen=True)
@@ -88,24 +89,55 @@ class HydroStrut:
 
     def _number(self, name: str, value: object, strict: bool, what: str | None = None) -> None:
         """``value`` (of field ``name``) must be a finite real number, > 0 when ``strict`` else >= 0."""
-        ok = (isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
-              and (value > 0 if strict else value >= 0))
+        ok = (
+            isinstance(value, (int, float))
+            and not isinstance(value, bool)
+            and math.isfinite(value)
+            and (value > 0 if strict else value >= 0)
+        )
         if not ok:
             self._bad(name, value, what or f"must be a finite number {'>' if strict else '>='} 0 (SI)")
 
     def validate(self) -> None:
         """Typed errors naming the field and the value for every parameter out of range, and for
         designs that cannot hold the static load within the stroke."""
-        positive = ("piston_diameter", "precharge_pressure", "precharge_temperature", "accumulator_volume",
-                    "thermal_time_constant", "wall_temperature", "oil_density", "discharge_coefficient",
-                    "transition_pressure", "valve_opening_width", "direction_blend_pressure", "bulk_modulus",
-                    "cylinder_oil_volume", "stribeck_velocity", "friction_smoothing_velocity", "bump_stroke",
-                    "rebound_stroke", "end_stop_rate", "static_force")
+        positive = (
+            "piston_diameter",
+            "precharge_pressure",
+            "precharge_temperature",
+            "accumulator_volume",
+            "thermal_time_constant",
+            "wall_temperature",
+            "oil_density",
+            "discharge_coefficient",
+            "transition_pressure",
+            "valve_opening_width",
+            "direction_blend_pressure",
+            "bulk_modulus",
+            "cylinder_oil_volume",
+            "stribeck_velocity",
+            "friction_smoothing_velocity",
+            "bump_stroke",
+            "rebound_stroke",
+            "end_stop_rate",
+            "static_force",
+        )
         for name in positive + ("gamma",):
             self._number(name, getattr(self, name), strict=True)
-        for name in ("coulomb_friction", "breakaway_friction", "viscous_friction", "levelling_dead_band",
-                     "levelling_hysteresis_band", "levelling_delay", "pump_flow", "drain_flow", "rod_diameter",
-                     "annulus_precharge_pressure", "annulus_accumulator_volume", "annulus_design_pressure"):
+        for name in (
+            "coulomb_friction",
+            "breakaway_friction",
+            "viscous_friction",
+            "levelling_dead_band",
+            "levelling_hysteresis_band",
+            "levelling_delay",
+            "pump_flow",
+            "drain_flow",
+            "rod_diameter",
+            "annulus_precharge_pressure",
+            "annulus_accumulator_volume",
+            "annulus_design_pressure",
+        ):
             self._number(name, getattr(self, name), strict=False)
         for name, (low, high) in PARAMETER_RANGES.items():
             v = getattr(self, name)
@@ -119,36 +151,53 @@ class HydroStrut:
         if self.discharge_coefficient > 1.0:
             self._bad("discharge_coefficient", self.discharge_coefficient, "a discharge coefficient is <= 1")
         if self.breakaway_friction < self.coulomb_friction:
-            self._bad("breakaway_friction", self.breakaway_friction,
-                      f"the breakaway (static) friction must be >= the Coulomb friction {self.coulomb_friction} N")
+            self._bad(
+                "breakaway_friction",
+                self.breakaway_friction,
+                f"the breakaway (static) friction must be >= the Coulomb friction {self.coulomb_friction} N",
+            )
         if self.levelling_hysteresis_band > self.levelling_dead_band:
-            self._bad("levelling_hysteresis_band", self.levelling_hysteresis_band,
-                      f"must be <= the dead band {self.levelling_dead_band} m (the valve stops inside it)")
+            self._bad(
+                "levelling_hysteresis_band",
+                self.levelling_hysteresis_band,
+                f"must be <= the dead band {self.levelling_dead_band} m (the valve stops inside it)",
+            )
         self._check_orifice(self.piston_orifice, "piston_orifice")
         if self.double_acting:
             if not 0.0 < self.rod_diameter < self.piston_diameter:
-                self._bad("rod_diameter", self.rod_diameter,
-                          f"a double-acting strut needs 0 < rod diameter < piston diameter {self.piston_diameter} m")
+                self._bad(
+                    "rod_diameter",
+                    self.rod_diameter,
+                    f"a double-acting strut needs 0 < rod diameter < piston diameter {self.piston_diameter} m",
+                )
             for name in ("annulus_precharge_pressure", "annulus_accumulator_volume", "annulus_design_pressure"):
-                self._number(name, getattr(self, name), strict=True,
-                             what="a double-acting strut needs a finite value > 0 (SI)")
+                self._number(
+                    name, getattr(self, name), strict=True, what="a double-acting strut needs a finite value > 0 (SI)"
+                )
             if self.annulus_orifice is None:
                 self._bad("annulus_orifice", None, "a double-acting strut needs its annulus orifice block")
             self._check_orifice(self.annulus_orifice, "annulus_orifice")
         elif self.rod_diameter >= self.piston_diameter:
-            self._bad("rod_diameter", self.rod_diameter,
-                      f"must be smaller than the piston diameter {self.piston_diameter} m")
+            self._bad(
+                "rod_diameter", self.rod_diameter, f"must be smaller than the piston diameter {self.piston_diameter} m"
+            )
         if self.check_design_load:
             self.check_load(self.static_force)
         d = self.design()
         if self.double_acting:
             if d["p_gas_a"] <= self.annulus_precharge_pressure:
-                self._bad("annulus_precharge_pressure", self.annulus_precharge_pressure,
-                          f"at or above the annulus design pressure {self.annulus_design_pressure / 1e5:.2f} bar: "
-                          "the annulus accumulator would bottom")
+                self._bad(
+                    "annulus_precharge_pressure",
+                    self.annulus_precharge_pressure,
+                    f"at or above the annulus design pressure {self.annulus_design_pressure / 1e5:.2f} bar: "
+                    "the annulus accumulator would bottom",
+                )
             if d["V_gas_a"] - self.annulus_area * self.rebound_stroke <= 0.05 * d["V_gas_a"]:
-                self._bad("annulus_accumulator_volume", self.annulus_accumulator_volume,
-                          "the rebound stroke would exhaust the annulus accumulator's gas")
+                self._bad(
+                    "annulus_accumulator_volume",
+                    self.annulus_accumulator_volume,
+                    "the rebound stroke would exhaust the annulus accumulator's gas",
+                )
 
     def _check_orifice(self, ob: OrificeBlock, name: str) -> None:
         for f in fields(OrificeBlock):
@@ -161,11 +210,11 @@ class HydroStrut:
     # ------------------------------------------------------------------ geometry and design state
     @property
     def piston_area(self) -> float:
-        return math.pi * self.piston_diameter ** 2 / 4.0
+        return math.pi * self.piston_diameter**2 / 4.0
 
     @property
     def annulus_area(self) -> float:
-        return math.pi * (self.piston_diameter ** 2 - self.rod_diameter ** 2) / 4.0 if self.double_acting else 0.0
+        return math.pi * (self.piston_diameter**2 - self.rod_diameter**2) / 4.0 if self.double_acting else 0.0
 
     def design(self) -> dict[str, float]:
         """The levelled design state at the wall temperature (isothermal): annulus and piston-side
@@ -205,14 +254,20 @@ class HydroStrut:
         lv = self.levelled(force)
         held = f"{force:.0f} N{f' ({what})' if what else ''}"
         if not lv["p_gas_p"] > self.precharge_pressure:
-            self._bad("precharge_pressure", self.precharge_pressure,
-                      f"above the static piston-side pressure {lv['p_gas_p'] / 1e5:.2f} bar needed to hold "
-                      f"{held}: the accumulator's membrane would bottom (lower the precharge)")
+            self._bad(
+                "precharge_pressure",
+                self.precharge_pressure,
+                f"above the static piston-side pressure {lv['p_gas_p'] / 1e5:.2f} bar needed to hold "
+                f"{held}: the accumulator's membrane would bottom (lower the precharge)",
+            )
         if not self._gas_left_at_bump(lv):
-            self._bad("accumulator_volume", self.accumulator_volume,
-                      f"the bump stroke {self.bump_stroke} m displaces "
-                      f"{self.piston_area * self.bump_stroke * 1e3:.3f} l of the {lv['V_gas_p'] * 1e3:.3f} l of gas "
-                      f"levelled to hold {held}: the gas would be exhausted")
+            self._bad(
+                "accumulator_volume",
+                self.accumulator_volume,
+                f"the bump stroke {self.bump_stroke} m displaces "
+                f"{self.piston_area * self.bump_stroke * 1e3:.3f} l of the {lv['V_gas_p'] * 1e3:.3f} l of gas "
+                f"levelled to hold {held}: the gas would be exhausted",
+            )
 
     def _gas_left_at_bump(self, lv: dict[str, float]) -> bool:
         """Whether the levelled state ``lv`` keeps more than 5 % of its piston-side gas when the
@@ -228,9 +283,9 @@ class HydroStrut:
         side is ``n A_p^2 p_p^2 T_0 / (p_0 V_0 T_w)``: at a given load a higher precharge (more gas)
         is a softer strut.  The gas spring alone, as the models run it (no oil compliance)."""
         d = self.levelled(force)
-        k = exponent * d["p_gas_p"] * self.piston_area ** 2 / d["V_gas_p"]
+        k = exponent * d["p_gas_p"] * self.piston_area**2 / d["V_gas_p"]
         if self.double_acting:
-            k += exponent * d["p_gas_a"] * self.annulus_area ** 2 / d["V_gas_a"]
+            k += exponent * d["p_gas_a"] * self.annulus_area**2 / d["V_gas_a"]
         return k
 
     def annotate_result(self, result: Any, vehicle: Any, strut_states: Any = None) -> None:
@@ -273,14 +328,22 @@ class HydroStrut:
         lv = self.levelled(force)
         p_p = lv["p_gas_p"]
         if not (math.isfinite(p_p) and p_p > self.precharge_pressure):
-            raise GeometryError(self.source, self.field_prefix, force,
-                                f"a static strut force of {force:.0f} N needs a piston-side pressure of "
-                                f"{p_p / 1e5:.2f} bar, not above the precharge {self.precharge_pressure / 1e5:.2f} "
-                                "bar: the accumulator would bottom (the levelling cannot hold this load)")
+            raise GeometryError(
+                self.source,
+                self.field_prefix,
+                force,
+                f"a static strut force of {force:.0f} N needs a piston-side pressure of "
+                f"{p_p / 1e5:.2f} bar, not above the precharge {self.precharge_pressure / 1e5:.2f} "
+                "bar: the accumulator would bottom (the levelling cannot hold this load)",
+            )
         if not self._gas_left_at_bump(lv):
-            raise GeometryError(self.source, self.field_prefix, force,
-                                f"levelled to hold {force:.0f} N the piston-side gas would be exhausted by the "
-                                "bump stroke (a larger accumulator or a lower precharge is needed)")
+            raise GeometryError(
+                self.source,
+                self.field_prefix,
+                force,
+                f"levelled to hold {force:.0f} N the piston-side gas would be exhausted by the "
+                "bump stroke (a larger accumulator or a lower precharge is needed)",
+            )
         return float(lv["oil"])
 
 
@@ -288,5 +351,13 @@ class HydroStrut:
 def levelling_params(strut: HydroStrut) -> NDArray[np.float64]:
     """The controller's parameters: (enabled, dead band [m], hysteresis band [m], delay [s], pump
     flow, drain flow [m^3/s])."""
-    return np.array([float(strut.levelling), strut.levelling_dead_band, strut.levelling_hysteresis_band,
-                     strut.levelling_delay, strut.pump_flow, strut.drain_flow])
+    return np.array(
+        [
+            float(strut.levelling),
+            strut.levelling_dead_band,
+            strut.levelling_hysteresis_band,
+            strut.levelling_delay,
+            strut.pump_flow,
+            strut.drain_flow,
+        ]
+    )

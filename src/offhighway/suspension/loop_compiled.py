@@ -20,6 +20,7 @@ scalar kernels on the packed hardpoints (:func:`pack`); ``tests/kinematics/test_
 checks them against the templates' residuals.  A template without a kernel here (a type added
 later) is solved by the reference solver.
 """
+
 from __future__ import annotations
 
 import math
@@ -33,6 +34,7 @@ from .._numba import HAVE_NUMBA, njit
 from . import loop_solver as ref
 
 from .._typing import FloatArray
+
 IntArray = NDArray[np.int64]
 
 #: template type name -> kernel number
@@ -48,7 +50,8 @@ def available(tpl: Any) -> bool:
     if not HAVE_NUMBA or type(tpl).__name__ not in ("DoubleWishbone", "McPherson"):
         return False
     import numba
-    disabled: bool = numba.config.DISABLE_JIT                 # type: ignore[attr-defined]  # set at import by numba
+
+    disabled: bool = numba.config.DISABLE_JIT  # type: ignore[attr-defined]  # set at import by numba
     return not disabled and tpl.type_name in KINDS
 
 
@@ -56,25 +59,25 @@ def pack(tpl: Any) -> np.ndarray:
     """The template's hardpoints as the kernels read them (:data:`_NP` floats)."""
     hp = tpl.hp
     P = np.zeros(_NP)
-    P[_D0:_D0 + 3] = tpl.D0
-    P[_E1:_E1 + 3] = tpl.E1
-    P[_ELOW:_ELOW + 3] = tpl.e_low
-    P[_N:_N + 3] = hp["N"]
-    P[_RAX:_RAX + 3] = tpl.rack_axis
+    P[_D0 : _D0 + 3] = tpl.D0
+    P[_E1 : _E1 + 3] = tpl.E1
+    P[_ELOW : _ELOW + 3] = tpl.e_low
+    P[_N : _N + 3] = hp["N"]
+    P[_RAX : _RAX + 3] = tpl.rack_axis
     P[_LTIE] = tpl.L_tie
-    P[_DA:_DA + 3] = hp["A"] - tpl.D0
+    P[_DA : _DA + 3] = hp["A"] - tpl.D0
     P[_AZ] = hp["A"][2]
-    P[_DM:_DM + 3] = hp["M"] - tpl.D0
+    P[_DM : _DM + 3] = hp["M"] - tpl.D0
     if tpl.type_name == "double_wishbone":
-        P[_X1:_X1 + 3] = hp["K"] - tpl.D0
-        P[_X2:_X2 + 3] = hp["K"]
-        P[_X3:_X3 + 3] = tpl.C1
-        P[_X4:_X4 + 3] = tpl.e_up
+        P[_X1 : _X1 + 3] = hp["K"] - tpl.D0
+        P[_X2 : _X2 + 3] = hp["K"]
+        P[_X3 : _X3 + 3] = tpl.C1
+        P[_X4 : _X4 + 3] = tpl.e_up
     else:
-        P[_X1:_X1 + 3] = hp["R1"] - tpl.D0
-        P[_X2:_X2 + 3] = hp["R2"]
-        P[_X3:_X3 + 3] = tpl.p1
-        P[_X4:_X4 + 3] = tpl.p2
+        P[_X1 : _X1 + 3] = hp["R1"] - tpl.D0
+        P[_X2 : _X2 + 3] = hp["R2"]
+        P[_X3 : _X3 + 3] = tpl.p1
+        P[_X4 : _X4 + 3] = tpl.p2
     return P
 
 
@@ -128,8 +131,18 @@ def _body(R: FloatArray, xD: FloatArray, P: FloatArray, off: int, out: FloatArra
 
 
 @njit(cache=True)
-def residual(kind: int, P: FloatArray, q: FloatArray, travel: float, rack: float, F: FloatArray, R: FloatArray, xD: FloatArray, tmp: FloatArray,
-             tmp2: FloatArray) -> None:
+def residual(
+    kind: int,
+    P: FloatArray,
+    q: FloatArray,
+    travel: float,
+    rack: float,
+    F: FloatArray,
+    R: FloatArray,
+    xD: FloatArray,
+    tmp: FloatArray,
+    tmp2: FloatArray,
+) -> None:
     """``F(q; travel, rack)`` of the template ``kind`` into ``F`` (``R`` 3x3, ``xD``, ``tmp``,
     ``tmp2`` scratch of 3)."""
     n = q.size
@@ -143,7 +156,7 @@ def residual(kind: int, P: FloatArray, q: FloatArray, travel: float, rack: float
     tie = math.sqrt(e0 * e0 + e1 * e1 + e2 * e2) - P[_LTIE]
     # the travel: A_z - A0_z - travel
     trav = xD[2] + R[2, 0] * P[_DA] + R[2, 1] * P[_DA + 1] + R[2, 2] * P[_DA + 2] - P[_AZ] - travel
-    if kind == 0:                    # double wishbone: upper ball joint K on the upper arm
+    if kind == 0:  # double wishbone: upper ball joint K on the upper arm
         _body(R, xD, P, _X1, tmp)
         _rotate(P, _X2, _X3, _X4, q[1], tmp2)
         F[0] = tmp[0] - tmp2[0]
@@ -151,7 +164,7 @@ def residual(kind: int, P: FloatArray, q: FloatArray, travel: float, rack: float
         F[2] = tmp[2] - tmp2[2]
         F[3] = tie
         F[4] = trav
-    else:                            # McPherson: the top mount on the strut axis
+    else:  # McPherson: the top mount on the strut axis
         _body(R, xD, P, _X1, tmp)
         d0, d1, d2 = P[_X2] - tmp[0], P[_X2 + 1] - tmp[1], P[_X2 + 2] - tmp[2]
         f0 = 0.0
@@ -230,8 +243,21 @@ def _solve_lu(J: FloatArray, b: FloatArray, x: FloatArray, A: FloatArray) -> flo
 
 
 @njit(cache=True)
-def _jac_forward(kind: int, P: FloatArray, q: FloatArray, travel: float, rack: float, F0: FloatArray, J: FloatArray, F: FloatArray, qq: FloatArray,
-                 R: FloatArray, xD: FloatArray, tmp: FloatArray, tmp2: FloatArray) -> None:
+def _jac_forward(
+    kind: int,
+    P: FloatArray,
+    q: FloatArray,
+    travel: float,
+    rack: float,
+    F0: FloatArray,
+    J: FloatArray,
+    F: FloatArray,
+    qq: FloatArray,
+    R: FloatArray,
+    xD: FloatArray,
+    tmp: FloatArray,
+    tmp2: FloatArray,
+) -> None:
     """Forward-difference Jacobian from ``F0 = F(q)`` (the reference's step 1e-7)."""
     n = q.size
     for k in range(n):
@@ -248,14 +274,29 @@ def _maxabs(v: FloatArray) -> float:
     m = 0.0
     for i in range(v.size):
         a = abs(v[i])
-        if not a <= m:            # NaN propagates
+        if not a <= m:  # NaN propagates
             m = a
     return m
 
 
 @njit(cache=True)
-def _newton(kind: int, P: FloatArray, q: FloatArray, travel: float, rack: float, J: FloatArray, F: FloatArray, F2: FloatArray, dq: FloatArray, qq: FloatArray,
-            A: FloatArray, R: FloatArray, xD: FloatArray, tmp: FloatArray, tmp2: FloatArray) -> tuple[int, int]:
+def _newton(
+    kind: int,
+    P: FloatArray,
+    q: FloatArray,
+    travel: float,
+    rack: float,
+    J: FloatArray,
+    F: FloatArray,
+    F2: FloatArray,
+    dq: FloatArray,
+    qq: FloatArray,
+    A: FloatArray,
+    R: FloatArray,
+    xD: FloatArray,
+    tmp: FloatArray,
+    tmp2: FloatArray,
+) -> tuple[int, int]:
     """The reference's corrector on one configuration, ``q`` updated in place.  Returns
     (why, iterations): 0 converged, 1 no convergence, 2 singular Jacobian, 3 jump."""
     n = q.size
@@ -285,8 +326,19 @@ def _newton(kind: int, P: FloatArray, q: FloatArray, travel: float, rack: float,
 
 
 @njit(cache=True)
-def _path(kind: int, P: FloatArray, qa: FloatArray, Ja: FloatArray, t0: float, r0: float, t1: float, r1: float, det_sign: float,
-          qout: FloatArray, Jout: FloatArray) -> tuple[int, int]:
+def _path(
+    kind: int,
+    P: FloatArray,
+    qa: FloatArray,
+    Ja: FloatArray,
+    t0: float,
+    r0: float,
+    t1: float,
+    r1: float,
+    det_sign: float,
+    qout: FloatArray,
+    Jout: FloatArray,
+) -> tuple[int, int]:
     """Continuation from the solution ``qa`` at ``(t0, r0)`` to ``(t1, r1)`` [m] along the straight
     line, steps of at most MAX_STEP, halved on failure to MIN_STEP.  ``Ja``: the forward-difference
     Jacobian at ``qa`` (the predictor's; ``Jout`` gets the one at the end, which the next path from
@@ -318,7 +370,7 @@ def _path(kind: int, P: FloatArray, qa: FloatArray, Ja: FloatArray, t0: float, r
         residual(kind, P, q, ta, ra - hr, Fm, R, xD, tmp, tmp2)
         for i in range(n):
             F2[i] = -((Fp[i] - Fm[i]) / (2 * hr) * (rb - ra))
-        F2[n - 1] += tb - ta                    # dF_last/dtravel = -1
+        F2[n - 1] += tb - ta  # dF_last/dtravel = -1
         h = _solve_lu(Jq, F2, dq, A)
         ok = abs(h) > ref.SINGULAR * 1e-3
         for i in range(n):
@@ -348,8 +400,9 @@ def _path(kind: int, P: FloatArray, qa: FloatArray, Ja: FloatArray, t0: float, r
 
 
 @njit(cache=True)
-def _run(kind: int, P: FloatArray, n: int, parent: IntArray, tn: FloatArray, rn: FloatArray,
-         det_sign: float) -> tuple[FloatArray, int, int, int]:
+def _run(
+    kind: int, P: FloatArray, n: int, parent: IntArray, tn: FloatArray, rn: FloatArray, det_sign: float
+) -> tuple[FloatArray, int, int, int]:
     """Solve every node of the chain from its parent's solution (node 0 = the design, q = 0).
     Returns (Q (nodes, n), why, failing node, Newton iterations)."""
     m = parent.size
@@ -395,7 +448,9 @@ def design_hadamard(kind: int, P: FloatArray, n: int, h: float) -> float:
 
 
 @njit(cache=True)
-def _finish(kind: int, P: FloatArray, Q: FloatArray, travel: FloatArray, rack: FloatArray, h: float) -> tuple[FloatArray, FloatArray, FloatArray]:
+def _finish(
+    kind: int, P: FloatArray, Q: FloatArray, travel: FloatArray, rack: FloatArray, h: float
+) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Per configuration: dq/dtravel and dq/drack from the five-point Jacobian (step ``h``, as
     :func:`.loop_solver.finish`) and max |F| at ``Q``."""
     N, n = Q.shape
@@ -430,7 +485,7 @@ def _finish(kind: int, P: FloatArray, Q: FloatArray, travel: FloatArray, rack: F
         for i in range(n):
             dq_dr[k, i] = x[i] if ok else np.nan
             b[i] = 0.0
-        b[n - 1] = 1.0                          # -dF/dtravel
+        b[n - 1] = 1.0  # -dF/dtravel
         _solve_lu(J, b, x, A)
         for i in range(n):
             dq_dt[k, i] = x[i] if ok else np.nan
@@ -448,7 +503,7 @@ def chain(travel: FloatArray, rack: FloatArray) -> tuple[IntArray, FloatArray, F
     the reference's two legs, each configuration one neighbour away from its parent."""
     N = travel.size
     order = np.argsort(travel, kind="mergesort")
-    order = order[np.argsort(rack[order], kind="mergesort")]      # by rack, then travel
+    order = order[np.argsort(rack[order], kind="mergesort")]  # by rack, then travel
     m_max = 1 + 2 * N
     parent = np.empty(m_max, dtype=np.int64)
     tn, rn = np.zeros(m_max), np.zeros(m_max)
@@ -457,7 +512,7 @@ def chain(travel: FloatArray, rack: FloatArray) -> tuple[IntArray, FloatArray, F
     # the racks at zero travel, outward from the design
     racks = np.unique(rack)
     rack_node = np.zeros(racks.size, dtype=np.int64)
-    i0 = np.searchsorted(racks, 0.0)             # first rack >= 0
+    i0 = np.searchsorted(racks, 0.0)  # first rack >= 0
     prev = 0
     for j in range(i0, racks.size):
         if racks[j] != 0.0:
@@ -502,7 +557,14 @@ def chain(travel: FloatArray, rack: FloatArray) -> tuple[IntArray, FloatArray, F
     return parent[:m].copy(), tn[:m].copy(), rn[:m].copy(), node
 
 
-def solve(tpl: Any, travel: ArrayLike, rack: ArrayLike, *, source: str = "<memory>", field: str = "front_suspension.hardpoints") -> ref.Solution:
+def solve(
+    tpl: Any,
+    travel: ArrayLike,
+    rack: ArrayLike,
+    *,
+    source: str = "<memory>",
+    field: str = "front_suspension.hardpoints",
+) -> ref.Solution:
     """:func:`.loop_solver.solve`'s result, the loop solved by the compiled chain (the reference
     solver when the template has no kernel, or when any path fails: its result or its
     :class:`~.loop_solver.KinematicsError`)."""
@@ -515,7 +577,7 @@ def solve(tpl: Any, travel: ArrayLike, rack: ArrayLike, *, source: str = "<memor
     kind, P, n = KINDS[tpl.type_name], pack(tpl), tpl.n_unknowns
     h = design_hadamard(kind, P, n, ref.FINE_STEP)
     if not abs(h) > ref.SINGULAR:
-        return ref.solve(tpl, travel, rack, source=source, field=field)     # its error at the design
+        return ref.solve(tpl, travel, rack, source=source, field=field)  # its error at the design
     # each distinct configuration once
     pairs, inverse = np.unique(np.stack([travel, rack], axis=1), axis=0, return_inverse=True)
     inverse = inverse.ravel()
@@ -527,5 +589,4 @@ def solve(tpl: Any, travel: ArrayLike, rack: ArrayLike, *, source: str = "<memor
     qu = np.ascontiguousarray(Q[node])
     dq_dt, dq_dr, res = _finish(kind, P, qu, tu, ru, ref.FINE_STEP)
     q = qu[inverse]
-    return ref.Solution(travel, rack, q, dq_dt[inverse], dq_dr[inverse], res[inverse], tpl.closure(q, rack),
-                        int(iters))
+    return ref.Solution(travel, rack, q, dq_dt[inverse], dq_dr[inverse], res[inverse], tpl.closure(q, rack), int(iters))

@@ -17,6 +17,7 @@ singular (toggle) configuration -- a tie rod or an arm at dead centre -- so
 the solution would be on another assembly branch: that is reported as a
 locked configuration, never silently returned.
 """
+
 from __future__ import annotations
 
 from collections.abc import Callable
@@ -54,9 +55,12 @@ class KinematicsError(GeometryError):
         self.side = side
         self.travel = float(travel)
         self.rack = float(rack)
-        super().__init__(source, field, {"side": side, "travel": self.travel, "rack": self.rack},
-                         f"{side} suspension cannot assemble at travel = {self.travel:+.4f} m, "
-                         f"rack = {self.rack:+.4f} m: {reason}")
+        super().__init__(
+            source,
+            field,
+            {"side": side, "travel": self.travel, "rack": self.rack},
+            f"{side} suspension cannot assemble at travel = {self.travel:+.4f} m, rack = {self.rack:+.4f} m: {reason}",
+        )
 
 
 @dataclass
@@ -65,15 +69,21 @@ class Solution:
 
     travel: NDArray[np.float64]
     rack: NDArray[np.float64]
-    q: NDArray[np.float64]            # (N, n) generalised coordinates
-    dq_dtravel: NDArray[np.float64]   # (N, n)
-    dq_drack: NDArray[np.float64]     # (N, n)
-    residual: NDArray[np.float64]     # (N,) max |F| at the solution
-    closure: NDArray[np.float64]      # (N,) largest joint violation [m]
-    iterations: int          # Newton iterations in all (the whole batch counts once per iteration)
+    q: NDArray[np.float64]  # (N, n) generalised coordinates
+    dq_dtravel: NDArray[np.float64]  # (N, n)
+    dq_drack: NDArray[np.float64]  # (N, n)
+    residual: NDArray[np.float64]  # (N,) max |F| at the solution
+    closure: NDArray[np.float64]  # (N,) largest joint violation [m]
+    iterations: int  # Newton iterations in all (the whole batch counts once per iteration)
 
 
-def jacobian(tpl: SuspensionTemplate, q: NDArray[np.float64], travel: NDArray[np.float64], rack: NDArray[np.float64], F0: NDArray[np.float64] | None = None) -> NDArray[np.float64]:
+def jacobian(
+    tpl: SuspensionTemplate,
+    q: NDArray[np.float64],
+    travel: NDArray[np.float64],
+    rack: NDArray[np.float64],
+    F0: NDArray[np.float64] | None = None,
+) -> NDArray[np.float64]:
     """Finite-difference Jacobian dF/dq, shape (N, n, n): central (error ~1e-12), or forward
     from ``F0 = F(q)`` when given (error ~1e-7: enough for the Newton corrector)."""
     n = q.shape[1]
@@ -96,11 +106,13 @@ def _hadamard(J: NDArray[np.float64]) -> NDArray[np.float64]:
     return ratio
 
 
-def _dF_dparams(tpl: SuspensionTemplate, q: NDArray[np.float64], travel: NDArray[np.float64], rack: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+def _dF_dparams(
+    tpl: SuspensionTemplate, q: NDArray[np.float64], travel: NDArray[np.float64], rack: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """dF/dtravel and dF/drack, shape (N, n) each."""
     n = q.shape[1]
     dFt = np.zeros((q.shape[0], n))
-    dFt[:, -1] = -1.0                                   # F_last = A_z - A0_z - travel
+    dFt[:, -1] = -1.0  # F_last = A_z - A0_z - travel
     h = 1e-6
     dFr = (tpl.residual(q, travel, rack + h) - tpl.residual(q, travel, rack - h)) / (2 * h)
     return dFt, dFr
@@ -115,8 +127,9 @@ def _safe_solve(J: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.fl
     return out
 
 
-def _newton(tpl: SuspensionTemplate, q: NDArray[np.float64], travel: NDArray[np.float64], rack: NDArray[np.float64]
-            ) -> tuple[NDArray[np.float64], NDArray[np.bool_], NDArray[np.int8], int]:
+def _newton(
+    tpl: SuspensionTemplate, q: NDArray[np.float64], travel: NDArray[np.float64], rack: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.bool_], NDArray[np.int8], int]:
     """Corrector.  Returns (q, converged, why, iterations); why: 0 ok, 1 no convergence,
     2 singular Jacobian, 3 jump (a point that stops is frozen and reported)."""
     alive = np.ones(q.shape[0], dtype=bool)
@@ -150,12 +163,18 @@ _WHY = {
     2: "the loop Jacobian is singular (locked: a tie rod or an arm at dead centre)",
     3: "the solution jumped (the linkage passes a dead centre or changes assembly branch)",
     4: "the loop passed a singular configuration (det J changed sign: locked tie rod or arm "
-       "at dead centre; the solution would be on another assembly branch)",
+    "at dead centre; the solution would be on another assembly branch)",
 }
 
 
-def solve(tpl: SuspensionTemplate, travel: ArrayLike, rack: ArrayLike, *, source: str = "<memory>",
-          field: str = "front_suspension.hardpoints") -> Solution:
+def solve(
+    tpl: SuspensionTemplate,
+    travel: ArrayLike,
+    rack: ArrayLike,
+    *,
+    source: str = "<memory>",
+    field: str = "front_suspension.hardpoints",
+) -> Solution:
     """Solve the loop of ``tpl`` at each configuration ``(travel[k], rack[k])`` [m].
 
     Raises :class:`KinematicsError` (naming side, travel and rack) for a configuration
@@ -202,20 +221,18 @@ def solve(tpl: SuspensionTemplate, travel: ArrayLike, rack: ArrayLike, *, source
                 where = ""
                 if abs(t1[k] - travel[k]) > 1e-9 or abs(r1[k] - rack[k]) > 1e-9:
                     where = f" (the path from design stopped at travel = {t0[k]:+.4f} m, rack = {r0[k]:+.4f} m)"
-                raise KinematicsError(source, field, tpl.side, travel[k], rack[k],
-                                      _WHY[int(why[k]) or 1] + where)
+                raise KinematicsError(source, field, tpl.side, travel[k], rack[k], _WHY[int(why[k]) or 1] + where)
             ds *= 0.5
     return finish(tpl, q, travel, rack, iters)
 
 
-def design_sign(tpl: SuspensionTemplate, source: str = "<memory>",
-                field: str = "front_suspension.hardpoints") -> float:
+def design_sign(tpl: SuspensionTemplate, source: str = "<memory>", field: str = "front_suspension.hardpoints") -> float:
     """The sign of the loop Jacobian's determinant at the design position (a path that changes
     it went through a dead centre); :class:`KinematicsError` when it is singular there."""
     q = np.zeros((1, tpl.n_unknowns))
     zero = np.zeros(1)
     F0 = tpl.residual(q, zero, zero)
-    if np.max(np.abs(F0)) > 1e-9:   # pragma: no cover - templates are exact at design
+    if np.max(np.abs(F0)) > 1e-9:  # pragma: no cover - templates are exact at design
         raise AssertionError(f"design residual {F0}")
     h = _hadamard(jacobian(tpl, q, zero, zero))[0]
     if not abs(h) > SINGULAR:
@@ -235,7 +252,9 @@ def derivative5(f: Callable[[float], NDArray[np.float64]], h: float = FINE_STEP)
     return (f(-2.0 * h) - 8.0 * f(-h) + 8.0 * f(h) - f(2.0 * h)) / (12.0 * h)
 
 
-def fine_jacobian(tpl: SuspensionTemplate, q: NDArray[np.float64], travel: NDArray[np.float64], rack: NDArray[np.float64]) -> NDArray[np.float64]:
+def fine_jacobian(
+    tpl: SuspensionTemplate, q: NDArray[np.float64], travel: NDArray[np.float64], rack: NDArray[np.float64]
+) -> NDArray[np.float64]:
     """dF/dq, shape (N, n, n), by :func:`derivative5` (error ~1e-13)."""
     n = q.shape[1]
     J = np.empty((q.shape[0], n, n))
@@ -246,12 +265,18 @@ def fine_jacobian(tpl: SuspensionTemplate, q: NDArray[np.float64], travel: NDArr
     return J
 
 
-def finish(tpl: SuspensionTemplate, q: NDArray[np.float64], travel: NDArray[np.float64], rack: NDArray[np.float64], iterations: int = 0) -> Solution:
+def finish(
+    tpl: SuspensionTemplate,
+    q: NDArray[np.float64],
+    travel: NDArray[np.float64],
+    rack: NDArray[np.float64],
+    iterations: int = 0,
+) -> Solution:
     """The :class:`Solution` at the solved coordinates ``q``: the derivatives from the five-point
     Jacobian, the residual and the closure (every solver's result is made here)."""
     J = fine_jacobian(tpl, q, travel, rack)
     dFt = np.zeros_like(q)
-    dFt[:, -1] = -1.0                                   # F_last = A_z - A0_z - travel
+    dFt[:, -1] = -1.0  # F_last = A_z - A0_z - travel
     dFr = derivative5(lambda s: tpl.residual(q, travel, rack + s))
     dq_dt = _safe_solve(J, -dFt)
     dq_dr = _safe_solve(J, -dFr)

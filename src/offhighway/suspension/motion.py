@@ -8,6 +8,7 @@ The K&C bench (:class:`offhighway.kinematics.bench.HardpointSolver`) hands these
 the vehicle's strut load (:mod:`offhighway.vehicle.strut_load`) takes the motion ratio from here,
 the one layer below both.
 """
+
 from __future__ import annotations
 
 from typing import Any, Callable, NamedTuple
@@ -26,25 +27,26 @@ class UprightMotion(NamedTuple):
     position ``P0`` is at ``origin + R @ (P0 - A0)`` (``A0`` the design wheel centre).
     ``*_dtravel`` are derivatives with respect to travel at constant rack."""
 
-    R: FloatArray                 # (N, 3, 3) rotation from design, chassis axes
-    origin: FloatArray            # (N, 3) wheel centre A
-    dR_dtravel: FloatArray        # (N, 3, 3)
-    dorigin_dtravel: FloatArray   # (N, 3)
-    kingpin_low: FloatArray       # (N, 3) steering-axis lower point
-    kingpin_up: FloatArray        # (N, 3) steering-axis upper point
-    damper_length: FloatArray     # (N,) |R2 - R1|
-    damper_rate: FloatArray       # (N,) d damper_length / d travel (negative: shortens in bump)
-    closure: FloatArray | None    # (N,) largest loop violation [m], if the solver has one
+    R: FloatArray  # (N, 3, 3) rotation from design, chassis axes
+    origin: FloatArray  # (N, 3) wheel centre A
+    dR_dtravel: FloatArray  # (N, 3, 3)
+    dorigin_dtravel: FloatArray  # (N, 3)
+    kingpin_low: FloatArray  # (N, 3) steering-axis lower point
+    kingpin_up: FloatArray  # (N, 3) steering-axis upper point
+    damper_length: FloatArray  # (N,) |R2 - R1|
+    damper_rate: FloatArray  # (N,) d damper_length / d travel (negative: shortens in bump)
+    closure: FloatArray | None  # (N,) largest loop violation [m], if the solver has one
 
 
-def upright_motion(vehicle: Any, side: str, travel: FloatArray, rack: FloatArray,
-                   compiled: bool = True) -> UprightMotion:
+def upright_motion(
+    vehicle: Any, side: str, travel: FloatArray, rack: FloatArray, compiled: bool = True
+) -> UprightMotion:
     """The upright of ``vehicle``'s ``side`` (``"left"``, ``"right"``) at ``(travel[k], rack[k])``
     [m]: the loop solved by the compiled, warm-started solver (:mod:`.loop_compiled`) or with
     ``compiled=False`` the reference batch solver (:mod:`.loop_solver`; the same poses to the
     Newton tolerance).  Raises :class:`~offhighway.suspension.loop_solver.KinematicsError` naming
     the side's hardpoint field where the loop does not close."""
-    tpl: Any = template_for(vehicle, side)          # a SuspensionTemplate of the corner's type
+    tpl: Any = template_for(vehicle, side)  # a SuspensionTemplate of the corner's type
     fieldname = "front_suspension.hardpoints" + ("" if side == "left" else "_right")
     solve_ = compiled_solve if compiled else solve
     sol = solve_(tpl, travel, rack, source=vehicle.source, field=fieldname)
@@ -61,15 +63,24 @@ def upright_motion(vehicle: Any, side: str, travel: FloatArray, rack: FloatArray
     qs = np.concatenate([q] + [q + s * sol.dq_dtravel for s in (-2.0 * h, -h, h, 2.0 * h)])
     Rs, os_, ls = pose(qs)
     R, origin, length = Rs[:n], os_[:n], ls[:n]
+
     def batch(a: FloatArray) -> Callable[[float], FloatArray]:
         # the block of the batch ``a`` at the offset s (one of -2h, -h, h, 2h)
-        return lambda s: a[n * (1 + {-2: 0, -1: 1, 1: 2, 2: 3}[round(s / h)]):][:n]
+        return lambda s: a[n * (1 + {-2: 0, -1: 1, 1: 2, 2: 3}[round(s / h)]) :][:n]
 
     dR, do, dl = (derivative5(batch(a)) for a in (Rs, os_, ls))
     low, up = tpl.kingpin(q)
-    return UprightMotion(R=R, origin=origin, dR_dtravel=dR, dorigin_dtravel=do,
-                         kingpin_low=np.array(low), kingpin_up=np.array(up), damper_length=length,
-                         damper_rate=dl, closure=sol.closure)
+    return UprightMotion(
+        R=R,
+        origin=origin,
+        dR_dtravel=dR,
+        dorigin_dtravel=do,
+        kingpin_low=np.array(low),
+        kingpin_up=np.array(up),
+        damper_length=length,
+        damper_rate=dl,
+        closure=sol.closure,
+    )
 
 
 def motion_ratio(vehicle: Any, side: str = "left") -> float:

@@ -12,6 +12,7 @@
 The strut's states are integrated with classical RK4 at a step well below the thermal and
 mechanical time scales (the kernels are compiled; a frequency sweep takes milliseconds).
 """
+
 from __future__ import annotations
 
 import math
@@ -31,8 +32,22 @@ CONTROL_PERIOD = 0.01
 
 
 @njit(cache=True)
-def rk4_states(sp: NDArray[np.float64], xm: float, vm: float, x1: float, v1: float, q_level: float, h: float, state: NDArray[np.float64],
-               k1: NDArray[np.float64], k2: NDArray[np.float64], k3: NDArray[np.float64], k4: NDArray[np.float64], xs: NDArray[np.float64], out: NDArray[np.float64]) -> None:
+def rk4_states(
+    sp: NDArray[np.float64],
+    xm: float,
+    vm: float,
+    x1: float,
+    v1: float,
+    q_level: float,
+    h: float,
+    state: NDArray[np.float64],
+    k1: NDArray[np.float64],
+    k2: NDArray[np.float64],
+    k3: NDArray[np.float64],
+    k4: NDArray[np.float64],
+    xs: NDArray[np.float64],
+    out: NDArray[np.float64],
+) -> None:
     """Advance the strut's states ``state`` (in place) by one classical Runge-Kutta step of ``h``
     [s] with the levelling flow ``q_level`` [m^3/s] held: ``k1`` is their derivative at the step's
     start (from the :func:`strut_eval` there), ``(xm, vm)`` the compression [m] and its rate [m/s]
@@ -51,15 +66,41 @@ def rk4_states(sp: NDArray[np.float64], xm: float, vm: float, x1: float, v1: flo
 
 
 @njit(cache=True)
-def rk4_work() -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+def rk4_work() -> tuple[
+    NDArray[np.float64],
+    NDArray[np.float64],
+    NDArray[np.float64],
+    NDArray[np.float64],
+    NDArray[np.float64],
+    NDArray[np.float64],
+]:
     """Zeroed work arrays of :func:`rk4_states`: ``(k1, k2, k3, k4, xs, out)``."""
-    return (np.zeros(N_STATES), np.zeros(N_STATES), np.zeros(N_STATES), np.zeros(N_STATES), np.zeros(N_STATES),
-            np.zeros(N_OUT))
+    return (
+        np.zeros(N_STATES),
+        np.zeros(N_STATES),
+        np.zeros(N_STATES),
+        np.zeros(N_STATES),
+        np.zeros(N_STATES),
+        np.zeros(N_OUT),
+    )
 
 
 @njit(cache=True)
-def _sine_run(sp: NDArray[np.float64], amp: float, omega: float, h: float, n: int, state: NDArray[np.float64], F: NDArray[np.float64], X: NDArray[np.float64], V: NDArray[np.float64],
-              PC: NDArray[np.float64], PA: NDArray[np.float64], TP: NDArray[np.float64], TA: NDArray[np.float64]) -> None:
+def _sine_run(
+    sp: NDArray[np.float64],
+    amp: float,
+    omega: float,
+    h: float,
+    n: int,
+    state: NDArray[np.float64],
+    F: NDArray[np.float64],
+    X: NDArray[np.float64],
+    V: NDArray[np.float64],
+    PC: NDArray[np.float64],
+    PA: NDArray[np.float64],
+    TP: NDArray[np.float64],
+    TA: NDArray[np.float64],
+) -> None:
     """RK4 over ``n`` steps of ``h`` of the strut driven by x = amp sin(omega t); records force,
     displacement, velocity, cylinder and annulus pressure, both gas temperatures per step."""
     k1, k2, k3, k4, xs, out = rk4_work()
@@ -69,8 +110,22 @@ def _sine_run(sp: NDArray[np.float64], amp: float, omega: float, h: float, n: in
         F[i] = strut_eval(sp, x, v, state, 0.0, k1, out)
         X[i], V[i], PC[i], PA[i], TP[i], TA[i] = x, v, out[0], out[3], state[0], state[1]
         th, t1 = t + 0.5 * h, t + h
-        rk4_states(sp, amp * math.sin(omega * th), amp * omega * math.cos(omega * th), amp * math.sin(omega * t1),
-                   amp * omega * math.cos(omega * t1), 0.0, h, state, k1, k2, k3, k4, xs, out)
+        rk4_states(
+            sp,
+            amp * math.sin(omega * th),
+            amp * omega * math.cos(omega * th),
+            amp * math.sin(omega * t1),
+            amp * omega * math.cos(omega * t1),
+            0.0,
+            h,
+            state,
+            k1,
+            k2,
+            k3,
+            k4,
+            xs,
+            out,
+        )
 
 
 @dataclass
@@ -90,16 +145,21 @@ class SineResult:
     loop_force: NDArray[np.float64]
 
     def to_dict(self) -> dict[str, Any]:
-        return {"frequency_hz": self.frequency, "amplitude_m": self.amplitude,
-                "dynamic_stiffness_n_per_m": self.dynamic_stiffness, "loss_angle_rad": self.loss_angle,
-                "equivalent_damping_ns_per_m": self.equivalent_damping,
-                "peak_cylinder_pressure_pa": self.peak_cylinder_pressure,
-                "peak_annulus_pressure_pa": self.peak_annulus_pressure,
-                "gas_temperature_range_k": list(self.gas_temperature_range)}
+        return {
+            "frequency_hz": self.frequency,
+            "amplitude_m": self.amplitude,
+            "dynamic_stiffness_n_per_m": self.dynamic_stiffness,
+            "loss_angle_rad": self.loss_angle,
+            "equivalent_damping_ns_per_m": self.equivalent_damping,
+            "peak_cylinder_pressure_pa": self.peak_cylinder_pressure,
+            "peak_annulus_pressure_pa": self.peak_annulus_pressure,
+            "gas_temperature_range_k": list(self.gas_temperature_range),
+        }
 
 
-def sine_test(strut: HydroStrut, amplitude: float, frequencies: ArrayLike, *, cycles: int = 8,
-              steps_per_cycle: int = 400) -> list[SineResult]:
+def sine_test(
+    strut: HydroStrut, amplitude: float, frequencies: ArrayLike, *, cycles: int = 8, steps_per_cycle: int = 400
+) -> list[SineResult]:
     """The strut driven by ``x = amplitude sin(2 pi f t)`` [m] about its design position at each
     frequency [Hz]; at least ``cycles - 2`` cycles and five thermal time constants (at most 400
     cycles) settle the gas
@@ -108,9 +168,12 @@ def sine_test(strut: HydroStrut, amplitude: float, frequencies: ArrayLike, *, cy
     if not (amplitude > 0 and math.isfinite(amplitude)):
         raise InvalidValueError("<argument>", "stroke-amplitude", amplitude, "a positive amplitude [m]")
     if amplitude >= min(strut.bump_stroke, strut.rebound_stroke):
-        raise InvalidValueError("<argument>", "stroke-amplitude", amplitude,
-                                f"must stay inside the strut's stroke (bump {strut.bump_stroke} m, "
-                                f"rebound {strut.rebound_stroke} m)")
+        raise InvalidValueError(
+            "<argument>",
+            "stroke-amplitude",
+            amplitude,
+            f"must stay inside the strut's stroke (bump {strut.bump_stroke} m, rebound {strut.rebound_stroke} m)",
+        )
     freqs = np.atleast_1d(np.asarray(frequencies, dtype=float))
     if freqs.size == 0 or not np.all(np.isfinite(freqs) & (freqs > 0)):
         raise InvalidValueError("<argument>", "frequencies", frequencies, "positive frequencies [Hz]")
@@ -137,20 +200,46 @@ def sine_test(strut: HydroStrut, amplitude: float, frequencies: ArrayLike, *, cy
         tt = t - t[0]
         basis = np.column_stack([np.ones_like(tt), tt, np.sin(omega * t), np.cos(omega * t)])
         coef = np.linalg.lstsq(basis, F[last], rcond=None)[0]
-        F1 = coef[3] - 1j * coef[2]                    # complex amplitude of F = Re(F1 e^{iwt})
+        F1 = coef[3] - 1j * coef[2]  # complex amplitude of F = Re(F1 e^{iwt})
         K = F1 / (-1j * amplitude)
         one = slice(n - per_cycle, n)
-        out.append(SineResult(float(f), float(amplitude), float(abs(K)), float(np.angle(K)), float(K.imag / omega),
-                              float(PC[last].max()), float(PA[last].max()),
-                              (float(min(TP[last].min(), TA[last].min() if strut.double_acting else np.inf)),
-                               float(max(TP[last].max(), TA[last].max() if strut.double_acting else -np.inf))),
-                              X[one].copy(), V[one].copy(), F[one].copy()))
+        out.append(
+            SineResult(
+                float(f),
+                float(amplitude),
+                float(abs(K)),
+                float(np.angle(K)),
+                float(K.imag / omega),
+                float(PC[last].max()),
+                float(PA[last].max()),
+                (
+                    float(min(TP[last].min(), TA[last].min() if strut.double_acting else np.inf)),
+                    float(max(TP[last].max(), TA[last].max() if strut.double_acting else -np.inf)),
+                ),
+                X[one].copy(),
+                V[one].copy(),
+                F[one].copy(),
+            )
+        )
     return out
 
 
 @njit(cache=True)
-def _load_step_run(sp: NDArray[np.float64], lv: NDArray[np.float64], mass_of_t: NDArray[np.float64], g: float, h: float, n: int, ctrl_every: int, z: NDArray[np.float64],
-                   state: NDArray[np.float64], mem: NDArray[np.float64], X: NDArray[np.float64], QL: NDArray[np.float64], MODE: NDArray[np.float64]) -> None:
+def _load_step_run(
+    sp: NDArray[np.float64],
+    lv: NDArray[np.float64],
+    mass_of_t: NDArray[np.float64],
+    g: float,
+    h: float,
+    n: int,
+    ctrl_every: int,
+    z: NDArray[np.float64],
+    state: NDArray[np.float64],
+    mem: NDArray[np.float64],
+    X: NDArray[np.float64],
+    QL: NDArray[np.float64],
+    MODE: NDArray[np.float64],
+) -> None:
     """A mass (``mass_of_t[i]`` at step i) on the vertical strut: compression x = z[0], rate z[1];
     RK4 at ``h``, the levelling controller sampled every ``ctrl_every`` steps."""
     k = np.zeros((4, 2 + N_STATES))
@@ -177,7 +266,7 @@ def _load_step_run(sp: NDArray[np.float64], lv: NDArray[np.float64], mass_of_t: 
                     ys[j] = y[j] + a * k[st - 1, j]
             F = strut_eval(sp, ys[0], ys[1], ys[2:], q, ds, out)
             k[st, 0] = ys[1]
-            k[st, 1] = g - F / m                 # compression is down: gravity compresses, F pushes up
+            k[st, 1] = g - F / m  # compression is down: gravity compresses, F pushes up
             for j in range(N_STATES):
                 k[st, 2 + j] = ds[j]
         for j in range(2 + N_STATES):
@@ -201,7 +290,7 @@ def recovery_times(t: ArrayLike, x: ArrayLike, step_times: Sequence[float], band
         if outside.size == 0:
             out.append(0.0)
         elif outside[-1] == window[-1]:
-            out.append(None)                      # still outside the band when the window ends
+            out.append(None)  # still outside the band when the window ends
         else:
             out.append(float(ta[outside[-1] + 1] - ts))
     return out
@@ -220,9 +309,14 @@ class LoadStepResult:
     recovery_times: list[float | None]
 
 
-def load_step_test(strut: HydroStrut, *, g: float = 9.81,
-                   steps: Sequence[tuple[float, float]] = ((2.0, 0.3), (40.0, -0.3)), duration: float = 80.0,
-                   step: float = 1e-3) -> LoadStepResult:
+def load_step_test(
+    strut: HydroStrut,
+    *,
+    g: float = 9.81,
+    steps: Sequence[tuple[float, float]] = ((2.0, 0.3), (40.0, -0.3)),
+    duration: float = 80.0,
+    step: float = 1e-3,
+) -> LoadStepResult:
     """A mass ``static_force / g`` standing on the strut, changed by the fractions ``steps`` =
     ((time [s], fraction of the mass), ...) -- a ballast or implement added and removed; the
     levelling restores the design height (see the module docstring)."""
@@ -236,7 +330,20 @@ def load_step_test(strut: HydroStrut, *, g: float = 9.81,
         raise InvalidValueError("<argument>", "steps", steps, "the mass on the strut must stay positive")
     X, QL, MODE = np.zeros(n), np.zeros(n), np.zeros(n)
     ctrl_every = max(1, int(round(CONTROL_PERIOD / step)))
-    _load_step_run(strut.packed(), levelling_params(strut), mass, g, step, n, ctrl_every, np.zeros(2),
-                   strut.initial_state(), np.zeros(2), X, QL, MODE)
+    _load_step_run(
+        strut.packed(),
+        levelling_params(strut),
+        mass,
+        g,
+        step,
+        n,
+        ctrl_every,
+        np.zeros(2),
+        strut.initial_state(),
+        np.zeros(2),
+        X,
+        QL,
+        MODE,
+    )
     rec = recovery_times(t, X, [ts for ts, _frac in steps], strut.levelling_dead_band)
     return LoadStepResult(t, X, QL, MODE, rec)

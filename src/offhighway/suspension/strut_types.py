@@ -15,6 +15,7 @@ Adding a law touches this package only: a module with its dataclass (usually a s
 :class:`~offhighway.suspension.hydropneumatic.HydroStrut`) and a ``register(...)`` call, and its
 module path in :data:`BUILTIN` (see ``docs/hydropneumatic.md``, "Adding a strut law").
 """
+
 from __future__ import annotations
 
 import importlib
@@ -54,8 +55,9 @@ def strut_types() -> dict[str, StrutType]:
     return dict(_TYPES)
 
 
-def strut_from_table(raw: dict[str, Any], static_force: float, base_dir: Any, source: str, prefix: str,
-                     check_load: bool = True) -> Any:
+def strut_from_table(
+    raw: dict[str, Any], static_force: float, base_dir: Any, source: str, prefix: str, check_load: bool = True
+) -> Any:
     """The strut of a vehicle file's strut table ``raw`` by its ``type``; an unknown type is an
     :class:`~offhighway.errors.InvalidValueError` naming ``prefix.type`` and the known ones."""
     types = strut_types()

@@ -18,6 +18,7 @@ the activation and a linear output layer to normalised outputs, de-normalised by
 ``y * scale + mean``.  :func:`mlp_forward` is the whole inference; :func:`state_mlp_eval` is the
 strut law of the ``state-mlp`` formulation (see :mod:`.surrogate_strut`).
 """
+
 from __future__ import annotations
 
 import math
@@ -93,8 +94,18 @@ def mlp_forward(blk: NDArray[np.float64], u: NDArray[np.float64], y: NDArray[np.
 
 
 @njit(cache=True)
-def state_mlp_eval(sp: NDArray[np.float64], base: int, x: float, v: float, state: NDArray[np.float64], q_level: float, tau: float,
-                   t_wall: float, dstate: NDArray[np.float64], out: NDArray[np.float64]) -> float:
+def state_mlp_eval(
+    sp: NDArray[np.float64],
+    base: int,
+    x: float,
+    v: float,
+    state: NDArray[np.float64],
+    q_level: float,
+    tau: float,
+    t_wall: float,
+    dstate: NDArray[np.float64],
+    out: NDArray[np.float64],
+) -> float:
     """The ``state-mlp`` strut law: the network packed at ``sp[base:]`` maps (compression ``x``
     [m], rate ``v`` [m/s], gas temperatures ``state[0:2]`` [K], oil added ``state[2]`` [m^3],
     levelling flow ``q_level`` [m^3/s]) to (hydraulic push-apart force [N] without the seal
@@ -115,7 +126,7 @@ def state_mlp_eval(sp: NDArray[np.float64], base: int, x: float, v: float, state
     y0 = np.empty(4)
     u[0], u[1], u[2], u[3], u[4], u[5] = x, 0.0, state[0], state[1], state[2], 0.0
     blk = sp[base:]
-    mlp_forward(blk, u, y0)                 # at rest: the compression heating is zero there
+    mlp_forward(blk, u, y0)  # at rest: the compression heating is zero there
     u[1], u[5] = v, q_level
     mlp_forward(blk, u, y)
     dstate[0] = y[2] - y0[2] + (t_wall - state[0]) / tau

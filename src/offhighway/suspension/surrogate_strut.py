@@ -30,6 +30,7 @@ envelope raises :class:`SurrogateRangeError` when it ends.
 force law, so both models' static solves start the strut on the network's own equilibrium at
 the design position (the physics strut's checks of a load the strut cannot hold still apply).
 """
+
 from __future__ import annotations
 
 from collections.abc import Mapping
@@ -56,10 +57,12 @@ class SurrogateRangeError(SimulationError):
     def __init__(self, source: object, report: dict[str, dict[str, Any]]) -> None:
         self.source, self.report = str(source), report
         worst = max(report.values(), key=lambda r: r["worst_excursion"])
-        super().__init__(f"{source}: the strut surrogate left its training envelope: "
-                         f"{worst['samples_outside']} samples outside, worst {worst['worst_input']} = "
-                         f"{worst['worst_value']:.6g} (envelope {worst['worst_envelope']}); "
-                         "on_range = \"raise\"")
+        super().__init__(
+            f"{source}: the strut surrogate left its training envelope: "
+            f"{worst['samples_outside']} samples outside, worst {worst['worst_input']} = "
+            f"{worst['worst_value']:.6g} (envelope {worst['worst_envelope']}); "
+            'on_range = "raise"'
+        )
 
 
 @dataclass(frozen=True)
@@ -80,12 +83,15 @@ class SurrogateStrut(HydroStrut):
         w = self.surrogate
         if w is None:
             self._bad("weights", self.weights_file, "a surrogate strut needs its weights file")
-        if w.formulation != "state-mlp" or tuple(w.inputs) != STATE_MLP_INPUTS \
-                or tuple(w.outputs) != STATE_MLP_OUTPUTS:
-            raise InvalidValueError(w.source, "header.formulation", w.formulation,
-                                    "a vehicle's strut needs the 'state-mlp' formulation with inputs "
-                                    f"{list(STATE_MLP_INPUTS)} and outputs {list(STATE_MLP_OUTPUTS)} "
-                                    "(a 'narx' network has no strut states: offline comparison only)")
+        if w.formulation != "state-mlp" or tuple(w.inputs) != STATE_MLP_INPUTS or tuple(w.outputs) != STATE_MLP_OUTPUTS:
+            raise InvalidValueError(
+                w.source,
+                "header.formulation",
+                w.formulation,
+                "a vehicle's strut needs the 'state-mlp' formulation with inputs "
+                f"{list(STATE_MLP_INPUTS)} and outputs {list(STATE_MLP_OUTPUTS)} "
+                "(a 'narx' network has no strut states: offline comparison only)",
+            )
 
     def packed(self) -> NDArray[np.float64]:
         """The physics slots, then the network (:mod:`.surrogate_kernel`)."""
@@ -144,8 +150,14 @@ class SurrogateStrut(HydroStrut):
         return HydroStrut(**{f.name: getattr(self, f.name) for f in fields(HydroStrut)})
 
 
-def surrogate_from_dict(data: dict[str, Any], static_force: float, base_dir: str | Path, source: str = "<strut>",
-                        prefix: str = "front_suspension.strut", check_load: bool = True) -> SurrogateStrut:
+def surrogate_from_dict(
+    data: dict[str, Any],
+    static_force: float,
+    base_dir: str | Path,
+    source: str = "<strut>",
+    prefix: str = "front_suspension.strut",
+    check_load: bool = True,
+) -> SurrogateStrut:
     """A :class:`SurrogateStrut` from a ``type = "surrogate"`` table: ``weights`` (a path relative
     to ``base_dir``, the vehicle file's folder), optional ``on_range``, and the physics strut's
     keys (:func:`~.hydropneumatic.strut_from_dict`, which ``check_load`` is passed to)."""
@@ -158,10 +170,15 @@ def surrogate_from_dict(data: dict[str, Any], static_force: float, base_dir: str
     path = Path(weights)
     path = path if path.is_absolute() else Path(base_dir) / path
     w = load_weights(path)
-    phys = strut_from_dict({k: v for k, v in data.items() if k not in SURROGATE_KEYS}, static_force, source, prefix,
-                           check_load=check_load)
-    return SurrogateStrut(**{f.name: getattr(phys, f.name) for f in fields(HydroStrut)}, weights_file=str(path),
-                          on_range=on_range, surrogate=w)
+    phys = strut_from_dict(
+        {k: v for k, v in data.items() if k not in SURROGATE_KEYS}, static_force, source, prefix, check_load=check_load
+    )
+    return SurrogateStrut(
+        **{f.name: getattr(phys, f.name) for f in fields(HydroStrut)},
+        weights_file=str(path),
+        on_range=on_range,
+        surrogate=w,
+    )
 
 
 # ---------------------------------------------------------------------- input-range guard
@@ -185,19 +202,27 @@ def range_report(inputs: Mapping[str, ArrayLike], weights: SurrogateWeights) -> 
         width = max(hi - lo, 1e-300)
         exc = np.maximum(lo - u, u - hi) / width
         exc = np.where(np.isfinite(u), exc, np.inf)
-        mask = exc > 1e-9                   # a rounding's width inside
+        mask = exc > 1e-9  # a rounding's width inside
         per[name] = int(mask.sum())
         outside = mask if outside is None else outside | mask
         n = u.size
         if u.size and float(exc.max()) > worst:
             i = int(np.argmax(exc))
             worst, worst_name, worst_value, worst_env = float(exc[i]), name, float(u[i]), [lo, hi]
-    return {"samples": int(n), "samples_outside": int(outside.sum()) if outside is not None else 0,
-            "worst_excursion": worst, "worst_input": worst_name, "worst_value": worst_value,
-            "worst_envelope": worst_env, "outside_per_input": per}
+    return {
+        "samples": int(n),
+        "samples_outside": int(outside.sum()) if outside is not None else 0,
+        "worst_excursion": worst,
+        "worst_input": worst_name,
+        "worst_value": worst_value,
+        "worst_envelope": worst_env,
+        "outside_per_input": per,
+    }
 
 
-def strut_inputs_of(result: Any, vehicle: Any, tag: str, strut_states: ArrayLike | None = None) -> dict[str, NDArray[np.float64]]:
+def strut_inputs_of(
+    result: Any, vehicle: Any, tag: str, strut_states: ArrayLike | None = None
+) -> dict[str, NDArray[np.float64]]:
     """The surrogate's inputs of front strut ``tag`` (fl, fr) along a model's ``result``: from
     its channels the compression from the design length [m], the rate [m/s], the piston-side gas
     temperature [K], the oil added [m^3] and the levelling flow (the oil volume's rate, m^3/s);
@@ -206,10 +231,12 @@ def strut_inputs_of(result: Any, vehicle: Any, tag: str, strut_states: ArrayLike
     hp = vehicle.hardpoints_side("left" if tag == "fl" else "right")
     l0 = float(np.linalg.norm(hp["R2"] - hp["R1"]))
     t = np.asarray(result.t, dtype=float)
-    out = {"compression": l0 - np.asarray(result[f"susp_{tag}.damper_length"]),
-           "rate": -np.asarray(result[f"susp_{tag}.damper_velocity"]),
-           "T_gp": np.asarray(result[f"strut_{tag}.gas_temperature"]),
-           "V_oil": np.asarray(result[f"strut_{tag}.oil_volume"])}
+    out = {
+        "compression": l0 - np.asarray(result[f"susp_{tag}.damper_length"]),
+        "rate": -np.asarray(result[f"susp_{tag}.damper_velocity"]),
+        "T_gp": np.asarray(result[f"strut_{tag}.gas_temperature"]),
+        "V_oil": np.asarray(result[f"strut_{tag}.oil_volume"]),
+    }
     if strut_states is not None:
         out["T_ga"] = np.asarray(strut_states)[:, (0 if tag == "fl" else 3) + 1]
     if t.size > 1:
@@ -224,8 +251,9 @@ def annotate(result: Any, vehicle: Any, strut_states: ArrayLike | None = None) -
     strut = getattr(vehicle.front_suspension, "strut", None)
     if not isinstance(strut, SurrogateStrut):
         return
-    rep = {tag: range_report(strut_inputs_of(result, vehicle, tag, strut_states), strut.surrogate)
-           for tag in ("fl", "fr")}
+    rep = {
+        tag: range_report(strut_inputs_of(result, vehicle, tag, strut_states), strut.surrogate) for tag in ("fl", "fr")
+    }
     result.meta["surrogate_range"] = rep
     if strut.on_range == "raise" and any(r["samples_outside"] for r in rep.values()):
         raise SurrogateRangeError(strut.weights_file, rep)
@@ -233,15 +261,26 @@ def annotate(result: Any, vehicle: Any, strut_states: ArrayLike | None = None) -
 
 from .strut_types import register as _register  # noqa: E402  (the registry sits beside this module)
 
-_REFERENCE = "\n".join([
-    "### `[front_suspension.strut]` with `type = \"surrogate\"`", "",
-    "The table above (geometry, design state, levelling, seal friction and end stops stay "
-    "physical) and a trained network in place of the hydraulic force law (docs/surrogate.md):", "",
-    "| key | unit | default | meaning |", "| --- | --- | --- | --- |",
-    "| `weights` | - | required | the surrogate's weights file (`.npz` of `offhighway surrogate train`), "
-    "a path relative to the vehicle file |",
-    "| `on_range` | - | `count` | leaving the training envelope: `count` (reported in the result's "
-    "`meta[\"surrogate_range\"]`) or `raise` (`SurrogateRangeError` after the run) |", ""])
+_REFERENCE = "\n".join(
+    [
+        '### `[front_suspension.strut]` with `type = "surrogate"`',
+        "",
+        "The table above (geometry, design state, levelling, seal friction and end stops stay "
+        "physical) and a trained network in place of the hydraulic force law (docs/surrogate.md):",
+        "",
+        "| key | unit | default | meaning |",
+        "| --- | --- | --- | --- |",
+        "| `weights` | - | required | the surrogate's weights file (`.npz` of `offhighway surrogate train`), "
+        "a path relative to the vehicle file |",
+        "| `on_range` | - | `count` | leaving the training envelope: `count` (reported in the result's "
+        '`meta["surrogate_range"]`) or `raise` (`SurrogateRangeError` after the run) |',
+        "",
+    ]
+)
 
-_register("surrogate", surrogate_from_dict, "the physics strut's table with a trained network in place of the "
-                                            "hydraulic force law (docs/surrogate.md)", _REFERENCE)
+_register(
+    "surrogate",
+    surrogate_from_dict,
+    "the physics strut's table with a trained network in place of the hydraulic force law (docs/surrogate.md)",
+    _REFERENCE,
+)

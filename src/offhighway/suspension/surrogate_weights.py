@@ -20,6 +20,7 @@ naming the file, the field and the value.  The file is read through
 data is decompressed, :data:`MAX_ARRAY_BYTES`), the header through
 :func:`offhighway.fileio.parse_json` (nesting bounded); it is never unpickled.
 """
+
 from __future__ import annotations
 
 import io
@@ -41,7 +42,7 @@ VERSION = 1
 FORMULATIONS = {"state-mlp": KIND_STATE_MLP, "narx": KIND_NARX}
 ACTIVATIONS = {"tanh": ACT_TANH, "relu": ACT_RELU}
 #: largest weights file read [bytes]
-MAX_BYTES = 32 * 1024 ** 2
+MAX_BYTES = 32 * 1024**2
 #: most weight layers
 MAX_LAYERS = 8
 #: largest array a weights file may declare [bytes]: a MAX_WIDTH x MAX_WIDTH float64 matrix
@@ -58,8 +59,8 @@ class SurrogateWeights:
     inputs: tuple[str, ...]
     outputs: tuple[str, ...]
     activation: str
-    weights: list[NDArray[np.float64]]     # W_i, (n_i, n_{i+1})
-    biases: list[NDArray[np.float64]]      # b_i, (n_{i+1},)
+    weights: list[NDArray[np.float64]]  # W_i, (n_i, n_{i+1})
+    biases: list[NDArray[np.float64]]  # b_i, (n_{i+1},)
     in_mean: NDArray[np.float64]
     in_scale: NDArray[np.float64]
     out_mean: NDArray[np.float64]
@@ -88,8 +89,14 @@ class SurrogateWeights:
     def packed_block(self) -> NDArray[np.float64]:
         """The block :mod:`~.surrogate_kernel` reads (appended to the physics strut's slots)."""
         lay = self.layers
-        parts = [np.array([FORMULATIONS[self.formulation], len(self.weights), ACTIVATIONS[self.activation]], float),
-                 np.asarray(lay, float), self.in_mean, self.in_scale, self.out_mean, self.out_scale]
+        parts = [
+            np.array([FORMULATIONS[self.formulation], len(self.weights), ACTIVATIONS[self.activation]], float),
+            np.asarray(lay, float),
+            self.in_mean,
+            self.in_scale,
+            self.out_mean,
+            self.out_scale,
+        ]
         for w, b in zip(self.weights, self.biases):
             parts += [np.ascontiguousarray(w, dtype=float).ravel(), np.asarray(b, float)]
         return np.concatenate(parts)
@@ -97,14 +104,29 @@ class SurrogateWeights:
     # ------------------------------------------------------------------ file
     def to_bytes(self) -> bytes:
         header = dict(self.header)
-        header.update({"format": FORMAT, "version": VERSION, "formulation": self.formulation,
-                       "inputs": list(self.inputs), "outputs": list(self.outputs), "layers": self.layers,
-                       "activation": self.activation,
-                       "envelope": {n: [float(lo), float(hi)]
-                                    for n, lo, hi in zip(self.inputs, self.envelope_min, self.envelope_max)}})
-        arrays: dict[str, Any] = {"header": np.array(json.dumps(header)), "in_mean": self.in_mean, "in_scale": self.in_scale,
-                  "out_mean": self.out_mean, "out_scale": self.out_scale,
-                  "envelope_min": self.envelope_min, "envelope_max": self.envelope_max}
+        header.update(
+            {
+                "format": FORMAT,
+                "version": VERSION,
+                "formulation": self.formulation,
+                "inputs": list(self.inputs),
+                "outputs": list(self.outputs),
+                "layers": self.layers,
+                "activation": self.activation,
+                "envelope": {
+                    n: [float(lo), float(hi)] for n, lo, hi in zip(self.inputs, self.envelope_min, self.envelope_max)
+                },
+            }
+        )
+        arrays: dict[str, Any] = {
+            "header": np.array(json.dumps(header)),
+            "in_mean": self.in_mean,
+            "in_scale": self.in_scale,
+            "out_mean": self.out_mean,
+            "out_scale": self.out_scale,
+            "envelope_min": self.envelope_min,
+            "envelope_max": self.envelope_max,
+        }
         for k, (w, b) in enumerate(zip(self.weights, self.biases)):
             arrays[f"W{k}"], arrays[f"b{k}"] = np.asarray(w, float), np.asarray(b, float)
         buf = io.BytesIO()
@@ -114,6 +136,7 @@ class SurrogateWeights:
     def save(self, path: str | os.PathLike[str]) -> None:
         """Write the weights file atomically."""
         from ..fileio import atomic_write_bytes
+
         atomic_write_bytes(path, self.to_bytes())
 
 
@@ -138,15 +161,23 @@ def load_weights(path: str | os.PathLike[str]) -> SurrogateWeights:
     """Read and check a weights file (see the module docstring); typed errors name the file,
     the field (array or header key) and the value."""
     from ..fileio import npz_json_header, read_input_bytes, read_npz
+
     src = str(path)
     data = read_input_bytes(path, "strut surrogate weights file", MAX_BYTES)
-    npz = read_npz(data, src, "strut surrogate weights file", max_array_bytes=MAX_ARRAY_BYTES,
-                   max_total_bytes=MAX_ARRAYS_BYTES, max_members=2 * MAX_LAYERS + 8)
+    npz = read_npz(
+        data,
+        src,
+        "strut surrogate weights file",
+        max_array_bytes=MAX_ARRAY_BYTES,
+        max_total_bytes=MAX_ARRAYS_BYTES,
+        max_members=2 * MAX_LAYERS + 8,
+    )
     if "header" not in npz:
         raise FileFormatError(src, "header", None, "array missing from the weights file")
     if npz["header"].dtype.kind != "U" or npz["header"].shape != ():
-        raise FileFormatError(src, "header", f"{npz['header'].dtype} {npz['header'].shape}",
-                              "must be one string of JSON")
+        raise FileFormatError(
+            src, "header", f"{npz['header'].dtype} {npz['header'].shape}", "must be one string of JSON"
+        )
     header = npz_json_header(str(npz["header"][()]), src, file_format=FORMAT, version=VERSION)
     form = header.get("formulation")
     if form not in FORMULATIONS:
@@ -155,10 +186,14 @@ def load_weights(path: str | os.PathLike[str]) -> SurrogateWeights:
     if act not in ACTIVATIONS:
         raise InvalidValueError(src, "header.activation", act, f"one of {sorted(ACTIVATIONS)}")
     lay = header.get("layers")
-    if (not isinstance(lay, list) or not 2 <= len(lay) <= MAX_LAYERS + 1
-            or not all(isinstance(n, int) and not isinstance(n, bool) and 1 <= n <= MAX_WIDTH for n in lay)):
-        raise InvalidValueError(src, "header.layers", lay,
-                                f"a list of 2 .. {MAX_LAYERS + 1} layer widths, each 1 .. {MAX_WIDTH}")
+    if (
+        not isinstance(lay, list)
+        or not 2 <= len(lay) <= MAX_LAYERS + 1
+        or not all(isinstance(n, int) and not isinstance(n, bool) and 1 <= n <= MAX_WIDTH for n in lay)
+    ):
+        raise InvalidValueError(
+            src, "header.layers", lay, f"a list of 2 .. {MAX_LAYERS + 1} layer widths, each 1 .. {MAX_WIDTH}"
+        )
     inputs: Any
     outputs: Any
     inputs, outputs = header.get("inputs"), header.get("outputs")
@@ -178,5 +213,6 @@ def load_weights(path: str | os.PathLike[str]) -> SurrogateWeights:
     if np.any(lo > hi):
         i = int(np.flatnonzero(lo > hi)[0])
         raise InvalidValueError(src, f"envelope_min[{i}]", float(lo[i]), f"above envelope_max {hi[i]}")
-    return SurrogateWeights(form, tuple(inputs), tuple(outputs), act, ws, bs, in_mean, in_scale, out_mean, out_scale,
-                            lo, hi, header, src)
+    return SurrogateWeights(
+        form, tuple(inputs), tuple(outputs), act, ws, bs, in_mean, in_scale, out_mean, out_scale, lo, hi, header, src
+    )

@@ -31,6 +31,7 @@ Templates are looked up by the vehicle's ``front_suspension.type`` in
 :data:`TEMPLATES` (a table, not an if-chain): adding a suspension type is adding a class here
 (and its multibody corner in ``multibody/corners.py``).
 """
+
 from __future__ import annotations
 
 from collections.abc import Mapping
@@ -56,13 +57,19 @@ class SuspensionTemplate:
     #: the bodies the damper's lower point R1 may be on, the first the default
     DAMPER_MOUNTS: tuple[str, ...] = ("spindle",)
 
-    def __init__(self, hardpoints: Mapping[str, ArrayLike], rack_axis: ArrayLike, side: str,
-                 damper_mount: str | None = None) -> None:
+    def __init__(
+        self, hardpoints: Mapping[str, ArrayLike], rack_axis: ArrayLike, side: str, damper_mount: str | None = None
+    ) -> None:
         self.damper_mount = damper_mount or self.DAMPER_MOUNTS[0]
         if self.damper_mount not in self.DAMPER_MOUNTS:
             from ..errors import InvalidValueError
-            raise InvalidValueError("<template>", "front_suspension.damper_mount", self.damper_mount,
-                                    f"a {self.type_name} damper mounts on: {', '.join(self.DAMPER_MOUNTS)}")
+
+            raise InvalidValueError(
+                "<template>",
+                "front_suspension.damper_mount",
+                self.damper_mount,
+                f"a {self.type_name} damper mounts on: {', '.join(self.DAMPER_MOUNTS)}",
+            )
         self.hp: dict[str, NDArray[np.float64]] = {k: np.asarray(v, dtype=float) for k, v in hardpoints.items()}
         self.side = side
         self.sign = 1.0 if side == "left" else -1.0
@@ -83,8 +90,13 @@ class SuspensionTemplate:
         A, W, B = hp["A"], hp["W"], hp["B"]
         out: list[tuple[str, list[float], str]] = []
         if sign * A[1] <= 0:
-            out.append(("A", A.tolist(),
-                        f"the {side} wheel centre must have y {'>' if sign > 0 else '<'} 0 (ISO 8855: y left)"))
+            out.append(
+                (
+                    "A",
+                    A.tolist(),
+                    f"the {side} wheel centre must have y {'>' if sign > 0 else '<'} 0 (ISO 8855: y left)",
+                )
+            )
         if sign * W[1] >= sign * A[1]:
             out.append(("W", W.tolist(), "the spin-axis point W must lie inboard of A"))
         if B[2] >= A[2]:
@@ -96,8 +108,11 @@ class SuspensionTemplate:
         """Default CoGs [m] of the bodies whose position depends on the linkage (the vehicle file
         may give its own): ``strut_f`` (the upright), ``wishbone_up``, ``wishbone_low``,
         ``steer_link`` (tie rod), ``wheel_f``."""
-        return {"wheel_f": hp["A"], "wishbone_low": (hp["E1"] + hp["E2"] + hp["D"]) / 3.0,
-                "steer_link": (hp["M"] + hp["N"]) / 2.0}
+        return {
+            "wheel_f": hp["A"],
+            "wishbone_low": (hp["E1"] + hp["E2"] + hp["D"]) / 3.0,
+            "steer_link": (hp["M"] + hp["N"]) / 2.0,
+        }
 
     # -- pieces shared by the templates ---------------------------------------------------
     def lower_ball_joint(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -126,7 +141,9 @@ class SuspensionTemplate:
         return err
 
     # -- what each template defines -----------------------------------------------------
-    def residual(self, q: NDArray[np.float64], travel: ArrayLike, rack: ArrayLike) -> NDArray[np.float64]:  # pragma: no cover - abstract
+    def residual(
+        self, q: NDArray[np.float64], travel: ArrayLike, rack: ArrayLike
+    ) -> NDArray[np.float64]:  # pragma: no cover - abstract
         raise NotImplementedError
 
     def damper_ends(self, q: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -146,7 +163,9 @@ class SuspensionTemplate:
         """Largest joint-constraint violation per configuration [m] (independent of the residual's form)."""
         raise NotImplementedError  # pragma: no cover
 
-    def body_frames(self, q: NDArray[np.float64], rack: ArrayLike) -> dict[str, tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]]:
+    def body_frames(
+        self, q: NDArray[np.float64], rack: ArrayLike
+    ) -> dict[str, tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]]:
         """Where each moving body of the corner is at ``q``: name (the vehicle file's body) ->
         ``(R (N, 3, 3), origin (N, 3), ref0 (3,))``, a body point of design position ``P`` being at
         ``origin + R (P - ref0)``.  Shared: the upright and the wheel on the upright's pose, the tie
@@ -155,10 +174,15 @@ class SuspensionTemplate:
         M = self.point(R, xD, "M")
         mid = 0.5 * (M + self.rack_point(rack))
         eye = np.broadcast_to(np.eye(3), R.shape)
-        return {"strut_f": (R, xD, self.D0), "wheel_f": (R, xD, self.D0),
-                "steer_link": (eye, mid, 0.5 * (self.hp["M"] + self.hp["N"]))}
+        return {
+            "strut_f": (R, xD, self.D0),
+            "wheel_f": (R, xD, self.D0),
+            "steer_link": (eye, mid, 0.5 * (self.hp["M"] + self.hp["N"])),
+        }
 
-    def lower_arm_frame(self, q: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    def lower_arm_frame(
+        self, q: NDArray[np.float64]
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
         """``(R, origin, ref0)`` of the lower arm turned by ``q[:, 0]`` about E2->E1."""
         R = rodrigues(q[:, :1] * self.e_low)
         return R, np.broadcast_to(self.E1, (q.shape[0], 3)), self.E1
@@ -194,8 +218,9 @@ class DoubleWishbone(SuspensionTemplate):
     equations = ("upper ball joint x", "upper ball joint y", "upper ball joint z", "tie rod length", "travel")
     DAMPER_MOUNTS = ("spindle", "lower_wishbone", "upper_wishbone")
 
-    def __init__(self, hardpoints: Mapping[str, ArrayLike], rack_axis: ArrayLike, side: str,
-                 damper_mount: str | None = None) -> None:
+    def __init__(
+        self, hardpoints: Mapping[str, ArrayLike], rack_axis: ArrayLike, side: str, damper_mount: str | None = None
+    ) -> None:
         super().__init__(hardpoints, rack_axis, side, damper_mount)
         self.C1 = self.hp["C1"]
         self.e_up = unit(self.hp["C1"] - self.hp["C2"])
@@ -205,16 +230,20 @@ class DoubleWishbone(SuspensionTemplate):
         out = super().check(hp, side)
         for a, b, what in (("C1", "C2", "upper"), ("E1", "E2", "lower")):
             if hp[a][0] <= hp[b][0]:
-                out.append((a, hp[a].tolist(),
-                            f"{a} is the front pivot of the {what} wishbone: its x must exceed {b}'s"))
+                out.append(
+                    (a, hp[a].tolist(), f"{a} is the front pivot of the {what} wishbone: its x must exceed {b}'s")
+                )
         if hp["K"][2] <= hp["D"][2]:
             out.append(("K", hp["K"].tolist(), "the upper ball joint K must lie above the lower ball joint D"))
         return out
 
     @classmethod
     def body_cogs(cls, hp: dict[str, NDArray[np.float64]]) -> dict[str, NDArray[np.float64]]:
-        return {**super().body_cogs(hp), "strut_f": (hp["K"] + hp["D"] + hp["A"]) / 3.0,
-                "wishbone_up": (hp["C1"] + hp["C2"] + hp["K"]) / 3.0}
+        return {
+            **super().body_cogs(hp),
+            "strut_f": (hp["K"] + hp["D"] + hp["A"]) / 3.0,
+            "wishbone_up": (hp["C1"] + hp["C2"] + hp["K"]) / 3.0,
+        }
 
     def upper_arm_joint(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
         return rotate_about_axis(self.hp["K"], self.C1, self.e_up, q[:, 1])
@@ -241,7 +270,9 @@ class DoubleWishbone(SuspensionTemplate):
         R, xD = self.upright(q)
         return xD, self.point(R, xD, "K")
 
-    def body_frames(self, q: NDArray[np.float64], rack: ArrayLike) -> dict[str, tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]]:
+    def body_frames(
+        self, q: NDArray[np.float64], rack: ArrayLike
+    ) -> dict[str, tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]]:
         out = super().body_frames(q, rack)
         out["wishbone_low"] = self.lower_arm_frame(q)
         out["wishbone_up"] = (rodrigues(q[:, 1:2] * self.e_up), np.broadcast_to(self.C1, (q.shape[0], 3)), self.C1)
@@ -251,8 +282,10 @@ class DoubleWishbone(SuspensionTemplate):
         R, xD = self.upright(q)
         k_err = np.linalg.norm(self.point(R, xD, "K") - self.upper_arm_joint(q), axis=-1)
         # the lower ball joint is shared by construction; check the arm radius anyway
-        d_err = np.abs(np.linalg.norm(np.cross(xD - self.E1, self.e_low), axis=-1)
-                       - np.linalg.norm(np.cross(self.D0 - self.E1, self.e_low)))
+        d_err = np.abs(
+            np.linalg.norm(np.cross(xD - self.E1, self.e_low), axis=-1)
+            - np.linalg.norm(np.cross(self.D0 - self.E1, self.e_low))
+        )
         worst: NDArray[np.float64] = np.maximum.reduce([k_err, d_err, np.abs(self.tie_rod_error(R, xD, rack))])
         return worst
 
@@ -282,11 +315,11 @@ class McPherson(SuspensionTemplate):
         "W": "a point on the wheel spin axis, inboard of A",
     }
     n_unknowns = 4
-    equations = ("strut axis through top mount (1)", "strut axis through top mount (2)",
-                 "tie rod length", "travel")
+    equations = ("strut axis through top mount (1)", "strut axis through top mount (2)", "tie rod length", "travel")
 
-    def __init__(self, hardpoints: Mapping[str, ArrayLike], rack_axis: ArrayLike, side: str,
-                 damper_mount: str | None = None) -> None:
+    def __init__(
+        self, hardpoints: Mapping[str, ArrayLike], rack_axis: ArrayLike, side: str, damper_mount: str | None = None
+    ) -> None:
         super().__init__(hardpoints, rack_axis, side, damper_mount)
         u0 = unit(self.hp["R2"] - self.hp["R1"])
         helper = np.array([1.0, 0.0, 0.0]) if abs(u0[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
@@ -298,8 +331,9 @@ class McPherson(SuspensionTemplate):
     def check(cls, hp: dict[str, NDArray[np.float64]], side: str) -> list[tuple[str, list[float], str]]:
         out = super().check(hp, side)
         if hp["E1"][0] <= hp["E2"][0]:
-            out.append(("E1", hp["E1"].tolist(),
-                        "E1 is the front pivot of the lower control arm: its x must exceed E2's"))
+            out.append(
+                ("E1", hp["E1"].tolist(), "E1 is the front pivot of the lower control arm: its x must exceed E2's")
+            )
         if hp["R2"][2] <= hp["R1"][2]:
             out.append(("R2", hp["R2"].tolist(), "the strut top mount R2 must lie above the strut lower point R1"))
         if hp["R1"][2] <= hp["D"][2]:
@@ -309,8 +343,11 @@ class McPherson(SuspensionTemplate):
     @classmethod
     def body_cogs(cls, hp: dict[str, NDArray[np.float64]]) -> dict[str, NDArray[np.float64]]:
         # the upright carries the strut tube; the file's "wishbone_up" body stands for the strut rod
-        return {**super().body_cogs(hp), "strut_f": (hp["R1"] + hp["D"] + hp["A"]) / 3.0,
-                "wishbone_up": (hp["R1"] + hp["R2"]) / 2.0}
+        return {
+            **super().body_cogs(hp),
+            "strut_f": (hp["R1"] + hp["D"] + hp["A"]) / 3.0,
+            "wishbone_up": (hp["R1"] + hp["R2"]) / 2.0,
+        }
 
     def residual(self, q: NDArray[np.float64], travel: ArrayLike, rack: ArrayLike) -> NDArray[np.float64]:
         R, xD = self.upright(q)
@@ -331,7 +368,9 @@ class McPherson(SuspensionTemplate):
         R, xD = self.upright(q)
         return xD, np.broadcast_to(self.hp["R2"], xD.shape)
 
-    def body_frames(self, q: NDArray[np.float64], rack: ArrayLike) -> dict[str, tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]]:
+    def body_frames(
+        self, q: NDArray[np.float64], rack: ArrayLike
+    ) -> dict[str, tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]]:
         out = super().body_frames(q, rack)
         out["wishbone_low"] = self.lower_arm_frame(q)
         # the strut rod (the file's "wishbone_up" body) hangs from the top mount R2 along the
@@ -343,7 +382,7 @@ class McPherson(SuspensionTemplate):
     def closure(self, q: NDArray[np.float64], rack: ArrayLike) -> NDArray[np.float64]:
         R, xD = self.upright(q)
         d = self.hp["R2"] - self.point(R, xD, "R1")
-        line = np.linalg.norm(np.cross(d, R @ self.u0), axis=-1)   # distance of the top mount from the strut axis
+        line = np.linalg.norm(np.cross(d, R @ self.u0), axis=-1)  # distance of the top mount from the strut axis
         worst: NDArray[np.float64] = np.maximum(line, np.abs(self.tie_rod_error(R, xD, rack)))
         return worst
 
@@ -359,12 +398,14 @@ def template_for(vehicle: Any, side: str) -> SuspensionTemplate:
     """The template of ``vehicle``'s front suspension for ``side``."""
     fs = vehicle.front_suspension
     return template_class(fs.type, getattr(vehicle, "source", "<vehicle>"))(
-        vehicle.hardpoints_side(side), vehicle.steering.axis, side, getattr(fs, "damper_mount", None))
+        vehicle.hardpoints_side(side), vehicle.steering.axis, side, getattr(fs, "damper_mount", None)
+    )
 
 
 def template_class(type_name: str, source: str = "<vehicle>") -> type[SuspensionTemplate]:
     """The template class of suspension type ``type_name``; a typed error naming the known ones."""
     if type_name not in TEMPLATES:
         from ..errors import InvalidValueError
+
         raise InvalidValueError(source, "front_suspension.type", type_name, f"one of {sorted(TEMPLATES)}")
     return TEMPLATES[type_name]

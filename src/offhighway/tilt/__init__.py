@@ -10,6 +10,7 @@ With both models, the multibody sweep starts from the real-time model's limits (
 brackets them, a few of its angles below them sample the loads): the multibody static solve costs
 ~100 times the real-time one.
 """
+
 from __future__ import annotations
 
 from typing import TYPE_CHECKING
@@ -28,9 +29,8 @@ from .._lazy import lazy_names
 # the sweep imports the compiled wheel-load indicators (numba): loaded on first use
 __getattr__, __dir__ = lazy_names(__name__, {"HeadingSweep": ".sweep", "sweep": ".sweep"}, globals())
 
-if TYPE_CHECKING:     # the lazily loaded names as a type checker sees them
+if TYPE_CHECKING:  # the lazily loaded names as a type checker sees them
     from .sweep import HeadingSweep as HeadingSweep, sweep as sweep
-
 
 
 __all__ = ["tilt_table", "TiltTableResult", "HeadingSweep", "TiltTable"]
@@ -79,13 +79,18 @@ class TiltTableResult:
 
     def to_dict(self) -> dict:
         models = list(self.sweeps)
-        d = {"vehicle": self.vehicle, "test": self.table.to_dict(), "models": models,
-             "stability_angle_deg": {m: self.stability_angle(m) for m in models},
-             "first_lift_angle_deg": {m: self.first_lift_angle(m) for m in models},
-             "rigid_stability_angle_deg": self.rigid_angle(), "rows": self.rows(),
-             "cpu_s": self.cpu_s,
-             "sweeps": {m: [s.to_dict() for s in sw] for m, sw in self.sweeps.items()},
-             "rigid": [r.to_dict() for r in self.rigid]}
+        d = {
+            "vehicle": self.vehicle,
+            "test": self.table.to_dict(),
+            "models": models,
+            "stability_angle_deg": {m: self.stability_angle(m) for m in models},
+            "first_lift_angle_deg": {m: self.first_lift_angle(m) for m in models},
+            "rigid_stability_angle_deg": self.rigid_angle(),
+            "rows": self.rows(),
+            "cpu_s": self.cpu_s,
+            "sweeps": {m: [s.to_dict() for s in sw] for m, sw in self.sweeps.items()},
+            "rigid": [r.to_dict() for r in self.rigid],
+        }
         if "rt" in self.sweeps and "mb" in self.sweeps:
             d["rt_minus_mb_deg"] = [a.beta_tip - b.beta_tip for a, b in zip(self.sweeps["rt"], self.sweeps["mb"])]
         return d
@@ -96,6 +101,7 @@ def tilt_table(vehicle, table: TiltTable | None = None, models=("rt",), progress
     ``models`` (``"rt"``, ``"mb"``); ``progress``: a bar with the ETA on stderr."""
     from ..vehicle.stability_angle import rigid_stability_angles
     from .sweep import sweep as _sweep
+
     if table is None:
         table = TiltTable()
     if not isinstance(table, TiltTable):
@@ -110,9 +116,10 @@ def tilt_table(vehicle, table: TiltTable | None = None, models=("rt",), progress
     bar = None
     if progress:
         from tqdm.auto import tqdm
+
         bar = tqdm(total=len(order) * len(table.headings), desc="tilt table", unit="heading", dynamic_ncols=True)
     sweeps, cpu = {}, {}
-    statics = None                      # the multibody model, built once for every heading
+    statics = None  # the multibody model, built once for every heading
     try:
         for m in order:
             c0 = time.process_time()
@@ -138,5 +145,10 @@ def tilt_table(vehicle, table: TiltTable | None = None, models=("rt",), progress
     finally:
         if bar is not None:
             bar.close()
-    return TiltTableResult(vehicle=str(getattr(vehicle, "name", "") or getattr(vehicle, "source", "")),
-                           table=table, sweeps=sweeps, rigid=rigid, cpu_s=cpu)
+    return TiltTableResult(
+        vehicle=str(getattr(vehicle, "name", "") or getattr(vehicle, "source", "")),
+        table=table,
+        sweeps=sweeps,
+        rigid=rigid,
+        cpu_s=cpu,
+    )

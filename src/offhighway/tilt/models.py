@@ -10,6 +10,7 @@
 Both start from the vehicle's front-axle ground point at the platform's origin, heading along +x,
 the brakes holding with the table's torque.
 """
+
 from __future__ import annotations
 
 import importlib
@@ -28,9 +29,16 @@ def platform(table, beta_deg: float, heading_deg: float) -> Maneuver:
     """The vehicle standing on the platform tilted by ``beta_deg`` at ``heading_deg``, as a maneuver
     both models prepare like any other (at rest, the parking brake holding with the static law)."""
     road = tilt_plane(beta_deg, heading_deg, mu=table.mu)
-    return Maneuver("tilt-table", f"standing on the tilt table at {beta_deg:.3f} deg, heading {heading_deg:g} deg",
-                    road, 0.0, 1.0, ("tire_fl.fz",), initial_speed=0.0,
-                    driver_options=dict(parking_brake=True, brake_hold=True))
+    return Maneuver(
+        "tilt-table",
+        f"standing on the tilt table at {beta_deg:.3f} deg, heading {heading_deg:g} deg",
+        road,
+        0.0,
+        1.0,
+        ("tire_fl.fz",),
+        initial_speed=0.0,
+        driver_options=dict(parking_brake=True, brake_hold=True),
+    )
 
 
 def rt_solver(vehicle, table, heading_deg: float):
@@ -39,6 +47,7 @@ def rt_solver(vehicle, table, heading_deg: float):
     from ..realtime.params import build
     from ..realtime.statics import held_static_state
     from ..road.grid import sample_road
+
     torque = table.holding_torque(vehicle)
     box = corridor(vehicle, platform(table, 0.0, heading_deg))
 
@@ -47,8 +56,9 @@ def rt_solver(vehicle, table, heading_deg: float):
         grid = sample_road(platform(table, beta_deg, heading_deg).road, *box, dx=PLATFORM_CELL, dy=PLATFORM_CELL)
         setup = build(vehicle, grid, keep_road=False)
         st = held_static_state(setup, 0.0, 0.0, 0.0, torque, guess=last[0])
-        last[0] = st.offset                  # the next angle starts from this one's release
+        last[0] = st.offset  # the next angle starts from this one's release
         return st.fz
+
     last = [None]
     return solve
 
@@ -62,12 +72,14 @@ def mb_solver(vehicle, table, heading_deg: float, statics=None):
 
     def solve(beta_deg: float) -> dict:
         return statics.solve(platform(table, beta_deg, heading_deg).road).fz
+
     return solve
 
 
 def mb_statics(vehicle, table):
     """The multibody model of ``vehicle`` built for the table's held static solves."""
     from ..multibody import HeldStatics
+
     return HeldStatics(vehicle, brake_torque=table.holding_torque(vehicle), cell=(PLATFORM_CELL, PLATFORM_CELL))
 
 

@@ -6,6 +6,7 @@ the rigid calculation, RT minus MB), the angles over the heading, the wheel load
 each heading, and what separates the models from the rigid calculation
 (``docs/stability-angle.md``).
 """
+
 from __future__ import annotations
 
 import json
@@ -31,12 +32,25 @@ def angles_figure(result) -> str:
     ax.plot(heads, [r.angle_deg for r in result.rigid], "s:", color="#7f7f7f", label="rigid (ISO 16231-2 style)")
     for m, sweeps in result.sweeps.items():
         st = STYLE.get(m, {})
-        ax.plot(heads, [s.beta_tip for s in sweeps], "o-", color=st.get("color"), lw=st.get("lw", 1),
-                label=f"{st.get('label', m)} overturning")
-        ax.plot(heads, [s.beta_lift if s.beta_lift is not None else float("nan") for s in sweeps], "^--",
-                color=st.get("color"), lw=0.8, label=f"{st.get('label', m)} first wheel lift")
-    ax.set_xlabel("heading on the platform [deg] (0 left side up, 90 nose up, 180 right side up, 270 nose down)",
-                  fontsize=8)
+        ax.plot(
+            heads,
+            [s.beta_tip for s in sweeps],
+            "o-",
+            color=st.get("color"),
+            lw=st.get("lw", 1),
+            label=f"{st.get('label', m)} overturning",
+        )
+        ax.plot(
+            heads,
+            [s.beta_lift if s.beta_lift is not None else float("nan") for s in sweeps],
+            "^--",
+            color=st.get("color"),
+            lw=0.8,
+            label=f"{st.get('label', m)} first wheel lift",
+        )
+    ax.set_xlabel(
+        "heading on the platform [deg] (0 left side up, 90 nose up, 180 right side up, 270 nose down)", fontsize=8
+    )
     ax.set_ylabel("tilt [deg]")
     ax.set_xticks(heads)
     ax.grid(alpha=0.3)
@@ -84,8 +98,10 @@ def _table(result) -> str:
         cells = f"<td>{h:g}</td><td>{r.angle_deg:.2f}</td><td>{esc(r.edge_name)}</td>"
         for m in models:
             s = result.sweeps[m][i]
-            cells += (f"<td>{_deg(s.beta_lift)}</td><td>{esc(s.lift_wheel or '-')}</td><td>{_deg(s.beta_tip)}</td>"
-                      f"<td title=\"{esc(s.message)}\">{esc(s.limit)}</td>")
+            cells += (
+                f"<td>{_deg(s.beta_lift)}</td><td>{esc(s.lift_wheel or '-')}</td><td>{_deg(s.beta_tip)}</td>"
+                f'<td title="{esc(s.message)}">{esc(s.limit)}</td>'
+            )
         if "rt" in models and "mb" in models:
             cells += f"<td>{result.sweeps['rt'][i].beta_tip - result.sweeps['mb'][i].beta_tip:+.2f}</td>"
         rows.append(f"<tr>{cells}</tr>")
@@ -98,11 +114,14 @@ def render_html(result) -> str:
     summary = "".join(
         f"<li><b>{m.upper()}</b>: static stability angle {result.stability_angle(m):.2f} deg "
         f"(first wheel lift {result.first_lift_angle(m):.2f} deg), CPU {result.cpu_s.get(m, float('nan')):.1f} s</li>"
-        for m in models)
+        for m in models
+    )
     summary += f"<li><b>rigid calculation</b>: {result.rigid_angle():.2f} deg</li>"
-    figs = "".join(f'<figure><img src="{loads_figure(result, i)}" alt="wheel loads at heading {h:g} deg">'
-                   f"<figcaption>wheel loads over the tilt, heading {h:g} deg</figcaption></figure>"
-                   for i, h in enumerate(result.table.headings))
+    figs = "".join(
+        f'<figure><img src="{loads_figure(result, i)}" alt="wheel loads at heading {h:g} deg">'
+        f"<figcaption>wheel loads over the tilt, heading {h:g} deg</figcaption></figure>"
+        for i, h in enumerate(result.table.headings)
+    )
     t = result.table
     return f"""<!doctype html>
 <html lang="en"><head><meta charset="utf-8"><title>tilt table: {esc(result.vehicle)}</title>
@@ -132,11 +151,16 @@ See docs/stability-angle.md.</p>
 
 
 def _holding(table) -> str:
-    return ("chocked wheels" if table.brake_torque is None else f"a brake torque of {table.brake_torque:.0f} N m")
+    return "chocked wheels" if table.brake_torque is None else f"a brake torque of {table.brake_torque:.0f} N m"
 
 
 def write_report(result, folder) -> list:
     """``report.html`` and ``summary.json`` of ``result`` in ``folder``, written together atomically."""
     doc = result.to_dict()
-    return atomic_write_group(folder, {"report.html": render_html(result).encode("utf-8"),
-                                       "summary.json": (json.dumps(doc, indent=2, allow_nan=False) + "\n").encode()})
+    return atomic_write_group(
+        folder,
+        {
+            "report.html": render_html(result).encode("utf-8"),
+            "summary.json": (json.dumps(doc, indent=2, allow_nan=False) + "\n").encode(),
+        },
+    )

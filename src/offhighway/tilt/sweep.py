@@ -21,6 +21,7 @@ From the loads over the tilt:
   and the last angle held; where nothing fails up to
   :data:`~offhighway.maneuvers.tilt_table.MAX_TILT_DEG`, ``"none"``.
 """
+
 from __future__ import annotations
 
 import math
@@ -77,10 +78,18 @@ class HeadingSweep:
         return self
 
     def to_dict(self) -> dict:
-        return {"heading_deg": self.heading, "beta_lift_deg": self.beta_lift, "lift_wheel": self.lift_wheel,
-                "beta_tip_deg": self.beta_tip, "tip_wheels": list(self.tip_wheels), "limit": self.limit,
-                "message": self.message, "solves": self.solves,
-                "beta_deg": self.beta, "fz_n": self.fz}
+        return {
+            "heading_deg": self.heading,
+            "beta_lift_deg": self.beta_lift,
+            "lift_wheel": self.lift_wheel,
+            "beta_tip_deg": self.beta_tip,
+            "tip_wheels": list(self.tip_wheels),
+            "limit": self.limit,
+            "message": self.message,
+            "solves": self.solves,
+            "beta_deg": self.beta,
+            "fz_n": self.fz,
+        }
 
 
 def _lifted(fz: dict) -> list[str]:
@@ -101,8 +110,14 @@ def _zero_crossing(samples: list[tuple[float, dict]], wheel: str, lo: float, hi:
     return min(max(b, lo), hi)
 
 
-def sweep(solve: Callable[[float], dict], heading: float, step: float, resolution: float,
-          start: float = 0.0, stop: float = MAX_TILT_DEG) -> HeadingSweep:
+def sweep(
+    solve: Callable[[float], dict],
+    heading: float,
+    step: float,
+    resolution: float,
+    start: float = 0.0,
+    stop: float = MAX_TILT_DEG,
+) -> HeadingSweep:
     """The tilt-table sweep at ``heading`` [deg]: ``solve`` at 0, ``step``, ``2 step`` ... up to
     ``stop`` [deg] until it fails, then the limits refined to ``resolution`` [deg] (see the module
     doc).  Below ``start`` [deg] (angles a cheaper model has shown to be far from both limits) only
@@ -125,7 +140,7 @@ def sweep(solve: Callable[[float], dict], heading: float, step: float, resolutio
             try:
                 fz = solve(beta - nudge)
             except SimulationError:
-                return exc                     # no stance found, whatever the cause: past the limit
+                return exc  # no stance found, whatever the cause: past the limit
             beta -= nudge
         res.add(beta, fz)
         ok.append((beta, fz))
@@ -139,14 +154,15 @@ def sweep(solve: Callable[[float], dict], heading: float, step: float, resolutio
     fail_beta, fail_exc = None, None
     for beta in betas:
         if beta < start and beta != 0.0 and (beta / step) % 2 > 1e-9:
-            continue                           # below the hint: every other sample is enough
+            continue  # below the hint: every other sample is enough
         out = attempt(beta)
         if isinstance(out, Exception):
             fail_beta, fail_exc = beta, out
             break
     if not ok:
-        raise NoEquilibriumError(f"tilt table, heading {heading:g} deg: the vehicle does not stand on the level "
-                                 f"platform ({fail_exc})")
+        raise NoEquilibriumError(
+            f"tilt table, heading {heading:g} deg: the vehicle does not stand on the level platform ({fail_exc})"
+        )
     # first lift: between the last sample with four wheels on the ground and the next one
     four = [b for b, f in ok if not _lifted(f)]
     later = [(b, f) for b, f in ok if _lifted(f)]
@@ -161,7 +177,7 @@ def sweep(solve: Callable[[float], dict], heading: float, step: float, resolutio
             out = attempt(mid)
             if isinstance(out, TippingError) or (not isinstance(out, Exception) and _lifted(out)):
                 hi = mid
-            elif isinstance(out, Exception):       # slid, or no stance found, before a wheel lifted
+            elif isinstance(out, Exception):  # slid, or no stance found, before a wheel lifted
                 break
             else:
                 lo = mid
@@ -198,7 +214,7 @@ def sweep(solve: Callable[[float], dict], heading: float, step: float, resolutio
         res.beta_tip = _zero_crossing(ok, w, lo, hi)
         res.tip_wheels = tuple(sorted(set(_lifted(last)) | {w}, key=WHEELS.index))
     if res.limit == "tipping" and (res.beta_lift is None or res.beta_lift > res.beta_tip):
-        res.beta_lift = res.beta_tip          # both uphill wheels at once (a longitudinal tilt)
+        res.beta_lift = res.beta_tip  # both uphill wheels at once (a longitudinal tilt)
     if res.beta_lift is not None and res.beta_lift > res.beta_tip:
         res.beta_lift, res.lift_wheel = None, None
     return res.ordered()

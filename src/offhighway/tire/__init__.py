@@ -14,6 +14,7 @@ The names ``mf52_eval``, ``mf52_eval_flags``, ``mf52_eval4``, ``mf52_batch`` (th
 evaluate MF 6.x too) and ``check_mf52_format`` are deprecated: each use warns
 (:class:`DeprecationWarning`) and gives ``mf_eval`` ... or ``check_mf_format(tir)[0]``'s function.
 """
+
 from __future__ import annotations
 
 from typing import TYPE_CHECKING
@@ -25,11 +26,20 @@ from .._lazy import lazy_names
 
 #: where each public name lives: imported on first use (:mod:`offhighway._lazy`)
 _NAMES = {
-    "Contact": ".contact", "enveloping_contact": ".contact", "point_contact": ".contact",
-    "mf_batch": ".kernel", "mf_eval": ".kernel", "mf_eval4": ".kernel", "mf_eval_flags": ".kernel",
+    "Contact": ".contact",
+    "enveloping_contact": ".contact",
+    "point_contact": ".contact",
+    "mf_batch": ".kernel",
+    "mf_eval": ".kernel",
+    "mf_eval4": ".kernel",
+    "mf_eval_flags": ".kernel",
     "relaxation_rhs": ".kernel",
-    "Tire": ".model", "load_tire": ".model", "pack_params": ".model",
-    "TirFile": ".tir", "TirTable": ".tir", "check_mf_format": ".tir",
+    "Tire": ".model",
+    "load_tire": ".model",
+    "pack_params": ".model",
+    "TirFile": ".tir",
+    "TirTable": ".tir",
+    "check_mf_format": ".tir",
     "read_tir": ".tir",
 }
 #: deprecated name -> (its module, the name of its value there, what to use instead); never kept in
@@ -43,17 +53,22 @@ _DEPRECATED = {
 }
 _lazy_getattr, __dir__ = lazy_names(__name__, _NAMES, globals())
 
-if TYPE_CHECKING:     # the lazily loaded names as a type checker sees them
+if TYPE_CHECKING:  # the lazily loaded names as a type checker sees them
     from .contact import Contact as Contact, enveloping_contact as enveloping_contact, point_contact as point_contact
     from .kernel import (
-        mf_batch as mf_batch, mf_eval as mf_eval, mf_eval4 as mf_eval4, mf_eval_flags as mf_eval_flags,
+        mf_batch as mf_batch,
+        mf_eval as mf_eval,
+        mf_eval4 as mf_eval4,
+        mf_eval_flags as mf_eval_flags,
         relaxation_rhs as relaxation_rhs,
     )
     from .model import Tire as Tire, load_tire as load_tire, pack_params as pack_params
     from .tir import (
-        TirFile as TirFile, TirTable as TirTable, check_mf_format as check_mf_format, read_tir as read_tir,
+        TirFile as TirFile,
+        TirTable as TirTable,
+        check_mf_format as check_mf_format,
+        read_tir as read_tir,
     )
-
 
 
 def __getattr__(name: str) -> object:
@@ -66,7 +81,20 @@ def __getattr__(name: str) -> object:
     return _lazy_getattr(name)
 
 
-__all__ = ["Tire", "load_tire", "pack_params", "mf_eval", "mf_eval_flags", "mf_eval4", "mf_batch",
-           "relaxation_rhs",
-           "Contact", "point_contact", "enveloping_contact", "TirFile", "TirTable", "read_tir",
-           "check_mf_format"]
+__all__ = [
+    "Tire",
+    "load_tire",
+    "pack_params",
+    "mf_eval",
+    "mf_eval_flags",
+    "mf_eval4",
+    "mf_batch",
+    "relaxation_rhs",
+    "Contact",
+    "point_contact",
+    "enveloping_contact",
+    "TirFile",
+    "TirTable",
+    "read_tir",
+    "check_mf_format",
+]

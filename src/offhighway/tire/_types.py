@@ -1,4 +1,5 @@
 """Type names of the tyre package's annotations: the shared array alias, and a coefficient set."""
+
 from __future__ import annotations
 
 from collections.abc import Mapping

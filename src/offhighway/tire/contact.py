@@ -23,6 +23,7 @@ the unit wheel spin axis (pointing to the wheel's left, y_W at zero camber).
 The contact frame is TYDEX W: ``x_dir = spin_axis x n`` normalised, ``y_dir = n x x_dir``,
 ``n`` the (effective) road normal; camber ``gamma = asin(spin_axis . n)`` [rad].
 """
+
 from __future__ import annotations
 
 import math
@@ -76,8 +77,16 @@ def _unit(v: FloatArray) -> FloatArray:
     return v / n if n > 0 else v
 
 
-def plane_contact(center: ArrayLike, spin_axis: ArrayLike, p0: Any, n: ArrayLike, r0: float, friction: float = 1.0,
-                  model: str = "point", slope: float = 0.0) -> Contact:
+def plane_contact(
+    center: ArrayLike,
+    spin_axis: ArrayLike,
+    p0: Any,
+    n: ArrayLike,
+    r0: float,
+    friction: float = 1.0,
+    model: str = "point",
+    slope: float = 0.0,
+) -> Contact:
     """Contact of a wheel (centre ``center``, ``spin_axis``, free radius ``r0`` [m]) with the plane
     through ``p0`` with unit normal ``n``: the contact point is where the wheel-plane radius
     perpendicular to the spin axis, pointing towards the road, meets the plane."""
@@ -92,8 +101,20 @@ def plane_contact(center: ArrayLike, spin_axis: ArrayLike, p0: Any, n: ArrayLike
     point = c + t * rdir
     rho = r0 - t
     gamma = math.asin(max(-1.0, min(1.0, float(np.dot(a, n)))))
-    return Contact(model, bool(rho > 0.0), point, n, x_dir, y_dir, float(rho), float(t), gamma,
-                   float(p0[2]), float(slope), float(friction))
+    return Contact(
+        model,
+        bool(rho > 0.0),
+        point,
+        n,
+        x_dir,
+        y_dir,
+        float(rho),
+        float(t),
+        gamma,
+        float(p0[2]),
+        float(slope),
+        float(friction),
+    )
 
 
 def point_contact(road: RoadSurface, center: Any, spin_axis: ArrayLike, r0: float) -> Contact:
@@ -124,10 +145,12 @@ def check_cams(source: str, shift: Any, length: Any, height: Any, order: Any, r0
     the cams: ``shift`` [-] must be finite and >= 0, ``length``, ``height`` [-] finite and > 0,
     ``order`` [-] finite and >= 1 (the superellipse exponent, a divisor), ``r0`` [m] finite and
     > 0 when given.  ``source`` names the caller in the message."""
-    checks: tuple[tuple[str, Any, Callable[[float], bool], str], ...] = (("ELLIPS_SHIFT", shift, lambda v: v >= 0.0, ">= 0"),
-              ("ELLIPS_LENGTH", length, lambda v: v > 0.0, "> 0"),
-              ("ELLIPS_HEIGHT", height, lambda v: v > 0.0, "> 0"),
-              ("ELLIPS_ORDER", order, lambda v: v >= 1.0, ">= 1"))
+    checks: tuple[tuple[str, Any, Callable[[float], bool], str], ...] = (
+        ("ELLIPS_SHIFT", shift, lambda v: v >= 0.0, ">= 0"),
+        ("ELLIPS_LENGTH", length, lambda v: v > 0.0, "> 0"),
+        ("ELLIPS_HEIGHT", height, lambda v: v > 0.0, "> 0"),
+        ("ELLIPS_ORDER", order, lambda v: v >= 1.0, ">= 1"),
+    )
     if r0 is not None:
         checks += (("r0", r0, lambda v: v > 0.0, "> 0 m"),)
     for name, value, ok, rule in checks:
@@ -143,13 +166,24 @@ def cam_offsets(u: ArrayLike, be: float, ce: float) -> FloatArray:
     """Height [m] of a superellipse cam's lower boundary above its lowest point at
     normalised position ``u = x/ae`` in [-1, 1]: ``be (1 - (1 - |u|^ce)^(1/ce))``."""
     w: FloatArray = np.clip(np.abs(u), 0.0, 1.0)
-    return be * (1.0 - (1.0 - w ** ce) ** (1.0 / ce))
+    return be * (1.0 - (1.0 - w**ce) ** (1.0 / ce))
 
 
-def enveloping_contact(road: RoadSurface, center: Any, spin_axis: ArrayLike, r0: float, *, shift: float = 0.8,
-                       length: float = 1.0, height: float = 1.0, order: float = 1.8, q_a1: float | None = None,
-                       q_a2: float | None = None, deflection_hint: float | None = None,
-                       step: float = 0.005) -> Contact:
+def enveloping_contact(
+    road: RoadSurface,
+    center: Any,
+    spin_axis: ArrayLike,
+    r0: float,
+    *,
+    shift: float = 0.8,
+    length: float = 1.0,
+    height: float = 1.0,
+    order: float = 1.8,
+    q_a1: float | None = None,
+    q_a2: float | None = None,
+    deflection_hint: float | None = None,
+    step: float = 0.005,
+) -> Contact:
     """Tandem elliptical-cam effective road contact (see the module docstring).
 
     ``deflection_hint`` [m] sets the contact length (and so the tandem base);
@@ -185,8 +219,17 @@ def enveloping_contact(road: RoadSurface, center: Any, spin_axis: ArrayLike, r0:
     return plane_contact(center, spin_axis, (cx, cy, w), n_eff, r0, base.friction, "enveloping", tan_b)
 
 
-def enveloped_profile(z: ArrayLike, dx: float, r0: float, half_length: float, *, shift: float = 0.8,
-                      length: float = 1.0, height: float = 1.0, order: float = 1.8) -> FloatArray:
+def enveloped_profile(
+    z: ArrayLike,
+    dx: float,
+    r0: float,
+    half_length: float,
+    *,
+    shift: float = 0.8,
+    length: float = 1.0,
+    height: float = 1.0,
+    order: float = 1.8,
+) -> FloatArray:
     """The tandem-cam effective road height of profiles sampled every ``dx`` [m] along axis 0 of ``z``
     [m] (axis 1: independent profiles, e.g. the lateral columns of a road grid driven along +x).
 
@@ -210,7 +253,8 @@ def enveloped_profile(z: ArrayLike, dx: float, r0: float, half_length: float, *,
     half_base = int(round(shift * half_length / dx))
     z2 = z.reshape(z.shape[0], -1)
     # one cam centred on every sample: a grey-scale dilation by the cam's (symmetric) lower boundary
-    from scipy import ndimage      # here, not at import: SciPy takes ~1 s to load
+    from scipy import ndimage  # here, not at import: SciPy takes ~1 s to load
+
     cam: FloatArray = ndimage.grey_dilation(z2, structure=(-lift)[:, None], mode="nearest")
     idx = np.arange(z2.shape[0])
     front = cam[np.clip(idx + half_base, 0, z2.shape[0] - 1)]

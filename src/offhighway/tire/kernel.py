@@ -20,6 +20,7 @@ to the file's validity ranges packed in ``p`` when its ``LIMIT`` slot is 1 (the 
 that were outside them.  :func:`mf_eval4` evaluates four wheels into a (4, 5) array,
 :func:`mf_batch` a vector of inputs, :func:`relaxation_rhs` gives the slip-state derivatives.
 """
+
 from __future__ import annotations
 
 import math
@@ -254,7 +255,7 @@ def _weight(B: float, C: float, E: float, x: float) -> float:
     y = Bx - E * (Bx - math.atan(Bx))
     if C == 1.0:
         w = 1.0 / math.sqrt(1.0 + y * y)
-        return G_MIN if w < G_MIN else w          # (a NaN passes on, as cos(NaN) would)
+        return G_MIN if w < G_MIN else w  # (a NaN passes on, as cos(NaN) would)
     arg = C * math.atan(y)
     if arg > G_ARG_MAX:
         arg = G_ARG_MAX
@@ -268,8 +269,20 @@ def _weight(B: float, C: float, E: float, x: float) -> float:
 # separately compiled call lets LLVM regroup the caller's arithmetic differently, which changes the
 # last bits of Fy and Mz.
 @njit(cache=True, inline="always", error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
-def _combined_fxy(p: FloatArray, Fz: float, dfz: float, kappa: float, alpha: float, Fx0: float, Fy0: float, muy: float,
-                  fade: float, rbx1: float, rby1: float, gvy: float) -> tuple[float, float, float, float]:
+def _combined_fxy(
+    p: FloatArray,
+    Fz: float,
+    dfz: float,
+    kappa: float,
+    alpha: float,
+    Fx0: float,
+    Fy0: float,
+    muy: float,
+    fade: float,
+    rbx1: float,
+    rby1: float,
+    gvy: float,
+) -> tuple[float, float, float, float]:
     """Combined-slip forces from the pure-slip ones: ``(Fx, Fy, Gyk, SVyk)`` [N, N, -, N].
 
     ``Fx0``, ``Fy0`` [N] the pure-slip forces at load ``Fz`` [N] (``dfz`` [-] its normalised
@@ -279,7 +292,7 @@ def _combined_fxy(p: FloatArray, Fz: float, dfz: float, kappa: float, alpha: flo
     weights Gxa, Gyk (MF 5.2: RBX1, RBY1; MF 6.x: RBX1 + RBX3 gamma^2, RBY1 + RBY4 gamma^2) and
     ``gvy`` [rad] the camber of DVyk's RVY3 term (MF 5.2: gamma LGAY; MF 6.x: gamma)."""
     t1 = p[_RBX2] * kappa
-    Bxa = rbx1 / math.sqrt(1.0 + t1 * t1) * p[_LXAL]      # cos(atan(x)) = 1/sqrt(1+x^2)
+    Bxa = rbx1 / math.sqrt(1.0 + t1 * t1) * p[_LXAL]  # cos(atan(x)) = 1/sqrt(1+x^2)
     Cxa = p[_RCX1]
     Exa = p[_REX1] + p[_REX2] * dfz
     if Exa > 1.0:
@@ -319,8 +332,9 @@ def _alpha_eq(q: float, kappa: float, at: float, ar: float) -> tuple[float, floa
 
 
 @njit(cache=True, inline="always", error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
-def _trail_residual(Bt: float, Ct: float, Dt: float, Et: float, Br: float, Dr: float, at: float, ar: float,
-                    cos_a: float) -> tuple[float, float]:
+def _trail_residual(
+    Bt: float, Ct: float, Dt: float, Et: float, Br: float, Dr: float, at: float, ar: float, cos_a: float
+) -> tuple[float, float]:
     """``(t, Mzr)``: the pneumatic trail [m] at slip angle ``at`` and the residual torque [N m] at
     ``ar`` [rad], each with one factor ``cos_a = cos(alpha)`` [-]; ``Dt`` [m] and ``Dr`` [N m] the
     peaks, ``Bt``, ``Ct``, ``Et``, ``Br`` the shape factors [-]."""
@@ -331,16 +345,18 @@ def _trail_residual(Bt: float, Ct: float, Dt: float, Et: float, Br: float, Dr: f
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
-def mf_eval(p: FloatArray, fz: float, kappa: float, alpha: float, gamma: float, vx: float, mu: float,
-            combined: int) -> tuple[float, float, float, float, float]:
+def mf_eval(
+    p: FloatArray, fz: float, kappa: float, alpha: float, gamma: float, vx: float, mu: float, combined: int
+) -> tuple[float, float, float, float, float]:
     """Fx, Fy, Mx, My, Mz [N, N m] of one tyre (W-axis system); see the module docstring."""
     fx, fy, mx, my, mz, _mask = mf_eval_flags(p, fz, kappa, alpha, gamma, vx, mu, combined)
     return fx, fy, mx, my, mz
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
-def mf_eval_flags(p: FloatArray, fz: float, kappa: float, alpha: float, gamma: float, vx: float, mu: float,
-                  combined: int) -> tuple[float, float, float, float, float, float]:
+def mf_eval_flags(
+    p: FloatArray, fz: float, kappa: float, alpha: float, gamma: float, vx: float, mu: float, combined: int
+) -> tuple[float, float, float, float, float, float]:
     """:func:`mf_eval` plus the bitmask (a float) of the inputs outside the validity ranges
     (:mod:`offhighway.tire.limits` bits; 0 on lift-off): ``(Fx, Fy, Mx, My, Mz, mask)``."""
     if fz <= 0.0:
@@ -356,7 +372,7 @@ def mf_eval_flags(p: FloatArray, fz: float, kappa: float, alpha: float, gamma: f
         mask += _B_FZ_MAX
         if limit:
             Fz = p[_FZMAX]
-    Fz_mz = Fz                       # the load of the trail and the residual torque
+    Fz_mz = Fz  # the load of the trail and the residual torque
     if Fz < p[_FZMIN]:
         mask += _B_FZ_MIN
         if limit:
@@ -431,7 +447,7 @@ def mf_eval_flags(p: FloatArray, fz: float, kappa: float, alpha: float, gamma: f
     if Ey > 1.0:
         Ey = 1.0
     u = Fz / (p[_PKY2] * Fz0 + EPS)
-    Kya = p[_PKY1] * Fz0 * (2.0 * u / (1.0 + u * u)) * (1.0 - p[_PKY3] * abs(gy)) * p[_LKY]   # sin(2 atan u)
+    Kya = p[_PKY1] * Fz0 * (2.0 * u / (1.0 + u * u)) * (1.0 - p[_PKY3] * abs(gy)) * p[_LKY]  # sin(2 atan u)
     CD = Cy * Dy
     By = Kya / (CD + (EPS if CD >= 0.0 else -EPS))
     SVy = Fz * ((p[_PVY1] + p[_PVY2] * dfz) * p[_LVY] + (p[_PVY3] + p[_PVY4] * dfz) * gy) * LMUY * fade
@@ -445,8 +461,12 @@ def mf_eval_flags(p: FloatArray, fz: float, kappa: float, alpha: float, gamma: f
     SHf = SHy + SVy / Kya_s
     at = alpha + SHt
     ar = alpha + SHf
-    Bt = ((p[_QBZ1] + p[_QBZ2] * dfz + p[_QBZ3] * dfz * dfz) * (1.0 + p[_QBZ4] * gz + p[_QBZ5] * abs(gz))
-          * p[_LKY] / LMUYs)
+    Bt = (
+        (p[_QBZ1] + p[_QBZ2] * dfz + p[_QBZ3] * dfz * dfz)
+        * (1.0 + p[_QBZ4] * gz + p[_QBZ5] * abs(gz))
+        * p[_LKY]
+        / LMUYs
+    )
     Ct = p[_QCZ1]
     Dt = Fz_mz * (p[_QDZ1] + p[_QDZ2] * dfz) * (1.0 + p[_QDZ3] * gz + p[_QDZ4] * gz * gz) * (R0 / Fz0) * p[_LTR]
     Et = p[_QEZ1] + p[_QEZ2] * dfz + p[_QEZ3] * dfz * dfz
@@ -479,7 +499,9 @@ def mf_eval_flags(p: FloatArray, fz: float, kappa: float, alpha: float, gamma: f
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
-def _finish(p: FloatArray, Fx: float, Fy: float, Mx: float, My: float, Mz: float, mask: float) -> tuple[float, float, float, float, float, float]:
+def _finish(
+    p: FloatArray, Fx: float, Fy: float, Mx: float, My: float, Mz: float, mask: float
+) -> tuple[float, float, float, float, float, float]:
     """The USE_MODE groups and the mirroring applied to raw outputs; returns them with ``mask``."""
     if p[_USE_FX] == 0.0:
         Fx = 0.0
@@ -516,13 +538,21 @@ def _kya6(p: FloatArray, Fz: float, dpi: float, g: float) -> float:
     """MF 6.x cornering stiffness Kya [N/rad] at load ``Fz`` [N], camber ``g`` [rad] (4.E25)."""
     Fz0 = p[_FZ0]
     u = Fz / ((p[_PKY2] + p[_PKY5] * g * g) * (1.0 + p[_PPY2] * dpi) * Fz0 + EPS)
-    kya: float = (p[_PKY1] * Fz0 * (1.0 + p[_PPY1] * dpi) * (1.0 - p[_PKY3] * abs(g))
-                  * math.sin(p[_PKY4] * math.atan(u)) * p[_LKY])
+    kya: float = (
+        p[_PKY1]
+        * Fz0
+        * (1.0 + p[_PPY1] * dpi)
+        * (1.0 - p[_PKY3] * abs(g))
+        * math.sin(p[_PKY4] * math.atan(u))
+        * p[_LKY]
+    )
     return kya
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
-def _fy0_6(p: FloatArray, Fz: float, dfz: float, dpi: float, alpha: float, g: float, LMUY: float, fade: float) -> tuple[float, float, float, float, float, float, float]:
+def _fy0_6(
+    p: FloatArray, Fz: float, dfz: float, dpi: float, alpha: float, g: float, LMUY: float, fade: float
+) -> tuple[float, float, float, float, float, float, float]:
     """MF 6.x pure lateral force at camber ``g``: (Fy0, Kya, By, Cy, muy, SHy, SVy) (4.E19-4.E30)."""
     Kya = _kya6(p, Fz, dpi, g)
     Kyg0 = Fz * (p[_PKY6] + p[_PKY7] * dfz) * (1.0 + p[_PPY5] * dpi) * p[_LKYC]
@@ -545,13 +575,25 @@ def _fy0_6(p: FloatArray, Fz: float, dfz: float, dpi: float, alpha: float, g: fl
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
-def _mf6_core(p: FloatArray, Fz: float, Fz_mz: float, kappa: float, alpha: float, gamma: float, vx: float, mu: float,
-              combined: int, fade: float, vsign: float, limit: bool) -> tuple[float, float, float, float, float]:
+def _mf6_core(
+    p: FloatArray,
+    Fz: float,
+    Fz_mz: float,
+    kappa: float,
+    alpha: float,
+    gamma: float,
+    vx: float,
+    mu: float,
+    combined: int,
+    fade: float,
+    vsign: float,
+    limit: bool,
+) -> tuple[float, float, float, float, float]:
     """MF 6.1/6.2 (Fx, Fy, Mx, My, Mz) of inputs already limited and mirrored (see
     :func:`offhighway.tire.mf6.forces` for the equations); the pressure is limited here."""
     dpi, pres = pressure_dpi(p, limit)
     Fz0 = p[_FZ0]
-    Fz0n = Fz0 / p[_LFZO]                    # FNOMIN, of Mx and My
+    Fz0n = Fz0 / p[_LFZO]  # FNOMIN, of Mx and My
     R0 = p[_R0]
     dfz = (Fz - Fz0) / Fz0
     g = gamma
@@ -591,11 +633,16 @@ def _mf6_core(p: FloatArray, Fz: float, Fz_mz: float, kappa: float, alpha: float
     SHf = SHy + SVy / Kya_s
     at = alpha + SHt
     ar = alpha + SHf
-    Bt = ((p[_QBZ1] + p[_QBZ2] * dfz + p[_QBZ3] * dfz * dfz) * (1.0 + p[_QBZ4] * g + p[_QBZ5] * abs(g))
-          * p[_LKY] / LMUYs)
+    Bt = (p[_QBZ1] + p[_QBZ2] * dfz + p[_QBZ3] * dfz * dfz) * (1.0 + p[_QBZ4] * g + p[_QBZ5] * abs(g)) * p[_LKY] / LMUYs
     Ct = p[_QCZ1]
-    Dt = (Fz_mz * (p[_QDZ1] + p[_QDZ2] * dfz) * (1.0 - p[_PPZ1] * dpi) * (1.0 + p[_QDZ3] * g + p[_QDZ4] * g2)
-          * (R0 / Fz0) * p[_LTR])
+    Dt = (
+        Fz_mz
+        * (p[_QDZ1] + p[_QDZ2] * dfz)
+        * (1.0 - p[_PPZ1] * dpi)
+        * (1.0 + p[_QDZ3] * g + p[_QDZ4] * g2)
+        * (R0 / Fz0)
+        * p[_LTR]
+    )
     Et = p[_QEZ1] + p[_QEZ2] * dfz + p[_QEZ3] * dfz * dfz
     t1 = p[_QEZ4] + p[_QEZ5] * g
     if t1 != 0.0:
@@ -603,15 +650,24 @@ def _mf6_core(p: FloatArray, Fz: float, Fz_mz: float, kappa: float, alpha: float
     if Et > 1.0:
         Et = 1.0
     Br = p[_QBZ9] * p[_LKY] / LMUYs + p[_QBZ10] * By * Cy
-    Dr = (Fz_mz * R0 * ((p[_QDZ6] + p[_QDZ7] * dfz) * p[_LRES]
-                        + ((p[_QDZ8] + p[_QDZ9] * dfz) * (1.0 + p[_PPZ2] * dpi)
-                           + (p[_QDZ10] + p[_QDZ11] * dfz) * abs(g)) * g * p[_LKZC])
-          * LMUY * fade)
+    Dr = (
+        Fz_mz
+        * R0
+        * (
+            (p[_QDZ6] + p[_QDZ7] * dfz) * p[_LRES]
+            + ((p[_QDZ8] + p[_QDZ9] * dfz) * (1.0 + p[_PPZ2] * dpi) + (p[_QDZ10] + p[_QDZ11] * dfz) * abs(g))
+            * g
+            * p[_LKZC]
+        )
+        * LMUY
+        * fade
+    )
     cos_a = math.cos(alpha)
 
     if combined != 0:
-        Fx, Fy, Gyk, _SVyk = _combined_fxy(p, Fz, dfz, kappa, alpha, Fx0, Fy0, muy, fade,
-                                           p[_RBX1] + p[_RBX3] * g2, p[_RBY1] + p[_RBY4] * g2, g)
+        Fx, Fy, Gyk, _SVyk = _combined_fxy(
+            p, Fz, dfz, kappa, alpha, Fx0, Fy0, muy, fade, p[_RBX1] + p[_RBX3] * g2, p[_RBY1] + p[_RBY4] * g2, g
+        )
         at_eq, ar_eq = _alpha_eq(Kx / Kya_s, kappa, at, ar)
         s = (p[_SSZ1] + p[_SSZ2] * (Fy / Fz0) + (p[_SSZ3] + p[_SSZ4] * dfz) * g) * R0 * p[_LS]
         t, Mzr = _trail_residual(Bt, Ct, Dt, Et, Br, Dr, at_eq, ar_eq, cos_a)
@@ -629,24 +685,51 @@ def _mf6_core(p: FloatArray, Fz: float, Fz_mz: float, kappa: float, alpha: float
     Mx = R0 * Fz * p[_LMX] * (p[_QSX1] * p[_LVMX] - p[_QSX2] * g * (1.0 + p[_PPMX1] * dpi) + p[_QSX3] * fyr)
     if p[_QSX4] != 0.0:
         t1 = p[_QSX6] * fzr
-        Mx += (R0 * Fz * p[_LMX] * p[_QSX4] * math.cos(p[_QSX5] * math.atan(t1 * t1))
-               * math.sin(p[_QSX7] * g + p[_QSX8] * math.atan(p[_QSX9] * fyr)))
+        Mx += (
+            R0
+            * Fz
+            * p[_LMX]
+            * p[_QSX4]
+            * math.cos(p[_QSX5] * math.atan(t1 * t1))
+            * math.sin(p[_QSX7] * g + p[_QSX8] * math.atan(p[_QSX9] * fyr))
+        )
     if p[_QSX10] != 0.0:
         Mx += R0 * Fz * p[_LMX] * p[_QSX10] * math.atan(p[_QSX11] * fzr) * g
     Mx += R0 * p[_LMX] * (Fy * (p[_QSX13] + p[_QSX14] * ag) - Fz * p[_QSX12] * g * ag)
     vr = vx / p[_V0]
     vr2 = vr * vr
-    scale = fzr if p[_QSY7] == 1.0 else fzr ** p[_QSY7]       # (Fz/FNOMIN)^QSY7 (p/NOMPRES)^QSY8
+    scale = fzr if p[_QSY7] == 1.0 else fzr ** p[_QSY7]  # (Fz/FNOMIN)^QSY7 (p/NOMPRES)^QSY8
     if p[_QSY8] != 0.0 and p[_NOMPRES] > 0.0:
         scale *= (pres / p[_NOMPRES]) ** p[_QSY8]
-    My = -vsign * R0 * Fz0n * p[_LMY] * (p[_QSY1] + p[_QSY2] * Fx / Fz0n + p[_QSY3] * abs(vr) + p[_QSY4] * vr2 * vr2
-                                         + (p[_QSY5] + p[_QSY6] * fzr) * g2) * scale
+    My = (
+        -vsign
+        * R0
+        * Fz0n
+        * p[_LMY]
+        * (
+            p[_QSY1]
+            + p[_QSY2] * Fx / Fz0n
+            + p[_QSY3] * abs(vr)
+            + p[_QSY4] * vr2 * vr2
+            + (p[_QSY5] + p[_QSY6] * fzr) * g2
+        )
+        * scale
+    )
     return Fx, Fy, Mx, My, Mz
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
-def mf_batch(p: FloatArray, fz: FloatArray, kappa: FloatArray, alpha: FloatArray, gamma: FloatArray, vx: FloatArray,
-             mu: FloatArray, combined: int, out: FloatArray) -> FloatArray:
+def mf_batch(
+    p: FloatArray,
+    fz: FloatArray,
+    kappa: FloatArray,
+    alpha: FloatArray,
+    gamma: FloatArray,
+    vx: FloatArray,
+    mu: FloatArray,
+    combined: int,
+    out: FloatArray,
+) -> FloatArray:
     """Evaluate one tyre ``p`` over 1-D input arrays (same length n) into ``out`` (n, 5)."""
     for i in range(fz.shape[0]):
         fx, fy, mx, my, mz = mf_eval(p, fz[i], kappa[i], alpha[i], gamma[i], vx[i], mu[i], combined)
@@ -659,8 +742,17 @@ def mf_batch(p: FloatArray, fz: FloatArray, kappa: FloatArray, alpha: FloatArray
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
-def mf_eval4(P: FloatArray, fz: FloatArray, kappa: FloatArray, alpha: FloatArray, gamma: FloatArray, vx: FloatArray,
-             mu: FloatArray, combined: int, out: FloatArray) -> FloatArray:
+def mf_eval4(
+    P: FloatArray,
+    fz: FloatArray,
+    kappa: FloatArray,
+    alpha: FloatArray,
+    gamma: FloatArray,
+    vx: FloatArray,
+    mu: FloatArray,
+    combined: int,
+    out: FloatArray,
+) -> FloatArray:
     """Four wheels: ``P`` (4, N_PARAMS) packed rows, inputs of length 4, ``out`` (4, 5)."""
     for i in range(4):
         fx, fy, mx, my, mz = mf_eval(P[i], fz[i], kappa[i], alpha[i], gamma[i], vx[i], mu[i], combined)
@@ -677,8 +769,13 @@ def _sigma6_x(p: FloatArray, Fz: float, dfz: float) -> float:
     """MF 6.x longitudinal relaxation length [m]: |Kxk / Cx| (LSGKP scaled), Cx the carcass's
     LONGITUDINAL_STIFFNESS with its load (PCFX1, PCFX2) and pressure (PCFX3) terms."""
     dpi, _pres = pressure_dpi(p, p[_LIMIT] != 0.0)
-    Kx = Fz * (p[_PKX1] + p[_PKX2] * dfz) * math.exp(p[_PKX3] * dfz) * (1.0 + p[_PPX1] * dpi + p[_PPX2] * dpi * dpi) \
+    Kx = (
+        Fz
+        * (p[_PKX1] + p[_PKX2] * dfz)
+        * math.exp(p[_PKX3] * dfz)
+        * (1.0 + p[_PPX1] * dpi + p[_PPX2] * dpi * dpi)
         * p[_LKX]
+    )
     Cx = p[_LONGITUDINAL_STIFFNESS] * (1.0 + p[_PCFX1] * dfz + p[_PCFX2] * dfz * dfz) * (1.0 + p[_PCFX3] * dpi)
     sk: float = abs(Kx / (Cx if Cx != 0.0 else EPS)) * p[_LSGKP]
     return sk
@@ -713,8 +810,14 @@ def _relaxation_lengths6(p: FloatArray, fz: float, gamma: float) -> tuple[float,
         sa = _sigma6_y(p, Fz, dfz, gamma)
     else:
         u = Fz / (p[_PTY2] * Fz0 + EPS)
-        sa = (p[_PTY1] * (2.0 * u / (1.0 + u * u)) * (1.0 - p[_PKY3] * abs(gamma))     # sin(2 atan u)
-              * R0 * p[_LFZO] * p[_LSGAL])
+        sa = (
+            p[_PTY1]
+            * (2.0 * u / (1.0 + u * u))
+            * (1.0 - p[_PKY3] * abs(gamma))  # sin(2 atan u)
+            * R0
+            * p[_LFZO]
+            * p[_LSGAL]
+        )
     if sk < SIGMA_MIN:
         sk = SIGMA_MIN
     if sa < SIGMA_MIN:
@@ -737,8 +840,14 @@ def relaxation_lengths(p: FloatArray, fz: float, gamma: float) -> tuple[float, f
     if p[_PTX3] != 0.0:
         sk *= math.exp(-p[_PTX3] * dfz)
     u = Fz / (p[_PTY2] * Fz0 + EPS)
-    sa = (p[_PTY1] * (2.0 * u / (1.0 + u * u)) * (1.0 - p[_PKY3] * abs(gamma * p[_LGAY]))     # sin(2 atan u)
-          * R0 * p[_LFZO] * p[_LSGAL])
+    sa = (
+        p[_PTY1]
+        * (2.0 * u / (1.0 + u * u))
+        * (1.0 - p[_PKY3] * abs(gamma * p[_LGAY]))  # sin(2 atan u)
+        * R0
+        * p[_LFZO]
+        * p[_LSGAL]
+    )
     if sk < SIGMA_MIN:
         sk = SIGMA_MIN
     if sa < SIGMA_MIN:
@@ -747,8 +856,9 @@ def relaxation_lengths(p: FloatArray, fz: float, gamma: float) -> tuple[float, f
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
-def relaxation_rhs(p: FloatArray, kappa_p: float, alpha_p: float, vx: float, vsx: float, vcy: float, fz: float,
-                   gamma: float) -> tuple[float, float]:
+def relaxation_rhs(
+    p: FloatArray, kappa_p: float, alpha_p: float, vx: float, vsx: float, vcy: float, fz: float, gamma: float
+) -> tuple[float, float]:
     """d/dt of the transient slip states (kappa', alpha') [1/s].
 
     ``sigma_k dkappa'/dt + |Vx| kappa' = -Vsx`` and
@@ -765,8 +875,9 @@ def relaxation_rhs(p: FloatArray, kappa_p: float, alpha_p: float, vx: float, vsx
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
-def relaxation_rhs_rates(p: FloatArray, kappa_p: float, alpha_p: float, vx: float, vsx: float, vcy: float, fz: float,
-                         gamma: float) -> tuple[float, float, float, float]:
+def relaxation_rhs_rates(
+    p: FloatArray, kappa_p: float, alpha_p: float, vx: float, vsx: float, vcy: float, fz: float, gamma: float
+) -> tuple[float, float, float, float]:
     """:func:`relaxation_rhs` plus the decay rates ``|Vx|/sigma_kappa``, ``|Vx|/sigma_alpha`` [1/s]
     (minus the diagonal of the states' Jacobian, for semi-implicit integrators)."""
     sk, sa = relaxation_lengths(p, fz, gamma)
@@ -777,7 +888,9 @@ def relaxation_rhs_rates(p: FloatArray, kappa_p: float, alpha_p: float, vx: floa
 # compiled with numba's plain options (Python's error model, strict IEEE arithmetic), not the fast ones
 # of the kernels above
 @njit(cache=True, error_model="python", fastmath=False)
-def deflection_rhs_rates(p: FloatArray, u: float, v: float, vx: float, vsx: float, vcy: float, fz: float, gamma: float) -> tuple[float, float, float, float, float, float, float, float]:
+def deflection_rhs_rates(
+    p: FloatArray, u: float, v: float, vx: float, vsx: float, vcy: float, fz: float, gamma: float
+) -> tuple[float, float, float, float, float, float, float, float]:
     """The contact patch's carcass deflections as the transient states: ``u`` [m] longitudinal,
     ``v`` [m] lateral, ``du/dt = -Vsx - |Vx| u / sigma_kappa``, ``dv/dt = Vcy - |Vx| v /
     sigma_alpha``; the transient slips are ``kappa' = u / sigma_kappa``, ``alpha' = v /
@@ -793,8 +906,12 @@ def deflection_rhs_rates(p: FloatArray, u: float, v: float, vx: float, vsx: floa
 
 
 #: deprecated kernel names -> the names to use (the kernels evaluate MF 5.2 and 6.x alike)
-_DEPRECATED = {"mf52_eval": "mf_eval", "mf52_eval_flags": "mf_eval_flags", "mf52_eval4": "mf_eval4",
-               "mf52_batch": "mf_batch"}
+_DEPRECATED = {
+    "mf52_eval": "mf_eval",
+    "mf52_eval_flags": "mf_eval_flags",
+    "mf52_eval4": "mf_eval4",
+    "mf52_batch": "mf_batch",
+}
 
 
 def __getattr__(name: str) -> object:
@@ -804,4 +921,3 @@ def __getattr__(name: str) -> object:
         raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
     warnings.warn(f"offhighway.tire.kernel.{name} is deprecated: use {new}", DeprecationWarning, stacklevel=2)
     return globals()[new]
-

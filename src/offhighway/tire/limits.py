@@ -22,6 +22,7 @@ Each evaluation also reports which inputs were outside their range as a bitmask 
 where the raw fit was extrapolated).  :func:`counts` turns a history of masks into the per-input
 counts that the vehicle models put into their results' ``meta["tire_limits"]``.
 """
+
 from __future__ import annotations
 
 from collections.abc import Mapping
@@ -41,8 +42,13 @@ LIM_ALPHA = 8
 #: bit of the mask: gamma outside [CAMMIN, CAMMAX] (fitted side)
 LIM_GAMMA = 16
 #: name -> bit, in the order results list them
-BITS: dict[str, int] = {"fz_max": LIM_FZ_MAX, "fz_min": LIM_FZ_MIN, "kappa": LIM_KAPPA, "alpha": LIM_ALPHA,
-                        "gamma": LIM_GAMMA}
+BITS: dict[str, int] = {
+    "fz_max": LIM_FZ_MAX,
+    "fz_min": LIM_FZ_MIN,
+    "kappa": LIM_KAPPA,
+    "alpha": LIM_ALPHA,
+    "gamma": LIM_GAMMA,
+}
 
 
 def counts(masks: ArrayLike) -> dict[str, int]:

@@ -29,6 +29,7 @@ inputs are first limited to the file's validity ranges (:mod:`offhighway.tire.li
 61 or 62) to :func:`offhighway.tire.mf6.forces`.  The parts both versions share live in
 :mod:`offhighway.tire.mf_common`.
 """
+
 from __future__ import annotations
 
 from collections.abc import Callable
@@ -40,10 +41,22 @@ from . import mf6
 from ._types import Coefficients, FloatArray
 from .mf_common import EPS, combined_fxy, finish, limited_inputs, low_speed_factors, magic_formula, trail_residual
 
-def forces(c: Coefficients, fz: ArrayLike, kappa: ArrayLike, alpha: ArrayLike, gamma: ArrayLike,
-           vx: ArrayLike | None = None, mu: ArrayLike = 1.0, combined: bool = True, mirror: bool = False,
-           use_fx: bool = True, use_fy: bool = True, limit: bool = True, pressure: ArrayLike | None = None
-           ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+
+def forces(
+    c: Coefficients,
+    fz: ArrayLike,
+    kappa: ArrayLike,
+    alpha: ArrayLike,
+    gamma: ArrayLike,
+    vx: ArrayLike | None = None,
+    mu: ArrayLike = 1.0,
+    combined: bool = True,
+    mirror: bool = False,
+    use_fx: bool = True,
+    use_fy: bool = True,
+    limit: bool = True,
+    pressure: ArrayLike | None = None,
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
     """Steady-state (Fx, Fy, Mx, My, Mz) of coefficient mapping ``c`` (name -> SI float).
 
     An MF 6.x mapping (``c["MFVER"]`` 61 or 62) is evaluated by :func:`offhighway.tire.mf6.forces`
@@ -56,12 +69,26 @@ def forces(c: Coefficients, fz: ArrayLike, kappa: ArrayLike, alpha: ArrayLike, g
     :mod:`offhighway.tire.limits`).
     """
     if c.get("MFVER", 0.0):
-        return mf6.forces(c, fz, kappa, alpha, gamma, vx=vx, mu=mu, combined=combined, mirror=mirror,
-                          use_fx=use_fx, use_fy=use_fy, limit=limit, pressure=pressure)
+        return mf6.forces(
+            c,
+            fz,
+            kappa,
+            alpha,
+            gamma,
+            vx=vx,
+            mu=mu,
+            combined=combined,
+            mirror=mirror,
+            use_fx=use_fx,
+            use_fy=use_fy,
+            limit=limit,
+            pressure=pressure,
+        )
     g: Callable[[str], float] = lambda n: c[n]  # noqa: E731  (short accessor)
     V0 = g("LONGVL")
     fz_in, kappa, alpha, gamma, mu, vx_arr = np.broadcast_arrays(
-        *(np.asarray(v, dtype=float) for v in (fz, kappa, alpha, gamma, mu, V0 if vx is None else vx)))
+        *(np.asarray(v, dtype=float) for v in (fz, kappa, alpha, gamma, mu, V0 if vx is None else vx))
+    )
     loaded, Fz, Fz_mz, kappa, alpha, gamma = limited_inputs(c, fz_in, kappa, alpha, gamma, mirror, limit)
     R0 = g("UNLOADED_RADIUS")
     fade, vsign = low_speed_factors(vx_arr, g("VXLOW"))
@@ -76,10 +103,11 @@ def forces(c: Coefficients, fz: ArrayLike, kappa: ArrayLike, alpha: ArrayLike, g
     SHx = (g("PHX1") + g("PHX2") * dfz) * g("LHX") * fade
     kx = kappa + SHx
     Cx = g("PCX1") * g("LCX")
-    mux = (g("PDX1") + g("PDX2") * dfz) * (1.0 - g("PDX3") * gx ** 2) * LMUX
+    mux = (g("PDX1") + g("PDX2") * dfz) * (1.0 - g("PDX3") * gx**2) * LMUX
     Dx = mux * Fz
-    Ex = np.minimum((g("PEX1") + g("PEX2") * dfz + g("PEX3") * dfz ** 2) * (1.0 - g("PEX4") * np.sign(kx)) * g("LEX"),
-                    1.0)
+    Ex = np.minimum(
+        (g("PEX1") + g("PEX2") * dfz + g("PEX3") * dfz**2) * (1.0 - g("PEX4") * np.sign(kx)) * g("LEX"), 1.0
+    )
     Kx = Fz * (g("PKX1") + g("PKX2") * dfz) * np.exp(g("PKX3") * dfz) * g("LKX")
     Bx = Kx / (Cx * Dx + np.where(Cx * Dx >= 0, EPS, -EPS))
     SVx = Fz * (g("PVX1") + g("PVX2") * dfz) * g("LVX") * LMUX * fade
@@ -90,11 +118,16 @@ def forces(c: Coefficients, fz: ArrayLike, kappa: ArrayLike, alpha: ArrayLike, g
     SHy = ((g("PHY1") + g("PHY2") * dfz) * g("LHY") + g("PHY3") * gy) * fade
     ay = alpha + SHy
     Cy = g("PCY1") * g("LCY")
-    muy = (g("PDY1") + g("PDY2") * dfz) * (1.0 - g("PDY3") * gy ** 2) * LMUY
+    muy = (g("PDY1") + g("PDY2") * dfz) * (1.0 - g("PDY3") * gy**2) * LMUY
     Dy = muy * Fz
     Ey = np.minimum((g("PEY1") + g("PEY2") * dfz) * (1.0 - (g("PEY3") + g("PEY4") * gy) * np.sign(ay)) * g("LEY"), 1.0)
-    Kya = (g("PKY1") * Fz0 * np.sin(2.0 * np.arctan(Fz / (g("PKY2") * Fz0 + EPS)))
-           * (1.0 - g("PKY3") * np.abs(gy)) * g("LKY"))
+    Kya = (
+        g("PKY1")
+        * Fz0
+        * np.sin(2.0 * np.arctan(Fz / (g("PKY2") * Fz0 + EPS)))
+        * (1.0 - g("PKY3") * np.abs(gy))
+        * g("LKY")
+    )
     By = Kya / (Cy * Dy + np.where(Cy * Dy >= 0, EPS, -EPS))
     SVy = Fz * ((g("PVY1") + g("PVY2") * dfz) * g("LVY") + (g("PVY3") + g("PVY4") * dfz) * gy) * LMUY * fade
     Fy0 = magic_formula(By, Cy, Dy, Ey, ay) + SVy
@@ -106,21 +139,28 @@ def forces(c: Coefficients, fz: ArrayLike, kappa: ArrayLike, alpha: ArrayLike, g
     SHf = SHy + SVy / Kya_s
     at = alpha + SHt
     ar = alpha + SHf
-    Bt = (g("QBZ1") + g("QBZ2") * dfz + g("QBZ3") * dfz ** 2) * (1.0 + g("QBZ4") * gz + g("QBZ5") * np.abs(gz)) \
-        * g("LKY") / LMUYs
+    Bt = (
+        (g("QBZ1") + g("QBZ2") * dfz + g("QBZ3") * dfz**2)
+        * (1.0 + g("QBZ4") * gz + g("QBZ5") * np.abs(gz))
+        * g("LKY")
+        / LMUYs
+    )
     Ct = g("QCZ1")
-    Dt = Fz_mz * (g("QDZ1") + g("QDZ2") * dfz) * (1.0 + g("QDZ3") * gz + g("QDZ4") * gz ** 2) * (R0 / Fz0) * g("LTR")
-    Et = np.minimum((g("QEZ1") + g("QEZ2") * dfz + g("QEZ3") * dfz ** 2)
-                    * (1.0 + (g("QEZ4") + g("QEZ5") * gz) * (2.0 / np.pi) * np.arctan(Bt * Ct * at)), 1.0)
+    Dt = Fz_mz * (g("QDZ1") + g("QDZ2") * dfz) * (1.0 + g("QDZ3") * gz + g("QDZ4") * gz**2) * (R0 / Fz0) * g("LTR")
+    Et = np.minimum(
+        (g("QEZ1") + g("QEZ2") * dfz + g("QEZ3") * dfz**2)
+        * (1.0 + (g("QEZ4") + g("QEZ5") * gz) * (2.0 / np.pi) * np.arctan(Bt * Ct * at)),
+        1.0,
+    )
     Br = g("QBZ9") * g("LKY") / LMUYs + g("QBZ10") * By * Cy
     Dr = Fz_mz * ((g("QDZ6") + g("QDZ7") * dfz) * g("LRES") + (g("QDZ8") + g("QDZ9") * dfz) * gz) * R0 * LMUY * fade
     cos_a = np.cos(alpha)
 
     if combined:
         Fx, Fy, _Gyk, SVyk = combined_fxy(c, Fz, dfz, kappa, alpha, Fx0, Fy0, muy, fade, g("RBX1"), g("RBY1"), gy)
-        r2 = (Kx / Kya_s) ** 2 * kappa ** 2
-        at_eq = np.sqrt(at ** 2 + r2) * np.sign(at)
-        ar_eq = np.sqrt(ar ** 2 + r2) * np.sign(ar)
+        r2 = (Kx / Kya_s) ** 2 * kappa**2
+        at_eq = np.sqrt(at**2 + r2) * np.sign(at)
+        ar_eq = np.sqrt(ar**2 + r2) * np.sign(ar)
         s = (g("SSZ1") + g("SSZ2") * (Fy / Fz0) + (g("SSZ3") + g("SSZ4") * dfz) * gz) * R0 * g("LS")
         t, Mzr = trail_residual(Bt, Ct, Dt, Et, Br, Dr, at_eq, ar_eq, cos_a)
         Mz = -t * (Fy - SVyk) + Mzr + s * Fx
@@ -131,7 +171,7 @@ def forces(c: Coefficients, fz: ArrayLike, kappa: ArrayLike, alpha: ArrayLike, g
 
     Mx = R0 * Fz * (g("QSX1") * g("LVMX") - g("QSX2") * gamma + g("QSX3") * Fy / Fz0) * g("LMX")
     vr = vx_arr / V0
-    My = -vsign * R0 * Fz * (g("QSY1") + g("QSY2") * Fx / Fz0 + g("QSY3") * np.abs(vr) + g("QSY4") * vr ** 4) * g("LMY")
+    My = -vsign * R0 * Fz * (g("QSY1") + g("QSY2") * Fx / Fz0 + g("QSY3") * np.abs(vr) + g("QSY4") * vr**4) * g("LMY")
 
     return finish(Fx, Fy, Mx, My, Mz, loaded, use_fx, use_fy, mirror)
 
@@ -143,19 +183,25 @@ def slip_stiffnesses(c: Coefficients, fz: ArrayLike, gamma: ArrayLike = 0.0) -> 
     dfz = (Fz - Fz0) / Fz0
     Kx = Fz * (c["PKX1"] + c["PKX2"] * dfz) * np.exp(c["PKX3"] * dfz) * c["LKX"]
     gy = np.asarray(gamma, dtype=float) * c["LGAY"]
-    Kya = (c["PKY1"] * Fz0 * np.sin(2.0 * np.arctan(Fz / (c["PKY2"] * Fz0 + EPS)))
-           * (1.0 - c["PKY3"] * np.abs(gy)) * c["LKY"])
+    Kya = (
+        c["PKY1"]
+        * Fz0
+        * np.sin(2.0 * np.arctan(Fz / (c["PKY2"] * Fz0 + EPS)))
+        * (1.0 - c["PKY3"] * np.abs(gy))
+        * c["LKY"]
+    )
     return Kx, Kya
 
 
-def peak_factors(c: Coefficients, fz: ArrayLike, gamma: ArrayLike = 0.0, mu: ArrayLike = 1.0
-                 ) -> tuple[FloatArray, FloatArray]:
+def peak_factors(
+    c: Coefficients, fz: ArrayLike, gamma: ArrayLike = 0.0, mu: ArrayLike = 1.0
+) -> tuple[FloatArray, FloatArray]:
     """(Dx, Dy) [N]: the peak factors of the pure-slip curves (without vertical shifts)."""
     Fz = np.maximum(np.asarray(fz, dtype=float), 0.0)
     Fz0 = c["FNOMIN"] * c["LFZO"]
     dfz = (Fz - Fz0) / Fz0
     gx = np.asarray(gamma, dtype=float) * c["LGAX"]
     gy = np.asarray(gamma, dtype=float) * c["LGAY"]
-    Dx = (c["PDX1"] + c["PDX2"] * dfz) * (1.0 - c["PDX3"] * gx ** 2) * c["LMUX"] * mu * Fz
-    Dy = (c["PDY1"] + c["PDY2"] * dfz) * (1.0 - c["PDY3"] * gy ** 2) * c["LMUY"] * mu * Fz
+    Dx = (c["PDX1"] + c["PDX2"] * dfz) * (1.0 - c["PDX3"] * gx**2) * c["LMUX"] * mu * Fz
+    Dy = (c["PDY1"] + c["PDY2"] * dfz) * (1.0 - c["PDY3"] * gy**2) * c["LMUY"] * mu * Fz
     return Dx, Dy

@@ -7,6 +7,7 @@ Axes, signs and units as in :mod:`offhighway.tire.mf52` (TYDEX/ISO W-axis; ``kap
 ``alpha``/``gamma`` [rad], loads and forces [N], moments [N m]).  ``c`` is a coefficient mapping,
 name -> SI float (:attr:`offhighway.tire.Tire.params`).
 """
+
 from __future__ import annotations
 
 import math
@@ -42,9 +43,20 @@ def _weight(B: FloatArray, C: float, E: FloatArray, x: FloatArray | float) -> Fl
     return np.cos(np.clip(arg, -G_ARG_MAX, G_ARG_MAX))
 
 
-def combined_fxy(c: Coefficients, Fz: FloatArray, dfz: FloatArray, kappa: FloatArray, alpha: FloatArray,
-                 Fx0: FloatArray, Fy0: FloatArray, muy: FloatArray, fade: FloatArray, rbx1: FloatArray | float,
-                 rby1: FloatArray | float, gvy: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+def combined_fxy(
+    c: Coefficients,
+    Fz: FloatArray,
+    dfz: FloatArray,
+    kappa: FloatArray,
+    alpha: FloatArray,
+    Fx0: FloatArray,
+    Fy0: FloatArray,
+    muy: FloatArray,
+    fade: FloatArray,
+    rbx1: FloatArray | float,
+    rby1: FloatArray | float,
+    gvy: FloatArray,
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
     """Combined-slip forces from the pure-slip ones: ``(Fx, Fy, Gyk, SVyk)`` [N, N, -, N].
 
     ``c`` the coefficient mapping, ``Fx0``, ``Fy0`` [N] the pure-slip forces at load ``Fz`` [N]
@@ -69,8 +81,17 @@ def combined_fxy(c: Coefficients, Fz: FloatArray, dfz: FloatArray, kappa: FloatA
     return Fx, Gyk * Fy0 + SVyk, Gyk, SVyk
 
 
-def trail_residual(Bt: FloatArray, Ct: float, Dt: FloatArray, Et: FloatArray, Br: FloatArray, Dr: FloatArray,
-                   at: FloatArray, ar: FloatArray, cos_a: FloatArray) -> tuple[FloatArray, FloatArray]:
+def trail_residual(
+    Bt: FloatArray,
+    Ct: float,
+    Dt: FloatArray,
+    Et: FloatArray,
+    Br: FloatArray,
+    Dr: FloatArray,
+    at: FloatArray,
+    ar: FloatArray,
+    cos_a: FloatArray,
+) -> tuple[FloatArray, FloatArray]:
     """``(t, Mzr)``: the pneumatic trail [m] at slip angle ``at`` and the residual torque [N m] at
     ``ar`` [rad], each with one factor ``cos_a = cos(alpha)``."""
     t = Dt * np.cos(Ct * np.arctan(Bt * at - Et * (Bt * at - np.arctan(Bt * at)))) * cos_a
@@ -81,12 +102,21 @@ def ranges(c: Coefficients) -> tuple[float, float, float, float, float, float, f
     """The validity ranges of coefficient mapping ``c`` as floats, -inf/+inf where not given:
     ``(FZMIN, FZMAX, KPUMIN, KPUMAX, ALPMIN, ALPMAX, CAMMIN, CAMMAX)`` (SI)."""
     lo, hi = -math.inf, math.inf
-    return (c.get("FZMIN", lo), c.get("FZMAX", hi), c.get("KPUMIN", lo), c.get("KPUMAX", hi),
-            c.get("ALPMIN", lo), c.get("ALPMAX", hi), c.get("CAMMIN", lo), c.get("CAMMAX", hi))
+    return (
+        c.get("FZMIN", lo),
+        c.get("FZMAX", hi),
+        c.get("KPUMIN", lo),
+        c.get("KPUMAX", hi),
+        c.get("ALPMIN", lo),
+        c.get("ALPMAX", hi),
+        c.get("CAMMIN", lo),
+        c.get("CAMMAX", hi),
+    )
 
 
-def limit_flags(c: Coefficients, fz: ArrayLike, kappa: ArrayLike, alpha: ArrayLike, gamma: ArrayLike,
-                mirror: bool = False) -> NDArray[np.int64]:
+def limit_flags(
+    c: Coefficients, fz: ArrayLike, kappa: ArrayLike, alpha: ArrayLike, gamma: ArrayLike, mirror: bool = False
+) -> NDArray[np.int64]:
     """Bitmask (int array of the broadcast shape) of the inputs outside the validity ranges of
     ``c``: the :mod:`offhighway.tire.limits` bits; 0 where ``fz <= 0``.  ``alpha``, ``gamma`` are
     those of the mounted tyre (``mirror``: compared with the fitted side's ranges negated)."""
@@ -104,9 +134,9 @@ def limit_flags(c: Coefficients, fz: ArrayLike, kappa: ArrayLike, alpha: ArrayLi
     return np.where(loaded, m, 0)
 
 
-def limited_inputs(c: Coefficients, fz: FloatArray, kappa: FloatArray, alpha: FloatArray, gamma: FloatArray,
-                   mirror: bool, limit: bool
-                   ) -> tuple[NDArray[np.bool_], FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+def limited_inputs(
+    c: Coefficients, fz: FloatArray, kappa: FloatArray, alpha: FloatArray, gamma: FloatArray, mirror: bool, limit: bool
+) -> tuple[NDArray[np.bool_], FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
     """The broadcast inputs as the equations see them: ``(loaded, Fz, Fz_mz, kappa, alpha, gamma)``.
 
     ``loaded`` where ``fz > 0``; ``Fz`` [N] the load (0 when lifted); ``Fz_mz`` [N] the load of the
@@ -128,9 +158,17 @@ def limited_inputs(c: Coefficients, fz: FloatArray, kappa: FloatArray, alpha: Fl
     return loaded, Fz, Fz_mz, kappa, alpha, gamma
 
 
-def finish(Fx: FloatArray, Fy: FloatArray, Mx: FloatArray, My: FloatArray, Mz: FloatArray, loaded: NDArray[np.bool_],
-           use_fx: bool, use_fy: bool, mirror: bool
-           ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+def finish(
+    Fx: FloatArray,
+    Fy: FloatArray,
+    Mx: FloatArray,
+    My: FloatArray,
+    Mz: FloatArray,
+    loaded: NDArray[np.bool_],
+    use_fx: bool,
+    use_fy: bool,
+    mirror: bool,
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
     """The raw outputs zeroed where not ``loaded`` and for the groups switched off (``use_fx``: Fx,
     My; ``use_fy``: Fy, Mx, Mz), then Fy, Mx, Mz negated for the ``mirror`` tyre."""
     zx = loaded & bool(use_fx)

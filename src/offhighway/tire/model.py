@@ -1,4 +1,5 @@
 """The :class:`Tire`: one .tir file's Magic Formula 5.2 or 6.1/6.2, vertical, relaxation and contact models."""
+
 from __future__ import annotations
 
 import copy
@@ -14,8 +15,18 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..errors import InvalidValueError, MissingFieldError
 from . import mf6, mf52, mf_common
-from .coefficients import (COEFFICIENTS, INDEX, MF6_DEFAULTS, MF6_ONLY, MF52_ONLY, MF6_SETTINGS, N_PARAMS, PRESSURE_COEFFICIENTS,
-                           RANGES, SETTINGS)
+from .coefficients import (
+    COEFFICIENTS,
+    INDEX,
+    MF6_DEFAULTS,
+    MF6_ONLY,
+    MF52_ONLY,
+    MF6_SETTINGS,
+    N_PARAMS,
+    PRESSURE_COEFFICIENTS,
+    RANGES,
+    SETTINGS,
+)
 from ._types import FloatArray
 from .contact import Contact, RoadSurface, enveloping_contact, point_contact
 from .limits import BITS
@@ -46,7 +57,7 @@ class _Params(dict[str, float]):
     ``tire.params["LKY"] = 1.1`` takes effect at the next call."""
 
     def _changed(self) -> None:
-        packed = self.__dict__.get("_packed")      # absent while unpickling fills the items
+        packed = self.__dict__.get("_packed")  # absent while unpickling fills the items
         if packed:
             packed.clear()
 
@@ -65,8 +76,7 @@ class _Params(dict[str, float]):
 
     # mypy checks an __ior__ override against dict's __or__, whose stub returns a widened dict where
     # __ior__ returns Self: every dict subclass that overrides __ior__ trips that check
-    def __ior__(self, other: SupportsKeysAndGetItem[str, float] | Iterable[tuple[str, float]]  # type: ignore[misc,override]
-                ) -> Self:
+    def __ior__(self, other: SupportsKeysAndGetItem[str, float] | Iterable[tuple[str, float]]) -> Self:  # type: ignore[misc,override]
         self._changed()
         return super().__ior__(other)
 
@@ -172,8 +182,9 @@ class Tire:
             section = "VERTICAL" if name == "FNOMIN" else "DIMENSION"
             v = tir.get_si(name)
             if v is None:
-                raise MissingFieldError(tir.path, f"[{section}] {name}", None,
-                                        "required parameter missing from the tyre property file")
+                raise MissingFieldError(
+                    tir.path, f"[{section}] {name}", None, "required parameter missing from the tyre property file"
+                )
             if not (math.isfinite(v) and v > 0):
                 raise InvalidValueError(tir.path, f"line {tir.line_of(name)}: {name}", v, "must be > 0")
             self.params[name] = float(v)
@@ -184,19 +195,29 @@ class Tire:
                 self.params[name] = float(v)
         for name in ("LONGVL", "VXLOW"):
             if not self.params[name] > 0:
-                raise InvalidValueError(tir.path, f"line {tir.line_of(name)}: {name}", self.params[name],
-                                        "must be > 0 m/s")
+                raise InvalidValueError(
+                    tir.path, f"line {tir.line_of(name)}: {name}", self.params[name], "must be > 0 m/s"
+                )
         if self.params["LFZO"] <= 0:
             raise InvalidValueError(tir.path, f"line {tir.line_of('LFZO')}: LFZO", self.params["LFZO"], "must be > 0")
         # USE_MODE
         um = tir.get("USE_MODE", 4.0)
         um_max = 20 if self.mf_version == 52 else 1000
-        if (not isinstance(um, float) or not math.isfinite(um) or um != int(um)
-                or abs(int(um)) % 10 > 4 or abs(int(um)) >= um_max):
-            raise InvalidValueError(tir.path, f"line {tir.line_of('USE_MODE')}: USE_MODE", um,
-                                    "MF 5.2 USE_MODE is 0..4 (Fz only, Fx/My, Fy/Mx/Mz, uncombined, combined), "
-                                    "+10 with relaxation, negative for mirrored characteristics (MF 6.x: up to "
-                                    "three digits, the last one 0..4)")
+        if (
+            not isinstance(um, float)
+            or not math.isfinite(um)
+            or um != int(um)
+            or abs(int(um)) % 10 > 4
+            or abs(int(um)) >= um_max
+        ):
+            raise InvalidValueError(
+                tir.path,
+                f"line {tir.line_of('USE_MODE')}: USE_MODE",
+                um,
+                "MF 5.2 USE_MODE is 0..4 (Fz only, Fx/My, Fy/Mx/Mz, uncombined, combined), "
+                "+10 with relaxation, negative for mirrored characteristics (MF 6.x: up to "
+                "three digits, the last one 0..4)",
+            )
         self.use_mode = int(um)
         side = str(tir.get("TYRESIDE", "LEFT")).strip().upper()
         self.tyreside = side if side in ("LEFT", "RIGHT") else "UNKNOWN"
@@ -238,9 +259,13 @@ class Tire:
         if "NOMPRES" not in self.given:
             used = [n for n in PRESSURE_COEFFICIENTS if self.params.get(n, 0.0) != 0.0]
             if used:
-                raise MissingFieldError(tir.path, "[OPERATING_CONDITIONS] NOMPRES", None,
-                                        f"the nominal inflation pressure is required: the file gives pressure "
-                                        f"coefficients ({tir.where(used[0])} = {tir.get(used[0])!r})")
+                raise MissingFieldError(
+                    tir.path,
+                    "[OPERATING_CONDITIONS] NOMPRES",
+                    None,
+                    f"the nominal inflation pressure is required: the file gives pressure "
+                    f"coefficients ({tir.where(used[0])} = {tir.get(used[0])!r})",
+                )
 
     def _default_pressure(self) -> float | None:
         """INFLPRES, else NOMPRES [Pa]; None for MF 5.2 (no pressure) or a 6.x file giving neither."""
@@ -251,21 +276,31 @@ class Tire:
     def _checked_pressure(self, pressure: Any) -> float:
         """``pressure`` [Pa] as a float: finite, > 0, and a tyre whose file has pressure terms."""
         if self.mf_version == 52:
-            raise InvalidValueError(self.path, "pressure", pressure,
-                                    "an MF 5.2 (PAC2002) tyre has no inflation-pressure dependence; MF 6.1/6.2 "
-                                    "files (FITTYP 61/62) have")
+            raise InvalidValueError(
+                self.path,
+                "pressure",
+                pressure,
+                "an MF 5.2 (PAC2002) tyre has no inflation-pressure dependence; MF 6.1/6.2 files (FITTYP 61/62) have",
+            )
         v = _scalar(pressure)
         if v is None or not v > 0.0:
-            raise InvalidValueError(self.path, "pressure", pressure, "the inflation pressure must be a finite number > 0 Pa")
+            raise InvalidValueError(
+                self.path, "pressure", pressure, "the inflation pressure must be a finite number > 0 Pa"
+            )
         if "NOMPRES" not in self.params:
-            raise InvalidValueError(self.path, "pressure", pressure,
-                                    "the file gives no NOMPRES ([OPERATING_CONDITIONS]): its fit has no pressure "
-                                    "dependence to evaluate")
+            raise InvalidValueError(
+                self.path,
+                "pressure",
+                pressure,
+                "the file gives no NOMPRES ([OPERATING_CONDITIONS]): its fit has no pressure dependence to evaluate",
+            )
         return v
 
     # ------------------------------------------------------------ construction
     @classmethod
-    def from_tir(cls, path: str | os.PathLike[str], contact: str | None = None, pressure: float | None = None) -> "Tire":
+    def from_tir(
+        cls, path: str | os.PathLike[str], contact: str | None = None, pressure: float | None = None
+    ) -> "Tire":
         """Read ``path``; ``contact`` overrides the contact model (``"point"``/``"enveloping"``);
         ``pressure`` [Pa] the MF 6.x inflation pressure (None: the file's INFLPRES)."""
         return cls(read_tir(path), contact=contact, pressure=pressure)
@@ -286,6 +321,7 @@ class Tire:
         :class:`~offhighway.errors.InvalidValueError` naming ``source`` and the coefficient."""
         from .coefficients import VALIDITY
         from .validity import why_limited
+
         if not values:
             return self
         params = dict(self.params)
@@ -297,8 +333,9 @@ class Tire:
                 raise InvalidValueError(source, name, value, "expected a finite number")
             lo, hi, unit = VALIDITY.get(name, (-math.inf, math.inf, ""))
             if not lo <= v <= hi:
-                raise InvalidValueError(source, name, value,
-                                        f"outside the plausible range {lo:g} .. {hi:g} {unit}: {why_limited(name)}")
+                raise InvalidValueError(
+                    source, name, value, f"outside the plausible range {lo:g} .. {hi:g} {unit}: {why_limited(name)}"
+                )
             params[name] = v
         t = copy.copy(self)
         t.params = params
@@ -306,8 +343,12 @@ class Tire:
         try:
             check_model(t)
         except InvalidValueError as exc:
-            raise InvalidValueError(source, ", ".join(values), _brief_values(values),
-                                    f"with it the tyre is not valid: {exc.field}: {exc.reason}") from None
+            raise InvalidValueError(
+                source,
+                ", ".join(values),
+                _brief_values(values),
+                f"with it the tyre is not valid: {exc.field}: {exc.reason}",
+            ) from None
         return t
 
     @property
@@ -394,8 +435,9 @@ class Tire:
         """Validity ranges of the fit (SI: kappa [-], alpha/gamma [rad], Fz [N]); None when not given."""
         return {k: self.params.get(k) for k in RANGES}
 
-    def limited(self, fz: ArrayLike, kappa: ArrayLike, alpha: ArrayLike, gamma: ArrayLike = 0.0,
-                side: str | None = None) -> dict[str, NDArray[np.bool_]]:
+    def limited(
+        self, fz: ArrayLike, kappa: ArrayLike, alpha: ArrayLike, gamma: ArrayLike = 0.0, side: str | None = None
+    ) -> dict[str, NDArray[np.bool_]]:
         """Which inputs lie outside the validity ranges (those :meth:`steady_state` limits when
         :attr:`limit_inputs`): ``{"fz_max", "fz_min", "kappa", "alpha", "gamma"} -> bool array``
         of the broadcast shape; ``fz`` [N] (<= 0: lift-off, nothing limited), ``kappa`` [-],
@@ -414,9 +456,18 @@ class Tire:
         return flip != (self.use_mode < 0)
 
     # ------------------------------------------------------------ steady state
-    def steady_state(self, fz: ArrayLike, kappa: ArrayLike, alpha: ArrayLike, gamma: ArrayLike = 0.0,
-                     vx: ArrayLike | None = None, mode: str | None = None, mu: ArrayLike = 1.0,
-                     side: str | None = None, limit_inputs: bool | None = None) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+    def steady_state(
+        self,
+        fz: ArrayLike,
+        kappa: ArrayLike,
+        alpha: ArrayLike,
+        gamma: ArrayLike = 0.0,
+        vx: ArrayLike | None = None,
+        mode: str | None = None,
+        mu: ArrayLike = 1.0,
+        side: str | None = None,
+        limit_inputs: bool | None = None,
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
         """Steady-state (Fx, Fy, Mx, My, Mz) [N, N, N m, N m, N m], W-axis system.
 
         ``fz`` [N] vertical load (<= 0: lift-off, all zero); ``kappa`` [-]
@@ -453,12 +504,26 @@ class Tire:
             p = cache.get(key)
             if p is None:
                 p = cache[key] = self._pack(mirror, limit)
-            from .kernel import mf_eval      # the compiled kernel (numba) loads on first use
+            from .kernel import mf_eval  # the compiled kernel (numba) loads on first use
+
             r = mf_eval(p, f, k, a, g, v, m, 1 if combined else 0)
             return np.array(r[0]), np.array(r[1]), np.array(r[2]), np.array(r[3]), np.array(r[4])
         um = abs(self.use_mode) % 10
-        return mf52.forces(c, fz, kappa, alpha, gamma, vx=vx, mu=mu, combined=combined, mirror=mirror,
-                           use_fx=um in (1, 3, 4), use_fy=um in (2, 3, 4), limit=limit, pressure=self._pressure)
+        return mf52.forces(
+            c,
+            fz,
+            kappa,
+            alpha,
+            gamma,
+            vx=vx,
+            mu=mu,
+            combined=combined,
+            mirror=mirror,
+            use_fx=um in (1, 3, 4),
+            use_fy=um in (2, 3, 4),
+            limit=limit,
+            pressure=self._pressure,
+        )
 
     def slip_stiffness(self, fz: ArrayLike, gamma: ArrayLike = 0.0) -> tuple[FloatArray, FloatArray]:
         """(Kx [N], Kya [N/rad]) at load ``fz`` [N]: dFx0/dkappa and dFy0/dalpha at zero slip
@@ -476,7 +541,9 @@ class Tire:
         return mf52.peak_factors(self.params, fz, gamma, mu)
 
     @staticmethod
-    def steady_slips(vx: ArrayLike, vsx: ArrayLike, vcy: ArrayLike, vxlow: float = 1.0) -> tuple[FloatArray, FloatArray]:
+    def steady_slips(
+        vx: ArrayLike, vsx: ArrayLike, vcy: ArrayLike, vxlow: float = 1.0
+    ) -> tuple[FloatArray, FloatArray]:
         """Steady-state slips from velocities: ``kappa = -vsx/max(|vx|, vxlow)``,
         ``alpha = atan(vcy/max(|vx|, vxlow))`` (the floor keeps them finite at standstill)."""
         d = np.maximum(np.abs(np.asarray(vx, dtype=float)), vxlow)
@@ -489,6 +556,7 @@ class Tire:
         LATERAL_STIFFNESS, :func:`offhighway.tire.mf6.relaxation_lengths`), floored at
         :data:`offhighway.tire.kernel.SIGMA_MIN` (a file without them, or no load)."""
         from .kernel import SIGMA_MIN
+
         c = self.params
         if self.mf_version != 52:
             sk, sa = mf6.relaxation_lengths(c, fz, gamma, self._pressure, self.limit_inputs)
@@ -498,12 +566,25 @@ class Tire:
         dfz = (Fz - Fz0) / Fz0
         R0 = c["UNLOADED_RADIUS"]
         sk = Fz * (c["PTX1"] + c["PTX2"] * dfz) * np.exp(-c["PTX3"] * dfz) * (R0 / Fz0) * c["LSGKP"]
-        sa = (c["PTY1"] * np.sin(2.0 * np.arctan(Fz / (c["PTY2"] * Fz0 + mf_common.EPS)))
-              * (1.0 - c["PKY3"] * np.abs(np.asarray(gamma, dtype=float) * c["LGAY"])) * R0 * c["LFZO"] * c["LSGAL"])
+        sa = (
+            c["PTY1"]
+            * np.sin(2.0 * np.arctan(Fz / (c["PTY2"] * Fz0 + mf_common.EPS)))
+            * (1.0 - c["PKY3"] * np.abs(np.asarray(gamma, dtype=float) * c["LGAY"]))
+            * R0
+            * c["LFZO"]
+            * c["LSGAL"]
+        )
         return np.maximum(sk, SIGMA_MIN), np.maximum(sa, SIGMA_MIN)
 
-    def relaxation_rhs(self, state: tuple[ArrayLike, ArrayLike] | FloatArray, vx: ArrayLike, vsx: ArrayLike, vcy: ArrayLike, fz: ArrayLike,
-                       gamma: ArrayLike = 0.0) -> FloatArray:
+    def relaxation_rhs(
+        self,
+        state: tuple[ArrayLike, ArrayLike] | FloatArray,
+        vx: ArrayLike,
+        vsx: ArrayLike,
+        vcy: ArrayLike,
+        fz: ArrayLike,
+        gamma: ArrayLike = 0.0,
+    ) -> FloatArray:
         """d/dt of the slip states ``state = (kappa', alpha')`` [1/s, rad/s].
 
         ``sigma_k dkappa'/dt + |vx| kappa' = -vsx``;
@@ -546,8 +627,14 @@ class Tire:
         return c["UNLOADED_RADIUS"] - rho0 * (c["DREFF"] * np.arctan(c["BREFF"] * rd) + c["FREFF"] * rd)
 
     # ------------------------------------------------------------ contact
-    def contact(self, road: RoadSurface, center: ArrayLike, spin_axis: ArrayLike, model: str | None = None,
-                deflection_hint: float | None = None) -> Contact:
+    def contact(
+        self,
+        road: RoadSurface,
+        center: ArrayLike,
+        spin_axis: ArrayLike,
+        model: str | None = None,
+        deflection_hint: float | None = None,
+    ) -> Contact:
         """Contact with ``road`` of the wheel at ``center`` [m] with unit ``spin_axis`` (inertial
         frame); ``model`` overrides :attr:`contact_model`.  See :mod:`offhighway.tire.contact`."""
         model = model or self.contact_model
@@ -556,10 +643,19 @@ class Tire:
             return point_contact(road, center, spin_axis, r0)
         if model == "enveloping":
             c = self.params
-            return enveloping_contact(road, center, spin_axis, r0, shift=c["ELLIPS_SHIFT"],
-                                      length=c["ELLIPS_LENGTH"], height=c["ELLIPS_HEIGHT"],
-                                      order=c["ELLIPS_ORDER"], q_a1=c.get("Q_A1"), q_a2=c.get("Q_A2"),
-                                      deflection_hint=deflection_hint)
+            return enveloping_contact(
+                road,
+                center,
+                spin_axis,
+                r0,
+                shift=c["ELLIPS_SHIFT"],
+                length=c["ELLIPS_LENGTH"],
+                height=c["ELLIPS_HEIGHT"],
+                order=c["ELLIPS_ORDER"],
+                q_a1=c.get("Q_A1"),
+                q_a2=c.get("Q_A2"),
+                deflection_hint=deflection_hint,
+            )
         raise InvalidValueError("<argument>", "contact model", model, f"one of {CONTACT_MODELS}")
 
     # ------------------------------------------------------------ compiled kernel
@@ -584,7 +680,7 @@ class Tire:
         p[INDEX["USE_FY"]] = 1.0 if um in (2, 3, 4) else 0.0
         p[INDEX["MIRROR"]] = 1.0 if mirror else 0.0
         p[INDEX["LIMIT"]] = 1.0 if limit else 0.0
-        for lo, hi in _RANGE_PAIRS:               # a range the file does not give is no limit
+        for lo, hi in _RANGE_PAIRS:  # a range the file does not give is no limit
             p[INDEX[lo]] = c.get(lo, -math.inf)
             p[INDEX[hi]] = c.get(hi, math.inf)
         # MF 6.x: version, pressure (limited in the kernel), its range; 0 / +-inf for MF 5.2
@@ -602,31 +698,63 @@ class Tire:
         for group, name, _d, _doc in COEFFICIENTS:
             groups.setdefault(group, {})[name] = self.params[name]
         return {
-            "file": self.path, "format": self.format, "mf_version": self.mf_version, "use_mode": self.use_mode,
-            "tyreside": self.tyreside, "pressure": self._pressure,
+            "file": self.path,
+            "format": self.format,
+            "mf_version": self.mf_version,
+            "use_mode": self.use_mode,
+            "tyreside": self.tyreside,
+            "pressure": self._pressure,
             "contact_model": self.contact_model,
-            "dimension": {k: self.params.get(k) for k in ("UNLOADED_RADIUS", "WIDTH", "ASPECT_RATIO",
-                                                           "RIM_RADIUS", "RIM_WIDTH")},
-            "vertical": {"FNOMIN": self.fnomin, "VERTICAL_STIFFNESS": self.vertical_stiffness,
-                         "VERTICAL_DAMPING": self.vertical_damping,
-                         "DEFLECTION_LOAD_CURVE": self.vertical.curve is not None,
-                         "BOTTOMING_CURVE": self.vertical.bottoming is not None,
-                         **{k: self.params[k] for k in ("BREFF", "DREFF", "FREFF")}},
+            "dimension": {
+                k: self.params.get(k) for k in ("UNLOADED_RADIUS", "WIDTH", "ASPECT_RATIO", "RIM_RADIUS", "RIM_WIDTH")
+            },
+            "vertical": {
+                "FNOMIN": self.fnomin,
+                "VERTICAL_STIFFNESS": self.vertical_stiffness,
+                "VERTICAL_DAMPING": self.vertical_damping,
+                "DEFLECTION_LOAD_CURVE": self.vertical.curve is not None,
+                "BOTTOMING_CURVE": self.vertical.bottoming is not None,
+                **{k: self.params[k] for k in ("BREFF", "DREFF", "FREFF")},
+            },
             "model": {k: self.params[k] for k in ("LONGVL", "VXLOW")},
             "ranges": self.ranges(),
             "coefficients": groups,
-            "defaulted": sorted(n for _g, n, _d, _doc in COEFFICIENTS
-                                if n not in self.given and n not in (MF6_ONLY if self.mf_version == 52 else MF52_ONLY)),
+            "defaulted": sorted(
+                n
+                for _g, n, _d, _doc in COEFFICIENTS
+                if n not in self.given and n not in (MF6_ONLY if self.mf_version == 52 else MF52_ONLY)
+            ),
             "vendor_sections": sorted(s for s in self.tir.sections if s not in _KNOWN_SECTIONS),
         }
 
 
-_KNOWN_SECTIONS = {"MDI_HEADER", "UNITS", "MODEL", "DIMENSION", "SHAPE", "VERTICAL", "LONG_SLIP_RANGE",
-                   "SLIP_ANGLE_RANGE", "INCLINATION_ANGLE_RANGE", "VERTICAL_FORCE_RANGE", "SCALING_COEFFICIENTS",
-                   "LONGITUDINAL_COEFFICIENTS", "OVERTURNING_COEFFICIENTS", "LATERAL_COEFFICIENTS",
-                   "ROLLING_COEFFICIENTS", "ALIGNING_COEFFICIENTS", "DEFLECTION_LOAD_CURVE", "BOTTOMING_CURVE",
-                   "CONTACT_COEFFICIENTS", "INERTIA", "STRUCTURAL", "TURNSLIP_COEFFICIENTS",
-                   "OPERATING_CONDITIONS", "INFLATION_PRESSURE_RANGE", "CONTACT_PATCH"}
+_KNOWN_SECTIONS = {
+    "MDI_HEADER",
+    "UNITS",
+    "MODEL",
+    "DIMENSION",
+    "SHAPE",
+    "VERTICAL",
+    "LONG_SLIP_RANGE",
+    "SLIP_ANGLE_RANGE",
+    "INCLINATION_ANGLE_RANGE",
+    "VERTICAL_FORCE_RANGE",
+    "SCALING_COEFFICIENTS",
+    "LONGITUDINAL_COEFFICIENTS",
+    "OVERTURNING_COEFFICIENTS",
+    "LATERAL_COEFFICIENTS",
+    "ROLLING_COEFFICIENTS",
+    "ALIGNING_COEFFICIENTS",
+    "DEFLECTION_LOAD_CURVE",
+    "BOTTOMING_CURVE",
+    "CONTACT_COEFFICIENTS",
+    "INERTIA",
+    "STRUCTURAL",
+    "TURNSLIP_COEFFICIENTS",
+    "OPERATING_CONDITIONS",
+    "INFLATION_PRESSURE_RANGE",
+    "CONTACT_PATCH",
+}
 
 
 @lru_cache(maxsize=64)
@@ -638,8 +766,8 @@ def load_tire(path: str | os.PathLike[str]) -> Tire:
     """:meth:`Tire.from_tir` cached by resolved path (the same object for the same file)."""
     try:
         resolved = str(Path(path).resolve())
-    except (OSError, ValueError, RuntimeError):    # e.g. a NUL byte in the path
-        return Tire.from_tir(path)                 # uncached: the reader names the bad path
+    except (OSError, ValueError, RuntimeError):  # e.g. a NUL byte in the path
+        return Tire.from_tir(path)  # uncached: the reader names the bad path
     return _load_cached(resolved)
 
 

@@ -21,6 +21,7 @@ skipped); a file that is not valid UTF-8 is read as latin-1: Windows tools write
 such as ``°`` or ``µ`` that way, names and numbers are ASCII in either encoding, and every
 byte maps to one character, so the line numbers stay right.
 """
+
 from __future__ import annotations
 
 import math
@@ -42,21 +43,76 @@ _QUOTE_MAX = 80
 
 #: file unit names -> factor to SI, per [UNITS] key
 UNIT_NAMES: dict[str, dict[str, float]] = {
-    "LENGTH": {"meter": 1.0, "m": 1.0, "millimeter": 1e-3, "mm": 1e-3, "centimeter": 1e-2, "cm": 1e-2,
-               "kilometer": 1e3, "km": 1e3, "inch": 0.0254, "in": 0.0254, "foot": 0.3048, "ft": 0.3048,
-               "mile": 1609.344},
-    "FORCE": {"newton": 1.0, "n": 1.0, "kilonewton": 1e3, "kn": 1e3, "pound_force": 4.4482216152605,
-              "lbf": 4.4482216152605, "kilogram_force": 9.80665, "kgf": 9.80665, "dyne": 1e-5,
-              "ounce_force": 0.27801385095378},
-    "ANGLE": {"radians": 1.0, "radian": 1.0, "rad": 1.0, "degrees": math.pi / 180, "degree": math.pi / 180,
-              "deg": math.pi / 180},
-    "MASS": {"kg": 1.0, "kilogram": 1.0, "gram": 1e-3, "g": 1e-3, "pound_mass": 0.45359237, "lbm": 0.45359237,
-             "slug": 14.593902937, "tonne": 1e3, "ton": 1e3},
-    "TIME": {"second": 1.0, "s": 1.0, "sec": 1.0, "millisecond": 1e-3, "ms": 1e-3, "minute": 60.0, "min": 60.0,
-             "hour": 3600.0, "h": 3600.0},
+    "LENGTH": {
+        "meter": 1.0,
+        "m": 1.0,
+        "millimeter": 1e-3,
+        "mm": 1e-3,
+        "centimeter": 1e-2,
+        "cm": 1e-2,
+        "kilometer": 1e3,
+        "km": 1e3,
+        "inch": 0.0254,
+        "in": 0.0254,
+        "foot": 0.3048,
+        "ft": 0.3048,
+        "mile": 1609.344,
+    },
+    "FORCE": {
+        "newton": 1.0,
+        "n": 1.0,
+        "kilonewton": 1e3,
+        "kn": 1e3,
+        "pound_force": 4.4482216152605,
+        "lbf": 4.4482216152605,
+        "kilogram_force": 9.80665,
+        "kgf": 9.80665,
+        "dyne": 1e-5,
+        "ounce_force": 0.27801385095378,
+    },
+    "ANGLE": {
+        "radians": 1.0,
+        "radian": 1.0,
+        "rad": 1.0,
+        "degrees": math.pi / 180,
+        "degree": math.pi / 180,
+        "deg": math.pi / 180,
+    },
+    "MASS": {
+        "kg": 1.0,
+        "kilogram": 1.0,
+        "gram": 1e-3,
+        "g": 1e-3,
+        "pound_mass": 0.45359237,
+        "lbm": 0.45359237,
+        "slug": 14.593902937,
+        "tonne": 1e3,
+        "ton": 1e3,
+    },
+    "TIME": {
+        "second": 1.0,
+        "s": 1.0,
+        "sec": 1.0,
+        "millisecond": 1e-3,
+        "ms": 1e-3,
+        "minute": 60.0,
+        "min": 60.0,
+        "hour": 3600.0,
+        "h": 3600.0,
+    },
     # MF 6.x inflation pressure; a file without it states pressures in FORCE/LENGTH^2 (pascal in SI)
-    "PRESSURE": {"pascal": 1.0, "pa": 1.0, "kilopascal": 1e3, "kpa": 1e3, "megapascal": 1e6, "mpa": 1e6,
-                 "bar": 1e5, "psi": 6894.757293168, "n/m2": 1.0, "n/m^2": 1.0},
+    "PRESSURE": {
+        "pascal": 1.0,
+        "pa": 1.0,
+        "kilopascal": 1e3,
+        "kpa": 1e3,
+        "megapascal": 1e6,
+        "mpa": 1e6,
+        "bar": 1e5,
+        "psi": 6894.757293168,
+        "n/m2": 1.0,
+        "n/m^2": 1.0,
+    },
 }
 #: [UNITS] keys with no default of 1 when absent: derived from the others (PRESSURE: FORCE/LENGTH^2)
 _DERIVED_UNITS = {"PRESSURE": {"FORCE": 1, "LENGTH": -2}}
@@ -65,25 +121,43 @@ _DERIVED_UNITS = {"PRESSURE": {"FORCE": 1, "LENGTH": -2}}
 #: [UNITS] base quantities (LENGTH, FORCE, ANGLE, MASS, TIME).
 PARAMETER_UNITS: dict[str, dict[str, int]] = {
     # [MODEL]
-    "LONGVL": {"LENGTH": 1, "TIME": -1}, "VXLOW": {"LENGTH": 1, "TIME": -1},
+    "LONGVL": {"LENGTH": 1, "TIME": -1},
+    "VXLOW": {"LENGTH": 1, "TIME": -1},
     # [DIMENSION]
-    "UNLOADED_RADIUS": {"LENGTH": 1}, "WIDTH": {"LENGTH": 1}, "RIM_RADIUS": {"LENGTH": 1},
+    "UNLOADED_RADIUS": {"LENGTH": 1},
+    "WIDTH": {"LENGTH": 1},
+    "RIM_RADIUS": {"LENGTH": 1},
     "RIM_WIDTH": {"LENGTH": 1},
     # [VERTICAL]
-    "VERTICAL_STIFFNESS": {"FORCE": 1, "LENGTH": -1}, "VERTICAL_DAMPING": {"FORCE": 1, "TIME": 1, "LENGTH": -1},
-    "FNOMIN": {"FORCE": 1}, "BOTTOM_OFFST": {"LENGTH": 1}, "BOTTOM_STIFF": {"FORCE": 1, "LENGTH": -1},
-    "Q_RE0": {}, "Q_V1": {}, "Q_V2": {},
+    "VERTICAL_STIFFNESS": {"FORCE": 1, "LENGTH": -1},
+    "VERTICAL_DAMPING": {"FORCE": 1, "TIME": 1, "LENGTH": -1},
+    "FNOMIN": {"FORCE": 1},
+    "BOTTOM_OFFST": {"LENGTH": 1},
+    "BOTTOM_STIFF": {"FORCE": 1, "LENGTH": -1},
+    "Q_RE0": {},
+    "Q_V1": {},
+    "Q_V2": {},
     # ranges
-    "FZMIN": {"FORCE": 1}, "FZMAX": {"FORCE": 1},
-    "ALPMIN": {"ANGLE": 1}, "ALPMAX": {"ANGLE": 1}, "CAMMIN": {"ANGLE": 1}, "CAMMAX": {"ANGLE": 1},
+    "FZMIN": {"FORCE": 1},
+    "FZMAX": {"FORCE": 1},
+    "ALPMIN": {"ANGLE": 1},
+    "ALPMAX": {"ANGLE": 1},
+    "CAMMIN": {"ANGLE": 1},
+    "CAMMAX": {"ANGLE": 1},
     # [INERTIA] / belt
-    "MASS": {"MASS": 1}, "MBELT": {"MASS": 1},
-    "IXX": {"MASS": 1, "LENGTH": 2}, "IYY": {"MASS": 1, "LENGTH": 2},
+    "MASS": {"MASS": 1},
+    "MBELT": {"MASS": 1},
+    "IXX": {"MASS": 1, "LENGTH": 2},
+    "IYY": {"MASS": 1, "LENGTH": 2},
     # MF-Swift style contact (lengths); ELLIPS_* and Q_A* are relative to R0 (dimensionless)
     "ELLIPS_MAX_STEP": {"LENGTH": 1},
     # MF 6.x [OPERATING_CONDITIONS], [INFLATION_PRESSURE_RANGE], [STRUCTURAL]
-    "INFLPRES": {"PRESSURE": 1}, "NOMPRES": {"PRESSURE": 1}, "PRESMIN": {"PRESSURE": 1}, "PRESMAX": {"PRESSURE": 1},
-    "LONGITUDINAL_STIFFNESS": {"FORCE": 1, "LENGTH": -1}, "LATERAL_STIFFNESS": {"FORCE": 1, "LENGTH": -1},
+    "INFLPRES": {"PRESSURE": 1},
+    "NOMPRES": {"PRESSURE": 1},
+    "PRESMIN": {"PRESSURE": 1},
+    "PRESMAX": {"PRESSURE": 1},
+    "LONGITUDINAL_STIFFNESS": {"FORCE": 1, "LENGTH": -1},
+    "LATERAL_STIFFNESS": {"FORCE": 1, "LENGTH": -1},
 }
 
 #: column dimensions of the known tables
@@ -161,8 +235,9 @@ class TirFile:
         hit = self.find(name)
         if hit is None:
             if required:
-                raise MissingFieldError(self.path, name.upper(), None,
-                                        "required parameter missing from the tyre property file")
+                raise MissingFieldError(
+                    self.path, name.upper(), None, "required parameter missing from the tyre property file"
+                )
             return default
         sec, value = hit
         if isinstance(value, bool) or not isinstance(value, (int, float)):
@@ -172,8 +247,12 @@ class TirFile:
         factor = self.unit_factor(name)
         si = float(value) * factor
         if not math.isfinite(si):
-            raise InvalidValueError(self.path, self.where(name), value,
-                                    f"overflows to {si} after the [UNITS] conversion to SI (factor {factor:g})")
+            raise InvalidValueError(
+                self.path,
+                self.where(name),
+                value,
+                f"overflows to {si} after the [UNITS] conversion to SI (factor {factor:g})",
+            )
         return si
 
     def line_of(self, name: str) -> int | None:
@@ -199,10 +278,11 @@ class TirFile:
             where = f"line {line}: [{tab.section}]" if line else f"[{tab.section}] row {r_i + 1}"
             if len(row) < len(factors):
                 raise FileFormatError(self.path, where, row, f"expected {len(factors)} columns")
-            si = [v * f for v, f in zip(row, factors)] + row[len(factors):]
+            si = [v * f for v, f in zip(row, factors)] + row[len(factors) :]
             if not all(math.isfinite(v) for v in si):
-                raise InvalidValueError(self.path, where, row,
-                                        "not finite after the [UNITS] conversion to SI (a value overflows)")
+                raise InvalidValueError(
+                    self.path, where, row, "not finite after the [UNITS] conversion to SI (a value overflows)"
+                )
             out.append(si)
         return out
 
@@ -248,8 +328,9 @@ def _number(text: str, path: str, where: str) -> float | None:
         return None
     v = float(text.replace("d", "e").replace("D", "e"))
     if not math.isfinite(v):
-        raise InvalidValueError(path, where, _quote(text),
-                                "number too large for a double (it would be inf); every value must be finite")
+        raise InvalidValueError(
+            path, where, _quote(text), "number too large for a double (it would be inf); every value must be finite"
+        )
     return v
 
 
@@ -279,8 +360,9 @@ def _read_bytes(p: str) -> bytes:
 def _decode(p: str, data: bytes) -> str:
     """Text of the file's bytes: UTF-8 (a BOM skipped), else latin-1; binary data raises."""
     if data[:2] in (b"\xff\xfe", b"\xfe\xff"):
-        raise FileFormatError(p, "line 1", "UTF-16 byte-order mark",
-                              "UTF-16 text is not read: save the file as ASCII or UTF-8")
+        raise FileFormatError(
+            p, "line 1", "UTF-16 byte-order mark", "UTF-16 text is not read: save the file as ASCII or UTF-8"
+        )
     nul = data.find(b"\x00")
     if nul >= 0:
         line = data.count(b"\n", 0, nul) + 1
@@ -331,10 +413,13 @@ def _parse(p: str, text: str) -> TirFile:
             if name in params:
                 if params[name] != value:
                     first = tir.lines[(section, name)]
-                    raise FileFormatError(p, f"line {lineno}: {name}", value,
-                                          f"given twice in [{section}] with different values "
-                                          f"(line {first}: {params[name]!r})")
-                continue                        # the same value again: harmless, keep the first line
+                    raise FileFormatError(
+                        p,
+                        f"line {lineno}: {name}",
+                        value,
+                        f"given twice in [{section}] with different values (line {first}: {params[name]!r})",
+                    )
+                continue  # the same value again: harmless, keep the first line
             params[name] = value
             tir.lines[(section, name)] = lineno
             continue
@@ -354,17 +439,25 @@ def _parse(p: str, text: str) -> TirFile:
         for f in line.split():
             v = _number(f, p, f"line {lineno}")
             if v is None:
-                raise FileFormatError(p, f"line {lineno}", _quote(line),
-                                      f"in [{section}]: expected 'NAME = value' or a row of numbers")
+                raise FileFormatError(
+                    p, f"line {lineno}", _quote(line), f"in [{section}]: expected 'NAME = value' or a row of numbers"
+                )
             row.append(v)
         tab = tir.tables.setdefault(section, TirTable(section, None, [], lineno))
         if tab.columns is not None and len(row) != len(tab.columns):
-            raise FileFormatError(p, f"line {lineno}", _quote(line),
-                                  f"table row has {len(row)} columns, the header {{{' '.join(tab.columns)}}} "
-                                  f"names {len(tab.columns)}")
+            raise FileFormatError(
+                p,
+                f"line {lineno}",
+                _quote(line),
+                f"table row has {len(row)} columns, the header {{{' '.join(tab.columns)}}} names {len(tab.columns)}",
+            )
         if tab.rows and len(row) != len(tab.rows[0]):
-            raise FileFormatError(p, f"line {lineno}", _quote(line),
-                                  f"table row has {len(row)} columns, earlier rows have {len(tab.rows[0])}")
+            raise FileFormatError(
+                p,
+                f"line {lineno}",
+                _quote(line),
+                f"table row has {len(row)} columns, earlier rows have {len(tab.rows[0])}",
+            )
         tab.rows.append(row)
         tab.row_lines.append(lineno)
     _read_units(tir)
@@ -379,16 +472,17 @@ def read_tir_cached(path: str | os.PathLike[str]) -> TirFile:
     """:func:`read_tir`, kept per file path and content (a digest of its bytes: an edited file is
     read again); the same object is returned for the same content, treat it as read-only."""
     import hashlib
+
     try:
         p = str(Path(path).resolve())
     except (OSError, ValueError, RuntimeError):
-        return read_tir(path)              # let the reader name the unreadable path
+        return read_tir(path)  # let the reader name the unreadable path
     data = _read_bytes(p)
     key = (p, hashlib.blake2b(data, digest_size=20).digest())
     hit = _READ_CACHE.pop(key, None)
     if hit is None:
         hit = _parse(p, _decode(p, data))
-    _READ_CACHE[key] = hit                 # most recently used last
+    _READ_CACHE[key] = hit  # most recently used last
     while len(_READ_CACHE) > _READ_KEPT:
         _READ_CACHE.pop(next(iter(_READ_CACHE)))
     return hit
@@ -407,16 +501,25 @@ def _read_units(tir: TirFile) -> None:
         key = str(value).strip().lower()
         if key not in table:
             line = tir.lines.get(("UNITS", base), "?")
-            raise UnitError(tir.path, f"line {line}: [UNITS] {base}", value,
-                            f"unknown unit; known: {', '.join(sorted(table))}")
+            raise UnitError(
+                tir.path, f"line {line}: [UNITS] {base}", value, f"unknown unit; known: {', '.join(sorted(table))}"
+            )
         tir.units[base] = table[key]
 
 
 #: PROPERTY_FILE_FORMAT values evaluated by the Magic Formula 5.2 model (upper-case, '-'/' ' -> '_')
 MF52_FORMATS = ("PAC2002", "MF_52", "MF_5.2", "MF52", "MF_05", "MF_5", "MF_50", "MF_5.0", "MF_TYRE_5.2", "MF_TYRE_5")
 #: PROPERTY_FILE_FORMAT values of MF 6.1 and 6.2 files -> the version they name
-MF6_FORMATS: dict[str, int] = {"MF_61": 61, "MF_6.1": 61, "MF61": 61, "MF_TYRE_6.1": 61,
-                               "MF_62": 62, "MF_6.2": 62, "MF62": 62, "MF_TYRE_6.2": 62}
+MF6_FORMATS: dict[str, int] = {
+    "MF_61": 61,
+    "MF_6.1": 61,
+    "MF61": 61,
+    "MF_TYRE_6.1": 61,
+    "MF_62": 62,
+    "MF_6.2": 62,
+    "MF62": 62,
+    "MF_TYRE_6.2": 62,
+}
 #: PROPERTY_FILE_FORMAT values that name no version (MF-Tyre and ADAMS user-subroutine files): FITTYP decides
 GENERIC_FORMATS = ("MF_TYRE", "MFTYRE", "USER", "MF_SWIFT", "MF_SWIFT_6")
 #: FITTYP values of MF-Tyre 5.x fits (5: MF-Tyre 5.0, 6: MF-Tyre 5.1/5.2 = PAC2002, 51/52: 5.1/5.2 spelt out)
@@ -450,7 +553,7 @@ def check_mf_format(tir: TirFile) -> tuple[str, int]:
     fmt = str(fmt_raw).strip().upper().replace("-", "_").replace(" ", "_")
     where = _field(tir, "PROPERTY_FILE_FORMAT")
     if not tir.has("PROPERTY_FILE_FORMAT"):
-        fmt_version: int | None = None if tir.has("FITTYP") else 52    # FITTYP decides, else PAC2002
+        fmt_version: int | None = None if tir.has("FITTYP") else 52  # FITTYP decides, else PAC2002
     elif fmt in MF52_FORMATS:
         fmt_version = 52
     elif fmt in MF6_FORMATS:
@@ -459,9 +562,12 @@ def check_mf_format(tir: TirFile) -> tuple[str, int]:
         fmt_version = None
     else:
         known = ", ".join(MF52_FORMATS + tuple(MF6_FORMATS) + GENERIC_FORMATS)
-        raise FileFormatError(tir.path, where, fmt_raw,
-                              f"unsupported tyre model; this reader evaluates Magic Formula 5.x (PAC2002) and "
-                              f"6.1/6.2 ({known})")
+        raise FileFormatError(
+            tir.path,
+            where,
+            fmt_raw,
+            f"unsupported tyre model; this reader evaluates Magic Formula 5.x (PAC2002) and 6.1/6.2 ({known})",
+        )
     fittyp = tir.get("FITTYP")
     fit_version: int | None = None
     if fittyp is not None:
@@ -470,28 +576,44 @@ def check_mf_format(tir: TirFile) -> tuple[str, int]:
             raise FileFormatError(tir.path, fwhere, fittyp, "FITTYP must be an integer")
         ft = int(fittyp)
         if ft not in FITTYPS:
-            raise FileFormatError(tir.path, fwhere, fittyp,
-                                  f"unknown FITTYP {ft}: MF 5.x / PAC2002 fits have FITTYP {MF52_FITTYPS}, "
-                                  f"MF 6.1 and 6.2 fits {MF6_FITTYPS}")
+            raise FileFormatError(
+                tir.path,
+                fwhere,
+                fittyp,
+                f"unknown FITTYP {ft}: MF 5.x / PAC2002 fits have FITTYP {MF52_FITTYPS}, "
+                f"MF 6.1 and 6.2 fits {MF6_FITTYPS}",
+            )
         fit_version = 52 if ft in MF52_FITTYPS else ft
     if fmt_version is not None and fit_version is not None and fmt_version != fit_version:
-        raise FileFormatError(tir.path, _field(tir, "FITTYP"), fittyp,
-                              f"FITTYP says MF {fit_version / 10:.1f} but PROPERTY_FILE_FORMAT {fmt_raw!r} "
-                              f"({where}) says MF {fmt_version / 10:.1f}")
+        raise FileFormatError(
+            tir.path,
+            _field(tir, "FITTYP"),
+            fittyp,
+            f"FITTYP says MF {fit_version / 10:.1f} but PROPERTY_FILE_FORMAT {fmt_raw!r} "
+            f"({where}) says MF {fmt_version / 10:.1f}",
+        )
     if fit_version is not None:
         version = fit_version
     elif fmt_version is not None:
         version = fmt_version
     else:
-        raise FileFormatError(tir.path, where, fmt_raw,
-                              "this PROPERTY_FILE_FORMAT names no Magic Formula version: give FITTYP "
-                              f"(MF 5.x: {MF52_FITTYPS}, MF 6.1/6.2: {MF6_FITTYPS})")
+        raise FileFormatError(
+            tir.path,
+            where,
+            fmt_raw,
+            "this PROPERTY_FILE_FORMAT names no Magic Formula version: give FITTYP "
+            f"(MF 5.x: {MF52_FITTYPS}, MF 6.1/6.2: {MF6_FITTYPS})",
+        )
     if version == 52:
         for name in _MF6_MARKERS:
             if tir.has(name):
-                raise FileFormatError(tir.path, _field(tir, name), tir.get(name),
-                                      "inflation-pressure coefficients belong to Magic Formula 6.x: this file is "
-                                      "MF 5.x (PAC2002); set FITTYP = 61 or 62 if it is an MF 6.x fit")
+                raise FileFormatError(
+                    tir.path,
+                    _field(tir, name),
+                    tir.get(name),
+                    "inflation-pressure coefficients belong to Magic Formula 6.x: this file is "
+                    "MF 5.x (PAC2002); set FITTYP = 61 or 62 if it is an MF 6.x fit",
+                )
         label = "PAC2002" if fmt == "PAC2002" else fmt
     else:
         label = fmt if fmt in MF6_FORMATS else f"MF_{version}"
@@ -508,7 +630,10 @@ def __getattr__(name: str) -> object:
     """The deprecated ``check_mf52_format`` (:func:`check_mf_format` ``(tir)[0]``), with a
     :class:`DeprecationWarning` at each use."""
     if name == "check_mf52_format":
-        warnings.warn("offhighway.tire.tir.check_mf52_format is deprecated: use check_mf_format(tir)[0]",
-                      DeprecationWarning, stacklevel=2)
+        warnings.warn(
+            "offhighway.tire.tir.check_mf52_format is deprecated: use check_mf_format(tir)[0]",
+            DeprecationWarning,
+            stacklevel=2,
+        )
         return _format_label
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

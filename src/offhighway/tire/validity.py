@@ -9,6 +9,7 @@ absurd.  Both raise :class:`~offhighway.errors.InvalidValueError` naming the fil
 (``"line N: NAME"`` or the coefficient group) and the value.  The table and the rules are listed
 in ``docs/tire.md`` ("Validity of file values").
 """
+
 from __future__ import annotations
 
 import math
@@ -31,15 +32,29 @@ _WHY = {n: why for _label, names, _lo, _hi, _unit, why in VALIDITY_ROWS for n in
 def why_limited(name: str) -> str:
     """Why ``name``'s plausibility limits are what they are (:data:`VALIDITY_ROWS`)."""
     return _WHY.get(name, "")
+
+
 #: (min, max) pairs that must be ordered
-_ORDERED = (("FZMIN", "FZMAX"), ("KPUMIN", "KPUMAX"), ("ALPMIN", "ALPMAX"), ("CAMMIN", "CAMMAX"),
-            ("PRESMIN", "PRESMAX"))
+_ORDERED = (
+    ("FZMIN", "FZMAX"),
+    ("KPUMIN", "KPUMAX"),
+    ("ALPMIN", "ALPMAX"),
+    ("CAMMIN", "CAMMAX"),
+    ("PRESMIN", "PRESMAX"),
+)
 #: (divisor, its factor): the divisor must be > 0 where the factor is not zero
-_DIVISORS = (("PKY2", "PKY1", "the load (in FNOMIN) at which the cornering stiffness peaks"),
-             ("PTY2", "PTY1", "the load (in FNOMIN) at which the lateral relaxation length peaks"))
+_DIVISORS = (
+    ("PKY2", "PKY1", "the load (in FNOMIN) at which the cornering stiffness peaks"),
+    ("PTY2", "PTY1", "the load (in FNOMIN) at which the lateral relaxation length peaks"),
+)
 #: output of the Magic Formula -> the coefficient group most likely to blame for a non-finite one
-_GROUPS = {"Fx": "[LONGITUDINAL_COEFFICIENTS]", "Fy": "[LATERAL_COEFFICIENTS]",
-           "Mx": "[OVERTURNING_COEFFICIENTS]", "My": "[ROLLING_COEFFICIENTS]", "Mz": "[ALIGNING_COEFFICIENTS]"}
+_GROUPS = {
+    "Fx": "[LONGITUDINAL_COEFFICIENTS]",
+    "Fy": "[LATERAL_COEFFICIENTS]",
+    "Mx": "[OVERTURNING_COEFFICIENTS]",
+    "My": "[ROLLING_COEFFICIENTS]",
+    "Mz": "[ALIGNING_COEFFICIENTS]",
+}
 #: slips [-] and slip angles [rad] of the check points
 _KAPPAS = (-0.1, 0.0, 0.1)
 _ALPHAS = (-0.1, 0.0, 0.1)
@@ -55,26 +70,41 @@ def check_file_values(tir: TirFile) -> None:
     for name, (lo, hi, unit) in VALIDITY.items():
         if not tir.has(name):
             continue
-        v = tir.get_si(name)                      # typed errors for a string or an overflow
+        v = tir.get_si(name)  # typed errors for a string or an overflow
         si[name] = v
         if not lo <= v <= hi:
             raw = tir.get(name)
             conv = "" if v == raw else f" ({v:g} {unit} in SI)"
-            raise InvalidValueError(tir.path, tir.where(name), raw,
-                                    f"outside the plausible range {lo:g} .. {hi:g} {unit}{conv}: {_WHY[name]}")
+            raise InvalidValueError(
+                tir.path,
+                tir.where(name),
+                raw,
+                f"outside the plausible range {lo:g} .. {hi:g} {unit}{conv}: {_WHY[name]}",
+            )
     for lo_name, hi_name in _ORDERED:
         if lo_name in si and hi_name in si and si[lo_name] > si[hi_name]:
-            raise InvalidValueError(tir.path, tir.where(lo_name), tir.get(lo_name),
-                                    f"{lo_name} must not exceed {hi_name} = {tir.get(hi_name)!r} "
-                                    f"({tir.where(hi_name)})")
+            raise InvalidValueError(
+                tir.path,
+                tir.where(lo_name),
+                tir.get(lo_name),
+                f"{lo_name} must not exceed {hi_name} = {tir.get(hi_name)!r} ({tir.where(hi_name)})",
+            )
     rim, r0 = si.get("RIM_RADIUS"), si.get("UNLOADED_RADIUS")
     if rim is not None and r0 is not None and rim >= r0:
-        raise InvalidValueError(tir.path, tir.where("RIM_RADIUS"), tir.get("RIM_RADIUS"),
-                                f"the rim radius must be below UNLOADED_RADIUS = {r0:g} m")
+        raise InvalidValueError(
+            tir.path,
+            tir.where("RIM_RADIUS"),
+            tir.get("RIM_RADIUS"),
+            f"the rim radius must be below UNLOADED_RADIUS = {r0:g} m",
+        )
     for divisor, factor, what in _DIVISORS:
         if si.get(factor, 0.0) != 0.0 and not si.get(divisor, 0.0) > 0.0:
-            raise InvalidValueError(tir.path, tir.where(divisor), tir.get(divisor, 0.0),
-                                    f"must be > 0 where {factor} = {tir.get(factor)!r} is not zero: {what}")
+            raise InvalidValueError(
+                tir.path,
+                tir.where(divisor),
+                tir.get(divisor, 0.0),
+                f"must be > 0 where {factor} = {tir.get(factor)!r} is not zero: {what}",
+            )
 
 
 def _first_bad(arr: FloatArray) -> tuple[int, ...] | None:
@@ -107,10 +137,14 @@ def check_model(tire: "Tire") -> None:
     if rim and 0.0 < r0 - rim < limit:
         limit, what = r0 - rim, "the section height UNLOADED_RADIUS - RIM_RADIUS"
     if not (math.isfinite(rho) and rho < limit):
-        raise InvalidValueError(path, where_cz, rho,
-                                f"static deflection [m] at FNOMIN = {fnom:g} N is not below {what} "
-                                f"({limit:g} m): the vertical stiffness or FNOMIN is implausible "
-                                f"(a wrong [UNITS] entry?)")
+        raise InvalidValueError(
+            path,
+            where_cz,
+            rho,
+            f"static deflection [m] at FNOMIN = {fnom:g} N is not below {what} "
+            f"({limit:g} m): the vertical stiffness or FNOMIN is implausible "
+            f"(a wrong [UNITS] entry?)",
+        )
 
     fzs = [fnom] + [c[k] for k in ("FZMIN", "FZMAX") if c.get(k) is not None and c[k] > 0.0]
     gammas = [0.0] + [c[k] for k in ("CAMMIN", "CAMMAX") if c.get(k) is not None]
@@ -126,18 +160,29 @@ def check_model(tire: "Tire") -> None:
                 i = _first_bad(o)
                 if i is not None:
                     raise InvalidValueError(
-                        path, _GROUPS[name], float(o[i]),
+                        path,
+                        _GROUPS[name],
+                        float(o[i]),
                         f"the Magic Formula gives a non-finite {name} at Fz = {fzs[i[0]]:g} N, "
                         f"kappa = {_KAPPAS[i[1]]:g}, alpha = {_ALPHAS[i[2]]:g} rad, gamma = {gammas[i[3]]:g} rad "
                         f"({mode} slip): check the coefficients of {_GROUPS[name]}, their scaling factors "
-                        f"and FNOMIN/LFZO")
+                        f"and FNOMIN/LFZO",
+                    )
         sk, sa = tire.relaxation_lengths(np.array(fzs, dtype=float))
         for arr, group in ((sk, "[LONGITUDINAL_COEFFICIENTS] PTX1-PTX3"), (sa, "[LATERAL_COEFFICIENTS] PTY1, PTY2")):
             i = _first_bad(np.asarray(arr, dtype=float))
             if i is not None:
-                raise InvalidValueError(path, group, float(np.asarray(arr)[i]),
-                                        f"the relaxation length [m] at Fz = {fzs[i[0]]:g} N is not finite")
+                raise InvalidValueError(
+                    path,
+                    group,
+                    float(np.asarray(arr)[i]),
+                    f"the relaxation length [m] at Fz = {fzs[i[0]]:g} N is not finite",
+                )
         re_ = float(tire.effective_rolling_radius(deflection=rho))
         if not math.isfinite(re_):
-            raise InvalidValueError(path, "[VERTICAL] BREFF, DREFF, FREFF", re_,
-                                    f"the effective rolling radius [m] at FNOMIN = {fnom:g} N is not finite")
+            raise InvalidValueError(
+                path,
+                "[VERTICAL] BREFF, DREFF, FREFF",
+                re_,
+                f"the effective rolling radius [m] at FNOMIN = {fnom:g} N is not finite",
+            )

@@ -5,6 +5,7 @@ the vertical force Fz [N] is positive pushing the wheel up.  A tyre with
 ``rho <= 0`` has lifted off: Fz = 0 (and no force at all).  The damping force
 never pulls the wheel down (Fz is clipped at 0).
 """
+
 from __future__ import annotations
 
 import copy
@@ -30,23 +31,30 @@ def _table(tir: TirFile, section: str, r0: float | None = None) -> tuple[FloatAr
     tab = tir.tables.get(section)
     if tab is None:
         if section in tir.sections:
-            raise FileFormatError(tir.path, f"[{section}]", None,
-                                  "the section has no table rows: give at least two rows 'pen fz' "
-                                  "(deflection, vertical force) or remove the section")
+            raise FileFormatError(
+                tir.path,
+                f"[{section}]",
+                None,
+                "the section has no table rows: give at least two rows 'pen fz' "
+                "(deflection, vertical force) or remove the section",
+            )
         return None
     where = f"line {tab.line}: [{section}]"
     if not tab.rows:
-        raise FileFormatError(tir.path, where, tab.columns,
-                              "table header without rows: give at least two rows 'pen fz'")
+        raise FileFormatError(
+            tir.path, where, tab.columns, "table header without rows: give at least two rows 'pen fz'"
+        )
     cols = tab.columns or ["pen", "fz"]
     if len(cols) != 2 or set(cols) != {"pen", "fz"} or len(tab.rows[0]) != 2:
-        raise FileFormatError(tir.path, where, tab.columns or tab.rows[0],
-                              "expected two columns {pen fz} (deflection, vertical force)")
+        raise FileFormatError(
+            tir.path, where, tab.columns or tab.rows[0], "expected two columns {pen fz} (deflection, vertical force)"
+        )
     if len(tab.rows) < 2:
-        raise FileFormatError(tir.path, where, tab.rows,
-                              "a curve needs at least two rows 'pen fz' (deflection, vertical force)")
+        raise FileFormatError(
+            tir.path, where, tab.rows, "a curve needs at least two rows 'pen fz' (deflection, vertical force)"
+        )
     units = TABLE_UNITS[section]
-    rows = cast("list[list[float]]", tir.table_si(section, [units[c] for c in cols]))   # the table is there (tab)
+    rows = cast("list[list[float]]", tir.table_si(section, [units[c] for c in cols]))  # the table is there (tab)
     arr = np.array([r[:2] for r in rows], dtype=np.float64)
     pen, fz = (arr[:, 0], arr[:, 1]) if cols[0] == "pen" else (arr[:, 1], arr[:, 0])
     lines = tab.row_lines if len(tab.row_lines) == len(rows) else [tab.line] * len(rows)
@@ -58,8 +66,11 @@ def _table(tir: TirFile, section: str, r0: float | None = None) -> tuple[FloatAr
         if not (math.isfinite(pen[i]) and math.isfinite(fz[i])):
             raise bad(i, InvalidValueError, "values must be finite")
         if pen[i] < 0 or (r0 is not None and pen[i] > r0):
-            raise bad(i, InvalidValueError, f"deflection {pen[i]:g} m outside 0 .. UNLOADED_RADIUS "
-                                            f"{r0 if r0 is not None else math.inf:g} m")
+            raise bad(
+                i,
+                InvalidValueError,
+                f"deflection {pen[i]:g} m outside 0 .. UNLOADED_RADIUS {r0 if r0 is not None else math.inf:g} m",
+            )
         if fz[i] < 0:
             raise bad(i, InvalidValueError, f"vertical force {fz[i]:g} N must be >= 0")
         if i and not pen[i] > pen[i - 1]:
@@ -108,15 +119,24 @@ class VerticalModel:
         self.bottoming = _table(tir, "BOTTOMING_CURVE", r0)
         cz = tir.get_si("VERTICAL_STIFFNESS")
         if cz is None and self.curve is None:
-            raise MissingFieldError(tir.path, "[VERTICAL] VERTICAL_STIFFNESS", None,
-                                    "required unless a [DEFLECTION_LOAD_CURVE] table is given")
+            raise MissingFieldError(
+                tir.path,
+                "[VERTICAL] VERTICAL_STIFFNESS",
+                None,
+                "required unless a [DEFLECTION_LOAD_CURVE] table is given",
+            )
         if cz is not None and not (math.isfinite(cz) and cz > 0):
-            raise InvalidValueError(tir.path, f"line {tir.line_of('VERTICAL_STIFFNESS')}: VERTICAL_STIFFNESS",
-                                    cz, "must be > 0 N/m")
+            raise InvalidValueError(
+                tir.path, f"line {tir.line_of('VERTICAL_STIFFNESS')}: VERTICAL_STIFFNESS", cz, "must be > 0 N/m"
+            )
         self.damping = float(tir.get_si("VERTICAL_DAMPING", 0.0))
         if self.damping < 0:
-            raise InvalidValueError(tir.path, f"line {tir.line_of('VERTICAL_DAMPING')}: VERTICAL_DAMPING",
-                                    self.damping, "must be >= 0 N s/m")
+            raise InvalidValueError(
+                tir.path,
+                f"line {tir.line_of('VERTICAL_DAMPING')}: VERTICAL_DAMPING",
+                self.damping,
+                "must be >= 0 N s/m",
+            )
         self.bottom_stiff = tir.get_si("BOTTOM_STIFF")
         off = tir.get_si("BOTTOM_OFFST", 0.0)
         rim = tir.get_si("RIM_RADIUS")
@@ -129,8 +149,12 @@ class VerticalModel:
         """A copy whose elastic load-deflection part (and :attr:`stiffness`) is ``factor`` [-] times
         this one's (MF 6.x pressure dependence ``1 + PFZ1 dpi``); bottoming and damping unchanged."""
         if not (math.isfinite(factor) and factor > 0.0):
-            raise InvalidValueError(self.path, "PFZ1 (pressure effect on vertical stiffness)", factor,
-                                    "the vertical stiffness factor 1 + PFZ1 dpi must be > 0 at this pressure")
+            raise InvalidValueError(
+                self.path,
+                "PFZ1 (pressure effect on vertical stiffness)",
+                factor,
+                "the vertical stiffness factor 1 + PFZ1 dpi must be > 0 at this pressure",
+            )
         v = copy.copy(self)
         v.spring_scale = self.spring_scale * factor
         v.stiffness = self.stiffness * factor

@@ -37,6 +37,7 @@ and ``level`` (the reference's mean).  The floors are listed in the report and c
 Scalar quantities (ISO 2631 weighted r.m.s. values) are compared by :func:`scalar_metrics`:
 their ``nrmse_pct`` and ``peak_err_pct`` are both the relative error 100 * |rt - mb| / |mb|.
 """
+
 from __future__ import annotations
 
 import math
@@ -48,8 +49,17 @@ from ..errors import InvalidValueError
 
 #: range of the reference below which a channel counts as not excited by the maneuver, per unit
 NOISE_FLOORS: dict[str, float] = {
-    "m": 1e-3, "rad": 1e-3, "m/s": 1e-3, "rad/s": 1e-3, "m/s^2": 2e-2, "N": 50.0, "N*m": 5.0, "-": 1e-3,
-    "Pa": 1e4, "K": 0.1, "m^3": 1e-5,
+    "m": 1e-3,
+    "rad": 1e-3,
+    "m/s": 1e-3,
+    "rad/s": 1e-3,
+    "m/s^2": 2e-2,
+    "N": 50.0,
+    "N*m": 5.0,
+    "-": 1e-3,
+    "Pa": 1e4,
+    "K": 0.1,
+    "m^3": 1e-5,
 }
 
 GATES = ("nrmse", "nrmse+peak")
@@ -131,6 +141,7 @@ def resample(t_src, y_src, t) -> np.ndarray:
         dt = float(np.median(np.diff(t)))
         if dt_src > 0 and dt_src < 0.99 * dt:
             from scipy.signal import butter, sosfiltfilt
+
             sos = butter(AA_ORDER, AA_FRACTION * (0.5 / dt), fs=1.0 / dt_src, output="sos")
             if y.size > 3 * (2 * sos.shape[0] + 1):
                 # the chord through the end points is taken out and put back: a level or a ramp
@@ -163,12 +174,12 @@ class ChannelMetrics:
     ref_range: float | None = None
     floor: float | None = None
     kind: str = "time-history"
-    values: dict = field(default_factory=dict)     # scalars: {"rt": .., "mb": ..}
+    values: dict = field(default_factory=dict)  # scalars: {"rt": .., "mb": ..}
     cause: str | None = None
-    excitation: str = "dynamic"                    # "dynamic" | "level" | "noise" (module doc)
-    offset: float | None = None                    # mean(rt - mb), the channel's unit
-    level: float | None = None                     # mean(mb), the channel's unit
-    nrmse_dyn_pct: float | None = None             # 100 RMS(e - offset) / range
+    excitation: str = "dynamic"  # "dynamic" | "level" | "noise" (module doc)
+    offset: float | None = None  # mean(rt - mb), the channel's unit
+    level: float | None = None  # mean(mb), the channel's unit
+    nrmse_dyn_pct: float | None = None  # 100 RMS(e - offset) / range
 
     @property
     def offset_pct(self) -> float | None:
@@ -180,14 +191,28 @@ class ChannelMetrics:
     def to_dict(self) -> dict:
         def num(v):
             return None if v is None or not math.isfinite(v) else float(v)
-        d = {"nrmse_pct": num(self.nrmse_pct), "peak_err_pct": num(self.peak_err_pct),
-             "max_abs_err": num(self.max_abs_err), "unit": self.unit, "pass": bool(self.passed),
-             "kind": self.kind}
+
+        d = {
+            "nrmse_pct": num(self.nrmse_pct),
+            "peak_err_pct": num(self.peak_err_pct),
+            "max_abs_err": num(self.max_abs_err),
+            "unit": self.unit,
+            "pass": bool(self.passed),
+            "kind": self.kind,
+        }
         if self.kind == "time-history":
-            d.update({"t_max_err_s": num(self.t_max_err), "excited": bool(self.excited),
-                      "excitation": self.excitation, "ref_range": num(self.ref_range),
-                      "offset": num(self.offset), "level": num(self.level),
-                      "offset_pct": num(self.offset_pct), "nrmse_dyn_pct": num(self.nrmse_dyn_pct)})
+            d.update(
+                {
+                    "t_max_err_s": num(self.t_max_err),
+                    "excited": bool(self.excited),
+                    "excitation": self.excitation,
+                    "ref_range": num(self.ref_range),
+                    "offset": num(self.offset),
+                    "level": num(self.level),
+                    "offset_pct": num(self.offset_pct),
+                    "nrmse_dyn_pct": num(self.nrmse_dyn_pct),
+                }
+            )
         else:
             d.update({k: num(v) for k, v in self.values.items()})
             d["excited"] = bool(self.excited)
@@ -196,8 +221,9 @@ class ChannelMetrics:
         return d
 
 
-def channel_metrics(t, rt, mb, name: str = "", unit: str = "", threshold: float = 5.0, gate: str = "nrmse",
-                    floors: dict | None = None) -> ChannelMetrics:
+def channel_metrics(
+    t, rt, mb, name: str = "", unit: str = "", threshold: float = 5.0, gate: str = "nrmse", floors: dict | None = None
+) -> ChannelMetrics:
     """The metrics of one channel already on a common time base ``t``."""
     if gate not in GATES:
         raise InvalidValueError("<argument>", "gate", gate, f"one of {GATES}")
@@ -226,12 +252,27 @@ def channel_metrics(t, rt, mb, name: str = "", unit: str = "", threshold: float 
         ok = abs(offset) <= 0.01 * threshold * abs(level) and dyn <= threshold and peak_ok
     else:
         ok = mae <= floor
-    return ChannelMetrics(name, unit, n, p, mae, float(np.asarray(t)[k]), bool(ok), excitation == "dynamic", span,
-                          floor, excitation=excitation, offset=offset, level=level, nrmse_dyn_pct=dyn)
+    return ChannelMetrics(
+        name,
+        unit,
+        n,
+        p,
+        mae,
+        float(np.asarray(t)[k]),
+        bool(ok),
+        excitation == "dynamic",
+        span,
+        floor,
+        excitation=excitation,
+        offset=offset,
+        level=level,
+        nrmse_dyn_pct=dyn,
+    )
 
 
-def scalar_metrics(rt: float, mb: float, name: str = "", unit: str = "", threshold: float = 5.0,
-                   floors: dict | None = None) -> ChannelMetrics:
+def scalar_metrics(
+    rt: float, mb: float, name: str = "", unit: str = "", threshold: float = 5.0, floors: dict | None = None
+) -> ChannelMetrics:
     """Relative error of a derived scalar (e.g. an ISO 2631 weighted r.m.s. value).  A reference value
     below the unit's noise floor counts as not excited: it passes when |rt - mb| <= the floor."""
     rt, mb = float(rt), float(mb)
@@ -245,11 +286,13 @@ def scalar_metrics(rt: float, mb: float, name: str = "", unit: str = "", thresho
         ok = rel <= threshold
     else:
         ok = err <= floor
-    return ChannelMetrics(name, unit, rel, rel, err, None, bool(ok), excited, abs(mb), floor, kind="scalar",
-                          values={"rt": rt, "mb": mb})
+    return ChannelMetrics(
+        name, unit, rel, rel, err, None, bool(ok), excited, abs(mb), floor, kind="scalar", values={"rt": rt, "mb": mb}
+    )
 
 
 # ----------------------------------------------------------------------------- likely causes
+
 
 def diagnose(t, rt, mb, events=None, *, share: float = 0.6) -> str | None:
     """A likely cause of a large error, only where the error's shape shows it; else None.
@@ -278,11 +321,15 @@ def diagnose(t, rt, mb, events=None, *, share: float = 0.6) -> str | None:
     resid = e - A @ coef
     line = 1 - float(np.mean(resid * resid)) / ms
     if line >= share and line - const > 0.15:
-        causes.append(f"drift: a linear trend of {coef[1]:.3g} per s carries {100 * line:.0f} % of the "
-                      "mean-square error (an integrated state drifting: heading, position)")
+        causes.append(
+            f"drift: a linear trend of {coef[1]:.3g} per s carries {100 * line:.0f} % of the "
+            "mean-square error (an integrated state drifting: heading, position)"
+        )
     elif const >= share:
-        causes.append(f"constant offset: the mean error {m:.4g} carries {100 * const:.0f} % of the "
-                      "mean-square error (static lumping / equilibrium / ride height)")
+        causes.append(
+            f"constant offset: the mean error {m:.4g} carries {100 * const:.0f} % of the "
+            "mean-square error (static lumping / equilibrium / ride height)"
+        )
     dt = float(np.median(np.diff(t)))
     kmax = int(min(0.2 / dt, t.size // 4))
     if kmax >= 1:
@@ -295,16 +342,20 @@ def diagnose(t, rt, mb, events=None, *, share: float = 0.6) -> str | None:
             if v < best:
                 best_k, best = kk, v
         if best_k and 1 - best / ms >= share:
-            causes.append(f"time lag: RT {'lags' if best_k > 0 else 'leads'} by {abs(best_k) * dt * 1e3:.0f} ms; "
-                          f"shifting removes {100 * (1 - best / ms):.0f} % of the mean-square error "
-                          "(phase: tyre relaxation, driver sampling, integration step)")
+            causes.append(
+                f"time lag: RT {'lags' if best_k > 0 else 'leads'} by {abs(best_k) * dt * 1e3:.0f} ms; "
+                f"shifting removes {100 * (1 - best / ms):.0f} % of the mean-square error "
+                "(phase: tyre relaxation, driver sampling, integration step)"
+            )
     if events is not None:
         ev = np.asarray(events, dtype=bool)
         if ev.shape == e.shape and 0 < ev.mean() < 0.25:
             frac = float(np.sum(e[ev] ** 2) / np.sum(e * e))
             if frac >= share:
-                causes.append(f"concentrated at contact events: {100 * frac:.0f} % of the squared error in "
-                              f"{100 * ev.mean():.0f} % of the time (tyre lift-off / impact -> contact model)")
+                causes.append(
+                    f"concentrated at contact events: {100 * frac:.0f} % of the squared error in "
+                    f"{100 * ev.mean():.0f} % of the time (tyre lift-off / impact -> contact model)"
+                )
     return "; ".join(causes) or None
 
 

@@ -45,6 +45,7 @@ def quick_duration(name: str, vehicle) -> float:
     :data:`QUICK_DURATIONS`): its event's end plus :data:`QUICK_SETTLE_S`, or on a stationary track
     both axles on it for :data:`QUICK_ON_TRACK_S`, at most the full maneuver's duration."""
     from ..maneuvers import standard
+
     if name in QUICK_DURATIONS:
         return QUICK_DURATIONS[name]
     full = standard(name, vehicle)
@@ -62,13 +63,19 @@ def event_coverage(maneuver, vehicle) -> dict | None:
     need = event_needed(maneuver, vehicle)
     if need is None:
         return None
-    return {"event": [float(t) for t in maneuver.event], "needed_s": need,
-            "duration_s": float(maneuver.duration), "reached": bool(maneuver.duration >= need - 1e-9)}
+    return {
+        "event": [float(t) for t in maneuver.event],
+        "needed_s": need,
+        "duration_s": float(maneuver.duration),
+        "reached": bool(maneuver.duration >= need - 1e-9),
+    }
 
 
 def advisory_line(coverage: dict) -> str:
     """One line: the run ends before its event, so its verdict is advisory.  ``coverage``: a
     maneuver's :func:`event_coverage`, or its summary's ``event`` (the window as ``event_s``)."""
     t0, t1 = coverage["event_s"] if "event_s" in coverage else coverage["event"]
-    return (f"ADVISORY: the run ends at {coverage['duration_s']:.3g} s, before its event "
-            f"({t0:.3g}-{t1:.3g} s; needed to {coverage['needed_s']:.3g} s): a smoke test, its verdict is advisory")
+    return (
+        f"ADVISORY: the run ends at {coverage['duration_s']:.3g} s, before its event "
+        f"({t0:.3g}-{t1:.3g} s; needed to {coverage['needed_s']:.3g} s): a smoke test, its verdict is advisory"
+    )

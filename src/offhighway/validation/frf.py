@@ -5,6 +5,7 @@ input's auto spectral density, Welch averaging, Hann window, 50 % overlap) with 
 coherence ``|S_uy|^2 / (S_uu S_yy)``.  Input: ``maneuver.posts.displacement(t, "fl")`` [m];
 outputs ``chassis.az`` and ``seat.az`` [m/s^2]: |H| in (m/s^2)/m.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -64,11 +65,13 @@ def frf_summary(rt: dict, mb: dict) -> dict:
         a, b = rt[name], mb[name]
         ma, mb_ = np.abs(a["H"]), np.abs(b["H"])
         ok = (a["coherence"] >= 0.9) & (b["coherence"] >= 0.9) & (ma > 0) & (mb_ > 0)
-        d = {"rt_peak_hz": float(a["f"][np.argmax(ma)]) if ma.size else None,
-             "mb_peak_hz": float(b["f"][np.argmax(mb_)]) if mb_.size else None,
-             "rt_peak_gain": float(ma.max()) if ma.size else None,
-             "mb_peak_gain": float(mb_.max()) if mb_.size else None,
-             "unit": "(m/s^2)/m"}
+        d = {
+            "rt_peak_hz": float(a["f"][np.argmax(ma)]) if ma.size else None,
+            "mb_peak_hz": float(b["f"][np.argmax(mb_)]) if mb_.size else None,
+            "rt_peak_gain": float(ma.max()) if ma.size else None,
+            "mb_peak_gain": float(mb_.max()) if mb_.size else None,
+            "unit": "(m/s^2)/m",
+        }
         if ok.any():
             db = 20 * np.log10(ma[ok] / mb_[ok])
             d["mean_abs_diff_db"] = float(np.mean(np.abs(db)))

@@ -19,6 +19,7 @@ Every refusal is typed (:mod:`offhighway.errors`) and names the file, the field 
 or the map's key) and the value: a missing channel, a map naming a channel absent from the file,
 an unknown or incompatible unit, a time base that does not increase, a non-finite value.
 """
+
 from __future__ import annotations
 
 import difflib
@@ -40,12 +41,26 @@ MAX_ABS_SCALE = 1e9
 #: standard gravity [m/s^2]: what ``g`` means on an acceleration channel
 STANDARD_GRAVITY = 9.80665
 #: unit spellings of loggers that :func:`offhighway.units.parse_unit` does not read, as (factor, unit)
-_SPELLINGS = {"%": (0.01, "-"), "°": (1.0, "deg"), "°/s": (1.0, "deg/s"), "m/s²": (1.0, "m/s^2"),
-              "m/s2": (1.0, "m/s^2"), "rad/s²": (1.0, "rad/s^2"), "°/s²": (1.0, "deg/s^2")}
+_SPELLINGS = {
+    "%": (0.01, "-"),
+    "°": (1.0, "deg"),
+    "°/s": (1.0, "deg/s"),
+    "m/s²": (1.0, "m/s^2"),
+    "m/s2": (1.0, "m/s^2"),
+    "rad/s²": (1.0, "rad/s^2"),
+    "°/s²": (1.0, "deg/s^2"),
+}
 #: temperature units (the strut's gas temperatures are in K): ``value_K = factor * x + zero``
-_TEMPERATURES = {"K": (1.0, 0.0), "kelvin": (1.0, 0.0), "degC": (1.0, 273.15), "°C": (1.0, 273.15),
-                 "deg C": (1.0, 273.15), "celsius": (1.0, 273.15),
-                 "degF": (5.0 / 9.0, 273.15 - 32.0 * 5.0 / 9.0), "°F": (5.0 / 9.0, 273.15 - 32.0 * 5.0 / 9.0)}
+_TEMPERATURES = {
+    "K": (1.0, 0.0),
+    "kelvin": (1.0, 0.0),
+    "degC": (1.0, 273.15),
+    "°C": (1.0, 273.15),
+    "deg C": (1.0, 273.15),
+    "celsius": (1.0, 273.15),
+    "degF": (5.0 / 9.0, 273.15 - 32.0 * 5.0 / 9.0),
+    "°F": (5.0 / 9.0, 273.15 - 32.0 * 5.0 / 9.0),
+}
 #: names of the standard gravity, on an acceleration channel
 _GRAVITY = ("g", "G", "gn", "g0", "g_n")
 #: keys of a channel map entry given as a table
@@ -84,6 +99,7 @@ class ChannelMap:
 
 def _standard_units() -> dict[str, str]:
     from ..channels import standard_channels
+
     return standard_channels(strut=True)
 
 
@@ -107,8 +123,12 @@ def _temperature(source, fld: str, expr: str, channel: str) -> tuple[float, floa
     (kelvin, degrees Celsius, degrees Fahrenheit), or a :class:`UnitError`."""
     unit = _TEMPERATURES.get(str(expr).strip())
     if unit is None:
-        raise UnitError(source, fld, expr, f"cannot read the unit as a temperature; {channel} is in K "
-                                           f"(one of {', '.join(_TEMPERATURES)})")
+        raise UnitError(
+            source,
+            fld,
+            expr,
+            f"cannot read the unit as a temperature; {channel} is in K (one of {', '.join(_TEMPERATURES)})",
+        )
     return unit
 
 
@@ -126,18 +146,25 @@ def _converter(source, fld: str, expr: str, channel: str) -> tuple[float, float]
     want = parse_unit(target).dim
     if u.dim != want:
         got = "dimensionless" if u.dim == DIMENSIONLESS else dim_name(u.dim)
-        raise UnitError(source, fld, expr, f"is {got}; {channel} needs a unit of {target} "
-                                           f"({dim_name(want) if want != DIMENSIONLESS else 'dimensionless'})")
+        raise UnitError(
+            source,
+            fld,
+            expr,
+            f"is {got}; {channel} needs a unit of {target} "
+            f"({dim_name(want) if want != DIMENSIONLESS else 'dimensionless'})",
+        )
     return u.factor, 0.0
 
 
 # ------------------------------------------------------------------------------ the channel map
+
 
 def load_channel_map(path: str | Path) -> ChannelMap:
     """Read a channel map file (TOML, ``docs/validation.md``)."""
     import tomllib
 
     from ..fileio import parse_toml, read_input_bytes
+
     data = read_input_bytes(path, "channel map", MAX_MAP_BYTES)
     try:
         doc = parse_toml(data.decode("utf-8"), path)
@@ -169,8 +196,13 @@ def channel_map_from_dict(doc: dict, source: str = "<memory>") -> ChannelMap:
         fld = f'channels."{key}"'
         if key not in units:
             close = difflib.get_close_matches(key, list(units), n=1)
-            raise UnknownFieldError(source, fld, key, "not a standard channel name"
-                                    + (f"; did you mean {close[0]!r}?" if close else " (offhighway.channels)"))
+            raise UnknownFieldError(
+                source,
+                fld,
+                key,
+                "not a standard channel name"
+                + (f"; did you mean {close[0]!r}?" if close else " (offhighway.channels)"),
+            )
         specs[key] = _entry(source, fld, key, entry)
     desc = doc.get("description", "")
     if not isinstance(desc, str):
@@ -182,8 +214,12 @@ def _entry(source, fld: str, channel: str, entry: Any) -> ChannelSpec:
     if isinstance(entry, str):
         entry = {"name": entry}
     if not isinstance(entry, dict):
-        raise InvalidValueError(source, fld, entry, "expected the measured channel's name or a table "
-                                                    "{ name = ..., unit, scale, offset, sign, group }")
+        raise InvalidValueError(
+            source,
+            fld,
+            entry,
+            "expected the measured channel's name or a table { name = ..., unit, scale, offset, sign, group }",
+        )
     for k in entry:
         if k not in ENTRY_KEYS:
             raise UnknownFieldError(source, f"{fld}.{k}", entry[k], f"unknown key; one of {', '.join(ENTRY_KEYS)}")
@@ -195,7 +231,7 @@ def _entry(source, fld: str, channel: str, entry: Any) -> ChannelSpec:
     unit = entry.get("unit")
     if unit is not None:
         if not isinstance(unit, str):
-            raise InvalidValueError(source, f"{fld}.unit", unit, "expected a unit string, e.g. \"deg\"")
+            raise InvalidValueError(source, f"{fld}.unit", unit, 'expected a unit string, e.g. "deg"')
         _converter(source, f"{fld}.unit", unit, channel)
     nums = {}
     for k, default in (("scale", 1.0), ("offset", 0.0)):
@@ -203,8 +239,9 @@ def _entry(source, fld: str, channel: str, entry: Any) -> ChannelSpec:
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
             raise InvalidValueError(source, f"{fld}.{k}", v, "expected a finite number")
         if abs(v) > MAX_ABS_SCALE:
-            raise InvalidValueError(source, f"{fld}.{k}", v, f"must be within +-{MAX_ABS_SCALE:g} "
-                                                             "(the converted samples must stay finite)")
+            raise InvalidValueError(
+                source, f"{fld}.{k}", v, f"must be within +-{MAX_ABS_SCALE:g} (the converted samples must stay finite)"
+            )
         nums[k] = float(v)
     if nums["scale"] == 0:
         raise InvalidValueError(source, f"{fld}.scale", entry["scale"], "must not be 0")
@@ -228,11 +265,13 @@ def as_channel_map(channel_map) -> ChannelMap | None:
 
 # ------------------------------------------------------------------------------ reading
 
+
 class _CsvSource:
     """A CSV result (:meth:`Result.from_csv`) seen as a one-group MDF file."""
 
     def __init__(self, path: Path, text: str):
         from ..result import Result
+
         self.path = path
         self._res = Result.from_csv(path, text)
         self.meta = self._res.meta or None
@@ -245,10 +284,15 @@ class _CsvSource:
 
     def channel(self, name, group=None):
         from ..mdf import MdfChannel
+
         if name not in self._res.channels or group not in (None, 0):
             close = difflib.get_close_matches(name, self.names(), n=3)
-            raise FileFormatError(self.path, "channel", name, "no such column in the file"
-                                  + (f"; closest: {', '.join(close)}" if close else ""))
+            raise FileFormatError(
+                self.path,
+                "channel",
+                name,
+                "no such column in the file" + (f"; closest: {', '.join(close)}" if close else ""),
+            )
         return MdfChannel(name, 0, self._res.units[name], self._res.t, self._res[name])
 
     def close(self):
@@ -259,6 +303,7 @@ def _open(path: Path):
     """``(source, format, sha256)``: the measurement file read once (capped, a regular file only)."""
     from ..fileio import read_input_bytes, sha256_hex
     from ..mdf import MAX_MDF_BYTES, MdfFile, is_mdf
+
     if is_mdf(path):
         data = read_input_bytes(path, "measurement", MAX_MDF_BYTES)
         return MdfFile(path, data=data), "mdf4", sha256_hex(data)
@@ -267,18 +312,20 @@ def _open(path: Path):
         try:
             text = data.decode("utf-8")
         except UnicodeDecodeError as exc:
-            raise FileFormatError(path, f"byte {exc.start}", repr(data[exc.start:exc.start + 8]),
-                                  "not UTF-8 text") from None
+            raise FileFormatError(
+                path, f"byte {exc.start}", repr(data[exc.start : exc.start + 8]), "not UTF-8 text"
+            ) from None
         return _CsvSource(path, text), "csv", sha256_hex(data)
-    raise FileFormatError(path, "suffix", path.suffix or "(none)",
-                          "unknown measurement format; one of .mf4, .mdf (ASAM MDF4), .csv")
+    raise FileFormatError(
+        path, "suffix", path.suffix or "(none)", "unknown measurement format; one of .mf4, .mdf (ASAM MDF4), .csv"
+    )
 
 
 @dataclass
 class _Read:
     spec: ChannelSpec
     t: np.ndarray
-    values: np.ndarray       # SI
+    values: np.ndarray  # SI
     unit_read: str
     group: int
     rate_hz: float | None = field(default=None)
@@ -294,8 +341,9 @@ def _check_time(path, fld: str, t: np.ndarray) -> None:
     d = np.diff(t)
     if not (d > 0).all():
         i = int(np.argmax(d <= 0)) + 1
-        raise InvalidValueError(path, fld, float(t[i]),
-                                f"the time base does not increase at sample {i} (previous {t[i - 1]:.9g} s)")
+        raise InvalidValueError(
+            path, fld, float(t[i]), f"the time base does not increase at sample {i} (previous {t[i - 1]:.9g} s)"
+        )
 
 
 def read_measurement(path: str | Path, channel_map=None, *, rate: float | None = None):
@@ -309,10 +357,12 @@ def read_measurement(path: str | Path, channel_map=None, *, rate: float | None =
     """
     from ..result import Result
     from .compare import resample
+
     p = Path(path)
     cmap = as_channel_map(channel_map)
-    if rate is not None and (isinstance(rate, bool) or not isinstance(rate, (int, float))
-                             or not math.isfinite(rate) or not 0 < rate <= 1e6):
+    if rate is not None and (
+        isinstance(rate, bool) or not isinstance(rate, (int, float)) or not math.isfinite(rate) or not 0 < rate <= 1e6
+    ):
         raise InvalidValueError("<argument>", "rate", rate, "must be a sampling rate in (0, 1e6] Hz")
     src, fmt, digest = _open(p)
     try:
@@ -320,9 +370,12 @@ def read_measurement(path: str | Path, channel_map=None, *, rate: float | None =
         if cmap is None:
             specs = [ChannelSpec(n, n) for n in src.names() if n in units]
             if not specs:
-                raise FileFormatError(p, "channels", ", ".join(src.names()[:5]) or "(none)",
-                                      "no standard channel names in the file; give a channel map "
-                                      "(docs/validation.md)")
+                raise FileFormatError(
+                    p,
+                    "channels",
+                    ", ".join(src.names()[:5]) or "(none)",
+                    "no standard channel names in the file; give a channel map (docs/validation.md)",
+                )
             map_source = None
         else:
             specs = list(cmap.specs.values())
@@ -334,8 +387,7 @@ def read_measurement(path: str | Path, channel_map=None, *, rate: float | None =
     lo = max(r.t[0] for r in reads)
     hi = min(r.t[-1] for r in reads)
     if not hi > lo:
-        raise InvalidValueError(p, "time base", (float(lo), float(hi)),
-                                "the mapped channels do not overlap in time")
+        raise InvalidValueError(p, "time base", (float(lo), float(hi)), "the mapped channels do not overlap in time")
     if rate is None:
         t0 = reads[0].t
         base = t0[(t0 >= lo) & (t0 <= hi)]
@@ -343,12 +395,31 @@ def read_measurement(path: str | Path, channel_map=None, *, rate: float | None =
         base = lo + np.arange(int(math.floor((hi - lo) * rate + 1e-9)) + 1) / float(rate)
     if base.size < 2:
         raise InvalidValueError(p, "time base", int(base.size), "fewer than 2 samples where every channel has data")
-    channels = {r.spec.channel: (r.values[(r.t >= lo) & (r.t <= hi)] if r.t is reads[0].t and rate is None
-                                 else resample(r.t, r.values, base)) for r in reads}
-    meta = {"kind": "measurement", "source": str(p), "format": fmt, "sha256": digest, "channel_map": map_source,
-            "channels": {r.spec.channel: {"name": r.spec.name, "group": r.group, "unit": r.unit_read,
-                                          "scale": r.spec.scale, "offset": r.spec.offset, "sign": r.spec.sign,
-                                          "rate_hz": r.rate_hz} for r in reads}}
+    channels = {
+        r.spec.channel: (
+            r.values[(r.t >= lo) & (r.t <= hi)] if r.t is reads[0].t and rate is None else resample(r.t, r.values, base)
+        )
+        for r in reads
+    }
+    meta = {
+        "kind": "measurement",
+        "source": str(p),
+        "format": fmt,
+        "sha256": digest,
+        "channel_map": map_source,
+        "channels": {
+            r.spec.channel: {
+                "name": r.spec.name,
+                "group": r.group,
+                "unit": r.unit_read,
+                "scale": r.spec.scale,
+                "offset": r.spec.offset,
+                "sign": r.spec.sign,
+                "rate_hz": r.rate_hz,
+            }
+            for r in reads
+        },
+    }
     if file_meta:
         meta["file_meta"] = file_meta
         if "synthetic" in file_meta:
@@ -358,38 +429,72 @@ def read_measurement(path: str | Path, channel_map=None, *, rate: float | None =
 
 def _read_one(path: Path, src, cmap: ChannelMap | None, spec: ChannelSpec) -> _Read:
     """One mapped channel, checked and in SI."""
+
     def where(key="name"):
-        return (f"channel map {cmap.source}: {cmap.field(spec.channel, key)}" if cmap is not None
-                else f"channel {spec.name!r}")
+        return (
+            f"channel map {cmap.source}: {cmap.field(spec.channel, key)}"
+            if cmap is not None
+            else f"channel {spec.name!r}"
+        )
+
     if not src.groups_of(spec.name):
         close = difflib.get_close_matches(spec.name, src.names(), n=3)
-        raise FileFormatError(path, where(), spec.name, "no such channel in the measurement"
-                              + (f"; closest: {', '.join(close)}" if close else
-                                 f"; it has {', '.join(src.names()[:8])}{' ...' if len(src.names()) > 8 else ''}"))
+        raise FileFormatError(
+            path,
+            where(),
+            spec.name,
+            "no such channel in the measurement"
+            + (
+                f"; closest: {', '.join(close)}"
+                if close
+                else f"; it has {', '.join(src.names()[:8])}{' ...' if len(src.names()) > 8 else ''}"
+            ),
+        )
     if spec.group is not None and spec.group not in src.groups_of(spec.name):
-        raise FileFormatError(path, where("group"), spec.group,
-                              f"{spec.name!r} is in channel group(s) {', '.join(map(str, src.groups_of(spec.name)))}")
+        raise FileFormatError(
+            path,
+            where("group"),
+            spec.group,
+            f"{spec.name!r} is in channel group(s) {', '.join(map(str, src.groups_of(spec.name)))}",
+        )
     ch = src.channel(spec.name, spec.group)
     fld = f"channel {spec.name!r}"
     _check_time(path, f"{fld}: time", ch.t)
     bad = ~np.isfinite(ch.values)
     if bad.any():
         i = int(np.argmax(bad))
-        raise InvalidValueError(path, fld, float(ch.values[i]), f"non-finite value at t = {ch.t[i]:.6g} s "
-                                f"(sample {i}); measurements must be finite (gaps are not filled)")
+        raise InvalidValueError(
+            path,
+            fld,
+            float(ch.values[i]),
+            f"non-finite value at t = {ch.t[i]:.6g} s (sample {i}); measurements must be finite (gaps are not filled)",
+        )
     unit = spec.unit if spec.unit is not None else ch.unit
     if not unit:
-        raise UnitError(path, f"{fld}: unit", "", "the channel has no unit in the file; give one in the channel map"
-                        + (f" ({where('unit')})" if cmap is not None else ""))
-    factor, zero = _converter(path if spec.unit is None else (cmap.source if cmap else path),
-                              f"{fld}: unit" if spec.unit is None else where("unit"), unit, spec.channel)
+        raise UnitError(
+            path,
+            f"{fld}: unit",
+            "",
+            "the channel has no unit in the file; give one in the channel map"
+            + (f" ({where('unit')})" if cmap is not None else ""),
+        )
+    factor, zero = _converter(
+        path if spec.unit is None else (cmap.source if cmap else path),
+        f"{fld}: unit" if spec.unit is None else where("unit"),
+        unit,
+        spec.channel,
+    )
     with np.errstate(over="ignore", invalid="ignore"):
         values = spec.sign * (factor * (spec.scale * ch.values + spec.offset) + zero)
     bad = ~np.isfinite(values)
-    if bad.any():              # a huge sample times the map's scale and the unit's factor
+    if bad.any():  # a huge sample times the map's scale and the unit's factor
         i = int(np.argmax(bad))
-        raise InvalidValueError(path if cmap is None else cmap.source, where("scale") if cmap is not None else fld,
-                                spec.scale, f"converts sample {i} ({float(ch.values[i]):.6g} {unit}) of "
-                                f"{spec.name!r} to {float(values[i])}: the converted samples must be finite")
+        raise InvalidValueError(
+            path if cmap is None else cmap.source,
+            where("scale") if cmap is not None else fld,
+            spec.scale,
+            f"converts sample {i} ({float(ch.values[i]):.6g} {unit}) of "
+            f"{spec.name!r} to {float(values[i])}: the converted samples must be finite",
+        )
     rate = 1.0 / float(np.median(np.diff(ch.t)))
     return _Read(spec, ch.t, values, unit, ch.group, rate)

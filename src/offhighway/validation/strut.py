@@ -9,6 +9,7 @@
   ISO 2631-1 weighted r.m.s. accelerations and the dynamic tyre-load coefficients
   (std(Fz) / mean(Fz), the ground-contact measure of ride safety).
 """
+
 from __future__ import annotations
 
 import copy
@@ -42,11 +43,14 @@ def levelling_summary(result, vehicle, maneuver) -> dict:
         on = (t >= load.t_on) & (t < load.t_off)
         off = t >= load.t_off
         rec_on, rec_off = recovery_times(t, x, [load.t_on, load.t_off], strut.levelling_dead_band)
-        out[tag] = {"peak_compression_on_m": float(x[on].max()) if on.any() else None,
-                    "peak_extension_off_m": float(-x[off].min()) if off.any() else None,
-                    "recovery_on_s": rec_on, "recovery_off_s": rec_off,
-                    "oil_added_m3": float(oil[on][-1] - oil[0]) if on.any() else None,
-                    "final_compression_m": float(x[-1])}
+        out[tag] = {
+            "peak_compression_on_m": float(x[on].max()) if on.any() else None,
+            "peak_extension_off_m": float(-x[off].min()) if off.any() else None,
+            "recovery_on_s": rec_on,
+            "recovery_off_s": rec_off,
+            "oil_added_m3": float(oil[on][-1] - oil[0]) if on.any() else None,
+            "final_compression_m": float(x[-1]),
+        }
     return out
 
 
@@ -55,6 +59,7 @@ def linear_stand_in(vehicle):
     from pathlib import Path
 
     from ..vehicle.loader import vehicle_from_dict
+
     data = copy.deepcopy(dict(vehicle.raw))
     data["front_suspension"].pop("strut", None)
     return vehicle_from_dict(data, source=f"{vehicle.source} (linear stand-in)", base_dir=Path(vehicle.source).parent)
@@ -63,11 +68,16 @@ def linear_stand_in(vehicle):
 def ride_values(result) -> dict:
     """Seat ISO 2631-1 values [m/s^2] and the dynamic tyre-load coefficient of each wheel [-]."""
     from ..comfort import evaluate
+
     t = np.asarray(result.t)
     fs = 1.0 / float(np.median(np.diff(t)))
     c = evaluate(np.asarray(result["seat.ax"]), np.asarray(result["seat.ay"]), np.asarray(result["seat.az"]), fs)
-    out = {"aw_x": float(c["x"]["rms"]), "aw_y": float(c["y"]["rms"]), "aw_z": float(c["z"]["rms"]),
-           "a_v": float(c["a_v"])}
+    out = {
+        "aw_x": float(c["x"]["rms"]),
+        "aw_y": float(c["y"]["rms"]),
+        "aw_z": float(c["z"]["rms"]),
+        "a_v": float(c["a_v"]),
+    }
     for w in ("fl", "fr", "rl", "rr"):
         fz = np.asarray(result[f"tire_{w}.fz"])
         out[f"dlc_{w}"] = float(np.std(fz) / np.mean(fz))
@@ -80,10 +90,13 @@ def comfort_comparison(vehicle, maneuvers=COMFORT_MANEUVERS, *, rt_options: dict
     the linear stand-in (``"linear"``)."""
     from ..maneuvers import standard
     from ..simulate import simulate
+
     linear = linear_stand_in(vehicle)
     out = {}
     for man in maneuvers:
         man = standard(man, vehicle) if isinstance(man, str) else man
-        out[man.name] = {key: ride_values(simulate(veh, man, model="rt", **dict(rt_options or {})))
-                         for key, veh in (("hydro", vehicle), ("linear", linear))}
+        out[man.name] = {
+            key: ride_values(simulate(veh, man, model="rt", **dict(rt_options or {})))
+            for key, veh in (("hydro", vehicle), ("linear", linear))
+        }
     return out

@@ -2,6 +2,7 @@
 strut, end stops, steering and drive, as the fields of a :class:`~offhighway.vehicle.model.Vehicle`
 (:func:`assemble`; reading: :mod:`.file_reader`, checks: :mod:`.file_checks`).  It knows nothing of
 the vehicle class: :func:`offhighway.vehicle.model.vehicle_from_dict` builds the vehicle from them."""
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -30,7 +31,7 @@ def assemble(data: dict[str, Any], source: str, base_dir: Path | str) -> dict[st
     and the value."""
     if not isinstance(data, dict):
         raise InvalidValueError(source, "", data, "a vehicle file is a TOML document of tables")
-    file_data = dict(data)              # what the vehicle keeps as its file data: [units] included
+    file_data = dict(data)  # what the vehicle keeps as its file data: [units] included
     data = dict(data)
     units = data.pop("units", {})
     if not isinstance(units, dict):
@@ -41,35 +42,51 @@ def assemble(data: dict[str, Any], source: str, base_dir: Path | str) -> dict[st
     fs = v["front_suspension"]
     _check_gyration(source, data, v)
 
-    if g["seat_point"] is None:          # on the chassis: from the bare sprung body, not the loaded one
+    if g["seat_point"] is None:  # on the chassis: from the bare sprung body, not the loaded one
         g["seat_point"] = np.array([-g["w"] + 0.65, 0.0, g["h_cog"] + 0.9])
     if not g["w_f"] < g["w"]:
-        raise InvalidValueError(source, "geometry.w_f", data["geometry"]["w_f"],
-                                f"the sprung-mass CoG must lie between the axles: 0 < w_f < w = {g['w']}")
+        raise InvalidValueError(
+            source,
+            "geometry.w_f",
+            data["geometry"]["w_f"],
+            f"the sprung-mass CoG must lie between the axles: 0 < w_f < w = {g['w']}",
+        )
     bare_sprung = Body("sprung", m["m_sp"], v["inertias"]["I_sp"], np.array([-g["w_f"], 0.0, g["h_cog"]]))
     added = _added_masses(rd, v["added_masses"])
     from .changes import tire_coefficients
+
     coefficients = tire_coefficients(v["tire"], source)
     if added:
         _combine_added_masses(rd, data["added_masses"], added, bare_sprung, v)
     if not fs["travel_min"] < 0.0 < fs["travel_max"]:
-        raise InvalidValueError(source, "front_suspension.travel_min",
-                                data["front_suspension"].get("travel_min"),
-                                "need travel_min < 0 < travel_max (rebound negative, bump positive)")
+        raise InvalidValueError(
+            source,
+            "front_suspension.travel_min",
+            data["front_suspension"].get("travel_min"),
+            "need travel_min < 0 < travel_max (rebound negative, bump positive)",
+        )
 
     stype = fs["type"]
     version = v["meta"]["schema_version"]
     if version not in (1, 2):
-        raise InvalidValueError(source, "meta.schema_version", data.get("meta", {}).get("schema_version"),
-                                "this offhighway reads vehicle files of schema version 1 or 2")
+        raise InvalidValueError(
+            source,
+            "meta.schema_version",
+            data.get("meta", {}).get("schema_version"),
+            "this offhighway reads vehicle files of schema version 1 or 2",
+        )
     mount = fs["damper_mount"]
     if stype == "double_wishbone" and mount is None:
         mount = "lower_wishbone" if version == 1 else "spindle"
     elif mount is None:
         mount = "spindle"
     elif stype != "double_wishbone" and mount != "spindle":
-        raise InvalidValueError(source, "front_suspension.damper_mount", mount,
-                                f"a {stype} strut's lower point R1 is on the upright: 'spindle' (or leave it out)")
+        raise InvalidValueError(
+            source,
+            "front_suspension.damper_mount",
+            mount,
+            f"a {stype} strut's lower point R1 is on the upright: 'spindle' (or leave it out)",
+        )
     hp = _read_hardpoints(rd, "front_suspension.hardpoints", fs["hardpoints"], stype)
     if fs["hardpoints_right"] is None:
         hp_r = _mirror(hp)
@@ -79,8 +96,12 @@ def assemble(data: dict[str, Any], source: str, base_dir: Path | str) -> dict[st
     _check_hardpoints(rd, "front_suspension.hardpoints_right", hp_r, "right", stype)
     track_hp = float(hp["A"][1] - hp_r["A"][1])
     if abs(track_hp - g["track_f"]) > 1e-3:
-        raise GeometryError(source, "geometry.track_f", data["geometry"]["track_f"],
-                            f"disagrees with the hardpoints: A(left).y - A(right).y = {track_hp:.4f} m")
+        raise GeometryError(
+            source,
+            "geometry.track_f",
+            data["geometry"]["track_f"],
+            f"disagrees with the hardpoints: A(left).y - A(right).y = {track_hp:.4f} m",
+        )
 
     design_length = float(np.linalg.norm(hp["R2"] - hp["R1"]))
     spring = _spring(rd, fs["spring"], design_length, data)
@@ -89,6 +110,7 @@ def assemble(data: dict[str, Any], source: str, base_dir: Path | str) -> dict[st
     # checked once the vehicle is built (check_strut_load)
     strut = _strut(rd, fs["strut"], float(spring.force(design_length)))
     from ..suspension.end_stops import end_stops_from
+
     stops = end_stops_from(fs["end_stops"], fs["travel_min"], fs["travel_max"], source)
 
     st = v["steering"]
@@ -101,17 +123,24 @@ def assemble(data: dict[str, Any], source: str, base_dir: Path | str) -> dict[st
 
     bodies = _bodies(v, hp, g, data)
     return dict(
-        name=v["meta"]["name"], description=v["meta"]["description"], source=source,
-        masses=dict(m), geometry=dict(g), bodies=bodies,
-        front_suspension=FrontSuspension(stype, hp, hp_r, fs["travel_min"], fs["travel_max"], spring, damper,
-                                         strut, stops, mount),
+        name=v["meta"]["name"],
+        description=v["meta"]["description"],
+        source=source,
+        masses=dict(m),
+        geometry=dict(g),
+        bodies=bodies,
+        front_suspension=FrontSuspension(
+            stype, hp, hp_r, fs["travel_min"], fs["travel_max"], spring, damper, strut, stops, mount
+        ),
         steering=Steering(st["stroke"], axis / n),
         drive=Drive(**v["drive"]),
         tire_files={axle: v["tires"][axle] for axle in ("front", "rear")},
         rear_wheel_center_z=v["rear_axle"]["wheel_center_z"],
         raw=file_data,
         tire_pressures={axle: v["tires"][f"{axle}_pressure"] for axle in ("front", "rear")},
-        added_masses=added, bare_sprung=bare_sprung, base_dir=Path(base_dir),
+        added_masses=added,
+        bare_sprung=bare_sprung,
+        base_dir=Path(base_dir),
         tire_coefficients=coefficients,
     )
 
@@ -123,11 +152,16 @@ def _added_masses(rd: _Reader, raw: Any) -> tuple[AddedMass, ...]:
     if raw is None:
         return ()
     if not isinstance(raw, list) or not all(isinstance(e, dict) for e in raw):
-        raise InvalidValueError(rd.source, "added_masses", _brief(raw),
-                                "expected an array of tables [[added_masses]] (name, mass, position, inertia)")
+        raise InvalidValueError(
+            rd.source,
+            "added_masses",
+            _brief(raw),
+            "expected an array of tables [[added_masses]] (name, mass, position, inertia)",
+        )
     if len(raw) > MAX_ADDED_MASSES:
-        raise InvalidValueError(rd.source, "added_masses", _brief(raw),
-                                f"{len(raw)} entries: at most {MAX_ADDED_MASSES}")
+        raise InvalidValueError(
+            rd.source, "added_masses", _brief(raw), f"{len(raw)} entries: at most {MAX_ADDED_MASSES}"
+        )
     out: list[AddedMass] = []
     names: dict[str, int] = {}
     for i, entry in enumerate(raw):
@@ -137,21 +171,35 @@ def _added_masses(rd: _Reader, raw: Any) -> tuple[AddedMass, ...]:
         if not name:
             raise InvalidValueError(rd.source, f"{dotted}.name", entry.get("name"), "expected a non-empty name")
         if name in names:
-            raise InvalidValueError(rd.source, f"{dotted}.name", name,
-                                    f"names must be unique (added_masses[{names[name]}] has it)")
+            raise InvalidValueError(
+                rd.source, f"{dotted}.name", name, f"names must be unique (added_masses[{names[name]}] has it)"
+            )
         names[name] = i
         pos = e["position"]
         if pos[1] != 0.0:
-            raise InvalidValueError(rd.source, f"{dotted}.position", _brief(entry["position"]),
-                                    "y must be 0: both models and the static equilibrium take the sprung CoG on "
-                                    "the centre plane, so a mass off it cannot be placed")
+            raise InvalidValueError(
+                rd.source,
+                f"{dotted}.position",
+                _brief(entry["position"]),
+                "y must be 0: both models and the static equilibrium take the sprung CoG on "
+                "the centre plane, so a mass off it cannot be placed",
+            )
         moments = np.sort(np.asarray(e["inertia"], dtype=float))
         if moments[0] + moments[1] < moments[2] * (1 - 1e-9):
-            raise InvalidValueError(rd.source, f"{dotted}.inertia", _brief(entry.get("inertia")),
-                                    "principal moments violate the triangle inequality I1 + I2 >= I3 "
-                                    "(no real body has them)")
-        out.append(AddedMass(name, float(e["mass"]), cast(Vec3, tuple(float(x) for x in pos)),
-                             cast(Vec3, tuple(float(x) for x in e["inertia"]))))
+            raise InvalidValueError(
+                rd.source,
+                f"{dotted}.inertia",
+                _brief(entry.get("inertia")),
+                "principal moments violate the triangle inequality I1 + I2 >= I3 (no real body has them)",
+            )
+        out.append(
+            AddedMass(
+                name,
+                float(e["mass"]),
+                cast(Vec3, tuple(float(x) for x in pos)),
+                cast(Vec3, tuple(float(x) for x in e["inertia"])),
+            )
+        )
     return tuple(out)
 
 
@@ -163,13 +211,21 @@ def _combine_added_masses(rd: _Reader, raw: Any, added: tuple[AddedMass, ...], b
     g = v["geometry"]
     w_f, h_cog = float(-c[0]), float(c[2])
     if not 0.0 < w_f < g["w"]:
-        raise InvalidValueError(rd.source, "added_masses", _brief(raw),
-                                f"the loaded sprung CoG lies {w_f:.4g} m behind the front axle: it must lie "
-                                f"between the axles (0 < w_f < w = {g['w']:g} m)")
+        raise InvalidValueError(
+            rd.source,
+            "added_masses",
+            _brief(raw),
+            f"the loaded sprung CoG lies {w_f:.4g} m behind the front axle: it must lie "
+            f"between the axles (0 < w_f < w = {g['w']:g} m)",
+        )
     h_lo = SCHEMA["geometry"]["h_cog"].low
     if not h_cog >= h_lo:
-        raise InvalidValueError(rd.source, "added_masses", _brief(raw),
-                                f"the loaded sprung CoG is {h_cog:.4g} m above the ground: at least {h_lo:g} m")
+        raise InvalidValueError(
+            rd.source,
+            "added_masses",
+            _brief(raw),
+            f"the loaded sprung CoG is {h_cog:.4g} m above the ground: at least {h_lo:g} m",
+        )
     v["masses"]["m_sp"], g["w_f"], g["h_cog"] = float(m), w_f, h_cog
     v["inertias"]["I_sp"] = inertia
 
@@ -182,7 +238,8 @@ def _strut(rd: _Reader, raw: Any, static_force: float) -> Any:
     dotted = "front_suspension.strut"
     if not isinstance(raw, dict):
         raise InvalidValueError(rd.source, dotted, raw, "expected a table [front_suspension.strut]")
-    from ..suspension.strut_types import strut_from_table     # the law by its type (a registry)
+    from ..suspension.strut_types import strut_from_table  # the law by its type (a registry)
+
     return strut_from_table(raw, static_force, rd.base_dir, source=rd.source, prefix=dotted, check_load=False)
 
 
@@ -191,19 +248,29 @@ def _spring(rd: _Reader, s: dict[str, Any], design_length: float, data: dict[str
     if s["type"] == "linear":
         for key in ("rate", "force_at_design"):
             if s[key] is None:
-                raise MissingFieldError(src, f"front_suspension.spring.{key}", None,
-                                        "required for a linear spring (type = 'linear')")
+                raise MissingFieldError(
+                    src, f"front_suspension.spring.{key}", None, "required for a linear spring (type = 'linear')"
+                )
         return Spring("linear", design_length, rate=s["rate"], force_at_design=s["force_at_design"])
     for key in ("length", "force"):
         if s[key] is None:
-            raise MissingFieldError(src, f"front_suspension.spring.{key}", None,
-                                    "required for a table spring (type = 'table')")
+            raise MissingFieldError(
+                src, f"front_suspension.spring.{key}", None, "required for a table spring (type = 'table')"
+            )
     if len(s["length"]) != len(s["force"]):
-        raise InvalidValueError(src, "front_suspension.spring.force", data["front_suspension"]["spring"]["force"],
-                                f"needs as many values as spring.length ({len(s['length'])})")
+        raise InvalidValueError(
+            src,
+            "front_suspension.spring.force",
+            data["front_suspension"]["spring"]["force"],
+            f"needs as many values as spring.length ({len(s['length'])})",
+        )
     if np.any(np.diff(s["force"]) >= 0):
-        raise InvalidValueError(src, "front_suspension.spring.force", data["front_suspension"]["spring"]["force"],
-                                "compression force must decrease strictly as the spring lengthens")
+        raise InvalidValueError(
+            src,
+            "front_suspension.spring.force",
+            data["front_suspension"]["spring"]["force"],
+            "compression force must decrease strictly as the spring lengthens",
+        )
     return Spring("table", design_length, table_length=s["length"], table_force=s["force"])
 
 
@@ -211,27 +278,37 @@ def _damper(rd: _Reader, d: dict[str, Any], data: dict[str, Any]) -> Damper:
     src = rd.source
     if d["type"] == "linear":
         if d["coefficient"] is None:
-            raise MissingFieldError(src, "front_suspension.damper.coefficient", None,
-                                    "required for a linear damper (type = 'linear')")
+            raise MissingFieldError(
+                src, "front_suspension.damper.coefficient", None, "required for a linear damper (type = 'linear')"
+            )
         return Damper("linear", coefficient=d["coefficient"])
     for key in ("velocity", "force"):
         if d[key] is None:
-            raise MissingFieldError(src, f"front_suspension.damper.{key}", None,
-                                    "required for a table damper (type = 'table')")
+            raise MissingFieldError(
+                src, f"front_suspension.damper.{key}", None, "required for a table damper (type = 'table')"
+            )
     vel, force = d["velocity"], d["force"]
     if len(vel) != len(force):
-        raise InvalidValueError(src, "front_suspension.damper.force", data["front_suspension"]["damper"]["force"],
-                                f"needs as many values as damper.velocity ({len(vel)})")
+        raise InvalidValueError(
+            src,
+            "front_suspension.damper.force",
+            data["front_suspension"]["damper"]["force"],
+            f"needs as many values as damper.velocity ({len(vel)})",
+        )
     if np.any(vel * force < 0):
-        raise InvalidValueError(src, "front_suspension.damper.force", data["front_suspension"]["damper"]["force"],
-                                "a damper dissipates: force must have the sign of velocity (rebound +)")
+        raise InvalidValueError(
+            src,
+            "front_suspension.damper.force",
+            data["front_suspension"]["damper"]["force"],
+            "a damper dissipates: force must have the sign of velocity (rebound +)",
+        )
     return Damper("table", table_velocity=vel, table_force=force)
 
 
 def _bodies(v: dict[str, Any], hp: dict[str, np.ndarray], g: dict[str, float], data: dict[str, Any]) -> dict[str, Body]:
     """Bodies of the left side (and the centre ones) with their CoGs in the chassis frame."""
     cogs = v["cogs"]
-    hp_cog = template_class(v["front_suspension"]["type"]).body_cogs(hp)   # CoGs set by the linkage
+    hp_cog = template_class(v["front_suspension"]["type"]).body_cogs(hp)  # CoGs set by the linkage
     default_cog = {
         "sprung": np.array([-g["w_f"], 0.0, g["h_cog"]]),
         "axle": np.array([g["x_axle_cog"], 0.0, g["z_axle_cog"]]),
@@ -247,6 +324,10 @@ def _bodies(v: dict[str, Any], hp: dict[str, np.ndarray], g: dict[str, float], d
     out = {}
     for body, mname in BODY_MASS_NAMES.items():
         cog = cogs.get(body) if body in cogs else None
-        out[body] = Body(body, v["masses"][mname], v["inertias"][f"I_{mname[2:]}"],
-                         np.asarray(default_cog[body] if cog is None else cog, dtype=float))
+        out[body] = Body(
+            body,
+            v["masses"][mname],
+            v["inertias"][f"I_{mname[2:]}"],
+            np.asarray(default_cog[body] if cog is None else cog, dtype=float),
+        )
     return out

@@ -16,6 +16,7 @@ This is the one module that knows the ``tire.`` keys: a study's variables, a bat
 and an FMU's parameters all reach the vehicle through :func:`with_changes` (by
 :meth:`Vehicle.with_changes <offhighway.vehicle.model.Vehicle.with_changes>`).
 """
+
 from __future__ import annotations
 
 import copy
@@ -35,6 +36,7 @@ _TIRE_KEY_FORM = "expected tire.front.NAME or tire.rear.NAME with a Magic Formul
 
 def _coefficient_names() -> tuple[str, ...]:
     from ..tire.coefficients import COEFFICIENTS
+
     return tuple(c[1] for c in COEFFICIENTS)
 
 
@@ -75,16 +77,20 @@ def tire_coefficients(table: Any, source: str = "<vehicle>") -> dict[str, dict[s
     if table is None:
         return {}
     if not isinstance(table, dict):
-        raise InvalidValueError(source, TIRE_TABLE, table, "expected tables [tire.front] / [tire.rear] of Magic "
-                                                           "Formula coefficients")
+        raise InvalidValueError(
+            source, TIRE_TABLE, table, "expected tables [tire.front] / [tire.rear] of Magic Formula coefficients"
+        )
     out: dict[str, dict[str, float]] = {}
     for axle, coefficients in table.items():
         if axle not in TIRE_AXLES:
-            raise InvalidValueError(source, f"{TIRE_TABLE}.{axle}", coefficients,
-                                    f"{_TIRE_KEY_FORM}: no axle {axle!r}")
+            raise InvalidValueError(source, f"{TIRE_TABLE}.{axle}", coefficients, f"{_TIRE_KEY_FORM}: no axle {axle!r}")
         if not isinstance(coefficients, dict):
-            raise InvalidValueError(source, f"{TIRE_TABLE}.{axle}", coefficients,
-                                    "expected a table of Magic Formula coefficients (NAME = value)")
+            raise InvalidValueError(
+                source,
+                f"{TIRE_TABLE}.{axle}",
+                coefficients,
+                "expected a table of Magic Formula coefficients (NAME = value)",
+            )
         for name, value in coefficients.items():
             key = f"{TIRE_TABLE}.{axle}.{name}"
             tire_key(key, value, source)
@@ -96,6 +102,7 @@ def _optional_schema_key(parts: list[str]) -> bool:
     """Whether the dotted key ``parts`` is a field of the vehicle schema with a default (one a
     file may leave out)."""
     from .schema import REQUIRED, SCHEMA, Field
+
     node: Any = SCHEMA
     for part in parts:
         if not isinstance(node, dict) or part not in node:
@@ -107,6 +114,7 @@ def _optional_schema_key(parts: list[str]) -> bool:
 def _schema_node(parts: list[str]) -> dict[str, Any] | None:
     """The schema's table at the dotted path ``parts`` (None where the schema has none)."""
     from .schema import SCHEMA
+
     node: Any = SCHEMA
     for part in parts:
         node = node.get(part) if isinstance(node, dict) else None
@@ -125,8 +133,9 @@ def check_key(data: Mapping[str, Any], key: Any, value: Any = None, source: str 
     """Raise :class:`~offhighway.errors.InvalidValueError` unless ``key`` is a dotted key a change
     of the vehicle-file ``data`` may name (see the module docstring)."""
     if not isinstance(key, str) or not key:
-        raise InvalidValueError(source, str(key), value, "expected a dotted vehicle-file key such as "
-                                                         "'front_suspension.spring.rate'")
+        raise InvalidValueError(
+            source, str(key), value, "expected a dotted vehicle-file key such as 'front_suspension.spring.rate'"
+        )
     if is_tire_coefficient(key):
         tire_key(key, value, source)
         return
@@ -134,12 +143,13 @@ def check_key(data: Mapping[str, Any], key: Any, value: Any = None, source: str 
     node = data
     for i, part in enumerate(parts[:-1]):
         if not isinstance(node.get(part), dict):
-            hint = _nearest(parts[:i + 1], [k for k, v in node.items() if isinstance(v, dict)])
+            hint = _nearest(parts[: i + 1], [k for k, v in node.items() if isinstance(v, dict)])
             raise InvalidValueError(source, key, value, f"no table {part!r} in the vehicle file{hint}")
         node = node[part]
     if parts[-1] not in node and not _optional_schema_key(parts):
-        raise InvalidValueError(source, key, value, "not a key of the vehicle file (give it in the file to vary "
-                                f"it){_nearest(parts, node)}")
+        raise InvalidValueError(
+            source, key, value, f"not a key of the vehicle file (give it in the file to vary it){_nearest(parts, node)}"
+        )
 
 
 def with_changes(data: Mapping[str, Any], changes: Mapping[str, Any], source: str = "<variant>") -> dict[str, Any]:
@@ -177,6 +187,6 @@ def current_value(vehicle: Any, key: str, source: str = "<variant>") -> Any:
     node: Any = vehicle.raw
     for part in key.split("."):
         if not isinstance(node, dict) or part not in node:
-            return None                          # an optional key the file leaves out
+            return None  # an optional key the file leaves out
         node = node[part]
     return node

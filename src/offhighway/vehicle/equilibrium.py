@@ -55,6 +55,7 @@ likely field; a vehicle that has no static equilibrium on its wheels -- a tyre l
 tips) or a loaded radius <= 0 (the tyre deflects by more than its radius) -- raises
 :class:`~offhighway.errors.NoEquilibriumError`.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -67,7 +68,7 @@ import numpy as np
 from ..errors import InputError, InvalidValueError, NoEquilibriumError
 from ..tire.tir import read_tir_cached
 
-if TYPE_CHECKING:                       # pragma: no cover
+if TYPE_CHECKING:  # pragma: no cover
     from ..tire.vertical import VerticalModel
     from .model import Vehicle
 
@@ -83,7 +84,9 @@ def combine(parts: list[tuple[float, np.ndarray, np.ndarray]]) -> tuple[float, n
     """Combine bodies ``(mass, cog, inertia_about_own_cog)`` into one: (mass, CoG, inertia about CoG)."""
     mass: float = sum(p[0] for p in parts)
     cog = cast(np.ndarray, sum(p[0] * np.asarray(p[1], dtype=float) for p in parts) / mass)
-    inertia = cast(np.ndarray, sum(np.asarray(p[2], dtype=float) + steiner(p[0], np.asarray(p[1]) - cog) for p in parts))
+    inertia = cast(
+        np.ndarray, sum(np.asarray(p[2], dtype=float) + steiner(p[0], np.asarray(p[1]) - cog) for p in parts)
+    )
     return mass, cog, inertia
 
 
@@ -100,8 +103,13 @@ class Loads(dict[str, float]):
         new = _RENAMED.get(key)
         if new is not None and new in self:
             import warnings
-            warnings.warn(f"equilibrium: the refined {key!r} is now {new!r} (eq A3, ours: the reference study gives "
-                          f"the rear tyre load only in the simple form, eq 3.4)", DeprecationWarning, stacklevel=2)
+
+            warnings.warn(
+                f"equilibrium: the refined {key!r} is now {new!r} (eq A3, ours: the reference study gives "
+                f"the rear tyre load only in the simple form, eq 3.4)",
+                DeprecationWarning,
+                stacklevel=2,
+            )
             return self[new]
         raise KeyError(key)
 
@@ -116,10 +124,10 @@ class Equilibrium:
     inputs: dict[str, float]
     simple: dict[str, float]
     refined: dict[str, float]
-    sprung_mass: float                 # m_s [kg], refined sprung mass (eq 3.8)
-    sprung_cog: np.ndarray             # combined sprung CoG, chassis frame [m]
-    sprung_inertia: np.ndarray         # about sprung_cog, chassis axes [kg m^2]
-    unsprung_mass_f: float             # m_us_f [kg] per front corner (eq 3.9)
+    sprung_mass: float  # m_s [kg], refined sprung mass (eq 3.8)
+    sprung_cog: np.ndarray  # combined sprung CoG, chassis frame [m]
+    sprung_inertia: np.ndarray  # about sprung_cog, chassis axes [kg m^2]
+    unsprung_mass_f: float  # m_us_f [kg] per front corner (eq 3.9)
     total_mass: float
     total_cog: np.ndarray
     total_inertia: np.ndarray
@@ -135,12 +143,19 @@ class Equilibrium:
             "inputs": dict(self.inputs),
             "equilibrium": eq,
             "lumping": dict(self.lumping),
-            "sprung": {"mass": self.sprung_mass, "cog": self.sprung_cog.tolist(),
-                       "inertia": self.sprung_inertia.tolist(), "w_f_s": self.refined_w_f_s},
+            "sprung": {
+                "mass": self.sprung_mass,
+                "cog": self.sprung_cog.tolist(),
+                "inertia": self.sprung_inertia.tolist(),
+                "w_f_s": self.refined_w_f_s,
+            },
             "unsprung_front": {"mass_per_corner": self.unsprung_mass_f},
-            "vehicle": {"mass": self.total_mass, "cog": self.total_cog.tolist(),
-                        "inertia": self.total_inertia.tolist(),
-                        "front_load_share": 2 * self.refined["Fz_tire_f"] / (self.total_mass * self.inputs["g"])},
+            "vehicle": {
+                "mass": self.total_mass,
+                "cog": self.total_cog.tolist(),
+                "inertia": self.total_inertia.tolist(),
+                "front_load_share": 2 * self.refined["Fz_tire_f"] / (self.total_mass * self.inputs["g"]),
+            },
             "equations": dict(EQUATIONS),
             "units": {"mass": "kg", "length": "m", "force": "N", "inertia": "kg*m^2"},
             "notes": list(self.notes),
@@ -190,10 +205,12 @@ def static_equivalent_perc_sprung(vehicle: Vehicle) -> dict[str, float]:
     if vehicle.front_suspension.type != "double_wishbone":
         raise NotImplementedError("static-equivalent split is derived for the double wishbone")
     hp, b, m = vehicle.hardpoints, vehicle.bodies, vehicle.masses
-    up = 1.0 - (_distance_to_axis(b["wishbone_up"].cog, hp["C1"], hp["C2"])
-                / _distance_to_axis(hp["K"], hp["C1"], hp["C2"]))
-    low = 1.0 - (_distance_to_axis(b["wishbone_low"].cog, hp["E1"], hp["E2"])
-                 / _distance_to_axis(hp["D"], hp["E1"], hp["E2"]))
+    up = 1.0 - (
+        _distance_to_axis(b["wishbone_up"].cog, hp["C1"], hp["C2"]) / _distance_to_axis(hp["K"], hp["C1"], hp["C2"])
+    )
+    low = 1.0 - (
+        _distance_to_axis(b["wishbone_low"].cog, hp["E1"], hp["E2"]) / _distance_to_axis(hp["D"], hp["E1"], hp["E2"])
+    )
     rod = float(np.linalg.norm(b["steer_link"].cog - hp["M"]) / np.linalg.norm(hp["N"] - hp["M"]))
     masses = (m["m_wishbone_up"], m["m_wishbone_low"], m["m_steer_link"])
     mean = (up * masses[0] + low * masses[1] + rod * masses[2]) / sum(masses)
@@ -217,63 +234,90 @@ def equilibrium(vehicle: Vehicle) -> Equilibrium:
     g = geo["g"]
     tf, tr = read_tir_cached(vehicle.tire_files["front"]), read_tir_cached(vehicle.tire_files["rear"])
     vf, vr = _vertical(vehicle, "front"), _vertical(vehicle, "rear")
-    inputs = {k: float(m[k]) for k in ("m_sp", "m_wheel_f", "m_wheel_r", "m_strut_f", "m_strut_r", "m_axle",
-                                        "m_wishbone_up", "m_wishbone_low", "m_steer_link", "m_steer_cyl",
-                                        "perc_sprung")}
+    inputs = {
+        k: float(m[k])
+        for k in (
+            "m_sp",
+            "m_wheel_f",
+            "m_wheel_r",
+            "m_strut_f",
+            "m_strut_r",
+            "m_axle",
+            "m_wishbone_up",
+            "m_wishbone_low",
+            "m_steer_link",
+            "m_steer_cyl",
+            "perc_sprung",
+        )
+    }
     inputs.update({k: float(geo[k]) for k in ("w", "w_f", "g")})
-    inputs["x_axle_CoG"] = -float(geo["x_axle_cog"])     # the reference study's: behind the front axle line +
-    inputs.update({
-        "R_w_f": tf.get_si("UNLOADED_RADIUS", required=True), "R_w_r": tr.get_si("UNLOADED_RADIUS", required=True),
-        "k_z_tire_f": vf.stiffness, "k_z_tire_r": vr.stiffness,
-    })
+    inputs["x_axle_CoG"] = -float(geo["x_axle_cog"])  # the reference study's: behind the front axle line +
+    inputs.update(
+        {
+            "R_w_f": tf.get_si("UNLOADED_RADIUS", required=True),
+            "R_w_r": tr.get_si("UNLOADED_RADIUS", required=True),
+            "k_z_tire_f": vf.stiffness,
+            "k_z_tire_r": vr.stiffness,
+        }
+    )
     i = inputs
     w, w_f, p, x_ax = i["w"], i["w_f"], i["perc_sprung"], i["x_axle_CoG"]
 
     # simple form, eqs 3.1-3.6 (+ A2)
     s = Loads()
-    s["Fz_susp_f"] = (w - w_f) / w * i["m_sp"] * g                                      # 3.1, axle
-    s["Fz_susp_r"] = w_f / w * i["m_sp"] * g                                            # 3.2, axle
-    s["Fz_tire_f"] = s["Fz_susp_f"] / 2 + (i["m_wheel_f"] + i["m_strut_f"]) * g          # 3.3, one tyre
-    s["Fz_tire_r"] = s["Fz_susp_r"] / 2 + (i["m_wheel_r"] + i["m_strut_r"]) * g          # 3.4, one tyre
-    s["R_w_load_f"] = i["R_w_f"] - s["Fz_tire_f"] / i["k_z_tire_f"]                      # 3.5
-    s["R_w_load_r"] = i["R_w_r"] - s["Fz_tire_r"] / i["k_z_tire_r"]                      # 3.6
-    s["Fz_susp_f_corner"] = s["Fz_susp_f"] / 2                                          # A2
-    s["Fz_susp_r_corner"] = s["Fz_susp_r"] / 2                                          # A2
+    s["Fz_susp_f"] = (w - w_f) / w * i["m_sp"] * g  # 3.1, axle
+    s["Fz_susp_r"] = w_f / w * i["m_sp"] * g  # 3.2, axle
+    s["Fz_tire_f"] = s["Fz_susp_f"] / 2 + (i["m_wheel_f"] + i["m_strut_f"]) * g  # 3.3, one tyre
+    s["Fz_tire_r"] = s["Fz_susp_r"] / 2 + (i["m_wheel_r"] + i["m_strut_r"]) * g  # 3.4, one tyre
+    s["R_w_load_f"] = i["R_w_f"] - s["Fz_tire_f"] / i["k_z_tire_f"]  # 3.5
+    s["R_w_load_r"] = i["R_w_r"] - s["Fz_tire_r"] / i["k_z_tire_r"]  # 3.6
+    s["Fz_susp_f_corner"] = s["Fz_susp_f"] / 2  # A2
+    s["Fz_susp_r_corner"] = s["Fz_susp_r"] / 2  # A2
 
     # refined two-particle form, eqs 3.7-3.12 (+ A1-A4)
     links = i["m_wishbone_up"] + i["m_wishbone_low"] + i["m_steer_link"]
-    m_lump_study = i["m_axle"] + 2 * p * links                                          # 3.7
-    m_lump = m_lump_study + i["m_steer_cyl"]                                            # A1
-    m_s = i["m_sp"] + m_lump                                                            # 3.8
-    m_us_f = i["m_wheel_f"] + i["m_strut_f"] + (1 - p) * links                          # 3.9
-    w_f_s = (i["m_sp"] * w_f + m_lump * x_ax) / m_s                                     # A4
+    m_lump_study = i["m_axle"] + 2 * p * links  # 3.7
+    m_lump = m_lump_study + i["m_steer_cyl"]  # A1
+    m_s = i["m_sp"] + m_lump  # 3.8
+    m_us_f = i["m_wheel_f"] + i["m_strut_f"] + (1 - p) * links  # 3.9
+    w_f_s = (i["m_sp"] * w_f + m_lump * x_ax) / m_s  # A4
     r = Loads()
-    r["Fz_susp_f"] = (i["m_sp"] * (w - w_f) + m_lump * (w - x_ax)) * g / w              # 3.10, axle
-    r["Fz_susp_r"] = (i["m_sp"] * w_f + m_lump * x_ax) * g / w                          # 3.11, axle
-    r["Fz_tire_f"] = r["Fz_susp_f"] / 2 + m_us_f * g                                    # 3.12, one tyre
+    r["Fz_susp_f"] = (i["m_sp"] * (w - w_f) + m_lump * (w - x_ax)) * g / w  # 3.10, axle
+    r["Fz_susp_r"] = (i["m_sp"] * w_f + m_lump * x_ax) * g / w  # 3.11, axle
+    r["Fz_tire_f"] = r["Fz_susp_f"] / 2 + m_us_f * g  # 3.12, one tyre
     r["Fz_tire_r_refined"] = r["Fz_susp_r"] / 2 + (i["m_wheel_r"] + i["m_strut_r"]) * g  # A3, one tyre
-    r["R_w_load_f"] = i["R_w_f"] - r["Fz_tire_f"] / i["k_z_tire_f"]                      # 3.5 on 3.12
-    r["R_w_load_r"] = i["R_w_r"] - r["Fz_tire_r_refined"] / i["k_z_tire_r"]              # 3.6 on A3
-    r["Fz_susp_f_corner"] = r["Fz_susp_f"] / 2                                          # A2
-    r["Fz_susp_r_corner"] = r["Fz_susp_r"] / 2                                          # A2
-    lumping = {"m_lump_study": m_lump_study, "m_steer_cyl": i["m_steer_cyl"], "m_lump": m_lump,
-               "m_s": m_s, "m_us_f": m_us_f, "w_f_s": w_f_s}
+    r["R_w_load_f"] = i["R_w_f"] - r["Fz_tire_f"] / i["k_z_tire_f"]  # 3.5 on 3.12
+    r["R_w_load_r"] = i["R_w_r"] - r["Fz_tire_r_refined"] / i["k_z_tire_r"]  # 3.6 on A3
+    r["Fz_susp_f_corner"] = r["Fz_susp_f"] / 2  # A2
+    r["Fz_susp_r_corner"] = r["Fz_susp_r"] / 2  # A2
+    lumping = {
+        "m_lump_study": m_lump_study,
+        "m_steer_cyl": i["m_steer_cyl"],
+        "m_lump": m_lump,
+        "m_s": m_s,
+        "m_us_f": m_us_f,
+        "w_f_s": w_f_s,
+    }
 
     b = vehicle.bodies
     axle_cog = b["axle"].cog
     # sprung body: m_sp at its CoG, axle and steering-cylinder rod with their own inertia,
     # the sprung particles of the links at the axle CoG (eqs 3.7, A1)
-    parts = [(b["sprung"].mass, b["sprung"].cog, b["sprung"].inertia),
-             (b["axle"].mass, axle_cog, b["axle"].inertia),
-             (b["steer_cyl"].mass, axle_cog, b["steer_cyl"].inertia),
-             (2 * p * links, axle_cog, np.zeros((3, 3)))]
+    parts = [
+        (b["sprung"].mass, b["sprung"].cog, b["sprung"].inertia),
+        (b["axle"].mass, axle_cog, b["axle"].inertia),
+        (b["steer_cyl"].mass, axle_cog, b["steer_cyl"].inertia),
+        (2 * p * links, axle_cog, np.zeros((3, 3))),
+    ]
     ms, cog_s, I_s = combine(parts)
 
     mirror = np.array([1.0, -1.0, 1.0])
     mir_I = np.diag(mirror)
-    whole = [(b["sprung"].mass, b["sprung"].cog, b["sprung"].inertia),
-             (b["axle"].mass, b["axle"].cog, b["axle"].inertia),
-             (b["steer_cyl"].mass, b["steer_cyl"].cog, b["steer_cyl"].inertia)]
+    whole = [
+        (b["sprung"].mass, b["sprung"].cog, b["sprung"].inertia),
+        (b["axle"].mass, b["axle"].cog, b["axle"].inertia),
+        (b["steer_cyl"].mass, b["steer_cyl"].cog, b["steer_cyl"].inertia),
+    ]
     for name in ("wheel_f", "wheel_r", "strut_f", "strut_r", "wishbone_up", "wishbone_low", "steer_link"):
         body = b[name]
         whole.append((body.mass, body.cog, body.inertia))
@@ -284,21 +328,41 @@ def equilibrium(vehicle: Vehicle) -> Equilibrium:
     hp = vehicle.hardpoints
     design_radius = float(hp["A"][2] - hp["B"][2])
     if abs(design_radius - r["R_w_load_f"]) > 0.01:
-        notes.append(f"design front wheel-centre height A_z - B_z = {design_radius:.4f} m differs from the "
-                     f"refined loaded radius {r['R_w_load_f']:.4f} m by more than 10 mm")
+        notes.append(
+            f"design front wheel-centre height A_z - B_z = {design_radius:.4f} m differs from the "
+            f"refined loaded radius {r['R_w_load_f']:.4f} m by more than 10 mm"
+        )
     if abs(vehicle.rear_wheel_center_z - r["R_w_load_r"]) > 0.01:
-        notes.append(f"design rear wheel-centre height {vehicle.rear_wheel_center_z:.4f} m differs from the "
-                     f"refined loaded radius {r['R_w_load_r']:.4f} m by more than 10 mm")
-    eq = Equilibrium(inputs=inputs, simple=s, refined=r, sprung_mass=ms, sprung_cog=cog_s,
-                     sprung_inertia=I_s, unsprung_mass_f=m_us_f, total_mass=mt, total_cog=cog_t,
-                     total_inertia=I_t, notes=notes, lumping=lumping)
+        notes.append(
+            f"design rear wheel-centre height {vehicle.rear_wheel_center_z:.4f} m differs from the "
+            f"refined loaded radius {r['R_w_load_r']:.4f} m by more than 10 mm"
+        )
+    eq = Equilibrium(
+        inputs=inputs,
+        simple=s,
+        refined=r,
+        sprung_mass=ms,
+        sprung_cog=cog_s,
+        sprung_inertia=I_s,
+        unsprung_mass_f=m_us_f,
+        total_mass=mt,
+        total_cog=cog_t,
+        total_inertia=I_t,
+        notes=notes,
+        lumping=lumping,
+    )
     _check_result(vehicle, eq)
     return eq
 
 
 #: the vehicle-file field an input of the equilibrium comes from
-_INPUT_FIELD = {"R_w_f": "tires.front", "R_w_r": "tires.rear", "k_z_tire_f": "tires.front",
-                "k_z_tire_r": "tires.rear", "x_axle_CoG": "geometry.x_axle_cog"}
+_INPUT_FIELD = {
+    "R_w_f": "tires.front",
+    "R_w_r": "tires.rear",
+    "k_z_tire_f": "tires.front",
+    "k_z_tire_r": "tires.rear",
+    "x_axle_CoG": "geometry.x_axle_cog",
+}
 #: the field most likely behind a result that is not finite (its inputs being finite)
 _RESULT_FIELD = {"R_w_load_f": "tires.front", "R_w_load_r": "tires.rear"}
 
@@ -315,21 +379,32 @@ def _check_result(vehicle: Vehicle, eq: Equilibrium) -> None:
     src = getattr(vehicle, "source", "<vehicle>")
     for name, value in eq.inputs.items():
         if not math.isfinite(value):
-            raise InvalidValueError(src, _input_field(name), value,
-                                    f"the static equilibrium needs a finite {name}")
+            raise InvalidValueError(src, _input_field(name), value, f"the static equilibrium needs a finite {name}")
     results = [(f"{k} (simple)", k, v) for k, v in eq.simple.items()]
     results += [(k, k, v) for k, v in eq.refined.items()]
     results += [(k, k, v) for k, v in eq.lumping.items()]
     for label, key, value in results:
         if not math.isfinite(value):
-            raise InvalidValueError(src, _RESULT_FIELD.get(key, "masses"), value,
-                                    f"the static equilibrium's {label} is not finite: check the masses, "
-                                    "geometry.w, geometry.w_f, geometry.g and the tyres' radius and stiffness")
-    for what, arr in (("sprung CoG", eq.sprung_cog), ("sprung inertia", eq.sprung_inertia),
-                      ("vehicle CoG", eq.total_cog), ("vehicle inertia", eq.total_inertia)):
+            raise InvalidValueError(
+                src,
+                _RESULT_FIELD.get(key, "masses"),
+                value,
+                f"the static equilibrium's {label} is not finite: check the masses, "
+                "geometry.w, geometry.w_f, geometry.g and the tyres' radius and stiffness",
+            )
+    for what, arr in (
+        ("sprung CoG", eq.sprung_cog),
+        ("sprung inertia", eq.sprung_inertia),
+        ("vehicle CoG", eq.total_cog),
+        ("vehicle inertia", eq.total_inertia),
+    ):
         if not np.all(np.isfinite(arr)):
-            raise InvalidValueError(src, "inertias" if "inertia" in what else "cogs", np.asarray(arr).tolist(),
-                                    f"the {what} is not finite: check the bodies' masses, CoGs and inertias")
+            raise InvalidValueError(
+                src,
+                "inertias" if "inertia" in what else "cogs",
+                np.asarray(arr).tolist(),
+                f"the {what} is not finite: check the bodies' masses, CoGs and inertias",
+            )
     r = eq.refined
     for key, axle in (("Fz_tire_f", "front"), ("Fz_tire_r_refined", "rear")):
         if not r[key] > 0:
@@ -337,10 +412,12 @@ def _check_result(vehicle: Vehicle, eq: Equilibrium) -> None:
                 f"{src}: no static equilibrium on the wheels: the {axle} tyre load {key} = {r[key]:.6g} N "
                 f"is not positive, the vehicle tips (the lumped sprung CoG is {eq.lumping['w_f_s']:.4g} m behind "
                 f"the front axle, the wheelbase {eq.inputs['w']:.4g} m): check geometry.x_axle_cog, "
-                "geometry.w_f and masses.m_axle")
+                "geometry.w_f and masses.m_axle"
+            )
     for key, axle, radius in (("R_w_load_f", "front", "R_w_f"), ("R_w_load_r", "rear", "R_w_r")):
         if not r[key] > 0:
             raise NoEquilibriumError(
                 f"{src}: no static equilibrium on the wheels: the {axle} tyre's static deflection exceeds its "
                 f"unloaded radius {eq.inputs[radius]:.4g} m (loaded radius {key} = {r[key]:.4g} m): check "
-                f"tires.{axle} (VERTICAL_STIFFNESS) and the masses")
+                f"tires.{axle} (VERTICAL_STIFFNESS) and the masses"
+            )

@@ -2,6 +2,7 @@
 linkage assembling at its design position (solved once per distinct linkage), the bodies' radii of
 gyration, the tyre files readable; each raises a one-line typed error naming the file and the dotted
 field (:mod:`offhighway.errors`)."""
+
 from __future__ import annotations
 
 import hashlib
@@ -11,14 +12,27 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..errors import (FileFormatError, GeometryError, InputError, InvalidValueError, MissingFieldError,
-                      OffhighwayError, UnknownFieldError)
+from ..errors import (
+    FileFormatError,
+    GeometryError,
+    InputError,
+    InvalidValueError,
+    MissingFieldError,
+    OffhighwayError,
+    UnknownFieldError,
+)
 from ..suspension import template_class
 from .file_reader import COINCIDENT_TOL, _Reader, _brief, _cut, _join, _suggest, _why
-from .schema import (BODY_MASS_NAMES, Field, GYRATION_RADIUS, MAX_COORDINATE, SUSPENSION_HARDPOINTS,
-                     TIRE_PARAMETER_RANGES)
+from .schema import (
+    BODY_MASS_NAMES,
+    Field,
+    GYRATION_RADIUS,
+    MAX_COORDINATE,
+    SUSPENSION_HARDPOINTS,
+    TIRE_PARAMETER_RANGES,
+)
 
-if TYPE_CHECKING:                       # pragma: no cover
+if TYPE_CHECKING:  # pragma: no cover
     from .model import Vehicle
 
 
@@ -31,8 +45,12 @@ def _read_hardpoints(rd: _Reader, dotted: str, raw: Any, susp_type: str) -> dict
         raise InvalidValueError(rd.source, dotted, _brief(raw), f"expected a table of hardpoints {list(names)}")
     for key in raw:
         if key not in names:
-            raise UnknownFieldError(rd.source, _join(dotted, key), _brief(raw[key]),
-                                    f"not a {susp_type} hardpoint{_suggest(key, names)[11:]}")
+            raise UnknownFieldError(
+                rd.source,
+                _join(dotted, key),
+                _brief(raw[key]),
+                f"not a {susp_type} hardpoint{_suggest(key, names)[11:]}",
+            )
     pts: dict[str, np.ndarray] = {}
     spec = Field("vector3", "length", check=None)
     for name, meaning in names.items():
@@ -42,18 +60,26 @@ def _read_hardpoints(rd: _Reader, dotted: str, raw: Any, susp_type: str) -> dict
         if not np.all(np.isfinite(v)):
             raise GeometryError(rd.source, f"{dotted}.{name}", raw[name], "hardpoint coordinates must be finite")
         if np.any(np.abs(v) > MAX_COORDINATE):
-            raise GeometryError(rd.source, f"{dotted}.{name}", raw[name],
-                                f"outside the physical range: each coordinate within +-{MAX_COORDINATE:g} m "
-                                f"of the chassis origin ({v.tolist()} m in SI)")
+            raise GeometryError(
+                rd.source,
+                f"{dotted}.{name}",
+                raw[name],
+                f"outside the physical range: each coordinate within +-{MAX_COORDINATE:g} m "
+                f"of the chassis origin ({v.tolist()} m in SI)",
+            )
         pts[name] = v
     keys = list(pts)
     for i, a in enumerate(keys):
-        for b in keys[i + 1:]:
+        for b in keys[i + 1 :]:
             d = float(np.linalg.norm(pts[a] - pts[b]))
             if d < COINCIDENT_TOL:
-                raise GeometryError(rd.source, f"{dotted}.{b}", raw[b],
-                                    f"coincides with hardpoint {a} ({d * 1e3:.3f} mm apart; "
-                                    f"hardpoints must be >= {COINCIDENT_TOL * 1e3:g} mm apart)")
+                raise GeometryError(
+                    rd.source,
+                    f"{dotted}.{b}",
+                    raw[b],
+                    f"coincides with hardpoint {a} ({d * 1e3:.3f} mm apart; "
+                    f"hardpoints must be >= {COINCIDENT_TOL * 1e3:g} mm apart)",
+                )
     return pts
 
 
@@ -64,16 +90,23 @@ def _check_hardpoints(rd: _Reader, dotted: str, hp: dict[str, np.ndarray], side:
         raise GeometryError(rd.source, f"{dotted}.{name}", value, what)
 
 
-def _check_assembles(rd: _Reader, dotted: str, hp: dict[str, np.ndarray], side: str, stype: str,
-                     axis: np.ndarray, mount: str) -> None:
+def _check_assembles(
+    rd: _Reader, dotted: str, hp: dict[str, np.ndarray], side: str, stype: str, axis: np.ndarray, mount: str
+) -> None:
     """The linkage must assemble and move at its design position: a loop Jacobian that is singular
     there (an arm's ball joint on its hinge axis, a tie rod in line with the steering arm) is a
     :class:`~offhighway.kinematics.KinematicsError` (a :class:`GeometryError`) naming ``dotted``."""
-    key = (stype, side, mount, np.asarray(axis, dtype=float).tobytes(),
-           tuple((name, np.asarray(hp[name], dtype=float).tobytes()) for name in sorted(hp)))
+    key = (
+        stype,
+        side,
+        mount,
+        np.asarray(axis, dtype=float).tobytes(),
+        tuple((name, np.asarray(hp[name], dtype=float).tobytes()) for name in sorted(hp)),
+    )
     if key in _ASSEMBLES_CHECKED:
         return
     from ..suspension.loop_solver import design_sign
+
     tpl = template_class(stype, rd.source)(hp, axis, side, mount)
     # all that a loop solve at the design position can raise: the Jacobian singular there
     design_sign(tpl, rd.source, dotted)
@@ -99,10 +132,14 @@ def _check_gyration(source: str, data: dict[str, Any], v: dict[str, Any]) -> Non
         eig = np.linalg.eigvalsh(v["inertias"][iname])
         k = np.sqrt(np.maximum(eig, 0.0) / mass)
         if np.any(k < lo) or np.any(k > hi):
-            raise InvalidValueError(source, f"inertias.{iname}", _brief(data["inertias"][iname]),
-                                    f"principal moments {[float(f'{e:.4g}') for e in eig]} kg*m^2 of a "
-                                    f"{mass:g} kg body (masses.{mname}) give radii of gyration "
-                                    f"{[float(f'{x:.3g}') for x in k]} m; a real body's lie within {lo:g} .. {hi:g} m")
+            raise InvalidValueError(
+                source,
+                f"inertias.{iname}",
+                _brief(data["inertias"][iname]),
+                f"principal moments {[float(f'{e:.4g}') for e in eig]} kg*m^2 of a "
+                f"{mass:g} kg body (masses.{mname}) give radii of gyration "
+                f"{[float(f'{x:.3g}') for x in k]} m; a real body's lie within {lo:g} .. {hi:g} m",
+            )
 
 
 def _mirror(hp: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
@@ -147,23 +184,28 @@ def _check_tires(veh: Vehicle) -> None:
             raise err from exc
         except OffhighwayError as exc:
             raise FileFormatError(veh.source, field, raw, _cut(str(exc))) from exc
-        except OSError as exc:                    # the file went away or became unreadable since the check
+        except OSError as exc:  # the file went away or became unreadable since the check
             raise FileFormatError(veh.source, field, raw, f"cannot read tyre property file ({_why(exc)})") from None
         if stamp is not None:
             if len(_TIRES_CHECKED) >= _TIRES_CHECKED_KEPT:
                 _TIRES_CHECKED.clear()
             _TIRES_CHECKED.add(stamp)
     from ..tire.model import load_tire
-    for axle in veh.tire_coefficients:            # the changed tyre must be a valid one (its error names the key)
+
+    for axle in veh.tire_coefficients:  # the changed tyre must be a valid one (its error names the key)
         veh.tire(axle)
     for axle, pressure in veh.tire_pressures.items():
         if pressure is None:
             continue
         field = f"tires.{axle}_pressure"
         if load_tire(veh.tire_files[axle]).mf_version == 52:
-            raise InvalidValueError(veh.source, field, pressure,
-                                    f"needs an MF 6.x tyre file (FITTYP 61/62); tires.{axle} is MF 5.2, "
-                                    "whose equations have no inflation pressure")
+            raise InvalidValueError(
+                veh.source,
+                field,
+                pressure,
+                f"needs an MF 6.x tyre file (FITTYP 61/62); tires.{axle} is MF 5.2, "
+                "whose equations have no inflation pressure",
+            )
         try:
             veh.tire(axle)
         except InputError as exc:
@@ -174,9 +216,11 @@ def _check_tire_file(path: str | os.PathLike[str]) -> None:
     """Read the tyre property file ``path``; its parameters the models need at once must lie in
     their physical ranges (errors name the tyre file and its line)."""
     from ..tire.tir import read_tir
+
     tir = read_tir(path)
     for name, (lo, hi, unit) in TIRE_PARAMETER_RANGES.items():
         val = tir.get_si(name, required=True)
         if not (math.isfinite(val) and lo <= val <= hi):
-            raise InvalidValueError(path, f"line {tir.line_of(name)}: {name}", val,
-                                    f"must lie within {lo:g} .. {hi:g} {unit} (SI)")
+            raise InvalidValueError(
+                path, f"line {tir.line_of(name)}: {name}", val, f"must lie within {lo:g} .. {hi:g} {unit} (SI)"
+            )

@@ -3,6 +3,7 @@
 range), the file's text read bounded, and the one-line messages (a value too long to show whole is
 abbreviated).  Inside, everything is SI.  The public entry points are in
 :mod:`offhighway.vehicle.loader`."""
+
 from __future__ import annotations
 
 import codecs
@@ -26,8 +27,12 @@ from .schema import Field, MAX_FILE_BYTES, MAX_TABLE_POINTS, REQUIRED, range_tex
 
 #: base quantities a file's [units] section may set, with their dimension and SI unit
 BASE_QUANTITIES: dict[str, tuple[Dim, str]] = {
-    "length": (LENGTH, "m"), "mass": (MASS, "kg"), "time": (TIME, "s"),
-    "angle": (ANGLE, "rad"), "force": (FORCE, "N"), "power": (POWER, "W"),
+    "length": (LENGTH, "m"),
+    "mass": (MASS, "kg"),
+    "time": (TIME, "s"),
+    "angle": (ANGLE, "rad"),
+    "force": (FORCE, "N"),
+    "power": (POWER, "W"),
 }
 
 #: the SI factor of a base unit a [units] section may choose: 1e-9 .. 1e9 (mm, t, kW, h are 1e-3 .. 3600)
@@ -86,13 +91,17 @@ def _read_text(p: Path) -> str:
     if raw.startswith((codecs.BOM_UTF16_LE, codecs.BOM_UTF16_BE)):
         raise FileFormatError(p, "encoding", "UTF-16", "a vehicle file is UTF-8 text: save it as UTF-8")
     if raw.startswith(codecs.BOM_UTF8):
-        raw = raw[len(codecs.BOM_UTF8):]
+        raw = raw[len(codecs.BOM_UTF8) :]
     try:
         return raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         line = raw.count(b"\n", 0, exc.start) + 1
-        raise FileFormatError(p, f"line {line}", raw[exc.start:exc.start + 4],
-                              f"not UTF-8 text (byte {exc.start}): a vehicle file is UTF-8, save it as UTF-8") from None
+        raise FileFormatError(
+            p,
+            f"line {line}",
+            raw[exc.start : exc.start + 4],
+            f"not UTF-8 text (byte {exc.start}): a vehicle file is UTF-8, save it as UTF-8",
+        ) from None
 
 
 class _Reader:
@@ -102,7 +111,7 @@ class _Reader:
         self.source = source
         self.base_dir = base_dir
         self.symbols: dict[str, tuple[float, Dim]] = {}
-        self._units: dict[str, tuple[float, Dim]] = {}     # parsed field units (the symbols are fixed)
+        self._units: dict[str, tuple[float, Dim]] = {}  # parsed field units (the symbols are fixed)
         for q, (dim, si) in BASE_QUANTITIES.items():
             self.symbols[q] = (1.0, dim)
         unknown = set(units) - set(BASE_QUANTITIES)
@@ -115,20 +124,30 @@ class _Reader:
                 raise UnitError(source, f"units.{q}", expr, "expected a unit name such as 'mm' or 'kg'")
             u = self._parse(expr, f"units.{q}", expr)
             if u.dim != dim:
-                raise UnitError(source, f"units.{q}", _brief(expr),
-                                f"not a unit of {q}: it has dimension {dim_name(u.dim)}, {q} needs {si}")
+                raise UnitError(
+                    source,
+                    f"units.{q}",
+                    _brief(expr),
+                    f"not a unit of {q}: it has dimension {dim_name(u.dim)}, {q} needs {si}",
+                )
             # keeps every key's unit, a power <= 3 of these, a finite non-zero factor
             if not BASE_FACTOR_RANGE[0] <= u.factor <= BASE_FACTOR_RANGE[1]:
-                raise UnitError(source, f"units.{q}", _brief(expr),
-                                f"1 {expr} = {u.factor:g} {si}: a unit of {q} is between "
-                                f"{BASE_FACTOR_RANGE[0]:g} and {BASE_FACTOR_RANGE[1]:g} {si}")
+                raise UnitError(
+                    source,
+                    f"units.{q}",
+                    _brief(expr),
+                    f"1 {expr} = {u.factor:g} {si}: a unit of {q} is between "
+                    f"{BASE_FACTOR_RANGE[0]:g} and {BASE_FACTOR_RANGE[1]:g} {si}",
+                )
             self.symbols[q] = (u.factor, dim)
 
     def _parse(self, expr: str, dotted: str, value: Any) -> Unit:
         try:
             return parse_unit(expr)
         except KeyError as exc:
-            raise UnitError(self.source, dotted, _brief(value), f"unknown unit symbol {_brief(exc.args[0])!r}") from None
+            raise UnitError(
+                self.source, dotted, _brief(value), f"unknown unit symbol {_brief(exc.args[0])!r}"
+            ) from None
         except ValueError as exc:
             raise UnitError(self.source, dotted, _brief(value), str(exc)) from None
 
@@ -139,7 +158,7 @@ class _Reader:
         if hit is None:
             try:
                 u = parse_unit(spec.unit, self.symbols)
-            except ValueError as exc:              # cannot happen with base factors in BASE_FACTOR_RANGE
+            except ValueError as exc:  # cannot happen with base factors in BASE_FACTOR_RANGE
                 raise UnitError(self.source, "units", None, f"the unit of {spec.unit!r}: {exc}") from None
             hit = self._units[spec.unit] = (u.factor, u.dim)
         return hit
@@ -147,19 +166,26 @@ class _Reader:
     def scalar(self, dotted: str, raw: Any, spec: Field) -> float:
         """The number ``raw`` (a TOML number, or a string with its unit) in SI, checked."""
         factor, dim = self._field_unit(spec)
-        if isinstance(raw, (bool, np.bool_)):   # TOML true is a Python bool, i.e. an int
+        if isinstance(raw, (bool, np.bool_)):  # TOML true is a Python bool, i.e. an int
             raise InvalidValueError(self.source, dotted, raw, "expected a number, not true/false")
         if isinstance(raw, numbers.Real):
             try:
                 value = float(raw) * factor
-            except OverflowError:               # an integer beyond the float range
-                raise InvalidValueError(self.source, dotted, _brief(raw),
-                                        f"too large a number to read{_range_hint(spec, ': the physical range is ')}") from None
+            except OverflowError:  # an integer beyond the float range
+                raise InvalidValueError(
+                    self.source,
+                    dotted,
+                    _brief(raw),
+                    f"too large a number to read{_range_hint(spec, ': the physical range is ')}",
+                ) from None
         elif isinstance(raw, str):
             if len(raw) > MAX_VALUE_CHARS:
-                raise InvalidValueError(self.source, dotted, _brief(raw),
-                                        f"expected a number with an optional unit, at most {MAX_VALUE_CHARS} "
-                                        "characters: '2.7 m'")
+                raise InvalidValueError(
+                    self.source,
+                    dotted,
+                    _brief(raw),
+                    f"expected a number with an optional unit, at most {MAX_VALUE_CHARS} characters: '2.7 m'",
+                )
             m = _VALUE_WITH_UNIT.match(raw)
             if not m:
                 raise InvalidValueError(self.source, dotted, raw, "expected a number, optionally with a unit: '2.7 m'")
@@ -169,9 +195,12 @@ class _Reader:
             else:
                 u = self._parse(unit, dotted, raw)
                 if u.dim != dim:
-                    raise UnitError(self.source, dotted, raw,
-                                    f"unit {unit!r} has dimension {dim_name(u.dim)}; "
-                                    f"this field needs {dim_name(dim)}")
+                    raise UnitError(
+                        self.source,
+                        dotted,
+                        raw,
+                        f"unit {unit!r} has dimension {dim_name(u.dim)}; this field needs {dim_name(dim)}",
+                    )
                 value = number * u.factor
         else:
             raise InvalidValueError(self.source, dotted, _brief(raw), "expected a number")
@@ -184,8 +213,9 @@ class _Reader:
         if check is None and spec.low is None and spec.high is None:
             return
         if not math.isfinite(value):
-            raise InvalidValueError(self.source, dotted, _brief(raw),
-                                    f"must be a finite number (not NaN or inf){_range_hint(spec)}")
+            raise InvalidValueError(
+                self.source, dotted, _brief(raw), f"must be a finite number (not NaN or inf){_range_hint(spec)}"
+            )
         if check == "positive" and not value > 0:
             raise InvalidValueError(self.source, dotted, raw, f"must be > 0{_range_hint(spec)}")
         if check == "nonnegative" and not value >= 0:
@@ -193,9 +223,14 @@ class _Reader:
         if check == "fraction" and not 0.0 <= value <= 1.0:
             raise InvalidValueError(self.source, dotted, raw, "must be within [0, 1]")
         if (spec.low is not None and value < spec.low) or (spec.high is not None and value > spec.high):
-            si = "" if isinstance(raw, (int, float)) and float(raw) == value else f" ({value:g} {si_unit(spec.unit)} in SI)"
-            raise InvalidValueError(self.source, dotted, _brief(raw),
-                                    f"outside the physical range {range_text(spec)}{si}")
+            si = (
+                ""
+                if isinstance(raw, (int, float)) and float(raw) == value
+                else f" ({value:g} {si_unit(spec.unit)} in SI)"
+            )
+            raise InvalidValueError(
+                self.source, dotted, _brief(raw), f"outside the physical range {range_text(spec)}{si}"
+            )
 
     def array(self, dotted: str, raw: Any, spec: Field, length: int | None = None) -> np.ndarray:
         """A list of numbers (``length`` of them if given, at most ``MAX_TABLE_POINTS``) in SI;
@@ -205,8 +240,9 @@ class _Reader:
         if length is not None and len(raw) != length:
             raise InvalidValueError(self.source, dotted, _brief(raw), f"expected {length} numbers, got {len(raw)}")
         if len(raw) > MAX_TABLE_POINTS:
-            raise InvalidValueError(self.source, dotted, _brief(raw),
-                                    f"{len(raw)} values: a table has at most {MAX_TABLE_POINTS} points")
+            raise InvalidValueError(
+                self.source, dotted, _brief(raw), f"{len(raw)} values: a table has at most {MAX_TABLE_POINTS} points"
+            )
         elem = Field("number", spec.unit, check=None if spec.check is None else "finite", low=spec.low, high=spec.high)
         out = np.array([self.scalar(f"{dotted}[{i}]", v, elem) for i, v in enumerate(raw)], dtype=float)
         if spec.check == "increasing":
@@ -221,8 +257,9 @@ class _Reader:
         elif isinstance(raw, list) and len(raw) == 3 and all(isinstance(r, list) for r in raw):
             t = np.vstack([self.array(f"{dotted}[{i}]", r, spec, 3) for i, r in enumerate(raw)])
         else:
-            raise InvalidValueError(self.source, dotted, _brief(raw),
-                                    "expected [Ixx, Iyy, Izz] or a 3x3 list of rows [[Ixx,Ixy,Ixz],...]")
+            raise InvalidValueError(
+                self.source, dotted, _brief(raw), "expected [Ixx, Iyy, Izz] or a 3x3 list of rows [[Ixx,Ixy,Ixz],...]"
+            )
         if spec.check == "inertia":
             _check_inertia(self.source, dotted, raw, t)
         return t
@@ -259,18 +296,19 @@ class _Reader:
             st = p.stat()
         except (FileNotFoundError, NotADirectoryError):
             raise InvalidValueError(self.source, dotted, _brief(raw), f"file not found: {_brief(str(p))}") from None
-        except (OSError, ValueError) as exc:      # e.g. 'File name too long'
+        except (OSError, ValueError) as exc:  # e.g. 'File name too long'
             raise InvalidValueError(self.source, dotted, _brief(raw), f"cannot open the file ({_why(exc)})") from None
         if stat.S_ISDIR(st.st_mode):
             raise InvalidValueError(self.source, dotted, _brief(raw), f"is a directory, not a file: {_brief(str(p))}")
         if not stat.S_ISREG(st.st_mode):
             raise InvalidValueError(self.source, dotted, _brief(raw), f"not a regular file: {_brief(str(p))}")
         if st.st_size > MAX_FILE_BYTES:
-            raise InvalidValueError(self.source, dotted, _brief(raw),
-                                    f"{st.st_size} bytes: larger than {MAX_FILE_BYTES // 1024 ** 2} MiB")
+            raise InvalidValueError(
+                self.source, dotted, _brief(raw), f"{st.st_size} bytes: larger than {MAX_FILE_BYTES // 1024**2} MiB"
+            )
         try:
             return p.resolve()
-        except (OSError, RuntimeError):           # RuntimeError: a symlink loop (Python < 3.13)
+        except (OSError, RuntimeError):  # RuntimeError: a symlink loop (Python < 3.13)
             return p.absolute()
 
     def table(self, dotted: str, raw: Any, schema: dict[str, Any]) -> dict[str, Any]:
@@ -306,8 +344,7 @@ def _join(dotted: str, key: str) -> str:
     if not _BARE_KEY.match(key) or len(key) > _MAX_KEY_CHARS:
         shown = key if len(key) <= _MAX_KEY_CHARS else key[:_MAX_KEY_CHARS] + "..."
         # printable characters as they are (a key may be 'Länge'), the rest escaped as in TOML
-        key = '"' + "".join(c if c.isprintable() and c not in '"\\' else json.dumps(c)[1:-1]
-                            for c in shown) + '"'
+        key = '"' + "".join(c if c.isprintable() and c not in '"\\' else json.dumps(c)[1:-1] for c in shown) + '"'
     return f"{dotted}.{key}" if dotted else key
 
 
@@ -317,7 +354,7 @@ def _range_hint(spec: Field, lead: str = " within ") -> str:
 
 
 def _suggest(key: str, schema: Iterable[str]) -> str:
-    if len(key) > 2 * _MAX_KEY_CHARS:   # difflib is quadratic in the key's length
+    if len(key) > 2 * _MAX_KEY_CHARS:  # difflib is quadratic in the key's length
         return f"unknown key. Valid keys here: {', '.join(schema)}"
     close = difflib.get_close_matches(key, list(schema), n=1)
     hint = f"; did you mean {close[0]!r}?" if close else ""
@@ -329,10 +366,15 @@ def _check_inertia(source: str, dotted: str, raw: Any, t: np.ndarray) -> None:
         raise InvalidValueError(source, dotted, raw, "inertia tensor must be symmetric")
     eig = np.linalg.eigvalsh(t)
     if np.any(eig <= 0):
-        raise InvalidValueError(source, dotted, raw,
-                                f"inertia tensor must be positive definite (principal moments {eig.round(6).tolist()})")
+        raise InvalidValueError(
+            source, dotted, raw, f"inertia tensor must be positive definite (principal moments {eig.round(6).tolist()})"
+        )
     a, b, c = eig
     if a + b < c * (1 - 1e-9):
-        raise InvalidValueError(source, dotted, raw,
-                                f"principal moments {eig.round(6).tolist()} violate the triangle inequality "
-                                "I1 + I2 >= I3 (no real body has them)")
+        raise InvalidValueError(
+            source,
+            dotted,
+            raw,
+            f"principal moments {eig.round(6).tolist()} violate the triangle inequality "
+            "I1 + I2 >= I3 (no real body has them)",
+        )

@@ -15,6 +15,7 @@ The reader lives in sibling modules, named here (the public path): the schema re
 (:mod:`.file_reader`), the checks beyond single values (:mod:`.file_checks`) and the assembly
 (:mod:`.assembly`), and the vehicle built from them (:func:`~offhighway.vehicle.model.vehicle_from_dict`).
 """
+
 from __future__ import annotations
 
 from importlib import resources
@@ -22,9 +23,17 @@ from pathlib import Path
 
 from ..errors import FileFormatError
 from ..fileio import parse_toml
+
 # the reader's constants keep their loader path; fmu.parameters converts a key's units with _Reader
-from .file_reader import (BASE_FACTOR_RANGE, BASE_QUANTITIES, COINCIDENT_TOL, MAX_VALUE_CHARS,  # noqa: F401
-                          _Reader, _cut, _read_text)
+from .file_reader import (
+    BASE_FACTOR_RANGE,  # noqa: F401
+    BASE_QUANTITIES,  # noqa: F401
+    COINCIDENT_TOL,  # noqa: F401
+    MAX_VALUE_CHARS,  # noqa: F401
+    _Reader,  # noqa: F401
+    _cut,
+    _read_text,
+)
 from .model import Vehicle, vehicle_from_dict
 
 
@@ -64,8 +73,8 @@ def load_vehicle(path: str | Path | None = None) -> Vehicle:
     text = _read_text(p)
     try:
         data = parse_toml(text, p, "TOML syntax", max_depth=MAX_TOML_NESTING)
-    except FileFormatError:     # nested too deeply (a vehicle file needs 3 levels)
+    except FileFormatError:  # nested too deeply (a vehicle file needs 3 levels)
         raise
-    except ValueError as exc:   # TOMLDecodeError, or an integer beyond Python's digit limit
+    except ValueError as exc:  # TOMLDecodeError, or an integer beyond Python's digit limit
         raise FileFormatError(p, "TOML syntax", None, _cut(str(exc))) from None
     return vehicle_from_dict(data, source=str(p), base_dir=p.parent)

@@ -18,6 +18,7 @@ load cases (put on the vehicle as added masses, :mod:`offhighway.study.evaluate`
 Every added mass lies on the centre plane (y = 0): both models and the static equilibrium take
 the sprung CoG at y = 0, so a mass off the centre plane would be silently misplaced.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -40,8 +41,12 @@ class AddedMass:
 
     def to_dict(self) -> dict[str, Any]:
         """The entry as a vehicle file's ``[[added_masses]]`` table holds it (SI numbers)."""
-        return {"name": self.name, "mass": float(self.mass), "position": [float(v) for v in self.position],
-                "inertia": [float(v) for v in self.inertia]}
+        return {
+            "name": self.name,
+            "mass": float(self.mass),
+            "position": [float(v) for v in self.position],
+            "inertia": [float(v) for v in self.inertia],
+        }
 
 
 def point_mass_tensor(d: ArrayLike) -> np.ndarray:
@@ -58,8 +63,9 @@ def inertia_matrix(value: ArrayLike) -> np.ndarray:
     return np.diag(a) if a.shape == (3,) else a.reshape(3, 3)
 
 
-def combined_body(mass: float, cog: ArrayLike, inertia: ArrayLike,
-                  added: Iterable[Any]) -> tuple[float, np.ndarray, np.ndarray]:
+def combined_body(
+    mass: float, cog: ArrayLike, inertia: ArrayLike, added: Iterable[Any]
+) -> tuple[float, np.ndarray, np.ndarray]:
     """(mass [kg], CoG [m], inertia tensor about that CoG [kg m^2]) of a body of ``mass`` at
     ``cog`` with ``inertia`` (about its CoG, 3x3 or principal) and the ``added`` masses (objects
     with ``mass``, ``position``, ``inertia`` = principal moments about their own CoG) fixed to it.

@@ -12,6 +12,7 @@ class), the checks that need the whole vehicle (the tyre files, the strut's stat
 file data of its variants (:mod:`.variants`) are all below it, so :meth:`Vehicle.with_changes`,
 :meth:`Vehicle.with_masses` and :meth:`Vehicle.save` build their vehicle here.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -25,11 +26,12 @@ from ..errors import InputError
 from .assembly import assemble
 from .file_checks import _check_tires
 from .file_reader import _brief
+
 # the parts keep their public path here
 from .parts import Body, Damper, Drive, FrontSuspension, Spring, Steering
 from .variants import derived_data, file_text, save_target
 
-if TYPE_CHECKING:                       # pragma: no cover
+if TYPE_CHECKING:  # pragma: no cover
     from ..tire.model import Tire
     from .masses import AddedMass
 
@@ -100,9 +102,21 @@ class Vehicle:
     def total_mass(self) -> float:
         """Mass of the whole vehicle [kg]: every body, wheels and links on both sides."""
         m = self.masses
-        return (m["m_sp"] + m["m_axle"] + m["m_steer_cyl"]
-                + 2 * (m["m_wheel_f"] + m["m_wheel_r"] + m["m_strut_f"] + m["m_strut_r"]
-                       + m["m_wishbone_up"] + m["m_wishbone_low"] + m["m_steer_link"]))
+        return (
+            m["m_sp"]
+            + m["m_axle"]
+            + m["m_steer_cyl"]
+            + 2
+            * (
+                m["m_wheel_f"]
+                + m["m_wheel_r"]
+                + m["m_strut_f"]
+                + m["m_strut_r"]
+                + m["m_wishbone_up"]
+                + m["m_wishbone_low"]
+                + m["m_steer_link"]
+            )
+        )
 
     @property
     def bare_sprung_fields(self) -> dict[str, float]:
@@ -141,6 +155,7 @@ class Vehicle:
         import tomllib
 
         from ..fileio import atomic_write_text
+
         path = Path(path)
         target = save_target(path)
         text = file_text(self, target)
@@ -153,17 +168,21 @@ class Vehicle:
         (:attr:`tire_coefficients`) and at the file's inflation pressure for it when one is set
         (:attr:`tire_pressures`)."""
         coefficients = self.tire_coefficients.get(axle) or {}
-        return _changed_tire(str(self.tire_files[axle]), tuple(sorted(coefficients.items())),
-                             self.tire_pressures.get(axle), f"{self.source}: tire.{axle}")
+        return _changed_tire(
+            str(self.tire_files[axle]),
+            tuple(sorted(coefficients.items())),
+            self.tire_pressures.get(axle),
+            f"{self.source}: tire.{axle}",
+        )
 
 
 @lru_cache(maxsize=128)
-def _changed_tire(path: str, coefficients: tuple[tuple[str, float], ...], pressure: float | None,
-                  source: str) -> Tire:
+def _changed_tire(path: str, coefficients: tuple[tuple[str, float], ...], pressure: float | None, source: str) -> Tire:
     """The tyre of the file ``path`` with ``coefficients`` ((name, SI value) pairs) replaced and
     at ``pressure`` [Pa] (None: the file's), one object per distinct set (tyres are treated as
     immutable values)."""
     from ..tire.model import load_tire
+
     tire: Tire = load_tire(path)
     if coefficients:
         tire = tire.with_coefficients(dict(coefficients), source=source)
@@ -185,7 +204,7 @@ def vehicle_from_dict(data: dict[str, Any], source: str = "<memory>", base_dir: 
             raise
         try:
             short = type(exc)(exc.source, exc.field, shown, exc.reason)
-        except TypeError:                         # a subclass with its own signature: keep it
+        except TypeError:  # a subclass with its own signature: keep it
             raise exc from None
         raise short from exc
 
@@ -195,5 +214,6 @@ def _vehicle_from_dict(data: dict[str, Any], source: str, base_dir: Path | str) 
     _check_tires(veh)
     if veh.front_suspension.strut is not None:
         from .strut_load import check_strut_load
+
         check_strut_load(veh)
     return veh

@@ -6,6 +6,7 @@ y left, z up; hardpoints of the left front wheel, the right side mirrored unless
 Below the vehicle file's assembly (:mod:`.assembly`), which builds them, and the vehicle
 (:mod:`.model`), which holds them; :mod:`.model` names them too (their public path).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -39,7 +40,7 @@ class Spring:
 
     def force(self, length: float | FloatArray) -> FloatArray | float:
         """Spring force [N], positive in compression, at spring length ``length`` [m]."""
-        if self.type == "linear":             # a linear spring has its rate and design force (assembly)
+        if self.type == "linear":  # a linear spring has its rate and design force (assembly)
             f0, rate = cast(float, self.force_at_design), cast(float, self.rate)
             out: FloatArray | float = f0 + rate * (self.design_length - np.asarray(length, dtype=float))
             return out
@@ -50,7 +51,7 @@ class Spring:
         if self.type == "linear":
             return float(cast(float, self.rate))
         x = self.design_length if length is None else float(length)
-        tl, tf = cast(FloatArray, self.table_length), cast(FloatArray, self.table_force)   # a table spring has both
+        tl, tf = cast(FloatArray, self.table_length), cast(FloatArray, self.table_force)  # a table spring has both
         i = int(np.clip(np.searchsorted(tl, x) - 1, 0, len(tl) - 2))
         dl = tl[i + 1] - tl[i]
         return float(-(tf[i + 1] - tf[i]) / dl)
@@ -69,7 +70,7 @@ class Damper:
     def force(self, velocity: float | FloatArray) -> FloatArray | float:
         """Damper force [N] at extension velocity ``velocity`` [m/s] (positive in rebound)."""
         v = np.asarray(velocity, dtype=float)
-        if self.type == "linear":             # a linear damper has its coefficient (assembly)
+        if self.type == "linear":  # a linear damper has its coefficient (assembly)
             out: FloatArray | float = cast(float, self.coefficient) * v
         else:
             out = np.interp(v, cast(FloatArray, self.table_velocity), cast(FloatArray, self.table_force))

@@ -14,6 +14,7 @@ results can be told apart by what they ran, not by their file names:
 File digests are kept per (path, size, modification time): a study's thousands of runs read
 each file once.
 """
+
 from __future__ import annotations
 
 import hashlib
@@ -63,11 +64,14 @@ def vehicle_provenance(vehicle: Any) -> dict[str, Any]:
     for axle, path in dict(getattr(vehicle, "tire_files", {}) or {}).items():
         tires[axle] = {"path": str(path), "sha256": file_sha256(path)}
     source = str(getattr(vehicle, "source", ""))
-    return {"name": str(getattr(vehicle, "name", "")), "source": source,
-            "data_sha256": data_sha256(dict(getattr(vehicle, "raw", {}) or {})),
-            "file_sha256": file_sha256(source) if source else None,
-            "tires": tires,
-            "added_masses": [m.name for m in getattr(vehicle, "added_masses", ()) or ()]}
+    return {
+        "name": str(getattr(vehicle, "name", "")),
+        "source": source,
+        "data_sha256": data_sha256(dict(getattr(vehicle, "raw", {}) or {})),
+        "file_sha256": file_sha256(source) if source else None,
+        "tires": tires,
+        "added_masses": [m.name for m in getattr(vehicle, "added_masses", ()) or ()],
+    }
 
 
 def run_provenance(vehicle: Any, maneuver: Any) -> dict[str, Any]:
@@ -75,9 +79,13 @@ def run_provenance(vehicle: Any, maneuver: Any) -> dict[str, Any]:
     ``maneuver_spec`` (the maneuver's own JSON-ready description, every option it was built with)
     and ``version`` (the package's)."""
     from .._version import __version__
+
     spec = maneuver.to_dict() if hasattr(maneuver, "to_dict") else {"name": str(getattr(maneuver, "name", ""))}
-    return {"vehicle": vehicle_provenance(vehicle), "maneuver_spec": json.loads(json.dumps(spec, default=_plain)),
-            "version": __version__}
+    return {
+        "vehicle": vehicle_provenance(vehicle),
+        "maneuver_spec": json.loads(json.dumps(spec, default=_plain)),
+        "version": __version__,
+    }
 
 
 def _plain(value: Any) -> Any:

@@ -14,6 +14,7 @@ for any agricultural tractor, loader, telehandler, forestry machine or truck, so
 Masses and geometry use the reference study's nomenclature (``m_sp``, ``w_f`` ...).
 See ``docs/vehicle-file.md`` for the meaning of each key.
 """
+
 from __future__ import annotations
 
 from dataclasses import MISSING, dataclass, fields
@@ -75,6 +76,7 @@ SI_UNIT_NAMES = {"length": "m", "mass": "kg", "time": "s", "angle": "rad", "forc
 def si_unit(expr: str) -> str:
     """The SI unit of a schema unit expression, e.g. ``"force/length"`` -> ``"N/m"``."""
     import re
+
     return re.sub(r"[a-z]+", lambda m: SI_UNIT_NAMES.get(m.group(0), m.group(0)), expr) if expr else "-"
 
 
@@ -106,42 +108,67 @@ def _point(doc: str, default: Any = None) -> Field:
 
 #: names of the bodies with a mass in [masses] and an inertia tensor in [inertias]
 BODY_MASS_NAMES: dict[str, str] = {
-    "sprung": "m_sp", "axle": "m_axle",
-    "wheel_f": "m_wheel_f", "wheel_r": "m_wheel_r",
-    "strut_f": "m_strut_f", "strut_r": "m_strut_r",
-    "wishbone_up": "m_wishbone_up", "wishbone_low": "m_wishbone_low",
-    "steer_link": "m_steer_link", "steer_cyl": "m_steer_cyl",
+    "sprung": "m_sp",
+    "axle": "m_axle",
+    "wheel_f": "m_wheel_f",
+    "wheel_r": "m_wheel_r",
+    "strut_f": "m_strut_f",
+    "strut_r": "m_strut_r",
+    "wishbone_up": "m_wishbone_up",
+    "wishbone_low": "m_wishbone_low",
+    "steer_link": "m_steer_link",
+    "steer_cyl": "m_steer_cyl",
 }
 
 #: hardpoints each suspension type needs (left side, chassis frame): its template's
-SUSPENSION_HARDPOINTS: dict[str, dict[str, str]] = {name: dict(cls.HARDPOINTS)
-                                                   for name, cls in TEMPLATES.items()}
+SUSPENSION_HARDPOINTS: dict[str, dict[str, str]] = {name: dict(cls.HARDPOINTS) for name, cls in TEMPLATES.items()}
 
 #: most entries of a vehicle file's ``[[added_masses]]``
 MAX_ADDED_MASSES = 1000
 
 #: the keys of one ``[[added_masses]]`` entry: a rigid mass fixed to the sprung body
 ADDED_MASS_FIELDS: dict[str, Field] = {
-    "name": Field("string", default=None, check=None,
-                  doc="what it is (front weights, a mounted implement, fuel, the operator); unique; "
-                      "default `mass N` (N its place in the list, from 1)"),
+    "name": Field(
+        "string",
+        default=None,
+        check=None,
+        doc="what it is (front weights, a mounted implement, fuel, the operator); unique; "
+        "default `mass N` (N its place in the list, from 1)",
+    ),
     "mass": Field("number", "mass", check="positive", low=1.0e-3, high=1.0e6, doc="its mass"),
-    "position": Field("vector3", "length", check="finite", low=-MAX_COORDINATE, high=MAX_COORDINATE,
-                      doc="its CoG `[x, y, z]` in the chassis frame; y must be 0 (both models and the "
-                          "equilibrium take the sprung CoG on the centre plane)"),
-    "inertia": Field("vector3", "mass*length^2", default=(0.0, 0.0, 0.0), check="finite", low=0.0, high=1.0e8,
-                     doc="principal moments `[Ixx, Iyy, Izz]` about its own CoG, chassis axes (zeros: a point "
-                         "mass); I1 + I2 >= I3"),
+    "position": Field(
+        "vector3",
+        "length",
+        check="finite",
+        low=-MAX_COORDINATE,
+        high=MAX_COORDINATE,
+        doc="its CoG `[x, y, z]` in the chassis frame; y must be 0 (both models and the "
+        "equilibrium take the sprung CoG on the centre plane)",
+    ),
+    "inertia": Field(
+        "vector3",
+        "mass*length^2",
+        default=(0.0, 0.0, 0.0),
+        check="finite",
+        low=0.0,
+        high=1.0e8,
+        doc="principal moments `[Ixx, Iyy, Izz]` about its own CoG, chassis axes (zeros: a point mass); I1 + I2 >= I3",
+    ),
 }
 
 SCHEMA: dict[str, Any] = {
     "meta": {
         "name": Field("string", default="unnamed vehicle", check=None, doc="display name"),
         "description": Field("string", default="", check=None, doc="free text"),
-        "schema_version": Field("number", default=1.0, low=1.0, high=2.0,
-                                doc="vehicle-file schema version: 1 or 2 (2: a double wishbone's damper "
-                                    "lower point R1 is on the spindle unless damper_mount says otherwise; "
-                                    "1: on the lower wishbone)"),
+        "schema_version": Field(
+            "number",
+            default=1.0,
+            low=1.0,
+            high=2.0,
+            doc="vehicle-file schema version: 1 or 2 (2: a double wishbone's damper "
+            "lower point R1 is on the spindle unless damper_mount says otherwise; "
+            "1: on the lower wishbone)",
+        ),
     },
     "masses": {
         "m_sp": _mass("sprung mass (chassis, engine, cab, transmission) without the front axle housing", 100.0, 1.0e6),
@@ -153,11 +180,21 @@ SCHEMA: dict[str, Any] = {
         "m_wishbone_up": _mass("one upper wishbone", 0.1, 5.0e3),
         "m_wishbone_low": _mass("one lower wishbone", 0.1, 5.0e3),
         "m_steer_link": _mass("one steering link (tie rod)", 0.1, 5.0e3),
-        "m_steer_cyl": _mass("the moving part (rod) of the steering cylinder; the equilibrium lumps it with "
-                             "the axle housing (eq A1, ours: not in the reference study's eq 3.7)", 0.1, 5.0e3),
-        "perc_sprung": Field("number", default=0.5, check="fraction", low=0.0, high=1.0,
-                             doc="share of wishbone and steering-link mass lumped with the sprung mass "
-                                 "(the reference study's eqs 3.7, 3.9)"),
+        "m_steer_cyl": _mass(
+            "the moving part (rod) of the steering cylinder; the equilibrium lumps it with "
+            "the axle housing (eq A1, ours: not in the reference study's eq 3.7)",
+            0.1,
+            5.0e3,
+        ),
+        "perc_sprung": Field(
+            "number",
+            default=0.5,
+            check="fraction",
+            low=0.0,
+            high=1.0,
+            doc="share of wishbone and steering-link mass lumped with the sprung mass "
+            "(the reference study's eqs 3.7, 3.9)",
+        ),
     },
     # [[added_masses]]: ballast, implements ... combined with the sprung body (vehicle/masses.py)
     "added_masses": "ADDED_MASSES",
@@ -165,36 +202,65 @@ SCHEMA: dict[str, Any] = {
     "tire": "TIRE_COEFFICIENTS",
     "geometry": {
         "w": _length("wheelbase", 0.5, 20.0, "positive"),
-        "w_f": _length("longitudinal distance from the sprung-mass CoG back to the front axle (0 < w_f < w)",
-                       0.01, 20.0, "positive"),
+        "w_f": _length(
+            "longitudinal distance from the sprung-mass CoG back to the front axle (0 < w_f < w)",
+            0.01,
+            20.0,
+            "positive",
+        ),
         "h_cog": _length("sprung-mass CoG height above ground (design)", 0.05, 10.0, "positive"),
-        "x_axle_cog": _length("x of the front-axle-housing CoG in the chassis frame (ahead of the front axle +); "
-                              "the reference study's `x_axle_CoG` (eqs 3.10-3.11, distance behind the front axle line) "
-                              "is `-x_axle_cog`", -MAX_COORDINATE, MAX_COORDINATE),
+        "x_axle_cog": _length(
+            "x of the front-axle-housing CoG in the chassis frame (ahead of the front axle +); "
+            "the reference study's `x_axle_CoG` (eqs 3.10-3.11, distance behind the front axle line) "
+            "is `-x_axle_cog`",
+            -MAX_COORDINATE,
+            MAX_COORDINATE,
+        ),
         "z_axle_cog": _length("height of the front-axle-housing CoG above ground (design)", 0.01, 10.0, "positive"),
         "track_f": _length("front track, wheel centre to wheel centre", 0.2, 10.0, "positive"),
         "track_r": _length("rear track, wheel centre to wheel centre", 0.2, 10.0, "positive"),
         "overall_width": _length("overall vehicle width", 0.2, 20.0, "positive"),
-        "g": Field("number", "length/time^2", default=9.81, check="positive", doc="gravity (the Moon's to 10 g)",
-                   low=0.1, high=100.0),
-        "seat_point": _point("driver's seat reference point (ISO 2631 input), chassis frame; "
-                             "default (-w + 0.65, 0, h_cog + 0.9)"),
+        "g": Field(
+            "number",
+            "length/time^2",
+            default=9.81,
+            check="positive",
+            doc="gravity (the Moon's to 10 g)",
+            low=0.1,
+            high=100.0,
+        ),
+        "seat_point": _point(
+            "driver's seat reference point (ISO 2631 input), chassis frame; default (-w + 0.65, 0, h_cog + 0.9)"
+        ),
     },
-    "inertias": {f"I_{name[2:]}": _inertia(
-        f"inertia tensor of {body} about its own CoG, chassis axes")
-        for body, name in BODY_MASS_NAMES.items()},
-    "cogs": {body: _point(f"CoG of {body} in the chassis frame (default derived from hardpoints)")
-             for body in BODY_MASS_NAMES if body not in ("sprung", "axle")},
+    "inertias": {
+        f"I_{name[2:]}": _inertia(f"inertia tensor of {body} about its own CoG, chassis axes")
+        for body, name in BODY_MASS_NAMES.items()
+    },
+    "cogs": {
+        body: _point(f"CoG of {body} in the chassis frame (default derived from hardpoints)")
+        for body in BODY_MASS_NAMES
+        if body not in ("sprung", "axle")
+    },
     "front_suspension": {
-        "type": Field("string", default="double_wishbone", check=None,
-                      choices=tuple(SUSPENSION_HARDPOINTS), doc="suspension template"),
+        "type": Field(
+            "string",
+            default="double_wishbone",
+            check=None,
+            choices=tuple(SUSPENSION_HARDPOINTS),
+            doc="suspension template",
+        ),
         "travel_min": _length("rebound travel limit of the wheel centre (negative, m)", -1.0, 0.0),
         "travel_max": _length("bump travel limit of the wheel centre (positive, m)", 0.0, 1.0),
-        "damper_mount": Field("string", default=None, check=None,
-                              choices=("spindle", "lower_wishbone", "upper_wishbone"),
-                              doc="the body the damper's lower point R1 is on (double wishbone); default "
-                                  "spindle (the reference study's template) in schema_version 2 files, lower_wishbone "
-                                  "in version 1 files; a McPherson strut's R1 is on the upright"),
+        "damper_mount": Field(
+            "string",
+            default=None,
+            check=None,
+            choices=("spindle", "lower_wishbone", "upper_wishbone"),
+            doc="the body the damper's lower point R1 is on (double wishbone); default "
+            "spindle (the reference study's template) in schema_version 2 files, lower_wishbone "
+            "in version 1 files; a McPherson strut's R1 is on the upright",
+        ),
         "hardpoints": "HARDPOINTS",
         "hardpoints_right": "HARDPOINTS_OPTIONAL",
         # the hydro-pneumatic strut (SI numbers or strings with units), read by offhighway.suspension.hydropneumatic;
@@ -202,71 +268,207 @@ SCHEMA: dict[str, Any] = {
         "strut": "STRUT_OPTIONAL",
         # the bump and rebound stops at the travel limits (suspension/end_stops.py)
         "end_stops": {
-            "bump_clearance": Field("number", "length", default=0.0, check="nonnegative", low=0.0, high=1.0,
-                                    doc="wheel travel beyond travel_max at which the bump stop starts to act"),
-            "rebound_clearance": Field("number", "length", default=0.0, check="nonnegative", low=0.0, high=1.0,
-                                       doc="wheel travel beyond travel_min (downwards) at which the rebound stop acts"),
-            "stiffness": Field("number", "force/length", default=1.0e6, check="positive", low=1.0e2, high=1.0e10,
-                               doc="stop stiffness at the wheel centre, in wheel travel (elastic buffer)"),
-            "damping": Field("number", "force*time/length", default=5.0e3, check="nonnegative", low=0.0, high=1.0e7,
-                             doc="stop damping at the wheel centre, in wheel travel (only in contact)"),
-            "damping_ramp": Field("number", "length", default=0.005, check="positive", low=1.0e-5, high=1.0,
-                                  doc="penetration over which the stop's damping fades in (no force jump)"),
+            "bump_clearance": Field(
+                "number",
+                "length",
+                default=0.0,
+                check="nonnegative",
+                low=0.0,
+                high=1.0,
+                doc="wheel travel beyond travel_max at which the bump stop starts to act",
+            ),
+            "rebound_clearance": Field(
+                "number",
+                "length",
+                default=0.0,
+                check="nonnegative",
+                low=0.0,
+                high=1.0,
+                doc="wheel travel beyond travel_min (downwards) at which the rebound stop acts",
+            ),
+            "stiffness": Field(
+                "number",
+                "force/length",
+                default=1.0e6,
+                check="positive",
+                low=1.0e2,
+                high=1.0e10,
+                doc="stop stiffness at the wheel centre, in wheel travel (elastic buffer)",
+            ),
+            "damping": Field(
+                "number",
+                "force*time/length",
+                default=5.0e3,
+                check="nonnegative",
+                low=0.0,
+                high=1.0e7,
+                doc="stop damping at the wheel centre, in wheel travel (only in contact)",
+            ),
+            "damping_ramp": Field(
+                "number",
+                "length",
+                default=0.005,
+                check="positive",
+                low=1.0e-5,
+                high=1.0,
+                doc="penetration over which the stop's damping fades in (no force jump)",
+            ),
         },
         "spring": {
-            "type": Field("string", default="linear", check=None, choices=("linear", "table"),
-                          doc="linear: rate + force_at_design; table: length -> force"),
-            "rate": Field("number", "force/length", default=None, check="positive", low=10.0, high=1.0e9,
-                          doc="spring rate along R1-R2"),
-            "force_at_design": Field("number", "force", default=None, check="nonnegative", low=0.0, high=1.0e7,
-                                     doc="spring force (compression +) at the design length |R1-R2|"),
-            "length": Field("array", "length", default=None, check="increasing", low=1.0e-3, high=20.0,
-                            doc="table: spring length R1-R2"),
-            "force": Field("array", "force", default=None, doc="table: spring force, compression +",
-                           low=-1.0e7, high=1.0e7),
+            "type": Field(
+                "string",
+                default="linear",
+                check=None,
+                choices=("linear", "table"),
+                doc="linear: rate + force_at_design; table: length -> force",
+            ),
+            "rate": Field(
+                "number",
+                "force/length",
+                default=None,
+                check="positive",
+                low=10.0,
+                high=1.0e9,
+                doc="spring rate along R1-R2",
+            ),
+            "force_at_design": Field(
+                "number",
+                "force",
+                default=None,
+                check="nonnegative",
+                low=0.0,
+                high=1.0e7,
+                doc="spring force (compression +) at the design length |R1-R2|",
+            ),
+            "length": Field(
+                "array",
+                "length",
+                default=None,
+                check="increasing",
+                low=1.0e-3,
+                high=20.0,
+                doc="table: spring length R1-R2",
+            ),
+            "force": Field(
+                "array", "force", default=None, doc="table: spring force, compression +", low=-1.0e7, high=1.0e7
+            ),
         },
         "damper": {
-            "type": Field("string", default="linear", check=None, choices=("linear", "table"),
-                          doc="linear: coefficient; table: velocity -> force"),
-            "coefficient": Field("number", "force*time/length", default=None, check="positive", low=1.0, high=1.0e7,
-                                 doc="damping coefficient along R1-R2"),
-            "velocity": Field("array", "length/time", default=None, check="increasing", low=-100.0, high=100.0,
-                              doc="table: extension velocity (rebound +)"),
-            "force": Field("array", "force", default=None, low=-1.0e7, high=1.0e7,
-                           doc="table: damper force resisting the motion (rebound/tension +)"),
+            "type": Field(
+                "string",
+                default="linear",
+                check=None,
+                choices=("linear", "table"),
+                doc="linear: coefficient; table: velocity -> force",
+            ),
+            "coefficient": Field(
+                "number",
+                "force*time/length",
+                default=None,
+                check="positive",
+                low=1.0,
+                high=1.0e7,
+                doc="damping coefficient along R1-R2",
+            ),
+            "velocity": Field(
+                "array",
+                "length/time",
+                default=None,
+                check="increasing",
+                low=-100.0,
+                high=100.0,
+                doc="table: extension velocity (rebound +)",
+            ),
+            "force": Field(
+                "array",
+                "force",
+                default=None,
+                low=-1.0e7,
+                high=1.0e7,
+                doc="table: damper force resisting the motion (rebound/tension +)",
+            ),
         },
     },
     "steering": {
-        "stroke": Field("number", "length", check="positive", low=1.0e-3, high=2.0,
-                        doc="steering-cylinder rod travel each way from centre (rack travel limit)"),
-        "axis": Field("vector3", "", default=(0.0, 1.0, 0.0), low=-1.0e3, high=1.0e3,
-                      doc="direction of rack travel in the chassis frame (positive = +rack)"),
+        "stroke": Field(
+            "number",
+            "length",
+            check="positive",
+            low=1.0e-3,
+            high=2.0,
+            doc="steering-cylinder rod travel each way from centre (rack travel limit)",
+        ),
+        "axis": Field(
+            "vector3",
+            "",
+            default=(0.0, 1.0, 0.0),
+            low=-1.0e3,
+            high=1.0e3,
+            doc="direction of rack travel in the chassis frame (positive = +rack)",
+        ),
     },
     "drive": {
         "layout": Field("string", default="4wd", check=None, choices=("4wd", "rwd"), doc="driven axles"),
-        "front_torque_share": Field("number", default=0.4, check="fraction", low=0.0, high=1.0,
-                                    doc="share of drive torque to the front axle (4wd)"),
-        "engine_power": Field("number", "power", check="positive", doc="rated engine power",
-                              low=100.0, high=1.0e7),
-        "max_wheel_torque": Field("number", "force*length", check="positive", low=1.0, high=1.0e7,
-                                  doc="total drive torque limit at the wheels"),
-        "max_brake_torque": Field("number", "force*length", check="positive", low=1.0, high=1.0e7,
-                                  doc="total brake torque limit at the wheels"),
-        "brake_front_share": Field("number", default=0.0, check="fraction", low=0.0, high=1.0,
-                                   doc="share of brake torque at the front wheels"),
+        "front_torque_share": Field(
+            "number",
+            default=0.4,
+            check="fraction",
+            low=0.0,
+            high=1.0,
+            doc="share of drive torque to the front axle (4wd)",
+        ),
+        "engine_power": Field("number", "power", check="positive", doc="rated engine power", low=100.0, high=1.0e7),
+        "max_wheel_torque": Field(
+            "number",
+            "force*length",
+            check="positive",
+            low=1.0,
+            high=1.0e7,
+            doc="total drive torque limit at the wheels",
+        ),
+        "max_brake_torque": Field(
+            "number",
+            "force*length",
+            check="positive",
+            low=1.0,
+            high=1.0e7,
+            doc="total brake torque limit at the wheels",
+        ),
+        "brake_front_share": Field(
+            "number", default=0.0, check="fraction", low=0.0, high=1.0, doc="share of brake torque at the front wheels"
+        ),
     },
     "tires": {
         "front": Field("path", check=None, doc=".tir file of the front tyres (relative to the vehicle file)"),
         "rear": Field("path", check=None, doc=".tir file of the rear tyres (relative to the vehicle file)"),
-        "front_pressure": Field("number", "force/length^2", default=None, check="positive", low=1.0e4, high=1.0e7,
-                                doc="inflation pressure of the front tyres (MF 6.x files only; default the "
-                                    "file's INFLPRES); the Magic Formula clips it to PRESMIN..PRESMAX"),
-        "rear_pressure": Field("number", "force/length^2", default=None, check="positive", low=1.0e4, high=1.0e7,
-                               doc="inflation pressure of the rear tyres (as front_pressure)"),
+        "front_pressure": Field(
+            "number",
+            "force/length^2",
+            default=None,
+            check="positive",
+            low=1.0e4,
+            high=1.0e7,
+            doc="inflation pressure of the front tyres (MF 6.x files only; default the "
+            "file's INFLPRES); the Magic Formula clips it to PRESMIN..PRESMAX",
+        ),
+        "rear_pressure": Field(
+            "number",
+            "force/length^2",
+            default=None,
+            check="positive",
+            low=1.0e4,
+            high=1.0e7,
+            doc="inflation pressure of the rear tyres (as front_pressure)",
+        ),
     },
     "rear_axle": {
-        "type": Field("string", default="rigid", check=None, choices=("rigid",),
-                      doc="rear axle: rigid to the chassis (unsuspended)"),
+        "type": Field(
+            "string",
+            default="rigid",
+            check=None,
+            choices=("rigid",),
+            doc="rear axle: rigid to the chassis (unsuspended)",
+        ),
         "wheel_center_z": _length("rear wheel-centre height above ground (design)", 0.05, 5.0, "positive"),
     },
 }
@@ -341,10 +543,19 @@ def describe_markdown() -> str:
 
     Regenerate the doc with ``offhighway vehicle schema > docs/vehicle-file.md``.
     """
-    tire_ranges = ", ".join(f"`{name}` {lo:g} .. {hi:g} {unit}" for name, (lo, hi, unit) in TIRE_PARAMETER_RANGES.items())
-    lines: list[str] = [DOC_INTRO.format(MAX_COORDINATE=MAX_COORDINATE, GYR_LO=GYRATION_RADIUS[0],
-                                         GYR_HI=GYRATION_RADIUS[1], MAX_TABLE_POINTS=MAX_TABLE_POINTS,
-                                         TIRE_RANGES=tire_ranges, MAX_MIB=MAX_FILE_BYTES // 1024 ** 2)]
+    tire_ranges = ", ".join(
+        f"`{name}` {lo:g} .. {hi:g} {unit}" for name, (lo, hi, unit) in TIRE_PARAMETER_RANGES.items()
+    )
+    lines: list[str] = [
+        DOC_INTRO.format(
+            MAX_COORDINATE=MAX_COORDINATE,
+            GYR_LO=GYRATION_RADIUS[0],
+            GYR_HI=GYRATION_RADIUS[1],
+            MAX_TABLE_POINTS=MAX_TABLE_POINTS,
+            TIRE_RANGES=tire_ranges,
+            MAX_MIB=MAX_FILE_BYTES // 1024**2,
+        )
+    ]
 
     def walk(prefix: str, table: dict[str, Any]) -> None:
         rows = []
@@ -352,77 +563,125 @@ def describe_markdown() -> str:
         for key, spec in table.items():
             if isinstance(spec, dict):
                 subs.append((f"{prefix}.{key}" if prefix else key, spec))
-            elif spec == "ADDED_MASSES":             # an array of tables: its own section below
+            elif spec == "ADDED_MASSES":  # an array of tables: its own section below
                 continue
             elif spec == "STRUT_OPTIONAL":
-                rows.append(f"| `{key}` | SI or unit strings | optional | see below | the hydro-pneumatic strut, table "
-                            f"`[{prefix}.{key}]` with `type = \"hydropneumatic\"` (see below and "
-                            "docs/hydropneumatic.md) |")
+                rows.append(
+                    f"| `{key}` | SI or unit strings | optional | see below | the hydro-pneumatic strut, table "
+                    f'`[{prefix}.{key}]` with `type = "hydropneumatic"` (see below and '
+                    "docs/hydropneumatic.md) |"
+                )
             elif isinstance(spec, str):
-                rows.append(f"| `{key}` | length (m) | {'required' if spec == 'HARDPOINTS' else 'mirrored from the left'} "
-                            f"| -{MAX_COORDINATE:g} .. {MAX_COORDINATE:g} m | table of hardpoints `NAME = [x, y, z]` "
-                            "(see below) |")
+                rows.append(
+                    f"| `{key}` | length (m) | {'required' if spec == 'HARDPOINTS' else 'mirrored from the left'} "
+                    f"| -{MAX_COORDINATE:g} .. {MAX_COORDINATE:g} m | table of hardpoints `NAME = [x, y, z]` "
+                    "(see below) |"
+                )
             else:
-                default = "required" if spec.default is REQUIRED else ("derived" if spec.default is None
-                                                                       else f"`{spec.default}`")
+                default = (
+                    "required"
+                    if spec.default is REQUIRED
+                    else ("derived" if spec.default is None else f"`{spec.default}`")
+                )
                 unit = spec.unit or "-"
                 extra = f" One of {', '.join(repr(c) for c in spec.choices)}." if spec.choices else ""
                 rows.append(f"| `{key}` | {unit} | {default} | {range_text(spec)} | {spec.doc}.{extra} |")
         if rows:
-            lines.extend([f"### `[{prefix}]`", "", "| key | unit | default | range (SI) | meaning |",
-                          "| --- | --- | --- | --- | --- |", *rows, ""])
+            lines.extend(
+                [
+                    f"### `[{prefix}]`",
+                    "",
+                    "| key | unit | default | range (SI) | meaning |",
+                    "| --- | --- | --- | --- | --- |",
+                    *rows,
+                    "",
+                ]
+            )
         for name, sub in subs:
             walk(name, sub)
 
     walk("", {k: v for k, v in SCHEMA.items()})
-    lines.extend(["### `[[added_masses]]` (optional, any number)", "",
-                  "`added_masses` is an array of tables: rigid masses fixed to the sprung body (ballast, an "
-                  "implement, fuel, an operator), at most "
-                  f"{MAX_ADDED_MASSES}. The loaded vehicle combines them with the bare sprung body of "
-                  "`[masses]`, `[geometry]` and `[inertias]` by the parallel-axis theorem "
-                  "(`offhighway.vehicle.masses`): `Vehicle.masses[\"m_sp\"]`, `geometry[\"w_f\"]`, "
-                  "`geometry[\"h_cog\"]`, `bodies[\"sprung\"]` and the equilibrium, both models and "
-                  "everything downstream see the combined body; the file keeps the bare body "
-                  "(`Vehicle.bare_sprung`) and the list (`Vehicle.added_masses`). The seat point's "
-                  "default follows the bare body's `h_cog` (the seat is on the chassis). The combined "
-                  "CoG must lie between the axles and at least 0.05 m above the ground. "
-                  "`Vehicle.with_masses([...])` adds entries; `offhighway vehicle derive --add-mass`.", "",
-                  "```toml", "[[added_masses]]", 'name = "front weights"', "mass = 800.0",
-                  "position = [0.9, 0.0, 0.75]", "inertia = [150.0, 40.0, 150.0]", "```", "",
-                  "| key | unit | default | range (SI) | meaning |", "| --- | --- | --- | --- | --- |"])
+    lines.extend(
+        [
+            "### `[[added_masses]]` (optional, any number)",
+            "",
+            "`added_masses` is an array of tables: rigid masses fixed to the sprung body (ballast, an "
+            "implement, fuel, an operator), at most "
+            f"{MAX_ADDED_MASSES}. The loaded vehicle combines them with the bare sprung body of "
+            "`[masses]`, `[geometry]` and `[inertias]` by the parallel-axis theorem "
+            '(`offhighway.vehicle.masses`): `Vehicle.masses["m_sp"]`, `geometry["w_f"]`, '
+            '`geometry["h_cog"]`, `bodies["sprung"]` and the equilibrium, both models and '
+            "everything downstream see the combined body; the file keeps the bare body "
+            "(`Vehicle.bare_sprung`) and the list (`Vehicle.added_masses`). The seat point's "
+            "default follows the bare body's `h_cog` (the seat is on the chassis). The combined "
+            "CoG must lie between the axles and at least 0.05 m above the ground. "
+            "`Vehicle.with_masses([...])` adds entries; `offhighway vehicle derive --add-mass`.",
+            "",
+            "```toml",
+            "[[added_masses]]",
+            'name = "front weights"',
+            "mass = 800.0",
+            "position = [0.9, 0.0, 0.75]",
+            "inertia = [150.0, 40.0, 150.0]",
+            "```",
+            "",
+            "| key | unit | default | range (SI) | meaning |",
+            "| --- | --- | --- | --- | --- |",
+        ]
+    )
     for key, spec in ADDED_MASS_FIELDS.items():
-        default = "required" if spec.default is REQUIRED else ("derived" if spec.default is None
-                                                               else f"`{list(spec.default)}`")
+        default = (
+            "required"
+            if spec.default is REQUIRED
+            else ("derived" if spec.default is None else f"`{list(spec.default)}`")
+        )
         lines.append(f"| `{key}` | {spec.unit or '-'} | {default} | {range_text(spec)} | {spec.doc}. |")
     lines.append("")
-    lines.extend(["### `[tire.front]`, `[tire.rear]` (optional)", "",
-                  "`tire` holds, per axle, Magic Formula coefficients that replace the tyre file's for "
-                  "that axle's tyres: any "
-                  "scaling factor (`LMUY`, `LKY`, `LFZO` ...) or coefficient (`PDY1`, `PKY1` ...) of "
-                  "the tyre model, as an SI number (the value the tyre's `params` hold after its "
-                  "`[UNITS]` conversion; the file's `[units]` do not apply). Each is checked against "
-                  "the plausibility limits of a tyre file's value, and the changed tyre is evaluated "
-                  "where it is valid. `Vehicle.tire(axle)` returns the changed tyre, so both models, "
-                  "the static equilibrium and a saved file see the same one. The dotted key "
-                  "`tire.front.LMUY` of a study variable, a batch variant, an FMU parameter, "
-                  "`Vehicle.with_changes` and `vehicle derive --set` is this table's key.", "",
-                  "```toml", "[tire.front]", "LMUY = 0.9      # 10 % less lateral grip", "```", ""])
+    lines.extend(
+        [
+            "### `[tire.front]`, `[tire.rear]` (optional)",
+            "",
+            "`tire` holds, per axle, Magic Formula coefficients that replace the tyre file's for "
+            "that axle's tyres: any "
+            "scaling factor (`LMUY`, `LKY`, `LFZO` ...) or coefficient (`PDY1`, `PKY1` ...) of "
+            "the tyre model, as an SI number (the value the tyre's `params` hold after its "
+            "`[UNITS]` conversion; the file's `[units]` do not apply). Each is checked against "
+            "the plausibility limits of a tyre file's value, and the changed tyre is evaluated "
+            "where it is valid. `Vehicle.tire(axle)` returns the changed tyre, so both models, "
+            "the static equilibrium and a saved file see the same one. The dotted key "
+            "`tire.front.LMUY` of a study variable, a batch variant, an FMU parameter, "
+            "`Vehicle.with_changes` and `vehicle derive --set` is this table's key.",
+            "",
+            "```toml",
+            "[tire.front]",
+            "LMUY = 0.9      # 10 % less lateral grip",
+            "```",
+            "",
+        ]
+    )
     for stype, names in SUSPENSION_HARDPOINTS.items():
-        lines.extend([f"### Hardpoints of `type = \"{stype}\"`", "", "| name | meaning |", "| --- | --- |"])
+        lines.extend([f'### Hardpoints of `type = "{stype}"`', "", "| name | meaning |", "| --- | --- |"])
         lines.extend(f"| `{n}` | {m} |" for n, m in names.items())
         lines.append("")
     from ..suspension.hydropneumatic import ORIFICE_RANGES, PARAMETER_DOCS, PARAMETER_RANGES, HydroStrut
+
     defaults = {f.name: f.default for f in fields(HydroStrut)}
-    defaults["rod_diameter"] = 0.0                         # the reader's default: single-acting
-    lines.extend(["### `[front_suspension.strut]` (`type = \"hydropneumatic\"`, SI or unit strings)", "",
-                  "Each value is a number in the SI unit of the table (whatever `[units]` says) or a string "
-                  "with its unit: `precharge_pressure = \"25 bar\"`, `accumulator_volume = \"1.4 l\"`, "
-                  "`bump_area = \"45 mm^2\"`, `pump_flow = \"0.9 l/min\"`, temperatures in `K`. The strut's "
-                  "design state is at the stand-in spring's force at the design length; the load it is "
-                  "checked at (precharge below the levelled static pressure) is the vehicle's own static "
-                  "front-corner load over the motion ratio (docs/hydropneumatic.md).", "",
-                  "| key | unit | default | range (SI) | meaning | typical |",
-                  "| --- | --- | --- | --- | --- | --- |"])
+    defaults["rod_diameter"] = 0.0  # the reader's default: single-acting
+    lines.extend(
+        [
+            '### `[front_suspension.strut]` (`type = "hydropneumatic"`, SI or unit strings)',
+            "",
+            "Each value is a number in the SI unit of the table (whatever `[units]` says) or a string "
+            'with its unit: `precharge_pressure = "25 bar"`, `accumulator_volume = "1.4 l"`, '
+            '`bump_area = "45 mm^2"`, `pump_flow = "0.9 l/min"`, temperatures in `K`. The strut\'s '
+            "design state is at the stand-in spring's force at the design length; the load it is "
+            "checked at (precharge below the levelled static pressure) is the vehicle's own static "
+            "front-corner load over the motion ratio (docs/hydropneumatic.md).",
+            "",
+            "| key | unit | default | range (SI) | meaning | typical |",
+            "| --- | --- | --- | --- | --- | --- |",
+        ]
+    )
     for name, (unit, meaning, typical) in PARAMETER_DOCS.items():
         d = defaults.get(name, MISSING)
         d = "required" if d is MISSING else (f"`{d}`" if d is not None else "-")
@@ -435,8 +694,9 @@ def describe_markdown() -> str:
             rng = "-"
         lines.append(f"| `{name}` | {unit} | {d} | {rng} | {meaning} | {typical} |")
     from ..suspension.strut_types import strut_types
+
     lines.append("")
-    for kind in strut_types().values():      # the other strut laws' own tables
+    for kind in strut_types().values():  # the other strut laws' own tables
         if kind.reference:
             lines.append(kind.reference)
     return "\n".join(lines)

@@ -38,6 +38,7 @@ about the axle's pivot: the lateral tipping line then runs from the downhill rea
 point to the pivot (projected along the pivot axis onto the ground), a triangle of support
 and a smaller angle until the axle reaches its stop (docs/stability-angle.md).
 """
+
 from __future__ import annotations
 
 import math
@@ -51,14 +52,18 @@ from ..checks import finite_number
 from ..errors import NoEquilibriumError
 from .equilibrium import Equilibrium, equilibrium
 
-if TYPE_CHECKING:                       # pragma: no cover
+if TYPE_CHECKING:  # pragma: no cover
     from .model import Vehicle
 
 #: the wheels in the support polygon's counter-clockwise order seen from above
 WHEELS = ("fl", "rl", "rr", "fr")
 #: each polygon edge (a pair of neighbouring wheels) by name
-EDGE_NAMES = {("fl", "rl"): "left side", ("rl", "rr"): "rear axle", ("rr", "fr"): "right side",
-              ("fr", "fl"): "front axle"}
+EDGE_NAMES = {
+    ("fl", "rl"): "left side",
+    ("rl", "rr"): "rear axle",
+    ("rr", "fr"): "right side",
+    ("fr", "fl"): "front axle",
+}
 #: the suspension types whose front wheels move independently (the tipping line through the
 #: downhill front contact point)
 INDEPENDENT_FRONT = ("double_wishbone", "mcpherson")
@@ -73,11 +78,11 @@ class Support:
     cog: np.ndarray
     mass: float
     origin: np.ndarray
-    axes: np.ndarray               # rows e_x, e_y, n
-    polygon: np.ndarray            # contacts in the ground plane, rows in WHEELS order [m]
-    cog_ground: np.ndarray         # G' in the ground plane [m]
-    cog_height: float              # h: G above the ground plane [m]
-    planarity: float               # largest distance of a contact point from the plane [m]
+    axes: np.ndarray  # rows e_x, e_y, n
+    polygon: np.ndarray  # contacts in the ground plane, rows in WHEELS order [m]
+    cog_ground: np.ndarray  # G' in the ground plane [m]
+    cog_height: float  # h: G above the ground plane [m]
+    planarity: float  # largest distance of a contact point from the plane [m]
     front_suspension: str
     source: str
 
@@ -109,12 +114,22 @@ class StabilityAngle:
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form, each number's unit the suffix of its key (docs/cli.md)."""
-        return {"heading_deg": self.heading_deg, "angle_deg": self.angle_deg, "angle_rad": self.angle,
-                "tan_beta": self.tan_beta, "edge": list(self.edge), "edge_name": self.edge_name,
-                "corner": self.corner, "distance_m": self.distance, "cog_height_m": self.cog_height,
-                "cog_m": self.cog.tolist(), "cog_ground_m": self.cog_ground.tolist(), "mass_kg": self.mass,
-                "contacts_m": {k: v.tolist() for k, v in self.contacts.items()},
-                "method": "rigid (ISO 16231-2 style): tan(beta) = s / h"}
+        return {
+            "heading_deg": self.heading_deg,
+            "angle_deg": self.angle_deg,
+            "angle_rad": self.angle,
+            "tan_beta": self.tan_beta,
+            "edge": list(self.edge),
+            "edge_name": self.edge_name,
+            "corner": self.corner,
+            "distance_m": self.distance,
+            "cog_height_m": self.cog_height,
+            "cog_m": self.cog.tolist(),
+            "cog_ground_m": self.cog_ground.tolist(),
+            "mass_kg": self.mass,
+            "contacts_m": {k: v.tolist() for k, v in self.contacts.items()},
+            "method": "rigid (ISO 16231-2 style): tan(beta) = s / h",
+        }
 
 
 def _cannot_stand(src: str, what: str) -> NoEquilibriumError:
@@ -134,13 +149,22 @@ def support(vehicle: Vehicle, eq: Equilibrium | None = None) -> Support:
     left, right = vehicle.hardpoints_side("left")["A"], vehicle.hardpoints_side("right")["A"]
     w, t_r, z_r = float(vehicle.geometry["w"]), float(vehicle.geometry["track_r"]), float(vehicle.rear_wheel_center_z)
     down_f, down_r = np.array([0.0, 0.0, r["R_w_load_f"]]), np.array([0.0, 0.0, r["R_w_load_r"]])
-    contacts = {"fl": np.asarray(left, dtype=float) - down_f, "fr": np.asarray(right, dtype=float) - down_f,
-                "rl": np.array([-w, 0.5 * t_r, z_r]) - down_r, "rr": np.array([-w, -0.5 * t_r, z_r]) - down_r}
+    contacts = {
+        "fl": np.asarray(left, dtype=float) - down_f,
+        "fr": np.asarray(right, dtype=float) - down_f,
+        "rl": np.array([-w, 0.5 * t_r, z_r]) - down_r,
+        "rr": np.array([-w, -0.5 * t_r, z_r]) - down_r,
+    }
     return support_from(contacts, eq.total_cog, float(eq.total_mass), src, str(vehicle.front_suspension.type))
 
 
-def support_from(contacts: dict[str, np.ndarray], cog: ArrayLike, mass: float = 0.0, source: str = "<argument>",
-                 front_suspension: str = "") -> Support:
+def support_from(
+    contacts: dict[str, np.ndarray],
+    cog: ArrayLike,
+    mass: float = 0.0,
+    source: str = "<argument>",
+    front_suspension: str = "",
+) -> Support:
     """The :class:`Support` of four contact points ``contacts`` (``{"fl", "fr", "rl", "rr"}``,
     chassis frame [m]) and a CoG ``cog`` [m]: the ground plane through the contacts (e_x from
     the rear axle's midpoint to the front's, e_y to the left, n = e_x x e_y up), the polygon and
@@ -167,18 +191,36 @@ def support_from(contacts: dict[str, np.ndarray], cog: ArrayLike, mass: float = 
         a, b, c = polygon[k], polygon[(k + 1) % 4], polygon[(k + 2) % 4]
         turn = (b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0])
         if not turn > 0:
-            raise _cannot_stand(src, f"the contact points {', '.join(WHEELS)} do not form a convex "
-                                     f"quadrilateral (turn at {WHEELS[(k + 1) % 4]}: {turn:.4g} m^2)")
+            raise _cannot_stand(
+                src,
+                f"the contact points {', '.join(WHEELS)} do not form a convex "
+                f"quadrilateral (turn at {WHEELS[(k + 1) % 4]}: {turn:.4g} m^2)",
+            )
     if not h > 0:
-        raise _cannot_stand(src, f"the CoG is {h:.4g} m above the ground plane of the contact points; it must be above it")
+        raise _cannot_stand(
+            src, f"the CoG is {h:.4g} m above the ground plane of the contact points; it must be above it"
+        )
     for k, (dist, _m) in enumerate(_edges(polygon, cog_ground)):
         if not dist > 0:
             edge = (WHEELS[k], WHEELS[(k + 1) % 4])
-            raise _cannot_stand(src, f"the CoG's ground point lies {-dist:.4g} m outside the {EDGE_NAMES[edge]} "
-                                     f"({edge[0]}-{edge[1]}) of the support polygon")
-    return Support(contacts=contacts, cog=cog, mass=float(mass), origin=origin, axes=axes,
-                   polygon=polygon, cog_ground=cog_ground, cog_height=h, planarity=planarity,
-                   front_suspension=front_suspension, source=src)
+            raise _cannot_stand(
+                src,
+                f"the CoG's ground point lies {-dist:.4g} m outside the {EDGE_NAMES[edge]} "
+                f"({edge[0]}-{edge[1]}) of the support polygon",
+            )
+    return Support(
+        contacts=contacts,
+        cog=cog,
+        mass=float(mass),
+        origin=origin,
+        axes=axes,
+        polygon=polygon,
+        cog_ground=cog_ground,
+        cog_height=h,
+        planarity=planarity,
+        front_suspension=front_suspension,
+        source=src,
+    )
 
 
 def _edges(polygon: np.ndarray, point: np.ndarray) -> list[tuple[float, np.ndarray]]:
@@ -187,7 +229,7 @@ def _edges(polygon: np.ndarray, point: np.ndarray) -> list[tuple[float, np.ndarr
     for k in range(len(polygon)):
         a, b = polygon[k], polygon[(k + 1) % len(polygon)]
         t = (b - a) / np.linalg.norm(b - a)
-        m = np.array([t[1], -t[0]])               # outward for a counter-clockwise polygon
+        m = np.array([t[1], -t[0]])  # outward for a counter-clockwise polygon
         out.append((float(m @ (a - point)), m))
     return out
 
@@ -207,14 +249,25 @@ def tipping(sup: Support, heading_deg: float) -> StabilityAngle:
     corner = None
     if len(hits) > 1 and hits[1][0] - s <= 1e-9 * scale:
         k2 = hits[1][1]
-        corner = WHEELS[k2] if (k2 - k) % 4 == 3 else WHEELS[(k + 1) % 4]     # the shared wheel
+        corner = WHEELS[k2] if (k2 - k) % 4 == 3 else WHEELS[(k + 1) % 4]  # the shared wheel
     edge = (WHEELS[k], WHEELS[(k + 1) % 4])
     tan_beta = s / sup.cog_height
     beta = math.atan(tan_beta)
-    return StabilityAngle(heading_deg=float(heading_deg), angle_deg=math.degrees(beta), angle=beta,
-                          tan_beta=tan_beta, edge=edge, edge_name=EDGE_NAMES[edge], corner=corner,
-                          distance=s, cog_height=sup.cog_height, cog=sup.cog.copy(),
-                          cog_ground=sup.cog_ground.copy(), contacts=dict(sup.contacts), mass=sup.mass)
+    return StabilityAngle(
+        heading_deg=float(heading_deg),
+        angle_deg=math.degrees(beta),
+        angle=beta,
+        tan_beta=tan_beta,
+        edge=edge,
+        edge_name=EDGE_NAMES[edge],
+        corner=corner,
+        distance=s,
+        cog_height=sup.cog_height,
+        cog=sup.cog.copy(),
+        cog_ground=sup.cog_ground.copy(),
+        contacts=dict(sup.contacts),
+        mass=sup.mass,
+    )
 
 
 def check_heading(heading_deg: Any) -> float:
@@ -234,8 +287,9 @@ def rigid_stability_angle(vehicle: Vehicle, heading_deg: float) -> StabilityAngl
     return tipping(support(vehicle), psi)
 
 
-def rigid_stability_angles(vehicle: Vehicle, headings_deg: Iterable[float] = (0.0, 45.0, 90.0, 135.0, 180.0, 225.0,
-                                                                           270.0, 315.0)) -> list[StabilityAngle]:
+def rigid_stability_angles(
+    vehicle: Vehicle, headings_deg: Iterable[float] = (0.0, 45.0, 90.0, 135.0, 180.0, 225.0, 270.0, 315.0)
+) -> list[StabilityAngle]:
     """:func:`rigid_stability_angle` at each heading [deg] (the support computed once)."""
     psis = [check_heading(h) for h in headings_deg]
     sup = support(vehicle)

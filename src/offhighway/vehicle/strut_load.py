@@ -17,6 +17,7 @@ The motion ratio comes from the upright's motion on the hardpoints
 (:func:`offhighway.suspension.motion.motion_ratio`, the one the K&C bench reports), imported when
 called: its compiled loop solver loads only for a vehicle with a strut.
 """
+
 from __future__ import annotations
 
 from typing import TYPE_CHECKING, NamedTuple
@@ -26,7 +27,7 @@ import numpy as np
 from ..errors import OffhighwayError
 from .equilibrium import Equilibrium, equilibrium
 
-if TYPE_CHECKING:                       # pragma: no cover
+if TYPE_CHECKING:  # pragma: no cover
     from .model import Vehicle
 
 
@@ -50,13 +51,13 @@ def _motion_ratio(vehicle: Vehicle) -> float:
     """:func:`offhighway.suspension.motion.motion_ratio` of ``vehicle``, kept by what it depends on: the
     suspension type, the damper mount, the steering axis and the left hardpoints."""
     fs = vehicle.front_suspension
-    parts = [fs.type.encode(), str(fs.damper_mount).encode(),
-             np.asarray(vehicle.steering.axis, dtype=float).tobytes()]
+    parts = [fs.type.encode(), str(fs.damper_mount).encode(), np.asarray(vehicle.steering.axis, dtype=float).tobytes()]
     parts += [name.encode() + np.asarray(fs.hardpoints[name], dtype=float).tobytes() for name in sorted(fs.hardpoints)]
     key = b"|".join(parts)
     mr = _MOTION_RATIOS.get(key)
     if mr is None:
         from ..suspension.motion import motion_ratio
+
         mr = motion_ratio(vehicle)
         if len(_MOTION_RATIOS) >= _MOTION_RATIOS_KEPT:
             _MOTION_RATIOS.clear()
@@ -86,5 +87,8 @@ def check_strut_load(vehicle: Vehicle) -> None:
         load = static_strut_load(vehicle)
     except OffhighwayError:
         return
-    strut.check_load(load.force, f"the vehicle's static front-corner load {load.corner_load:.0f} N "
-                                 f"over the motion ratio {load.motion_ratio:.3f}")
+    strut.check_load(
+        load.force,
+        f"the vehicle's static front-corner load {load.corner_load:.0f} N "
+        f"over the motion ratio {load.motion_ratio:.3f}",
+    )

@@ -10,6 +10,7 @@ text :meth:`Vehicle.save <offhighway.vehicle.model.Vehicle.save>` writes (to :fu
 a vehicle file that loads to the same vehicle.  This module only reads a vehicle (the class is a
 type here), so the vehicle's module builds on it.
 """
+
 from __future__ import annotations
 
 import copy
@@ -23,7 +24,7 @@ import numpy as np
 from ..errors import InvalidValueError
 from .changes import with_changes
 
-if TYPE_CHECKING:                       # pragma: no cover
+if TYPE_CHECKING:  # pragma: no cover
     from .model import Vehicle
 
 #: appended to a derived vehicle's source (once)
@@ -59,8 +60,12 @@ def _mass_entry(mass: Any) -> dict[str, Any]:
                 entry[key] = getattr(mass, key)
         plain_entry: dict[str, Any] = _plain(entry)
         return plain_entry
-    raise InvalidValueError("<masses>", "added_masses", mass,
-                            "expected a table {name, mass, position, inertia} or an object with mass and position")
+    raise InvalidValueError(
+        "<masses>",
+        "added_masses",
+        mass,
+        "expected a table {name, mass, position, inertia} or an object with mass and position",
+    )
 
 
 #: the SI unit of each number of an ``[[added_masses]]`` entry
@@ -71,6 +76,7 @@ def _file_units_are_si(units: Any) -> bool:
     """Whether a file's ``[units]`` leaves mass and length in kg and m (the entry's plain numbers
     then read as SI)."""
     from ..units import parse_unit
+
     if not isinstance(units, Mapping):
         return True
     for quantity in ("mass", "length"):
@@ -81,17 +87,19 @@ def _file_units_are_si(units: Any) -> bool:
             if parse_unit(str(expr)).factor != 1.0:
                 return False
         except (KeyError, ValueError):
-            return True                          # the loader reports the bad [units] itself
+            return True  # the loader reports the bad [units] itself
     return True
 
 
 def _with_si_units(entry: dict[str, Any]) -> dict[str, Any]:
     """``entry`` with its plain numbers written with their SI units (``800 -> "800 kg"``): a file
     whose ``[units]`` are not kg and m reads them as SI all the same."""
+
     def tag(v: Any, unit: str) -> Any:
         if isinstance(v, (int, float)) and not isinstance(v, bool):
             return f"{float(v)!r} {unit}"
         return v
+
     out = dict(entry)
     for key, unit in _ENTRY_SI_UNITS.items():
         if key in out:
@@ -100,8 +108,9 @@ def _with_si_units(entry: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
-def derived_data(vehicle: Vehicle, changes: Mapping[str, Any] | None = None,
-                 masses: Iterable[Any] | None = None) -> tuple[dict[str, Any], str, Path]:
+def derived_data(
+    vehicle: Vehicle, changes: Mapping[str, Any] | None = None, masses: Iterable[Any] | None = None
+) -> tuple[dict[str, Any], str, Path]:
     """A new vehicle's file data, its source and the folder its relative paths resolve against:
     ``vehicle``'s file data with the dotted keys of ``changes`` replaced (values as the file gives
     them: plain numbers in its ``[units]``), then ``masses`` appended to its ``[[added_masses]]``
@@ -119,7 +128,7 @@ def derived_data(vehicle: Vehicle, changes: Mapping[str, Any] | None = None,
         present = data.get("added_masses")
         present = list(present) if isinstance(present, list) else ([] if present is None else [present])
         new = [_mass_entry(m) for m in masses]
-        if not _file_units_are_si(data.get("units")):     # the API's numbers are SI whatever the file's units
+        if not _file_units_are_si(data.get("units")):  # the API's numbers are SI whatever the file's units
             new = [_with_si_units(e) for e in new]
         data["added_masses"] = present + new
     base_dir = vehicle.base_dir if vehicle.base_dir is not None else Path(vehicle.source).parent
@@ -159,7 +168,7 @@ def file_data(vehicle: Vehicle, folder: str | Path | None = None) -> dict[str, A
     for axle, tire_path in vehicle.tire_files.items():
         tires[axle] = _path_for(tire_path, folder)
     strut = vehicle.front_suspension.strut
-    for key, strut_path in (strut.files() if strut is not None else {}).items():     # e.g. a surrogate's weights
+    for key, strut_path in (strut.files() if strut is not None else {}).items():  # e.g. a surrogate's weights
         data["front_suspension"]["strut"][key] = _path_for(Path(strut_path), folder)
     return data
 
@@ -168,6 +177,7 @@ def file_text(vehicle: Vehicle, path: str | Path) -> str:
     """The text of ``vehicle`` as a vehicle file at ``path``: a comment line naming its origin,
     then its file data (TOML, :func:`file_data` with paths relative to ``path``'s folder)."""
     import tomli_w
+
     data = file_data(vehicle, Path(path).resolve().parent)
     origin = " ".join(f"offhighway vehicle file derived from {vehicle.source} ({vehicle.name})".split())
     return f"# {origin}\n" + tomli_w.dumps(data)
@@ -183,9 +193,13 @@ def save_target(path: str | Path) -> Path:
     target = path.resolve()
     data_dir = bundled_data_dir()
     if target == data_dir or data_dir in target.parents:
-        raise InvalidValueError("<save>", "path", str(path),
-                                f"inside offhighway's bundled data folder {data_dir}: its files are the package's "
-                                "own, save the vehicle elsewhere")
+        raise InvalidValueError(
+            "<save>",
+            "path",
+            str(path),
+            f"inside offhighway's bundled data folder {data_dir}: its files are the package's "
+            "own, save the vehicle elsewhere",
+        )
     if target.is_dir():
         raise InvalidValueError("<save>", "path", str(path), "is an existing folder; give a file name")
     return target

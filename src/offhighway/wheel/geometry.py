@@ -25,6 +25,7 @@ All functions are numba-compiled when numba is available and are plain Python
 otherwise (set ``NUMBA_DISABLE_JIT=1`` to run them uncompiled); they take and
 return float64 numpy arrays of shape (3,) and floats.
 """
+
 from __future__ import annotations
 
 import math
@@ -37,8 +38,9 @@ from .._typing import FloatArray
 
 
 @njit(cache=True)
-def w_axis_frame_s(sx: float, sy: float, sz: float, nx: float, ny: float,
-                   nz: float) -> tuple[float, float, float, float, float, float, float]:
+def w_axis_frame_s(
+    sx: float, sy: float, sz: float, nx: float, ny: float, nz: float
+) -> tuple[float, float, float, float, float, float, float]:
     """Scalar core of :func:`w_axis_frame`: (x_w, y_w as 6 floats, gamma)."""
     xwx = sy * nz - sz * ny
     xwy = sz * nx - sx * nz
@@ -56,8 +58,20 @@ def w_axis_frame_s(sx: float, sy: float, sz: float, nx: float, ny: float,
 
 
 @njit(cache=True)
-def radial_contact_s(cx: float, cy: float, cz: float, sx: float, sy: float, sz: float, px: float, py: float,
-                     pz: float, nx: float, ny: float, nz: float) -> tuple[float, float, float, float]:
+def radial_contact_s(
+    cx: float,
+    cy: float,
+    cz: float,
+    sx: float,
+    sy: float,
+    sz: float,
+    px: float,
+    py: float,
+    pz: float,
+    nx: float,
+    ny: float,
+    nz: float,
+) -> tuple[float, float, float, float]:
     """Scalar core of :func:`radial_contact`: (rho, down as 3 floats)."""
     sn = sx * nx + sy * ny + sz * nz
     dx = -(nx - sn * sx)
@@ -67,14 +81,26 @@ def radial_contact_s(cx: float, cy: float, cz: float, sx: float, sy: float, sz: 
     dx /= dn
     dy /= dn
     dz /= dn
-    d_n = dx * nx + dy * ny + dz * nz                       # < 0
-    gap = (px - cx) * nx + (py - cy) * ny + (pz - cz) * nz   # < 0: plane below the centre
+    d_n = dx * nx + dy * ny + dz * nz  # < 0
+    gap = (px - cx) * nx + (py - cy) * ny + (pz - cz) * nz  # < 0: plane below the centre
     return gap / d_n, dx, dy, dz
 
 
 @njit(cache=True)
-def slips_s(vx: float, vy: float, vz: float, omega: float, xwx: float, xwy: float, xwz: float, ywx: float,
-            ywy: float, ywz: float, r_eff: float, v_low: float) -> tuple[float, float, float, float]:
+def slips_s(
+    vx: float,
+    vy: float,
+    vz: float,
+    omega: float,
+    xwx: float,
+    xwy: float,
+    xwz: float,
+    ywx: float,
+    ywy: float,
+    ywz: float,
+    r_eff: float,
+    v_low: float,
+) -> tuple[float, float, float, float]:
     """Scalar core of :func:`slips`: (kappa, alpha, V_cx, V_cy)."""
     vcx = vx * xwx + vy * xwy + vz * xwz
     vcy = vx * ywx + vy * ywy + vz * ywz
@@ -83,9 +109,26 @@ def slips_s(vx: float, vy: float, vz: float, omega: float, xwx: float, xwy: floa
 
 
 @njit(cache=True)
-def wrench_on_center_s(fx: float, fy: float, fz: float, mx: float, my: float, mz: float, xwx: float, xwy: float,
-                       xwz: float, ywx: float, ywy: float, ywz: float, nx: float, ny: float, nz: float, rx: float,
-                       ry: float, rz: float) -> tuple[float, float, float, float, float, float]:
+def wrench_on_center_s(
+    fx: float,
+    fy: float,
+    fz: float,
+    mx: float,
+    my: float,
+    mz: float,
+    xwx: float,
+    xwy: float,
+    xwz: float,
+    ywx: float,
+    ywy: float,
+    ywz: float,
+    nx: float,
+    ny: float,
+    nz: float,
+    rx: float,
+    ry: float,
+    rz: float,
+) -> tuple[float, float, float, float, float, float]:
     """Scalar core of :func:`wrench_on_center`; (rx, ry, rz) = contact point - centre.  Returns 6 floats."""
     f0 = fx * xwx + fy * ywx + fz * nx
     f1 = fx * xwy + fy * ywy + fz * ny
@@ -107,14 +150,14 @@ def w_axis_frame(spin_axis: FloatArray, normal: FloatArray) -> tuple[FloatArray,
     up, so ``sin(gamma) = spin_axis . normal``.  (DESIGN.md camber, top
     outward +, is ``-gamma`` on a left wheel and ``+gamma`` on a right wheel.)
     """
-    a, b, c, d, e, f, gamma = w_axis_frame_s(spin_axis[0], spin_axis[1], spin_axis[2],
-                                             normal[0], normal[1], normal[2])
+    a, b, c, d, e, f, gamma = w_axis_frame_s(spin_axis[0], spin_axis[1], spin_axis[2], normal[0], normal[1], normal[2])
     return np.array([a, b, c]), np.array([d, e, f]), normal.copy(), gamma
 
 
 @njit(cache=True)
-def radial_contact(center: FloatArray, spin_axis: FloatArray, plane_point: FloatArray,
-                   normal: FloatArray) -> tuple[float, FloatArray, FloatArray]:
+def radial_contact(
+    center: FloatArray, spin_axis: FloatArray, plane_point: FloatArray, normal: FloatArray
+) -> tuple[float, FloatArray, FloatArray]:
     """Contact of a rigid disc with the plane through ``plane_point`` with unit ``normal``.
 
     Returns ``(rho, down, contact_point)``: ``rho`` [m] the distance from the
@@ -122,28 +165,63 @@ def radial_contact(center: FloatArray, spin_axis: FloatArray, plane_point: Float
     pointing towards the road (``-normal`` projected on the wheel plane).  The
     tyre's radial deflection is ``R0 - rho`` (contact when positive).
     """
-    rho, dx, dy, dz = radial_contact_s(center[0], center[1], center[2], spin_axis[0], spin_axis[1],
-                                       spin_axis[2], plane_point[0], plane_point[1], plane_point[2],
-                                       normal[0], normal[1], normal[2])
+    rho, dx, dy, dz = radial_contact_s(
+        center[0],
+        center[1],
+        center[2],
+        spin_axis[0],
+        spin_axis[1],
+        spin_axis[2],
+        plane_point[0],
+        plane_point[1],
+        plane_point[2],
+        normal[0],
+        normal[1],
+        normal[2],
+    )
     d = np.array([dx, dy, dz])
     return rho, d, center + rho * d
 
 
 @njit(cache=True)
-def slips(center_velocity: FloatArray, omega: float, x_w: FloatArray, y_w: FloatArray, r_eff: float,
-          v_low: float) -> tuple[float, float, float, float]:
+def slips(
+    center_velocity: FloatArray, omega: float, x_w: FloatArray, y_w: FloatArray, r_eff: float, v_low: float
+) -> tuple[float, float, float, float]:
     """``(kappa, alpha, V_cx, V_cy)`` from the wheel-centre velocity [m/s] and spin rate [rad/s]."""
-    return slips_s(center_velocity[0], center_velocity[1], center_velocity[2], omega, x_w[0], x_w[1], x_w[2],
-                   y_w[0], y_w[1], y_w[2], r_eff, v_low)
+    return slips_s(
+        center_velocity[0],
+        center_velocity[1],
+        center_velocity[2],
+        omega,
+        x_w[0],
+        x_w[1],
+        x_w[2],
+        y_w[0],
+        y_w[1],
+        y_w[2],
+        r_eff,
+        v_low,
+    )
 
 
 @njit(cache=True)
-def wrench_on_center(fx: float, fy: float, fz: float, mx: float, my: float, mz: float, x_w: FloatArray,
-                     y_w: FloatArray, z_w: FloatArray, contact_point: FloatArray,
-                     center: FloatArray) -> tuple[FloatArray, FloatArray]:
+def wrench_on_center(
+    fx: float,
+    fy: float,
+    fz: float,
+    mx: float,
+    my: float,
+    mz: float,
+    x_w: FloatArray,
+    y_w: FloatArray,
+    z_w: FloatArray,
+    contact_point: FloatArray,
+    center: FloatArray,
+) -> tuple[FloatArray, FloatArray]:
     """Force [N] and moment [N m] about the wheel centre, inertial frame, of a tyre wrench
     given in the W-axis system at the contact point."""
     r = contact_point - center
-    f0, f1, f2, m0, m1, m2 = wrench_on_center_s(fx, fy, fz, mx, my, mz, x_w[0], x_w[1], x_w[2], y_w[0], y_w[1],
-                                                y_w[2], z_w[0], z_w[1], z_w[2], r[0], r[1], r[2])
+    f0, f1, f2, m0, m1, m2 = wrench_on_center_s(
+        fx, fy, fz, mx, my, mz, x_w[0], x_w[1], x_w[2], y_w[0], y_w[1], y_w[2], z_w[0], z_w[1], z_w[2], r[0], r[1], r[2]
+    )
     return np.array([f0, f1, f2]), np.array([m0, m1, m2])

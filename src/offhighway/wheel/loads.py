@@ -13,6 +13,7 @@ The real-time model evaluates these in its compiled output row, the multibody mo
 logged tyre forces: the same functions.  :func:`peak_lateral_force` is the grip both models'
 static solves measure a tyre's horizontal force against, to tell sliding from tipping.
 """
+
 from __future__ import annotations
 
 from typing import Any

@@ -36,6 +36,7 @@ the ISO 5008 rough track) does not grow into a limit cycle.  The steady state is
 section ``[OFFHIGHWAY]`` keys ``CARCASS_DAMPING_TX`` / ``CARCASS_DAMPING_TY`` (default 0:
 plain MF 5.2); commercial codes add comparable low-speed damping to their relaxation models.
 """
+
 from __future__ import annotations
 
 import math
@@ -49,12 +50,13 @@ from ..road.grid import RoadGrid, contact_layers, grid_height_normal_at, layer_s
 from ..tire.kernel import deflection_rhs_rates, mf_eval_flags
 from .geometry import radial_contact_s, w_axis_frame_s, wrench_on_center_s
 
-if TYPE_CHECKING:                       # pragma: no cover
+if TYPE_CHECKING:  # pragma: no cover
     from ..tire.model import Tire
     from ..vehicle.equilibrium import Equilibrium
     from ..vehicle.model import Vehicle
 
 from .._typing import FloatArray
+
 #: what :func:`tire_on_grid` returns: the values of :data:`RESULT_NAMES`, in order (``ok`` 1.0/0.0,
 #: ``limited`` a bitmask)
 TireResult = tuple[float, ...]
@@ -64,11 +66,30 @@ VERTICAL_TABLE = np.linspace(0.0, 0.30, 121)
 #: decay rate [1/s] of an unloaded tyre's transient slips (time constant 5 ms)
 AIRBORNE_RATE = 200.0
 #: names of the returned values, in order
-RESULT_NAMES = ("f_x", "f_y", "f_z", "m_x", "m_y", "m_z",          # wrench on the wheel centre, inertial
-                "dkappa", "dalpha", "rate_kappa", "rate_alpha",   # deflection-state derivatives [m/s], decay rates
-                "fx", "fy", "fz", "mx", "my", "mz",              # W-axis tyre forces and moments
-                "gamma", "r_eff", "ok", "kappa", "alpha",         # ..., the transient slips from the deflections
-                "limited")                                        # bitmask of the MF inputs outside the ranges
+RESULT_NAMES = (
+    "f_x",
+    "f_y",
+    "f_z",
+    "m_x",
+    "m_y",
+    "m_z",  # wrench on the wheel centre, inertial
+    "dkappa",
+    "dalpha",
+    "rate_kappa",
+    "rate_alpha",  # deflection-state derivatives [m/s], decay rates
+    "fx",
+    "fy",
+    "fz",
+    "mx",
+    "my",
+    "mz",  # W-axis tyre forces and moments
+    "gamma",
+    "r_eff",
+    "ok",
+    "kappa",
+    "alpha",  # ..., the transient slips from the deflections
+    "limited",
+)  # bitmask of the MF inputs outside the ranges
 #: positions in the returned tuple, by name (the wrench starts at R_F_X, the W-axis forces and
 #: moments at R_WFX, six values each)
 R_F_X, R_DKAPPA, R_DALPHA, R_RATE_KAPPA, R_RATE_ALPHA = 0, 6, 7, 8, 9
@@ -88,8 +109,9 @@ def pack_tire(tire: Tire, side: str) -> tuple[np.ndarray, np.ndarray, np.ndarray
     vendor = tir.sections.get("OFFHIGHWAY", {}) if tir is not None else {}
     tau_x = float(vendor.get("CARCASS_DAMPING_TX", 0.0))
     tau_y = float(vendor.get("CARCASS_DAMPING_TY", 0.0))
-    extra = np.array([tire.vertical_damping, tire.unloaded_radius, rho0, c["BREFF"], c["DREFF"], c["FREFF"],
-                      tau_x, tau_y])
+    extra = np.array(
+        [tire.vertical_damping, tire.unloaded_radius, rho0, c["BREFF"], c["DREFF"], c["FREFF"], tau_x, tau_y]
+    )
     return tp, vt, extra
 
 
@@ -100,8 +122,9 @@ _ROAD_BLOCKS = BoundedCache(4, "contact road blocks")
 CACHES = {"road_blocks": _ROAD_BLOCKS}
 
 
-def contact_road_block(vehicle: Vehicle, grid: RoadGrid, eq: Equilibrium | None = None,
-                       keep: bool = True) -> np.ndarray:
+def contact_road_block(
+    vehicle: Vehicle, grid: RoadGrid, eq: Equilibrium | None = None, keep: bool = True
+) -> np.ndarray:
     """The grid's header (:attr:`~offhighway.road.grid.RoadGrid.header`, 7 values) followed by the
     contact layers of :func:`vehicle_contact_layers` (``2 * nx * ny`` heights [m], C order), as one
     read-only float64 array shared by every caller -- the road part of the real-time model's
@@ -115,6 +138,7 @@ def contact_road_block(vehicle: Vehicle, grid: RoadGrid, eq: Equilibrium | None 
     one angle) is neither looked up nor kept, so it does not push the maneuvers' roads out."""
     if eq is None:
         from ..vehicle.equilibrium import equilibrium
+
         eq = equilibrium(vehicle)
     loads = eq.refined
     front, rear = vehicle.tire("front"), vehicle.tire("rear")
@@ -136,7 +160,7 @@ def vehicle_contact_layers(vehicle: Vehicle, grid: RoadGrid, eq: Equilibrium | N
     ``(2, nx, ny)`` [m], the caller's own (writable) copy of :func:`contact_road_block`'s;
     ``eq``: the vehicle's :func:`~offhighway.vehicle.equilibrium`, if already computed."""
     block = contact_road_block(vehicle, grid, eq)
-    return block[block.size - 2 * grid.z.size:].reshape((2,) + grid.z.shape).copy()
+    return block[block.size - 2 * grid.z.size :].reshape((2,) + grid.z.shape).copy()
 
 
 @njit(cache=True)
@@ -174,10 +198,28 @@ def effective_radius_at(a: FloatArray, o: int, defl: float) -> float:
 
 
 @njit(cache=True)
-def tire_on_grid(tp: FloatArray, vt: FloatArray, extra: FloatArray, rhead: FloatArray, rz: FloatArray,
-                 post_dz: float, cx: float, cy: float, cz: float, vx: float, vy: float, vz: float, sx: float,
-                 sy: float, sz: float, omega: float, u_x: float, u_y: float, mu_road: float,
-                 combined: int) -> TireResult:
+def tire_on_grid(
+    tp: FloatArray,
+    vt: FloatArray,
+    extra: FloatArray,
+    rhead: FloatArray,
+    rz: FloatArray,
+    post_dz: float,
+    cx: float,
+    cy: float,
+    cz: float,
+    vx: float,
+    vy: float,
+    vz: float,
+    sx: float,
+    sy: float,
+    sz: float,
+    omega: float,
+    u_x: float,
+    u_y: float,
+    mu_road: float,
+    combined: int,
+) -> TireResult:
     """Tyre wrench and slip dynamics of one wheel; see the module docstring.
 
     Inputs (inertial frame, SI): wheel centre (cx, cy, cz) [m] and its velocity (vx, vy, vz) [m/s];
@@ -187,15 +229,63 @@ def tire_on_grid(tp: FloatArray, vt: FloatArray, extra: FloatArray, rhead: Float
     height; ``mu_road`` friction scaling; ``combined`` 1/0.  ``rz``: the contact layer's heights
     ``(nx, ny)``, C order.  Returns :data:`RESULT_NAMES`.
     """
-    return tire_on_grid_at(tp, vt, 0, vt.shape[0] // 2, extra, 0, rhead, 0, rz.ravel(), 0, post_dz, cx, cy, cz,
-                           vx, vy, vz, sx, sy, sz, omega, u_x, u_y, mu_road, combined)
+    return tire_on_grid_at(
+        tp,
+        vt,
+        0,
+        vt.shape[0] // 2,
+        extra,
+        0,
+        rhead,
+        0,
+        rz.ravel(),
+        0,
+        post_dz,
+        cx,
+        cy,
+        cz,
+        vx,
+        vy,
+        vz,
+        sx,
+        sy,
+        sz,
+        omega,
+        u_x,
+        u_y,
+        mu_road,
+        combined,
+    )
 
 
 @njit(cache=True, inline="always")
-def tire_on_grid_at(tp: FloatArray, vt: FloatArray, o_vt: int, n_vt: int, extra: FloatArray, o_extra: int,
-                    hd: FloatArray, o_head: int, z: FloatArray, o_z: int, post_dz: float, cx: float, cy: float,
-                    cz: float, vx: float, vy: float, vz: float, sx: float, sy: float, sz: float, omega: float,
-                    u_x: float, u_y: float, mu_road: float, combined: int) -> TireResult:
+def tire_on_grid_at(
+    tp: FloatArray,
+    vt: FloatArray,
+    o_vt: int,
+    n_vt: int,
+    extra: FloatArray,
+    o_extra: int,
+    hd: FloatArray,
+    o_head: int,
+    z: FloatArray,
+    o_z: int,
+    post_dz: float,
+    cx: float,
+    cy: float,
+    cz: float,
+    vx: float,
+    vy: float,
+    vz: float,
+    sx: float,
+    sy: float,
+    sz: float,
+    omega: float,
+    u_x: float,
+    u_y: float,
+    mu_road: float,
+    combined: int,
+) -> TireResult:
     """:func:`tire_on_grid` -- the one implementation -- with its tables read in place from flat
     storage, the form the real-time model's right-hand side inlines (no array views, no call):
     the load-deflection table (``n_vt`` deflections, then the forces) at ``vt[o_vt:]``, the
@@ -225,9 +315,40 @@ def tire_on_grid_at(tp: FloatArray, vt: FloatArray, o_vt: int, n_vt: int, extra:
         # AIRBORNE_RATE, so a wheel lands undeflected whatever it did in the air
         dk, da, rk, ra = -AIRBORNE_RATE * u_x, -AIRBORNE_RATE * u_y, AIRBORNE_RATE, AIRBORNE_RATE
     # the low-speed damping acts on the slips' rates, d kappa'/dt = (du/dt) / sigma_kappa
-    fx, fy, mx, my, mz, lim = mf_eval_flags(tp, fz, kap_p + extra[o_extra + 6] * dk / sk,
-                                              alp_p + extra[o_extra + 7] * da / sa, gamma, vcx, mu_road, combined)
-    fwx, fwy, fwz, mwx, mwy, mwz = wrench_on_center_s(fx, fy, fz, mx, my, mz, xwx, xwy, xwz, ywx, ywy, ywz,
-                                                      nx, ny, nz, rho * dx_, rho * dy_, rho * dz_)
-    return (fwx, fwy, fwz, mwx, mwy, mwz, dk, da, rk, ra,
-            fx, fy, fz, mx, my, mz, gamma, re, 1.0 if ok else 0.0, kap_p, alp_p, lim)
+    fx, fy, mx, my, mz, lim = mf_eval_flags(
+        tp,
+        fz,
+        kap_p + extra[o_extra + 6] * dk / sk,
+        alp_p + extra[o_extra + 7] * da / sa,
+        gamma,
+        vcx,
+        mu_road,
+        combined,
+    )
+    fwx, fwy, fwz, mwx, mwy, mwz = wrench_on_center_s(
+        fx, fy, fz, mx, my, mz, xwx, xwy, xwz, ywx, ywy, ywz, nx, ny, nz, rho * dx_, rho * dy_, rho * dz_
+    )
+    return (
+        fwx,
+        fwy,
+        fwz,
+        mwx,
+        mwy,
+        mwz,
+        dk,
+        da,
+        rk,
+        ra,
+        fx,
+        fy,
+        fz,
+        mx,
+        my,
+        mz,
+        gamma,
+        re,
+        1.0 if ok else 0.0,
+        kap_p,
+        alp_p,
+        lim,
+    )

@@ -16,6 +16,7 @@ supplies whatever torque holds the wheel, up to its capacity.  Both laws agree o
 spins faster than its capacity's damping range (the brake slips with its full torque), so the
 hold law only changes how a wheel stops and stands.
 """
+
 from __future__ import annotations
 
 from typing import Any
@@ -38,13 +39,16 @@ def front_drive_share(drive: Any) -> float:
 def wheel_shares(drive: Any) -> tuple[np.ndarray, np.ndarray]:
     """(drive shares, brake shares) of the wheels fl, fr, rl, rr [-], each summing to 1."""
     fs, bs = front_drive_share(drive), float(drive.brake_front_share)
-    return (np.array([fs / 2, fs / 2, (1 - fs) / 2, (1 - fs) / 2]),
-            np.array([bs / 2, bs / 2, (1 - bs) / 2, (1 - bs) / 2]))
+    return (
+        np.array([fs / 2, fs / 2, (1 - fs) / 2, (1 - fs) / 2]),
+        np.array([bs / 2, bs / 2, (1 - bs) / 2, (1 - bs) / 2]),
+    )
 
 
 @njit(cache=True)
-def spin_torque(drive_torque: float, brake_torque: float, drive_share: float, brake_share: float, omega_rel: float,
-                eps: float) -> float:
+def spin_torque(
+    drive_torque: float, brake_torque: float, drive_share: float, brake_share: float, omega_rel: float, eps: float
+) -> float:
     """Torque [N m] about one wheel's spin axis: its share of the drive torque less its share of
     the brake torque, smoothed by the spin ``omega_rel`` [rad/s] relative to the carrier."""
     t = drive_torque * drive_share
@@ -59,8 +63,15 @@ HOLD_RATE = 50.0
 
 
 @njit(cache=True)
-def hold_torque(drive_torque: float, brake_torque: float, drive_share: float, brake_share: float, omega_rel: float,
-                other: float, damping: float) -> float:
+def hold_torque(
+    drive_torque: float,
+    brake_torque: float,
+    drive_share: float,
+    brake_share: float,
+    omega_rel: float,
+    other: float,
+    damping: float,
+) -> float:
     """Torque [N m] about one wheel's spin axis with a brake that holds statically (a stick law).
 
     The brake cancels ``other``, the wheel's other torques about its spin axis (the tyre's moment

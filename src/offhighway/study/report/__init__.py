@@ -29,22 +29,80 @@ The data comes in as :class:`ReportData` (filled by the study runner; it and the
 ``report.html`` and ``trials.csv`` atomically.  The modules: ``display`` (units and variables as
 shown), ``figures``, ``page`` (the sections and the page), ``files`` (CSV, frames, writing).
 """
+
 from __future__ import annotations
 
-from ..rows import (BASELINE_LABEL, SIGNIFICANCE, STATES, ReportData, TrialRow, bounds, distinct_designs,
-                    is_feasible, knee_trial, margin, pareto_trials, quantity, requirement)
+from ..rows import (
+    BASELINE_LABEL,
+    SIGNIFICANCE,
+    STATES,
+    ReportData,
+    TrialRow,
+    bounds,
+    distinct_designs,
+    is_feasible,
+    knee_trial,
+    margin,
+    pareto_trials,
+    quantity,
+    requirement,
+)
 from ...htmlpage import DPI, FS_SMALL, FS_TICK, FS_TITLE, MAX_FIGURE_WIDTH
 from .display import DISPLAY_UNITS, SPECTRUM_CHANNELS, displayed
-from .figures import (MIN_SPECTRUM_SAMPLES, PALETTE, SPECTRUM_BAND, constraint_figure, history_figure,
-                      importance_figure, parallel_figure, pareto_pairs_figure, psd, single_objective_figure,
-                      spectrum_figure)
+from .figures import (
+    MIN_SPECTRUM_SAMPLES,
+    PALETTE,
+    SPECTRUM_BAND,
+    constraint_figure,
+    history_figure,
+    importance_figure,
+    parallel_figure,
+    pareto_pairs_figure,
+    psd,
+    single_objective_figure,
+    spectrum_figure,
+)
 from .files import trials_csv, trials_frame, trials_table, write_report
 from .page import CSS, render_html, significance_notes
 
-__all__ = ["TrialRow", "ReportData", "render_html", "write_report", "trials_csv", "trials_table", "trials_frame",
-           "is_feasible", "pareto_trials", "knee_trial", "quantity", "margin", "significance_notes",
-           "BASELINE_LABEL", "STATES", "DISPLAY_UNITS", "SIGNIFICANCE", "bounds", "requirement", "distinct_designs",
-           "displayed", "psd", "CSS", "DPI", "FS_SMALL", "FS_TICK", "FS_TITLE", "MAX_FIGURE_WIDTH",
-           "SPECTRUM_CHANNELS", "MIN_SPECTRUM_SAMPLES", "PALETTE", "SPECTRUM_BAND", "constraint_figure",
-           "history_figure", "importance_figure", "parallel_figure", "pareto_pairs_figure", "single_objective_figure",
-           "spectrum_figure"]
+__all__ = [
+    "TrialRow",
+    "ReportData",
+    "render_html",
+    "write_report",
+    "trials_csv",
+    "trials_table",
+    "trials_frame",
+    "is_feasible",
+    "pareto_trials",
+    "knee_trial",
+    "quantity",
+    "margin",
+    "significance_notes",
+    "BASELINE_LABEL",
+    "STATES",
+    "DISPLAY_UNITS",
+    "SIGNIFICANCE",
+    "bounds",
+    "requirement",
+    "distinct_designs",
+    "displayed",
+    "psd",
+    "CSS",
+    "DPI",
+    "FS_SMALL",
+    "FS_TICK",
+    "FS_TITLE",
+    "MAX_FIGURE_WIDTH",
+    "SPECTRUM_CHANNELS",
+    "MIN_SPECTRUM_SAMPLES",
+    "PALETTE",
+    "SPECTRUM_BAND",
+    "constraint_figure",
+    "history_figure",
+    "importance_figure",
+    "parallel_figure",
+    "pareto_pairs_figure",
+    "single_objective_figure",
+    "spectrum_figure",
+]

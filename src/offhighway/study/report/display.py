@@ -1,5 +1,6 @@
 """The study report's units and variables as shown: the page's display units by dimension
 (:func:`displayed`), a design variable's plot coordinate and text (:class:`_Var`)."""
+
 from __future__ import annotations
 
 import dataclasses
@@ -17,8 +18,8 @@ from ..rows import ReportData, TrialRow, as_float, unit_header
 GREY = "#9a9a9a"
 PARETO_COLOR = "#d62728"
 BASE_STYLE = dict(marker="*", s=220, color="#1f1f1f", edgecolors="white", linewidths=0.8, zorder=6)
-MAX_LABELLED = 20            # Pareto designs labelled with their number in the front plots
-MAX_FAILED_LISTED = 20       # trial numbers listed per failure reason
+MAX_LABELLED = 20  # Pareto designs labelled with their number in the front plots
+MAX_FAILED_LISTED = 20  # trial numbers listed per failure reason
 #: the page's units by dimension (a value of any unit of that dimension is shown in these);
 #: the files keep the stored units
 DISPLAY_UNITS: dict[str, str] = {"Pa": "bar", "m^3": "l", "m^2": "mm^2", "m": "mm", "rad": "deg", "rad/s": "deg/s"}
@@ -75,7 +76,10 @@ class _Var:
         """Categorical: one tick per choice; log-scaled: ticks labelled with the values themselves."""
         if self.log:
             from matplotlib.ticker import FuncFormatter
-            (ax.xaxis if which == "x" else ax.yaxis).set_major_formatter(FuncFormatter(lambda v, _p=None: f"{10 ** v:.3g}"))
+
+            (ax.xaxis if which == "x" else ax.yaxis).set_major_formatter(
+                FuncFormatter(lambda v, _p=None: f"{10**v:.3g}")
+            )
         if self.choices is not None:
             ticks = list(range(len(self.choices)))
             labels = [str(c) for c in self.choices]
@@ -104,6 +108,7 @@ class _Units:
 
     def __init__(self, display_units: Mapping[str, str] | None):
         from ...units import dim_name, parse_unit
+
         self.by_dim: dict = {}
         for stored, shown in (display_units or {}).items():
             try:
@@ -111,19 +116,24 @@ class _Units:
             except (KeyError, ValueError) as exc:
                 raise UnitError("<display_units>", str(stored), shown, f"not a unit ({exc})") from None
             if a.dim != b.dim:
-                raise UnitError("<display_units>", str(stored), shown,
-                                f"{stored!r} is {dim_name(a.dim)}, {shown!r} is {dim_name(b.dim)}")
+                raise UnitError(
+                    "<display_units>",
+                    str(stored),
+                    shown,
+                    f"{stored!r} is {dim_name(a.dim)}, {shown!r} is {dim_name(b.dim)}",
+                )
             self.by_dim[a.dim] = (str(shown), b.factor)
 
     def of(self, unit) -> tuple[str, float]:
         """``(shown unit, factor)``: a value in ``unit`` times ``factor`` is the shown value."""
         from ...units import DIMENSIONLESS, parse_unit
+
         if not unit or unit == "-" or not self.by_dim:
             return unit, 1.0
         try:
             u = parse_unit(str(unit))
         except (KeyError, ValueError):
-            return unit, 1.0                     # a unit the table does not know is shown as it is
+            return unit, 1.0  # a unit the table does not know is shown as it is
         hit = self.by_dim.get(u.dim)
         if hit is None or u.dim == DIMENSIONLESS:
             return unit, 1.0
@@ -151,8 +161,14 @@ def displayed(data: ReportData, display_units: Mapping[str, str] | None = None) 
     for v in data.variables:
         unit, f = units.of(v.get("unit")) if v.get("choices") is None else (v.get("unit"), 1.0)
         vf[v["name"]] = f
-        variables.append(dict(v, unit=unit, low=as_float(v.get("low")) * f if v.get("low") is not None else None,
-                              high=as_float(v.get("high")) * f if v.get("high") is not None else None))
+        variables.append(
+            dict(
+                v,
+                unit=unit,
+                low=as_float(v.get("low")) * f if v.get("low") is not None else None,
+                high=as_float(v.get("high")) * f if v.get("high") is not None else None,
+            )
+        )
     for o in data.objectives:
         unit, f = units.of(o.get("unit"))
         of[o["name"]] = f
@@ -169,8 +185,13 @@ def displayed(data: ReportData, display_units: Mapping[str, str] | None = None) 
     def row(t: TrialRow | None):
         if t is None:
             return None
-        return dataclasses.replace(t, params=_scaled(t.params, vf), values=_scaled(t.values, of),
-                                   constraints=_scaled(t.constraints, cf), quantities=_scaled(t.quantities, cf))
+        return dataclasses.replace(
+            t,
+            params=_scaled(t.params, vf),
+            values=_scaled(t.values, of),
+            constraints=_scaled(t.constraints, cf),
+            quantities=_scaled(t.quantities, cf),
+        )
 
     wanted = set(data.history_channels) | set(SPECTRUM_CHANNELS)
     histories = {}
@@ -178,14 +199,22 @@ def displayed(data: ReportData, display_units: Mapping[str, str] | None = None) 
         histories[lab] = {}
         for key, res in runs.items():
             from ...result import Result
+
             chans, cunits = {}, {}
             for ch in wanted:
                 if ch in res:
                     cunits[ch], f = units.of(res.units.get(ch, ""))
                     chans[ch] = np.asarray(res[ch], dtype=float) * f
             histories[lab][key] = Result(res.t, chans, cunits, {})
-    return dataclasses.replace(data, variables=variables, objectives=objectives, constraints=constraints,
-                               trials=[row(t) for t in data.trials], baseline=row(data.baseline), histories=histories)
+    return dataclasses.replace(
+        data,
+        variables=variables,
+        objectives=objectives,
+        constraints=constraints,
+        trials=[row(t) for t in data.trials],
+        baseline=row(data.baseline),
+        histories=histories,
+    )
 
 
 def _no_figure_note(text: str) -> str:

@@ -2,6 +2,7 @@
 front (objective pairs, or one objective against the trial number), parallel coordinates,
 parameter importances, the constraint boundaries, the time histories of the chosen designs with
 the baseline on top, their spectra and transmissibility."""
+
 from __future__ import annotations
 
 import math
@@ -14,9 +15,23 @@ from ...htmlpage import fmt as _fmt
 from ...htmlpage import plain_axes as _plain
 from ...htmlpage import png_data_uri
 from ...htmlpage import thin as _thin
-from ..rows import (BASELINE_LABEL, ReportData, TrialRow, complete_trials, constraint_names_of, directions_of,
-                    label_with_unit, as_float, objective_matrix, objective_names_of, bounds, is_feasible, margin,
-                    quantity, requirement)
+from ..rows import (
+    BASELINE_LABEL,
+    ReportData,
+    TrialRow,
+    complete_trials,
+    constraint_names_of,
+    directions_of,
+    label_with_unit,
+    as_float,
+    objective_matrix,
+    objective_names_of,
+    bounds,
+    is_feasible,
+    margin,
+    quantity,
+    requirement,
+)
 from .display import BASE_STYLE, GREY, MAX_LABELLED, PARETO_COLOR, SPECTRUM_CHANNELS, _Var
 
 
@@ -45,26 +60,64 @@ def pareto_pairs_figure(data: ReportData, front: list[TrialRow], knee: TrialRow 
         if feas.any():
             ax.scatter(V[feas, i], V[feas, j], s=14, color=GREY, alpha=0.7, label="feasible trials", zorder=2)
         if (~feas).any():
-            ax.scatter(V[~feas, i], V[~feas, j], s=18, marker="x", color="#e39a3a", alpha=0.9, lw=1.0,
-                       label="infeasible trials", zorder=2)
+            ax.scatter(
+                V[~feas, i],
+                V[~feas, j],
+                s=18,
+                marker="x",
+                color="#e39a3a",
+                alpha=0.9,
+                lw=1.0,
+                label="infeasible trials",
+                zorder=2,
+            )
         if len(front):
             order = np.argsort(F[:, i], kind="stable")
             ax.plot(F[order, i], F[order, j], "-", color=PARETO_COLOR, lw=1.0, alpha=0.8, zorder=3)
-            ax.scatter(F[:, i], F[:, j], s=34, color=PARETO_COLOR, edgecolors="k", linewidths=0.5,
-                       label=f"Pareto set ({len(front)})", zorder=4)
+            ax.scatter(
+                F[:, i],
+                F[:, j],
+                s=34,
+                color=PARETO_COLOR,
+                edgecolors="k",
+                linewidths=0.5,
+                label=f"Pareto set ({len(front)})",
+                zorder=4,
+            )
             if len(front) <= MAX_LABELLED:
                 for t, x, y in zip(front, F[:, i], F[:, j]):
                     if knee is not None and t.number == knee.number:
                         continue
-                    ax.annotate(str(t.number), (x, y), xytext=(3, 3), textcoords="offset points", fontsize=FS_SMALL,
-                                color="#7a1010")
+                    ax.annotate(
+                        str(t.number),
+                        (x, y),
+                        xytext=(3, 3),
+                        textcoords="offset points",
+                        fontsize=FS_SMALL,
+                        color="#7a1010",
+                    )
         if knee is not None and knee.number in pnum:
             kx, ky = as_float(knee.values.get(names[i])), as_float(knee.values.get(names[j]))
-            ax.scatter([kx], [ky], s=120, facecolors="none", edgecolors="#1f77b4", linewidths=2.0, zorder=5,
-                       label=f"knee (trial {knee.number})")
-            ax.annotate(f"knee: trial {knee.number}", (kx, ky), xytext=(8, -14), textcoords="offset points",
-                        fontsize=FS_TICK, color="#1f77b4", fontweight="bold",
-                        arrowprops=dict(arrowstyle="-", color="#1f77b4", lw=0.8))
+            ax.scatter(
+                [kx],
+                [ky],
+                s=120,
+                facecolors="none",
+                edgecolors="#1f77b4",
+                linewidths=2.0,
+                zorder=5,
+                label=f"knee (trial {knee.number})",
+            )
+            ax.annotate(
+                f"knee: trial {knee.number}",
+                (kx, ky),
+                xytext=(8, -14),
+                textcoords="offset points",
+                fontsize=FS_TICK,
+                color="#1f77b4",
+                fontweight="bold",
+                arrowprops=dict(arrowstyle="-", color="#1f77b4", lw=0.8),
+            )
         if data.baseline is not None:
             bx, by = as_float(data.baseline.values.get(names[i])), as_float(data.baseline.values.get(names[j]))
             if math.isfinite(bx) and math.isfinite(by):
@@ -74,8 +127,9 @@ def pareto_pairs_figure(data: ReportData, front: list[TrialRow], knee: TrialRow 
         _plain(ax)
     if axes:
         axes[0].legend(fontsize=FS_SMALL, loc="best")
-    fig.suptitle("Objective pairs: the Pareto set (red, joined in x order) among the complete trials",
-                 fontsize=FS_TITLE)
+    fig.suptitle(
+        "Objective pairs: the Pareto set (red, joined in x order) among the complete trials", fontsize=FS_TITLE
+    )
     fig.tight_layout(rect=(0, 0, 1, 0.95))
     return png_data_uri(fig)
 
@@ -105,8 +159,14 @@ def single_objective_figure(data: ReportData, front: list[TrialRow]) -> str:
         ax.step(num, best_line, where="post", color=PARETO_COLOR, lw=1.5, label="best so far (feasible)", zorder=3)
     for t in front:
         ax.scatter([t.number], [as_float(t.values.get(name))], s=60, color=PARETO_COLOR, edgecolors="k", zorder=4)
-        ax.annotate(f"best: trial {t.number}", (t.number, as_float(t.values.get(name))), xytext=(6, 6),
-                    textcoords="offset points", fontsize=FS_TICK, color="#7a1010")
+        ax.annotate(
+            f"best: trial {t.number}",
+            (t.number, as_float(t.values.get(name))),
+            xytext=(6, 6),
+            textcoords="offset points",
+            fontsize=FS_TICK,
+            color="#7a1010",
+        )
     if data.baseline is not None and math.isfinite(as_float(data.baseline.values.get(name))):
         ax.axhline(as_float(data.baseline.values.get(name)), color="#1f1f1f", ls="--", lw=1.0, label="baseline")
     ax.set_xlabel("trial number", fontsize=FS_TICK)
@@ -123,6 +183,7 @@ def parallel_figure(data: ReportData, front: list[TrialRow]) -> str:
     import matplotlib
     from matplotlib import cm, colors
     from matplotlib.collections import LineCollection
+
     vars_ = [_Var(v) for v in data.variables]
     names = objective_names_of(data)
     comp = complete_trials(data)
@@ -155,9 +216,10 @@ def parallel_figure(data: ReportData, front: list[TrialRow]) -> str:
     ncomp = len(comp)
     first = M[:ncomp, len(vars_)] if names else np.zeros(ncomp)
     fin = first[np.isfinite(first)]
-    norm = colors.Normalize(vmin=float(fin.min()) if fin.size else 0.0,
-                            vmax=float(fin.max()) if fin.size and fin.max() > fin.min() else
-                            (float(fin.min()) + 1.0 if fin.size else 1.0))
+    norm = colors.Normalize(
+        vmin=float(fin.min()) if fin.size else 0.0,
+        vmax=float(fin.max()) if fin.size and fin.max() > fin.min() else (float(fin.min()) + 1.0 if fin.size else 1.0),
+    )
     cmap = matplotlib.colormaps["viridis"]
     pset = {t.number for t in front}
 
@@ -190,10 +252,17 @@ def parallel_figure(data: ReportData, front: list[TrialRow]) -> str:
         if var is not None and var.choices is not None:
             n = max(len(var.choices) - 1, 1)
             for i, ch in enumerate(var.choices):
-                ax.text(x[k] + 0.06, i / n if len(var.choices) > 1 else 0.5, str(ch), fontsize=FS_SMALL, va="center",
-                        bbox=box, zorder=7)
+                ax.text(
+                    x[k] + 0.06,
+                    i / n if len(var.choices) > 1 else 0.5,
+                    str(ch),
+                    fontsize=FS_SMALL,
+                    va="center",
+                    bbox=box,
+                    zorder=7,
+                )
         else:
-            fmt = (lambda v: _fmt(10 ** v, ".3g")) if var is not None and var.log else (lambda v: _fmt(v, ".3g"))
+            fmt = (lambda v: _fmt(10**v, ".3g")) if var is not None and var.log else (lambda v: _fmt(v, ".3g"))
             ax.text(x[k], -0.04, fmt(lo), fontsize=FS_SMALL, ha="center", va="top", bbox=box, zorder=7)
             ax.text(x[k], 1.04, fmt(hi), fontsize=FS_SMALL, ha="center", va="bottom", bbox=box, zorder=7)
     ax.set_xticks(x)
@@ -212,8 +281,10 @@ def parallel_figure(data: ReportData, front: list[TrialRow]) -> str:
         cb = fig.colorbar(sm, ax=ax, fraction=0.03, pad=0.02)
         cb.set_label(label_with_unit(data.objectives[0]), fontsize=FS_TICK)
         cb.ax.tick_params(labelsize=FS_TICK)
-    ax.set_title("Parallel coordinates: every complete trial coloured by the first objective, "
-                 "Pareto designs bold", fontsize=FS_TITLE)
+    ax.set_title(
+        "Parallel coordinates: every complete trial coloured by the first objective, Pareto designs bold",
+        fontsize=FS_TITLE,
+    )
     fig.tight_layout()
     return png_data_uri(fig)
 
@@ -226,7 +297,9 @@ def importance_figure(data: ReportData) -> str:
     fig = _figure(4.6 * ncol + 0.8, (0.38 * nvar + 1.5) * nrow)
     for k, (o, imp) in enumerate(items):
         ax = fig.add_subplot(nrow, ncol, k + 1)
-        pairs = sorted(((str(v), as_float(w)) for v, w in imp.items()), key=lambda p: -(p[1] if math.isfinite(p[1]) else -1))
+        pairs = sorted(
+            ((str(v), as_float(w)) for v, w in imp.items()), key=lambda p: -(p[1] if math.isfinite(p[1]) else -1)
+        )
         y = np.arange(len(pairs))
         ax.barh(y, [0.0 if not math.isfinite(w) else w for _, w in pairs], color="#1f77b4")
         ax.set_yticks(y)
@@ -248,7 +321,7 @@ def _top_variables(data: ReportData, n: int = 2) -> list[_Var]:
         for name, w in imp.items():
             if name in score and math.isfinite(as_float(w)):
                 score[name] += as_float(w)
-    ranked = sorted(vars_, key=lambda v: -score[v.name])   # stable: declaration order breaks ties
+    ranked = sorted(vars_, key=lambda v: -score[v.name])  # stable: declaration order breaks ties
     return ranked[:n]
 
 
@@ -278,6 +351,7 @@ def constraint_figure(data: ReportData, con: dict, front: list[TrialRow]) -> str
     its value, the bound as a black line, points that meet or violate it); right: the quantity
     against every objective, the bound(s) drawn and the violating side shaded."""
     from matplotlib import colors
+
     name = con["name"]
     cons = constraint_names_of(data)
     comp = [t for t in complete_trials(data) if math.isfinite(quantity(t, con))]
@@ -306,15 +380,17 @@ def constraint_figure(data: ReportData, con: dict, front: list[TrialRow]) -> str
             if fin.sum() >= 3 and np.ptp(xv[fin]) > 0 and np.ptp(yv[fin]) > 0:
                 try:
                     import matplotlib.tri as mtri
+
                     tri = mtri.Triangulation(xv[fin], yv[fin])
                     qf = q[fin]
                     one = (lo is None) != (hi is None)
                     if one:
                         b = lo if lo is not None else hi
                         eps = max(float(np.ptp(qf)), abs(b), 1e-300) * 1e-6
-                        norm = colors.TwoSlopeNorm(vcenter=b, vmin=min(b - eps, float(qf.min())),
-                                                   vmax=max(b + eps, float(qf.max())))
-                        cmap = "RdYlGn" if lo is not None else "RdYlGn_r"     # red where it is violated
+                        norm = colors.TwoSlopeNorm(
+                            vcenter=b, vmin=min(b - eps, float(qf.min())), vmax=max(b + eps, float(qf.max()))
+                        )
+                        cmap = "RdYlGn" if lo is not None else "RdYlGn_r"  # red where it is violated
                     else:
                         norm, cmap = colors.Normalize(float(qf.min()), float(qf.max())), "viridis"
                     cs = ax.tricontourf(tri, qf, levels=14, cmap=cmap, norm=norm, alpha=0.45, zorder=1)
@@ -325,15 +401,23 @@ def constraint_figure(data: ReportData, con: dict, front: list[TrialRow]) -> str
                     if levels:
                         ax.tricontour(tri, qf, levels=sorted(levels), colors="k", linewidths=1.6, zorder=3)
                     drawn = True
-                except Exception:          # degenerate triangulation: the points alone show the region
+                except Exception:  # degenerate triangulation: the points alone show the region
                     drawn = False
-            ax.scatter(xv[own], yv[own], s=16, color="#2ca02c", edgecolors="k", linewidths=0.3,
-                       label=f"{req} met", zorder=4)
-            ax.scatter(xv[~own], yv[~own], s=22, marker="x", color="#d62728", lw=1.1,
-                       label=f"{req} violated", zorder=4)
+            ax.scatter(
+                xv[own], yv[own], s=16, color="#2ca02c", edgecolors="k", linewidths=0.3, label=f"{req} met", zorder=4
+            )
+            ax.scatter(xv[~own], yv[~own], s=22, marker="x", color="#d62728", lw=1.1, label=f"{req} violated", zorder=4)
             if isp.any():
-                ax.scatter(xv[isp], yv[isp], s=70, facecolors="none", edgecolors="#1f1f1f", linewidths=1.2,
-                           label="Pareto set", zorder=5)
+                ax.scatter(
+                    xv[isp],
+                    yv[isp],
+                    s=70,
+                    facecolors="none",
+                    edgecolors="#1f1f1f",
+                    linewidths=1.2,
+                    label="Pareto set",
+                    zorder=5,
+                )
             if data.baseline is not None:
                 bx = top[0].coord(data.baseline.params.get(top[0].name))
                 by = top[1].coord(data.baseline.params.get(top[1].name))
@@ -343,8 +427,7 @@ def constraint_figure(data: ReportData, con: dict, front: list[TrialRow]) -> str
             ax.set_ylabel(top[1].axis_label, fontsize=FS_TICK)
             top[0].style_axis(ax, "x")
             top[1].style_axis(ax, "y")
-            ax.set_title(f"over {top[0].name}, {top[1].name}" + ("; bound black" if drawn else ""),
-                         fontsize=FS_TITLE)
+            ax.set_title(f"over {top[0].name}, {top[1].name}" + ("; bound black" if drawn else ""), fontsize=FS_TITLE)
         else:
             xv = top[0].coords(comp)
             _bound_lines(ax, con, q)
@@ -364,8 +447,9 @@ def constraint_figure(data: ReportData, con: dict, front: list[TrialRow]) -> str
         ax.scatter(ov[ok], q[ok], s=14, color=GREY, label="feasible trials", zorder=2)
         ax.scatter(ov[~ok], q[~ok], s=18, marker="x", color="#e39a3a", label="infeasible trials", zorder=2)
         if isp.any():
-            ax.scatter(ov[isp], q[isp], s=34, color=PARETO_COLOR, edgecolors="k", linewidths=0.5,
-                       label="Pareto set", zorder=4)
+            ax.scatter(
+                ov[isp], q[isp], s=34, color=PARETO_COLOR, edgecolors="k", linewidths=0.5, label="Pareto set", zorder=4
+            )
         if data.baseline is not None:
             bx, by = as_float(data.baseline.values.get(o["name"])), quantity(data.baseline, con)
             if math.isfinite(bx) and math.isfinite(by):
@@ -376,8 +460,11 @@ def constraint_figure(data: ReportData, con: dict, front: list[TrialRow]) -> str
         _plain(ax)
         if o is objs[0]:
             ax.legend(fontsize=FS_SMALL, loc="best")
-    fig.suptitle(f"Constraint {name}: {req}{' ' + con['unit'] if con.get('unit') not in (None, '', '-') else ''} "
-                 "(black line; the violating side shaded red)", fontsize=FS_TITLE + 1)
+    fig.suptitle(
+        f"Constraint {name}: {req}{' ' + con['unit'] if con.get('unit') not in (None, '', '-') else ''} "
+        "(black line; the violating side shaded red)",
+        fontsize=FS_TITLE + 1,
+    )
     fig.tight_layout(rect=(0, 0, 1, 0.94))
     return png_data_uri(fig)
 
@@ -434,6 +521,7 @@ def psd(t, y, window_s: float = 8.0) -> tuple[np.ndarray, np.ndarray]:
     of up to ``window_s`` (at least 32 samples, at most the record), half overlap, the mean
     removed."""
     from scipy.signal import welch
+
     t = np.asarray(t, dtype=float)
     y = np.asarray(y, dtype=float)
     fs = 1.0 / float(np.median(np.diff(t)))

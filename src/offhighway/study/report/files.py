@@ -1,5 +1,6 @@
 """The study report's files: ``trials.csv`` (stored units), the trials as a pandas frame, and
 :func:`write_report` (``report.html`` and ``trials.csv`` as one atomic group)."""
+
 from __future__ import annotations
 
 import csv
@@ -10,8 +11,17 @@ from typing import Mapping
 import numpy as np
 
 from ...fileio import atomic_write_group
-from ..rows import (ReportData, TrialRow, constraint_names_of, label_with_unit, unit_header, is_feasible, margin,
-                    quantity, requirement)
+from ..rows import (
+    ReportData,
+    TrialRow,
+    constraint_names_of,
+    label_with_unit,
+    unit_header,
+    is_feasible,
+    margin,
+    quantity,
+    requirement,
+)
 from .display import _Var
 from .page import render_html
 
@@ -35,13 +45,14 @@ def trials_table(data: ReportData, rows: list[TrialRow] | None = None) -> tuple[
     ``name margin to >= bound [unit]``, feasible (complete trials only), failure, duration [s].
     Values as stored (no display units); missing ones None."""
     cnames = constraint_names_of(data)
-    header = (["number", "state"] + [_Var(v).label for v in data.variables]
-              + [label_with_unit(o) for o in data.objectives])
+    header = (
+        ["number", "state"] + [_Var(v).label for v in data.variables] + [label_with_unit(o) for o in data.objectives]
+    )
     for c in data.constraints:
         header += [label_with_unit(c), unit_header(f"{c['name']} margin to {requirement(c, 'g')}", c.get("unit"))]
     header += ["feasible", "failure", "duration [s]"]
     out = []
-    for t in (sorted(data.trials, key=lambda t: t.number) if rows is None else rows):
+    for t in sorted(data.trials, key=lambda t: t.number) if rows is None else rows:
         feas = None if t.state != "COMPLETE" else is_feasible(t, cnames)
         line = [t.number, t.state] + [t.params.get(v["name"]) for v in data.variables]
         line += [t.values.get(o["name"]) for o in data.objectives]
@@ -69,6 +80,7 @@ def trials_frame(data: ReportData, rows: list[TrialRow] | None = None):
     """:func:`trials_table` as a :class:`pandas.DataFrame` indexed by the trial number (the columns
     of ``trials.csv``; missing numbers NaN); ``df.attrs["units"]``: column -> unit."""
     import pandas as pd
+
     header, lines = trials_table(data, rows)
     df = pd.DataFrame(lines, columns=header)
     for col in header[2:]:
@@ -78,7 +90,7 @@ def trials_frame(data: ReportData, rows: list[TrialRow] | None = None):
         if all(v is None or (isinstance(v, (int, float, np.floating)) and not isinstance(v, bool)) for v in values):
             df[col] = pd.to_numeric(df[col], errors="coerce").astype(float)
     df = df.set_index("number")
-    df.attrs["units"] = {h: h[h.rindex(" [") + 2:-1] for h in header if h.endswith("]") and " [" in h}
+    df.attrs["units"] = {h: h[h.rindex(" [") + 2 : -1] for h in header if h.endswith("]") and " [" in h}
     return df
 
 
