@@ -4,7 +4,7 @@ VENV   ?= .venv
 PY      = $(VENV)/bin/python
 STAMP   = $(VENV)/.installed
 
-.PHONY: demo study-demo test test-fast lint bench clean
+.PHONY: demo study-demo test test-fast lint format bench clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -39,11 +39,16 @@ test: $(STAMP)
 test-fast: $(STAMP)
 	$(PY) -m pytest -q -n $(PYTEST_WORKERS) -m "not slow"
 
-# ruff (pyflakes, pycodestyle errors, bugbear) over the code, the tests and the benches; mypy --strict on the
-# modules pyproject.toml lists (CONTRIBUTING.md)
+# ruff (pyflakes, pycodestyle errors, bugbear; and the formatter, which must leave every file as it is)
+# over the code, the tests and the benches; mypy --strict on the packages pyproject.toml lists
+# (CONTRIBUTING.md); `make format` applies the formatter
 lint: $(STAMP)
 	$(VENV)/bin/ruff check src tests bench
+	$(VENV)/bin/ruff format --check src tests bench
 	$(VENV)/bin/mypy
+
+format: $(STAMP)
+	$(VENV)/bin/ruff format src tests bench
 
 bench: $(STAMP)
 	for f in bench/bench_*.py; do $(PY) $$f || exit 1; done

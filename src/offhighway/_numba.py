@@ -15,6 +15,8 @@ try:
     from numba import prange  # noqa: F401
 
     HAVE_NUMBA = True
+    #: whether kernels run compiled (numba present, and not disabled by ``NUMBA_DISABLE_JIT=1``)
+    JIT_ENABLED: bool = not numba.config.DISABLE_JIT  # type: ignore[attr-defined]  # set by numba at import
 
     #: compile options of the package's kernels: numpy's floating-point error model (no Python
     #: ZeroDivisionError checks in the hot loops) and fused multiply-add contraction
@@ -29,6 +31,7 @@ try:
         return numba.njit(*args, **opts)
 except ImportError:  # pragma: no cover
     HAVE_NUMBA = False
+    JIT_ENABLED = False
 
     def _njit(*args: Any, **kwargs: Any) -> Any:
         if args and callable(args[0]):

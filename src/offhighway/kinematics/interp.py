@@ -25,32 +25,27 @@ from typing import Any, Callable, TypeVar
 
 import numpy as np
 
+from .._numba import JIT_ENABLED, njit
 from .._typing import FloatArray
 
 F = TypeVar("F", bound=Callable[..., Any])
 #: a point's value and its two partial derivatives (d/dt, d/dr)
 Value3 = tuple[float, float, float]
 
-try:
-    import numba
 
-    def _jit(fn: F) -> F:
-        out: Any = numba.njit(cache=True, nogil=True)(fn)
-        if not hasattr(out, "py_func"):  # NUMBA_DISABLE_JIT=1 returns the function itself
-            out.py_func = fn
-        jitted: F = out
-        return jitted
+def _jit(fn: F) -> F:
+    """``fn`` compiled with numba's own defaults (no fused multiply-add: the bits of the NumPy
+    reference), cached, without the GIL; the function itself under ``NUMBA_DISABLE_JIT=1`` or without
+    numba, with ``py_func`` set either way."""
+    out: Any = njit(cache=True, nogil=True, error_model="python", fastmath=False)(fn)
+    if not hasattr(out, "py_func"):  # NUMBA_DISABLE_JIT=1 or no numba: the function itself
+        out.py_func = fn
+    jitted: F = out
+    return jitted
 
-    #: whether the kernels run compiled (not under NUMBA_DISABLE_JIT=1)
-    COMPILED = not numba.config.DISABLE_JIT  # type: ignore[attr-defined]  # set by numba at import
-except ImportError:  # pragma: no cover - numba is a dependency; keep the source usable
 
-    def _jit(fn: F) -> F:
-        plain: Any = fn
-        plain.py_func = fn
-        return fn
-
-    COMPILED = False
+#: whether the kernels run compiled (not under NUMBA_DISABLE_JIT=1)
+COMPILED = JIT_ENABLED
 
 
 def _cell(x: float, x0: float, dx: float, n: int) -> tuple[int, float]:
