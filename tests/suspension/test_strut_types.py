@@ -63,7 +63,8 @@ def test_no_other_package_names_a_strut_type():
     from pathlib import Path
 
     root = Path(oh.__file__).resolve().parent
-    pattern = re.compile(r"surrogate_strut|SurrogateStrut|[\"'](hydropneumatic|surrogate)[\"']")
+    # a type string in any quoting: 'x', "x", or escaped inside another string (\"x\")
+    pattern = re.compile(r"surrogate_strut|SurrogateStrut|\\?[\"'](hydropneumatic|surrogate)\\?[\"']")
     offenders = []
     for path in root.rglob("*.py"):
         rel = path.relative_to(root).as_posix()

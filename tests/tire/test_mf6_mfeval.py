@@ -139,9 +139,9 @@ def test_mz_difference_is_the_alpha_eq_form(name):
     everywhere: the combined-slip tolerance above covers that documented difference and nothing else."""
     src = inspect.getsource(mf6)
     paper = src.replace(
-        "at_eq = np.sqrt(at ** 2 + r2) * np.sign(at)", "at_eq = np.arctan(np.sqrt(np.tan(at) ** 2 + r2)) * np.sign(at)"
+        "at_eq = np.sqrt(at**2 + r2) * np.sign(at)", "at_eq = np.arctan(np.sqrt(np.tan(at) ** 2 + r2)) * np.sign(at)"
     ).replace(
-        "ar_eq = np.sqrt(ar ** 2 + r2) * np.sign(ar)", "ar_eq = np.arctan(np.sqrt(np.tan(ar) ** 2 + r2)) * np.sign(ar)"
+        "ar_eq = np.sqrt(ar**2 + r2) * np.sign(ar)", "ar_eq = np.arctan(np.sqrt(np.tan(ar) ** 2 + r2)) * np.sign(ar)"
     )
     assert paper.count("np.tan(") == src.count("np.tan(") + 2
     ns = {"__name__": "offhighway.tire._mf6_paper_alpha_eq", "__package__": "offhighway.tire"}

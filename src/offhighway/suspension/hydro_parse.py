@@ -130,8 +130,11 @@ def _from_table(
 
 from .strut_types import register as _register  # noqa: E402  (the registry sits beside this module)
 
+#: the vehicle file's ``type`` of this strut law
+STRUT_TYPE = "hydropneumatic"
+
 _register(
-    "hydropneumatic",
+    STRUT_TYPE,
     _from_table,
     "the physics strut: gas springs, orifices, levelling, seal friction, end stops (this module)",
 )

@@ -109,9 +109,10 @@ from .hydro_kernel import (
     strut_step,
 )
 from .hydro_report import corner_rate, ride_frequency, static_report
-from .hydro_parse import ORIFICE_UNITS, strut_from_dict
+from .hydro_parse import ORIFICE_UNITS, STRUT_TYPE, strut_from_dict
 
 __all__ = [
+    "STRUT_TYPE",
     "HydroStrut",
     "I_A_A",
     "I_A_AB",

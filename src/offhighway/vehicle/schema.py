@@ -543,6 +543,8 @@ def describe_markdown() -> str:
 
     Regenerate the doc with ``offhighway vehicle schema > docs/vehicle-file.md``.
     """
+    from ..suspension.hydropneumatic import STRUT_TYPE as HYDRO_TYPE
+
     tire_ranges = ", ".join(
         f"`{name}` {lo:g} .. {hi:g} {unit}" for name, (lo, hi, unit) in TIRE_PARAMETER_RANGES.items()
     )
@@ -568,7 +570,7 @@ def describe_markdown() -> str:
             elif spec == "STRUT_OPTIONAL":
                 rows.append(
                     f"| `{key}` | SI or unit strings | optional | see below | the hydro-pneumatic strut, table "
-                    f'`[{prefix}.{key}]` with `type = "hydropneumatic"` (see below and '
+                    f'`[{prefix}.{key}]` with `type = "{HYDRO_TYPE}"` (see below and '
                     "docs/hydropneumatic.md) |"
                 )
             elif isinstance(spec, str):
@@ -669,7 +671,7 @@ def describe_markdown() -> str:
     defaults["rod_diameter"] = 0.0  # the reader's default: single-acting
     lines.extend(
         [
-            '### `[front_suspension.strut]` (`type = "hydropneumatic"`, SI or unit strings)',
+            f'### `[front_suspension.strut]` (`type = "{HYDRO_TYPE}"`, SI or unit strings)',
             "",
             "Each value is a number in the SI unit of the table (whatever `[units]` says) or a string "
             'with its unit: `precharge_pressure = "25 bar"`, `accumulator_volume = "1.4 l"`, '
