@@ -29,6 +29,13 @@ try:
         if args and callable(args[0]):
             return numba.njit(**opts)(args[0])
         return numba.njit(*args, **opts)
+
+    def _njit_default(*args: Any, **kwargs: Any) -> Any:
+        """``numba.njit`` itself: numba's own defaults where no option is given (Python's error
+        model, no fast-math), for kernels whose results must keep the bits of plain arithmetic.
+        Naming those defaults instead (``error_model="python", fastmath=False``) was measured to
+        change the last bits of the compiled callers' results."""
+        return numba.njit(*args, **kwargs)
 except ImportError:  # pragma: no cover
     HAVE_NUMBA = False
     JIT_ENABLED = False
@@ -38,6 +45,7 @@ except ImportError:  # pragma: no cover
             return args[0]
         return lambda f: f
 
+    _njit_default = _njit
     prange = range  # type: ignore[misc]
 
 if TYPE_CHECKING:
@@ -47,5 +55,8 @@ if TYPE_CHECKING:
     @overload
     def njit(**options: Any) -> Callable[[F], F]: ...
     def njit(*args: Any, **kwargs: Any) -> Any: ...
+
+    njit_default = njit
 else:
     njit = _njit
+    njit_default = _njit_default

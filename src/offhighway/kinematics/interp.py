@@ -25,7 +25,7 @@ from typing import Any, Callable, TypeVar
 
 import numpy as np
 
-from .._numba import JIT_ENABLED, njit
+from .._numba import JIT_ENABLED, njit_default
 from .._typing import FloatArray
 
 F = TypeVar("F", bound=Callable[..., Any])
@@ -37,7 +37,7 @@ def _jit(fn: F) -> F:
     """``fn`` compiled with numba's own defaults (no fused multiply-add: the bits of the NumPy
     reference), cached, without the GIL; the function itself under ``NUMBA_DISABLE_JIT=1`` or without
     numba, with ``py_func`` set either way."""
-    out: Any = njit(cache=True, nogil=True, error_model="python", fastmath=False)(fn)
+    out: Any = njit_default(cache=True, nogil=True)(fn)
     if not hasattr(out, "py_func"):  # NUMBA_DISABLE_JIT=1 or no numba: the function itself
         out.py_func = fn
     jitted: F = out

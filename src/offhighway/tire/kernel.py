@@ -27,7 +27,7 @@ import math
 import warnings
 from typing import TYPE_CHECKING
 
-from .._numba import njit
+from .._numba import njit, njit_default
 from .coefficients import INDEX
 from .limits import LIM_ALPHA, LIM_FZ_MAX, LIM_FZ_MIN, LIM_GAMMA, LIM_KAPPA
 
@@ -887,7 +887,7 @@ def relaxation_rhs_rates(
 
 # compiled with numba's plain options (Python's error model, strict IEEE arithmetic), not the fast ones
 # of the kernels above
-@njit(cache=True, error_model="python", fastmath=False)
+@njit_default(cache=True)
 def deflection_rhs_rates(
     p: FloatArray, u: float, v: float, vx: float, vsx: float, vcy: float, fz: float, gamma: float
 ) -> tuple[float, float, float, float, float, float, float, float]:
