@@ -1,4 +1,4 @@
-# Everything a newcomer needs: `make demo` and `make test` on a machine with Python >= 3.10 and make.
+# Everything a newcomer needs: `make demo` and `make test` on a machine with Python >= 3.11 and make.
 PYTHON ?= python3
 VENV   ?= .venv
 PY      = $(VENV)/bin/python
