@@ -70,7 +70,8 @@ def _tables(raw):
     for key in LISTS:
         for t in raw.get(key, []):
             out.append((key, t))
-            for m in t.get("masses", []) if isinstance(t, dict) else []:
+            masses = t.get("masses", []) if isinstance(t, dict) else []
+            for m in masses if isinstance(masses, list) else []:  # an earlier edit may have made it a scalar
                 out.append(("masses", m))
     return out
 
