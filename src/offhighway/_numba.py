@@ -48,6 +48,19 @@ except ImportError:  # pragma: no cover
     _njit_default = _njit
     prange = range  # type: ignore[misc]
 
+#: compile options of a hot-path kernel that allocates nothing: numba's reference counting (NRT)
+#: off.  A compiled function that calls another increments and decrements the count of each array
+#: argument and view it holds, atomically, on every call -- in the real-time model's step some 150
+#: pairs, about a tenth of its time.  Without it the function must not create arrays (numba refuses
+#: to compile one that does) and must not keep a view beyond its caller's arrays, which the caller
+#: keeps alive.  numba compiles a callee that names no setting of its own with its caller's, so
+#: every kernel that takes arrays and is called from one of these names one (:data:`REFCOUNT` if it
+#: allocates): otherwise its code, and the last bits of what inlines it, would depend on which
+#: caller happened to compile it first.
+NO_REFCOUNT: dict[str, Any] = {"_nrt": False}
+#: the opposite, for a kernel that allocates and may be called from a :data:`NO_REFCOUNT` one
+REFCOUNT: dict[str, Any] = {"_nrt": True}
+
 if TYPE_CHECKING:
     # for a type checker a compiled function keeps its own signature
     @overload

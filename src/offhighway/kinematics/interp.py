@@ -4,7 +4,8 @@ A table is a flat C-order array ``f[i * n_rack + j]`` = value at
 ``travel = t0 + i * dt``, ``rack = r0 + j * dr``.  Each kernel returns
 ``(value, d/dtravel, d/drack)``.
 
-* :func:`bilinear` -- continuous, exact on bilinear functions; its derivatives jump
+* :func:`bilinear` -- continuous, ex
+act on bilinear functions; its derivatives jump
   across cell edges.  Outside the grid the edge cell's bilinear patch extrapolates.
 * :func:`bicubic` -- bicubic Hermite on the value and the derivative tables
   ``ft = df/dtravel``, ``fr = df/drack``, ``ftr = d2f/dtravel drack`` (see
@@ -25,7 +26,7 @@ from typing import Any, Callable, TypeVar
 
 import numpy as np
 
-from .._numba import JIT_ENABLED, njit_default
+from .._numba import JIT_ENABLED, NO_REFCOUNT, njit_default
 from .._typing import FloatArray
 
 F = TypeVar("F", bound=Callable[..., Any])
@@ -33,11 +34,11 @@ F = TypeVar("F", bound=Callable[..., Any])
 Value3 = tuple[float, float, float]
 
 
-def _jit(fn: F) -> F:
+def _jit(fn: F, options: dict[str, Any] | None = None) -> F:
     """``fn`` compiled with numba's own defaults (no fused multiply-add: the bits of the NumPy
     reference), cached, without the GIL; the function itself under ``NUMBA_DISABLE_JIT=1`` or without
     numba, with ``py_func`` set either way."""
-    out: Any = njit_default(cache=True, nogil=True)(fn)
+    out: Any = njit_default(cache=True, nogil=True, **(options or {}))(fn)
     if not hasattr(out, "py_func"):  # NUMBA_DISABLE_JIT=1 or no numba: the function itself
         out.py_func = fn
     jitted: F = out
@@ -275,8 +276,9 @@ def _patch_monomials(G: FloatArray, hm: FloatArray, out: FloatArray) -> None:
 patch_monomials = _jit(_patch_monomials)
 
 
-def _poly_block(
+def _poly_block_at(
     coef: FloatArray,
+    o_coef: int,
     nq: int,
     nt: int,
     nr: int,
@@ -287,10 +289,11 @@ def _poly_block(
     t: float,
     r: float,
     out: FloatArray,
+    o_out: int,
 ) -> None:
-    """Evaluate ``nq`` quantities from per-cell coefficients ``coef`` (flat, cell-major:
-    ``[(i * (nr-1) + j) * nq + q] * 16 + 4a + b``) at one point; fills ``out[q] = (value, d/dt, d/dr)``.
-    Outside the grid the input is clamped and continued linearly (as :func:`bicubic`)."""
+    """:func:`poly_block` on flat storage, read and written in place (no array views, so no
+    reference counting in a compiled caller): the coefficients at ``coef[o_coef:]``, the results
+    ``(value, d/dt, d/dr)`` of quantity ``q`` at ``out[o_out + 3 q : o_out + 3 q + 3]``."""
     tc, rc, i, u, j, v = _clamped_cell(nt, nr, t0, dt, r0, dr, t, r)
     u2 = u * u
     v2 = v * v
@@ -298,7 +301,7 @@ def _poly_block(
     D1, D2, D3 = 1.0, 2.0 * u, 3.0 * u2
     V1, V2, V3 = v, v2, v2 * v
     E1, E2, E3 = 1.0, 2.0 * v, 3.0 * v2
-    base = (i * (nr - 1) + j) * nq * 16
+    base = o_coef + (i * (nr - 1) + j) * nq * 16
     for q in range(nq):
         k = base + 16 * q
         # row polynomials in v for each power of u
@@ -313,9 +316,32 @@ def _poly_block(
         val = r0_ * U0 + r1_ * U1 + r2_ * U2 + r3_ * U3
         d_t = (r1_ * D1 + r2_ * D2 + r3_ * D3) / dt
         d_r = (s0 * U0 + s1 * U1 + s2 * U2 + s3 * U3) / dr
-        out[q, 0] = val + d_t * (t - tc) + d_r * (r - rc)
-        out[q, 1] = d_t
-        out[q, 2] = d_r
+        w = o_out + 3 * q
+        out[w] = val + d_t * (t - tc) + d_r * (r - rc)
+        out[w + 1] = d_t
+        out[w + 2] = d_r
+
+
+poly_block_at = _jit(_poly_block_at, NO_REFCOUNT)
+
+def _poly_block(
+    coef: FloatArray,
+    nq: int,
+    nt: int,
+    nr: int,
+    t0: float,
+    dt: float,
+    r0: float,
+    dr: float,
+    t: float,
+    r: float,
+    out: FloatArray,
+) -> None:
+    """Evaluate ``nq`` quantities from per-cell coefficients ``coef`` (flat, cell-major:
+    ``[(i * (nr-1) + j) * nq + q] * 16 + 4a + b``) at one point; fills ``out[q] = (value, d/dt, d/dr)``
+    (``out``: C-contiguous, shape ``(nq, 3)``).  Outside the grid the input is clamped and continued
+    linearly (as :func:`bicubic`)."""
+    poly_block_at(coef, 0, nq, nt, nr, t0, dt, r0, dr, t, r, out.reshape(-1), 0)
 
 
 poly_block = _jit(_poly_block)

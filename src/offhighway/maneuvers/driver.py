@@ -54,7 +54,7 @@ from typing import TYPE_CHECKING, Any, Callable
 
 import numpy as np
 
-from .._numba import njit
+from .._numba import NO_REFCOUNT, njit
 from .._typing import FloatArray
 from ..errors import InvalidValueError
 
@@ -220,7 +220,7 @@ def driver_step(
 
 
 #: :func:`driver_step` compiled (numba): what both vehicle models' compiled loops call
-driver_step_compiled = njit(cache=True)(driver_step)
+driver_step_compiled = njit(cache=True, **NO_REFCOUNT)(driver_step)
 
 
 class Driver:

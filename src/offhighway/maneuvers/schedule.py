@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING, Callable
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._numba import njit
+from .._numba import NO_REFCOUNT, njit
 from .._typing import FloatArray
 from ..errors import InvalidValueError
 from .setup import DRIVER_PERIOD
@@ -188,7 +188,7 @@ def rack_hold(t: float, t0: float, previous: float, command: float, period: floa
     return previous + s * (command - previous), rate
 
 
-@njit(cache=True)
+@njit(cache=True, **NO_REFCOUNT)
 def posts_into(
     t: float, posts: FloatArray, posts_dt: float, out: FloatArray, i_disp: int, i_vel: int, i_load: int
 ) -> None:

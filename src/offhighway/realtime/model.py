@@ -48,9 +48,9 @@ import math
 
 import numpy as np
 
-from .._numba import njit
-from ..kinematics.interp import poly_block
-from ..suspension.end_stops import end_stop_force
+from .._numba import NO_REFCOUNT, REFCOUNT, njit
+from ..kinematics.interp import poly_block_at
+from ..suspension.end_stops import end_stop_force_at
 from ..suspension.hydropneumatic import N_OUT as N_STRUT_OUT, strut_eval
 from ..wheel.loads import airborne, load_transfer_ratio
 from ..wheel.torques import hold_torque, spin_torque
@@ -249,7 +249,7 @@ def evaluate(t, x, p, out, want_out, aux):
     return dxdt, status
 
 
-@njit(cache=True)
+@njit(cache=True, **NO_REFCOUNT)
 def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
     """Right-hand side dx/dt of the model into ``dxdt`` (the length of ``x``, every entry written);
     ``ws`` is scratch (N_WS floats, layout ``WS_*``; whatever it holds on entry is overwritten before
@@ -304,7 +304,6 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
     tq_drive = p[P_U_DRIVE]
     tq_brake = p[P_U_BRAKE]
     strut_on = p[P_STRUT_ON] != 0.0
-    kcv = ws[WS_KCV : WS_KCV + 3 * N_KC_Q].reshape((N_KC_Q, 3))
     for i in range(4):
         k = WS_WK + 15 * i
         ws[k] = p[P_D0 + 3 * i]
@@ -324,13 +323,13 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
         s = x[X_S + side]
         size = (nt - 1) * (nr - 1) * 16 * N_KC_Q
         off = int(p[P_KC_OFF]) + side * size
-        poly_block(p[off : off + size], N_KC_Q, nt, nr, p[P_KC_T0], p[P_KC_DT], p[P_KC_R0], p[P_KC_DR], s, rack, kcv)
-        toe = kcv[Q_TOE, 0]
-        cam = kcv[Q_CAMBER, 0]
-        ddx, dxs = kcv[Q_WCDX, 0], kcv[Q_WCDX, 1]
-        ddy, dys = kcv[Q_WCDY, 0], kcv[Q_WCDY, 1]
-        L = kcv[Q_DLEN, 0]
-        rate = kcv[Q_DRATE, 0]
+        poly_block_at(p, off, N_KC_Q, nt, nr, p[P_KC_T0], p[P_KC_DT], p[P_KC_R0], p[P_KC_DR], s, rack, ws, WS_KCV)
+        toe = ws[WS_KCV + 3 * Q_TOE]
+        cam = ws[WS_KCV + 3 * Q_CAMBER]
+        ddx, dxs = ws[WS_KCV + 3 * Q_WCDX], ws[WS_KCV + 3 * Q_WCDX + 1]
+        ddy, dys = ws[WS_KCV + 3 * Q_WCDY], ws[WS_KCV + 3 * Q_WCDY + 1]
+        L = ws[WS_KCV + 3 * Q_DLEN]
+        rate = ws[WS_KCV + 3 * Q_DRATE]
         k = WS_WK + 15 * side
         ws[k] += ddx
         ws[k + 1] += ddy
@@ -353,8 +352,8 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
         ws[k + 8] = e8
         # d/dt of the spin axis through steer and tilt rates (travel and rack) [1/s]
         sdot_ = x[X_SD + side]
-        ddelta = sgn * (kcv[Q_TOE, 1] * sdot_ + kcv[Q_TOE, 2] * rack_rate)
-        dtilt = sgn * (kcv[Q_CAMBER, 1] * sdot_ + kcv[Q_CAMBER, 2] * rack_rate)
+        ddelta = sgn * (ws[WS_KCV + 3 * Q_TOE + 1] * sdot_ + ws[WS_KCV + 3 * Q_TOE + 2] * rack_rate)
+        dtilt = sgn * (ws[WS_KCV + 3 * Q_CAMBER + 1] * sdot_ + ws[WS_KCV + 3 * Q_CAMBER + 2] * rack_rate)
         ke = WS_EDOT + 3 * side
         ws[ke] = -cd * ct * ddelta + sd * st_ * dtilt
         ws[ke + 1] = -sd * ct * ddelta - cd * st_ * dtilt
@@ -363,20 +362,20 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
         ws[f] = L
         ws[f + 1] = rate
         ws[f + 2] = delta
-        ws[f + 3] = rate * x[X_SD + side] + kcv[Q_DLEN, 2] * rack_rate  # damper velocity [m/s]
+        ws[f + 3] = rate * x[X_SD + side] + ws[WS_KCV + 3 * Q_DLEN + 2] * rack_rate  # damper velocity [m/s]
         # the upright's rotation per unit travel (chassis axes): the spin axis e = Rz(delta) Rx(tilt) y
         # turns with d delta/ds about z and d tilt/ds about the horizontal wheel heading
         # h = (cos delta, sin delta, 0) -- not about the chassis x axis once the wheel is steered --
         # plus a rotation lam about e itself, fixed by the caster rate (caster, top-rearward
         # positive, is the kingpin's side-view angle: d caster/ds ~ -omega_y)
-        dtilt_s = sgn * kcv[Q_CAMBER, 1]
-        lam = (-kcv[Q_CASTER, 1] - dtilt_s * sd) / (cd * ct)
+        dtilt_s = sgn * ws[WS_KCV + 3 * Q_CAMBER + 1]
+        lam = (-ws[WS_KCV + 3 * Q_CASTER + 1] - dtilt_s * sd) / (cd * ct)
         ws[f + 4] = dtilt_s * cd + lam * e6
         ws[f + 5] = dtilt_s * sd + lam * e7
-        ws[f + 6] = sgn * kcv[Q_TOE, 1] + lam * e8
+        ws[f + 6] = sgn * ws[WS_KCV + 3 * Q_TOE + 1] + lam * e8
         # the wheel centre's velocity from the rack's motion (chassis x, y) [m/s]
-        ws[f + 7] = kcv[Q_WCDX, 2] * rack_rate
-        ws[f + 8] = kcv[Q_WCDY, 2] * rack_rate
+        ws[f + 7] = ws[WS_KCV + 3 * Q_WCDX + 2] * rack_rate
+        ws[f + 8] = ws[WS_KCV + 3 * Q_WCDY + 2] * rack_rate
 
     # ---- tyres on the road grid, spin equations
     for i in range(4):
@@ -635,7 +634,7 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
             )
         ws[sw] = fs
         # the bump / rebound stop, between the wheel and the chassis along the travel
-        stop = end_stop_force(p[int(p[P_STOP_OFF]) : int(p[P_STOP_OFF]) + 5], x[X_S + i], x[X_SD + i])
+        stop = end_stop_force_at(p, int(p[P_STOP_OFF]), x[X_S + i], x[X_SD + i])
         ws[sw + 1] = stop
         # the moment the wheel bearing passes to the upright -- the tyre moment less the part that
         # spins the wheel up, i.e. with the drive/brake torque's reaction (both act between wheel
@@ -703,7 +702,7 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
     return status
 
 
-@njit(cache=True)
+@njit(cache=True, **NO_REFCOUNT)
 def _point_kinematics(ws, x, wxv0, wxv1, wxv2, r0, r1, r2):
     """Position (inertial), velocity and acceleration (body axes) of the chassis point ``r`` (body
     axes, from the CoG): ``X + R r``, ``V + W x r``, ``a_cog + W' x r + W x (W x r)`` -- scalars, no
@@ -724,7 +723,7 @@ def _point_kinematics(ws, x, wxv0, wxv1, wxv2, r0, r1, r2):
     return px, py, pz, vx, vy, vz, ox, oy, oz
 
 
-@njit(cache=True)
+@njit(cache=True, **NO_REFCOUNT)
 def _fill_outputs(x, p, ws, wxv0, wxv1, wxv2, out):
     """The standard channels (order of :data:`.outputs.COLUMNS`) from the workspace of the
     evaluation that just ran; ``wheel_XX.omega`` is the spin relative to the carrier (the state is
@@ -794,18 +793,18 @@ def rhs(t, x, p):
     return dxdt
 
 
-@njit(cache=True)
+@njit(cache=True, **REFCOUNT)
 def strut_compressions(x, p, out):
     """The front struts' compressions [m] from their design length (bump +) at the state ``x``
     (rack from ``p``) into ``out[0:2]``: what the levelling's height sensor measures."""
     nt = int(p[P_KC_NT])
     nr = int(p[P_KC_NR])
     size = (nt - 1) * (nr - 1) * 16 * N_KC_Q
-    kcv = np.empty((N_KC_Q, 3))
+    kcv = np.empty(3 * N_KC_Q)
     for side in range(2):
-        off = int(p[P_KC_OFF]) + side * size
-        poly_block(
-            p[off : off + size],
+        poly_block_at(
+            p,
+            int(p[P_KC_OFF]) + side * size,
             N_KC_Q,
             nt,
             nr,
@@ -816,8 +815,9 @@ def strut_compressions(x, p, out):
             x[X_S + side],
             p[P_U_RACK],
             kcv,
+            0,
         )
-        out[side] = p[P_STRUT_L0 + side] - kcv[Q_DLEN, 0]
+        out[side] = p[P_STRUT_L0 + side] - kcv[3 * Q_DLEN]
 
 
 def state_names(p) -> tuple[str, ...]:

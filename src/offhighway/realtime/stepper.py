@@ -22,7 +22,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .._numba import njit
+from .._numba import NO_REFCOUNT, REFCOUNT, njit
 from ..maneuvers.driver import driver_step_compiled
 from ..maneuvers.schedule import posts_into, rack_hold
 from ..suspension.hydropneumatic import levelling_step
@@ -81,7 +81,7 @@ from .layout import (
     X_VEL,
     X_W,
 )
-from .model import N_WS, evaluate_into, position_rates_s, rotation, strut_compressions
+from .model import N_WS, evaluate_into, position_rates_s, strut_compressions
 
 #: the tyre relaxation rule of the explicit methods, compiled from its one definition
 relaxation_rate_factor = njit(cache=True)(integrators.relaxation_rate_factor)
@@ -182,7 +182,7 @@ def new_work(n=N_STATES):
     return np.zeros((N_WORK_ROWS, n)), np.zeros(N_WS)
 
 
-@njit(cache=True)
+@njit(cache=True, **NO_REFCOUNT)
 def _bad(x):
     """True when ``x`` is non-finite or beyond :data:`BOUNDS`."""
     for k in range(x.shape[0]):
@@ -219,7 +219,7 @@ def violations(x) -> dict[int, float]:
     return ratios
 
 
-@njit(cache=True)
+@njit(cache=True, **NO_REFCOUNT)
 def step_once(tab, t, x, xn, h, p, aux, row, want_out, ctrl_period, posts, posts_dt, kb, ws):
     """One step of the method packed in ``tab`` (:meth:`~.integrators.Integrator.packed`) from ``x``
     into ``xn``; returns the status.  When ``want_out`` the output channels at (t, x) are written
@@ -233,9 +233,9 @@ def step_once(tab, t, x, xn, h, p, aux, row, want_out, ctrl_period, posts, posts
     xs = kb[MAX_STAGES]
     status = evaluate_into(t, x, p, row, want_out, aux, kb[0], ws)
     if int(tab[TAB_KIND]) != KIND_EXPLICIT:
-        _semi_implicit(x, xn, h, kb[0], aux)
+        _semi_implicit(x, xn, h, kb, aux)
         return status
-    _fit_relaxation(kb[0], aux, h)
+    _fit_relaxation(kb, 0, aux, h)
     n_st = int(tab[TAB_STAGES])
     c_prev = 0.0
     for st in range(1, n_st):
@@ -245,64 +245,65 @@ def step_once(tab, t, x, xn, h, p, aux, row, want_out, ctrl_period, posts, posts
             c_prev = c
         _combine_into(xs, x, h * tab[TAB_A_INV_DEN + st], tab, TAB_A_NUM + MAX_STAGES * st, st, kb)
         s = evaluate_into(t + c * h, xs, p, row, False, aux, kb[st], ws)
-        _fit_relaxation(kb[st], aux, h)
+        _fit_relaxation(kb, st, aux, h)
         if s > status:
             status = s
     _combine_into(xn, x, h * tab[TAB_B_INV_DEN], tab, TAB_B_NUM, n_st, kb)
     return status
 
 
-@njit(cache=True)
-def _fit_relaxation(k, aux, h):
-    """Scale the tyre relaxation states' derivatives in ``k`` by
+@njit(cache=True, **NO_REFCOUNT)
+def _fit_relaxation(kb, row, aux, h):
+    """Scale the tyre relaxation states' derivatives in the stage derivative ``kb[row]`` by
     :func:`~.integrators.relaxation_rate_factor` of their decay per step (``aux``: the decay rates
-    |Vx|/sigma of the evaluation that gave ``k``, longitudinal fl..rr then lateral)."""
+    |Vx|/sigma of the evaluation that gave it, longitudinal fl..rr then lateral); indexed in
+    place, no row view."""
     for i in range(4):
-        k[X_KAP + i] *= relaxation_rate_factor(h * aux[i])
-        k[X_ALP + i] *= relaxation_rate_factor(h * aux[4 + i])
+        kb[row, X_KAP + i] *= relaxation_rate_factor(h * aux[i])
+        kb[row, X_ALP + i] *= relaxation_rate_factor(h * aux[4 + i])
 
 
-@njit(cache=True)
+@njit(cache=True, **NO_REFCOUNT)
 def _combine_into(out, x, hs, tab, i_num, n_terms, kb):
     """out = x + hs sum_j num_j k_j over the first ``n_terms`` stage derivatives with a nonzero
     numerator ``tab[i_num + j]`` (integers: the sum is the one a hand-written step computes),
-    accumulated term by term in the work row ``kb[MAX_STAGES + 1]``."""
+    accumulated term by term in the work row ``kb[MAX_STAGES + 1]`` (indexed in place, no row
+    views)."""
     n = x.shape[0]
-    acc = kb[MAX_STAGES + 1]
+    acc = MAX_STAGES + 1
     first = True
     for j in range(n_terms):
         w = tab[i_num + j]
         if w == 0.0:
             continue
-        kj = kb[j]
         if first:
             for i in range(n):
-                acc[i] = w * kj[i]
+                kb[acc, i] = w * kb[j, i]
             first = False
         else:
             for i in range(n):
-                acc[i] += w * kj[i]
+                kb[acc, i] += w * kb[j, i]
     for i in range(n):
-        out[i] = x[i] + hs * acc[i]
+        out[i] = x[i] + hs * kb[acc, i]
 
 
-@njit(cache=True)
-def _semi_implicit(x, xn, h, k1, aux):
-    """The semi-implicit update from the derivative ``k1`` at ``x`` (see :mod:`.integrators`);
+@njit(cache=True, **NO_REFCOUNT)
+def _semi_implicit(x, xn, h, kb, aux):
+    """The semi-implicit update from the derivative ``kb[0]`` at ``x`` (see :mod:`.integrators`);
     ``aux`` holds the relaxation decay rates of that evaluation."""
     for i in range(x.shape[0]):
         xn[i] = x[i]
     for k in range(3):
-        xn[X_VEL + k] = x[X_VEL + k] + h * k1[X_VEL + k]
-        xn[X_OMG + k] = x[X_OMG + k] + h * k1[X_OMG + k]
+        xn[X_VEL + k] = x[X_VEL + k] + h * kb[0, X_VEL + k]
+        xn[X_OMG + k] = x[X_OMG + k] + h * kb[0, X_OMG + k]
     for k in range(2):
-        xn[X_SD + k] = x[X_SD + k] + h * k1[X_SD + k]
+        xn[X_SD + k] = x[X_SD + k] + h * kb[0, X_SD + k]
     for k in range(4):
-        xn[X_W + k] = x[X_W + k] + h * k1[X_W + k]
-        xn[X_KAP + k] = x[X_KAP + k] + h * k1[X_KAP + k] / (1.0 + h * aux[k])
-        xn[X_ALP + k] = x[X_ALP + k] + h * k1[X_ALP + k] / (1.0 + h * aux[4 + k])
+        xn[X_W + k] = x[X_W + k] + h * kb[0, X_W + k]
+        xn[X_KAP + k] = x[X_KAP + k] + h * kb[0, X_KAP + k] / (1.0 + h * aux[k])
+        xn[X_ALP + k] = x[X_ALP + k] + h * kb[0, X_ALP + k] / (1.0 + h * aux[4 + k])
     for k in range(X_STRUT, x.shape[0]):  # the struts' states: explicit
-        xn[k] = x[k] + h * k1[k]
+        xn[k] = x[k] + h * kb[0, k]
     q0, q1, q2, q3, q4, q5, q6, q7 = position_rates_s(xn)  # scalars: nothing allocated per step
     xn[X_POS] = x[X_POS] + h * q0
     xn[X_POS + 1] = x[X_POS + 1] + h * q1
@@ -314,7 +315,7 @@ def _semi_implicit(x, xn, h, k1, aux):
     xn[X_S + 1] = x[X_S + 1] + h * q7
 
 
-@njit(cache=True)
+@njit(cache=True, **NO_REFCOUNT)
 def inputs_at(t, p, ctrl_period, posts, posts_dt):
     """Set the time-continuous inputs at time ``t`` [s] in ``p``: the rack [m] and its rate [m/s]
     by the schedule's first-order hold from the last driver sample (at ``P_U_RACK_T0``) over one
@@ -330,7 +331,7 @@ def inputs_at(t, p, ctrl_period, posts, posts_dt):
     posts_into(t, posts, posts_dt, p, P_U_POST, P_U_POSTV, P_U_LOAD)
 
 
-@njit(cache=True)
+@njit(cache=True, **NO_REFCOUNT)
 def host_inputs_at(t, p):
     """The host-input mode's time-continuous inputs at time ``t`` [s] into ``p``: the rack [m] and
     the road heights under fl, fr, rl, rr [m] (as post displacements, up +) with their rates, each
@@ -349,7 +350,7 @@ def host_inputs_at(t, p):
         p[P_U_POSTV + w] = v
 
 
-@njit(cache=True)
+@njit(cache=True, **NO_REFCOUNT)
 def latch_host_inputs(k, t, p):
     """Take the host's waiting inputs (``P_U_NEXT_*``, written by :func:`put_host_inputs`) at step
     ``k``, time ``t`` [s], as the driver's sample takes its commands: the rack and the road heights
@@ -381,20 +382,23 @@ def put_host_inputs(p, u):
     p[P_U_PENDING] = 1.0
 
 
-@njit(cache=True)
+@njit(cache=True, **NO_REFCOUNT)
 def driver_view(x, p):
     """(x, y) of the front-axle ground point, yaw, forward speed of the chassis reference point."""
-    R = rotation(x[X_ANG], x[X_ANG + 1], x[X_ANG + 2])
-    fa = p[P_FRONT_AXLE : P_FRONT_AXLE + 3]
-    px = x[X_POS] + R[0, 0] * fa[0] + R[0, 1] * fa[1] + R[0, 2] * fa[2]
-    py = x[X_POS + 1] + R[1, 0] * fa[0] + R[1, 1] * fa[1] + R[1, 2] * fa[2]
-    ref = p[P_REF : P_REF + 3]
+    cr, sr = math.cos(x[X_ANG]), math.sin(x[X_ANG])
+    cp, sp = math.cos(x[X_ANG + 1]), math.sin(x[X_ANG + 1])
+    cy, sy = math.cos(x[X_ANG + 2]), math.sin(x[X_ANG + 2])
+    # the first two rows of R = Rz(yaw) Ry(pitch) Rx(roll) (:func:`~.model.rotation_into`'s
+    # entries, as scalars: nothing allocated per driver sample)
+    fa0, fa1, fa2 = p[P_FRONT_AXLE], p[P_FRONT_AXLE + 1], p[P_FRONT_AXLE + 2]
+    px = x[X_POS] + cy * cp * fa0 + (cy * sp * sr - sy * cr) * fa1 + (cy * sp * cr + sy * sr) * fa2
+    py = x[X_POS + 1] + sy * cp * fa0 + (sy * sp * sr + cy * cr) * fa1 + (sy * sp * cr - cy * sr) * fa2
     # forward speed of the reference point: u + (w x ref)_x
-    vx = x[X_VEL] + x[X_OMG + 1] * ref[2] - x[X_OMG + 2] * ref[1]
+    vx = x[X_VEL] + x[X_OMG + 1] * p[P_REF + 2] - x[X_OMG + 2] * p[P_REF + 1]
     return px, py, x[X_ANG + 2], vx
 
 
-@njit(cache=True)
+@njit(cache=True, **NO_REFCOUNT)
 def _set_inputs(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v_target, rack_open, posts, posts_dt):
     """The inputs at the start of step ``k``: the driver (sampled every ``ctrl_every`` steps, its
     drive and brake torques held between samples, its rack command reached by a first-order hold
@@ -423,12 +427,20 @@ def _set_inputs(k, x, p, h, ctrl_every, drv_p, drv_st, path_x, path_y, path_s, v
         p[P_U_DRIVE] = dr
         p[P_U_BRAKE] = br
     if k % ctrl_every == 0 and p[P_STRUT_ON] != 0.0:  # the levelling: sampled with the driver, in both modes
-        comp = np.empty(2)
-        strut_compressions(x, p, comp)
-        lo = int(p[P_LV_OFF])
-        for side in range(2):
-            m0 = P_LV_MEM + 2 * side
-            p[P_Q_LEVEL + side] = levelling_step(p[lo : lo + 6], p[m0 : m0 + 2], comp[side], ctrl_period)
+        _levelling(x, p, ctrl_period)
+
+
+@njit(cache=True, **REFCOUNT)
+def _levelling(x, p, ctrl_period):
+    """The struts' levelling sample: the flows it holds until the next sample into ``p`` (its
+    memory there too), from the compressions at ``x``.  Allocates its scratch (a strut vehicle's
+    driver period only; the caller runs without reference counting)."""
+    comp = np.empty(2)
+    strut_compressions(x, p, comp)
+    lo = int(p[P_LV_OFF])
+    for side in range(2):
+        m0 = P_LV_MEM + 2 * side
+        p[P_Q_LEVEL + side] = levelling_step(p[lo : lo + 6], p[m0 : m0 + 2], comp[side], ctrl_period)
 
 
 #: guard buffers of a run (:func:`new_guard`): the last change of each transient slip, and how
@@ -442,7 +454,7 @@ def new_guard():
     return np.zeros(N_GUARD), np.zeros(N_GUARD, dtype=np.int64)
 
 
-@njit(cache=True)
+@njit(cache=True, **NO_REFCOUNT)
 def _advance(
     k,
     x,

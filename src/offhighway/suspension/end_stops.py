@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .._numba import njit
+from .._numba import NO_REFCOUNT, njit
 from ..errors import InvalidValueError, NoEquilibriumError
 
 #: the vehicle file's [front_suspension.end_stops] keys: (unit, meaning, default)
@@ -101,13 +101,20 @@ class EndStops:
 def end_stop_force(sp: NDArray[np.float64], s: float, sdot: float) -> float:
     """Force [N] of the stops on the wheel along its travel (bump +) at travel ``s`` [m] and rate
     ``sdot`` [m/s] (see the module docstring)."""
-    d = s - sp[I_S_BUMP]
+    return end_stop_force_at(sp, 0, s, sdot)
+
+
+@njit(cache=True, **NO_REFCOUNT)
+def end_stop_force_at(a: NDArray[np.float64], o: int, s: float, sdot: float) -> float:
+    """:func:`end_stop_force` with the stops' packed values at ``a[o:o + 5]``, read in place (no
+    array view, so no reference counting in a compiled caller: the real-time model's form)."""
+    d = s - a[o + I_S_BUMP]
     if d > 0.0:
-        f = sp[I_K] * d + sp[I_C] * sdot * min(1.0, d / sp[I_RAMP])
+        f = a[o + I_K] * d + a[o + I_C] * sdot * min(1.0, d / a[o + I_RAMP])
         return -f if f > 0.0 else 0.0
-    d = sp[I_S_REB] - s
+    d = a[o + I_S_REB] - s
     if d > 0.0:
-        f = sp[I_K] * d - sp[I_C] * sdot * min(1.0, d / sp[I_RAMP])
+        f = a[o + I_K] * d - a[o + I_C] * sdot * min(1.0, d / a[o + I_RAMP])
         return f if f > 0.0 else 0.0
     return 0.0
 

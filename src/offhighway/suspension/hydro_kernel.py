@@ -12,7 +12,7 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from .._numba import njit
+from .._numba import NO_REFCOUNT, njit
 from .hydro_tables import (
     I_A_A,
     I_A_AB,
@@ -58,7 +58,7 @@ def _ramp(u: float) -> float:
     return u * u * (3.0 - 2.0 * u)
 
 
-@njit(cache=True)
+@njit(cache=True, **NO_REFCOUNT)
 def orifice_flow(sp: NDArray[np.float64], i_block: int, dp: float) -> float:
     """Flow [m^3/s] through an orifice block (``i_block`` = slot of its bump area) at the pressure
     drop ``dp`` [Pa] (chamber minus accumulator; positive flow: chamber -> accumulator, bump)."""
@@ -91,7 +91,7 @@ def _ramp_slope(u: float) -> float:
     return 6.0 * u * (1.0 - u)
 
 
-@njit(cache=True)
+@njit(cache=True, **NO_REFCOUNT)
 def orifice_flow_slope(sp: NDArray[np.float64], i_block: int, dp: float) -> tuple[float, float]:
     """:func:`orifice_flow` and its derivative d Q / d dp [m^3/(s Pa)], analytic."""
     a_b, a_r = sp[i_block], sp[i_block + 1]
@@ -112,7 +112,7 @@ def orifice_flow_slope(sp: NDArray[np.float64], i_block: int, dp: float) -> tupl
     return k * area * g, k * (darea * g + area * dg)
 
 
-@njit(cache=True)
+@njit(cache=True, **NO_REFCOUNT)
 def orifice_pressure_drop(sp: NDArray[np.float64], i_block: int, q: float) -> float:
     """The inverse of :func:`orifice_flow`: the pressure drop [Pa] that passes the flow ``q``
     [m^3/s].  The flow law is monotonic in ``dp``: Newton (analytic slope) inside a bracket (0 and
@@ -150,7 +150,7 @@ def orifice_pressure_drop(sp: NDArray[np.float64], i_block: int, q: float) -> fl
     return dp
 
 
-@njit(cache=True)
+@njit(cache=True, **NO_REFCOUNT)
 def friction_force(sp: NDArray[np.float64], v: float) -> float:
     """Seal friction [N] opposing the compression rate ``v`` [m/s] (Stribeck, smooth)."""
     fc, fs = sp[I_F_C], sp[I_F_S]
@@ -159,7 +159,7 @@ def friction_force(sp: NDArray[np.float64], v: float) -> float:
     return f
 
 
-@njit(cache=True)
+@njit(cache=True, **NO_REFCOUNT)
 def strut_eval(
     sp: NDArray[np.float64],
     x: float,
@@ -225,7 +225,7 @@ def strut_eval(
     return total
 
 
-@njit(cache=True)
+@njit(cache=True, **NO_REFCOUNT)
 def end_stop_force(sp: NDArray[np.float64], x: float) -> float:
     """Force [N] of the elastic bump (rebound) stop at compression ``x`` [m] beyond the bump
     stroke (below minus the rebound stroke), compression +."""
@@ -274,7 +274,7 @@ def strut_step(
     return strut_eval(sp, x, v, state1, q_level, dstate1, out)
 
 
-@njit(cache=True)
+@njit(cache=True, **NO_REFCOUNT)
 def levelling_step(lv: NDArray[np.float64], mem: NDArray[np.float64], error: float, dt: float) -> float:
     """One sample of the ride-height controller (digital, sampled with the driver): ``error`` [m]
     the compression above the design (positive: sitting too low), ``dt`` [s] since the last

@@ -26,7 +26,7 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from .._numba import njit
+from .._numba import REFCOUNT, njit
 
 #: formulation codes of the packed block (slot ``base + 0``)
 KIND_STATE_MLP = 1.0
@@ -50,7 +50,7 @@ def _tanh(s: float) -> float:
     return r if s >= 0.0 else -r
 
 
-@njit(cache=True)
+@njit(cache=True, **REFCOUNT)  # allocates its scratch
 def mlp_forward(blk: NDArray[np.float64], u: NDArray[np.float64], y: NDArray[np.float64]) -> None:
     """The MLP packed in ``blk`` (the block above, from its slot 0) at the raw inputs ``u``
     (``n_0``) into the raw outputs ``y`` (``n_L``).  Each layer accumulates row by row of its
@@ -93,7 +93,7 @@ def mlp_forward(blk: NDArray[np.float64], u: NDArray[np.float64], y: NDArray[np.
         y[j] = a[j] * blk[o_scale + j] + blk[o_mean + j]
 
 
-@njit(cache=True)
+@njit(cache=True, **REFCOUNT)  # allocates its scratch
 def state_mlp_eval(
     sp: NDArray[np.float64],
     base: int,

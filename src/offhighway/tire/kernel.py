@@ -27,7 +27,8 @@ import math
 import warnings
 from typing import TYPE_CHECKING
 
-from .._numba import njit, njit_default
+from .._atan import atan_poly
+from .._numba import NO_REFCOUNT, njit, njit_default
 from .coefficients import INDEX
 from .limits import LIM_ALPHA, LIM_FZ_MAX, LIM_FZ_MIN, LIM_GAMMA, LIM_KAPPA
 
@@ -252,11 +253,11 @@ def _weight(B: float, C: float, E: float, x: float) -> float:
     usual RCX1, RCY1) it is evaluated as 1/sqrt(1 + y^2) = cos(atan y), floored at G_MIN -- the same
     value, without an atan and a cos."""
     Bx = B * x
-    y = Bx - E * (Bx - math.atan(Bx))
+    y = Bx - E * (Bx - atan_poly(Bx))
     if C == 1.0:
         w = 1.0 / math.sqrt(1.0 + y * y)
         return G_MIN if w < G_MIN else w  # (a NaN passes on, as cos(NaN) would)
-    arg = C * math.atan(y)
+    arg = C * atan_poly(y)
     if arg > G_ARG_MAX:
         arg = G_ARG_MAX
     elif arg < -G_ARG_MAX:
@@ -268,7 +269,7 @@ def _weight(B: float, C: float, E: float, x: float) -> float:
 # that each caller is optimised as one function: under the "reassoc"/"contract" fastmath flags a
 # separately compiled call lets LLVM regroup the caller's arithmetic differently, which changes the
 # last bits of Fy and Mz.
-@njit(cache=True, inline="always", error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
+@njit(cache=True, inline="always", error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"}, **NO_REFCOUNT)
 def _combined_fxy(
     p: FloatArray,
     Fz: float,
@@ -307,7 +308,7 @@ def _combined_fxy(
     DVyk = muy * Fz * (p[_RVY1] + p[_RVY2] * dfz + p[_RVY3] * gvy) / math.sqrt(1.0 + t1 * t1)
     SVyk = 0.0
     if DVyk != 0.0:
-        SVyk = DVyk * math.sin(p[_RVY5] * math.atan(p[_RVY6] * kappa)) * p[_LVYKA] * fade
+        SVyk = DVyk * math.sin(p[_RVY5] * atan_poly(p[_RVY6] * kappa)) * p[_LVYKA] * fade
     SHyk = p[_RHY1] + p[_RHY2] * dfz
     Eyk = p[_REY1] + p[_REY2] * dfz
     if Eyk > 1.0:
@@ -322,7 +323,7 @@ def _combined_fxy(
     return Fx, Fy, Gyk, SVyk
 
 
-@njit(cache=True, inline="always", error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
+@njit(cache=True, inline="always", error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"}, **NO_REFCOUNT)
 def _alpha_eq(q: float, kappa: float, at: float, ar: float) -> tuple[float, float]:
     """The equivalent slip angles [rad] of combined-slip Mz, ``sqrt(a^2 + (q kappa)^2) sgn(a)`` of
     ``at`` (trail) and ``ar`` (residual torque) [rad], at slip ratio ``kappa`` [-];
@@ -331,7 +332,7 @@ def _alpha_eq(q: float, kappa: float, at: float, ar: float) -> tuple[float, floa
     return math.sqrt(at * at + r2) * _sgn(at), math.sqrt(ar * ar + r2) * _sgn(ar)
 
 
-@njit(cache=True, inline="always", error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
+@njit(cache=True, inline="always", error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"}, **NO_REFCOUNT)
 def _trail_residual(
     Bt: float, Ct: float, Dt: float, Et: float, Br: float, Dr: float, at: float, ar: float, cos_a: float
 ) -> tuple[float, float]:
@@ -339,7 +340,7 @@ def _trail_residual(
     ``ar`` [rad], each with one factor ``cos_a = cos(alpha)`` [-]; ``Dt`` [m] and ``Dr`` [N m] the
     peaks, ``Bt``, ``Ct``, ``Et``, ``Br`` the shape factors [-]."""
     t1 = Bt * at
-    t = Dt * math.cos(Ct * math.atan(t1 - Et * (t1 - math.atan(t1)))) * cos_a
+    t = Dt * math.cos(Ct * atan_poly(t1 - Et * (t1 - atan_poly(t1)))) * cos_a
     t1 = Br * ar
     return t, Dr / math.sqrt(1.0 + t1 * t1) * cos_a
 
@@ -353,7 +354,7 @@ def mf_eval(
     return fx, fy, mx, my, mz
 
 
-@njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
+@njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"}, **NO_REFCOUNT)
 def mf_eval_flags(
     p: FloatArray, fz: float, kappa: float, alpha: float, gamma: float, vx: float, mu: float, combined: int
 ) -> tuple[float, float, float, float, float, float]:
@@ -434,7 +435,7 @@ def mf_eval_flags(
     Bx = Kx / (CD + (EPS if CD >= 0.0 else -EPS))
     SVx = Fz * (p[_PVX1] + p[_PVX2] * dfz) * p[_LVX] * LMUX * fade
     t1 = Bx * kx
-    Fx0 = Dx * math.sin(Cx * math.atan(t1 - Ex * (t1 - math.atan(t1)))) + SVx
+    Fx0 = Dx * math.sin(Cx * atan_poly(t1 - Ex * (t1 - atan_poly(t1)))) + SVx
 
     # pure lateral
     gy = gamma * p[_LGAY]
@@ -452,7 +453,7 @@ def mf_eval_flags(
     By = Kya / (CD + (EPS if CD >= 0.0 else -EPS))
     SVy = Fz * ((p[_PVY1] + p[_PVY2] * dfz) * p[_LVY] + (p[_PVY3] + p[_PVY4] * dfz) * gy) * LMUY * fade
     t1 = By * ay
-    Fy0 = Dy * math.sin(Cy * math.atan(t1 - Ey * (t1 - math.atan(t1)))) + SVy
+    Fy0 = Dy * math.sin(Cy * atan_poly(t1 - Ey * (t1 - atan_poly(t1)))) + SVy
 
     # aligning, pure parts
     gz = gamma * p[_LGAZ]
@@ -472,7 +473,7 @@ def mf_eval_flags(
     Et = p[_QEZ1] + p[_QEZ2] * dfz + p[_QEZ3] * dfz * dfz
     t1 = p[_QEZ4] + p[_QEZ5] * gz
     if t1 != 0.0:
-        Et *= 1.0 + t1 * (2.0 / math.pi) * math.atan(Bt * Ct * at)
+        Et *= 1.0 + t1 * (2.0 / math.pi) * atan_poly(Bt * Ct * at)
     if Et > 1.0:
         Et = 1.0
     Br = p[_QBZ9] * p[_LKY] / LMUYs + p[_QBZ10] * By * Cy
@@ -498,7 +499,7 @@ def mf_eval_flags(
     return _finish(p, Fx, Fy, Mx, My, Mz, mask)
 
 
-@njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
+@njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"}, **NO_REFCOUNT)
 def _finish(
     p: FloatArray, Fx: float, Fy: float, Mx: float, My: float, Mz: float, mask: float
 ) -> tuple[float, float, float, float, float, float]:
@@ -517,7 +518,7 @@ def _finish(
     return Fx, Fy, Mx, My, Mz, mask
 
 
-@njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
+@njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"}, **NO_REFCOUNT)
 def pressure_dpi(p: FloatArray, limit: bool) -> tuple[float, float]:
     """(dpi, pressure [Pa]) of the pack: the ``PRES`` slot, clipped to [PRESMIN, PRESMAX] when
     ``limit``; ``dpi = (p - NOMPRES)/NOMPRES``, 0 where the file gives no NOMPRES."""
@@ -533,7 +534,7 @@ def pressure_dpi(p: FloatArray, limit: bool) -> tuple[float, float]:
     return 0.0, pres
 
 
-@njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
+@njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"}, **NO_REFCOUNT)
 def _kya6(p: FloatArray, Fz: float, dpi: float, g: float) -> float:
     """MF 6.x cornering stiffness Kya [N/rad] at load ``Fz`` [N], camber ``g`` [rad] (4.E25)."""
     Fz0 = p[_FZ0]
@@ -543,13 +544,13 @@ def _kya6(p: FloatArray, Fz: float, dpi: float, g: float) -> float:
         * Fz0
         * (1.0 + p[_PPY1] * dpi)
         * (1.0 - p[_PKY3] * abs(g))
-        * math.sin(p[_PKY4] * math.atan(u))
+        * math.sin(p[_PKY4] * atan_poly(u))
         * p[_LKY]
     )
     return kya
 
 
-@njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
+@njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"}, **NO_REFCOUNT)
 def _fy0_6(
     p: FloatArray, Fz: float, dfz: float, dpi: float, alpha: float, g: float, LMUY: float, fade: float
 ) -> tuple[float, float, float, float, float, float, float]:
@@ -570,11 +571,11 @@ def _fy0_6(
     CD = Cy * Dy
     By = Kya / (CD + (EPS if CD >= 0.0 else -EPS))
     t1 = By * ay
-    Fy0 = Dy * math.sin(Cy * math.atan(t1 - Ey * (t1 - math.atan(t1)))) + SVy
+    Fy0 = Dy * math.sin(Cy * atan_poly(t1 - Ey * (t1 - atan_poly(t1)))) + SVy
     return Fy0, Kya, By, Cy, muy, SHy, SVy
 
 
-@njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
+@njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"}, **NO_REFCOUNT)
 def _mf6_core(
     p: FloatArray,
     Fz: float,
@@ -618,7 +619,7 @@ def _mf6_core(
     Bx = Kx / (CD + (EPS if CD >= 0.0 else -EPS))
     SVx = Fz * (p[_PVX1] + p[_PVX2] * dfz) * p[_LVX] * LMUX * fade
     t1 = Bx * kx
-    Fx0 = Dx * math.sin(Cx * math.atan(t1 - Ex * (t1 - math.atan(t1)))) + SVx
+    Fx0 = Dx * math.sin(Cx * atan_poly(t1 - Ex * (t1 - atan_poly(t1)))) + SVx
 
     # pure lateral, with the camber and without it (the trail part of Mz acts on the latter)
     Fy0, Kya, By, Cy, muy, SHy, SVy = _fy0_6(p, Fz, dfz, dpi, alpha, g, LMUY, fade)
@@ -646,7 +647,7 @@ def _mf6_core(
     Et = p[_QEZ1] + p[_QEZ2] * dfz + p[_QEZ3] * dfz * dfz
     t1 = p[_QEZ4] + p[_QEZ5] * g
     if t1 != 0.0:
-        Et *= 1.0 + t1 * (2.0 / math.pi) * math.atan(Bt * Ct * at)
+        Et *= 1.0 + t1 * (2.0 / math.pi) * atan_poly(Bt * Ct * at)
     if Et > 1.0:
         Et = 1.0
     Br = p[_QBZ9] * p[_LKY] / LMUYs + p[_QBZ10] * By * Cy
@@ -690,11 +691,11 @@ def _mf6_core(
             * Fz
             * p[_LMX]
             * p[_QSX4]
-            * math.cos(p[_QSX5] * math.atan(t1 * t1))
-            * math.sin(p[_QSX7] * g + p[_QSX8] * math.atan(p[_QSX9] * fyr))
+            * math.cos(p[_QSX5] * atan_poly(t1 * t1))
+            * math.sin(p[_QSX7] * g + p[_QSX8] * atan_poly(p[_QSX9] * fyr))
         )
     if p[_QSX10] != 0.0:
-        Mx += R0 * Fz * p[_LMX] * p[_QSX10] * math.atan(p[_QSX11] * fzr) * g
+        Mx += R0 * Fz * p[_LMX] * p[_QSX10] * atan_poly(p[_QSX11] * fzr) * g
     Mx += R0 * p[_LMX] * (Fy * (p[_QSX13] + p[_QSX14] * ag) - Fz * p[_QSX12] * g * ag)
     vr = vx / p[_V0]
     vr2 = vr * vr
@@ -764,7 +765,7 @@ def mf_eval4(
     return out
 
 
-@njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
+@njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"}, **NO_REFCOUNT)
 def _sigma6_x(p: FloatArray, Fz: float, dfz: float) -> float:
     """MF 6.x longitudinal relaxation length [m]: |Kxk / Cx| (LSGKP scaled), Cx the carcass's
     LONGITUDINAL_STIFFNESS with its load (PCFX1, PCFX2) and pressure (PCFX3) terms."""
@@ -781,7 +782,7 @@ def _sigma6_x(p: FloatArray, Fz: float, dfz: float) -> float:
     return sk
 
 
-@njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
+@njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"}, **NO_REFCOUNT)
 def _sigma6_y(p: FloatArray, Fz: float, dfz: float, gamma: float) -> float:
     """MF 6.x lateral relaxation length [m]: |Kya / Cy| (LSGAL scaled), Cy the carcass's
     LATERAL_STIFFNESS with its load (PCFY1, PCFY2) and pressure (PCFY3) terms."""
@@ -792,7 +793,7 @@ def _sigma6_y(p: FloatArray, Fz: float, dfz: float, gamma: float) -> float:
     return sa
 
 
-@njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
+@njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"}, **NO_REFCOUNT)
 def _relaxation_lengths6(p: FloatArray, fz: float, gamma: float) -> tuple[float, float]:
     """MF 6.x (sigma_kappa, sigma_alpha) [m]: :func:`_sigma6_x` / :func:`_sigma6_y` where the file
     gives the carcass stiffness of that direction, else the MF 5.2 length; floored at SIGMA_MIN."""
@@ -825,7 +826,7 @@ def _relaxation_lengths6(p: FloatArray, fz: float, gamma: float) -> tuple[float,
     return sk, sa
 
 
-@njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
+@njit(cache=True, error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"}, **NO_REFCOUNT)
 def relaxation_lengths(p: FloatArray, fz: float, gamma: float) -> tuple[float, float]:
     """(sigma_kappa, sigma_alpha) [m] at load ``fz`` [N], camber ``gamma`` [rad]
     (MF 5.2: PTX1..3, PTY1..2, LSGKP, LSGAL; MF 6.x with the carcass stiffnesses given:
@@ -887,7 +888,7 @@ def relaxation_rhs_rates(
 
 # compiled with numba's plain options (Python's error model, strict IEEE arithmetic), not the fast ones
 # of the kernels above
-@njit_default(cache=True)
+@njit_default(cache=True, **NO_REFCOUNT)
 def deflection_rhs_rates(
     p: FloatArray, u: float, v: float, vx: float, vsx: float, vcy: float, fz: float, gamma: float
 ) -> tuple[float, float, float, float, float, float, float, float]:

@@ -44,6 +44,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .._atan import atan_poly
 from .._numba import njit
 from ..caches import BoundedCache
 from ..road.grid import RoadGrid, contact_layers, grid_height_normal_at, layer_spec
@@ -193,7 +194,7 @@ def effective_radius(extra: FloatArray, defl: float) -> float:
 def effective_radius_at(a: FloatArray, o: int, defl: float) -> float:
     """:func:`effective_radius` with the tyre's ``extra`` values stored at ``a[o:o + 8]``."""
     rd = defl / a[o + 2]
-    radius: float = a[o + 1] - a[o + 2] * (a[o + 4] * math.atan(a[o + 3] * rd) + a[o + 5] * rd)
+    radius: float = a[o + 1] - a[o + 2] * (a[o + 4] * atan_poly(a[o + 3] * rd) + a[o + 5] * rd)
     return radius
 
 
