@@ -324,6 +324,7 @@ def _poly_block_at(
 
 poly_block_at = _jit(_poly_block_at, NO_REFCOUNT)
 
+
 def _poly_block(
     coef: FloatArray,
     nq: int,
