@@ -4,8 +4,7 @@ A table is a flat C-order array ``f[i * n_rack + j]`` = value at
 ``travel = t0 + i * dt``, ``rack = r0 + j * dr``.  Each kernel returns
 ``(value, d/dtravel, d/drack)``.
 
-* :func:`bilinear` -- continuous, ex
-act on bilinear functions; its derivatives jump
+* :func:`bilinear` -- continuous, exact on bilinear functions; its derivatives jump
   across cell edges.  Outside the grid the edge cell's bilinear patch extrapolates.
 * :func:`bicubic` -- bicubic Hermite on the value and the derivative tables
   ``ft = df/dtravel``, ``fr = df/drack``, ``ftr = d2f/dtravel drack`` (see
