@@ -55,8 +55,8 @@ except ImportError:  # pragma: no cover
 #: to compile one that does) and must not keep a view beyond its caller's arrays, which the caller
 #: keeps alive.  numba compiles a callee that names no setting of its own with its caller's, so
 #: every kernel that takes arrays and is called from one of these names one (:data:`REFCOUNT` if it
-#: allocates): otherwise its code, and the last bits of what inlines it, would depend on which
-#: caller happened to compile it first.
+#: allocates; an ``inline="always"`` kernel becomes part of its caller and needs none): otherwise
+#: its code, and the last bits of what inlines it, would depend on which caller compiled it first.
 NO_REFCOUNT: dict[str, Any] = {"_nrt": False}
 #: the opposite, for a kernel that allocates and may be called from a :data:`NO_REFCOUNT` one
 REFCOUNT: dict[str, Any] = {"_nrt": True}

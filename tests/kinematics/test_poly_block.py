@@ -4,6 +4,16 @@ import numpy as np
 
 from offhighway.kinematics import interp
 
+#: leading padding of the coefficient and output arrays: the kernel reads and writes at offsets
+PAD = 5
+
+
+def _poly_block(coef, nq, *grid_and_point):
+    """interp.poly_block_at on padded copies: the (nq, 3) results."""
+    flat = np.full(PAD + 3 * nq, np.nan)
+    interp.poly_block_at(np.concatenate([np.full(PAD, np.nan), coef]), PAD, nq, *grid_and_point, flat, PAD)
+    return flat[PAD:].reshape(nq, 3)
+
 
 def test_poly_block_equals_bicubic_inside_and_outside_the_grid():
     nt, nr, t0, dt, r0, dr = 7, 5, -0.05, 0.02, -0.1, 0.05
@@ -15,10 +25,9 @@ def test_poly_block_equals_bicubic_inside_and_outside_the_grid():
         ftr = np.gradient(ft, dr, axis=1)
         tables.append(tuple(a.ravel() for a in (f, ft, fr, ftr)))
     coef = np.stack([interp.cell_coefficients(*tb, nt, nr, dt, dr) for tb in tables], axis=2).ravel()
-    out = np.zeros((2, 3))
     rng = np.random.default_rng(0)
     for t, r in zip(rng.uniform(-0.08, 0.1, 300), rng.uniform(-0.15, 0.15, 300)):
-        interp.poly_block(coef, 2, nt, nr, t0, dt, r0, dr, t, r, out)
+        out = _poly_block(coef, 2, nt, nr, t0, dt, r0, dr, t, r)
         for q, tb in enumerate(tables):
             ref = interp.bicubic(*tb, nt, nr, t0, dt, r0, dr, t, r)
             assert np.allclose(out[q], ref, rtol=1e-10, atol=1e-12)
@@ -33,9 +42,8 @@ def test_poly_block_reproduces_a_bicubic_polynomial_exactly():
     fr = R * T + 3 * R**2
     ftr = R
     coef = interp.cell_coefficients(f.ravel(), ft.ravel(), fr.ravel(), ftr.ravel(), nt, nr, dt, dr).ravel()
-    out = np.zeros((1, 3))
     for t, r in ((0.05, 0.1), (0.33, 0.55), (0.4, 0.6)):
-        interp.poly_block(coef, 1, nt, nr, t0, dt, r0, dr, t, r, out)
+        out = _poly_block(coef, 1, nt, nr, t0, dt, r0, dr, t, r)
         exact = (1 + 2 * t - t**3 + 0.5 * r**2 * t + r**3, 2 - 3 * t**2 + 0.5 * r**2, r * t + 3 * r**2)
         assert np.allclose(out[0], exact, rtol=1e-12, atol=1e-12)
 

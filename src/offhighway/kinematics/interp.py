@@ -290,9 +290,11 @@ def _poly_block_at(
     out: FloatArray,
     o_out: int,
 ) -> None:
-    """:func:`poly_block` on flat storage, read and written in place (no array views, so no
-    reference counting in a compiled caller): the coefficients at ``coef[o_coef:]``, the results
-    ``(value, d/dt, d/dr)`` of quantity ``q`` at ``out[o_out + 3 q : o_out + 3 q + 3]``."""
+    """Evaluate ``nq`` quantities from per-cell coefficients at one point, read and written in place
+    (no array views, so no reference counting in a compiled caller): the coefficients at
+    ``coef[o_coef:]`` (flat, cell-major: ``[(i * (nr-1) + j) * nq + q] * 16 + 4a + b``), the results
+    ``(value, d/dt, d/dr)`` of quantity ``q`` at ``out[o_out + 3 q : o_out + 3 q + 3]``.  Outside
+    the grid the input is clamped and continued linearly (as :func:`bicubic`)."""
     tc, rc, i, u, j, v = _clamped_cell(nt, nr, t0, dt, r0, dr, t, r)
     u2 = u * u
     v2 = v * v
@@ -322,26 +324,3 @@ def _poly_block_at(
 
 
 poly_block_at = _jit(_poly_block_at, NO_REFCOUNT)
-
-
-def _poly_block(
-    coef: FloatArray,
-    nq: int,
-    nt: int,
-    nr: int,
-    t0: float,
-    dt: float,
-    r0: float,
-    dr: float,
-    t: float,
-    r: float,
-    out: FloatArray,
-) -> None:
-    """Evaluate ``nq`` quantities from per-cell coefficients ``coef`` (flat, cell-major:
-    ``[(i * (nr-1) + j) * nq + q] * 16 + 4a + b``) at one point; fills ``out[q] = (value, d/dt, d/dr)``
-    (``out``: C-contiguous, shape ``(nq, 3)``).  Outside the grid the input is clamped and continued
-    linearly (as :func:`bicubic`)."""
-    poly_block_at(coef, 0, nq, nt, nr, t0, dt, r0, dr, t, r, out.reshape(-1), 0)
-
-
-poly_block = _jit(_poly_block)

@@ -269,7 +269,7 @@ def _weight(B: float, C: float, E: float, x: float) -> float:
 # that each caller is optimised as one function: under the "reassoc"/"contract" fastmath flags a
 # separately compiled call lets LLVM regroup the caller's arithmetic differently, which changes the
 # last bits of Fy and Mz.
-@njit(cache=True, inline="always", error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"}, **NO_REFCOUNT)
+@njit(cache=True, inline="always", error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
 def _combined_fxy(
     p: FloatArray,
     Fz: float,
@@ -323,7 +323,7 @@ def _combined_fxy(
     return Fx, Fy, Gyk, SVyk
 
 
-@njit(cache=True, inline="always", error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"}, **NO_REFCOUNT)
+@njit(cache=True, inline="always", error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
 def _alpha_eq(q: float, kappa: float, at: float, ar: float) -> tuple[float, float]:
     """The equivalent slip angles [rad] of combined-slip Mz, ``sqrt(a^2 + (q kappa)^2) sgn(a)`` of
     ``at`` (trail) and ``ar`` (residual torque) [rad], at slip ratio ``kappa`` [-];
@@ -332,7 +332,7 @@ def _alpha_eq(q: float, kappa: float, at: float, ar: float) -> tuple[float, floa
     return math.sqrt(at * at + r2) * _sgn(at), math.sqrt(ar * ar + r2) * _sgn(ar)
 
 
-@njit(cache=True, inline="always", error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"}, **NO_REFCOUNT)
+@njit(cache=True, inline="always", error_model="numpy", fastmath={"contract", "arcp", "nsz", "reassoc"})
 def _trail_residual(
     Bt: float, Ct: float, Dt: float, Et: float, Br: float, Dr: float, at: float, ar: float, cos_a: float
 ) -> tuple[float, float]:
