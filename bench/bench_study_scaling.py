@@ -16,18 +16,21 @@ Prints, with the machine's load (``uptime``) before and after:
    always; PostgreSQL when ``--postgres URL`` is given or ``OFFHIGHWAY_TEST_POSTGRES_URL`` is set
    (``.ci/postgres.sh`` starts a server), else skipped with a line saying so.
 3. **The real example study** (``examples/front_axle_comfort.toml``: NSGA-II, three load cases x
-   three scenarios, four constraints) with one and with two local workers, two rounds in opposite
-   order: maneuver runs per second of the trial loop, the workers' CPU per run (it rises when
-   other processes share the cores) and the 2-worker / 1-worker ratio (the goal: >= 1.7 on 2 cores).
+   three scenarios, four constraints) with one and with two local workers, ``--real-rounds`` rounds
+   in alternating order: maneuver runs per second of the trial loop, the workers' CPU per run (it
+   rises when other processes share the cores) and the 2-worker / 1-worker ratio by round and its
+   median (the goal: >= 1.7 on 2 cores).  Then, for scale, what the two cores give to a compiled
+   loop with no study machinery at all: the batch runner on two numba threads over one.
 
 Usage: ``python bench/bench_study_scaling.py [--run-ms 50] [--runs 9] [--trials-per-worker 12]
-[--real-trials 24] [--skip-real] [--real-legacy] [--postgres URL]``
+[--real-trials 24] [--real-rounds 4] [--skip-real] [--real-legacy] [--postgres URL]``
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -37,6 +40,9 @@ from dataclasses import replace
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "bench"))
+from bench_study import batch_runner_scaling  # noqa: E402
+
 EXAMPLE = ROOT / "examples" / "front_axle_comfort.toml"
 
 
@@ -108,16 +114,16 @@ def stubbed_run(
 
     name = f"sim-{workers}-{'legacy' if legacy else 'lean'}-{time.time_ns() % 10**10}"
     spec = example_spec(name, trials, folder)
-    saved = engine.evaluate_designs, evaluate.warm_up, engine.tell, driver_storage.DriverStorage
+    saved = engine.evaluate_designs, evaluate.warm_up, engine.tell, driver_storage.fits_this_optuna
     engine.evaluate_designs = stub_evaluate(run_s, runs, [c.name for c in spec.constraints])
     evaluate.warm_up = _no_warm_up
     if legacy:
         engine.tell = legacy_tell
-        driver_storage.DriverStorage = lambda backend: backend  # Optuna wraps it in its own cache
+        driver_storage.fits_this_optuna = lambda: False  # Optuna's own cached storage instead
     try:
         summary = engine.run_study(spec, storage=storage, workers=workers, progress=False, check=False)
     finally:
-        engine.evaluate_designs, evaluate.warm_up, engine.tell, driver_storage.DriverStorage = saved
+        engine.evaluate_designs, evaluate.warm_up, engine.tell, driver_storage.fits_this_optuna = saved
     summary["trials_per_s"] = summary["finished"] / summary["loop_s"]
     summary["cpu_ms"] = summary["driver_cpu_s"] / summary["finished"] * 1e3
     return summary
@@ -128,14 +134,14 @@ def real_run(folder: Path, workers: int, trials: int, legacy: bool = False) -> d
     from offhighway.study import driver_storage, engine
 
     spec = example_spec(f"real-{workers}-{time.time_ns() % 10**10}", trials, folder)
-    saved = engine.tell, driver_storage.DriverStorage
+    saved = engine.tell, driver_storage.fits_this_optuna
     if legacy:
         engine.tell = legacy_tell
-        driver_storage.DriverStorage = lambda backend: backend
+        driver_storage.fits_this_optuna = lambda: False
     try:
         return engine.run_study(spec, storage=f"sqlite:///{folder / 'real.db'}", workers=workers, progress=False)
     finally:
-        engine.tell, driver_storage.DriverStorage = saved
+        engine.tell, driver_storage.fits_this_optuna = saved
 
 
 def uptime() -> str:
@@ -157,6 +163,12 @@ def main() -> None:
         type=int,
         default=24,
         help="trials of the real example study, 1 worker (2 workers run twice as many)",
+    )
+    ap.add_argument(
+        "--real-rounds",
+        type=int,
+        default=4,
+        help="rounds of the real example study, each a 1-worker and a 2-worker study, in alternating order",
     )
     ap.add_argument("--skip-real", action="store_true", help="leave out the real example study")
     ap.add_argument(
@@ -217,7 +229,7 @@ def main() -> None:
 
         if not args.skip_real:
             print(
-                f"\n3. the real example study ({EXAMPLE.name}), trial loop; two rounds in opposite order "
+                f"\n3. the real example study ({EXAMPLE.name}), trial loop; {args.real_rounds} rounds in alternating order "
                 "(the load of the machine drifts):"
             )
             print(
@@ -225,7 +237,8 @@ def main() -> None:
                 f"{'driver CPU/trial':>16s}"
             )
             rates: dict[int, list[float]] = {1: [], 2: []}
-            for order in ((1, 2), (2, 1)):
+            orders = [(1, 2) if r % 2 == 0 else (2, 1) for r in range(args.real_rounds)]
+            for order in orders:
                 for w in order:
                     s = real_run(folder, w, w * args.real_trials)
                     rates[w].append(s["runs"] / s["loop_s"])
@@ -235,8 +248,13 @@ def main() -> None:
                     )
             ratios = [two / one for one, two in zip(rates[1], rates[2])]
             print(
-                f"  2 workers / 1 worker: {', '.join(f'{r:.2f}x' for r in ratios)} by round, "
-                f"{sum(rates[2]) / sum(rates[1]):.2f}x overall (goal >= 1.7)"
+                f"  2 workers / 1 worker: {', '.join(f'{r:.2f}x' for r in ratios)} by round, median "
+                f"{statistics.median(ratios):.2f}x, {sum(rates[2]) / sum(rates[1]):.2f}x overall (goal >= 1.7)"
+            )
+            one_t, two_t = batch_runner_scaling()
+            print(
+                f"  what the cores give, in the same run: the batch runner's compiled loop (no study, no "
+                f"Dask) on 2 threads is {two_t / one_t:.2f}x 1 thread"
             )
             if args.real_legacy:
                 old = {w: real_run(folder, w, w * args.real_trials, legacy=True) for w in (1, 2)}

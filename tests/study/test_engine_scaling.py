@@ -54,3 +54,45 @@ def test_four_workers_share_the_trials(tmp_path, monkeypatch):
         assert r.values["seat.a_w_z"] == pytest.approx(r.params["front_suspension.damper.coefficient"])
     pids = {r.metrics["pid"] for r in rows}
     assert len(pids) >= 2 and os.getpid() not in pids
+
+
+def _logging_stub(log_path: str):
+    """``_stub`` that also appends ``pid kind trim threads`` to ``log_path`` per call: ``kind``
+    ``baseline`` for the base design's call (``[{}]``), else ``batch``; the worker's
+    ``MALLOC_TRIM_THRESHOLD_`` and ``OMP_NUM_THREADS`` (``-`` where unset)."""
+
+    def evaluate(spec_raw, source, designs):
+        kind = "baseline" if list(designs) == [{}] else "batch"
+        env = [os.environ.get(k, "-") for k in ("MALLOC_TRIM_THRESHOLD_", "OMP_NUM_THREADS")]
+        with open(log_path, "a") as f:
+            f.write(f"{os.getpid()} {kind} {' '.join(env)}\n")
+        return _stub(spec_raw, source, designs)
+
+    return evaluate
+
+
+@pytest.mark.slow
+def test_every_worker_builds_the_baseline_before_its_first_batch(tmp_path, monkeypatch):
+    # a worker's first design fills the caches the study's designs share: done on every worker at
+    # once, before the trial loop, it does not fall on one worker's first batch after another's
+    cloudpickle.register_pickle_by_value(sys.modules[__name__])
+    log = tmp_path / "calls.log"
+    monkeypatch.setattr(engine, "evaluate_designs", _logging_stub(str(log)))
+    monkeypatch.setattr(evaluate, "warm_up", _no_warm_up)
+    spec = spec_from_dict({**RAW, "study": {**RAW["study"], "trials": 8}}, source=str(tmp_path / "sim.toml"))
+    st = Study(spec, f"sqlite:///{tmp_path / 'sim.db'}")
+    st.run(workers=2, progress=False)
+    calls = [line.split() for line in log.read_text().splitlines()]
+    pids = {c[0] for c in calls}
+    assert len(pids) == 2
+    for pid in pids:
+        kinds = [c[1] for c in calls if c[0] == pid]
+        assert kinds[0] == "baseline" and kinds.count("baseline") == 1, kinds
+    # the workers' environment: the numeric libraries on one thread, the C library's own trimming
+    assert {(c[2], c[3]) for c in calls} == {("-", "1")}
+    # a second run of the same study (its baseline stored) primes its new workers all the same
+    log.write_text("")
+    st.run(workers=2, trials=12, progress=False)
+    calls = [line.split() for line in log.read_text().splitlines()]
+    assert sorted(c[1] for c in calls[:2]) == ["baseline", "baseline"]
+    assert len({c[0] for c in calls}) == 2

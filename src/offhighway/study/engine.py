@@ -447,12 +447,32 @@ class _Local:
     def submit(self, fn, *args):
         return self._Done(fn, args)
 
+    def submit_each(self, fn, *args):
+        return [self._Done(fn, args)]
+
     def wait(self, futures, timeout):
         return set(futures)
 
     def close(self):
         pass
 
+
+#: Dask settings of the driver's own LocalCluster, where its defaults cost the model CPU:
+#:
+#: * housekeeping: the workers' statistical profiler samples every 10 ms, every event loop checks
+#:   its own health every 20 ms and samples the system every 0.5 s, each nanny checks its
+#:   worker's memory every 0.1 s: about 9 % of a core with nothing to do on two workers.  Tasks
+#:   here run for seconds, so slower housekeeping loses nothing;
+#: * a worker's environment: Dask sets ``MALLOC_TRIM_THRESHOLD_=65536``, so the C library hands
+#:   freed memory back to the system at once and faults it in again on the next run's arrays (about
+#:   5 % more CPU per maneuver run here).  The thread limits of the numeric libraries stay.
+LOCAL_CLUSTER_CONFIG: dict[str, Any] = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "500ms",
+    "distributed.admin.system-monitor.interval": "5s",
+    "distributed.worker.memory.monitor-interval": "1s",
+    "distributed.nanny.pre-spawn-environ": {"OMP_NUM_THREADS": 1, "MKL_NUM_THREADS": 1, "OPENBLAS_NUM_THREADS": 1},
+}
 
 #: how long a driver waits for the first worker of a scheduler it is given [s]
 WORKER_WAIT_S = 120.0
@@ -489,8 +509,7 @@ class _Dask:
             import dask
 
             n = workers or os.cpu_count() or 1
-            # the workers' statistical profiler samples every 10 ms: CPU the model runs would use
-            with dask.config.set({"distributed.worker.profile.enabled": False}):
+            with dask.config.set(LOCAL_CLUSTER_CONFIG):
                 self.cluster = LocalCluster(
                     n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=50
                 )
@@ -510,6 +529,13 @@ class _Dask:
 
     def submit(self, fn, *args):
         return self.client.submit(fn, *args, pure=False)
+
+    def submit_each(self, fn, *args):
+        """``fn(*args)`` once on each worker the scheduler has now (on any, where it has none)."""
+        addresses = sorted(self.client.scheduler_info().get("workers", {}))
+        if not addresses:
+            return [self.submit(fn, *args)]
+        return [self.client.submit(fn, *args, pure=False, workers=[a], allow_other_workers=True) for a in addresses]
 
     def wait(self, futures, timeout):
         from distributed import wait
@@ -578,12 +604,17 @@ def trial_constraints(t) -> dict[str, float]:
 
 
 def evaluate_baseline(study, spec: StudySpec, executor) -> dict:
-    """The base vehicle's design scored like a trial (stored with the study, once)."""
+    """The base vehicle's design scored like a trial (stored with the study, once).
+
+    It runs on every worker at once, also when it is stored already: a worker's first design
+    builds what the study's designs share in that process (the K&C tables of the base geometry,
+    the roads and their contact layers, the compiled model's first call), seconds that would
+    otherwise fall on its first batch, one worker after the other."""
+    futures = executor.submit_each(evaluate_designs, spec.raw, spec.source, [{}])
+    executor.wait(futures, None)
     if "baseline" not in study.user_attrs:
-        fut = executor.submit(evaluate_designs, spec.raw, spec.source, [{}])
-        executor.wait([fut], None)
         try:
-            [out] = fut.result()
+            [out] = futures[0].result()
         except Exception as exc:
             raise SimulationError(
                 f"study {spec.name!r}: the baseline could not be evaluated on the workers: {type(exc).__name__}: {exc}"
