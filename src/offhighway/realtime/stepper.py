@@ -574,9 +574,11 @@ def _integrate(
             osc_last,
             osc_count,
         )
-        if want:
-            outs[j] = row
-            states[j] = xa
+        if want:  # element by element: no row views, so no reference counts per step
+            for c in range(row.size):
+                outs[j, c] = row[c]
+            for c in range(xa.size):
+                states[j, c] = xa[c]
             times[j] = k * h
             j += 1
         if st != STATUS_OK:
