@@ -1086,6 +1086,9 @@ def step_row(k, a):
         osc_last,
         osc_count,
     ) = a
+    # a run-time True, not the literal: the same compiled _advance as :func:`_integrate`'s
+    # (whose flag varies by step), so a step here is that one to the bit whatever compiled first
+    want = k >= 0
     st = _advance(
         k,
         x,
@@ -1094,7 +1097,7 @@ def step_row(k, a):
         h,
         tab,
         ctrl_every,
-        True,
+        want,
         row,
         aux,
         drv_p,
