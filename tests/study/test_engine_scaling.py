@@ -96,3 +96,12 @@ def test_every_worker_builds_the_baseline_before_its_first_batch(tmp_path, monke
     calls = [line.split() for line in log.read_text().splitlines()]
     assert sorted(c[1] for c in calls[:2]) == ["baseline", "baseline"]
     assert len({c[0] for c in calls}) == 2
+
+
+def test_the_local_cluster_keeps_a_users_worker_environment_but_the_trimming():
+    import dask
+
+    with dask.config.set({"distributed.nanny.pre-spawn-environ": {"MALLOC_TRIM_THRESHOLD_": 65536, "MY_VAR": "x"}}):
+        cfg = engine.local_cluster_config()
+    assert cfg["distributed.nanny.pre-spawn-environ"] == {"MY_VAR": "x"}
+    assert cfg["distributed.admin.tick.interval"] == engine.LOCAL_CLUSTER_CONFIG["distributed.admin.tick.interval"]

@@ -465,14 +465,28 @@ class _Local:
 #:   here run for seconds, so slower housekeeping loses nothing;
 #: * a worker's environment: Dask sets ``MALLOC_TRIM_THRESHOLD_=65536``, so the C library hands
 #:   freed memory back to the system at once and faults it in again on the next run's arrays (about
-#:   5 % more CPU per maneuver run here).  The thread limits of the numeric libraries stay.
+#:   5 % more CPU per maneuver run here).  :func:`local_cluster_config` leaves it out of Dask's
+#:   ``pre-spawn-environ``; the rest of it (the numeric libraries' thread limits) stays.
 LOCAL_CLUSTER_CONFIG: dict[str, Any] = {
     "distributed.worker.profile.enabled": False,
     "distributed.admin.tick.interval": "500ms",
     "distributed.admin.system-monitor.interval": "5s",
     "distributed.worker.memory.monitor-interval": "1s",
-    "distributed.nanny.pre-spawn-environ": {"OMP_NUM_THREADS": 1, "MKL_NUM_THREADS": 1, "OPENBLAS_NUM_THREADS": 1},
 }
+#: what :func:`local_cluster_config` takes out of the workers' environment
+UNSET_IN_WORKERS = ("MALLOC_TRIM_THRESHOLD_",)
+
+
+def local_cluster_config() -> dict[str, Any]:
+    """:data:`LOCAL_CLUSTER_CONFIG` with Dask's configured worker environment less
+    :data:`UNSET_IN_WORKERS` (a user's own entries in it kept)."""
+    import dask
+
+    env = dict(dask.config.get("distributed.nanny.pre-spawn-environ", default={}) or {})
+    for key in UNSET_IN_WORKERS:
+        env.pop(key, None)
+    return {**LOCAL_CLUSTER_CONFIG, "distributed.nanny.pre-spawn-environ": env}
+
 
 #: how long a driver waits for the first worker of a scheduler it is given [s]
 WORKER_WAIT_S = 120.0
@@ -509,7 +523,7 @@ class _Dask:
             import dask
 
             n = workers or os.cpu_count() or 1
-            with dask.config.set(LOCAL_CLUSTER_CONFIG):
+            with dask.config.set(local_cluster_config()):
                 self.cluster = LocalCluster(
                     n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=50
                 )
@@ -611,7 +625,8 @@ def evaluate_baseline(study, spec: StudySpec, executor) -> dict:
     the roads and their contact layers, the compiled model's first call), seconds that would
     otherwise fall on its first batch, one worker after the other."""
     futures = executor.submit_each(evaluate_designs, spec.raw, spec.source, [{}])
-    executor.wait(futures, None)
+    for fut in futures:  # every one: the loop starts with every worker ready
+        executor.wait([fut], None)
     if "baseline" not in study.user_attrs:
         try:
             [out] = futures[0].result()
