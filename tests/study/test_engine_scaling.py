@@ -76,6 +76,8 @@ def test_every_worker_builds_the_baseline_before_its_first_batch(tmp_path, monke
     # a worker's first design fills the caches the study's designs share: done on every worker at
     # once, before the trial loop, it does not fall on one worker's first batch after another's
     cloudpickle.register_pickle_by_value(sys.modules[__name__])
+    # what a default LocalCluster's nanny leaves in its parent's environment
+    monkeypatch.setenv("MALLOC_TRIM_THRESHOLD_", "65536")
     log = tmp_path / "calls.log"
     monkeypatch.setattr(engine, "evaluate_designs", _logging_stub(str(log)))
     monkeypatch.setattr(evaluate, "warm_up", _no_warm_up)
@@ -90,6 +92,7 @@ def test_every_worker_builds_the_baseline_before_its_first_batch(tmp_path, monke
         assert kinds[0] == "baseline" and kinds.count("baseline") == 1, kinds
     # the workers' environment: the numeric libraries on one thread, the C library's own trimming
     assert {(c[2], c[3]) for c in calls} == {("-", "1")}
+    assert os.environ["MALLOC_TRIM_THRESHOLD_"] == "65536"  # the driver's own left as it was
     # a second run of the same study (its baseline stored) primes its new workers all the same
     log.write_text("")
     st.run(workers=2, trials=12, progress=False)

@@ -466,7 +466,11 @@ class _Local:
 #: * a worker's environment: Dask sets ``MALLOC_TRIM_THRESHOLD_=65536``, so the C library hands
 #:   freed memory back to the system at once and faults it in again on the next run's arrays (about
 #:   5 % more CPU per maneuver run here).  :func:`local_cluster_config` leaves it out of Dask's
-#:   ``pre-spawn-environ``; the rest of it (the numeric libraries' thread limits) stays.
+#:   ``pre-spawn-environ``; the rest of it (the numeric libraries' thread limits) stays.  A nanny
+#:   writes its ``pre-spawn-environ`` into its parent's ``os.environ`` and leaves it there, so
+#:   the variable is also held out of the environment while the study's cluster starts
+#:   (:func:`_without_environ`): one default LocalCluster earlier in the process would otherwise
+#:   hand it on to every later one's workers.
 LOCAL_CLUSTER_CONFIG: dict[str, Any] = {
     "distributed.worker.profile.enabled": False,
     "distributed.admin.tick.interval": "500ms",
@@ -475,6 +479,16 @@ LOCAL_CLUSTER_CONFIG: dict[str, Any] = {
 }
 #: what :func:`local_cluster_config` takes out of the workers' environment
 UNSET_IN_WORKERS = ("MALLOC_TRIM_THRESHOLD_",)
+
+
+@contextlib.contextmanager
+def _without_environ(keys: Sequence[str]):
+    """``os.environ`` without ``keys`` inside the block, as it was after it."""
+    saved = {k: os.environ.pop(k) for k in keys if k in os.environ}
+    try:
+        yield
+    finally:
+        os.environ.update(saved)
 
 
 def local_cluster_config() -> dict[str, Any]:
@@ -523,7 +537,7 @@ class _Dask:
             import dask
 
             n = workers or os.cpu_count() or 1
-            with dask.config.set(local_cluster_config()):
+            with dask.config.set(local_cluster_config()), _without_environ(UNSET_IN_WORKERS):
                 self.cluster = LocalCluster(
                     n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=50
                 )
