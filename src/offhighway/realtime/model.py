@@ -136,18 +136,30 @@ def rotation(roll, pitch, yaw):
     return R
 
 
+@njit(cache=True, inline="always")
+def rotation_entries(cr, sr, cp, sp, cy, sy):
+    """The entries ``R00, R01, R02, R10, ..., R22`` (row by row) of R = Rz(yaw) Ry(pitch)
+    Rx(roll), chassis to inertial, from the cosines and sines of roll, pitch and yaw: scalars, the
+    one definition the compiled model's rotations share."""
+    return (
+        cy * cp,
+        cy * sp * sr - sy * cr,
+        cy * sp * cr + sy * sr,
+        sy * cp,
+        sy * sp * sr + cy * cr,
+        sy * sp * cr - cy * sr,
+        -sp,
+        cp * sr,
+        cp * cr,
+    )
+
+
 @njit(cache=True)
 def rotation_into(R, cr, sr, cp, sp, cy, sy):
     """:func:`rotation` into ``R`` (3 x 3) from the cosines and sines of roll, pitch and yaw."""
-    R[0, 0] = cy * cp
-    R[0, 1] = cy * sp * sr - sy * cr
-    R[0, 2] = cy * sp * cr + sy * sr
-    R[1, 0] = sy * cp
-    R[1, 1] = sy * sp * sr + cy * cr
-    R[1, 2] = sy * sp * cr - cy * sr
-    R[2, 0] = -sp
-    R[2, 1] = cp * sr
-    R[2, 2] = cp * cr
+    R[0, 0], R[0, 1], R[0, 2], R[1, 0], R[1, 1], R[1, 2], R[2, 0], R[2, 1], R[2, 2] = rotation_entries(
+        cr, sr, cp, sp, cy, sy
+    )
 
 
 @njit(cache=True, inline="always")
@@ -277,16 +289,7 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
     cr, sr = math.cos(x[X_ANG]), math.sin(x[X_ANG])
     cp, sp = math.cos(x[X_ANG + 1]), math.sin(x[X_ANG + 1])
     cy_, sy_ = math.cos(x[X_ANG + 2]), math.sin(x[X_ANG + 2])
-    # R = Rz(yaw) Ry(pitch) Rx(roll), chassis to inertial (rotation_into's entries, as scalars)
-    R00 = cy_ * cp
-    R01 = cy_ * sp * sr - sy_ * cr
-    R02 = cy_ * sp * cr + sy_ * sr
-    R10 = sy_ * cp
-    R11 = sy_ * sp * sr + cy_ * cr
-    R12 = sy_ * sp * cr - cy_ * sr
-    R20 = -sp
-    R21 = cp * sr
-    R22 = cp * cr
+    R00, R01, R02, R10, R11, R12, R20, R21, R22 = rotation_entries(cr, sr, cp, sp, cy_, sy_)
     u, v, w = x[X_VEL], x[X_VEL + 1], x[X_VEL + 2]
     wx, wy, wz = x[X_OMG], x[X_OMG + 1], x[X_OMG + 2]
     rack = p[P_U_RACK]
@@ -844,10 +847,10 @@ def position_rates_s(x):
     cy, sy = math.cos(x[X_ANG + 2]), math.sin(x[X_ANG + 2])
     u, v, w = x[X_VEL], x[X_VEL + 1], x[X_VEL + 2]
     W0, W1, W2 = x[X_OMG], x[X_OMG + 1], x[X_OMG + 2]
-    # R V with R = Rz(yaw) Ry(pitch) Rx(roll) (:func:`rotation_into`'s entries)
-    vin0 = cy * cp * u + (cy * sp * sr - sy * cr) * v + (cy * sp * cr + sy * sr) * w
-    vin1 = sy * cp * u + (sy * sp * sr + cy * cr) * v + (sy * sp * cr - cy * sr) * w
-    vin2 = -sp * u + cp * sr * v + cp * cr * w
+    R00, R01, R02, R10, R11, R12, R20, R21, R22 = rotation_entries(cr, sr, cp, sp, cy, sy)  # R V:
+    vin0 = R00 * u + R01 * v + R02 * w
+    vin1 = R10 * u + R11 * v + R12 * w
+    vin2 = R20 * u + R21 * v + R22 * w
     return (
         vin0,
         vin1,

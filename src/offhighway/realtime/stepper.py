@@ -81,7 +81,7 @@ from .layout import (
     X_VEL,
     X_W,
 )
-from .model import N_WS, evaluate_into, position_rates_s, strut_compressions
+from .model import N_WS, evaluate_into, position_rates_s, rotation_entries, strut_compressions
 
 #: the tyre relaxation rule of the explicit methods, compiled from its one definition
 relaxation_rate_factor = njit(cache=True)(integrators.relaxation_rate_factor)
@@ -388,11 +388,11 @@ def driver_view(x, p):
     cr, sr = math.cos(x[X_ANG]), math.sin(x[X_ANG])
     cp, sp = math.cos(x[X_ANG + 1]), math.sin(x[X_ANG + 1])
     cy, sy = math.cos(x[X_ANG + 2]), math.sin(x[X_ANG + 2])
-    # the first two rows of R = Rz(yaw) Ry(pitch) Rx(roll) (:func:`~.model.rotation_into`'s
-    # entries, as scalars: nothing allocated per driver sample)
+    # the first two rows of the chassis rotation, as scalars: nothing allocated per driver sample
+    R00, R01, R02, R10, R11, R12, _R20, _R21, _R22 = rotation_entries(cr, sr, cp, sp, cy, sy)
     fa0, fa1, fa2 = p[P_FRONT_AXLE], p[P_FRONT_AXLE + 1], p[P_FRONT_AXLE + 2]
-    px = x[X_POS] + cy * cp * fa0 + (cy * sp * sr - sy * cr) * fa1 + (cy * sp * cr + sy * sr) * fa2
-    py = x[X_POS + 1] + sy * cp * fa0 + (sy * sp * sr + cy * cr) * fa1 + (sy * sp * cr - cy * sr) * fa2
+    px = x[X_POS] + R00 * fa0 + R01 * fa1 + R02 * fa2
+    py = x[X_POS + 1] + R10 * fa0 + R11 * fa1 + R12 * fa2
     # forward speed of the reference point: u + (w x ref)_x
     vx = x[X_VEL] + x[X_OMG + 1] * p[P_REF + 2] - x[X_OMG + 2] * p[P_REF + 1]
     return px, py, x[X_ANG + 2], vx
