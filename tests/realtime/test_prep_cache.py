@@ -103,7 +103,7 @@ def test_a_mass_variant_recomputes_the_contact_layers_and_equals_its_cold_run(co
     assert contact_road_block(heavy, grid) is heavy_block  # and kept for the next run
     assert not heavy_block.flags.writeable
     layers = vehicle_contact_layers(heavy, grid)  # the caller's own copy
-    assert layers.flags.writeable and np.array_equal(layers.ravel(), heavy_block[7:])
+    assert layers.flags.writeable and np.array_equal(layers.transpose(0, 2, 1).ravel(), heavy_block[7:])  # x-fastest
     cached = simulate_rt(heavy, man)
     _assert_bit_equal(cached, _cold_run(changes, "iso5008-rough"))
 

@@ -299,7 +299,7 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
     nxr = int(p[P_ROAD_NX])
     nyr = int(p[P_ROAD_NY])
     road_mu = p[road_off + 6]
-    layer_size = nxr * nyr  # the front layer, then the rear
+    layer_size = nxr * nyr  # the front layer, then the rear, each x-fastest
     status = 0
     ty_n = int(p[P_TY_N])
     ty_off = int(p[P_TY_OFF])
@@ -416,6 +416,8 @@ def evaluate_into(t, x, p, out, want_out, aux, dxdt, ws):
                 road_off,
                 p,
                 road_off + 7 + (i // 2) * layer_size,
+                1,
+                nxr,
                 p[P_U_POST + i],
                 cx,
                 cy,

@@ -42,7 +42,7 @@ import numpy as np
 from scipy import optimize
 
 from ..errors import NoEquilibriumError, SimulationError, SlidingError, TippingError
-from ..road.grid import grid_height_normal_s
+from ..road.grid import grid_height_normal_at
 from .layout import (
     P_BRAKE_HOLD,
     P_ROAD_NX,
@@ -107,16 +107,17 @@ class StaticState:
     offset: np.ndarray | None = field(default=None)
 
 
-def _road(p):
+def _road_height(p, layer: int, x: float, y: float) -> tuple[float, float, float, float, bool]:
+    """:func:`~offhighway.road.grid.grid_height_normal_at` of the packed road's ``layer`` (0 front,
+    1 rear; stored x-fastest) at (x, y) [m]."""
     off, nx, ny = int(p[P_ROAD_OFF]), int(p[P_ROAD_NX]), int(p[P_ROAD_NY])
-    return p[off : off + 7], p[off + 7 : off + 7 + 2 * nx * ny].reshape((2, nx, ny))
+    return grid_height_normal_at(p, off, p, off + 7 + layer * nx * ny, 1, nx, x, y)
 
 
 def laid_pose(setup, x_start: float, y_start: float, yaw: float) -> tuple[np.ndarray, float]:
     """A start guess laid on the road: the chassis pose (in a zero state) whose body plane follows the
     plane through the road heights under the four wheel centres, and that plane's largest slope [rad]."""
     p = setup.p
-    rhead, layers = _road(p)
     x = level_pose(setup, x_start, y_start, yaw)
     c, s = math.cos(yaw), math.sin(yaw)
     cog = setup.chassis_cog
@@ -125,7 +126,7 @@ def laid_pose(setup, x_start: float, y_start: float, yaw: float) -> tuple[np.nda
     pts = []
     for i, (cx, cy) in enumerate(_CENTRE):
         wx, wy = out[cx], out[cy]
-        h, _nx, _ny, _nz, ok = grid_height_normal_s(rhead, layers[i // 2], wx, wy)
+        h, _nx, _ny, _nz, ok = _road_height(p, i // 2, wx, wy)
         if not ok:
             raise SimulationError(
                 f"real-time model: wheel {WHEELS[i]} stands off the road grid at x, y = {wx:.3f}, {wy:.3f} m"
@@ -333,7 +334,7 @@ def _friction_use(setup, fz, fx, fy, lift: float = 0.0) -> np.ndarray:
     """Per wheel, the horizontal tyre force over the tyre's peak lateral force at its load on the
     road's friction [-]."""
     use = np.zeros(4)
-    mu = float(_road(setup.p)[0][6])
+    mu = float(setup.p[int(setup.p[P_ROAD_OFF]) + 6])
     for i, tire in enumerate(setup.tires.values()):
         if fz[i] <= lift:  # (all but) off the ground: it holds nothing, and is asked for nothing
             continue

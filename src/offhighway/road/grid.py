@@ -144,16 +144,25 @@ def grid_height_normal_s(
     do, which a fixed-step integrator sees as a forcing at the cell-crossing frequency).
     Nodes beyond the grid edge are clamped to it.  ``rhead``: :attr:`RoadGrid.header`; ``rz``:
     the heights ``(nx, ny)``, C order (:func:`grid_height_normal_at` on its flat storage)."""
-    return grid_height_normal_at(rhead, 0, rz.ravel(), 0, x, y)
+    return grid_height_normal_at(rhead, 0, rz.ravel(), 0, rz.shape[1], 1, x, y)
 
 
 @njit(cache=True, inline="always")
 def grid_height_normal_at(
-    hd: NDArray[np.float64], o_head: int, z: NDArray[np.float64], o_z: int, x: float, y: float
+    hd: NDArray[np.float64],
+    o_head: int,
+    z: NDArray[np.float64],
+    o_z: int,
+    step_x: int,
+    step_y: int,
+    x: float,
+    y: float,
 ) -> tuple[float, float, float, float, bool]:
     """:func:`grid_height_normal_s` on flat storage, the form the real-time model's right-hand side
-    inlines (no array views): the header's 7 values at ``hd[o_head:]``, the ``nx * ny`` heights
-    (C order) at ``z[o_z:]``.  Returns ``(h, nx, ny, nz, ok)``."""
+    inlines (no array views): the header's 7 values at ``hd[o_head:]``, the height of node
+    ``(i, j)`` at ``z[o_z + i step_x + j step_y]`` -- ``(ny, 1)`` for C order, ``(1, nx)`` for the
+    x-fastest layers of
+    :func:`~offhighway.wheel.tire_on_road.contact_road_block`.  Returns ``(h, nx, ny, nz, ok)``."""
     x0, dx, nx, y0, dy, ny = (
         hd[o_head],
         hd[o_head + 1],
@@ -182,14 +191,14 @@ def grid_height_normal_at(
         ii = i - 1 + di
         ii = 0 if ii < 0 else (nx - 1 if ii > nx - 1 else ii)
         wa, dwa = wa_[di], dwa_[di]
-        row = o_z + ii * ny
+        row = o_z + ii * step_x
         r0 = 0.0
         r1 = 0.0
         for dj in range(4):
             jj = j - 1 + dj
             jj = 0 if jj < 0 else (ny - 1 if jj > ny - 1 else jj)
             wb, dwb = wb_[dj], dwb_[dj]
-            zz = z[row + jj]
+            zz = z[row + jj * step_y]
             r0 += wb * zz
             r1 += dwb * zz
         h += wa * r0

@@ -127,9 +127,13 @@ def contact_road_block(
     vehicle: Vehicle, grid: RoadGrid, eq: Equilibrium | None = None, keep: bool = True
 ) -> np.ndarray:
     """The grid's header (:attr:`~offhighway.road.grid.RoadGrid.header`, 7 values) followed by the
-    contact layers of :func:`vehicle_contact_layers` (``2 * nx * ny`` heights [m], C order), as one
+    contact layers of :func:`vehicle_contact_layers` (``2 * nx * ny`` heights [m]), as one
     read-only float64 array shared by every caller -- the road part of the real-time model's
-    parameter array.
+    parameter array.  Each layer is stored x-fastest (node ``(i, j)`` at ``i + j nx``, the
+    transpose of the grid's C order): a tyre driving along x then reads the same few cache lines
+    step after step, and the next ones in sequence, where the C order puts every new row of its
+    4 x 4 patch in lines of its own (the ISO 5008 rough corridor's layers are 47 MB, far beyond
+    the caches).
 
     Kept for recent grids (by identity: a grid is immutable once sampled) and, per axle, what its
     layer is computed from (:func:`~offhighway.road.grid.layer_spec`: the contact model, and for an
@@ -148,7 +152,7 @@ def contact_road_block(
     block: np.ndarray | None = _ROAD_BLOCKS.get(key, grid) if keep else None
     if block is None:
         layers = contact_layers(grid, front, rear, fz_f, fz_r, keep=keep)
-        block = np.concatenate([grid.header, layers.ravel()])
+        block = np.concatenate([grid.header, layers.transpose(0, 2, 1).ravel()])
         block.setflags(write=False)
         if keep:
             _ROAD_BLOCKS.put(key, block, grid)
@@ -161,7 +165,8 @@ def vehicle_contact_layers(vehicle: Vehicle, grid: RoadGrid, eq: Equilibrium | N
     ``(2, nx, ny)`` [m], the caller's own (writable) copy of :func:`contact_road_block`'s;
     ``eq``: the vehicle's :func:`~offhighway.vehicle.equilibrium`, if already computed."""
     block = contact_road_block(vehicle, grid, eq)
-    return block[block.size - 2 * grid.z.size :].reshape((2,) + grid.z.shape).copy()
+    nx, ny = grid.z.shape
+    return block[block.size - 2 * grid.z.size :].reshape((2, ny, nx)).transpose(0, 2, 1).copy()
 
 
 @njit(cache=True)
@@ -241,6 +246,8 @@ def tire_on_grid(
         0,
         rz.ravel(),
         0,
+        rz.shape[1],
+        1,
         post_dz,
         cx,
         cy,
@@ -271,6 +278,8 @@ def tire_on_grid_at(
     o_head: int,
     z: FloatArray,
     o_z: int,
+    z_step_x: int,
+    z_step_y: int,
     post_dz: float,
     cx: float,
     cy: float,
@@ -291,8 +300,9 @@ def tire_on_grid_at(
     storage, the form the real-time model's right-hand side inlines (no array views, no call):
     the load-deflection table (``n_vt`` deflections, then the forces) at ``vt[o_vt:]``, the
     ``extra`` values at ``extra[o_extra:]``, the grid's header at ``hd[o_head:]`` and its contact
-    layer (C order) at ``z[o_z:]``; ``tp`` is the tyre's MF pack."""
-    h, nx, ny, nz, ok = grid_height_normal_at(hd, o_head, z, o_z, cx, cy)
+    layer at ``z[o_z:]``, node ``(i, j)`` at ``z[o_z + i z_step_x + j z_step_y]``
+    (:func:`~offhighway.road.grid.grid_height_normal_at`); ``tp`` is the tyre's MF pack."""
+    h, nx, ny, nz, ok = grid_height_normal_at(hd, o_head, z, o_z, z_step_x, z_step_y, cx, cy)
     h += post_dz
     xwx, xwy, xwz, ywx, ywy, ywz, gamma = w_axis_frame_s(sx, sy, sz, nx, ny, nz)
     rho, dx_, dy_, dz_ = radial_contact_s(cx, cy, cz, sx, sy, sz, cx, cy, h, nx, ny, nz)
