@@ -10,7 +10,8 @@ import pytest
 import offhighway as oh
 from offhighway.errors import InvalidValueError
 from offhighway.maneuvers.corridor import road_grid
-from offhighway.realtime import simulate_rt
+from offhighway.realtime import prepare, simulate_rt
+from offhighway.realtime.layout import P_ROAD_LEVEL
 from offhighway.realtime.params import default_kc
 from offhighway.realtime.prep_cache import ArrayPool, cache_info, clear_caches
 from offhighway.road.grid import BoundedCache
@@ -170,3 +171,21 @@ def test_a_changed_tyre_file_is_validated_again(tmp_path):
     tir.write_text("\n".join(bad) + "\n", encoding="utf-8")
     with pytest.raises(InvalidValueError, match="FNOMIN"):
         veh.with_changes({"tires.front": str(tir)})
+
+
+def test_a_level_road_takes_the_shortcut_and_gives_the_interpolations_bits():
+    """A flat road's layers are all zero: the packed model flags them, and a run with the flags
+    cleared (every tyre interpolating its 16 nodes) gives the same results, bit for bit."""
+    veh = oh.load_vehicle()
+    flat_man = oh.maneuvers.standard("moose", veh, duration=2.0)
+    setup = prepare(veh, flat_man)
+    assert setup.p[P_ROAD_LEVEL] == 1.0 and setup.p[P_ROAD_LEVEL + 1] == 1.0
+    rough = prepare(veh, oh.maneuvers.standard("iso5008-rough", veh, duration=DURATION["iso5008-rough"]))
+    assert rough.p[P_ROAD_LEVEL] == 0.0 and rough.p[P_ROAD_LEVEL + 1] == 0.0
+    short = simulate_rt(veh, flat_man, setup=setup)
+    setup.p[P_ROAD_LEVEL : P_ROAD_LEVEL + 2] = 0.0
+    try:
+        full = simulate_rt(veh, flat_man, setup=setup)
+    finally:
+        setup.p[P_ROAD_LEVEL : P_ROAD_LEVEL + 2] = 1.0
+    _assert_bit_equal(short, full)

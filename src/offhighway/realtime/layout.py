@@ -182,6 +182,8 @@ _names = [
     "ROAD_OFF",
     "ROAD_NX",
     "ROAD_NY",
+    "ROAD_LEVEL",
+    None,  # per contact layer (front, rear): 1 where every height is zero (the level road's path)
     "STRUT_ON",
     "STRUT_OFF",
     "STRUT_N",
@@ -288,6 +290,7 @@ P_TX = SLOTS["TX"]
 P_ROAD_OFF = SLOTS["ROAD_OFF"]
 P_ROAD_NX = SLOTS["ROAD_NX"]
 P_ROAD_NY = SLOTS["ROAD_NY"]
+P_ROAD_LEVEL = SLOTS["ROAD_LEVEL"]
 P_STRUT_ON = SLOTS["STRUT_ON"]
 P_STRUT_OFF = SLOTS["STRUT_OFF"]
 P_STRUT_N = SLOTS["STRUT_N"]

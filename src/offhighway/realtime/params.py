@@ -28,7 +28,7 @@ import numpy as np
 
 from ..kinematics.interp import cell_coefficients
 from ..caches import BoundedCache
-from ..road.grid import RoadGrid
+from ..road.grid import RoadGrid, all_zero
 from ..suspension.hydropneumatic import levelling_params
 from ..vehicle.equilibrium import combine, equilibrium
 from ..wheel.torques import BRAKE_EPS, wheel_shares
@@ -62,6 +62,7 @@ from .layout import (
     P_M_US_DYN,
     P_REF,
     P_ROAD_NX,
+    P_ROAD_LEVEL,
     P_ROAD_NY,
     P_ROAD_OFF,
     P_SEAT,
@@ -377,6 +378,8 @@ def build(vehicle, road: RoadGrid, kc=None, combined: bool = True, keep_road: bo
     p[P_ROAD_OFF] = offsets["road"]
     p[P_STOP_OFF] = offsets["stops"]
     p[P_ROAD_NX], p[P_ROAD_NY] = road.z.shape
+    for layer in range(2):  # a level layer's tyres skip the interpolation (its result is known)
+        p[P_ROAD_LEVEL + layer] = float(all_zero(p, offsets["road"] + 7 + layer * road.z.size, road.z.size))
     # the struts' design length |R2 - R1| per side: the compression is measured from it
     p[P_STRUT_L0], p[P_STRUT_L0 + 1] = (float(np.linalg.norm(hp["R2"] - hp["R1"])) for hp in (hp_l, hp_r))
     if strut is not None:

@@ -148,6 +148,26 @@ def grid_height_normal_s(
 
 
 @njit(cache=True, inline="always")
+def level_grid_at(hd: NDArray[np.float64], o_head: int, x: float, y: float) -> tuple[float, float, float, float, bool]:
+    """:func:`grid_height_normal_at` of a grid whose heights are all zero (a level road), without
+    reading them: ``(0, -0, -0, 1, ok)``, the very values -- signed zeros included -- that the
+    interpolation gives there, and its in-grid flag from the header at ``hd[o_head:]``."""
+    u = (x - hd[o_head]) / hd[o_head + 1]
+    v = (y - hd[o_head + 3]) / hd[o_head + 4]
+    ok = (u >= 0.0) and (v >= 0.0) and (u <= int(hd[o_head + 2]) - 1) and (v <= int(hd[o_head + 5]) - 1)
+    return 0.0, -0.0, -0.0, 1.0, ok
+
+
+@njit(cache=True)
+def all_zero(a: NDArray[np.float64], start: int, n: int) -> bool:
+    """Whether ``a[start:start + n]`` is all zeros (either sign): stops at the first that is not."""
+    for k in range(start, start + n):
+        if a[k] != 0.0:
+            return False
+    return True
+
+
+@njit(cache=True, inline="always")
 def grid_height_normal_at(
     hd: NDArray[np.float64],
     o_head: int,

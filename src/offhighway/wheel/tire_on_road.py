@@ -47,7 +47,7 @@ import numpy as np
 from .._atan import atan_poly
 from .._numba import njit
 from ..caches import BoundedCache
-from ..road.grid import RoadGrid, contact_layers, grid_height_normal_at, layer_spec
+from ..road.grid import RoadGrid, contact_layers, grid_height_normal_at, layer_spec, level_grid_at
 from ..tire.kernel import deflection_rhs_rates, mf_eval_flags
 from .geometry import radial_contact_s, w_axis_frame_s, wrench_on_center_s
 
@@ -248,6 +248,7 @@ def tire_on_grid(
         0,
         rz.shape[1],
         1,
+        False,
         post_dz,
         cx,
         cy,
@@ -280,6 +281,7 @@ def tire_on_grid_at(
     o_z: int,
     z_step_x: int,
     z_step_y: int,
+    level: bool,
     post_dz: float,
     cx: float,
     cy: float,
@@ -301,8 +303,13 @@ def tire_on_grid_at(
     the load-deflection table (``n_vt`` deflections, then the forces) at ``vt[o_vt:]``, the
     ``extra`` values at ``extra[o_extra:]``, the grid's header at ``hd[o_head:]`` and its contact
     layer at ``z[o_z:]``, node ``(i, j)`` at ``z[o_z + i z_step_x + j z_step_y]``
-    (:func:`~offhighway.road.grid.grid_height_normal_at`); ``tp`` is the tyre's MF pack."""
-    h, nx, ny, nz, ok = grid_height_normal_at(hd, o_head, z, o_z, z_step_x, z_step_y, cx, cy)
+    (:func:`~offhighway.road.grid.grid_height_normal_at`); ``level``: the layer's heights are all
+    zero, so the interpolation is skipped for its known result
+    (:func:`~offhighway.road.grid.level_grid_at`); ``tp`` is the tyre's MF pack."""
+    if level:
+        h, nx, ny, nz, ok = level_grid_at(hd, o_head, cx, cy)
+    else:
+        h, nx, ny, nz, ok = grid_height_normal_at(hd, o_head, z, o_z, z_step_x, z_step_y, cx, cy)
     h += post_dz
     xwx, xwy, xwz, ywx, ywy, ywz, gamma = w_axis_frame_s(sx, sy, sz, nx, ny, nz)
     rho, dx_, dy_, dz_ = radial_contact_s(cx, cy, cz, sx, sy, sz, cx, cy, h, nx, ny, nz)
