@@ -138,6 +138,20 @@ def test_compiled_step_matches_python(veh):
     assert not d.state.any()
 
 
+def test_the_steering_law_sees_the_heading_error_whatever_turns_the_yaw_has_made(veh):
+    """The yaw state is not wrapped (a circle run winds it up): the pure-pursuit angle, and so the
+    rack command, is the same at yaw + 2 pi k, for headings on both sides of the path."""
+    d = _driver(veh, speed=4.0, path=lane_change_path(iso3888_2_lanes(2.55)))
+    p = d.params()
+    for yaw in (-3.1, -0.4, 0.0, 0.3, 3.05):
+        racks = []
+        for k in (-3, -1, 0, 1, 4):
+            st = np.zeros(7)
+            args = (0.0, -30.0, 0.2, yaw + 2.0 * np.pi * k, 3.0, 4.0, *d.path_arrays, 0.0)
+            racks.append(driver_step_compiled(p, st, *args)[0])
+        assert np.allclose(racks, racks[2], rtol=0.0, atol=1e-12), (yaw, racks)
+
+
 def test_comfort_bench_posts(veh):
     m = standard("comfort-bench", veh, amplitude=0.005, f_start=1.0, f_end=8.0, duration=30.0)
     p = m.posts

@@ -196,8 +196,8 @@ def driver_step(
             f = (s_t - path_s[j]) / (path_s[j + 1] - path_s[j])
             tx = path_x[j] + f * (path_x[j + 1] - path_x[j])
             ty = path_y[j] + f * (path_y[j + 1] - path_y[j])
+        # the law takes sin(alpha) alone, periodic in alpha: the (unwrapped) yaw needs no wrapping
         alpha = math.atan2(ty - y, tx - x) - yaw
-        alpha = math.atan2(math.sin(alpha), math.cos(alpha))
         dist = math.sqrt((tx - x) ** 2 + (ty - y) ** 2)
         if dist < 1e-6:
             dist = 1e-6
